@@ -1,0 +1,178 @@
+"""Argument types and output helpers shared by the sub-commands.
+
+Kept free of heavy imports: every command imports this module at start-up.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+__all__ = [
+    "angle_deg",
+    "mu_value",
+    "finite_float",
+    "positive_int",
+    "add_angle_options",
+    "angles_from",
+    "add_shape_options",
+    "shape_from_args",
+    "emit_json",
+    "atomic_write_text",
+    "to_jsonable",
+]
+
+
+def angle_deg(text: str) -> float:
+    """A cone half-angle in degrees, in [0, 90)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"angle must be a number of degrees, got {text!r}"
+        ) from None
+    if not math.isfinite(value) or not 0.0 <= value < 90.0:
+        raise argparse.ArgumentTypeError(
+            f"angle is the cone half-angle in degrees and must be in [0, 90), got {text!r}"
+        )
+    return value
+
+
+def mu_value(text: str) -> float:
+    """A friction coefficient mu >= 0, returned as the half-angle in degrees."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"mu must be a number, got {text!r}") from None
+    if not math.isfinite(value) or value < 0.0:
+        raise argparse.ArgumentTypeError(f"mu must be a finite number >= 0, got {text!r}")
+    return math.degrees(math.atan(value))
+
+
+def finite_float(text: str) -> float:
+    """Any finite real number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return value
+
+
+def add_angle_options(
+    parser: argparse.ArgumentParser, *, multiple: bool, required: bool = True
+) -> None:
+    """``--angle DEG`` (cone half-angle) or ``--mu MU``; repeatable when ``multiple``."""
+    group = parser.add_mutually_exclusive_group(required=required)
+    action = "append" if multiple else "store"
+    more = " (repeatable)" if multiple else ""
+    group.add_argument(
+        "--angle", type=angle_deg, action=action, metavar="DEG",
+        help=f"friction-cone half-angle in degrees, in [0, 90); 0 is frictionless{more}",
+    )  # fmt: skip
+    group.add_argument(
+        "--mu", type=mu_value, action=action, metavar="MU",
+        help=f"friction coefficient instead of --angle (half-angle = atan(mu)){more}",
+    )  # fmt: skip
+
+
+def angles_from(args: argparse.Namespace) -> Any:
+    """The half-angle(s) in degrees given by --angle or --mu."""
+    return args.angle if args.angle is not None else args.mu
+
+
+def add_shape_options(parser: argparse.ArgumentParser, *, nargs: str | None = None) -> None:
+    """The SHAPE argument plus the options of file formats that need them."""
+    parser.add_argument(
+        "shape", metavar="SHAPE", nargs=nargs,
+        help="a built-in shape name (see `dualgrasp shapes`) or a shape file (.json, .csv, .svg, .png, .npy)",
+    )  # fmt: skip
+    fmt = parser.add_argument_group("shape file options (SVG and mask files)")
+    fmt.add_argument("--svg-id", metavar="ID", help="SVG: the id of the path to use")
+    fmt.add_argument(
+        "--tolerance",
+        type=finite_float,
+        metavar="T",
+        help="SVG/mask: flattening or simplification tolerance (length units)",
+    )
+    fmt.add_argument(
+        "--threshold",
+        type=finite_float,
+        metavar="V",
+        help="mask: pixel value above which a pixel is inside",
+    )
+    fmt.add_argument(
+        "--pixel-size", type=finite_float, metavar="L", help="mask: side of a pixel in length units"
+    )
+    fmt.add_argument(
+        "--component", type=int, metavar="K", help="mask: which connected component (0 = largest)"
+    )
+
+
+_FORMAT_OPTIONS = ("svg_id", "tolerance", "threshold", "pixel_size", "component")
+
+
+def shape_from_args(args: argparse.Namespace, spec: str | None = None) -> Any:
+    """Load the shape named on the command line (raises DualGraspError on any problem)."""
+    from dualgrasp.io import load_shape
+
+    options = {k: getattr(args, k) for k in _FORMAT_OPTIONS if getattr(args, k, None) is not None}
+    return load_shape(args.shape if spec is None else spec, **options)
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Plain Python values for json.dumps: floats, lists, None for non-finite numbers."""
+    try:
+        import numpy as np
+    except ImportError:  # pragma: no cover - numpy is a dependency
+        np = None
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [to_jsonable(v) for v in obj]
+    if np is not None and isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if np is not None and isinstance(obj, np.generic):
+        return to_jsonable(obj.item())
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    return obj
+
+
+def emit_json(data: Any, stream: Any = None) -> None:
+    """Print ``data`` as JSON (non-finite numbers become null)."""
+    stream = sys.stdout if stream is None else stream
+    json.dump(to_jsonable(data), stream, indent=2, allow_nan=False)
+    stream.write("\n")
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write a file through a temporary name and a rename, so no half file is ever seen."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

@@ -1,0 +1,166 @@
+"""Contacts on a shape and the pairs of contacts every method is asked about.
+
+A :class:`Contacts` holds N contacts as arrays (arc length ``s``, position ``p``, inward
+unit normal ``n``, and a ``corner`` flag). Pairs are index arrays ``(i, j)`` into them:
+contact ``i`` is the base point R and contact ``j`` the homologous point P.
+
+Examples
+--------
+>>> from dualgrasp.shapes import builtin
+>>> c = sample(builtin("square"), 8)
+>>> c.s.tolist()
+[0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5]
+>>> i, j = all_pairs(3)
+>>> list(zip(i.tolist(), j.tolist()))
+[(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from dualgrasp.errors import InputError
+from dualgrasp.io import ContactPairs
+from dualgrasp.shapes import Shape
+
+__all__ = ["Contacts", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
+
+#: Samples closer than this (times the perimeter) to a corner are moved this far off it;
+#: 100 times the tolerance of :meth:`Shape.is_corner`, so a moved sample is clearly off.
+CORNER_CLEARANCE = 1e-7
+
+
+@dataclass(frozen=True, eq=False)
+class Contacts:
+    """N contacts: arc lengths (NaN for contacts not on a shape), positions, normals.
+
+    Attributes
+    ----------
+    s : ndarray (N,)
+    p : ndarray (N, 2)
+    n : ndarray (N, 2)
+        Inward unit normals.
+    corner : ndarray of bool (N,)
+        True where the contact sits on a corner (its normal is undefined there; the value
+        stored is the normal of the edge leaving the corner).
+    """
+
+    s: NDArray[np.float64]
+    p: NDArray[np.float64]
+    n: NDArray[np.float64]
+    corner: NDArray[np.bool_]
+
+    def __len__(self) -> int:
+        return len(self.s)
+
+    def gather(
+        self, i: NDArray[np.intp], j: NDArray[np.intp]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Per-pair arrays ``p1, n1, p2, n2`` for pairs ``(i, j)``."""
+        return self.p[i], self.n[i], self.p[j], self.n[j]
+
+
+def sample(shape: Shape, n: int, *, offset: float = 0.5, origin: float = 0.0) -> Contacts:
+    """``n`` contacts evenly spaced by arc length, never on a corner.
+
+    Contact ``k`` sits at ``origin + (k + offset) * perimeter / n``; one that would land
+    within ``1e-7 * perimeter`` of a corner is moved that far off it (CCW).
+
+    Parameters
+    ----------
+    shape : Shape
+    n : int
+        Number of contacts (>= 1).
+    offset : float
+        Fraction of a step of the first sample after ``origin`` (0.5: midway).
+    origin : float
+        Arc length from which sampling starts.
+
+    Examples
+    --------
+    >>> from dualgrasp.shapes import builtin
+    >>> c = sample(builtin("square"), 4, offset=0.0)  # would land on the corners
+    >>> bool(c.corner.any()), c.s[0] > 0
+    (False, np.True_)
+    """
+    if not isinstance(n, int | np.integer) or n < 1:
+        raise InputError(f"number of samples must be a positive integer, got {n!r}")
+    per = shape.perimeter
+    s = origin + (np.arange(n) + offset) * per / n
+    s = np.mod(s, per)
+    if shape.corners.size:
+        clearance = CORNER_CLEARANCE * per
+        d = np.mod(s[:, None] - shape.corners[None, :], per)
+        d = np.where(d > per / 2, d - per, d)
+        k = np.argmin(np.abs(d), axis=1)
+        near = np.abs(d[np.arange(n), k]) < clearance
+        s = np.where(near, np.mod(shape.corners[k] + clearance, per), s)
+    p, normal, _ = shape.evaluate(s)
+    return Contacts(s, p, normal, np.zeros(n, dtype=bool))
+
+
+def at(shape: Shape, s: ArrayLike) -> Contacts:
+    """Contacts at given arc lengths; those on a corner are flagged ``corner``.
+
+    Examples
+    --------
+    >>> from dualgrasp.shapes import builtin
+    >>> at(builtin("square"), [0.0, 1.0]).corner.tolist()
+    [True, False]
+    """
+    s = np.atleast_1d(np.asarray(s, dtype=float))
+    if not np.all(np.isfinite(s)):
+        raise InputError("arc length must be a finite number")
+    s = np.mod(s, shape.perimeter)
+    p, normal, _ = shape.evaluate(s)
+    return Contacts(s, p, normal, shape.is_corner(s))
+
+
+def from_pairs(pairs: ContactPairs) -> tuple[Contacts, NDArray[np.intp], NDArray[np.intp]]:
+    """Contacts and pair indices for an explicit pair list: pair k is ``(2k, 2k + 1)``.
+
+    Examples
+    --------
+    >>> cp = ContactPairs.from_arrays([[0, 0]], [[1, 0]], [[2, 0]], [[-1, 0]])
+    >>> c, i, j = from_pairs(cp)
+    >>> c.p.tolist(), i.tolist(), j.tolist()
+    ([[0.0, 0.0], [2.0, 0.0]], [0], [1])
+    """
+    m = len(pairs)
+    p = np.empty((2 * m, 2))
+    n = np.empty((2 * m, 2))
+    p[0::2], p[1::2] = pairs.p1, pairs.p2
+    n[0::2], n[1::2] = pairs.n1, pairs.n2
+    c = Contacts(np.full(2 * m, np.nan), p, n, np.zeros(2 * m, dtype=bool))
+    idx = np.arange(m, dtype=np.intp)
+    return c, 2 * idx, 2 * idx + 1
+
+
+def pair_count(n: int) -> int:
+    """Number of ordered pairs of ``n`` distinct contacts: ``n (n - 1)``."""
+    return n * (n - 1)
+
+
+def all_pairs(
+    n: int, start: int = 0, stop: int | None = None
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Ordered pairs ``(i, j)``, ``i != j``, of ``n`` contacts, row-major in ``i``.
+
+    ``start`` and ``stop`` select a slice of the ``n (n - 1)`` pairs, so callers can work
+    through them in chunks of bounded memory.
+
+    Examples
+    --------
+    >>> i, j = all_pairs(4, 2, 5)
+    >>> i.tolist(), j.tolist()
+    ([0, 1, 1], [3, 0, 2])
+    """
+    total = pair_count(n)
+    stop = total if stop is None else min(stop, total)
+    k = np.arange(start, stop, dtype=np.intp)
+    i, r = np.divmod(k, max(n - 1, 1))
+    j = r + (r >= i)  # skip the diagonal
+    return i, j

@@ -1,0 +1,50 @@
+"""Shared fixtures: where the reference data lives, and a CLI runner."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import settings
+
+# Property tests are reproducible in CI: a fixed seed and no deadline on shared machines.
+settings.register_profile("ci", derandomize=True, deadline=None, max_examples=60)
+settings.load_profile("ci")
+
+REPO = Path(__file__).resolve().parents[1]
+REFERENCE = REPO.parent / "shared" / "reference"
+
+
+@pytest.fixture(scope="session")
+def reference_dir() -> Path:
+    """The independent implementation's values (../shared/reference), or skip."""
+    if not REFERENCE.is_dir():
+        pytest.skip(f"reference data not found at {REFERENCE}")
+    return REFERENCE
+
+
+class CliResult:
+    def __init__(self, proc: subprocess.CompletedProcess[str]) -> None:
+        self.returncode = proc.returncode
+        self.stdout = proc.stdout
+        self.stderr = proc.stderr
+
+    def json(self):
+        return json.loads(self.stdout)
+
+
+@pytest.fixture
+def cli():
+    """Run ``python -m dualgrasp ARGS`` in a subprocess, as a user would."""
+
+    def run(*args: str, cwd: Path | None = None, timeout: float = 300) -> CliResult:
+        proc = subprocess.run(
+            [sys.executable, "-m", "dualgrasp", *map(str, args)],
+            capture_output=True, text=True, cwd=cwd, timeout=timeout,
+        )  # fmt: skip
+        return CliResult(proc)
+
+    return run
