@@ -1,0 +1,387 @@
+"""Closed-form force-closure oracles for two contacts, no solver (SPEC.md 3, 6).
+
+Two contacts with friction are in force closure exactly when the line of the pair lies strictly
+inside both friction cones with the right orientation (Nguyen 1988): the only internal forces
+are ``F1 = -F2 = α d`` with ``d = (p2 - p1)/|p2 - p1|``, ``α > 0`` squeezing and ``α < 0``
+spreading. Everything below follows from the two angles ``a_i = angle(d, n_i)``, computed with
+``arctan2(|d × n|, d · n)``, which is accurate near 0 and π (``arccos`` of a dot is not) and
+does not need ``d`` normalised.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .common import (
+    CLOSURE,
+    NO_CLOSURE,
+    UNDECIDED,
+    as_center,
+    as_pairs,
+    as_rho,
+    check_mode,
+    check_theta,
+    coincident,
+    to_plain,
+)
+from .grasp import edge_wrenches, grasp_matrix
+
+__all__ = [
+    "ClosedFormResult",
+    "Margins",
+    "closed_form",
+    "epsilon_metric",
+    "nguyen_margins",
+    "program_optimum",
+]
+
+logger = logging.getLogger(__name__)
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Margins:
+    """Angular margins in radians, one per pair (SPEC.md 3, 6).
+
+    Attributes
+    ----------
+    squeeze, spread : ndarray (M,)
+        ``θ - max(angle(d, n1), angle(-d, n2))`` and ``θ - max(angle(-d, n1), angle(d, n2))``;
+        positive means force closure in that orientation.
+    dual : ndarray (M,)
+        The sign-blind margin ``θ - max(arccos|d·n1|, arccos|d·n2|)`` of the dual test
+        (SPEC.md 3): positive when the pair's line lies inside both double cones.
+    degenerate : ndarray of bool (M,)
+        θ = 0 or coincident contacts; the margins of coincident pairs are NaN.
+    """
+
+    squeeze: FloatArray
+    spread: FloatArray
+    dual: FloatArray
+    degenerate: NDArray[np.bool_]
+
+    def mode_margin(self, mode: str = "any") -> FloatArray:
+        """Margin of the orientation(s) allowed by ``mode`` (``any``: the better of the two)."""
+        mode = check_mode(mode)
+        if mode == "squeeze":
+            return self.squeeze
+        if mode == "spread":
+            return self.spread
+        return np.maximum(self.squeeze, self.spread)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain Python lists; NaN (coincident pairs) becomes None."""
+        return {f.name: to_plain(getattr(self, f.name)) for f in fields(self)}
+
+
+def _angles(
+    p1: FloatArray, n1: FloatArray, p2: FloatArray, n2: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """a1 = angle(d, n1), a2 = angle(d, n2) in [0, π], without normalising d."""
+    dx = p2[:, 0] - p1[:, 0]
+    dy = p2[:, 1] - p1[:, 1]
+    a1 = np.arctan2(np.abs(dx * n1[:, 1] - dy * n1[:, 0]), dx * n1[:, 0] + dy * n1[:, 1])
+    a2 = np.arctan2(np.abs(dx * n2[:, 1] - dy * n2[:, 0]), dx * n2[:, 0] + dy * n2[:, 1])
+    return a1, a2
+
+
+def nguyen_margins(
+    p1: ArrayLike,
+    n1: ArrayLike,
+    p2: ArrayLike,
+    n2: ArrayLike,
+    theta: float,
+    rho: ArrayLike | None = None,
+) -> Margins:
+    """Two-sided Nguyen margins (squeeze, spread) and the dual test's margin (SPEC.md 3, 6).
+
+    Parameters
+    ----------
+    p1, n1, p2, n2 : array_like (M, 2)
+        Contact positions and inward unit normals.
+    theta : float
+        Friction half-angle in radians (μ = tan θ).
+    rho : array_like, optional
+        Length scale, only used to judge coincident contacts (see `coincident`).
+
+    Returns
+    -------
+    Margins
+
+    Examples
+    --------
+    Fingers squeezing a unit square across opposite sides, θ = 0.3: the squeeze margin is θ,
+    spreading would need the fingers to pull (margin θ - π):
+
+    >>> m = nguyen_margins([[0, 0.5]], [[1, 0]], [[1, 0.5]], [[-1, 0]], 0.3)
+    >>> np.round([m.squeeze[0], m.spread[0], m.dual[0]], 6).tolist()
+    [0.3, -2.841593, 0.3]
+
+    Two fingers in a notch pushing apart, and an empty input:
+
+    >>> m = nguyen_margins([[0, 0]], [[-1, 0]], [[1, 0]], [[1, 0]], 0.3)
+    >>> m.mode_margin("any").round(6).tolist(), m.mode_margin("squeeze").round(6).tolist()
+    ([0.3], [-2.841593])
+    >>> nguyen_margins(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)),
+    ...                np.zeros((0, 2)), 0.3).squeeze.shape
+    (0,)
+    """
+    p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
+    th = check_theta(theta)
+    r = None if rho is None else as_rho(rho, p1a.shape[0])
+    a1, a2 = _angles(p1a, n1a, p2a, n2a)
+    # angle(-d, n) = π - angle(d, n): exact to ~4e-16 rad, saves two arctan2 per pair.
+    b2 = np.pi - a2
+    b1 = np.pi - a1
+    squeeze = th - np.maximum(a1, b2)  # SPEC.md 6, squeeze
+    spread = th - np.maximum(b1, a2)  # SPEC.md 6, spread
+    # SPEC.md 3: arccos|d·n| is the angle between the line and the normal line.
+    dual = th - np.maximum(np.minimum(a1, b1), np.minimum(a2, b2))
+    co = coincident(p1a, p2a, r)
+    if co.any():
+        squeeze[co] = np.nan
+        spread[co] = np.nan
+        dual[co] = np.nan
+    degenerate = co if th > 0.0 else np.ones_like(co)
+    return Margins(squeeze=squeeze, spread=spread, dual=dual, degenerate=degenerate)
+
+
+def program_optimum(
+    kind: str,
+    p1: ArrayLike,
+    n1: ArrayLike,
+    p2: ArrayLike,
+    n2: ArrayLike,
+    theta: float,
+    *,
+    mode: str = "any",
+) -> FloatArray:
+    """Closed-form optimum t* of the per-pair programs of `dualgrasp.closure.programs`.
+
+    With ``b_i`` the angles of the internal force of the better allowed orientation to the
+    normals and ``m`` its margin (only one orientation can have m > 0 since θ < π/2):
+
+    - ``"socp"``: ``t* = max(0, sin m / (√2 cos θ))`` (SPEC.md 6); ||f||_2 = √2 |α|.
+    - ``"lp"``: ``t* = max(0, sin m / (cos θ · max_i max(|cos b_i|, sin b_i)))``: each
+      half-plane is ``μ f_n - |f_t| = |α| sin(θ - b_i)/cos θ`` and ||f||_inf bounds |α|.
+    - ``"edge_lp"``: ``t* = max(0, sin m / (2 sin θ (cos b1 + cos b2)))``: the edge weights of
+      a unit force at angle β from n are ``sin(θ ± β)/sin 2θ`` and they sum to
+      ``cos β / cos θ``; t* is the least weight over the sum of weights.
+
+    NaN for degenerate pairs. Used by the tests and the benchmark to check the solvers.
+
+    Examples
+    --------
+    >>> args = ([[0, 0.5]], [[1, 0]], [[1, 0.5]], [[-1, 0]], np.pi / 6)
+    >>> program_optimum("socp", *args).round(6).tolist(), round(float(np.tan(np.pi / 6)) / 2**0.5, 6)
+    ([0.408248], 0.408248)
+    >>> program_optimum("edge_lp", *args).round(6).tolist()
+    [0.25]
+    """
+    mode = check_mode(mode)
+    p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
+    th = check_theta(theta)
+    a1, a2 = _angles(p1a, n1a, p2a, n2a)
+    orientations = []
+    if mode in ("any", "squeeze"):
+        orientations.append((a1, np.pi - a2))
+    if mode in ("any", "spread"):
+        orientations.append((np.pi - a1, a2))
+    best = np.full(p1a.shape[0], 0.0)
+    for b1, b2 in orientations:
+        m = th - np.maximum(b1, b2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if kind == "socp":
+                t = np.sin(m) / (np.sqrt(2.0) * np.cos(th))
+            elif kind == "lp":
+                scale = np.maximum(
+                    np.maximum(np.abs(np.cos(b1)), np.sin(b1)),
+                    np.maximum(np.abs(np.cos(b2)), np.sin(b2)),
+                )
+                t = np.sin(m) / (np.cos(th) * scale)
+            elif kind == "edge_lp":
+                t = np.sin(m) / (2.0 * np.sin(th) * (np.cos(b1) + np.cos(b2)))
+            else:
+                raise ValueError(f"unknown program kind {kind!r}")
+        best = np.maximum(best, np.where(m > 0, t, 0.0))
+    deg = coincident(p1a, p2a) if th > 0 else np.ones(p1a.shape[0], dtype=bool)
+    best[deg] = np.nan
+    return best
+
+
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
+def _dot(a: FloatArray, b: FloatArray) -> FloatArray:
+    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+
+
+def epsilon_metric(
+    p1: ArrayLike,
+    n1: ArrayLike,
+    p2: ArrayLike,
+    n2: ArrayLike,
+    theta: float,
+    center: ArrayLike,
+    rho: ArrayLike,
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Ferrari–Canny ε (L1) of two contacts and a degenerate flag (SPEC.md 6).
+
+    ε is the distance from the origin to the nearest face of the tetrahedron of the four unit
+    cone-edge wrenches, ``min over faces |det[a, b, c]| / ||(b - a) × (c - a)||``, and 0 when
+    the origin is not strictly inside. The origin is inside exactly when the signed cofactors
+    ``c_j = (-1)^j det(W without column j)`` (the null vector of W) all have one sign; the face
+    opposite vertex j has ``|det| = |c_j|``, so both steps share the four determinants.
+
+    Returns
+    -------
+    epsilon : ndarray (M,)
+        0 for pairs that are not force closure, NaN for degenerate pairs.
+    degenerate : ndarray of bool (M,)
+
+    Examples
+    --------
+    Antipodal pair on a square of half-width 1 about its centroid, θ = 45°, ρ = 1: the edge
+    wrenches are alternate corners of a cube, a regular tetrahedron of inradius 1/√6:
+
+    >>> eps, deg = epsilon_metric([[-1, 0]], [[1, 0]], [[1, 0]], [[-1, 0]], np.pi / 4, [0, 0], 1.0)
+    >>> round(float(eps[0]), 6), round(1 / 6**0.5, 6), deg.tolist()
+    (0.408248, 0.408248, [False])
+    """
+    p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
+    th = check_theta(theta)
+    m = p1a.shape[0]
+    c = as_center(center, m)
+    r = as_rho(rho, m)
+    deg = coincident(p1a, p2a, r) if th > 0 else np.ones(m, dtype=bool)
+    W = edge_wrenches(grasp_matrix(p1a, n1a, p2a, n2a, c, r), th)
+    w = [W[:, :, j] for j in range(4)]
+    faces = [(1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2)]
+    cof = np.empty((m, 4))
+    area = np.empty((m, 4))
+    for j, (i0, i1, i2) in enumerate(faces):
+        a, b, cc = w[i0], w[i1], w[i2]
+        cof[:, j] = (-1.0) ** j * _dot(a, _cross(b, cc))  # det[a, b, c]
+        n = _cross(b - a, cc - a)
+        area[:, j] = np.sqrt(_dot(n, n))
+    inside = (cof > 0).all(axis=1) | (cof < 0).all(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        eps = np.min(np.abs(cof) / area, axis=1)
+    eps = np.where(inside & ~deg, eps, 0.0)
+    eps[deg] = np.nan
+    return eps, deg
+
+
+@dataclass(frozen=True)
+class ClosedFormResult:
+    """Closed-form verdicts for M pairs (SPEC.md 6).
+
+    Attributes
+    ----------
+    squeeze_margin, spread_margin, dual_margin : ndarray (M,)
+        Angular margins in radians (see `Margins`).
+    margin : ndarray (M,)
+        The margin for ``mode`` (``any``: the larger of squeeze and spread).
+    t_star : ndarray (M,)
+        SOCP optimum ``max(0, sin(margin) / (√2 cos θ))``.
+    epsilon : ndarray (M,)
+        Ferrari–Canny ε (L1), 0 when not force closure.
+    verdict : ndarray of int8 (M,)
+        1 force closure (margin > 0), 0 not, -1 undecided (degenerate).
+    degenerate : ndarray of bool (M,)
+    mode : str
+    theta : float
+    """
+
+    squeeze_margin: FloatArray
+    spread_margin: FloatArray
+    dual_margin: FloatArray
+    margin: FloatArray
+    t_star: FloatArray
+    epsilon: FloatArray
+    verdict: NDArray[np.int8]
+    degenerate: NDArray[np.bool_]
+    mode: str
+    theta: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain Python floats, ints and lists for JSON; NaN (degenerate) becomes None."""
+        return {f.name: to_plain(getattr(self, f.name)) for f in fields(self)}
+
+
+def closed_form(
+    p1: ArrayLike,
+    n1: ArrayLike,
+    p2: ArrayLike,
+    n2: ArrayLike,
+    theta: float,
+    center: ArrayLike,
+    rho: ArrayLike,
+    *,
+    mode: str = "any",
+) -> ClosedFormResult:
+    """All closed-form oracles at once: margins, verdict, SOCP optimum t* and ε (SPEC.md 6).
+
+    Parameters
+    ----------
+    p1, n1, p2, n2 : array_like (M, 2)
+        Contact positions and inward unit normals.
+    theta : float
+        Friction half-angle in radians.
+    center : array_like (2,) or (M, 2)
+        Torque reference (area centroid, or pair midpoints from `pair_frames`).
+    rho : float or array_like (M,)
+        Torque length scale.
+    mode : {"any", "squeeze", "spread"}
+
+    Examples
+    --------
+    >>> r = closed_form([[0, 0]], [[-1, 0]], [[1, 0]], [[1, 0]], 0.3, [0.5, 0], 0.5)
+    >>> r.verdict.tolist(), closed_form([[0, 0]], [[-1, 0]], [[1, 0]], [[1, 0]], 0.3,
+    ...                                 [0.5, 0], 0.5, mode="squeeze").verdict.tolist()
+    ([1], [0])
+    >>> closed_form([[0, 0]], [[1, 0]], [[0, 0]], [[-1, 0]], 0.3, [0, 0], 0.0).verdict.tolist()
+    [-1]
+    """
+    mode = check_mode(mode)
+    p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
+    th = check_theta(theta)
+    r = as_rho(rho, p1a.shape[0])
+    mg = nguyen_margins(p1a, n1a, p2a, n2a, th, r)
+    margin = mg.mode_margin(mode)
+    with np.errstate(invalid="ignore"):
+        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # SPEC.md 6
+        verdict = np.where(margin > 0, CLOSURE, NO_CLOSURE).astype(np.int8)
+    verdict[mg.degenerate] = UNDECIDED
+    t_star[mg.degenerate] = np.nan
+    eps, _ = epsilon_metric(p1a, n1a, p2a, n2a, th, center, r)
+    if mode != "any":
+        # ε measures the wrench hull, blind to the orientation: zero it where the mode
+        # forbids the one orientation that closes.
+        eps = np.where(verdict == NO_CLOSURE, 0.0, eps)
+    return ClosedFormResult(
+        squeeze_margin=mg.squeeze,
+        spread_margin=mg.spread,
+        dual_margin=mg.dual,
+        margin=margin,
+        t_star=t_star,
+        epsilon=eps,
+        verdict=verdict,
+        degenerate=mg.degenerate,
+        mode=mode,
+        theta=th,
+    )

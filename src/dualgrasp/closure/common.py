@@ -1,0 +1,246 @@
+"""Shared vocabulary of the closure oracles: verdict values, modes, input checks, degeneracy.
+
+Inputs are validated once here so that every oracle (closed forms, both solver paths) reads
+the same arrays and flags the same pairs as degenerate (SPEC.md 6-7).
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import ContactError, InputError
+
+__all__ = [
+    "CLOSURE",
+    "COINCIDENT_RTOL",
+    "MODES",
+    "NO_CLOSURE",
+    "UNDECIDED",
+    "as_center",
+    "as_pairs",
+    "as_rho",
+    "check_mode",
+    "check_theta",
+    "coincident",
+    "is_degenerate",
+    "to_plain",
+]
+
+logger = logging.getLogger(__name__)
+
+#: Verdict values (int8): force closure, not force closure, undecided.
+CLOSURE = 1
+NO_CLOSURE = 0
+UNDECIDED = -1
+
+#: ``any``: either orientation; ``squeeze``: F1 · d >= 0; ``spread``: F1 · d <= 0 (SPEC.md 6).
+MODES = ("any", "squeeze", "spread")
+
+#: Contacts closer than this, relative to the pair's scale (rho and the coordinates'
+#: magnitude), are "coincident": their direction d is rounding noise and rank G < 3.
+COINCIDENT_RTOL = 1e-9
+
+#: How far from 1 the length of a given normal may be before it is rejected.
+_UNIT_TOL = 1e-6
+
+FloatArray = NDArray[np.float64]
+
+
+def to_plain(value: Any) -> Any:
+    """Plain Python values for JSON: arrays to lists, numpy scalars to Python ones, and
+    NaN/inf to None (JSON has no NaN; NaN here always means "no value", e.g. degenerate).
+
+    Examples
+    --------
+    >>> to_plain(np.array([1.5, np.nan])), to_plain(np.int8(-1)), to_plain("any")
+    ([1.5, None], -1, 'any')
+    """
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind == "f":
+            out = value.astype(object)
+            out[~np.isfinite(value)] = None
+            return out.tolist()
+        return value.tolist()
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
+
+
+def check_mode(mode: Any) -> str:
+    """Return ``mode`` if it is one of ``"any"``, ``"squeeze"``, ``"spread"``.
+
+    Examples
+    --------
+    >>> check_mode("squeeze")
+    'squeeze'
+    >>> check_mode("pinch")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: mode must be one of 'any', 'squeeze', 'spread'; got 'pinch'
+    """
+    if not isinstance(mode, str) or mode not in MODES:
+        raise InputError(f"mode must be one of 'any', 'squeeze', 'spread'; got {mode!r}")
+    return mode
+
+
+def check_theta(theta: Any) -> float:
+    """Return the friction half-angle θ (radians, μ = tan θ) as a float in [0, π/2).
+
+    θ = 0 is accepted: its pairs are reported degenerate, not rejected.
+
+    Examples
+    --------
+    >>> check_theta(np.deg2rad(30))
+    0.5235987755982988
+    >>> check_theta(2.0)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: theta is the friction half-angle in radians and must lie in [0, pi/2), got 2.0
+    """
+    try:
+        arr = np.asarray(theta, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError("theta must be a number (half-angle in radians)") from exc
+    if arr.ndim != 0:
+        raise InputError(f"theta must be a scalar half-angle in radians, got shape {arr.shape}")
+    value = float(arr)
+    if not np.isfinite(value) or value < 0.0 or value >= np.pi / 2:
+        raise InputError(
+            f"theta is the friction half-angle in radians and must lie in [0, pi/2), got {value!r}"
+        )
+    return value
+
+
+def _as_points(name: str, value: ArrayLike, m: int | None = None) -> FloatArray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be a numeric array of shape (M, 2)") from exc
+    if arr.shape == (2,):
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise InputError(f"{name} must have shape (M, 2), got {arr.shape}")
+    if m is not None and arr.shape[0] != m:
+        raise InputError(f"{name} has {arr.shape[0]} rows, expected {m} (one per pair)")
+    if not np.isfinite(arr).all():
+        raise ContactError(f"{name} contains a non-finite number")
+    return arr
+
+
+def as_pairs(
+    p1: ArrayLike, n1: ArrayLike, p2: ArrayLike, n2: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Validate the four (M, 2) pair arrays; a single row of shape (2,) is read as M = 1.
+
+    Raises `ContactError` for non-finite numbers or normals that are not unit vectors, and
+    `InputError` for shape mismatches.
+
+    Examples
+    --------
+    >>> p1, n1, p2, n2 = as_pairs([0, 0], [1, 0], [1, 0], [-1, 0])
+    >>> p1.shape
+    (1, 2)
+    >>> as_pairs([0, 0], [2, 0], [1, 0], [-1, 0])
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.ContactError: n1 must be unit vectors (inward normals); row 0 has length 2
+    """
+    p1a = _as_points("p1", p1)
+    m = p1a.shape[0]
+    n1a = _as_points("n1", n1, m)
+    p2a = _as_points("p2", p2, m)
+    n2a = _as_points("n2", n2, m)
+    for name, n in (("n1", n1a), ("n2", n2a)):
+        sq = n[:, 0] * n[:, 0] + n[:, 1] * n[:, 1]
+        # |n|^2 - 1 ≈ 2 (|n| - 1): comparing squares avoids a sqrt per pair.
+        dev = np.abs(sq - 1.0)
+        if m and dev.max() > 2.0 * _UNIT_TOL:
+            bad = int(np.argmax(dev))
+            raise ContactError(
+                f"{name} must be unit vectors (inward normals); row {bad} has length "
+                f"{float(np.sqrt(sq[bad])):.6g}"
+            )
+    return p1a, n1a, p2a, n2a
+
+
+def as_center(center: ArrayLike, m: int) -> FloatArray:
+    """Torque reference broadcast to (M, 2)."""
+    try:
+        c = np.asarray(center, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError("center must be a numeric array of shape (2,) or (M, 2)") from exc
+    if c.shape == (2,):
+        c = np.broadcast_to(c, (m, 2))
+    elif c.shape != (m, 2):
+        raise InputError(f"center must have shape (2,) or ({m}, 2), got {c.shape}")
+    if not np.isfinite(c).all():
+        raise InputError("center contains a non-finite number")
+    return c
+
+
+def as_rho(rho: ArrayLike, m: int) -> FloatArray:
+    """Length scale broadcast to (M,); must be finite and >= 0 (0 only for coincident pairs)."""
+    try:
+        r = np.asarray(rho, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError("rho must be a number or an array of shape (M,)") from exc
+    if r.ndim == 0:
+        r = np.broadcast_to(r, (m,))
+    elif r.shape != (m,):
+        raise InputError(f"rho must be a scalar or have shape ({m},), got {r.shape}")
+    if not np.isfinite(r).all() or (m and r.min() < 0.0):
+        raise InputError("rho must be finite and non-negative")
+    return r
+
+
+def coincident(p1: FloatArray, p2: FloatArray, rho: FloatArray | float | None = None) -> NDArray:
+    """True where the two contacts of a pair coincide (degenerate, rank G < 3; SPEC.md 6).
+
+    The scale is the larger of ``rho`` and the coordinates' magnitude (max-norm): a pair whose
+    difference is rounding noise of its coordinates is caught even when ``rho`` is itself that
+    small, as `pair_frames` gives for nearly coincident contacts.
+
+    Examples
+    --------
+    >>> coincident(np.array([[1.0, 1.0], [0, 0]]), np.array([[1.0, 1.0], [1, 0]])).tolist()
+    [True, False]
+    """
+    dx = p2[:, 0] - p1[:, 0]
+    dy = p2[:, 1] - p1[:, 1]
+    dist2 = dx * dx + dy * dy
+    scale = np.maximum(
+        np.maximum(np.abs(p1[:, 0]), np.abs(p1[:, 1])),
+        np.maximum(np.abs(p2[:, 0]), np.abs(p2[:, 1])),
+    )
+    if rho is not None:
+        scale = np.maximum(scale, rho)
+    return dist2 <= (COINCIDENT_RTOL * scale) ** 2
+
+
+def is_degenerate(
+    p1: FloatArray, p2: FloatArray, theta: float, rho: FloatArray | float | None = None
+) -> NDArray:
+    """Degenerate pairs (SPEC.md 6-7): θ = 0 or coincident contacts.
+
+    For unit normals rank G = 3 exactly when p1 != p2: the forces with zero net force are
+    F1 = -F2 = v, with net torque (p1 - p2) × v / rho, a non-zero functional of v unless
+    p1 = p2. Likewise the edge-wrench matrix has rank W = 3 exactly when also θ > 0 (each
+    contact's two edges span the plane). So both rank conditions reduce to these two checks;
+    `grasp_rank` computes the numerical rank for tests and callers that want it.
+
+    Examples
+    --------
+    >>> p = np.array([[0.0, 0.0]]); q = np.array([[1.0, 0.0]])
+    >>> is_degenerate(p, q, 0.3).tolist(), is_degenerate(p, q, 0.0).tolist()
+    ([False], [True])
+    """
+    deg = coincident(p1, p2, rho)
+    if theta == 0.0:
+        deg = np.ones_like(deg)
+    return deg

@@ -1,0 +1,289 @@
+"""THE one definition of the per-pair force-closure programs (SPEC.md 6).
+
+Each pair's program is written here once, in the conic form both solver paths read
+(Clarabel's: minimise ``qᵀx`` subject to ``A x + s = b``, ``s ∈ K``, with ``P = 0``):
+
+- ``"socp"``: x = (f1n, f1t, f2n, f2t, t); maximise t s.t. ``G f = 0``,
+  ``(μ f_in - t, f_it) ∈ Q2`` for i = 1, 2 and ``||f||_2 <= 1``.
+- ``"lp"``: the same with each cone as two half-planes ``μ f_in ± f_it >= t`` and
+  ``||f||_inf <= 1``.
+- ``"edge_lp"``: x = (k1+, k1-, k2+, k2-, t); maximise t s.t. ``W k = 0``, ``1ᵀk <= 1``,
+  ``k >= t`` over the four unit cone-edge wrenches W (rank W = 3 is checked by the caller, see
+  `dualgrasp.closure.common.is_degenerate`).
+- mode ``"squeeze"`` adds ``F1 · d >= 0`` and ``"spread"`` adds ``F1 · d <= 0``, with F1
+  finger 1's force in the world frame and ``d = (p2 - p1)/|p2 - p1|``.
+
+Why ``1ᵀk <= 1`` and not SPEC.md's ``1ᵀk = 1``: with rank W = 3 the null space of W is one
+line, so ``W k = 0, 1ᵀk = 1`` fixes k, and a mode constraint that rejects that k makes the
+program infeasible (every spread pair in squeeze mode). Infeasibility is a solver status,
+which must mean "undecided", not "no". With ``<=`` the point ``k = 0, t = 0`` is always
+feasible and the optimum is ``max(0, SPEC's optimum)``: identical whenever it is positive,
+so the verdict ``t* > τ`` is the same. All three programs are then feasible (x = 0) and
+bounded, so any status other than Solved is a numerical failure, never a certificate.
+
+The solver paths (`clarabel_backend`, `cvxpy_backend`) only translate a `PairProgram`; they
+never add or change a constraint.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .common import check_mode
+from .grasp import edge_wrenches, grasp_matrix, tangent
+
+__all__ = [
+    "KINDS",
+    "STATUS_NAMES",
+    "PairProgram",
+    "build_program",
+    "status_code",
+]
+
+logger = logging.getLogger(__name__)
+
+KINDS = ("socp", "lp", "edge_lp")
+
+#: Status codes (index into this table) shared by both solver paths. The first twelve are
+#: Clarabel's own statuses; "UserLimit" and "SolverError" are the coarser names cvxpy reports
+#: (it folds MaxIterations/MaxTime and NumericalError/InsufficientProgress/Unsolved); "Degenerate"
+#: marks pairs never sent to a solver; "NotSolved" pairs the solver was not asked about.
+STATUS_NAMES: tuple[str, ...] = (
+    "Solved",
+    "AlmostSolved",
+    "PrimalInfeasible",
+    "DualInfeasible",
+    "AlmostPrimalInfeasible",
+    "AlmostDualInfeasible",
+    "MaxIterations",
+    "MaxTime",
+    "NumericalError",
+    "InsufficientProgress",
+    "CallbackTerminated",
+    "Unsolved",
+    "UserLimit",
+    "SolverError",
+    "Degenerate",
+    "NotSolved",
+)
+_STATUS_INDEX = {name: i for i, name in enumerate(STATUS_NAMES)}
+
+
+def status_code(name: str) -> int:
+    """Code of a status name in `STATUS_NAMES` (unknown names map to "SolverError").
+
+    Examples
+    --------
+    >>> status_code("Solved"), STATUS_NAMES[status_code("MaxIterations")]
+    (0, 'MaxIterations')
+    """
+    return _STATUS_INDEX.get(name, _STATUS_INDEX["SolverError"])
+
+
+SOLVED = status_code("Solved")
+DEGENERATE = status_code("Degenerate")
+NOT_SOLVED = status_code("NotSolved")
+
+
+@dataclass(frozen=True)
+class PairProgram:
+    """M independent per-pair conic programs sharing one sparsity pattern.
+
+    Pair j's program: minimise ``q @ x`` subject to ``A[j] @ x + s = b``, ``s ∈ K`` with K the
+    product of ``cones`` in row order. Only the entries listed in ``rows, cols`` (the pattern)
+    may be non-zero, the same for every pair, so that a solver's symbolic work can be shared
+    and its data updated in place. Explicit zeros inside the pattern are kept on purpose.
+
+    Attributes
+    ----------
+    kind, mode : str
+    A : ndarray (M, m, n)
+        Dense per-pair constraint matrices.
+    b : ndarray (m,)
+    q : ndarray (n,)
+    cones : tuple of (str, int)
+        ``("zero", k)``, ``("nonneg", k)`` or ``("soc", k)`` in row order; the zero rows come
+        first, then the non-negative rows, then the second-order cones.
+    rows, cols : ndarray of int
+        The pattern, sorted by column then row (CSC order).
+    t_index : int
+        Index of t in x; the optimum is ``t = -q @ x``.
+    """
+
+    kind: str
+    mode: str
+    A: NDArray[np.float64]
+    b: NDArray[np.float64]
+    q: NDArray[np.float64]
+    cones: tuple[tuple[str, int], ...]
+    rows: NDArray[np.intp]
+    cols: NDArray[np.intp]
+    t_index: int
+
+    @property
+    def num_pairs(self) -> int:
+        return int(self.A.shape[0])
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(m, n): rows and variables of one pair's program."""
+        return int(self.A.shape[1]), int(self.A.shape[2])
+
+    def values(self, index: NDArray[np.intp] | slice | None = None) -> NDArray[np.float64]:
+        """Pattern values (k, nnz) in CSC order for the pairs ``index`` (default: all)."""
+        A = self.A if index is None else self.A[index]
+        return A[:, self.rows, self.cols]
+
+    def cone_sections(self) -> tuple[int, int, list[int]]:
+        """(zero rows, non-negative rows, list of SOC dimensions) of one pair."""
+        nz = sum(d for k, d in self.cones if k == "zero")
+        nn = sum(d for k, d in self.cones if k == "nonneg")
+        soc = [d for k, d in self.cones if k == "soc"]
+        return nz, nn, soc
+
+
+class _Builder:
+    """Writes entries into the dense per-pair A and records the pattern at the same time."""
+
+    def __init__(self, num_pairs: int, m: int, n: int) -> None:
+        self.A = np.zeros((num_pairs, m, n))
+        self.mask = np.zeros((m, n), dtype=bool)
+        self.b = np.zeros(m)
+
+    def put(self, row: int, col: int, value: NDArray[np.float64] | float) -> None:
+        self.A[:, row, col] = value
+        self.mask[row, col] = True
+
+
+def _mode_sign(mode: str) -> float:
+    # s = sign * (F1 · d) >= 0 in a non-negative cone; the A row is its negative.
+    return {"squeeze": 1.0, "spread": -1.0}[mode]
+
+
+def build_program(
+    kind: str,
+    p1: NDArray[np.float64],
+    n1: NDArray[np.float64],
+    p2: NDArray[np.float64],
+    n2: NDArray[np.float64],
+    theta: float,
+    center: NDArray[np.float64],
+    rho: NDArray[np.float64],
+    *,
+    mode: str = "any",
+) -> PairProgram:
+    """Build the per-pair programs of ``kind`` for validated, non-degenerate pairs.
+
+    Parameters are the validated arrays of `dualgrasp.closure.solve_pairs` (unit normals,
+    θ in (0, π/2), p1 != p2).
+
+    Examples
+    --------
+    >>> prog = build_program("socp", np.array([[0.0, 0.5]]), np.array([[1.0, 0.0]]),
+    ...                      np.array([[1.0, 0.5]]), np.array([[-1.0, 0.0]]), 0.5,
+    ...                      np.array([0.5, 0.5]), np.array([0.5]))
+    >>> prog.shape, prog.cones
+    ((12, 5), (('zero', 3), ('soc', 2), ('soc', 2), ('soc', 5)))
+    >>> build_program("lp", *[np.zeros((0, 2))] * 4, 0.5, np.zeros(2), np.zeros(0)).shape
+    (15, 5)
+    """
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+    mode = check_mode(mode)
+    num = p1.shape[0]
+    mu = np.tan(theta)
+    G = grasp_matrix(p1, n1, p2, n2, center, rho)  # (M, 3, 4), SPEC.md 6
+    has_mode = mode != "any"
+    if has_mode:
+        dx = p2 - p1
+        d = dx / np.hypot(dx[:, 0], dx[:, 1])[:, None]
+        t1 = tangent(n1)
+        d_n1 = (d * n1).sum(axis=1)
+        d_t1 = (d * t1).sum(axis=1)
+        sign = _mode_sign(mode)
+    n_var, t_index = 5, 4
+
+    if kind == "socp":
+        m = 3 + int(has_mode) + 2 + 2 + 5
+        B = _Builder(num, m, n_var)
+        for r in range(3):  # G f = 0
+            for c in range(4):
+                B.put(r, c, G[:, r, c])
+        row = 3
+        if has_mode:  # sign * (f1n n1·d + f1t t1·d) >= 0
+            B.put(row, 0, -sign * d_n1)
+            B.put(row, 1, -sign * d_t1)
+            row += 1
+        for i in range(2):  # (μ f_in - t, f_it) ∈ Q2
+            B.put(row, 2 * i, -mu)
+            B.put(row, t_index, 1.0)
+            B.put(row + 1, 2 * i + 1, -1.0)
+            row += 2
+        B.b[row] = 1.0  # (1, f) ∈ Q5: ||f||_2 <= 1
+        for c in range(4):
+            B.put(row + 1 + c, c, -1.0)
+        cones: list[tuple[str, int]] = [("zero", 3)]
+        if has_mode:
+            cones.append(("nonneg", 1))
+        cones += [("soc", 2), ("soc", 2), ("soc", 5)]
+    elif kind == "lp":
+        m = 3 + int(has_mode) + 4 + 8
+        B = _Builder(num, m, n_var)
+        for r in range(3):  # G f = 0
+            for c in range(4):
+                B.put(r, c, G[:, r, c])
+        row = 3
+        if has_mode:
+            B.put(row, 0, -sign * d_n1)
+            B.put(row, 1, -sign * d_t1)
+            row += 1
+        for i in range(2):  # μ f_in ± f_it - t >= 0
+            for pm in (1.0, -1.0):
+                B.put(row, 2 * i, -mu)
+                B.put(row, 2 * i + 1, -pm)
+                B.put(row, t_index, 1.0)
+                row += 1
+        for c in range(4):  # -1 <= f_c <= 1: ||f||_inf <= 1
+            B.put(row, c, 1.0)
+            B.b[row] = 1.0
+            B.put(row + 1, c, -1.0)
+            B.b[row + 1] = 1.0
+            row += 2
+        cones = [("zero", 3), ("nonneg", m - 3)]
+    else:  # edge_lp
+        m = 3 + 1 + 4 + int(has_mode)
+        B = _Builder(num, m, n_var)
+        W = edge_wrenches(G, theta)  # (M, 3, 4) unit edge wrenches
+        for r in range(3):  # W k = 0
+            for c in range(4):
+                B.put(r, c, W[:, r, c])
+        for c in range(4):  # 1ᵀk <= 1 (see the module docstring for why not "= 1")
+            B.put(3, c, 1.0)
+        B.b[3] = 1.0
+        for c in range(4):  # k_c - t >= 0
+            B.put(4 + c, c, -1.0)
+            B.put(4 + c, t_index, 1.0)
+        if has_mode:  # F1 = k1+ e1+ + k1- e1-,  e1± · d = cos θ n1·d ± sin θ t1·d
+            ct, st = np.cos(theta), np.sin(theta)
+            B.put(8, 0, -sign * (ct * d_n1 + st * d_t1))
+            B.put(8, 1, -sign * (ct * d_n1 - st * d_t1))
+        cones = [("zero", 3), ("nonneg", m - 3)]
+
+    q = np.zeros(n_var)
+    q[t_index] = -1.0  # maximise t
+    cols, rows = np.nonzero(B.mask.T)  # walking the transpose row-major = CSC order
+    return PairProgram(
+        kind=kind,
+        mode=mode,
+        A=B.A,
+        b=B.b,
+        q=q,
+        cones=tuple(cones),
+        rows=rows.astype(np.intp),
+        cols=cols.astype(np.intp),
+        t_index=t_index,
+    )
