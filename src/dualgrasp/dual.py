@@ -384,20 +384,15 @@ def solve_translation(
 # --------------------------------------------------------------------------------------
 
 
-def _orient(a: Array, b: Array, c: Array, tol: Array) -> Array:
-    """Sign of the turn a -> b -> c; 0 when c is within ``tol`` of the line ab."""
-    ux, uy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
-    vx, vy = c[..., 0] - a[..., 0], c[..., 1] - a[..., 1]
-    o = ux * vy - uy * vx
-    # |o| / |b - a| is the distance of c from the line ab; an absolute tolerance on it
-    # (scaled to the coordinates) makes end-on-end touching count, whatever the angle.
-    return np.where(np.abs(o) <= tol * np.hypot(ux, uy), 0.0, np.sign(o))
-
-
 def segments_intersect(
     a1: ArrayLike, a2: ArrayLike, b1: ArrayLike, b2: ArrayLike, rtol: float = RTOL
 ) -> tuple[NDArray[np.bool_], Array]:
     """Do the closed segments [a1, a2] and [b1, b2] meet? Touching counts.
+
+    Orientation predicates decide: the ends of each segment must not lie strictly on one
+    side of the other's line. A point within ``rtol * scale`` of a line (``scale`` the
+    largest coordinate of the four points) counts as on it, so segments that touch end
+    on end are found whatever the angle between them.
 
     Returns
     -------
@@ -414,41 +409,63 @@ def segments_intersect(
     ([True, False], [1.0, 0.0])
     >>> segments_intersect([[0, 0]], [[1, 0]], [[1, 0]], [[2, 5]])[0].tolist()  # touching
     [True]
+    >>> segments_intersect([[0, 0]], [[2, 0]], [[1, 0]], [[3, 0]])[1].tolist()  # collinear
+    [[1.5, 0.0]]
     """
-    a1, a2 = np.asarray(a1, float), np.asarray(a2, float)
-    b1, b2 = np.asarray(b1, float), np.asarray(b2, float)
-    scale = np.max(np.abs(np.stack([a1, a2, b1, b2], -1)), axis=(-2, -1))
+    a1, a2 = np.asarray(a1, float).reshape(-1, 2), np.asarray(a2, float).reshape(-1, 2)
+    b1, b2 = np.asarray(b1, float).reshape(-1, 2), np.asarray(b2, float).reshape(-1, 2)
+    ax, ay, bx, by = a1[:, 0], a1[:, 1], b1[:, 0], b1[:, 1]
+    eax, eay = a2[:, 0] - ax, a2[:, 1] - ay
+    ebx, eby = b2[:, 0] - bx, b2[:, 1] - by
+    wx, wy = bx - ax, by - ay  # b1 - a1
+    scale = np.abs(np.concatenate([a1, a2, b1, b2], axis=1)).max(axis=1)
     tol = rtol * scale
-    o1, o2 = _orient(a1, a2, b1, tol), _orient(a1, a2, b2, tol)
-    o3, o4 = _orient(b1, b2, a1, tol), _orient(b1, b2, a2, tol)
-    crossing = (o1 * o2 <= 0) & (o3 * o4 <= 0)
-    collinear = (o1 == 0) & (o2 == 0) & (o3 == 0) & (o4 == 0)
-    # Collinear segments meet when their projections on the common direction overlap.
-    d = np.where((np.hypot(*(a2 - a1).T) >= np.hypot(*(b2 - b1).T))[..., None], a2 - a1, b2 - b1)
-    d = d / np.maximum(np.hypot(d[..., 0], d[..., 1]), 1e-300)[..., None]
+    # |orient| / |segment| is the distance of a point from the segment's line.
+    za = tol * np.hypot(eax, eay)
+    zb = tol * np.hypot(ebx, eby)
+    o1 = eax * wy - eay * wx  # b1 against a's line
+    o2 = eax * (wy + eby) - eay * (wx + ebx)  # b2 against a's line
+    o3 = ebx * (-wy) - eby * (-wx)  # a1 against b's line
+    o4 = ebx * (eay - wy) - eby * (eax - wx)  # a2 against b's line
 
-    def proj(x: Array) -> Array:
-        return np.sum(x * d, axis=-1)
+    def straddle(p: Array, q: Array, z: Array) -> NDArray[np.bool_]:
+        # Not both strictly on the same side.
+        return ~(((p > z) & (q > z)) | ((p < -z) & (q < -z)))
 
-    lo_a, hi_a = np.minimum(proj(a1), proj(a2)), np.maximum(proj(a1), proj(a2))
-    lo_b, hi_b = np.minimum(proj(b1), proj(b2)), np.maximum(proj(b1), proj(b2))
-    overlap = (lo_a <= hi_b + tol) & (lo_b <= hi_a + tol)
-    hit = np.where(collinear, overlap, crossing)
+    hit = straddle(o1, o2, za) & straddle(o3, o4, zb)
+    collinear = (np.abs(o1) <= za) & (np.abs(o2) <= za) & (np.abs(o3) <= zb) & (np.abs(o4) <= zb)
+    point = np.full((len(ax), 2), np.nan)
 
-    # The crossing point: a1 + u (a2 - a1) with u from the cross products.
-    ea, eb = a2 - a1, b2 - b1
-    denom = ea[..., 0] * eb[..., 1] - ea[..., 1] * eb[..., 0]
-    w = b1 - a1
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = (w[..., 0] * eb[..., 1] - w[..., 1] * eb[..., 0]) / denom
-    u = np.clip(u, 0.0, 1.0)
-    point = a1 + u[..., None] * ea
-    # For a collinear overlap report its middle, on the common line through a1 along d.
-    mid = 0.5 * (np.maximum(lo_a, lo_b) + np.minimum(hi_a, hi_b))
-    on_line = a1 + (mid - proj(a1))[..., None] * d
-    point = np.where(collinear[..., None], on_line, point)
-    point = np.where(hit[..., None], point, np.nan) + 0.0
-    return hit, point
+    k = np.flatnonzero(hit & ~collinear)
+    if k.size:
+        denom = eax[k] * eby[k] - eay[k] * ebx[k]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = np.clip((wx[k] * eby[k] - wy[k] * ebx[k]) / denom, 0.0, 1.0)
+        point[k, 0] = ax[k] + u * eax[k]
+        point[k, 1] = ay[k] + u * eay[k]
+
+    c = np.flatnonzero(collinear)
+    if c.size:
+        # Collinear: the segments meet when their projections on the common line overlap.
+        longer_a = np.hypot(eax[c], eay[c]) >= np.hypot(ebx[c], eby[c])
+        dx = np.where(longer_a, eax[c], ebx[c])
+        dy = np.where(longer_a, eay[c], eby[c])
+        norm = np.maximum(np.hypot(dx, dy), 1e-300)
+        dx, dy = dx / norm, dy / norm
+
+        def proj(x: Array, y: Array) -> Array:
+            return x * dx + y * dy
+
+        pa1, pa2 = proj(ax[c], ay[c]), proj(a2[c, 0], a2[c, 1])
+        pb1, pb2 = proj(bx[c], by[c]), proj(b2[c, 0], b2[c, 1])
+        lo_a, hi_a = np.minimum(pa1, pa2), np.maximum(pa1, pa2)
+        lo_b, hi_b = np.minimum(pb1, pb2), np.maximum(pb1, pb2)
+        overlap = (lo_a <= hi_b + tol[c]) & (lo_b <= hi_a + tol[c])
+        hit[c] = overlap
+        mid = 0.5 * (np.maximum(lo_a, lo_b) + np.minimum(hi_a, hi_b)) - pa1
+        point[c, 0] = np.where(overlap, ax[c] + mid * dx, np.nan)
+        point[c, 1] = np.where(overlap, ay[c] + mid * dy, np.nan)
+    return hit, point + 0.0
 
 
 # --------------------------------------------------------------------------------------
