@@ -27,6 +27,7 @@ from .common import (
     check_mode,
     check_theta,
     coincident,
+    require_rho,
     to_plain,
 )
 from .grasp import edge_wrenches, grasp_matrix
@@ -267,7 +268,9 @@ def epsilon_metric(
     m = p1a.shape[0]
     c = as_center(center, m)
     r = as_rho(rho, m)
-    deg = coincident(p1a, p2a, r) if th > 0 else np.ones(m, dtype=bool)
+    co = coincident(p1a, p2a, r)
+    require_rho(r, co)
+    deg = co if th > 0 else np.ones(m, dtype=bool)
     W = edge_wrenches(grasp_matrix(p1a, n1a, p2a, n2a, c, r), th)
     w = [W[:, :, j] for j in range(4)]
     faces = [(1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2)]

@@ -27,6 +27,7 @@ __all__ = [
     "check_theta",
     "coincident",
     "is_degenerate",
+    "require_rho",
     "to_plain",
 ]
 
@@ -244,3 +245,20 @@ def is_degenerate(
     if theta == 0.0:
         deg = np.ones_like(deg)
     return deg
+
+
+def require_rho(rho: FloatArray, degenerate: NDArray) -> None:
+    """Raise `InputError` if a pair whose contacts do not coincide has rho <= 0.
+
+    rho = 0 is what `pair_frames` gives coincident contacts, so it is allowed only there.
+
+    Examples
+    --------
+    >>> require_rho(np.array([0.0, 1.0]), np.array([True, False]))
+    >>> require_rho(np.array([0.0]), np.array([False]))
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: rho must be positive for pairs whose contacts do not coincide
+    """
+    if np.any(~degenerate & (rho <= 0)):
+        raise InputError("rho must be positive for pairs whose contacts do not coincide")

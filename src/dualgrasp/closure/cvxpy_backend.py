@@ -9,6 +9,7 @@ cvxpy is imported lazily: it is slow to import and only this path needs it.
 from __future__ import annotations
 
 import logging
+import warnings
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -85,7 +86,10 @@ class ParametrisedProgram:
         cp = self._cp
         self.A.value = A
         try:
-            self.problem.solve(solver=cp.CLARABEL, enforce_dpp=True, **self.options)
+            with warnings.catch_warnings():
+                # cvxpy warns on every inexact status; ours is kept per pair and logged.
+                warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+                self.problem.solve(solver=cp.CLARABEL, enforce_dpp=True, **self.options)
         except cp.error.SolverError as exc:
             logger.debug("cvxpy/Clarabel failed on a pair: %s", exc)
             return float("nan"), status_code("SolverError")

@@ -29,7 +29,9 @@ from .common import (
     as_rho,
     check_mode,
     check_theta,
+    coincident,
     is_degenerate,
+    require_rho,
     to_plain,
 )
 from .programs import DEGENERATE, KINDS, SOLVED, STATUS_NAMES, build_program
@@ -205,8 +207,7 @@ def solve_pairs(
         raise InputError(f"batch_size must be >= 1, got {batch_size}")
     start = time.perf_counter()
     degenerate = is_degenerate(p1a, p2a, th, r)
-    if np.any(~degenerate & (r <= 0)):
-        raise InputError("rho must be positive for pairs whose contacts do not coincide")
+    require_rho(r, coincident(p1a, p2a, r))
     t = np.full(num, np.nan)
     status = np.full(num, DEGENERATE, dtype=np.int8)
     ok = np.flatnonzero(~degenerate)

@@ -1,0 +1,360 @@
+"""LP / SOCP / edge-LP oracles on both solver paths against the closed forms (SPEC.md 6)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dualgrasp.closure import (
+    CLOSURE,
+    NO_CLOSURE,
+    STATUS_NAMES,
+    UNDECIDED,
+    build_program,
+    clarabel_backend,
+    nguyen_margins,
+    pair_frames,
+    program_optimum,
+    solve_pairs,
+)
+from dualgrasp.closure.cvxpy_backend import ParametrisedProgram
+from dualgrasp.errors import InputError
+
+REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+L_SHAPE_CSV = REFERENCE / "l-shape-pairs.csv"
+L_CENTROID = np.array([5.0 / 6.0, 5.0 / 6.0])
+L_RHO = float(np.hypot(2.0 - 5.0 / 6.0, 5.0 / 6.0))
+BAND = 1e-7  # SPEC.md 6: |margin| below this is "boundary", not a disagreement
+MODES = ("any", "squeeze", "spread")
+KINDS = ("socp", "lp", "edge_lp")
+SOLVED = STATUS_NAMES.index("Solved")
+
+
+def unit(angle):
+    angle = np.asarray(angle, dtype=float)
+    return np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+
+
+def random_pairs(seed, m, flip=0.3):
+    """Pairs with normals scattered about the pair line, a share flipped to spread; a
+    torque frame away from the pairs so that the torque rows are not trivial."""
+    rng = np.random.default_rng(seed)
+    p1 = rng.uniform(-1, 1, (m, 2))
+    p2 = rng.uniform(-1, 1, (m, 2))
+    d = p2 - p1
+    phi = np.arctan2(d[:, 1], d[:, 0])
+    n1 = unit(phi + rng.normal(0, 0.6, m))
+    n2 = unit(phi + np.pi + rng.normal(0, 0.6, m))
+    f = rng.random(m) < flip
+    n1[f] *= -1
+    n2[f] *= -1
+    center = np.array([0.2, -0.1])
+    rho = 1.6
+    return p1, n1, p2, n2, center, rho
+
+
+THETA = np.deg2rad(28)
+
+
+# --- optimum values ----------------------------------------------------------------------
+
+
+def test_direct_socp_optimum_equals_closed_form_on_10k_pairs():
+    p1, n1, p2, n2, c, rho = random_pairs(1, 10_000)
+    r = solve_pairs("socp", p1, n1, p2, n2, THETA, c, rho)
+    assert (r.status == SOLVED).all()
+    ref = program_optimum("socp", p1, n1, p2, n2, THETA)
+    np.testing.assert_allclose(r.t, ref, rtol=0, atol=1e-6)
+    assert 0.2 < (ref > 0).mean() < 0.8  # a real mix of closure and not
+
+
+@pytest.mark.parametrize("kind", ["lp", "edge_lp"])
+def test_direct_lp_optima_equal_their_closed_forms(kind):
+    p1, n1, p2, n2, c, rho = random_pairs(2, 3000)
+    for mode in MODES:
+        r = solve_pairs(kind, p1, n1, p2, n2, THETA, c, rho, mode=mode)
+        assert (r.status == SOLVED).all()
+        ref = program_optimum(kind, p1, n1, p2, n2, THETA, mode=mode)
+        np.testing.assert_allclose(r.t, ref, rtol=0, atol=1e-6)
+
+
+def test_cvxpy_optima_equal_closed_forms():
+    p1, n1, p2, n2, c, rho = random_pairs(3, 200)
+    for kind in KINDS:
+        r = solve_pairs(kind, p1, n1, p2, n2, THETA, c, rho, backend="cvxpy")
+        assert (r.status == SOLVED).all()
+        assert r.backend == "cvxpy"
+        ref = program_optimum(kind, p1, n1, p2, n2, THETA)
+        np.testing.assert_allclose(r.t, ref, rtol=0, atol=1e-6)
+
+
+def test_optimum_does_not_depend_on_the_torque_frame():
+    p1, n1, p2, n2, _, _ = random_pairs(4, 500)
+    c, rho = pair_frames(p1, p2)
+    a = solve_pairs("socp", p1, n1, p2, n2, THETA, c, rho)
+    b = solve_pairs("socp", p1, n1, p2, n2, THETA, [3.0, -2.0], 5.0)
+    np.testing.assert_allclose(a.t, b.t, atol=1e-7)
+
+
+# --- verdicts ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("mode", MODES)
+def test_direct_verdicts_equal_closed_form_outside_band(kind, mode):
+    p1, n1, p2, n2, c, rho = random_pairs(10, 2000)
+    r = solve_pairs(kind, p1, n1, p2, n2, THETA, c, rho, mode=mode)
+    margin = nguyen_margins(p1, n1, p2, n2, THETA).mode_margin(mode)
+    out = np.abs(margin) >= BAND
+    assert (r.verdict[out] == np.where(margin[out] > 0, CLOSURE, NO_CLOSURE)).all()
+    assert r.verdict.dtype == np.int8
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_cvxpy_verdicts_equal_closed_form_outside_band(kind):
+    p1, n1, p2, n2, c, rho = random_pairs(12, 120)
+    m = nguyen_margins(p1, n1, p2, n2, THETA)
+    for mode in MODES:
+        r = solve_pairs(kind, p1, n1, p2, n2, THETA, c, rho, mode=mode, backend="cvxpy")
+        margin = m.mode_margin(mode)
+        out = np.abs(margin) >= BAND
+        assert (r.verdict[out] == (margin[out] > 0)).all()
+
+
+def near_boundary_pairs(seed, m, theta):
+    """Pairs whose worse contact sits 1e-7 to 1e-4 rad inside or outside its cone."""
+    rng = np.random.default_rng(seed)
+    phi = rng.uniform(0, 2 * np.pi, m)
+    p1 = rng.uniform(-1, 1, (m, 2))
+    p2 = p1 + rng.uniform(0.1, 3, m)[:, None] * unit(phi)
+    delta = rng.choice([-1, 1], m) * 10 ** rng.uniform(-7, -4, m)
+    worst = rng.integers(0, 2, m)
+    spare = rng.uniform(0, theta - np.abs(delta))
+    a1 = np.where(worst == 0, theta - delta, spare)
+    a2 = np.where(worst == 1, theta - delta, spare)
+    n1 = unit(phi + rng.choice([-1, 1], m) * a1)
+    n2 = unit(phi + np.pi + rng.choice([-1, 1], m) * a2)
+    f = rng.random(m) < 0.5
+    n1[f] *= -1
+    n2[f] *= -1
+    return p1, n1, p2, n2
+
+
+@pytest.mark.parametrize("theta_deg", [3.0, 45.0, 85.0])
+def test_tau_separates_pairs_just_outside_the_band(theta_deg):
+    # the hardest honest case for TAU: margins of 1e-7..1e-4 rad on either side
+    theta = np.deg2rad(theta_deg)
+    p1, n1, p2, n2 = near_boundary_pairs(int(theta_deg), 1500, theta)
+    margin = nguyen_margins(p1, n1, p2, n2, theta).mode_margin("any")
+    out = np.abs(margin) >= BAND
+    for kind in KINDS:
+        r = solve_pairs(kind, p1, n1, p2, n2, theta, [0.0, 0.0], 2.0)
+        decided = out & (r.verdict != UNDECIDED)
+        assert (r.verdict[decided] == (margin[decided] > 0)).all(), kind
+        assert (r.verdict == UNDECIDED).mean() < 0.01, kind
+
+
+def read_reference():
+    if not L_SHAPE_CSV.is_file():
+        pytest.skip(f"reference data not found at {L_SHAPE_CSV}")
+    data = np.genfromtxt(L_SHAPE_CSV, delimiter=",", names=True)
+    p1 = np.stack([data["x1"], data["y1"]], axis=1)
+    n1 = np.stack([data["nx1"], data["ny1"]], axis=1)
+    p2 = np.stack([data["x2"], data["y2"]], axis=1)
+    n2 = np.stack([data["nx2"], data["ny2"]], axis=1)
+    return data, p1, n1, p2, n2
+
+
+@pytest.mark.parametrize("backend", ["direct", "cvxpy"])
+def test_solver_verdicts_match_the_reference_l_shape_pairs(backend):
+    data, p1, n1, p2, n2 = read_reference()
+    for deg in np.unique(data["half_angle_deg"]):
+        sel = data["half_angle_deg"] == deg
+        ref = np.maximum(data["squeeze_margin_rad"][sel], data["spread_margin_rad"][sel])
+        out = np.abs(ref) >= BAND
+        kinds = KINDS if backend == "direct" else ("socp", "edge_lp")
+        for kind in kinds:
+            r = solve_pairs(
+                kind,
+                p1[sel],
+                n1[sel],
+                p2[sel],
+                n2[sel],
+                np.deg2rad(deg),
+                L_CENTROID,
+                L_RHO,
+                backend=backend,
+            )
+            assert (r.status[out] == SOLVED).all()
+            assert (r.verdict[out] == (ref[out] > 0)).all(), (kind, deg)
+
+
+# --- hand-worked cases on the solvers ----------------------------------------------------
+
+
+@pytest.mark.parametrize("backend", ["direct", "cvxpy"])
+def test_hand_worked_pairs(backend):
+    theta = np.deg2rad(30)
+    square = ([[0, 0.5]], [[1, 0]], [[1, 0.5]], [[-1, 0]], theta, [0.5, 0.5], np.sqrt(0.5))
+    r = solve_pairs("socp", *square, backend=backend)
+    assert r.t[0] == pytest.approx(np.tan(theta) / np.sqrt(2), abs=1e-7)
+    t_lp = solve_pairs("lp", *square, backend=backend).t[0]
+    assert t_lp == pytest.approx(np.tan(theta), abs=1e-7)
+    t_edge = solve_pairs("edge_lp", *square, backend=backend).t[0]
+    assert t_edge == pytest.approx(0.25, abs=1e-7)
+    outside = ([[0, 0]], unit([theta + 0.01]), [[1, 0]], [[-1, 0]], theta, [0.5, 0], 0.5)
+    notch = ([[0, 0]], [[-1, 0]], [[1, 0]], [[1, 0]], theta, [0.5, 0], 0.5)
+    for kind in KINDS:
+        assert solve_pairs(kind, *outside, backend=backend).verdict.tolist() == [NO_CLOSURE]
+        got = {m: solve_pairs(kind, *notch, mode=m, backend=backend).verdict[0] for m in MODES}
+        assert got == {"any": CLOSURE, "spread": CLOSURE, "squeeze": NO_CLOSURE}, kind
+
+
+# --- undecided and degenerate ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("backend", ["direct", "cvxpy"])
+@pytest.mark.parametrize("kind", KINDS)
+def test_max_iter_one_gives_undecided_never_a_verdict(kind, backend):
+    p1, n1, p2, n2, c, rho = random_pairs(20, 250 if backend == "direct" else 20)
+    r = solve_pairs(kind, p1, n1, p2, n2, THETA, c, rho, backend=backend, max_iter=1)
+    assert (r.verdict == UNDECIDED).all()
+    assert "Solved" not in set(r.status_names)
+    expected = "MaxIterations" if backend == "direct" else "UserLimit"
+    assert set(r.status_names) == {expected}
+
+
+def test_one_hard_pair_does_not_make_its_batch_undecided():
+    # Find an iteration limit at which some pairs converge and others do not: batched solves
+    # (a batch needs at least as many iterations as its hardest block) must then fall back
+    # to pair-by-pair solves and give exactly the per-pair statuses.
+    p1, n1, p2, n2, c, rho = random_pairs(21, 300)
+    for max_iter in range(3, 20):
+        each = solve_pairs(
+            "socp", p1, n1, p2, n2, THETA, c, rho, strategy="per_pair", max_iter=max_iter
+        )
+        solved = (each.status == SOLVED).mean()
+        if 0.5 < solved < 1.0:
+            break
+    else:
+        pytest.fail("no iteration limit gave a mix of solved and unsolved pairs")
+    batched = solve_pairs("socp", p1, n1, p2, n2, THETA, c, rho, batch_size=100, max_iter=max_iter)
+    np.testing.assert_array_equal(batched.status, each.status)
+    ok = each.status == SOLVED
+    np.testing.assert_allclose(batched.t[ok], each.t[ok], atol=1e-7)
+
+
+def test_failed_batch_is_resolved_pair_by_pair(monkeypatch):
+    # Make every multi-pair solve report MaxIterations: each pair must still come out Solved.
+    real = clarabel_backend._Worker._solve
+
+    class Failed:
+        status = "MaxIterations"
+        x = None
+
+    def fake(self, lay, data, reuse):
+        return Failed() if lay.size > 1 else real(self, lay, data, reuse)
+
+    monkeypatch.setattr(clarabel_backend._Worker, "_solve", fake)
+    p1, n1, p2, n2, c, rho = random_pairs(22, 250)
+    r = solve_pairs("lp", p1, n1, p2, n2, THETA, c, rho, batch_size=100, workers=1)
+    assert (r.status == SOLVED).all()
+    np.testing.assert_allclose(r.t, program_optimum("lp", p1, n1, p2, n2, THETA), atol=1e-6)
+
+
+@pytest.mark.parametrize("backend", ["direct", "cvxpy"])
+def test_theta_zero_and_coincident_contacts_are_degenerate(backend):
+    p1 = np.array([[0.0, 0.0], [1.0, 1.0]])
+    n1 = np.array([[1.0, 0.0], [1.0, 0.0]])
+    p2 = np.array([[1.0, 0.0], [1.0, 1.0]])
+    n2 = -n1
+    c, rho = pair_frames(p1, p2)
+    for kind in KINDS:
+        r = solve_pairs(kind, p1, n1, p2, n2, 0.3, c, rho, backend=backend)
+        assert r.degenerate.tolist() == [False, True]
+        assert r.verdict.tolist() == [CLOSURE, UNDECIDED]
+        assert r.status_names == ["Solved", "Degenerate"]
+        r0 = solve_pairs(kind, p1, n1, p2, n2, 0.0, c, rho, backend=backend)
+        assert r0.degenerate.all() and (r0.verdict == UNDECIDED).all()
+        assert np.isnan(r0.t).all()
+
+
+# --- API behaviour -----------------------------------------------------------------------
+
+
+def test_strategies_and_threads_agree():
+    p1, n1, p2, n2, c, rho = random_pairs(30, 1000)
+    base = solve_pairs("socp", p1, n1, p2, n2, THETA, c, rho, workers=1)
+    for kwargs in ({"workers": 2}, {"strategy": "per_pair"}, {"batch_size": 7, "workers": 2}):
+        other = solve_pairs("socp", p1, n1, p2, n2, THETA, c, rho, **kwargs)
+        np.testing.assert_array_equal(other.verdict, base.verdict)
+        np.testing.assert_allclose(other.t, base.t, atol=1e-7)
+
+
+def test_progress_callback_counts_pairs():
+    p1, n1, p2, n2, c, rho = random_pairs(31, 250)
+    p2[0] = p1[0]  # one degenerate pair, counted first
+    for backend in ("direct", "cvxpy"):
+        seen = []
+        pairs = (p1[:250], n1[:250], p2[:250], n2[:250])
+        solve_pairs("lp", *pairs, THETA, c, rho, backend=backend, progress=seen.append)
+        assert seen == sorted(seen) and seen[0] == 1 and seen[-1] == 250
+
+
+def test_result_to_dict_is_json():
+    p1, n1, p2, n2 = [[0, 0], [1, 1]], [[1, 0], [1, 0]], [[1, 0], [1, 1]], [[-1, 0], [-1, 0]]
+    r = solve_pairs("socp", p1, n1, p2, n2, 0.3, [0.5, 0.5], 1.0)
+    d = json.loads(json.dumps(r.to_dict(), allow_nan=False))
+    assert d["verdict"] == [1, -1]
+    assert d["status"] == ["Solved", "Degenerate"]
+    assert d["t"][1] is None and isinstance(d["t"][0], float)
+    assert d["kind"] == "socp" and d["backend"] == "direct"
+
+
+def test_invalid_arguments_raise_input_errors():
+    ok = ([[0, 0]], [[1, 0]], [[1, 0]], [[-1, 0]], 0.3, [0.5, 0], 0.5)
+    with pytest.raises(InputError, match="mode"):
+        solve_pairs("lp", *ok, mode="pinch")
+    with pytest.raises(InputError, match="kind"):
+        solve_pairs("qp", *ok)
+    with pytest.raises(InputError, match="backend"):
+        solve_pairs("lp", *ok, backend="gurobi")
+    with pytest.raises(InputError, match="unknown Clarabel setting"):
+        solve_pairs("lp", *ok, settings={"no_such_setting": 1})
+    with pytest.raises(InputError, match="strategy"):
+        solve_pairs("lp", *ok, strategy="magic")
+    with pytest.raises(InputError, match="rho must be positive"):
+        solve_pairs("lp", [[0, 0]], [[1, 0]], [[1, 0]], [[-1, 0]], 0.3, [0.5, 0], 0.0)
+    with pytest.raises(InputError, match="max_iter"):
+        solve_pairs("lp", *ok, max_iter=0)
+
+
+def test_settings_reach_the_solver():
+    p1, n1, p2, n2, c, rho = random_pairs(32, 50)
+    r = solve_pairs("socp", p1, n1, p2, n2, THETA, c, rho, settings={"max_iter": 1})
+    assert (r.verdict == UNDECIDED).all()
+
+
+# --- the one definition ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("mode", MODES)
+def test_program_definition_shape_and_dpp(kind, mode):
+    p1, n1, p2, n2, c, rho = random_pairs(40, 5)
+    rho = np.full(5, rho)
+    prog = build_program(kind, p1, n1, p2, n2, THETA, np.broadcast_to(c, (5, 2)), rho, mode=mode)
+    m, n = prog.shape
+    assert n == 5 and prog.t_index == 4
+    assert sum(d for _, d in prog.cones) == m
+    assert [k for k, _ in prog.cones][0] == "zero"
+    # nothing outside the pattern, and the pattern is in CSC order
+    mask = np.zeros((m, n), dtype=bool)
+    mask[prog.rows, prog.cols] = True
+    assert not prog.A[:, ~mask].any()
+    order = np.lexsort((prog.rows, prog.cols))
+    np.testing.assert_array_equal(order, np.arange(order.size))
+    assert ParametrisedProgram(prog).problem.is_dpp()
