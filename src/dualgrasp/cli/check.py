@@ -1,0 +1,155 @@
+"""``dualgrasp check``: every method on every pair, and why they disagree."""
+
+from __future__ import annotations
+
+import argparse
+
+from dualgrasp.cli._common import (
+    add_angle_options,
+    add_shape_options,
+    angles_from,
+    emit_json,
+    finite_float,
+    positive_int,
+    shape_from_args,
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "check", help="cross-check the dual test against closed-form, LP and SOCP force closure",
+        description="Run the dual-space test (literal and projective), the closed-form "
+        "two-sided Nguyen test and the LP/SOCP force-closure programs (Clarabel) on every "
+        "ordered pair of N sampled contacts, or on the pairs of a contact file, and give "
+        "every disagreement one cause: boundary, orientation, origin, corner, degenerate, "
+        "inconclusive or unexplained.",
+    )  # fmt: skip
+    add_shape_options(p, nargs="?")
+    p.add_argument(
+        "--contacts",
+        metavar="FILE.csv",
+        help="check the pairs of this file (header x1,y1,nx1,ny1,x2,y2,nx2,ny2) instead of a shape",
+    )
+    add_angle_options(p, multiple=False)
+    p.add_argument(
+        "--samples",
+        type=positive_int,
+        default=200,
+        metavar="N",
+        help="contacts sampled on the shape (default 200: 39,800 pairs)",
+    )
+    p.add_argument(
+        "--mode",
+        choices=("any", "squeeze", "spread"),
+        default="any",
+        help="finger orientations allowed (default any)",
+    )
+    p.add_argument(
+        "--methods",
+        metavar="LIST",
+        help="comma-separated: dual,dual_projective,closed_form,lp,socp[,edge_lp,lp_cvxpy,socp_cvxpy] (default the first five)",
+    )
+    p.add_argument(
+        "--solver",
+        choices=("direct", "cvxpy", "both"),
+        default="direct",
+        help="Clarabel directly, through cvxpy, or both (default direct)",
+    )
+    p.add_argument(
+        "--base-height",
+        type=finite_float,
+        default=5.0,
+        metavar="Y",
+        help="y_R of the dual construction (default 5)",
+    )
+    p.add_argument(
+        "--band",
+        type=finite_float,
+        default=1e-7,
+        metavar="RAD",
+        help="boundary band half-width in radians (default 1e-7)",
+    )
+    p.add_argument(
+        "--max-iter",
+        type=positive_int,
+        metavar="K",
+        help="Clarabel iteration limit (pairs that hit it are inconclusive)",
+    )
+    p.add_argument(
+        "--per-pair",
+        action="store_true",
+        help="include every pair's verdicts in the JSON (`results`)",
+    )
+    p.add_argument("--limit", type=positive_int, metavar="K", help="list at most K disagreements")
+    p.add_argument(
+        "--progress",
+        action="store_true",
+        help="draw progress bars even when stderr is not a terminal",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from dualgrasp.cli._progress import ProgressBars
+    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp.errors import InputError
+    from dualgrasp.io import read_contact_pairs
+
+    if (args.shape is None) == (args.contacts is None):
+        raise InputError("give either SHAPE or --contacts FILE.csv (one of them)")
+    if args.base_height == 0.0:
+        raise InputError("--base-height must not be 0 (R must never be at the origin)")
+    target = read_contact_pairs(args.contacts) if args.contacts else shape_from_args(args)
+    options = {"max_iter": args.max_iter} if args.max_iter else None
+    with ProgressBars(force=args.progress) as bars:
+        cc = crosscheck(
+            target, angles_from(args), samples=args.samples, mode=args.mode, methods=args.methods,
+            solver=args.solver, base_height=args.base_height, band=args.band,
+            solver_options=options, progress=bars,
+        )  # fmt: skip
+    if args.json:
+        emit_json(cc.to_dict(per_pair=args.per_pair or args.contacts is not None, limit=args.limit))
+        return 0
+    print_summary(cc, limit=args.limit or 10)
+    return 0
+
+
+def print_summary(cc, limit: int = 10) -> None:
+    """The terminal report of a cross-check."""
+    print(f"{cc.shape}: half-angle {cc.half_angle_deg:g} deg, mode {cc.mode}, {cc.pairs:,} pairs")
+    counts = cc.method_counts()
+    secs = cc.seconds()
+    width = max(len(n) for n in counts)
+    print(
+        f"  {'method':<{width}}  {'closure':>9} {'no closure':>10} {'undecided':>9}  {'seconds':>8}"
+    )
+    for name, c in counts.items():
+        print(
+            f"  {name:<{width}}  {c['closure']:>9,} {c['no_closure']:>10,} {c['inconclusive']:>9,}  {secs[name]:>8.3f}"
+        )
+    causes = {k: v for k, v in cc.causes().items() if v}
+    flagged = sum(causes.values())
+    if not flagged:
+        print("  all methods agree on every pair")
+    else:
+        print(
+            f"  {flagged:,} pairs where the methods differ: "
+            + ", ".join(f"{k} {v:,}" for k, v in causes.items())
+        )
+    if cc.paper_rule_insufficient:
+        print(
+            f"  the paper's translation direction had no admissible t for {cc.paper_rule_insufficient:,} pairs (moved the other way)"
+        )
+    print(f"  unexplained: {cc.unexplained}")
+    shown = [d for d in cc.disagreements() if d["cause"] == "unexplained"][
+        :limit
+    ] or cc.disagreements(limit)
+    for d in shown[:limit]:
+        v = " ".join(
+            f"{k}={'-' if x is None else 'Y' if x else 'n'}" for k, x in d["verdicts"].items()
+        )
+        s = "" if d["s1"] is None else f" s = ({d['s1']:.4f}, {d['s2']:.4f})"
+        print(
+            f"    pair ({d['i']}, {d['j']}){s}: {d['cause']}; {v}; margin {d['margin_rad']:.3g} rad"
+        )

@@ -1,0 +1,627 @@
+"""The cross-checker: every method's verdict per pair, and a cause for every disagreement.
+
+For a sampled shape (all ordered pairs of N contacts) or an explicit list of contact
+pairs, :func:`crosscheck` runs the dual-space test (literal and projective), the closed-form
+two-sided Nguyen test, and the LP / SOCP force-closure programs (Clarabel directly and/or
+through cvxpy), then compares them. Each pair on which the methods do not all give the same
+yes/no answer gets exactly one cause (SPEC.md section 7):
+
+``corner``
+    a contact sits on a corner, where the normal is undefined;
+``degenerate``
+    rank G < 3: theta = 0 (frictionless) or coincident contacts;
+``boundary``
+    the pair is within ``band`` radians of the force-closure boundary (or, where the dual
+    methods disagree among themselves or with a force-closure method for no other reason,
+    of the dual test's own boundary): no method decides it reproducibly;
+``inconclusive``
+    a solver did not report Solved;
+``origin``
+    the literal dual construction could not place the pair (origin constraint);
+``orientation``
+    the dual test's sign-blindness: the pair's line lies inside both double cones, but no
+    finger orientation allowed by the mode is force closure (mixed pairs on non-convex
+    shapes, or spread pairs under ``squeeze``). The dual methods say yes, every
+    force-closure method says no;
+``unexplained``
+    anything else: a bug in one of the methods. It must be zero.
+
+The data flows one way: this module calls the methods and never the other way round.
+
+Examples
+--------
+>>> cc = crosscheck("square", 30.0, samples=40, methods=["dual", "closed_form"])
+>>> cc.pairs, cc.unexplained
+(1560, 0)
+>>> cc.method_counts()["dual"]["closure"] == cc.method_counts()["closed_form"]["closure"]
+True
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dualgrasp import closure, contacts, dual
+from dualgrasp.errors import InputError
+from dualgrasp.io import ContactPairs, load_shape
+from dualgrasp.shapes import Shape
+
+__all__ = [
+    "CAUSES",
+    "METHODS",
+    "DEFAULT_METHODS",
+    "SIGN_BLIND",
+    "MethodVerdicts",
+    "CrossCheck",
+    "crosscheck",
+    "resolve_methods",
+]
+
+log = logging.getLogger(__name__)
+
+#: Causes, in the order they are tried: the first that applies is the pair's cause.
+CAUSES: tuple[str, ...] = (
+    "corner",
+    "degenerate",
+    "boundary",
+    "inconclusive",
+    "origin",
+    "orientation",
+    "unexplained",
+)
+#: Every built-in method name (``lp``/``socp``: Clarabel directly; ``*_cvxpy``: via cvxpy).
+METHODS: tuple[str, ...] = (
+    "dual",
+    "dual_projective",
+    "closed_form",
+    "lp",
+    "socp",
+    "edge_lp",
+    "lp_cvxpy",
+    "socp_cvxpy",
+    "edge_lp_cvxpy",
+)
+DEFAULT_METHODS: tuple[str, ...] = ("dual", "dual_projective", "closed_form", "lp", "socp")
+#: Methods that test lines, not forces: they cannot see which way a finger pushes.
+SIGN_BLIND: frozenset[str] = frozenset({"dual", "dual_projective"})
+#: The default half-width of the boundary band, radians (SPEC.md section 6).
+DEFAULT_BAND = 1e-7
+
+ProgressFn = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True, eq=False)
+class MethodVerdicts:
+    """One method's answers over the M pairs.
+
+    Attributes
+    ----------
+    name : str
+    verdict : int8 (M,)
+        1 force closure / graspable, 0 not, -1 undecided.
+    value : float (M,)
+        The method's own measure: angular margin (radians) for ``closed_form`` and the
+        dual methods' sign-blind margin, the optimum t for the programs.
+    status : list of str
+        Names of the per-pair status codes used in ``status_code``.
+    status_code : int (M,)
+        Index into ``status`` per pair.
+    seconds : float
+        Wall time of this method over all pairs.
+    """
+
+    name: str
+    verdict: NDArray[np.int8]
+    value: NDArray[np.float64]
+    status: tuple[str, ...]
+    status_code: NDArray[np.int16]
+    seconds: float
+
+    def counts(self) -> dict[str, int]:
+        """``closure``, ``no_closure``, ``inconclusive`` counts."""
+        v = self.verdict
+        return {
+            "closure": int(np.count_nonzero(v == 1)),
+            "no_closure": int(np.count_nonzero(v == 0)),
+            "inconclusive": int(np.count_nonzero(v == -1)),
+        }
+
+    def status_counts(self) -> dict[str, int]:
+        """Pairs per status name (only the names that occur)."""
+        c = np.bincount(self.status_code.astype(np.intp), minlength=len(self.status))
+        return {name: int(n) for name, n in zip(self.status, c, strict=True) if n}
+
+
+@dataclass(frozen=True, eq=False)
+class CrossCheck:
+    """Verdicts of every method on every pair, compared.
+
+    Attributes
+    ----------
+    shape : str
+        Shape name (or the contact file name).
+    half_angle_deg : float
+    mode : str
+        ``any``, ``squeeze`` or ``spread``.
+    band : float
+        Boundary band half-width (radians).
+    i, j : int (M,)
+        Contact indices of each pair (base, homologous).
+    s1, s2 : float (M,)
+        Arc lengths of the two contacts (NaN for explicit contact lists).
+    margin_rad : float (M,)
+        Closed-form force-closure angular margin for ``mode`` (Nguyen, two-sided).
+    dual_margin_rad : float (M,)
+        Angular margin of the sign-blind line test (the dual test's closed form).
+    epsilon : float (M,)
+        Ferrari-Canny epsilon (L1) of the pair.
+    methods : dict of str to MethodVerdicts
+    cause : int8 (M,)
+        Index into :data:`CAUSES`, -1 where all methods agree.
+    corner : bool (M,)
+        A contact of the pair sits on a corner.
+    paper_rule_insufficient : int
+        Pairs for which the paper's translation direction had no admissible t.
+    """
+
+    shape: str
+    half_angle_deg: float
+    mode: str
+    band: float
+    i: NDArray[np.intp]
+    j: NDArray[np.intp]
+    s1: NDArray[np.float64]
+    s2: NDArray[np.float64]
+    margin_rad: NDArray[np.float64]
+    dual_margin_rad: NDArray[np.float64]
+    epsilon: NDArray[np.float64]
+    methods: dict[str, MethodVerdicts]
+    cause: NDArray[np.int8]
+    corner: NDArray[np.bool_]
+    paper_rule_insufficient: int = 0
+    samples: int | None = None
+    source: dict[str, Any] = field(default_factory=dict)
+
+    # ---- summaries -------------------------------------------------------------------
+    @property
+    def pairs(self) -> int:
+        """Number of pairs checked."""
+        return int(len(self.i))
+
+    @property
+    def unexplained(self) -> int:
+        """Pairs whose disagreement no known cause explains (must be 0)."""
+        return int(np.count_nonzero(self.cause == CAUSES.index("unexplained")))
+
+    @property
+    def flagged(self) -> NDArray[np.bool_]:
+        """Pairs on which the methods do not all agree."""
+        return self.cause >= 0
+
+    def cause_names(self) -> list[str | None]:
+        """Per pair: the cause name, None where all agree."""
+        return [None if c < 0 else CAUSES[c] for c in self.cause.tolist()]
+
+    def causes(self) -> dict[str, int]:
+        """Number of pairs per cause (every cause listed, zeros included)."""
+        c = np.bincount(self.cause[self.cause >= 0].astype(np.intp), minlength=len(CAUSES))
+        return {name: int(n) for name, n in zip(CAUSES, c, strict=True)}
+
+    def method_counts(self) -> dict[str, dict[str, int]]:
+        """Per method: ``closure``, ``no_closure``, ``inconclusive`` counts."""
+        return {name: mv.counts() for name, mv in self.methods.items()}
+
+    def agreement(self) -> dict[str, dict[str, float]]:
+        """Share of pairs on which two methods give the same verdict (undecided included)."""
+        names = list(self.methods)
+        out: dict[str, dict[str, float]] = {}
+        for a in names:
+            out[a] = {}
+            for b in names:
+                va, vb = self.methods[a].verdict, self.methods[b].verdict
+                out[a][b] = float(np.mean(va == vb)) if len(va) else 1.0
+        return out
+
+    def disagreement_table(self) -> dict[str, dict[str, int]]:
+        """For each pair of methods ``"a|b"``: the pairs where they differ, by cause."""
+        names = list(self.methods)
+        table: dict[str, dict[str, int]] = {}
+        for x, a in enumerate(names):
+            for b in names[x + 1 :]:
+                differ = self.methods[a].verdict != self.methods[b].verdict
+                c = self.cause[differ]
+                counts = np.bincount(c[c >= 0].astype(np.intp), minlength=len(CAUSES))
+                table[f"{a}|{b}"] = {
+                    "pairs": int(np.count_nonzero(differ)),
+                    **{name: int(n) for name, n in zip(CAUSES, counts, strict=True) if n},
+                }
+        return table
+
+    def seconds(self) -> dict[str, float]:
+        """Wall seconds per method."""
+        return {name: mv.seconds for name, mv in self.methods.items()}
+
+    # ---- per pair ----------------------------------------------------------------------
+    def _verdicts_of(self, k: int) -> dict[str, bool | None]:
+        out: dict[str, bool | None] = {}
+        for name, mv in self.methods.items():
+            v = int(mv.verdict[k])
+            out[name] = None if v < 0 else bool(v)
+        return out
+
+    def _pair(self, k: int) -> dict[str, Any]:
+        def num(x: float) -> float | None:
+            return float(x) if math.isfinite(x) else None
+
+        cause = int(self.cause[k])
+        return {
+            "pair": int(k),
+            "i": int(self.i[k]),
+            "j": int(self.j[k]),
+            "s1": num(self.s1[k]),
+            "s2": num(self.s2[k]),
+            "verdicts": self._verdicts_of(k),
+            "margin_rad": num(self.margin_rad[k]),
+            "dual_margin_rad": num(self.dual_margin_rad[k]),
+            "cause": None if cause < 0 else CAUSES[cause],
+        }
+
+    def disagreements(self, limit: int | None = None) -> list[dict[str, Any]]:
+        """Every pair on which the methods differ, with its verdicts, margin and cause."""
+        idx = np.flatnonzero(self.cause >= 0)
+        if limit is not None:
+            idx = idx[:limit]
+        return [self._pair(int(k)) for k in idx]
+
+    def results(self) -> list[dict[str, Any]]:
+        """One object per pair: each method's verdict (also as top-level keys), margins, cause."""
+        out = []
+        for k in range(self.pairs):
+            d = self._pair(k)
+            d.update(d["verdicts"])
+            d["epsilon"] = float(self.epsilon[k]) if math.isfinite(self.epsilon[k]) else None
+            out.append(d)
+        return out
+
+    def to_dict(self, *, per_pair: bool = False, limit: int | None = None) -> dict[str, Any]:
+        """The JSON document of ``dualgrasp check``."""
+        d: dict[str, Any] = {
+            "shape": self.shape,
+            "half_angle_deg": float(self.half_angle_deg),
+            "mu": math.tan(math.radians(self.half_angle_deg)),
+            "mode": self.mode,
+            "band_rad": self.band,
+            "samples": self.samples,
+            "pairs": self.pairs,
+            "methods": self.method_counts(),
+            "status": {name: mv.status_counts() for name, mv in self.methods.items()},
+            "agreement": self.agreement(),
+            "disagreement_table": self.disagreement_table(),
+            "causes": self.causes(),
+            "unexplained": self.unexplained,
+            "boundary_pairs": int(np.count_nonzero(np.abs(self.margin_rad) < self.band)),
+            "paper_rule_insufficient": int(self.paper_rule_insufficient),
+            "disagreements": self.disagreements(limit),
+            "seconds": self.seconds(),
+            "source": dict(self.source),
+        }
+        if per_pair:
+            d["results"] = self.results()
+        return d
+
+
+# --------------------------------------------------------------------------------------
+# Running the methods
+# --------------------------------------------------------------------------------------
+
+
+def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct") -> list[str]:
+    """The method names to run, from ``--methods`` and ``--solver``.
+
+    ``lp``/``socp``/``edge_lp`` name the programs; ``--solver cvxpy`` runs them through
+    cvxpy (named ``lp_cvxpy`` ...), ``--solver both`` runs both paths.
+
+    Examples
+    --------
+    >>> resolve_methods(None, "both")
+    ['dual', 'dual_projective', 'closed_form', 'lp', 'socp', 'lp_cvxpy', 'socp_cvxpy']
+    >>> resolve_methods("dual,lp", "cvxpy")
+    ['dual', 'lp_cvxpy']
+    """
+    if solver not in ("direct", "cvxpy", "both"):
+        raise InputError(f"solver must be direct, cvxpy or both, got {solver!r}")
+    if methods is None:
+        names = list(DEFAULT_METHODS)
+    elif isinstance(methods, str):
+        names = [m.strip() for m in methods.split(",") if m.strip()]
+    else:
+        names = [str(m) for m in methods]
+    if not names:
+        raise InputError("no methods given")
+    unknown = [m for m in names if m not in METHODS]
+    if unknown:
+        raise InputError(f"unknown method {unknown[0]!r} (known: {', '.join(METHODS)})")
+    out: list[str] = []
+    for m in names:
+        base = m.removesuffix("_cvxpy")
+        is_program = base in closure.KINDS
+        if is_program and not m.endswith("_cvxpy"):
+            if solver in ("direct", "both"):
+                out.append(m)
+            if solver in ("cvxpy", "both"):
+                out.append(f"{m}_cvxpy")
+        else:
+            out.append(m)
+    seen: set[str] = set()
+    return [m for m in out if not (m in seen or seen.add(m))]
+
+
+def _prepare(
+    target: Shape | ContactPairs | str | Path,
+    samples: int,
+) -> tuple[str, contacts.Contacts, NDArray[np.intp], NDArray[np.intp], Any, Any, dict[str, Any], int | None]:  # fmt: skip
+    if isinstance(target, ContactPairs):
+        c, i, j = contacts.from_pairs(target)
+        p1, p2 = c.p[i], c.p[j]
+        center, rho = closure.pair_frames(p1, p2)
+        name = Path(target.source).name if target.source else "contacts"
+        return name, c, i, j, center, rho, {"type": "contacts", "path": target.source}, None
+    shape = load_shape(target)
+    c = contacts.sample(shape, samples)
+    i, j = contacts.all_pairs(samples)
+    return shape.name, c, i, j, shape.centroid, shape.radius, dict(shape.source), samples
+
+
+def crosscheck(
+    target: Shape | ContactPairs | str | Path,
+    half_angle_deg: float,
+    *,
+    samples: int = 200,
+    mode: str = "any",
+    methods: Sequence[str] | str | None = None,
+    solver: str = "direct",
+    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    band: float = DEFAULT_BAND,
+    solver_options: Mapping[str, Any] | None = None,
+    progress: ProgressFn | None = None,
+) -> CrossCheck:
+    """Run the methods on every pair and explain every disagreement.
+
+    Parameters
+    ----------
+    target : Shape, ContactPairs, str or Path
+        A shape (or a built-in name / shape file), sampled at ``samples`` contacts and
+        checked on all ordered pairs; or explicit contact pairs.
+    half_angle_deg : float
+        Friction-cone half-angle in degrees, in [0, 90).
+    samples : int
+        Contacts sampled on a shape (ignored for contact pairs).
+    mode : {"any", "squeeze", "spread"}
+    methods : list of str or comma-separated str, optional
+        Default: dual, dual_projective, closed_form, lp, socp.
+    solver : {"direct", "cvxpy", "both"}
+        Which Clarabel path solves the programs.
+    base_height : float
+        y_R of the dual construction.
+    band : float
+        Pairs within this many radians of a boundary are ``boundary``.
+    solver_options : mapping, optional
+        Passed to :func:`dualgrasp.closure.solve_pairs` (``max_iter``, ``settings``, ...).
+    progress : callable(method, done, total), optional
+        Called as the programs are solved (the CLI draws a bar with it).
+
+    Returns
+    -------
+    CrossCheck
+    """
+    deg = float(half_angle_deg)
+    if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
+        raise InputError(f"half-angle must be in [0, 90) degrees, got {half_angle_deg!r}")
+    mode = closure.common.check_mode(mode)
+    names = resolve_methods(methods, solver)
+    if not (math.isfinite(band) and band >= 0):
+        raise InputError(f"band must be a finite number >= 0, got {band!r}")
+    theta = math.radians(deg)
+    label, c, i, j, center, rho, source, n_samples = _prepare(target, samples)
+    p1, n1, p2, n2 = c.gather(i, j)
+    corner = c.corner[i] | c.corner[j]
+    m = len(i)
+
+    t0 = time.perf_counter()
+    cf = closure.closed_form(p1, n1, p2, n2, theta, center, rho, mode=mode)
+    cf_seconds = time.perf_counter() - t0
+
+    results: dict[str, MethodVerdicts] = {}
+    dual_status: NDArray[np.int8] | None = None
+    insufficient = 0
+    for name in names:
+        if name == "closed_form":
+            verdict = cf.verdict.copy()
+            verdict[corner] = closure.UNDECIDED
+            code = np.where(cf.degenerate, 1, np.where(corner, 2, 0)).astype(np.int16)
+            results[name] = MethodVerdicts(
+                name, verdict, cf.margin, ("ok", "degenerate", "corner"), code, cf_seconds
+            )
+        elif name in SIGN_BLIND:
+            fn = dual.dual_test if name == "dual" else dual.dual_projective
+            t = time.perf_counter()
+            r = fn(
+                p1,
+                n1,
+                p2,
+                n2,
+                theta,
+                base_height,
+                corner_base=c.corner[i],
+                corner_other=c.corner[j],
+            )
+            secs = time.perf_counter() - t
+            verdict = np.where(
+                r.decided, r.verdict.astype(np.int8), np.int8(closure.UNDECIDED)
+            ).astype(np.int8)
+            results[name] = MethodVerdicts(
+                name, verdict, cf.dual_margin, dual.STATUS_LABELS, r.status.astype(np.int16), secs
+            )
+            if name == "dual":
+                dual_status = r.status
+                insufficient = int(np.count_nonzero(r.paper_rule_insufficient))
+        else:
+            results[name] = _run_program(
+                name,
+                p1,
+                n1,
+                p2,
+                n2,
+                i,
+                j,
+                theta,
+                center,
+                rho,
+                mode,
+                corner,
+                solver_options,
+                progress,
+            )
+
+    cause = classify(results, cf, corner, dual_status, band)
+    return CrossCheck(
+        shape=label,
+        half_angle_deg=deg,
+        mode=mode,
+        band=band,
+        i=i,
+        j=j,
+        s1=c.s[i],
+        s2=c.s[j],
+        margin_rad=cf.margin,
+        dual_margin_rad=cf.dual_margin,
+        epsilon=cf.epsilon,
+        methods=results,
+        cause=cause,
+        corner=corner,
+        paper_rule_insufficient=insufficient,
+        samples=n_samples,
+        source=source,
+    )
+
+
+def _run_program(
+    name: str,
+    p1: NDArray[np.float64], n1: NDArray[np.float64], p2: NDArray[np.float64], n2: NDArray[np.float64],
+    i: NDArray[np.intp], j: NDArray[np.intp],
+    theta: float, center: Any, rho: Any, mode: str,
+    corner: NDArray[np.bool_],
+    solver_options: Mapping[str, Any] | None,
+    progress: ProgressFn | None,
+) -> MethodVerdicts:  # fmt: skip
+    kind = name.removesuffix("_cvxpy")
+    backend = "cvxpy" if name.endswith("_cvxpy") else "direct"
+    # The programs are symmetric in the two contacts (swapping them permutes G's columns,
+    # and F2 = -F1 keeps the mode constraint), so (i, j) and (j, i) are solved once.
+    key = np.minimum(i, j).astype(np.int64) * (int(max(i.max(initial=0), j.max(initial=0))) + 1) + np.maximum(i, j)  # fmt: skip
+    uniq, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    sel = first
+    center_arr = np.asarray(center, float)
+    rho_arr = np.asarray(rho, float)
+    c_sel = center_arr[sel] if center_arr.ndim == 2 else center_arr
+    r_sel = rho_arr[sel] if rho_arr.ndim == 1 else rho_arr
+    total = len(uniq)
+
+    def report(done: int) -> None:
+        if progress is not None:
+            progress(name, done, total)
+
+    t = time.perf_counter()
+    res = closure.solve_pairs(
+        kind, p1[sel], n1[sel], p2[sel], n2[sel], theta, c_sel, r_sel,
+        mode=mode, backend=backend, progress=report, **dict(solver_options or {}),
+    )  # fmt: skip
+    secs = time.perf_counter() - t
+    verdict = res.verdict[inverse].astype(np.int8)
+    verdict[corner] = closure.UNDECIDED
+    return MethodVerdicts(
+        name,
+        verdict,
+        res.t[inverse],
+        tuple(closure.STATUS_NAMES),
+        res.status[inverse].astype(np.int16),
+        secs,
+    )
+
+
+def classify(
+    results: Mapping[str, MethodVerdicts],
+    cf: closure.ClosedFormResult,
+    corner: NDArray[np.bool_],
+    dual_status: NDArray[np.int8] | None,
+    band: float,
+) -> NDArray[np.int8]:
+    """One cause per pair where the verdicts differ (or some are undecided); -1 elsewhere.
+
+    The causes are tried in the order of :data:`CAUSES`.
+    """
+    names = list(results)
+    m = len(corner)
+    if not names:
+        return np.full(m, -1, dtype=np.int8)
+    V = np.stack([results[n].verdict for n in names], axis=1)
+    undecided = np.any(V < 0, axis=1)
+    differ = np.any(V != V[:, :1], axis=1) | undecided
+    blind = np.array([n in SIGN_BLIND for n in names])
+    programs = np.array([n.removesuffix("_cvxpy") in closure.KINDS for n in names])
+
+    margin, dmargin = cf.margin, cf.dual_margin
+    with np.errstate(invalid="ignore"):
+        near_fc = np.abs(margin) < band
+        near_dual = np.abs(dmargin) < band
+    # A dual method is part of the disagreement when it differs from some other method.
+    dual_involved = np.zeros(m, dtype=bool)
+    if blind.any() and (~blind).any():
+        dual_involved = np.any(V[:, blind][:, :, None] != V[:, ~blind][:, None, :], axis=(1, 2))
+    elif blind.sum() > 1:
+        dual_involved = np.any(V[:, blind] != V[:, blind][:, :1], axis=1)
+
+    prog_undecided = np.any(V[:, programs] < 0, axis=1) if programs.any() else np.zeros(m, bool)
+    origin = np.zeros(m, dtype=bool)
+    if dual_status is not None:
+        origin = dual_status == dual.PairStatus.ORIGIN_UNRESOLVED
+
+    # Orientation: the sign-blind methods all say yes, every force-closure method says no,
+    # the force-closure margin is clear of its boundary and the line is in (or on) both
+    # double cones. A line exactly on a cone edge is still a sign-blindness finding when
+    # force closure is far away, so the dual margin need only be > -band.
+    orientation = np.zeros(m, dtype=bool)
+    if blind.any() and (~blind).any():
+        with np.errstate(invalid="ignore"):
+            orientation = (
+                np.all(V[:, blind] == 1, axis=1)
+                & np.all(V[:, ~blind] == 0, axis=1)
+                & (dmargin > -band)
+                & (margin < -band)
+            )
+
+    cause = np.full(m, -1, dtype=np.int8)
+    remaining = differ.copy()
+    rules = (
+        ("corner", corner),
+        ("degenerate", cf.degenerate),
+        ("boundary", near_fc | (near_dual & dual_involved & ~orientation)),
+        ("inconclusive", prog_undecided),
+        ("origin", origin),
+        ("orientation", orientation),
+        ("unexplained", np.ones(m, dtype=bool)),
+    )
+    for label, rule in rules:
+        hit = remaining & rule
+        cause[hit] = CAUSES.index(label)
+        remaining &= ~hit
+    return cause

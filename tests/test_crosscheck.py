@@ -1,0 +1,170 @@
+"""The cross-checker: agreement on convex shapes, `orientation` on non-convex ones, and a
+cause for every disagreement (SPEC.md section 7)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from dualgrasp import closure, shapes
+from dualgrasp.crosscheck import CAUSES, crosscheck, resolve_methods
+from dualgrasp.io import ContactPairs
+
+
+def random_convex_polygon(seed: int, k: int = 9):
+    rng = np.random.default_rng(seed)
+    ang = np.sort(rng.uniform(0, 2 * np.pi, k))
+    pts = np.stack([3 * np.cos(ang), 2 * np.sin(ang)], 1) * rng.uniform(0.8, 1.2, (k, 1))
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(pts)
+    return shapes.polygon(pts[hull.vertices], name=f"convex-{seed}")
+
+
+CONVEX = [shapes.builtin("paper-quadrangle"), shapes.builtin("ellipse"), random_convex_polygon(7)]
+
+
+@pytest.mark.parametrize("shape", CONVEX, ids=lambda s: s.name)
+@pytest.mark.parametrize("deg", [20.0, 30.0, 60.0])
+def test_convex_shapes_every_method_agrees_outside_the_band(shape, deg):
+    cc = crosscheck(shape, deg, samples=200)
+    assert cc.pairs == 200 * 199
+    assert cc.unexplained == 0
+    outside = np.abs(cc.margin_rad) >= cc.band
+    ref = cc.methods["closed_form"].verdict
+    for name, mv in cc.methods.items():
+        assert np.array_equal(mv.verdict[outside], ref[outside]), name
+    # Nothing but boundary pairs may be flagged on a convex shape.
+    assert set(c for c in cc.cause_names() if c) <= {"boundary"}
+    assert 0 < (ref == 1).sum() < cc.pairs
+
+
+@pytest.mark.parametrize("name", ["L-shape", "comb", "star"])
+@pytest.mark.parametrize("deg", [20.0, 45.0, 60.0])
+def test_non_convex_dual_differences_are_orientation(name, deg):
+    cc = crosscheck(name, deg, samples=120)
+    assert cc.unexplained == 0
+    outside = np.abs(cc.margin_rad) >= cc.band
+    ref = cc.methods["closed_form"].verdict
+    for prog in ("lp", "socp"):
+        assert np.array_equal(cc.methods[prog].verdict[outside], ref[outside]), prog
+    d = cc.methods["dual"].verdict
+    differ = (d != ref) & outside
+    causes = np.array(cc.cause_names(), dtype=object)
+    assert set(causes[differ]) <= {"orientation"}
+    if name != "star" or deg > 40:
+        assert differ.any()  # these shapes do have mixed pairs at these angles
+    # Each orientation pair: the line is inside both double cones, the fingers would pull.
+    o = causes == "orientation"
+    assert (cc.dual_margin_rad[o] > -cc.band).all() and (cc.margin_rad[o] < -cc.band).all()
+
+
+def test_non_convex_cvxpy_path_equals_closed_form():
+    cc = crosscheck("comb", 30.0, samples=40, solver="both")
+    assert set(cc.methods) == {
+        "dual",
+        "dual_projective",
+        "closed_form",
+        "lp",
+        "socp",
+        "lp_cvxpy",
+        "socp_cvxpy",
+    }
+    outside = np.abs(cc.margin_rad) >= cc.band
+    ref = cc.methods["closed_form"].verdict
+    for name in ("lp", "socp", "lp_cvxpy", "socp_cvxpy"):
+        assert np.array_equal(cc.methods[name].verdict[outside], ref[outside]), name
+    assert cc.unexplained == 0
+
+
+def test_squeeze_mode_turns_spread_pairs_into_orientation():
+    any_ = crosscheck("comb", 30.0, samples=120)
+    sq = crosscheck("comb", 30.0, samples=120, mode="squeeze")
+    spread_pairs = (np.minimum(any_.margin_rad, 1) > any_.band) & (sq.margin_rad < -sq.band)
+    assert spread_pairs.any()
+    causes = np.array(sq.cause_names(), dtype=object)
+    assert set(causes[spread_pairs]) == {"orientation"}
+    assert sq.causes()["orientation"] > any_.causes()["orientation"]
+    assert sq.unexplained == 0
+
+
+def test_max_iter_one_makes_verdicts_inconclusive_never_yes_or_no():
+    cc = crosscheck(
+        "paper-quadrangle",
+        30.0,
+        samples=30,
+        methods=["closed_form", "lp", "socp"],
+        solver_options={"max_iter": 1},
+    )
+    for name in ("lp", "socp"):
+        v = cc.methods[name].verdict
+        assert (v == closure.UNDECIDED).all(), name
+    assert cc.causes()["inconclusive"] == cc.pairs
+    assert cc.unexplained == 0
+
+
+def test_frictionless_is_degenerate_not_an_error():
+    cc = crosscheck("square", 0.0, samples=20)
+    assert cc.causes()["degenerate"] == cc.pairs
+    for mv in cc.methods.values():
+        assert (mv.verdict == closure.UNDECIDED).all(), mv.name
+
+
+def test_coincident_contacts_are_degenerate():
+    p = ContactPairs.from_arrays(
+        [[0, 0], [0, 0]], [[1, 0], [1, 0]], [[0, 0], [2, 0]], [[-1, 0], [-1, 0]]
+    )
+    cc = crosscheck(p, 30.0)
+    assert cc.cause_names() == ["degenerate", None]
+    assert cc.methods["socp"].verdict.tolist()[1] == 1
+
+
+def test_reference_pairs_all_methods_match_the_independent_margins(reference_dir):
+    import csv
+
+    rows = list(csv.DictReader(open(reference_dir / "l-shape-pairs.csv")))
+    a = np.array([[float(r[k]) for k in ("x1", "y1", "nx1", "ny1", "x2", "y2", "nx2", "ny2", "half_angle_deg", "squeeze_margin_rad", "spread_margin_rad", "dual_margin_rad")] for r in rows])  # fmt: skip
+    for deg in (20.0, 45.0):
+        k = a[:, 8] == deg
+        pairs = ContactPairs.from_arrays(a[k, 0:2], a[k, 2:4], a[k, 4:6], a[k, 6:8])
+        cc = crosscheck(pairs, deg)
+        fc = np.maximum(a[k, 9], a[k, 10])
+        assert cc.margin_rad == pytest.approx(fc, abs=1e-9)
+        for name in ("closed_form", "lp", "socp"):
+            assert np.array_equal(cc.methods[name].verdict == 1, fc > 0), name
+        assert np.array_equal(cc.methods["dual"].verdict == 1, a[k, 11] > 0)
+        causes = np.array(cc.cause_names(), dtype=object)
+        mixed = (a[k, 11] > 0) & (fc < 0)
+        assert set(causes[mixed]) <= {"orientation"} and cc.unexplained == 0
+
+
+def test_resolve_methods_names():
+    assert resolve_methods("dual,socp", "both") == ["dual", "socp", "socp_cvxpy"]
+    with pytest.raises(Exception, match="unknown method"):
+        resolve_methods("dual,magic")
+
+
+def test_json_document_has_the_documented_keys():
+    d = crosscheck("L-shape", 45.0, samples=30).to_dict(per_pair=True)
+    for key in (
+        "half_angle_deg",
+        "mode",
+        "pairs",
+        "methods",
+        "agreement",
+        "causes",
+        "unexplained",
+        "disagreements",
+        "seconds",
+        "results",
+    ):
+        assert key in d
+    assert set(d["causes"]) == set(CAUSES)
+    dis = d["disagreements"][0]
+    for key in ("i", "j", "s1", "s2", "verdicts", "margin_rad", "cause"):
+        assert key in dis
+    assert len(d["results"]) == d["pairs"] == 870
+    assert d["agreement"]["dual"]["dual"] == 1.0
+    assert math.isclose(sum(d["methods"]["lp"].values()), 870)
