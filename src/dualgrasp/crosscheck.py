@@ -434,7 +434,6 @@ def crosscheck(
     label, c, i, j, center, rho, source, n_samples = _prepare(target, samples)
     p1, n1, p2, n2 = c.gather(i, j)
     corner = c.corner[i] | c.corner[j]
-    m = len(i)
 
     t0 = time.perf_counter()
     cf = closure.closed_form(p1, n1, p2, n2, theta, center, rho, mode=mode)

@@ -177,6 +177,12 @@ def _layout(prog: PairProgram, size: int) -> _Layout:
     )
 
 
+def _t_of(sol: Any, pos: NDArray[np.intp]) -> NDArray[np.float64]:
+    """t of each block from a Clarabel solution (NaN where it returned no point)."""
+    x = np.asarray(sol.x) if sol.x is not None else np.empty(0)
+    return x[pos] if x.size else np.full(pos.size, np.nan)
+
+
 class _Worker:
     """Solvers of one thread, kept per batch size so that data can be updated in place."""
 
@@ -197,7 +203,7 @@ class _Worker:
         solver = self.solvers.get(lay.size) if reuse else None
         if solver is None:
             A = sp.csc_matrix((data, lay.indices, lay.indptr), shape=lay.shape)
-            P = sp.csc_matrix(lay.shape[1:] * 2)
+            P = sp.csc_matrix((lay.shape[1], lay.shape[1]))  # P = 0: LP/SOCP
             try:
                 solver = clarabel.DefaultSolver(P, lay.q, A, lay.b, lay.cones, self.settings)
             except Exception as exc:  # malformed data is our bug, not a per-pair status
@@ -205,7 +211,12 @@ class _Worker:
             if reuse and solver.is_data_update_allowed():
                 self.solvers[lay.size] = solver
         else:
-            solver.update(A=data)
+            try:
+                solver.update(A=data)
+            except Exception:  # refused update: forget this solver and build a fresh one
+                logger.debug("Clarabel refused a data update; rebuilding", exc_info=True)
+                del self.solvers[lay.size]
+                return self._solve(lay, data, reuse)
         return solver.solve()
 
     def solve_batch(
@@ -214,13 +225,8 @@ class _Worker:
         lay = self.layout(index.size)
         sol = self._solve(lay, self.prog.values(index).reshape(-1), self.reuse)
         code = clarabel_status_code(sol.status)
-        if code == SOLVED:
-            x = np.asarray(sol.x)
-            return index, x[lay.t_pos], np.full(index.size, SOLVED, dtype=np.int8)
-        if index.size == 1:
-            x = np.asarray(sol.x) if sol.x is not None else None
-            t = np.array([x[lay.t_pos[0]] if x is not None and x.size else np.nan])
-            return index, t, np.array([code], dtype=np.int8)
+        if code == SOLVED or index.size == 1:
+            return index, _t_of(sol, lay.t_pos), np.full(index.size, code, dtype=np.int8)
         logger.debug(
             "batch of %d pairs ended %s; re-solving its pairs one by one", index.size, sol.status
         )
@@ -231,8 +237,7 @@ class _Worker:
             # a fresh solver: a hard pair is judged on its own, as if it had come alone
             s1 = self._solve(single, self.prog.values(index[k : k + 1]).reshape(-1), False)
             codes[k] = clarabel_status_code(s1.status)
-            x = np.asarray(s1.x) if s1.x is not None else np.empty(0)
-            t[k] = x[single.t_pos[0]] if x.size else np.nan
+            t[k] = _t_of(s1, single.t_pos)[0]
         return index, t, codes
 
     def solve_each(
@@ -245,8 +250,7 @@ class _Worker:
         for k in range(index.size):
             sol = self._solve(lay, vals[k], True)
             codes[k] = clarabel_status_code(sol.status)
-            x = np.asarray(sol.x) if sol.x is not None else np.empty(0)
-            t[k] = x[lay.t_pos[0]] if x.size else np.nan
+            t[k] = _t_of(sol, lay.t_pos)[0]
         return index, t, codes
 
 
