@@ -1,0 +1,1 @@
+"""Helpers for users' test suites: assertions, fixtures and hypothesis strategies."""
