@@ -222,6 +222,7 @@ def test_max_iter_one_gives_undecided_never_a_verdict(kind, backend):
     p1, n1, p2, n2, c, rho = random_pairs(20, 250 if backend == "direct" else 20)
     r = solve_pairs(kind, p1, n1, p2, n2, THETA, c, rho, backend=backend, max_iter=1)
     assert (r.verdict == UNDECIDED).all()
+    assert np.isnan(r.t).all()  # an unfinished iterate is not reported as an optimum
     assert "Solved" not in set(r.status_names)
     expected = "MaxIterations" if backend == "direct" else "UserLimit"
     assert set(r.status_names) == {expected}

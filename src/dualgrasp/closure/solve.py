@@ -73,7 +73,7 @@ class ProgramResult:
     Attributes
     ----------
     t : ndarray (M,)
-        Optimal t per pair (NaN for degenerate pairs and where the solver gave no point).
+        Optimal t per pair; NaN for degenerate pairs and wherever the status is not Solved.
     verdict : ndarray of int8 (M,)
         1 force closure, 0 not, -1 undecided (degenerate or status other than Solved).
     status : ndarray of int8 (M,)
@@ -238,7 +238,8 @@ def solve_pairs(
                 batch_size=int(batch_size),
                 progress=step,
             )
-        t[ok] = t_ok
+        # a non-Solved iterate looks like an answer and is not one: keep only the status
+        t[ok] = np.where(st_ok == SOLVED, t_ok, np.nan)
         status[ok] = st_ok
     verdict = verdicts(t, status, tau)
     seconds = time.perf_counter() - start
