@@ -192,6 +192,8 @@ def test_invalid_inputs_raise_input_errors():
         nguyen_margins([[0, 0], [1, 1]], [[1, 0]], [[1, 0]], [[-1, 0]], 0.3)
     with pytest.raises(InputError, match="rho must be positive"):
         epsilon_metric(*ok, 0.3, [0, 0], 0.0)
+    with pytest.raises(InputError, match="kind"):
+        program_optimum("qp", *ok, 0.3)
     with pytest.raises(InputError, match="center"):
         closed_form(*ok, 0.3, [0, 0, 0], 1.0)
 

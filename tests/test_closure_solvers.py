@@ -82,7 +82,7 @@ def test_direct_lp_optima_equal_their_closed_forms(kind):
 
 
 def test_cvxpy_optima_equal_closed_forms():
-    p1, n1, p2, n2, c, rho = random_pairs(3, 200)
+    p1, n1, p2, n2, c, rho = random_pairs(3, 300)
     for kind in KINDS:
         r = solve_pairs(kind, p1, n1, p2, n2, THETA, c, rho, backend="cvxpy")
         assert (r.status == SOLVED).all()

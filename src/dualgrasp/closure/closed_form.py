@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InputError
 from .common import (
     CLOSURE,
     NO_CLOSURE,
@@ -185,6 +186,8 @@ def program_optimum(
     >>> program_optimum("edge_lp", *args).round(6).tolist()
     [0.25]
     """
+    if kind not in ("socp", "lp", "edge_lp"):
+        raise InputError(f"kind must be one of 'socp', 'lp', 'edge_lp'; got {kind!r}")
     mode = check_mode(mode)
     p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
     th = check_theta(theta)
@@ -206,10 +209,8 @@ def program_optimum(
                     np.maximum(np.abs(np.cos(b2)), np.sin(b2)),
                 )
                 t = np.sin(m) / (np.cos(th) * scale)
-            elif kind == "edge_lp":
+            else:  # edge_lp
                 t = np.sin(m) / (2.0 * np.sin(th) * (np.cos(b1) + np.cos(b2)))
-            else:
-                raise ValueError(f"unknown program kind {kind!r}")
         best = np.maximum(best, np.where(m > 0, t, 0.0))
     deg = coincident(p1a, p2a) if th > 0 else np.ones(p1a.shape[0], dtype=bool)
     best[deg] = np.nan

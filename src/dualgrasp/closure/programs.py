@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import InputError
 from .common import check_mode
 from .grasp import edge_wrenches, grasp_matrix, tangent
 
@@ -192,7 +193,7 @@ def build_program(
     (15, 5)
     """
     if kind not in KINDS:
-        raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+        raise InputError(f"kind must be one of 'socp', 'lp', 'edge_lp'; got {kind!r}")
     mode = check_mode(mode)
     num = p1.shape[0]
     mu = np.tan(theta)

@@ -191,7 +191,7 @@ def solve_pairs(
     >>> r.verdict.tolist(), r.degenerate.tolist(), r.status_names
     ([-1], [True], ['Degenerate'])
     """
-    if kind not in KINDS:
+    if kind not in KINDS:  # checked before any work, though build_program checks too
         raise InputError(f"kind must be one of 'socp', 'lp', 'edge_lp'; got {kind!r}")
     if backend not in BACKENDS:
         raise InputError(f"backend must be one of 'direct', 'cvxpy'; got {backend!r}")
