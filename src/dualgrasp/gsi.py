@@ -143,7 +143,7 @@ def standard_u(b0: ArrayLike, phi: ArrayLike) -> Array:
     >>> float(standard_u(0.2, 0.0)), round(float(standard_u(0.2, np.pi / 4)), 12)
     (0.0, -0.2)
     """
-    return -np.asarray(b0, dtype=float) * np.tan(phi)  # Proposition 1: u = -b0 tan(phi)
+    return -np.asarray(b0, dtype=float) * np.tan(phi) + 0.0  # Proposition 1: u = -b0 tan(phi)
 
 
 @dataclass(frozen=True, eq=False)
@@ -200,7 +200,7 @@ def standardise(
     --------
     >>> st = standardise([[0.0, 5.0]], [[1.0, 0.0]], [[2.0, 5.0]], [[-1.0, 0.0]], np.radians(45))
     >>> st.alpha.round(12).tolist(), st.delta.round(12).tolist(), st.p.tolist()
-    ([0.2], [-0.2], [-0.0])
+    ([0.2], [-0.2], [0.0])
     """
     theta = dual._check_theta(theta)
     y_r = _check_base_height(base_height)
@@ -369,15 +369,15 @@ def gsi_pairs(
 
     Examples
     --------
-    The edge case B of Fig. 2 (touching: graspable, GSI 0), and a wrapped pair (P's normal
-    at 80 degrees to R's, theta = 20: graspable, GSI degenerate):
+    The edge case B of Fig. 2 (touching: graspable, GSI 0), and a wrapped pair (theta = 45,
+    P's normal line at 60 degrees to R's, line RP at 30: graspable, GSI degenerate):
 
     >>> th = np.radians(20)
     >>> b = gsi_pairs([[0.0, 5.0]], [[1.0, 0.0]], [[2.0, 5.0 + 2 * np.tan(th)]], [[-1.0, 0.0]], th)
     >>> bool(b.graspable[0]), abs(float(b.gsi[0])) < 1e-12
     (True, True)
-    >>> w = np.radians(80.0)
-    >>> r = gsi_pairs([[0.0, 0.0]], [[1.0, 0.0]], [[2.0, 0.0]], [[-np.cos(w), np.sin(w)]], th)
+    >>> w, P = np.radians(60.0), [[2.0, 2.0 * np.tan(np.radians(30.0))]]
+    >>> r = gsi_pairs([[0.0, 0.0]], [[1.0, 0.0]], P, [[-np.cos(w), -np.sin(w)]], np.radians(45))
     >>> bool(r.graspable[0]), bool(r.wrapped[0]), float(r.gsi[0])
     (True, True, 0.0)
     """
@@ -650,14 +650,17 @@ def _refine_optimum(
         lo, hi = max(lo, a_piece + edge), min(hi, b_piece - edge)
         if not hi > lo:
             continue
+        # Offsets from the sample: the bounded method's tolerance has a term relative to |x|
+        # (sqrt(eps) |x|), which in absolute arc length would cost 1e-7 at a kinked maximum.
+        sk = float(s[k])
         res = minimize_scalar(
-            lambda x: -float(evaluate([x]).gsi[0]),
-            bounds=(lo, hi),
+            lambda x, sk=sk: -float(evaluate([sk + x]).gsi[0]),
+            bounds=(lo - sk, hi - sk),
             method="bounded",
-            options={"xatol": 1e-10 * perimeter, "maxiter": 200},
+            options={"xatol": 1e-12 * perimeter, "maxiter": 500},
         )
         # A supremum at a corner is approached, not reached: check the bracket's ends too.
-        xs = np.array([res.x, lo, hi])
+        xs = np.array([sk + res.x, lo, hi])
         vals = evaluate(xs).gsi
         j = int(np.argmax(vals))
         if vals[j] > best_g:
@@ -704,14 +707,14 @@ def gsi_curve(
     --------
     >>> from dualgrasp.shapes import builtin
     >>> c = gsi_curve(builtin("paper-quadrangle"), 60.0)
-    >>> [[round(a, 2), round(b, 2)] for a, b in c.graspable_sections]
-    [[2.79, 4.24], [6.0, 11.35], [14.45, 16.3]]
+    >>> [[round(a, 3), round(b, 3)] for a, b in c.graspable_sections]
+    [[2.793, 4.236], [6.0, 11.35], [14.445, 16.298]]
     >>> [(round(d.s, 2), round(d.before, 3), round(d.after, 3)) for d in c.discontinuities]
     [(6.0, 0.0, 0.372), (11.35, 0.126, 0.0)]
-    >>> gsi_curve(builtin("paper-quadrangle"), 30.0, base=1.683)
+    >>> gsi_curve(builtin("paper-quadrangle"), 30.0, base=1.6834)
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.InputError: base point s = 1.683 is on a corner of paper-quadrangle (corner at 1.683): its normal is undefined; choose a point off the corner
+    dualgrasp.errors.InputError: base point s = 1.6834 is on a corner of paper-quadrangle (corner at 1.683): its normal is undefined; choose a point off the corner
     """
     deg = half_angle_from(half_angle_deg, mu)
     theta = math.radians(deg)
