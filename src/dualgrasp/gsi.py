@@ -367,6 +367,11 @@ def gsi_pairs(
     -------
     GsiPairs
 
+    Notes
+    -----
+    Like Fact 1, the GSI is sign-blind (SPEC.md section 3): on a non-convex shape it also
+    scores pairs where one finger would have to pull, and spreading pairs in a notch.
+
     Examples
     --------
     The edge case B of Fig. 2 (touching: graspable, GSI 0), and a wrapped pair (theta = 45,
@@ -714,7 +719,7 @@ def gsi_curve(
     >>> gsi_curve(builtin("paper-quadrangle"), 30.0, base=1.6834)
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.InputError: base point s = 1.6834 is on a corner of paper-quadrangle (corner at 1.683): its normal is undefined; choose a point off the corner
+    dualgrasp.errors.InputError: base point s = 1.6834 is on a corner of paper-quadrangle (corner at 1.683): its normal is undefined; choose a point off the corner (e.g. s = 3.842)
     """
     deg = half_angle_from(half_angle_deg, mu)
     theta = math.radians(deg)
@@ -726,10 +731,16 @@ def gsi_curve(
     base = float(np.mod(base, per))
     if bool(shape.is_corner(base)):
         off = np.abs(np.mod(shape.corners - base + per / 2, per) - per / 2)
-        c = float(shape.corners[np.argmin(off)])
+        k = int(np.argmin(off))
+        c = float(shape.corners[k])
+        # Suggest the middle of the edge leaving the corner: the farthest point from corners.
+        nxt = float(shape.corners[(k + 1) % len(shape.corners)])
+        mid = float(
+            np.mod(c + 0.5 * np.mod(nxt - c, per) if len(shape.corners) > 1 else c + per / 2, per)
+        )
         raise InputError(
             f"base point s = {base:g} is on a corner of {shape.name} (corner at {c:.4g}): "
-            "its normal is undefined; choose a point off the corner"
+            f"its normal is undefined; choose a point off the corner (e.g. s = {mid:.4g})"
         )
     corners = np.sort(np.mod(shape.corners - base, per))
     if s is None:
