@@ -1,0 +1,478 @@
+"""Shapes from SVG drawings: the outer closed path, flattened to a tolerance.
+
+:func:`load_svg` reads an SVG file with `svgelements <https://pypi.org/project/svgelements/>`_
+(``reify=True``, so every ``transform`` and the ``viewBox`` are applied), takes the closed
+subpath enclosing the largest area over all ``path``, ``rect``, ``circle``, ``ellipse``,
+``polygon`` and ``polyline`` elements (or only those under the element named by ``svg_id``),
+flattens its curves so that no point of the polygon is farther than ``tolerance`` from the
+drawn curve, and returns a validated polygon (:func:`dualgrasp.shapes.polygon`).
+
+Conventions
+-----------
+- **Units.** Lengths are in the unit of the root ``width`` when it is an absolute unit
+  (``mm``, ``cm``, ``in``, ``pt``, ``pc``), else in px (CSS pixels, 96 per inch: the user
+  units of a drawing without a ``viewBox`` scaling). ``unit=`` asks for another one.
+- **y points up.** SVG's y axis points down; the result is mirrored so y points up, about
+  the page's bottom edge when the page height is known (``height`` or ``viewBox``: the
+  page's bottom-left corner becomes the origin) and about the x axis otherwise.
+- **Tolerance.** By default ``1e-4`` of the diagonal of the chosen outline's bounding box,
+  reported in ``Shape.source["tolerance"]`` and in a note. Arcs and Bezier curves are cut
+  into pieces whose chord error is bounded by the tolerance (second-derivative bound).
+- **Safety.** The file is checked with the standard library's expat parser before
+  svgelements sees it: any ``<!ENTITY>`` declaration is refused (external entities could
+  read local files, nested ones expand without bound), and external DTDs are never loaded.
+  svgelements resolves ``<use>`` only inside the document and loads no images, so reading
+  a drawing opens no other file and fetches nothing.
+
+Errors are :class:`~dualgrasp.errors.InputError` (unreadable file, malformed XML, refused
+entity, not an SVG, bad option) or :class:`~dualgrasp.errors.ShapeError` (no closed path, a
+self-intersecting outline); each message starts with the file name.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> d = pathlib.Path(tempfile.mkdtemp())
+>>> _ = (d / "r.svg").write_text(
+...     '<svg xmlns="http://www.w3.org/2000/svg" width="40mm" height="20mm" viewBox="0 0 40 20">'
+...     '<rect id="plate" x="1" y="1" width="4" height="2"/></svg>')
+>>> s = load_svg(d / "r.svg")
+>>> s.name, round(s.perimeter, 9), round(s.area, 9), s.source["unit"]
+('plate', 12.0, 8.0, 'mm')
+>>> s.vertices.round(9).tolist()  # y up: the rect's top edge y = 1 is now at 20 - 1 = 19
+[[1.0, 19.0], [1.0, 17.0], [5.0, 17.0], [5.0, 19.0]]
+>>> _ = (d / "open.svg").write_text(
+...     '<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 L 1 0 L 1 1"/></svg>')
+>>> load_svg(d / "open.svg")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+dualgrasp.errors.ShapeError: .../open.svg: no closed path (found 1 open path: ...)
+"""
+
+from __future__ import annotations
+
+import io
+import logging
+import math
+from pathlib import Path
+from typing import Any
+from xml.parsers import expat
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dualgrasp import shapes
+from dualgrasp.errors import InputError, ShapeError
+from dualgrasp.io import SHAPE_LOADERS
+from dualgrasp.shapes import Shape
+
+__all__ = ["load_svg", "check_svg_xml", "DEFAULT_RELATIVE_TOLERANCE", "UNITS", "MAX_VERTICES"]
+
+log = logging.getLogger(__name__)
+
+Array = NDArray[np.float64]
+
+#: Default flattening tolerance, as a fraction of the chosen outline's bounding-box diagonal.
+DEFAULT_RELATIVE_TOLERANCE = 1e-4
+#: Output units accepted by ``unit=`` (and recognised on the root ``width``).
+UNITS = ("px", "mm", "cm", "in", "pt", "pc")
+#: Refuse to flatten into more vertices than this (a tolerance far too small for the file).
+MAX_VERTICES = 200_000
+#: Refuse files larger than this many bytes.
+MAX_FILE_BYTES = 64 * 1024 * 1024
+
+_MASK_OPTIONS = frozenset({"threshold", "pixel_size", "component"})
+_TAGS = {
+    "Path": "path",
+    "Rect": "rect",
+    "Circle": "circle",
+    "Ellipse": "ellipse",
+    "Polygon": "polygon",
+    "Polyline": "polyline",
+    "SimpleLine": "line",
+}
+
+
+def check_svg_xml(data: bytes, name: str = "<svg>") -> dict[str, str]:
+    """Check that ``data`` is well-formed XML with an ``<svg>`` root and no entity declarations.
+
+    This runs before any SVG parsing, with the standard library's expat parser, which
+    performs no I/O: external DTDs are not loaded (parameter-entity parsing is off) and any
+    ``<!ENTITY ...>`` declaration, internal or external, is refused.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's content.
+    name : str
+        Used in error messages (the file name).
+
+    Returns
+    -------
+    dict
+        The root element's attributes.
+
+    Raises
+    ------
+    InputError
+        Malformed XML, an entity declaration, or a root element other than ``svg``.
+
+    Examples
+    --------
+    >>> check_svg_xml(b'<svg xmlns="http://www.w3.org/2000/svg" width="3mm"/>')["width"]
+    '3mm'
+    >>> check_svg_xml(b'<!DOCTYPE svg [<!ENTITY x SYSTEM "file:///etc/passwd">]><svg>&x;</svg>', "a.svg")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: a.svg: refused: the document declares the entity 'x' (entity declarations can read local files or expand without bound; remove the DOCTYPE's internal subset)
+    >>> check_svg_xml(b"<svg><rect></svg>", "b.svg")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: b.svg: malformed XML: mismatched tag: line 1, column 13
+    """
+    parser = expat.ParserCreate()
+    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    root: list[tuple[str, dict[str, str]]] = []
+
+    def refuse(entity: str) -> None:
+        raise InputError(
+            f"{name}: refused: the document declares the entity {entity!r} (entity "
+            "declarations can read local files or expand without bound; remove the "
+            "DOCTYPE's internal subset)"
+        )
+
+    def on_entity(entity: str, *_: Any) -> None:
+        refuse(entity)
+
+    def on_external_ref(context: str, base: str, system_id: str, public_id: str) -> int:
+        raise InputError(f"{name}: refused: reference to the external entity {system_id!r}")
+
+    def on_start(tag: str, attrs: dict[str, str]) -> None:
+        if not root:
+            root.append((tag, attrs))
+
+    parser.EntityDeclHandler = on_entity
+    parser.UnparsedEntityDeclHandler = on_entity
+    parser.ExternalEntityRefHandler = on_external_ref
+    parser.StartElementHandler = on_start
+    try:
+        parser.Parse(data, True)
+    except expat.ExpatError as exc:
+        raise InputError(f"{name}: malformed XML: {exc}") from None
+    if not root:  # pragma: no cover - expat reports "no element found" first
+        raise InputError(f"{name}: malformed XML: no element")
+    tag, attrs = root[0]
+    if tag.rsplit(":", 1)[-1] != "svg":
+        raise InputError(f"{name}: not an SVG drawing (the root element is <{tag}>, not <svg>)")
+    return attrs
+
+
+def load_svg(
+    path: str | Path,
+    *,
+    svg_id: str | None = None,
+    tolerance: float | None = None,
+    unit: str | None = None,
+    **options: Any,
+) -> Shape:
+    """The outer closed path of an SVG file as a polygon (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.svg`` file.
+    svg_id : str, optional
+        The ``id`` of the element to use: a shape element, or a group (``g``, ``use``,
+        ``svg``) whose largest closed subpath is taken. Default: the whole drawing.
+    tolerance : float, optional
+        Largest distance between the polygon and the drawn curves, in the output unit.
+        Default: ``DEFAULT_RELATIVE_TOLERANCE`` times the outline's bounding-box diagonal.
+    unit : str, optional
+        Output unit, one of :data:`UNITS`. Default: the unit of the root ``width`` if
+        absolute, else ``px``.
+    **options
+        Options of other formats (``threshold``, ``pixel_size``, ``component``) are ignored.
+
+    Returns
+    -------
+    Shape
+        A polygon, with ``source = {"type": "svg", "path", "id", "element", "unit",
+        "tolerance", "page_height"}`` and notes on what was flattened or ignored.
+
+    Raises
+    ------
+    InputError
+        Unreadable or malformed file, refused entity, unknown id, bad option value.
+    ShapeError
+        No closed path, or an outline that is not a simple polygon (self-intersection).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "c.svg"
+    >>> _ = f.write_text('<svg xmlns="http://www.w3.org/2000/svg"><circle r="3"/></svg>')
+    >>> s = load_svg(f, tolerance=1e-3)
+    >>> abs(s.area / (9 * 3.141592653589793) - 1) < 1e-3, s.source["tolerance"]
+    (True, 0.001)
+    """
+    unknown = set(options) - _MASK_OPTIONS
+    if unknown:
+        raise TypeError(
+            f"load_svg() got unexpected keyword arguments: {', '.join(sorted(unknown))}"
+        )
+    path = Path(path)
+    name = str(path)
+    if svg_id is not None and (not isinstance(svg_id, str) or not svg_id):
+        raise InputError(f"{name}: svg_id must be a non-empty string, got {svg_id!r}")
+    if tolerance is not None:
+        tolerance = _positive_tolerance(name, tolerance)
+    if unit is not None and unit not in UNITS:
+        raise InputError(f"{name}: unknown unit {unit!r} (expected one of: {', '.join(UNITS)})")
+    data = _read_bytes(path)
+    root_attrs = check_svg_xml(data, name)
+
+    try:
+        import svgelements as se
+    except ModuleNotFoundError:  # pragma: no cover - a declared dependency
+        raise InputError(
+            f"{name}: reading SVG files needs svgelements (pip install svgelements)"
+        ) from None
+
+    try:
+        svg = se.SVG.parse(io.BytesIO(data), reify=True)
+    except Exception as exc:  # svgelements raises many kinds of exception on bad input
+        raise InputError(
+            f"{name}: cannot parse the SVG drawing: {type(exc).__name__}: {exc}"
+        ) from None
+
+    out_unit = unit or _document_unit(root_attrs)
+    px_per_unit = float(se.Length(f"1{out_unit}").value(ppi=se.DEFAULT_PPI))
+    page_known = "viewBox" in root_attrs or not _is_percent_or_missing(root_attrs.get("height"))
+    page_height = float(svg.height) / px_per_unit if page_known and svg.height else None
+
+    elements = _candidate_elements(svg, se, svg_id, name)
+    subpaths, open_count = _closed_subpaths(elements, se)
+    where = f" in element {svg_id!r}" if svg_id else ""
+    if not subpaths:
+        if open_count:
+            s = "s" if open_count > 1 else ""
+            raise ShapeError(
+                f"{name}: no closed path{where} (found {open_count} open path{s}: close "
+                "it with Z, or make it end where it starts)"
+            )
+        raise ShapeError(
+            f"{name}: no closed path{where} (no path, rect, circle, ellipse or polygon)"
+        )
+
+    # Rank by the enclosed area of a coarse flattening, then flatten the winner finely.
+    ranked = []
+    for order, (element, segments, diag) in enumerate(subpaths):
+        coarse = _flatten(segments, se, 1e-3 * diag if diag > 0 else 1.0, name)[0]
+        if not np.all(np.isfinite(coarse)):
+            label = f"#{element.id}" if getattr(element, "id", None) else f"a <{_tag(element)}>"
+            raise ShapeError(f"{name}: non-finite coordinates in {label}")
+        area = abs(_shoelace(coarse))
+        box = float(np.prod(np.ptp(coarse, axis=0))) if len(coarse) else 0.0
+        ranked.append((area, box, -order, element, segments, diag))
+    ranked.sort(key=lambda r: r[:3], reverse=True)
+    _, _, _, element, segments, diag_px = ranked[0]
+    default_tol = tolerance is None
+    tol_px = DEFAULT_RELATIVE_TOLERANCE * diag_px if default_tol else tolerance * px_per_unit
+    if not tol_px > 0:  # a zero-size outline: any tolerance works; polygon() refuses it
+        tol_px = 1.0
+    pts_px, curved = _flatten(segments, se, tol_px, name)
+
+    pts = pts_px / px_per_unit
+    pts[:, 1] = (page_height - pts[:, 1]) if page_height is not None else -pts[:, 1]
+    pts = _drop_repeats(pts) + 0.0  # + 0.0: no -0.0 in messages and output
+    tol_out = tol_px / px_per_unit
+
+    element_id = getattr(element, "id", None)
+    tag = _tag(element)
+    notes: list[str] = []
+    if curved:
+        how = (
+            f"default: {DEFAULT_RELATIVE_TOLERANCE:g} of the outline's size"
+            if default_tol
+            else "given"
+        )
+        notes.append(f"curves flattened to tolerance {tol_out:.6g} {out_unit} ({how})")
+    if len(ranked) > 1:
+        k = len(ranked) - 1
+        notes.append(
+            f"{k} other closed path{'s' if k > 1 else ''} ignored (holes or other outlines): "
+            "the one enclosing the largest area was used (choose another with svg_id)"
+        )
+        log.info("%s: %d other closed paths ignored", name, k)
+    if open_count:
+        log.info("%s: %d open paths ignored", name, open_count)
+    source: dict[str, Any] = {
+        "type": "svg",
+        "path": name,
+        "id": element_id,
+        "element": tag,
+        "unit": out_unit,
+        "tolerance": tol_out,
+        "page_height": page_height,
+    }
+    try:
+        return shapes.polygon(
+            pts, name=svg_id or element_id or path.stem, source=source, notes=tuple(notes)
+        )
+    except ShapeError as exc:
+        label = f"#{element_id}" if element_id else f"<{tag}>"
+        raise ShapeError(f"{name}: the outline ({label}) is not a simple polygon: {exc}") from None
+
+
+def _positive_tolerance(name: str, value: Any) -> float:
+    try:
+        tol = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: tolerance must be a number, got {value!r}") from None
+    if not (math.isfinite(tol) and tol > 0):
+        raise InputError(f"{name}: tolerance must be a finite number > 0, got {value!r}")
+    return tol
+
+
+def _read_bytes(path: Path) -> bytes:
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise InputError(f"{path}: file too large for an SVG drawing ({size} bytes)")
+        return path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read file: {exc.strerror or exc}") from None
+
+
+def _tag(element: Any) -> str:
+    return _TAGS.get(type(element).__name__, type(element).__name__.lower())
+
+
+def _is_percent_or_missing(value: str | None) -> bool:
+    return value is None or value.strip().endswith("%") or not value.strip()
+
+
+def _document_unit(attrs: dict[str, str]) -> str:
+    width = (attrs.get("width") or "").strip().lower()
+    for u in UNITS:
+        if width.endswith(u) and u != "px":
+            return u
+    return "px"
+
+
+def _candidate_elements(svg: Any, se: Any, svg_id: str | None, name: str) -> list[Any]:
+    """Shape elements of the drawing, or of the element named ``svg_id``."""
+    everything = list(svg.elements())
+    if svg_id is None:
+        return [e for e in everything if isinstance(e, se.Shape)]
+    chosen = next((e for e in everything if getattr(e, "id", None) == svg_id), None)
+    if chosen is None:
+        ids = sorted({e.id for e in everything if getattr(e, "id", None)})
+        listed = ", ".join(ids[:12]) + (", ..." if len(ids) > 12 else "")
+        raise InputError(
+            f"{name}: no element with id {svg_id!r} (ids in the drawing: {listed or 'none'})"
+        )
+    if isinstance(chosen, se.Shape):
+        return [chosen]
+    if hasattr(chosen, "select"):
+        return [e for e in chosen.select() if isinstance(e, se.Shape)]
+    raise InputError(f"{name}: element {svg_id!r} is a {type(chosen).__name__}, not a shape")
+
+
+def _closed_subpaths(
+    elements: list[Any], se: Any
+) -> tuple[list[tuple[Any, list[Any], float]], int]:
+    """(element, segments, bounding-box diagonal in px) of each closed subpath; open count."""
+    closed: list[tuple[Any, list[Any], float]] = []
+    open_count = 0
+    for element in elements:
+        path = abs(se.Path(element))  # abs(): a copy with the transform applied (reified)
+        for sub in path.as_subpaths():
+            segs = [s for s in sub if s is not None]
+            drawn = [s for s in segs if not isinstance(s, se.Move | se.Close)]
+            if not drawn:
+                continue
+            start = _xy(segs[0].end if isinstance(segs[0], se.Move) else drawn[0].start)
+            end = _xy(drawn[-1].end)
+            box = se.Path(segs).bbox()
+            diag = math.hypot(box[2] - box[0], box[3] - box[1]) if box else 0.0
+            ends_meet = math.dist(start, end) <= 1e-9 * max(diag, 1e-300)
+            if isinstance(segs[-1], se.Close) or ends_meet:
+                closed.append((element, segs, diag))
+            else:
+                open_count += 1
+    return closed, open_count
+
+
+def _xy(point: Any) -> tuple[float, float]:
+    return (float(point.x), float(point.y))
+
+
+def _pieces(seg: Any, se: Any, tol: float) -> int:
+    """Number of equal parameter steps keeping the chord error of ``seg`` below ``tol``.
+
+    Linear interpolation of a curve r(t) over steps of h has error <= h^2 max|r''| / 8.
+    """
+    if isinstance(seg, se.CubicBezier):
+        p = np.array([_xy(seg.start), _xy(seg.control1), _xy(seg.control2), _xy(seg.end)])
+        d2 = 6.0 * max(np.hypot(*(p[0] - 2 * p[1] + p[2])), np.hypot(*(p[1] - 2 * p[2] + p[3])))
+    elif isinstance(seg, se.QuadraticBezier):
+        p = np.array([_xy(seg.start), _xy(seg.control), _xy(seg.end)])
+        d2 = 2.0 * float(np.hypot(*(p[0] - 2 * p[1] + p[2])))
+    elif isinstance(seg, se.Arc):
+        d2 = max(abs(float(seg.rx)), abs(float(seg.ry))) * float(seg.sweep) ** 2
+    else:  # pragma: no cover - other curve types are converted by svgelements
+        d2 = float(seg.length()) ** 2
+    if not math.isfinite(d2):
+        return 1
+    return max(1, math.ceil(math.sqrt(d2 / (8.0 * tol))))
+
+
+def _flatten(segments: list[Any], se: Any, tol: float, name: str) -> tuple[Array, bool]:
+    """Vertices (px, y down) of a closed subpath, curves cut to ``tol``; and whether any curve."""
+    points: list[Array] = []
+    curved = False
+    total = 0
+    for seg in segments:
+        if isinstance(seg, se.Close):
+            continue
+        if isinstance(seg, se.Move | se.Line):
+            if seg.end is not None:
+                points.append(np.array([_xy(seg.end)]))
+                total += 1
+            continue
+        curved = True
+        n = _pieces(seg, se, tol)
+        total += n
+        if total > MAX_VERTICES:
+            raise InputError(
+                f"{name}: the tolerance is too small for this drawing (more than "
+                f"{MAX_VERTICES} vertices); give a larger tolerance"
+            )
+        t = np.linspace(0.0, 1.0, n + 1)[1:]
+        points.append(np.asarray(seg.npoint(t), dtype=float).reshape(-1, 2))
+    if not points:
+        return np.empty((0, 2)), curved
+    return np.vstack(points), curved
+
+
+def _drop_repeats(pts: Array) -> Array:
+    """Remove consecutive (and closing) vertices closer than 1e-12 of the outline's size."""
+    if len(pts) < 2:
+        return pts
+    scale = float(np.max(np.ptp(pts, axis=0))) if np.all(np.isfinite(pts)) else 0.0
+    eps = 1e-12 * scale
+    step = np.hypot(*np.diff(pts, axis=0).T)
+    out = pts[np.concatenate([[True], step > eps])]
+    while len(out) > 1 and np.hypot(*(out[-1] - out[0])) <= eps:
+        out = out[:-1]
+    return out
+
+
+def _shoelace(v: Array) -> float:
+    if len(v) < 3:
+        return 0.0
+    x, y = (v - v[0]).T
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+SHAPE_LOADERS[".svg"] = load_svg
