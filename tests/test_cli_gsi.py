@@ -94,7 +94,7 @@ def test_gsi_does_not_import_cvxpy_or_matplotlib():
     "args",
     [
         ["gsi", "paper-quadrangle", "--angle", "30", "--base", "1.6834"],  # a corner
-        ["gsi", "square", "--angle", "30"],  # s = 0 of the square is a corner
+        ["gsi", "square", "--angle", "30", "--base", "0"],  # s = 0 of the square is a corner
         ["gsi", "paper-quadrangle", "--angle", "90"],
         ["gsi", "paper-quadrangle", "--angle", "30", "--angle", "nan"],
         ["gsi", "paper-quadrangle", "--mu", "-1"],
@@ -119,3 +119,16 @@ def test_gsi_bad_input_gives_status_2_and_one_line(cli, args):
 def test_gsi_corner_message_is_clear(cli):
     r = cli("gsi", "paper-quadrangle", "--angle", "30", "--base", "1.6834")
     assert "corner" in r.stderr and "normal is undefined" in r.stderr
+
+
+def test_default_base_moves_off_a_corner(cli):
+    # The square's s = 0 is a corner; without --base, R is the middle of the first edge,
+    # (0, -1), and the opposite side straight across has GSI tan(30 deg) at s = 4 from R.
+    r = cli("gsi", "square", "--angle", "30", "--json")
+    assert r.returncode == 0, r.stderr
+    d = r.json()
+    assert d["base"]["s"] == pytest.approx(1.0)
+    assert d["base"]["point"] == pytest.approx([0.0, -1.0])
+    curve = d["curves"][0]
+    assert curve["optimal"]["s"] == pytest.approx(4.0, abs=1e-6)
+    assert curve["optimal"]["gsi"] == pytest.approx(0.5773502691896257, abs=1e-9)

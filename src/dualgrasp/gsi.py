@@ -60,6 +60,7 @@ __all__ = [
     "gsi_curve",
     "gsi_map",
     "half_angle_from",
+    "default_base",
     "DEFAULT_CURVE_SAMPLES",
     "DEFAULT_MAP_SAMPLES",
 ]
@@ -673,12 +674,30 @@ def _refine_optimum(
     return best_s, best_g
 
 
+def default_base(shape: Shape) -> float:
+    """The base point used when none is given: ``s = 0``, unless that is a corner, then the
+    middle of the edge leaving it.
+
+    Examples
+    --------
+    >>> from dualgrasp.shapes import builtin
+    >>> default_base(builtin("paper-quadrangle")), default_base(builtin("square"))
+    (0.0, 1.0)
+    """
+    if not bool(shape.is_corner(0.0)):
+        return 0.0
+    per = shape.perimeter
+    ahead = np.sort(np.mod(shape.corners, per))
+    nxt = float(ahead[1]) if len(ahead) > 1 else per
+    return 0.5 * nxt
+
+
 def gsi_curve(
     shape: Shape,
     half_angle_deg: float | None = None,
     *,
     mu: float | None = None,
-    base: float = 0.0,
+    base: float | None = None,
     samples: int = DEFAULT_CURVE_SAMPLES,
     s: ArrayLike | None = None,
     base_height: float = dual.DEFAULT_BASE_HEIGHT,
@@ -692,8 +711,10 @@ def gsi_curve(
         Cone half-angle in degrees, in [0, 90); or give ``mu``.
     mu : float, optional
         Friction coefficient (half-angle atan(mu)).
-    base : float
-        R's arc length from the shape's ``s = 0``. It must not be a corner.
+    base : float, optional
+        R's arc length from the shape's ``s = 0``. It must not be a corner. Default:
+        :func:`default_base` (``s = 0``, or the middle of the first edge when ``s = 0`` is a
+        corner).
     samples : int
         Samples evenly spaced by arc length (>= 3), moved off corners. The sections and
         the OGP are refined on the continuous contour, not limited to the samples.
@@ -724,7 +745,7 @@ def gsi_curve(
     deg = half_angle_from(half_angle_deg, mu)
     theta = math.radians(deg)
     y_r = float(_check_base_height(base_height))
-    base = float(base)
+    base = default_base(shape) if base is None else float(base)
     if not math.isfinite(base):
         raise InputError(f"base point arc length must be finite, got {base!r}")
     per = shape.perimeter

@@ -35,9 +35,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--base",
         type=finite_float,
-        default=0.0,
+        default=None,
         metavar="S",
-        help="arc length of the base point R from the shape's s = 0 (default 0); not a corner",
+        help="arc length of the base point R from the shape's s = 0 (default 0, or the middle "
+        "of the first edge when s = 0 is a corner); not a corner",
     )
     p.add_argument(
         "--samples",

@@ -1,0 +1,127 @@
+"""``dualgrasp report SHAPE ... --angle DEG ... --out DIR``: an HTML/Markdown/JSON report."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from dualgrasp.cli._common import (
+    add_angle_options,
+    add_shape_options,
+    angles_from,
+    finite_float,
+    positive_int,
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "report", help="write an HTML/Markdown/JSON report with figures",
+        description="Analyse each shape at each angle (GSI curves from the base point, "
+        "the cross-check of all ordered pairs of N sampled contacts, the GSI against the "
+        "classical measures) and write DIR/index.html, DIR/report.md, DIR/summary.json and "
+        "the figures (SVG and PNG) under DIR/figures. The directory is written atomically. "
+        "With --from RESULTS, report on the records of a `dualgrasp audit` instead.",
+    )  # fmt: skip
+    add_shape_options(p, nargs="*")
+    add_angle_options(p, multiple=True, required=False)
+    p.add_argument(
+        "--from",
+        dest="from_results",
+        metavar="RESULTS",
+        help="report on an audit's results directory instead of shapes",
+    )
+    p.add_argument(
+        "--samples",
+        type=positive_int,
+        default=300,
+        metavar="N",
+        help="contacts sampled for the cross-check (default 300)",
+    )
+    p.add_argument(
+        "--base",
+        type=finite_float,
+        default=None,
+        metavar="S",
+        help="arc length of the base point R (default s = 0, or the middle of the first edge if that is a corner)",
+    )
+    p.add_argument(
+        "--mode",
+        choices=("any", "squeeze", "spread"),
+        default="any",
+        help="finger orientations allowed (default any)",
+    )
+    p.add_argument(
+        "--methods",
+        metavar="LIST",
+        help="comma-separated methods of the cross-check (default dual,dual_projective,closed_form,lp,socp)",
+    )
+    p.add_argument(
+        "--solver",
+        choices=("direct", "cvxpy", "both"),
+        default="direct",
+        help="Clarabel path for the programs (default direct)",
+    )
+    p.add_argument(
+        "--out", required=True, metavar="DIR", help="the report directory (replaced atomically)"
+    )
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from dualgrasp.errors import InputError
+
+    if args.from_results:
+        if args.shape:
+            raise InputError("give either shapes or --from RESULTS, not both")
+        try:
+            from dualgrasp.audit_report import write_audit_report
+        except ModuleNotFoundError as exc:  # pragma: no cover - depends on the audit module
+            raise InputError(f"audit reports are not available: {exc}") from None
+        write_audit_report(args.from_results, args.out)
+        if not args.quiet:
+            print(f"audit report written to {args.out}/index.html")
+        return 0
+    if not args.shape:
+        raise InputError("give at least one SHAPE (or --from RESULTS)")
+    angles = angles_from(args)
+    if not angles:
+        raise InputError("give at least one --angle DEG (or --mu MU)")
+    from dualgrasp.analysis import analyse
+    from dualgrasp.cli._progress import ProgressBars
+    from dualgrasp.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
+    from dualgrasp.report import write_report
+
+    shapes = [shape_from_name(args, spec) for spec in args.shape]
+    analyses = []
+    with ProgressBars() as bars:
+        for shape in shapes:
+            if not args.quiet:
+                print(f"analysing {shape.name} ...", file=sys.stderr)
+            analyses.append(
+                analyse(
+                    shape,
+                    angles,
+                    samples=args.samples,
+                    base=args.base,
+                    mode=args.mode,
+                    methods=args.methods,
+                    solver=args.solver,
+                    progress=bars,
+                )  # fmt: skip
+            )
+    summary = write_report(
+        analyses, args.out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE
+    )
+    if not args.quiet:
+        print(
+            f"report written to {args.out}/index.html ({len(shapes)} shapes, {len(angles)} angles, unexplained {summary['unexplained']})"
+        )
+    return 0
+
+
+def shape_from_name(args: argparse.Namespace, spec: str):
+    from dualgrasp.cli._common import shape_from_args
+
+    return shape_from_args(args, spec)

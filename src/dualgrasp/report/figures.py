@@ -1,0 +1,466 @@
+"""The report's figures, drawn with matplotlib from computed results (nothing computed here
+but what a drawing needs, such as a cone's edge rays).
+
+Every function returns a :class:`matplotlib.figure.Figure` built without pyplot, so no
+global state or GUI backend is involved; :func:`save` writes it as SVG and PNG.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from dualgrasp import dual, gsi
+from dualgrasp.analysis import Analysis, AngleResult
+from dualgrasp.crosscheck import CAUSES
+
+__all__ = [
+    "workspace",
+    "dual_space",
+    "feasibility",
+    "sections",
+    "gsi_curves",
+    "metrics_scatter",
+    "save",
+    "CAUSE_COLOURS",
+]
+
+CAUSE_COLOURS = {
+    "corner": "#8c564b",
+    "degenerate": "#7f7f7f",
+    "boundary": "#1f77b4",
+    "inconclusive": "#9467bd",
+    "origin": "#ff7f0e",
+    "orientation": "#d62728",
+    "unexplained": "#000000",
+}
+_OK, _NO = "#2ca02c", "#bbbbbb"
+
+
+def save(fig: Figure, directory: Path, stem: str, *, dpi: int = 110) -> dict[str, str]:
+    """Write ``stem.svg`` and ``stem.png`` under ``directory``; return their relative names."""
+    directory.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for ext in ("svg", "png"):
+        name = f"{stem}.{ext}"
+        fig.savefig(directory / name, dpi=dpi, bbox_inches="tight", metadata=_metadata(ext))
+        out[ext] = name
+    return out
+
+
+def _metadata(ext: str) -> dict[str, Any]:
+    # No creation dates: the same input draws byte-identical files.
+    if ext == "svg":
+        return {"Date": None}
+    return {}
+
+
+def _deg(x: float) -> str:
+    return f"{x:g}\N{DEGREE SIGN}"
+
+
+def _cone(ax: Any, p: np.ndarray, n: np.ndarray, theta: float, length: float, **kw: Any) -> None:
+    """Draw the friction cone at p as a filled wedge along the inward normal."""
+    e_minus, e_plus = dual.cone_edges(n[None, :], theta)
+    a = p + length * e_minus[0]
+    b = p + length * e_plus[0]
+    ax.fill([p[0], a[0], b[0]], [p[1], a[1], b[1]], lw=0.6, **kw)
+
+
+def workspace(analysis: Analysis, result: AngleResult) -> Figure:
+    """The shape, sampled contacts, friction cones, R, the OGP and its grasp line."""
+    shape, curve = analysis.shape, result.curve
+    theta = math.radians(result.half_angle_deg)
+    fig = Figure(figsize=(6.4, 5.2))
+    ax = fig.subplots()
+    outline = shape.outline()
+    ax.fill(outline[:, 0], outline[:, 1], color="#f0f0f0", ec="#333333", lw=1.2, zorder=1)
+    c = analysis.contacts
+    ax.plot(
+        c.p[:, 0],
+        c.p[:, 1],
+        ".",
+        ms=2.5,
+        color="#555555",
+        label=f"{len(c)} sampled contacts",
+        zorder=3,
+    )
+    size = float(np.max(np.ptp(outline, axis=0)))
+    length = 0.18 * size
+    for k in np.linspace(0, len(c) - 1, min(16, len(c))).astype(int):
+        _cone(
+            ax,
+            c.p[k],
+            c.n[k],
+            theta,
+            0.6 * length,
+            color="#1f77b4",
+            alpha=0.12,
+            ec="none",
+            zorder=2,
+        )
+    R, nR = np.asarray(curve.base_point), np.asarray(curve.base_normal)
+    _cone(ax, R, nR, theta, length, color="#ff7f0e", alpha=0.35, ec="#ff7f0e", zorder=4)
+    ax.plot(*R, "o", color="#ff7f0e", ms=7, zorder=5, label="base point R")
+    ax.annotate("R", R, textcoords="offset points", xytext=(-12, 4), fontsize=10, color="#c05000")
+    if math.isfinite(curve.optimal_s):
+        p, n, _ = shape.evaluate(curve.base + curve.optimal_s)
+        _cone(ax, p, n, theta, length, color="#2ca02c", alpha=0.35, ec="#2ca02c", zorder=4)
+        ax.plot(
+            [R[0], p[0]],
+            [R[1], p[1]],
+            "--",
+            color="#2ca02c",
+            lw=1.4,
+            zorder=4,
+            label="grasp line R-OGP",
+        )
+        ax.plot(
+            *p,
+            "s",
+            color="#2ca02c",
+            ms=7,
+            zorder=5,
+            label=f"OGP (s = {curve.optimal_s:.3f} from R)",
+        )
+        ax.annotate(
+            "OGP", p, textcoords="offset points", xytext=(6, 4), fontsize=10, color="#1a7a1a"
+        )
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [length units]")
+    ax.set_ylabel("y [length units]")
+    ax.set_title(f"Work space: {shape.name}, half-angle {_deg(result.half_angle_deg)}")
+    ax.legend(loc="best", fontsize=7, framealpha=0.85)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    return fig
+
+
+def dual_space(analysis: Analysis, result: AngleResult) -> Figure:
+    """R' with homologous segments (Fig. 3 style) and the OGP's standardised segments
+    with L0, Lp1, Lp2 (Figs. 5-6 style)."""
+    shape, curve = analysis.shape, result.curve
+    theta = math.radians(result.half_angle_deg)
+    y_r = analysis.base_height
+    fig = Figure(figsize=(11.0, 4.8))
+    ax1, ax2 = fig.subplots(1, 2)
+
+    # (a) homologous segments of contacts spread along the contour, in R's frame.
+    per = shape.perimeter
+    s_other = curve.base + (np.arange(1, 25) / 25.0) * per
+    p_other, n_other, _ = shape.evaluate(s_other)
+    m = len(s_other)
+    R = np.tile(curve.base_point, (m, 1))
+    nR = np.tile(curve.base_normal, (m, 1))
+    res = dual.dual_test(R, nR, p_other, n_other, theta, y_r)
+    b0 = 1.0 / y_r
+    half = b0 * math.tan(theta)
+    # A translated pair lives in its own dual frame (R' at b0' = 1/(y_R + t)); scaling that
+    # frame by b0 / b0' lays its R' onto the untranslated one and keeps the intersection.
+    moved = res.decided & (res.translation != 0.0)
+    for k in np.flatnonzero(res.decided):
+        seg = res.other_segment[k] * (b0 / res.b0[k])
+        colour = _OK if res.verdict[k] else _NO
+        ax1.plot(
+            seg[:, 0],
+            seg[:, 1],
+            "--" if moved[k] else "-",
+            color=colour,
+            lw=1.2 if res.verdict[k] else 0.8,
+        )
+    ax1.plot([-half, half], [b0, b0], "-", color="#ff7f0e", lw=3.0, label="R'")
+    ax1.plot([], [], "-", color=_OK, label="P' meets R' (graspable)")
+    ax1.plot([], [], "-", color=_NO, label="P' misses R'")
+    if moved.any():
+        ax1.plot([], [], "--", color="0.3", label="after a translation (rescaled)")
+    span = max(4.0 * half, 0.5 * b0)
+    ax1.set_xlim(-span, span)
+    ax1.set_ylim(b0 - 1.5 * span, b0 + 1.5 * span)
+    ax1.axhline(0.0, color="0.6", lw=0.5)
+    ax1.axvline(0.0, color="0.6", lw=0.5)
+    ax1.set_title(
+        f"Dual space: R' and the segments of {m} homologous points (y_R = {y_r:g})", fontsize=9
+    )
+    ax1.set_xlabel("a [1 / length units]")
+    ax1.set_ylabel("b [1 / length units]")
+    ax1.legend(loc="upper right", fontsize=7)
+
+    # (b) the OGP's standardised segments on the line b = b0.
+    ax2.set_title("Standardised segments at the OGP (Proposition 1, eqs. (5)-(7))", fontsize=9)
+    ax2.set_xlabel("u: a-coordinate on the line b = b0 [1 / length units]")
+    ax2.set_yticks([])
+    if math.isfinite(curve.optimal_s):
+        p, n, _ = shape.evaluate(curve.base + curve.optimal_s)
+        g = gsi.gsi_pairs(
+            np.asarray(curve.base_point)[None],
+            np.asarray(curve.base_normal)[None],
+            p[None],
+            n[None],
+            theta,
+            y_r,
+        )
+        st = g.standardised
+        lo2, hi2 = sorted((float(st.alpha[0]), float(st.delta[0])))
+        pu = float(st.p[0])
+        ax2.plot(
+            [-half, half], [1.0, 1.0], "-", color="#ff7f0e", lw=4, label=f"L1 = R' ({g.L1[0]:.4g})"
+        )
+        ax2.plot(
+            [lo2, hi2],
+            [0.0, 0.0],
+            "-",
+            color="#1f77b4",
+            lw=4,
+            label=f"L2 = standardised P' ({g.L2[0]:.4g})",
+        )
+        o_lo, o_hi = max(-half, lo2), min(half, hi2)
+        ax2.plot(
+            [o_lo, o_hi],
+            [0.5, 0.5],
+            "-",
+            color="#2ca02c",
+            lw=4,
+            label=f"L0 = overlap ({g.L0[0]:.4g})",
+        )
+        ax2.axvline(
+            pu, color="#d62728", lw=1.2, ls="--", label=f"p = image of line R-OGP ({pu:.4g})"
+        )
+        near1 = -half if pu - (-half) <= half - pu else half
+        near2 = lo2 if pu - lo2 <= hi2 - pu else hi2
+        ax2.annotate(
+            "",
+            xy=(near1, 1.15),
+            xytext=(pu, 1.15),
+            arrowprops={"arrowstyle": "<->", "color": "#ff7f0e"},
+        )
+        ax2.text(
+            0.5 * (near1 + pu),
+            1.22,
+            f"Lp1 = {g.Lp1[0]:.4g}",
+            ha="center",
+            fontsize=8,
+            color="#c05000",
+        )
+        ax2.annotate(
+            "",
+            xy=(near2, -0.15),
+            xytext=(pu, -0.15),
+            arrowprops={"arrowstyle": "<->", "color": "#1f77b4"},
+        )
+        ax2.text(
+            0.5 * (near2 + pu),
+            -0.3,
+            f"Lp2 = {g.Lp2[0]:.4g}",
+            ha="center",
+            fontsize=8,
+            color="#14507a",
+        )
+        for x, label in (
+            (lo2, "\N{GREEK SMALL LETTER ALPHA}"),
+            (hi2, "\N{GREEK SMALL LETTER DELTA}"),
+        ):
+            ax2.text(x, 0.08, label, ha="center", fontsize=10)
+        width = max(hi2, half) - min(lo2, -half)
+        ax2.set_xlim(min(lo2, -half) - 0.1 * width, max(hi2, half) + 0.1 * width)
+        ax2.set_ylim(-0.6, 2.3)
+        ax2.legend(loc="upper center", fontsize=7, ncol=2)
+        ax2.text(0.02, 0.02, f"GSI = {float(g.gsi[0]):.4f}", transform=ax2.transAxes, fontsize=9)
+    else:
+        ax2.text(0.5, 0.5, "no point has GSI > 0", ha="center", transform=ax2.transAxes)
+    return fig
+
+
+def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
+    """The (s1, s2) force-closure map of each method, disagreements marked by cause."""
+    check = result.check
+    n = analysis.samples
+    names = list(check.methods)
+    cols = min(3, len(names))
+    rows = math.ceil(len(names) / cols)
+    fig = Figure(figsize=(3.6 * cols, 3.5 * rows + 0.6))
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    per = analysis.shape.perimeter
+    s = analysis.contacts.s
+    order = np.argsort(s)
+    rank = np.empty(n, dtype=np.intp)
+    rank[order] = np.arange(n)
+    from matplotlib.colors import ListedColormap
+
+    cmap = ListedColormap(["#fde0dd", "#f7f7f7", "#238b45"])  # undecided, no, closure
+    causes = np.array(check.cause_names(), dtype=object)
+    for ax, name in zip(axes, names, strict=False):
+        grid = np.zeros((n, n), dtype=np.int8)
+        grid[rank[check.i], rank[check.j]] = check.methods[name].verdict
+        np.fill_diagonal(grid, 0)
+        ax.imshow(
+            grid.T + 1,
+            origin="lower",
+            extent=(0, per, 0, per),
+            cmap=cmap,
+            vmin=0,
+            vmax=2,
+            interpolation="nearest",
+        )
+        mv = check.methods[name].verdict
+        ref = check.methods[names[0]].verdict
+        for cause in CAUSES:
+            k = (causes == cause) & (mv != ref) if name != names[0] else causes == cause
+            if np.any(k):
+                ax.plot(
+                    check.s1[k],
+                    check.s2[k],
+                    "s",
+                    ms=1.6,
+                    mew=0,
+                    color=CAUSE_COLOURS[cause],
+                    alpha=0.9,
+                    rasterized=True,
+                )
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel("s1 (base) [length units]", fontsize=8)
+        ax.set_ylabel("s2 (other) [length units]", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in axes[len(names) :]:
+        ax.set_visible(False)
+    handles = [
+        _patch("#238b45", "force closure / graspable"),
+        _patch("#f7f7f7", "not"),
+        _patch("#fde0dd", "undecided"),
+    ]
+    present = [c for c, v in check.causes().items() if v]
+    handles += [_patch(CAUSE_COLOURS[c], f"disagreement: {c}") for c in present]
+    fig.legend(
+        handles=handles, loc="lower center", ncol=min(4, len(handles)), fontsize=7, frameon=False
+    )
+    fig.suptitle(
+        f"Feasibility regions: {analysis.shape.name}, half-angle {_deg(result.half_angle_deg)}, "
+        f"mode {check.mode}, N = {n}",
+        fontsize=10,
+    )
+    fig.subplots_adjust(bottom=0.16, hspace=0.45, wspace=0.35)
+    return fig
+
+
+def _patch(colour: str, label: str) -> Any:
+    from matplotlib.patches import Patch
+
+    return Patch(facecolor=colour, edgecolor="#555555", lw=0.4, label=label)
+
+
+def sections(analysis: Analysis) -> Figure:
+    """Graspable and GSI > 0 sections along the contour from the base point, per angle."""
+    per = analysis.shape.perimeter
+    k = len(analysis.angles)
+    fig = Figure(figsize=(8.0, 0.9 + 0.55 * k))
+    ax = fig.subplots()
+    for row, res in enumerate(analysis.angles):
+        y = k - 1 - row
+        curve = res.curve
+        for (a, b), degenerate in zip(
+            curve.graspable_sections, curve.degenerate_sections(), strict=True
+        ):
+            ax.barh(
+                y,
+                b - a,
+                left=a,
+                height=0.55,
+                color="#9ecae1" if degenerate else "#3182bd",
+                ec="#08519c",
+                lw=0.5,
+            )
+        for a, b in curve.gsi_sections:
+            ax.barh(y, b - a, left=a, height=0.2, color="#fd8d3c")
+        if math.isfinite(curve.optimal_s):
+            ax.plot([curve.optimal_s], [y], "k|", ms=14, mew=2)
+    for c in analysis.angles[0].curve.corners:
+        ax.axvline(c, color="0.5", lw=0.6, ls=":")
+    ax.set_yticks(range(k))
+    ax.set_yticklabels([_deg(r.half_angle_deg) for r in reversed(analysis.angles)])
+    ax.set_xlim(0, per)
+    ax.set_xlabel("CCW distance from the base point R [length units]")
+    ax.set_ylabel("half-angle")
+    ax.set_title(
+        f"Graspable sections (blue; light: GSI degenerate), GSI > 0 (orange), OGP (|): {analysis.shape.name}",
+        fontsize=9,
+    )
+    return fig
+
+
+def gsi_curves(analysis: Analysis, paper: dict[str, Any] | None = None) -> Figure:
+    """The GSI curves of every angle (Fig. 8 style), corners and OGPs marked."""
+    fig = Figure(figsize=(7.6, 4.4))
+    ax = fig.subplots()
+    for res in analysis.angles:
+        res.curve.plot(ax=ax)
+    if paper:
+        for deg, vals in paper.get("angles", {}).items():
+            if any(abs(r.half_angle_deg - deg) < 1e-9 for r in analysis.angles):
+                ax.plot([vals["ogp"]], [vals["gsi"]], "kx", ms=8, mew=1.5)
+                ax.annotate(
+                    f"paper {_deg(deg)}: {vals['ogp']:.2f}, {vals['gsi']:.4f}",
+                    (vals["ogp"], vals["gsi"]), textcoords="offset points", xytext=(6, -12), fontsize=7,
+                )  # fmt: skip
+        ax.plot([], [], "kx", label="the paper's OGP")
+    ax.set_xlabel("CCW distance from the base point R [length units]")
+    ax.set_ylabel("GSI (dimensionless)")
+    ax.set_title(f"Grasp Stability Index along the contour: {analysis.shape.name}")
+    ax.legend(fontsize=8)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    return fig
+
+
+def metrics_scatter(analysis: Analysis, result: AngleResult) -> Figure:
+    """GSI against the Ferrari-Canny epsilon and the angular margin, over all pairs."""
+    check = result.check
+    g = result.pair_gsi
+    closure = check.margin_rad > 0
+    show = closure | (g > 0)
+    fig = Figure(figsize=(10.0, 4.2))
+    ax1, ax2 = fig.subplots(1, 2)
+    corr = result.correlations
+    for ax, values, label, key in (
+        (ax1, check.epsilon, "Ferrari-Canny epsilon (L1) [dimensionless]", "epsilon"),
+        (ax2, check.margin_rad, "angular margin [rad]", "margin"),
+    ):
+        k1 = show & closure
+        k2 = show & ~closure
+        ax.plot(
+            g[k1],
+            values[k1],
+            ".",
+            ms=2,
+            alpha=0.5,
+            color="#1f77b4",
+            rasterized=True,
+            label="force-closure pairs",
+        )
+        if np.any(k2):
+            ax.plot(
+                g[k2],
+                values[k2],
+                ".",
+                ms=2,
+                alpha=0.6,
+                color="#d62728",
+                rasterized=True,
+                label="GSI > 0, not force closure",
+            )
+        rho = corr.get(key)
+        ax.set_title(
+            f"Spearman rho = {rho:.3f} over {corr['pairs']} force-closure pairs" if rho is not None
+            else "Spearman rho undefined (too few force-closure pairs)",
+            fontsize=9,
+        )  # fmt: skip
+        ax.set_xlabel("GSI (dimensionless)")
+        ax.set_ylabel(label)
+        ax.grid(True, lw=0.3, alpha=0.5)
+        ax.legend(fontsize=7, markerscale=4)
+    fig.suptitle(
+        f"Does the GSI rank grasps like the classical measures? {analysis.shape.name}, "
+        f"half-angle {_deg(result.half_angle_deg)}",
+        fontsize=10,
+    )
+    return fig
