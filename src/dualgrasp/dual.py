@@ -181,10 +181,15 @@ def place(
     pb, nb = np.asarray(p_base, float), np.asarray(n_base, float)
     po, no = np.asarray(p_other, float), np.asarray(n_other, float)
     c, s = nb[..., 0], nb[..., 1]
-    d = po - pb
-    # Rotation by -angle(n_base): (x, y) -> (c x + s y, -s x + c y).
-    P = np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1] + base_height], -1)
-    nP = np.stack([c * no[..., 0] + s * no[..., 1], -s * no[..., 0] + c * no[..., 1]], -1)
+    dx, dy = po[..., 0] - pb[..., 0], po[..., 1] - pb[..., 1]
+    shape = np.broadcast_shapes(c.shape, dx.shape)
+    P = np.empty(shape + (2,))
+    nP = np.empty(np.broadcast_shapes(c.shape, no[..., 0].shape) + (2,))
+    # Rotation by -angle(n_base): (x, y) -> (c x + s y, -s x + c y); then R to (0, y_R).
+    P[..., 0] = c * dx + s * dy
+    P[..., 1] = c * dy - s * dx + base_height
+    nP[..., 0] = c * no[..., 0] + s * no[..., 1]
+    nP[..., 1] = c * no[..., 1] - s * no[..., 0]
     return P + 0.0, nP + 0.0
 
 
@@ -213,9 +218,13 @@ def line_to_point(X: ArrayLike, e: ArrayLike) -> Array:
     [0.0, 1.0]
     """
     X, e = np.asarray(X, float), np.asarray(e, float)
-    m = np.stack([-e[..., 1], e[..., 0]], -1)
+    mx, my = -e[..., 1], e[..., 0]
+    out = np.empty(np.broadcast_shapes(X.shape, e.shape))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return m / np.sum(m * X, axis=-1, keepdims=True) + 0.0
+        inv = 1.0 / (mx * X[..., 0] + my * X[..., 1])
+        out[..., 0] = mx * inv
+        out[..., 1] = my * inv
+    return out + 0.0
 
 
 def cone_segment(X: ArrayLike, n: ArrayLike, theta: float) -> Array:
@@ -228,8 +237,12 @@ def cone_segment(X: ArrayLike, n: ArrayLike, theta: float) -> Array:
     >>> cone_segment([[0.0, 1.0], [0.0, 5.0]], [[1.0, 0.0], [1.0, 0.0]], np.radians(30)).round(4).tolist()
     [[[0.5774, 1.0], [-0.5774, 1.0]], [[0.1155, 0.2], [-0.1155, 0.2]]]
     """
+    X, n = np.asarray(X, float), np.asarray(n, float)
     e_minus, e_plus = cone_edges(n, theta)
-    return np.stack([line_to_point(X, e_minus), line_to_point(X, e_plus)], axis=-2)
+    out = np.empty(np.broadcast_shapes(X.shape, n.shape)[:-1] + (2, 2))
+    out[..., 0, :] = line_to_point(X, e_minus)
+    out[..., 1, :] = line_to_point(X, e_plus)
+    return out
 
 
 # --------------------------------------------------------------------------------------
@@ -259,9 +272,12 @@ def origin_in_cone(Q: ArrayLike, n: ArrayLike, theta: float, margin: float = 0.0
     [True, False]
     """
     Q, n = np.asarray(Q, float), np.asarray(n, float)
-    off = np.abs(_wrap_half(_line_angle(Q) - _line_angle(n)))
-    at_origin = np.hypot(Q[..., 0], Q[..., 1]) == 0
-    return (off <= theta + margin) | at_origin
+    qx, qy = Q[..., 0], Q[..., 1]
+    qn = qx * n[..., 0] + qy * n[..., 1]
+    qq = qx * qx + qy * qy
+    # |angle(OQ, normal line)| <= theta + margin  <=>  (Q . n)^2 >= cos^2(theta + margin) |Q|^2
+    c = math.cos(min(theta + margin, math.pi / 2))
+    return (qn * qn >= (c * c) * qq) | (qq == 0)
 
 
 def solve_translation(
@@ -418,7 +434,9 @@ def segments_intersect(
     eax, eay = a2[:, 0] - ax, a2[:, 1] - ay
     ebx, eby = b2[:, 0] - bx, b2[:, 1] - by
     wx, wy = bx - ax, by - ay  # b1 - a1
-    scale = np.abs(np.concatenate([a1, a2, b1, b2], axis=1)).max(axis=1)
+    scale = np.abs(ax)
+    for v in (ay, a2[:, 0], a2[:, 1], bx, by, b2[:, 0], b2[:, 1]):
+        scale = np.maximum(scale, np.abs(v), out=scale)
     tol = rtol * scale
     # |orient| / |segment| is the distance of a point from the segment's line.
     za = tol * np.hypot(eax, eay)
@@ -484,7 +502,11 @@ def _statuses(
     P: Array, base_height: float, theta: float, corner1: Any, corner2: Any, m: int
 ) -> NDArray[np.int8]:
     status = np.zeros(m, dtype=np.int8)
-    coincident = np.hypot(P[:, 0], P[:, 1] - base_height) <= 1e-12 * max(abs(base_height), 1.0) * np.maximum(1.0, np.hypot(P[:, 0], P[:, 1]))  # fmt: skip
+    # P = R (coincident contacts): R sits at (0, y_R) in the placed frame.
+    scale = 1e-12 * max(abs(base_height), 1.0)
+    coincident = (np.abs(P[:, 0]) <= scale * np.maximum(1.0, np.abs(P[:, 1]))) & (
+        np.abs(P[:, 1] - base_height) <= scale * np.maximum(1.0, np.abs(P[:, 1]))
+    )
     if theta == 0.0:
         status[:] = PairStatus.DEGENERATE
     status[coincident] = PairStatus.DEGENERATE
@@ -576,25 +598,38 @@ def dual_test(
     )
 
 
-def _det3(a: Array, b: Array, c: Array) -> Array:
-    return np.sum(a * np.cross(b, c), axis=-1)
+Vec3 = tuple[Array, Array, Array]
 
 
-def _lines_through(X: Array, e: Array) -> Array:
+def _cross3(a: Vec3, b: Vec3) -> Vec3:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _det3(a: Vec3, b: Vec3, c: Vec3) -> Array:
+    bc = _cross3(b, c)
+    return a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2]
+
+
+def _norm3(a: Vec3) -> Array:
+    return np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
+def _lines_through(X: Array, e: Array) -> Vec3:
     """Homogeneous coordinates (l1, l2, l3) of the line through X along e: X~ x (e, 0)."""
-    return np.stack([-e[..., 1], e[..., 0], X[..., 0] * e[..., 1] - X[..., 1] * e[..., 0]], -1)
+    return (-e[..., 1], e[..., 0], X[..., 0] * e[..., 1] - X[..., 1] * e[..., 0])
 
 
-def _in_double_cone(ell: Array, X: Array, n: Array, theta: float, rtol: float) -> NDArray[np.bool_]:  # fmt: skip
+def _in_double_cone(ell: Vec3, X: Array, n: Array, theta: float, rtol: float) -> NDArray[np.bool_]:  # fmt: skip
     # ell = alpha u + beta v with u, v the edge lines; inside (either sign) iff alpha beta >= 0,
     # i.e. det[ell, v, X~] det[u, ell, X~] >= 0.
     e_minus, e_plus = cone_edges(n, theta)
     u, v = _lines_through(X, e_minus), _lines_through(X, e_plus)
-    Xh = np.concatenate([X, np.ones(X.shape[:-1] + (1,))], -1)
+    Xh = (X[..., 0], X[..., 1], np.ones(X.shape[:-1]))
     da, db = _det3(ell, v, Xh), _det3(u, ell, Xh)
-    scale = np.linalg.norm(ell, axis=-1) * np.linalg.norm(Xh, axis=-1)
-    da = np.where(np.abs(da) <= rtol * scale * np.linalg.norm(v, axis=-1), 0.0, da)
-    db = np.where(np.abs(db) <= rtol * scale * np.linalg.norm(u, axis=-1), 0.0, db)
+    scale = rtol * _norm3(ell) * _norm3(Xh)
+    # Touching counts: a determinant within the tolerance is taken as 0.
+    da = np.where(np.abs(da) <= scale * _norm3(v), 0.0, da)
+    db = np.where(np.abs(db) <= scale * _norm3(u), 0.0, db)
     return da * db >= 0
 
 
@@ -633,13 +668,12 @@ def dual_projective(
     status = _statuses(P, base_height, theta, corner_base, corner_other, m)
     R = np.broadcast_to(np.array([0.0, base_height]), (m, 2))
     nR = np.broadcast_to(np.array([1.0, 0.0]), (m, 2))
-    Rh = np.concatenate([R, np.ones((m, 1))], -1)
-    Ph = np.concatenate([P, np.ones((m, 1))], -1)
-    ell = np.cross(Rh, Ph)  # line RP
+    one = np.ones(m)
+    ell = _cross3((R[:, 0], R[:, 1], one), (P[:, 0], P[:, 1], one))  # line RP
     hit = _in_double_cone(ell, R, nR, theta, rtol) & _in_double_cone(ell, P, nP, theta, rtol)
     with np.errstate(divide="ignore", invalid="ignore"):
         # a x + b y = 1  <=>  l1 x + l2 y + l3 = 0 with (a, b) = -(l1, l2) / l3.
-        point = -ell[:, :2] / ell[:, 2:3]
+        point = np.stack([-ell[0] / ell[2], -ell[1] / ell[2]], -1)
         b0 = np.full(m, 1.0 / base_height)
         base_seg = cone_segment(R, nR, theta)
         other_seg = cone_segment(P, nP, theta)
