@@ -1,0 +1,599 @@
+"""Shapes from segmentation masks: the outer contour of one object, at sub-pixel precision.
+
+A mask is a 2-D image of one object: a PNG (read with Pillow) or a NumPy ``.npy`` array,
+boolean, integer or floating point. :func:`load_mask` (or :func:`mask_to_shape` for an
+array in memory) finds the outline with scikit-image:
+
+1. **inside** = pixels whose value is above ``threshold`` (default: half the largest value;
+   for a boolean mask, True);
+2. **components**: the inside pixels are split into 8-connected components, ordered by
+   size; the largest is used (with a notice when there are others) or the one chosen by
+   ``component`` (0 = largest, 1 = the next, ...);
+3. **contour**: :func:`skimage.measure.find_contours` at the level ``threshold``, which
+   interpolates between pixel centres (sub-pixel precision for grey-level masks); the image
+   is padded with its lowest value first, so an object touching the border still closes
+   (along the image's edge). The outer contour is kept; holes are ignored with a notice;
+4. **simplification**: Douglas-Peucker (:func:`skimage.measure.approximate_polygon`) to
+   ``tolerance``, reported in ``Shape.source`` and the notes. The default is 1 pixel for a
+   two-valued mask, whose edge is only known to half a pixel either way (a smaller
+   tolerance keeps the marching-squares staircase, which makes a disk's perimeter about 2.5%
+   too long at 0.5 px and 5.5% with no simplification), and half a pixel for a grey-level
+   mask (anti-aliased or a probability map), whose contour is sub-pixel;
+5. **kind** (``outline``): the polygon, or a smooth closed spline
+   (:func:`dualgrasp.shapes.spline`) through the polygon's vertices, with contour points
+   added as knots until it is within the tolerance (and at least half a pixel) of the
+   contour. ``"auto"`` (the default) takes the spline when no vertex of the polygon turns
+   by :data:`SMOOTH_TURN_DEG` or more: on a smooth object the polygon's flat edges would
+   put every normal off by up to half an edge's turn (5.6 degrees on a disk of radius
+   100 px at 1 px), which the GSI and the dual test feel; an object with corners stays a
+   polygon, whose straight edges a spline would bend;
+6. **frame**: ``x`` to the right and ``y`` up (image rows grow downward), in length units of
+   ``pixel_size`` per pixel, with the origin at the image's bottom-left corner: the pixel of
+   row ``i`` and column ``j`` covers ``[j, j + 1] x [H - 1 - i, H - i]`` pixels.
+
+Colour images are converted to grey levels; an image with a non-constant alpha channel
+(a cut-out with a transparent background) uses its alpha channel as the mask. Each
+conversion is noted.
+
+Examples
+--------
+>>> import numpy as np
+>>> m = np.zeros((6, 8), dtype=bool)
+>>> m[1:4, 2:7] = True  # rows 1-3, columns 2-6: a 5 x 3 pixel block
+>>> s = mask_to_shape(m, pixel_size=0.5, tolerance=0.05)
+>>> s.vertices.tolist()  # on the pixel edges, corners cut by half a pixel
+[[3.25, 1.0], [3.5, 1.25], [3.5, 2.25], [3.25, 2.5], [1.25, 2.5], [1.0, 2.25], [1.0, 1.25], [1.25, 1.0]]
+>>> s.area, s.source["tolerance_px"], s.source["components"]
+(3.625, 0.1, 1)
+>>> s.notes[0]
+'outer contour at level 0.5 simplified (Douglas-Peucker) to tolerance 0.05 (0.1 px, given): 16 -> 8 vertices'
+>>> mask_to_shape(np.zeros((4, 4)))
+Traceback (most recent call last):
+...
+dualgrasp.errors.ShapeError: mask: empty mask: no pixel is above the threshold (all values are 0)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import math
+import numbers
+import pickle
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from dualgrasp import shapes
+from dualgrasp.errors import InputError, ShapeError
+from dualgrasp.io import SHAPE_LOADERS
+from dualgrasp.shapes import Shape
+
+__all__ = [
+    "load_mask",
+    "read_mask",
+    "mask_to_shape",
+    "DEFAULT_TOLERANCE_PX_BINARY",
+    "DEFAULT_TOLERANCE_PX_GREY",
+    "SMOOTH_TURN_DEG",
+    "OUTLINES",
+]
+
+log = logging.getLogger(__name__)
+
+Array = NDArray[np.float64]
+
+#: Default Douglas-Peucker tolerance, in pixels, for a two-valued mask.
+DEFAULT_TOLERANCE_PX_BINARY = 1.0
+#: Default Douglas-Peucker tolerance, in pixels, for a grey-level mask.
+DEFAULT_TOLERANCE_PX_GREY = 0.5
+#: Accepted values of ``outline``.
+OUTLINES = ("auto", "polygon", "spline")
+#: ``outline="auto"`` makes a smooth spline when no Douglas-Peucker vertex turns by this
+#: much (degrees), and a polygon otherwise.
+SMOOTH_TURN_DEG = 40.0
+#: Halvings of the tolerance tried when the simplified contour is not a simple polygon.
+_RETRIES = 4
+#: Rounds of knot insertion when fitting the spline.
+_SPLINE_ROUNDS = 30
+#: Samples per span of the spline when measuring its distance to the contour.
+_SPAN_SAMPLES = 16
+
+_SVG_OPTIONS = frozenset({"svg_id"})
+
+
+def load_mask(
+    path: str | Path,
+    *,
+    threshold: float | None = None,
+    pixel_size: float | None = None,
+    tolerance: float | None = None,
+    component: int | None = None,
+    outline: str = "auto",
+    **options: Any,
+) -> Shape:
+    """The outer contour of the object in a mask file (``.png`` or ``.npy``).
+
+    Parameters
+    ----------
+    path : str or Path
+        A PNG image (any image Pillow reads) or a NumPy ``.npy`` 2-D array.
+    threshold : float, optional
+        Pixel value above which a pixel is inside (default: half the largest value; for a
+        boolean mask, True).
+    pixel_size : float, optional
+        Side of a pixel in length units (default 1: lengths in pixels).
+    tolerance : float, optional
+        Douglas-Peucker tolerance in length units (default: 1 pixel for a two-valued mask,
+        half a pixel otherwise); 0 keeps every contour point.
+    component : int, optional
+        Which connected component: 0 is the largest (the default), 1 the next, ...
+    outline : {"auto", "polygon", "spline"}
+        The kind of shape: the Douglas-Peucker polygon, or a smooth closed spline through
+        contour points (refined until within the tolerance of the contour, and at least
+        half a pixel). ``"auto"`` (the default) makes the spline when no polygon vertex
+        turns by :data:`SMOOTH_TURN_DEG` or more (a smooth object such as a disk, whose
+        normals the polygon's flat edges would get wrong by half an edge's turn), and the
+        polygon otherwise (an object with corners).
+    **options
+        Options of other formats (``svg_id``) are ignored.
+
+    Returns
+    -------
+    Shape
+        A polygon, with ``source = {"type": "mask", "path", "size", "threshold",
+        "pixel_size", "tolerance", "tolerance_px", "component", "components", "holes"}``.
+
+    Raises
+    ------
+    InputError
+        Not an image or array, an unreadable file, a bad option value, a component out
+        of range.
+    ShapeError
+        An empty mask (nothing above the threshold) or a full one (nothing below it).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, numpy as np
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "block.npy"
+    >>> m = np.zeros((5, 5)); m[1:4, 1:4] = 1.0  # 3 x 3 pixels of side 2: area 36
+    >>> np.save(f, m)
+    >>> s = load_mask(f, pixel_size=2.0, tolerance=0.1)
+    >>> s.source["type"], s.source["size"], s.area  # the contour cuts the corners
+    ('mask', [5, 5], 34.0)
+    """
+    unknown = set(options) - _SVG_OPTIONS
+    if unknown:
+        raise TypeError(
+            f"load_mask() got unexpected keyword arguments: {', '.join(sorted(unknown))}"
+        )
+    path = Path(path)
+    image, notes = read_mask(path)
+    return mask_to_shape(
+        image,
+        threshold=threshold,
+        pixel_size=pixel_size,
+        tolerance=tolerance,
+        component=component,
+        outline=outline,
+        name=path.stem,
+        label=str(path),
+        source={"path": str(path)},
+        notes=tuple(notes),
+    )
+
+
+def read_mask(path: str | Path) -> tuple[NDArray[Any], list[str]]:
+    """The 2-D array of a mask file, and notes on any conversion.
+
+    ``.npy`` files are loaded without pickles; other files are opened with Pillow. A
+    colour image is converted to grey levels; an image whose alpha channel varies uses the
+    alpha channel; a multi-frame image its first frame.
+
+    Raises
+    ------
+    InputError
+        Not an image (or not a ``.npy`` array), a damaged or unreadable file.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "text.png"
+    >>> _ = f.write_text("not an image")
+    >>> read_mask(f)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: .../text.png: not an image (Pillow cannot identify the file)
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such mask file")
+    if path.suffix.lower() == ".npy":
+        try:
+            return np.load(path, allow_pickle=False), []
+        except (ValueError, OSError, EOFError, pickle.UnpicklingError) as exc:
+            raise InputError(f"{path}: not a NumPy .npy array ({_first_line(exc)})") from None
+    try:
+        from PIL import Image, UnidentifiedImageError
+    except ModuleNotFoundError:  # pragma: no cover - a declared dependency
+        raise InputError(f"{path}: reading image masks needs Pillow (pip install pillow)") from None
+    try:
+        with Image.open(path) as img:
+            img.load()
+            return _image_array(img)
+    except UnidentifiedImageError:
+        raise InputError(f"{path}: not an image (Pillow cannot identify the file)") from None
+    except Image.DecompressionBombError as exc:
+        raise InputError(f"{path}: image too large: {_first_line(exc)}") from None
+    except (OSError, ValueError, SyntaxError) as exc:  # truncated or corrupt data
+        raise InputError(f"{path}: damaged image: {_first_line(exc)}") from None
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0] if text else type(exc).__name__
+
+
+def _image_array(img: Any) -> tuple[NDArray[Any], list[str]]:
+    notes: list[str] = []
+    if getattr(img, "n_frames", 1) > 1:
+        notes.append(f"the image has {img.n_frames} frames: the first was used")
+    mode = img.mode
+    if mode == "P":
+        img = img.convert("RGBA" if "transparency" in img.info else "RGB")
+        mode = img.mode
+    if mode == "1":
+        return np.asarray(img, dtype=bool), notes
+    if mode in ("L", "F", "I") or mode.startswith("I;"):
+        return np.asarray(img), notes
+    if "A" in mode or "a" in mode:
+        alpha = np.asarray(img.getchannel("A"))
+        if alpha.min() != alpha.max():
+            notes.append("the alpha channel was used as the mask (transparent = outside)")
+            return alpha, notes
+    if mode in ("LA", "La"):
+        return np.asarray(img.getchannel("L")), notes
+    notes.append(f"the {mode} colour image was converted to grey levels (luma)")
+    return np.asarray(img.convert("L")), notes
+
+
+def mask_to_shape(
+    mask: ArrayLike,
+    *,
+    threshold: float | None = None,
+    pixel_size: float | None = None,
+    tolerance: float | None = None,
+    component: int | None = None,
+    outline: str = "auto",
+    name: str = "mask",
+    label: str = "mask",
+    source: dict[str, Any] | None = None,
+    notes: tuple[str, ...] = (),
+) -> Shape:
+    """The outer contour of one object of a 2-D mask array (see the module docstring).
+
+    Parameters
+    ----------
+    mask : array_like, shape (H, W)
+        Boolean, integer or floating-point values (``(H, W, 1)`` is accepted too).
+    threshold, pixel_size, tolerance, component, outline
+        As for :func:`load_mask`.
+    name : str
+        The shape's name.
+    label : str
+        Names the mask in error messages (the file name for :func:`load_mask`).
+    source : dict, optional
+        Merged into the shape's ``source`` (e.g. the file's path).
+    notes : tuple of str
+        Notes to keep (e.g. on how the file was read).
+
+    Examples
+    --------
+    Two objects: the larger by default, the other by ``component=1``; a hole is ignored.
+
+    >>> import numpy as np
+    >>> m = np.zeros((12, 12), dtype=np.uint8)
+    >>> m[1:8, 1:8] = 255; m[3:5, 3:5] = 0   # a 7 x 7 block with a 2 x 2 hole
+    >>> m[9:11, 9:11] = 255                  # a 2 x 2 block
+    >>> big = mask_to_shape(m, tolerance=0.1)
+    >>> big.source["components"], big.source["holes"], big.source["outline"]
+    (2, 1, 'polygon')
+    >>> [n for n in big.notes if "hole" in n]
+    ['1 hole ignored: only the outer contour is kept']
+    >>> small = mask_to_shape(m, component=1, tolerance=0.1)
+    >>> round(small.area, 3), small.notes[-1]
+    (3.5, 'component 1 of 2 (4 pixels) was used')
+    >>> mask_to_shape(m, component=2)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: mask: component 2 is out of range: the mask has 2 components (0 = largest, ..., 1)
+    """
+    from skimage import measure
+
+    image = _image_values(mask, label)
+    is_bool = image.dtype == bool
+    values = image.astype(np.float64)
+    lo, hi = float(values.min()), float(values.max())
+    thr = _threshold(threshold, is_bool, hi, label)
+    ps = _pixel_size(pixel_size, label)
+    k = _component(component, label)
+    if outline not in OUTLINES:
+        raise InputError(f"{label}: outline must be one of {', '.join(OUTLINES)}, got {outline!r}")
+
+    inside = values > thr
+    if not inside.any():
+        span = f"all values are {hi:g}" if lo == hi else f"values from {lo:g} to {hi:g}"
+        which = "the threshold" if threshold is None else f"the threshold {thr:g}"
+        raise ShapeError(f"{label}: empty mask: no pixel is above {which} ({span})")
+    if inside.all():
+        raise ShapeError(
+            f"{label}: full mask: every pixel is above the threshold {thr:g}, so the object "
+            "fills the image and has no outline in it"
+        )
+
+    labels, count = measure.label(inside, connectivity=2, return_num=True)
+    sizes = np.bincount(labels.ravel(), minlength=count + 1)[1:]
+    order = np.argsort(-sizes, kind="stable")
+    if k >= count:
+        s = "s" if count > 1 else ""
+        raise InputError(
+            f"{label}: component {k} is out of range: the mask has {count} component{s} "
+            f"(0 = largest, ..., {count - 1})"
+        )
+    chosen = int(order[k]) + 1
+    pixels = int(sizes[order[k]])
+
+    # Other components drop to the background level; the pixels around the chosen one keep
+    # their values, so its contour is interpolated as in the original image.
+    work = np.where(inside & (labels != chosen), lo, values)
+    padded = np.pad(work, 1, mode="constant", constant_values=lo)
+    contours = [c for c in measure.find_contours(padded, thr, fully_connected="high") if len(c) > 3]
+    if not contours:  # pragma: no cover - a component above a lower pad always has a contour
+        raise ShapeError(f"{label}: no contour found at the threshold {thr:g}")
+    areas = [abs(_shoelace(c)) for c in contours]
+    outer = contours[int(np.argmax(areas))] - 1.0  # undo the padding: (row, col) in the image
+    holes = len(contours) - 1
+
+    binary = bool(np.all((values == lo) | (values == hi)))
+    if tolerance is None:
+        tol_px = DEFAULT_TOLERANCE_PX_BINARY if binary else DEFAULT_TOLERANCE_PX_GREY
+        why = (
+            "default for a two-valued mask, whose edge is known to half a pixel"
+            if binary
+            else "default for a grey-level mask"
+        )
+    else:
+        tol_px = _tolerance(tolerance, label) / ps
+        why = "given"
+
+    height = values.shape[0]
+    # The raw contour in the output frame (y up, length units), CCW, first point first.
+    raw = _to_frame(outer[:-1], height, ps)
+    if _shoelace(raw) < 0:
+        raw = np.vstack([raw[:1], raw[:0:-1]])
+    out_notes = list(notes)
+    vertices, used_px, polygon = _douglas_peucker(raw, tol_px * ps, label, name)
+    used_px /= ps
+    shape_kind, shape = "polygon", None
+    turn = _largest_turn_deg(raw[vertices])
+    if outline == "spline" or (outline == "auto" and turn < SMOOTH_TURN_DEG):
+        shape, knots = _fitted_spline(raw, vertices, max(used_px, 0.5) * ps, name)
+        if shape is not None:
+            shape_kind = "spline"
+            why_kind = (
+                "asked for" if outline == "spline"
+                else f"auto: no sharp corner, the largest turn is {turn:.0f} < {SMOOTH_TURN_DEG:g} degrees"
+            )  # fmt: skip
+            out_notes.append(
+                f"the outline is a smooth closed spline through {len(knots)} contour points, "
+                f"within {max(used_px, 0.5) * ps:g} of the contour ({why_kind}); "
+                "use outline='polygon' for straight edges"
+            )
+        else:
+            out_notes.append(
+                "a smooth spline did not fit the contour within the tolerance: the outline "
+                "is the polygon"
+            )
+    if shape is None:
+        shape = polygon
+        if outline == "auto":
+            out_notes.append(
+                f"the outline is a polygon (auto: a corner turns by {turn:.0f} >= "
+                f"{SMOOTH_TURN_DEG:g} degrees); use outline='spline' for a smooth one"
+            )
+    n_vertices = len(shape.params["vertices" if shape_kind == "polygon" else "points"])
+    out_notes.insert(
+        len(notes),
+        f"outer contour at level {thr:g} simplified (Douglas-Peucker) to tolerance "
+        f"{used_px * ps:g} ({used_px:g} px, {why}): {len(raw)} -> {len(vertices)} vertices",
+    )
+    if used_px != tol_px:
+        out_notes.append(
+            f"tolerance reduced from {tol_px * ps:g} to {used_px * ps:g} to keep the contour "
+            "simple (the simplified outline crossed itself)"
+        )
+    if holes:
+        out_notes.append(
+            f"{holes} hole{'s' if holes > 1 else ''} ignored: only the outer contour is kept"
+        )
+        log.info("%s: %d holes ignored (only the outer contour is kept)", label, holes)
+    if component is not None:
+        out_notes.append(f"component {k} of {count} ({pixels} pixels) was used")
+    elif count > 1:
+        out_notes.append(
+            f"the mask has {count} components: the largest ({pixels} pixels) was used; "
+            "choose another with component K (0 = largest)"
+        )
+        log.warning(
+            "%s: the mask has %d components: the largest (%d pixels) was used", label, count, pixels
+        )
+    src: dict[str, Any] = {
+        "type": "mask",
+        **(source or {}),
+        "size": [int(values.shape[1]), int(values.shape[0])],
+        "threshold": thr,
+        "pixel_size": ps,
+        "tolerance": used_px * ps,
+        "tolerance_px": used_px,
+        "component": k,
+        "components": int(count),
+        "holes": int(holes),
+        "outline": shape_kind,
+        "vertex_count": int(n_vertices),
+    }
+    return dataclasses.replace(shape, source=src, notes=tuple(out_notes))
+
+
+def _image_values(mask: ArrayLike, label: str) -> NDArray[Any]:
+    try:
+        image = np.asarray(mask)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{label}: not an array of pixel values ({exc})") from None
+    if image.ndim == 3 and image.shape[2] == 1:
+        image = image[:, :, 0]
+    if image.ndim != 2:
+        raise InputError(
+            f"{label}: a mask must be a 2-D image of one channel, got an array of shape "
+            f"{tuple(image.shape)}"
+        )
+    if image.size == 0:
+        raise InputError(f"{label}: empty image (shape {tuple(image.shape)})")
+    if not (image.dtype == bool or np.issubdtype(image.dtype, np.integer)
+            or np.issubdtype(image.dtype, np.floating)):  # fmt: skip
+        raise InputError(f"{label}: pixel values must be numbers or booleans, got {image.dtype}")
+    if np.issubdtype(image.dtype, np.floating) and not np.all(np.isfinite(image)):
+        raise InputError(f"{label}: the mask has non-finite values (NaN or infinity)")
+    return image
+
+
+def _threshold(value: Any, is_bool: bool, hi: float, label: str) -> float:
+    if value is None:
+        return 0.5 if is_bool else 0.5 * hi
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{label}: threshold must be a number, got {value!r}")
+    thr = float(value)
+    if not math.isfinite(thr):
+        raise InputError(f"{label}: threshold must be a finite number, got {value!r}")
+    return thr
+
+
+def _pixel_size(value: Any, label: str) -> float:
+    if value is None:
+        return 1.0
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{label}: pixel size must be a number, got {value!r}")
+    ps = float(value)
+    if not (math.isfinite(ps) and ps > 0):
+        raise InputError(f"{label}: pixel size must be a finite number > 0, got {value!r}")
+    return ps
+
+
+def _tolerance(value: Any, label: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{label}: tolerance must be a number, got {value!r}")
+    tol = float(value)
+    if not (math.isfinite(tol) and tol >= 0):
+        raise InputError(f"{label}: tolerance must be a finite number >= 0, got {value!r}")
+    return tol
+
+
+def _component(value: Any, label: str) -> int:
+    if value is None:
+        return 0
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputError(f"{label}: component must be an integer >= 0, got {value!r}")
+    if value < 0:
+        raise InputError(f"{label}: component must be an integer >= 0 (0 = largest), got {value}")
+    return int(value)
+
+
+def _to_frame(rc: Array, height: int, ps: float) -> Array:
+    """(row, col) image coordinates of pixel centres to (x, y) with y up, in length units."""
+    x = (rc[:, 1] + 0.5) * ps
+    y = (height - rc[:, 0] - 0.5) * ps
+    return np.stack([x, y], axis=1) + 0.0
+
+
+def _douglas_peucker(
+    raw: Array, tol: float, label: str, name: str
+) -> tuple[NDArray[np.intp], float, Shape]:
+    """Indices into ``raw`` of its Douglas-Peucker vertices, the tolerance used, the polygon.
+
+    The tolerance is halved (down to 0: every point) while the result is not a simple
+    polygon, which Douglas-Peucker can produce where the contour has a narrow neck.
+    """
+    from skimage import measure
+
+    closed = np.vstack([raw, raw[:1]])
+    index = {tuple(p): k for k, p in enumerate(raw)}
+    tries = [tol * 0.5**k for k in range(_RETRIES + 1)] + [0.0] if tol > 0 else [0.0]
+    last: ShapeError | None = None
+    for t in tries:
+        pts = measure.approximate_polygon(closed, t)[:-1] if t > 0 else raw
+        idx = np.array(sorted(index[tuple(p)] for p in pts), dtype=np.intp)
+        try:
+            return idx, t, shapes.polygon(raw[idx], name=name)
+        except ShapeError as exc:
+            last = exc
+    raise ShapeError(f"{label}: the outline is not a simple polygon: {last}")
+
+
+def _largest_turn_deg(v: Array) -> float:
+    """The largest turning angle (degrees) at the vertices of a closed polygon."""
+    e = np.roll(v, -1, axis=0) - v
+    e_in = np.roll(e, 1, axis=0)
+    cross = e_in[:, 0] * e[:, 1] - e_in[:, 1] * e[:, 0]
+    return float(np.degrees(np.max(np.abs(np.arctan2(cross, np.sum(e_in * e, axis=1))))))
+
+
+def _fitted_spline(
+    raw: Array, idx: NDArray[np.intp], tol: float, name: str
+) -> tuple[Shape | None, NDArray[np.intp]]:
+    """A closed spline through contour points ``raw[idx]``, refined until within ``tol``.
+
+    The spline is the one :func:`dualgrasp.shapes.spline` builds (periodic cubic, chord-
+    length parameter). Each contour point is compared with its span of the spline (between
+    the knots before and after it, sampled densely); in every span where a point is
+    farther than ``tol`` the worst point becomes a knot.
+    Returns ``(None, idx)`` when no fit is found or the spline is not simple.
+    """
+    from scipy.interpolate import CubicSpline
+
+    m = len(raw)
+    for _ in range(_SPLINE_ROUNDS):
+        if len(idx) < 4 or len(idx) > max(4, m // 2):
+            return None, idx
+        pts = np.vstack([raw[idx], raw[idx[:1]]])
+        chord = np.hypot(*np.diff(pts, axis=0).T)
+        knots = np.concatenate([[0.0], np.cumsum(chord)])
+        knots *= 2.0 * math.pi / knots[-1]
+        curve = CubicSpline(knots, pts, bc_type="periodic", axis=0)
+        ends = np.append(idx, m)
+        span = np.searchsorted(ends, np.arange(m), side="right") - 1
+        # Distance of each contour point to its span of the curve, sampled densely.
+        steps = np.linspace(0.0, 1.0, _SPAN_SAMPLES + 1)
+        dense = curve(knots[:-1, None] + np.diff(knots)[:, None] * steps)  # (spans, q+1, 2)
+        a, b = dense[span, :-1], dense[span, 1:]
+        ab, ap = b - a, raw[:, None, :] - a
+        u = np.clip(np.sum(ap * ab, -1) / np.maximum(np.sum(ab * ab, -1), 1e-300), 0.0, 1.0)
+        dev = np.min(np.linalg.norm(ap - u[..., None] * ab, axis=-1), axis=1)
+        bad = np.flatnonzero(np.maximum.reduceat(dev, idx) > tol)  # idx[0] is 0
+        if not bad.size:
+            try:
+                return shapes.spline(raw[idx], name=name), idx
+            except ShapeError:
+                return None, idx
+        worst = [ends[j] + int(np.argmax(dev[ends[j] : ends[j + 1]])) for j in bad]
+        idx = np.union1d(idx, worst)
+    return None, idx
+
+
+def _shoelace(v: Array) -> float:
+    x, y = (v - v[0]).T
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+SHAPE_LOADERS[".png"] = load_mask
+SHAPE_LOADERS[".npy"] = load_mask
