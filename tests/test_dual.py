@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dualgrasp import contacts, dual, shapes
+from dualgrasp import closure, contacts, dual, shapes
 from dualgrasp.dual import PairStatus
 
 TH20 = math.radians(20.0)
@@ -148,7 +148,7 @@ def test_literal_and_projective_agree_on_every_pair_of_convex_shapes(name, deg):
     proj = dual.dual_projective(p1, n1, p2, n2, th)
     assert (lit.status == PairStatus.OK).all()
     assert np.array_equal(lit.verdict, proj.verdict)
-    margin = dual.sign_blind_margin(p1, n1, p2, n2, th)
+    margin = closure.sign_blind_margin(p1, n1, p2, n2, th)
     outside = np.abs(margin) > 1e-9
     assert np.array_equal(lit.verdict[outside], margin[outside] > 0)
     if name == "triangle" and deg < 30:
@@ -168,7 +168,7 @@ def test_literal_and_projective_agree_on_non_convex_shapes_where_decided(name, d
     proj = dual.dual_projective(p1, n1, p2, n2, th)
     ok = lit.status == PairStatus.OK
     assert np.array_equal(lit.verdict[ok], proj.verdict[ok])
-    margin = dual.sign_blind_margin(p1, n1, p2, n2, th)
+    margin = closure.sign_blind_margin(p1, n1, p2, n2, th)
     outside = ok & (np.abs(margin) > 1e-9)
     assert np.array_equal(lit.verdict[outside], margin[outside] > 0)
 
@@ -182,7 +182,7 @@ def test_reference_dual_margins_match_the_independent_implementation(reference_d
     for deg in np.unique(a[:, 8]):
         k = a[:, 8] == deg
         th = math.radians(deg)
-        margin = dual.sign_blind_margin(p1[k], n1[k], p2[k], n2[k], th)
+        margin = closure.sign_blind_margin(p1[k], n1[k], p2[k], n2[k], th)
         assert margin == pytest.approx(a[k, 9], abs=1e-9)
         lit = dual.dual_test(p1[k], n1[k], p2[k], n2[k], th)
         ok = (lit.status == PairStatus.OK) & (np.abs(a[k, 9]) > 1e-9)
@@ -204,7 +204,7 @@ def test_random_pairs_literal_equals_closed_form_outside_the_band(seed, deg, y_r
     th = math.radians(deg)
     lit = dual.dual_test(p1, n1, p2, n2, th, y_r)
     proj = dual.dual_projective(p1, n1, p2, n2, th, y_r)
-    margin = dual.sign_blind_margin(p1, n1, p2, n2, th)
+    margin = closure.sign_blind_margin(p1, n1, p2, n2, th)
     ok = (lit.status == PairStatus.OK) & (np.abs(margin) > 1e-9)
     assert np.array_equal(lit.verdict[ok], margin[ok] > 0)
     assert np.array_equal(proj.verdict[np.abs(margin) > 1e-9], margin[np.abs(margin) > 1e-9] > 0)

@@ -52,7 +52,6 @@ __all__ = [
     "segments_intersect",
     "dual_test",
     "dual_projective",
-    "sign_blind_margin",
     "DEFAULT_BASE_HEIGHT",
 ]
 
@@ -690,28 +689,3 @@ def dual_projective(
         paper_rule_insufficient=np.zeros(m, dtype=bool),
         method="dual_projective",
     )
-
-
-def sign_blind_margin(p1: ArrayLike, n1: ArrayLike, p2: ArrayLike, n2: ArrayLike, theta: float) -> Array:  # fmt: skip
-    """Angular margin of the sign-blind test (SPEC.md section 3), radians.
-
-    ``theta - max(angle(line p1p2, normal line 1), angle(line p1p2, normal line 2))``:
-    positive when the line of the pair lies strictly inside both double cones. This is
-    the closed form the dual verdicts must equal; the force-closure oracles live in
-    :mod:`dualgrasp.closure`.
-
-    Examples
-    --------
-    >>> float(sign_blind_margin([[0, 0]], [[1, 0]], [[2, 0]], [[-1, 0]], 0.3)[0])
-    0.3
-    """
-    p1, n1 = np.asarray(p1, float), np.asarray(n1, float)
-    p2, n2 = np.asarray(p2, float), np.asarray(n2, float)
-    d = p2 - p1
-
-    def line_angle(n: Array) -> Array:
-        # Angle between the line along d and the normal line: atan2(|d x n|, |d . n|).
-        cross = np.abs(d[..., 0] * n[..., 1] - d[..., 1] * n[..., 0])
-        return np.arctan2(cross, np.abs(np.sum(d * n, axis=-1)))
-
-    return theta - np.maximum(line_angle(n1), line_angle(n2))

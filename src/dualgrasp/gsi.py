@@ -8,7 +8,7 @@ The pipeline, each step testable alone:
    :func:`standardise_traced` does the same the way Fig. 5(b) draws it (trace lines through
    the dual images of two points A, B on P's tangent line), as a check of the closed form;
 2. :func:`gsi_pairs` scores pairs with eqs. (5)-(7), vectorised; graspability is Fact 1,
-   decided by the same predicate as :mod:`dualgrasp.dual` (:func:`dual.sign_blind_margin`,
+   decided by the same predicate as :mod:`dualgrasp.dual` (:func:`closure.sign_blind_margin`,
    which the literal and projective dual tests equal);
 3. :func:`gsi_curve` fixes the base point R and follows the contour CCW: sections, jumps at
    corners and the Optimal Grasp Point (OGP) refined on the continuous contour;
@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp import contacts, dual
+from dualgrasp import closure, contacts, dual
 from dualgrasp.errors import InputError
 from dualgrasp.shapes import Shape
 
@@ -319,7 +319,7 @@ class GsiPairs:
         Graspable with the standardised segment through infinity: "graspable, GSI
         degenerate" (never "ungraspable").
     margin : ndarray
-        Angular margin of Fact 1 (radians, :func:`dual.sign_blind_margin`).
+        Angular margin of Fact 1 (radians, :func:`closure.sign_blind_margin`).
     L0, L1, L2, Lp1, Lp2 : ndarray
         Eqs. (6)-(7) in units of the dual plane at ``b0`` (L2 is inf where wrapped).
     standardised : Standardised
@@ -395,7 +395,7 @@ def gsi_pairs(
     # Fact 1 by the predicate the literal and projective dual tests equal (SPEC.md section 3):
     # the intersection of R' and P' is the image (p, b0) of line RP, which lies in R's cone
     # iff p is on R' and in P's cone iff p is on the standardised P'.
-    margin = dual.sign_blind_margin(pb, nb, po, no, theta)
+    margin = closure.sign_blind_margin(pb, nb, po, no, theta)
     d = po - pb
     scale = np.maximum(np.max(np.abs(pb), axis=-1), np.max(np.abs(po), axis=-1))
     coincident = np.hypot(d[..., 0], d[..., 1]) <= 1e-12 * np.maximum(scale, 1.0)

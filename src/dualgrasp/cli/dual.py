@@ -58,7 +58,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from dualgrasp import contacts, dual
+    from dualgrasp import closure, contacts, dual
     from dualgrasp.errors import InputError
 
     if args.base_height == 0.0:
@@ -84,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
         "projective": {
             k: v for k, v in proj.pair(0).items() if k in ("intersect", "status", "point")
         },
-        "sign_blind_margin_rad": float(dual.sign_blind_margin(p1, n1, p2, n2, theta)[0]),
+        "sign_blind_margin_rad": float(closure.sign_blind_margin(p1, n1, p2, n2, theta)[0]),
     }
     if args.json:
         emit_json(out)

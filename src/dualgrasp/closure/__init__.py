@@ -34,11 +34,23 @@ from .closed_form import (
     epsilon_metric,
     nguyen_margins,
     program_optimum,
+    sign_blind_margin,
 )
 from .common import CLOSURE, MODES, NO_CLOSURE, UNDECIDED, is_degenerate
 from .grasp import edge_wrenches, grasp_matrix, grasp_rank, pair_frames, tangent
 from .programs import KINDS, STATUS_NAMES, PairProgram, build_program
-from .solve import BACKENDS, TAU, ProgramResult, solve_pairs, verdicts
+
+# The solver paths import clarabel and scipy.sparse (~0.1 s); load them on first use, so the
+# closed forms stay cheap to import (``dualgrasp gsi`` and ``dual`` need only those).
+_LAZY = {"BACKENDS", "TAU", "ProgramResult", "solve_pairs", "verdicts"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        from . import solve
+
+        return getattr(solve, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "BACKENDS",
@@ -63,6 +75,7 @@ __all__ = [
     "nguyen_margins",
     "pair_frames",
     "program_optimum",
+    "sign_blind_margin",
     "solve_pairs",
     "tangent",
     "verdicts",

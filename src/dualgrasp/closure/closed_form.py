@@ -40,6 +40,7 @@ __all__ = [
     "epsilon_metric",
     "nguyen_margins",
     "program_optimum",
+    "sign_blind_margin",
 ]
 
 logger = logging.getLogger(__name__)
@@ -93,6 +94,38 @@ def _angles(
     return a1, a2
 
 
+def _sign_blind(th: float, a1: FloatArray, a2: FloatArray, b1: FloatArray, b2: FloatArray) -> FloatArray:  # fmt: skip
+    # SPEC.md 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle between the line
+    # of the pair and the normal line; the line is in both double cones when both are < theta.
+    return th - np.maximum(np.minimum(a1, b1), np.minimum(a2, b2))
+
+
+def sign_blind_margin(
+    p1: ArrayLike, n1: ArrayLike, p2: ArrayLike, n2: ArrayLike, theta: float
+) -> FloatArray:
+    """The sign-blind margin of the dual test's Fact 1 (SPEC.md 3), radians.
+
+    ``theta - max(angle(line p1p2, normal line 1), angle(line p1p2, normal line 2))``:
+    positive when the line of the pair lies strictly inside both double cones. The dual
+    verdicts must equal its sign; it is NaN for coincident contacts (no line).
+
+    Examples
+    --------
+    >>> sign_blind_margin([[0, 0]], [[1, 0]], [[2, 0]], [[-1, 0]], 0.3).round(12).tolist()
+    [0.3]
+    >>> sign_blind_margin([[0, 0]], [[1, 0]], [[0, 2]], [[1, 0]], 0.3).round(6).tolist()
+    [-1.270796]
+    """
+    p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
+    th = check_theta(theta)
+    a1, a2 = _angles(p1a, n1a, p2a, n2a)
+    out = _sign_blind(th, a1, a2, np.pi - a1, np.pi - a2)
+    co = coincident(p1a, p2a, None)
+    if co.any():
+        out[co] = np.nan
+    return out
+
+
 def nguyen_margins(
     p1: ArrayLike,
     n1: ArrayLike,
@@ -143,8 +176,7 @@ def nguyen_margins(
     b1 = np.pi - a1
     squeeze = th - np.maximum(a1, b2)  # SPEC.md 6, squeeze
     spread = th - np.maximum(b1, a2)  # SPEC.md 6, spread
-    # SPEC.md 3: arccos|d·n| is the angle between the line and the normal line.
-    dual = th - np.maximum(np.minimum(a1, b1), np.minimum(a2, b2))
+    dual = _sign_blind(th, a1, a2, b1, b2)
     co = coincident(p1a, p2a, r)
     if co.any():
         squeeze[co] = np.nan
