@@ -105,6 +105,10 @@ def quiet_dask(verbose: int) -> None:
     """Dask logs every worker start and stop at INFO: keep that for ``-vv``."""
     import logging
 
+    try:
+        import distributed  # noqa: F401 - its import sets its loggers' levels: set ours after
+    except ImportError:  # pragma: no cover - a dependency
+        return
     if verbose < 2:
         for name in ("distributed", "dask"):
             logging.getLogger(name).setLevel(logging.WARNING if verbose else logging.ERROR)

@@ -1,0 +1,315 @@
+"""``dualgrasp bench``: the throughput of every hot path, measured in one run.
+
+:func:`run_bench` measures, on this machine and in this process:
+
+- pairs/s of the vectorised methods over all ordered pairs of N contacts of the paper's
+  quadrangle: ``dual`` (the literal dual test) and ``closed_form`` (the cross-checker's
+  closed-form method: Nguyen margins, t* and epsilon), and as extras the projective dual
+  test, the bare Nguyen margins, the sign-blind margin and the GSI map;
+- pairs/s of the LP and SOCP programs with Clarabel called directly (``lp``, ``socp``: one
+  thread, so one core) and through cvxpy (``lp_cvxpy``, ``socp_cvxpy``, after the one-off
+  compilation);
+- the throughput ratios ``dual/closed_form``, ``lp/lp_cvxpy`` and ``socp/socp_cvxpy``;
+- audit shapes/s with 1 and 2 Dask worker processes (one angle, so tasks = shapes; the
+  cluster's start-up is timed apart);
+- the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths, >= 30,000 pairs/s for the
+  direct solver on one core), each with the measured value and whether it is met.
+
+Every figure is the best of a few repeats (wall time, ``time.perf_counter``).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import os
+import platform
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["BenchResult", "GOALS", "machine_info", "run_bench"]
+
+log = logging.getLogger(__name__)
+
+#: Issue 7's goals: name in ``pairs_per_s`` (or ``extra_pairs_per_s``) -> pairs/s.
+GOALS: dict[str, float] = {
+    "dual": 1e7,
+    "closed_form": 1e7,
+    "gsi_map": 1e7,
+    "lp": 3e4,
+    "socp": 3e4,
+}
+
+ProgressFn = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True)
+class BenchResult:
+    """Figures of one benchmark run.
+
+    Attributes
+    ----------
+    pairs_per_s : dict
+        ``dual``, ``closed_form``, ``lp``, ``socp``, ``lp_cvxpy``, ``socp_cvxpy``.
+    ratios : dict
+        Throughput ratios ``dual/closed_form``, ``lp/lp_cvxpy``, ``socp/socp_cvxpy``.
+    audit_shapes_per_s : dict
+        ``{"1": v, "2": v}``: shapes/s of an audit with that many worker processes.
+    extra_pairs_per_s : dict
+        ``dual_projective``, ``nguyen_margins``, ``sign_blind_margin``, ``gsi_map``,
+        ``lp_2threads``, ``socp_2threads``.
+    goals : dict
+        Per goal: ``goal``, ``measured``, ``met``.
+    machine : dict
+        Cores, CPU model, Python and library versions.
+    config : dict
+        The sizes measured.
+    cluster_start_s : dict
+        Seconds to start each LocalCluster (not in the shapes/s).
+    seconds : float
+        Wall time of the whole benchmark.
+    """
+
+    pairs_per_s: dict[str, float]
+    ratios: dict[str, float]
+    audit_shapes_per_s: dict[str, float]
+    extra_pairs_per_s: dict[str, float] = field(default_factory=dict)
+    goals: dict[str, dict[str, Any]] = field(default_factory=dict)
+    machine: dict[str, Any] = field(default_factory=dict)
+    config: dict[str, Any] = field(default_factory=dict)
+    cluster_start_s: dict[str, float] = field(default_factory=dict)
+    seconds: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain values for JSON."""
+        return asdict(self)
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith(("model name", "hardware", "cpu model")):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine_info() -> dict[str, Any]:
+    """Cores, CPU model, OS, Python and library versions of this machine.
+
+    Examples
+    --------
+    >>> sorted(machine_info())[:3]
+    ['affinity_cores', 'clarabel', 'cores']
+    """
+    import clarabel
+    import scipy
+
+    try:
+        affinity = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        affinity = os.cpu_count() or 1
+    try:
+        import distributed
+
+        dist = distributed.__version__
+    except ImportError:  # pragma: no cover - a dependency
+        dist = None
+    return {
+        "cores": os.cpu_count(),
+        "affinity_cores": affinity,
+        "cpu": _cpu_model(),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "clarabel": getattr(clarabel, "__version__", "?"),
+        "distributed": dist,
+    }
+
+
+def _best(repeats: int, fn: Callable[[], Any]) -> float:
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def _bench_shapes(folder: Path, count: int) -> list[str]:
+    """``count`` shape files: built-in shapes' outlines and seeded random polygons."""
+    rng = np.random.default_rng(7)
+    names = []
+    for k in range(count):
+        m = int(rng.integers(5, 12))
+        ang = np.sort(rng.uniform(0, 2 * np.pi, m))
+        rad = rng.uniform(0.6, 1.4, m) if k % 2 else np.full(m, 1.0)  # convex and not
+        pts = np.stack([rad * np.cos(ang), rad * np.sin(ang)], 1)
+        path = folder / f"shape{k:03d}.json"
+        path.write_text(json.dumps({"name": path.stem, "kind": "polygon", "vertices": pts.tolist()}))  # fmt: skip
+        names.append(str(path))
+    return names
+
+
+def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> BenchResult:
+    """Measure every figure (about a minute; ``quick``: a few seconds, for tests).
+
+    Parameters
+    ----------
+    quick : bool
+        Small sizes and one repeat: the keys and the code paths, not stable figures.
+    progress : callable(step, done, total), optional
+        Called before each step (``step`` is its name).
+    """
+    from dualgrasp import closure, contacts, gsi, shapes
+
+    t_all = time.perf_counter()
+    cfg = {
+        "quick": quick,
+        "vector_samples": 300 if quick else 1000,
+        "solver_pairs": 1000 if quick else 20000,
+        "cvxpy_pairs": 40 if quick else 400,
+        "audit_shapes": 4 if quick else 16,
+        "audit_samples": 30 if quick else 100,
+        "audit_methods": "dual,closed_form,lp"
+        if quick
+        else "dual,dual_projective,closed_form,lp,socp",  # fmt: skip
+        "repeats": 1 if quick else 3,
+        "half_angle_deg": 30.0,
+        "shape": "paper-quadrangle",
+    }
+    steps = ["vectorised", "gsi_map", "direct", "cvxpy", "audit 1 worker", "audit 2 workers"]
+    step_no = 0
+
+    def step(name: str) -> None:
+        nonlocal step_no
+        log.info("bench: %s", name)
+        if progress is not None:
+            progress(name, step_no, len(steps))
+        step_no += 1
+
+    theta = math.radians(cfg["half_angle_deg"])
+    shape = shapes.builtin(cfg["shape"])
+    reps = cfg["repeats"]
+    rate: dict[str, float] = {}
+    extra: dict[str, float] = {}
+
+    step("vectorised")
+    n = cfg["vector_samples"]
+    m = n * (n - 1)
+    center, rho = shape.centroid, shape.radius
+    _vector_rates(shape, n, theta, reps, rate, extra)
+
+    step("gsi_map")
+    gsi.gsi_map(shape, cfg["half_angle_deg"], samples=50)  # warm-up: scipy imports
+    extra["gsi_map"] = m / _best(reps, lambda: gsi.gsi_map(shape, cfg["half_angle_deg"], samples=n))  # fmt: skip
+
+    step("direct")
+    ns = int(math.ceil((1 + math.sqrt(1 + 8 * cfg["solver_pairs"])) / 2))
+    cs = contacts.sample(shape, ns)
+    a, b = np.triu_indices(ns, 1)
+    a, b = a[: cfg["solver_pairs"]], b[: cfg["solver_pairs"]]
+    sp = cs.gather(a, b)
+    k = len(a)
+    closure.solve_pairs("lp", *[x[:200] for x in sp], theta, center, rho, workers=1)  # warm-up
+    for kind in ("lp", "socp"):
+        rate[kind] = k / _best(reps, lambda kind=kind: closure.solve_pairs(kind, *sp, theta, center, rho, workers=1))  # fmt: skip
+        extra[f"{kind}_2threads"] = k / _best(1, lambda kind=kind: closure.solve_pairs(kind, *sp, theta, center, rho, workers=2))  # fmt: skip
+
+    step("cvxpy")
+    kc = cfg["cvxpy_pairs"]
+    spc = [x[:kc] for x in sp]
+    for kind in ("lp", "socp"):
+        closure.solve_pairs(kind, *[x[:10] for x in sp], theta, center, rho, backend="cvxpy")  # compile  # fmt: skip
+        rate[f"{kind}_cvxpy"] = kc / _best(1, lambda kind=kind: closure.solve_pairs(kind, *spc, theta, center, rho, backend="cvxpy"))  # fmt: skip
+
+    audit_rate: dict[str, float] = {}
+    starts: dict[str, float] = {}
+    with tempfile.TemporaryDirectory(prefix="dualgrasp-bench-") as tmp:
+        folder = Path(tmp) / "shapes"
+        folder.mkdir()
+        files = _bench_shapes(folder, cfg["audit_shapes"])
+        for workers in (1, 2):
+            step(f"audit {workers} worker{'s' if workers > 1 else ''}")
+            audit_rate[str(workers)], starts[str(workers)] = _audit_rate(files, Path(tmp) / f"out{workers}", workers, cfg)  # fmt: skip
+
+    ratios = {
+        "dual/closed_form": rate["dual"] / rate["closed_form"],
+        "lp/lp_cvxpy": rate["lp"] / rate["lp_cvxpy"],
+        "socp/socp_cvxpy": rate["socp"] / rate["socp_cvxpy"],
+    }
+    goals = {}
+    for name, goal in GOALS.items():
+        value = rate.get(name, extra.get(name))
+        goals[name] = {"goal": goal, "measured": value, "met": bool(value is not None and value >= goal)}  # fmt: skip
+    if progress is not None:
+        progress("done", len(steps), len(steps))
+    cfg.update({"vector_pairs": m, "solver_pairs": k})
+    return BenchResult(
+        pairs_per_s={
+            key: rate[key]
+            for key in ("dual", "closed_form", "lp", "socp", "lp_cvxpy", "socp_cvxpy")
+        },  # fmt: skip
+        ratios=ratios,
+        audit_shapes_per_s=audit_rate,
+        extra_pairs_per_s=extra,
+        goals=goals,
+        machine=machine_info(),
+        config=cfg,
+        cluster_start_s=starts,
+        seconds=time.perf_counter() - t_all,
+    )
+
+
+def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
+    """Pairs/s of the vectorised paths over all ordered pairs of ``n`` contacts."""
+    from dualgrasp import closure, contacts, dual, gsi
+
+    c = contacts.sample(shape, n)
+    i, j = contacts.all_pairs(n)
+    p1, n1, p2, n2 = c.gather(i, j)
+    m = len(i)
+    center, rho = shape.centroid, shape.radius
+    dual.dual_test(p1[:1000], n1[:1000], p2[:1000], n2[:1000], theta)  # warm-up
+    rate["dual"] = m / _best(reps, lambda: dual.dual_test(p1, n1, p2, n2, theta))
+    rate["closed_form"] = m / _best(reps, lambda: closure.closed_form(p1, n1, p2, n2, theta, center, rho))  # fmt: skip
+    extra["dual_projective"] = m / _best(reps, lambda: dual.dual_projective(p1, n1, p2, n2, theta))  # fmt: skip
+    extra["nguyen_margins"] = m / _best(reps, lambda: closure.nguyen_margins(p1, n1, p2, n2, theta))  # fmt: skip
+    extra["sign_blind_margin"] = m / _best(reps, lambda: closure.sign_blind_margin(p1, n1, p2, n2, theta))  # fmt: skip
+    extra["gsi_pairs"] = m / _best(reps, lambda: gsi.gsi_pairs(p1, n1, p2, n2, theta))
+
+
+def _warm() -> None:
+    import dualgrasp.audit  # noqa: F401 - imports numpy, scipy, clarabel on the worker
+    import dualgrasp.closure.clarabel_backend  # noqa: F401
+
+
+def _audit_rate(files: list[str], out: Path, workers: int, cfg: dict[str, Any]) -> tuple[float, float]:  # fmt: skip
+    from dualgrasp.audit import open_client, run_audit
+
+    t0 = time.perf_counter()
+    client, close = open_client(workers=workers)
+    try:
+        client.wait_for_workers(workers)
+        client.run(_warm)
+        start = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        res = run_audit(
+            files, [cfg["half_angle_deg"]], out, samples=cfg["audit_samples"],
+            methods=cfg["audit_methods"], client=client,
+        )  # fmt: skip
+        sec = time.perf_counter() - t1
+    finally:
+        close()
+    if not res.complete or res.summary["errors"]:
+        log.warning("bench audit with %d workers: %s", workers, res.summary)
+    return res.ran / sec, start
