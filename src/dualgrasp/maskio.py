@@ -20,9 +20,10 @@ array in memory) finds the outline with scikit-image:
    too long at 0.5 px and 5.5% with no simplification), and half a pixel for a grey-level
    mask (anti-aliased or a probability map), whose contour is sub-pixel;
 5. **kind** (``outline``): the polygon, or a smooth closed spline
-   (:func:`dualgrasp.shapes.spline`) through the polygon's vertices, with contour points
-   added as knots until it is within the tolerance (and at least half a pixel) of the
-   contour. ``"auto"`` (the default) takes the spline when no vertex of the polygon turns
+   (:func:`dualgrasp.shapes.spline`) through the polygon's vertices (each moved to the
+   mean of the 7 contour points around it, which removes the staircase's outward bias),
+   with more contour points added as knots until it is within the tolerance (and at least
+   half a pixel) of the contour. ``"auto"`` (the default) takes the spline when no vertex of the polygon turns
    by :data:`SMOOTH_TURN_DEG` or more: on a smooth object the polygon's flat edges would
    put every normal off by up to half an edge's turn (5.6 degrees on a disk of radius
    100 px at 1 px), which the GSI and the dual test feel; an object with corners stays a
@@ -65,6 +66,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.ndimage import uniform_filter1d
 
 from dualgrasp import shapes
 from dualgrasp.errors import InputError, ShapeError
@@ -98,6 +100,8 @@ SMOOTH_TURN_DEG = 40.0
 _RETRIES = 4
 #: Rounds of knot insertion when fitting the spline.
 _SPLINE_ROUNDS = 30
+#: Spline knots sit at the mean of the contour points this many either side.
+_KNOT_WINDOW = 3
 #: Samples per span of the spline when measuring its distance to the contour.
 _SPAN_SAMPLES = 16
 
@@ -379,7 +383,11 @@ def mask_to_shape(
     shape_kind, shape = "polygon", None
     turn = _largest_turn_deg(raw[vertices])
     if outline == "spline" or (outline == "auto" and turn < SMOOTH_TURN_DEG):
-        shape, knots = _fitted_spline(raw, vertices, max(used_px, 0.5) * ps, name)
+        # Knots at the contour's local mean: a binary contour's staircase otherwise puts
+        # them (Douglas-Peucker picks extreme points) outward, +0.8% area on a disk of
+        # radius 100 px, +2.3% at 30 px.
+        smooth = uniform_filter1d(raw, 2 * _KNOT_WINDOW + 1, axis=0, mode="wrap")
+        shape, knots = _fitted_spline(raw, smooth, vertices, max(used_px, 0.5) * ps, name)
         if shape is not None:
             shape_kind = "spline"
             why_kind = (
@@ -549,9 +557,9 @@ def _largest_turn_deg(v: Array) -> float:
 
 
 def _fitted_spline(
-    raw: Array, idx: NDArray[np.intp], tol: float, name: str
+    raw: Array, smooth: Array, idx: NDArray[np.intp], tol: float, name: str
 ) -> tuple[Shape | None, NDArray[np.intp]]:
-    """A closed spline through contour points ``raw[idx]``, refined until within ``tol``.
+    """A closed spline through ``smooth[idx]``, refined until within ``tol`` of ``raw``.
 
     The spline is the one :func:`dualgrasp.shapes.spline` builds (periodic cubic, chord-
     length parameter). Each contour point is compared with its span of the spline (between
@@ -565,7 +573,7 @@ def _fitted_spline(
     for _ in range(_SPLINE_ROUNDS):
         if len(idx) < 4 or len(idx) > max(4, m // 2):
             return None, idx
-        pts = np.vstack([raw[idx], raw[idx[:1]]])
+        pts = np.vstack([smooth[idx], smooth[idx[:1]]])
         chord = np.hypot(*np.diff(pts, axis=0).T)
         knots = np.concatenate([[0.0], np.cumsum(chord)])
         knots *= 2.0 * math.pi / knots[-1]
@@ -582,7 +590,7 @@ def _fitted_spline(
         bad = np.flatnonzero(np.maximum.reduceat(dev, idx) > tol)  # idx[0] is 0
         if not bad.size:
             try:
-                return shapes.spline(raw[idx], name=name), idx
+                return shapes.spline(smooth[idx], name=name), idx
             except ShapeError:
                 return None, idx
         worst = [ends[j] + int(np.argmax(dev[ends[j] : ends[j + 1]])) for j in bad]
