@@ -323,6 +323,7 @@ def mask_to_shape(
     thr = _threshold(threshold, is_bool, hi, label)
     ps = _pixel_size(pixel_size, label)
     k = _component(component, label)
+    given_tol = None if tolerance is None else _tolerance(tolerance, label)
     if outline not in OUTLINES:
         raise InputError(f"{label}: outline must be one of {', '.join(OUTLINES)}, got {outline!r}")
 
@@ -361,7 +362,7 @@ def mask_to_shape(
     holes = len(contours) - 1
 
     binary = bool(np.all((values == lo) | (values == hi)))
-    if tolerance is None:
+    if given_tol is None:
         tol_px = DEFAULT_TOLERANCE_PX_BINARY if binary else DEFAULT_TOLERANCE_PX_GREY
         why = (
             "default for a two-valued mask, whose edge is known to half a pixel"
@@ -369,7 +370,7 @@ def mask_to_shape(
             else "default for a grey-level mask"
         )
     else:
-        tol_px = _tolerance(tolerance, label) / ps
+        tol_px = given_tol / ps
         why = "given"
 
     height = values.shape[0]
