@@ -26,6 +26,12 @@ yes/no answer gets exactly one cause (SPEC.md section 7):
 ``unexplained``
     anything else: a bug in one of the methods. It must be zero.
 
+External methods (any callable, see :mod:`dualgrasp.methods`) join with
+``methods={"mine": fn}``: they are run on the same pairs and appear in :attr:`CrossCheck.methods`
+under their own names, but take no part in the causes above (``unexplained`` concerns the
+built-in methods only); each gets a :class:`dualgrasp.diagnosis.Diagnosis` instead, in
+:attr:`CrossCheck.diagnosis`.
+
 The data flows one way: this module calls the methods and never the other way round.
 
 Examples
@@ -64,6 +70,7 @@ __all__ = [
     "CrossCheck",
     "crosscheck",
     "resolve_methods",
+    "split_methods",
 ]
 
 log = logging.getLogger(__name__)
@@ -171,6 +178,10 @@ class CrossCheck:
         A contact of the pair sits on a corner.
     paper_rule_insufficient : int
         Pairs for which the paper's translation direction had no admissible t.
+    external : tuple of str
+        Names of the external methods among ``methods`` (not used by the causes).
+    diagnosis : dict of str to Diagnosis
+        One :class:`dualgrasp.diagnosis.Diagnosis` per external method.
     """
 
     shape: str
@@ -190,6 +201,8 @@ class CrossCheck:
     paper_rule_insufficient: int = 0
     samples: int | None = None
     source: dict[str, Any] = field(default_factory=dict)
+    external: tuple[str, ...] = ()
+    diagnosis: dict[str, Any] = field(default_factory=dict)
 
     # ---- summaries -------------------------------------------------------------------
     @property
@@ -313,6 +326,8 @@ class CrossCheck:
             "disagreements": self.disagreements(limit),
             "seconds": self.seconds(),
             "source": dict(self.source),
+            "external_methods": list(self.external),
+            "diagnosis": {name: d.to_dict() for name, d in self.diagnosis.items()},
         }
         if per_pair:
             d["results"] = self.results()
@@ -365,6 +380,64 @@ def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct")
     return [m for m in out if not (m in seen or seen.add(m))]
 
 
+def split_methods(
+    methods: Sequence[Any] | str | Mapping[str, Any] | None,
+) -> tuple[Sequence[str] | str | None, dict[str, Any]]:
+    """Built-in method names and external methods (name -> MethodAdapter) of ``methods``.
+
+    A mapping's built-in names select built-ins (value None or True); its other entries
+    are external methods (a callable, a :class:`dualgrasp.methods.MethodAdapter` or an
+    import path). In a list, callables, adapters and ``module:attr`` strings are external.
+    When no built-in is named, the default built-ins run.
+
+    Examples
+    --------
+    >>> split_methods({"mine": abs})[0] is None, list(split_methods({"mine": abs})[1])
+    (True, ['mine'])
+    >>> split_methods({"closed_form": None, "mine": abs})[0]
+    ['closed_form']
+    >>> split_methods("dual,lp")
+    ('dual,lp', {})
+    """
+    if methods is None or isinstance(methods, str):
+        return methods, {}
+    from dualgrasp.methods import MethodAdapter, as_adapter
+
+    builtins: list[str] = []
+    external: dict[str, Any] = {}
+
+    def add(name: str | None, value: Any) -> None:
+        adapter = as_adapter(value, name)
+        if adapter.name in METHODS:
+            raise InputError(
+                f"method name {adapter.name!r} is a built-in method's; give yours another name"
+            )
+        if adapter.name in external:
+            raise InputError(f"two external methods are named {adapter.name!r}")
+        external[adapter.name] = adapter
+
+    if isinstance(methods, Mapping):
+        for key, value in methods.items():
+            key = str(key)
+            if key in METHODS and (value is None or value is True or value == key):
+                builtins.append(key)
+            elif key in METHODS and value is False:
+                continue
+            elif value is None or isinstance(value, bool):
+                raise InputError(f"method {key!r}: unknown built-in method (known: {', '.join(METHODS)})")  # fmt: skip
+            else:
+                add(key, value)
+    else:
+        for item in methods:
+            if isinstance(item, str) and ":" not in item:
+                builtins.append(item)
+            elif isinstance(item, str | MethodAdapter) or callable(item):
+                add(None, item)
+            else:
+                builtins.append(str(item))
+    return (builtins or None), external
+
+
 def _prepare(
     target: Shape | ContactPairs | str | Path,
     samples: int,
@@ -387,12 +460,13 @@ def crosscheck(
     *,
     samples: int = 200,
     mode: str = "any",
-    methods: Sequence[str] | str | None = None,
+    methods: Sequence[Any] | str | Mapping[str, Any] | None = None,
     solver: str = "direct",
     base_height: float = dual.DEFAULT_BASE_HEIGHT,
     band: float = DEFAULT_BAND,
     solver_options: Mapping[str, Any] | None = None,
     progress: ProgressFn | None = None,
+    probes: bool = True,
 ) -> CrossCheck:
     """Run the methods on every pair and explain every disagreement.
 
@@ -406,8 +480,11 @@ def crosscheck(
     samples : int
         Contacts sampled on a shape (ignored for contact pairs).
     mode : {"any", "squeeze", "spread"}
-    methods : list of str or comma-separated str, optional
-        Default: dual, dual_projective, closed_form, lp, socp.
+    methods : list of str, comma-separated str, or dict, optional
+        Built-in method names; default: dual, dual_projective, closed_form, lp, socp.
+        External methods join as ``{"mine": fn}`` (a callable, a
+        :class:`dualgrasp.methods.MethodAdapter` or an import path ``module:attr``); built-in
+        names in the dict (value None) select the built-ins, otherwise the defaults run.
     solver : {"direct", "cvxpy", "both"}
         Which Clarabel path solves the programs.
     base_height : float
@@ -418,16 +495,31 @@ def crosscheck(
         Passed to :func:`dualgrasp.closure.solve_pairs` (``max_iter``, ``settings``, ...).
     progress : callable(method, done, total), optional
         Called as the programs are solved (the CLI draws a bar with it).
+    probes : bool
+        Also ask external methods about the probe pairs of :mod:`dualgrasp.probes` for
+        their diagnosis.
 
     Returns
     -------
     CrossCheck
+
+    Examples
+    --------
+    >>> def two_sided(p1, n1, p2, n2, mu):
+    ...     d = p2 - p1
+    ...     def inside(n, f):  # force f along the chord strictly inside the cone at n
+    ...         return abs(f[0] * n[1] - f[1] * n[0]) < mu * (f @ n)
+    ...     return bool((inside(n1, d) and inside(n2, -d)) or (inside(n1, -d) and inside(n2, d)))
+    >>> cc = crosscheck("comb", 30.0, samples=30, methods={"closed_form": None, "mine": two_sided})
+    >>> list(cc.methods), cc.diagnosis["mine"].pattern, cc.unexplained
+    (['closed_form', 'mine'], None, 0)
     """
     deg = float(half_angle_deg)
     if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
         raise InputError(f"half-angle must be in [0, 90) degrees, got {half_angle_deg!r}")
     mode = closure.common.check_mode(mode)
-    names = resolve_methods(methods, solver)
+    builtin_spec, external = split_methods(methods)
+    names = resolve_methods(builtin_spec, solver)
     if not (math.isfinite(band) and band >= 0):
         raise InputError(f"band must be a finite number >= 0, got {band!r}")
     theta = math.radians(deg)
@@ -492,6 +584,25 @@ def crosscheck(
             )
 
     cause = classify(results, cf, corner, dual_status, band)
+    diagnoses: dict[str, Any] = {}
+    if external:
+        from dualgrasp.diagnosis import diagnose
+
+        mu = math.tan(theta)
+        for name, adapter in external.items():
+            out = adapter.evaluate(p1, n1, p2, n2, mu, progress=progress)
+            verdict = out.verdict.copy()
+            verdict[corner] = closure.UNDECIDED
+            code = np.where(out.raised, 1, np.where(out.verdict < 0, 2, 0))
+            code = np.where(corner, 3, code).astype(np.int16)
+            results[name] = MethodVerdicts(
+                name, verdict, out.value, ("ok", "raised", "undecided", "corner"), code,
+                out.seconds,
+            )  # fmt: skip
+            diagnoses[name] = diagnose(
+                adapter, p1, n1, p2, n2, deg, mode=mode, band=band, output=out,
+                probes=probes, exclude=corner, i=i, j=j, s1=c.s[i], s2=c.s[j],
+            )  # fmt: skip
     return CrossCheck(
         shape=label,
         half_angle_deg=deg,
@@ -510,6 +621,8 @@ def crosscheck(
         paper_rule_insufficient=insufficient,
         samples=n_samples,
         source=source,
+        external=tuple(external),
+        diagnosis=diagnoses,
     )
 
 

@@ -22,7 +22,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "two-sided Nguyen test and the LP/SOCP force-closure programs (Clarabel) on every "
         "ordered pair of N sampled contacts, or on the pairs of a contact file, and give "
         "every disagreement one cause: boundary, orientation, origin, corner, degenerate, "
-        "inconclusive or unexplained.",
+        "inconclusive or unexplained. With --method, audit your own force-closure code: "
+        "it runs on the same pairs and on probe pairs, and its disagreements with the "
+        "closed-form reference are diagnosed (sign-blind, squeeze-only, closed-cone, "
+        "tolerance, inverted-normals, degrees-radians, or unexplained).",
     )  # fmt: skip
     add_shape_options(p, nargs="?")
     p.add_argument(
@@ -48,6 +51,23 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--methods",
         metavar="LIST",
         help="comma-separated: dual,dual_projective,closed_form,lp,socp[,edge_lp,lp_cvxpy,socp_cvxpy] (default the first five)",
+    )
+    p.add_argument(
+        "--method",
+        dest="external",
+        action="append",
+        metavar="SPEC",
+        help="audit an external method (repeatable): [NAME=]module:attr[,options], "
+        "[NAME=]path/to/file.py:attr[,options], or NAME of an entry point in the group "
+        "dualgrasp.methods. The callable takes (p1, n1, p2, n2, mu) per pair, or arrays. "
+        "Options: outward (normals point out), 3d (z = 0 contacts), metric (a float, force "
+        "closure when > 0), vectorized / per-pair, rad / deg (the fifth argument is the "
+        "half-angle instead of mu)",
+    )
+    p.add_argument(
+        "--no-probes",
+        action="store_true",
+        help="do not run external methods on the synthetic probe pairs",
     )
     p.add_argument(
         "--solver",
@@ -102,17 +122,46 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--base-height must not be 0 (R must never be at the origin)")
     target = read_contact_pairs(args.contacts) if args.contacts else shape_from_args(args)
     options = {"max_iter": args.max_iter} if args.max_iter else None
+    methods = args.methods
+    if args.external:
+        from dualgrasp.methods import load_method
+
+        methods = {}
+        for name in (args.methods or "").split(","):
+            if name.strip():
+                methods[name.strip()] = None
+        adapters = [load_method(spec) for spec in args.external]
+        names = [a.name for a in adapters]
+        for k, (spec, adapter) in enumerate(zip(args.external, adapters, strict=True)):
+            if names.count(adapter.name) > 1 and "=" not in spec.split(":")[0]:
+                # Same attribute name from two modules: qualify it with the module's name.
+                adapters[k] = adapter.with_options(name=_qualified(adapter))
+        for adapter in adapters:
+            if adapter.name in methods:
+                raise InputError(f"two methods are named {adapter.name!r}; use NAME=module:attr")
+            methods[adapter.name] = adapter
     with ProgressBars(force=args.progress) as bars:
         cc = crosscheck(
-            target, angles_from(args), samples=args.samples, mode=args.mode, methods=args.methods,
+            target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
             solver=args.solver, base_height=args.base_height, band=args.band,
-            solver_options=options, progress=bars,
+            solver_options=options, progress=bars, probes=not args.no_probes,
         )  # fmt: skip
     if args.json:
         emit_json(cc.to_dict(per_pair=args.per_pair or args.contacts is not None, limit=args.limit))
         return 0
     print_summary(cc, limit=args.limit or 10)
     return 0
+
+
+def _qualified(adapter) -> str:
+    """``module.attr`` from an adapter's source ``pkg.module:attr`` or ``dir/module.py:attr``."""
+    import re
+
+    source = adapter.source or adapter.name
+    where, _, attr = source.rpartition(":")
+    module = re.split(r"[./\\]", where.removesuffix(".py"))[-1] if where else ""
+    name = f"{module}.{attr}" if module else attr
+    return re.sub(r"[^\w.\-]", "_", name)
 
 
 def print_summary(cc, limit: int = 10) -> None:
@@ -124,9 +173,11 @@ def print_summary(cc, limit: int = 10) -> None:
     print(
         f"  {'method':<{width}}  {'closure':>9} {'no closure':>10} {'undecided':>9}  {'seconds':>8}"
     )
+    external = set(getattr(cc, "external", ()))
     for name, c in counts.items():
+        mark = "  (audited)" if name in external else ""
         print(
-            f"  {name:<{width}}  {c['closure']:>9,} {c['no_closure']:>10,} {c['inconclusive']:>9,}  {secs[name]:>8.3f}"
+            f"  {name:<{width}}  {c['closure']:>9,} {c['no_closure']:>10,} {c['inconclusive']:>9,}  {secs[name]:>8.3f}{mark}"
         )
     causes = {k: v for k, v in cc.causes().items() if v}
     flagged = sum(causes.values())
@@ -141,7 +192,7 @@ def print_summary(cc, limit: int = 10) -> None:
         print(
             f"  the paper's translation direction had no admissible t for {cc.paper_rule_insufficient:,} pairs (moved the other way)"
         )
-    print(f"  unexplained: {cc.unexplained}")
+    print(f"  unexplained: {cc.unexplained}" + (" (built-in methods)" if external else ""))
     shown = [d for d in cc.disagreements() if d["cause"] == "unexplained"][
         :limit
     ] or cc.disagreements(limit)
@@ -153,3 +204,9 @@ def print_summary(cc, limit: int = 10) -> None:
         print(
             f"    pair ({d['i']}, {d['j']}){s}: {d['cause']}; {v}; margin {d['margin_rad']:.3g} rad"
         )
+    diagnosis = getattr(cc, "diagnosis", {})
+    if diagnosis:
+        print("  audited methods, against the closed-form reference (sampled and probe pairs):")
+        for d in diagnosis.values():
+            for line in d.describe():
+                print(f"    {line}")
