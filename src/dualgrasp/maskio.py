@@ -66,7 +66,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.ndimage import uniform_filter1d
 
 from dualgrasp import shapes
 from dualgrasp.errors import InputError, ShapeError
@@ -387,6 +386,8 @@ def mask_to_shape(
         # Knots at the contour's local mean: a binary contour's staircase otherwise puts
         # them (Douglas-Peucker picks extreme points) outward, +0.8% area on a disk of
         # radius 100 px, +2.3% at 30 px.
+        from scipy.ndimage import uniform_filter1d
+
         smooth = uniform_filter1d(raw, 2 * _KNOT_WINDOW + 1, axis=0, mode="wrap")
         shape, knots = _fitted_spline(raw, smooth, vertices, max(used_px, 0.5) * ps, name)
         if shape is not None:
