@@ -125,9 +125,13 @@ def add_shape_options(parser: argparse.ArgumentParser, *, nargs: str | None = No
     fmt.add_argument(
         "--component", type=int, metavar="K", help="mask: which connected component (0 = largest)"
     )
+    fmt.add_argument(
+        "--outline", choices=("auto", "polygon", "spline"),
+        help="mask: outline kind (auto: a spline unless the contour has corners)",
+    )  # fmt: skip
 
 
-_FORMAT_OPTIONS = ("svg_id", "tolerance", "threshold", "pixel_size", "component")
+_FORMAT_OPTIONS = ("svg_id", "tolerance", "threshold", "pixel_size", "component", "outline")
 
 
 def shape_from_args(args: argparse.Namespace, spec: str | None = None) -> Any:

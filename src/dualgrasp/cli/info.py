@@ -24,7 +24,10 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(info)
         return 0
-    corners = ", ".join(f"{c:.4f}" for c in info["corners"]) or "none (smooth)"
+    cs = info["corners"]
+    corners = ", ".join(f"{c:.4f}" for c in cs[:12]) or "none (smooth)"
+    if len(cs) > 12:
+        corners += f", ... ({len(cs)} in all; --json lists them)"
     cx, cy = info["centroid"]
     lines = [
         f"name       {info['name']}",
