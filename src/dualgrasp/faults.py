@@ -1,0 +1,370 @@
+"""The fault catalogue: deliberate bugs in the dual-space method, injected in-process.
+
+A cross-checker is worth what it catches. Each :class:`Fault` here is a small, realistic
+bug in the paper's construction (or in the GSI, or in the pair enumeration every method
+shares), applied by replacing module attributes of :mod:`dualgrasp.dual` (or
+:mod:`dualgrasp.gsi`, :mod:`dualgrasp.contacts`) inside :func:`inject`, a context manager
+that always restores the originals. No file is ever edited. The verification campaign
+(:mod:`dualgrasp.verify`) runs its probe with each fault and must flag every one.
+
+Some textbook faults cannot change any verdict, because the dual construction is symmetric
+under them; those are kept apart in :data:`EQUIVALENT` (an *equivalent mutant* is not a bug,
+and a checker that flagged one would be raising a false alarm). ``verification/README.md``
+explains each design.
+
+Examples
+--------
+>>> import numpy as np
+>>> from dualgrasp import dual
+>>> real = dual.line_to_point
+>>> with inject("line-to-point-sign"):
+...     dual.line_to_point([0.0, 1.0], [1.0, 0.0]).tolist()
+[-0.0, -1.0]
+>>> dual.line_to_point is real
+True
+>>> [f.name for f in FAULTS][:3]
+['line-to-point-sign', 'swapped-cone-edges', 'translation-direction']
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import logging
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dualgrasp.errors import InputError
+
+__all__ = ["Fault", "FAULTS", "EQUIVALENT", "fault_names", "get", "inject"]
+
+log = logging.getLogger(__name__)
+
+#: A patch maker: given the original attribute, return its faulty replacement.
+Patch = Callable[[Any], Any]
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One deliberate bug.
+
+    Attributes
+    ----------
+    name : str
+        Short identifier (``dualgrasp verify`` output, ``--fault`` names).
+    description : str
+        The bug as it would read in a code review.
+    patches : tuple of (module, attribute, patch maker)
+        What :func:`inject` replaces; each maker receives the original attribute.
+    why_visible : str
+        What the bug changes, so a checker can see it (or, for :data:`EQUIVALENT`, why it
+        changes nothing).
+    """
+
+    name: str
+    description: str
+    patches: tuple[tuple[str, str, Patch], ...]
+    why_visible: str = ""
+
+    @property
+    def targets(self) -> list[str]:
+        """``module.attribute`` names the fault replaces."""
+        return [f"{m}.{a}" for m, a, _ in self.patches]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready description."""
+        return {
+            "name": self.name,
+            "description": self.description,
+            "targets": self.targets,
+            "why_visible": self.why_visible,
+        }
+
+
+# --------------------------------------------------------------------------------------
+# The faulty replacements. Each receives the original function and returns the bug.
+# --------------------------------------------------------------------------------------
+
+
+def _line_to_point_sign(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def line_to_point(X: Any, e: Any) -> Any:
+        # FAULT: the line written as a x + b y + 1 = 0 (the other textbook convention) in
+        # the P' code, while R' is still built for a x + b y = 1: image -m / (m . X).
+        return -orig(X, e)
+
+    return line_to_point
+
+
+def _swapped_cone_edges(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def segments_intersect(a1: Any, a2: Any, b1: Any, b2: Any, rtol: float = 1e-12) -> Any:
+        # FAULT: the (segment, end) axes of the stacked end array transposed, so R's +theta
+        # edge image is swapped with P's -theta edge image: [R'-, P'-] is tested against
+        # [R'+, P'+] instead of R' against P'.
+        return orig(a1, b1, a2, b2, rtol)
+
+    return segments_intersect
+
+
+def _translation_direction(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def solve_translation(P: Any, nP: Any, theta: float, base_height: float = 5.0, *, strict: bool = False) -> Any:  # fmt: skip
+        t, unresolved, insufficient = orig(P, nP, theta, base_height, strict=strict)
+        # FAULT: the object is moved the opposite way (Q = P - (0, t)), by the distance the
+        # right direction needs: the cone may still hold a line through the origin.
+        return -t, unresolved, insufficient
+
+    return solve_translation
+
+
+def _degrees_as_radians(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def cone_edges(n: Any, theta: float) -> Any:
+        # FAULT: the half-angle in degrees (the public API's unit) is used as radians when
+        # the edge directions are built: 30 (degrees) rotates the normal by 30 rad.
+        return orig(n, math.degrees(theta))
+
+    return cone_edges
+
+
+def _half_angle_as_full(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def cone_edges(n: Any, theta: float) -> Any:
+        # FAULT: theta read as the cone's full opening angle: edges at +-theta/2.
+        return orig(n, 0.5 * theta)
+
+    return cone_edges
+
+
+def _wrapped_naive(orig: Callable[..., Any]) -> Callable[..., Any]:
+    import dataclasses
+
+    def gsi_pairs(*args: Any, **kwargs: Any) -> Any:
+        r = orig(*args, **kwargs)
+        st = r.standardised
+        # FAULT: the standardised segment taken as the plain interval [alpha, delta] even
+        # when |psi| + theta >= 90 degrees (it then runs through infinity and is the
+        # complement of that interval): graspability read off the interval.
+        sgn = np.sign(st.b0)
+        b0 = np.abs(st.b0)
+        tan_t = _tan_from_lengths(r.L1, b0)
+        with np.errstate(invalid="ignore"):
+            lo2 = np.minimum(sgn * st.alpha, sgn * st.delta)
+            hi2 = np.maximum(sgn * st.alpha, sgn * st.delta)
+            p = sgn * st.p
+            inside = (np.abs(p) <= b0 * tan_t) & (p >= lo2) & (p <= hi2)
+        graspable = np.where(st.wraps, inside, r.graspable)
+        return dataclasses.replace(r, graspable=graspable, wrapped=np.zeros_like(r.wrapped))
+
+    return gsi_pairs
+
+
+def _tan_from_lengths(L1: Any, b0: Any) -> Any:
+    """tan(theta) from L1 = 2 b0 tan(theta) (gsi_pairs' result does not carry theta)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.asarray(L1) / (2.0 * np.asarray(b0))
+
+
+def _pair_index_off_by_one(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def place(p_base: Any, n_base: Any, p_other: Any, n_other: Any, base_height: float = 5.0) -> Any:  # fmt: skip
+        po, no = np.asarray(p_other, float), np.asarray(n_other, float)
+        if po.ndim >= 2 and len(po) > 1:
+            # FAULT: pair k's base point placed with the homologous point of pair k - 1
+            # (an index shifted by one, as in p_other[k - 1]).
+            po, no = np.roll(po, 1, axis=0), np.roll(no, 1, axis=0)
+        return orig(p_base, n_base, po, no, base_height)
+
+    return place
+
+
+def _pair_enumeration_off_by_one(orig: Callable[..., Any]) -> Callable[..., Any]:
+    from dualgrasp import contacts
+
+    def all_pairs(n: int, start: int = 0, stop: int | None = None) -> Any:
+        total = contacts.pair_count(n)
+        stop = total if stop is None else min(stop, total)
+        k = np.arange(start, stop, dtype=np.intp)
+        i, r = np.divmod(k, max(n - 1, 1))
+        # FAULT: "skip the diagonal" with > instead of >=: pairs (i, i) appear and the
+        # pairs (i, n - 1) for i < n - 1 are never enumerated.
+        j = r + (r > i)
+        return i, j
+
+    return all_pairs
+
+
+def _cone_edges_relabelled(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def cone_edges(n: Any, theta: float) -> Any:
+        e_minus, e_plus = orig(n, theta)
+        # Not a bug: both edges of every cone swapped. A segment is the set between its
+        # ends, and the projective test's product of determinants is symmetric.
+        return e_plus, e_minus
+
+    return cone_edges
+
+
+def _line_normal_negated(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def line_to_point(X: Any, e: Any) -> Any:
+        X, e = np.asarray(X, float), np.asarray(e, float)
+        # Not a bug: the line's normal taken as rot(-90) e instead of rot(+90) e; the
+        # image m / (m . X) does not depend on the sign of m.
+        m = np.stack([e[..., 1], -e[..., 0]], -1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return m / np.sum(m * X, axis=-1, keepdims=True) + 0.0
+
+    return line_to_point
+
+
+_D = "dualgrasp.dual"
+
+#: The faults every campaign must catch, in the order they are reported.
+FAULTS: tuple[Fault, ...] = (
+    Fault(
+        "line-to-point-sign",
+        "flipped sign in the line-to-point map: P' mapped with a x + b y + 1 = 0 while R' "
+        "is built for a x + b y = 1 (image -m / (m . X))",
+        ((_D, "line_to_point", _line_to_point_sign),),
+        "P' is reflected through the dual origin while R' is not: most verdicts of the "
+        "literal test change (the projective test does not use the map for its verdict).",
+    ),
+    Fault(
+        "swapped-cone-edges",
+        "swapped cone edges: R's +theta edge image exchanged with P's -theta edge image "
+        "(the segment and end axes of the end array transposed)",
+        ((_D, "segments_intersect", _swapped_cone_edges),),
+        "Swapping the two edges of one cone changes no segment (see EQUIVALENT); swapping "
+        "an edge between the cones tests [R'-, P'-] against [R'+, P'+].",
+    ),
+    Fault(
+        "translation-direction",
+        "wrong translation direction: the object moved by -t instead of t",
+        ((_D, "solve_translation", _translation_direction),),
+        "Any admissible t gives the right verdict (Fact 1 is invariant), so only a t that "
+        "leaves a line of the cone through the origin is a real bug: P' then runs through "
+        "infinity and its finite segment is the wrong one.",
+    ),
+    Fault(
+        "degrees-as-radians",
+        "degrees taken as radians: the cone's edge directions built from the half-angle "
+        "in degrees read as radians",
+        ((_D, "cone_edges", _degrees_as_radians),),
+        "The cones become arbitrary (30 degrees gives edges 30 rad from the normal).",
+    ),
+    Fault(
+        "half-angle-as-full",
+        "cone half-angle used as the full angle: edges at +-theta/2",
+        ((_D, "cone_edges", _half_angle_as_full),),
+        "Cones half as wide: pairs with margin in (0, theta/2) are missed.",
+    ),
+    Fault(
+        "wrapped-segment-naive",
+        "naive handling of the wrapped standardised segment: with |psi| + theta >= 90 "
+        "degrees the segment [alpha, delta] is treated as a plain interval",
+        (("dualgrasp.gsi", "gsi_pairs", _wrapped_naive),),
+        "Wrapped pairs are reported ungraspable instead of 'graspable, GSI degenerate': "
+        "the paper's outer sections at 60 degrees vanish.",
+    ),
+    Fault(
+        "pair-index-off-by-one",
+        "off-by-one in pair indexing: the dual test places pair k's base point with pair "
+        "k - 1's homologous point",
+        ((_D, "place", _pair_index_off_by_one),),
+        "Verdicts shift by one pair: wrong wherever neighbouring pairs differ.",
+    ),
+    Fault(
+        "pair-enumeration-off-by-one",
+        "off-by-one in the pair enumeration every method shares (contacts.all_pairs: "
+        "'r > i' for 'r >= i')",
+        (("dualgrasp.contacts", "all_pairs", _pair_enumeration_off_by_one),),
+        "Every method sees the same wrong pairs, so cross-checking cannot see it "
+        "(diagonal pairs are 'degenerate'); the hand-counted numbers of force-closure "
+        "pairs can.",
+    ),
+)
+
+#: Mutations that cannot change any verdict (equivalent mutants): the campaign runs them
+#: too and expects no check to fire, showing that a caught fault is the fault's doing.
+EQUIVALENT: tuple[Fault, ...] = (
+    Fault(
+        "cone-edges-relabelled",
+        "both edges of every cone swapped (e-, e+) -> (e+, e-)",
+        ((_D, "cone_edges", _cone_edges_relabelled),),
+        "A segment is the set between its ends; the projective test's product "
+        "det[l, v, X] det[u, l, X] is symmetric in u, v.",
+    ),
+    Fault(
+        "line-normal-negated",
+        "the line's normal taken as rot(-90) e instead of rot(+90) e in the line-to-point map",
+        ((_D, "line_to_point", _line_normal_negated),),
+        "m / (m . X) is invariant under m -> -m: the image of a line does not depend on "
+        "which of its two normals is used.",
+    ),
+)
+
+
+def fault_names(*, equivalent: bool = False) -> list[str]:
+    """Names of the catalogue's faults (and of the equivalent mutants, if asked)."""
+    names = [f.name for f in FAULTS]
+    if equivalent:
+        names += [f.name for f in EQUIVALENT]
+    return names
+
+
+def get(name: str) -> Fault:
+    """The fault (or equivalent mutant) called ``name``.
+
+    Examples
+    --------
+    >>> get("half-angle-as-full").targets
+    ['dualgrasp.dual.cone_edges']
+    >>> get("no-such-fault")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: unknown fault 'no-such-fault' (known: line-to-point-sign, swapped-cone-edges, translation-direction, degrees-as-radians, half-angle-as-full, wrapped-segment-naive, pair-index-off-by-one, pair-enumeration-off-by-one, cone-edges-relabelled, line-normal-negated)
+    """
+    for f in FAULTS + EQUIVALENT:
+        if f.name == name:
+            return f
+    known = ", ".join(fault_names(equivalent=True))
+    raise InputError(f"unknown fault {name!r} (known: {known})")
+
+
+@contextlib.contextmanager
+def inject(fault: Fault | str) -> Iterator[Fault]:
+    """Apply a fault for the duration of a ``with`` block; the originals always come back.
+
+    The replacements are module attributes, so every caller that looks the function up
+    through its module (``dual.cone_edges(...)``, as the library does) gets the faulty one.
+
+    Parameters
+    ----------
+    fault : Fault or str
+        A fault of :data:`FAULTS` or :data:`EQUIVALENT`, or its name.
+
+    Examples
+    --------
+    >>> from dualgrasp import dual
+    >>> real = dual.cone_edges
+    >>> try:
+    ...     with inject("half-angle-as-full"):
+    ...         faulty = dual.cone_edges is not real
+    ...         raise RuntimeError("a check crashed")
+    ... except RuntimeError:
+    ...     pass
+    >>> faulty, dual.cone_edges is real
+    (True, True)
+    """
+    f = get(fault) if isinstance(fault, str) else fault
+    saved: list[tuple[Any, str, Any]] = []
+    try:
+        for module_name, attr, make in f.patches:
+            module = importlib.import_module(module_name)
+            original = getattr(module, attr)
+            saved.append((module, attr, original))
+            setattr(module, attr, make(original))
+        log.debug("fault %s injected into %s", f.name, ", ".join(f.targets))
+        yield f
+    finally:
+        for module, attr, original in reversed(saved):
+            setattr(module, attr, original)
+        log.debug("fault %s removed", f.name)
