@@ -463,9 +463,12 @@ class Diagnosis:
         """The diagnosis in one sentence."""
         return self.describe()[0]
 
-    def describe(self) -> list[str]:
-        """The diagnosis in plain words, one line per finding."""
-        return _describe(self)
+    def describe(self, examples: int = 0) -> list[str]:
+        """The diagnosis in plain words, one line per finding (and up to ``examples`` pairs)."""
+        lines = _describe(self)
+        for e in self.examples[:examples]:
+            lines.append("  e.g. " + _example_words(e))
+        return lines
 
     def to_dict(self) -> dict[str, Any]:
         """Plain values for JSON (the ``diagnosis`` entry of ``dualgrasp check --json``)."""
@@ -978,6 +981,22 @@ def _pct(x: float | None) -> str:
     if x is None:
         return "-"
     return f"{100 * x:.1f}%" if x < 0.9995 or x == 1 else f"{100 * x:.2f}%"
+
+
+def _example_words(e: dict[str, Any]) -> str:
+    says = "yes" if e["method"] else "no"
+    truth = "force closure" if e["reference"] else "not force closure"
+    if e["source"] == "sample":
+        where = f"pair ({e.get('i', '?')}, {e.get('j', '?')})"
+        if e.get("s1") is not None and math.isfinite(e["s1"]):
+            where += f" at s = ({e['s1']:.4g}, {e['s2']:.4g})"
+    else:
+        where = f"probe {e['pair']} ({e['label']})"
+    margins = (
+        f"squeeze margin {e['squeeze_margin_rad']:.3g} rad, spread {e['spread_margin_rad']:.3g}, "
+        f"line {e['dual_margin_rad']:.3g}"
+    )
+    return f"{where}: method {says}, {truth}; {margins}"
 
 
 def _describe(d: Diagnosis) -> list[str]:

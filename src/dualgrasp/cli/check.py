@@ -182,7 +182,7 @@ def print_summary(cc, limit: int = 10) -> None:
     causes = {k: v for k, v in cc.causes().items() if v}
     flagged = sum(causes.values())
     if not flagged:
-        print("  all methods agree on every pair")
+        print(f"  all {'built-in ' if external else ''}methods agree on every pair")
     else:
         print(
             f"  {flagged:,} pairs where the methods differ: "
@@ -208,5 +208,5 @@ def print_summary(cc, limit: int = 10) -> None:
     if diagnosis:
         print("  audited methods, against the closed-form reference (sampled and probe pairs):")
         for d in diagnosis.values():
-            for line in d.describe():
+            for line in d.describe(examples=3):
                 print(f"    {line}")
