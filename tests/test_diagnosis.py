@@ -331,3 +331,14 @@ def test_cli_bad_method_is_one_line_and_exit_2(spec, message, tmp_path):
     rc, out, err = _run("check", "comb", "--angle", "30", "--samples", "10", "--method", spec, env=_env(), cwd=tmp_path)  # fmt: skip
     assert rc == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and message in err
+
+
+def test_cli_json_survives_a_method_that_prints_and_always_raises(tmp_path):
+    f = tmp_path / "chatty.py"
+    f.write_text("def fc(p1, n1, p2, n2, mu):\n    print('debug', p1)\n    raise ValueError('always')\n")  # fmt: skip
+    rc, out, err = _run("check", "square", "--angle", "30", "--samples", "8", "--methods", "closed_form", "--method", f"{f}:fc", "--json", env=_env(), cwd=tmp_path)  # fmt: skip
+    assert rc == 0, err
+    d = json.loads(out)["diagnosis"]["fc"]
+    assert d["pattern"] is None and d["errors"] == 8 * 7 + len(probe_pairs())
+    assert d["first_error"] == "ValueError: always" and "no verdict on any pair" in d["summary"]
+    assert "debug" in err

@@ -195,7 +195,6 @@ class _Pairs:
     width: FloatArray  # where a prediction's margin is this close to 0 it is left open
     probe: BoolArray
     valid: BoolArray  # not degenerate, not excluded
-    exact: BoolArray = field(default_factory=lambda: np.zeros(0, bool))
 
     @staticmethod
     def concat(parts: Sequence[_Pairs]) -> _Pairs:
@@ -241,7 +240,6 @@ def _geometry(
         width=np.full(m, float(width)),
         probe=np.full(m, probe),
         valid=valid,
-        exact=np.full(m, probe),
     )
 
 
@@ -987,9 +985,10 @@ def _example_words(e: dict[str, Any]) -> str:
     says = "yes" if e["method"] else "no"
     truth = "force closure" if e["reference"] else "not force closure"
     if e["source"] == "sample":
-        where = f"pair ({e.get('i', '?')}, {e.get('j', '?')})"
         if e.get("s1") is not None and math.isfinite(e["s1"]):
-            where += f" at s = ({e['s1']:.4g}, {e['s2']:.4g})"
+            where = f"pair ({e.get('i', '?')}, {e.get('j', '?')}) at s = ({e['s1']:.4g}, {e['s2']:.4g})"  # fmt: skip
+        else:
+            where = f"pair {e['pair']} of the list"
     else:
         where = f"probe {e['pair']} ({e['label']})"
     margins = (
@@ -1003,7 +1002,9 @@ def _describe(d: Diagnosis) -> list[str]:
     s, p = d.samples, d.probes
     where = f"{s.get('disagreements', 0):,} on the sampled pairs, {p.get('disagreements', 0):,} on the probes"  # fmt: skip
     lines = []
-    if d.pattern is None:
+    if d.pattern is None and not (s.get("compared", 0) or p.get("compared", 0)):
+        lines.append(f"{d.method}: no verdict on any pair, nothing to compare")
+    elif d.pattern is None:
         lines.append(
             f"{d.method}: agrees with the reference on all {s.get('compared', 0):,} sampled pairs "
             f"and {p.get('compared', 0):,} probes compared"

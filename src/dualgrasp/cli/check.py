@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import sys
 
 from dualgrasp.cli._common import (
     add_angle_options,
@@ -140,7 +142,9 @@ def run(args: argparse.Namespace) -> int:
             if adapter.name in methods:
                 raise InputError(f"two methods are named {adapter.name!r}; use NAME=module:attr")
             methods[adapter.name] = adapter
-    with ProgressBars(force=args.progress) as bars:
+    # Audited code may print: keep stdout for the report (and the JSON parseable).
+    quiet = contextlib.redirect_stdout(sys.stderr) if args.external else contextlib.nullcontext()
+    with ProgressBars(force=args.progress) as bars, quiet:
         cc = crosscheck(
             target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
             solver=args.solver, base_height=args.base_height, band=args.band,
