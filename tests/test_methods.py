@@ -300,3 +300,13 @@ def test_entry_points_load_callables_and_adapters(plugin_path):
     cc = crosscheck("comb", 30.0, samples=40, methods={"closed_form": None, "sb": "demo_sign_blind", "sq": b})  # fmt: skip
     assert cc.diagnosis["sb"].pattern == "sign-blind"
     assert cc.diagnosis["sq"].pattern == "squeeze-only"
+
+
+@pytest.mark.parametrize("name", ["dualgrasp.methods", "dualgrasp.probes", "dualgrasp.diagnosis"])
+def test_docstring_examples(name):
+    import doctest
+    import importlib
+
+    importlib.import_module(name)
+    result = doctest.testmod(sys.modules[name], optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted > 0, name
