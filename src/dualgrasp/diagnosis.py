@@ -612,10 +612,6 @@ def _run_probes(adapter: MethodAdapter, probes: ProbeSet) -> MethodOutput:
     )
 
 
-def _as_arrays(p1: ArrayLike, n1: ArrayLike, p2: ArrayLike, n2: ArrayLike):
-    return closure.common.as_pairs(p1, n1, p2, n2)
-
-
 def diagnose(
     method: MethodAdapter | Callable[..., Any] | str,
     p1: ArrayLike,
@@ -670,7 +666,7 @@ def diagnose(
     if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
         raise InputError(f"half-angle must be in [0, 90) degrees, got {half_angle_deg!r}")
     theta = math.radians(deg)
-    P1, N1, P2, N2 = _as_arrays(p1, n1, p2, n2)
+    P1, N1, P2, N2 = closure.common.as_pairs(p1, n1, p2, n2)
     m = P1.shape[0]
     if output is None:
         output = adapter.evaluate(P1, N1, P2, N2, math.tan(theta))
@@ -705,13 +701,12 @@ def diagnose(
     dis = use & (verdict != ref)
 
     tol = _tolerance_candidates(g, mode, ref, verdict, use)
+    # Equal fits in both units (max() keeps the first): a metric's tolerance in its own unit.
+    preferred = "epsilon" if adapter.kind == "metric" else "rad"
+    tol.sort(key=lambda c: c.variant != preferred)
     cands = _fixed_candidates(g, mode) + tol
     for c in cands:
         _score(c, verdict, ref, use)
-    # Equal fits in both units: name the metric's tolerance in its own unit (epsilon).
-    preferred = "epsilon" if adapter.kind == "metric" else "rad"
-    tol.sort(key=lambda c: c.variant != preferred)
-    cands = _fixed_candidates_order(cands, tol)
     estimates = {c.variant: {"value": c.extra["value"], "upper": c.extra["upper"], "explained": c.explained, "coverage": c.coverage} for c in tol if c.extra}  # fmt: skip
     for c in tol:
         if c.extra is not None:
@@ -807,11 +802,6 @@ def diagnose(
         )  # fmt: skip
     log.info("%s: %s", diag.method, diag.summary)
     return diag
-
-
-def _fixed_candidates_order(cands: list[_Candidate], tol: list[_Candidate]) -> list[_Candidate]:
-    """The candidates with the tolerance ones in their preferred order (ties keep the first)."""
-    return [c for c in cands if c.pattern != "tolerance"] + tol
 
 
 def _choose(
