@@ -109,6 +109,8 @@ def machine_info() -> dict[str, Any]:
     --------
     >>> sorted(machine_info())[:3]
     ['affinity_cores', 'clarabel', 'cores']
+    >>> machine_info()["cores"] >= 1
+    True
     """
     import clarabel
     import scipy
@@ -123,8 +125,13 @@ def machine_info() -> dict[str, Any]:
         dist = distributed.__version__
     except ImportError:  # pragma: no cover - a dependency
         dist = None
+    try:
+        load = round(os.getloadavg()[0], 2)  # other work on the machine skews every figure
+    except (AttributeError, OSError):  # not on Unix
+        load = None
     return {
         "cores": os.cpu_count(),
+        "load_average_1min": load,
         "affinity_cores": affinity,
         "cpu": _cpu_model(),
         "platform": platform.platform(),
@@ -173,6 +180,7 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     from dualgrasp import closure, contacts, gsi, shapes
 
     t_all = time.perf_counter()
+    machine = machine_info()  # before the benchmark adds its own load
     cfg = {
         "quick": quick,
         "vector_samples": 300 if quick else 1000,
@@ -263,7 +271,7 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
         audit_shapes_per_s=audit_rate,
         extra_pairs_per_s=extra,
         goals=goals,
-        machine=machine_info(),
+        machine=machine,
         config=cfg,
         cluster_start_s=starts,
         seconds=time.perf_counter() - t_all,

@@ -55,7 +55,9 @@ def run(args: argparse.Namespace) -> int:
 def print_result(r: Any) -> None:
     """The terminal table of a benchmark."""
     m = r.machine
-    print(f"machine: {m['cores']} cores ({m['affinity_cores']} available), {m['cpu']}")
+    print(
+        f"machine: {m['cores']} cores ({m['affinity_cores']} available), {m['cpu']}, load average {m['load_average_1min']} at the start"
+    )
     print(f"  Python {m['python']}, numpy {m['numpy']}, clarabel {m['clarabel']}, distributed {m['distributed']}")  # fmt: skip
     c = r.config
     print(
