@@ -22,8 +22,8 @@ The hand formulas of the closed-form families are here too (:func:`rectangle_cou
 
 Examples
 --------
->>> rectangle_counts(2.0, 2.0, 8, 30.0)  # unit-spaced samples on a square of side 2
-{'closure': 8, 'dual': 8, 'ambiguous': 0}
+>>> rectangle_counts(2.0, 2.0, 8, 30.0)  # two samples per side of a square of side 2
+{'closure': 16, 'dual': 16, 'ambiguous': 0}
 >>> disk_counts(12, 30.0)["closure"]
 36
 """
@@ -130,7 +130,7 @@ def rectangle_counts(
     Examples
     --------
     >>> rectangle_counts(4.0, 2.0, 12, 20.0), rectangle_counts(4.0, 2.0, 12, 20.0, mode="spread")["closure"]
-    ({'closure': 8, 'dual': 8, 'ambiguous': 0}, 0)
+    ({'closure': 16, 'dual': 16, 'ambiguous': 0}, 0)
     """
     W, H = float(width), float(height)
     T = math.tan(math.radians(half_angle_deg))
@@ -177,8 +177,8 @@ def disk_counts(samples: int, half_angle_deg: float, *, mode: str = "any") -> di
 
     Examples
     --------
-    >>> disk_counts(200, 30.0)
-    {'closure': 26600, 'dual': 26600, 'ambiguous': 0}
+    >>> disk_counts(200, 30.0)  # offsets 67..133 close: 200 * 67
+    {'closure': 13400, 'dual': 13400, 'ambiguous': 0}
     """
     n = int(samples)
     theta = math.radians(half_angle_deg)
@@ -283,7 +283,7 @@ def regular_polygon_sections(
     --------
     >>> r = regular_polygon_sections(4, 2**0.5, 30.0)  # the square of side 2
     >>> [[round(a, 6), round(b, 6)] for a, b in r["graspable_sections"]], r["degenerate_sections"]
-    [[3.0, 5.0], [1.0, 1.0]][:1] + [[3.0, 5.0]][1:], [False]
+    ([[3.0, 5.0]], [False])
     """
     theta = math.radians(half_angle_deg)
     L = 2.0 * circumradius * math.sin(math.pi / n)
@@ -329,7 +329,7 @@ def rectangle_gsi(width: float, half_angle_deg: float, offset: Any) -> Array:
     Examples
     --------
     >>> rectangle_gsi(2.0, 20.0, [0.0, 0.5]).round(4).tolist()
-    [0.364, 0.0405]
+    [0.364, 0.0357]
     """
     T = math.tan(math.radians(half_angle_deg))
     y = np.abs(np.asarray(offset, dtype=float))
@@ -371,7 +371,7 @@ def disk_gsi(half_angle_deg: float, central_angle: Any) -> Array:
     Examples
     --------
     >>> disk_gsi(30.0, [math.pi, 0.8 * math.pi]).round(6).tolist()
-    [0.57735, 0.177939]
+    [0.57735, 0.0212]
     """
     theta = math.radians(half_angle_deg)
     T = math.tan(theta)

@@ -1,1 +1,197 @@
-"""The pytest plugin registered under the ``pytest11`` entry point ``dualgrasp``."""
+"""The pytest plugin registered under the ``pytest11`` entry point ``dualgrasp``.
+
+It loads in every pytest run once dualgrasp is installed, so it imports nothing heavy: the
+cross-checker (numpy, scipy, Clarabel) is imported when a fixture is first used, and cvxpy
+and matplotlib never are.
+
+Options (all under ``--dualgrasp-``)
+------------------------------------
+``--dualgrasp-samples N``
+    Contacts sampled per shape by the fixtures (default 100).
+``--dualgrasp-mode {any,squeeze,spread}``
+    Finger orientations (default ``any``).
+``--dualgrasp-strict``
+    Make ``dualgrasp_assert_agree`` fail on every disagreement, explained or not.
+``--dualgrasp-solver {direct,cvxpy,both}``
+    The Clarabel path of the LP/SOCP programs (default ``direct``).
+
+A test can override them with the marker ``@pytest.mark.dualgrasp(samples=40, strict=True,
+mode="squeeze", solver="both", methods="dual,closed_form")``.
+
+Fixtures
+--------
+``dualgrasp_shape``, ``dualgrasp_crosscheck``, ``dualgrasp_assert_agree``,
+``dualgrasp_options`` (see their docstrings: ``pytest --fixtures``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import pytest
+
+__all__ = ["DualgraspOptions"]
+
+_MODES = ("any", "squeeze", "spread")
+_SOLVERS = ("direct", "cvxpy", "both")
+
+
+@dataclass(frozen=True)
+class DualgraspOptions:
+    """The settings the fixtures use: command-line options, then the test's marker."""
+
+    samples: int = 100
+    mode: str = "any"
+    strict: bool = False
+    solver: str = "direct"
+    methods: Any = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {
+            "samples": self.samples,
+            "mode": self.mode,
+            "strict": self.strict,
+            "solver": self.solver,
+            "methods": self.methods,
+        }
+
+
+def _positive_int(text: str) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"need at least 2 samples, got {text!r}")
+    return value
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    group = parser.getgroup("dualgrasp", "dualgrasp grasp cross-checks")
+    group.addoption(
+        "--dualgrasp-samples", type=_positive_int, default=None, metavar="N",
+        help="contacts sampled per shape by the dualgrasp fixtures (default 100)",
+    )  # fmt: skip
+    group.addoption(
+        "--dualgrasp-mode", choices=_MODES, default=None,
+        help="finger orientations for the dualgrasp fixtures (default any)",
+    )  # fmt: skip
+    group.addoption(
+        "--dualgrasp-strict", action="store_true", default=False,
+        help="dualgrasp_assert_agree fails on every disagreement, explained or not",
+    )  # fmt: skip
+    group.addoption(
+        "--dualgrasp-solver", choices=_SOLVERS, default=None,
+        help="Clarabel path of the LP/SOCP programs: direct, cvxpy or both (default direct)",
+    )  # fmt: skip
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers",
+        "dualgrasp(samples=None, mode=None, strict=None, solver=None, methods=None): "
+        "settings of the dualgrasp fixtures for this test",
+    )
+
+
+def pytest_report_header(config: pytest.Config) -> list[str] | None:
+    opts = _from_config(config)
+    if opts == DualgraspOptions():
+        return None
+    return [f"dualgrasp: {opts.to_dict()}"]
+
+
+def _from_config(config: pytest.Config) -> DualgraspOptions:
+    o = DualgraspOptions()
+    samples = config.getoption("dualgrasp_samples", None)
+    mode = config.getoption("dualgrasp_mode", None)
+    solver = config.getoption("dualgrasp_solver", None)
+    return replace(
+        o,
+        samples=o.samples if samples is None else int(samples),
+        mode=o.mode if mode is None else mode,
+        strict=bool(config.getoption("dualgrasp_strict", False)),
+        solver=o.solver if solver is None else solver,
+    )
+
+
+@pytest.fixture
+def dualgrasp_options(request: pytest.FixtureRequest) -> DualgraspOptions:
+    """The dualgrasp settings of this test: ``--dualgrasp-*`` options, overridden by the
+    test's ``@pytest.mark.dualgrasp(...)`` marker (samples, mode, strict, solver, methods)."""
+    opts = _from_config(request.config)
+    marker = request.node.get_closest_marker("dualgrasp")
+    if marker is not None:
+        known = {"samples", "mode", "strict", "solver", "methods"}
+        bad = set(marker.kwargs) - known
+        if bad:
+            raise pytest.UsageError(f"unknown dualgrasp marker argument(s): {', '.join(sorted(bad))}")  # fmt: skip
+        opts = replace(opts, **{k: v for k, v in marker.kwargs.items() if v is not None})
+    return opts
+
+
+@pytest.fixture
+def dualgrasp_shape() -> Callable[..., Any]:
+    """Factory: ``dualgrasp_shape(spec)`` returns a :class:`dualgrasp.shapes.Shape`.
+
+    ``spec`` is a built-in name (``"comb"``), a shape file path (``.json``, ``.csv``, ...),
+    a JSON shape as a dict (``{"kind": "polygon", "vertices": [...]}``) or a Shape.
+    A bad spec raises :class:`dualgrasp.errors.InputError` with a one-line reason.
+    """
+
+    def make(spec: Any) -> Any:
+        from dualgrasp.io import load_shape, shape_from_dict
+
+        if isinstance(spec, dict):
+            return shape_from_dict(spec, source={"type": "pytest"})
+        return load_shape(spec)
+
+    return make
+
+
+@pytest.fixture
+def dualgrasp_crosscheck(dualgrasp_options: DualgraspOptions) -> Callable[..., Any]:
+    """Function: ``dualgrasp_crosscheck(shape, angle, **overrides)`` runs
+    :func:`dualgrasp.crosscheck.crosscheck` with this test's settings (samples, mode,
+    solver, methods) and returns the :class:`~dualgrasp.crosscheck.CrossCheck`.
+
+    ``shape`` is a Shape, a built-in name, a file path or ContactPairs; ``angle`` is the
+    cone half-angle in degrees.
+    """
+
+    def run(shape: Any, angle: float, **overrides: Any) -> Any:
+        from dualgrasp.crosscheck import crosscheck
+
+        o = dualgrasp_options
+        kw: dict[str, Any] = {
+            "samples": o.samples, "mode": o.mode, "solver": o.solver, "methods": o.methods,
+        }  # fmt: skip
+        kw.update(overrides)
+        return crosscheck(shape, angle, **kw)
+
+    return run
+
+
+@pytest.fixture
+def dualgrasp_assert_agree(dualgrasp_options: DualgraspOptions) -> Callable[..., Any]:
+    """Function: ``dualgrasp_assert_agree(shape, angle, **overrides)`` is
+    :func:`dualgrasp.testing.assert_methods_agree` with this test's settings (so
+    ``--dualgrasp-strict`` makes every disagreement fail). Returns the CrossCheck."""
+
+    def check(shape: Any, angle: float, **overrides: Any) -> Any:
+        from dualgrasp.testing import assert_methods_agree
+
+        o = dualgrasp_options
+        kw: dict[str, Any] = {
+            "samples": o.samples, "mode": o.mode, "strict": o.strict, "solver": o.solver,
+            "methods": o.methods,
+        }  # fmt: skip
+        kw.update(overrides)
+        return assert_methods_agree(shape, angle, **kw)
+
+    return check
