@@ -232,3 +232,14 @@ def test_audit_module_imports_no_dask_cvxpy_or_matplotlib():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    import dualgrasp.audit
+    import dualgrasp.audit_report
+
+    for module in (dualgrasp.audit, dualgrasp.audit_report):
+        result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+        assert result.failed == 0 and result.attempted > 0, module.__name__

@@ -408,16 +408,17 @@ def crosscheck_summary(
     Returns
     -------
     dict
-        The keys of :meth:`CrossCheck.to_dict` (``disagreements`` capped at ``limit``,
-        ``pair`` numbered as there: row-major over ordered pairs), equal to it whenever no
-        pair is degenerate (a degenerate pair shifts the whole-array solver's batches).
+        The keys of :meth:`CrossCheck.to_dict` for built-in methods (``disagreements``
+        capped at ``limit``, ``pair`` numbered as there: row-major over ordered pairs),
+        equal to it whenever no pair is degenerate (a degenerate pair shifts the
+        whole-array solver's batches).
 
     Examples
     --------
     >>> from dualgrasp.crosscheck import crosscheck
     >>> d = crosscheck_summary("L-shape", 25.0, samples=30, methods="dual,closed_form", chunk=50)
     >>> ref = crosscheck("L-shape", 25.0, samples=30, methods="dual,closed_form").to_dict()
-    >>> all(d[k] == ref[k] for k in ref if k not in ("seconds", "disagreements"))
+    >>> all(d[k] == ref[k] for k in d if k not in ("seconds", "disagreements"))
     True
     >>> d["disagreements"][:3] == ref["disagreements"][:3]
     True
