@@ -1,0 +1,321 @@
+"""The verification campaign: the quick run's figures (run once per session), the cases'
+expected values, the fault catalogue, the hand formulas, and the CLI."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from dualgrasp import dual, faults, shapes, verify
+from dualgrasp.crosscheck import crosscheck
+from dualgrasp.errors import InputError
+from dualgrasp.io import ContactPairs
+
+CASES = verify.load_cases()
+FAST = list(verify.FAST_METHODS)
+
+
+@pytest.fixture(scope="session")
+def quick_run():
+    """``dualgrasp verify --quick --json``, run once: (exit status, JSON document)."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "dualgrasp", "verify", "--quick", "--json"],
+        capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert proc.stdout, proc.stderr[-2000:]
+    return proc.returncode, json.loads(proc.stdout)
+
+
+# ---- the quick campaign (acceptance) --------------------------------------------------
+
+
+def test_quick_campaign_json_keys_and_exit_status(quick_run):
+    code, doc = quick_run
+    for key in ("pairs", "causes", "unexplained", "faults", "seconds", "methods", "checks"):
+        assert key in doc
+    assert code == 0, doc["problems"]
+    assert doc["ok"] is True
+    assert set(doc["causes"]) == {
+        "corner", "degenerate", "boundary", "inconclusive", "origin", "orientation", "unexplained",
+    }  # fmt: skip
+    for f in doc["faults"]:
+        assert set(f) >= {"name", "caught", "caught_by"}
+
+
+def test_quick_campaign_meets_the_acceptance_figures(quick_run):
+    _, doc = quick_run
+    assert doc["pairs"] >= 10**6
+    assert doc["unexplained"] == 0
+    assert doc["causes"]["unexplained"] == 0
+    assert doc["checks"]["failed"] == 0, doc["checks"]["failures"][:5]
+    # Both solver paths ran: Clarabel directly on many pairs, through cvxpy on a few.
+    m = doc["methods"]
+    assert m["dual"] >= 10**6 and m["closed_form"] >= 10**6
+    assert m["lp"] >= 10**4 and m["socp"] >= 10**4
+    assert 0 < m["lp_cvxpy"] < 1000 and 0 < m["socp_cvxpy"] < 1000
+    assert doc["seconds"] < 300  # 60 s here; the acceptance bound is 120 s on an idle machine
+
+
+def test_quick_campaign_catches_every_fault_and_says_how(quick_run):
+    _, doc = quick_run
+    names = [f["name"] for f in doc["faults"]]
+    assert names == faults.fault_names()
+    for f in doc["faults"]:
+        assert f["caught"] and f["caught_by"], f
+    by = {f["name"]: f["caught_by"] for f in doc["faults"]}
+    # Faults in the dual test show as unexplained disagreements of the cross-checker...
+    for name in ("line-to-point-sign", "swapped-cone-edges", "translation-direction",
+                 "degrees-as-radians", "half-angle-as-full", "pair-index-off-by-one"):  # fmt: skip
+        assert by[name][0] == "crosscheck", name
+    # ...the GSI's wrapped segment by the GSI's expected values and the GSI-vs-closed-form
+    # check, and the shared enumeration only by expected values (every method sees it).
+    assert "crosscheck" not in by["wrapped-segment-naive"]
+    assert "gsi-vs-closed-form" in by["wrapped-segment-naive"]
+    assert "expected:paper-section5" in by["wrapped-segment-naive"]
+    assert "crosscheck" not in by["pair-enumeration-off-by-one"]
+
+
+def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(quick_run):
+    _, doc = quick_run
+    assert doc["control"]["unexplained"] == 0 and doc["control"]["failed_checks"] == 0
+    assert doc["control"]["pairs"] > 0
+    eq = {f["name"]: f for f in doc["equivalent_faults"]}
+    assert set(eq) == {f.name for f in faults.EQUIVALENT}
+    assert not any(f["caught"] for f in eq.values())
+
+
+@pytest.mark.parametrize("name", [c.name for c in CASES])
+def test_every_case_holds_in_the_quick_campaign(quick_run, name):
+    _, doc = quick_run
+    row = next(c for c in doc["cases"] if c["name"] == name)
+    assert row["checks"] > 0
+    assert row["failed"] == 0 and row["skipped"] == 0, row
+
+
+# ---- the cases as data ------------------------------------------------------------------
+
+
+def test_cases_cover_every_source_and_name_it():
+    kinds = {c.source["kind"] for c in CASES}
+    assert kinds == {"paper", "spec", "hand", "family", "reference"}
+    for c in CASES:
+        assert c.source.get("ref"), c.name
+        assert c.expected, c.name
+
+
+def test_paper_case_carries_the_paper_values_beside_the_reconstruction():
+    case = next(c for c in CASES if c.name == "paper-section5")
+    at60 = next(g for g in case.expected["gsi"] if g["angle"] == 60)
+    assert at60["paper"]["optimal_gsi"] == 0.3808
+    assert at60["expect"]["optimal_gsi"] == 0.3765  # 1.1% low, shown honestly
+
+
+def test_spec_fig2_case_passes_in_full():
+    case = next(c for c in CASES if c.name == "spec-fig2-fig4")
+    checks = verify.run_case(case)
+    assert checks and all(c.passed for c in checks), [c for c in checks if not c.passed]
+
+
+def test_family_numbers_are_the_hand_formulas():
+    """The counts and sections stored in the family cases are what the formulas give."""
+    for case in CASES:
+        if case.source["kind"] != "family":
+            continue
+        cc = case.expected.get("crosscheck", {})
+        for key, want in cc.get("counts", {}).items():
+            angle, mode = key.split("/")
+            n = cc["samples"]
+            if case.shape == "disk":
+                got = verify.disk_counts(n, float(angle), mode=mode)
+            else:
+                w, h = (2.0, 2.0) if case.shape == "square" else (4.0, 2.0)
+                got = verify.rectangle_counts(w, h, n, float(angle), mode=mode)
+            assert got["ambiguous"] == 0
+            assert want == {"closed_form": got["closure"], "dual": got["dual"], "dual_projective": got["dual"]}  # fmt: skip
+        if case.name.startswith("family-regular-"):
+            n = int(case.name.rsplit("-", 1)[1])
+            for item in case.expected["gsi"]:
+                hand = verify.regular_polygon_sections(n, 2.0, item["angle"])
+                got = item["expect"]["graspable_sections"]
+                assert np.allclose(got, hand["graspable_sections"], atol=1e-9) or got == []
+                assert item["expect"]["degenerate_sections"] == hand["degenerate_sections"]
+
+
+def test_case_files_reject_bad_data(tmp_path):
+    (tmp_path / "bad.json").write_text('{"name": "x", "shape": "square"}')
+    with pytest.raises(InputError, match="has no 'source'"):
+        verify.load_cases(tmp_path)
+    with pytest.raises(InputError, match="cases not found"):
+        verify.cases_dir(tmp_path / "missing")
+
+
+def test_a_failing_expected_value_is_reported_not_raised():
+    case = verify.Case(
+        name="wrong", source={"kind": "hand", "ref": "test"}, shape="square", angles=(20.0,),
+        mode="any", expected={"crosscheck": {"samples": 40, "counts": {"20/any": {"closed_form": 1}}}},
+    )  # fmt: skip
+    (check,) = [c for c in verify.run_case(case) if c.name.endswith("closed_form_closure")]
+    assert check.passed is False and "expected 1" in check.detail
+
+
+# ---- hand formulas ------------------------------------------------------------------------
+
+
+def test_the_square_is_the_regular_four_gon_and_the_rectangle_of_side_two():
+    for deg in (10.0, 30.0, 50.0, 70.0):
+        a = verify.regular_polygon_sections(4, math.sqrt(2.0), deg)
+        b = verify.rectangle_sections(2.0, 2.0, deg)
+        assert np.allclose(a["graspable_sections"], b["graspable_sections"])
+        assert a["degenerate_sections"] == b["degenerate_sections"]
+
+
+def test_disk_and_rectangle_gsi_formulas_at_their_optimum():
+    for deg in (5.0, 30.0, 60.0):
+        t = math.tan(math.radians(deg))
+        assert float(verify.disk_gsi(deg, [math.pi])[0]) == pytest.approx(t)
+        assert float(verify.rectangle_gsi(3.0, deg, [0.0])[0]) == pytest.approx(t)
+    assert float(verify.disk_gsi(30.0, [math.pi / 3])[0]) == 0.0  # not graspable
+
+
+def test_rectangle_counts_agree_with_the_closed_form_on_a_rotated_moved_copy():
+    w, h, n, deg = 3.0, 1.3, 120, 57.0
+    c, s = math.cos(0.7), math.sin(0.7)
+    v = np.array([(-w / 2, -h / 2), (w / 2, -h / 2), (w / 2, h / 2), (-w / 2, h / 2)])
+    shape = shapes.polygon(v @ np.array([[c, s], [-s, c]]) + [4.0, -2.0])
+    cc = crosscheck(shape, deg, samples=n, methods=FAST)
+    want = verify.rectangle_counts(w, h, n, deg)
+    assert cc.method_counts()["closed_form"]["closure"] == want["closure"]
+    assert cc.method_counts()["dual"]["closure"] == want["dual"]
+
+
+def test_ellipse_symmetric_margins_match_the_closed_form():
+    t = np.array([0.4, 1.0])
+    p, n = verify.ellipse_point(3.0, 2.0, np.concatenate([t, -t]))
+    cc = crosscheck(ContactPairs.from_arrays(p[:2], n[:2], p[2:], n[2:]), 30.0, methods=FAST)
+    want = verify.ellipse_symmetric_margin(3.0, 2.0, t, 30.0, "x")
+    assert np.allclose(cc.margin_rad, want, atol=1e-12)
+
+
+# ---- faults ----------------------------------------------------------------------------------
+
+DUAL_FAULTS = [f.name for f in faults.FAULTS if f.patches[0][0] == "dualgrasp.dual"]
+
+
+@pytest.mark.parametrize("name", DUAL_FAULTS)
+def test_each_dual_fault_makes_unexplained_disagreements(name):
+    shape = verify.random_shape(np.random.default_rng(3), "convex")
+    with faults.inject(name):
+        cc = crosscheck(shape, 40.0, samples=80, methods=FAST)
+    assert cc.unexplained > 0
+    assert crosscheck(shape, 40.0, samples=80, methods=FAST).unexplained == 0
+
+
+@pytest.mark.parametrize("name", [f.name for f in faults.EQUIVALENT])
+def test_equivalent_mutants_change_no_verdict(name):
+    shape = verify.random_shape(np.random.default_rng(3), "star")
+    base = crosscheck(shape, 40.0, samples=80, methods=FAST)
+    with faults.inject(name):
+        cc = crosscheck(shape, 40.0, samples=80, methods=FAST)
+    for m in FAST:
+        assert np.array_equal(cc.methods[m].verdict, base.methods[m].verdict)
+
+
+def test_inject_always_restores_the_originals():
+    originals = {a: getattr(dual, a) for a in ("cone_edges", "line_to_point", "place")}
+    with pytest.raises(RuntimeError):
+        with faults.inject("degrees-as-radians"):
+            assert dual.cone_edges is not originals["cone_edges"]
+            raise RuntimeError("a check crashed")
+    for a, f in originals.items():
+        assert getattr(dual, a) is f
+    with pytest.raises(InputError, match="unknown fault"):
+        with faults.inject("no-such-fault"):
+            pass
+
+
+def test_wrapped_fault_reports_wrapped_pairs_ungraspable():
+    from dualgrasp import gsi
+
+    th = math.radians(60.0)
+    w = math.radians(40.0)  # normal lines 40 degrees apart, 40 + 60 >= 90: wrapped, graspable
+    args = ([[0.0, 0.0]], [[1.0, 0.0]], [[2.0, 0.0]], [[-math.cos(w), math.sin(w)]], th)
+    assert bool(gsi.gsi_pairs(*args).graspable[0]) and bool(gsi.gsi_pairs(*args).wrapped[0])
+    with faults.inject("wrapped-segment-naive"):
+        r = gsi.gsi_pairs(*args)
+    assert not r.graspable[0] and not r.wrapped[0]
+
+
+# ---- plan, determinism, budget -----------------------------------------------------------------
+
+
+def test_plan_is_deterministic_for_a_seed():
+    a, b = verify.plan_units(5, quick=True), verify.plan_units(5, quick=True)
+    assert [(u.name, u.half_angle_deg, u.mode, u.samples) for u in a] == [
+        (u.name, u.half_angle_deg, u.mode, u.samples) for u in b
+    ]
+    assert [verify.shape_to_dict(u.shape) for u in a] == [verify.shape_to_dict(u.shape) for u in b]
+    c = verify.plan_units(6, quick=True)
+    assert [u.half_angle_deg for u in a] != [u.half_angle_deg for u in c]
+    angles = [u.half_angle_deg for u in a]
+    assert min(angles) == 0.5 and max(angles) == 80.0
+    assert {u.family for u in a} >= set(verify.FAMILIES) | {"rectangle", "disk", "regular"}
+
+
+def test_random_shapes_are_valid_for_every_family():
+    rng = np.random.default_rng(11)
+    for fam in verify.FAMILIES:
+        for _ in range(5):
+            s = verify.random_shape(rng, fam)
+            assert s.perimeter > 0 and s.area > 0
+    with pytest.raises(InputError):
+        verify.random_shape(rng, "torus")
+
+
+def test_budget_bounds_the_bulk_and_says_so():
+    r = verify.run_campaign(quick=True, cases=[], faults=False, budget_s=0.01)
+    assert r.budget_hit and r.units_run < r.units_planned
+    d = r.to_dict(runs=False)
+    assert d["budget_hit"] is True and d["units"]["planned"] == r.units_planned
+    with pytest.raises(InputError, match="budget"):
+        verify.run_campaign(quick=True, cases=[], faults=False, budget_s=0)
+
+
+def test_one_unit_gives_the_same_figures_twice():
+    unit = verify.plan_units(2, quick=True)[3]
+    figures = []
+    for _ in range(2):
+        tally = verify._Tally()
+        verify._run_unit(unit, tally, solvers=True, counted=True, seed=2)
+        figures.append([(r.name, r.pairs, r.causes) for r in tally.runs])
+    assert figures[0] == figures[1]
+
+
+# ---- CLI -------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--seed", "-1"], "seed must be an integer >= 0"),
+        (["--budget-s", "0"], "budget must be a positive number"),
+        (["--cases", "/no/such/dir"], "verification cases not found"),
+        (["--fault", "nope"], "unknown fault 'nope'"),
+    ],
+)
+def test_cli_errors_are_one_line_exit_2(cli, args, message):
+    r = cli("verify", "--quick", *args)
+    assert r.returncode == 2
+    assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_cli_lists_the_fault_catalogue(cli):
+    r = cli("verify", "--list-faults", "--json")
+    assert r.returncode == 0
+    rows = r.json()["faults"]
+    assert [x["name"] for x in rows if x["must_catch"]] == faults.fault_names()
+    assert all(x["targets"] and x["description"] for x in rows)
