@@ -366,16 +366,16 @@ def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct")
     if unknown:
         raise InputError(f"unknown method {unknown[0]!r} (known: {', '.join(METHODS)})")
     out: list[str] = []
+    later: list[str] = []  # the cvxpy twins of `both` come after every direct method
     for m in names:
-        base = m.removesuffix("_cvxpy")
-        is_program = base in closure.KINDS
-        if is_program and not m.endswith("_cvxpy"):
+        if m in closure.KINDS:
             if solver in ("direct", "both"):
                 out.append(m)
             if solver in ("cvxpy", "both"):
-                out.append(f"{m}_cvxpy")
+                (later if solver == "both" else out).append(f"{m}_cvxpy")
         else:
             out.append(m)
+    out += later
     seen: set[str] = set()
     return [m for m in out if not (m in seen or seen.add(m))]
 
@@ -438,20 +438,87 @@ def split_methods(
     return (builtins or None), external
 
 
-def _prepare(
-    target: Shape | ContactPairs | str | Path,
-    samples: int,
-) -> tuple[str, contacts.Contacts, NDArray[np.intp], NDArray[np.intp], Any, Any, dict[str, Any], int | None]:  # fmt: skip
+@dataclass(frozen=True, eq=False)
+class _Pairs:
+    """The pairs of a cross-check, handed out in slices of bounded size."""
+
+    label: str
+    contacts: contacts.Contacts
+    count: int
+    n_samples: int | None  # all ordered pairs of this many contacts, or None: explicit
+    i_explicit: NDArray[np.intp] | None
+    j_explicit: NDArray[np.intp] | None
+    center: Any  # (2,) or (M, 2)
+    rho: Any  # scalar or (M,)
+    source: dict[str, Any]
+
+    def indices(self, start: int, stop: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        if self.n_samples is not None:
+            return contacts.all_pairs(self.n_samples, start, stop)
+        return self.i_explicit[start:stop], self.j_explicit[start:stop]
+
+    def frames(self, start: int, stop: int, sel: Any = slice(None)) -> tuple[Any, Any]:
+        center = np.asarray(self.center, float)
+        rho = np.asarray(self.rho, float)
+        if center.ndim == 2:
+            center = center[start:stop][sel]
+        if rho.ndim == 1:
+            rho = rho[start:stop][sel]
+        return center, rho
+
+    def mirror(self, i: NDArray[np.intp], j: NDArray[np.intp]) -> NDArray[np.intp]:
+        """Position of the ordered pair (j, i) among all ordered pairs (row-major)."""
+        n = self.n_samples
+        return j * (n - 1) + i - (i > j)
+
+
+def _prepare(target: Shape | ContactPairs | str | Path, samples: int) -> _Pairs:
     if isinstance(target, ContactPairs):
         c, i, j = contacts.from_pairs(target)
-        p1, p2 = c.p[i], c.p[j]
-        center, rho = closure.pair_frames(p1, p2)
+        center, rho = closure.pair_frames(c.p[i], c.p[j])
         name = Path(target.source).name if target.source else "contacts"
-        return name, c, i, j, center, rho, {"type": "contacts", "path": target.source}, None
+        src = {"type": "contacts", "path": target.source}
+        return _Pairs(name, c, len(i), None, i, j, center, rho, src)
     shape = load_shape(target)
     c = contacts.sample(shape, samples)
-    i, j = contacts.all_pairs(samples)
-    return shape.name, c, i, j, shape.centroid, shape.radius, dict(shape.source), samples
+    count = contacts.pair_count(samples)
+    return _Pairs(
+        shape.name, c, count, samples, None, None, shape.centroid, shape.radius, dict(shape.source)
+    )
+
+
+def _chunks(total: int, chunk: int) -> list[tuple[int, int]]:
+    return [(a, min(a + chunk, total)) for a in range(0, total, chunk)]
+
+
+def _run_chunked(work: Callable[[int, int], None], total: int, chunk: int, workers: int) -> float:
+    """Call ``work(start, stop)`` over all chunks (threads: numpy releases the GIL); wall s."""
+    t = time.perf_counter()
+    spans = _chunks(total, chunk)
+    if workers <= 1 or len(spans) <= 1:
+        for a, b in spans:
+            work(a, b)
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            for f in [pool.submit(work, a, b) for a, b in spans]:
+                f.result()
+    return time.perf_counter() - t
+
+
+def _default_workers() -> int:
+    import os
+
+    try:
+        return max(1, min(2, len(os.sched_getaffinity(0))))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, min(2, os.cpu_count() or 1))
+
+
+#: Pairs per slice of the vectorised methods: small enough for the temporaries to stay in
+#: cache, large enough to amortise numpy's per-call cost (measured best at 2^15 here).
+DEFAULT_CHUNK = 1 << 15
 
 
 def crosscheck(
@@ -467,8 +534,14 @@ def crosscheck(
     solver_options: Mapping[str, Any] | None = None,
     progress: ProgressFn | None = None,
     probes: bool = True,
+    chunk: int = DEFAULT_CHUNK,
+    workers: int | None = None,
 ) -> CrossCheck:
     """Run the methods on every pair and explain every disagreement.
+
+    The pairs are processed in slices of ``chunk``, so the memory in flight is bounded
+    whatever the number of pairs; only each method's verdict, status and value per pair
+    are kept (about 90 bytes a pair for the five default methods).
 
     Parameters
     ----------
@@ -498,6 +571,10 @@ def crosscheck(
     probes : bool
         Also ask external methods about the probe pairs of :mod:`dualgrasp.probes` for
         their diagnosis.
+    chunk : int
+        Pairs per slice of the vectorised methods.
+    workers : int, optional
+        Threads for the vectorised methods (default: up to 2, the cores available).
 
     Returns
     -------
@@ -522,72 +599,72 @@ def crosscheck(
     names = resolve_methods(builtin_spec, solver)
     if not (math.isfinite(band) and band >= 0):
         raise InputError(f"band must be a finite number >= 0, got {band!r}")
+    if not isinstance(chunk, int | np.integer) or chunk < 1:
+        raise InputError(f"chunk must be a positive integer, got {chunk!r}")
+    workers = _default_workers() if workers is None else max(1, int(workers))
     theta = math.radians(deg)
-    label, c, i, j, center, rho, source, n_samples = _prepare(target, samples)
-    p1, n1, p2, n2 = c.gather(i, j)
-    corner = c.corner[i] | c.corner[j]
+    pairs = _prepare(target, samples)
+    c, m = pairs.contacts, pairs.count
 
-    t0 = time.perf_counter()
-    cf = closure.closed_form(p1, n1, p2, n2, theta, center, rho, mode=mode)
-    cf_seconds = time.perf_counter() - t0
+    # Per-pair arrays kept for the result; every pass writes its own slices.
+    i_all = np.empty(m, dtype=np.intp)
+    j_all = np.empty(m, dtype=np.intp)
+    margin = np.empty(m)
+    dual_margin = np.empty(m)
+    epsilon = np.empty(m)
+    degenerate = np.empty(m, dtype=bool)
+    corner = np.empty(m, dtype=bool)
+    cf_verdict = np.empty(m, dtype=np.int8)
+
+    def closed_forms(a: int, b: int) -> None:
+        i, j = pairs.indices(a, b)
+        i_all[a:b], j_all[a:b] = i, j
+        center, rho = pairs.frames(a, b)
+        cf = closure.closed_form(*c.gather(i, j), theta, center, rho, mode=mode)
+        margin[a:b], dual_margin[a:b], epsilon[a:b] = cf.margin, cf.dual_margin, cf.epsilon
+        degenerate[a:b] = cf.degenerate
+        corner[a:b] = c.corner[i] | c.corner[j]
+        cf_verdict[a:b] = cf.verdict
+
+    cf_seconds = _run_chunked(closed_forms, m, chunk, workers)
 
     results: dict[str, MethodVerdicts] = {}
     dual_status: NDArray[np.int8] | None = None
     insufficient = 0
     for name in names:
         if name == "closed_form":
-            verdict = cf.verdict.copy()
+            verdict = cf_verdict.copy()
             verdict[corner] = closure.UNDECIDED
-            code = np.where(cf.degenerate, 1, np.where(corner, 2, 0)).astype(np.int16)
+            code = np.where(degenerate, 1, np.where(corner, 2, 0)).astype(np.int16)
             results[name] = MethodVerdicts(
-                name, verdict, cf.margin, ("ok", "degenerate", "corner"), code, cf_seconds
+                name, verdict, margin, ("ok", "degenerate", "corner"), code, cf_seconds
             )
         elif name in SIGN_BLIND:
-            fn = dual.dual_test if name == "dual" else dual.dual_projective
-            t = time.perf_counter()
-            r = fn(
-                p1,
-                n1,
-                p2,
-                n2,
-                theta,
-                base_height,
-                corner_base=c.corner[i],
-                corner_other=c.corner[j],
-            )
-            secs = time.perf_counter() - t
-            verdict = np.where(
-                r.decided, r.verdict.astype(np.int8), np.int8(closure.UNDECIDED)
-            ).astype(np.int8)
-            results[name] = MethodVerdicts(
-                name, verdict, cf.dual_margin, dual.STATUS_LABELS, r.status.astype(np.int16), secs
-            )
+            results[name], status, moved = _run_dual(name, pairs, theta, base_height, dual_margin, chunk, workers)  # fmt: skip
             if name == "dual":
-                dual_status = r.status
-                insufficient = int(np.count_nonzero(r.paper_rule_insufficient))
+                dual_status, insufficient = status, moved
         else:
             results[name] = _run_program(
-                name,
-                p1,
-                n1,
-                p2,
-                n2,
-                i,
-                j,
-                theta,
-                center,
-                rho,
-                mode,
-                corner,
-                solver_options,
-                progress,
+                name, pairs, i_all, j_all, theta, mode, corner, solver_options, progress, chunk
             )
 
-    cause = classify(results, cf, corner, dual_status, band)
+    cause = np.empty(m, dtype=np.int8)
+    verdicts = {name: mv.verdict for name, mv in results.items()}
+
+    def causes(a: int, b: int) -> None:
+        cause[a:b] = classify(
+            {k: v[a:b] for k, v in verdicts.items()}, margin[a:b], dual_margin[a:b],
+            degenerate[a:b], corner[a:b], None if dual_status is None else dual_status[a:b], band,
+        )  # fmt: skip
+
+    _run_chunked(causes, m, max(chunk, 1 << 17), 1)
+
     diagnoses: dict[str, Any] = {}
     if external:
         from dualgrasp.diagnosis import diagnose
 
+        # Users' methods are plain Python, so their pairs are few enough to hold at once.
+        p1, n1, p2, n2 = c.gather(i_all, j_all)
         mu = math.tan(theta)
         for name, adapter in external.items():
             out = adapter.evaluate(p1, n1, p2, n2, mu, progress=progress)
@@ -601,78 +678,113 @@ def crosscheck(
             )  # fmt: skip
             diagnoses[name] = diagnose(
                 adapter, p1, n1, p2, n2, deg, mode=mode, band=band, output=out,
-                probes=probes, exclude=corner, i=i, j=j, s1=c.s[i], s2=c.s[j],
+                probes=probes, exclude=corner, i=i_all, j=j_all, s1=c.s[i_all], s2=c.s[j_all],
             )  # fmt: skip
     return CrossCheck(
-        shape=label,
+        shape=pairs.label,
         half_angle_deg=deg,
         mode=mode,
         band=band,
-        i=i,
-        j=j,
-        s1=c.s[i],
-        s2=c.s[j],
-        margin_rad=cf.margin,
-        dual_margin_rad=cf.dual_margin,
-        epsilon=cf.epsilon,
+        i=i_all,
+        j=j_all,
+        s1=c.s[i_all],
+        s2=c.s[j_all],
+        margin_rad=margin,
+        dual_margin_rad=dual_margin,
+        epsilon=epsilon,
         methods=results,
         cause=cause,
         corner=corner,
         paper_rule_insufficient=insufficient,
-        samples=n_samples,
-        source=source,
+        samples=pairs.n_samples,
+        source=pairs.source,
         external=tuple(external),
         diagnosis=diagnoses,
     )
 
 
+def _run_dual(
+    name: str, pairs: _Pairs, theta: float, base_height: float, dual_margin: NDArray[np.float64],
+    chunk: int, workers: int,
+) -> tuple[MethodVerdicts, NDArray[np.int8], int]:  # fmt: skip
+    fn = dual.dual_test if name == "dual" else dual.dual_projective
+    c, m = pairs.contacts, pairs.count
+    verdict = np.empty(m, dtype=np.int8)
+    status = np.empty(m, dtype=np.int8)
+    moved = np.zeros(m, dtype=bool)
+
+    def work(a: int, b: int) -> None:
+        i, j = pairs.indices(a, b)
+        r = fn(*c.gather(i, j), theta, base_height, corner_base=c.corner[i], corner_other=c.corner[j])  # fmt: skip
+        verdict[a:b] = np.where(r.decided, r.verdict, closure.UNDECIDED)
+        status[a:b] = r.status
+        moved[a:b] = r.paper_rule_insufficient
+
+    secs = _run_chunked(work, m, chunk, workers)
+    mv = MethodVerdicts(
+        name, verdict, dual_margin, dual.STATUS_LABELS, status.astype(np.int16), secs
+    )
+    return mv, status, int(np.count_nonzero(moved))
+
+
 def _run_program(
     name: str,
-    p1: NDArray[np.float64], n1: NDArray[np.float64], p2: NDArray[np.float64], n2: NDArray[np.float64],
-    i: NDArray[np.intp], j: NDArray[np.intp],
-    theta: float, center: Any, rho: Any, mode: str,
+    pairs: _Pairs,
+    i_all: NDArray[np.intp],
+    j_all: NDArray[np.intp],
+    theta: float,
+    mode: str,
     corner: NDArray[np.bool_],
     solver_options: Mapping[str, Any] | None,
     progress: ProgressFn | None,
-) -> MethodVerdicts:  # fmt: skip
+    chunk: int,
+) -> MethodVerdicts:
     kind = name.removesuffix("_cvxpy")
     backend = "cvxpy" if name.endswith("_cvxpy") else "direct"
+    c, m = pairs.contacts, pairs.count
+    verdict = np.empty(m, dtype=np.int8)
+    value = np.empty(m)
+    status = np.empty(m, dtype=np.int16)
     # The programs are symmetric in the two contacts (swapping them permutes G's columns,
-    # and F2 = -F1 keeps the mode constraint), so (i, j) and (j, i) are solved once.
-    key = np.minimum(i, j).astype(np.int64) * (int(max(i.max(initial=0), j.max(initial=0))) + 1) + np.maximum(i, j)  # fmt: skip
-    uniq, first, inverse = np.unique(key, return_index=True, return_inverse=True)
-    sel = first
-    center_arr = np.asarray(center, float)
-    rho_arr = np.asarray(rho, float)
-    c_sel = center_arr[sel] if center_arr.ndim == 2 else center_arr
-    r_sel = rho_arr[sel] if rho_arr.ndim == 1 else rho_arr
-    total = len(uniq)
-
-    def report(done: int) -> None:
-        if progress is not None:
-            progress(name, done, total)
-
+    # and F2 = -F1 keeps the mode constraint), so of all ordered pairs only (i < j) is
+    # solved and its answer copied to (j, i).
+    symmetric = pairs.n_samples is not None
+    total = m // 2 if symmetric else m
+    done = 0
     t = time.perf_counter()
-    res = closure.solve_pairs(
-        kind, p1[sel], n1[sel], p2[sel], n2[sel], theta, c_sel, r_sel,
-        mode=mode, backend=backend, progress=report, **dict(solver_options or {}),
-    )  # fmt: skip
+    for a, b in _chunks(m, max(chunk, 1000)):
+        i, j = i_all[a:b], j_all[a:b]
+        sel = np.flatnonzero(i < j) if symmetric else np.arange(b - a)
+        if sel.size == 0:
+            continue
+        center, rho = pairs.frames(a, b, sel)
+        p1, n1, p2, n2 = c.gather(i[sel], j[sel])
+
+        def report(k: int, base: int = done) -> None:
+            if progress is not None:
+                progress(name, base + k, total)
+
+        res = closure.solve_pairs(
+            kind, p1, n1, p2, n2, theta, center, rho,
+            mode=mode, backend=backend, progress=report, **dict(solver_options or {}),
+        )  # fmt: skip
+        k = a + sel
+        targets = [k, pairs.mirror(i[sel], j[sel])] if symmetric else [k]
+        for tk in targets:
+            verdict[tk] = res.verdict
+            value[tk] = res.t
+            status[tk] = res.status
+        done += sel.size
     secs = time.perf_counter() - t
-    verdict = res.verdict[inverse].astype(np.int8)
     verdict[corner] = closure.UNDECIDED
-    return MethodVerdicts(
-        name,
-        verdict,
-        res.t[inverse],
-        tuple(closure.STATUS_NAMES),
-        res.status[inverse].astype(np.int16),
-        secs,
-    )
+    return MethodVerdicts(name, verdict, value, tuple(closure.STATUS_NAMES), status, secs)
 
 
 def classify(
-    results: Mapping[str, MethodVerdicts],
-    cf: closure.ClosedFormResult,
+    verdicts: Mapping[str, NDArray[np.int8]],
+    margin: NDArray[np.float64],
+    dual_margin: NDArray[np.float64],
+    degenerate: NDArray[np.bool_],
     corner: NDArray[np.bool_],
     dual_status: NDArray[np.int8] | None,
     band: float,
@@ -680,18 +792,29 @@ def classify(
     """One cause per pair where the verdicts differ (or some are undecided); -1 elsewhere.
 
     The causes are tried in the order of :data:`CAUSES`.
+
+    Parameters
+    ----------
+    verdicts : mapping of method name to int8 array (M,)
+        The built-in methods' verdicts (1, 0, -1).
+    margin, dual_margin : (M,)
+        Closed-form force-closure margin (in the mode) and the sign-blind margin, radians.
+    degenerate, corner : bool (M,)
+    dual_status : int8 (M,) or None
+        The literal dual test's :class:`~dualgrasp.dual.PairStatus` codes.
+    band : float
     """
-    names = list(results)
+    names = list(verdicts)
     m = len(corner)
     if not names:
         return np.full(m, -1, dtype=np.int8)
-    V = np.stack([results[n].verdict for n in names], axis=1)
+    V = np.stack([verdicts[n] for n in names], axis=1)
     undecided = np.any(V < 0, axis=1)
     differ = np.any(V != V[:, :1], axis=1) | undecided
     blind = np.array([n in SIGN_BLIND for n in names])
     programs = np.array([n.removesuffix("_cvxpy") in closure.KINDS for n in names])
 
-    margin, dmargin = cf.margin, cf.dual_margin
+    dmargin = dual_margin
     with np.errstate(invalid="ignore"):
         near_fc = np.abs(margin) < band
         near_dual = np.abs(dmargin) < band
@@ -725,7 +848,7 @@ def classify(
     remaining = differ.copy()
     rules = (
         ("corner", corner),
-        ("degenerate", cf.degenerate),
+        ("degenerate", degenerate),
         ("boundary", near_fc | (near_dual & dual_involved & ~orientation)),
         ("inconclusive", prog_undecided),
         ("origin", origin),
