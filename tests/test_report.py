@@ -235,3 +235,28 @@ def test_page_in_headless_chromium(paper_report, evil_report, tmp_path):
         capture_output=True, text=True, timeout=120,
     ).stdout  # fmt: skip
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in evil_dom
+
+
+def test_report_has_a_section_per_audited_method(tmp_path):
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    try:
+        from examples.flawed import sign_blind
+    finally:
+        sys.path.pop(0)
+    a = analyse(
+        "comb",
+        [30.0],
+        samples=40,
+        methods={"sb": sign_blind.force_closure, "closed_form": None, "dual": None},
+    )
+    out = tmp_path / "audit"
+    summary = write_report([a], out)
+    au = summary["shapes"][0]["angles"][0]["audited"]["sb"]
+    assert au["pattern"] == "sign-blind" and au["explained"] == 1.0
+    page = (out / "index.html").read_text()
+    assert 'Audited method: <span class="method-name">sb</span>' in page
+    assert any("audit" in p.name for p in (out / "figures").iterdir())
+    md = (out / "report.md").read_text()
+    assert "#### Audited method: sb" in md and "Diagnosis: sign-blind" in md

@@ -17,7 +17,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -108,7 +108,7 @@ def analyse(
     samples: int = 300,
     base: float | None = None,
     mode: str = "any",
-    methods: Sequence[str] | str | None = None,
+    methods: Sequence[Any] | str | Mapping[str, Any] | None = None,
     solver: str = "direct",
     base_height: float = dual.DEFAULT_BASE_HEIGHT,
     curve_samples: int = gsi.DEFAULT_CURVE_SAMPLES,

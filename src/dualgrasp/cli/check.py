@@ -124,24 +124,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--base-height must not be 0 (R must never be at the origin)")
     target = read_contact_pairs(args.contacts) if args.contacts else shape_from_args(args)
     options = {"max_iter": args.max_iter} if args.max_iter else None
-    methods = args.methods
-    if args.external:
-        from dualgrasp.methods import load_method
-
-        methods = {}
-        for name in (args.methods or "").split(","):
-            if name.strip():
-                methods[name.strip()] = None
-        adapters = [load_method(spec) for spec in args.external]
-        names = [a.name for a in adapters]
-        for k, (spec, adapter) in enumerate(zip(args.external, adapters, strict=True)):
-            if names.count(adapter.name) > 1 and "=" not in spec.split(":")[0]:
-                # Same attribute name from two modules: qualify it with the module's name.
-                adapters[k] = adapter.with_options(name=_qualified(adapter))
-        for adapter in adapters:
-            if adapter.name in methods:
-                raise InputError(f"two methods are named {adapter.name!r}; use NAME=module:attr")
-            methods[adapter.name] = adapter
+    methods = methods_argument(args.methods, args.external)
     # Audited code may print: keep stdout for the report (and the JSON parseable).
     quiet = contextlib.redirect_stdout(sys.stderr) if args.external else contextlib.nullcontext()
     with ProgressBars(force=args.progress) as bars, quiet:
@@ -155,6 +138,30 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print_summary(cc, limit=args.limit or 10)
     return 0
+
+
+def methods_argument(methods: str | None, external: list[str] | None):
+    """The ``methods`` of :func:`crosscheck` from ``--methods LIST`` and ``--method SPEC``s."""
+    if not external:
+        return methods
+    from dualgrasp.errors import InputError
+    from dualgrasp.methods import load_method
+
+    out: dict = {}
+    for name in (methods or "").split(","):
+        if name.strip():
+            out[name.strip()] = None
+    adapters = [load_method(spec) for spec in external]
+    names = [a.name for a in adapters]
+    for k, (spec, adapter) in enumerate(zip(external, adapters, strict=True)):
+        if names.count(adapter.name) > 1 and "=" not in spec.split(":")[0]:
+            # Same attribute name from two modules: qualify it with the module's name.
+            adapters[k] = adapter.with_options(name=_qualified(adapter))
+    for adapter in adapters:
+        if adapter.name in out:
+            raise InputError(f"two methods are named {adapter.name!r}; use NAME=module:attr")
+        out[adapter.name] = adapter
+    return out
 
 
 def _qualified(adapter) -> str:

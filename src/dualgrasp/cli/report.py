@@ -57,6 +57,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="comma-separated methods of the cross-check (default dual,dual_projective,closed_form,lp,socp)",
     )
     p.add_argument(
+        "--method", dest="external", action="append", metavar="SPEC",
+        help="audit an external method, as for `dualgrasp check --method` (repeatable); "
+        "the report gets a section per audited method",
+    )  # fmt: skip
+    p.add_argument(
         "--solver",
         choices=("direct", "cvxpy", "both"),
         default="direct",
@@ -93,6 +98,9 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
 
+    from dualgrasp.cli.check import methods_argument
+
+    methods = methods_argument(args.methods, args.external)
     shapes = [shape_from_name(args, spec) for spec in args.shape]
     analyses = []
     with ProgressBars() as bars:
@@ -106,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
                     samples=args.samples,
                     base=args.base,
                     mode=args.mode,
-                    methods=args.methods,
+                    methods=methods,
                     solver=args.solver,
                     progress=bars,
                 )  # fmt: skip

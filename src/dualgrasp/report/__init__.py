@@ -64,6 +64,7 @@ def write_report(
                 "dual_space": {},
                 "feasibility": {},
                 "metrics": {},
+                "audited": {},
             }
 
             def put(fig: Any, stem: str) -> dict[str, str]:
@@ -82,6 +83,11 @@ def write_report(
                 figs["dual_space"][key] = put(figures.dual_space(a, res), f"{tag}-dual-space")
                 figs["feasibility"][key] = put(figures.feasibility(a, res), f"{tag}-feasibility")
                 figs["metrics"][key] = put(figures.metrics_scatter(a, res), f"{tag}-gsi-vs-metrics")
+                for m, name in enumerate(res.check.external):
+                    stem = f"{tag}-audit-{m:02d}-{_slug(name)}"
+                    figs["audited"].setdefault(key, {})[name] = put(
+                        figures.audited_method(a, res, name), stem
+                    )
             all_figs[str(k)] = figs
         summary = document.summarise(
             list(analyses),

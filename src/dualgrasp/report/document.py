@@ -131,6 +131,7 @@ def _angle_summary(
             "s": [num(x, 8) for x in curve.s.tolist()],
             "gsi": [num(x, 8) for x in curve.gsi.tolist()],
         },
+        "audited": {name: _audit_summary(check, name) for name in check.external},
     }
     if paper is not None:
         ref = paper["angles"].get(float(res.half_angle_deg))
@@ -146,6 +147,32 @@ def _angle_summary(
                 else None,
             }
     return out
+
+
+def _audit_summary(check: Any, name: str) -> dict[str, Any]:
+    d = check.diagnosis[name]
+    counts = check.methods[name].counts()
+    return {
+        "pattern": d.pattern,
+        "variant": d.variant,
+        "explained": num(d.explained, 4),
+        "coverage": num(d.coverage, 4),
+        "disagreements": d.disagreements,
+        "extra": d.extra,
+        "missing": d.missing,
+        "errors": d.errors,
+        "first_error": d.first_error,
+        "verdicts": counts,
+        "description": d.describe(examples=3),
+        "examples": [
+            {
+                k: (num(v) if isinstance(v, float) else v)
+                for k, v in e.items()
+                if k in ("source", "i", "j", "s1", "s2", "margin_rad", "explained")
+            }
+            for e in d.examples[:6]
+        ],
+    }
 
 
 def summarise(
@@ -377,6 +404,18 @@ def to_markdown(summary: dict[str, Any]) -> str:
                 f = figs.get(fig_key, {}).get(key)
                 if f:
                     out += [f"![{title}](figures/{f['png']})", ""]
+            for name, au in ang["audited"].items():
+                out += [f"#### Audited method: {md_escape(name)}", ""]
+                out.append(
+                    f"Diagnosis: {md_escape(au['pattern'] or 'none (no disagreement)')}; it explains "
+                    f"{_fmt(au['explained'])} of {_fmt(au['disagreements'])} disagreements "
+                    f"({_fmt(au['extra'])} accepted wrongly, {_fmt(au['missing'])} missed); raised on "
+                    f"{_fmt(au['errors'])} pairs."
+                )
+                f = figs.get("audited", {}).get(key, {}).get(name)
+                if f:
+                    out += ["", f"![Audited method {md_escape(name)}](figures/{f['png']})"]
+                out.append("")
     if summary["causes_present"]:
         out += ["## Why the methods disagree", ""]
         for c in summary["causes_present"]:
@@ -503,6 +542,22 @@ def to_html(summary: dict[str, Any]) -> str:
                 f = figs.get(fig_key, {}).get(key)
                 if f:
                     parts.append(_img(f["svg"], f"{title}, half-angle {deg}"))
+            for name, au in ang["audited"].items():
+                parts.append(
+                    f'<h4>Audited method: <span class="method-name">{_h(name)}</span></h4>'
+                )
+                parts.append(
+                    f"<p>Diagnosis: <strong>{_h(au['pattern'] or 'none (no disagreement)')}</strong>; "
+                    f"it explains {_h(_fmt(au['explained']))} of {_h(_fmt(au['disagreements']))} "
+                    f"disagreements ({_h(_fmt(au['extra']))} accepted wrongly, "
+                    f"{_h(_fmt(au['missing']))} missed); raised on {_h(_fmt(au['errors']))} pairs.</p>"
+                )
+                parts.append(
+                    "<ul>" + "".join(f"<li>{_h(line)}</li>" for line in au["description"]) + "</ul>"
+                )
+                f = figs.get("audited", {}).get(key, {}).get(name)
+                if f:
+                    parts.append(_img(f["svg"], f"Audited method {name}, half-angle {deg}"))
         parts.append("</section>")
     if summary["causes_present"]:
         parts.append("<h2>Why the methods disagree</h2>")

@@ -25,6 +25,7 @@ __all__ = [
     "sections",
     "gsi_curves",
     "metrics_scatter",
+    "audited_method",
     "save",
     "CAUSE_COLOURS",
 ]
@@ -461,6 +462,66 @@ def metrics_scatter(analysis: Analysis, result: AngleResult) -> Figure:
     fig.suptitle(
         f"Does the GSI rank grasps like the classical measures? {analysis.shape.name}, "
         f"half-angle {_deg(result.half_angle_deg)}",
+        fontsize=10,
+    )
+    return fig
+
+
+def audited_method(analysis: Analysis, result: AngleResult, name: str) -> Figure:
+    """An audited (external) method: its verdict map against the closed form, and example
+    disagreements drawn in the work space."""
+    check = result.check
+    diag = check.diagnosis[name]
+    n = analysis.samples
+    per = analysis.shape.perimeter
+    fig = Figure(figsize=(11.0, 4.8))
+    ax1, ax2 = fig.subplots(1, 2)
+    order = np.argsort(analysis.contacts.s)
+    rank = np.empty(n, dtype=np.intp)
+    rank[order] = np.arange(n)
+    mine = check.methods[name].verdict
+    ref = (
+        check.methods["closed_form"].verdict
+        if "closed_form" in check.methods
+        else (check.margin_rad > 0).astype(np.int8)
+    )
+    # 0 agree no, 1 agree yes, 2 extra (method yes, reference no), 3 missing, 4 undecided
+    code = np.where(mine < 0, 4, np.where(mine == ref, mine, np.where(mine == 1, 2, 3)))
+    grid = np.zeros((n, n), dtype=np.int8)
+    grid[rank[check.i], rank[check.j]] = code
+    np.fill_diagonal(grid, 0)
+    from matplotlib.colors import ListedColormap
+
+    cmap = ListedColormap(["#f7f7f7", "#238b45", "#d62728", "#1f77b4", "#9467bd"])
+    ax1.imshow(
+        grid.T,
+        origin="lower",
+        extent=(0, per, 0, per),
+        cmap=cmap,
+        vmin=0,
+        vmax=4,
+        interpolation="nearest",
+    )
+    ax1.set_xlabel("s1 (base) [length units]")
+    ax1.set_ylabel("s2 (other) [length units]")
+    ax1.set_title(f"{name} against the closed form", fontsize=9)
+    ax1.legend(
+        handles=[
+            _patch("#238b45", "both: force closure"),
+            _patch("#f7f7f7", "both: not"),
+            _patch("#d62728", f"{name} says yes, wrongly"),
+            _patch("#1f77b4", f"{name} misses it"),
+            _patch("#9467bd", "undecided (raised)"),
+        ],
+        fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False,
+    )  # fmt: skip
+    diag.plot_examples(analysis.shape, ax=ax2)
+    ax2.set_xlabel("x [length units]")
+    ax2.set_ylabel("y [length units]")
+    pattern = diag.pattern or "no disagreement"
+    ax2.set_title(f"Examples in the work space; diagnosis: {pattern}", fontsize=9)
+    fig.suptitle(
+        f"Audited method {name}: {analysis.shape.name}, half-angle {_deg(result.half_angle_deg)}",
         fontsize=10,
     )
     return fig
