@@ -95,10 +95,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("give at least one --angle DEG (or --mu MU)")
     from dualgrasp.analysis import analyse
     from dualgrasp.cli._progress import ProgressBars
+    from dualgrasp.cli.check import methods_argument
     from dualgrasp.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
-
-    from dualgrasp.cli.check import methods_argument
 
     methods = methods_argument(args.methods, args.external)
     shapes = [shape_from_name(args, spec) for spec in args.shape]
