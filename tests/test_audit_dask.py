@@ -71,6 +71,13 @@ def comparable(rec: dict) -> dict:
     return {k: v for k, v in rec.items() if k != "timing"}
 
 
+def differences(a: object, b: object, path: str = "") -> list[str]:
+    """Where two JSON values differ (for a readable failure)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return [d for k in sorted(set(a) | set(b)) for d in differences(a.get(k), b.get(k), f"{path}/{k}")]  # fmt: skip
+    return [] if a == b else [f"{path}: {str(a)[:80]} != {str(b)[:80]}"]
+
+
 def audit_cmd(inputs: Path, out: Path, *more: str) -> list[str]:
     cmd = [sys.executable, "-m", "dualgrasp", "audit", str(inputs), "--samples", "200"]
     for a in ANGLES:
@@ -127,7 +134,7 @@ def test_killed_audit_leaves_only_whole_records_and_resumes_what_is_missing(kill
     for key, rec in after.items():
         assert rec["key"] == key and rec["format"] == "dualgrasp-audit-record/1"
     for key, rec in before.items():
-        assert comparable(after[key]) == comparable(rec)
+        assert not differences(comparable(after[key]), comparable(rec))
     index = json.loads((out / "index.json").read_text())
     assert sorted(row["key"] for row in index["tasks"]) == sorted(after)
     summary = result["summary"]
@@ -185,4 +192,5 @@ def test_an_external_scheduler_gives_identical_records(killed_and_resumed, shape
     ours, theirs = records(out), records(other)
     assert sorted(ours) == sorted(theirs)
     for key in ours:
-        assert comparable(ours[key]) == comparable(theirs[key]), ours[key]["input"]["spec"]
+        diff = differences(comparable(ours[key]), comparable(theirs[key]))
+        assert not diff, (ours[key]["input"]["spec"], diff[:5])

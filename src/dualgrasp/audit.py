@@ -504,7 +504,10 @@ def crosscheck_summary(
             results[name] = mv
             status_names[name] = mv.status
             seconds[name] += mv.seconds
-        cause = classify(results, cf, corner, dual_status, band)
+        cause = classify(
+            {name: mv.verdict for name, mv in results.items()}, cf.margin, cf.dual_margin,
+            cf.degenerate, corner, dual_status, band,
+        )  # fmt: skip
 
         # Put the chunk in global pair order, so a CrossCheck of it lists its
         # disagreements in the order of the whole-array cross-check.
