@@ -75,6 +75,9 @@ __all__ = [
     "disk_gsi",
     "rectangle_gsi",
     "ellipse_symmetric_margin",
+    "ellipse_point",
+    "shape_to_dict",
+    "iter_failures",
 ]
 
 log = logging.getLogger(__name__)
@@ -110,7 +113,8 @@ def rectangle_counts(
     """Ordered force-closure pairs among ``samples`` contacts of a W x H rectangle, by hand.
 
     Contacts are evenly spaced by arc length from the corner ``(-W/2, -H/2)`` (as
-    :func:`dualgrasp.contacts.sample` places them, offset half a step). With T = tan(theta)
+    :func:`dualgrasp.contacts.sample` places them, offset half a step, and moved 1e-7 of
+    the perimeter past a corner they would land on). With T = tan(theta)
     and the strict inequalities of force closure (README, "rectangles"):
 
     - two contacts on one side: never;
@@ -138,6 +142,12 @@ def rectangle_counts(
     s = _samples_s(per, samples)
     lengths = np.array([W, H, W, H])
     starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
+    # contacts.sample moves a sample within 1e-7 P of a corner that far past it (CCW).
+    clearance = contacts.CORNER_CLEARANCE * per
+    d = np.mod(s[:, None] - starts[None, :] + per / 2, per) - per / 2
+    k = np.argmin(np.abs(d), axis=1)
+    near = np.abs(d[np.arange(len(s)), k]) < clearance
+    s = np.where(near, np.mod(starts[k] + clearance, per), s)
     side = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, 3)
     u = s - starts[side]  # distance from the side's first corner (CCW)
     # Coordinates: bottom left to right, right bottom to top, top right to left, left down.
@@ -1347,6 +1357,22 @@ class Unit:
     gsi_pairs: int = 0
     params: dict[str, Any] = field(default_factory=dict)
 
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready, with the shape as a JSON shape (a reproducer)."""
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "family": self.family,
+            "shape": shape_to_dict(self.shape),
+            "half_angle_deg": self.half_angle_deg,
+            "mode": self.mode,
+            "samples": self.samples,
+            "solver_pairs": self.solver_pairs,
+            "cvxpy_pairs": self.cvxpy_pairs,
+            "gsi_pairs": self.gsi_pairs,
+            "params": dict(self.params),
+        }
+
     @property
     def weight(self) -> int:
         """Work estimate in pairs (for the progress bar)."""
@@ -1356,9 +1382,9 @@ class Unit:
 def plan_units(seed: int, *, quick: bool, probe: bool = False) -> list[Unit]:
     """The deterministic list of bulk units for a seed (or the fault probe's few units).
 
-    Quick: 22 random shapes of 190 to 320 contacts and 10 family members (about 1.4e6
+    Quick: 22 random shapes of 190 to 320 contacts and 10 family members (about 2.2e6
     pairs); full: 150 random shapes of 300 to 650 contacts and 60 family members (about
-    3.5e7 pairs). The probe: 6 random shapes of 120 contacts, no solvers.
+    5.2e7 pairs). The probe: 6 random shapes of 120 contacts, no solvers.
 
     Examples
     --------
@@ -1546,7 +1572,15 @@ def _run_family_unit(unit: Unit, tally: _Tally, *, counted: bool) -> None:
     else:
         hand = regular_polygon_sections(p["n"], p["circumradius"], unit.half_angle_deg)
         base = 0.0
-    curve = gsi.gsi_curve(unit.shape, unit.half_angle_deg, base=base, samples=1000)
+    # gsi_curve samples the contour and refines transitions between samples, so a section or
+    # a gap narrower than a step can hide (its documented limit): sample finely enough to
+    # see the narrowest feature of the hand answer.
+    per = unit.shape.perimeter
+    need = _samples_to_resolve(hand["graspable_sections"], per)
+    if need is None:
+        tally.check(f"{group}:{unit.name}:sections", group, None, "skipped: a section or gap narrower than 1e-5 of the perimeter")  # fmt: skip
+        return
+    curve = gsi.gsi_curve(unit.shape, unit.half_angle_deg, base=base, samples=need)
     got_s = [list(x) for x in curve.graspable_sections]
     tol = 1e-7 * unit.shape.perimeter
     ok = _sections_close(got_s, hand["graspable_sections"], tol) and curve.degenerate_sections() == hand["degenerate_sections"]  # fmt: skip
@@ -1554,6 +1588,16 @@ def _run_family_unit(unit: Unit, tally: _Tally, *, counted: bool) -> None:
         f"{group}:{unit.name}:sections", group, ok,
         f"{_fmt_sections(got_s)} {curve.degenerate_sections()}, hand {_fmt_sections(hand['graspable_sections'])} {hand['degenerate_sections']}",
     )  # fmt: skip
+
+
+def _samples_to_resolve(sections: Sequence[Sequence[float]], perimeter: float) -> int | None:
+    """Samples of a GSI curve that put 4 in the narrowest section or gap (at least 1000);
+    None when that would take more than 400,000."""
+    edges = [0.0] + [x for a, b in sections for x in (a, b)] + [perimeter]
+    widths = [b - a for a, b in zip(edges[:-1], edges[1:], strict=True) if b - a > 0]
+    narrow = min(widths) if widths else perimeter
+    need = max(1000, math.ceil(4.0 * perimeter / narrow))
+    return None if need > 400_000 else int(need)
 
 
 def _run_unit(unit: Unit, tally: _Tally, *, solvers: bool, counted: bool, seed: int) -> None:
@@ -1630,14 +1674,14 @@ def run_campaign(
     Parameters
     ----------
     quick : bool
-        The quick campaign (about 1.5e6 pairs, well under 2 minutes on 2 cores) instead of
-        the full one (about 3.5e7 pairs).
+        The quick campaign (about 2.2e6 random pairs and 3.9e6 case pairs, about a minute
+        on 2 cores) instead of the full one (about 5.2e7 random pairs).
     seed : int
         Seeds the random shapes, angles, modes and subsets: the campaign is deterministic
         for a given seed (unless the budget cuts the bulk short).
     budget_s : float, optional
-        Wall-clock bound of the bulk units (random shapes, family members). Cases and fault
-        runs always complete; the bulk stops at the first unit that starts after the budget.
+        Wall-clock bound, counted from the start: once it is spent no further bulk unit
+        (random shape, family member) starts. Cases and fault runs always complete.
     cases : list of Case, optional
         Default: :func:`load_cases` from ``cases_directory``.
     faults : bool

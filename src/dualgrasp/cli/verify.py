@@ -41,11 +41,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "status 0 when there are 0 unexplained disagreements, every expected value holds and "
         "every fault is caught; 1 otherwise.",
     )  # fmt: skip
-    p.add_argument("--quick", action="store_true", help="the quick campaign (~1.5e6 pairs, under 2 minutes)")  # fmt: skip
+    p.add_argument("--quick", action="store_true", help="the quick campaign (~6e6 pairs with the cases, under 2 minutes)")  # fmt: skip
     p.add_argument("--seed", type=_seed, default=0, metavar="N", help="seed of the random shapes (default 0)")  # fmt: skip
     p.add_argument(
         "--budget-s", type=_seconds, metavar="S",
-        help="stop the bulk of random shapes after S seconds (cases and faults always run)",
+        help="start no more random-shape units once S seconds have passed (cases and faults always run)",
     )  # fmt: skip
     p.add_argument("--cases", metavar="DIR", help="the cases directory (default verification/cases)")  # fmt: skip
     p.add_argument("--no-faults", action="store_true", help="skip the fault catalogue")
