@@ -16,9 +16,8 @@ angle. The pieces, each usable alone:
     :func:`crosscheck_summary`, return the task's record (a plain dict). A shape that fails
     to load becomes a record with an ``error``.
 :func:`crosscheck_summary`
-    The cross-check of all ordered pairs of N contacts in chunks of bounded memory (the
-    whole-array :func:`~dualgrasp.crosscheck.crosscheck` holds every pair at once: 4 GiB
-    at N = 3000), summarised as :meth:`CrossCheck.to_dict` does, without the per-pair list.
+    The task's :func:`~dualgrasp.crosscheck.crosscheck` (which works through the pairs in
+    slices of bounded memory) as :meth:`CrossCheck.to_dict`, disagreements capped.
 :class:`ResultsStore`
     One JSON file per task under ``RESULTS/tasks/<key>.json``, each written atomically
     (temporary file, fsync, ``os.replace``) as its task completes, plus ``RESULTS/index.json``
@@ -44,7 +43,6 @@ from __future__ import annotations
 
 import glob
 import hashlib
-import heapq
 import json
 import logging
 import math
@@ -58,16 +56,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from dualgrasp import __version__, closure, contacts, dual
+from dualgrasp import __version__, closure, dual
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = [
     "RECORD_FORMAT",
     "INDEX_FORMAT",
     "SHAPE_SUFFIXES",
-    "DEFAULT_CHUNK",
     "DEFAULT_LIMIT",
     "ShapeInput",
     "AuditTask",
@@ -90,15 +86,9 @@ RECORD_FORMAT = "dualgrasp-audit-record/1"
 INDEX_FORMAT = "dualgrasp-audit-index/1"
 #: Files taken from a directory (or a glob) by their suffix.
 SHAPE_SUFFIXES: tuple[str, ...] = (".json", ".csv", ".svg", ".png", ".npy")
-#: Unordered pairs per chunk of :func:`crosscheck_summary` (a multiple of the direct
-#: solver's batch of 100, so the batches are those of the whole-array cross-check); about
-#: 90 MB of temporaries.
-DEFAULT_CHUNK = 100_000
 #: Disagreements kept per record (the first ones in pair order).
 DEFAULT_LIMIT = 20
-_BATCH = 100
 _GLOB_CHARS = frozenset("*?[")
-
 ProgressFn = Callable[[str, int, int], None]
 
 
@@ -354,22 +344,8 @@ def make_tasks(
 
 
 # --------------------------------------------------------------------------------------
-# The chunked cross-check
+# A task's cross-check
 # --------------------------------------------------------------------------------------
-
-
-def _upper_pairs(n: int, start: int, stop: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """Unordered pairs ``(a, b)``, ``a < b``, numbers ``start`` to ``stop`` in row-major order."""
-    rows = np.arange(n, dtype=np.int64)
-    offsets = rows * (n - 1) - rows * (rows - 1) // 2  # first pair of each row
-    k = np.arange(start, stop, dtype=np.int64)
-    a = np.searchsorted(offsets, k, side="right") - 1
-    b = k - offsets[a] + a + 1
-    return a.astype(np.intp), b.astype(np.intp)
-
-
-def _num(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
 
 
 def crosscheck_summary(
@@ -384,15 +360,13 @@ def crosscheck_summary(
     band: float | None = None,
     solver_options: Mapping[str, Any] | None = None,
     limit: int | None = DEFAULT_LIMIT,
-    chunk: int = DEFAULT_CHUNK,
+    chunk: int | None = None,
 ) -> dict[str, Any]:
-    """:func:`~dualgrasp.crosscheck.crosscheck` of all pairs of a shape, in bounded memory.
+    """A task's cross-check: :func:`~dualgrasp.crosscheck.crosscheck` as a JSON-ready dict.
 
-    The ``N (N - 1)`` ordered pairs are taken ``2 * chunk`` at a time: each chunk holds
-    ``chunk`` unordered pairs ``{a, b}`` of the upper triangle (row-major) in both orders,
-    so the programs, which are symmetric in the two contacts, are solved once per
-    unordered pair, in the batches of the whole-array cross-check. Memory is proportional to
-    ``chunk``, not to ``N^2``.
+    The cross-check works through the pairs in slices (``chunk`` pairs at a time), so its
+    memory is the per-pair verdicts (about 90 bytes a pair) plus one slice in flight. One
+    thread: on a cluster each worker process runs one task at a time.
 
     Parameters
     ----------
@@ -402,184 +376,24 @@ def crosscheck_summary(
         As for :func:`~dualgrasp.crosscheck.crosscheck`.
     limit : int or None
         Keep the first ``limit`` disagreements in pair order (None: all of them).
-    chunk : int
-        Unordered pairs per chunk, rounded up to a multiple of 100.
-
-    Returns
-    -------
-    dict
-        The keys of :meth:`CrossCheck.to_dict` for built-in methods (``disagreements``
-        capped at ``limit``, ``pair`` numbered as there: row-major over ordered pairs),
-        equal to it whenever no pair is degenerate (a degenerate pair shifts the
-        whole-array solver's batches).
+    chunk : int, optional
+        Pairs per slice (default :data:`dualgrasp.crosscheck.DEFAULT_CHUNK`).
 
     Examples
     --------
-    >>> from dualgrasp.crosscheck import crosscheck
-    >>> d = crosscheck_summary("L-shape", 25.0, samples=30, methods="dual,closed_form", chunk=50)
-    >>> ref = crosscheck("L-shape", 25.0, samples=30, methods="dual,closed_form").to_dict()
-    >>> all(d[k] == ref[k] for k in d if k not in ("seconds", "disagreements"))
-    True
-    >>> d["disagreements"][:3] == ref["disagreements"][:3]
-    True
+    >>> d = crosscheck_summary("L-shape", 45.0, samples=30, methods="dual,closed_form", limit=2)
+    >>> d["pairs"], d["unexplained"], len(d["disagreements"]), d["causes"]["orientation"] > 0
+    (870, 0, 2, True)
     """
-    from dualgrasp.crosscheck import (
-        CAUSES,
-        DEFAULT_BAND,
-        SIGN_BLIND,
-        CrossCheck,
-        MethodVerdicts,
-        classify,
-        resolve_methods,
-    )
-    from dualgrasp.io import load_shape
+    from dualgrasp.crosscheck import DEFAULT_BAND, DEFAULT_CHUNK, crosscheck
 
-    deg = float(half_angle_deg)
-    if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
-        raise InputError(f"half-angle must be in [0, 90) degrees, got {half_angle_deg!r}")
-    mode = closure.common.check_mode(mode)
-    names = resolve_methods(methods, solver)
-    band = DEFAULT_BAND if band is None else float(band)
-    if not (math.isfinite(band) and band >= 0):
-        raise InputError(f"band must be a finite number >= 0, got {band!r}")
-    if int(chunk) < 1:
-        raise InputError(f"chunk must be >= 1, got {chunk!r}")
-    chunk = -(-int(chunk) // _BATCH) * _BATCH
-    theta = math.radians(deg)
-    sh = load_shape(shape)
-    n = int(samples)
-    c = contacts.sample(sh, n)
-    center, rho = sh.centroid, sh.radius
-    unordered = n * (n - 1) // 2
-    options = dict(solver_options or {})
-
-    pairs = 0
-    method_counts = {m: {"closure": 0, "no_closure": 0, "inconclusive": 0} for m in names}
-    status_counts: dict[str, dict[str, int]] = {m: {} for m in names}
-    status_names: dict[str, tuple[str, ...]] = {}
-    same = {a: dict.fromkeys(names, 0) for a in names}
-    table: dict[str, dict[str, int]] = {}
-    causes = dict.fromkeys(CAUSES, 0)
-    boundary = insufficient = 0
-    seconds = dict.fromkeys(names, 0.0)
-    kept: list[tuple[int, dict[str, Any]]] = []  # (global pair number, pair) max-heap by -k
-
-    for start in range(0, unordered, chunk):
-        a, b = _upper_pairs(n, start, min(start + chunk, unordered))
-        u = len(a)
-        i, j = np.concatenate([a, b]), np.concatenate([b, a])
-        p1, n1, p2, n2 = c.gather(i, j)
-        corner = c.corner[i] | c.corner[j]
-        t0 = time.perf_counter()
-        cf = closure.closed_form(p1, n1, p2, n2, theta, center, rho, mode=mode)
-        cf_seconds = time.perf_counter() - t0
-        results: dict[str, MethodVerdicts] = {}
-        dual_status = None
-        for name in names:
-            t0 = time.perf_counter()
-            if name == "closed_form":
-                verdict = cf.verdict.copy()
-                verdict[corner] = closure.UNDECIDED
-                code = np.where(cf.degenerate, 1, np.where(corner, 2, 0)).astype(np.int16)
-                mv = MethodVerdicts(name, verdict, cf.margin, ("ok", "degenerate", "corner"), code, cf_seconds)  # fmt: skip
-            elif name in SIGN_BLIND:
-                fn = dual.dual_test if name == "dual" else dual.dual_projective
-                r = fn(p1, n1, p2, n2, theta, base_height, corner_base=c.corner[i], corner_other=c.corner[j])  # fmt: skip
-                verdict = np.where(r.decided, r.verdict.astype(np.int8), np.int8(closure.UNDECIDED)).astype(np.int8)  # fmt: skip
-                mv = MethodVerdicts(name, verdict, cf.dual_margin, dual.STATUS_LABELS, r.status.astype(np.int16), time.perf_counter() - t0)  # fmt: skip
-                if name == "dual":
-                    dual_status = r.status
-                    insufficient += int(np.count_nonzero(r.paper_rule_insufficient))
-            else:
-                kind = name.removesuffix("_cvxpy")
-                backend = "cvxpy" if name.endswith("_cvxpy") else "direct"
-                res = closure.solve_pairs(
-                    kind, p1[:u], n1[:u], p2[:u], n2[:u], theta, center, rho,
-                    mode=mode, backend=backend, **options,
-                )  # fmt: skip
-                verdict = np.concatenate([res.verdict, res.verdict]).astype(np.int8)
-                verdict[corner] = closure.UNDECIDED
-                status = np.concatenate([res.status, res.status]).astype(np.int16)
-                mv = MethodVerdicts(name, verdict, np.concatenate([res.t, res.t]), tuple(closure.STATUS_NAMES), status, time.perf_counter() - t0)  # fmt: skip
-            results[name] = mv
-            status_names[name] = mv.status
-            seconds[name] += mv.seconds
-        cause = classify(
-            {name: mv.verdict for name, mv in results.items()}, cf.margin, cf.dual_margin,
-            cf.degenerate, corner, dual_status, band,
-        )  # fmt: skip
-
-        # Put the chunk in global pair order, so a CrossCheck of it lists its
-        # disagreements in the order of the whole-array cross-check.
-        gk = i.astype(np.int64) * (n - 1) + j - (j > i)
-        order = np.argsort(gk, kind="stable")
-        cc = CrossCheck(
-            shape=sh.name, half_angle_deg=deg, mode=mode, band=band,
-            i=i[order], j=j[order], s1=c.s[i][order], s2=c.s[j][order],
-            margin_rad=cf.margin[order], dual_margin_rad=cf.dual_margin[order],
-            epsilon=cf.epsilon[order],
-            methods={
-                m: MethodVerdicts(m, mv.verdict[order], mv.value[order], mv.status, mv.status_code[order], mv.seconds)  # fmt: skip
-                for m, mv in results.items()
-            },
-            cause=cause[order], corner=corner[order], samples=n,
-        )  # fmt: skip
-        gk = gk[order]
-        pairs += cc.pairs
-        for m, counts in cc.method_counts().items():
-            for k2, v in counts.items():
-                method_counts[m][k2] += v
-            for k2, v in cc.methods[m].status_counts().items():
-                status_counts[m][k2] = status_counts[m].get(k2, 0) + v
-        for x in names:
-            for y in names:
-                same[x][y] += int(np.count_nonzero(cc.methods[x].verdict == cc.methods[y].verdict))
-        for pair_key, row in cc.disagreement_table().items():
-            acc = table.setdefault(pair_key, {"pairs": 0})
-            for k2, v in row.items():
-                acc[k2] = acc.get(k2, 0) + v
-        for k2, v in cc.causes().items():
-            causes[k2] += v
-        boundary += int(np.count_nonzero(np.abs(cc.margin_rad) < band))
-        for d in cc.disagreements(limit):
-            d["pair"] = int(gk[d["pair"]])
-            item = (-d["pair"], d)
-            if limit is None or len(kept) < limit:
-                heapq.heappush(kept, item)  # type: ignore[misc]
-            elif item[0] > kept[0][0]:
-                heapq.heapreplace(kept, item)  # type: ignore[misc]
-
-    # the order of the whole-array CrossCheck's tables (dict order only: JSON readability)
-    final_table = {}
-    for k, x in enumerate(names):
-        for y in names[k + 1 :]:
-            row = table.get(f"{x}|{y}", {"pairs": 0})
-            final_table[f"{x}|{y}"] = {"pairs": row["pairs"], **{k2: row[k2] for k2 in CAUSES if row.get(k2)}}  # fmt: skip
-    final_status = {
-        m: {k2: status_counts[m][k2] for k2 in status_names[m] if status_counts[m].get(k2)}
-        for m in names
-    }
-    disagreements = [d for _, d in sorted(kept, key=lambda kd: -kd[0])]
-    return {
-        "shape": sh.name,
-        "half_angle_deg": deg,
-        "mu": math.tan(math.radians(deg)),
-        "mode": mode,
-        "band_rad": band,
-        "samples": n,
-        "pairs": pairs,
-        "methods": method_counts,
-        "status": final_status,
-        "agreement": {x: {y: (same[x][y] / pairs if pairs else 1.0) for y in names} for x in names},
-        "disagreement_table": final_table,
-        "causes": causes,
-        "unexplained": causes["unexplained"],
-        "boundary_pairs": boundary,
-        "paper_rule_insufficient": insufficient,
-        "disagreements": disagreements,
-        "seconds": seconds,
-        "source": dict(sh.source),
-    }
+    cc = crosscheck(
+        shape, half_angle_deg, samples=samples, mode=mode, methods=methods, solver=solver,
+        base_height=base_height, band=DEFAULT_BAND if band is None else float(band),
+        solver_options=solver_options, chunk=DEFAULT_CHUNK if chunk is None else int(chunk),
+        workers=1,
+    )  # fmt: skip
+    return cc.to_dict(limit=limit)
 
 
 # --------------------------------------------------------------------------------------
@@ -628,7 +442,7 @@ def _error_record(task: Mapping[str, Any], kind: str, exc_type: str, message: st
 def run_task(
     task: Mapping[str, Any],
     *,
-    chunk: int = DEFAULT_CHUNK,
+    chunk: int | None = None,
     solver_threads: int = 1,
 ) -> dict[str, Any]:
     """Run one audit task and return its record (the worker function).
@@ -641,8 +455,8 @@ def run_task(
     ----------
     task : mapping
         :meth:`AuditTask.to_dict`.
-    chunk : int
-        Unordered pairs per chunk (:func:`crosscheck_summary`).
+    chunk : int, optional
+        Pairs per slice of the cross-check (:func:`crosscheck_summary`).
     solver_threads : int
         Threads of the direct Clarabel path (1: the cluster's processes are the parallelism).
 
@@ -1092,7 +906,7 @@ def run_audit(
     client: Any = None,
     scheduler: str | None = None,
     workers: int | None = None,
-    chunk: int = DEFAULT_CHUNK,
+    chunk: int | None = None,
     solver_threads: int = 1,
     max_in_flight: int | None = None,
     progress: ProgressFn | None = None,
