@@ -260,3 +260,18 @@ def test_report_has_a_section_per_audited_method(tmp_path):
     assert any("audit" in p.name for p in (out / "figures").iterdir())
     md = (out / "report.md").read_text()
     assert "#### Audited method: sb" in md and "Diagnosis: sign-blind" in md
+
+
+def test_report_from_audit_results(cli, tmp_path):
+    results = tmp_path / "results"
+    r = cli("audit", "square", "comb", "--angle", "30", "--samples", "30", "--methods", "dual,closed_form", "--out", results, "--workers", "1")
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "audit-report"
+    r2 = cli("report", "--from", results, "--out", out)
+    assert r2.returncode == 0, r2.stderr
+    s = json.loads((out / "summary.json").read_text())
+    text = json.dumps(s)
+    assert "comb" in text and "square" in text
+    assert (out / "index.html").is_file() and (out / "report.md").is_file()
+    both = cli("report", "square", "--from", results, "--out", tmp_path / "z")
+    assert both.returncode == 2
