@@ -139,6 +139,12 @@ def test_family_numbers_are_the_hand_formulas():
             assert want == {"closed_form": got["closure"], "dual": got["dual"], "dual_projective": got["dual"]}  # fmt: skip
         if case.name.startswith("family-regular-"):
             n = int(case.name.rsplit("-", 1)[1])
+            for item in case.expected["pairs"]["items"]:  # midpoint chords of sides 0 and k
+                k = int(item["name"].rsplit("mid", 1)[1])
+                x = abs(math.pi - 2 * math.pi * k / n)
+                m = math.radians(item["angle"]) - x / 2
+                assert item["expect"]["margin_rad"] == pytest.approx(m, abs=1e-12)
+                assert item["expect"]["closure"] == (x < 2 * math.radians(item["angle"]))
             for item in case.expected["gsi"]:
                 hand = verify.regular_polygon_sections(n, 2.0, item["angle"])
                 got = item["expect"]["graspable_sections"]

@@ -697,9 +697,7 @@ class _Tally:
         examples: tuple[dict[str, Any], ...] = ()
         reproducer = None
         if cc.unexplained:
-            examples = tuple(d for d in cc.disagreements() if d["cause"] == "unexplained")[
-                :EXAMPLES
-            ]
+            examples = _unexplained_examples(cc)
             if shape is not None:
                 reproducer = {
                     "shape": shape_to_dict(shape),
@@ -738,8 +736,30 @@ class _Tally:
         c = Check(name, group, None if passed is None else bool(passed), detail)
         self.checks.append(c)
         if c.passed is False:
-            log.info("check failed: %s (%s)", name, detail)
+            log.debug("check failed: %s (%s)", name, detail)
         return c
+
+
+def _unexplained_examples(cc: Any, limit: int = EXAMPLES) -> tuple[dict[str, Any], ...]:
+    """The first unexplained pairs: indices, arc lengths, every method's verdict, margins."""
+    from dualgrasp.crosscheck import CAUSES
+
+    def num(x: float) -> float | None:
+        return float(x) if math.isfinite(x) else None
+
+    out = []
+    for k in np.flatnonzero(cc.cause == CAUSES.index("unexplained"))[:limit].tolist():
+        out.append({
+            "pair": k,
+            "i": int(cc.i[k]),
+            "j": int(cc.j[k]),
+            "s1": num(cc.s1[k]),
+            "s2": num(cc.s2[k]),
+            "verdicts": {m: int(mv.verdict[k]) for m, mv in cc.methods.items()},
+            "margin_rad": num(cc.margin_rad[k]),
+            "dual_margin_rad": num(cc.dual_margin_rad[k]),
+        })  # fmt: skip
+    return tuple(out)
 
 
 def shape_to_dict(shape: Shape) -> dict[str, Any]:
