@@ -391,7 +391,7 @@ def crosscheck_summary(
         shape, half_angle_deg, samples=samples, mode=mode, methods=methods, solver=solver,
         base_height=base_height, band=DEFAULT_BAND if band is None else float(band),
         solver_options=solver_options, chunk=DEFAULT_CHUNK if chunk is None else int(chunk),
-        workers=1,
+        workers=1, epsilon=False,
     )  # fmt: skip
     return cc.to_dict(limit=limit)
 

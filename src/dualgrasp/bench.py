@@ -3,9 +3,10 @@
 :func:`run_bench` measures, on this machine and in this process:
 
 - pairs/s of the vectorised methods over all ordered pairs of N contacts of the paper's
-  quadrangle: ``dual`` (the literal dual test) and ``closed_form`` (the cross-checker's
-  closed-form method: Nguyen margins, t* and epsilon), and as extras the projective dual
-  test, the bare Nguyen margins, the sign-blind margin and the GSI map;
+  quadrangle, as the cross-checker runs them (in slices on the machine's cores):
+  ``dual`` (the literal dual test) and ``closed_form`` (the two-sided Nguyen test with its
+  margins and t*), and as extras the projective dual test, the closed form with the
+  epsilon-metric, the GSI map, and one-call one-thread figures over the whole array;
 - pairs/s of the LP and SOCP programs with Clarabel called directly (``lp``, ``socp``: one
   thread, so one core) and through cvxpy (``lp_cvxpy``, ``socp_cvxpy``, after the one-off
   compilation);
@@ -63,8 +64,8 @@ class BenchResult:
     audit_shapes_per_s : dict
         ``{"1": v, "2": v}``: shapes/s of an audit with that many worker processes.
     extra_pairs_per_s : dict
-        ``dual_projective``, ``nguyen_margins``, ``sign_blind_margin``, ``gsi_map``,
-        ``lp_2threads``, ``socp_2threads``.
+        ``dual_projective``, ``closed_form_with_epsilon``, ``gsi_map``, ``dual_one_call``,
+        ``nguyen_margins_one_call``, ``gsi_pairs_one_call``, ``lp_2threads``, ``socp_2threads``.
     goals : dict
         Per goal: ``goal``, ``measured``, ``met``.
     machine : dict
@@ -279,21 +280,40 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
 
 
 def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
-    """Pairs/s of the vectorised paths over all ordered pairs of ``n`` contacts."""
+    """Pairs/s of the vectorised paths over all ordered pairs of ``n`` contacts.
+
+    ``dual`` and ``closed_form`` are timed as the cross-checker runs them: in slices on the
+    cores (:mod:`dualgrasp._slices`), contacts gathered per slice, the closed form without
+    epsilon. ``extra`` adds one-call, one-thread figures over the whole array, and the
+    closed form with epsilon.
+    """
+    import math
+
     from dualgrasp import closure, contacts, dual, gsi
+    from dualgrasp.crosscheck import crosscheck
+
+    deg = math.degrees(theta)
+    m = contacts.pair_count(n)
+    methods = "dual,dual_projective,closed_form"
+    best: dict[str, float] = {}
+    best_eps = math.inf
+    crosscheck(shape, deg, samples=40, methods=methods)  # warm-up
+    for _ in range(reps):
+        secs = crosscheck(shape, deg, samples=n, methods=methods, epsilon=False).seconds()
+        for k, v in secs.items():
+            best[k] = min(best.get(k, math.inf), v)
+        best_eps = min(best_eps, crosscheck(shape, deg, samples=n, methods="closed_form").seconds()["closed_form"])  # fmt: skip
+    rate["dual"] = m / best["dual"]
+    rate["closed_form"] = m / best["closed_form"]
+    extra["dual_projective"] = m / best["dual_projective"]
+    extra["closed_form_with_epsilon"] = m / best_eps
 
     c = contacts.sample(shape, n)
     i, j = contacts.all_pairs(n)
     p1, n1, p2, n2 = c.gather(i, j)
-    m = len(i)
-    center, rho = shape.centroid, shape.radius
-    dual.dual_test(p1[:1000], n1[:1000], p2[:1000], n2[:1000], theta)  # warm-up
-    rate["dual"] = m / _best(reps, lambda: dual.dual_test(p1, n1, p2, n2, theta))
-    rate["closed_form"] = m / _best(reps, lambda: closure.closed_form(p1, n1, p2, n2, theta, center, rho))  # fmt: skip
-    extra["dual_projective"] = m / _best(reps, lambda: dual.dual_projective(p1, n1, p2, n2, theta))  # fmt: skip
-    extra["nguyen_margins"] = m / _best(reps, lambda: closure.nguyen_margins(p1, n1, p2, n2, theta))  # fmt: skip
-    extra["sign_blind_margin"] = m / _best(reps, lambda: closure.sign_blind_margin(p1, n1, p2, n2, theta))  # fmt: skip
-    extra["gsi_pairs"] = m / _best(reps, lambda: gsi.gsi_pairs(p1, n1, p2, n2, theta))
+    extra["dual_one_call"] = m / _best(reps, lambda: dual.dual_test(p1, n1, p2, n2, theta))
+    extra["nguyen_margins_one_call"] = m / _best(reps, lambda: closure.nguyen_margins(p1, n1, p2, n2, theta))  # fmt: skip
+    extra["gsi_pairs_one_call"] = m / _best(reps, lambda: gsi.gsi_pairs(p1, n1, p2, n2, theta))
 
 
 def _warm() -> None:

@@ -57,6 +57,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp import closure, contacts, dual
+from dualgrasp._slices import DEFAULT_SLICE, default_workers, run_sliced, spans
 from dualgrasp.errors import InputError
 from dualgrasp.io import ContactPairs, load_shape
 from dualgrasp.shapes import Shape
@@ -487,38 +488,8 @@ def _prepare(target: Shape | ContactPairs | str | Path, samples: int) -> _Pairs:
     )
 
 
-def _chunks(total: int, chunk: int) -> list[tuple[int, int]]:
-    return [(a, min(a + chunk, total)) for a in range(0, total, chunk)]
-
-
-def _run_chunked(work: Callable[[int, int], None], total: int, chunk: int, workers: int) -> float:
-    """Call ``work(start, stop)`` over all chunks (threads: numpy releases the GIL); wall s."""
-    t = time.perf_counter()
-    spans = _chunks(total, chunk)
-    if workers <= 1 or len(spans) <= 1:
-        for a, b in spans:
-            work(a, b)
-    else:
-        from concurrent.futures import ThreadPoolExecutor
-
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            for f in [pool.submit(work, a, b) for a, b in spans]:
-                f.result()
-    return time.perf_counter() - t
-
-
-def _default_workers() -> int:
-    import os
-
-    try:
-        return max(1, min(2, len(os.sched_getaffinity(0))))
-    except AttributeError:  # pragma: no cover - not Linux
-        return max(1, min(2, os.cpu_count() or 1))
-
-
-#: Pairs per slice of the vectorised methods: small enough for the temporaries to stay in
-#: cache, large enough to amortise numpy's per-call cost (measured best at 2^15 here).
-DEFAULT_CHUNK = 1 << 15
+#: Pairs per slice of the vectorised methods (see :mod:`dualgrasp._slices`).
+DEFAULT_CHUNK = DEFAULT_SLICE
 
 
 def crosscheck(
@@ -536,6 +507,7 @@ def crosscheck(
     probes: bool = True,
     chunk: int = DEFAULT_CHUNK,
     workers: int | None = None,
+    epsilon: bool = True,
 ) -> CrossCheck:
     """Run the methods on every pair and explain every disagreement.
 
@@ -575,6 +547,9 @@ def crosscheck(
         Pairs per slice of the vectorised methods.
     workers : int, optional
         Threads for the vectorised methods (default: up to 2, the cores available).
+    epsilon : bool
+        Also compute each pair's Ferrari-Canny epsilon (:attr:`CrossCheck.epsilon`; NaN
+        when False). It costs more than all the other closed forms together.
 
     Returns
     -------
@@ -601,7 +576,7 @@ def crosscheck(
         raise InputError(f"band must be a finite number >= 0, got {band!r}")
     if not isinstance(chunk, int | np.integer) or chunk < 1:
         raise InputError(f"chunk must be a positive integer, got {chunk!r}")
-    workers = _default_workers() if workers is None else max(1, int(workers))
+    workers = default_workers() if workers is None else max(1, int(workers))
     theta = math.radians(deg)
     pairs = _prepare(target, samples)
     c, m = pairs.contacts, pairs.count
@@ -611,7 +586,7 @@ def crosscheck(
     j_all = np.empty(m, dtype=np.intp)
     margin = np.empty(m)
     dual_margin = np.empty(m)
-    epsilon = np.empty(m)
+    eps_all = np.empty(m)
     degenerate = np.empty(m, dtype=bool)
     corner = np.empty(m, dtype=bool)
     cf_verdict = np.empty(m, dtype=np.int8)
@@ -620,13 +595,13 @@ def crosscheck(
         i, j = pairs.indices(a, b)
         i_all[a:b], j_all[a:b] = i, j
         center, rho = pairs.frames(a, b)
-        cf = closure.closed_form(*c.gather(i, j), theta, center, rho, mode=mode)
-        margin[a:b], dual_margin[a:b], epsilon[a:b] = cf.margin, cf.dual_margin, cf.epsilon
+        cf = closure.closed_form(*c.gather(i, j), theta, center, rho, mode=mode, epsilon=epsilon)
+        margin[a:b], dual_margin[a:b], eps_all[a:b] = cf.margin, cf.dual_margin, cf.epsilon
         degenerate[a:b] = cf.degenerate
         corner[a:b] = c.corner[i] | c.corner[j]
         cf_verdict[a:b] = cf.verdict
 
-    cf_seconds = _run_chunked(closed_forms, m, chunk, workers)
+    cf_seconds = run_sliced(closed_forms, m, chunk, workers)
 
     results: dict[str, MethodVerdicts] = {}
     dual_status: NDArray[np.int8] | None = None
@@ -657,7 +632,7 @@ def crosscheck(
             degenerate[a:b], corner[a:b], None if dual_status is None else dual_status[a:b], band,
         )  # fmt: skip
 
-    _run_chunked(causes, m, max(chunk, 1 << 17), 1)
+    run_sliced(causes, m, max(chunk, 1 << 17), 1)
 
     diagnoses: dict[str, Any] = {}
     if external:
@@ -691,7 +666,7 @@ def crosscheck(
         s2=c.s[j_all],
         margin_rad=margin,
         dual_margin_rad=dual_margin,
-        epsilon=epsilon,
+        epsilon=eps_all,
         methods=results,
         cause=cause,
         corner=corner,
@@ -715,12 +690,13 @@ def _run_dual(
 
     def work(a: int, b: int) -> None:
         i, j = pairs.indices(a, b)
-        r = fn(*c.gather(i, j), theta, base_height, corner_base=c.corner[i], corner_other=c.corner[j])  # fmt: skip
+        kw = {"detail": False} if fn is dual.dual_test else {}
+        r = fn(*c.gather(i, j), theta, base_height, corner_base=c.corner[i], corner_other=c.corner[j], **kw)  # fmt: skip
         verdict[a:b] = np.where(r.decided, r.verdict, closure.UNDECIDED)
         status[a:b] = r.status
         moved[a:b] = r.paper_rule_insufficient
 
-    secs = _run_chunked(work, m, chunk, workers)
+    secs = run_sliced(work, m, chunk, workers)
     mv = MethodVerdicts(
         name, verdict, dual_margin, dual.STATUS_LABELS, status.astype(np.int16), secs
     )
@@ -752,7 +728,7 @@ def _run_program(
     total = m // 2 if symmetric else m
     done = 0
     t = time.perf_counter()
-    for a, b in _chunks(m, max(chunk, 1000)):
+    for a, b in spans(m, max(chunk, 1000)):
         i, j = i_all[a:b], j_all[a:b]
         sel = np.flatnonzero(i < j) if symmetric else np.arange(b - a)
         if sel.size == 0:

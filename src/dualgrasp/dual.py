@@ -400,8 +400,9 @@ def solve_translation(
 
 
 def segments_intersect(
-    a1: ArrayLike, a2: ArrayLike, b1: ArrayLike, b2: ArrayLike, rtol: float = RTOL
-) -> tuple[NDArray[np.bool_], Array]:
+    a1: ArrayLike, a2: ArrayLike, b1: ArrayLike, b2: ArrayLike, rtol: float = RTOL,
+    *, with_point: bool = True,
+) -> tuple[NDArray[np.bool_], Array | None]:  # fmt: skip
     """Do the closed segments [a1, a2] and [b1, b2] meet? Touching counts.
 
     Orientation predicates decide: the ends of each segment must not lie strictly on one
@@ -412,9 +413,9 @@ def segments_intersect(
     Returns
     -------
     hit : bool (M,)
-    point : (M, 2)
+    point : (M, 2) or None
         A common point (the crossing, or the middle of a collinear overlap); NaN where
-        they do not meet.
+        they do not meet. None when ``with_point`` is False (verdicts only, faster).
 
     Examples
     --------
@@ -451,9 +452,9 @@ def segments_intersect(
 
     hit = straddle(o1, o2, za) & straddle(o3, o4, zb)
     collinear = (np.abs(o1) <= za) & (np.abs(o2) <= za) & (np.abs(o3) <= zb) & (np.abs(o4) <= zb)
-    point = np.full((len(ax), 2), np.nan)
+    point = np.full((len(ax), 2), np.nan) if with_point else None
 
-    k = np.flatnonzero(hit & ~collinear)
+    k = np.flatnonzero(hit & ~collinear) if with_point else np.empty(0, dtype=np.intp)
     if k.size:
         denom = eax[k] * eby[k] - eay[k] * ebx[k]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -479,10 +480,11 @@ def segments_intersect(
         lo_b, hi_b = np.minimum(pb1, pb2), np.maximum(pb1, pb2)
         overlap = (lo_a <= hi_b + tol[c]) & (lo_b <= hi_a + tol[c])
         hit[c] = overlap
-        mid = 0.5 * (np.maximum(lo_a, lo_b) + np.minimum(hi_a, hi_b)) - pa1
-        point[c, 0] = np.where(overlap, ax[c] + mid * dx, np.nan)
-        point[c, 1] = np.where(overlap, ay[c] + mid * dy, np.nan)
-    return hit, point + 0.0
+        if point is not None:
+            mid = 0.5 * (np.maximum(lo_a, lo_b) + np.minimum(hi_a, hi_b)) - pa1
+            point[c, 0] = np.where(overlap, ax[c] + mid * dx, np.nan)
+            point[c, 1] = np.where(overlap, ay[c] + mid * dy, np.nan)
+    return hit, (None if point is None else point + 0.0)
 
 
 # --------------------------------------------------------------------------------------
@@ -528,6 +530,7 @@ def dual_test(
     strict: bool = False,
     corner_base: ArrayLike | None = None,
     corner_other: ArrayLike | None = None,
+    detail: bool = True,
 ) -> DualResult:
     """The paper's literal dual-space test for each pair (R = base, P = other).
 
@@ -544,6 +547,9 @@ def dual_test(
         ``origin unresolved`` instead of being translated the other way.
     corner_base, corner_other : array_like of bool, optional
         Contacts that sit on a corner (status ``corner``).
+    detail : bool
+        Also return the intersection points; False gives verdicts and statuses only (the
+        ``point`` field is then all NaN), about a third faster.
 
     Returns
     -------
@@ -567,7 +573,8 @@ def dual_test(
     t, unresolved, insufficient = solve_translation(P, nP, theta, base_height, strict=strict)
     status[(status == PairStatus.OK) & unresolved] = PairStatus.ORIGIN_UNRESOLVED
     tt = np.where(unresolved, 0.0, t)
-    Q = P + np.stack([np.zeros(m), tt], -1)
+    Q = P.copy()
+    Q[:, 1] += tt
     y_r = base_height + tt
     b0 = 1.0 / y_r
     tan_t = math.tan(theta)
@@ -578,12 +585,17 @@ def dual_test(
     other_seg = cone_segment(Q, nP, theta)
     with np.errstate(invalid="ignore"):
         hit, point = segments_intersect(
-            base_seg[:, 0], base_seg[:, 1], other_seg[:, 0], other_seg[:, 1]
+            base_seg[:, 0], base_seg[:, 1], other_seg[:, 0], other_seg[:, 1], with_point=detail
         )
-    hit &= np.all(np.isfinite(other_seg), axis=(1, 2))
+    # An end at infinity (a line through the origin that the translation did not clear).
+    for a in (other_seg[:, 0, 0], other_seg[:, 0, 1], other_seg[:, 1, 0], other_seg[:, 1, 1]):
+        hit &= np.isfinite(a)
     bad = unresolved
     other_seg[bad] = np.nan
-    point[bad | ~hit] = np.nan
+    if point is None:
+        point = np.broadcast_to(np.array(np.nan), (m, 2))
+    else:
+        point[bad | ~hit] = np.nan
     return DualResult(
         verdict=hit & ~bad,
         status=status,

@@ -100,11 +100,11 @@ def _line_to_point_sign(orig: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def _swapped_cone_edges(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def segments_intersect(a1: Any, a2: Any, b1: Any, b2: Any, rtol: float = 1e-12) -> Any:
+    def segments_intersect(a1: Any, a2: Any, b1: Any, b2: Any, rtol: float = 1e-12, **kw: Any) -> Any:  # fmt: skip
         # FAULT: the (segment, end) axes of the stacked end array transposed, so R's +theta
         # edge image is swapped with P's -theta edge image: [R'-, P'-] is tested against
         # [R'+, P'+] instead of R' against P'.
-        return orig(a1, b1, a2, b2, rtol)
+        return orig(a1, b1, a2, b2, rtol, **kw)
 
     return segments_intersect
 

@@ -43,6 +43,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure, contacts, dual
+from dualgrasp._slices import DEFAULT_SLICE, run_sliced
 from dualgrasp.errors import InputError
 from dualgrasp.shapes import Shape
 
@@ -74,9 +75,9 @@ Array = NDArray[np.float64]
 DEFAULT_CURVE_SAMPLES = 2000
 #: Contacts of an all-pairs map by default (N (N - 1) ordered pairs).
 DEFAULT_MAP_SAMPLES = 400
-#: Pairs scored at once by :func:`gsi_map`: bounds the temporaries (~40 arrays of this many
-#: float64) whatever N is.
-MAP_CHUNK = 1 << 18
+#: Pairs scored at once by :func:`gsi_map` (one slice per thread): bounds the temporaries
+#: (~40 arrays of this many float64) whatever N is, and keeps them in cache.
+MAP_CHUNK = DEFAULT_SLICE
 #: Fact 1 counts touching segments (B and D of Fig. 2) as intersecting; rounding of the
 #: angles must not turn a touching pair into a miss (radians).
 ANGLE_TOL = 1e-12
@@ -918,11 +919,13 @@ def gsi_map(
     samples: int = DEFAULT_MAP_SAMPLES,
     base_height: float = dual.DEFAULT_BASE_HEIGHT,
     chunk: int = MAP_CHUNK,
+    workers: int | None = None,
 ) -> GsiMap:
     """The GSI of all ordered pairs of ``samples`` contacts, the best pair and best partners.
 
-    Pairs are scored in chunks of ``chunk`` (:func:`contacts.all_pairs`), so the temporaries
-    stay bounded; the result holds the N x N float64 matrix (72 MB at N = 3000).
+    Pairs are scored in slices of ``chunk`` (:func:`contacts.all_pairs`) on ``workers``
+    threads (default: up to 2), so the temporaries stay bounded; the result holds the
+    N x N float64 matrix (72 MB at N = 3000).
 
     Examples
     --------
@@ -942,12 +945,14 @@ def gsi_map(
     c = contacts.sample(shape, n)
     g = np.zeros((n, n))
     ok = np.zeros((n, n), dtype=bool)
-    total = contacts.pair_count(n)
-    for start in range(0, total, chunk):
-        i, j = contacts.all_pairs(n, start, start + chunk)
+
+    def work(a: int, b: int) -> None:
+        i, j = contacts.all_pairs(n, a, b)
         r = gsi_pairs(*c.gather(i, j), theta, y_r)
         g[i, j] = r.gsi
         ok[i, j] = r.graspable
+
+    run_sliced(work, contacts.pair_count(n), int(chunk), workers)
     flat = int(np.argmax(g))
     bi, bj = divmod(flat, n)
     if g[bi, bj] <= 0.0:

@@ -132,6 +132,7 @@ def run(args: argparse.Namespace) -> int:
             target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
             solver=args.solver, base_height=args.base_height, band=args.band,
             solver_options=options, progress=bars, probes=not args.no_probes,
+            epsilon=bool(args.json and (args.per_pair or args.contacts is not None)),
         )  # fmt: skip
     if args.json:
         emit_json(cc.to_dict(per_pair=args.per_pair or args.contacts is not None, limit=args.limit))

@@ -369,6 +369,7 @@ def closed_form(
     rho: ArrayLike,
     *,
     mode: str = "any",
+    epsilon: bool = True,
 ) -> ClosedFormResult:
     """All closed-form oracles at once: margins, verdict, SOCP optimum t* and ε (SPEC.md 6).
 
@@ -383,6 +384,9 @@ def closed_form(
     rho : float or array_like (M,)
         Torque length scale.
     mode : {"any", "squeeze", "spread"}
+    epsilon : bool
+        Compute the Ferrari-Canny epsilon (about 10 times the cost of everything else);
+        NaN when False.
 
     Examples
     --------
@@ -404,8 +408,11 @@ def closed_form(
         verdict = np.where(margin > 0, CLOSURE, NO_CLOSURE).astype(np.int8)
     verdict[mg.degenerate] = UNDECIDED
     t_star[mg.degenerate] = np.nan
-    eps, _ = epsilon_metric(p1a, n1a, p2a, n2a, th, center, r)
-    if mode != "any":
+    if epsilon:
+        eps, _ = epsilon_metric(p1a, n1a, p2a, n2a, th, center, r)
+    else:
+        eps = np.full(len(margin), np.nan)
+    if epsilon and mode != "any":
         # ε measures the wrench hull, blind to the orientation: zero it where the mode
         # forbids the one orientation that closes.
         eps = np.where(verdict == NO_CLOSURE, 0.0, eps)
