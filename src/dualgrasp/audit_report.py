@@ -22,58 +22,22 @@ Examples
 
 from __future__ import annotations
 
-import contextlib
 import html
 import json
 import logging
 import os
 import re
-import shutil
-import tempfile
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from dualgrasp import __version__
 from dualgrasp.audit import ResultsStore, summarise_records
 from dualgrasp.errors import InputError
+from dualgrasp.report.writer import atomic_directory
 
 __all__ = ["write_audit_report", "audit_summary", "to_markdown", "to_html"]
 
 log = logging.getLogger(__name__)
-
-
-@contextlib.contextmanager
-def _atomic_directory(target: Path) -> Iterator[Path]:
-    try:  # the report package's writer, when it is there
-        from dualgrasp.report.writer import atomic_directory
-    except ImportError:
-        atomic_directory = None
-    if atomic_directory is not None:
-        with atomic_directory(target) as tmp:
-            yield tmp
-        return
-    if target.exists() and not target.is_dir():
-        raise InputError(f"{target}: exists and is not a directory")
-    parent = target.parent
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=parent))
-        tmp.chmod(0o755)
-    except OSError as exc:
-        raise InputError(f"{target}: cannot write here: {exc.strerror or exc}") from None
-    try:
-        yield tmp
-        old = None
-        if target.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".old", dir=parent))
-            os.replace(target, old / "previous")
-        os.replace(tmp, target)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
 
 
 def audit_summary(results_dir: str | os.PathLike[str]) -> dict[str, Any]:
@@ -289,7 +253,7 @@ def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.Pa
     target = Path(out_dir)
     if target.resolve() == Path(results_dir).resolve():
         raise InputError(f"{target}: the report must not replace the results directory")
-    with _atomic_directory(target) as tmp:
+    with atomic_directory(target) as tmp:
         (tmp / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n", encoding="utf-8")  # fmt: skip
         (tmp / "report.md").write_text(to_markdown(summary), encoding="utf-8")
         (tmp / "index.html").write_text(to_html(summary), encoding="utf-8")
