@@ -41,6 +41,12 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
 
+    from pathlib import Path
+
+    from dualgrasp.errors import InputError
+
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise InputError(f"{args.out}: exists and is not a directory")
     t0 = time.perf_counter()
     angles = sorted(PAPER["angles"])
     if not args.json:
