@@ -168,3 +168,22 @@ def test_json_document_has_the_documented_keys():
     assert len(d["results"]) == d["pairs"] == 870
     assert d["agreement"]["dual"]["dual"] == 1.0
     assert math.isclose(sum(d["methods"]["lp"].values()), 870)
+
+
+def test_plot_and_frame_show_the_same_verdicts():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    cc = crosscheck("L-shape", 45.0, samples=30, methods=["dual", "closed_form"])
+    ax = cc.plot("dual", perimeter=8.0)
+    img = ax.get_images()[0].get_array()
+    # The map's cell (s1 index, s2 index) is the verdict + 1 (transposed for the image).
+    k = 5
+    assert img[cc.j[k], cc.i[k]] == cc.methods["dual"].verdict[k] + 1
+    with pytest.raises(Exception, match="no method"):
+        cc.plot("socp")
+    pd = pytest.importorskip("pandas")
+    frame = cc.to_frame()
+    assert len(frame) == cc.pairs and list(frame["dual"]) == list(cc.methods["dual"].verdict == 1)
+    assert (frame["cause"] == "orientation").sum() == cc.causes()["orientation"]
+    assert isinstance(frame, pd.DataFrame)

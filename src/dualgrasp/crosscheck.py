@@ -64,6 +64,7 @@ from dualgrasp.shapes import Shape
 
 __all__ = [
     "CAUSES",
+    "CAUSE_COLOURS",
     "METHODS",
     "DEFAULT_METHODS",
     "SIGN_BLIND",
@@ -86,6 +87,17 @@ CAUSES: tuple[str, ...] = (
     "orientation",
     "unexplained",
 )
+#: How reports and plots colour each cause.
+CAUSE_COLOURS = {
+    "corner": "#8c564b",
+    "degenerate": "#7f7f7f",
+    "boundary": "#1f77b4",
+    "inconclusive": "#9467bd",
+    "origin": "#ff7f0e",
+    "orientation": "#d62728",
+    "unexplained": "#000000",
+}
+
 #: Every built-in method name (``lp``/``socp``: Clarabel directly; ``*_cvxpy``: via cvxpy).
 METHODS: tuple[str, ...] = (
     "dual",
@@ -305,6 +317,75 @@ class CrossCheck:
             d["epsilon"] = float(self.epsilon[k]) if math.isfinite(self.epsilon[k]) else None
             out.append(d)
         return out
+
+    def plot(self, method: str | None = None, ax: Any = None, *, perimeter: float | None = None) -> Any:  # fmt: skip
+        """Draw one method's verdicts over the pairs, disagreements marked by cause.
+
+        For a sampled shape the (s1, s2) map of force closure (base s across, other s up;
+        ``perimeter`` sets the extent, default the largest s); for contact lists, the
+        verdict of each pair. Returns the matplotlib Axes.
+
+        Parameters
+        ----------
+        method : str, optional
+            A method name (default: the first).
+        ax : matplotlib Axes, optional
+        """
+        from matplotlib.colors import ListedColormap
+
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots()
+        names = list(self.methods)
+        method = names[0] if method is None else method
+        if method not in self.methods:
+            raise InputError(f"no method {method!r} in this cross-check (have: {', '.join(names)})")
+        v = self.methods[method].verdict
+        cmap = ListedColormap(["#fde0dd", "#f7f7f7", "#238b45"])  # undecided, no, closure
+        causes = np.array(self.cause_names(), dtype=object)
+        ref = self.methods[names[0]].verdict
+        if self.samples is not None:
+            n = self.samples
+            grid = np.zeros((n, n), dtype=np.int8)
+            grid[self.i, self.j] = v  # contacts are sampled in increasing s
+            np.fill_diagonal(grid, 0)
+            top = float(np.nanmax(self.s2)) if perimeter is None else float(perimeter)
+            ax.imshow(grid.T + 1, origin="lower", extent=(0, top, 0, top), cmap=cmap, vmin=0, vmax=2, interpolation="nearest")  # fmt: skip
+            x, y = self.s1, self.s2
+            ax.set_xlabel("s1 (base) [length units]", fontsize=8)
+            ax.set_ylabel("s2 (other) [length units]", fontsize=8)
+        else:
+            x = np.arange(self.pairs)
+            y = v.astype(float)
+            ax.scatter(
+                x, y, c=v + 1, cmap=cmap, vmin=0, vmax=2, s=6, edgecolors="0.6", linewidths=0.3
+            )
+            ax.set_yticks([-1, 0, 1], ["undecided", "no", "closure"])
+            ax.set_xlabel("pair")
+        for cause in CAUSES:
+            k = (causes == cause) & ((v != ref) if method != names[0] else True)
+            if np.any(k):
+                ax.plot(x[k], y[k], "s", ms=1.6, mew=0, color=CAUSE_COLOURS[cause], alpha=0.9, rasterized=True)  # fmt: skip
+        ax.set_title(method, fontsize=9)
+        ax.tick_params(labelsize=7)
+        return ax
+
+    def to_frame(self) -> Any:
+        """The per-pair results as a pandas DataFrame (needs the ``pandas`` extra)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise InputError("to_frame needs pandas: pip install 'dualgrasp[pandas]'") from None
+        cols: dict[str, Any] = {
+            "i": self.i, "j": self.j, "s1": self.s1, "s2": self.s2,
+            "margin_rad": self.margin_rad, "dual_margin_rad": self.dual_margin_rad,
+            "epsilon": self.epsilon,
+            "cause": pd.Categorical(self.cause_names(), categories=list(CAUSES)),
+        }  # fmt: skip
+        for name, mv in self.methods.items():
+            cols[name] = pd.array(np.where(mv.verdict < 0, None, mv.verdict == 1), dtype="boolean")
+        return pd.DataFrame(cols)
 
     def to_dict(self, *, per_pair: bool = False, limit: int | None = None) -> dict[str, Any]:
         """The JSON document of ``dualgrasp check``."""

@@ -544,6 +544,16 @@ class GsiCurve:
             },
         }
 
+    def to_frame(self) -> Any:
+        """The sampled curve as a pandas DataFrame (``s``, ``gsi``, ``graspable``, ``wrapped``)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise InputError("to_frame needs pandas: pip install 'dualgrasp[pandas]'") from None
+        return pd.DataFrame(
+            {"s": self.s, "gsi": self.gsi, "graspable": self.graspable, "wrapped": self.wrapped}
+        )
+
     def plot(self, ax: Any = None) -> Any:
         """Draw the curve like Fig. 8: GSI against CCW distance; returns the Axes."""
         if ax is None:

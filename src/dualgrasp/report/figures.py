@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 
 from dualgrasp import dual, gsi
 from dualgrasp.analysis import Analysis, AngleResult
-from dualgrasp.crosscheck import CAUSES
+from dualgrasp.crosscheck import CAUSE_COLOURS
 
 __all__ = [
     "workspace",
@@ -30,15 +30,6 @@ __all__ = [
     "CAUSE_COLOURS",
 ]
 
-CAUSE_COLOURS = {
-    "corner": "#8c564b",
-    "degenerate": "#7f7f7f",
-    "boundary": "#1f77b4",
-    "inconclusive": "#9467bd",
-    "origin": "#ff7f0e",
-    "orientation": "#d62728",
-    "unexplained": "#000000",
-}
 _OK, _NO = "#2ca02c", "#bbbbbb"
 
 
@@ -283,47 +274,8 @@ def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
     rows = math.ceil(len(names) / cols)
     fig = Figure(figsize=(3.6 * cols, 3.5 * rows + 0.6))
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
-    per = analysis.shape.perimeter
-    s = analysis.contacts.s
-    order = np.argsort(s)
-    rank = np.empty(n, dtype=np.intp)
-    rank[order] = np.arange(n)
-    from matplotlib.colors import ListedColormap
-
-    cmap = ListedColormap(["#fde0dd", "#f7f7f7", "#238b45"])  # undecided, no, closure
-    causes = np.array(check.cause_names(), dtype=object)
     for ax, name in zip(axes, names, strict=False):
-        grid = np.zeros((n, n), dtype=np.int8)
-        grid[rank[check.i], rank[check.j]] = check.methods[name].verdict
-        np.fill_diagonal(grid, 0)
-        ax.imshow(
-            grid.T + 1,
-            origin="lower",
-            extent=(0, per, 0, per),
-            cmap=cmap,
-            vmin=0,
-            vmax=2,
-            interpolation="nearest",
-        )
-        mv = check.methods[name].verdict
-        ref = check.methods[names[0]].verdict
-        for cause in CAUSES:
-            k = (causes == cause) & (mv != ref) if name != names[0] else causes == cause
-            if np.any(k):
-                ax.plot(
-                    check.s1[k],
-                    check.s2[k],
-                    "s",
-                    ms=1.6,
-                    mew=0,
-                    color=CAUSE_COLOURS[cause],
-                    alpha=0.9,
-                    rasterized=True,
-                )
-        ax.set_title(name, fontsize=9)
-        ax.set_xlabel("s1 (base) [length units]", fontsize=8)
-        ax.set_ylabel("s2 (other) [length units]", fontsize=8)
-        ax.tick_params(labelsize=7)
+        check.plot(name, ax=ax, perimeter=analysis.shape.perimeter)
     for ax in axes[len(names) :]:
         ax.set_visible(False)
     handles = [
