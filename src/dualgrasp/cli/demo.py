@@ -35,15 +35,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import time
+    from pathlib import Path
 
     from dualgrasp.analysis import analyse
     from dualgrasp.cli._progress import ProgressBars
+    from dualgrasp.errors import InputError
     from dualgrasp.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
-
-    from pathlib import Path
-
-    from dualgrasp.errors import InputError
 
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise InputError(f"{args.out}: exists and is not a directory")
