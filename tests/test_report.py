@@ -264,7 +264,21 @@ def test_report_has_a_section_per_audited_method(tmp_path):
 
 def test_report_from_audit_results(cli, tmp_path):
     results = tmp_path / "results"
-    r = cli("audit", "square", "comb", "--angle", "30", "--samples", "30", "--methods", "dual,closed_form", "--out", results, "--workers", "1")
+    r = cli(
+        "audit",
+        "square",
+        "comb",
+        "--angle",
+        "30",
+        "--samples",
+        "30",
+        "--methods",
+        "dual,closed_form",
+        "--out",
+        results,
+        "--workers",
+        "1",
+    )
     assert r.returncode == 0, r.stderr
     out = tmp_path / "audit-report"
     r2 = cli("report", "--from", results, "--out", out)

@@ -52,6 +52,7 @@ def __getattr__(name: str):
         return getattr(solve, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
+
 __all__ = [
     "BACKENDS",
     "CLOSURE",
