@@ -19,6 +19,8 @@ __all__ = [
     "mu_value",
     "finite_float",
     "positive_int",
+    "base_height",
+    "add_base_height_option",
     "add_angle_options",
     "angles_from",
     "add_shape_options",
@@ -64,6 +66,22 @@ def finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
     return value
+
+
+def base_height(text: str) -> float:
+    """y_R: a finite, non-zero number (R must never be at the origin)."""
+    value = finite_float(text)
+    if value == 0.0:
+        raise argparse.ArgumentTypeError("must not be 0 (R must never be at the origin)")
+    return value
+
+
+def add_base_height_option(parser: argparse.ArgumentParser, note: str = "") -> None:
+    """``--base-height Y``: where the dual construction places R on the y-axis."""
+    parser.add_argument(
+        "--base-height", type=base_height, default=5.0, metavar="Y",
+        help=f"y_R, where R is placed on the y-axis (default 5, the paper's){note}",
+    )  # fmt: skip
 
 
 def positive_int(text: str) -> int:

@@ -9,6 +9,7 @@ from typing import Any
 
 from dualgrasp.cli._common import (
     add_angle_options,
+    add_base_height_option,
     angles_from,
     emit_json,
     finite_float,
@@ -56,10 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--band", type=finite_float, default=1e-7, metavar="RAD",
         help="boundary band half-width in radians (default 1e-7)",
     )  # fmt: skip
-    p.add_argument(
-        "--base-height", type=finite_float, default=5.0, metavar="Y",
-        help="y_R of the dual construction (default 5)",
-    )  # fmt: skip
+    add_base_height_option(p)
     p.add_argument(
         "--limit", type=int, default=20, metavar="K",
         help="disagreements kept per record (default 20)",

@@ -8,6 +8,7 @@ import sys
 
 from dualgrasp.cli._common import (
     add_angle_options,
+    add_base_height_option,
     add_shape_options,
     angles_from,
     emit_json,
@@ -77,13 +78,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="direct",
         help="Clarabel directly, through cvxpy, or both (default direct)",
     )
-    p.add_argument(
-        "--base-height",
-        type=finite_float,
-        default=5.0,
-        metavar="Y",
-        help="y_R of the dual construction (default 5)",
-    )
+    add_base_height_option(p)
     p.add_argument(
         "--band",
         type=finite_float,
@@ -120,8 +115,6 @@ def run(args: argparse.Namespace) -> int:
 
     if (args.shape is None) == (args.contacts is None):
         raise InputError("give either SHAPE or --contacts FILE.csv (one of them)")
-    if args.base_height == 0.0:
-        raise InputError("--base-height must not be 0 (R must never be at the origin)")
     target = read_contact_pairs(args.contacts) if args.contacts else shape_from_args(args)
     options = {"max_iter": args.max_iter} if args.max_iter else None
     methods = methods_argument(args.methods, args.external)

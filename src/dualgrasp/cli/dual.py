@@ -7,6 +7,7 @@ import math
 
 from dualgrasp.cli._common import (
     add_angle_options,
+    add_base_height_option,
     add_shape_options,
     angles_from,
     emit_json,
@@ -39,13 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="S",
         help="arc length of the homologous point P",
     )
-    p.add_argument(
-        "--base-height",
-        type=finite_float,
-        default=5.0,
-        metavar="Y",
-        help="y_R, where R is placed on the y-axis (default 5, the paper's)",
-    )
+    add_base_height_option(p)
     p.add_argument(
         "--strict",
         action="store_true",
@@ -59,10 +54,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from dualgrasp import closure, contacts, dual
-    from dualgrasp.errors import InputError
 
-    if args.base_height == 0.0:
-        raise InputError("--base-height must not be 0 (R must never be at the origin)")
     shape = shape_from_args(args)
     deg = angles_from(args)
     theta = math.radians(deg)

@@ -12,6 +12,7 @@ from typing import Any
 
 from dualgrasp.cli._common import (
     add_angle_options,
+    add_base_height_option,
     add_shape_options,
     angles_from,
     emit_json,
@@ -48,14 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="samples along the contour (default 2000; with --all-pairs the contacts of the "
         "map, default 400). Sections and the OGP are refined beyond the samples",
     )
-    p.add_argument(
-        "--base-height",
-        type=finite_float,
-        default=5.0,
-        metavar="Y",
-        help="y_R, where R is placed on the y-axis (default 5, the paper's; the GSI does not "
-        "depend on it)",
-    )
+    add_base_height_option(p, "; the GSI does not depend on it")
     p.add_argument(
         "--all-pairs",
         action="store_true",
@@ -69,8 +63,6 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp import gsi
     from dualgrasp.errors import InputError
 
-    if args.base_height == 0.0:
-        raise InputError("--base-height must not be 0 (R must never be at the origin)")
     shape = shape_from_args(args)
     degrees = angles_from(args)
     curve_samples = args.samples or gsi.DEFAULT_CURVE_SAMPLES
