@@ -259,7 +259,7 @@ def test_report_has_a_section_per_audited_method(tmp_path):
     assert 'Audited method: <span class="method-name">sb</span>' in page
     assert any("audit" in p.name for p in (out / "figures").iterdir())
     md = (out / "report.md").read_text()
-    assert "#### Audited method: sb" in md and "Diagnosis: sign-blind" in md
+    assert "#### Audited method: sb" in md and "Diagnosis: **sign-blind**" in md
 
 
 def test_report_from_audit_results(cli, tmp_path):
