@@ -58,6 +58,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp import __version__, closure, dual
+from dualgrasp._plain import plain as _plain
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = [
@@ -574,21 +575,6 @@ def _atomic_write_json(path: Path, data: Any) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-
-
-def _plain(obj: Any) -> Any:
-    """JSON-safe values: numpy scalars to Python, non-finite floats to None."""
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _plain(obj.tolist())
-    if isinstance(obj, np.generic):
-        return _plain(obj.item())
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    return obj
 
 
 class ResultsStore:

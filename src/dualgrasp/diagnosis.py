@@ -74,6 +74,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
+from dualgrasp._plain import plain as _plain
 from dualgrasp.closure.common import check_mode
 from dualgrasp.errors import InputError
 from dualgrasp.methods import MethodAdapter, MethodOutput, as_adapter
@@ -558,20 +559,6 @@ class Diagnosis:
         if labelled:
             ax.legend(loc="best", fontsize="small")
         return ax
-
-
-def _plain(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _plain(obj.tolist())
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 # --------------------------------------------------------------------------------------

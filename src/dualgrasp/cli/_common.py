@@ -14,6 +14,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from dualgrasp._plain import plain as to_jsonable
+
 __all__ = [
     "angle_deg",
     "mu_value",
@@ -158,25 +160,6 @@ def shape_from_args(args: argparse.Namespace, spec: str | None = None) -> Any:
 
     options = {k: getattr(args, k) for k in _FORMAT_OPTIONS if getattr(args, k, None) is not None}
     return load_shape(args.shape if spec is None else spec, **options)
-
-
-def to_jsonable(obj: Any) -> Any:
-    """Plain Python values for json.dumps: floats, lists, None for non-finite numbers."""
-    try:
-        import numpy as np
-    except ImportError:  # pragma: no cover - numpy is a dependency
-        np = None
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [to_jsonable(v) for v in obj]
-    if np is not None and isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if np is not None and isinstance(obj, np.generic):
-        return to_jsonable(obj.item())
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    return obj
 
 
 def emit_json(data: Any, stream: Any = None) -> None:

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._plain import plain
 from ..errors import ContactError, InputError
 
 __all__ = [
@@ -60,17 +61,7 @@ def to_plain(value: Any) -> Any:
     >>> to_plain(np.array([1.5, np.nan])), to_plain(np.int8(-1)), to_plain("any")
     ([1.5, None], -1, 'any')
     """
-    if isinstance(value, np.ndarray):
-        if value.dtype.kind == "f":
-            out = value.astype(object)
-            out[~np.isfinite(value)] = None
-            return out.tolist()
-        return value.tolist()
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not np.isfinite(value):
-        return None
-    return value
+    return plain(value)
 
 
 def check_mode(mode: Any) -> str:

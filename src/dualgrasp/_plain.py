@@ -1,0 +1,33 @@
+"""JSON-safe values: one conversion for every result's ``to_dict`` and the CLI's output.
+
+Examples
+--------
+>>> import numpy as np
+>>> plain({"a": np.array([1.5, np.nan]), "b": (np.int8(-1), float("inf")), "c": "x"})
+{'a': [1.5, None], 'b': [-1, None], 'c': 'x'}
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["plain"]
+
+
+def plain(obj: Any) -> Any:
+    """Plain Python values for JSON: containers walked, arrays to lists, numpy scalars to
+    Python ones, and NaN/inf to None (JSON has no NaN; here NaN always means "no value")."""
+    if isinstance(obj, dict):
+        return {str(k): plain(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return plain(obj.tolist())
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
