@@ -114,3 +114,43 @@ def test_every_builtin_loads_and_is_ccw():
         assert sh.perimeter > 0, name
     assert shapes.builtin("star").corners.size == 10
     assert not shapes.builtin("comb").convex
+
+
+def test_dense_wavy_polygon_is_simple():
+    # 20,000 nearly collinear edges with inflections: no false self-intersection.
+    a = np.linspace(0, 2 * np.pi, 20000, endpoint=False)
+    r = 2 + 0.3 * np.sin(7 * a)
+    sh = shapes.polygon(np.stack([r * np.cos(a), r * np.sin(a)], 1))
+    assert sh.area > 0
+
+
+def _brute_force_simple(v):
+    from dualgrasp.geometry import segments_intersect
+
+    m = len(v)
+    a, b = v, np.roll(v, -1, axis=0)
+    i, j = np.triu_indices(m, 2)
+    keep = ~((i == 0) & (j == m - 1))
+    i, j = i[keep], j[keep]
+    hit, _ = segments_intersect(a[i], b[i], a[j], b[j], with_point=False)
+    return not hit.any()
+
+
+def test_self_intersection_sweep_equals_brute_force():
+    rng = np.random.default_rng(5)
+    verdicts = []
+    for _ in range(300):
+        m = int(rng.integers(4, 12))
+        v = rng.uniform(-1, 1, (m, 2))
+        if rng.uniform() < 0.5:  # a star-shaped (simple) one half the time
+            v = v[np.argsort(np.arctan2(v[:, 1], v[:, 0]))]
+        try:
+            shapes.polygon(v)
+            ok = True
+        except ShapeError as exc:
+            if "self-intersection" not in str(exc):
+                continue
+            ok = False
+        assert ok == _brute_force_simple(v)
+        verdicts.append(ok)
+    assert 50 < sum(verdicts) < len(verdicts) - 50

@@ -544,30 +544,37 @@ def _vertex_array(vertices: ArrayLike, what: str = "vertices") -> Array:
     return v
 
 
-def _segments_cross(a: Array, b: Array, c: Array, d: Array, tol: Array) -> NDArray[np.bool_]:
-    """Closed-segment intersection of ab and cd (touching counts), vectorised."""
+def _edge_pairs_near(a: Array, b: Array, budget: int = 1 << 21):
+    """Pairs of edges (i < j) whose x-extents overlap, in batches of at most ``budget``.
 
-    def orient(p: Array, q: Array, r: Array) -> Array:
-        o = (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (
-            r[..., 0] - p[..., 0]
-        )
-        return np.where(np.abs(o) <= tol, 0.0, np.sign(o))
-
-    o1, o2 = orient(a, b, c), orient(a, b, d)
-    o3, o4 = orient(c, d, a), orient(c, d, b)
-    proper = (o1 * o2 <= 0) & (o3 * o4 <= 0)
-    collinear = (o1 == 0) & (o2 == 0)
-
-    def overlap1d(axis: int) -> NDArray[np.bool_]:
-        lo1, hi1 = np.minimum(a[..., axis], b[..., axis]), np.maximum(a[..., axis], b[..., axis])
-        lo2, hi2 = np.minimum(c[..., axis], d[..., axis]), np.maximum(c[..., axis], d[..., axis])
-        return (lo1 <= hi2) & (lo2 <= hi1)
-
-    return np.where(collinear, overlap1d(0) & overlap1d(1), proper)
+    Sweep and prune: edges sorted by their left end; an edge's candidates are the edges
+    that start before its right end. Usually O(m log m) pairs instead of m^2.
+    """
+    m = len(a)
+    xmin = np.minimum(a[:, 0], b[:, 0])
+    xmax = np.maximum(a[:, 0], b[:, 0])
+    order = np.argsort(xmin, kind="stable")
+    xs = xmin[order]
+    end = np.searchsorted(xs, xmax[order], side="right")
+    counts = np.maximum(end - np.arange(m) - 1, 0)
+    cum = np.concatenate([[0], np.cumsum(counts)])
+    p0 = 0
+    while p0 < m:
+        p1 = int(np.searchsorted(cum, cum[p0] + budget, side="right")) - 1
+        p1 = min(max(p1, p0 + 1), m)
+        rows = np.repeat(np.arange(p0, p1), counts[p0:p1])
+        if rows.size:
+            offset = np.arange(rows.size) - np.repeat(cum[p0:p1] - cum[p0], counts[p0:p1])
+            cols = rows + 1 + offset
+            ii, jj = order[rows], order[cols]
+            yield np.minimum(ii, jj), np.maximum(ii, jj)
+        p0 = p1
 
 
 def _check_simple(v: Array) -> None:
     """Raise ShapeError when the closed polygon v crosses or touches itself."""
+    from dualgrasp.geometry import segments_intersect
+
     m = len(v)
     a, b = v, np.roll(v, -1, axis=0)
     scale = float(np.max(np.ptp(v, axis=0)))
@@ -582,17 +589,13 @@ def _check_simple(v: Array) -> None:
         raise ShapeError(
             f"self-intersection: the contour doubles back on itself at vertex {(k + 1) % m}"
         )
-    chunk = max(1, 2_000_000 // max(m, 1))
-    for start in range(0, m, chunk):
-        i = np.arange(start, min(m, start + chunk))[:, None]
-        j = np.arange(m)[None, :]
-        # Non-adjacent edge pairs only (edge i and i+1 share a vertex).
-        mask = (j > i + 1) & ~((i == 0) & (j == m - 1))
-        ii, jj = np.broadcast_arrays(i, j)
-        ii, jj = ii[mask], jj[mask]
+    for ii, jj in _edge_pairs_near(a, b):
+        # Non-adjacent edges only (edge i and i + 1 share a vertex, as do the last and first).
+        keep = (jj > ii + 1) & ~((ii == 0) & (jj == m - 1))
+        ii, jj = ii[keep], jj[keep]
         if ii.size == 0:
             continue
-        hit = _segments_cross(a[ii], b[ii], a[jj], b[jj], tol)
+        hit, _ = segments_intersect(a[ii], b[ii], a[jj], b[jj], with_point=False)
         if np.any(hit):
             k = int(np.argmax(hit))
             raise ShapeError(

@@ -1,0 +1,114 @@
+"""Robust predicates of plane geometry, vectorised: the one segment-intersection test.
+
+The dual test decides Fact 1 with it (in the dual plane) and shape validation finds
+self-intersections with it (in the work space).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["segments_intersect", "RTOL"]
+
+Array = NDArray[np.float64]
+
+#: Relative tolerance: a point within ``RTOL * scale`` of a line is on it, ``scale`` the
+#: largest coordinate of the points compared.
+RTOL = 1e-12
+
+
+def segments_intersect(
+    a1: ArrayLike, a2: ArrayLike, b1: ArrayLike, b2: ArrayLike, rtol: float = RTOL,
+    *, with_point: bool = True,
+) -> tuple[NDArray[np.bool_], Array | None]:  # fmt: skip
+    """Do the closed segments [a1, a2] and [b1, b2] meet? Touching counts.
+
+    Orientation predicates decide: the ends of each segment must not lie strictly on one
+    side of the other's line. A point within ``rtol * scale`` of a line (``scale`` the
+    largest coordinate of the four points) counts as on it, so segments that touch end
+    on end are found whatever the angle between them.
+
+    Returns
+    -------
+    hit : bool (M,)
+    point : (M, 2) or None
+        A common point (the crossing, or the middle of a collinear overlap); NaN where
+        they do not meet. None when ``with_point`` is False (verdicts only, faster).
+
+    Examples
+    --------
+    >>> hit, pt = segments_intersect([[0, 0], [0, 0]], [[2, 0], [2, 0]],
+    ...                              [[1, -1], [3, -1]], [[1, 1], [3, 1]])
+    >>> hit.tolist(), pt[0].tolist()
+    ([True, False], [1.0, 0.0])
+    >>> segments_intersect([[0, 0]], [[1, 0]], [[1, 0]], [[2, 5]])[0].tolist()  # touching
+    [True]
+    >>> segments_intersect([[0, 0]], [[2, 0]], [[1, 0]], [[3, 0]])[1].tolist()  # collinear
+    [[1.5, 0.0]]
+    """
+    a1, a2 = np.asarray(a1, float).reshape(-1, 2), np.asarray(a2, float).reshape(-1, 2)
+    b1, b2 = np.asarray(b1, float).reshape(-1, 2), np.asarray(b2, float).reshape(-1, 2)
+    ax, ay, bx, by = a1[:, 0], a1[:, 1], b1[:, 0], b1[:, 1]
+    eax, eay = a2[:, 0] - ax, a2[:, 1] - ay
+    ebx, eby = b2[:, 0] - bx, b2[:, 1] - by
+    wx, wy = bx - ax, by - ay  # b1 - a1
+    scale = np.abs(ax)
+    for v in (ay, a2[:, 0], a2[:, 1], bx, by, b2[:, 0], b2[:, 1]):
+        scale = np.maximum(scale, np.abs(v), out=scale)
+    tol = rtol * scale
+    # |orient| / |segment| is the distance of a point from the segment's line.
+    za = tol * np.hypot(eax, eay)
+    zb = tol * np.hypot(ebx, eby)
+    o1 = eax * wy - eay * wx  # b1 against a's line
+    o2 = eax * (wy + eby) - eay * (wx + ebx)  # b2 against a's line
+    o3 = ebx * (-wy) - eby * (-wx)  # a1 against b's line
+    o4 = ebx * (eay - wy) - eby * (eax - wx)  # a2 against b's line
+
+    def straddle(p: Array, q: Array, z: Array) -> NDArray[np.bool_]:
+        # Not both strictly on the same side.
+        return ~(((p > z) & (q > z)) | ((p < -z) & (q < -z)))
+
+    # Segments that meet have overlapping bounding boxes: this also keeps nearly collinear
+    # but disjoint segments (each end within the tolerance of the other's line) apart.
+    boxes = (
+        (np.minimum(ax, a2[:, 0]) <= np.maximum(bx, b2[:, 0]) + tol)
+        & (np.minimum(bx, b2[:, 0]) <= np.maximum(ax, a2[:, 0]) + tol)
+        & (np.minimum(ay, a2[:, 1]) <= np.maximum(by, b2[:, 1]) + tol)
+        & (np.minimum(by, b2[:, 1]) <= np.maximum(ay, a2[:, 1]) + tol)
+    )
+    hit = boxes & straddle(o1, o2, za) & straddle(o3, o4, zb)
+    collinear = (np.abs(o1) <= za) & (np.abs(o2) <= za) & (np.abs(o3) <= zb) & (np.abs(o4) <= zb)
+    point = np.full((len(ax), 2), np.nan) if with_point else None
+
+    k = np.flatnonzero(hit & ~collinear) if with_point else np.empty(0, dtype=np.intp)
+    if k.size:
+        denom = eax[k] * eby[k] - eay[k] * ebx[k]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = np.clip((wx[k] * eby[k] - wy[k] * ebx[k]) / denom, 0.0, 1.0)
+        point[k, 0] = ax[k] + u * eax[k]
+        point[k, 1] = ay[k] + u * eay[k]
+
+    c = np.flatnonzero(collinear)
+    if c.size:
+        # Collinear: the segments meet when their projections on the common line overlap.
+        longer_a = np.hypot(eax[c], eay[c]) >= np.hypot(ebx[c], eby[c])
+        dx = np.where(longer_a, eax[c], ebx[c])
+        dy = np.where(longer_a, eay[c], eby[c])
+        norm = np.maximum(np.hypot(dx, dy), 1e-300)
+        dx, dy = dx / norm, dy / norm
+
+        def proj(x: Array, y: Array) -> Array:
+            return x * dx + y * dy
+
+        pa1, pa2 = proj(ax[c], ay[c]), proj(a2[c, 0], a2[c, 1])
+        pb1, pb2 = proj(bx[c], by[c]), proj(b2[c, 0], b2[c, 1])
+        lo_a, hi_a = np.minimum(pa1, pa2), np.maximum(pa1, pa2)
+        lo_b, hi_b = np.minimum(pb1, pb2), np.maximum(pb1, pb2)
+        overlap = (lo_a <= hi_b + tol[c]) & (lo_b <= hi_a + tol[c])
+        hit[c] = overlap
+        if point is not None:
+            mid = 0.5 * (np.maximum(lo_a, lo_b) + np.minimum(hi_a, hi_b)) - pa1
+            point[c, 0] = np.where(overlap, ax[c] + mid * dx, np.nan)
+            point[c, 1] = np.where(overlap, ay[c] + mid * dy, np.nan)
+    return hit, (None if point is None else point + 0.0)
