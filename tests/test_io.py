@@ -150,3 +150,13 @@ def test_reference_contact_file_reads(reference_dir):
     cp = read_contact_pairs(reference_dir / "l-shape-pairs.csv")
     assert len(cp) == 600
     assert np.allclose(np.linalg.norm(cp.n1, axis=1), 1.0)
+
+
+def test_files_with_a_byte_order_mark_read(tmp_path):
+    # Spreadsheets write a UTF-8 byte-order mark before the header.
+    p = tmp_path / "pairs.csv"
+    p.write_bytes(b"\xef\xbb\xbfx1,y1,nx1,ny1,x2,y2,nx2,ny2\n0,0,1,0,1,0,-1,0\n")
+    assert len(read_contact_pairs(p)) == 1
+    s = tmp_path / "tri.csv"
+    s.write_bytes(b"\xef\xbb\xbfx,y\n0,0\n1,0\n0,1\n")
+    assert load_shape(s).area == pytest.approx(0.5)

@@ -119,7 +119,8 @@ def _register_optional_loaders() -> None:
 
 def _read_text(path: Path) -> str:
     try:
-        return path.read_text(encoding="utf-8")
+        # utf-8-sig: spreadsheets often write a byte-order mark before the header.
+        return path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
         raise InputError(f"{path}: malformed file: not UTF-8 text") from None
     except OSError as exc:
