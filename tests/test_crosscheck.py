@@ -187,3 +187,11 @@ def test_plot_and_frame_show_the_same_verdicts():
     assert len(frame) == cc.pairs and list(frame["dual"]) == list(cc.methods["dual"].verdict == 1)
     assert (frame["cause"] == "orientation").sum() == cc.causes()["orientation"]
     assert isinstance(frame, pd.DataFrame)
+
+
+def test_sizes_that_cannot_fit_are_refused_up_front(cli):
+    r = cli("check", "square", "--angle", "30", "--samples", "100000")
+    assert r.returncode == 2 and "use at most 12,247 samples" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    r2 = cli("gsi", "square", "--angle", "30", "--all-pairs", "--samples", "50000")
+    assert r2.returncode == 2 and "use at most 20000 samples" in r2.stderr

@@ -569,6 +569,10 @@ def _prepare(target: Shape | ContactPairs | str | Path, samples: int) -> _Pairs:
     )
 
 
+#: A cross-check keeps about 100 bytes per pair (verdicts, statuses and values of the
+#: default methods, margins, indices): past this many pairs it is refused up front.
+MAX_PAIRS = 150_000_000
+
 #: Pairs per slice of the vectorised methods (see :mod:`dualgrasp._slices`).
 DEFAULT_CHUNK = DEFAULT_SLICE
 
@@ -659,6 +663,12 @@ def crosscheck(
         raise InputError(f"chunk must be a positive integer, got {chunk!r}")
     workers = default_workers() if workers is None else max(1, int(workers))
     theta = math.radians(deg)
+    if isinstance(samples, int | np.integer) and samples * (samples - 1) > MAX_PAIRS:
+        raise InputError(
+            f"{samples} samples give {samples * (samples - 1):,} ordered pairs, about "
+            f"{samples * (samples - 1) * 100 / 2**30:.0f} GiB of per-pair results; use at most "
+            f"{int((MAX_PAIRS) ** 0.5):,} samples"
+        )
     pairs = _prepare(target, samples)
     c, m = pairs.contacts, pairs.count
 

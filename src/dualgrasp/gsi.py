@@ -78,6 +78,8 @@ DEFAULT_MAP_SAMPLES = 400
 #: Pairs scored at once by :func:`gsi_map` (one slice per thread): bounds the temporaries
 #: (~40 arrays of this many float64) whatever N is, and keeps them in cache.
 MAP_CHUNK = DEFAULT_SLICE
+#: The N x N map (float64 GSI + bool) takes 9 N^2 bytes: 3.6 GB at this N.
+MAP_MAX_SAMPLES = 20_000
 #: Fact 1 counts touching segments (B and D of Fig. 2) as intersecting; rounding of the
 #: angles must not turn a touching pair into a miss (radians).
 ANGLE_TOL = 1e-12
@@ -949,6 +951,11 @@ def gsi_map(
     y_r = float(_check_base_height(base_height))
     if not isinstance(samples, int | np.integer) or samples < 2:
         raise InputError(f"an all-pairs map needs at least 2 samples, got {samples!r}")
+    if samples > MAP_MAX_SAMPLES:
+        raise InputError(
+            f"an all-pairs map of {samples} samples holds an N x N matrix of "
+            f"{samples * samples * 9 / 2**30:.1f} GiB; use at most {MAP_MAX_SAMPLES} samples"
+        )
     if not isinstance(chunk, int | np.integer) or chunk < 1:
         raise InputError(f"chunk must be a positive integer, got {chunk!r}")
     n = int(samples)

@@ -86,6 +86,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except DualGraspError as exc:
         print(f"dualgrasp {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except MemoryError:
+        print(
+            f"dualgrasp {args.command}: error: out of memory (try fewer samples)", file=sys.stderr
+        )
+        return 2
     except KeyboardInterrupt:
         print(f"dualgrasp {args.command}: interrupted", file=sys.stderr)
         return 130
