@@ -430,6 +430,21 @@ def _statuses(
     return status
 
 
+def _placed(
+    p_base: ArrayLike, n_base: ArrayLike, p_other: ArrayLike, n_other: ArrayLike,
+    theta: float, base_height: float, corner_base: Any, corner_other: Any,
+) -> tuple[float, float, Array, Array, NDArray[np.int8]]:  # fmt: skip
+    """Checked inputs, the pairs in the paper's frame (step 1) and their first statuses."""
+    theta = _check_theta(theta)
+    base_height = float(base_height)
+    if not math.isfinite(base_height) or base_height == 0.0:
+        raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
+    P, nP = place(p_base, n_base, p_other, n_other, base_height)
+    P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
+    status = _statuses(P, base_height, theta, corner_base, corner_other, len(P))
+    return theta, base_height, P, nP, status
+
+
 def dual_test(
     p_base: ArrayLike,
     n_base: ArrayLike,
@@ -472,14 +487,10 @@ def dual_test(
     >>> r.verdict.tolist(), (r.point.round(12) + 0.0).tolist(), r.status.tolist()
     ([True], [[0.0, 0.2]], [0])
     """
-    theta = _check_theta(theta)
-    base_height = float(base_height)
-    if not math.isfinite(base_height) or base_height == 0.0:
-        raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
-    P, nP = place(p_base, n_base, p_other, n_other, base_height)
-    P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
+    theta, base_height, P, nP, status = _placed(
+        p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other
+    )
     m = len(P)
-    status = _statuses(P, base_height, theta, corner_base, corner_other, m)
 
     t, unresolved, insufficient = solve_translation(P, nP, theta, base_height, strict=strict)
     status[(status == PairStatus.OK) & unresolved] = PairStatus.ORIGIN_UNRESOLVED
@@ -580,14 +591,10 @@ def dual_projective(
     >>> r.verdict.tolist(), r.point.round(12).tolist()
     ([True], [[0.0, 0.2]])
     """
-    theta = _check_theta(theta)
-    base_height = float(base_height)
-    if not math.isfinite(base_height) or base_height == 0.0:
-        raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
-    P, nP = place(p_base, n_base, p_other, n_other, base_height)
-    P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
+    theta, base_height, P, nP, status = _placed(
+        p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other
+    )
     m = len(P)
-    status = _statuses(P, base_height, theta, corner_base, corner_other, m)
     R = np.broadcast_to(np.array([0.0, base_height]), (m, 2))
     nR = np.broadcast_to(np.array([1.0, 0.0]), (m, 2))
     one = np.ones(m)
