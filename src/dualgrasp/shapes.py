@@ -43,6 +43,7 @@ __all__ = [
     "spline",
     "builtin",
     "builtin_names",
+    "comb_vertices",
     "BUILTIN_DESCRIPTIONS",
 ]
 
@@ -795,6 +796,27 @@ def _star_vertices(points: int, outer: float, inner: float) -> list[tuple[float,
     return out
 
 
+def comb_vertices(
+    teeth: int, tooth: float, gap: float, base: float, depth: float
+) -> list[tuple[float, float]]:
+    """CCW vertices of a comb: a base strip of height ``base`` with ``teeth`` teeth of width
+    ``tooth`` and height ``depth`` above it, ``gap`` apart (the notches between them).
+
+    Examples
+    --------
+    >>> comb_vertices(2, 1.0, 1.0, 1.0, 2.0)
+    [(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (2.0, 3.0), (2.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)]
+    """
+    width = teeth * tooth + (teeth - 1) * gap
+    v: list[tuple[float, float]] = [(0.0, 0.0), (float(width), 0.0)]
+    for i in range(teeth - 1, -1, -1):
+        xl = i * (tooth + gap)
+        v += [(xl + tooth, base + depth), (float(xl), base + depth)]
+        if i > 0:
+            v += [(float(xl), base), (xl - gap, base)]
+    return v
+
+
 def _regular(k: int, r: float) -> list[tuple[float, float]]:
     return [
         (r * math.cos(2 * math.pi * i / k), r * math.sin(2 * math.pi * i / k)) for i in range(k)
@@ -866,20 +888,6 @@ def builtin(name: str) -> Shape:
     if name == "star":
         return polygon(_star_vertices(5, 3.0, 1.2), name=name, source=src)
     if name == "comb":
-        v = [
-            (0, 0),
-            (5, 0),
-            (5, 3),
-            (4, 3),
-            (4, 1),
-            (3, 1),
-            (3, 3),
-            (2, 3),
-            (2, 1),
-            (1, 1),
-            (1, 3),
-            (0, 3),
-        ]
-        return polygon(v, name=name, source=src)
+        return polygon(comb_vertices(3, 1.0, 1.0, 1.0, 2.0), name=name, source=src)
     known = ", ".join(builtin_names())
     raise ShapeError(f"unknown built-in shape {name!r} (known: {known})")

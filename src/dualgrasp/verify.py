@@ -1338,13 +1338,7 @@ def random_shape(rng: np.random.Generator, family: str, name: str | None = None)
         teeth = int(rng.integers(2, 6))
         w, g = rng.uniform(0.3, 1.5), rng.uniform(0.2, 1.5)
         h, depth = rng.uniform(0.2, 2.0), rng.uniform(0.3, 3.0)
-        width = teeth * w + (teeth - 1) * g
-        v: list[tuple[float, float]] = [(0.0, 0.0), (width, 0.0)]
-        for i in range(teeth - 1, -1, -1):
-            xl = i * (w + g)
-            v += [(xl + w, h + depth), (xl, h + depth)]
-            if i > 0:
-                v += [(xl, h), (xl - g, h)]
+        v = shapes.comb_vertices(teeth, w, g, h, depth)
         return shapes.polygon(_place(np.array(v), rng), name=label)
     raise InputError(f"unknown random shape family {family!r} (known: {', '.join(FAMILIES)})")
 

@@ -153,13 +153,7 @@ def combs(draw: Any, max_teeth: int = 5) -> Shape:
     g = draw(st.floats(0.2, 1.5, **_finite))
     h = draw(st.floats(0.2, 2.0, **_finite))
     depth = draw(st.floats(0.3, 3.0, **_finite))
-    width = teeth * w + (teeth - 1) * g
-    v: list[tuple[float, float]] = [(0.0, 0.0), (width, 0.0)]
-    for i in range(teeth - 1, -1, -1):
-        xl = i * (w + g)
-        v += [(xl + w, h + depth), (xl, h + depth)]
-        if i > 0:
-            v += [(xl, h), (xl - g, h)]
+    v = shapes.comb_vertices(teeth, w, g, h, depth)
     return shapes.polygon(_apply(np.array(v), draw(_placement())), name="comb")
 
 
