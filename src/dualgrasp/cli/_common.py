@@ -14,7 +14,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from dualgrasp._plain import plain as to_jsonable
 
 __all__ = [
     "angle_deg",
@@ -160,6 +159,14 @@ def shape_from_args(args: argparse.Namespace, spec: str | None = None) -> Any:
 
     options = {k: getattr(args, k) for k in _FORMAT_OPTIONS if getattr(args, k, None) is not None}
     return load_shape(args.shape if spec is None else spec, **options)
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Plain values for json.dumps (:func:`dualgrasp._plain.plain`, imported on use so that
+    parsing the command line needs no numpy)."""
+    from dualgrasp._plain import plain
+
+    return plain(obj)
 
 
 def emit_json(data: Any, stream: Any = None) -> None:
