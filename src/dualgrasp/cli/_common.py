@@ -14,7 +14,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-
 __all__ = [
     "angle_deg",
     "mu_value",
