@@ -13,7 +13,9 @@ import json
 import math
 import time
 
-from dualgrasp import closure, contacts, dual, shapes
+from dualgrasp import closure
+from dualgrasp.dual import construction as dual
+from dualgrasp.geometry import contacts, shapes
 
 
 def best_time(fn, repeat: int) -> float:
@@ -42,7 +44,9 @@ def main() -> None:
     times = {
         "dual": best_time(lambda: dual.dual_test(p1, n1, p2, n2, th), a.repeat),
         "dual_projective": best_time(lambda: dual.dual_projective(p1, n1, p2, n2, th), a.repeat),
-        "sign_blind_closed_form": best_time(lambda: closure.sign_blind_margin(p1, n1, p2, n2, th), a.repeat),
+        "sign_blind_closed_form": best_time(
+            lambda: closure.sign_blind_margin(p1, n1, p2, n2, th), a.repeat
+        ),
     }
     out = {
         "shape": a.shape,

@@ -14,7 +14,8 @@ import json
 import math
 import time
 
-from dualgrasp import gsi, shapes
+from dualgrasp.dual import gsi
+from dualgrasp.geometry import shapes
 
 
 def best_time(fn, repeat: int) -> tuple[float, object]:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from dualgrasp.audit import (
+from dualgrasp.audit.run import (
     RECORD_FORMAT,
     ResultsStore,
     crosscheck_summary,
@@ -20,9 +20,9 @@ from dualgrasp.audit import (
     summarise_records,
     task_key,
 )
-from dualgrasp.audit_report import write_audit_report
-from dualgrasp.crosscheck import crosscheck
+from dualgrasp.compare.crosscheck import crosscheck
 from dualgrasp.errors import InputError
+from dualgrasp.report.audit import write_audit_report
 
 SQUARE = {"name": "sq", "kind": "polygon", "vertices": [[0, 0], [1, 0], [1, 1], [0, 1]]}
 
@@ -227,7 +227,7 @@ def test_audit_module_imports_no_dask_cvxpy_or_matplotlib():
     import sys
 
     code = (
-        "import sys, dualgrasp.audit, dualgrasp.audit_report, dualgrasp.bench;"
+        "import sys, dualgrasp.audit.run, dualgrasp.report.audit, dualgrasp.bench;"
         "print(sorted({m.split('.')[0] for m in sys.modules} & {'distributed', 'cvxpy', 'matplotlib'}))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -237,9 +237,9 @@ def test_audit_module_imports_no_dask_cvxpy_or_matplotlib():
 def test_docstring_examples_run():
     import doctest
 
-    import dualgrasp.audit
-    import dualgrasp.audit_report
+    import dualgrasp.audit.run
+    import dualgrasp.report.audit
 
-    for module in (dualgrasp.audit, dualgrasp.audit_report):
+    for module in (dualgrasp.audit.run, dualgrasp.report.audit):
         result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
         assert result.failed == 0 and result.attempted > 0, module.__name__

@@ -63,7 +63,8 @@ def test_gsi_base_and_mu_options(cli):
     d = r.json()
     assert d["base"]["s"] == 3.0
     assert d["curves"][0]["half_angle_deg"] == pytest.approx(math.degrees(math.atan(0.5)))
-    from dualgrasp import gsi, shapes
+    from dualgrasp.dual import gsi
+    from dualgrasp.geometry import shapes
 
     c = gsi.gsi_curve(shapes.builtin("paper-quadrangle"), mu=0.5, base=3.0)
     assert d["curves"][0]["optimal"]["gsi"] == pytest.approx(c.optimal_gsi, rel=1e-12)

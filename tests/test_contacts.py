@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dualgrasp import contacts, shapes
 from dualgrasp.errors import InputError
+from dualgrasp.geometry import contacts, shapes
 
 
 def test_samples_never_sit_on_a_corner():

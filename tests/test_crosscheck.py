@@ -8,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from dualgrasp import closure, shapes
-from dualgrasp.crosscheck import CAUSES, crosscheck, resolve_methods
-from dualgrasp.io import ContactPairs
+from dualgrasp import closure
+from dualgrasp.compare.crosscheck import CAUSES, crosscheck, resolve_methods
+from dualgrasp.geometry import shapes
+from dualgrasp.io.files import ContactPairs
 
 
 def random_convex_polygon(seed: int, k: int = 9):

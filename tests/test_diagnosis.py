@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 import dualgrasp
-from dualgrasp import closure, contacts, shapes
-from dualgrasp.diagnosis import PATTERNS, diagnose, signed_epsilon
-from dualgrasp.methods import MethodAdapter
-from dualgrasp.probes import probe_pairs
+from dualgrasp import closure
+from dualgrasp.diagnosis.diagnose import PATTERNS, diagnose, signed_epsilon
+from dualgrasp.diagnosis.probes import probe_pairs
+from dualgrasp.geometry import contacts, shapes
+from dualgrasp.methods.external import MethodAdapter
 
 REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
@@ -293,7 +294,7 @@ def test_same_diagnosis_from_the_cli_python_and_an_entry_point(tmp_path):
     pkg.mkdir()
     (pkg / "dg_audit_demo.py").write_text(
         "from examples.flawed.sign_blind import force_closure\n"
-        "from dualgrasp.methods import MethodAdapter\n"
+        "from dualgrasp.methods.external import MethodAdapter\n"
         "from examples.flawed.epsilon_tolerance import epsilon\n"
         "eps = MethodAdapter(epsilon, kind='metric')\n"
     )

@@ -11,7 +11,7 @@ import pytest
 import dualgrasp
 
 # Modules are imported by name: some share a name with a function their package exports
-# (dualgrasp.crosscheck, dualgrasp.closure.closed_form), so attribute access would not do.
+# (dualgrasp.compare.crosscheck, dualgrasp.closure.closed_form), so attribute access would not do.
 MODULES = sorted(
     m.name
     for m in pkgutil.walk_packages(dualgrasp.__path__, prefix="dualgrasp.")

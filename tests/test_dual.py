@@ -10,8 +10,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dualgrasp import closure, contacts, dual, shapes
-from dualgrasp.dual import PairStatus
+from dualgrasp import closure
+from dualgrasp.dual import construction as dual
+from dualgrasp.dual.construction import PairStatus
+from dualgrasp.geometry import contacts, shapes
 
 TH20 = math.radians(20.0)
 

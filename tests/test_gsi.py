@@ -10,9 +10,11 @@ import math
 import numpy as np
 import pytest
 
-from dualgrasp import contacts, dual, gsi, shapes
-from dualgrasp.dual import PairStatus
+from dualgrasp.dual import construction as dual
+from dualgrasp.dual import gsi
+from dualgrasp.dual.construction import PairStatus
 from dualgrasp.errors import InputError
+from dualgrasp.geometry import contacts, shapes
 
 QUAD = shapes.builtin("paper-quadrangle")
 

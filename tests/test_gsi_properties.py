@@ -12,8 +12,9 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from dualgrasp import gsi, shapes
+from dualgrasp.dual import gsi
 from dualgrasp.errors import ShapeError
+from dualgrasp.geometry import shapes
 
 angles = st.floats(2.0, 85.0)
 heights = st.one_of(st.floats(0.05, 60.0), st.floats(-60.0, -0.05))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from dualgrasp.errors import ContactError, InputError, ShapeError
-from dualgrasp.io import load_shape, read_contact_pairs
+from dualgrasp.io.files import load_shape, read_contact_pairs
 
 
 def write(tmp_path, name, text):

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from dualgrasp import dual
-from dualgrasp import io as dio
 from dualgrasp.closure.closed_form import sign_blind_margin
+from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError, ShapeError
-from dualgrasp.maskio import load_mask, mask_to_shape, read_mask
+from dualgrasp.io import files as dio
+from dualgrasp.io.mask import load_mask, mask_to_shape, read_mask
 
 RADIUS_PX = 100
 PIXEL = 0.01
@@ -102,7 +102,7 @@ def _disk_gsi(psi: np.ndarray, theta: float) -> np.ndarray:
 
 @pytest.mark.parametrize("base_fraction", [0.0, 0.13, 0.37, 0.5, 0.81])
 def test_disk_mask_gsi_curve_has_the_closed_form_of_a_disk(disk_shape, base_fraction):
-    gsi = pytest.importorskip("dualgrasp.gsi")
+    gsi = pytest.importorskip("dualgrasp.dual.gsi")
     s, half_angle = disk_shape, 30.0
     theta = math.radians(half_angle)
     curve = gsi.gsi_curve(s, half_angle, base=base_fraction * s.perimeter)
@@ -207,7 +207,7 @@ def test_threshold_selects_the_level():
 
 def test_holes_are_ignored_with_a_notice(caplog):
     ring = disk_mask(30, 80, (40, 40)) & ~disk_mask(12, 80, (40, 40))
-    with caplog.at_level(logging.INFO, logger="dualgrasp.maskio"):
+    with caplog.at_level(logging.INFO, logger="dualgrasp.io.mask"):
         s = mask_to_shape(ring)
     assert s.source["holes"] == 1
     assert "1 hole ignored: only the outer contour is kept" in s.notes
@@ -220,7 +220,7 @@ def test_largest_component_by_default_others_by_index(caplog):
     m[10:50, 10:50] = 255  # 1600 px
     m[60:90, 60:80] = 255  # 600 px
     m[5:8, 80:83] = 255  # 9 px
-    with caplog.at_level(logging.WARNING, logger="dualgrasp.maskio"):
+    with caplog.at_level(logging.WARNING, logger="dualgrasp.io.mask"):
         s0 = mask_to_shape(m)
     assert s0.source["components"] == 3 and s0.source["component"] == 0
     assert s0.area == pytest.approx(1600, rel=0.03)  # 1 px Douglas-Peucker cuts the corners

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 import dualgrasp
-from dualgrasp.crosscheck import CAUSES, crosscheck, split_methods
+from dualgrasp.compare.crosscheck import CAUSES, crosscheck, split_methods
 from dualgrasp.errors import InputError
-from dualgrasp.io import ContactPairs
-from dualgrasp.methods import (
+from dualgrasp.io.files import ContactPairs
+from dualgrasp.methods.external import (
     ENTRY_POINT_GROUP,
     MethodAdapter,
     as_adapter,
@@ -175,7 +175,9 @@ def test_load_method_import_paths_and_options(tmp_path):
     f.write_text("def fc(p1, n1, p2, n2, mu):\n    return True\n")
     c = load_method(f"{f}:fc")
     assert c.name == "fc" and c.fn(None, None, None, None, 1.0) is True
-    assert load_method("dualgrasp.methods:MethodAdapter.with_options").name == "with_options"
+    assert (
+        load_method("dualgrasp.methods.external:MethodAdapter.with_options").name == "with_options"
+    )
 
 
 @pytest.mark.parametrize(
@@ -215,7 +217,7 @@ def test_split_methods_dict_and_list_semantics():
 def test_top_level_crosscheck_is_the_function_and_import_stays_light():
     assert callable(dualgrasp.crosscheck) and dualgrasp.crosscheck is crosscheck
     code = (
-        "import sys, dualgrasp, dualgrasp.crosscheck; "
+        "import sys, dualgrasp, dualgrasp.compare.crosscheck; "
         "print(callable(dualgrasp.crosscheck), 'cvxpy' in sys.modules, 'matplotlib' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -253,7 +255,7 @@ def test_external_methods_on_explicit_contact_pairs():
 PLUGIN = textwrap.dedent(
     '''
     """A tiny third-party package publishing two methods."""
-    from dualgrasp.methods import MethodAdapter
+    from dualgrasp.methods.external import MethodAdapter
 
 
     def sign_blind(p1, n1, p2, n2, mu):
@@ -302,7 +304,10 @@ def test_entry_points_load_callables_and_adapters(plugin_path):
     assert cc.diagnosis["sq"].pattern == "squeeze-only"
 
 
-@pytest.mark.parametrize("name", ["dualgrasp.methods", "dualgrasp.probes", "dualgrasp.diagnosis"])
+@pytest.mark.parametrize(
+    "name",
+    ["dualgrasp.methods.external", "dualgrasp.diagnosis.probes", "dualgrasp.diagnosis.diagnose"],
+)
 def test_docstring_examples(name):
     import doctest
     import importlib

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from dualgrasp import paper
-from dualgrasp.analysis import analyse
+from dualgrasp.compare.analysis import analyse
+from dualgrasp.dual import paper
 from dualgrasp.report import write_report
 
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.special import ellipe
 
-from dualgrasp import shapes
 from dualgrasp.errors import ShapeError
+from dualgrasp.geometry import shapes
 
 
 def test_paper_quadrangle_perimeter_and_corners():
@@ -125,7 +125,7 @@ def test_dense_wavy_polygon_is_simple():
 
 
 def _brute_force_simple(v):
-    from dualgrasp.geometry import segments_intersect
+    from dualgrasp.geometry.segments import segments_intersect
 
     m = len(v)
     a, b = v, np.roll(v, -1, axis=0)

@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dualgrasp import io as dio
 from dualgrasp.errors import InputError, ShapeError
-from dualgrasp.svgio import check_svg_xml, load_svg
+from dualgrasp.io import files as dio
+from dualgrasp.io.svg import check_svg_xml, load_svg
 
 SVG_NS = 'xmlns="http://www.w3.org/2000/svg"'
 

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 
-from dualgrasp import shapes
 from dualgrasp.errors import InputError
+from dualgrasp.geometry import shapes
 from dualgrasp.testing import MethodsDisagree, assert_methods_agree, strategies
 
 REPO = Path(__file__).resolve().parents[1]
@@ -59,7 +59,7 @@ def test_not_strict_on_the_comb_passes_explained_causes():
 
 
 def test_unexplained_disagreements_fail_even_when_not_strict():
-    from dualgrasp import faults
+    from dualgrasp.verify import faults
 
     with faults.inject("half-angle-as-full"):
         with pytest.raises(AssertionError, match="unexplained") as info:

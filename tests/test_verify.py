@@ -11,10 +11,13 @@ import sys
 import numpy as np
 import pytest
 
-from dualgrasp import dual, faults, shapes, verify
-from dualgrasp.crosscheck import crosscheck
+from dualgrasp.compare.crosscheck import crosscheck
+from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError
-from dualgrasp.io import ContactPairs
+from dualgrasp.geometry import shapes
+from dualgrasp.io.files import ContactPairs
+from dualgrasp.verify import campaign as verify
+from dualgrasp.verify import faults
 
 CASES = verify.load_cases()
 FAST = list(verify.FAST_METHODS)
@@ -209,7 +212,7 @@ def test_ellipse_symmetric_margins_match_the_closed_form():
 
 # ---- faults ----------------------------------------------------------------------------------
 
-DUAL_FAULTS = [f.name for f in faults.FAULTS if f.patches[0][0] == "dualgrasp.dual"]
+DUAL_FAULTS = [f.name for f in faults.FAULTS if f.patches[0][0] == "dualgrasp.dual.construction"]
 
 
 @pytest.mark.parametrize("name", DUAL_FAULTS)
@@ -245,7 +248,7 @@ def test_inject_always_restores_the_originals():
 
 
 def test_wrapped_fault_reports_wrapped_pairs_ungraspable():
-    from dualgrasp import gsi
+    from dualgrasp.dual import gsi
 
     th = math.radians(60.0)
     w = math.radians(40.0)  # normal lines 40 degrees apart, 40 + 60 >= 90: wrapped, graspable

@@ -2,7 +2,7 @@
 
     python verification/run_campaign.py --quick --out reports/verify-quick.json
 
-A thin wrapper over :func:`dualgrasp.verify.run_campaign` (``dualgrasp verify`` is the same
+A thin wrapper over :func:`dualgrasp.verify.campaign.run_campaign` (``dualgrasp verify`` is the same
 from the command line); the exit status is 0 when the campaign is OK.
 """
 
@@ -14,7 +14,7 @@ import logging
 import sys
 from pathlib import Path
 
-from dualgrasp.verify import iter_failures, run_campaign
+from dualgrasp.verify.campaign import iter_failures, run_campaign
 
 
 def main(argv: list[str] | None = None) -> int:

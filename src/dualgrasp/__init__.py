@@ -4,11 +4,11 @@ The paper's dual-space test and Grasp Stability Index, checked against independe
 force-closure programs (closed forms, LP and SOCP solved with Clarabel).
 
 ``dualgrasp.crosscheck(target, half_angle_deg, ...)`` runs every method on every pair; pass
-``methods={"mine": fn}`` to audit your own force-closure code (:mod:`dualgrasp.methods`,
-:mod:`dualgrasp.diagnosis`).
+``methods={"mine": fn}`` to audit your own force-closure code (:mod:`dualgrasp.methods.external`,
+:mod:`dualgrasp.diagnosis.diagnose`).
 
-Note: ``dualgrasp.crosscheck`` is the function; its module is ``sys.modules["dualgrasp.crosscheck"]``
-(``from dualgrasp.crosscheck import CAUSES`` works as usual).
+Note: ``dualgrasp.crosscheck`` is the function; its module is ``sys.modules["dualgrasp.compare.crosscheck"]``
+(``from dualgrasp.compare.crosscheck import CAUSES`` works as usual).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ __version__ = "0.1.0"
 
 # The function shadows its submodule's attribute on purpose (the submodule is imported
 # first, then the name is rebound). cvxpy and matplotlib stay unimported.
-from dualgrasp.crosscheck import crosscheck  # noqa: E402
-from dualgrasp.methods import MethodAdapter  # noqa: E402
+from dualgrasp.compare.crosscheck import crosscheck  # noqa: E402
+from dualgrasp.methods.external import MethodAdapter  # noqa: E402
 
 __all__ = ["__version__", "crosscheck", "MethodAdapter"]

@@ -178,7 +178,9 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     progress : callable(step, done, total), optional
         Called before each step (``step`` is its name).
     """
-    from dualgrasp import closure, contacts, gsi, shapes
+    from dualgrasp import closure
+    from dualgrasp.dual import gsi
+    from dualgrasp.geometry import contacts, shapes
 
     t_all = time.perf_counter()
     machine = machine_info()  # before the benchmark adds its own load
@@ -289,8 +291,11 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
     """
     import math
 
-    from dualgrasp import closure, contacts, dual, gsi
-    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp import closure
+    from dualgrasp.compare.crosscheck import crosscheck
+    from dualgrasp.dual import construction as dual
+    from dualgrasp.dual import gsi
+    from dualgrasp.geometry import contacts
 
     deg = math.degrees(theta)
     m = contacts.pair_count(n)
@@ -317,12 +322,12 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
 
 
 def _warm() -> None:
-    import dualgrasp.audit  # noqa: F401 - imports numpy, scipy, clarabel on the worker
+    import dualgrasp.audit.run  # noqa: F401 - imports numpy, scipy, clarabel on the worker
     import dualgrasp.closure.clarabel_backend  # noqa: F401
 
 
 def _audit_rate(files: list[str], out: Path, workers: int, cfg: dict[str, Any]) -> tuple[float, float]:  # fmt: skip
-    from dualgrasp.audit import open_client, run_audit
+    from dualgrasp.audit.run import open_client, run_audit
 
     t0 = time.perf_counter()
     client, close = open_client(workers=workers)

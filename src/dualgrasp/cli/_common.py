@@ -154,7 +154,7 @@ _FORMAT_OPTIONS = ("svg_id", "tolerance", "threshold", "pixel_size", "component"
 
 def shape_from_args(args: argparse.Namespace, spec: str | None = None) -> Any:
     """Load the shape named on the command line (raises DualGraspError on any problem)."""
-    from dualgrasp.io import load_shape
+    from dualgrasp.io.files import load_shape
 
     options = {k: getattr(args, k) for k in _FORMAT_OPTIONS if getattr(args, k, None) is not None}
     return load_shape(args.shape if spec is None else spec, **options)

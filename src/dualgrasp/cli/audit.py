@@ -113,7 +113,7 @@ def quiet_dask(verbose: int) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from dualgrasp.audit import run_audit
+    from dualgrasp.audit.run import run_audit
 
     quiet_dask(args.verbose)
     bar = _TaskBar(args.progress)

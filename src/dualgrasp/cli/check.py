@@ -62,7 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="SPEC",
         help="audit an external method (repeatable): [NAME=]module:attr[,options], "
         "[NAME=]path/to/file.py:attr[,options], or NAME of an entry point in the group "
-        "dualgrasp.methods. The callable takes (p1, n1, p2, n2, mu) per pair, or arrays. "
+        "dualgrasp.methods.external. The callable takes (p1, n1, p2, n2, mu) per pair, or arrays. "
         "Options: outward (normals point out), 3d (z = 0 contacts), metric (a float, force "
         "closure when > 0), vectorized / per-pair, rad / deg (the fifth argument is the "
         "half-angle instead of mu)",
@@ -109,9 +109,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from dualgrasp.cli._progress import ProgressBars
-    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp.compare.crosscheck import crosscheck
     from dualgrasp.errors import InputError
-    from dualgrasp.io import read_contact_pairs
+    from dualgrasp.io.files import read_contact_pairs
 
     if (args.shape is None) == (args.contacts is None):
         raise InputError("give either SHAPE or --contacts FILE.csv (one of them)")
@@ -139,7 +139,7 @@ def methods_argument(methods: str | None, external: list[str] | None):
     if not external:
         return methods
     from dualgrasp.errors import InputError
-    from dualgrasp.methods import load_method
+    from dualgrasp.methods.external import load_method
 
     out: dict = {}
     for name in (methods or "").split(","):

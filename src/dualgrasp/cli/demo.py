@@ -37,10 +37,10 @@ def run(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from dualgrasp.analysis import analyse
     from dualgrasp.cli._progress import ProgressBars
+    from dualgrasp.compare.analysis import analyse
+    from dualgrasp.dual.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.errors import InputError
-    from dualgrasp.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
 
     if Path(args.out).exists() and not Path(args.out).is_dir():
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
 
 def table(shape: dict) -> str:
     """The terminal table: our numbers beside the paper's."""
-    from dualgrasp.paper import PAPER
+    from dualgrasp.dual.paper import PAPER
 
     lines = [
         f"{shape['name']}: perimeter {shape['perimeter']} (paper {PAPER['perimeter']})",

@@ -53,7 +53,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from dualgrasp import closure, contacts, dual
+    from dualgrasp import closure
+    from dualgrasp.dual import construction as dual
+    from dualgrasp.geometry import contacts
 
     shape = shape_from_args(args)
     deg = angles_from(args)

@@ -60,7 +60,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from dualgrasp import gsi
+    from dualgrasp.dual import gsi
     from dualgrasp.errors import InputError
 
     shape = shape_from_args(args)

@@ -87,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
         if args.shape:
             raise InputError("give either shapes or --from RESULTS, not both")
         try:
-            from dualgrasp.audit_report import write_audit_report
+            from dualgrasp.report.audit import write_audit_report
         except ModuleNotFoundError as exc:  # pragma: no cover - depends on the audit module
             raise InputError(f"audit reports are not available: {exc}") from None
         write_audit_report(args.from_results, args.out)
@@ -99,10 +99,10 @@ def run(args: argparse.Namespace) -> int:
     angles = angles_from(args)
     if not angles:
         raise InputError("give at least one --angle DEG (or --mu MU)")
-    from dualgrasp.analysis import analyse
     from dualgrasp.cli._progress import ProgressBars
     from dualgrasp.cli.check import methods_argument
-    from dualgrasp.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
+    from dualgrasp.compare.analysis import analyse
+    from dualgrasp.dual.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
 
     methods = methods_argument(args.methods, args.external)

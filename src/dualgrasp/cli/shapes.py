@@ -16,7 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from dualgrasp.shapes import BUILTIN_DESCRIPTIONS, builtin
+    from dualgrasp.geometry.shapes import BUILTIN_DESCRIPTIONS, builtin
 
     rows = []
     for name, text in BUILTIN_DESCRIPTIONS.items():

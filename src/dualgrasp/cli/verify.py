@@ -47,7 +47,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--budget-s", type=_seconds, metavar="S",
         help="start no more random-shape units once S seconds have passed (cases and faults always run)",
     )  # fmt: skip
-    p.add_argument("--cases", metavar="DIR", help="the cases directory (default verification/cases)")  # fmt: skip
+    p.add_argument("--cases", metavar="DIR", help="the cases directory (default: the cases installed with the package)")  # fmt: skip
     p.add_argument("--no-faults", action="store_true", help="skip the fault catalogue")
     p.add_argument(
         "--fault", action="append", metavar="NAME",
@@ -61,7 +61,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from dualgrasp import faults as catalogue
+    from dualgrasp.verify import faults as catalogue
 
     if args.list_faults:
         rows = [dict(f.to_dict(), must_catch=True) for f in catalogue.FAULTS]
@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
 
     from dualgrasp.cli._progress import ProgressBars
-    from dualgrasp.verify import iter_failures, run_campaign
+    from dualgrasp.verify.campaign import iter_failures, run_campaign
 
     if args.fault:
         for name in args.fault:
@@ -102,7 +102,7 @@ def _n(x: int) -> str:
 
 def print_summary(result: Any) -> None:
     """The terminal report of a campaign."""
-    from dualgrasp.verify import iter_failures
+    from dualgrasp.verify.campaign import iter_failures
 
     kind = "quick" if result.quick else "full"
     print(f"dualgrasp verify ({kind}, seed {result.seed}): {_n(result.pairs)} pairs checked in {result.seconds:.1f} s")  # fmt: skip

@@ -1,7 +1,7 @@
 """Reports: HTML, Markdown and JSON with figures, written atomically.
 
-:func:`write_report` takes computed :class:`~dualgrasp.analysis.Analysis` objects (see
-:func:`dualgrasp.analysis.analyse`) and writes ``DIR/index.html`` (figures are files under
+:func:`write_report` takes computed :class:`~dualgrasp.compare.analysis.Analysis` objects (see
+:func:`dualgrasp.compare.analysis.analyse`) and writes ``DIR/index.html`` (figures are files under
 ``DIR/figures``, so it opens from disk with no network), ``DIR/report.md`` and
 ``DIR/summary.json`` (every number shown in the report). Nothing is computed here but
 drawing.
@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from dualgrasp.analysis import Analysis
+from dualgrasp.compare.analysis import Analysis
 from dualgrasp.report.writer import atomic_directory
 
 __all__ = ["write_report", "atomic_directory"]

@@ -14,8 +14,8 @@ import re
 from typing import Any
 
 from dualgrasp import __version__
-from dualgrasp.analysis import Analysis, AngleResult
-from dualgrasp.crosscheck import CAUSES
+from dualgrasp.compare.analysis import Analysis, AngleResult
+from dualgrasp.compare.crosscheck import CAUSES
 
 __all__ = ["num", "summarise", "to_markdown", "to_html", "CAUSE_TEXT", "METHOD_TEXT"]
 

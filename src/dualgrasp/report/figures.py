@@ -14,9 +14,10 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from dualgrasp import dual, gsi
-from dualgrasp.analysis import Analysis, AngleResult
-from dualgrasp.crosscheck import CAUSE_COLOURS
+from dualgrasp.compare.analysis import Analysis, AngleResult
+from dualgrasp.compare.crosscheck import CAUSE_COLOURS
+from dualgrasp.dual import construction as dual
+from dualgrasp.dual import gsi
 
 __all__ = [
     "workspace",

@@ -36,9 +36,9 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from collections.abc import Sequence
 
-    from dualgrasp.crosscheck import CrossCheck
-    from dualgrasp.io import ContactPairs
-    from dualgrasp.shapes import Shape
+    from dualgrasp.compare.crosscheck import CrossCheck
+    from dualgrasp.geometry.shapes import Shape
+    from dualgrasp.io.files import ContactPairs
 
 __all__ = [
     "MethodsDisagree",
@@ -125,7 +125,7 @@ def assert_methods_agree(
     ----------
     shape : Shape, str or Path
         A shape, a built-in name (``"comb"``) or a shape file (``.json``, ``.csv``, ...);
-        explicit :class:`~dualgrasp.io.ContactPairs` are accepted too.
+        explicit :class:`~dualgrasp.io.files.ContactPairs` are accepted too.
     angle : float
         Friction-cone half-angle in degrees, in [0, 90).
     samples : int
@@ -136,7 +136,7 @@ def assert_methods_agree(
         ``orientation`` on non-convex shapes or ``boundary`` pairs pass). True: any
         disagreement fails.
     methods, solver, band
-        As for :func:`dualgrasp.crosscheck.crosscheck` (default methods: dual,
+        As for :func:`dualgrasp.compare.crosscheck.crosscheck` (default methods: dual,
         dual_projective, closed_form, lp, socp).
     limit : int
         Pairs listed in the failure message.
@@ -159,7 +159,7 @@ def assert_methods_agree(
     >>> cc.causes()["orientation"] > 0
     True
     """
-    from dualgrasp.crosscheck import DEFAULT_BAND, crosscheck
+    from dualgrasp.compare.crosscheck import DEFAULT_BAND, crosscheck
 
     cc = crosscheck(
         shape if not isinstance(shape, Path) else str(shape),

@@ -137,7 +137,7 @@ def dualgrasp_options(request: pytest.FixtureRequest) -> DualgraspOptions:
 
 @pytest.fixture
 def dualgrasp_shape() -> Callable[..., Any]:
-    """Factory: ``dualgrasp_shape(spec)`` returns a :class:`dualgrasp.shapes.Shape`.
+    """Factory: ``dualgrasp_shape(spec)`` returns a :class:`dualgrasp.geometry.shapes.Shape`.
 
     ``spec`` is a built-in name (``"comb"``), a shape file path (``.json``, ``.csv``, ...),
     a JSON shape as a dict (``{"kind": "polygon", "vertices": [...]}``) or a Shape.
@@ -145,7 +145,7 @@ def dualgrasp_shape() -> Callable[..., Any]:
     """
 
     def make(spec: Any) -> Any:
-        from dualgrasp.io import load_shape, shape_from_dict
+        from dualgrasp.io.files import load_shape, shape_from_dict
 
         if isinstance(spec, dict):
             return shape_from_dict(spec, source={"type": "pytest"})
@@ -157,15 +157,15 @@ def dualgrasp_shape() -> Callable[..., Any]:
 @pytest.fixture
 def dualgrasp_crosscheck(dualgrasp_options: DualgraspOptions) -> Callable[..., Any]:
     """Function: ``dualgrasp_crosscheck(shape, angle, **overrides)`` runs
-    :func:`dualgrasp.crosscheck.crosscheck` with this test's settings (samples, mode,
-    solver, methods) and returns the :class:`~dualgrasp.crosscheck.CrossCheck`.
+    :func:`dualgrasp.compare.crosscheck.crosscheck` with this test's settings (samples, mode,
+    solver, methods) and returns the :class:`~dualgrasp.compare.crosscheck.CrossCheck`.
 
     ``shape`` is a Shape, a built-in name, a file path or ContactPairs; ``angle`` is the
     cone half-angle in degrees.
     """
 
     def run(shape: Any, angle: float, **overrides: Any) -> Any:
-        from dualgrasp.crosscheck import crosscheck
+        from dualgrasp.compare.crosscheck import crosscheck
 
         o = dualgrasp_options
         kw: dict[str, Any] = {

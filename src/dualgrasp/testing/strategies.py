@@ -1,6 +1,6 @@
 """Hypothesis strategies for shapes, friction angles and contact pairs.
 
-Every shape strategy yields a valid :class:`~dualgrasp.shapes.Shape` (simple, CCW), built
+Every shape strategy yields a valid :class:`~dualgrasp.geometry.shapes.Shape` (simple, CCW), built
 with the library's own constructors and randomly rotated, scaled and moved, so a property
 test exercises the placement and translation steps of the dual construction too.
 
@@ -25,10 +25,10 @@ import numpy as np
 from hypothesis import assume
 from hypothesis import strategies as st
 
-from dualgrasp import shapes
 from dualgrasp.errors import ShapeError
-from dualgrasp.io import ContactPairs
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import shapes
+from dualgrasp.geometry.shapes import Shape
+from dualgrasp.io.files import ContactPairs
 
 __all__ = [
     "convex_polygons",
@@ -212,7 +212,7 @@ def contact_pairs(
 
     Examples
     --------
-    >>> from dualgrasp.shapes import builtin
+    >>> from dualgrasp.geometry.shapes import builtin
     >>> s = contact_pairs(builtin("L-shape"), max_size=5)
     >>> type(s).__name__
     'LazyStrategy'

@@ -16,7 +16,7 @@ angle. The pieces, each usable alone:
     :func:`crosscheck_summary`, return the task's record (a plain dict). A shape that fails
     to load becomes a record with an ``error``.
 :func:`crosscheck_summary`
-    The task's :func:`~dualgrasp.crosscheck.crosscheck` (which works through the pairs in
+    The task's :func:`~dualgrasp.compare.crosscheck.crosscheck` (which works through the pairs in
     slices of bounded memory) as :meth:`CrossCheck.to_dict`, disagreements capped.
 :class:`ResultsStore`
     One JSON file per task under ``RESULTS/tasks/<key>.json``, each written atomically
@@ -57,8 +57,9 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp import __version__, closure, dual
+from dualgrasp import __version__, closure
 from dualgrasp._plain import plain as _plain
+from dualgrasp.dual import construction as dual
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = [
@@ -185,7 +186,7 @@ def discover_inputs(
     ...
     dualgrasp.errors.InputError: no shape files match 'no/such/*.json'
     """
-    from dualgrasp.shapes import BUILTIN_DESCRIPTIONS
+    from dualgrasp.geometry.shapes import BUILTIN_DESCRIPTIONS
 
     excluded = [Path(e).resolve() for e in exclude]
 
@@ -302,7 +303,7 @@ def make_tasks(
     InputError
         An angle outside [0, 90), samples < 2, an unknown mode or method, a bad band.
     """
-    from dualgrasp.crosscheck import DEFAULT_BAND, resolve_methods
+    from dualgrasp.compare.crosscheck import DEFAULT_BAND, resolve_methods
 
     band = DEFAULT_BAND if band is None else float(band)
     if not (math.isfinite(band) and band >= 0):
@@ -363,7 +364,7 @@ def crosscheck_summary(
     limit: int | None = DEFAULT_LIMIT,
     chunk: int | None = None,
 ) -> dict[str, Any]:
-    """A task's cross-check: :func:`~dualgrasp.crosscheck.crosscheck` as a JSON-ready dict.
+    """A task's cross-check: :func:`~dualgrasp.compare.crosscheck.crosscheck` as a JSON-ready dict.
 
     The cross-check works through the pairs in slices (``chunk`` pairs at a time), so its
     memory is the per-pair verdicts (about 90 bytes a pair) plus one slice in flight. One
@@ -374,11 +375,11 @@ def crosscheck_summary(
     shape : Shape, str or Path
         A shape, built-in name or shape file.
     half_angle_deg, samples, mode, methods, solver, base_height, band, solver_options
-        As for :func:`~dualgrasp.crosscheck.crosscheck`.
+        As for :func:`~dualgrasp.compare.crosscheck.crosscheck`.
     limit : int or None
         Keep the first ``limit`` disagreements in pair order (None: all of them).
     chunk : int, optional
-        Pairs per slice (default :data:`dualgrasp.crosscheck.DEFAULT_CHUNK`).
+        Pairs per slice (default :data:`dualgrasp.compare.crosscheck.DEFAULT_CHUNK`).
 
     Examples
     --------
@@ -386,7 +387,7 @@ def crosscheck_summary(
     >>> d["pairs"], d["unexplained"], len(d["disagreements"]), d["causes"]["orientation"] > 0
     (870, 0, 2, True)
     """
-    from dualgrasp.crosscheck import DEFAULT_BAND, DEFAULT_CHUNK, crosscheck
+    from dualgrasp.compare.crosscheck import DEFAULT_BAND, DEFAULT_CHUNK, crosscheck
 
     cc = crosscheck(
         shape, half_angle_deg, samples=samples, mode=mode, methods=methods, solver=solver,
@@ -468,7 +469,7 @@ def run_task(
         (``final`` False for errors that a new run should retry: anything but a shape that
         cannot be loaded or checked); ``timing`` holds every wall time.
     """
-    from dualgrasp.io import load_shape
+    from dualgrasp.io.files import load_shape
 
     t_start = time.perf_counter()
     inp, params = task["input"], task["params"]
@@ -532,7 +533,7 @@ def _load_file(inp: Mapping[str, Any], data: bytes | None = None) -> Any:
     The copy keeps the file's base name (CSV shapes are named after it); the copy's path is
     replaced by the original's in every message and in the shape's source.
     """
-    from dualgrasp.io import load_shape
+    from dualgrasp.io.files import load_shape
 
     path = Path(inp["spec"])
     if data is None:
@@ -698,7 +699,7 @@ def summarise_records(records: Sequence[Mapping[str, Any]], *, slowest: int = 5)
     >>> summarise_records([])["tasks"]
     0
     """
-    from dualgrasp.crosscheck import CAUSES
+    from dualgrasp.compare.crosscheck import CAUSES
 
     causes = dict.fromkeys(CAUSES, 0)
     pairs = unexplained = 0

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp.errors import InputError
-from dualgrasp.geometry import RTOL, segments_intersect
+from dualgrasp.geometry.segments import RTOL, segments_intersect
 
 __all__ = [
     "PairStatus",

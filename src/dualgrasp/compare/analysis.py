@@ -1,7 +1,7 @@
 """One shape at several friction angles: the GSI curve, the cross-check, and how they relate.
 
 This is the computing step the report draws from (the report itself never computes):
-for each angle, the GSI curve of a base point (:mod:`dualgrasp.gsi`), the cross-check of
+for each angle, the GSI curve of a base point (:mod:`dualgrasp.dual.gsi`), the cross-check of
 all ordered pairs of N sampled contacts (:mod:`dualgrasp.crosscheck`), the GSI of those
 same pairs, and Spearman rank correlations of the GSI with the classical measures
 (the Ferrari-Canny epsilon and the angular margin) over the force-closure pairs.
@@ -25,11 +25,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp import contacts, dual, gsi
-from dualgrasp.crosscheck import CrossCheck, ProgressFn, crosscheck
+from dualgrasp.compare.crosscheck import CrossCheck, ProgressFn, crosscheck
+from dualgrasp.dual import construction as dual
+from dualgrasp.dual import gsi
 from dualgrasp.errors import InputError
-from dualgrasp.io import load_shape
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import contacts
+from dualgrasp.geometry.shapes import Shape
+from dualgrasp.io.files import load_shape
 
 __all__ = ["AngleResult", "Analysis", "analyse", "rank_correlations"]
 
@@ -126,9 +128,9 @@ def analyse(
         Contacts sampled for the cross-check (all ordered pairs are checked).
     base : float, optional
         Arc length of the base point R of the GSI curves (default
-        :func:`dualgrasp.gsi.default_base`).
+        :func:`dualgrasp.dual.gsi.default_base`).
     mode, methods, solver, base_height
-        As for :func:`dualgrasp.crosscheck.crosscheck`.
+        As for :func:`dualgrasp.compare.crosscheck.crosscheck`.
     curve_samples : int
         Samples of each GSI curve.
     progress : callable(task, done, total), optional

@@ -10,7 +10,7 @@ the HTML (``html.escape``) and in the Markdown.
 Examples
 --------
 >>> import tempfile, pathlib
->>> from dualgrasp.audit import ResultsStore, make_tasks, discover_inputs, run_task
+>>> from dualgrasp.audit.run import ResultsStore, make_tasks, discover_inputs, run_task
 >>> root = pathlib.Path(tempfile.mkdtemp())
 >>> store = ResultsStore(root / "results")
 >>> for t in make_tasks(discover_inputs(["square"]), [30.0], samples=12, methods="dual,closed_form"):
@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from dualgrasp import __version__
-from dualgrasp.audit import ResultsStore, summarise_records
+from dualgrasp.audit.run import ResultsStore, summarise_records
 from dualgrasp.errors import InputError
 from dualgrasp.report.writer import atomic_directory
 

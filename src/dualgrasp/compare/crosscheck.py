@@ -26,10 +26,10 @@ yes/no answer gets exactly one cause (SPEC.md section 7):
 ``unexplained``
     anything else: a bug in one of the methods. It must be zero.
 
-External methods (any callable, see :mod:`dualgrasp.methods`) join with
+External methods (any callable, see :mod:`dualgrasp.methods.external`) join with
 ``methods={"mine": fn}``: they are run on the same pairs and appear in :attr:`CrossCheck.methods`
 under their own names, but take no part in the causes above (``unexplained`` concerns the
-built-in methods only); each gets a :class:`dualgrasp.diagnosis.Diagnosis` instead, in
+built-in methods only); each gets a :class:`dualgrasp.diagnosis.diagnose.Diagnosis` instead, in
 :attr:`CrossCheck.diagnosis`.
 
 The data flows one way: this module calls the methods and never the other way round.
@@ -56,11 +56,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp import closure, contacts, dual
+from dualgrasp import closure
 from dualgrasp._slices import DEFAULT_SLICE, default_workers, run_sliced, spans
+from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError
-from dualgrasp.io import ContactPairs, load_shape
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import contacts
+from dualgrasp.geometry.shapes import Shape
+from dualgrasp.io.files import ContactPairs, load_shape
 
 __all__ = [
     "CAUSES",
@@ -194,7 +196,7 @@ class CrossCheck:
     external : tuple of str
         Names of the external methods among ``methods`` (not used by the causes).
     diagnosis : dict of str to Diagnosis
-        One :class:`dualgrasp.diagnosis.Diagnosis` per external method.
+        One :class:`dualgrasp.diagnosis.diagnose.Diagnosis` per external method.
     """
 
     shape: str
@@ -468,7 +470,7 @@ def split_methods(
     """Built-in method names and external methods (name -> MethodAdapter) of ``methods``.
 
     A mapping's built-in names select built-ins (value None or True); its other entries
-    are external methods (a callable, a :class:`dualgrasp.methods.MethodAdapter` or an
+    are external methods (a callable, a :class:`dualgrasp.methods.external.MethodAdapter` or an
     import path). In a list, callables, adapters and ``module:attr`` strings are external.
     When no built-in is named, the default built-ins run.
 
@@ -483,7 +485,7 @@ def split_methods(
     """
     if methods is None or isinstance(methods, str):
         return methods, {}
-    from dualgrasp.methods import MethodAdapter, as_adapter
+    from dualgrasp.methods.external import MethodAdapter, as_adapter
 
     builtins: list[str] = []
     external: dict[str, Any] = {}
@@ -613,7 +615,7 @@ def crosscheck(
     methods : list of str, comma-separated str, or dict, optional
         Built-in method names; default: dual, dual_projective, closed_form, lp, socp.
         External methods join as ``{"mine": fn}`` (a callable, a
-        :class:`dualgrasp.methods.MethodAdapter` or an import path ``module:attr``); built-in
+        :class:`dualgrasp.methods.external.MethodAdapter` or an import path ``module:attr``); built-in
         names in the dict (value None) select the built-ins, otherwise the defaults run.
     solver : {"direct", "cvxpy", "both"}
         Which Clarabel path solves the programs.
@@ -626,7 +628,7 @@ def crosscheck(
     progress : callable(method, done, total), optional
         Called as the programs are solved (the CLI draws a bar with it).
     probes : bool
-        Also ask external methods about the probe pairs of :mod:`dualgrasp.probes` for
+        Also ask external methods about the probe pairs of :mod:`dualgrasp.diagnosis.probes` for
         their diagnosis.
     chunk : int
         Pairs per slice of the vectorised methods.
@@ -727,7 +729,7 @@ def crosscheck(
 
     diagnoses: dict[str, Any] = {}
     if external:
-        from dualgrasp.diagnosis import diagnose
+        from dualgrasp.diagnosis.diagnose import diagnose
 
         # Users' methods are plain Python, so their pairs are few enough to hold at once.
         p1, n1, p2, n2 = c.gather(i_all, j_all)
@@ -868,7 +870,7 @@ def classify(
         Closed-form force-closure margin (in the mode) and the sign-blind margin, radians.
     degenerate, corner : bool (M,)
     dual_status : int8 (M,) or None
-        The literal dual test's :class:`~dualgrasp.dual.PairStatus` codes.
+        The literal dual test's :class:`~dualgrasp.dual.construction.PairStatus` codes.
     band : float
     """
     names = list(verdicts)

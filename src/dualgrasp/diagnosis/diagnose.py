@@ -2,7 +2,7 @@
 
 A method's verdicts are compared with the reference, the closed-form two-sided Nguyen test
 in the check's mode (SPEC.md 6), on the sampled pairs and on the shape-independent probes of
-:mod:`dualgrasp.probes` (at the probes' own μ). Each known bug pattern predicts the verdicts
+:mod:`dualgrasp.diagnosis.probes` (at the probes' own μ). Each known bug pattern predicts the verdicts
 a method with that bug gives:
 
 ``sign-blind``
@@ -50,7 +50,7 @@ that are not force closure.
 Examples
 --------
 >>> import numpy as np
->>> from dualgrasp import contacts, shapes
+>>> from dualgrasp.geometry import contacts, shapes
 >>> def squeeze_only(p1, n1, p2, n2, mu):  # a common two-finger test
 ...     d = p2 - p1
 ...     return bool(abs(d[0] * n1[1] - d[1] * n1[0]) < mu * (d @ n1)
@@ -76,9 +76,9 @@ from numpy.typing import ArrayLike, NDArray
 from dualgrasp import closure
 from dualgrasp._plain import plain as _plain
 from dualgrasp.closure.common import check_mode
+from dualgrasp.diagnosis.probes import FAMILIES, ProbeSet, probe_pairs
 from dualgrasp.errors import InputError
-from dualgrasp.methods import MethodAdapter, MethodOutput, as_adapter
-from dualgrasp.probes import FAMILIES, ProbeSet, probe_pairs
+from dualgrasp.methods.external import MethodAdapter, MethodOutput, as_adapter
 
 __all__ = [
     "PATTERNS",
@@ -520,7 +520,7 @@ class Diagnosis:
             _, ax = plt.subplots(figsize=(5, 5))
         points = []
         if shape is not None:
-            from dualgrasp.io import load_shape
+            from dualgrasp.io.files import load_shape
 
             sh = load_shape(shape) if not hasattr(shape, "perimeter") else shape
             verts = sh.vertices
@@ -624,7 +624,7 @@ def diagnose(
     ----------
     method : MethodAdapter, callable or str
         The method (a callable is wrapped with the default conventions; a string is an
-        import path or entry-point name, see :func:`dualgrasp.methods.load_method`).
+        import path or entry-point name, see :func:`dualgrasp.methods.external.load_method`).
     p1, n1, p2, n2 : array_like (M, 2)
         The sampled pairs: positions and **inward** unit normals.
     half_angle_deg : float
@@ -636,7 +636,7 @@ def diagnose(
     output : MethodOutput, optional
         The method's answers on these pairs if already computed (by the cross-checker).
     probes : bool
-        Also ask the method about the probe battery (:func:`dualgrasp.probes.probe_pairs`).
+        Also ask the method about the probe battery (:func:`dualgrasp.diagnosis.probes.probe_pairs`).
     exclude : bool array (M,), optional
         Pairs not to compare (contacts on corners).
     i, j, s1, s2 : array_like (M,), optional

@@ -20,7 +20,7 @@ array in memory) finds the outline with scikit-image:
    too long at 0.5 px and 5.5% with no simplification), and half a pixel for a grey-level
    mask (anti-aliased or a probability map), whose contour is sub-pixel;
 5. **kind** (``outline``): the polygon, or a smooth closed spline
-   (:func:`dualgrasp.shapes.spline`) through the polygon's vertices (each moved to the
+   (:func:`dualgrasp.geometry.shapes.spline`) through the polygon's vertices (each moved to the
    mean of the 7 contour points around it, which removes the staircase's outward bias),
    with more contour points added as knots until it is within the tolerance (and at least
    half a pixel) of the contour. ``"auto"`` (the default) takes the spline when no vertex of the polygon turns
@@ -67,10 +67,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp import shapes
 from dualgrasp.errors import InputError, ShapeError
-from dualgrasp.io import SHAPE_LOADERS
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import shapes
+from dualgrasp.geometry.shapes import Shape
+from dualgrasp.io.files import SHAPE_LOADERS
 
 __all__ = [
     "load_mask",
@@ -563,7 +563,7 @@ def _fitted_spline(
 ) -> tuple[Shape | None, NDArray[np.intp]]:
     """A closed spline through ``smooth[idx]``, refined until within ``tol`` of ``raw``.
 
-    The spline is the one :func:`dualgrasp.shapes.spline` builds (periodic cubic, chord-
+    The spline is the one :func:`dualgrasp.geometry.shapes.spline` builds (periodic cubic, chord-
     length parameter). Each contour point is compared with its span of the spline (between
     the knots before and after it, sampled densely); in every span where a point is
     farther than ``tol`` the worst point becomes a knot.

@@ -13,7 +13,7 @@ Three kinds of geometry stand behind a shape:
 
 Examples
 --------
->>> from dualgrasp.shapes import polygon
+>>> from dualgrasp.geometry.shapes import polygon
 >>> sq = polygon([(0, 0), (2, 0), (2, 2), (0, 2)], name="sq")
 >>> float(sq.perimeter), float(sq.area)
 (8.0, 4.0)
@@ -269,7 +269,7 @@ class Shape:
     """A simple closed CCW contour parametrised by arc length.
 
     Build shapes with :func:`polygon`, :func:`ellipse`, :func:`superellipse`,
-    :func:`spline`, :func:`builtin` or :func:`dualgrasp.io.load_shape`; do not call the
+    :func:`spline`, :func:`builtin` or :func:`dualgrasp.io.files.load_shape`; do not call the
     constructor directly.
 
     Attributes
@@ -384,7 +384,7 @@ class Shape:
 
         Examples
         --------
-        >>> from dualgrasp.shapes import ellipse
+        >>> from dualgrasp.geometry.shapes import ellipse
         >>> e = ellipse(2.0, 1.0)
         >>> p, n, k = e.evaluate([0.0])
         >>> p.round(12).tolist(), n.round(12).tolist(), k.round(12).tolist()
@@ -442,7 +442,7 @@ class Shape:
         )  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready description that :func:`dualgrasp.io.shape_from_dict` reads back."""
+        """A JSON-ready description that :func:`dualgrasp.io.files.shape_from_dict` reads back."""
         return {"name": self.name, "kind": self.kind, **self.params, "start": float(self.start)}
 
     def info(self) -> dict[str, Any]:
@@ -574,7 +574,7 @@ def _edge_pairs_near(a: Array, b: Array, budget: int = 1 << 21):
 
 def _check_simple(v: Array) -> None:
     """Raise ShapeError when the closed polygon v crosses or touches itself."""
-    from dualgrasp.geometry import segments_intersect
+    from dualgrasp.geometry.segments import segments_intersect
 
     m = len(v)
     a, b = v, np.roll(v, -1, axis=0)

@@ -2,10 +2,10 @@
 
 A cross-checker is worth what it catches. Each :class:`Fault` here is a small, realistic
 bug in the paper's construction (or in the GSI, or in the pair enumeration every method
-shares), applied by replacing module attributes of :mod:`dualgrasp.dual` (or
-:mod:`dualgrasp.gsi`, :mod:`dualgrasp.contacts`) inside :func:`inject`, a context manager
+shares), applied by replacing module attributes of :mod:`dualgrasp.dual.construction` (or
+:mod:`dualgrasp.dual.gsi`, :mod:`dualgrasp.geometry.contacts`) inside :func:`inject`, a context manager
 that always restores the originals. No file is ever edited. The verification campaign
-(:mod:`dualgrasp.verify`) runs its probe with each fault and must flag every one.
+(:mod:`dualgrasp.verify.campaign`) runs its probe with each fault and must flag every one.
 
 Some textbook faults cannot change any verdict, because the dual construction is symmetric
 under them; those are kept apart in :data:`EQUIVALENT` (an *equivalent mutant* is not a bug,
@@ -15,7 +15,7 @@ explains each design.
 Examples
 --------
 >>> import numpy as np
->>> from dualgrasp import dual
+>>> from dualgrasp.dual import construction as dual
 >>> real = dual.line_to_point
 >>> with inject("line-to-point-sign"):
 ...     dual.line_to_point([0.0, 1.0], [1.0, 0.0]).tolist()
@@ -178,7 +178,7 @@ def _pair_index_off_by_one(orig: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def _pair_enumeration_off_by_one(orig: Callable[..., Any]) -> Callable[..., Any]:
-    from dualgrasp import contacts
+    from dualgrasp.geometry import contacts
 
     def all_pairs(n: int, start: int = 0, stop: int | None = None) -> Any:
         total = contacts.pair_count(n)
@@ -215,7 +215,7 @@ def _line_normal_negated(orig: Callable[..., Any]) -> Callable[..., Any]:
     return line_to_point
 
 
-_D = "dualgrasp.dual"
+_D = "dualgrasp.dual.construction"
 
 #: The faults every campaign must catch, in the order they are reported.
 FAULTS: tuple[Fault, ...] = (
@@ -260,7 +260,7 @@ FAULTS: tuple[Fault, ...] = (
         "wrapped-segment-naive",
         "naive handling of the wrapped standardised segment: with |psi| + theta >= 90 "
         "degrees the segment [alpha, delta] is treated as a plain interval",
-        (("dualgrasp.gsi", "gsi_pairs", _wrapped_naive),),
+        (("dualgrasp.dual.gsi", "gsi_pairs", _wrapped_naive),),
         "Wrapped pairs are reported ungraspable instead of 'graspable, GSI degenerate': "
         "the paper's outer sections at 60 degrees vanish.",
     ),
@@ -275,7 +275,7 @@ FAULTS: tuple[Fault, ...] = (
         "pair-enumeration-off-by-one",
         "off-by-one in the pair enumeration every method shares (contacts.all_pairs: "
         "'r > i' for 'r >= i')",
-        (("dualgrasp.contacts", "all_pairs", _pair_enumeration_off_by_one),),
+        (("dualgrasp.geometry.contacts", "all_pairs", _pair_enumeration_off_by_one),),
         "Every method sees the same wrong pairs, so cross-checking cannot see it "
         "(diagonal pairs are 'degenerate'); the hand-counted numbers of force-closure "
         "pairs can.",
@@ -316,7 +316,7 @@ def get(name: str) -> Fault:
     Examples
     --------
     >>> get("half-angle-as-full").targets
-    ['dualgrasp.dual.cone_edges']
+    ['dualgrasp.dual.construction.cone_edges']
     >>> get("no-such-fault")
     Traceback (most recent call last):
     ...
@@ -343,7 +343,7 @@ def inject(fault: Fault | str) -> Iterator[Fault]:
 
     Examples
     --------
-    >>> from dualgrasp import dual
+    >>> from dualgrasp.dual import construction as dual
     >>> real = dual.cone_edges
     >>> try:
     ...     with inject("half-angle-as-full"):

@@ -5,7 +5,7 @@
 subpath enclosing the largest area over all ``path``, ``rect``, ``circle``, ``ellipse``,
 ``polygon`` and ``polyline`` elements (or only those under the element named by ``svg_id``),
 flattens its curves so that no point of the polygon is farther than ``tolerance`` from the
-drawn curve, and returns a validated polygon (:func:`dualgrasp.shapes.polygon`).
+drawn curve, and returns a validated polygon (:func:`dualgrasp.geometry.shapes.polygon`).
 
 Conventions
 -----------
@@ -60,10 +60,10 @@ from xml.parsers import expat
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp import shapes
 from dualgrasp.errors import InputError, ShapeError
-from dualgrasp.io import SHAPE_LOADERS
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import shapes
+from dualgrasp.geometry.shapes import Shape
+from dualgrasp.io.files import SHAPE_LOADERS
 
 __all__ = ["load_svg", "check_svg_xml", "DEFAULT_RELATIVE_TOLERANCE", "UNITS", "MAX_VERTICES"]
 

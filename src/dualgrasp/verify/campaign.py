@@ -2,7 +2,7 @@
 
 A cross-checker is only worth what it catches. :func:`run_campaign` measures that:
 
-1. **cases** (``verification/cases/*.json``): shapes, angles and modes with expected values,
+1. **cases** (``src/dualgrasp/verify/cases/*.json``): shapes, angles and modes with expected values,
    each with its source (the paper's table, SPEC.md's worked numbers, cases worked by hand
    in ``verification/README.md``, closed-form families, an independent implementation's
    reference values). Expected values are checked against the library;
@@ -11,7 +11,7 @@ A cross-checker is only worth what it catches. :func:`run_campaign` measures tha
    pair through the dual tests and the closed form, a sampled subset (the nearest to the
    force-closure boundary and random ones) through the Clarabel programs, a small sample
    through cvxpy; and random members of the closed-form families, counted by hand formulas;
-3. **faults** (:mod:`dualgrasp.faults`): the probe (every case and a few random shapes) is
+3. **faults** (:mod:`dualgrasp.verify.faults`): the probe (every case and a few random shapes) is
    run with each fault injected; each must be flagged by unexplained disagreements or by
    failed expected values, and the unfaulted probe (the *control*) must flag nothing.
 
@@ -43,11 +43,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp import contacts, dual, shapes
-from dualgrasp import faults as fault_catalogue
+from dualgrasp.dual import construction as dual
 from dualgrasp.errors import DualGraspError, InputError, ShapeError
-from dualgrasp.io import ContactPairs, load_shape, shape_from_dict
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import contacts, shapes
+from dualgrasp.geometry.shapes import Shape
+from dualgrasp.io.files import ContactPairs, load_shape, shape_from_dict
+from dualgrasp.verify import faults as fault_catalogue
 
 __all__ = [
     "Case",
@@ -91,7 +92,7 @@ FAST_METHODS: tuple[str, ...] = ("dual", "dual_projective", "closed_form")
 SOLVER_METHODS: tuple[str, ...] = FAST_METHODS + ("lp", "socp")
 #: The methods of the small samples solved through cvxpy.
 CVXPY_METHODS: tuple[str, ...] = FAST_METHODS + ("lp_cvxpy", "socp_cvxpy")
-#: Environment variable naming the cases directory (else ``verification/cases``).
+#: Environment variable naming the cases directory (else ``src/dualgrasp/verify/cases``).
 CASES_ENV = "DUALGRASP_CASES"
 #: Disagreement examples kept per run with unexplained pairs (the reproducer).
 EXAMPLES = 5
@@ -103,7 +104,7 @@ EXAMPLES = 5
 
 
 def _samples_s(perimeter: float, n: int) -> Array:
-    """Arc lengths of :func:`dualgrasp.contacts.sample` (offset 0.5), recomputed here."""
+    """Arc lengths of :func:`dualgrasp.geometry.contacts.sample` (offset 0.5), recomputed here."""
     return (np.arange(n) + 0.5) * perimeter / n
 
 
@@ -113,7 +114,7 @@ def rectangle_counts(
     """Ordered force-closure pairs among ``samples`` contacts of a W x H rectangle, by hand.
 
     Contacts are evenly spaced by arc length from the corner ``(-W/2, -H/2)`` (as
-    :func:`dualgrasp.contacts.sample` places them, offset half a step, and moved 1e-7 of
+    :func:`dualgrasp.geometry.contacts.sample` places them, offset half a step, and moved 1e-7 of
     the perimeter past a corner they would land on). With T = tan(theta)
     and the strict inequalities of force closure (README, "rectangles"):
 
@@ -254,7 +255,7 @@ def _ray_sections(
 
 
 def regular_polygon(n: int, circumradius: float = 2.0, *, name: str | None = None) -> Shape:
-    """The regular n-gon of :func:`dualgrasp.shapes.builtin`'s kind, with ``s = 0`` at the
+    """The regular n-gon of :func:`dualgrasp.geometry.shapes.builtin`'s kind, with ``s = 0`` at the
     midpoint of its first side (vertices at angles 2 pi k / n).
 
     Examples
@@ -742,7 +743,7 @@ class _Tally:
 
 def _unexplained_examples(cc: Any, limit: int = EXAMPLES) -> tuple[dict[str, Any], ...]:
     """The first unexplained pairs: indices, arc lengths, every method's verdict, margins."""
-    from dualgrasp.crosscheck import CAUSES
+    from dualgrasp.compare.crosscheck import CAUSES
 
     def num(x: float) -> float | None:
         return float(x) if math.isfinite(x) else None
@@ -771,13 +772,13 @@ def shape_to_dict(shape: Shape) -> dict[str, Any]:
 
 
 def _gsi_module() -> tuple[Any, str]:
-    """``dualgrasp.gsi`` if it can be imported, else (None, why)."""
+    """``dualgrasp.dual.gsi`` if it can be imported, else (None, why)."""
     try:
-        from dualgrasp import gsi
+        from dualgrasp.dual import gsi
     except ImportError as exc:  # being written by another engineer, or broken
-        return None, f"dualgrasp.gsi is not available ({exc})"
+        return None, f"dualgrasp.dual.gsi is not available ({exc})"
     if not hasattr(gsi, "gsi_curve") or not hasattr(gsi, "gsi_pairs"):
-        return None, "dualgrasp.gsi has no gsi_curve/gsi_pairs"
+        return None, "dualgrasp.dual.gsi has no gsi_curve/gsi_pairs"
     return gsi, ""
 
 
@@ -788,7 +789,7 @@ def _gsi_module() -> tuple[Any, str]:
 
 @dataclass(frozen=True)
 class Case:
-    """A verification case read from ``verification/cases``.
+    """A verification case read from ``src/dualgrasp/verify/cases``.
 
     Attributes
     ----------
@@ -838,30 +839,23 @@ class Case:
 
 
 def cases_dir(directory: str | os.PathLike[str] | None = None) -> Path:
-    """Where the cases are: ``directory``, ``$DUALGRASP_CASES``, or ``verification/cases``
-    of the source checkout (beside ``src/``), or of the current directory.
+    """Where the cases are: ``directory``, ``$DUALGRASP_CASES``, or the package's own
+    ``dualgrasp/verify/cases`` (installed with the package, so a wheel carries them).
 
     Raises
     ------
     InputError
-        When none of these exists.
+        When the directory given (or named by the environment variable) does not exist.
     """
-    tried: list[str] = []
-    candidates: list[Path] = []
     if directory is not None:
-        candidates.append(Path(directory))
+        c = Path(directory)
     elif os.environ.get(CASES_ENV):
-        candidates.append(Path(os.environ[CASES_ENV]))
+        c = Path(os.environ[CASES_ENV])
     else:
-        candidates.append(Path(__file__).resolve().parents[2] / "verification" / "cases")
-        candidates.append(Path.cwd() / "verification" / "cases")
-    for c in candidates:
-        tried.append(str(c))
-        if c.is_dir():
-            return c
-    raise InputError(
-        "verification cases not found (looked in " + ", ".join(tried) + "); pass --cases DIR"
-    )
+        c = Path(__file__).resolve().parent / "cases"
+    if not c.is_dir():
+        raise InputError(f"verification cases not found (looked in {c}); pass --cases DIR")
+    return c
 
 
 def _case_from(data: Any, file: str) -> Case:
@@ -991,7 +985,7 @@ def run_case(
 
 
 def _case_crosscheck(case: Case, shape: Shape, spec: Mapping[str, Any], tally: _Tally, group: str, *, solvers: bool, counted: bool, light: bool = False) -> None:  # fmt: skip
-    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp.compare.crosscheck import crosscheck
 
     samples = int(spec.get("samples", 200))
     methods = list(spec.get("methods", FAST_METHODS))
@@ -1064,7 +1058,7 @@ def _pair_arrays(shape: Shape, pairs: Sequence[Mapping[str, Any]]) -> tuple[Arra
 
 def _case_pairs(case: Case, shape: Shape, spec: Mapping[str, Any], tally: _Tally, group: str, *, solvers: bool, counted: bool) -> None:  # fmt: skip
     """Explicit pairs: verdicts of each method, margins, causes, dual points, GSI."""
-    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp.compare.crosscheck import crosscheck
 
     items = list(spec["items"])
     methods = list(spec.get("methods", SOLVER_METHODS))
@@ -1233,7 +1227,7 @@ def _case_table(case: Case, shape: Shape | None, spec: Mapping[str, Any], tally:
     """A table of contact pairs with margins (an independent implementation's values):
     columns ``x1 y1 nx1 ny1 x2 y2 nx2 ny2 half_angle_deg squeeze_margin_rad
     spread_margin_rad dual_margin_rad``; every mode's margin and verdicts compared."""
-    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp.compare.crosscheck import crosscheck
 
     cols = list(spec["columns"])
     rows = np.asarray(spec["rows"], dtype=float)
@@ -1519,7 +1513,7 @@ def _gsi_consistency(unit_name: str, p1: Array, n1: Array, p2: Array, n2: Array,
 
 
 def _run_shape_unit(unit: Unit, tally: _Tally, *, solvers: bool, counted: bool, seed: int) -> None:  # fmt: skip
-    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp.compare.crosscheck import crosscheck
 
     rng = np.random.default_rng([seed, _stable(unit.name)])  # hash() is salted per process
     cc = crosscheck(unit.shape, unit.half_angle_deg, samples=unit.samples, mode=unit.mode, methods=FAST_METHODS)  # fmt: skip
@@ -1552,7 +1546,7 @@ def _stable(text: str) -> int:
 def _run_family_unit(unit: Unit, tally: _Tally, *, counted: bool) -> None:
     """A random family member: every pair's verdicts against the hand count, and (when
     the GSI is available) the sections from a base point against the hand sections."""
-    from dualgrasp.crosscheck import crosscheck
+    from dualgrasp.compare.crosscheck import crosscheck
 
     group = f"family:{unit.family}"
     cc = crosscheck(unit.shape, unit.half_angle_deg, samples=unit.samples, mode=unit.mode, methods=FAST_METHODS)  # fmt: skip

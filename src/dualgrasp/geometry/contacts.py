@@ -6,7 +6,7 @@ contact ``i`` is the base point R and contact ``j`` the homologous point P.
 
 Examples
 --------
->>> from dualgrasp.shapes import builtin
+>>> from dualgrasp.geometry.shapes import builtin
 >>> c = sample(builtin("square"), 8)
 >>> c.s.tolist()
 [0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5]
@@ -23,8 +23,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp.errors import InputError
-from dualgrasp.io import ContactPairs
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry.shapes import Shape
+from dualgrasp.io.files import ContactPairs
 
 __all__ = ["Contacts", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
 
@@ -81,7 +81,7 @@ def sample(shape: Shape, n: int, *, offset: float = 0.5, origin: float = 0.0) ->
 
     Examples
     --------
-    >>> from dualgrasp.shapes import builtin
+    >>> from dualgrasp.geometry.shapes import builtin
     >>> c = sample(builtin("square"), 4, offset=0.0)  # would land on the corners
     >>> bool(c.corner.any()), c.s[0] > 0
     (False, np.True_)
@@ -107,7 +107,7 @@ def at(shape: Shape, s: ArrayLike) -> Contacts:
 
     Examples
     --------
-    >>> from dualgrasp.shapes import builtin
+    >>> from dualgrasp.geometry.shapes import builtin
     >>> at(builtin("square"), [0.0, 1.0]).corner.tolist()
     [True, False]
     """

@@ -8,13 +8,13 @@ The pipeline, each step testable alone:
    :func:`standardise_traced` does the same the way Fig. 5(b) draws it (trace lines through
    the dual images of two points A, B on P's tangent line), as a check of the closed form;
 2. :func:`gsi_pairs` scores pairs with eqs. (5)-(7), vectorised; graspability is Fact 1,
-   decided by the same predicate as :mod:`dualgrasp.dual` (:func:`closure.sign_blind_margin`,
+   decided by the same predicate as :mod:`dualgrasp.dual.construction` (:func:`closure.sign_blind_margin`,
    which the literal and projective dual tests equal);
 3. :func:`gsi_curve` fixes the base point R and follows the contour CCW: sections, jumps at
    corners and the Optimal Grasp Point (OGP) refined on the continuous contour;
 4. :func:`gsi_map` scores all ordered pairs of N sampled contacts.
 
-Angles of the pair-level functions are radians (``theta``, as in :mod:`dualgrasp.dual`);
+Angles of the pair-level functions are radians (``theta``, as in :mod:`dualgrasp.dual.construction`);
 the shape-level functions take the half-angle in degrees (``half_angle_deg``) or ``mu``.
 
 Examples
@@ -25,7 +25,7 @@ Fig. 2's C, straight across a parallel side: the GSI is tan(theta).
 >>> r = gsi_pairs([[0.0, 5.0]], [[1.0, 0.0]], [[2.0, 5.0]], [[-1.0, 0.0]], np.radians(20))
 >>> round(float(r.gsi[0]), 4), bool(r.graspable[0]), bool(r.wrapped[0])
 (0.364, True, False)
->>> from dualgrasp.shapes import builtin
+>>> from dualgrasp.geometry.shapes import builtin
 >>> c = gsi_curve(builtin("paper-quadrangle"), 30.0)
 >>> round(c.optimal_s, 2), round(c.optimal_gsi, 4)
 (7.62, 0.1354)
@@ -42,10 +42,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp import closure, contacts, dual
+from dualgrasp import closure
 from dualgrasp._slices import DEFAULT_SLICE, run_sliced
+from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import contacts
+from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
     "Standardised",
@@ -698,7 +700,7 @@ def default_base(shape: Shape) -> float:
 
     Examples
     --------
-    >>> from dualgrasp.shapes import builtin
+    >>> from dualgrasp.geometry.shapes import builtin
     >>> default_base(builtin("paper-quadrangle")), default_base(builtin("square"))
     (0.0, 1.0)
     """
@@ -749,7 +751,7 @@ def gsi_curve(
 
     Examples
     --------
-    >>> from dualgrasp.shapes import builtin
+    >>> from dualgrasp.geometry.shapes import builtin
     >>> c = gsi_curve(builtin("paper-quadrangle"), 60.0)
     >>> [[round(a, 3), round(b, 3)] for a, b in c.graspable_sections]
     [[2.793, 4.236], [6.0, 11.35], [14.445, 16.298]]
@@ -941,7 +943,7 @@ def gsi_map(
 
     Examples
     --------
-    >>> from dualgrasp.shapes import builtin
+    >>> from dualgrasp.geometry.shapes import builtin
     >>> m = gsi_map(builtin("square"), 20.0, samples=8)
     >>> {k: round(v, 4) for k, v in m.best_pair.items()}
     {'s1': 0.5, 's2': 5.5, 'gsi': 0.364}

@@ -15,7 +15,7 @@ Formats
 
 Examples
 --------
->>> from dualgrasp.io import shape_from_dict
+>>> from dualgrasp.io.files import shape_from_dict
 >>> s = shape_from_dict({"name": "tri", "kind": "polygon", "vertices": [[0, 0], [1, 0], [0, 1]]})
 >>> s.name, round(s.area, 3)
 ('tri', 0.5)
@@ -36,9 +36,9 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp import shapes
 from dualgrasp.errors import ContactError, InputError, ShapeError
-from dualgrasp.shapes import Shape
+from dualgrasp.geometry import shapes
+from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
     "load_shape",
@@ -64,7 +64,7 @@ def load_shape(spec: str | Path | Shape, **options: Any) -> Shape:
     Parameters
     ----------
     spec : str, Path or Shape
-        A built-in name (see :func:`dualgrasp.shapes.builtin_names`) or the path of a
+        A built-in name (see :func:`dualgrasp.geometry.shapes.builtin_names`) or the path of a
         ``.json`` or ``.csv`` file (or any format registered in :data:`SHAPE_LOADERS`).
     **options
         Passed to format-specific loaders (for example the SVG or mask options).
@@ -109,7 +109,7 @@ def load_shape(spec: str | Path | Shape, **options: Any) -> Shape:
 def _register_optional_loaders() -> None:
     # Loaders for other formats live in their own modules and register themselves on
     # import; importing lazily keeps the common paths light.
-    for module in ("dualgrasp.svgio", "dualgrasp.maskio"):
+    for module in ("dualgrasp.io.svg", "dualgrasp.io.mask"):
         try:
             __import__(module)
         except ModuleNotFoundError as exc:
