@@ -17,15 +17,12 @@ True
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable
 
+from dualgrasp.config import DEFAULT_SLICE, default_workers
+
 __all__ = ["spans", "run_sliced", "default_workers", "DEFAULT_SLICE"]
-
-#: Pairs per slice: measured best here for the dual test (2^13 and 2^17 are 30% slower).
-DEFAULT_SLICE = 1 << 15
-
 
 def spans(total: int, size: int) -> list[tuple[int, int]]:
     """``[(0, size), (size, 2 size), ...]`` covering ``range(total)``.
@@ -34,15 +31,6 @@ def spans(total: int, size: int) -> list[tuple[int, int]]:
     [(0, 2), (2, 4), (4, 5)]
     """
     return [(a, min(a + size, total)) for a in range(0, total, size)]
-
-
-def default_workers() -> int:
-    """Threads for sliced work: the cores this process may use, at most 2 (this machine's)."""
-    try:
-        n = len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        n = os.cpu_count() or 1
-    return max(1, min(2, n))
 
 
 def run_sliced(work: Callable[[int, int], None], total: int, size: int, workers: int | None = None) -> float:  # fmt: skip

@@ -59,7 +59,7 @@ import numpy as np
 
 from dualgrasp import __version__, closure
 from dualgrasp._plain import plain as _plain
-from dualgrasp.dual import construction as dual
+from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, available_cores
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = [
@@ -293,7 +293,7 @@ def make_tasks(
     methods: Sequence[str] | str | None = None,
     solver: str = "direct",
     band: float | None = None,
-    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    base_height: float = DEFAULT_BASE_HEIGHT,
     limit: int = DEFAULT_LIMIT,
 ) -> list[AuditTask]:
     """One task per (input, angle), parameters checked once here, duplicates dropped.
@@ -303,7 +303,7 @@ def make_tasks(
     InputError
         An angle outside [0, 90), samples < 2, an unknown mode or method, a bad band.
     """
-    from dualgrasp.compare.crosscheck import DEFAULT_BAND, resolve_methods
+    from dualgrasp.compare.crosscheck import resolve_methods
 
     band = DEFAULT_BAND if band is None else float(band)
     if not (math.isfinite(band) and band >= 0):
@@ -358,7 +358,7 @@ def crosscheck_summary(
     mode: str = "any",
     methods: Sequence[str] | str | None = None,
     solver: str = "direct",
-    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    base_height: float = DEFAULT_BASE_HEIGHT,
     band: float | None = None,
     solver_options: Mapping[str, Any] | None = None,
     limit: int | None = DEFAULT_LIMIT,
@@ -387,7 +387,7 @@ def crosscheck_summary(
     >>> d["pairs"], d["unexplained"], len(d["disagreements"]), d["causes"]["orientation"] > 0
     (870, 0, 2, True)
     """
-    from dualgrasp.compare.crosscheck import DEFAULT_BAND, DEFAULT_CHUNK, crosscheck
+    from dualgrasp.compare.crosscheck import DEFAULT_CHUNK, crosscheck
 
     cc = crosscheck(
         shape, half_angle_deg, samples=samples, mode=mode, methods=methods, solver=solver,
@@ -801,13 +801,6 @@ class AuditResult:
         return {**asdict(self), "complete": self.complete}
 
 
-def _default_workers() -> int:
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
-
-
 def open_client(scheduler: str | None = None, workers: int | None = None) -> tuple[Any, Callable[[], None]]:  # fmt: skip
     """A ``dask.distributed.Client`` and the function that closes what was opened.
 
@@ -834,7 +827,7 @@ def open_client(scheduler: str | None = None, workers: int | None = None) -> tup
         except (OSError, TimeoutError) as exc:
             raise InputError(f"cannot connect to the Dask scheduler at {scheduler}: {exc}") from None  # fmt: skip
         return client, client.close
-    n = _default_workers() if workers is None else int(workers)
+    n = available_cores() if workers is None else int(workers)
     if n < 1:
         raise InputError(f"workers must be >= 1, got {workers!r}")
     cluster = LocalCluster(
@@ -888,7 +881,7 @@ def run_audit(
     methods: Sequence[str] | str | None = None,
     solver: str = "direct",
     band: float | None = None,
-    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    base_height: float = DEFAULT_BASE_HEIGHT,
     limit: int = DEFAULT_LIMIT,
     client: Any = None,
     scheduler: str | None = None,

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import logging
 import threading
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
@@ -325,6 +325,7 @@ def solve_program(
         return worker.solve_each(index)
 
     done = 0
+    results: Iterator[tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.int8]]]
     if workers == 1 or len(chunks) == 1:
         results = map(run, chunks)
         pool = None

@@ -13,7 +13,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._plain import plain
+from ..config import COINCIDENT_RTOL, MODES, Verdict, check_mode, check_theta
 from ..errors import ContactError, InputError
+from ..geometry.pairs import coincident
 
 __all__ = [
     "CLOSURE",
@@ -34,17 +36,10 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-#: Verdict values (int8): force closure, not force closure, undecided.
-CLOSURE = 1
-NO_CLOSURE = 0
-UNDECIDED = -1
-
-#: ``any``: either orientation; ``squeeze``: F1 · d >= 0; ``spread``: F1 · d <= 0 (SPEC.md 6).
-MODES = ("any", "squeeze", "spread")
-
-#: Contacts closer than this, relative to the pair's scale (rho and the coordinates'
-#: magnitude), are "coincident": their direction d is rounding noise and rank G < 3.
-COINCIDENT_RTOL = 1e-9
+#: Verdict values (int8): force closure, not force closure, undecided (see `Verdict`).
+CLOSURE = int(Verdict.CLOSURE)
+NO_CLOSURE = int(Verdict.NO_CLOSURE)
+UNDECIDED = int(Verdict.UNDECIDED)
 
 #: How far from 1 the length of a given normal may be before it is rejected.
 _UNIT_TOL = 1e-6
@@ -62,51 +57,6 @@ def to_plain(value: Any) -> Any:
     ([1.5, None], -1, 'any')
     """
     return plain(value)
-
-
-def check_mode(mode: Any) -> str:
-    """Return ``mode`` if it is one of ``"any"``, ``"squeeze"``, ``"spread"``.
-
-    Examples
-    --------
-    >>> check_mode("squeeze")
-    'squeeze'
-    >>> check_mode("pinch")
-    Traceback (most recent call last):
-    ...
-    dualgrasp.errors.InputError: mode must be one of 'any', 'squeeze', 'spread'; got 'pinch'
-    """
-    if not isinstance(mode, str) or mode not in MODES:
-        raise InputError(f"mode must be one of 'any', 'squeeze', 'spread'; got {mode!r}")
-    return mode
-
-
-def check_theta(theta: Any) -> float:
-    """Return the friction half-angle θ (radians, μ = tan θ) as a float in [0, π/2).
-
-    θ = 0 is accepted: its pairs are reported degenerate, not rejected.
-
-    Examples
-    --------
-    >>> check_theta(np.deg2rad(30))
-    0.5235987755982988
-    >>> check_theta(2.0)
-    Traceback (most recent call last):
-    ...
-    dualgrasp.errors.InputError: theta is the friction half-angle in radians and must lie in [0, pi/2), got 2.0
-    """
-    try:
-        arr = np.asarray(theta, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InputError("theta must be a number (half-angle in radians)") from exc
-    if arr.ndim != 0:
-        raise InputError(f"theta must be a scalar half-angle in radians, got shape {arr.shape}")
-    value = float(arr)
-    if not np.isfinite(value) or value < 0.0 or value >= np.pi / 2:
-        raise InputError(
-            f"theta is the friction half-angle in radians and must lie in [0, pi/2), got {value!r}"
-        )
-    return value
 
 
 def _as_points(name: str, value: ArrayLike, m: int | None = None) -> FloatArray:
@@ -189,30 +139,6 @@ def as_rho(rho: ArrayLike, m: int) -> FloatArray:
     if not np.isfinite(r).all() or (m and r.min() < 0.0):
         raise InputError("rho must be finite and non-negative")
     return r
-
-
-def coincident(p1: FloatArray, p2: FloatArray, rho: FloatArray | float | None = None) -> NDArray:
-    """True where the two contacts of a pair coincide (degenerate, rank G < 3; SPEC.md 6).
-
-    The scale is the larger of ``rho`` and the coordinates' magnitude (max-norm): a pair whose
-    difference is rounding noise of its coordinates is caught even when ``rho`` is itself that
-    small, as `pair_frames` gives for nearly coincident contacts.
-
-    Examples
-    --------
-    >>> coincident(np.array([[1.0, 1.0], [0, 0]]), np.array([[1.0, 1.0], [1, 0]])).tolist()
-    [True, False]
-    """
-    dx = p2[:, 0] - p1[:, 0]
-    dy = p2[:, 1] - p1[:, 1]
-    dist2 = dx * dx + dy * dy
-    scale = np.maximum(
-        np.maximum(np.abs(p1[:, 0]), np.abs(p1[:, 1])),
-        np.maximum(np.abs(p2[:, 0]), np.abs(p2[:, 1])),
-    )
-    if rho is not None:
-        scale = np.maximum(scale, rho)
-    return dist2 <= (COINCIDENT_RTOL * scale) ** 2
 
 
 def is_degenerate(

@@ -9,7 +9,6 @@ yes/no, and yes means ``t > tau``.
 from __future__ import annotations
 
 import logging
-import os
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields
@@ -18,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..config import MAX_SOLVER_WORKERS, TAU, default_workers
 from ..errors import InputError
 from . import clarabel_backend
 from .common import (
@@ -42,13 +42,7 @@ logger = logging.getLogger(__name__)
 
 BACKENDS = ("direct", "cvxpy")
 
-#: Decision threshold on the optimum t (SPEC.md 6: force closure iff t* > τ). Measured with
-#: Clarabel's default tolerances (1e-8) on pairs placed 1e-7 to 1e-4 rad from the boundary,
-#: θ from 2° to 88°, all modes, both strategies: Solved non-closure pairs returned t up to
-#: 4.5e-9, closure pairs at least 3.7e-8 (the smallest optimum outside the 1e-7 rad band is
-#: ``~m/4`` for the edge LP, ``m/√2`` for the SOCP, ``m`` for the LP). 1e-8 sits between the
-#: two; 1e-9 would call hundreds of those non-closure pairs closure.
-TAU = 1e-8
+# TAU, the decision threshold on the optimum t, is defined (and its value argued) in config.
 
 
 def verdicts(
@@ -107,14 +101,6 @@ class ProgramResult:
         out = {f.name: to_plain(getattr(self, f.name)) for f in fields(self)}
         out["status"] = self.status_names
         return out
-
-
-def _default_workers() -> int:
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        cpus = os.cpu_count() or 1
-    return max(1, min(cpus, 4))
 
 
 def solve_pairs(
@@ -225,7 +211,7 @@ def solve_pairs(
                 settings=clarabel_backend.make_settings(settings, max_iter),
                 strategy=strategy,
                 batch_size=int(batch_size),
-                workers=_default_workers() if workers is None else int(workers),
+                workers=default_workers(MAX_SOLVER_WORKERS) if workers is None else int(workers),
                 progress=step,
             )
         else:

@@ -38,7 +38,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp.config import DEFAULT_BASE_HEIGHT, check_theta
 from dualgrasp.errors import InputError
+from dualgrasp.geometry.pairs import coincident
 from dualgrasp.geometry.segments import RTOL, segments_intersect
 
 __all__ = [
@@ -58,8 +60,7 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-#: The paper's y_R (b0 = 0.2 in Fig. 5(b)).
-DEFAULT_BASE_HEIGHT = 5.0
+# DEFAULT_BASE_HEIGHT (config) is the paper's y_R (b0 = 0.2 in Fig. 5(b)).
 #: A homologous cone is translated when a line through the origin is within this angle
 #: (radians) of it, so no edge line's image is near infinity.
 ORIGIN_TRIGGER = 1e-3
@@ -403,11 +404,8 @@ def solve_translation(
 # --------------------------------------------------------------------------------------
 
 
-def _check_theta(theta: float) -> float:
-    theta = float(theta)
-    if not (math.isfinite(theta) and 0.0 <= theta < math.pi / 2):
-        raise InputError(f"cone half-angle must be in [0, 90) degrees, got {math.degrees(theta)!r}")
-    return theta
+# The half-angle is checked by config.check_theta, as in every oracle.
+_check_theta = check_theta
 
 
 def _statuses(
@@ -415,13 +413,10 @@ def _statuses(
 ) -> NDArray[np.int8]:
     status = np.zeros(m, dtype=np.int8)
     # P = R (coincident contacts): R sits at (0, y_R) in the placed frame.
-    scale = 1e-12 * max(abs(base_height), 1.0)
-    coincident = (np.abs(P[:, 0]) <= scale * np.maximum(1.0, np.abs(P[:, 1]))) & (
-        np.abs(P[:, 1] - base_height) <= scale * np.maximum(1.0, np.abs(P[:, 1]))
-    )
+    R = np.broadcast_to(np.array([0.0, base_height]), P.shape)
     if theta == 0.0:
         status[:] = PairStatus.DEGENERATE
-    status[coincident] = PairStatus.DEGENERATE
+    status[coincident(R, P)] = PairStatus.DEGENERATE
     corner = np.zeros(m, dtype=bool)
     for c in (corner1, corner2):
         if c is not None:

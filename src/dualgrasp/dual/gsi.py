@@ -43,10 +43,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
-from dualgrasp._slices import DEFAULT_SLICE, run_sliced
+from dualgrasp._slices import run_sliced
+from dualgrasp.config import DEFAULT_BASE_HEIGHT, DEFAULT_SLICE, check_half_angle_deg
 from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError
-from dualgrasp.geometry import contacts
+from dualgrasp.geometry import contacts, pairs
 from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
@@ -119,10 +120,7 @@ def half_angle_from(half_angle_deg: float | None = None, mu: float | None = None
         if not (math.isfinite(mu) and mu >= 0.0):
             raise InputError(f"mu must be a finite number >= 0, got {mu!r}")
         return math.degrees(math.atan(mu))
-    deg = float(half_angle_deg)  # type: ignore[arg-type]
-    if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
-        raise InputError(f"cone half-angle must be in [0, 90) degrees, got {deg!r}")
-    return deg
+    return check_half_angle_deg(half_angle_deg, "cone half-angle")
 
 
 def _check_base_height(base_height: ArrayLike) -> Array:
@@ -189,7 +187,7 @@ def standardise(
     p_other: ArrayLike,
     n_other: ArrayLike,
     theta: float,
-    base_height: ArrayLike = dual.DEFAULT_BASE_HEIGHT,
+    base_height: ArrayLike = DEFAULT_BASE_HEIGHT,
 ) -> Standardised:
     """Proposition 1 in closed form: P's cone moved parallel to itself through R.
 
@@ -208,7 +206,7 @@ def standardise(
     >>> st.alpha.round(12).tolist(), st.delta.round(12).tolist(), st.p.tolist()
     ([0.2], [-0.2], [0.0])
     """
-    theta = dual._check_theta(theta)
+    theta = dual.check_theta(theta)
     y_r = _check_base_height(base_height)
     P, nP = dual.place(p_base, n_base, p_other, n_other, 0.0)
     b0 = np.broadcast_to(1.0 / y_r, P.shape[:-1])
@@ -256,7 +254,7 @@ def standardise_traced(
     p_other: ArrayLike,
     n_other: ArrayLike,
     theta: float,
-    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    base_height: float = DEFAULT_BASE_HEIGHT,
     *,
     strict: bool = False,
 ) -> TracedStandardisation:
@@ -273,7 +271,7 @@ def standardise_traced(
     >>> tr.alpha.round(12).tolist(), tr.delta.round(12).tolist()
     ([0.2], [-0.2])
     """
-    theta = dual._check_theta(theta)
+    theta = dual.check_theta(theta)
     base_height = float(_check_base_height(base_height))
     P, nP = dual.place(p_base, n_base, p_other, n_other, base_height)
     P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
@@ -356,7 +354,7 @@ def gsi_pairs(
     p_other: ArrayLike,
     n_other: ArrayLike,
     theta: float,
-    base_height: ArrayLike = dual.DEFAULT_BASE_HEIGHT,
+    base_height: ArrayLike = DEFAULT_BASE_HEIGHT,
 ) -> GsiPairs:
     """The GSI of each pair (R = base, P = other), eqs. (5)-(7), vectorised.
 
@@ -392,7 +390,7 @@ def gsi_pairs(
     >>> bool(r.graspable[0]), bool(r.wrapped[0]), float(r.gsi[0])
     (True, True, 0.0)
     """
-    theta = dual._check_theta(theta)
+    theta = dual.check_theta(theta)
     pb, nb = np.asarray(p_base, float), np.asarray(n_base, float)
     po, no = np.asarray(p_other, float), np.asarray(n_other, float)
     pb, nb, po, no = np.broadcast_arrays(pb, nb, po, no)
@@ -401,14 +399,7 @@ def gsi_pairs(
     # the intersection of R' and P' is the image (p, b0) of line RP, which lies in R's cone
     # iff p is on R' and in P's cone iff p is on the standardised P'.
     margin = closure.sign_blind_margin(pb, nb, po, no, theta)
-    d = po - pb
-    # max |coordinate| of the two points, column by column: a reduction over the last axis
-    # of an (M, 2) array costs ten times as much (57 ms vs 5 ms for 10^6 pairs)
-    scale = np.maximum(
-        np.maximum(np.abs(pb[..., 0]), np.abs(pb[..., 1])),
-        np.maximum(np.abs(po[..., 0]), np.abs(po[..., 1])),
-    )
-    coincident = np.hypot(d[..., 0], d[..., 1]) <= 1e-12 * np.maximum(scale, 1.0)
+    coincident = pairs.coincident(pb.reshape(-1, 2), po.reshape(-1, 2)).reshape(pb.shape[:-1])
     graspable = (margin >= -ANGLE_TOL) & ~coincident
     wrapped = graspable & st.wraps
 
@@ -720,7 +711,7 @@ def gsi_curve(
     base: float | None = None,
     samples: int = DEFAULT_CURVE_SAMPLES,
     s: ArrayLike | None = None,
-    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    base_height: float = DEFAULT_BASE_HEIGHT,
 ) -> GsiCurve:
     """The GSI curve of a fixed base point R, with its sections, jumps and OGP.
 
@@ -787,8 +778,8 @@ def gsi_curve(
     if s is None:
         if not isinstance(samples, int | np.integer) or samples < 3:
             raise InputError(f"a GSI curve needs at least 3 samples, got {samples!r}")
-        c = contacts.sample(shape, int(samples), origin=base)
-        s_rel = np.mod(c.s - base, per)
+        sampled = contacts.sample(shape, int(samples), origin=base)
+        s_rel = np.mod(sampled.s - base, per)
         s_rel = np.sort(s_rel)
     else:
         s_rel = np.atleast_1d(np.asarray(s, dtype=float))
@@ -931,7 +922,7 @@ def gsi_map(
     *,
     mu: float | None = None,
     samples: int = DEFAULT_MAP_SAMPLES,
-    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    base_height: float = DEFAULT_BASE_HEIGHT,
     chunk: int = MAP_CHUNK,
     workers: int | None = None,
 ) -> GsiMap:

@@ -22,16 +22,15 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp.config import CORNER_CLEARANCE
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
 
 __all__ = ["Contacts", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
 
-#: Samples closer than this (times the perimeter) to a corner are moved this far off it;
-#: 100 times the tolerance of :meth:`Shape.is_corner`, so a moved sample is clearly off.
-CORNER_CLEARANCE = 1e-7
-
+# CORNER_CLEARANCE (config): samples closer than it (times the perimeter) to a corner are
+# moved that far off; 100 times the tolerance of Shape.is_corner, so a moved sample is clearly off.
 
 @dataclass(frozen=True, eq=False)
 class Contacts:
@@ -111,12 +110,12 @@ def at(shape: Shape, s: ArrayLike) -> Contacts:
     >>> at(builtin("square"), [0.0, 1.0]).corner.tolist()
     [True, False]
     """
-    s = np.atleast_1d(np.asarray(s, dtype=float))
-    if not np.all(np.isfinite(s)):
+    u: NDArray[np.float64] = np.atleast_1d(np.asarray(s, dtype=float))
+    if not np.all(np.isfinite(u)):
         raise InputError("arc length must be a finite number")
-    s = np.mod(s, shape.perimeter)
-    p, normal, _ = shape.evaluate(s)
-    return Contacts(s, p, normal, shape.is_corner(s))
+    u = np.mod(u, shape.perimeter)
+    p, normal, _ = shape.evaluate(u)
+    return Contacts(u, p, normal, shape.is_corner(u))
 
 
 def from_pairs(pairs: ContactPairs) -> tuple[Contacts, NDArray[np.intp], NDArray[np.intp]]:

@@ -79,10 +79,10 @@ def segments_intersect(
     )
     hit = boxes & straddle(o1, o2, za) & straddle(o3, o4, zb)
     collinear = (np.abs(o1) <= za) & (np.abs(o2) <= za) & (np.abs(o3) <= zb) & (np.abs(o4) <= zb)
-    point = np.full((len(ax), 2), np.nan) if with_point else None
+    point: Array | None = np.full((len(ax), 2), np.nan) if with_point else None
 
     k = np.flatnonzero(hit & ~collinear) if with_point else np.empty(0, dtype=np.intp)
-    if k.size:
+    if point is not None and k.size:  # k is empty whenever point is None
         denom = eax[k] * eby[k] - eay[k] * ebx[k]
         with np.errstate(divide="ignore", invalid="ignore"):
             u = np.clip((wx[k] * eby[k] - wy[k] * ebx[k]) / denom, 0.0, 1.0)

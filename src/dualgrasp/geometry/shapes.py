@@ -411,10 +411,10 @@ class Shape:
 
     def corner_distance(self, s: ArrayLike) -> Array:
         """Distance along the contour from ``s`` to the nearest corner (inf if none)."""
-        s = np.mod(np.asarray(s, dtype=float), self.perimeter)
+        u: Array = np.mod(np.asarray(s, dtype=float), self.perimeter)
         if self.corners.size == 0:
-            return np.full(s.shape, np.inf)
-        d = np.abs(s[..., None] - self.corners)
+            return np.full(u.shape, np.inf)
+        d = np.abs(u[..., None] - self.corners)
         return np.min(np.minimum(d, self.perimeter - d), axis=-1)
 
     def is_corner(self, s: ArrayLike, tol: float | None = None) -> NDArray[np.bool_]:
