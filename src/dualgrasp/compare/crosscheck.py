@@ -47,9 +47,8 @@ from __future__ import annotations
 
 import logging
 import math
-import time
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -57,12 +56,33 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp import closure
-from dualgrasp._slices import DEFAULT_SLICE, default_workers, run_sliced, spans
-from dualgrasp.dual import construction as dual
+from dualgrasp._slices import run_sliced
+from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES, classify
+from dualgrasp.config import (
+    DEFAULT_BAND,
+    DEFAULT_BASE_HEIGHT,
+    DEFAULT_SAMPLES,
+    DEFAULT_SLICE,
+    MAX_PAIRS,
+    check_band,
+    check_half_angle_deg,
+    check_mode,
+    check_positive_int,
+    default_workers,
+)
 from dualgrasp.errors import InputError
-from dualgrasp.geometry import contacts
+from dualgrasp.geometry.pairs import PairBatch
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.io.files import ContactPairs, load_shape
+from dualgrasp.io.files import ContactPairs
+from dualgrasp.methods.base import EvalContext, Method, MethodVerdicts, PairFacts, ProgressFn
+from dualgrasp.methods.registry import (
+    REGISTRY,
+    default_method_names,
+    family_member,
+    get_method,
+    method_names,
+    methods_where,
+)
 
 __all__ = [
     "CAUSES",
@@ -70,6 +90,7 @@ __all__ = [
     "METHODS",
     "DEFAULT_METHODS",
     "SIGN_BLIND",
+    "DEFAULT_BAND",
     "MethodVerdicts",
     "CrossCheck",
     "crosscheck",
@@ -79,88 +100,14 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-#: Causes, in the order they are tried: the first that applies is the pair's cause.
-CAUSES: tuple[str, ...] = (
-    "corner",
-    "degenerate",
-    "boundary",
-    "inconclusive",
-    "origin",
-    "orientation",
-    "unexplained",
-)
-#: How reports and plots colour each cause.
-CAUSE_COLOURS = {
-    "corner": "#8c564b",
-    "degenerate": "#7f7f7f",
-    "boundary": "#1f77b4",
-    "inconclusive": "#9467bd",
-    "origin": "#ff7f0e",
-    "orientation": "#d62728",
-    "unexplained": "#000000",
-}
-
+# Deprecated aliases kept for callers of 0.1 (the registry is the source of truth).
 #: Every built-in method name (``lp``/``socp``: Clarabel directly; ``*_cvxpy``: via cvxpy).
-METHODS: tuple[str, ...] = (
-    "dual",
-    "dual_projective",
-    "closed_form",
-    "lp",
-    "socp",
-    "edge_lp",
-    "lp_cvxpy",
-    "socp_cvxpy",
-    "edge_lp_cvxpy",
-)
-DEFAULT_METHODS: tuple[str, ...] = ("dual", "dual_projective", "closed_form", "lp", "socp")
+METHODS: tuple[str, ...] = method_names()
+DEFAULT_METHODS: tuple[str, ...] = default_method_names()
 #: Methods that test lines, not forces: they cannot see which way a finger pushes.
-SIGN_BLIND: frozenset[str] = frozenset({"dual", "dual_projective"})
-#: The default half-width of the boundary band, radians (SPEC.md section 6).
-DEFAULT_BAND = 1e-7
-
-ProgressFn = Callable[[str, int, int], None]
-
-
-@dataclass(frozen=True, eq=False)
-class MethodVerdicts:
-    """One method's answers over the M pairs.
-
-    Attributes
-    ----------
-    name : str
-    verdict : int8 (M,)
-        1 force closure / graspable, 0 not, -1 undecided.
-    value : float (M,)
-        The method's own measure: angular margin (radians) for ``closed_form`` and the
-        dual methods' sign-blind margin, the optimum t for the programs.
-    status : list of str
-        Names of the per-pair status codes used in ``status_code``.
-    status_code : int (M,)
-        Index into ``status`` per pair.
-    seconds : float
-        Wall time of this method over all pairs.
-    """
-
-    name: str
-    verdict: NDArray[np.int8]
-    value: NDArray[np.float64]
-    status: tuple[str, ...]
-    status_code: NDArray[np.int16]
-    seconds: float
-
-    def counts(self) -> dict[str, int]:
-        """``closure``, ``no_closure``, ``inconclusive`` counts."""
-        v = self.verdict
-        return {
-            "closure": int(np.count_nonzero(v == 1)),
-            "no_closure": int(np.count_nonzero(v == 0)),
-            "inconclusive": int(np.count_nonzero(v == -1)),
-        }
-
-    def status_counts(self) -> dict[str, int]:
-        """Pairs per status name (only the names that occur)."""
-        c = np.bincount(self.status_code.astype(np.intp), minlength=len(self.status))
-        return {name: int(n) for name, n in zip(self.status, c, strict=True) if n}
+SIGN_BLIND: frozenset[str] = frozenset(m.name for m in methods_where(decides="sign_blind"))
+#: Pairs per slice of the vectorised methods (see :mod:`dualgrasp._slices`).
+DEFAULT_CHUNK = DEFAULT_SLICE
 
 
 @dataclass(frozen=True, eq=False)
@@ -218,6 +165,13 @@ class CrossCheck:
     source: dict[str, Any] = field(default_factory=dict)
     external: tuple[str, ...] = ()
     diagnosis: dict[str, Any] = field(default_factory=dict)
+    batch: PairBatch | None = field(default=None, repr=False)
+
+    def __repr__(self) -> str:
+        return (
+            f"CrossCheck({self.shape!r}, {self.half_angle_deg:g} deg, mode={self.mode!r}, "
+            f"pairs={self.pairs}, methods={list(self.methods)}, unexplained={self.unexplained})"
+        )
 
     # ---- summaries -------------------------------------------------------------------
     @property
@@ -347,6 +301,7 @@ class CrossCheck:
         cmap = ListedColormap(["#fde0dd", "#f7f7f7", "#238b45"])  # undecided, no, closure
         causes = np.array(self.cause_names(), dtype=object)
         ref = self.methods[names[0]].verdict
+        x: NDArray[Any]  # arc lengths (float) on a sampled grid, pair numbers (int) otherwise
         if self.samples is not None:
             n = self.samples
             grid = np.zeros((n, n), dtype=np.int8)
@@ -423,11 +378,21 @@ class CrossCheck:
 # --------------------------------------------------------------------------------------
 
 
+
+
+# --------------------------------------------------------------------------------------
+# Choosing the methods
+# --------------------------------------------------------------------------------------
+
+SOLVER_CHOICES = ("direct", "cvxpy", "both")
+
+
 def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct") -> list[str]:
     """The method names to run, from ``--methods`` and ``--solver``.
 
-    ``lp``/``socp``/``edge_lp`` name the programs; ``--solver cvxpy`` runs them through
-    cvxpy (named ``lp_cvxpy`` ...), ``--solver both`` runs both paths.
+    A method that calls a solver is replaced by its family's member on the chosen backend
+    (``--solver cvxpy``: ``lp`` runs as ``lp_cvxpy``); ``--solver both`` runs both, the
+    cvxpy members after every direct one.
 
     Examples
     --------
@@ -436,32 +401,28 @@ def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct")
     >>> resolve_methods("dual,lp", "cvxpy")
     ['dual', 'lp_cvxpy']
     """
-    if solver not in ("direct", "cvxpy", "both"):
+    if solver not in SOLVER_CHOICES:
         raise InputError(f"solver must be direct, cvxpy or both, got {solver!r}")
     if methods is None:
-        names = list(DEFAULT_METHODS)
+        names = list(default_method_names())
     elif isinstance(methods, str):
         names = [m.strip() for m in methods.split(",") if m.strip()]
     else:
         names = [str(m) for m in methods]
     if not names:
         raise InputError("no methods given")
-    unknown = [m for m in names if m not in METHODS]
-    if unknown:
-        raise InputError(f"unknown method {unknown[0]!r} (known: {', '.join(METHODS)})")
+    chosen = [get_method(n) for n in names]
+    backends = ("direct", "cvxpy") if solver == "both" else (solver,)
     out: list[str] = []
-    later: list[str] = []  # the cvxpy twins of `both` come after every direct method
-    for m in names:
-        if m in closure.KINDS:
-            if solver in ("direct", "both"):
-                out.append(m)
-            if solver in ("cvxpy", "both"):
-                (later if solver == "both" else out).append(f"{m}_cvxpy")
-        else:
-            out.append(m)
+    later: list[str] = []  # the cvxpy members of `both` come after every direct method
+    for method in chosen:
+        for k, backend in enumerate(backends):
+            member = family_member(method, backend) if method.backend == "direct" else method
+            if member is not None and (k == 0 or member is not method):
+                (later if k else out).append(member.name)
     out += later
     seen: set[str] = set()
-    return [m for m in out if not (m in seen or seen.add(m))]
+    return [m for m in out if not (m in seen or seen.add(m))]  # type: ignore[func-returns-value]
 
 
 def split_methods(
@@ -492,7 +453,7 @@ def split_methods(
 
     def add(name: str | None, value: Any) -> None:
         adapter = as_adapter(value, name)
-        if adapter.name in METHODS:
+        if adapter.name in REGISTRY:
             raise InputError(
                 f"method name {adapter.name!r} is a built-in method's; give yours another name"
             )
@@ -503,12 +464,12 @@ def split_methods(
     if isinstance(methods, Mapping):
         for key, value in methods.items():
             key = str(key)
-            if key in METHODS and (value is None or value is True or value == key):
+            if key in REGISTRY and (value is None or value is True or value == key):
                 builtins.append(key)
-            elif key in METHODS and value is False:
+            elif key in REGISTRY and value is False:
                 continue
             elif value is None or isinstance(value, bool):
-                raise InputError(f"method {key!r}: unknown built-in method (known: {', '.join(METHODS)})")  # fmt: skip
+                raise InputError(f"method {key!r}: unknown built-in method (known: {', '.join(REGISTRY)})")  # fmt: skip
             else:
                 add(key, value)
     else:
@@ -522,72 +483,64 @@ def split_methods(
     return (builtins or None), external
 
 
-@dataclass(frozen=True, eq=False)
-class _Pairs:
-    """The pairs of a cross-check, handed out in slices of bounded size."""
-
-    label: str
-    contacts: contacts.Contacts
-    count: int
-    n_samples: int | None  # all ordered pairs of this many contacts, or None: explicit
-    i_explicit: NDArray[np.intp] | None
-    j_explicit: NDArray[np.intp] | None
-    center: Any  # (2,) or (M, 2)
-    rho: Any  # scalar or (M,)
-    source: dict[str, Any]
-
-    def indices(self, start: int, stop: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-        if self.n_samples is not None:
-            return contacts.all_pairs(self.n_samples, start, stop)
-        return self.i_explicit[start:stop], self.j_explicit[start:stop]
-
-    def frames(self, start: int, stop: int, sel: Any = slice(None)) -> tuple[Any, Any]:
-        center = np.asarray(self.center, float)
-        rho = np.asarray(self.rho, float)
-        if center.ndim == 2:
-            center = center[start:stop][sel]
-        if rho.ndim == 1:
-            rho = rho[start:stop][sel]
-        return center, rho
-
-    def mirror(self, i: NDArray[np.intp], j: NDArray[np.intp]) -> NDArray[np.intp]:
-        """Position of the ordered pair (j, i) among all ordered pairs (row-major)."""
-        n = self.n_samples
-        return j * (n - 1) + i - (i > j)
+# --------------------------------------------------------------------------------------
+# Running them
+# --------------------------------------------------------------------------------------
 
 
-def _prepare(target: Shape | ContactPairs | str | Path, samples: int) -> _Pairs:
-    if isinstance(target, ContactPairs):
-        c, i, j = contacts.from_pairs(target)
-        center, rho = closure.pair_frames(c.p[i], c.p[j])
-        name = Path(target.source).name if target.source else "contacts"
-        src = {"type": "contacts", "path": target.source}
-        return _Pairs(name, c, len(i), None, i, j, center, rho, src)
-    shape = load_shape(target)
-    c = contacts.sample(shape, samples)
-    count = contacts.pair_count(samples)
-    return _Pairs(
-        shape.name, c, count, samples, None, None, shape.centroid, shape.radius, dict(shape.source)
-    )
+def _check_size(samples: Any) -> None:
+    if isinstance(samples, int | np.integer) and samples * (samples - 1) > MAX_PAIRS:
+        raise InputError(
+            f"{samples} samples give {samples * (samples - 1):,} ordered pairs, about "
+            f"{samples * (samples - 1) * 100 / 2**30:.0f} GiB of per-pair results; use at most "
+            f"{int((MAX_PAIRS) ** 0.5):,} samples"
+        )
 
 
-#: A cross-check keeps about 100 bytes per pair (verdicts, statuses and values of the
-#: default methods, margins, indices): past this many pairs it is refused up front.
-MAX_PAIRS = 150_000_000
+def pair_facts(
+    batch: PairBatch, theta: float, mode: str, *, chunk: int, workers: int, epsilon: bool
+) -> tuple[PairFacts, NDArray[np.intp], NDArray[np.intp]]:
+    """The closed forms over every pair (margins, epsilon, degeneracy, corners), in slices,
+    and the pairs' contact indices."""
+    c, m = batch.contacts, batch.count
+    i_all = np.empty(m, dtype=np.intp)
+    j_all = np.empty(m, dtype=np.intp)
+    margin = np.empty(m)
+    dual_margin = np.empty(m)
+    eps_all = np.empty(m)
+    degenerate = np.empty(m, dtype=bool)
+    corner = np.empty(m, dtype=bool)
+    verdict = np.empty(m, dtype=np.int8)
 
-#: Pairs per slice of the vectorised methods (see :mod:`dualgrasp._slices`).
-DEFAULT_CHUNK = DEFAULT_SLICE
+    def work(a: int, b: int) -> None:
+        i, j = batch.indices(a, b)
+        i_all[a:b], j_all[a:b] = i, j
+        center, rho = batch.frames(a, b)
+        cf = closure.closed_form(*c.gather(i, j), theta, center, rho, mode=mode, epsilon=epsilon)
+        margin[a:b], dual_margin[a:b], eps_all[a:b] = cf.margin, cf.dual_margin, cf.epsilon
+        degenerate[a:b] = cf.degenerate
+        corner[a:b] = c.corner[i] | c.corner[j]
+        verdict[a:b] = cf.verdict
+
+    secs = run_sliced(work, m, chunk, workers)
+    facts = PairFacts(margin, dual_margin, eps_all, degenerate, corner, verdict, secs)
+    return facts, i_all, j_all
+
+
+def _slice(mv: MethodVerdicts, a: int, b: int) -> MethodVerdicts:
+    origin = None if mv.origin_unresolved is None else mv.origin_unresolved[a:b]
+    return replace(mv, verdict=mv.verdict[a:b], origin_unresolved=origin)
 
 
 def crosscheck(
     target: Shape | ContactPairs | str | Path,
     half_angle_deg: float,
     *,
-    samples: int = 200,
+    samples: int = DEFAULT_SAMPLES,
     mode: str = "any",
     methods: Sequence[Any] | str | Mapping[str, Any] | None = None,
     solver: str = "direct",
-    base_height: float = dual.DEFAULT_BASE_HEIGHT,
+    base_height: float = DEFAULT_BASE_HEIGHT,
     band: float = DEFAULT_BAND,
     solver_options: Mapping[str, Any] | None = None,
     progress: ProgressFn | None = None,
@@ -613,7 +566,8 @@ def crosscheck(
         Contacts sampled on a shape (ignored for contact pairs).
     mode : {"any", "squeeze", "spread"}
     methods : list of str, comma-separated str, or dict, optional
-        Built-in method names; default: dual, dual_projective, closed_form, lp, socp.
+        Built-in method names (see :func:`dualgrasp.methods.method_names`); default: those
+        the registry marks default (dual, dual_projective, closed_form, lp, socp).
         External methods join as ``{"mine": fn}`` (a callable, a
         :class:`dualgrasp.methods.external.MethodAdapter` or an import path ``module:attr``); built-in
         names in the dict (value None) select the built-ins, otherwise the defaults run.
@@ -653,76 +607,36 @@ def crosscheck(
     >>> list(cc.methods), cc.diagnosis["mine"].pattern, cc.unexplained
     (['closed_form', 'mine'], None, 0)
     """
-    deg = float(half_angle_deg)
-    if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
-        raise InputError(f"half-angle must be in [0, 90) degrees, got {half_angle_deg!r}")
-    mode = closure.common.check_mode(mode)
+    deg = check_half_angle_deg(half_angle_deg)
+    mode = check_mode(mode)
     builtin_spec, external = split_methods(methods)
-    names = resolve_methods(builtin_spec, solver)
-    if not (math.isfinite(band) and band >= 0):
-        raise InputError(f"band must be a finite number >= 0, got {band!r}")
-    if not isinstance(chunk, int | np.integer) or chunk < 1:
-        raise InputError(f"chunk must be a positive integer, got {chunk!r}")
+    chosen: list[Method] = [get_method(n) for n in resolve_methods(builtin_spec, solver)]
+    band = check_band(band)
+    chunk = check_positive_int(chunk, "chunk")
     workers = default_workers() if workers is None else max(1, int(workers))
     theta = math.radians(deg)
-    if isinstance(samples, int | np.integer) and samples * (samples - 1) > MAX_PAIRS:
-        raise InputError(
-            f"{samples} samples give {samples * (samples - 1):,} ordered pairs, about "
-            f"{samples * (samples - 1) * 100 / 2**30:.0f} GiB of per-pair results; use at most "
-            f"{int((MAX_PAIRS) ** 0.5):,} samples"
-        )
-    pairs = _prepare(target, samples)
-    c, m = pairs.contacts, pairs.count
-
-    # Per-pair arrays kept for the result; every pass writes its own slices.
-    i_all = np.empty(m, dtype=np.intp)
-    j_all = np.empty(m, dtype=np.intp)
-    margin = np.empty(m)
-    dual_margin = np.empty(m)
-    eps_all = np.empty(m)
-    degenerate = np.empty(m, dtype=bool)
-    corner = np.empty(m, dtype=bool)
-    cf_verdict = np.empty(m, dtype=np.int8)
-
-    def closed_forms(a: int, b: int) -> None:
-        i, j = pairs.indices(a, b)
-        i_all[a:b], j_all[a:b] = i, j
-        center, rho = pairs.frames(a, b)
-        cf = closure.closed_form(*c.gather(i, j), theta, center, rho, mode=mode, epsilon=epsilon)
-        margin[a:b], dual_margin[a:b], eps_all[a:b] = cf.margin, cf.dual_margin, cf.epsilon
-        degenerate[a:b] = cf.degenerate
-        corner[a:b] = c.corner[i] | c.corner[j]
-        cf_verdict[a:b] = cf.verdict
-
-    cf_seconds = run_sliced(closed_forms, m, chunk, workers)
+    _check_size(samples)
+    batch = PairBatch.from_target(target, samples)
+    facts, i_all, j_all = pair_facts(batch, theta, mode, chunk=chunk, workers=workers, epsilon=epsilon)  # fmt: skip
+    ctx = EvalContext(
+        batch, theta, mode, base_height, facts, chunk, workers,
+        dict(solver_options or {}), progress,
+    )  # fmt: skip
 
     results: dict[str, MethodVerdicts] = {}
-    dual_status: NDArray[np.int8] | None = None
-    insufficient = 0
-    for name in names:
-        if name == "closed_form":
-            verdict = cf_verdict.copy()
-            verdict[corner] = closure.UNDECIDED
-            code = np.where(degenerate, 1, np.where(corner, 2, 0)).astype(np.int16)
-            results[name] = MethodVerdicts(
-                name, verdict, margin, ("ok", "degenerate", "corner"), code, cf_seconds
-            )
-        elif name in SIGN_BLIND:
-            results[name], status, moved = _run_dual(name, pairs, theta, base_height, dual_margin, chunk, workers)  # fmt: skip
-            if name == "dual":
-                dual_status, insufficient = status, moved
-        else:
-            results[name] = _run_program(
-                name, pairs, i_all, j_all, theta, mode, corner, solver_options, progress, chunk
-            )
+    runs: list[tuple[Method, MethodVerdicts]] = []
+    for method in chosen:
+        mv = method.evaluate(ctx)
+        results[method.name] = mv
+        runs.append((method, mv))
 
+    m = batch.count
     cause = np.empty(m, dtype=np.int8)
-    verdicts = {name: mv.verdict for name, mv in results.items()}
 
     def causes(a: int, b: int) -> None:
         cause[a:b] = classify(
-            {k: v[a:b] for k, v in verdicts.items()}, margin[a:b], dual_margin[a:b],
-            degenerate[a:b], corner[a:b], None if dual_status is None else dual_status[a:b], band,
+            [(method, _slice(mv, a, b)) for method, mv in runs], facts.margin[a:b],
+            facts.dual_margin[a:b], facts.degenerate[a:b], facts.corner[a:b], band,
         )  # fmt: skip
 
     run_sliced(causes, m, max(chunk, 1 << 17), 1)
@@ -730,26 +644,21 @@ def crosscheck(
     diagnoses: dict[str, Any] = {}
     if external:
         from dualgrasp.diagnosis.diagnose import diagnose
+        from dualgrasp.methods.external import ExternalMethod
 
-        # Users' methods are plain Python, so their pairs are few enough to hold at once.
-        p1, n1, p2, n2 = c.gather(i_all, j_all)
-        mu = math.tan(theta)
+        c = batch.contacts
         for name, adapter in external.items():
-            out = adapter.evaluate(p1, n1, p2, n2, mu, progress=progress)
-            verdict = out.verdict.copy()
-            verdict[corner] = closure.UNDECIDED
-            code = np.where(out.raised, 1, np.where(out.verdict < 0, 2, 0))
-            code = np.where(corner, 3, code).astype(np.int16)
-            results[name] = MethodVerdicts(
-                name, verdict, out.value, ("ok", "raised", "undecided", "corner"), code,
-                out.seconds,
-            )  # fmt: skip
+            mv = ExternalMethod(adapter).evaluate(ctx)
+            results[name] = mv
+            p1, n1, p2, n2 = c.gather(i_all, j_all)
             diagnoses[name] = diagnose(
-                adapter, p1, n1, p2, n2, deg, mode=mode, band=band, output=out,
-                probes=probes, exclude=corner, i=i_all, j=j_all, s1=c.s[i_all], s2=c.s[j_all],
+                adapter, p1, n1, p2, n2, deg, mode=mode, band=band, output=mv.output,
+                probes=probes, exclude=facts.corner, i=i_all, j=j_all, s1=c.s[i_all],
+                s2=c.s[j_all],
             )  # fmt: skip
+    c = batch.contacts
     return CrossCheck(
-        shape=pairs.label,
+        shape=batch.label,
         half_angle_deg=deg,
         mode=mode,
         band=band,
@@ -757,175 +666,16 @@ def crosscheck(
         j=j_all,
         s1=c.s[i_all],
         s2=c.s[j_all],
-        margin_rad=margin,
-        dual_margin_rad=dual_margin,
-        epsilon=eps_all,
+        margin_rad=facts.margin,
+        dual_margin_rad=facts.dual_margin,
+        epsilon=facts.epsilon,
         methods=results,
         cause=cause,
-        corner=corner,
-        paper_rule_insufficient=insufficient,
-        samples=pairs.n_samples,
-        source=pairs.source,
+        corner=facts.corner,
+        paper_rule_insufficient=sum(mv.paper_rule_insufficient for _, mv in runs),
+        samples=batch.n_samples,
+        source=batch.source,
         external=tuple(external),
         diagnosis=diagnoses,
+        batch=batch,
     )
-
-
-def _run_dual(
-    name: str, pairs: _Pairs, theta: float, base_height: float, dual_margin: NDArray[np.float64],
-    chunk: int, workers: int,
-) -> tuple[MethodVerdicts, NDArray[np.int8], int]:  # fmt: skip
-    fn = dual.dual_test if name == "dual" else dual.dual_projective
-    c, m = pairs.contacts, pairs.count
-    verdict = np.empty(m, dtype=np.int8)
-    status = np.empty(m, dtype=np.int8)
-    moved = np.zeros(m, dtype=bool)
-
-    def work(a: int, b: int) -> None:
-        i, j = pairs.indices(a, b)
-        kw = {"detail": False} if fn is dual.dual_test else {}
-        r = fn(*c.gather(i, j), theta, base_height, corner_base=c.corner[i], corner_other=c.corner[j], **kw)  # fmt: skip
-        verdict[a:b] = np.where(r.decided, r.verdict, closure.UNDECIDED)
-        status[a:b] = r.status
-        moved[a:b] = r.paper_rule_insufficient
-
-    secs = run_sliced(work, m, chunk, workers)
-    mv = MethodVerdicts(
-        name, verdict, dual_margin, dual.STATUS_LABELS, status.astype(np.int16), secs
-    )
-    return mv, status, int(np.count_nonzero(moved))
-
-
-def _run_program(
-    name: str,
-    pairs: _Pairs,
-    i_all: NDArray[np.intp],
-    j_all: NDArray[np.intp],
-    theta: float,
-    mode: str,
-    corner: NDArray[np.bool_],
-    solver_options: Mapping[str, Any] | None,
-    progress: ProgressFn | None,
-    chunk: int,
-) -> MethodVerdicts:
-    kind = name.removesuffix("_cvxpy")
-    backend = "cvxpy" if name.endswith("_cvxpy") else "direct"
-    c, m = pairs.contacts, pairs.count
-    verdict = np.empty(m, dtype=np.int8)
-    value = np.empty(m)
-    status = np.empty(m, dtype=np.int16)
-    # The programs are symmetric in the two contacts (swapping them permutes G's columns,
-    # and F2 = -F1 keeps the mode constraint), so of all ordered pairs only (i < j) is
-    # solved and its answer copied to (j, i).
-    symmetric = pairs.n_samples is not None
-    total = m // 2 if symmetric else m
-    done = 0
-    t = time.perf_counter()
-    for a, b in spans(m, max(chunk, 1000)):
-        i, j = i_all[a:b], j_all[a:b]
-        sel = np.flatnonzero(i < j) if symmetric else np.arange(b - a)
-        if sel.size == 0:
-            continue
-        center, rho = pairs.frames(a, b, sel)
-        p1, n1, p2, n2 = c.gather(i[sel], j[sel])
-
-        def report(k: int, base: int = done) -> None:
-            if progress is not None:
-                progress(name, base + k, total)
-
-        res = closure.solve_pairs(
-            kind, p1, n1, p2, n2, theta, center, rho,
-            mode=mode, backend=backend, progress=report, **dict(solver_options or {}),
-        )  # fmt: skip
-        k = a + sel
-        targets = [k, pairs.mirror(i[sel], j[sel])] if symmetric else [k]
-        for tk in targets:
-            verdict[tk] = res.verdict
-            value[tk] = res.t
-            status[tk] = res.status
-        done += sel.size
-    secs = time.perf_counter() - t
-    verdict[corner] = closure.UNDECIDED
-    return MethodVerdicts(name, verdict, value, tuple(closure.STATUS_NAMES), status, secs)
-
-
-def classify(
-    verdicts: Mapping[str, NDArray[np.int8]],
-    margin: NDArray[np.float64],
-    dual_margin: NDArray[np.float64],
-    degenerate: NDArray[np.bool_],
-    corner: NDArray[np.bool_],
-    dual_status: NDArray[np.int8] | None,
-    band: float,
-) -> NDArray[np.int8]:
-    """One cause per pair where the verdicts differ (or some are undecided); -1 elsewhere.
-
-    The causes are tried in the order of :data:`CAUSES`.
-
-    Parameters
-    ----------
-    verdicts : mapping of method name to int8 array (M,)
-        The built-in methods' verdicts (1, 0, -1).
-    margin, dual_margin : (M,)
-        Closed-form force-closure margin (in the mode) and the sign-blind margin, radians.
-    degenerate, corner : bool (M,)
-    dual_status : int8 (M,) or None
-        The literal dual test's :class:`~dualgrasp.dual.construction.PairStatus` codes.
-    band : float
-    """
-    names = list(verdicts)
-    m = len(corner)
-    if not names:
-        return np.full(m, -1, dtype=np.int8)
-    V = np.stack([verdicts[n] for n in names], axis=1)
-    undecided = np.any(V < 0, axis=1)
-    differ = np.any(V != V[:, :1], axis=1) | undecided
-    blind = np.array([n in SIGN_BLIND for n in names])
-    programs = np.array([n.removesuffix("_cvxpy") in closure.KINDS for n in names])
-
-    dmargin = dual_margin
-    with np.errstate(invalid="ignore"):
-        near_fc = np.abs(margin) < band
-        near_dual = np.abs(dmargin) < band
-    # A dual method is part of the disagreement when it differs from some other method.
-    dual_involved = np.zeros(m, dtype=bool)
-    if blind.any() and (~blind).any():
-        dual_involved = np.any(V[:, blind][:, :, None] != V[:, ~blind][:, None, :], axis=(1, 2))
-    elif blind.sum() > 1:
-        dual_involved = np.any(V[:, blind] != V[:, blind][:, :1], axis=1)
-
-    prog_undecided = np.any(V[:, programs] < 0, axis=1) if programs.any() else np.zeros(m, bool)
-    origin = np.zeros(m, dtype=bool)
-    if dual_status is not None:
-        origin = dual_status == dual.PairStatus.ORIGIN_UNRESOLVED
-
-    # Orientation: the sign-blind methods all say yes, every force-closure method says no,
-    # the force-closure margin is clear of its boundary and the line is in (or on) both
-    # double cones. A line exactly on a cone edge is still a sign-blindness finding when
-    # force closure is far away, so the dual margin need only be > -band.
-    orientation = np.zeros(m, dtype=bool)
-    if blind.any() and (~blind).any():
-        with np.errstate(invalid="ignore"):
-            orientation = (
-                np.all(V[:, blind] == 1, axis=1)
-                & np.all(V[:, ~blind] == 0, axis=1)
-                & (dmargin > -band)
-                & (margin < -band)
-            )
-
-    cause = np.full(m, -1, dtype=np.int8)
-    remaining = differ.copy()
-    rules = (
-        ("corner", corner),
-        ("degenerate", degenerate),
-        ("boundary", near_fc | (near_dual & dual_involved & ~orientation)),
-        ("inconclusive", prog_undecided),
-        ("origin", origin),
-        ("orientation", orientation),
-        ("unexplained", np.ones(m, dtype=bool)),
-    )
-    for label, rule in rules:
-        hit = remaining & rule
-        cause[hit] = CAUSES.index(label)
-        remaining &= ~hit
-    return cause

@@ -1,4 +1,4 @@
-"""Pair-level geometry shared by every method: when two contacts are one.
+"""Pairs of contacts: the batch every method reads, and when two contacts are one.
 
 The one coincidence rule (tolerance :data:`dualgrasp.config.COINCIDENT_RTOL`): the dual
 construction, the GSI, the closed forms and the programs all call :func:`coincident`, so a
@@ -7,15 +7,24 @@ pair is degenerate for all of them or for none.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import COINCIDENT_RTOL
 
-__all__ = ["coincident"]
+if TYPE_CHECKING:
+    from dualgrasp.geometry.contacts import Contacts
+
+__all__ = ["coincident", "PairBatch"]
 
 
-def coincident(p1: NDArray[np.float64], p2: NDArray[np.float64], rho: NDArray[np.float64] | float | None = None) -> NDArray[np.bool_]:
+def coincident(
+    p1: NDArray[np.float64], p2: NDArray[np.float64], rho: NDArray[np.float64] | float | None = None
+) -> NDArray[np.bool_]:
     """True where the two contacts of a pair coincide (degenerate, rank G < 3; docs/method.md section 7).
 
     The scale is the larger of ``rho`` and the coordinates' magnitude (max-norm): a pair whose
@@ -37,3 +46,102 @@ def coincident(p1: NDArray[np.float64], p2: NDArray[np.float64], rho: NDArray[np
     if rho is not None:
         scale = np.maximum(scale, rho)
     return dist2 <= (COINCIDENT_RTOL * scale) ** 2
+
+
+@dataclass(frozen=True, eq=False)
+class PairBatch:
+    """The contact pairs a cross-check works on, handed out in slices of bounded size.
+
+    Either all ordered pairs ``(i, j), i != j`` of ``n_samples`` contacts sampled on a shape
+    (enumerated on demand, never stored), or an explicit list (pair k is contacts
+    ``(i[k], j[k])``). Every method of a cross-check reads the same batch, and the
+    :class:`~dualgrasp.compare.crosscheck.CrossCheck` keeps it, so nobody samples twice.
+
+    Attributes
+    ----------
+    label : str
+        The shape's name, or the contact file's.
+    contacts : Contacts
+        The contacts (positions, inward unit normals, arc lengths, corner flags).
+    count : int
+        Number of pairs M.
+    n_samples : int or None
+        All ordered pairs of this many contacts, or None for an explicit list.
+    center, rho : array
+        Torque reference point ((2,) or (M, 2)) and length scale (scalar or (M,)).
+    source : dict
+        Where the contacts came from (the shape's source, or the contact file).
+
+    Examples
+    --------
+    >>> b = PairBatch.from_target("square", 4)
+    >>> b.count, b.indices(0, 3)[1].tolist()
+    (12, [1, 2, 3])
+    """
+
+    label: str
+    contacts: Contacts
+    count: int
+    n_samples: int | None
+    i_explicit: NDArray[np.intp] | None
+    j_explicit: NDArray[np.intp] | None
+    center: Any
+    rho: Any
+    source: dict[str, Any]
+
+    @classmethod
+    def from_target(cls, target: Any, samples: int) -> PairBatch:
+        """All ordered pairs of ``samples`` contacts on a shape (a Shape, a built-in name or
+        a shape file), or the pairs of a :class:`~dualgrasp.io.files.ContactPairs`."""
+        from dualgrasp.closure.grasp import pair_frames
+        from dualgrasp.geometry import contacts
+        from dualgrasp.io.files import ContactPairs, load_shape
+
+        if isinstance(target, ContactPairs):
+            c, i, j = contacts.from_pairs(target)
+            center, rho = pair_frames(c.p[i], c.p[j])
+            name = Path(target.source).name if target.source else "contacts"
+            src = {"type": "contacts", "path": target.source}
+            return cls(name, c, len(i), None, i, j, center, rho, src)
+        shape = load_shape(target)
+        c = contacts.sample(shape, samples)
+        count = contacts.pair_count(samples)
+        return cls(
+            shape.name, c, count, samples, None, None, shape.centroid, shape.radius,
+            dict(shape.source),
+        )  # fmt: skip
+
+    @property
+    def symmetric(self) -> bool:
+        """True when (j, i) is in the batch for every (i, j): all ordered pairs of a sample."""
+        return self.n_samples is not None
+
+    def indices(self, start: int, stop: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """Contact indices ``(i, j)`` of pairs ``start:stop``."""
+        if self.n_samples is not None:
+            from dualgrasp.geometry.contacts import all_pairs
+
+            return all_pairs(self.n_samples, start, stop)
+        assert self.i_explicit is not None and self.j_explicit is not None
+        return self.i_explicit[start:stop], self.j_explicit[start:stop]
+
+    def arrays(self, start: int, stop: int) -> tuple[NDArray[np.float64], ...]:
+        """``p1, n1, p2, n2`` of pairs ``start:stop``."""
+        i, j = self.indices(start, stop)
+        return self.contacts.gather(i, j)
+
+    def frames(self, start: int, stop: int, sel: Any = slice(None)) -> tuple[Any, Any]:
+        """Torque reference and length scale of pairs ``start:stop`` (then ``[sel]``)."""
+        center = np.asarray(self.center, float)
+        rho = np.asarray(self.rho, float)
+        if center.ndim == 2:
+            center = center[start:stop][sel]
+        if rho.ndim == 1:
+            rho = rho[start:stop][sel]
+        return center, rho
+
+    def mirror(self, i: NDArray[np.intp], j: NDArray[np.intp]) -> NDArray[np.intp]:
+        """Position of the ordered pair (j, i) among all ordered pairs (row-major)."""
+        n = self.n_samples
+        assert n is not None
+        return j * (n - 1) + i - (i > j)

@@ -68,6 +68,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp.errors import InputError
+from dualgrasp.methods.base import EvalContext, Method, MethodVerdicts
 
 __all__ = [
     "ENTRY_POINT_GROUP",
@@ -77,6 +78,7 @@ __all__ = [
     "OPTIONS",
     "MethodAdapter",
     "MethodOutput",
+    "ExternalMethod",
     "as_adapter",
     "load_method",
     "available_entry_points",
@@ -845,3 +847,33 @@ def as_adapter(obj: Any, name: str | None = None) -> MethodAdapter:
         f"method {name or obj!r}: {article} {type(obj).__name__} is not a callable, a "
         "MethodAdapter or an import path"
     )
+
+
+class ExternalMethod(Method):
+    """A user's function (through its :class:`MethodAdapter`) under the method interface.
+
+    Its verdicts take no part in the cross-checker's causes (``builtin`` is False); they get
+    a diagnosis instead (:mod:`dualgrasp.diagnosis`).
+    """
+
+    tier = "external"
+    status_labels = ("ok", "raised", "undecided", "corner")
+    builtin = False
+
+    def __init__(self, adapter: MethodAdapter) -> None:
+        self.adapter = adapter
+        self.name = str(adapter.name)
+        self.description = f"external method {adapter.name} ({adapter.source or 'Python'})"
+
+    def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
+        # Users' methods are plain Python, so their pairs are few enough to hold at once.
+        corner = ctx.facts.corner
+        p1, n1, p2, n2 = ctx.batch.arrays(0, ctx.batch.count)
+        out = self.adapter.evaluate(p1, n1, p2, n2, math.tan(ctx.theta), progress=ctx.progress)
+        verdict = out.verdict.copy()
+        verdict[corner] = -1
+        code = np.where(out.raised, 1, np.where(out.verdict < 0, 2, 0))
+        code = np.where(corner, 3, code).astype(np.int16)
+        return MethodVerdicts(
+            self.name, verdict, out.value, self.status_labels, code, out.seconds, output=out
+        )
