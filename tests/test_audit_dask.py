@@ -1,4 +1,4 @@
-"""Acceptance of issue 7: an audit of 50 shapes x 2 angles at N = 200 on Dask.
+"""Acceptance of issue 7: an audit of many shapes x 2 angles on Dask.
 
 - killed (SIGKILL) halfway, then resumed: no record half-written, none lost or duplicated,
   the records written before the kill kept as they were;
@@ -7,8 +7,15 @@
   one;
 - a shape file that fails to load is recorded with its error and the audit goes on.
 
-Methods dual, dual_projective, closed_form and lp keep the two audits to about a minute on
-two cores.
+Each test runs at two scales (the module-scoped ``scale`` fixture):
+
+- ``small`` (default tier): 12 shapes x 2 angles at N = 300 with the fast methods dual,
+  dual_projective and closed_form, about 20 s on two cores. Atomic records, kill and
+  resume, the failing shape and scheduler identity do not depend on the number of shapes,
+  on N or on the LP; N = 300 only makes each task long enough (~0.2 s) for the audit to be
+  killed with records on disk and tasks still to run.
+- ``acceptance`` (``-m slow``): issue 7's size, 50 shapes x 2 angles at N = 200 with lp as
+  well, about a minute and a half on two cores.
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -26,9 +34,24 @@ import pytest
 
 pytest.importorskip("distributed")
 
-ANGLES = ("20", "35")
-METHODS = "dual,dual_projective,closed_form,lp"
-SHAPES = 50
+
+
+@dataclass(frozen=True)
+class Scale:
+    shapes: int  # shape files, one of them broken
+    samples: int
+    methods: str
+    kill_after: int  # records on disk when the first audit is killed
+    angles: tuple[str, ...] = ("20", "35")
+
+    @property
+    def tasks(self) -> int:
+        return self.shapes * len(self.angles)
+
+
+SMALL = Scale(shapes=12, samples=300, methods="dual,dual_projective,closed_form", kill_after=6)
+ACCEPTANCE = Scale(shapes=50, samples=200, methods="dual,dual_projective,closed_form,lp", kill_after=20)  # fmt: skip
+SHAPES = ACCEPTANCE.shapes
 
 
 def make_shapes(folder: Path, count: int = SHAPES, seed: int = 3) -> list[Path]:
@@ -78,54 +101,69 @@ def differences(a: object, b: object, path: str = "") -> list[str]:
     return [] if a == b else [f"{path}: {str(a)[:80]} != {str(b)[:80]}"]
 
 
-def audit_cmd(inputs: Path, out: Path, *more: str) -> list[str]:
-    cmd = [sys.executable, "-m", "dualgrasp", "audit", str(inputs), "--samples", "200"]
-    for a in ANGLES:
+def audit_cmd(scale: Scale, inputs: Path, out: Path, *more: str) -> list[str]:
+    cmd = [sys.executable, "-m", "dualgrasp", "audit", str(inputs), "--samples", str(scale.samples)]  # fmt: skip
+    for a in scale.angles:
         cmd += ["--angle", a]
-    return [*cmd, "--methods", METHODS, "--out", str(out), "--json", *more]
+    return [*cmd, "--methods", scale.methods, "--out", str(out), "--json", *more]
+
+
+@pytest.fixture(
+    scope="module",
+    params=[
+        pytest.param(SMALL, id="small"),
+        pytest.param(ACCEPTANCE, id="acceptance", marks=pytest.mark.slow),
+    ],
+)  # fmt: skip
+def scale(request) -> Scale:
+    return request.param
 
 
 @pytest.fixture(scope="module")
-def shapes_dir(tmp_path_factory) -> Path:
+def shapes_dir(tmp_path_factory, scale) -> Path:
     folder = tmp_path_factory.mktemp("audit") / "shapes"
-    make_shapes(folder, SHAPES - 1)
+    make_shapes(folder, scale.shapes - 1)
     (folder / "broken.json").write_text('{"kind": "polygon", "vertices": [[0, 0], [1, 0]]}')
     return folder
 
 
 @pytest.fixture(scope="module")
-def killed_and_resumed(shapes_dir) -> tuple[Path, dict, dict, dict]:
+def killed_and_resumed(shapes_dir, scale) -> tuple[Path, dict, dict, dict]:
     """Run the audit, SIGKILL it once some records exist, run it again."""
     out = shapes_dir.parent / "killed"
-    proc = subprocess.Popen(
-        audit_cmd(shapes_dir, out, "--workers", "2"),
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True,
-    )  # fmt: skip
-    total = SHAPES * len(ANGLES)
+    log = shapes_dir.parent / "killed.stderr"  # a file, not a pipe: nothing can block on it
+    with log.open("wb") as err:
+        proc = subprocess.Popen(
+            audit_cmd(scale, shapes_dir, out, "--workers", "2"),
+            stdout=subprocess.DEVNULL, stderr=err, start_new_session=True,
+        )  # fmt: skip
+    total = scale.tasks
     deadline = time.monotonic() + 120
     try:
         while time.monotonic() < deadline:
-            if len(list((out / "tasks").glob("*.json"))) >= 20 or proc.poll() is not None:
+            if len(list((out / "tasks").glob("*.json"))) >= scale.kill_after or proc.poll() is not None:  # fmt: skip
                 break
-            time.sleep(0.05)
+            time.sleep(0.01)
     finally:
-        os.killpg(proc.pid, signal.SIGKILL)  # the CLI and its cluster's processes
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)  # the CLI and its cluster's processes
+        except ProcessLookupError:
+            pass  # it ended by itself: the assertion below says so, with its stderr
         proc.wait(timeout=30)
-        proc.stderr.close()
     before = records(out)  # every visible record parses: none is half-written
-    assert 20 <= len(before) < total, "the audit was not killed halfway"
+    assert scale.kill_after <= len(before) < total, f"the audit was not killed halfway: {len(before)} of {total} records; stderr: {log.read_text()[-2000:]}"  # fmt: skip
     assert not (out / "index.json").exists()
     stamps = {p.name: p.stat().st_mtime_ns for p in (out / "tasks").glob("*.json")}
-    resumed = subprocess.run(audit_cmd(shapes_dir, out, "--workers", "2"), capture_output=True, text=True, timeout=300)  # fmt: skip
+    resumed = subprocess.run(audit_cmd(scale, shapes_dir, out, "--workers", "2"), capture_output=True, text=True, timeout=300)  # fmt: skip
     assert resumed.returncode == 0, resumed.stderr
     after_stamps = {p.name: p.stat().st_mtime_ns for p in (out / "tasks").glob("*.json")}
     kept = {name for name, ns in stamps.items() if after_stamps.get(name) == ns}
     return out, before, json.loads(resumed.stdout), {"kept": kept, "stamps": stamps}
 
 
-def test_killed_audit_leaves_only_whole_records_and_resumes_what_is_missing(killed_and_resumed):
+def test_killed_audit_leaves_only_whole_records_and_resumes_what_is_missing(killed_and_resumed, scale):  # fmt: skip
     out, before, result, info = killed_and_resumed
-    total = SHAPES * len(ANGLES)
+    total = scale.tasks
     after = records(out)
     assert len(after) == total  # one file per task: no duplicate, none lost
     assert result["tasks"] == total and result["complete"] and not result["failed"]
@@ -138,21 +176,22 @@ def test_killed_audit_leaves_only_whole_records_and_resumes_what_is_missing(kill
     index = json.loads((out / "index.json").read_text())
     assert sorted(row["key"] for row in index["tasks"]) == sorted(after)
     summary = result["summary"]
-    assert summary["shapes"] == SHAPES and summary["unexplained"] == 0
-    assert summary["ok"] == total - len(ANGLES) and summary["pairs"] == summary["ok"] * 200 * 199
+    assert summary["shapes"] == scale.shapes and summary["unexplained"] == 0
+    n = scale.samples
+    assert summary["ok"] == total - len(scale.angles) and summary["pairs"] == summary["ok"] * n * (n - 1)  # fmt: skip
 
 
-def test_a_shape_that_fails_to_load_is_recorded_with_its_error(killed_and_resumed):
+def test_a_shape_that_fails_to_load_is_recorded_with_its_error(killed_and_resumed, scale):
     out, _, result, _ = killed_and_resumed
     errors = [r for r in records(out).values() if r["status"] == "error"]
-    assert len(errors) == len(ANGLES)
+    assert len(errors) == len(scale.angles)
     for rec in errors:
         assert rec["input"]["name"] == "broken.json"
         assert rec["error"]["type"] == "ShapeError" and "broken.json" in rec["error"]["message"]
-    assert result["summary"]["errors"] == len(ANGLES)
+    assert result["summary"]["errors"] == len(scale.angles)
 
 
-def test_an_external_scheduler_gives_identical_records(killed_and_resumed, shapes_dir, tmp_path):
+def test_an_external_scheduler_gives_identical_records(killed_and_resumed, shapes_dir, scale, tmp_path):  # fmt: skip
     out, _, _, _ = killed_and_resumed
     sched_file = tmp_path / "scheduler.json"
     scheduler = subprocess.Popen(
@@ -174,10 +213,10 @@ def test_an_external_scheduler_gives_identical_records(killed_and_resumed, shape
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
         )  # fmt: skip
         other = tmp_path / "external"
-        r = subprocess.run(audit_cmd(shapes_dir, other, "--scheduler", address), capture_output=True, text=True, timeout=300)  # fmt: skip
+        r = subprocess.run(audit_cmd(scale, shapes_dir, other, "--scheduler", address), capture_output=True, text=True, timeout=300)  # fmt: skip
         assert r.returncode == 0, r.stderr
         result = json.loads(r.stdout)
-        assert result["scheduler"] == address and result["ran"] == SHAPES * len(ANGLES)
+        assert result["scheduler"] == address and result["ran"] == scale.tasks
     finally:
         for p in (worker, scheduler):
             if p is not None:

@@ -1,10 +1,17 @@
 """The verification campaign: the quick run's figures (run once per session), the cases'
-expected values, the fault catalogue, the hand formulas, and the CLI."""
+expected values, the fault catalogue, the hand formulas, and the CLI.
+
+The campaign's JSON, exit status, fault catalogue and control are tested twice: on a reduced
+campaign (default tier, about 12 s: three cases, the whole fault catalogue on the probe, the
+random bulk cut off by the budget) and on the full ``--quick`` campaign (``-m slow``, about
+a minute), which alone carries the acceptance figures (pairs, methods, seconds, every case).
+"""
 
 from __future__ import annotations
 
 import json
 import math
+import shutil
 import subprocess
 import sys
 
@@ -23,22 +30,53 @@ CASES = verify.load_cases()
 FAST = list(verify.FAST_METHODS)
 
 
-@pytest.fixture(scope="session")
-def quick_run():
-    """``dualgrasp verify --quick --json``, run once: (exit status, JSON document)."""
+#: The reduced campaign's cases: cheap (about 2 s with the solvers), and between them they
+#: catch every fault of the catalogue (the paper's case, the L-shape table, SPEC fig. 2).
+REDUCED_CASES = ("paper-section5.json", "reference-l-shape-pairs.json", "spec-fig2-fig4.json")
+
+
+def verify_json(*args: str) -> tuple[int, dict]:
+    """``dualgrasp verify ARGS --json``: (exit status, JSON document)."""
     proc = subprocess.run(
-        [sys.executable, "-m", "dualgrasp", "verify", "--quick", "--json"],
+        [sys.executable, "-m", "dualgrasp", "verify", *args, "--json"],
         capture_output=True, text=True, timeout=600,
     )  # fmt: skip
     assert proc.stdout, proc.stderr[-2000:]
     return proc.returncode, json.loads(proc.stdout)
 
 
-# ---- the quick campaign (acceptance) --------------------------------------------------
+@pytest.fixture(scope="session")
+def quick_run():
+    """``dualgrasp verify --quick --json``, run once: (exit status, JSON document)."""
+    return verify_json("--quick")
 
 
-def test_quick_campaign_json_keys_and_exit_status(quick_run):
-    code, doc = quick_run
+@pytest.fixture(scope="session")
+def reduced_cases(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("reduced-cases")
+    for name in REDUCED_CASES:
+        shutil.copy(verify.cases_dir() / name, folder / name)
+    return folder
+
+
+@pytest.fixture(scope="session")
+def reduced_run(reduced_cases):
+    """The quick campaign cut down, through the same CLI: three cases (``--cases``), every
+    fault and equivalent mutant on the probe, and no random bulk (a budget of 0.01 s)."""
+    return verify_json("--quick", "--cases", str(reduced_cases), "--budget-s", "0.01")
+
+
+@pytest.fixture(params=["reduced", pytest.param("quick", marks=pytest.mark.slow)])
+def campaign(request):
+    """The reduced campaign (default tier) and the full quick one (slow tier)."""
+    return request.getfixturevalue(f"{request.param}_run")
+
+
+# ---- the quick campaign (acceptance) and the reduced one --------------------------------
+
+
+def test_quick_campaign_json_keys_and_exit_status(campaign):
+    code, doc = campaign
     for key in ("pairs", "causes", "unexplained", "faults", "seconds", "methods", "checks"):
         assert key in doc
     assert code == 0, doc["problems"]
@@ -50,6 +88,7 @@ def test_quick_campaign_json_keys_and_exit_status(quick_run):
         assert set(f) >= {"name", "caught", "caught_by"}
 
 
+@pytest.mark.slow
 def test_quick_campaign_meets_the_acceptance_figures(quick_run):
     _, doc = quick_run
     assert doc["pairs"] >= 10**6
@@ -64,8 +103,8 @@ def test_quick_campaign_meets_the_acceptance_figures(quick_run):
     assert doc["seconds"] < 300  # 60 s here; the acceptance bound is 120 s on an idle machine
 
 
-def test_quick_campaign_catches_every_fault_and_says_how(quick_run):
-    _, doc = quick_run
+def test_quick_campaign_catches_every_fault_and_says_how(campaign):
+    _, doc = campaign
     names = [f["name"] for f in doc["faults"]]
     assert names == faults.fault_names()
     for f in doc["faults"]:
@@ -83,8 +122,8 @@ def test_quick_campaign_catches_every_fault_and_says_how(quick_run):
     assert "crosscheck" not in by["pair-enumeration-off-by-one"]
 
 
-def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(quick_run):
-    _, doc = quick_run
+def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(campaign):
+    _, doc = campaign
     assert doc["control"]["unexplained"] == 0 and doc["control"]["failed_checks"] == 0
     assert doc["control"]["pairs"] > 0
     eq = {f["name"]: f for f in doc["equivalent_faults"]}
@@ -92,12 +131,26 @@ def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(quick_run):
     assert not any(f["caught"] for f in eq.values())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [c.name for c in CASES])
 def test_every_case_holds_in_the_quick_campaign(quick_run, name):
     _, doc = quick_run
     row = next(c for c in doc["cases"] if c["name"] == name)
     assert row["checks"] > 0
     assert row["failed"] == 0 and row["skipped"] == 0, row
+
+
+def test_reduced_campaign_holds_its_cases_and_skips_the_bulk(reduced_run, reduced_cases):
+    _, doc = reduced_run
+    names = [c.name for c in verify.load_cases(reduced_cases)]
+    assert [row["name"] for row in doc["cases"]] == names
+    for row in doc["cases"]:
+        assert row["checks"] > 0
+        assert row["failed"] == 0 and row["skipped"] == 0, row
+    assert doc["checks"]["failed"] == 0 and doc["unexplained"] == 0
+    assert doc["pairs"] > 0 and doc["methods"]["lp"] > 0 and doc["methods"]["socp"] > 0
+    # What makes it fast: the budget stops the random bulk before its first unit.
+    assert doc["budget_hit"] is True and doc["units"]["run"] == 0 < doc["units"]["planned"]
 
 
 # ---- the cases as data ------------------------------------------------------------------

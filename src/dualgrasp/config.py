@@ -37,6 +37,7 @@ from dualgrasp.errors import InputError
 __all__ = [
     "Verdict",
     "MODES",
+    "SOLVER_CHOICES",
     "DEFAULT_BAND",
     "DEFAULT_SAMPLES",
     "DEFAULT_BASE_HEIGHT",
@@ -68,10 +69,15 @@ class Verdict(enum.IntEnum):
 #: ``squeeze`` F1 . d >= 0 (the fingers push towards each other), ``spread`` F1 . d <= 0.
 MODES: tuple[str, ...] = ("any", "squeeze", "spread")
 
+#: How the conic programs are solved: Clarabel called directly, through cvxpy, or both
+#: (the registry's backends; ``both`` runs every program on each).
+SOLVER_CHOICES: tuple[str, ...] = ("direct", "cvxpy", "both")
+
 #: Half-width of the boundary band, radians (docs/method.md section 7). Pairs whose
 #: closed-form margin is within it are decided differently by exact arithmetic, a solver
 #: with tolerance 1e-8 and the dual construction's floating point: none of them is a bug.
-#: 1e-7 is ten times the solvers' decision threshold TAU measured in radians.
+#: Measured: outside 1e-7 rad every Solved program's optimum clears TAU (the smallest, the
+#: edge LP's, is about m/4 = 2.5e-8 at margin m = 1e-7), inside it some do not.
 DEFAULT_BAND = 1e-7
 
 #: Contacts sampled on a shape when the user gives no number (N; N (N - 1) ordered pairs).

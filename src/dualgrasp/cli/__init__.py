@@ -24,6 +24,7 @@ log = logging.getLogger(__name__)
 # Sub-command modules, in the order `dualgrasp --help` lists them.
 COMMANDS: tuple[str, ...] = (
     "shapes",
+    "methods",
     "info",
     "dual",
     "gsi",

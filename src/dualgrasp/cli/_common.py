@@ -14,7 +14,13 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, MODES, SOLVER_CHOICES
+
 __all__ = [
+    "METHODS_HELP",
+    "MODES",
+    "SOLVER_CHOICES",
+    "add_band_option",
     "angle_deg",
     "mu_value",
     "finite_float",
@@ -79,9 +85,25 @@ def base_height(text: str) -> float:
 def add_base_height_option(parser: argparse.ArgumentParser, note: str = "") -> None:
     """``--base-height Y``: where the dual construction places R on the y-axis."""
     parser.add_argument(
-        "--base-height", type=base_height, default=5.0, metavar="Y",
+        "--base-height", type=base_height, default=DEFAULT_BASE_HEIGHT, metavar="Y",
         help=f"y_R, where R is placed on the y-axis (default 5, the paper's){note}",
     )  # fmt: skip
+
+
+def add_band_option(parser: argparse.ArgumentParser) -> None:
+    """``--band RAD``: the boundary band's half-width (default from :mod:`dualgrasp.config`)."""
+    parser.add_argument(
+        "--band", type=finite_float, default=DEFAULT_BAND, metavar="RAD",
+        help=f"boundary band half-width in radians (default {DEFAULT_BAND:g})",
+    )  # fmt: skip
+
+
+#: The ``--methods`` help of every command (the names come from the registry, listed by
+#: ``dualgrasp methods``; parsing does not import it, so the command line stays light).
+METHODS_HELP = (
+    "comma-separated built-in method names (`dualgrasp methods` lists them; default: "
+    "dual,dual_projective,closed_form,lp,socp)"
+)
 
 
 def positive_int(text: str) -> int:

@@ -8,11 +8,13 @@ import sys
 from typing import Any
 
 from dualgrasp.cli._common import (
+    METHODS_HELP,
+    MODES,
     add_angle_options,
+    add_band_option,
     add_base_height_option,
     angles_from,
     emit_json,
-    finite_float,
     positive_int,
 )
 
@@ -46,17 +48,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="LocalCluster worker processes (default: one per CPU)",
     )  # fmt: skip
     p.add_argument(
-        "--mode", choices=("any", "squeeze", "spread"), default="any",
+        "--mode", choices=MODES, default="any",
         help="finger orientations allowed (default any)",
     )  # fmt: skip
     p.add_argument(
         "--methods", metavar="LIST",
-        help="comma-separated methods, as for `check` (default dual,dual_projective,closed_form,lp,socp)",
+        help=METHODS_HELP,
     )  # fmt: skip
-    p.add_argument(
-        "--band", type=finite_float, default=1e-7, metavar="RAD",
-        help="boundary band half-width in radians (default 1e-7)",
-    )  # fmt: skip
+    add_band_option(p)
     add_base_height_option(p)
     p.add_argument(
         "--limit", type=int, default=20, metavar="K",

@@ -7,12 +7,15 @@ import contextlib
 import sys
 
 from dualgrasp.cli._common import (
+    METHODS_HELP,
+    MODES,
+    SOLVER_CHOICES,
     add_angle_options,
+    add_band_option,
     add_base_height_option,
     add_shape_options,
     angles_from,
     emit_json,
-    finite_float,
     positive_int,
     shape_from_args,
 )
@@ -46,14 +49,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--mode",
-        choices=("any", "squeeze", "spread"),
+        choices=MODES,
         default="any",
         help="finger orientations allowed (default any)",
     )
     p.add_argument(
         "--methods",
         metavar="LIST",
-        help="comma-separated: dual,dual_projective,closed_form,lp,socp[,edge_lp,lp_cvxpy,socp_cvxpy] (default the first five)",
+        help=METHODS_HELP,
     )
     p.add_argument(
         "--method",
@@ -74,18 +77,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--solver",
-        choices=("direct", "cvxpy", "both"),
+        choices=SOLVER_CHOICES,
         default="direct",
         help="Clarabel directly, through cvxpy, or both (default direct)",
     )
     add_base_height_option(p)
-    p.add_argument(
-        "--band",
-        type=finite_float,
-        default=1e-7,
-        metavar="RAD",
-        help="boundary band half-width in radians (default 1e-7)",
-    )
+    add_band_option(p)
     p.add_argument(
         "--max-iter",
         type=positive_int,

@@ -6,6 +6,9 @@ import argparse
 import sys
 
 from dualgrasp.cli._common import (
+    METHODS_HELP,
+    MODES,
+    SOLVER_CHOICES,
     add_angle_options,
     add_shape_options,
     angles_from,
@@ -47,14 +50,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--mode",
-        choices=("any", "squeeze", "spread"),
+        choices=MODES,
         default="any",
         help="finger orientations allowed (default any)",
     )
     p.add_argument(
         "--methods",
         metavar="LIST",
-        help="comma-separated methods of the cross-check (default dual,dual_projective,closed_form,lp,socp)",
+        help=METHODS_HELP,
     )
     p.add_argument(
         "--method", dest="external", action="append", metavar="SPEC",
@@ -63,7 +66,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     p.add_argument(
         "--solver",
-        choices=("direct", "cvxpy", "both"),
+        choices=SOLVER_CHOICES,
         default="direct",
         help="Clarabel path for the programs (default direct)",
     )

@@ -27,6 +27,8 @@ Examples
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from .closed_form import (
     ClosedFormResult,
     Margins,
@@ -44,8 +46,11 @@ from .programs import KINDS, STATUS_NAMES, PairProgram, build_program
 # closed forms stay cheap to import (``dualgrasp gsi`` and ``dual`` need only those).
 _LAZY = {"BACKENDS", "TAU", "ProgramResult", "solve_pairs", "verdicts"}
 
+if TYPE_CHECKING:  # the real types of the lazy names, for type checkers only
+    from .solve import BACKENDS, TAU, ProgramResult, solve_pairs, verdicts
 
-def __getattr__(name: str):
+
+def __getattr__(name: str) -> Any:
     if name in _LAZY:
         from . import solve
 

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..config import MAX_SOLVER_WORKERS, TAU, default_workers
 from ..errors import InputError
-from . import clarabel_backend
+from .backends import BACKENDS, get_backend
 from .common import (
     CLOSURE,
     NO_CLOSURE,
@@ -40,7 +40,6 @@ __all__ = ["BACKENDS", "TAU", "ProgramResult", "solve_pairs", "verdicts"]
 
 logger = logging.getLogger(__name__)
 
-BACKENDS = ("direct", "cvxpy")
 
 # TAU, the decision threshold on the optimum t, is defined (and its value argued) in config.
 
@@ -179,8 +178,7 @@ def solve_pairs(
     """
     if kind not in KINDS:  # checked before any work, though build_program checks too
         raise InputError(f"kind must be one of 'socp', 'lp', 'edge_lp'; got {kind!r}")
-    if backend not in BACKENDS:
-        raise InputError(f"backend must be one of 'direct', 'cvxpy'; got {backend!r}")
+    solver = get_backend(backend)
     mode = check_mode(mode)
     p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
     th = check_theta(theta)
@@ -205,25 +203,15 @@ def solve_pairs(
     if ok.size:
         prog = build_program(kind, p1a[ok], n1a[ok], p2a[ok], n2a[ok], th, c[ok], r[ok], mode=mode)
         step = None if progress is None else (lambda done: progress(n_deg + done))
-        if backend == "direct":
-            t_ok, st_ok = clarabel_backend.solve_program(
-                prog,
-                settings=clarabel_backend.make_settings(settings, max_iter),
-                strategy=strategy,
-                batch_size=int(batch_size),
-                workers=default_workers(MAX_SOLVER_WORKERS) if workers is None else int(workers),
-                progress=step,
-            )
-        else:
-            from . import cvxpy_backend
-
-            t_ok, st_ok = cvxpy_backend.solve_program(
-                prog,
-                settings=settings,
-                max_iter=max_iter,
-                batch_size=int(batch_size),
-                progress=step,
-            )
+        t_ok, st_ok = solver.solve(
+            prog,
+            settings=settings,
+            max_iter=max_iter,
+            batch_size=int(batch_size),
+            strategy=strategy,
+            workers=default_workers(MAX_SOLVER_WORKERS) if workers is None else int(workers),
+            progress=step,
+        )
         # a non-Solved iterate looks like an answer and is not one: keep only the status
         t[ok] = np.where(st_ok == SOLVED, t_ok, np.nan)
         status[ok] = st_ok

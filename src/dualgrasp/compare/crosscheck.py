@@ -64,6 +64,7 @@ from dualgrasp.config import (
     DEFAULT_SAMPLES,
     DEFAULT_SLICE,
     MAX_PAIRS,
+    SOLVER_CHOICES,
     check_band,
     check_half_angle_deg,
     check_mode,
@@ -384,9 +385,6 @@ class CrossCheck:
 # Choosing the methods
 # --------------------------------------------------------------------------------------
 
-SOLVER_CHOICES = ("direct", "cvxpy", "both")
-
-
 def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct") -> list[str]:
     """The method names to run, from ``--methods`` and ``--solver``.
 
@@ -421,8 +419,7 @@ def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct")
             if member is not None and (k == 0 or member is not method):
                 (later if k else out).append(member.name)
     out += later
-    seen: set[str] = set()
-    return [m for m in out if not (m in seen or seen.add(m))]  # type: ignore[func-returns-value]
+    return list(dict.fromkeys(out))  # first occurrence of each, in order
 
 
 def split_methods(
@@ -453,6 +450,8 @@ def split_methods(
 
     def add(name: str | None, value: Any) -> None:
         adapter = as_adapter(value, name)
+        # MethodAdapter.__post_init__ always sets and validates a str name.
+        assert adapter.name is not None
         if adapter.name in REGISTRY:
             raise InputError(
                 f"method name {adapter.name!r} is a built-in method's; give yours another name"

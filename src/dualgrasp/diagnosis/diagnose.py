@@ -76,6 +76,7 @@ from numpy.typing import ArrayLike, NDArray
 from dualgrasp import closure
 from dualgrasp._plain import plain as _plain
 from dualgrasp.closure.common import check_mode
+from dualgrasp.config import DEFAULT_BAND
 from dualgrasp.diagnosis.probes import FAMILIES, ProbeSet, probe_pairs
 from dualgrasp.errors import InputError
 from dualgrasp.methods.external import MethodAdapter, MethodOutput, as_adapter
@@ -608,7 +609,7 @@ def diagnose(
     half_angle_deg: float,
     *,
     mode: str = "any",
-    band: float = 1e-7,
+    band: float = DEFAULT_BAND,
     output: MethodOutput | None = None,
     probes: bool = True,
     exclude: ArrayLike | None = None,

@@ -26,6 +26,7 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -545,7 +546,9 @@ def _vertex_array(vertices: ArrayLike, what: str = "vertices") -> Array:
     return v
 
 
-def _edge_pairs_near(a: Array, b: Array, budget: int = 1 << 21):
+def _edge_pairs_near(
+    a: Array, b: Array, budget: int = 1 << 21
+) -> Iterator[tuple[NDArray[np.intp], NDArray[np.intp]]]:
     """Pairs of edges (i < j) whose x-extents overlap, in batches of at most ``budget``.
 
     Sweep and prune: edges sorted by their left end; an edge's candidates are the edges

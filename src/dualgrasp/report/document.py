@@ -16,6 +16,7 @@ from typing import Any
 from dualgrasp import __version__
 from dualgrasp.compare.analysis import Analysis, AngleResult
 from dualgrasp.compare.crosscheck import CAUSES
+from dualgrasp.methods.registry import BUILTIN
 
 __all__ = ["num", "summarise", "to_markdown", "to_html", "CAUSE_TEXT", "METHOD_TEXT"]
 
@@ -59,17 +60,8 @@ CAUSE_TEXT: dict[str, str] = {
     ),
 }
 
-METHOD_TEXT: dict[str, str] = {
-    "dual": "the paper's dual-space test, literal (placement, translation, Fact 1)",
-    "dual_projective": "the same test in homogeneous coordinates, without translation",
-    "closed_form": "two-sided Nguyen test (squeeze and spread), closed form",
-    "lp": "LP force-closure margin, Clarabel directly",
-    "socp": "SOCP force-closure margin, Clarabel directly",
-    "edge_lp": "edge-wrench LP with rank test, Clarabel directly",
-    "lp_cvxpy": "LP force-closure margin, through cvxpy",
-    "socp_cvxpy": "SOCP force-closure margin, through cvxpy",
-    "edge_lp_cvxpy": "edge-wrench LP, through cvxpy",
-}
+#: One line per built-in method: the registry's descriptions.
+METHOD_TEXT: dict[str, str] = {m.name: m.description for m in BUILTIN}
 
 
 def num(x: Any, digits: int = 6) -> Any:

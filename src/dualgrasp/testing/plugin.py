@@ -32,10 +32,12 @@ from typing import Any
 
 import pytest
 
+from dualgrasp.config import MODES, SOLVER_CHOICES
+
 __all__ = ["DualgraspOptions"]
 
-_MODES = ("any", "squeeze", "spread")
-_SOLVERS = ("direct", "cvxpy", "both")
+_MODES = MODES
+_SOLVERS = SOLVER_CHOICES
 
 
 @dataclass(frozen=True)

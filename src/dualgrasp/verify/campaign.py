@@ -48,6 +48,7 @@ from dualgrasp.errors import DualGraspError, InputError, ShapeError
 from dualgrasp.geometry import contacts, shapes
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs, load_shape, shape_from_dict
+from dualgrasp.methods.registry import get_method, methods_where
 from dualgrasp.verify import faults as fault_catalogue
 
 __all__ = [
@@ -87,11 +88,15 @@ Array = NDArray[np.float64]
 ProgressFn = Callable[[str, int, int], None]
 
 #: The methods every pair goes through (millions of pairs per second).
-FAST_METHODS: tuple[str, ...] = ("dual", "dual_projective", "closed_form")
+FAST_METHODS: tuple[str, ...] = tuple(m.name for m in methods_where(tier="fast"))
 #: The methods of the sampled subsets solved by Clarabel directly.
-SOLVER_METHODS: tuple[str, ...] = FAST_METHODS + ("lp", "socp")
+SOLVER_METHODS: tuple[str, ...] = FAST_METHODS + tuple(
+    m.name for m in methods_where(tier="solver", default=True)
+)
 #: The methods of the small samples solved through cvxpy.
-CVXPY_METHODS: tuple[str, ...] = FAST_METHODS + ("lp_cvxpy", "socp_cvxpy")
+CVXPY_METHODS: tuple[str, ...] = FAST_METHODS + tuple(
+    m.name for m in methods_where(tier="cvxpy") if get_method(m.family).default
+)
 #: Environment variable naming the cases directory (else ``src/dualgrasp/verify/cases``).
 CASES_ENV = "DUALGRASP_CASES"
 #: Disagreement examples kept per run with unexplained pairs (the reproducer).
@@ -1255,7 +1260,7 @@ def _case_table(case: Case, shape: Shape | None, spec: Mapping[str, Any], tally:
             tally.check(f"{tag}:dual_margin", group, derr <= tol, f"largest dual margin difference {derr:.3g} rad")  # fmt: skip
             clear = np.abs(want) > cc.band
             for method, mv in cc.methods.items():
-                ref = (du if method in ("dual", "dual_projective") else want) > 0
+                ref = (du if get_method(method).sign_blind else want) > 0
                 bad = int(np.count_nonzero(clear & (np.abs(du) > cc.band) & ((mv.verdict == 1) != ref)))  # fmt: skip
                 tally.check(f"{tag}:{method}", group, bad == 0, f"{method}: {bad} verdicts differ from the table's margins")  # fmt: skip
 
