@@ -15,14 +15,15 @@ settings.register_profile("ci", derandomize=True, deadline=None, max_examples=60
 settings.load_profile("ci")
 
 REPO = Path(__file__).resolve().parents[1]
-REFERENCE = REPO.parent / "shared" / "reference"
+#: Values from an independent implementation, copied into the repository with their
+#: provenance (tests/data/README.md): the tests never skip for want of them.
+REFERENCE = Path(__file__).resolve().parent / "data"
 
 
 @pytest.fixture(scope="session")
 def reference_dir() -> Path:
-    """The independent implementation's values (../shared/reference), or skip."""
-    if not REFERENCE.is_dir():
-        pytest.skip(f"reference data not found at {REFERENCE}")
+    """The independent implementation's values (tests/data)."""
+    assert REFERENCE.is_dir(), f"reference data missing from the repository: {REFERENCE}"
     return REFERENCE
 
 

@@ -25,9 +25,9 @@ from dualgrasp.closure import (
 )
 from dualgrasp.errors import ContactError, InputError
 
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+REFERENCE = Path(__file__).resolve().parent / "data"  # tests/data/README.md: provenance
 L_SHAPE_CSV = REFERENCE / "l-shape-pairs.csv"
-BAND = 1e-7  # SPEC.md 6: |margin| below this is "boundary"
+BAND = 1e-7  # docs/method.md section 6: |margin| below this is "boundary"
 
 # L-shape (0,0) (2,0) (2,1) (1,1) (1,2) (0,2): three unit squares, centroid (5/6, 5/6),
 # farthest contour points (2, 0) and (0, 2).
@@ -55,7 +55,7 @@ def random_pairs(rng, m, flip=0.3):
 
 
 def naive_margins(p1, n1, p2, n2, theta):
-    """Straight from SPEC.md 6 with arccos of normalised dots (fine away from 0 and π)."""
+    """Straight from docs/method.md section 6 with arccos of normalised dots (fine away from 0 and π)."""
     d = (p2 - p1) / np.linalg.norm(p2 - p1, axis=1)[:, None]
 
     def ang(u, v):
@@ -116,7 +116,7 @@ def test_spread_pair_in_a_notch():
 
 
 def test_mixed_pair_passes_the_dual_test_but_is_not_closure():
-    # SPEC.md 3: normals both along +x, one finger would have to pull.
+    # docs/method.md section 3: normals both along +x, one finger would have to pull.
     m = nguyen_margins([[0, 0]], [[1, 0]], [[1, 0]], [[1, 0]], 0.3)
     assert m.dual[0] == pytest.approx(0.3)
     assert m.mode_margin("any")[0] < 0
@@ -230,7 +230,7 @@ def test_margins_are_accurate_near_zero_angle():
 
 def read_reference():
     if not L_SHAPE_CSV.is_file():
-        pytest.skip(f"reference data not found at {L_SHAPE_CSV}")
+        raise AssertionError(f"reference data missing from the repository: {L_SHAPE_CSV}")
     data = np.genfromtxt(L_SHAPE_CSV, delimiter=",", names=True)
     p1 = np.stack([data["x1"], data["y1"]], axis=1)
     n1 = np.stack([data["nx1"], data["ny1"]], axis=1)

@@ -1,4 +1,4 @@
-"""LP / SOCP / edge-LP oracles on both solver paths against the closed forms (SPEC.md 6)."""
+"""LP / SOCP / edge-LP oracles on both solver paths against the closed forms (docs/method.md section 6)."""
 
 from __future__ import annotations
 
@@ -23,11 +23,11 @@ from dualgrasp.closure import (
 from dualgrasp.closure.cvxpy_backend import ParametrisedProgram
 from dualgrasp.errors import InputError
 
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+REFERENCE = Path(__file__).resolve().parent / "data"  # tests/data/README.md: provenance
 L_SHAPE_CSV = REFERENCE / "l-shape-pairs.csv"
 L_CENTROID = np.array([5.0 / 6.0, 5.0 / 6.0])
 L_RHO = float(np.hypot(2.0 - 5.0 / 6.0, 5.0 / 6.0))
-BAND = 1e-7  # SPEC.md 6: |margin| below this is "boundary", not a disagreement
+BAND = 1e-7  # docs/method.md section 6: |margin| below this is "boundary", not a disagreement
 MODES = ("any", "squeeze", "spread")
 KINDS = ("socp", "lp", "edge_lp")
 SOLVED = STATUS_NAMES.index("Solved")
@@ -159,7 +159,7 @@ def test_tau_separates_pairs_just_outside_the_band(theta_deg):
 
 def read_reference():
     if not L_SHAPE_CSV.is_file():
-        pytest.skip(f"reference data not found at {L_SHAPE_CSV}")
+        raise AssertionError(f"reference data missing from the repository: {L_SHAPE_CSV}")
     data = np.genfromtxt(L_SHAPE_CSV, delimiter=",", names=True)
     p1 = np.stack([data["x1"], data["y1"]], axis=1)
     n1 = np.stack([data["nx1"], data["ny1"]], axis=1)

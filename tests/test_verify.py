@@ -31,7 +31,7 @@ FAST = list(verify.FAST_METHODS)
 
 
 #: The reduced campaign's cases: cheap (about 2 s with the solvers), and between them they
-#: catch every fault of the catalogue (the paper's case, the L-shape table, SPEC fig. 2).
+#: catch every fault of the catalogue (the paper's case, the L-shape table, docs/method.md's Fig. 2 numbers).
 REDUCED_CASES = ("paper-section5.json", "reference-l-shape-pairs.json", "spec-fig2-fig4.json")
 
 

@@ -1,4 +1,4 @@
-"""Closed-form force-closure oracles for two contacts, no solver (SPEC.md 3, 6).
+"""Closed-form force-closure oracles for two contacts, no solver (docs/method.md section 3, 6).
 
 Two contacts with friction are in force closure exactly when the line of the pair lies strictly
 inside both friction cones with the right orientation (Nguyen 1988): the only internal forces
@@ -50,7 +50,7 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Margins:
-    """Angular margins in radians, one per pair (SPEC.md 3, 6).
+    """Angular margins in radians, one per pair (docs/method.md section 3, 6).
 
     Attributes
     ----------
@@ -59,7 +59,7 @@ class Margins:
         positive means force closure in that orientation.
     dual : ndarray (M,)
         The sign-blind margin ``θ - max(arccos|d·n1|, arccos|d·n2|)`` of the dual test
-        (SPEC.md 3): positive when the pair's line lies inside both double cones.
+        (docs/method.md section 3): positive when the pair's line lies inside both double cones.
     degenerate : ndarray of bool (M,)
         θ = 0 or coincident contacts; the margins of coincident pairs are NaN.
     """
@@ -95,7 +95,7 @@ def _angles(
 
 
 def _sign_blind(th: float, a1: FloatArray, a2: FloatArray, b1: FloatArray, b2: FloatArray) -> FloatArray:  # fmt: skip
-    # SPEC.md 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle between the line
+    # docs/method.md section 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle between the line
     # of the pair and the normal line; the line is in both double cones when both are < theta.
     return th - np.maximum(np.minimum(a1, b1), np.minimum(a2, b2))
 
@@ -103,7 +103,7 @@ def _sign_blind(th: float, a1: FloatArray, a2: FloatArray, b1: FloatArray, b2: F
 def sign_blind_margin(
     p1: ArrayLike, n1: ArrayLike, p2: ArrayLike, n2: ArrayLike, theta: float
 ) -> FloatArray:
-    """The sign-blind margin of the dual test's Fact 1 (SPEC.md 3), radians.
+    """The sign-blind margin of the dual test's Fact 1 (docs/method.md section 3), radians.
 
     ``theta - max(angle(line p1p2, normal line 1), angle(line p1p2, normal line 2))``:
     positive when the line of the pair lies strictly inside both double cones. The dual
@@ -134,7 +134,7 @@ def nguyen_margins(
     theta: float,
     rho: ArrayLike | None = None,
 ) -> Margins:
-    """Two-sided Nguyen margins (squeeze, spread) and the dual test's margin (SPEC.md 3, 6).
+    """Two-sided Nguyen margins (squeeze, spread) and the dual test's margin (docs/method.md section 3, 6).
 
     Parameters
     ----------
@@ -174,8 +174,8 @@ def nguyen_margins(
     # angle(-d, n) = π - angle(d, n): exact to ~4e-16 rad, saves two arctan2 per pair.
     b2 = np.pi - a2
     b1 = np.pi - a1
-    squeeze = th - np.maximum(a1, b2)  # SPEC.md 6, squeeze
-    spread = th - np.maximum(b1, a2)  # SPEC.md 6, spread
+    squeeze = th - np.maximum(a1, b2)  # docs/method.md section 6, squeeze
+    spread = th - np.maximum(b1, a2)  # docs/method.md section 6, spread
     dual = _sign_blind(th, a1, a2, b1, b2)
     co = coincident(p1a, p2a, r)
     if co.any():
@@ -201,7 +201,7 @@ def program_optimum(
     With ``b_i`` the angles of the internal force of the better allowed orientation to the
     normals and ``m`` its margin (only one orientation can have m > 0 since θ < π/2):
 
-    - ``"socp"``: ``t* = max(0, sin m / (√2 cos θ))`` (SPEC.md 6); ||f||_2 = √2 |α|.
+    - ``"socp"``: ``t* = max(0, sin m / (√2 cos θ))`` (docs/method.md section 6); ||f||_2 = √2 |α|.
     - ``"lp"``: ``t* = max(0, sin m / (cos θ · max_i max(|cos b_i|, sin b_i)))``: each
       half-plane is ``μ f_n - |f_t| = |α| sin(θ - b_i)/cos θ`` and ||f||_inf bounds |α|.
     - ``"edge_lp"``: ``t* = max(0, sin m / (2 sin θ (cos b1 + cos b2)))``: the edge weights of
@@ -273,7 +273,7 @@ def epsilon_metric(
     center: ArrayLike,
     rho: ArrayLike,
 ) -> tuple[FloatArray, NDArray[np.bool_]]:
-    """Ferrari–Canny ε (L1) of two contacts and a degenerate flag (SPEC.md 6).
+    """Ferrari–Canny ε (L1) of two contacts and a degenerate flag (docs/method.md section 6).
 
     ε is the distance from the origin to the nearest face of the tetrahedron of the four unit
     cone-edge wrenches, ``min over faces |det[a, b, c]| / ||(b - a) × (c - a)||``, and 0 when
@@ -324,7 +324,7 @@ def epsilon_metric(
 
 @dataclass(frozen=True)
 class ClosedFormResult:
-    """Closed-form verdicts for M pairs (SPEC.md 6).
+    """Closed-form verdicts for M pairs (docs/method.md section 6).
 
     Attributes
     ----------
@@ -371,7 +371,7 @@ def closed_form(
     mode: str = "any",
     epsilon: bool = True,
 ) -> ClosedFormResult:
-    """All closed-form oracles at once: margins, verdict, SOCP optimum t* and ε (SPEC.md 6).
+    """All closed-form oracles at once: margins, verdict, SOCP optimum t* and ε (docs/method.md section 6).
 
     Parameters
     ----------
@@ -404,7 +404,7 @@ def closed_form(
     mg = nguyen_margins(p1a, n1a, p2a, n2a, th, r)
     margin = mg.mode_margin(mode)
     with np.errstate(invalid="ignore"):
-        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # SPEC.md 6
+        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # docs/method.md section 6
         verdict = np.where(margin > 0, CLOSURE, NO_CLOSURE).astype(np.int8)
     verdict[mg.degenerate] = UNDECIDED
     t_star[mg.degenerate] = np.nan

@@ -1,4 +1,4 @@
-"""THE one definition of the per-pair force-closure programs (SPEC.md 6).
+"""THE one definition of the per-pair force-closure programs (docs/method.md section 6).
 
 Each pair's program is written here once, in the conic form both solver paths read
 (Clarabel's: minimise ``qᵀx`` subject to ``A x + s = b``, ``s ∈ K``, with ``P = 0``):
@@ -13,11 +13,11 @@ Each pair's program is written here once, in the conic form both solver paths re
 - mode ``"squeeze"`` adds ``F1 · d >= 0`` and ``"spread"`` adds ``F1 · d <= 0``, with F1
   finger 1's force in the world frame and ``d = (p2 - p1)/|p2 - p1|``.
 
-Why ``1ᵀk <= 1`` and not SPEC.md's ``1ᵀk = 1``: with rank W = 3 the null space of W is one
+Why ``1ᵀk <= 1`` and not the textbook's ``1ᵀk = 1`` (docs/method.md section 6): with rank W = 3 the null space of W is one
 line, so ``W k = 0, 1ᵀk = 1`` fixes k, and a mode constraint that rejects that k makes the
 program infeasible (every spread pair in squeeze mode). Infeasibility is a solver status,
 which must mean "undecided", not "no". With ``<=`` the point ``k = 0, t = 0`` is always
-feasible and the optimum is ``max(0, SPEC's optimum)``: identical whenever it is positive,
+feasible and the optimum is ``max(0, that program's optimum)``: identical whenever it is positive,
 so the verdict ``t* > τ`` is the same. All three programs are then feasible (x = 0) and
 bounded, so any status other than Solved is a numerical failure, never a certificate.
 
@@ -197,7 +197,7 @@ def build_program(
     mode = check_mode(mode)
     num = p1.shape[0]
     mu = np.tan(theta)
-    G = grasp_matrix(p1, n1, p2, n2, center, rho)  # (M, 3, 4), SPEC.md 6
+    G = grasp_matrix(p1, n1, p2, n2, center, rho)  # (M, 3, 4), docs/method.md section 6
     has_mode = mode != "any"
     if has_mode:
         dx = p2 - p1

@@ -1,4 +1,4 @@
-"""The paper's published numbers (section 5, Fig. 8) and our reconstruction's (SPEC.md 5).
+"""The paper's published numbers (section 5, Fig. 8) and our reconstruction's (docs/method.md section 5).
 
 Reports and the demo print these beside what dualgrasp computes, so a reader sees the
 reproduction and its one honest residual (the 60-degree GSI: 0.3808 printed, 0.3765 here).
@@ -29,7 +29,7 @@ PAPER: dict[str, Any] = {
 
 RESIDUAL_NOTE = (
     "The paper's figure of the object is lost; the object was reconstructed from the paper's "
-    "other numbers (SPEC.md section 5). The GSI at the larger angle is then predicted about "
+    "other numbers (docs/method.md section 5). The GSI at the larger angle is then predicted about "
     "one percent below the printed value (the relative difference column), and no reading of "
     "the GSI formula that we tried does better."
 )

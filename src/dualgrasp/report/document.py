@@ -20,7 +20,7 @@ from dualgrasp.methods.registry import BUILTIN
 
 __all__ = ["num", "summarise", "to_markdown", "to_html", "CAUSE_TEXT", "METHOD_TEXT"]
 
-#: Plain-language explanations of each cause (SPEC.md section 7).
+#: Plain-language explanations of each cause (docs/method.md section 7).
 CAUSE_TEXT: dict[str, str] = {
     "boundary": (
         "The pair sits on the edge of force closure: its angular margin is within the "

@@ -3,7 +3,7 @@
 A cross-checker is only worth what it catches. :func:`run_campaign` measures that:
 
 1. **cases** (``src/dualgrasp/verify/cases/*.json``): shapes, angles and modes with expected values,
-   each with its source (the paper's table, SPEC.md's worked numbers, cases worked by hand
+   each with its source (the paper's table, the worked numbers of docs/method.md, cases worked by hand
    in ``verification/README.md``, closed-form families, an independent implementation's
    reference values). Expected values are checked against the library;
 2. **random shapes**: convex and star-shaped polygons, ellipses, superellipses, splines and
@@ -1481,7 +1481,7 @@ def _subset(cc: Any, k: int, rng: np.random.Generator) -> NDArray[np.intp]:
 
 
 def _gsi_consistency(unit_name: str, p1: Array, n1: Array, p2: Array, n2: Array, theta: float, dual_margin: Array, band: float, tally: _Tally) -> None:  # fmt: skip
-    """The GSI against the closed form (SPEC.md section 4): graspable iff the sign-blind
+    """The GSI against the closed form (docs/method.md section 4): graspable iff the sign-blind
     margin is positive, GSI in [0, tan theta], GSI > 0 only for graspable unwrapped pairs
     and > 0 strictly inside, wrapped iff graspable with ``arccos|n1 . n2| + theta >= 90``."""
     group = "gsi-vs-closed-form"
