@@ -338,7 +338,10 @@ def test_cli_json_survives_a_method_that_prints_and_always_raises(tmp_path):
     f = tmp_path / "chatty.py"
     f.write_text("def fc(p1, n1, p2, n2, mu):\n    print('debug', p1)\n    raise ValueError('always')\n")  # fmt: skip
     rc, out, err = _run("check", "square", "--angle", "30", "--samples", "8", "--methods", "closed_form", "--method", f"{f}:fc", "--json", env=_env(), cwd=tmp_path)  # fmt: skip
-    assert rc == 0, err
+    # a method that raised fails the run (exit 1, for CI), and the JSON is still whole
+    assert rc == 1 and "method fc raised on 56 pairs" in err.strip().splitlines()[-1], err
+    rc0, out0, _ = _run("check", "square", "--angle", "30", "--samples", "8", "--methods", "closed_form", "--method", f"{f}:fc", "--json", "--exit-zero", env=_env(), cwd=tmp_path)  # fmt: skip
+    assert rc0 == 0 and json.loads(out0)["pairs"] == 56
     d = json.loads(out)["diagnosis"]["fc"]
     assert d["pattern"] is None and d["errors"] == 8 * 7 + len(probe_pairs())
     assert d["first_error"] == "ValueError: always" and "no verdict on any pair" in d["summary"]

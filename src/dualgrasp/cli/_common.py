@@ -8,16 +8,20 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-import tempfile
-from pathlib import Path
 from typing import Any
 
+from dualgrasp._files import atomic_write_text  # the one atomic writer (re-exported)
 from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, MODES, SOLVER_CHOICES
 
 __all__ = [
     "METHODS_HELP",
+    "EXIT_OK",
+    "EXIT_FINDINGS",
+    "EXIT_INPUT",
+    "EXIT_INTERRUPTED",
+    "add_exit_zero_option",
+    "findings_status",
     "MODES",
     "SOLVER_CHOICES",
     "add_band_option",
@@ -96,6 +100,30 @@ def add_band_option(parser: argparse.ArgumentParser) -> None:
         "--band", type=finite_float, default=DEFAULT_BAND, metavar="RAD",
         help=f"boundary band half-width in radians (default {DEFAULT_BAND:g})",
     )  # fmt: skip
+
+
+#: Exit statuses of every command: 0 done and every finding explained; 1 the run found what
+#: a CI job must not pass (unexplained disagreements, errors, an unmet check); 2 bad input
+#: (one line on stderr); 130 interrupted.
+EXIT_OK, EXIT_FINDINGS, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def add_exit_zero_option(parser: argparse.ArgumentParser) -> None:
+    """``--exit-zero``: report findings but exit 0 (for exploring, not for CI)."""
+    parser.add_argument(
+        "--exit-zero", action="store_true",
+        help="exit 0 even when the run has unexplained disagreements or errors (default: "
+        "exit 1 then, so a CI job fails)",
+    )  # fmt: skip
+
+
+def findings_status(command: str, problems: list[str], exit_zero: bool = False) -> int:
+    """The exit status for a finished run: 1 (and one line on stderr) when it has problems."""
+    if not problems:
+        return EXIT_OK
+    tail = "reported only (--exit-zero)" if exit_zero else "exit status 1 (--exit-zero to report only)"  # fmt: skip
+    print(f"dualgrasp {command}: {'; '.join(problems)}: {tail}", file=sys.stderr)
+    return EXIT_OK if exit_zero else EXIT_FINDINGS
 
 
 #: The ``--methods`` help of every command (the names come from the registry, listed by
@@ -195,17 +223,3 @@ def emit_json(data: Any, stream: Any = None) -> None:
     stream = sys.stdout if stream is None else stream
     json.dump(to_jsonable(data), stream, indent=2, allow_nan=False)
     stream.write("\n")
-
-
-def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
-    """Write a file through a temporary name and a rename, so no half file is ever seen."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

@@ -13,8 +13,10 @@ from dualgrasp.cli._common import (
     add_angle_options,
     add_band_option,
     add_base_height_option,
+    add_exit_zero_option,
     angles_from,
     emit_json,
+    findings_status,
     positive_int,
 )
 
@@ -66,6 +68,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="draw the progress bar even when stderr is not a terminal",
     )  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the audit's result as JSON")
+    add_exit_zero_option(p)
     p.set_defaults(run=run)
 
 
@@ -130,7 +133,15 @@ def run(args: argparse.Namespace) -> int:
         emit_json(result.to_dict())
     else:
         print_summary(result)
-    return 0 if result.complete else 1
+    s = result.summary
+    problems = [f"{s['unexplained']:,} unexplained disagreements"] if s["unexplained"] else []
+    if s["errors"]:
+        problems.append(f"{s['errors']:,} tasks with an error")
+    if not result.complete:
+        # unfinished work is never "reported only": rerun the command to finish it
+        findings_status("audit", [*problems, f"{len(result.failed)} tasks did not finish"])
+        return 1
+    return findings_status("audit", problems, args.exit_zero)
 
 
 def print_summary(result: Any, slowest: int = 5) -> None:

@@ -13,9 +13,11 @@ from dualgrasp.cli._common import (
     add_angle_options,
     add_band_option,
     add_base_height_option,
+    add_exit_zero_option,
     add_shape_options,
     angles_from,
     emit_json,
+    findings_status,
     positive_int,
     shape_from_args,
 )
@@ -101,6 +103,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="draw progress bars even when stderr is not a terminal",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_exit_zero_option(p)
     p.set_defaults(run=run)
 
 
@@ -126,9 +129,9 @@ def run(args: argparse.Namespace) -> int:
         )  # fmt: skip
     if args.json:
         emit_json(cc.to_dict(per_pair=args.per_pair or args.contacts is not None, limit=args.limit))
-        return 0
-    print_summary(cc, limit=args.limit or 10)
-    return 0
+    else:
+        print_summary(cc, limit=args.limit or 10)
+    return findings_status("check", cc.problems(), args.exit_zero)
 
 
 def methods_argument(methods: str | None, external: list[str] | None):

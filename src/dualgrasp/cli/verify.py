@@ -6,7 +6,7 @@ import argparse
 import math
 from typing import Any
 
-from dualgrasp.cli._common import emit_json
+from dualgrasp.cli._common import add_exit_zero_option, emit_json, findings_status
 
 
 def _seed(text: str) -> int:
@@ -57,6 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--runs", action="store_true", help="include every cross-check run in the JSON")
     p.add_argument("--progress", action="store_true", help="draw the progress bar even when stderr is not a terminal")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_exit_zero_option(p)
     p.set_defaults(run=run)
 
 
@@ -93,7 +94,8 @@ def run(args: argparse.Namespace) -> int:
         emit_json(doc)
     else:
         print_summary(result)
-    return 0 if result.ok else 1
+    problems = [] if result.ok else [f"{len(list(iter_failures(result))):,} checks failed"]
+    return findings_status("verify", problems, args.exit_zero)
 
 
 def _n(x: int) -> str:

@@ -233,6 +233,16 @@ class CrossCheck:
         """Wall seconds per method."""
         return {name: mv.seconds for name, mv in self.methods.items()}
 
+    def problems(self) -> list[str]:
+        """What a CI job must not pass: unexplained disagreements among the built-in
+        methods, and external methods that raised (empty when the run is clean)."""
+        out = [f"{self.unexplained:,} unexplained disagreements"] if self.unexplained else []
+        for name, mv in self.methods.items():
+            errors = getattr(mv.output, "errors", 0)
+            if errors:
+                out.append(f"method {name} raised on {errors:,} pairs")
+        return out
+
     # ---- per pair ----------------------------------------------------------------------
     def _verdicts_of(self, k: int) -> dict[str, bool | None]:
         out: dict[str, bool | None] = {}

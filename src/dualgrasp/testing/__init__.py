@@ -170,9 +170,13 @@ def assert_methods_agree(
         solver=solver,
         band=DEFAULT_BAND if band is None else band,
     )
-    failing = bool(cc.flagged.any()) if strict else cc.unexplained > 0
+    # The same rule as the exit status of `dualgrasp check`: unexplained disagreements and
+    # methods that raised fail; strict also fails on every explained disagreement.
+    failing = bool(cc.flagged.any()) if strict else bool(cc.problems())
     if failing:
-        raise MethodsDisagree(format_disagreements(cc, strict=strict, limit=limit), cc)
+        message = format_disagreements(cc, strict=strict, limit=limit)
+        raised = [p for p in cc.problems() if p.startswith("method ")]
+        raise MethodsDisagree("; ".join([message, *raised]) if raised else message, cc)
     return cc
 
 

@@ -2,7 +2,10 @@
 
 Every shape strategy yields a valid :class:`~dualgrasp.geometry.shapes.Shape` (simple, CCW), built
 with the library's own constructors and randomly rotated, scaled and moved, so a property
-test exercises the placement and translation steps of the dual construction too.
+test exercises the placement and translation steps of the dual construction too. The
+shapes are the families of the verification campaign: the strategies draw the parameters
+with hypothesis (from the ranges of :mod:`dualgrasp.verify.families`) and build them with
+the same builders as :func:`dualgrasp.verify.families.random_shape`.
 
 Examples
 --------
@@ -26,9 +29,9 @@ from hypothesis import assume
 from hypothesis import strategies as st
 
 from dualgrasp.errors import ShapeError
-from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
+from dualgrasp.verify import families as fam
 
 __all__ = [
     "convex_polygons",
@@ -47,33 +50,33 @@ __all__ = [
 _finite = {"allow_nan": False, "allow_infinity": False}
 
 
+def _floats(bounds: tuple[float, float]) -> st.SearchStrategy[float]:
+    return st.floats(bounds[0], bounds[1], **_finite)
+
+
 @st.composite
-def _placement(draw: Any, scale: tuple[float, float] = (0.5, 8.0)) -> tuple[float, float, np.ndarray]:  # fmt: skip
+def _placement(draw: Any, scale: tuple[float, float] = fam.SIZE) -> fam.Placement:
     """A rotation (radians), a size (largest extent) and an offset."""
     angle = draw(st.floats(0.0, 2.0 * math.pi, **_finite))
-    size = draw(st.floats(scale[0], scale[1], **_finite))
-    off = np.array([draw(st.floats(-8.0, 8.0, **_finite)), draw(st.floats(-8.0, 8.0, **_finite))])
-    return angle, size, off
-
-
-def _apply(v: np.ndarray, placement: tuple[float, float, np.ndarray]) -> np.ndarray:
-    a, size, off = placement
-    rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
-    span = float(np.max(np.ptp(v, axis=0)))
-    return (v @ rot.T) * (size / span) + off
+    size = draw(_floats(scale))
+    off = np.array([draw(_floats((-fam.OFFSET, fam.OFFSET))), draw(_floats((-fam.OFFSET, fam.OFFSET)))])  # fmt: skip
+    return fam.Placement(angle, size, off)
 
 
 @st.composite
 def _angles_around(draw: Any, k: int, min_gap: float) -> np.ndarray:
     """k increasing angles around the circle, consecutive ones at least min_gap apart."""
     w = np.array([draw(st.floats(1.0, 3.0, **_finite)) for _ in range(k)])
-    gaps = min_gap + (2.0 * math.pi - k * min_gap) * w / w.sum()
     start = draw(st.floats(0.0, 2.0 * math.pi, **_finite))
-    return start + np.concatenate([[0.0], np.cumsum(gaps)[:-1]])
+    return fam.gapped_angles(w, start, min_gap, normalise=True)
+
+
+def _radii(draw: Any, k: int, kind: str) -> np.ndarray:
+    return np.array([draw(_floats(fam.RADII[kind])) for _ in range(k)])
 
 
 @st.composite
-def convex_polygons(draw: Any, min_vertices: int = 3, max_vertices: int = 12) -> Shape:
+def convex_polygons(draw: Any, min_vertices: int = fam.VERTICES["convex"][0], max_vertices: int = fam.VERTICES["convex"][1]) -> Shape:  # fmt: skip
     """Convex polygons: vertices on an ellipse (aspect 0.3 to 1), consecutive vertices at
     least 0.12 rad apart, randomly rotated, scaled (0.5 to 8 across) and moved.
 
@@ -83,78 +86,68 @@ def convex_polygons(draw: Any, min_vertices: int = 3, max_vertices: int = 12) ->
     True
     """
     k = draw(st.integers(min_vertices, max_vertices))
-    t = draw(_angles_around(k, 0.12))
-    aspect = draw(st.floats(0.3, 1.0, **_finite))
-    v = _apply(np.stack([np.cos(t), aspect * np.sin(t)], -1), draw(_placement()))
-    return shapes.polygon(v, name="convex")
+    t = draw(_angles_around(k, fam.MIN_GAP["convex"]))
+    aspect = draw(_floats(fam.ASPECT))
+    return fam.convex_polygon(t, aspect, draw(_placement()))
 
 
 @st.composite
-def star_polygons(draw: Any, min_vertices: int = 5, max_vertices: int = 16) -> Shape:
+def star_polygons(draw: Any, min_vertices: int = fam.VERTICES["star"][0], max_vertices: int = fam.VERTICES["star"][1]) -> Shape:  # fmt: skip
     """Star-shaped polygons (simple, usually non-convex): radii 0.3 to 1 at increasing angles."""
     k = draw(st.integers(min_vertices, max_vertices))
-    t = draw(_angles_around(k, 0.08))
-    r = np.array([draw(st.floats(0.3, 1.0, **_finite)) for _ in range(k)])
-    v = _apply(np.stack([r * np.cos(t), r * np.sin(t)], -1), draw(_placement()))
-    return shapes.polygon(v, name="star")
+    t = draw(_angles_around(k, fam.MIN_GAP["star"]))
+    r = _radii(draw, k, "star")
+    return fam.star_polygon(t, r, draw(_placement()))
 
 
 @st.composite
-def regular_polygons(draw: Any, min_sides: int = 3, max_sides: int = 12) -> Shape:
+def regular_polygons(draw: Any, min_sides: int = fam.REGULAR_SIDES[0], max_sides: int = fam.REGULAR_SIDES[1]) -> Shape:  # fmt: skip
     """Regular polygons (circumradius 0.5 to 5), randomly rotated and moved."""
     n = draw(st.integers(min_sides, max_sides))
-    t = 2.0 * math.pi * np.arange(n) / n
-    v = _apply(np.stack([np.cos(t), np.sin(t)], -1), draw(_placement()))
-    return shapes.polygon(v, name=f"regular-{n}")
+    return fam.regular_polygon_placed(n, draw(_placement()))
 
 
 @st.composite
 def ellipses(draw: Any) -> Shape:
     """Ellipses: semi-axis a from 0.5 to 6, b from 0.2 a to a, any rotation and centre."""
-    a = draw(st.floats(0.5, 6.0, **_finite))
-    b = a * draw(st.floats(0.2, 1.0, **_finite))
+    a = draw(_floats(fam.SEMI_AXIS))
+    ratio = draw(_floats(fam.AXIS_RATIO))
     rot, _, off = draw(_placement())
-    return shapes.ellipse(a, b, center=off, rotation_deg=math.degrees(rot), name="ellipse")
+    return fam.ellipse(a, ratio, off, math.degrees(rot))
 
 
 @st.composite
-def superellipses(draw: Any, max_exponent: float = 10.0) -> Shape:
+def superellipses(draw: Any, max_exponent: float = fam.EXPONENT[1]) -> Shape:
     """Superellipses ``|x/a|^n + |y/b|^n = 1`` with n from 2 to ``max_exponent``."""
-    a = draw(st.floats(0.5, 6.0, **_finite))
-    b = a * draw(st.floats(0.2, 1.0, **_finite))
-    n = draw(st.floats(2.0, max_exponent, **_finite))
+    a = draw(_floats(fam.SEMI_AXIS))
+    ratio = draw(_floats(fam.AXIS_RATIO))
+    n = draw(_floats((fam.EXPONENT[0], max_exponent)))
     rot, _, off = draw(_placement())
-    return shapes.superellipse(
-        a, b, n, center=off, rotation_deg=math.degrees(rot), name="superellipse"
-    )
+    return fam.superellipse(a, ratio, n, off, math.degrees(rot))
 
 
 @st.composite
-def splines(draw: Any, min_points: int = 4, max_points: int = 9) -> Shape:
+def splines(draw: Any, min_points: int = fam.VERTICES["spline"][0], max_points: int = fam.VERTICES["spline"][1]) -> Shape:  # fmt: skip
     """Closed periodic splines through star-shaped points (radii 0.55 to 1); drawings
     whose spline would cross itself are rejected."""
     k = draw(st.integers(min_points, max_points))
-    t = draw(_angles_around(k, 0.3))
-    r = np.array([draw(st.floats(0.55, 1.0, **_finite)) for _ in range(k)])
-    v = _apply(np.stack([r * np.cos(t), r * np.sin(t)], -1), draw(_placement()))
+    t = draw(_angles_around(k, fam.MIN_GAP["spline"]))
+    r = _radii(draw, k, "spline")
+    placement = draw(_placement())
     try:
-        return shapes.spline(v, name="spline")
+        return fam.spline_shape(t, r, placement)
     except ShapeError:
         assume(False)
         raise  # pragma: no cover - assume() raises
 
 
 @st.composite
-def combs(draw: Any, max_teeth: int = 5) -> Shape:
+def combs(draw: Any, max_teeth: int = fam.TEETH[1]) -> Shape:
     """Combs: 2 to ``max_teeth`` teeth on a base, with notches between them (non-convex,
     with 'spread' and mixed pairs)."""
-    teeth = draw(st.integers(2, max_teeth))
-    w = draw(st.floats(0.3, 1.5, **_finite))
-    g = draw(st.floats(0.2, 1.5, **_finite))
-    h = draw(st.floats(0.2, 2.0, **_finite))
-    depth = draw(st.floats(0.3, 3.0, **_finite))
-    v = shapes.comb_vertices(teeth, w, g, h, depth)
-    return shapes.polygon(_apply(np.array(v), draw(_placement())), name="comb")
+    teeth = draw(st.integers(fam.TEETH[0], max_teeth))
+    w, g, h, depth = (draw(_floats(fam.COMB[k])) for k in ("width", "gap", "height", "depth"))
+    return fam.comb(teeth, w, g, h, depth, draw(_placement()))
 
 
 #: The shape strategies by name (``grasp_shapes(kinds=...)``).

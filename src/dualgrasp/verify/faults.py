@@ -29,6 +29,7 @@ True
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import importlib
 import logging
 import math
@@ -215,6 +216,61 @@ def _line_normal_negated(orig: Callable[..., Any]) -> Callable[..., Any]:
     return line_to_point
 
 
+def _lp_finger_may_pull(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def solve_pairs(kind: str, p1: Any, n1: Any, p2: Any, n2: Any, *args: Any, **kw: Any) -> Any:
+        r = orig(kind, p1, n1, p2, n2, *args, **kw)
+        if kind != "lp":
+            return r
+        # contact 2's unilateral constraint dropped: its cone becomes a double cone
+        flipped = orig(kind, p1, n1, p2, -np.asarray(n2, float), *args, **kw)
+        verdict = np.maximum(r.verdict, flipped.verdict)
+        return dataclasses.replace(r, verdict=verdict, t=np.fmax(r.t, flipped.t))
+
+    return solve_pairs
+
+
+def _cone_widened(delta: float) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    def make(orig: Callable[..., Any]) -> Callable[..., Any]:
+        def edge_wrenches(G: Any, theta: float) -> Any:
+            return orig(G, theta + delta)
+
+        return edge_wrenches
+
+    return make
+
+
+def _mode_fingers_swapped(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def _mode_sign(mode: str) -> float:
+        return -orig(mode)
+
+    return _mode_sign
+
+
+def _cone_shift(shift: float) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    def make(orig: Callable[..., Any]) -> Callable[..., Any]:
+        def nguyen_margins(p1: Any, n1: Any, p2: Any, n2: Any, theta: float, *a: Any, **kw: Any) -> Any:  # fmt: skip
+            return orig(p1, n1, p2, n2, theta + shift, *a, **kw)
+
+        return nguyen_margins
+
+    return make
+
+
+def _status_ignored(orig: Callable[..., Any]) -> Callable[..., Any]:
+    def verdicts(t: Any, status: Any, tau: float = 1e-8) -> Any:
+        return np.where(np.asarray(t) > tau, 1, 0).astype(np.int8)  # every status as Solved
+
+    return verdicts
+
+
+def _ellipse_speed_swapped(orig: type) -> type:
+    class _EllipseCurve(orig):  # type: ignore[misc, valid-type]
+        def speed(self, t: Any) -> Any:
+            return np.hypot(self.a * np.cos(t), self.b * np.sin(t))
+
+    return _EllipseCurve
+
+
 _D = "dualgrasp.dual.construction"
 
 #: The faults every campaign must catch, in the order they are reported.
@@ -280,6 +336,64 @@ FAULTS: tuple[Fault, ...] = (
         "(diagonal pairs are 'degenerate'); the hand-counted numbers of force-closure "
         "pairs can.",
     ),
+    Fault(
+        "lp-finger-may-pull",
+        "the LP drops contact 2's unilateral constraint (f_n >= 0): that finger may pull",
+        (("dualgrasp.closure.solve", "solve_pairs", _lp_finger_may_pull),),
+        "The LP accepts mixed pairs the other force-closure oracles refuse while the dual "
+        "test (sign-blind) accepts them too: a disagreement among force-closure methods, "
+        "which no sign-blindness may explain.",
+    ),
+    Fault(
+        "edge-lp-cone-widened",
+        "the edge-wrench LP builds its cone edges at theta + 0.07 rad (4 degrees too wide)",
+        (("dualgrasp.closure.programs", "edge_wrenches", _cone_widened(0.07)),),
+        "The edge LP calls pairs up to 0.07 rad outside the cone force closure: only a "
+        "campaign that runs the edge LP sees it (the boundary ladder does).",
+    ),
+    Fault(
+        "epsilon-cone-widened",
+        "the epsilon metric builds its cone-edge wrenches at theta + 0.07 rad",
+        (("dualgrasp.closure.closed_form", "edge_wrenches", _cone_widened(0.07)),),
+        "Every epsilon changes (and pairs just outside the cone get one): no verdict "
+        "moves, so only an independent epsilon (qhull over the edge wrenches) sees it.",
+    ),
+    Fault(
+        "mode-fingers-swapped",
+        "the programs' mode constraint with the fingers swapped (squeeze tested as spread)",
+        (("dualgrasp.closure.programs", "_mode_sign", _mode_fingers_swapped),),
+        "Under squeeze the programs accept spread grasps and refuse squeeze ones (and the "
+        "reverse): mode any is untouched, so only squeeze / spread runs see it.",
+    ),
+    Fault(
+        "cone-shift-1e-6",
+        "the closed form's cone half-angle off by 1e-6 rad (theta + 1e-6)",
+        (("dualgrasp.closure.closed_form", "nguyen_margins", _cone_shift(1e-6)),),
+        "Only pairs within 1e-6 rad of a cone edge change: the default band (1e-7) must not "
+        "hide them. A band widened to 1e-5 would, and this fault would go uncaught.",
+    ),
+    Fault(
+        "cone-shift-1e-5",
+        "the closed form's cone half-angle off by 1e-5 rad (theta + 1e-5)",
+        (("dualgrasp.closure.closed_form", "nguyen_margins", _cone_shift(1e-5)),),
+        "As cone-shift-1e-6, ten times larger: visible only on pairs within 1e-5 rad of an edge.",
+    ),
+    Fault(
+        "status-ignored",
+        "the programs' verdict rule ignores the solver status (AlmostSolved, MaxIterations "
+        "read as Solved)",
+        (("dualgrasp.closure.solve", "verdicts", _status_ignored),),
+        "A stopped solver's pair gets a verdict (no) instead of undecided: only a campaign "
+        "that stops solvers (iteration limits, tolerances they cannot meet) sees it.",
+    ),
+    Fault(
+        "ellipse-speed-swapped",
+        "the ellipse's speed |r'(t)| as hypot(a cos t, b sin t) instead of hypot(a sin t, b cos t)",
+        (("dualgrasp.geometry.shapes", "_EllipseCurve", _ellipse_speed_swapped),),
+        "The perimeter is unchanged (the two speeds are a quarter period apart) but the "
+        "arc-length parametrisation is wrong: every method reads the same wrong points, "
+        "so only independent geometry sees it.",
+    ),
 )
 
 #: Mutations that cannot change any verdict (equivalent mutants): the campaign runs them
@@ -320,7 +434,7 @@ def get(name: str) -> Fault:
     >>> get("no-such-fault")
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.InputError: unknown fault 'no-such-fault' (known: line-to-point-sign, swapped-cone-edges, translation-direction, degrees-as-radians, half-angle-as-full, wrapped-segment-naive, pair-index-off-by-one, pair-enumeration-off-by-one, cone-edges-relabelled, line-normal-negated)
+    dualgrasp.errors.InputError: unknown fault 'no-such-fault' (known: line-to-point-sign, swapped-cone-edges, translation-direction, degrees-as-radians, half-angle-as-full, wrapped-segment-naive, pair-index-off-by-one, pair-enumeration-off-by-one, lp-finger-may-pull, edge-lp-cone-widened, epsilon-cone-widened, mode-fingers-swapped, cone-shift-1e-6, cone-shift-1e-5, status-ignored, ellipse-speed-swapped, cone-edges-relabelled, line-normal-negated)
     """
     for f in FAULTS + EQUIVALENT:
         if f.name == name:

@@ -1,0 +1,315 @@
+"""Checks that reach what random shapes do not: the boundary, the solvers, epsilon, geometry.
+
+Random shapes almost never put a pair within 1e-6 rad of a cone edge, never make a solver
+stop short, exercise the edge-wrench LP and epsilon only if asked, and cannot see a wrong
+shape (every method reads the same wrong points). Each function here adds checks to a
+campaign's tally, with values known by construction or computed independently:
+
+- :func:`boundary_ladder`: pairs built at designed angular margins (2e-7 to 0.1 rad, inside
+  and outside, squeeze, spread and mixed orientations, half-angles from 1 to 85 degrees),
+  decided by every oracle (the edge LP included, cvxpy on a subset) in every mode; outside
+  the band each verdict must be the designed one. A shift of a cone by 1e-6 rad, or a band
+  widened past it, fails here;
+- :func:`solver_statuses`: the solvers stopped by iteration limits and by tolerances they
+  cannot meet, and an infeasible program: every status but Solved must read as undecided
+  and become the cause ``inconclusive``, never a verdict;
+- :func:`epsilon_against_qhull`: the Ferrari-Canny epsilon against the convex hull (qhull,
+  through scipy) of cone-edge wrenches written here from their definition;
+- :func:`shape_geometry`: perimeters by complete elliptic integrals, areas and centroids by
+  Green's theorem on an independent sampling of the analytic curves, and the arc-length
+  parametrisation by quadrature of the curve's speed.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dualgrasp.config import DEFAULT_BAND, MODES
+
+__all__ = [
+    "ladder_pairs",
+    "boundary_ladder",
+    "solver_statuses",
+    "epsilon_against_qhull",
+    "shape_geometry",
+    "run_all",
+]
+
+Array = NDArray[np.float64]
+
+#: Designed margins of the ladder (radians), each used inside (+) and outside (-).
+LADDER_DEPTHS = (2e-7, 5e-7, 2e-6, 2e-5, 1e-3, 3e-2)
+LADDER_ANGLES_DEG = (1.0, 5.0, 15.0, 30.0, 38.0, 45.0, 52.0, 60.0, 75.0, 85.0)
+ORIENTATIONS = ("squeeze", "spread", "mixed")
+
+
+def _rot(v: Array, a: Array) -> Array:
+    c, s = np.cos(a), np.sin(a)
+    return np.stack([c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1]], axis=1)
+
+
+def ladder_pairs(half_angle_deg: float, rng: np.random.Generator, copies: int = 2) -> dict[str, Any]:  # fmt: skip
+    """Contact pairs whose force-closure and line margins are known by construction.
+
+    The chord is u (a random direction), contact 1 at p, contact 2 at p + L u. Contact 1's
+    normal is theta - m from its axis (+u for squeeze and mixed, -u for spread) and contact
+    2's a random fraction of that from its own axis (-u for squeeze, +u for spread and mixed),
+    so the designed margin is exactly m: force closure in the pair's own orientation iff
+    m > 0, never for mixed pairs (one finger pulls), and the line test iff m > 0.
+
+    Returns a dict of arrays ``p1, n1, p2, n2`` (M, 2), ``margin`` (M,) and ``orientation``.
+    """
+    theta = math.radians(half_angle_deg)
+    margins = [s * d for d in LADDER_DEPTHS for s in (1.0, -1.0) if d < theta]
+    rows = []
+    for orient in ORIENTATIONS:
+        for m in margins:
+            a1 = theta - m
+            if not (0.0 <= a1 < math.radians(89.0)):
+                continue
+            rows += [(orient, m, a1)] * copies
+    k = len(rows)
+    orient = np.array([r[0] for r in rows])
+    m = np.array([r[1] for r in rows])
+    a1 = np.array([r[2] for r in rows])
+    phi = rng.uniform(0, 2 * np.pi, k)
+    u = np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    length = rng.uniform(0.5, 3.0, k)
+    p1 = rng.uniform(-2, 2, (k, 2))
+    p2 = p1 + length[:, None] * u
+    sign1 = rng.choice([-1.0, 1.0], k)
+    sign2 = rng.choice([-1.0, 1.0], k)
+    a2 = rng.uniform(0.0, 1.0, k) * a1
+    axis1 = np.where((orient == "spread")[:, None], -u, u)
+    axis2 = np.where((orient == "squeeze")[:, None], -u, u)
+    n1 = _rot(axis1, sign1 * a1)
+    n2 = _rot(axis2, sign2 * a2)
+    return {"p1": p1, "n1": n1, "p2": p2, "n2": n2, "margin": m, "orientation": orient}
+
+
+def expected_verdicts(orientation: NDArray[Any], margin: Array, mode: str) -> tuple[Array, Array]:
+    """Force closure in ``mode`` and the line test, by construction (int8 1/0)."""
+    inside = margin > 0
+    if mode == "any":
+        fc = inside & (orientation != "mixed")
+    else:
+        fc = inside & (orientation == mode)
+    return fc.astype(np.int8), inside.astype(np.int8)
+
+
+def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool, band: float = DEFAULT_BAND) -> None:  # fmt: skip
+    """Every oracle on the ladder, in every mode: designed verdicts outside the band."""
+    from dualgrasp.compare.crosscheck import crosscheck
+    from dualgrasp.io.files import ContactPairs
+    from dualgrasp.methods.registry import get_method, methods_where
+
+    direct = [m.name for m in methods_where(tier="fast") + methods_where(tier="solver")]
+    cvxpy = [m.name for m in methods_where(tier="cvxpy")]
+    angles = LADDER_ANGLES_DEG[::2] if quick else LADDER_ANGLES_DEG
+    for deg in angles:
+        lad = ladder_pairs(deg, rng)
+        cp = ContactPairs.from_arrays(lad["p1"], lad["n1"], lad["p2"], lad["n2"], source=f"ladder-{deg:g}")  # fmt: skip
+        for mode in MODES:
+            fc, line = expected_verdicts(lad["orientation"], lad["margin"], mode)
+            clear = np.abs(lad["margin"]) > band
+            for methods, tag in ((direct, "direct"), (cvxpy, "cvxpy")):
+                sub = cp if tag == "direct" else _every(cp, 7 if quick else 3)
+                sel = slice(None) if tag == "direct" else slice(None, None, 7 if quick else 3)
+                cc = crosscheck(sub, deg, mode=mode, methods=methods, band=band, probes=False, epsilon=False)  # fmt: skip
+                name = f"ladder:{deg:g}deg:{mode}:{tag}"
+                tally.add_run(cc, name=name, family="boundary-ladder")
+                for method, mv in cc.methods.items():
+                    want = line if get_method(method).sign_blind else fc
+                    bad = np.flatnonzero(clear[sel] & (mv.verdict != want[sel]))
+                    tally.check(
+                        f"{name}:{method}", "boundary-ladder", bad.size == 0,
+                        f"{bad.size} of {int(clear[sel].sum())} pairs outside the band differ "
+                        f"from the designed verdict" + (f" (first: margin {lad['margin'][sel][bad[0]]:.1e} rad, {lad['orientation'][sel][bad[0]]})" if bad.size else ""),
+                    )  # fmt: skip
+
+
+def _every(cp: Any, step: int) -> Any:
+    from dualgrasp.io.files import ContactPairs
+
+    return ContactPairs.from_arrays(cp.p1[::step], cp.n1[::step], cp.p2[::step], cp.n2[::step], source=cp.source)  # fmt: skip
+
+
+def solver_statuses(tally: Any, rng: np.random.Generator) -> None:
+    """Stop the solvers short and give them what they cannot solve: how is it read?"""
+    from dualgrasp import closure
+    from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
+    from dualgrasp.compare.crosscheck import crosscheck
+    from dualgrasp.io.files import ContactPairs
+
+    lad = ladder_pairs(30.0, rng, copies=1)
+    p1, n1, p2, n2 = lad["p1"], lad["n1"], lad["p2"], lad["n2"]
+    center, rho = closure.pair_frames(p1, p2)
+    seen: set[str] = set()
+    attempts: list[tuple[str, str, dict[str, Any]]] = [
+        (kind, backend, opts)
+        for kind in ("socp", "lp", "edge_lp")
+        for backend in ("direct", "cvxpy")
+        for opts in ({"max_iter": 1}, {"max_iter": 3}, {"settings": {"tol_gap_abs": 1e-30, "tol_gap_rel": 1e-30, "tol_feas": 1e-30, "tol_ktratio": 1e-30, "max_iter": 40}})  # fmt: skip
+    ]
+    for kind, backend, opts in attempts:
+        sub = slice(None, None, 5) if backend == "cvxpy" else slice(None)
+        r = closure.solve_pairs(kind, p1[sub], n1[sub], p2[sub], n2[sub], math.radians(30.0), center[sub], rho[sub], backend=backend, **opts)  # fmt: skip
+        names = [STATUS_NAMES[c] for c in r.status]
+        seen.update(names)
+        off = r.status != SOLVED
+        ok = bool(np.all(r.verdict[off] == -1) and np.all(np.isnan(r.t[off])))
+        how = f"max_iter={opts['max_iter']}" if "max_iter" in opts else "tight-tolerances"
+        tally.check(
+            f"solver-status:{kind}:{backend}:{how}", "solver-status", ok,
+            f"statuses {sorted(set(names))}: {int(off.sum())} not Solved, every one undecided" if ok
+            else "a status other than Solved gave a verdict or an optimum",
+        )  # fmt: skip
+    stopped = seen - {"Solved", "Degenerate"}
+    tally.check("solver-status:provoked", "solver-status", bool(stopped), f"statuses seen: {sorted(seen)}")  # fmt: skip
+    # Through the cross-checker: a stopped solver is the cause `inconclusive`, never unexplained.
+    cp = ContactPairs.from_arrays(p1, n1, p2, n2, source="ladder-30")
+    cc = crosscheck(cp, 30.0, methods=["closed_form", "lp", "socp"], solver_options={"max_iter": 2}, probes=False, epsilon=False)  # fmt: skip
+    causes = cc.causes()
+    undecided = int(sum(np.count_nonzero(cc.methods[m].verdict < 0) for m in ("lp", "socp")))
+    tally.check(
+        "solver-status:crosscheck-inconclusive", "solver-status",
+        undecided > 0 and cc.unexplained == 0 and causes["inconclusive"] > 0,
+        f"max_iter 2: {undecided} undecided program verdicts, causes {causes}",
+    )  # fmt: skip
+    # An infeasible program, solved by Clarabel and read by the one status table.
+    code = _infeasible_status()
+    name = STATUS_NAMES[code] if code is not None else "none"
+    v = closure.verdicts(np.array([0.5]), np.array([code if code is not None else SOLVED], dtype=np.int8))  # fmt: skip
+    tally.check(
+        "solver-status:infeasible", "solver-status",
+        code is not None and "Infeasible" in name and int(v[0]) == -1,
+        f"x >= 1, x <= 0 read as {name}, verdict {int(v[0])}",
+    )  # fmt: skip
+
+
+def _infeasible_status() -> int | None:
+    try:
+        import clarabel
+        from scipy import sparse
+    except ImportError:  # pragma: no cover - dependencies
+        return None
+    from dualgrasp.closure.clarabel_backend import clarabel_status_code
+
+    P = sparse.csc_matrix((1, 1))
+    A = sparse.csc_matrix(np.array([[-1.0], [1.0]]))
+    b = np.array([-1.0, 0.0])  # -x <= -1 and x <= 0
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    solver = clarabel.DefaultSolver(P, np.array([1.0]), A, b, [clarabel.NonnegativeConeT(2)], settings)  # fmt: skip
+    return int(clarabel_status_code(solver.solve().status))
+
+
+def _edge_wrenches_here(p: Array, n: Array, theta: float, center: Array, rho: Array) -> Array:
+    """Unit cone-edge forces n rotated by +-theta, as wrenches (f, (p - c) x f / rho)."""
+    out = []
+    for sgn in (1.0, -1.0):
+        f = _rot(n, np.full(len(n), sgn * theta))
+        r = p - center
+        out.append(np.stack([f[:, 0], f[:, 1], (r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]) / rho], axis=1))  # fmt: skip
+    return np.stack(out, axis=1)  # (M, 2, 3)
+
+
+def epsilon_against_qhull(tally: Any, rng: np.random.Generator, *, pairs: int = 200) -> None:
+    """epsilon (L1) = distance from the origin to the hull of the four edge wrenches."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    from dualgrasp import closure
+
+    worst = 0.0
+    compared = 0
+    for deg in (10.0, 30.0, 60.0):
+        theta = math.radians(deg)
+        lad = ladder_pairs(deg, rng, copies=1)
+        k = min(pairs, len(lad["margin"]))
+        p1, n1, p2, n2 = (lad[x][:k] for x in ("p1", "n1", "p2", "n2"))
+        center = rng.uniform(-1, 1, (k, 2))
+        rho = rng.uniform(0.5, 2.0, k)
+        eps, deg_flag = closure.epsilon_metric(p1, n1, p2, n2, theta, center, rho)
+        W = np.concatenate([_edge_wrenches_here(p1, n1, theta, center, rho), _edge_wrenches_here(p2, n2, theta, center, rho)], axis=1)  # fmt: skip
+        for i in range(k):
+            try:
+                hull = ConvexHull(W[i])
+            except QhullError:
+                continue  # flat: the four wrenches span no volume (a degenerate pair)
+            dist = -hull.equations[:, 3]  # outward unit normals: n . x + b <= 0 inside
+            want = float(dist.min()) if np.all(dist > 0) else 0.0
+            worst = max(worst, abs(want - float(eps[i])))
+            compared += 1
+    tally.check(
+        "epsilon:qhull", "epsilon-qhull", compared > 0 and worst < 1e-9,
+        f"{compared} pairs, largest |epsilon - qhull distance| {worst:.2e}",
+    )  # fmt: skip
+
+
+def shape_geometry(tally: Any, rng: np.random.Generator) -> None:
+    """The shapes' own geometry against independent formulas (every method shares it)."""
+    from scipy import integrate, special
+
+    from dualgrasp.geometry import shapes
+
+    for a, b, rot in ((3.0, 2.0, 0.0), (1.0, 1.0, 0.0), (5.0, 0.4, 37.0), (0.7, 2.5, -110.0)):
+        sh = shapes.ellipse(a, b, center=(0.3, -1.2), rotation_deg=rot)
+        big, small = max(a, b), min(a, b)
+        per = 4 * big * float(special.ellipe(1 - (small / big) ** 2))
+        t = np.linspace(0, 2 * np.pi, 20001)[:-1]
+        c, s = math.cos(math.radians(rot)), math.sin(math.radians(rot))
+        x, y = a * np.cos(t), b * np.sin(t)
+        X, Y = 0.3 + c * x - s * y, -1.2 + s * x + c * y
+        area, cx, cy = _green(X, Y)
+        tag = f"geometry:ellipse({a:g},{b:g},{rot:g})"
+        tally.check(f"{tag}:perimeter", "geometry", abs(sh.perimeter - per) < 1e-9 * per, f"{sh.perimeter:.12g} vs 4aE(e^2) = {per:.12g}")  # fmt: skip
+        tally.check(f"{tag}:area", "geometry", abs(sh.area - math.pi * a * b) < 1e-9 * a * b and abs(area - sh.area) < 1e-6 * sh.area, f"{sh.area:.12g} vs pi a b = {math.pi * a * b:.12g}")  # fmt: skip
+        tally.check(f"{tag}:centroid", "geometry", bool(np.allclose(sh.centroid, [cx, cy], atol=1e-6 * big)), f"{sh.centroid.tolist()} vs Green {cx:.9g}, {cy:.9g}")  # fmt: skip
+        # s(t) by quadrature of the speed; the shape's point at s(t) must be r(t)
+        ts = rng.uniform(0, 2 * np.pi, 6)
+        speed = lambda u: math.hypot(a * math.sin(u), b * math.cos(u))  # noqa: E731
+        s_of_t = np.array([integrate.quad(speed, 0.0, float(u), epsabs=1e-13, epsrel=1e-13, limit=200)[0] for u in ts])  # fmt: skip
+        got = sh.point(np.mod(s_of_t - sh.start, sh.perimeter))
+        want = np.stack([0.3 + c * a * np.cos(ts) - s * b * np.sin(ts), -1.2 + s * a * np.cos(ts) + c * b * np.sin(ts)], axis=1)  # fmt: skip
+        err = float(np.max(np.abs(got - want)))
+        tally.check(f"{tag}:arc-length", "geometry", err < 1e-8 * big, f"largest |r(s(t)) - r(t)| {err:.2e}")  # fmt: skip
+    for n_exp, a, b in ((4.0, 2.0, 1.5), (2.5, 1.0, 3.0)):
+        sh = shapes.superellipse(a, b, n_exp)
+        area = 4 * a * b * special.gamma(1 + 1 / n_exp) ** 2 / special.gamma(1 + 2 / n_exp)
+        tag = f"geometry:superellipse({a:g},{b:g},{n_exp:g})"
+        tally.check(f"{tag}:area", "geometry", abs(sh.area - area) < 1e-7 * area, f"{sh.area:.12g} vs 4ab G(1+1/n)^2/G(1+2/n) = {area:.12g}")  # fmt: skip
+        tt = np.linspace(0, 2 * np.pi, 200001)[:-1]
+        X = a * np.sign(np.cos(tt)) * np.abs(np.cos(tt)) ** (2 / n_exp)
+        Y = b * np.sign(np.sin(tt)) * np.abs(np.sin(tt)) ** (2 / n_exp)
+        per = float(np.sum(np.hypot(np.diff(X, append=X[:1]), np.diff(Y, append=Y[:1]))))
+        tally.check(f"{tag}:perimeter", "geometry", abs(sh.perimeter - per) < 1e-6 * per, f"{sh.perimeter:.10g} vs polyline of 2e5 points {per:.10g}")  # fmt: skip
+    v = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 1.0], [1.0, 1.0], [1.0, 3.0], [0.0, 3.0]])
+    sh = shapes.polygon(v)
+    # two rectangles: [0, 4] x [0, 1] (area 4, centroid (2, 0.5)) and [0, 1] x [1, 3] (2, (0.5, 2))
+    ok = abs(sh.area - 6.0) < 1e-12 and bool(np.allclose(sh.centroid, [1.5, 1.0], atol=1e-12))
+    tally.check("geometry:polygon:area-centroid", "geometry", ok, f"area {sh.area}, centroid {sh.centroid.tolist()} vs 6, (1.5, 1)")  # fmt: skip
+    per = float(np.sum(np.hypot(*np.diff(np.vstack([v, v[:1]]), axis=0).T)))
+    tally.check("geometry:polygon:perimeter", "geometry", abs(sh.perimeter - per) < 1e-12, f"{sh.perimeter} vs {per}")  # fmt: skip
+
+
+def _green(X: Array, Y: Array) -> tuple[float, float, float]:
+    """Area and centroid of a closed polyline by Green's theorem (the shoelace sums)."""
+    Xn, Yn = np.roll(X, -1), np.roll(Y, -1)
+    cross = X * Yn - Xn * Y
+    area = 0.5 * float(cross.sum())
+    cx = float(((X + Xn) * cross).sum()) / (6 * area)
+    cy = float(((Y + Yn) * cross).sum()) / (6 * area)
+    return area, cx, cy
+
+
+def run_all(tally: Any, seed: int, *, quick: bool) -> None:
+    """Every check of this module, seeded."""
+    rng = np.random.default_rng([seed, 0x0DAC1E])
+    shape_geometry(tally, rng)
+    boundary_ladder(tally, rng, quick=quick)
+    solver_statuses(tally, rng)
+    epsilon_against_qhull(tally, rng)

@@ -1,0 +1,131 @@
+"""The checks random shapes cannot make (verify.oracles), and the faults only they catch."""
+
+from __future__ import annotations
+
+import inspect
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from dualgrasp.compare.classify import CAUSES
+from dualgrasp.compare.crosscheck import crosscheck
+from dualgrasp.config import DEFAULT_BAND
+from dualgrasp.verify import faults, oracles
+from dualgrasp.verify.tally import _Tally
+
+
+def run_oracles(seed: int = 0) -> _Tally:
+    t = _Tally()
+    oracles.run_all(t, seed, quick=True)
+    return t
+
+
+def failed_groups(t: _Tally) -> set[str]:
+    return {c.group for c in t.checks if c.passed is False}
+
+
+def test_oracle_checks_pass_on_the_real_code():
+    t = run_oracles()
+    assert failed_groups(t) == set() and t.unexplained == 0
+    groups = {c.group for c in t.checks}
+    assert groups == {"geometry", "boundary-ladder", "solver-status", "epsilon-qhull"}
+    seen = next(c for c in t.checks if c.name == "solver-status:provoked").detail
+    assert "AlmostSolved" in seen and "MaxIterations" in seen
+
+
+def test_the_ladder_is_what_it_says():
+    rng = np.random.default_rng(3)
+    lad = oracles.ladder_pairs(30.0, rng)
+    from dualgrasp import closure
+
+    theta = np.radians(30.0)
+    m = closure.nguyen_margins(lad["p1"], lad["n1"], lad["p2"], lad["n2"], theta)
+    line = closure.sign_blind_margin(lad["p1"], lad["n1"], lad["p2"], lad["n2"], theta)
+    designed = lad["margin"]
+    sq, sp = lad["orientation"] == "squeeze", lad["orientation"] == "spread"
+    # the closed forms measure the designed margin, to rounding
+    assert np.allclose(m.squeeze[sq], designed[sq], atol=1e-12)
+    assert np.allclose(m.spread[sp], designed[sp], atol=1e-12)
+    assert np.allclose(line, designed, atol=1e-12)
+    assert set(np.round(np.abs(designed), 9)) >= {2e-7, 5e-7, 2e-6}
+
+
+@pytest.mark.parametrize(
+    "fault, group",
+    [
+        ("lp-finger-may-pull", "boundary-ladder"),
+        ("edge-lp-cone-widened", "boundary-ladder"),
+        ("epsilon-cone-widened", "epsilon-qhull"),
+        ("mode-fingers-swapped", "boundary-ladder"),
+        ("cone-shift-1e-6", "boundary-ladder"),
+        ("cone-shift-1e-5", "boundary-ladder"),
+        ("status-ignored", "solver-status"),
+        ("ellipse-speed-swapped", "geometry"),
+    ],
+)
+def test_each_new_fault_is_caught_by_its_oracle(fault, group):
+    with faults.inject(fault):
+        t = run_oracles()
+    assert group in failed_groups(t)
+
+
+def test_a_band_widened_to_1e_5_would_hide_the_1e_6_shift():
+    """The 1e-6 fault guards the band: caught at the default band, not at 1e-5."""
+    rng = np.random.default_rng(0)
+    with faults.inject("cone-shift-1e-6"):
+        t_default, t_wide = _Tally(), _Tally()
+        oracles.boundary_ladder(t_default, rng, quick=True)
+        oracles.boundary_ladder(t_wide, np.random.default_rng(0), quick=True, band=1e-5)
+    assert "boundary-ladder" in failed_groups(t_default) and t_default.unexplained > 0
+    assert failed_groups(t_wide) == set() and t_wide.unexplained == 0
+
+
+def test_the_band_has_one_source():
+    import dualgrasp.testing
+    from dualgrasp.audit import run as audit_run
+    from dualgrasp.cli import build_parser
+    from dualgrasp.diagnosis import diagnose
+
+    assert DEFAULT_BAND == 1e-7
+    assert inspect.signature(crosscheck).parameters["band"].default is DEFAULT_BAND
+    assert inspect.signature(diagnose.diagnose).parameters["band"].default is DEFAULT_BAND
+    parser = build_parser()
+    for argv in (["check", "square", "--angle", "30"], ["audit", "square", "--angle", "30", "--out", "x"]):  # fmt: skip
+        args = parser.parse_args(argv)
+        assert args.band is DEFAULT_BAND, argv[0]
+    src = inspect.getsource(dualgrasp.testing) + inspect.getsource(audit_run)
+    assert "1e-7" not in src
+
+
+def test_disagreements_among_force_closure_methods_are_never_orientation():
+    """An LP that lets a finger pull agrees with the sign-blind dual test on mixed pairs:
+    those pairs must be unexplained, not blamed on the dual test's sign-blindness."""
+    with faults.inject("lp-finger-may-pull"):
+        cc = crosscheck("comb", 30.0, samples=60, methods=["dual", "closed_form", "lp", "socp"])
+    v = {k: mv.verdict for k, mv in cc.methods.items()}
+    lp_alone = (v["lp"] == 1) & (v["closed_form"] == 0) & (v["socp"] == 0) & (v["dual"] == 1)
+    clear = np.abs(cc.margin_rad) > cc.band
+    assert np.count_nonzero(lp_alone & clear) > 100
+    assert np.all(cc.cause[lp_alone & clear] == CAUSES.index("unexplained"))
+    assert cc.problems() and cc.unexplained >= np.count_nonzero(lp_alone & clear)
+
+
+def test_check_exits_non_zero_under_an_injected_lp_fault():
+    code = (
+        "import sys\n"
+        "from dualgrasp.cli import main\n"
+        "from dualgrasp.verify import faults\n"
+        "with faults.inject('lp-finger-may-pull'):\n"
+        "    rc = main(['check', 'comb', '--angle', '30', '--samples', '80'])\n"
+        "sys.exit(rc)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 1, r.stderr
+    assert "unexplained disagreements: exit status 1" in r.stderr.strip().splitlines()[-1]
+    clean = subprocess.run(
+        [sys.executable, "-m", "dualgrasp", "check", "comb", "--angle", "30", "--samples", "80"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert clean.returncode == 0, clean.stderr

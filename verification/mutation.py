@@ -1,0 +1,286 @@
+"""Mutation testing of the checker: mutants nobody chose, and which of our checks kill them.
+
+Uses cosmic-ray (a maintained mutation tool) on a *copy* of the source tree (the checkout is
+never mutated), over the core: geometry, dual construction and GSI, closure oracles and the
+cross-checker's classifier. Every mutant is first run against ``dualgrasp verify --quick
+--no-faults`` (the campaign alone: cases with expected values, random shapes, every method
+cross-checked); the mutants verify lets through are then run against the fast test suite.
+
+The mutants are a sample drawn with a seeded generator, uniformly over cosmic-ray's work
+items within each module, the count per module proportional to its number of mutants (at
+least one), so the sample is reproducible and not chosen by hand. Mutants listed in
+``verification/mutation-equivalent.json`` (matched by module and diff) are equivalent: each
+entry says in a sentence why no behaviour changes; they are left out of the scores.
+
+Usage::
+
+    python verification/mutation.py --sample 80 --seed 1          # ~1 hour on 2 cores
+    python verification/mutation.py --sample 80 --seed 1 --table  # rewrite the table only
+
+Writes ``verification/mutation/results.json`` (every mutant: module, operator, diff, which
+killer caught it) and ``verification/mutation/table.md`` (the table of
+verification/README.md). Needs ``pip install -e '.[mutation]'``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+OUT = REPO / "verification" / "mutation"
+EQUIVALENT = REPO / "verification" / "mutation-equivalent.json"
+
+#: The core whose mutants are drawn: every formula and tolerance the verdicts rest on.
+CORE = (
+    "src/dualgrasp/geometry/shapes.py",
+    "src/dualgrasp/geometry/contacts.py",
+    "src/dualgrasp/geometry/segments.py",
+    "src/dualgrasp/geometry/pairs.py",
+    "src/dualgrasp/dual/construction.py",
+    "src/dualgrasp/dual/gsi.py",
+    "src/dualgrasp/closure/closed_form.py",
+    "src/dualgrasp/closure/common.py",
+    "src/dualgrasp/closure/grasp.py",
+    "src/dualgrasp/closure/programs.py",
+    "src/dualgrasp/closure/solve.py",
+    "src/dualgrasp/compare/classify.py",
+    "src/dualgrasp/config.py",
+)
+
+VERIFY = "{python} -m dualgrasp verify --quick --no-faults"
+SUITE = "{python} -m pytest -q -x -p no:cacheprovider tests"
+
+
+def _copy_tree(dest: Path) -> None:
+    ignore = shutil.ignore_patterns(".git", "__pycache__", "*.egg-info", "reports", "mutation", ".hypothesis", ".pytest_cache", "build", "dist")  # fmt: skip
+    for name in ("src", "tests", "verification", "docs", "pyproject.toml", "README.md"):
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=ignore)
+        elif src.exists():
+            shutil.copy2(src, dest / name)
+
+
+def _env(work: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    # The copy's sources come before the installed (editable) package on sys.path.
+    env["PYTHONPATH"] = str(work / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    env.setdefault("OMP_NUM_THREADS", "1")
+    return env
+
+
+def _config(work: Path, timeout: float) -> Path:
+    paths = ", ".join(f'"{p}"' for p in CORE)
+    text = (
+        "[cosmic-ray]\n"
+        f"module-path = [{paths}]\n"
+        f"timeout = {timeout}\n"
+        "excluded-modules = []\n"
+        f'test-command = "{VERIFY.format(python=sys.executable)}"\n\n'
+        '[cosmic-ray.distributor]\nname = "local"\n'
+    )
+    cfg = work / "cosmic-ray.toml"
+    cfg.write_text(text)
+    return cfg
+
+
+def _sample(db_path: Path, k: int, seed: int) -> list[str]:
+    """Mark all but a stratified sample of k work items as skipped; return the kept ids."""
+    from cosmic_ray.work_db import WorkDB, use_db
+    from cosmic_ray.work_item import WorkerOutcome, WorkResult
+
+    with use_db(str(db_path), WorkDB.Mode.open) as db:
+        items = list(db.work_items)
+        by_module: dict[str, list[str]] = defaultdict(list)
+        for it in items:
+            by_module[str(it.mutations[0].module_path)].append(it.job_id)
+        rng = random.Random(seed)
+        total = len(items)
+        keep: list[str] = []
+        for module in sorted(by_module):
+            ids = sorted(by_module[module])
+            n = max(1, round(k * len(ids) / total))
+            keep += rng.sample(ids, min(n, len(ids)))
+        kept = set(keep)
+        for it in items:
+            if it.job_id not in kept:
+                db.set_result(it.job_id, WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
+        return sorted(kept)
+
+
+def _results(db_path: Path, kept: set[str]) -> list[dict[str, object]]:
+    from cosmic_ray.work_db import WorkDB, use_db
+
+    out = []
+    with use_db(str(db_path), WorkDB.Mode.open) as db:
+        for item, result in db.completed_work_items:
+            if item.job_id not in kept:
+                continue
+            m = item.mutations[0]
+            out.append({
+                "job_id": item.job_id,
+                "module": str(m.module_path),
+                "operator": m.operator_name,
+                "occurrence": m.occurrence,
+                "line": m.start_pos[0],
+                "diff": result.diff or "",
+                "verify": str(result.test_outcome.value) if result.test_outcome else str(result.worker_outcome.value),  # fmt: skip
+            })  # fmt: skip
+    return out
+
+
+def _run_suite_on(work: Path, mutant: dict[str, object], timeout: float) -> str:
+    """Apply one mutant in the copy, run the fast suite, restore the file."""
+    module = work / str(mutant["module"])
+    backup = module.read_bytes()
+    try:
+        subprocess.run(
+            ["cosmic-ray", "apply", str(mutant["module"]), str(mutant["operator"]), str(mutant["occurrence"])],  # fmt: skip
+            cwd=work, check=True, capture_output=True,
+        )  # fmt: skip
+        try:
+            r = subprocess.run(
+                SUITE.format(python=sys.executable).split(), cwd=work, env=_env(work),
+                capture_output=True, timeout=timeout,
+            )  # fmt: skip
+        except subprocess.TimeoutExpired:
+            return "killed"
+        return "survived" if r.returncode == 0 else "killed"
+    finally:
+        module.write_bytes(backup)
+
+
+def _equivalents() -> list[dict[str, str]]:
+    if not EQUIVALENT.is_file():
+        return []
+    return json.loads(EQUIVALENT.read_text())["equivalent"]
+
+
+def _is_equivalent(m: dict[str, object], eq: list[dict[str, str]]) -> str | None:
+    diff_lines = [ln[1:].strip() for ln in str(m["diff"]).splitlines() if ln.startswith(("+", "-")) and not ln.startswith(("+++", "---"))]  # fmt: skip
+    for e in eq:
+        if e["module"] == m["module"] and e["before"].strip() in diff_lines and e["after"].strip() in diff_lines:  # fmt: skip
+            return e["why"]
+    return None
+
+
+def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
+    """The Markdown table of verification/README.md."""
+    eq = _equivalents()
+    rows: dict[str, Counter[str]] = defaultdict(Counter)
+    survivors = []
+    for m in results:
+        mod = Path(str(m["module"])).relative_to("src/dualgrasp").as_posix() if str(m["module"]).startswith("src/") else str(m["module"])  # fmt: skip
+        why = _is_equivalent(m, eq)
+        c = rows[mod]
+        c["run"] += 1
+        if why:
+            c["equivalent"] += 1
+        elif m["verify"] == "killed":
+            c["verify"] += 1
+        elif m.get("suite") == "killed":
+            c["suite"] += 1
+        else:
+            c["survived"] += 1
+            survivors.append(m)
+    tot: Counter[str] = Counter()
+    for c in rows.values():
+        tot.update(c)
+    lines = [
+        f"Sample of {meta['sample']} mutants (seed {meta['seed']}) out of {meta['total']} that "
+        f"cosmic-ray {meta['tool']} generates over the core; {meta['minutes']:.0f} minutes on "
+        f"this machine. Killed by verify: `dualgrasp verify --quick --no-faults` fails; by the "
+        "suite: verify passed, the fast test tier fails.",
+        "",
+        "| module | mutants run | killed by verify | killed by the suite (only) | equivalent | survived |",  # fmt: skip
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for mod in sorted(rows):
+        c = rows[mod]
+        lines.append(f"| `{mod}` | {c['run']} | {c['verify']} | {c['suite']} | {c['equivalent']} | {c['survived']} |")  # fmt: skip
+    lines.append(f"| **all** | **{tot['run']}** | **{tot['verify']}** | **{tot['suite']}** | **{tot['equivalent']}** | **{tot['survived']}** |")  # fmt: skip
+    live = tot["run"] - tot["equivalent"]
+    if live:
+        lines += [
+            "",
+            f"Of the {live} non-equivalent mutants, verify alone killed "
+            f"{tot['verify']} ({100 * tot['verify'] / live:.0f}%), verify and the suite "
+            f"{tot['verify'] + tot['suite']} ({100 * (tot['verify'] + tot['suite']) / live:.0f}%).",
+        ]
+    if survivors:
+        lines += ["", "Survivors:", ""]
+        for m in survivors:
+            change = " / ".join(ln.strip() for ln in str(m["diff"]).splitlines() if ln.startswith(("+", "-")) and not ln.startswith(("+++", "---")))  # fmt: skip
+            lines.append(f"- `{m['module']}` line {m['line']} ({m['operator']}): `{change[:160]}`")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sample", type=int, default=80, help="mutants to run (default 80)")
+    ap.add_argument("--seed", type=int, default=1, help="seed of the sample (default 1)")
+    ap.add_argument("--timeout", type=float, default=300.0, help="seconds per killer run")
+    ap.add_argument("--no-suite", action="store_true", help="do not run the suite on verify's survivors")  # fmt: skip
+    ap.add_argument("--table", action="store_true", help="only rewrite table.md from results.json")  # fmt: skip
+    ap.add_argument("--keep", action="store_true", help="keep the mutated copy (prints its path)")  # fmt: skip
+    args = ap.parse_args(argv)
+    OUT.mkdir(parents=True, exist_ok=True)
+    if args.table:
+        data = json.loads((OUT / "results.json").read_text())
+        (OUT / "table.md").write_text(table(data["mutants"], data["meta"]))
+        print((OUT / "table.md").read_text())
+        return 0
+    if shutil.which("cosmic-ray") is None:
+        print("mutation.py: cosmic-ray is not installed (pip install -e '.[mutation]')", file=sys.stderr)  # fmt: skip
+        return 2
+    import cosmic_ray
+
+    t0 = time.perf_counter()
+    work = Path(tempfile.mkdtemp(prefix="dualgrasp-mutation-"))
+    try:
+        _copy_tree(work)
+        cfg = _config(work, args.timeout)
+        db = work / "session.sqlite"
+        subprocess.run(["cosmic-ray", "init", str(cfg), str(db)], cwd=work, check=True, env=_env(work))  # fmt: skip
+        kept = _sample(db, args.sample, args.seed)
+        from cosmic_ray.work_db import WorkDB, use_db
+
+        with use_db(str(db), WorkDB.Mode.open) as d:
+            total = d.num_work_items
+        print(f"{len(kept)} of {total} mutants sampled; running verify on each", flush=True)
+        subprocess.run(["cosmic-ray", "exec", str(cfg), str(db)], cwd=work, check=True, env=_env(work))  # fmt: skip
+        results = _results(db, set(kept))
+        eq = _equivalents()
+        for m in results:
+            if m["verify"] != "killed" and not args.no_suite and not _is_equivalent(m, eq):
+                m["suite"] = _run_suite_on(work, m, args.timeout * 3)
+                print(f"  suite on {m['module']}:{m['line']} {m['operator']}: {m['suite']}", flush=True)  # fmt: skip
+        meta = {
+            "sample": len(kept), "seed": args.seed, "total": total,
+            "tool": getattr(cosmic_ray, "__version__", "8"),
+            "minutes": (time.perf_counter() - t0) / 60, "verify": VERIFY.format(python="python"),
+            "suite": SUITE.format(python="python"),
+        }  # fmt: skip
+        (OUT / "results.json").write_text(json.dumps({"meta": meta, "mutants": results}, indent=1))
+        (OUT / "table.md").write_text(table(results, meta))
+        print((OUT / "table.md").read_text())
+    finally:
+        if args.keep:
+            print(f"mutated copy kept in {work}")
+        else:
+            shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
