@@ -10,12 +10,12 @@
 Each test runs at two scales (the module-scoped ``scale`` fixture):
 
 - ``small`` (default tier): 12 shapes x 2 angles at N = 300 with the fast methods dual,
-  dual_projective and closed_form, about 20 s on two cores. Atomic records, kill and
+  dual_projective and closed_form, about 15 s on two cores. Atomic records, kill and
   resume, the failing shape and scheduler identity do not depend on the number of shapes,
   on N or on the LP; N = 300 only makes each task long enough (~0.2 s) for the audit to be
   killed with records on disk and tasks still to run.
 - ``acceptance`` (``-m slow``): issue 7's size, 50 shapes x 2 angles at N = 200 with lp as
-  well, about a minute and a half on two cores.
+  well, two to three minutes on two cores.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The wheel works on its own: built from this checkout, installed into a fresh venv, run
-from a directory outside the repository (slow tier: about a minute on two cores).
+from a directory outside the repository (slow tier: about 10 s on two cores).
 
 The venv is made with ``--system-site-packages`` so numpy, cvxpy, clarabel, dask... come
 from the environment running the tests and nothing is downloaded. That also makes the

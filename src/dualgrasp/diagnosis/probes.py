@@ -169,8 +169,12 @@ class _Builder:
         depth = np.array(cols[7], dtype=np.float64)
         mu.flags.writeable = False
         depth.flags.writeable = False
+        p1, n1, p2, n2 = arrays
         return ProbeSet(
-            *arrays,
+            p1=p1,
+            n1=n1,
+            p2=p2,
+            n2=n2,
             mu=mu,
             family=tuple(cols[5]),
             orientation=tuple(cols[6]),
@@ -179,7 +183,9 @@ class _Builder:
         )
 
 
-def _oriented(theta_pair: tuple[float, float], orientation: str, length: float = 2.0):
+def _oriented(
+    theta_pair: tuple[float, float], orientation: str, length: float = 2.0
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Contacts with angles (a1, a2) to the internal force in the given orientation.
 
     ``squeeze``: angle(d, n1) = a1 and angle(-d, n2) = a2; ``spread``: angle(-d, n1) = a1
@@ -205,7 +211,14 @@ def _oriented(theta_pair: tuple[float, float], orientation: str, length: float =
 def probe_pairs() -> ProbeSet:
     """The probe battery (built once; its arrays are read-only)."""
     b = _Builder()
-    # -- edge: exact in floating point --------------------------------------------------
+    _edge_probes(b)
+    _near_probes(b)
+    _clear_probes(b)
+    return b.build()
+
+
+def _edge_probes(b: _Builder) -> None:
+    """Exactly on the cone edge, exact in floating point."""
     for mu, (a, c) in EDGE_CHORDS.items():
         chord = np.array([a, c], dtype=np.float64)
         unit = chord / math.hypot(a, c)
@@ -229,7 +242,10 @@ def probe_pairs() -> ProbeSet:
                         f"{orientation}, {which} exactly on the cone edge (mu = {mu:g})",
                         quarter=q, offset=_OFFSETS[q], swap=which == "both contacts" and q % 2 == 1,
                     )  # fmt: skip
-    # -- near misses and near insides ------------------------------------------------------
+
+
+def _near_probes(b: _Builder) -> None:
+    """One contact a small depth outside (near-miss) or inside (near-inside) its cone."""
     for mu in (1.0, 0.5):
         theta = math.atan(mu)
         for orientation in ("squeeze", "spread"):
@@ -247,7 +263,10 @@ def probe_pairs() -> ProbeSet:
                         f"(mu = {mu:g})",
                         quarter=k % 4, offset=_OFFSETS[k % 4],
                     )  # fmt: skip
-    # -- clearly inside, mixed, outside -------------------------------------------------------
+
+
+def _clear_probes(b: _Builder) -> None:
+    """Clearly inside, mixed, and clearly outside."""
     for mu in EDGE_CHORDS:
         theta = math.atan(mu)
         for orientation in ("squeeze", "spread"):
@@ -272,4 +291,3 @@ def probe_pairs() -> ProbeSet:
                     f"(mu = {mu:g})",
                     quarter=q + 2 * swap, offset=_OFFSETS[q], swap=swap,
                 )  # fmt: skip
-    return b.build()

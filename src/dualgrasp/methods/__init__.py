@@ -6,7 +6,9 @@
   closed_form, the LP / SOCP / edge-LP programs on each solver backend);
 - :mod:`~dualgrasp.methods.registry`: the registry of built-ins (one line per method);
 - :mod:`~dualgrasp.methods.external`: the adapter that brings a user's function (any calling
-  convention) under the same interface.
+  convention) under the same interface, with :mod:`~dualgrasp.methods.calling` (calling it
+  safely, per pair or vectorised) and :mod:`~dualgrasp.methods.loading` (loading it by name:
+  ``module:attr``, a file, an entry point).
 """
 
 from dualgrasp.methods.base import (

@@ -9,7 +9,6 @@ drawing.
 
 from __future__ import annotations
 
-import json
 import logging
 import re
 from collections.abc import Callable, Sequence
@@ -17,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from dualgrasp.compare.analysis import Analysis
-from dualgrasp.report.writer import atomic_directory
+from dualgrasp.report.writer import atomic_directory, write_documents
 
 __all__ = ["write_report", "atomic_directory"]
 
@@ -96,10 +95,6 @@ def write_report(
             paper_shape=paper_shape,
             residual_note=residual_note,
         )
-        (tmp / "summary.json").write_text(
-            json.dumps(summary, indent=1, allow_nan=False) + "\n", encoding="utf-8"
-        )
-        (tmp / "report.md").write_text(document.to_markdown(summary), encoding="utf-8")
-        (tmp / "index.html").write_text(document.to_html(summary), encoding="utf-8")
+        write_documents(tmp, summary, document.to_markdown(summary), document.to_html(summary))
     log.info("report written to %s", out_dir)
     return summary

@@ -5,7 +5,7 @@ in ``index.json`` when the audit finished, else every record found), computes no
 totals, and writes the report directory atomically: it is built under a temporary name
 beside ``out_dir`` and renamed into place, so a reader sees the old report or the new one.
 Every name that comes from an input file (shape names, paths, error messages) is escaped in
-the HTML (``html.escape``) and in the Markdown.
+the HTML and in the Markdown (:mod:`dualgrasp.report.escape`).
 
 Examples
 --------
@@ -22,33 +22,26 @@ Examples
 
 from __future__ import annotations
 
-import html
-import json
 import logging
 import os
-import re
 from pathlib import Path
 from typing import Any
 
 from dualgrasp import __version__
 from dualgrasp.audit.run import ResultsStore, summarise_records
 from dualgrasp.errors import InputError
-from dualgrasp.report.writer import atomic_directory
+from dualgrasp.report.escape import html_escape as _h
+from dualgrasp.report.escape import md_escape as _md
+from dualgrasp.report.writer import atomic_directory, write_documents
 
 __all__ = ["write_audit_report", "audit_summary", "to_markdown", "to_html"]
 
 log = logging.getLogger(__name__)
 
 
-def audit_summary(results_dir: str | os.PathLike[str]) -> dict[str, Any]:
-    """Every number the audit report shows, from the records of ``results_dir``.
-
-    Raises
-    ------
-    InputError
-        ``results_dir`` holds no audit records.
-    """
-    store = ResultsStore(results_dir)
+def _read_records(store: ResultsStore) -> tuple[list[dict[str, Any]], dict[str, Any] | None, int]:  # fmt: skip
+    """The records of the audit (those ``index.json`` lists, else all found), sorted by input
+    and angle; the index; how many listed records are missing."""
     if not store.root.is_dir():
         raise InputError(f"{store.root}: no such results directory")
     index = store.load_index()
@@ -62,33 +55,50 @@ def audit_summary(results_dir: str | os.PathLike[str]) -> dict[str, Any]:
     if not records:
         raise InputError(f"{store.root}: no audit records here (run `dualgrasp audit ... --out {store.root}`)")  # fmt: skip
     records.sort(key=lambda r: (r["input"]["spec"], float(r["params"]["half_angle_deg"])))
-    totals = summarise_records(records)
+    return records, index, missing
+
+
+def _method_totals(records: list[dict[str, Any]]) -> dict[str, dict[str, int]]:
+    """Verdicts per method, summed over the records."""
     methods: dict[str, dict[str, int]] = {}
-    rows = []
     for r in records:
-        cc = r.get("crosscheck") or {}
-        for m, counts in (cc.get("methods") or {}).items():
+        for m, counts in ((r.get("crosscheck") or {}).get("methods") or {}).items():
             acc = methods.setdefault(m, {"closure": 0, "no_closure": 0, "inconclusive": 0})
             for k, v in counts.items():
                 acc[k] = acc.get(k, 0) + int(v)
-        shape = r.get("shape") or {}
-        rows.append(
-            {
-                "input": r["input"]["spec"],
-                "shape": shape.get("name"),
-                "convex": shape.get("convex"),
-                "half_angle_deg": float(r["params"]["half_angle_deg"]),
-                "status": r["status"],
-                "pairs": cc.get("pairs"),
-                "causes": {k: v for k, v in (cc.get("causes") or {}).items() if v},
-                "unexplained": cc.get("unexplained"),
-                "error": None
-                if r["status"] == "ok"
-                else f"{r['error']['type']}: {r['error']['message']}",  # fmt: skip
-                "seconds": round(float((r.get("timing") or {}).get("total_s") or 0.0), 3),
-                "key": r["key"],
-            }
-        )
+    return methods
+
+
+def _task_row(r: dict[str, Any]) -> dict[str, Any]:
+    """One row of the tasks table."""
+    cc = r.get("crosscheck") or {}
+    shape = r.get("shape") or {}
+    return {
+        "input": r["input"]["spec"],
+        "shape": shape.get("name"),
+        "convex": shape.get("convex"),
+        "half_angle_deg": float(r["params"]["half_angle_deg"]),
+        "status": r["status"],
+        "pairs": cc.get("pairs"),
+        "causes": {k: v for k, v in (cc.get("causes") or {}).items() if v},
+        "unexplained": cc.get("unexplained"),
+        "error": None if r["status"] == "ok" else f"{r['error']['type']}: {r['error']['message']}",
+        "seconds": round(float((r.get("timing") or {}).get("total_s") or 0.0), 3),
+        "key": r["key"],
+    }
+
+
+def audit_summary(results_dir: str | os.PathLike[str]) -> dict[str, Any]:
+    """Every number the audit report shows, from the records of ``results_dir``.
+
+    Raises
+    ------
+    InputError
+        ``results_dir`` holds no audit records.
+    """
+    store = ResultsStore(results_dir)
+    records, index, missing = _read_records(store)
+    totals = summarise_records(records)
     params = dict(index["params"]) if index else dict(records[0]["params"])
     params.pop("half_angle_deg", None)
     return {
@@ -99,21 +109,10 @@ def audit_summary(results_dir: str | os.PathLike[str]) -> dict[str, Any]:
         "complete": index is not None and missing == 0,
         "params": params,
         "totals": {k: v for k, v in totals.items() if k != "error_list"},
-        "methods": methods,
+        "methods": _method_totals(records),
         "errors": totals["error_list"],
-        "tasks": rows,
+        "tasks": [_task_row(r) for r in records],
     }
-
-
-def _md(text: Any) -> str:
-    """Markdown-safe text inside a line: emphasis, code, links, table bars escaped; no HTML."""
-    s = " ".join(str(text).split())
-    s = re.sub(r"([\\`*_\[\]|~#])", r"\\\1", s)
-    return s.replace("<", "&lt;").replace(">", "&gt;")
-
-
-def _h(text: Any) -> str:
-    return html.escape(str(text), quote=True)
 
 
 def _causes_text(causes: dict[str, int]) -> str:
@@ -254,8 +253,6 @@ def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.Pa
     if target.resolve() == Path(results_dir).resolve():
         raise InputError(f"{target}: the report must not replace the results directory")
     with atomic_directory(target) as tmp:
-        (tmp / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n", encoding="utf-8")  # fmt: skip
-        (tmp / "report.md").write_text(to_markdown(summary), encoding="utf-8")
-        (tmp / "index.html").write_text(to_html(summary), encoding="utf-8")
+        write_documents(tmp, summary, to_markdown(summary), to_html(summary))
     log.info("audit report written to %s", target)
     return summary

@@ -2,21 +2,22 @@
 
 Every number the report shows is taken from the summary dict, already rounded to the
 precision shown (:func:`num`), so report.md, index.html and summary.json agree exactly.
-Names and text that come from input files are escaped in both renderings.
+Names and text that come from input files are escaped in both renderings
+(:mod:`dualgrasp.report.escape`).
 """
 
 from __future__ import annotations
 
-import html
 import json
 import math
-import re
 from typing import Any
 
 from dualgrasp import __version__
 from dualgrasp.compare.analysis import Analysis, AngleResult
 from dualgrasp.compare.crosscheck import CAUSES
 from dualgrasp.methods.registry import BUILTIN
+from dualgrasp.report.escape import html_escape as _h
+from dualgrasp.report.escape import md_escape
 
 __all__ = ["num", "summarise", "to_markdown", "to_html", "CAUSE_TEXT", "METHOD_TEXT"]
 
@@ -229,21 +230,6 @@ def summarise(
 # --------------------------------------------------------------------------------------
 # Rendering
 # --------------------------------------------------------------------------------------
-
-# What could start markup inside a line of text (HTML, emphasis, code, links, table cells).
-_MD_SPECIAL = re.compile(r"([\\`*_\[\]|<>])")
-
-
-def md_escape(text: Any) -> str:
-    """Escape Markdown (and raw HTML) in text from input files.
-
-    Examples
-    --------
-    >>> print(md_escape("<script>alert(1)</script> | a_b"))
-    \\<script\\>alert(1)\\</script\\> \\| a\\_b
-    """
-    return _MD_SPECIAL.sub(r"\\\1", str(text))
-
 
 def _fmt(x: Any) -> str:
     """A summary number as shown: exactly its JSON text (None shows as a dash)."""
@@ -491,10 +477,6 @@ window.addEventListener('load', function () {
   document.body.setAttribute('data-images-loaded', String(ok));
 });
 """
-
-
-def _h(text: Any) -> str:
-    return html.escape(str(text), quote=True)
 
 
 def _html_runs(runs: list[Run]) -> str:

@@ -271,7 +271,9 @@ def shape_geometry(tally: Any, rng: np.random.Generator) -> None:
         tally.check(f"{tag}:centroid", "geometry", bool(np.allclose(sh.centroid, [cx, cy], atol=1e-6 * big)), f"{sh.centroid.tolist()} vs Green {cx:.9g}, {cy:.9g}")  # fmt: skip
         # s(t) by quadrature of the speed; the shape's point at s(t) must be r(t)
         ts = rng.uniform(0, 2 * np.pi, 6)
-        speed = lambda u: math.hypot(a * math.sin(u), b * math.cos(u))  # noqa: E731
+        def speed(u: float, a: float = a, b: float = b) -> float:
+            return math.hypot(a * math.sin(u), b * math.cos(u))
+
         s_of_t = np.array([integrate.quad(speed, 0.0, float(u), epsabs=1e-13, epsrel=1e-13, limit=200)[0] for u in ts])  # fmt: skip
         got = sh.point(np.mod(s_of_t - sh.start, sh.perimeter))
         want = np.stack([0.3 + c * a * np.cos(ts) - s * b * np.sin(ts), -1.2 + s * a * np.cos(ts) + c * b * np.sin(ts)], axis=1)  # fmt: skip
