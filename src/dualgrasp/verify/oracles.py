@@ -308,10 +308,109 @@ def _green(X: Array, Y: Array) -> tuple[float, float, float]:
     return area, cx, cy
 
 
+def predicates(tally: Any, rng: np.random.Generator) -> None:
+    """The segment-intersection predicate on configurations whose answer is known exactly:
+    crossing, touching, disjoint, collinear overlapping and collinear disjoint (along x, along
+    y and tilted), each under random rigid motions that keep them exact or nearly so."""
+    from dualgrasp.geometry.segments import segments_intersect
+
+    base = [  # (a1, a2, b1, b2, meet)
+        ((0, 0), (2, 0), (1, -1), (1, 1), True),  # crossing
+        ((0, 0), (2, 0), (2, 0), (3, 5), True),  # touching end on end
+        ((0, 0), (2, 0), (1, 0), (1, 3), True),  # T: an end on the other segment
+        ((0, 0), (2, 0), (3, -1), (3, 1), False),  # disjoint, beyond the end
+        ((0, 0), (2, 0), (1, 0.5), (1, 3), False),  # disjoint, above
+        ((0, 0), (2, 0), (1, 0), (3, 0), True),  # collinear overlap along x
+        ((0, 0), (2, 0), (2.5, 0), (4, 0), False),  # collinear disjoint along x
+        ((0, 0), (0, 2), (0, 2.5), (0, 4), False),  # collinear disjoint along y
+        ((0, 0), (0, 2), (0, 1), (0, 3), True),  # collinear overlap along y
+        ((0, 0), (1, 1), (1.5, 1.5), (3, 3), False),  # collinear disjoint, tilted
+        ((0, 0), (1, 1), (0.5, 0.5), (3, 3), True),  # collinear overlap, tilted
+    ]
+    a1, a2, b1, b2, want = (np.array([c[k] for c in base], float) for k in range(5))
+    hit, _ = segments_intersect(a1, a2, b1, b2)
+    bad = [k for k in range(len(base)) if bool(hit[k]) != bool(want[k])]
+    # integer shifts keep every configuration exact; swapping the segments or their ends
+    # must not change the answer
+    shift = rng.integers(-50, 50, size=(len(base), 2)).astype(float)
+    for args in ((a1 + shift, a2 + shift, b1 + shift, b2 + shift), (b1, b2, a1, a2), (a2, a1, b2, b1)):  # fmt: skip
+        h, _ = segments_intersect(*args)
+        bad += [k for k in range(len(base)) if bool(h[k]) != bool(want[k])]
+    tally.check("predicates:segments", "predicates", not bad, f"{len(base)} configurations x 4 placements; wrong: {sorted(set(bad))}")  # fmt: skip
+
+
+def validation(tally: Any) -> None:
+    """A self-intersecting polygon is refused whichever of its edges crosses (every rotation
+    of the vertex list), and a simple one is accepted."""
+    from dualgrasp.errors import ShapeError
+    from dualgrasp.geometry import shapes
+
+    bowtie = [(0.0, 0.0), (2.0, 0.0), (0.0, 1.0), (2.0, 1.0), (1.0, 3.0)]
+    refused = 0
+    for k in range(len(bowtie)):
+        try:
+            shapes.polygon(bowtie[k:] + bowtie[:k])
+        except ShapeError:
+            refused += 1
+    simple = [(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 3.0), (0.0, 1.0)]
+    accepted = 0
+    for k in range(len(simple)):
+        try:
+            shapes.polygon(simple[k:] + simple[:k])
+            accepted += 1
+        except ShapeError:
+            pass
+    n = len(bowtie)
+    tally.check("validation:self-intersection", "validation", refused == n and accepted == n, f"self-intersecting refused {refused}/{n} rotations, simple accepted {accepted}/{n}")  # fmt: skip
+
+
+def normals_and_curvature(tally: Any, rng: np.random.Generator) -> None:
+    """Normals against the analytic gradient of the implicit curve; curvature against second
+    differences of the positions along s (neither uses the shape's own formulas)."""
+    from dualgrasp.geometry import shapes
+
+    for sh, (a, b, n_exp) in ((shapes.ellipse(3.0, 2.0), (3.0, 2.0, 2.0)), (shapes.superellipse(2.0, 1.5, 4.0), (2.0, 1.5, 4.0)), (shapes.superellipse(1.0, 2.0, 3.0), (1.0, 2.0, 3.0))):  # fmt: skip
+        s = rng.uniform(0, sh.perimeter, 40)
+        p = sh.point(s)
+        x, y = p[:, 0] / a, p[:, 1] / b
+        on_curve = float(np.max(np.abs(np.abs(x) ** n_exp + np.abs(y) ** n_exp - 1)))
+        g = np.stack([n_exp / a * np.abs(x) ** (n_exp - 1) * np.sign(x), n_exp / b * np.abs(y) ** (n_exp - 1) * np.sign(y)], axis=1)  # fmt: skip
+        inward = -g / np.linalg.norm(g, axis=1, keepdims=True)
+        nerr = float(np.max(np.linalg.norm(sh.normal(s) - inward, axis=1)))
+        h = 1e-4 * sh.perimeter
+        pm, pp = sh.point(np.mod(s - h, sh.perimeter)), sh.point(np.mod(s + h, sh.perimeter))
+        d1, d2 = (pp - pm) / (2 * h), (pp - 2 * p + pm) / h**2
+        kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.linalg.norm(d1, axis=1) ** 3
+        kerr = float(np.max(np.abs(sh.curvature(s) - kappa) / np.maximum(1.0, np.abs(kappa))))
+        tag = f"geometry:{sh.kind}({a:g},{b:g},{n_exp:g})"
+        tally.check(f"{tag}:on-curve", "geometry", on_curve < 1e-9, f"largest | |x/a|^n + |y/b|^n - 1 | {on_curve:.1e}")  # fmt: skip
+        tally.check(f"{tag}:normal", "geometry", nerr < 1e-7, f"largest |normal - analytic gradient| {nerr:.1e}")  # fmt: skip
+        tally.check(f"{tag}:curvature", "geometry", kerr < 1e-4, f"largest relative |curvature - second difference| {kerr:.1e}")  # fmt: skip
+
+
+def gsi_without_partner(tally: Any) -> None:
+    """A base point with no graspable partner: GSI 0 everywhere, no OGP, no section.
+
+    The middle of an edge of the equilateral triangle at 1 degree: the line along its normal
+    meets the opposite corner, every other line leaves some cone by more than a degree."""
+    from dualgrasp.dual import gsi
+    from dualgrasp.geometry import shapes
+
+    tri = shapes.builtin("triangle")
+    base = 0.5 * float(np.diff(tri.corners[:2])[0]) if len(tri.corners) > 1 else tri.perimeter / 6
+    curve = gsi.gsi_curve(tri, 1.0, base=base, samples=400)
+    ok = curve.optimal_gsi == 0.0 and math.isnan(curve.optimal_s) and not curve.gsi_sections and float(np.max(curve.gsi)) == 0.0  # fmt: skip
+    tally.check("gsi:no-partner", "gsi-empty", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
+
+
 def run_all(tally: Any, seed: int, *, quick: bool) -> None:
     """Every check of this module, seeded."""
     rng = np.random.default_rng([seed, 0x0DAC1E])
     shape_geometry(tally, rng)
+    normals_and_curvature(tally, rng)
+    predicates(tally, rng)
+    validation(tally)
+    gsi_without_partner(tally)
     boundary_ladder(tally, rng, quick=quick)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
