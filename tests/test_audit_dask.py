@@ -105,7 +105,9 @@ def audit_cmd(scale: Scale, inputs: Path, out: Path, *more: str) -> list[str]:
     cmd = [sys.executable, "-m", "dualgrasp", "audit", str(inputs), "--samples", str(scale.samples)]  # fmt: skip
     for a in scale.angles:
         cmd += ["--angle", a]
-    return [*cmd, "--methods", scale.methods, "--out", str(out), "--json", *more]
+    # --exit-zero: the broken shape's error records are expected here (they are checked
+    # from the records); an audit that did not finish still exits 1.
+    return [*cmd, "--methods", scale.methods, "--out", str(out), "--json", "--exit-zero", *more]
 
 
 @pytest.fixture(

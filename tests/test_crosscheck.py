@@ -63,7 +63,10 @@ def test_non_convex_dual_differences_are_orientation(name, deg):
 
 
 def test_non_convex_cvxpy_path_equals_closed_form():
-    cc = crosscheck("comb", 30.0, samples=40, solver="both")
+    cc = crosscheck("comb", 30.0, samples=40, backend="both")
+    with pytest.warns(DeprecationWarning, match="backend"):
+        old = crosscheck("comb", 30.0, samples=10, methods="lp", solver="cvxpy")
+    assert list(old.methods) == ["lp_cvxpy"]
     assert set(cc.methods) == {
         "dual",
         "dual_projective",

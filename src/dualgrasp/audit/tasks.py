@@ -213,7 +213,7 @@ def crosscheck_summary(
     from dualgrasp.compare.crosscheck import DEFAULT_CHUNK, crosscheck
 
     cc = crosscheck(
-        shape, half_angle_deg, samples=samples, mode=mode, methods=methods, solver=solver,
+        shape, half_angle_deg, samples=samples, mode=mode, methods=methods, backend=solver,
         base_height=base_height, band=DEFAULT_BAND if band is None else float(band),
         solver_options=solver_options, chunk=DEFAULT_CHUNK if chunk is None else int(chunk),
         workers=1, epsilon=False,

@@ -123,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
     with ProgressBars(force=args.progress) as bars, quiet:
         cc = crosscheck(
             target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
-            solver=args.solver, base_height=args.base_height, band=args.band,
+            backend=args.solver, base_height=args.base_height, band=args.band,
             solver_options=options, progress=bars, probes=not args.no_probes,
             epsilon=bool(args.json and (args.per_pair or args.contacts is not None)),
         )  # fmt: skip
@@ -182,7 +182,7 @@ def print_summary(cc, limit: int = 10) -> None:
     for name, c in counts.items():
         mark = "  (audited)" if name in external else ""
         print(
-            f"  {name:<{width}}  {c['closure']:>9,} {c['no_closure']:>10,} {c['inconclusive']:>9,}  {secs[name]:>8.3f}{mark}"
+            f"  {name:<{width}}  {c['closure']:>9,} {c['no_closure']:>10,} {c['undecided']:>9,}  {secs[name]:>8.3f}{mark}"
         )
     causes = {k: v for k, v in cc.causes().items() if v}
     flagged = sum(causes.values())

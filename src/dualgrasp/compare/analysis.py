@@ -149,7 +149,7 @@ def analyse(
             shape, float(deg), base=base, samples=curve_samples, base_height=base_height
         )
         check = crosscheck(
-            shape, float(deg), samples=samples, mode=mode, methods=methods, solver=solver,
+            shape, float(deg), samples=samples, mode=mode, methods=methods, backend=solver,
             base_height=base_height, progress=progress,
         )  # fmt: skip
         p1, n1, p2, n2 = c.gather(check.i, check.j)

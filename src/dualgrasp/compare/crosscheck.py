@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import logging
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -200,7 +201,8 @@ class CrossCheck:
         return {name: int(n) for name, n in zip(CAUSES, c, strict=True)}
 
     def method_counts(self) -> dict[str, dict[str, int]]:
-        """Per method: ``closure``, ``no_closure``, ``inconclusive`` counts."""
+        """Per method: ``closure``, ``no_closure``, ``undecided`` counts (and ``inconclusive``,
+        the deprecated name of ``undecided``)."""
         return {name: mv.counts() for name, mv in self.methods.items()}
 
     def agreement(self) -> dict[str, dict[str, float]]:
@@ -395,8 +397,8 @@ class CrossCheck:
 # Choosing the methods
 # --------------------------------------------------------------------------------------
 
-def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct") -> list[str]:
-    """The method names to run, from ``--methods`` and ``--solver``.
+def resolve_methods(methods: Sequence[str] | str | None, backend: str = "direct") -> list[str]:
+    """The method names to run, from ``--methods`` and the backend choice (``--solver``).
 
     A method that calls a solver is replaced by its family's member on the chosen backend
     (``--solver cvxpy``: ``lp`` runs as ``lp_cvxpy``); ``--solver both`` runs both, the
@@ -409,8 +411,8 @@ def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct")
     >>> resolve_methods("dual,lp", "cvxpy")
     ['dual', 'lp_cvxpy']
     """
-    if solver not in SOLVER_CHOICES:
-        raise InputError(f"solver must be direct, cvxpy or both, got {solver!r}")
+    if backend not in SOLVER_CHOICES:
+        raise InputError(f"solver must be direct, cvxpy or both, got {backend!r}")
     if methods is None:
         names = list(default_method_names())
     elif isinstance(methods, str):
@@ -420,7 +422,7 @@ def resolve_methods(methods: Sequence[str] | str | None, solver: str = "direct")
     if not names:
         raise InputError("no methods given")
     chosen = [get_method(n) for n in names]
-    backends = ("direct", "cvxpy") if solver == "both" else (solver,)
+    backends = ("direct", "cvxpy") if backend == "both" else (backend,)
     out: list[str] = []
     later: list[str] = []  # the cvxpy members of `both` come after every direct method
     for method in chosen:
@@ -548,7 +550,7 @@ def crosscheck(
     samples: int = DEFAULT_SAMPLES,
     mode: str = "any",
     methods: Sequence[Any] | str | Mapping[str, Any] | None = None,
-    solver: str = "direct",
+    backend: str = "direct",
     base_height: float = DEFAULT_BASE_HEIGHT,
     band: float = DEFAULT_BAND,
     solver_options: Mapping[str, Any] | None = None,
@@ -557,6 +559,7 @@ def crosscheck(
     chunk: int = DEFAULT_CHUNK,
     workers: int | None = None,
     epsilon: bool = True,
+    solver: str | None = None,
 ) -> CrossCheck:
     """Run the methods on every pair and explain every disagreement.
 
@@ -580,8 +583,11 @@ def crosscheck(
         External methods join as ``{"mine": fn}`` (a callable, a
         :class:`dualgrasp.methods.external.MethodAdapter` or an import path ``module:attr``); built-in
         names in the dict (value None) select the built-ins, otherwise the defaults run.
-    solver : {"direct", "cvxpy", "both"}
-        Which Clarabel path solves the programs.
+    backend : {"direct", "cvxpy", "both"}
+        Which path solves the programs: Clarabel directly, through cvxpy, or both (the
+        CLI's ``--solver``).
+    solver : str, optional
+        Deprecated name of ``backend`` (version 0.1).
     base_height : float
         y_R of the dual construction.
     band : float
@@ -619,7 +625,10 @@ def crosscheck(
     deg = check_half_angle_deg(half_angle_deg)
     mode = check_mode(mode)
     builtin_spec, external = split_methods(methods)
-    chosen: list[Method] = [get_method(n) for n in resolve_methods(builtin_spec, solver)]
+    if solver is not None:  # the 0.1 name of `backend`
+        warnings.warn("crosscheck(solver=...) is deprecated: use backend=...", DeprecationWarning, stacklevel=2)  # fmt: skip
+        backend = solver
+    chosen: list[Method] = [get_method(n) for n in resolve_methods(builtin_spec, backend)]
     band = check_band(band)
     chunk = check_positive_int(chunk, "chunk")
     workers = default_workers() if workers is None else max(1, int(workers))

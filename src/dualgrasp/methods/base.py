@@ -93,13 +93,19 @@ class MethodVerdicts:
         return f"MethodVerdicts({self.name!r}, pairs={len(self.verdict)}, {self.counts()})"
 
     def counts(self) -> dict[str, int]:
-        """``closure``, ``no_closure``, ``inconclusive`` counts (the JSON keys of ``check``;
-        ``inconclusive`` counts undecided pairs)."""
+        """``closure``, ``no_closure`` and ``undecided`` counts (the JSON keys of ``check``).
+
+        ``inconclusive`` repeats ``undecided``: it is the key of version 0.1, kept so that
+        scripts reading it do not break (deprecated: "inconclusive" now names only the
+        cause of a pair whose solver did not report Solved).
+        """
         v = self.verdict
+        undecided = int(np.count_nonzero(v == -1))
         return {
             "closure": int(np.count_nonzero(v == 1)),
             "no_closure": int(np.count_nonzero(v == 0)),
-            "inconclusive": int(np.count_nonzero(v == -1)),
+            "undecided": undecided,
+            "inconclusive": undecided,
         }
 
     def status_counts(self) -> dict[str, int]:

@@ -335,7 +335,8 @@ class ExternalMethod(Method):
     """
 
     tier = "external"
-    status_labels = ("ok", "raised", "undecided", "corner")
+    modes = ("any",)  # a user's function decides one question; the mode is not passed to it
+    status_labels = ("ok", "raised", "undecided", "corner", "degenerate")
     builtin = False
 
     def __init__(self, adapter: MethodAdapter) -> None:
@@ -345,12 +346,15 @@ class ExternalMethod(Method):
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
         # Users' methods are plain Python, so their pairs are few enough to hold at once.
-        corner = ctx.facts.corner
+        corner, degenerate = ctx.facts.corner, ctx.facts.degenerate
         p1, n1, p2, n2 = ctx.batch.arrays(0, ctx.batch.count)
         out = self.adapter.evaluate(p1, n1, p2, n2, math.tan(ctx.theta), progress=ctx.progress)
+        # Like every method, no verdict where the normal or the grasp is undefined: the
+        # user's answer there is kept in `output` (its diagnosis reads it), not in `verdict`.
         verdict = out.verdict.copy()
-        verdict[corner] = -1
+        verdict[corner | degenerate] = -1
         code = np.where(out.raised, 1, np.where(out.verdict < 0, 2, 0))
+        code = np.where(degenerate, 4, code)
         code = np.where(corner, 3, code).astype(np.int16)
         return MethodVerdicts(
             self.name, verdict, out.value, self.status_labels, code, out.seconds, output=out

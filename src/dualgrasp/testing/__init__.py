@@ -167,7 +167,7 @@ def assert_methods_agree(
         samples=samples,
         mode=mode,
         methods=methods,
-        solver=solver,
+        backend=solver,
         band=DEFAULT_BAND if band is None else band,
     )
     # The same rule as the exit status of `dualgrasp check`: unexplained disagreements and
