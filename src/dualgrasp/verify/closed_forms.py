@@ -371,4 +371,3 @@ def ellipse_point(a: float, b: float, t: Any) -> tuple[Array, Array]:
     p = np.stack([a * np.cos(t), b * np.sin(t)], -1)
     n = -np.stack([np.cos(t) / a, np.sin(t) / b], -1)
     return p, n / np.linalg.norm(n, axis=-1, keepdims=True)
-

@@ -379,4 +379,3 @@ def _unexplained_examples(cc: Any, limit: int = EXAMPLES) -> tuple[dict[str, Any
             "dual_margin_rad": num(cc.dual_margin_rad[k]),
         })  # fmt: skip
     return tuple(out)
-
