@@ -47,6 +47,7 @@ from dualgrasp.geometry import contacts
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
 from dualgrasp.verify import faults as fault_catalogue
+from dualgrasp.verify import oracles
 from dualgrasp.verify.cases import (
     CASES_ENV,
     CVXPY_METHODS,
@@ -457,6 +458,8 @@ def _probe(cases: Sequence[Case], units: Sequence[Unit], seed: int) -> tuple[Pro
         run_case(case, tally, solvers=False, light=True)
     for unit in units:
         _run_unit(unit, tally, solvers=False, counted=True, seed=seed)
+    # the boundary, the solvers, epsilon and geometry: what random shapes cannot reach
+    oracles.run_all(tally, seed, level="probe")
     outcome = ProbeOutcome(
         pairs=tally.pairs,
         unexplained=tally.unexplained,
@@ -639,6 +642,7 @@ def run_campaign(
 
     tally = _Tally()
     case_rows = _run_cases(case_list, tally, bar)
+    oracles.run_all(tally, seed, level="quick" if quick else "full")
     phases = {"cases": time.perf_counter() - t0}
     fault_runs = _FaultRuns()
     if faults:

@@ -101,7 +101,15 @@ def expected_verdicts(orientation: NDArray[Any], margin: Array, mode: str) -> tu
     return fc.astype(np.int8), inside.astype(np.int8)
 
 
-def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool, band: float = DEFAULT_BAND) -> None:  # fmt: skip
+#: Half-angles of the ladder per level (cvxpy runs at the first of each).
+LEVEL_ANGLES: dict[str, tuple[float, ...]] = {
+    "probe": (38.0, 5.0, 75.0),
+    "quick": (38.0, 1.0, 15.0, 45.0, 60.0, 85.0),
+    "full": (38.0, *[a for a in LADDER_ANGLES_DEG if a != 38.0]),
+}
+
+
+def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool = True, band: float = DEFAULT_BAND, level: str | None = None) -> None:  # fmt: skip
     """Every oracle on the ladder, in every mode: designed verdicts outside the band."""
     from dualgrasp.compare.crosscheck import crosscheck
     from dualgrasp.io.files import ContactPairs
@@ -109,14 +117,16 @@ def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool, band: 
 
     direct = [m.name for m in methods_where(tier="fast") + methods_where(tier="solver")]
     cvxpy = [m.name for m in methods_where(tier="cvxpy")]
-    angles = LADDER_ANGLES_DEG[::2] if quick else LADDER_ANGLES_DEG
-    for deg in angles:
+    level = level or ("quick" if quick else "full")
+    angles = LEVEL_ANGLES[level]
+    wrong_depths: set[float] = set()  # designed |margin| of pairs some oracle got wrong
+    for k, deg in enumerate(angles):
         lad = ladder_pairs(deg, rng)
         cp = ContactPairs.from_arrays(lad["p1"], lad["n1"], lad["p2"], lad["n2"], source=f"ladder-{deg:g}")  # fmt: skip
         for mode in MODES:
             fc, line = expected_verdicts(lad["orientation"], lad["margin"], mode)
             clear = np.abs(lad["margin"]) > band
-            for methods, tag in ((direct, "direct"), (cvxpy, "cvxpy")):
+            for methods, tag in ((direct, "direct"), (cvxpy, "cvxpy"))[: 2 if k == 0 or level == "full" else 1]:
                 sub = cp if tag == "direct" else _every(cp, 7 if quick else 3)
                 sel = slice(None) if tag == "direct" else slice(None, None, 7 if quick else 3)
                 cc = crosscheck(sub, deg, mode=mode, methods=methods, band=band, probes=False, epsilon=False)  # fmt: skip
@@ -124,12 +134,23 @@ def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool, band: 
                 tally.add_run(cc, name=name, family="boundary-ladder")
                 for method, mv in cc.methods.items():
                     want = line if get_method(method).sign_blind else fc
-                    bad = np.flatnonzero(clear[sel] & (mv.verdict != want[sel]))
+                    wrong = mv.verdict != want[sel]
+                    wrong_depths.update(np.round(np.abs(lad["margin"][sel][wrong]), 12).tolist())
+                    bad = np.flatnonzero(clear[sel] & wrong)
                     tally.check(
                         f"{name}:{method}", "boundary-ladder", bad.size == 0,
                         f"{bad.size} of {int(clear[sel].sum())} pairs outside the band differ "
                         f"from the designed verdict" + (f" (first: margin {lad['margin'][sel][bad[0]]:.1e} rad, {lad['orientation'][sel][bad[0]]})" if bad.size else ""),
                     )  # fmt: skip
+
+    # The band must be no wider than it needs to be: every oracle decides every ladder pair
+    # from some designed depth d* down; a band wider than d* would hide real disagreements
+    # there (a cone shifted by less than the band goes unseen).
+    correct_from = min((d for d in LADDER_DEPTHS if all(w < d for w in wrong_depths)), default=math.inf)  # fmt: skip
+    tally.check(
+        "ladder:band-tight", "boundary-ladder", DEFAULT_BAND < correct_from,
+        f"every oracle right at every designed depth >= {correct_from:g} rad; the default band is {DEFAULT_BAND:g}",
+    )  # fmt: skip
 
 
 def _every(cp: Any, step: int) -> Any:
@@ -250,7 +271,7 @@ def epsilon_against_qhull(tally: Any, rng: np.random.Generator, *, pairs: int = 
     )  # fmt: skip
 
 
-def shape_geometry(tally: Any, rng: np.random.Generator) -> None:
+def shape_geometry(tally: Any, rng: np.random.Generator, *, points: int = 6) -> None:
     """The shapes' own geometry against independent formulas (every method shares it)."""
     from scipy import integrate, special
 
@@ -270,7 +291,7 @@ def shape_geometry(tally: Any, rng: np.random.Generator) -> None:
         tally.check(f"{tag}:area", "geometry", abs(sh.area - math.pi * a * b) < 1e-9 * a * b and abs(area - sh.area) < 1e-6 * sh.area, f"{sh.area:.12g} vs pi a b = {math.pi * a * b:.12g}")  # fmt: skip
         tally.check(f"{tag}:centroid", "geometry", bool(np.allclose(sh.centroid, [cx, cy], atol=1e-6 * big)), f"{sh.centroid.tolist()} vs Green {cx:.9g}, {cy:.9g}")  # fmt: skip
         # s(t) by quadrature of the speed; the shape's point at s(t) must be r(t)
-        ts = rng.uniform(0, 2 * np.pi, 6)
+        ts = rng.uniform(0, 2 * np.pi, points)
         def speed(u: float, a: float = a, b: float = b) -> float:
             return math.hypot(a * math.sin(u), b * math.cos(u))
 
@@ -284,11 +305,11 @@ def shape_geometry(tally: Any, rng: np.random.Generator) -> None:
         area = 4 * a * b * special.gamma(1 + 1 / n_exp) ** 2 / special.gamma(1 + 2 / n_exp)
         tag = f"geometry:superellipse({a:g},{b:g},{n_exp:g})"
         tally.check(f"{tag}:area", "geometry", abs(sh.area - area) < 1e-7 * area, f"{sh.area:.12g} vs 4ab G(1+1/n)^2/G(1+2/n) = {area:.12g}")  # fmt: skip
-        tt = np.linspace(0, 2 * np.pi, 200001)[:-1]
+        tt = np.linspace(0, 2 * np.pi, 40001 * points)[:-1]
         X = a * np.sign(np.cos(tt)) * np.abs(np.cos(tt)) ** (2 / n_exp)
         Y = b * np.sign(np.sin(tt)) * np.abs(np.sin(tt)) ** (2 / n_exp)
         per = float(np.sum(np.hypot(np.diff(X, append=X[:1]), np.diff(Y, append=Y[:1]))))
-        tally.check(f"{tag}:perimeter", "geometry", abs(sh.perimeter - per) < 1e-6 * per, f"{sh.perimeter:.10g} vs polyline of 2e5 points {per:.10g}")  # fmt: skip
+        tally.check(f"{tag}:perimeter", "geometry", abs(sh.perimeter - per) < 1e-6 * per, f"{sh.perimeter:.10g} vs polyline of {len(tt):,} points {per:.10g}")  # fmt: skip
     v = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 1.0], [1.0, 1.0], [1.0, 3.0], [0.0, 3.0]])
     sh = shapes.polygon(v)
     # two rectangles: [0, 4] x [0, 1] (area 4, centroid (2, 0.5)) and [0, 1] x [1, 3] (2, (0.5, 2))
@@ -403,14 +424,16 @@ def gsi_without_partner(tally: Any) -> None:
     tally.check("gsi:no-partner", "gsi-empty", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
 
 
-def run_all(tally: Any, seed: int, *, quick: bool) -> None:
-    """Every check of this module, seeded."""
+def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = None) -> None:
+    """Every check of this module, seeded. ``level``: ``probe`` (the lightest, run under
+    every fault), ``quick`` or ``full`` (default from ``quick``)."""
+    level = level or ("quick" if quick else "full")
     rng = np.random.default_rng([seed, 0x0DAC1E])
-    shape_geometry(tally, rng)
+    shape_geometry(tally, rng, points=2 if level == "probe" else 6)
     normals_and_curvature(tally, rng)
     predicates(tally, rng)
     validation(tally)
     gsi_without_partner(tally)
-    boundary_ladder(tally, rng, quick=quick)
+    boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
