@@ -358,6 +358,16 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
         h, _ = segments_intersect(*args)
         bad += [k for k in range(len(base)) if bool(h[k]) != bool(want[k])]
     tally.check("predicates:segments", "predicates", not bad, f"{len(base)} configurations x 4 placements; wrong: {sorted(set(bad))}")  # fmt: skip
+    # the common point of a collinear overlap is the middle of the overlap, whichever
+    # segment is the longer and in whichever order the ends come
+    a1c, a2c = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [5.0, 5.0]]), np.array([[4.0, 0.0], [0.0, 4.0], [2.0, 0.0], [1.0, 1.0]])  # fmt: skip
+    b1c, b2c = np.array([[1.0, 0.0], [0.0, 3.0], [1.0, 0.0], [2.0, 2.0]]), np.array([[6.0, 0.0], [0.0, 1.0], [9.0, 0.0], [0.0, 0.0]])  # fmt: skip
+    middle = np.array([[2.5, 0.0], [0.0, 2.0], [1.5, 0.0], [1.5, 1.5]])
+    worst = 0.0
+    for args in ((a1c, a2c, b1c, b2c), (b1c, b2c, a1c, a2c), (a2c, a1c, b2c, b1c)):
+        h, pt = segments_intersect(*args)
+        worst = max(worst, float(np.max(np.abs(pt - middle))) if bool(np.all(h)) else math.inf)
+    tally.check("predicates:collinear-point", "predicates", worst < 1e-12, f"largest distance from the overlap's middle {worst:.1e}")  # fmt: skip
 
 
 def validation(tally: Any) -> None:
@@ -383,6 +393,30 @@ def validation(tally: Any) -> None:
             pass
     n = len(bowtie)
     tally.check("validation:self-intersection", "validation", refused == n and accepted == n, f"self-intersecting refused {refused}/{n} rotations, simple accepted {accepted}/{n}")  # fmt: skip
+    # A long wavy polygon (the sweep over edges works in budgeted chunks) with one crossing
+    # far from the start is refused, and the same polygon without it accepted.
+    k = 4000
+    t = np.linspace(0, 2 * np.pi, k, endpoint=False)
+    r = 3.0 + 0.2 * np.sin(40 * t)
+    wavy = np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
+    crossed = wavy.copy()
+    crossed[[2 * k // 3, 2 * k // 3 + 1]] = crossed[[2 * k // 3 + 1, 2 * k // 3]]  # swap two: a bow tie
+    results = []
+    for v in (wavy, crossed):
+        try:
+            shapes.polygon(v)
+            results.append("accepted")
+        except ShapeError:
+            results.append("refused")
+    tally.check("validation:long-polygon", "validation", results == ["accepted", "refused"], f"{k} vertices: simple {results[0]}, one crossing {results[1]}")  # fmt: skip
+    messages = []
+    for v, want in (([(0, 0), (1, 0), (1, 1), (float("nan"), 2.0), (0, 1)], "vertex 3"), ([(0, 0), (1, 1), (2, 2), (3, 3)], "collinear")):  # fmt: skip
+        try:
+            shapes.polygon(v)
+            messages.append("accepted")
+        except ShapeError as exc:
+            messages.append(str(exc) if want in str(exc) else f"wrong message: {exc}")
+    tally.check("validation:messages", "validation", all("wrong" not in m and m != "accepted" for m in messages), "; ".join(messages))  # fmt: skip
 
 
 def normals_and_curvature(tally: Any, rng: np.random.Generator) -> None:
@@ -421,7 +455,47 @@ def gsi_without_partner(tally: Any) -> None:
     base = 0.5 * float(np.diff(tri.corners[:2])[0]) if len(tri.corners) > 1 else tri.perimeter / 6
     curve = gsi.gsi_curve(tri, 1.0, base=base, samples=400)
     ok = curve.optimal_gsi == 0.0 and math.isnan(curve.optimal_s) and not curve.gsi_sections and float(np.max(curve.gsi)) == 0.0  # fmt: skip
+    # the default base moves off a corner at s = 0 to the middle of the first edge
+    half = gsi.default_base(tri)
+    tally.check("gsi:default-base", "gsi-empty", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
     tally.check("gsi:no-partner", "gsi-empty", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
+
+
+def dual_origin(tally: Any, rng: np.random.Generator) -> None:
+    """The dual construction where the origin constraint bites: R at the origin with normal
+    +x (so placement is a pure translation to (0, y_R)), P on a grid around it, some exactly
+    on the y-axis and one placed exactly at the origin. Decided verdicts must equal the
+    closed-form line test wherever it is clear of the band, and translation must be needed."""
+    from dualgrasp import closure
+    from dualgrasp.config import DEFAULT_BASE_HEIGHT
+    from dualgrasp.dual import construction as dual
+
+    xs = np.array([-6.0, -3.0, -1.0, 0.0, 1.0, 2.0, 5.0, 8.0])
+    ys = np.array([-DEFAULT_BASE_HEIGHT, -7.0, -2.0, 0.5, 3.0, 6.0])
+    gx, gy = np.meshgrid(xs, ys)
+    po = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    po = po[np.hypot(po[:, 0], po[:, 1]) > 0]
+    reps = 6
+    po = np.repeat(po, reps, axis=0)
+    ang = rng.uniform(0, 2 * np.pi, len(po))
+    to_r = -po / np.hypot(po[:, 0], po[:, 1])[:, None]  # every other normal faces R
+    no = np.where((np.arange(len(po)) % 2 == 0)[:, None], to_r, np.stack([np.cos(ang), np.sin(ang)], axis=1))  # fmt: skip
+    pb = np.zeros_like(po)
+    nb = np.tile([1.0, 0.0], (len(po), 1))
+    worst, moved, undecided, compared = 0, 0, 0, 0
+    for deg in (10.0, 45.0, 70.0):
+        theta = math.radians(deg)
+        want = closure.sign_blind_margin(pb, nb, po, no, theta)
+        for fn in (dual.dual_test, dual.dual_projective):
+            r = fn(pb, nb, po, no, theta)
+            ok = r.decided & (np.abs(want) > DEFAULT_BAND)
+            worst += int(np.count_nonzero(ok & (r.verdict != (want > 0))))
+            compared += int(np.count_nonzero(ok))
+            undecided += int(np.count_nonzero(~r.decided))
+            if fn is dual.dual_test:
+                moved += int(np.count_nonzero(np.abs(r.translation) > 0))
+    tally.check("dual-origin:verdicts", "dual-origin", worst == 0 and compared > 0, f"{compared} decided pairs compared with the line test, {worst} differ; {undecided} undecided")  # fmt: skip
+    tally.check("dual-origin:translated", "dual-origin", moved > 0, f"{moved} pairs translated off the origin constraint")  # fmt: skip
 
 
 def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = None) -> None:
@@ -434,6 +508,7 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     predicates(tally, rng)
     validation(tally)
     gsi_without_partner(tally)
+    dual_origin(tally, rng)
     boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
