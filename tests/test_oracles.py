@@ -30,7 +30,10 @@ def test_oracle_checks_pass_on_the_real_code():
     t = run_oracles()
     assert failed_groups(t) == set() and t.unexplained == 0
     groups = {c.group for c in t.checks}
-    assert groups == {"geometry", "boundary-ladder", "solver-status", "epsilon-qhull"}
+    assert groups == {
+        "geometry", "boundary-ladder", "solver-status", "epsilon-qhull", "predicates",
+        "validation", "gsi-empty", "dual-origin",
+    }  # fmt: skip
     seen = next(c for c in t.checks if c.name == "solver-status:provoked").detail
     assert "AlmostSolved" in seen and "MaxIterations" in seen
 
