@@ -133,6 +133,8 @@ def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool = True,
                 name = f"ladder:{deg:g}deg:{mode}:{tag}"
                 tally.add_run(cc, name=name, family="boundary-ladder")
                 for method, mv in cc.methods.items():
+                    if get_method(method).uses_solver:
+                        _check_optimum(tally, f"{name}:{method}", get_method(method).family, sub, deg, mode, mv)  # fmt: skip
                     want = line if get_method(method).sign_blind else fc
                     wrong = mv.verdict != want[sel]
                     wrong_depths.update(np.round(np.abs(lad["margin"][sel][wrong]), 12).tolist())
@@ -151,6 +153,17 @@ def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool = True,
         "ladder:band-tight", "boundary-ladder", DEFAULT_BAND < correct_from,
         f"every oracle right at every designed depth >= {correct_from:g} rad; the default band is {DEFAULT_BAND:g}",
     )  # fmt: skip
+
+
+def _check_optimum(tally: Any, name: str, kind: str, cp: Any, deg: float, mode: str, mv: Any) -> None:  # fmt: skip
+    """A program's optimum t against its closed form (``closure.program_optimum``)."""
+    from dualgrasp import closure
+    from dualgrasp.closure.programs import SOLVED
+
+    want = closure.program_optimum(kind, cp.p1, cp.n1, cp.p2, cp.n2, math.radians(deg), mode=mode)
+    solved = mv.status_code == SOLVED
+    err = float(np.max(np.abs(mv.value[solved] - want[solved]))) if solved.any() else math.inf
+    tally.check(f"{name}:optimum", "boundary-ladder", err < 1e-6, f"{int(solved.sum())} Solved pairs, largest |t - closed-form t*| {err:.1e}")  # fmt: skip
 
 
 def _every(cp: Any, step: int) -> Any:
