@@ -141,23 +141,7 @@ def _results(db_path: Path, kept: set[str]) -> list[dict[str, object]]:
 
 def _run_suite_on(work: Path, mutant: dict[str, object], timeout: float) -> str:
     """Apply one mutant in the copy, run the fast suite, restore the file."""
-    module = work / str(mutant["module"])
-    backup = module.read_bytes()
-    try:
-        subprocess.run(
-            ["cosmic-ray", "apply", str(mutant["module"]), str(mutant["operator"]), str(mutant["occurrence"])],  # fmt: skip
-            cwd=work, check=True, capture_output=True,
-        )  # fmt: skip
-        try:
-            r = subprocess.run(
-                SUITE.format(python=sys.executable).split(), cwd=work, env=_env(work),
-                capture_output=True, timeout=timeout,
-            )  # fmt: skip
-        except subprocess.TimeoutExpired:
-            return "killed"
-        return "survived" if r.returncode == 0 else "killed"
-    finally:
-        module.write_bytes(backup)
+    return _run_killer(work, mutant, SUITE, timeout)
 
 
 def _equivalents() -> list[dict[str, str]]:
@@ -199,8 +183,9 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
     lines = [
         f"Sample of {meta['sample']} mutants (seed {meta['seed']}) out of {meta['total']} that "
         f"cosmic-ray {meta['tool']} generates over the core; {meta['minutes']:.0f} minutes on "
-        f"this machine. Killed by verify: `dualgrasp verify --quick --no-faults` fails; by the "
-        "suite: verify passed, the fast test tier fails.",
+        f"this machine{' (survivors of verify re-run against the checks as committed)' if meta.get('rechecked') else ''}. "
+        "Killed by verify: `dualgrasp verify --quick --no-faults` fails; by the suite: verify "
+        "passed, the fast test tier fails.",
         "",
         "| module | mutants run | killed by verify | killed by the suite (only) | equivalent | survived |",  # fmt: skip
         "|---|---:|---:|---:|---:|---:|",
@@ -225,6 +210,49 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _run_killer(work: Path, mutant: dict[str, object], command: str, timeout: float) -> str:
+    """Apply one mutant in the copy, run ``command``, restore the file: killed / survived."""
+    module = work / str(mutant["module"])
+    backup = module.read_bytes()
+    try:
+        subprocess.run(
+            ["cosmic-ray", "apply", str(mutant["module"]), str(mutant["operator"]), str(mutant["occurrence"])],  # fmt: skip
+            cwd=work, check=True, capture_output=True,
+        )  # fmt: skip
+        try:
+            r = subprocess.run(command.format(python=sys.executable).split(), cwd=work, env=_env(work), capture_output=True, timeout=timeout)  # fmt: skip
+        except subprocess.TimeoutExpired:
+            return "killed"
+        return "survived" if r.returncode == 0 else "killed"
+    finally:
+        module.write_bytes(backup)
+
+
+def recheck(timeout: float) -> int:
+    """The survivors of a run, against the checks as they are now (same mutants: the
+    core modules must not have changed, which the diff of each mutant shows)."""
+    data = json.loads((OUT / "results.json").read_text())
+    work = Path(tempfile.mkdtemp(prefix="dualgrasp-recheck-"))
+    try:
+        _copy_tree(work)
+        eq = _equivalents()
+        for m in data["mutants"]:
+            if m["verify"] == "killed" or _is_equivalent(m, eq):
+                continue
+            m["verify_before_recheck"] = m["verify"]
+            m["verify"] = _run_killer(work, m, VERIFY, timeout)
+            if m["verify"] != "killed":
+                m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
+            print(f"  {m['module']}:{m['line']} {m['operator']}: verify {m['verify']}, suite {m.get('suite', '-')}", flush=True)  # fmt: skip
+        data["meta"]["rechecked"] = True
+        (OUT / "results.json").write_text(json.dumps(data, indent=1))
+        (OUT / "table.md").write_text(table(data["mutants"], data["meta"]))
+        print((OUT / "table.md").read_text())
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sample", type=int, default=80, help="mutants to run (default 80)")
@@ -233,6 +261,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-suite", action="store_true", help="do not run the suite on verify's survivors")  # fmt: skip
     ap.add_argument("--table", action="store_true", help="only rewrite table.md from results.json")  # fmt: skip
     ap.add_argument("--keep", action="store_true", help="keep the mutated copy (prints its path)")  # fmt: skip
+    ap.add_argument("--recheck", action="store_true", help="run today's verify (then the suite) again on the mutants results.json says survived verify")  # fmt: skip
     args = ap.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     if args.table:
@@ -240,6 +269,8 @@ def main(argv: list[str] | None = None) -> int:
         (OUT / "table.md").write_text(table(data["mutants"], data["meta"]))
         print((OUT / "table.md").read_text())
         return 0
+    if args.recheck:
+        return recheck(args.timeout)
     if shutil.which("cosmic-ray") is None:
         print("mutation.py: cosmic-ray is not installed (pip install -e '.[mutation]')", file=sys.stderr)  # fmt: skip
         return 2
