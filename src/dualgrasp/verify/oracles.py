@@ -111,48 +111,60 @@ LEVEL_ANGLES: dict[str, tuple[float, ...]] = {
 
 def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool = True, band: float = DEFAULT_BAND, level: str | None = None) -> None:  # fmt: skip
     """Every oracle on the ladder, in every mode: designed verdicts outside the band."""
-    from dualgrasp.compare.crosscheck import crosscheck
     from dualgrasp.io.files import ContactPairs
-    from dualgrasp.methods.registry import get_method, methods_where
+    from dualgrasp.methods.registry import methods_where
 
     direct = [m.name for m in methods_where(tier="fast") + methods_where(tier="solver")]
     cvxpy = [m.name for m in methods_where(tier="cvxpy")]
     level = level or ("quick" if quick else "full")
-    angles = LEVEL_ANGLES[level]
+    step = 7 if quick else 3  # cvxpy decides every step-th ladder pair (it is slow)
     wrong_depths: set[float] = set()  # designed |margin| of pairs some oracle got wrong
-    for k, deg in enumerate(angles):
+    for k, deg in enumerate(LEVEL_ANGLES[level]):
         lad = ladder_pairs(deg, rng)
         cp = ContactPairs.from_arrays(lad["p1"], lad["n1"], lad["p2"], lad["n2"], source=f"ladder-{deg:g}")  # fmt: skip
+        runs = [(direct, "direct", slice(None))]
+        if k == 0 or level == "full":
+            runs.append((cvxpy, "cvxpy", slice(None, None, step)))
         for mode in MODES:
-            fc, line = expected_verdicts(lad["orientation"], lad["margin"], mode)
-            clear = np.abs(lad["margin"]) > band
-            for methods, tag in ((direct, "direct"), (cvxpy, "cvxpy"))[: 2 if k == 0 or level == "full" else 1]:
-                sub = cp if tag == "direct" else _every(cp, 7 if quick else 3)
-                sel = slice(None) if tag == "direct" else slice(None, None, 7 if quick else 3)
-                cc = crosscheck(sub, deg, mode=mode, methods=methods, band=band, probes=False, epsilon=False)  # fmt: skip
-                name = f"ladder:{deg:g}deg:{mode}:{tag}"
-                tally.add_run(cc, name=name, family="boundary-ladder")
-                for method, mv in cc.methods.items():
-                    if get_method(method).uses_solver:
-                        _check_optimum(tally, f"{name}:{method}", get_method(method).family, sub, deg, mode, mv)  # fmt: skip
-                    want = line if get_method(method).sign_blind else fc
-                    wrong = mv.verdict != want[sel]
-                    wrong_depths.update(np.round(np.abs(lad["margin"][sel][wrong]), 12).tolist())
-                    bad = np.flatnonzero(clear[sel] & wrong)
-                    tally.check(
-                        f"{name}:{method}", "boundary-ladder", bad.size == 0,
-                        f"{bad.size} of {int(clear[sel].sum())} pairs outside the band differ "
-                        f"from the designed verdict" + (f" (first: margin {lad['margin'][sel][bad[0]]:.1e} rad, {lad['orientation'][sel][bad[0]]})" if bad.size else ""),
-                    )  # fmt: skip
-
+            for methods, tag, sel in runs:
+                wrong_depths |= _ladder_run(tally, lad, cp, deg, mode, methods, tag, sel, band)
     # The band must be no wider than it needs to be: every oracle decides every ladder pair
-    # from some designed depth d* down; a band wider than d* would hide real disagreements
-    # there (a cone shifted by less than the band goes unseen).
+    # at every designed depth from some d* up; a band wider than d* would hide real
+    # disagreements there (a cone shifted by less than the band goes unseen).
     correct_from = min((d for d in LADDER_DEPTHS if all(w < d for w in wrong_depths)), default=math.inf)  # fmt: skip
     tally.check(
         "ladder:band-tight", "boundary-ladder", DEFAULT_BAND < correct_from,
         f"every oracle right at every designed depth >= {correct_from:g} rad; the default band is {DEFAULT_BAND:g}",
     )  # fmt: skip
+
+
+def _ladder_run(tally: Any, lad: dict[str, Any], cp: Any, deg: float, mode: str, methods: list[str], tag: str, sel: slice, band: float) -> set[float]:  # fmt: skip
+    """One cross-check of (a slice of) the ladder: its checks, and the designed depths of
+    the pairs some method got wrong (band or not)."""
+    from dualgrasp.compare.crosscheck import crosscheck
+    from dualgrasp.methods.registry import get_method
+
+    fc, line = expected_verdicts(lad["orientation"], lad["margin"], mode)
+    margin, orientation = lad["margin"][sel], lad["orientation"][sel]
+    clear = np.abs(margin) > band
+    sub = _every(cp, sel.step) if sel.step else cp
+    cc = crosscheck(sub, deg, mode=mode, methods=methods, band=band, probes=False, epsilon=False)  # fmt: skip
+    name = f"ladder:{deg:g}deg:{mode}:{tag}"
+    tally.add_run(cc, name=name, family="boundary-ladder")
+    wrong_depths: set[float] = set()
+    for method, mv in cc.methods.items():
+        m = get_method(method)
+        if m.uses_solver:
+            _check_optimum(tally, f"{name}:{method}", m.family, sub, deg, mode, mv)
+        wrong = mv.verdict != (line if m.sign_blind else fc)[sel]
+        wrong_depths.update(np.round(np.abs(margin[wrong]), 12).tolist())
+        bad = np.flatnonzero(clear & wrong)
+        first = f" (first: margin {margin[bad[0]]:.1e} rad, {orientation[bad[0]]})" if bad.size else ""  # fmt: skip
+        tally.check(
+            f"{name}:{method}", "boundary-ladder", bad.size == 0,
+            f"{bad.size} of {int(clear.sum())} pairs outside the band differ from the designed verdict{first}",
+        )  # fmt: skip
+    return wrong_depths
 
 
 def _check_optimum(tally: Any, name: str, kind: str, cp: Any, deg: float, mode: str, mv: Any) -> None:  # fmt: skip
