@@ -165,6 +165,8 @@ def _mode_sign(mode: str) -> float:
     return {"squeeze": 1.0, "spread": -1.0}[mode]
 
 
+# Long on purpose: the rows of one program written in the order of its equations
+# (docs/method.md section 6), so it can be read against them; split, the formula scatters.
 def build_program(
     kind: str,
     p1: NDArray[np.float64],

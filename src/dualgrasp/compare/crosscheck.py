@@ -543,6 +543,35 @@ def _slice(mv: MethodVerdicts, a: int, b: int) -> MethodVerdicts:
     return replace(mv, verdict=mv.verdict[a:b], origin_unresolved=origin)
 
 
+def _causes(runs: list[tuple[Method, MethodVerdicts]], facts: PairFacts, band: float, chunk: int) -> NDArray[np.int8]:  # fmt: skip
+    """The classifier over every pair, in slices (its stacked verdicts stay small)."""
+    cause = np.empty(len(facts.margin), dtype=np.int8)
+
+    def work(a: int, b: int) -> None:
+        cause[a:b] = classify(
+            [(method, _slice(mv, a, b)) for method, mv in runs], facts.margin[a:b],
+            facts.dual_margin[a:b], facts.degenerate[a:b], facts.corner[a:b], band,
+        )  # fmt: skip
+
+    run_sliced(work, len(cause), max(chunk, 1 << 17), 1)
+    return cause
+
+
+def _external(adapter: Any, ctx: EvalContext, i_all: NDArray[np.intp], j_all: NDArray[np.intp], deg: float, band: float, probes: bool) -> tuple[MethodVerdicts, Any]:  # fmt: skip
+    """An external method's verdicts and its diagnosis against the closed-form reference."""
+    from dualgrasp.diagnosis.diagnose import diagnose
+    from dualgrasp.methods.external import ExternalMethod
+
+    mv = ExternalMethod(adapter).evaluate(ctx)
+    c = ctx.batch.contacts
+    p1, n1, p2, n2 = c.gather(i_all, j_all)
+    diagnosis = diagnose(
+        adapter, p1, n1, p2, n2, deg, mode=ctx.mode, band=band, output=mv.output,
+        probes=probes, exclude=ctx.facts.corner, i=i_all, j=j_all, s1=c.s[i_all], s2=c.s[j_all],
+    )  # fmt: skip
+    return mv, diagnosis
+
+
 def crosscheck(
     target: Shape | ContactPairs | str | Path,
     half_angle_deg: float,
@@ -641,39 +670,12 @@ def crosscheck(
         dict(solver_options or {}), progress,
     )  # fmt: skip
 
-    results: dict[str, MethodVerdicts] = {}
-    runs: list[tuple[Method, MethodVerdicts]] = []
-    for method in chosen:
-        mv = method.evaluate(ctx)
-        results[method.name] = mv
-        runs.append((method, mv))
-
-    m = batch.count
-    cause = np.empty(m, dtype=np.int8)
-
-    def causes(a: int, b: int) -> None:
-        cause[a:b] = classify(
-            [(method, _slice(mv, a, b)) for method, mv in runs], facts.margin[a:b],
-            facts.dual_margin[a:b], facts.degenerate[a:b], facts.corner[a:b], band,
-        )  # fmt: skip
-
-    run_sliced(causes, m, max(chunk, 1 << 17), 1)
-
+    runs = [(method, method.evaluate(ctx)) for method in chosen]
+    results = {method.name: mv for method, mv in runs}
+    cause = _causes(runs, facts, band, chunk)
     diagnoses: dict[str, Any] = {}
-    if external:
-        from dualgrasp.diagnosis.diagnose import diagnose
-        from dualgrasp.methods.external import ExternalMethod
-
-        c = batch.contacts
-        for name, adapter in external.items():
-            mv = ExternalMethod(adapter).evaluate(ctx)
-            results[name] = mv
-            p1, n1, p2, n2 = c.gather(i_all, j_all)
-            diagnoses[name] = diagnose(
-                adapter, p1, n1, p2, n2, deg, mode=mode, band=band, output=mv.output,
-                probes=probes, exclude=facts.corner, i=i_all, j=j_all, s1=c.s[i_all],
-                s2=c.s[j_all],
-            )  # fmt: skip
+    for name, adapter in external.items():
+        results[name], diagnoses[name] = _external(adapter, ctx, i_all, j_all, deg, band, probes)
     c = batch.contacts
     return CrossCheck(
         shape=batch.label,

@@ -279,6 +279,8 @@ def origin_in_cone(Q: ArrayLike, n: ArrayLike, theta: float, margin: float = 0.0
     return (qn * qn >= (c * c) * qq) | (qq == 0)
 
 
+# Long on purpose: the admissible set of translations is derived step by step
+# (docs/method.md section 9.1); each step needs the previous ones' arrays.
 def solve_translation(
     P: ArrayLike,
     nP: ArrayLike,

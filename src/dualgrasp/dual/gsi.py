@@ -703,6 +703,8 @@ def default_base(shape: Shape) -> float:
     return 0.5 * nxt
 
 
+# Long on purpose: a sequence (sample, bisect the transitions, sections, jumps, optimum)
+# whose steps are each one call; what remains is the assembly of the result.
 def gsi_curve(
     shape: Shape,
     half_angle_deg: float | None = None,
