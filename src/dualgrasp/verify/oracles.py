@@ -395,7 +395,7 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
     tally.check("predicates:collinear-point", "predicates", worst < 1e-12, f"largest distance from the overlap's middle {worst:.1e}")  # fmt: skip
 
 
-def validation(tally: Any) -> None:
+def validation(tally: Any, *, long: bool = True) -> None:
     """A self-intersecting polygon is refused whichever of its edges crosses (every rotation
     of the vertex list), and a simple one is accepted."""
     from dualgrasp.errors import ShapeError
@@ -434,6 +434,24 @@ def validation(tally: Any) -> None:
         except ShapeError:
             results.append("refused")
     tally.check("validation:long-polygon", "validation", results == ["accepted", "refused"], f"{k} vertices: simple {results[0]}, one crossing {results[1]}")  # fmt: skip
+    if long:
+        # A comb of 600 horizontal teeth: every tooth's edges overlap every other's along x,
+        # so the sweep hands out its candidate edge pairs in several budgeted chunks; a
+        # crossing in the last teeth must still be found.
+        comb = np.array(shapes.comb_vertices(600, 1.0, 1.0, 1.0, 5.0))[:, ::-1] * [1.0, -1.0]
+        bad = comb.copy()
+        bad[[8, 9]] = bad[[9, 8]]  # the first listed teeth are the far end of the sweep
+        out = []
+        for v in (comb, bad):
+            try:
+                shapes.polygon(v)
+                out.append("accepted")
+            except ShapeError:
+                out.append("refused")
+        tally.check("validation:chunked-sweep", "validation", out == ["accepted", "refused"], f"{len(comb)}-vertex comb: simple {out[0]}, one crossing {out[1]}")  # fmt: skip
+    expect = {"square": True, "ellipse": True, "hexagon": True, "superellipse": True, "L-shape": False, "star": False, "comb": False, "blob": False}  # fmt: skip
+    wrong = [n for n, c in expect.items() if shapes.builtin(n).convex != c]
+    tally.check("validation:convexity", "validation", not wrong, f"convexity of {len(expect)} built-ins; wrong: {wrong}")  # fmt: skip
     messages = []
     for v, want in (([(0, 0), (1, 0), (1, 1), (float("nan"), 2.0), (0, 1)], "vertex 3"), ([(0, 0), (1, 1), (2, 2), (3, 3)], "collinear")):  # fmt: skip
         try:
@@ -449,7 +467,10 @@ def normals_and_curvature(tally: Any, rng: np.random.Generator) -> None:
     differences of the positions along s (neither uses the shape's own formulas)."""
     from dualgrasp.geometry import shapes
 
-    for sh, (a, b, n_exp) in ((shapes.ellipse(3.0, 2.0), (3.0, 2.0, 2.0)), (shapes.superellipse(2.0, 1.5, 4.0), (2.0, 1.5, 4.0)), (shapes.superellipse(1.0, 2.0, 3.0), (1.0, 2.0, 3.0))):  # fmt: skip
+    # exponents 4, 3, 5 and 2.5: n - 1, n - 2 and n // 2 differ for some of them
+    params = ((3.0, 2.0, 2.0), (2.0, 1.5, 4.0), (1.0, 2.0, 3.0), (1.5, 1.0, 5.0), (2.0, 1.2, 2.5))
+    for a, b, n_exp in params:
+        sh = shapes.ellipse(a, b) if n_exp == 2.0 else shapes.superellipse(a, b, n_exp)
         s = rng.uniform(0, sh.perimeter, 40)
         p = sh.point(s)
         x, y = p[:, 0] / a, p[:, 1] / b
@@ -480,6 +501,9 @@ def gsi_without_partner(tally: Any) -> None:
     base = 0.5 * float(np.diff(tri.corners[:2])[0]) if len(tri.corners) > 1 else tri.perimeter / 6
     curve = gsi.gsi_curve(tri, 1.0, base=base, samples=400)
     ok = curve.optimal_gsi == 0.0 and math.isnan(curve.optimal_s) and not curve.gsi_sections and float(np.max(curve.gsi)) == 0.0  # fmt: skip
+    # the map's best partner is -1 (none) where no pair of the base is graspable
+    m = gsi.gsi_map(tri, 1.0, samples=48)
+    tally.check("gsi:map-no-partner", "gsi-empty", bool(np.all(m.best_other == -1)) and float(np.max(m.best_other_gsi)) == 0.0, f"best partners {sorted(set(m.best_other.tolist()))[:3]}")  # fmt: skip
     # the default base moves off a corner at s = 0 to the middle of the first edge
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-empty", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
@@ -531,7 +555,7 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     shape_geometry(tally, rng, points=2 if level == "probe" else 6)
     normals_and_curvature(tally, rng)
     predicates(tally, rng)
-    validation(tally)
+    validation(tally, long=level != "probe")
     gsi_without_partner(tally)
     dual_origin(tally, rng)
     boundary_ladder(tally, rng, level=level)
