@@ -178,35 +178,14 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     progress : callable(step, done, total), optional
         Called before each step (``step`` is its name).
     """
-    from dualgrasp import closure
     from dualgrasp.dual import gsi
-    from dualgrasp.geometry import contacts, shapes
+    from dualgrasp.geometry import shapes
 
     t_all = time.perf_counter()
     machine = machine_info()  # before the benchmark adds its own load
-    cfg = {
-        "quick": quick,
-        "vector_samples": 300 if quick else 1000,
-        "solver_pairs": 1000 if quick else 20000,
-        "cvxpy_pairs": 40 if quick else 400,
-        "audit_shapes": 4 if quick else 16,
-        "audit_samples": 30 if quick else 100,
-        "audit_methods": "dual,closed_form,lp"
-        if quick
-        else "dual,dual_projective,closed_form,lp,socp",  # fmt: skip
-        "repeats": 1 if quick else 3,
-        "half_angle_deg": 30.0,
-        "shape": "paper-quadrangle",
-    }
+    cfg = _bench_config(quick)
     steps = ["vectorised", "gsi_map", "direct", "cvxpy", "audit 1 worker", "audit 2 workers"]
-    step_no = 0
-
-    def step(name: str) -> None:
-        nonlocal step_no
-        log.info("bench: %s", name)
-        if progress is not None:
-            progress(name, step_no, len(steps))
-        step_no += 1
+    step = _step_reporter(steps, progress)
 
     theta = math.radians(cfg["half_angle_deg"])
     shape = shapes.builtin(cfg["shape"])
@@ -225,24 +204,100 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     extra["gsi_map"] = m / _best(reps, lambda: gsi.gsi_map(shape, cfg["half_angle_deg"], samples=n))  # fmt: skip
 
     step("direct")
-    ns = int(math.ceil((1 + math.sqrt(1 + 8 * cfg["solver_pairs"])) / 2))
+    sp = _solver_pairs(shape, cfg["solver_pairs"])
+    _solver_rates(sp, theta, center, rho, reps, rate, extra)
+
+    step("cvxpy")
+    _cvxpy_rates(sp, cfg["cvxpy_pairs"], theta, center, rho, rate)
+
+    audit_rate, starts = _audit_rates(cfg, step)
+    if progress is not None:
+        progress("done", len(steps), len(steps))
+    cfg.update({"vector_pairs": m, "solver_pairs": len(sp[0])})
+    return BenchResult(
+        pairs_per_s={
+            key: rate[key]
+            for key in ("dual", "closed_form", "lp", "socp", "lp_cvxpy", "socp_cvxpy")
+        },  # fmt: skip
+        ratios=_ratios(rate),
+        audit_shapes_per_s=audit_rate,
+        extra_pairs_per_s=extra,
+        goals=_goals(rate, extra),
+        machine=machine,
+        config=cfg,
+        cluster_start_s=starts,
+        seconds=time.perf_counter() - t_all,
+    )
+
+
+def _bench_config(quick: bool) -> dict[str, Any]:
+    """The sizes measured (``quick``: small ones, one repeat)."""
+    return {
+        "quick": quick,
+        "vector_samples": 300 if quick else 1000,
+        "solver_pairs": 1000 if quick else 20000,
+        "cvxpy_pairs": 40 if quick else 400,
+        "audit_shapes": 4 if quick else 16,
+        "audit_samples": 30 if quick else 100,
+        "audit_methods": "dual,closed_form,lp"
+        if quick
+        else "dual,dual_projective,closed_form,lp,socp",  # fmt: skip
+        "repeats": 1 if quick else 3,
+        "half_angle_deg": 30.0,
+        "shape": "paper-quadrangle",
+    }
+
+
+def _step_reporter(steps: list[str], progress: ProgressFn | None) -> Callable[[str], None]:
+    """``step(name)``: log the step and report it to ``progress`` with its number."""
+    step_no = 0
+
+    def step(name: str) -> None:
+        nonlocal step_no
+        log.info("bench: %s", name)
+        if progress is not None:
+            progress(name, step_no, len(steps))
+        step_no += 1
+
+    return step
+
+
+def _solver_pairs(shape: Any, pairs: int) -> tuple[np.ndarray, ...]:
+    """``(p1, n1, p2, n2)`` of the first ``pairs`` unordered pairs of enough contacts."""
+    from dualgrasp.geometry import contacts
+
+    ns = int(math.ceil((1 + math.sqrt(1 + 8 * pairs)) / 2))
     cs = contacts.sample(shape, ns)
     a, b = np.triu_indices(ns, 1)
-    a, b = a[: cfg["solver_pairs"]], b[: cfg["solver_pairs"]]
-    sp = cs.gather(a, b)
-    k = len(a)
+    a, b = a[:pairs], b[:pairs]
+    return cs.gather(a, b)
+
+
+def _solver_rates(sp: tuple[np.ndarray, ...], theta: float, center: Any, rho: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
+    """Pairs/s of the LP and SOCP with Clarabel called directly, on one and two threads."""
+    from dualgrasp import closure
+
+    k = len(sp[0])
     closure.solve_pairs("lp", *[x[:200] for x in sp], theta, center, rho, workers=1)  # warm-up
     for kind in ("lp", "socp"):
         rate[kind] = k / _best(reps, lambda kind=kind: closure.solve_pairs(kind, *sp, theta, center, rho, workers=1))  # fmt: skip
         extra[f"{kind}_2threads"] = k / _best(1, lambda kind=kind: closure.solve_pairs(kind, *sp, theta, center, rho, workers=2))  # fmt: skip
 
-    step("cvxpy")
-    kc = cfg["cvxpy_pairs"]
+
+def _cvxpy_rates(sp: tuple[np.ndarray, ...], kc: int, theta: float, center: Any, rho: float, rate: dict[str, float]) -> None:  # fmt: skip
+    """Pairs/s of the LP and SOCP through cvxpy on the first ``kc`` pairs, after compiling."""
+    from dualgrasp import closure
+
     spc = [x[:kc] for x in sp]
     for kind in ("lp", "socp"):
         closure.solve_pairs(kind, *[x[:10] for x in sp], theta, center, rho, backend="cvxpy")  # compile  # fmt: skip
         rate[f"{kind}_cvxpy"] = kc / _best(1, lambda kind=kind: closure.solve_pairs(kind, *spc, theta, center, rho, backend="cvxpy"))  # fmt: skip
 
+
+def _audit_rates(
+    cfg: dict[str, Any], step: Callable[[str], None]
+) -> tuple[dict[str, float], dict[str, float]]:
+    """Audit shapes/s and cluster start-up seconds with 1 and 2 workers, by worker count."""
     audit_rate: dict[str, float] = {}
     starts: dict[str, float] = {}
     with tempfile.TemporaryDirectory(prefix="dualgrasp-bench-") as tmp:
@@ -252,33 +307,23 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
         for workers in (1, 2):
             step(f"audit {workers} worker{'s' if workers > 1 else ''}")
             audit_rate[str(workers)], starts[str(workers)] = _audit_rate(files, Path(tmp) / f"out{workers}", workers, cfg)  # fmt: skip
+    return audit_rate, starts
 
-    ratios = {
+
+def _ratios(rate: dict[str, float]) -> dict[str, float]:
+    return {
         "dual/closed_form": rate["dual"] / rate["closed_form"],
         "lp/lp_cvxpy": rate["lp"] / rate["lp_cvxpy"],
         "socp/socp_cvxpy": rate["socp"] / rate["socp_cvxpy"],
     }
+
+
+def _goals(rate: dict[str, float], extra: dict[str, float]) -> dict[str, dict[str, Any]]:
     goals = {}
     for name, goal in GOALS.items():
         value = rate.get(name, extra.get(name))
         goals[name] = {"goal": goal, "measured": value, "met": bool(value is not None and value >= goal)}  # fmt: skip
-    if progress is not None:
-        progress("done", len(steps), len(steps))
-    cfg.update({"vector_pairs": m, "solver_pairs": k})
-    return BenchResult(
-        pairs_per_s={
-            key: rate[key]
-            for key in ("dual", "closed_form", "lp", "socp", "lp_cvxpy", "socp_cvxpy")
-        },  # fmt: skip
-        ratios=ratios,
-        audit_shapes_per_s=audit_rate,
-        extra_pairs_per_s=extra,
-        goals=goals,
-        machine=machine,
-        config=cfg,
-        cluster_start_s=starts,
-        seconds=time.perf_counter() - t_all,
-    )
+    return goals
 
 
 def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip

@@ -152,6 +152,19 @@ def print_summary(result: Any, slowest: int = 5) -> None:
         f"audit {result.out}: {s['shapes']} shapes x angles {angles} deg = {result.tasks} tasks "
         f"({result.ran} run now, {result.skipped} recorded before) in {result.seconds:.1f} s"
     )
+    rows = _summary_rows(s)
+    width = max(len(r[0]) for r in rows)
+    for label, value in rows:
+        print(f"  {label:<{width}}  {value:>12}")
+    if s["slowest"]:
+        print("  slowest shapes (task seconds):")
+        for e in s["slowest"][:slowest]:
+            print(f"    {e['seconds']:8.2f} s  {e['tasks']} tasks  {e['input']}")
+    _print_unfinished(s["error_list"], result.failed)
+
+
+def _summary_rows(s: dict[str, Any]) -> list[tuple[str, str]]:
+    """(label, value) rows of the table: counts, flagged pairs by cause, unexplained."""
     causes = {k: v for k, v in s["causes"].items() if v}
     rows = [
         ("shapes", f"{s['shapes']:,}"),
@@ -162,18 +175,16 @@ def print_summary(result: Any, slowest: int = 5) -> None:
     ]
     rows += [(f"  {k}", f"{v:,}") for k, v in causes.items()]
     rows.append(("unexplained", f"{s['unexplained']:,}"))
-    width = max(len(r[0]) for r in rows)
-    for label, value in rows:
-        print(f"  {label:<{width}}  {value:>12}")
-    if s["slowest"]:
-        print("  slowest shapes (task seconds):")
-        for e in s["slowest"][:slowest]:
-            print(f"    {e['seconds']:8.2f} s  {e['tasks']} tasks  {e['input']}")
-    for e in s["error_list"][:10]:
+    return rows
+
+
+def _print_unfinished(error_list: list[dict[str, Any]], failed: list[dict[str, Any]]) -> None:
+    """The first 10 tasks with an error and the first 10 that did not finish."""
+    for e in error_list[:10]:
         print(f"  error: {e['input']} at {e['half_angle_deg']:g} deg: {e['type']}: {e['message']}")
-    if len(s["error_list"]) > 10:
-        print(f"  ... and {len(s['error_list']) - 10} more errors (see the records)")
-    for f in result.failed[:10]:
+    if len(error_list) > 10:
+        print(f"  ... and {len(error_list) - 10} more errors (see the records)")
+    for f in failed[:10]:
         print(f"  not done: {f['input']} at {f['half_angle_deg']:g} deg: {f['error']}")
-    if result.failed:
-        print(f"  {len(result.failed)} tasks did not finish; run the same command again to do them")
+    if failed:
+        print(f"  {len(failed)} tasks did not finish; run the same command again to do them")

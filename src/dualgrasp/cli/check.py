@@ -172,18 +172,30 @@ def _qualified(adapter) -> str:
 def print_summary(cc, limit: int = 10) -> None:
     """The terminal report of a cross-check."""
     print(f"{cc.shape}: half-angle {cc.half_angle_deg:g} deg, mode {cc.mode}, {cc.pairs:,} pairs")
+    external = set(getattr(cc, "external", ()))
+    _print_methods(cc, external)
+    _print_causes(cc, external)
+    _print_disagreements(cc, limit)
+    _print_diagnosis(cc)
+
+
+def _print_methods(cc, external: set) -> None:
+    """The table of each method's verdict counts and seconds; audited methods marked."""
     counts = cc.method_counts()
     secs = cc.seconds()
     width = max(len(n) for n in counts)
     print(
         f"  {'method':<{width}}  {'closure':>9} {'no closure':>10} {'undecided':>9}  {'seconds':>8}"
     )
-    external = set(getattr(cc, "external", ()))
     for name, c in counts.items():
         mark = "  (audited)" if name in external else ""
         print(
             f"  {name:<{width}}  {c['closure']:>9,} {c['no_closure']:>10,} {c['undecided']:>9,}  {secs[name]:>8.3f}{mark}"
         )
+
+
+def _print_causes(cc, external: set) -> None:
+    """Pairs where the methods differ, by cause; the paper's rule; the unexplained count."""
     causes = {k: v for k, v in cc.causes().items() if v}
     flagged = sum(causes.values())
     if not flagged:
@@ -198,17 +210,24 @@ def print_summary(cc, limit: int = 10) -> None:
             f"  the paper's translation direction had no admissible t for {cc.paper_rule_insufficient:,} pairs (moved the other way)"
         )
     print(f"  unexplained: {cc.unexplained}" + (" (built-in methods)" if external else ""))
-    shown = [d for d in cc.disagreements() if d["cause"] == "unexplained"][
-        :limit
-    ] or cc.disagreements(limit)
+
+
+def _print_disagreements(cc, limit: int) -> None:
+    """At most ``limit`` disagreements, the unexplained ones first (if any)."""
+    unexplained = [d for d in cc.disagreements() if d["cause"] == "unexplained"]
+    shown = unexplained[:limit] or cc.disagreements(limit)
     for d in shown[:limit]:
-        v = " ".join(
-            f"{k}={'-' if x is None else 'Y' if x else 'n'}" for k, x in d["verdicts"].items()
-        )
-        s = "" if d["s1"] is None else f" s = ({d['s1']:.4f}, {d['s2']:.4f})"
-        print(
-            f"    pair ({d['i']}, {d['j']}){s}: {d['cause']}; {v}; margin {d['margin_rad']:.3g} rad"
-        )
+        print(_disagreement_line(d))
+
+
+def _disagreement_line(d: dict) -> str:
+    v = " ".join(f"{k}={'-' if x is None else 'Y' if x else 'n'}" for k, x in d["verdicts"].items())
+    s = "" if d["s1"] is None else f" s = ({d['s1']:.4f}, {d['s2']:.4f})"
+    return f"    pair ({d['i']}, {d['j']}){s}: {d['cause']}; {v}; margin {d['margin_rad']:.3g} rad"
+
+
+def _print_diagnosis(cc) -> None:
+    """Each audited method's diagnosis against the closed-form reference."""
     diagnosis = getattr(cc, "diagnosis", {})
     if diagnosis:
         print("  audited methods, against the closed-form reference (sampled and probe pairs):")

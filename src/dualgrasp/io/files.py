@@ -286,29 +286,37 @@ def read_contact_pairs(path: str | Path) -> ContactPairs:
     ]  # fmt: skip
     if not numbered:
         raise InputError(f"{path}: malformed contact CSV: empty file")
-    header = [h.strip() for h in next(csv.reader([numbered[0][1]]))]
+    cols = _pair_columns(path, numbered[0][1])
+    values = [_pair_row(path, lineno, line, cols) for lineno, line in numbered[1:]]
+    if not values:
+        raise InputError(f"{path}: malformed contact CSV: no pairs")
+    a = np.array(values)
+    return ContactPairs.from_arrays(a[:, 0:2], a[:, 2:4], a[:, 4:6], a[:, 6:8], source=str(path))
+
+
+def _pair_columns(path: Path, header_line: str) -> list[int]:
+    """The column of each of ``_PAIR_COLUMNS`` in the header line."""
+    header = [h.strip() for h in next(csv.reader([header_line]))]
     missing = [c for c in _PAIR_COLUMNS if c not in header]
     if missing:
         raise InputError(
             f"{path}: malformed contact CSV: header must contain {','.join(_PAIR_COLUMNS)} "
             f"(missing {','.join(missing)})"
         )
-    cols = [header.index(c) for c in _PAIR_COLUMNS]
-    values = []
-    for lineno, line in numbered[1:]:
-        row = next(csv.reader([line]))
-        try:
-            vals = [float(row[c]) for c in cols]
-        except (ValueError, IndexError):
-            raise InputError(
-                f"{path}: malformed contact CSV at line {lineno}: expected 8 numbers"
-            ) from None
-        if not all(math.isfinite(v) for v in vals):
-            raise ContactError(f"{path}: non-finite number at line {lineno}")
-        if (vals[2] == 0 and vals[3] == 0) or (vals[6] == 0 and vals[7] == 0):
-            raise ContactError(f"{path}: zero normal at line {lineno}")
-        values.append(vals)
-    if not values:
-        raise InputError(f"{path}: malformed contact CSV: no pairs")
-    a = np.array(values)
-    return ContactPairs.from_arrays(a[:, 0:2], a[:, 2:4], a[:, 4:6], a[:, 6:8], source=str(path))
+    return [header.index(c) for c in _PAIR_COLUMNS]
+
+
+def _pair_row(path: Path, lineno: int, line: str, cols: list[int]) -> list[float]:
+    """The 8 numbers of one pair's line, checked: finite, and no zero normal."""
+    row = next(csv.reader([line]))
+    try:
+        vals = [float(row[c]) for c in cols]
+    except (ValueError, IndexError):
+        raise InputError(
+            f"{path}: malformed contact CSV at line {lineno}: expected 8 numbers"
+        ) from None
+    if not all(math.isfinite(v) for v in vals):
+        raise ContactError(f"{path}: non-finite number at line {lineno}")
+    if (vals[2] == 0 and vals[3] == 0) or (vals[6] == 0 and vals[7] == 0):
+        raise ContactError(f"{path}: zero normal at line {lineno}")
+    return vals

@@ -313,19 +313,70 @@ def mask_to_shape(
     ...
     dualgrasp.errors.InputError: mask: component 2 is out of range: the mask has 2 components (0 = largest, ..., 1)
     """
-    from skimage import measure
-
     image = _image_values(mask, label)
-    is_bool = image.dtype == bool
     values = image.astype(np.float64)
     lo, hi = float(values.min()), float(values.max())
-    thr = _threshold(threshold, is_bool, hi, label)
+    thr = _threshold(threshold, image.dtype == bool, hi, label)
     ps = _pixel_size(pixel_size, label)
     k = _component(component, label)
     given_tol = None if tolerance is None else _tolerance(tolerance, label)
     if outline not in OUTLINES:
         raise InputError(f"{label}: outline must be one of {', '.join(OUTLINES)}, got {outline!r}")
 
+    inside = _inside(values, lo, hi, thr, threshold, label)
+    comp = _component_contour(values, inside, lo, thr, k, label)
+    simple = _simplified(comp.outer, values, lo, hi, given_tol, ps, label, name)
+    shape, shape_kind, outline_notes = _outline_shape(simple, ps, outline, name)
+    n_vertices = len(shape.params["vertices" if shape_kind == "polygon" else "points"])
+    out_notes = [
+        *notes,
+        _simplification_note(simple, thr, ps),
+        *outline_notes,
+        *_other_notes(simple, comp, ps, k, component, label),
+    ]
+    src: dict[str, Any] = {
+        "type": "mask",
+        **(source or {}),
+        "size": [int(values.shape[1]), int(values.shape[0])],
+        "threshold": thr,
+        "pixel_size": ps,
+        "tolerance": simple.used_px * ps,
+        "tolerance_px": simple.used_px,
+        "component": k,
+        "components": int(comp.count),
+        "holes": int(comp.holes),
+        "outline": shape_kind,
+        "vertex_count": int(n_vertices),
+    }
+    return dataclasses.replace(shape, source=src, notes=tuple(out_notes))
+
+
+@dataclasses.dataclass(frozen=True)
+class _Component:
+    """The chosen connected component and its outer contour (steps 2 and 3)."""
+
+    count: int  # components in the mask
+    pixels: int  # pixels of the chosen one
+    holes: int  # inner contours, ignored
+    outer: Array  # the outer contour, closed, (row, col) in the image
+
+
+@dataclasses.dataclass(frozen=True)
+class _Simplified:
+    """The contour in the output frame and its Douglas-Peucker polygon (step 4)."""
+
+    raw: Array  # the contour, (x, y) with y up, CCW, in length units
+    vertices: NDArray[np.intp]  # indices into ``raw`` of the polygon's vertices
+    polygon: Shape
+    tol_px: float  # the tolerance asked for (given or default), pixels
+    used_px: float  # the tolerance used (reduced when the polygon crossed itself), pixels
+    why: str  # where ``tol_px`` comes from
+
+
+def _inside(
+    values: Array, lo: float, hi: float, thr: float, threshold: float | None, label: str
+) -> NDArray[np.bool_]:
+    """The pixels above ``thr``; an empty or a full mask is a ShapeError."""
     inside = values > thr
     if not inside.any():
         span = f"all values are {hi:g}" if lo == hi else f"values from {lo:g} to {hi:g}"
@@ -336,6 +387,14 @@ def mask_to_shape(
             f"{label}: full mask: every pixel is above the threshold {thr:g}, so the object "
             "fills the image and has no outline in it"
         )
+    return inside
+
+
+def _component_contour(
+    values: Array, inside: NDArray[np.bool_], lo: float, thr: float, k: int, label: str
+) -> _Component:
+    """Component ``k`` (0 = largest) of the inside pixels, and its outer contour."""
+    from skimage import measure
 
     labels, count = measure.label(inside, connectivity=2, return_num=True)
     sizes = np.bincount(labels.ravel(), minlength=count + 1)[1:]
@@ -358,8 +417,20 @@ def mask_to_shape(
         raise ShapeError(f"{label}: no contour found at the threshold {thr:g}")
     areas = [abs(_shoelace(c)) for c in contours]
     outer = contours[int(np.argmax(areas))] - 1.0  # undo the padding: (row, col) in the image
-    holes = len(contours) - 1
+    return _Component(count=count, pixels=pixels, holes=len(contours) - 1, outer=outer)
 
+
+def _simplified(
+    outer: Array,
+    values: Array,
+    lo: float,
+    hi: float,
+    given_tol: float | None,
+    ps: float,
+    label: str,
+    name: str,
+) -> _Simplified:
+    """The contour in the output frame, simplified to the given or the default tolerance."""
     binary = bool(np.all((values == lo) | (values == hi)))
     if given_tol is None:
         tol_px = DEFAULT_TOLERANCE_PX_BINARY if binary else DEFAULT_TOLERANCE_PX_GREY
@@ -377,9 +448,17 @@ def mask_to_shape(
     raw = _to_frame(outer[:-1], height, ps)
     if _shoelace(raw) < 0:
         raw = np.vstack([raw[:1], raw[:0:-1]])
-    out_notes = list(notes)
     vertices, used_px, polygon = _douglas_peucker(raw, tol_px * ps, label, name)
     used_px /= ps
+    return _Simplified(raw, vertices, polygon, tol_px, used_px, why)
+
+
+def _outline_shape(
+    simple: _Simplified, ps: float, outline: str, name: str
+) -> tuple[Shape, str, list[str]]:
+    """The shape of ``outline`` (step 5): the shape, its kind and the notes on the choice."""
+    raw, vertices, used_px = simple.raw, simple.vertices, simple.used_px
+    notes: list[str] = []
     shape_kind, shape = "polygon", None
     turn = _largest_turn_deg(raw[vertices])
     if outline == "spline" or (outline == "auto" and turn < SMOOTH_TURN_DEG):
@@ -396,64 +475,66 @@ def mask_to_shape(
                 "asked for" if outline == "spline"
                 else f"auto: no sharp corner, the largest turn is {turn:.0f} < {SMOOTH_TURN_DEG:g} degrees"
             )  # fmt: skip
-            out_notes.append(
+            notes.append(
                 f"the outline is a smooth closed spline through {len(knots)} contour points, "
                 f"within {max(used_px, 0.5) * ps:g} of the contour ({why_kind}); "
                 "use outline='polygon' for straight edges"
             )
         else:
-            out_notes.append(
+            notes.append(
                 "a smooth spline did not fit the contour within the tolerance: the outline "
                 "is the polygon"
             )
     if shape is None:
-        shape = polygon
+        shape = simple.polygon
         if outline == "auto":
-            out_notes.append(
+            notes.append(
                 f"the outline is a polygon (auto: a corner turns by {turn:.0f} >= "
                 f"{SMOOTH_TURN_DEG:g} degrees); use outline='spline' for a smooth one"
             )
-    n_vertices = len(shape.params["vertices" if shape_kind == "polygon" else "points"])
-    out_notes.insert(
-        len(notes),
+    return shape, shape_kind, notes
+
+
+def _simplification_note(simple: _Simplified, thr: float, ps: float) -> str:
+    return (
         f"outer contour at level {thr:g} simplified (Douglas-Peucker) to tolerance "
-        f"{used_px * ps:g} ({used_px:g} px, {why}): {len(raw)} -> {len(vertices)} vertices",
+        f"{simple.used_px * ps:g} ({simple.used_px:g} px, {simple.why}): "
+        f"{len(simple.raw)} -> {len(simple.vertices)} vertices"
     )
-    if used_px != tol_px:
-        out_notes.append(
-            f"tolerance reduced from {tol_px * ps:g} to {used_px * ps:g} to keep the contour "
-            "simple (the simplified outline crossed itself)"
+
+
+def _other_notes(
+    simple: _Simplified,
+    comp: _Component,
+    ps: float,
+    k: int,
+    component: int | None,
+    label: str,
+) -> list[str]:
+    """Notes (and log records) on a reduced tolerance, ignored holes and components."""
+    notes: list[str] = []
+    if simple.used_px != simple.tol_px:
+        notes.append(
+            f"tolerance reduced from {simple.tol_px * ps:g} to {simple.used_px * ps:g} to keep "
+            "the contour simple (the simplified outline crossed itself)"
         )
+    holes, count, pixels = comp.holes, comp.count, comp.pixels
     if holes:
-        out_notes.append(
+        notes.append(
             f"{holes} hole{'s' if holes > 1 else ''} ignored: only the outer contour is kept"
         )
         log.info("%s: %d holes ignored (only the outer contour is kept)", label, holes)
     if component is not None:
-        out_notes.append(f"component {k} of {count} ({pixels} pixels) was used")
+        notes.append(f"component {k} of {count} ({pixels} pixels) was used")
     elif count > 1:
-        out_notes.append(
+        notes.append(
             f"the mask has {count} components: the largest ({pixels} pixels) was used; "
             "choose another with component K (0 = largest)"
         )
         log.warning(
             "%s: the mask has %d components: the largest (%d pixels) was used", label, count, pixels
         )
-    src: dict[str, Any] = {
-        "type": "mask",
-        **(source or {}),
-        "size": [int(values.shape[1]), int(values.shape[0])],
-        "threshold": thr,
-        "pixel_size": ps,
-        "tolerance": used_px * ps,
-        "tolerance_px": used_px,
-        "component": k,
-        "components": int(count),
-        "holes": int(holes),
-        "outline": shape_kind,
-        "vertex_count": int(n_vertices),
-    }
-    return dataclasses.replace(shape, source=src, notes=tuple(out_notes))
+    return notes
 
 
 def _image_values(mask: ArrayLike, label: str) -> NDArray[Any]:

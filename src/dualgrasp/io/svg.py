@@ -53,6 +53,7 @@ from __future__ import annotations
 import io
 import logging
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 from xml.parsers import expat
@@ -221,15 +222,73 @@ def load_svg(
         )
     path = Path(path)
     name = str(path)
+    tolerance = _checked_options(name, svg_id, tolerance, unit)
+    data = _read_bytes(path)
+    root_attrs = check_svg_xml(data, name)
+    se, svg = _parse_svg(data, name)
+    page = _page(svg, se, root_attrs, unit)
+
+    elements = _candidate_elements(svg, se, svg_id, name)
+    subpaths, open_count = _closed_subpaths(elements, se)
+    if not subpaths:
+        raise _no_closed_path(name, svg_id, open_count)
+    element, segments, diag_px = _largest_subpath(subpaths, se, name)
+    default_tol = tolerance is None
+    tol_px = DEFAULT_RELATIVE_TOLERANCE * diag_px if default_tol else tolerance * page.px_per_unit
+    if not tol_px > 0:  # a zero-size outline: any tolerance works; polygon() refuses it
+        tol_px = 1.0
+    pts_px, curved = _flatten(segments, se, tol_px, name)
+
+    pts = pts_px / page.px_per_unit
+    pts[:, 1] = (page.height - pts[:, 1]) if page.height is not None else -pts[:, 1]
+    pts = _drop_repeats(pts) + 0.0  # + 0.0: no -0.0 in messages and output
+    tol_out = tol_px / page.px_per_unit
+
+    element_id = getattr(element, "id", None)
+    tag = _tag(element)
+    notes = _notes(name, page.unit, tol_out if curved else None, default_tol, len(subpaths) - 1)
+    if open_count:
+        log.info("%s: %d open paths ignored", name, open_count)
+    source: dict[str, Any] = {
+        "type": "svg",
+        "path": name,
+        "id": element_id,
+        "element": tag,
+        "unit": page.unit,
+        "tolerance": tol_out,
+        "page_height": page.height,
+    }
+    try:
+        return shapes.polygon(
+            pts, name=svg_id or element_id or path.stem, source=source, notes=tuple(notes)
+        )
+    except ShapeError as exc:
+        label = f"#{element_id}" if element_id else f"<{tag}>"
+        raise ShapeError(f"{name}: the outline ({label}) is not a simple polygon: {exc}") from None
+
+
+@dataclass(frozen=True)
+class _Page:
+    """The output unit and the page's height in it (None: mirror about the x axis)."""
+
+    unit: str
+    px_per_unit: float
+    height: float | None
+
+
+def _checked_options(name: str, svg_id: Any, tolerance: Any, unit: str | None) -> float | None:
+    """Check ``svg_id`` and ``unit``; the tolerance as a float (None: the default)."""
     if svg_id is not None and (not isinstance(svg_id, str) or not svg_id):
         raise InputError(f"{name}: svg_id must be a non-empty string, got {svg_id!r}")
     if tolerance is not None:
         tolerance = _positive_tolerance(name, tolerance)
     if unit is not None and unit not in UNITS:
         raise InputError(f"{name}: unknown unit {unit!r} (expected one of: {', '.join(UNITS)})")
-    data = _read_bytes(path)
-    root_attrs = check_svg_xml(data, name)
+    return tolerance
 
+
+def _parse_svg(data: bytes, name: str) -> tuple[Any, Any]:
+    """The svgelements module and the parsed drawing (``reify=True``)."""
     try:
         import svgelements as se
     except ModuleNotFoundError:  # pragma: no cover - a declared dependency
@@ -243,27 +302,33 @@ def load_svg(
         raise InputError(
             f"{name}: cannot parse the SVG drawing: {type(exc).__name__}: {exc}"
         ) from None
+    return se, svg
 
+
+def _page(svg: Any, se: Any, root_attrs: dict[str, str], unit: str | None) -> _Page:
     out_unit = unit or _document_unit(root_attrs)
     px_per_unit = float(se.Length(f"1{out_unit}").value(ppi=se.DEFAULT_PPI))
     page_known = "viewBox" in root_attrs or not _is_percent_or_missing(root_attrs.get("height"))
     page_height = float(svg.height) / px_per_unit if page_known and svg.height else None
+    return _Page(out_unit, px_per_unit, page_height)
 
-    elements = _candidate_elements(svg, se, svg_id, name)
-    subpaths, open_count = _closed_subpaths(elements, se)
+
+def _no_closed_path(name: str, svg_id: str | None, open_count: int) -> ShapeError:
     where = f" in element {svg_id!r}" if svg_id else ""
-    if not subpaths:
-        if open_count:
-            s = "s" if open_count > 1 else ""
-            raise ShapeError(
-                f"{name}: no closed path{where} (found {open_count} open path{s}: close "
-                "it with Z, or make it end where it starts)"
-            )
-        raise ShapeError(
-            f"{name}: no closed path{where} (no path, rect, circle, ellipse or polygon)"
+    if open_count:
+        s = "s" if open_count > 1 else ""
+        return ShapeError(
+            f"{name}: no closed path{where} (found {open_count} open path{s}: close "
+            "it with Z, or make it end where it starts)"
         )
+    return ShapeError(f"{name}: no closed path{where} (no path, rect, circle, ellipse or polygon)")
 
-    # Rank by the enclosed area of a coarse flattening, then flatten the winner finely.
+
+def _largest_subpath(
+    subpaths: list[tuple[Any, list[Any], float]], se: Any, name: str
+) -> tuple[Any, list[Any], float]:
+    """The subpath enclosing the largest area (then the largest box, then the first)."""
+    # Rank by the enclosed area of a coarse flattening; the caller flattens the winner finely.
     ranked = []
     for order, (element, segments, diag) in enumerate(subpaths):
         coarse = _flatten(segments, se, 1e-3 * diag if diag > 0 else 1.0, name)[0]
@@ -274,53 +339,29 @@ def load_svg(
         box = float(np.prod(np.ptp(coarse, axis=0))) if len(coarse) else 0.0
         ranked.append((area, box, -order, element, segments, diag))
     ranked.sort(key=lambda r: r[:3], reverse=True)
-    _, _, _, element, segments, diag_px = ranked[0]
-    default_tol = tolerance is None
-    tol_px = DEFAULT_RELATIVE_TOLERANCE * diag_px if default_tol else tolerance * px_per_unit
-    if not tol_px > 0:  # a zero-size outline: any tolerance works; polygon() refuses it
-        tol_px = 1.0
-    pts_px, curved = _flatten(segments, se, tol_px, name)
+    _, _, _, element, segments, diag = ranked[0]
+    return element, segments, diag
 
-    pts = pts_px / px_per_unit
-    pts[:, 1] = (page_height - pts[:, 1]) if page_height is not None else -pts[:, 1]
-    pts = _drop_repeats(pts) + 0.0  # + 0.0: no -0.0 in messages and output
-    tol_out = tol_px / px_per_unit
 
-    element_id = getattr(element, "id", None)
-    tag = _tag(element)
+def _notes(
+    name: str, unit: str, tol_out: float | None, default_tol: bool, others: int
+) -> list[str]:
+    """Notes on the flattening (``tol_out`` None: nothing was curved) and the other paths."""
     notes: list[str] = []
-    if curved:
+    if tol_out is not None:
         how = (
             f"default: {DEFAULT_RELATIVE_TOLERANCE:g} of the outline's size"
             if default_tol
             else "given"
         )
-        notes.append(f"curves flattened to tolerance {tol_out:.6g} {out_unit} ({how})")
-    if len(ranked) > 1:
-        k = len(ranked) - 1
+        notes.append(f"curves flattened to tolerance {tol_out:.6g} {unit} ({how})")
+    if others > 0:
         notes.append(
-            f"{k} other closed path{'s' if k > 1 else ''} ignored (holes or other outlines): "
-            "the one enclosing the largest area was used (choose another with svg_id)"
+            f"{others} other closed path{'s' if others > 1 else ''} ignored (holes or other "
+            "outlines): the one enclosing the largest area was used (choose another with svg_id)"
         )
-        log.info("%s: %d other closed paths ignored", name, k)
-    if open_count:
-        log.info("%s: %d open paths ignored", name, open_count)
-    source: dict[str, Any] = {
-        "type": "svg",
-        "path": name,
-        "id": element_id,
-        "element": tag,
-        "unit": out_unit,
-        "tolerance": tol_out,
-        "page_height": page_height,
-    }
-    try:
-        return shapes.polygon(
-            pts, name=svg_id or element_id or path.stem, source=source, notes=tuple(notes)
-        )
-    except ShapeError as exc:
-        label = f"#{element_id}" if element_id else f"<{tag}>"
-        raise ShapeError(f"{name}: the outline ({label}) is not a simple polygon: {exc}") from None
+        log.info("%s: %d other closed paths ignored", name, others)
+    return notes
 
 
 def _positive_tolerance(name: str, value: Any) -> float:

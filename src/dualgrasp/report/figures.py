@@ -140,8 +140,16 @@ def dual_space(analysis: Analysis, result: AngleResult) -> Figure:
     y_r = analysis.base_height
     fig = Figure(figsize=(11.0, 4.8))
     ax1, ax2 = fig.subplots(1, 2)
+    half = _homologous_panel(ax1, shape, curve, theta, y_r)
+    _ogp_panel(ax2, shape, curve, theta, y_r, half)
+    return fig
 
-    # (a) homologous segments of contacts spread along the contour, in R's frame.
+
+def _homologous_panel(ax: Any, shape: Any, curve: Any, theta: float, y_r: float) -> float:
+    """(a) homologous segments of contacts spread along the contour, in R's frame.
+
+    Returns the half-width of R' (``b0 tan(theta)``, ``b0 = 1 / y_R``).
+    """
     per = shape.perimeter
     s_other = curve.base + (np.arange(1, 25) / 25.0) * per
     p_other, n_other, _ = shape.evaluate(s_other)
@@ -157,113 +165,121 @@ def dual_space(analysis: Analysis, result: AngleResult) -> Figure:
     for k in np.flatnonzero(res.decided):
         seg = res.other_segment[k] * (b0 / res.b0[k])
         colour = _OK if res.verdict[k] else _NO
-        ax1.plot(
+        ax.plot(
             seg[:, 0],
             seg[:, 1],
             "--" if moved[k] else "-",
             color=colour,
             lw=1.2 if res.verdict[k] else 0.8,
         )
-    ax1.plot([-half, half], [b0, b0], "-", color="#ff7f0e", lw=3.0, label="R'")
-    ax1.plot([], [], "-", color=_OK, label="P' meets R' (graspable)")
-    ax1.plot([], [], "-", color=_NO, label="P' misses R'")
+    ax.plot([-half, half], [b0, b0], "-", color="#ff7f0e", lw=3.0, label="R'")
+    ax.plot([], [], "-", color=_OK, label="P' meets R' (graspable)")
+    ax.plot([], [], "-", color=_NO, label="P' misses R'")
     if moved.any():
-        ax1.plot([], [], "--", color="0.3", label="after a translation (rescaled)")
+        ax.plot([], [], "--", color="0.3", label="after a translation (rescaled)")
     span = max(4.0 * half, 0.5 * b0)
-    ax1.set_xlim(-span, span)
-    ax1.set_ylim(b0 - 1.5 * span, b0 + 1.5 * span)
-    ax1.axhline(0.0, color="0.6", lw=0.5)
-    ax1.axvline(0.0, color="0.6", lw=0.5)
-    ax1.set_title(
+    ax.set_xlim(-span, span)
+    ax.set_ylim(b0 - 1.5 * span, b0 + 1.5 * span)
+    ax.axhline(0.0, color="0.6", lw=0.5)
+    ax.axvline(0.0, color="0.6", lw=0.5)
+    ax.set_title(
         f"Dual space: R' and the segments of {m} homologous points (y_R = {y_r:g})", fontsize=9
     )
-    ax1.set_xlabel("a [1 / length units]")
-    ax1.set_ylabel("b [1 / length units]")
-    ax1.legend(loc="upper right", fontsize=7)
+    ax.set_xlabel("a [1 / length units]")
+    ax.set_ylabel("b [1 / length units]")
+    ax.legend(loc="upper right", fontsize=7)
+    return half
 
-    # (b) the OGP's standardised segments on the line b = b0.
-    ax2.set_title("Standardised segments at the OGP (Proposition 1, eqs. (5)-(7))", fontsize=9)
-    ax2.set_xlabel("u: a-coordinate on the line b = b0 [1 / length units]")
-    ax2.set_yticks([])
-    if math.isfinite(curve.optimal_s):
-        p, n, _ = shape.evaluate(curve.base + curve.optimal_s)
-        g = gsi.gsi_pairs(
-            np.asarray(curve.base_point)[None],
-            np.asarray(curve.base_normal)[None],
-            p[None],
-            n[None],
-            theta,
-            y_r,
-        )
-        st = g.standardised
-        lo2, hi2 = sorted((float(st.alpha[0]), float(st.delta[0])))
-        pu = float(st.p[0])
-        ax2.plot(
-            [-half, half], [1.0, 1.0], "-", color="#ff7f0e", lw=4, label=f"L1 = R' ({g.L1[0]:.4g})"
-        )
-        ax2.plot(
-            [lo2, hi2],
-            [0.0, 0.0],
-            "-",
-            color="#1f77b4",
-            lw=4,
-            label=f"L2 = standardised P' ({g.L2[0]:.4g})",
-        )
-        o_lo, o_hi = max(-half, lo2), min(half, hi2)
-        ax2.plot(
-            [o_lo, o_hi],
-            [0.5, 0.5],
-            "-",
-            color="#2ca02c",
-            lw=4,
-            label=f"L0 = overlap ({g.L0[0]:.4g})",
-        )
-        ax2.axvline(
-            pu, color="#d62728", lw=1.2, ls="--", label=f"p = image of line R-OGP ({pu:.4g})"
-        )
-        near1 = -half if pu - (-half) <= half - pu else half
-        near2 = lo2 if pu - lo2 <= hi2 - pu else hi2
-        ax2.annotate(
-            "",
-            xy=(near1, 1.15),
-            xytext=(pu, 1.15),
-            arrowprops={"arrowstyle": "<->", "color": "#ff7f0e"},
-        )
-        ax2.text(
-            0.5 * (near1 + pu),
-            1.22,
-            f"Lp1 = {g.Lp1[0]:.4g}",
-            ha="center",
-            fontsize=8,
-            color="#c05000",
-        )
-        ax2.annotate(
-            "",
-            xy=(near2, -0.15),
-            xytext=(pu, -0.15),
-            arrowprops={"arrowstyle": "<->", "color": "#1f77b4"},
-        )
-        ax2.text(
-            0.5 * (near2 + pu),
-            -0.3,
-            f"Lp2 = {g.Lp2[0]:.4g}",
-            ha="center",
-            fontsize=8,
-            color="#14507a",
-        )
-        for x, label in (
-            (lo2, "\N{GREEK SMALL LETTER ALPHA}"),
-            (hi2, "\N{GREEK SMALL LETTER DELTA}"),
-        ):
-            ax2.text(x, 0.08, label, ha="center", fontsize=10)
-        width = max(hi2, half) - min(lo2, -half)
-        ax2.set_xlim(min(lo2, -half) - 0.1 * width, max(hi2, half) + 0.1 * width)
-        ax2.set_ylim(-0.6, 2.3)
-        ax2.legend(loc="upper center", fontsize=7, ncol=2)
-        ax2.text(0.02, 0.02, f"GSI = {float(g.gsi[0]):.4f}", transform=ax2.transAxes, fontsize=9)
-    else:
-        ax2.text(0.5, 0.5, "no point has GSI > 0", ha="center", transform=ax2.transAxes)
-    return fig
+
+def _ogp_panel(ax: Any, shape: Any, curve: Any, theta: float, y_r: float, half: float) -> None:
+    """(b) the OGP's standardised segments on the line b = b0."""
+    ax.set_title("Standardised segments at the OGP (Proposition 1, eqs. (5)-(7))", fontsize=9)
+    ax.set_xlabel("u: a-coordinate on the line b = b0 [1 / length units]")
+    ax.set_yticks([])
+    if not math.isfinite(curve.optimal_s):
+        ax.text(0.5, 0.5, "no point has GSI > 0", ha="center", transform=ax.transAxes)
+        return
+    p, n, _ = shape.evaluate(curve.base + curve.optimal_s)
+    g = gsi.gsi_pairs(
+        np.asarray(curve.base_point)[None],
+        np.asarray(curve.base_normal)[None],
+        p[None],
+        n[None],
+        theta,
+        y_r,
+    )
+    st = g.standardised
+    lo2, hi2 = sorted((float(st.alpha[0]), float(st.delta[0])))
+    pu = float(st.p[0])
+    _standardised_segments(ax, g, half, lo2, hi2, pu)
+    _distance_arrows(ax, g, half, lo2, hi2, pu)
+    for x, label in (
+        (lo2, "\N{GREEK SMALL LETTER ALPHA}"),
+        (hi2, "\N{GREEK SMALL LETTER DELTA}"),
+    ):
+        ax.text(x, 0.08, label, ha="center", fontsize=10)
+    width = max(hi2, half) - min(lo2, -half)
+    ax.set_xlim(min(lo2, -half) - 0.1 * width, max(hi2, half) + 0.1 * width)
+    ax.set_ylim(-0.6, 2.3)
+    ax.legend(loc="upper center", fontsize=7, ncol=2)
+    ax.text(0.02, 0.02, f"GSI = {float(g.gsi[0]):.4f}", transform=ax.transAxes, fontsize=9)
+
+
+def _standardised_segments(ax: Any, g: Any, half: float, lo2: float, hi2: float, pu: float) -> None:
+    """L1 = R', L2 = the standardised P', their overlap L0, and the image p of line R-OGP."""
+    ax.plot([-half, half], [1.0, 1.0], "-", color="#ff7f0e", lw=4, label=f"L1 = R' ({g.L1[0]:.4g})")
+    ax.plot(
+        [lo2, hi2],
+        [0.0, 0.0],
+        "-",
+        color="#1f77b4",
+        lw=4,
+        label=f"L2 = standardised P' ({g.L2[0]:.4g})",
+    )
+    o_lo, o_hi = max(-half, lo2), min(half, hi2)
+    ax.plot(
+        [o_lo, o_hi],
+        [0.5, 0.5],
+        "-",
+        color="#2ca02c",
+        lw=4,
+        label=f"L0 = overlap ({g.L0[0]:.4g})",
+    )
+    ax.axvline(pu, color="#d62728", lw=1.2, ls="--", label=f"p = image of line R-OGP ({pu:.4g})")
+
+
+def _distance_arrows(ax: Any, g: Any, half: float, lo2: float, hi2: float, pu: float) -> None:
+    """Lp1 and Lp2: from p to the nearer end of L1 (above) and of L2 (below)."""
+    near1 = -half if pu - (-half) <= half - pu else half
+    near2 = lo2 if pu - lo2 <= hi2 - pu else hi2
+    ax.annotate(
+        "",
+        xy=(near1, 1.15),
+        xytext=(pu, 1.15),
+        arrowprops={"arrowstyle": "<->", "color": "#ff7f0e"},
+    )
+    ax.text(
+        0.5 * (near1 + pu),
+        1.22,
+        f"Lp1 = {g.Lp1[0]:.4g}",
+        ha="center",
+        fontsize=8,
+        color="#c05000",
+    )
+    ax.annotate(
+        "",
+        xy=(near2, -0.15),
+        xytext=(pu, -0.15),
+        arrowprops={"arrowstyle": "<->", "color": "#1f77b4"},
+    )
+    ax.text(
+        0.5 * (near2 + pu),
+        -0.3,
+        f"Lp2 = {g.Lp2[0]:.4g}",
+        ha="center",
+        fontsize=8,
+        color="#14507a",
+    )
 
 
 def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
