@@ -23,6 +23,7 @@ from dualgrasp.cli._common import (
 )
 
 
+# Long on purpose: one add_argument per option, in --help order.
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "check", help="cross-check the dual test against closed-form, LP and SOCP force closure",
