@@ -501,13 +501,27 @@ def gsi_without_partner(tally: Any) -> None:
     base = 0.5 * float(np.diff(tri.corners[:2])[0]) if len(tri.corners) > 1 else tri.perimeter / 6
     curve = gsi.gsi_curve(tri, 1.0, base=base, samples=400)
     ok = curve.optimal_gsi == 0.0 and math.isnan(curve.optimal_s) and not curve.gsi_sections and float(np.max(curve.gsi)) == 0.0  # fmt: skip
+    # what a curve reports of its base is the shape's own point and normal there
+    sq = shapes.builtin("square")
+    c2 = gsi.gsi_curve(sq, 30.0, base=0.7, samples=200)
+    p, n = sq.point(0.7), sq.normal(0.7)
+    same = np.allclose(c2.base_point, p, atol=1e-12) and np.allclose(c2.base_normal, n, atol=1e-12)
+    tally.check("gsi:base-point", "gsi-invariants", bool(same), f"reported {c2.base_point}, {c2.base_normal}; the shape's {p.tolist()}, {n.tolist()}")  # fmt: skip
+    # slicing is bookkeeping: one pair per slice gives the same map and the same cross-check
+    m1, m2 = gsi.gsi_map(sq, 30.0, samples=12, chunk=1), gsi.gsi_map(sq, 30.0, samples=12)
+    from dualgrasp.compare.crosscheck import crosscheck
+
+    k1 = crosscheck("L-shape", 40.0, samples=12, methods="dual,closed_form", chunk=1, epsilon=False)
+    k2 = crosscheck("L-shape", 40.0, samples=12, methods="dual,closed_form", epsilon=False)
+    same = bool(np.array_equal(m1.best_other, m2.best_other) and np.array_equal(m1.best_other_gsi, m2.best_other_gsi) and np.array_equal(k1.cause, k2.cause) and all(np.array_equal(k1.methods[x].verdict, k2.methods[x].verdict) for x in k1.methods))  # fmt: skip
+    tally.check("gsi:slices", "gsi-invariants", same, "GSI map and cross-check with one pair per slice equal the default slicing")  # fmt: skip
     # the map's best partner is -1 (none) where no pair of the base is graspable
     m = gsi.gsi_map(tri, 1.0, samples=48)
-    tally.check("gsi:map-no-partner", "gsi-empty", bool(np.all(m.best_other == -1)) and float(np.max(m.best_other_gsi)) == 0.0, f"best partners {sorted(set(m.best_other.tolist()))[:3]}")  # fmt: skip
+    tally.check("gsi:map-no-partner", "gsi-invariants", bool(np.all(m.best_other == -1)) and float(np.max(m.best_other_gsi)) == 0.0, f"best partners {sorted(set(m.best_other.tolist()))[:3]}")  # fmt: skip
     # the default base moves off a corner at s = 0 to the middle of the first edge
     half = gsi.default_base(tri)
-    tally.check("gsi:default-base", "gsi-empty", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
-    tally.check("gsi:no-partner", "gsi-empty", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
+    tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
+    tally.check("gsi:no-partner", "gsi-invariants", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
 
 
 def dual_origin(tally: Any, rng: np.random.Generator) -> None:
