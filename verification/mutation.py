@@ -254,6 +254,7 @@ def recheck(timeout: float) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    global OUT
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sample", type=int, default=80, help="mutants to run (default 80)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the sample (default 1)")
@@ -261,8 +262,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-suite", action="store_true", help="do not run the suite on verify's survivors")  # fmt: skip
     ap.add_argument("--table", action="store_true", help="only rewrite table.md from results.json")  # fmt: skip
     ap.add_argument("--keep", action="store_true", help="keep the mutated copy (prints its path)")  # fmt: skip
+    ap.add_argument("--out", type=Path, default=None, help="where results.json and table.md go (default verification/mutation)")  # fmt: skip
     ap.add_argument("--recheck", action="store_true", help="run today's verify (then the suite) again on the mutants results.json says survived verify")  # fmt: skip
     args = ap.parse_args(argv)
+    OUT = args.out or OUT
     OUT.mkdir(parents=True, exist_ok=True)
     if args.table:
         data = json.loads((OUT / "results.json").read_text())
