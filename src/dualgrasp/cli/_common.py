@@ -126,12 +126,19 @@ def findings_status(command: str, problems: list[str], exit_zero: bool = False) 
     return EXIT_OK if exit_zero else EXIT_FINDINGS
 
 
-#: The ``--methods`` help of every command (the names come from the registry, listed by
-#: ``dualgrasp methods``; parsing does not import it, so the command line stays light).
-METHODS_HELP = (
-    "comma-separated built-in method names (`dualgrasp methods` lists them; default: "
-    "dual,dual_projective,closed_form,lp,socp)"
-)
+def _methods_help() -> str:
+    # From the registry (importing dualgrasp already loads it): the defaults and where the
+    # full list is.
+    from dualgrasp.methods.registry import default_method_names
+
+    return (
+        "comma-separated built-in method names (`dualgrasp methods` lists them; default: "
+        + ",".join(default_method_names()) + ")"
+    )
+
+
+#: The ``--methods`` help of every command.
+METHODS_HELP = _methods_help()
 
 
 def positive_int(text: str) -> int:
