@@ -41,7 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "status 0 when there are 0 unexplained disagreements, every expected value holds and "
         "every fault is caught; 1 otherwise.",
     )  # fmt: skip
-    p.add_argument("--quick", action="store_true", help="the quick campaign (~6e6 pairs with the cases, under 2 minutes)")  # fmt: skip
+    p.add_argument("--quick", action="store_true", help="the quick campaign (~6e6 pairs with the cases and the oracles, about 2 minutes on 2 cores)")  # fmt: skip
     p.add_argument("--seed", type=_seed, default=0, metavar="N", help="seed of the random shapes (default 0)")  # fmt: skip
     p.add_argument(
         "--budget-s", type=_seconds, metavar="S",
@@ -104,10 +104,25 @@ def _n(x: int) -> str:
 
 def print_summary(result: Any) -> None:
     """The terminal report of a campaign."""
-    from dualgrasp.verify.campaign import iter_failures
-
     kind = "quick" if result.quick else "full"
     print(f"dualgrasp verify ({kind}, seed {result.seed}): {_n(result.pairs)} pairs checked in {result.seconds:.1f} s")  # fmt: skip
+    _print_checks(result)
+    budget = f" (budget of {result.budget_s:g} s reached)" if result.budget_hit else ""
+    print(f"  random shapes and family members: {result.units_run} of {result.units_planned} units{budget}")  # fmt: skip
+    print("  pairs per method: " + ", ".join(f"{m} {_n(v)}" for m, v in result.methods.items()))
+    causes = {k: v for k, v in result.causes.items() if v and k != "unexplained"}
+    print("  disagreements by cause: " + (", ".join(f"{k} {_n(v)}" for k, v in causes.items()) or "none"))  # fmt: skip
+    print(f"  unexplained: {_n(result.unexplained)}")
+    if result.faults:
+        _print_faults(result)
+    if result.equivalent:
+        eq = ", ".join(f"{f.name} {'FLAGGED' if f.caught else 'not flagged'}" for f in result.equivalent)  # fmt: skip
+        print(f"  equivalent mutants (no bug, must not be flagged): {eq}")
+    _print_problems(result)
+    print("  OK" if result.ok else "  FAILED")
+
+
+def _print_checks(result: Any) -> None:
     sources: dict[str, int] = {}
     for c in result.cases:
         sources[c["source"]] = sources.get(c["source"], 0) + 1
@@ -119,28 +134,25 @@ def print_summary(result: Any) -> None:
     )
     for reason in sorted({c.detail for c in result.skipped_checks}):
         print(f"    skipped: {reason}")
-    budget = f" (budget of {result.budget_s:g} s reached)" if result.budget_hit else ""
-    print(f"  random shapes and family members: {result.units_run} of {result.units_planned} units{budget}")  # fmt: skip
-    print("  pairs per method: " + ", ".join(f"{m} {_n(v)}" for m, v in result.methods.items()))
-    causes = {k: v for k, v in result.causes.items() if v and k != "unexplained"}
-    print("  disagreements by cause: " + (", ".join(f"{k} {_n(v)}" for k, v in causes.items()) or "none"))  # fmt: skip
-    print(f"  unexplained: {_n(result.unexplained)}")
-    if result.faults:
-        ctl = result.control
-        note = "the unfaulted probe flags nothing" if ctl is not None and not ctl.flagged else "the unfaulted probe FLAGS: " + ", ".join(ctl.groups() if ctl else [])  # fmt: skip
-        print(f"  faults caught: {result.faults_caught} of {len(result.faults)} (control: {note})")
-        width = max(len(f.name) for f in result.faults)
-        for f in result.faults:
-            by = list(f.caught_by)
-            shown = ", ".join(by[:3]) + (f" (+{len(by) - 3} more)" if len(by) > 3 else "")
-            state = f"caught by {shown}" if f.caught else "NOT CAUGHT"
-            print(f"    {f.name:<{width}}  {state}")
-    if result.equivalent:
-        eq = ", ".join(f"{f.name} {'FLAGGED' if f.caught else 'not flagged'}" for f in result.equivalent)  # fmt: skip
-        print(f"  equivalent mutants (no bug, must not be flagged): {eq}")
+
+
+def _print_faults(result: Any) -> None:
+    ctl = result.control
+    note = "the unfaulted probe flags nothing" if ctl is not None and not ctl.flagged else "the unfaulted probe FLAGS: " + ", ".join(ctl.groups() if ctl else [])  # fmt: skip
+    print(f"  faults caught: {result.faults_caught} of {len(result.faults)} (control: {note})")
+    width = max(len(f.name) for f in result.faults)
+    for f in result.faults:
+        by = list(f.caught_by)
+        shown = ", ".join(by[:3]) + (f" (+{len(by) - 3} more)" if len(by) > 3 else "")
+        state = f"caught by {shown}" if f.caught else "NOT CAUGHT"
+        print(f"    {f.name:<{width}}  {state}")
+
+
+def _print_problems(result: Any) -> None:
+    from dualgrasp.verify.campaign import iter_failures
+
     problems = list(iter_failures(result))
     for line in problems[:20]:
         print(f"  PROBLEM: {line}")
     if len(problems) > 20:
         print(f"  ... and {len(problems) - 20} more problems")
-    print("  OK" if result.ok else "  FAILED")
