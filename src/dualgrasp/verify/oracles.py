@@ -487,6 +487,20 @@ def normals_and_curvature(tally: Any, rng: np.random.Generator) -> None:
         tally.check(f"{tag}:on-curve", "geometry", on_curve < 1e-9, f"largest | |x/a|^n + |y/b|^n - 1 | {on_curve:.1e}")  # fmt: skip
         tally.check(f"{tag}:normal", "geometry", nerr < 1e-7, f"largest |normal - analytic gradient| {nerr:.1e}")  # fmt: skip
         tally.check(f"{tag}:curvature", "geometry", kerr < 1e-4, f"largest relative |curvature - second difference| {kerr:.1e}")  # fmt: skip
+    # the periodic spline: its normal is the finite-difference tangent turned left, it
+    # passes through its knots, and it closes (s and s + perimeter are one point)
+    blob = shapes.builtin("blob")
+    s = rng.uniform(0, blob.perimeter, 40)
+    h = 1e-5 * blob.perimeter
+    d1 = (blob.point(np.mod(s + h, blob.perimeter)) - blob.point(np.mod(s - h, blob.perimeter))) / (2 * h)  # fmt: skip
+    left = np.stack([-d1[:, 1], d1[:, 0]], axis=1) / np.linalg.norm(d1, axis=1, keepdims=True)
+    nerr = float(np.max(np.linalg.norm(blob.normal(s) - left, axis=1)))
+    knots = np.asarray(blob.params.get("points", []), float)
+    outline = blob.point(np.linspace(0, blob.perimeter, 20001))
+    kerr = float(max(np.min(np.linalg.norm(outline - k, axis=1)) for k in knots)) if len(knots) else math.inf  # fmt: skip
+    closes = float(np.max(np.abs(blob.point(np.array([0.0, blob.perimeter - 1e-12])) - blob.point(np.array([0.0, 0.0])))))  # fmt: skip
+    tally.check("geometry:spline:normal", "geometry", nerr < 1e-6, f"largest |normal - rot90(tangent by differences)| {nerr:.1e}")  # fmt: skip
+    tally.check("geometry:spline:knots", "geometry", kerr < 1e-3 and closes < 1e-9, f"farthest knot from the curve {kerr:.1e}; closure gap {closes:.1e}")  # fmt: skip
 
 
 def gsi_without_partner(tally: Any) -> None:
@@ -561,6 +575,49 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     tally.check("dual-origin:translated", "dual-origin", moved > 0, f"{moved} pairs translated off the origin constraint")  # fmt: skip
 
 
+def dual_details(tally: Any, rng: np.random.Generator) -> None:
+    """What the dual construction reports besides its verdict, and its exact edges.
+
+    - Proposition 1 traced as Fig. 5(b) draws it (trace lines through the dual origin)
+      equals the closed form u = -b0 tan(phi);
+    - where the literal test needed no translation, its intersection point is the projective
+      test's;
+    - pairs exactly on a cone edge in floating point (integer coordinates, axis-aligned
+      normals, chords (1, 1), (2, 1), (1, 2) for mu = 1, 1/2, 2): Fact 1 is closed (touching
+      segments meet), so both dual tests must say yes, and agree."""
+    from dualgrasp.dual import construction as dual
+    from dualgrasp.dual import gsi
+
+    lad = ladder_pairs(30.0, rng, copies=1)
+    p1, n1, p2, n2 = lad["p1"], lad["n1"], lad["p2"], lad["n2"]
+    theta = math.radians(30.0)
+    tr = gsi.standardise_traced(p1, n1, p2, n2, theta, 5.0)
+    st = gsi.standardise(p1, n1, p2, n2, theta, 1.0 / tr.b0)
+    ok = ~st.wraps & np.isfinite(tr.translation)
+    err = float(np.max(np.abs(np.concatenate([tr.alpha[ok] - st.alpha[ok], tr.delta[ok] - st.delta[ok]])))) if ok.any() else math.inf  # fmt: skip
+    tally.check("dual:traced-standardisation", "dual-details", err < 1e-9, f"{int(ok.sum())} pairs, largest |traced - closed form| {err:.1e}")  # fmt: skip
+    lit = dual.dual_test(p1, n1, p2, n2, theta)
+    proj = dual.dual_projective(p1, n1, p2, n2, theta)
+    both = lit.decided & proj.decided & lit.verdict & proj.verdict & (lit.translation == 0)
+    gap = float(np.max(np.abs(lit.point[both] - proj.point[both]))) if both.any() else math.inf
+    tally.check("dual:points", "dual-details", gap < 1e-9, f"{int(both.sum())} untranslated graspable pairs, largest |literal - projective point| {gap:.1e}")  # fmt: skip
+    rows = []
+    for mu, (cx, cy) in ((1.0, (1, 1)), (0.5, (2, 1)), (2.0, (1, 2))):
+        for ox, oy in ((0, 0), (3, -2), (-5, 4)):
+            # contact 1 at the origin, normal +x; the chord (cx, cy) is on its cone's edge;
+            # contact 2 straight across (normal along -chord's x)
+            rows.append(((ox, oy), (1.0, 0.0), (ox + cx, oy + cy), (-1.0, 0.0), mu))
+    worst = 0
+    for (a, na, b, nb, mu) in rows:
+        th = math.atan(mu)
+        args = (np.array([a], float), np.array([na]), np.array([b], float), np.array([nb]))
+        v1 = dual.dual_test(*args, th)
+        v2 = dual.dual_projective(*args, th)
+        if not (bool(v1.verdict[0]) and bool(v2.verdict[0])):
+            worst += 1
+    tally.check("dual:exact-edges", "dual-details", worst == 0, f"{len(rows)} pairs exactly on a cone edge; {worst} not graspable by both dual tests")  # fmt: skip
+
+
 def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = None) -> None:
     """Every check of this module, seeded. ``level``: ``probe`` (the lightest, run under
     every fault), ``quick`` or ``full`` (default from ``quick``)."""
@@ -572,6 +629,7 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     validation(tally, long=level != "probe")
     gsi_without_partner(tally)
     dual_origin(tally, rng)
+    dual_details(tally, rng)
     boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
