@@ -156,13 +156,18 @@ def _ladder_run(tally: Any, lad: dict[str, Any], cp: Any, deg: float, mode: str,
         m = get_method(method)
         if m.uses_solver:
             _check_optimum(tally, f"{name}:{method}", m.family, sub, deg, mode, mv)
-        wrong = mv.verdict != (line if m.sign_blind else fc)[sel]
+        # A solver that stops short says "undecided" (the cause `inconclusive`): honest, not
+        # wrong; only a decided verdict can be wrong, and stopping must stay rare.
+        undecided = mv.verdict < 0
+        wrong = ~undecided & (mv.verdict != (line if m.sign_blind else fc)[sel])
         wrong_depths.update(np.round(np.abs(margin[wrong]), 12).tolist())
         bad = np.flatnonzero(clear & wrong)
         first = f" (first: margin {margin[bad[0]]:.1e} rad, {orientation[bad[0]]})" if bad.size else ""  # fmt: skip
+        few = int(np.count_nonzero(undecided & clear)) <= max(1, clear.sum() // 20)
         tally.check(
-            f"{name}:{method}", "boundary-ladder", bad.size == 0,
-            f"{bad.size} of {int(clear.sum())} pairs outside the band differ from the designed verdict{first}",
+            f"{name}:{method}", "boundary-ladder", bad.size == 0 and few,
+            f"{bad.size} of {int(clear.sum())} pairs outside the band differ from the designed "
+            f"verdict{first}; {int(np.count_nonzero(undecided & clear))} undecided",
         )  # fmt: skip
     return wrong_depths
 
