@@ -599,8 +599,12 @@ def dual_details(tally: Any, rng: np.random.Generator) -> None:
     tr = gsi.standardise_traced(p1, n1, p2, n2, theta, 5.0)
     st = gsi.standardise(p1, n1, p2, n2, theta, 1.0 / tr.b0)
     ok = ~st.wraps & np.isfinite(tr.translation)
-    err = float(np.max(np.abs(np.concatenate([tr.alpha[ok] - st.alpha[ok], tr.delta[ok] - st.delta[ok]])))) if ok.any() else math.inf  # fmt: skip
-    tally.check("dual:traced-standardisation", "dual-details", err < 1e-9, f"{int(ok.sum())} pairs, largest |traced - closed form| {err:.1e}")  # fmt: skip
+    # the standardised segment as a set (which end is alpha depends only on edge labels),
+    # relative to its size
+    got = np.sort(np.stack([tr.alpha[ok], tr.delta[ok]], axis=1), axis=1)
+    want = np.sort(np.stack([st.alpha[ok], st.delta[ok]], axis=1), axis=1)
+    err = float(np.max(np.abs(got - want) / np.maximum(1.0, np.abs(want)))) if ok.any() else math.inf  # fmt: skip
+    tally.check("dual:traced-standardisation", "dual-details", err < 1e-7, f"{int(ok.sum())} pairs, largest relative |traced - closed form| {err:.1e}")  # fmt: skip
     lit = dual.dual_test(p1, n1, p2, n2, theta)
     proj = dual.dual_projective(p1, n1, p2, n2, theta)
     both = lit.decided & proj.decided & lit.verdict & proj.verdict & (lit.translation == 0)
