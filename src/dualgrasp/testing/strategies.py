@@ -225,10 +225,22 @@ def contact_pairs(
         shape = draw(shape)
     per = shape.perimeter
     s = np.array([draw(st.floats(0.0, per, exclude_max=True, **_finite)) for _ in range(2 * m)])
+    # Hypothesis favours the ends of a range (s = 0 is a corner of most shapes), so draws
+    # that land on a corner, or on the other contact, are moved off rather than rejected
+    # (rejecting them tripped its filter health check).
+    clear = 1e-6 * per
     if shape.corners.size:
+        off = np.mod(s[:, None] - shape.corners[None, :] + per / 2, per) - per / 2
+        near = np.abs(off) <= clear
+        k = np.argmax(near, axis=1)
+        moved = np.mod(shape.corners[k] + 2 * clear, per)
+        s = np.where(near.any(axis=1), moved, s)
+    same = np.abs(np.mod(s[0::2] - s[1::2] + per / 2, per) - per / 2) <= clear
+    s[1::2] = np.where(same, np.mod(s[1::2] + 3 * clear, per), s[1::2])
+    if shape.corners.size:  # a safety net: a moved contact is far from every corner
         d = np.abs(np.mod(s[:, None] - shape.corners[None, :] + per / 2, per) - per / 2)
-        assume(bool(np.all(d > 1e-6 * per)))
+        assume(bool(np.all(d > clear)))
     gap = np.abs(np.mod(s[0::2] - s[1::2] + per / 2, per) - per / 2)
-    assume(bool(np.all(gap > 1e-6 * per)))
+    assume(bool(np.all(gap > clear)))
     p, n, _ = shape.evaluate(s)
     return ContactPairs.from_arrays(p[0::2], n[0::2], p[1::2], n[1::2], source=shape.name)
