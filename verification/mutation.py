@@ -139,11 +139,6 @@ def _results(db_path: Path, kept: set[str]) -> list[dict[str, object]]:
     return out
 
 
-def _run_suite_on(work: Path, mutant: dict[str, object], timeout: float) -> str:
-    """Apply one mutant in the copy, run the fast suite, restore the file."""
-    return _run_killer(work, mutant, SUITE, timeout)
-
-
 def _equivalents() -> list[dict[str, str]]:
     if not EQUIVALENT.is_file():
         return []
@@ -297,7 +292,7 @@ def main(argv: list[str] | None = None) -> int:
         eq = _equivalents()
         for m in results:
             if m["verify"] != "killed" and not args.no_suite and not _is_equivalent(m, eq):
-                m["suite"] = _run_suite_on(work, m, args.timeout * 3)
+                m["suite"] = _run_killer(work, m, SUITE, args.timeout * 3)
                 print(f"  suite on {m['module']}:{m['line']} {m['operator']}: {m['suite']}", flush=True)  # fmt: skip
         meta = {
             "sample": len(kept), "seed": args.seed, "total": total,

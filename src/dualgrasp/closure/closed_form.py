@@ -40,6 +40,7 @@ __all__ = [
     "epsilon_metric",
     "nguyen_margins",
     "program_optimum",
+    "chord_angles",
     "sign_blind_margin",
 ]
 
@@ -83,7 +84,7 @@ class Margins:
         return {f.name: to_plain(getattr(self, f.name)) for f in fields(self)}
 
 
-def _angles(
+def chord_angles(
     p1: FloatArray, n1: FloatArray, p2: FloatArray, n2: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """a1 = angle(d, n1), a2 = angle(d, n2) in [0, π], without normalising d."""
@@ -118,7 +119,7 @@ def sign_blind_margin(
     """
     p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
     th = check_theta(theta)
-    a1, a2 = _angles(p1a, n1a, p2a, n2a)
+    a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
     out = _sign_blind(th, a1, a2, np.pi - a1, np.pi - a2)
     co = coincident(p1a, p2a, None)
     if co.any():
@@ -170,7 +171,7 @@ def nguyen_margins(
     p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
     th = check_theta(theta)
     r = None if rho is None else as_rho(rho, p1a.shape[0])
-    a1, a2 = _angles(p1a, n1a, p2a, n2a)
+    a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
     # angle(-d, n) = π - angle(d, n): exact to ~4e-16 rad, saves two arctan2 per pair.
     b2 = np.pi - a2
     b1 = np.pi - a1
@@ -223,7 +224,7 @@ def program_optimum(
     mode = check_mode(mode)
     p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
     th = check_theta(theta)
-    a1, a2 = _angles(p1a, n1a, p2a, n2a)
+    a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
     orientations = []
     if mode in ("any", "squeeze"):
         orientations.append((a1, np.pi - a2))

@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
+from dualgrasp.closure.closed_form import chord_angles
 
 __all__ = ["PairAngles", "pair_angles", "signed_epsilon", "combine", "decide"]
 
@@ -80,17 +81,6 @@ def signed_epsilon(
     if theta == 0.0:
         out[:] = np.nan
     return out
-
-
-def _angles(
-    p1: FloatArray, n1: FloatArray, p2: FloatArray, n2: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """angle(d, n1), angle(d, n2) in [0, π] (as in dualgrasp.closure.closed_form)."""
-    dx = p2[:, 0] - p1[:, 0]
-    dy = p2[:, 1] - p1[:, 1]
-    a1 = np.arctan2(np.abs(dx * n1[:, 1] - dy * n1[:, 0]), dx * n1[:, 0] + dy * n1[:, 1])
-    a2 = np.arctan2(np.abs(dx * n2[:, 1] - dy * n2[:, 0]), dx * n2[:, 0] + dy * n2[:, 1])
-    return a1, a2
 
 
 @dataclass
@@ -155,7 +145,7 @@ def pair_angles(
     """The :class:`PairAngles` of M pairs (inward normals) at half-angle ``theta``."""
     m = p1.shape[0]
     mg = closure.nguyen_margins(p1, n1, p2, n2, theta)
-    a1, a2 = _angles(p1, n1, p2, n2)
+    a1, a2 = chord_angles(p1, n1, p2, n2)
     center, rho = closure.pair_frames(p1, p2)
     seps = signed_epsilon(p1, n1, p2, n2, theta, center, rho)
     with np.errstate(invalid="ignore"):

@@ -406,10 +406,6 @@ def solve_translation(
 # --------------------------------------------------------------------------------------
 
 
-# The half-angle is checked by config.check_theta, as in every oracle.
-_check_theta = check_theta
-
-
 def _statuses(
     P: Array, base_height: float, theta: float, corner1: Any, corner2: Any, m: int
 ) -> NDArray[np.int8]:
@@ -432,7 +428,7 @@ def _placed(
     theta: float, base_height: float, corner_base: Any, corner_other: Any,
 ) -> tuple[float, float, Array, Array, NDArray[np.int8]]:  # fmt: skip
     """Checked inputs, the pairs in the paper's frame (step 1) and their first statuses."""
-    theta = _check_theta(theta)
+    theta = check_theta(theta)
     base_height = float(base_height)
     if not math.isfinite(base_height) or base_height == 0.0:
         raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")

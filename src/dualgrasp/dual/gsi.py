@@ -44,7 +44,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
 from dualgrasp._slices import run_sliced
-from dualgrasp.config import DEFAULT_BASE_HEIGHT, DEFAULT_SLICE, check_half_angle_deg
+from dualgrasp.config import DEFAULT_BASE_HEIGHT, DEFAULT_SLICE, check_half_angle_deg, check_theta
 from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError
 from dualgrasp.geometry import contacts, pairs
@@ -206,7 +206,7 @@ def standardise(
     >>> st.alpha.round(12).tolist(), st.delta.round(12).tolist(), st.p.tolist()
     ([0.2], [-0.2], [0.0])
     """
-    theta = dual.check_theta(theta)
+    theta = check_theta(theta)
     y_r = _check_base_height(base_height)
     P, nP = dual.place(p_base, n_base, p_other, n_other, 0.0)
     b0 = np.broadcast_to(1.0 / y_r, P.shape[:-1])
@@ -271,7 +271,7 @@ def standardise_traced(
     >>> tr.alpha.round(12).tolist(), tr.delta.round(12).tolist()
     ([0.2], [-0.2])
     """
-    theta = dual.check_theta(theta)
+    theta = check_theta(theta)
     base_height = float(_check_base_height(base_height))
     P, nP = dual.place(p_base, n_base, p_other, n_other, base_height)
     P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
@@ -390,7 +390,7 @@ def gsi_pairs(
     >>> bool(r.graspable[0]), bool(r.wrapped[0]), float(r.gsi[0])
     (True, True, 0.0)
     """
-    theta = dual.check_theta(theta)
+    theta = check_theta(theta)
     pb, nb = np.asarray(p_base, float), np.asarray(n_base, float)
     po, no = np.asarray(p_other, float), np.asarray(n_other, float)
     pb, nb, po, no = np.broadcast_arrays(pb, nb, po, no)

@@ -64,6 +64,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp.config import Verdict
 from dualgrasp.errors import InputError
 from dualgrasp.methods.base import EvalContext, Method, MethodVerdicts
 from dualgrasp.methods.calling import Run, prepare_arrays
@@ -352,7 +353,7 @@ class ExternalMethod(Method):
         # Like every method, no verdict where the normal or the grasp is undefined: the
         # user's answer there is kept in `output` (its diagnosis reads it), not in `verdict`.
         verdict = out.verdict.copy()
-        verdict[corner | degenerate] = -1
+        verdict[corner | degenerate] = Verdict.UNDECIDED
         code = np.where(out.raised, 1, np.where(out.verdict < 0, 2, 0))
         code = np.where(degenerate, 4, code)
         code = np.where(corner, 3, code).astype(np.int16)

@@ -36,9 +36,6 @@ from dualgrasp.config import MODES, SOLVER_CHOICES
 
 __all__ = ["DualgraspOptions"]
 
-_MODES = MODES
-_SOLVERS = SOLVER_CHOICES
-
 
 @dataclass(frozen=True)
 class DualgraspOptions:
@@ -80,7 +77,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         help="contacts sampled per shape by the dualgrasp fixtures (default 100)",
     )  # fmt: skip
     group.addoption(
-        "--dualgrasp-mode", choices=_MODES, default=None,
+        "--dualgrasp-mode", choices=MODES, default=None,
         help="finger orientations for the dualgrasp fixtures (default any)",
     )  # fmt: skip
     group.addoption(
@@ -88,7 +85,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         help="dualgrasp_assert_agree fails on every disagreement, explained or not",
     )  # fmt: skip
     group.addoption(
-        "--dualgrasp-solver", choices=_SOLVERS, default=None,
+        "--dualgrasp-solver", choices=SOLVER_CHOICES, default=None,
         help="Clarabel path of the LP/SOCP programs: direct, cvxpy or both (default direct)",
     )  # fmt: skip
 

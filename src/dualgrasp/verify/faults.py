@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp.config import TAU
 from dualgrasp.errors import InputError
 
 __all__ = ["Fault", "FAULTS", "EQUIVALENT", "fault_names", "get", "inject"]
@@ -257,7 +258,7 @@ def _cone_shift(shift: float) -> Callable[[Callable[..., Any]], Callable[..., An
 
 
 def _status_ignored(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def verdicts(t: Any, status: Any, tau: float = 1e-8) -> Any:
+    def verdicts(t: Any, status: Any, tau: float = TAU) -> Any:
         return np.where(np.asarray(t) > tau, 1, 0).astype(np.int8)  # every status as Solved
 
     return verdicts
