@@ -67,12 +67,27 @@ def _numbers(obj, acc):
     return acc
 
 
+# Prose sections: their digits are words ("eqs. (5)-(7)", versions, the date), not results.
+PROSE = ("How to read this report", "Glossary", "Provenance")
+
+
+def _without_prose(md: str) -> str:
+    keep, out = True, []
+    for line in md.splitlines():
+        if line.startswith("## "):
+            keep = line[3:].strip() not in PROSE
+        if keep:
+            out.append(line)
+    return "\n".join(out)
+
+
 def test_every_number_in_report_md_is_in_summary_json(paper_report):
     md = (paper_report / "report.md").read_text()
     summary = json.loads((paper_report / "summary.json").read_text())
     known = _numbers(summary, set())
-    # Figure file names are links, not numbers shown.
-    text = re.sub(r"\]\(figures/[^)]*\)", "]", md)
+    # Figure file names are links, not numbers shown; figure and table captions are prose.
+    text = re.sub(r"\]\(figures/[^)]*\)", "]", _without_prose(md))
+    text = "\n".join(x for x in text.splitlines() if not x.startswith("*"))
     found = [float(x) for x in re.findall(r"(?<![\w.])-?\d+(?:\.\d+)?(?:e-?\d+)?", text)]
     assert found, "the report shows numbers"
     missing = sorted({x for x in found if x not in known})
@@ -84,10 +99,14 @@ class _Links(HTMLParser):
         super().__init__()
         self.refs = []
 
+        self.ids = set()
+
     def handle_starttag(self, tag, attrs):
         for k, v in attrs:
             if k in ("src", "href") and v:
                 self.refs.append(v)
+            if k == "id":
+                self.ids.add(v)
 
 
 def test_no_broken_link_or_image(paper_report):
@@ -96,7 +115,10 @@ def test_no_broken_link_or_image(paper_report):
     assert len(parser.refs) >= 10
     for ref in parser.refs:
         assert not ref.startswith(("http:", "https:", "//")), ref  # opens with no network
-        assert (paper_report / ref).is_file(), ref
+        if ref.startswith("#"):  # a name linked to its glossary entry
+            assert ref[1:] in parser.ids, ref
+        else:
+            assert (paper_report / ref).is_file(), ref
     md = (paper_report / "report.md").read_text()
     for ref in re.findall(r"\]\((figures/[^)]+)\)", md):
         assert (paper_report / ref).is_file(), ref
@@ -182,12 +204,62 @@ def test_report_cli_and_errors(cli, tmp_path):
     assert no_angle.returncode == 2
 
 
-def test_demo_runs_with_no_arguments_and_prints_the_paper_beside_ours(cli, tmp_path):
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _tree(root: Path) -> dict[str, bytes]:
+    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}  # fmt: skip
+
+
+def test_demo_runs_with_no_arguments_and_reproduces_the_committed_report(cli, tmp_path, monkeypatch):
+    """`dualgrasp` with no arguments writes reports/paper/ byte for byte as committed, so the
+    quick start leaves `git status` clean (nothing is excluded from the comparison: the demo
+    records no date, no timings and no output path)."""
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
     r = cli(cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert (tmp_path / "reports" / "paper" / "index.html").is_file()
     out = r.stdout
     assert "0.3808" in out and "0.3765" in out and "7.62" in out and "-1.1%" in out
+    ours, committed = _tree(tmp_path / "reports" / "paper"), _tree(REPO / "reports" / "paper")
+    assert sorted(ours) == sorted(committed)
+    differ = [name for name in ours if ours[name] != committed[name]]
+    assert not differ, f"the demo's report differs from reports/paper/ in {differ} (regenerate: dualgrasp demo)"  # fmt: skip
+    s = json.loads(ours["summary.json"])
+    assert s["provenance"]["date"] is None and s["timings"] is None
+    assert s["provenance"]["command"] == "dualgrasp demo --samples 300"
+
+
+def test_provenance_in_every_report_and_timings_apart(paper_report, monkeypatch):
+    s = json.loads((paper_report / "summary.json").read_text())
+    p = s["provenance"]
+    assert p["versions"]["dualgrasp"] == s["generator"].split()[1]
+    assert set(p["versions"]) >= {"numpy", "clarabel"} and p["backend"] == "direct"
+    assert p["band_rad"] == 1e-7 and p["samples"] == 300 and re.match(r"\d{4}-\d\d-\d\dT", p["date"])  # fmt: skip
+    # Timings: the separate key only (not in the per-angle numbers), and their own section.
+    assert set(s["timings"]["shapes"][0]["angles"][0]["methods"]) == set(s["shapes"][0]["angles"][0]["check"]["methods"])  # fmt: skip
+    assert "seconds" not in json.dumps(s["shapes"])
+    md = (paper_report / "report.md").read_text()
+    assert "## Timings" in md and "## Provenance" in md and "## Glossary" in md
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "86400")
+    from dualgrasp.report.provenance import report_date
+
+    assert report_date(reproducible=True) == "1970-01-02T00:00:00Z"
+
+
+def test_key_findings_in_words_with_their_numbers(tmp_path):
+    from dualgrasp.compare.analysis import findings
+
+    a = analyse("L-shape", [45.0], samples=40, methods=["dual", "closed_form"])
+    f = findings(a.angles[0])
+    r = a.angles[0]
+    # Independent recount from the per-pair arrays.
+    assert f["gsi_positive_not_closure"] == int(((r.pair_gsi > 0) & (r.check.margin_rad <= 0)).sum())
+    assert f["gsi_positive_not_closure"] > 0  # the L-shape is non-convex: sign-blind pairs
+    write_report([a], tmp_path / "r")
+    md = (tmp_path / "r" / "report.md").read_text()
+    assert f"{f['gsi_positive_not_closure']} pairs have GSI > 0 but are not force closure" in md.replace("&gt;", ">")  # fmt: skip
+    assert f"{f['graspable_gsi_zero']} graspable pairs have GSI 0" in md or f["graspable_gsi_zero"] == 0
+    assert "translation rule" in md
 
 
 def _chromium() -> str | None:
@@ -205,35 +277,113 @@ CHROME_FLAGS = [
 ]  # fmt: skip
 
 
-@pytest.mark.skipif(
-    _chromium() is None, reason="no headless Chromium on this machine (Debian package chromium)"
-)
-def test_page_in_headless_chromium(paper_report, evil_report, tmp_path):
-    browser = _chromium()
-    page = (paper_report / "index.html").resolve().as_uri()
-    profile = tmp_path / "profile"
-    dom = subprocess.run(
-        [browser, *CHROME_FLAGS, f"--user-data-dir={profile}", "--dump-dom", page],
+class _Page(HTMLParser):
+    """What the acceptance checks read from a page: figures and their captions, the names
+    marked as methods and causes, and the glossary's entries."""
+
+    def __init__(self):
+        super().__init__()
+        self.figures, self.captions, self.names, self.defined = 0, [], set(), set()
+        self._in_caption, self._name, self._in_glossary = False, None, 0
+        self._stack = []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "figure":
+            self.figures += 1
+        elif tag == "figcaption":
+            self._in_caption = True
+            self.captions.append("")
+        cls = a.get("class") or ""
+        if tag == "dl" and cls.startswith("glossary"):
+            self._in_glossary += 1
+        if tag == "dt" and a.get("id", "").startswith(("method-", "cause-")):
+            self.defined.add(a["id"])
+        if cls in ("method-name", "cause-name") and not self._in_glossary:
+            self._name = ("method-" if cls == "method-name" else "cause-", "")
+
+    def handle_endtag(self, tag):
+        if tag == "figcaption":
+            self._in_caption = False
+        if tag == "dl" and self._in_glossary:
+            self._in_glossary -= 1
+        if tag in ("a", "span") and self._name is not None:
+            self.names.add(self._name[0] + self._name[1])
+            self._name = None
+
+    def handle_data(self, data):
+        if self._in_caption:
+            self.captions[-1] += data
+        if self._name is not None:
+            self._name = (self._name[0], self._name[1] + data)
+
+
+def _open_in_chromium(page: Path, profile: Path) -> str:
+    return subprocess.run(
+        [_chromium(), *CHROME_FLAGS, f"--user-data-dir={profile}", "--window-size=1280,2000", "--dump-dom", page.resolve().as_uri()],
         capture_output=True, text=True, timeout=120,
     ).stdout  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def audit_report(tmp_path_factory) -> Path:
+    from dualgrasp.audit.run import ResultsStore, discover_inputs, make_tasks, run_task
+    from dualgrasp.report.audit import write_audit_report
+
+    root = tmp_path_factory.mktemp("audit")
+    store = ResultsStore(root / "results")
+    store.create()
+    for t in make_tasks(discover_inputs(["square", "L-shape", "comb"]), [30.0, 60.0], samples=30, methods="dual,closed_form,lp"):  # fmt: skip
+        store.write(run_task(t.to_dict()))
+    write_audit_report(store.root, root / "report")
+    return root / "report"
+
+
+def _acceptance(dom: str) -> _Page:
+    """Every image loaded, every figure captioned, nothing wider than 1280 px, and every
+    method and cause named on the page defined in its glossary."""
     total = re.search(r'data-images-total="(\d+)"', dom)
     loaded = re.search(r'data-images-loaded="(\d+)"', dom)
     assert total and loaded, "the page's load check did not run"
-    assert int(total.group(1)) >= 10
+    assert int(total.group(1)) >= 3
     assert loaded.group(1) == total.group(1), "an image did not load"
+    widest = int(re.search(r'data-widest="(\d+)"', dom).group(1))
+    right = int(re.search(r'data-right="(\d+)"', dom).group(1))
+    assert widest <= 1280 and right <= 1280, (widest, right)
+    page = _Page()
+    page.feed(dom)
+    assert page.figures >= 3 and len(page.captions) == page.figures
+    assert all(len(c.split()) >= 12 for c in page.captions), "a caption says too little"
+    assert page.names, "the page marks no method or cause"
+    assert page.names <= page.defined, f"not in the glossary: {sorted(page.names - page.defined)}"
+    return page
+
+
+@pytest.mark.skipif(
+    _chromium() is None, reason="no headless Chromium on this machine (Debian package chromium)"
+)
+def test_page_in_headless_chromium(paper_report, evil_report, audit_report, tmp_path):
+    browser = _chromium()
+    profile = tmp_path / "profile"
+    dom = _open_in_chromium(paper_report / "index.html", profile)
+    page = _acceptance(dom)
+    assert int(re.search(r'data-images-total="(\d+)"', dom).group(1)) >= 10
     assert 'class="summary"' in dom and "0.3808" in dom
+    # The glossary names every method the cross-check ran and every cause.
+    summary = json.loads((paper_report / "summary.json").read_text())
+    ran = summary["shapes"][0]["angles"][0]["check"]["methods"]
+    assert {f"method-{m}" for m in ran} | {f"cause-{c}" for c in summary["glossary"]["causes"]} <= page.defined  # fmt: skip
+    audit_page = _acceptance(_open_in_chromium(audit_report / "index.html", profile))
+    assert {"method-dual", "method-closed_form", "method-lp", "cause-orientation"} <= audit_page.names
     shot = Path(__file__).resolve().parents[1] / "reports" / "screenshots"
     shot.mkdir(parents=True, exist_ok=True)
     subprocess.run(
-        [browser, *CHROME_FLAGS, f"--user-data-dir={profile}", f"--screenshot={shot / 'paper-report.png'}", "--window-size=1280,2400", page],
+        [browser, *CHROME_FLAGS, f"--user-data-dir={profile}", f"--screenshot={shot / 'paper-report.png'}", "--window-size=1280,2400", (paper_report / "index.html").resolve().as_uri()],
         capture_output=True, timeout=120,
     )  # fmt: skip
     assert (shot / "paper-report.png").stat().st_size > 10_000
     # The hostile name is shown as text, and no script of its own ran.
-    evil_dom = subprocess.run(
-        [browser, *CHROME_FLAGS, f"--user-data-dir={profile}", "--dump-dom", (evil_report / "index.html").resolve().as_uri()],
-        capture_output=True, text=True, timeout=120,
-    ).stdout  # fmt: skip
+    evil_dom = _open_in_chromium(evil_report / "index.html", profile)
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in evil_dom
 
 
@@ -256,7 +406,7 @@ def test_report_has_a_section_per_audited_method(tmp_path):
     au = summary["shapes"][0]["angles"][0]["audited"]["sb"]
     assert au["pattern"] == "sign-blind" and au["explained"] == 1.0
     page = (out / "index.html").read_text()
-    assert 'Audited method: <span class="method-name">sb</span>' in page
+    assert 'Audited method: <a class="method-name" href="#method-sb">sb</a>' in page and 'id="method-sb"' in page
     assert any("audit" in p.name for p in (out / "figures").iterdir())
     md = (out / "report.md").read_text()
     assert "#### Audited method: sb" in md and "Diagnosis: **sign-blind**" in md

@@ -33,7 +33,7 @@ from dualgrasp.geometry import contacts
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import load_shape
 
-__all__ = ["AngleResult", "Analysis", "analyse", "rank_correlations"]
+__all__ = ["AngleResult", "Analysis", "analyse", "findings", "rank_correlations"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,6 +51,8 @@ class AngleResult:
         The GSI of the cross-check's pairs (base = contact ``i``, other = contact ``j``).
     pair_wrapped : bool ndarray (M,)
         Graspable with the GSI degenerate (standardised segment through infinity).
+    pair_graspable : bool ndarray (M,)
+        Graspable by Fact 1 (the segments of the dual test meet).
     correlations : dict
         Spearman rank correlations of the GSI with epsilon and with the angular margin,
         over the force-closure pairs (see :func:`rank_correlations`).
@@ -62,11 +64,16 @@ class AngleResult:
     pair_gsi: NDArray[np.float64]
     pair_wrapped: NDArray[np.bool_]
     correlations: dict[str, Any]
+    pair_graspable: NDArray[np.bool_] | None = None
 
 
 @dataclass(frozen=True, eq=False)
 class Analysis:
-    """A shape analysed at several angles (see :func:`analyse`)."""
+    """A shape analysed at several angles (see :func:`analyse`).
+
+    ``solver`` is the backend the conic programs ran on (``direct``, ``cvxpy`` or ``both``),
+    recorded for the report's provenance.
+    """
 
     shape: Shape
     base: float
@@ -75,6 +82,7 @@ class Analysis:
     base_height: float
     contacts: contacts.Contacts
     angles: tuple[AngleResult, ...]
+    solver: str = "direct"
 
 
 def rank_correlations(pair_gsi: NDArray[np.float64], check: CrossCheck) -> dict[str, Any]:
@@ -101,6 +109,42 @@ def rank_correlations(pair_gsi: NDArray[np.float64], check: CrossCheck) -> dict[
             rho = spearmanr(g, values).statistic
             out[key] = float(rho) if math.isfinite(rho) else None
     return out
+
+
+def findings(result: AngleResult) -> dict[str, int]:
+    """The counts the report states in words, at one angle, over the cross-check's pairs.
+
+    Force closure is the closed form's (margin > 0, docs/method.md section 6); graspable is
+    Fact 1 (section 2); the GSI is eq. (5).
+
+    Returns
+    -------
+    dict
+        ``pairs``; ``force_closure``; ``graspable``; ``gsi_positive``;
+        ``gsi_positive_not_closure`` (GSI > 0 but not force closure: the GSI is sign-blind);
+        ``graspable_gsi_zero`` (graspable, GSI 0 because the standardised segment is
+        degenerate); ``paper_rule_insufficient`` (pairs the paper's translation rule could
+        not place, moved the other way).
+
+    Examples
+    --------
+    >>> a = analyse("L-shape", [45.0], samples=30, methods=["dual", "closed_form"])
+    >>> f = findings(a.angles[0])
+    >>> f["pairs"], f["gsi_positive_not_closure"] > 0
+    (870, True)
+    """
+    closure = result.check.margin_rad > 0
+    positive = result.pair_gsi > 0
+    graspable = result.pair_graspable if result.pair_graspable is not None else positive
+    return {
+        "pairs": int(result.check.pairs),
+        "force_closure": int(np.count_nonzero(closure)),
+        "graspable": int(np.count_nonzero(graspable)),
+        "gsi_positive": int(np.count_nonzero(positive)),
+        "gsi_positive_not_closure": int(np.count_nonzero(positive & ~closure)),
+        "graspable_gsi_zero": int(np.count_nonzero(result.pair_wrapped)),
+        "paper_rule_insufficient": int(result.check.paper_rule_insufficient),
+    }
 
 
 def analyse(
@@ -162,6 +206,7 @@ def analyse(
                 pair_gsi=scored.gsi,
                 pair_wrapped=scored.wrapped,
                 correlations=rank_correlations(scored.gsi, check),
+                pair_graspable=scored.graspable,
             )
         )
     return Analysis(
@@ -172,4 +217,5 @@ def analyse(
         base_height=float(base_height),
         contacts=c,
         angles=tuple(results),
+        solver=solver,
     )

@@ -193,6 +193,17 @@ class Diagnosis:
     examples: tuple[dict[str, Any], ...]
     adapter: dict[str, Any] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        from dualgrasp.report.notebook import diagnosis_repr
+
+        return diagnosis_repr(self)
+
+    def _repr_html_(self) -> str:
+        """Jupyter: a summary table, the diagnosis in words and its examples drawn."""
+        from dualgrasp.report.notebook import diagnosis_html
+
+        return diagnosis_html(self)
+
     @property
     def summary(self) -> str:
         """The diagnosis in one sentence."""

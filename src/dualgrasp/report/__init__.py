@@ -35,6 +35,10 @@ def write_report(
     paper_shape: str | None = None,
     residual_note: str | None = None,
     on_figure: Callable[[str], None] | None = None,
+    command: str | None = None,
+    reproducible: bool = False,
+    timings: bool = True,
+    sections: Sequence[Any] | None = None,
 ) -> dict[str, Any]:
     """Draw every figure and write the report directory atomically; return the summary.
 
@@ -47,11 +51,44 @@ def write_report(
         The paper's published values for the shape named ``paper_shape``, shown beside ours.
     on_figure : callable(name), optional
         Called after each figure is written (for progress).
+    command : str, optional
+        The command line recorded in the provenance (default: the running ``dualgrasp``
+        command, None when called from Python).
+    reproducible : bool
+        Record no date (unless ``SOURCE_DATE_EPOCH`` is set): with ``timings=False`` the
+        same input then writes the same bytes (``dualgrasp demo`` does this).
+    timings : bool
+        Record each method's wall time (summary.json's ``timings`` key and the Timings
+        section; nowhere else).
+    sections : sequence of callables, optional
+        The document's sections, each ``summary -> blocks`` (default
+        :data:`dualgrasp.report.document.DEFAULT_SECTIONS`; append to it to add one).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from dualgrasp.compare.analysis import analyse
+    >>> a = analyse("square", [30.0], samples=12, methods=["dual", "closed_form"])
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "rep"
+    >>> s = write_report([a], out, reproducible=True, timings=False)
+    >>> s["provenance"]["date"], s["timings"], (out / "index.html").is_file()
+    (None, None, True)
     """
     import matplotlib
 
     matplotlib.rcParams["svg.hashsalt"] = "dualgrasp"  # reproducible SVG ids
     from dualgrasp.report import document, figures
+    from dualgrasp.report.provenance import provenance
+
+    first = analyses[0] if analyses else None
+    prov = provenance(
+        command=command,
+        reproducible=reproducible,
+        backend=first.solver if first is not None else None,
+        band=first.angles[0].check.band if first is not None else None,
+        samples=first.samples if first is not None else None,
+        mode=first.mode if first is not None else None,
+    )
 
     with atomic_directory(out_dir) as tmp:
         fig_dir = tmp / "figures"
@@ -94,7 +131,14 @@ def write_report(
             paper=paper,
             paper_shape=paper_shape,
             residual_note=residual_note,
+            provenance=prov,
+            timings=timings,
         )
-        write_documents(tmp, summary, document.to_markdown(summary), document.to_html(summary))
+        write_documents(
+            tmp,
+            summary,
+            document.to_markdown(summary, sections),
+            document.to_html(summary, sections),
+        )
     log.info("report written to %s", out_dir)
     return summary

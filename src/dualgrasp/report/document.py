@@ -10,56 +10,32 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from dualgrasp import __version__
-from dualgrasp.compare.analysis import Analysis, AngleResult
-from dualgrasp.compare.crosscheck import CAUSES
-from dualgrasp.methods.registry import BUILTIN
+from dualgrasp.compare.analysis import Analysis, AngleResult, findings
+from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES
+from dualgrasp.compare.classify import CAUSE_TEXT as _CAUSE_TEXT
+from dualgrasp.methods.registry import BUILTIN, REGISTRY
 from dualgrasp.report.escape import html_escape as _h
 from dualgrasp.report.escape import md_escape
 
-__all__ = ["num", "summarise", "to_markdown", "to_html", "CAUSE_TEXT", "METHOD_TEXT"]
+__all__ = [
+    "num",
+    "summarise",
+    "to_markdown",
+    "to_html",
+    "glossary",
+    "Section",
+    "DEFAULT_SECTIONS",
+    "CAUSE_TEXT",
+    "METHOD_TEXT",
+]
 
-#: Plain-language explanations of each cause (docs/method.md section 7).
-CAUSE_TEXT: dict[str, str] = {
-    "boundary": (
-        "The pair sits on the edge of force closure: its angular margin is within the "
-        "boundary band, where the optimum of the programs is exactly zero and solvers "
-        "return tiny values of either sign. No method can decide such pairs reproducibly, "
-        "so they are reported but not counted against any method."
-    ),
-    "orientation": (
-        "The dual-space test works with lines, and a line does not say which way a finger "
-        "pushes. On a non-convex shape it accepts mixed pairs (one finger would have to "
-        "pull) and cannot tell squeezing from spreading; under the squeeze mode it also "
-        "accepts spread grasps. The force-closure programs, which see the forces, say no. "
-        "This is a finding about the method, not a bug."
-    ),
-    "origin": (
-        "The paper's construction maps a cone to a segment only when no line of the cone "
-        "passes through the origin. When translating the object along y cannot achieve "
-        "that (a point on the y-axis whose cone contains the vertical), the literal dual "
-        "test cannot place the pair and gives no verdict."
-    ),
-    "corner": (
-        "A contact lies exactly on a corner of the contour, where the normal, and so the "
-        "friction cone, is undefined."
-    ),
-    "degenerate": (
-        "The grasp matrix has rank below three: the contacts coincide, or the contact is "
-        "frictionless (half-angle zero), and two frictionless fingers can never hold a "
-        "planar object in force closure. No verdict is given."
-    ),
-    "inconclusive": (
-        "A solver did not report Solved (for example it hit its iteration limit or met a "
-        "numerical problem). Only Solved counts as a verdict, so the pair stays open."
-    ),
-    "unexplained": (
-        "None of the known causes applies: one of the methods is wrong on this pair. This "
-        "count must be zero; any such pair is a bug to report."
-    ),
-}
+#: Plain-language explanations of each cause: :data:`dualgrasp.compare.classify.CAUSE_TEXT`
+#: (the one source; re-exported here for callers of 0.1).
+CAUSE_TEXT: dict[str, str] = dict(_CAUSE_TEXT)
 
 #: One line per built-in method: the registry's descriptions.
 METHOD_TEXT: dict[str, str] = {m.name: m.description for m in BUILTIN}
@@ -113,8 +89,10 @@ def _angle_summary(
             "unexplained": check.unexplained,
             "disagreement_table": check.disagreement_table(),
             "paper_rule_insufficient": check.paper_rule_insufficient,
-            "seconds": {k: num(v, 3) for k, v in check.seconds().items()},
+            "reference": _reference(check),
         },
+        "findings": findings(res),
+        "ogp_at_corner": _ogp_at_corner(curve),
         "correlations": {
             "pairs": res.correlations["pairs"],
             "epsilon": num(res.correlations["epsilon"], 4),
@@ -140,6 +118,52 @@ def _angle_summary(
                 else None,
             }
     return out
+
+
+def _reference(check: Any) -> str:
+    from dualgrasp.report.figures import reference_method
+
+    return reference_method(check)
+
+
+def _ogp_at_corner(curve: Any) -> bool:
+    """The OGP sits on a corner (where the contact normal is undefined): the GSI curve's
+    :attr:`~dualgrasp.dual.gsi.GsiCurve.optimal_corner` where it has one."""
+    return curve.optimal_corner is not None
+
+
+def glossary(method_names: list[str], external: set[str]) -> dict[str, Any]:
+    """The glossary: every method named (from the registry) and every cause (from
+    :data:`dualgrasp.compare.classify.CAUSE_TEXT`), JSON-ready.
+
+    Examples
+    --------
+    >>> g = glossary(["dual", "mine"], {"mine"})
+    >>> g["methods"]["dual"]["decides"], g["methods"]["mine"]["kind"], len(g["causes"])
+    ('sign_blind', 'external', 7)
+    """
+    methods: dict[str, Any] = {}
+    for name in method_names:
+        m = REGISTRY.get(name)
+        if m is None or name in external:
+            methods[name] = {
+                "kind": "external",
+                "decides": "force_closure",
+                "tier": "external",
+                "backend": None,
+                "description": "your own function, audited: its verdicts are compared with the "
+                "reference oracle and its disagreements diagnosed, not used for the causes",
+            }
+        else:
+            methods[name] = {
+                "kind": "built-in",
+                "decides": m.decides,
+                "tier": m.tier,
+                "backend": m.backend,
+                "description": m.description,
+            }
+    causes = {c: {"text": _CAUSE_TEXT[c], "colour": CAUSE_COLOURS[c]} for c in CAUSES}
+    return {"methods": methods, "causes": causes}
 
 
 def _audit_summary(check: Any, name: str) -> dict[str, Any]:
@@ -175,6 +199,8 @@ def summarise(
     paper: dict[str, Any] | None = None,
     paper_shape: str | None = None,
     residual_note: str | None = None,
+    provenance: dict[str, Any] | None = None,
+    timings: bool = True,
 ) -> dict[str, Any]:
     """The summary dict: every number the report shows, rounded as shown.
 
@@ -186,6 +212,11 @@ def summarise(
     paper, paper_shape, residual_note
         The paper's published values, the name of the shape they belong to, and the note
         on the residual, shown beside ours for that shape.
+    provenance : dict, optional
+        The provenance block (:func:`dualgrasp.report.provenance.provenance`).
+    timings : bool
+        Record each method's wall time under the separate key ``timings`` (False: None, so
+        that the same input writes the same bytes).
     """
     shapes = []
     for k, a in enumerate(analyses):
@@ -218,12 +249,41 @@ def summarise(
         {c for s in shapes for ang in s["angles"] for c, v in ang["check"]["causes"].items() if v},
         key=CAUSES.index,
     )
+    names: list[str] = []
+    external: set[str] = set()
+    for a in analyses:
+        for r in a.angles:
+            external |= set(r.check.external)
+            names += [m for m in r.check.methods if m not in names]
     return {
         "generator": f"dualgrasp {__version__}",
+        "provenance": provenance or {},
         "shapes": shapes,
         "causes_present": causes_present,
         "cause_text": {c: CAUSE_TEXT[c] for c in causes_present},
+        "glossary": glossary(names, external),
         "unexplained": sum(ang["check"]["unexplained"] for s in shapes for ang in s["angles"]),
+        "timings": _timings(analyses) if timings else None,
+    }
+
+
+def _timings(analyses: list[Analysis]) -> dict[str, Any]:
+    """Wall seconds per method, shape and angle: kept apart from the numbers of the report."""
+    return {
+        "unit": "s",
+        "shapes": [
+            {
+                "name": a.shape.name,
+                "angles": [
+                    {
+                        "half_angle_deg": num(r.half_angle_deg),
+                        "methods": {k: num(v, 3) for k, v in r.check.seconds().items()},
+                    }
+                    for r in a.angles
+                ],
+            }
+            for a in analyses
+        ],
     }
 
 
@@ -244,12 +304,34 @@ def _sections_text(secs: list[list[Any]]) -> str:
     return ", ".join(f"[{_fmt(a)}, {_fmt(b)}]" for a, b in secs) or "none"
 
 
-def _rows_overview(s: dict[str, Any]) -> list[list[str]]:
-    rows = []
+# A run is plain text or (style, text): style "strong", "shape-name", "method-name" (a
+# method's name: the glossary defines it) or "cause-name" (likewise). A cell of a table is
+# a str or a list of runs. Renderers escape every piece of text.
+Run = str | tuple[str, str]
+Cell = str | list[Run]
+Block = tuple[Any, ...]
+#: A section of the document: the summary in, its blocks out. A block is
+#: ("h", level, runs) | ("p", runs, cls) | ("table", head, rows, cls, caption) |
+#: ("fig", files, alt, caption) | ("ul", items, html_only) | ("dl", entries, cls) where an
+#: entry is (anchor, term runs, definition runs).
+Section = Callable[[dict[str, Any]], list[Block]]
+
+
+def _cause_runs(causes: dict[str, Any]) -> list[Run]:
+    out: list[Run] = []
+    for c, v in causes.items():
+        if v:
+            if out:
+                out.append(", ")
+            out += [("cause-name", c), f" {_fmt(v)}"]
+    return out or ["none"]
+
+
+def _rows_overview(s: dict[str, Any]) -> list[list[Cell]]:
+    rows: list[list[Cell]] = []
     for ang in s["angles"]:
         chk = ang["check"]
-        causes = ", ".join(f"{c} {_fmt(v)}" for c, v in chk["causes"].items() if v) or "none"
-        row = [
+        row: list[Cell] = [
             _fmt(ang["half_angle_deg"]),
             _fmt(ang["optimal"]["s"]),
             _fmt(ang["optimal"]["gsi"]),
@@ -263,7 +345,7 @@ def _rows_overview(s: dict[str, Any]) -> list[list[str]]:
         row += [
             _sections_text(ang["graspable_sections"]),
             _fmt(chk["pairs"]),
-            causes,
+            _cause_runs(chk["causes"]),
             _fmt(chk["unexplained"]),
         ]
         rows.append(row)
@@ -277,46 +359,188 @@ def _overview_header(s: dict[str, Any]) -> list[str]:
     return head + ["graspable sections", "pairs checked", "disagreements by cause", "unexplained"]
 
 
-def _methods_rows(ang: dict[str, Any]) -> list[list[str]]:
-    chk = ang["check"]
+def _overview_caption(s: dict[str, Any]) -> str:
+    text = (
+        "One row per friction half-angle. OGP s: the Optimal Grasp Point, as CCW distance from "
+        "R; OGP GSI: its Grasp Stability Index (eq. 5; 0 to tan of the half-angle). "
+    )
+    if any("paper" in a for a in s["angles"]):
+        text += "paper: the values printed in the paper; relative difference (ours - paper) / paper. "
+    return text + (
+        "Graspable sections: the intervals of the contour (from R) whose points are graspable "
+        "with R. Pairs checked: ordered pairs of sampled contacts. Disagreements by cause: "
+        "pairs on which the methods differ, each with its one cause (see the glossary). "
+        "Unexplained: disagreements no cause explains, which must be 0."
+    )
+
+
+def _methods_rows(ang: dict[str, Any]) -> list[list[Cell]]:
     return [
-        [
-            name,
-            _fmt(c["closure"]),
-            _fmt(c["no_closure"]),
-            _fmt(c["inconclusive"]),
-            _fmt(chk["seconds"][name]),
-        ]
-        for name, c in chk["methods"].items()
+        [[("method-name", name)], _fmt(c["closure"]), _fmt(c["no_closure"]), _fmt(c["undecided"])]
+        for name, c in ang["check"]["methods"].items()
     ]
 
 
-def _table_rows(ang: dict[str, Any]) -> list[list[str]]:
-    rows = []
+def _table_rows(ang: dict[str, Any]) -> list[list[Cell]]:
+    rows: list[list[Cell]] = []
     for pair, counts in ang["check"]["disagreement_table"].items():
         if not counts["pairs"]:
             continue
         a, b = pair.split("|")
-        detail = ", ".join(f"{k} {_fmt(v)}" for k, v in counts.items() if k != "pairs")
-        rows.append([a, b, _fmt(counts["pairs"]), detail])
+        detail = _cause_runs({k: v for k, v in counts.items() if k != "pairs"})
+        rows.append([[("method-name", a)], [("method-name", b)], _fmt(counts["pairs"]), detail])
     return rows
 
 
-# --------------------------------------------------------------------------------------
-# The document as blocks, rendered twice
-# --------------------------------------------------------------------------------------
-# A block is ("h", level, runs) | ("p", runs, cls) | ("table", head, rows, cls) |
-# ("fig", files, alt) | ("ul", items, html_only). A run is plain text or (style, text) with
-# style "strong", "shape-name" or "method-name". Renderers escape every piece of text.
+#: What each figure shows and how to read it (the caption under it).
+FIGURE_CAPTIONS: dict[str, str] = {
+    "gsi_curves": (
+        "The Grasp Stability Index of every contour point paired with the base point R, one "
+        "curve per friction half-angle, against the CCW distance from R (Fig. 8 of the paper). "
+        "Shaded bands are the graspable sections in the curve's colour (paler where the GSI "
+        "is degenerate, 0 throughout); dotted vertical lines are the shape's corners; a dot "
+        "marks our OGP and a cross the paper's. Read a point's GSI as how far its grasp "
+        "line sits inside both friction cones, in the dual plane's units."
+    ),
+    "sections": (
+        "Where along the contour (CCW distance from R) a second finger can go, one row per "
+        "half-angle: dark blue bars are graspable sections, light blue ones are graspable but "
+        "with a degenerate GSI, orange bars are where the GSI is positive, the black tick is "
+        "the OGP, dotted lines are corners."
+    ),
+    "workspace": (
+        "The object as a finger sees it: the outline, a few friction cones (blue), the base "
+        "point R (orange, with its cone), the OGP (green square, with its cone) and the "
+        "grasp line between them. Coloured chords are example pairs on which the methods "
+        "disagree, one colour per cause (o: base contact, square: other contact); when there "
+        "is none the legend says so."
+    ),
+    "dual_space": (
+        "The paper's construction. Left: R's cone maps to the segment R' (orange); each "
+        "other contact's cone maps to a segment, green where it meets R' (graspable, Fact "
+        "1), grey where it misses; dashed segments were translated first. Right: at the OGP, "
+        "the standardised segments L1 and L2, their overlap L0 and the distances Lp1, Lp2 "
+        "from the image p of the grasp line, which eqs. (5)-(7) combine into the GSI."
+    ),
+    "feasibility": (
+        "Which pairs each method accepts. Both axes are CCW distances from R (the GSI "
+        "curves' frame): s1 the base contact, s2 the other; dotted lines are corners. The "
+        "first panel is the reference oracle's map (green: force closure). Every other panel "
+        "is a difference map against it: grey where both say force closure, white where "
+        "both say no, and a mark where they differ, its colour the cause and its shape who "
+        "said yes (up triangle: the method yes, the reference no; down triangle: the method "
+        "no, the reference yes; cross: one of them undecided). An all-grey-and-white panel "
+        "agrees with the reference on every pair."
+    ),
+    "metrics": (
+        "Does the GSI rank grasps like the classical measures? Each dot is a pair: its GSI "
+        "across, the Ferrari-Canny epsilon (left) or the angular margin (right) up; blue "
+        "dots are force closure, red ones have GSI > 0 without force closure. The title "
+        "gives Spearman's rank correlation over the force-closure pairs (1: same order)."
+    ),
+    "audited": (
+        "An audited method. Left: its verdicts against the closed form over (s1, s2), both "
+        "CCW from R (green: both force closure, red: it says yes wrongly, blue: it misses "
+        "one, purple: it raised). Right: example disagreeing pairs drawn on the shape, with "
+        "the diagnosis in the title."
+    ),
+}
 
-Run = str | tuple[str, str]
+
+def _fig(files: dict[str, str], kind: str, alt: str) -> Block:
+    return ("fig", files, alt, FIGURE_CAPTIONS[kind])
 
 
-def _blocks(summary: dict[str, Any]) -> list[tuple[Any, ...]]:
-    out: list[tuple[Any, ...]] = [
-        ("h", 1, ["dualgrasp report"]),
-        ("p", ["Generated by dualgrasp (the version is in summary.json)."], "note"),
+def how_to_read(summary: dict[str, Any]) -> list[Block]:
+    """The "how to read this report" section."""
+    items = [
+        "Arc lengths are CCW distances along the contour from the base point R (the base "
+        "contact of the GSI curves), in the shape's length units, in every table and figure; "
+        "each shape's header says where R is in the shape's own s.",
+        "A pair is (s1, s2): s1 the base contact, s2 the other. Every ordered pair of N "
+        "contacts sampled evenly along the contour is checked, N (N - 1) pairs.",
+        "Verdicts: force closure (two fingers can resist any disturbance), graspable (the "
+        "dual test's yes: the grasp line lies in both friction double cones, whichever way "
+        "a finger pushes), undecided (no verdict; the pair's cause says why).",
+        "Several independent methods decide every pair. Where they differ, the pair gets "
+        "exactly one cause; the glossary at the end defines each method and each cause. "
+        "Unexplained disagreements must be 0: any is a bug.",
+        "Every figure has a caption under it saying what it shows and how to read it; every "
+        "table says what its columns are.",
+        "Provenance (how the report was made) and timings (kept apart, so that the rest of "
+        "the report is reproducible byte for byte) are at the end.",
     ]
+    return [("h", 2, ["How to read this report"]), ("ul", [[t] for t in items], False)]
+
+
+def _finding_runs(s: dict[str, Any], ang: dict[str, Any]) -> list[list[Run]]:
+    f, chk = ang["findings"], ang["check"]
+    deg = _fmt(ang["half_angle_deg"])
+    out: list[list[Run]] = []
+    o = ang["optimal"]
+    if o["s"] is None:
+        out.append([f"At {deg} degrees no contour point has GSI > 0 with R."])
+    else:
+        text = f"At {deg} degrees the OGP is at s = {_fmt(o['s'])} from R with GSI {_fmt(o['gsi'])}"
+        if "paper" in ang:
+            text += (
+                f"; the paper prints {_fmt(ang['paper']['ogp'])} and {_fmt(ang['paper']['gsi'])} "
+                f"(relative difference {_fmt(ang['paper']['gsi_relative_difference'])})"
+            )
+        out.append([text + "."])
+    if ang.get("ogp_at_corner"):
+        out.append(["The OGP lies on a corner of the shape, where the contact normal (and so "
+                    "the friction cone) is undefined: a finger cannot be placed there exactly."])  # fmt: skip
+    ref = chk["reference"]
+    out.append([
+        f"Of {_fmt(f['pairs'])} ordered pairs, {_fmt(f['force_closure'])} are force closure "
+        f"(closed form) and {_fmt(f['graspable'])} are graspable (dual test, Fact 1)."
+    ])  # fmt: skip
+    n = f["gsi_positive_not_closure"]
+    out.append([
+        (f"{_fmt(n)} pairs have GSI > 0 but are not force closure: the GSI, like the dual "
+         "test, cannot tell which way a finger pushes, so it scores grasps one finger would "
+         "have to pull.") if n else "Every pair with GSI > 0 is force closure."
+    ])  # fmt: skip
+    w = f["graspable_gsi_zero"]
+    out.append([
+        (f"{_fmt(w)} graspable pairs have GSI 0 because their standardised segment is "
+         "degenerate (it runs through infinity): the GSI cannot rank them.") if w
+        else "No graspable pair has a degenerate GSI."
+    ])  # fmt: skip
+    r = f["paper_rule_insufficient"]
+    out.append([
+        (f"The paper's translation rule could not place {_fmt(r)} pairs; they were "
+         "translated the other way.") if r
+        else "The paper's translation rule placed every pair."
+    ])  # fmt: skip
+    differ = sum(v for v in chk["causes"].values())
+    runs: list[Run] = [f"The methods differ on {_fmt(differ)} pairs"]
+    if differ:
+        runs += [" (by cause: ", *_cause_runs(chk["causes"]), ")"]
+    runs += [f"; {_fmt(chk['unexplained'])} unexplained; reference oracle of the maps: ",
+             ("method-name", ref), "."]  # fmt: skip
+    out.append(runs)
+    return out
+
+
+def key_findings(summary: dict[str, Any]) -> list[Block]:
+    """The key findings, in sentences with their numbers."""
+    out: list[Block] = [("h", 2, ["Key findings"])]
+    for s in summary["shapes"]:
+        items: list[list[Run]] = []
+        for ang in s["angles"]:
+            items += _finding_runs(s, ang)
+        out.append(("p", [("shape-name", s["name"]), ":"], ""))
+        out.append(("ul", items, False))
+    total = summary["unexplained"]
+    out.append(("p", [f"Unexplained disagreements in this report: {_fmt(total)}."], "bad" if total else ""))  # fmt: skip
+    return out
+
+
+def shapes_section(summary: dict[str, Any]) -> list[Block]:
+    """One section per shape: its summary table, GSI figures and one subsection per angle."""
+    out: list[Block] = []
     for s in summary["shapes"]:
         out.append(("h", 2, ["Shape: ", ("shape-name", s["name"])]))
         out.append((
@@ -324,7 +548,8 @@ def _blocks(summary: dict[str, Any]) -> list[tuple[Any, ...]]:
             [
                 f"Kind {s['kind']}, perimeter {_fmt(s['perimeter'])}, area {_fmt(s['area'])}, "
                 f"{'convex' if s['convex'] else 'non-convex'}; base point R at s = "
-                f"{_fmt(s['base']['s'])}; N = {_fmt(s['samples'])} sampled contacts; mode {s['mode']}."
+                f"{_fmt(s['base']['s'])} of the shape's own arc length (every s below is "
+                f"measured from R); N = {_fmt(s['samples'])} sampled contacts; mode {s['mode']}."
             ],
             "",
         ))  # fmt: skip
@@ -333,27 +558,22 @@ def _blocks(summary: dict[str, Any]) -> list[tuple[Any, ...]]:
             text = f"Paper: perimeter {_fmt(s['paper']['perimeter'])}. {s['paper']['note']}"
             out.append(("p", [text], "note"))
         out.append(("h", 3, ["Summary"]))
-        out.append(("table", _overview_header(s), _rows_overview(s), "summary"))
+        out.append(("table", _overview_header(s), _rows_overview(s), "summary", _overview_caption(s)))  # fmt: skip
         figs = s["figures"]
         if "gsi_curves" in figs:
-            out.append(("fig", figs["gsi_curves"], f"GSI curves of {s['name']}"))
+            out.append(_fig(figs["gsi_curves"], "gsi_curves", f"GSI curves of {s['name']}"))
         if "sections" in figs:
-            out.append(("fig", figs["sections"], f"Graspable sections of {s['name']}"))
+            out.append(_fig(figs["sections"], "sections", f"Graspable sections of {s['name']}"))
         for ang in s["angles"]:
             out += _angle_blocks(ang, figs)
-    if summary["causes_present"]:
-        out.append(("h", 2, ["Why the methods disagree"]))
-        for c in summary["causes_present"]:
-            out.append(("p", [("strong", c), f": {summary['cause_text'][c]}"], ""))
-    out.append(("p", [f"Unexplained disagreements in this report: {_fmt(summary['unexplained'])}."], ""))  # fmt: skip
     return out
 
 
-def _angle_blocks(ang: dict[str, Any], figs: dict[str, Any]) -> list[tuple[Any, ...]]:
+def _angle_blocks(ang: dict[str, Any], figs: dict[str, Any]) -> list[Block]:
     deg = _fmt(ang["half_angle_deg"])
     key = str(ang["half_angle_deg"])
     chk = ang["check"]
-    out: list[tuple[Any, ...]] = [("h", 3, [f"Half-angle {deg} degrees"])]
+    out: list[Block] = [("h", 3, [f"Half-angle {deg} degrees"])]
     out.append((
         "p",
         [
@@ -379,21 +599,16 @@ def _angle_blocks(ang: dict[str, Any], figs: dict[str, Any]) -> list[tuple[Any, 
         ],
         "",
     ))  # fmt: skip
-    if chk["paper_rule_insufficient"]:
-        out.append((
-            "p",
-            [
-                "The paper's translation direction had no admissible translation for "
-                f"{_fmt(chk['paper_rule_insufficient'])} pairs; they were moved the other way."
-            ],
-            "note",
-        ))  # fmt: skip
-    head = ["method", "closure", "no closure", "undecided", "seconds"]
-    out.append(("table", head, _methods_rows(ang), "methods"))
+    head = ["method", "closure", "no closure", "undecided"]
+    out.append(("table", head, _methods_rows(ang), "methods",
+                "Verdicts per method over every pair: closure (force closure, or graspable for "
+                "the dual methods), no closure, undecided (no verdict). Methods are defined in "
+                "the glossary; their timings are in the Timings section."))  # fmt: skip
     rows = _table_rows(ang)
     if rows:
-        out.append(("p", ["Disagreements per pair of methods and cause:"], ""))
-        out.append(("table", ["method", "other method", "pairs", "causes"], rows, "disagreements"))
+        out.append(("table", ["method", "other method", "pairs", "causes"], rows, "disagreements",
+                    "For each two methods that differ somewhere: on how many pairs, and those "
+                    "pairs by cause (each pair has one cause, defined in the glossary)."))  # fmt: skip
     else:
         out.append(("p", ["All methods agree on every pair."], ""))
     if chk["unexplained"]:
@@ -401,12 +616,12 @@ def _angle_blocks(ang: dict[str, Any], figs: dict[str, Any]) -> list[tuple[Any, 
     for fig_key, title in (
         ("workspace", "Work space"),
         ("dual_space", "Dual space"),
-        ("feasibility", "Feasibility regions"),
+        ("feasibility", "Feasibility and difference maps"),
         ("metrics", "GSI against the classical measures"),
     ):
         f = figs.get(fig_key, {}).get(key)
         if f:
-            out.append(("fig", f, f"{title}, half-angle {deg}"))
+            out.append(_fig(f, fig_key, f"{title}, half-angle {deg}"))
     for name, au in ang["audited"].items():
         out.append(("h", 4, ["Audited method: ", ("method-name", name)]))
         out.append((
@@ -420,14 +635,105 @@ def _angle_blocks(ang: dict[str, Any], figs: dict[str, Any]) -> list[tuple[Any, 
             "",
         ))  # fmt: skip
         # The diagnosis in words (its numbers are text in summary.json): the page only.
-        out.append(("ul", au["description"], True))
+        out.append(("ul", [[x] for x in au["description"]], True))
         f = figs.get("audited", {}).get(key, {}).get(name)
         if f:
-            out.append(("fig", f, f"Audited method {name}, half-angle {deg}"))
+            out.append(_fig(f, "audited", f"Audited method {name}, half-angle {deg}"))
     return out
 
 
-def _md_runs(runs: list[Run]) -> str:
+_DECIDES = {
+    "sign_blind": "decides graspable: the grasp line lies in both friction double cones "
+    "(blind to which way a finger pushes)",
+    "force_closure": "decides force closure",
+}
+
+
+def glossary_section(summary: dict[str, Any]) -> list[Block]:
+    """The glossary: every method on the page (from the registry) and every cause."""
+    g = summary["glossary"]
+    methods = []
+    for name, m in g["methods"].items():
+        where = f"; solver backend {m['backend']}" if m["backend"] else ""
+        text = f"{m['description']}. {m['kind'].capitalize()}, {_DECIDES.get(m['decides'], m['decides'])}; cost tier {m['tier']}{where}."  # fmt: skip
+        methods.append((f"method-{name}", [("method-name", name)], [text]))
+    causes = [(f"cause-{c}", [("cause-name", c)], [v["text"]]) for c, v in g["causes"].items()]
+    return [
+        ("h", 2, ["Glossary"]),
+        ("h", 3, ["Methods"]),
+        ("dl", methods, "glossary-methods"),
+        ("h", 3, ["Causes of a disagreement"]),
+        ("p", ["Tried in this order; the first that applies is the pair's cause."], "note"),
+        ("dl", causes, "glossary-causes"),
+    ]
+
+
+def provenance_section(summary: dict[str, Any]) -> list[Block]:
+    """How the report was made: date, command, versions, backend, band, samples."""
+    return [("h", 2, ["Provenance"]), ("dl", provenance_entries(summary.get("provenance") or {}), "provenance")]  # fmt: skip
+
+
+def provenance_entries(p: dict[str, Any]) -> list[tuple[str, list[Run], list[Run]]]:
+    """The provenance block as (anchor, term, definition) entries."""
+    versions = p.get("versions") or {}
+    settings = p.get("backend_settings") or {}
+    rows: list[tuple[str, str]] = [
+        ("date", p.get("date") or "not recorded (a reproducible report: set SOURCE_DATE_EPOCH to record one)"),
+        ("command", p.get("command") or "called from Python"),
+        ("versions", ", ".join(f"{k} {v}" for k, v in versions.items()) or "-"),
+        ("backend", (f"{settings.get('solver', '')} via {p['backend']}" if p.get("backend") else "-")),
+        ("solver settings", ", ".join(f"{k}={v}" for k, v in (settings.get("settings") or {}).items()) or "Clarabel defaults"),
+        ("boundary band", f"{p['band_rad']} rad" if p.get("band_rad") is not None else "-"),
+        ("samples", str(p["samples"]) if p.get("samples") is not None else "-"),
+        ("mode", str(p.get("mode") or "-")),
+    ]  # fmt: skip
+    for k, v in p.items():
+        if k not in ("date", "command", "versions", "backend", "backend_settings", "band_rad", "samples", "mode"):  # fmt: skip
+            rows.append((k.replace("_", " "), str(v)))
+    return [(f"provenance-{k.replace(' ', '-')}", [k], [v]) for k, v in rows]
+
+
+def timings_section(summary: dict[str, Any]) -> list[Block]:
+    """Wall time per method: the one part of a report that differs from run to run."""
+    out: list[Block] = [("h", 2, ["Timings"])]
+    t = summary.get("timings")
+    if not t:
+        out.append(("p", ["Not recorded in this report, so that the same input writes the same "
+                          "bytes (`dualgrasp demo --timings` records them; `dualgrasp bench` "
+                          "measures speed)."], "note"))  # fmt: skip
+        return out
+    rows: list[list[Cell]] = []
+    for s in t["shapes"]:
+        for ang in s["angles"]:
+            for m, sec in ang["methods"].items():
+                rows.append([[("shape-name", s["name"])], _fmt(ang["half_angle_deg"]), [("method-name", m)], _fmt(sec)])  # fmt: skip
+    out.append(("table", ["shape", "half-angle [deg]", "method", "seconds"], rows, "timings",
+                "Wall seconds of each method over all pairs of one shape and angle, on this "
+                "machine; they vary from run to run and are kept apart from the results."))  # fmt: skip
+    return out
+
+
+#: The document, section by section; a report may add its own (``write_report(sections=...)``).
+DEFAULT_SECTIONS: tuple[Section, ...] = (
+    how_to_read,
+    key_findings,
+    shapes_section,
+    glossary_section,
+    provenance_section,
+    timings_section,
+)
+
+
+def _blocks(summary: dict[str, Any], sections: Sequence[Section] | None = None) -> list[Block]:
+    out: list[Block] = [("h", 1, ["dualgrasp report"])]
+    for section in DEFAULT_SECTIONS if sections is None else sections:
+        out += section(summary)
+    return out
+
+
+def _md_runs(runs: Cell) -> str:
+    if isinstance(runs, str):
+        return md_escape(runs)
     parts = []
     for r in runs:
         if isinstance(r, str):
@@ -439,10 +745,10 @@ def _md_runs(runs: list[Run]) -> str:
     return "".join(parts)
 
 
-def to_markdown(summary: dict[str, Any]) -> str:
+def to_markdown(summary: dict[str, Any], sections: Sequence[Section] | None = None) -> str:
     """report.md: the same content as index.html, with PNG figures."""
     lines: list[str] = []
-    for block in _blocks(summary):
+    for block in _blocks(summary, sections):
         kind = block[0]
         if kind == "h":
             lines += ["#" * block[1] + " " + _md_runs(block[2]), ""]
@@ -452,19 +758,25 @@ def to_markdown(summary: dict[str, Any]) -> str:
             head, rows = block[1], block[2]
             lines.append("| " + " | ".join(md_escape(x) for x in head) + " |")
             lines.append("|" + "---|" * len(head))
-            lines += ["| " + " | ".join(md_escape(x) for x in r) + " |" for r in rows]
-            lines.append("")
+            lines += ["| " + " | ".join(_md_runs(x) for x in r) + " |" for r in rows]
+            lines += ["", f"*{md_escape(block[4])}*", ""]
         elif kind == "fig":
-            lines += [f"![{md_escape(block[2])}](figures/{block[1]['png']})", ""]
+            lines += [f"![{md_escape(block[2])}](figures/{block[1]['png']})", "", f"*{md_escape(block[3])}*", ""]  # fmt: skip
         elif kind == "ul" and not block[2]:
-            lines += [f"- {md_escape(x)}" for x in block[1]] + [""]
+            lines += [f"- {_md_runs(x)}" for x in block[1]] + [""]
+        elif kind == "dl":
+            lines += [f"- **{_md_runs(term)}**: {_md_runs(text)}" for _, term, text in block[1]] + [""]  # fmt: skip
     return "\n".join(lines)
 
 
 _CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1150px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
-table{border-collapse:collapse;margin:0.6em 0 1.2em}th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:right}
+table{border-collapse:collapse;margin:0.6em 0 1.2em;max-width:100%}th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:right}
+caption{caption-side:bottom;text-align:left;font-size:0.88em;color:#555;padding-top:0.3em}
 th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}img{max-width:100%;height:auto;border:1px solid #eee;margin:0.4em 0}
+figure{margin:1em 0}figcaption{font-size:0.9em;color:#444;max-width:60em}
+dl.glossary-methods dt,dl.glossary-causes dt,dl.provenance dt{font-weight:bold;margin-top:0.4em}dd{margin-left:1.5em}
+.method-name,.cause-name{font-family:ui-monospace,monospace;font-size:0.95em}
 .note{color:#555;font-size:0.92em}.bad{color:#b00;font-weight:bold}code{background:#f5f5f5;padding:0 0.2em}
 """
 
@@ -475,34 +787,44 @@ window.addEventListener('load', function () {
   for (var k = 0; k < imgs.length; k++) { if (imgs[k].complete && imgs[k].naturalWidth > 0) ok++; }
   document.body.setAttribute('data-images-total', String(imgs.length));
   document.body.setAttribute('data-images-loaded', String(ok));
+  // The widest element and the farthest right edge, in CSS pixels (fits a 1280 px window?).
+  var all = document.body.getElementsByTagName('*'), wide = 0, right = 0;
+  for (var k = 0; k < all.length; k++) {
+    var r = all[k].getBoundingClientRect();
+    wide = Math.max(wide, r.width); right = Math.max(right, r.right);
+  }
+  document.body.setAttribute('data-widest', String(Math.ceil(wide)));
+  document.body.setAttribute('data-right', String(Math.ceil(Math.max(right, document.documentElement.scrollWidth))));
 });
 """
 
 
-def _html_runs(runs: list[Run]) -> str:
+def _html_runs(runs: Cell) -> str:
+    if isinstance(runs, str):
+        return _h(runs)
     parts = []
     for r in runs:
         if isinstance(r, str):
             parts.append(_h(r))
         elif r[0] == "strong":
             parts.append(f"<strong>{_h(r[1])}</strong>")
+        elif r[0] in ("method-name", "cause-name"):
+            anchor = ("method-" if r[0] == "method-name" else "cause-") + r[1]
+            parts.append(f'<a class="{r[0]}" href="#{_h(_anchor(anchor))}">{_h(r[1])}</a>')
         else:
             parts.append(f'<span class="{_h(r[0])}">{_h(r[1])}</span>')
     return "".join(parts)
 
 
-def to_html(summary: dict[str, Any]) -> str:
-    """index.html: self-contained but for the figure files under ``figures/``."""
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        "<title>dualgrasp report</title>",
-        f"<style>{_CSS}</style>",
-        f"<script>{_LOAD_CHECK}</script>",
-        "</head><body>",
-    ]
-    for block in _blocks(summary):
+def _anchor(text: str) -> str:
+    """An id from any text (names come from input files)."""
+    return "".join(ch if ch.isalnum() or ch in "-_" else f"_{ord(ch):x}" for ch in text)
+
+
+def render_html_blocks(blocks: Sequence[Block]) -> list[str]:
+    """The HTML of a list of blocks (also used by the audit report)."""
+    parts = []
+    for block in blocks:
         kind = block[0]
         if kind == "h":
             parts.append(f"<h{block[1]}>{_html_runs(block[2])}</h{block[1]}>")
@@ -512,13 +834,40 @@ def to_html(summary: dict[str, Any]) -> str:
         elif kind == "table":
             th = "".join(f"<th>{_h(x)}</th>" for x in block[1])
             body = "".join(
-                "<tr>" + "".join(f"<td>{_h(x)}</td>" for x in r) + "</tr>" for r in block[2]
+                "<tr>" + "".join(f"<td>{_html_runs(x)}</td>" for x in r) + "</tr>" for r in block[2]
             )
-            parts.append(f'<table class="{_h(block[3])}"><thead><tr>{th}</tr></thead><tbody>{body}</tbody></table>')  # fmt: skip
+            cap = f"<caption>{_h(block[4])}</caption>" if block[4] else ""
+            parts.append(f'<table class="{_h(block[3])}">{cap}<thead><tr>{th}</tr></thead><tbody>{body}</tbody></table>')  # fmt: skip
         elif kind == "fig":
             src, alt = block[1]["svg"], block[2]
-            parts.append(f'<figure><img src="figures/{_h(src)}" alt="{_h(alt)}" loading="eager"></figure>')  # fmt: skip
+            parts.append(f'<figure><img src="figures/{_h(src)}" alt="{_h(alt)}" loading="eager"><figcaption>{_h(block[3])}</figcaption></figure>')  # fmt: skip
         elif kind == "ul":
-            parts.append("<ul>" + "".join(f"<li>{_h(x)}</li>" for x in block[1]) + "</ul>")
-    parts.append("</body></html>")
+            parts.append("<ul>" + "".join(f"<li>{_html_runs(x)}</li>" for x in block[1]) + "</ul>")
+        elif kind == "dl":
+            items = "".join(
+                f'<dt id="{_h(_anchor(anchor))}">{_html_runs(term)}</dt><dd>{_html_runs(text)}</dd>'
+                for anchor, term, text in block[1]
+            )
+            parts.append(f'<dl class="{_h(block[2])}">{items}</dl>')
+    return parts
+
+
+def html_page(title: str, body: list[str]) -> str:
+    """A whole page around rendered blocks (the style and the image load check)."""
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f"<title>{_h(title)}</title>",
+        f"<style>{_CSS}</style>",
+        f"<script>{_LOAD_CHECK}</script>",
+        "</head><body>",
+        *body,
+        "</body></html>",
+    ]
     return "\n".join(parts) + "\n"
+
+
+def to_html(summary: dict[str, Any], sections: Sequence[Section] | None = None) -> str:
+    """index.html: self-contained but for the figure files under ``figures/``."""
+    return html_page("dualgrasp report", render_html_blocks(_blocks(summary, sections)))

@@ -15,12 +15,14 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from dualgrasp.compare.analysis import Analysis, AngleResult
-from dualgrasp.compare.crosscheck import CAUSE_COLOURS
+from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES
 from dualgrasp.dual import construction as dual
 from dualgrasp.dual import gsi
 
 __all__ = [
     "workspace",
+    "example_pairs",
+    "reference_method",
     "dual_space",
     "feasibility",
     "sections",
@@ -46,10 +48,50 @@ def save(fig: Figure, directory: Path, stem: str, *, dpi: int = 110) -> dict[str
 
 
 def _metadata(ext: str) -> dict[str, Any]:
-    # No creation dates: the same input draws byte-identical files.
+    # No creation date and no software string (it names the matplotlib version): the same
+    # input draws byte-identical files, so the committed demo report is reproducible. SVG ids
+    # are fixed by rcParams["svg.hashsalt"] (set by write_report).
     if ext == "svg":
-        return {"Date": None}
-    return {}
+        return {"Date": None, "Creator": None}
+    return {"Software": None}
+
+
+def reference_method(check: Any) -> str:
+    """The reference oracle of the difference maps: ``closed_form`` when it ran, else the
+    first built-in force-closure method, else the first method."""
+    from dualgrasp.methods.registry import REGISTRY
+
+    if "closed_form" in check.methods:
+        return "closed_form"
+    for name in check.methods:
+        m = REGISTRY.get(name)
+        if m is not None and m.decides == "force_closure" and name not in check.external:
+            return name
+    return next(iter(check.methods))
+
+
+def _from_r(analysis: Analysis) -> tuple[np.ndarray, np.ndarray]:
+    """Each sampled contact's CCW distance from R, and its rank in that order (the frame of
+    the GSI curves: R, the base contact, at 0)."""
+    per = analysis.shape.perimeter
+    rel = np.mod(analysis.contacts.s - analysis.base, per)
+    rank = np.empty(len(rel), dtype=np.intp)
+    rank[np.argsort(rel, kind="stable")] = np.arange(len(rel))
+    return rel, rank
+
+
+def _corner_lines(ax: Any, corners: Any, *, both: bool) -> None:
+    for c in np.asarray(corners, dtype=float):
+        ax.axvline(c, color="0.45", lw=0.6, ls=":", zorder=3)
+        if both:
+            ax.axhline(c, color="0.45", lw=0.6, ls=":", zorder=3)
+
+
+def _lighter(colour: str, amount: float) -> tuple[float, float, float]:
+    from matplotlib.colors import to_rgb
+
+    r, g, b = to_rgb(colour)
+    return (r + (1 - r) * amount, g + (1 - g) * amount, b + (1 - b) * amount)
 
 
 def _deg(x: float) -> str:
@@ -64,70 +106,74 @@ def _cone(ax: Any, p: np.ndarray, n: np.ndarray, theta: float, length: float, **
     ax.fill([p[0], a[0], b[0]], [p[1], a[1], b[1]], lw=0.6, **kw)
 
 
+def example_pairs(check: Any, limit: int = 6) -> list[int]:
+    """Up to ``limit`` disagreeing pairs to draw, spread over the causes: the first pair of
+    each cause in :data:`CAUSES` order, then the next of each, and so on."""
+    causes = np.asarray(check.cause)
+    queues = [list(np.flatnonzero(causes == c)[:limit]) for c in range(len(CAUSES))]
+    out: list[int] = []
+    while len(out) < limit and any(queues):
+        for q in queues:
+            if q and len(out) < limit:
+                out.append(int(q.pop(0)))
+    return out
+
+
 def workspace(analysis: Analysis, result: AngleResult) -> Figure:
-    """The shape, sampled contacts, friction cones, R, the OGP and its grasp line."""
-    shape, curve = analysis.shape, result.curve
+    """The shape with R, the OGP and its grasp line, a few friction cones, and example pairs
+    on which the methods disagree (a chord between the two contacts, coloured by cause)."""
+    from matplotlib.lines import Line2D
+
+    shape, curve, check = analysis.shape, result.curve, result.check
     theta = math.radians(result.half_angle_deg)
-    fig = Figure(figsize=(6.4, 5.2))
+    fig = Figure(figsize=(6.4, 5.4))
     ax = fig.subplots()
     outline = shape.outline()
     ax.fill(outline[:, 0], outline[:, 1], color="#f0f0f0", ec="#333333", lw=1.2, zorder=1)
     c = analysis.contacts
-    ax.plot(
-        c.p[:, 0],
-        c.p[:, 1],
-        ".",
-        ms=2.5,
-        color="#555555",
-        label=f"{len(c)} sampled contacts",
-        zorder=3,
-    )
     size = float(np.max(np.ptp(outline, axis=0)))
     length = 0.18 * size
-    for k in np.linspace(0, len(c) - 1, min(16, len(c))).astype(int):
-        _cone(
-            ax,
-            c.p[k],
-            c.n[k],
-            theta,
-            0.6 * length,
-            color="#1f77b4",
-            alpha=0.12,
-            ec="none",
-            zorder=2,
-        )
+    for k in np.linspace(0, len(c) - 1, min(12, len(c))).astype(int):
+        _cone(ax, c.p[k], c.n[k], theta, 0.6 * length, color="#1f77b4", alpha=0.12, ec="none", zorder=2)  # fmt: skip
+    handles: list[Any] = [_patch("#c6dbef", f"friction cone (half-angle {_deg(result.half_angle_deg)})")]
+    shown = example_pairs(check)
+    drawn: set[str] = set()
+    for k in shown:
+        cause = CAUSES[int(check.cause[k])]
+        p1, p2 = c.p[check.i[k]], c.p[check.j[k]]
+        colour = CAUSE_COLOURS[cause]
+        ax.plot([p1[0], p2[0]], [p1[1], p2[1]], "-", color=colour, lw=1.3, zorder=4)
+        ax.plot([p1[0]], [p1[1]], "o", color=colour, ms=4, zorder=5)
+        ax.plot([p2[0]], [p2[1]], "s", color=colour, ms=4, zorder=5)
+        if cause not in drawn:
+            drawn.add(cause)
+            handles.append(Line2D([], [], color=colour, lw=1.3, label=f"disagreeing pair, cause {cause}"))
+    if shown:
+        handles.append(Line2D([], [], marker="o", ls="none", color="0.3", ms=4, label="its base contact (o) and other (square)"))  # fmt: skip
+    else:
+        handles.append(Line2D([], [], ls="none", label="no disagreeing pair: the methods agree"))
     R, nR = np.asarray(curve.base_point), np.asarray(curve.base_normal)
     _cone(ax, R, nR, theta, length, color="#ff7f0e", alpha=0.35, ec="#ff7f0e", zorder=4)
-    ax.plot(*R, "o", color="#ff7f0e", ms=7, zorder=5, label="base point R")
-    ax.annotate("R", R, textcoords="offset points", xytext=(-12, 4), fontsize=10, color="#c05000")
+    ax.plot(*R, "o", color="#ff7f0e", ms=7, zorder=6)
+    handles.append(Line2D([], [], marker="o", ls="none", color="#ff7f0e", label="base point R (s = 0 from R)"))  # fmt: skip
+    # Labels sit outside the shape, along the outward normal, so an outline never hides them.
+    ax.annotate("R", (float(R[0]), float(R[1])), textcoords="offset points", xytext=tuple(-14 * nR), ha="center",
+                va="center", fontsize=10, color="#c05000", annotation_clip=False)  # fmt: skip
     if math.isfinite(curve.optimal_s):
         p, n, _ = shape.evaluate(curve.base + curve.optimal_s)
         _cone(ax, p, n, theta, length, color="#2ca02c", alpha=0.35, ec="#2ca02c", zorder=4)
-        ax.plot(
-            [R[0], p[0]],
-            [R[1], p[1]],
-            "--",
-            color="#2ca02c",
-            lw=1.4,
-            zorder=4,
-            label="grasp line R-OGP",
-        )
-        ax.plot(
-            *p,
-            "s",
-            color="#2ca02c",
-            ms=7,
-            zorder=5,
-            label=f"OGP (s = {curve.optimal_s:.3f} from R)",
-        )
-        ax.annotate(
-            "OGP", p, textcoords="offset points", xytext=(6, 4), fontsize=10, color="#1a7a1a"
-        )
+        ax.plot([R[0], p[0]], [R[1], p[1]], "--", color="#2ca02c", lw=1.4, zorder=4)
+        ax.plot(*p, "s", color="#2ca02c", ms=7, zorder=6)
+        ax.annotate("OGP", (float(p[0]), float(p[1])), textcoords="offset points", xytext=tuple(-16 * np.asarray(n)),
+                    ha="center", va="center", fontsize=10, color="#1a7a1a", annotation_clip=False)  # fmt: skip
+        handles.append(Line2D([], [], ls="--", color="#2ca02c", label="grasp line R-OGP"))
+        handles.append(Line2D([], [], marker="s", ls="none", color="#2ca02c", label=f"OGP (s = {curve.optimal_s:.3f} from R)"))  # fmt: skip
     ax.set_aspect("equal")
+    ax.margins(0.12)  # room for the labels outside the outline
     ax.set_xlabel("x [length units]")
     ax.set_ylabel("y [length units]")
-    ax.set_title(f"Work space: {shape.name}, half-angle {_deg(result.half_angle_deg)}")
-    ax.legend(loc="best", fontsize=7, framealpha=0.85)
+    ax.set_title(f"Work space: {shape.name}, half-angle {_deg(result.half_angle_deg)}", fontsize=10)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7, frameon=False)  # fmt: skip
     ax.grid(True, lw=0.3, alpha=0.5)
     return fig
 
@@ -283,35 +329,103 @@ def _distance_arrows(ax: Any, g: Any, half: float, lo2: float, hi2: float, pu: f
 
 
 def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
-    """The (s1, s2) force-closure map of each method, disagreements marked by cause."""
+    """The reference oracle's force-closure map over (s1, s2), and per other method a
+    difference map against it: where the method says yes and the reference no (up
+    triangles), no where the reference says yes (down triangles), or gives no verdict
+    (crosses), coloured by the disagreement's cause. Both axes are CCW distances from R, the
+    frame of the GSI curves; dotted lines are the shape's corners."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.lines import Line2D
+
     check = result.check
+    per = analysis.shape.perimeter
     n = analysis.samples
-    names = list(check.methods)
-    cols = min(3, len(names))
-    rows = math.ceil(len(names) / cols)
-    fig = Figure(figsize=(3.6 * cols, 3.5 * rows + 0.6))
+    ref_name = reference_method(check)
+    others = [m for m in check.methods if m != ref_name]
+    rel, rank = _from_r(analysis)
+    x, y = rel[check.i], rel[check.j]
+    ref = check.methods[ref_name].verdict
+    panels = 1 + len(others)
+    cols = min(3, panels)
+    rows = math.ceil(panels / cols)
+    fig = Figure(figsize=(3.7 * cols, 3.6 * rows + 0.9))
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
-    for ax, name in zip(axes, names, strict=False):
-        check.plot(name, ax=ax, perimeter=analysis.shape.perimeter)
-    for ax in axes[len(names) :]:
+    corners = result.curve.corners
+
+    def grid_of(values: np.ndarray, fill: int) -> np.ndarray:
+        g = np.full((n, n), fill, dtype=np.int8)  # the diagonal is no pair: drawn as "not"
+        g[rank[check.i], rank[check.j]] = values
+        return g
+
+    # Reference: 0 undecided, 1 not, 2 closure.
+    ax = axes[0]
+    ax.imshow(grid_of(np.clip(ref, -1, 1) + 1, 1).T, origin="lower", extent=(0, per, 0, per),
+              cmap=ListedColormap(["#fde0dd", "#f7f7f7", "#238b45"]), vmin=0, vmax=2,
+              interpolation="nearest")  # fmt: skip
+    closure = int(np.count_nonzero(ref == 1))
+    ax.set_title(f"reference: {ref_name}\n{closure} of {check.pairs} pairs force closure", fontsize=8)
+    causes = np.asarray(check.cause)
+    present: set[str] = set()
+    for ax, name in zip(axes[1:], others, strict=False):
+        v = check.methods[name].verdict
+        # Background: where both agree, closure (grey) or not (white).
+        agree = np.where((v == ref) & (ref == 1), 1, 0).astype(np.int8)
+        ax.imshow(grid_of(agree, 0).T, origin="lower", extent=(0, per, 0, per),
+                  cmap=ListedColormap(["#ffffff", "#d9d9d9"]), vmin=0, vmax=1,
+                  interpolation="nearest")  # fmt: skip
+        differ = v != ref
+        yes = differ & (v == 1) & (ref == 0)
+        no = differ & (v == 0) & (ref == 1)
+        undecided = differ & ~yes & ~no
+        for mask, marker in ((yes, "^"), (no, "v"), (undecided, "x")):
+            for c, cause in enumerate(CAUSES):
+                k = mask & (causes == c)
+                if np.any(k):
+                    present.add(cause)
+                    ax.plot(x[k], y[k], marker, ms=2.4, mew=0.6, color=CAUSE_COLOURS[cause],
+                            alpha=0.9, rasterized=True, ls="none")  # fmt: skip
+        ax.set_title(
+            f"{name} vs {ref_name}: {int(np.count_nonzero(differ))} differ\n"
+            f"{int(np.count_nonzero(yes))} yes/no, {int(np.count_nonzero(no))} no/yes, "
+            f"{int(np.count_nonzero(undecided))} undecided",
+            fontsize=8,
+        )
+    for ax in axes[:panels]:
+        _corner_lines(ax, corners, both=True)
+        ax.set_xlim(0, per)
+        ax.set_ylim(0, per)
+        ax.set_xlabel("s1: base contact, CCW from R", fontsize=7)
+        ax.set_ylabel("s2: other contact, CCW from R", fontsize=7)
+        ax.tick_params(labelsize=7)
+    for ax in axes[panels:]:
         ax.set_visible(False)
     handles = [
-        _patch("#238b45", "force closure / graspable"),
-        _patch("#f7f7f7", "not"),
-        _patch("#fde0dd", "undecided"),
+        _patch("#238b45", f"{ref_name}: force closure"),
+        _patch("#f7f7f7", f"{ref_name}: not"),
+        _patch("#d9d9d9", "both agree: force closure"),
+        _patch("#ffffff", "both agree: not"),
+        Line2D([], [], marker="^", ls="none", color="0.2", label=f"method yes, {ref_name} no"),
+        Line2D([], [], marker="v", ls="none", color="0.2", label=f"method no, {ref_name} yes"),
+        Line2D([], [], marker="x", ls="none", color="0.2", label="one of them undecided"),
+        Line2D([], [], ls=":", color="0.45", label="corner of the shape"),
     ]
-    present = [c for c, v in check.causes().items() if v]
-    handles += [_patch(CAUSE_COLOURS[c], f"disagreement: {c}") for c in present]
-    fig.legend(
-        handles=handles, loc="lower center", ncol=min(4, len(handles)), fontsize=7, frameon=False
-    )
+    handles += [_patch(CAUSE_COLOURS[c], f"cause: {c}") for c in CAUSES if c in present]
+    if not present:
+        handles.append(_patch("#ffffff", "no disagreement: every method agrees"))
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
     fig.suptitle(
-        f"Feasibility regions: {analysis.shape.name}, half-angle {_deg(result.half_angle_deg)}, "
+        f"Feasibility: {analysis.shape.name}, half-angle {_deg(result.half_angle_deg)}, "
         f"mode {check.mode}, N = {n}",
         fontsize=10,
     )
-    fig.subplots_adjust(bottom=0.16, hspace=0.45, wspace=0.35)
+    fig.subplots_adjust(bottom=0.1 + 0.12 / rows, hspace=0.45, wspace=0.35)
     return fig
+
+
+def _line_proxy(style: str, colour: str, label: str) -> Any:
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], ls=style, color=colour, label=label)
 
 
 def _patch(colour: str, label: str) -> Any:
@@ -352,10 +466,19 @@ def sections(analysis: Analysis) -> Figure:
     ax.set_xlim(0, per)
     ax.set_xlabel("CCW distance from the base point R [length units]")
     ax.set_ylabel("half-angle")
-    ax.set_title(
-        f"Graspable sections (blue; light: GSI degenerate), GSI > 0 (orange), OGP (|): {analysis.shape.name}",
-        fontsize=9,
-    )
+    from matplotlib.lines import Line2D
+
+    ax.legend(
+        handles=[
+            _patch("#3182bd", "graspable section"),
+            _patch("#9ecae1", "graspable, GSI degenerate (0 throughout)"),
+            _patch("#fd8d3c", "GSI > 0"),
+            Line2D([], [], marker="|", ls="none", color="k", ms=10, mew=2, label="OGP"),
+            Line2D([], [], ls=":", color="0.5", label="corner"),
+        ],
+        loc="upper center", bbox_to_anchor=(0.5, -0.35 - 0.1 / k), ncol=5, fontsize=7, frameon=False,
+    )  # fmt: skip
+    ax.set_title(f"Graspable sections along the contour from R: {analysis.shape.name}", fontsize=9)
     return fig
 
 
@@ -374,10 +497,14 @@ def gsi_curves(analysis: Analysis, paper: dict[str, Any] | None = None) -> Figur
                     (vals["ogp"], vals["gsi"]), textcoords="offset points", xytext=(6, -12), fontsize=7,
                 )  # fmt: skip
         ax.plot([], [], "kx", label="the paper's OGP")
+    ax.plot([], [], "o", color="0.3", ms=4, label="our OGP (largest GSI)")
+    ax.fill_between([], [], color="0.3", alpha=0.12, lw=0, label="graspable section (angle's colour)")
+    ax.fill_between([], [], color="0.3", alpha=0.05, lw=0, label="graspable, GSI degenerate (paler)")
+    ax.plot([], [], ":", color="0.6", lw=0.8, label="corner of the shape")
     ax.set_xlabel("CCW distance from the base point R [length units]")
     ax.set_ylabel("GSI (dimensionless)")
     ax.set_title(f"Grasp Stability Index along the contour: {analysis.shape.name}")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False)
     ax.grid(True, lw=0.3, alpha=0.5)
     return fig
 
@@ -445,9 +572,7 @@ def audited_method(analysis: Analysis, result: AngleResult, name: str) -> Figure
     per = analysis.shape.perimeter
     fig = Figure(figsize=(11.0, 4.8))
     ax1, ax2 = fig.subplots(1, 2)
-    order = np.argsort(analysis.contacts.s)
-    rank = np.empty(n, dtype=np.intp)
-    rank[order] = np.arange(n)
+    _, rank = _from_r(analysis)
     mine = check.methods[name].verdict
     ref = (
         check.methods["closed_form"].verdict
@@ -471,8 +596,9 @@ def audited_method(analysis: Analysis, result: AngleResult, name: str) -> Figure
         vmax=4,
         interpolation="nearest",
     )
-    ax1.set_xlabel("s1 (base) [length units]")
-    ax1.set_ylabel("s2 (other) [length units]")
+    _corner_lines(ax1, result.curve.corners, both=True)
+    ax1.set_xlabel("s1: base contact, CCW from R [length units]", fontsize=8)
+    ax1.set_ylabel("s2: other contact, CCW from R [length units]", fontsize=8)
     ax1.set_title(f"{name} against the closed form", fontsize=9)
     ax1.legend(
         handles=[
@@ -481,6 +607,7 @@ def audited_method(analysis: Analysis, result: AngleResult, name: str) -> Figure
             _patch("#d62728", f"{name} says yes, wrongly"),
             _patch("#1f77b4", f"{name} misses it"),
             _patch("#9467bd", "undecided (raised)"),
+            _line_proxy(":", "0.45", "corner of the shape"),
         ],
         fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False,
     )  # fmt: skip

@@ -1,0 +1,63 @@
+# The documentation site: `pip install -e '.[docs]' && mkdocs build --strict` (site/).
+# MkDocs: docs/method.md is Markdown and is used as it is; mkdocstrings reads the numpy-style
+# docstrings; mkdocs-gallery runs examples/gallery/ (sphinx-gallery's MkDocs equivalent).
+site_name: dualgrasp
+site_description: Planar two-finger grasp analysis with the dual-space test and the Grasp Stability Index, cross-checked against force-closure programs
+repo_url: https://github.com/dualgrasp/dualgrasp
+edit_uri: ""
+docs_dir: docs
+site_dir: site
+strict: true
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+markdown_extensions:
+  - admonition
+  - attr_list
+  - md_in_html
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.arithmatex:
+      generic: true
+plugins:
+  - search
+  - gallery:
+      examples_dirs: examples/gallery
+      gallery_dirs: docs/generated/gallery
+      filename_pattern: /plot_
+      download_all_examples: false
+      show_memory: false
+      remove_config_comments: true
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            filters: ["!^_"]
+            merge_init_into_class: true
+            show_signature_annotations: false
+            heading_level: 2
+nav:
+  - Home: index.md
+  - The method: method.md
+  - Reports: reports.md
+  - Gallery: generated/gallery
+  - API reference:
+      - Analysis and cross-check: api/compare.md
+      - The paper's method: api/dual.md
+      - Force-closure oracles: api/closure.md
+      - Methods: api/methods.md
+      - Diagnosis: api/diagnosis.md
+      - Reports and figures: api/report.md
+      - Shapes and files: api/geometry.md
+      - Audits: api/audit.md
+      - Configuration: api/config.md
