@@ -1,0 +1,243 @@
+"""``dualgrasp mesh ...``: parallel-jaw grasps on 3-D meshes, planar (closing plane) vs 3-D.
+
+Sub-commands::
+
+    dualgrasp mesh info MESH [--json]
+    dualgrasp mesh sample MESH --out GRASPS.json [--grasps N] [--sampler antipodal|uniform|mixed] [--seed S]
+    dualgrasp mesh check MESH (--angle DEG | --mu MU)... [--grasps N | --grasp-file F] [--normals face|vertex] [--per-grasp] [--json]
+    dualgrasp mesh report MESH (--angle DEG | --mu MU)... --out DIR [--grasps N | --grasp-file F]
+    dualgrasp mesh audit SET... (--angle DEG | --mu MU)... --out RESULTS [--grasps N] [--objects K] [--workers K] [--scheduler S]
+    dualgrasp mesh report --from RESULTS --out DIR
+
+MESH is a mesh file (.obj, .stl, .ply, .off, .glb) or a built-in primitive (box, cylinder,
+sphere); SET a directory of meshes, a mesh file, or a published set (pybullet:random_urdfs,
+pybullet:objects; ``pip install 'dualgrasp[objects]'``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from dualgrasp.cli._common import (
+    add_angle_options,
+    add_exit_zero_option,
+    angles_from,
+    emit_json,
+    findings_status,
+    positive_int,
+)
+from dualgrasp.config import MESH_GRASPS, MESH_SEED
+
+SAMPLERS = ("antipodal", "uniform", "mixed")
+
+
+def _mesh_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("mesh", metavar="MESH", help="a mesh file (.obj .stl .ply .off .glb) or box, cylinder, sphere")  # fmt: skip
+
+
+def _grasp_options(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("grasps")
+    g.add_argument("--grasps", type=positive_int, default=MESH_GRASPS, metavar="N", help=f"grasps to sample (default {MESH_GRASPS})")  # fmt: skip
+    g.add_argument("--sampler", choices=SAMPLERS, default="mixed", help="antipodal (Dex-Net style), uniform over axes, or half each (default)")  # fmt: skip
+    g.add_argument("--sampling-mu", type=float, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
+    g.add_argument("--seed", type=int, default=MESH_SEED, help=f"sampler seed (default {MESH_SEED})")
+    g.add_argument("--grasp-file", metavar="FILE", help="your own grasps (JSON) instead of sampling")
+    g.add_argument("--normals", choices=("face", "vertex"), default="face", help="contact normals: the hit face's or interpolated vertex normals")  # fmt: skip
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "mesh", help="parallel-jaw grasps on 3-D meshes: the closing-plane (planar) analysis vs 3-D force closure",
+        description=__doc__.split("\n\n", 1)[0] if __doc__ else None,
+    )  # fmt: skip
+    msub = p.add_subparsers(dest="mesh_command", metavar="SUBCOMMAND", required=True, parser_class=type(p))  # fmt: skip
+
+    q = msub.add_parser("info", help="vertices, faces, watertight, volume, units of a mesh")
+    _mesh_arg(q)
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.set_defaults(run=run_info)
+
+    q = msub.add_parser("sample", help="sample jaw grasps and write them as a grasp file")
+    _mesh_arg(q)
+    _grasp_options(q)
+    q.add_argument("--out", required=True, metavar="FILE", help="the grasp file to write (JSON)")
+    q.set_defaults(run=run_sample)
+
+    q = msub.add_parser("check", help="every grasp by the planar and the 3-D methods; causes of disagreement")  # fmt: skip
+    _mesh_arg(q)
+    add_angle_options(q, multiple=True)
+    _grasp_options(q)
+    q.add_argument("--per-grasp", action="store_true", help="also list every grasp (JSON: verdicts, margins, cause)")  # fmt: skip
+    q.add_argument("--json", action="store_true", help="print JSON")
+    add_exit_zero_option(q)
+    q.set_defaults(run=run_check)
+
+    q = msub.add_parser("report", help="a report for one mesh, or for an audit's results (--from)")
+    q.add_argument("mesh", metavar="MESH", nargs="?", help="a mesh file or built-in primitive")
+    q.add_argument("--from", dest="results", metavar="RESULTS", help="an audit's results directory")  # fmt: skip
+    add_angle_options(q, multiple=True, required=False)
+    _grasp_options(q)
+    q.add_argument("--out", required=True, metavar="DIR", help="the report directory")
+    q.set_defaults(run=run_report)
+
+    q = msub.add_parser("audit", help="an object set, one Dask task per object and angle, resumable")  # fmt: skip
+    q.add_argument("sets", metavar="SET", nargs="+", help="a directory, a mesh file, or pybullet:random_urdfs / pybullet:objects")  # fmt: skip
+    add_angle_options(q, multiple=True)
+    q.add_argument("--grasps", type=positive_int, default=MESH_GRASPS, metavar="N", help=f"grasps per object (default {MESH_GRASPS}; half antipodal, half uniform)")  # fmt: skip
+    q.add_argument("--objects", type=positive_int, metavar="K", help="the first K objects of each set")  # fmt: skip
+    q.add_argument("--seed", type=int, default=MESH_SEED)
+    q.add_argument("--normals", choices=("face", "vertex"), default="face")
+    q.add_argument("--workers", type=positive_int, metavar="K", help="worker processes (default: the cores)")  # fmt: skip
+    q.add_argument("--scheduler", default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
+    q.add_argument("--out", required=True, metavar="RESULTS", help="results directory (re-run to resume)")  # fmt: skip
+    add_exit_zero_option(q)
+    q.set_defaults(run=run_audit)
+
+
+def run_info(args: argparse.Namespace) -> int:
+    from dualgrasp.mesh.load import load_mesh
+
+    m = load_mesh(args.mesh)
+    info = m.info()
+    if args.json:
+        emit_json(info)
+        return 0
+    lo, hi = info["bounds"]
+    print("\n".join([
+        f"name        {info['name']}",
+        f"vertices    {info['vertices']}",
+        f"faces       {info['faces']}",
+        f"watertight  {'yes' if info['watertight'] else 'NO: ray hits and sections are taken as they come'}",
+        f"degenerate  {info['degenerate_faces_dropped']} zero-area faces dropped",
+        f"volume      {info['volume']:.6g}" + ("" if info["watertight"] else " (convex hull)"),
+        f"area        {info['area']:.6g}",
+        f"bounds      {[round(x, 6) for x in lo]} to {[round(x, 6) for x in hi]}",
+        f"units       {info['units'] or 'none stated (coordinates as given)'}",
+        *[f"note        {n}" for n in info["notes"]],
+    ]))  # fmt: skip
+    return 0
+
+
+def _grasps(args: argparse.Namespace, mesh: Any) -> Any:
+    from dualgrasp.mesh import sampling
+    from dualgrasp.mesh.grasp_file import read_jaw_grasps
+
+    if getattr(args, "grasp_file", None):
+        return read_jaw_grasps(args.grasp_file)
+    cone = math.atan(args.sampling_mu)
+    if args.sampler == "antipodal":
+        return sampling.antipodal_grasps(mesh, args.grasps, cone=cone, seed=args.seed)
+    if args.sampler == "uniform":
+        return sampling.uniform_grasps(mesh, args.grasps, seed=args.seed)
+    return sampling.mixed_grasps(mesh, args.grasps, cone=cone, seed=args.seed)
+
+
+def run_sample(args: argparse.Namespace) -> int:
+    from dualgrasp.mesh.grasp_file import write_jaw_grasps
+    from dualgrasp.mesh.load import load_mesh
+
+    mesh = load_mesh(args.mesh)
+    g = _grasps(args, mesh)
+    write_jaw_grasps(args.out, g)
+    print(f"{mesh.name}: {len(g)} grasps written to {args.out}")
+    return 0
+
+
+def _analyse(args: argparse.Namespace) -> tuple[Any, Any, list[Any]]:
+    from dualgrasp.mesh.analysis import decide, grasp_geometry
+    from dualgrasp.mesh.load import load_mesh
+
+    mesh = load_mesh(args.mesh)
+    geom = grasp_geometry(mesh, _grasps(args, mesh), normals=args.normals)
+    return mesh, geom, [decide(geom, deg) for deg in angles_from(args)]
+
+
+def _per_grasp(geom: Any, d: Any) -> list[dict[str, Any]]:
+    from dualgrasp.mesh.causes import MESH_CAUSES
+
+    out = []
+    for k in range(len(geom)):
+        s = geom.sections[k]
+        out.append({
+            "grasp": k,
+            "p1": geom.contacts.p1[k].tolist(), "p2": geom.contacts.p2[k].tolist(),
+            "verdicts": {m: int(v[k]) for m, v in d.verdicts.items()},
+            "margin_3d_rad": float(d.margin3d[k]), "margin_planar_rad": float(d.planar_margin[k]),
+            "gsi": float(d.gsi[k]),
+            "section": None if s is None else (s.reason or "ok"),
+            "cause": MESH_CAUSES[d.cause[k]] if d.cause[k] >= 0 else None,
+        })  # fmt: skip
+    return out
+
+
+def run_check(args: argparse.Namespace) -> int:
+    from dualgrasp.mesh.jaw import ray_backend
+    from dualgrasp.mesh.oracles3d import oracle_names
+
+    mesh, geom, decisions = _analyse(args)
+    out = {
+        "mesh": mesh.info(), "grasps": len(geom), "ray_backend": ray_backend(mesh),
+        "oracles_3d": list(oracle_names()),
+        "angles": [{**d.summary(), **({"per_grasp": _per_grasp(geom, d)} if args.per_grasp else {})} for d in decisions],
+    }  # fmt: skip
+    unexplained = sum(a["unexplained"] for a in out["angles"])
+    if args.json:
+        emit_json(out)
+    else:
+        print(f"{mesh.name}: {len(geom)} grasps ({'watertight' if mesh.watertight else 'NOT watertight'}, rays: {out['ray_backend']}); 3-D oracles: {', '.join(out['oracles_3d'])}")  # fmt: skip
+        for a in out["angles"]:
+            closures = ", ".join(f"{k} {v}" for k, v in a["closure"].items())
+            causes = ", ".join(f"{k} {v}" for k, v in a["causes"].items() if v) or "none"
+            print(f"  {a['half_angle_deg']:.4g} deg (mu {a['mu']:.3g}): closure {closures}")
+            print(f"      disagreements {a['disagreements']}: {causes}; unexplained {a['unexplained']}")  # fmt: skip
+        print(f"  hard contacts: {out['angles'][0]['hard_3d']}" if out["angles"] else "")
+    problems = [f"{unexplained} unexplained disagreements"] if unexplained else []
+    return findings_status("mesh check", problems, args.exit_zero)
+
+
+def run_report(args: argparse.Namespace) -> int:
+    from dualgrasp.errors import InputError
+    from dualgrasp.mesh.audit import load_records
+    from dualgrasp.report.mesh import write_object_report, write_set_report
+
+    if args.results:
+        if args.mesh:
+            raise InputError("give either MESH or --from RESULTS, not both")
+        s = write_set_report(args.out, load_records(args.results))
+        for a in s["angles"]:
+            print(f"{a['half_angle_deg']:.4g} deg: {a['grasps']} grasps on {a['objects']} objects, disagree {100 * a['share_disagree']:.1f}%, unexplained {a['unexplained']}")  # fmt: skip
+        print(f"report written to {args.out}")
+        return 0
+    if not args.mesh:
+        raise InputError("give a MESH or --from RESULTS")
+    if angles_from(args) is None:
+        raise InputError("give --angle DEG or --mu MU")
+    _, geom, decisions = _analyse(args)
+    write_object_report(args.out, geom, decisions)
+    print(f"report written to {args.out}")
+    return 0
+
+
+def run_audit(args: argparse.Namespace) -> int:
+    from dualgrasp.mesh.audit import AuditSpec, load_records
+    from dualgrasp.mesh.audit import run_audit as run
+    from dualgrasp.mesh.objects import resolve_set
+
+    objects: list[str] = []
+    for spec in args.sets:
+        objects += [str(p) for p in resolve_set(spec, limit=args.objects)]
+    angles = tuple(round(a, 4) for a in angles_from(args))
+    spec = AuditSpec(tuple(objects), angles, args.grasps, args.seed, args.normals)
+    r = run(spec, args.out, scheduler=args.scheduler, workers=args.workers)
+    recs = [x for x in load_records(args.out) if x["object"] in set(objects)]
+    unexplained = sum(x["summary"]["unexplained"] for x in recs if "error" not in x)
+    print(f"{r.tasks} tasks ({len(objects)} objects x {len(angles)} angles): {r.done - r.skipped} run, {r.skipped} done before, {r.failed} failed, {r.seconds:.1f} s; unexplained {unexplained}", file=sys.stdout)  # fmt: skip
+    problems = []
+    if unexplained:
+        problems.append(f"{unexplained} unexplained disagreements")
+    if r.failed:
+        problems.append(f"{r.failed} tasks failed (their records hold the error)")
+    return findings_status("mesh audit", problems, args.exit_zero)

@@ -1,0 +1,84 @@
+"""Users' own parallel-jaw grasps from a JSON file.
+
+Layout (``point`` on the closing axis, ``axis`` its direction, ``plane_normal`` the closing
+plane's normal, perpendicular to the axis; vectors need not be unit)::
+
+    {"grasps": [{"point": [0, 0, 0], "axis": [1, 0, 0], "plane_normal": [0, 0, 1]}, ...]}
+
+A bare list of such objects is accepted too. Every problem is one line naming the file and
+the grasp.
+
+Examples
+--------
+>>> import json, tempfile, pathlib
+>>> f = pathlib.Path(tempfile.mkdtemp()) / "g.json"
+>>> _ = f.write_text(json.dumps({"grasps": [{"point": [0, 0, 0], "axis": [2, 0, 0], "plane_normal": [0, 0, 1]}]}))
+>>> read_jaw_grasps(f).axis.tolist()
+[[1.0, 0.0, 0.0]]
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dualgrasp.config import MESH_MAX_BYTES
+from dualgrasp.errors import InputError
+
+from .jaw import JawGrasps
+
+__all__ = ["read_jaw_grasps", "write_jaw_grasps"]
+
+_KEYS = ("point", "axis", "plane_normal")
+
+
+def _vector(path: Path, k: int, key: str, value: Any) -> list[float]:
+    if not isinstance(value, list) or len(value) != 3:
+        raise InputError(f"{path}: grasp {k}: {key!r} must be a list of 3 numbers")
+    try:
+        out = [float(x) for x in value]
+    except (TypeError, ValueError):
+        raise InputError(f"{path}: grasp {k}: {key!r} must be a list of 3 numbers") from None
+    if not all(np.isfinite(out)):
+        raise InputError(f"{path}: grasp {k}: {key!r} has a non-finite number")
+    return out
+
+
+def read_jaw_grasps(path: str | Path) -> JawGrasps:
+    """Read and validate a grasp file (see the module docs)."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{p}: no such grasp file" if not p.exists() else f"{p}: not a regular file")
+    if p.stat().st_size > MESH_MAX_BYTES:
+        raise InputError(f"{p}: file too large (the limit is {MESH_MAX_BYTES} bytes)")
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise InputError(f"{p}: malformed file: not UTF-8 text") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{p}: malformed JSON: {exc.msg} at line {exc.lineno}") from None
+    items = data.get("grasps") if isinstance(data, dict) else data
+    if not isinstance(items, list) or not items:
+        raise InputError(f"{p}: expected a non-empty list of grasps (or {{\"grasps\": [...]}})")
+    rows: dict[str, list[list[float]]] = {k: [] for k in _KEYS}
+    for k, g in enumerate(items):
+        if not isinstance(g, dict):
+            raise InputError(f"{p}: grasp {k}: expected an object with {', '.join(_KEYS)}")
+        for key in _KEYS:
+            if key not in g:
+                raise InputError(f"{p}: grasp {k}: missing {key!r}")
+            rows[key].append(_vector(p, k, key, g[key]))
+    try:
+        return JawGrasps.build(rows["point"], rows["axis"], rows["plane_normal"])
+    except InputError as exc:
+        raise InputError(f"{p}: {exc}") from None
+
+
+def write_jaw_grasps(path: str | Path, grasps: JawGrasps) -> None:
+    """Write grasps in the layout :func:`read_jaw_grasps` reads (atomically)."""
+    from dualgrasp._files import atomic_write_json
+
+    atomic_write_json(path, grasps.to_dict())

@@ -1,0 +1,237 @@
+"""Meshes from files (through trimesh) and the built-in primitives, validated.
+
+A :class:`MeshObject` is a triangle mesh with what loading it found said plainly: whether it
+is watertight, how many degenerate (zero-area) faces were dropped, its volume, and its units
+as the file gives them (coordinates are never rescaled). Broken files are one-line
+:class:`~dualgrasp.errors.InputError` messages naming the file and the problem.
+
+Examples
+--------
+>>> m = load_mesh("box")
+>>> m.watertight, round(m.volume, 6), m.mesh.faces.shape
+(True, 1.2, (12, 3))
+>>> load_mesh("no-such.obj")
+Traceback (most recent call last):
+...
+dualgrasp.errors.InputError: no built-in mesh or file named 'no-such.obj' (built-in meshes: box, cylinder, sphere)
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dualgrasp.config import MESH_MAX_BYTES, MESH_SUFFIXES
+from dualgrasp.errors import InputError
+
+__all__ = ["MeshObject", "load_mesh", "from_trimesh", "is_mesh_spec", "BUILTIN_MESHES"]
+
+logger = logging.getLogger(__name__)
+
+#: Built-in primitives (trimesh.creation), with the dimensions verification/mesh.md uses.
+BUILTIN_MESHES: dict[str, str] = {
+    "box": "box 2 x 1 x 0.6 centred at the origin (faces at x = +-1, y = +-0.5, z = +-0.3)",
+    "cylinder": "cylinder radius 0.5, height 2 along z, 128 sides",
+    "sphere": "icosphere radius 1, 4 subdivisions (5120 faces)",
+}
+
+# Faces whose area is below this fraction of the squared bounding-box diagonal are
+# degenerate: their normal is rounding noise.
+_DEGENERATE_RTOL = 1e-12
+
+
+@dataclass(frozen=True, eq=False)
+class MeshObject:
+    """A validated triangle mesh (outward face normals) and what loading it found.
+
+    Attributes
+    ----------
+    name : str
+    mesh : trimesh.Trimesh
+        Faces wound so that face normals point outward (inverted when the volume was negative).
+    watertight : bool
+        Every edge shared by exactly two faces: ray hits and sections are then exact.
+    degenerate_faces : int
+        Zero-area faces dropped on loading.
+    volume : float
+        Enclosed volume (watertight) or the convex hull's (not watertight, said in notes).
+    units : str or None
+        The units the file states (trimesh's ``units``), None when it states none.
+    notes : tuple of str
+    source : dict
+    """
+
+    name: str
+    mesh: Any
+    watertight: bool
+    degenerate_faces: int
+    volume: float
+    units: str | None
+    notes: tuple[str, ...] = ()
+    source: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def scale(self) -> float:
+        """The bounding-box diagonal (the length scale of tolerances)."""
+        return float(np.linalg.norm(np.ptp(self.mesh.bounds, axis=0)))
+
+    @property
+    def rho(self) -> float:
+        """Torque scale: largest distance of a vertex from the centre of mass."""
+        return float(np.max(np.linalg.norm(self.mesh.vertices - self.centre, axis=1)))
+
+    @property
+    def centre(self) -> np.ndarray:
+        """Centre of mass (watertight) or of the vertices' bounding box."""
+        if self.watertight:
+            return np.asarray(self.mesh.center_mass, dtype=float)
+        return np.asarray(self.mesh.bounds.mean(axis=0), dtype=float)
+
+    def info(self) -> dict[str, Any]:
+        """The summary ``dualgrasp mesh info`` prints."""
+        m = self.mesh
+        return {
+            "name": self.name,
+            "vertices": int(len(m.vertices)),
+            "faces": int(len(m.faces)),
+            "watertight": self.watertight,
+            "degenerate_faces_dropped": self.degenerate_faces,
+            "volume": self.volume,
+            "area": float(m.area),
+            "bounds": np.asarray(m.bounds, dtype=float).tolist(),
+            "centre": self.centre.tolist(),
+            "units": self.units,
+            "notes": list(self.notes),
+            "source": dict(self.source),
+        }
+
+
+def is_mesh_spec(spec: str) -> bool:
+    """True when ``spec`` names a built-in mesh or has a mesh file suffix."""
+    return spec in BUILTIN_MESHES or Path(spec).suffix.lower() in MESH_SUFFIXES
+
+
+def _builtin(name: str) -> Any:
+    import trimesh
+
+    if name == "box":
+        return trimesh.creation.box(extents=(2.0, 1.0, 0.6))
+    if name == "cylinder":
+        return trimesh.creation.cylinder(radius=0.5, height=2.0, sections=128)
+    return trimesh.creation.icosphere(subdivisions=4, radius=1.0)
+
+
+def _check_file(path: Path, text: str) -> None:
+    if not path.exists():
+        known = ", ".join(BUILTIN_MESHES)
+        raise InputError(f"no built-in mesh or file named {text!r} (built-in meshes: {known})")
+    if path.is_dir():
+        raise InputError(f"{text}: is a directory, not a mesh file")
+    if not path.is_file():
+        raise InputError(f"{text}: not a regular file")
+    suffix = path.suffix.lower()
+    if suffix not in MESH_SUFFIXES:
+        raise InputError(
+            f"{text}: unknown mesh file type {suffix or '(none)'!r} (known: {', '.join(MESH_SUFFIXES)})"
+        )
+    size = path.stat().st_size
+    if size == 0:
+        raise InputError(f"{text}: empty file")
+    if size > MESH_MAX_BYTES:
+        raise InputError(f"{text}: file too large ({size} bytes; the limit is {MESH_MAX_BYTES})")
+
+
+def _parse(path: Path, text: str) -> Any:
+    import trimesh
+
+    try:
+        loaded = trimesh.load(str(path), force="mesh", process=True)
+    except Exception as exc:  # trimesh raises many types for a malformed file
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        raise InputError(f"{text}: malformed mesh file: {reason[:200]}") from None
+    if not isinstance(loaded, trimesh.Trimesh):
+        raise InputError(f"{text}: malformed mesh file: no triangle mesh in it")
+    return loaded
+
+
+def from_trimesh(mesh: Any, *, name: str = "mesh", source: dict[str, Any] | None = None) -> MeshObject:  # fmt: skip
+    """Validate a ``trimesh.Trimesh``: drop degenerate faces, orient outward, say what was found.
+
+    Raises
+    ------
+    InputError
+        No faces, non-finite coordinates, or zero volume (a flat mesh: nothing to grasp).
+    """
+    import trimesh
+
+    label = (source or {}).get("path", name)
+    if mesh is None or len(mesh.faces) == 0:
+        raise InputError(f"{label}: the mesh has no faces")
+    if not np.all(np.isfinite(mesh.vertices)):
+        raise InputError(f"{label}: the mesh has non-finite vertex coordinates")
+    notes: list[str] = []
+    diag = float(np.linalg.norm(np.ptp(mesh.vertices, axis=0)))
+    if diag == 0.0:
+        raise InputError(f"{label}: zero volume: every vertex is the same point")
+    keep = mesh.area_faces > _DEGENERATE_RTOL * diag * diag
+    dropped = int(np.count_nonzero(~keep))
+    if dropped:
+        mesh = mesh.copy()
+        mesh.update_faces(keep)
+        mesh.remove_unreferenced_vertices()
+        notes.append(f"{dropped} degenerate (zero-area) faces dropped")
+        if len(mesh.faces) == 0:
+            raise InputError(f"{label}: zero volume: every face is degenerate")
+    watertight = bool(mesh.is_watertight)
+    if watertight:
+        volume = float(mesh.volume)
+        if volume < 0:
+            mesh = mesh.copy()
+            mesh.invert()
+            volume = -volume
+            notes.append("faces were wound inward and were inverted")
+    else:
+        notes.append(
+            "not watertight: ray hits and sections are taken as they come; the volume is the "
+            "convex hull's"
+        )
+        try:
+            volume = float(mesh.convex_hull.volume)
+        except Exception:  # qhull refuses flat point sets
+            volume = 0.0
+    if not math.isfinite(volume) or volume <= _DEGENERATE_RTOL * diag**3:
+        raise InputError(f"{label}: zero volume: the mesh is flat")
+    units = getattr(mesh, "units", None)
+    notes.append(f"units: {units}" if units else "units: none stated; coordinates taken as given")
+    if not isinstance(mesh, trimesh.Trimesh):  # pragma: no cover - defensive
+        raise InputError(f"{label}: not a triangle mesh")
+    return MeshObject(name, mesh, watertight, dropped, volume, units, tuple(notes), dict(source or {}))  # fmt: skip
+
+
+def load_mesh(spec: str | Path | MeshObject) -> MeshObject:
+    """A mesh from a built-in name (``box``, ``cylinder``, ``sphere``) or a mesh file.
+
+    Parameters
+    ----------
+    spec : str, Path or MeshObject
+        A built-in name or a path with one of :data:`dualgrasp.config.MESH_SUFFIXES`.
+
+    Raises
+    ------
+    InputError
+        Unknown name, missing, empty, oversized or malformed file, or an invalid mesh.
+    """
+    if isinstance(spec, MeshObject):
+        return spec
+    text = str(spec)
+    if text in BUILTIN_MESHES:
+        return from_trimesh(_builtin(text), name=text, source={"type": "builtin"})
+    path = Path(text)
+    _check_file(path, text)
+    mesh = _parse(path, text)
+    return from_trimesh(mesh, name=path.stem, source={"type": "file", "path": text})

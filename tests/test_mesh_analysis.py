@@ -1,0 +1,239 @@
+"""Parallel-jaw grasps on meshes: the hand-derived answers of verification/mesh.md."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+trimesh = pytest.importorskip("trimesh")
+
+from dualgrasp.mesh.analysis import decide, grasp_geometry  # noqa: E402
+from dualgrasp.mesh.causes import MESH_CAUSES  # noqa: E402
+from dualgrasp.mesh.jaw import JawGrasps, jaw_contacts  # noqa: E402
+from dualgrasp.mesh.load import from_trimesh, load_mesh  # noqa: E402
+from dualgrasp.mesh.oracles3d import grasps_available  # noqa: E402
+from dualgrasp.mesh.sampling import antipodal_grasps  # noqa: E402
+
+
+def deg(mu: float) -> float:
+    return math.degrees(math.atan(mu))
+
+
+def causes(d) -> list:
+    return [MESH_CAUSES[c] if c >= 0 else None for c in d.cause]
+
+
+PLANAR = ("dual", "closed_form_2d")
+
+
+def three_d(d) -> list[str]:
+    return [k for k in d.verdicts if k.endswith("_3d") and k != "hard_3d"]
+
+
+def test_the_3d_oracles_come_from_the_grasps_package():
+    assert grasps_available()
+    d = decide(grasp_geometry(load_mesh("box"), JawGrasps.build([0, 0, 0], [1, 0, 0], [0, 0, 1])), 10.0)  # fmt: skip
+    assert {"socp_3d", "lp_3d", "closed_form_3d"} <= set(d.verdicts)
+
+
+@pytest.mark.parametrize("mu", [0.01, 0.3, 0.8, 2.0])
+def test_box_face_centre_grasp_closes_for_any_mu_with_soft_fingers(mu):
+    box = load_mesh("box")
+    geom = grasp_geometry(box, JawGrasps.build([0, 0, 0], [1, 0, 0], [0, 0, 1]))
+    c = geom.contacts
+    assert c.p1.tolist() == [[-1.0, 0.0, 0.0]] and c.n1.tolist() == [[1.0, 0.0, 0.0]]
+    assert c.p2.tolist() == [[1.0, 0.0, 0.0]] and c.n2.tolist() == [[-1.0, 0.0, 0.0]]
+    assert geom.sections[0].shape.perimeter == pytest.approx(6.0)
+    d = decide(geom, deg(mu))
+    for name in (*PLANAR, *three_d(d)):
+        assert d.verdicts[name].tolist() == [1], name
+    assert d.verdicts["hard_3d"].tolist() == [0]
+    assert d.margin3d[0] == pytest.approx(math.atan(mu))
+    assert causes(d) == [None]
+
+
+def test_box_face_centre_grasp_is_not_closure_without_friction():
+    geom = grasp_geometry(load_mesh("box"), JawGrasps.build([0, 0, 0], [1, 0, 0], [0, 0, 1]))
+    d = decide(geom, 0.0)
+    assert d.verdicts["socp_3d"].tolist() == [0] and d.verdicts["hard_3d"].tolist() == [0]
+    # The planar pair methods call theta = 0 degenerate (undecided), as on planar pairs.
+    assert d.verdicts["closed_form_2d"].tolist() == [-1] and d.verdicts["dual"].tolist() == [-1]
+    assert causes(d) == [None]
+
+
+@pytest.mark.parametrize(("mu", "closes"), [(0.3, 0), (0.8, 1)])
+def test_box_grasp_tilted_in_plane_by_20_degrees_closes_iff_theta_exceeds_20(mu, closes):
+    a = math.radians(20.0)
+    g = JawGrasps.build([0, 0, 0], [math.cos(a), math.sin(a), 0], [0, 0, 1])
+    geom = grasp_geometry(load_mesh("box"), g)
+    assert geom.contacts.p2[0, 1] == pytest.approx(math.tan(a))
+    d = decide(geom, deg(mu))
+    for name in (*PLANAR, "socp_3d", "closed_form_3d"):
+        assert d.verdicts[name].tolist() == [closes], name
+    assert d.margin3d[0] == pytest.approx(math.atan(mu) - a)
+
+
+def test_box_grasp_tilted_out_of_plane_slice_says_yes_3d_says_no():
+    a = math.radians(15.0)
+    g = JawGrasps.build([0, 0, 0], [math.cos(a), 0, math.sin(a)], [-math.sin(a), 0, math.cos(a)])
+    geom = grasp_geometry(load_mesh("box"), g)
+    sec = geom.sections[0]
+    # The section's normals at the contacts lie exactly along the closing axis (e1).
+    np.testing.assert_allclose(sec.n1, [1.0, 0.0], atol=1e-9)
+    np.testing.assert_allclose(sec.n2, [-1.0, 0.0], atol=1e-9)
+    d = decide(geom, deg(0.2))
+    assert d.verdicts["dual"].tolist() == [1] and d.verdicts["closed_form_2d"].tolist() == [1]
+    assert d.verdicts["socp_3d"].tolist() == [0] and d.verdicts["lp_3d"].tolist() == [0]
+    assert d.planar_margin[0] == pytest.approx(math.atan(0.2))
+    assert d.margin3d[0] == pytest.approx(math.atan(0.2) - a)
+    assert causes(d) == ["out-of-plane"]
+    both = decide(geom, deg(0.3))  # theta 16.7 > 15 deg: both say yes
+    assert both.verdicts["socp_3d"].tolist() == [1] and causes(both) == [None]
+
+
+@pytest.mark.parametrize("mu", [0.05, 0.3, 0.8])
+def test_cylinder_grasps_across_mid_face_and_along_the_axis_close(mu):
+    a = math.pi / 128
+    g = JawGrasps.build([[0, 0, 0], [0, 0, 0]], [[math.cos(a), math.sin(a), 0], [0, 0, 1]], [[0, 0, 1], [1, 0, 0]])  # fmt: skip
+    geom = grasp_geometry(load_mesh("cylinder"), g)
+    np.testing.assert_allclose(geom.contacts.p1[1], [0, 0, -1], atol=1e-12)
+    assert geom.sections[1].shape.perimeter == pytest.approx(6.0)
+    d = decide(geom, deg(mu))
+    for name in (*PLANAR, "socp_3d", "closed_form_3d"):
+        assert d.verdicts[name].tolist() == [1, 1], name
+    np.testing.assert_allclose(d.margin3d, math.atan(mu), atol=1e-9)
+
+
+def _face_normal_bound(tm) -> float:
+    # verification/mesh.md case 6: the largest angle between a face normal and a vertex of it.
+    v = tm.vertices[tm.faces]
+    v = v / np.linalg.norm(v, axis=2, keepdims=True)
+    cos = np.einsum("fvi,fi->fv", v, tm.face_normals)
+    return float(np.arccos(np.clip(cos.min(), -1, 1)))
+
+
+@pytest.mark.parametrize("mu", [0.3, 0.8])
+def test_sphere_every_antipodal_grasp_through_the_centre_closes(mu):
+    sphere = load_mesh("sphere")
+    bound = _face_normal_bound(sphere.mesh)
+    assert bound < math.atan(mu)
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(200, 3))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    z = np.cross(a, rng.normal(size=(200, 3)))
+    g = JawGrasps.build(np.zeros((200, 3)), a, z)
+    geom = grasp_geometry(sphere, g)
+    assert geom.usable.all()
+    d = decide(geom, deg(mu))
+    for name in (*PLANAR, "socp_3d"):
+        assert (d.verdicts[name] == 1).all(), name
+    assert (d.margin3d >= math.atan(mu) - 2 * bound - 1e-12).all()
+    assert (d.cause < 0).all()
+
+
+def test_sphere_faceting_bound_is_tight_enough_to_matter():
+    # Below the bound some centre grasps must fail: the bound is not vacuous.
+    sphere = load_mesh("sphere")
+    bound = _face_normal_bound(sphere.mesh)
+    rng = np.random.default_rng(3)
+    a = rng.normal(size=(300, 3))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    g = JawGrasps.build(np.zeros((300, 3)), a, np.cross(a, rng.normal(size=(300, 3))))
+    d = decide(grasp_geometry(sphere, g), math.degrees(0.25 * bound))
+    assert (d.verdicts["socp_3d"] == 0).any()
+
+
+def _two_lobes():
+    parts = [
+        trimesh.creation.box(bounds=[[-2, -0.5, -0.5], [-1, 0.5, 0.5]]),
+        trimesh.creation.box(bounds=[[1, -0.5, -0.5], [2, 0.5, 0.5]]),
+        trimesh.creation.box(bounds=[[-2, -0.5, 0.4], [2, 0.5, 0.8]]),
+    ]
+    return from_trimesh(trimesh.util.concatenate(parts), name="two-lobes")
+
+
+def test_contacts_on_different_components_of_the_section_are_cause_section():
+    geom = grasp_geometry(_two_lobes(), JawGrasps.build([0, 0, 0], [1, 0, 0], [0, 0, 1]))
+    assert geom.sections[0].reason == "different components"
+    d = decide(geom, deg(0.3))
+    assert d.verdicts["socp_3d"].tolist() == [1] and d.verdicts["dual"].tolist() == [0]
+    assert causes(d) == ["section"]
+
+
+def test_overlapping_bodies_are_sectioned_as_their_union():
+    # The same lobes, grasped through the bridge (z = 0.6): one contour, the union's outline.
+    geom = grasp_geometry(_two_lobes(), JawGrasps.build([0, 0, 0.6], [1, 0, 0], [0, 1, 0]))
+    sec = geom.sections[0]
+    assert sec.usable
+    # The union of the plane y = 0 with the three boxes: the outline of an "n" shape,
+    # 4 x 1.3 outer box minus the 2 x 0.9 notch between the lobes: perimeter 2 (4 + 1.3) + 2 * 0.9.
+    assert sec.shape.perimeter == pytest.approx(2 * (4 + 1.3) + 2 * 0.9)
+
+
+def test_jaws_that_miss_the_mesh_are_not_counted():
+    g = JawGrasps.build([[0, 0, 5], [0, 0, 0]], [[1, 0, 0], [1, 0, 0]], [[0, 0, 1], [0, 0, 1]])
+    d = decide(grasp_geometry(load_mesh("box"), g), 20.0)
+    assert d.hit.tolist() == [False, True]
+    assert d.summary()["grasps"] == 1 and d.summary()["missed"] == 1
+    assert d.verdicts["socp_3d"].tolist() == [-1, 1]
+
+
+def test_antipodal_sampler_draws_axes_inside_the_cone_at_the_first_contact():
+    box = load_mesh("box")
+    cone = math.radians(20.0)
+    g = antipodal_grasps(box, 100, cone=cone, seed=4)
+    c = jaw_contacts(box, g)
+    # On a convex object the jaw-1 contact is the sampled surface point: the axis is within
+    # the sampling cone of its inward normal.
+    ang = np.arccos(np.clip(np.einsum("ij,ij->i", g.axis, c.n1), -1, 1))
+    assert (ang <= cone + 1e-9).all() and ang.max() > 0.5 * cone
+    again = antipodal_grasps(box, 100, cone=cone, seed=4)
+    np.testing.assert_array_equal(g.axis, again.axis)
+
+
+def test_vertex_normals_on_the_sphere_are_closer_to_radial_than_face_normals():
+    sphere = load_mesh("sphere")
+    rng = np.random.default_rng(1)
+    a = rng.normal(size=(100, 3))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    g = JawGrasps.build(np.zeros((100, 3)), a, np.cross(a, rng.normal(size=(100, 3))))
+    dev = {}
+    for mode in ("face", "vertex"):
+        c = jaw_contacts(sphere, g, normals=mode)
+        dev[mode] = np.arccos(np.clip(np.einsum("ij,ij->i", c.n1, a), -1, 1)).mean()
+    assert dev["vertex"] < 0.5 * dev["face"]
+
+
+@pytest.mark.slow
+def test_real_objects_have_no_unexplained_disagreement():
+    """Acceptance at a reduced size (README: 100 objects): 10 of pybullet's random objects."""
+    pytest.importorskip("pybullet_data")
+    from dualgrasp.mesh.objects import resolve_set
+    from dualgrasp.mesh.sampling import mixed_grasps
+
+    seen = set()
+    for path in resolve_set("pybullet:random_urdfs", limit=10):
+        mesh = load_mesh(path)
+        geom = grasp_geometry(mesh, mixed_grasps(mesh, 200, cone=math.atan(0.8), seed=0))
+        for mu in (0.3, 0.8):
+            d = decide(geom, deg(mu))
+            assert d.summary()["unexplained"] == 0, (path, mu)
+            seen |= {k for k, v in d.summary()["causes"].items() if v}
+    assert {"out-of-plane", "section"} <= seen
+
+
+def test_vertex_normals_are_used_by_both_the_slice_and_3d():
+    # With interpolated vertex normals the slice takes the same normals projected into the
+    # plane: on the sphere, every centre grasp has planar margin >= 3-D margin and no
+    # unexplained disagreement.
+    from dualgrasp.mesh.sampling import mixed_grasps
+
+    sphere = load_mesh("sphere")
+    geom = grasp_geometry(sphere, mixed_grasps(sphere, 60, cone=0.6, seed=2), normals="vertex")
+    np.testing.assert_allclose(geom.m1[geom.usable], geom.proj1[geom.usable])
+    d = decide(geom, deg(0.3))
+    ok = geom.usable
+    assert (d.planar_margin[ok] >= d.margin3d[ok] - 1e-12).all()
+    assert d.summary()["unexplained"] == 0
