@@ -148,7 +148,9 @@ def test_a_shape_that_fails_to_load_is_a_record_with_its_error(tmp_path):
     assert rec["status"] == "error" and rec["crosscheck"] is None
     assert rec["error"]["stage"] == "load" and rec["error"]["final"] is True
     assert rec["error"]["message"].startswith(f"{bad}: malformed JSON")  # the file's own path
-    assert ResultsStore.valid(rec, task.key) and ResultsStore.is_done(rec)
+    store = ResultsStore(tmp_path / "r")
+    store.write(rec)  # with its checksum: what makes a record valid
+    assert ResultsStore.valid(store.load(task.key), task.key) and ResultsStore.is_done(rec)
 
 
 def test_a_file_changed_since_it_was_hashed_is_redone_not_recorded_as_final(tmp_path):
@@ -173,7 +175,11 @@ def test_store_sees_whole_records_only(tmp_path):
     write(store.path("1" * 32), text)  # a whole record under another key
     assert store.keys() == ["0" * 32, "1" * 32, task.key]
     assert store.load("0" * 32) is None and store.load("1" * 32) is None
-    assert [r["key"] for r in store.records()] == [task.key]
+    assert store.check("0" * 32) == (None, "not whole JSON")
+    assert store.check("1" * 32) == (None, "its key is not its file's name")
+    assert [r["key"] for r in store.records([task.key, "2" * 32])] == [task.key]  # 2...: none
+    with pytest.raises(InputError, match="0{32}.json: damaged audit record"):
+        list(store.records())  # never trusted: named
 
 
 def test_summary_counts_shapes_pairs_causes_errors_and_slowest(tmp_path):
@@ -201,7 +207,7 @@ def test_audit_report_escapes_names_and_is_written_whole(tmp_path):
         store.write(run_task(t.to_dict()))
     out = tmp_path / "report"
     summary = write_audit_report(store.root, out)
-    assert sorted(p.name for p in out.iterdir()) == ["index.html", "report.md", "summary.json"]
+    assert sorted(p.name for p in out.iterdir()) == [".dualgrasp-output", "index.html", "report.md", "summary.json"]  # fmt: skip
     page = (out / "index.html").read_text()
     assert "<script>" not in page and "&lt;script&gt;" in page and "<img>" not in page
     md = (out / "report.md").read_text()

@@ -34,6 +34,7 @@ import pytest
 
 pytest.importorskip("distributed")
 
+from dualgrasp.audit.store import ResultsStore  # noqa: E402 - after the skip
 
 
 @dataclass(frozen=True)
@@ -91,7 +92,8 @@ def records(out: Path) -> dict[str, dict]:
 
 
 def comparable(rec: dict) -> dict:
-    return {k: v for k, v in rec.items() if k != "timing"}
+    """A record but its wall times (and the checksum, which covers them)."""
+    return {k: v for k, v in rec.items() if k not in ("timing", "checksum")}
 
 
 def differences(a: object, b: object, path: str = "") -> list[str]:
@@ -172,7 +174,8 @@ def test_killed_audit_leaves_only_whole_records_and_resumes_what_is_missing(kill
     assert result["skipped"] == len(before) and result["ran"] == total - len(before)
     assert info["kept"] == set(info["stamps"])  # records from before the kill not rewritten
     for key, rec in after.items():
-        assert rec["key"] == key and rec["format"] == "dualgrasp-audit-record/1"
+        assert rec["key"] == key and rec["format"] == "dualgrasp-audit-record/2"
+        assert ResultsStore(out).check(key) == (rec, None)  # checksum, identity, fields
     for key, rec in before.items():
         assert not differences(comparable(after[key]), comparable(rec))
     index = json.loads((out / "index.json").read_text())

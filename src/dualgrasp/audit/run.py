@@ -24,10 +24,12 @@ angle. The pieces, each usable alone and each importable from here:
     (temporary file, fsync, ``os.replace``) as its task completes, plus ``RESULTS/index.json``
     (the manifest) written atomically at the end.
 :func:`run_audit` (here)
-    Skips every task whose record exists and is valid, submits the others to Dask
-    (``client.submit`` + ``as_completed``, a bounded number in flight) and writes each record
-    as it arrives. A killed audit loses nothing finished; run again, it does only what is
-    missing.
+    Skips every task whose record exists and is trusted (its checksum, key and fields
+    check: :func:`~dualgrasp.audit.store.record_problem`; a damaged one is named in a
+    warning and redone), submits the others to Dask (``client.submit`` + ``as_completed``,
+    a bounded number in flight) and writes each record as it arrives, holding
+    ``RESULTS/.lock`` throughout (a second audit on the same RESULTS is refused). A killed
+    audit loses nothing finished; run again, it does only what is missing.
 
 Records are deterministic: whatever the scheduler, the same task gives the same record,
 except under the key ``timing`` (wall times and the worker's name).
@@ -42,8 +44,11 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
+import signal
+import threading
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field
@@ -162,20 +167,47 @@ def open_client(scheduler: str | None = None, workers: int | None = None) -> tup
     n = available_cores() if workers is None else int(workers)
     if n < 1:
         raise InputError(f"workers must be >= 1, got {workers!r}")
-    cluster = LocalCluster(
-        n_workers=n,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
-    client = Client(cluster)
+    with _sigint_ignored():  # inherited by the worker processes: Ctrl-C stops the client only
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            # the scheduler's HTTP server (health, metrics) even without a dashboard: on a
+            # free port, not 8787 (another cluster's, which warned and leaked a socket)
+            scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+            silence_logs=logging.CRITICAL,  # worker-side logs: what matters is in the records
+        )
+        client = Client(cluster)
 
     def close() -> None:
         client.close()
         cluster.close()
 
     return client, close
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """Ignore SIGINT while the body starts processes (they inherit it, and Python keeps an
+    ignored SIGINT ignored): Ctrl-C in a terminal reaches every process of the group, and
+    workers that died of it would print their tracebacks; the client's process alone
+    handles it and closes the cluster."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _silence_dask() -> None:
+    """Nothing more from distributed's loggers: the audit is stopping (Ctrl-C, SIGTERM, an
+    error) and closing the cluster logs every worker's end, with tracebacks."""
+    for name in ("distributed", "dask", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
 
 
 # --------------------------------------------------------------------------------------
@@ -255,13 +287,15 @@ def run_audit(
         base_height=base_height, limit=limit,
     )  # fmt: skip
     run = _Run(client, scheduler, workers, chunk, solver_threads, max_in_flight, progress)
-    records, todo = _open_store(store, tasks)
-    skipped, total = len(records), len(tasks)
-    if progress is not None:
-        progress("audit", skipped, total)
-    log.info("%d tasks: %d recorded already, %d to run", total, skipped, len(todo))
-    failed, address = _run_todo(run, todo, store, records, total) if todo else ([], "")
-    store.write_index(index_document(tasks, store, records, started))
+    store.create()
+    with store.lock():  # one audit at a time on a RESULTS
+        records, todo = _open_store(store, tasks)
+        skipped, total = len(records), len(tasks)
+        if progress is not None:
+            progress("audit", skipped, total)
+        log.info("%d tasks: %d recorded already, %d to run", total, skipped, len(todo))
+        failed, address = _run_todo(run, todo, store, records, total) if todo else ([], "")
+        store.write_index(index_document(tasks, store, records, started))
     return AuditResult(
         out=str(store.root),
         tasks=total,
@@ -275,21 +309,20 @@ def run_audit(
 
 
 def _open_store(store: ResultsStore, tasks: Sequence[AuditTask]) -> tuple[dict[str, dict[str, Any]], list[AuditTask]]:  # fmt: skip
-    """Make the results directory, clear a killed run's leftovers; the records to keep and
-    the tasks to do."""
-    store.create()
-    stale = store.remove_stale_temporaries()
+    """Clear a killed run's leftovers (the lock is held: every temporary file is one); the
+    records to keep and the tasks to do (a damaged record is named and redone)."""
+    stale = store.remove_stale_temporaries(older_than_s=0.0)
     if stale:
         log.info("removed %d temporary files left by an earlier run", stale)
     records: dict[str, dict[str, Any]] = {}
     todo: list[AuditTask] = []
     for t in tasks:
-        rec = store.load(t.key)
+        rec, problem = store.check(t.key)
         if rec is not None and store.is_done(rec):
             records[t.key] = rec
         else:
-            if store.path(t.key).exists() and rec is None:
-                log.warning("%s: not a whole record; redoing it", store.path(t.key))
+            if problem:
+                log.warning("%s: damaged record (%s); redoing it", store.path(t.key), problem)
             todo.append(t)
     return records, todo
 
@@ -303,6 +336,9 @@ def _run_todo(run: _Run, todo: Sequence[AuditTask], store: ResultsStore, records
     try:
         address = str(getattr(client.scheduler, "address", "") or "")
         return _submit_all(client, todo, store, records, total, run), address
+    except BaseException:
+        _silence_dask()  # stopping early: one line from the command line, no worker logs
+        raise
     finally:
         if close is not None:
             close()

@@ -41,13 +41,16 @@ __all__ = [
     "DEFAULT_LIMIT",
     "AuditTask",
     "task_key",
+    "identity_key",
+    "record_checksum",
     "make_tasks",
     "crosscheck_summary",
     "run_task",
 ]
 
 #: Written into every record and part of every key: a new format means new keys.
-RECORD_FORMAT = "dualgrasp-audit-record/1"
+#: /2: every record carries ``checksum`` (:func:`record_checksum`).
+RECORD_FORMAT = "dualgrasp-audit-record/2"
 #: Disagreements kept per record (the first ones in pair order).
 DEFAULT_LIMIT = 20
 
@@ -80,14 +83,42 @@ def task_key(inp: ShapeInput, params: Mapping[str, Any]) -> str:
     >>> task_key(a, {"half_angle_deg": 30.0}) == task_key(a, {"half_angle_deg": 20.0})
     False
     """
+    return identity_key({"kind": inp.kind, "name": inp.name, "sha256": inp.sha256}, params, __version__)  # fmt: skip
+
+
+def identity_key(input_id: Mapping[str, Any], params: Mapping[str, Any], version: str, record_format: str = RECORD_FORMAT) -> str:  # fmt: skip
+    """:func:`task_key` from plain values: the input's ``kind``, ``name`` and ``sha256``, the
+    parameters, the version and the record format (how a record's key is checked against the
+    identity it carries)."""
     ident = {
-        "format": RECORD_FORMAT,
-        "version": __version__,
-        "input": {"kind": inp.kind, "name": inp.name, "sha256": inp.sha256},
+        "format": record_format,
+        "version": version,
+        "input": {k: input_id[k] for k in ("kind", "name", "sha256")},
         "params": dict(params),
     }
     text = json.dumps(ident, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def record_checksum(record: Mapping[str, Any]) -> str:
+    """SHA-256 of a record's content: its canonical JSON (keys sorted) without ``checksum``.
+
+    Written into each record by :meth:`~dualgrasp.audit.store.ResultsStore.write` and
+    checked whenever a record is read: an edited number or type changes it. It detects
+    damage and hand edits, not a forger (who can recompute it), so records are also checked
+    field by field (:func:`dualgrasp.audit.store.record_problem`).
+
+    Examples
+    --------
+    >>> a = record_checksum({"x": 1.5, "y": [1, 2]})
+    >>> a == record_checksum({"y": [1, 2], "x": 1.5, "checksum": "old"})
+    True
+    >>> a == record_checksum({"x": 1.25, "y": [1, 2]})
+    False
+    """
+    body = {k: v for k, v in record.items() if k != "checksum"}
+    text = json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 # --------------------------------------------------------------------------------------

@@ -3,7 +3,16 @@
 Each sub-command lives in its own module of this package with two functions:
 ``register(subparsers)`` adds its parser (cheap: no heavy imports) and ``run(args)``
 does the work (importing what it needs, so ``dualgrasp gsi`` never loads cvxpy or
-matplotlib). Errors a user can cause become one line on stderr and exit status 2.
+matplotlib).
+
+Every error ends as exactly one line on stderr (:func:`main`): a
+:class:`~dualgrasp.errors.DualGraspError` (bad input), an OSError (a file that cannot be
+written: a full disk, a vanished directory; ``<path>: <reason>``), running out of memory
+or of recursion depth (input nested too deeply) all exit 2; any other exception is a bug
+in dualgrasp and says so ("internal error", exit 2 as well, ``-vv`` logs the traceback).
+Ctrl-C (SIGINT) exits 130 and SIGTERM 143 (128 + the signal), each with one line: both
+unwind through the code as KeyboardInterrupt, so atomic writers remove their temporary
+files and the audit stops its cluster.
 """
 
 from __future__ import annotations
@@ -11,13 +20,17 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import os
+import signal
 import sys
+import threading
 from collections.abc import Sequence
+from typing import Any
 
 from dualgrasp import __version__
 from dualgrasp.errors import DualGraspError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "Terminated"]
 
 log = logging.getLogger(__name__)
 
@@ -33,8 +46,18 @@ COMMANDS: tuple[str, ...] = (
     "demo",
     "verify",
     "audit",
+    "compare",
     "bench",
+    "mesh",
 )
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is so that it unwinds as for Ctrl-C (exit 143)."""
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise Terminated
 
 
 class _Parser(argparse.ArgumentParser):
@@ -82,21 +105,65 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 0
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        return int(args.run(args) or 0)
+        return _run(args)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(args: argparse.Namespace) -> int:
+    """``args.run(args)``, every exception turned into one line on stderr and its status."""
+    from dualgrasp.cli._common import EXIT_INPUT, EXIT_INTERRUPTED, EXIT_TERMINATED
+
+    def fail(message: str) -> int:
+        print(f"dualgrasp {args.command}: {message}", file=sys.stderr)
+        return EXIT_INPUT
+
+    try:
+        status = int(args.run(args) or 0)
+        sys.stdout.flush()  # a full or closed stdout fails here, not at exit
+        return status
     except DualGraspError as exc:
-        print(f"dualgrasp {args.command}: error: {_one_line(exc)}", file=sys.stderr)
-        return 2
+        return fail(f"error: {_one_line(exc)}")
     except MemoryError:
-        print(
-            f"dualgrasp {args.command}: error: out of memory (try fewer samples)", file=sys.stderr
-        )
-        return 2
-    except KeyboardInterrupt:
-        print(f"dualgrasp {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return fail("error: out of memory (try fewer samples)")
+    except RecursionError:
+        return fail("error: input nested too deeply (Python's recursion limit was reached)")
     except BrokenPipeError:
         return 0
+    except OSError as exc:
+        from dualgrasp._files import describe_os_error
+
+        _drop_unwritable_stdout()
+        return fail(f"error: {_one_line_text(describe_os_error(exc))}")
+    except Terminated:
+        print(f"dualgrasp {args.command}: terminated (SIGTERM)", file=sys.stderr)
+        return EXIT_TERMINATED
+    except KeyboardInterrupt:
+        print(f"dualgrasp {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception as exc:  # a bug: still one line, the traceback only when asked for
+        log.debug("internal error", exc_info=True)
+        return fail(
+            f"internal error: {type(exc).__name__}: {_one_line(exc)} "
+            "(a bug in dualgrasp: please report it; -vv shows the traceback)"
+        )
+
+
+def _drop_unwritable_stdout() -> None:
+    """If stdout cannot take what is buffered (a full disk, /dev/full), point it at
+    /dev/null: Python would otherwise report the failed flush again at exit."""
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
 
 
 def _available(parser: argparse.ArgumentParser) -> set[str]:
@@ -107,4 +174,8 @@ def _available(parser: argparse.ArgumentParser) -> set[str]:
 
 
 def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split()) or type(exc).__name__
+    return _one_line_text(str(exc)) or type(exc).__name__
+
+
+def _one_line_text(text: str) -> str:
+    return " ".join(text.split())

@@ -20,6 +20,8 @@ __all__ = [
     "EXIT_FINDINGS",
     "EXIT_INPUT",
     "EXIT_INTERRUPTED",
+    "EXIT_TERMINATED",
+    "add_force_option",
     "add_exit_zero_option",
     "findings_status",
     "MODES",
@@ -103,9 +105,20 @@ def add_band_option(parser: argparse.ArgumentParser) -> None:
 
 
 #: Exit statuses of every command: 0 done and every finding explained; 1 the run found what
-#: a CI job must not pass (unexplained disagreements, errors, an unmet check); 2 bad input
-#: (one line on stderr); 130 interrupted.
+#: a CI job must not pass (unexplained disagreements, errors, an unmet check); 2 any error
+#: (bad input, a file that cannot be written, an internal error: one line on stderr);
+#: 130 interrupted (Ctrl-C); 143 terminated (SIGTERM).
 EXIT_OK, EXIT_FINDINGS, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_TERMINATED = 143
+
+
+def add_force_option(parser: argparse.ArgumentParser) -> None:
+    """``--force``: let ``--out`` replace a directory that is not a previous report."""
+    parser.add_argument(
+        "--force", action="store_true",
+        help="replace --out even if it holds files dualgrasp did not write (never the "
+        "working or home directory, /, a mount point or a directory holding an input)",
+    )  # fmt: skip
 
 
 def add_exit_zero_option(parser: argparse.ArgumentParser) -> None:

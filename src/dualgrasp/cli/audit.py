@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 from typing import Any
 
@@ -28,7 +27,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "angle: one task per (shape, angle) on Dask, a LocalCluster by default. Each task's "
         "record is written to RESULTS/tasks/<key>.json as it completes, atomically, so an "
         "audit that is stopped loses nothing finished and, run again, does only what is "
-        "missing. RESULTS/index.json lists the audit's tasks at the end.",
+        "missing. RESULTS/index.json lists the audit's tasks at the end. Each record carries "
+        "a checksum and is checked when read: a damaged one is named and redone. RESULTS "
+        "must be new, empty or an audit's results; one audit at a time writes there (a "
+        "lock). Ctrl-C stops it (exit 130), SIGTERM too (exit 143).",
     )  # fmt: skip
     p.add_argument(
         "inputs", metavar="INPUT", nargs="+",
@@ -97,10 +99,6 @@ class _TaskBar:
             self.bar = None
 
 
-def _terminate(signum: int, frame: Any) -> None:
-    raise KeyboardInterrupt
-
-
 def quiet_dask(verbose: int) -> None:
     """Dask logs every worker start and stop at INFO: keep that for ``-vv``."""
     import logging
@@ -115,11 +113,14 @@ def quiet_dask(verbose: int) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from dualgrasp._files import check_output_dir
     from dualgrasp.audit.run import run_audit
 
+    # RESULTS: new, empty or an audit's; writable, with room; before anything runs. SIGTERM
+    # and Ctrl-C unwind as KeyboardInterrupt (dualgrasp.cli.main), closing the cluster.
+    check_output_dir(args.out, kind="audit", inputs=args.inputs)
     quiet_dask(args.verbose)
     bar = _TaskBar(args.progress)
-    previous = signal.signal(signal.SIGTERM, _terminate)  # stop the cluster cleanly
     try:
         result = run_audit(
             args.inputs, angles_from(args), args.out, samples=args.samples, mode=args.mode,
@@ -128,7 +129,6 @@ def run(args: argparse.Namespace) -> int:
         )  # fmt: skip
     finally:
         bar.close()
-        signal.signal(signal.SIGTERM, previous)
     if args.json:
         emit_json(result.to_dict())
     else:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from dualgrasp.cli._common import emit_json, positive_int
+from dualgrasp.cli._common import add_force_option, emit_json, positive_int
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -20,8 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--out",
         default="reports/paper",
         metavar="DIR",
-        help="report directory (default reports/paper)",
+        help="report directory (default reports/paper; replaced only if empty or a previous report)",
     )
+    add_force_option(p)
     p.add_argument(
         "--samples",
         type=positive_int,
@@ -29,22 +30,26 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="N",
         help="contacts for the cross-check (default 300)",
     )
+    p.add_argument(
+        "--timings",
+        action="store_true",
+        help="record each method's wall time in the report (it then differs from run to run; "
+        "without it the report is reproducible byte for byte)",
+    )
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     import time
-    from pathlib import Path
 
+    from dualgrasp._files import adopt_output_dir, check_output_dir
     from dualgrasp.cli._progress import ProgressBars
     from dualgrasp.compare.analysis import analyse
     from dualgrasp.dual.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
-    from dualgrasp.errors import InputError
     from dualgrasp.report import write_report
 
-    if Path(args.out).exists() and not Path(args.out).is_dir():
-        raise InputError(f"{args.out}: exists and is not a directory")
+    out = check_output_dir(args.out, kind="report", force=args.force)  # before the work
     t0 = time.perf_counter()
     angles = sorted(PAPER["angles"])
     if not args.json:
@@ -54,9 +59,16 @@ def run(args: argparse.Namespace) -> int:
         )
     with ProgressBars() as bars:
         analysis = analyse(SHAPE_NAME, angles, samples=args.samples, progress=bars)
+    if args.force:
+        adopt_output_dir(out)
+    # The committed reports/paper/ is what this writes on a clean checkout, byte for byte:
+    # no date (unless SOURCE_DATE_EPOCH is set), no timings unless asked, and the command
+    # recorded without --out (where the report goes does not change what it says).
     summary = write_report(
-        [analysis], args.out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE
-    )
+        [analysis], out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE,
+        command=f"dualgrasp demo --samples {args.samples}" + (" --timings" if args.timings else ""),
+        reproducible=True, timings=args.timings,
+    )  # fmt: skip
     seconds = time.perf_counter() - t0
     shape = summary["shapes"][0]
     if args.json:

@@ -10,6 +10,7 @@ from dualgrasp.cli._common import (
     MODES,
     SOLVER_CHOICES,
     add_angle_options,
+    add_force_option,
     add_shape_options,
     angles_from,
     finite_float,
@@ -23,7 +24,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Analyse each shape at each angle (GSI curves from the base point, "
         "the cross-check of all ordered pairs of N sampled contacts, the GSI against the "
         "classical measures) and write DIR/index.html, DIR/report.md, DIR/summary.json and "
-        "the figures (SVG and PNG) under DIR/figures. The directory is written atomically. "
+        "the figures (SVG and PNG) under DIR/figures. The directory is written atomically; "
+        "an existing DIR is replaced only if it is empty or a previous report (--force for "
+        "any other), and never if it is the working or home directory, a mount point or "
+        "holds an input; that it can be written is checked before the analysis. "
         "With --from RESULTS, report on the records of a `dualgrasp audit` instead.",
     )  # fmt: skip
     add_shape_options(p, nargs="*")
@@ -71,29 +75,32 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="Clarabel path for the programs (default direct)",
     )
     p.add_argument(
-        "--out", required=True, metavar="DIR", help="the report directory (replaced atomically)"
-    )
+        "--out", required=True, metavar="DIR",
+        help="the report directory (replaced atomically; only an empty one or a previous report)",
+    )  # fmt: skip
+    add_force_option(p)
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
+    from dualgrasp._files import adopt_output_dir, check_output_dir
     from dualgrasp.errors import InputError
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"{out}: exists and is not a directory")
+    if args.from_results and args.shape:
+        raise InputError("give either shapes or --from RESULTS, not both")
+    inputs = [args.from_results] if args.from_results else list(args.shape or [])
+    # every rule of --out, and a write probe, before any analysis (dualgrasp._files)
+    out = check_output_dir(args.out, kind="report", inputs=inputs, force=args.force)
 
     if args.from_results:
-        if args.shape:
-            raise InputError("give either shapes or --from RESULTS, not both")
         try:
             from dualgrasp.report.audit import write_audit_report
         except ModuleNotFoundError as exc:  # pragma: no cover - depends on the audit module
             raise InputError(f"audit reports are not available: {exc}") from None
-        write_audit_report(args.from_results, args.out)
+        if args.force:
+            adopt_output_dir(out)
+        write_audit_report(args.from_results, out)
         if not args.quiet:
             print(f"audit report written to {args.out}/index.html")
         return 0
@@ -127,8 +134,10 @@ def run(args: argparse.Namespace) -> int:
                     progress=bars,
                 )  # fmt: skip
             )
+    if args.force:  # only now, once the analysis is done: --force makes DIR replaceable
+        adopt_output_dir(out)
     summary = write_report(
-        analyses, args.out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE
+        analyses, out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE
     )
     if not args.quiet:
         print(

@@ -1,7 +1,9 @@
 """Writing a report directory atomically: readers see the old report or the new one, never half.
 
 :func:`atomic_directory` is :func:`dualgrasp._files.atomic_directory` (the one implementation
-of atomic writing); :func:`write_documents` writes the three files every report has.
+of atomic writing, and of the rules of what an output may replace: only an empty directory
+or a previous report, marked by ``.dualgrasp-output``; never the working or home directory,
+``/`` or a mount point); :func:`write_documents` writes the three files every report has.
 
 Examples
 --------
@@ -10,7 +12,7 @@ Examples
 >>> with atomic_directory(out) as tmp:
 ...     write_documents(tmp, {"n": 1}, "# hi\\n", "<p>hi</p>\\n")
 >>> sorted(p.name for p in out.iterdir())
-['index.html', 'report.md', 'summary.json']
+['.dualgrasp-output', 'index.html', 'report.md', 'summary.json']
 """
 
 from __future__ import annotations
