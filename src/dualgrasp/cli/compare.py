@@ -1,0 +1,153 @@
+"""``dualgrasp compare``: is the GSI a predictor of robustness? (issue 18; docs/method.md section 12)"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from typing import Any
+
+from dualgrasp.cli._common import (
+    MODES,
+    add_angle_options,
+    add_force_option,
+    angles_from,
+    emit_json,
+    positive_int,
+)
+from dualgrasp.config import (
+    COMPARE_MAP_FACTOR,
+    COMPARE_SAMPLES,
+    COMPARE_SEED,
+    ROBUST_DRAWS,
+    ROBUST_SIGMA_FRACTION,
+)
+
+
+def _fraction(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(v) and 0 < v < 1):
+        raise argparse.ArgumentTypeError(f"expected a fraction in (0, 1), got {text!r}")
+    return v
+
+
+def _nonnegative(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return v
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "compare", help="rank correlation and regret of the GSI, epsilon and the margin against robustness",  # fmt: skip
+        description="For every shape and angle, score every pair of N sampled contacts by the "
+        "GSI, the Ferrari-Canny epsilon (L1) and the angular margin, and compare them with "
+        "two robustness targets: the independent contact-region radius (exact on polygons, "
+        "bounded on a force-closure map for smooth shapes) and the probability of staying "
+        "force closure when each contact slides by Gaussian noise. Writes a report "
+        "(index.html, report.md, summary.json, figures/) to --out.",
+    )  # fmt: skip
+    p.add_argument(
+        "corpus", metavar="CORPUS", nargs="+",
+        help="shape files, directories, globs, built-in names (as `audit`), or "
+        "random:[FAMILY:]COUNT[:SEED] for random shapes of the verification families",
+    )  # fmt: skip
+    add_angle_options(p, multiple=True)
+    p.add_argument(
+        "--out", required=True, metavar="DIR",
+        help="report directory (a new, empty or previous report's; checked before the work)",
+    )  # fmt: skip
+    p.add_argument(
+        "--samples", type=positive_int, default=COMPARE_SAMPLES, metavar="N",
+        help=f"contacts per shape (default {COMPARE_SAMPLES})",
+    )  # fmt: skip
+    p.add_argument(
+        "--draws", type=positive_int, default=ROBUST_DRAWS, metavar="K",
+        help=f"Monte Carlo draws per pair (default {ROBUST_DRAWS})",
+    )  # fmt: skip
+    p.add_argument(
+        "--sigma", type=_fraction, default=ROBUST_SIGMA_FRACTION, metavar="F",
+        help=f"contact slide noise as a fraction of the perimeter (default {ROBUST_SIGMA_FRACTION})",
+    )  # fmt: skip
+    p.add_argument(
+        "--map-factor", type=positive_int, default=COMPARE_MAP_FACTOR, metavar="K",
+        help=f"smooth shapes: force-closure map grid points per contact (default {COMPARE_MAP_FACTOR})",
+    )  # fmt: skip
+    p.add_argument(
+        "--mu-sd", type=_nonnegative, metavar="SD",
+        help="uncertain friction in the robust probability: mu ~ N(tan(angle), SD^2), clipped at 0",
+    )  # fmt: skip
+    p.add_argument("--mode", choices=MODES, default="any", help="finger orientations allowed")
+    p.add_argument("--seed", type=int, default=COMPARE_SEED, help="seed of the draws and bootstrap")
+    p.add_argument(
+        "--workers", type=positive_int, metavar="K",
+        help="run the tasks on a Dask LocalCluster of K processes (default: in this process)",
+    )  # fmt: skip
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run the tasks on a running Dask scheduler")  # fmt: skip
+    p.add_argument("--json", action="store_true", help="print the summary's headline numbers as JSON")  # fmt: skip
+    add_force_option(p)
+    p.set_defaults(run=run)
+
+
+def _progress(enabled: bool) -> Any:
+    if not enabled:
+        return None
+
+    def show(done: int, total: int) -> None:
+        print(f"\rcompare: {done}/{total} tasks", end="" if done < total else "\n",
+              file=sys.stderr, flush=True)  # fmt: skip
+
+    return show
+
+
+def run(args: argparse.Namespace) -> int:
+    from dualgrasp.report.comparison import write_comparison_report
+    from dualgrasp.robustness.comparison import summarise
+    from dualgrasp.robustness.corpus import corpus_shapes, run_tasks
+
+    if args.workers or args.scheduler:
+        from dualgrasp.cli.audit import quiet_dask
+
+        quiet_dask(args.verbose)
+    from dualgrasp._files import adopt_output_dir, check_output_dir
+
+    # every rule of --out and a write probe before the work (minutes on a large corpus)
+    inputs = [c for c in args.corpus if not str(c).startswith("random:")]
+    out_dir = check_output_dir(args.out, kind="report", inputs=inputs, force=args.force)
+    angles = [float(a) for a in angles_from(args)]
+    shapes = corpus_shapes(args.corpus)
+    t0 = time.perf_counter()
+    results = run_tasks(
+        shapes, angles, workers=args.workers, scheduler=args.scheduler,
+        progress=_progress(sys.stderr.isatty()), samples=args.samples, draws=args.draws,
+        sigma_fraction=args.sigma, map_factor=args.map_factor, seed=args.seed, mode=args.mode,
+        mu_sd=args.mu_sd,
+    )  # fmt: skip
+    summary = summarise(results, seed=args.seed)
+    seconds = time.perf_counter() - t0
+    settings = {
+        "angles": angles, "samples": args.samples, "draws": args.draws,
+        "sigma_fraction": args.sigma, "map_factor": args.map_factor, "mode": args.mode,
+        "seed": args.seed, "corpus": list(args.corpus), "mu_sd": args.mu_sd,
+        "runner": "dask" if (args.workers or args.scheduler) else "in-process",
+    }  # fmt: skip
+    if args.force:  # only now, once the work is done: --force makes DIR replaceable
+        adopt_output_dir(out_dir)
+    out = write_comparison_report(results, summary, out_dir, settings, seconds)
+    if args.json:
+        emit_json({k: out[k] for k in ("headline", "correlation", "difference", "regret", "counts", "seconds")})  # fmt: skip
+    else:
+        c = out["counts"]
+        print(f"compare {args.out}: {c['shapes']} shapes x {len(angles)} angles = {c['tasks']} tasks, "
+              f"{c['pairs']:,} pairs in {seconds:.1f} s")  # fmt: skip
+        for line in out["headline"]:
+            print("  " + line)
+    return 0
