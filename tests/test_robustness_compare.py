@@ -13,7 +13,7 @@ from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import builtin
 from dualgrasp.robustness.comparison import evaluate_task, summarise
 from dualgrasp.robustness.corpus import corpus_shapes
-from dualgrasp.robustness.demo import quadrangle_robustness, robustness_html, robustness_markdown
+from dualgrasp.robustness.demo import quadrangle_robustness, robustness_section
 from dualgrasp.robustness.probability import polygon_probability
 from dualgrasp.robustness.regions import polygon_regions
 from dualgrasp.robustness.stats import bootstrap_mean, regret, spearman
@@ -101,8 +101,9 @@ def test_demo_section_at_the_paper_ogps() -> None:
     sampled = [g for k, g in grasps.items() if k != "paper OGP (base R)"]
     assert grasps["robust probability"]["probability"] == max(g["probability"] for g in sampled)
     assert grasps["region radius"]["radius"] == max(g["radius"] for g in sampled)
-    assert "| paper OGP (base R) | 0 | 7.62 |" in robustness_markdown(sec)
-    assert robustness_html(sec).startswith("<section>")
+    table = [b for b in robustness_section({"robustness": sec}) if b[0] == "table"][0]
+    assert table[2][0][:3] == ["paper OGP (base R)", "0", "7.62"]
+    assert robustness_section({}) == []
 
 
 def test_task_with_certain_mu_equals_the_nominal_angle() -> None:

@@ -48,6 +48,8 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.compare.analysis import analyse
     from dualgrasp.dual.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
+    from dualgrasp.report.document import DEFAULT_SECTIONS, shapes_section
+    from dualgrasp.robustness.demo import quadrangle_robustness, robustness_section
 
     out = check_output_dir(args.out, kind="report", force=args.force)  # before the work
     t0 = time.perf_counter()
@@ -64,10 +66,14 @@ def run(args: argparse.Namespace) -> int:
     # The committed reports/paper/ is what this writes on a clean checkout, byte for byte:
     # no date (unless SOURCE_DATE_EPOCH is set), no timings unless asked, and the command
     # recorded without --out (where the report goes does not change what it says).
+    # the robustness section (regions, robust probabilities) follows the shape's results
+    k = DEFAULT_SECTIONS.index(shapes_section) + 1
+    sections = (*DEFAULT_SECTIONS[:k], robustness_section, *DEFAULT_SECTIONS[k:])
     summary = write_report(
         [analysis], out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE,
         command=f"dualgrasp demo --samples {args.samples}" + (" --timings" if args.timings else ""),
         reproducible=True, timings=args.timings,
+        extra={"robustness": quadrangle_robustness(angles)}, sections=sections,
     )  # fmt: skip
     seconds = time.perf_counter() - t0
     shape = summary["shapes"][0]

@@ -39,6 +39,7 @@ def write_report(
     reproducible: bool = False,
     timings: bool = True,
     sections: Sequence[Any] | None = None,
+    extra: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Draw every figure and write the report directory atomically; return the summary.
 
@@ -63,6 +64,9 @@ def write_report(
     sections : sequence of callables, optional
         The document's sections, each ``summary -> blocks`` (default
         :data:`dualgrasp.report.document.DEFAULT_SECTIONS`; append to it to add one).
+    extra : dict, optional
+        More top-level keys of ``summary.json`` (a section added through ``sections``
+        reads its data from there, so the data and the page cannot disagree).
 
     Examples
     --------
@@ -134,6 +138,11 @@ def write_report(
             provenance=prov,
             timings=timings,
         )
+        if extra:
+            clash = set(extra) & set(summary)
+            if clash:
+                raise ValueError(f"extra summary keys clash with the report's: {sorted(clash)}")
+            summary.update(extra)
         write_documents(
             tmp,
             summary,

@@ -4,8 +4,8 @@ paper's optimal grasping points (OGPs), against the grasps each other measure wo
 :func:`quadrangle_robustness` computes it (all exact: the quadrangle is a polygon, so the
 regions are the exact centred regions on the contacts' edges and the probabilities the
 exact Gaussian integrals over the force-closure polygon, docs/method.md sections 12.3-12.4);
-:func:`robustness_markdown` and :func:`robustness_html` render it as a fragment (a
-``##`` section) for the demo's report.
+:func:`robustness_section` renders it as a section of the demo's report (the report's
+own blocks, so Markdown and HTML come from its one renderer).
 
 Examples
 --------
@@ -23,9 +23,8 @@ from typing import Any
 import numpy as np
 
 from dualgrasp.config import ROBUST_SIGMA_FRACTION
-from dualgrasp.report.escape import html_escape, md_escape
 
-__all__ = ["quadrangle_robustness", "robustness_markdown", "robustness_html"]
+__all__ = ["quadrangle_robustness", "robustness_section"]
 
 
 def _grasp(shape: Any, label: str, s1: float, s2: float, th: float, sigma: float) -> dict[str, Any]:  # fmt: skip
@@ -125,29 +124,35 @@ def _intro(sec: dict[str, Any]) -> str:
             f"among {sec['samples']} sampled contacts.")  # fmt: skip
 
 
-def robustness_markdown(sec: dict[str, Any]) -> str:
-    """The section as Markdown (a ``##`` heading, one table per angle)."""
-    lines = ["## Robustness at the optimal grasping points", "", md_escape(_intro(sec)), ""]
-    for a in sec["angles"]:
-        lines += [f"### Half-angle {a['half_angle_deg']:g} degrees", ""]
-        lines.append("| " + " | ".join(h for _, h in _COLS) + " |")
-        lines.append("|" + " --- |" * len(_COLS))
-        for g in a["grasps"]:
-            lines.append("| " + " | ".join(md_escape(_cell(g[k])) for k, _ in _COLS) + " |")
-        lines.append("")
-    return "\n".join(lines)
+def robustness_section(summary: dict[str, Any]) -> list[Any]:
+    """The demo report's robustness section, from ``summary["robustness"]``.
 
+    A section of :mod:`dualgrasp.report.document` (``summary -> blocks``), so the page,
+    report.md and summary.json are rendered by the report's one renderer from one copy of
+    the numbers. Absent data gives no section.
 
-def robustness_html(sec: dict[str, Any]) -> str:
-    """The section as an HTML fragment (``<section>``)."""
-    parts = ["<section><h2>Robustness at the optimal grasping points</h2>",
-             f"<p>{html_escape(_intro(sec))}</p>"]  # fmt: skip
+    Examples
+    --------
+    >>> sec = quadrangle_robustness(angles=(30.0,), samples=24)
+    >>> blocks = robustness_section({"robustness": sec})
+    >>> blocks[0][:2], blocks[2][0], blocks[2][2][0][:3]
+    (('h', 2), 'table', ['paper OGP (base R)', '0', '7.62'])
+    """
+    sec = summary.get("robustness")
+    if not sec:
+        return []
+    out: list[Any] = [
+        ("h", 2, ["Robustness at the optimal grasping points"]),
+        ("p", [_intro(sec)], None),
+    ]
     for a in sec["angles"]:
-        parts.append(f"<h3>Half-angle {a['half_angle_deg']:g} degrees</h3><table><thead><tr>")
-        parts += [f"<th>{html_escape(h)}</th>" for _, h in _COLS]
-        parts.append("</tr></thead><tbody>")
-        for g in a["grasps"]:
-            parts.append("<tr>" + "".join(f"<td>{html_escape(_cell(g[k]))}</td>" for k, _ in _COLS) + "</tr>")  # fmt: skip
-        parts.append("</tbody></table>")
-    parts.append("</section>")
-    return "\n".join(parts)
+        rows = [[_cell(g[k]) for k, _ in _COLS] for g in a["grasps"]]
+        out.append((
+            "table", [h for _, h in _COLS], rows, "robustness",
+            f"Half-angle {a['half_angle_deg']:g} degrees: the grasp each measure ranks first "
+            "among the sampled pairs, and the paper's OGP pair, with their regions (r: the "
+            "symmetric half-width, area: the product-area optimum) and the exact probability "
+            "of staying force closure under contact slip. A measure that predicts robustness "
+            "picks a grasp whose P is close to the best one's.",
+        ))  # fmt: skip
+    return out
