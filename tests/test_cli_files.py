@@ -108,7 +108,7 @@ def test_other_commands_take_the_files(cli, tmp_path):
 @pytest.mark.parametrize(
     ("name", "content", "fragments"),
     [
-        ("text.png", b"this is text, not an image\n", ("text.png: not an image",)),
+        ("text.png", b"this is text, not an image\n", ("text.png: not a PNG image",)),
         ("broken.svg", b"<svg><rect></svg>", ("broken.svg: malformed XML: mismatched tag",)),
         ("html.svg", b"<html/>", ("not an SVG drawing",)),
         (

@@ -23,7 +23,7 @@ def test_gsi_json_keys_and_paper_values(cli):
     for c in d["curves"]:
         for key in ("optimal", "graspable_sections", "gsi_sections", "discontinuities", "curve"):
             assert key in c
-        assert set(c["optimal"]) == {"s", "gsi"}
+        assert set(c["optimal"]) == {"s", "gsi", "limit_at_corner"}
         assert {"s", "gsi"} <= set(c["curve"])
         assert len(c["curve"]["s"]) == len(c["curve"]["gsi"])
     c30, c60 = d["curves"]

@@ -328,7 +328,7 @@ def test_no_graspable_point_gives_no_ogp():
     c = gsi.gsi_curve(tri, 20.0, base=base)
     assert c.graspable_sections == () and c.gsi_sections == ()
     assert math.isnan(c.optimal_s) and c.optimal_gsi == 0.0
-    assert c.optimal == {"s": None, "gsi": 0.0}
+    assert c.optimal == {"s": None, "gsi": 0.0, "limit_at_corner": None}
     json.dumps(c.to_dict())
 
 
@@ -338,7 +338,7 @@ def test_curve_to_dict_keys_and_plot():
     for key in ("half_angle_deg", "optimal", "graspable_sections", "gsi_sections"):
         assert key in d
     assert set(d["curve"]) >= {"s", "gsi", "graspable", "wrapped"}
-    assert set(d["optimal"]) == {"s", "gsi"}
+    assert set(d["optimal"]) == {"s", "gsi", "limit_at_corner"}
     assert d["discontinuities"][0].keys() == {"s", "before", "after"}
     assert all(type(x) is float for x in d["curve"]["gsi"])
     json.dumps(d, allow_nan=False)

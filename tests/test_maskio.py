@@ -338,7 +338,7 @@ def test_unknown_options_are_a_type_error(tmp_path):
 def test_bad_files(tmp_path):
     text = tmp_path / "text.png"
     text.write_text("this is not an image\n", encoding="utf-8")
-    with pytest.raises(InputError, match=r"text\.png: not an image"):
+    with pytest.raises(InputError, match=r"text\.png: not a PNG image"):
         read_mask(text)
     noise = np.random.default_rng(0).integers(0, 255, (64, 64), dtype=np.uint8)
     full = save_png(tmp_path / "full.png", noise)
@@ -352,7 +352,7 @@ def test_bad_files(tmp_path):
         read_mask(not_npy)
     pickled = tmp_path / "obj.npy"
     np.save(pickled, np.array([{"a": 1}], dtype=object), allow_pickle=True)
-    with pytest.raises(InputError, match=r"obj\.npy: not a NumPy \.npy array"):
+    with pytest.raises(InputError, match=r"obj\.npy: a \.npy mask holds booleans, integers or floats, not object"):
         read_mask(pickled)
-    with pytest.raises(InputError, match="no such mask file"):
+    with pytest.raises(InputError, match="missing.png: cannot read file: No such file"):
         read_mask(tmp_path / "missing.png")

@@ -46,7 +46,30 @@ __all__ = [
     "CORNER_CLEARANCE",
     "DEFAULT_SLICE",
     "MAX_PAIRS",
+    "OUTPUT_MIN_FREE_BYTES",
+    "MAX_RECORD_BYTES",
+    "PAIR_BYTES_BASE",
+    "PAIR_BYTES_FAST",
+    "PAIR_BYTES_SOLVER",
+    "PAIR_BYTES_EPSILON",
     "MAX_WORKERS",
+    "MAX_FILE_BYTES",
+    "MAX_JSON_DEPTH",
+    "MAX_VERTICES",
+    "MAX_SVG_ELEMENTS",
+    "MAX_SVG_USE_DEPTH",
+    "MAX_SVG_SEGMENTS",
+    "MAX_MASK_PIXELS",
+    "MAX_WORK_BYTES",
+    "MAX_COORDINATE",
+    "MIN_EXTENT",
+    "MAX_AXIS_RATIO",
+    "MAX_SUPERELLIPSE_N",
+    "MAX_BASE_HEIGHT",
+    "check_base_height",
+    "check_spacing",
+    "check_work",
+    "format_bytes",
     "check_half_angle_deg",
     "check_theta",
     "check_mode",
@@ -54,6 +77,17 @@ __all__ = [
     "check_positive_int",
     "available_cores",
     "default_workers",
+    "ROBUST_SIGMA_FRACTION",
+    "ROBUST_DRAWS",
+    "COMPARE_SAMPLES",
+    "COMPARE_MAP_FACTOR",
+    "COMPARE_EXACT_MAX_VERTICES",
+    "BOOTSTRAP_RESAMPLES",
+    "CONFIDENCE_LEVEL",
+    "COMPARE_SEED",
+    "GAUSS_NODES",
+    "CONTOUR_TABLE_POINTS",
+    "MC_CHUNK",
 ]
 
 
@@ -106,8 +140,165 @@ CORNER_CLEARANCE = 1e-7
 #: (2^13 and 2^17 were 30% slower); bounds the memory in flight whatever the pair count.
 DEFAULT_SLICE = 1 << 15
 
-#: A cross-check keeps about 100 bytes per pair; past this many pairs it is refused up front.
+#: Past this many pairs a cross-check is refused up front (its message says the memory the
+#: run would need: :data:`PAIR_BYTES_FAST` etc. per pair). It keeps 6 bytes a pair for
+#: ``dual,closed_form`` (14 with epsilon; the indices, arc lengths and margins are computed
+#: on demand), so the cap is about 2 GB for them and N = 9000 (8.1e7 pairs) about 1.1 GB.
 MAX_PAIRS = 150_000_000
+
+#: Free space required where an output (--out) goes, checked before the analysis: a sanity
+#: margin that turns a full disk into a refusal before the work (a report is about 0.8 MB
+#: per shape and angle, an audit record a few kB, so it is no guarantee: a disk that fills
+#: during the work fails the write, which keeps the old output and ends in one line).
+OUTPUT_MIN_FREE_BYTES = 512 << 10
+
+#: An audit record is a few kB (20 disagreements kept); a record file larger than this is
+#: damaged and is not read (a link to /dev/zero is not a regular file and is not read either).
+MAX_RECORD_BYTES = 16 << 20
+#: Bytes a cross-check keeps per pair: always (the closed form's verdict and degenerate flag,
+#: the cause), per vectorised method (verdict, status, origin flag), per solver method
+#: (verdict, float64 optimum, int16 status), and for epsilon (float64).
+PAIR_BYTES_BASE = 3
+PAIR_BYTES_FAST = 3
+PAIR_BYTES_SOLVER = 11
+PAIR_BYTES_EPSILON = 8
+
+# ---- Input bounds (issue 14; README "Input bounds"). Each is checked before the work it
+# bounds starts, and its message says what the input would cost and what the cap is.
+
+#: Bytes of one input file (shape JSON/CSV, contact CSV, SVG, PNG, .npy): the largest file a
+#: shape of MAX_VERTICES vertices needs is about 10 MB; past this the reading alone is slow.
+MAX_FILE_BYTES = 64 * 1024 * 1024
+#: Nesting of a JSON input: a shape is 3 levels deep; the decoder recurses once per level.
+MAX_JSON_DEPTH = 64
+#: Vertices of a polygon (straight edges of a file and flattened curves together): the
+#: self-intersection sweep and every per-vertex array stay under a few hundred MB.
+MAX_VERTICES = 200_000
+#: SVG elements after ``<use>`` expansion (each ``<use>`` copies its target): svgelements
+#: builds every copy, 60-130 us each (50,000 rects took 3.1 s; 22,223 nested copies 2.9 s), so
+#: this caps the parse near the segment cap's ~13 s; seven levels of ten copies (10^7) are refused.
+MAX_SVG_ELEMENTS = 100_000
+#: Nesting of ``<use>`` references (a reference to a group holding references ...).
+MAX_SVG_USE_DEPTH = 16
+#: Path segments (coordinate pairs) of an SVG drawing after ``<use>`` expansion, counted before
+#: svgelements parses them: it takes ~65 us and ~1.5 KB per segment (200,000: 13 s, 350 MB).
+MAX_SVG_SEGMENTS = MAX_VERTICES
+#: Pixels of a mask image or array, read from the header before decoding: the outline's
+#: labelling and contour take ~40 bytes per pixel (12000 x 12000 took 5.3 GB), so this is ~0.7 GB.
+MAX_MASK_PIXELS = 4096 * 4096
+#: Bytes the arrays of one request may take (samples x bytes per sample, N x N maps): the
+#: hostile suite runs under 2 GiB of address space, of which the imports take about 1 GiB.
+MAX_WORK_BYTES = 512 * 1024 * 1024
+#: Magnitude of any coordinate, length or axis: products of four lengths (cross products of
+#: squared lengths, curvature) then stay below 1e200, far from the float overflow at 1.8e308,
+#: and their squares' quotients above the underflow at 1e-308. Inputs outside are refused
+#: (rescale the drawing: change its unit).
+MAX_COORDINATE = 1e50
+#: Smallest extent (largest side of the bounding box) of a shape, and smallest axis: the dual
+#: construction places R at y_R = 5 and contacts within COINCIDENT_RTOL of that are coincident
+#: (measured: a square of side 1e-6 cross-checks with 0 unexplained, one of 1e-8 does not).
+MIN_EXTENT = 1e-6
+#: Largest ratio of an ellipse's or superellipse's axes: the polar-angle arc-length table
+#: resolves the curve up to this elongation (measured: superellipses of 1000:1 cross-check with
+#: 0 unexplained pairs at n = 2, 4 and 100; 10^4:1 has unexplained pairs).
+MAX_AXIS_RATIO = 1e3
+#: Largest superellipse exponent n: |cos t|^n + |sin t|^n >= 2^(1 - n/2) stays normal (no
+#: underflow) and the curvature near the axes (~n^2) stays resolvable by the table.
+MAX_SUPERELLIPSE_N = 100.0
+#: |y_R| (the base height) must lie in [1 / this, this]: the dual map sends lines at distance
+#: ~y_R to points at ~1 / y_R, and their products must stay finite.
+MAX_BASE_HEIGHT = 1e100
+
+
+def check_base_height(value: Any, name: str = "base height y_R") -> float:
+    """y_R as a float: finite, non-zero, with |y_R| in [1/MAX_BASE_HEIGHT, MAX_BASE_HEIGHT].
+
+    Examples
+    --------
+    >>> check_base_height(5)
+    5.0
+    >>> check_base_height(1e-320)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: base height y_R must be 0 < |y_R| and within [1e-100, 1e+100] (the dual map takes 1 / y_R), got 1e-320
+    """
+    if isinstance(value, bool):
+        raise InputError(f"{name} must be a number, got {value!r}")
+    try:
+        y = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number, got {value!r}") from None
+    lo = 1.0 / MAX_BASE_HEIGHT
+    if not (math.isfinite(y) and lo <= abs(y) <= MAX_BASE_HEIGHT):
+        raise InputError(
+            f"{name} must be 0 < |y_R| and within [{lo:g}, {MAX_BASE_HEIGHT:g}] "
+            f"(the dual map takes 1 / y_R), got {value!r}"
+        )
+    return y
+
+
+#: Sampled contacts must lie at least this many coincidence tolerances apart (COINCIDENT_RTOL
+#: times |y_R|, the magnitude of the placed coordinates): closer, the dual construction calls
+#: neighbours coincident and disagrees with the oracles (measured: a square of side 1e-8 at
+#: 20 samples, 2e-9 apart, gave 88 unexplained pairs; side 1e-6, 1.3e-7 apart, none).
+MIN_SPACING_TOLERANCES = 10.0
+
+
+def check_spacing(perimeter: float, samples: int, base_height: float) -> None:
+    """Refuse ``samples`` contacts on a contour of ``perimeter`` too close for the dual test at y_R.
+
+    Examples
+    --------
+    >>> check_spacing(8.0, 200, 5.0)
+    >>> check_spacing(4e-6, 1000, 5.0)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: 1000 samples on a perimeter of 4e-06 are 4e-09 apart, closer than the dual construction resolves at y_R = 5 (5e-08: 10 x 1e-09 x |y_R|); use fewer samples, a smaller --base-height, or another unit
+    """
+    spacing = perimeter / samples
+    need = MIN_SPACING_TOLERANCES * COINCIDENT_RTOL * abs(base_height)
+    if spacing < need:
+        raise InputError(
+            f"{samples} samples on a perimeter of {perimeter:g} are {spacing:g} apart, closer "
+            f"than the dual construction resolves at y_R = {base_height:g} ({need:g}: "
+            f"{MIN_SPACING_TOLERANCES:g} x {COINCIDENT_RTOL:g} x |y_R|); use fewer samples, a "
+            "smaller --base-height, or another unit"
+        )
+
+
+def check_work(
+    count: int, bytes_each: float, what: str, option: str = "--samples", unit: str = "samples"
+) -> None:
+    """Refuse ``count`` items of ``bytes_each`` bytes when they pass :data:`MAX_WORK_BYTES`.
+
+    The message says how much memory the request would need, the cap and the largest count.
+
+    Examples
+    --------
+    >>> check_work(1000, 400.0, "a GSI curve")
+    >>> check_work(10**9, 400.0, "a GSI curve")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: --samples 1000000000: a GSI curve would need about 372.5 GB of memory (cap 512 MB: at most 1342177 samples)
+    """
+    need = float(count) * float(bytes_each)
+    if need > MAX_WORK_BYTES:
+        most = int(MAX_WORK_BYTES // bytes_each)
+        raise InputError(
+            f"{option} {count}: {what} would need about {format_bytes(need)} of memory "
+            f"(cap {format_bytes(MAX_WORK_BYTES)}: at most {most} {unit})"
+        )
+
+
+def format_bytes(n: float) -> str:
+    """A byte count in B, KB, MB, GB or TB (powers of 1024), 4 significant digits (so that a
+    request just over a cap does not read as equal to it)."""
+    for unit in ("B", "KB", "MB", "GB", "TB"):
+        if n < 1024 or unit == "TB":
+            return f"{n:.4g} {unit}"
+        n /= 1024.0
+    return f"{n:.4g} TB"  # pragma: no cover - the loop returns
+
 
 #: Threads the vectorised numpy work may use by default. numpy releases the GIL in its
 #: kernels, but past two threads the slices contend for memory bandwidth (measured on 2 and
@@ -115,6 +306,81 @@ MAX_PAIRS = 150_000_000
 MAX_WORKERS = 2
 #: Clarabel threads (it releases the GIL while it solves; 4 measured no worse than 2).
 MAX_SOLVER_WORKERS = 4
+
+# ---- n-contact grasps (dualgrasp.grasps; docs/method.md section 13) ---------------------
+#: Contact models of a grasp: frictionless (force along the normal only), hard (point
+#: contact with Coulomb friction), soft (3-D: hard plus a torsional moment |m| <= gamma f_n).
+GRASP_CONTACTS: tuple[str, ...] = ("frictionless", "hard", "soft")
+#: Rank of the grasp matrix G by SVD: rank-deficient iff sigma_min <= GRASP_RANK_RTOL *
+#: sigma_max. G's columns are unit-scale wrenches (torques divided by rho), so sigma_max is
+#: of order 1 and 1e-9 sits far above rounding (1e-15) and far below any real grasp.
+GRASP_RANK_RTOL = 1e-9
+#: Grasps with sigma_min / sigma_max below this are "near rank-deficient": the SVD's tolerance
+#: and qhull's precision may then judge the rank differently (cause ``rank``, section 13).
+GRASP_RANK_BAND = 1e-6
+#: Boundary band of the n-contact oracles, in units of their own value (t* of the programs
+#: with sum f_n <= 1, the hull's facet distance, the closed form's angular margin in rad):
+#: a grasp whose deciding value is within it of 0 is ``boundary`` (section 13).
+GRASP_BAND = 1e-6
+#: Decision threshold on the hull's facet distance (qhull's own precision is ~1e-13 here).
+GRASP_HULL_TOL = 1e-10
+#: Edges of a friction pyramid when the user names none (k = 8, the usual default of grasp
+#: planners such as GraspIt! and Dex-Net).
+GRASP_PYRAMID_EDGES = 8
+#: Torsional friction gamma of soft contacts when the input gives none, as a fraction of
+#: the grasp's torque scale rho.
+GRASP_SOFT_GAMMA_REL = 0.1
+#: The L-infinity epsilon's Minkowski sum has (k + 1)^n points: computed only for n <= this.
+GRASP_LINF_MAX_CONTACTS = 4
+#: Grasps per block-diagonal Clarabel solve. A batch iterates as long as its hardest grasp
+#: (one 3-D grasp at n = 3 takes 7 iterations on average, a batch of 64 takes 13), so small
+#: batches win: measured 4 to 16 best, 64 and up 20-40% slower.
+GRASP_SOLVER_BATCH = 16
+
+# ---- meshes and parallel-jaw grasps (dualgrasp.mesh; docs/method.md "Meshes") ----------
+#: Mesh files read through trimesh, by suffix.
+MESH_SUFFIXES: tuple[str, ...] = (".obj", ".stl", ".ply", ".off", ".glb")
+#: A mesh file larger than this is refused before parsing (trimesh holds it all in memory).
+MESH_MAX_BYTES = 64 * 1024 * 1024
+#: Parallel-jaw grasps sampled per object when the user gives no number.
+MESH_GRASPS = 200
+#: Seed of the grasp samplers when the user gives none (runs are reproducible by default).
+MESH_SEED = 0
+#: A jaw contact lies on a section contour when it is within this fraction of the mesh's
+#: bounding-box diagonal of it (trimesh's section and the ray hit round independently).
+MESH_ON_CONTOUR_RTOL = 1e-6
+#: The 3-D oracles of dualgrasp.grasps run on every jaw grasp (soft contacts; gamma and k
+#: are that package's GRASP_SOFT_GAMMA_REL and GRASP_PYRAMID_EDGES; its hull is left out:
+#: 30 times slower than the SOCP for the same verdicts up to linearisation).
+MESH_ORACLES: tuple[str, ...] = ("socp", "lp", "closed_form")
+
+# ---- robustness: contact regions, robust probability, the comparison (issue 18; ------
+# ---- dualgrasp.robustness, docs/method.md section 12) --------------------------------
+#: Contact slide noise of the comparison: sigma = this fraction of the shape's perimeter.
+ROBUST_SIGMA_FRACTION = 0.01
+#: Monte Carlo draws per pair in the comparison (standard error <= 0.5/sqrt(n) = 0.031).
+ROBUST_DRAWS = 256
+#: Contacts sampled per shape in the comparison (N (N - 1) ordered pairs).
+COMPARE_SAMPLES = 40
+#: Force-closure map resolution factor for smooth shapes: the map has this many grid
+#: points per compared contact (regions then come with a bound of about one grid step).
+COMPARE_MAP_FACTOR = 4
+#: Polygons with more vertices than this (flattened curves from SVG or masks) get their
+#: regions from the map too, across corners: exact regions stop at the contacts' own edges,
+#: which on a flattened curve are a fraction of the grasp's real tolerance.
+COMPARE_EXACT_MAX_VERTICES = 32
+#: Bootstrap resamples of the comparison's confidence intervals, and their level.
+BOOTSTRAP_RESAMPLES = 2000
+CONFIDENCE_LEVEL = 0.95
+#: Seed of the comparison's Monte Carlo draws, bootstrap and random corpus.
+COMPARE_SEED = 0
+#: Gauss-Legendre nodes per piece of the exact polygon probability (checked against half).
+GAUSS_NODES = 64
+#: Points of the tabulated contour that smooth shapes are evaluated from in Monte Carlo
+#: (linear interpolation; error ~ (perimeter/points)^2 * curvature / 8, reported).
+CONTOUR_TABLE_POINTS = 1 << 15
+#: Pairs per slice of the vectorised Monte Carlo kernel (bounded temporaries).
+MC_CHUNK = 1 << 20
 
 
 def check_half_angle_deg(value: Any, name: str = "half-angle") -> float:

@@ -6,6 +6,7 @@ import argparse
 import contextlib
 import sys
 
+from dualgrasp.cli import check_grasps
 from dualgrasp.cli._common import (
     METHODS_HELP,
     MODES,
@@ -105,18 +106,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     add_exit_zero_option(p)
+    check_grasps.add_options(p)  # --grasps FILE and its options (n-contact oracles)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if getattr(args, "grasps", None) is not None:
+        return check_grasps.run(args)  # n-contact grasps: their own module
     from dualgrasp.cli._progress import ProgressBars
     from dualgrasp.compare.crosscheck import crosscheck
+    from dualgrasp.config import check_base_height, check_spacing
     from dualgrasp.errors import InputError
     from dualgrasp.io.files import read_contact_pairs
 
     if (args.shape is None) == (args.contacts is None):
         raise InputError("give either SHAPE or --contacts FILE.csv (one of them)")
+    if args.contacts is None and args.samples < 2:
+        raise InputError(f"--samples must be at least 2 (a pair of contacts), got {args.samples}")
+    check_base_height(args.base_height)
     target = read_contact_pairs(args.contacts) if args.contacts else shape_from_args(args)
+    if args.contacts is None:  # contacts the dual construction can tell apart at this y_R
+        check_spacing(target.perimeter, args.samples, args.base_height)
     options = {"max_iter": args.max_iter} if args.max_iter else None
     methods = methods_argument(args.methods, args.external)
     # Audited code may print: keep stdout for the report (and the JSON parseable).
@@ -224,7 +234,10 @@ def _print_disagreements(cc, limit: int) -> None:
 def _disagreement_line(d: dict) -> str:
     v = " ".join(f"{k}={'-' if x is None else 'Y' if x else 'n'}" for k, x in d["verdicts"].items())
     s = "" if d["s1"] is None else f" s = ({d['s1']:.4f}, {d['s2']:.4f})"
-    return f"    pair ({d['i']}, {d['j']}){s}: {d['cause']}; {v}; margin {d['margin_rad']:.3g} rad"
+    # No margin for coincident contacts (no line between them: the pair is degenerate).
+    m = d.get("margin_rad")
+    margin = "no margin (coincident contacts)" if m is None else f"margin {m:.3g} rad"
+    return f"    pair ({d['i']}, {d['j']}){s}: {d['cause']}; {v}; {margin}"
 
 
 def _print_diagnosis(cc) -> None:

@@ -54,9 +54,11 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from dualgrasp import closure
+    from dualgrasp.config import check_base_height
     from dualgrasp.dual import construction as dual
     from dualgrasp.geometry import contacts
 
+    check_base_height(args.base_height)
     shape = shape_from_args(args)
     deg = angles_from(args)
     theta = math.radians(deg)

@@ -60,15 +60,21 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from dualgrasp.config import check_base_height
     from dualgrasp.dual import gsi
     from dualgrasp.errors import InputError
 
-    shape = shape_from_args(args)
     degrees = angles_from(args)
     curve_samples = args.samples or gsi.DEFAULT_CURVE_SAMPLES
     map_samples = args.samples or gsi.DEFAULT_MAP_SAMPLES
     if curve_samples < 3:
         raise InputError(f"--samples must be at least 3 for a GSI curve, got {curve_samples}")
+    # Every bound before any work (reading the shape included): the memory each implies.
+    gsi.check_curve_samples(curve_samples)
+    if args.all_pairs:
+        gsi.check_map_samples(map_samples)
+    check_base_height(args.base_height)
+    shape = shape_from_args(args)
     curves = [
         gsi.gsi_curve(
             shape, deg, base=args.base, samples=curve_samples, base_height=args.base_height
@@ -123,6 +129,12 @@ def _print_text(o: dict[str, Any]) -> None:
         print(f"half-angle {c['half_angle_deg']:g} deg (mu = {c['mu']:.4f})")
         if opt["s"] is None:
             print("  OGP: none (no point has GSI > 0)")
+        elif opt.get("limit_at_corner") is not None:
+            print(
+                f"  OGP  s = {opt['s']:.4f}   GSI = {opt['gsi']:.4f}  (a limit: the supremum is "
+                f"approached at the corner s = {opt['limit_at_corner']:.4f}, not attained there, "
+                "where the normal is undefined)"
+            )
         else:
             print(f"  OGP  s = {opt['s']:.4f}   GSI = {opt['gsi']:.4f}")
         if c["graspable_sections"]:

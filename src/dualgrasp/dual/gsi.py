@@ -44,7 +44,16 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
 from dualgrasp._slices import run_sliced
-from dualgrasp.config import DEFAULT_BASE_HEIGHT, DEFAULT_SLICE, check_half_angle_deg, check_theta
+from dualgrasp.config import (
+    DEFAULT_BASE_HEIGHT,
+    DEFAULT_SLICE,
+    MAX_WORK_BYTES,
+    check_base_height,
+    check_half_angle_deg,
+    check_theta,
+    check_work,
+    format_bytes,
+)
 from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError
 from dualgrasp.geometry import contacts, pairs
@@ -65,6 +74,8 @@ __all__ = [
     "gsi_map",
     "half_angle_from",
     "default_base",
+    "check_curve_samples",
+    "check_map_samples",
     "DEFAULT_CURVE_SAMPLES",
     "DEFAULT_MAP_SAMPLES",
 ]
@@ -81,8 +92,13 @@ DEFAULT_MAP_SAMPLES = 400
 #: Pairs scored at once by :func:`gsi_map` (one slice per thread): bounds the temporaries
 #: (~40 arrays of this many float64) whatever N is, and keeps them in cache.
 MAP_CHUNK = DEFAULT_SLICE
-#: The N x N map (float64 GSI + bool) takes 9 N^2 bytes: 3.6 GB at this N.
-MAP_MAX_SAMPLES = 20_000
+#: The N x N map (float64 GSI + bool) takes 9 N^2 bytes; N is capped so that it fits in
+#: config.MAX_WORK_BYTES (7,723 samples: 512 MB).
+MAP_BYTES_PER_PAIR = 9.0
+MAP_MAX_SAMPLES = int(math.isqrt(int(MAX_WORK_BYTES / MAP_BYTES_PER_PAIR)))
+#: Bytes per sample of a GSI curve, measured peak (~470 B: the samples' contacts and the
+#: ~40 temporaries of gsi_pairs), with a margin: bounds ``samples`` before allocating.
+CURVE_BYTES_PER_SAMPLE = 600.0
 #: Fact 1 counts touching segments (B and D of Fig. 2) as intersecting; rounding of the
 #: angles must not turn a touching pair into a miss (radians).
 ANGLE_TOL = 1e-12
@@ -127,6 +143,9 @@ def _check_base_height(base_height: ArrayLike) -> Array:
     y = np.asarray(base_height, dtype=float)
     if not np.all(np.isfinite(y)) or np.any(y == 0.0):
         raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
+    if y.size:  # config's bounds (1 / y_R must not overflow or underflow): the extremes suffice
+        check_base_height(float(np.min(np.abs(y))))
+        check_base_height(float(np.max(np.abs(y))))
     return y
 
 
@@ -502,6 +521,17 @@ class GsiCurve:
     optimal_s: float
     optimal_gsi: float
 
+    def __repr__(self) -> str:
+        from dualgrasp.report.notebook import curve_repr
+
+        return curve_repr(self)
+
+    def _repr_html_(self) -> str:
+        """Jupyter: a summary table and the curve (:mod:`dualgrasp.report.notebook`)."""
+        from dualgrasp.report.notebook import curve_html
+
+        return curve_html(self)
+
     @property
     def mu(self) -> float:
         """Friction coefficient tan(theta)."""
@@ -509,9 +539,25 @@ class GsiCurve:
 
     @property
     def optimal(self) -> dict[str, float | None]:
-        """The OGP as ``{"s", "gsi"}`` (s is None when there is none)."""
+        """The OGP as ``{"s", "gsi", "limit_at_corner"}`` (s is None when there is none).
+
+        ``limit_at_corner`` is the corner (CCW distance from R) when the largest GSI is the
+        one-sided limit at a corner: approached, not attained (the normal is undefined at the
+        corner itself); None otherwise.
+        """
         s = None if not math.isfinite(self.optimal_s) else float(self.optimal_s)
-        return {"s": s, "gsi": float(self.optimal_gsi)}
+        return {"s": s, "gsi": float(self.optimal_gsi), "limit_at_corner": self.optimal_corner}
+
+    @property
+    def optimal_corner(self) -> float | None:
+        """The corner whose one-sided limit the OGP is (``optimal_s`` within
+        ``SNAP * perimeter`` of it, where :func:`_refine_optimum` approaches a corner), or None."""
+        if not math.isfinite(self.optimal_s) or not len(self.corners):
+            return None
+        per = self.perimeter
+        d = np.abs(np.mod(self.corners - self.optimal_s + per / 2, per) - per / 2)
+        k = int(np.argmin(d))
+        return float(self.corners[k]) if d[k] <= SNAP * per else None
 
     def degenerate_sections(self) -> list[bool]:
         """For each graspable section: True when its GSI is 0 throughout (wrapped)."""
@@ -623,10 +669,18 @@ def _sections(
         return []
     ends = _bisect_transitions(state, grid[k], grid[k + 1], f[k])
     if corners.size:
-        near = np.abs(ends[:, None] - corners[None, :])
-        j = np.argmin(near, axis=1)
-        ends = np.where(near[np.arange(len(ends)), j] <= SNAP * perimeter, corners[j], ends)
+        # The nearest corner by binary search (sorted corners): linear memory, where an
+        # ends x corners matrix took ~50 KB per vertex on a polygon of 10^5 vertices.
+        c = _nearest(corners, ends)
+        ends = np.where(np.abs(ends - c) <= SNAP * perimeter, c, ends)
     return [(float(a), float(b)) for a, b in zip(ends[0::2], ends[1::2], strict=True)]
+
+
+def _nearest(corners: Array, x: Array) -> Array:
+    """The element of the sorted ``corners`` nearest to each ``x`` (no wrap-around)."""
+    k = np.clip(np.searchsorted(corners, x), 1, max(corners.size - 1, 1))
+    lo, hi = corners[k - 1], corners[np.minimum(k, corners.size - 1)]
+    return np.where(np.abs(x - lo) <= np.abs(hi - x), lo, hi)
 
 
 def _pieces(corners: Array, perimeter: float) -> Array:
@@ -683,6 +737,38 @@ def _refine_optimum(
         if vals[j] > best_g:
             best_s, best_g = float(xs[j]), float(vals[j])
     return best_s, best_g
+
+
+def check_curve_samples(samples: int) -> None:
+    """Refuse a curve of ``samples`` points whose arrays would pass config.MAX_WORK_BYTES.
+
+    Examples
+    --------
+    >>> check_curve_samples(10**9)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: --samples 1000000000: a GSI curve of 1000000000 samples would need about 558.8 GB of memory (cap 512 MB: at most 894784 samples)
+    """
+    check_work(samples, CURVE_BYTES_PER_SAMPLE, f"a GSI curve of {samples} samples")
+
+
+def check_map_samples(samples: int) -> None:
+    """Refuse an all-pairs map of ``samples`` contacts whose N x N matrix passes the cap.
+
+    Examples
+    --------
+    >>> check_map_samples(10**5)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: --samples 100000: an all-pairs map of 100000 samples (an N x N matrix) would need about 83.82 GB of memory (cap 512 MB: at most 7723 samples)
+    """
+    if samples > MAP_MAX_SAMPLES:
+        need = MAP_BYTES_PER_PAIR * samples * samples
+        raise InputError(
+            f"--samples {samples}: an all-pairs map of {samples} samples (an N x N matrix) "
+            f"would need about {format_bytes(need)} of memory "
+            f"(cap {format_bytes(MAX_WORK_BYTES)}: at most {MAP_MAX_SAMPLES} samples)"
+        )
 
 
 def default_base(shape: Shape) -> float:
@@ -778,8 +864,9 @@ def gsi_curve(
         )
     corners = np.sort(np.mod(shape.corners - base, per))
     if s is None:
-        if not isinstance(samples, int | np.integer) or samples < 3:
+        if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 3:
             raise InputError(f"a GSI curve needs at least 3 samples, got {samples!r}")
+        check_curve_samples(int(samples))
         sampled = contacts.sample(shape, int(samples), origin=base)
         s_rel = np.mod(sampled.s - base, per)
         s_rel = np.sort(s_rel)
@@ -871,6 +958,17 @@ class GsiMap:
     best_other: NDArray[np.intp]
     best_other_gsi: Array
 
+    def __repr__(self) -> str:
+        from dualgrasp.report.notebook import map_repr
+
+        return map_repr(self)
+
+    def _repr_html_(self) -> str:
+        """Jupyter: a summary table and the GSI matrix (:mod:`dualgrasp.report.notebook`)."""
+        from dualgrasp.report.notebook import map_html
+
+        return map_html(self)
+
     @property
     def best_pair(self) -> dict[str, float | None]:
         """``{"s1", "s2", "gsi"}``: base and homologous arc lengths and their GSI."""
@@ -946,11 +1044,7 @@ def gsi_map(
     y_r = float(_check_base_height(base_height))
     if not isinstance(samples, int | np.integer) or samples < 2:
         raise InputError(f"an all-pairs map needs at least 2 samples, got {samples!r}")
-    if samples > MAP_MAX_SAMPLES:
-        raise InputError(
-            f"an all-pairs map of {samples} samples holds an N x N matrix of "
-            f"{samples * samples * 9 / 2**30:.1f} GiB; use at most {MAP_MAX_SAMPLES} samples"
-        )
+    check_map_samples(int(samples))
     if not isinstance(chunk, int | np.integer) or chunk < 1:
         raise InputError(f"chunk must be a positive integer, got {chunk!r}")
     n = int(samples)

@@ -22,15 +22,20 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp.config import CORNER_CLEARANCE
+from dualgrasp.config import CORNER_CLEARANCE, check_work
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
 
 __all__ = ["Contacts", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
 
+#: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their evaluation (s, p, n,
+#: the shape's temporaries): bounds ``n`` before anything is allocated.
+CONTACT_BYTES = 400.0
+
 # CORNER_CLEARANCE (config): samples closer than it (times the perimeter) to a corner are
 # moved that far off; 100 times the tolerance of Shape.is_corner, so a moved sample is clearly off.
+
 
 @dataclass(frozen=True, eq=False)
 class Contacts:
@@ -72,7 +77,7 @@ def sample(shape: Shape, n: int, *, offset: float = 0.5, origin: float = 0.0) ->
     ----------
     shape : Shape
     n : int
-        Number of contacts (>= 1).
+        Number of contacts (>= 2: every use is about pairs of them).
     offset : float
         Fraction of a step of the first sample after ``origin`` (0.5: midway).
     origin : float
@@ -85,18 +90,22 @@ def sample(shape: Shape, n: int, *, offset: float = 0.5, origin: float = 0.0) ->
     >>> bool(c.corner.any()), c.s[0] > 0
     (False, np.True_)
     """
-    if not isinstance(n, int | np.integer) or n < 1:
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
         raise InputError(f"number of samples must be a positive integer, got {n!r}")
+    if n < 2:  # every use of sampled contacts is about pairs of them
+        raise InputError(f"--samples must be at least 2 (a pair of contacts), got {n}")
+    check_work(int(n), CONTACT_BYTES, f"sampling {int(n)} contacts", unit="contacts")
     per = shape.perimeter
     s = origin + (np.arange(n) + offset) * per / n
     s = np.mod(s, per)
     if shape.corners.size:
+        # The nearest corner by binary search (linear memory: a samples x corners matrix
+        # took 16 GB for 10^5 corners).
         clearance = CORNER_CLEARANCE * per
-        d = np.mod(s[:, None] - shape.corners[None, :], per)
-        d = np.where(d > per / 2, d - per, d)
-        k = np.argmin(np.abs(d), axis=1)
-        near = np.abs(d[np.arange(n), k]) < clearance
-        s = np.where(near, np.mod(shape.corners[k] + clearance, per), s)
+        c = shape.nearest_corner(s)
+        d = np.mod(s - c + per / 2, per) - per / 2
+        near = np.abs(d) < clearance
+        s = np.where(near, np.mod(c + clearance, per), s)
     p, normal, _ = shape.evaluate(s)
     return Contacts(s, p, normal, np.zeros(n, dtype=bool))
 

@@ -34,6 +34,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp.config import (
+    MAX_AXIS_RATIO,
+    MAX_COORDINATE,
+    MAX_SUPERELLIPSE_N,
+    MAX_VERTICES,
+    MIN_EXTENT,
+)
 from dualgrasp.errors import ShapeError
 
 __all__ = [
@@ -45,6 +52,7 @@ __all__ = [
     "builtin",
     "builtin_names",
     "comb_vertices",
+    "check_magnitude",
     "BUILTIN_DESCRIPTIONS",
 ]
 
@@ -53,6 +61,12 @@ Array = NDArray[np.float64]
 # Gauss-Legendre nodes for arc-length quadrature of smooth curves.
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 _TABLE_SIZE = 2048  # knots of the cumulative arc-length table of smooth curves
+#: Corners within this fraction of the perimeter below it are the corner at s = 0.
+_WRAP_RTOL = 1e-12
+#: A shape's size must be at least this fraction of its distance from the origin: below, its
+#: points differ only in their last digits, and contacts 1e-9 of the coordinates apart are
+#: coincident (config.COINCIDENT_RTOL): 1e-6 keeps 1000 distinguishable steps across it.
+_RESOLVABLE = 1e-6
 
 
 def _rot90(v: Array) -> Array:
@@ -185,15 +199,25 @@ class _SuperellipseCurve(_Curve):
         return np.stack([self.c * x - self.s * y, self.s * x + self.c * y], axis=-1)
 
     def _radius(self, t: Array) -> tuple[Array, Array]:
+        # r = g^(-1/n), g = |cos t / a|^n + |sin t / b|^n, computed with m = max(|cos t / a|,
+        # |sin t / b|) factored out (g = m^n h, h in [1, 2]): the same value without g's
+        # overflow or underflow (|x|^n for n = 100 and x = 1e3 or 1e-3).
         n = self.n
         ca, sb = np.cos(t) / self.a, np.sin(t) / self.b
-        g = np.abs(ca) ** n + np.abs(sb) ** n
-        dg = n * (
-            np.abs(ca) ** (n - 1) * np.sign(ca) * (-np.sin(t) / self.a)
-            + np.abs(sb) ** (n - 1) * np.sign(sb) * (np.cos(t) / self.b)
+        m = np.maximum(np.abs(ca), np.abs(sb))
+        u, v = np.abs(ca) / m, np.abs(sb) / m  # in [0, 1], one of them 1
+        h = u**n + v**n
+        # dg / m^n, with dg = n (|ca|^(n-1) sign(ca) (-sin t / a) + |sb|^(n-1) sign(sb) cos t / b)
+        dgs = (
+            n
+            * (
+                u ** (n - 1) * np.sign(ca) * (-np.sin(t) / self.a)
+                + v ** (n - 1) * np.sign(sb) * (np.cos(t) / self.b)
+            )
+            / m
         )
-        r = g ** (-1.0 / n)
-        dr = -(1.0 / n) * g ** (-1.0 / n - 1.0) * dg
+        r = 1.0 / (m * h ** (1.0 / n))
+        dr = -(1.0 / n) * h ** (-1.0 / n - 1.0) * dgs / m
         return r, dr
 
     def _local(self, t: Array) -> Array:
@@ -332,8 +356,17 @@ class Shape:
 
     @cached_property
     def corners(self) -> Array:
-        """Arc lengths (from ``s = 0``, sorted, in [0, perimeter)) where the normal jumps."""
-        return np.sort(np.mod(self._geometry.corner_u() - self.start, self.perimeter))
+        """Arc lengths (from ``s = 0``, sorted, in [0, perimeter)) where the normal jumps.
+
+        A corner a rounding below the perimeter (or above 0) is the corner at ``s = 0`` (the
+        start stored as ``perimeter - 3e-14`` would otherwise sort last, and the default base
+        point, the middle of the first edge, would land on the next corner).
+        """
+        per = self.perimeter
+        c = np.mod(self._geometry.corner_u() - self.start, per)
+        # A rounding either side of s = 0 (start = perimeter - 3e-14 gives 3e-14) is s = 0.
+        c = np.where((c >= per * (1.0 - _WRAP_RTOL)) | (c <= per * _WRAP_RTOL), 0.0, c)
+        return np.sort(c)
 
     @cached_property
     def convex(self) -> bool:
@@ -411,12 +444,27 @@ class Shape:
         return self.evaluate(s)[2]
 
     def corner_distance(self, s: ArrayLike) -> Array:
-        """Distance along the contour from ``s`` to the nearest corner (inf if none)."""
+        """Distance along the contour from ``s`` to the nearest corner (inf if none).
+
+        Linear in ``len(s)`` and ``len(corners)`` (a binary search in the sorted corners, not
+        an s x corners matrix: a polygon of 10^5 corners stays cheap).
+        """
+        return np.min(self._corner_candidates(s)[1], axis=-1)
+
+    def nearest_corner(self, s: ArrayLike) -> Array:
+        """The corner (its arc length) nearest to each ``s`` along the contour (NaN if none)."""
+        cand, d = self._corner_candidates(s)
+        return np.take_along_axis(cand, np.argmin(d, axis=-1)[..., None], -1)[..., 0]
+
+    def _corner_candidates(self, s: ArrayLike) -> tuple[Array, Array]:
+        """The corners just before and just after each ``s`` (circularly), and their distances."""
         u: Array = np.mod(np.asarray(s, dtype=float), self.perimeter)
-        if self.corners.size == 0:
-            return np.full(u.shape, np.inf)
-        d = np.abs(u[..., None] - self.corners)
-        return np.min(np.minimum(d, self.perimeter - d), axis=-1)
+        c, per = self.corners, self.perimeter
+        if c.size == 0:
+            return np.full(u.shape + (2,), np.nan), np.full(u.shape + (2,), np.inf)
+        k = np.searchsorted(c, u)
+        cand = np.stack([c[(k - 1) % c.size], c[k % c.size]], -1)
+        return cand, np.abs(np.mod(cand - u[..., None] + per / 2, per) - per / 2)
 
     def is_corner(self, s: ArrayLike, tol: float | None = None) -> NDArray[np.bool_]:
         """True where ``s`` lies on a corner (within ``tol``, default 1e-9 * perimeter)."""
@@ -505,6 +553,8 @@ def _smooth_area_centroid(geom: _SmoothGeometry) -> tuple[float, Array]:
 
 
 def _finite(name: str, value: Any) -> float:
+    if isinstance(value, bool | np.bool_):
+        raise ShapeError(f"{name} must be a number, got {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -521,6 +571,60 @@ def _positive(name: str, value: Any) -> float:
     return x
 
 
+def _length(name: str, value: Any) -> float:
+    """A positive length within [MIN_EXTENT, MAX_COORDINATE] (config: overflow bounds)."""
+    x = _positive(name, value)
+    if not MIN_EXTENT <= x <= MAX_COORDINATE:
+        raise ShapeError(
+            f"{name} = {x:g} is outside [{MIN_EXTENT:g}, {MAX_COORDINATE:g}]: products of "
+            "lengths would overflow, or contacts be coincident at y_R = 5; rescale the shape "
+            "(another unit)"
+        )
+    return x
+
+
+def _axes(a: Any, b: Any) -> tuple[float, float]:
+    """Semi-axes within the length bounds and MAX_AXIS_RATIO of each other."""
+    a, b = _length("a", a), _length("b", b)
+    if max(a, b) / min(a, b) > MAX_AXIS_RATIO:
+        raise ShapeError(
+            f"axes a = {a:g} and b = {b:g} differ by more than a factor {MAX_AXIS_RATIO:g}: "
+            "the arc-length table cannot resolve so elongated a curve (use a polygon)"
+        )
+    return a, b
+
+
+def check_magnitude(v: Array, what: str) -> None:
+    """Refuse coordinates whose squares or products would overflow, or a vanishing extent.
+
+    Examples
+    --------
+    >>> check_magnitude(np.array([[0.0, 0.0], [1e60, 1.0]]), "vertices")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.ShapeError: vertices: vertex 1 ([1e+60, 1.0]) has a coordinate beyond 1e+50 in magnitude: lengths and areas would overflow; rescale the shape (another unit)
+    """
+    big = float(np.max(np.abs(v))) if v.size else 0.0
+    if big > MAX_COORDINATE:
+        k = int(np.argmax(np.max(np.abs(v), axis=1)))
+        raise ShapeError(
+            f"{what}: vertex {k} ({v[k].tolist()}) has a coordinate beyond {MAX_COORDINATE:g} "
+            "in magnitude: lengths and areas would overflow; rescale the shape (another unit)"
+        )
+    extent = float(np.max(np.ptp(v, axis=0))) if len(v) else 0.0
+    if 0.0 < extent < MIN_EXTENT:
+        raise ShapeError(
+            f"{what}: the shape is {extent:g} across, below {MIN_EXTENT:g}: the dual "
+            "construction places R at y_R = 5, where such contacts are coincident; rescale "
+            "the shape (another unit)"
+        )
+    if 0.0 < extent < _RESOLVABLE * big:
+        raise ShapeError(
+            f"{what}: the shape is {extent:g} across but {big:g} from the origin: its points "
+            "differ only in their last digits; move the origin near the shape"
+        )
+
+
 def _point2(name: str, value: Any) -> Array:
     try:
         arr = np.asarray(value, dtype=float)
@@ -533,6 +637,23 @@ def _point2(name: str, value: Any) -> Array:
     return arr
 
 
+def _centre(value: Any, size: float) -> Array:
+    """A centre point within the coordinate bound, not so far that the shape is rounding noise."""
+    c = _point2("center", value)
+    far = float(np.max(np.abs(c)))
+    if far > MAX_COORDINATE:
+        raise ShapeError(
+            f"center {c.tolist()} is beyond {MAX_COORDINATE:g} in magnitude: coordinates "
+            "would overflow; rescale the shape (another unit)"
+        )
+    if far > size / _RESOLVABLE:
+        raise ShapeError(
+            f"center {c.tolist()} is more than {1 / _RESOLVABLE:g} times the shape's size "
+            f"({size:g}) from the origin: its points would be rounding noise; move the origin"
+        )
+    return c
+
+
 def _vertex_array(vertices: ArrayLike, what: str = "vertices") -> Array:
     try:
         v = np.asarray(vertices, dtype=float)
@@ -543,6 +664,12 @@ def _vertex_array(vertices: ArrayLike, what: str = "vertices") -> Array:
     if not np.all(np.isfinite(v)):
         bad = int(np.argwhere(~np.all(np.isfinite(v), axis=1))[0, 0])
         raise ShapeError(f"{what}: vertex {bad} has a non-finite number ({v[bad].tolist()})")
+    if len(v) > MAX_VERTICES:
+        raise ShapeError(
+            f"{what}: {len(v):,} vertices, more than the {MAX_VERTICES:,} a shape may have "
+            "(simplify the outline)"
+        )
+    check_magnitude(v, what)
     return v
 
 
@@ -707,8 +834,8 @@ def ellipse(
     >>> round(ellipse(1.0, 1.0).perimeter, 12) == round(2 * 3.141592653589793, 12)
     True
     """
-    a, b = _positive("a", a), _positive("b", b)
-    c = _point2("center", center)
+    a, b = _axes(a, b)
+    c = _centre(center, max(a, b))
     rot = _finite("rotation_deg", rotation_deg)
     geom = _SmoothGeometry(_EllipseCurve(a, b, c, math.radians(rot)))
     params = {"a": a, "b": b, "center": c.tolist(), "rotation_deg": rot}
@@ -735,11 +862,17 @@ def superellipse(
     >>> round(sup.perimeter, 9) == round(2 * 3.141592653589793, 9)
     True
     """
-    a, b = _positive("a", a), _positive("b", b)
+    a, b = _axes(a, b)
     n = _finite("n", n)
     if n < 2:
         raise ShapeError(f"superellipse exponent n must be >= 2 (smooth), got {n!r}")
-    c = _point2("center", center)
+    if n > MAX_SUPERELLIPSE_N:
+        raise ShapeError(
+            f"superellipse exponent n = {n:g} is above {MAX_SUPERELLIPSE_N:g}: |cos t|^n "
+            "underflows and the corners' curvature is beyond the arc-length table (use a "
+            "polygon, or a smaller n)"
+        )
+    c = _centre(center, max(a, b))
     rot = _finite("rotation_deg", rotation_deg)
     geom = _SmoothGeometry(_SuperellipseCurve(a, b, n, c, math.radians(rot)))
     params = {"a": a, "b": b, "n": n, "center": c.tolist(), "rotation_deg": rot}

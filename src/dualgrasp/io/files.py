@@ -30,12 +30,16 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
+import re
+import stat
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from dualgrasp.config import MAX_COORDINATE, MAX_FILE_BYTES, MAX_JSON_DEPTH, MAX_VERTICES
 from dualgrasp.errors import ContactError, InputError, ShapeError
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
@@ -46,6 +50,7 @@ __all__ = [
     "read_shape_json",
     "read_shape_csv",
     "read_contact_pairs",
+    "read_input_bytes",
     "ContactPairs",
     "SHAPE_LOADERS",
     "KINDS",
@@ -117,28 +122,72 @@ def _register_optional_loaders() -> None:
                 raise
 
 
-def _read_text(path: Path) -> str:
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISFIFO, "a named pipe (FIFO)"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def read_input_bytes(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> bytes:
+    """The bytes of an input file: a regular file of at most ``max_bytes`` bytes.
+
+    The file is opened without blocking (a named pipe with no writer does not hang) and
+    checked on the open descriptor, so a link to ``/dev/zero``, a FIFO, a directory or a
+    device is refused in one line, and no more than ``max_bytes + 1`` bytes are ever read.
+
+    Raises
+    ------
+    InputError
+        Missing, unreadable, not a regular file, or larger than ``max_bytes``.
+
+    Examples
+    --------
+    >>> read_input_bytes("/dev/zero")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: /dev/zero: not a regular file (a character device); give a shape file
+    """
+    path = Path(path)
     try:
-        # utf-8-sig: spreadsheets often write a byte-order mark before the header.
-        return path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: malformed file: not UTF-8 text") from None
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except IsADirectoryError:
+        raise InputError(f"{path}: not a regular file (a directory); give a shape file") from None
     except OSError as exc:
         raise InputError(f"{path}: cannot read file: {exc.strerror or exc}") from None
+    with os.fdopen(fd, "rb") as fh:
+        mode = os.fstat(fh.fileno()).st_mode
+        if not stat.S_ISREG(mode):
+            kind = next((label for test, label in _KINDS if test(mode)), "not a file")
+            raise InputError(f"{path}: not a regular file ({kind}); give a shape file")
+        size = os.fstat(fh.fileno()).st_size
+        if size > max_bytes:
+            raise InputError(f"{path}: file too large ({size:,} bytes; the limit is {max_bytes:,})")
+        try:
+            data = fh.read(max_bytes + 1)  # the file may grow between fstat and read
+        except OSError as exc:
+            raise InputError(f"{path}: cannot read file: {exc.strerror or exc}") from None
+    if len(data) > max_bytes:
+        raise InputError(f"{path}: file too large (more than {max_bytes:,} bytes)")
+    return data
+
+
+def _read_text(path: Path) -> str:
+    data = read_input_bytes(path)
+    try:
+        # utf-8-sig: spreadsheets often write a byte-order mark before the header.
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: malformed file: not UTF-8 text") from None
 
 
 def read_shape_json(path: str | Path) -> Shape:
     """Read a shape from a JSON file (see the module docstring for the format)."""
     path = Path(path)
     text = _read_text(path)
-    try:
-        data = json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as exc:
-        raise InputError(
-            f"{path}: malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"
-        ) from None
-    except ValueError as exc:
-        raise ShapeError(f"{path}: {exc}") from None
+    data = parse_json(text, str(path))
     try:
         return shape_from_dict(data, source={"type": "file", "format": "json", "path": str(path)})
     except ShapeError as exc:
@@ -147,6 +196,66 @@ def read_shape_json(path: str | Path) -> Shape:
 
 def _reject_constant(name: str) -> float:
     raise ValueError(f"non-finite number {name} in the file")
+
+
+def json_depth(text: str) -> int:
+    """The deepest nesting of ``[`` and ``{`` in JSON ``text`` (brackets inside strings skipped).
+
+    Linear in the text, vectorised and recursion-free, so it runs before the (recursive)
+    decoder.
+
+    Examples
+    --------
+    >>> json_depth('{"a": [[1, 2], "[[["]}')
+    3
+    """
+    bare = _JSON_STRING.sub("", text).encode("utf-8", "replace")
+    b = np.frombuffer(bare, dtype=np.uint8)
+    step = np.isin(b, _OPENERS).astype(np.int64) - np.isin(b, _CLOSERS)
+    return int(np.max(np.cumsum(step), initial=0))
+
+
+_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_OPENERS = np.frombuffer(b"[{", dtype=np.uint8)
+_CLOSERS = np.frombuffer(b"]}", dtype=np.uint8)
+
+
+def parse_json(text: str, name: str, max_depth: int = MAX_JSON_DEPTH) -> Any:
+    """Decode JSON ``text`` of file ``name``: malformed, too deep or non-finite is one InputError.
+
+    Examples
+    --------
+    >>> parse_json("[" * 100 + "]" * 100, "deep.json")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: deep.json: JSON nested too deeply (more than 64 levels; a shape needs 3)
+    """
+    # A cheap upper bound first: the decoder recurses per level (RecursionError past ~1000).
+    if text.count("[") + text.count("{") > max_depth and json_depth(text) > max_depth:
+        raise InputError(
+            f"{name}: JSON nested too deeply (more than {max_depth} levels; a shape needs 3)"
+        )
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise InputError(
+            f"{name}: malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"
+        ) from None
+    except RecursionError:  # pragma: no cover - the depth check comes first
+        raise InputError(f"{name}: JSON nested too deeply") from None
+    except ValueError as exc:
+        raise ShapeError(f"{name}: {exc}") from None
+
+
+def _reject_booleans(value: Any, where: str) -> None:
+    """Raise ShapeError if a JSON boolean stands where a number belongs (Python's bool is an int)."""
+    stack = [value]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, bool):
+            raise ShapeError(f"malformed shape: {where} holds {str(v).lower()}, not a number")
+        if isinstance(v, list):
+            stack.extend(v)
 
 
 def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape:
@@ -168,6 +277,9 @@ def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape
     if not isinstance(name, str):
         raise ShapeError('malformed shape: "name" must be a string')
     start = data.get("start", 0.0)
+    for key in ("vertices", "points", "a", "b", "n", "center", "rotation_deg", "start"):
+        if key in data:
+            _reject_booleans(data[key], f'"{key}"')
     common: dict[str, Any] = {"name": name, "start": start, "source": source}
     try:
         if kind == "polygon":
@@ -215,6 +327,11 @@ def read_shape_csv(path: str | Path) -> Shape:
         if not (math.isfinite(x) and math.isfinite(y)):
             raise ShapeError(f"{path}: non-finite number at line {lineno}: {line[:60]!r}")
         rows.append((x, y))
+        if len(rows) > MAX_VERTICES:  # stop reading: the polygon would be refused anyway
+            raise ShapeError(
+                f"{path}: more than the {MAX_VERTICES:,} vertices a shape may have "
+                "(simplify the outline)"
+            )
     if not rows:
         raise InputError(f"{path}: malformed CSV: no vertices")
     try:
@@ -252,6 +369,16 @@ class ContactPairs:
             bad = ~np.all(np.isfinite(a), axis=1)
             if np.any(bad):
                 raise ContactError(f"pair {int(np.argmax(bad))}: {label} has a non-finite number")
+            if label in ("p1", "p2"):
+                big = np.max(np.abs(a), axis=1) > MAX_COORDINATE
+                if np.any(big):  # config.MAX_COORDINATE: squared distances must not overflow
+                    raise ContactError(
+                        f"pair {int(np.argmax(big))}: {label} has a coordinate beyond "
+                        f"{MAX_COORDINATE:g} in magnitude (rescale: another unit)"
+                    )
+            else:  # a normal's direction only: scale by its largest component first (no overflow)
+                peak = np.max(np.abs(a), axis=1)
+                a = a / np.where(peak > 0, peak, 1.0)[:, None]
             arrays.append(a)
         if len({len(a) for a in arrays}) != 1:
             raise ContactError("p1, n1, p2, n2 must have the same number of rows")

@@ -1,7 +1,10 @@
 """Shapes from segmentation masks: the outer contour of one object, at sub-pixel precision.
 
-A mask is a 2-D image of one object: a PNG (read with Pillow) or a NumPy ``.npy`` array,
-boolean, integer or floating point. :func:`load_mask` (or :func:`mask_to_shape` for an
+A mask is a 2-D image of one object: a PNG (read with Pillow, as PNG only) or a NumPy
+``.npy`` array, boolean, integer or floating point. The content must match the extension
+(a GIF, TIFF, JPEG or PostScript file named ``.png`` is refused, and no other decoder is
+tried, so no external program ever runs), and the size is read from the header and capped
+(config ``MAX_MASK_PIXELS``) before anything is decoded. :func:`load_mask` (or :func:`mask_to_shape` for an
 array in memory) finds the outline with scikit-image:
 
 1. **inside** = pixels whose value is above ``threshold`` (default: half the largest value;
@@ -57,6 +60,7 @@ dualgrasp.errors.ShapeError: mask: empty mask: no pixel is above the threshold (
 from __future__ import annotations
 
 import dataclasses
+import io
 import logging
 import math
 import numbers
@@ -67,10 +71,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp import config
 from dualgrasp.errors import InputError, ShapeError
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.io.files import SHAPE_LOADERS
+from dualgrasp.io.files import SHAPE_LOADERS, read_input_bytes
 
 __all__ = [
     "load_mask",
@@ -122,7 +127,7 @@ def load_mask(
     Parameters
     ----------
     path : str or Path
-        A PNG image (any image Pillow reads) or a NumPy ``.npy`` 2-D array.
+        A PNG image or a NumPy ``.npy`` 2-D array (content and extension must agree).
     threshold : float, optional
         Pixel value above which a pixel is inside (default: half the largest value; for a
         boolean mask, True).
@@ -208,30 +213,121 @@ def read_mask(path: str | Path) -> tuple[NDArray[Any], list[str]]:
     >>> read_mask(f)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.InputError: .../text.png: not an image (Pillow cannot identify the file)
+    dualgrasp.errors.InputError: .../text.png: not a PNG image (the content does not start like one)
     """
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no such mask file")
-    if path.suffix.lower() == ".npy":
-        try:
-            return np.load(path, allow_pickle=False), []
-        except (ValueError, OSError, EOFError, pickle.UnpicklingError) as exc:
-            raise InputError(f"{path}: not a NumPy .npy array ({_first_line(exc)})") from None
+    data = read_input_bytes(path)
+    suffix = path.suffix.lower()
+    found = _content_kind(data)
+    expected = {".npy": "npy", ".png": "PNG"}.get(suffix, "PNG")
+    if found != expected:
+        # Content and extension must agree: a file is never decoded as something else (a
+        # PostScript file named .png would make Pillow run Ghostscript).
+        want = "a NumPy .npy array" if expected == "npy" else "a PNG image"
+        if found is None:
+            raise InputError(f"{path}: not {want} (the content does not start like one)")
+        raise InputError(
+            f"{path}: a {found} file, but its name says {want} (content and extension must "
+            "agree; masks are PNG images or .npy arrays)"
+        )
+    if expected == "npy":
+        return _read_npy(path, data), []
+    return _read_png(path, data)
+
+
+#: Magic bytes of the formats a mask file could be mistaken for (content, not extension).
+_MAGIC = (
+    (b"\x89PNG\r\n\x1a\n", "PNG"),
+    (b"\x93NUMPY", "npy"),
+    (b"GIF87a", "GIF"),
+    (b"GIF89a", "GIF"),
+    (b"II*\x00", "TIFF"),
+    (b"MM\x00*", "TIFF"),
+    (b"\xff\xd8\xff", "JPEG"),
+    (b"BM", "BMP"),
+    (b"%!PS", "PostScript"),
+    (b"\xc5\xd0\xd3\xc6", "EPS"),
+    (b"%PDF", "PDF"),
+    (b"RIFF", "RIFF/WebP"),
+    (b"\x00\x00\x00\x0cjP", "JPEG 2000"),
+)
+
+
+def _content_kind(data: bytes) -> str | None:
+    """The format named by the file's first bytes (None: none of :data:`_MAGIC`)."""
+    return next((kind for magic, kind in _MAGIC if data.startswith(magic)), None)
+
+
+def _check_pixels(path: Path, height: int, width: int) -> None:
+    """Refuse an image of more than config.MAX_MASK_PIXELS pixels, before decoding it."""
+    if height * width > config.MAX_MASK_PIXELS:
+        raise InputError(
+            f"{path}: image too large: {width} x {height} = {width * height:,} pixels, more "
+            f"than the {config.MAX_MASK_PIXELS:,} a mask may have (~{_MASK_BYTES_PER_PIXEL} bytes "
+            f"each to trace: {config.format_bytes(width * height * _MASK_BYTES_PER_PIXEL)}); "
+            "downsample it"
+        )
+
+
+#: Peak bytes per pixel of tracing an outline (measured: 12000 x 12000 took 5.3 GB).
+_MASK_BYTES_PER_PIXEL = 40
+
+
+def _read_npy(path: Path, data: bytes) -> NDArray[Any]:
+    """A .npy array, its header (shape, dtype) checked before the data are read."""
+    fh = io.BytesIO(data)
+    try:
+        version = np.lib.format.read_magic(fh)
+        header = (
+            np.lib.format.read_array_header_1_0(fh)
+            if version == (1, 0)
+            else np.lib.format.read_array_header_2_0(fh)
+        )
+    except (ValueError, OSError, EOFError) as exc:
+        raise InputError(f"{path}: not a NumPy .npy array ({_first_line(exc)})") from None
+    shape, _, dtype = header
+    if dtype.kind not in "biuf":
+        raise InputError(
+            f"{path}: a .npy mask holds booleans, integers or floats, not {dtype} values"
+        )
+    if len(shape) == 3 and shape[2] == 1:
+        shape = shape[:2]
+    if len(shape) != 2:
+        raise InputError(f"{path}: a mask is a 2-D array, this one has shape {tuple(shape)}")
+    _check_pixels(path, int(shape[0]), int(shape[1]))
+    fh.seek(0)
+    try:
+        return np.load(fh, allow_pickle=False)
+    except (ValueError, OSError, EOFError, pickle.UnpicklingError) as exc:
+        raise InputError(f"{path}: not a NumPy .npy array ({_first_line(exc)})") from None
+
+
+def _read_png(path: Path, data: bytes) -> tuple[NDArray[Any], list[str]]:
+    """A PNG image, decoded by Pillow as PNG only, its size checked from the header first."""
     try:
         from PIL import Image, UnidentifiedImageError
     except ModuleNotFoundError:  # pragma: no cover - a declared dependency
         raise InputError(f"{path}: reading image masks needs Pillow (pip install pillow)") from None
+    # Pillow's own bomb check (a warning past 89 Mpx) is off while we open the file: ours,
+    # with a far lower cap and the uniform message, runs on the header before load().
+    pillow_cap = Image.MAX_IMAGE_PIXELS
+    Image.MAX_IMAGE_PIXELS = None
     try:
-        with Image.open(path) as img:
+        # formats=["PNG"]: no other decoder (never Ghostscript's) is even tried. Image.open
+        # reads the header only; the size is checked before load() decodes anything.
+        with Image.open(io.BytesIO(data), formats=["PNG"]) as img:
+            width, height = img.size
+            _check_pixels(path, height, width)
             img.load()
             return _image_array(img)
     except UnidentifiedImageError:
-        raise InputError(f"{path}: not an image (Pillow cannot identify the file)") from None
+        raise InputError(f"{path}: not an image (Pillow cannot read it as a PNG)") from None
     except Image.DecompressionBombError as exc:
         raise InputError(f"{path}: image too large: {_first_line(exc)}") from None
     except (OSError, ValueError, SyntaxError) as exc:  # truncated or corrupt data
         raise InputError(f"{path}: damaged image: {_first_line(exc)}") from None
+    finally:
+        Image.MAX_IMAGE_PIXELS = pillow_cap
 
 
 def _first_line(exc: BaseException) -> str:
@@ -318,6 +414,7 @@ def mask_to_shape(
     lo, hi = float(values.min()), float(values.max())
     thr = _threshold(threshold, image.dtype == bool, hi, label)
     ps = _pixel_size(pixel_size, label)
+    _check_scale(ps, image.shape, label)
     k = _component(component, label)
     given_tol = None if tolerance is None else _tolerance(tolerance, label)
     if outline not in OUTLINES:
@@ -581,6 +678,17 @@ def _pixel_size(value: Any, label: str) -> float:
     return ps
 
 
+def _check_scale(ps: float, shape: tuple[int, ...], label: str) -> None:
+    """The image in length units within config's coordinate bounds (before any contour)."""
+    side = max(shape) + 2  # the padded image
+    if ps * side > config.MAX_COORDINATE or ps * max(shape) < config.MIN_EXTENT:
+        raise InputError(
+            f"{label}: pixel size {ps:g} makes the {max(shape)}-pixel image {ps * max(shape):g} "
+            f"across, outside [{config.MIN_EXTENT:g}, {config.MAX_COORDINATE:g}]: lengths would "
+            "overflow, or contacts be coincident; choose another unit"
+        )
+
+
 def _tolerance(value: Any, label: str) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise InputError(f"{label}: tolerance must be a number, got {value!r}")
@@ -617,6 +725,7 @@ def _douglas_peucker(
     """
     from skimage import measure
 
+    shapes.check_magnitude(raw, f"{label}: the outline")  # its own message, not "not simple"
     closed = np.vstack([raw, raw[:1]])
     index = {tuple(p): k for k, p in enumerate(raw)}
     tries = [tol * 0.5**k for k in range(_RETRIES + 1)] + [0.0] if tol > 0 else [0.0]

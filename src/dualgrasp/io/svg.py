@@ -23,6 +23,12 @@ Conventions
   read local files, nested ones expand without bound), and external DTDs are never loaded.
   svgelements resolves ``<use>`` only inside the document and loads no images, so reading
   a drawing opens no other file and fetches nothing.
+- **Bounds.** The same expat pass counts what parsing would build, expanding ``<use>`` by
+  counting, never copying: past config's ``MAX_SVG_ELEMENTS`` elements, ``MAX_SVG_USE_DEPTH``
+  levels of references, ``MAX_SVG_SEGMENTS`` path segments, a reference cycle or
+  :data:`MAX_NESTING` levels of elements, the file is refused before svgelements sees it.
+  The outline's vertices (straight segments and flattened curves) are capped by
+  :data:`MAX_VERTICES`. Files are read only if regular, up to :data:`MAX_FILE_BYTES`.
 
 Errors are :class:`~dualgrasp.errors.InputError` (unreadable file, malformed XML, refused
 entity, not an SVG, bad option) or :class:`~dualgrasp.errors.ShapeError` (no closed path, a
@@ -53,6 +59,7 @@ from __future__ import annotations
 import io
 import logging
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -61,10 +68,11 @@ from xml.parsers import expat
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp import config
 from dualgrasp.errors import InputError, ShapeError
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.io.files import SHAPE_LOADERS
+from dualgrasp.io.files import SHAPE_LOADERS, read_input_bytes
 
 __all__ = ["load_svg", "check_svg_xml", "DEFAULT_RELATIVE_TOLERANCE", "UNITS", "MAX_VERTICES"]
 
@@ -76,10 +84,17 @@ Array = NDArray[np.float64]
 DEFAULT_RELATIVE_TOLERANCE = 1e-4
 #: Output units accepted by ``unit=`` (and recognised on the root ``width``).
 UNITS = ("px", "mm", "cm", "in", "pt", "pc")
-#: Refuse to flatten into more vertices than this (a tolerance far too small for the file).
-MAX_VERTICES = 200_000
-#: Refuse files larger than this many bytes.
-MAX_FILE_BYTES = 64 * 1024 * 1024
+#: Refuse outlines of more vertices than this, straight segments and flattened curves
+#: together (config.MAX_VERTICES: a tolerance far too small, or a huge path).
+MAX_VERTICES = config.MAX_VERTICES
+#: Refuse files larger than this many bytes (config.MAX_FILE_BYTES).
+MAX_FILE_BYTES = config.MAX_FILE_BYTES
+#: Elements nested deeper than this are refused before parsing (svgelements recurses).
+MAX_NESTING = 256
+#: Numbers in path data or point lists (2 per vertex of a straight path).
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+#: Path segments counted for a basic shape element (a rect, circle or ellipse: 4 arcs or lines).
+_BASIC_SEGMENTS = 4
 
 _MASK_OPTIONS = frozenset({"threshold", "pixel_size", "component"})
 _TAGS = {
@@ -147,24 +162,134 @@ def check_svg_xml(data: bytes, name: str = "<svg>") -> dict[str, str]:
     def on_external_ref(context: str, base: str, system_id: str, public_id: str) -> int:
         raise InputError(f"{name}: refused: reference to the external entity {system_id!r}")
 
+    scan = _Prescan(name)
+
     def on_start(tag: str, attrs: dict[str, str]) -> None:
         if not root:
             root.append((tag, attrs))
+        scan.start(tag, attrs)
 
     parser.EntityDeclHandler = on_entity
     parser.UnparsedEntityDeclHandler = on_entity
     parser.ExternalEntityRefHandler = on_external_ref
     parser.StartElementHandler = on_start
+    parser.EndElementHandler = scan.end
     try:
         parser.Parse(data, True)
     except expat.ExpatError as exc:
         raise InputError(f"{name}: malformed XML: {exc}") from None
+    scan.check_budget()
     if not root:  # pragma: no cover - expat reports "no element found" first
         raise InputError(f"{name}: malformed XML: no element")
     tag, attrs = root[0]
     if tag.rsplit(":", 1)[-1] != "svg":
         raise InputError(f"{name}: not an SVG drawing (the root element is <{tag}>, not <svg>)")
     return attrs
+
+
+class _Prescan:
+    """What parsing the drawing would build, counted on expat's events before svgelements runs.
+
+    Each element is a node: its own path segments (coordinate pairs of ``d`` or ``points``),
+    its children, and for ``<use>`` the element it copies. :meth:`check_budget` expands the
+    references by counting (never copying), so a file whose ``<use>`` chains multiply to 10^7
+    elements is refused in milliseconds, with the numbers.
+    """
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.segments: list[int] = []
+        self.children: list[list[int]] = []
+        self.href: list[str | None] = []
+        self.ids: dict[str, int] = {}
+        self.stack: list[int] = []
+
+    def start(self, tag: str, attrs: dict[str, str]) -> None:
+        k = len(self.segments)
+        local = tag.rsplit(":", 1)[-1]
+        self.segments.append(_segment_estimate(local, attrs))
+        self.children.append([])
+        ref = next((v for a, v in attrs.items() if a == "href" or a.endswith(":href")), None)
+        self.href.append(ref[1:] if local == "use" and ref and ref.startswith("#") else None)
+        if "id" in attrs:
+            self.ids.setdefault(attrs["id"], k)
+        if self.stack:
+            self.children[self.stack[-1]].append(k)
+        self.stack.append(k)
+        if len(self.stack) > MAX_NESTING:
+            raise InputError(f"{self.name}: refused: elements nested more than {MAX_NESTING} deep")
+
+    def end(self, tag: str) -> None:
+        self.stack.pop()
+
+    def check_budget(self) -> None:
+        """Refuse when the expanded drawing passes config's element, depth or segment caps."""
+        if not self.segments:
+            return
+        n = len(self.segments)
+        elements = [0] * n
+        segments = [0] * n
+        depth = [0] * n
+        state = [0] * n  # 0 unvisited, 1 on the path (a cycle if met again), 2 done
+        todo = [(0, False)]
+        while todo:  # post-order over children and use targets, without recursion
+            k, expanded = todo.pop()
+            if expanded:
+                target = self._target(k)
+                below = self.children[k] + ([target] if target is not None else [])
+                elements[k] = 1 + sum(elements[c] for c in below)
+                segments[k] = self.segments[k] + sum(segments[c] for c in below)
+                depth[k] = max([depth[c] for c in self.children[k]] + [0])
+                if target is not None:
+                    depth[k] = max(depth[k], 1 + depth[target])
+                state[k] = 2
+                self._check(elements[k], segments[k], depth[k])
+                continue
+            if state[k] == 2:
+                continue
+            state[k] = 1
+            todo.append((k, True))
+            target = self._target(k)
+            for c in self.children[k] + ([target] if target is not None else []):
+                if state[c] == 1:
+                    raise InputError(
+                        f"{self.name}: refused: a <use> reference cycle (through "
+                        f"#{self.href[k] or self.href[c]}) would expand without end"
+                    )
+                if state[c] == 0:
+                    todo.append((c, False))
+
+    def _target(self, k: int) -> int | None:
+        ref = self.href[k]
+        return self.ids.get(ref) if ref is not None else None
+
+    def _check(self, elements: int, segments: int, depth: int) -> None:
+        if depth > config.MAX_SVG_USE_DEPTH:
+            raise InputError(
+                f"{self.name}: refused: <use> references nested at least {depth} deep (the cap is "
+                f"{config.MAX_SVG_USE_DEPTH})"
+            )
+        if elements > config.MAX_SVG_ELEMENTS:
+            raise InputError(
+                f"{self.name}: refused: expanding its <use> references would make at least "
+                f"{elements:,} elements (the cap is {config.MAX_SVG_ELEMENTS:,})"
+            )
+        if segments > config.MAX_SVG_SEGMENTS:
+            raise InputError(
+                f"{self.name}: refused: the drawing has at least {segments:,} path segments "
+                f"after <use> expansion (the cap is {config.MAX_SVG_SEGMENTS:,})"
+            )
+
+
+def _segment_estimate(local: str, attrs: dict[str, str]) -> int:
+    """Path segments an element draws: coordinate pairs of ``d``/``points``, 4 for a basic shape."""
+    if local == "path":
+        return _NUMBER.subn("", attrs.get("d", ""))[1] // 2
+    if local in ("polygon", "polyline"):
+        return _NUMBER.subn("", attrs.get("points", ""))[1] // 2
+    if local in ("rect", "circle", "ellipse", "line"):
+        return _BASIC_SEGMENTS
+    return 0
 
 
 def load_svg(
@@ -249,6 +374,7 @@ def load_svg(
     notes = _notes(name, page.unit, tol_out if curved else None, default_tol, len(subpaths) - 1)
     if open_count:
         log.info("%s: %d open paths ignored", name, open_count)
+    shapes.check_magnitude(pts, f"{name}: the outline")  # overflow bounds, own message
     source: dict[str, Any] = {
         "type": "svg",
         "path": name,
@@ -332,9 +458,14 @@ def _largest_subpath(
     ranked = []
     for order, (element, segments, diag) in enumerate(subpaths):
         coarse = _flatten(segments, se, 1e-3 * diag if diag > 0 else 1.0, name)[0]
+        label = f"#{element.id}" if getattr(element, "id", None) else f"a <{_tag(element)}>"
         if not np.all(np.isfinite(coarse)):
-            label = f"#{element.id}" if getattr(element, "id", None) else f"a <{_tag(element)}>"
             raise ShapeError(f"{name}: non-finite coordinates in {label}")
+        if coarse.size and float(np.max(np.abs(coarse))) > config.MAX_COORDINATE:
+            raise ShapeError(
+                f"{name}: coordinates of {label} beyond {config.MAX_COORDINATE:g} (px) in "
+                "magnitude: lengths and areas would overflow; rescale the drawing"
+            )
         area = abs(_shoelace(coarse))
         box = float(np.prod(np.ptp(coarse, axis=0))) if len(coarse) else 0.0
         ranked.append((area, box, -order, element, segments, diag))
@@ -375,13 +506,7 @@ def _positive_tolerance(name: str, value: Any) -> float:
 
 
 def _read_bytes(path: Path) -> bytes:
-    try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise InputError(f"{path}: file too large for an SVG drawing ({size} bytes)")
-        return path.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read file: {exc.strerror or exc}") from None
+    return read_input_bytes(path, MAX_FILE_BYTES)
 
 
 def _tag(element: Any) -> str:
@@ -480,6 +605,11 @@ def _flatten(segments: list[Any], se: Any, tol: float, name: str) -> tuple[Array
             if seg.end is not None:
                 points.append(np.array([_xy(seg.end)]))
                 total += 1
+                if total > MAX_VERTICES:  # straight segments count against the cap too
+                    raise InputError(
+                        f"{name}: the outline has more than {MAX_VERTICES:,} vertices "
+                        "(straight segments and flattened curves); simplify the drawing"
+                    )
             continue
         curved = True
         n = _pieces(seg, se, tol)
