@@ -115,6 +115,9 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.dual.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
     from dualgrasp.report import write_report
 
+    from dualgrasp.geometry.contacts import check_sample_count
+
+    check_sample_count(args.samples)  # before anything is printed or computed
     methods = methods_argument(args.methods, args.external)
     shapes = [shape_from_name(args, spec) for spec in args.shape]
     analyses = []

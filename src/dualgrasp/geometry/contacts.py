@@ -18,6 +18,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -27,7 +28,7 @@ from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
 
-__all__ = ["Contacts", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
+__all__ = ["Contacts", "check_sample_count", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
 
 #: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their evaluation (s, p, n,
 #: the shape's temporaries): bounds ``n`` before anything is allocated.
@@ -67,6 +68,28 @@ class Contacts:
         return self.p[i], self.n[i], self.p[j], self.n[j]
 
 
+def check_sample_count(n: Any) -> int:
+    """Refuse a number of contacts that is not an integer >= 2 or whose memory passes the cap.
+
+    Called by :func:`sample`, and by commands before they print or compute anything.
+
+    Examples
+    --------
+    >>> check_sample_count(200)
+    200
+    >>> check_sample_count(1)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: --samples must be at least 2 (a pair of contacts), got 1
+    """
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+        raise InputError(f"number of samples must be a positive integer, got {n!r}")
+    if n < 2:  # every use of sampled contacts is about pairs of them
+        raise InputError(f"--samples must be at least 2 (a pair of contacts), got {n}")
+    check_work(int(n), CONTACT_BYTES, f"sampling {int(n)} contacts", unit="contacts")
+    return int(n)
+
+
 def sample(shape: Shape, n: int, *, offset: float = 0.5, origin: float = 0.0) -> Contacts:
     """``n`` contacts evenly spaced by arc length, never on a corner.
 
@@ -90,11 +113,7 @@ def sample(shape: Shape, n: int, *, offset: float = 0.5, origin: float = 0.0) ->
     >>> bool(c.corner.any()), c.s[0] > 0
     (False, np.True_)
     """
-    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
-        raise InputError(f"number of samples must be a positive integer, got {n!r}")
-    if n < 2:  # every use of sampled contacts is about pairs of them
-        raise InputError(f"--samples must be at least 2 (a pair of contacts), got {n}")
-    check_work(int(n), CONTACT_BYTES, f"sampling {int(n)} contacts", unit="contacts")
+    check_sample_count(n)
     per = shape.perimeter
     s = origin + (np.arange(n) + offset) * per / n
     s = np.mod(s, per)
