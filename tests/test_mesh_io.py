@@ -175,3 +175,17 @@ def test_audit_command_on_a_directory_with_a_broken_file(tmp_path):
     assert "1 tasks failed" in p.stderr
     recs = load_records(out)
     assert sorted("error" in r for r in recs) == [False, True]
+
+
+def test_a_mesh_works_as_a_shape_argument_where_that_makes_sense(tmp_path, capsys):
+    """`info MESH` describes the mesh (a unit cube: volume 1, area 6); the planar commands
+    refuse it in one line that says where a mesh goes."""
+    path = tmp_path / "cube.stl"
+    trimesh.creation.box().export(path)
+    assert main(["info", str(path), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["watertight"] and info["volume"] == pytest.approx(1.0) and info["area"] == pytest.approx(6.0)  # fmt: skip
+    for command in (["gsi", str(path), "--angle", "30"], ["check", str(path), "--angle", "30"]):
+        assert main(command) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "3-D mesh" in err[0] and "dualgrasp mesh" in err[0]

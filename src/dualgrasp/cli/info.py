@@ -9,7 +9,7 @@ from dualgrasp.cli._common import add_shape_options, emit_json, shape_from_args
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "info", help="perimeter, area, centroid, corners and convexity of a shape",
+        "info", help="perimeter, area, centroid, corners and convexity of a shape (or a mesh's facts)",
         description="Describe a shape: perimeter, area, centroid, corners (arc lengths CCW "
         "from s = 0), convexity, and what loading it changed (e.g. clockwise input reversed).",
     )  # fmt: skip
@@ -19,6 +19,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from dualgrasp.config import MESH_SUFFIXES
+
+    if Path(str(args.shape)).suffix.lower() in MESH_SUFFIXES:  # a mesh: its own description
+        from dualgrasp.cli.mesh import run_info
+
+        args.mesh = args.shape
+        return run_info(args)
     shape = shape_from_args(args)
     info = shape.info()
     if args.json:

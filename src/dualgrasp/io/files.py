@@ -108,6 +108,14 @@ def load_shape(spec: str | Path | Shape, **options: Any) -> Shape:
     if suffix in SHAPE_LOADERS:
         return SHAPE_LOADERS[suffix](path, **options)
     formats = ", ".join(sorted({".json", ".csv", *SHAPE_LOADERS}))
+    from dualgrasp.config import MESH_SUFFIXES
+
+    if suffix in MESH_SUFFIXES:  # a 3-D object, not a planar outline: say where it goes
+        raise InputError(
+            f"{text}: a 3-D mesh, not a planar shape; `dualgrasp info` describes it, and "
+            "`dualgrasp mesh sample|check|report` analyse its grasps (the paper's test runs "
+            "in each grasp's closing plane)"
+        )
     raise InputError(f"{text}: unknown shape file type {suffix or '(none)'!r} (known: {formats})")
 
 
