@@ -8,7 +8,13 @@ import pytest
 
 pytest.importorskip("distributed")
 
-PAIRS_KEYS = {"dual", "closed_form", "lp", "socp", "lp_cvxpy", "socp_cvxpy"}
+PAIRS_KEYS = {"dual", "closed_form", "baseline", "lp", "socp", "lp_cvxpy", "socp_cvxpy"}
+#: Issue 19: every vectorised path as a ratio to the plain baseline, on all and random pairs.
+BASELINE_RATIOS = {
+    f"{name}/baseline{suffix}"
+    for name in ("closed_form", "dual", "dual_projective")
+    for suffix in ("", "@random")
+} | {"gsi_map/baseline"}
 
 
 def test_bench_quick_json_has_every_key(cli):
@@ -16,13 +22,26 @@ def test_bench_quick_json_has_every_key(cli):
     assert r.returncode == 0, r.stderr
     d = r.json()
     assert set(d["pairs_per_s"]) == PAIRS_KEYS
-    assert set(d["ratios"]) == {"dual/closed_form", "lp/lp_cvxpy", "socp/socp_cvxpy"}
+    assert set(d["ratios"]) == {"dual/closed_form", "lp/lp_cvxpy", "socp/socp_cvxpy"} | BASELINE_RATIOS
     assert set(d["audit_shapes_per_s"]) == {"1", "2"}
     values = [*d["pairs_per_s"].values(), *d["ratios"].values(), *d["audit_shapes_per_s"].values()]
     assert all(isinstance(v, float) and math.isfinite(v) and v > 0 for v in values)
     assert d["ratios"]["lp/lp_cvxpy"] == pytest.approx(
         d["pairs_per_s"]["lp"] / d["pairs_per_s"]["lp_cvxpy"]
     )
+    assert d["ratios"]["closed_form/baseline"] == pytest.approx(
+        d["pairs_per_s"]["closed_form"] / d["pairs_per_s"]["baseline"]
+    )
+    assert d["ratios"]["dual/baseline@random"] == pytest.approx(
+        d["extra_pairs_per_s"]["dual_random"] / d["extra_pairs_per_s"]["baseline_random"]
+    )
+    # The baseline's sign and the closed form's verdict agree on every pair (same arithmetic).
+    assert d["checks"] == {"baseline_verdict_mismatches": 0, "baseline_verdict_mismatches_random": 0}
+    # Two methods keep 6 bytes a pair (14 with epsilon), at most the goal's 16.
+    mem = d["memory_bytes_per_pair"]
+    assert mem["dual,closed_form"] == pytest.approx(6.0, abs=0.01)
+    assert mem["dual,closed_form+epsilon"] == pytest.approx(14.0, abs=0.01)
+    assert d["goals"]["bytes_per_pair"]["met"] is True
     assert d["machine"]["cores"] >= 1 and d["machine"]["cpu"]
     assert set(d["goals"]) >= {"dual", "closed_form", "lp", "socp"}
     assert all(isinstance(g["met"], bool) for g in d["goals"].values())
@@ -33,3 +52,4 @@ def test_bench_table_names_the_machine(cli):
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("machine: ") and "audit shapes/s" in r.stdout
     assert "lp/lp_cvxpy" in r.stdout
+    assert "closed_form/baseline" in r.stdout and "bytes per pair" in r.stdout

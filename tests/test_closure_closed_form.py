@@ -292,3 +292,61 @@ def test_closed_form_t_star_is_the_socp_formula():
             r.t_star, program_optimum("socp", p1, n1, p2, n2, theta, mode=mode), atol=1e-15
         )
         np.testing.assert_array_equal(r.verdict == CLOSURE, r.t_star > 0)
+
+
+def _fused(p1, n1, p2, n2, theta, rho, mode, slice_size=257):
+    """verdict_margins over the pairs (contacts = the pairs' rows), in slices of one scratch."""
+    from dualgrasp.closure.closed_form import MarginScratch, contact_columns, verdict_margins
+
+    m = len(p1)
+    cols = contact_columns(np.concatenate([p1, p2]), np.concatenate([n1, n2]))
+    out = np.empty(m), np.empty(m), np.empty(m, np.int8), np.empty(m, bool)
+    scratch = MarginScratch(slice_size)
+    for a in range(0, m, slice_size):
+        b = min(a + slice_size, m)
+        k = np.arange(a, b)
+        r = rho[a:b] if np.ndim(rho) else rho
+        verdict_margins(cols, k, k + m, theta, r, mode=mode, margin=out[0][a:b], dual=out[1][a:b],
+                        verdict=out[2][a:b], degenerate=out[3][a:b], scratch=scratch)  # fmt: skip
+    return out
+
+
+@pytest.mark.parametrize("mode", ["any", "squeeze", "spread"])
+@pytest.mark.parametrize("theta_deg", [0.0, 0.5, 30.0, 80.0])
+def test_fused_path_is_closed_form_bit_for_bit(mode, theta_deg):
+    # Issue 19: the cross-checker's fused path (gather, scratch, no t*) must give the very
+    # bits of closed_form, coincident contacts and exact boundary pairs included.
+    rng = np.random.default_rng(19)
+    p1, n1, p2, n2 = random_pairs(rng, 3000)
+    p2[:40] = p1[:40]  # coincident
+    p2[40:80] = p1[40:80] + 1e-15  # within rounding: coincident by the scale test
+    # on the boundary: the chord at exactly theta from n1 and from -n2 (a square's opposite sides)
+    p1[80:120] = [0.0, 0.5]
+    n1[80:120] = [1.0, 0.0]
+    p2[80:120] = [1.0, 0.5]
+    n2[80:120] = [-1.0, 0.0]
+    theta = np.deg2rad(theta_deg)
+    c, rho = pair_frames(p1, p2)
+    for r in (rho, 1.3):
+        ref = closed_form(p1, n1, p2, n2, theta, c, r, mode=mode, epsilon=False)
+        margin, dual, verdict, degenerate = _fused(p1, n1, p2, n2, theta, r, mode)
+        assert np.array_equal(margin, ref.margin, equal_nan=True)
+        assert np.array_equal(dual, ref.dual_margin, equal_nan=True)
+        assert np.array_equal(verdict, ref.verdict) and np.array_equal(degenerate, ref.degenerate)
+    assert degenerate[:40].all() and (theta_deg == 0 or not degenerate[120:].any())
+
+
+def test_fused_path_steps_aside_for_a_replaced_nguyen_margins(monkeypatch):
+    # The fault catalogue replaces closed_form.nguyen_margins: the fused path must run it.
+    import importlib
+
+    cf = importlib.import_module("dualgrasp.closure.closed_form")  # (the package's `closed_form` is the function)
+    rng = np.random.default_rng(3)
+    p1, n1, p2, n2 = random_pairs(rng, 500)
+    theta = np.deg2rad(25)
+    honest = _fused(p1, n1, p2, n2, theta, 1.0, "any")
+    original = cf.nguyen_margins
+    monkeypatch.setattr(cf, "nguyen_margins", lambda *a, **k: original(a[0], a[1], a[2], a[3], a[4] + 0.1, *a[5:], **k))  # fmt: skip
+    shifted = _fused(p1, n1, p2, n2, theta, 1.0, "any")
+    np.testing.assert_allclose(shifted[0], honest[0] + 0.1, atol=1e-12)
+    assert (shifted[2] == 1).sum() > (honest[2] == 1).sum()

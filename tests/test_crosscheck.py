@@ -4,6 +4,7 @@ cause for every disagreement (docs/method.md section 7)."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -196,6 +197,53 @@ def test_plot_and_frame_show_the_same_verdicts():
 def test_sizes_that_cannot_fit_are_refused_up_front(cli):
     r = cli("check", "square", "--angle", "30", "--samples", "100000")
     assert r.returncode == 2 and "use at most 12,247 samples" in r.stderr
+    # The memory the run would need: 9,999,900,000 pairs x 34 bytes (the five default
+    # methods, no epsilon: 3 + 3 x 3 + 2 x 11) = 317 GiB.
+    assert re.search(r"9,999,900,000 ordered pairs, about 31[67][.\d]* GB of per-pair results", r.stderr)
     assert len(r.stderr.strip().splitlines()) == 1
     r2 = cli("gsi", "square", "--angle", "30", "--all-pairs", "--samples", "50000")
-    assert r2.returncode == 2 and "use at most 20000 samples" in r2.stderr
+    assert r2.returncode == 2 and "at most" in r2.stderr and "samples" in r2.stderr
+
+
+def test_all_pairs_results_keep_a_few_bytes_a_pair_and_compute_the_rest():
+    # Issue 19: two methods keep at most 16 bytes a pair; the indices, arc lengths and
+    # margins are computed when read, equal to an independent gather and closed_form.
+    from dualgrasp.geometry import contacts
+
+    cc = crosscheck("L-shape", 30.0, samples=120, methods="dual,closed_form")
+    assert cc.nbytes() / cc.pairs <= 16
+    assert crosscheck("L-shape", 30.0, samples=120, methods="dual,closed_form", epsilon=False).nbytes() / cc.pairs <= 8  # fmt: skip
+    i, j = contacts.all_pairs(120)
+    assert np.array_equal(np.asarray(cc.i), i) and np.array_equal(np.asarray(cc.j), j)
+    k = np.array([0, 7, 14279, 9000])
+    assert cc.i[k].tolist() == i[k].tolist() and int(cc.j[7]) == int(j[7])
+    shape = cc.batch.contacts
+    assert np.array_equal(np.asarray(cc.s2), shape.s[j])
+    ref = closure.closed_form(*shape.gather(i, j), math.radians(30.0), cc.batch.center, cc.batch.rho)
+    assert np.array_equal(np.asarray(cc.margin_rad), ref.margin, equal_nan=True)
+    assert np.array_equal(cc.dual_margin_rad[k], ref.dual_margin[k], equal_nan=True)
+    assert np.array_equal(cc.methods["closed_form"].verdict, ref.verdict)
+    import pickle
+
+    again = pickle.loads(pickle.dumps(cc))  # the computed columns travel (to Dask, joblib)
+    assert np.array_equal(np.asarray(again.margin_rad), ref.margin, equal_nan=True)
+    assert again.i[k].tolist() == i[k].tolist()
+
+
+def test_closed_form_statuses_put_degenerate_before_corner():
+    # One byte a pair (issue 19), the codes as before: degenerate (1) wins over corner (2).
+    from dualgrasp.compare.crosscheck import pair_facts
+    from dualgrasp.geometry.contacts import Contacts
+    from dualgrasp.geometry.pairs import PairBatch
+    from dualgrasp.methods import get_method
+    from dualgrasp.methods.base import EvalContext
+
+    p = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [0.0, 0.5], [1.0, 0.5]])
+    n = np.array([[1.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [1.0, 0.0], [-1.0, 0.0]])
+    c = Contacts(np.full(5, np.nan), p, n, np.array([True, False, False, False, False]))
+    i, j = np.array([0, 0, 1, 3]), np.array([1, 2, 1, 4])  # corner+coincident, corner, coincident, ok
+    batch = PairBatch("t", c, 4, None, i, j, np.zeros((4, 2)), np.ones(4), {})
+    facts, _, _ = pair_facts(batch, 0.3, "any", chunk=2, workers=1, epsilon=False)
+    mv = get_method("closed_form").evaluate(EvalContext(batch, 0.3, "any", 5.0, facts, 2, 1))
+    assert mv.status_code.tolist() == [1, 2, 1, 0] and mv.status_code.dtype == np.uint8
+    assert mv.verdict.tolist() == [-1, -1, -1, 1]

@@ -10,13 +10,19 @@
 - pairs/s of the LP and SOCP programs with Clarabel called directly (``lp``, ``socp``: one
   thread, so one core) and through cvxpy (``lp_cvxpy``, ``socp_cvxpy``, after the one-off
   compilation);
+- a plain numpy baseline on the same pairs (``benchmarks/baseline.py``: the two-sided Nguyen
+  margin as one array expression) and every vectorised path as a ratio to it, on all pairs
+  and on as many random pairs (issue 19), with the pairs where their verdicts differ;
+- the bytes per pair a cross-check keeps;
 - the throughput ratios ``dual/closed_form``, ``lp/lp_cvxpy`` and ``socp/socp_cvxpy``;
 - audit shapes/s with 1 and 2 Dask worker processes (one angle, so tasks = shapes; the
   cluster's start-up is timed apart);
 - the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths, >= 30,000 pairs/s for the
-  direct solver on one core), each with the measured value and whether it is met.
+  direct solver on one core) and of issue 19 (closed form >= 1.0 and dual >= 0.5 times the
+  baseline, <= 16 bytes a pair), each with the measured value and whether it is met.
 
-Every figure is the best of a few repeats (wall time, ``time.perf_counter``).
+Every figure is the best of a few repeats (wall time, ``time.perf_counter``; five for the
+vectorised paths and the baseline, interleaved, three for the rest).
 """
 
 from __future__ import annotations
@@ -35,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BenchResult", "GOALS", "machine_info", "run_bench"]
+__all__ = ["BenchResult", "GOALS", "MEMORY_GOAL", "RATIO_GOALS", "machine_info", "run_bench"]
 
 log = logging.getLogger(__name__)
 
@@ -47,6 +53,18 @@ GOALS: dict[str, float] = {
     "lp": 3e4,
     "socp": 3e4,
 }
+
+#: Issue 19's goals: throughput ratios to the plain numpy baseline, on the same pairs.
+RATIO_GOALS: dict[str, float] = {
+    "closed_form/baseline": 1.0,
+    "closed_form/baseline@random": 1.0,
+    "dual/baseline": 0.5,
+    "dual/baseline@random": 0.5,
+}
+#: Issue 19's goal: bytes a cross-check of two methods keeps per pair (at most).
+MEMORY_GOAL = 16.0
+#: The keys of ``pairs_per_s``.
+PAIRS_KEYS = ("dual", "closed_form", "baseline", "lp", "socp", "lp_cvxpy", "socp_cvxpy")
 
 ProgressFn = Callable[[str, int, int], None]
 
@@ -64,7 +82,8 @@ class BenchResult:
     audit_shapes_per_s : dict
         ``{"1": v, "2": v}``: shapes/s of an audit with that many worker processes.
     extra_pairs_per_s : dict
-        ``dual_projective``, ``closed_form_with_epsilon``, ``gsi_map``, ``dual_one_call``,
+        ``dual_projective``, ``closed_form_with_epsilon``, ``gsi_map``, ``*_random`` (the
+        random pairs, ``baseline_random`` among them), ``dual_one_call``,
         ``nguyen_margins_one_call``, ``gsi_pairs_one_call``, ``lp_2threads``, ``socp_2threads``.
     goals : dict
         Per goal: ``goal``, ``measured``, ``met``.
@@ -76,6 +95,11 @@ class BenchResult:
         Seconds to start each LocalCluster (not in the shapes/s).
     seconds : float
         Wall time of the whole benchmark.
+    memory_bytes_per_pair : dict
+        Bytes a cross-check keeps per pair (:meth:`CrossCheck.nbytes`), by the methods run.
+    checks : dict
+        ``baseline_verdict_mismatches`` (and ``..._random``): pairs on which the baseline's
+        sign and the closed form's verdict differ (0 expected).
     """
 
     pairs_per_s: dict[str, float]
@@ -87,6 +111,8 @@ class BenchResult:
     config: dict[str, Any] = field(default_factory=dict)
     cluster_start_s: dict[str, float] = field(default_factory=dict)
     seconds: float = 0.0
+    memory_bytes_per_pair: dict[str, float] = field(default_factory=dict)
+    checks: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain values for JSON."""
@@ -178,13 +204,12 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     progress : callable(step, done, total), optional
         Called before each step (``step`` is its name).
     """
-    from dualgrasp.dual import gsi
     from dualgrasp.geometry import shapes
 
     t_all = time.perf_counter()
     machine = machine_info()  # before the benchmark adds its own load
     cfg = _bench_config(quick)
-    steps = ["vectorised", "gsi_map", "direct", "cvxpy", "audit 1 worker", "audit 2 workers"]
+    steps = ["vectorised", "memory", "direct", "cvxpy", "audit 1 worker", "audit 2 workers"]
     step = _step_reporter(steps, progress)
 
     theta = math.radians(cfg["half_angle_deg"])
@@ -192,16 +217,16 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     reps = cfg["repeats"]
     rate: dict[str, float] = {}
     extra: dict[str, float] = {}
+    checks: dict[str, Any] = {}
 
     step("vectorised")
     n = cfg["vector_samples"]
     m = n * (n - 1)
     center, rho = shape.centroid, shape.radius
-    _vector_rates(shape, n, theta, reps, rate, extra)
+    _vector_rates(shape, n, theta, cfg["vector_repeats"], rate, extra, checks)
 
-    step("gsi_map")
-    gsi.gsi_map(shape, cfg["half_angle_deg"], samples=50)  # warm-up: scipy imports
-    extra["gsi_map"] = m / _best(reps, lambda: gsi.gsi_map(shape, cfg["half_angle_deg"], samples=n))  # fmt: skip
+    step("memory")
+    memory = _memory(shape, theta)
 
     step("direct")
     sp = _solver_pairs(shape, cfg["solver_pairs"])
@@ -214,19 +239,19 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     if progress is not None:
         progress("done", len(steps), len(steps))
     cfg.update({"vector_pairs": m, "solver_pairs": len(sp[0])})
+    ratios = _ratios(rate, extra)
     return BenchResult(
-        pairs_per_s={
-            key: rate[key]
-            for key in ("dual", "closed_form", "lp", "socp", "lp_cvxpy", "socp_cvxpy")
-        },  # fmt: skip
-        ratios=_ratios(rate),
+        pairs_per_s={key: rate[key] for key in PAIRS_KEYS if key in rate},
+        ratios=ratios,
         audit_shapes_per_s=audit_rate,
         extra_pairs_per_s=extra,
-        goals=_goals(rate, extra),
+        goals=_goals(rate, extra, ratios, memory),
         machine=machine,
         config=cfg,
         cluster_start_s=starts,
         seconds=time.perf_counter() - t_all,
+        memory_bytes_per_pair=memory,
+        checks=checks,
     )
 
 
@@ -243,6 +268,7 @@ def _bench_config(quick: bool) -> dict[str, Any]:
         if quick
         else "dual,dual_projective,closed_form,lp,socp",  # fmt: skip
         "repeats": 1 if quick else 3,
+        "vector_repeats": 1 if quick else 5,
         "half_angle_deg": 30.0,
         "shape": "paper-quadrangle",
     }
@@ -310,60 +336,145 @@ def _audit_rates(
     return audit_rate, starts
 
 
-def _ratios(rate: dict[str, float]) -> dict[str, float]:
-    return {
+def _ratios(rate: dict[str, float], extra: dict[str, float]) -> dict[str, float]:
+    """Throughput ratios: each vectorised path to the baseline on the same pairs (all pairs,
+    and ``@random`` for the random pairs), dual to closed form, direct Clarabel to cvxpy."""
+    out = {
         "dual/closed_form": rate["dual"] / rate["closed_form"],
         "lp/lp_cvxpy": rate["lp"] / rate["lp_cvxpy"],
         "socp/socp_cvxpy": rate["socp"] / rate["socp_cvxpy"],
     }
+    everything = {**rate, **extra}
+    if "baseline" in rate:
+        for name in ("closed_form", "dual", "dual_projective", "gsi_map"):
+            out[f"{name}/baseline"] = everything[name] / rate["baseline"]
+        for name in ("closed_form", "dual", "dual_projective"):
+            out[f"{name}/baseline@random"] = extra[f"{name}_random"] / extra["baseline_random"]
+    return out
 
 
-def _goals(rate: dict[str, float], extra: dict[str, float]) -> dict[str, dict[str, Any]]:
+def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, float], memory: dict[str, float]) -> dict[str, dict[str, Any]]:  # fmt: skip
     goals = {}
     for name, goal in GOALS.items():
         value = rate.get(name, extra.get(name))
         goals[name] = {"goal": goal, "measured": value, "met": bool(value is not None and value >= goal)}  # fmt: skip
+    for name, goal in RATIO_GOALS.items():
+        value = ratios.get(name)
+        goals[name] = {"goal": goal, "measured": value, "met": bool(value is not None and value >= goal)}  # fmt: skip
+    mem = memory.get("dual,closed_form")
+    goals["bytes_per_pair"] = {"goal": MEMORY_GOAL, "measured": mem, "at_most": True, "met": bool(mem is not None and mem <= MEMORY_GOAL)}  # fmt: skip
     return goals
 
 
-def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
-    """Pairs/s of the vectorised paths over all ordered pairs of ``n`` contacts.
+def _load_baseline() -> Callable[..., Any] | None:
+    """``nguyen_margin_baseline`` of ``benchmarks/baseline.py`` (None outside a checkout)."""
+    import importlib.util
 
-    ``dual`` and ``closed_form`` are timed as the cross-checker runs them: in slices on the
-    cores (:mod:`dualgrasp._slices`), contacts gathered per slice, the closed form without
-    epsilon. ``extra`` adds one-call, one-thread figures over the whole array, and the
-    closed form with epsilon.
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "baseline.py"
+    if not path.is_file():
+        log.warning("bench: %s not found (not a source checkout): no baseline ratios", path)
+        return None
+    spec = importlib.util.spec_from_file_location("dualgrasp_bench_baseline", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    fn: Callable[..., Any] = module.nguyen_margin_baseline
+    return fn
+
+
+def _random_pairs(m: int) -> tuple[np.ndarray, ...]:
+    """``m`` seeded random pairs, normals scattered about the chord (about half closure)."""
+    rng = np.random.default_rng(11)
+    p1, p2 = rng.uniform(-1, 1, (m, 2)), rng.uniform(-1, 1, (m, 2))
+    phi = np.arctan2(p2[:, 1] - p1[:, 1], p2[:, 0] - p1[:, 0])
+    a1, a2 = phi + rng.normal(0, 0.6, m), phi + np.pi + rng.normal(0, 0.6, m)
+    n1, n2 = np.stack([np.cos(a1), np.sin(a1)], 1), np.stack([np.cos(a2), np.sin(a2)], 1)
+    return p1, n1, p2, n2
+
+
+#: The vectorised methods timed as the cross-checker runs them.
+_VECTOR_METHODS = "dual,dual_projective,closed_form"
+
+
+def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, float], extra: dict[str, float], checks: dict[str, Any]) -> None:  # fmt: skip
+    """Pairs/s of the vectorised paths and of the plain baseline, on the same pairs.
+
+    Two sets of pairs: all ordered pairs of ``n`` contacts of ``shape`` (keys without a
+    suffix) and as many seeded random pairs (suffix ``_random``, an explicit contact list).
+    ``dual``, ``dual_projective`` and ``closed_form`` are timed as the cross-checker runs
+    them (in slices on the cores, contacts gathered per slice, the closed form without
+    epsilon); the baseline (``benchmarks/baseline.py``) gets the pairs gathered, untimed,
+    and runs as one expression on one thread. Each repeat runs the baseline, the
+    cross-check and the GSI map one after the other, so a load that comes and goes hits
+    them alike; every figure is the best of the repeats. ``checks`` gets the pairs on which
+    the baseline's sign and the closed form's verdict differ (0 expected).
     """
-    import math
-
     from dualgrasp import closure
     from dualgrasp.compare.crosscheck import crosscheck
     from dualgrasp.dual import construction as dual
     from dualgrasp.dual import gsi
     from dualgrasp.geometry import contacts
+    from dualgrasp.io.files import ContactPairs
 
     deg = math.degrees(theta)
     m = contacts.pair_count(n)
-    methods = "dual,dual_projective,closed_form"
-    best: dict[str, float] = {}
-    best_eps = math.inf
-    crosscheck(shape, deg, samples=40, methods=methods)  # warm-up
-    for _ in range(reps):
-        secs = crosscheck(shape, deg, samples=n, methods=methods, epsilon=False).seconds()
-        for k, v in secs.items():
-            best[k] = min(best.get(k, math.inf), v)
-        best_eps = min(best_eps, crosscheck(shape, deg, samples=n, methods="closed_form").seconds()["closed_form"])  # fmt: skip
-    rate["dual"] = m / best["dual"]
-    rate["closed_form"] = m / best["closed_form"]
-    extra["dual_projective"] = m / best["dual_projective"]
-    extra["closed_form_with_epsilon"] = m / best_eps
-
+    baseline = _load_baseline()
     c = contacts.sample(shape, n)
     i, j = contacts.all_pairs(n)
-    p1, n1, p2, n2 = c.gather(i, j)
+    sets = {"": (shape, c.gather(i, j)), "_random": (None, _random_pairs(m))}
+    target: dict[str, Any] = {
+        "": shape,
+        "_random": ContactPairs.from_arrays(*sets["_random"][1], source="bench-random"),
+    }
+    best: dict[str, float] = {}
+
+    def keep(key: str, sec: float) -> None:
+        best[key] = min(best.get(key, math.inf), sec)
+
+    crosscheck(shape, deg, samples=40, methods=_VECTOR_METHODS)  # warm-up
+    gsi.gsi_map(shape, deg, samples=50)  # warm-up: scipy imports
+    for _ in range(reps):
+        for suffix, (_, arrays) in sets.items():
+            # As many tries for the baseline as for each path (a best of more tries would
+            # favour it on a loaded machine), each just before the cross-check on its pairs.
+            if baseline is not None:
+                keep("baseline" + suffix, _best(1, lambda arrays=arrays: baseline(*arrays, theta)))  # fmt: skip
+            cc = crosscheck(target[suffix], deg, samples=n, methods=_VECTOR_METHODS, epsilon=False)  # fmt: skip
+            for k, v in cc.seconds().items():
+                keep(k + suffix, v)
+        keep("gsi_map", _best(1, lambda: gsi.gsi_map(shape, deg, samples=n)))
+        keep("closed_form_with_epsilon", crosscheck(shape, deg, samples=n, methods="closed_form").seconds()["closed_form"])  # fmt: skip
+    rate["dual"] = m / best["dual"]
+    rate["closed_form"] = m / best["closed_form"]
+    if baseline is not None:
+        rate["baseline"] = m / best["baseline"]
+        extra["baseline_random"] = m / best["baseline_random"]
+    for key in ("dual_projective", "gsi_map", "closed_form_with_epsilon", "dual_random", "dual_projective_random", "closed_form_random"):  # fmt: skip
+        extra[key] = m / best[key]
+    if baseline is not None:
+        for suffix, (_, arrays) in sets.items():
+            cc = crosscheck(target[suffix], deg, samples=n, methods="closed_form", epsilon=False)
+            v = cc.methods["closed_form"].verdict
+            with np.errstate(invalid="ignore"):
+                differ = (v >= 0) & ((baseline(*arrays, theta) > 0) != (v == 1))
+            checks["baseline_verdict_mismatches" + suffix] = int(np.count_nonzero(differ))
+
+    p1, n1, p2, n2 = sets[""][1]
     extra["dual_one_call"] = m / _best(reps, lambda: dual.dual_test(p1, n1, p2, n2, theta))
     extra["nguyen_margins_one_call"] = m / _best(reps, lambda: closure.nguyen_margins(p1, n1, p2, n2, theta))  # fmt: skip
     extra["gsi_pairs_one_call"] = m / _best(reps, lambda: gsi.gsi_pairs(p1, n1, p2, n2, theta))
+
+
+def _memory(shape: Any, theta: float) -> dict[str, float]:
+    """Bytes per pair a cross-check keeps (:meth:`CrossCheck.nbytes`), by methods run."""
+    from dualgrasp.compare.crosscheck import crosscheck
+
+    deg = math.degrees(theta)
+    out = {}
+    for label, methods, eps in (("dual,closed_form", "dual,closed_form", False), ("dual,closed_form+epsilon", "dual,closed_form", True), (_VECTOR_METHODS, _VECTOR_METHODS, False)):  # fmt: skip
+        cc = crosscheck(shape, deg, samples=300, methods=methods, epsilon=eps)
+        out[label] = cc.nbytes() / cc.pairs
+    return out
 
 
 def _warm() -> None:

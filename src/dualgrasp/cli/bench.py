@@ -12,8 +12,9 @@ from dualgrasp.cli._common import emit_json
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "bench", help="measure pairs/s of every method and audit shapes/s on this machine",
-        description="Measure, in one run: pairs/s of the dual test and the closed form over "
-        "all pairs, of the LP and SOCP programs with Clarabel directly (one thread) and "
+        description="Measure, in one run: pairs/s of the dual test, the closed form and the GSI "
+        "map over all pairs and random pairs, each as a ratio to a plain numpy baseline on the "
+        "same pairs, the bytes per pair a cross-check keeps, pairs/s of the LP and SOCP programs with Clarabel directly (one thread) and "
         "through cvxpy, their ratios, and audit shapes/s with 1 and 2 Dask workers; print "
         "them with the machine (cores, CPU) and the goals they are held to.",
     )  # fmt: skip
@@ -73,9 +74,18 @@ def print_result(r: Any) -> None:
         note = "" if g is None else f"  >= {g['goal']:,.0f}: {'met' if g['met'] else 'NOT met'}"
         extra = "" if name in r.pairs_per_s else " (extra)"
         print(f"  {name + extra:<22} {value:>14,.0f}{note}")
-    print("ratios (throughput):")
+    print("ratios (throughput; <path>/baseline: to the plain numpy margin on the same pairs, @random: random pairs):")  # fmt: skip
     for name, value in r.ratios.items():
-        print(f"  {name:<22} {value:>14.2f}")
+        g = goals.get(name)
+        note = "" if g is None else f"  >= {g['goal']:g}: {'met' if g['met'] else 'NOT met'}"
+        print(f"  {name:<34} {value:>8.2f}{note}")
+    for name, value in r.checks.items():
+        print(f"  {name:<34} {value:>8,}  (pairs; 0 expected)")
+    g = goals.get("bytes_per_pair")
+    print("memory a cross-check keeps, bytes per pair:")
+    for name, value in r.memory_bytes_per_pair.items():
+        note = f"  <= {g['goal']:g}: {'met' if g['met'] else 'NOT met'}" if g and name == "dual,closed_form" else ""  # fmt: skip
+        print(f"  {name:<34} {value:>8.1f}{note}")
     print(f"audit shapes/s ({c['audit_shapes']} shapes, N = {c['audit_samples']}, {c['audit_methods']}):")  # fmt: skip
     for workers, value in r.audit_shapes_per_s.items():
         print(f"  {workers} worker{'s' if workers != '1' else ''}{'':<13} {value:>14.2f}   (cluster start {r.cluster_start_s[workers]:.1f} s, not counted)")  # fmt: skip

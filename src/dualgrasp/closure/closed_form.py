@@ -19,7 +19,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InputError
 from .common import (
-    CLOSURE,
     NO_CLOSURE,
     UNDECIDED,
     as_center,
@@ -35,11 +34,15 @@ from .grasp import edge_wrenches, grasp_matrix
 
 __all__ = [
     "ClosedFormResult",
+    "MarginScratch",
     "Margins",
     "closed_form",
+    "contact_columns",
     "epsilon_metric",
+    "mode_epsilon",
     "nguyen_margins",
     "program_optimum",
+    "verdict_margins",
     "chord_angles",
     "sign_blind_margin",
 ]
@@ -88,17 +91,45 @@ def chord_angles(
     p1: FloatArray, n1: FloatArray, p2: FloatArray, n2: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """a1 = angle(d, n1), a2 = angle(d, n2) in [0, π], without normalising d."""
+    m = p1.shape[0]
     dx = p2[:, 0] - p1[:, 0]
     dy = p2[:, 1] - p1[:, 1]
-    a1 = np.arctan2(np.abs(dx * n1[:, 1] - dy * n1[:, 0]), dx * n1[:, 0] + dy * n1[:, 1])
-    a2 = np.arctan2(np.abs(dx * n2[:, 1] - dy * n2[:, 0]), dx * n2[:, 0] + dy * n2[:, 1])
+    a1, a2 = np.empty(m), np.empty(m)
+    _chord_angles_into(dx, dy, n1[:, 0], n1[:, 1], n2[:, 0], n2[:, 1], a1, a2, np.empty(m), np.empty(m))  # fmt: skip
     return a1, a2
 
 
-def _sign_blind(th: float, a1: FloatArray, a2: FloatArray, b1: FloatArray, b2: FloatArray) -> FloatArray:  # fmt: skip
-    # docs/method.md section 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle between the line
-    # of the pair and the normal line; the line is in both double cones when both are < theta.
-    return th - np.maximum(np.minimum(a1, b1), np.minimum(a2, b2))
+def _chord_angles_into(dx: FloatArray, dy: FloatArray, n1x: FloatArray, n1y: FloatArray, n2x: FloatArray, n2y: FloatArray, a1: FloatArray, a2: FloatArray, t: FloatArray, u: FloatArray) -> None:  # fmt: skip
+    # The one implementation of the chord angles (docs/method.md section 6):
+    # a_k = arctan2(|d x n_k|, d . n_k), written into a1, a2 with scratch t, u (no temporaries).
+    for nx, ny, a in ((n1x, n1y, a1), (n2x, n2y, a2)):
+        np.multiply(dx, ny, out=a)
+        np.multiply(dy, nx, out=t)
+        np.subtract(a, t, out=a)
+        np.abs(a, out=a)
+        np.multiply(dx, nx, out=t)
+        np.multiply(dy, ny, out=u)
+        np.add(t, u, out=t)
+        np.arctan2(a, t, out=a)
+
+
+def _margins_into(th: float, a1: FloatArray, a2: FloatArray, squeeze: FloatArray, spread: FloatArray, dual: FloatArray, b1: FloatArray, b2: FloatArray) -> None:  # fmt: skip
+    # The one implementation of the two-sided Nguyen margins and the sign-blind margin
+    # (docs/method.md section 3, 6). angle(-d, n) = π - angle(d, n): exact to ~4e-16 rad,
+    # saves two arctan2 per pair.
+    np.subtract(np.pi, a1, out=b1)
+    np.subtract(np.pi, a2, out=b2)
+    np.maximum(a1, b2, out=squeeze)  # docs/method.md section 6, squeeze
+    np.subtract(th, squeeze, out=squeeze)
+    np.maximum(b1, a2, out=spread)  # docs/method.md section 6, spread
+    np.subtract(th, spread, out=spread)
+    # docs/method.md section 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle
+    # between the line of the pair and the normal line; the line is in both double cones
+    # when both are < theta. (b1, b2 are overwritten: they are no longer needed.)
+    np.minimum(a1, b1, out=b1)
+    np.minimum(a2, b2, out=b2)
+    np.maximum(b1, b2, out=dual)
+    np.subtract(th, dual, out=dual)
 
 
 def sign_blind_margin(
@@ -120,7 +151,9 @@ def sign_blind_margin(
     p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
     th = check_theta(theta)
     a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
-    out = _sign_blind(th, a1, a2, np.pi - a1, np.pi - a2)
+    m = len(a1)
+    out = np.empty(m)
+    _margins_into(th, a1, a2, np.empty(m), np.empty(m), out, np.empty(m), np.empty(m))
     co = coincident(p1a, p2a, None)
     if co.any():
         out[co] = np.nan
@@ -172,12 +205,9 @@ def nguyen_margins(
     th = check_theta(theta)
     r = None if rho is None else as_rho(rho, p1a.shape[0])
     a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
-    # angle(-d, n) = π - angle(d, n): exact to ~4e-16 rad, saves two arctan2 per pair.
-    b2 = np.pi - a2
-    b1 = np.pi - a1
-    squeeze = th - np.maximum(a1, b2)  # docs/method.md section 6, squeeze
-    spread = th - np.maximum(b1, a2)  # docs/method.md section 6, spread
-    dual = _sign_blind(th, a1, a2, b1, b2)
+    m = len(a1)
+    squeeze, spread, dual = np.empty(m), np.empty(m), np.empty(m)
+    _margins_into(th, a1, a2, squeeze, spread, dual, np.empty(m), np.empty(m))
     co = coincident(p1a, p2a, r)
     if co.any():
         squeeze[co] = np.nan
@@ -406,17 +436,14 @@ def closed_form(
     margin = mg.mode_margin(mode)
     with np.errstate(invalid="ignore"):
         t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # docs/method.md section 6
-        verdict = np.where(margin > 0, CLOSURE, NO_CLOSURE).astype(np.int8)
-    verdict[mg.degenerate] = UNDECIDED
+    verdict = np.empty(len(margin), dtype=np.int8)
+    _verdict_into(margin, mg.degenerate, verdict)
     t_star[mg.degenerate] = np.nan
     if epsilon:
         eps, _ = epsilon_metric(p1a, n1a, p2a, n2a, th, center, r)
+        eps = mode_epsilon(eps, verdict, mode)
     else:
         eps = np.full(len(margin), np.nan)
-    if epsilon and mode != "any":
-        # ε measures the wrench hull, blind to the orientation: zero it where the mode
-        # forbids the one orientation that closes.
-        eps = np.where(verdict == NO_CLOSURE, 0.0, eps)
     return ClosedFormResult(
         squeeze_margin=mg.squeeze,
         spread_margin=mg.spread,
@@ -429,3 +456,176 @@ def closed_form(
         mode=mode,
         theta=th,
     )
+
+
+def mode_epsilon(eps: FloatArray, verdict: NDArray[np.int8], mode: str) -> FloatArray:
+    """ε of `epsilon_metric` in a mode: 0 where the mode forbids the one orientation that closes.
+
+    ε measures the wrench hull, blind to the orientation (docs/method.md section 6).
+    """
+    return eps if mode == "any" else np.where(verdict == NO_CLOSURE, 0.0, eps)
+
+
+def _verdict_into(margin: FloatArray, degenerate: NDArray[np.bool_], out: NDArray[np.int8]) -> None:
+    # The closed form's verdict (docs/method.md section 6): 1 where the margin is > 0, 0 where
+    # not (NaN included), -1 on degenerate pairs.
+    np.greater(margin, 0.0, out=out, casting="unsafe")  # CLOSURE = 1, NO_CLOSURE = 0
+    out[degenerate] = UNDECIDED
+
+
+#: Scratch rows of `verdict_margins`.
+_SCRATCH_ROWS = 16
+
+
+class MarginScratch:
+    """Preallocated scratch arrays of `verdict_margins`, for slices of up to ``size`` pairs.
+
+    One per thread: the slices reuse them, so the hot loop allocates nothing (fresh
+    temporaries of a slice's size cost page faults, which serialise the threads).
+
+    Examples
+    --------
+    >>> MarginScratch(8).rows(3)[0].shape
+    (3,)
+    """
+
+    def __init__(self, size: int) -> None:
+        self.size = int(size)
+        self._buf = np.empty((_SCRATCH_ROWS, self.size))
+        self._flag = np.empty(self.size, dtype=bool)
+
+    def rows(self, m: int) -> list[FloatArray]:
+        """The scratch rows cut to ``m`` pairs."""
+        if m > self.size:
+            self.__init__(m)  # type: ignore[misc]
+        return [row[:m] for row in self._buf]
+
+    def flag(self, m: int) -> NDArray[np.bool_]:
+        """A scratch bool row cut to ``m`` pairs."""
+        return self._flag[:m]
+
+
+def contact_columns(p: FloatArray, n: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:  # fmt: skip
+    """``(px, py, nx, ny)``: the coordinates of N contacts as contiguous columns.
+
+    `verdict_margins` gathers from them (``np.take`` copies a strided source whole on every
+    call, so the columns are made contiguous once).
+
+    Examples
+    --------
+    >>> [c.flags.c_contiguous for c in contact_columns(np.zeros((3, 2)), np.ones((3, 2)))]
+    [True, True, True, True]
+    """
+    return (
+        np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1]),
+        np.ascontiguousarray(n[:, 0]), np.ascontiguousarray(n[:, 1]),
+    )  # fmt: skip
+
+
+def verdict_margins(
+    columns: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    i: NDArray[np.intp],
+    j: NDArray[np.intp],
+    theta: float,
+    rho: FloatArray | float,
+    *,
+    mode: str,
+    margin: FloatArray,
+    dual: FloatArray,
+    verdict: NDArray[np.int8],
+    degenerate: NDArray[np.bool_],
+    scratch: MarginScratch,
+) -> None:
+    """The closed form's verdicts and margins of pairs ``(i, j)`` of checked contacts, in place.
+
+    The hot path of the cross-checker: the same formulas as `nguyen_margins` and
+    `closed_form` (bit for bit: the same operations in the same order), fused with the gather
+    of the contacts and written into the caller's arrays through preallocated scratch, and
+    without t* (which the cross-checker does not keep). The contacts ``p``, ``n`` (N, 2) must be
+    validated already (finite, unit normals: `as_pairs` on the N contacts, not the M pairs).
+
+    Parameters
+    ----------
+    columns : tuple of 4 ndarray (N,)
+        `contact_columns` of the contact positions and inward unit normals.
+    i, j : int array (M,)
+        The pairs' contacts.
+    theta : float
+        Checked half-angle, radians.
+    rho : float or ndarray (M,)
+        Length scale (judges coincident contacts, see `coincident`).
+    mode : str
+        Checked mode.
+    margin, dual, verdict, degenerate : ndarray (M,)
+        Outputs: the margin in the mode, the sign-blind margin, the verdict, the degenerate flag.
+    scratch : MarginScratch
+
+    Examples
+    --------
+    >>> p = np.array([[0.0, 0.5], [1.0, 0.5]]); n = np.array([[1.0, 0.0], [-1.0, 0.0]])
+    >>> out = np.empty(2), np.empty(2), np.empty(2, np.int8), np.empty(2, bool)
+    >>> verdict_margins(contact_columns(p, n), np.array([0, 1]), np.array([1, 0]), 0.3, 1.0, mode="any",
+    ...                 margin=out[0], dual=out[1], verdict=out[2], degenerate=out[3],
+    ...                 scratch=MarginScratch(2))
+    >>> out[0].round(6).tolist(), out[2].tolist()
+    ([0.3, 0.3], [1, 1])
+    """
+    m = len(i)
+    if nguyen_margins is not _NGUYEN_MARGINS:
+        # `nguyen_margins` is the closed form's patch point (the fault catalogue of
+        # dualgrasp.verify.faults replaces it): the fused path steps aside so that the
+        # replacement is what runs, as it would in `closed_form`.
+        px, py, nx, ny = columns
+        p1, p2 = np.stack([px[i], py[i]], 1), np.stack([px[j], py[j]], 1)
+        n1, n2 = np.stack([nx[i], ny[i]], 1), np.stack([nx[j], ny[j]], 1)
+        mg = nguyen_margins(p1, n1, p2, n2, theta, rho if np.ndim(rho) else np.full(m, rho))
+        margin[:], dual[:], degenerate[:] = mg.mode_margin(mode), mg.dual, mg.degenerate
+        _verdict_into(margin, degenerate, verdict)
+        return
+    p1x, p1y, p2x, p2y, n1x, n1y, n2x, n2y, dx, dy, a1, a2, t, u, sq, sp = scratch.rows(m)
+    px, py, nx, ny = columns
+    for col, arr, k in ((px, p1x, i), (py, p1y, i), (px, p2x, j), (py, p2y, j), (nx, n1x, i), (ny, n1y, i), (nx, n2x, j), (ny, n2y, j)):  # fmt: skip
+        np.take(col, k, out=arr)
+    np.subtract(p2x, p1x, out=dx)
+    np.subtract(p2y, p1y, out=dy)
+    _chord_angles_into(dx, dy, n1x, n1y, n2x, n2y, a1, a2, t, u)
+    # n1x.. are free now: they are the scratch of the margins.
+    _margins_into(theta, a1, a2, sq, sp, dual, n1x, n1y)
+    if mode == "squeeze":
+        margin[:] = sq
+    elif mode == "spread":
+        margin[:] = sp
+    else:
+        np.maximum(sq, sp, out=margin)  # as Margins.mode_margin("any")
+    _coincident_into(p1x, p1y, p2x, p2y, dx, dy, rho, degenerate, t, a1, scratch.flag(m))
+    if degenerate.any():
+        margin[degenerate] = np.nan
+        dual[degenerate] = np.nan
+    if theta == 0.0:
+        degenerate[:] = True
+    _verdict_into(margin, degenerate, verdict)
+
+
+_NGUYEN_MARGINS = nguyen_margins
+
+
+def _coincident_into(p1x: FloatArray, p1y: FloatArray, p2x: FloatArray, p2y: FloatArray, dx: FloatArray, dy: FloatArray, rho: FloatArray | float, out: NDArray[np.bool_], t: FloatArray, u: FloatArray, near: NDArray[np.bool_]) -> None:  # fmt: skip
+    # `coincident` itself, on the few pairs that can be: its test is |d|^2 <= (rtol scale)^2
+    # with scale <= the bound below, so pairs farther apart than rtol * bound are not.
+    from ..config import COINCIDENT_RTOL
+
+    bound = max(
+        float(np.max(np.abs(p1x))), float(np.max(np.abs(p1y))),
+        float(np.max(np.abs(p2x))), float(np.max(np.abs(p2y))), float(np.max(rho)),
+    ) if len(dx) else 0.0  # fmt: skip
+    np.multiply(dx, dx, out=t)
+    np.multiply(dy, dy, out=u)
+    np.add(t, u, out=t)
+    np.less_equal(t, (COINCIDENT_RTOL * bound) ** 2, out=near)
+    out[:] = False
+    k = np.flatnonzero(near)
+    if k.size:
+        p1 = np.stack([p1x[k], p1y[k]], 1)
+        p2 = np.stack([p2x[k], p2y[k]], 1)
+        r = rho[k] if isinstance(rho, np.ndarray) and rho.ndim else rho
+        out[k] = coincident(p1, p2, r)

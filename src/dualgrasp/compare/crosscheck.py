@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import logging
 import math
+import threading
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -54,10 +55,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.lib.mixins import NDArrayOperatorsMixin
 from numpy.typing import NDArray
 
 from dualgrasp import closure
-from dualgrasp._slices import run_sliced
+from dualgrasp._slices import run_sliced, spans
 from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES, classify
 from dualgrasp.config import (
     DEFAULT_BAND,
@@ -65,12 +67,17 @@ from dualgrasp.config import (
     DEFAULT_SAMPLES,
     DEFAULT_SLICE,
     MAX_PAIRS,
+    PAIR_BYTES_BASE,
+    PAIR_BYTES_EPSILON,
+    PAIR_BYTES_FAST,
+    PAIR_BYTES_SOLVER,
     SOLVER_CHOICES,
     check_band,
     check_half_angle_deg,
     check_mode,
     check_positive_int,
     default_workers,
+    format_bytes,
 )
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.pairs import PairBatch
@@ -112,6 +119,147 @@ SIGN_BLIND: frozenset[str] = frozenset(m.name for m in methods_where(decides="si
 DEFAULT_CHUNK = DEFAULT_SLICE
 
 
+def pair_index(batch: PairBatch, k: NDArray[np.intp]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Contact indices ``(i, j)`` of the batch's pairs number ``k`` (any order, any subset).
+
+    Through :meth:`PairBatch.indices` (one definition of the pair order), by windows of
+    ``DEFAULT_SLICE`` pairs that hold some of ``k``: the memory is bounded by ``len(k)``.
+
+    Examples
+    --------
+    >>> b = PairBatch.from_target("square", 4)
+    >>> [x.tolist() for x in pair_index(b, np.array([0, 5, 11]))]
+    [[0, 1, 3], [1, 3, 2]]
+    """
+    k = np.asarray(k, dtype=np.intp)
+    if batch.n_samples is None:
+        assert batch.i_explicit is not None and batch.j_explicit is not None
+        return batch.i_explicit[k], batch.j_explicit[k]
+    i, j = np.empty(len(k), dtype=np.intp), np.empty(len(k), dtype=np.intp)
+    if not len(k):
+        return i, j
+    lo, hi = int(k.min()), int(k.max()) + 1
+    if hi - lo <= max(4 * len(k), DEFAULT_SLICE):
+        ii, jj = batch.indices(lo, hi)
+        return ii[k - lo], jj[k - lo]
+    w = DEFAULT_SLICE
+    window = k // w
+    for x in np.unique(window).tolist():
+        sel = np.flatnonzero(window == x)
+        ii, jj = batch.indices(x * w, min((x + 1) * w, batch.count))
+        i[sel], j[sel] = ii[k[sel] - x * w], jj[k[sel] - x * w]
+    return i, j
+
+
+class PairColumn(NDArrayOperatorsMixin):
+    """A per-pair column of a cross-check computed on demand from its pairs, not stored.
+
+    The contact indices ``i``, ``j`` and arc lengths ``s1``, ``s2`` of a cross-check are
+    functions of the pair number, so holding them would cost 32 bytes a pair for nothing
+    (issue 19: an all-pairs check of N = 9000 contacts has 8.1e7 pairs). Indexing computes
+    only the entries asked for (``cc.i[k]``, ``cc.s1[idx]``, ``cc.j[mask]``); numpy
+    functions and arithmetic see the whole column (``np.asarray(cc.i)``, ``cc.s1 + 1``).
+
+    Examples
+    --------
+    >>> col = PairColumn(5, lambda k: 10 * k, np.intp)
+    >>> int(col[3]), col[[0, 4]].tolist(), len(col), (col + 1).tolist(), int(col.max())
+    (30, [0, 40], 5, [1, 11, 21, 31, 41], 40)
+    """
+
+    __slots__ = ("_count", "_fn", "dtype")
+
+    def __init__(self, count: int, fn: Any, dtype: Any) -> None:
+        self._count = int(count)
+        self._fn = fn
+        self.dtype = np.dtype(dtype)
+
+    def __len__(self) -> int:
+        return self._count
+
+    @property
+    def shape(self) -> tuple[int]:
+        """``(M,)``."""
+        return (self._count,)
+
+    @property
+    def ndim(self) -> int:
+        """1."""
+        return 1
+
+    @property
+    def size(self) -> int:
+        """M."""
+        return self._count
+
+    def _index(self, key: Any) -> NDArray[np.intp]:
+        if isinstance(key, slice):
+            return np.arange(*key.indices(self._count), dtype=np.intp)
+        a = np.asarray(key)
+        if a.dtype == np.bool_:
+            if a.shape != (self._count,):
+                raise IndexError(f"boolean index of shape {a.shape} for a column of {self._count}")  # fmt: skip
+            return np.flatnonzero(a)
+        a = a.astype(np.intp, copy=False)
+        a = np.where(a < 0, a + self._count, a)
+        if a.size and (a.min() < 0 or a.max() >= self._count):
+            raise IndexError(f"index out of range for a column of {self._count} pairs")
+        return a
+
+    def __getitem__(self, key: Any) -> Any:
+        if isinstance(key, int | np.integer):
+            return self._fn(self._index(np.array([key])))[0]
+        return self._fn(self._index(key))
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> NDArray[Any]:
+        out = np.asarray(self._fn(np.arange(self._count, dtype=np.intp)))
+        return out if dtype is None else out.astype(dtype)
+
+    def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
+        if not all(isinstance(x, PairColumn | np.ndarray | np.generic | int | float | bool | list | tuple) for x in inputs):  # fmt: skip
+            return NotImplemented  # e.g. pytest.approx: it compares with the whole column
+        args = [np.asarray(x) if isinstance(x, PairColumn) else x for x in inputs]
+        return getattr(ufunc, method)(*args, **kwargs)
+
+    def __iter__(self) -> Any:
+        return iter(np.asarray(self))
+
+    def tolist(self) -> list[Any]:
+        """The whole column as a list."""
+        return np.asarray(self).tolist()
+
+    def __getattr__(self, name: str) -> Any:
+        # Any other array attribute or method (.min(), .copy(), .astype(), ...) is the whole
+        # column's.
+        if name.startswith("_"):
+            raise AttributeError(name)
+        return getattr(np.asarray(self), name)
+
+    def __repr__(self) -> str:
+        return f"PairColumn({self._count} pairs, {self.dtype})"
+
+
+@dataclass(frozen=True)
+class _BatchColumn:
+    """``i``, ``j``, ``s1`` or ``s2`` of pairs ``k`` of a batch (picklable, unlike a lambda)."""
+
+    batch: PairBatch
+    which: str
+
+    def __call__(self, k: NDArray[np.intp]) -> NDArray[Any]:
+        ij = pair_index(self.batch, k)[0 if self.which in ("i", "s1") else 1]
+        return ij if self.which in ("i", "j") else self.batch.contacts.s[ij]
+
+
+def _columns(batch: PairBatch) -> dict[str, PairColumn]:
+    """``i``, ``j``, ``s1``, ``s2`` of the batch's pairs, computed on demand."""
+    m = batch.count
+    return {
+        name: PairColumn(m, _BatchColumn(batch, name), np.intp if name in ("i", "j") else np.float64)
+        for name in ("i", "j", "s1", "s2")
+    }  # fmt: skip
+
+
 @dataclass(frozen=True, eq=False)
 class CrossCheck:
     """Verdicts of every method on every pair, compared.
@@ -125,16 +273,17 @@ class CrossCheck:
         ``any``, ``squeeze`` or ``spread``.
     band : float
         Boundary band half-width (radians).
-    i, j : int (M,)
-        Contact indices of each pair (base, homologous).
-    s1, s2 : float (M,)
-        Arc lengths of the two contacts (NaN for explicit contact lists).
-    margin_rad : float (M,)
-        Closed-form force-closure angular margin for ``mode`` (Nguyen, two-sided).
-    dual_margin_rad : float (M,)
-        Angular margin of the sign-blind line test (the dual test's closed form).
+    i, j : int (M,), a `PairColumn`
+        Contact indices of each pair (base, homologous), computed on demand.
+    s1, s2 : float (M,), a `PairColumn`
+        Arc lengths of the two contacts (NaN for explicit contact lists), computed on demand.
+    margin_rad : float (M,), a `PairColumn`
+        Closed-form force-closure angular margin for ``mode`` (Nguyen, two-sided), computed
+        on demand (bit for bit the values the verdicts were made from).
+    dual_margin_rad : float (M,), a `PairColumn`
+        Angular margin of the sign-blind line test (the dual test's closed form), likewise.
     epsilon : float (M,)
-        Ferrari-Canny epsilon (L1) of the pair.
+        Ferrari-Canny epsilon (L1) of the pair; a read-only NaN constant when not computed.
     methods : dict of str to MethodVerdicts
     cause : int8 (M,)
         Index into :data:`CAUSES`, -1 where all methods agree.
@@ -152,12 +301,12 @@ class CrossCheck:
     half_angle_deg: float
     mode: str
     band: float
-    i: NDArray[np.intp]
-    j: NDArray[np.intp]
-    s1: NDArray[np.float64]
-    s2: NDArray[np.float64]
-    margin_rad: NDArray[np.float64]
-    dual_margin_rad: NDArray[np.float64]
+    i: Any
+    j: Any
+    s1: Any
+    s2: Any
+    margin_rad: Any
+    dual_margin_rad: Any
     epsilon: NDArray[np.float64]
     methods: dict[str, MethodVerdicts]
     cause: NDArray[np.int8]
@@ -175,11 +324,17 @@ class CrossCheck:
             f"pairs={self.pairs}, methods={list(self.methods)}, unexplained={self.unexplained})"
         )
 
+    def _repr_html_(self) -> str:
+        """Jupyter: a summary table and the reference map (:mod:`dualgrasp.report.notebook`)."""
+        from dualgrasp.report.notebook import crosscheck_html
+
+        return crosscheck_html(self)
+
     # ---- summaries -------------------------------------------------------------------
     @property
     def pairs(self) -> int:
         """Number of pairs checked."""
-        return int(len(self.i))
+        return int(len(self.cause))
 
     @property
     def unexplained(self) -> int:
@@ -231,6 +386,31 @@ class CrossCheck:
                 }
         return table
 
+    def nbytes(self) -> int:
+        """Bytes of the per-pair arrays this cross-check holds, each buffer counted once
+        (a method's value shared with the margins, or a broadcast constant, costs nothing).
+
+        Examples
+        --------
+        >>> cc = crosscheck("square", 30.0, samples=40, methods="dual,closed_form", epsilon=False)
+        >>> cc.nbytes() / cc.pairs <= 16
+        True
+        """
+        buffers: dict[int, int] = {}
+
+        def add(a: Any) -> None:
+            if isinstance(a, np.ndarray):
+                while isinstance(a.base, np.ndarray):
+                    a = a.base
+                buffers[id(a)] = a.nbytes
+
+        for name in ("i", "j", "s1", "s2", "margin_rad", "dual_margin_rad", "epsilon", "cause", "corner"):  # fmt: skip
+            add(getattr(self, name))
+        for mv in self.methods.values():
+            for a in (mv.verdict, mv.value, mv.status_code, mv.origin_unresolved):
+                add(a)
+        return sum(buffers.values())
+
     def seconds(self) -> dict[str, float]:
         """Wall seconds per method."""
         return {name: mv.seconds for name, mv in self.methods.items()}
@@ -253,17 +433,18 @@ class CrossCheck:
             out[name] = None if v < 0 else bool(v)
         return out
 
-    def _pair(self, k: int) -> dict[str, Any]:
+    def _pair(self, k: int, ij: tuple[Any, Any, Any, Any] | None = None) -> dict[str, Any]:
         def num(x: float) -> float | None:
             return float(x) if math.isfinite(x) else None
 
         cause = int(self.cause[k])
+        i, j, s1, s2 = (self.i, self.j, self.s1, self.s2) if ij is None else ij
         return {
             "pair": int(k),
-            "i": int(self.i[k]),
-            "j": int(self.j[k]),
-            "s1": num(self.s1[k]),
-            "s2": num(self.s2[k]),
+            "i": int(i[k]),
+            "j": int(j[k]),
+            "s1": num(s1[k]),
+            "s2": num(s2[k]),
             "verdicts": self._verdicts_of(k),
             "margin_rad": num(self.margin_rad[k]),
             "dual_margin_rad": num(self.dual_margin_rad[k]),
@@ -280,8 +461,9 @@ class CrossCheck:
     def results(self) -> list[dict[str, Any]]:
         """One object per pair: each method's verdict (also as top-level keys), margins, cause."""
         out = []
+        ij = (np.asarray(self.i), np.asarray(self.j), np.asarray(self.s1), np.asarray(self.s2))  # once  # fmt: skip
         for k in range(self.pairs):
-            d = self._pair(k)
+            d = self._pair(k, ij)
             d.update(d["verdicts"])
             d["epsilon"] = float(self.epsilon[k]) if math.isfinite(self.epsilon[k]) else None
             out.append(d)
@@ -318,11 +500,11 @@ class CrossCheck:
         if self.samples is not None:
             n = self.samples
             grid = np.zeros((n, n), dtype=np.int8)
-            grid[self.i, self.j] = v  # contacts are sampled in increasing s
+            grid[np.asarray(self.i), np.asarray(self.j)] = v  # contacts sampled in increasing s
             np.fill_diagonal(grid, 0)
-            top = float(np.nanmax(self.s2)) if perimeter is None else float(perimeter)
+            x, y = np.asarray(self.s1), np.asarray(self.s2)
+            top = float(np.nanmax(y)) if perimeter is None else float(perimeter)
             ax.imshow(grid.T + 1, origin="lower", extent=(0, top, 0, top), cmap=cmap, vmin=0, vmax=2, interpolation="nearest")  # fmt: skip
-            x, y = self.s1, self.s2
             ax.set_xlabel("s1 (base) [length units]", fontsize=8)
             ax.set_ylabel("s2 (other) [length units]", fontsize=8)
         else:
@@ -348,7 +530,8 @@ class CrossCheck:
         except ImportError:
             raise InputError("to_frame needs pandas: pip install 'dualgrasp[pandas]'") from None
         cols: dict[str, Any] = {
-            "i": self.i, "j": self.j, "s1": self.s1, "s2": self.s2,
+            "i": np.asarray(self.i), "j": np.asarray(self.j),
+            "s1": np.asarray(self.s1), "s2": np.asarray(self.s2),
             "margin_rad": self.margin_rad, "dual_margin_rad": self.dual_margin_rad,
             "epsilon": self.epsilon,
             "cause": pd.Categorical(self.cause_names(), categories=list(CAUSES)),
@@ -499,43 +682,162 @@ def split_methods(
 # --------------------------------------------------------------------------------------
 
 
-def _check_size(samples: Any) -> None:
+def pair_bytes(methods: Sequence[Method], epsilon: bool) -> int:
+    """Bytes a cross-check of these methods keeps per pair (see config.PAIR_BYTES_*).
+
+    Examples
+    --------
+    >>> pair_bytes([get_method("dual"), get_method("closed_form")], epsilon=False)
+    9
+    """
+    per = PAIR_BYTES_BASE + (PAIR_BYTES_EPSILON if epsilon else 0)
+    return per + sum(PAIR_BYTES_FAST if m.tier == "fast" else PAIR_BYTES_SOLVER for m in methods)
+
+
+def _check_size(samples: Any, methods: Sequence[Method] = (), epsilon: bool = True) -> None:
     if isinstance(samples, int | np.integer) and samples * (samples - 1) > MAX_PAIRS:
+        pairs = int(samples) * (int(samples) - 1)
+        need = pairs * pair_bytes(methods, epsilon)
         raise InputError(
-            f"{samples} samples give {samples * (samples - 1):,} ordered pairs, about "
-            f"{samples * (samples - 1) * 100 / 2**30:.0f} GiB of per-pair results; use at most "
-            f"{int((MAX_PAIRS) ** 0.5):,} samples"
+            f"{samples} samples give {pairs:,} ordered pairs, about {format_bytes(need)} of "
+            f"per-pair results for these methods (the cap is {MAX_PAIRS:,} pairs); use at most "
+            f"{math.isqrt(MAX_PAIRS):,} samples"
         )
+
+
+class _Margins:
+    """The closed-form margins of a batch's pairs, computed on demand, never stored.
+
+    The margins are a pure function of the pair (:func:`~dualgrasp.closure.closed_form.verdict_margins`,
+    the same arithmetic as when the verdicts were made, so bit for bit the same float64
+    values); holding them would cost 16 bytes a pair. ``range`` serves the classifier's
+    slices, ``at`` the :class:`PairColumn` ``margin_rad`` and ``dual_margin_rad``.
+    """
+
+    def __init__(self, batch: PairBatch, columns: Any, theta: float, mode: str, chunk: int) -> None:  # fmt: skip
+        self.batch, self.columns, self.theta, self.mode = batch, columns, theta, mode
+        self.chunk = max(1, min(int(chunk), batch.count))
+        self._local = threading.local()
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        del state["_local"]  # scratch is per thread and per process
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._local = threading.local()
+
+    def _scratch(self, m: int) -> Any:
+        from dualgrasp.closure.closed_form import MarginScratch
+
+        scratch = getattr(self._local, "scratch", None)
+        if scratch is None or scratch.size < m:
+            scratch = self._local.scratch = MarginScratch(m)
+        return scratch
+
+    def _into(self, i: Any, j: Any, rho: Any, margin: Any, dual: Any) -> NDArray[np.int8]:
+        from dualgrasp.closure.closed_form import verdict_margins
+
+        m = len(i)
+        verdict, degenerate = np.empty(m, dtype=np.int8), np.empty(m, dtype=bool)
+        verdict_margins(
+            self.columns, i, j, self.theta, rho, mode=self.mode, margin=margin, dual=dual,
+            verdict=verdict, degenerate=degenerate, scratch=self._scratch(min(m, self.chunk)),
+        )  # fmt: skip
+        return verdict
+
+    def _rho(self, k: NDArray[np.intp]) -> Any:
+        rho = np.asarray(self.batch.rho, dtype=float)
+        return float(rho) if rho.ndim == 0 else closure.common.as_rho(rho[k], len(k))
+
+    def at(self, k: NDArray[np.intp]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``(margin, dual_margin)`` of the pairs numbered ``k``, float64."""
+        k = np.asarray(k, dtype=np.intp)
+        margin, dual = np.empty(len(k)), np.empty(len(k))
+        for a, b in spans(len(k), self.chunk):
+            i, j = pair_index(self.batch, k[a:b])
+            self._into(i, j, self._rho(k[a:b]), margin[a:b], dual[a:b])
+        return margin, dual
+
+    def range(self, a: int, b: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``(margin, dual_margin)`` of pairs ``a:b``, float64 (as `pair_facts` computed them)."""
+        margin, dual = np.empty(b - a), np.empty(b - a)
+        for x, y in spans(b - a, self.chunk):
+            i, j = self.batch.indices(a + x, a + y)
+            self._into(i, j, self._rho(np.arange(a + x, a + y)), margin[x:y], dual[x:y])
+        return margin, dual
+
+
+@dataclass(frozen=True)
+class _MarginColumn:
+    """The force-closure (0) or sign-blind (1) margin of pairs ``k`` (picklable)."""
+
+    source: _Margins
+    which: int
+
+    def __call__(self, k: NDArray[np.intp]) -> NDArray[np.float64]:
+        return self.source.at(k)[self.which]
 
 
 def pair_facts(
     batch: PairBatch, theta: float, mode: str, *, chunk: int, workers: int, epsilon: bool
-) -> tuple[PairFacts, NDArray[np.intp], NDArray[np.intp]]:
-    """The closed forms over every pair (margins, epsilon, degeneracy, corners), in slices,
-    and the pairs' contact indices."""
+) -> tuple[PairFacts, PairColumn, PairColumn]:
+    """The closed forms over every pair (verdict, degeneracy, epsilon, corners), in slices,
+    and the pairs' contact indices (as :class:`PairColumn` s, computed on demand).
+
+    The contacts are validated once (N of them, not M pairs) and each slice runs
+    :func:`dualgrasp.closure.closed_form.verdict_margins` on its thread's preallocated
+    scratch. What is kept per pair: the verdict and the degenerate flag (one byte each),
+    epsilon only when computed, the corner flags only when a contact sits on a corner; the
+    margins are :class:`PairColumn` s, computed again when read (bit for bit the same).
+    """
+    from dualgrasp.closure.closed_form import (
+        MarginScratch,
+        contact_columns,
+        epsilon_metric,
+        mode_epsilon,
+        verdict_margins,
+    )  # fmt: skip
+
     c, m = batch.contacts, batch.count
-    i_all = np.empty(m, dtype=np.intp)
-    j_all = np.empty(m, dtype=np.intp)
-    margin = np.empty(m)
-    dual_margin = np.empty(m)
-    eps_all = np.empty(m)
+    columns = contact_columns(*closure.common.as_pairs(c.p, c.n, c.p, c.n)[:2])  # checked once
+    theta = closure.common.check_theta(theta)
+    mode = check_mode(mode)
+    eps_all = np.empty(m) if epsilon else np.broadcast_to(np.float64(np.nan), (m,))
     degenerate = np.empty(m, dtype=bool)
-    corner = np.empty(m, dtype=bool)
+    any_corner = bool(c.corner.any())
+    corner = np.empty(m, dtype=bool) if any_corner else np.broadcast_to(np.False_, (m,))
     verdict = np.empty(m, dtype=np.int8)
+    local = threading.local()  # one scratch per thread of the pool
 
     def work(a: int, b: int) -> None:
         i, j = batch.indices(a, b)
-        i_all[a:b], j_all[a:b] = i, j
         center, rho = batch.frames(a, b)
-        cf = closure.closed_form(*c.gather(i, j), theta, center, rho, mode=mode, epsilon=epsilon)
-        margin[a:b], dual_margin[a:b], eps_all[a:b] = cf.margin, cf.dual_margin, cf.epsilon
-        degenerate[a:b] = cf.degenerate
-        corner[a:b] = c.corner[i] | c.corner[j]
-        verdict[a:b] = cf.verdict
+        r = closure.common.as_rho(rho, b - a)
+        scratch = getattr(local, "scratch", None)
+        if scratch is None:
+            scratch = local.scratch = MarginScratch(min(chunk, m))
+            local.out = np.empty((2, scratch.size))
+        verdict_margins(
+            columns, i, j, theta, float(rho) if np.ndim(rho) == 0 else r,
+            mode=mode, margin=local.out[0, : b - a], dual=local.out[1, : b - a],
+            verdict=verdict[a:b], degenerate=degenerate[a:b], scratch=scratch,
+        )  # fmt: skip
+        if epsilon:
+            p1, n1, p2, n2 = c.gather(i, j)
+            eps, _ = epsilon_metric(p1, n1, p2, n2, theta, center, r)
+            eps_all[a:b] = mode_epsilon(eps, verdict[a:b], mode)
+        if any_corner:
+            np.logical_or(c.corner[i], c.corner[j], out=corner[a:b])
 
     secs = run_sliced(work, m, chunk, workers)
-    facts = PairFacts(margin, dual_margin, eps_all, degenerate, corner, verdict, secs)
-    return facts, i_all, j_all
+    src = _Margins(batch, columns, theta, mode, chunk)
+    margin = PairColumn(m, _MarginColumn(src, 0), np.float64)
+    dual_margin = PairColumn(m, _MarginColumn(src, 1), np.float64)
+    facts = PairFacts(margin, dual_margin, eps_all, degenerate, corner, verdict, secs, margin_source=src)  # fmt: skip
+    cols = _columns(batch)
+    return facts, cols["i"], cols["j"]
 
 
 def _slice(mv: MethodVerdicts, a: int, b: int) -> MethodVerdicts:
@@ -544,26 +846,30 @@ def _slice(mv: MethodVerdicts, a: int, b: int) -> MethodVerdicts:
 
 
 def _causes(runs: list[tuple[Method, MethodVerdicts]], facts: PairFacts, band: float, chunk: int) -> NDArray[np.int8]:  # fmt: skip
-    """The classifier over every pair, in slices (its stacked verdicts stay small)."""
-    cause = np.empty(len(facts.margin), dtype=np.int8)
+    """The classifier over every pair, in slices (its stacked verdicts stay small); the
+    margins of each slice are computed again in float64 (:class:`_Margins`)."""
+    cause = np.empty(len(facts.verdict), dtype=np.int8)
+    src: _Margins = facts.margin_source
 
     def work(a: int, b: int) -> None:
+        margin, dual_margin = src.range(a, b)
         cause[a:b] = classify(
-            [(method, _slice(mv, a, b)) for method, mv in runs], facts.margin[a:b],
-            facts.dual_margin[a:b], facts.degenerate[a:b], facts.corner[a:b], band,
+            [(method, _slice(mv, a, b)) for method, mv in runs], margin,
+            dual_margin, facts.degenerate[a:b], facts.corner[a:b], band,
         )  # fmt: skip
 
     run_sliced(work, len(cause), max(chunk, 1 << 17), 1)
     return cause
 
 
-def _external(adapter: Any, ctx: EvalContext, i_all: NDArray[np.intp], j_all: NDArray[np.intp], deg: float, band: float, probes: bool) -> tuple[MethodVerdicts, Any]:  # fmt: skip
+def _external(adapter: Any, ctx: EvalContext, deg: float, band: float, probes: bool) -> tuple[MethodVerdicts, Any]:  # fmt: skip
     """An external method's verdicts and its diagnosis against the closed-form reference."""
     from dualgrasp.diagnosis.diagnose import diagnose
     from dualgrasp.methods.external import ExternalMethod
 
     mv = ExternalMethod(adapter).evaluate(ctx)
     c = ctx.batch.contacts
+    i_all, j_all = pair_index(ctx.batch, np.arange(ctx.batch.count))
     p1, n1, p2, n2 = c.gather(i_all, j_all)
     diagnosis = diagnose(
         adapter, p1, n1, p2, n2, deg, mode=ctx.mode, band=band, output=mv.output,
@@ -593,8 +899,9 @@ def crosscheck(
     """Run the methods on every pair and explain every disagreement.
 
     The pairs are processed in slices of ``chunk``, so the memory in flight is bounded
-    whatever the number of pairs; only each method's verdict, status and value per pair
-    are kept (about 90 bytes a pair for the five default methods).
+    whatever the number of pairs; only each method's verdict and status per pair are kept
+    (6 bytes a pair for ``dual,closed_form``, 8 more with epsilon): the indices, arc lengths
+    and margins are computed on demand (:class:`PairColumn`).
 
     Parameters
     ----------
@@ -662,9 +969,9 @@ def crosscheck(
     chunk = check_positive_int(chunk, "chunk")
     workers = default_workers() if workers is None else max(1, int(workers))
     theta = math.radians(deg)
-    _check_size(samples)
+    _check_size(samples, chosen, epsilon)
     batch = PairBatch.from_target(target, samples)
-    facts, i_all, j_all = pair_facts(batch, theta, mode, chunk=chunk, workers=workers, epsilon=epsilon)  # fmt: skip
+    facts, _, _ = pair_facts(batch, theta, mode, chunk=chunk, workers=workers, epsilon=epsilon)
     ctx = EvalContext(
         batch, theta, mode, base_height, facts, chunk, workers,
         dict(solver_options or {}), progress,
@@ -675,17 +982,13 @@ def crosscheck(
     cause = _causes(runs, facts, band, chunk)
     diagnoses: dict[str, Any] = {}
     for name, adapter in external.items():
-        results[name], diagnoses[name] = _external(adapter, ctx, i_all, j_all, deg, band, probes)
-    c = batch.contacts
+        results[name], diagnoses[name] = _external(adapter, ctx, deg, band, probes)
     return CrossCheck(
         shape=batch.label,
         half_angle_deg=deg,
         mode=mode,
         band=band,
-        i=i_all,
-        j=j_all,
-        s1=c.s[i_all],
-        s2=c.s[j_all],
+        **_columns(batch),
         margin_rad=facts.margin,
         dual_margin_rad=facts.dual_margin,
         epsilon=facts.epsilon,

@@ -189,7 +189,10 @@ def place(
     P[..., 1] = c * dy - s * dx + base_height
     nP[..., 0] = c * no[..., 0] + s * no[..., 1]
     nP[..., 1] = c * no[..., 1] - s * no[..., 0]
-    return P + 0.0, nP + 0.0
+    # + 0.0 turns -0.0 into 0.0 (in place: no copies on the hot path).
+    np.add(P, 0.0, out=P)
+    np.add(nP, 0.0, out=nP)
+    return P, nP
 
 
 # --------------------------------------------------------------------------------------
@@ -223,7 +226,8 @@ def line_to_point(X: ArrayLike, e: ArrayLike) -> Array:
         inv = 1.0 / (mx * X[..., 0] + my * X[..., 1])
         out[..., 0] = mx * inv
         out[..., 1] = my * inv
-    return out + 0.0
+    np.add(out, 0.0, out=out)  # -0.0 to 0.0, in place
+    return out
 
 
 def cone_segment(X: ArrayLike, n: ArrayLike, theta: float) -> Array:

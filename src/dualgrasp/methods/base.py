@@ -62,11 +62,12 @@ class MethodVerdicts:
         -1 undecided.
     value : float (M,)
         The method's own measure: angular margin (radians) for ``closed_form`` and the
-        dual methods' sign-blind margin, the optimum t for the programs.
+        dual methods' sign-blind margin (array-like: the cross-check's margin columns,
+        computed when read), the optimum t for the programs.
     status : tuple of str
         Names of the per-pair status codes used in ``status_code``.
-    status_code : int16 (M,)
-        Index into ``status`` per pair.
+    status_code : integer (M,)
+        Index into ``status`` per pair (uint8 for the fast methods: one byte a pair).
     seconds : float
         Wall time of this method over all pairs.
     origin_unresolved : bool (M,) or None
@@ -81,9 +82,9 @@ class MethodVerdicts:
 
     name: str
     verdict: NDArray[np.int8]
-    value: NDArray[np.float64]
+    value: Any
     status: tuple[str, ...]
-    status_code: NDArray[np.int16]
+    status_code: NDArray[np.integer[Any]]
     seconds: float
     origin_unresolved: NDArray[np.bool_] | None = None
     paper_rule_insufficient: int = 0
@@ -120,26 +121,31 @@ class PairFacts:
 
     Attributes
     ----------
-    margin : float (M,)
-        Two-sided Nguyen force-closure margin in the mode, radians.
-    dual_margin : float (M,)
-        Sign-blind margin (the dual test's closed form), radians.
+    margin : float (M,), array-like
+        Two-sided Nguyen force-closure margin in the mode, radians (the cross-checker's
+        :class:`~dualgrasp.compare.crosscheck.PairColumn`: computed when read, not stored).
+    dual_margin : float (M,), array-like
+        Sign-blind margin (the dual test's closed form), radians, likewise.
     epsilon : float (M,)
-        Ferrari-Canny epsilon (L1); NaN when not computed.
+        Ferrari-Canny epsilon (L1); a read-only NaN constant when not computed.
     degenerate, corner : bool (M,)
+        (``corner`` is a read-only False constant when no contact sits on a corner.)
     verdict : int8 (M,)
         The closed form's force-closure verdict.
     seconds : float
         Wall time of the closed forms.
+    margin_source : object, optional
+        What computes ``margin`` and ``dual_margin`` by slices (the cross-checker's).
     """
 
-    margin: NDArray[np.float64]
-    dual_margin: NDArray[np.float64]
+    margin: Any
+    dual_margin: Any
     epsilon: NDArray[np.float64]
     degenerate: NDArray[np.bool_]
     corner: NDArray[np.bool_]
     verdict: NDArray[np.int8]
     seconds: float
+    margin_source: Any = field(default=None, repr=False)
 
 
 @dataclass(frozen=True, eq=False)

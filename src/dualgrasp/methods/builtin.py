@@ -46,7 +46,7 @@ class DualMethod(Method):
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
         m = ctx.batch.count
         verdict = np.empty(m, dtype=np.int8)
-        status = np.empty(m, dtype=np.int8)
+        status = np.empty(m, dtype=np.uint8)  # PairStatus codes, one byte a pair
         moved = np.zeros(m, dtype=bool)
 
         def work(a: int, b: int) -> None:
@@ -60,7 +60,7 @@ class DualMethod(Method):
         origin = status == dual.PairStatus.ORIGIN_UNRESOLVED if self.literal else None
         return MethodVerdicts(
             self.name, verdict, ctx.facts.dual_margin, self.status_labels,
-            status.astype(np.int16), secs, origin_unresolved=origin,
+            status, secs, origin_unresolved=origin,
             paper_rule_insufficient=int(np.count_nonzero(moved)) if self.literal else 0,
         )  # fmt: skip
 
@@ -93,9 +93,12 @@ class ClosedFormMethod(Method):
         # The closed forms already ran over every pair for the classifier's margins
         # (PairFacts): their verdict is this method's, so it is not computed twice.
         f = ctx.facts
-        verdict = f.verdict.copy()
-        verdict[f.corner] = UNDECIDED
-        code = np.where(f.degenerate, 1, np.where(f.corner, 2, 0)).astype(np.int16)
+        verdict = f.verdict
+        code = f.degenerate.view(np.uint8).copy()  # ok 0, degenerate 1 (one byte a pair)
+        if f.corner.any():  # (sampled contacts never sit on a corner: no copy then)
+            verdict = verdict.copy()
+            verdict[f.corner] = UNDECIDED
+            code[f.corner & ~f.degenerate] = 2  # degenerate first, as the statuses read
         return MethodVerdicts(self.name, verdict, f.margin, self.status_labels, code, f.seconds)
 
 
