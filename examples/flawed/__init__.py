@@ -13,4 +13,12 @@ They do not import dualgrasp: they stand for anyone's code. Contacts are positio
 - ``epsilon_tolerance.epsilon``: vectorised Ferrari-Canny ε (a metric: declare
   ``,metric``) that treats "within 1e-3 of containing the origin" as containing it;
 - ``correct.force_closure``: a correct test, both orientations, strict cones.
+
+n-contact grasps (``f(points (n, d), normals (n, d), mu)``; audit with ``dualgrasp check
+--grasps FILE --angle 20 --method examples.flawed.MODULE:force_closure``):
+
+- ``pyramid_k``: 4-edge friction pyramids (diagnosed ``pyramid-k``, k = 4);
+- ``torque_blind``: balances forces only (``torque-blind``);
+- ``hard_as_soft``: hard contacts given a torsional moment (``hard-as-soft``, ``--contact hard``);
+- ``soft_as_hard``: soft contacts without their torsion (``soft-as-hard``, ``--contact soft``).
 """

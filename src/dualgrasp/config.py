@@ -336,6 +336,10 @@ GRASP_LINF_MAX_CONTACTS = 4
 #: (one 3-D grasp at n = 3 takes 7 iterations on average, a batch of 64 takes 13), so small
 #: batches win: measured 4 to 16 best, 64 and up 20-40% slower.
 GRASP_SOLVER_BATCH = 16
+#: Contact pairs per block-diagonal Clarabel solve of the planar LP / SOCP (closure.solve_pairs),
+#: for the same reason: on 20,000 pairs of the paper's quadrangle (one thread) 16 gave LP 46k
+#: and SOCP 42k pairs/s against 38k and 36k with 100, 10-32 within 5%; verdicts identical.
+PAIR_SOLVER_BATCH = 16
 
 # ---- meshes and parallel-jaw grasps (dualgrasp.mesh; docs/method.md "Meshes") ----------
 #: Mesh files read through trimesh, by suffix.

@@ -1,0 +1,78 @@
+"""``dualgrasp check --grasps FILE``: the n-contact oracles on every grasp of a file.
+
+`dualgrasp.cli.check` registers the options of this module (`add_options`) and hands over
+to `run` when ``--grasps`` is given; the JSON layout is the pair check's (``methods``,
+``causes``, ``unexplained``, ``results`` per grasp).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from dualgrasp.config import GRASP_CONTACTS
+
+__all__ = ["add_options", "run"]
+
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """``--grasps``, ``--contact``, ``--cone``, ``--gamma``, ``--linf``."""
+    g = p.add_argument_group("n-contact grasps (--grasps; docs/method.md section 13)")
+    g.add_argument(
+        "--grasps", metavar="FILE",
+        help="check the grasps of this file (.json: objects with points and normals; .jsonl; "
+        ".csv: grasp,x,y[,z],nx,ny[,nz]) with the n-contact oracles instead of a shape",
+    )  # fmt: skip
+    g.add_argument("--contact", choices=GRASP_CONTACTS, help="contact model (default: the file's, else hard)")  # fmt: skip
+    g.add_argument(
+        "--cone", default="all", metavar="exact|pyramid:K",
+        help="exact: only exact-cone oracles; pyramid:K: every oracle with K-edge pyramids "
+        "(default: every oracle, K = 8)",
+    )  # fmt: skip
+    g.add_argument("--gamma", type=float, metavar="G", help="soft contacts' torsional coefficient (a length; default 0.1 rho)")  # fmt: skip
+    g.add_argument("--linf", action="store_true", help="also the L-infinity epsilon (n <= 4)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from dualgrasp.cli._common import angles_from, emit_json, findings_status
+    from dualgrasp.errors import InputError
+    from dualgrasp.grasps.crosscheck import crosscheck_grasps
+
+    if args.shape is not None or getattr(args, "contacts", None) is not None:
+        raise InputError("give one of SHAPE, --contacts FILE.csv or --grasps FILE")
+    options = {"max_iter": args.max_iter} if getattr(args, "max_iter", None) else None
+    cc = crosscheck_grasps(
+        args.grasps, angles_from(args), contact=args.contact, cone=args.cone,
+        methods=getattr(args, "methods", None), solver=getattr(args, "solver", "direct"),
+        gamma=args.gamma, linf=args.linf, solver_options=options,
+        external=getattr(args, "external", None),
+        probes=0 if getattr(args, "no_probes", False) else 1500,
+    )  # fmt: skip
+    if args.json:
+        emit_json(cc.to_dict(per_grasp=True, limit=args.limit))
+    else:
+        _print_summary(cc, args.limit or 10)
+    return findings_status("check", cc.problems(), getattr(args, "exit_zero", False))
+
+
+def _print_summary(cc, limit: int) -> None:
+    b = cc.batch
+    sizes = ", ".join(f"n={n}: {idx.size}" for n, idx in b.groups().items())
+    print(f"{b.source or 'grasps'}: {cc.grasps:,} {b.dim}-D grasps ({sizes}), {b.contact} contacts, cone {cc.cone}")  # fmt: skip
+    counts = cc.method_counts()
+    width = max(len(n) for n in counts)
+    print(f"  {'method':<{width}}  {'closure':>8} {'no closure':>10} {'undecided':>9} {'n/a':>6}  {'seconds':>8}")  # fmt: skip
+    for name, c in counts.items():
+        print(f"  {name:<{width}}  {c['closure']:>8,} {c['no_closure']:>10,} {c['undecided']:>9,} {c['not_applicable']:>6,}  {cc.methods[name].seconds:>8.3f}")  # fmt: skip
+    causes = {k: v for k, v in cc.causes().items() if v}
+    if causes:
+        print("  grasps where the methods differ: " + ", ".join(f"{k} {v:,}" for k, v in causes.items()))  # fmt: skip
+    else:
+        print("  all methods agree on every grasp")
+    print(f"  unexplained: {cc.unexplained}")
+    for d in cc.disagreements(limit):
+        v = " ".join(f"{k}={'-' if x is None else 'Y' if x else 'n'}" for k, x in d["verdicts"].items())
+        print(f"    grasp {d['grasp']} (n={d['n']}, mu={d['mu']:.3g}): {d['cause']}; {v}")
+    for note in list(b.notes)[:limit] + list(cc.notes):
+        print(f"  note: {note}")
+    for d in cc.diagnosis.values():
+        print(f"  audited: {d.describe()}")
