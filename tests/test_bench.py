@@ -45,6 +45,36 @@ def test_bench_quick_json_has_every_key(cli):
     assert d["machine"]["cores"] >= 1 and d["machine"]["cpu"]
     assert set(d["goals"]) >= {"dual", "closed_form", "lp", "socp"}
     assert all(isinstance(g["met"], bool) for g in d["goals"].values())
+    # Section grasps (issue 16): every oracle at every (d, n) measured, direct / cvxpy ratios
+    # equal to the rates they come from.
+    rows = d["grasps"]["rows"]
+    assert {(r["dim"], r["n"]) for r in rows} == {(2, 2), (2, 3), (3, 2), (3, 3)}
+    assert all(r["grasps_per_s"] > 0 and math.isfinite(r["grasps_per_s"]) for r in rows)
+    rate = {(r["method"], r["dim"], r["n"]): r["grasps_per_s"] for r in rows}
+    ratios = d["grasps"]["ratios"]
+    assert {q["family"] for q in ratios} == {"lp", "socp"} and len(ratios) == 8
+    for q in ratios:
+        assert q["ratio"] == pytest.approx(rate[(q["family"], q["dim"], q["n"])] / rate[(q["family"] + "_cvxpy", q["dim"], q["n"])])  # fmt: skip
+    # Section meshes (issue 17): 20 grasps on the box at 2 angles, sampled and analysed.
+    mesh = d["meshes"]
+    assert mesh["objects"] == ["box"] and mesh["grasps"] == 20 and len(mesh["angles"]) == 2
+    assert mesh["grasps_per_second"]["end_to_end"] > 0
+    assert d["skipped"] == []
+
+
+def test_bench_skip_leaves_sections_out(cli):
+    r = cli("bench", "--quick", "--json", "--skip", "audit,grasps,meshes", timeout=240)
+    assert r.returncode == 0, r.stderr
+    d = r.json()
+    assert d["skipped"] == ["audit", "grasps", "meshes"]
+    assert d["grasps"] == {} and d["meshes"] == {} and d["audit_shapes_per_s"] == {}
+    assert set(d["pairs_per_s"]) == PAIRS_KEYS
+
+
+def test_bench_unknown_section_is_one_line(cli):
+    r = cli("bench", "--quick", "--skip", "plots", timeout=60)
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.strip().count("\n") == 0 and "unknown section 'plots'" in r.stderr
 
 
 def test_bench_table_names_the_machine(cli):

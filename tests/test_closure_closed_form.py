@@ -350,3 +350,42 @@ def test_fused_path_steps_aside_for_a_replaced_nguyen_margins(monkeypatch):
     shifted = _fused(p1, n1, p2, n2, theta, 1.0, "any")
     np.testing.assert_allclose(shifted[0], honest[0] + 0.1, atol=1e-12)
     assert (shifted[2] == 1).sum() > (honest[2] == 1).sum()
+
+
+def test_fused_path_reads_index_progressions_and_lists_alike():
+    # Issue 19: an explicit pair list puts pair k at contacts (2k, 2k + 1); the fused path
+    # then reads strided views instead of gathering by index. The same pairs with the
+    # contacts shuffled (no progression: np.take) must give the same bits.
+    from dualgrasp.closure.closed_form import (
+        MarginScratch,
+        _progression,
+        contact_columns,
+        verdict_margins,
+    )
+
+    rng = np.random.default_rng(23)
+    m = 4000
+    p1, n1, p2, n2 = random_pairs(rng, m)
+    p2[:30] = p1[:30]  # coincident
+    P, N = np.empty((2 * m, 2)), np.empty((2 * m, 2))
+    P[0::2], P[1::2], N[0::2], N[1::2] = p1, p2, n1, n2
+    perm = rng.permutation(2 * m)
+    where = np.empty(2 * m, dtype=np.intp)
+    where[perm] = np.arange(2 * m)  # contact c sits at row where[c] of the shuffled list
+    k = np.arange(m)
+    theta = np.deg2rad(27)
+    c, rho = pair_frames(p1, p2)
+
+    def run(cols, i, j):
+        out = np.empty(m), np.empty(m), np.empty(m, np.int8), np.empty(m, bool)
+        verdict_margins(cols, i, j, theta, rho, mode="any", margin=out[0], dual=out[1],
+                        verdict=out[2], degenerate=out[3], scratch=MarginScratch(m))  # fmt: skip
+        return out
+
+    strided = run(contact_columns(P, N), 2 * k, 2 * k + 1)
+    taken = run(contact_columns(P[perm], N[perm]), where[2 * k], where[2 * k + 1])
+    assert _progression(2 * k + 1) == slice(1, 2 * m, 2) and _progression(where[2 * k]) is None
+    for a, b in zip(strided, taken, strict=True):
+        assert np.array_equal(a, b, equal_nan=True)
+    ref = closed_form(p1, n1, p2, n2, theta, c, rho, epsilon=False)
+    assert np.array_equal(strided[2], ref.verdict) and strided[3][:30].all()

@@ -359,3 +359,22 @@ def test_program_definition_shape_and_dpp(kind, mode):
     order = np.lexsort((prog.rows, prog.cols))
     np.testing.assert_array_equal(order, np.arange(order.size))
     assert ParametrisedProgram(prog).problem.is_dpp()
+
+
+@pytest.mark.parametrize("kind", ["lp", "edge_lp"])
+def test_lps_without_iterative_refinement_keep_their_verdicts(kind):
+    # Issue 19: programs without a second-order cone are solved without Clarabel's
+    # iterative refinement by default (1.6x faster); with it forced back on, the verdicts,
+    # statuses and optima are the same (t to well within tau).
+    from dualgrasp.closure.programs import build_program
+
+    p1, n1, p2, n2, center, rho = random_pairs(41, 3000)
+    fast = solve_pairs(kind, p1, n1, p2, n2, THETA, center, rho, workers=1)
+    refined = solve_pairs(kind, p1, n1, p2, n2, THETA, center, rho, workers=1,
+                          settings={"iterative_refinement_enable": True})  # fmt: skip
+    assert np.array_equal(fast.verdict, refined.verdict)
+    assert np.array_equal(fast.status, refined.status)
+    np.testing.assert_allclose(fast.t, refined.t, rtol=0, atol=1e-9)
+    args = (p1[:1], n1[:1], p2[:1], n2[:1], THETA, np.array([center]), np.array([rho]))
+    assert build_program(kind, *args).solver_settings == {"iterative_refinement_enable": False}
+    assert build_program("socp", *args).solver_settings == {}

@@ -210,3 +210,28 @@ def test_random_pairs_literal_equals_closed_form_outside_the_band(seed, deg, y_r
     ok = (lit.status == PairStatus.OK) & (np.abs(margin) > 1e-9)
     assert np.array_equal(lit.verdict[ok], margin[ok] > 0)
     assert np.array_equal(proj.verdict[np.abs(margin) > 1e-9], margin[np.abs(margin) > 1e-9] > 0)
+
+
+def test_dual_test_does_not_depend_on_the_inputs_memory_layout():
+    # Issue 19: the construction works on column-major copies of its inputs; C-order,
+    # Fortran-order and strided views of the same pairs must give the same bits.
+    from dualgrasp.dual.construction import dual_test as literal
+
+    rng = np.random.default_rng(5)
+    m = 2000
+    p1, p2 = rng.uniform(-1, 1, (m, 2)), rng.uniform(-1, 1, (m, 2))
+    a1, a2 = rng.uniform(0, 2 * np.pi, m), rng.uniform(0, 2 * np.pi, m)
+    n1, n2 = np.stack([np.cos(a1), np.sin(a1)], 1), np.stack([np.cos(a2), np.sin(a2)], 1)
+    wide = np.concatenate([p1, n1, p2, n2], axis=1)  # (m, 8): views with a stride of 64 bytes
+    layouts = [
+        (p1, n1, p2, n2),
+        tuple(np.asfortranarray(x) for x in (p1, n1, p2, n2)),
+        (wide[:, 0:2], wide[:, 2:4], wide[:, 4:6], wide[:, 6:8]),
+    ]
+    fields = ("verdict", "status", "point", "translation", "b0", "base_segment", "other_segment")
+    ref = literal(*layouts[0], 0.4)
+    assert 0 < ref.verdict.sum() < m and (ref.translation != 0).any()  # both verdicts, translations
+    for arrays in layouts[1:]:
+        r = literal(*arrays, 0.4)
+        for f in fields:
+            assert np.array_equal(getattr(r, f), getattr(ref, f), equal_nan=True), f

@@ -17,6 +17,11 @@
 - the throughput ratios ``dual/closed_form``, ``lp/lp_cvxpy`` and ``socp/socp_cvxpy``;
 - audit shapes/s with 1 and 2 Dask worker processes (one angle, so tasks = shapes; the
   cluster's start-up is timed apart);
+- section ``grasps`` (issue 16): grasps/s of every n-contact oracle at n = 2, 3, 4 in 2-D and
+  3-D, direct Clarabel beside cvxpy in the same run and their ratios
+  (:func:`dualgrasp.grasps.bench.bench_grasps`);
+- section ``meshes`` (issue 17): grasps sampled and analysed per second on one core, all
+  three analyses (:func:`dualgrasp.mesh.bench.mesh_throughput`);
 - the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths, >= 30,000 pairs/s for the
   direct solver on one core) and of issue 19 (closed form >= 1.0 and dual >= 0.5 times the
   baseline, <= 16 bytes a pair), each with the measured value and whether it is met.
@@ -41,7 +46,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BenchResult", "GOALS", "MEMORY_GOAL", "RATIO_GOALS", "machine_info", "run_bench"]
+__all__ = [
+    "BenchResult",
+    "GOALS",
+    "MEMORY_GOAL",
+    "RATIO_GOALS",
+    "SECTIONS",
+    "machine_info",
+    "run_bench",
+]
 
 log = logging.getLogger(__name__)
 
@@ -67,6 +80,10 @@ MEMORY_GOAL = 16.0
 PAIRS_KEYS = ("dual", "closed_form", "baseline", "lp", "socp", "lp_cvxpy", "socp_cvxpy")
 
 ProgressFn = Callable[[str, int, int], None]
+
+#: Sections a run may skip (``dualgrasp bench --skip``); the vectorised paths, the memory and
+#: the solvers always run (every ratio needs them).
+SECTIONS = ("audit", "grasps", "meshes")
 
 
 @dataclass(frozen=True)
@@ -100,6 +117,15 @@ class BenchResult:
     checks : dict
         ``baseline_verdict_mismatches`` (and ``..._random``): pairs on which the baseline's
         sign and the closed form's verdict differ (0 expected).
+    grasps : dict
+        Section ``grasps``: ``rows`` (method, dim, n, contact, grasps, seconds, grasps_per_s),
+        ``ratios`` (direct / cvxpy per family, dim and n) and the sizes (``config``); empty
+        when skipped.
+    meshes : dict
+        Section ``meshes``: :func:`dualgrasp.mesh.bench.mesh_throughput`'s dict; empty when
+        skipped.
+    skipped : list of str
+        The sections not run.
     """
 
     pairs_per_s: dict[str, float]
@@ -113,6 +139,9 @@ class BenchResult:
     seconds: float = 0.0
     memory_bytes_per_pair: dict[str, float] = field(default_factory=dict)
     checks: dict[str, Any] = field(default_factory=dict)
+    grasps: dict[str, Any] = field(default_factory=dict)
+    meshes: dict[str, Any] = field(default_factory=dict)
+    skipped: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain values for JSON."""
@@ -194,8 +223,10 @@ def _bench_shapes(folder: Path, count: int) -> list[str]:
     return names
 
 
-def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> BenchResult:
-    """Measure every figure (about a minute; ``quick``: a few seconds, for tests).
+def run_bench(
+    *, quick: bool = False, progress: ProgressFn | None = None, skip: tuple[str, ...] = ()
+) -> BenchResult:
+    """Measure every figure (under a minute; ``quick``: a few seconds, for tests).
 
     Parameters
     ----------
@@ -203,13 +234,28 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
         Small sizes and one repeat: the keys and the code paths, not stable figures.
     progress : callable(step, done, total), optional
         Called before each step (``step`` is its name).
+    skip : tuple of str
+        Sections of `SECTIONS` not to run (their fields stay empty).
+
+    Examples
+    --------
+    >>> run_bench(skip=("plots",))
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: unknown bench section 'plots' (choose from audit, grasps, meshes)
     """
+    from dualgrasp.errors import InputError
     from dualgrasp.geometry import shapes
 
+    for name in skip:
+        if name not in SECTIONS:
+            raise InputError(f"unknown bench section {name!r} (choose from {', '.join(SECTIONS)})")
     t_all = time.perf_counter()
     machine = machine_info()  # before the benchmark adds its own load
     cfg = _bench_config(quick)
-    steps = ["vectorised", "memory", "direct", "cvxpy", "audit 1 worker", "audit 2 workers"]
+    steps = ["vectorised", "memory", "direct", "cvxpy"]
+    steps += [] if "audit" in skip else ["audit 1 worker", "audit 2 workers"]
+    steps += [name for name in ("grasps", "meshes") if name not in skip]
     step = _step_reporter(steps, progress)
 
     theta = math.radians(cfg["half_angle_deg"])
@@ -235,7 +281,15 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
     step("cvxpy")
     _cvxpy_rates(sp, cfg["cvxpy_pairs"], theta, center, rho, rate)
 
-    audit_rate, starts = _audit_rates(cfg, step)
+    audit_rate, starts = ({}, {}) if "audit" in skip else _audit_rates(cfg, step)
+    grasps: dict[str, Any] = {}
+    if "grasps" not in skip:
+        step("grasps")
+        grasps = _grasp_rates(cfg)
+    meshes: dict[str, Any] = {}
+    if "meshes" not in skip:
+        step("meshes")
+        meshes = _mesh_rates(cfg)
     if progress is not None:
         progress("done", len(steps), len(steps))
     cfg.update({"vector_pairs": m, "solver_pairs": len(sp[0])})
@@ -252,6 +306,9 @@ def run_bench(*, quick: bool = False, progress: ProgressFn | None = None) -> Ben
         seconds=time.perf_counter() - t_all,
         memory_bytes_per_pair=memory,
         checks=checks,
+        grasps=grasps,
+        meshes=meshes,
+        skipped=[name for name in SECTIONS if name in skip],
     )
 
 
@@ -271,7 +328,33 @@ def _bench_config(quick: bool) -> dict[str, Any]:
         "vector_repeats": 1 if quick else 5,
         "half_angle_deg": 30.0,
         "shape": "paper-quadrangle",
+        # Section grasps: grasps per oracle and (n, d); cvxpy and qhull get slow_count.
+        "grasp_count": 100 if quick else 2000,
+        "grasp_slow_count": 10 if quick else 200,
+        "grasp_ns": (2, 3) if quick else (2, 3, 4),
+        # Section meshes: grasps per object and the objects.
+        "mesh_grasps": 20 if quick else 200,
+        "mesh_objects": ("box",) if quick else ("box", "cylinder", "sphere"),
     }
+
+
+def _grasp_rates(cfg: dict[str, Any]) -> dict[str, Any]:
+    """Section ``grasps`` (issue 16): grasps/s of each n-contact oracle, direct beside cvxpy."""
+    from dualgrasp.grasps.bench import bench_grasps, speed_ratios
+
+    rows = bench_grasps(ns=cfg["grasp_ns"], count=cfg["grasp_count"], slow_count=cfg["grasp_slow_count"])  # fmt: skip
+    return {
+        "config": {"ns": list(cfg["grasp_ns"]), "dims": [2, 3], "count": cfg["grasp_count"], "slow_count": cfg["grasp_slow_count"]},  # fmt: skip
+        "rows": rows,
+        "ratios": speed_ratios(rows),
+    }
+
+
+def _mesh_rates(cfg: dict[str, Any]) -> dict[str, Any]:
+    """Section ``meshes`` (issue 17): grasps sampled and analysed per second on one core."""
+    from dualgrasp.mesh.bench import mesh_throughput
+
+    return mesh_throughput(cfg["mesh_objects"], grasps=cfg["mesh_grasps"])
 
 
 def _step_reporter(steps: list[str], progress: ProgressFn | None) -> Callable[[str], None]:

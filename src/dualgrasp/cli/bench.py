@@ -15,18 +15,29 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Measure, in one run: pairs/s of the dual test, the closed form and the GSI "
         "map over all pairs and random pairs, each as a ratio to a plain numpy baseline on the "
         "same pairs, the bytes per pair a cross-check keeps, pairs/s of the LP and SOCP programs with Clarabel directly (one thread) and "
-        "through cvxpy, their ratios, and audit shapes/s with 1 and 2 Dask workers; print "
-        "them with the machine (cores, CPU) and the goals they are held to.",
+        "through cvxpy, their ratios, audit shapes/s with 1 and 2 Dask workers, grasps/s of "
+        "every n-contact oracle (n = 2, 3, 4, 2-D and 3-D, direct vs cvxpy) and mesh grasps "
+        "sampled and analysed per second; print them with the machine (cores, CPU, load) and "
+        "the goals they are held to.",
     )  # fmt: skip
     p.add_argument("--quick", action="store_true", help="small sizes, one repeat (seconds, for tests)")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument(
+        "--skip", default="", metavar="SECTIONS",
+        help="comma-separated sections not to run: audit, grasps, meshes (default: run all)",
+    )  # fmt: skip
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from dualgrasp.bench import run_bench
+    from dualgrasp.bench import SECTIONS, run_bench
     from dualgrasp.cli.audit import quiet_dask
+    from dualgrasp.errors import InputError
 
+    skip = tuple(name.strip() for name in args.skip.split(",") if name.strip())
+    for name in skip:  # checked before anything runs
+        if name not in SECTIONS:
+            raise InputError(f"--skip: unknown section {name!r} (choose from {', '.join(SECTIONS)})")  # fmt: skip
     quiet_dask(args.verbose)
     bar: Any = None
 
@@ -42,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
         bar.update(done - bar.n)
 
     try:
-        result = run_bench(quick=args.quick, progress=progress)
+        result = run_bench(quick=args.quick, progress=progress, skip=skip)
     finally:
         if bar is not None:
             bar.close()
@@ -86,7 +97,28 @@ def print_result(r: Any) -> None:
     for name, value in r.memory_bytes_per_pair.items():
         note = f"  <= {g['goal']:g}: {'met' if g['met'] else 'NOT met'}" if g and name == "dual,closed_form" else ""  # fmt: skip
         print(f"  {name:<34} {value:>8.1f}{note}")
-    print(f"audit shapes/s ({c['audit_shapes']} shapes, N = {c['audit_samples']}, {c['audit_methods']}):")  # fmt: skip
+    if r.audit_shapes_per_s:  # not when skipped
+        print(f"audit shapes/s ({c['audit_shapes']} shapes, N = {c['audit_samples']}, {c['audit_methods']}):")  # fmt: skip
     for workers, value in r.audit_shapes_per_s.items():
         print(f"  {workers} worker{'s' if workers != '1' else ''}{'':<13} {value:>14.2f}   (cluster start {r.cluster_start_s[workers]:.1f} s, not counted)")  # fmt: skip
+    _print_sections(r)
+    if r.skipped:
+        print(f"skipped: {', '.join(r.skipped)}")
     print(f"total {r.seconds:.1f} s")
+
+
+def _print_sections(r: Any) -> None:
+    """The grasps (n-contact oracles) and meshes sections, when they ran."""
+    if r.grasps:
+        g = r.grasps
+        print(f"n-contact grasps/s ({g['config']['count']:,} grasps per oracle, {g['config']['slow_count']:,} for cvxpy and qhull, hard contacts):")  # fmt: skip
+        for row in g["rows"]:
+            print(f"  {row['method']:<22} d={row['dim']} n={row['n']} {row['grasps_per_s']:>12,.0f}")
+        for q in g["ratios"]:
+            print(f"  {q['family'] + '/' + q['family'] + '_cvxpy':<22} d={q['dim']} n={q['n']} {q['ratio']:>12.1f}  (direct / cvxpy)")  # fmt: skip
+    if r.meshes:
+        m = r.meshes
+        gps = m["grasps_per_second"]
+        print(f"mesh grasps/s ({m['grasps']} grasps on {', '.join(m['objects'])}, {len(m['angles'])} angles, rays: {m['ray_backend']}):")  # fmt: skip
+        print(f"  end to end (sample, sections, 3 analyses at every angle) {gps['end_to_end']:>10,.0f}")  # fmt: skip
+        print(f"  decide, per angle {gps['decide_per_angle']:>10,.0f}   geometry {gps['geometry']:>10,.0f}   sample {gps['sample']:>10,.0f}")  # fmt: skip

@@ -27,6 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from ..config import PAIR_SOLVER_BATCH
 from ..errors import InputError, SolverError
 from .programs import NOT_SOLVED, SOLVED, PairProgram, status_code
 
@@ -259,7 +260,7 @@ def solve_program(
     *,
     settings: clarabel.DefaultSettings | None = None,
     strategy: str = "batched",
-    batch_size: int = 100,
+    batch_size: int = PAIR_SOLVER_BATCH,
     workers: int = 1,
     reuse: bool = True,
     progress: Callable[[int], None] | None = None,

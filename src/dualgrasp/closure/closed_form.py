@@ -584,8 +584,12 @@ def verdict_margins(
         return
     p1x, p1y, p2x, p2y, n1x, n1y, n2x, n2y, dx, dy, a1, a2, t, u, sq, sp = scratch.rows(m)
     px, py, nx, ny = columns
-    for col, arr, k in ((px, p1x, i), (py, p1y, i), (px, p2x, j), (py, p2y, j), (nx, n1x, i), (ny, n1y, i), (nx, n2x, j), (ny, n2y, j)):  # fmt: skip
-        np.take(col, k, out=arr)
+    si, sj = _progression(i), _progression(j)
+    for col, arr, k, sl in ((px, p1x, i, si), (py, p1y, i, si), (px, p2x, j, sj), (py, p2y, j, sj), (nx, n1x, i, si), (ny, n1y, i, si), (nx, n2x, j, sj), (ny, n2y, j, sj)):  # fmt: skip
+        if sl is None:
+            np.take(col, k, out=arr)
+        else:  # the same values, copied from a strided view without reading the index
+            np.copyto(arr, col[sl])
     np.subtract(p2x, p1x, out=dx)
     np.subtract(p2y, p1y, out=dy)
     _chord_angles_into(dx, dy, n1x, n1y, n2x, n2y, a1, a2, t, u)
@@ -607,6 +611,31 @@ def verdict_margins(
 
 
 _NGUYEN_MARGINS = nguyen_margins
+
+
+def _progression(k: NDArray[np.intp]) -> slice | None:
+    """``k`` as a slice when it is an arithmetic progression with a positive step, else None.
+
+    Explicit pair lists put pair k at contacts ``(2k, 2k + 1)`` (`contacts.from_pairs`): their
+    contacts are then read through a strided view, one pass over the index to check it
+    instead of one per gathered coordinate (8), which on millions of pairs (columns far
+    larger than the cache) is most of the closed form's memory traffic.
+
+    Examples
+    --------
+    >>> _progression(np.array([1, 3, 5])), _progression(np.array([0, 2, 3]))
+    (slice(1, 6, 2), None)
+    """
+    m = len(k)
+    if m == 0:
+        return None
+    i0 = int(k[0])
+    step = int(k[1]) - i0 if m > 1 else 1
+    if step <= 0 or int(k[-1]) != i0 + step * (m - 1):
+        return None
+    if m > 2 and not np.array_equal(k, np.arange(i0, i0 + step * m, step)):
+        return None
+    return slice(i0, i0 + step * (m - 1) + 1, step)
 
 
 def _coincident_into(p1x: FloatArray, p1y: FloatArray, p2x: FloatArray, p2y: FloatArray, dx: FloatArray, dy: FloatArray, rho: FloatArray | float, out: NDArray[np.bool_], t: FloatArray, u: FloatArray, near: NDArray[np.bool_]) -> None:  # fmt: skip

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -128,6 +129,29 @@ class PairProgram:
     @property
     def num_pairs(self) -> int:
         return int(self.A.shape[0])
+
+    @property
+    def solver_settings(self) -> dict[str, Any]:
+        """Clarabel settings this program is solved with unless the caller sets them.
+
+        A program without a second-order cone (the LPs) is solved without iterative
+        refinement: on 4.1 million LP and edge-LP pairs (every built-in shape, 120 contacts,
+        6 angles, modes any and squeeze) the verdicts and statuses were identical with and
+        without it, t within 2.3e-9, and the direct path 1.6 times as fast (49.8k -> 79.7k
+        pairs/s on one thread). The SOCP needs it (without, thousands of pairs end
+        inconclusive), so it keeps Clarabel's default.
+
+        Examples
+        --------
+        >>> prog = build_program("lp", np.array([[0.0, 0.5]]), np.array([[1.0, 0.0]]),
+        ...                      np.array([[1.0, 0.5]]), np.array([[-1.0, 0.0]]), 0.5,
+        ...                      np.array([[0.5, 0.5]]), np.array([0.5]))
+        >>> prog.solver_settings
+        {'iterative_refinement_enable': False}
+        """
+        if any(cone == "soc" for cone, _ in self.cones):
+            return {}
+        return {"iterative_refinement_enable": False}
 
     @property
     def shape(self) -> tuple[int, int]:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..config import MAX_SOLVER_WORKERS, TAU, default_workers
+from ..config import MAX_SOLVER_WORKERS, PAIR_SOLVER_BATCH, TAU, default_workers
 from ..errors import InputError
 from .backends import BACKENDS, get_backend
 from .common import (
@@ -115,7 +115,7 @@ def solve_pairs(
     mode: str = "any",
     backend: str = "direct",
     settings: Mapping[str, Any] | None = None,
-    batch_size: int = 100,
+    batch_size: int = PAIR_SOLVER_BATCH,
     max_iter: int | None = None,
     tau: float = TAU,
     strategy: str = "batched",
@@ -205,7 +205,8 @@ def solve_pairs(
         step = None if progress is None else (lambda done: progress(n_deg + done))
         t_ok, st_ok = solver.solve(
             prog,
-            settings=settings,
+            # the program's own defaults (e.g. no iterative refinement for an LP), under the caller's
+            settings={**prog.solver_settings, **(settings or {})},
             max_iter=max_iter,
             batch_size=int(batch_size),
             strategy=strategy,

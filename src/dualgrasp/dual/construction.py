@@ -182,13 +182,25 @@ def place(
     c, s = nb[..., 0], nb[..., 1]
     dx, dy = po[..., 0] - pb[..., 0], po[..., 1] - pb[..., 1]
     shape = np.broadcast_shapes(c.shape, dx.shape)
-    P = np.empty(shape + (2,))
-    nP = np.empty(np.broadcast_shapes(c.shape, no[..., 0].shape) + (2,))
+    # Column-major (order "F"): each coordinate is one contiguous run, so every later step
+    # reads and writes whole columns at memory speed (a C-order (M, 2) column is strided).
+    P = np.empty(shape + (2,), order="F")
+    nP = np.empty(np.broadcast_shapes(c.shape, no[..., 0].shape) + (2,), order="F")
+    tmp = np.empty(shape)
     # Rotation by -angle(n_base): (x, y) -> (c x + s y, -s x + c y); then R to (0, y_R).
-    P[..., 0] = c * dx + s * dy
-    P[..., 1] = c * dy - s * dx + base_height
-    nP[..., 0] = c * no[..., 0] + s * no[..., 1]
-    nP[..., 1] = c * no[..., 1] - s * no[..., 0]
+    # Written with out= (no temporaries); the operations and their order are those of
+    # ``c * dx + s * dy`` etc., so every value is the same to the last bit.
+    x, y = P[..., 0], P[..., 1]
+    np.multiply(c, dx, out=x)
+    x += np.multiply(s, dy, out=tmp)
+    np.multiply(c, dy, out=y)
+    y -= np.multiply(s, dx, out=tmp)
+    y += base_height
+    tmp_n = tmp if nP.shape == P.shape else None
+    np.multiply(c, no[..., 0], out=nP[..., 0])
+    nP[..., 0] += np.multiply(s, no[..., 1], out=tmp_n)
+    np.multiply(c, no[..., 1], out=nP[..., 1])
+    nP[..., 1] -= np.multiply(s, no[..., 0], out=tmp_n)
     # + 0.0 turns -0.0 into 0.0 (in place: no copies on the hot path).
     np.add(P, 0.0, out=P)
     np.add(nP, 0.0, out=nP)
@@ -204,8 +216,17 @@ def cone_edges(n: ArrayLike, theta: float) -> tuple[Array, Array]:
     """Directions of a cone's edge lines: the normal rotated by -theta and +theta."""
     n = np.asarray(n, float)
     c, s = math.cos(theta), math.sin(theta)
-    t = np.stack([-n[..., 1], n[..., 0]], -1)
-    return c * n - s * t, c * n + s * t
+    # c n -/+ s t with t = rot90(n) = (-n_y, n_x), column by column into column-major
+    # arrays (contiguous coordinates). s * (-n_y) is exactly -(s * n_y) and a - (-b) is
+    # exactly a + b, so these are the values of the vector expression bit for bit.
+    nx, ny = n[..., 0], n[..., 1]
+    e_minus, e_plus = np.empty(n.shape, order="F"), np.empty(n.shape, order="F")
+    cx, cy, sx, sy = c * nx, c * ny, s * nx, s * ny
+    np.add(cx, sy, out=e_minus[..., 0])
+    np.subtract(cy, sx, out=e_minus[..., 1])
+    np.subtract(cx, sy, out=e_plus[..., 0])
+    np.add(cy, sx, out=e_plus[..., 1])
+    return e_minus, e_plus
 
 
 def line_to_point(X: ArrayLike, e: ArrayLike) -> Array:
@@ -221,11 +242,15 @@ def line_to_point(X: ArrayLike, e: ArrayLike) -> Array:
     """
     X, e = np.asarray(X, float), np.asarray(e, float)
     mx, my = -e[..., 1], e[..., 0]
-    out = np.empty(np.broadcast_shapes(X.shape, e.shape))
+    shape = np.broadcast_shapes(X.shape, e.shape)
+    out = np.empty(shape, order="F")  # contiguous columns
+    inv = np.empty(shape[:-1])
     with np.errstate(divide="ignore", invalid="ignore"):
-        inv = 1.0 / (mx * X[..., 0] + my * X[..., 1])
-        out[..., 0] = mx * inv
-        out[..., 1] = my * inv
+        np.multiply(mx, X[..., 0], out=inv)
+        inv += my * X[..., 1]
+        np.divide(1.0, inv, out=inv)
+        np.multiply(mx, inv, out=out[..., 0])
+        np.multiply(my, inv, out=out[..., 1])
     np.add(out, 0.0, out=out)  # -0.0 to 0.0, in place
     return out
 
@@ -242,7 +267,8 @@ def cone_segment(X: ArrayLike, n: ArrayLike, theta: float) -> Array:
     """
     X, n = np.asarray(X, float), np.asarray(n, float)
     e_minus, e_plus = cone_edges(n, theta)
-    out = np.empty(np.broadcast_shapes(X.shape, n.shape)[:-1] + (2, 2))
+    # Column-major: out[..., k, :] is an (M, 2) array with contiguous coordinates.
+    out = np.empty(np.broadcast_shapes(X.shape, n.shape)[:-1] + (2, 2), order="F")
     out[..., 0, :] = line_to_point(X, e_minus)
     out[..., 1, :] = line_to_point(X, e_plus)
     return out
@@ -332,9 +358,14 @@ def solve_translation(
     if not np.any(need):
         return t, unresolved, insufficient
     k = np.flatnonzero(need)
-    Px, Py = P[k, 0], P[k, 1]
-    nu = _line_angle(nP[k])
-    paper_up = nP[k, 1] <= 0  # paper: toward -y if the normal points to +y, else +y
+    # Column by column (contiguous in `place`'s layout), not P[k]: a fancy index of rows is
+    # several times slower.
+    Px, Py = np.take(P[:, 0], k), np.take(P[:, 1], k)
+    nPk = np.empty((len(k), 2), order="F")
+    np.take(nP[:, 0], k, out=nPk[:, 0])
+    np.take(nP[:, 1], k, out=nPk[:, 1])
+    nu = _line_angle(nPk)
+    paper_up = nPk[:, 1] <= 0  # paper: toward -y if the normal points to +y, else +y
     scale = np.maximum(np.hypot(Px, Py), abs(base_height))
     on_axis = np.abs(Px) <= 1e-12 * scale
 
@@ -356,38 +387,40 @@ def solve_translation(
         delta = _wrap_half(alpha0 - nu)
         target = min(ORIGIN_TARGET, gap / 4.0)
 
-        def candidate(sign: int) -> tuple[Array, NDArray[np.bool_]]:
-            # sign +1: alpha increases; the cone's edge is left at nu + theta.
-            exit_ = alpha0 + sign * (theta - sign * delta)
-            edge = sign * math.pi / 2
+        def translation(
+            sign: NDArray[np.int64], a0: Array, dl: Array, px: Array, py: Array, sc: Array
+        ) -> tuple[Array, NDArray[np.bool_]]:
+            # The t that moves Q's line angle the ``sign`` way (+1: alpha increases) out of
+            # the cone, each pair its own sign (a factor of +-1 is exact: the values are
+            # those of a scalar sign, bit for bit), and whether that way has room.
+            # The cone's edge is left at nu + sign theta.
+            exit_ = a0 + sign * (theta - sign * dl)
+            edge = sign * (math.pi / 2)
             room = sign * (edge - exit_)  # angular room before t runs to infinity
             ok = room > 2.0 * trigger
             a_star = exit_ + sign * np.minimum(target, 0.5 * room)
-            return a_star, ok
-
-        results = {}
-        for sign in (1, -1):
-            a_star, ok = candidate(sign)
             with np.errstate(invalid="ignore", over="ignore"):
-                tt = Px * np.tan(a_star) - Py
+                tt = px * np.tan(a_star) - py
             # R must not reach the origin (y_R + t != 0): such a t also makes line RP
             # pass through the origin, so move a little further.
-            hit_r = np.abs(base_height + tt) <= 1e-9 * scale
+            hit_r = np.abs(base_height + tt) <= 1e-9 * sc
             if np.any(hit_r):
                 a2 = a_star + sign * 0.25 * np.minimum(
-                    target, 0.5 * np.abs(sign * math.pi / 2 - a_star)
+                    target, 0.5 * np.abs(sign * (math.pi / 2) - a_star)
                 )
-                tt = np.where(hit_r, Px * np.tan(a2) - Py, tt)
-            results[sign] = (tt, ok & np.isfinite(tt))
+                tt = np.where(hit_r, px * np.tan(a2) - py, tt)
+            return tt, ok & np.isfinite(tt)
+
         # alpha increases with t when P_x > 0, so "toward +y" is sign = sign(P_x).
         up_sign = np.where(Px > 0, 1, -1)
         paper_sign = np.where(paper_up, up_sign, -up_sign)
-        t_pos, ok_pos = results[1]
-        t_neg, ok_neg = results[-1]
-        t_paper = np.where(paper_sign > 0, t_pos, t_neg)
-        ok_paper = np.where(paper_sign > 0, ok_pos, ok_neg)
-        t_other = np.where(paper_sign > 0, t_neg, t_pos)
-        ok_other = np.where(paper_sign > 0, ok_neg, ok_pos)
+        t_paper, ok_paper = translation(paper_sign, alpha0, delta, Px, Py, scale)
+        # The other way only matters where the paper's has no admissible t.
+        r = np.flatnonzero(off & ~ok_paper)
+        ok_other = np.zeros(len(k), dtype=bool)
+        t_other = np.full(len(k), np.nan)
+        if r.size:
+            t_other[r], ok_other[r] = translation(-paper_sign[r], alpha0[r], delta[r], Px[r], Py[r], scale[r])  # fmt: skip
         use_other = ~ok_paper & ok_other & (not strict)
         chosen = np.where(ok_paper, t_paper, np.where(use_other, t_other, np.nan))
         tk = np.where(off, chosen, tk)
@@ -490,17 +523,26 @@ def dual_test(
     m = len(P)
 
     t, unresolved, insufficient = solve_translation(P, nP, theta, base_height, strict=strict)
-    status[(status == PairStatus.OK) & unresolved] = PairStatus.ORIGIN_UNRESOLVED
-    tt = np.where(unresolved, 0.0, t)
-    Q = P.copy()
-    Q[:, 1] += tt
-    y_r = base_height + tt
-    b0 = 1.0 / y_r
+    # Most slices have no unresolved pair: then the masked steps below are skipped (their
+    # results would equal their inputs).
+    any_bad = bool(unresolved.any())
+    if any_bad:
+        status[(status == PairStatus.OK) & unresolved] = PairStatus.ORIGIN_UNRESOLVED
+        tt = np.where(unresolved, 0.0, t)
+    else:
+        tt = t
+    Q = np.empty_like(P, order="K")  # Q = P + (0, t), in the column-major layout of `place`
+    Q[:, 0] = P[:, 0]
+    np.add(P[:, 1], tt, out=Q[:, 1])
+    b0 = np.add(base_height, tt)  # y_R + t
+    np.divide(1.0, b0, out=b0)
     tan_t = math.tan(theta)
     # R' (section 3.2): horizontal, symmetric about the b-axis, a in [-b0 tan, b0 tan].
-    base_seg = np.empty((m, 2, 2))
-    base_seg[:, 0, 0], base_seg[:, 1, 0] = b0 * tan_t, -b0 * tan_t
-    base_seg[:, :, 1] = b0[:, None]
+    base_seg = np.empty((m, 2, 2), order="F")  # contiguous coordinates, as `cone_segment`
+    np.multiply(b0, tan_t, out=base_seg[:, 0, 0])
+    np.negative(base_seg[:, 0, 0], out=base_seg[:, 1, 0])
+    base_seg[:, 0, 1] = b0
+    base_seg[:, 1, 1] = b0
     other_seg = cone_segment(Q, nP, theta)
     with np.errstate(invalid="ignore"):
         hit, point = segments_intersect(
@@ -510,17 +552,21 @@ def dual_test(
     for a in (other_seg[:, 0, 0], other_seg[:, 0, 1], other_seg[:, 1, 0], other_seg[:, 1, 1]):
         hit &= np.isfinite(a)
     bad = unresolved
-    other_seg[bad] = np.nan
+    if any_bad:
+        other_seg[bad] = np.nan
+        hit &= ~bad
+        tt = np.where(unresolved, np.nan, tt)
+        b0 = np.where(unresolved, 1.0 / base_height, b0)
     if point is None:
         point = np.broadcast_to(np.array(np.nan), (m, 2))
     else:
         point[bad | ~hit] = np.nan
     return DualResult(
-        verdict=hit & ~bad,
+        verdict=hit,
         status=status,
         point=point,
-        translation=np.where(unresolved, np.nan, tt),
-        b0=np.where(unresolved, 1.0 / base_height, b0),
+        translation=tt,
+        b0=b0,
         base_segment=base_seg,
         other_segment=other_seg,
         paper_rule_insufficient=insufficient,

@@ -50,35 +50,79 @@ def segments_intersect(
     a1, a2 = np.asarray(a1, float).reshape(-1, 2), np.asarray(a2, float).reshape(-1, 2)
     b1, b2 = np.asarray(b1, float).reshape(-1, 2), np.asarray(b2, float).reshape(-1, 2)
     ax, ay, bx, by = a1[:, 0], a1[:, 1], b1[:, 0], b1[:, 1]
-    eax, eay = a2[:, 0] - ax, a2[:, 1] - ay
-    ebx, eby = b2[:, 0] - bx, b2[:, 1] - by
-    wx, wy = bx - ax, by - ay  # b1 - a1
+    a2x, a2y, b2x, b2y = a2[:, 0], a2[:, 1], b2[:, 0], b2[:, 1]
+    m = len(ax)
+    # Every step writes into preallocated buffers (out=): the same operations in the same
+    # order as the plain expressions in the comments, so the same bits, without the page
+    # faults of fresh temporaries on every call.
+    eax, eay = np.subtract(a2x, ax), np.subtract(a2y, ay)
+    ebx, eby = np.subtract(b2x, bx), np.subtract(b2y, by)
+    wx, wy = np.subtract(bx, ax), np.subtract(by, ay)  # b1 - a1
+    buf, buf2 = np.empty(m), np.empty(m)
     scale = np.abs(ax)
-    for v in (ay, a2[:, 0], a2[:, 1], bx, by, b2[:, 0], b2[:, 1]):
-        scale = np.maximum(scale, np.abs(v), out=scale)
-    tol = rtol * scale
+    for v in (ay, a2x, a2y, bx, by, b2x, b2y):
+        np.maximum(scale, np.abs(v, out=buf), out=scale)
+    tol = np.multiply(rtol, scale, out=scale)  # the scale is not needed after this
     # |orient| / |segment| is the distance of a point from the segment's line.
-    za = tol * np.hypot(eax, eay)
-    zb = tol * np.hypot(ebx, eby)
-    o1 = eax * wy - eay * wx  # b1 against a's line
-    o2 = eax * (wy + eby) - eay * (wx + ebx)  # b2 against a's line
-    o3 = ebx * (-wy) - eby * (-wx)  # a1 against b's line
-    o4 = ebx * (eay - wy) - eby * (eax - wx)  # a2 against b's line
+    za = np.hypot(eax, eay)
+    za *= tol  # tol * hypot(eax, eay)
+    zb = np.hypot(ebx, eby)
+    zb *= tol
+    # o1 = eax * wy - eay * wx: b1 against a's line
+    o1 = np.multiply(eax, wy)
+    o1 -= np.multiply(eay, wx, out=buf)
+    # o2 = eax * (wy + eby) - eay * (wx + ebx): b2 against a's line
+    o2 = np.add(wy, eby)
+    o2 *= eax
+    np.add(wx, ebx, out=buf)
+    buf *= eay
+    o2 -= buf
+    # o3 = ebx * (-wy) - eby * (-wx): a1 against b's line
+    o3 = np.negative(wy)
+    o3 *= ebx
+    np.negative(wx, out=buf)
+    buf *= eby
+    o3 -= buf
+    # o4 = ebx * (eay - wy) - eby * (eax - wx): a2 against b's line
+    o4 = np.subtract(eay, wy)
+    o4 *= ebx
+    np.subtract(eax, wx, out=buf)
+    buf *= eby
+    o4 -= buf
+    hit = np.empty(m, dtype=bool)
+    side, side2 = np.empty(m, dtype=bool), np.empty(m, dtype=bool)
 
-    def straddle(p: Array, q: Array, z: Array) -> NDArray[np.bool_]:
-        # Not both strictly on the same side.
-        return ~(((p > z) & (q > z)) | ((p < -z) & (q < -z)))
+    def overlap_1d(lo1: Array, hi1: Array, lo2: Array, hi2: Array) -> None:
+        # hit &= min(lo1, hi1) <= max(lo2, hi2) + tol
+        np.minimum(lo1, hi1, out=buf)
+        np.maximum(lo2, hi2, out=buf2)
+        np.add(buf2, tol, out=buf2)
+        np.logical_and(hit, np.less_equal(buf, buf2, out=side), out=hit)
+
+    def straddle(p: Array, q: Array, z: Array) -> None:
+        # hit &= not both strictly on the same side: ~(((p > z) & (q > z)) | ((p < -z) & (q < -z)))
+        np.logical_and(np.greater(p, z, out=side), np.greater(q, z, out=side2), out=side)
+        np.logical_and(hit, np.logical_not(side, out=side), out=hit)
+        np.negative(z, out=buf)
+        np.logical_and(np.less(p, buf, out=side), np.less(q, buf, out=side2), out=side)
+        np.logical_and(hit, np.logical_not(side, out=side), out=hit)
 
     # Segments that meet have overlapping bounding boxes: this also keeps nearly collinear
     # but disjoint segments (each end within the tolerance of the other's line) apart.
-    boxes = (
-        (np.minimum(ax, a2[:, 0]) <= np.maximum(bx, b2[:, 0]) + tol)
-        & (np.minimum(bx, b2[:, 0]) <= np.maximum(ax, a2[:, 0]) + tol)
-        & (np.minimum(ay, a2[:, 1]) <= np.maximum(by, b2[:, 1]) + tol)
-        & (np.minimum(by, b2[:, 1]) <= np.maximum(ay, a2[:, 1]) + tol)
-    )
-    hit = boxes & straddle(o1, o2, za) & straddle(o3, o4, zb)
-    collinear = (np.abs(o1) <= za) & (np.abs(o2) <= za) & (np.abs(o3) <= zb) & (np.abs(o4) <= zb)
+    hit[:] = True
+    overlap_1d(ax, a2x, bx, b2x)
+    overlap_1d(bx, b2x, ax, a2x)
+    overlap_1d(ay, a2y, by, b2y)
+    overlap_1d(by, b2y, ay, a2y)
+    straddle(o1, o2, za)
+    straddle(o3, o4, zb)
+    # Collinear: every end within the tolerance of the other's line. Few pairs pass the
+    # first test, so the other three are evaluated on those only (same values, less work).
+    c = np.flatnonzero(np.less_equal(np.abs(o1, out=buf), za, out=side))
+    if c.size:
+        c = c[(np.abs(o2[c]) <= za[c]) & (np.abs(o3[c]) <= zb[c]) & (np.abs(o4[c]) <= zb[c])]
+    collinear = np.zeros(m, dtype=bool)
+    collinear[c] = True
     point: Array | None = np.full((len(ax), 2), np.nan) if with_point else None
 
     k = np.flatnonzero(hit & ~collinear) if with_point else np.empty(0, dtype=np.intp)
