@@ -340,6 +340,19 @@ GRASP_SOLVER_BATCH = 16
 #: for the same reason: on 20,000 pairs of the paper's quadrangle (one thread) 16 gave LP 46k
 #: and SOCP 42k pairs/s against 38k and 36k with 100, 10-32 within 5%; verdicts identical.
 PAIR_SOLVER_BATCH = 16
+#: Bounds of a grasp file (``check --grasps``; README "Input bounds"). The file is read only
+#: if it is a regular file of at most GRASP_MAX_FILE_BYTES (JSON of that size decodes to about
+#: 200 MB of Python objects). The hull oracle's cost grows faster than linearly in a grasp's
+#: contacts (3-D, k = 8: n = 200 took 7.5 s and 445 MB, n = 1000 150 s and 4.7 GB), so a grasp
+#: has at most GRASP_MAX_GRASP_CONTACTS; a file at most GRASP_MAX_CONTACTS in all (about 5 ms
+#: per 3-contact grasp: the cap is minutes, never hours). Pyramids have at most
+#: GRASP_MAX_PYRAMID_EDGES edges (their cost is that of K times the contacts), and friction
+#: coefficients at most GRASP_MAX_MU (a half-angle of 90 - 6e-11 deg; mu = 1e308 overflows).
+GRASP_MAX_FILE_BYTES = 16 * 1024 * 1024
+GRASP_MAX_GRASP_CONTACTS = 200
+GRASP_MAX_CONTACTS = 200_000
+GRASP_MAX_PYRAMID_EDGES = 64
+GRASP_MAX_MU = 1e12
 
 # ---- meshes and parallel-jaw grasps (dualgrasp.mesh; docs/method.md "Meshes") ----------
 #: Mesh files read through trimesh, by suffix.
@@ -348,6 +361,9 @@ MESH_SUFFIXES: tuple[str, ...] = (".obj", ".stl", ".ply", ".off", ".glb")
 MESH_MAX_BYTES = 64 * 1024 * 1024
 #: Parallel-jaw grasps sampled per object when the user gives no number.
 MESH_GRASPS = 200
+#: Most grasps ``mesh sample|check|report|audit --grasps`` take (about 2.5 ms and a few KB
+#: a grasp on the box: the cap is about two minutes, not the hours --grasps 10^9 would be).
+MESH_MAX_GRASPS = 50_000
 #: Seed of the grasp samplers when the user gives none (runs are reproducible by default).
 MESH_SEED = 0
 #: A jaw contact lies on a section contour when it is within this fraction of the mesh's
@@ -378,6 +394,18 @@ BOOTSTRAP_RESAMPLES = 2000
 CONFIDENCE_LEVEL = 0.95
 #: Seed of the comparison's Monte Carlo draws, bootstrap and random corpus.
 COMPARE_SEED = 0
+#: Bounds of ``compare`` (README "Input bounds"), checked before any shape is made: shapes of
+#: a ``random:COUNT`` item (each task takes about a second at the default --samples), Monte
+#: Carlo draws per pair (a chunk row of the draws takes about 64 bytes a draw; 10^6 draws give
+#: a standard error below 5e-4), the map factor (the smooth map has (samples x K)^2 cells),
+#: and the friction spread (--mu-sd 1e308 overflows the draws).
+COMPARE_MAX_RANDOM = 10_000
+COMPARE_MAX_DRAWS = 1_000_000
+COMPARE_MAX_MAP_FACTOR = 64
+COMPARE_MAX_MU_SD = 1e3
+#: Bytes a compared pair (every score and target, about 8 doubles) or a map cell holds:
+#: --samples and --map-factor are checked against MAX_WORK_BYTES with it.
+COMPARE_PAIR_BYTES = 64
 #: Gauss-Legendre nodes per piece of the exact polygon probability (checked against half).
 GAUSS_NODES = 64
 #: Points of the tabulated contour that smooth shapes are evaluated from in Monte Carlo

@@ -8,10 +8,36 @@ to `run` when ``--grasps`` is given; the JSON layout is the pair check's (``meth
 from __future__ import annotations
 
 import argparse
+import math
 
-from dualgrasp.config import GRASP_CONTACTS
+from dualgrasp.config import GRASP_CONTACTS, GRASP_MAX_MU, GRASP_MAX_PYRAMID_EDGES, MAX_COORDINATE
 
 __all__ = ["add_options", "run"]
+
+
+def cone_spec(text: str) -> str:
+    """``all``, ``exact`` or ``pyramid:K`` with 3 <= K <= GRASP_MAX_PYRAMID_EDGES (checked here,
+    before any file is read: a pyramid's cost is that of K times the contacts)."""
+    text = text.strip()
+    if text in ("all", "exact"):
+        return text
+    head, _, k = text.partition(":")
+    if head == "pyramid" and k.isascii() and k.isdigit() and 3 <= int(k) <= GRASP_MAX_PYRAMID_EDGES:
+        return f"pyramid:{int(k)}"
+    raise argparse.ArgumentTypeError(
+        f"expected exact or pyramid:K with K an integer in [3, {GRASP_MAX_PYRAMID_EDGES}], got {text!r}"
+    )
+
+
+def gamma_value(text: str) -> float:
+    """Soft contacts' torsional coefficient: a finite length >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"gamma must be a number, got {text!r}") from None
+    if not (math.isfinite(value) and 0.0 <= value <= MAX_COORDINATE):
+        raise argparse.ArgumentTypeError(f"gamma must be a number in [0, {MAX_COORDINATE:g}], got {text!r}")  # fmt: skip
+    return value
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
@@ -24,11 +50,11 @@ def add_options(p: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     g.add_argument("--contact", choices=GRASP_CONTACTS, help="contact model (default: the file's, else hard)")  # fmt: skip
     g.add_argument(
-        "--cone", default="all", metavar="exact|pyramid:K",
+        "--cone", default="all", type=cone_spec, metavar="exact|pyramid:K",
         help="exact: only exact-cone oracles; pyramid:K: every oracle with K-edge pyramids "
         "(default: every oracle, K = 8)",
     )  # fmt: skip
-    g.add_argument("--gamma", type=float, metavar="G", help="soft contacts' torsional coefficient (a length; default 0.1 rho)")  # fmt: skip
+    g.add_argument("--gamma", type=gamma_value, metavar="G", help="soft contacts' torsional coefficient (a length; default 0.1 rho)")  # fmt: skip
     g.add_argument("--linf", action="store_true", help="also the L-infinity epsilon (n <= 4)")
 
 
@@ -39,6 +65,14 @@ def run(args: argparse.Namespace) -> int:
 
     if args.shape is not None or getattr(args, "contacts", None) is not None:
         raise InputError("give one of SHAPE, --contacts FILE.csv or --grasps FILE")
+    methods = getattr(args, "methods", None)
+    if methods is not None and not [m for m in str(methods).split(",") if m.strip()]:
+        raise InputError("--methods names no method (give a comma-separated list; see `dualgrasp methods`)")  # fmt: skip
+    angles = angles_from(args)
+    for deg in [angles] if isinstance(angles, int | float) else list(angles or ()):
+        # past GRASP_MAX_MU the cone is numerically a half-space: say so in the user's terms
+        if math.tan(math.radians(deg)) > GRASP_MAX_MU:
+            raise InputError(f"half-angle {deg!r} deg gives mu = {math.tan(math.radians(deg)):.3g}, above {GRASP_MAX_MU:g} (at most {math.degrees(math.atan(GRASP_MAX_MU)):.10f} deg)")  # fmt: skip
     options = {"max_iter": args.max_iter} if getattr(args, "max_iter", None) else None
     cc = crosscheck_grasps(
         args.grasps, angles_from(args), contact=args.contact, cone=args.cone,

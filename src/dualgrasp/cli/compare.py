@@ -18,6 +18,10 @@ from dualgrasp.cli._common import (
 )
 from dualgrasp.config import (
     COMPARE_MAP_FACTOR,
+    COMPARE_MAX_DRAWS,
+    COMPARE_MAX_MAP_FACTOR,
+    COMPARE_MAX_MU_SD,
+    COMPARE_PAIR_BYTES,
     COMPARE_SAMPLES,
     COMPARE_SEED,
     ROBUST_DRAWS,
@@ -45,6 +49,40 @@ def _nonnegative(text: str) -> float:
     return v
 
 
+def _at_most(limit: float, what: str) -> Any:
+    """An argparse type: a positive integer of at most ``limit`` (a stated bound)."""
+
+    def parse(text: str) -> int:
+        n = positive_int(text)
+        if n > limit:
+            raise argparse.ArgumentTypeError(f"at most {limit:,} {what}, got {text!r}")
+        return n
+
+    return parse
+
+
+def _mu_sd(text: str) -> float:
+    v = _nonnegative(text)
+    if v > COMPARE_MAX_MU_SD:
+        raise argparse.ArgumentTypeError(f"expected at most {COMPARE_MAX_MU_SD:g}, got {text!r}")
+    return v
+
+
+def _check_size(args: argparse.Namespace) -> None:
+    """--samples and --map-factor against the memory their pairs and map cells imply."""
+    from dualgrasp.config import MAX_WORK_BYTES, format_bytes
+    from dualgrasp.errors import InputError
+
+    n, k = args.samples, args.map_factor
+    for count, what in ((n * (n - 1) // 2, f"{n * (n - 1) // 2:,} pairs"), ((n * k) ** 2, f"a force-closure map of {(n * k) ** 2:,} cells")):  # fmt: skip
+        need = count * COMPARE_PAIR_BYTES
+        if need > MAX_WORK_BYTES:
+            raise InputError(
+                f"--samples {n} --map-factor {k}: {what} would need about {format_bytes(need)} "
+                f"of memory (cap {format_bytes(MAX_WORK_BYTES)})"
+            )
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "compare", help="rank correlation and regret of the GSI, epsilon and the margin against robustness",  # fmt: skip
@@ -70,7 +108,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"contacts per shape (default {COMPARE_SAMPLES})",
     )  # fmt: skip
     p.add_argument(
-        "--draws", type=positive_int, default=ROBUST_DRAWS, metavar="K",
+        "--draws", type=_at_most(COMPARE_MAX_DRAWS, "draws"), default=ROBUST_DRAWS, metavar="K",
         help=f"Monte Carlo draws per pair (default {ROBUST_DRAWS})",
     )  # fmt: skip
     p.add_argument(
@@ -78,11 +116,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"contact slide noise as a fraction of the perimeter (default {ROBUST_SIGMA_FRACTION})",
     )  # fmt: skip
     p.add_argument(
-        "--map-factor", type=positive_int, default=COMPARE_MAP_FACTOR, metavar="K",
+        "--map-factor", type=_at_most(COMPARE_MAX_MAP_FACTOR, "grid points per contact"), default=COMPARE_MAP_FACTOR, metavar="K",
         help=f"smooth shapes: force-closure map grid points per contact (default {COMPARE_MAP_FACTOR})",
     )  # fmt: skip
     p.add_argument(
-        "--mu-sd", type=_nonnegative, metavar="SD",
+        "--mu-sd", type=_mu_sd, metavar="SD",
         help="uncertain friction in the robust probability: mu ~ N(tan(angle), SD^2), clipped at 0",
     )  # fmt: skip
     p.add_argument("--mode", choices=MODES, default="any", help="finger orientations allowed")
@@ -121,6 +159,7 @@ def run(args: argparse.Namespace) -> int:
 
     # every rule of --out and a write probe before the work (minutes on a large corpus)
     inputs = [c for c in args.corpus if not str(c).startswith("random:")]
+    _check_size(args)
     out_dir = check_output_dir(args.out, kind="report", inputs=inputs, force=args.force)
     angles = [float(a) for a in angles_from(args)]
     shapes = corpus_shapes(args.corpus)

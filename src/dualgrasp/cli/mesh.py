@@ -29,9 +29,52 @@ from dualgrasp.cli._common import (
     findings_status,
     positive_int,
 )
-from dualgrasp.config import MESH_GRASPS, MESH_SEED
+from dualgrasp.config import MESH_GRASPS, MESH_MAX_GRASPS, MESH_SEED
 
 SAMPLERS = ("antipodal", "uniform", "mixed")
+
+
+def grasp_count(text: str) -> int:
+    """--grasps: a positive integer of at most MESH_MAX_GRASPS (checked before the mesh loads)."""
+    n = positive_int(text)
+    if n > MESH_MAX_GRASPS:
+        raise argparse.ArgumentTypeError(f"at most {MESH_MAX_GRASPS:,} grasps (about 2.5 ms each), got {text!r}")  # fmt: skip
+    return n
+
+
+def seed_value(text: str) -> int:
+    """--seed: an integer >= 0 (NumPy's generators take no negative seed)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
+    return v
+
+
+def _check_grasp_out(out: str) -> None:
+    """--out of ``mesh sample``: a file name in an existing directory, checked before the work."""
+    from pathlib import Path
+
+    from dualgrasp.errors import InputError
+
+    p = Path(out)
+    if p.is_dir():
+        raise InputError(f"--out {out}: is a directory; give the grasp file's name (GRASPS.json)")
+    if not p.parent.is_dir():
+        raise InputError(f"--out {out}: the directory {str(p.parent)!r} does not exist")
+
+
+def sampling_mu(text: str) -> float:
+    """--sampling-mu: a finite friction coefficient >= 0."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return v
 
 
 def _mesh_arg(p: argparse.ArgumentParser) -> None:
@@ -40,10 +83,10 @@ def _mesh_arg(p: argparse.ArgumentParser) -> None:
 
 def _grasp_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("grasps")
-    g.add_argument("--grasps", type=positive_int, default=MESH_GRASPS, metavar="N", help=f"grasps to sample (default {MESH_GRASPS})")  # fmt: skip
+    g.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"grasps to sample (default {MESH_GRASPS})")  # fmt: skip
     g.add_argument("--sampler", choices=SAMPLERS, default="mixed", help="antipodal (Dex-Net style), uniform over axes, or half each (default)")  # fmt: skip
-    g.add_argument("--sampling-mu", type=float, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
-    g.add_argument("--seed", type=int, default=MESH_SEED, help=f"sampler seed (default {MESH_SEED})")
+    g.add_argument("--sampling-mu", type=sampling_mu, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
+    g.add_argument("--seed", type=seed_value, default=MESH_SEED, help=f"sampler seed (default {MESH_SEED})")
     g.add_argument("--grasp-file", metavar="FILE", help="your own grasps (JSON) instead of sampling")
     g.add_argument("--normals", choices=("face", "vertex"), default="face", help="contact normals: the hit face's or interpolated vertex normals")  # fmt: skip
 
@@ -86,9 +129,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     q = msub.add_parser("audit", help="an object set, one Dask task per object and angle, resumable")  # fmt: skip
     q.add_argument("sets", metavar="SET", nargs="+", help="a directory, a mesh file, or pybullet:random_urdfs / pybullet:objects")  # fmt: skip
     add_angle_options(q, multiple=True)
-    q.add_argument("--grasps", type=positive_int, default=MESH_GRASPS, metavar="N", help=f"grasps per object (default {MESH_GRASPS}; half antipodal, half uniform)")  # fmt: skip
+    q.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"grasps per object (default {MESH_GRASPS}; half antipodal, half uniform)")  # fmt: skip
     q.add_argument("--objects", type=positive_int, metavar="K", help="the first K objects of each set")  # fmt: skip
-    q.add_argument("--seed", type=int, default=MESH_SEED)
+    q.add_argument("--seed", type=seed_value, default=MESH_SEED)
     q.add_argument("--normals", choices=("face", "vertex"), default="face")
     q.add_argument("--workers", type=positive_int, metavar="K", help="worker processes (default: the cores)")  # fmt: skip
     q.add_argument("--scheduler", default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
@@ -139,6 +182,7 @@ def run_sample(args: argparse.Namespace) -> int:
     from dualgrasp.mesh.grasp_file import write_jaw_grasps
     from dualgrasp.mesh.load import load_mesh
 
+    _check_grasp_out(args.out)
     mesh = load_mesh(args.mesh)
     g = _grasps(args, mesh)
     write_jaw_grasps(args.out, g)

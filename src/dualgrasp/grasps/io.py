@@ -30,32 +30,82 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from dualgrasp.config import (
+    GRASP_MAX_CONTACTS,
+    GRASP_MAX_FILE_BYTES,
+    GRASP_MAX_GRASP_CONTACTS,
+    MAX_JSON_DEPTH,
+)
 from dualgrasp.errors import DualGraspError, InputError
 
 from .model import GraspBatch
 
-__all__ = ["read_grasps", "grasps_from_objects"]
+__all__ = ["read_grasps", "grasps_from_objects", "SUFFIXES"]
+
+#: The suffixes read_grasps reads (any other is refused rather than guessed).
+SUFFIXES = (".json", ".jsonl", ".ndjson", ".csv")
 
 
 def _num(value: Any, what: str) -> float:
     if value is None:
         return math.nan
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise InputError(f"{what} must be a number, got {value!r}")
-    return float(value)
+        raise InputError(f"{what} must be a number, got {_short(value)}")
+    out = float(value)
+    if not math.isfinite(out):  # JSON's 1e999 decodes to inf: never a default in disguise
+        raise InputError(f"{what} must be a finite number, got {value!r}")
+    return out
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _name(obj: dict[str, Any], k: int) -> str:
+    name = obj.get("name", k)
+    if isinstance(name, bool) or not isinstance(name, str | int):
+        raise InputError(f"grasp {k}: 'name' must be a string or an integer, got {_short(name)}")
+    return str(name)
+
+
+def _check_counts(objects: Sequence[Any]) -> None:
+    """Refuse too many contacts (per grasp and in all) before any number is converted."""
+    total = 0
+    for k, obj in enumerate(objects):
+        pts = obj.get("points") if isinstance(obj, dict) else None
+        n = len(pts) if isinstance(pts, list) else 0
+        if n > GRASP_MAX_GRASP_CONTACTS:
+            raise InputError(
+                f"grasp {k}: {n:,} contacts; a grasp may have at most {GRASP_MAX_GRASP_CONTACTS:,} "
+                "(the hull oracle's cost grows faster than linearly in n)"
+            )
+        total += n
+    if total > GRASP_MAX_CONTACTS:
+        raise InputError(
+            f"{total:,} contacts in {len(objects):,} grasps; a file may hold at most "
+            f"{GRASP_MAX_CONTACTS:,} (split it)"
+        )
 
 
 def grasps_from_objects(
     objects: Sequence[Any], *, mu: float | None, contact: str = "hard", source: str = ""
 ) -> GraspBatch:
     """A batch from grasp objects (dicts); ``mu`` is the default of grasps that give none."""
+    if not isinstance(objects, list | tuple):
+        raise InputError(f"expected a list of grasps, got {type(objects).__name__}")
     if not objects:
         raise InputError("no grasps in the input")
+    _check_counts(objects)
     pts, nrm, mus, gammas, rhos, names = [], [], [], [], [], []
+    seen: dict[str, int] = {}
     for k, obj in enumerate(objects):
         if not isinstance(obj, dict):
             raise InputError(f"grasp {k}: expected an object with 'points' and 'normals'")
-        name = str(obj.get("name", k))
+        name = _name(obj, k)
+        if name in seen:  # results are reported by name: two grasps of one name are ambiguous
+            raise InputError(f"grasps {seen[name]} and {k} are both named {name!r} (names must be unique)")  # fmt: skip
+        seen[name] = k
         for key in ("points", "normals"):
             if key not in obj:
                 raise InputError(f"grasp {name}: missing {key!r}")
@@ -86,6 +136,8 @@ def _csv_objects(text: str) -> list[dict[str, Any]]:
     rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
     if not rows:
         raise InputError("empty CSV")
+    if len(rows) - 1 > GRASP_MAX_CONTACTS:
+        raise InputError(f"{len(rows) - 1:,} contact rows; a file may hold at most {GRASP_MAX_CONTACTS:,} (split it)")  # fmt: skip
     header = [h.strip().lower() for h in rows[0]]
     dim = 3 if "z" in header else 2
     need = ["grasp", "x", "y"] + (["z"] if dim == 3 else []) + ["nx", "ny"] + (["nz"] if dim == 3 else [])  # fmt: skip
@@ -94,13 +146,19 @@ def _csv_objects(text: str) -> list[dict[str, Any]]:
         raise InputError(f"CSV header needs {','.join(need)} (missing {','.join(missing)})")
     col = {h: header.index(h) for h in need + (["mu"] if "mu" in header else [])}
     grasps: dict[str, dict[str, Any]] = {}
+    last = None
     for line, r in enumerate(rows[1:], start=2):
         try:
             vals = {h: float(r[col[h]]) for h in need[1:]}
         except (IndexError, ValueError):
             raise InputError(f"line {line}: expected numbers in columns {','.join(need[1:])}") from None
         gid = r[col["grasp"]].strip()
+        if gid != last and gid in grasps:  # a grasp's rows are one block: no silent merging
+            raise InputError(f"line {line}: the rows of grasp {gid!r} are not consecutive (a grasp id used twice?)")  # fmt: skip
+        last = gid
         g = grasps.setdefault(gid, {"name": gid, "points": [], "normals": []})
+        if len(g["points"]) >= GRASP_MAX_GRASP_CONTACTS:
+            raise InputError(f"grasp {gid}: more than {GRASP_MAX_GRASP_CONTACTS:,} contacts (the hull oracle's cost grows faster than linearly in n)")  # fmt: skip
         axes = "xyz"[:dim]
         g["points"].append([vals[a] for a in axes])
         g["normals"].append([vals["n" + a] for a in axes])
@@ -109,6 +167,8 @@ def _csv_objects(text: str) -> list[dict[str, Any]]:
                 m = float(r[col["mu"]])
             except ValueError:
                 raise InputError(f"line {line}: mu must be a number") from None
+            if not math.isfinite(m):
+                raise InputError(f"line {line}: mu must be a finite number, got {r[col['mu']].strip()!r}")  # fmt: skip
             if "mu" in g and g["mu"] != m:
                 raise InputError(f"line {line}: grasp {gid} has two values of mu")
             g["mu"] = m
@@ -121,28 +181,28 @@ def read_grasps(path: str | Path, *, mu: float | None = None, contact: str | Non
     ``mu`` is the friction coefficient of grasps whose record gives none; a JSON document's
     top-level ``"contact"`` is used when ``contact`` is None.
     """
+    from dualgrasp.io.files import read_input_bytes
+
     p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix not in SUFFIXES:
+        raise InputError(f"{p}: unknown grasp file type {suffix or '(no suffix)'!r} (known: {', '.join(SUFFIXES)})")  # fmt: skip
+    # a regular file of bounded size only (a link to /dev/zero, a FIFO, a directory: one line)
+    data = read_input_bytes(p, GRASP_MAX_FILE_BYTES)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{p}: cannot read ({exc.__class__.__name__}: {exc})") from None
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{p}: not UTF-8 text (byte {exc.start})") from None
     try:
-        suffix = p.suffix.lower()
         if suffix == ".csv":
             objects: list[Any] = _csv_objects(text)
         elif suffix in (".jsonl", ".ndjson"):
             objects = []
             for line, raw in enumerate(text.splitlines(), start=1):
                 if raw.strip():
-                    try:
-                        objects.append(json.loads(raw))
-                    except json.JSONDecodeError as exc:
-                        raise InputError(f"line {line}: not JSON ({exc.msg})") from None
+                    objects.append(_json(raw, f"line {line}: "))
         else:
-            try:
-                doc = json.loads(text)
-            except json.JSONDecodeError as exc:
-                raise InputError(f"not JSON ({exc.msg}, line {exc.lineno})") from None
+            doc = _json(text, "")
             if isinstance(doc, dict):
                 contact = doc.get("contact", contact) if contact is None else contact
                 objects = doc.get("grasps", [doc] if "points" in doc else [])
@@ -150,6 +210,27 @@ def read_grasps(path: str | Path, *, mu: float | None = None, contact: str | Non
                 objects = doc
             else:
                 raise InputError("expected a list of grasps or an object with 'grasps'")
+        if not isinstance(contact, str | None):
+            raise InputError(f"'contact' must be one of frictionless, hard, soft; got {_short(contact)}")  # fmt: skip
         return grasps_from_objects(objects, mu=mu, contact=contact or "hard", source=str(p))
     except DualGraspError as exc:
         raise type(exc)(f"{p}: {exc}") from None
+
+
+def _json(text: str, where: str) -> Any:
+    """Decode one JSON document: too deep, malformed or NaN/Infinity is one InputError."""
+    from dualgrasp.io.files import json_depth
+
+    # the decoder recurses per level: bound the depth first (a grasp file needs 4 levels)
+    if text.count("[") + text.count("{") > MAX_JSON_DEPTH and json_depth(text) > MAX_JSON_DEPTH:
+        raise InputError(f"{where}JSON nested too deeply (more than {MAX_JSON_DEPTH} levels; a grasp file needs 4)")  # fmt: skip
+    try:
+        return json.loads(text, parse_constant=_constant)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{where}not JSON ({exc.msg}, line {exc.lineno})") from None
+    except ValueError as exc:
+        raise InputError(f"{where}{exc}") from None
+
+
+def _constant(name: str) -> float:
+    raise ValueError(f"non-finite number {name} in the file")

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp.config import GRASP_CONTACTS, GRASP_SOFT_GAMMA_REL
+from dualgrasp.config import GRASP_CONTACTS, GRASP_MAX_MU, GRASP_SOFT_GAMMA_REL, MAX_COORDINATE
 from dualgrasp.errors import ContactError, InputError
 
 __all__ = ["GraspBatch", "RHO_RULE"]
@@ -129,13 +129,19 @@ class GraspBatch:
                 raise ContactError(f"{where}: {p.shape[1]}-D contacts in a batch of {dim}-D grasps (mixed dimensions)")  # fmt: skip
             if not (np.isfinite(p).all() and np.isfinite(n).all()):
                 raise ContactError(f"{where}: a position or normal is not a finite number")
-            length = np.sqrt((n * n).sum(axis=1))
-            if (length == 0).any():
-                raise ContactError(f"{where}: contact {int(np.argmax(length == 0))} has a zero normal")
+            if np.abs(p).max() > MAX_COORDINATE:  # centroids and torques would overflow
+                raise ContactError(f"{where}: a coordinate exceeds {MAX_COORDINATE:g} in magnitude (rescale the grasp)")  # fmt: skip
+            # scale by the largest component first: |n| of 1e200 or 1e-200 neither overflows
+            # nor underflows, and the direction is exact
+            big = np.abs(n).max(axis=1)
+            if (big == 0).any():
+                raise ContactError(f"{where}: contact {int(np.argmax(big == 0))} has a zero normal")
+            n = n / big[:, None]
+            length = np.sqrt((n * n).sum(axis=1)) * big
             if np.abs(length - 1.0).max() > 1e-9:
                 notes.append(f"{where}: non-unit normals normalised")
             pts.append(p)
-            nrm.append(n / length[:, None])
+            nrm.append(n / np.sqrt((n * n).sum(axis=1))[:, None])
         if dim is None:
             raise InputError("no grasps given")
         if contact == "soft" and dim == 2:
@@ -155,11 +161,19 @@ class GraspBatch:
         bad = ~(rho_arr > 0)
         if bad.any():
             raise ContactError(f"grasp {label[int(np.argmax(bad))]}: rho must be > 0 (coincident contacts?)")  # fmt: skip
+        # contacts spanning less than 1/MAX_COORDINATE: the torque scale underflows
+        bad = ~rho_given & (rho_arr < 1.0 / MAX_COORDINATE)
+        if bad.any():
+            raise ContactError(f"grasp {label[int(np.argmax(bad))]}: the contacts span less than {1.0 / MAX_COORDINATE:g} (coincident contacts, or rescale the grasp)")  # fmt: skip
+        # torques are divided by rho: keep the quotient of coordinates <= MAX_COORDINATE finite
+        bad = rho_given & ~((rho_arr >= 1.0 / MAX_COORDINATE) & (rho_arr <= MAX_COORDINATE))
+        if bad.any():
+            raise InputError(f"grasp {label[int(np.argmax(bad))]}: rho must be within [{1.0 / MAX_COORDINATE:g}, {MAX_COORDINATE:g}], got {rho_arr[bad][0]:g}")  # fmt: skip
         mu_arr = _mu(mu, num, label)
         if contact == "soft":
             gamma_arr, _ = _per_grasp(gamma, num, "gamma", GRASP_SOFT_GAMMA_REL * rho_arr)
-            if (gamma_arr < 0).any():
-                raise InputError("gamma (torsional friction) must be >= 0")
+            if not ((gamma_arr >= 0) & (gamma_arr <= MAX_COORDINATE)).all():
+                raise InputError(f"gamma (torsional friction) must be within [0, {MAX_COORDINATE:g}]")  # fmt: skip
         else:
             gamma_arr = np.zeros(num)
         return cls(
@@ -175,6 +189,8 @@ class GraspBatch:
             raise InputError("soft contacts need 3-D grasps (in the plane the torsion axis has no moment)")
         if contact == "soft":
             g, _ = _per_grasp(gamma, self.count, "gamma", GRASP_SOFT_GAMMA_REL * self.rho)
+            if not ((g >= 0) & (g <= MAX_COORDINATE)).all():
+                raise InputError(f"gamma (torsional friction) must be within [0, {MAX_COORDINATE:g}]")  # fmt: skip
         else:
             g = np.zeros(self.count)
         return replace(self, contact=contact, gamma=g)
@@ -257,9 +273,9 @@ def _mu(mu: ArrayLike, num: int, label: list[str]) -> FloatArray:
         arr = np.broadcast_to(np.asarray(mu, dtype=float), (num,)).copy()
     except (TypeError, ValueError):
         raise InputError("mu must be a number or one number per grasp") from None
-    bad = ~(np.isfinite(arr) & (arr >= 0))
+    bad = ~(np.isfinite(arr) & (arr >= 0) & (arr <= GRASP_MAX_MU))
     if bad.any():
-        raise InputError(f"grasp {label[int(np.argmax(bad))]}: mu must be a finite number >= 0, got {arr[bad][0]!r}")  # fmt: skip
+        raise InputError(f"grasp {label[int(np.argmax(bad))]}: mu must be a number in [0, {GRASP_MAX_MU:g}], got {float(arr[bad][0])!r}")  # fmt: skip
     return arr
 
 

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp.config import MESH_MAX_BYTES
+from dualgrasp.config import MAX_COORDINATE, MESH_MAX_BYTES, MESH_MAX_GRASPS
 from dualgrasp.errors import InputError
 
 from .jaw import JawGrasps
@@ -38,12 +38,14 @@ _KEYS = ("point", "axis", "plane_normal")
 def _vector(path: Path, k: int, key: str, value: Any) -> list[float]:
     if not isinstance(value, list) or len(value) != 3:
         raise InputError(f"{path}: grasp {k}: {key!r} must be a list of 3 numbers")
-    try:
-        out = [float(x) for x in value]
-    except (TypeError, ValueError):
-        raise InputError(f"{path}: grasp {k}: {key!r} must be a list of 3 numbers") from None
+    # JSON booleans and strings are not numbers (Python's float() would take True and "1")
+    if any(isinstance(x, bool) or not isinstance(x, int | float) for x in value):
+        raise InputError(f"{path}: grasp {k}: {key!r} must be a list of 3 numbers")
+    out = [float(x) for x in value]
     if not all(np.isfinite(out)):
         raise InputError(f"{path}: grasp {k}: {key!r} has a non-finite number")
+    if max(abs(x) for x in out) > MAX_COORDINATE:  # norms and ray origins would overflow
+        raise InputError(f"{path}: grasp {k}: {key!r} has a number beyond {MAX_COORDINATE:g} in magnitude")  # fmt: skip
     return out
 
 
@@ -63,6 +65,8 @@ def read_jaw_grasps(path: str | Path) -> JawGrasps:
     items = data.get("grasps") if isinstance(data, dict) else data
     if not isinstance(items, list) or not items:
         raise InputError(f"{p}: expected a non-empty list of grasps (or {{\"grasps\": [...]}})")
+    if len(items) > MESH_MAX_GRASPS:  # the --grasps bound holds for a file's grasps too
+        raise InputError(f"{p}: {len(items):,} grasps; at most {MESH_MAX_GRASPS:,} (about 2.5 ms each; split the file)")  # fmt: skip
     rows: dict[str, list[list[float]]] = {k: [] for k in _KEYS}
     for k, g in enumerate(items):
         if not isinstance(g, dict):

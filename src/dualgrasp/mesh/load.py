@@ -20,13 +20,14 @@ from __future__ import annotations
 
 import logging
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from dualgrasp.config import MESH_MAX_BYTES, MESH_SUFFIXES
+from dualgrasp.config import MAX_COORDINATE, MESH_MAX_BYTES, MESH_SUFFIXES
 from dualgrasp.errors import InputError
 
 __all__ = ["MeshObject", "load_mesh", "from_trimesh", "is_mesh_spec", "BUILTIN_MESHES"]
@@ -150,13 +151,32 @@ def _parse(path: Path, text: str) -> Any:
     import trimesh
 
     try:
-        loaded = trimesh.load(str(path), force="mesh", process=True)
+        # trimesh's processing of hostile coordinates (1e308, NaN) warns from NumPy: no warning
+        # may reach the user; from_trimesh then refuses such vertices with the reason
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            loaded = trimesh.load(str(path), force="mesh", process=False)
+            # processing merges and drops vertices: a NaN one would vanish and the mesh read
+            # as "flat"; check the coordinates as the file gives them, then process
+            if isinstance(loaded, trimesh.Trimesh) and len(loaded.vertices):
+                _check_coordinates(loaded.vertices, text)
+                loaded.process()
+    except InputError:
+        raise
     except Exception as exc:  # trimesh raises many types for a malformed file
         reason = " ".join(str(exc).split()) or type(exc).__name__
         raise InputError(f"{text}: malformed mesh file: {reason[:200]}") from None
     if not isinstance(loaded, trimesh.Trimesh):
         raise InputError(f"{text}: malformed mesh file: no triangle mesh in it")
     return loaded
+
+
+def _check_coordinates(vertices: Any, label: str) -> None:
+    v = np.asarray(vertices, dtype=float)
+    if not np.all(np.isfinite(v)):
+        raise InputError(f"{label}: the mesh has non-finite vertex coordinates")
+    if v.size and np.abs(v).max() > MAX_COORDINATE:  # areas and volumes would overflow
+        raise InputError(f"{label}: a vertex coordinate exceeds {MAX_COORDINATE:g} in magnitude (rescale the mesh)")  # fmt: skip
 
 
 def from_trimesh(mesh: Any, *, name: str = "mesh", source: dict[str, Any] | None = None) -> MeshObject:  # fmt: skip
@@ -172,8 +192,7 @@ def from_trimesh(mesh: Any, *, name: str = "mesh", source: dict[str, Any] | None
     label = (source or {}).get("path", name)
     if mesh is None or len(mesh.faces) == 0:
         raise InputError(f"{label}: the mesh has no faces")
-    if not np.all(np.isfinite(mesh.vertices)):
-        raise InputError(f"{label}: the mesh has non-finite vertex coordinates")
+    _check_coordinates(mesh.vertices, label)
     notes: list[str] = []
     diag = float(np.linalg.norm(np.ptp(mesh.vertices, axis=0)))
     if diag == 0.0:

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp.config import COMPARE_MAX_RANDOM
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.robustness.comparison import TaskResult, evaluate_task
@@ -44,6 +45,10 @@ def _random_spec(text: str) -> list[Shape]:
         raise InputError(f"{text!r}: expected random:[FAMILY:]COUNT[:SEED] with integers") from None  # fmt: skip
     if count < 1 or len(parts) > 2:
         raise InputError(f"{text!r}: expected random:[FAMILY:]COUNT[:SEED], COUNT >= 1")
+    if count > COMPARE_MAX_RANDOM:  # checked before any shape is made
+        raise InputError(f"{text!r}: at most {COMPARE_MAX_RANDOM:,} random shapes per item, got {count:,}")  # fmt: skip
+    if seed < 0:
+        raise InputError(f"{text!r}: the seed must be an integer >= 0, got {seed}")
     rng = np.random.default_rng(seed)
     out = []
     for k in range(count):
