@@ -62,6 +62,7 @@ def test_bench_quick_json_has_every_key(cli):
     assert d["skipped"] == []
 
 
+@pytest.mark.slow  # kept in the slow tier to hold the default under 5 min
 def test_bench_skip_leaves_sections_out(cli):
     r = cli("bench", "--quick", "--json", "--skip", "audit,grasps,meshes", timeout=240)
     assert r.returncode == 0, r.stderr

@@ -265,7 +265,7 @@ def test_planar_pairs_keep_the_pair_oracles_numbers():
 
 
 # ---- random grasps: only named causes ---------------------------------------------------
-@pytest.mark.parametrize("contact", ["hard", "soft", "frictionless"])
+@pytest.mark.parametrize("contact", ["hard", pytest.param("soft", marks=pytest.mark.slow), "frictionless"])
 def test_random_3d_grasps_have_no_unexplained_disagreement(contact):
     b = random_grasps(1000 if contact != "soft" else 300, seed=11, contact=contact)
     cc = crosscheck_grasps(b)

@@ -126,6 +126,7 @@ def test_curve_is_invariant_to_rigid_motion_and_scaling_of_the_shape(
     scale=st.floats(0.1, 10.0),
     frac=st.floats(0.0, 1.0),
 )
+@pytest.mark.slow  # kept in the slow tier to hold the default under 5 min
 def test_curve_of_an_ellipse_is_invariant_to_scaling_and_rotation(ab, deg, rot, scale, frac):
     a_shape = shapes.ellipse(*ab)
     b_shape = shapes.ellipse(

@@ -59,13 +59,13 @@ def test_the_ladder_is_what_it_says():
     "fault, group",
     [
         ("lp-finger-may-pull", "boundary-ladder"),
-        ("edge-lp-cone-widened", "boundary-ladder"),
+        pytest.param("edge-lp-cone-widened", "boundary-ladder", marks=pytest.mark.slow),
         ("epsilon-cone-widened", "epsilon-qhull"),
-        ("mode-fingers-swapped", "boundary-ladder"),
-        ("cone-shift-1e-6", "boundary-ladder"),
-        ("cone-shift-1e-5", "boundary-ladder"),
+        pytest.param("mode-fingers-swapped", "boundary-ladder", marks=pytest.mark.slow),
+        pytest.param("cone-shift-1e-6", "boundary-ladder", marks=pytest.mark.slow),
+        pytest.param("cone-shift-1e-5", "boundary-ladder", marks=pytest.mark.slow),
         ("status-ignored", "solver-status"),
-        ("ellipse-speed-swapped", "geometry"),
+        pytest.param("ellipse-speed-swapped", "geometry", marks=pytest.mark.slow),
     ],
 )
 def test_each_new_fault_is_caught_by_its_oracle(fault, group):

@@ -155,6 +155,7 @@ def test_names_from_input_files_are_escaped(evil_report):
     assert EVIL not in md
 
 
+@pytest.mark.slow  # kept in the slow tier to hold the default under 5 min
 def test_interrupted_run_leaves_no_half_report(tmp_path, monkeypatch):
     from dualgrasp.report import figures
 
@@ -176,6 +177,7 @@ def test_interrupted_run_leaves_no_half_report(tmp_path, monkeypatch):
     assert not (tmp_path / "new").exists()
 
 
+@pytest.mark.slow  # kept in the slow tier to hold the default under 5 min
 def test_report_cli_and_errors(cli, tmp_path):
     out = tmp_path / "r"
     r = cli(
