@@ -175,10 +175,8 @@ def test_grasp_counts_are_bounded_at_their_caps(capsys, tmp_path, monkeypatch):
     import dualgrasp.grasps.io as gio
     from dualgrasp.grasps.io import read_grasps
 
-    ring = lambda n: {
-        "points": [[float(k), float(k * k)] for k in range(n)],
-        "normals": [[1.0, 0.0]] * n,
-    }  # noqa: E731
+    def ring(n):
+        return {"points": [[float(k), float(k * k)] for k in range(n)], "normals": [[1.0, 0.0]] * n}
     n_max = config.GRASP_MAX_GRASP_CONTACTS
     f = write(tmp_path, "n.json", json.dumps([ring(n_max + 1)]))
     refused(capsys, tmp_path, ["check", "--angle", "30", "--grasps", f], f"at most {n_max}")

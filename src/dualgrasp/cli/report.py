@@ -113,9 +113,8 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.cli.check import methods_argument
     from dualgrasp.compare.analysis import analyse
     from dualgrasp.dual.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
-    from dualgrasp.report import write_report
-
     from dualgrasp.geometry.contacts import check_sample_count
+    from dualgrasp.report import write_report
 
     check_sample_count(args.samples)  # before anything is printed or computed
     methods = methods_argument(args.methods, args.external)

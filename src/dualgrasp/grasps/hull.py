@@ -30,7 +30,12 @@ import logging
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import GRASP_HULL_TOL, GRASP_LINF_MAX_CONTACTS, GRASP_PYRAMID_EDGES, GRASP_RANK_RTOL  # fmt: skip
+from dualgrasp.config import (  # fmt: skip
+    GRASP_HULL_TOL,
+    GRASP_LINF_MAX_CONTACTS,
+    GRASP_PYRAMID_EDGES,
+    GRASP_RANK_RTOL,
+)
 
 from .cones import primitive_wrenches
 from .matrix import model_groups

@@ -30,7 +30,13 @@ from numpy.typing import NDArray
 
 from dualgrasp.closure.backends import get_backend
 from dualgrasp.closure.programs import STATUS_NAMES, status_code
-from dualgrasp.config import GRASP_PYRAMID_EDGES, GRASP_SOLVER_BATCH, MAX_SOLVER_WORKERS, TAU, default_workers
+from dualgrasp.config import (
+    GRASP_PYRAMID_EDGES,
+    GRASP_SOLVER_BATCH,
+    MAX_SOLVER_WORKERS,
+    TAU,
+    default_workers,
+)
 
 from .matrix import full_rank, grasp_matrix, model_groups
 from .model import GraspBatch
