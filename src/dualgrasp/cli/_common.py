@@ -9,6 +9,7 @@ import argparse
 import json
 import math
 import sys
+from collections.abc import Callable
 from typing import Any
 
 from dualgrasp._files import atomic_write_text  # the one atomic writer (re-exported)
@@ -152,6 +153,65 @@ def _methods_help() -> str:
 
 #: The ``--methods`` help of every command.
 METHODS_HELP = _methods_help()
+
+
+def number_in(lo: float, hi: float = math.inf, *, open_lo: bool = False, open_hi: bool = False) -> Callable[[str], float]:  # fmt: skip
+    """An argparse type: a finite number in [lo, hi] (an end excluded when ``open_*``).
+
+    The one range check of the options that take a number (the stated bound in the message).
+
+    Examples
+    --------
+    >>> number_in(0.0, 1.0, open_lo=True, open_hi=True)("0.25")
+    0.25
+    >>> number_in(0.0)("-1")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: expected a finite number >= 0, got '-1'
+    """
+    if math.isinf(hi):
+        want = f"a finite number {'>' if open_lo else '>='} {lo:g}"
+    else:
+        want = f"a number in {'(' if open_lo else '['}{lo:g}, {hi:g}{')' if open_hi else ']'}"
+
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        ok = math.isfinite(v) and (v > lo if open_lo else v >= lo) and (v < hi if open_hi else v <= hi)
+        if not ok:
+            raise argparse.ArgumentTypeError(f"expected {want}, got {text!r}")
+        return v
+
+    return parse
+
+
+def int_in(lo: int, hi: int | None = None, what: str = "") -> Callable[[str], int]:
+    """An argparse type: an integer in [lo, hi] (``what`` names the unit of the bound).
+
+    Examples
+    --------
+    >>> int_in(1, 10, "draws")("11")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: at most 10 draws, got '11'
+    """
+
+    unit = f" {what}" if what else ""
+
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {lo}, got {text!r}") from None
+        if v < lo:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {lo}, got {text!r}")
+        if hi is not None and v > hi:
+            raise argparse.ArgumentTypeError(f"at most {hi:,}{unit}, got {text!r}")
+        return v
+
+    return parse
 
 
 def positive_int(text: str) -> int:

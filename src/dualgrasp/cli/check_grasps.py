@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from dualgrasp.cli._common import number_in
 from dualgrasp.config import GRASP_CONTACTS, GRASP_MAX_MU, GRASP_MAX_PYRAMID_EDGES, MAX_COORDINATE
 
 __all__ = ["add_options", "run"]
@@ -29,15 +30,8 @@ def cone_spec(text: str) -> str:
     )
 
 
-def gamma_value(text: str) -> float:
-    """Soft contacts' torsional coefficient: a finite length >= 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"gamma must be a number, got {text!r}") from None
-    if not (math.isfinite(value) and 0.0 <= value <= MAX_COORDINATE):
-        raise argparse.ArgumentTypeError(f"gamma must be a number in [0, {MAX_COORDINATE:g}], got {text!r}")  # fmt: skip
-    return value
+#: Soft contacts' torsional coefficient: a finite length >= 0
+gamma_value = number_in(0.0, MAX_COORDINATE)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from typing import Any
@@ -14,6 +13,8 @@ from dualgrasp.cli._common import (
     add_force_option,
     angles_from,
     emit_json,
+    int_in,
+    number_in,
     positive_int,
 )
 from dualgrasp.config import (
@@ -28,44 +29,9 @@ from dualgrasp.config import (
     ROBUST_SIGMA_FRACTION,
 )
 
-
-def _fraction(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (math.isfinite(v) and 0 < v < 1):
-        raise argparse.ArgumentTypeError(f"expected a fraction in (0, 1), got {text!r}")
-    return v
-
-
-def _nonnegative(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (math.isfinite(v) and v >= 0):
-        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
-    return v
-
-
-def _at_most(limit: float, what: str) -> Any:
-    """An argparse type: a positive integer of at most ``limit`` (a stated bound)."""
-
-    def parse(text: str) -> int:
-        n = positive_int(text)
-        if n > limit:
-            raise argparse.ArgumentTypeError(f"at most {limit:,} {what}, got {text!r}")
-        return n
-
-    return parse
-
-
-def _mu_sd(text: str) -> float:
-    v = _nonnegative(text)
-    if v > COMPARE_MAX_MU_SD:
-        raise argparse.ArgumentTypeError(f"expected at most {COMPARE_MAX_MU_SD:g}, got {text!r}")
-    return v
+#: --sigma, --mu-sd: the option types (the bounds are config's)
+_fraction = number_in(0.0, 1.0, open_lo=True, open_hi=True)
+_mu_sd = number_in(0.0, COMPARE_MAX_MU_SD)
 
 
 def _check_size(args: argparse.Namespace) -> None:
@@ -108,7 +74,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"contacts per shape (default {COMPARE_SAMPLES})",
     )  # fmt: skip
     p.add_argument(
-        "--draws", type=_at_most(COMPARE_MAX_DRAWS, "draws"), default=ROBUST_DRAWS, metavar="K",
+        "--draws", type=int_in(1, COMPARE_MAX_DRAWS, "draws"), default=ROBUST_DRAWS, metavar="K",
         help=f"Monte Carlo draws per pair (default {ROBUST_DRAWS})",
     )  # fmt: skip
     p.add_argument(
@@ -116,7 +82,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"contact slide noise as a fraction of the perimeter (default {ROBUST_SIGMA_FRACTION})",
     )  # fmt: skip
     p.add_argument(
-        "--map-factor", type=_at_most(COMPARE_MAX_MAP_FACTOR, "grid points per contact"), default=COMPARE_MAP_FACTOR, metavar="K",
+        "--map-factor", type=int_in(1, COMPARE_MAX_MAP_FACTOR, "grid points per contact"), default=COMPARE_MAP_FACTOR, metavar="K",
         help=f"smooth shapes: force-closure map grid points per contact (default {COMPARE_MAP_FACTOR})",
     )  # fmt: skip
     p.add_argument(

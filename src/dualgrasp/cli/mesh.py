@@ -27,6 +27,8 @@ from dualgrasp.cli._common import (
     angles_from,
     emit_json,
     findings_status,
+    int_in,
+    number_in,
     positive_int,
 )
 from dualgrasp.config import MESH_GRASPS, MESH_MAX_GRASPS, MESH_SEED
@@ -34,23 +36,9 @@ from dualgrasp.config import MESH_GRASPS, MESH_MAX_GRASPS, MESH_SEED
 SAMPLERS = ("antipodal", "uniform", "mixed")
 
 
-def grasp_count(text: str) -> int:
-    """--grasps: a positive integer of at most MESH_MAX_GRASPS (checked before the mesh loads)."""
-    n = positive_int(text)
-    if n > MESH_MAX_GRASPS:
-        raise argparse.ArgumentTypeError(f"at most {MESH_MAX_GRASPS:,} grasps (about 2.5 ms each), got {text!r}")  # fmt: skip
-    return n
-
-
-def seed_value(text: str) -> int:
-    """--seed: an integer >= 0 (NumPy's generators take no negative seed)."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
-    return v
+#: --grasps (checked before the mesh loads), --seed (NumPy's generators take no negative seed)
+grasp_count = int_in(1, MESH_MAX_GRASPS, "grasps (about 2.5 ms each)")
+seed_value = int_in(0)
 
 
 def _check_grasp_out(out: str) -> None:
@@ -66,15 +54,8 @@ def _check_grasp_out(out: str) -> None:
         raise InputError(f"--out {out}: the directory {str(p.parent)!r} does not exist")
 
 
-def sampling_mu(text: str) -> float:
-    """--sampling-mu: a finite friction coefficient >= 0."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (math.isfinite(v) and v >= 0):
-        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
-    return v
+#: --sampling-mu: a finite friction coefficient >= 0
+sampling_mu = number_in(0.0)
 
 
 def _mesh_arg(p: argparse.ArgumentParser) -> None:
