@@ -400,6 +400,18 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
     tally.check("predicates:collinear-point", "predicates", worst < 1e-12, f"largest distance from the overlap's middle {worst:.1e}")  # fmt: skip
 
 
+def _polygon_accepted(vertices: Any) -> str:
+    """"accepted" or "refused": what shape validation says of these vertices."""
+    from dualgrasp.errors import ShapeError
+    from dualgrasp.geometry import shapes
+
+    try:
+        shapes.polygon(vertices)
+    except ShapeError:
+        return "refused"
+    return "accepted"
+
+
 def validation(tally: Any, *, long: bool = True) -> None:
     """A self-intersecting polygon is refused whichever of its edges crosses (every rotation
     of the vertex list), and a simple one is accepted."""
@@ -431,13 +443,7 @@ def validation(tally: Any, *, long: bool = True) -> None:
     wavy = np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
     crossed = wavy.copy()
     crossed[[2 * k // 3, 2 * k // 3 + 1]] = crossed[[2 * k // 3 + 1, 2 * k // 3]]  # swap two: a bow tie
-    results = []
-    for v in (wavy, crossed):
-        try:
-            shapes.polygon(v)
-            results.append("accepted")
-        except ShapeError:
-            results.append("refused")
+    results = [_polygon_accepted(v) for v in (wavy, crossed)]
     tally.check("validation:long-polygon", "validation", results == ["accepted", "refused"], f"{k} vertices: simple {results[0]}, one crossing {results[1]}")  # fmt: skip
     if long:
         # A comb of 600 horizontal teeth: every tooth's edges overlap every other's along x,
@@ -446,13 +452,7 @@ def validation(tally: Any, *, long: bool = True) -> None:
         comb = np.array(shapes.comb_vertices(600, 1.0, 1.0, 1.0, 5.0))[:, ::-1] * [1.0, -1.0]
         bad = comb.copy()
         bad[[8, 9]] = bad[[9, 8]]  # the first listed teeth are the far end of the sweep
-        out = []
-        for v in (comb, bad):
-            try:
-                shapes.polygon(v)
-                out.append("accepted")
-            except ShapeError:
-                out.append("refused")
+        out = [_polygon_accepted(v) for v in (comb, bad)]
         tally.check("validation:chunked-sweep", "validation", out == ["accepted", "refused"], f"{len(comb)}-vertex comb: simple {out[0]}, one crossing {out[1]}")  # fmt: skip
     expect = {"square": True, "ellipse": True, "hexagon": True, "superellipse": True, "L-shape": False, "star": False, "comb": False, "blob": False}  # fmt: skip
     wrong = [n for n, c in expect.items() if shapes.builtin(n).convex != c]
