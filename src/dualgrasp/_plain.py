@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["plain"]
+__all__ = ["plain", "field_lists"]
 
 
 def plain(obj: Any) -> Any:
@@ -31,3 +31,22 @@ def plain(obj: Any) -> Any:
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
+
+
+def field_lists(obj: Any) -> dict[str, Any]:
+    """A dataclass's fields by name, arrays as (nested) lists, NaN kept: for results that
+    travel through Dask or JSON and are rebuilt with their ``from_dict``.
+
+    Examples
+    --------
+    >>> from dataclasses import dataclass
+    >>> @dataclass
+    ... class R:
+    ...     x: Any
+    ...     n: int
+    >>> field_lists(R(np.array([1.0, np.nan]), 3))
+    {'x': [1.0, nan], 'n': 3}
+    """
+    from dataclasses import fields
+
+    return {f.name: (v.tolist() if isinstance(v := getattr(obj, f.name), np.ndarray) else v) for f in fields(obj)}  # fmt: skip

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp._plain import field_lists
 from dualgrasp.config import (
     COMPARE_EXACT_MAX_VERTICES,
     COMPARE_MAP_FACTOR,
@@ -97,11 +98,7 @@ class TaskResult:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain values (lists) for JSON or Dask."""
-        out: dict[str, Any] = {}
-        for f in fields(self):
-            v = getattr(self, f.name)
-            out[f.name] = v.tolist() if isinstance(v, np.ndarray) else v
-        return out
+        return field_lists(self)
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> TaskResult:

@@ -42,12 +42,13 @@ r = 1 (and r1 = r2 = 1):
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp._plain import field_lists
 from dualgrasp.config import check_mode, check_theta
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import Shape
@@ -90,11 +91,7 @@ class Regions:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain lists for JSON."""
-        out: dict[str, Any] = {}
-        for f in fields(self):
-            v = getattr(self, f.name)
-            out[f.name] = v.tolist() if isinstance(v, np.ndarray) else v
-        return out
+        return field_lists(self)
 
 
 def centred_regions(A: Array, b: Array, c: Array) -> tuple[Array, Array, Array]:
