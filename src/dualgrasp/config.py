@@ -327,6 +327,9 @@ GRASP_HULL_TOL = 1e-10
 #: Edges of a friction pyramid when the user names none (k = 8, the usual default of grasp
 #: planners such as GraspIt! and Dex-Net).
 GRASP_PYRAMID_EDGES = 8
+#: |det[d, n1, n2]| (unit vectors) below this counts as coplanar: the two-soft-contact line
+#: test is then exact (docs/method.md section 13.4), otherwise the closed form says n/a.
+GRASP_COPLANAR_RTOL = 1e-9
 #: Torsional friction gamma of soft contacts when the input gives none, as a fraction of
 #: the grasp's torque scale rho.
 GRASP_SOFT_GAMMA_REL = 0.1
@@ -369,6 +372,11 @@ MESH_SEED = 0
 #: A jaw contact lies on a section contour when it is within this fraction of the mesh's
 #: bounding-box diagonal of it (trimesh's section and the ray hit round independently).
 MESH_ON_CONTOUR_RTOL = 1e-6
+#: A jaw grasp's closing axis and plane normal must be perpendicular to this cosine.
+MESH_PERP_TOL = 1e-6
+#: A 3-D contact normal whose part in the closing plane is shorter than this has no in-plane
+#: direction (the slice cannot place that contact's cone).
+MESH_IN_PLANE_MIN = 1e-9
 #: The 3-D oracles of dualgrasp.grasps run on every jaw grasp (soft contacts; gamma and k
 #: are that package's GRASP_SOFT_GAMMA_REL and GRASP_PYRAMID_EDGES; its hull is left out:
 #: 30 times slower than the SOCP for the same verdicts up to linearisation).

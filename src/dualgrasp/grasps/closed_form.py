@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp import closure
+from dualgrasp.config import GRASP_COPLANAR_RTOL
 
 from .matrix import effective_models
 from .model import GraspBatch
@@ -35,8 +36,8 @@ __all__ = ["CLOSED_FORM_STATUS", "COPLANAR_RTOL", "closed_form_verdicts"]
 
 #: Statuses: decided by the planar test, by rank (never), by the soft line test, or no verdict.
 CLOSED_FORM_STATUS: tuple[str, ...] = ("planar", "rank", "soft_line", "not_applicable")
-#: |det[d, n1, n2]| below this (unit vectors) counts as coplanar: the soft test is then exact.
-COPLANAR_RTOL = 1e-9
+#: The coplanarity tolerance of the soft line test (config.GRASP_COPLANAR_RTOL).
+COPLANAR_RTOL = GRASP_COPLANAR_RTOL
 
 
 def _angle(u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.closure.closed_form import closed_form
-from dualgrasp.config import DEFAULT_BAND, check_half_angle_deg
+from dualgrasp.config import DEFAULT_BAND, MESH_IN_PLANE_MIN, check_half_angle_deg
 from dualgrasp.dual.construction import PairStatus, dual_test
 from dualgrasp.dual.gsi import gsi_pairs
 
@@ -61,8 +61,6 @@ HARD_SENTENCE = (
     "two hard contacts are never force closure in 3-D: the grasp matrix has rank 5 "
     "(no contact force resists a moment about the contact line)"
 )
-# A 3-D normal whose in-plane part is shorter than this has no in-plane direction.
-_IN_PLANE_MIN = 1e-9
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,7 +88,7 @@ class GraspGeometry:
 def _project(n: Array, frames: Array) -> tuple[Array, NDArray[np.bool_]]:
     v = np.einsum("mij,mj->mi", frames[:, :2, :], n)
     norm = np.linalg.norm(v, axis=1)
-    bad = ~(norm > _IN_PLANE_MIN)
+    bad = ~(norm > MESH_IN_PLANE_MIN)
     with np.errstate(invalid="ignore", divide="ignore"):
         return v / norm[:, None], bad
 

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp.config import MESH_PERP_TOL
 from dualgrasp.errors import InputError
 
 from .load import MeshObject
@@ -40,8 +41,6 @@ Array = NDArray[np.float64]
 #: barycentrically at the hit point.
 NORMAL_MODES = ("face", "vertex")
 
-# Axis and plane normal must be perpendicular to this (cosine) tolerance on input.
-_PERP_TOL = 1e-6
 
 
 def _unit_rows(name: str, v: ArrayLike) -> Array:
@@ -81,7 +80,7 @@ class JawGrasps:
         if not (len(p) == len(a) == len(z)):
             raise InputError(f"grasp arrays differ in length: {len(p)}, {len(a)}, {len(z)}")
         dot = np.abs(np.sum(a * z, axis=1))
-        if np.any(dot > _PERP_TOL):
+        if np.any(dot > MESH_PERP_TOL):
             k = int(np.argmax(dot))
             raise InputError(
                 f"grasp {k}: the closing-plane normal is not perpendicular to the axis "
