@@ -38,10 +38,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp.config import DEFAULT_BASE_HEIGHT, check_theta
+from dualgrasp._jit import kernel
+from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_theta
 from dualgrasp.errors import InputError
-from dualgrasp.geometry.pairs import coincident
-from dualgrasp.geometry.segments import RTOL, segments_intersect
+from dualgrasp.geometry.pairs import coincident, coincident1
+from dualgrasp.geometry.segments import RTOL, intersect1, segments_intersect
 
 __all__ = [
     "PairStatus",
@@ -54,6 +55,7 @@ __all__ = [
     "solve_translation",
     "segments_intersect",
     "dual_test",
+    "dual_verdicts",
     "dual_projective",
     "DEFAULT_BASE_HEIGHT",
 ]
@@ -177,34 +179,41 @@ def place(
     >>> P.tolist(), nP.tolist()
     ([[2.0, 5.0]], [[-1.0, 0.0]])
     """
-    pb, nb = np.asarray(p_base, float), np.asarray(n_base, float)
-    po, no = np.asarray(p_other, float), np.asarray(n_other, float)
-    c, s = nb[..., 0], nb[..., 1]
-    dx, dy = po[..., 0] - pb[..., 0], po[..., 1] - pb[..., 1]
-    shape = np.broadcast_shapes(c.shape, dx.shape)
-    # Column-major (order "F"): each coordinate is one contiguous run, so every later step
-    # reads and writes whole columns at memory speed (a C-order (M, 2) column is strided).
-    P = np.empty(shape + (2,), order="F")
-    nP = np.empty(np.broadcast_shapes(c.shape, no[..., 0].shape) + (2,), order="F")
-    tmp = np.empty(shape)
-    # Rotation by -angle(n_base): (x, y) -> (c x + s y, -s x + c y); then R to (0, y_R).
-    # Written with out= (no temporaries); the operations and their order are those of
-    # ``c * dx + s * dy`` etc., so every value is the same to the last bit.
-    x, y = P[..., 0], P[..., 1]
-    np.multiply(c, dx, out=x)
-    x += np.multiply(s, dy, out=tmp)
-    np.multiply(c, dy, out=y)
-    y -= np.multiply(s, dx, out=tmp)
-    y += base_height
-    tmp_n = tmp if nP.shape == P.shape else None
-    np.multiply(c, no[..., 0], out=nP[..., 0])
-    nP[..., 0] += np.multiply(s, no[..., 1], out=tmp_n)
-    np.multiply(c, no[..., 1], out=nP[..., 1])
-    nP[..., 1] -= np.multiply(s, no[..., 0], out=tmp_n)
-    # + 0.0 turns -0.0 into 0.0 (in place: no copies on the hot path).
-    np.add(P, 0.0, out=P)
-    np.add(nP, 0.0, out=nP)
+    cols = [np.asarray(v, float) for v in (p_base, n_base, p_other, n_other)]
+    shape = np.broadcast_shapes(*(v.shape for v in cols))
+    pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2, order="F") for v in cols)
+    # Column-major: each coordinate is one contiguous run, so every later step reads and
+    # writes whole columns at memory speed (a C-order (M, 2) column is strided).
+    P, nP = _columns(shape), _columns(shape)
+    Pf, nPf = P.reshape(-1, 2, order="F"), nP.reshape(-1, 2, order="F")
+    _place_kernel(
+        pb[:, 0], pb[:, 1], nb[:, 0], nb[:, 1], po[:, 0], po[:, 1], no[:, 0], no[:, 1],
+        float(base_height), Pf[:, 0], Pf[:, 1], nPf[:, 0], nPf[:, 1],
+    )  # fmt: skip
     return P, nP
+
+
+def _columns(shape: tuple[int, ...]) -> Array:
+    """An empty array of ``shape`` (..., 2) whose two coordinates are contiguous runs.
+
+    The kernels see every array flattened in this (Fortran) order: ``reshape(-1, 2,
+    order="F")`` of it is a view, and of the inputs gives the pairs in the same order.
+    """
+    return np.empty(shape, order="F")
+
+
+@kernel
+def _place_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, px, py, nx, ny):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(px)):
+        px[k], py[k], nx[k], ny[k] = _place1(pbx[k], pby[k], c[k], s[k], pox[k], poy[k], nox[k], noy[k], y_r)  # fmt: skip
+
+
+@kernel
+def _place1(pbx, pby, c, s, pox, poy, nox, noy, y_r):  # noqa: ANN001, ANN202, PLR0913
+    # n_base = (c, s) = (cos, sin) of its angle. Rotation by -angle(n_base):
+    # (x, y) -> (c x + s y, -s x + c y); then R to (0, y_R). + 0.0 turns -0.0 into 0.0.
+    dx, dy = pox - pbx, poy - pby
+    return (c * dx + s * dy) + 0.0, ((c * dy - s * dx) + y_r) + 0.0, (c * nox + s * noy) + 0.0, (c * noy - s * nox) + 0.0  # fmt: skip
 
 
 # --------------------------------------------------------------------------------------
@@ -215,18 +224,24 @@ def place(
 def cone_edges(n: ArrayLike, theta: float) -> tuple[Array, Array]:
     """Directions of a cone's edge lines: the normal rotated by -theta and +theta."""
     n = np.asarray(n, float)
-    c, s = math.cos(theta), math.sin(theta)
-    # c n -/+ s t with t = rot90(n) = (-n_y, n_x), column by column into column-major
-    # arrays (contiguous coordinates). s * (-n_y) is exactly -(s * n_y) and a - (-b) is
-    # exactly a + b, so these are the values of the vector expression bit for bit.
-    nx, ny = n[..., 0], n[..., 1]
     e_minus, e_plus = np.empty(n.shape, order="F"), np.empty(n.shape, order="F")
-    cx, cy, sx, sy = c * nx, c * ny, s * nx, s * ny
-    np.add(cx, sy, out=e_minus[..., 0])
-    np.subtract(cy, sx, out=e_minus[..., 1])
-    np.subtract(cx, sy, out=e_plus[..., 0])
-    np.add(cy, sx, out=e_plus[..., 1])
+    nf = n.reshape(-1, 2, order="F")
+    em, ep = e_minus.reshape(-1, 2, order="F"), e_plus.reshape(-1, 2, order="F")
+    _edges_kernel(nf[:, 0], nf[:, 1], math.cos(theta), math.sin(theta), em[:, 0], em[:, 1], ep[:, 0], ep[:, 1])  # fmt: skip
     return e_minus, e_plus
+
+
+@kernel
+def _edges_kernel(nx, ny, c, s, mx, my, px, py):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(nx)):
+        mx[k], my[k], px[k], py[k] = _edges1(nx[k], ny[k], c, s)
+
+
+@kernel
+def _edges1(nx, ny, c, s):  # noqa: ANN001, ANN202
+    # c n -/+ s t with t = rot90(n) = (-n_y, n_x): the -theta edge, then the +theta edge.
+    cx, cy, sx, sy = c * nx, c * ny, s * nx, s * ny
+    return cx + sy, cy - sx, cx - sy, cy + sx
 
 
 def line_to_point(X: ArrayLike, e: ArrayLike) -> Array:
@@ -241,18 +256,25 @@ def line_to_point(X: ArrayLike, e: ArrayLike) -> Array:
     [0.0, 1.0]
     """
     X, e = np.asarray(X, float), np.asarray(e, float)
-    mx, my = -e[..., 1], e[..., 0]
     shape = np.broadcast_shapes(X.shape, e.shape)
-    out = np.empty(shape, order="F")  # contiguous columns
-    inv = np.empty(shape[:-1])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        np.multiply(mx, X[..., 0], out=inv)
-        inv += my * X[..., 1]
-        np.divide(1.0, inv, out=inv)
-        np.multiply(mx, inv, out=out[..., 0])
-        np.multiply(my, inv, out=out[..., 1])
-    np.add(out, 0.0, out=out)  # -0.0 to 0.0, in place
+    Xf, ef = (np.broadcast_to(v, shape).reshape(-1, 2, order="F") for v in (X, e))
+    out = _columns(shape)
+    of = out.reshape(-1, 2, order="F")
+    _image_kernel(Xf[:, 0], Xf[:, 1], ef[:, 0], ef[:, 1], of[:, 0], of[:, 1])
     return out
+
+
+@kernel
+def _image_kernel(x, y, ex, ey, a, b):  # noqa: ANN001, ANN202
+    for k in range(len(x)):
+        a[k], b[k] = _image1(x[k], y[k], ex[k], ey[k])
+
+
+@kernel
+def _image1(x, y, ex, ey):  # noqa: ANN001, ANN202
+    mx, my = -ey, ex  # m = rot90(e), the line's normal
+    inv = 1.0 / (mx * x + my * y)  # eq. (2): (a, b) = m / (m . X); inf at the origin
+    return mx * inv + 0.0, my * inv + 0.0  # -0.0 to 0.0
 
 
 def cone_segment(X: ArrayLike, n: ArrayLike, theta: float) -> Array:
@@ -301,12 +323,30 @@ def origin_in_cone(Q: ArrayLike, n: ArrayLike, theta: float, margin: float = 0.0
     [True, False]
     """
     Q, n = np.asarray(Q, float), np.asarray(n, float)
-    qx, qy = Q[..., 0], Q[..., 1]
-    qn = qx * n[..., 0] + qy * n[..., 1]
-    qq = qx * qx + qy * qy
+    shape = np.broadcast_shapes(Q.shape, n.shape)
+    Qf, nf = (np.broadcast_to(v, shape).reshape(-1, 2, order="F") for v in (Q, n))
+    out = np.empty(shape[:-1], dtype=bool, order="F")
+    _in_cone_kernel(Qf[:, 0], Qf[:, 1], nf[:, 0], nf[:, 1], _cos2(theta + margin), out.reshape(-1, order="F"))  # fmt: skip
+    return out
+
+
+def _cos2(angle: float) -> float:
+    c = math.cos(min(angle, math.pi / 2))
+    return c * c
+
+
+@kernel
+def _in_cone_kernel(qx, qy, nx, ny, cc, out):  # noqa: ANN001, ANN202
+    for k in range(len(qx)):
+        out[k] = _in_cone1(qx[k], qy[k], nx[k], ny[k], cc)
+
+
+@kernel
+def _in_cone1(qx, qy, nx, ny, cc):  # noqa: ANN001, ANN202
     # |angle(OQ, normal line)| <= theta + margin  <=>  (Q . n)^2 >= cos^2(theta + margin) |Q|^2
-    c = math.cos(min(theta + margin, math.pi / 2))
-    return (qn * qn >= (c * c) * qq) | (qq == 0)
+    qn = qx * nx + qy * ny
+    qq = qx * qx + qy * qy
+    return (qn * qn >= cc * qq) or qq == 0.0
 
 
 # Long on purpose: the admissible set of translations is derived step by step
@@ -349,88 +389,131 @@ def solve_translation(
     """
     P, nP = np.atleast_2d(np.asarray(P, float)), np.atleast_2d(np.asarray(nP, float))
     m = len(P)
-    gap = math.pi - 2.0 * theta  # width of the admissible arc of line angles
-    trigger = min(ORIGIN_TRIGGER, gap / 8.0)
     t = np.zeros(m)
     unresolved = np.zeros(m, dtype=bool)
     insufficient = np.zeros(m, dtype=bool)
-    need = origin_in_cone(P, nP, theta, trigger)
-    if not np.any(need):
-        return t, unresolved, insufficient
+    need = origin_in_cone(P, nP, theta, _trigger(theta))
+    _translate(P, nP, need, theta, base_height, strict, t, unresolved, insufficient)
+    return t, unresolved, insufficient
+
+
+def _trigger(theta: float) -> float:
+    """The margin (radians) of :data:`ORIGIN_TRIGGER`, capped by the admissible arc's width."""
+    return min(ORIGIN_TRIGGER, (math.pi - 2.0 * theta) / 8.0)
+
+
+def _translate(
+    P: Array, nP: Array, need: NDArray[np.bool_], theta: float, base_height: float,
+    strict: bool, t: Array, unresolved: NDArray[np.bool_], insufficient: NDArray[np.bool_],
+) -> None:  # fmt: skip
+    """Fill ``t``, ``unresolved`` and ``insufficient`` at the pairs that ``need`` a translation."""
+    gap = math.pi - 2.0 * theta  # width of the admissible arc of line angles
+    trigger = _trigger(theta)
     k = np.flatnonzero(need)
+    if not k.size:
+        return
     # Column by column (contiguous in `place`'s layout), not P[k]: a fancy index of rows is
     # several times slower.
-    Px, Py = np.take(P[:, 0], k), np.take(P[:, 1], k)
-    nPk = np.empty((len(k), 2), order="F")
-    np.take(nP[:, 0], k, out=nPk[:, 0])
-    np.take(nP[:, 1], k, out=nPk[:, 1])
-    nu = _line_angle(nPk)
-    paper_up = nPk[:, 1] <= 0  # paper: toward -y if the normal points to +y, else +y
-    scale = np.maximum(np.hypot(Px, Py), abs(base_height))
-    on_axis = np.abs(Px) <= 1e-12 * scale
+    px, py = np.take(P[:, 0], k), np.take(P[:, 1], k)
+    ny = np.take(nP[:, 1], k)
+    # The angles are numpy's arctan2, arctan and tan (SIMD code whose last bit differs from
+    # libm's, which a kernel would call): the arithmetic between them is the kernels'.
+    nu = np.arctan2(ny, np.take(nP[:, 0], k))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a0 = np.arctan(py / px)  # unused on the y-axis (P_x ~ 0)
+    # Row 0 the paper's way, row 1 the other way (needed where the paper's has no room).
+    a_star, sign = np.empty((2, len(k))), np.empty((2, len(k)))
+    room_ok = np.empty((2, len(k)), dtype=bool)
+    axis = np.empty(len(k), dtype=np.int8)
+    y_r = float(base_height)
+    _exits_kernel(px, py, ny, nu, a0, float(theta), y_r, trigger, min(ORIGIN_TARGET, gap / 4.0), a_star, sign, room_ok, axis)  # fmt: skip
+    with np.errstate(invalid="ignore"):
+        tan_star = np.tan(a_star)
+    pxx, pyy = np.broadcast_to(px, a_star.shape), np.broadcast_to(py, a_star.shape)
+    tt, again, a2 = np.empty(a_star.shape), np.empty(a_star.shape, dtype=bool), np.empty(a_star.shape)  # fmt: skip
+    _landing_kernel(pxx.ravel(), pyy.ravel(), tan_star.ravel(), a_star.ravel(), sign.ravel(), y_r, min(ORIGIN_TARGET, gap / 4.0), tt.ravel(), again.ravel(), a2.ravel())  # fmt: skip
+    if again.any():  # y_R + t = 0: once more from a2, a little further out
+        r = np.flatnonzero(again.ravel())
+        t2 = np.empty(len(r))
+        with np.errstate(invalid="ignore"):
+            tan2 = np.tan(a2.ravel()[r])
+        _landing_kernel(pxx.ravel()[r], pyy.ravel()[r], tan2, a2.ravel()[r], sign.ravel()[r], y_r, 0.0, t2, np.empty(len(r), dtype=bool), np.empty(len(r)))  # fmt: skip
+        tt.ravel()[r] = t2
+    _choose_kernel(k, axis, ny, y_r, tt, room_ok, bool(strict), t, unresolved, insufficient)
 
-    tk = np.full(len(k), np.nan)
-    bad_k = np.zeros(len(k), dtype=bool)
-    ins_k = np.zeros(len(k), dtype=bool)
 
-    # P on the y-axis: Q's direction is vertical whatever t is.
-    if np.any(on_axis):
-        vertical_in = np.abs(_wrap_half(math.pi / 2 - nu)) <= theta + trigger
-        fixable = on_axis & ~vertical_in
-        # Q = P sits at the origin: move it off, the paper's way, by half of y_R.
-        tk = np.where(fixable, np.where(paper_up, 0.5, -0.5) * abs(base_height), tk)
-        bad_k |= on_axis & vertical_in
+# A line angle, wrapped to (-pi/2, pi/2]; written out in the kernels below (they cannot call
+# Python functions): x - pi * ceil((x - pi / 2) / pi).
 
-    off = ~on_axis
-    if np.any(off):
-        alpha0 = np.arctan(Py / np.where(off, Px, 1.0))
-        delta = _wrap_half(alpha0 - nu)
-        target = min(ORIGIN_TARGET, gap / 4.0)
 
-        def translation(
-            sign: NDArray[np.int64], a0: Array, dl: Array, px: Array, py: Array, sc: Array
-        ) -> tuple[Array, NDArray[np.bool_]]:
-            # The t that moves Q's line angle the ``sign`` way (+1: alpha increases) out of
-            # the cone, each pair its own sign (a factor of +-1 is exact: the values are
-            # those of a scalar sign, bit for bit), and whether that way has room.
-            # The cone's edge is left at nu + sign theta.
-            exit_ = a0 + sign * (theta - sign * dl)
-            edge = sign * (math.pi / 2)
-            room = sign * (edge - exit_)  # angular room before t runs to infinity
-            ok = room > 2.0 * trigger
-            a_star = exit_ + sign * np.minimum(target, 0.5 * room)
-            with np.errstate(invalid="ignore", over="ignore"):
-                tt = px * np.tan(a_star) - py
-            # R must not reach the origin (y_R + t != 0): such a t also makes line RP
-            # pass through the origin, so move a little further.
-            hit_r = np.abs(base_height + tt) <= 1e-9 * sc
-            if np.any(hit_r):
-                a2 = a_star + sign * 0.25 * np.minimum(
-                    target, 0.5 * np.abs(sign * (math.pi / 2) - a_star)
-                )
-                tt = np.where(hit_r, px * np.tan(a2) - py, tt)
-            return tt, ok & np.isfinite(tt)
+@kernel
+def _exits_kernel(px, py, ny, nu, a0, theta, y_r, trigger, target, a_star, sign, room_ok, axis):  # noqa: ANN001, ANN202, PLR0913
+    # docs/method.md section 9.1: the line angle that leaves the cone each way, and whether
+    # that way has room before t runs to infinity. axis: 0 off the y-axis, 1 on it with the
+    # vertical in the cone (no admissible t), 2 on it without.
+    pi, half_pi = math.pi, 0.5 * math.pi
+    for q in range(len(px)):
+        x, y = px[q], py[q]
+        n = nu[q] - pi * np.ceil((nu[q] - half_pi) / pi)  # the normal's line angle
+        a_star[0, q] = a_star[1, q] = math.nan
+        room_ok[0, q] = room_ok[1, q] = False
+        # On the y-axis (|P_x| <= 1e-12 max(|P|, |y_R|)); the cheap bound first, the exact
+        # scale only near the threshold.
+        if abs(x) <= 1e-12 * (2.0 * (abs(x) + abs(y) + abs(y_r))) and abs(x) <= 1e-12 * max(math.hypot(x, y), abs(y_r)):  # fmt: skip
+            v = half_pi - n
+            v = v - pi * np.ceil((v - half_pi) / pi)
+            axis[q] = 1 if abs(v) <= theta + trigger else 2  # Q's direction is vertical for every t
+            continue
+        axis[q] = 0
+        d = a0[q] - n
+        d = d - pi * np.ceil((d - half_pi) / pi)
+        # alpha increases with t when P_x > 0, so "toward +y" is sign = sign(P_x); the paper
+        # goes toward -y if the normal points to +y, else +y.
+        up = 1.0 if x > 0.0 else -1.0
+        s0 = up if ny[q] <= 0.0 else -up
+        for r in range(2):
+            sg = s0 if r == 0 else -s0
+            exit_ = a0[q] + sg * (theta - sg * d)  # the cone's edge is left at nu + sign theta
+            room = sg * (sg * half_pi - exit_)
+            step = 0.5 * room
+            a_star[r, q] = exit_ + sg * (target if (target <= step or target != target) else step)
+            sign[r, q] = sg
+            room_ok[r, q] = room > 2.0 * trigger
 
-        # alpha increases with t when P_x > 0, so "toward +y" is sign = sign(P_x).
-        up_sign = np.where(Px > 0, 1, -1)
-        paper_sign = np.where(paper_up, up_sign, -up_sign)
-        t_paper, ok_paper = translation(paper_sign, alpha0, delta, Px, Py, scale)
-        # The other way only matters where the paper's has no admissible t.
-        r = np.flatnonzero(off & ~ok_paper)
-        ok_other = np.zeros(len(k), dtype=bool)
-        t_other = np.full(len(k), np.nan)
-        if r.size:
-            t_other[r], ok_other[r] = translation(-paper_sign[r], alpha0[r], delta[r], Px[r], Py[r], scale[r])  # fmt: skip
-        use_other = ~ok_paper & ok_other & (not strict)
-        chosen = np.where(ok_paper, t_paper, np.where(use_other, t_other, np.nan))
-        tk = np.where(off, chosen, tk)
-        ins_k |= off & ~ok_paper
-        bad_k |= off & ~ok_paper & (strict | ~ok_other)
 
-    t[k] = np.where(bad_k, np.nan, tk)
-    unresolved[k] = bad_k
-    insufficient[k] = ins_k
-    return t, unresolved, insufficient
+@kernel
+def _landing_kernel(px, py, tan_a, a, sign, y_r, target, tt, again, a2):  # noqa: ANN001, ANN202, PLR0913
+    # t = P_x tan(alpha) - P_y; where R would reach the origin (y_R + t = 0, which also puts
+    # line RP through it) the angle a2, a little further out, is given for another pass.
+    half_pi = 0.5 * math.pi
+    for q in range(len(px)):
+        x, y = px[q], py[q]
+        tt[q] = x * tan_a[q] - y
+        hit = abs(y_r + tt[q]) <= 1e-9 * (2.0 * (abs(x) + abs(y) + abs(y_r)))
+        again[q] = hit and abs(y_r + tt[q]) <= 1e-9 * max(math.hypot(x, y), abs(y_r))
+        if again[q]:
+            step = 0.5 * abs(sign[q] * half_pi - a[q])
+            a2[q] = a[q] + sign[q] * 0.25 * (target if (target <= step or target != target) else step)
+
+
+@kernel
+def _choose_kernel(k, axis, ny, y_r, tt, room_ok, strict, t, unresolved, insufficient):  # noqa: ANN001, ANN202, PLR0913
+    # The paper's way when it has an admissible t, else (unless strict) the other way, flagged.
+    for q in range(len(k)):
+        bad, ins, tk = False, False, math.nan
+        if axis[q] == 1:
+            bad = True
+        elif axis[q] == 2:  # Q = P sits at the origin: off it, the paper's way, by y_R / 2
+            tk = (0.5 if ny[q] <= 0.0 else -0.5) * abs(y_r)
+        elif room_ok[0, q] and math.isfinite(tt[0, q]):
+            tk = tt[0, q]
+        else:
+            ins = True
+            tk = tt[1, q]
+            bad = strict or not (room_ok[1, q] and math.isfinite(tt[1, q]))
+        t[k[q]] = math.nan if bad else tk
+        unresolved[k[q]] = bad
+        insufficient[k[q]] = ins
 
 
 # --------------------------------------------------------------------------------------
@@ -446,18 +529,37 @@ def solve_translation(
 def _statuses(
     P: Array, base_height: float, theta: float, corner1: Any, corner2: Any, m: int
 ) -> NDArray[np.int8]:
-    status = np.zeros(m, dtype=np.int8)
     # P = R (coincident contacts): R sits at (0, y_R) in the placed frame.
     R = np.broadcast_to(np.array([0.0, base_height]), P.shape)
-    if theta == 0.0:
-        status[:] = PairStatus.DEGENERATE
-    status[coincident(R, P)] = PairStatus.DEGENERATE
-    corner = np.zeros(m, dtype=bool)
-    for c in (corner1, corner2):
-        if c is not None:
-            corner |= np.broadcast_to(np.asarray(c, dtype=bool), (m,))
-    status[corner] = PairStatus.CORNER
+    corners = [np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (m,)) for c in (corner1, corner2)]  # fmt: skip
+    status = np.empty(m, dtype=np.int8)
+    _status_kernel(coincident(R, P), theta == 0.0, corners[0], corners[1], status)
     return status
+
+
+@kernel
+def _status_kernel(coincident_, all_degenerate, corner1, corner2, status):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(status)):
+        status[k] = _status1(corner1[k], corner2[k], all_degenerate, coincident_[k])
+
+
+_OK, _ORIGIN, _CORNER, _DEGENERATE = (int(PairStatus[n]) for n in ("OK", "ORIGIN_UNRESOLVED", "CORNER", "DEGENERATE"))  # fmt: skip
+
+
+@kernel
+def _status1(corner1, corner2, all_degenerate, coincident_):  # noqa: ANN001, ANN202
+    # A corner first (its normal is undefined), then theta = 0 or coincident contacts.
+    if corner1 or corner2:
+        return _CORNER
+    return _DEGENERATE if (all_degenerate or coincident_) else _OK
+
+
+def _checked(theta: float, base_height: float) -> tuple[float, float]:
+    theta = check_theta(theta)
+    base_height = float(base_height)
+    if not math.isfinite(base_height) or base_height == 0.0:
+        raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
+    return theta, base_height
 
 
 def _placed(
@@ -465,10 +567,7 @@ def _placed(
     theta: float, base_height: float, corner_base: Any, corner_other: Any,
 ) -> tuple[float, float, Array, Array, NDArray[np.int8]]:  # fmt: skip
     """Checked inputs, the pairs in the paper's frame (step 1) and their first statuses."""
-    theta = check_theta(theta)
-    base_height = float(base_height)
-    if not math.isfinite(base_height) or base_height == 0.0:
-        raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
+    theta, base_height = _checked(theta, base_height)
     P, nP = place(p_base, n_base, p_other, n_other, base_height)
     P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
     status = _statuses(P, base_height, theta, corner_base, corner_other, len(P))
@@ -532,25 +631,16 @@ def dual_test(
     else:
         tt = t
     Q = np.empty_like(P, order="K")  # Q = P + (0, t), in the column-major layout of `place`
-    Q[:, 0] = P[:, 0]
-    np.add(P[:, 1], tt, out=Q[:, 1])
-    b0 = np.add(base_height, tt)  # y_R + t
-    np.divide(1.0, b0, out=b0)
-    tan_t = math.tan(theta)
-    # R' (section 3.2): horizontal, symmetric about the b-axis, a in [-b0 tan, b0 tan].
+    b0 = np.empty(m)
     base_seg = np.empty((m, 2, 2), order="F")  # contiguous coordinates, as `cone_segment`
-    np.multiply(b0, tan_t, out=base_seg[:, 0, 0])
-    np.negative(base_seg[:, 0, 0], out=base_seg[:, 1, 0])
-    base_seg[:, 0, 1] = b0
-    base_seg[:, 1, 1] = b0
+    _lift_kernel(P[:, 0], P[:, 1], tt, base_height, math.tan(theta), Q[:, 0], Q[:, 1], b0, base_seg[:, 0, 0], base_seg[:, 1, 0], base_seg[:, 0, 1], base_seg[:, 1, 1])  # fmt: skip
     other_seg = cone_segment(Q, nP, theta)
     with np.errstate(invalid="ignore"):
         hit, point = segments_intersect(
             base_seg[:, 0], base_seg[:, 1], other_seg[:, 0], other_seg[:, 1], with_point=detail
         )
     # An end at infinity (a line through the origin that the translation did not clear).
-    for a in (other_seg[:, 0, 0], other_seg[:, 0, 1], other_seg[:, 1, 0], other_seg[:, 1, 1]):
-        hit &= np.isfinite(a)
+    _finite_ends_kernel(hit, other_seg[:, 0, 0], other_seg[:, 0, 1], other_seg[:, 1, 0], other_seg[:, 1, 1])  # fmt: skip
     bad = unresolved
     if any_bad:
         other_seg[bad] = np.nan
@@ -572,6 +662,135 @@ def dual_test(
         paper_rule_insufficient=insufficient,
         method="dual",
     )
+
+
+#: The steps :func:`dual_test` looks up through this module, by name (the fault catalogue
+#: replaces some of them, as a user's monkeypatch would). :func:`dual_verdicts` fuses them
+#: only while every one is still this module's own.
+_STEPS = ("place", "_placed", "_statuses", "solve_translation", "origin_in_cone", "cone_segment", "cone_edges", "line_to_point", "segments_intersect", "coincident")  # fmt: skip
+
+
+def _stock_steps() -> bool:
+    here = globals()
+    return all(here[name] is fn for name, fn in _STOCK.items())
+
+
+def dual_verdicts(
+    p_base: ArrayLike,
+    n_base: ArrayLike,
+    p_other: ArrayLike,
+    n_other: ArrayLike,
+    theta: float,
+    base_height: float = DEFAULT_BASE_HEIGHT,
+    *,
+    strict: bool = False,
+    corner_base: ArrayLike | None = None,
+    corner_other: ArrayLike | None = None,
+) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+    """:func:`dual_test`'s verdicts only, as the cross-checker needs them, fused.
+
+    The same steps on the same one-pair formulas (the kernels ``_place1``, ``_status1``,
+    ``_in_cone1``, ``_lift1``, ``_edges1``, ``_image1`` and ``intersect1``), run as two loops
+    over the pairs with the translation between them, instead of a chain of array steps:
+    every value is :func:`dual_test`'s, bit for bit, at about half its cost. When a step of
+    the chain has been replaced (a fault of :mod:`dualgrasp.verify.faults`, a user's patch),
+    the chain runs instead, so a replacement is never bypassed.
+
+    Returns
+    -------
+    verdict : int8 (M,)
+        1 the segments meet, 0 they do not, -1 where the status is not OK.
+    status : int8 (M,)
+        :class:`PairStatus` codes.
+    insufficient : bool (M,)
+        The paper's translation direction had no admissible t.
+
+    Examples
+    --------
+    >>> v, status, insufficient = dual_verdicts([[0.0, 5.0]] * 2, [[1.0, 0.0]] * 2,
+    ...     [[2.0, 5.0], [2.0, 6.73]], [[-1.0, 0.0]] * 2, np.radians(20))
+    >>> v.tolist(), status.tolist()
+    ([1, 0], [0, 0])
+    """
+    if not _stock_steps():
+        r = dual_test(
+            p_base, n_base, p_other, n_other, theta, base_height, strict=strict,
+            corner_base=corner_base, corner_other=corner_other, detail=False,
+        )  # fmt: skip
+        return np.where(r.decided, r.verdict, -1).astype(np.int8), r.status, r.paper_rule_insufficient  # fmt: skip
+    theta, y_r = _checked(theta, base_height)
+    cols = [np.asarray(v, float) for v in (p_base, n_base, p_other, n_other)]
+    shape = np.broadcast_shapes(*(v.shape for v in cols))
+    pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
+    m = len(pb)
+    c1, c2 = (np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (m,)) for c in (corner_base, corner_other))  # fmt: skip
+    P, nP = _columns((m, 2)), _columns((m, 2))
+    status, need = np.empty(m, dtype=np.int8), np.empty(m, dtype=bool)
+    _front_kernel(
+        pb[:, 0], pb[:, 1], nb[:, 0], nb[:, 1], po[:, 0], po[:, 1], no[:, 0], no[:, 1], y_r,
+        theta == 0.0, c1, c2, _cos2(theta + _trigger(theta)), COINCIDENT_RTOL,
+        P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], status, need,
+    )  # fmt: skip
+    t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
+    _translate(P, nP, need, theta, y_r, strict, t, unresolved, insufficient)
+    verdict = np.empty(m, dtype=np.int8)
+    _back_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], t, unresolved, y_r, math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
+    return verdict, status, insufficient
+
+
+@kernel
+def _front_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, all_degenerate, corner1, corner2, cc, crtol, px, py, nx, ny, status, need):  # noqa: ANN001, ANN202, PLR0913
+    # Steps 1 and 2's test, per pair: `place`, `_statuses` (R = (0, y_R)) and `origin_in_cone`.
+    for k in range(len(px)):
+        x, y, u, v = _place1(pbx[k], pby[k], c[k], s[k], pox[k], poy[k], nox[k], noy[k], y_r)
+        px[k], py[k], nx[k], ny[k] = x, y, u, v
+        status[k] = _status1(corner1[k], corner2[k], all_degenerate, coincident1(0.0, y_r, x, y, 0.0, False, crtol))  # fmt: skip
+        need[k] = _in_cone1(x, y, u, v, cc)
+
+
+@kernel
+def _back_kernel(px, py, nx, ny, t, unresolved, y_r, tan_t, c, s, rtol, status, verdict):  # noqa: ANN001, ANN202, PLR0913
+    # Steps 3 and 4 per pair, as `dual_test` runs them: Q and R', P' by `cone_segment`,
+    # Fact 1 by `segments_intersect`, ends at infinity and unresolved pairs refused.
+    for k in range(len(px)):
+        bad = unresolved[k]
+        st = _ORIGIN if (bad and status[k] == _OK) else status[k]
+        qy, b, a = _lift1(py[k], 0.0 if bad else t[k], y_r, tan_t)
+        mx, my, ex, ey = _edges1(nx[k], ny[k], c, s)
+        a1, b1 = _image1(px[k], qy, mx, my)
+        a2, b2 = _image1(px[k], qy, ex, ey)
+        hit = intersect1(a, b, -a, b, a1, b1, a2, b2, rtol, False)[0]
+        hit = hit and _finite4(a1, b1, a2, b2) and not bad
+        status[k] = st
+        verdict[k] = (1 if hit else 0) if st == _OK else -1
+
+
+@kernel
+def _lift_kernel(px, py, t, y_r, tan_t, qx, qy, b0, a_plus, a_minus, b_plus, b_minus):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(px)):
+        qx[k] = px[k]
+        qy[k], b, a = _lift1(py[k], t[k], y_r, tan_t)
+        b0[k] = b_plus[k] = b_minus[k] = b
+        a_plus[k], a_minus[k] = a, -a
+
+
+@kernel
+def _lift1(py, t, y_r, tan_t):  # noqa: ANN001, ANN202
+    # Q = P + (0, t); R' (section 3.2) is horizontal at b0 = 1 / (y_R + t), symmetric about
+    # the b-axis: a in [-b0 tan(theta), b0 tan(theta)]. Returns Q_y, b0, b0 tan(theta).
+    b = 1.0 / (y_r + t)
+    return py + t, b, b * tan_t
+
+
+@kernel
+def _finite_ends_kernel(hit, a1, b1, a2, b2):  # noqa: ANN001, ANN202
+    for k in range(len(hit)):
+        hit[k] = hit[k] and _finite4(a1[k], b1[k], a2[k], b2[k])
+
+
+@kernel
+def _finite4(a1, b1, a2, b2):  # noqa: ANN001, ANN202
+    return math.isfinite(a1) and math.isfinite(b1) and math.isfinite(a2) and math.isfinite(b2)
 
 
 Vec3 = tuple[Array, Array, Array]
@@ -662,3 +881,6 @@ def dual_projective(
         paper_rule_insufficient=np.zeros(m, dtype=bool),
         method="dual_projective",
     )
+
+
+_STOCK = {name: globals()[name] for name in _STEPS}

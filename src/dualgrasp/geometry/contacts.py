@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp._jit import kernel
 from dualgrasp.config import CORNER_CLEARANCE, check_work
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import Shape
@@ -190,7 +191,20 @@ def all_pairs(
     """
     total = pair_count(n)
     stop = total if stop is None else min(stop, total)
-    k = np.arange(start, stop, dtype=np.intp)
-    i, r = np.divmod(k, max(n - 1, 1))
-    j = r + (r >= i)  # skip the diagonal
+    m = max(stop - start, 0)
+    i, j = np.empty(m, dtype=np.intp), np.empty(m, dtype=np.intp)
+    _pairs_kernel(max(n - 1, 1), start, i, j)
     return i, j
+
+
+@kernel
+def _pairs_kernel(row, start, i, j):  # noqa: ANN001, ANN202
+    # Pair k is (k // row, r + (r >= i)) with r = k % row (the diagonal skipped); counted
+    # up from start's quotient and remainder instead of one division per pair.
+    a, r = start // row, start % row
+    for k in range(len(i)):
+        i[k] = a
+        j[k] = r + (r >= a)
+        r += 1
+        if r == row:
+            a, r = a + 1, 0

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp._jit import kernel
 from dualgrasp.config import COINCIDENT_RTOL
 
 if TYPE_CHECKING:
@@ -36,16 +37,39 @@ def coincident(
     >>> coincident(np.array([[1.0, 1.0], [0, 0]]), np.array([[1.0, 1.0], [1, 0]])).tolist()
     [True, False]
     """
-    dx = p2[:, 0] - p1[:, 0]
-    dy = p2[:, 1] - p1[:, 1]
+    p1, p2 = np.asarray(p1, float), np.asarray(p2, float)
+    m = np.broadcast_shapes(p1.shape, p2.shape)[0]
+    out = np.empty(m, dtype=bool)
+    r = np.broadcast_to(np.asarray(np.nan if rho is None else rho, float), (m,))
+    _coincident_kernel(p1[:, 0], p1[:, 1], p2[:, 0], p2[:, 1], r, rho is not None, COINCIDENT_RTOL, out)  # fmt: skip
+    return out
+
+
+@kernel
+def _coincident_kernel(p1x, p1y, p2x, p2y, rho, with_rho, rtol, out):  # noqa: ANN001, ANN202, PLR0913
+    m = len(out)
+    # Length 1 broadcasts (one point against many), as numpy would.
+    a, b = len(p1x) == m, len(p2x) == m
+    for k in range(m):
+        ka, kb = (k if a else 0), (k if b else 0)
+        out[k] = coincident1(p1x[ka], p1y[ka], p2x[kb], p2y[kb], rho[k], with_rho, rtol)
+
+
+@kernel
+def coincident1(x1, y1, x2, y2, rho, with_rho, rtol):  # noqa: ANN001, ANN201, PLR0913
+    """One pair of :func:`coincident` (a kernel: the dual test's fused kernel calls it)."""
+    dx, dy = x2 - x1, y2 - y1
     dist2 = dx * dx + dy * dy
-    scale = np.maximum(
-        np.maximum(np.abs(p1[:, 0]), np.abs(p1[:, 1])),
-        np.maximum(np.abs(p2[:, 0]), np.abs(p2[:, 1])),
-    )
-    if rho is not None:
-        scale = np.maximum(scale, rho)
-    return dist2 <= (COINCIDENT_RTOL * scale) ** 2
+    # The scale is the max-norm of both points (and rho): max propagating NaN.
+    s1, s2 = abs(x1), abs(x2)
+    ay1, ay2 = abs(y1), abs(y2)
+    s1 = s1 if (s1 >= ay1 or s1 != s1) else ay1
+    s2 = s2 if (s2 >= ay2 or s2 != s2) else ay2
+    scale = s1 if (s1 >= s2 or s1 != s1) else s2
+    if with_rho:
+        scale = scale if (scale >= rho or scale != scale) else rho
+    tol = rtol * scale
+    return dist2 <= tol * tol
 
 
 @dataclass(frozen=True, eq=False)

@@ -6,8 +6,12 @@ self-intersections with it (in the work space).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from dualgrasp._jit import kernel
 
 __all__ = ["segments_intersect", "RTOL"]
 
@@ -49,110 +53,109 @@ def segments_intersect(
     """
     a1, a2 = np.asarray(a1, float).reshape(-1, 2), np.asarray(a2, float).reshape(-1, 2)
     b1, b2 = np.asarray(b1, float).reshape(-1, 2), np.asarray(b2, float).reshape(-1, 2)
-    ax, ay, bx, by = a1[:, 0], a1[:, 1], b1[:, 0], b1[:, 1]
-    a2x, a2y, b2x, b2y = a2[:, 0], a2[:, 1], b2[:, 0], b2[:, 1]
-    m = len(ax)
-    # Every step writes into preallocated buffers (out=): the same operations in the same
-    # order as the plain expressions in the comments, so the same bits, without the page
-    # faults of fresh temporaries on every call.
-    eax, eay = np.subtract(a2x, ax), np.subtract(a2y, ay)
-    ebx, eby = np.subtract(b2x, bx), np.subtract(b2y, by)
-    wx, wy = np.subtract(bx, ax), np.subtract(by, ay)  # b1 - a1
-    buf, buf2 = np.empty(m), np.empty(m)
-    scale = np.abs(ax)
-    for v in (ay, a2x, a2y, bx, by, b2x, b2y):
-        np.maximum(scale, np.abs(v, out=buf), out=scale)
-    tol = np.multiply(rtol, scale, out=scale)  # the scale is not needed after this
-    # |orient| / |segment| is the distance of a point from the segment's line.
-    za = np.hypot(eax, eay)
-    za *= tol  # tol * hypot(eax, eay)
-    zb = np.hypot(ebx, eby)
-    zb *= tol
-    # o1 = eax * wy - eay * wx: b1 against a's line
-    o1 = np.multiply(eax, wy)
-    o1 -= np.multiply(eay, wx, out=buf)
-    # o2 = eax * (wy + eby) - eay * (wx + ebx): b2 against a's line
-    o2 = np.add(wy, eby)
-    o2 *= eax
-    np.add(wx, ebx, out=buf)
-    buf *= eay
-    o2 -= buf
-    # o3 = ebx * (-wy) - eby * (-wx): a1 against b's line
-    o3 = np.negative(wy)
-    o3 *= ebx
-    np.negative(wx, out=buf)
-    buf *= eby
-    o3 -= buf
-    # o4 = ebx * (eay - wy) - eby * (eax - wx): a2 against b's line
-    o4 = np.subtract(eay, wy)
-    o4 *= ebx
-    np.subtract(eax, wx, out=buf)
-    buf *= eby
-    o4 -= buf
+    m = np.broadcast_shapes(a1.shape, a2.shape, b1.shape, b2.shape)[0]
+    a1, a2, b1, b2 = (np.broadcast_to(v, (m, 2)) for v in (a1, a2, b1, b2))
     hit = np.empty(m, dtype=bool)
-    side, side2 = np.empty(m, dtype=bool), np.empty(m, dtype=bool)
+    point = np.empty((m, 2)) if with_point else None
+    px = point[:, 0] if point is not None else np.empty(0)
+    py = point[:, 1] if point is not None else np.empty(0)
+    _intersect_kernel(
+        a1[:, 0], a1[:, 1], a2[:, 0], a2[:, 1], b1[:, 0], b1[:, 1], b2[:, 0], b2[:, 1],
+        float(rtol), with_point, hit, px, py,
+    )  # fmt: skip
+    return hit, point
 
-    def overlap_1d(lo1: Array, hi1: Array, lo2: Array, hi2: Array) -> None:
-        # hit &= min(lo1, hi1) <= max(lo2, hi2) + tol
-        np.minimum(lo1, hi1, out=buf)
-        np.maximum(lo2, hi2, out=buf2)
-        np.add(buf2, tol, out=buf2)
-        np.logical_and(hit, np.less_equal(buf, buf2, out=side), out=hit)
 
-    def straddle(p: Array, q: Array, z: Array) -> None:
-        # hit &= not both strictly on the same side: ~(((p > z) & (q > z)) | ((p < -z) & (q < -z)))
-        np.logical_and(np.greater(p, z, out=side), np.greater(q, z, out=side2), out=side)
-        np.logical_and(hit, np.logical_not(side, out=side), out=hit)
-        np.negative(z, out=buf)
-        np.logical_and(np.less(p, buf, out=side), np.less(q, buf, out=side2), out=side)
-        np.logical_and(hit, np.logical_not(side, out=side), out=hit)
+#: Relative distance within which sqrt(x^2 + y^2) * tol cannot be trusted to stand for
+#: libm's hypot(x, y) * tol: 16 ulp (both are within 2 ulp of the true length, and each
+#: product adds half an ulp).
+_FILTER_BAND = 16 * 2.0**-53
 
+
+@kernel
+def _length_times(ex: float, ey: float, tol: float, oa: float, ob: float) -> float:
+    """``hypot(ex, ey) * tol`` as far as comparisons of it with ``|oa|`` and ``|ob|`` can tell.
+
+    libm's correctly scaled ``hypot`` takes about ten times as long as a square root, and the
+    predicate only compares the tolerance with two orientations. So the square root is used
+    where no comparison can come out otherwise (both orientations further than
+    :data:`_FILTER_BAND` from it), and ``hypot`` itself near a tie, on overflow, underflow
+    and NaN: every verdict is the one ``hypot`` gives.
+    """
+    s = ex * ex + ey * ey
+    if 1e-290 <= s <= 1e290:  # no overflow or underflow in the squares (NaN fails too)
+        z = math.sqrt(s) * tol
+        if z >= 1e-290 or z == 0.0:  # normal (relative error bounds hold), or exactly 0
+            band = _FILTER_BAND * z
+            if abs(abs(oa) - z) > band and abs(abs(ob) - z) > band:
+                return z
+    return math.hypot(ex, ey) * tol
+
+
+@kernel
+def _intersect_kernel(ax, ay, a2x, a2y, bx, by, b2x, b2y, rtol, with_point, hit, px, py):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(ax)):
+        hit[k], qx, qy = intersect1(ax[k], ay[k], a2x[k], a2y[k], bx[k], by[k], b2x[k], b2y[k], rtol, with_point)  # fmt: skip
+        if with_point:
+            px[k], py[k] = qx, qy
+
+
+# Long on purpose: the whole predicate, for one pair.
+@kernel
+def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):  # noqa: ANN001, ANN201, PLR0913, PLR0915
+    """One pair of :func:`segments_intersect`: ``(hit, x, y)``, the point NaN unless asked
+    for and found (a kernel: the dual test's fused kernel calls it too)."""
+    # The max and min below propagate NaN as np.maximum and np.minimum do: a pair with a NaN
+    # coordinate gets a NaN tolerance, so every comparison with it is False.
+    nan = math.nan
+    eax, eay, ebx, eby = x2 - x1, y2 - y1, u2 - u1, v2 - v1
+    wx, wy = u1 - x1, v1 - y1  # b1 - a1
+    scale = abs(x1)
+    for v in (y1, x2, y2, u1, v1, u2, v2):
+        av = abs(v)
+        scale = scale if (scale >= av or scale != scale) else av
+    tol = rtol * scale
+    o1 = eax * wy - eay * wx  # b1 against a's line
+    o2 = eax * (wy + eby) - eay * (wx + ebx)  # b2 against a's line
+    o3 = ebx * (-wy) - eby * (-wx)  # a1 against b's line
+    o4 = ebx * (eay - wy) - eby * (eax - wx)  # a2 against b's line
+    # |orient| / |segment| is the distance of a point from the segment's line: the
+    # tolerances are hypot(e) * tol, compared with the o's only.
+    za = _length_times(eax, eay, tol, o1, o2)
+    zb = _length_times(ebx, eby, tol, o3, o4)
     # Segments that meet have overlapping bounding boxes: this also keeps nearly collinear
     # but disjoint segments (each end within the tolerance of the other's line) apart.
-    hit[:] = True
-    overlap_1d(ax, a2x, bx, b2x)
-    overlap_1d(bx, b2x, ax, a2x)
-    overlap_1d(ay, a2y, by, b2y)
-    overlap_1d(by, b2y, ay, a2y)
-    straddle(o1, o2, za)
-    straddle(o3, o4, zb)
-    # Collinear: every end within the tolerance of the other's line. Few pairs pass the
-    # first test, so the other three are evaluated on those only (same values, less work).
-    c = np.flatnonzero(np.less_equal(np.abs(o1, out=buf), za, out=side))
-    if c.size:
-        c = c[(np.abs(o2[c]) <= za[c]) & (np.abs(o3[c]) <= zb[c]) & (np.abs(o4[c]) <= zb[c])]
-    collinear = np.zeros(m, dtype=bool)
-    collinear[c] = True
-    point: Array | None = np.full((len(ax), 2), np.nan) if with_point else None
-
-    k = np.flatnonzero(hit & ~collinear) if with_point else np.empty(0, dtype=np.intp)
-    if point is not None and k.size:  # k is empty whenever point is None
-        denom = eax[k] * eby[k] - eay[k] * ebx[k]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            u = np.clip((wx[k] * eby[k] - wy[k] * ebx[k]) / denom, 0.0, 1.0)
-        point[k, 0] = ax[k] + u * eax[k]
-        point[k, 1] = ay[k] + u * eay[k]
-
-    c = np.flatnonzero(collinear)
-    if c.size:
-        # Collinear: the segments meet when their projections on the common line overlap.
-        longer_a = np.hypot(eax[c], eay[c]) >= np.hypot(ebx[c], eby[c])
-        dx = np.where(longer_a, eax[c], ebx[c])
-        dy = np.where(longer_a, eay[c], eby[c])
-        norm = np.maximum(np.hypot(dx, dy), 1e-300)
+    ok = True
+    for lo1, hi1, lo2, hi2 in ((x1, x2, u1, u2), (u1, u2, x1, x2), (y1, y2, v1, v2), (v1, v2, y1, y2)):  # fmt: skip
+        lo = lo1 if (lo1 <= hi1 or lo1 != lo1) else hi1
+        hi = lo2 if (lo2 >= hi2 or lo2 != lo2) else hi2
+        ok = ok and (lo <= hi + tol)
+    # Not both ends strictly on the same side of the other's line.
+    ok = ok and not ((o1 > za) and (o2 > za)) and not ((o1 < -za) and (o2 < -za))
+    ok = ok and not ((o3 > zb) and (o4 > zb)) and not ((o3 < -zb) and (o4 < -zb))
+    # Collinear: every end within the tolerance of the other's line.
+    collinear = abs(o1) <= za and abs(o2) <= za and abs(o3) <= zb and abs(o4) <= zb
+    qx, qy = nan, nan
+    if collinear:
+        # The segments meet when their projections on the common line overlap.
+        if math.hypot(eax, eay) >= math.hypot(ebx, eby):
+            dx, dy = eax, eay
+        else:
+            dx, dy = ebx, eby
+        norm = math.hypot(dx, dy)
+        norm = norm if (norm >= 1e-300 or norm != norm) else 1e-300
         dx, dy = dx / norm, dy / norm
-
-        def proj(x: Array, y: Array) -> Array:
-            return x * dx + y * dy
-
-        pa1, pa2 = proj(ax[c], ay[c]), proj(a2[c, 0], a2[c, 1])
-        pb1, pb2 = proj(bx[c], by[c]), proj(b2[c, 0], b2[c, 1])
-        lo_a, hi_a = np.minimum(pa1, pa2), np.maximum(pa1, pa2)
-        lo_b, hi_b = np.minimum(pb1, pb2), np.maximum(pb1, pb2)
-        overlap = (lo_a <= hi_b + tol[c]) & (lo_b <= hi_a + tol[c])
-        hit[c] = overlap
-        if point is not None:
-            mid = 0.5 * (np.maximum(lo_a, lo_b) + np.minimum(hi_a, hi_b)) - pa1
-            point[c, 0] = np.where(overlap, ax[c] + mid * dx, np.nan)
-            point[c, 1] = np.where(overlap, ay[c] + mid * dy, np.nan)
-    return hit, (None if point is None else point + 0.0)
+        pa1, pa2 = x1 * dx + y1 * dy, x2 * dx + y2 * dy
+        pb1, pb2 = u1 * dx + v1 * dy, u2 * dx + v2 * dy
+        lo_a, hi_a = min(pa1, pa2), max(pa1, pa2)
+        lo_b, hi_b = min(pb1, pb2), max(pb1, pb2)
+        ok = (lo_a <= hi_b + tol) and (lo_b <= hi_a + tol)
+        if ok and with_point:  # the middle of the overlap
+            mid = 0.5 * (max(lo_a, lo_b) + min(hi_a, hi_b)) - pa1
+            qx, qy = x1 + mid * dx, y1 + mid * dy
+    elif ok and with_point:  # the crossing, clamped onto segment a
+        u = (wx * eby - wy * ebx) / (eax * eby - eay * ebx)
+        if u == u:
+            u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+        qx, qy = x1 + u * eax, y1 + u * eay
+    return ok, qx + 0.0, qy + 0.0  # -0.0 to 0.0

@@ -36,11 +36,12 @@ class DualMethod(Method):
     #: The literal construction's statuses feed the classifier's ``origin`` cause.
     literal = True
 
-    def _test(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> dual.DualResult:
+    def _verdicts(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+        """Verdicts (int8, undecided where the status is not OK), statuses, insufficient."""
         c = ctx.batch.contacts
-        return dual.dual_test(
+        return dual.dual_verdicts(
             *c.gather(i, j), ctx.theta, ctx.base_height,
-            corner_base=c.corner[i], corner_other=c.corner[j], detail=False,
+            corner_base=c.corner[i], corner_other=c.corner[j],
         )  # fmt: skip
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
@@ -51,10 +52,7 @@ class DualMethod(Method):
 
         def work(a: int, b: int) -> None:
             i, j = ctx.batch.indices(a, b)
-            r = self._test(ctx, i, j)
-            verdict[a:b] = np.where(r.decided, r.verdict, UNDECIDED)
-            status[a:b] = r.status
-            moved[a:b] = r.paper_rule_insufficient
+            verdict[a:b], status[a:b], moved[a:b] = self._verdicts(ctx, i, j)
 
         secs = run_sliced(work, m, ctx.chunk, ctx.workers)
         origin = status == dual.PairStatus.ORIGIN_UNRESOLVED if self.literal else None
@@ -72,12 +70,13 @@ class DualProjectiveMethod(DualMethod):
     description = "the same test in homogeneous coordinates, without translation"
     literal = False
 
-    def _test(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> dual.DualResult:
+    def _verdicts(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
         c = ctx.batch.contacts
-        return dual.dual_projective(
+        r = dual.dual_projective(
             *c.gather(i, j), ctx.theta, ctx.base_height,
             corner_base=c.corner[i], corner_other=c.corner[j],
         )  # fmt: skip
+        return np.where(r.decided, r.verdict, UNDECIDED), r.status, r.paper_rule_insufficient
 
 
 class ClosedFormMethod(Method):

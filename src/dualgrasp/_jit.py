@@ -1,0 +1,117 @@
+"""Compiled loop kernels: the one place numba's settings live.
+
+A hot formula is written once, as a plain loop over pairs in a function decorated with
+:func:`kernel`; the public, vectorised function beside it (``segments_intersect``,
+``line_to_point``, ...) checks and broadcasts its arguments and calls the kernel. numba is
+imported, and each kernel compiled (or read back from its on-disk cache), on the kernel's
+first call, so a command that never runs one does not pay numba's import.
+
+The settings, and why:
+
+- ``nopython`` and ``nogil``: a kernel holds no Python object and releases the GIL, so the
+  cross-checker's slices run on every core at once (:mod:`dualgrasp._slices`).
+- ``error_model="numpy"``: ``x / 0`` gives inf or NaN, as numpy does, instead of raising
+  ``ZeroDivisionError``.
+- no ``fastmath``: every operation is IEEE arithmetic in the order written, with no
+  reassociation and no fused multiply-add, so a kernel's values are those of the numpy
+  expressions it replaced, bit for bit. Only ``+ - * /``, comparisons, ``abs``, ``sqrt`` and
+  ``hypot`` (both correctly rounded or libm's on either side) go into kernels: numpy's own
+  ``tan``, ``arctan`` and ``arctan2`` use SIMD code that differs from libm's in the last bit,
+  so formulas that need them stay in numpy.
+- ``cache=True``: compiled code is kept beside the source (``__pycache__``), so only the
+  first process after an install compiles.
+
+Set ``NUMBA_DISABLE_JIT=1`` to run the kernels as plain Python (a debugger, coverage).
+
+Examples
+--------
+>>> import numpy as np
+>>> @kernel
+... def _twice(x, out):
+...     for k in range(len(x)):
+...         out[k] = 2.0 * x[k]
+>>> out = np.empty(3)
+>>> _twice(np.arange(3.0), out)
+>>> out.tolist()
+[0.0, 2.0, 4.0]
+"""
+
+from __future__ import annotations
+
+import functools
+import threading
+import types
+from collections.abc import Callable
+from typing import Any
+
+__all__ = ["kernel", "OPTIONS"]
+
+#: numba options of every kernel (see the module's docstring).
+OPTIONS: dict[str, Any] = {
+    "nopython": True,
+    "nogil": True,
+    "cache": True,
+    "error_model": "numpy",
+    "fastmath": False,
+}
+
+# Two slices' threads must not compile the same kernel at once; re-entrant, since compiling a
+# kernel compiles the kernels it calls.
+_LOCK = threading.RLock()
+
+
+class _Kernel:
+    """A function compiled by numba on its first call (see :func:`kernel`)."""
+
+    def __init__(self, fn: Callable[..., Any], options: dict[str, Any]) -> None:
+        functools.update_wrapper(self, fn)
+        self.py_func = fn
+        self._options = options
+        self._compiled: Callable[..., Any] | None = None
+
+    def compiled(self) -> Callable[..., Any]:
+        """The numba dispatcher (compiling on first use)."""
+        if self._compiled is None:
+            with _LOCK:
+                if self._compiled is None:
+                    import numba  # lazy: about 0.4 s, paid only by commands that compute
+
+                    self._compiled = numba.jit(**self._options)(self._linked())
+        return self._compiled
+
+    def _linked(self) -> Callable[..., Any]:
+        # The function with the kernels it calls bound to their compiled forms (numba can
+        # call a dispatcher, not this wrapper); the module's own names are left alone.
+        fn = self.py_func
+        names = {n: v for n, v in fn.__globals__.items() if n in fn.__code__.co_names}
+        callees = {n: v.compiled() for n, v in names.items() if isinstance(v, _Kernel) and v is not self}  # fmt: skip
+        if not callees:
+            return fn
+        linked = types.FunctionType(fn.__code__, {**fn.__globals__, **callees}, fn.__name__, fn.__defaults__, fn.__closure__)  # fmt: skip
+        linked.__qualname__, linked.__module__ = fn.__qualname__, fn.__module__
+        return linked
+
+    def __call__(self, *args: Any) -> Any:
+        return self.compiled()(*args)
+
+    def __repr__(self) -> str:
+        return f"<kernel {self.py_func.__module__}.{self.py_func.__qualname__}>"
+
+
+def kernel(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Mark ``fn`` (a loop over arrays, no Python objects) as a compiled kernel.
+
+    A kernel may call another (a scalar helper, say): the callee is compiled first and
+    bound in the caller's compiled code, where numba inlines it.
+
+    Parameters
+    ----------
+    fn : callable
+        The loop, written in the subset of Python numba compiles.
+
+    Returns
+    -------
+    callable
+        Calls the compiled ``fn``; ``.py_func`` is the plain function.
+    """
+    return _Kernel(fn, OPTIONS)
