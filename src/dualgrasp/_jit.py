@@ -18,8 +18,11 @@ The settings, and why:
   ``hypot`` (both correctly rounded or libm's on either side) go into kernels: numpy's own
   ``tan``, ``arctan`` and ``arctan2`` use SIMD code that differs from libm's in the last bit,
   so formulas that need them stay in numpy.
-- ``cache=True``: compiled code is kept beside the source (``__pycache__``), so only the
-  first process after an install compiles.
+- ``cache=True``: compiled code is kept on disk, so only the first process after an install
+  compiles (a few seconds). numba checks only the calling function's own file before it
+  reuses a compiled kernel, while a kernel inlines the kernels it calls from other modules;
+  so the cache lives in a directory named after a digest of every source file that defines
+  a kernel (:func:`cache_dir`), and an edit to any of them compiles everything afresh.
 
 Set ``NUMBA_DISABLE_JIT=1`` to run the kernels as plain Python (a debugger, coverage).
 
@@ -39,12 +42,16 @@ Examples
 from __future__ import annotations
 
 import functools
+import hashlib
+import os
+import tempfile
 import threading
 import types
+from pathlib import Path
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["kernel", "OPTIONS"]
+__all__ = ["kernel", "OPTIONS", "cache_dir"]
 
 #: numba options of every kernel (see the module's docstring).
 OPTIONS: dict[str, Any] = {
@@ -75,8 +82,16 @@ class _Kernel:
             with _LOCK:
                 if self._compiled is None:
                     import numba  # lazy: about 0.4 s, paid only by commands that compute
+                    from numba.core import config
 
-                    self._compiled = numba.jit(**self._options)(self._linked())
+                    where = cache_dir()
+                    options = dict(self._options, cache=self._options["cache"] and where is not None)  # fmt: skip
+                    saved = config.CACHE_DIR
+                    try:  # numba picks the cache's place when the dispatcher is made
+                        config.CACHE_DIR = where or saved
+                        self._compiled = numba.jit(**options)(self._linked())
+                    finally:
+                        config.CACHE_DIR = saved
         return self._compiled
 
     def _linked(self) -> Callable[..., Any]:
@@ -115,3 +130,39 @@ def kernel(fn: Callable[..., Any]) -> Callable[..., Any]:
         Calls the compiled ``fn``; ``.py_func`` is the plain function.
     """
     return _Kernel(fn, OPTIONS)
+
+
+@functools.lru_cache(maxsize=1)
+def cache_dir() -> str | None:
+    """The directory of the compiled kernels, or None when no place can be written.
+
+    ``kernels-<digest>`` where the digest covers every source file of the package that
+    defines a kernel; under ``$NUMBA_CACHE_DIR`` when it is set, else the package's own
+    ``__pycache__``, else ``$XDG_CACHE_HOME/dualgrasp`` (``~/.cache/dualgrasp``).
+
+    Examples
+    --------
+    >>> d = cache_dir()
+    >>> d is None or "kernels-" in d
+    True
+    """
+    package = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(package.rglob("*.py")):
+        text = path.read_bytes()
+        if b"@kernel" in text:
+            digest.update(str(path.relative_to(package)).encode() + b"\0" + text + b"\0")
+    name = f"kernels-{digest.hexdigest()[:16]}"
+    user = os.environ.get("NUMBA_CACHE_DIR")
+    xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    places = [Path(user)] if user else [package / "__pycache__", Path(xdg) / "dualgrasp"]
+    for base in places:
+        target = base / name
+        try:
+            target.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryFile(dir=target):
+                pass
+        except OSError:
+            continue
+        return str(target)
+    return None

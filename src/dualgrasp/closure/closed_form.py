@@ -11,13 +11,17 @@ does not need ``d`` normalised.
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._jit import kernel
+from ..config import COINCIDENT_RTOL
 from ..errors import InputError
+from ..geometry.pairs import coincident1
 from .common import (
     NO_CLOSURE,
     UNDECIDED,
@@ -101,35 +105,60 @@ def chord_angles(
 
 def _chord_angles_into(dx: FloatArray, dy: FloatArray, n1x: FloatArray, n1y: FloatArray, n2x: FloatArray, n2y: FloatArray, a1: FloatArray, a2: FloatArray, t: FloatArray, u: FloatArray) -> None:  # fmt: skip
     # The one implementation of the chord angles (docs/method.md section 6):
-    # a_k = arctan2(|d x n_k|, d . n_k), written into a1, a2 with scratch t, u (no temporaries).
-    for nx, ny, a in ((n1x, n1y, a1), (n2x, n2y, a2)):
-        np.multiply(dx, ny, out=a)
-        np.multiply(dy, nx, out=t)
-        np.subtract(a, t, out=a)
-        np.abs(a, out=a)
-        np.multiply(dx, nx, out=t)
-        np.multiply(dy, ny, out=u)
-        np.add(t, u, out=t)
-        np.arctan2(a, t, out=a)
+    # a_k = arctan2(|d x n_k|, d . n_k), written into a1, a2 with scratch t, u. The arctan2 is
+    # numpy's (SIMD code whose last bit differs from libm's): the kernel does the rest.
+    _chord_terms_kernel(dx, dy, n1x, n1y, n2x, n2y, a1, t, a2, u)
+    np.arctan2(a1, t, out=a1)
+    np.arctan2(a2, u, out=a2)
 
 
-def _margins_into(th: float, a1: FloatArray, a2: FloatArray, squeeze: FloatArray, spread: FloatArray, dual: FloatArray, b1: FloatArray, b2: FloatArray) -> None:  # fmt: skip
+@kernel
+def _chord_terms_kernel(dx, dy, n1x, n1y, n2x, n2y, c1, d1, c2, d2):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(dx)):
+        c1[k], d1[k] = _chord_terms1(dx[k], dy[k], n1x[k], n1y[k])
+        c2[k], d2[k] = _chord_terms1(dx[k], dy[k], n2x[k], n2y[k])
+
+
+@kernel
+def _chord_terms1(dx, dy, nx, ny):  # noqa: ANN001, ANN202
+    # The arguments of a = arctan2(|d x n|, d . n).
+    return abs(dx * ny - dy * nx), dx * nx + dy * ny
+
+
+def _margins_into(th: float, a1: FloatArray, a2: FloatArray, squeeze: FloatArray, spread: FloatArray, dual: FloatArray) -> None:  # fmt: skip
+    # The two-sided Nguyen margins and the sign-blind margin of every pair.
+    _margins_kernel(th, a1, a2, squeeze, spread, dual)
+
+
+@kernel
+def _margins_kernel(th, a1, a2, squeeze, spread, dual):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(a1)):
+        squeeze[k], spread[k], dual[k] = _margins1(th, a1[k], a2[k])
+
+
+@kernel
+def _margins1(th, a1, a2):  # noqa: ANN001, ANN202
     # The one implementation of the two-sided Nguyen margins and the sign-blind margin
-    # (docs/method.md section 3, 6). angle(-d, n) = π - angle(d, n): exact to ~4e-16 rad,
+    # (docs/method.md section 3, 6). angle(-d, n) = pi - angle(d, n): exact to ~4e-16 rad,
     # saves two arctan2 per pair.
-    np.subtract(np.pi, a1, out=b1)
-    np.subtract(np.pi, a2, out=b2)
-    np.maximum(a1, b2, out=squeeze)  # docs/method.md section 6, squeeze
-    np.subtract(th, squeeze, out=squeeze)
-    np.maximum(b1, a2, out=spread)  # docs/method.md section 6, spread
-    np.subtract(th, spread, out=spread)
+    b1, b2 = math.pi - a1, math.pi - a2
+    squeeze = th - _nan_max(a1, b2)  # docs/method.md section 6, squeeze
+    spread = th - _nan_max(b1, a2)  # docs/method.md section 6, spread
     # docs/method.md section 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle
     # between the line of the pair and the normal line; the line is in both double cones
-    # when both are < theta. (b1, b2 are overwritten: they are no longer needed.)
-    np.minimum(a1, b1, out=b1)
-    np.minimum(a2, b2, out=b2)
-    np.maximum(b1, b2, out=dual)
-    np.subtract(th, dual, out=dual)
+    # when both are < theta.
+    dual = th - _nan_max(_nan_min(a1, b1), _nan_min(a2, b2))
+    return squeeze, spread, dual
+
+
+@kernel
+def _nan_max(a, b):  # noqa: ANN001, ANN202
+    return a if (a >= b or a != a) else b  # NaN from either side, as np.maximum
+
+
+@kernel
+def _nan_min(a, b):  # noqa: ANN001, ANN202
+    return a if (a <= b or a != a) else b  # NaN from either side, as np.minimum
 
 
 def sign_blind_margin(
@@ -153,7 +182,7 @@ def sign_blind_margin(
     a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
     m = len(a1)
     out = np.empty(m)
-    _margins_into(th, a1, a2, np.empty(m), np.empty(m), out, np.empty(m), np.empty(m))
+    _margins_into(th, a1, a2, np.empty(m), np.empty(m), out)
     co = coincident(p1a, p2a, None)
     if co.any():
         out[co] = np.nan
@@ -207,7 +236,7 @@ def nguyen_margins(
     a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
     m = len(a1)
     squeeze, spread, dual = np.empty(m), np.empty(m), np.empty(m)
-    _margins_into(th, a1, a2, squeeze, spread, dual, np.empty(m), np.empty(m))
+    _margins_into(th, a1, a2, squeeze, spread, dual)
     co = coincident(p1a, p2a, r)
     if co.any():
         squeeze[co] = np.nan
@@ -474,7 +503,7 @@ def _verdict_into(margin: FloatArray, degenerate: NDArray[np.bool_], out: NDArra
 
 
 #: Scratch rows of `verdict_margins`.
-_SCRATCH_ROWS = 16
+_SCRATCH_ROWS = 4
 
 
 class MarginScratch:
@@ -492,17 +521,12 @@ class MarginScratch:
     def __init__(self, size: int) -> None:
         self.size = int(size)
         self._buf = np.empty((_SCRATCH_ROWS, self.size))
-        self._flag = np.empty(self.size, dtype=bool)
 
     def rows(self, m: int) -> list[FloatArray]:
         """The scratch rows cut to ``m`` pairs."""
         if m > self.size:
             self.__init__(m)  # type: ignore[misc]
         return [row[:m] for row in self._buf]
-
-    def flag(self, m: int) -> NDArray[np.bool_]:
-        """A scratch bool row cut to ``m`` pairs."""
-        return self._flag[:m]
 
 
 def contact_columns(p: FloatArray, n: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:  # fmt: skip
@@ -582,79 +606,41 @@ def verdict_margins(
         margin[:], dual[:], degenerate[:] = mg.mode_margin(mode), mg.dual, mg.degenerate
         _verdict_into(margin, degenerate, verdict)
         return
-    p1x, p1y, p2x, p2y, n1x, n1y, n2x, n2y, dx, dy, a1, a2, t, u, sq, sp = scratch.rows(m)
+    c1, d1, c2, d2 = scratch.rows(m)
     px, py, nx, ny = columns
-    si, sj = _progression(i), _progression(j)
-    for col, arr, k, sl in ((px, p1x, i, si), (py, p1y, i, si), (px, p2x, j, sj), (py, p2y, j, sj), (nx, n1x, i, si), (ny, n1y, i, si), (nx, n2x, j, sj), (ny, n2y, j, sj)):  # fmt: skip
-        if sl is None:
-            np.take(col, k, out=arr)
-        else:  # the same values, copied from a strided view without reading the index
-            np.copyto(arr, col[sl])
-    np.subtract(p2x, p1x, out=dx)
-    np.subtract(p2y, p1y, out=dy)
-    _chord_angles_into(dx, dy, n1x, n1y, n2x, n2y, a1, a2, t, u)
-    # n1x.. are free now: they are the scratch of the margins.
-    _margins_into(theta, a1, a2, sq, sp, dual, n1x, n1y)
-    if mode == "squeeze":
-        margin[:] = sq
-    elif mode == "spread":
-        margin[:] = sp
-    else:
-        np.maximum(sq, sp, out=margin)  # as Margins.mode_margin("any")
-    _coincident_into(p1x, p1y, p2x, p2y, dx, dy, rho, degenerate, t, a1, scratch.flag(m))
-    if degenerate.any():
-        margin[degenerate] = np.nan
-        dual[degenerate] = np.nan
-    if theta == 0.0:
-        degenerate[:] = True
-    _verdict_into(margin, degenerate, verdict)
+    _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2)
+    np.arctan2(c1, d1, out=c1)  # the chord angles a1, a2, as in `_chord_angles_into`
+    np.arctan2(c2, d2, out=c2)
+    r = np.broadcast_to(np.asarray(rho, float), (m,))
+    _verdicts_kernel(px, py, i, j, c1, c2, float(theta), r, _MODE_CODES[mode], theta == 0.0, COINCIDENT_RTOL, margin, dual, verdict, degenerate)  # fmt: skip
 
 
 _NGUYEN_MARGINS = nguyen_margins
+_MODE_CODES = {"any": 0, "squeeze": 1, "spread": 2}
 
 
-def _progression(k: NDArray[np.intp]) -> slice | None:
-    """``k`` as a slice when it is an arithmetic progression with a positive step, else None.
-
-    Explicit pair lists put pair k at contacts ``(2k, 2k + 1)`` (`contacts.from_pairs`): their
-    contacts are then read through a strided view, one pass over the index to check it
-    instead of one per gathered coordinate (8), which on millions of pairs (columns far
-    larger than the cache) is most of the closed form's memory traffic.
-
-    Examples
-    --------
-    >>> _progression(np.array([1, 3, 5])), _progression(np.array([0, 2, 3]))
-    (slice(1, 6, 2), None)
-    """
-    m = len(k)
-    if m == 0:
-        return None
-    i0 = int(k[0])
-    step = int(k[1]) - i0 if m > 1 else 1
-    if step <= 0 or int(k[-1]) != i0 + step * (m - 1):
-        return None
-    if m > 2 and not np.array_equal(k, np.arange(i0, i0 + step * m, step)):
-        return None
-    return slice(i0, i0 + step * (m - 1) + 1, step)
+@kernel
+def _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2):  # noqa: ANN001, ANN202, PLR0913
+    # The contacts of pair k gathered, d = p2 - p1, and the chord angles' arguments.
+    for k in range(len(i)):
+        a, b = i[k], j[k]
+        dx, dy = px[b] - px[a], py[b] - py[a]
+        c1[k], d1[k] = _chord_terms1(dx, dy, nx[a], ny[a])
+        c2[k], d2[k] = _chord_terms1(dx, dy, nx[b], ny[b])
 
 
-def _coincident_into(p1x: FloatArray, p1y: FloatArray, p2x: FloatArray, p2y: FloatArray, dx: FloatArray, dy: FloatArray, rho: FloatArray | float, out: NDArray[np.bool_], t: FloatArray, u: FloatArray, near: NDArray[np.bool_]) -> None:  # fmt: skip
-    # `coincident` itself, on the few pairs that can be: its test is |d|^2 <= (rtol scale)^2
-    # with scale <= the bound below, so pairs farther apart than rtol * bound are not.
-    from ..config import COINCIDENT_RTOL
-
-    bound = max(
-        float(np.max(np.abs(p1x))), float(np.max(np.abs(p1y))),
-        float(np.max(np.abs(p2x))), float(np.max(np.abs(p2y))), float(np.max(rho)),
-    ) if len(dx) else 0.0  # fmt: skip
-    np.multiply(dx, dx, out=t)
-    np.multiply(dy, dy, out=u)
-    np.add(t, u, out=t)
-    np.less_equal(t, (COINCIDENT_RTOL * bound) ** 2, out=near)
-    out[:] = False
-    k = np.flatnonzero(near)
-    if k.size:
-        p1 = np.stack([p1x[k], p1y[k]], 1)
-        p2 = np.stack([p2x[k], p2y[k]], 1)
-        r = rho[k] if isinstance(rho, np.ndarray) and rho.ndim else rho
-        out[k] = coincident(p1, p2, r)
+@kernel
+def _verdicts_kernel(px, py, i, j, a1, a2, th, rho, mode, all_degenerate, rtol, margin, dual, verdict, degenerate):  # noqa: ANN001, ANN202, PLR0913
+    # The margins in the mode, NaN on coincident contacts (`coincident`), and the verdict
+    # (docs/method.md section 6): 1 where the margin is > 0, 0 where not (NaN included), -1 on
+    # degenerate pairs (coincident, or theta = 0).
+    for k in range(len(i)):
+        squeeze, spread, du = _margins1(th, a1[k], a2[k])
+        mg = squeeze if mode == 1 else (spread if mode == 2 else _nan_max(squeeze, spread))
+        a, b = i[k], j[k]
+        deg = coincident1(px[a], py[a], px[b], py[b], rho[k], True, rtol)
+        if deg:
+            mg = du = math.nan
+        deg = deg or all_degenerate
+        margin[k], dual[k], degenerate[k] = mg, du, deg
+        verdict[k] = -1 if deg else (1 if mg > 0.0 else 0)
