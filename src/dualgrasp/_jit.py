@@ -47,8 +47,8 @@ import os
 import tempfile
 import threading
 import types
-from pathlib import Path
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 __all__ = ["kernel", "OPTIONS", "cache_dir"]
