@@ -353,15 +353,9 @@ def test_fused_path_steps_aside_for_a_replaced_nguyen_margins(monkeypatch):
 
 
 def test_fused_path_reads_index_progressions_and_lists_alike():
-    # Issue 19: an explicit pair list puts pair k at contacts (2k, 2k + 1); the fused path
-    # then reads strided views instead of gathering by index. The same pairs with the
-    # contacts shuffled (no progression: np.take) must give the same bits.
-    from dualgrasp.closure.closed_form import (
-        MarginScratch,
-        _progression,
-        contact_columns,
-        verdict_margins,
-    )
+    # Issue 19: an explicit pair list puts pair k at contacts (2k, 2k + 1); the same pairs
+    # with the contacts shuffled must give the same bits from the fused kernel's gather.
+    from dualgrasp.closure.closed_form import MarginScratch, contact_columns, verdict_margins
 
     rng = np.random.default_rng(23)
     m = 4000
@@ -384,7 +378,6 @@ def test_fused_path_reads_index_progressions_and_lists_alike():
 
     strided = run(contact_columns(P, N), 2 * k, 2 * k + 1)
     taken = run(contact_columns(P[perm], N[perm]), where[2 * k], where[2 * k + 1])
-    assert _progression(2 * k + 1) == slice(1, 2 * m, 2) and _progression(where[2 * k]) is None
     for a, b in zip(strided, taken, strict=True):
         assert np.array_equal(a, b, equal_nan=True)
     ref = closed_form(p1, n1, p2, n2, theta, c, rho, epsilon=False)

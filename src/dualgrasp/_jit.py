@@ -51,7 +51,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["kernel", "OPTIONS", "cache_dir"]
+__all__ = ["kernel", "OPTIONS", "cache_dir", "source_digest"]
 
 #: numba options of every kernel (see the module's docstring).
 OPTIONS: dict[str, Any] = {
@@ -85,7 +85,10 @@ class _Kernel:
                     from numba.core import config
 
                     where = cache_dir()
-                    options = dict(self._options, cache=self._options["cache"] and where is not None)  # fmt: skip
+                    # A function without a source file (a notebook's, a doctest's) has no
+                    # place for a cache: compiled afresh in each process.
+                    on_disk = os.path.isfile(self.py_func.__code__.co_filename)
+                    options = dict(self._options, cache=self._options["cache"] and on_disk and where is not None)  # fmt: skip
                     saved = config.CACHE_DIR
                     try:  # numba picks the cache's place when the dispatcher is made
                         config.CACHE_DIR = where or saved
@@ -147,12 +150,7 @@ def cache_dir() -> str | None:
     True
     """
     package = Path(__file__).resolve().parent
-    digest = hashlib.sha256()
-    for path in sorted(package.rglob("*.py")):
-        text = path.read_bytes()
-        if b"@kernel" in text:
-            digest.update(str(path.relative_to(package)).encode() + b"\0" + text + b"\0")
-    name = f"kernels-{digest.hexdigest()[:16]}"
+    name = f"kernels-{source_digest(package)}"
     user = os.environ.get("NUMBA_CACHE_DIR")
     xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     places = [Path(user)] if user else [package / "__pycache__", Path(xdg) / "dualgrasp"]
@@ -166,3 +164,26 @@ def cache_dir() -> str | None:
             continue
         return str(target)
     return None
+
+
+def source_digest(root: Path) -> str:
+    """16 hex digits of SHA-256 over every ``.py`` file under ``root`` that defines a kernel.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     _ = (Path(d) / "a.py").write_text("@kernel\\ndef f(x): ...")
+    ...     before = source_digest(Path(d))
+    ...     _ = (Path(d) / "b.py").write_text("x = 1")  # no kernel: no change
+    ...     same = source_digest(Path(d)) == before
+    ...     _ = (Path(d) / "a.py").write_text("@kernel\\ndef f(y): ...")
+    ...     same, source_digest(Path(d)) != before
+    (True, True)
+    """
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        text = path.read_bytes()
+        if b"@kernel" in text:
+            digest.update(str(path.relative_to(root)).encode() + b"\0" + text + b"\0")
+    return digest.hexdigest()[:16]

@@ -1,0 +1,298 @@
+"""The compiled kernels (issue 19) give the values of the numpy code they replaced, bit for bit.
+
+Each reference below is the numpy expression the library used before its kernel, kept here
+as an independent statement of the formula: the kernel must agree with it on every bit of
+every output, on random, grid (ties, collinear, coincident), near-tie and NaN inputs. The
+fused paths (``dual_verdicts``, ``verdict_margins``) must agree with the chain of array steps
+they fuse, and step aside when a step has been replaced.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from dualgrasp import _jit
+from dualgrasp.dual import construction as dual
+from dualgrasp.geometry import contacts, shapes
+from dualgrasp.geometry import segments as seg
+from dualgrasp.geometry.pairs import coincident
+from dualgrasp.verify.faults import inject
+
+cf = importlib.import_module("dualgrasp.closure.closed_form")
+
+
+def same(a: np.ndarray, b: np.ndarray) -> bool:
+    """Equal bit for bit, NaN where NaN, and the same sign of zero."""
+    a, b = np.asarray(a), np.asarray(b)
+    if a.dtype.kind != "f":
+        return a.shape == b.shape and bool(np.array_equal(a, b))
+    return a.shape == b.shape and bool(np.all((a == b) & (np.signbit(a) == np.signbit(b)) | (np.isnan(a) & np.isnan(b))))  # fmt: skip
+
+
+# ----------------------------------------------------------------------------------------
+# References: the numpy formulas before the kernels.
+# ----------------------------------------------------------------------------------------
+
+
+def ref_segments_intersect(a1, a2, b1, b2, rtol=seg.RTOL, with_point=True):  # noqa: ANN001, ANN201, PLR0913
+    ax, ay, a2x, a2y = a1[:, 0], a1[:, 1], a2[:, 0], a2[:, 1]
+    bx, by, b2x, b2y = b1[:, 0], b1[:, 1], b2[:, 0], b2[:, 1]
+    eax, eay, ebx, eby = a2x - ax, a2y - ay, b2x - bx, b2y - by
+    wx, wy = bx - ax, by - ay
+    scale = np.abs(ax)
+    for v in (ay, a2x, a2y, bx, by, b2x, b2y):
+        scale = np.maximum(scale, np.abs(v))
+    tol = rtol * scale
+    za, zb = np.hypot(eax, eay) * tol, np.hypot(ebx, eby) * tol
+    o1 = eax * wy - eay * wx
+    o2 = eax * (wy + eby) - eay * (wx + ebx)
+    o3 = ebx * (-wy) - eby * (-wx)
+    o4 = ebx * (eay - wy) - eby * (eax - wx)
+    hit = np.ones(len(ax), dtype=bool)
+    for lo1, hi1, lo2, hi2 in ((ax, a2x, bx, b2x), (bx, b2x, ax, a2x), (ay, a2y, by, b2y), (by, b2y, ay, a2y)):  # fmt: skip
+        hit &= np.minimum(lo1, hi1) <= np.maximum(lo2, hi2) + tol
+    for p, q, z in ((o1, o2, za), (o3, o4, zb)):
+        hit &= ~(((p > z) & (q > z)) | ((p < -z) & (q < -z)))
+    collinear = (np.abs(o1) <= za) & (np.abs(o2) <= za) & (np.abs(o3) <= zb) & (np.abs(o4) <= zb)
+    point = np.full((len(ax), 2), np.nan)
+    k = np.flatnonzero(hit & ~collinear)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.clip((wx[k] * eby[k] - wy[k] * ebx[k]) / (eax[k] * eby[k] - eay[k] * ebx[k]), 0.0, 1.0)  # fmt: skip
+    point[k, 0], point[k, 1] = ax[k] + u * eax[k], ay[k] + u * eay[k]
+    c = np.flatnonzero(collinear)
+    longer_a = np.hypot(eax[c], eay[c]) >= np.hypot(ebx[c], eby[c])
+    dx, dy = np.where(longer_a, eax[c], ebx[c]), np.where(longer_a, eay[c], eby[c])
+    norm = np.maximum(np.hypot(dx, dy), 1e-300)
+    dx, dy = dx / norm, dy / norm
+    pa1, pa2 = ax[c] * dx + ay[c] * dy, a2x[c] * dx + a2y[c] * dy
+    pb1, pb2 = bx[c] * dx + by[c] * dy, b2x[c] * dx + b2y[c] * dy
+    lo_a, hi_a, lo_b, hi_b = np.minimum(pa1, pa2), np.maximum(pa1, pa2), np.minimum(pb1, pb2), np.maximum(pb1, pb2)  # fmt: skip
+    overlap = (lo_a <= hi_b + tol[c]) & (lo_b <= hi_a + tol[c])
+    hit[c] = overlap
+    mid = 0.5 * (np.maximum(lo_a, lo_b) + np.minimum(hi_a, hi_b)) - pa1
+    point[c, 0] = np.where(overlap, ax[c] + mid * dx, np.nan)
+    point[c, 1] = np.where(overlap, ay[c] + mid * dy, np.nan)
+    return hit, (point + 0.0 if with_point else None)
+
+
+def ref_coincident(p1, p2, rho=None):  # noqa: ANN001, ANN201
+    from dualgrasp.config import COINCIDENT_RTOL
+
+    dx, dy = p2[:, 0] - p1[:, 0], p2[:, 1] - p1[:, 1]
+    scale = np.maximum(np.maximum(np.abs(p1[:, 0]), np.abs(p1[:, 1])), np.maximum(np.abs(p2[:, 0]), np.abs(p2[:, 1])))  # fmt: skip
+    if rho is not None:
+        scale = np.maximum(scale, rho)
+    return dx * dx + dy * dy <= (COINCIDENT_RTOL * scale) ** 2
+
+
+def ref_all_pairs(n, start=0, stop=None):  # noqa: ANN001, ANN201
+    total = n * (n - 1)
+    stop = total if stop is None else min(stop, total)
+    i, r = np.divmod(np.arange(start, stop, dtype=np.intp), max(n - 1, 1))
+    return i, r + (r >= i)
+
+
+def ref_place(pb, nb, po, no, y_r):  # noqa: ANN001, ANN201
+    c, s = nb[:, 0], nb[:, 1]
+    dx, dy = po[:, 0] - pb[:, 0], po[:, 1] - pb[:, 1]
+    P = np.stack([c * dx + s * dy, c * dy - s * dx + y_r], 1) + 0.0
+    nP = np.stack([c * no[:, 0] + s * no[:, 1], c * no[:, 1] - s * no[:, 0]], 1) + 0.0
+    return P, nP
+
+
+def ref_line_to_point(X, e):  # noqa: ANN001, ANN201
+    m = np.stack([-e[:, 1], e[:, 0]], 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / (m[:, 0] * X[:, 0] + m[:, 1] * X[:, 1])
+    return m * inv[:, None] + 0.0
+
+
+def ref_margins(th, a1, a2):  # noqa: ANN001, ANN201
+    b1, b2 = np.pi - a1, np.pi - a2
+    return th - np.maximum(a1, b2), th - np.maximum(b1, a2), th - np.maximum(np.minimum(a1, b1), np.minimum(a2, b2))  # fmt: skip
+
+
+# ----------------------------------------------------------------------------------------
+# Inputs
+# ----------------------------------------------------------------------------------------
+
+
+def segment_cases(rng: np.random.Generator, m: int = 20_000) -> list[tuple[np.ndarray, ...]]:
+    grid = lambda: rng.integers(-3, 4, size=(m, 2)).astype(float)  # noqa: E731 - ties, collinear
+    a1, a2 = rng.normal(size=(m, 2)), rng.normal(size=(m, 2))
+    t = rng.random((m, 1))
+    near = a1 + t * (a2 - a1) + rng.normal(size=(m, 2)) * 1e-13  # b1 within rounding of a's line
+    nan = grid()
+    nan[rng.random(m) < 0.05, 0] = np.nan
+    inf = grid()
+    inf[rng.random(m) < 0.05, 1] = np.inf
+    tiny = rng.normal(size=(4, m, 2)) * 1e-160  # squares underflow: hypot's own path
+    huge = rng.normal(size=(4, m, 2)) * 1e160  # squares overflow
+    return [
+        tuple(rng.normal(size=(m, 2)) for _ in range(4)),
+        (grid(), grid(), grid(), grid()),
+        (a1, a2, near, rng.normal(size=(m, 2))),
+        (nan, grid(), grid(), inf),
+        tuple(tiny),
+        tuple(huge),
+    ]
+
+
+# ----------------------------------------------------------------------------------------
+# Tests
+# ----------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("with_point", [True, False])
+def test_segments_intersect_is_the_numpy_predicate_bit_for_bit(with_point: bool) -> None:
+    for case in segment_cases(np.random.default_rng(1)):
+        with np.errstate(all="ignore"):
+            h0, p0 = ref_segments_intersect(*case, with_point=with_point)
+            h1, p1 = seg.segments_intersect(*case, with_point=with_point)
+        assert same(h0, h1)
+        assert (p1 is None) if not with_point else same(p0, p1)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(
+    ex=st.floats(-1e3, 1e3), ey=st.floats(-1e3, 1e3), tol=st.floats(0, 1e-6),
+    sign=st.sampled_from([1.0, -1.0]),
+)  # fmt: skip
+def test_the_hypot_filter_never_changes_a_comparison(ex: float, ey: float, tol: float, sign: float) -> None:  # fmt: skip
+    # Orientations at every ulp from 6 below to 6 above the exact tolerance (sqrt and hypot
+    # differ by an ulp or two on many inputs, so some land between them): the filtered
+    # tolerance must order each as hypot's does.
+    exact = float(np.hypot(ex, ey)) * tol  # libm's, as np.hypot and numba call (not CPython's own)
+    o = sign * exact
+    for _ in range(6):
+        o = math.nextafter(o, -math.inf * sign)
+    for _ in range(13):
+        z = seg._length_times(ex, ey, tol, o, 2.0 * exact + 1.0)
+        assert (abs(o) <= z) == (abs(o) <= exact)
+        assert (o > z) == (o > exact) and (o < -z) == (o < -exact)
+        o = math.nextafter(o, math.inf * sign)
+
+
+def test_coincident_and_all_pairs_match_their_numpy_formulas() -> None:
+    rng = np.random.default_rng(2)
+    p1 = rng.integers(-2, 3, size=(50_000, 2)).astype(float)
+    p2 = p1 + rng.choice([0.0, 1e-14, 1e-9, 1.0], size=(50_000, 2))
+    for rho in (None, 0.5, rng.uniform(0, 3, 50_000)):
+        assert same(coincident(p1, p2, rho), ref_coincident(p1, p2, rho))
+    for n, start, stop in ((1, 0, None), (2, 0, None), (7, 3, 20), (100, 17, 9000), (100, 5, 5), (40, 0, 10**9)):  # fmt: skip
+        for a, b in zip(contacts.all_pairs(n, start, stop), ref_all_pairs(n, start, stop), strict=True):  # fmt: skip
+            assert same(a, b) and a.dtype == b.dtype
+
+
+def test_place_and_line_to_point_match_their_numpy_formulas() -> None:
+    rng = np.random.default_rng(3)
+    m = 50_000
+    ang = rng.uniform(0, 2 * np.pi, (2, m))
+    pb, po = rng.normal(size=(m, 2)), rng.normal(size=(m, 2))
+    nb, no = (np.stack([np.cos(a), np.sin(a)], 1) for a in ang)
+    for y_r in (5.0, 0.2, -1.0):
+        P, nP = dual.place(pb, nb, po, no, y_r)
+        P0, nP0 = ref_place(pb, nb, po, no, y_r)
+        assert same(P, P0) and same(nP, nP0)
+    X = rng.integers(-2, 3, size=(m, 2)).astype(float)  # lines through the origin among them
+    assert same(dual.line_to_point(X, nb), ref_line_to_point(X, nb))
+    em, ep = dual.cone_edges(nb, 0.4)
+    c, s = math.cos(0.4), math.sin(0.4)
+    assert same(em, np.stack([c * nb[:, 0] + s * nb[:, 1], c * nb[:, 1] - s * nb[:, 0]], 1))
+    assert same(ep, np.stack([c * nb[:, 0] - s * nb[:, 1], c * nb[:, 1] + s * nb[:, 0]], 1))
+
+
+def test_nd_inputs_keep_their_pairs_in_place() -> None:
+    # (A, B, 2) inputs: each pair's value lands at its own (a, b), whatever the flattening.
+    rng = np.random.default_rng(4)
+    X, e = rng.normal(size=(3, 5, 2)), rng.normal(size=(3, 5, 2))
+    assert same(dual.line_to_point(X, e).reshape(-1, 2), ref_line_to_point(X.reshape(-1, 2), e.reshape(-1, 2)))  # fmt: skip
+    inside = dual.origin_in_cone(X, e / np.linalg.norm(e, axis=-1, keepdims=True), 0.5)
+    assert inside.shape == (3, 5)
+    flat = dual.origin_in_cone(X.reshape(-1, 2), (e / np.linalg.norm(e, axis=-1, keepdims=True)).reshape(-1, 2), 0.5)  # fmt: skip
+    assert same(inside.reshape(-1), flat)
+
+
+def _pairs_of(name: str, n: int = 160) -> tuple[tuple[np.ndarray, ...], np.ndarray, np.ndarray]:
+    c = contacts.sample(shapes.builtin(name), n)
+    i, j = contacts.all_pairs(n)
+    return c.gather(i, j), c.corner[i], c.corner[j]
+
+
+@pytest.mark.parametrize("name", shapes.builtin_names())
+def test_fused_dual_verdicts_are_the_chains(name: str) -> None:
+    g, ci, cj = _pairs_of(name)
+    for deg in (0.0, 10.0, 45.0, 80.0):
+        for strict in (False, True):
+            r = dual.dual_test(*g, math.radians(deg), strict=strict, corner_base=ci, corner_other=cj, detail=False)  # fmt: skip
+            v, status, moved = dual.dual_verdicts(*g, math.radians(deg), strict=strict, corner_base=ci, corner_other=cj)  # fmt: skip
+            assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8))
+            assert same(status, r.status) and same(moved, r.paper_rule_insufficient)
+
+
+def test_fused_dual_verdicts_on_grids_origins_and_nan() -> None:
+    rng = np.random.default_rng(5)
+    m = 100_000
+    for y_r in (5.0, 0.2, -1.0, 1e-9):
+        q = rng.integers(-2, 3, size=(4, m, 2)).astype(float)  # P on the y-axis, at R, ...
+        a = rng.uniform(0, 2 * np.pi, (2, m))
+        q[1], q[3] = (np.stack([np.cos(x), np.sin(x)], 1) for x in a)
+        q[0][rng.random(m) < 0.01] = np.nan
+        r = dual.dual_test(*q, 0.5, y_r, detail=False)
+        v, status, moved = dual.dual_verdicts(*q, 0.5, y_r)
+        assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8)) and same(status, r.status)  # fmt: skip
+
+
+def test_fused_dual_verdicts_step_aside_for_a_replaced_step() -> None:
+    # The fault catalogue replaces steps of the chain: the fused path must run them.
+    g, ci, cj = _pairs_of("paper-quadrangle", 120)
+    stock = dual.dual_verdicts(*g, 0.5)[0]
+    with inject("half-angle-as-full"):
+        faulty = dual.dual_verdicts(*g, 0.5)[0]
+        chain = dual.dual_test(*g, 0.5, detail=False)
+    assert not same(faulty, stock)
+    assert same(faulty, np.where(chain.decided, chain.verdict, -1).astype(np.int8))
+    assert same(dual.dual_verdicts(*g, 0.5)[0], stock)
+
+
+def test_fused_closed_form_is_nguyen_margins_bit_for_bit() -> None:
+    rng = np.random.default_rng(6)
+    n = 2000
+    p = np.round(rng.normal(size=(n, 2)), 1)  # coincident contacts among them
+    a = rng.uniform(0, 2 * np.pi, n)
+    nrm = np.stack([np.cos(a), np.sin(a)], 1)
+    i, j = rng.integers(0, n, 200_000), rng.integers(0, n, 200_000)
+    for th in (0.0, 0.3, 1.2):
+        mg = cf.nguyen_margins(p[i], nrm[i], p[j], nrm[j], th, np.full(len(i), 1.3))
+        sq, sp, du = ref_margins(th, *cf.chord_angles(p[i], nrm[i], p[j], nrm[j]))
+        assert same(np.where(mg.degenerate, np.nan, sq), np.where(mg.degenerate, np.nan, mg.squeeze))  # fmt: skip
+        for mode in ("any", "squeeze", "spread"):
+            out = np.empty(len(i)), np.empty(len(i)), np.empty(len(i), np.int8), np.empty(len(i), bool)  # fmt: skip
+            cf.verdict_margins(cf.contact_columns(p, nrm), i, j, th, 1.3, mode=mode, margin=out[0], dual=out[1], verdict=out[2], degenerate=out[3], scratch=cf.MarginScratch(len(i)))  # fmt: skip
+            want = mg.mode_margin(mode)
+            assert same(out[0], want) and same(out[1], mg.dual)
+            assert same(out[3], mg.degenerate | (th == 0.0))
+            verdict = np.where(out[3], -1, (want > 0).astype(np.int8))
+            assert same(out[2], verdict.astype(np.int8))
+
+
+def test_a_kernel_without_a_source_file_compiles_uncached() -> None:
+    namespace: dict = {}
+    exec("def double(x, out):\n    for k in range(len(x)):\n        out[k] = 2.0 * x[k]\n", namespace)  # noqa: S102
+    k = _jit.kernel(namespace["double"])
+    out = np.empty(3)
+    k(np.arange(3.0), out)
+    assert out.tolist() == [0.0, 2.0, 4.0]
+    assert k.compiled()._cache.__class__.__name__ == "NullCache"
+
+
+def test_the_cache_directory_is_named_after_every_kernel_file() -> None:
+    d = _jit.cache_dir()
+    assert d is None or d.endswith("kernels-" + _jit.source_digest(Path(_jit.__file__).parent))
