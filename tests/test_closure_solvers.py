@@ -21,6 +21,7 @@ from dualgrasp.closure import (
     solve_pairs,
 )
 from dualgrasp.closure.cvxpy_backend import ParametrisedProgram
+from dualgrasp.config import TAU
 from dualgrasp.errors import InputError
 
 REFERENCE = Path(__file__).resolve().parent / "data"  # tests/data/README.md: provenance
@@ -57,6 +58,7 @@ def random_pairs(seed, m, flip=0.3):
 
 
 THETA = np.deg2rad(28)
+
 
 
 # --- optimum values ----------------------------------------------------------------------
@@ -377,4 +379,24 @@ def test_lps_without_iterative_refinement_keep_their_verdicts(kind):
     np.testing.assert_allclose(fast.t, refined.t, rtol=0, atol=1e-9)
     args = (p1[:1], n1[:1], p2[:1], n2[:1], THETA, np.array([center]), np.array([rho]))
     assert build_program(kind, *args).solver_settings == {"iterative_refinement_enable": False}
-    assert build_program("socp", *args).solver_settings == {}
+    assert build_program("socp", *args).solver_settings == {"static_regularization_enable": False}
+
+
+@pytest.mark.parametrize("mode", ["any", "squeeze", "spread"])
+def test_the_socp_without_static_regularisation_keeps_its_verdicts(mode):
+    # Issue 19: the SOCP runs without static regularisation (its friction rows one
+    # non-negative block): with it forced back on, the verdicts and statuses are the same,
+    # the optima within a few tau, and both agree with the closed-form optimum's sign.
+    from dualgrasp.closure.closed_form import program_optimum
+
+    p1, n1, p2, n2, center, rho = random_pairs(43, 3000)
+    fast = solve_pairs("socp", p1, n1, p2, n2, THETA, center, rho, mode=mode, workers=1)
+    regular = solve_pairs("socp", p1, n1, p2, n2, THETA, center, rho, mode=mode, workers=1,
+                          settings={"static_regularization_enable": True})  # fmt: skip
+    assert np.array_equal(fast.verdict, regular.verdict)
+    assert np.array_equal(fast.status, regular.status)
+    np.testing.assert_allclose(fast.t, regular.t, rtol=0, atol=1e-7)
+    exact = program_optimum("socp", p1, n1, p2, n2, THETA, mode=mode)
+    decided = fast.verdict >= 0
+    assert decided.mean() > 0.99
+    assert np.array_equal(fast.verdict[decided] == 1, exact[decided] > TAU)

@@ -138,8 +138,12 @@ class PairProgram:
         refinement: on 4.1 million LP and edge-LP pairs (every built-in shape, 120 contacts,
         6 angles, modes any and squeeze) the verdicts and statuses were identical with and
         without it, t within 2.3e-9, and the direct path 1.6 times as fast (49.8k -> 79.7k
-        pairs/s on one thread). The SOCP needs it (without, thousands of pairs end
-        inconclusive), so it keeps Clarabel's default.
+        pairs/s on one thread). The SOCP needs refinement (without, thousands of pairs end
+        inconclusive) and is solved without static regularisation instead: with its friction
+        rows as one non-negative block (`build_program`), 43k -> 53k pairs/s on one thread,
+        and on 1,069,200 pairs (every built-in shape, 100 contacts, 6 angles, the 3 modes)
+        the verdicts and statuses were identical, t within 6.8e-8 of before, and no verdict
+        against the sign of the closed-form optimum (`program_optimum`), as before (issue 19).
 
         Examples
         --------
@@ -150,7 +154,7 @@ class PairProgram:
         {'iterative_refinement_enable': False}
         """
         if any(cone == "soc" for cone, _ in self.cones):
-            return {}
+            return {"static_regularization_enable": False}
         return {"iterative_refinement_enable": False}
 
     @property
@@ -214,7 +218,7 @@ def build_program(
     ...                      np.array([[1.0, 0.5]]), np.array([[-1.0, 0.0]]), 0.5,
     ...                      np.array([0.5, 0.5]), np.array([0.5]))
     >>> prog.shape, prog.cones
-    ((12, 5), (('zero', 3), ('soc', 2), ('soc', 2), ('soc', 5)))
+    ((12, 5), (('zero', 3), ('nonneg', 4), ('soc', 5)))
     >>> build_program("lp", *[np.zeros((0, 2))] * 4, 0.5, np.zeros(2), np.zeros(0)).shape
     (15, 5)
     """
@@ -235,7 +239,7 @@ def build_program(
     n_var, t_index = 5, 4
 
     if kind == "socp":
-        m = 3 + int(has_mode) + 2 + 2 + 5
+        m = 3 + int(has_mode) + 4 + 5
         B = _Builder(num, m, n_var)
         for r in range(3):  # G f = 0
             for c in range(4):
@@ -245,18 +249,20 @@ def build_program(
             B.put(row, 0, -sign * d_n1)
             B.put(row, 1, -sign * d_t1)
             row += 1
-        for i in range(2):  # (μ f_in - t, f_it) ∈ Q2
-            B.put(row, 2 * i, -mu)
-            B.put(row, t_index, 1.0)
-            B.put(row + 1, 2 * i + 1, -1.0)
-            row += 2
+        # |f_it| <= μ f_in - t: the cone Q2 of (μ f_in - t, f_it), which in the plane is
+        # exactly its two half-planes μ f_in ∓ f_it - t >= 0. Given to Clarabel as such: one
+        # non-negative block instead of two 2-D second-order cones per pair, about a fifth
+        # faster (issue 19), the same feasible set.
+        for i in range(2):
+            for pm in (1.0, -1.0):
+                B.put(row, 2 * i, -mu)
+                B.put(row, 2 * i + 1, -pm)
+                B.put(row, t_index, 1.0)
+                row += 1
         B.b[row] = 1.0  # (1, f) ∈ Q5: ||f||_2 <= 1
         for c in range(4):
             B.put(row + 1 + c, c, -1.0)
-        cones: list[tuple[str, int]] = [("zero", 3)]
-        if has_mode:
-            cones.append(("nonneg", 1))
-        cones += [("soc", 2), ("soc", 2), ("soc", 5)]
+        cones: list[tuple[str, int]] = [("zero", 3), ("nonneg", int(has_mode) + 4), ("soc", 5)]
     elif kind == "lp":
         m = 3 + int(has_mode) + 4 + 8
         B = _Builder(num, m, n_var)

@@ -412,7 +412,9 @@ def gsi_pairs(
     theta = check_theta(theta)
     pb, nb = np.asarray(p_base, float), np.asarray(n_base, float)
     po, no = np.asarray(p_other, float), np.asarray(n_other, float)
-    pb, nb, po, no = np.broadcast_arrays(pb, nb, po, no)
+    shape = np.broadcast_shapes(pb.shape, nb.shape, po.shape, no.shape)
+    # Read-only views (np.broadcast_arrays' would warn when a kernel reads their flags).
+    pb, nb, po, no = (np.broadcast_to(v, shape) for v in (pb, nb, po, no))
     st = standardise(pb, nb, po, no, theta, base_height)
     # Fact 1 by the predicate the literal and projective dual tests equal (docs/method.md section 3):
     # the intersection of R' and P' is the image (p, b0) of line RP, which lies in R's cone
