@@ -1,7 +1,9 @@
 """Benchmark: the vectorised dual test over all ordered pairs of N contacts.
 
 Prints wall times measured in this one run (best of --repeat) and pairs/s, for the
-literal dual test, its projective variant, and the sign-blind closed form as a baseline.
+literal dual test (the chain of array steps, ``dual_test``, and the fused verdicts-only path
+the cross-checker runs, ``dual_verdicts``), its projective variant, and the sign-blind closed
+form as a baseline, all in one call on one thread.
 
     python benchmarks/bench_dual.py --samples 1000
 """
@@ -41,8 +43,10 @@ def main() -> None:
     p1, n1, p2, n2 = c.gather(i, j)
     th = math.radians(a.angle)
     m = len(i)
+    dual.dual_verdicts(p1[:10], n1[:10], p2[:10], n2[:10], th)  # compiles the kernels (or loads them)
     times = {
         "dual": best_time(lambda: dual.dual_test(p1, n1, p2, n2, th), a.repeat),
+        "dual_verdicts": best_time(lambda: dual.dual_verdicts(p1, n1, p2, n2, th), a.repeat),
         "dual_projective": best_time(lambda: dual.dual_projective(p1, n1, p2, n2, th), a.repeat),
         "sign_blind_closed_form": best_time(
             lambda: closure.sign_blind_margin(p1, n1, p2, n2, th), a.repeat

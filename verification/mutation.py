@@ -16,6 +16,8 @@ Usage::
 
     python verification/mutation.py --sample 80 --seed 1          # ~1 hour on 2 cores
     python verification/mutation.py --sample 80 --seed 1 --table  # rewrite the table only
+    python verification/mutation.py --sample 30 --seed 7 --module src/dualgrasp/geometry/segments.py \
+        --out verification/mutation/kernels                       # one module's mutants only
 
 Writes ``verification/mutation/results.json`` (every mutant: module, operator, diff, which
 killer caught it) and ``verification/mutation/table.md`` (the table of
@@ -79,8 +81,8 @@ def _env(work: Path) -> dict[str, str]:
     return env
 
 
-def _config(work: Path, timeout: float) -> Path:
-    paths = ", ".join(f'"{p}"' for p in CORE)
+def _config(work: Path, timeout: float, modules: tuple[str, ...] = CORE) -> Path:
+    paths = ", ".join(f'"{p}"' for p in modules)
     text = (
         "[cosmic-ray]\n"
         f"module-path = [{paths}]\n"
@@ -259,6 +261,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--keep", action="store_true", help="keep the mutated copy (prints its path)")  # fmt: skip
     ap.add_argument("--out", type=Path, default=None, help="where results.json and table.md go (default verification/mutation)")  # fmt: skip
     ap.add_argument("--recheck", action="store_true", help="run today's verify (then the suite) again on the mutants results.json says survived verify")  # fmt: skip
+    ap.add_argument("--module", action="append", default=None, metavar="PATH", help="mutate only this module of the core (repeatable; default: the whole core)")  # fmt: skip
     args = ap.parse_args(argv)
     OUT = args.out or OUT
     OUT.mkdir(parents=True, exist_ok=True)
@@ -278,7 +281,12 @@ def main(argv: list[str] | None = None) -> int:
     work = Path(tempfile.mkdtemp(prefix="dualgrasp-mutation-"))
     try:
         _copy_tree(work)
-        cfg = _config(work, args.timeout)
+        modules = tuple(args.module) if args.module else CORE
+        unknown = sorted(set(modules) - set(CORE))
+        if unknown:
+            print(f"mutation.py: not in the core: {', '.join(unknown)}", file=sys.stderr)
+            return 2
+        cfg = _config(work, args.timeout, modules)
         db = work / "session.sqlite"
         subprocess.run(["cosmic-ray", "init", str(cfg), str(db)], cwd=work, check=True, env=_env(work))  # fmt: skip
         kept = _sample(db, args.sample, args.seed)
@@ -298,7 +306,7 @@ def main(argv: list[str] | None = None) -> int:
             "sample": len(kept), "seed": args.seed, "total": total,
             "tool": getattr(cosmic_ray, "__version__", "8"),
             "minutes": (time.perf_counter() - t0) / 60, "verify": VERIFY.format(python="python"),
-            "suite": SUITE.format(python="python"),
+            "suite": SUITE.format(python="python"), "modules": list(modules),
         }  # fmt: skip
         (OUT / "results.json").write_text(json.dumps({"meta": meta, "mutants": results}, indent=1))
         (OUT / "table.md").write_text(table(results, meta))
