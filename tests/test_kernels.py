@@ -209,6 +209,12 @@ def test_place_and_line_to_point_match_their_numpy_formulas() -> None:
     assert same(ep, np.stack([c * nb[:, 0] - s * nb[:, 1], c * nb[:, 1] + s * nb[:, 0]], 1))
 
 
+def test_line_angle_wrap_matches_its_numpy_formula() -> None:
+    x = np.concatenate([np.random.default_rng(7).uniform(-20, 20, 50_000), np.pi * np.arange(-6, 7) / 2])  # fmt: skip
+    assert same(dual._wrap_half(x), x - math.pi * np.ceil((x - math.pi / 2) / math.pi))
+    assert same(dual._wrap_half(x.reshape(3, -1)), dual._wrap_half(x).reshape(3, -1))
+
+
 def test_nd_inputs_keep_their_pairs_in_place() -> None:
     # (A, B, 2) inputs: each pair's value lands at its own (a, b), whatever the flattening.
     rng = np.random.default_rng(4)

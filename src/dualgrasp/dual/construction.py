@@ -303,7 +303,22 @@ def cone_segment(X: ArrayLike, n: ArrayLike, theta: float) -> Array:
 
 def _wrap_half(x: Array) -> Array:
     """Wrap line angles to (-pi/2, pi/2]."""
-    return x - math.pi * np.ceil((x - math.pi / 2) / math.pi)
+    x = np.asarray(x, float)
+    out = np.empty(x.shape)
+    _wrap_kernel(x.reshape(-1), out.reshape(-1))
+    return out
+
+
+@kernel
+def _wrap_kernel(x, out):  # noqa: ANN001, ANN202
+    for k in range(len(x)):
+        out[k] = _wrap1(x[k])
+
+
+@kernel
+def _wrap1(x):  # noqa: ANN001, ANN202
+    # A line angle, wrapped to (-pi/2, pi/2].
+    return x - math.pi * np.ceil((x - 0.5 * math.pi) / math.pi)
 
 
 def _line_angle(v: Array) -> Array:
@@ -426,12 +441,13 @@ def _translate(
     room_ok = np.empty((2, len(k)), dtype=bool)
     axis = np.empty(len(k), dtype=np.int8)
     y_r = float(base_height)
-    _exits_kernel(px, py, ny, nu, a0, float(theta), y_r, trigger, min(ORIGIN_TARGET, gap / 4.0), a_star, sign, room_ok, axis)  # fmt: skip
+    target = min(ORIGIN_TARGET, gap / 4.0)  # the clearance aimed for, capped by the arc
+    _exits_kernel(px, py, ny, nu, a0, float(theta), y_r, trigger, target, a_star, sign, room_ok, axis)  # fmt: skip
     with np.errstate(invalid="ignore"):
         tan_star = np.tan(a_star)
     pxx, pyy = np.broadcast_to(px, a_star.shape), np.broadcast_to(py, a_star.shape)
     tt, again, a2 = np.empty(a_star.shape), np.empty(a_star.shape, dtype=bool), np.empty(a_star.shape)  # fmt: skip
-    _landing_kernel(pxx.ravel(), pyy.ravel(), tan_star.ravel(), a_star.ravel(), sign.ravel(), y_r, min(ORIGIN_TARGET, gap / 4.0), tt.ravel(), again.ravel(), a2.ravel())  # fmt: skip
+    _landing_kernel(pxx.ravel(), pyy.ravel(), tan_star.ravel(), a_star.ravel(), sign.ravel(), y_r, target, tt.ravel(), again.ravel(), a2.ravel())  # fmt: skip
     if again.any():  # y_R + t = 0: once more from a2, a little further out
         r = np.flatnonzero(again.ravel())
         t2 = np.empty(len(r))
@@ -442,31 +458,25 @@ def _translate(
     _choose_kernel(k, axis, ny, y_r, tt, room_ok, bool(strict), t, unresolved, insufficient)
 
 
-# A line angle, wrapped to (-pi/2, pi/2]; written out in the kernels below (they cannot call
-# Python functions): x - pi * ceil((x - pi / 2) / pi).
-
-
 @kernel
 def _exits_kernel(px, py, ny, nu, a0, theta, y_r, trigger, target, a_star, sign, room_ok, axis):  # noqa: ANN001, ANN202, PLR0913
     # docs/method.md section 9.1: the line angle that leaves the cone each way, and whether
     # that way has room before t runs to infinity. axis: 0 off the y-axis, 1 on it with the
     # vertical in the cone (no admissible t), 2 on it without.
-    pi, half_pi = math.pi, 0.5 * math.pi
+    half_pi = 0.5 * math.pi
     for q in range(len(px)):
         x, y = px[q], py[q]
-        n = nu[q] - pi * np.ceil((nu[q] - half_pi) / pi)  # the normal's line angle
+        n = _wrap1(nu[q])  # the normal's line angle
         a_star[0, q] = a_star[1, q] = math.nan
         room_ok[0, q] = room_ok[1, q] = False
         # On the y-axis (|P_x| <= 1e-12 max(|P|, |y_R|)); the cheap bound first, the exact
         # scale only near the threshold.
         if abs(x) <= 1e-12 * (2.0 * (abs(x) + abs(y) + abs(y_r))) and abs(x) <= 1e-12 * max(math.hypot(x, y), abs(y_r)):  # fmt: skip
-            v = half_pi - n
-            v = v - pi * np.ceil((v - half_pi) / pi)
-            axis[q] = 1 if abs(v) <= theta + trigger else 2  # Q's direction is vertical for every t
+            # Q's direction is vertical for every t: is the vertical in the cone?
+            axis[q] = 1 if abs(_wrap1(half_pi - n)) <= theta + trigger else 2
             continue
         axis[q] = 0
-        d = a0[q] - n
-        d = d - pi * np.ceil((d - half_pi) / pi)
+        d = _wrap1(a0[q] - n)
         # alpha increases with t when P_x > 0, so "toward +y" is sign = sign(P_x); the paper
         # goes toward -y if the normal points to +y, else +y.
         up = 1.0 if x > 0.0 else -1.0
