@@ -20,6 +20,7 @@ CORE = (
     "src/dualgrasp/methods/base.py",
     "src/dualgrasp/methods/registry.py",
     "src/dualgrasp/config.py",
+    "src/dualgrasp/_jit.py",
 )
 
 
