@@ -243,6 +243,27 @@ def test_fused_dual_verdicts_are_the_chains(name: str) -> None:
             assert same(status, r.status) and same(moved, r.paper_rule_insufficient)
 
 
+@pytest.mark.parametrize("name", shapes.builtin_names())
+def test_fused_projective_verdicts_are_dual_projectives(name: str) -> None:
+    g, ci, cj = _pairs_of(name)
+    for deg in (0.0, 10.0, 45.0, 80.0):
+        for y_r in (5.0, -0.3):
+            r = dual.dual_projective(*g, math.radians(deg), y_r, corner_base=ci, corner_other=cj)
+            v, status, moved = dual.dual_projective_verdicts(*g, math.radians(deg), y_r, corner_base=ci, corner_other=cj)  # fmt: skip
+            assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8))
+            assert same(status, r.status) and not moved.any()
+
+
+def test_fused_projective_verdicts_step_aside_for_a_replaced_step() -> None:
+    g, _, _ = _pairs_of("paper-quadrangle", 120)
+    stock = dual.dual_projective_verdicts(*g, 0.5)[0]
+    with inject("degrees-as-radians"):  # replaces cone_edges, which the projective test reads
+        faulty = dual.dual_projective_verdicts(*g, 0.5)[0]
+        chain = dual.dual_projective(*g, 0.5)
+    assert not same(faulty, stock)
+    assert same(faulty, np.where(chain.decided, chain.verdict, -1).astype(np.int8))
+
+
 def test_fused_dual_verdicts_on_grids_origins_and_nan() -> None:
     rng = np.random.default_rng(5)
     m = 100_000
@@ -253,6 +274,9 @@ def test_fused_dual_verdicts_on_grids_origins_and_nan() -> None:
         q[0][rng.random(m) < 0.01] = np.nan
         r = dual.dual_test(*q, 0.5, y_r, detail=False)
         v, status, moved = dual.dual_verdicts(*q, 0.5, y_r)
+        assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8)) and same(status, r.status)  # fmt: skip
+        r = dual.dual_projective(*q, 0.5, y_r)
+        v, status, moved = dual.dual_projective_verdicts(*q, 0.5, y_r)
         assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8)) and same(status, r.status)  # fmt: skip
 
 

@@ -57,6 +57,7 @@ __all__ = [
     "dual_test",
     "dual_verdicts",
     "dual_projective",
+    "dual_projective_verdicts",
     "DEFAULT_BASE_HEIGHT",
 ]
 
@@ -677,12 +678,14 @@ def dual_test(
 #: The steps :func:`dual_test` looks up through this module, by name (the fault catalogue
 #: replaces some of them, as a user's monkeypatch would). :func:`dual_verdicts` fuses them
 #: only while every one is still this module's own.
-_STEPS = ("place", "_placed", "_statuses", "solve_translation", "origin_in_cone", "cone_segment", "cone_edges", "line_to_point", "segments_intersect", "coincident")  # fmt: skip
+_STEPS = ("dual_test", "place", "_placed", "_statuses", "solve_translation", "origin_in_cone", "cone_segment", "cone_edges", "line_to_point", "segments_intersect", "coincident")  # fmt: skip
+#: The same for :func:`dual_projective` and :func:`dual_projective_verdicts`.
+_PROJECTIVE_STEPS = ("dual_projective", "place", "_placed", "_statuses", "cone_edges", "_in_double_cone", "_line_rp", "coincident")  # fmt: skip
 
 
-def _stock_steps() -> bool:
+def _stock_steps(names: tuple[str, ...] = _STEPS) -> bool:
     here = globals()
-    return all(here[name] is fn for name, fn in _STOCK.items())
+    return all(here[name] is _STOCK[name] for name in names)
 
 
 def dual_verdicts(
@@ -728,6 +731,65 @@ def dual_verdicts(
             corner_base=corner_base, corner_other=corner_other, detail=False,
         )  # fmt: skip
         return np.where(r.decided, r.verdict, -1).astype(np.int8), r.status, r.paper_rule_insufficient  # fmt: skip
+    theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
+    m = len(P)
+    t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
+    _translate(P, nP, need, theta, y_r, strict, t, unresolved, insufficient)
+    verdict = np.empty(m, dtype=np.int8)
+    _back_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], t, unresolved, y_r, math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
+    return verdict, status, insufficient
+
+
+def dual_projective_verdicts(
+    p_base: ArrayLike,
+    n_base: ArrayLike,
+    p_other: ArrayLike,
+    n_other: ArrayLike,
+    theta: float,
+    base_height: float = DEFAULT_BASE_HEIGHT,
+    *,
+    corner_base: ArrayLike | None = None,
+    corner_other: ArrayLike | None = None,
+) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+    """:func:`dual_projective`'s verdicts only, fused as :func:`dual_verdicts` fuses the literal test.
+
+    The same one-pair kernels (``_place1``, ``_status1``, ``_cross1``, ``_edges1``,
+    ``_in_double_cone1``) in one loop after the placement: the values of
+    :func:`dual_projective`, bit for bit. A replaced step runs :func:`dual_projective`.
+
+    Returns
+    -------
+    verdict : int8 (M,)
+        1 the line RP lies in both double cones, 0 not, -1 where the status is not OK.
+    status : int8 (M,)
+        :class:`PairStatus` codes.
+    insufficient : bool (M,)
+        All False (the projective test needs no translation); for the same shape of answer.
+
+    Examples
+    --------
+    >>> v, status, _ = dual_projective_verdicts([[0.0, 5.0]] * 2, [[1.0, 0.0]] * 2,
+    ...     [[2.0, 5.0], [2.0, 6.73]], [[-1.0, 0.0]] * 2, np.radians(20))
+    >>> v.tolist(), status.tolist()
+    ([1, 0], [0, 0])
+    """
+    if not _stock_steps(_PROJECTIVE_STEPS):
+        r = dual_projective(
+            p_base, n_base, p_other, n_other, theta, base_height,
+            corner_base=corner_base, corner_other=corner_other,
+        )  # fmt: skip
+        return np.where(r.decided, r.verdict, -1).astype(np.int8), r.status, r.paper_rule_insufficient  # fmt: skip
+    theta, y_r, P, nP, status, _ = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
+    verdict = np.empty(len(P), dtype=np.int8)
+    _projective_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], y_r, math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
+    return verdict, status, np.zeros(len(P), dtype=bool)
+
+
+def _front(
+    p_base: ArrayLike, n_base: ArrayLike, p_other: ArrayLike, n_other: ArrayLike,
+    theta: float, base_height: float, corner_base: Any, corner_other: Any,
+) -> tuple[float, float, Array, Array, NDArray[np.int8], NDArray[np.bool_]]:  # fmt: skip
+    """Checked inputs, then `_front_kernel`: P, nP (column-major), statuses, origin flags."""
     theta, y_r = _checked(theta, base_height)
     cols = [np.asarray(v, float) for v in (p_base, n_base, p_other, n_other)]
     shape = np.broadcast_shapes(*(v.shape for v in cols))
@@ -741,11 +803,20 @@ def dual_verdicts(
         theta == 0.0, c1, c2, _cos2(theta + _trigger(theta)), COINCIDENT_RTOL,
         P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], status, need,
     )  # fmt: skip
-    t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
-    _translate(P, nP, need, theta, y_r, strict, t, unresolved, insufficient)
-    verdict = np.empty(m, dtype=np.int8)
-    _back_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], t, unresolved, y_r, math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
-    return verdict, status, insufficient
+    return theta, y_r, P, nP, status, need
+
+
+@kernel
+def _projective_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict):  # noqa: ANN001, ANN202, PLR0913
+    # `dual_projective` per pair: the line RP in R's double cone (normal +x) and in P's.
+    rmx, rmy, rpx, rpy = _edges1(1.0, 0.0, c, s)
+    for k in range(len(px)):
+        l0, l1, l2 = _cross1(0.0, y_r, 1.0, px[k], py[k], 1.0)
+        hit = _in_double_cone1(l0, l1, l2, 0.0, y_r, rmx, rmy, rpx, rpy, rtol)
+        if hit:
+            mx, my, ex, ey = _edges1(nx[k], ny[k], c, s)
+            hit = _in_double_cone1(l0, l1, l2, px[k], py[k], mx, my, ex, ey, rtol)
+        verdict[k] = (1 if hit else 0) if status[k] == _OK else -1
 
 
 @kernel
@@ -806,36 +877,67 @@ def _finite4(a1, b1, a2, b2):  # noqa: ANN001, ANN202
 Vec3 = tuple[Array, Array, Array]
 
 
-def _cross3(a: Vec3, b: Vec3) -> Vec3:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+def _line_rp(y_r: float, P: Array) -> Vec3:
+    """Homogeneous coordinates of the line RP, R~ x P~ with R = (0, y_R)."""
+    m = len(P)
+    ell = np.empty((3, m))
+    _line_rp_kernel(y_r, P[:, 0], P[:, 1], ell[0], ell[1], ell[2])
+    return ell[0], ell[1], ell[2]
 
 
-def _det3(a: Vec3, b: Vec3, c: Vec3) -> Array:
-    bc = _cross3(b, c)
-    return a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2]
+@kernel
+def _line_rp_kernel(y_r, px, py, l0, l1, l2):  # noqa: ANN001, ANN202
+    for k in range(len(px)):
+        l0[k], l1[k], l2[k] = _cross1(0.0, y_r, 1.0, px[k], py[k], 1.0)
 
 
-def _norm3(a: Vec3) -> Array:
-    return np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+@kernel
+def _cross1(a0, a1, a2, b0, b1, b2):  # noqa: ANN001, ANN202
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-def _lines_through(X: Array, e: Array) -> Vec3:
-    """Homogeneous coordinates (l1, l2, l3) of the line through X along e: X~ x (e, 0)."""
-    return (-e[..., 1], e[..., 0], X[..., 0] * e[..., 1] - X[..., 1] * e[..., 0])
+@kernel
+def _det1(a0, a1, a2, b0, b1, b2, c0, c1, c2):  # noqa: ANN001, ANN202, PLR0913
+    d0, d1, d2 = _cross1(b0, b1, b2, c0, c1, c2)
+    return a0 * d0 + a1 * d1 + a2 * d2
+
+
+@kernel
+def _norm1(a0, a1, a2):  # noqa: ANN001, ANN202
+    return math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
 
 
 def _in_double_cone(ell: Vec3, X: Array, n: Array, theta: float, rtol: float) -> NDArray[np.bool_]:  # fmt: skip
-    # ell = alpha u + beta v with u, v the edge lines; inside (either sign) iff alpha beta >= 0,
-    # i.e. det[ell, v, X~] det[u, ell, X~] >= 0.
+    """Whether the line ``ell`` lies in the double cone at X with normal n (pair by pair)."""
     e_minus, e_plus = cone_edges(n, theta)
-    u, v = _lines_through(X, e_minus), _lines_through(X, e_plus)
-    Xh = (X[..., 0], X[..., 1], np.ones(X.shape[:-1]))
-    da, db = _det3(ell, v, Xh), _det3(u, ell, Xh)
-    scale = rtol * _norm3(ell) * _norm3(Xh)
+    m = len(ell[0])
+    X, em, ep = (np.broadcast_to(v, (m, 2)) for v in (X, e_minus, e_plus))
+    out = np.empty(m, dtype=bool)
+    _double_cone_kernel(ell[0], ell[1], ell[2], X[:, 0], X[:, 1], em[:, 0], em[:, 1], ep[:, 0], ep[:, 1], float(rtol), out)  # fmt: skip
+    return out
+
+
+@kernel
+def _double_cone_kernel(l0, l1, l2, x, y, emx, emy, epx, epy, rtol, out):  # noqa: ANN001, ANN202, PLR0913
+    for k in range(len(out)):
+        out[k] = _in_double_cone1(l0[k], l1[k], l2[k], x[k], y[k], emx[k], emy[k], epx[k], epy[k], rtol)  # fmt: skip
+
+
+@kernel
+def _in_double_cone1(l0, l1, l2, x, y, emx, emy, epx, epy, rtol):  # noqa: ANN001, ANN202, PLR0913
+    # ell = alpha u + beta v with u, v the edge lines (X~ x (e, 0)); inside (either sign) iff
+    # alpha beta >= 0, i.e. det[ell, v, X~] det[u, ell, X~] >= 0.
+    u0, u1, u2 = -emy, emx, x * emy - y * emx
+    v0, v1, v2 = -epy, epx, x * epy - y * epx
+    da = _det1(l0, l1, l2, v0, v1, v2, x, y, 1.0)
+    db = _det1(u0, u1, u2, l0, l1, l2, x, y, 1.0)
+    scale = rtol * _norm1(l0, l1, l2) * _norm1(x, y, 1.0)
     # Touching counts: a determinant within the tolerance is taken as 0.
-    da = np.where(np.abs(da) <= scale * _norm3(v), 0.0, da)
-    db = np.where(np.abs(db) <= scale * _norm3(u), 0.0, db)
-    return da * db >= 0
+    if abs(da) <= scale * _norm1(v0, v1, v2):
+        da = 0.0
+    if abs(db) <= scale * _norm1(u0, u1, u2):
+        db = 0.0
+    return da * db >= 0.0
 
 
 def dual_projective(
@@ -869,8 +971,7 @@ def dual_projective(
     m = len(P)
     R = np.broadcast_to(np.array([0.0, base_height]), (m, 2))
     nR = np.broadcast_to(np.array([1.0, 0.0]), (m, 2))
-    one = np.ones(m)
-    ell = _cross3((R[:, 0], R[:, 1], one), (P[:, 0], P[:, 1], one))  # line RP
+    ell = _line_rp(base_height, P)
     hit = _in_double_cone(ell, R, nR, theta, rtol) & _in_double_cone(ell, P, nP, theta, rtol)
     with np.errstate(divide="ignore", invalid="ignore"):
         # a x + b y = 1  <=>  l1 x + l2 y + l3 = 0 with (a, b) = -(l1, l2) / l3.
@@ -893,4 +994,4 @@ def dual_projective(
     )
 
 
-_STOCK = {name: globals()[name] for name in _STEPS}
+_STOCK = {name: globals()[name] for name in _STEPS + _PROJECTIVE_STEPS}

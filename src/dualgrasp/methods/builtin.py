@@ -72,11 +72,10 @@ class DualProjectiveMethod(DualMethod):
 
     def _verdicts(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
         c = ctx.batch.contacts
-        r = dual.dual_projective(
+        return dual.dual_projective_verdicts(
             *c.gather(i, j), ctx.theta, ctx.base_height,
             corner_base=c.corner[i], corner_other=c.corner[j],
         )  # fmt: skip
-        return np.where(r.decided, r.verdict, UNDECIDED), r.status, r.paper_rule_insufficient
 
 
 class ClosedFormMethod(Method):
