@@ -177,9 +177,11 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
     tot: Counter[str] = Counter()
     for c in rows.values():
         tot.update(c)
+    mods = meta.get("modules")
+    where = "the core" if not mods or set(mods) == set(CORE) else ", ".join(f"`{m.removeprefix('src/dualgrasp/')}`" for m in mods)  # fmt: skip
     lines = [
         f"Sample of {meta['sample']} mutants (seed {meta['seed']}) out of {meta['total']} that "
-        f"cosmic-ray {meta['tool']} generates over the core; {meta['minutes']:.0f} minutes on "
+        f"cosmic-ray {meta['tool']} generates over {where}; {meta['minutes']:.0f} minutes on "
         f"this machine{' (survivors of verify re-run against the checks as committed)' if meta.get('rechecked') else ''}. "
         "Killed by verify: `dualgrasp verify --quick --no-faults` fails; by the suite: verify "
         "passed, the fast test tier fails.",
