@@ -326,3 +326,19 @@ def test_a_kernel_without_a_source_file_compiles_uncached() -> None:
 def test_the_cache_directory_is_named_after_every_kernel_file() -> None:
     d = _jit.cache_dir()
     assert d is None or d.endswith("kernels-" + _jit.source_digest(Path(_jit.__file__).parent))
+
+
+def test_the_y_axis_threshold_of_the_translation() -> None:
+    # P = (a, 0) with its cone around the horizontal: the origin is in it. On the y-axis
+    # (|P_x| <= 1e-12 max(|P|, |y_R|) = 5e-12 here) Q = P is moved off by y_R / 2, the
+    # paper's way; off it the angle rule moves it by a few P_x. Either side of the threshold,
+    # including between it and the kernel's cheap bound (2e-12 (|P_x| + |P_y| + |y_R|)).
+    theta, y_r = math.radians(30), 5.0
+    on = [0.0, 1e-13, 4e-12, 4.99e-12, 5e-12]
+    off = [5.01e-12, 6e-12, 9e-12, 1.3e-11, 1e-9]
+    P = np.array([[a, 0.0] for a in on + off])
+    nP = np.tile([[-1.0, 0.0]], (len(P), 1))
+    t, unresolved, _ = dual.solve_translation(P, nP, theta, y_r)
+    assert not unresolved.any()
+    assert t[: len(on)].tolist() == [0.5 * y_r] * len(on)
+    assert np.all(np.abs(t[len(on) :]) < 1e-6) and np.all(t[len(on) :] != 0.0)
