@@ -22,8 +22,8 @@
   (:func:`dualgrasp.grasps.bench.bench_grasps`);
 - section ``meshes`` (issue 17): grasps sampled and analysed per second on one core, all
   three analyses (:func:`dualgrasp.mesh.bench.mesh_throughput`);
-- the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths, >= 30,000 pairs/s for the
-  direct solver on one core) and of issue 19 (closed form >= 1.0 and dual >= 0.5 times the
+- the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths) and of issue 19 (>= 50,000
+  pairs/s for the direct solver on one core, closed form >= 1.0 and dual >= 0.5 times the
   baseline, <= 16 bytes a pair), each with the measured value and whether it is met.
 
 Every figure is the best of a few repeats (wall time, ``time.perf_counter``; five for the
@@ -58,13 +58,14 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-#: Issue 7's goals: name in ``pairs_per_s`` (or ``extra_pairs_per_s``) -> pairs/s.
+#: Issue 7's goals, raised for the solvers by issue 19 (50,000 pairs/s on one core, from
+#: 30,000): name in ``pairs_per_s`` (or ``extra_pairs_per_s``) -> pairs/s.
 GOALS: dict[str, float] = {
     "dual": 1e7,
     "closed_form": 1e7,
     "gsi_map": 1e7,
-    "lp": 3e4,
-    "socp": 3e4,
+    "lp": 5e4,
+    "socp": 5e4,
 }
 
 #: Issue 19's goals: throughput ratios to the plain numpy baseline, on the same pairs.
