@@ -27,7 +27,7 @@
   baseline, <= 16 bytes a pair), each with the measured value and whether it is met.
 
 Every figure is the best of a few repeats (wall time, ``time.perf_counter``; five for the
-vectorised paths and the baseline, interleaved, three for the rest).
+vectorised paths, the baseline and the direct solvers, three for the rest).
 """
 
 from __future__ import annotations
@@ -277,7 +277,9 @@ def run_bench(
 
     step("direct")
     sp = _solver_pairs(shape, cfg["solver_pairs"])
-    _solver_rates(sp, theta, center, rho, reps, rate, extra)
+    # As many tries as the vectorised paths: a shared machine's quiet moments come and go,
+    # and each try is short (about 0.4 s).
+    _solver_rates(sp, theta, center, rho, cfg["vector_repeats"], rate, extra)
 
     step("cvxpy")
     _cvxpy_rates(sp, cfg["cvxpy_pairs"], theta, center, rho, rate)
