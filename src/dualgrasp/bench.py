@@ -261,7 +261,6 @@ def run_bench(
 
     theta = math.radians(cfg["half_angle_deg"])
     shape = shapes.builtin(cfg["shape"])
-    reps = cfg["repeats"]
     rate: dict[str, float] = {}
     extra: dict[str, float] = {}
     checks: dict[str, Any] = {}
