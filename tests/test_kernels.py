@@ -324,8 +324,10 @@ def test_a_kernel_without_a_source_file_compiles_uncached() -> None:
 
 
 def test_the_cache_directory_is_named_after_every_kernel_file() -> None:
+    # The checkout (an editable install) is writable: the cache lives in its __pycache__.
     d = _jit.cache_dir()
-    assert d is None or d.endswith("kernels-" + _jit.source_digest(Path(_jit.__file__).parent))
+    assert d is not None and Path(d).is_dir()
+    assert Path(d).name == "kernels-" + _jit.source_digest(Path(_jit.__file__).parent)
 
 
 def test_the_y_axis_threshold_of_the_translation() -> None:

@@ -51,7 +51,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["kernel", "OPTIONS", "cache_dir", "source_digest"]
+__all__ = ["kernel", "OPTIONS", "cache_dir", "source_digest", "nan_max", "nan_min"]
 
 #: numba options of every kernel (see the module's docstring).
 OPTIONS: dict[str, Any] = {
@@ -187,3 +187,27 @@ def source_digest(root: Path) -> str:
         if b"@kernel" in text:
             digest.update(str(path.relative_to(root)).encode() + b"\0" + text + b"\0")
     return digest.hexdigest()[:16]
+
+
+@kernel
+def nan_max(a, b):  # noqa: ANN001, ANN201
+    """``max(a, b)``, NaN if either is NaN, as ``np.maximum`` (a kernel).
+
+    Examples
+    --------
+    >>> nan_max(1.0, 2.0), nan_max(float("nan"), 2.0), nan_max(1.0, float("nan"))
+    (2.0, nan, nan)
+    """
+    return a if (a >= b or a != a) else b
+
+
+@kernel
+def nan_min(a, b):  # noqa: ANN001, ANN201
+    """``min(a, b)``, NaN if either is NaN, as ``np.minimum`` (a kernel).
+
+    Examples
+    --------
+    >>> nan_min(1.0, 2.0), nan_min(float("nan"), 2.0), nan_min(1.0, float("nan"))
+    (1.0, nan, nan)
+    """
+    return a if (a <= b or a != a) else b

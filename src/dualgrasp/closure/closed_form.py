@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._jit import kernel
-from ..config import COINCIDENT_RTOL
+from .._jit import kernel, nan_max, nan_min
+from ..config import COINCIDENT_RTOL, MODES
 from ..errors import InputError
 from ..geometry.pairs import coincident1
 from .common import (
@@ -125,13 +125,9 @@ def _chord_terms1(dx, dy, nx, ny):  # noqa: ANN001, ANN202
     return abs(dx * ny - dy * nx), dx * nx + dy * ny
 
 
-def _margins_into(th: float, a1: FloatArray, a2: FloatArray, squeeze: FloatArray, spread: FloatArray, dual: FloatArray) -> None:  # fmt: skip
-    # The two-sided Nguyen margins and the sign-blind margin of every pair.
-    _margins_kernel(th, a1, a2, squeeze, spread, dual)
-
-
 @kernel
 def _margins_kernel(th, a1, a2, squeeze, spread, dual):  # noqa: ANN001, ANN202, PLR0913
+    # The two-sided Nguyen margins and the sign-blind margin of every pair.
     for k in range(len(a1)):
         squeeze[k], spread[k], dual[k] = _margins1(th, a1[k], a2[k])
 
@@ -142,23 +138,13 @@ def _margins1(th, a1, a2):  # noqa: ANN001, ANN202
     # (docs/method.md section 3, 6). angle(-d, n) = pi - angle(d, n): exact to ~4e-16 rad,
     # saves two arctan2 per pair.
     b1, b2 = math.pi - a1, math.pi - a2
-    squeeze = th - _nan_max(a1, b2)  # docs/method.md section 6, squeeze
-    spread = th - _nan_max(b1, a2)  # docs/method.md section 6, spread
+    squeeze = th - nan_max(a1, b2)  # docs/method.md section 6, squeeze
+    spread = th - nan_max(b1, a2)  # docs/method.md section 6, spread
     # docs/method.md section 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle
     # between the line of the pair and the normal line; the line is in both double cones
     # when both are < theta.
-    dual = th - _nan_max(_nan_min(a1, b1), _nan_min(a2, b2))
+    dual = th - nan_max(nan_min(a1, b1), nan_min(a2, b2))
     return squeeze, spread, dual
-
-
-@kernel
-def _nan_max(a, b):  # noqa: ANN001, ANN202
-    return a if (a >= b or a != a) else b  # NaN from either side, as np.maximum
-
-
-@kernel
-def _nan_min(a, b):  # noqa: ANN001, ANN202
-    return a if (a <= b or a != a) else b  # NaN from either side, as np.minimum
 
 
 def sign_blind_margin(
@@ -182,7 +168,7 @@ def sign_blind_margin(
     a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
     m = len(a1)
     out = np.empty(m)
-    _margins_into(th, a1, a2, np.empty(m), np.empty(m), out)
+    _margins_kernel(th, a1, a2, np.empty(m), np.empty(m), out)
     co = coincident(p1a, p2a, None)
     if co.any():
         out[co] = np.nan
@@ -236,7 +222,7 @@ def nguyen_margins(
     a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
     m = len(a1)
     squeeze, spread, dual = np.empty(m), np.empty(m), np.empty(m)
-    _margins_into(th, a1, a2, squeeze, spread, dual)
+    _margins_kernel(th, a1, a2, squeeze, spread, dual)
     co = coincident(p1a, p2a, r)
     if co.any():
         squeeze[co] = np.nan
@@ -612,11 +598,10 @@ def verdict_margins(
     np.arctan2(c1, d1, out=c1)  # the chord angles a1, a2, as in `_chord_angles_into`
     np.arctan2(c2, d2, out=c2)
     r = np.broadcast_to(np.asarray(rho, float), (m,))
-    _verdicts_kernel(px, py, i, j, c1, c2, float(theta), r, _MODE_CODES[mode], theta == 0.0, COINCIDENT_RTOL, margin, dual, verdict, degenerate)  # fmt: skip
+    _verdicts_kernel(px, py, i, j, c1, c2, float(theta), r, MODES.index(mode), theta == 0.0, COINCIDENT_RTOL, margin, dual, verdict, degenerate)  # fmt: skip
 
 
 _NGUYEN_MARGINS = nguyen_margins
-_MODE_CODES = {"any": 0, "squeeze": 1, "spread": 2}
 
 
 @kernel
@@ -636,7 +621,8 @@ def _verdicts_kernel(px, py, i, j, a1, a2, th, rho, mode, all_degenerate, rtol, 
     # degenerate pairs (coincident, or theta = 0).
     for k in range(len(i)):
         squeeze, spread, du = _margins1(th, a1[k], a2[k])
-        mg = squeeze if mode == 1 else (spread if mode == 2 else _nan_max(squeeze, spread))
+        # mode: its index in MODES ("any", "squeeze", "spread"), as Margins.mode_margin reads it
+        mg = squeeze if mode == 1 else (spread if mode == 2 else nan_max(squeeze, spread))
         a, b = i[k], j[k]
         deg = coincident1(px[a], py[a], px[b], py[b], rho[k], True, rtol)
         if deg:

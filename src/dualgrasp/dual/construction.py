@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp._jit import kernel
+from dualgrasp._jit import kernel, nan_min
 from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_theta
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.pairs import coincident, coincident1
@@ -132,6 +132,12 @@ class DualResult:
     def decided(self) -> NDArray[np.bool_]:
         """Pairs whose verdict stands (status OK)."""
         return self.status == PairStatus.OK
+
+    def coded(self) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+        """``(verdict, status, paper_rule_insufficient)`` as :func:`dual_verdicts` returns them:
+        the verdict int8, 1 or 0, and -1 where the status is not OK."""
+        verdict = np.where(self.decided, self.verdict, -1).astype(np.int8)
+        return verdict, self.status, self.paper_rule_insufficient
 
     def status_counts(self) -> dict[str, int]:
         """Number of pairs per status label."""
@@ -365,8 +371,6 @@ def _in_cone1(qx, qy, nx, ny, cc):  # noqa: ANN001, ANN202
     return (qn * qn >= cc * qq) or qq == 0.0
 
 
-# Long on purpose: the admissible set of translations is derived step by step
-# (docs/method.md section 9.1); each step needs the previous ones' arrays.
 def solve_translation(
     P: ArrayLike,
     nP: ArrayLike,
@@ -470,9 +474,8 @@ def _exits_kernel(px, py, ny, nu, a0, theta, y_r, trigger, target, a_star, sign,
         n = _wrap1(nu[q])  # the normal's line angle
         a_star[0, q] = a_star[1, q] = math.nan
         room_ok[0, q] = room_ok[1, q] = False
-        # On the y-axis (|P_x| <= 1e-12 max(|P|, |y_R|)); the cheap bound first, the exact
-        # scale only near the threshold.
-        if abs(x) <= 1e-12 * (2.0 * (abs(x) + abs(y) + abs(y_r))) and abs(x) <= 1e-12 * max(math.hypot(x, y), abs(y_r)):  # fmt: skip
+        # On the y-axis: |P_x| <= 1e-12 max(|P|, |y_R|).
+        if _within(abs(x), 1e-12, x, y, y_r):
             # Q's direction is vertical for every t: is the vertical in the cone?
             axis[q] = 1 if abs(_wrap1(half_pi - n)) <= theta + trigger else 2
             continue
@@ -487,7 +490,7 @@ def _exits_kernel(px, py, ny, nu, a0, theta, y_r, trigger, target, a_star, sign,
             exit_ = a0[q] + sg * (theta - sg * d)  # the cone's edge is left at nu + sign theta
             room = sg * (sg * half_pi - exit_)
             step = 0.5 * room
-            a_star[r, q] = exit_ + sg * (target if (target <= step or target != target) else step)
+            a_star[r, q] = exit_ + sg * nan_min(target, step)
             sign[r, q] = sg
             room_ok[r, q] = room > 2.0 * trigger
 
@@ -500,11 +503,17 @@ def _landing_kernel(px, py, tan_a, a, sign, y_r, target, tt, again, a2):  # noqa
     for q in range(len(px)):
         x, y = px[q], py[q]
         tt[q] = x * tan_a[q] - y
-        hit = abs(y_r + tt[q]) <= 1e-9 * (2.0 * (abs(x) + abs(y) + abs(y_r)))
-        again[q] = hit and abs(y_r + tt[q]) <= 1e-9 * max(math.hypot(x, y), abs(y_r))
+        again[q] = _within(abs(y_r + tt[q]), 1e-9, x, y, y_r)
         if again[q]:
             step = 0.5 * abs(sign[q] * half_pi - a[q])
-            a2[q] = a[q] + sign[q] * 0.25 * (target if (target <= step or target != target) else step)
+            a2[q] = a[q] + sign[q] * 0.25 * nan_min(target, step)
+
+
+@kernel
+def _within(v, rel, x, y, y_r):  # noqa: ANN001, ANN202
+    # v <= rel * max(|P|, |y_R|), P = (x, y): the cheap bound 2 (|x| + |y| + |y_R|) of the
+    # scale first (most pairs are far from the threshold), libm's hypot only near it.
+    return v <= rel * (2.0 * (abs(x) + abs(y) + abs(y_r))) and v <= rel * max(math.hypot(x, y), abs(y_r))  # fmt: skip
 
 
 @kernel
@@ -537,14 +546,20 @@ def _choose_kernel(k, axis, ny, y_r, tt, room_ok, strict, t, unresolved, insuffi
 # --------------------------------------------------------------------------------------
 
 
+def _corner_flags(corner1: Any, corner2: Any, m: int) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:  # fmt: skip
+    """Both contacts' corner flags as (m,) views (all False where None)."""
+    c1, c2 = (np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (m,)) for c in (corner1, corner2))  # fmt: skip
+    return c1, c2
+
+
 def _statuses(
     P: Array, base_height: float, theta: float, corner1: Any, corner2: Any, m: int
 ) -> NDArray[np.int8]:
     # P = R (coincident contacts): R sits at (0, y_R) in the placed frame.
     R = np.broadcast_to(np.array([0.0, base_height]), P.shape)
-    corners = [np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (m,)) for c in (corner1, corner2)]  # fmt: skip
+    c1, c2 = _corner_flags(corner1, corner2, m)
     status = np.empty(m, dtype=np.int8)
-    _status_kernel(coincident(R, P), theta == 0.0, corners[0], corners[1], status)
+    _status_kernel(coincident(R, P), theta == 0.0, c1, c2, status)
     return status
 
 
@@ -730,7 +745,7 @@ def dual_verdicts(
             p_base, n_base, p_other, n_other, theta, base_height, strict=strict,
             corner_base=corner_base, corner_other=corner_other, detail=False,
         )  # fmt: skip
-        return np.where(r.decided, r.verdict, -1).astype(np.int8), r.status, r.paper_rule_insufficient  # fmt: skip
+        return r.coded()
     theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
     m = len(P)
     t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
@@ -778,7 +793,7 @@ def dual_projective_verdicts(
             p_base, n_base, p_other, n_other, theta, base_height,
             corner_base=corner_base, corner_other=corner_other,
         )  # fmt: skip
-        return np.where(r.decided, r.verdict, -1).astype(np.int8), r.status, r.paper_rule_insufficient  # fmt: skip
+        return r.coded()
     theta, y_r, P, nP, status, _ = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
     verdict = np.empty(len(P), dtype=np.int8)
     _projective_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], y_r, math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
@@ -795,7 +810,7 @@ def _front(
     shape = np.broadcast_shapes(*(v.shape for v in cols))
     pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
     m = len(pb)
-    c1, c2 = (np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (m,)) for c in (corner_base, corner_other))  # fmt: skip
+    c1, c2 = _corner_flags(corner_base, corner_other, m)
     P, nP = _columns((m, 2)), _columns((m, 2))
     status, need = np.empty(m, dtype=np.int8), np.empty(m, dtype=bool)
     _front_kernel(

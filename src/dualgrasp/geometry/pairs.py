@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp._jit import kernel
+from dualgrasp._jit import kernel, nan_max
 from dualgrasp.config import COINCIDENT_RTOL
 
 if TYPE_CHECKING:
@@ -60,14 +60,10 @@ def coincident1(x1, y1, x2, y2, rho, with_rho, rtol):  # noqa: ANN001, ANN201, P
     """One pair of :func:`coincident` (a kernel: the dual test's fused kernel calls it)."""
     dx, dy = x2 - x1, y2 - y1
     dist2 = dx * dx + dy * dy
-    # The scale is the max-norm of both points (and rho): max propagating NaN.
-    s1, s2 = abs(x1), abs(x2)
-    ay1, ay2 = abs(y1), abs(y2)
-    s1 = s1 if (s1 >= ay1 or s1 != s1) else ay1
-    s2 = s2 if (s2 >= ay2 or s2 != s2) else ay2
-    scale = s1 if (s1 >= s2 or s1 != s1) else s2
+    # The scale is the max-norm of both points (and rho), NaN if any is.
+    scale = nan_max(nan_max(abs(x1), abs(y1)), nan_max(abs(x2), abs(y2)))
     if with_rho:
-        scale = scale if (scale >= rho or scale != scale) else rho
+        scale = nan_max(scale, rho)
     tol = rtol * scale
     return dist2 <= tol * tol
 

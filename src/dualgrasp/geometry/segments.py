@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp._jit import kernel
+from dualgrasp._jit import kernel, nan_max, nan_min
 
 __all__ = ["segments_intersect", "RTOL"]
 
@@ -105,15 +105,14 @@ def _intersect_kernel(ax, ay, a2x, a2y, bx, by, b2x, b2y, rtol, with_point, hit,
 def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):  # noqa: ANN001, ANN201, PLR0913, PLR0915
     """One pair of :func:`segments_intersect`: ``(hit, x, y)``, the point NaN unless asked
     for and found (a kernel: the dual test's fused kernel calls it too)."""
-    # The max and min below propagate NaN as np.maximum and np.minimum do: a pair with a NaN
+    # The max and min propagate NaN, as np.maximum and np.minimum do: a pair with a NaN
     # coordinate gets a NaN tolerance, so every comparison with it is False.
     nan = math.nan
     eax, eay, ebx, eby = x2 - x1, y2 - y1, u2 - u1, v2 - v1
     wx, wy = u1 - x1, v1 - y1  # b1 - a1
     scale = abs(x1)
     for v in (y1, x2, y2, u1, v1, u2, v2):
-        av = abs(v)
-        scale = scale if (scale >= av or scale != scale) else av
+        scale = nan_max(scale, abs(v))
     tol = rtol * scale
     o1 = eax * wy - eay * wx  # b1 against a's line
     o2 = eax * (wy + eby) - eay * (wx + ebx)  # b2 against a's line
@@ -127,9 +126,7 @@ def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):  # noqa: ANN00
     # but disjoint segments (each end within the tolerance of the other's line) apart.
     ok = True
     for lo1, hi1, lo2, hi2 in ((x1, x2, u1, u2), (u1, u2, x1, x2), (y1, y2, v1, v2), (v1, v2, y1, y2)):  # fmt: skip
-        lo = lo1 if (lo1 <= hi1 or lo1 != lo1) else hi1
-        hi = lo2 if (lo2 >= hi2 or lo2 != lo2) else hi2
-        ok = ok and (lo <= hi + tol)
+        ok = ok and (nan_min(lo1, hi1) <= nan_max(lo2, hi2) + tol)
     # Not both ends strictly on the same side of the other's line.
     ok = ok and not ((o1 > za) and (o2 > za)) and not ((o1 < -za) and (o2 < -za))
     ok = ok and not ((o3 > zb) and (o4 > zb)) and not ((o3 < -zb) and (o4 < -zb))
@@ -142,8 +139,7 @@ def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):  # noqa: ANN00
             dx, dy = eax, eay
         else:
             dx, dy = ebx, eby
-        norm = math.hypot(dx, dy)
-        norm = norm if (norm >= 1e-300 or norm != norm) else 1e-300
+        norm = nan_max(math.hypot(dx, dy), 1e-300)
         dx, dy = dx / norm, dy / norm
         pa1, pa2 = x1 * dx + y1 * dy, x2 * dx + y2 * dy
         pb1, pb2 = u1 * dx + v1 * dy, u2 * dx + v2 * dy
