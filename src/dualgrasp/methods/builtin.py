@@ -35,11 +35,14 @@ class DualMethod(Method):
     default = True
     #: The literal construction's statuses feed the classifier's ``origin`` cause.
     literal = True
+    #: The function of :mod:`dualgrasp.dual.construction` giving the verdicts, statuses and
+    #: flags, looked up through the module at each call (so a replacement is what runs).
+    verdicts_of = "dual_verdicts"
 
     def _verdicts(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
         """Verdicts (int8, undecided where the status is not OK), statuses, insufficient."""
         c = ctx.batch.contacts
-        return dual.dual_verdicts(
+        return getattr(dual, self.verdicts_of)(
             *c.gather(i, j), ctx.theta, ctx.base_height,
             corner_base=c.corner[i], corner_other=c.corner[j],
         )  # fmt: skip
@@ -69,13 +72,7 @@ class DualProjectiveMethod(DualMethod):
     name = "dual_projective"
     description = "the same test in homogeneous coordinates, without translation"
     literal = False
-
-    def _verdicts(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
-        c = ctx.batch.contacts
-        return dual.dual_projective_verdicts(
-            *c.gather(i, j), ctx.theta, ctx.base_height,
-            corner_base=c.corner[i], corner_other=c.corner[j],
-        )  # fmt: skip
+    verdicts_of = "dual_projective_verdicts"
 
 
 class ClosedFormMethod(Method):
