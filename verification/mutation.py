@@ -279,15 +279,15 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     import cosmic_ray
 
+    modules = tuple(args.module) if args.module else CORE
+    unknown = sorted(set(modules) - set(CORE))
+    if unknown:  # refused before the tree is copied
+        print(f"mutation.py: not in the core: {', '.join(unknown)}", file=sys.stderr)
+        return 2
     t0 = time.perf_counter()
     work = Path(tempfile.mkdtemp(prefix="dualgrasp-mutation-"))
     try:
         _copy_tree(work)
-        modules = tuple(args.module) if args.module else CORE
-        unknown = sorted(set(modules) - set(CORE))
-        if unknown:
-            print(f"mutation.py: not in the core: {', '.join(unknown)}", file=sys.stderr)
-            return 2
         cfg = _config(work, args.timeout, modules)
         db = work / "session.sqlite"
         subprocess.run(["cosmic-ray", "init", str(cfg), str(db)], cwd=work, check=True, env=_env(work))  # fmt: skip
