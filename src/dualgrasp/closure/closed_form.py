@@ -84,7 +84,7 @@ class Margins:
             return self.squeeze
         if mode == "spread":
             return self.spread
-        return np.maximum(self.squeeze, self.spread)
+        return np.maximum(self.squeeze, self.spread)  # as `_verdicts_kernel` (fused path)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain Python lists; NaN (coincident pairs) becomes None."""
