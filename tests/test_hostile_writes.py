@@ -180,13 +180,28 @@ def test_allowed_destinations_new_previous_empty_and_forced(sandbox, tmp_path):
 
 def test_a_report_replaces_its_previous_output(sandbox, tmp_path):
     shutil.copytree(sandbox / "data", tmp_path / "data")
+    r = run_hostile(report_cmd("rep"), watch=tmp_path, allowed=[tmp_path / "rep"], cwd=tmp_path)
+    assert r.returncode == 0 and not r.stderr_lines and not r.changed, (r.stderr, r.changed)
+    first = json.loads((tmp_path / "rep" / MARKER).read_text())["files"]
+    r = run_hostile(report_cmd("rep"), watch=tmp_path, allowed=[tmp_path / "rep"], cwd=tmp_path)
+    assert r.returncode == 0 and not r.stderr_lines and not r.changed, (r.stderr, r.changed)
+    assert sorted(json.loads((tmp_path / "rep" / MARKER).read_text())["files"]) == sorted(first)
+    assert (tmp_path / "rep" / "figures").is_dir()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["data", "rep"]
+
+
+def test_a_marker_without_a_manifest_licenses_nothing(sandbox, tmp_path):
+    """A marker of the first format (no manifest) says a directory was a report, not which
+    files it wrote: its files are the user's until --force (issue 32)."""
+    shutil.copytree(sandbox / "data", tmp_path / "data")
     (tmp_path / "rep").mkdir()
     (tmp_path / "rep" / MARKER).write_text(json.dumps({"format": "dualgrasp-output/1", "kind": "report"}))  # fmt: skip
     (tmp_path / "rep" / "stale.html").write_text("old")
-    r = run_hostile(report_cmd("rep"), watch=tmp_path, allowed=[tmp_path / "rep"], cwd=tmp_path)
-    assert r.returncode == 0 and not r.stderr_lines and not r.changed, (r.stderr, r.changed)
+    r = run_hostile(report_cmd("rep"), watch=tmp_path, cwd=tmp_path)
+    r.assert_refused("earlier dualgrasp", "--force")
+    r = run_hostile(report_cmd("rep", "--force"), watch=tmp_path, allowed=[tmp_path / "rep"], cwd=tmp_path)  # fmt: skip
+    assert r.returncode == 0 and not r.changed, (r.stderr, r.changed)
     assert not (tmp_path / "rep" / "stale.html").exists() and (tmp_path / "rep" / "figures").is_dir()  # fmt: skip
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["data", "rep"]
 
 
 def test_a_vanished_working_directory_is_one_line(tmp_path):
@@ -212,10 +227,17 @@ def test_a_killed_report_leaves_only_what_the_next_run_removes(sandbox, tmp_path
     p.wait(timeout=30)
     leftover = list(tmp_path.glob(".rep.*.tmp"))
     assert len(leftover) == 1 and not out.exists()  # killed while drawing
-    (tmp_path / ".rep.abcd1234.old" / "previous").mkdir(parents=True)  # killed mid-swap
-    r = run_hostile(["report", "--from", sandbox / "results", "--out", out], watch=tmp_path, allowed=[out])  # fmt: skip
+    # killed mid-swap: a replaced output moved aside, its marker naming it and its target
+    from dualgrasp._files import _marker_bytes
+
+    old = tmp_path / ".rep.abcd1234.old"
+    (old / "previous").mkdir(parents=True)
+    (old / MARKER).write_bytes(_marker_bytes("replaced", leftover={"dir": str(old), "target": str(out)}))  # fmt: skip
+    # and a user's folder of the same shape, without that marker: never taken for one
+    (tmp_path / ".rep.user.old" / "previous").mkdir(parents=True)
+    r = run_hostile(["report", "--from", sandbox / "results", "--out", out], watch=tmp_path, allowed=[out, old, *leftover])  # fmt: skip
     assert r.returncode == 0, r.stderr
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]  # both cleaned
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".rep.user.old", "rep"]  # ours cleaned  # fmt: skip
 
 
 def test_a_live_temporary_directory_is_not_taken_for_a_leftover(tmp_path):
@@ -224,6 +246,8 @@ def test_a_live_temporary_directory_is_not_taken_for_a_leftover(tmp_path):
     with atomic_directory(tmp_path / "rep") as tmp:
         assert _remove_leftovers(tmp_path, "rep") == 0 and tmp.is_dir()  # its lock is held
     (tmp_path / ".rep.x.tmp").mkdir()  # not ours (no marker): left alone
+    assert _remove_leftovers(tmp_path, "rep") == 0
+    shutil.copy(tmp_path / "rep" / MARKER, tmp_path / ".rep.x.tmp" / MARKER)  # a copied marker
     assert _remove_leftovers(tmp_path, "rep") == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == [".rep.x.tmp", "rep"]
 
@@ -337,7 +361,7 @@ def test_enospc_while_an_audit_writes_its_records_is_one_line(tmp_path, monkeypa
     out = tmp_path / "res"
     assert main(["audit", "square", "--angle", "30", "--samples", "8", "--methods", "dual", "--out", str(out)]) == 2  # fmt: skip
     assert capsys.readouterr().err.splitlines() == ["dualgrasp audit: error: somewhere/file.json: No space left on device"]  # fmt: skip
-    assert sorted(p.name for p in out.iterdir()) == [MARKER, ".lock", "tasks"]
+    assert sorted(p.name for p in out.iterdir()) == [MARKER, ".lock", "index.json", "tasks"]  # the manifest of the tasks to come
     assert list((out / "tasks").iterdir()) == []
 
 

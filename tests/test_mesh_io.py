@@ -124,7 +124,8 @@ def test_sample_then_check_is_reproducible(tmp_path, capsys):
     f = tmp_path / "g.json"
     assert main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f)]) == 0
     first = f.read_text()
-    assert main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f)]) == 0
+    assert main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f)]) == 2  # exists
+    assert main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f), "--force"]) == 0  # fmt: skip
     assert f.read_text() == first and len(json.loads(first)["grasps"]) == 12
 
 
@@ -133,7 +134,10 @@ def test_audit_resumes_and_report_from_results(tmp_path):
     spec = AuditSpec(objects=("box", "cylinder"), half_angles=(16.6992, 38.6598), grasps=16, seed=0)
     r1 = run_audit(spec, out, scheduler="sync")
     assert (r1.tasks, r1.done, r1.skipped, r1.failed) == (4, 4, 0, 0)
-    (out / "records" / "cylinder--38.6598.json").unlink()
+    (row,) = [t for t in json.loads((out / "index.json").read_text())["tasks"] if t["input"] == "cylinder--38.6598"]  # fmt: skip
+    (out / "tasks" / f"{row['key']}.json").unlink()
+    with pytest.raises(InputError, match="missing, though the mesh audit's manifest lists it"):
+        load_records(out)  # a record the audit wrote and that is gone is named
     r2 = run_audit(spec, out, scheduler="sync")
     assert (r2.skipped, r2.done) == (3, 4)
     recs = load_records(out)
@@ -141,7 +145,7 @@ def test_audit_resumes_and_report_from_results(tmp_path):
     # The same grasps at both angles of an object.
     assert recs[0]["grasps"] == recs[1]["grasps"]
     other = AuditSpec(objects=("box",), half_angles=(10.0,), grasps=16, seed=0)
-    with pytest.raises(InputError, match="another audit"):
+    with pytest.raises(InputError, match="another mesh audit"):
         run_audit(other, out, scheduler="sync")
     rep = tmp_path / "rep"
     assert main(["mesh", "report", "--from", str(out), "--out", str(rep)]) == 0

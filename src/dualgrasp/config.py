@@ -48,6 +48,9 @@ __all__ = [
     "MAX_PAIRS",
     "OUTPUT_MIN_FREE_BYTES",
     "MAX_RECORD_BYTES",
+    "OUTPUT_MAX_FILES",
+    "MESH_MAX_RECORD_BYTES",
+    "OUTPUT_MAX_MARKER_BYTES",
     "PAIR_BYTES_BASE",
     "PAIR_BYTES_FAST",
     "PAIR_BYTES_SOLVER",
@@ -155,6 +158,11 @@ OUTPUT_MIN_FREE_BYTES = 512 << 10
 #: An audit record is a few kB (20 disagreements kept); a record file larger than this is
 #: damaged and is not read (a link to /dev/zero is not a regular file and is not read either).
 MAX_RECORD_BYTES = 16 << 20
+#: A previous output is checked file by file against its manifest before it is replaced: at
+#: most this many entries are walked (a report holds tens), and a manifest (the marker file)
+#: larger than this is not a dualgrasp manifest.
+OUTPUT_MAX_FILES = 100_000
+OUTPUT_MAX_MARKER_BYTES = 16 << 20
 #: Bytes a cross-check keeps per pair: always (the closed form's verdict and degenerate flag,
 #: the cause), per vectorised method (verdict, status, origin flag), per solver method
 #: (verdict, float64 optimum, int16 status), and for epsilon (float64).
@@ -367,6 +375,9 @@ MESH_GRASPS = 200
 #: Most grasps ``mesh sample|check|report|audit --grasps`` take (about 2.5 ms and a few KB
 #: a grasp on the box: the cap is about two minutes, not the hours --grasps 10^9 would be).
 MESH_MAX_GRASPS = 50_000
+#: A mesh audit record holds each grasp (about 600 bytes): the largest a record of
+#: MESH_MAX_GRASPS grasps can be, and a bit; a larger record file is damaged and not read.
+MESH_MAX_RECORD_BYTES = MESH_MAX_GRASPS * 1024 + (1 << 20)
 #: Seed of the grasp samplers when the user gives none (runs are reproducible by default).
 MESH_SEED = 0
 #: A jaw contact lies on a section contour when it is within this fraction of the mesh's

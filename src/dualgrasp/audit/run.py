@@ -291,6 +291,9 @@ def run_audit(
     with store.lock():  # one audit at a time on a RESULTS
         records, todo = _open_store(store, tasks)
         skipped, total = len(records), len(tasks)
+        # the manifest of what this run expects, before it runs: a report on an unfinished
+        # audit knows which records are still to come, and which were written and are gone
+        store.write_index(index_document(tasks, store, records, started, finished=False))
         if progress is not None:
             progress("audit", skipped, total)
         log.info("%d tasks: %d recorded already, %d to run", total, skipped, len(todo))

@@ -5,20 +5,15 @@
 task completes; ``RESULTS/index.json`` (the manifest, :func:`index_document`) is written
 atomically when an audit ends. :func:`summarise_records` totals any list of records.
 
-Trust
-    Each record carries ``checksum``, the SHA-256 of the rest of it
-    (:func:`~dualgrasp.audit.tasks.record_checksum`), and its identity: the input's name,
-    kind and file digest and every parameter, from which its key (and file name) is
-    derived (:func:`~dualgrasp.audit.tasks.identity_key`). A record is trusted only when
-    the checksum matches, the key matches its identity and file name, and every field has
-    its type (:func:`record_problem`); a damaged record is named in a warning and redone by
-    a resumed audit, and refused (one line) by ``dualgrasp report --from``.
-Lock and marker
-    ``RESULTS/.lock`` is held (``fcntl.flock``, released by the kernel when the process
-    ends, however it ends) while an audit writes, so a second audit on the same RESULTS is
-    refused in one line; ``RESULTS/.dualgrasp-output`` marks the directory as an audit's
-    (:mod:`dualgrasp._files`), and a non-empty directory without it (other than an audit's
-    results from before markers) is never written into.
+Trust and lock
+    The store is :class:`dualgrasp._store.RecordStore` with the planar audit's
+    :data:`SCHEMA`: each record carries its checksum and identity, is trusted only when
+    :func:`record_problem` finds nothing, and is named and redone when damaged; a run holds
+    a lock on the directory itself, so a second audit on the same RESULTS is refused in one
+    line even when ``.lock`` was deleted; ``RESULTS/.dualgrasp-output`` marks the directory
+    as an audit's (:mod:`dualgrasp._files`), and a directory holding anything else is never
+    written into. ``index.json`` lists the tasks of the last run (written when it starts
+    and when it ends): a record it lists as written and that is gone is named by a report.
 
 Examples
 --------
@@ -28,29 +23,17 @@ Examples
 
 from __future__ import annotations
 
-import contextlib
-import json
 import math
 import os
-import re
 import time
-from collections.abc import Iterable, Iterator, Mapping, Sequence
-from pathlib import Path
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from dualgrasp import __version__
-from dualgrasp._files import MARKER, atomic_write_json, output_kind, write_marker
-from dualgrasp._plain import plain as _plain
-from dualgrasp.audit.tasks import RECORD_FORMAT, AuditTask, identity_key, record_checksum
-from dualgrasp.config import MAX_RECORD_BYTES
-from dualgrasp.errors import InputError
+from dualgrasp._store import RecordSchema, RecordStore
+from dualgrasp.audit.tasks import RECORD_FORMAT, AuditTask
 
-try:
-    import fcntl
-except ImportError:  # pragma: no cover - Windows: no lock
-    fcntl = None  # type: ignore[assignment]
-
-__all__ = ["INDEX_FORMAT", "ResultsStore", "record_problem", "summarise_records", "index_document"]  # fmt: skip
+__all__ = ["INDEX_FORMAT", "SCHEMA", "ResultsStore", "record_problem", "summarise_records", "index_document"]  # fmt: skip
 
 INDEX_FORMAT = "dualgrasp-audit-index/1"
 
@@ -73,8 +56,6 @@ def _counts(d: Any) -> bool:
 
 
 _INPUT_FIELDS = {"spec": str, "kind": str, "name": str, "sha256": str}
-#: A task key (:func:`~dualgrasp.audit.tasks.identity_key`): 32 hex digits, a file name.
-_KEY = re.compile(r"[0-9a-f]{32}")
 
 
 def _field_problem(record: dict[str, Any]) -> str | None:
@@ -123,11 +104,16 @@ def _field_problem(record: dict[str, Any]) -> str | None:
     return "status is neither ok nor error"
 
 
+#: The planar audit's records and manifest in the one record store.
+SCHEMA = RecordSchema(kind="audit", record_format=RECORD_FORMAT, index_format=INDEX_FORMAT, fields=_field_problem, noun="audit")  # fmt: skip
+
+
 def record_problem(record: Any, key: str | None = None) -> str | None:
     """Why ``record`` is not a whole, untouched record (of ``key``, when given); None if it is.
 
-    Checked in turn: the format, the key (the file's name, and the hash of the record's
-    identity: :func:`~dualgrasp.audit.tasks.identity_key`), the checksum
+    Checked in turn (:meth:`dualgrasp._store.RecordSchema.problem`): the format, the key
+    (the file's name, and the hash of the record's identity:
+    :func:`~dualgrasp.audit.tasks.identity_key`), the checksum
     (:func:`~dualgrasp.audit.tasks.record_checksum`) and the type of every field read by
     the totals and the reports.
 
@@ -136,27 +122,12 @@ def record_problem(record: Any, key: str | None = None) -> str | None:
     >>> record_problem({"format": "x"})
     'not a record of this format (dualgrasp-audit-record/2)'
     """
-    if not isinstance(record, dict) or record.get("format") != RECORD_FORMAT:
-        return f"not a record of this format ({RECORD_FORMAT})"
-    if key is not None and record.get("key") != key:
-        return "its key is not its file's name"
-    if record.get("checksum") != record_checksum(record):
-        return "its checksum does not match its content"
-    problem = _field_problem(record)
-    if problem:
-        return problem
-    version = record.get("version")
-    if not isinstance(version, str) or record["key"] != identity_key(record["input"], record["params"], version):  # fmt: skip
-        return "its key does not match its input and parameters"
-    return None
+    return SCHEMA.problem(record, key)
 
 
-class ResultsStore:
-    """The results directory: ``tasks/<key>.json`` (one record per task) and ``index.json``.
-
-    Records are written atomically, so a reader (or a resumed audit) sees a whole record or
-    none; temporary files are hidden (``.<key>.json.*.tmp``) and never taken for records.
-    Each is written with its checksum and read only if :func:`record_problem` finds none.
+class ResultsStore(RecordStore):
+    """The planar audit's results directory: :class:`dualgrasp._store.RecordStore` with
+    :data:`SCHEMA` (``tasks/<key>.json``, ``index.json``, the lock).
 
     Examples
     --------
@@ -175,97 +146,12 @@ class ResultsStore:
     """
 
     def __init__(self, root: str | os.PathLike[str]) -> None:
-        self.root = Path(root)
-        self.tasks_dir = self.root / "tasks"
-        self.index_path = self.root / "index.json"
-
-    def create(self) -> None:
-        """Make the directories and the marker.
-
-        Raises
-        ------
-        InputError
-            RESULTS is a file, cannot be written, or is a non-empty directory that is not an
-            audit's results (it is never written into).
-        """
-        if self.root.exists() and not self.root.is_dir():
-            raise InputError(f"{self.root}: exists and is not a directory")
-        if self.root.is_dir() and output_kind(self.root) != "audit":
-            names = set(os.listdir(self.root))
-            legacy = (self.tasks_dir.is_dir() and names <= {"tasks", "index.json", ".lock", MARKER})  # fmt: skip
-            if names and not legacy:
-                raise InputError(f"{self.root}: holds files that are not an audit's results; give a new or empty directory")  # fmt: skip
-        try:
-            self.tasks_dir.mkdir(parents=True, exist_ok=True)
-            if output_kind(self.root) != "audit":
-                write_marker(self.root, "audit")
-        except OSError as exc:
-            raise InputError(f"{self.root}: cannot write here: {exc.strerror or exc}") from None
-
-    @contextlib.contextmanager
-    def lock(self) -> Iterator[None]:
-        """Hold ``RESULTS/.lock`` for the body: one audit at a time writes here.
-
-        Raises
-        ------
-        InputError
-            Another process holds it (the message names its pid).
-        """
-        path = self.root / ".lock"
-        try:
-            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-        except OSError as exc:
-            raise InputError(f"{self.root}: cannot write here: {exc.strerror or exc}") from None
-        try:
-            if fcntl is not None:
-                try:
-                    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                except OSError:
-                    other = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
-                    raise InputError(f"{self.root}: another audit is running on it (pid {other}); wait for it or give another --out") from None  # fmt: skip
-            os.ftruncate(fd, 0)
-            os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-            yield
-        finally:
-            os.close(fd)
-
-    def path(self, key: str) -> Path:
-        """Where the record of ``key`` lives."""
-        return self.tasks_dir / f"{key}.json"
-
-    def keys(self) -> list[str]:
-        """Keys of the record files present (sorted; not checked)."""
-        if not self.tasks_dir.is_dir():
-            return []
-        return sorted(p.stem for p in self.tasks_dir.glob("*.json") if not p.name.startswith("."))
+        super().__init__(root, SCHEMA)
 
     @staticmethod
     def valid(record: Any, key: str | None = None) -> bool:
         """A whole, untouched record of this format (and of ``key``): :func:`record_problem`."""
         return record_problem(record, key) is None
-
-    def check(self, key: str) -> tuple[dict[str, Any] | None, str | None]:
-        """``(record, None)`` for a trusted record of ``key``; ``(None, why)`` for a damaged
-        one; ``(None, None)`` when there is none."""
-        path = self.path(key)
-        if not path.exists():
-            return None, None
-        try:
-            if not path.is_file():  # a link to /dev/zero or a FIFO would be read without end
-                return None, "not a regular file"
-            if path.stat().st_size > MAX_RECORD_BYTES:
-                return None, f"larger than {MAX_RECORD_BYTES:,} bytes"
-            record = json.loads(path.read_text(encoding="utf-8"))
-        except OSError as exc:
-            return None, f"cannot be read: {exc.strerror or exc}"
-        except (ValueError, RecursionError):  # UnicodeDecodeError is a ValueError
-            return None, "not whole JSON"
-        problem = record_problem(record, key)
-        return (None, problem) if problem else (record, None)
-
-    def load(self, key: str) -> dict[str, Any] | None:
-        """The record of ``key``, or None if it is missing, unreadable, not whole or damaged."""
-        return self.check(key)[0]
 
     @staticmethod
     def is_done(record: dict[str, Any] | None) -> bool:
@@ -273,82 +159,6 @@ class ResultsStore:
         if record is None:
             return False
         return record["status"] == "ok" or bool(record["error"].get("final"))
-
-    def write(self, record: Mapping[str, Any]) -> None:
-        """Write one record atomically under its key, with its checksum (``tasks/`` made as
-        needed)."""
-        rec = _plain(dict(record))
-        rec["checksum"] = record_checksum(rec)
-        atomic_write_json(self.path(str(record["key"])), rec)
-
-    def records(self, keys: Iterable[str] | None = None) -> Iterator[dict[str, Any]]:
-        """Every record (of ``keys``, or all present), in key order; missing ones skipped.
-
-        Raises
-        ------
-        InputError
-            A record is damaged (named, with why): it is never trusted.
-        """
-        for key in self.keys() if keys is None else keys:
-            rec, problem = self.check(str(key))
-            if problem:
-                raise InputError(f"{self.path(str(key))}: damaged audit record ({problem}); run the audit again to redo it")  # fmt: skip
-            if rec is not None:
-                yield rec
-
-    def write_index(self, index: Mapping[str, Any]) -> None:
-        """Write the manifest atomically (RESULTS made as needed)."""
-        atomic_write_json(self.index_path, _plain(dict(index)))
-
-    def load_index(self) -> dict[str, Any] | None:
-        """The manifest, or None when there is none (an audit that did not finish).
-
-        Raises
-        ------
-        InputError
-            ``index.json`` is there but damaged (not JSON, tasks that are not record keys,
-            parameters that are not a mapping): a report must not guess which records count.
-        """
-        if not self.index_path.exists():
-            return None
-        problem = None
-        try:
-            if not self.index_path.is_file() or self.index_path.stat().st_size > MAX_RECORD_BYTES << 4:  # fmt: skip
-                problem = "not a regular file of a manifest's size"
-            else:
-                index = json.loads(self.index_path.read_text(encoding="utf-8"))
-        except OSError as exc:
-            problem = f"cannot be read: {exc.strerror or exc}"
-        except (ValueError, RecursionError):
-            problem = "not whole JSON"
-        if problem is None:
-            if not isinstance(index, dict) or index.get("format") != INDEX_FORMAT:
-                problem = f"not a manifest of this format ({INDEX_FORMAT})"
-            elif not isinstance(index.get("tasks"), list) or not all(isinstance(r, dict) and isinstance(r.get("key"), str) and _KEY.fullmatch(r["key"]) for r in index["tasks"]):  # fmt: skip
-                problem = "its tasks are not record keys"
-            elif not isinstance(index.get("params"), dict):
-                problem = "its params are not a mapping"
-        if problem:
-            raise InputError(f"{self.index_path}: damaged audit manifest ({problem}); run the audit again to rewrite it")  # fmt: skip
-        return index
-
-    def remove_stale_temporaries(self, older_than_s: float = 60.0) -> int:
-        """Delete temporary files a killed audit left behind; return how many.
-
-        Called with the lock held, so no other audit is writing: every temporary file is
-        a leftover (``older_than_s`` guards writers that do not take the lock).
-        """
-        if not self.tasks_dir.is_dir():
-            return 0
-        now, removed = time.time(), 0
-        for p in [*self.tasks_dir.glob(".*.tmp"), *self.root.glob(".index.json.*.tmp")]:
-            try:
-                if now - p.stat().st_mtime > older_than_s:
-                    p.unlink()
-                    removed += 1
-            except OSError:
-                pass
-        return removed
 
 
 # --------------------------------------------------------------------------------------
@@ -418,8 +228,10 @@ def summarise_records(records: Sequence[Mapping[str, Any]], *, slowest: int = 5)
     }
 
 
-def index_document(tasks: Sequence[AuditTask], store: ResultsStore, records: Mapping[str, dict[str, Any]], started: str) -> dict[str, Any]:  # fmt: skip
-    """The manifest ``index.json`` of an audit: its tasks, their status and the totals."""
+def index_document(tasks: Sequence[AuditTask], store: ResultsStore, records: Mapping[str, dict[str, Any]], started: str, *, finished: bool = True) -> dict[str, Any]:  # fmt: skip
+    """The manifest ``index.json`` of an audit: its tasks, their status and the totals
+    (a cache for people reading the file: reports recompute them from the records).
+    ``finished=False`` for the manifest written when a run starts."""
     rows = []
     for t in tasks:
         rec = records.get(t.key)
@@ -437,7 +249,7 @@ def index_document(tasks: Sequence[AuditTask], store: ResultsStore, records: Map
         "format": INDEX_FORMAT,
         "version": __version__,
         "started": started,
-        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z") if finished else None,
         "params": {k: v for k, v in first.items() if k != "half_angle_deg"},
         "tasks": rows,
         "summary": summarise_records([r for r in (records.get(t.key) for t in tasks) if r]),

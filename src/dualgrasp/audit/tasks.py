@@ -19,8 +19,6 @@ Examples
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import os
 import socket
@@ -31,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp import __version__, closure
+from dualgrasp import __version__, _store, closure
 from dualgrasp.audit.inputs import FileChangedError, ShapeInput, load_input_file
 from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT
 from dualgrasp.errors import DualGraspError, InputError
@@ -87,38 +85,13 @@ def task_key(inp: ShapeInput, params: Mapping[str, Any]) -> str:
 
 
 def identity_key(input_id: Mapping[str, Any], params: Mapping[str, Any], version: str, record_format: str = RECORD_FORMAT) -> str:  # fmt: skip
-    """:func:`task_key` from plain values: the input's ``kind``, ``name`` and ``sha256``, the
-    parameters, the version and the record format (how a record's key is checked against the
-    identity it carries)."""
-    ident = {
-        "format": record_format,
-        "version": version,
-        "input": {k: input_id[k] for k in ("kind", "name", "sha256")},
-        "params": dict(params),
-    }
-    text = json.dumps(ident, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:32]
+    """:func:`task_key` from plain values (:func:`dualgrasp._store.identity_key` in the
+    planar record format): how a record's key is checked against the identity it carries."""
+    return _store.identity_key(input_id, params, version, record_format)
 
 
-def record_checksum(record: Mapping[str, Any]) -> str:
-    """SHA-256 of a record's content: its canonical JSON (keys sorted) without ``checksum``.
-
-    Written into each record by :meth:`~dualgrasp.audit.store.ResultsStore.write` and
-    checked whenever a record is read: an edited number or type changes it. It detects
-    damage and hand edits, not a forger (who can recompute it), so records are also checked
-    field by field (:func:`dualgrasp.audit.store.record_problem`).
-
-    Examples
-    --------
-    >>> a = record_checksum({"x": 1.5, "y": [1, 2]})
-    >>> a == record_checksum({"y": [1, 2], "x": 1.5, "checksum": "old"})
-    True
-    >>> a == record_checksum({"x": 1.25, "y": [1, 2]})
-    False
-    """
-    body = {k: v for k, v in record.items() if k != "checksum"}
-    text = json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=False)
-    return hashlib.sha256(text.encode()).hexdigest()
+#: SHA-256 of a record's content without ``checksum`` (:func:`dualgrasp._store.record_checksum`).
+record_checksum = _store.record_checksum
 
 
 # --------------------------------------------------------------------------------------

@@ -117,8 +117,9 @@ def add_force_option(parser: argparse.ArgumentParser) -> None:
     """``--force``: let ``--out`` replace a directory that is not a previous report."""
     parser.add_argument(
         "--force", action="store_true",
-        help="replace --out even if it holds files dualgrasp did not write (never the "
-        "working or home directory, /, a mount point or a directory holding an input)",
+        help="replace --out even if it holds files the previous report did not write, or "
+        "files changed since (they are deleted); never the working or home directory, /, "
+        "a mount point, a symbolic link or a directory holding an input",
     )  # fmt: skip
 
 

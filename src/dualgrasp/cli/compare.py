@@ -121,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
         from dualgrasp.cli.audit import quiet_dask
 
         quiet_dask(args.verbose)
-    from dualgrasp._files import adopt_output_dir, check_output_dir
+    from dualgrasp._files import check_output_dir
 
     # every rule of --out and a write probe before the work (minutes on a large corpus)
     inputs = [c for c in args.corpus if not str(c).startswith("random:")]
@@ -144,9 +144,7 @@ def run(args: argparse.Namespace) -> int:
         "seed": args.seed, "corpus": list(args.corpus), "mu_sd": args.mu_sd,
         "runner": "dask" if (args.workers or args.scheduler) else "in-process",
     }  # fmt: skip
-    if args.force:  # only now, once the work is done: --force makes DIR replaceable
-        adopt_output_dir(out_dir)
-    out = write_comparison_report(results, summary, out_dir, settings, seconds)
+    out = write_comparison_report(results, summary, out_dir, settings, seconds, force=args.force)
     if args.json:
         emit_json({k: out[k] for k in ("headline", "correlation", "difference", "regret", "counts", "seconds")})  # fmt: skip
     else:

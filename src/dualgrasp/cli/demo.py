@@ -43,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import time
 
-    from dualgrasp._files import adopt_output_dir, check_output_dir
+    from dualgrasp._files import check_output_dir
     from dualgrasp.cli._progress import ProgressBars
     from dualgrasp.compare.analysis import analyse
     from dualgrasp.dual.paper import PAPER, RESIDUAL_NOTE, SHAPE_NAME
@@ -61,8 +61,6 @@ def run(args: argparse.Namespace) -> int:
         )
     with ProgressBars() as bars:
         analysis = analyse(SHAPE_NAME, angles, samples=args.samples, progress=bars)
-    if args.force:
-        adopt_output_dir(out)
     # The committed reports/paper/ is what this writes on a clean checkout, byte for byte:
     # no date (unless SOURCE_DATE_EPOCH is set), no timings unless asked, and the command
     # recorded without --out (where the report goes does not change what it says).
@@ -73,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         [analysis], out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE,
         command=f"dualgrasp demo --samples {args.samples}" + (" --timings" if args.timings else ""),
         reproducible=True, timings=args.timings,
-        extra={"robustness": quadrangle_robustness(angles)}, sections=sections,
+        extra={"robustness": quadrangle_robustness(angles)}, sections=sections, force=args.force,
     )  # fmt: skip
     seconds = time.perf_counter() - t0
     shape = summary["shapes"][0]

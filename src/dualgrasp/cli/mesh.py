@@ -3,11 +3,16 @@
 Sub-commands::
 
     dualgrasp mesh info MESH [--json]
-    dualgrasp mesh sample MESH --out GRASPS.json [--grasps N] [--sampler antipodal|uniform|mixed] [--seed S]
+    dualgrasp mesh sample MESH --out GRASPS.json [--force] [--grasps N] [--sampler antipodal|uniform|mixed] [--seed S]
     dualgrasp mesh check MESH (--angle DEG | --mu MU)... [--grasps N | --grasp-file F] [--normals face|vertex] [--per-grasp] [--json]
-    dualgrasp mesh report MESH (--angle DEG | --mu MU)... --out DIR [--grasps N | --grasp-file F]
+    dualgrasp mesh report MESH (--angle DEG | --mu MU)... --out DIR [--force] [--grasps N | --grasp-file F]
     dualgrasp mesh audit SET... (--angle DEG | --mu MU)... --out RESULTS [--grasps N] [--objects K] [--workers K] [--scheduler S]
-    dualgrasp mesh report --from RESULTS --out DIR
+    dualgrasp mesh report --from RESULTS --out DIR [--force]
+
+Every output goes through the project's one guarded path (dualgrasp._files): checked before
+any work, written atomically, a previous report replaced only when it holds exactly the files
+its manifest lists (--force otherwise), never /, home, the working directory, a mount point,
+a symbolic link or a folder holding an input.
 
 MESH is a mesh file (.obj, .stl, .ply, .off, .glb) or a built-in primitive (box, cylinder,
 sphere); SET a directory of meshes, a mesh file, or a published set (pybullet:random_urdfs,
@@ -24,6 +29,7 @@ from typing import Any
 from dualgrasp.cli._common import (
     add_angle_options,
     add_exit_zero_option,
+    add_force_option,
     angles_from,
     emit_json,
     findings_status,
@@ -39,19 +45,6 @@ SAMPLERS = ("antipodal", "uniform", "mixed")
 #: --grasps (checked before the mesh loads), --seed (NumPy's generators take no negative seed)
 grasp_count = int_in(1, MESH_MAX_GRASPS, "grasps (about 2.5 ms each)")
 seed_value = int_in(0)
-
-
-def _check_grasp_out(out: str) -> None:
-    """--out of ``mesh sample``: a file name in an existing directory, checked before the work."""
-    from pathlib import Path
-
-    from dualgrasp.errors import InputError
-
-    p = Path(out)
-    if p.is_dir():
-        raise InputError(f"--out {out}: is a directory; give the grasp file's name (GRASPS.json)")
-    if not p.parent.is_dir():
-        raise InputError(f"--out {out}: the directory {str(p.parent)!r} does not exist")
 
 
 #: --sampling-mu: a finite friction coefficient >= 0
@@ -87,7 +80,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     q = msub.add_parser("sample", help="sample jaw grasps and write them as a grasp file")
     _mesh_arg(q)
     _grasp_options(q)
-    q.add_argument("--out", required=True, metavar="FILE", help="the grasp file to write (JSON)")
+    q.add_argument("--out", required=True, metavar="FILE", help="the grasp file to write (JSON; a new file, or --force to replace one)")  # fmt: skip
+    q.add_argument("--force", action="store_true", help="replace --out if it exists (never a symbolic link or an input)")  # fmt: skip
     q.set_defaults(run=run_sample)
 
     q = msub.add_parser("check", help="every grasp by the planar and the 3-D methods; causes of disagreement")  # fmt: skip
@@ -104,7 +98,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument("--from", dest="results", metavar="RESULTS", help="an audit's results directory")  # fmt: skip
     add_angle_options(q, multiple=True, required=False)
     _grasp_options(q)
-    q.add_argument("--out", required=True, metavar="DIR", help="the report directory")
+    q.add_argument("--out", required=True, metavar="DIR", help="the report directory (replaced atomically; only an empty one or a previous report)")  # fmt: skip
+    add_force_option(q)
     q.set_defaults(run=run_report)
 
     q = msub.add_parser("audit", help="an object set, one Dask task per object and angle, resumable")  # fmt: skip
@@ -159,11 +154,16 @@ def _grasps(args: argparse.Namespace, mesh: Any) -> Any:
     return sampling.mixed_grasps(mesh, args.grasps, cone=cone, seed=args.seed)
 
 
+def _grasp_inputs(args: argparse.Namespace) -> list[str]:
+    return [args.grasp_file] if getattr(args, "grasp_file", None) else []
+
+
 def run_sample(args: argparse.Namespace) -> int:
+    from dualgrasp._files import check_output_file
     from dualgrasp.mesh.grasp_file import write_jaw_grasps
     from dualgrasp.mesh.load import load_mesh
 
-    _check_grasp_out(args.out)
+    check_output_file(args.out, inputs=[args.mesh, *_grasp_inputs(args)], force=args.force)
     mesh = load_mesh(args.mesh)
     g = _grasps(args, mesh)
     write_jaw_grasps(args.out, g)
@@ -224,14 +224,21 @@ def run_check(args: argparse.Namespace) -> int:
 
 
 def run_report(args: argparse.Namespace) -> int:
+    from dualgrasp._files import check_output_dir
     from dualgrasp.errors import InputError
     from dualgrasp.mesh.audit import load_records
     from dualgrasp.report.mesh import write_object_report, write_set_report
 
+    if args.results and args.mesh:
+        raise InputError("give either MESH or --from RESULTS, not both")
+    inputs = [args.results] if args.results else [x for x in [args.mesh, *_grasp_inputs(args)] if x]  # fmt: skip
+    # every rule of --out and a write probe, before the analysis (dualgrasp._files)
+    out = check_output_dir(args.out, kind="report", inputs=inputs, force=args.force)
     if args.results:
-        if args.mesh:
-            raise InputError("give either MESH or --from RESULTS, not both")
-        s = write_set_report(args.out, load_records(args.results))
+        records = load_records(args.results)
+        # the meshes the report re-analyses are inputs too: never inside what is replaced
+        check_output_dir(out, kind="report", inputs=sorted({r["object"] for r in records}), force=args.force)  # fmt: skip
+        s = write_set_report(out, records, force=args.force)
         for a in s["angles"]:
             print(f"{a['half_angle_deg']:.4g} deg: {a['grasps']} grasps on {a['objects']} objects, disagree {100 * a['share_disagree']:.1f}%, unexplained {a['unexplained']}")  # fmt: skip
         print(f"report written to {args.out}")
@@ -241,16 +248,19 @@ def run_report(args: argparse.Namespace) -> int:
     if angles_from(args) is None:
         raise InputError("give --angle DEG or --mu MU")
     _, geom, decisions = _analyse(args)
-    write_object_report(args.out, geom, decisions)
+    write_object_report(out, geom, decisions, force=args.force)
     print(f"report written to {args.out}")
     return 0
 
 
 def run_audit(args: argparse.Namespace) -> int:
+    from dualgrasp._files import check_output_dir
     from dualgrasp.mesh.audit import AuditSpec, load_records
     from dualgrasp.mesh.audit import run_audit as run
     from dualgrasp.mesh.objects import resolve_set
 
+    # RESULTS: new, empty or a mesh audit's; writable, with room; before any mesh loads
+    check_output_dir(args.out, kind="mesh-audit", inputs=args.sets)
     objects: list[str] = []
     for spec in args.sets:
         objects += [str(p) for p in resolve_set(spec, limit=args.objects)]

@@ -84,7 +84,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from dualgrasp._files import adopt_output_dir, check_output_dir
+    from dualgrasp._files import check_output_dir
     from dualgrasp.errors import InputError
 
     if args.from_results and args.shape:
@@ -98,9 +98,7 @@ def run(args: argparse.Namespace) -> int:
             from dualgrasp.report.audit import write_audit_report
         except ModuleNotFoundError as exc:  # pragma: no cover - depends on the audit module
             raise InputError(f"audit reports are not available: {exc}") from None
-        if args.force:
-            adopt_output_dir(out)
-        write_audit_report(args.from_results, out)
+        write_audit_report(args.from_results, out, force=args.force)
         if not args.quiet:
             print(f"audit report written to {args.out}/index.html")
         return 0
@@ -136,11 +134,10 @@ def run(args: argparse.Namespace) -> int:
                     progress=bars,
                 )  # fmt: skip
             )
-    if args.force:  # only now, once the analysis is done: --force makes DIR replaceable
-        adopt_output_dir(out)
     summary = write_report(
-        analyses, out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE
-    )
+        analyses, out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE,
+        force=args.force,
+    )  # fmt: skip
     if not args.quiet:
         print(
             f"report written to {args.out}/index.html ({len(shapes)} shapes, {len(angles)} angles, unexplained {summary['unexplained']})"

@@ -11,7 +11,9 @@ Formats
 
 Normals are inward; non-unit normals are normalised (a note says so); a zero normal, a
 non-finite number, a grasp with fewer than 2 contacts and mixed dimensions are errors whose
-one-line message names the file and the grasp (the CLI exits 2).
+one-line message names the file and the grasp (the CLI exits 2). No message quotes the
+file: a grasp is named by its index or its name's :func:`~dualgrasp.errors.token`, a CSV
+cell by its line and column, a refused value by its JSON type.
 
 Examples
 --------
@@ -31,12 +33,13 @@ from pathlib import Path
 from typing import Any
 
 from dualgrasp.config import (
+    GRASP_CONTACTS,
     GRASP_MAX_CONTACTS,
     GRASP_MAX_FILE_BYTES,
     GRASP_MAX_GRASP_CONTACTS,
     MAX_JSON_DEPTH,
 )
-from dualgrasp.errors import DualGraspError, InputError
+from dualgrasp.errors import DualGraspError, InputError, json_problem, token
 
 from .model import GraspBatch
 
@@ -51,15 +54,22 @@ def _num(value: Any, what: str) -> float:
         return math.nan
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise InputError(f"{what} must be a number, got {_short(value)}")
-    out = float(value)
+    try:
+        out = float(value)
+    except OverflowError:  # a JSON integer of hundreds of digits
+        raise InputError(f"{what} must be a finite number, got an integer too large for a float") from None  # fmt: skip
     if not math.isfinite(out):  # JSON's 1e999 decodes to inf: never a default in disguise
         raise InputError(f"{what} must be a finite number, got {value!r}")
     return out
 
 
 def _short(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
+    """A refused JSON value as a message shows it: by its JSON type, never its content."""
+    if isinstance(value, str):
+        return "a string"
+    if value is None or isinstance(value, bool):
+        return "null" if value is None else str(value).lower()
+    return {list: "an array", dict: "an object"}.get(type(value), type(value).__name__)
 
 
 def _name(obj: dict[str, Any], k: int) -> str:
@@ -67,6 +77,11 @@ def _name(obj: dict[str, Any], k: int) -> str:
     if isinstance(name, bool) or not isinstance(name, str | int):
         raise InputError(f"grasp {k}: 'name' must be a string or an integer, got {_short(name)}")
     return str(name)
+
+
+def _shown(name: str) -> str:
+    """A grasp's name as a message shows it (a token: the name is the file's content)."""
+    return token(name)
 
 
 def _check_counts(objects: Sequence[Any]) -> None:
@@ -104,36 +119,49 @@ def grasps_from_objects(
             raise InputError(f"grasp {k}: expected an object with 'points' and 'normals'")
         name = _name(obj, k)
         if name in seen:  # results are reported by name: two grasps of one name are ambiguous
-            raise InputError(f"grasps {seen[name]} and {k} are both named {name!r} (names must be unique)")  # fmt: skip
+            raise InputError(f"grasps {seen[name]} and {k} are both named '{_shown(name)}' (names must be unique)")  # fmt: skip
         seen[name] = k
+        label = f"grasp {_shown(name)}"
         for key in ("points", "normals"):
             if key not in obj:
-                raise InputError(f"grasp {name}: missing {key!r}")
+                raise InputError(f"{label}: missing {key!r}")
             if not isinstance(obj[key], list) or not all(isinstance(r, list) for r in obj[key]):
-                raise InputError(f"grasp {name}: {key!r} must be a list of [x, y] or [x, y, z]")
+                raise InputError(f"{label}: {key!r} must be a list of [x, y] or [x, y, z]")
             if len({len(r) for r in obj[key]}) > 1:
-                raise InputError(f"grasp {name}: {key!r} mixes 2-D and 3-D rows (mixed dimensions)")
+                raise InputError(f"{label}: {key!r} mixes 2-D and 3-D rows (mixed dimensions)")
             for r in obj[key]:
                 for x in r:
-                    _num(x, f"grasp {name}: {key}")
-        g_mu = _num(obj.get("mu"), f"grasp {name}: mu")
+                    _num(x, f"{label}: {key}")
+        g_mu = _num(obj.get("mu"), f"{label}: mu")
         if math.isnan(g_mu):
             if mu is None:
-                raise InputError(f"grasp {name}: no 'mu' and no --angle/--mu given")
+                raise InputError(f"{label}: no 'mu' and no --angle/--mu given")
             g_mu = float(mu)
         pts.append(obj["points"])
         nrm.append(obj["normals"])
         mus.append(g_mu)
-        gammas.append(_num(obj.get("gamma"), f"grasp {name}: gamma"))
-        rhos.append(_num(obj.get("rho"), f"grasp {name}: rho"))
+        gammas.append(_num(obj.get("gamma"), f"{label}: gamma"))
+        rhos.append(_num(obj.get("rho"), f"{label}: rho"))
         names.append(name)
-    return GraspBatch.from_lists(
-        pts, nrm, mus, contact=contact, gamma=gammas, rho=rhos, names=names, source=source
-    )
+    lists = (pts, nrm, mus)
+    options = {"contact": contact, "gamma": gammas, "rho": rhos, "source": source}
+    try:
+        return GraspBatch.from_lists(*lists, names=names, **options)
+    except DualGraspError:
+        # from_lists names a refused grasp by its name; build again under the names' tokens so
+        # the message shows no more of the file than a token (the same check fails the same way)
+        GraspBatch.from_lists(*lists, names=[_shown(n) for n in names], **options)
+        raise
 
 
 def _csv_objects(text: str) -> list[dict[str, Any]]:
-    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
+    reader = csv.reader(io.StringIO(text))
+    try:
+        rows = [r for r in reader if r and not r[0].lstrip().startswith("#")]
+    except csv.Error as exc:  # "line contains NUL", "field larger than field limit": no content
+        raise InputError(
+            f"malformed CSV at line {reader.line_num}: {token(str(exc), 48)}"
+        ) from None
     if not rows:
         raise InputError("empty CSV")
     if len(rows) - 1 > GRASP_MAX_CONTACTS:
@@ -148,34 +176,41 @@ def _csv_objects(text: str) -> list[dict[str, Any]]:
     grasps: dict[str, dict[str, Any]] = {}
     last = None
     for line, r in enumerate(rows[1:], start=2):
-        try:
-            vals = {h: float(r[col[h]]) for h in need[1:]}
-        except (IndexError, ValueError):
-            raise InputError(f"line {line}: expected numbers in columns {','.join(need[1:])}") from None
+        if len(r) <= max(col[h] for h in need):
+            raise InputError(f"line {line}: {len(r)} cells; expected numbers in columns {','.join(need[1:])}")  # fmt: skip
+        vals = {}
+        for h in need[1:]:  # the column that failed, by its header name, not the cell's text
+            try:
+                vals[h] = float(r[col[h]])
+            except ValueError:
+                raise InputError(f"line {line}, column {h}: not a number (expected numbers in columns {','.join(need[1:])})") from None  # fmt: skip
         gid = r[col["grasp"]].strip()
         if gid != last and gid in grasps:  # a grasp's rows are one block: no silent merging
-            raise InputError(f"line {line}: the rows of grasp {gid!r} are not consecutive (a grasp id used twice?)")  # fmt: skip
+            raise InputError(f"line {line}: the rows of grasp '{_shown(gid)}' are not consecutive (a grasp id used twice?)")  # fmt: skip
         last = gid
         g = grasps.setdefault(gid, {"name": gid, "points": [], "normals": []})
         if len(g["points"]) >= GRASP_MAX_GRASP_CONTACTS:
-            raise InputError(f"grasp {gid}: more than {GRASP_MAX_GRASP_CONTACTS:,} contacts (the hull oracle's cost grows faster than linearly in n)")  # fmt: skip
+            raise InputError(f"line {line}: grasp {_shown(gid)}: more than {GRASP_MAX_GRASP_CONTACTS:,} contacts (the hull oracle's cost grows faster than linearly in n)")  # fmt: skip
         axes = "xyz"[:dim]
         g["points"].append([vals[a] for a in axes])
         g["normals"].append([vals["n" + a] for a in axes])
-        if "mu" in col and r[col["mu"]].strip():
+        cell = r[col["mu"]] if "mu" in col and col["mu"] < len(r) else ""  # a short row: no mu
+        if cell.strip():
             try:
-                m = float(r[col["mu"]])
+                m = float(cell)
             except ValueError:
-                raise InputError(f"line {line}: mu must be a number") from None
+                raise InputError(f"line {line}, column mu: mu must be a number") from None
             if not math.isfinite(m):
-                raise InputError(f"line {line}: mu must be a finite number, got {r[col['mu']].strip()!r}")  # fmt: skip
+                raise InputError(f"line {line}, column mu: mu must be a finite number, got {m!r}")  # fmt: skip
             if "mu" in g and g["mu"] != m:
-                raise InputError(f"line {line}: grasp {gid} has two values of mu")
+                raise InputError(f"line {line}: grasp {_shown(gid)} has two values of mu")
             g["mu"] = m
     return list(grasps.values())
 
 
-def read_grasps(path: str | Path, *, mu: float | None = None, contact: str | None = None) -> GraspBatch:
+def read_grasps(
+    path: str | Path, *, mu: float | None = None, contact: str | None = None
+) -> GraspBatch:
     """Read and validate a grasp file (.json, .jsonl or .csv); errors name the file.
 
     ``mu`` is the friction coefficient of grasps whose record gives none; a JSON document's
@@ -212,6 +247,8 @@ def read_grasps(path: str | Path, *, mu: float | None = None, contact: str | Non
                 raise InputError("expected a list of grasps or an object with 'grasps'")
         if not isinstance(contact, str | None):
             raise InputError(f"'contact' must be one of frictionless, hard, soft; got {_short(contact)}")  # fmt: skip
+        if contact and contact not in GRASP_CONTACTS:  # from_lists quotes it
+            raise InputError(f"'contact' must be one of {', '.join(GRASP_CONTACTS)}; got '{token(contact)}'")  # fmt: skip
         return grasps_from_objects(objects, mu=mu, contact=contact or "hard", source=str(p))
     except DualGraspError as exc:
         raise type(exc)(f"{p}: {exc}") from None
@@ -226,9 +263,9 @@ def _json(text: str, where: str) -> Any:
         raise InputError(f"{where}JSON nested too deeply (more than {MAX_JSON_DEPTH} levels; a grasp file needs 4)")  # fmt: skip
     try:
         return json.loads(text, parse_constant=_constant)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{where}not JSON ({exc.msg}, line {exc.lineno})") from None
-    except ValueError as exc:
+    except json.JSONDecodeError as exc:  # its str() is ours to write: exc.doc is the file
+        raise InputError(f"{where}not JSON at {json_problem(exc)}") from None
+    except ValueError as exc:  # _constant's own message, or the integer-digits limit
         raise InputError(f"{where}{exc}") from None
 
 

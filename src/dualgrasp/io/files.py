@@ -1,7 +1,9 @@
 """Reading shapes and contact lists from files, with validation.
 
 Every problem becomes a :class:`~dualgrasp.errors.ShapeError` or
-:class:`~dualgrasp.errors.InputError` whose message names the file and the problem.
+:class:`~dualgrasp.errors.InputError` whose message names the file, the place (line and
+column, key) and the problem, and quotes none of the file's content (at most a short token,
+:func:`dualgrasp.errors.token`): the file may be a link to a secret.
 
 Formats
 -------
@@ -40,7 +42,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp.config import MAX_COORDINATE, MAX_FILE_BYTES, MAX_JSON_DEPTH, MAX_VERTICES
-from dualgrasp.errors import ContactError, InputError, ShapeError
+from dualgrasp.errors import ContactError, InputError, ShapeError, json_problem, token
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
 
@@ -245,10 +247,8 @@ def parse_json(text: str, name: str, max_depth: int = MAX_JSON_DEPTH) -> Any:
         )
     try:
         return json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as exc:
-        raise InputError(
-            f"{name}: malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"
-        ) from None
+    except json.JSONDecodeError as exc:  # its str() is ours to write: exc.doc is the file
+        raise InputError(f"{name}: malformed JSON at {json_problem(exc)}") from None
     except RecursionError:  # pragma: no cover - the depth check comes first
         raise InputError(f"{name}: JSON nested too deeply") from None
     except ValueError as exc:
@@ -279,8 +279,9 @@ def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape
     kind = data.get("kind", "polygon" if "vertices" in data else None)
     if kind is None:
         raise ShapeError('malformed shape: missing "kind"')
-    if not isinstance(kind, str) or kind not in KINDS:
-        raise ShapeError(f"unknown kind {kind!r} (expected one of: {', '.join(KINDS)})")
+    if not isinstance(kind, str) or kind not in KINDS:  # a token of the value, no more
+        shown = f"'{token(kind)}'" if isinstance(kind, str) else f"(a JSON {_json_type(kind)})"
+        raise ShapeError(f"unknown kind {shown} (expected one of: {', '.join(KINDS)})")
     name = data.get("name", kind)
     if not isinstance(name, str):
         raise ShapeError('malformed shape: "name" must be a string')
@@ -288,6 +289,7 @@ def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape
     for key in ("vertices", "points", "a", "b", "n", "center", "rotation_deg", "start"):
         if key in data:
             _reject_booleans(data[key], f'"{key}"')
+    _check_scalars(data, kind)
     common: dict[str, Any] = {"name": name, "start": start, "source": source}
     try:
         if kind == "polygon":
@@ -302,6 +304,30 @@ def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape
         )
     except TypeError as exc:  # a parameter of the wrong JSON type
         raise ShapeError(f"malformed {kind}: {exc}") from None
+
+
+def _check_scalars(data: dict[str, Any], kind: str) -> None:
+    """Raise ShapeError naming the key (not the value) when a scalar parameter is no number.
+
+    The constructors in :mod:`dualgrasp.geometry.shapes` quote a refused value; a value from a
+    file is refused here first, by its JSON type. Numeric strings (``"2"``) stay accepted.
+    """
+    for key in ("a", "b", "n", "rotation_deg", "start"):
+        value = data.get(key, 0.0)
+        try:
+            float(value)
+        except (TypeError, ValueError):
+            raise ShapeError(
+                f'malformed {kind}: "{key}" must be a number, not a JSON {_json_type(value)}'
+            ) from None
+        except OverflowError:  # a JSON integer of hundreds of digits
+            raise ShapeError(f'malformed {kind}: "{key}" is too large a number') from None
+
+
+def _json_type(value: Any) -> str:
+    """The JSON name of a decoded value's type (a message names it instead of quoting it)."""
+    names = {bool: "boolean", int: "number", float: "number", str: "string", list: "array", dict: "object"}  # fmt: skip
+    return "null" if value is None else names.get(type(value), type(value).__name__)
 
 
 def _required(data: dict[str, Any], key: str) -> Any:
@@ -322,19 +348,23 @@ def read_shape_csv(path: str | Path) -> Shape:
         cells = [c.strip() for c in line.split(",")]
         if not rows and [c.lower() for c in cells] == ["x", "y"]:
             continue
+        # the place and the problem, never the line itself (the file may be a link to a secret)
         if len(cells) != 2:
             raise InputError(
-                f"{path}: malformed CSV at line {lineno}: expected 'x,y', got {line[:60]!r}"
+                f"{path}: malformed CSV at line {lineno}: expected 2 numbers x,y, found "
+                f"{len(cells)} cell{'s' if len(cells) != 1 else ''}"
             )
-        try:
-            x, y = float(cells[0]), float(cells[1])
-        except ValueError:
-            raise InputError(
-                f"{path}: malformed CSV at line {lineno}: not a number in {line[:60]!r}"
-            ) from None
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise ShapeError(f"{path}: non-finite number at line {lineno}: {line[:60]!r}")
-        rows.append((x, y))
+        xy = []
+        for column, cell in enumerate(cells, start=1):
+            try:
+                xy.append(float(cell))
+            except ValueError:
+                raise InputError(
+                    f"{path}: malformed CSV at line {lineno}, column {column}: not a number"
+                ) from None
+            if not math.isfinite(xy[-1]):
+                raise ShapeError(f"{path}: non-finite number at line {lineno}, column {column}")
+        rows.append((xy[0], xy[1]))
         if len(rows) > MAX_VERTICES:  # stop reading: the polygon would be refused anyway
             raise ShapeError(
                 f"{path}: more than the {MAX_VERTICES:,} vertices a shape may have "
@@ -421,7 +451,7 @@ def read_contact_pairs(path: str | Path) -> ContactPairs:
     ]  # fmt: skip
     if not numbered:
         raise InputError(f"{path}: malformed contact CSV: empty file")
-    cols = _pair_columns(path, numbered[0][1])
+    cols = _pair_columns(path, *numbered[0])
     values = [_pair_row(path, lineno, line, cols) for lineno, line in numbered[1:]]
     if not values:
         raise InputError(f"{path}: malformed contact CSV: no pairs")
@@ -429,9 +459,18 @@ def read_contact_pairs(path: str | Path) -> ContactPairs:
     return ContactPairs.from_arrays(a[:, 0:2], a[:, 2:4], a[:, 4:6], a[:, 6:8], source=str(path))
 
 
-def _pair_columns(path: Path, header_line: str) -> list[int]:
+def _csv_cells(path: Path, lineno: int, line: str) -> list[str]:
+    """The cells of one CSV line; the csv module's refusal (a field over its size limit) as
+    one InputError (its text is a fixed phrase: no content)."""
+    try:
+        return next(csv.reader([line]), [])
+    except csv.Error as exc:
+        raise InputError(f"{path}: malformed contact CSV at line {lineno}: {token(str(exc), 48)}") from None  # fmt: skip
+
+
+def _pair_columns(path: Path, lineno: int, header_line: str) -> list[int]:
     """The column of each of ``_PAIR_COLUMNS`` in the header line."""
-    header = [h.strip() for h in next(csv.reader([header_line]))]
+    header = [h.strip() for h in _csv_cells(path, lineno, header_line)]
     missing = [c for c in _PAIR_COLUMNS if c not in header]
     if missing:
         raise InputError(
@@ -443,7 +482,7 @@ def _pair_columns(path: Path, header_line: str) -> list[int]:
 
 def _pair_row(path: Path, lineno: int, line: str, cols: list[int]) -> list[float]:
     """The 8 numbers of one pair's line, checked: finite, and no zero normal."""
-    row = next(csv.reader([line]))
+    row = _csv_cells(path, lineno, line)
     try:
         vals = [float(row[c]) for c in cols]
     except (ValueError, IndexError):

@@ -284,22 +284,25 @@ def _read_npy(path: Path, data: bytes) -> NDArray[Any]:
             else np.lib.format.read_array_header_2_0(fh)
         )
     except (ValueError, OSError, EOFError) as exc:
-        raise InputError(f"{path}: not a NumPy .npy array ({_first_line(exc)})") from None
+        # NumPy's text quotes the header it could not parse: name the failure, not the text
+        raise InputError(f"{path}: not a NumPy .npy array (a malformed header: {type(exc).__name__})") from None  # fmt: skip
     shape, _, dtype = header
-    if dtype.kind not in "biuf":
+    if dtype.kind not in "biuf":  # by kind: a structured dtype's str() lists the file's field names
+        what = _DTYPE_KINDS.get(dtype.kind, "other")
         raise InputError(
-            f"{path}: a .npy mask holds booleans, integers or floats, not {dtype} values"
+            f"{path}: a .npy mask holds booleans, integers or floats, not {what} values"
         )
     if len(shape) == 3 and shape[2] == 1:
         shape = shape[:2]
     if len(shape) != 2:
-        raise InputError(f"{path}: a mask is a 2-D array, this one has shape {tuple(shape)}")
+        what = f"shape {tuple(shape)}" if len(shape) <= 4 else f"{len(shape)} dimensions"
+        raise InputError(f"{path}: a mask is a 2-D array, this one has {what}")
     _check_pixels(path, int(shape[0]), int(shape[1]))
     fh.seek(0)
     try:
         return np.load(fh, allow_pickle=False)
     except (ValueError, OSError, EOFError, pickle.UnpicklingError) as exc:
-        raise InputError(f"{path}: not a NumPy .npy array ({_first_line(exc)})") from None
+        raise InputError(f"{path}: not a NumPy .npy array (its data cannot be read: {type(exc).__name__})") from None  # fmt: skip
 
 
 def _read_png(path: Path, data: bytes) -> tuple[NDArray[Any], list[str]]:
@@ -320,19 +323,29 @@ def _read_png(path: Path, data: bytes) -> tuple[NDArray[Any], list[str]]:
             _check_pixels(path, height, width)
             img.load()
             return _image_array(img)
+    except InputError:  # our size check (an InputError is a ValueError: not "damaged")
+        raise
     except UnidentifiedImageError:
         raise InputError(f"{path}: not an image (Pillow cannot read it as a PNG)") from None
-    except Image.DecompressionBombError as exc:
-        raise InputError(f"{path}: image too large: {_first_line(exc)}") from None
+    except Image.DecompressionBombError:  # pragma: no cover - Pillow's cap is off here
+        raise InputError(f"{path}: image too large (Pillow refused it as a decompression bomb)") from None  # fmt: skip
     except (OSError, ValueError, SyntaxError) as exc:  # truncated or corrupt data
-        raise InputError(f"{path}: damaged image: {_first_line(exc)}") from None
+        # the type, not Pillow's text: it can quote bytes of the file (a chunk's name)
+        raise InputError(f"{path}: damaged image (Pillow could not decode it: {type(exc).__name__})") from None  # fmt: skip
     finally:
         Image.MAX_IMAGE_PIXELS = pillow_cap
 
 
-def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip().splitlines()
-    return text[0] if text else type(exc).__name__
+#: What a .npy dtype's kind is called in a message (its str() could list field names).
+_DTYPE_KINDS = {
+    "c": "complex",
+    "m": "timedelta",
+    "M": "datetime",
+    "O": "object",
+    "S": "byte-string",
+    "U": "string",
+    "V": "structured (record)",
+}
 
 
 def _image_array(img: Any) -> tuple[NDArray[Any], list[str]]:

@@ -69,7 +69,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp import config
-from dualgrasp.errors import InputError, ShapeError
+from dualgrasp.errors import InputError, ShapeError, token
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import SHAPE_LOADERS, read_input_bytes
@@ -149,9 +149,11 @@ def check_svg_xml(data: bytes, name: str = "<svg>") -> dict[str, str]:
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
     root: list[tuple[str, dict[str, str]]] = []
 
+    # Names from the document (an entity, a tag, an id) are shown only as tokens: the file
+    # may be a link to a secret, and the message reaches the terminal and audit records.
     def refuse(entity: str) -> None:
         raise InputError(
-            f"{name}: refused: the document declares the entity {entity!r} (entity "
+            f"{name}: refused: the document declares the entity '{token(entity)}' (entity "
             "declarations can read local files or expand without bound; remove the "
             "DOCTYPE's internal subset)"
         )
@@ -160,7 +162,7 @@ def check_svg_xml(data: bytes, name: str = "<svg>") -> dict[str, str]:
         refuse(entity)
 
     def on_external_ref(context: str, base: str, system_id: str, public_id: str) -> int:
-        raise InputError(f"{name}: refused: reference to the external entity {system_id!r}")
+        raise InputError(f"{name}: refused: reference to the external entity '{token(system_id)}'")  # fmt: skip
 
     scan = _Prescan(name)
 
@@ -176,14 +178,15 @@ def check_svg_xml(data: bytes, name: str = "<svg>") -> dict[str, str]:
     parser.EndElementHandler = scan.end
     try:
         parser.Parse(data, True)
-    except expat.ExpatError as exc:
-        raise InputError(f"{name}: malformed XML: {exc}") from None
+    except expat.ExpatError as exc:  # expat's fixed phrase for the code, and the place
+        where = f"line {exc.lineno}, column {exc.offset}"
+        raise InputError(f"{name}: malformed XML: {expat.ErrorString(exc.code)}: {where}") from None  # fmt: skip
     scan.check_budget()
     if not root:  # pragma: no cover - expat reports "no element found" first
         raise InputError(f"{name}: malformed XML: no element")
     tag, attrs = root[0]
     if tag.rsplit(":", 1)[-1] != "svg":
-        raise InputError(f"{name}: not an SVG drawing (the root element is <{tag}>, not <svg>)")
+        raise InputError(f"{name}: not an SVG drawing (the root element is <{token(tag)}>, not <svg>)")  # fmt: skip
     return attrs
 
 
@@ -254,7 +257,7 @@ class _Prescan:
                 if state[c] == 1:
                     raise InputError(
                         f"{self.name}: refused: a <use> reference cycle (through "
-                        f"#{self.href[k] or self.href[c]}) would expand without end"
+                        f"#{token(self.href[k] or self.href[c])}) would expand without end"
                     )
                 if state[c] == 0:
                     todo.append((c, False))
@@ -389,8 +392,7 @@ def load_svg(
             pts, name=svg_id or element_id or path.stem, source=source, notes=tuple(notes)
         )
     except ShapeError as exc:
-        label = f"#{element_id}" if element_id else f"<{tag}>"
-        raise ShapeError(f"{name}: the outline ({label}) is not a simple polygon: {exc}") from None
+        raise ShapeError(f"{name}: the outline ({_label(element)}) is not a simple polygon: {exc}") from None  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -405,7 +407,7 @@ class _Page:
 def _checked_options(name: str, svg_id: Any, tolerance: Any, unit: str | None) -> float | None:
     """Check ``svg_id`` and ``unit``; the tolerance as a float (None: the default)."""
     if svg_id is not None and (not isinstance(svg_id, str) or not svg_id):
-        raise InputError(f"{name}: svg_id must be a non-empty string, got {svg_id!r}")
+        raise InputError(f"{name}: svg_id must be a non-empty string, got {token(svg_id)}")
     if tolerance is not None:
         tolerance = _positive_tolerance(name, tolerance)
     if unit is not None and unit not in UNITS:
@@ -425,8 +427,9 @@ def _parse_svg(data: bytes, name: str) -> tuple[Any, Any]:
     try:
         svg = se.SVG.parse(io.BytesIO(data), reify=True)
     except Exception as exc:  # svgelements raises many kinds of exception on bad input
+        # the type, not the text: svgelements' messages quote the attribute it choked on
         raise InputError(
-            f"{name}: cannot parse the SVG drawing: {type(exc).__name__}: {exc}"
+            f"{name}: cannot parse the SVG drawing (svgelements raised {type(exc).__name__})"
         ) from None
     return se, svg
 
@@ -458,7 +461,7 @@ def _largest_subpath(
     ranked = []
     for order, (element, segments, diag) in enumerate(subpaths):
         coarse = _flatten(segments, se, 1e-3 * diag if diag > 0 else 1.0, name)[0]
-        label = f"#{element.id}" if getattr(element, "id", None) else f"a <{_tag(element)}>"
+        label = _label(element, "a ")
         if not np.all(np.isfinite(coarse)):
             raise ShapeError(f"{name}: non-finite coordinates in {label}")
         if coarse.size and float(np.max(np.abs(coarse))) > config.MAX_COORDINATE:
@@ -509,6 +512,12 @@ def _read_bytes(path: Path) -> bytes:
     return read_input_bytes(path, MAX_FILE_BYTES)
 
 
+def _label(element: Any, article: str = "") -> str:
+    """An element as a message names it: ``#id`` (a token of the id) or ``<tag>``."""
+    element_id = getattr(element, "id", None)
+    return f"#{token(element_id)}" if element_id else f"{article}<{_tag(element)}>"
+
+
 def _tag(element: Any) -> str:
     return _TAGS.get(type(element).__name__, type(element).__name__.lower())
 
@@ -533,7 +542,7 @@ def _candidate_elements(svg: Any, se: Any, svg_id: str | None, name: str) -> lis
     chosen = next((e for e in everything if getattr(e, "id", None) == svg_id), None)
     if chosen is None:
         ids = sorted({e.id for e in everything if getattr(e, "id", None)})
-        listed = ", ".join(ids[:12]) + (", ..." if len(ids) > 12 else "")
+        listed = ", ".join(token(i) for i in ids[:12]) + (", ..." if len(ids) > 12 else "")
         raise InputError(
             f"{name}: no element with id {svg_id!r} (ids in the drawing: {listed or 'none'})"
         )

@@ -1,10 +1,16 @@
 """The audit of an object set: one Dask task per object and friction angle, resumable.
 
 Each task loads its mesh, samples its grasps (the same grasps at every angle: the seed
-depends on the object only), analyses them and writes one JSON record atomically to
-``RESULTS/records/<object>--<deg>.json``. A record on disk is a task done: a re-run skips
-it, so an interrupted audit resumes where it stopped. A task that fails (a broken mesh)
-writes its one-line error as its record.
+depends on the object only), analyses them and returns one record, which the audit writes
+atomically to the one record store of resumable commands (:mod:`dualgrasp._store`):
+``RESULTS/tasks/<key>.json``, checksummed, keyed by the mesh file's digest and every
+parameter, with ``RESULTS/index.json`` listing the audit's tasks and its spec. A trusted
+record on disk is a task done: a re-run skips it, so an interrupted audit resumes where it
+stopped; a damaged one (edited, truncated, swapped, not a regular file) is named in a
+warning and redone, and refused by ``mesh report --from``, as is a record the index lists
+as written and that is gone. A task that fails (a broken mesh) writes its one-line error as
+its record. The run holds the store's lock (on the directory): a second audit on the same
+RESULTS is refused.
 
 This module drives Dask itself (``dask.delayed`` on the threads, processes or a
 distributed scheduler) rather than ``dualgrasp.audit``: its records are per object and
@@ -13,7 +19,7 @@ angle, not per planar shape.
 Examples
 --------
 >>> import tempfile, pathlib
->>> out = pathlib.Path(tempfile.mkdtemp())
+>>> out = pathlib.Path(tempfile.mkdtemp()) / "res"
 >>> spec = AuditSpec(objects=("box",), half_angles=(16.7,), grasps=10, seed=0)
 >>> run_audit(spec, out, scheduler="sync").done
 1
@@ -24,7 +30,6 @@ Examples
 from __future__ import annotations
 
 import hashlib
-import json
 import logging
 import math
 import time
@@ -33,11 +38,16 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from dualgrasp._files import atomic_write_json
-from dualgrasp.config import MESH_GRASPS, MESH_SEED
+from dualgrasp import __version__
+from dualgrasp._files import file_digest
+from dualgrasp._store import RecordSchema, RecordStore
+from dualgrasp.config import MESH_GRASPS, MESH_MAX_RECORD_BYTES, MESH_SEED
 from dualgrasp.errors import DualGraspError, InputError
 
-__all__ = ["AuditSpec", "AuditRun", "run_audit", "run_task", "load_records", "task_name"]
+__all__ = ["AuditSpec", "AuditRun", "SCHEMA", "run_audit", "run_task", "load_records", "task_name", "results_store"]  # fmt: skip
+
+RECORD_FORMAT = "dualgrasp-mesh-record/1"
+INDEX_FORMAT = "dualgrasp-mesh-index/1"
 
 logger = logging.getLogger(__name__)
 
@@ -70,8 +80,8 @@ def _key(obj: str) -> str:
 
 
 def task_name(obj: str, deg: float) -> str:
-    """The record's file name of one task."""
-    return f"{_key(obj)}--{deg:.4f}.json"
+    """A readable name of one task (object and angle), for messages and the index."""
+    return f"{_key(obj)}--{deg:.4f}"
 
 
 def _object_seed(obj: str, seed: int) -> int:
@@ -80,100 +90,246 @@ def _object_seed(obj: str, seed: int) -> int:
     return int.from_bytes(h[:4], "little")
 
 
-def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str) -> dict[str, Any]:
-    """Analyse one object at one half-angle; the record (never raises for a bad mesh)."""
+def _is_num(x: Any) -> bool:
+    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _is_count(x: Any) -> bool:
+    return isinstance(x, int) and not isinstance(x, bool) and x >= 0
+
+
+def _counts(d: Any) -> bool:
+    return isinstance(d, dict) and all(isinstance(k, str) and _is_count(v) for k, v in d.items())
+
+
+def _field_problem(record: dict[str, Any]) -> str | None:
+    """The first field the set report and ``mesh audit`` read that has not its type."""
+    if not isinstance(record.get("object"), str) or not isinstance(record.get("object_key"), str):
+        return "object is not an object's name"
+    deg = record.get("half_angle_deg")
+    if not (_is_num(deg) and 0.0 <= deg < 90.0):
+        return "half_angle_deg is not an angle in [0, 90)"
+    if record.get("status") == "error":
+        return None if isinstance(record.get("error"), str) else "error is not a message"
+    if record.get("status") != "ok":
+        return "status is neither ok nor error"
+    s = record.get("summary")
+    if not isinstance(s, dict) or not all(_is_count(s.get(k)) for k in ("grasps", "disagreements", "unexplained")):  # fmt: skip
+        return "summary is not counts"
+    if not _is_num(s.get("mu")) or not _counts(s.get("causes")) or not _counts(s.get("closure")):
+        return "summary.mu, causes or closure has the wrong type"
+    n = len(record.get("cause") or [])
+    verdicts = record.get("verdicts")
+    if not isinstance(verdicts, dict) or "dual" not in verdicts or not ({"socp_3d", "closed_form_3d"} & set(verdicts)):  # fmt: skip
+        return "verdicts are not the methods' verdicts"
+    lists = [record.get("cause"), *verdicts.values()]
+    if not all(isinstance(v, list) and len(v) == n and all(isinstance(x, int) and not isinstance(x, bool) for x in v) for v in lists):  # fmt: skip
+        return "verdicts or causes are not one integer per grasp"
+    grasps = record.get("grasps")
+    if not isinstance(grasps, list) or len(grasps) != n or not all(isinstance(g, dict) and all(isinstance(g.get(k), list) and len(g[k]) == 3 and all(_is_num(x) for x in g[k]) for k in ("point", "axis", "plane_normal")) for g in grasps):  # fmt: skip
+        return "grasps are not jaw grasps"
+    if record.get("normals") not in ("face", "vertex"):
+        return "normals is neither face nor vertex"
+    return None
+
+
+#: The mesh audit's records and manifest in the one record store (:mod:`dualgrasp._store`).
+SCHEMA = RecordSchema(kind="mesh-audit", record_format=RECORD_FORMAT, index_format=INDEX_FORMAT, fields=_field_problem, noun="mesh audit", max_bytes=MESH_MAX_RECORD_BYTES)  # fmt: skip
+
+
+def results_store(out: str | Path) -> RecordStore:
+    """The record store of a mesh audit's results directory."""
+    return RecordStore(out, SCHEMA)
+
+
+def _identity(obj: str) -> dict[str, str]:
+    """What a task's key hashes for its object: a file by its content, a built-in by name."""
+    from .load import BUILTIN_MESHES
+
+    if obj in BUILTIN_MESHES:
+        return {"spec": obj, "kind": "builtin", "name": obj, "sha256": ""}
+    try:
+        digest = file_digest(obj) if Path(obj).is_file() else ""
+    except OSError:
+        digest = ""  # the task records the error
+    return {"spec": obj, "kind": "file", "name": _key(obj), "sha256": digest}
+
+
+def _params(spec: AuditSpec, deg: float) -> dict[str, Any]:
+    return {
+        "half_angle_deg": deg,
+        "grasps": spec.grasps,
+        "seed": spec.seed,
+        "normals": spec.normals,
+    }
+
+
+def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identity: dict[str, str] | None = None) -> dict[str, Any]:  # fmt: skip
+    """Analyse one object at one half-angle; the record (never raises for a bad mesh).
+
+    ``identity`` is the object's as the audit computed it (:func:`_identity`); a mesh file
+    whose content changed since is an error record, not a record under the old key.
+    """
     from .analysis import decide, grasp_geometry
     from .load import load_mesh
     from .sampling import mixed_grasps
 
     start = time.perf_counter()
-    record: dict[str, Any] = {"object": obj, "key": _key(obj), "half_angle_deg": deg}
+    ident = identity or _identity(obj)
+    record: dict[str, Any] = SCHEMA.new_record(ident, {"half_angle_deg": deg, "grasps": grasps, "seed": seed, "normals": normals}, __version__)  # fmt: skip
+    record.update(object=obj, object_key=_key(obj), half_angle_deg=deg, normals=normals)
     try:
         mesh = load_mesh(obj)
+        if ident["kind"] == "file" and _identity(obj)["sha256"] != ident["sha256"]:
+            raise InputError(f"{obj}: the file changed while the audit ran; run the audit again")
         # Antipodal axes drawn in the widest cone audited (mu = 0.8 here) so one grasp set
         # serves every angle.
         g = mixed_grasps(mesh, grasps, cone=math.atan(0.8), seed=_object_seed(obj, seed))
         geom = grasp_geometry(mesh, g, normals=normals)
         r = decide(geom, deg)
     except DualGraspError as exc:
-        record["error"] = " ".join(str(exc).split())
+        record.update(status="error", error=" ".join(str(exc).split()))
         return record
     except Exception as exc:  # a bug on one object must not lose the others' results
         logger.exception("%s at %s deg", obj, deg)
-        record["error"] = f"internal error: {type(exc).__name__}: {' '.join(str(exc).split())[:300]}"
+        record.update(status="error", error=f"internal error: {type(exc).__name__}")
         return record
     record.update(
+        status="ok",
         mesh=mesh.info(),
         summary=r.summary(),
-        section_reasons=dict(Counter("missed" if s is None else s.reason for s in geom.sections if s is None or not s.usable)),  # fmt: skip
+        section_reasons=dict(
+            Counter(
+                "missed" if s is None else s.reason
+                for s in geom.sections
+                if s is None or not s.usable
+            )
+        ),  # fmt: skip
         grasps=g.to_dict()["grasps"],
         verdicts={k: v.tolist() for k, v in r.verdicts.items()},
         cause=r.cause.tolist(),
-        gsi=r.gsi.tolist(),
+        gsi=[None if not math.isfinite(x) else x for x in r.gsi.tolist()],
         margin3d=[None if not math.isfinite(x) else x for x in r.margin3d.tolist()],
         seconds=time.perf_counter() - start,
     )
     return record
 
 
-def _write(out: Path, obj: str, deg: float, grasps: int, seed: int, normals: str) -> bool:
-    rec = run_task(obj, deg, grasps, seed, normals)
-    atomic_write_json(out / "records" / task_name(obj, deg), rec)
-    return "error" not in rec
+def _write(store: RecordStore, obj: str, deg: float, spec: AuditSpec, identity: dict[str, str]) -> bool:  # fmt: skip
+    rec = run_task(obj, deg, spec.grasps, spec.seed, spec.normals, identity)
+    store.write(rec)
+    return rec["status"] == "ok"
+
+
+def _spec_dict(spec: AuditSpec) -> dict[str, Any]:
+    want = asdict(spec)
+    want["objects"], want["half_angles"] = list(spec.objects), list(spec.half_angles)
+    return want
+
+
+def _index(spec: AuditSpec, tasks: list[tuple[str, float, dict[str, str], str]], status: dict[str, str | None], finished: bool) -> dict[str, Any]:  # fmt: skip
+    return {
+        "format": INDEX_FORMAT,
+        "version": __version__,
+        "spec": _spec_dict(spec),
+        "params": {"grasps": spec.grasps, "seed": spec.seed, "normals": spec.normals},
+        "finished": finished,
+        "tasks": [
+            {
+                "key": key,
+                "input": task_name(obj, deg),
+                "object": obj,
+                "half_angle_deg": deg,
+                "status": status.get(key),
+            }  # fmt: skip
+            for obj, deg, _, key in tasks
+        ],
+    }
 
 
 def run_audit(spec: AuditSpec, out: str | Path, *, scheduler: str = "processes", workers: int | None = None) -> AuditRun:  # fmt: skip
-    """Run every task not yet on disk (see the module docs).
+    """Run every task without a trusted record (see the module docs).
 
     Parameters
     ----------
     spec : AuditSpec
     out : path
-        The results directory (``spec.json`` and ``records/``); an existing one must hold
-        the same spec.
+        The results directory (``tasks/`` and ``index.json``); an existing one must be a
+        mesh audit's results of the same spec.
     scheduler : {"processes", "threads", "sync"} or a distributed scheduler address
     workers : int, optional
+
+    Raises
+    ------
+    InputError
+        ``out`` is not a mesh audit's results directory, holds another spec's, or another
+        mesh audit is writing to it.
     """
     import dask
 
-    out = Path(out)
-    (out / "records").mkdir(parents=True, exist_ok=True)
-    spec_file = out / "spec.json"
-    want = asdict(spec)
-    want["objects"], want["half_angles"] = list(spec.objects), list(spec.half_angles)
-    if spec_file.exists():
-        have = json.loads(spec_file.read_text(encoding="utf-8"))
-        if have != want:
-            raise InputError(f"{out}: holds the results of another audit (spec.json differs); use another --out")  # fmt: skip
-    else:
-        atomic_write_json(spec_file, want)
+    store = results_store(out)
+    store.create()
     start = time.perf_counter()
-    todo, skipped = [], 0
-    for obj in spec.objects:
-        for deg in spec.half_angles:
-            if (out / "records" / task_name(obj, deg)).exists():
-                skipped += 1
+    with store.lock():
+        try:
+            have = store.load_index()
+        except InputError as exc:
+            logger.warning("%s; it is rewritten", exc)
+            have = None
+        if have is not None and have.get("spec") != _spec_dict(spec):
+            raise InputError(f"{store.root}: holds the results of another mesh audit (its spec differs); use another --out")  # fmt: skip
+        store.remove_stale_temporaries(older_than_s=0.0)
+        tasks = []
+        for obj in spec.objects:
+            ident = _identity(obj)
+            for deg in spec.half_angles:
+                tasks.append((obj, deg, ident, SCHEMA.key_of(ident, _params(spec, deg), __version__)))  # fmt: skip
+        status: dict[str, str | None] = {}
+        todo = []
+        for obj, deg, ident, key in tasks:
+            rec, problem = store.check(key)
+            if rec is not None:
+                status[key] = rec["status"]
+                continue
+            if problem:
+                logger.warning("%s: damaged record (%s); redoing it", store.path(key), problem)
+            todo.append((obj, deg, ident))
+        skipped = len(tasks) - len(todo)
+        store.write_index(_index(spec, tasks, status, finished=False))
+        jobs = [dask.delayed(_write)(store, o, d, spec, i) for o, d, i in todo]
+        if jobs:
+            if scheduler in ("processes", "threads", "sync"):
+                dask.compute(*jobs, scheduler=scheduler, num_workers=workers)
             else:
-                todo.append((obj, deg))
-    tasks = [dask.delayed(_write)(out, o, d, spec.grasps, spec.seed, spec.normals) for o, d in todo]
-    ok: tuple[bool, ...] = ()
-    if tasks:
-        if scheduler in ("processes", "threads", "sync"):
-            ok = dask.compute(*tasks, scheduler=scheduler, num_workers=workers)
-        else:
-            from distributed import Client
+                from distributed import Client
 
-            with Client(scheduler) as client:
-                ok = dask.compute(*tasks, scheduler=client.get)
-    failed = sum(1 for x in ok if not x)
-    n = len(spec.objects) * len(spec.half_angles)
-    return AuditRun(n, len(todo) + skipped, skipped, failed, time.perf_counter() - start)
+                with Client(scheduler) as client:
+                    dask.compute(*jobs, scheduler=client.get)
+        failed = 0
+        for _obj, _deg, _ident, key in tasks:
+            rec, _problem = store.check(key)
+            status[key] = None if rec is None else rec["status"]
+            failed += rec is None or rec["status"] != "ok"
+        store.write_index(_index(spec, tasks, status, finished=True))
+    return AuditRun(len(tasks), len(tasks), skipped, failed, time.perf_counter() - start)
 
 
 def load_records(out: str | Path) -> list[dict[str, Any]]:
-    """Every record of a results directory, sorted by object then angle."""
-    d = Path(out) / "records"
-    if not d.is_dir():
-        raise InputError(f"{out}: not a mesh audit results directory (no records/)")
-    recs = [json.loads(p.read_text(encoding="utf-8")) for p in sorted(d.glob("*.json"))]
-    return sorted(recs, key=lambda r: (r["key"], r["half_angle_deg"]))
+    """Every record of a mesh audit's results, verified, sorted by object then angle.
+
+    Raises
+    ------
+    InputError
+        ``out`` is not a mesh audit's results; its manifest, or a record it lists, is
+        damaged; or a record it lists as written is gone (each named).
+    """
+    store = results_store(out)
+    if not store.root.is_dir():
+        raise InputError(f"{out}: no such results directory")
+    index = store.load_index()
+    if index is None:
+        raise InputError(f"{out}: not a mesh audit results directory (no index.json)")
+    recs, unfinished = store.expected(index)
+    if unfinished:
+        logger.warning("%s: %d tasks have no record yet (the audit did not finish); run it again to do them", out, len(unfinished))  # fmt: skip
+    return sorted(recs, key=lambda r: (r["object_key"], r["half_angle_deg"]))

@@ -6,7 +6,7 @@ plane's normal, perpendicular to the axis; vectors need not be unit)::
     {"grasps": [{"point": [0, 0, 0], "axis": [1, 0, 0], "plane_normal": [0, 0, 1]}, ...]}
 
 A bare list of such objects is accepted too. Every problem is one line naming the file and
-the grasp.
+the grasp (by its index) and quoting nothing of the file.
 
 Examples
 --------
@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp.config import MAX_COORDINATE, MESH_MAX_BYTES, MESH_MAX_GRASPS
-from dualgrasp.errors import InputError
+from dualgrasp.errors import InputError, json_problem
 
 from .jaw import JawGrasps
 
@@ -53,18 +53,22 @@ def read_jaw_grasps(path: str | Path) -> JawGrasps:
     """Read and validate a grasp file (see the module docs)."""
     p = Path(path)
     if not p.is_file():
-        raise InputError(f"{p}: no such grasp file" if not p.exists() else f"{p}: not a regular file")
+        raise InputError(
+            f"{p}: no such grasp file" if not p.exists() else f"{p}: not a regular file"
+        )
     if p.stat().st_size > MESH_MAX_BYTES:
         raise InputError(f"{p}: file too large (the limit is {MESH_MAX_BYTES} bytes)")
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
     except UnicodeDecodeError:
         raise InputError(f"{p}: malformed file: not UTF-8 text") from None
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{p}: malformed JSON: {exc.msg} at line {exc.lineno}") from None
+    except json.JSONDecodeError as exc:  # its str() is ours to write: exc.doc is the file
+        raise InputError(f"{p}: malformed JSON at {json_problem(exc)}") from None
+    except ValueError:  # an integer of more digits than Python converts
+        raise InputError(f"{p}: malformed JSON: a number too long to read") from None
     items = data.get("grasps") if isinstance(data, dict) else data
     if not isinstance(items, list) or not items:
-        raise InputError(f"{p}: expected a non-empty list of grasps (or {{\"grasps\": [...]}})")
+        raise InputError(f'{p}: expected a non-empty list of grasps (or {{"grasps": [...]}})')
     if len(items) > MESH_MAX_GRASPS:  # the --grasps bound holds for a file's grasps too
         raise InputError(f"{p}: {len(items):,} grasps; at most {MESH_MAX_GRASPS:,} (about 2.5 ms each; split the file)")  # fmt: skip
     rows: dict[str, list[list[float]]] = {k: [] for k in _KEYS}

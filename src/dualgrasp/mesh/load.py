@@ -3,7 +3,14 @@
 A :class:`MeshObject` is a triangle mesh with what loading it found said plainly: whether it
 is watertight, how many degenerate (zero-area) faces were dropped, its volume, and its units
 as the file gives them (coordinates are never rescaled). Broken files are one-line
-:class:`~dualgrasp.errors.InputError` messages naming the file and the problem.
+:class:`~dualgrasp.errors.InputError` messages naming the file and the problem, never
+quoting the file (trimesh's exception text can: only its type is named).
+
+Only geometry is read: the file's bytes are handed to trimesh's loader for its suffix with
+``skip_materials=True`` and a resolver that refuses every name, so no material library
+(an OBJ's ``mtllib``, a PLY's ``TextureFile``) or other referenced file (a glTF buffer or
+image by URI) is opened, and no texture, referenced or embedded (a GLB's images), reaches
+Pillow, whose EPS decoder would run Ghostscript.
 
 Examples
 --------
@@ -18,9 +25,13 @@ dualgrasp.errors.InputError: no built-in mesh or file named 'no-such.obj' (built
 
 from __future__ import annotations
 
+import contextlib
+import io
 import logging
 import math
+import threading
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -147,25 +158,103 @@ def _check_file(path: Path, text: str) -> None:
         raise InputError(f"{text}: file too large ({size} bytes; the limit is {MESH_MAX_BYTES})")
 
 
+class _ReferencedFile(Exception):
+    """A mesh file named another file (a glTF buffer by URI): refused, never opened."""
+
+
+class _NoFiles:
+    """A trimesh resolver that opens nothing: every referenced name is refused.
+
+    trimesh asks its resolver for the files a mesh file names (materials, textures, glTF
+    buffers); the analysis needs the geometry of the one file given, so none is read.
+    """
+
+    file_name = None  # trimesh names unnamed geometry after its resolver's file
+
+    def get(self, name: str, *_: Any, **__: Any) -> bytes:
+        raise _ReferencedFile(name)
+
+    __getitem__ = get
+
+    def get_base(self) -> bytes:
+        raise _ReferencedFile("")
+
+    def keys(self) -> list[str]:
+        return []
+
+    def namespaced(self, namespace: str) -> _NoFiles:
+        return self
+
+
+_QUIET_LOCK = threading.Lock()
+_quiet = {"depth": 0, "level": logging.NOTSET}
+
+
+@contextlib.contextmanager
+def _quiet_trimesh() -> Iterator[None]:
+    """Mute trimesh's log while it parses (its warnings can quote the file, e.g. a PLY key).
+
+    Left on when debug logging is (``-vv``): the user asked to see everything. Counted under
+    a lock, so loads on several threads (an audit's workers) restore the level only once.
+    """
+    trimesh_log = logging.getLogger("trimesh")  # its modules' loggers inherit its level
+    if trimesh_log.isEnabledFor(logging.DEBUG):
+        yield
+        return
+    with _QUIET_LOCK:
+        if _quiet["depth"] == 0:
+            _quiet["level"] = trimesh_log.level
+            trimesh_log.setLevel(logging.CRITICAL + 1)
+        _quiet["depth"] += 1
+    try:
+        yield
+    finally:
+        with _QUIET_LOCK:
+            _quiet["depth"] -= 1
+            if _quiet["depth"] == 0:
+                trimesh_log.setLevel(_quiet["level"])
+
+
 def _parse(path: Path, text: str) -> Any:
     import trimesh
 
+    from dualgrasp.io.files import read_input_bytes
+
+    # the bytes, read once and bounded (a regular file only); trimesh gets a stream without
+    # a name, so it cannot find the file's directory to look for the files it names
+    data = read_input_bytes(path, MESH_MAX_BYTES)
+    file_type = path.suffix.lower().lstrip(".")
     try:
         # trimesh's processing of hostile coordinates (1e308, NaN) warns from NumPy: no warning
         # may reach the user; from_trimesh then refuses such vertices with the reason
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
+        with warnings.catch_warnings(), np.errstate(all="ignore"), _quiet_trimesh():
             warnings.simplefilter("ignore")
-            loaded = trimesh.load(str(path), force="mesh", process=False)
+            # geometry only: skip_materials (OBJ mtllib, PLY TextureFile, glTF materials and
+            # images are never parsed), and a resolver that refuses every referenced file
+            loaded = trimesh.load_mesh(
+                io.BytesIO(data), file_type=file_type, resolver=_NoFiles(),
+                skip_materials=True, process=False,
+            )  # fmt: skip
             # processing merges and drops vertices: a NaN one would vanish and the mesh read
             # as "flat"; check the coordinates as the file gives them, then process
             if isinstance(loaded, trimesh.Trimesh) and len(loaded.vertices):
                 _check_coordinates(loaded.vertices, text)
+                # geometry only: texture coordinates split vertices along UV seams, and
+                # processing would keep them split (the mesh read as open); drop them first
+                loaded.visual = trimesh.visual.ColorVisuals()
                 loaded.process()
     except InputError:
         raise
+    except _ReferencedFile:
+        raise InputError(
+            f"{text}: the mesh file refers to another file (a buffer by URI); only "
+            "self-contained mesh files are read"
+        ) from None
     except Exception as exc:  # trimesh raises many types for a malformed file
-        reason = " ".join(str(exc).split()) or type(exc).__name__
-        raise InputError(f"{text}: malformed mesh file: {reason[:200]}") from None
+        # the type, never the text: trimesh's messages can quote the file (a bad line)
+        raise InputError(
+            f"{text}: malformed mesh file (trimesh could not parse it: {type(exc).__name__})"
+        ) from None
     if not isinstance(loaded, trimesh.Trimesh):
         raise InputError(f"{text}: malformed mesh file: no triangle mesh in it")
     return loaded

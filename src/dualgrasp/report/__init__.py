@@ -40,6 +40,7 @@ def write_report(
     timings: bool = True,
     sections: Sequence[Any] | None = None,
     extra: dict[str, Any] | None = None,
+    force: bool = False,
 ) -> dict[str, Any]:
     """Draw every figure and write the report directory atomically; return the summary.
 
@@ -47,7 +48,8 @@ def write_report(
     ----------
     analyses : sequence of Analysis
     out_dir : path
-        The report directory; an existing one is replaced only once the new one is whole.
+        The report directory; an existing one is replaced only once the new one is whole,
+        and only if it is empty or exactly a previous report (:func:`dualgrasp._files.replace_problem`).
     paper, paper_shape, residual_note
         The paper's published values for the shape named ``paper_shape``, shown beside ours.
     on_figure : callable(name), optional
@@ -94,7 +96,7 @@ def write_report(
         mode=first.mode if first is not None else None,
     )
 
-    with atomic_directory(out_dir) as tmp:
+    with atomic_directory(out_dir, force=force) as tmp:
         fig_dir = tmp / "figures"
         all_figs: dict[str, dict[str, Any]] = {}
         for k, a in enumerate(analyses):

@@ -46,9 +46,10 @@ def _read_records(store: ResultsStore) -> tuple[list[dict[str, Any]], dict[str, 
         raise InputError(f"{store.root}: no such results directory")
     index = store.load_index()
     if index is not None:
-        keys = [row["key"] for row in index.get("tasks", [])]
-        records = list(store.records(keys))
-        missing = len(keys) - len(records)
+        # every record the manifest lists, verified; one it lists as written and that is
+        # gone is an error, never a smaller total
+        records, unfinished = store.expected(index)
+        missing = len(unfinished)
     else:
         records = list(store.records())
         missing = 0
@@ -380,7 +381,7 @@ def to_html(summary: dict[str, Any]) -> str:
     return "\n".join(p) + "\n"
 
 
-def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.PathLike[str]) -> dict[str, Any]:  # fmt: skip
+def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.PathLike[str], *, force: bool = False) -> dict[str, Any]:  # fmt: skip
     """Write ``out_dir/index.html``, ``report.md`` and ``summary.json`` for an audit, atomically.
 
     Parameters
@@ -389,6 +390,8 @@ def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.Pa
         The ``--out`` directory of ``dualgrasp audit``.
     out_dir : path
         The report directory; an existing one is replaced only once the new one is whole.
+    force : bool
+        Replace ``out_dir`` even if it is not exactly a previous report (``--force``).
 
     Returns
     -------
@@ -404,7 +407,7 @@ def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.Pa
     target = Path(out_dir)
     if target.resolve() == Path(results_dir).resolve():
         raise InputError(f"{target}: the report must not replace the results directory")
-    with atomic_directory(target) as tmp:
+    with atomic_directory(target, force=force) as tmp:
         write_documents(tmp, summary, to_markdown(summary), to_html(summary))
     log.info("audit report written to %s", target)
     return summary

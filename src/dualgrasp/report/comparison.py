@@ -266,7 +266,7 @@ def _examples(results: Sequence[TaskResult], count: int = 3) -> list[int]:
 
 def write_comparison_report(
     results: Sequence[TaskResult], summary: dict[str, Any], out_dir: str | Path,
-    settings: dict[str, Any], seconds: float,
+    settings: dict[str, Any], seconds: float, *, force: bool = False,
 ) -> dict[str, Any]:  # fmt: skip
     """Draw the figures and write the report directory atomically; return the summary."""
     import matplotlib
@@ -278,7 +278,7 @@ def write_comparison_report(
     s["settings"] = settings
     s["seconds"] = seconds
     s["headline"] = headline(summary)
-    with atomic_directory(out_dir) as tmp:
+    with atomic_directory(out_dir, force=force) as tmp:
         fig_dir = tmp / "figures"
         figs: dict[str, Any] = {}
         caps: dict[str, str] = {}

@@ -200,10 +200,10 @@ def _object_blocks(summary: dict[str, Any], figs: dict[str, str]) -> list[tuple[
     return blocks
 
 
-def write_object_report(out: str | Path, geom: GraspGeometry, decisions: Sequence[AngleDecision]) -> dict[str, Any]:  # fmt: skip
+def write_object_report(out: str | Path, geom: GraspGeometry, decisions: Sequence[AngleDecision], *, force: bool = False) -> dict[str, Any]:  # fmt: skip
     """One object's report directory (summary.json, report.md, index.html, figures/)."""
     summary = object_summary(geom, decisions)
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, force=force) as tmp:
         figs = _object_figures(Path(tmp), geom, decisions[0], "")
         md, html = _documents(f"dualgrasp mesh report: {geom.mesh.name}", _object_blocks(summary, figs))  # fmt: skip
         write_documents(Path(tmp), summary, md, html)
@@ -232,7 +232,7 @@ def set_summary(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
         if "error" in r:
             errors.append({"object": r["object"], "error": r["error"]})
             continue
-        objects.add(r["key"])
+        objects.add(r["object_key"])
         s = r["summary"]
         a = by_angle.setdefault(r["half_angle_deg"], {"half_angle_deg": r["half_angle_deg"], "mu": s["mu"], "objects": 0, "grasps": 0, "disagreements": 0, "causes": dict.fromkeys(MESH_CAUSES, 0), "planar_vs_3d": dict.fromkeys(MESH_CAUSES, 0), "closure": {}})  # fmt: skip
         a["objects"] += 1
@@ -295,7 +295,7 @@ def _set_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     return head, rows
 
 
-def write_set_report(out: str | Path, records: Sequence[dict[str, Any]], *, detail_objects: int = 2) -> dict[str, Any]:  # fmt: skip
+def write_set_report(out: str | Path, records: Sequence[dict[str, Any]], *, detail_objects: int = 2, force: bool = False) -> dict[str, Any]:  # fmt: skip
     """A set's report: the causes against the angle, and the first objects in detail
     (re-analysed from the grasps their records hold)."""
     from dualgrasp.mesh.analysis import decide, grasp_geometry
@@ -304,7 +304,7 @@ def write_set_report(out: str | Path, records: Sequence[dict[str, Any]], *, deta
 
     summary = set_summary(records)
     good = [r for r in records if "error" not in r]
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, force=force) as tmp:
         tmp = Path(tmp)
         (tmp / "figures").mkdir()
         figure_set_causes(tmp / "figures/causes-by-angle.png", summary)
@@ -321,16 +321,16 @@ def write_set_report(out: str | Path, records: Sequence[dict[str, Any]], *, deta
             blocks.append(("p", f"not read: {e['object']}: {e['error']}"))
         shown: list[str] = []
         for r in good:
-            if r["key"] in shown or len(shown) >= detail_objects:
+            if r["object_key"] in shown or len(shown) >= detail_objects:
                 continue
-            shown.append(r["key"])
+            shown.append(r["object_key"])
             mesh = load_mesh(r["object"])
             g = r["grasps"]
             grasps = JawGrasps.build([x["point"] for x in g], [x["axis"] for x in g], [x["plane_normal"] for x in g])  # fmt: skip
             geom = grasp_geometry(mesh, grasps, normals=r.get("normals", "face"))
-            decs = [decide(geom, q["half_angle_deg"]) for q in good if q["key"] == r["key"]]
+            decs = [decide(geom, q["half_angle_deg"]) for q in good if q["object_key"] == r["object_key"]]
             osum = object_summary(geom, decs)
-            figs = _object_figures(tmp, geom, decs[0], f"{r['key']}-")
+            figs = _object_figures(tmp, geom, decs[0], f"{r['object_key']}-")
             blocks += _object_blocks(osum, figs)
         md, html = _documents("dualgrasp mesh audit: planar vs 3-D force closure", blocks)
         write_documents(tmp, summary, md, html)
