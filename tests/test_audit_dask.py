@@ -156,7 +156,9 @@ def killed_and_resumed(shapes_dir, scale) -> tuple[Path, dict, dict, dict]:
         proc.wait(timeout=30)
     before = records(out)  # every visible record parses: none is half-written
     assert scale.kill_after <= len(before) < total, f"the audit was not killed halfway: {len(before)} of {total} records; stderr: {log.read_text()[-2000:]}"  # fmt: skip
-    assert not (out / "index.json").exists()
+    # the manifest written when the run started: every task, none yet finished as a run
+    index = json.loads((out / "index.json").read_text())
+    assert index["finished"] is None and len(index["tasks"]) == total
     stamps = {p.name: p.stat().st_mtime_ns for p in (out / "tasks").glob("*.json")}
     resumed = subprocess.run(audit_cmd(scale, shapes_dir, out, "--workers", "2"), capture_output=True, text=True, timeout=300)  # fmt: skip
     assert resumed.returncode == 0, resumed.stderr

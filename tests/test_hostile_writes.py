@@ -294,10 +294,9 @@ def test_a_full_file_system_is_refused_before_the_work(sandbox, tmp_path, comman
     shutil.copytree(sandbox / "results", tmp_path / "results")
     shutil.copytree(sandbox / "data", tmp_path / "data")
     args = ["audit", "square", "--angle", "30", "--samples", "8", "--out", "mnt/res"] if command == "audit" else COMMANDS[command]("mnt/rep")  # fmt: skip
-    t0 = time.monotonic()
     r, listing = in_mount_ns(tmp_path, "size=64k", args)
     r.assert_refused("mnt: no space left for the output")
-    assert listing == [] and time.monotonic() - t0 < 20  # before the analysis
+    assert listing == [] and "analysing" not in r.stderr  # refused before the analysis
 
 
 def test_a_disk_that_fills_during_the_report_is_one_line_and_leaves_nothing(sandbox, tmp_path):

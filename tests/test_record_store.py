@@ -10,7 +10,6 @@ import logging
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -86,10 +85,9 @@ def test_a_damaged_mesh_record_is_named_refused_and_redone(res, caplog, damage):
         p.write_text(json.dumps(rec))
     else:
         fn(p)
-    t0 = time.monotonic()
+    # A link to /dev/zero is refused by lstat before any read (a read would never end).
     with pytest.raises(InputError, match=f"{p.name}: damaged mesh audit record .*{why}"):
         load_records(res)
-    assert time.monotonic() - t0 < 10  # /dev/zero is never read
     with caplog.at_level(logging.WARNING, logger="dualgrasp.mesh.audit"):
         r = run_audit(SPEC, res, scheduler="sync")
     assert (r.skipped, r.failed) == (1, 0)  # exactly the damaged one redone

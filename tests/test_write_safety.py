@@ -16,7 +16,6 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -405,7 +404,6 @@ def test_mesh_sample_never_overwrites_without_force(user):
 
 @pytest.mark.parametrize("command", ["mesh report", "mesh audit", "compare", "report"])
 def test_a_refusal_comes_before_the_analysis(user, command):
-    t0 = time.monotonic()
     r = run(user, command, "mine")
-    assert r.returncode == 2 and time.monotonic() - t0 < 30, r.stderr
+    assert r.returncode == 2, r.stderr
     assert "analysing" not in r.stderr

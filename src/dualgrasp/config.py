@@ -50,6 +50,8 @@ __all__ = [
     "MAX_RECORD_BYTES",
     "OUTPUT_MAX_FILES",
     "MESH_MAX_RECORD_BYTES",
+    "MESH_MAX_FACES",
+    "MESH_MAX_VERTICES",
     "OUTPUT_MAX_MARKER_BYTES",
     "PAIR_BYTES_BASE",
     "PAIR_BYTES_FAST",
@@ -80,6 +82,12 @@ __all__ = [
     "check_positive_int",
     "available_cores",
     "default_workers",
+    "cap_workers",
+    "MAX_CROSSING_PAIRS",
+    "MAX_JSON_VALUES",
+    "MAX_CSV_LINES",
+    "MAX_CONTACT_PAIRS",
+    "MAX_MASK_CONTOUR_CELLS",
     "ROBUST_SIGMA_FRACTION",
     "ROBUST_DRAWS",
     "COMPARE_SAMPLES",
@@ -370,6 +378,11 @@ GRASP_MAX_MU = 1e12
 MESH_SUFFIXES: tuple[str, ...] = (".obj", ".stl", ".ply", ".off", ".glb")
 #: A mesh file larger than this is refused before parsing (trimesh holds it all in memory).
 MESH_MAX_BYTES = 64 * 1024 * 1024
+#: Triangles and vertices a mesh file may declare, counted from its header or its lines
+#: before trimesh builds anything (measured: `mesh info` on a 327,680-face icosphere STL took
+#: 7.8 s and 434 MB; 1.34 M faces took 4.1 GB). A section and the ray casts scale with them.
+MESH_MAX_FACES = 400_000
+MESH_MAX_VERTICES = 400_000
 #: Parallel-jaw grasps sampled per object when the user gives no number.
 MESH_GRASPS = 200
 #: Most grasps ``mesh sample|check|report|audit --grasps`` take (about 2.5 ms and a few KB
@@ -516,6 +529,61 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+def cap_workers(requested: int) -> int:
+    """Local worker processes for ``requested``: at most the cores this process may run on.
+
+    The work is CPU-bound: more processes than cores only cost memory (a worker is about
+    100 MB) and start-up (``--workers 1000000`` took 1 GB and was still starting after
+    150 s). Callers say so when they cap (:func:`dualgrasp.cli._common.workers_option`).
+
+    Examples
+    --------
+    >>> cap_workers(1)
+    1
+    >>> cap_workers(10**11) == available_cores()
+    True
+    """
+    return max(1, min(int(requested), available_cores()))
+
+
 def default_workers(cap: int = MAX_WORKERS) -> int:
     """Threads or processes for parallel work: the cores available, at most ``cap``."""
     return max(1, min(cap, available_cores()))
+
+
+# ---- Work bounds (issue 27; README "Input bounds"): time bounds where the size bounds above
+# do not imply them. Each is a count taken cheaply before the work it bounds (no number
+# converted, no edge pair tested, no contour traced), set so that the worst input just under it
+# finishes in a few seconds (measured with /usr/bin/time -v on 2 loaded cores; CPU seconds of
+# the whole command, about 2.5 of them the imports and numba's start).
+#: Pairs of edges the self-intersection check of a polygon may sweep: those whose extents
+#: overlap along the axis of fewer (x or y), counted in O(m log m). Long edges side by side
+#: make them grow as m^2 (a 200,000-vertex zigzag had 2e10 along x and took minutes; it has
+#: 5e5 along y and now takes 1 s); a square spiral or a zigzag at 45 degrees has m^2 / 4 along
+#: both. At 3e7, `info` on a 45-degree zigzag of 16,005 vertices (every pair reaching the
+#: predicate, ~70 ns each) took 5.0 s and 171 MB, a spiral of 10,955 vertices 2.8 s.
+MAX_CROSSING_PAIRS = 30_000_000
+#: Values (numbers, strings, arrays, objects) of a JSON shape file, bounded by its commas and
+#: opening brackets before it is decoded: decoding makes an object of each (a 60 MB file of
+#: 10^7 vertices took GBs before the vertex cap could be checked), a polygon is 3 per vertex.
+#: Just under, 266,665 vertices of 60-digit numbers (34 MB) were decoded and refused by
+#: MAX_VERTICES in 2.9 s and 236 MB.
+MAX_JSON_VALUES = 4 * MAX_VERTICES
+#: Lines of a CSV shape file (comments and blank lines too), counted from its line breaks
+#: before it is split into a string per line (a 60 MB file of 6 x 10^6 lines took ~700 MB).
+#: Just under, 400,000 lines (61 MB, 3 vertices after the comments) took 3.1 s and 219 MB.
+MAX_CSV_LINES = 2 * MAX_VERTICES
+#: Contact pairs of a contact file (``check --contacts``): every line after the header
+#: counts, counted from the line breaks before any is split or converted (3 x 10^6 pairs,
+#: 51 MB, took 2.1 GB; each pair costs ~0.15 ms of the default methods' solvers). Just under,
+#: 20,000 pairs took 6.3 s and 191 MB (about the default `check SHAPE`, 39,800 pairs: 5.8 s),
+#: with 170 extra columns (64 MB) 8.7 s and 216 MB; ``--json`` adds epsilon, ~3 times that.
+MAX_CONTACT_PAIRS = 20_000
+#: Cells of 2 x 2 pixels the chosen component's contours cross (its outline and its holes),
+#: counted on the image before tracing: skimage joins the marching-squares segments in Python
+#: (~10 us a cell, more on long contours), so 4096 x 4096 noise or a checkerboard (1.4e7 and
+#: 1.7e7 cells) ran for minutes and took GBs. A disk of radius 2,000 px crosses 16,000. Just
+#: under, noise, a checkerboard and 2,000 one-pixel teeth took 5.0, 5.6 and 5.8 s and ~750 MB
+#: in a 4096 x 4096 image, which alone takes 4.1 s and 700 MB (MAX_MASK_PIXELS).
+MAX_MASK_CONTOUR_CELLS = 100_000
+# (end of the work bounds of issue 27)

@@ -67,7 +67,7 @@ from dualgrasp.audit.tasks import (
     run_task,
     task_key,
 )
-from dualgrasp.config import DEFAULT_BASE_HEIGHT, available_cores
+from dualgrasp.config import DEFAULT_BASE_HEIGHT, available_cores, cap_workers
 from dualgrasp.errors import InputError
 
 __all__ = [
@@ -167,6 +167,9 @@ def open_client(scheduler: str | None = None, workers: int | None = None) -> tup
     n = available_cores() if workers is None else int(workers)
     if n < 1:
         raise InputError(f"workers must be >= 1, got {workers!r}")
+    if n > cap_workers(n):  # more processes than cores only cost memory and start-up
+        log.warning("workers=%d is more than the %d cores this process may run on; using %d", n, available_cores(), cap_workers(n))  # fmt: skip
+        n = cap_workers(n)
     with _sigint_ignored():  # inherited by the worker processes: Ctrl-C stops the client only
         cluster = LocalCluster(
             n_workers=n,

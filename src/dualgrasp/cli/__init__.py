@@ -98,10 +98,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not argv and "demo" in _available(parser):
         argv = ["demo"]
     args = parser.parse_args(argv)
+    from dualgrasp.cli._terminal import SafeFormatter
+
     logging.basicConfig(
         level=logging.WARNING - 10 * min(args.verbose, 2),
         format="%(levelname)s %(name)s: %(message)s",
     )
+    for handler in logging.getLogger().handlers:  # names from inputs reach log lines too
+        handler.setFormatter(SafeFormatter(handler.formatter._fmt if handler.formatter else None))  # noqa: SLF001
     if args.command is None:
         parser.print_help()
         return 0
@@ -118,13 +122,20 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _run(args: argparse.Namespace) -> int:
     """``args.run(args)``, every exception turned into one line on stderr and its status."""
     from dualgrasp.cli._common import EXIT_INPUT, EXIT_INTERRUPTED, EXIT_TERMINATED
+    from dualgrasp.cli._terminal import SafeStream, safe_text
 
     def fail(message: str) -> int:
-        print(f"dualgrasp {args.command}: {message}", file=sys.stderr)
+        print(safe_text(f"dualgrasp {args.command}: {message}"), file=sys.stderr)
         return EXIT_INPUT
 
+    stdout = sys.stdout
     try:
-        status = int(args.run(args) or 0)
+        # every name from an input reaches the terminal escaped (dualgrasp.cli._terminal)
+        sys.stdout = SafeStream(stdout)
+        try:
+            status = int(args.run(args) or 0)
+        finally:
+            sys.stdout = stdout
         sys.stdout.flush()  # a full or closed stdout fails here, not at exit
         return status
     except DualGraspError as exc:

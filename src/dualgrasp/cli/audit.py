@@ -17,6 +17,7 @@ from dualgrasp.cli._common import (
     emit_json,
     findings_status,
     positive_int,
+    workers_from,
 )
 
 
@@ -119,13 +120,14 @@ def run(args: argparse.Namespace) -> int:
     # RESULTS: new, empty or an audit's; writable, with room; before anything runs. SIGTERM
     # and Ctrl-C unwind as KeyboardInterrupt (dualgrasp.cli.main), closing the cluster.
     check_output_dir(args.out, kind="audit", inputs=args.inputs)
+    workers = workers_from(args, "audit")
     quiet_dask(args.verbose)
     bar = _TaskBar(args.progress)
     try:
         result = run_audit(
             args.inputs, angles_from(args), args.out, samples=args.samples, mode=args.mode,
             methods=args.methods, band=args.band, base_height=args.base_height,
-            limit=args.limit, scheduler=args.scheduler, workers=args.workers, progress=bar,
+            limit=args.limit, scheduler=args.scheduler, workers=workers, progress=bar,
         )  # fmt: skip
     finally:
         bar.close()

@@ -16,6 +16,7 @@ from dualgrasp.cli._common import (
     int_in,
     number_in,
     positive_int,
+    workers_from,
 )
 from dualgrasp.config import (
     COMPARE_MAP_FACTOR,
@@ -90,7 +91,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="uncertain friction in the robust probability: mu ~ N(tan(angle), SD^2), clipped at 0",
     )  # fmt: skip
     p.add_argument("--mode", choices=MODES, default="any", help="finger orientations allowed")
-    p.add_argument("--seed", type=int, default=COMPARE_SEED, help="seed of the draws and bootstrap")
+    p.add_argument("--seed", type=int_in(0), default=COMPARE_SEED, help="seed of the draws and bootstrap (an integer >= 0)")
     p.add_argument(
         "--workers", type=positive_int, metavar="K",
         help="run the tasks on a Dask LocalCluster of K processes (default: in this process)",
@@ -128,10 +129,11 @@ def run(args: argparse.Namespace) -> int:
     _check_size(args)
     out_dir = check_output_dir(args.out, kind="report", inputs=inputs, force=args.force)
     angles = [float(a) for a in angles_from(args)]
+    workers = workers_from(args, "compare")
     shapes = corpus_shapes(args.corpus)
     t0 = time.perf_counter()
     results = run_tasks(
-        shapes, angles, workers=args.workers, scheduler=args.scheduler,
+        shapes, angles, workers=workers, scheduler=args.scheduler,
         progress=_progress(sys.stderr.isatty()), samples=args.samples, draws=args.draws,
         sigma_fraction=args.sigma, map_factor=args.map_factor, seed=args.seed, mode=args.mode,
         mu_sd=args.mu_sd,

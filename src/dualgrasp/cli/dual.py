@@ -135,6 +135,9 @@ def _print_text(o: dict) -> None:
     print(f"  P' = {_fmt_pt(o['other_segment'][0])} -- {_fmt_pt(o['other_segment'][1])}")
     print(f"  segments {verdict}" + (f" at {_fmt_pt(o['point'])}" if o["intersect"] else ""))
     pv = o["projective"]["intersect"]
+    m = o["sign_blind_margin_rad"]
+    # the margin is the angle between the chord and the normals: no chord, no margin
+    margin = f"{m:.6g} rad" if math.isfinite(m) else "undefined (the contacts are one point: no chord between them)"  # fmt: skip
     print(
-        f"  projective variant: {'intersect' if pv else 'undecided' if pv is None else 'no intersection'}; sign-blind margin {o['sign_blind_margin_rad']:.6g} rad"
+        f"  projective variant: {'intersect' if pv else 'undecided' if pv is None else 'no intersection'}; sign-blind margin {margin}"
     )

@@ -36,6 +36,7 @@ from dualgrasp.cli._common import (
     int_in,
     number_in,
     positive_int,
+    workers_from,
 )
 from dualgrasp.config import MESH_GRASPS, MESH_MAX_GRASPS, MESH_SEED
 
@@ -261,12 +262,13 @@ def run_audit(args: argparse.Namespace) -> int:
 
     # RESULTS: new, empty or a mesh audit's; writable, with room; before any mesh loads
     check_output_dir(args.out, kind="mesh-audit", inputs=args.sets)
+    workers = workers_from(args, "mesh audit")
     objects: list[str] = []
     for spec in args.sets:
         objects += [str(p) for p in resolve_set(spec, limit=args.objects)]
     angles = tuple(round(a, 4) for a in angles_from(args))
     spec = AuditSpec(tuple(objects), angles, args.grasps, args.seed, args.normals)
-    r = run(spec, args.out, scheduler=args.scheduler, workers=args.workers)
+    r = run(spec, args.out, scheduler=args.scheduler, workers=workers)
     recs = [x for x in load_records(args.out) if x["object"] in set(objects)]
     unexplained = sum(x["summary"]["unexplained"] for x in recs if "error" not in x)
     print(f"{r.tasks} tasks ({len(objects)} objects x {len(angles)} angles): {r.done - r.skipped} run, {r.skipped} done before, {r.failed} failed, {r.seconds:.1f} s; unexplained {unexplained}", file=sys.stdout)  # fmt: skip

@@ -26,7 +26,6 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -34,14 +33,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp._jit import kernel
 from dualgrasp.config import (
     MAX_AXIS_RATIO,
     MAX_COORDINATE,
+    MAX_CROSSING_PAIRS,
     MAX_SUPERELLIPSE_N,
     MAX_VERTICES,
     MIN_EXTENT,
 )
-from dualgrasp.errors import ShapeError
+from dualgrasp.errors import InputError, ShapeError
+from dualgrasp.geometry.segments import RTOL, intersect1
 
 __all__ = [
     "Shape",
@@ -53,6 +55,7 @@ __all__ = [
     "builtin_names",
     "comb_vertices",
     "check_magnitude",
+    "crossing_pairs",
     "BUILTIN_DESCRIPTIONS",
 ]
 
@@ -673,39 +676,92 @@ def _vertex_array(vertices: ArrayLike, what: str = "vertices") -> Array:
     return v
 
 
-def _edge_pairs_near(
-    a: Array, b: Array, budget: int = 1 << 21
-) -> Iterator[tuple[NDArray[np.intp], NDArray[np.intp]]]:
-    """Pairs of edges (i < j) whose x-extents overlap, in batches of at most ``budget``.
+def _sweep(lo: Array, hi: Array) -> tuple[NDArray[np.intp], NDArray[np.intp], int]:
+    """Sweep and prune of the intervals ``[lo, hi]``: their order by ``lo``, where each one's
+    candidates end in that order, and how many candidate pairs there are.
 
-    Sweep and prune: edges sorted by their left end; an edge's candidates are the edges
-    that start before its right end. Usually O(m log m) pairs instead of m^2.
+    The intervals after interval ``order[p]`` (in that order) that start before it ends are
+    ``order[p + 1 : end[p]]``: every pair of overlapping intervals once. Counted in
+    O(m log m), before any pair is tested.
     """
-    m = len(a)
-    xmin = np.minimum(a[:, 0], b[:, 0])
-    xmax = np.maximum(a[:, 0], b[:, 0])
-    order = np.argsort(xmin, kind="stable")
-    xs = xmin[order]
-    end = np.searchsorted(xs, xmax[order], side="right")
-    counts = np.maximum(end - np.arange(m) - 1, 0)
-    cum = np.concatenate([[0], np.cumsum(counts)])
-    p0 = 0
-    while p0 < m:
-        p1 = int(np.searchsorted(cum, cum[p0] + budget, side="right")) - 1
-        p1 = min(max(p1, p0 + 1), m)
-        rows = np.repeat(np.arange(p0, p1), counts[p0:p1])
-        if rows.size:
-            offset = np.arange(rows.size) - np.repeat(cum[p0:p1] - cum[p0], counts[p0:p1])
-            cols = rows + 1 + offset
-            ii, jj = order[rows], order[cols]
-            yield np.minimum(ii, jj), np.maximum(ii, jj)
-        p0 = p1
+    order = np.argsort(lo, kind="stable")
+    end = np.searchsorted(lo[order], hi[order], side="right")
+    pairs = int(np.sum(np.maximum(end - np.arange(len(lo)) - 1, 0)))
+    return order, end, pairs
+
+
+def _sweeps(v: Array) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
+    """The edges' extents and :func:`_sweep` along x (exact) and along y (widened)."""
+    a, b = v, np.roll(v, -1, axis=0)
+    xlo, xhi = np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0])
+    # The predicate lets the boxes of touching edges miss each other by its tolerance (RTOL
+    # times the pair's largest coordinate; collinear edges within it of each other's line
+    # come closer than 1.5 times it): widened by 4 RTOL times the largest coordinate, the y
+    # extents of every pair it can call crossing overlap.
+    slack = 4.0 * RTOL * float(np.max(np.abs(v)))
+    ylo = np.minimum(a[:, 1], b[:, 1]) - slack
+    yhi = np.maximum(a[:, 1], b[:, 1]) + slack
+    return (xlo, xhi, *_sweep(xlo, xhi)), (ylo, yhi, *_sweep(ylo, yhi))
+
+
+def crossing_pairs(vertices: ArrayLike) -> tuple[int, int]:
+    """The pairs of edges the self-intersection check of a closed polygon would sweep: those
+    whose extents overlap along x, and along y; it sweeps the axis of fewer, and refuses when
+    that is more than ``config.MAX_CROSSING_PAIRS``.
+
+    Examples
+    --------
+    >>> crossing_pairs([(0, 0), (4, 0), (4, 1), (1, 1), (1, 2), (4, 2), (4, 3), (0, 3)])
+    (21, 15)
+    """
+    x, y = _sweeps(np.asarray(vertices, dtype=float))
+    return x[-1], y[-1]
+
+
+@kernel
+def _first_crossing(ax, ay, bx, by, lo, hi, edge, end, key, ranked, rtol):  # noqa: ANN001, ANN201, PLR0913
+    """The crossing edges ``(i, j)``, i < j, that the x-sweep meets first, or ``(-1, -1)``.
+
+    Every array is in the order of a :func:`_sweep` (position ``p`` holds edge ``edge[p]``,
+    whose candidates are the positions ``p + 1 .. end[p] - 1``), so the inner loop reads
+    memory in order. ``lo`` and ``hi`` are the extents on the other axis: a pair whose
+    extents do not overlap there is skipped before the predicate (no crossing is lost: the y
+    extents are widened by more than the predicate's tolerance, the x extents are exact as
+    the x-sweep's). ``ranked`` False: the x-sweep, whose first crossing is returned as soon as
+    it is met; True: the y-sweep, which finds every crossing and returns the one of smallest
+    ``(key[i], key[j])``, the x-sweep positions: the pair the x-sweep would have met first.
+    """
+    m = len(ax)
+    best_i, best_j, best_p, best_q = -1, -1, m, m
+    for p in range(m):
+        for q in range(p + 1, end[p]):
+            if max(lo[p], lo[q]) > min(hi[p], hi[q]):
+                continue
+            i, j, u, w = edge[p], edge[q], p, q
+            if i > j:
+                i, j, u, w = j, i, q, p
+            if j == i + 1 or (i == 0 and j == m - 1):  # adjacent edges share a vertex
+                continue
+            hit, _, _ = intersect1(ax[u], ay[u], bx[u], by[u], ax[w], ay[w], bx[w], by[w], rtol, False)  # fmt: skip
+            if hit:
+                if not ranked:
+                    return i, j
+                ki, kj = min(key[p], key[q]), max(key[p], key[q])
+                if ki < best_p or (ki == best_p and kj < best_q):
+                    best_i, best_j, best_p, best_q = i, j, ki, kj
+    return best_i, best_j
 
 
 def _check_simple(v: Array) -> None:
-    """Raise ShapeError when the closed polygon v crosses or touches itself."""
-    from dualgrasp.geometry.segments import segments_intersect
+    """Raise ShapeError when the closed polygon v crosses or touches itself.
 
+    The pairs of edges whose x extents overlap are the candidates (sweep and prune), those
+    whose y extents do not overlap skipped; or, when there are fewer, the pairs whose y
+    extents overlap, those whose x extents do not skipped: the same pairs are tested, and
+    the same crossing reported, either way. Either count can grow as the square of the edges
+    (long teeth side by side along x, a square spiral along both): the smaller is checked
+    against ``config.MAX_CROSSING_PAIRS`` before any pair is tested (an InputError past it).
+    """
     m = len(v)
     a, b = v, np.roll(v, -1, axis=0)
     scale = float(np.max(np.ptp(v, axis=0)))
@@ -720,19 +776,29 @@ def _check_simple(v: Array) -> None:
         raise ShapeError(
             f"self-intersection: the contour doubles back on itself at vertex {(k + 1) % m}"
         )
-    for ii, jj in _edge_pairs_near(a, b):
-        # Non-adjacent edges only (edge i and i + 1 share a vertex, as do the last and first).
-        keep = (jj > ii + 1) & ~((ii == 0) & (jj == m - 1))
-        ii, jj = ii[keep], jj[keep]
-        if ii.size == 0:
-            continue
-        hit, _ = segments_intersect(a[ii], b[ii], a[jj], b[jj], with_point=False)
-        if np.any(hit):
-            k = int(np.argmax(hit))
-            raise ShapeError(
-                f"self-intersection: edge {ii[k]} ({a[ii[k]].tolist()} -> {b[ii[k]].tolist()}) "
-                f"crosses edge {jj[k]} ({a[jj[k]].tolist()} -> {b[jj[k]].tolist()})"
-            )
+    (xlo, xhi, x_order, x_end, x_pairs), (ylo, yhi, y_order, y_end, y_pairs) = _sweeps(v)
+    if min(x_pairs, y_pairs) > MAX_CROSSING_PAIRS:
+        raise InputError(
+            f"the self-intersection check of these {m:,} edges would test "
+            f"{min(x_pairs, y_pairs):,} pairs of edges side by side (their extents overlap: "
+            f"{x_pairs:,} along x, {y_pairs:,} along y), more than the {MAX_CROSSING_PAIRS:,} "
+            "it may test (MAX_CROSSING_PAIRS; long edges side by side, as in a dense spiral); "
+            "simplify the outline"
+        )
+    if x_pairs <= y_pairs:
+        o, end, lo, hi, key, ranked = x_order, x_end, ylo, yhi, x_order, False
+    else:
+        rank = np.empty(m, dtype=np.intp)
+        rank[x_order] = np.arange(m)
+        o, end, lo, hi, key, ranked = y_order, y_end, xlo, xhi, rank[y_order], True
+    i, j = _first_crossing(
+        a[o, 0], a[o, 1], b[o, 0], b[o, 1], lo[o], hi[o], o, end, key, ranked, RTOL
+    )
+    if i >= 0:
+        raise ShapeError(
+            f"self-intersection: edge {i} ({a[i].tolist()} -> {b[i].tolist()}) "
+            f"crosses edge {j} ({a[j].tolist()} -> {b[j].tolist()})"
+        )
 
 
 def polygon(

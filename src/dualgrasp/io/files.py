@@ -41,7 +41,15 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp.config import MAX_COORDINATE, MAX_FILE_BYTES, MAX_JSON_DEPTH, MAX_VERTICES
+from dualgrasp.config import (
+    MAX_CONTACT_PAIRS,
+    MAX_COORDINATE,
+    MAX_CSV_LINES,
+    MAX_FILE_BYTES,
+    MAX_JSON_DEPTH,
+    MAX_JSON_VALUES,
+    MAX_VERTICES,
+)
 from dualgrasp.errors import ContactError, InputError, ShapeError, json_problem, token
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
@@ -53,6 +61,9 @@ __all__ = [
     "read_shape_csv",
     "read_contact_pairs",
     "read_input_bytes",
+    "check_json_values",
+    "json_values",
+    "line_count",
     "ContactPairs",
     "SHAPE_LOADERS",
     "KINDS",
@@ -194,14 +205,57 @@ def _read_text(path: Path) -> str:
 
 
 def read_shape_json(path: str | Path) -> Shape:
-    """Read a shape from a JSON file (see the module docstring for the format)."""
+    """Read a shape from a JSON file (see the module docstring for the format).
+
+    The values are counted before the text is decoded (:func:`check_json_values`): decoding
+    builds a Python object for each, and the vertex cap can only be checked after that.
+    """
     path = Path(path)
     text = _read_text(path)
+    check_json_values(text, str(path))
     data = parse_json(text, str(path))
     try:
         return shape_from_dict(data, source={"type": "file", "format": "json", "path": str(path)})
     except ShapeError as exc:
         raise ShapeError(f"{path}: {exc}") from None
+    except InputError as exc:  # a work bound of the shape's checks: the file named too
+        raise InputError(f"{path}: {exc}") from None
+
+
+def json_values(text: str) -> int:
+    """The values of JSON ``text`` (numbers, strings, arrays, objects), bounded without
+    decoding it: its commas and opening brackets, plus one. Exact when no array or object is
+    empty and no string holds a comma or a bracket (a shape's strings are names); strings are
+    not skipped: that took seconds on a file of millions of them.
+
+    Examples
+    --------
+    >>> json_values('{"vertices": [[0, 0], [1, 0], [0, 1]], "name": "a"}')
+    12
+    """
+    return text.count(",") + text.count("[") + text.count("{") + 1
+
+
+def check_json_values(text: str, name: str, max_values: int | None = None) -> None:
+    """Refuse a JSON shape of more than ``max_values`` values (default: config's
+    ``MAX_JSON_VALUES``) before it is decoded.
+
+    Examples
+    --------
+    >>> check_json_values("[" + "[0, 0], " * 400_000 + "[0, 0]]", "big.json")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: big.json: the JSON holds about 1,200,004 values (3 per vertex: about 400,001 vertices), more than the 800,000 a shape file may hold (MAX_JSON_VALUES; a shape has at most 200,000 vertices): simplify the outline
+    """
+    max_values = MAX_JSON_VALUES if max_values is None else max_values
+    count = json_values(text)
+    if count > max_values:
+        raise InputError(
+            f"{name}: the JSON holds about {count:,} values (3 per vertex: about "
+            f"{count // 3:,} vertices), more than the {max_values:,} a shape file may hold "
+            f"(MAX_JSON_VALUES; a shape has at most {MAX_VERTICES:,} vertices): simplify the "
+            "outline"
+        )
 
 
 def _reject_constant(name: str) -> float:
@@ -221,11 +275,16 @@ def json_depth(text: str) -> int:
     """
     bare = _JSON_STRING.sub("", text).encode("utf-8", "replace")
     b = np.frombuffer(bare, dtype=np.uint8)
-    step = np.isin(b, _OPENERS).astype(np.int64) - np.isin(b, _CLOSERS)
+    # The brackets only, then +1 / -1 each: 8 bytes a bracket, not 24 a byte of the file.
+    opens = np.isin(b, _OPENERS)
+    brackets = opens[opens | np.isin(b, _CLOSERS)]
+    step = np.where(brackets, 1, -1)
     return int(np.max(np.cumsum(step), initial=0))
 
 
-_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+# The strings' language, with the loop unrolled: the same matches as '"(?:[^"\\]|\\.)*"',
+# 30 times faster on long strings (a 60 MB one took 27 s).
+_JSON_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
 _OPENERS = np.frombuffer(b"[{", dtype=np.uint8)
 _CLOSERS = np.frombuffer(b"]}", dtype=np.uint8)
 
@@ -285,6 +344,9 @@ def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape
     name = data.get("name", kind)
     if not isinstance(name, str):
         raise ShapeError('malformed shape: "name" must be a string')
+    # shown in terminals, reports and figures: control characters, lone surrogates and
+    # bidirectional overrides escaped once, here (issue 27), so no output meets them raw
+    name = token(name, None)
     start = data.get("start", 0.0)
     for key in ("vertices", "points", "a", "b", "n", "center", "rotation_deg", "start"):
         if key in data:
@@ -340,6 +402,13 @@ def read_shape_csv(path: str | Path) -> Shape:
     """Read polygon vertices from a CSV file, one ``x,y`` per line."""
     path = Path(path)
     text = _read_text(path)
+    lines = line_count(text)
+    if lines > MAX_CSV_LINES:  # before splitting: a Python string per line
+        raise InputError(
+            f"{path}: {lines:,} lines, more than the {MAX_CSV_LINES:,} a CSV shape may have "
+            f"(MAX_CSV_LINES; comment and blank lines count too, and a shape has at most "
+            f"{MAX_VERTICES:,} vertices): simplify the outline"
+        )
     rows: list[tuple[float, float]] = []
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
@@ -374,10 +443,29 @@ def read_shape_csv(path: str | Path) -> Shape:
         raise InputError(f"{path}: malformed CSV: no vertices")
     try:
         return shapes.polygon(
-            rows, name=path.stem, source={"type": "file", "format": "csv", "path": str(path)}
+            rows, name=token(path.stem, None), source={"type": "file", "format": "csv", "path": str(path)}
         )
     except ShapeError as exc:
         raise ShapeError(f"{path}: {exc}") from None
+    except InputError as exc:  # a work bound of the polygon's checks: the file named too
+        raise InputError(f"{path}: {exc}") from None
+
+
+#: What :meth:`str.splitlines` splits at, besides ``\r\n`` (one break, counted twice below).
+_LINE_BREAKS = ("\n", "\r", "\v", "\f", "\x1c", "\x1d", "\x1e", "\x85", "\u2028", "\u2029")
+
+
+def line_count(text: str) -> int:
+    r"""``len(text.splitlines())``, counted from the line breaks without making the lines.
+
+    Examples
+    --------
+    >>> text = "x,y\r\n0,0\n\n1,0\r0,1\u2028# end"
+    >>> line_count(text) == len(text.splitlines()) == 6
+    True
+    """
+    breaks = sum(text.count(c) for c in _LINE_BREAKS) - text.count("\r\n")
+    return breaks + (1 if text and not text.endswith(_LINE_BREAKS) else 0)
 
 
 class ContactPairs:
@@ -445,6 +533,13 @@ def read_contact_pairs(path: str | Path) -> ContactPairs:
     if not path.exists():
         raise InputError(f"{path}: no such contact file")
     text = _read_text(path)
+    lines = line_count(text)
+    if lines > MAX_CONTACT_PAIRS + 1:  # before splitting: a list of 8 floats a row is ~300 B
+        raise InputError(
+            f"{path}: {lines:,} lines, up to {lines - 1:,} contact pairs, more than the "
+            f"{MAX_CONTACT_PAIRS:,} a contact file may hold (MAX_CONTACT_PAIRS; every line "
+            "after the header counts, comment and blank lines too): split the file"
+        )
     numbered = [
         (k, ln) for k, ln in enumerate(text.splitlines(), start=1)
         if ln.strip() and not ln.lstrip().startswith("#")

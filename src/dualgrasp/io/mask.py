@@ -72,7 +72,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import config
-from dualgrasp.errors import InputError, ShapeError
+from dualgrasp._jit import kernel
+from dualgrasp.errors import InputError, ShapeError, token
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import SHAPE_LOADERS, read_input_bytes
@@ -85,6 +86,8 @@ __all__ = [
     "DEFAULT_TOLERANCE_PX_GREY",
     "SMOOTH_TURN_DEG",
     "OUTLINES",
+    "approximate_polygon",
+    "contour_cells",
 ]
 
 log = logging.getLogger(__name__)
@@ -186,7 +189,7 @@ def load_mask(
         tolerance=tolerance,
         component=component,
         outline=outline,
-        name=path.stem,
+        name=token(path.stem, None),
         label=str(path),
         source={"path": str(path)},
         notes=tuple(notes),
@@ -522,12 +525,65 @@ def _component_contour(
     # their values, so its contour is interpolated as in the original image.
     work = np.where(inside & (labels != chosen), lo, values)
     padded = np.pad(work, 1, mode="constant", constant_values=lo)
+    # Tracing costs per cell the contours cross, and grows faster than linearly in them (a
+    # Python join of segments, then an area per contour): counted first (config bound).
+    cells = contour_cells(padded, thr)
+    if cells > config.MAX_MASK_CONTOUR_CELLS:
+        raise InputError(
+            f"{label}: the outline of component {k} ({pixels:,} pixels, its holes included) "
+            f"crosses {cells:,} cells of 2 x 2 pixels, more than the "
+            f"{config.MAX_MASK_CONTOUR_CELLS:,} a mask's outline may cross "
+            "(MAX_MASK_CONTOUR_CELLS: noise or a fine texture, as a checkerboard's, has an edge "
+            "at every pixel); smooth, threshold or crop the mask"
+        )
     contours = [c for c in measure.find_contours(padded, thr, fully_connected="high") if len(c) > 3]
     if not contours:  # pragma: no cover - a component above a lower pad always has a contour
         raise ShapeError(f"{label}: no contour found at the threshold {thr:g}")
-    areas = [abs(_shoelace(c)) for c in contours]
-    outer = contours[int(np.argmax(areas))] - 1.0  # undo the padding: (row, col) in the image
+    outer = contours[_largest(contours)] - 1.0  # undo the padding: (row, col) in the image
     return _Component(count=count, pixels=pixels, holes=len(contours) - 1, outer=outer)
+
+
+def _largest(contours: list[Array]) -> int:
+    """The index of the contour of largest area, ``argmax(abs(_shoelace(c)) for c in contours)``.
+
+    One numpy call per contour took seconds on a mask of 10^5 holes: the areas of all are
+    summed at once (sequentially, not pairwise as ``np.sum``), and only those that may be the
+    largest, given both sums' rounding bound, are summed again by :func:`_shoelace`, so the
+    index is the one the per-contour sums give, the first of equal areas included.
+    """
+    if len(contours) == 1:
+        return 0
+    lengths = np.array([len(c) for c in contours])
+    starts = np.concatenate([[0], np.cumsum(lengths)[:-1]])
+    pts = np.concatenate(contours)
+    d = pts - np.repeat(pts[starts], lengths, axis=0)  # about each contour's first point
+    nxt = np.arange(len(pts)) + 1
+    nxt[starts + lengths - 1] = starts  # the point after a contour's last is its first
+    terms = d[:, 0] * d[nxt, 1] - d[nxt, 0] * d[:, 1]
+    approx = 0.5 * np.abs(np.add.reduceat(terms, starts))
+    # Either sum is within (n u) sum |terms| of the exact sum of the terms (u = 2^-53): a
+    # contour whose approximate area is below another's by more than twice that is smaller.
+    slack = lengths * 2.0**-50 * np.add.reduceat(np.abs(terms), starts)
+    maybe = np.flatnonzero(approx + slack >= np.max(approx - slack))
+    exact = [abs(_shoelace(contours[k])) for k in maybe]
+    return int(maybe[int(np.argmax(exact))])
+
+
+def contour_cells(values: Array, level: float) -> int:
+    """Cells of 2 x 2 pixels that a contour of ``values`` at ``level`` crosses (marching
+    squares: some corners above the level and some not), in O(pixels) without tracing.
+
+    Examples
+    --------
+    >>> m = np.zeros((4, 4)); m[1:3, 1:3] = 1.0  # a 2 x 2 block: every cell touches it but one
+    >>> contour_cells(m, 0.5)
+    8
+    """
+    above = values > level
+    a, b, c, d = above[:-1, :-1], above[:-1, 1:], above[1:, :-1], above[1:, 1:]
+    some = a | b | c | d
+    some &= ~(a & b & c & d)
+    return int(np.count_nonzero(some))
 
 
 def _simplified(
@@ -736,21 +792,76 @@ def _douglas_peucker(
     The tolerance is halved (down to 0: every point) while the result is not a simple
     polygon, which Douglas-Peucker can produce where the contour has a narrow neck.
     """
-    from skimage import measure
-
     shapes.check_magnitude(raw, f"{label}: the outline")  # its own message, not "not simple"
     closed = np.vstack([raw, raw[:1]])
     index = {tuple(p): k for k, p in enumerate(raw)}
     tries = [tol * 0.5**k for k in range(_RETRIES + 1)] + [0.0] if tol > 0 else [0.0]
     last: ShapeError | None = None
     for t in tries:
-        pts = measure.approximate_polygon(closed, t)[:-1] if t > 0 else raw
+        pts = approximate_polygon(closed, t)[:-1] if t > 0 else raw
         idx = np.array(sorted(index[tuple(p)] for p in pts), dtype=np.intp)
         try:
             return idx, t, shapes.polygon(raw[idx], name=name)
         except ShapeError as exc:
             last = exc
+        except InputError as exc:  # a work bound of the polygon's checks: no retry
+            raise InputError(f"{label}: the outline ({len(idx):,} vertices): {exc}") from None
     raise ShapeError(f"{label}: the outline is not a simple polygon: {last}")
+
+
+def approximate_polygon(coords: Array, tolerance: float) -> Array:
+    """:func:`skimage.measure.approximate_polygon` (Douglas-Peucker), the same points.
+
+    skimage's loop makes a dozen numpy temporaries per split, each as long as the part of the
+    chain split: a comb's collinear teeth tops, split one by one, took 11 s at 2,000 teeth. The
+    split points are chosen here by the same formulas, the trigonometry in numpy as there
+    and each point's distance, ``+ - * abs sqrt min`` in the same order, in a compiled loop
+    (:func:`_farthest`, IEEE arithmetic without fusion: the same bits).
+
+    Examples
+    --------
+    >>> approximate_polygon(np.array([[0.0, 0.0], [1.0, 0.1], [2.0, 0.0], [2.0, 2.0]]), 0.5).tolist()
+    [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]
+    """
+    if tolerance <= 0:
+        return coords
+    n = coords.shape[0]
+    chain = np.zeros(n, dtype=bool)
+    chain[0] = chain[-1] = True
+    rows, cols = np.ascontiguousarray(coords[:, 0]), np.ascontiguousarray(coords[:, 1])
+    stack = [(0, n - 1)]
+    while stack:
+        start, end = stack.pop()
+        r0, c0 = coords[start, :]
+        r1, c1 = coords[end, :]
+        dr, dc = r1 - r0, c1 - c0
+        angle = -np.arctan2(dr, dc)  # numpy's (its last bit may differ from libm's)
+        cos, sin = np.cos(angle), np.sin(angle)
+        dist = c0 * sin + r0 * cos
+        k = _farthest(rows, cols, start, end, r0, c0, r1, c1, dr, dc, cos, sin, dist, float(tolerance))  # fmt: skip
+        if k >= 0:
+            stack.append((k, end))
+            stack.append((start, k))
+            chain[k] = True
+    return coords[chain, :]
+
+
+@kernel
+def _farthest(rows, cols, start, end, r0, c0, r1, c1, dr, dc, cos, sin, dist, tol):  # noqa: ANN001, ANN201, PLR0913
+    """The first point strictly between ``start`` and ``end`` farthest from the chord, -1 when
+    none is farther than ``tol``: the distance to the chord's line where the point projects
+    inside it, to the nearer end otherwise (skimage's formulas, in its order)."""
+    best, far = -1, -1.0
+    for k in range(start + 1, end):
+        dr0, dc0 = rows[k] - r0, cols[k] - c0
+        dr1, dc1 = rows[k] - r1, cols[k] - c1
+        if dr0 * dr + dc0 * dc > 0 and -dr1 * dr - dc1 * dc > 0:
+            d = abs(rows[k] * cos + cols[k] * sin - dist)
+        else:
+            d = min(math.sqrt(dc0 * dc0 + dr0 * dr0), math.sqrt(dc1 * dc1 + dr1 * dr1))
+        if d > far:
+            best, far = k, d
+    return best if far > tol else -1
 
 
 def _largest_turn_deg(v: Array) -> float:

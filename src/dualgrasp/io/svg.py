@@ -389,10 +389,12 @@ def load_svg(
     }
     try:
         return shapes.polygon(
-            pts, name=svg_id or element_id or path.stem, source=source, notes=tuple(notes)
+            pts, name=token(svg_id or element_id or path.stem, None), source=source, notes=tuple(notes)
         )
     except ShapeError as exc:
         raise ShapeError(f"{name}: the outline ({_label(element)}) is not a simple polygon: {exc}") from None  # fmt: skip
+    except InputError as exc:  # a work bound of the polygon's checks (config)
+        raise InputError(f"{name}: the outline ({_label(element)}): {exc}") from None
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,7 @@ from typing import Any
 from dualgrasp import __version__
 from dualgrasp._files import file_digest
 from dualgrasp._store import RecordSchema, RecordStore
-from dualgrasp.config import MESH_GRASPS, MESH_MAX_RECORD_BYTES, MESH_SEED
+from dualgrasp.config import MESH_GRASPS, MESH_MAX_RECORD_BYTES, MESH_SEED, cap_workers
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = ["AuditSpec", "AuditRun", "SCHEMA", "run_audit", "run_task", "load_records", "task_name", "results_store"]  # fmt: skip
@@ -299,7 +299,8 @@ def run_audit(spec: AuditSpec, out: str | Path, *, scheduler: str = "processes",
         jobs = [dask.delayed(_write)(store, o, d, spec, i) for o, d, i in todo]
         if jobs:
             if scheduler in ("processes", "threads", "sync"):
-                dask.compute(*jobs, scheduler=scheduler, num_workers=workers)
+                n = None if workers is None else cap_workers(workers)
+                dask.compute(*jobs, scheduler=scheduler, num_workers=n)
             else:
                 from distributed import Client
 

@@ -27,8 +27,11 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 import logging
 import math
+import re
+import struct
 import threading
 import warnings
 from collections.abc import Iterator
@@ -38,8 +41,14 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp.config import MAX_COORDINATE, MESH_MAX_BYTES, MESH_SUFFIXES
-from dualgrasp.errors import InputError
+from dualgrasp.config import (
+    MAX_COORDINATE,
+    MESH_MAX_BYTES,
+    MESH_MAX_FACES,
+    MESH_MAX_VERTICES,
+    MESH_SUFFIXES,
+)
+from dualgrasp.errors import InputError, token
 
 __all__ = ["MeshObject", "load_mesh", "from_trimesh", "is_mesh_spec", "BUILTIN_MESHES"]
 
@@ -158,6 +167,71 @@ def _check_file(path: Path, text: str) -> None:
         raise InputError(f"{text}: file too large ({size} bytes; the limit is {MESH_MAX_BYTES})")
 
 
+_OBJ_V = re.compile(rb"^v[ \t]", re.M)
+_OBJ_F = re.compile(rb"^f[ \t][^\n]*", re.M)
+_PLY_ELEMENT = re.compile(rb"^element[ \t]+(vertex|face)[ \t]+(\d+)", re.M)
+
+
+def _declared_size(data: bytes, file_type: str) -> tuple[int, int] | None:
+    """(vertices, faces) a mesh file declares, read from its header or counted over its
+    lines without parsing a number (None when the format gives no cheap count: trimesh then
+    refuses it or the counts are checked after loading). An OBJ polygon of k corners counts
+    k - 2 triangles; an STL's vertices are not shared, so only its faces are counted here
+    (the merged vertices are checked after loading)."""
+    if file_type == "stl":
+        if len(data) >= 84:
+            (n,) = struct.unpack_from("<I", data, 80)
+            if 84 + 50 * n == len(data):
+                return 0, n  # binary STL: the count is in the header
+        return 0, data.count(b"endfacet")
+    if file_type == "obj":
+        faces = sum(max(len(m.split()) - 3, 1) for m in _OBJ_F.findall(data))
+        return len(_OBJ_V.findall(data)), faces
+    if file_type == "ply":
+        head = data[: data.find(b"end_header")] if b"end_header" in data else data[:65536]
+        found = {k.decode(): int(v) for k, v in _PLY_ELEMENT.findall(head)}
+        return found.get("vertex", 0), found.get("face", 0)
+    if file_type == "off":
+        words = []
+        for line in data[:4096].splitlines():
+            line = line.split(b"#", 1)[0].strip()
+            words += line.split()
+            if len(words) >= 3:
+                break
+        if words and words[0].upper().endswith(b"OFF"):
+            words = words[1:]
+        try:
+            return int(words[0]), int(words[1])
+        except (IndexError, ValueError):
+            return None
+    if file_type == "glb" and len(data) >= 20 and data[:4] == b"glTF":
+        (length,) = struct.unpack_from("<I", data, 12)
+        try:
+            doc = json.loads(data[20 : 20 + length])
+            acc = doc.get("accessors", [])
+            verts = faces = 0
+            for mesh in doc.get("meshes", []):
+                for prim in mesh.get("primitives", []):
+                    verts += int(acc[prim["attributes"]["POSITION"]]["count"])
+                    faces += int(acc[prim["indices"]]["count"]) // 3 if "indices" in prim else 0
+            return verts, faces
+        except (ValueError, KeyError, IndexError, TypeError, AttributeError, RecursionError):
+            return None  # trimesh refuses a malformed glTF
+    return None
+
+
+def _check_declared(data: bytes, file_type: str, text: str) -> None:
+    """Refuse, before trimesh allocates, a mesh larger than the caps (config)."""
+    found = _declared_size(data, file_type)
+    if found is None:
+        return
+    verts, faces = found
+    if faces > MESH_MAX_FACES:
+        raise InputError(f"{text}: the mesh has {faces:,} faces, more than the {MESH_MAX_FACES:,} a mesh may have (simplify it)")  # fmt: skip
+    if verts > MESH_MAX_VERTICES:
+        raise InputError(f"{text}: the mesh has {verts:,} vertices, more than the {MESH_MAX_VERTICES:,} a mesh may have (simplify it)")  # fmt: skip
+
+
 class _ReferencedFile(Exception):
     """A mesh file named another file (a glTF buffer by URI): refused, never opened."""
 
@@ -224,6 +298,7 @@ def _parse(path: Path, text: str) -> Any:
     # a name, so it cannot find the file's directory to look for the files it names
     data = read_input_bytes(path, MESH_MAX_BYTES)
     file_type = path.suffix.lower().lstrip(".")
+    _check_declared(data, file_type, text)
     try:
         # trimesh's processing of hostile coordinates (1e308, NaN) warns from NumPy: no warning
         # may reach the user; from_trimesh then refuses such vertices with the reason
@@ -257,6 +332,9 @@ def _parse(path: Path, text: str) -> Any:
         ) from None
     if not isinstance(loaded, trimesh.Trimesh):
         raise InputError(f"{text}: malformed mesh file: no triangle mesh in it")
+    if len(loaded.faces) > MESH_MAX_FACES or len(loaded.vertices) > MESH_MAX_VERTICES:
+        # a format whose header understated its size: still refused, now that it is known
+        raise InputError(f"{text}: the mesh has {len(loaded.faces):,} triangles and {len(loaded.vertices):,} vertices, more than the {MESH_MAX_FACES:,} and {MESH_MAX_VERTICES:,} a mesh may have (simplify it)")  # fmt: skip
     return loaded
 
 
@@ -276,6 +354,17 @@ def from_trimesh(mesh: Any, *, name: str = "mesh", source: dict[str, Any] | None
     InputError
         No faces, non-finite coordinates, or zero volume (a flat mesh: nothing to grasp).
     """
+    # trimesh computes volumes, centres and hulls with NumPy; a degenerate mesh (a needle,
+    # a sliver) makes it divide by zero: no such warning may reach the user, the checks
+    # below refuse the mesh with the reason (zero volume), and the results are cached on
+    # the mesh, so later reads do not compute them again
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        return _validated(mesh, name=name, source=source)
+
+
+def _validated(mesh: Any, *, name: str, source: dict[str, Any] | None) -> MeshObject:
+    """The checks of :func:`from_trimesh`."""
     import trimesh
 
     label = (source or {}).get("path", name)
@@ -342,4 +431,5 @@ def load_mesh(spec: str | Path | MeshObject) -> MeshObject:
     path = Path(text)
     _check_file(path, text)
     mesh = _parse(path, text)
-    return from_trimesh(mesh, name=path.stem, source={"type": "file", "path": text})
+    # the name is shown in terminals, reports and figures: its control characters escaped
+    return from_trimesh(mesh, name=token(path.stem, None), source={"type": "file", "path": text})
