@@ -1,18 +1,25 @@
 """dualgrasp in your own test suite: copy this file next to your tests and adapt it.
 
 Installing dualgrasp registers its pytest plugin (entry point ``dualgrasp``): the fixtures
-``dualgrasp_shape``, ``dualgrasp_crosscheck``, ``dualgrasp_assert_agree`` and the options
-``--dualgrasp-samples``, ``--dualgrasp-mode``, ``--dualgrasp-strict``,
-``--dualgrasp-solver`` are available without any conftest.py. Run it with::
+``dualgrasp_shape``, ``dualgrasp_crosscheck``, ``dualgrasp_assert_agree``,
+``dualgrasp_assert_grasps_agree`` and the options ``--dualgrasp-samples``,
+``--dualgrasp-mode``, ``--dualgrasp-strict``, ``--dualgrasp-solver``, ``--dualgrasp-allow``
+are available without any conftest.py. Run it with::
 
     pytest test_my_grasps.py                       # as it is
+    pytest -W error test_my_grasps.py              # every warning an error: it still passes
     pytest test_my_grasps.py --dualgrasp-samples 200   # denser sampling for the fixtures
+
+Your own force-closure function joins as ``methods={"closed_form": None, "mine": f}``: any
+pair where it disagrees with the closed form (a *finding*) fails the test, with the bug's
+pattern named, unless ``allow=`` accepts that pattern as known behaviour.
 
 The hypothesis tests need ``pip install hypothesis`` (dualgrasp's ``test`` extra).
 """
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 
@@ -34,6 +41,23 @@ BRACKET = {
 FAST = "dual,dual_projective,closed_form"  # no solver: millions of pairs per second
 
 
+def my_force_closure(p1, n1, p2, n2, mu):
+    """Your code under test: two-finger force closure (Nguyen), both finger orientations."""
+    d = np.asarray(p2, dtype=float) - np.asarray(p1, dtype=float)
+
+    def inside(n, f):  # f strictly inside the friction cone about the inward normal n
+        return abs(f[0] * n[1] - f[1] * n[0]) < mu * (f[0] * n[0] + f[1] * n[1])
+
+    return bool((inside(n1, d) and inside(n2, -d)) or (inside(n1, -d) and inside(n2, d)))
+
+
+def my_squeeze_test(p1, n1, p2, n2, mu):
+    """Code that only handles fingers squeezing, on purpose (a gripper that cannot spread)."""
+    d = np.asarray(p2, dtype=float) - np.asarray(p1, dtype=float)
+    along1, along2 = d @ n1, -d @ n2
+    return bool(abs(d[0] * n1[1] - d[1] * n1[0]) < mu * along1 and abs(d[0] * n2[1] - d[1] * n2[0]) < mu * along2)  # fmt: skip
+
+
 @pytest.mark.parametrize("angle", [10, 30, 60])
 def test_convex_object_every_method_agrees(angle):
     # On a convex shape the dual test equals force closure: every method must agree on
@@ -48,6 +72,20 @@ def test_my_part_every_disagreement_is_explained(dualgrasp_shape):
     # would have to pull. The cross-checker explains them as "orientation".
     assert cc.causes()["orientation"] > 0
     assert cc.unexplained == 0
+
+
+def test_my_force_closure_code_agrees_with_the_reference():
+    # Audited on every sampled pair and on probe pairs: a sign-blind, closed-cone or
+    # squeeze-only slip would fail here, the message naming it with three example pairs.
+    cc = assert_methods_agree("comb", 30, samples=40, methods={"closed_form": None, "mine": my_force_closure})  # fmt: skip
+    assert cc.findings()[0].verdict == "correct"
+
+
+def test_known_behaviour_is_accepted_explicitly():
+    # Squeeze-only on purpose: without allow= this test fails on the spread grasps it misses.
+    with pytest.raises(AssertionError, match="squeeze-only"):
+        assert_methods_agree("comb", 30, samples=30, methods={"closed_form": None, "sq": my_squeeze_test})  # fmt: skip
+    assert_methods_agree("comb", 30, samples=30, methods={"closed_form": None, "sq": my_squeeze_test}, allow="squeeze-only")  # fmt: skip
 
 
 def test_strict_mode_fails_on_the_comb_and_says_why():

@@ -282,7 +282,7 @@ def test_same_diagnosis_from_the_cli_python_and_an_entry_point(tmp_path):
     assert want["pattern"] == "sign-blind" and want["explained"] == 1.0
 
     rc, out, err = _run("check", "comb", "--angle", "30", "--method", "examples.flawed.sign_blind:force_closure", "--json", env=_env(), cwd=tmp_path)  # fmt: skip
-    assert rc == 0, err
+    assert rc == 1 and "method force_closure: sign-blind" in err, err  # a finding fails (issue 26)
     cli = json.loads(out)
     got = cli["diagnosis"]["force_closure"]
     for key in ("pattern", "explained", "disagreements", "extra", "missing", "errors", "samples"):
@@ -307,7 +307,7 @@ def test_same_diagnosis_from_the_cli_python_and_an_entry_point(tmp_path):
         "demo_eps = dg_audit_demo:eps\n"
     )
     rc, out, err = _run("check", "comb", "--angle", "30", "--method", "force_closure", "--method", "demo_eps", "--json", env=_env(pkg), cwd=tmp_path)  # fmt: skip
-    assert rc == 0, err
+    assert rc == 1 and "demo_eps: tolerance" in err, err
     ep = json.loads(out)["diagnosis"]
     for key in ("pattern", "explained", "disagreements", "extra", "missing", "errors", "samples"):
         assert ep["force_closure"][key] == want[key], key
@@ -316,8 +316,9 @@ def test_same_diagnosis_from_the_cli_python_and_an_entry_point(tmp_path):
 
     # The text output says it in plain words.
     rc, out, err = _run("check", "comb", "--angle", "30", "--samples", "40", "--method", "sb=examples/flawed/sign_blind.py:force_closure", env=_env(), cwd=REPO)  # fmt: skip
-    assert rc == 0, err
+    assert rc == 1, err
     assert "sb: sign-blind" in out and "mixed pairs" in out and "(audited)" in out
+    assert out.index("sb: sign-blind: explains 100.0%") < out.index("(audited)")  # verdict first
 
 
 @pytest.mark.parametrize(

@@ -301,13 +301,21 @@ def _in_process(name: str, data: bytes, command: list[str], tmp_path: Path, caps
 #: Cases whose message names a thing by its token (a tag, an entity, an element's id): the
 #: secret may show as the token's 15 characters and "…", never more.
 TOKEN_SHOWN = {"root-tag.svg", "entity.svg", "cycle.svg", "bow-tie.svg", "contact.json"}
+#: Grasp-file cases whose message names an unknown key by its token (issue 26: an unknown key
+#: is an error naming it), beside a grasp that is otherwise well formed.
+GRASP_TOKEN_SHOWN = {"unknown-key.json"}
+
+
+def token_shown(name: str, command: list[str]) -> bool:
+    """True when the case's message may show the secret's token (and no more)."""
+    return name in TOKEN_SHOWN or ("--grasps" in command and name in GRASP_TOKEN_SHOWN)
 
 
 @pytest.mark.parametrize(("name", "data", "command"), CASES, ids=[f"{c[2][0]}-{c[0]}" for c in CASES])  # fmt: skip
 def test_malformed_files_are_refused_without_their_content(name, data, command, tmp_path, capsys):
     streams = _in_process(name, data, command, tmp_path, capsys)
     assert SECRET not in streams, streams
-    if name in TOKEN_SHOWN:
+    if token_shown(name, command):
         assert token(SECRET) in streams and not leaked_beyond_token(streams), streams
     else:
         assert not leaked(streams), streams
@@ -361,7 +369,7 @@ def test_every_case_in_a_cli_process_discloses_nothing(tmp_path):
         f = tmp_path / f"{command[0]}-{name}"
         f.write_bytes(data)
         cases.append([command, str(f)])
-        expected[str(f)] = name in TOKEN_SHOWN or name in named_grasp_files()
+        expected[str(f)] = token_shown(name, command) or name in named_grasp_files()
     proc = subprocess.run(
         [sys.executable, "-c", _RUN_ALL, json.dumps(cases)],
         capture_output=True, text=True, timeout=120,

@@ -85,10 +85,14 @@ def test_read_json_jsonl_and_csv_agree(tmp_path):
         for p, n in zip(o["points"], o["normals"], strict=True):
             rows.append(",".join([o["name"], *map(str, p), *map(str, n)]))
     (tmp_path / "g.csv").write_text("\n".join(rows))
-    j = read_grasps(tmp_path / "g.json", mu=0.2)
+    # Grasp a gives its own mu beside mu=0.2 (from --angle): which wins must be said (issue 26)
+    with pytest.raises(InputError, match="say which wins"):
+        read_grasps(tmp_path / "g.json", mu=0.2)
+    j = read_grasps(tmp_path / "g.json", mu=0.2, mu_from="file")
     assert j.contact == "soft" and j.mu.tolist() == [0.4, 0.2]
+    assert read_grasps(tmp_path / "g.json", mu=0.2, mu_from="angle").mu.tolist() == [0.2, 0.2]
     assert any("normalised" in note for note in j.notes)
-    for other in (read_grasps(tmp_path / "g.jsonl", mu=0.2), read_grasps(tmp_path / "g.csv", mu=0.2)):
+    for other in (read_grasps(tmp_path / "g.jsonl", mu=0.2, mu_from="file"), read_grasps(tmp_path / "g.csv", mu=0.2, mu_from="file")):  # fmt: skip
         assert np.allclose(other.points, j.points) and np.allclose(other.normals, j.normals)
         assert other.names == ("a", "b")
 

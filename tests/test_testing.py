@@ -4,6 +4,7 @@ user's test suite meets them."""
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -23,9 +24,11 @@ EXAMPLE = REPO / "examples" / "test_my_grasps.py"
 
 
 def _pytest(cwd: Path, *args: str, quiet: bool = True) -> subprocess.CompletedProcess[str]:
+    # A user's run is no xdist worker (pytest-benchmark warns in one: an error under -W error).
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTEST_XDIST")}
     return subprocess.run(
         [sys.executable, "-m", "pytest", *(["-q"] if quiet else []), "-p", "no:cacheprovider", *args],
-        capture_output=True, text=True, cwd=cwd, timeout=300,
+        capture_output=True, text=True, cwd=cwd, timeout=300, env=env,
     )  # fmt: skip
 
 
@@ -33,10 +36,12 @@ def _pytest(cwd: Path, *args: str, quiet: bool = True) -> subprocess.CompletedPr
 
 
 def test_the_example_file_passes_when_copied_into_a_fresh_directory(tmp_path):
+    """As a user runs it, with every warning an error (issue 26: the plugin's own fixture
+    called crosscheck's deprecated ``solver=``, 1 of 9 tests failed under -W error)."""
     shutil.copy(EXAMPLE, tmp_path / EXAMPLE.name)
-    r = _pytest(tmp_path, EXAMPLE.name)
+    r = _pytest(tmp_path, "-W", "error", EXAMPLE.name)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-2000:]
-    assert " passed" in r.stdout and "failed" not in r.stdout
+    assert "11 passed" in r.stdout and "failed" not in r.stdout
 
 
 # ---- assert_methods_agree ------------------------------------------------------------------

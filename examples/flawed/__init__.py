@@ -12,7 +12,17 @@ They do not import dualgrasp: they stand for anyone's code. Contacts are positio
 - ``closed_cone.force_closure``: includes the cone boundary (``<=`` where ``<`` is needed);
 - ``epsilon_tolerance.epsilon``: vectorised Ferrari-Canny ε (a metric: declare
   ``,metric``) that treats "within 1e-3 of containing the origin" as containing it;
+- ``missing_atan.force_closure``: compares the angle to the normal with mu itself, not
+  atan(mu) (``missing-atan``: a widening that grows with mu, not a tolerance);
+- ``mu_not_squared.force_closure``: vectorised; the cone as ``f_t^2 < mu f_n^2``
+  (``mu-not-squared``);
+- ``half_angle_as_full.force_closure``: cones of half-angle atan(mu)/2
+  (``half-angle-as-full``);
 - ``correct.force_closure``: a correct test, both orientations, strict cones.
+
+Every one of them fails a gate: ``dualgrasp check`` exits 1 and
+``dualgrasp.testing.assert_methods_agree`` raises, naming the pattern (only ``correct``
+passes; ``--allow squeeze-only`` lets ``squeeze_only`` pass).
 
 n-contact grasps (``f(points (n, d), normals (n, d), mu)``; audit with ``dualgrasp check
 --grasps FILE --angle 20 --method examples.flawed.MODULE:force_closure``):
@@ -20,5 +30,8 @@ n-contact grasps (``f(points (n, d), normals (n, d), mu)``; audit with ``dualgra
 - ``pyramid_k``: 4-edge friction pyramids (diagnosed ``pyramid-k``, k = 4);
 - ``torque_blind``: balances forces only (``torque-blind``);
 - ``hard_as_soft``: hard contacts given a torsional moment (``hard-as-soft``, ``--contact hard``);
-- ``soft_as_hard``: soft contacts without their torsion (``soft-as-hard``, ``--contact soft``).
+- ``soft_as_hard``: soft contacts without their torsion (``soft-as-hard``, ``--contact soft``);
+- ``missing_atan``, ``mu_not_squared``, ``half_angle_as_full``: ``grasp_force_closure``, the
+  same friction slips for n contacts (``missing-atan``, ...);
+- ``correct.grasp_force_closure``: correct in 2-D (the cone is its two edges).
 """

@@ -58,10 +58,19 @@ def positively_spans(W):
     A_eq = np.vstack([np.c_[W.T, np.zeros(D)], np.r_[np.ones(m), 0.0]])
     b_eq = np.r_[np.zeros(D), 1.0]
     A_ub = np.c_[-np.eye(m), np.ones(m)]  # t - l_i <= 0
-    res = linprog(np.r_[np.zeros(m), -1.0], A_ub=A_ub, b_ub=np.zeros(m), A_eq=A_eq, b_eq=b_eq,
-                  bounds=[(None, None)] * (m + 1), method="highs")
+    res = linprog(
+        np.r_[np.zeros(m), -1.0],
+        A_ub=A_ub,
+        b_ub=np.zeros(m),
+        A_eq=A_eq,
+        b_eq=b_eq,
+        bounds=[(None, None)] * (m + 1),
+        method="highs",
+    )
     return bool(res.status == 0 and -res.fun > 1e-9)
 
 
 def force_closure(points, normals, mu):
-    return positively_spans(primitive_wrenches(np.asarray(points, float), np.asarray(normals, float), mu))
+    return positively_spans(
+        primitive_wrenches(np.asarray(points, float), np.asarray(normals, float), mu)
+    )

@@ -24,6 +24,7 @@ __all__ = [
     "EXIT_TERMINATED",
     "add_force_option",
     "add_exit_zero_option",
+    "add_allow_option",
     "findings_status",
     "MODES",
     "SOLVER_CHOICES",
@@ -32,6 +33,7 @@ __all__ = [
     "mu_value",
     "finite_float",
     "positive_int",
+    "workers_from",
     "base_height",
     "add_base_height_option",
     "add_angle_options",
@@ -105,8 +107,11 @@ def add_band_option(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
 
 
-#: Exit statuses of every command: 0 done and every finding explained; 1 the run found what
-#: a CI job must not pass (unexplained disagreements, errors, an unmet check); 2 any error
+#: Exit statuses of every command: 0 done, every disagreement of the built-in methods has a
+#: known cause and every audited method is correct (or its finding allowed); 1 the run found
+#: what a CI job must not pass: a checker failure (unexplained disagreements among the
+#: built-in methods, errors, an unmet check) or a finding (an audited method disagrees with
+#: the reference oracle outside the band, or raised; dualgrasp.diagnosis.gate); 2 any error
 #: (bad input, a file that cannot be written, an internal error: one line on stderr);
 #: 130 interrupted (Ctrl-C); 143 terminated (SIGTERM).
 EXIT_OK, EXIT_FINDINGS, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -127,8 +132,18 @@ def add_exit_zero_option(parser: argparse.ArgumentParser) -> None:
     """``--exit-zero``: report findings but exit 0 (for exploring, not for CI)."""
     parser.add_argument(
         "--exit-zero", action="store_true",
-        help="exit 0 even when the run has unexplained disagreements or errors (default: "
-        "exit 1 then, so a CI job fails)",
+        help="exit 0 even when the run has unexplained disagreements, findings in audited "
+        "methods or errors (default: exit 1 then, so a CI job fails)",
+    )  # fmt: skip
+
+
+def add_allow_option(parser: argparse.ArgumentParser) -> None:
+    """``--allow [METHOD=]PATTERN``: accept a named pattern of an audited method (repeatable)."""
+    parser.add_argument(
+        "--allow", action="append", metavar="[METHOD=]PATTERN",
+        help="accept a known, documented behaviour of an audited method: its finding with "
+        "this pattern (e.g. squeeze-only) passes (repeatable; METHOD= for one method only; "
+        "never 'unexplained')",
     )  # fmt: skip
 
 
@@ -213,6 +228,20 @@ def int_in(lo: int, hi: int | None = None, what: str = "") -> Callable[[str], in
         return v
 
     return parse
+
+
+def workers_from(args: argparse.Namespace, command: str) -> int | None:
+    """``args.workers`` capped by the machine (:func:`dualgrasp.config.cap_workers`), with a
+    note on stderr when it was, before anything starts."""
+    from dualgrasp.config import available_cores, cap_workers
+
+    requested = getattr(args, "workers", None)
+    if requested is None:
+        return None
+    n = cap_workers(requested)
+    if n < requested:
+        print(f"dualgrasp {command}: note: --workers {requested:,} is more than the {available_cores()} cores this process may run on; using {n}", file=sys.stderr)  # fmt: skip
+    return n
 
 
 def positive_int(text: str) -> int:

@@ -11,6 +11,7 @@ from dualgrasp.cli._common import (
     METHODS_HELP,
     MODES,
     SOLVER_CHOICES,
+    add_allow_option,
     add_angle_options,
     add_band_option,
     add_base_height_option,
@@ -35,7 +36,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "inconclusive or unexplained. With --method, audit your own force-closure code: "
         "it runs on the same pairs and on probe pairs, and its disagreements with the "
         "closed-form reference are diagnosed (sign-blind, squeeze-only, closed-cone, "
-        "tolerance, inverted-normals, degrees-radians, or unexplained).",
+        "tolerance, inverted-normals, degrees-radians, missing-atan, mu-not-squared, "
+        "half-angle-as-full, or unexplained). Exit status 1 when the built-in methods "
+        "disagree without a cause, or an audited method disagrees with the reference at "
+        "all (a finding; --allow PATTERN accepts a named one).",
     )  # fmt: skip
     add_shape_options(p, nargs="?")
     p.add_argument(
@@ -105,6 +109,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="draw progress bars even when stderr is not a terminal",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_allow_option(p)
     add_exit_zero_option(p)
     check_grasps.add_options(p)  # --grasps FILE and its options (n-contact oracles)
     p.set_defaults(run=run)
@@ -127,6 +132,9 @@ def run(args: argparse.Namespace) -> int:
     target = read_contact_pairs(args.contacts) if args.contacts else shape_from_args(args)
     if args.contacts is None:  # contacts the dual construction can tell apart at this y_R
         check_spacing(target.perimeter, args.samples, args.base_height)
+    from dualgrasp.diagnosis.gate import Allow
+
+    allow = Allow.parse(args.allow)  # a misspelt pattern is refused before any work
     options = {"max_iter": args.max_iter} if args.max_iter else None
     methods = methods_argument(args.methods, args.external)
     # Audited code may print: keep stdout for the report (and the JSON parseable).
@@ -136,12 +144,12 @@ def run(args: argparse.Namespace) -> int:
             target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
             backend=args.solver, base_height=args.base_height, band=args.band,
             solver_options=options, progress=bars, probes=not args.no_probes,
-            epsilon=bool(args.json and (args.per_pair or args.contacts is not None)),
+            epsilon=bool(args.json and (args.per_pair or args.contacts is not None)), allow=allow,
         )  # fmt: skip
     if args.json:
         emit_json(cc.to_dict(per_pair=args.per_pair or args.contacts is not None, limit=args.limit))
     else:
-        print_summary(cc, limit=args.limit or 10)
+        print_summary(cc, limit=args.limit or 10, failures=args.limit or FAILURES_SHOWN)
     return findings_status("check", cc.problems(), args.exit_zero)
 
 
@@ -180,14 +188,54 @@ def _qualified(adapter) -> str:
     return re.sub(r"[^\w.\-]", "_", name)
 
 
-def print_summary(cc, limit: int = 10) -> None:
-    """The terminal report of a cross-check."""
+def print_summary(cc, limit: int = 10, failures: int | None = None) -> None:
+    """The terminal report of a cross-check: the audited methods' verdicts first."""
     print(f"{cc.shape}: half-angle {cc.half_angle_deg:g} deg, mode {cc.mode}, {cc.pairs:,} pairs")
+    print_findings(cc.findings())
     external = set(getattr(cc, "external", ()))
     _print_methods(cc, external)
     _print_causes(cc, external)
     _print_disagreements(cc, limit)
     _print_diagnosis(cc)
+    _print_failures(cc, FAILURES_SHOWN if failures is None else failures)
+
+
+#: Failing pairs (grasps) listed per audited method in the text output (all: --json).
+FAILURES_SHOWN = 20
+
+
+def print_findings(findings: list) -> None:
+    """One headline per audited method, with three example pairs (grasps) under a finding."""
+    if not findings:
+        return
+    print("  audited methods (verdict first; against the reference oracle):")
+    for f in findings:
+        for line in f.lines() if f.verdict in ("finding", "allowed") else [f.headline()]:
+            print(f"    {line}")
+
+
+def _print_failures(cc, limit: int) -> None:
+    """Each audited method's failing pairs, worst first (all of them are in the JSON)."""
+    for name, d in getattr(cc, "diagnosis", {}).items():
+        rows = d.failures
+        if not rows:
+            continue
+        print(f"  failures of {name} (worst {min(limit, len(rows)):,} of {len(rows):,}; all under diagnosis.{name}.failures in --json):")  # fmt: skip
+        for r in rows[:limit]:
+            print(f"    {_failure_line(r)}")
+
+
+def _failure_line(r: dict) -> str:
+    says = "yes" if r["method"] else "no"
+    truth = "force closure" if r["reference"] else "not force closure"
+    if r["source"] == "probe":
+        where = f"probe {r['pair']} ({r['label']})"
+    elif r.get("s1") is not None and r["s1"] == r["s1"]:  # not NaN: a sampled shape
+        where = f"pair ({r.get('i')}, {r.get('j')}) at s = ({r['s1']:.4g}, {r['s2']:.4g})"
+    else:
+        where = f"pair {r['pair']} of the list"
+    mark = "" if r["explained"] else "  (not explained by the pattern)"
+    return f"{where}: method {says}, {truth}; margin {r['margin_rad']:.3g} rad{mark}"
 
 
 def _print_methods(cc, external: set) -> None:
@@ -241,10 +289,10 @@ def _disagreement_line(d: dict) -> str:
 
 
 def _print_diagnosis(cc) -> None:
-    """Each audited method's diagnosis against the closed-form reference."""
+    """Each audited method's diagnosis against the closed-form reference, in words."""
     diagnosis = getattr(cc, "diagnosis", {})
     if diagnosis:
-        print("  audited methods, against the closed-form reference (sampled and probe pairs):")
+        print("  diagnosis of the audited methods, against the closed-form reference (sampled and probe pairs):")  # fmt: skip
         for d in diagnosis.values():
-            for line in d.describe(examples=3):
+            for line in d.describe():  # its examples are under its headline, above
                 print(f"    {line}")

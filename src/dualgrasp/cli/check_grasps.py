@@ -13,6 +13,9 @@ import math
 from dualgrasp.cli._common import number_in
 from dualgrasp.config import GRASP_CONTACTS, GRASP_MAX_MU, GRASP_MAX_PYRAMID_EDGES, MAX_COORDINATE
 
+#: ``--mu-from`` choices (dualgrasp.grasps.io.MU_FROM; kept here so --help imports no numpy).
+MU_FROM = ("file", "angle")
+
 __all__ = ["add_options", "run"]
 
 
@@ -35,7 +38,8 @@ gamma_value = number_in(0.0, MAX_COORDINATE)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
-    """``--grasps``, ``--contact``, ``--cone``, ``--gamma``, ``--linf``."""
+    """``--grasps``, ``--contact``, ``--cone``, ``--gamma``, ``--linf``, ``--mu-from``,
+    ``--lenient``."""
     g = p.add_argument_group("n-contact grasps (--grasps; docs/method.md section 13)")
     g.add_argument(
         "--grasps", metavar="FILE",
@@ -50,6 +54,16 @@ def add_options(p: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     g.add_argument("--gamma", type=gamma_value, metavar="G", help="soft contacts' torsional coefficient (a length; default 0.1 rho)")  # fmt: skip
     g.add_argument("--linf", action="store_true", help="also the L-infinity epsilon (n <= 4)")
+    g.add_argument(
+        "--mu-from", choices=MU_FROM, metavar="file|angle",
+        help="when the file gives mu for some grasps and --angle/--mu is given too: file (a "
+        "grasp's own mu wins, --angle for the rest) or angle (--angle for every grasp); "
+        "without it that is an error",
+    )  # fmt: skip
+    g.add_argument(
+        "--lenient", action="store_true",
+        help="unknown keys or columns in the grasp file are a note, not an error",
+    )  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
@@ -68,24 +82,33 @@ def run(args: argparse.Namespace) -> int:
         if math.tan(math.radians(deg)) > GRASP_MAX_MU:
             raise InputError(f"half-angle {deg!r} deg gives mu = {math.tan(math.radians(deg)):.3g}, above {GRASP_MAX_MU:g} (at most {math.degrees(math.atan(GRASP_MAX_MU)):.10f} deg)")  # fmt: skip
     options = {"max_iter": args.max_iter} if getattr(args, "max_iter", None) else None
+    from dualgrasp.diagnosis.gate import Allow
+
+    allow = Allow.parse(getattr(args, "allow", None))  # a misspelt pattern: before any work
     cc = crosscheck_grasps(
         args.grasps, angles_from(args), contact=args.contact, cone=args.cone,
         methods=getattr(args, "methods", None), solver=getattr(args, "solver", "direct"),
         gamma=args.gamma, linf=args.linf, solver_options=options,
         external=getattr(args, "external", None),
         probes=0 if getattr(args, "no_probes", False) else 1500,
+        allow=allow, mu_from=getattr(args, "mu_from", None), lenient=getattr(args, "lenient", False),
     )  # fmt: skip
     if args.json:
         emit_json(cc.to_dict(per_grasp=True, limit=args.limit))
     else:
-        _print_summary(cc, args.limit or 10)
+        _print_summary(cc, args.limit or 10, args.limit or 20)
     return findings_status("check", cc.problems(), getattr(args, "exit_zero", False))
 
 
-def _print_summary(cc, limit: int) -> None:
+def _print_summary(cc, limit: int, failures: int = 20) -> None:
+    """The terminal report: the audited methods' verdicts first, then the oracles, then
+    every failing grasp (the worst ``failures`` per audited method; all in --json)."""
+    from dualgrasp.cli.check import print_findings
+
     b = cc.batch
     sizes = ", ".join(f"n={n}: {idx.size}" for n, idx in b.groups().items())
     print(f"{b.source or 'grasps'}: {cc.grasps:,} {b.dim}-D grasps ({sizes}), {b.contact} contacts, cone {cc.cone}")  # fmt: skip
+    print_findings(cc.findings())
     counts = cc.method_counts()
     width = max(len(n) for n in counts)
     print(f"  {'method':<{width}}  {'closure':>8} {'no closure':>10} {'undecided':>9} {'n/a':>6}  {'seconds':>8}")  # fmt: skip
@@ -104,3 +127,18 @@ def _print_summary(cc, limit: int) -> None:
         print(f"  note: {note}")
     for d in cc.diagnosis.values():
         print(f"  audited: {d.describe()}")
+    for name, d in cc.diagnosis.items():
+        rows = d.failures
+        if rows:
+            print(f"  failing grasps of {name} (worst {min(failures, len(rows)):,} of {len(rows):,}; all under diagnosis.{name}.failures in --json):")  # fmt: skip
+            for r in rows[:failures]:
+                print(f"    {_failure_line(r)}")
+
+
+def _failure_line(r: dict) -> str:
+    def yes(v) -> str:
+        return "-" if v is None else "yes" if v else "no"
+
+    src = "" if r.get("source") == "grasp" else " (probe)"
+    best = f", {r['best_name']} {yes(r['best'])}" if r.get("best_name") else ""
+    return f"grasp {r['grasp']}{src} (n={r['n']}, mu={r['mu']:.3g}): method {yes(r['method'])}, exact cones {yes(r['exact'])}{best}"  # fmt: skip

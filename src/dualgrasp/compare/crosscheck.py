@@ -295,6 +295,9 @@ class CrossCheck:
         Names of the external methods among ``methods`` (not used by the causes).
     diagnosis : dict of str to Diagnosis
         One :class:`dualgrasp.diagnosis.diagnose.Diagnosis` per external method.
+    allow : Allow or None
+        Patterns the user accepts in the external methods
+        (:class:`dualgrasp.diagnosis.gate.Allow`; see :meth:`findings`).
     """
 
     shape: str
@@ -317,6 +320,7 @@ class CrossCheck:
     external: tuple[str, ...] = ()
     diagnosis: dict[str, Any] = field(default_factory=dict)
     batch: PairBatch | None = field(default=None, repr=False)
+    allow: Any = None
 
     def __repr__(self) -> str:
         return (
@@ -415,15 +419,21 @@ class CrossCheck:
         """Wall seconds per method."""
         return {name: mv.seconds for name, mv in self.methods.items()}
 
+    def findings(self) -> list[Any]:
+        """The verdict on each external method (:class:`dualgrasp.diagnosis.gate.Finding`:
+        correct, or a finding with its pattern), judged with ``allow``."""
+        from dualgrasp.diagnosis.gate import judge
+
+        return judge([d.finding() for d in self.diagnosis.values()], self.allow)
+
     def problems(self) -> list[str]:
-        """What a CI job must not pass: unexplained disagreements among the built-in
-        methods, and external methods that raised (empty when the run is clean)."""
+        """What a CI job must not pass (the rule of :mod:`dualgrasp.diagnosis.gate`):
+        unexplained disagreements among the built-in methods, and external methods with a
+        finding that is not allowed, or that raised (empty when the run is clean)."""
+        from dualgrasp.diagnosis.gate import problems
+
         out = [f"{self.unexplained:,} unexplained disagreements"] if self.unexplained else []
-        for name, mv in self.methods.items():
-            errors = getattr(mv.output, "errors", 0)
-            if errors:
-                out.append(f"method {name} raised on {errors:,} pairs")
-        return out
+        return out + problems(self.findings())
 
     # ---- per pair ----------------------------------------------------------------------
     def _verdicts_of(self, k: int) -> dict[str, bool | None]:
@@ -563,6 +573,8 @@ class CrossCheck:
             "source": dict(self.source),
             "external_methods": list(self.external),
             "diagnosis": {name: d.to_dict() for name, d in self.diagnosis.items()},
+            "findings": [f.to_dict() for f in self.findings()],
+            "allow": self.allow.to_list() if self.allow else [],
         }
         if per_pair:
             d["results"] = self.results()
@@ -895,6 +907,7 @@ def crosscheck(
     workers: int | None = None,
     epsilon: bool = True,
     solver: str | None = None,
+    allow: Any = None,
 ) -> CrossCheck:
     """Run the methods on every pair and explain every disagreement.
 
@@ -942,6 +955,10 @@ def crosscheck(
     epsilon : bool
         Also compute each pair's Ferrari-Canny epsilon (:attr:`CrossCheck.epsilon`; NaN
         when False). It costs more than all the other closed forms together.
+    allow : str or list of str, optional
+        Patterns accepted in the external methods, ``PATTERN`` or ``METHOD=PATTERN``
+        (:class:`dualgrasp.diagnosis.gate.Allow`): such a finding passes
+        :meth:`CrossCheck.problems`.
 
     Returns
     -------
@@ -958,8 +975,11 @@ def crosscheck(
     >>> list(cc.methods), cc.diagnosis["mine"].pattern, cc.unexplained
     (['closed_form', 'mine'], None, 0)
     """
+    from dualgrasp.diagnosis.gate import Allow
+
     deg = check_half_angle_deg(half_angle_deg)
     mode = check_mode(mode)
+    rules = Allow.parse(allow)  # refused before any work
     builtin_spec, external = split_methods(methods)
     if solver is not None:  # the 0.1 name of `backend`
         warnings.warn("crosscheck(solver=...) is deprecated: use backend=...", DeprecationWarning, stacklevel=2)  # fmt: skip
@@ -1001,4 +1021,5 @@ def crosscheck(
         external=tuple(external),
         diagnosis=diagnoses,
         batch=batch,
+        allow=rules,
     )

@@ -28,6 +28,12 @@ WHAT = {
     "whether it expects outward normals (normals='outward', ',outward' on the command line)",
     "degrees-radians": "its verdicts are the reference's with the cone half-angle converted "
     "between degrees and radians wrongly",
+    "missing-atan": "it uses mu as the cone half-angle in radians, where atan(mu) belongs: "
+    "its cone is wider by mu - atan(mu), a widening that grows with mu",
+    "mu-not-squared": "it tests the cone as a quadratic, f_t^2 < mu f_n^2, without squaring mu: "
+    "its half-angle is atan(sqrt(mu)), wider below mu = 1 and narrower above",
+    "half-angle-as-full": "it takes atan(mu) for the cone's full opening angle: its cone is "
+    "half as wide as the friction cone",
 }
 
 
@@ -57,16 +63,21 @@ def example_words(e: dict[str, Any]) -> str:
 
 
 def _unexplained(d: Diagnosis, where: str) -> str:
-    best = max(d.fits.items(), key=lambda kv: kv[1]["explained"], default=None)
     hint = ""
-    if best is not None:
-        f = best[1]
-        hint = f"; closest: {best[0]}" + (f" ({f['variant']})" if f["variant"] else "")
-        hint += f" explains {pct(f['explained'])} of them"
-        if f["coverage"] is not None:
+    c = d.closest
+    if c is None:  # a Diagnosis built by hand: the best fit by share explained
+        best = max(d.fits.items(), key=lambda kv: kv[1]["explained"], default=None)
+        if best is not None:
+            c = {"pattern": best[0], **best[1], "why": None}
+    if c is not None:
+        hint = f"; closest: {c['pattern']}" + (f" ({c['variant']})" if c.get("variant") else "")
+        hint += f" explains {pct(c['explained'])} of them"
+        if c.get("why"):
+            hint += f", but {c['why']}"
+        elif c.get("coverage") is not None:
             hint += (
-                f" but predicts {f['predicted']:,} disagreements, of which the method has "
-                f"{pct(f['coverage'])}"
+                f" but predicts {c['predicted']:,} disagreements, of which the method has "
+                f"{pct(c['coverage'])}"
             )
     return (
         f"{d.method}: {d.disagreements:,} disagreements ({d.extra:,} extra, {d.missing:,} "

@@ -28,7 +28,11 @@ a method with that bug gives:
     90°, or θ·180/π;
 ``two-sided``
     (modes ``squeeze`` and ``spread`` only) the test of both orientations: a correct
-    two-sided test audited in a one-sided mode.
+    two-sided test audited in a one-sided mode;
+``missing-atan``, ``mu-not-squared``, ``half-angle-as-full``
+    the reference at a flawed cone (:mod:`dualgrasp.diagnosis.friction`): μ used as the
+    half-angle (θ' = μ), the quadratic cone with μ not squared (θ' = atan √μ), atan μ as
+    the full opening angle (θ' = atan(μ)/2).
 
 For a prediction ``P`` and the method's verdicts ``V`` on the pairs both decide (sampled pairs
 within ``band`` of the reference's boundary, degenerate and corner pairs are left out; a
@@ -37,9 +41,14 @@ prediction may leave a pair open where its own margin is within the band):
 ``coverage`` the share of the pattern's own predicted disagreements the method really has (so
 that a pattern is not chosen on a coincidence; required >= 0.9, except for ``closed-cone``).
 The pattern with the best fit is named when it (or it with up to two more, listed under
-``also``) explains at least 99% of the disagreements; otherwise the diagnosis is
-``unexplained``, with every pattern's fit as evidence. A method without disagreements gets
-``pattern = None`` (and still its counts and errors).
+``also``) explains at least 99% of the disagreements, and fits in *shape*: in every group of
+pairs (the sampled pairs, the probes at each μ) the named patterns explain the
+disagreements and have those they predict, and a tolerance widens the cone alike at every
+μ (:mod:`dualgrasp.diagnosis.patterns`). Otherwise the diagnosis is ``unexplained``, with
+the closest pattern and why it is not named under ``closest``, and every pattern's fit as
+evidence. A method without disagreements gets ``pattern = None`` (and still its counts and
+errors). :meth:`Diagnosis.finding` is its verdict for the gate
+(:mod:`dualgrasp.diagnosis.gate`).
 
 Scalar metrics (``kind="metric"``, verdict: value > 0) are also compared with the closed-form
 ε (Ferrari-Canny, L1) **in the pair frame**: about the pair's midpoint with ρ half the pair
@@ -85,13 +94,16 @@ from dualgrasp.closure.common import check_mode
 from dualgrasp.config import DEFAULT_BAND
 from dualgrasp.diagnosis.describe import describe as _describe
 from dualgrasp.diagnosis.describe import example_words as _example_words
+from dualgrasp.diagnosis.describe import pct
 from dualgrasp.diagnosis.evidence import (
     Answers,
     ExampleInputs,
     epsilon_audit,
     example_pairs,
+    failure_rows,
     source_counts,
 )
+from dualgrasp.diagnosis.gate import EXAMPLES, Finding
 from dualgrasp.diagnosis.geometry import PairAngles, pair_angles, signed_epsilon
 from dualgrasp.diagnosis.patterns import (
     COVERAGE_MIN,
@@ -101,6 +113,7 @@ from dualgrasp.diagnosis.patterns import (
     choose,
     compare,
     fits,
+    groups_of,
     scored_candidates,
 )
 from dualgrasp.diagnosis.probes import ProbeSet, probe_pairs
@@ -166,6 +179,15 @@ class Diagnosis:
     examples : tuple of dict
         Disagreeing pairs: source (``sample`` or ``probe``), indices, s1, s2, contacts,
         verdicts, margins, and whether the pattern explains it.
+    adapter : dict
+        The adapter's conventions, how it was called and its seconds.
+    closest : dict or None
+        When the pattern is ``unexplained``: the closest pattern (``pattern``, ``variant``,
+        ``explained``, ``coverage``, ``predicted``) and ``why`` it is not named.
+    failures : tuple of dict
+        Every disagreement, worst first (those the pattern does not explain, then by the
+        reference's margin, deepest first): source, pair, i, j, s1, s2, mu, the method's and
+        the reference's verdicts, margin, and for probes family and label.
     """
 
     method: str
@@ -192,6 +214,8 @@ class Diagnosis:
     fits: dict[str, dict[str, Any]]
     examples: tuple[dict[str, Any], ...]
     adapter: dict[str, Any] = field(default_factory=dict)
+    closest: dict[str, Any] | None = None
+    failures: tuple[dict[str, Any], ...] = ()
 
     def __repr__(self) -> str:
         from dualgrasp.report.notebook import diagnosis_repr
@@ -243,7 +267,41 @@ class Diagnosis:
                 "fits": self.fits,
                 "examples": list(self.examples),
                 "adapter": self.adapter,
+                "closest": self.closest,
+                "failures": list(self.failures),
+                "finding": self.finding().to_dict(),
             }
+        )
+
+    def finding(self) -> Finding:
+        """The verdict on this method for the gate (:mod:`dualgrasp.diagnosis.gate`): correct,
+        or a finding with its pattern, parameter, share explained and three example pairs.
+
+        Examples
+        --------
+        >>> from dualgrasp.geometry import contacts, shapes
+        >>> c = contacts.sample(shapes.builtin("square"), 12)
+        >>> i, j = contacts.all_pairs(12)
+        >>> def line_test(p1, n1, p2, n2, mu):  # the pair's line in both double cones
+        ...     d = p2 - p1
+        ...     return all(abs(d[0] * n[1] - d[1] * n[0]) < mu * abs(d @ n) for n in (n1, n2))
+        >>> f = diagnose(line_test, *c.gather(i, j), 30.0).finding()
+        >>> f.verdict, f.pattern, f.fails
+        ('finding', 'sign-blind', True)
+        """
+        s, p = self.samples, self.probes
+        return Finding(
+            method=self.method,
+            source="pairs",
+            pattern=self.pattern,
+            parameter=_parameter(self),
+            explained=self.explained_total if self.pattern != "unexplained" else self.explained,
+            also=tuple(a["pattern"] for a in self.also),
+            disagreements=self.disagreements,
+            compared=int(s.get("compared", 0)) + int(p.get("compared", 0)),
+            errors=int(s.get("errors", 0)),
+            closest=_closest_words(self.closest),
+            examples=tuple(_example_words(e) for e in self.examples[:EXAMPLES]),
         )
 
     def plot_examples(self, shape: Any = None, ax: Any = None, *, normal_length: float | None = None) -> Any:  # fmt: skip
@@ -292,6 +350,23 @@ class Diagnosis:
         if self.explained is not None and self.pattern:
             title += f" ({100 * self.explained:.0f}% explained)"
         return title
+
+
+def _parameter(d: Diagnosis) -> str | None:
+    """The named pattern's parameter or form, in a few words."""
+    if d.pattern == "tolerance" and d.tolerance:
+        t = d.tolerance
+        return f"{t['value']:.3g} {'rad' if t['unit'] == 'rad' else 'in signed epsilon'}"
+    return d.variant if d.pattern not in (None, "unexplained") else None
+
+
+def _closest_words(c: dict[str, Any] | None) -> str | None:
+    """The hint of an ``unexplained`` diagnosis in words."""
+    if not c:
+        return None
+    name = c["pattern"] + (f" ({c['variant']})" if c.get("variant") else "")
+    why = f", but {c['why']}" if c.get("why") else ""
+    return f"{name} explains {pct(c['explained'])} of them{why}"
 
 
 def _outline(shape: Any) -> FloatArray:
@@ -487,8 +562,9 @@ def _diagnosis(
     """Fit the patterns to the answers and gather the evidence."""
     g = answers.pairs
     cmp = compare(g, answers.verdict, mode)
-    cands = scored_candidates(g, mode, cmp, adapter.kind)
-    choice = choose(cands, cmp.dis)
+    groups = groups_of(g)
+    cands = scored_candidates(g, mode, cmp, adapter.kind, groups)
+    choice = choose(cands, cmp, groups)
     explained_by = choice.explained_by(cmp.dis)
     inputs = ExampleInputs(answers, cmp, explained_by, labels, max_examples, choice.prefer_unexplained)  # fmt: skip
     counts = source_counts(answers, cmp)
@@ -518,6 +594,8 @@ def _diagnosis(
         fits=fits(cands),
         examples=tuple(example_pairs(inputs)),
         adapter=_adapter_info(adapter, answers),
+        closest=choice.hint,
+        failures=tuple(failure_rows(inputs)),
     )
 
 

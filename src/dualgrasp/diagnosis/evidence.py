@@ -18,7 +18,7 @@ from dualgrasp.diagnosis.patterns import Comparison
 from dualgrasp.diagnosis.probes import FAMILIES, ProbeSet
 from dualgrasp.methods.external import MethodOutput
 
-__all__ = ["Answers", "ExampleInputs", "source_counts", "example_pairs", "epsilon_audit"]
+__all__ = ["Answers", "ExampleInputs", "source_counts", "example_pairs", "failure_rows", "epsilon_audit"]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -183,6 +183,43 @@ def example_pairs(inp: ExampleInputs) -> list[dict[str, Any]]:
     chosen = _pick(inp, dis & ~probe, k_sample) + _pick(inp, dis & probe, k_probe)
     labels = {name: (None if a is None else np.asarray(a)) for name, a in inp.labels.items()}
     return [_example(inp, k, labels) for k in chosen]
+
+
+def failure_rows(inp: ExampleInputs) -> list[dict[str, Any]]:
+    """Every disagreement as a short row, worst first: those the named pattern does not
+    explain, then by the reference's margin, deepest first (the method is most wrong where
+    the answer is least in doubt).
+
+    A row: ``source``, ``pair`` (its index in its source), ``i``, ``j``, ``s1``, ``s2`` (sampled
+    pairs, where known), ``mu``, ``method`` and ``reference`` (verdicts), ``margin_rad``,
+    ``explained``, and for probes ``family`` and ``label``.
+    """
+    a, cmp = inp.answers, inp.cmp
+    k = np.flatnonzero(cmp.dis)
+    if not len(k):
+        return []
+    margin = np.abs(cmp.margin[k])
+    order = np.lexsort((-np.nan_to_num(margin, nan=0.0), inp.explained_by[k]))
+    labels = {name: (None if x is None else np.asarray(x)) for name, x in inp.labels.items()}
+    index, theta = a.index, a.pairs.theta
+    rows = []
+    for x in k[order].tolist():
+        row: dict[str, Any] = {"source": "sample" if x < a.m else "probe", "pair": int(index[x])}
+        if x < a.m:
+            for name, arr in labels.items():
+                if arr is not None:
+                    row[name] = arr[x].item()
+        else:
+            assert a.probes is not None
+            q = int(index[x])
+            row["family"], row["label"] = a.probes.family[q], a.probes.label[q]
+        row.update(
+            mu=float(np.tan(theta[x])), method=bool(cmp.verdict[x] == 1),
+            reference=bool(cmp.ref[x] == 1), margin_rad=float(cmp.margin[x]),
+            explained=bool(inp.explained_by[x]),
+        )  # fmt: skip
+        rows.append(row)
+    return rows
 
 
 def _relative_error(rel: FloatArray) -> dict[str, float]:

@@ -20,6 +20,11 @@ friction coefficients (μ = 1, 0.5, 2):
     the pair's line lies inside both double cones but one finger would have to pull.
 ``outside``
     pushing, but one contact between θ and 90° from its normal.
+``far-miss``
+    one contact ``δ`` outside its cone, δ from 0.04 to 0.4 rad, at every μ: how a
+    widening grows with μ (a tolerance widens the cone by the same angle at every μ, a
+    missing ``atan`` by μ - atan μ). Each μ has its own depths (scaled by 1, 1.12, 1.26)
+    so that no depth is shared across μ, where rounding would decide.
 
 Every family comes in the squeeze and the spread orientation (fingers pushing apart), and is
 rotated by multiples of 90° and shifted by integer offsets (both exact).
@@ -28,7 +33,7 @@ Examples
 --------
 >>> pr = probe_pairs()
 >>> len(pr), sorted(set(pr.family))
-(172, ['edge', 'inside', 'mixed', 'near-inside', 'near-miss', 'outside'])
+(208, ['edge', 'far-miss', 'inside', 'mixed', 'near-inside', 'near-miss', 'outside'])
 >>> k = pr.family.index("edge")
 >>> pr.p1[k].tolist(), pr.n1[k].tolist(), pr.p2[k].tolist(), pr.n2[k].tolist(), float(pr.mu[k])
 ([0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [-1.0, 0.0], 1.0)
@@ -47,12 +52,16 @@ from numpy.typing import NDArray
 __all__ = ["FAMILIES", "ProbeSet", "probe_pairs"]
 
 #: Probe families, in the order they are built.
-FAMILIES: tuple[str, ...] = ("edge", "near-miss", "near-inside", "inside", "mixed", "outside")
+FAMILIES: tuple[str, ...] = ("edge", "near-miss", "near-inside", "inside", "mixed", "outside", "far-miss")  # fmt: skip
 #: Friction coefficients of the probes (edge probes: chords (1, 1), (2, 1), (1, 2)).
 EDGE_CHORDS: dict[float, tuple[int, int]] = {1.0: (1, 1), 0.5: (2, 1), 2.0: (1, 2)}
 #: Depths (radians) of the near-miss ladder.
 NEAR_MISS_DEPTHS = tuple(float(x) for x in 10.0 ** np.linspace(-6.0, -1.5, 19))
 NEAR_INSIDE_DEPTHS = (1e-6, 1e-4, 1e-2)
+#: Depths (radians) of the far-miss ladder at mu = 1, and its scale at each mu (appended last,
+#: so the probes before it keep their numbers).
+FAR_MISS_DEPTHS = (0.04, 0.063, 0.1, 0.16, 0.25, 0.4)
+FAR_MISS_SCALE: dict[float, float] = {1.0: 1.0, 0.5: 1.12, 2.0: 1.26}
 _OFFSETS = ((0, 0), (3, -2), (-5, 4), (7, 1))
 
 FloatArray = NDArray[np.float64]
@@ -73,8 +82,8 @@ class ProbeSet:
     orientation : tuple of str
         ``squeeze``, ``spread`` or ``mixed``.
     depth : float (M,)
-        The designed angular margin in radians for edge (0), near-miss (-δ) and
-        near-inside (+δ) probes; NaN for the others.
+        The designed angular margin in radians for edge (0), near-miss and far-miss (-δ)
+        and near-inside (+δ) probes; NaN for the others.
     label : tuple of str
         A short description per probe.
     """
@@ -214,6 +223,7 @@ def probe_pairs() -> ProbeSet:
     _edge_probes(b)
     _near_probes(b)
     _clear_probes(b)
+    _far_probes(b)
     return b.build()
 
 
@@ -290,4 +300,19 @@ def _clear_probes(b: _Builder) -> None:
                     f"mixed: line in both double cones {what}, contact {1 + (not swap)} pulls "
                     f"(mu = {mu:g})",
                     quarter=q + 2 * swap, offset=_OFFSETS[q], swap=swap,
+                )  # fmt: skip
+
+
+def _far_probes(b: _Builder) -> None:
+    """One contact well outside its cone: where a widening is measured at every μ."""
+    for mu, scale in FAR_MISS_SCALE.items():
+        theta = math.atan(mu)
+        for orientation in ("squeeze", "spread"):
+            for k, base in enumerate(FAR_MISS_DEPTHS):
+                delta = base * scale
+                pair = (theta + delta, 0.0) if k % 2 == 0 else (0.0, theta + delta)
+                b.add(
+                    *_oriented(pair, orientation), mu, "far-miss", orientation, -delta,
+                    f"{orientation}, contact {1 + k % 2} {delta:.3g} rad outside its cone (mu = {mu:g})",
+                    quarter=k % 4, offset=_OFFSETS[k % 4],
                 )  # fmt: skip

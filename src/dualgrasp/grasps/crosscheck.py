@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +51,8 @@ class GraspCrossCheck:
     seconds_total: float = 0.0
     notes: tuple[str, ...] = field(default=())
     diagnosis: dict[str, Any] = field(default_factory=dict)
+    #: Patterns the user accepts in audited methods (:class:`dualgrasp.diagnosis.gate.Allow`).
+    allow: Any = None
 
     @property
     def grasps(self) -> int:
@@ -67,14 +69,21 @@ class GraspCrossCheck:
     def method_counts(self) -> dict[str, dict[str, int]]:
         return {name: mv.counts() for name, mv in self.methods.items()}
 
+    def findings(self) -> list[Any]:
+        """The verdict on each audited method (:class:`dualgrasp.diagnosis.gate.Finding`),
+        judged with ``allow``."""
+        from dualgrasp.diagnosis.gate import judge
+
+        return judge([d.finding() for d in self.diagnosis.values()], self.allow)
+
     def problems(self) -> list[str]:
-        """Unexplained disagreements of the built-in oracles, and audited methods that are
-        not correct (a diagnosis other than ``agrees``)."""
+        """What a CI job must not pass (the rule of :mod:`dualgrasp.diagnosis.gate`, the same
+        as the pair check's): unexplained disagreements of the built-in oracles, and audited
+        methods with a finding that is not allowed, or that raised."""
+        from dualgrasp.diagnosis.gate import problems
+
         out = [f"{self.unexplained:,} unexplained disagreements"] if self.unexplained else []
-        for d in self.diagnosis.values():
-            if d.pattern != "agrees":
-                out.append(f"method {d.name}: {d.pattern}")
-        return out
+        return out + problems(self.findings())
 
     def _grasp(self, g: int) -> dict[str, Any]:
         def num(x: float) -> float | None:
@@ -88,6 +97,7 @@ class GraspCrossCheck:
             verdicts[name] = None if (v < 0 or not mv.applies[g]) else bool(v)
             values[name] = num(float(mv.value[g]))
         cause = int(self.cause[g])
+        audited = {name: d.verdict_of(g) for name, d in self.diagnosis.items()}
         out: dict[str, Any] = {
             "grasp": b.names[g] if b.names else str(g),
             "index": g,
@@ -101,6 +111,8 @@ class GraspCrossCheck:
             "values": values,
             "cause": None if cause < 0 else GRASP_CAUSES[cause],
         }
+        if audited:
+            out["audited"] = audited
         if b.contact == "soft":
             out["gamma"] = float(b.gamma[g])
         for mv in self.methods.values():
@@ -138,6 +150,8 @@ class GraspCrossCheck:
             "seconds": {name: mv.seconds for name, mv in self.methods.items()},
             "notes": list(b.notes) + list(self.notes),
             "diagnosis": {name: d.to_dict() for name, d in self.diagnosis.items()},
+            "findings": [f.to_dict() for f in self.findings()],
+            "allow": self.allow.to_list() if self.allow else [],
         }
         if per_grasp:
             d["results"] = self.results()
@@ -181,8 +195,11 @@ def crosscheck_grasps(
     linf: bool = False,
     band: float = GRASP_BAND,
     solver_options: Mapping[str, Any] | None = None,
-    external: Sequence[Any] | None = None,
+    external: Sequence[Any] | Mapping[str, Any] | None = None,
     probes: int = 1500,
+    allow: Any = None,
+    mu_from: str | None = None,
+    lenient: bool = False,
 ) -> GraspCrossCheck:
     """Every oracle on every grasp, and a cause for every disagreement.
 
@@ -192,7 +209,8 @@ def crosscheck_grasps(
         A batch, or a grasp file (`dualgrasp.grasps.io.read_grasps`).
     half_angle_deg : float, optional
         Friction half-angle: for a batch it replaces every grasp's mu; for a file it is
-        the mu of the grasps that give none.
+        the mu of the grasps that give none, and where grasps give their own, ``mu_from``
+        must say which wins (`dualgrasp.grasps.io.read_grasps`).
     contact : {"frictionless", "hard", "soft"}, optional
         Replaces the batch's contact model.
     cone : {"all", "exact"} or "pyramid:K"
@@ -204,17 +222,28 @@ def crosscheck_grasps(
         Torsional coefficient (a length) of soft contacts, for every grasp.
     linf : bool
         Also the hull's L-infinity epsilon (n <= 4).
-    external : list, optional
-        Users' n-contact functions (callables or ``--method`` specifications), run on the
-        grasps and ``probes`` probe grasps and diagnosed (`dualgrasp.grasps.diagnose`);
-        they take no part in the causes.
+    external : list or dict, optional
+        Users' n-contact functions (callables or ``--method`` specifications; a dict names
+        them), run on the grasps and ``probes`` probe grasps and diagnosed
+        (`dualgrasp.grasps.diagnose`); they take no part in the causes.
+    allow : str or list of str, optional
+        Patterns accepted in the audited methods (``PATTERN`` or ``METHOD=PATTERN``,
+        `dualgrasp.diagnosis.gate.Allow`): their findings then pass :meth:`GraspCrossCheck.problems`.
+    mu_from : {"file", "angle"}, optional
+        For a file: which friction wins where a grasp gives its own mu beside
+        ``half_angle_deg``.
+    lenient : bool
+        For a file: unknown keys and columns are a note, not an error.
     """
+    from dualgrasp.diagnosis.gate import Allow
+
+    rules = Allow.parse(allow)  # refused before any work
     start = time.perf_counter()
     mu = None if half_angle_deg is None else math.tan(math.radians(check_half_angle_deg(half_angle_deg)))  # fmt: skip
     if isinstance(grasps, GraspBatch):
         batch = grasps if mu is None else grasps.with_mu(mu)
     elif isinstance(grasps, str | Path):
-        batch = read_grasps(grasps, mu=mu, contact=contact)
+        batch = read_grasps(grasps, mu=mu, contact=contact, mu_from=mu_from, lenient=lenient)
     else:
         raise InputError(f"grasps must be a GraspBatch or a file path, got {type(grasps).__name__}")
     if contact is not None and (contact != batch.contact or gamma is not None):
@@ -237,11 +266,16 @@ def crosscheck_grasps(
         from .diagnose import diagnose_grasp_function
         from .external import as_grasp_function
 
-        for item in external:
-            gf = as_grasp_function(item)
+        items = list(external.items()) if isinstance(external, Mapping) else [(None, x) for x in external]  # fmt: skip
+        for name, item in items:
+            gf = as_grasp_function(item, name)
+            if name is not None and gf.name != name:
+                gf = replace(gf, name=str(name))
+            if gf.name in diagnosis:
+                raise InputError(f"two audited methods are named {gf.name!r}; use NAME=module:attr")  # fmt: skip
             diagnosis[gf.name] = diagnose_grasp_function(gf, batch, probes=probes)
     return GraspCrossCheck(
         batch=batch, methods=runs, cause=cause, sigma_rel=sigma, k=edges,
         cone=cone if kind != "all" else f"exact and pyramid:{edges}", band=band,
-        seconds_total=time.perf_counter() - start, notes=notes, diagnosis=diagnosis,
+        seconds_total=time.perf_counter() - start, notes=notes, diagnosis=diagnosis, allow=rules,
     )  # fmt: skip

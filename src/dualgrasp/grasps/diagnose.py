@@ -10,7 +10,11 @@ are compared with references, each the correct answer to a *wrong* question:
   best is reported;
 - ``torque-blind``: force closure of the forces only (the torque rows of G dropped);
 - ``hard-as-soft`` (hard batch, 3-D): the soft-contact answer (torsion the contacts cannot
-  transmit); ``soft-as-hard`` (soft batch): the hard-contact answer (torsion forgotten).
+  transmit); ``soft-as-hard`` (soft batch): the hard-contact answer (torsion forgotten);
+- ``missing-atan``, ``mu-not-squared``, ``half-angle-as-full``: the exact cones at the
+  friction coefficient of a flawed cone, μ' = tan θ'(μ), the same laws as for two contacts
+  (:mod:`dualgrasp.diagnosis.friction`; grasps whose flawed cone is no cone, θ' ≥ 90°, are
+  left out of that reference).
 
 Agreement is the share of grasps, among those the method decided and whose reference is
 not within GRASP_BAND of its boundary, with the same verdict. ``agrees`` when ``exact``
@@ -18,7 +22,12 @@ agrees on all. Otherwise the pattern is the best reference when it agrees on at 
 ``DIAGNOSIS_MATCH`` of them; a pyramid is named when it is the best and explains at least
 ``PYRAMID_EXPLAINS`` of the disagreements with ``exact``, because a user's pyramid laid out
 in its own tangent frame (another phase of the edges) cannot match ours grasp by grasp,
-only in how much of the cone it loses. Anything else is ``unexplained`` (the best named).
+only in how much of the cone it loses. A pyramid must also fit in *shape*: an inscribed
+pyramid only loses grasps the exact cones hold, a circumscribed one only gains (at least
+``DIAGNOSIS_MATCH`` of the disagreements with ``exact`` in that direction). Anything else is
+``unexplained``, with the best reference as the closest. :meth:`GraspDiagnosis.finding` is
+the verdict for the gate (:mod:`dualgrasp.diagnosis.gate`): any disagreement with the exact
+cones outside the band is a finding.
 """
 
 from __future__ import annotations
@@ -30,12 +39,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import GRASP_BAND
+from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
+from dualgrasp.diagnosis.gate import EXAMPLES, Finding
 
 from .external import GraspFunction, call_grasp_function
 from .model import GraspBatch
 from .solve import program_verdicts
 
-__all__ = ["DIAGNOSIS_MATCH", "GraspDiagnosis", "diagnose_grasp_function", "probe_batch"]
+__all__ = ["DIAGNOSIS_MATCH", "GRASP_PATTERNS", "GraspDiagnosis", "diagnose_grasp_function", "probe_batch"]  # fmt: skip
 
 #: A reference "explains" a method that agrees with it on this share of the clear grasps.
 DIAGNOSIS_MATCH = 0.995
@@ -43,6 +54,13 @@ DIAGNOSIS_MATCH = 0.995
 PYRAMID_EXPLAINS = 0.5
 #: Pyramid sizes tried by the ``pyramid-k`` pattern.
 PYRAMID_KS = tuple(range(3, 17))
+#: Every verdict of the n-contact diagnosis (``agrees``: no disagreement).
+GRASP_PATTERNS: tuple[str, ...] = (
+    "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,
+    "unexplained",
+)  # fmt: skip
+#: Failing grasps listed per method (all of them are in ``failures`` of the JSON).
+FAILURES_SHOWN = 20
 
 
 @dataclass(frozen=True)
@@ -59,24 +77,87 @@ class GraspDiagnosis:
     disagree_with_exact: int
     examples: list[str] = field(default_factory=list)
     errors: int = 0
+    #: Grasps compared with the exact cones (decided, outside the band), and how many of
+    #: those differ: the gate's disagreements.
+    compared: int = 0
+    disagreements: int = 0
+    #: Share of those disagreements the named reference explains (None: none to explain).
+    explained: float | None = None
+    #: Why the best reference is not named, for ``unexplained``.
+    why: str | None = None
+    #: Every grasp that differs from the exact cones outside the band, worst first (the
+    #: largest |t| of the exact program): grasp, index, n, mu, method, exact, t, the best
+    #: reference's name and verdict, and source (``grasp``: the user's, or ``probe``).
+    failures: list[dict[str, Any]] = field(default_factory=list)
+    #: Errors on the user's grasps (the rest on the probes).
+    errors_given: int = 0
+    #: The best reference other than the exact cones (the hint of ``unexplained``).
+    closest: str | None = None
+    #: Its verdict on each of the user's grasps (None: undecided).
+    verdicts: tuple[bool | None, ...] = ()
+
+    def verdict_of(self, g: int) -> bool | None:
+        """Its verdict on the user's grasp ``g`` (None: undecided)."""
+        return self.verdicts[g]
 
     def to_dict(self) -> dict[str, Any]:
         return {
             "name": self.name, "pattern": self.pattern, "best": self.best, "k": self.k,
             "pyramid": self.pyramid, "grasps": self.grasps,
             "disagree_with_exact": self.disagree_with_exact, "examples": self.examples,
-            "errors": self.errors, "agreement": self.agreement,
+            "errors": self.errors, "agreement": self.agreement, "compared": self.compared,
+            "disagreements": self.disagreements, "explained": self.explained, "why": self.why,
+            "failures": self.failures, "closest": self.closest,
+            "finding": self.finding().to_dict(),
         }  # fmt: skip
 
+    def _parameter(self) -> str | None:
+        return f"k = {self.k}, {self.pyramid}" if self.pattern == "pyramid-k" else None
+
     def describe(self) -> str:
+        if self.pattern == "agrees" and not self.compared:
+            return f"{self.name}: no verdict on any of the {self.grasps:,} grasps outside the band"
         if self.pattern == "agrees":
             return f"{self.name}: agrees with the exact cones on all {self.grasps:,} grasps"
-        extra = f" (k = {self.k}, {self.pyramid})" if self.pattern == "pyramid-k" else ""
+        extra = f" ({self._parameter()})" if self._parameter() else ""
+        why = f"; not named: {self.why}" if self.why else ""
         return (
             f"{self.name}: {self.pattern}{extra}: matches {self.best} on "
             f"{self.agreement[self.best]:.1%} of the grasps, the exact cones on "
-            f"{self.agreement['exact']:.1%} ({self.disagree_with_exact:,} differ; e.g. {', '.join(self.examples[:3])})"
+            f"{self.agreement['exact']:.1%} ({self.disagree_with_exact:,} differ; e.g. {', '.join(self.examples[:3])}){why}"
         )
+
+    def finding(self) -> Finding:
+        """The verdict on this method for the gate (:mod:`dualgrasp.diagnosis.gate`)."""
+        closest = None
+        near = self.best if self.best != "exact" else self.closest
+        if self.pattern == "unexplained" and near is not None:
+            closest = f"{near} agrees on {self.agreement[near]:.1%} of the grasps"
+            closest += f", but {self.why}" if self.why else f", fewer than the {DIAGNOSIS_MATCH:.1%} a pattern needs"  # fmt: skip
+        return Finding(
+            method=self.name,
+            source="grasps",
+            pattern=None if self.pattern == "agrees" else self.pattern,
+            parameter=self._parameter(),
+            explained=self.explained,
+            disagreements=self.disagreements,
+            compared=self.compared,
+            errors=self.errors_given,
+            closest=closest,
+            examples=tuple(_failure_words(f) for f in self.failures[:EXAMPLES]),
+        )
+
+
+def _failure_words(f: dict[str, Any]) -> str:
+    """One failing grasp in words."""
+
+    def yes(v: Any) -> str:
+        return "-" if v is None else "yes" if v else "no"
+
+    return (
+        f"grasp {f['grasp']} (n = {f['n']}, mu = {f['mu']:.3g}): method {yes(f['method'])}, "
+        f"exact cones {yes(f['exact'])}" + (f", {f['best_name']} {yes(f['best'])}" if f.get("best_name") else "")
+    )  # fmt: skip
 
 
 def probe_batch(batch: GraspBatch, count: int = 1500, seed: int = 0) -> GraspBatch:
@@ -111,38 +192,118 @@ def _references(batch: GraspBatch) -> dict[str, tuple[NDArray[np.int8], NDArray[
     if batch.dim == 3 and batch.contact == "soft":
         v, t, _ = program_verdicts("socp", batch.with_contact("hard"))
         refs["soft-as-hard"] = (v, t)
+    if batch.contact != "frictionless":
+        for pattern in FRICTION_PATTERNS:
+            refs[pattern] = _flawed_cones(batch, pattern)
     return refs
+
+
+def _flawed_cones(batch: GraspBatch, pattern: str) -> tuple[NDArray[np.int8], NDArray[np.float64]]:  # fmt: skip
+    """The exact cones at a flawed cone's μ' (undecided where that cone is no cone)."""
+    mu = law_named(pattern).mu(batch.mu)
+    cone = np.isfinite(mu)
+    v, t, _ = program_verdicts("socp", batch.with_mu(np.where(cone, mu, batch.mu)))
+    v = np.where(cone, v, -1).astype(np.int8)
+    return v, np.where(cone, t, np.nan)
 
 
 def diagnose_grasp_function(gf: GraspFunction, batch: GraspBatch, *, probes: int = 1500, seed: int = 0) -> GraspDiagnosis:  # fmt: skip
     """Run ``gf`` on ``batch`` and the probes; name the pattern its verdicts follow."""
-    full = _concat(batch, probe_batch(batch, probes, seed)) if probes else batch
-    mine, _, errors = call_grasp_function(gf, full)
+    extra = probe_batch(batch, probes, seed) if probes else None
+    full = _concat(batch, extra) if extra is not None else batch
+    # The user's grasps and the probes asked apart: errors on the user's grasps are named.
+    mine, _, errors_given = call_grasp_function(gf, batch)
+    errors = errors_given
+    if extra is not None:
+        more, _, e = call_grasp_function(gf, extra)
+        mine, errors = np.concatenate([mine, more]), errors + e
     refs = _references(full)
     decided = mine >= 0
     agreement: dict[str, float] = {}
+    clear_of: dict[str, NDArray[np.bool_]] = {}
     for name, (v, t) in refs.items():
-        clear = decided & (v >= 0) & ~(np.abs(t) < GRASP_BAND)
+        with np.errstate(invalid="ignore"):
+            clear = decided & (v >= 0) & ~(np.abs(t) < GRASP_BAND)
+        clear_of[name] = clear
         agreement[name] = float(np.mean(mine[clear] == v[clear])) if clear.any() else float("nan")
     order = list(refs)  # exact first: a tie goes to "agrees"
-    best = max(order, key=lambda n: (agreement[n], -order.index(n)))
-    ex_v = refs["exact"][0]
+    best = max(order, key=lambda n: (np.nan_to_num(agreement[n], nan=-1.0), -order.index(n)))
+    ex_v, ex_t = refs["exact"]
     differ = np.flatnonzero(decided & (ex_v >= 0) & (mine != ex_v))
-    if agreement["exact"] >= 1.0:
+    wrong = clear_of["exact"] & (mine != ex_v)  # the gate's disagreements
+    # The closest wrong question (not the right one): the hint when nothing is named.
+    others = [n for n in order if n != "exact"]
+    closest = max(others, key=lambda n: (np.nan_to_num(agreement[n], nan=-1.0), -order.index(n)))  # fmt: skip
+    why = None
+    if not wrong.any():
         pattern = "agrees"
         best = "exact"
     elif best != "exact" and agreement[best] >= DIAGNOSIS_MATCH:
         pattern = "pyramid-k" if best.startswith("pyramid-") else best
-    elif best.startswith("pyramid-") and (agreement[best] - agreement["exact"]) >= PYRAMID_EXPLAINS * (1.0 - agreement["exact"]):
+    elif best.startswith("pyramid-") and (agreement[best] - agreement["exact"]) >= PYRAMID_EXPLAINS * (1.0 - agreement["exact"]):  # fmt: skip
         pattern = "pyramid-k"
     else:
         pattern = "unexplained"
+    if pattern == "pyramid-k":
+        why = _pyramid_shape(best, mine, ex_v, wrong)
+        pattern = "unexplained" if why else pattern
     k = pyr = None
     if best.startswith("pyramid-"):
         _, ks, pyr = best.split("-")
         k = int(ks)
+    bv = refs[best][0]
+    explained = None
+    if wrong.any() and pattern != "agrees":
+        explained = float(np.mean(mine[wrong] == bv[wrong]))
     return GraspDiagnosis(
         name=gf.name, pattern=pattern, agreement=agreement, best=best, k=k, pyramid=pyr,
         grasps=full.count, disagree_with_exact=int(differ.size),
         examples=[full.names[g] for g in differ[:5]], errors=errors,
+        compared=int(clear_of["exact"].sum()), disagreements=int(wrong.sum()),
+        explained=explained, why=why, errors_given=errors_given, closest=closest,
+        failures=_failures(full, batch.count, mine, ex_v, ex_t, best, bv, wrong),
+        verdicts=tuple(None if x < 0 else bool(x) for x in mine[: batch.count].tolist()),
     )  # fmt: skip
+
+
+def _pyramid_shape(best: str, mine: NDArray[np.int8], exact: NDArray[np.int8], wrong: NDArray[np.bool_]) -> str | None:  # fmt: skip
+    """None when the disagreements with the exact cones go the pyramid's way (an inscribed
+    pyramid loses grasps, a circumscribed one gains them), else why not."""
+    if not wrong.any():
+        return None
+    inscribed = best.endswith("inscribed")
+    lost = float(np.mean(mine[wrong] == 0))
+    share = lost if inscribed else 1.0 - lost
+    if share >= DIAGNOSIS_MATCH:
+        return None
+    way = "lost grasps (an inscribed pyramid only loses)" if inscribed else "gained grasps (a circumscribed pyramid only gains)"  # fmt: skip
+    return f"only {share:.1%} of its disagreements with the exact cones are {way}"
+
+
+def _failures(
+    full: GraspBatch,
+    given: int,
+    mine: NDArray[np.int8],
+    exact: NDArray[np.int8],
+    t: NDArray[np.float64],
+    best: str,
+    bv: NDArray[np.int8],
+    wrong: NDArray[np.bool_],
+) -> list[dict[str, Any]]:
+    """The grasps that differ from the exact cones outside the band, worst first (the
+    largest |t|: where the exact answer is least in doubt)."""
+    idx = np.flatnonzero(wrong)
+    idx = idx[np.argsort(-np.abs(np.nan_to_num(t[idx])), kind="stable")]
+
+    def verdict(x: int) -> bool | None:
+        return None if x < 0 else bool(x)
+
+    return [
+        {
+            "grasp": full.names[g], "index": int(g), "n": int(full.sizes[g]), "mu": float(full.mu[g]),
+            "method": verdict(int(mine[g])), "exact": verdict(int(exact[g])), "t": float(t[g]),
+            "best_name": None if best == "exact" else best, "best": None if best == "exact" else verdict(int(bv[g])),
+            "source": "grasp" if g < given else "probe",
+        }
+        for g in idx.tolist()
+    ]  # fmt: skip

@@ -7,7 +7,16 @@ Formats
   optional ``"mu"``, ``"gamma"`` (soft torsion, a length) and ``"rho"``.
 - JSON Lines (``.jsonl``): one grasp object per line.
 - CSV (``.csv``): long form, one contact per row, header ``grasp,x,y,nx,ny`` (2-D) or
-  ``grasp,x,y,z,nx,ny,nz`` (3-D), optional ``mu`` column (one value per grasp).
+  ``grasp,x,y,z,nx,ny,nz`` (3-D), optional ``mu``, ``gamma`` and ``rho`` columns (one value
+  per grasp).
+
+Strict by default: a key or column the format does not know (``"contact"`` inside a grasp, a
+``friction`` column) is an error naming it, since a field the reader skips is a setting the
+user believes in and the check ignores; ``lenient=True`` (``--lenient``) reads on with a
+note instead. A file that gives ``mu`` for some grasps beside a friction from the command
+line (``mu=``, from ``--angle``/``--mu``) is an error too, unless ``mu_from`` says which
+wins: ``"file"`` (the grasp's own mu; ``mu`` for the grasps without one) or ``"angle"``
+(``mu`` for every grasp).
 
 Normals are inward; non-unit normals are normalised (a note says so); a zero normal, a
 non-finite number, a grasp with fewer than 2 contacts and mixed dimensions are errors whose
@@ -29,6 +38,7 @@ import io
 import json
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -43,10 +53,31 @@ from dualgrasp.errors import DualGraspError, InputError, json_problem, token
 
 from .model import GraspBatch
 
-__all__ = ["read_grasps", "grasps_from_objects", "SUFFIXES"]
+__all__ = ["read_grasps", "grasps_from_objects", "SUFFIXES", "GRASP_KEYS", "DOCUMENT_KEYS", "CSV_COLUMNS", "MU_FROM"]  # fmt: skip
 
 #: The suffixes read_grasps reads (any other is refused rather than guessed).
 SUFFIXES = (".json", ".jsonl", ".ndjson", ".csv")
+#: The keys of a grasp object, of a JSON document object, and the columns of a CSV.
+GRASP_KEYS = ("name", "points", "normals", "mu", "gamma", "rho")
+DOCUMENT_KEYS = ("contact", "grasps")
+CSV_COLUMNS = ("grasp", "x", "y", "z", "nx", "ny", "nz", "mu", "gamma", "rho")
+#: Which friction wins when the file gives mu and the command line does too.
+MU_FROM = ("file", "angle")
+#: Unknown names listed in one message (the rest counted).
+_LISTED = 5
+
+
+def _unknown(names: Sequence[Any], known: Sequence[str], where: str, noun: str, lenient: bool, notes: list[str]) -> None:  # fmt: skip
+    """Refuse (or, lenient, note) the names not in ``known``; names are file content: tokens."""
+    bad = [n for n in dict.fromkeys(names) if n not in known]
+    if not bad:
+        return
+    shown = ", ".join(f"'{token(str(n))}'" for n in bad[:_LISTED])
+    more = f" and {len(bad) - _LISTED} more" if len(bad) > _LISTED else ""
+    what = f"{where}: unknown {noun}{'s' if len(bad) > 1 else ''} {shown}{more}"
+    if not lenient:
+        raise InputError(f"{what} (known: {', '.join(known)}; --lenient reads on and ignores them)")  # fmt: skip
+    notes.append(f"{what} ignored (--lenient)")
 
 
 def _num(value: Any, what: str) -> float:
@@ -104,9 +135,23 @@ def _check_counts(objects: Sequence[Any]) -> None:
 
 
 def grasps_from_objects(
-    objects: Sequence[Any], *, mu: float | None, contact: str = "hard", source: str = ""
+    objects: Sequence[Any],
+    *,
+    mu: float | None,
+    contact: str = "hard",
+    source: str = "",
+    mu_from: str | None = None,
+    lenient: bool = False,
+    notes: Sequence[str] = (),
 ) -> GraspBatch:
-    """A batch from grasp objects (dicts); ``mu`` is the default of grasps that give none."""
+    """A batch from grasp objects (dicts).
+
+    ``mu`` is the friction from the command line; where a grasp gives its own, ``mu_from``
+    must say which wins (``"file"`` or ``"angle"``, see the module docstring). Unknown keys
+    are refused unless ``lenient`` (then a note says so); ``notes`` are added to the batch's.
+    """
+    mu_from = _check_mu_from(mu_from)
+    notes_out = list(notes)
     if not isinstance(objects, list | tuple):
         raise InputError(f"expected a list of grasps, got {type(objects).__name__}")
     if not objects:
@@ -114,10 +159,12 @@ def grasps_from_objects(
     _check_counts(objects)
     pts, nrm, mus, gammas, rhos, names = [], [], [], [], [], []
     seen: dict[str, int] = {}
+    own = 0  # grasps that give their own mu
     for k, obj in enumerate(objects):
         if not isinstance(obj, dict):
             raise InputError(f"grasp {k}: expected an object with 'points' and 'normals'")
         name = _name(obj, k)
+        _unknown(list(obj), GRASP_KEYS, f"grasp {_shown(name)}", "key", lenient, notes_out)
         if name in seen:  # results are reported by name: two grasps of one name are ambiguous
             raise InputError(f"grasps {seen[name]} and {k} are both named '{_shown(name)}' (names must be unique)")  # fmt: skip
         seen[name] = k
@@ -133,7 +180,9 @@ def grasps_from_objects(
                 for x in r:
                     _num(x, f"{label}: {key}")
         g_mu = _num(obj.get("mu"), f"{label}: mu")
-        if math.isnan(g_mu):
+        if not math.isnan(g_mu):
+            own += 1
+        if math.isnan(g_mu) or (mu is not None and mu_from == "angle"):
             if mu is None:
                 raise InputError(f"{label}: no 'mu' and no --angle/--mu given")
             g_mu = float(mu)
@@ -146,15 +195,35 @@ def grasps_from_objects(
     lists = (pts, nrm, mus)
     options = {"contact": contact, "gamma": gammas, "rho": rhos, "source": source}
     try:
-        return GraspBatch.from_lists(*lists, names=names, **options)
+        batch = GraspBatch.from_lists(*lists, names=names, **options)
     except DualGraspError:
         # from_lists names a refused grasp by its name; build again under the names' tokens so
         # the message shows no more of the file than a token (the same check fails the same way)
         GraspBatch.from_lists(*lists, names=[_shown(n) for n in names], **options)
         raise
+    # After every value is checked (a bad mu is named as such first): two frictions for one
+    # grasp, and nobody said which wins.
+    if own and mu is not None and mu_from is None:
+        raise InputError(
+            f"{own:,} of {len(objects):,} grasps give their own mu, and --angle/--mu gives "
+            "another: say which wins (--mu-from file: each grasp's own, --angle for the rest; "
+            "--mu-from angle: --angle for every grasp)"
+        )
+    if own and mu is not None:
+        which = "their own mu" if mu_from == "file" else "the mu of --angle/--mu, not their own"
+        notes_out.append(f"{own:,} grasps give their own mu; used: {which} (--mu-from {mu_from})")
+    if notes_out:
+        batch = replace(batch, notes=tuple(notes_out) + tuple(batch.notes))
+    return batch
 
 
-def _csv_objects(text: str) -> list[dict[str, Any]]:
+def _check_mu_from(mu_from: str | None) -> str | None:
+    if mu_from is not None and mu_from not in MU_FROM:
+        raise InputError(f"mu_from must be one of {', '.join(MU_FROM)} (or None), got {token(str(mu_from))}")  # fmt: skip
+    return mu_from
+
+
+def _csv_objects(text: str, lenient: bool = False, notes: list[str] | None = None) -> list[dict[str, Any]]:  # fmt: skip
     reader = csv.reader(io.StringIO(text))
     try:
         rows = [r for r in reader if r and not r[0].lstrip().startswith("#")]
@@ -170,9 +239,13 @@ def _csv_objects(text: str) -> list[dict[str, Any]]:
     dim = 3 if "z" in header else 2
     need = ["grasp", "x", "y"] + (["z"] if dim == 3 else []) + ["nx", "ny"] + (["nz"] if dim == 3 else [])  # fmt: skip
     missing = [h for h in need if h not in header]
+    # The required columns first: a first line that is no grasp header at all (a linked
+    # text file) is named by what it lacks, never quoted as unknown columns.
     if missing:
         raise InputError(f"CSV header needs {','.join(need)} (missing {','.join(missing)})")
-    col = {h: header.index(h) for h in need + (["mu"] if "mu" in header else [])}
+    _unknown([h for h in header if h], CSV_COLUMNS, "CSV header", "column", lenient, [] if notes is None else notes)  # fmt: skip
+    per_grasp = [h for h in ("mu", "gamma", "rho") if h in header]
+    col = {h: header.index(h) for h in need + per_grasp}
     grasps: dict[str, dict[str, Any]] = {}
     last = None
     for line, r in enumerate(rows[1:], start=2):
@@ -194,27 +267,50 @@ def _csv_objects(text: str) -> list[dict[str, Any]]:
         axes = "xyz"[:dim]
         g["points"].append([vals[a] for a in axes])
         g["normals"].append([vals["n" + a] for a in axes])
-        cell = r[col["mu"]] if "mu" in col and col["mu"] < len(r) else ""  # a short row: no mu
-        if cell.strip():
-            try:
-                m = float(cell)
-            except ValueError:
-                raise InputError(f"line {line}, column mu: mu must be a number") from None
-            if not math.isfinite(m):
-                raise InputError(f"line {line}, column mu: mu must be a finite number, got {m!r}")  # fmt: skip
-            if "mu" in g and g["mu"] != m:
-                raise InputError(f"line {line}: grasp {_shown(gid)} has two values of mu")
-            g["mu"] = m
+        for h in per_grasp:  # one value per grasp, on any of its rows
+            cell = r[col[h]] if col[h] < len(r) else ""  # a short row: no value
+            if cell.strip():
+                try:
+                    m = float(cell)
+                except ValueError:
+                    raise InputError(f"line {line}, column {h}: {h} must be a number") from None
+                if not math.isfinite(m):
+                    raise InputError(f"line {line}, column {h}: {h} must be a finite number, got {m!r}")  # fmt: skip
+                if h in g and g[h] != m:
+                    raise InputError(f"line {line}: grasp {_shown(gid)} has two values of {h}")
+                g[h] = m
     return list(grasps.values())
 
 
 def read_grasps(
-    path: str | Path, *, mu: float | None = None, contact: str | None = None
+    path: str | Path,
+    *,
+    mu: float | None = None,
+    contact: str | None = None,
+    mu_from: str | None = None,
+    lenient: bool = False,
 ) -> GraspBatch:
     """Read and validate a grasp file (.json, .jsonl or .csv); errors name the file.
 
-    ``mu`` is the friction coefficient of grasps whose record gives none; a JSON document's
-    top-level ``"contact"`` is used when ``contact`` is None.
+    ``mu`` is the friction coefficient from the command line: of the grasps whose record
+    gives none, and, where records give their own, of those ``mu_from`` says (``"file"``:
+    none, ``"angle"``: all; None with both is an error). A JSON document's top-level
+    ``"contact"`` is used when ``contact`` is None. Unknown keys and columns are refused
+    unless ``lenient`` (a note then lists them).
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "g.json"
+    >>> _ = p.write_text(json.dumps([{"points": [[0, 0], [1, 0]], "normals": [[1, 0], [-1, 0]],
+    ...                               "mu": 0.2, "contact": "soft"}]))
+    >>> read_grasps(p, mu=0.5)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: ...: grasp 0: unknown key 'contact' (known: name, points, normals, mu, gamma, rho; --lenient reads on and ignores them)
+    >>> b = read_grasps(p, mu=0.5, lenient=True, mu_from="angle")
+    >>> b.mu.tolist(), b.notes[0]
+    ([0.5], "grasp 0: unknown key 'contact' ignored (--lenient)")
     """
     from dualgrasp.io.files import read_input_bytes
 
@@ -228,9 +324,11 @@ def read_grasps(
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InputError(f"{p}: not UTF-8 text (byte {exc.start})") from None
+    notes: list[str] = []
     try:
+        _check_mu_from(mu_from)
         if suffix == ".csv":
-            objects: list[Any] = _csv_objects(text)
+            objects: list[Any] = _csv_objects(text, lenient, notes)
         elif suffix in (".jsonl", ".ndjson"):
             objects = []
             for line, raw in enumerate(text.splitlines(), start=1):
@@ -239,6 +337,8 @@ def read_grasps(
         else:
             doc = _json(text, "")
             if isinstance(doc, dict):
+                if "points" not in doc:  # a document of grasps (else: one grasp object)
+                    _unknown(list(doc), DOCUMENT_KEYS, "document", "key", lenient, notes)
                 contact = doc.get("contact", contact) if contact is None else contact
                 objects = doc.get("grasps", [doc] if "points" in doc else [])
             elif isinstance(doc, list):
@@ -249,7 +349,10 @@ def read_grasps(
             raise InputError(f"'contact' must be one of frictionless, hard, soft; got {_short(contact)}")  # fmt: skip
         if contact and contact not in GRASP_CONTACTS:  # from_lists quotes it
             raise InputError(f"'contact' must be one of {', '.join(GRASP_CONTACTS)}; got '{token(contact)}'")  # fmt: skip
-        return grasps_from_objects(objects, mu=mu, contact=contact or "hard", source=str(p))
+        return grasps_from_objects(
+            objects, mu=mu, contact=contact or "hard", source=str(p), mu_from=mu_from,
+            lenient=lenient, notes=notes,
+        )  # fmt: skip
     except DualGraspError as exc:
         raise type(exc)(f"{p}: {exc}") from None
 

@@ -226,13 +226,13 @@ def to_markdown(summary: dict[str, Any]) -> str:
             else "**not complete** (no index, or records missing)."
         ),  # fmt: skip
         "",
-        "## How to read this report",
-        "",
-        *[f"- {x}" for x in _how_to_read()],
-        "",
         "## Key findings",
         "",
         *[f"- {_md(x)}" for x in _findings(summary)],
+        "",
+        "## How to read this report",
+        "",
+        *[f"- {x}" for x in _how_to_read()],
         "",
         "The figures (agreement by shape and angle, causes, the worst tasks' maps) are in index.html.",
         "",
@@ -331,8 +331,9 @@ def to_html(summary: dict[str, Any]) -> str:
         f"<p>Results <code>{_h(summary['results'])}</code>; dualgrasp {_h(summary['version'])}; "
         + ("complete." if summary["complete"] else "<strong>not complete</strong>.")
         + "</p>",  # fmt: skip
-        "<h2>How to read this report</h2><ul>" + "".join(f"<li>{_h(x)}</li>" for x in _how_to_read()) + "</ul>",
+        # The findings first, before how to read them (the same order as every report)
         "<h2>Key findings</h2><ul>" + "".join(f"<li>{_h(x)}</li>" for x in _findings(summary)) + "</ul>",
+        "<h2>How to read this report</h2><ul>" + "".join(f"<li>{_h(x)}</li>" for x in _how_to_read()) + "</ul>",
         *_figures_html(summary),
         "<h2>Totals</h2><ul>",
         f"<li>half-angles: {_h(', '.join(f'{a:g}' for a in t['angles']))} degrees</li>",

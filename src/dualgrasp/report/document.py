@@ -29,6 +29,7 @@ __all__ = [
     "glossary",
     "Section",
     "DEFAULT_SECTIONS",
+    "audited_section",
     "CAUSE_TEXT",
     "METHOD_TEXT",
 ]
@@ -169,7 +170,16 @@ def glossary(method_names: list[str], external: set[str]) -> dict[str, Any]:
 def _audit_summary(check: Any, name: str) -> dict[str, Any]:
     d = check.diagnosis[name]
     counts = check.methods[name].counts()
+    f = next(x for x in check.findings() if x.method == name)
     return {
+        "verdict": f.verdict,
+        "fails": f.fails,
+        "headline": f.headline(),
+        "parameter": f.parameter,
+        "also": list(f.also),
+        "closest": f.closest,
+        "explained_percent": num(100 * f.explained, 4) if f.explained is not None else None,
+        "compared": f.compared,
         "pattern": d.pattern,
         "variant": d.variant,
         "explained": num(d.explained, 4),
@@ -190,6 +200,10 @@ def _audit_summary(check: Any, name: str) -> dict[str, Any]:
             for e in d.examples[:6]
         ],
     }
+
+
+#: What the report's first section shows of each audited method (``summary["findings"]``).
+_FINDING_KEYS = ("verdict", "fails", "pattern", "parameter", "also", "explained_percent", "disagreements", "compared", "errors", "closest", "headline")  # fmt: skip
 
 
 def summarise(
@@ -255,7 +269,7 @@ def summarise(
         for r in a.angles:
             external |= set(r.check.external)
             names += [m for m in r.check.methods if m not in names]
-    return {
+    out: dict[str, Any] = {
         "generator": f"dualgrasp {__version__}",
         "provenance": provenance or {},
         "shapes": shapes,
@@ -265,6 +279,16 @@ def summarise(
         "unexplained": sum(ang["check"]["unexplained"] for s in shapes for ang in s["angles"]),
         "timings": _timings(analyses) if timings else None,
     }
+    found = [
+        {"shape": s["name"], "half_angle_deg": ang["half_angle_deg"], "method": m}
+        | {k: au[k] for k in _FINDING_KEYS}
+        for s in shapes
+        for ang in s["angles"]
+        for m, au in ang["audited"].items()
+    ]
+    if found:  # only a report that audits methods has the key (a plain one stays as it was)
+        out["findings"] = found
+    return out
 
 
 def _timings(analyses: list[Analysis]) -> dict[str, Any]:
@@ -473,10 +497,30 @@ def how_to_read(summary: dict[str, Any]) -> list[Block]:
     return [("h", 2, ["How to read this report"]), ("ul", [[t] for t in items], False)]
 
 
+def _verdict_runs(name: str, au: dict[str, Any]) -> list[Run]:
+    """An audited method's verdict, from the summary's numbers (as every report shows it)."""
+    runs: list[Run] = [("method-name", name), ": "]
+    v = au["verdict"]
+    if v == "correct":
+        return runs + [("strong", "correct"), f": agrees with the reference on all {_fmt(au['compared'])} pairs compared."]  # fmt: skip
+    if v == "no verdict":
+        return runs + [("strong", "no verdict"), ": it decided none of the pairs it was asked about."]  # fmt: skip
+    n = _fmt(au["disagreements"])
+    if au["pattern"] == "unexplained":
+        hint = f" (closest: {au['closest']})" if au.get("closest") else ""
+        return runs + [("strong", "unexplained disagreements"), f": {n} with the reference that no known pattern explains{hint}."]  # fmt: skip
+    title = au["pattern"] + (f" ({au['parameter']})" if au.get("parameter") else "")
+    title += "".join(f", with {a}" for a in au.get("also") or [])
+    state = "allowed finding" if v == "allowed" else "finding"
+    return runs + [f"{state}: ", ("strong", title), f": explains {_fmt(au['explained_percent'])}% of its {n} disagreements with the reference."]  # fmt: skip
+
+
 def _finding_runs(s: dict[str, Any], ang: dict[str, Any]) -> list[list[Run]]:
     f, chk = ang["findings"], ang["check"]
     deg = _fmt(ang["half_angle_deg"])
     out: list[list[Run]] = []
+    for name, au in ang["audited"].items():  # the audited methods' verdicts first
+        out.append([f"At {deg} degrees, audited method ", *_verdict_runs(name, au)])
     o = ang["optimal"]
     if o["s"] is None:
         out.append([f"At {deg} degrees no contour point has GSI > 0 with R."])
@@ -535,7 +579,33 @@ def key_findings(summary: dict[str, Any]) -> list[Block]:
         out.append(("ul", items, False))
     total = summary["unexplained"]
     out.append(("p", [f"Unexplained disagreements in this report: {_fmt(total)}."], "bad" if total else ""))  # fmt: skip
+    failing = [f for f in summary.get("findings", []) if f["fails"]]
+    if summary.get("findings"):
+        out.append(("p", [f"Audited methods with a finding that fails: {_fmt(len(failing))} of {_fmt(len(summary['findings']))}."], "bad" if failing else ""))  # fmt: skip
     return out
+
+
+def audited_section(summary: dict[str, Any]) -> list[Block]:
+    """The report's first section when it audits methods: each audited method's verdict
+    (correct, the named pattern with its parameter and share explained, or unexplained), per
+    shape and angle, before anything else."""
+    found = summary.get("findings") or []
+    if not found:
+        return []
+    rows: list[list[Cell]] = []
+    for f in found:
+        rows.append([[("shape-name", f["shape"])], _fmt(f["half_angle_deg"]), _verdict_runs(f["method"], f)])  # fmt: skip
+    failing = sum(1 for f in found if f["fails"])
+    head = (f"{_fmt(failing)} of {_fmt(len(found))} audited results fail: a finding (the method disagrees "
+            "with the reference oracle outside the boundary band) fails a CI gate unless allowed.")  # fmt: skip
+    return [
+        ("h", 2, ["Verdicts of the audited methods"]),
+        ("p", [head], "bad" if failing else ""),
+        ("table", ["shape", "half-angle [deg]", "verdict"], rows, "verdicts",
+         "One row per audited method, shape and half-angle: its verdict against the closed-form "
+         "reference over the sampled pairs and the probe pairs. The pattern's explanation, its "
+         "examples and its map are in the shape's section."),
+    ]  # fmt: skip
 
 
 def shapes_section(summary: dict[str, Any]) -> list[Block]:
@@ -589,6 +659,7 @@ def _angle_blocks(ang: dict[str, Any], figs: dict[str, Any]) -> list[Block]:
             for d in ang["discontinuities"]
         )
         out.append(("p", [f"The GSI jumps {jumps}."], ""))
+    out += _audited_blocks(ang, figs, deg, key)  # the audited methods' verdicts first
     corr = ang["correlations"]
     out.append((
         "p",
@@ -622,15 +693,21 @@ def _angle_blocks(ang: dict[str, Any], figs: dict[str, Any]) -> list[Block]:
         f = figs.get(fig_key, {}).get(key)
         if f:
             out.append(_fig(f, fig_key, f"{title}, half-angle {deg}"))
+    return out
+
+
+def _audited_blocks(ang: dict[str, Any], figs: dict[str, Any], deg: str, key: str) -> list[Block]:
+    """Each audited method at one angle: its verdict, the diagnosis in words, its map."""
+    out: list[Block] = []
     for name, au in ang["audited"].items():
         out.append(("h", 4, ["Audited method: ", ("method-name", name)]))
+        out.append(("p", _verdict_runs(name, au), "bad" if au["fails"] else ""))
         out.append((
             "p",
             [
                 "Diagnosis: ", ("strong", au["pattern"] or "none (no disagreement)"),
-                f"; it explains {_fmt(au['explained'])} of {_fmt(au['disagreements'])} "
-                f"disagreements ({_fmt(au['extra'])} accepted wrongly, {_fmt(au['missing'])} "
-                f"missed); raised on {_fmt(au['errors'])} pairs.",
+                f"; {_fmt(au['disagreements'])} disagreements ({_fmt(au['extra'])} accepted "
+                f"wrongly, {_fmt(au['missing'])} missed); raised on {_fmt(au['errors'])} pairs.",
             ],
             "",
         ))  # fmt: skip
@@ -715,6 +792,7 @@ def timings_section(summary: dict[str, Any]) -> list[Block]:
 
 #: The document, section by section; a report may add its own (``write_report(sections=...)``).
 DEFAULT_SECTIONS: tuple[Section, ...] = (
+    audited_section,
     how_to_read,
     key_findings,
     shapes_section,

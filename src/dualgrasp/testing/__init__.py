@@ -1,11 +1,17 @@
 """Helpers for users' test suites: an assertion, pytest fixtures and hypothesis strategies.
 
 - :func:`assert_methods_agree` cross-checks a shape (every method on every sampled pair)
-  and fails with a readable message listing the disagreeing pairs and their causes;
+  and fails with a readable message listing the disagreeing pairs and their causes, and
+  fails when an audited method of yours (``methods={"mine": f}``) disagrees with the
+  reference at all: a *finding*, named with its pattern, the share it explains and three
+  example pairs (``allow=["squeeze-only"]`` accepts a known, documented behaviour);
+- :func:`assert_grasps_agree` is the same for n-contact grasps (a grasp file or a
+  :class:`~dualgrasp.grasps.model.GraspBatch`, your ``f(points, normals, mu)``);
 - the pytest plugin (:mod:`dualgrasp.testing.plugin`, loaded automatically once dualgrasp
   is installed) adds the fixtures ``dualgrasp_shape``, ``dualgrasp_crosscheck`` and
-  ``dualgrasp_assert_agree`` and the options ``--dualgrasp-samples``, ``--dualgrasp-mode``,
-  ``--dualgrasp-strict``, ``--dualgrasp-solver``;
+  ``dualgrasp_assert_agree``, ``dualgrasp_assert_grasps_agree`` and the options
+  ``--dualgrasp-samples``, ``--dualgrasp-mode``, ``--dualgrasp-strict``,
+  ``--dualgrasp-solver``, ``--dualgrasp-allow``;
 - hypothesis strategies (:mod:`dualgrasp.testing.strategies`, importable from here too):
   ``convex_polygons``, ``star_polygons``, ``regular_polygons``, ``ellipses``,
   ``superellipses``, ``splines``, ``combs``, ``grasp_shapes``, ``half_angles`` and
@@ -42,8 +48,11 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 
 __all__ = [
     "MethodsDisagree",
+    "GraspsDisagree",
     "assert_methods_agree",
+    "assert_grasps_agree",
     "format_disagreements",
+    "format_findings",
     "convex_polygons",
     "star_polygons",
     "regular_polygons",
@@ -56,15 +65,51 @@ __all__ = [
     "contact_pairs",
 ]
 
-_STRATEGIES = frozenset(__all__[3:])
+_STRATEGIES = frozenset(__all__[6:])
 
 
 class MethodsDisagree(AssertionError):
-    """Raised by :func:`assert_methods_agree`; ``crosscheck`` holds the full result."""
+    """Raised by :func:`assert_methods_agree`; ``crosscheck`` holds the full result and
+    ``findings`` the verdicts on the audited methods that fail."""
 
-    def __init__(self, message: str, crosscheck: CrossCheck) -> None:
+    def __init__(self, message: str, crosscheck: CrossCheck, findings: Sequence[Any] = ()) -> None:  # fmt: skip
         super().__init__(message)
         self.crosscheck = crosscheck
+        self.findings = list(findings)
+
+
+class GraspsDisagree(AssertionError):
+    """Raised by :func:`assert_grasps_agree`; ``crosscheck`` holds the full result and
+    ``findings`` the verdicts on the audited methods that fail."""
+
+    def __init__(self, message: str, crosscheck: Any, findings: Sequence[Any] = ()) -> None:
+        super().__init__(message)
+        self.crosscheck = crosscheck
+        self.findings = list(findings)
+
+
+def format_findings(findings: Sequence[Any], where: str, examples: int = 3) -> str:
+    """The failure message for audited methods with a finding: per method its headline (the
+    pattern with its parameter and the share it explains, or "unexplained" with the closest
+    pattern) and ``examples`` example pairs or grasps.
+
+    Examples
+    --------
+    >>> from dualgrasp.diagnosis.gate import Finding
+    >>> f = Finding("mine", "pairs", "sign-blind", explained=1.0, disagreements=348,
+    ...             compared=9900, examples=("pair (3, 7) at s = (1.2, 4.5): method yes, not force closure",))
+    >>> print(format_findings([f], "comb at 30 deg"))
+    audited method disagrees with the reference on comb at 30 deg:
+      mine: sign-blind: explains 100.0% of its 348 disagreements with the reference
+        e.g. pair (3, 7) at s = (1.2, 4.5): method yes, not force closure
+    """
+    n = len(findings)
+    lines = [f"audited method{'s' if n > 1 else ''} disagree{'' if n > 1 else 's'} with the reference on {where}:"]  # fmt: skip
+    for f in findings:
+        lines += [f"  {x}" for x in f.lines(examples)]
+        if f.errors and f.verdict == "correct":
+            lines.append("    (it raised on those pairs: they are undecided)")
+    return "\n".join(lines)
 
 
 def _verdict_letters(verdicts: dict[str, bool | None]) -> str:
@@ -118,8 +163,14 @@ def assert_methods_agree(
     solver: str = "direct",
     band: float | None = None,
     limit: int = 10,
+    allow: str | Sequence[str] | None = None,
 ) -> CrossCheck:
     """Cross-check every method on every sampled pair; fail if they disagree.
+
+    The rule is the command line's (:mod:`dualgrasp.diagnosis.gate`): built-in methods that
+    disagree without a known cause fail (with ``strict``, any disagreement among them), and
+    so does an audited method of yours that disagrees with the reference on any pair outside
+    the band, or raised, unless ``allow`` accepts its pattern.
 
     Parameters
     ----------
@@ -137,9 +188,13 @@ def assert_methods_agree(
         disagreement fails.
     methods, solver, band
         As for :func:`dualgrasp.compare.crosscheck.crosscheck` (default methods: dual,
-        dual_projective, closed_form, lp, socp).
+        dual_projective, closed_form, lp, socp); ``methods={"closed_form": None, "mine": f}``
+        audits your ``f(p1, n1, p2, n2, mu)`` against the closed form.
     limit : int
         Pairs listed in the failure message.
+    allow : str or list of str, optional
+        Patterns of your method accepted as known behaviour, ``PATTERN`` or
+        ``METHOD=PATTERN`` (``"squeeze-only"`` for code that is squeeze-only on purpose).
 
     Returns
     -------
@@ -149,7 +204,8 @@ def assert_methods_agree(
     Raises
     ------
     MethodsDisagree
-        An ``AssertionError`` whose message lists the disagreeing pairs and causes.
+        An ``AssertionError`` whose message names each audited method's finding (pattern,
+        share explained, three example pairs) and lists the disagreeing pairs and causes.
     dualgrasp.errors.InputError
         A bad shape, angle or option.
 
@@ -158,6 +214,17 @@ def assert_methods_agree(
     >>> cc = assert_methods_agree("L-shape", 45, samples=30)  # orientation pairs are explained
     >>> cc.causes()["orientation"] > 0
     True
+    >>> def squeeze(p1, n1, p2, n2, mu):  # a squeeze-only test, squeeze-only on purpose
+    ...     d = p2 - p1
+    ...     ok = lambda n, f: abs(f[0] * n[1] - f[1] * n[0]) < mu * (f @ n)  # noqa: E731
+    ...     return bool(ok(n1, d) and ok(n2, -d))
+    >>> try:
+    ...     assert_methods_agree("comb", 30, samples=24, methods={"closed_form": None, "mine": squeeze})
+    ... except AssertionError as exc:
+    ...     print(str(exc).splitlines()[1])
+      mine: squeeze-only: explains 100.0% of its 28 disagreements with the reference
+    >>> cc = assert_methods_agree("comb", 30, samples=24, methods={"closed_form": None, "mine": squeeze},
+    ...                           allow="squeeze-only")
     """
     from dualgrasp.compare.crosscheck import DEFAULT_BAND, crosscheck
 
@@ -169,14 +236,108 @@ def assert_methods_agree(
         methods=methods,
         backend=solver,
         band=DEFAULT_BAND if band is None else band,
+        allow=allow,
     )
-    # The same rule as the exit status of `dualgrasp check`: unexplained disagreements and
-    # methods that raised fail; strict also fails on every explained disagreement.
-    failing = bool(cc.flagged.any()) if strict else bool(cc.problems())
-    if failing:
-        message = format_disagreements(cc, strict=strict, limit=limit)
-        raised = [p for p in cc.problems() if p.startswith("method ")]
-        raise MethodsDisagree("; ".join([message, *raised]) if raised else message, cc)
+    # The rule of `dualgrasp check`'s exit status (dualgrasp.diagnosis.gate): unexplained
+    # disagreements of the built-in methods, and audited methods with a finding or that
+    # raised, fail; strict also fails on every explained disagreement of the built-ins.
+    failing_findings = [f for f in cc.findings() if f.fails]
+    builtin = bool(cc.flagged.any()) if strict else bool(cc.unexplained)
+    if builtin or failing_findings:
+        where = f"{cc.shape} at {cc.half_angle_deg:g} deg (mode {cc.mode})"
+        parts = [format_findings(failing_findings, where)] if failing_findings else []
+        if builtin:
+            parts.append(format_disagreements(cc, strict=strict, limit=limit))
+        raise MethodsDisagree("\n".join(parts), cc, failing_findings)
+    return cc
+
+
+def assert_grasps_agree(
+    grasps: Any,
+    angle: float | None = None,
+    *,
+    methods: Any = None,
+    contact: str | None = None,
+    cone: str = "all",
+    probes: int = 1500,
+    allow: str | Sequence[str] | None = None,
+    mu_from: str | None = None,
+    lenient: bool = False,
+    limit: int = 10,
+) -> Any:
+    """The n-contact twin of :func:`assert_methods_agree`: every oracle on every grasp, and
+    your n-contact functions audited; fail by the same rule.
+
+    Parameters
+    ----------
+    grasps : GraspBatch, str or Path
+        A batch or a grasp file (`dualgrasp.grasps.io.read_grasps`: JSON, JSON Lines, CSV).
+    angle : float, optional
+        Friction half-angle in degrees (see :func:`dualgrasp.grasps.crosscheck_grasps`).
+    methods : str, list or dict, optional
+        Built-in oracle names, and your functions ``f(points (n, d), normals (n, d), mu)``
+        as ``{"mine": f}`` (built-in names in the dict, value None, select the oracles).
+    contact, cone, probes, mu_from, lenient
+        As for :func:`dualgrasp.grasps.crosscheck_grasps` (``probes``: random probe grasps
+        your functions also answer, 0 for none).
+    allow : str or list of str, optional
+        Patterns of your functions accepted as known behaviour (``PATTERN`` or
+        ``METHOD=PATTERN``).
+    limit : int
+        Grasps listed in the failure message.
+
+    Returns
+    -------
+    GraspCrossCheck
+
+    Raises
+    ------
+    GraspsDisagree
+        An ``AssertionError`` naming each audited function's finding (``pyramid-k (k = 4,
+        inscribed)``, the share explained, three example grasps), or the built-in oracles'
+        unexplained disagreements.
+
+    Examples
+    --------
+    >>> from dualgrasp.grasps.model import GraspBatch
+    >>> b = GraspBatch.from_lists([[[0, 0], [1, 0]]], [[[1, 0], [-1, 0]]], mu=0.3)
+    >>> assert_grasps_agree(b, methods={"mine": lambda p, n, mu: True}, probes=0).grasps
+    1
+    >>> try:
+    ...     assert_grasps_agree(b, methods={"mine": lambda p, n, mu: False}, probes=0)
+    ... except AssertionError as exc:
+    ...     print(str(exc).splitlines()[1].split(";")[0])
+      mine: unexplained disagreements: 1 with the reference that no known pattern explains
+    """
+    from dualgrasp.grasps.crosscheck import crosscheck_grasps
+    from dualgrasp.grasps.registry import grasp_method_names
+
+    builtin: Any = methods
+    external: dict[str, Any] = {}
+    if isinstance(methods, dict):
+        known = set(grasp_method_names())
+        builtin = [k for k, v in methods.items() if k in known and v is None] or None
+        external = {k: v for k, v in methods.items() if not (k in known and v is None)}
+    cc = crosscheck_grasps(
+        grasps if not isinstance(grasps, Path) else str(grasps), angle, contact=contact,
+        cone=cone, methods=builtin, external=external or None, probes=probes, allow=allow,
+        mu_from=mu_from, lenient=lenient,
+    )  # fmt: skip
+    failing_findings = [f for f in cc.findings() if f.fails]
+    if cc.unexplained or failing_findings:
+        count = f"{cc.grasps:,} grasp{'' if cc.grasps == 1 else 's'}"
+        where = f"{cc.batch.source or 'the grasps'} ({count}, {cc.batch.contact} contacts)"
+        parts = [format_findings(failing_findings, where)] if failing_findings else []
+        if cc.unexplained:
+            rows = [d for d in cc.disagreements() if d["cause"] == "unexplained"]
+            parts.append(
+                f"the built-in oracles disagree without a known cause on {len(rows):,} grasps:"
+            )
+            for d in rows[:limit]:
+                parts.append(
+                    f"  grasp {d['grasp']} (n = {d['n']}): {_verdict_letters(d['verdicts'])}"
+                )
+        raise GraspsDisagree("\n".join(parts), cc, failing_findings)
     return cc
 
 
