@@ -51,6 +51,9 @@ __all__ = [
     "OUTPUT_MAX_FILES",
     "MESH_MAX_RECORD_BYTES",
     "MESH_MAX_FACES",
+    "REPORT_DIGITS",
+    "TIE_RTOL",
+    "QUADRATURE_ERROR_FLOOR",
     "MESH_MAX_VERTICES",
     "OUTPUT_MAX_MARKER_BYTES",
     "PAIR_BYTES_BASE",
@@ -376,6 +379,20 @@ GRASP_MAX_MU = 1e12
 # ---- meshes and parallel-jaw grasps (dualgrasp.mesh; docs/method.md "Meshes") ----------
 #: Mesh files read through trimesh, by suffix.
 MESH_SUFFIXES: tuple[str, ...] = (".obj", ".stl", ".ply", ".off", ".glb")
+#: Significant digits of every float a report's ``summary.json`` holds (issue 30): its
+#: numbers are rounded once, where it is written, so that the last bits a CPU's BLAS or libm
+#: kernels give (OpenBLAS picks its kernels by CPU: OPENBLAS_CORETYPE=Nehalem changed 15
+#: numbers of the demo's summary, all past the 12th digit) never reach the bytes. The report
+#: shows 4; the figures' data, the GSI curves, keep 8.
+REPORT_DIGITS = 8
+#: Two values of a measure within this relative distance of each other are a tie when a
+#: report picks "the best pair" by it; the first pair in the sampling order wins. Without it
+#: the demo's choice by robust probability (several pairs at P = 1 - 2.4e-8 to 1e-15 apart)
+#: followed the CPU's rounding (the pair at s = 9.18 on one kernel, 8.21 on another).
+TIE_RTOL = 1e-9
+#: A report states a quadrature's error bound rounded up to two digits and at least this:
+#: below it the estimate is the quadrature's own rounding, which differs between CPUs.
+QUADRATURE_ERROR_FLOOR = 1e-12
 #: A mesh file larger than this is refused before parsing (trimesh holds it all in memory).
 MESH_MAX_BYTES = 64 * 1024 * 1024
 #: Triangles and vertices a mesh file may declare, counted from its header or its lines

@@ -8,6 +8,7 @@ global state or GUI backend is involved; :func:`save` writes it as SVG and PNG.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -43,8 +44,38 @@ def save(fig: Figure, directory: Path, stem: str, *, dpi: int = 110) -> dict[str
     for ext in ("svg", "png"):
         name = f"{stem}.{ext}"
         fig.savefig(directory / name, dpi=dpi, bbox_inches="tight", metadata=_metadata(ext))
+        if ext == "svg":
+            path = directory / name
+            path.write_text(canonical_svg(path.read_text(encoding="utf-8")), encoding="utf-8")
         out[ext] = name
     return out
+
+
+#: A number with more decimals than an SVG coordinate keeps, in matplotlib's SVG (it writes
+#: no exponents), and a negative zero standing alone; shorter numbers (the XML declaration's
+#: version="1.0", a width of 0.8) are left as they are.
+_SVG_NUMBER = re.compile(r"-?\d+\.\d{4,}|(?<![\w.])-0(?![\w.])")
+#: Decimals an SVG coordinate keeps: a thousandth of a point, far below what a screen or a
+#: printer shows, and far above the last bits in which two CPUs' kernels differ.
+SVG_DECIMALS = 3
+
+
+def _svg_number(m: re.Match[str]) -> str:
+    text = f"{float(m.group()):.{SVG_DECIMALS}f}".rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
+def canonical_svg(text: str) -> str:
+    """matplotlib's SVG text with every decimal number rounded to ``SVG_DECIMALS`` places and
+    ``-0`` written ``0``, so that the bytes of a figure do not follow the CPU's last bits
+    (issue 30: a workspace figure differed between an Intel and an AMD machine).
+
+    Examples
+    --------
+    >>> canonical_svg('<?xml version="1.0"?><path d="M 10.1234567 -0.0000001 L 3.5 -0 z"/>')
+    '<?xml version="1.0"?><path d="M 10.123 0 L 3.5 0 z"/>'
+    """
+    return _SVG_NUMBER.sub(_svg_number, text)
 
 
 def _metadata(ext: str) -> dict[str, Any]:

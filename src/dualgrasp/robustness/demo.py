@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp.config import ROBUST_SIGMA_FRACTION
+from dualgrasp.config import QUADRATURE_ERROR_FLOOR, ROBUST_SIGMA_FRACTION
 
 __all__ = ["quadrangle_robustness", "robustness_section"]
 
@@ -44,8 +44,17 @@ def _grasp(shape: Any, label: str, s1: float, s2: float, th: float, sigma: float
         "force_closure": bool(cf.verdict[0] == 1), "radius": float(reg.radius[0]),
         "r1": float(reg.r1[0]), "r2": float(reg.r2[0]), "area": float(reg.area[0]),
         "probability": ex.lower, "probability_upper": ex.upper,
-        "quadrature_error": ex.quadrature_error,
+        "quadrature_error": _bound(ex.quadrature_error),
     }  # fmt: skip
+
+
+def _bound(error: float) -> float:
+    """An error bound as the report states it: rounded up to two significant digits, and at
+    least ``config.QUADRATURE_ERROR_FLOOR`` (below that the estimate is the quadrature's own
+    rounding, which differs between CPUs: 4.88e-15 on one, 5.00e-15 on another)."""
+    e = max(float(error), QUADRATURE_ERROR_FLOOR)
+    scale = 10.0 ** (math.floor(math.log10(e)) - 1)
+    return float(f"{math.ceil(e / scale * (1 - 1e-12)) * scale:.2g}")
 
 
 def quadrangle_robustness(
@@ -75,6 +84,7 @@ def quadrangle_robustness(
     from dualgrasp.geometry.shapes import builtin
     from dualgrasp.robustness.probability import polygon_probability
     from dualgrasp.robustness.regions import polygon_regions
+    from dualgrasp.robustness.stats import best
 
     shape = builtin(SHAPE_NAME)
     sigma = sigma_fraction * shape.perimeter
@@ -97,12 +107,12 @@ def quadrangle_robustness(
         if paper is not None:
             grasps.append(_grasp(shape, "paper OGP (base R)", 0.0, paper["ogp"], th, sigma))
         for label, x in measures.items():
-            k = int(np.argmax(x))
+            k = best(x)
             grasps.append(_grasp(shape, label, c.s[i[k]], c.s[j[k]], th, sigma))
         # the exact robust probability of every force-closure pair (unordered: it is symmetric)
         cand = np.nonzero(fc & (i < j))[0]
         probs = np.array([polygon_probability(shape, c.s[i[k]], c.s[j[k]], th, sigma).lower for k in cand])  # fmt: skip
-        k = int(cand[int(np.argmax(probs))]) if len(cand) else 0
+        k = int(cand[best(probs)]) if len(cand) else 0
         grasps.append(_grasp(shape, "robust probability", c.s[i[k]], c.s[j[k]], th, sigma))
         out["angles"].append({"half_angle_deg": float(deg), "grasps": grasps})
     return out

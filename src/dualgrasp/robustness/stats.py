@@ -11,6 +11,8 @@ Examples
 1.0
 >>> regret(np.array([0.1, 0.9, 0.5]), np.array([0.2, 0.4, 0.8]))
 0.4
+>>> best(np.array([0.5, 1 - 3e-16, 1.0, 0.7]))  # a tie at 1: the first pair wins
+1
 """
 
 from __future__ import annotations
@@ -22,9 +24,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.stats import rankdata
 
-from dualgrasp.config import BOOTSTRAP_RESAMPLES, CONFIDENCE_LEVEL
+from dualgrasp.config import BOOTSTRAP_RESAMPLES, CONFIDENCE_LEVEL, TIE_RTOL
 
-__all__ = ["spearman", "regret", "bootstrap_mean"]
+__all__ = ["spearman", "best", "regret", "bootstrap_mean"]
 
 Array = NDArray[np.float64]
 
@@ -43,10 +45,22 @@ def spearman(x: Array, y: Array, min_pairs: int = 5) -> float:
     return float(np.mean((rx - rx.mean()) * (ry - ry.mean())) / (sx * sy))
 
 
+def best(measure: Array, rtol: float = TIE_RTOL) -> int:
+    """The index of the pair ``measure`` ranks first: the first of those within ``rtol``
+    (relative to the largest magnitude, at least 1) of the maximum, NaN never chosen.
+
+    ``np.argmax`` alone would let the last bits of a value decide between pairs a measure
+    cannot tell apart, and those bits differ between CPUs (``config.TIE_RTOL``).
+    """
+    x = np.asarray(measure, dtype=float)
+    top = np.nanmax(x)
+    return int(np.argmax(x >= top - rtol * max(1.0, abs(float(top)))))
+
+
 def regret(measure: Array, target: Array) -> float:
-    """``max(target) - target[argmax(measure)]``: what choosing by ``measure`` loses
-    (the first pair wins ties)."""
-    return float(np.max(target) - target[int(np.argmax(measure))])
+    """``max(target) - target[best(measure)]``: what choosing by ``measure`` loses
+    (the first pair wins ties, :func:`best`)."""
+    return float(np.max(target) - target[best(measure)])
 
 
 def bootstrap_mean(
