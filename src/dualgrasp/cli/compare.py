@@ -146,7 +146,11 @@ def run(args: argparse.Namespace) -> int:
         "seed": args.seed, "corpus": list(args.corpus), "mu_sd": args.mu_sd,
         "runner": "dask" if (args.workers or args.scheduler) else "in-process",
     }  # fmt: skip
-    out = write_comparison_report(results, summary, out_dir, settings, seconds, force=args.force)
+    from dualgrasp.report.provenance import shape_input
+
+    # every shape of the corpus with its digest (a file's bytes, else its definition)
+    inputs = [shape_input(s) for s in shapes]
+    out = write_comparison_report(results, summary, out_dir, settings, seconds, force=args.force, inputs=inputs)  # fmt: skip
     if args.json:
         emit_json({k: out[k] for k in ("headline", "correlation", "difference", "regret", "counts", "seconds")})  # fmt: skip
     else:

@@ -239,7 +239,7 @@ def run_report(args: argparse.Namespace) -> int:
         records = load_records(args.results)
         # the meshes the report re-analyses are inputs too: never inside what is replaced
         check_output_dir(out, kind="report", inputs=sorted({r["object"] for r in records}), force=args.force)  # fmt: skip
-        s = write_set_report(out, records, force=args.force)
+        s = write_set_report(out, records, force=args.force, results=args.results)
         for a in s["angles"]:
             print(f"{a['half_angle_deg']:.4g} deg: {a['grasps']} grasps on {a['objects']} objects, disagree {100 * a['share_disagree']:.1f}%, unexplained {a['unexplained']}")  # fmt: skip
         print(f"report written to {args.out}")
@@ -248,10 +248,27 @@ def run_report(args: argparse.Namespace) -> int:
         raise InputError("give a MESH or --from RESULTS")
     if angles_from(args) is None:
         raise InputError("give --angle DEG or --mu MU")
-    _, geom, decisions = _analyse(args)
-    write_object_report(out, geom, decisions, force=args.force)
+    mesh, geom, decisions = _analyse(args)
+    write_object_report(out, geom, decisions, force=args.force, inputs=_report_inputs(args, mesh), settings=_grasp_settings(args))  # fmt: skip
     print(f"report written to {args.out}")
     return 0
+
+
+def _report_inputs(args: argparse.Namespace, mesh: Any) -> list[dict[str, Any]]:
+    """The report's inputs with their digests: the mesh, and the grasp file if one was given."""
+    from dualgrasp.report.provenance import input_record, mesh_input
+
+    out = [mesh_input(mesh)]
+    if getattr(args, "grasp_file", None):
+        out.append(input_record(args.grasp_file, kind="grasp file", path=args.grasp_file))
+    return out
+
+
+def _grasp_settings(args: argparse.Namespace) -> dict[str, Any]:
+    """How the grasps were made (the provenance of sampled grasps is their settings)."""
+    if getattr(args, "grasp_file", None):
+        return {"grasps": "from the grasp file", "normals": args.normals}
+    return {"grasps": args.grasps, "sampler": args.sampler, "sampling_mu": args.sampling_mu, "seed": args.seed, "normals": args.normals}  # fmt: skip
 
 
 def run_audit(args: argparse.Namespace) -> int:

@@ -84,7 +84,7 @@ def write_report(
 
     matplotlib.rcParams["svg.hashsalt"] = "dualgrasp"  # reproducible SVG ids
     from dualgrasp.report import document, figures
-    from dualgrasp.report.provenance import provenance
+    from dualgrasp.report.provenance import provenance, shape_input
 
     first = analyses[0] if analyses else None
     prov = provenance(
@@ -94,6 +94,7 @@ def write_report(
         band=first.angles[0].check.band if first is not None else None,
         samples=first.samples if first is not None else None,
         mode=first.mode if first is not None else None,
+        inputs=[shape_input(a.shape) for a in analyses],  # each shape with its digest
     )
 
     with atomic_directory(out_dir, force=force) as tmp:

@@ -30,8 +30,6 @@ from typing import Any
 from dualgrasp import __version__
 from dualgrasp.audit.run import ResultsStore, summarise_records
 from dualgrasp.errors import InputError
-from dualgrasp.report.escape import html_escape as _h
-from dualgrasp.report.escape import md_escape as _md
 from dualgrasp.report.writer import atomic_directory, write_documents
 
 __all__ = ["write_audit_report", "audit_summary", "to_markdown", "to_html"]
@@ -89,8 +87,29 @@ def _task_row(r: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def audit_summary(results_dir: str | os.PathLike[str]) -> dict[str, Any]:
+def _inputs(store: ResultsStore, records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The report's inputs: the results directory (the digest of the records it was made
+    from) and every audited input with the digest the audit recorded for it."""
+    from dualgrasp.report.provenance import input_record
+
+    out = [input_record(str(store.root), kind="audit results", definition=records)]
+    seen: set[tuple[str, str]] = set()
+    for r in records:
+        inp = r["input"]
+        if (inp["spec"], inp["sha256"]) not in seen:
+            seen.add((inp["spec"], inp["sha256"]))
+            kind = "built-in shape" if inp.get("kind") == "builtin" else f"{inp.get('kind', 'file')} (as audited)"  # fmt: skip
+            out.append(input_record(inp["spec"], kind=kind, sha256=inp["sha256"] or None, definition=inp))  # fmt: skip
+    return out
+
+
+def audit_summary(
+    results_dir: str | os.PathLike[str], *, command: str | None = None, reproducible: bool = False
+) -> dict[str, Any]:
     """Every number the audit report shows, from the records of ``results_dir``.
+
+    ``command`` and ``reproducible`` are recorded in the provenance
+    (:func:`dualgrasp.report.provenance.provenance`).
 
     Raises
     ------
@@ -128,6 +147,7 @@ def audit_summary(results_dir: str | os.PathLike[str]) -> dict[str, Any]:
             backend=params.get("solver", "direct"), band=params.get("band"),
             samples=params.get("samples"), mode=params.get("mode"),
             extra={"results": str(store.root), "finished": index.get("finished") if index else None},
+            inputs=_inputs(store, records), command=command, reproducible=reproducible,
         ),
         "glossary": _glossary(names),
         "worst": worst,
@@ -151,10 +171,6 @@ def _glossary(names: list[str]) -> dict[str, Any]:
     from dualgrasp.report.document import glossary
 
     return glossary(names, set())
-
-
-def _causes_text(causes: dict[str, int]) -> str:
-    return ", ".join(f"{k} {v:,}" for k, v in causes.items()) or "none"
 
 
 #: What each audit figure shows and how to read it.
@@ -184,10 +200,11 @@ def _how_to_read() -> list[str]:
     return [
         "Every input shape was checked at every half-angle: a task. In each task every method "
         "decided every ordered pair of N contacts sampled along the contour.",
-        "Where the methods differ, a pair gets one cause; the glossary at the end defines "
-        "each method and cause. Unexplained disagreements must be 0.",
-        "The figures come first, each with a caption; then the totals, the verdicts by "
-        "method and one row per task. Wall times are in the Timings section only.",
+        "Where the methods differ, a pair gets one cause. Unexplained disagreements must be 0.",
+        "Arc lengths s1, s2 are measured along the contour from the shape's own s = 0, in its "
+        "length units; half-angles are in degrees.",
+        "The figures come first; then the totals, the verdicts by method and one row per "
+        "task. Wall times are in the Timings section only.",
     ]
 
 
@@ -207,182 +224,132 @@ def _findings(summary: dict[str, Any]) -> list[str]:
     return out
 
 
-def _provenance_lines(summary: dict[str, Any]) -> list[tuple[str, str]]:
-    from dualgrasp.report.document import provenance_entries
+def _method_runs(names: list[str]) -> list[Any]:
+    runs: list[Any] = []
+    for m in names:
+        runs += [", " if runs else "", ("method-name", m)]
+    return runs or ["-"]
 
-    return [(str(term[0]), str(text[0])) for _, term, text in provenance_entries(summary.get("provenance") or {})]  # fmt: skip
+
+def _cause_runs(causes: dict[str, int]) -> list[Any]:
+    runs: list[Any] = []
+    for k, v in causes.items():
+        runs += [", " if runs else "", ("cause-name", k), f" {v:,}"]
+    return runs or ["none"]
+
+
+def _figure_blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
+    """The figures, drawn inline (``data:`` URIs: the page stays one file) when ``draw``;
+    report.md names them and gives their captions (its figures are in index.html)."""
+    out: list[tuple[Any, ...]] = [("h", 2, ["Figures"])]
+    if not any(t["status"] == "ok" and t["pairs"] for t in summary["tasks"]):
+        return out + [("p", ["No task finished: nothing to draw."], "")]
+    from dualgrasp.report import audit_figures as af
+
+    def fig(make: Any, alt: str, key: str) -> tuple[Any, ...] | None:
+        if not draw:
+            return ("fig", {}, alt, AUDIT_CAPTIONS[key])
+        f = make(summary)
+        return None if f is None else ("fig", {"uri": af.inline_png(f)}, alt, AUDIT_CAPTIONS[key])
+
+    for make, alt, key in (
+        (af.agreement_by_shape, "agreement by shape and angle", "agreement"),
+        (af.causes_by_angle, "disagreements by cause", "causes"),
+        (af.worst_maps, "difference maps of the worst tasks", "worst"),
+    ):
+        if key == "worst" and not summary.get("worst"):
+            continue
+        block = fig(make, alt, key)
+        if block is not None:
+            out.append(block)
+    return out
+
+
+def _blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
+    """The report's blocks, through the contract every report keeps
+    (:func:`dualgrasp.report.document.document`)."""
+    from dualgrasp.report import document as doc
+
+    t = summary["totals"]
+    causes = {k: v for k, v in t["causes"].items() if v}
+    methods = list(summary["params"].get("methods", []))
+    complete = (
+        "The audit is complete: every task its index lists has a record."
+        if summary["complete"]
+        else "The audit is NOT complete: it has no index, or records it lists are missing."
+    )
+
+    def findings(s: dict[str, Any]) -> list[Any]:
+        items = [[x] for x in _findings(s)] + [[complete]]
+        return doc.findings_section(items, after=[("p", [f"Unexplained disagreements in this audit: {t['unexplained']:,}."], "bad" if t["unexplained"] else "")])  # fmt: skip
+
+    def body(s: dict[str, Any]) -> list[Any]:
+        out: list[Any] = _figure_blocks(s, draw=draw)
+        out += [
+            ("h", 2, ["Totals"]),
+            ("ul", [
+                [f"half-angles: {', '.join(f'{a:g}' for a in t['angles'])} degrees"],
+                [f"samples per shape: {s['params'].get('samples')}, mode {s['params'].get('mode')}"],
+                ["methods: ", *_method_runs(methods)],
+                [f"tasks: {t['tasks']:,} ({t['ok']:,} ok, {t['errors']:,} with an error)"],
+                [f"pairs checked: {t['pairs']:,}"],
+                ["pairs where the methods differ, by cause: ", *_cause_runs(causes)],
+                [("strong", f"unexplained: {t['unexplained']:,}")],
+            ], False),
+        ]  # fmt: skip
+        if s["methods"]:
+            rows = [[[("method-name", m)], f"{c['closure']:,}", f"{c['no_closure']:,}", f"{c['inconclusive']:,}"] for m, c in s["methods"].items()]  # fmt: skip
+            out += [("h", 2, ["Verdicts by method"]),
+                    ("table", ["method", "closure", "no closure", "undecided"], rows, "methods",
+                     "Verdicts summed over every task: closure (force closure, or graspable for "
+                     "the dual methods), no closure, undecided (no verdict).")]  # fmt: skip
+        rows = []
+        for r in s["tasks"]:
+            if r["status"] == "ok":
+                rows.append([r["input"], r["shape"] or "-", f"{r['half_angle_deg']:g}", f"{r['pairs']:,}", _cause_runs(r["causes"]), f"{r['unexplained']:,}"])  # fmt: skip
+            else:
+                rows.append([r["input"], "error", f"{r['half_angle_deg']:g}", "-", r["error"] or "-", "-"])  # fmt: skip
+        out += [("h", 2, ["Tasks"]),
+                ("table", ["input", "shape", "half-angle [deg]", "pairs", "causes", "unexplained"], rows, "tasks",
+                 "One row per shape and half-angle: the pairs checked, the disagreeing pairs by "
+                 "cause, and the unexplained ones (must be 0); a task that failed shows its error.")]  # fmt: skip
+        if s["errors"]:
+            out += [("h", 2, ["Errors"]), ("ul", [[f"{e['input']} at {e['half_angle_deg']:g} degrees: {e['type']}: {e['message']}"] for e in s["errors"]], False)]  # fmt: skip
+        return out
+
+    def timings(s: dict[str, Any]) -> list[Any]:
+        tm = s["timings"]
+        out: list[Any] = [("h", 2, ["Timings"]), ("p", ["Wall seconds on this machine; they vary from run to run."], "note")]  # fmt: skip
+        if tm["slowest"]:
+            out += [("h", 3, ["Slowest shapes"]), ("ul", [[f"{e['input']}: {e['seconds']:.2f} s over {e['tasks']} tasks"] for e in tm["slowest"]], False)]  # fmt: skip
+        rows = [[r["input"], f"{r['half_angle_deg']:g}", f"{r['seconds']:.2f}"] for r in tm["tasks"]]
+        out.append(("table", ["input", "half-angle [deg]", "seconds"], rows, "timings", "Wall seconds each task took on this machine (the shape's loading, sampling and every method); they vary from run to run."))  # fmt: skip
+        return out
+
+    sections = (findings, lambda s: doc.how_to_read_section(_how_to_read()), body,
+                doc.glossary_section, doc.provenance_section, timings)  # fmt: skip
+    return doc.document(f"Audit of {t['shapes']:,} shapes", summary, sections)
 
 
 def to_markdown(summary: dict[str, Any]) -> str:
     """The report as Markdown (every input-derived name escaped; figures: index.html)."""
-    t = summary["totals"]
-    out = [
-        f"# Audit of {t['shapes']} shapes",
-        "",
-        f"Results: `{summary['results'].replace('`', '')}`; dualgrasp {summary['version']}; "
-        + (
-            "complete."
-            if summary["complete"]
-            else "**not complete** (no index, or records missing)."
-        ),  # fmt: skip
-        "",
-        "## Key findings",
-        "",
-        *[f"- {_md(x)}" for x in _findings(summary)],
-        "",
-        "## How to read this report",
-        "",
-        *[f"- {x}" for x in _how_to_read()],
-        "",
-        "The figures (agreement by shape and angle, causes, the worst tasks' maps) are in index.html.",
-        "",
-        "## Totals",
-        "",
-        f"- half-angles: {', '.join(f'{a:g}' for a in t['angles'])} degrees",
-        f"- samples per shape: {summary['params'].get('samples')}, mode {summary['params'].get('mode')}",
-        f"- methods: {', '.join(summary['params'].get('methods', []))}",
-        f"- tasks: {t['tasks']:,} ({t['ok']:,} ok, {t['errors']:,} with an error)",
-        f"- pairs checked: {t['pairs']:,}",
-        f"- pairs where the methods differ, by cause: {_causes_text({k: v for k, v in t['causes'].items() if v})}",  # fmt: skip
-        f"- **unexplained: {t['unexplained']:,}**",
-        "",
-    ]
-    if summary["methods"]:
-        out += ["## Verdicts by method", "", "| method | closure | no closure | undecided |", "|---|---:|---:|---:|"]  # fmt: skip
-        for m, c in summary["methods"].items():
-            out.append(f"| {_md(m)} | {c['closure']:,} | {c['no_closure']:,} | {c['inconclusive']:,} |")  # fmt: skip
-        out.append("")
-    out += ["## Tasks", "", "| input | shape | angle | pairs | causes | unexplained |", "|---|---|---:|---:|---|---:|"]  # fmt: skip
-    for r in summary["tasks"]:
-        if r["status"] == "ok":
-            out.append(
-                f"| {_md(r['input'])} | {_md(r['shape'])} | {r['half_angle_deg']:g} | {r['pairs']:,} | "
-                f"{_md(_causes_text(r['causes']))} | {r['unexplained']:,} |"
-            )
-        else:
-            out.append(f"| {_md(r['input'])} | error | {r['half_angle_deg']:g} | | {_md(r['error'])} | |")  # fmt: skip
-    out.append("")
-    if summary["errors"]:
-        out += ["## Errors", ""]
-        for e in summary["errors"]:
-            out.append(f"- {_md(e['input'])} at {e['half_angle_deg']:g} degrees: {_md(e['type'])}: {_md(e['message'])}")  # fmt: skip
-        out.append("")
-    g = summary["glossary"]
-    out += ["## Glossary", ""]
-    out += [f"- **{_md(m)}**: {_md(v['description'])}" for m, v in g["methods"].items()]
-    out += [f"- **{_md(c)}**: {_md(v['text'])}" for c, v in g["causes"].items()] + [""]
-    out += ["## Provenance", ""] + [f"- **{_md(k)}**: {_md(v)}" for k, v in _provenance_lines(summary)] + [""]  # fmt: skip
-    out += ["## Timings", ""]
-    for e in summary["timings"]["slowest"]:
-        out.append(f"- {_md(e['input'])}: {e['seconds']:.2f} s over {e['tasks']} tasks")
-    out += [f"- {_md(r['input'])} at {r['half_angle_deg']:g} degrees: {r['seconds']:.2f} s" for r in summary["timings"]["tasks"]]  # fmt: skip
-    out.append("")
-    return "\n".join(out)
+    from dualgrasp.report.document import render_markdown
 
-
-_CSS = (
-    "body{font-family:system-ui,sans-serif;margin:2em auto;max-width:1150px;padding:0 1em;line-height:1.4}"
-    "table{border-collapse:collapse;max-width:100%}td,th{border:1px solid #ccc;padding:.2em .5em;overflow-wrap:anywhere}"
-    "td.n{text-align:right}.bad{color:#a00;font-weight:bold}code{overflow-wrap:anywhere}"
-    "img{max-width:100%;height:auto}figure{margin:1em 0}figcaption{font-size:.9em;color:#444;max-width:60em}"
-    "caption{caption-side:bottom;text-align:left;font-size:.88em;color:#555}"
-    ".method-name,.cause-name{font-family:ui-monospace,monospace}dt{font-weight:bold;margin-top:.4em}"
-)
-
-
-def _figure_html(uri: str, alt: str, caption: str) -> str:
-    return f'<figure><img src="{uri}" alt="{_h(alt)}"><figcaption>{_h(caption)}</figcaption></figure>'
-
-
-def _figures_html(summary: dict[str, Any]) -> list[str]:
-    from dualgrasp.report import audit_figures as af
-
-    p = ["<h2>Figures</h2>"]
-    if not any(t["status"] == "ok" and t["pairs"] for t in summary["tasks"]):
-        return p + ["<p>No task finished: nothing to draw.</p>"]
-    p.append(_figure_html(af.inline_png(af.agreement_by_shape(summary)), "agreement by shape and angle", AUDIT_CAPTIONS["agreement"]))  # fmt: skip
-    p.append(_figure_html(af.inline_png(af.causes_by_angle(summary)), "disagreements by cause", AUDIT_CAPTIONS["causes"]))  # fmt: skip
-    worst = af.worst_maps(summary)
-    if worst is not None:
-        p.append(_figure_html(af.inline_png(worst), "difference maps of the worst tasks", AUDIT_CAPTIONS["worst"]))  # fmt: skip
-    return p
-
-
-def _causes_html(causes: dict[str, int]) -> str:
-    parts = [f'<a class="cause-name" href="#cause-{_h(k)}">{_h(k)}</a> {v:,}' for k, v in causes.items()]
-    return ", ".join(parts) or "none"
+    return render_markdown(_blocks(summary, draw=False))
 
 
 def to_html(summary: dict[str, Any]) -> str:
     """The report as one self-contained HTML page, figures inline (every input-derived name
     escaped)."""
-    from dualgrasp.report.document import _LOAD_CHECK, glossary_section, render_html_blocks
+    from dualgrasp.report.document import render_html
 
-    t = summary["totals"]
-    causes = {k: v for k, v in t["causes"].items() if v}
-    unexplained_cls = ' class="bad"' if t["unexplained"] else ""
-    methods = summary["params"].get("methods", [])
-    p = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        f"<title>{_h(summary['title'])}</title><style>{_CSS}</style><script type='text/javascript'>{_LOAD_CHECK}</script></head><body>",
-        f"<h1>Audit of {t['shapes']:,} shapes</h1>",
-        f"<p>Results <code>{_h(summary['results'])}</code>; dualgrasp {_h(summary['version'])}; "
-        + ("complete." if summary["complete"] else "<strong>not complete</strong>.")
-        + "</p>",  # fmt: skip
-        # The findings first, before how to read them (the same order as every report)
-        "<h2>Key findings</h2><ul>" + "".join(f"<li>{_h(x)}</li>" for x in _findings(summary)) + "</ul>",
-        "<h2>How to read this report</h2><ul>" + "".join(f"<li>{_h(x)}</li>" for x in _how_to_read()) + "</ul>",
-        *_figures_html(summary),
-        "<h2>Totals</h2><ul>",
-        f"<li>half-angles: {_h(', '.join(f'{a:g}' for a in t['angles']))} degrees</li>",
-        f"<li>samples per shape: {_h(summary['params'].get('samples'))}, mode {_h(summary['params'].get('mode'))}</li>",  # fmt: skip
-        "<li>methods: " + ", ".join(f'<a class="method-name" href="#method-{_h(m)}">{_h(m)}</a>' for m in methods) + "</li>",  # fmt: skip
-        f"<li>tasks: {t['tasks']:,} ({t['ok']:,} ok, {t['errors']:,} with an error)</li>",
-        f"<li>pairs checked: {t['pairs']:,}</li>",
-        f"<li>pairs where the methods differ, by cause: {_causes_html(causes)}</li>",
-        f"<li{unexplained_cls}>unexplained: {t['unexplained']:,}</li>",
-        "</ul>",
-    ]
-    if summary["methods"]:
-        p.append("<h2>Verdicts by method</h2><table><caption>Verdicts summed over every task: closure (force closure, or graspable for the dual methods), no closure, undecided.</caption><tr><th>method</th><th>closure</th><th>no closure</th><th>undecided</th></tr>")  # fmt: skip
-        for m, c in summary["methods"].items():
-            p.append(f'<tr><td><a class="method-name" href="#method-{_h(m)}">{_h(m)}</a></td><td class="n">{c["closure"]:,}</td><td class="n">{c["no_closure"]:,}</td><td class="n">{c["inconclusive"]:,}</td></tr>')  # fmt: skip
-        p.append("</table>")
-    p.append("<h2>Tasks</h2><table><caption>One row per shape and half-angle: the pairs checked, the disagreeing pairs by cause, and the unexplained ones (must be 0).</caption><tr><th>input</th><th>shape</th><th>angle</th><th>pairs</th><th>causes</th><th>unexplained</th></tr>")  # fmt: skip
-    for r in summary["tasks"]:
-        if r["status"] == "ok":
-            cls = ' class="n bad"' if r["unexplained"] else ' class="n"'
-            p.append(
-                f'<tr><td>{_h(r["input"])}</td><td>{_h(r["shape"])}</td><td class="n">{r["half_angle_deg"]:g}</td>'
-                f'<td class="n">{r["pairs"]:,}</td><td>{_causes_html(r["causes"])}</td>'
-                f'<td{cls}>{r["unexplained"]:,}</td></tr>'
-            )
-        else:
-            p.append(
-                f'<tr><td>{_h(r["input"])}</td><td class="bad">error</td><td class="n">{r["half_angle_deg"]:g}</td>'
-                f'<td></td><td>{_h(r["error"])}</td><td></td></tr>'
-            )
-    p.append("</table>")
-    p += render_html_blocks(glossary_section(summary))
-    p.append("<h2>Provenance</h2><dl>" + "".join(f"<dt>{_h(k)}</dt><dd>{_h(v)}</dd>" for k, v in _provenance_lines(summary)) + "</dl>")  # fmt: skip
-    p.append("<h2>Timings</h2><p>Wall seconds on this machine; they vary from run to run.</p>")
-    tm = summary["timings"]
-    if tm["slowest"]:
-        p.append("<h3>Slowest shapes</h3><ul>")
-        for e in tm["slowest"]:
-            p.append(f"<li>{_h(e['input'])}: {e['seconds']:.2f} s over {e['tasks']} tasks</li>")
-        p.append("</ul>")
-    p.append("<table><caption>Wall seconds per task.</caption><tr><th>input</th><th>angle</th><th>seconds</th></tr>")  # fmt: skip
-    for r in tm["tasks"]:
-        p.append(f'<tr><td>{_h(r["input"])}</td><td class="n">{r["half_angle_deg"]:g}</td><td class="n">{r["seconds"]:.2f}</td></tr>')  # fmt: skip
-    p.append("</table>")
-    p.append("</body></html>")
-    return "\n".join(p) + "\n"
+    return render_html(_blocks(summary, draw=True))
 
 
-def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.PathLike[str], *, force: bool = False) -> dict[str, Any]:  # fmt: skip
+def write_audit_report(
+    results_dir: str | os.PathLike[str], out_dir: str | os.PathLike[str], *, force: bool = False,
+    command: str | None = None, reproducible: bool = False,
+) -> dict[str, Any]:  # fmt: skip
     """Write ``out_dir/index.html``, ``report.md`` and ``summary.json`` for an audit, atomically.
 
     Parameters
@@ -393,6 +360,9 @@ def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.Pa
         The report directory; an existing one is replaced only once the new one is whole.
     force : bool
         Replace ``out_dir`` even if it is not exactly a previous report (``--force``).
+    command, reproducible
+        The command line to record, and whether to leave the date out
+        (:func:`dualgrasp.report.provenance.provenance`).
 
     Returns
     -------
@@ -404,7 +374,7 @@ def write_audit_report(results_dir: str | os.PathLike[str], out_dir: str | os.Pa
     InputError
         No records in ``results_dir``, or ``out_dir`` cannot be written.
     """
-    summary = audit_summary(results_dir)
+    summary = audit_summary(results_dir, command=command, reproducible=reproducible)
     target = Path(out_dir)
     if target.resolve() == Path(results_dir).resolve():
         raise InputError(f"{target}: the report must not replace the results directory")

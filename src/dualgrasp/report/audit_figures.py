@@ -77,7 +77,8 @@ def agreement_by_shape(summary: dict[str, Any]) -> Any:
                     color="#b00000" if task["unexplained"] else ("white" if dark else "0.15"))  # fmt: skip
     ax.set_xticks(range(len(angles)), [f"{a:g}\N{DEGREE SIGN}" for a in angles], fontsize=8)
     ax.set_yticks(range(len(shapes)), [s if len(s) <= 32 else "..." + s[-29:] for s in shapes], fontsize=7)  # fmt: skip
-    ax.set_xlabel("half-angle")
+    ax.set_xlabel("half-angle [deg]")
+    ax.set_ylabel("input shape")
     cb = fig.colorbar(im, ax=ax, fraction=0.08, pad=0.03)
     cb.set_label("share of pairs on which the methods differ", fontsize=7)
     cb.ax.tick_params(labelsize=7)
@@ -101,8 +102,8 @@ def causes_by_angle(summary: dict[str, Any]) -> Any:
             left = [x + c for x, c in zip(left, counts, strict=True)]
             drawn = True
     ax.set_yticks(range(len(angles)), [f"{a:g}\N{DEGREE SIGN}" for a in angles], fontsize=8)
-    ax.set_ylabel("half-angle")
-    ax.set_xlabel("disagreeing pairs, all shapes")
+    ax.set_ylabel("half-angle [deg]")
+    ax.set_xlabel("disagreeing pairs, all shapes [pairs]")
     ax.tick_params(labelsize=7)
     if drawn:
         ax.legend(title="cause", fontsize=7, title_fontsize=7, loc="upper center",
@@ -149,8 +150,8 @@ def worst_maps(summary: dict[str, Any]) -> Any | None:
         name = t["shape"] or t["input"]
         ax.set_title(f"{name[:28]}, {t['half_angle_deg']:g}\N{DEGREE SIGN}\n"
                      f"{len(kept)} of {t['differ']} disagreeing pairs recorded", fontsize=8)  # fmt: skip
-        ax.set_xlabel("s1: base contact (shape's s)", fontsize=7)
-        ax.set_ylabel("s2: other contact", fontsize=7)
+        ax.set_xlabel("s1: base contact, from the shape's s = 0 [length units]", fontsize=7)
+        ax.set_ylabel("s2: other contact [length units]", fontsize=7)
         ax.tick_params(labelsize=7)
     handles = [Line2D([], [], marker="s", ls="none", color=CAUSE_COLOURS[c], label=f"cause: {c}") for c in CAUSES if c in present]  # fmt: skip
     handles.append(Line2D([], [], color="0.8", label="s1 = s2 (no pair)"))

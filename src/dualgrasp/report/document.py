@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -32,6 +33,17 @@ __all__ = [
     "audited_section",
     "CAUSE_TEXT",
     "METHOD_TEXT",
+    "document",
+    "contract_problems",
+    "findings_section",
+    "how_to_read_section",
+    "make_glossary_section",
+    "glossary_section",
+    "provenance_section",
+    "numeric_columns",
+    "render_markdown",
+    "render_html",
+    "FINDINGS_TITLES",
 ]
 
 #: Plain-language explanations of each cause: :data:`dualgrasp.compare.classify.CAUSE_TEXT`
@@ -487,14 +499,11 @@ def how_to_read(summary: dict[str, Any]) -> list[Block]:
         "dual test's yes: the grasp line lies in both friction double cones, whichever way "
         "a finger pushes), undecided (no verdict; the pair's cause says why).",
         "Several independent methods decide every pair. Where they differ, the pair gets "
-        "exactly one cause; the glossary at the end defines each method and each cause. "
-        "Unexplained disagreements must be 0: any is a bug.",
-        "Every figure has a caption under it saying what it shows and how to read it; every "
-        "table says what its columns are.",
-        "Provenance (how the report was made) and timings (kept apart, so that the rest of "
-        "the report is reproducible byte for byte) are at the end.",
+        "exactly one cause. Unexplained disagreements must be 0: any is a bug.",
+        "Timings are kept apart at the very end, so that the rest of the report is "
+        "reproducible byte for byte.",
     ]
-    return [("h", 2, ["How to read this report"]), ("ul", [[t] for t in items], False)]
+    return how_to_read_section(items)
 
 
 def _verdict_runs(name: str, au: dict[str, Any]) -> list[Run]:
@@ -569,14 +578,9 @@ def _finding_runs(s: dict[str, Any], ang: dict[str, Any]) -> list[list[Run]]:
 
 
 def key_findings(summary: dict[str, Any]) -> list[Block]:
-    """The key findings, in sentences with their numbers."""
-    out: list[Block] = [("h", 2, ["Key findings"])]
-    for s in summary["shapes"]:
-        items: list[list[Run]] = []
-        for ang in s["angles"]:
-            items += _finding_runs(s, ang)
-        out.append(("p", [("shape-name", s["name"]), ":"], ""))
-        out.append(("ul", items, False))
+    """The key findings, in sentences with their numbers (:func:`findings_section`)."""
+    groups = [([("shape-name", s["name"]), ":"], [r for ang in s["angles"] for r in _finding_runs(s, ang)]) for s in summary["shapes"]]  # fmt: skip
+    out = findings_section(*groups)
     total = summary["unexplained"]
     out.append(("p", [f"Unexplained disagreements in this report: {_fmt(total)}."], "bad" if total else ""))  # fmt: skip
     failing = [f for f in summary.get("findings", []) if f["fails"]]
@@ -728,21 +732,44 @@ _DECIDES = {
 
 def glossary_section(summary: dict[str, Any]) -> list[Block]:
     """The glossary: every method on the page (from the registry) and every cause."""
-    g = summary["glossary"]
-    methods = []
-    for name, m in g["methods"].items():
-        where = f"; solver backend {m['backend']}" if m["backend"] else ""
-        text = f"{m['description']}. {m['kind'].capitalize()}, {_DECIDES.get(m['decides'], m['decides'])}; cost tier {m['tier']}{where}."  # fmt: skip
-        methods.append((f"method-{name}", [("method-name", name)], [text]))
-    causes = [(f"cause-{c}", [("cause-name", c)], [v["text"]]) for c, v in g["causes"].items()]
-    return [
-        ("h", 2, ["Glossary"]),
-        ("h", 3, ["Methods"]),
-        ("dl", methods, "glossary-methods"),
-        ("h", 3, ["Causes of a disagreement"]),
-        ("p", ["Tried in this order; the first that applies is the pair's cause."], "note"),
-        ("dl", causes, "glossary-causes"),
-    ]
+    return make_glossary_section()(summary)
+
+
+def make_glossary_section(
+    methods_title: str = "Methods",
+    causes_title: str = "Causes of a disagreement",
+    causes_note: str = "Tried in this order; the first that applies is the pair's cause.",
+) -> Section:
+    """The contract's glossary section, from ``summary["glossary"]`` (``{"methods": {name:
+    {"description", ...}}, "causes": {name: {"text", ...}}}``), under these headings: every
+    report defines its methods (or measures) and causes through this one builder.
+
+    Examples
+    --------
+    >>> sec = make_glossary_section("Measures")
+    >>> blocks = sec({"glossary": {"methods": {"gsi": {"kind": "measure", "description": "the index"}}, "causes": {}}})
+    >>> blocks[1], blocks[2][1][0]
+    (('h', 3, ['Measures']), ('method-gsi', [('method-name', 'gsi')], ['the index. Measure.']))
+    """
+
+    def section(summary: dict[str, Any]) -> list[Block]:
+        g = summary["glossary"]
+        methods = []
+        for name, m in g["methods"].items():
+            if "decides" in m and "tier" in m:
+                where = f"; solver backend {m['backend']}" if m.get("backend") else ""
+                text = f"{m['description']}. {m['kind'].capitalize()}, {_DECIDES.get(m['decides'], m['decides'])}; cost tier {m['tier']}{where}."  # fmt: skip
+            else:
+                kind = str(m.get("kind", "method"))
+                text = f"{m['description']}. {kind[:1].upper() + kind[1:]}."
+            methods.append((f"method-{name}", [("method-name", name)], [text]))
+        causes = [(f"cause-{c}", [("cause-name", c)], [v["text"]]) for c, v in g["causes"].items()]
+        out: list[Block] = [("h", 2, ["Glossary"]), ("h", 3, [methods_title]), ("dl", methods, "glossary-methods")]  # fmt: skip
+        if causes:
+            out += [("h", 3, [causes_title]), ("p", [causes_note], "note"), ("dl", causes, "glossary-causes")]  # fmt: skip
+        return out
+
+    return section
 
 
 def provenance_section(summary: dict[str, Any]) -> list[Block]:
@@ -757,6 +784,7 @@ def provenance_entries(p: dict[str, Any]) -> list[tuple[str, list[Run], list[Run
     rows: list[tuple[str, str]] = [
         ("date", p.get("date") or "not recorded (a reproducible report: set SOURCE_DATE_EPOCH to record one)"),
         ("command", p.get("command") or "called from Python"),
+        ("inputs", "; ".join(f"{x['name']} ({x['kind']}, sha256 {x['sha256']})" for x in p.get("inputs") or []) or "none recorded"),
         ("versions", ", ".join(f"{k} {v}" for k, v in versions.items()) or "-"),
         ("backend", (f"{settings.get('solver', '')} via {p['backend']}" if p.get("backend") else "-")),
         ("solver settings", ", ".join(f"{k}={v}" for k, v in (settings.get("settings") or {}).items()) or "Clarabel defaults"),
@@ -765,9 +793,20 @@ def provenance_entries(p: dict[str, Any]) -> list[tuple[str, list[Run], list[Run
         ("mode", str(p.get("mode") or "-")),
     ]  # fmt: skip
     for k, v in p.items():
-        if k not in ("date", "command", "versions", "backend", "backend_settings", "band_rad", "samples", "mode"):  # fmt: skip
-            rows.append((k.replace("_", " "), str(v)))
+        if k not in ("date", "command", "inputs", "versions", "backend", "backend_settings", "band_rad", "samples", "mode"):  # fmt: skip
+            rows.append((k.replace("_", " "), _plain_value(v)))
     return [(f"provenance-{k.replace(' ', '-')}", [k], [v]) for k, v in rows]
+
+
+def _plain_value(v: Any) -> str:
+    """A provenance value as text: numbers as in JSON, lists joined, None as a dash."""
+    if v is None:
+        return "-"
+    if isinstance(v, (list, tuple)):
+        return ", ".join(_plain_value(x) for x in v) or "-"
+    if isinstance(v, dict):
+        return ", ".join(f"{k} {_plain_value(x)}" for k, x in v.items()) or "-"
+    return str(v)
 
 
 def timings_section(summary: dict[str, Any]) -> list[Block]:
@@ -793,8 +832,8 @@ def timings_section(summary: dict[str, Any]) -> list[Block]:
 #: The document, section by section; a report may add its own (``write_report(sections=...)``).
 DEFAULT_SECTIONS: tuple[Section, ...] = (
     audited_section,
-    how_to_read,
     key_findings,
+    how_to_read,
     shapes_section,
     glossary_section,
     provenance_section,
@@ -803,9 +842,146 @@ DEFAULT_SECTIONS: tuple[Section, ...] = (
 
 
 def _blocks(summary: dict[str, Any], sections: Sequence[Section] | None = None) -> list[Block]:
-    out: list[Block] = [("h", 1, ["dualgrasp report"])]
-    for section in DEFAULT_SECTIONS if sections is None else sections:
+    return document("dualgrasp report", summary, DEFAULT_SECTIONS if sections is None else sections)
+
+
+# --------------------------------------------------------------------------------------
+# The report contract: one document model and one renderer for every report
+# --------------------------------------------------------------------------------------
+
+#: Headings of the findings sections; the contract puts them first (the audited methods'
+#: verdicts, when there are any, then the key findings), before "How to read".
+FINDINGS_TITLES = ("Verdicts of the audited methods", "Key findings")
+HOW_TO_READ_TITLE = "How to read this report"
+
+
+def document(title: str, summary: dict[str, Any], sections: Sequence[Section]) -> list[Block]:
+    """A report's blocks: the title, then each section's, checked against the contract.
+
+    Raises
+    ------
+    ValueError
+        The blocks break the contract (:func:`contract_problems`): a report is not written
+        without its findings first, captions or glossary.
+
+    Examples
+    --------
+    >>> s = {"glossary": {"methods": {}, "causes": {}}, "provenance": {}}
+    >>> secs = (lambda s: findings_section([["all agree"]]), lambda s: how_to_read_section([]),
+    ...         glossary_section, provenance_section)
+    >>> [b[2] for b in document("t", s, secs) if b[0] == "h" and b[1] == 2]
+    [['Key findings'], ['How to read this report'], ['Glossary'], ['Provenance']]
+    """
+    out: list[Block] = [("h", 1, [title])]
+    for section in sections:
         out += section(summary)
+    problems = contract_problems(out)
+    if problems:
+        raise ValueError("the report breaks its contract: " + "; ".join(problems))
+    return out
+
+
+def _text(runs: Cell) -> str:
+    if isinstance(runs, str):
+        return runs
+    return "".join(r if isinstance(r, str) else r[1] for r in runs)
+
+
+def contract_problems(blocks: Sequence[Block]) -> list[str]:
+    """What a report's blocks lack of the contract every report keeps (empty: none).
+
+    The findings first (the first section after the title), then how to read them; a
+    caption on every figure and table; a glossary and the provenance.
+
+    Examples
+    --------
+    >>> contract_problems([("h", 1, ["t"]), ("table", ["a"], [["1"]], "", "")])
+    ['the first section is not the findings', 'a table has no caption', 'no How to read this report section', 'no Glossary section', 'no Provenance section']
+    """
+    out: list[str] = []
+    h2 = [_text(b[2]) for b in blocks if b[0] == "h" and b[1] == 2]
+    first = next((k for k, b in enumerate(blocks) if b[0] != "h" or b[1] != 1), None)
+    if first is None or blocks[first][0] != "h" or _text(blocks[first][2]) not in FINDINGS_TITLES:
+        out.append("the first section is not the findings")
+    lead = 0
+    while lead < len(h2) and h2[lead] in FINDINGS_TITLES:
+        lead += 1
+    for b in blocks:
+        if b[0] == "fig" and not str(b[3]).strip():
+            out.append(f"the figure {b[2]!r} has no caption")
+        if b[0] == "table" and not str(b[4]).strip():
+            out.append("a table has no caption")
+    if HOW_TO_READ_TITLE not in h2:
+        out.append(f"no {HOW_TO_READ_TITLE} section")
+    elif lead and h2.index(HOW_TO_READ_TITLE) != lead:
+        out.append(f"{HOW_TO_READ_TITLE} does not follow the findings")
+    for title in ("Glossary", "Provenance"):
+        if title not in h2:
+            out.append(f"no {title} section")
+    return out
+
+
+def findings_section(*groups: Any, after: Sequence[Block] = ()) -> list[Block]:
+    """The contract's first section: "Key findings", in sentences with their numbers.
+
+    Each group is a list of items (one sentence, as runs, each) or ``(label, items)`` (a
+    label paragraph before its list, e.g. the shape); ``after`` follows (a verdict, a
+    warning).
+
+    Examples
+    --------
+    >>> findings_section([["3 of 4 agree."]], (["square:"], [["all agree."]]))[1:]
+    [('ul', [['3 of 4 agree.']], False), ('p', ['square:'], ''), ('ul', [['all agree.']], False)]
+    """
+    out: list[Block] = [("h", 2, ["Key findings"])]
+    for g in groups:
+        if isinstance(g, tuple):
+            out.append(("p", list(g[0]), ""))
+            g = g[1]
+        out.append(("ul", [list(x) for x in g], False))
+    return out + list(after)
+
+
+#: What every report's "How to read" says of the parts every report has (the contract's).
+CONTRACT_READING = (
+    "Every figure has a caption under it saying what it shows and how to read it, and its "
+    "axes say what they measure and in which unit; every table has a caption saying what "
+    "its columns are, with numbers right-aligned.",
+    "The glossary at the end defines every method and cause named on the page (in "
+    "index.html each name links to its entry).",
+    "The provenance at the end says how the report was made: the dualgrasp version, the "
+    "command, every input with its SHA-256 digest, the versions of the packages that decide "
+    "the numbers and figures, and the date (not recorded in a report meant to be "
+    "reproducible byte for byte, unless SOURCE_DATE_EPOCH is set).",
+)
+
+
+def how_to_read_section(items: Sequence[str]) -> list[Block]:
+    """The contract's second section: the report's own reading notes, then the contract's
+    (:data:`CONTRACT_READING`)."""
+    return [("h", 2, [HOW_TO_READ_TITLE]), ("ul", [[t] for t in (*items, *CONTRACT_READING)], False)]  # fmt: skip
+
+
+# A number as a table shows it: 1,234 / -0.5 / 1e-07 / 12.5% / 0.42 [0.3, 0.5] / 3 (1.2%);
+# its column is right-aligned (a dash or n/a is a missing number).
+_NUMBER = r"[-+\u2212]?(?:\d[\d,]*(?:\.\d+)?|\.\d+)(?:[eE][-+]?\d+)?%?"
+_NUMERIC = re.compile(rf"^{_NUMBER}(?: \[{_NUMBER}, {_NUMBER}\]| \({_NUMBER}\))?$")
+_MISSING = {"-", "n/a", ""}
+
+
+def numeric_columns(rows: Sequence[Sequence[Cell]]) -> list[bool]:
+    """Which columns hold numbers only (right-aligned in HTML and Markdown).
+
+    Examples
+    --------
+    >>> numeric_columns([["square", "1,024", "0.5 [0.4, 0.6]", "n/a"], ["disk", "7", "-", "n/a"]])
+    [False, True, True, False]
+    """
+    width = max((len(r) for r in rows), default=0)
+    out = []
+    for c in range(width):
+        cells = [_text(r[c]).strip() for r in rows if c < len(r)]
+        out.append(any(x not in _MISSING for x in cells) and all(x in _MISSING or _NUMERIC.match(x) for x in cells))  # fmt: skip
     return out
 
 
@@ -823,10 +999,10 @@ def _md_runs(runs: Cell) -> str:
     return "".join(parts)
 
 
-def to_markdown(summary: dict[str, Any], sections: Sequence[Section] | None = None) -> str:
-    """report.md: the same content as index.html, with PNG figures."""
+def render_markdown(blocks: Sequence[Block]) -> str:
+    """report.md from a report's blocks (figures as their PNG files)."""
     lines: list[str] = []
-    for block in _blocks(summary, sections):
+    for block in blocks:
         kind = block[0]
         if kind == "h":
             lines += ["#" * block[1] + " " + _md_runs(block[2]), ""]
@@ -834,12 +1010,18 @@ def to_markdown(summary: dict[str, Any], sections: Sequence[Section] | None = No
             lines += [_md_runs(block[1]), ""]
         elif kind == "table":
             head, rows = block[1], block[2]
+            right = numeric_columns(rows)
             lines.append("| " + " | ".join(md_escape(x) for x in head) + " |")
-            lines.append("|" + "---|" * len(head))
+            lines.append("|" + "".join("---:|" if r else "---|" for r in right + [False] * (len(head) - len(right))))  # fmt: skip
             lines += ["| " + " | ".join(_md_runs(x) for x in r) + " |" for r in rows]
             lines += ["", f"*{md_escape(block[4])}*", ""]
         elif kind == "fig":
-            lines += [f"![{md_escape(block[2])}](figures/{block[1]['png']})", "", f"*{md_escape(block[3])}*", ""]  # fmt: skip
+            files = block[1]
+            if "png" in files:
+                lines += [f"![{md_escape(block[2])}](figures/{files['png']})", ""]
+            else:  # drawn inline in index.html only (a self-contained page)
+                lines += [f"Figure (in index.html): {md_escape(block[2])}.", ""]
+            lines += [f"*{md_escape(block[3])}*", ""]
         elif kind == "ul" and not block[2]:
             lines += [f"- {_md_runs(x)}" for x in block[1]] + [""]
         elif kind == "dl":
@@ -847,18 +1029,25 @@ def to_markdown(summary: dict[str, Any], sections: Sequence[Section] | None = No
     return "\n".join(lines)
 
 
+def to_markdown(summary: dict[str, Any], sections: Sequence[Section] | None = None) -> str:
+    """report.md: the same content as index.html, with PNG figures."""
+    return render_markdown(_blocks(summary, sections))
+
+
 _CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1150px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
-table{border-collapse:collapse;margin:0.6em 0 1.2em;max-width:100%}th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:right}
+table{border-collapse:collapse;margin:0.6em 0 1.2em;max-width:100%}th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:left;overflow-wrap:anywhere}
+th.n,td.n{text-align:right;white-space:nowrap}
 caption{caption-side:bottom;text-align:left;font-size:0.88em;color:#555;padding-top:0.3em}
-th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}img{max-width:100%;height:auto;border:1px solid #eee;margin:0.4em 0}
+th{background:#f3f3f3}img{max-width:100%;height:auto;border:1px solid #eee;margin:0.4em 0}
 figure{margin:1em 0}figcaption{font-size:0.9em;color:#444;max-width:60em}
-dl.glossary-methods dt,dl.glossary-causes dt,dl.provenance dt{font-weight:bold;margin-top:0.4em}dd{margin-left:1.5em}
+dl.glossary-methods dt,dl.glossary-causes dt,dl.provenance dt{font-weight:bold;margin-top:0.4em}dd{margin-left:1.5em;overflow-wrap:anywhere}
 .method-name,.cause-name{font-family:ui-monospace,monospace;font-size:0.95em}
-.note{color:#555;font-size:0.92em}.bad{color:#b00;font-weight:bold}code{background:#f5f5f5;padding:0 0.2em}
+.note{color:#555;font-size:0.92em}.bad{color:#b00;font-weight:bold}code{background:#f5f5f5;padding:0 0.2em;overflow-wrap:anywhere}
 """
 
-# Lets a test (or a reader's console) see that every figure loaded.
+# Lets a test (or a reader's console) see that every figure loaded, how wide the page is,
+# and that every number in a table is right-aligned as the browser draws it.
 _LOAD_CHECK = """
 window.addEventListener('load', function () {
   var imgs = document.images, ok = 0;
@@ -873,8 +1062,15 @@ window.addEventListener('load', function () {
   }
   document.body.setAttribute('data-widest', String(Math.ceil(wide)));
   document.body.setAttribute('data-right', String(Math.ceil(Math.max(right, document.documentElement.scrollWidth))));
+  var num = @NUMERIC@, cells = document.getElementsByTagName('td'), n = 0, bad = 0;
+  for (var k = 0; k < cells.length; k++) {
+    if (!num.test(cells[k].textContent.trim())) continue;
+    n++; if (window.getComputedStyle(cells[k]).textAlign !== 'right') bad++;
+  }
+  document.body.setAttribute('data-numeric-cells', String(n));
+  document.body.setAttribute('data-misaligned', String(bad));
 });
-"""
+""".replace("@NUMERIC@", f"/{_NUMERIC.pattern}/")  # the same pattern as the renderer's
 
 
 def _html_runs(runs: Cell) -> str:
@@ -900,7 +1096,7 @@ def _anchor(text: str) -> str:
 
 
 def render_html_blocks(blocks: Sequence[Block]) -> list[str]:
-    """The HTML of a list of blocks (also used by the audit report)."""
+    """The HTML of a list of blocks (every report's page goes through here)."""
     parts = []
     for block in blocks:
         kind = block[0]
@@ -910,15 +1106,18 @@ def render_html_blocks(blocks: Sequence[Block]) -> list[str]:
             cls = f' class="{_h(block[2])}"' if block[2] else ""
             parts.append(f"<p{cls}>{_html_runs(block[1])}</p>")
         elif kind == "table":
-            th = "".join(f"<th>{_h(x)}</th>" for x in block[1])
+            right = numeric_columns(block[2])
+            n = lambda c: ' class="n"' if c < len(right) and right[c] else ""  # noqa: E731
+            th = "".join(f"<th{n(c)}>{_h(x)}</th>" for c, x in enumerate(block[1]))
             body = "".join(
-                "<tr>" + "".join(f"<td>{_html_runs(x)}</td>" for x in r) + "</tr>" for r in block[2]
-            )
+                "<tr>" + "".join(f"<td{n(c)}>{_html_runs(x)}</td>" for c, x in enumerate(r)) + "</tr>" for r in block[2]
+            )  # fmt: skip
             cap = f"<caption>{_h(block[4])}</caption>" if block[4] else ""
             parts.append(f'<table class="{_h(block[3])}">{cap}<thead><tr>{th}</tr></thead><tbody>{body}</tbody></table>')  # fmt: skip
         elif kind == "fig":
-            src, alt = block[1]["svg"], block[2]
-            parts.append(f'<figure><img src="figures/{_h(src)}" alt="{_h(alt)}" loading="eager"><figcaption>{_h(block[3])}</figcaption></figure>')  # fmt: skip
+            files, alt = block[1], block[2]
+            src = files["uri"] if "uri" in files else f"figures/{files['svg']}"
+            parts.append(f'<figure><img src="{_h(src)}" alt="{_h(alt)}" loading="eager"><figcaption>{_h(block[3])}</figcaption></figure>')  # fmt: skip
         elif kind == "ul":
             parts.append("<ul>" + "".join(f"<li>{_html_runs(x)}</li>" for x in block[1]) + "</ul>")
         elif kind == "dl":
@@ -938,12 +1137,18 @@ def html_page(title: str, body: list[str]) -> str:
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         f"<title>{_h(title)}</title>",
         f"<style>{_CSS}</style>",
-        f"<script>{_LOAD_CHECK}</script>",
+        f"<script type=\"text/javascript\">{_LOAD_CHECK}</script>",
         "</head><body>",
         *body,
         "</body></html>",
     ]
     return "\n".join(parts) + "\n"
+
+
+def render_html(blocks: Sequence[Block]) -> str:
+    """index.html from a report's blocks (its title is the first heading's text)."""
+    title = next((_text(b[2]) for b in blocks if b[0] == "h"), "dualgrasp report")
+    return html_page(title, render_html_blocks(blocks))
 
 
 def to_html(summary: dict[str, Any], sections: Sequence[Section] | None = None) -> str:

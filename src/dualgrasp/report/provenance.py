@@ -12,11 +12,20 @@ Examples
 ...                band=1e-7, samples=300)
 >>> p["date"] is None, p["command"], p["backend"], sorted(p["versions"])
 (True, 'dualgrasp demo', 'direct', ['clarabel', 'dualgrasp', 'matplotlib', 'numpy'])
+
+Each input is recorded with a SHA-256 digest (:func:`input_record`): of the file's bytes, or
+of the definition of a built-in or generated input (so a changed built-in changes it too):
+
+>>> r = input_record("square", kind="built-in shape", definition={"kind": "polygon", "params": {"side": 1}})
+>>> r["name"], r["kind"], len(r["sha256"])
+('square', 'built-in shape', 64)
 """
 
 from __future__ import annotations
 
 import datetime as _dt
+import hashlib
+import json
 import os
 import shlex
 import sys
@@ -27,21 +36,96 @@ from typing import Any
 
 from dualgrasp import __version__
 
-__all__ = ["provenance", "command_line", "report_date", "versions", "backend_settings"]
+__all__ = [
+    "provenance",
+    "command_line",
+    "report_date",
+    "versions",
+    "backend_settings",
+    "input_record",
+    "file_sha256",
+    "shape_input",
+    "mesh_input",
+    "CONTRACT_KEYS",
+]
+
+#: The keys every report's provenance block has (the report contract; see
+#: :mod:`dualgrasp.report.document`): what made it, from what, and with which packages.
+CONTRACT_KEYS = ("date", "command", "versions", "inputs")
 
 #: The packages whose versions decide a report's numbers or its figures' bytes.
 _PACKAGES = ("numpy", "clarabel", "matplotlib")
 
 
-def versions() -> dict[str, str]:
-    """dualgrasp's version and those of the packages that decide the numbers and figures."""
+def versions(packages: Sequence[str] = ()) -> dict[str, str]:
+    """dualgrasp's version and those of the packages that decide the numbers and figures
+    (plus ``packages``, those a report also depends on, such as trimesh for a mesh)."""
     out = {"dualgrasp": __version__}
-    for name in _PACKAGES:
+    for name in (*_PACKAGES, *(p for p in packages if p not in _PACKAGES)):
         try:
             out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:  # pragma: no cover - all are dependencies
+        except metadata.PackageNotFoundError:  # an optional one (trimesh) may be missing
             out[name] = "not installed"
     return out
+
+
+def file_sha256(path: str | os.PathLike[str]) -> str:
+    """SHA-256 of a file's bytes (hex), read in blocks."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _canonical_sha256(definition: Any) -> str:
+    # sorted keys and no spaces: the same definition gives the same digest on any machine
+    text = json.dumps(definition, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def input_record(
+    name: str,
+    *,
+    kind: str,
+    path: str | os.PathLike[str] | None = None,
+    definition: Any = None,
+    sha256: str | None = None,
+) -> dict[str, Any]:
+    """One input of a report: its name as given, its kind, and a SHA-256 digest.
+
+    The digest is ``sha256`` when given (one already recorded, e.g. by an audit), else the
+    file's bytes when ``path`` is a readable file, else the canonical JSON of ``definition``
+    (a built-in or generated input has no file: its definition is what decides the result).
+    """
+    if sha256 is None and path is not None and Path(path).is_file():
+        sha256 = file_sha256(path)
+    if sha256 is None:
+        sha256 = _canonical_sha256(definition)
+    return {"name": str(name), "kind": kind, "sha256": sha256}
+
+
+def shape_input(shape: Any) -> dict[str, Any]:
+    """The input record of a planar shape: its file's digest, or its definition's."""
+    source = dict(getattr(shape, "source", {}) or {})
+    path = source.get("path")
+    if path is not None and Path(path).is_file():
+        return input_record(str(path), kind=f"{source.get('type', 'file')} file", path=path)
+    kind = "built-in shape" if source.get("type") == "builtin" else "generated shape"
+    definition = {"name": shape.name, "kind": shape.kind, "params": getattr(shape, "params", None)}
+    return input_record(shape.name, kind=kind, definition=definition)
+
+
+def mesh_input(mesh: Any) -> dict[str, Any]:
+    """The input record of a mesh: its file's digest, or (a built-in primitive) the digest
+    of its vertices and faces."""
+    source = dict(getattr(mesh, "source", {}) or {})
+    path = source.get("path")
+    if path is not None and Path(path).is_file():
+        return input_record(str(path), kind="mesh file", path=path)
+    tm = mesh.mesh
+    definition = {"vertices": [[float(x) for x in v] for v in tm.vertices], "faces": [[int(i) for i in f] for f in tm.faces]}  # fmt: skip
+    return input_record(mesh.name, kind="built-in mesh", definition=definition)
 
 
 def report_date(*, reproducible: bool = False) -> str | None:
@@ -95,6 +179,8 @@ def provenance(
     samples: int | None = None,
     mode: str | None = None,
     extra: Mapping[str, Any] | None = None,
+    inputs: Sequence[Mapping[str, Any]] = (),
+    packages: Sequence[str] = (),
 ) -> dict[str, Any]:
     """The provenance block of a report (JSON-ready).
 
@@ -109,11 +195,16 @@ def provenance(
         boundary band (radians), the contacts sampled per shape, the finger mode.
     extra : mapping, optional
         More keys to record.
+    inputs : sequence of dict
+        What the report was made from, each ``{"name", "kind", "sha256"}`` (:func:`input_record`).
+    packages : sequence of str
+        More packages whose versions to record (:func:`versions`).
     """
     out: dict[str, Any] = {
         "date": report_date(reproducible=reproducible),
         "command": command if command is not None else command_line(),
-        "versions": versions(),
+        "versions": versions(packages),
+        "inputs": [dict(x) for x in inputs],
         "backend": backend,
         "backend_settings": backend_settings(backend) if backend else None,
         "band_rad": band,
