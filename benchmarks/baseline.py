@@ -1,7 +1,7 @@
 """The plain numpy baseline of ``dualgrasp bench``: the two-sided Nguyen margin in one expression.
 
 What a user would write without dualgrasp: for pairs already gathered as (M, 2) arrays, the
-two-sided Nguyen force-closure margin (docs/method.md section 6, mode ``any``) as one array
+two-sided Nguyen force-closure margin (docs/method.md#oracles, mode ``any``) as one array
 expression, with numpy's temporaries, no scratch, no slices, no threads, no compiled code.
 The hot paths of the library are measured against it in the same run (``dualgrasp bench``
 prints each as a ratio to it), so the ratios hold whatever the machine and its load.

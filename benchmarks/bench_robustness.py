@@ -1,5 +1,5 @@
 """Benchmark: the robustness kernel's perturbed pairs per second, Monte Carlo end to end, and
-contact regions of all pairs of a shape (issue 18; docs/method.md section 12).
+contact regions of all pairs of a shape (issue 18; docs/method.md#robustness).
 
 Prints the rates measured in this one run (best of --repeat) and their ratio to the goal of
 1e7 perturbed pairs per second through the closed form.

@@ -27,7 +27,7 @@ from dualgrasp.errors import ContactError, InputError
 
 REFERENCE = Path(__file__).resolve().parent / "data"  # tests/data/README.md: provenance
 L_SHAPE_CSV = REFERENCE / "l-shape-pairs.csv"
-BAND = 1e-7  # docs/method.md section 6: |margin| below this is "boundary"
+BAND = 1e-7  # docs/method.md#oracles: |margin| below this is "boundary"
 
 # L-shape (0,0) (2,0) (2,1) (1,1) (1,2) (0,2): three unit squares, centroid (5/6, 5/6),
 # farthest contour points (2, 0) and (0, 2).
@@ -55,7 +55,7 @@ def random_pairs(rng, m, flip=0.3):
 
 
 def naive_margins(p1, n1, p2, n2, theta):
-    """Straight from docs/method.md section 6 with arccos of normalised dots (fine away from 0 and π)."""
+    """Straight from docs/method.md#oracles with arccos of normalised dots (fine away from 0 and π)."""
     d = (p2 - p1) / np.linalg.norm(p2 - p1, axis=1)[:, None]
 
     def ang(u, v):
@@ -116,7 +116,7 @@ def test_spread_pair_in_a_notch():
 
 
 def test_mixed_pair_passes_the_dual_test_but_is_not_closure():
-    # docs/method.md section 3: normals both along +x, one finger would have to pull.
+    # docs/method.md#fact-1: normals both along +x, one finger would have to pull.
     m = nguyen_margins([[0, 0]], [[1, 0]], [[1, 0]], [[1, 0]], 0.3)
     assert m.dual[0] == pytest.approx(0.3)
     assert m.mode_margin("any")[0] < 0

@@ -1,4 +1,4 @@
-"""LP / SOCP / edge-LP oracles on both solver paths against the closed forms (docs/method.md section 6)."""
+"""LP / SOCP / edge-LP oracles on both solver paths against the closed forms (docs/method.md#oracles)."""
 
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ REFERENCE = Path(__file__).resolve().parent / "data"  # tests/data/README.md: pr
 L_SHAPE_CSV = REFERENCE / "l-shape-pairs.csv"
 L_CENTROID = np.array([5.0 / 6.0, 5.0 / 6.0])
 L_RHO = float(np.hypot(2.0 - 5.0 / 6.0, 5.0 / 6.0))
-BAND = 1e-7  # docs/method.md section 6: |margin| below this is "boundary", not a disagreement
+BAND = 1e-7  # docs/method.md#oracles: |margin| below this is "boundary", not a disagreement
 MODES = ("any", "squeeze", "spread")
 KINDS = ("socp", "lp", "edge_lp")
 SOLVED = STATUS_NAMES.index("Solved")

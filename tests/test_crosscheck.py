@@ -1,5 +1,5 @@
 """The cross-checker: agreement on convex shapes, `orientation` on non-convex ones, and a
-cause for every disagreement (docs/method.md section 7)."""
+cause for every disagreement (docs/method.md#causes)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """The paper's dual-space test: worked numbers of Figs. 2 and 4, and agreement with the
-sign-blind closed form (docs/method.md section 3) on every pair of many shapes."""
+sign-blind closed form (docs/method.md#fact-1) on every pair of many shapes."""
 
 from __future__ import annotations
 

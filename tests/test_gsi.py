@@ -208,7 +208,7 @@ def test_base_point_on_a_corner_is_an_error_naming_it():
         gsi.gsi_curve(QUAD, 30.0, base=corner + QUAD.perimeter)
 
 
-# ---- the paper's Fig. 8 (docs/method.md section 5) ------------------------------------------
+# ---- the paper's Fig. 8 (docs/method.md#paper-simulation) ------------------------------------------
 
 
 def test_fig8_theta_30():

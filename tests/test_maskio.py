@@ -82,7 +82,7 @@ def test_the_polygon_outline_is_within_one_percent_too(disk_png):
 
 
 def _disk_gsi(psi: np.ndarray, theta: float) -> np.ndarray:
-    """The closed-form GSI on a disk (docs/method.md section 4) for P at angle psi = |pi - beta|.
+    """The closed-form GSI on a disk (docs/method.md#gsi) for P at angle psi = |pi - beta|.
 
     R's and P's normal lines meet at the centre at the angle psi; the chord RP makes psi/2
     with both. With t = tan(theta), in units of b0: R' = [-t, t], P' standardised =

@@ -13,7 +13,7 @@ from dualgrasp.geometry import shapes
 
 
 def test_paper_quadrangle_perimeter_and_corners():
-    # docs/method.md section 5: perimeter 19.330; corners CCW from R at 1.683, 6.000, 11.350, 17.459.
+    # docs/method.md#paper-simulation: perimeter 19.330; corners CCW from R at 1.683, 6.000, 11.350, 17.459.
     q = shapes.builtin("paper-quadrangle")
     assert q.perimeter == pytest.approx(19.330, abs=5e-4)
     assert q.corners == pytest.approx([1.683, 6.000, 11.350, 17.459], abs=5e-4)

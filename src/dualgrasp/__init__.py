@@ -19,7 +19,7 @@ __version__ = "0.1.0"
 # first, then the name is rebound). cvxpy and matplotlib stay unimported.
 from dualgrasp.compare.crosscheck import crosscheck  # noqa: E402
 
-# n-contact grasps in 2-D and 3-D (a GraspBatch or a grasp file; docs/method.md section 12).
+# n-contact grasps in 2-D and 3-D (a GraspBatch or a grasp file; docs/method.md#robustness).
 from dualgrasp.grasps import GraspBatch, crosscheck_grasps  # noqa: E402
 from dualgrasp.methods.external import MethodAdapter  # noqa: E402
 

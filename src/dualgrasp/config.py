@@ -3,7 +3,8 @@
 One place, imported by every layer and importing nothing but the standard library (numpy
 neither), so the command line reads its defaults from here without loading the numerical
 stack, and a reader finds each number once, with the reason it has that value. The method
-these numbers serve is written in ``docs/method.md``; each constant names its section.
+these numbers serve is written in ``docs/method.md``; each constant names its section
+# by the heading's anchor (``docs/method.md#oracles``).
 
 Angles: ``theta`` is the friction-cone half-angle in **radians** at pair level (the
 functions over arrays); ``half_angle_deg`` is the same angle in **degrees** at the user level
@@ -113,7 +114,7 @@ class Verdict(enum.IntEnum):
     UNDECIDED = -1
 
 
-#: Finger orientations a verdict may use (docs/method.md section 6): ``any`` either,
+#: Finger orientations a verdict may use (docs/method.md#oracles): ``any`` either,
 #: ``squeeze`` F1 . d >= 0 (the fingers push towards each other), ``spread`` F1 . d <= 0.
 MODES: tuple[str, ...] = ("any", "squeeze", "spread")
 
@@ -121,7 +122,7 @@ MODES: tuple[str, ...] = ("any", "squeeze", "spread")
 #: (the registry's backends; ``both`` runs every program on each).
 SOLVER_CHOICES: tuple[str, ...] = ("direct", "cvxpy", "both")
 
-#: Half-width of the boundary band, radians (docs/method.md section 7). Pairs whose
+#: Half-width of the boundary band, radians (docs/method.md#causes). Pairs whose
 #: closed-form margin is within it are decided differently by exact arithmetic, a solver
 #: with tolerance 1e-8 and the dual construction's floating point: none of them is a bug.
 #: Measured: outside 1e-7 rad every Solved program's optimum clears TAU (the smallest, the
@@ -132,17 +133,17 @@ DEFAULT_BAND = 1e-7
 DEFAULT_SAMPLES = 200
 
 #: y_R, the height at which the base contact R is placed in the dual construction
-#: (docs/method.md section 2). Any non-zero value gives the same verdicts (Fact 1).
+#: (docs/method.md#dual-map). Any non-zero value gives the same verdicts (Fact 1).
 DEFAULT_BASE_HEIGHT = 5.0
 
 #: Contacts closer than this, relative to the pair's length scale (rho and the coordinates'
 #: magnitude), are "coincident": their chord is rounding noise and rank G < 3. The one
-#: coincidence tolerance of every method (docs/method.md section 7, ``degenerate``).
+#: coincidence tolerance of every method (docs/method.md#causes, ``degenerate``).
 COINCIDENT_RTOL = 1e-9
 
-#: Decision threshold on a program's optimum t (force closure iff t* > TAU; docs/method.md
-#: section 6). Measured with Clarabel's default tolerances (1e-8) on pairs placed 1e-7 to
-#: 1e-4 rad from the boundary: Solved non-closure pairs returned t up to 4.5e-9, closure
+#: Decision threshold on a program's optimum t (force closure iff t* > TAU;
+#: docs/method.md#oracles). Measured with Clarabel's default tolerances (1e-8) on pairs
+#: placed 1e-7 to 1e-4 rad from the boundary: Solved non-closure pairs returned t up to 4.5e-9, closure
 #: pairs at least 3.7e-8.
 TAU = 1e-8
 
@@ -326,7 +327,7 @@ MAX_WORKERS = 2
 #: Clarabel threads (it releases the GIL while it solves; 4 measured no worse than 2).
 MAX_SOLVER_WORKERS = 4
 
-# ---- n-contact grasps (dualgrasp.grasps; docs/method.md section 13) ---------------------
+# ---- n-contact grasps (dualgrasp.grasps; docs/method.md#n-contact) ---------------------
 #: Contact models of a grasp: frictionless (force along the normal only), hard (point
 #: contact with Coulomb friction), soft (3-D: hard plus a torsional moment |m| <= gamma f_n).
 GRASP_CONTACTS: tuple[str, ...] = ("frictionless", "hard", "soft")
@@ -347,7 +348,7 @@ GRASP_HULL_TOL = 1e-10
 #: planners such as GraspIt! and Dex-Net).
 GRASP_PYRAMID_EDGES = 8
 #: |det[d, n1, n2]| (unit vectors) below this counts as coplanar: the two-soft-contact line
-#: test is then exact (docs/method.md section 13.4), otherwise the closed form says n/a.
+#: test is then exact (docs/method.md#n-contact-oracles), otherwise the closed form says n/a.
 GRASP_COPLANAR_RTOL = 1e-9
 #: Torsional friction gamma of soft contacts when the input gives none, as a fraction of
 #: the grasp's torque scale rho.
@@ -376,7 +377,7 @@ GRASP_MAX_CONTACTS = 200_000
 GRASP_MAX_PYRAMID_EDGES = 64
 GRASP_MAX_MU = 1e12
 
-# ---- meshes and parallel-jaw grasps (dualgrasp.mesh; docs/method.md "Meshes") ----------
+# ---- meshes and parallel-jaw grasps (dualgrasp.mesh; docs/method.md#meshes) ----------
 #: Mesh files read through trimesh, by suffix.
 MESH_SUFFIXES: tuple[str, ...] = (".obj", ".stl", ".ply", ".off", ".glb")
 #: Significant digits of every float a report's ``summary.json`` holds (issue 30): its
@@ -424,7 +425,7 @@ MESH_IN_PLANE_MIN = 1e-9
 MESH_ORACLES: tuple[str, ...] = ("socp", "lp", "closed_form")
 
 # ---- robustness: contact regions, robust probability, the comparison (issue 18; ------
-# ---- dualgrasp.robustness, docs/method.md section 12) --------------------------------
+# ---- dualgrasp.robustness, docs/method.md#robustness) --------------------------------
 #: Contact slide noise of the comparison: sigma = this fraction of the shape's perimeter.
 ROBUST_SIGMA_FRACTION = 0.01
 #: Monte Carlo draws per pair in the comparison (standard error <= 0.5/sqrt(n) = 0.031).

@@ -40,7 +40,7 @@ gamma_value = number_in(0.0, MAX_COORDINATE)
 def add_options(p: argparse.ArgumentParser) -> None:
     """``--grasps``, ``--contact``, ``--cone``, ``--gamma``, ``--linf``, ``--mu-from``,
     ``--lenient``."""
-    g = p.add_argument_group("n-contact grasps (--grasps; docs/method.md section 13)")
+    g = p.add_argument_group("n-contact grasps (--grasps; docs/method.md#n-contact)")
     g.add_argument(
         "--grasps", metavar="FILE",
         help="check the grasps of this file (.json: objects with points and normals; .jsonl; "

@@ -1,4 +1,4 @@
-"""``dualgrasp compare``: is the GSI a predictor of robustness? (issue 18; docs/method.md section 12)"""
+"""``dualgrasp compare``: is the GSI a predictor of robustness? (issue 18; docs/method.md#robustness)"""
 
 from __future__ import annotations
 

@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     for r in rows:
         star = "*" if r["default"] else " "
         print(f"{r['name']:<{width}} {star} {r['decides']:<13} {r['tier']:<7} {r['description']}")
-    print("n-contact grasp methods (check --grasps FILE; 2-D and 3-D, docs/method.md section 13):")
+    print("n-contact grasp methods (check --grasps FILE; 2-D and 3-D, docs/method.md#n-contact):")
     for r in grasp_rows:
         star = "*" if r["default"] else " "
         print(

@@ -1,4 +1,4 @@
-"""Independent force-closure oracles for planar two-finger grasps (docs/method.md section 6).
+"""Independent force-closure oracles for planar two-finger grasps (docs/method.md#oracles).
 
 Three ways to decide whether two frictional contacts hold a shape in force closure, all
 vectorised over arrays of M pairs (positions and **inward** unit normals of shape (M, 2),

@@ -1,4 +1,4 @@
-"""Closed-form force-closure oracles for two contacts, no solver (docs/method.md section 3, 6).
+"""Closed-form force-closure oracles for two contacts, no solver (docs/method.md#fact-1, #oracles).
 
 Two contacts with friction are in force closure exactly when the line of the pair lies strictly
 inside both friction cones with the right orientation (Nguyen 1988): the only internal forces
@@ -58,7 +58,7 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Margins:
-    """Angular margins in radians, one per pair (docs/method.md section 3, 6).
+    """Angular margins in radians, one per pair (docs/method.md#fact-1, #oracles).
 
     Attributes
     ----------
@@ -67,7 +67,7 @@ class Margins:
         positive means force closure in that orientation.
     dual : ndarray (M,)
         The sign-blind margin ``θ - max(arccos|d·n1|, arccos|d·n2|)`` of the dual test
-        (docs/method.md section 3): positive when the pair's line lies inside both double cones.
+        (docs/method.md#fact-1): positive when the pair's line lies inside both double cones.
     degenerate : ndarray of bool (M,)
         θ = 0 or coincident contacts; the margins of coincident pairs are NaN.
     """
@@ -104,7 +104,7 @@ def chord_angles(
 
 
 def _chord_angles_into(dx: FloatArray, dy: FloatArray, n1x: FloatArray, n1y: FloatArray, n2x: FloatArray, n2y: FloatArray, a1: FloatArray, a2: FloatArray, t: FloatArray, u: FloatArray) -> None:  # fmt: skip
-    # The one implementation of the chord angles (docs/method.md section 6):
+    # The one implementation of the chord angles (docs/method.md#oracles):
     # a_k = arctan2(|d x n_k|, d . n_k), written into a1, a2 with scratch t, u. The arctan2 is
     # numpy's (SIMD code whose last bit differs from libm's): the kernel does the rest.
     _chord_terms_kernel(dx, dy, n1x, n1y, n2x, n2y, a1, t, a2, u)
@@ -135,12 +135,12 @@ def _margins_kernel(th, a1, a2, squeeze, spread, dual):  # noqa: ANN001, ANN202,
 @kernel
 def _margins1(th, a1, a2):  # noqa: ANN001, ANN202
     # The one implementation of the two-sided Nguyen margins and the sign-blind margin
-    # (docs/method.md section 3, 6). angle(-d, n) = pi - angle(d, n): exact to ~4e-16 rad,
+    # (docs/method.md#fact-1, #oracles). angle(-d, n) = pi - angle(d, n): exact to ~4e-16 rad,
     # saves two arctan2 per pair.
     b1, b2 = math.pi - a1, math.pi - a2
-    squeeze = th - nan_max(a1, b2)  # docs/method.md section 6, squeeze
-    spread = th - nan_max(b1, a2)  # docs/method.md section 6, spread
-    # docs/method.md section 3: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle
+    squeeze = th - nan_max(a1, b2)  # docs/method.md#oracles, squeeze
+    spread = th - nan_max(b1, a2)  # docs/method.md#oracles, spread
+    # docs/method.md#fact-1: min(angle(d, n), angle(-d, n)) = arccos|d.n| is the angle
     # between the line of the pair and the normal line; the line is in both double cones
     # when both are < theta.
     dual = th - nan_max(nan_min(a1, b1), nan_min(a2, b2))
@@ -150,7 +150,7 @@ def _margins1(th, a1, a2):  # noqa: ANN001, ANN202
 def sign_blind_margin(
     p1: ArrayLike, n1: ArrayLike, p2: ArrayLike, n2: ArrayLike, theta: float
 ) -> FloatArray:
-    """The sign-blind margin of the dual test's Fact 1 (docs/method.md section 3), radians.
+    """The sign-blind margin of the dual test's Fact 1 (docs/method.md#fact-1), radians.
 
     ``theta - max(angle(line p1p2, normal line 1), angle(line p1p2, normal line 2))``:
     positive when the line of the pair lies strictly inside both double cones. The dual
@@ -183,7 +183,7 @@ def nguyen_margins(
     theta: float,
     rho: ArrayLike | None = None,
 ) -> Margins:
-    """Two-sided Nguyen margins (squeeze, spread) and the dual test's margin (docs/method.md section 3, 6).
+    """Two-sided Nguyen margins (squeeze, spread) and the dual test's margin (docs/method.md#fact-1, #oracles).
 
     Parameters
     ----------
@@ -247,7 +247,7 @@ def program_optimum(
     With ``b_i`` the angles of the internal force of the better allowed orientation to the
     normals and ``m`` its margin (only one orientation can have m > 0 since θ < π/2):
 
-    - ``"socp"``: ``t* = max(0, sin m / (√2 cos θ))`` (docs/method.md section 6); ||f||_2 = √2 |α|.
+    - ``"socp"``: ``t* = max(0, sin m / (√2 cos θ))`` (docs/method.md#oracles); ||f||_2 = √2 |α|.
     - ``"lp"``: ``t* = max(0, sin m / (cos θ · max_i max(|cos b_i|, sin b_i)))``: each
       half-plane is ``μ f_n - |f_t| = |α| sin(θ - b_i)/cos θ`` and ||f||_inf bounds |α|.
     - ``"edge_lp"``: ``t* = max(0, sin m / (2 sin θ (cos b1 + cos b2)))``: the edge weights of
@@ -319,7 +319,7 @@ def epsilon_metric(
     center: ArrayLike,
     rho: ArrayLike,
 ) -> tuple[FloatArray, NDArray[np.bool_]]:
-    """Ferrari–Canny ε (L1) of two contacts and a degenerate flag (docs/method.md section 6).
+    """Ferrari–Canny ε (L1) of two contacts and a degenerate flag (docs/method.md#oracles).
 
     ε is the distance from the origin to the nearest face of the tetrahedron of the four unit
     cone-edge wrenches, ``min over faces |det[a, b, c]| / ||(b - a) × (c - a)||``, and 0 when
@@ -370,7 +370,7 @@ def epsilon_metric(
 
 @dataclass(frozen=True)
 class ClosedFormResult:
-    """Closed-form verdicts for M pairs (docs/method.md section 6).
+    """Closed-form verdicts for M pairs (docs/method.md#oracles).
 
     Attributes
     ----------
@@ -417,7 +417,7 @@ def closed_form(
     mode: str = "any",
     epsilon: bool = True,
 ) -> ClosedFormResult:
-    """All closed-form oracles at once: margins, verdict, SOCP optimum t* and ε (docs/method.md section 6).
+    """All closed-form oracles at once: margins, verdict, SOCP optimum t* and ε (docs/method.md#oracles).
 
     Parameters
     ----------
@@ -450,7 +450,7 @@ def closed_form(
     mg = nguyen_margins(p1a, n1a, p2a, n2a, th, r)
     margin = mg.mode_margin(mode)
     with np.errstate(invalid="ignore"):
-        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # docs/method.md section 6
+        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # docs/method.md#oracles
     verdict = np.empty(len(margin), dtype=np.int8)
     _verdict_into(margin, mg.degenerate, verdict)
     t_star[mg.degenerate] = np.nan
@@ -476,13 +476,13 @@ def closed_form(
 def mode_epsilon(eps: FloatArray, verdict: NDArray[np.int8], mode: str) -> FloatArray:
     """ε of `epsilon_metric` in a mode: 0 where the mode forbids the one orientation that closes.
 
-    ε measures the wrench hull, blind to the orientation (docs/method.md section 6).
+    ε measures the wrench hull, blind to the orientation (docs/method.md#oracles).
     """
     return eps if mode == "any" else np.where(verdict == NO_CLOSURE, 0.0, eps)
 
 
 def _verdict_into(margin: FloatArray, degenerate: NDArray[np.bool_], out: NDArray[np.int8]) -> None:
-    # The closed form's verdict (docs/method.md section 6): 1 where the margin is > 0, 0 where
+    # The closed form's verdict (docs/method.md#oracles): 1 where the margin is > 0, 0 where
     # not (NaN included), -1 on degenerate pairs.
     np.greater(margin, 0.0, out=out, casting="unsafe")  # CLOSURE = 1, NO_CLOSURE = 0
     out[degenerate] = UNDECIDED
@@ -617,7 +617,7 @@ def _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2):  # noqa: ANN001,
 @kernel
 def _verdicts_kernel(px, py, i, j, a1, a2, th, rho, mode, all_degenerate, rtol, margin, dual, verdict, degenerate):  # noqa: ANN001, ANN202, PLR0913
     # The margins in the mode, NaN on coincident contacts (`coincident`), and the verdict
-    # (docs/method.md section 6): 1 where the margin is > 0, 0 where not (NaN included), -1 on
+    # (docs/method.md#oracles): 1 where the margin is > 0, 0 where not (NaN included), -1 on
     # degenerate pairs (coincident, or theta = 0).
     for k in range(len(i)):
         squeeze, spread, du = _margins1(th, a1[k], a2[k])

@@ -1,7 +1,7 @@
 """Shared vocabulary of the closure oracles: verdict values, modes, input checks, degeneracy.
 
 Inputs are validated once here so that every oracle (closed forms, both solver paths) reads
-the same arrays and flags the same pairs as degenerate (docs/method.md section 6-7).
+the same arrays and flags the same pairs as degenerate (docs/method.md#oracles to #causes).
 """
 
 from __future__ import annotations
@@ -144,7 +144,7 @@ def as_rho(rho: ArrayLike, m: int) -> FloatArray:
 def is_degenerate(
     p1: FloatArray, p2: FloatArray, theta: float, rho: FloatArray | float | None = None
 ) -> NDArray:
-    """Degenerate pairs (docs/method.md section 6-7): θ = 0 or coincident contacts.
+    """Degenerate pairs (docs/method.md#oracles to #causes): θ = 0 or coincident contacts.
 
     For unit normals rank G = 3 exactly when p1 != p2: the forces with zero net force are
     F1 = -F2 = v, with net torque (p1 - p2) × v / rho, a non-zero functional of v unless

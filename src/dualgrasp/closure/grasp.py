@@ -1,9 +1,9 @@
-"""Grasp matrix, cone-edge wrenches and per-pair frames for two-finger grasps (docs/method.md section 1, 6).
+"""Grasp matrix, cone-edge wrenches and per-pair frames for two-finger grasps (docs/method.md#conventions, #oracles).
 
 Vectorised over M contact pairs: positions ``p1, p2`` and **inward** unit normals ``n1, n2``
 of shape (M, 2), a torque reference ``center`` of shape (2,) or (M, 2) and a length scale
 ``rho`` (scalar or (M,)). The torque of a force ``f`` applied at ``p`` is
-``(p - c) × f / rho`` (docs/method.md section 6), so the torque row is dimensionless like the force rows.
+``(p - c) × f / rho`` (docs/method.md#oracles), so the torque row is dimensionless like the force rows.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ FloatArray = NDArray[np.float64]
 
 
 def tangent(n: ArrayLike) -> FloatArray:
-    """The contact tangent t = rot90(n) = (-n_y, n_x) (docs/method.md section 1).
+    """The contact tangent t = rot90(n) = (-n_y, n_x) (docs/method.md#conventions).
 
     Examples
     --------
@@ -63,7 +63,7 @@ def grasp_matrix(
     center: ArrayLike,
     rho: ArrayLike,
 ) -> FloatArray:
-    """Grasp matrices G of shape (M, 3, 4) in the contacts' (n, t) frames (docs/method.md section 6).
+    """Grasp matrices G of shape (M, 3, 4) in the contacts' (n, t) frames (docs/method.md#oracles).
 
     Columns: contact 1 normal, contact 1 tangent, contact 2 normal, contact 2 tangent; rows:
     force x, force y, torque ``(p - c) × e / rho``. ``rho = 0`` (coincident contacts given
@@ -90,13 +90,13 @@ def grasp_matrix(
             col = 2 * k + j
             G[:, 0, col] = e[:, 0]
             G[:, 1, col] = e[:, 1]
-            # docs/method.md section 6: torque (p - c) × f / rho
+            # docs/method.md#oracles: torque (p - c) × f / rho
             G[:, 2, col] = (arm[:, 0] * e[:, 1] - arm[:, 1] * e[:, 0]) * inv_rho
     return G
 
 
 def edge_wrenches(G: FloatArray, theta: float) -> FloatArray:
-    """The four unit cone-edge wrenches W (M, 3, 4) from grasp matrices G (docs/method.md section 6).
+    """The four unit cone-edge wrenches W (M, 3, 4) from grasp matrices G (docs/method.md#oracles).
 
     Column order: contact 1 edge ``n cos θ + t sin θ``, contact 1 edge ``n cos θ - t sin θ``,
     then the same for contact 2.

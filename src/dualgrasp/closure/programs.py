@@ -1,4 +1,4 @@
-"""THE one definition of the per-pair force-closure programs (docs/method.md section 6).
+"""THE one definition of the per-pair force-closure programs (docs/method.md#oracles).
 
 Each pair's program is written here once, in the conic form both solver paths read
 (Clarabel's: minimise ``qᵀx`` subject to ``A x + s = b``, ``s ∈ K``, with ``P = 0``):
@@ -13,7 +13,7 @@ Each pair's program is written here once, in the conic form both solver paths re
 - mode ``"squeeze"`` adds ``F1 · d >= 0`` and ``"spread"`` adds ``F1 · d <= 0``, with F1
   finger 1's force in the world frame and ``d = (p2 - p1)/|p2 - p1|``.
 
-Why ``1ᵀk <= 1`` and not the textbook's ``1ᵀk = 1`` (docs/method.md section 6): with rank W = 3 the null space of W is one
+Why ``1ᵀk <= 1`` and not the textbook's ``1ᵀk = 1`` (docs/method.md#oracles): with rank W = 3 the null space of W is one
 line, so ``W k = 0, 1ᵀk = 1`` fixes k, and a mode constraint that rejects that k makes the
 program infeasible (every spread pair in squeeze mode). Infeasibility is a solver status,
 which must mean "undecided", not "no". With ``<=`` the point ``k = 0, t = 0`` is always
@@ -194,7 +194,7 @@ def _mode_sign(mode: str) -> float:
 
 
 # Long on purpose: the rows of one program written in the order of its equations
-# (docs/method.md section 6), so it can be read against them; split, the formula scatters.
+# (docs/method.md#oracles), so it can be read against them; split, the formula scatters.
 def build_program(
     kind: str,
     p1: NDArray[np.float64],
@@ -227,7 +227,7 @@ def build_program(
     mode = check_mode(mode)
     num = p1.shape[0]
     mu = np.tan(theta)
-    G = grasp_matrix(p1, n1, p2, n2, center, rho)  # (M, 3, 4), docs/method.md section 6
+    G = grasp_matrix(p1, n1, p2, n2, center, rho)  # (M, 3, 4), docs/method.md#oracles
     has_mode = mode != "any"
     if has_mode:
         dx = p2 - p1

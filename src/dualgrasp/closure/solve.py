@@ -1,4 +1,4 @@
-"""`solve_pairs`: the LP / SOCP / edge-LP force-closure oracles on arrays of pairs (docs/method.md section 6).
+"""`solve_pairs`: the LP / SOCP / edge-LP force-closure oracles on arrays of pairs (docs/method.md#oracles).
 
 Validates the pairs once, sets degenerate pairs aside (UNDECIDED, never sent to a solver),
 builds the programs from their one definition (`programs.build_program`) and hands them to a
@@ -122,7 +122,7 @@ def solve_pairs(
     workers: int | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> ProgramResult:
-    """Decide force closure of M contact pairs with a conic program (docs/method.md section 6).
+    """Decide force closure of M contact pairs with a conic program (docs/method.md#oracles).
 
     Parameters
     ----------

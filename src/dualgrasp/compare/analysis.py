@@ -114,7 +114,7 @@ def rank_correlations(pair_gsi: NDArray[np.float64], check: CrossCheck) -> dict[
 def findings(result: AngleResult) -> dict[str, int]:
     """The counts the report states in words, at one angle, over the cross-check's pairs.
 
-    Force closure is the closed form's (margin > 0, docs/method.md section 6); graspable is
+    Force closure is the closed form's (margin > 0, docs/method.md#oracles); graspable is
     Fact 1 (section 2); the GSI is eq. (5).
 
     Returns

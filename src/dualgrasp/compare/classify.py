@@ -1,4 +1,4 @@
-"""One cause for every disagreement (docs/method.md section 7), read from method properties.
+"""One cause for every disagreement (docs/method.md#causes), read from method properties.
 
 The rules look at what each method declares (:attr:`Method.decides`,
 :attr:`Method.uses_solver`) and at what its verdicts carry (:attr:`MethodVerdicts.origin_unresolved`),
@@ -42,7 +42,7 @@ CAUSES: tuple[str, ...] = (
     "orientation",
     "unexplained",
 )
-#: What each cause means, in plain words (docs/method.md section 7): the one definition the
+#: What each cause means, in plain words (docs/method.md#causes): the one definition the
 #: reports' glossary, the notebook views and the docs read.
 CAUSE_TEXT: dict[str, str] = {
     "corner": (

@@ -4,7 +4,7 @@ For a sampled shape (all ordered pairs of N contacts) or an explicit list of con
 pairs, :func:`crosscheck` runs the dual-space test (literal and projective), the closed-form
 two-sided Nguyen test, and the LP / SOCP force-closure programs (Clarabel directly and/or
 through cvxpy), then compares them. Each pair on which the methods do not all give the same
-yes/no answer gets exactly one cause (docs/method.md section 7):
+yes/no answer gets exactly one cause (docs/method.md#causes):
 
 ``corner``
     a contact sits on a corner, where the normal is undefined;

@@ -1,12 +1,12 @@
 """Name the bug behind a force-closure method's disagreements, and audit a quality metric.
 
 A method's verdicts are compared with the reference, the closed-form two-sided Nguyen test
-in the check's mode (docs/method.md section 6), on the sampled pairs and on the shape-independent probes of
+in the check's mode (docs/method.md#oracles), on the sampled pairs and on the shape-independent probes of
 :mod:`dualgrasp.diagnosis.probes` (at the probes' own μ). Each known bug pattern predicts the verdicts
 a method with that bug gives:
 
 ``sign-blind``
-    the sign-blind line test (the pair's line inside both double cones, docs/method.md section 3): its
+    the sign-blind line test (the pair's line inside both double cones, docs/method.md#fact-1): its
     extra verdicts are exactly the mixed pairs, where one finger would have to pull;
 ``squeeze-only``
     the squeeze test alone: its missing verdicts are exactly the spread grasps;

@@ -99,7 +99,7 @@ class PairAngles:
         angle(d, n1), angle(d, n2) in [0, π], d the chord from contact 1 to contact 2.
     squeeze, spread, dual : float (M,)
         Closed-form (Nguyen) margins in radians: squeezing, spreading, and the sign-blind
-        line test (docs/method.md sections 3 and 6); exact zeros on the probes.
+        line test (docs/method.md#fact-1 and #oracles); exact zeros on the probes.
     seps, eps : float (M,)
         Signed ε (:func:`signed_epsilon`) and the closed-form ε, in the pair frame.
     width : float (M,)

@@ -5,7 +5,7 @@ The literal construction is a chain of small named steps, each testable alone:
 1. :func:`place` puts the base point R at ``(0, y_R)`` with its inner normal along +x
    (section 3.3, steps 1-2);
 2. :func:`solve_translation` moves the object along y when a homologous cone contains a
-   line through the origin (section 3.3, step 3; docs/method.md section 2);
+   line through the origin (section 3.3, step 3; docs/method.md#dual-map);
 3. :func:`cone_segment` maps a friction cone (a set of lines) to its dual segment
    (section 2.1, eqs. (1)-(2));
 4. :func:`segments_intersect` decides Fact 1 with orientation predicates.
@@ -304,7 +304,7 @@ def cone_segment(X: ArrayLike, n: ArrayLike, theta: float) -> Array:
 
 
 # --------------------------------------------------------------------------------------
-# Step 2: the origin constraint and the translation (section 3.3, step 3; docs/method.md section 2)
+# Step 2: the origin constraint and the translation (section 3.3, step 3; docs/method.md#dual-map)
 # --------------------------------------------------------------------------------------
 
 
@@ -465,7 +465,7 @@ def _translate(
 
 @kernel
 def _exits_kernel(px, py, ny, nu, a0, theta, y_r, trigger, target, a_star, sign, room_ok, axis):  # noqa: ANN001, ANN202, PLR0913
-    # docs/method.md section 9.1: the line angle that leaves the cone each way, and whether
+    # docs/method.md#translation-rule: the line angle that leaves the cone each way, and whether
     # that way has room before t runs to infinity. axis: 0 off the y-axis, 1 on it with the
     # vertical in the cone (no admissible t), 2 on it without.
     half_pi = 0.5 * math.pi

@@ -157,7 +157,7 @@ def _check_base_height(base_height: ArrayLike) -> Array:
 def standard_u(b0: ArrayLike, phi: ArrayLike) -> Array:
     """Where the line through R at angle ``phi`` to R's normal meets ``b = b0``.
 
-    Proposition 1 (docs/method.md section 4): ``u = -b0 tan(phi)``. Its direction
+    Proposition 1 (docs/method.md#gsi): ``u = -b0 tan(phi)``. Its direction
     ``(cos phi, sin phi)`` gives the normal ``m = (-sin phi, cos phi)``, and with
     ``R = (0, 1/b0)`` the image ``m / (m . R)`` is ``(-b0 tan phi, b0)``.
 
@@ -392,7 +392,7 @@ def gsi_pairs(
 
     Notes
     -----
-    Like Fact 1, the GSI is sign-blind (docs/method.md section 3): on a non-convex shape it also
+    Like Fact 1, the GSI is sign-blind (docs/method.md#fact-1): on a non-convex shape it also
     scores pairs where one finger would have to pull, and spreading pairs in a notch.
 
     Examples
@@ -416,7 +416,7 @@ def gsi_pairs(
     # Read-only views (np.broadcast_arrays' would warn when a kernel reads their flags).
     pb, nb, po, no = (np.broadcast_to(v, shape) for v in (pb, nb, po, no))
     st = standardise(pb, nb, po, no, theta, base_height)
-    # Fact 1 by the predicate the literal and projective dual tests equal (docs/method.md section 3):
+    # Fact 1 by the predicate the literal and projective dual tests equal (docs/method.md#fact-1):
     # the intersection of R' and P' is the image (p, b0) of line RP, which lies in R's cone
     # iff p is on R' and in P's cone iff p is on the standardised P'.
     margin = closure.sign_blind_margin(pb, nb, po, no, theta)

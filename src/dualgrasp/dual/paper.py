@@ -1,4 +1,4 @@
-"""The paper's published numbers (section 5, Fig. 8) and our reconstruction's (docs/method.md section 5).
+"""The paper's published numbers (section 5, Fig. 8) and our reconstruction's (docs/method.md#paper-simulation).
 
 Reports and the demo print these beside what dualgrasp computes, so a reader sees the
 reproduction and its one honest residual (the 60-degree GSI: 0.3808 printed, 0.3765 here).

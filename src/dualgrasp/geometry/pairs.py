@@ -26,7 +26,7 @@ __all__ = ["coincident", "PairBatch"]
 def coincident(
     p1: NDArray[np.float64], p2: NDArray[np.float64], rho: NDArray[np.float64] | float | None = None
 ) -> NDArray[np.bool_]:
-    """True where the two contacts of a pair coincide (degenerate, rank G < 3; docs/method.md section 7).
+    """True where the two contacts of a pair coincide (degenerate, rank G < 3; docs/method.md#causes).
 
     The scale is the larger of ``rho`` and the coordinates' magnitude (max-norm): a pair whose
     difference is rounding noise of its coordinates is caught even when ``rho`` is itself that

@@ -1,7 +1,7 @@
 """Closed planar contours parametrised by arc length.
 
 A :class:`Shape` is a simple closed curve, counter-clockwise (CCW), interior on the left
-(docs/method.md section 1). Arc length ``s`` runs CCW from the shape's ``start`` point. Every
+(docs/method.md#conventions). Arc length ``s`` runs CCW from the shape's ``start`` point. Every
 query is vectorised over an array of arc lengths.
 
 Three kinds of geometry stand behind a shape:
@@ -1026,7 +1026,7 @@ def _regular(k: int, r: float) -> list[tuple[float, float]]:
 
 
 BUILTIN_DESCRIPTIONS: dict[str, str] = {
-    "paper-quadrangle": "the paper's Fig. 7 object reconstructed (docs/method.md section 5); s = 0 is R",
+    "paper-quadrangle": "the paper's Fig. 7 object reconstructed (docs/method.md#paper-simulation); s = 0 is R",
     "square": "square of side 2 centred on the origin",
     "rectangle": "4 x 2 rectangle centred on the origin",
     "triangle": "equilateral triangle, circumradius 2",
@@ -1057,7 +1057,7 @@ def builtin(name: str) -> Shape:
     """
     src = {"type": "builtin", "name": name}
     if name == "paper-quadrangle":
-        # docs/method.md section 5: reconstructed from the paper's numbers; R = (0, 5), normal +x.
+        # docs/method.md#paper-simulation: reconstructed from the paper's numbers; R = (0, 5), normal +x.
         v = [(0.0, 6.8707), (0.0, 3.3166), (4.2417, 2.5158), (6.0722, 7.5428)]
         return polygon(v, name=name, start=1.8707, source=src)
     if name == "square":

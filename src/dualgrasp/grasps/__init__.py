@@ -1,6 +1,6 @@
 """Grasps with any number of contacts, in 2-D and 3-D, with exact and linearised cones.
 
-The stable API (docs/method.md section 13):
+The stable API (docs/method.md#n-contact):
 
 - :class:`GraspBatch` (``GraspBatch.from_lists(points, normals, mu, contact=..., gamma=...,
   rho=...)``) and :func:`read_grasps` (JSON, JSON Lines, long CSV);

@@ -1,4 +1,4 @@
-"""Causes of the n-contact oracles' disagreements (docs/method.md section 13.5).
+"""Causes of the n-contact oracles' disagreements (docs/method.md#n-contact-causes).
 
 A grasp is *flagged* when the verdicts of the methods that apply to it are not all equal or
 one is undecided. Every flagged grasp gets the first cause whose condition holds:

@@ -1,4 +1,4 @@
-"""Closed forms of two-contact grasps (docs/method.md section 13.4).
+"""Closed forms of two-contact grasps (docs/method.md#n-contact-oracles).
 
 - **Two planar contacts** (hard): the pair code's two-sided Nguyen test,
   `dualgrasp.closure.closed_form`, with the grasp's centroid and rho; its value is the

@@ -1,4 +1,4 @@
-"""Friction cones: exact, and pyramids of k edges inscribed or circumscribed (docs/method.md section 13).
+"""Friction cones: exact, and pyramids of k edges inscribed or circumscribed (docs/method.md#n-contact).
 
 The exact Coulomb cone of a hard contact is ``||f_t|| <= mu f_n``. A k-pyramid replaces it
 by a polyhedral cone with k edges at the angles ``phi_j = 2 pi j / k`` of the contact's

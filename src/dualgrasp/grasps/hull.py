@@ -1,4 +1,4 @@
-"""The wrench-hull oracle: qhull on the primitive wrenches (docs/method.md section 13, eq. 13.6).
+"""The wrench-hull oracle: qhull on the primitive wrenches (docs/method.md#n-contact, eq. 13.6).
 
 Force closure iff the origin lies strictly inside the convex hull of the primitive wrenches
 of the k-pyramids (unit forces along the edges; the plane's two exact edges; frictionless:

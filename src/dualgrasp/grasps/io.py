@@ -1,4 +1,4 @@
-"""Reading grasp files: JSON, JSON Lines and long CSV, validated (docs/method.md section 13.1).
+"""Reading grasp files: JSON, JSON Lines and long CSV, validated (docs/method.md#grasp-model).
 
 Formats
 -------

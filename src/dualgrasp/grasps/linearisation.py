@@ -1,4 +1,4 @@
-"""The linearisation error of k-pyramids, as numbers (docs/method.md section 13.7).
+"""The linearisation error of k-pyramids, as numbers (docs/method.md#linearisation-error).
 
 For a batch of 3-D grasps and a list of k:
 

@@ -1,4 +1,4 @@
-"""Contact frames, wrench bases, the grasp matrix G and its rank (docs/method.md section 13).
+"""Contact frames, wrench bases, the grasp matrix G and its rank (docs/method.md#n-contact).
 
 A unit force u at contact p has the wrench ``(u, (p - c) x u / rho)`` (eq. 13.1), with c the
 grasp's centroid and rho its torque scale; in the plane the cross product is the scalar

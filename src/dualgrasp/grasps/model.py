@@ -1,4 +1,4 @@
-"""The grasp model: a batch of grasps, each n contacts in 2-D or 3-D (docs/method.md section 13).
+"""The grasp model: a batch of grasps, each n contacts in 2-D or 3-D (docs/method.md#n-contact).
 
 Grasps of different n share one batch: contacts are stored flat (``points``, ``normals`` of
 shape (N, d)) with ``offsets`` (B + 1,) so that grasp g owns rows ``offsets[g]:offsets[g+1]``.

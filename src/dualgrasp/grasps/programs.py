@@ -1,4 +1,4 @@
-"""THE one definition of the n-contact force-closure programs (docs/method.md section 13, eq. 13.3).
+"""THE one definition of the n-contact force-closure programs (docs/method.md#n-contact, eq. 13.3).
 
 For a group of grasps with the same n and effective contact model, every grasp's program is
 written here once in Clarabel's conic form (``A x + s = b``, ``s ∈ K``), as a

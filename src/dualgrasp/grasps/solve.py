@@ -5,7 +5,7 @@ Grasps are grouped by (n, effective contact model); each group is one
 `dualgrasp.closure.backends` (``direct``: one Clarabel solver per batch size, reused with its
 data updated in place across the group's grasps; ``cvxpy``: one DPP model per group).
 
-The verdict rule (docs/method.md section 13): force closure iff rank G is full (SVD,
+The verdict rule (docs/method.md#n-contact): force closure iff rank G is full (SVD,
 ``GRASP_RANK_RTOL``), the status is Solved and ``t* > TAU``; PrimalInfeasible (no internal
 force with ``sum f_n = 1``) is *no*; any other status is undecided.
 

@@ -1,6 +1,6 @@
 """Parallel-jaw grasps on 3-D meshes: the closing-plane (planar) analysis against 3-D closure.
 
-One module per job (docs/method.md "Meshes"; hand-derived cases in verification/mesh.md):
+One module per job (docs/method.md#meshes; hand-derived cases in verification/mesh.md):
 
 - ``load``: mesh files through trimesh and the primitives, validated (watertight, degenerate
   faces, zero volume, units as given);

@@ -1,6 +1,6 @@
 """Three analyses of each parallel-jaw grasp on a mesh, cross-checked, one cause per disagreement.
 
-For every grasp (docs/method.md "Meshes"):
+For every grasp (docs/method.md#meshes):
 
 1. **3-D, soft contacts**: the oracles of :mod:`dualgrasp.mesh.oracles3d` (from
    :mod:`dualgrasp.grasps`: exact SOCP, pyramid LP, closed form);
@@ -179,7 +179,7 @@ class AngleDecision:
 
 
 def _squeeze_margin(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> Array:
-    # docs/method.md section 3: theta - max(angle(d, n1), angle(-d, n2)), d = p2 - p1; in
+    # docs/method.md#fact-1: theta - max(angle(d, n1), angle(-d, n2)), d = p2 - p1; in
     # 2-D or 3-D (the planar vectors get a zero third coordinate).
     pad = (lambda a: np.pad(a, ((0, 0), (0, 1)))) if p1.shape[1] == 2 else (lambda a: a)
     return oracles3d.soft_margin(pad(p1), pad(n1), pad(p2), pad(n2), theta)

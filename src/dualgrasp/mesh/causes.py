@@ -2,7 +2,7 @@
 
 The planar methods (the dual-space test and the planar closed form, on the closing plane's
 section) and the 3-D soft-contact oracles decide the same two contacts. Where they differ,
-the first cause that applies names why (docs/method.md "Meshes"):
+the first cause that applies names why (docs/method.md#meshes):
 
 ``section``
     the section is unusable (no contour, a contact off it, the contacts on different

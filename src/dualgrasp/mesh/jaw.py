@@ -3,7 +3,7 @@
 A jaw grasp is a closing axis (a point ``c`` and a unit direction ``a``) and the unit normal
 ``z`` of its closing plane (``z . a = 0``; the plane through ``c`` spanned by ``a`` and
 ``z x a``). Jaw 1 comes from ``-a`` infinity along the axis, jaw 2 from ``+a`` infinity; each
-stops at the first surface point the axis line meets from its side (docs/method.md "Meshes").
+stops at the first surface point the axis line meets from its side (docs/method.md#meshes).
 Contacts are found by ray casting (trimesh; its embree backend when installed) and carry
 the inward normal of the hit face, or, as an option, the interpolated vertex normal.
 

@@ -2,7 +2,7 @@
 
 The jaw contacts are two contacts in 3-D. With soft contacts (torsion ``|m| <= gamma f_n``)
 they are in force closure exactly when the contact line lies strictly inside both friction
-cones, squeezing (docs/method.md section 3, the two-contact closed form in 3-D); with hard
+cones, squeezing (docs/method.md#fact-1, the two-contact closed form in 3-D); with hard
 contacts never (the grasp matrix has rank 5: no moment about the contact line). The exact
 SOCP, the pyramid LP and the closed form come from :mod:`dualgrasp.grasps` when that
 package is installed; this module only arranges the two contacts into its batch.
@@ -47,7 +47,7 @@ def angle3(u: Array, v: Array) -> Array:
 def soft_margin(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> Array:
     """Squeeze margin ``theta - max(angle(d, n1), angle(-d, n2))``, radians, d = p2 - p1.
 
-    Positive: two soft contacts are in force closure (docs/method.md section 3; in 3-D the
+    Positive: two soft contacts are in force closure (docs/method.md#fact-1; in 3-D the
     line of the pair must lie strictly inside both Coulomb cones, the torsion then resists the
     moment about it). The same formula on the plane's 2-D vectors is the planar Nguyen test.
     """

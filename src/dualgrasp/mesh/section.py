@@ -3,7 +3,7 @@
 This is what a slice pipeline runs: cut the mesh by the jaws' closing plane (trimesh's
 ``section``), take the closed contour the two contacts lie on, and analyse it as a planar
 object. The plane frame is ``e1 = axis``, ``e2 = plane_normal x axis`` with origin at the
-grasp point, so the contacts sit on the x-axis of the plane (docs/method.md "Meshes").
+grasp point, so the contacts sit on the x-axis of the plane (docs/method.md#meshes).
 
 A section is *unusable* (reason given) when trimesh finds no closed contour, a contact lies
 on no contour (``contact off the section``), the contacts lie on different contours

@@ -1,6 +1,6 @@
 """Robustness of two-finger grasps: independent contact regions, the probability of staying in
 force closure under uncertainty, and the comparison of the GSI with epsilon and the angular
-margin (issue 18; docs/method.md section 12).
+margin (issue 18; docs/method.md#robustness).
 
 Modules (one job each):
 

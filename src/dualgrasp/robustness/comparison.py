@@ -1,11 +1,11 @@
-"""The comparison of issue 18: does the GSI rank grasps by robustness? (docs/method.md section 12.6)
+"""The comparison of issue 18: does the GSI rank grasps by robustness? (docs/method.md#comparison)
 
 One *task* is a shape at one friction angle. :func:`evaluate_task` samples ``N`` contacts
 (all ``N (N - 1)`` ordered pairs; the GSI is ordered, base = contact 1) and computes for
 every pair
 
 - the **measures**: the GSI (eq. (5)), the Ferrari-Canny epsilon (L1) and the angular
-  margin (docs/method.md section 6);
+  margin (docs/method.md#oracles);
 - the **targets**: the symmetric contact-region radius (exact on polygons, certified lower
   bound on the force-closure map of smooth shapes and of polygons with more than
   ``COMPARE_EXACT_MAX_VERTICES`` vertices; section 12.3) and the robust probability
@@ -234,7 +234,7 @@ def _task_stats(r: TaskResult) -> dict[str, Any]:
 
 
 def summarise(results: list[TaskResult], seed: int = COMPARE_SEED) -> dict[str, Any]:
-    """The comparison's numbers over tasks (docs/method.md section 12.6).
+    """The comparison's numbers over tasks (docs/method.md#comparison).
 
     Returns a JSON-ready dict: ``correlation[measure][target]`` (mean per-task Spearman with
     a bootstrap interval), ``difference["gsi-epsilon"|"gsi-margin"][target]`` (paired),

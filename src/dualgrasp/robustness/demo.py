@@ -3,7 +3,7 @@ paper's optimal grasping points (OGPs), against the grasps each other measure wo
 
 :func:`quadrangle_robustness` computes it (all exact: the quadrangle is a polygon, so the
 regions are the exact centred regions on the contacts' edges and the probabilities the
-exact Gaussian integrals over the force-closure polygon, docs/method.md sections 12.3-12.4);
+exact Gaussian integrals over the force-closure polygon, docs/method.md#contact-regions to #robust-probability);
 :func:`robustness_section` renders it as a section of the demo's report (the report's
 own blocks, so Markdown and HTML come from its one renderer).
 

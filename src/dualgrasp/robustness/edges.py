@@ -1,4 +1,4 @@
-"""The force-closure set of two straight edges: a convex polygon in (s1, s2) (docs/method.md section 12.2).
+"""The force-closure set of two straight edges: a convex polygon in (s1, s2) (docs/method.md#fc-set-two-edges).
 
 Contact i slides on edge i: ``p_i = a_i + s_i t_i`` (``a_i`` the edge's first vertex, ``t_i``
 its unit CCW tangent, ``s_i`` in ``[0, L_i]`` the arc length along it), with the constant
@@ -85,7 +85,7 @@ def halfplanes(
     theta: float,
     orientation: str,  # fmt: skip
 ) -> tuple[Array, Array]:
-    """The force-closure polygon of edges i, j as ``A s < b`` (docs/method.md section 12.2).
+    """The force-closure polygon of edges i, j as ``A s < b`` (docs/method.md#fc-set-two-edges).
 
     Parameters
     ----------

@@ -1,6 +1,6 @@
-"""The force-closure test of two contacts as two dots and two crosses (docs/method.md section 12.1).
+"""The force-closure test of two contacts as two dots and two crosses (docs/method.md#fc-dots-crosses).
 
-Nguyen's closed form (docs/method.md section 6) says a pair closes iff the chord d = p2 - p1
+Nguyen's closed form (docs/method.md#oracles) says a pair closes iff the chord d = p2 - p1
 lies strictly inside one cone and -d strictly inside the other. With ``q_i = d . n_i`` and
 ``c_i = |d x n_i|``, "angle(±d, n_i) < theta" is ``tan(angle) = c_i/(±q_i) < tan(theta)``,
 i.e. ``±q_i sin(theta) > c_i cos(theta)`` (theta < 90 degrees), so force closure in either
@@ -38,7 +38,7 @@ def fc_verdict(
     theta: ArrayLike,
     mode: str = "any",
 ) -> NDArray[np.bool_]:
-    """True where the pair is in force closure (docs/method.md section 12.1), vectorised.
+    """True where the pair is in force closure (docs/method.md#fc-dots-crosses), vectorised.
 
     Parameters
     ----------
@@ -99,7 +99,7 @@ def fc_verdict_xy(
         ok = (q1 < 0) & (q2 > 0)
     else:
         ok = (q1 * q2) < 0
-    # docs/method.md section 12.1: |q_i| sin(theta) > |d x n_i| cos(theta), both contacts
+    # docs/method.md#fc-dots-crosses: |q_i| sin(theta) > |d x n_i| cos(theta), both contacts
     for q, c in ((q1, c1), (q2, c2)):
         np.abs(q, out=q)
         q *= sin

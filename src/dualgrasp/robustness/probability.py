@@ -1,6 +1,6 @@
 """The probability that a pair stays in force closure under contact and friction uncertainty.
 
-Model (docs/method.md section 12.4): each contact slides along the contour by an independent
+Model (docs/method.md#robust-probability): each contact slides along the contour by an independent
 Gaussian ``N(0, sigma^2)`` in arc length (sigma in the shape's length units); optionally mu
 is uncertain, ``mu ~ N(mean, sd^2)`` clipped at 0 (theta = arctan mu). The robust probability
 of a pair is ``P(the perturbed pair is in force closure)``.
@@ -235,7 +235,7 @@ def robust_probability_mc(
 
 def band_probability(delta: ArrayLike, width: ArrayLike, sigma: float) -> Array:
     """``P(|delta + sigma (Z2 - Z1)| < width)``: a band ``|s2 - s1 - c| < width`` whose
-    nominal offset is ``delta`` (docs/method.md section 12.5).
+    nominal offset is ``delta`` (docs/method.md#robustness-checks).
 
     Examples
     --------
@@ -340,7 +340,7 @@ class ExactProbability:
 def polygon_probability(
     shape: Shape, s1: float, s2: float, theta: float, sigma: float, mode: str = "any"
 ) -> ExactProbability:
-    """Exact robust probability of a pair on a polygon (docs/method.md section 12.4).
+    """Exact robust probability of a pair on a polygon (docs/method.md#robust-probability).
 
     Examples
     --------

@@ -1,4 +1,4 @@
-"""Independent contact regions of two-finger grasps (Nguyen 1988; docs/method.md section 12.3).
+"""Independent contact regions of two-finger grasps (Nguyen 1988; docs/method.md#contact-regions).
 
 A region is a pair of arc-length intervals **centred on the two contacts**,
 ``[s1 - r1, s1 + r1] x [s2 - r2, s2 + r2]``, such that every pair in the product is in force
@@ -100,7 +100,7 @@ def centred_regions(A: Array, b: Array, c: Array) -> tuple[Array, Array, Array]:
     Parameters
     ----------
     A : ndarray (M, K, 2), b : ndarray (M, K), c : ndarray (M, 2)
-        One polygon per pair (docs/method.md section 12.3) and its centre (the contacts).
+        One polygon per pair (docs/method.md#contact-regions) and its centre (the contacts).
 
     Examples
     --------
@@ -178,7 +178,7 @@ def pair_polygons(
 def polygon_regions(
     shape: Shape, s1: ArrayLike, s2: ArrayLike, theta: float, mode: str = "any"
 ) -> Regions:
-    """Exact contact regions of pairs on a polygon (docs/method.md section 12.3).
+    """Exact contact regions of pairs on a polygon (docs/method.md#contact-regions).
 
     Parameters
     ----------
@@ -282,7 +282,7 @@ def _corner_jumps(shape: Shape, s: Array, h: float) -> Array:
 
 
 def map_regions(shape: Shape, theta: float, n: int, mode: str = "any") -> MapRegions:
-    """Contact regions with bounds at every pair of ``n`` contacts (docs/method.md section 12.3).
+    """Contact regions with bounds at every pair of ``n`` contacts (docs/method.md#contact-regions).
 
     The grid is :func:`dualgrasp.geometry.contacts.sample` with ``n`` contacts (step
     h = perimeter/n). Returns lower bounds (certified) and upper bounds; the true region of
@@ -294,8 +294,7 @@ def map_regions(shape: Shape, theta: float, n: int, mode: str = "any") -> MapReg
 
     Examples
     --------
-    A unit disk at 30 degrees: antipodal pairs have r = theta R = 0.5236 (docs/method.md
-    section 12.5), inside the map's bounds:
+    A unit disk at 30 degrees: antipodal pairs have r = theta R = 0.5236 (docs/method.md#robustness-checks), inside the map's bounds:
 
     >>> from dualgrasp.geometry.shapes import builtin
     >>> m = map_regions(builtin("disk"), np.radians(30), 120)
@@ -322,7 +321,7 @@ def map_regions(shape: Shape, theta: float, n: int, mode: str = "any") -> MapReg
     with np.errstate(divide="ignore"):
         L = kap[:, None] + kap[None, :] + np.where(dist > h, 2.0 / (dist - h), np.inf)
     # a corner in a contact's cell turns its normal by the corner's angle at once: the
-    # margin jumps by at most that much (docs/method.md section 12.3)
+    # margin jumps by at most that much (docs/method.md#contact-regions)
     delta = 0.5 * L * h + jump[:, None] + jump[None, :]
     good = m > 0
     sure = m > delta

@@ -3,7 +3,7 @@
 Both are computed **per shape and angle** (a *task*) and then averaged over tasks, because a
 measure is used to rank the grasps of one object; pooling pairs of different objects would
 mostly measure how objects differ. Intervals are percentile bootstraps over tasks
-(docs/method.md section 12.6).
+(docs/method.md#comparison).
 
 Examples
 --------

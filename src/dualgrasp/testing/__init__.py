@@ -147,7 +147,7 @@ def format_disagreements(cc: CrossCheck, *, strict: bool = False, limit: int = 1
     if strict and causes and set(causes) <= {"boundary", "orientation", "origin", "corner", "degenerate", "inconclusive"}:  # fmt: skip
         lines.append(
             "  (every cause here is explained: strict=False would pass; 'orientation' is the "
-            "dual test's sign-blindness on non-convex shapes, docs/method.md section 3)"
+            "dual test's sign-blindness on non-convex shapes, docs/method.md#fact-1)"
         )
     return "\n".join(lines)
 

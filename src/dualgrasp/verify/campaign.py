@@ -293,7 +293,7 @@ def _subset(cc: Any, k: int, rng: np.random.Generator) -> NDArray[np.intp]:
 
 
 def _gsi_consistency(unit_name: str, p1: Array, n1: Array, p2: Array, n2: Array, theta: float, dual_margin: Array, band: float, tally: _Tally) -> None:  # fmt: skip
-    """The GSI against the closed form (docs/method.md section 4): graspable iff the sign-blind
+    """The GSI against the closed form (docs/method.md#gsi): graspable iff the sign-blind
     margin is positive, GSI in [0, tan theta], GSI > 0 only for graspable unwrapped pairs
     and > 0 strictly inside, wrapped iff graspable with ``arccos|n1 . n2| + theta >= 90``."""
     group = "gsi-vs-closed-form"

@@ -1,7 +1,7 @@
-"""Hand-derived n-contact grasps with known answers, and random grasps (docs/method.md section 13.6).
+"""Hand-derived n-contact grasps with known answers, and random grasps (docs/method.md#n-contact-cases).
 
 Each case is built here from its geometry, with the verdict derived by hand (the
-derivations are in docs/method.md section 13.6 and verification/README.md); nothing here
+derivations are in docs/method.md#n-contact-cases and verification/README.md); nothing here
 calls an oracle. `check_grasp_cases` runs the oracles on them and lists every mismatch.
 
 Examples
@@ -102,7 +102,7 @@ def _tetrahedron() -> GraspBatch:
 
 
 def grasp_cases() -> list[GraspCase]:
-    """The hand-derived cases (verification/README.md, docs/method.md section 13.6)."""
+    """The hand-derived cases (verification/README.md, docs/method.md#n-contact-cases)."""
     cube_p = [[-1.0, 0, 0], [1.0, 0, 0]]
     cube_n = [[1.0, 0, 0], [-1.0, 0, 0]]
     all_yes = {"exact": True, "inscribed": True, "circumscribed": True}
