@@ -30,7 +30,7 @@ from typing import Any
 from dualgrasp import __version__
 from dualgrasp.audit.run import ResultsStore, summarise_records
 from dualgrasp.errors import InputError
-from dualgrasp.report.writer import atomic_directory, write_documents
+from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
 __all__ = ["write_audit_report", "audit_summary", "to_markdown", "to_html"]
 
@@ -381,4 +381,4 @@ def write_audit_report(
     with atomic_directory(target, force=force) as tmp:
         write_documents(tmp, summary, to_markdown(summary), to_html(summary))
     log.info("audit report written to %s", target)
-    return summary
+    return rounded(summary)  # as summary.json holds it

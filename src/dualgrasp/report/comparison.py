@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp._plain import plain
-from dualgrasp.report.writer import atomic_directory, write_documents
+from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 from dualgrasp.robustness.comparison import MEASURES, TARGETS, TaskResult
 
 __all__ = ["write_comparison_report", "headline", "to_markdown", "to_html"]
@@ -372,4 +372,4 @@ def write_comparison_report(
         s = plain(s)
         write_documents(tmp, s, to_markdown(s), to_html(s))
     log.info("comparison report written to %s", out_dir)
-    return s
+    return rounded(s)  # as summary.json holds it

@@ -22,7 +22,7 @@ import numpy as np
 
 from dualgrasp.mesh.analysis import HARD_SENTENCE, AngleDecision, GraspGeometry
 from dualgrasp.mesh.causes import MESH_CAUSE_COLOURS, MESH_CAUSES, planar_vs_3d
-from dualgrasp.report.writer import atomic_directory, write_documents
+from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
 __all__ = ["object_summary", "set_summary", "write_object_report", "write_set_report", "best_grasps", "mesh_glossary", "MESH_CAPTIONS"]
 
@@ -329,7 +329,7 @@ def write_object_report(
     with atomic_directory(out, force=force) as tmp:
         figs = _object_figures(Path(tmp), geom, decisions[0], "")
         _write(Path(tmp), f"dualgrasp mesh report: {geom.mesh.name}", summary, _object_blocks(summary, figs), _object_findings(summary))  # fmt: skip
-    return summary
+    return rounded(summary)  # as summary.json holds it
 
 
 def _object_figures(tmp: Path, geom: GraspGeometry, d: AngleDecision, prefix: str) -> dict[str, Any]:  # fmt: skip
@@ -497,4 +497,4 @@ def write_set_report(
                              f"{a['disagreements']} ({100 * a['share_any']:.1f}%: ", *_cause_runs(a["causes"]), f"); unexplained {a['unexplained']}."])  # fmt: skip
         findings.append([f"{summary['objects']} objects analysed; {len(summary['errors'])} could not be read."])  # fmt: skip
         _write(tmp, "dualgrasp mesh audit: planar vs 3-D force closure", summary, blocks, findings)
-    return summary
+    return rounded(summary)  # as summary.json holds it
