@@ -4,7 +4,7 @@ One place, imported by every layer and importing nothing but the standard librar
 neither), so the command line reads its defaults from here without loading the numerical
 stack, and a reader finds each number once, with the reason it has that value. The method
 these numbers serve is written in ``docs/method.md``; each constant names its section
-# by the heading's anchor (``docs/method.md#oracles``).
+by the heading's anchor (``docs/method.md#oracles``).
 
 Angles: ``theta`` is the friction-cone half-angle in **radians** at pair level (the
 functions over arrays); ``half_angle_deg`` is the same angle in **degrees** at the user level
