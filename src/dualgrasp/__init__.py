@@ -20,7 +20,7 @@ __version__ = "0.1.0"
 from dualgrasp.compare.crosscheck import crosscheck  # noqa: E402
 
 # n-contact grasps in 2-D and 3-D (a GraspBatch or a grasp file; docs/method.md#robustness).
-from dualgrasp.grasps import GraspBatch, crosscheck_grasps  # noqa: E402
+from dualgrasp.grasps import GraspBatch, crosscheck_grasps, min_mu  # noqa: E402
 from dualgrasp.methods.external import MethodAdapter  # noqa: E402
 
-__all__ = ["__version__", "crosscheck", "crosscheck_grasps", "GraspBatch", "MethodAdapter"]
+__all__ = ["__version__", "crosscheck", "crosscheck_grasps", "GraspBatch", "MethodAdapter", "min_mu"]

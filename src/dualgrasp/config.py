@@ -103,6 +103,12 @@ __all__ = [
     "GAUSS_NODES",
     "CONTOUR_TABLE_POINTS",
     "MC_CHUNK",
+    "MIN_MU_RTOL",
+    "MIN_MU_MAX",
+    "MIN_MU_FLOOR",
+    "MIN_MU_BAND",
+    "MIN_MU_MAX_ROUNDS",
+    "MIN_MU_SOLVER_BATCH",
 ]
 
 
@@ -605,3 +611,35 @@ MAX_CONTACT_PAIRS = 20_000
 #: in a 4096 x 4096 image, which alone takes 4.1 s and 700 MB (MAX_MASK_PIXELS).
 MAX_MASK_CONTOUR_CELLS = 100_000
 # (end of the work bounds of issue 27)
+
+# ---- the minimal friction coefficient mu* (issue 29; dualgrasp.grasps.min_mu,
+# docs/method.md#min-mu) ------------------------------------------------------------------
+#: Relative width at which the bisection on mu stops: (upper - lower) <= MIN_MU_RTOL * upper.
+#: 25 rounds from [MIN_MU_FLOOR, MIN_MU_MAX] (each one batched SOCP over the open grasps).
+#: The solver resolves mu* to about 1e-6 (the band below): on 1,000 random 3-D soft grasps
+#: rtol = 1e-6 left 30% of the brackets wider ("solver resolution"), 1e-5 left 0.7%.
+MIN_MU_RTOL = 1e-5
+#: The largest mu tried: a grasp not force closure here has mu* = inf, "no closure up to the
+#: cap" (a half-angle of 89.994 deg; the cone is nearly the half-space f_n > 0).
+MIN_MU_MAX = 1e4
+#: The smallest mu bisected to: closure there and not at mu = 0 gives the bracket [0, upper]
+#: with upper <= MIN_MU_FLOOR (1 + rtol), "below the floor". The SOCP's t* is at most mu / n,
+#: so far below the floor no verdict clears the solver's accuracy.
+MIN_MU_FLOOR = 1e-6
+#: The band of the SOCP's optimum in which a bisection step is no verdict: |t*| <=
+#: MIN_MU_BAND * max(1, mu). Clarabel's t* is biased up by 2e-9 at mu ~ 0.5 and 1.2e-8 at
+#: mu = 300 (the off-midpoint triangle at its threshold), so only t* > band certifies closure
+#: and only t* < -band (or PrimalInfeasible) certifies none; steps in the band are kept as
+#: such and the bracket around them narrowed from both sides ("solver resolution"). Twice
+#: TAU: a closure step at ``upper`` then stays above TAU, the oracles' verdict, at every larger
+#: mu despite the solver's error (with band = TAU a scan found t* = 9.7e-9 at 1.0001 upper).
+MIN_MU_BAND = 2e-8
+#: Batched SOCP rounds at most (the bracket is then reported as reached, "max rounds").
+MIN_MU_MAX_ROUNDS = 100
+#: Grasps per Clarabel solve in the bisection: 1, each grasp's program alone. A block-diagonal
+#: batch stops on the whole block's gap, and a grasp far from closure has t* down to -4e8
+#: (two contacts, sum f_n = 1 reached with opposite normal forces), so a batch of 16 gave the
+#: other grasps' t* wrong by up to 3e-3 at mu = 0.4 and 2 at mu = 1e4 (Solved; 3-D soft
+#: pairs), against 3e-9 alone, at about the same speed. Alone, a grasp's mu* does not depend
+#: on the other grasps of the file.
+MIN_MU_SOLVER_BATCH = 1

@@ -6,7 +6,9 @@ The stable API (docs/method.md#n-contact):
   rho=...)``) and :func:`read_grasps` (JSON, JSON Lines, long CSV);
 - :func:`evaluate_grasps` (named oracles -> :class:`GraspVerdicts`, no classification) and
   :func:`crosscheck_grasps` (every oracle and a cause per disagreement);
-- the oracles' registry: :data:`GRASP_REGISTRY`, :func:`get_grasp_method`.
+- the oracles' registry: :data:`GRASP_REGISTRY`, :func:`get_grasp_method`;
+- :func:`min_mu` (-> :class:`MinMu`): the exact minimal friction coefficient mu* of every
+  grasp, closed form or a certified bisection on the SOCP (docs/method.md#min-mu).
 
 Examples
 --------
@@ -22,6 +24,7 @@ from .base import GraspContext, GraspMethod, GraspVerdicts
 from .classify import GRASP_CAUSES, classify_grasps
 from .crosscheck import GraspCrossCheck, crosscheck_grasps, evaluate_grasps
 from .io import read_grasps
+from .min_mu import MinMu, min_mu
 from .model import RHO_RULE, GraspBatch
 from .registry import GRASP_REGISTRY, get_grasp_method, grasp_method_names
 
@@ -40,4 +43,6 @@ __all__ = [
     "GraspCrossCheck",
     "crosscheck_grasps",
     "evaluate_grasps",
+    "MinMu",
+    "min_mu",
 ]
