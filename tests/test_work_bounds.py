@@ -223,7 +223,10 @@ def big(tmp_path_factory) -> _BigInputs:
 def exhaustive_crossing(v: np.ndarray) -> str | None:
     """What the batched sweep this check replaced reported: every pair of non-adjacent edges
     whose x extents overlap, tested with the one predicate; the first crossing in the order of
-    the x-sweep (edges sorted by their left end, stably)."""
+    the x-sweep (edges sorted by their left end, stably). The polygon is the one
+    :func:`shapes.polygon` checks: a closing vertex equal to the first is dropped first."""
+    if len(v) >= 2 and np.array_equal(v[0], v[-1]):
+        v = v[:-1]
     m = len(v)
     a, b = v, np.roll(v, -1, axis=0)
     i, j = np.triu_indices(m, 1)
