@@ -47,7 +47,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="FILE.csv",
         help="check the pairs of this file (header x1,y1,nx1,ny1,x2,y2,nx2,ny2) instead of a shape",
     )
-    add_angle_options(p, multiple=False)
+    add_angle_options(p, multiple=False, required=False)  # required unless --grasps --min-mu (run)
     p.add_argument(
         "--samples",
         type=positive_int,
@@ -124,6 +124,10 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.errors import InputError
     from dualgrasp.io.files import read_contact_pairs
 
+    if getattr(args, "min_mu", False) or getattr(args, "min_mu_rtol", None) is not None:
+        raise InputError("--min-mu needs --grasps FILE (mu* of n-contact grasps)")
+    if angles_from(args) is None:
+        raise InputError("one of the arguments --angle --mu is required")
     if (args.shape is None) == (args.contacts is None):
         raise InputError("give either SHAPE or --contacts FILE.csv (one of them)")
     if args.contacts is None and args.samples < 2:

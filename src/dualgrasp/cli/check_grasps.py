@@ -11,7 +11,13 @@ import argparse
 import math
 
 from dualgrasp.cli._common import number_in
-from dualgrasp.config import GRASP_CONTACTS, GRASP_MAX_MU, GRASP_MAX_PYRAMID_EDGES, MAX_COORDINATE
+from dualgrasp.config import (
+    GRASP_CONTACTS,
+    GRASP_MAX_MU,
+    GRASP_MAX_PYRAMID_EDGES,
+    MAX_COORDINATE,
+    MIN_MU_RTOL,
+)
 
 #: ``--mu-from`` choices (dualgrasp.grasps.io.MU_FROM; kept here so --help imports no numpy).
 MU_FROM = ("file", "angle")
@@ -35,6 +41,8 @@ def cone_spec(text: str) -> str:
 
 #: Soft contacts' torsional coefficient: a finite length >= 0
 gamma_value = number_in(0.0, MAX_COORDINATE)
+#: The relative bracket of --min-mu's bisection (dualgrasp.grasps.min_mu)
+min_mu_rtol = number_in(1e-15, 1.0, open_hi=True)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
@@ -64,6 +72,17 @@ def add_options(p: argparse.ArgumentParser) -> None:
         "--lenient", action="store_true",
         help="unknown keys or columns in the grasp file are a note, not an error",
     )  # fmt: skip
+    g.add_argument(
+        "--min-mu", action="store_true",
+        help="also the minimal friction coefficient mu* of every grasp (exact cones, the "
+        "contact model of --contact/--gamma; closed form or a certified bisection on the "
+        "SOCP; docs/method.md#min-mu). Without --angle/--mu only mu* is computed (the file's "
+        "mu is not used: mu* does not depend on it)",
+    )  # fmt: skip
+    g.add_argument(
+        "--min-mu-rtol", type=min_mu_rtol, metavar="R",
+        help=f"relative width of mu*'s bracket where the bisection stops (default {MIN_MU_RTOL:g})",
+    )  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
@@ -77,6 +96,13 @@ def run(args: argparse.Namespace) -> int:
     if methods is not None and not [m for m in str(methods).split(",") if m.strip()]:
         raise InputError("--methods names no method (give a comma-separated list; see `dualgrasp methods`)")  # fmt: skip
     angles = angles_from(args)
+    want_mu = bool(getattr(args, "min_mu", False))
+    if getattr(args, "min_mu_rtol", None) is not None and not want_mu:
+        raise InputError("--min-mu-rtol needs --min-mu")
+    if want_mu and angles is None:
+        return _run_min_mu_only(args)
+    if angles is None:
+        raise InputError("one of the arguments --angle --mu is required (or --min-mu alone: mu* only)")
     for deg in [angles] if isinstance(angles, int | float) else list(angles or ()):
         # past GRASP_MAX_MU the cone is numerically a half-space: say so in the user's terms
         if math.tan(math.radians(deg)) > GRASP_MAX_MU:
@@ -93,11 +119,112 @@ def run(args: argparse.Namespace) -> int:
         probes=0 if getattr(args, "no_probes", False) else 1500,
         allow=allow, mu_from=getattr(args, "mu_from", None), lenient=getattr(args, "lenient", False),
     )  # fmt: skip
+    mm = _min_mu(args, cc.batch) if want_mu else None
     if args.json:
-        emit_json(cc.to_dict(per_grasp=True, limit=args.limit))
+        doc = cc.to_dict(per_grasp=True, limit=args.limit)
+        if mm is not None:
+            doc["min_mu"] = mm.settings()
+            for row in doc["results"] + doc["disagreements"]:
+                row["min_mu"] = mm.result(int(row["index"]))
+        emit_json(doc)
     else:
         _print_summary(cc, args.limit or 10, args.limit or 20)
+        if mm is not None:
+            _print_min_mu(mm, cc.batch, args.limit or 10)
     return findings_status("check", cc.problems(), getattr(args, "exit_zero", False))
+
+
+def _min_mu(args: argparse.Namespace, batch):
+    """mu* of every grasp of ``batch`` (its contact model and gamma), the CLI's solver options."""
+    from dualgrasp.grasps.min_mu import min_mu
+
+    options = {"max_iter": args.max_iter} if getattr(args, "max_iter", None) else None
+    backend = "cvxpy" if getattr(args, "solver", "direct") == "cvxpy" else "direct"
+    rtol = args.min_mu_rtol if getattr(args, "min_mu_rtol", None) is not None else MIN_MU_RTOL
+    return min_mu(batch, rtol=rtol, backend=backend, solver_options=options)
+
+
+#: Options that only serve the check at a friction: refused by --min-mu without --angle/--mu.
+_NEED_FRICTION = (
+    ("mu_from", "--mu-from"), ("external", "--method"), ("methods", "--methods"),
+    ("linf", "--linf"), ("allow", "--allow"),
+)  # fmt: skip
+
+
+def _run_min_mu_only(args: argparse.Namespace) -> int:
+    """``--min-mu`` without --angle/--mu: mu* of every grasp, no oracle at a friction."""
+    from dualgrasp.cli._common import emit_json
+    from dualgrasp.errors import InputError
+    from dualgrasp.grasps.io import read_grasps
+    from dualgrasp.grasps.model import RHO_RULE
+
+    for attr, flag in _NEED_FRICTION:
+        if getattr(args, attr, None):
+            raise InputError(f"{flag} needs a friction to check at: give --angle or --mu (--min-mu alone computes mu* only)")  # fmt: skip
+    if getattr(args, "cone", "all") != "all":
+        raise InputError("--cone needs --angle or --mu: mu* (--min-mu) is for the exact cones only")
+    # mu* does not depend on the grasps' mu: read them with a placeholder, and say so
+    batch = read_grasps(args.grasps, mu=1.0, contact=args.contact, mu_from="file", lenient=getattr(args, "lenient", False))  # fmt: skip
+    if args.gamma is not None or (args.contact is not None and args.contact != batch.contact):
+        batch = batch.with_contact(args.contact or batch.contact, args.gamma)
+    notes = [n for n in batch.notes if "give their own mu" not in n]
+    notes.append("mu* does not depend on mu: no friction was given and the file's mu, if any, is not used")  # fmt: skip
+    mm = _min_mu(args, batch)
+    if args.json:
+        results = []
+        for g in range(batch.count):
+            row = {
+                "grasp": batch.names[g], "index": g, "n": int(batch.sizes[g]),
+                "rho": float(batch.rho[g]),
+                "rho_source": "given" if bool(batch.rho_given[g]) else RHO_RULE,
+            }  # fmt: skip
+            if batch.contact == "soft":
+                row["gamma"] = float(batch.gamma[g])
+            row["min_mu"] = mm.result(g)
+            results.append(row)
+        emit_json({
+            "grasps": batch.count, "source": batch.source, "dimension": batch.dim,
+            "contact": batch.contact, "cone": "exact",
+            "contacts_per_grasp": {str(n): int(idx.size) for n, idx in batch.groups().items()},
+            "rho": RHO_RULE + " unless given per grasp", "min_mu": mm.settings(),
+            "notes": notes, "results": results,
+        })  # fmt: skip
+    else:
+        sizes = ", ".join(f"n={n}: {idx.size}" for n, idx in batch.groups().items())
+        print(f"{batch.source or 'grasps'}: {batch.count:,} {batch.dim}-D grasps ({sizes}), {batch.contact} contacts")  # fmt: skip
+        _print_min_mu(mm, batch, args.limit or 10)
+        for note in notes[: args.limit or 10]:
+            print(f"  note: {note}")
+    return 0
+
+
+def _print_min_mu(mm, batch, limit: int) -> None:
+    """mu*'s summary (counts per method and status, the spread) and the first ``limit`` grasps."""
+    import numpy as np
+
+    c = mm.counts()
+    print(f"  mu* (exact cones; {mm.contact} contacts; torsion: {mm.torsion}): bracket rtol {mm.rtol:g}, cap {mm.mu_max:g}, {mm.rounds} program rounds, {mm.seconds:.2f} s")  # fmt: skip
+    print("    by method: " + ", ".join(f"{k} {v:,}" for k, v in c["method"].items()))
+    print("    by status: " + ", ".join(f"{k} {v:,}" for k, v in c["status"].items()))
+    fin = mm.mu_star[np.isfinite(mm.mu_star)]
+    spread = f" (median {np.median(fin):.6g}, max {fin.max():.6g})" if fin.size else ""
+    print(f"    finite mu*: {fin.size:,}{spread}; infinite: {int(np.isinf(mm.mu_star).sum()):,}; unknown: {int(np.isnan(mm.mu_star).sum()):,}")  # fmt: skip
+    for g in range(min(limit, mm.count)):
+        print(f"    grasp {batch.names[g]} (n={int(batch.sizes[g])}): {_mu_line(mm.result(g))}")
+    if mm.count > limit:
+        print(f"    ... {mm.count - limit:,} more grasps (--limit K, or every grasp under min_mu in --json)")  # fmt: skip
+
+
+def _mu_line(r: dict) -> str:
+    star, lo, hi = r["mu_star"], r["lower"], r["upper"]
+    if r["status"] == "exact":
+        how = "attained" if r["attained"] else ("infimum, not attained" if math.isfinite(star) else "no mu closes it")  # fmt: skip
+        return f"mu* = {star:.10g} ({how}; {r['method']})"
+    if math.isinf(star):
+        return f"mu* = inf: no closure up to mu = {lo:g} ({r['status']})"
+    what = f"mu* = {star:.8g}" if math.isfinite(star) else "mu* unknown"
+    extra = f", {r['solver_status']} met" if "solver_status" in r else ""
+    return f"{what} in [{lo:.8g}, {hi:.8g}) ({r['method']}, {r['status']}, {r['probes']} programs{extra})"
 
 
 def _print_summary(cc, limit: int, failures: int = 20) -> None:

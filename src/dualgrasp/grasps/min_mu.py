@@ -464,7 +464,7 @@ def min_mu(
         high_open &= ~done
         g = open_[done]
         wide = np.where(solver_status[g] >= 0, _INCONCLUSIVE, _RESOLUTION)
-        status[g] = np.where(lower[g] < floor, _BELOW, np.where(narrow[done], _CONVERGED, wide))
+        status[g] = np.where(narrow[done], np.where(lower[g] < floor, _BELOW, _CONVERGED), wide)
         todo[g] = False
         if steps >= max_rounds:
             status[open_[~done]] = _MAXROUNDS
