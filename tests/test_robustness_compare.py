@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy.stats import spearmanr
 
+from dualgrasp import config
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import builtin
 from dualgrasp.robustness.comparison import evaluate_task, summarise
@@ -43,7 +44,10 @@ def test_task_regions_are_the_exact_polygon_regions_and_the_stats_follow() -> No
     row = s["per_task"][0]
     fc = r.fc
     assert row["rho"]["gsi:radius"] == pytest.approx(spearmanr(r.gsi[fc], r.radius[fc]).statistic, abs=1e-12)  # fmt: skip
-    k = int(np.argmax(r.epsilon))
+    # the pair epsilon ranks first: the first of those within TIE_RTOL of its maximum (pairs
+    # a rounding apart are a tie, and the first in the sampling order wins)
+    top = float(np.max(r.epsilon))
+    k = int(np.flatnonzero(r.epsilon >= top - config.TIE_RTOL * max(1.0, abs(top)))[0])
     assert row["regret"]["epsilon:probability"] == pytest.approx(r.probability.max() - r.probability[k])  # fmt: skip
     assert s["counts"]["fc_pairs"] == int(fc.sum())
     assert s["counts"]["gsi_positive_not_fc"] == int(np.sum((r.gsi > 0) & ~fc))
