@@ -17,7 +17,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dualgrasp.config import MIN_MU_FLOOR, MIN_MU_MAX, MIN_MU_RTOL, TAU
+from dualgrasp.config import (
+    MIN_MU_FLOOR,
+    MIN_MU_MAX,
+    MIN_MU_RTOL,
+    MIN_MU_SOLVER_BATCH,
+    MIN_MU_SOLVER_SETTINGS,
+    TAU,
+)
 from dualgrasp.errors import InputError
 from dualgrasp.grasps import GraspBatch, MinMu, min_mu
 from dualgrasp.grasps.min_mu import MIN_MU_METHODS, MIN_MU_STATUS, line_test_mu
@@ -261,7 +268,7 @@ def scan_violations(batch: GraspBatch, r: MinMu) -> tuple[list[tuple], int, int]
     or none above upper. Each grasp is solved alone (batch_size 1), like min_mu's programs.
     Grid points within 1e-6 of an exact value are skipped (at its threshold the SOCP's verdict
     is that of t* ~ 0 against TAU). Returns (violations, undecided points, points checked)."""
-    opts = {"batch_size": 1}
+    opts = {"batch_size": MIN_MU_SOLVER_BATCH}
     bad: list[tuple] = []
     undecided = checked = 0
     exact = r.status_code == MIN_MU_STATUS.index("exact")
@@ -302,6 +309,21 @@ def test_bracket_holds_against_a_fine_scan(seed, kind):
     bis = r.method_code == MIN_MU_METHODS.index("bisection on the SOCP")
     conv = bis & (r.status_code == MIN_MU_STATUS.index("converged"))
     assert (r.upper[conv] - r.lower[conv] <= MIN_MU_RTOL * r.upper[conv]).all()
+
+
+def test_a_plateau_of_t_at_zero_is_not_closure():
+    # a contact at its cone's apex: t*(mu) = 0 on about [0.6157, 0.75]. Clarabel's default
+    # tolerances gave t* = 1.1e-7 at 0.61565 (a wrong "closure"); the confirmation of upper
+    # with tight tolerances moves it past the plateau
+    b = random_grasps(3333, dim=3, n_min=2, n_max=5, seed=102).subset([1276])
+    r = _one(min_mu(b))
+    # no closure is claimed on the plateau, and none of it is claimed "no" either: the
+    # bracket spans it and says why it is wide
+    assert 0.6 < r["lower"] < 0.6157 and r["upper"] > 0.75
+    assert r["status"] in ("solver resolution", "inconclusive")
+    for mu in (0.63, 0.75):
+        v, t, _ = program_verdicts("socp", b.with_mu(mu), solver_options={"batch_size": 1, "settings": MIN_MU_SOLVER_SETTINGS})  # fmt: skip
+        assert v.tolist() == [0] and abs(t[0]) < 1e-10
 
 
 @pytest.mark.slow

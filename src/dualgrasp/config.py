@@ -109,6 +109,7 @@ __all__ = [
     "MIN_MU_BAND",
     "MIN_MU_MAX_ROUNDS",
     "MIN_MU_SOLVER_BATCH",
+    "MIN_MU_SOLVER_SETTINGS",
 ]
 
 
@@ -643,3 +644,10 @@ MIN_MU_MAX_ROUNDS = 100
 #: pairs), against 3e-9 alone, at about the same speed. Alone, a grasp's mu* does not depend
 #: on the other grasps of the file.
 MIN_MU_SOLVER_BATCH = 1
+#: Clarabel's tolerances that confirm each bisected ``upper`` (a fresh solver per grasp), 1000
+#: times tighter than its defaults (1e-8). Where the best internal force has a contact at the
+#: apex of its cone, t*(mu) has a plateau at 0, and the defaults returned t* = 1.1e-7 >
+#: MIN_MU_BAND there ("closure", wrongly: t* = 2.6e-12 with these; a 3-D 3-contact grasp of the
+#: 10,000-grasp scan). Not used for every step: they leave 2% more steps AlmostSolved, and a
+#: solver reused with its data updated in place then answers by the grasps solved before.
+MIN_MU_SOLVER_SETTINGS = {"tol_gap_abs": 1e-11, "tol_gap_rel": 1e-11, "tol_feas": 1e-11, "tol_ktratio": 1e-9}

@@ -29,6 +29,9 @@ status is neither Solved nor PrimalInfeasible, are never a verdict: they are kep
 bracket is narrowed around them from both sides, and a status met is named ("inconclusive"
 when the bracket could not then be narrowed to rtol). Each grasp's program is solved alone
 (`dualgrasp.config.MIN_MU_SOLVER_BATCH`), so its mu* does not depend on the other grasps.
+The final ``upper`` is confirmed by a fresh solver with tolerances 1000 times tighter
+(`dualgrasp.config.MIN_MU_SOLVER_SETTINGS`): where it is not, the bracket's top is moved up
+to the first mu that is ("solver resolution").
 
 Examples
 --------
@@ -59,6 +62,7 @@ from dualgrasp.config import (
     MIN_MU_MAX_ROUNDS,
     MIN_MU_RTOL,
     MIN_MU_SOLVER_BATCH,
+    MIN_MU_SOLVER_SETTINGS,
 )
 from dualgrasp.errors import InputError
 
@@ -495,6 +499,28 @@ def min_mu(
         status[contra] = _NONMONO
         todo[contra] = False
         open_ = np.flatnonzero(todo)
+    # ---- confirm each bisected upper with a fresh solver and tight tolerances --------------
+    # (a plateau t*(mu) = 0, a contact at its cone's apex, gave t* = 1.1e-7 with the defaults)
+    tight = {**dict(solver_options or {}), "batch_size": 1, "workers": 1, "settings": dict(MIN_MU_SOLVER_SETTINGS)}  # fmt: skip
+    for g in np.flatnonzero((method == _BISECT) & np.isfinite(upper) & (upper < mu_max) & (status != _NONMONO)):  # fmt: skip
+        mu, step = float(upper[g]), 4 * rtol
+        while mu <= mu_max:  # upper, then upper (1 + 4 rtol 2^k) up to the cap
+            probes[g] += 1
+            out, code = _probe(batch, np.array([g]), np.array([mu]), float(band), backend, tight)
+            if out[0] == _YES:
+                break
+            if out[0] == _UNDECIDED:
+                solver_status[g] = code[0]
+            mu = float(mu_max) if mu < mu_max and upper[g] * (1 + step) > mu_max else (upper[g] * (1 + step) if mu < mu_max else 2 * mu_max)  # fmt: skip
+            step *= 2
+        if mu != upper[g]:
+            # the steps from the old upper to mu are no verdict: the bracket widens to them
+            blo[g] = float(upper[g]) if not np.isfinite(blo[g]) else blo[g]
+            bhi[g] = min(mu, float(mu_max))
+            upper[g] = mu if mu <= mu_max else np.inf
+            status[g] = _RESOLUTION if mu <= mu_max else _CAP
+            if mu > mu_max:
+                mu_star[g] = np.inf
     est = np.isin(status, (_CONVERGED, _RESOLUTION, _BELOW, _MAXROUNDS, _INCONCLUSIVE)) & (method == _BISECT) & np.isfinite(upper)  # fmt: skip
     mu_star[est] = np.where(np.isfinite(blo[est]), 0.5 * (blo[est] + bhi[est]), 0.5 * (lower[est] + upper[est]))  # fmt: skip
     return finish()
