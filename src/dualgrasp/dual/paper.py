@@ -29,7 +29,7 @@ PAPER: dict[str, Any] = {
 
 RESIDUAL_NOTE = (
     "The paper's figure of the object is lost; the object was reconstructed from the paper's "
-    "other numbers (docs/method.md section 5). The GSI at the larger angle is then predicted about "
+    "other numbers (docs/method.md#paper-simulation). The GSI at the larger angle is then predicted about "
     "one percent below the printed value (the relative difference column), and no reading of "
     "the GSI formula that we tried does better."
 )
