@@ -385,3 +385,20 @@ def test_inconclusive_cause_when_the_solver_stops_early():
     r = cc.results()[0]
     assert r["verdicts"]["socp"] is None and r["verdicts"]["hull"] is True
     assert r["cause"] == "inconclusive" and cc.methods["socp"].status_counts() == {"MaxIterations": 1}
+
+
+def test_a_batch_with_a_grasp_far_from_closure_gives_each_grasp_its_own_t():
+    """A block-diagonal batch stops on the gap of its summed objective: with a grasp of
+    t* = -2.8e5 in it (two soft 3-D contacts whose normal forces cancel, mu = 1e4), the
+    others' t* came out 12% low (0.0430 for 0.0491), still Solved. The blocks the batch's gap
+    does not certify are re-solved without the others: every grasp gets the t* it has alone."""
+    from dualgrasp.grasps.solve import program_verdicts
+    from dualgrasp.verify.grasp_cases import random_grasps
+
+    b = random_grasps(1184, contact="soft", n_min=2, n_max=2, seed=3).with_mu(1e4).subset(range(1168, 1184))  # fmt: skip
+    _, t16, s16 = program_verdicts("socp", b, solver_options={"batch_size": 16, "workers": 1})
+    _, t1, s1 = program_verdicts("socp", b, solver_options={"batch_size": 1, "workers": 1})
+    assert t1.min() < -1e5 and (t1 > 0.03).sum() >= 8  # the case: one far grasp, many close ones
+    small = np.abs(t1) < 1
+    assert np.abs(t16 - t1)[small].max() < 1e-6, np.c_[t16, t1][small]
+    assert (s16 == s1).all()

@@ -226,20 +226,53 @@ class _Worker:
         lay = self.layout(index.size)
         sol = self._solve(lay, self.prog.values(index).reshape(-1), self.reuse)
         code = clarabel_status_code(sol.status)
-        if code == SOLVED or index.size == 1:
-            return index, _t_of(sol, lay.t_pos), np.full(index.size, code, dtype=np.int8)
-        logger.debug(
-            "batch of %d pairs ended %s; re-solving its pairs one by one", index.size, sol.status
-        )
-        t = np.empty(index.size)
-        codes = np.empty(index.size, dtype=np.int8)
+        if index.size == 1:
+            return index, _t_of(sol, lay.t_pos), np.full(1, code, dtype=np.int8)
+        if code == SOLVED:
+            t = _t_of(sol, lay.t_pos)
+            again = np.flatnonzero(self._uncertified(t))
+            if again.size == 0:
+                return index, t, np.full(index.size, code, dtype=np.int8)
+            codes = np.full(index.size, code, dtype=np.int8)
+            logger.debug("batch of %d: %d blocks not certified by its gap; re-solved without the others", index.size, again.size)  # fmt: skip
+            if again.size < index.size:
+                # Without the blocks that widened the gap, the rest are a batch of their own
+                # (smaller each time: this ends).
+                _, t[again], codes[again] = self.solve_batch(index[again])
+                return index, t, codes
+        else:
+            logger.debug(
+                "batch of %d pairs ended %s; re-solving its pairs one by one", index.size, sol.status
+            )
+            t = np.empty(index.size)
+            codes = np.empty(index.size, dtype=np.int8)
+            again = np.arange(index.size)
         single = self.layout(1)
-        for k in range(index.size):
+        for k in again:
             # a fresh solver: a hard pair is judged on its own, as if it had come alone
             s1 = self._solve(single, self.prog.values(index[k : k + 1]).reshape(-1), False)
             codes[k] = clarabel_status_code(s1.status)
             t[k] = _t_of(s1, single.t_pos)[0]
         return index, t, codes
+
+    def _uncertified(self, t: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Blocks of a Solved batch whose sign its duality gap does not certify.
+
+        Clarabel stops a batch when the gap of the *sum* of the blocks' objectives is within
+        ``tol_gap_abs + tol_gap_rel * |sum|``; a block far from closure can have t* of -4e8
+        (two 3-D contacts whose normal forces cancel), and the allowed gap then leaves the
+        other blocks' t* wrong by up to 3e-3, still "Solved" (measured: twice the allowed
+        gap). A block is re-solved alone when the batch's allowed gap is wider than its own
+        would be alone (``tol_gap_abs + tol_gap_rel * max(1, |t|)``) and either its |t| is
+        within ten times that gap (its sign is not certified) or the gap is more than ten
+        times its own (its value is not): it then gets the t* it would have had alone. On
+        batches of comparable blocks (every planar pair, most grasps) nothing is re-solved.
+        """
+        gap_abs = float(getattr(self.settings, "tol_gap_abs", 1e-8))
+        gap_rel = float(getattr(self.settings, "tol_gap_rel", 1e-8))
+        allowed = gap_abs + gap_rel * float(np.nansum(np.abs(t)))
+        own = gap_abs + gap_rel * np.maximum(1.0, np.abs(t))
+        return np.isfinite(t) & (allowed > own) & ((np.abs(t) <= 10.0 * allowed) | (allowed > 10.0 * own))
 
     def solve_each(
         self, index: NDArray[np.intp]
