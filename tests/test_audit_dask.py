@@ -115,7 +115,7 @@ def audit_cmd(scale: Scale, inputs: Path, out: Path, *more: str) -> list[str]:
 @pytest.fixture(
     scope="module",
     params=[
-        pytest.param(SMALL, id="small"),
+        pytest.param(SMALL, id="small", marks=pytest.mark.slow),  # 12 s: out of the 5-minute tier
         pytest.param(ACCEPTANCE, id="acceptance", marks=pytest.mark.slow),
     ],
 )  # fmt: skip
@@ -198,6 +198,7 @@ def test_a_shape_that_fails_to_load_is_recorded_with_its_error(killed_and_resume
     assert result["summary"]["errors"] == len(scale.angles)
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_an_external_scheduler_gives_identical_records(killed_and_resumed, shapes_dir, scale, tmp_path):  # fmt: skip
     out, _, _, _ = killed_and_resumed
     sched_file = tmp_path / "scheduler.json"

@@ -17,6 +17,7 @@ BASELINE_RATIOS = {
 } | {"gsi_map/baseline"}
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_bench_quick_json_has_every_key(cli):
     r = cli("bench", "--quick", "--json", timeout=240)
     assert r.returncode == 0, r.stderr

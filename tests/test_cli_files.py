@@ -79,6 +79,7 @@ def test_info_reports_a_mask_source(cli, tmp_path):
     assert "threshold=100.0" in text.stdout
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_npy_components_through_the_cli(cli, tmp_path):
     m = np.zeros((60, 60))
     m[5:35, 5:35] = 1.0
@@ -95,6 +96,7 @@ def test_npy_components_through_the_cli(cli, tmp_path):
     assert_one_line_error(bad, "two.npy: component 2 is out of range")
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_other_commands_take_the_files(cli, tmp_path):
     f = disk_png(tmp_path / "disk.png")
     r = cli("gsi", f, "--pixel-size", "0.01", "--angle", "30", "--json")

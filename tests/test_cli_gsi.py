@@ -44,6 +44,7 @@ def test_gsi_json_keys_and_paper_values(cli):
     assert "best_pair" not in d
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_gsi_all_pairs_adds_the_best_pair(cli):
     r = cli("gsi", "rectangle", "--angle", "20", "--base", "1", "--all-pairs", "--samples", "48", "--json")  # fmt: skip
     assert r.returncode == 0, r.stderr

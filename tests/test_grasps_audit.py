@@ -16,12 +16,14 @@ def _diagnose(spec, contact, probes=400):
     return diagnose_grasp_function(load_grasp_function(spec), batch, probes=probes)
 
 
+@pytest.mark.slow  # timed out of the default tier (test_gate runs pyramid_k there)
 def test_pyramid_k_example_is_diagnosed_with_k_4():
     d = _diagnose("examples.flawed.pyramid_k:force_closure", "hard")
     assert d.pattern == "pyramid-k" and d.k == 4 and d.pyramid == "inscribed"
     assert d.agreement["pyramid-4-inscribed"] > d.agreement["pyramid-8-inscribed"] > d.agreement["exact"] - 1e-12
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_soft_as_hard_example():
     d = _diagnose("examples.flawed.soft_as_hard:force_closure", "soft", probes=200)
     assert d.pattern == "soft-as-hard" and d.disagree_with_exact > 0

@@ -821,6 +821,7 @@ def test_csv_vertex_cap_stops_reading(monkeypatch, tmp_path):
         files.read_shape_csv(f)
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_cli_file_size_cap_and_big_polygon_within_limits(tmp_path):
     # A (sparse) file one byte over the cap is refused from its size, unread.
     f = tmp_path / "huge.json"

@@ -221,7 +221,7 @@ def test_a_name_with_escapes_reaches_no_terminal_raw(tmp_path, name, command):
         assert json.loads(r.stdout)["name"].startswith("sq")
 
 
-@pytest.mark.parametrize("name", ["clear screen", "lone surrogate", pytest.param("window title", marks=pytest.mark.slow)])  # fmt: skip
+@pytest.mark.parametrize("name", [pytest.param("clear screen", marks=pytest.mark.slow), pytest.param("lone surrogate", marks=pytest.mark.slow), pytest.param("window title", marks=pytest.mark.slow)])  # fmt: skip
 def test_a_report_of_a_name_with_escapes_is_valid_everywhere(tmp_path, name):
     shape = _shape_file(tmp_path, NAMES[name])
     out = tmp_path / "rep"

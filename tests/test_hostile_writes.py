@@ -156,6 +156,7 @@ def test_two_audits_on_one_results_directory_cannot_both_run(sandbox, tmp_path):
         os.close(fd)
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_allowed_destinations_new_previous_empty_and_forced(sandbox, tmp_path):
     """``report --from`` (the same writer and rules as ``report``, no figures: fast)."""
     work = tmp_path / "w"
@@ -178,6 +179,7 @@ def test_allowed_destinations_new_previous_empty_and_forced(sandbox, tmp_path):
     assert sorted(p.name for p in (work / "out").iterdir()) == ["rep"]
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_a_report_replaces_its_previous_output(sandbox, tmp_path):
     shutil.copytree(sandbox / "data", tmp_path / "data")
     r = run_hostile(report_cmd("rep"), watch=tmp_path, allowed=[tmp_path / "rep"], cwd=tmp_path)
@@ -190,6 +192,7 @@ def test_a_report_replaces_its_previous_output(sandbox, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["data", "rep"]
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_a_marker_without_a_manifest_licenses_nothing(sandbox, tmp_path):
     """A marker of the first format (no manifest) says a directory was a report, not which
     files it wrote: its files are the user's until --force (issue 32)."""
@@ -216,6 +219,7 @@ def test_a_vanished_working_directory_is_one_line(tmp_path):
 # ---- killed runs and their leftovers ---------------------------------------------------
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_a_killed_report_leaves_only_what_the_next_run_removes(sandbox, tmp_path):
     out = tmp_path / "rep"
     cmd = [sys.executable, "-m", "dualgrasp", "report", "square", "--angle", "30", *FAST, "--out", str(out)]  # fmt: skip
@@ -299,6 +303,7 @@ def test_a_full_file_system_is_refused_before_the_work(sandbox, tmp_path, comman
     assert listing == [] and "analysing" not in r.stderr  # refused before the analysis
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_a_disk_that_fills_during_the_report_is_one_line_and_leaves_nothing(sandbox, tmp_path):
     # 640 kB free passes the 512 KiB check; the figures need about 0.8 MB
     args = ["report", "square", "--angle", "30", *FAST, "--out", "mnt/rep"]
@@ -406,7 +411,7 @@ def test_sigterm_unwinds_as_an_interrupt_and_exits_143(monkeypatch, capsys, tmp_
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # restored
 
 
-@pytest.mark.parametrize("sig, status, line", [(signal.SIGINT, 130, "dualgrasp audit: interrupted"), pytest.param(signal.SIGTERM, 143, "dualgrasp audit: terminated (SIGTERM)", marks=pytest.mark.slow)])  # fmt: skip
+@pytest.mark.parametrize("sig, status, line", [pytest.param(signal.SIGINT, 130, "dualgrasp audit: interrupted", marks=pytest.mark.slow), pytest.param(signal.SIGTERM, 143, "dualgrasp audit: terminated (SIGTERM)", marks=pytest.mark.slow)])  # fmt: skip
 def test_a_signal_during_an_audit_is_one_line_and_no_worker_traceback(tmp_path, sig, status, line):
     """Sent to the whole process group, as a terminal's Ctrl-C is: the workers too."""
     pytest.importorskip("distributed")

@@ -14,8 +14,6 @@ import sys
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from dualgrasp.config import (
     MIN_MU_FLOOR,
@@ -297,9 +295,9 @@ def _random(count: int, seed: int, kind: str) -> GraspBatch:
     return random_grasps(count, dim=dim, contact=contact, n_min=2, n_max=5, seed=seed)
 
 
-@settings(max_examples=6, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
-@given(seed=st.integers(0, 2**31 - 1), kind=st.sampled_from(["2d-hard", "3d-hard", "3d-soft"]))
-def test_bracket_holds_against_a_fine_scan(seed, kind):
+@pytest.mark.parametrize("kind", ["2d-hard", "3d-hard", "3d-soft"])
+def test_bracket_holds_against_a_fine_scan(kind, seed=20261223):
+    # 150 grasps in the default tier (the slow tier scans 10,000)
     b = _random(50, seed, kind)
     r = min_mu(b)
     bad, undecided, checked = scan_violations(b, r)

@@ -28,6 +28,7 @@ def test_reprs_are_short_and_html_has_table_and_figure():
     assert "pairs=870" in repr(cc) and "870" in cc._repr_html_()
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_example_notebook_runs():
     nbformat = pytest.importorskip("nbformat", reason="the notebook test needs the test extra")
     nbclient = pytest.importorskip("nbclient", reason="the notebook test needs the test extra")

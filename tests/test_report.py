@@ -231,6 +231,7 @@ def _committed(folder: str) -> dict[str, bytes]:
     }
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_demo_runs_with_no_arguments_and_reproduces_the_committed_report(cli, tmp_path, monkeypatch):
     """`dualgrasp` with no arguments, in a fresh directory, writes reports/paper/ byte for
     byte as committed, so the quick start leaves `git status` clean on any machine (nothing
@@ -408,6 +409,7 @@ def test_page_in_headless_chromium(paper_report, evil_report, audit_report, tmp_
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in evil_dom
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_report_has_a_section_per_audited_method(tmp_path):
     import sys
 
@@ -433,6 +435,7 @@ def test_report_has_a_section_per_audited_method(tmp_path):
     assert "#### Audited method: sb" in md and "Diagnosis: **sign-blind**" in md
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_report_from_audit_results(cli, tmp_path):
     results = tmp_path / "results"
     r = cli(

@@ -70,6 +70,7 @@ def test_corpus_items() -> None:
             corpus_shapes([bad])
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_cli_compare_writes_a_report(cli, tmp_path) -> None:
     out = tmp_path / "rep"
     r = cli("compare", "square", "disk", "--angle", "30", "--angle", "45", "--samples", "12",

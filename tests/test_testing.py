@@ -35,6 +35,7 @@ def _pytest(cwd: Path, *args: str, quiet: bool = True) -> subprocess.CompletedPr
 # ---- the example a user copies ----------------------------------------------------------
 
 
+@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_the_example_file_passes_when_copied_into_a_fresh_directory(tmp_path):
     """As a user runs it, with every warning an error (issue 26: the plugin's own fixture
     called crosscheck's deprecated ``solver=``, 1 of 9 tests failed under -W error)."""

@@ -66,7 +66,9 @@ def reduced_run(reduced_cases):
     return verify_json("--quick", "--cases", str(reduced_cases), "--budget-s", "0.01")
 
 
-@pytest.fixture(params=["reduced", pytest.param("quick", marks=pytest.mark.slow)])
+# Both in the slow tier: the reduced run alone took 56 s of the default tier's 5 minutes (the
+# faults stay in the default tier one by one: test_each_dual_fault_makes_unexplained_disagreements).
+@pytest.fixture(params=[pytest.param("reduced", marks=pytest.mark.slow), pytest.param("quick", marks=pytest.mark.slow)])
 def campaign(request):
     """The reduced campaign (default tier) and the full quick one (slow tier)."""
     return request.getfixturevalue(f"{request.param}_run")
@@ -140,6 +142,7 @@ def test_every_case_holds_in_the_quick_campaign(quick_run, name):
     assert row["failed"] == 0 and row["skipped"] == 0, row
 
 
+@pytest.mark.slow
 def test_reduced_campaign_holds_its_cases_and_skips_the_bulk(reduced_run, reduced_cases):
     _, doc = reduced_run
     names = [c.name for c in verify.load_cases(reduced_cases)]
