@@ -324,8 +324,14 @@ DAMAGES = [
 ]
 
 
+#: The report commands a damage is tried on: every one but ``demo``, whose write path is
+#: ``report``'s (one atomic_directory) and which costs 25 s a run; the demo keeps its own
+#: cases (replaced, forced, protected destinations, mount points).
+DAMAGED_REPORTS = [c for c in REPORTS if c != "demo"]
+
+
 @pytest.mark.parametrize("damage, why", DAMAGES)
-@pytest.mark.parametrize("command", _fast_first(REPORTS))
+@pytest.mark.parametrize("command", _fast_first(DAMAGED_REPORTS))
 def test_a_previous_report_with_a_users_file_stops_the_run(user, command, damage, why):
     _previous(user, command)
     damage(user / "rep")
