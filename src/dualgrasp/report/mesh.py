@@ -251,7 +251,7 @@ def _object_findings(summary: dict[str, Any]) -> list[list[Any]]:
         n = sum(pv.values())
         share = f" ({100 * n / a['grasps']:.1f}%)" if a["grasps"] else ""
         items.append([f"{m['name']} at {a['half_angle_deg']:.4g} deg (mu {a['mu']:.3g}): of {a['grasps']} grasps, the planar ", ("method-name", "dual"),
-                      f" test and the 3-D soft-contact program ", ("method-name", "socp_3d" if "socp_3d" in a["closure"] else "closed_form_3d"),
+                      " test and the 3-D soft-contact program ", ("method-name", "socp_3d" if "socp_3d" in a["closure"] else "closed_form_3d"),
                       f" differ on {n}{share}; any two methods disagree on {a['disagreements']} (", *_cause_runs(a["causes"]), f"); unexplained {a['unexplained']}."])  # fmt: skip
         for k, b in a.get("best", {}).items():
             items.append([f"At {a['half_angle_deg']:.4g} deg the best grasp by {'the GSI' if k == 'gsi' else 'the 3-D margin'} is grasp {b['grasp']} (GSI {b['gsi']:.3g}, 3-D margin {b['margin_3d_rad']:.3g} rad)."])  # fmt: skip
