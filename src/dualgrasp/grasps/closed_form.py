@@ -32,7 +32,7 @@ from dualgrasp.config import GRASP_COPLANAR_RTOL
 from .matrix import effective_models
 from .model import GraspBatch
 
-__all__ = ["CLOSED_FORM_STATUS", "COPLANAR_RTOL", "closed_form_verdicts"]
+__all__ = ["CLOSED_FORM_STATUS", "COPLANAR_RTOL", "closed_form_verdicts", "coplanar"]
 
 #: Statuses: decided by the planar test, by rank (never), by the soft line test, or no verdict.
 CLOSED_FORM_STATUS: tuple[str, ...] = ("planar", "rank", "soft_line", "not_applicable")
@@ -43,6 +43,12 @@ COPLANAR_RTOL = GRASP_COPLANAR_RTOL
 def _angle(u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.float64]:
     """Angle between unit vectors, accurate near 0 and pi."""
     return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), (u * v).sum(axis=-1))
+
+
+def coplanar(d: NDArray[np.float64], n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Two 3-D contacts whose unit line ``d`` and normals are coplanar (``|det[d, n1, n2]| <
+    COPLANAR_RTOL``): where the soft line test is exact, both ways (docs/method.md#n-contact-oracles)."""
+    return np.abs(np.einsum("ij,ij->i", d, np.cross(n1, n2))) < COPLANAR_RTOL
 
 
 def closed_form_verdicts(batch: GraspBatch) -> tuple[NDArray[np.int8], NDArray[np.float64], NDArray[np.int16], NDArray[np.bool_]]:  # fmt: skip
@@ -81,8 +87,7 @@ def closed_form_verdicts(batch: GraspBatch) -> tuple[NDArray[np.int8], NDArray[n
     squeeze = theta - np.maximum(a1, np.pi - a2)  # d inside cone 1, -d inside cone 2
     spread = theta - np.maximum(np.pi - a1, a2)
     margin = np.maximum(squeeze, spread)
-    coplanar = np.abs(np.einsum("ij,ij->i", d, np.cross(n1[r], n2[r]))) < COPLANAR_RTOL
-    decided = (margin > 0) | coplanar
+    decided = (margin > 0) | coplanar(d, n1[r], n2[r])
     verdict[rest[decided]] = (margin[decided] > 0).astype(np.int8)
     value[rest[decided]] = margin[decided]
     code[rest[decided]] = 2

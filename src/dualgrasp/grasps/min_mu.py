@@ -45,7 +45,6 @@ Examples
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -55,7 +54,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp.config import (
-    GRASP_COPLANAR_RTOL,
     MIN_MU_BAND,
     MIN_MU_FLOOR,
     MIN_MU_MAX,
@@ -66,6 +64,7 @@ from dualgrasp.config import (
 )
 from dualgrasp.errors import InputError
 
+from .closed_form import coplanar
 from .matrix import full_rank, grasp_matrix
 from .model import GraspBatch
 from .solve import PROGRAM_STATUS, program_verdicts
@@ -422,8 +421,7 @@ def min_mu(
                 soft = models[two] == "soft"
                 d = P[:, 1] - P[:, 0]
                 d /= np.linalg.norm(d, axis=1, keepdims=True)
-                coplanar = np.abs(np.einsum("ij,ij->i", d, np.cross(N[:, 0], N[:, 1]))) < GRASP_COPLANAR_RTOL  # fmt: skip
-                sel = soft & coplanar
+                sel = soft & coplanar(d, N[:, 0], N[:, 1])
                 decide(two[sel], line[sel], _SOFT_LINE)
 
     # ---- frictionless closure at mu = 0 (needs n >= D + 1) ----------------------------------
@@ -525,7 +523,3 @@ def min_mu(
     mu_star[est] = np.where(np.isfinite(blo[est]), 0.5 * (blo[est] + bhi[est]), 0.5 * (lower[est] + upper[est]))  # fmt: skip
     return finish()
 
-
-def half_angle_deg(mu: float) -> float:
-    """The cone half-angle in degrees of a friction coefficient (inf -> 90)."""
-    return 90.0 if math.isinf(mu) else math.degrees(math.atan(mu))
