@@ -21,6 +21,7 @@ from dualgrasp.compare.classify import CAUSE_TEXT as _CAUSE_TEXT
 from dualgrasp.methods.registry import BUILTIN, REGISTRY
 from dualgrasp.report.escape import html_escape as _h
 from dualgrasp.report.escape import md_escape
+from dualgrasp.report.writer import significant
 
 __all__ = [
     "num",
@@ -67,11 +68,7 @@ def num(x: Any, digits: int = 6) -> Any:
     if isinstance(x, int):
         return x
     x = float(x)
-    if not math.isfinite(x):
-        return None
-    if x == 0.0:
-        return 0.0
-    return float(f"{x:.{digits}g}")
+    return significant(x, digits) if math.isfinite(x) else None
 
 
 def _sections(pairs: Any) -> list[list[Any]]:

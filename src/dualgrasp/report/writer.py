@@ -19,13 +19,26 @@ Examples
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 from dualgrasp._files import atomic_directory, json_text
 from dualgrasp.config import REPORT_DIGITS
 
-__all__ = ["atomic_directory", "rounded", "write_documents"]
+__all__ = ["atomic_directory", "rounded", "significant", "write_documents"]
+
+
+def significant(x: float, digits: int) -> float:
+    """A finite ``x`` rounded to ``digits`` significant digits, ``-0.0`` made ``0.0`` (the one
+    rounding of every number a report states: :func:`rounded`, ``document.num``).
+
+    Examples
+    --------
+    >>> significant(0.13537612345, 6), significant(-0.0, 6)
+    (0.135376, 0.0)
+    """
+    return 0.0 if x == 0.0 else float(f"{x:.{digits}g}")
 
 
 def rounded(data: Any, digits: int = REPORT_DIGITS) -> Any:
@@ -41,9 +54,7 @@ def rounded(data: Any, digits: int = REPORT_DIGITS) -> Any:
     if isinstance(data, bool) or data is None or isinstance(data, int | str):
         return data
     if isinstance(data, float):
-        if data == 0.0 or data != data or data in (float("inf"), float("-inf")):
-            return 0.0 if data == 0.0 else data
-        return float(f"{data:.{digits}g}")
+        return significant(data, digits) if math.isfinite(data) else data
     if isinstance(data, dict):
         return {k: rounded(v, digits) for k, v in data.items()}
     if isinstance(data, list | tuple):
