@@ -7,6 +7,7 @@ global state or GUI backend is involved; :func:`save` writes it as SVG and PNG.
 
 from __future__ import annotations
 
+import io
 import math
 import re
 from pathlib import Path
@@ -43,10 +44,12 @@ def save(fig: Figure, directory: Path, stem: str, *, dpi: int = 110) -> dict[str
     out = {}
     for ext in ("svg", "png"):
         name = f"{stem}.{ext}"
-        fig.savefig(directory / name, dpi=dpi, bbox_inches="tight", metadata=_metadata(ext))
-        if ext == "svg":
-            path = directory / name
-            path.write_text(canonical_svg(path.read_text(encoding="utf-8")), encoding="utf-8")
+        if ext == "svg":  # drawn to memory, written once in its canonical form
+            buf = io.StringIO()
+            fig.savefig(buf, format="svg", dpi=dpi, bbox_inches="tight", metadata=_metadata(ext))
+            (directory / name).write_text(canonical_svg(buf.getvalue()), encoding="utf-8")
+        else:
+            fig.savefig(directory / name, dpi=dpi, bbox_inches="tight", metadata=_metadata(ext))
         out[ext] = name
     return out
 
