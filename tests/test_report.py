@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 import subprocess
+import sys
 from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+from browser import CHROME_FLAGS, chromium  # noqa: E402
 
 from dualgrasp.compare.analysis import analyse
 from dualgrasp.dual import paper
@@ -284,19 +287,7 @@ def test_key_findings_in_words_with_their_numbers(tmp_path):
     assert "translation rule" in md
 
 
-def _chromium() -> str | None:
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-CHROME_FLAGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--allow-file-access-from-files", "--virtual-time-budget=15000",
-]  # fmt: skip
+_chromium = chromium  # tests/browser.py: one definition for both report test files
 
 
 class _Page(HTMLParser):

@@ -15,13 +15,16 @@ from __future__ import annotations
 import hashlib
 import json
 import re
-import shutil
 import subprocess
+import sys
 from contextlib import contextmanager
 from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+from browser import CHROME_FLAGS, chromium  # noqa: E402
 
 from dualgrasp.compare.classify import CAUSES
 from dualgrasp.methods.registry import REGISTRY
@@ -541,19 +544,7 @@ def test_the_library_refuses_a_report_that_breaks_the_contract():
 # ---- in a browser ----------------------------------------------------------------------------
 
 
-def _chromium() -> str | None:
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-CHROME_FLAGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--allow-file-access-from-files", "--virtual-time-budget=15000",
-]  # fmt: skip
+_chromium = chromium  # tests/browser.py: one definition for both report test files
 
 
 @pytest.mark.skipif(_chromium() is None, reason="no headless Chromium on this machine (Debian package chromium)")  # fmt: skip
