@@ -86,7 +86,9 @@ def test_the_check_passes_rendered_maths_and_code():
         '<annotation encoding="application/x-tex">\\(\\theta\\) $$</annotation></semantics></math>'
         '</span><span class="katex-html">θ</span></span>'
     )
-    code = "<pre><code>$ dualgrasp check --grasps g.json  # $$ in a shell, \\( in a regex</code></pre>"
+    code = (
+        "<pre><code>$ dualgrasp check --grasps g.json  # $$ in a shell, \\( in a regex</code></pre>"
+    )
     span = "<p>the role syntax <code>x</code> and prose about a function: plain text</p>"
     assert rendered.raw_markup(katex + code + span) == []
 
@@ -151,6 +153,10 @@ def test_docs_build_strict(tmp_path):
     cited = set()
     for path in [*REPO.glob("src/**/*.py"), *REPO.glob("src/**/*.json"), *REPO.glob("tests/*.py"),
                  *REPO.glob("verification/*.py"), *REPO.glob("verification/*.md"), *REPO.glob("docs/**/*.md")]:  # fmt: skip
-        cited |= set(re.findall(r"method\.md#([a-z0-9-]+)", path.read_text(encoding="utf-8", errors="replace")))
+        cited |= set(
+            re.findall(
+                r"method\.md#([a-z0-9-]+)", path.read_text(encoding="utf-8", errors="replace")
+            )
+        )
     missing = sorted(a for a in cited if f'id="{a}"' not in method)
     assert not missing, missing

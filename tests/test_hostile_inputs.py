@@ -178,9 +178,7 @@ def test_cli_svg_bombs_refused_fast(tmp_path):
     pts = np.stack([k % 1000, k // 1000], -1).astype(np.int64)
     big = tmp_path / "segments.svg"
     big.write_text(f'<svg {SVG_NS}><path d="M ' + " ".join(map(str, pts.ravel())) + ' Z"/></svg>')
-    refused(
-        tmp_path, "info", big, fragments=("2,000,000 path segments", "cap is 200,000")
-    )
+    refused(tmp_path, "info", big, fragments=("2,000,000 path segments", "cap is 200,000"))
 
 
 # --------------------------------------------------------------------------------------

@@ -132,9 +132,18 @@ def test_a_mesh_just_under_the_caps_loads_within_bounds(tmp_path, suffix):
 
 DEGENERATE = {
     "flat": (np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float), [[0, 1, 2], [0, 2, 3]]),
-    "double-sided": (np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float), [[0, 1, 2], [0, 2, 3], [0, 2, 1], [0, 3, 2]]),  # fmt: skip
-    "needle": (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.3, 0.3, 1e-300]]), [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]]),  # fmt: skip
-    "sliver": (np.array([[0, 0, 0], [1, 0, 0], [2, 0, 1e-200], [0.5, 1e-200, 0]]), [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]]),  # fmt: skip
+    "double-sided": (
+        np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float),
+        [[0, 1, 2], [0, 2, 3], [0, 2, 1], [0, 3, 2]],
+    ),  # fmt: skip
+    "needle": (
+        np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.3, 0.3, 1e-300]]),
+        [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]],
+    ),  # fmt: skip
+    "sliver": (
+        np.array([[0, 0, 0], [1, 0, 0], [2, 0, 1e-200], [0.5, 1e-200, 0]]),
+        [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]],
+    ),  # fmt: skip
 }
 
 
@@ -156,8 +165,33 @@ def test_a_degenerate_mesh_is_one_line_and_no_warning(tmp_path, case, command):
 @pytest.mark.parametrize(
     "args",
     [
-        ["audit", "square", "--angle", "30", "--samples", "6", "--methods", "dual,closed_form", "--out", "res"],  # fmt: skip
-        pytest.param(["compare", "square", "--angle", "20", "--samples", "6", "--draws", "10", "--out", "rep"], marks=pytest.mark.slow),  # fmt: skip
+        [
+            "audit",
+            "square",
+            "--angle",
+            "30",
+            "--samples",
+            "6",
+            "--methods",
+            "dual,closed_form",
+            "--out",
+            "res",
+        ],  # fmt: skip
+        pytest.param(
+            [
+                "compare",
+                "square",
+                "--angle",
+                "20",
+                "--samples",
+                "6",
+                "--draws",
+                "10",
+                "--out",
+                "rep",
+            ],
+            marks=pytest.mark.slow,
+        ),  # fmt: skip
         ["mesh", "audit", "set", "--angle", "20", "--grasps", "4", "--out", "mres"],
     ],
     ids=["audit", "compare", "mesh audit"],
@@ -195,7 +229,16 @@ COMMANDS = {
     "info": ["info", "{shape}"],
     "info-json": ["info", "{shape}", "--json"],
     "gsi": ["gsi", "{shape}", "--angle", "30", "--samples", "20"],
-    "check": ["check", "{shape}", "--angle", "30", "--samples", "8", "--methods", "dual,closed_form"],
+    "check": [
+        "check",
+        "{shape}",
+        "--angle",
+        "30",
+        "--samples",
+        "8",
+        "--methods",
+        "dual,closed_form",
+    ],
     "dual": ["dual", "{shape}", "--angle", "30", "--base", "0.5", "--other", "2.5"],
 }
 

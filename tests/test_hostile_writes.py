@@ -365,7 +365,12 @@ def test_enospc_while_an_audit_writes_its_records_is_one_line(tmp_path, monkeypa
     out = tmp_path / "res"
     assert main(["audit", "square", "--angle", "30", "--samples", "8", "--methods", "dual", "--out", str(out)]) == 2  # fmt: skip
     assert capsys.readouterr().err.splitlines() == ["dualgrasp audit: error: somewhere/file.json: No space left on device"]  # fmt: skip
-    assert sorted(p.name for p in out.iterdir()) == [MARKER, ".lock", "index.json", "tasks"]  # the manifest of the tasks to come
+    assert sorted(p.name for p in out.iterdir()) == [
+        MARKER,
+        ".lock",
+        "index.json",
+        "tasks",
+    ]  # the manifest of the tasks to come
     assert list((out / "tasks").iterdir()) == []
 
 

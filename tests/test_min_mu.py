@@ -152,7 +152,9 @@ def test_soft_non_coplanar_pair_is_bisected_below_its_line_test():
     r = _one(min_mu(b))
     assert r["method"] == "bisection on the SOCP" and r["status"] == "converged"
     assert r["upper"] < math.tan(th) < math.tan(a)  # the line test would be wrong here
-    assert float(line_test_mu(*b.stacked(np.array([0])))[0]) == pytest.approx(math.tan(a), rel=1e-12)
+    assert float(line_test_mu(*b.stacked(np.array([0])))[0]) == pytest.approx(
+        math.tan(a), rel=1e-12
+    )
 
 
 def _square(**kw) -> GraspBatch:
@@ -163,7 +165,14 @@ def _square(**kw) -> GraspBatch:
 
 def test_frictionless_closure_is_zero_attained():
     r = _one(min_mu(_square()))
-    assert r == {**r, "mu_star": 0.0, "lower": 0.0, "upper": 0.0, "attained": True, "status": "exact"}
+    assert r == {
+        **r,
+        "mu_star": 0.0,
+        "lower": 0.0,
+        "upper": 0.0,
+        "attained": True,
+        "status": "exact",
+    }
     assert r["method"] == "program at mu = 0: frictionless closure"
     f = _one(min_mu(_square(), contact="frictionless"))
     assert f["mu_star"] == 0.0 and f["attained"] is True
@@ -212,7 +221,9 @@ def test_closed_forms_lie_in_the_bisection_brackets_on_random_planar_pairs():
     b = random_grasps(150, dim=2, n_min=2, n_max=2, seed=21)
     cf = min_mu(b)
     bi = min_mu(b, closed_forms=False)
-    assert (cf.method_code == MIN_MU_METHODS.index("closed form: two planar contacts, line test")).all()
+    assert (
+        cf.method_code == MIN_MU_METHODS.index("closed form: two planar contacts, line test")
+    ).all()
     fin = np.isfinite(cf.mu_star) & (cf.mu_star > MIN_MU_FLOOR) & (cf.mu_star < MIN_MU_MAX)
     assert fin.sum() > 50
     ok = (bi.lower[fin] <= cf.mu_star[fin]) & (cf.mu_star[fin] < bi.upper[fin])
@@ -277,13 +288,21 @@ def scan_violations(batch: GraspBatch, r: MinMu) -> tuple[list[tuple], int, int]
         below, above = (mu < r.lower) & ~guard, (mu > r.upper) & ~guard
         undecided += int(((below | above) & (v == -1)).sum())
         checked += int((below | above).sum())
-        bad += [(int(g), mu, "closure below lower", float(t[g])) for g in np.flatnonzero(below & (v == 1))]
-        bad += [(int(g), mu, "no closure above upper", float(t[g])) for g in np.flatnonzero(above & (v == 0))]
+        bad += [
+            (int(g), mu, "closure below lower", float(t[g]))
+            for g in np.flatnonzero(below & (v == 1))
+        ]
+        bad += [
+            (int(g), mu, "no closure above upper", float(t[g]))
+            for g in np.flatnonzero(above & (v == 0))
+        ]
     # and just outside the bracket of every bisected grasp
     for f, end, want in ((1 - 1e-4, r.lower, 0), (1 + 1e-4, r.upper, 1)):
         g = np.flatnonzero(~exact & np.isfinite(end) & (end * f >= 1e-4) & (end * f <= MIN_MU_MAX))
         if g.size:
-            v, t, _ = program_verdicts("socp", batch.subset(g).with_mu(end[g] * f), solver_options=opts)
+            v, t, _ = program_verdicts(
+                "socp", batch.subset(g).with_mu(end[g] * f), solver_options=opts
+            )
             undecided += int((v == -1).sum())
             checked += g.size
             bad += [(int(g[k]), float(end[g[k]] * f), f"want {want} near the bracket", float(t[k])) for k in np.flatnonzero(v == 1 - want)]  # fmt: skip
@@ -327,7 +346,11 @@ def test_a_plateau_of_t_at_zero_is_not_closure():
 @pytest.mark.slow
 def test_bracket_holds_against_a_fine_scan_on_10000_random_grasps():
     total = {"grasps": 0, "checked": 0, "undecided": 0}
-    for seed, kind, count in [(101, "2d-hard", 3334), (102, "3d-hard", 3333), (103, "3d-soft", 3333)]:
+    for seed, kind, count in [
+        (101, "2d-hard", 3334),
+        (102, "3d-hard", 3333),
+        (103, "3d-soft", 3333),
+    ]:
         b = _random(count, seed, kind)
         r = min_mu(b)
         bad, undecided, checked = scan_violations(b, r)
@@ -341,7 +364,9 @@ def test_bracket_holds_against_a_fine_scan_on_10000_random_grasps():
 
 # ---- the command line ---------------------------------------------------------------------
 def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "dualgrasp", *args], capture_output=True, text=True)
+    return subprocess.run(
+        [sys.executable, "-m", "dualgrasp", *args], capture_output=True, text=True
+    )
 
 
 @pytest.fixture
@@ -402,11 +427,17 @@ def test_cli_min_mu_alone_refuses_options_of_the_check(grasp_file, extra, messag
 def test_cli_bad_combinations_exit_2_in_one_line(grasp_file):
     for args, message in [
         (["check", "circle", "--angle", "20", "--min-mu"], "--min-mu needs --grasps"),
-        (["check", "--grasps", str(grasp_file), "--min-mu-rtol", "1e-3", "--angle", "20"], "--min-mu-rtol needs --min-mu"),  # fmt: skip
+        (
+            ["check", "--grasps", str(grasp_file), "--min-mu-rtol", "1e-3", "--angle", "20"],
+            "--min-mu-rtol needs --min-mu",
+        ),  # fmt: skip
         (["check", "--grasps", str(grasp_file)], "--angle --mu is required"),
         (["check", "circle"], "--angle --mu is required"),
         (["check", "--grasps", str(grasp_file), "--min-mu", "--min-mu-rtol", "0"], "--min-mu-rtol"),
     ]:
         out = _cli(*args)
         assert out.returncode == 2 and out.stdout == "", args
-        assert len(out.stderr.strip().splitlines()) == 1 and message in out.stderr, (args, out.stderr)
+        assert len(out.stderr.strip().splitlines()) == 1 and message in out.stderr, (
+            args,
+            out.stderr,
+        )

@@ -200,7 +200,10 @@ class Page(HTMLParser):
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         cls = a.get("class") or ""
-        if tag in ("h1", "h2", "h3", "h4", "p", "ul", "table", "figure", "dl") and self._block is None:
+        if (
+            tag in ("h1", "h2", "h3", "h4", "p", "ul", "table", "figure", "dl")
+            and self._block is None
+        ):
             self._block = [tag, "", len(self._stack)]
         if tag == "figure":
             self.figures.append({"caption": None})
@@ -225,7 +228,11 @@ class Page(HTMLParser):
                 self._prov = ["", ""]
         if cls in ("method-name", "cause-name") and not self._in_glossary:
             # the entry it names: its link's target (a name from an input may need escaping)
-            self._mark = ["method-" if cls == "method-name" else "cause-", "", a.get("href", "")[1:]]
+            self._mark = [
+                "method-" if cls == "method-name" else "cause-",
+                "",
+                a.get("href", "")[1:],
+            ]
         self._stack.append(tag)
 
     def handle_endtag(self, tag):
@@ -318,7 +325,9 @@ def html_problems(html: str, summary: dict) -> list[str]:
     if not page.marked <= page.defined:
         out.append(f"named but not in the glossary: {sorted(page.marked - page.defined)}")
     known = _known_names()
-    loose = {w for text in page.unmarked_cell_text for w in re.findall(r"[A-Za-z0-9_\-]+", text)} & known
+    loose = {
+        w for text in page.unmarked_cell_text for w in re.findall(r"[A-Za-z0-9_\-]+", text)
+    } & known
     if loose:
         out.append(f"method or cause names in tables not linked to the glossary: {sorted(loose)}")
     methods = set((summary.get("glossary") or {}).get("methods") or {})
@@ -333,7 +342,9 @@ def html_problems(html: str, summary: dict) -> list[str]:
     if not recorded:
         out.append("summary.json records no inputs")
     for inp in recorded:
-        if not HEX64.fullmatch(inp.get("sha256", "")) or f"sha256 {inp['sha256']}" not in prov.get("inputs", ""):
+        if not HEX64.fullmatch(inp.get("sha256", "")) or f"sha256 {inp['sha256']}" not in prov.get(
+            "inputs", ""
+        ):
             out.append(f"input {inp.get('name')} without its SHA-256 on the page")
     for pkg in ("dualgrasp", "numpy", "matplotlib"):
         if not re.search(rf"\b{pkg} \d", prov.get("versions", "")):
@@ -557,7 +568,9 @@ def test_every_report_keeps_the_contract_in_chromium(report, tmp_path):
     ).stdout  # fmt: skip
     attrs = dict(re.findall(r'data-([a-z-]+)="(\d+)"', dom))
     assert attrs, f"{kind}: the page's load check did not run"
-    assert int(attrs["images-total"]) >= 1 and attrs["images-loaded"] == attrs["images-total"], attrs
+    assert int(attrs["images-total"]) >= 1 and attrs["images-loaded"] == attrs["images-total"], (
+        attrs
+    )
     assert int(attrs["widest"]) <= 1280 and int(attrs["right"]) <= 1280, attrs
     # every number in a table drawn right-aligned, as the browser computes its style
     assert int(attrs["numeric-cells"]) > 0 and attrs["misaligned"] == "0", attrs

@@ -33,7 +33,10 @@ def test_rounded_keeps_the_stated_digits_and_drops_negative_zero():
     # two CPUs' values of the demo's probabilities (last digits apart) round to one number
     assert rounded(0.5926497340705271) == rounded(0.5926497340705272) == 0.59264973
     assert rounded(0.9999999999999949) == rounded(0.9999999999999948) == 1.0
-    assert json.dumps(rounded([-0.0, -1e-300, 3, True, None, "x"])) == '[0.0, -1e-300, 3, true, null, "x"]'
+    assert (
+        json.dumps(rounded([-0.0, -1e-300, 3, True, None, "x"]))
+        == '[0.0, -1e-300, 3, true, null, "x"]'
+    )
     assert rounded({"a": (1.23456789012, 2)}) == {"a": [1.2345679, 2]}
     assert config.REPORT_DIGITS == 8  # the figure data (GSI curves) keep 8 digits
 
@@ -46,7 +49,11 @@ def test_summary_json_is_written_rounded(tmp_path):
 
 def test_error_bounds_round_up_and_have_a_floor():
     # the quadrature's estimates on two CPUs (4.88e-15 and 5.00e-15) are one bound
-    assert _bound(4.884981308350689e-15) == _bound(4.9960036108132044e-15) == config.QUADRATURE_ERROR_FLOOR
+    assert (
+        _bound(4.884981308350689e-15)
+        == _bound(4.9960036108132044e-15)
+        == config.QUADRATURE_ERROR_FLOOR
+    )
     assert _bound(9.912788929478111e-05) == _bound(9.912788929511418e-05) == 1e-4
     assert _bound(1.2e-3) == 1.2e-3 and _bound(1.21e-3) == 1.3e-3  # rounded up: still a bound
     assert _bound(0.0) == config.QUADRATURE_ERROR_FLOOR
@@ -58,12 +65,17 @@ def test_the_best_pair_ignores_the_last_bits():
     assert best(p) == 1 and best(p[::-1]) == 1  # the first of the tied pairs, either order
     assert best(np.array([0.5, 0.5 + 1e-6, 0.1])) == 1  # a real difference still decides
     assert best(np.array([np.nan, 2.0, 1.0])) == 1
-    assert regret(np.array([1.0, 1.0 + 1e-14, 0.0]), np.array([0.4, 0.9, 1.0])) == pytest.approx(0.6)
+    assert regret(np.array([1.0, 1.0 + 1e-14, 0.0]), np.array([0.4, 0.9, 1.0])) == pytest.approx(
+        0.6
+    )
 
 
 def test_canonical_svg_rounds_coordinates_and_nothing_else():
     text = '<?xml version="1.0"?><svg version="1.1"><path id="m4a1b2c-0" d="M 10.1234567 -0.0000001 L 3.5 -0 L -12.99951 7"/></svg>'
-    assert canonical_svg(text) == '<?xml version="1.0"?><svg version="1.1"><path id="m4a1b2c-0" d="M 10.123 0 L 3.5 0 L -13 7"/></svg>'
+    assert (
+        canonical_svg(text)
+        == '<?xml version="1.0"?><svg version="1.1"><path id="m4a1b2c-0" d="M 10.123 0 L 3.5 0 L -13 7"/></svg>'
+    )
     # two coordinates a few ulps apart are one
     a, b = 123.4567891234, float(np.nextafter(123.4567891234, 200))
     assert canonical_svg(f"M {a!r} 0") == canonical_svg(f"M {b!r} 0")
@@ -72,7 +84,9 @@ def test_canonical_svg_rounds_coordinates_and_nothing_else():
 def test_committed_figures_hold_no_negative_zero_or_long_decimals():
     for svg in sorted((REPO / "reports" / "paper" / "figures").glob("*.svg")):
         text = svg.read_text()
-        assert canonical_svg(text) == text, f"{svg.name} is not canonical: regenerate with dualgrasp demo"
+        assert canonical_svg(text) == text, (
+            f"{svg.name} is not canonical: regenerate with dualgrasp demo"
+        )
 
 
 #: Other kernels on this machine: OpenBLAS's SSE-only and AVX kernels, NumPy without AVX2/FMA,

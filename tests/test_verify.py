@@ -68,7 +68,12 @@ def reduced_run(reduced_cases):
 
 # Both in the slow tier: the reduced run alone took 56 s of the default tier's 5 minutes (the
 # faults stay in the default tier one by one: test_each_dual_fault_makes_unexplained_disagreements).
-@pytest.fixture(params=[pytest.param("reduced", marks=pytest.mark.slow), pytest.param("quick", marks=pytest.mark.slow)])
+@pytest.fixture(
+    params=[
+        pytest.param("reduced", marks=pytest.mark.slow),
+        pytest.param("quick", marks=pytest.mark.slow),
+    ]
+)
 def campaign(request):
     """The reduced campaign (default tier) and the full quick one (slow tier)."""
     return request.getfixturevalue(f"{request.param}_run")

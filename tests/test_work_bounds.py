@@ -394,7 +394,9 @@ def json_texts(n: int) -> dict[str, str]:
     return {
         "compact": json.dumps(doc, separators=(",", ":")),
         "indented": json.dumps(doc, indent=2),
-        "metadata": json.dumps({**doc, "start": 0.5, "source": {"tool": "x", "ids": list(range(50))}}),  # fmt: skip
+        "metadata": json.dumps(
+            {**doc, "start": 0.5, "source": {"tool": "x", "ids": list(range(50))}}
+        ),  # fmt: skip
     }
 
 

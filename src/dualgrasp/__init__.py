@@ -23,4 +23,11 @@ from dualgrasp.compare.crosscheck import crosscheck  # noqa: E402
 from dualgrasp.grasps import GraspBatch, crosscheck_grasps, min_mu  # noqa: E402
 from dualgrasp.methods.external import MethodAdapter  # noqa: E402
 
-__all__ = ["__version__", "crosscheck", "crosscheck_grasps", "GraspBatch", "MethodAdapter", "min_mu"]
+__all__ = [
+    "__version__",
+    "crosscheck",
+    "crosscheck_grasps",
+    "GraspBatch",
+    "MethodAdapter",
+    "min_mu",
+]

@@ -650,4 +650,9 @@ MIN_MU_SOLVER_BATCH = 1
 #: MIN_MU_BAND there ("closure", wrongly: t* = 2.6e-12 with these; a 3-D 3-contact grasp of the
 #: 10,000-grasp scan). Not used for every step: they leave 2% more steps AlmostSolved, and a
 #: solver reused with its data updated in place then answers by the grasps solved before.
-MIN_MU_SOLVER_SETTINGS = {"tol_gap_abs": 1e-11, "tol_gap_rel": 1e-11, "tol_feas": 1e-11, "tol_ktratio": 1e-9}
+MIN_MU_SOLVER_SETTINGS = {
+    "tol_gap_abs": 1e-11,
+    "tol_gap_rel": 1e-11,
+    "tol_feas": 1e-11,
+    "tol_ktratio": 1e-9,
+}

@@ -91,7 +91,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="uncertain friction in the robust probability: mu ~ N(tan(angle), SD^2), clipped at 0",
     )  # fmt: skip
     p.add_argument("--mode", choices=MODES, default="any", help="finger orientations allowed")
-    p.add_argument("--seed", type=int_in(0), default=COMPARE_SEED, help="seed of the draws and bootstrap (an integer >= 0)")
+    p.add_argument(
+        "--seed",
+        type=int_in(0),
+        default=COMPARE_SEED,
+        help="seed of the draws and bootstrap (an integer >= 0)",
+    )
     p.add_argument(
         "--workers", type=positive_int, metavar="K",
         help="run the tasks on a Dask LocalCluster of K processes (default: in this process)",

@@ -242,7 +242,9 @@ class _Worker:
                 return index, t, codes
         else:
             logger.debug(
-                "batch of %d pairs ended %s; re-solving its pairs one by one", index.size, sol.status
+                "batch of %d pairs ended %s; re-solving its pairs one by one",
+                index.size,
+                sol.status,
             )
             t = np.empty(index.size)
             codes = np.empty(index.size, dtype=np.int8)
@@ -272,7 +274,11 @@ class _Worker:
         gap_rel = float(getattr(self.settings, "tol_gap_rel", 1e-8))
         allowed = gap_abs + gap_rel * float(np.nansum(np.abs(t)))
         own = gap_abs + gap_rel * np.maximum(1.0, np.abs(t))
-        return np.isfinite(t) & (allowed > own) & ((np.abs(t) <= 10.0 * allowed) | (allowed > 10.0 * own))
+        return (
+            np.isfinite(t)
+            & (allowed > own)
+            & ((np.abs(t) <= 10.0 * allowed) | (allowed > 10.0 * own))
+        )
 
     def solve_each(
         self, index: NDArray[np.intp]

@@ -45,7 +45,9 @@ def _angle(u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.float64
     return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), (u * v).sum(axis=-1))
 
 
-def coplanar(d: NDArray[np.float64], n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.bool_]:
+def coplanar(
+    d: NDArray[np.float64], n1: NDArray[np.float64], n2: NDArray[np.float64]
+) -> NDArray[np.bool_]:
     """Two 3-D contacts whose unit line ``d`` and normals are coplanar (``|det[d, n1, n2]| <
     COPLANAR_RTOL``): where the soft line test is exact, both ways (docs/method.md#n-contact-oracles)."""
     return np.abs(np.einsum("ij,ij->i", d, np.cross(n1, n2))) < COPLANAR_RTOL

@@ -522,4 +522,3 @@ def min_mu(
     est = np.isin(status, (_CONVERGED, _RESOLUTION, _BELOW, _MAXROUNDS, _INCONCLUSIVE)) & (method == _BISECT) & np.isfinite(upper)  # fmt: skip
     mu_star[est] = np.where(np.isfinite(blo[est]), 0.5 * (blo[est] + bhi[est]), 0.5 * (lower[est] + upper[est]))  # fmt: skip
     return finish()
-

@@ -443,7 +443,9 @@ def read_shape_csv(path: str | Path) -> Shape:
         raise InputError(f"{path}: malformed CSV: no vertices")
     try:
         return shapes.polygon(
-            rows, name=token(path.stem, None), source={"type": "file", "format": "csv", "path": str(path)}
+            rows,
+            name=token(path.stem, None),
+            source={"type": "file", "format": "csv", "path": str(path)},
         )
     except ShapeError as exc:
         raise ShapeError(f"{path}: {exc}") from None

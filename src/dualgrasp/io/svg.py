@@ -389,7 +389,10 @@ def load_svg(
     }
     try:
         return shapes.polygon(
-            pts, name=token(svg_id or element_id or path.stem, None), source=source, notes=tuple(notes)
+            pts,
+            name=token(svg_id or element_id or path.stem, None),
+            source=source,
+            notes=tuple(notes),
         )
     except ShapeError as exc:
         raise ShapeError(f"{name}: the outline ({_label(element)}) is not a simple polygon: {exc}") from None  # fmt: skip

@@ -175,14 +175,38 @@ def _regret(summary: dict[str, Any]) -> Any:
 #: The glossary of the comparison: its measures, targets and baseline (the names its tables
 #: and figures use), and the methods it names.
 GLOSSARY: dict[str, dict[str, str]] = {
-    "GSI": {"kind": "measure", "description": "the Grasp Stability Index of the paper (eq. 5): how far the grasp line sits inside both friction cones in the dual plane, from 0 to tan(theta); divided by tan(theta) in the figures to compare angles"},  # fmt: skip
-    "epsilon (L1)": {"kind": "measure", "description": "the Ferrari-Canny epsilon with the L1 (sum of contact forces) norm: the radius of the largest wrench ball the grasp resists with unit total force"},  # fmt: skip
-    "angular margin": {"kind": "measure", "description": "how far inside both friction cones the grasp line is, in radians (theta minus the larger angle between the line and a contact normal); negative outside"},  # fmt: skip
-    "region radius": {"kind": "robustness target", "description": "the half-width r of the largest pair of contact regions (each contact may slide by up to r along the contour) inside which every pair stays force closure, in units of the perimeter; exact on polygons, bounded on a force-closure map for smooth shapes"},  # fmt: skip
-    "robust probability": {"kind": "robustness target", "description": "the probability that the pair stays force closure when each contact slides by Gaussian noise of standard deviation sigma x perimeter (Monte Carlo)"},  # fmt: skip
-    "random choice": {"kind": "baseline", "description": "a grasp chosen uniformly among the pairs: its regret is the mean loss, what a measure must beat"},  # fmt: skip
-    "closed_form": {"kind": "built-in method", "description": "the two-sided Nguyen test (squeeze and spread), closed form: it decides which pairs are force closure"},  # fmt: skip
-    "dual": {"kind": "built-in method", "description": "the paper's dual-space test: graspable when the grasp line lies in both friction double cones, blind to which way a finger pushes"},  # fmt: skip
+    "GSI": {
+        "kind": "measure",
+        "description": "the Grasp Stability Index of the paper (eq. 5): how far the grasp line sits inside both friction cones in the dual plane, from 0 to tan(theta); divided by tan(theta) in the figures to compare angles",
+    },  # fmt: skip
+    "epsilon (L1)": {
+        "kind": "measure",
+        "description": "the Ferrari-Canny epsilon with the L1 (sum of contact forces) norm: the radius of the largest wrench ball the grasp resists with unit total force",
+    },  # fmt: skip
+    "angular margin": {
+        "kind": "measure",
+        "description": "how far inside both friction cones the grasp line is, in radians (theta minus the larger angle between the line and a contact normal); negative outside",
+    },  # fmt: skip
+    "region radius": {
+        "kind": "robustness target",
+        "description": "the half-width r of the largest pair of contact regions (each contact may slide by up to r along the contour) inside which every pair stays force closure, in units of the perimeter; exact on polygons, bounded on a force-closure map for smooth shapes",
+    },  # fmt: skip
+    "robust probability": {
+        "kind": "robustness target",
+        "description": "the probability that the pair stays force closure when each contact slides by Gaussian noise of standard deviation sigma x perimeter (Monte Carlo)",
+    },  # fmt: skip
+    "random choice": {
+        "kind": "baseline",
+        "description": "a grasp chosen uniformly among the pairs: its regret is the mean loss, what a measure must beat",
+    },  # fmt: skip
+    "closed_form": {
+        "kind": "built-in method",
+        "description": "the two-sided Nguyen test (squeeze and spread), closed form: it decides which pairs are force closure",
+    },  # fmt: skip
+    "dual": {
+        "kind": "built-in method",
+        "description": "the paper's dual-space test: graspable when the grasp line lies in both friction double cones, blind to which way a finger pushes",
+    },  # fmt: skip
 }
 
 
@@ -203,7 +227,17 @@ def _findings(s: dict[str, Any]) -> list[Any]:
                   f"{c['fc_gsi_zero']:,} force-closure pairs have GSI 0 (a wrapped, degenerate standardised segment)."])  # fmt: skip
     return findings_section(
         items,
-        after=[("p", [f"Headline over {c['tasks']} tasks ({c['shapes']} shapes x angles), {c['pairs']:,} ordered pairs, {c['fc_pairs']:,} of them force closure by ", _m("closed_form"), "."], "")],  # fmt: skip
+        after=[
+            (
+                "p",
+                [
+                    f"Headline over {c['tasks']} tasks ({c['shapes']} shapes x angles), {c['pairs']:,} ordered pairs, {c['fc_pairs']:,} of them force closure by ",
+                    _m("closed_form"),
+                    ".",
+                ],
+                "",
+            )
+        ],  # fmt: skip
     )
 
 
