@@ -23,7 +23,9 @@ def test_bench_quick_json_has_every_key(cli):
     assert r.returncode == 0, r.stderr
     d = r.json()
     assert set(d["pairs_per_s"]) == PAIRS_KEYS
-    assert set(d["ratios"]) == {"dual/closed_form", "lp/lp_cvxpy", "socp/socp_cvxpy"} | BASELINE_RATIOS
+    assert (
+        set(d["ratios"]) == {"dual/closed_form", "lp/lp_cvxpy", "socp/socp_cvxpy"} | BASELINE_RATIOS
+    )
     assert set(d["audit_shapes_per_s"]) == {"1", "2"}
     values = [*d["pairs_per_s"].values(), *d["ratios"].values(), *d["audit_shapes_per_s"].values()]
     assert all(isinstance(v, float) and math.isfinite(v) and v > 0 for v in values)
@@ -37,7 +39,10 @@ def test_bench_quick_json_has_every_key(cli):
         d["extra_pairs_per_s"]["dual_random"] / d["extra_pairs_per_s"]["baseline_random"]
     )
     # The baseline's sign and the closed form's verdict agree on every pair (same arithmetic).
-    assert d["checks"] == {"baseline_verdict_mismatches": 0, "baseline_verdict_mismatches_random": 0}
+    assert d["checks"] == {
+        "baseline_verdict_mismatches": 0,
+        "baseline_verdict_mismatches_random": 0,
+    }
     # Two methods keep 6 bytes a pair (14 with epsilon), at most the goal's 16.
     mem = d["memory_bytes_per_pair"]
     assert mem["dual,closed_form"] == pytest.approx(6.0, abs=0.01)
@@ -60,16 +65,27 @@ def test_bench_quick_json_has_every_key(cli):
     mesh = d["meshes"]
     assert mesh["objects"] == ["box"] and mesh["grasps"] == 20 and len(mesh["angles"]) == 2
     assert mesh["grasps_per_second"]["end_to_end"] > 0
+    # Section startup (issue 25): whole-process figures, each judged against its goal.
+    st = d["startup"]
+    assert set(st["seconds"]) == {"interpreter", "help", "gsi_warm", "gsi_cold"}
+    assert st["seconds"]["interpreter"] < st["seconds"]["gsi_warm"]  # gsi does work after start
+    assert all(v > 0 for v in [*st["seconds"].values(), *st["peak_mb"].values()])
+    for name in ("help_s", "gsi_warm_s", "gsi_cold_s", "gsi_peak_mb"):
+        g = d["goals"][f"startup_{name}"]
+        assert g["measured"] == st["goals_measured"][name] and g["met"] is (
+            g["measured"] <= g["goal"]
+        )
     assert d["skipped"] == []
 
 
 @pytest.mark.slow  # kept in the slow tier to hold the default under 5 min
 def test_bench_skip_leaves_sections_out(cli):
-    r = cli("bench", "--quick", "--json", "--skip", "audit,grasps,meshes", timeout=240)
+    r = cli("bench", "--quick", "--json", "--skip", "audit,grasps,meshes,startup", timeout=240)
     assert r.returncode == 0, r.stderr
     d = r.json()
-    assert d["skipped"] == ["audit", "grasps", "meshes"]
+    assert d["skipped"] == ["audit", "grasps", "meshes", "startup"]
     assert d["grasps"] == {} and d["meshes"] == {} and d["audit_shapes_per_s"] == {}
+    assert d["startup"] == {} and not any(k.startswith("startup_") for k in d["goals"])
     assert set(d["pairs_per_s"]) == PAIRS_KEYS
 
 

@@ -28,6 +28,13 @@ from dualgrasp.verify.faults import inject
 cf = importlib.import_module("dualgrasp.closure.closed_form")
 
 
+@pytest.fixture(autouse=True)
+def compiled_kernels(monkeypatch: pytest.MonkeyPatch) -> None:
+    """These references check the compiled code: compile on the first call, whatever the size
+    (small calls would otherwise run interpreted; tests/test_jit.py checks that the two agree)."""
+    monkeypatch.setenv("DUALGRASP_JIT", "always")
+
+
 def same(a: np.ndarray, b: np.ndarray) -> bool:
     """Equal bit for bit, NaN where NaN, and the same sign of zero."""
     a, b = np.asarray(a), np.asarray(b)

@@ -15,13 +15,35 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-# The function shadows its submodule's attribute on purpose (the submodule is imported
-# first, then the name is rebound). cvxpy and matplotlib stay unimported.
-from dualgrasp.compare.crosscheck import crosscheck  # noqa: E402
+import importlib
+from typing import TYPE_CHECKING, Any
 
-# n-contact grasps in 2-D and 3-D (a GraspBatch or a grasp file; docs/method.md#robustness).
-from dualgrasp.grasps import GraspBatch, crosscheck_grasps, min_mu  # noqa: E402
-from dualgrasp.methods.external import MethodAdapter  # noqa: E402
+# The public names, each imported on first use (PEP 562), so that `import dualgrasp` (and with
+# it every command, `dualgrasp --help` first) loads neither numpy's consumers nor the oracles
+# until a name is asked for.
+_LAZY: dict[str, str] = {
+    "crosscheck": "dualgrasp.compare.crosscheck",
+    "crosscheck_grasps": "dualgrasp.grasps",
+    "GraspBatch": "dualgrasp.grasps",
+    "min_mu": "dualgrasp.grasps",
+    "MethodAdapter": "dualgrasp.methods.external",
+}
+
+if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
+    from dualgrasp.compare.crosscheck import crosscheck
+    from dualgrasp.grasps import GraspBatch, crosscheck_grasps, min_mu
+    from dualgrasp.methods.external import MethodAdapter
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'dualgrasp' has no attribute {name!r}")
+    return getattr(importlib.import_module(_LAZY[name]), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "__version__",

@@ -2,9 +2,24 @@
 
 A hot formula is written once, as a plain loop over pairs in a function decorated with
 :func:`kernel`; the public, vectorised function beside it (``segments_intersect``,
-``line_to_point``, ...) checks and broadcasts its arguments and calls the kernel. numba is
-imported, and each kernel compiled (or read back from its on-disk cache), on the kernel's
-first call, so a command that never runs one does not pay numba's import.
+``line_to_point``, ...) checks and broadcasts its arguments and calls the kernel.
+
+A kernel runs in one of two ways, with the same source and the same values bit for bit:
+
+- **interpreted**, as the plain Python function, while the arrays it has been given in this
+  process hold at most :data:`dualgrasp.config.KERNEL_INTERPRET_WORK` elements in all: a small
+  job (one shape, a few hundred pairs) then never imports numba (about 0.4 s and 100 MB) nor
+  reads compiled code back from disk (about 0.1 s a kernel), let alone compiles it (seconds on
+  the first run after an install);
+- **compiled** by numba from the first call past that budget on (or read back from its
+  on-disk cache), for the rest of the process.
+
+A call with no array among its arguments (a scalar helper, called from an interpreted
+kernel: a compiled one has its helpers inlined) is always interpreted.
+``DUALGRASP_JIT=always`` compiles on the first call (the behaviour before the budget);
+``NUMBA_DISABLE_JIT=1``, numba's own switch, interprets every call (a debugger, coverage).
+The tests replay every kernel call of a corpus of jobs both ways and compare the outputs
+bit for bit (tests/test_jit.py).
 
 The settings, and why:
 
@@ -14,10 +29,15 @@ The settings, and why:
   ``ZeroDivisionError``.
 - no ``fastmath``: every operation is IEEE arithmetic in the order written, with no
   reassociation and no fused multiply-add, so a kernel's values are those of the numpy
-  expressions it replaced, bit for bit. Only ``+ - * /``, comparisons, ``abs``, ``sqrt`` and
-  ``hypot`` (both correctly rounded or libm's on either side) go into kernels: numpy's own
-  ``tan``, ``arctan`` and ``arctan2`` use SIMD code that differs from libm's in the last bit,
-  so formulas that need them stay in numpy.
+  expressions it replaced, bit for bit. Only ``+ - * /``, comparisons, ``abs``, ``min``,
+  ``max``, ``np.sqrt`` and ``np.hypot`` go into kernels: numpy's own ``tan``, ``arctan`` and
+  ``arctan2`` use SIMD code that differs from libm's in the last bit, so formulas that need
+  them stay in numpy. ``np.hypot``, not ``math.hypot``: numba and numpy both call libm's
+  ``hypot``, while CPython's ``math.hypot`` has its own algorithm (it differs from libm's in
+  the last bit on about 1 pair in 400), so only ``np.hypot`` gives the same value
+  interpreted and compiled; ``np.sqrt``, not ``math.sqrt``, for the same reason as
+  ``error_model``: on numpy scalars, ``x / 0`` and ``sqrt(-1)`` give inf and NaN instead of
+  raising, as compiled code does.
 - ``cache=True``: compiled code is kept on disk, so only the first process after an install
   compiles (a few seconds). numba checks only the calling function's own file before it
   reuses a compiled kernel, while a kernel inlines the kernels it calls from other modules;
@@ -43,6 +63,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import math
 import os
 import tempfile
 import threading
@@ -50,6 +71,10 @@ import types
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
+
+import numpy as np
+
+from dualgrasp.config import KERNEL_INTERPRET_WORK
 
 __all__ = ["kernel", "OPTIONS", "cache_dir", "source_digest", "nan_max", "nan_min"]
 
@@ -75,6 +100,9 @@ class _Kernel:
         self.py_func = fn
         self._options = options
         self._compiled: Callable[..., Any] | None = None
+        # Elements of the arrays interpreted so far (see the module's docstring). Threads may
+        # race on it: a call more or fewer interpreted changes no value.
+        self._interpreted = 0
 
     def compiled(self) -> Callable[..., Any]:
         """The numba dispatcher (compiling on first use)."""
@@ -110,10 +138,37 @@ class _Kernel:
         return linked
 
     def __call__(self, *args: Any) -> Any:
+        work = [a.size for a in args if isinstance(a, np.ndarray)]
+        if not work:
+            # A scalar helper called from an interpreted kernel (a compiled one has it inlined).
+            return self.py_func(*args)
+        compiled = self._compiled
+        if compiled is not None:
+            return compiled(*args)
+        if _interpret(self, math.fsum(work)):
+            # error_model="numpy" (x / 0 is inf or NaN, silently), as compiled.
+            with np.errstate(all="ignore"):
+                return self.py_func(*args)
         return self.compiled()(*args)
 
     def __repr__(self) -> str:
         return f"<kernel {self.py_func.__module__}.{self.py_func.__qualname__}>"
+
+
+def _interpret(k: _Kernel, work: float) -> bool:
+    """Whether a call of ``k`` on arrays of ``work`` elements runs as plain Python.
+
+    The budget of the module's docstring, and its two switches.
+    """
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        return True
+    if os.environ.get("DUALGRASP_JIT") == "always":
+        return False
+    total = k._interpreted + work
+    if total > KERNEL_INTERPRET_WORK:
+        return False
+    k._interpreted = int(total)
+    return True
 
 
 def kernel(fn: Callable[..., Any]) -> Callable[..., Any]:
@@ -130,7 +185,8 @@ def kernel(fn: Callable[..., Any]) -> Callable[..., Any]:
     Returns
     -------
     callable
-        Calls the compiled ``fn``; ``.py_func`` is the plain function.
+        Calls ``fn``, interpreted or compiled (see the module's docstring); ``.py_func`` is
+        the plain function.
     """
     return _Kernel(fn, OPTIONS)
 

@@ -22,6 +22,10 @@
   (:func:`dualgrasp.grasps.bench.bench_grasps`);
 - section ``meshes`` (issue 17): grasps sampled and analysed per second on one core, all
   three analyses (:func:`dualgrasp.mesh.bench.mesh_throughput`);
+- section ``startup`` (issue 25): whole-process seconds and peak memory of small commands
+  (``dualgrasp --help``; ``dualgrasp gsi paper-quadrangle --angle 30`` warm, and cold: a
+  fresh kernel cache, as on the first run after an install), each a fresh interpreter, the
+  bare interpreter's start beside them (:func:`startup_times`);
 - the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths) and of issue 19 (>= 50,000
   pairs/s for the direct solver on one core, closed form >= 1.0 and dual >= 0.5 times the
   baseline, <= 16 bytes a pair), each with the measured value and whether it is met.
@@ -52,8 +56,11 @@ __all__ = [
     "MEMORY_GOAL",
     "RATIO_GOALS",
     "SECTIONS",
+    "STARTUP_COMMANDS",
+    "STARTUP_GOALS",
     "machine_info",
     "run_bench",
+    "startup_times",
 ]
 
 log = logging.getLogger(__name__)
@@ -84,7 +91,21 @@ ProgressFn = Callable[[str, int, int], None]
 
 #: Sections a run may skip (``dualgrasp bench --skip``); the vectorised paths, the memory and
 #: the solvers always run (every ratio needs them).
-SECTIONS = ("audit", "grasps", "meshes")
+SECTIONS = ("audit", "grasps", "meshes", "startup")
+
+#: Issue 25's start-up goals: whole-process seconds (best of the repeats) and the ``gsi``
+#: command's peak resident memory, MB (at most each).
+STARTUP_GOALS: dict[str, float] = {
+    "help_s": 0.3,
+    "gsi_warm_s": 0.6,
+    "gsi_cold_s": 1.5,
+    "gsi_peak_mb": 100.0,
+}
+#: The commands timed by section ``startup`` (arguments of ``python -m dualgrasp``).
+STARTUP_COMMANDS: dict[str, tuple[str, ...]] = {
+    "help": ("--help",),
+    "gsi": ("gsi", "paper-quadrangle", "--angle", "30"),
+}
 
 
 @dataclass(frozen=True)
@@ -125,6 +146,8 @@ class BenchResult:
     meshes : dict
         Section ``meshes``: :func:`dualgrasp.mesh.bench.mesh_throughput`'s dict; empty when
         skipped.
+    startup : dict
+        Section ``startup``: :func:`startup_times`'s dict; empty when skipped.
     skipped : list of str
         The sections not run.
     """
@@ -142,6 +165,7 @@ class BenchResult:
     checks: dict[str, Any] = field(default_factory=dict)
     grasps: dict[str, Any] = field(default_factory=dict)
     meshes: dict[str, Any] = field(default_factory=dict)
+    startup: dict[str, Any] = field(default_factory=dict)
     skipped: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
@@ -243,7 +267,7 @@ def run_bench(
     >>> run_bench(skip=("plots",))
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.InputError: unknown bench section 'plots' (choose from audit, grasps, meshes)
+    dualgrasp.errors.InputError: unknown bench section 'plots' (choose from audit, grasps, meshes, startup)
     """
     from dualgrasp.errors import InputError
     from dualgrasp.geometry import shapes
@@ -256,7 +280,7 @@ def run_bench(
     cfg = _bench_config(quick)
     steps = ["vectorised", "memory", "direct", "cvxpy"]
     steps += [] if "audit" in skip else ["audit 1 worker", "audit 2 workers"]
-    steps += [name for name in ("grasps", "meshes") if name not in skip]
+    steps += [name for name in ("grasps", "meshes", "startup") if name not in skip]
     step = _step_reporter(steps, progress)
 
     theta = math.radians(cfg["half_angle_deg"])
@@ -292,6 +316,10 @@ def run_bench(
     if "meshes" not in skip:
         step("meshes")
         meshes = _mesh_rates(cfg)
+    startup: dict[str, Any] = {}
+    if "startup" not in skip:
+        step("startup")
+        startup = startup_times(cfg["startup_repeats"])
     if progress is not None:
         progress("done", len(steps), len(steps))
     cfg.update({"vector_pairs": m, "solver_pairs": len(sp[0])})
@@ -301,7 +329,7 @@ def run_bench(
         ratios=ratios,
         audit_shapes_per_s=audit_rate,
         extra_pairs_per_s=extra,
-        goals=_goals(rate, extra, ratios, memory),
+        goals=_goals(rate, extra, ratios, memory, startup),
         machine=machine,
         config=cfg,
         cluster_start_s=starts,
@@ -310,6 +338,7 @@ def run_bench(
         checks=checks,
         grasps=grasps,
         meshes=meshes,
+        startup=startup,
         skipped=[name for name in SECTIONS if name in skip],
     )
 
@@ -337,6 +366,8 @@ def _bench_config(quick: bool) -> dict[str, Any]:
         # Section meshes: grasps per object and the objects.
         "mesh_grasps": 20 if quick else 200,
         "mesh_objects": ("box",) if quick else ("box", "cylinder", "sphere"),
+        # Section startup: fresh processes per command and state.
+        "startup_repeats": 1 if quick else 5,
     }
 
 
@@ -346,7 +377,12 @@ def _grasp_rates(cfg: dict[str, Any]) -> dict[str, Any]:
 
     rows = bench_grasps(ns=cfg["grasp_ns"], count=cfg["grasp_count"], slow_count=cfg["grasp_slow_count"])  # fmt: skip
     return {
-        "config": {"ns": list(cfg["grasp_ns"]), "dims": [2, 3], "count": cfg["grasp_count"], "slow_count": cfg["grasp_slow_count"]},  # fmt: skip
+        "config": {
+            "ns": list(cfg["grasp_ns"]),
+            "dims": [2, 3],
+            "count": cfg["grasp_count"],
+            "slow_count": cfg["grasp_slow_count"],
+        },  # fmt: skip
         "rows": rows,
         "ratios": speed_ratios(rows),
     }
@@ -438,7 +474,7 @@ def _ratios(rate: dict[str, float], extra: dict[str, float]) -> dict[str, float]
     return out
 
 
-def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, float], memory: dict[str, float]) -> dict[str, dict[str, Any]]:  # fmt: skip
+def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, float], memory: dict[str, float], startup: dict[str, Any]) -> dict[str, dict[str, Any]]:  # fmt: skip
     goals = {}
     for name, goal in GOALS.items():
         value = rate.get(name, extra.get(name))
@@ -448,7 +484,74 @@ def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, fl
         goals[name] = {"goal": goal, "measured": value, "met": bool(value is not None and value >= goal)}  # fmt: skip
     mem = memory.get("dual,closed_form")
     goals["bytes_per_pair"] = {"goal": MEMORY_GOAL, "measured": mem, "at_most": True, "met": bool(mem is not None and mem <= MEMORY_GOAL)}  # fmt: skip
+    for name, goal in STARTUP_GOALS.items() if startup else ():
+        value = startup["goals_measured"][name]
+        goals[f"startup_{name}"] = {"goal": goal, "measured": value, "at_most": True, "met": bool(value <= goal)}  # fmt: skip
     return goals
+
+
+def _one_process(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall seconds and peak resident MB of one process running ``argv`` to its end."""
+    import subprocess
+
+    t = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
+    assert proc.stderr is not None
+    err = proc.stderr.read()  # to its end: a full pipe would block the child
+    _, status, usage = os.wait4(proc.pid, 0)  # the child's own usage (not every child's)
+    seconds = time.perf_counter() - t
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    proc.stderr.close()
+    if proc.returncode != 0:
+        raise RuntimeError(f"bench: {' '.join(argv[2:])} exited {proc.returncode}: {err[-300:].decode(errors='replace')}")  # fmt: skip
+    return seconds, usage.ru_maxrss / 1024.0  # ru_maxrss is in KB on Linux
+
+
+def startup_times(repeats: int = 5) -> dict[str, Any]:
+    """Whole-process seconds and peak MB of the small commands (issue 25), fresh each time.
+
+    Each command of :data:`STARTUP_COMMANDS` runs ``repeats`` times as
+    ``python -m dualgrasp ...`` in a fresh interpreter: ``warm`` with the kernel cache as it
+    is, and ``gsi`` also ``cold``, with an empty kernel cache of its own (``NUMBA_CACHE_DIR``),
+    as on the first run after ``pip install``. ``python -c pass`` gives the interpreter's own
+    start on this machine, in the same run.
+
+    Returns
+    -------
+    dict
+        ``seconds`` (best) and ``median_seconds`` per ``interpreter``, ``help``, ``gsi_warm``,
+        ``gsi_cold``; ``peak_mb`` per the same; ``goals_measured`` (the values
+        :data:`STARTUP_GOALS` judges); ``repeats``.
+    """
+    import statistics
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_DISABLE_JIT", "DUALGRASP_JIT")}
+    runs: dict[str, list[tuple[float, float]]] = {}
+    py = [sys.executable]
+    with tempfile.TemporaryDirectory(prefix="dualgrasp-startup-") as tmp:
+        for r in range(repeats):
+            runs.setdefault("interpreter", []).append(_one_process(py + ["-c", "pass"], env))
+            runs.setdefault("help", []).append(_one_process(py + ["-m", "dualgrasp", *STARTUP_COMMANDS["help"]], env))  # fmt: skip
+            gsi = py + ["-m", "dualgrasp", *STARTUP_COMMANDS["gsi"]]
+            runs.setdefault("gsi_warm", []).append(_one_process(gsi, env))
+            cold = dict(env, NUMBA_CACHE_DIR=os.path.join(tmp, f"cold-{r}"))
+            runs.setdefault("gsi_cold", []).append(_one_process(gsi, cold))
+    seconds = {k: min(t for t, _ in v) for k, v in runs.items()}
+    peak = {k: max(m for _, m in v) for k, v in runs.items()}
+    return {
+        "seconds": seconds,
+        "median_seconds": {k: statistics.median(t for t, _ in v) for k, v in runs.items()},
+        "peak_mb": peak,
+        "goals_measured": {
+            "help_s": seconds["help"],
+            "gsi_warm_s": seconds["gsi_warm"],
+            "gsi_cold_s": seconds["gsi_cold"],
+            "gsi_peak_mb": max(peak["gsi_warm"], peak["gsi_cold"]),
+        },
+        "commands": {k: " ".join(v) for k, v in STARTUP_COMMANDS.items()},
+        "repeats": repeats,
+    }
 
 
 def _load_baseline() -> Callable[..., Any] | None:

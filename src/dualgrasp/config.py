@@ -129,6 +129,10 @@ MODES: tuple[str, ...] = ("any", "squeeze", "spread")
 #: (the registry's backends; ``both`` runs every program on each).
 SOLVER_CHOICES: tuple[str, ...] = ("direct", "cvxpy", "both")
 
+#: The built-in methods run when the user names none (``--methods``), in report order. Here,
+#: not in the registry, so that building the command line's help imports no method.
+DEFAULT_METHODS: tuple[str, ...] = ("dual", "dual_projective", "closed_form", "lp", "socp")
+
 #: Half-width of the boundary band, radians (docs/method.md#causes). Pairs whose
 #: closed-form margin is within it are decided differently by exact arithmetic, a solver
 #: with tolerance 1e-8 and the dual construction's floating point: none of them is a bug.
@@ -574,6 +578,17 @@ def cap_workers(requested: int) -> int:
 def default_workers(cap: int = MAX_WORKERS) -> int:
     """Threads or processes for parallel work: the cores available, at most ``cap``."""
     return max(1, min(cap, available_cores()))
+
+
+#: Elements (of all the arrays passed, in all the calls) up to which a compiled kernel runs as
+#: plain Python in a process before numba compiles it (dualgrasp._jit): below it, a small job
+#: pays neither numba's import (0.3 s, 100 MB) nor reading compiled code back (about 0.09 s a
+#: kernel). Interpreted, a kernel costs 5-9 us an element, so past about 15,000 elements
+#: reading it back would have been cheaper; the budget is twice that, so that the paper's
+#: example (`dualgrasp gsi paper-quadrangle --angle 30`, busiest kernel 26,700 elements, 13
+#: kernels in 0.3 s interpreted against 1.2 s for numba's import and its cache) never
+#: imports numba, and a kernel wastes at most about 0.2 s before it is compiled.
+KERNEL_INTERPRET_WORK = 30_000
 
 
 # ---- Work bounds (issue 27; README "Input bounds"): time bounds where the size bounds above

@@ -13,7 +13,13 @@ from collections.abc import Callable
 from typing import Any
 
 from dualgrasp._files import atomic_write_text  # the one atomic writer (re-exported)
-from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, MODES, SOLVER_CHOICES
+from dualgrasp.config import (
+    DEFAULT_BAND,
+    DEFAULT_BASE_HEIGHT,
+    DEFAULT_METHODS,
+    MODES,
+    SOLVER_CHOICES,
+)
 
 __all__ = [
     "METHODS_HELP",
@@ -156,19 +162,13 @@ def findings_status(command: str, problems: list[str], exit_zero: bool = False) 
     return EXIT_OK if exit_zero else EXIT_FINDINGS
 
 
-def _methods_help() -> str:
-    # From the registry (importing dualgrasp already loads it): the defaults and where the
-    # full list is.
-    from dualgrasp.methods.registry import default_method_names
-
-    return (
-        "comma-separated built-in method names (`dualgrasp methods` lists them; default: "
-        + ",".join(default_method_names()) + ")"
-    )
-
-
-#: The ``--methods`` help of every command.
-METHODS_HELP = _methods_help()
+#: The ``--methods`` help of every command (from config, so that no method is imported to
+#: build the parser).
+METHODS_HELP = (
+    "comma-separated built-in method names (`dualgrasp methods` lists them; default: "
+    + ",".join(DEFAULT_METHODS)
+    + ")"
+)
 
 
 def number_in(lo: float, hi: float = math.inf, *, open_lo: bool = False, open_hi: bool = False) -> Callable[[str], float]:  # fmt: skip
@@ -195,7 +195,11 @@ def number_in(lo: float, hi: float = math.inf, *, open_lo: bool = False, open_hi
             v = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        ok = math.isfinite(v) and (v > lo if open_lo else v >= lo) and (v < hi if open_hi else v <= hi)
+        ok = (
+            math.isfinite(v)
+            and (v > lo if open_lo else v >= lo)
+            and (v < hi if open_hi else v <= hi)
+        )
         if not ok:
             raise argparse.ArgumentTypeError(f"expected {want}, got {text!r}")
         return v

@@ -24,7 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument(
         "--skip", default="", metavar="SECTIONS",
-        help="comma-separated sections not to run: audit, grasps, meshes (default: run all)",
+        help="comma-separated sections not to run: audit, grasps, meshes, startup (default: run all)",
     )  # fmt: skip
     p.set_defaults(run=run)
 
@@ -113,9 +113,25 @@ def _print_sections(r: Any) -> None:
         g = r.grasps
         print(f"n-contact grasps/s ({g['config']['count']:,} grasps per oracle, {g['config']['slow_count']:,} for cvxpy and qhull, hard contacts):")  # fmt: skip
         for row in g["rows"]:
-            print(f"  {row['method']:<22} d={row['dim']} n={row['n']} {row['grasps_per_s']:>12,.0f}")
+            print(
+                f"  {row['method']:<22} d={row['dim']} n={row['n']} {row['grasps_per_s']:>12,.0f}"
+            )
         for q in g["ratios"]:
             print(f"  {q['family'] + '/' + q['family'] + '_cvxpy':<22} d={q['dim']} n={q['n']} {q['ratio']:>12.1f}  (direct / cvxpy)")  # fmt: skip
+    if r.startup:
+        st, goals = r.startup, r.goals
+
+        def goal(key: str, unit: str) -> str:
+            g = goals.get(f"startup_{key}")
+            return "" if g is None else f" (<= {g['goal']:g} {unit}: {'met' if g['met'] else 'NOT met'})"  # fmt: skip
+
+        print(f"start-up (whole process, best of {st['repeats']}; cold: an empty kernel cache, as after an install):")  # fmt: skip
+        rows = (("interpreter", "python -c pass", ""), ("help", "dualgrasp " + st["commands"]["help"], goal("help_s", "s")), ("gsi_warm", "dualgrasp " + st["commands"]["gsi"], goal("gsi_warm_s", "s")), ("gsi_cold", "  the same, cold", goal("gsi_cold_s", "s")))  # fmt: skip
+        for key, label, note in rows:
+            print(
+                f"  {label:<42} {st['seconds'][key]:>6.2f} s{note}  {st['peak_mb'][key]:>5.0f} MB"
+            )
+        print(f"  peak memory of gsi{'':<24} {st['goals_measured']['gsi_peak_mb']:>6.0f} MB{goal('gsi_peak_mb', 'MB')}")  # fmt: skip
     if r.meshes:
         m = r.meshes
         gps = m["grasps_per_second"]

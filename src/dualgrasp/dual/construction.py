@@ -513,7 +513,7 @@ def _landing_kernel(px, py, tan_a, a, sign, y_r, target, tt, again, a2):  # noqa
 def _within(v, rel, x, y, y_r):  # noqa: ANN001, ANN202
     # v <= rel * max(|P|, |y_R|), P = (x, y): the cheap bound 2 (|x| + |y| + |y_R|) of the
     # scale first (most pairs are far from the threshold), libm's hypot only near it.
-    return v <= rel * (2.0 * (abs(x) + abs(y) + abs(y_r))) and v <= rel * max(math.hypot(x, y), abs(y_r))  # fmt: skip
+    return v <= rel * (2.0 * (abs(x) + abs(y) + abs(y_r))) and v <= rel * max(np.hypot(x, y), abs(y_r))  # fmt: skip
 
 
 @kernel
@@ -919,7 +919,7 @@ def _det1(a0, a1, a2, b0, b1, b2, c0, c1, c2):  # noqa: ANN001, ANN202, PLR0913
 
 @kernel
 def _norm1(a0, a1, a2):  # noqa: ANN001, ANN202
-    return math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+    return np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
 
 
 def _in_double_cone(ell: Vec3, X: Array, n: Array, theta: float, rtol: float) -> NDArray[np.bool_]:  # fmt: skip

@@ -110,6 +110,11 @@ JUMP_TOL = 1e-7
 #: Section ends closer than this (times the perimeter) to a corner are that corner.
 SNAP = 1e-9
 _BISECTIONS = 48  # halvings of a sample step: 2^-48 of it is below the snap tolerance
+#: Points per round of the optimum's bracket search (:func:`_zoom_maximum`): the bracket
+#: shrinks 8 times a round.
+ZOOM_POINTS = 17
+#: The optimum's bracket is narrowed to this fraction of the perimeter.
+ZOOM_XATOL = 1e-12
 
 
 # --------------------------------------------------------------------------------------
@@ -691,12 +696,31 @@ def _pieces(corners: Array, perimeter: float) -> Array:
     return np.stack([cuts[:-1], cuts[1:]], -1)
 
 
+def _zoom_maximum(evaluate: _Evaluator, lo: float, hi: float, xatol: float) -> float:
+    """Where the GSI is largest in [lo, hi], to ``xatol``: a vectorised bracket search.
+
+    Each round evaluates :data:`ZOOM_POINTS` evenly spaced points in one call of the
+    vectorised GSI and keeps the two intervals beside the best, shrinking the bracket
+    ``(ZOOM_POINTS - 1) / 2`` times, so a maximum that is unique in the bracket (smooth or a
+    kink) is kept. 11 calls reach 1e-12 of the perimeter from a sample step, where a scalar
+    method (scipy's bounded Brent, used before) took about 40 sequential calls, plus 0.6 s to
+    import scipy.optimize on a command that otherwise takes less.
+    """
+    a, b = lo, hi
+    x, j = np.array([0.5 * (lo + hi)]), 0
+    while True:
+        x = np.linspace(a, b, ZOOM_POINTS)
+        v = evaluate(x).gsi
+        j = int(np.argmax(v))  # the first of equal values: the same point on every machine
+        if b - a <= xatol:
+            return float(x[j])
+        a, b = float(x[max(j - 1, 0)]), float(x[min(j + 1, ZOOM_POINTS - 1)])
+
+
 def _refine_optimum(
     evaluate: _Evaluator, s: Array, g: Array, corners: Array, perimeter: float
 ) -> tuple[float, float]:
     """The OGP: bounded scalar optimisation around the best samples of each smooth piece."""
-    from scipy.optimize import minimize_scalar
-
     if not np.any(g > 0):
         return math.nan, 0.0
     edge = CORNER_SIDE * perimeter
@@ -723,17 +747,9 @@ def _refine_optimum(
         lo, hi = max(lo, a_piece + edge), min(hi, b_piece - edge)
         if not hi > lo:
             continue
-        # Offsets from the sample: the bounded method's tolerance has a term relative to |x|
-        # (sqrt(eps) |x|), which in absolute arc length would cost 1e-7 at a kinked maximum.
-        sk = float(s[k])
-        res = minimize_scalar(
-            lambda x, sk=sk: -float(evaluate([sk + x]).gsi[0]),
-            bounds=(lo - sk, hi - sk),
-            method="bounded",
-            options={"xatol": 1e-12 * perimeter, "maxiter": 500},
-        )
+        x_best = _zoom_maximum(evaluate, lo, hi, ZOOM_XATOL * perimeter)
         # A supremum at a corner is approached, not reached: check the bracket's ends too.
-        xs = np.array([sk + res.x, lo, hi])
+        xs = np.array([x_best, lo, hi])
         vals = evaluate(xs).gsi
         j = int(np.argmax(vals))
         if vals[j] > best_g:

@@ -84,12 +84,12 @@ def _length_times(ex: float, ey: float, tol: float, oa: float, ob: float) -> flo
     """
     s = ex * ex + ey * ey
     if 1e-290 <= s <= 1e290:  # no overflow or underflow in the squares (NaN fails too)
-        z = math.sqrt(s) * tol
+        z = np.sqrt(s) * tol
         if z >= 1e-290 or z == 0.0:  # normal (relative error bounds hold), or exactly 0
             band = _FILTER_BAND * z
             if abs(abs(oa) - z) > band and abs(abs(ob) - z) > band:
                 return z
-    return math.hypot(ex, ey) * tol
+    return np.hypot(ex, ey) * tol
 
 
 @kernel
@@ -135,11 +135,11 @@ def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):  # noqa: ANN00
     qx, qy = nan, nan
     if collinear:
         # The segments meet when their projections on the common line overlap.
-        if math.hypot(eax, eay) >= math.hypot(ebx, eby):
+        if np.hypot(eax, eay) >= np.hypot(ebx, eby):
             dx, dy = eax, eay
         else:
             dx, dy = ebx, eby
-        norm = nan_max(math.hypot(dx, dy), 1e-300)
+        norm = nan_max(np.hypot(dx, dy), 1e-300)
         dx, dy = dx / norm, dy / norm
         pa1, pa2 = x1 * dx + y1 * dy, x2 * dx + y2 * dy
         pb1, pb2 = u1 * dx + v1 * dy, u2 * dx + v2 * dy

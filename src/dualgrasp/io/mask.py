@@ -858,7 +858,7 @@ def _farthest(rows, cols, start, end, r0, c0, r1, c1, dr, dc, cos, sin, dist, to
         if dr0 * dr + dc0 * dc > 0 and -dr1 * dr - dc1 * dc > 0:
             d = abs(rows[k] * cos + cols[k] * sin - dist)
         else:
-            d = min(math.sqrt(dc0 * dc0 + dr0 * dr0), math.sqrt(dc1 * dc1 + dr1 * dr1))
+            d = min(np.sqrt(dc0 * dc0 + dr0 * dr0), np.sqrt(dc1 * dc1 + dr1 * dr1))
         if d > far:
             best, far = k, d
     return best if far > tol else -1

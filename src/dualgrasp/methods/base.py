@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import MODES
+from dualgrasp.config import DEFAULT_METHODS, MODES
 from dualgrasp.geometry.pairs import PairBatch
 
 __all__ = [
@@ -212,7 +212,6 @@ class Method(abc.ABC):
     tier: str = "fast"
     status_labels: tuple[str, ...] = ("ok",)
     description: str = ""
-    default: bool = False
     family: str = ""
     backend: str | None = None
     uses_solver: bool = False
@@ -222,6 +221,11 @@ class Method(abc.ABC):
     def sign_blind(self) -> bool:
         """True for methods that test lines, not forces (they cannot see a finger's sign)."""
         return self.decides == SIGN_BLIND
+
+    @property
+    def default(self) -> bool:
+        """Run when the user names no method (``config.DEFAULT_METHODS``)."""
+        return self.builtin and self.name in DEFAULT_METHODS
 
     @abc.abstractmethod
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:

@@ -32,7 +32,6 @@ class DualMethod(Method):
     tier = "fast"
     status_labels = dual.STATUS_LABELS
     description = "the paper's dual-space test, literal (placement, translation, Fact 1)"
-    default = True
     #: The literal construction's statuses feed the classifier's ``origin`` cause.
     literal = True
     #: The function of :mod:`dualgrasp.dual.construction` giving the verdicts, statuses and
@@ -82,7 +81,6 @@ class ClosedFormMethod(Method):
     tier = "fast"
     status_labels = ("ok", "degenerate", "corner")
     description = "two-sided Nguyen test (squeeze and spread), closed form"
-    default = True
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
         # The closed forms already ran over every pair for the classifier's margins
@@ -104,7 +102,7 @@ class ProgramMethod(Method):
     status_labels = tuple(closure.STATUS_NAMES)
     uses_solver = True
 
-    def __init__(self, kind: str, backend: str, description: str, *, default: bool = False):
+    def __init__(self, kind: str, backend: str, description: str):
         if kind not in closure.KINDS:
             raise ValueError(f"unknown program {kind!r}")
         self.family = kind
@@ -112,7 +110,6 @@ class ProgramMethod(Method):
         self.name = kind if backend == "direct" else f"{kind}_{backend}"
         self.tier = "solver" if backend == "direct" else backend
         self.description = description
-        self.default = default
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
         batch, m = ctx.batch, ctx.batch.count

@@ -23,6 +23,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any
 
+from dualgrasp.config import DEFAULT_METHODS
 from dualgrasp.errors import InputError
 from dualgrasp.methods.base import Method
 from dualgrasp.methods.builtin import (
@@ -47,8 +48,8 @@ BUILTIN: tuple[Method, ...] = (
     DualMethod(),
     DualProjectiveMethod(),
     ClosedFormMethod(),
-    ProgramMethod("lp", "direct", "LP force-closure margin, Clarabel directly", default=True),
-    ProgramMethod("socp", "direct", "SOCP force-closure margin, Clarabel directly", default=True),
+    ProgramMethod("lp", "direct", "LP force-closure margin, Clarabel directly"),
+    ProgramMethod("socp", "direct", "SOCP force-closure margin, Clarabel directly"),
     ProgramMethod("edge_lp", "direct", "edge-wrench LP with rank test, Clarabel directly"),
     ProgramMethod("lp", "cvxpy", "LP force-closure margin, through cvxpy"),
     ProgramMethod("socp", "cvxpy", "SOCP force-closure margin, through cvxpy"),
@@ -59,6 +60,8 @@ BUILTIN: tuple[Method, ...] = (
 REGISTRY: Mapping[str, Method] = MappingProxyType({m.name: m for m in BUILTIN})
 if len(REGISTRY) != len(BUILTIN):  # pragma: no cover - a programming error, caught on import
     raise RuntimeError("two built-in methods share a name")
+if not set(DEFAULT_METHODS) <= set(REGISTRY):  # pragma: no cover - likewise
+    raise RuntimeError("config.DEFAULT_METHODS names a method that is not built in")
 
 
 def get_method(name: str) -> Method:
@@ -76,7 +79,7 @@ def method_names() -> tuple[str, ...]:
 
 def default_method_names() -> tuple[str, ...]:
     """The methods run when the user names none."""
-    return tuple(m.name for m in BUILTIN if m.default)
+    return tuple(m.name for m in BUILTIN if m.name in DEFAULT_METHODS)
 
 
 def methods_where(**properties: Any) -> list[Method]:

@@ -1,0 +1,206 @@
+"""A kernel gives the same values interpreted and compiled, bit for bit (dualgrasp._jit).
+
+A kernel runs as plain Python until its budget of elements is spent, then compiled (a small
+job never imports numba). Both ways must agree on every bit of every output: this file runs
+a corpus of jobs (every built-in shape, convex and not, pairs at corners and degenerate,
+NaN normals, the paper's GSI curve, a mask outline, segment predicates at ties), records
+each call of a kernel on arrays, and replays it interpreted and compiled, comparing every
+array afterwards (outputs and arguments) and the return value.
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib
+import pkgutil
+import subprocess
+import sys
+from collections import defaultdict
+from typing import Any
+
+import numpy as np
+import pytest
+
+import dualgrasp
+from dualgrasp import _jit
+from dualgrasp.config import KERNEL_INTERPRET_WORK
+
+#: Calls kept per kernel: the first ones and then every 7th (the corpus makes thousands).
+KEEP_FIRST, KEEP_EVERY, KEEP_MAX = 12, 7, 60
+
+
+def same(a: Any, b: Any) -> bool:
+    """Equal bit for bit: arrays by their bytes (NaN payloads, the sign of zero), else ==."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        a, b = np.asarray(a), np.asarray(b)
+        return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b, strict=True))
+    return np.asarray(a).tobytes() == np.asarray(b).tobytes()
+
+
+def all_kernels() -> dict[str, _jit._Kernel]:
+    """Every kernel of the package, by ``module.name``."""
+    found = {}
+    for info in pkgutil.walk_packages(dualgrasp.__path__, "dualgrasp."):
+        if info.name.startswith(("dualgrasp.cli", "dualgrasp.testing", "dualgrasp.__main__")):
+            continue
+        try:
+            module = importlib.import_module(info.name)
+        except ImportError:  # an optional extra (trimesh, dask) not installed
+            continue
+        for name, value in vars(module).items():
+            if isinstance(value, _jit._Kernel) and value.py_func.__module__ == info.name:
+                found[f"{info.name}.{name}"] = value
+    return found
+
+
+def corpus() -> None:
+    """Small jobs over every kernel family (each far below the budget, so interpreted)."""
+    from dualgrasp.closure.closed_form import nguyen_margins
+    from dualgrasp.dual import construction as dual
+    from dualgrasp.dual.gsi import gsi_curve
+    from dualgrasp.geometry import contacts, shapes
+    from dualgrasp.geometry.segments import segments_intersect
+    from dualgrasp.io.mask import mask_to_shape
+
+    rng = np.random.default_rng(7)
+    for name in shapes.builtin_names():
+        shape = shapes.builtin(name)
+        c = contacts.sample(shape, 24)
+        i, j = contacts.all_pairs(len(c))
+        p1, n1, p2, n2 = c.gather(i, j)
+        corners = {"corner_base": c.corner[i], "corner_other": c.corner[j]}
+        for deg in (0.0, 20.0, 45.0, 89.0):
+            th = np.radians(deg)
+            dual.dual_verdicts(p1, n1, p2, n2, th, **corners)
+            dual.dual_projective_verdicts(p1, n1, p2, n2, th, **corners)
+            if deg in (20.0, 89.0):  # the detail chains (points and segments for plots)
+                dual.dual_test(p1, n1, p2, n2, th, **corners)
+                dual.dual_projective(p1, n1, p2, n2, th, **corners)
+            nguyen_margins(p1, n1, p2, n2, th)
+        if name in ("paper-quadrangle", "star", "blob", "disk"):  # the pipeline users run
+            dualgrasp.crosscheck(
+                shape, 30.0, samples=16, methods="dual,dual_projective,closed_form"
+            )
+    # Corners, ties and NaN: coincident points, parallel normals, a NaN normal.
+    p = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [1.0, 1.0], [2.0, 0.0]])
+    n = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [np.nan, 0.0], [-1.0, 0.0]])
+    a, b = np.triu_indices(len(p), 1)
+    for th in (0.0, 0.3, np.pi / 4):
+        dual.dual_verdicts(p[a], n[a], p[b], n[b], th)  # NaN: status, not an error
+        dual.dual_test(p[a], n[a], p[b], n[b], th)
+        ok = np.isfinite(n[a]).all(1) & np.isfinite(n[b]).all(1)  # nguyen_margins refuses NaN
+        nguyen_margins(p[a][ok], n[a][ok], p[b][ok], n[b][ok], th)
+    gsi_curve(shapes.builtin("paper-quadrangle"), np.radians(30.0), samples=40)
+    gsi_curve(shapes.builtin("star"), np.radians(15.0), samples=40)
+    yy, xx = np.mgrid[:48, :48]
+    mask_to_shape(((xx - 23.3) ** 2 / 1.7 + (yy - 24.1) ** 2 < 150.0), outline="polygon")
+    grid = rng.integers(-2, 3, size=(400, 8)).astype(float)  # collinear and touching segments
+    # Collinear in floating point (overlapping, touching, apart) on random lines: the
+    # projections onto the common line use hypot.
+    t = rng.permuted(rng.uniform(-3, 3, size=(400, 4)), axis=1)  # overlapping or apart
+    origin, d = rng.standard_normal((400, 1, 2)), rng.standard_normal((400, 1, 2))
+    line = (origin + t[:, :, None] * d).reshape(400, 8)
+    for pts in (grid, line, rng.standard_normal((400, 8))):
+        segments_intersect(pts[:, 0:2], pts[:, 2:4], pts[:, 4:6], pts[:, 6:8])
+    shapes.polygon(np.array([[0, 0], [2, 0], [2, 2], [1, 0.5], [0, 2.0]]), name="notch")
+
+
+@pytest.fixture(scope="module")
+def recorded() -> dict[str, list[tuple[_jit._Kernel, tuple[Any, ...]]]]:
+    calls: dict[str, list[tuple[_jit._Kernel, tuple[Any, ...]]]] = defaultdict(list)
+    seen: dict[str, int] = defaultdict(int)
+    original = _jit._Kernel.__call__
+
+    def record(self: _jit._Kernel, *args: Any) -> Any:
+        if any(isinstance(x, np.ndarray) for x in args):
+            key = repr(self)
+            seen[key] += 1
+            k = seen[key]
+            if (k <= KEEP_FIRST or k % KEEP_EVERY == 0) and len(calls[key]) < KEEP_MAX:
+                calls[key].append((self, copy.deepcopy(args)))
+        return original(self, *args)
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(_jit._Kernel, "__call__", record)
+    try:
+        corpus()
+    finally:
+        mp.undo()
+    return calls
+
+
+def test_the_corpus_reaches_every_kernel(recorded: dict[str, list[Any]]) -> None:
+    # Scalar helpers are reached inside the array kernels that call them (and compiled into
+    # them); every kernel called on arrays must be in the corpus.
+    kernels = {repr(k) for k in all_kernels().values()}
+    missing = sorted(k for k in kernels if k not in recorded and not _scalar_only(k))
+    assert not missing, f"no call of {missing} in the corpus"
+    assert len(recorded) >= 15
+
+
+def _scalar_only(key: str) -> bool:
+    # A helper called only by other kernels, on scalars: its name ends in 1 by the package's
+    # habit (intersect1, coincident1, ...) or it is one of _jit's own.
+    name = key.rsplit(".", 1)[1].rstrip(">")
+    return name.endswith(("1", "4")) or name in {"nan_max", "nan_min", "_length_times", "_within", "_norm1", "_det1", "_cross1"}  # fmt: skip
+
+
+def test_every_recorded_call_is_the_same_interpreted_and_compiled(recorded: dict[str, list[Any]]) -> None:  # fmt: skip
+    differ = []
+    for key, calls in recorded.items():
+        for kern, args in calls:
+            a_py, a_jit = copy.deepcopy(args), copy.deepcopy(args)
+            with np.errstate(all="ignore"):
+                r_py = kern.py_func(*a_py)
+            r_jit = kern.compiled()(*a_jit)
+            if not same(r_py, r_jit) or not all(
+                same(x, y) for x, y in zip(a_py, a_jit, strict=True)
+            ):
+                differ.append(key)
+                break
+    assert not differ, f"interpreted and compiled differ in {differ}"
+
+
+def test_a_kernel_is_interpreted_within_its_budget_and_compiled_past_it() -> None:
+    @_jit.kernel
+    def twice(x, out):  # noqa: ANN001, ANN202
+        for k in range(len(x)):
+            out[k] = 2.0 * x[k]
+
+    small = np.arange(10.0)
+    twice(small, np.empty(10))
+    assert twice._compiled is None  # within the budget: numba was not needed
+    big = np.arange(float(KERNEL_INTERPRET_WORK))
+    out = np.empty_like(big)
+    twice(big, out)  # past it (20 + 2 * budget elements)
+    assert twice._compiled is not None
+    assert out[-1] == 2.0 * (KERNEL_INTERPRET_WORK - 1)
+
+
+def test_division_by_zero_interpreted_is_inf_and_nan_silently_as_compiled() -> None:
+    @_jit.kernel
+    def ratio(x, y, out):  # noqa: ANN001, ANN202
+        for k in range(len(x)):
+            out[k] = x[k] / y[k]
+
+    x, y = np.array([1.0, -1.0, 0.0]), np.zeros(3)
+    out = np.empty(3)
+    with np.errstate(all="raise"):  # the kernel's own error model, whatever the caller's
+        ratio(x, y, out)
+    assert out[0] == np.inf and out[1] == -np.inf and np.isnan(out[2])
+
+
+def test_the_paper_example_imports_no_numba() -> None:
+    # The whole `gsi` command on the paper's example stays within every kernel's budget.
+    code = (
+        "import sys\n"
+        "from dualgrasp.cli import main\n"
+        "try:\n    main(['gsi', 'paper-quadrangle', '--angle', '30'])\n"
+        "except SystemExit as e:\n    assert not e.code, e.code\n"
+        "assert 'numba' not in sys.modules, 'numba was imported'\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "OGP  s = 7.6200   GSI = 0.1354" in done.stdout
