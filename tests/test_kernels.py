@@ -4,7 +4,7 @@ Each reference below is the numpy expression the library used before its kernel,
 as an independent statement of the formula: the kernel must agree with it on every bit of
 every output, on random, grid (ties, collinear, coincident), near-tie and NaN inputs. The
 fused paths (``dual_verdicts``, ``verdict_margins``) must agree with the chain of array steps
-they fuse, and step aside when a step has been replaced.
+they fuse.
 """
 
 from __future__ import annotations
@@ -23,7 +23,6 @@ from dualgrasp.dual import construction as dual
 from dualgrasp.geometry import contacts, shapes
 from dualgrasp.geometry import segments as seg
 from dualgrasp.geometry.pairs import coincident
-from dualgrasp.verify.faults import inject
 
 cf = importlib.import_module("dualgrasp.closure.closed_form")
 
@@ -261,16 +260,6 @@ def test_fused_projective_verdicts_are_dual_projectives(name: str) -> None:
             assert same(status, r.status) and not moved.any()
 
 
-def test_fused_projective_verdicts_step_aside_for_a_replaced_step() -> None:
-    g, _, _ = _pairs_of("paper-quadrangle", 120)
-    stock = dual.dual_projective_verdicts(*g, 0.5)[0]
-    with inject("degrees-as-radians"):  # replaces cone_edges, which the projective test reads
-        faulty = dual.dual_projective_verdicts(*g, 0.5)[0]
-        chain = dual.dual_projective(*g, 0.5)
-    assert not same(faulty, stock)
-    assert same(faulty, np.where(chain.decided, chain.verdict, -1).astype(np.int8))
-
-
 def test_fused_dual_verdicts_on_grids_origins_and_nan() -> None:
     rng = np.random.default_rng(5)
     m = 100_000
@@ -285,18 +274,6 @@ def test_fused_dual_verdicts_on_grids_origins_and_nan() -> None:
         r = dual.dual_projective(*q, 0.5, y_r)
         v, status, moved = dual.dual_projective_verdicts(*q, 0.5, y_r)
         assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8)) and same(status, r.status)  # fmt: skip
-
-
-def test_fused_dual_verdicts_step_aside_for_a_replaced_step() -> None:
-    # The fault catalogue replaces steps of the chain: the fused path must run them.
-    g, ci, cj = _pairs_of("paper-quadrangle", 120)
-    stock = dual.dual_verdicts(*g, 0.5)[0]
-    with inject("half-angle-as-full"):
-        faulty = dual.dual_verdicts(*g, 0.5)[0]
-        chain = dual.dual_test(*g, 0.5, detail=False)
-    assert not same(faulty, stock)
-    assert same(faulty, np.where(chain.decided, chain.verdict, -1).astype(np.int8))
-    assert same(dual.dual_verdicts(*g, 0.5)[0], stock)
 
 
 def test_fused_closed_form_is_nguyen_margins_bit_for_bit() -> None:

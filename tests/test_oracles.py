@@ -8,8 +8,8 @@ import sys
 
 import numpy as np
 import pytest
+from faulty import under
 
-from dualgrasp.compare.classify import CAUSES
 from dualgrasp.compare.crosscheck import crosscheck
 from dualgrasp.config import DEFAULT_BAND
 from dualgrasp.verify import faults, oracles
@@ -69,20 +69,41 @@ def test_the_ladder_is_what_it_says():
     ],
 )
 def test_each_new_fault_is_caught_by_its_oracle(fault, group):
-    with faults.inject(fault):
-        t = run_oracles()
-    assert group in failed_groups(t)
+    got = under(
+        fault,
+        """
+        import json
+        from dualgrasp.verify import oracles
+        from dualgrasp.verify.tally import _Tally
+        t = _Tally()
+        oracles.run_all(t, 0, quick=True)
+        print(json.dumps(sorted({c.group for c in t.checks if c.passed is False})))
+    """,
+    )
+    assert group in got
 
 
 def test_a_band_widened_to_1e_5_would_hide_the_1e_6_shift():
     """The 1e-6 fault guards the band: caught at the default band, not at 1e-5."""
-    rng = np.random.default_rng(0)
-    with faults.inject("cone-shift-1e-6"):
-        t_default, t_wide = _Tally(), _Tally()
-        oracles.boundary_ladder(t_default, rng, quick=True)
-        oracles.boundary_ladder(t_wide, np.random.default_rng(0), quick=True, band=1e-5)
-    assert "boundary-ladder" in failed_groups(t_default) and t_default.unexplained > 0
-    assert failed_groups(t_wide) == set() and t_wide.unexplained == 0
+    got = under(
+        "cone-shift-1e-6",
+        """
+        import json
+        import numpy as np
+        from dualgrasp.verify import oracles
+        from dualgrasp.verify.tally import _Tally
+        out = []
+        for band in (None, 1e-5):
+            t = _Tally()
+            kw = {} if band is None else {"band": band}
+            oracles.boundary_ladder(t, np.random.default_rng(0), quick=True, **kw)
+            out.append([sorted({c.group for c in t.checks if c.passed is False}), t.unexplained])
+        print(json.dumps(out))
+    """,
+    )
+    (groups_default, unexplained_default), (groups_wide, unexplained_wide) = got
+    assert "boundary-ladder" in groups_default and unexplained_default > 0
+    assert groups_wide == [] and unexplained_wide == 0
 
 
 def test_the_band_has_one_source():
@@ -105,26 +126,30 @@ def test_the_band_has_one_source():
 def test_disagreements_among_force_closure_methods_are_never_orientation():
     """An LP that lets a finger pull agrees with the sign-blind dual test on mixed pairs:
     those pairs must be unexplained, not blamed on the dual test's sign-blindness."""
-    with faults.inject("lp-finger-may-pull"):
+    got = under(
+        "lp-finger-may-pull",
+        """
+        import json
+        import numpy as np
+        from dualgrasp import crosscheck
+        from dualgrasp.compare.classify import CAUSES
         cc = crosscheck("comb", 30.0, samples=60, methods=["dual", "closed_form", "lp", "socp"])
-    v = {k: mv.verdict for k, mv in cc.methods.items()}
-    lp_alone = (v["lp"] == 1) & (v["closed_form"] == 0) & (v["socp"] == 0) & (v["dual"] == 1)
-    clear = np.abs(cc.margin_rad) > cc.band
-    assert np.count_nonzero(lp_alone & clear) > 100
-    assert np.all(cc.cause[lp_alone & clear] == CAUSES.index("unexplained"))
-    assert cc.problems() and cc.unexplained >= np.count_nonzero(lp_alone & clear)
+        v = {k: mv.verdict for k, mv in cc.methods.items()}
+        lp_alone = (v["lp"] == 1) & (v["closed_form"] == 0) & (v["socp"] == 0) & (v["dual"] == 1)
+        clear = lp_alone & (np.abs(cc.margin_rad) > cc.band)
+        print(json.dumps({"clear": int(clear.sum()), "unexplained": cc.unexplained,
+                          "all_unexplained": bool(np.all(cc.cause[clear] == CAUSES.index("unexplained"))),
+                          "problems": bool(cc.problems())}))
+    """,
+    )
+    assert got["clear"] > 100 and got["all_unexplained"]
+    assert got["problems"] and got["unexplained"] >= got["clear"]
 
 
 def test_check_exits_non_zero_under_an_injected_lp_fault():
-    code = (
-        "import sys\n"
-        "from dualgrasp.cli import main\n"
-        "from dualgrasp.verify import faults\n"
-        "with faults.inject('lp-finger-may-pull'):\n"
-        "    rc = main(['check', 'comb', '--angle', '30', '--samples', '80'])\n"
-        "sys.exit(rc)\n"
-    )
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    # `dualgrasp check` run on the faulty copy of the package
+    code = "import sys\nfrom dualgrasp.cli import main\nsys.exit(main(['check', 'comb', '--angle', '30', '--samples', '80']))\n"  # fmt: skip
+    r = faults.run_python("lp-finger-may-pull", code)
     assert r.returncode == 1, r.stderr
     assert "unexplained disagreements: exit status 1" in r.stderr.strip().splitlines()[-1]
     clean = subprocess.run(

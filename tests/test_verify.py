@@ -1,10 +1,11 @@
 """The verification campaign: the quick run's figures (run once per session), the cases'
 expected values, the fault catalogue, the hand formulas, and the CLI.
 
-The campaign's JSON, exit status, fault catalogue and control are tested twice: on a reduced
-campaign (default tier, about 12 s: three cases, the whole fault catalogue on the probe, the
-random bulk cut off by the budget) and on the full ``--quick`` campaign (``-m slow``, about
-a minute), which alone carries the acceptance figures (pairs, methods, seconds, every case).
+The campaign's JSON, exit status, fault catalogue and control are tested on the full
+``--quick`` campaign (``-m slow``, a few minutes), which carries the acceptance figures
+(pairs, methods, seconds, every case); a reduced campaign without the faults (three cases,
+the random bulk cut off by the budget) tests ``--cases`` and ``--budget-s``. Each fault is
+also tested on its own in the default tier, on a copy of the package.
 """
 
 from __future__ import annotations
@@ -14,9 +15,11 @@ import math
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
+from faulty import under
 
 from dualgrasp.compare.crosscheck import crosscheck
 from dualgrasp.dual import construction as dual
@@ -28,11 +31,6 @@ from dualgrasp.verify import faults
 
 CASES = verify.load_cases()
 FAST = list(verify.FAST_METHODS)
-
-
-#: The reduced campaign's cases: cheap (about 2 s with the solvers), and between them they
-#: catch every fault of the catalogue (the paper's case, the L-shape table, docs/method.md's Fig. 2 numbers).
-REDUCED_CASES = ("paper-section5.json", "reference-l-shape-pairs.json", "spec-fig2-fig4.json")
 
 
 def verify_json(*args: str) -> tuple[int, dict]:
@@ -51,6 +49,10 @@ def quick_run():
     return verify_json("--quick")
 
 
+#: The reduced campaign's cases: the paper's case, the L-shape table, docs/method.md's Fig. 2.
+REDUCED_CASES = ("paper-section5.json", "reference-l-shape-pairs.json", "spec-fig2-fig4.json")
+
+
 @pytest.fixture(scope="session")
 def reduced_cases(tmp_path_factory):
     folder = tmp_path_factory.mktemp("reduced-cases")
@@ -61,21 +63,17 @@ def reduced_cases(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def reduced_run(reduced_cases):
-    """The quick campaign cut down, through the same CLI: three cases (``--cases``), every
-    fault and equivalent mutant on the probe, and no random bulk (a budget of 0.01 s)."""
-    return verify_json("--quick", "--cases", str(reduced_cases), "--budget-s", "0.01")
+    """The quick campaign cut down, through the same CLI: three cases (``--cases``), no
+    faults and no random bulk (a budget of 0.01 s)."""
+    return verify_json("--quick", "--cases", str(reduced_cases), "--budget-s", "0.01", "--no-faults")
 
 
-# Both in the slow tier: the reduced run alone took 56 s of the default tier's 5 minutes (the
-# faults stay in the default tier one by one: test_each_dual_fault_makes_unexplained_disagreements).
-@pytest.fixture(
-    params=[
-        pytest.param("reduced", marks=pytest.mark.slow),
-        pytest.param("quick", marks=pytest.mark.slow),
-    ]
-)
+# In the slow tier: the quick campaign takes minutes. (A reduced run of three cases, the
+# paper's, the L-shape table and docs/method.md's Fig. 2 numbers, caught every fault too:
+# `verify --quick --cases DIR --budget-s 0.01`, 2:50 on 2 cores with the faults run on copies.)
+@pytest.fixture(params=[pytest.param("quick", marks=pytest.mark.slow)])
 def campaign(request):
-    """The reduced campaign (default tier) and the full quick one (slow tier)."""
+    """The full quick campaign (slow tier)."""
     return request.getfixturevalue(f"{request.param}_run")
 
 
@@ -273,39 +271,79 @@ def test_ellipse_symmetric_margins_match_the_closed_form():
 
 # ---- faults ----------------------------------------------------------------------------------
 
-DUAL_FAULTS = [f.name for f in faults.FAULTS if f.patches[0][0] == "dualgrasp.dual.construction"]
+DUAL_FAULTS = [f.name for f in faults.FAULTS if f.targets == ["dualgrasp/dual/construction.py"]]
+
+#: The fast methods' verdicts on a random shape, printed as JSON (run under a fault).
+VERDICTS_CODE = """
+import json
+import numpy as np
+from dualgrasp import crosscheck
+from dualgrasp.verify import campaign as verify
+shape = verify.random_shape(np.random.default_rng(3), "{kind}")
+cc = crosscheck(shape, 40.0, samples=60, methods={methods!r})
+print(json.dumps({{"unexplained": cc.unexplained,
+                  "verdicts": {{m: cc.methods[m].verdict.tolist() for m in {methods!r}}}}}))
+"""
+
+
+def test_the_dual_faults_are_the_six_of_the_construction():
+    assert DUAL_FAULTS == ["line-to-point-sign", "swapped-cone-edges", "translation-direction",
+                           "degrees-as-radians", "half-angle-as-full", "pair-index-off-by-one"]  # fmt: skip
 
 
 @pytest.mark.parametrize("name", DUAL_FAULTS)
 def test_each_dual_fault_makes_unexplained_disagreements(name):
+    # The fault is an edit of the fused path's source (what crosscheck runs), in a copy.
+    got = under(name, VERDICTS_CODE.format(kind="convex", methods=FAST))
+    assert got["unexplained"] > 0
     shape = verify.random_shape(np.random.default_rng(3), "convex")
-    with faults.inject(name):
-        cc = crosscheck(shape, 40.0, samples=80, methods=FAST)
-    assert cc.unexplained > 0
-    assert crosscheck(shape, 40.0, samples=80, methods=FAST).unexplained == 0
+    assert crosscheck(shape, 40.0, samples=60, methods=FAST).unexplained == 0
 
 
 @pytest.mark.parametrize("name", [f.name for f in faults.EQUIVALENT])
 def test_equivalent_mutants_change_no_verdict(name):
     shape = verify.random_shape(np.random.default_rng(3), "star")
-    base = crosscheck(shape, 40.0, samples=80, methods=FAST)
-    with faults.inject(name):
-        cc = crosscheck(shape, 40.0, samples=80, methods=FAST)
+    base = crosscheck(shape, 40.0, samples=60, methods=FAST)
+    got = under(name, VERDICTS_CODE.format(kind="star", methods=FAST))
     for m in FAST:
-        assert np.array_equal(cc.methods[m].verdict, base.methods[m].verdict)
+        assert got["verdicts"][m] == base.methods[m].verdict.tolist()
 
 
-def test_inject_always_restores_the_originals():
-    originals = {a: getattr(dual, a) for a in ("cone_edges", "line_to_point", "place")}
-    with pytest.raises(RuntimeError):
-        with faults.inject("degrees-as-radians"):
-            assert dual.cone_edges is not originals["cone_edges"]
-            raise RuntimeError("a check crashed")
-    for a, f in originals.items():
-        assert getattr(dual, a) is f
+def test_a_fault_edits_a_copy_and_never_the_package(tmp_path):
+    construction = Path(dual.__file__)
+    before = construction.read_bytes()
+    with faults.mutated("degrees-as-radians") as root:
+        edited = (root / "dualgrasp" / "dual" / "construction.py").read_text()
+        assert (
+            "math.cos(math.degrees(theta))" in edited
+            and edited.count("math.cos(math.degrees(theta))") == 2
+        )
+        assert not any(root.rglob("__pycache__"))  # no compiled code of the package copied
+    assert not root.exists() and construction.read_bytes() == before
     with pytest.raises(InputError, match="unknown fault"):
-        with faults.inject("no-such-fault"):
+        with faults.mutated("no-such-fault"):
             pass
+    # An edit whose snippet left the source fails loudly instead of testing nothing.
+    stale = faults.Fault("stale", "a snippet no longer there", (faults.Edit("dual/construction.py", "no such line", ""),))  # fmt: skip
+    with pytest.raises(faults.FaultError, match="matches 0 places"):
+        faults.apply(stale, tmp_path)
+
+
+def test_every_fault_still_applies_to_the_source(tmp_path):
+    for f in faults.FAULTS + faults.EQUIVALENT:
+        faults.apply(f, tmp_path / f.name)
+
+
+def test_a_fault_in_a_kernel_is_caught_on_the_compiled_path():
+    # Issue 25: the fault reaches the fused kernels as users run them, compiled.
+    code = VERDICTS_CODE.format(kind="convex", methods=["dual", "closed_form"]) + (
+        "import sys\n"
+        "from dualgrasp.dual import construction\n"
+        "assert 'numba' in sys.modules and construction._back_kernel._compiled is not None\n"
+        "print(json.dumps({'unexplained': cc.unexplained}))\n"
+    )
+    got = under("line-to-point-sign", code, interpreted=False, env={"DUALGRASP_JIT": "always"})
+    assert got["unexplained"] > 0
 
 
 def test_wrapped_fault_reports_wrapped_pairs_ungraspable():
@@ -315,9 +353,16 @@ def test_wrapped_fault_reports_wrapped_pairs_ungraspable():
     w = math.radians(40.0)  # normal lines 40 degrees apart, 40 + 60 >= 90: wrapped, graspable
     args = ([[0.0, 0.0]], [[1.0, 0.0]], [[2.0, 0.0]], [[-math.cos(w), math.sin(w)]], th)
     assert bool(gsi.gsi_pairs(*args).graspable[0]) and bool(gsi.gsi_pairs(*args).wrapped[0])
-    with faults.inject("wrapped-segment-naive"):
-        r = gsi.gsi_pairs(*args)
-    assert not r.graspable[0] and not r.wrapped[0]
+    got = under(
+        "wrapped-segment-naive",
+        f"""
+        import json
+        from dualgrasp.dual import gsi
+        r = gsi.gsi_pairs(*{args!r})
+        print(json.dumps([bool(r.graspable[0]), bool(r.wrapped[0])]))
+    """,
+    )
+    assert got == [False, False]
 
 
 # ---- plan, determinism, budget -----------------------------------------------------------------

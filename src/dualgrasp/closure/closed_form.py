@@ -581,17 +581,6 @@ def verdict_margins(
     ([0.3, 0.3], [1, 1])
     """
     m = len(i)
-    if nguyen_margins is not _NGUYEN_MARGINS:
-        # `nguyen_margins` is the closed form's patch point (the fault catalogue of
-        # dualgrasp.verify.faults replaces it): the fused path steps aside so that the
-        # replacement is what runs, as it would in `closed_form`.
-        px, py, nx, ny = columns
-        p1, p2 = np.stack([px[i], py[i]], 1), np.stack([px[j], py[j]], 1)
-        n1, n2 = np.stack([nx[i], ny[i]], 1), np.stack([nx[j], ny[j]], 1)
-        mg = nguyen_margins(p1, n1, p2, n2, theta, rho if np.ndim(rho) else np.full(m, rho))
-        margin[:], dual[:], degenerate[:] = mg.mode_margin(mode), mg.dual, mg.degenerate
-        _verdict_into(margin, degenerate, verdict)
-        return
     c1, d1, c2, d2 = scratch.rows(m)
     px, py, nx, ny = columns
     _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2)
@@ -600,8 +589,6 @@ def verdict_margins(
     r = np.broadcast_to(np.asarray(rho, float), (m,))
     _verdicts_kernel(px, py, i, j, c1, c2, float(theta), r, MODES.index(mode), theta == 0.0, COINCIDENT_RTOL, margin, dual, verdict, degenerate)  # fmt: skip
 
-
-_NGUYEN_MARGINS = nguyen_margins
 
 
 @kernel

@@ -690,19 +690,6 @@ def dual_test(
     )
 
 
-#: The steps :func:`dual_test` looks up through this module, by name (the fault catalogue
-#: replaces some of them, as a user's monkeypatch would). :func:`dual_verdicts` fuses them
-#: only while every one is still this module's own.
-_STEPS = ("dual_test", "place", "_placed", "_statuses", "solve_translation", "origin_in_cone", "cone_segment", "cone_edges", "line_to_point", "segments_intersect", "coincident")  # fmt: skip
-#: The same for :func:`dual_projective` and :func:`dual_projective_verdicts`.
-_PROJECTIVE_STEPS = ("dual_projective", "place", "_placed", "_statuses", "cone_edges", "_in_double_cone", "_line_rp", "coincident")  # fmt: skip
-
-
-def _stock_steps(names: tuple[str, ...] = _STEPS) -> bool:
-    here = globals()
-    return all(here[name] is _STOCK[name] for name in names)
-
-
 def dual_verdicts(
     p_base: ArrayLike,
     n_base: ArrayLike,
@@ -720,9 +707,9 @@ def dual_verdicts(
     The same steps on the same one-pair formulas (the kernels ``_place1``, ``_status1``,
     ``_in_cone1``, ``_lift1``, ``_edges1``, ``_image1`` and ``intersect1``), run as two loops
     over the pairs with the translation between them, instead of a chain of array steps:
-    every value is :func:`dual_test`'s, bit for bit, at about half its cost. When a step of
-    the chain has been replaced (a fault of :mod:`dualgrasp.verify.faults`, a user's patch),
-    the chain runs instead, so a replacement is never bypassed.
+    every value is :func:`dual_test`'s, bit for bit, at about half its cost. This is the path
+    the cross-checker runs; the faults of :mod:`dualgrasp.verify.faults` are edits of its
+    source.
 
     Returns
     -------
@@ -740,12 +727,6 @@ def dual_verdicts(
     >>> v.tolist(), status.tolist()
     ([1, 0], [0, 0])
     """
-    if not _stock_steps():
-        r = dual_test(
-            p_base, n_base, p_other, n_other, theta, base_height, strict=strict,
-            corner_base=corner_base, corner_other=corner_other, detail=False,
-        )  # fmt: skip
-        return r.coded()
     theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
     m = len(P)
     t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
@@ -770,7 +751,7 @@ def dual_projective_verdicts(
 
     The same one-pair kernels (``_place1``, ``_status1``, ``_cross1``, ``_edges1``,
     ``_in_double_cone1``) in one loop after the placement: the values of
-    :func:`dual_projective`, bit for bit. A replaced step runs :func:`dual_projective`.
+    :func:`dual_projective`, bit for bit.
 
     Returns
     -------
@@ -788,12 +769,6 @@ def dual_projective_verdicts(
     >>> v.tolist(), status.tolist()
     ([1, 0], [0, 0])
     """
-    if not _stock_steps(_PROJECTIVE_STEPS):
-        r = dual_projective(
-            p_base, n_base, p_other, n_other, theta, base_height,
-            corner_base=corner_base, corner_other=corner_other,
-        )  # fmt: skip
-        return r.coded()
     theta, y_r, P, nP, status, _ = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
     verdict = np.empty(len(P), dtype=np.int8)
     _projective_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], y_r, math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
@@ -1008,5 +983,3 @@ def dual_projective(
         method="dual_projective",
     )
 
-
-_STOCK = {name: globals()[name] for name in _STEPS + _PROJECTIVE_STEPS}

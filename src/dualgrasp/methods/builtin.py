@@ -34,14 +34,14 @@ class DualMethod(Method):
     description = "the paper's dual-space test, literal (placement, translation, Fact 1)"
     #: The literal construction's statuses feed the classifier's ``origin`` cause.
     literal = True
-    #: The function of :mod:`dualgrasp.dual.construction` giving the verdicts, statuses and
-    #: flags, looked up through the module at each call (so a replacement is what runs).
-    verdicts_of = "dual_verdicts"
+    #: The fused verdicts (:func:`dualgrasp.dual.construction.dual_verdicts`): verdicts,
+    #: statuses and flags of pairs.
+    verdicts_fn = staticmethod(dual.dual_verdicts)
 
     def _verdicts(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
         """Verdicts (int8, undecided where the status is not OK), statuses, insufficient."""
         c = ctx.batch.contacts
-        return getattr(dual, self.verdicts_of)(
+        return self.verdicts_fn(
             *c.gather(i, j), ctx.theta, ctx.base_height,
             corner_base=c.corner[i], corner_other=c.corner[j],
         )  # fmt: skip
@@ -71,7 +71,7 @@ class DualProjectiveMethod(DualMethod):
     name = "dual_projective"
     description = "the same test in homogeneous coordinates, without translation"
     literal = False
-    verdicts_of = "dual_projective_verdicts"
+    verdicts_fn = staticmethod(dual.dual_projective_verdicts)
 
 
 class ClosedFormMethod(Method):

@@ -30,6 +30,7 @@ Examples
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 import os
@@ -42,6 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.config import default_workers
 from dualgrasp.errors import InputError
 from dualgrasp.geometry import contacts
 from dualgrasp.geometry.shapes import Shape
@@ -470,15 +472,42 @@ def _probe(cases: Sequence[Case], units: Sequence[Unit], seed: int) -> tuple[Pro
     return outcome, tally
 
 
-def _fault_outcome(fault: fault_catalogue.Fault, cases: Sequence[Case], units: Sequence[Unit], seed: int) -> FaultOutcome:  # fmt: skip
+#: The probe in a process of its own, on the faulty copy (:func:`_fault_outcome`): reads its
+#: cases, seed and tier on stdin, prints what fired as JSON.
+_PROBE_CODE = """
+import json, sys
+import dualgrasp
+from dualgrasp.verify import campaign
+from dualgrasp.verify.cases import _case_from
+req = json.load(sys.stdin)
+cases = [_case_from(c, c.get("file", "")) for c in req["cases"]]
+units = campaign.plan_units(req["seed"], quick=req["quick"], probe=True)
+out, _ = campaign._probe(cases, units, req["seed"])
+json.dump({"package": dualgrasp.__file__, "unexplained": out.unexplained,
+           "groups": out.groups(),
+           "failed": [[c.name, c.detail] for c in out.failed]}, sys.stdout)
+"""
+
+
+def _fault_outcome(fault: fault_catalogue.Fault, cases: Sequence[Case], seed: int, quick: bool) -> FaultOutcome:  # fmt: skip
+    """The probe under ``fault``: its source edits applied to a copy of the package, run in
+    a fresh interpreter, the kernels compiled from the edited source (the code users run)."""
     t0 = time.perf_counter()
+    request = {"cases": [dict(c.to_dict(), file=c.file) for c in cases], "seed": int(seed), "quick": bool(quick)}  # fmt: skip
+    done = fault_catalogue.run_python(fault, _PROBE_CODE, interpreted=False, stdin=json.dumps(request))  # fmt: skip
     try:
-        with fault_catalogue.inject(fault):
-            probe, _ = _probe(cases, units, seed)
-        groups = probe.groups()
-        unexplained, failed = probe.unexplained, probe.failed
-    except Exception as exc:  # noqa: BLE001 - a crash under a fault is a detection
-        groups, unexplained, failed = [f"crash ({type(exc).__name__})"], 0, ()
+        doc = json.loads(done.stdout)
+    except ValueError:
+        doc = None
+    if doc is None:  # the probe crashed under the fault: a detection, named by its error
+        last = (done.stderr.strip().splitlines() or ["no output"])[-1]
+        error = last.split(":", 1)[0] if ":" in last else last
+        groups: list[str] = [f"crash ({error[:60]})"]
+        unexplained, failed = 0, []
+    else:
+        if f"dualgrasp-fault-{fault.name}-" not in doc["package"]:
+            raise RuntimeError(f"fault {fault.name}: the probe ran {doc['package']}, not the faulty copy")  # fmt: skip
+        groups, unexplained, failed = doc["groups"], doc["unexplained"], doc["failed"]
     return FaultOutcome(
         name=fault.name,
         description=fault.description,
@@ -487,7 +516,7 @@ def _fault_outcome(fault: fault_catalogue.Fault, cases: Sequence[Case], units: S
         unexplained=unexplained,
         failed_checks=len(failed),
         seconds=time.perf_counter() - t0,
-        first_failures=tuple(f"{c.name}: {c.detail}" for c in failed[:3]),
+        first_failures=tuple(f"{name}: {detail}" for name, detail in failed[:3]),
     )
 
 
@@ -554,9 +583,12 @@ class _FaultRuns:
     equivalent: list[FaultOutcome] = field(default_factory=list)
 
 
-def _run_faults(case_list: Sequence[Case], probe_units: Sequence[Unit], seed: int, selected: Sequence[fault_catalogue.Fault], equivalent: Sequence[fault_catalogue.Fault], tally: _Tally, bar: _Progress, probe_weight: int) -> _FaultRuns:  # fmt: skip
+def _run_faults(case_list: Sequence[Case], probe_units: Sequence[Unit], seed: int, quick: bool, selected: Sequence[fault_catalogue.Fault], equivalent: Sequence[fault_catalogue.Fault], tally: _Tally, bar: _Progress, probe_weight: int) -> _FaultRuns:  # fmt: skip
     """The control probe (its random shapes and invariants counted in ``tally``), then the
-    probe under each fault and each equivalent mutant."""
+    probe under each fault and each equivalent mutant, one process each, on the machine's
+    cores (each compiles its own kernels)."""
+    from concurrent.futures import ThreadPoolExecutor
+
     out = _FaultRuns()
     out.control, ctally = _probe(case_list, probe_units, seed)
     # The control's random probe shapes are real checks too: count them.
@@ -565,13 +597,16 @@ def _run_faults(case_list: Sequence[Case], probe_units: Sequence[Unit], seed: in
             tally.add_summary(r)
     tally.checks.extend(c for c in ctally.checks if not c.group.startswith("expected:"))
     bar.tick(probe_weight)
-    for f in selected:
-        out.faults.append(_fault_outcome(f, case_list, probe_units, seed))
-        log.info("fault %s: caught=%s by %s", f.name, out.faults[-1].caught, out.faults[-1].caught_by)  # fmt: skip
-        bar.tick(probe_weight)
-    for f in equivalent:
-        out.equivalent.append(_fault_outcome(f, case_list, probe_units, seed))
-        bar.tick(probe_weight)
+    every = list(selected) + list(equivalent)
+    with ThreadPoolExecutor(max_workers=default_workers()) as pool:
+        runs = [pool.submit(_fault_outcome, f, case_list, seed, quick) for f in every]
+        outcomes = []
+        for f, run in zip(every, runs, strict=True):
+            outcomes.append(run.result())
+            log.info("fault %s: caught=%s by %s", f.name, outcomes[-1].caught, outcomes[-1].caught_by)  # fmt: skip
+            bar.tick(probe_weight)
+    out.faults.extend(outcomes[: len(selected)])
+    out.equivalent.extend(outcomes[len(selected) :])
     return out
 
 
@@ -646,7 +681,7 @@ def run_campaign(
     phases = {"cases": time.perf_counter() - t0}
     fault_runs = _FaultRuns()
     if faults:
-        fault_runs = _run_faults(case_list, probe_units, seed, selected, equivalent, tally, bar, probe_weight)  # fmt: skip
+        fault_runs = _run_faults(case_list, probe_units, seed, quick, selected, equivalent, tally, bar, probe_weight)  # fmt: skip
     phases["faults"] = time.perf_counter() - t0 - phases["cases"]
     bulk_start = time.perf_counter()
     units_run, budget_hit = _run_bulk(units, tally, seed, t0, budget_s, bar)

@@ -1,11 +1,19 @@
-"""The fault catalogue: deliberate bugs in the dual-space method, injected in-process.
+"""The fault catalogue: deliberate bugs in the library, applied as edits of its source.
 
 A cross-checker is worth what it catches. Each :class:`Fault` here is a small, realistic
-bug in the paper's construction (or in the GSI, or in the pair enumeration every method
-shares), applied by replacing module attributes of :mod:`dualgrasp.dual.construction` (or
-:mod:`dualgrasp.dual.gsi`, :mod:`dualgrasp.geometry.contacts`) inside :func:`inject`, a context manager
-that always restores the originals. No file is ever edited. The verification campaign
-(:mod:`dualgrasp.verify.campaign`) runs its probe with each fault and must flag every one.
+bug in the paper's construction (or in the GSI, the pair enumeration every method shares,
+the programs, the closed form, the geometry), written as edits of the package's source: a
+copy of the package is made with the edits applied (:func:`mutated`), and the code under
+test runs in a fresh interpreter that imports the copy (:func:`run_python`). So a fault
+reaches the code users run, the fused kernels included (interpreted or compiled from the
+edited source, which give the same values: tests/test_jit.py), and nothing in the library
+looks out for it. No file of the installed package is ever edited. The verification
+campaign (:mod:`dualgrasp.verify.campaign`) runs its probe under each fault and must flag
+every one.
+
+An edit names a file of the package, a snippet that must occur in it exactly once, and
+its replacement: when the source moves on and a snippet no longer matches, the fault fails
+loudly (:class:`FaultError`) instead of silently testing nothing.
 
 Some textbook faults cannot change any verdict, because the dual construction is symmetric
 under them; those are kept apart in :data:`EQUIVALENT` (an *equivalent mutant* is not a bug,
@@ -14,13 +22,12 @@ explains each design.
 
 Examples
 --------
->>> import numpy as np
->>> from dualgrasp.dual import construction as dual
->>> real = dual.line_to_point
->>> with inject("line-to-point-sign"):
-...     dual.line_to_point([0.0, 1.0], [1.0, 0.0]).tolist()
-[-0.0, -1.0]
->>> dual.line_to_point is real
+>>> f = get("line-to-point-sign")
+>>> f.targets
+['dualgrasp/dual/construction.py']
+>>> with mutated(f) as root:
+...     edited = (root / "dualgrasp" / "dual" / "construction.py").read_text()
+>>> "return -mx * inv + 0.0, -my * inv + 0.0" in edited
 True
 >>> [f.name for f in FAULTS][:3]
 ['line-to-point-sign', 'swapped-cone-edges', 'translation-direction']
@@ -29,25 +36,55 @@ True
 from __future__ import annotations
 
 import contextlib
-import dataclasses
-import importlib
 import logging
-import math
-from collections.abc import Callable, Iterator
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
-import numpy as np
+from dualgrasp.errors import DualGraspError, InputError
 
-from dualgrasp.config import TAU
-from dualgrasp.errors import InputError
-
-__all__ = ["Fault", "FAULTS", "EQUIVALENT", "fault_names", "get", "inject"]
+__all__ = [
+    "Edit",
+    "Fault",
+    "FaultError",
+    "FAULTS",
+    "EQUIVALENT",
+    "fault_names",
+    "get",
+    "mutated",
+    "run_python",
+]
 
 log = logging.getLogger(__name__)
 
-#: A patch maker: given the original attribute, return its faulty replacement.
-Patch = Callable[[Any], Any]
+#: The package's own directory: the copy of :func:`mutated` is made from it.
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+
+
+class FaultError(DualGraspError):
+    """A fault's edit no longer matches the package's source (the catalogue needs updating)."""
+
+
+@dataclass(frozen=True)
+class Edit:
+    """One edit of a source file: ``old`` (found exactly once in ``path``) becomes ``new``.
+
+    Attributes
+    ----------
+    path : str
+        The file, relative to the package (``"dual/construction.py"``).
+    old, new : str
+    """
+
+    path: str
+    old: str
+    new: str
 
 
 @dataclass(frozen=True)
@@ -60,8 +97,8 @@ class Fault:
         Short identifier (``dualgrasp verify`` output, ``--fault`` names).
     description : str
         The bug as it would read in a code review.
-    patches : tuple of (module, attribute, patch maker)
-        What :func:`inject` replaces; each maker receives the original attribute.
+    edits : tuple of Edit
+        The bug, as edits of the package's source (:func:`mutated` applies them).
     why_visible : str
         What the bug changes, so a checker can see it (or, for :data:`EQUIVALENT`, why it
         changes nothing).
@@ -69,13 +106,13 @@ class Fault:
 
     name: str
     description: str
-    patches: tuple[tuple[str, str, Patch], ...]
+    edits: tuple[Edit, ...]
     why_visible: str = ""
 
     @property
     def targets(self) -> list[str]:
-        """``module.attribute`` names the fault replaces."""
-        return [f"{m}.{a}" for m, a, _ in self.patches]
+        """The files the fault edits (``dualgrasp/<path>``), each once."""
+        return sorted({f"dualgrasp/{e.path}" for e in self.edits})
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready description."""
@@ -87,192 +124,83 @@ class Fault:
         }
 
 
-# --------------------------------------------------------------------------------------
-# The faulty replacements. Each receives the original function and returns the bug.
-# --------------------------------------------------------------------------------------
+_D = "dual/construction.py"
+_CF = "closure/closed_form.py"
+
+# The fused verdict path of the literal dual test (`dual_verdicts`: `_front`, `_translate`,
+# `_back_kernel`) and of the projective one (`dual_projective_verdicts`) is what the
+# cross-checker runs, so the dual faults are edits of it (and of the one-pair kernels that
+# the fused path shares with the array chain of `dual_test`).
+_BACK_EDGES = "math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)"
+_PROJECTIVE_EDGES = "y_r, math.cos(theta), math.sin(theta), RTOL, status, verdict)"
 
 
-def _line_to_point_sign(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def line_to_point(X: Any, e: Any) -> Any:
-        # FAULT: the line written as a x + b y + 1 = 0 (the other textbook convention) in
-        # the P' code, while R' is still built for a x + b y = 1: image -m / (m . X).
-        return -orig(X, e)
-
-    return line_to_point
-
-
-def _swapped_cone_edges(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def segments_intersect(a1: Any, a2: Any, b1: Any, b2: Any, rtol: float = 1e-12, **kw: Any) -> Any:  # fmt: skip
-        # FAULT: the (segment, end) axes of the stacked end array transposed, so R's +theta
-        # edge image is swapped with P's -theta edge image: [R'-, P'-] is tested against
-        # [R'+, P'+] instead of R' against P'.
-        return orig(a1, b1, a2, b2, rtol, **kw)
-
-    return segments_intersect
+def _edges_at(expr: str) -> tuple[Edit, ...]:
+    """The cone edges of both dual tests built at half-angle ``expr`` instead of theta."""
+    return (
+        Edit(
+            _D,
+            _BACK_EDGES,
+            f"math.tan(theta), math.cos({expr}), math.sin({expr}), RTOL, status, verdict)",
+        ),  # fmt: skip
+        Edit(
+            _D,
+            _PROJECTIVE_EDGES,
+            f"y_r, math.cos({expr}), math.sin({expr}), RTOL, status, verdict)",
+        ),  # fmt: skip
+    )
 
 
-def _translation_direction(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def solve_translation(P: Any, nP: Any, theta: float, base_height: float = 5.0, *, strict: bool = False) -> Any:  # fmt: skip
-        t, unresolved, insufficient = orig(P, nP, theta, base_height, strict=strict)
-        # FAULT: the object is moved the opposite way (Q = P - (0, t)), by the distance the
-        # right direction needs: the cone may still hold a line through the origin.
-        return -t, unresolved, insufficient
-
-    return solve_translation
-
-
-def _degrees_as_radians(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def cone_edges(n: Any, theta: float) -> Any:
-        # FAULT: the half-angle in degrees (the public API's unit) is used as radians when
-        # the edge directions are built: 30 (degrees) rotates the normal by 30 rad.
-        return orig(n, math.degrees(theta))
-
-    return cone_edges
+def _cone_shift(shift: str) -> tuple[Edit, ...]:
+    """The closed form's half-angle off by ``shift``, in `nguyen_margins` and its fused twin."""
+    return (
+        Edit(
+            _CF,
+            "    _margins_kernel(th, a1, a2, squeeze, spread, dual)\n",
+            f"    _margins_kernel(th + {shift}, a1, a2, squeeze, spread, dual)\n",
+        ),  # fmt: skip
+        Edit(
+            _CF,
+            "c1, c2, float(theta), r, MODES.index(mode)",
+            f"c1, c2, float(theta) + {shift}, r, MODES.index(mode)",
+        ),  # fmt: skip
+    )
 
 
-def _half_angle_as_full(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def cone_edges(n: Any, theta: float) -> Any:
-        # FAULT: theta read as the cone's full opening angle: edges at +-theta/2.
-        return orig(n, 0.5 * theta)
+_WRAPPED_NAIVE = """    wrapped = graspable & st.wraps
+"""
+_WRAPPED_NAIVE_FAULT = """    # FAULT: the standardised segment taken as the plain interval [alpha, delta] even when
+    # |psi| + theta >= 90 degrees (it then runs through infinity and is the complement).
+    with np.errstate(invalid="ignore"):
+        sg_ = np.sign(st.b0)
+        lo_ = np.minimum(sg_ * st.alpha, sg_ * st.delta)
+        hi_ = np.maximum(sg_ * st.alpha, sg_ * st.delta)
+        p_ = sg_ * st.p
+        inside_ = (np.abs(p_) <= np.abs(st.b0) * math.tan(theta)) & (p_ >= lo_) & (p_ <= hi_)
+    graspable = np.where(st.wraps, inside_, graspable)
+    wrapped = np.zeros_like(graspable)
+"""
 
-    return cone_edges
+_PAIR_SHIFT = """    pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
+    m = len(pb)
+"""
+_PAIR_SHIFT_FAULT = """    pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
+    if len(po) > 1:  # FAULT: pair k placed with pair k - 1's homologous point
+        po, no = np.roll(po, 1, axis=0), np.roll(no, 1, axis=0)
+    m = len(pb)
+"""
 
-
-def _wrapped_naive(orig: Callable[..., Any]) -> Callable[..., Any]:
-    import dataclasses
-
-    def gsi_pairs(*args: Any, **kwargs: Any) -> Any:
-        r = orig(*args, **kwargs)
-        st = r.standardised
-        # FAULT: the standardised segment taken as the plain interval [alpha, delta] even
-        # when |psi| + theta >= 90 degrees (it then runs through infinity and is the
-        # complement of that interval): graspability read off the interval.
-        sgn = np.sign(st.b0)
-        b0 = np.abs(st.b0)
-        tan_t = _tan_from_lengths(r.L1, b0)
-        with np.errstate(invalid="ignore"):
-            lo2 = np.minimum(sgn * st.alpha, sgn * st.delta)
-            hi2 = np.maximum(sgn * st.alpha, sgn * st.delta)
-            p = sgn * st.p
-            inside = (np.abs(p) <= b0 * tan_t) & (p >= lo2) & (p <= hi2)
-        graspable = np.where(st.wraps, inside, r.graspable)
-        return dataclasses.replace(r, graspable=graspable, wrapped=np.zeros_like(r.wrapped))
-
-    return gsi_pairs
-
-
-def _tan_from_lengths(L1: Any, b0: Any) -> Any:
-    """tan(theta) from L1 = 2 b0 tan(theta) (gsi_pairs' result does not carry theta)."""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.asarray(L1) / (2.0 * np.asarray(b0))
-
-
-def _pair_index_off_by_one(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def place(p_base: Any, n_base: Any, p_other: Any, n_other: Any, base_height: float = 5.0) -> Any:  # fmt: skip
-        po, no = np.asarray(p_other, float), np.asarray(n_other, float)
-        if po.ndim >= 2 and len(po) > 1:
-            # FAULT: pair k's base point placed with the homologous point of pair k - 1
-            # (an index shifted by one, as in p_other[k - 1]).
-            po, no = np.roll(po, 1, axis=0), np.roll(no, 1, axis=0)
-        return orig(p_base, n_base, po, no, base_height)
-
-    return place
-
-
-def _pair_enumeration_off_by_one(orig: Callable[..., Any]) -> Callable[..., Any]:
-    from dualgrasp.geometry import contacts
-
-    def all_pairs(n: int, start: int = 0, stop: int | None = None) -> Any:
-        total = contacts.pair_count(n)
-        stop = total if stop is None else min(stop, total)
-        k = np.arange(start, stop, dtype=np.intp)
-        i, r = np.divmod(k, max(n - 1, 1))
-        # FAULT: "skip the diagonal" with > instead of >=: pairs (i, i) appear and the
-        # pairs (i, n - 1) for i < n - 1 are never enumerated.
-        j = r + (r > i)
-        return i, j
-
-    return all_pairs
-
-
-def _cone_edges_relabelled(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def cone_edges(n: Any, theta: float) -> Any:
-        e_minus, e_plus = orig(n, theta)
-        # Not a bug: both edges of every cone swapped. A segment is the set between its
-        # ends, and the projective test's product of determinants is symmetric.
-        return e_plus, e_minus
-
-    return cone_edges
-
-
-def _line_normal_negated(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def line_to_point(X: Any, e: Any) -> Any:
-        X, e = np.asarray(X, float), np.asarray(e, float)
-        # Not a bug: the line's normal taken as rot(-90) e instead of rot(+90) e; the
-        # image m / (m . X) does not depend on the sign of m.
-        m = np.stack([e[..., 1], -e[..., 0]], -1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return m / np.sum(m * X, axis=-1, keepdims=True) + 0.0
-
-    return line_to_point
-
-
-def _lp_finger_may_pull(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def solve_pairs(kind: str, p1: Any, n1: Any, p2: Any, n2: Any, *args: Any, **kw: Any) -> Any:
-        r = orig(kind, p1, n1, p2, n2, *args, **kw)
-        if kind != "lp":
-            return r
-        # contact 2's unilateral constraint dropped: its cone becomes a double cone
-        flipped = orig(kind, p1, n1, p2, -np.asarray(n2, float), *args, **kw)
-        verdict = np.maximum(r.verdict, flipped.verdict)
-        return dataclasses.replace(r, verdict=verdict, t=np.fmax(r.t, flipped.t))
-
-    return solve_pairs
-
-
-def _cone_widened(delta: float) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
-    def make(orig: Callable[..., Any]) -> Callable[..., Any]:
-        def edge_wrenches(G: Any, theta: float) -> Any:
-            return orig(G, theta + delta)
-
-        return edge_wrenches
-
-    return make
-
-
-def _mode_fingers_swapped(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def _mode_sign(mode: str) -> float:
-        return -orig(mode)
-
-    return _mode_sign
-
-
-def _cone_shift(shift: float) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
-    def make(orig: Callable[..., Any]) -> Callable[..., Any]:
-        def nguyen_margins(p1: Any, n1: Any, p2: Any, n2: Any, theta: float, *a: Any, **kw: Any) -> Any:  # fmt: skip
-            return orig(p1, n1, p2, n2, theta + shift, *a, **kw)
-
-        return nguyen_margins
-
-    return make
-
-
-def _status_ignored(orig: Callable[..., Any]) -> Callable[..., Any]:
-    def verdicts(t: Any, status: Any, tau: float = TAU) -> Any:
-        return np.where(np.asarray(t) > tau, 1, 0).astype(np.int8)  # every status as Solved
-
-    return verdicts
-
-
-def _ellipse_speed_swapped(orig: type) -> type:
-    class _EllipseCurve(orig):  # type: ignore[misc, valid-type]
-        def speed(self, t: Any) -> Any:
-            return np.hypot(self.a * np.cos(t), self.b * np.sin(t))
-
-    return _EllipseCurve
-
-
-_D = "dualgrasp.dual.construction"
+_LP_PULL = """        t[ok] = np.where(st_ok == SOLVED, t_ok, np.nan)
+        status[ok] = st_ok
+"""
+_LP_PULL_FAULT = """        t[ok] = np.where(st_ok == SOLVED, t_ok, np.nan)
+        status[ok] = st_ok
+        if kind == "lp":  # FAULT: contact 2's f_n >= 0 dropped: its cone is a double cone
+            flip = build_program(kind, p1a[ok], n1a[ok], p2a[ok], -n2a[ok], th, c[ok], r[ok], mode=mode)
+            t_f, st_f = solver.solve(flip, settings={**flip.solver_settings, **(settings or {})}, max_iter=max_iter, batch_size=int(batch_size), strategy=strategy, workers=1, progress=None)
+            t[ok] = np.fmax(t[ok], np.where(st_f == SOLVED, t_f, np.nan))
+            status[ok] = np.where(st_f == SOLVED, SOLVED, status[ok])
+"""
 
 #: The faults every campaign must catch, in the order they are reported.
 FAULTS: tuple[Fault, ...] = (
@@ -280,22 +208,40 @@ FAULTS: tuple[Fault, ...] = (
         "line-to-point-sign",
         "flipped sign in the line-to-point map: P' mapped with a x + b y + 1 = 0 while R' "
         "is built for a x + b y = 1 (image -m / (m . X))",
-        ((_D, "line_to_point", _line_to_point_sign),),
+        (
+            Edit(
+                _D,
+                "return mx * inv + 0.0, my * inv + 0.0",
+                "return -mx * inv + 0.0, -my * inv + 0.0",
+            ),
+        ),  # fmt: skip
         "P' is reflected through the dual origin while R' is not: most verdicts of the "
         "literal test change (the projective test does not use the map for its verdict).",
     ),
     Fault(
         "swapped-cone-edges",
         "swapped cone edges: R's +theta edge image exchanged with P's -theta edge image "
-        "(the segment and end axes of the end array transposed)",
-        ((_D, "segments_intersect", _swapped_cone_edges),),
+        "(Fact 1 tested on [R'-, P'-] against [R'+, P'+])",
+        (
+            Edit(
+                _D,
+                "hit = intersect1(a, b, -a, b, a1, b1, a2, b2, rtol, False)[0]",
+                "hit = intersect1(a, b, a1, b1, -a, b, a2, b2, rtol, False)[0]",
+            ),
+        ),  # fmt: skip
         "Swapping the two edges of one cone changes no segment (see EQUIVALENT); swapping "
         "an edge between the cones tests [R'-, P'-] against [R'+, P'+].",
     ),
     Fault(
         "translation-direction",
         "wrong translation direction: the object moved by -t instead of t",
-        ((_D, "solve_translation", _translation_direction),),
+        (
+            Edit(
+                _D,
+                "qy, b, a = _lift1(py[k], 0.0 if bad else t[k], y_r, tan_t)",
+                "qy, b, a = _lift1(py[k], 0.0 if bad else -t[k], y_r, tan_t)",
+            ),
+        ),  # fmt: skip
         "Any admissible t gives the right verdict (Fact 1 is invariant), so only a t that "
         "leaves a line of the cone through the origin is a real bug: P' then runs through "
         "infinity and its finite segment is the wrong one.",
@@ -304,35 +250,35 @@ FAULTS: tuple[Fault, ...] = (
         "degrees-as-radians",
         "degrees taken as radians: the cone's edge directions built from the half-angle "
         "in degrees read as radians",
-        ((_D, "cone_edges", _degrees_as_radians),),
+        _edges_at("math.degrees(theta)"),
         "The cones become arbitrary (30 degrees gives edges 30 rad from the normal).",
     ),
     Fault(
         "half-angle-as-full",
         "cone half-angle used as the full angle: edges at +-theta/2",
-        ((_D, "cone_edges", _half_angle_as_full),),
+        _edges_at("0.5 * theta"),
         "Cones half as wide: pairs with margin in (0, theta/2) are missed.",
     ),
     Fault(
         "wrapped-segment-naive",
         "naive handling of the wrapped standardised segment: with |psi| + theta >= 90 "
         "degrees the segment [alpha, delta] is treated as a plain interval",
-        (("dualgrasp.dual.gsi", "gsi_pairs", _wrapped_naive),),
+        (Edit("dual/gsi.py", _WRAPPED_NAIVE, _WRAPPED_NAIVE_FAULT),),
         "Wrapped pairs are reported ungraspable instead of 'graspable, GSI degenerate': "
         "the paper's outer sections at 60 degrees vanish.",
     ),
     Fault(
         "pair-index-off-by-one",
-        "off-by-one in pair indexing: the dual test places pair k's base point with pair "
+        "off-by-one in pair indexing: the dual tests place pair k's base point with pair "
         "k - 1's homologous point",
-        ((_D, "place", _pair_index_off_by_one),),
+        (Edit(_D, _PAIR_SHIFT, _PAIR_SHIFT_FAULT),),
         "Verdicts shift by one pair: wrong wherever neighbouring pairs differ.",
     ),
     Fault(
         "pair-enumeration-off-by-one",
         "off-by-one in the pair enumeration every method shares (contacts.all_pairs: "
         "'r > i' for 'r >= i')",
-        (("dualgrasp.geometry.contacts", "all_pairs", _pair_enumeration_off_by_one),),
+        (Edit("geometry/contacts.py", "j[k] = r + (r >= a)", "j[k] = r + (r > a)"),),
         "Every method sees the same wrong pairs, so cross-checking cannot see it "
         "(diagonal pairs are 'degenerate'); the hand-counted numbers of force-closure "
         "pairs can.",
@@ -340,7 +286,7 @@ FAULTS: tuple[Fault, ...] = (
     Fault(
         "lp-finger-may-pull",
         "the LP drops contact 2's unilateral constraint (f_n >= 0): that finger may pull",
-        (("dualgrasp.closure.solve", "solve_pairs", _lp_finger_may_pull),),
+        (Edit("closure/solve.py", _LP_PULL, _LP_PULL_FAULT),),
         "The LP accepts mixed pairs the other force-closure oracles refuse while the dual "
         "test (sign-blind) accepts them too: a disagreement among force-closure methods, "
         "which no sign-blindness may explain.",
@@ -348,49 +294,79 @@ FAULTS: tuple[Fault, ...] = (
     Fault(
         "edge-lp-cone-widened",
         "the edge-wrench LP builds its cone edges at theta + 0.07 rad (4 degrees too wide)",
-        (("dualgrasp.closure.programs", "edge_wrenches", _cone_widened(0.07)),),
+        (
+            Edit(
+                "closure/programs.py",
+                "W = edge_wrenches(G, theta)  # (M, 3, 4)",
+                "W = edge_wrenches(G, theta + 0.07)  # (M, 3, 4)",
+            ),
+        ),  # fmt: skip
         "The edge LP calls pairs up to 0.07 rad outside the cone force closure: only a "
         "campaign that runs the edge LP sees it (the boundary ladder does).",
     ),
     Fault(
         "epsilon-cone-widened",
         "the epsilon metric builds its cone-edge wrenches at theta + 0.07 rad",
-        (("dualgrasp.closure.closed_form", "edge_wrenches", _cone_widened(0.07)),),
+        (
+            Edit(
+                _CF,
+                "W = edge_wrenches(grasp_matrix(p1a, n1a, p2a, n2a, c, r), th)",
+                "W = edge_wrenches(grasp_matrix(p1a, n1a, p2a, n2a, c, r), th + 0.07)",
+            ),
+        ),  # fmt: skip
         "Every epsilon changes (and pairs just outside the cone get one): no verdict "
         "moves, so only an independent epsilon (qhull over the edge wrenches) sees it.",
     ),
     Fault(
         "mode-fingers-swapped",
         "the programs' mode constraint with the fingers swapped (squeeze tested as spread)",
-        (("dualgrasp.closure.programs", "_mode_sign", _mode_fingers_swapped),),
+        (
+            Edit(
+                "closure/programs.py",
+                'return {"squeeze": 1.0, "spread": -1.0}[mode]',
+                'return {"squeeze": -1.0, "spread": 1.0}[mode]',
+            ),
+        ),  # fmt: skip
         "Under squeeze the programs accept spread grasps and refuse squeeze ones (and the "
         "reverse): mode any is untouched, so only squeeze / spread runs see it.",
     ),
     Fault(
         "cone-shift-1e-6",
         "the closed form's cone half-angle off by 1e-6 rad (theta + 1e-6)",
-        (("dualgrasp.closure.closed_form", "nguyen_margins", _cone_shift(1e-6)),),
+        _cone_shift("1e-6"),
         "Only pairs within 1e-6 rad of a cone edge change: the default band (1e-7) must not "
         "hide them. A band widened to 1e-5 would, and this fault would go uncaught.",
     ),
     Fault(
         "cone-shift-1e-5",
         "the closed form's cone half-angle off by 1e-5 rad (theta + 1e-5)",
-        (("dualgrasp.closure.closed_form", "nguyen_margins", _cone_shift(1e-5)),),
+        _cone_shift("1e-5"),
         "As cone-shift-1e-6, ten times larger: visible only on pairs within 1e-5 rad of an edge.",
     ),
     Fault(
         "status-ignored",
         "the programs' verdict rule ignores the solver status (AlmostSolved, MaxIterations "
         "read as Solved)",
-        (("dualgrasp.closure.solve", "verdicts", _status_ignored),),
+        (
+            Edit(
+                "closure/solve.py",
+                "    v[status != SOLVED] = UNDECIDED\n    return v\n",
+                "    return v  # FAULT: every status read as Solved\n",
+            ),
+        ),  # fmt: skip
         "A stopped solver's pair gets a verdict (no) instead of undecided: only a campaign "
         "that stops solvers (iteration limits, tolerances they cannot meet) sees it.",
     ),
     Fault(
         "ellipse-speed-swapped",
         "the ellipse's speed |r'(t)| as hypot(a cos t, b sin t) instead of hypot(a sin t, b cos t)",
-        (("dualgrasp.geometry.shapes", "_EllipseCurve", _ellipse_speed_swapped),),
+        (
+            Edit(
+                "geometry/shapes.py",
+                "return np.hypot(self.a * np.sin(t), self.b * np.cos(t))",
+                "return np.hypot(self.a * np.cos(t), self.b * np.sin(t))",
+            ),
+        ),  # fmt: skip
         "The perimeter is unchanged (the two speeds are a quarter period apart) but the "
         "arc-length parametrisation is wrong: every method reads the same wrong points, "
         "so only independent geometry sees it.",
@@ -403,14 +379,20 @@ EQUIVALENT: tuple[Fault, ...] = (
     Fault(
         "cone-edges-relabelled",
         "both edges of every cone swapped (e-, e+) -> (e+, e-)",
-        ((_D, "cone_edges", _cone_edges_relabelled),),
+        (
+            Edit(
+                _D,
+                "    return cx + sy, cy - sx, cx - sy, cy + sx\n",
+                "    return cx - sy, cy + sx, cx + sy, cy - sx\n",
+            ),
+        ),  # fmt: skip
         "A segment is the set between its ends; the projective test's product "
         "det[l, v, X] det[u, l, X] is symmetric in u, v.",
     ),
     Fault(
         "line-normal-negated",
         "the line's normal taken as rot(-90) e instead of rot(+90) e in the line-to-point map",
-        ((_D, "line_to_point", _line_normal_negated),),
+        (Edit(_D, "mx, my = -ey, ex  # m = rot90(e)", "mx, my = ey, -ex  # m = rot90(e)"),),
         "m / (m . X) is invariant under m -> -m: the image of a line does not depend on "
         "which of its two normals is used.",
     ),
@@ -431,7 +413,7 @@ def get(name: str) -> Fault:
     Examples
     --------
     >>> get("half-angle-as-full").targets
-    ['dualgrasp.dual.construction.cone_edges']
+    ['dualgrasp/dual/construction.py']
     >>> get("no-such-fault")
     Traceback (most recent call last):
     ...
@@ -444,42 +426,88 @@ def get(name: str) -> Fault:
     raise InputError(f"unknown fault {name!r} (known: {known})")
 
 
-@contextlib.contextmanager
-def inject(fault: Fault | str) -> Iterator[Fault]:
-    """Apply a fault for the duration of a ``with`` block; the originals always come back.
+def apply(fault: Fault, root: Path) -> None:
+    """Write the package, with ``fault``'s edits, to ``root/dualgrasp``.
 
-    The replacements are module attributes, so every caller that looks the function up
-    through its module (``dual.cone_edges(...)``, as the library does) gets the faulty one.
+    Raises
+    ------
+    FaultError
+        An edit's snippet is not in its file exactly once.
+    """
+    target = root / "dualgrasp"
+    shutil.copytree(PACKAGE_DIR, target, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    for e in fault.edits:
+        path = target / e.path
+        text = path.read_text(encoding="utf-8")
+        found = text.count(e.old)
+        if found != 1:
+            raise FaultError(f"fault {fault.name}: its edit of {e.path} matches {found} places in the source, not 1 (update the catalogue)")  # fmt: skip
+        path.write_text(text.replace(e.old, e.new), encoding="utf-8")
+
+
+@contextlib.contextmanager
+def mutated(fault: Fault | str) -> Iterator[Path]:
+    """A copy of the package with ``fault`` applied, for a ``with`` block: the directory to
+    put first on ``sys.path`` (it holds ``dualgrasp/``); removed afterwards.
 
     Parameters
     ----------
     fault : Fault or str
         A fault of :data:`FAULTS` or :data:`EQUIVALENT`, or its name.
+    """
+    f = get(fault) if isinstance(fault, str) else fault
+    with tempfile.TemporaryDirectory(prefix=f"dualgrasp-fault-{f.name}-") as tmp:
+        root = Path(tmp)
+        apply(f, root)
+        log.debug("fault %s applied to a copy in %s", f.name, root)
+        yield root
+
+
+def run_python(
+    fault: Fault | str,
+    code: str,
+    *,
+    interpreted: bool = True,
+    stdin: str | None = None,
+    env: Mapping[str, str] | None = None,
+    timeout: float = 900.0,
+) -> subprocess.CompletedProcess[str]:
+    """Run ``code`` (``python -c``) in a fresh interpreter that imports the faulty copy.
+
+    Parameters
+    ----------
+    fault : Fault or str
+    code : str
+        Python source; it should check ``dualgrasp.__file__`` if it must be sure of the copy
+        (this function puts the copy first on the path and runs in it).
+    interpreted : bool
+        Run every kernel as Python (``NUMBA_DISABLE_JIT=1``): the same source, no compile.
+        False compiles the edited kernels afresh (into the copy), as for large probes.
+    stdin : str, optional
+    env : mapping, optional
+        Extra environment variables.
+    timeout : float
+        Seconds.
+
+    Returns
+    -------
+    subprocess.CompletedProcess
+        Text stdout and stderr, and the exit status.
 
     Examples
     --------
-    >>> from dualgrasp.dual import construction as dual
-    >>> real = dual.cone_edges
-    >>> try:
-    ...     with inject("half-angle-as-full"):
-    ...         faulty = dual.cone_edges is not real
-    ...         raise RuntimeError("a check crashed")
-    ... except RuntimeError:
-    ...     pass
-    >>> faulty, dual.cone_edges is real
-    (True, True)
+    >>> r = run_python("half-angle-as-full", "import dualgrasp, sys; print(dualgrasp.__file__)")
+    >>> "dualgrasp-fault-half-angle-as-full" in r.stdout
+    True
     """
-    f = get(fault) if isinstance(fault, str) else fault
-    saved: list[tuple[Any, str, Any]] = []
-    try:
-        for module_name, attr, make in f.patches:
-            module = importlib.import_module(module_name)
-            original = getattr(module, attr)
-            saved.append((module, attr, original))
-            setattr(module, attr, make(original))
-        log.debug("fault %s injected into %s", f.name, ", ".join(f.targets))
-        yield f
-    finally:
-        for module, attr, original in reversed(saved):
-            setattr(module, attr, original)
-        log.debug("fault %s removed", f.name)
+    with mutated(fault) as root:
+        child = {k: v for k, v in os.environ.items() if k not in ("NUMBA_DISABLE_JIT", "DUALGRASP_JIT", "NUMBA_CACHE_DIR")}  # fmt: skip
+        child.update(env or {})
+        child["PYTHONPATH"] = os.pathsep.join([str(root), child.get("PYTHONPATH", "")]).rstrip(os.pathsep)  # fmt: skip
+        child["NUMBA_CACHE_DIR"] = str(root / ".kernels")
+        if interpreted:
+            child["NUMBA_DISABLE_JIT"] = "1"
+        return subprocess.run(
+            [sys.executable, "-c", code], input=stdin, capture_output=True, text=True,
+            env=child, cwd=root, timeout=timeout,
+        )  # fmt: skip

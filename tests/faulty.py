@@ -1,0 +1,24 @@
+"""Run test code under a fault of the catalogue: in a fresh interpreter on a faulty copy of
+the package (dualgrasp.verify.faults.run_python), returning what the code printed as JSON."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+from typing import Any
+
+from dualgrasp.verify import faults
+
+
+def under(fault: str, code: str, *, interpreted: bool = True, env: dict[str, str] | None = None) -> Any:  # fmt: skip
+    """Run ``code`` under ``fault``; it must print one JSON document as its last line.
+
+    The child checks that it imported the faulty copy, not the installed package.
+    """
+    guard = (
+        "import dualgrasp\n"
+        f"assert 'dualgrasp-fault-{fault}-' in dualgrasp.__file__, dualgrasp.__file__\n"
+    )
+    done = faults.run_python(fault, guard + textwrap.dedent(code), interpreted=interpreted, env=env)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return json.loads(done.stdout.strip().splitlines()[-1])
