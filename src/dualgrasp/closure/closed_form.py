@@ -270,14 +270,17 @@ def program_optimum(
     p1a, n1a, p2a, n2a = as_pairs(p1, n1, p2, n2)
     th = check_theta(theta)
     a1, a2 = chord_angles(p1a, n1a, p2a, n2a)
+    # The margins are the one Nguyen test's (`_margins1`, through `_margins_kernel`), the
+    # angles b_i beside them those it takes the max of.
+    squeeze, spread, _ = np.empty(len(a1)), np.empty(len(a1)), np.empty(len(a1))
+    _margins_kernel(th, a1, a2, squeeze, spread, _)
     orientations = []
     if mode in ("any", "squeeze"):
-        orientations.append((a1, np.pi - a2))
+        orientations.append((a1, np.pi - a2, squeeze))
     if mode in ("any", "spread"):
-        orientations.append((np.pi - a1, a2))
+        orientations.append((np.pi - a1, a2, spread))
     best = np.full(p1a.shape[0], 0.0)
-    for b1, b2 in orientations:
-        m = th - np.maximum(b1, b2)
+    for b1, b2, m in orientations:
         with np.errstate(divide="ignore", invalid="ignore"):
             if kind == "socp":
                 t = np.sin(m) / (np.sqrt(2.0) * np.cos(th))

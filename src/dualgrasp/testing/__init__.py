@@ -351,4 +351,4 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | _STRATEGIES)
+    return sorted(set(__all__) | _STRATEGIES)
