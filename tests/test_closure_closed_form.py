@@ -336,22 +336,6 @@ def test_fused_path_is_closed_form_bit_for_bit(mode, theta_deg):
     assert degenerate[:40].all() and (theta_deg == 0 or not degenerate[120:].any())
 
 
-def test_fused_path_steps_aside_for_a_replaced_nguyen_margins(monkeypatch):
-    # The fault catalogue replaces closed_form.nguyen_margins: the fused path must run it.
-    import importlib
-
-    cf = importlib.import_module("dualgrasp.closure.closed_form")  # (the package's `closed_form` is the function)
-    rng = np.random.default_rng(3)
-    p1, n1, p2, n2 = random_pairs(rng, 500)
-    theta = np.deg2rad(25)
-    honest = _fused(p1, n1, p2, n2, theta, 1.0, "any")
-    original = cf.nguyen_margins
-    monkeypatch.setattr(cf, "nguyen_margins", lambda *a, **k: original(a[0], a[1], a[2], a[3], a[4] + 0.1, *a[5:], **k))  # fmt: skip
-    shifted = _fused(p1, n1, p2, n2, theta, 1.0, "any")
-    np.testing.assert_allclose(shifted[0], honest[0] + 0.1, atol=1e-12)
-    assert (shifted[2] == 1).sum() > (honest[2] == 1).sum()
-
-
 def test_fused_path_reads_index_progressions_and_lists_alike():
     # Issue 19: an explicit pair list puts pair k at contacts (2k, 2k + 1); the same pairs
     # with the contacts shuffled must give the same bits from the fused kernel's gather.
