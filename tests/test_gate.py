@@ -34,13 +34,13 @@ from dualgrasp.cli import main
 from dualgrasp.diagnosis.gate import Allow, Finding, allowable, judge, problems
 from dualgrasp.errors import InputError
 from dualgrasp.grasps import read_grasps
+from dualgrasp.grasps.cases import random_grasps
 from dualgrasp.testing import (  # fmt: skip
     GraspsDisagree,
     MethodsDisagree,
     assert_grasps_agree,
     assert_methods_agree,
 )
-from dualgrasp.verify.grasp_cases import random_grasps
 
 REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:

@@ -13,13 +13,7 @@ import pytest
 from dualgrasp import closure
 from dualgrasp.errors import ContactError, InputError
 from dualgrasp.grasps import GraspBatch, crosscheck_grasps, evaluate_grasps, read_grasps
-from dualgrasp.grasps.classify import GRASP_CAUSES
-from dualgrasp.grasps.cones import edge_directions, facet_directions, facet_distance
-from dualgrasp.grasps.hull import hull_verdicts, minkowski_points, signed_facet_distance
-from dualgrasp.grasps.matrix import grasp_matrix, relative_sigma_min, tangent_frames
-from dualgrasp.grasps.registry import grasp_method_names
-from dualgrasp.grasps.solve import program_verdicts
-from dualgrasp.verify.grasp_cases import (
+from dualgrasp.grasps.cases import (
     check_grasp_cases,
     grasp_cases,
     off_midpoint_threshold,
@@ -27,6 +21,12 @@ from dualgrasp.verify.grasp_cases import (
     random_grasps,
     triangle_grasp,
 )
+from dualgrasp.grasps.classify import GRASP_CAUSES
+from dualgrasp.grasps.cones import edge_directions, facet_directions, facet_distance
+from dualgrasp.grasps.hull import hull_verdicts, minkowski_points, signed_facet_distance
+from dualgrasp.grasps.matrix import grasp_matrix, relative_sigma_min, tangent_frames
+from dualgrasp.grasps.registry import grasp_method_names
+from dualgrasp.grasps.solve import program_verdicts
 
 ALL = list(grasp_method_names())
 
@@ -392,8 +392,8 @@ def test_a_batch_with_a_grasp_far_from_closure_gives_each_grasp_its_own_t():
     t* = -2.8e5 in it (two soft 3-D contacts whose normal forces cancel, mu = 1e4), the
     others' t* came out 12% low (0.0430 for 0.0491), still Solved. The blocks the batch's gap
     does not certify are re-solved without the others: every grasp gets the t* it has alone."""
+    from dualgrasp.grasps.cases import random_grasps
     from dualgrasp.grasps.solve import program_verdicts
-    from dualgrasp.verify.grasp_cases import random_grasps
 
     b = random_grasps(1184, contact="soft", n_min=2, n_max=2, seed=3).with_mu(1e4).subset(range(1168, 1184))  # fmt: skip
     _, t16, s16 = program_verdicts("socp", b, solver_options={"batch_size": 16, "workers": 1})

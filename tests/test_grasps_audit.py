@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from dualgrasp.grasps.cases import random_grasps
 from dualgrasp.grasps.diagnose import diagnose_grasp_function
 from dualgrasp.grasps.external import as_grasp_function, call_grasp_function, load_grasp_function
 from dualgrasp.grasps.solve import program_verdicts
-from dualgrasp.verify.grasp_cases import random_grasps
 
 
 def _diagnose(spec, contact, probes=400):

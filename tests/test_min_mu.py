@@ -25,14 +25,14 @@ from dualgrasp.config import (
 )
 from dualgrasp.errors import InputError
 from dualgrasp.grasps import GraspBatch, MinMu, min_mu
-from dualgrasp.grasps.min_mu import MIN_MU_METHODS, MIN_MU_STATUS, line_test_mu
-from dualgrasp.grasps.solve import program_verdicts
-from dualgrasp.verify.grasp_cases import (
+from dualgrasp.grasps.cases import (
     off_midpoint_threshold,
     pyramid_flip_grasp,
     random_grasps,
     triangle_grasp,
 )
+from dualgrasp.grasps.min_mu import MIN_MU_METHODS, MIN_MU_STATUS, line_test_mu
+from dualgrasp.grasps.solve import program_verdicts
 
 EXACT = 1e-9
 

@@ -3,7 +3,7 @@
     python verification/grasps_random.py --grasps 100000 --contact hard [--methods LIST]
 
 Grasps (n = 2..5, mu uniform in [0.05, 1]) come from
-`dualgrasp.verify.grasp_cases.random_grasps`, checked in chunks so memory stays flat; the
+`dualgrasp.grasps.cases.random_grasps`, checked in chunks so memory stays flat; the
 script prints the causes, the closure counts and the seconds per method, and exits 1 if any
 disagreement is unexplained.
 """
@@ -17,7 +17,7 @@ import time
 from collections import Counter
 
 from dualgrasp.grasps import crosscheck_grasps
-from dualgrasp.verify.grasp_cases import random_grasps
+from dualgrasp.grasps.cases import random_grasps
 
 
 def main(argv: list[str] | None = None) -> int:

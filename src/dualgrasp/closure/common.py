@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._plain import plain
 from ..config import COINCIDENT_RTOL, MODES, Verdict, check_mode, check_theta
 from ..errors import ContactError, InputError
-from ..geometry.pairs import coincident
+from ..geometry.pairs import _as_points, coincident
 
 __all__ = [
     "CLOSURE",
@@ -57,22 +57,6 @@ def to_plain(value: Any) -> Any:
     ([1.5, None], -1, 'any')
     """
     return plain(value)
-
-
-def _as_points(name: str, value: ArrayLike, m: int | None = None) -> FloatArray:
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be a numeric array of shape (M, 2)") from exc
-    if arr.shape == (2,):
-        arr = arr[None, :]
-    if arr.ndim != 2 or arr.shape[1] != 2:
-        raise InputError(f"{name} must have shape (M, 2), got {arr.shape}")
-    if m is not None and arr.shape[0] != m:
-        raise InputError(f"{name} has {arr.shape[0]} rows, expected {m} (one per pair)")
-    if not np.isfinite(arr).all():
-        raise ContactError(f"{name} contains a non-finite number")
-    return arr
 
 
 def as_pairs(

@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .common import _as_points, as_center, as_pairs, as_rho
+from ..geometry.pairs import pair_frames  # the torque frame of bare pairs (re-exported)
+from .common import as_center, as_pairs, as_rho
 
 __all__ = [
     "edge_wrenches",
@@ -34,25 +35,6 @@ def tangent(n: ArrayLike) -> FloatArray:
     """
     n = np.asarray(n, dtype=np.float64)
     return np.stack([-n[..., 1], n[..., 0]], axis=-1)
-
-
-def pair_frames(p1: ArrayLike, p2: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """Torque frame for bare contact lists: the pair midpoints and half the pair distances.
-
-    Returns ``(center, rho)`` of shapes (M, 2) and (M,). With this frame every lever arm has
-    length ``rho``, so the torque row of the grasp matrix has the same scale as the forces.
-
-    Examples
-    --------
-    >>> c, rho = pair_frames([[0.0, 0.0]], [[2.0, 0.0]])
-    >>> c.tolist(), rho.tolist()
-    ([[1.0, 0.0]], [1.0])
-    """
-    a = _as_points("p1", p1)
-    b = _as_points("p2", p2, a.shape[0])
-    center = 0.5 * (a + b)
-    rho = 0.5 * np.hypot(b[:, 0] - a[:, 0], b[:, 1] - a[:, 1])
-    return center, rho
 
 
 def grasp_matrix(

@@ -82,7 +82,7 @@ from dualgrasp.config import (
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.pairs import PairBatch
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.io.files import ContactPairs
+from dualgrasp.io.files import ContactPairs, load_shape
 from dualgrasp.methods.base import EvalContext, Method, MethodVerdicts, PairFacts, ProgressFn
 from dualgrasp.methods.registry import (
     REGISTRY,
@@ -329,8 +329,8 @@ class CrossCheck:
         )
 
     def _repr_html_(self) -> str:
-        """Jupyter: a summary table and the reference map (:mod:`dualgrasp.report.notebook`)."""
-        from dualgrasp.report.notebook import crosscheck_html
+        """Jupyter: a summary table and the reference map (:mod:`dualgrasp.notebook`)."""
+        from dualgrasp.notebook import crosscheck_html
 
         return crosscheck_html(self)
 
@@ -353,6 +353,17 @@ class CrossCheck:
     def cause_names(self) -> list[str | None]:
         """Per pair: the cause name, None where all agree."""
         return [None if c < 0 else CAUSES[c] for c in self.cause.tolist()]
+
+    def reference_method(self) -> str:
+        """The reference oracle of the difference maps: ``closed_form`` when it ran, else the
+        first built-in force-closure method, else the first method."""
+        if "closed_form" in self.methods:
+            return "closed_form"
+        for name in self.methods:
+            m = REGISTRY.get(name)
+            if m is not None and m.decides == "force_closure" and name not in self.external:
+                return name
+        return next(iter(self.methods))
 
     def causes(self) -> dict[str, int]:
         """Number of pairs per cause (every cause listed, zeros included)."""
@@ -990,6 +1001,8 @@ def crosscheck(
     workers = default_workers() if workers is None else max(1, int(workers))
     theta = math.radians(deg)
     _check_size(samples, chosen, epsilon)
+    if not isinstance(target, (Shape, ContactPairs)):
+        target = load_shape(target)  # a built-in name or a shape file
     batch = PairBatch.from_target(target, samples)
     facts, _, _ = pair_facts(batch, theta, mode, chunk=chunk, workers=workers, epsilon=epsilon)
     ctx = EvalContext(

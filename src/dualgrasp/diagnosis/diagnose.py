@@ -218,13 +218,13 @@ class Diagnosis:
     failures: tuple[dict[str, Any], ...] = ()
 
     def __repr__(self) -> str:
-        from dualgrasp.report.notebook import diagnosis_repr
+        from dualgrasp.notebook import diagnosis_repr
 
         return diagnosis_repr(self)
 
     def _repr_html_(self) -> str:
         """Jupyter: a summary table, the diagnosis in words and its examples drawn."""
-        from dualgrasp.report.notebook import diagnosis_html
+        from dualgrasp.notebook import diagnosis_html
 
         return diagnosis_html(self)
 

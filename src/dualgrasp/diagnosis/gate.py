@@ -48,8 +48,7 @@ EXAMPLES = 3
 def allowable() -> tuple[str, ...]:
     """Every pattern ``--allow`` accepts: the named patterns of both diagnoses (not
     ``unexplained``: a behaviour nobody has named is not a documented one)."""
-    from dualgrasp.diagnosis.patterns import PATTERNS
-    from dualgrasp.grasps.diagnose import GRASP_PATTERNS
+    from dualgrasp.diagnosis.patterns import GRASP_PATTERNS, PATTERNS
 
     names = [p for p in (*PATTERNS, *GRASP_PATTERNS) if p not in ("unexplained", "agrees")]
     return tuple(dict.fromkeys(names))

@@ -24,11 +24,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.diagnosis.friction import LAWS
+from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, LAWS
 from dualgrasp.diagnosis.geometry import PairAngles, combine, decide
 
 __all__ = [
     "PATTERNS",
+    "GRASP_PATTERNS",
     "EXPLAIN_MIN",
     "COVERAGE_MIN",
     "TOLERANCE_MAX",
@@ -62,6 +63,13 @@ PATTERNS: tuple[str, ...] = (
     "degrees-radians",
     "unexplained",
 )
+#: Every verdict of the n-contact diagnosis (``agrees``: no disagreement;
+#: :mod:`dualgrasp.grasps.diagnose` fits them): here, beside the planar ones, so that the
+#: finding rule (:mod:`dualgrasp.diagnosis.gate`) knows every name without importing grasps.
+GRASP_PATTERNS: tuple[str, ...] = (
+    "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,
+    "unexplained",
+)  # fmt: skip
 #: Share of the disagreements the named pattern(s) must explain.
 EXPLAIN_MIN = 0.99
 #: Share of a pattern's own predicted disagreements the method must have.

@@ -529,13 +529,13 @@ class GsiCurve:
     optimal_gsi: float
 
     def __repr__(self) -> str:
-        from dualgrasp.report.notebook import curve_repr
+        from dualgrasp.notebook import curve_repr
 
         return curve_repr(self)
 
     def _repr_html_(self) -> str:
-        """Jupyter: a summary table and the curve (:mod:`dualgrasp.report.notebook`)."""
-        from dualgrasp.report.notebook import curve_html
+        """Jupyter: a summary table and the curve (:mod:`dualgrasp.notebook`)."""
+        from dualgrasp.notebook import curve_html
 
         return curve_html(self)
 
@@ -977,13 +977,13 @@ class GsiMap:
     best_other_gsi: Array
 
     def __repr__(self) -> str:
-        from dualgrasp.report.notebook import map_repr
+        from dualgrasp.notebook import map_repr
 
         return map_repr(self)
 
     def _repr_html_(self) -> str:
-        """Jupyter: a summary table and the GSI matrix (:mod:`dualgrasp.report.notebook`)."""
-        from dualgrasp.report.notebook import map_html
+        """Jupyter: a summary table and the GSI matrix (:mod:`dualgrasp.notebook`)."""
+        from dualgrasp.notebook import map_html
 
         return map_html(self)
 

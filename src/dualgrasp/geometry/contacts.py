@@ -24,12 +24,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel
-from dualgrasp.config import CORNER_CLEARANCE, check_work
-from dualgrasp.errors import InputError
+from dualgrasp.config import CORNER_CLEARANCE, MAX_COORDINATE, check_work
+from dualgrasp.errors import ContactError, InputError
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.io.files import ContactPairs
 
-__all__ = ["Contacts", "check_sample_count", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
+__all__ = ["ContactPairs", "Contacts", "check_sample_count", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
 
 #: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their evaluation (s, p, n,
 #: the shape's temporaries): bounds ``n`` before anything is allocated.
@@ -37,6 +36,56 @@ CONTACT_BYTES = 400.0
 
 # CORNER_CLEARANCE (config): samples closer than it (times the perimeter) to a corner are
 # moved that far off; 100 times the tolerance of Shape.is_corner, so a moved sample is clearly off.
+
+
+class ContactPairs:
+    """Explicit contact pairs: positions and inward unit normals, each of shape (M, 2).
+
+    Examples
+    --------
+    >>> cp = ContactPairs.from_arrays([[0, 0]], [[1, 0]], [[2, 0]], [[-3, 0]])
+    >>> cp.n2.tolist(), len(cp)
+    ([[-1.0, 0.0]], 1)
+    """
+
+    __slots__ = ("p1", "n1", "p2", "n2", "source")
+
+    def __init__(self, p1: np.ndarray, n1: np.ndarray, p2: np.ndarray, n2: np.ndarray, source: str = "") -> None:  # fmt: skip
+        self.p1, self.n1, self.p2, self.n2, self.source = p1, n1, p2, n2, source
+
+    def __len__(self) -> int:
+        return len(self.p1)
+
+    @classmethod
+    def from_arrays(cls, p1: Any, n1: Any, p2: Any, n2: Any, source: str = "") -> ContactPairs:
+        """Validate and normalise; raise ContactError on zero or non-finite values."""
+        arrays = []
+        for label, value in (("p1", p1), ("n1", n1), ("p2", p2), ("n2", n2)):
+            a = np.asarray(value, dtype=float).reshape(-1, 2)
+            bad = ~np.all(np.isfinite(a), axis=1)
+            if np.any(bad):
+                raise ContactError(f"pair {int(np.argmax(bad))}: {label} has a non-finite number")
+            if label in ("p1", "p2"):
+                big = np.max(np.abs(a), axis=1) > MAX_COORDINATE
+                if np.any(big):  # config.MAX_COORDINATE: squared distances must not overflow
+                    raise ContactError(
+                        f"pair {int(np.argmax(big))}: {label} has a coordinate beyond "
+                        f"{MAX_COORDINATE:g} in magnitude (rescale: another unit)"
+                    )
+            else:  # a normal's direction only: scale by its largest component first (no overflow)
+                peak = np.max(np.abs(a), axis=1)
+                a = a / np.where(peak > 0, peak, 1.0)[:, None]
+            arrays.append(a)
+        if len({len(a) for a in arrays}) != 1:
+            raise ContactError("p1, n1, p2, n2 must have the same number of rows")
+        for label, k in (("n1", 1), ("n2", 3)):
+            norm = np.hypot(arrays[k][:, 0], arrays[k][:, 1])
+            zero = norm <= 1e-300
+            if np.any(zero):
+                raise ContactError(f"pair {int(np.argmax(zero))}: {label} is a zero normal")
+            arrays[k] = arrays[k] / norm[:, None]
+        p1a, n1a, p2a, n2a = arrays
+        return cls(p1a, n1a, p2a, n2a, source=source)
 
 
 @dataclass(frozen=True, eq=False)

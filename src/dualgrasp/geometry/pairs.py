@@ -12,15 +12,53 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel, nan_max
 from dualgrasp.config import COINCIDENT_RTOL
+from dualgrasp.errors import ContactError, InputError
 
 if TYPE_CHECKING:
     from dualgrasp.geometry.contacts import Contacts
 
-__all__ = ["coincident", "PairBatch"]
+__all__ = ["coincident", "pair_frames", "PairBatch"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _as_points(name: str, value: ArrayLike, m: int | None = None) -> FloatArray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be a numeric array of shape (M, 2)") from exc
+    if arr.shape == (2,):
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise InputError(f"{name} must have shape (M, 2), got {arr.shape}")
+    if m is not None and arr.shape[0] != m:
+        raise InputError(f"{name} has {arr.shape[0]} rows, expected {m} (one per pair)")
+    if not np.isfinite(arr).all():
+        raise ContactError(f"{name} contains a non-finite number")
+    return arr
+
+
+def pair_frames(p1: ArrayLike, p2: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """Torque frame for bare contact lists: the pair midpoints and half the pair distances.
+
+    Returns ``(center, rho)`` of shapes (M, 2) and (M,). With this frame every lever arm has
+    length ``rho``, so the torque row of the grasp matrix has the same scale as the forces.
+
+    Examples
+    --------
+    >>> c, rho = pair_frames([[0.0, 0.0]], [[2.0, 0.0]])
+    >>> c.tolist(), rho.tolist()
+    ([[1.0, 0.0]], [1.0])
+    """
+    a = _as_points("p1", p1)
+    b = _as_points("p2", p2, a.shape[0])
+    center = 0.5 * (a + b)
+    rho = 0.5 * np.hypot(b[:, 0] - a[:, 0], b[:, 1] - a[:, 1])
+    return center, rho
 
 
 def coincident(
@@ -111,19 +149,26 @@ class PairBatch:
 
     @classmethod
     def from_target(cls, target: Any, samples: int) -> PairBatch:
-        """All ordered pairs of ``samples`` contacts on a shape (a Shape, a built-in name or
-        a shape file), or the pairs of a :class:`~dualgrasp.io.files.ContactPairs`."""
-        from dualgrasp.closure.grasp import pair_frames
-        from dualgrasp.geometry import contacts
-        from dualgrasp.io.files import ContactPairs, load_shape
+        """All ordered pairs of ``samples`` contacts on a shape (a Shape or a built-in name),
+        or the pairs of a :class:`~dualgrasp.geometry.contacts.ContactPairs`.
 
-        if isinstance(target, ContactPairs):
+        A shape file is read by the layer above (:func:`dualgrasp.io.files.load_shape`, as
+        :func:`dualgrasp.crosscheck` does): geometry reads no file.
+        """
+        from dualgrasp.geometry import contacts, shapes
+
+        if isinstance(target, contacts.ContactPairs):
             c, i, j = contacts.from_pairs(target)
             center, rho = pair_frames(c.p[i], c.p[j])
             name = Path(target.source).name if target.source else "contacts"
             src = {"type": "contacts", "path": target.source}
             return cls(name, c, len(i), None, i, j, center, rho, src)
-        shape = load_shape(target)
+        if isinstance(target, shapes.Shape):
+            shape = target
+        elif isinstance(target, str) and target in shapes.BUILTIN_DESCRIPTIONS:
+            shape = shapes.builtin(target)
+        else:
+            raise InputError(f"PairBatch.from_target takes a Shape, a built-in shape name or ContactPairs, not {type(target).__name__} (read a file with dualgrasp.io.files.load_shape)")  # fmt: skip
         c = contacts.sample(shape, samples)
         count = contacts.pair_count(samples)
         return cls(

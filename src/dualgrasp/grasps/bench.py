@@ -1,7 +1,7 @@
 """Grasps per second of each n-contact oracle, direct Clarabel against cvxpy in one run.
 
 `bench_grasps` times every oracle of the registry at n = 2, 3, 4 contacts in 2-D and 3-D on
-random grasps (`dualgrasp.verify.grasp_cases.random_grasps`), after one warm-up call per
+random grasps (`dualgrasp.grasps.cases.random_grasps`), after one warm-up call per
 oracle (imports, cvxpy's compilation is then *included* per group as a user would see it:
 it is paid once per (n, model) group of a run). The cvxpy oracles and qhull get fewer
 grasps (``slow_count``): rates, not totals, are compared. The ``ratio`` entries are
@@ -32,7 +32,7 @@ def bench_grasps(
     seed: int = 0,
 ) -> list[dict[str, Any]]:  # fmt: skip
     """One row per (method, d, n): grasps, seconds, grasps per second."""
-    from dualgrasp.verify.grasp_cases import random_grasps
+    from dualgrasp.grasps.cases import random_grasps
 
     names = list(methods) if methods is not None else list(grasp_method_names())
     rows = []

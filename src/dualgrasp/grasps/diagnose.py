@@ -1,7 +1,7 @@
 """Diagnosis of users' n-contact code: which known mistake its verdicts match best.
 
 The external method's verdicts on the user's grasps plus probe grasps
-(`dualgrasp.verify.grasp_cases.random_grasps`, same dimension and contact model, n = 2..5)
+(`dualgrasp.grasps.cases.random_grasps`, same dimension and contact model, n = 2..5)
 are compared with references, each the correct answer to a *wrong* question:
 
 - ``exact``: force closure with the batch's contact model and exact cones (SOCP): agreeing
@@ -41,6 +41,7 @@ from numpy.typing import NDArray
 from dualgrasp.config import GRASP_BAND
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
+from dualgrasp.diagnosis.patterns import GRASP_PATTERNS
 
 from .external import GraspFunction, call_grasp_function
 from .model import GraspBatch
@@ -54,11 +55,6 @@ DIAGNOSIS_MATCH = 0.995
 PYRAMID_EXPLAINS = 0.5
 #: Pyramid sizes tried by the ``pyramid-k`` pattern.
 PYRAMID_KS = tuple(range(3, 17))
-#: Every verdict of the n-contact diagnosis (``agrees``: no disagreement).
-GRASP_PATTERNS: tuple[str, ...] = (
-    "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,
-    "unexplained",
-)  # fmt: skip
 #: Failing grasps listed per method (all of them are in ``failures`` of the JSON).
 FAILURES_SHOWN = 20
 
@@ -162,7 +158,7 @@ def _failure_words(f: dict[str, Any]) -> str:
 
 def probe_batch(batch: GraspBatch, count: int = 1500, seed: int = 0) -> GraspBatch:
     """Random probe grasps of the batch's dimension and contact model (n = 2..5)."""
-    from dualgrasp.verify.grasp_cases import random_grasps
+    from dualgrasp.grasps.cases import random_grasps
 
     return random_grasps(count, dim=batch.dim, seed=seed, contact=batch.contact, mu_range=(0.2, 1.0))
 

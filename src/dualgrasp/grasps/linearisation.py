@@ -15,7 +15,7 @@ For a batch of 3-D grasps and a list of k:
 
 Examples
 --------
->>> from dualgrasp.verify.grasp_cases import random_grasps
+>>> from dualgrasp.grasps.cases import random_grasps
 >>> r = linearisation_error(random_grasps(40, seed=2, n_min=3, n_max=3), ks=(4, 8), k_ref=16, eps_sample=5)
 >>> r.ks, r.rate_t < -1.5
 ((4, 8), True)

@@ -330,7 +330,7 @@ def min_mu(
 
     Examples
     --------
-    >>> from dualgrasp.verify.grasp_cases import triangle_grasp
+    >>> from dualgrasp.grasps.cases import triangle_grasp
     >>> r = min_mu(triangle_grasp(0.1, shift=0.5))
     >>> bool(r.lower[0] <= 0.5 < r.upper[0]), r.method(0), r.status(0)
     (True, 'bisection on the SOCP', 'converged')

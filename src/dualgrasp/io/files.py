@@ -43,7 +43,6 @@ import numpy as np
 
 from dualgrasp.config import (
     MAX_CONTACT_PAIRS,
-    MAX_COORDINATE,
     MAX_CSV_LINES,
     MAX_FILE_BYTES,
     MAX_JSON_DEPTH,
@@ -52,6 +51,9 @@ from dualgrasp.config import (
 )
 from dualgrasp.errors import ContactError, InputError, ShapeError, json_problem, token
 from dualgrasp.geometry import shapes
+from dualgrasp.geometry.contacts import (
+    ContactPairs,  # the pairs type lives with the contacts (re-exported)
+)
 from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
@@ -468,55 +470,6 @@ def line_count(text: str) -> int:
     """
     breaks = sum(text.count(c) for c in _LINE_BREAKS) - text.count("\r\n")
     return breaks + (1 if text and not text.endswith(_LINE_BREAKS) else 0)
-
-
-class ContactPairs:
-    """Explicit contact pairs: positions and inward unit normals, each of shape (M, 2).
-
-    Examples
-    --------
-    >>> cp = ContactPairs.from_arrays([[0, 0]], [[1, 0]], [[2, 0]], [[-3, 0]])
-    >>> cp.n2.tolist(), len(cp)
-    ([[-1.0, 0.0]], 1)
-    """
-
-    __slots__ = ("p1", "n1", "p2", "n2", "source")
-
-    def __init__(self, p1: np.ndarray, n1: np.ndarray, p2: np.ndarray, n2: np.ndarray, source: str = "") -> None:  # fmt: skip
-        self.p1, self.n1, self.p2, self.n2, self.source = p1, n1, p2, n2, source
-
-    def __len__(self) -> int:
-        return len(self.p1)
-
-    @classmethod
-    def from_arrays(cls, p1: Any, n1: Any, p2: Any, n2: Any, source: str = "") -> ContactPairs:
-        """Validate and normalise; raise ContactError on zero or non-finite values."""
-        arrays = []
-        for label, value in (("p1", p1), ("n1", n1), ("p2", p2), ("n2", n2)):
-            a = np.asarray(value, dtype=float).reshape(-1, 2)
-            bad = ~np.all(np.isfinite(a), axis=1)
-            if np.any(bad):
-                raise ContactError(f"pair {int(np.argmax(bad))}: {label} has a non-finite number")
-            if label in ("p1", "p2"):
-                big = np.max(np.abs(a), axis=1) > MAX_COORDINATE
-                if np.any(big):  # config.MAX_COORDINATE: squared distances must not overflow
-                    raise ContactError(
-                        f"pair {int(np.argmax(big))}: {label} has a coordinate beyond "
-                        f"{MAX_COORDINATE:g} in magnitude (rescale: another unit)"
-                    )
-            else:  # a normal's direction only: scale by its largest component first (no overflow)
-                peak = np.max(np.abs(a), axis=1)
-                a = a / np.where(peak > 0, peak, 1.0)[:, None]
-            arrays.append(a)
-        if len({len(a) for a in arrays}) != 1:
-            raise ContactError("p1, n1, p2, n2 must have the same number of rows")
-        for label, k in (("n1", 1), ("n2", 3)):
-            norm = np.hypot(arrays[k][:, 0], arrays[k][:, 1])
-            zero = norm <= 1e-300
-            if np.any(zero):
-                raise ContactError(f"pair {int(np.argmax(zero))}: {label} is a zero normal")
-            arrays[k] = arrays[k] / norm[:, None]
-        return cls(*arrays, source=source)
 
 
 _PAIR_COLUMNS = ("x1", "y1", "nx1", "ny1", "x2", "y2", "nx2", "ny2")

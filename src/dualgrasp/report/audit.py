@@ -5,7 +5,7 @@ in ``index.json`` when the audit finished, else every record found), computes no
 totals, and writes the report directory atomically: it is built under a temporary name
 beside ``out_dir`` and renamed into place, so a reader sees the old report or the new one.
 Every name that comes from an input file (shape names, paths, error messages) is escaped in
-the HTML and in the Markdown (:mod:`dualgrasp.report.escape`).
+the HTML and in the Markdown (:mod:`dualgrasp._escape`).
 
 Examples
 --------

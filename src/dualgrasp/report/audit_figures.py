@@ -12,11 +12,10 @@ light (the audit workers import it).
 
 from __future__ import annotations
 
-import base64
-import io
 from typing import Any
 
 from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES
+from dualgrasp.notebook import inline_png  # the one PNG encoder (re-exported)
 
 __all__ = ["agreement_by_shape", "causes_by_angle", "worst_maps", "inline_png", "worst_tasks"]
 
@@ -28,13 +27,6 @@ def _figure(width: float, height: float) -> Any:
     from matplotlib.figure import Figure
 
     return Figure(figsize=(width, height))
-
-
-def inline_png(fig: Any, dpi: int = 100) -> str:
-    """The figure as a ``data:image/png;base64,...`` URI (no date or software in it)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
-    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
 
 
 def _ok_tasks(summary: dict[str, Any]) -> list[dict[str, Any]]:

@@ -3,7 +3,7 @@
 Every number the report shows is taken from the summary dict, already rounded to the
 precision shown (:func:`num`), so report.md, index.html and summary.json agree exactly.
 Names and text that come from input files are escaped in both renderings
-(:mod:`dualgrasp.report.escape`).
+(:mod:`dualgrasp._escape`).
 """
 
 from __future__ import annotations
@@ -15,12 +15,12 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from dualgrasp import __version__
+from dualgrasp._escape import html_escape as _h
+from dualgrasp._escape import md_escape
 from dualgrasp.compare.analysis import Analysis, AngleResult, findings
 from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES
 from dualgrasp.compare.classify import CAUSE_TEXT as _CAUSE_TEXT
 from dualgrasp.methods.registry import BUILTIN, REGISTRY
-from dualgrasp.report.escape import html_escape as _h
-from dualgrasp.report.escape import md_escape
 from dualgrasp.report.writer import significant
 
 __all__ = [

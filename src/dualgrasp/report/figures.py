@@ -91,17 +91,8 @@ def _metadata(ext: str) -> dict[str, Any]:
 
 
 def reference_method(check: Any) -> str:
-    """The reference oracle of the difference maps: ``closed_form`` when it ran, else the
-    first built-in force-closure method, else the first method."""
-    from dualgrasp.methods.registry import REGISTRY
-
-    if "closed_form" in check.methods:
-        return "closed_form"
-    for name in check.methods:
-        m = REGISTRY.get(name)
-        if m is not None and m.decides == "force_closure" and name not in check.external:
-            return name
-    return next(iter(check.methods))
+    """:meth:`dualgrasp.compare.crosscheck.CrossCheck.reference_method` of ``check``."""
+    return str(check.reference_method())
 
 
 def _from_r(analysis: Analysis) -> tuple[np.ndarray, np.ndarray]:

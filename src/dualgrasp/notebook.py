@@ -21,12 +21,15 @@ Examples
 
 from __future__ import annotations
 
+import base64
+import io
 import math
 from typing import Any
 
-from dualgrasp.report.escape import html_escape as _h
+from dualgrasp._escape import html_escape as _h
 
 __all__ = [
+    "inline_png",
     "crosscheck_repr",
     "crosscheck_html",
     "curve_repr",
@@ -38,11 +41,16 @@ __all__ = [
 ]
 
 
+def inline_png(fig: Any, dpi: int = 100) -> str:
+    """The figure as a ``data:image/png;base64,...`` URI (no date or software in it)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+
+
 def _png(draw: Any, size: tuple[float, float]) -> str:
     """``<img>`` of the figure ``draw(ax)`` draws, inline as base64 PNG."""
     from matplotlib.figure import Figure
-
-    from dualgrasp.report.audit_figures import inline_png
 
     fig = Figure(figsize=size)
     draw(fig.subplots())
@@ -76,9 +84,7 @@ def crosscheck_repr(cc: Any) -> str:
 def crosscheck_html(cc: Any) -> str:
     """Verdicts per method, disagreements by cause, and the reference oracle's map with the
     disagreements marked."""
-    from dualgrasp.report.figures import reference_method
-
-    ref = reference_method(cc)
+    ref = cc.reference_method()
     rows: list[tuple[str, Any]] = [
         ("shape", cc.shape),
         ("half-angle", f"{cc.half_angle_deg:g} deg"),
@@ -119,7 +125,10 @@ def curve_html(c: Any) -> str:
         ("half-angle", f"{c.half_angle_deg:g} deg (mu = {c.mu:.4g})"),
         ("base point R", f"s = {c.base:.6g} of the shape's arc length"),
         ("OGP", f"s = {_g(c.optimal_s, 6)} from R, GSI {c.optimal_gsi:.6g}"),
-        ("graspable sections", ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in c.graspable_sections) or "none"),  # fmt: skip
+        (
+            "graspable sections",
+            ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in c.graspable_sections) or "none",
+        ),  # fmt: skip
         ("GSI > 0 on", ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in c.gsi_sections) or "none"),
         ("jumps at", ", ".join(f"{d.s:.4g}" for d in c.discontinuities) or "none"),
     ]
@@ -153,7 +162,12 @@ def map_html(m: Any) -> str:
         ("half-angle", f"{m.half_angle_deg:g} deg"),
         ("contacts", len(m.s)),
         ("graspable pairs", f"{int(m.graspable.sum()):,}"),
-        ("best pair", "none" if b["s1"] is None else f"s1 = {b['s1']:.6g}, s2 = {b['s2']:.6g}, GSI {b['gsi']:.6g}"),  # fmt: skip
+        (
+            "best pair",
+            "none"
+            if b["s1"] is None
+            else f"s1 = {b['s1']:.6g}, s2 = {b['s2']:.6g}, GSI {b['gsi']:.6g}",
+        ),  # fmt: skip
     ]
     return _html(f"GsiMap: {m.shape}", rows, _png(lambda ax: m.plot(ax=ax), (4.2, 4.0)))
 
@@ -176,7 +190,10 @@ def diagnosis_html(d: Any, shape: Any = None) -> str:
         ("method", d.method),
         ("pattern", d.pattern or "none (no disagreement)"),
         ("explained", "-" if d.explained is None else f"{d.explained:.0%}"),
-        ("disagreements", f"{d.disagreements:,} ({d.extra:,} accepted wrongly, {d.missing:,} missed)"),
+        (
+            "disagreements",
+            f"{d.disagreements:,} ({d.extra:,} accepted wrongly, {d.missing:,} missed)",
+        ),
         ("raised on", f"{d.errors:,} pairs"),
     ]
     words = "".join(f"<li>{_h(x)}</li>" for x in d.describe(examples=3))
