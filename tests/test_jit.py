@@ -15,6 +15,7 @@ import importlib
 import pkgutil
 import subprocess
 import sys
+import warnings
 from collections import defaultdict
 from typing import Any
 
@@ -46,7 +47,9 @@ def all_kernels() -> dict[str, _jit._Kernel]:
         if info.name.startswith(("dualgrasp.cli", "dualgrasp.testing", "dualgrasp.__main__")):
             continue
         try:
-            module = importlib.import_module(info.name)
+            with warnings.catch_warnings():  # the deprecated names of moved modules
+                warnings.simplefilter("ignore", DeprecationWarning)
+                module = importlib.import_module(info.name)
         except ImportError:  # an optional extra (trimesh, dask) not installed
             continue
         for name, value in vars(module).items():

@@ -43,3 +43,20 @@ def test_an_upward_import_breaks_the_contract(tmp_path):
     r = lint(tmp_path, tmp_path)
     assert r.returncode == 1, r.stdout[-3000:]
     assert "dualgrasp.geometry is not allowed to import dualgrasp.compare" in r.stdout
+
+
+@pytest.mark.parametrize(
+    "old, new, name",
+    [
+        ("dualgrasp.verify.grasp_cases", "dualgrasp.grasps.cases", "random_grasps"),
+        ("dualgrasp.report.notebook", "dualgrasp.notebook", "curve_html"),
+        ("dualgrasp.report.escape", "dualgrasp._escape", "html_escape"),
+    ],
+)
+def test_a_moved_module_keeps_its_old_name_with_a_warning(old, new, name):
+    import importlib
+
+    sys.modules.pop(old, None)
+    with pytest.warns(DeprecationWarning, match=f"{old} moved to {new}"):
+        module = importlib.import_module(old)
+    assert getattr(module, name) is getattr(importlib.import_module(new), name)
