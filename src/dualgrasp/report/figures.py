@@ -68,16 +68,29 @@ def _svg_number(m: re.Match[str]) -> str:
     return "0" if text == "-0" else text
 
 
+#: matplotlib's ids of clip paths and markers: ``p`` or ``m`` and 10 hex digits of a hash of
+#: the unrounded geometry (as a reference ``#id``, or defined as ``id="..."``).
+_SVG_ID = re.compile(r'(?<=[#"])([pm][0-9a-f]{10})(?=[")])')
+
+
 def canonical_svg(text: str) -> str:
-    """matplotlib's SVG text with every decimal number rounded to ``SVG_DECIMALS`` places and
-    ``-0`` written ``0``, so that the bytes of a figure do not follow the CPU's last bits
-    (issue 30: a workspace figure differed between an Intel and an AMD machine).
+    """matplotlib's SVG text with every decimal number rounded to ``SVG_DECIMALS`` places,
+    ``-0`` written ``0``, and the clip-path and marker ids numbered in order of appearance,
+    so that the bytes of a figure do not follow the CPU's last bits (issue 30: a workspace
+    figure differed between an Intel and an AMD machine; an id hashes the unrounded
+    coordinates, so an axes box 1e-15 wider renamed its clip path).
 
     Examples
     --------
     >>> canonical_svg('<?xml version="1.0"?><path d="M 10.1234567 -0.0000001 L 3.5 -0 z"/>')
     '<?xml version="1.0"?><path d="M 10.123 0 L 3.5 0 z"/>'
+    >>> canonical_svg('<g clip-path="url(#p6be72ed986)"/><clipPath id="p6be72ed986"/>')
+    '<g clip-path="url(#p0)"/><clipPath id="p0"/>'
     """
+    names: dict[str, str] = {}
+    for m in _SVG_ID.finditer(text):
+        names.setdefault(m.group(1), f"{m.group(1)[0]}{len(names)}")
+    text = _SVG_ID.sub(lambda m: names[m.group(1)], text)
     return _SVG_NUMBER.sub(_svg_number, text)
 
 
