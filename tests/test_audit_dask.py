@@ -200,6 +200,8 @@ def test_a_shape_that_fails_to_load_is_recorded_with_its_error(killed_and_resume
 
 @pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
 def test_an_external_scheduler_gives_identical_records(killed_and_resumed, shapes_dir, scale, tmp_path):  # fmt: skip
+    if scale is ACCEPTANCE:  # the same code path as at the small scale, 79 s of .ci/run's 15 min
+        pytest.skip("the external scheduler is compared at the small scale")
     out, _, _, _ = killed_and_resumed
     sched_file = tmp_path / "scheduler.json"
     scheduler = subprocess.Popen(

@@ -316,7 +316,7 @@ def _random(count: int, seed: int, kind: str) -> GraspBatch:
 
 @pytest.mark.parametrize("kind", ["2d-hard", "3d-hard", "3d-soft"])
 def test_bracket_holds_against_a_fine_scan(kind, seed=20261223):
-    # 150 grasps in the default tier (the slow tier scans 3,000)
+    # 150 grasps in the default tier (the slow tier scans 1,500)
     b = _random(50, seed, kind)
     r = min_mu(b)
     bad, undecided, checked = scan_violations(b, r)
@@ -344,14 +344,14 @@ def test_a_plateau_of_t_at_zero_is_not_closure():
 
 
 @pytest.mark.slow
-def test_bracket_holds_against_a_fine_scan_on_3000_random_grasps():
-    # 3,000 grasps: 10,000 took 118 s of the slow tier's 15 minutes (.ci/run); they passed
-    # on 2026-12-23 with the same seeds.
+def test_bracket_holds_against_a_fine_scan_on_1500_random_grasps():
+    # 1,500 grasps: 10,000 took 118 s of .ci/run's 15 minutes; they passed on 2026-12-23
+    # with the same seeds.
     total = {"grasps": 0, "checked": 0, "undecided": 0}
     for seed, kind, count in [
-        (101, "2d-hard", 1000),
-        (102, "3d-hard", 1000),
-        (103, "3d-soft", 1000),
+        (101, "2d-hard", 500),
+        (102, "3d-hard", 500),
+        (103, "3d-soft", 500),
     ]:
         b = _random(count, seed, kind)
         r = min_mu(b)
@@ -360,7 +360,7 @@ def test_bracket_holds_against_a_fine_scan_on_3000_random_grasps():
         total["grasps"] += b.count
         total["checked"] += checked
         total["undecided"] += undecided
-    assert total["grasps"] == 3_000
+    assert total["grasps"] == 1_500
     assert total["undecided"] <= 0.01 * total["checked"]
 
 

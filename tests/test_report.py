@@ -209,49 +209,8 @@ def test_report_cli_and_errors(cli, tmp_path):
     assert no_angle.returncode == 2
 
 
-REPO = Path(__file__).resolve().parents[1]
-
-
-def _tree(root: Path) -> dict[str, bytes]:
-    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}  # fmt: skip
-
-
-def _committed(folder: str) -> dict[str, bytes]:
-    """The files under ``folder`` as committed (git's HEAD), never the working tree: a demo
-    run before the test has overwritten the working tree's copy."""
-    try:
-        names = subprocess.run(
-            ["git", "-C", str(REPO), "ls-tree", "-r", "--name-only", "HEAD", "--", folder],
-            capture_output=True, text=True, check=True,
-        ).stdout.split()  # fmt: skip
-    except (OSError, subprocess.CalledProcessError):
-        pytest.skip("not a git checkout: no committed report to compare with")
-    return {
-        n[len(folder) + 1 :]: subprocess.run(
-            ["git", "-C", str(REPO), "show", f"HEAD:{n}"], capture_output=True, check=True
-        ).stdout
-        for n in names
-    }
-
-
-@pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
-def test_demo_runs_with_no_arguments_and_reproduces_the_committed_report(cli, tmp_path, monkeypatch):
-    """`dualgrasp` with no arguments, in a fresh directory, writes reports/paper/ byte for
-    byte as committed, so the quick start leaves `git status` clean on any machine (nothing
-    is excluded from the comparison: the demo records no date, no timings and no output
-    path; floats are rounded where they are written, issue 30)."""
-    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
-    r = cli(cwd=tmp_path)
-    assert r.returncode == 0, r.stderr
-    out = r.stdout
-    assert "0.3808" in out and "0.3765" in out and "7.62" in out and "-1.1%" in out
-    ours, committed = _tree(tmp_path / "reports" / "paper"), _committed("reports/paper")
-    assert sorted(ours) == sorted(committed)
-    differ = [name for name in ours if ours[name] != committed[name]]
-    assert not differ, f"the demo's report differs from reports/paper/ in {differ} (regenerate with dualgrasp demo and commit reports/paper)"  # fmt: skip
-    s = json.loads(ours["summary.json"])
-    assert s["provenance"]["date"] is None and s["timings"] is None
-    assert s["provenance"]["command"] == "dualgrasp demo --samples 300"
+# `dualgrasp` with no arguments reproducing the committed report byte for byte (in a fresh
+# directory): tests/test_reproducible.py, under other kernels too.
 
 
 def test_provenance_in_every_report_and_timings_apart(paper_report, monkeypatch):

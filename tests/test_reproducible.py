@@ -89,10 +89,10 @@ def test_committed_figures_hold_no_negative_zero_or_long_decimals():
         )
 
 
-#: Other kernels on this machine: OpenBLAS's SSE-only and AVX kernels, NumPy without AVX2/FMA,
-#: numba for a generic x86-64.
+#: Other kernels on this machine: OpenBLAS's AVX kernels, NumPy without AVX2/FMA, numba for a
+#: generic x86-64. (OpenBLAS's SSE-only Nehalem kernels gave the same bytes on 2026-12-23;
+#: dropped from .ci/run's 15 minutes, 40 s.)
 KERNELS = {
-    "openblas-nehalem": {"OPENBLAS_CORETYPE": "Nehalem"},
     "sandybridge-no-avx2-generic-numba": {
         "OPENBLAS_CORETYPE": "Sandybridge",
         "NPY_DISABLE_CPU_FEATURES": "AVX2 FMA3 F16C X86_V3",
@@ -104,10 +104,18 @@ KERNELS = {
 @pytest.mark.slow
 @pytest.mark.parametrize("kernels", sorted(KERNELS))
 def test_the_demo_under_other_kernels_is_the_committed_report(kernels, tmp_path):
+    """`dualgrasp` with no arguments, in a fresh directory and under other kernels, writes
+    reports/paper/ byte for byte as committed, so the quick start leaves `git status` clean on
+    any machine (nothing is excluded from the comparison: the demo records no date, no
+    timings and no output path; floats are rounded where they are written, issue 30)."""
     env = {**os.environ, **KERNELS[kernels], "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
     env.pop("SOURCE_DATE_EPOCH", None)
     r = subprocess.run([sys.executable, "-m", "dualgrasp"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)  # fmt: skip
     assert r.returncode == 0, r.stderr
+    assert "0.3808" in r.stdout and "0.3765" in r.stdout and "7.62" in r.stdout and "-1.1%" in r.stdout
+    s = json.loads((tmp_path / "reports" / "paper" / "summary.json").read_text())
+    assert s["provenance"]["date"] is None and s["timings"] is None
+    assert s["provenance"]["command"] == "dualgrasp demo --samples 300"
     names = subprocess.run(
         ["git", "-C", str(REPO), "ls-tree", "-r", "--name-only", "HEAD", "--", "reports/paper"],
         capture_output=True, text=True, check=True,

@@ -257,7 +257,9 @@ def _fast_first(
     return [c if c in fast else pytest.param(c, marks=pytest.mark.slow) for c in commands]
 
 
-@pytest.mark.parametrize("command", _fast_first([c for c in NAMES if COMMANDS[c][0] != "results"]))
+# Not the demo: --force is the same code for every command (_files._delete_previous), and two
+# demo runs took 36 s of .ci/run's 15 minutes; the demo's own replacement is tested above.
+@pytest.mark.parametrize("command", _fast_first([c for c in NAMES if COMMANDS[c][0] != "results" and c != "demo"]))  # fmt: skip
 def test_force_replaces_a_users_folder_and_touches_nothing_else(user, command):
     kind = COMMANDS[command][0]
     out = "afile.txt" if kind == "file" else "mine"

@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 
 from dualgrasp.closure.closed_form import closed_form
 from dualgrasp.config import DEFAULT_BAND, MESH_IN_PLANE_MIN, check_half_angle_deg
-from dualgrasp.dual.construction import PairStatus, dual_test
+from dualgrasp.dual.construction import PairStatus, dual_verdicts
 from dualgrasp.dual.gsi import gsi_pairs
 
 from . import oracles3d
@@ -201,9 +201,7 @@ def decide(geom: GraspGeometry, half_angle_deg: float, *, band: float = DEFAULT_
     degenerate = np.zeros(m, dtype=bool)
     if ok.size:
         q1, m1, q2, m2 = geom.q1[ok], geom.m1[ok], geom.q2[ok], geom.m2[ok]
-        dr = dual_test(q1, m1, q2, m2, th, detail=False)
-        st = dr.status
-        dual_v[ok] = np.where(st == PairStatus.OK, dr.verdict, -1).astype(np.int8)
+        dual_v[ok], st, _ = dual_verdicts(q1, m1, q2, m2, th)  # the fused path, as crosscheck
         origin[ok] = st == PairStatus.ORIGIN_UNRESOLVED
         degenerate[ok] = st == PairStatus.DEGENERATE
         mid = 0.5 * (q1 + q2)
