@@ -490,21 +490,39 @@ def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, fl
     return goals
 
 
-def _one_process(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
-    """Wall seconds and peak resident MB of one process running ``argv`` to its end."""
-    import subprocess
+#: Run in the child before the command: its own peak resident memory (VmHWM of its address
+#: space, not the parent's pages a fork copies into ru_maxrss) on stderr at exit (Linux).
+_PEAK_PROBE = """
+import atexit, sys
+def _peak():
+    try:
+        with open("/proc/self/status") as f:
+            kb = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+    except (OSError, StopIteration, ValueError):
+        return
+    sys.stderr.write(f"\\nDUALGRASP-PEAK-KB {kb}\\n")
+atexit.register(_peak)
+"""
 
+
+def _one_process(args: list[str] | None, env: dict[str, str]) -> tuple[float, float]:
+    """Wall seconds and peak resident MB of ``python -m dualgrasp ARGS`` (``python -c pass``
+    when ``args`` is None), in a fresh process, to its end."""
+    import subprocess
+    import sys
+
+    if args is None:
+        code = _PEAK_PROBE
+    else:
+        code = _PEAK_PROBE + f"import runpy\nsys.argv = ['dualgrasp', *{args!r}]\nrunpy.run_module('dualgrasp', run_name='__main__', alter_sys=True)\n"  # fmt: skip
     t = time.perf_counter()
-    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
-    assert proc.stderr is not None
-    err = proc.stderr.read()  # to its end: a full pipe would block the child
-    _, status, usage = os.wait4(proc.pid, 0)  # the child's own usage (not every child's)
+    done = subprocess.run([sys.executable, "-c", code], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)  # fmt: skip
     seconds = time.perf_counter() - t
-    proc.returncode = os.waitstatus_to_exitcode(status)
-    proc.stderr.close()
-    if proc.returncode != 0:
-        raise RuntimeError(f"bench: {' '.join(argv[2:])} exited {proc.returncode}: {err[-300:].decode(errors='replace')}")  # fmt: skip
-    return seconds, usage.ru_maxrss / 1024.0  # ru_maxrss is in KB on Linux
+    err = done.stderr.decode(errors="replace")
+    if done.returncode != 0:
+        raise RuntimeError(f"bench: {' '.join(args or ['-c pass'])} exited {done.returncode}: {err[-300:]}")  # fmt: skip
+    found = [line.split()[1] for line in err.splitlines() if line.startswith("DUALGRASP-PEAK-KB ")]
+    return seconds, (int(found[-1]) / 1024.0 if found else math.nan)
 
 
 def startup_times(repeats: int = 5) -> dict[str, Any]:
@@ -514,7 +532,9 @@ def startup_times(repeats: int = 5) -> dict[str, Any]:
     ``python -m dualgrasp ...`` in a fresh interpreter: ``warm`` with the kernel cache as it
     is, and ``gsi`` also ``cold``, with an empty kernel cache of its own (``NUMBA_CACHE_DIR``),
     as on the first run after ``pip install``. ``python -c pass`` gives the interpreter's own
-    start on this machine, in the same run.
+    start on this machine, in the same run. The peak memory is the child's own high-water
+    mark (``VmHWM``, Linux; NaN elsewhere): ``ru_maxrss`` of a forked child starts at the
+    parent's size.
 
     Returns
     -------
@@ -524,16 +544,14 @@ def startup_times(repeats: int = 5) -> dict[str, Any]:
         :data:`STARTUP_GOALS` judges); ``repeats``.
     """
     import statistics
-    import sys
 
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_DISABLE_JIT", "DUALGRASP_JIT")}
     runs: dict[str, list[tuple[float, float]]] = {}
-    py = [sys.executable]
     with tempfile.TemporaryDirectory(prefix="dualgrasp-startup-") as tmp:
         for r in range(repeats):
-            runs.setdefault("interpreter", []).append(_one_process(py + ["-c", "pass"], env))
-            runs.setdefault("help", []).append(_one_process(py + ["-m", "dualgrasp", *STARTUP_COMMANDS["help"]], env))  # fmt: skip
-            gsi = py + ["-m", "dualgrasp", *STARTUP_COMMANDS["gsi"]]
+            runs.setdefault("interpreter", []).append(_one_process(None, env))
+            runs.setdefault("help", []).append(_one_process(list(STARTUP_COMMANDS["help"]), env))
+            gsi = list(STARTUP_COMMANDS["gsi"])
             runs.setdefault("gsi_warm", []).append(_one_process(gsi, env))
             cold = dict(env, NUMBA_CACHE_DIR=os.path.join(tmp, f"cold-{r}"))
             runs.setdefault("gsi_cold", []).append(_one_process(gsi, cold))
