@@ -12,10 +12,13 @@ import dualgrasp
 
 # Modules are imported by name: some share a name with a function their package exports
 # (dualgrasp.compare.crosscheck, dualgrasp.closure.closed_form), so attribute access would not do.
+#: The old names of moved modules (a DeprecationWarning and the new module's names): their
+#: examples run under the new names.
+MOVED = {"dualgrasp.verify.grasp_cases", "dualgrasp.report.notebook", "dualgrasp.report.escape"}
 MODULES = sorted(
     m.name
     for m in pkgutil.walk_packages(dualgrasp.__path__, prefix="dualgrasp.")
-    if not m.name.endswith("__main__")
+    if not m.name.endswith("__main__") and m.name not in MOVED
 )
 
 
