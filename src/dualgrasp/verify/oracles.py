@@ -568,13 +568,13 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     for deg in (10.0, 45.0, 70.0):
         theta = math.radians(deg)
         want = closure.sign_blind_margin(pb, nb, po, no, theta)
-        for fn in (dual.dual_test, dual.dual_projective):
+        for literal, fn in ((True, dual.dual_test), (False, dual.dual_projective)):
             r = fn(pb, nb, po, no, theta)
             ok = r.decided & (np.abs(want) > DEFAULT_BAND)
             worst += int(np.count_nonzero(ok & (r.verdict != (want > 0))))
             compared += int(np.count_nonzero(ok))
             undecided += int(np.count_nonzero(~r.decided))
-            if fn is dual.dual_test:
+            if literal:  # only the literal test translates
                 moved += int(np.count_nonzero(np.abs(r.translation) > 0))
     tally.check("dual-origin:verdicts", "dual-origin", worst == 0 and compared > 0, f"{compared} decided pairs compared with the line test, {worst} differ; {undecided} undecided")  # fmt: skip
     tally.check("dual-origin:translated", "dual-origin", moved > 0, f"{moved} pairs translated off the origin constraint")  # fmt: skip
