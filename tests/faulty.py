@@ -11,14 +11,8 @@ from dualgrasp.verify import faults
 
 
 def under(fault: str, code: str, *, interpreted: bool = True, env: dict[str, str] | None = None) -> Any:  # fmt: skip
-    """Run ``code`` under ``fault``; it must print one JSON document as its last line.
-
-    The child checks that it imported the faulty copy, not the installed package.
-    """
-    guard = (
-        "import dualgrasp\n"
-        f"assert 'dualgrasp-fault-{fault}-' in dualgrasp.__file__, dualgrasp.__file__\n"
-    )
-    done = faults.run_python(fault, guard + textwrap.dedent(code), interpreted=interpreted, env=env)
+    """Run ``code`` under ``fault`` (run_python checks that the child imports the faulty copy);
+    it must print one JSON document as its last line."""
+    done = faults.run_python(fault, textwrap.dedent(code), interpreted=interpreted, env=env)
     assert done.returncode == 0, done.stderr[-3000:]
     return json.loads(done.stdout.strip().splitlines()[-1])

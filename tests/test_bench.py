@@ -70,11 +70,13 @@ def test_bench_quick_json_has_every_key(cli):
     assert set(st["seconds"]) == {"interpreter", "help", "gsi_warm", "gsi_cold"}
     assert st["seconds"]["interpreter"] < st["seconds"]["gsi_warm"]  # gsi does work after start
     assert all(v > 0 for v in [*st["seconds"].values(), *st["peak_mb"].values()])
-    for name in ("help_s", "gsi_warm_s", "gsi_cold_s", "gsi_peak_mb"):
+    sec, peak = st["seconds"], st["peak_mb"]
+    measured = {"help_s": sec["help"], "gsi_warm_s": sec["gsi_warm"], "gsi_cold_s": sec["gsi_cold"],
+                "gsi_peak_mb": max(peak["gsi_warm"], peak["gsi_cold"])}  # fmt: skip
+    goal = {"help_s": 0.3, "gsi_warm_s": 0.6, "gsi_cold_s": 1.5, "gsi_peak_mb": 100.0}  # issue 25
+    for name, value in measured.items():
         g = d["goals"][f"startup_{name}"]
-        assert g["measured"] == st["goals_measured"][name] and g["met"] is (
-            g["measured"] <= g["goal"]
-        )
+        assert g["measured"] == value and g["goal"] == goal[name] and g["met"] is (value <= goal[name])  # fmt: skip
     assert d["skipped"] == []
 
 

@@ -63,7 +63,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import math
 import os
 import tempfile
 import threading
@@ -145,30 +144,27 @@ class _Kernel:
         compiled = self._compiled
         if compiled is not None:
             return compiled(*args)
-        if _interpret(self, math.fsum(work)):
+        if self._interprets(sum(work)):
             # error_model="numpy" (x / 0 is inf or NaN, silently), as compiled.
             with np.errstate(all="ignore"):
                 return self.py_func(*args)
         return self.compiled()(*args)
 
+    def _interprets(self, work: int) -> bool:
+        """Whether a call on arrays of ``work`` elements runs as plain Python: the budget of
+        the module's docstring, and its two switches."""
+        if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+            return True
+        if os.environ.get("DUALGRASP_JIT") == "always":
+            return False
+        total = self._interpreted + work
+        if total > KERNEL_INTERPRET_WORK:
+            return False
+        self._interpreted = total
+        return True
+
     def __repr__(self) -> str:
         return f"<kernel {self.py_func.__module__}.{self.py_func.__qualname__}>"
-
-
-def _interpret(k: _Kernel, work: float) -> bool:
-    """Whether a call of ``k`` on arrays of ``work`` elements runs as plain Python.
-
-    The budget of the module's docstring, and its two switches.
-    """
-    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
-        return True
-    if os.environ.get("DUALGRASP_JIT") == "always":
-        return False
-    total = k._interpreted + work
-    if total > KERNEL_INTERPRET_WORK:
-        return False
-    k._interpreted = int(total)
-    return True
 
 
 def kernel(fn: Callable[..., Any]) -> Callable[..., Any]:

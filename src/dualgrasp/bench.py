@@ -484,8 +484,8 @@ def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, fl
         goals[name] = {"goal": goal, "measured": value, "met": bool(value is not None and value >= goal)}  # fmt: skip
     mem = memory.get("dual,closed_form")
     goals["bytes_per_pair"] = {"goal": MEMORY_GOAL, "measured": mem, "at_most": True, "met": bool(mem is not None and mem <= MEMORY_GOAL)}  # fmt: skip
-    for name, goal in STARTUP_GOALS.items() if startup else ():
-        value = startup["goals_measured"][name]
+    for name, value in _startup_measured(startup).items():
+        goal = STARTUP_GOALS[name]
         goals[f"startup_{name}"] = {"goal": goal, "measured": value, "at_most": True, "met": bool(value <= goal)}  # fmt: skip
     return goals
 
@@ -503,6 +503,20 @@ def _peak():
     sys.stderr.write(f"\\nDUALGRASP-PEAK-KB {kb}\\n")
 atexit.register(_peak)
 """
+
+
+def _startup_measured(startup: dict[str, Any]) -> dict[str, float]:
+    """The values :data:`STARTUP_GOALS` judges, from :func:`startup_times`' dict (empty when
+    the section was skipped)."""
+    if not startup:
+        return {}
+    seconds, peak = startup["seconds"], startup["peak_mb"]
+    return {
+        "help_s": seconds["help"],
+        "gsi_warm_s": seconds["gsi_warm"],
+        "gsi_cold_s": seconds["gsi_cold"],
+        "gsi_peak_mb": max(peak["gsi_warm"], peak["gsi_cold"]),
+    }
 
 
 def _one_process(args: list[str] | None, env: dict[str, str]) -> tuple[float, float]:
@@ -540,8 +554,8 @@ def startup_times(repeats: int = 5) -> dict[str, Any]:
     -------
     dict
         ``seconds`` (best) and ``median_seconds`` per ``interpreter``, ``help``, ``gsi_warm``,
-        ``gsi_cold``; ``peak_mb`` per the same; ``goals_measured`` (the values
-        :data:`STARTUP_GOALS` judges); ``repeats``.
+        ``gsi_cold``; ``peak_mb`` per the same (NaN where the child could not say);
+        ``commands``; ``repeats``.
     """
     import statistics
 
@@ -556,17 +570,11 @@ def startup_times(repeats: int = 5) -> dict[str, Any]:
             cold = dict(env, NUMBA_CACHE_DIR=os.path.join(tmp, f"cold-{r}"))
             runs.setdefault("gsi_cold", []).append(_one_process(gsi, cold))
     seconds = {k: min(t for t, _ in v) for k, v in runs.items()}
-    peak = {k: max(m for _, m in v) for k, v in runs.items()}
+    peak = {k: max((m for _, m in v if m == m), default=math.nan) for k, v in runs.items()}
     return {
         "seconds": seconds,
         "median_seconds": {k: statistics.median(t for t, _ in v) for k, v in runs.items()},
         "peak_mb": peak,
-        "goals_measured": {
-            "help_s": seconds["help"],
-            "gsi_warm_s": seconds["gsi_warm"],
-            "gsi_cold_s": seconds["gsi_cold"],
-            "gsi_peak_mb": max(peak["gsi_warm"], peak["gsi_cold"]),
-        },
         "commands": {k: " ".join(v) for k, v in STARTUP_COMMANDS.items()},
         "repeats": repeats,
     }

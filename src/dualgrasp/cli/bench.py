@@ -131,7 +131,7 @@ def _print_sections(r: Any) -> None:
             print(
                 f"  {label:<42} {st['seconds'][key]:>6.2f} s{note}  {st['peak_mb'][key]:>5.0f} MB"
             )
-        print(f"  peak memory of gsi{'':<24} {st['goals_measured']['gsi_peak_mb']:>6.0f} MB{goal('gsi_peak_mb', 'MB')}")  # fmt: skip
+        print(f"  peak memory of gsi{'':<24} {goals['startup_gsi_peak_mb']['measured']:>6.0f} MB{goal('gsi_peak_mb', 'MB')}")  # fmt: skip
     if r.meshes:
         m = r.meshes
         gps = m["grasps_per_second"]

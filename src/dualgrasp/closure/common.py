@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._plain import plain
 from ..config import COINCIDENT_RTOL, MODES, Verdict, check_mode, check_theta
 from ..errors import ContactError, InputError
-from ..geometry.pairs import _as_points, coincident
+from ..geometry.pairs import as_points, coincident
 
 __all__ = [
     "CLOSURE",
@@ -77,11 +77,11 @@ def as_pairs(
     ...
     dualgrasp.errors.ContactError: n1 must be unit vectors (inward normals); row 0 has length 2
     """
-    p1a = _as_points("p1", p1)
+    p1a = as_points("p1", p1)
     m = p1a.shape[0]
-    n1a = _as_points("n1", n1, m)
-    p2a = _as_points("p2", p2, m)
-    n2a = _as_points("n2", n2, m)
+    n1a = as_points("n1", n1, m)
+    p2a = as_points("p2", p2, m)
+    n2a = as_points("n2", n2, m)
     for name, n in (("n1", n1a), ("n2", n2a)):
         sq = n[:, 0] * n[:, 0] + n[:, 1] * n[:, 1]
         # |n|^2 - 1 ≈ 2 (|n| - 1): comparing squares avoids a sqrt per pair.

@@ -21,12 +21,21 @@ from dualgrasp.errors import ContactError, InputError
 if TYPE_CHECKING:
     from dualgrasp.geometry.contacts import Contacts
 
-__all__ = ["coincident", "pair_frames", "PairBatch"]
+__all__ = ["as_points", "coincident", "pair_frames", "PairBatch"]
 
 FloatArray = NDArray[np.float64]
 
 
-def _as_points(name: str, value: ArrayLike, m: int | None = None) -> FloatArray:
+def as_points(name: str, value: ArrayLike, m: int | None = None) -> FloatArray:
+    """``value`` as finite (M, 2) points (a single (2,) row is M = 1); ``m`` rows if given.
+
+    Raises InputError for a shape that is not (M, 2) and ContactError for non-finite numbers.
+
+    Examples
+    --------
+    >>> as_points("p1", [1.0, 2.0]).tolist()
+    [[1.0, 2.0]]
+    """
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -54,8 +63,8 @@ def pair_frames(p1: ArrayLike, p2: ArrayLike) -> tuple[FloatArray, FloatArray]:
     >>> c.tolist(), rho.tolist()
     ([[1.0, 0.0]], [1.0])
     """
-    a = _as_points("p1", p1)
-    b = _as_points("p2", p2, a.shape[0])
+    a = as_points("p1", p1)
+    b = as_points("p2", p2, a.shape[0])
     center = 0.5 * (a + b)
     rho = 0.5 * np.hypot(b[:, 0] - a[:, 0], b[:, 1] - a[:, 1])
     return center, rho

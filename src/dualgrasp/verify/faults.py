@@ -63,6 +63,8 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
+#: The exit status of a child of :func:`run_python` that imported another package than the copy.
+_NOT_THE_COPY = 97
 #: The package's own directory: the copy of :func:`mutated` is made from it.
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
@@ -478,8 +480,8 @@ def run_python(
     ----------
     fault : Fault or str
     code : str
-        Python source; it should check ``dualgrasp.__file__`` if it must be sure of the copy
-        (this function puts the copy first on the path and runs in it).
+        Python source. It runs after a check that ``dualgrasp`` is imported from the copy (the
+        copy is first on the path and the working directory).
     interpreted : bool
         Run every kernel as Python (``NUMBA_DISABLE_JIT=1``): the same source, no compile.
         False compiles the edited kernels afresh (into the copy), as for large probes.
@@ -494,20 +496,30 @@ def run_python(
     subprocess.CompletedProcess
         Text stdout and stderr, and the exit status.
 
+    Raises
+    ------
+    FaultError
+        The child imported another ``dualgrasp`` than the copy (nothing of ``code`` ran).
+
     Examples
     --------
     >>> r = run_python("half-angle-as-full", "import dualgrasp, sys; print(dualgrasp.__file__)")
     >>> "dualgrasp-fault-half-angle-as-full" in r.stdout
     True
     """
-    with mutated(fault) as root:
+    f = get(fault) if isinstance(fault, str) else fault
+    with mutated(f) as root:
         child = {k: v for k, v in os.environ.items() if k not in ("NUMBA_DISABLE_JIT", "DUALGRASP_JIT", "NUMBA_CACHE_DIR")}  # fmt: skip
         child.update(env or {})
         child["PYTHONPATH"] = os.pathsep.join([str(root), child.get("PYTHONPATH", "")]).rstrip(os.pathsep)  # fmt: skip
         child["NUMBA_CACHE_DIR"] = str(root / ".kernels")
         if interpreted:
             child["NUMBA_DISABLE_JIT"] = "1"
-        return subprocess.run(
-            [sys.executable, "-c", code], input=stdin, capture_output=True, text=True,
+        guard = f"import dualgrasp, sys\nif not dualgrasp.__file__.startswith({str(root)!r}):\n    sys.exit({_NOT_THE_COPY})\n"  # fmt: skip
+        done = subprocess.run(
+            [sys.executable, "-c", guard + code], input=stdin, capture_output=True, text=True,
             env=child, cwd=root, timeout=timeout,
         )  # fmt: skip
+    if done.returncode == _NOT_THE_COPY:
+        raise FaultError(f"fault {f.name}: the child did not import the faulty copy of the package")
+    return done
