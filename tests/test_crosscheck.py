@@ -247,3 +247,12 @@ def test_closed_form_statuses_put_degenerate_before_corner():
     mv = get_method("closed_form").evaluate(EvalContext(batch, 0.3, "any", 5.0, facts, 2, 1))
     assert mv.status_code.tolist() == [1, 2, 1, 0] and mv.status_code.dtype == np.uint8
     assert mv.verdict.tolist() == [-1, -1, -1, 1]
+
+
+def test_the_reference_of_the_maps_is_the_closed_form_else_a_force_closure_oracle():
+    from dualgrasp import crosscheck as run
+
+    assert run("square", 30, samples=8, methods="dual,lp,closed_form").reference_method() == "closed_form"
+    # no closed form: the first built-in force-closure method (dual is sign-blind)
+    assert run("square", 30, samples=8, methods="dual,socp,lp").reference_method() == "socp"
+    assert run("square", 30, samples=8, methods="dual,dual_projective").reference_method() == "dual"

@@ -79,7 +79,7 @@ def method_names() -> tuple[str, ...]:
 
 def default_method_names() -> tuple[str, ...]:
     """The methods run when the user names none."""
-    return tuple(m.name for m in BUILTIN if m.name in DEFAULT_METHODS)
+    return tuple(m.name for m in BUILTIN if m.default)
 
 
 def methods_where(**properties: Any) -> list[Method]:

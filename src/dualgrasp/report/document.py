@@ -99,7 +99,7 @@ def _angle_summary(
             "unexplained": check.unexplained,
             "disagreement_table": check.disagreement_table(),
             "paper_rule_insufficient": check.paper_rule_insufficient,
-            "reference": _reference(check),
+            "reference": check.reference_method(),
         },
         "findings": findings(res),
         "ogp_at_corner": _ogp_at_corner(curve),
@@ -128,12 +128,6 @@ def _angle_summary(
                 else None,
             }
     return out
-
-
-def _reference(check: Any) -> str:
-    from dualgrasp.report.figures import reference_method
-
-    return reference_method(check)
 
 
 def _ogp_at_corner(curve: Any) -> bool:

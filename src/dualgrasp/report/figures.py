@@ -24,7 +24,6 @@ from dualgrasp.dual import gsi
 __all__ = [
     "workspace",
     "example_pairs",
-    "reference_method",
     "dual_space",
     "feasibility",
     "sections",
@@ -101,11 +100,6 @@ def _metadata(ext: str) -> dict[str, Any]:
     if ext == "svg":
         return {"Date": None, "Creator": None}
     return {"Software": None}
-
-
-def reference_method(check: Any) -> str:
-    """:meth:`dualgrasp.compare.crosscheck.CrossCheck.reference_method` of ``check``."""
-    return str(check.reference_method())
 
 
 def _from_r(analysis: Analysis) -> tuple[np.ndarray, np.ndarray]:
@@ -378,7 +372,7 @@ def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
     check = result.check
     per = analysis.shape.perimeter
     n = analysis.samples
-    ref_name = reference_method(check)
+    ref_name = check.reference_method()
     others = [m for m in check.methods if m != ref_name]
     rel, rank = _from_r(analysis)
     x, y = rel[check.i], rel[check.j]
