@@ -111,19 +111,21 @@ def corpus() -> None:
 
 
 @pytest.fixture(scope="module")
-def recorded() -> dict[str, list[tuple[_jit._Kernel, tuple[Any, ...]]]]:
+def recorded() -> tuple[dict[str, list[tuple[_jit._Kernel, tuple[Any, ...]]]], set[str]]:
+    """The kept calls on arrays by kernel, and every kernel called (scalar helpers included):
+    the corpus runs interpreted throughout, so a helper's calls pass here too."""
     calls: dict[str, list[tuple[_jit._Kernel, tuple[Any, ...]]]] = defaultdict(list)
     seen: dict[str, int] = defaultdict(int)
-    original = _jit._Kernel.__call__
 
     def record(self: _jit._Kernel, *args: Any) -> Any:
+        key = repr(self)
+        seen[key] += 1
         if any(isinstance(x, np.ndarray) for x in args):
-            key = repr(self)
-            seen[key] += 1
             k = seen[key]
             if (k <= KEEP_FIRST or k % KEEP_EVERY == 0) and len(calls[key]) < KEEP_MAX:
                 calls[key].append((self, copy.deepcopy(args)))
-        return original(self, *args)
+        with np.errstate(all="ignore"):  # the kernels' error model, as _Kernel.__call__
+            return self.py_func(*args)
 
     mp = pytest.MonkeyPatch()
     mp.setattr(_jit._Kernel, "__call__", record)
@@ -131,28 +133,19 @@ def recorded() -> dict[str, list[tuple[_jit._Kernel, tuple[Any, ...]]]]:
         corpus()
     finally:
         mp.undo()
-    return calls
+    return calls, set(seen)
 
 
-def test_the_corpus_reaches_every_kernel(recorded: dict[str, list[Any]]) -> None:
-    # Scalar helpers are reached inside the array kernels that call them (and compiled into
-    # them); every kernel called on arrays must be in the corpus.
-    kernels = {repr(k) for k in all_kernels().values()}
-    missing = sorted(k for k in kernels if k not in recorded and not _scalar_only(k))
+def test_the_corpus_reaches_every_kernel(recorded: tuple[dict[str, list[Any]], set[str]]) -> None:
+    calls, seen = recorded
+    missing = sorted(repr(k) for k in all_kernels().values() if repr(k) not in seen)
     assert not missing, f"no call of {missing} in the corpus"
-    assert len(recorded) >= 15
+    assert calls, "no call on arrays to replay"
 
 
-def _scalar_only(key: str) -> bool:
-    # A helper called only by other kernels, on scalars: its name ends in 1 by the package's
-    # habit (intersect1, coincident1, ...) or it is one of _jit's own.
-    name = key.rsplit(".", 1)[1].rstrip(">")
-    return name.endswith(("1", "4")) or name in {"nan_max", "nan_min", "_length_times", "_within", "_norm1", "_det1", "_cross1"}  # fmt: skip
-
-
-def test_every_recorded_call_is_the_same_interpreted_and_compiled(recorded: dict[str, list[Any]]) -> None:  # fmt: skip
+def test_every_recorded_call_is_the_same_interpreted_and_compiled(recorded: tuple[dict[str, list[Any]], set[str]]) -> None:  # fmt: skip
     differ = []
-    for key, calls in recorded.items():
+    for key, calls in recorded[0].items():
         for kern, args in calls:
             a_py, a_jit = copy.deepcopy(args), copy.deepcopy(args)
             with np.errstate(all="ignore"):
