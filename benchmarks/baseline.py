@@ -2,13 +2,19 @@
 
 What a user would write without dualgrasp: for pairs already gathered as (M, 2) arrays, the
 two-sided Nguyen force-closure margin (docs/method.md#oracles, mode ``any``) as one array
-expression, with numpy's temporaries, no scratch, no slices, no threads, no compiled code.
+expression, with numpy's temporaries, no scratch, no slices, no threads, no compiled code:
+one ``arccos`` per pair (of the better orientation's worst cosine), which is about twice as
+fast as two ``arctan2`` per pair (one per normal, as the library's closed form computes
+them), so the ratios are not flattered by a slow yardstick. The benchmark hands it the pairs
+in column-major arrays (gathered untimed), so each coordinate column is contiguous.
 The hot paths of the library are measured against it in the same run (``dualgrasp bench``
 prints each as a ratio to it), so the ratios hold whatever the machine and its load.
 
 It is a yardstick, not a second implementation of the library's formula: nothing in
 ``src/`` calls it, except the benchmark, which also counts the pairs on which its sign and
-the closed form's verdict differ (0 expected: the arithmetic is the same).
+the closed form's verdict differ (the angle comes from a cosine here and from arctan2 in the
+library, so a pair within a few ulps of the cone's edge may differ; none did on the bench's
+pairs).
 
     python benchmarks/baseline.py            # pairs/s of the baseline on 10^6 random pairs
 
@@ -32,19 +38,26 @@ __all__ = ["nguyen_margin_baseline"]
 
 
 def nguyen_margin_baseline(p1, n1, p2, n2, theta):  # noqa: ANN001, ANN201 - a plain script
-    """``θ - min(max(a1, π - a2), max(π - a1, a2))``, ``a_k = angle(p2 - p1, n_k)``, radians."""
-    d = p2 - p1
-    a1 = np.arctan2(np.abs(d[:, 0] * n1[:, 1] - d[:, 1] * n1[:, 0]), d[:, 0] * n1[:, 0] + d[:, 1] * n1[:, 1])  # fmt: skip
-    a2 = np.arctan2(np.abs(d[:, 0] * n2[:, 1] - d[:, 1] * n2[:, 0]), d[:, 0] * n2[:, 0] + d[:, 1] * n2[:, 1])  # fmt: skip
-    return theta - np.minimum(np.maximum(a1, np.pi - a2), np.maximum(np.pi - a1, a2))
+    """``θ - arccos(max(min(c1, c2), min(-c1, -c2)))``, ``c1 = cos angle(d, n1)``, ``c2 = cos angle(-d, n2)``.
+
+    ``d = p2 - p1``; one ``hypot``, two divisions and one ``arccos`` per pair: the smaller of
+    the two orientations' worst angle, as the plainest numpy would write it.
+    """
+    dx = p2[:, 0] - p1[:, 0]
+    dy = p2[:, 1] - p1[:, 1]
+    length = np.hypot(dx, dy)
+    c1 = (dx * n1[:, 0] + dy * n1[:, 1]) / length  # cos of the angle at contact 1
+    c2 = -(dx * n2[:, 0] + dy * n2[:, 1]) / length  # cos of the angle at contact 2
+    best = np.maximum(np.minimum(c1, c2), np.minimum(-c1, -c2))  # squeeze or spread
+    return theta - np.arccos(np.clip(best, -1.0, 1.0))
 
 
 def main() -> int:
     rng = np.random.default_rng(0)
     m = 1_000_000
-    p1, p2 = rng.uniform(-1, 1, (m, 2)), rng.uniform(-1, 1, (m, 2))
+    p1, p2 = (np.asfortranarray(rng.uniform(-1, 1, (m, 2))) for _ in range(2))
     a, b = rng.uniform(0, 2 * np.pi, m), rng.uniform(0, 2 * np.pi, m)
-    n1, n2 = np.stack([np.cos(a), np.sin(a)], 1), np.stack([np.cos(b), np.sin(b)], 1)
+    n1, n2 = (np.asfortranarray(np.stack([np.cos(x), np.sin(x)], 1)) for x in (a, b))
     best = np.inf
     for _ in range(5):
         t0 = time.perf_counter()

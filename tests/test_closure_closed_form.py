@@ -366,3 +366,68 @@ def test_fused_path_reads_index_progressions_and_lists_alike():
         assert np.array_equal(a, b, equal_nan=True)
     ref = closed_form(p1, n1, p2, n2, theta, c, rho, epsilon=False)
     assert np.array_equal(strided[2], ref.verdict) and strided[3][:30].all()
+
+
+def _near_ties(rng, k, theta):
+    """Pairs whose chord makes theta +- 0 to 1e-11 rad with n1 and with -n2 (either side)."""
+    off = rng.choice([-1.0, 1.0], (2, k)) * rng.choice([0.0, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11], (2, k))  # fmt: skip
+    d = rng.normal(size=(k, 2)) * rng.uniform(0.1, 3.0, (k, 1))
+    u = d / np.linalg.norm(d, axis=1, keepdims=True)
+
+    def turn(v, ang):
+        return np.c_[np.cos(ang) * v[:, 0] - np.sin(ang) * v[:, 1], np.sin(ang) * v[:, 0] + np.cos(ang) * v[:, 1]]  # fmt: skip
+
+    side = rng.choice([-1.0, 1.0], (2, k))
+    p1 = rng.uniform(-1, 1, (k, 2))
+    n1, n2 = turn(u, side[0] * (theta + off[0])), turn(-u, side[1] * (theta + off[1]))
+    flip = rng.random(k) < 0.5  # spreading pairs: both normals reversed
+    n1[flip], n2[flip] = -n1[flip], -n2[flip]
+    return p1, n1, p1 + d, n2
+
+
+@pytest.mark.parametrize("mode", ["any", "squeeze", "spread"])
+@pytest.mark.parametrize("theta_deg", [0.0, 10.0, 30.0, 60.0, 89.0])
+def test_verdicts_without_margins_are_the_margins_signs(mode, theta_deg):
+    # Issue 25: the cross-checker's verdicts come from dots and crosses (closure_verdicts) and
+    # must be the signs of the margins bit for bit, pairs a few ulps from a tie included:
+    # those within VERDICT_GUARD are handed to the margin, and some must be.
+    from dualgrasp.closure.closed_form import closes_xy, closure_verdicts, contact_columns
+
+    rng = np.random.default_rng(25)
+    theta = np.deg2rad(theta_deg)
+    sets = [random_pairs(rng, 3000), _near_ties(rng, 6000, theta)]
+    p1, n1, p2, n2 = (np.concatenate(v) for v in zip(*sets, strict=True))
+    p2[:40] = p1[:40]  # coincident
+    p2[40:80] = p1[40:80] + 1e-15
+    c, rho = pair_frames(p1, p2)
+    m = len(p1)
+    ref = closed_form(p1, n1, p2, n2, theta, c, rho, mode=mode, epsilon=False)
+    cols = contact_columns(np.concatenate([p1, p2]), np.concatenate([n1, n2]))
+    v, d = np.empty(m, np.int8), np.empty(m, bool)
+    k = np.arange(m)
+    near = closure_verdicts(cols, k, k + m, theta, rho, mode=mode, verdict=v, degenerate=d)
+    np.testing.assert_array_equal(v, ref.verdict)
+    np.testing.assert_array_equal(d, ref.degenerate)
+    if theta_deg > 0:
+        assert 100 < near < 6000  # the margin decided the ties, and only them
+        assert (ref.verdict[3000:] == CLOSURE).any() and (ref.verdict[3000:] == 0).any()
+    # The robustness estimators' form of the same test (theta per pair), ties included.
+    x = closes_xy(p1[:, 0], p1[:, 1], n1[:, 0], n1[:, 1], p2[:, 0], p2[:, 1], n2[:, 0], n2[:, 1],
+                  np.full(m, theta), mode)  # fmt: skip
+    ok = ~ref.degenerate
+    np.testing.assert_array_equal(x[ok], ref.verdict[ok] == CLOSURE)
+    # Normals need not be unit (scaling one changes the margin's last bits, so away from ties).
+    x3 = closes_xy(p1[:, 0], p1[:, 1], 3 * n1[:, 0], 3 * n1[:, 1], p2[:, 0], p2[:, 1], n2[:, 0], n2[:, 1],
+                   theta, mode)  # fmt: skip
+    np.testing.assert_array_equal(x3[80:3000], ref.verdict[80:3000] == CLOSURE)
+
+
+def test_closes_xy_broadcasts_and_is_false_on_coincident_contacts():
+    from dualgrasp.closure.closed_form import closes_xy
+
+    z = np.zeros((3, 1))
+    got = closes_xy(z, z, 1.0, 0.0, np.ones((1, 4)), np.array([0.0, 0.2, 0.9, 0.0]), -1.0, 0.0, 0.3)
+    assert got.shape == (3, 4)
+    # tan(0.3) = 0.309: a chord 0.2 off the normal line closes, 0.9 does not
+    assert got.tolist() == [[True, True, False, True]] * 3
+    assert closes_xy(0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.3).tolist() is False

@@ -11,7 +11,8 @@
   thread, so one core) and through cvxpy (``lp_cvxpy``, ``socp_cvxpy``, after the one-off
   compilation);
 - a plain numpy baseline on the same pairs (``benchmarks/baseline.py``: the two-sided Nguyen
-  margin as one array expression) and every vectorised path as a ratio to it, on all pairs
+  margin as one array expression, one arccos per pair) and every vectorised path as a ratio
+  to it, on all pairs
   and on as many random pairs (issue 19), with the pairs where their verdicts differ;
 - the bytes per pair a cross-check keeps;
 - the throughput ratios ``dual/closed_form``, ``lp/lp_cvxpy`` and ``socp/socp_cvxpy``;
@@ -26,9 +27,10 @@
   (``dualgrasp --help``; ``dualgrasp gsi paper-quadrangle --angle 30`` warm, and cold: a
   fresh kernel cache, as on the first run after an install), each a fresh interpreter, the
   bare interpreter's start beside them (:func:`startup_times`);
-- the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths) and of issue 19 (>= 50,000
-  pairs/s for the direct solver on one core, closed form >= 1.0 and dual >= 0.5 times the
-  baseline, <= 16 bytes a pair), each with the measured value and whether it is met.
+- the goals of issue 7 (>= 10^7 pairs/s for the vectorised paths), of issue 19 (>= 50,000
+  pairs/s for the direct solver on one core, <= 16 bytes a pair) and the ratios to the
+  baseline of issues 25 and 31 (closed form >= 3.0 and dual >= 1.3 times it on all pairs,
+  2.5 and 1.2 on random pairs), each with the measured value and whether it is met.
 
 Every figure is the best of a few repeats (wall time, ``time.perf_counter``; five for the
 vectorised paths, the baseline and the direct solvers, three for the rest).
@@ -75,12 +77,15 @@ GOALS: dict[str, float] = {
     "socp": 5e4,
 }
 
-#: Issue 19's goals: throughput ratios to the plain numpy baseline, on the same pairs.
+#: Throughput ratios to the plain numpy baseline, on the same pairs: issue 25's on all
+#: pairs, issue 31's on random pairs (issue 19's were 1.0 and 0.5). They were set against a
+#: baseline of two arctan2 per pair; the baseline is now one arccos per pair (about twice as
+#: fast), and the goals are held against it unchanged.
 RATIO_GOALS: dict[str, float] = {
-    "closed_form/baseline": 1.0,
-    "closed_form/baseline@random": 1.0,
-    "dual/baseline": 0.5,
-    "dual/baseline@random": 0.5,
+    "closed_form/baseline": 3.0,
+    "closed_form/baseline@random": 2.5,
+    "dual/baseline": 1.3,
+    "dual/baseline@random": 1.2,
 }
 #: Issue 19's goal: bytes a cross-check of two methods keeps per pair (at most).
 MEMORY_GOAL = 16.0
@@ -138,7 +143,8 @@ class BenchResult:
         Bytes a cross-check keeps per pair (:meth:`CrossCheck.nbytes`), by the methods run.
     checks : dict
         ``baseline_verdict_mismatches`` (and ``..._random``): pairs on which the baseline's
-        sign and the closed form's verdict differ (0 expected).
+        sign and the closed form's verdict differ (the baseline's angle is an arccos, the
+        closed form's an arctan2: only pairs a few ulps from a cone's edge may differ).
     grasps : dict
         Section ``grasps``: ``rows`` (method, dim, n, contact, grasps, seconds, grasps_per_s),
         ``ratios`` (direct / cvxpy per family, dim and n) and the sizes (``config``); empty
@@ -621,7 +627,8 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
     and runs as one expression on one thread. Each repeat runs the baseline, the
     cross-check and the GSI map one after the other, so a load that comes and goes hits
     them alike; every figure is the best of the repeats. ``checks`` gets the pairs on which
-    the baseline's sign and the closed form's verdict differ (0 expected).
+    the baseline's sign and the closed form's verdict differ (near-ties only: arccos against
+    arctan2).
     """
     from dualgrasp import closure
     from dualgrasp.compare.crosscheck import crosscheck
@@ -645,14 +652,17 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
     def keep(key: str, sec: float) -> None:
         best[key] = min(best.get(key, math.inf), sec)
 
+    # The baseline's pairs in column-major arrays (untimed): contiguous coordinate columns, as
+    # a user who gathers for numpy would lay them out.
+    plain = {k: tuple(np.asfortranarray(a) for a in arrays) for k, (_, arrays) in sets.items()}
     crosscheck(shape, deg, samples=40, methods=_VECTOR_METHODS)  # warm-up
     gsi.gsi_map(shape, deg, samples=50)  # warm-up: scipy imports
     for _ in range(reps):
-        for suffix, (_, arrays) in sets.items():
+        for suffix in sets:
             # As many tries for the baseline as for each path (a best of more tries would
             # favour it on a loaded machine), each just before the cross-check on its pairs.
             if baseline is not None:
-                keep("baseline" + suffix, _best(1, lambda arrays=arrays: baseline(*arrays, theta)))  # fmt: skip
+                keep("baseline" + suffix, _best(1, lambda a=plain[suffix]: baseline(*a, theta)))
             cc = crosscheck(target[suffix], deg, samples=n, methods=_VECTOR_METHODS, epsilon=False)  # fmt: skip
             for k, v in cc.seconds().items():
                 keep(k + suffix, v)
@@ -666,11 +676,11 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
     for key in ("dual_projective", "gsi_map", "closed_form_with_epsilon", "dual_random", "dual_projective_random", "closed_form_random"):  # fmt: skip
         extra[key] = m / best[key]
     if baseline is not None:
-        for suffix, (_, arrays) in sets.items():
+        for suffix in sets:
             cc = crosscheck(target[suffix], deg, samples=n, methods="closed_form", epsilon=False)
             v = cc.methods["closed_form"].verdict
             with np.errstate(invalid="ignore"):
-                differ = (v >= 0) & ((baseline(*arrays, theta) > 0) != (v == 1))
+                differ = (v >= 0) & ((baseline(*plain[suffix], theta) > 0) != (v == 1))
             checks["baseline_verdict_mismatches" + suffix] = int(np.count_nonzero(differ))
 
     p1, n1, p2, n2 = sets[""][1]

@@ -43,6 +43,7 @@ __all__ = [
     "DEFAULT_SAMPLES",
     "DEFAULT_BASE_HEIGHT",
     "COINCIDENT_RTOL",
+    "VERDICT_GUARD",
     "TAU",
     "CORNER_CLEARANCE",
     "DEFAULT_SLICE",
@@ -151,6 +152,13 @@ DEFAULT_BASE_HEIGHT = 5.0
 #: magnitude), are "coincident": their chord is rounding noise and rank G < 3. The one
 #: coincidence tolerance of every method (docs/method.md#causes, ``degenerate``).
 COINCIDENT_RTOL = 1e-9
+
+#: The closed form's verdict is the sign of its margin, and is found without the margin's two
+#: arctan2 where the dots and crosses of the pair decide it (docs/method.md#fc-dots-crosses):
+#: ``q sin(theta) - c cos(theta)`` outside ``+-VERDICT_GUARD (|q| + c)`` puts the angle at
+#: least ~VERDICT_GUARD rad from theta, a thousand times the arctan2 path's rounding (a few
+#: 1e-16 rad), so both say the same; inside the band the margin itself is computed.
+VERDICT_GUARD = 1e-12
 
 #: Decision threshold on a program's optimum t (force closure iff t* > TAU;
 #: docs/method.md#oracles). Measured with Clarabel's default tolerances (1e-8) on pairs

@@ -19,10 +19,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._jit import kernel, nan_max, nan_min
-from ..config import COINCIDENT_RTOL, MODES
+from ..config import COINCIDENT_RTOL, MODES, VERDICT_GUARD
 from ..errors import InputError
 from ..geometry.pairs import coincident1
 from .common import (
+    CLOSURE,
     NO_CLOSURE,
     UNDECIDED,
     as_center,
@@ -41,9 +42,12 @@ __all__ = [
     "MarginScratch",
     "Margins",
     "closed_form",
+    "closure_verdicts",
+    "closes_xy",
     "contact_columns",
     "epsilon_metric",
     "mode_epsilon",
+    "mode_margins",
     "nguyen_margins",
     "program_optimum",
     "verdict_margins",
@@ -84,7 +88,9 @@ class Margins:
             return self.squeeze
         if mode == "spread":
             return self.spread
-        return np.maximum(self.squeeze, self.spread)  # as `_verdicts_kernel` (fused path)
+        out = np.empty(len(self.squeeze))
+        _mode_kernel(self.squeeze, self.spread, MODES.index(mode), out)
+        return out
 
     def to_dict(self) -> dict[str, Any]:
         """Plain Python lists; NaN (coincident pairs) becomes None."""
@@ -145,6 +151,88 @@ def _margins1(th, a1, a2):  # noqa: ANN001, ANN202
     # when both are < theta.
     dual = th - nan_max(nan_min(a1, b1), nan_min(a2, b2))
     return squeeze, spread, dual
+
+
+def mode_margins(theta: ArrayLike, a1: ArrayLike, a2: ArrayLike, mode: str = "any") -> FloatArray:
+    """Nguyen's margin in a mode from the chord angles ``a_i = angle(d, n_i)``, in 2-D or 3-D.
+
+    The one formula (`_margins1`, docs/method.md#oracles) and the one mode rule (`_mode1`) on
+    angles computed by the caller: :func:`nguyen_margins` computes them in the plane,
+    :func:`dualgrasp.grasps.closed_form.line_margin` in 3-D. ``theta`` a half-angle or one per
+    pair (radians).
+
+    Examples
+    --------
+    >>> mode_margins(0.3, [0.1], [np.pi - 0.2], "squeeze").round(12).tolist()
+    [0.1]
+    """
+    mode = check_mode(mode)
+    a1, a2 = np.asarray(a1, dtype=float), np.asarray(a2, dtype=float)
+    th = np.broadcast_to(np.asarray(theta, dtype=float), a1.shape).reshape(-1)
+    out = np.empty(a1.size)
+    _mode_margins_kernel(th, a1.reshape(-1), a2.reshape(-1), MODES.index(mode), out)
+    return out.reshape(a1.shape)
+
+
+@kernel
+def _mode_margins_kernel(th, a1, a2, mode, out):  # noqa: ANN001, ANN202
+    for k in range(len(out)):
+        squeeze, spread, _ = _margins1(th[k], a1[k], a2[k])
+        out[k] = _mode1(squeeze, spread, mode)
+
+
+@kernel
+def _mode_kernel(squeeze, spread, mode, out):  # noqa: ANN001, ANN202
+    for k in range(len(out)):
+        out[k] = _mode1(squeeze[k], spread[k], mode)
+
+
+@kernel
+def _mode1(squeeze, spread, mode):  # noqa: ANN001, ANN202
+    # The one mode rule (docs/method.md#oracles): the margin of the orientation the mode
+    # allows, the better of the two for "any". mode: its index in MODES ("any", "squeeze",
+    # "spread").
+    return squeeze if mode == 1 else (spread if mode == 2 else nan_max(squeeze, spread))
+
+
+@kernel
+def _verdict1(margin, degenerate):  # noqa: ANN001, ANN202
+    # The one verdict rule of the closed form (docs/method.md#oracles): 1 where the margin
+    # is > 0, 0 where not (NaN included), -1 on degenerate pairs. `_sign1` finds the same
+    # sign without the margin where the pair's dots and crosses decide it.
+    return UNDECIDED if degenerate else (CLOSURE if margin > 0.0 else NO_CLOSURE)
+
+
+@kernel
+def _inside1(q, c, cos_t, sin_t):  # noqa: ANN001, ANN202
+    # Whether angle(d, n) < theta, from q = d . n and c = |d x n| (docs/method.md#fc-dots-crosses):
+    # q sin(theta) - c cos(theta) = |d||n| sin(theta - angle), so its sign answers. 1 yes,
+    # -1 no, 0 within VERDICT_GUARD (|q| + c) of a tie, where the arctan2 of the margin
+    # could round either way.
+    g = q * sin_t - c * cos_t
+    band = VERDICT_GUARD * (abs(q) + c)
+    return 1 if g > band else (-1 if g < -band else 0)
+
+
+@kernel
+def _sign1(dx, dy, n1x, n1y, n2x, n2y, cos_t, sin_t, mode):  # noqa: ANN001, ANN202, PLR0913
+    # The sign of `_mode1`'s margin (1 closes, -1 not) from two dots and two crosses, or 0
+    # where only the margin can tell. Squeezing needs angle(d, n1) and angle(-d, n2) below
+    # theta, spreading angle(-d, n1) and angle(d, n2) (three-valued and / or).
+    c1, q1 = _chord_terms1(dx, dy, n1x, n1y)
+    c2, q2 = _chord_terms1(dx, dy, n2x, n2y)
+    squeeze = _and3(_inside1(q1, c1, cos_t, sin_t), _inside1(-q2, c2, cos_t, sin_t))
+    spread = _and3(_inside1(-q1, c1, cos_t, sin_t), _inside1(q2, c2, cos_t, sin_t))
+    if mode == 1:
+        return squeeze
+    if mode == 2:
+        return spread
+    return 1 if (squeeze > 0 or spread > 0) else (-1 if (squeeze < 0 and spread < 0) else 0)
+
+
+@kernel
+def _and3(a, b):  # noqa: ANN001, ANN202
+    return -1 if (a < 0 or b < 0) else (1 if (a > 0 and b > 0) else 0)
 
 
 def sign_blind_margin(
@@ -453,9 +541,9 @@ def closed_form(
     mg = nguyen_margins(p1a, n1a, p2a, n2a, th, r)
     margin = mg.mode_margin(mode)
     with np.errstate(invalid="ignore"):
-        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # docs/method.md#oracles
+        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # docs/method.md#oracles  # fmt: skip
     verdict = np.empty(len(margin), dtype=np.int8)
-    _verdict_into(margin, mg.degenerate, verdict)
+    _verdict_kernel(margin, mg.degenerate, verdict)
     t_star[mg.degenerate] = np.nan
     if epsilon:
         eps, _ = epsilon_metric(p1a, n1a, p2a, n2a, th, center, r)
@@ -484,11 +572,10 @@ def mode_epsilon(eps: FloatArray, verdict: NDArray[np.int8], mode: str) -> Float
     return eps if mode == "any" else np.where(verdict == NO_CLOSURE, 0.0, eps)
 
 
-def _verdict_into(margin: FloatArray, degenerate: NDArray[np.bool_], out: NDArray[np.int8]) -> None:
-    # The closed form's verdict (docs/method.md#oracles): 1 where the margin is > 0, 0 where
-    # not (NaN included), -1 on degenerate pairs.
-    np.greater(margin, 0.0, out=out, casting="unsafe")  # CLOSURE = 1, NO_CLOSURE = 0
-    out[degenerate] = UNDECIDED
+@kernel
+def _verdict_kernel(margin, degenerate, out):  # noqa: ANN001, ANN202
+    for k in range(len(out)):
+        out[k] = _verdict1(margin[k], degenerate[k])
 
 
 #: Scratch rows of `verdict_margins`.
@@ -593,7 +680,6 @@ def verdict_margins(
     _verdicts_kernel(px, py, i, j, c1, c2, float(theta), r, MODES.index(mode), theta == 0.0, COINCIDENT_RTOL, margin, dual, verdict, degenerate)  # fmt: skip
 
 
-
 @kernel
 def _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2):  # noqa: ANN001, ANN202, PLR0913
     # The contacts of pair k gathered, d = p2 - p1, and the chord angles' arguments.
@@ -605,18 +691,141 @@ def _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2):  # noqa: ANN001,
 
 
 @kernel
-def _verdicts_kernel(px, py, i, j, a1, a2, th, rho, mode, all_degenerate, rtol, margin, dual, verdict, degenerate):  # noqa: ANN001, ANN202, PLR0913
-    # The margins in the mode, NaN on coincident contacts (`coincident`), and the verdict
-    # (docs/method.md#oracles): 1 where the margin is > 0, 0 where not (NaN included), -1 on
-    # degenerate pairs (coincident, or theta = 0).
+def _verdicts_kernel(px, py, i, j, a1, a2, th, rho, mode, all_degenerate, rtol, margin, dual, verdict, degenerate):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    # The margins in the mode, NaN on coincident contacts (`coincident`), and the verdict;
+    # degenerate pairs: coincident, or theta = 0.
     for k in range(len(i)):
         squeeze, spread, du = _margins1(th, a1[k], a2[k])
-        # mode: its index in MODES ("any", "squeeze", "spread"), as Margins.mode_margin reads it
-        mg = squeeze if mode == 1 else (spread if mode == 2 else nan_max(squeeze, spread))
+        mg = _mode1(squeeze, spread, mode)
         a, b = i[k], j[k]
         deg = coincident1(px[a], py[a], px[b], py[b], rho[k], True, rtol)
         if deg:
             mg = du = math.nan
         deg = deg or all_degenerate
         margin[k], dual[k], degenerate[k] = mg, du, deg
-        verdict[k] = -1 if deg else (1 if mg > 0.0 else 0)
+        verdict[k] = _verdict1(mg, deg)
+
+
+#: `_sign_verdicts_kernel`'s mark of a pair whose sign only the margin can tell.
+_BY_MARGIN = 2
+
+
+def closure_verdicts(
+    columns: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    i: NDArray[np.intp],
+    j: NDArray[np.intp],
+    theta: float,
+    rho: FloatArray | float,
+    *,
+    mode: str,
+    verdict: NDArray[np.int8],
+    degenerate: NDArray[np.bool_],
+) -> int:
+    """The closed form's verdicts of pairs ``(i, j)`` of checked contacts, in place, without margins.
+
+    The cross-checker's hot path. The verdicts are those of :func:`verdict_margins` (the sign
+    of the margin in the mode, `_verdict1`), found from two dots and two crosses per pair
+    (docs/method.md#fc-dots-crosses) instead of two ``arctan2``; the pairs within
+    :data:`~dualgrasp.config.VERDICT_GUARD` of a tie, where the margin's rounding decides,
+    get their margin computed (by :func:`verdict_margins`). Arguments as :func:`verdict_margins`.
+
+    Returns
+    -------
+    int
+        How many pairs the margin decided (near a tie).
+
+    Examples
+    --------
+    >>> p = np.array([[0.0, 0.5], [1.0, 0.5]]); n = np.array([[1.0, 0.0], [-1.0, 0.0]])
+    >>> v, d = np.empty(2, np.int8), np.empty(2, bool)
+    >>> closure_verdicts(contact_columns(p, n), np.array([0, 1]), np.array([1, 0]), 0.3, 1.0,
+    ...                  mode="squeeze", verdict=v, degenerate=d)
+    0
+    >>> v.tolist(), d.tolist()
+    ([1, 1], [False, False])
+    """
+    px, py, nx, ny = columns
+    m = len(i)
+    r = np.broadcast_to(np.asarray(rho, float), (m,))
+    code = MODES.index(mode)
+    near = _sign_verdicts_kernel(px, py, nx, ny, i, j, math.cos(theta), math.sin(theta), r, code, theta == 0.0, COINCIDENT_RTOL, verdict, degenerate)  # fmt: skip
+    if near:
+        k = np.flatnonzero(verdict == _BY_MARGIN)
+        out = np.empty(len(k)), np.empty(len(k)), np.empty(len(k), np.int8), np.empty(len(k), bool)
+        verdict_margins(columns, i[k], j[k], theta, r[k], mode=mode, margin=out[0], dual=out[1], verdict=out[2], degenerate=out[3], scratch=MarginScratch(len(k)))  # fmt: skip
+        verdict[k] = out[2]
+    return int(near)
+
+
+@kernel
+def _sign_verdicts_kernel(px, py, nx, ny, i, j, cos_t, sin_t, rho, mode, all_degenerate, rtol, verdict, degenerate):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    # `_verdicts_kernel`'s degenerate flags and verdicts, the sign from `_sign1`; pairs it
+    # cannot call are marked _BY_MARGIN and counted.
+    near = 0
+    for k in range(len(i)):
+        a, b = i[k], j[k]
+        deg = coincident1(px[a], py[a], px[b], py[b], rho[k], True, rtol) or all_degenerate
+        degenerate[k] = deg
+        if deg:
+            verdict[k] = -1
+            continue
+        sign = _sign1(px[b] - px[a], py[b] - py[a], nx[a], ny[a], nx[b], ny[b], cos_t, sin_t, mode)
+        verdict[k] = 1 if sign > 0 else (0 if sign < 0 else _BY_MARGIN)
+        near += sign == 0
+    return near
+
+
+def closes_xy(
+    x1: FloatArray, y1: FloatArray, a1: FloatArray, b1: FloatArray,
+    x2: FloatArray, y2: FloatArray, a2: FloatArray, b2: FloatArray,
+    theta: ArrayLike, mode: str = "any",
+) -> NDArray[np.bool_]:  # fmt: skip
+    """Whether each pair is in force closure: the sign of its margin in the mode, any shape.
+
+    Positions (x, y) and inward normals (a, b) of both contacts as broadcastable arrays
+    (the normals need not be unit: the test is homogeneous in each), ``theta`` a half-angle
+    or an array of them. The same answer as ``mode_margin(mode) > 0`` of
+    :func:`nguyen_margins` on every pair (coincident contacts: False), found as
+    :func:`closure_verdicts` finds it: from the dots and crosses, and from the margin only
+    near a tie. The robustness estimators' inner loop.
+
+    Examples
+    --------
+    >>> z = np.zeros(2)
+    >>> closes_xy(z, z, np.ones(2), z, np.ones(2), np.array([0.1, 0.9]), -np.ones(2), z, 0.3).tolist()
+    [True, False]
+    """
+    mode = check_mode(mode)
+    th = np.asarray(theta, dtype=float)
+    arrays = np.broadcast_arrays(x1, y1, a1, b1, x2, y2, a2, b2, th)
+    shape = arrays[0].shape
+    x1, y1, a1, b1, x2, y2, a2, b2, th = (np.ascontiguousarray(v, dtype=float).reshape(-1) for v in arrays)  # fmt: skip
+    sign = np.empty(len(x1), dtype=np.int8)
+    code = MODES.index(mode)
+    near = _sign_xy_kernel(x1, y1, a1, b1, x2, y2, a2, b2, np.cos(th), np.sin(th), code, sign)
+    if near:
+        k = np.flatnonzero(sign == 0)
+        dx, dy = x2[k] - x1[k], y2[k] - y1[k]
+        ang1, ang2 = np.empty(len(k)), np.empty(len(k))
+        _chord_angles_into(dx, dy, a1[k], b1[k], a2[k], b2[k], ang1, ang2, np.empty(len(k)), np.empty(len(k)))  # fmt: skip
+        out = np.empty(len(k), dtype=np.int8)
+        _margin_sign_kernel(th[k], ang1, ang2, code, out)
+        sign[k] = out
+    return (sign > 0).reshape(shape)
+
+
+@kernel
+def _sign_xy_kernel(x1, y1, a1, b1, x2, y2, a2, b2, cos_t, sin_t, mode, sign):  # noqa: ANN001, ANN202, PLR0913
+    near = 0
+    for k in range(len(sign)):
+        sign[k] = _sign1(x2[k] - x1[k], y2[k] - y1[k], a1[k], b1[k], a2[k], b2[k], cos_t[k], sin_t[k], mode)  # fmt: skip
+        near += sign[k] == 0
+    return near
+
+
+@kernel
+def _margin_sign_kernel(th, a1, a2, mode, out):  # noqa: ANN001, ANN202
+    # The margin's own sign (`_verdict1` on a non-degenerate pair: 1 closes, -1 not).
+    for k in range(len(out)):
+        squeeze, spread, _ = _margins1(th[k], a1[k], a2[k])
+        out[k] = 1 if _verdict1(_mode1(squeeze, spread, mode), False) == CLOSURE else -1

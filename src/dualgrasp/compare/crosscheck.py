@@ -810,17 +810,16 @@ def pair_facts(
     and the pairs' contact indices (as :class:`PairColumn` s, computed on demand).
 
     The contacts are validated once (N of them, not M pairs) and each slice runs
-    :func:`dualgrasp.closure.closed_form.verdict_margins` on its thread's preallocated
-    scratch. What is kept per pair: the verdict and the degenerate flag (one byte each),
+    :func:`dualgrasp.closure.closed_form.closure_verdicts` (the margins' signs, without the
+    margins where the dots and crosses decide them). What is kept per pair: the verdict and the degenerate flag (one byte each),
     epsilon only when computed, the corner flags only when a contact sits on a corner; the
     margins are :class:`PairColumn` s, computed again when read (bit for bit the same).
     """
     from dualgrasp.closure.closed_form import (
-        MarginScratch,
+        closure_verdicts,
         contact_columns,
         epsilon_metric,
         mode_epsilon,
-        verdict_margins,
     )  # fmt: skip
 
     c, m = batch.contacts, batch.count
@@ -832,20 +831,14 @@ def pair_facts(
     any_corner = bool(c.corner.any())
     corner = np.empty(m, dtype=bool) if any_corner else np.broadcast_to(np.False_, (m,))
     verdict = np.empty(m, dtype=np.int8)
-    local = threading.local()  # one scratch per thread of the pool
 
     def work(a: int, b: int) -> None:
         i, j = batch.indices(a, b)
         center, rho = batch.frames(a, b)
         r = closure.common.as_rho(rho, b - a)
-        scratch = getattr(local, "scratch", None)
-        if scratch is None:
-            scratch = local.scratch = MarginScratch(min(chunk, m))
-            local.out = np.empty((2, scratch.size))
-        verdict_margins(
+        closure_verdicts(
             columns, i, j, theta, float(rho) if np.ndim(rho) == 0 else r,
-            mode=mode, margin=local.out[0, : b - a], dual=local.out[1, : b - a],
-            verdict=verdict[a:b], degenerate=degenerate[a:b], scratch=scratch,
+            mode=mode, verdict=verdict[a:b], degenerate=degenerate[a:b],
         )  # fmt: skip
         if epsilon:
             p1, n1, p2, n2 = c.gather(i, j)

@@ -24,15 +24,24 @@ Examples
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
+from dualgrasp.closure.closed_form import mode_margins
 from dualgrasp.config import GRASP_COPLANAR_RTOL
 
 from .matrix import effective_models
 from .model import GraspBatch
 
-__all__ = ["CLOSED_FORM_STATUS", "COPLANAR_RTOL", "closed_form_verdicts", "coplanar"]
+__all__ = [
+    "CLOSED_FORM_STATUS",
+    "COPLANAR_RTOL",
+    "angle",
+    "closed_form_verdicts",
+    "coplanar",
+    "line_margin",
+    "unit_chords",
+]
 
 #: Statuses: decided by the planar test, by rank (never), by the soft line test, or no verdict.
 CLOSED_FORM_STATUS: tuple[str, ...] = ("planar", "rank", "soft_line", "not_applicable")
@@ -40,9 +49,42 @@ CLOSED_FORM_STATUS: tuple[str, ...] = ("planar", "rank", "soft_line", "not_appli
 COPLANAR_RTOL = GRASP_COPLANAR_RTOL
 
 
-def _angle(u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Angle between unit vectors, accurate near 0 and pi."""
+def angle(u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Angle between the rows of u and v (3-D), ``arctan2(|u x v|, u . v)``: accurate near 0
+    and pi, unlike ``arccos`` of a dot.
+
+    Examples
+    --------
+    >>> angle(np.array([[1.0, 0, 0]]), np.array([[0.0, 2, 0]])).round(12).tolist()
+    [1.570796326795]
+    """
     return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), (u * v).sum(axis=-1))
+
+
+def unit_chords(p1: NDArray[np.float64], p2: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``(p2 - p1) / |p2 - p1|``, row by row."""
+    d = p2 - p1
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    return d
+
+
+def line_margin(
+    d: NDArray[np.float64], n1: NDArray[np.float64], n2: NDArray[np.float64],
+    theta: ArrayLike, mode: str = "any",
+) -> NDArray[np.float64]:  # fmt: skip
+    """Nguyen's margin of two 3-D contacts whose unit chord is d, in a mode (docs/method.md#fact-1).
+
+    ``theta - max(angle(d, n1), angle(-d, n2))`` squeezing, the reverse spreading: the planar
+    formula (:func:`dualgrasp.closure.closed_form.mode_margins`) on the 3-D angles. Positive:
+    the line of the pair lies strictly inside both cones with that orientation.
+
+    Examples
+    --------
+    >>> d, n = np.array([[1.0, 0, 0]]), np.array([[1.0, 0, 0]])
+    >>> line_margin(d, n, -n, 0.3, "squeeze").round(12).tolist()
+    [0.3]
+    """
+    return mode_margins(theta, angle(d, n1), angle(d, n2), mode)
 
 
 def coplanar(
@@ -83,12 +125,8 @@ def closed_form_verdicts(batch: GraspBatch) -> tuple[NDArray[np.int8], NDArray[n
             cf = closure.closed_form(p1[r][sel], n1[r][sel], p2[r][sel], n2[r][sel], float(th), batch.center[g], batch.rho[g], epsilon=False)  # fmt: skip
             verdict[g], value[g], code[g] = cf.verdict, cf.margin, 0
         return verdict, value, code, applies
-    d = p2[r] - p1[r]
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
-    a1, a2 = _angle(d, n1[r]), _angle(d, n2[r])
-    squeeze = theta - np.maximum(a1, np.pi - a2)  # d inside cone 1, -d inside cone 2
-    spread = theta - np.maximum(np.pi - a1, a2)
-    margin = np.maximum(squeeze, spread)
+    d = unit_chords(p1[r], p2[r])
+    margin = line_margin(d, n1[r], n2[r], theta)
     decided = (margin > 0) | coplanar(d, n1[r], n2[r])
     verdict[rest[decided]] = (margin[decided] > 0).astype(np.int8)
     value[rest[decided]] = margin[decided]

@@ -7,8 +7,8 @@ contacts never (the grasp matrix has rank 5: no moment about the contact line). 
 SOCP, the pyramid LP and the closed form come from :mod:`dualgrasp.grasps` when that
 package is installed; this module only arranges the two contacts into its batch.
 
-When :mod:`dualgrasp.grasps` is not importable only :func:`soft_margin` (the closed form,
-written here) is available, and :func:`oracle_names` says so.
+When :mod:`dualgrasp.grasps`' registry is not importable only :func:`soft_margin` (its
+closed form) is available, and :func:`oracle_names` says so.
 
 Examples
 --------
@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import MESH_ORACLES
+from dualgrasp.grasps.closed_form import angle, line_margin, unit_chords
 
 __all__ = ["soft_margin", "angle3", "Oracle3D", "oracle_names", "run_oracles", "grasps_available"]
 
@@ -39,9 +40,8 @@ Array = NDArray[np.float64]
 
 
 def angle3(u: Array, v: Array) -> Array:
-    """Angle between rows of u and v in [0, pi], by ``arctan2(|u x v|, u . v)`` (accurate
-    near 0, unlike ``arccos`` of a dot)."""
-    return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.einsum("...i,...i->...", u, v))
+    """Angle between rows of u and v in [0, pi] (:func:`dualgrasp.grasps.closed_form.angle`)."""
+    return angle(u, v)
 
 
 def soft_margin(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> Array:
@@ -49,10 +49,11 @@ def soft_margin(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> Arr
 
     Positive: two soft contacts are in force closure (docs/method.md#fact-1; in 3-D the
     line of the pair must lie strictly inside both Coulomb cones, the torsion then resists the
-    moment about it). The same formula on the plane's 2-D vectors is the planar Nguyen test.
+    moment about it). The n-contact closed form's margin
+    (:func:`dualgrasp.grasps.closed_form.line_margin`) in the squeeze mode; the same formula
+    on the plane's 2-D vectors is the planar Nguyen test.
     """
-    d = p2 - p1
-    return theta - np.maximum(angle3(d, n1), angle3(-d, n2))
+    return line_margin(unit_chords(p1, p2), n1, n2, theta, "squeeze")
 
 
 @dataclass(frozen=True, eq=False)

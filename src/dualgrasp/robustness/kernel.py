@@ -9,8 +9,11 @@ orientation is
     q1 q2 < 0  and  |q1| sin(theta) > c1 cos(theta)  and  |q2| sin(theta) > c2 cos(theta)
 
 (squeezing: q1 > 0 > q2; spreading: q1 < 0 < q2). No arctan, no square root: this is what
-makes ``>= 1e7`` perturbed pairs per second possible. Its verdicts equal the sign of
-:func:`dualgrasp.closure.closed_form.nguyen_margins` (tests/test_robustness.py checks it).
+makes ``>= 1e7`` perturbed pairs per second possible. The test is the closed form's own
+(:func:`dualgrasp.closure.closed_form.closes_xy`, the kernel of the cross-checker's verdicts):
+within :data:`~dualgrasp.config.VERDICT_GUARD` of a tie it takes the sign of the margin
+itself, so its verdicts are those of :func:`dualgrasp.closure.closed_form.nguyen_margins` on
+every pair, ties included (tests/test_robustness.py checks it).
 
 Examples
 --------
@@ -25,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp.closure.closed_form import closes_xy
 from dualgrasp.config import check_mode
 
 __all__ = ["fc_verdict", "fc_verdict_xy"]
@@ -77,33 +81,6 @@ def fc_verdict_xy(
     """:func:`fc_verdict` on coordinates: positions (x, y) and normals (a, b) of both contacts.
 
     The normals need not be unit vectors (the test is homogeneous in each normal), which
-    lets tabulated contours skip renormalising. Temporaries are reused in place: this is
-    the inner loop of the Monte Carlo.
+    lets tabulated contours skip renormalising. This is the inner loop of the Monte Carlo.
     """
-    mode = check_mode(mode)
-    th = np.asarray(theta, dtype=float)
-    cos, sin = np.cos(th), np.sin(th)
-    dx = x2 - x1
-    dy = y2 - y1
-    q1 = dx * a1
-    q1 += dy * b1
-    q2 = dx * a2
-    q2 += dy * b2
-    c1 = dx * b1
-    c1 -= dy * a1
-    c2 = dx * b2
-    c2 -= dy * a2
-    if mode == "squeeze":
-        ok = (q1 > 0) & (q2 < 0)
-    elif mode == "spread":
-        ok = (q1 < 0) & (q2 > 0)
-    else:
-        ok = (q1 * q2) < 0
-    # docs/method.md#fc-dots-crosses: |q_i| sin(theta) > |d x n_i| cos(theta), both contacts
-    for q, c in ((q1, c1), (q2, c2)):
-        np.abs(q, out=q)
-        q *= sin
-        np.abs(c, out=c)
-        c *= cos
-        ok &= q > c
-    return ok
+    return closes_xy(x1, y1, a1, b1, x2, y2, a2, b2, theta, check_mode(mode))
