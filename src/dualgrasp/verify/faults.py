@@ -154,7 +154,8 @@ def _edges_at(expr: str) -> tuple[Edit, ...]:
 
 
 def _cone_shift(shift: str) -> tuple[Edit, ...]:
-    """The closed form's half-angle off by ``shift``, in `nguyen_margins` and its fused twin."""
+    """The closed form's half-angle off by ``shift``: in `nguyen_margins`, in the margins of
+    `verdict_margins` and in the sign test of `closure_verdicts` (the cross-checker's verdicts)."""
     return (
         Edit(
             _CF,
@@ -165,6 +166,11 @@ def _cone_shift(shift: str) -> tuple[Edit, ...]:
             _CF,
             "c1, c2, float(theta), r, MODES.index(mode)",
             f"c1, c2, float(theta) + {shift}, r, MODES.index(mode)",
+        ),  # fmt: skip
+        Edit(
+            _CF,
+            "i, j, math.cos(theta), math.sin(theta), r, code",
+            f"i, j, math.cos(theta + {shift}), math.sin(theta + {shift}), r, code",
         ),  # fmt: skip
     )
 
