@@ -119,6 +119,36 @@ def test_degenerate_cases():
 def test_corner_flags_become_corner_status():
     r = dual.dual_test(*fig2([5.0]), TH20, corner_other=[True])
     assert r.status.tolist() == [PairStatus.CORNER]
+    # The verdict field stays the geometric one (C = (2, 5) is graspable); the coded verdict,
+    # as dual_verdicts gives it, is refused.
+    assert r.verdict.tolist() == [True] and r.coded()[0].tolist() == [-1]
+    v, status, _ = dual.dual_verdicts(*fig2([5.0]), TH20, corner_other=[True])
+    assert v.tolist() == [-1] and status.tolist() == [PairStatus.CORNER]
+
+
+def test_an_unresolved_pair_reports_no_translation_point_or_homologous_segment():
+    # As test_point_on_the_y_axis_with_vertical_in_cone_is_unresolved, next to a graspable pair.
+    r = dual.dual_test(
+        np.array([[0.0, 5.0]] * 2), np.array([[1.0, 0.0]] * 2),
+        np.array([[0.0, 2.0], [2.0, 5.0]]), np.array([[0.0, 1.0], [-1.0, 0.0]]), TH20,
+    )  # fmt: skip
+    assert r.status.tolist() == [PairStatus.ORIGIN_UNRESOLVED, PairStatus.OK]
+    assert r.verdict.tolist() == [False, True]
+    assert np.isnan(r.translation[0]) and r.translation[1] == 0.0
+    assert r.b0.tolist() == [0.2, 0.2]  # 1 / y_R, untranslated
+    assert np.isnan(r.other_segment[0]).all() and np.isfinite(r.other_segment[1]).all()
+    assert np.isnan(r.point[0]).all() and r.point[1] == pytest.approx([0.0, 0.2])
+    assert r.base_segment[0].tolist() == r.base_segment[1].tolist()
+
+
+def test_detail_false_leaves_out_the_points_only():
+    th = math.radians(30.0)
+    p1, n1, p2, n2 = pairs_of("L-shape", 60)
+    full, brief = dual.dual_test(p1, n1, p2, n2, th), dual.dual_test(p1, n1, p2, n2, th, detail=False)  # fmt: skip
+    assert np.isnan(brief.point).all() and brief.point.shape == full.point.shape
+    assert np.isfinite(full.point[full.verdict]).all() and full.verdict.any()
+    for f in ("verdict", "status", "translation", "b0", "base_segment", "other_segment", "paper_rule_insufficient"):  # fmt: skip
+        assert np.array_equal(getattr(full, f), getattr(brief, f), equal_nan=True), f
 
 
 CONVEX = [

@@ -78,9 +78,14 @@ def corpus() -> None:
             th = np.radians(deg)
             dual.dual_verdicts(p1, n1, p2, n2, th, **corners)
             dual.dual_projective_verdicts(p1, n1, p2, n2, th, **corners)
-            if deg in (20.0, 89.0):  # the detail chains (points and segments for plots)
+            if deg in (20.0, 89.0):  # the detail (points and segments for plots)
                 dual.dual_test(p1, n1, p2, n2, th, **corners)
+                dual.dual_test(p1, n1, p2, n2, th, strict=True, detail=False, **corners)
                 dual.dual_projective(p1, n1, p2, n2, th, **corners)
+                # The paper's steps one by one (the public array wrappers of the test's kernels).
+                P, nP = dual.place(p1, n1, p2, n2)
+                dual.solve_translation(P, nP, th)
+                dual.cone_segment(P, nP, th)
             nguyen_margins(p1, n1, p2, n2, th)
         if name in ("paper-quadrangle", "star", "blob", "disk"):  # the pipeline users run
             dualgrasp.crosscheck(

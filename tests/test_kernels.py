@@ -3,8 +3,10 @@
 Each reference below is the numpy expression the library used before its kernel, kept here
 as an independent statement of the formula: the kernel must agree with it on every bit of
 every output, on random, grid (ties, collinear, coincident), near-tie and NaN inputs. The
-fused paths (``dual_verdicts``, ``verdict_margins``) must agree with the chain of array steps
-they fuse.
+fused paths must agree with the chains of array steps they fuse: ``verdict_margins`` with
+``nguyen_margins``, and the dual tests (one per-pair implementation, ``_back1`` and
+``_projective1``, for the verdicts and the detail alike) with the paper's steps run one by one
+(``place``, ``solve_translation``, ``cone_segment``, ``segments_intersect``), every field.
 """
 
 from __future__ import annotations
@@ -118,6 +120,88 @@ def ref_line_to_point(X, e):  # noqa: ANN001, ANN201
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = 1.0 / (m[:, 0] * X[:, 0] + m[:, 1] * X[:, 1])
     return m * inv[:, None] + 0.0
+
+
+def ref_statuses(P, theta, y_r, corner_base, corner_other):  # noqa: ANN001, ANN201
+    # A corner first, then theta = 0 or P = R (coincident contacts; R = (0, y_R) once placed).
+    c1, c2 = (np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (len(P),)) for c in (corner_base, corner_other))  # fmt: skip
+    same_point = coincident(np.broadcast_to(np.array([0.0, y_r]), P.shape), P)
+    return np.where(c1 | c2, dual.PairStatus.CORNER, np.where((theta == 0.0) | same_point, dual.PairStatus.DEGENERATE, dual.PairStatus.OK)).astype(np.int8)  # fmt: skip
+
+
+def ref_dual_test(p1, n1, p2, n2, theta, y_r=5.0, strict=False, corner_base=None, corner_other=None, detail=True):  # noqa: ANN001, ANN201, PLR0913  # fmt: skip
+    """``dual_test`` as the chain of the paper's array steps it was before it ran one kernel per
+    pair: every field of its DualResult, in the order (verdict, status, point, translation, b0,
+    base_segment, other_segment, paper_rule_insufficient)."""
+    P, nP = dual.place(p1, n1, p2, n2, y_r)
+    P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
+    m = len(P)
+    status = ref_statuses(P, theta, y_r, corner_base, corner_other)
+    t, unresolved, insufficient = dual.solve_translation(P, nP, theta, y_r, strict=strict)
+    status[(status == dual.PairStatus.OK) & unresolved] = dual.PairStatus.ORIGIN_UNRESOLVED
+    tt = np.where(unresolved, 0.0, t)
+    Q = np.stack([P[:, 0], P[:, 1] + tt], 1)
+    b0 = 1.0 / (y_r + tt)
+    a = b0 * math.tan(theta)
+    base = np.stack([np.stack([a, b0], 1), np.stack([-a, b0], 1)], 1)
+    other = dual.cone_segment(Q, nP, theta)
+    with np.errstate(invalid="ignore"):
+        hit, point = seg.segments_intersect(base[:, 0], base[:, 1], other[:, 0], other[:, 1], with_point=detail)  # fmt: skip
+    # An end at infinity meets nothing; an unresolved pair has no verdict, t nor P'.
+    hit &= np.isfinite(other).all(axis=(1, 2)) & ~unresolved
+    other[unresolved] = np.nan
+    point = np.full((m, 2), np.nan) if point is None else np.where(hit[:, None], point, np.nan)
+    return hit, status, point, np.where(unresolved, np.nan, tt), np.where(unresolved, 1.0 / y_r, b0), base, other, insufficient  # fmt: skip
+
+
+def ref_cross(a, b):  # noqa: ANN001, ANN201
+    return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
+
+
+def ref_in_double_cone(ell, X, n, theta, rtol):  # noqa: ANN001, ANN201
+    em, ep = dual.cone_edges(n, theta)
+    x, y = X[:, 0], X[:, 1]
+    Xh = (x, y, np.ones_like(x))
+    u = (-em[:, 1], em[:, 0], x * em[:, 1] - y * em[:, 0])  # the edge lines X~ x (e, 0)
+    v = (-ep[:, 1], ep[:, 0], x * ep[:, 1] - y * ep[:, 0])
+
+    def det(a, b, c):  # noqa: ANN001, ANN202
+        d = ref_cross(b, c)
+        return a[0] * d[0] + a[1] * d[1] + a[2] * d[2]
+
+    def norm(a):  # noqa: ANN001, ANN202
+        return np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+    da, db = det(ell, v, Xh), det(u, ell, Xh)
+    scale = rtol * norm(ell) * norm(Xh)
+    da = np.where(np.abs(da) <= scale * norm(v), 0.0, da)
+    db = np.where(np.abs(db) <= scale * norm(u), 0.0, db)
+    return da * db >= 0.0
+
+
+def ref_dual_projective(p1, n1, p2, n2, theta, y_r=5.0, corner_base=None, corner_other=None, rtol=seg.RTOL):  # noqa: ANN001, ANN201, PLR0913  # fmt: skip
+    """``dual_projective`` as the array steps it was: the fields as :func:`ref_dual_test`'s."""
+    P, nP = dual.place(p1, n1, p2, n2, y_r)
+    P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
+    m = len(P)
+    status = ref_statuses(P, theta, y_r, corner_base, corner_other)
+    R, nR = np.tile([0.0, y_r], (m, 1)), np.tile([1.0, 0.0], (m, 1))
+    ell = ref_cross((0.0, y_r, 1.0), (P[:, 0], P[:, 1], 1.0))  # the line RP, R~ x P~
+    hit = ref_in_double_cone(ell, R, nR, theta, rtol) & ref_in_double_cone(ell, P, nP, theta, rtol)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        point = np.stack([-ell[0] / ell[2], -ell[1] / ell[2]], -1)
+        other = dual.cone_segment(P, nP, theta)
+    point[~hit | ~np.isfinite(point).all(axis=1)] = np.nan
+    other[~np.isfinite(other)] = np.nan
+    return hit, status, point, np.zeros(m), np.full(m, 1.0 / y_r), dual.cone_segment(R, nR, theta), other, np.zeros(m, dtype=bool)  # fmt: skip
+
+
+DUAL_FIELDS = ("verdict", "status", "point", "translation", "b0", "base_segment", "other_segment", "paper_rule_insufficient")  # fmt: skip
+
+
+def same_result(r: dual.DualResult, want: tuple[np.ndarray, ...]) -> list[str]:
+    """The fields of ``r`` that differ from the reference's by a bit."""
+    return [f for f, w in zip(DUAL_FIELDS, want, strict=True) if not (np.asarray(getattr(r, f)).tobytes() == np.asarray(w).tobytes() and same(getattr(r, f), w))]  # fmt: skip
 
 
 def ref_margins(th, a1, a2):  # noqa: ANN001, ANN201
@@ -239,28 +323,42 @@ def _pairs_of(name: str, n: int = 160) -> tuple[tuple[np.ndarray, ...], np.ndarr
 
 
 @pytest.mark.parametrize("name", shapes.builtin_names())
-def test_fused_dual_verdicts_are_the_chains(name: str) -> None:
+def test_dual_test_is_the_chain_of_the_papers_steps(name: str) -> None:
+    # Every field, with and without the points, and its verdicts are dual_verdicts'.
     g, ci, cj = _pairs_of(name)
+    # some corners
+    ci, cj = ci | (np.arange(len(ci)) % 41 == 0), cj | (np.arange(len(cj)) % 37 == 0)
     for deg in (0.0, 10.0, 45.0, 80.0):
         for strict in (False, True):
+            for y_r in (5.0, -0.3):
+                args = (*g, math.radians(deg), y_r)
+                kw = {"strict": strict, "corner_base": ci, "corner_other": cj}
+                r = dual.dual_test(*args, **kw)
+                assert not same_result(r, ref_dual_test(*args, **kw)), (deg, strict, y_r)
+                v, status, moved = dual.dual_verdicts(*args, **kw)
+                assert all(same(a, b) for a, b in zip((v, status, moved), r.coded(), strict=True))
             r = dual.dual_test(*g, math.radians(deg), strict=strict, corner_base=ci, corner_other=cj, detail=False)  # fmt: skip
-            v, status, moved = dual.dual_verdicts(*g, math.radians(deg), strict=strict, corner_base=ci, corner_other=cj)  # fmt: skip
-            assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8))
-            assert same(status, r.status) and same(moved, r.paper_rule_insufficient)
+            assert not same_result(r, ref_dual_test(*g, math.radians(deg), strict=strict, corner_base=ci, corner_other=cj, detail=False))  # fmt: skip
 
 
 @pytest.mark.parametrize("name", shapes.builtin_names())
-def test_fused_projective_verdicts_are_dual_projectives(name: str) -> None:
+def test_dual_projective_is_its_array_steps(name: str) -> None:
     g, ci, cj = _pairs_of(name)
+    ci = ci | (np.arange(len(ci)) % 41 == 0)
     for deg in (0.0, 10.0, 45.0, 80.0):
         for y_r in (5.0, -0.3):
-            r = dual.dual_projective(*g, math.radians(deg), y_r, corner_base=ci, corner_other=cj)
-            v, status, moved = dual.dual_projective_verdicts(*g, math.radians(deg), y_r, corner_base=ci, corner_other=cj)  # fmt: skip
-            assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8))
-            assert same(status, r.status) and not moved.any()
+            args = (*g, math.radians(deg), y_r)
+            r = dual.dual_projective(*args, corner_base=ci, corner_other=cj)
+            assert not same_result(r, ref_dual_projective(*args, corner_base=ci, corner_other=cj))
+            v, status, moved = dual.dual_projective_verdicts(*args, corner_base=ci, corner_other=cj)
+            assert all(same(a, b) for a, b in zip((v, status, moved), r.coded(), strict=True))
+    r = dual.dual_projective(*g, math.radians(30.0), rtol=1e-9)
+    assert not same_result(r, ref_dual_projective(*g, math.radians(30.0), rtol=1e-9))
 
 
-def test_fused_dual_verdicts_on_grids_origins_and_nan() -> None:
+def test_dual_tests_on_grids_origins_and_nan() -> None:
+    # Integer grids: P on the y-axis, at R and at the origin, lines through the origin, ties;
+    # NaN positions. Every field of both tests, and their verdicts-only twins.
     rng = np.random.default_rng(5)
     m = 100_000
     for y_r in (5.0, 0.2, -1.0, 1e-9):
@@ -268,12 +366,14 @@ def test_fused_dual_verdicts_on_grids_origins_and_nan() -> None:
         a = rng.uniform(0, 2 * np.pi, (2, m))
         q[1], q[3] = (np.stack([np.cos(x), np.sin(x)], 1) for x in a)
         q[0][rng.random(m) < 0.01] = np.nan
-        r = dual.dual_test(*q, 0.5, y_r, detail=False)
-        v, status, moved = dual.dual_verdicts(*q, 0.5, y_r)
-        assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8)) and same(status, r.status)  # fmt: skip
+        for strict in (False, True):
+            r = dual.dual_test(*q, 0.5, y_r, strict=strict)
+            assert not same_result(r, ref_dual_test(*q, 0.5, y_r, strict=strict))
+            assert all(same(a, b) for a, b in zip(dual.dual_verdicts(*q, 0.5, y_r, strict=strict), r.coded(), strict=True))  # fmt: skip
+        assert (r.status == dual.PairStatus.ORIGIN_UNRESOLVED).any() and r.paper_rule_insufficient.any()  # fmt: skip
         r = dual.dual_projective(*q, 0.5, y_r)
-        v, status, moved = dual.dual_projective_verdicts(*q, 0.5, y_r)
-        assert same(v, np.where(r.decided, r.verdict, -1).astype(np.int8)) and same(status, r.status)  # fmt: skip
+        assert not same_result(r, ref_dual_projective(*q, 0.5, y_r))
+        assert all(same(a, b) for a, b in zip(dual.dual_projective_verdicts(*q, 0.5, y_r), r.coded(), strict=True))  # fmt: skip
 
 
 def test_fused_closed_form_is_nguyen_margins_bit_for_bit() -> None:
@@ -299,7 +399,7 @@ def test_fused_closed_form_is_nguyen_margins_bit_for_bit() -> None:
 
 def test_a_kernel_without_a_source_file_compiles_uncached() -> None:
     namespace: dict = {}
-    exec("def double(x, out):\n    for k in range(len(x)):\n        out[k] = 2.0 * x[k]\n", namespace)  # noqa: S102
+    exec("def double(x, out):\n    for k in range(len(x)):\n        out[k] = 2.0 * x[k]\n", namespace)  # noqa: S102  # fmt: skip
     k = _jit.kernel(namespace["double"])
     out = np.empty(3)
     k(np.arange(3.0), out)

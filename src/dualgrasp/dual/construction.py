@@ -10,8 +10,14 @@ The literal construction is a chain of small named steps, each testable alone:
    (section 2.1, eqs. (1)-(2));
 4. :func:`segments_intersect` decides Fact 1 with orientation predicates.
 
-:func:`dual_test` runs the chain; :func:`dual_projective` is the same test in homogeneous
-coordinates, which needs no translation. Both return a :class:`DualResult`.
+Each step is an array wrapper over a one-pair kernel (``_place1``, ``_edges1``,
+``_image1``, ``intersect1``, ...). The test itself runs those kernels per pair, in three
+passes (placement and statuses, the translation, then steps 3 and 4 in ``_back1``), and
+has one implementation: :func:`dual_test` keeps every value (points, segments,
+translation) in a :class:`DualResult`, :func:`dual_verdicts` (what the cross-checker
+runs) only the verdicts, bit for bit the same. :func:`dual_projective` and
+:func:`dual_projective_verdicts` are the same test in homogeneous coordinates, which needs
+no translation, on one kernel ``_projective1``.
 
 Angles here are in radians (``theta`` is the cone half-angle, mu = tan(theta)).
 
@@ -38,10 +44,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualgrasp import _jit
 from dualgrasp._jit import kernel, nan_min
 from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_theta
 from dualgrasp.errors import InputError
-from dualgrasp.geometry.pairs import coincident, coincident1
+from dualgrasp.geometry.pairs import coincident1
 from dualgrasp.geometry.segments import RTOL, intersect1, segments_intersect
 
 __all__ = [
@@ -408,13 +415,7 @@ def solve_translation(
     (True, [False], [False])
     """
     P, nP = np.atleast_2d(np.asarray(P, float)), np.atleast_2d(np.asarray(nP, float))
-    m = len(P)
-    t = np.zeros(m)
-    unresolved = np.zeros(m, dtype=bool)
-    insufficient = np.zeros(m, dtype=bool)
-    need = origin_in_cone(P, nP, theta, _trigger(theta))
-    _translate(P, nP, need, theta, base_height, strict, t, unresolved, insufficient)
-    return t, unresolved, insufficient
+    return _translate(P, nP, origin_in_cone(P, nP, theta, _trigger(theta)), theta, base_height, strict)  # fmt: skip
 
 
 def _trigger(theta: float) -> float:
@@ -423,15 +424,17 @@ def _trigger(theta: float) -> float:
 
 
 def _translate(
-    P: Array, nP: Array, need: NDArray[np.bool_], theta: float, base_height: float,
-    strict: bool, t: Array, unresolved: NDArray[np.bool_], insufficient: NDArray[np.bool_],
-) -> None:  # fmt: skip
-    """Fill ``t``, ``unresolved`` and ``insufficient`` at the pairs that ``need`` a translation."""
+    P: Array, nP: Array, need: NDArray[np.bool_], theta: float, base_height: float, strict: bool
+) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:
+    """:func:`solve_translation`'s ``t``, ``unresolved`` and ``insufficient``, given the pairs
+    that ``need`` a translation (0 and False at the others)."""
+    m = len(P)
+    t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
     gap = math.pi - 2.0 * theta  # width of the admissible arc of line angles
     trigger = _trigger(theta)
     k = np.flatnonzero(need)
     if not k.size:
-        return
+        return t, unresolved, insufficient
     # Column by column (contiguous in `place`'s layout), not P[k]: a fancy index of rows is
     # several times slower.
     px, py = np.take(P[:, 0], k), np.take(P[:, 1], k)
@@ -461,6 +464,7 @@ def _translate(
         _landing_kernel(pxx.ravel()[r], pyy.ravel()[r], tan2, a2.ravel()[r], sign.ravel()[r], y_r, 0.0, t2, np.empty(len(r), dtype=bool), np.empty(len(r)))  # fmt: skip
         tt.ravel()[r] = t2
     _choose_kernel(k, axis, ny, y_r, tt, room_ok, bool(strict), t, unresolved, insufficient)
+    return t, unresolved, insufficient
 
 
 @kernel
@@ -537,12 +541,7 @@ def _choose_kernel(k, axis, ny, y_r, tt, room_ok, strict, t, unresolved, insuffi
 
 
 # --------------------------------------------------------------------------------------
-# Step 4: Fact 1 (section 3.2) as a robust segment-intersection test
-# --------------------------------------------------------------------------------------
-
-
-# --------------------------------------------------------------------------------------
-# The whole test
+# The whole test, per pair: checks and statuses, then steps 3 and 4 (section 3.2, Fact 1)
 # --------------------------------------------------------------------------------------
 
 
@@ -550,23 +549,6 @@ def _corner_flags(corner1: Any, corner2: Any, m: int) -> tuple[NDArray[np.bool_]
     """Both contacts' corner flags as (m,) views (all False where None)."""
     c1, c2 = (np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (m,)) for c in (corner1, corner2))  # fmt: skip
     return c1, c2
-
-
-def _statuses(
-    P: Array, base_height: float, theta: float, corner1: Any, corner2: Any, m: int
-) -> NDArray[np.int8]:
-    # P = R (coincident contacts): R sits at (0, y_R) in the placed frame.
-    R = np.broadcast_to(np.array([0.0, base_height]), P.shape)
-    c1, c2 = _corner_flags(corner1, corner2, m)
-    status = np.empty(m, dtype=np.int8)
-    _status_kernel(coincident(R, P), theta == 0.0, c1, c2, status)
-    return status
-
-
-@kernel
-def _status_kernel(coincident_, all_degenerate, corner1, corner2, status):  # noqa: ANN001, ANN202, PLR0913
-    for k in range(len(status)):
-        status[k] = _status1(corner1[k], corner2[k], all_degenerate, coincident_[k])
 
 
 _OK, _ORIGIN, _CORNER, _DEGENERATE = (int(PairStatus[n]) for n in ("OK", "ORIGIN_UNRESOLVED", "CORNER", "DEGENERATE"))  # fmt: skip
@@ -586,193 +568,6 @@ def _checked(theta: float, base_height: float) -> tuple[float, float]:
     if not math.isfinite(base_height) or base_height == 0.0:
         raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
     return theta, base_height
-
-
-def _placed(
-    p_base: ArrayLike, n_base: ArrayLike, p_other: ArrayLike, n_other: ArrayLike,
-    theta: float, base_height: float, corner_base: Any, corner_other: Any,
-) -> tuple[float, float, Array, Array, NDArray[np.int8]]:  # fmt: skip
-    """Checked inputs, the pairs in the paper's frame (step 1) and their first statuses."""
-    theta, base_height = _checked(theta, base_height)
-    P, nP = place(p_base, n_base, p_other, n_other, base_height)
-    P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
-    status = _statuses(P, base_height, theta, corner_base, corner_other, len(P))
-    return theta, base_height, P, nP, status
-
-
-def dual_test(
-    p_base: ArrayLike,
-    n_base: ArrayLike,
-    p_other: ArrayLike,
-    n_other: ArrayLike,
-    theta: float,
-    base_height: float = DEFAULT_BASE_HEIGHT,
-    *,
-    strict: bool = False,
-    corner_base: ArrayLike | None = None,
-    corner_other: ArrayLike | None = None,
-    detail: bool = True,
-) -> DualResult:
-    """The paper's literal dual-space test for each pair (R = base, P = other).
-
-    Parameters
-    ----------
-    p_base, n_base, p_other, n_other : array_like (M, 2)
-        Positions and inward unit normals of the base and homologous points.
-    theta : float
-        Friction-cone half-angle in radians, in [0, pi/2).
-    base_height : float
-        y_R, where R is placed on the y-axis (the paper uses 5). Must not be 0.
-    strict : bool
-        Keep the paper's translation direction only; pairs it cannot place become
-        ``origin unresolved`` instead of being translated the other way.
-    corner_base, corner_other : array_like of bool, optional
-        Contacts that sit on a corner (status ``corner``).
-    detail : bool
-        Also return the intersection points; False gives verdicts and statuses only (the
-        ``point`` field is then all NaN), about a third faster.
-
-    Returns
-    -------
-    DualResult
-
-    Examples
-    --------
-    >>> r = dual_test([[0.0, 5.0]], [[1.0, 0.0]], [[2.0, 5.0]], [[-1.0, 0.0]], np.radians(20))
-    >>> r.verdict.tolist(), (r.point.round(12) + 0.0).tolist(), r.status.tolist()
-    ([True], [[0.0, 0.2]], [0])
-    """
-    theta, base_height, P, nP, status = _placed(
-        p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other
-    )
-    m = len(P)
-
-    t, unresolved, insufficient = solve_translation(P, nP, theta, base_height, strict=strict)
-    # Most slices have no unresolved pair: then the masked steps below are skipped (their
-    # results would equal their inputs).
-    any_bad = bool(unresolved.any())
-    if any_bad:
-        status[(status == PairStatus.OK) & unresolved] = PairStatus.ORIGIN_UNRESOLVED
-        tt = np.where(unresolved, 0.0, t)
-    else:
-        tt = t
-    Q = np.empty_like(P, order="K")  # Q = P + (0, t), in the column-major layout of `place`
-    b0 = np.empty(m)
-    base_seg = np.empty((m, 2, 2), order="F")  # contiguous coordinates, as `cone_segment`
-    _lift_kernel(P[:, 0], P[:, 1], tt, base_height, math.tan(theta), Q[:, 0], Q[:, 1], b0, base_seg[:, 0, 0], base_seg[:, 1, 0], base_seg[:, 0, 1], base_seg[:, 1, 1])  # fmt: skip
-    other_seg = cone_segment(Q, nP, theta)
-    with np.errstate(invalid="ignore"):
-        hit, point = segments_intersect(
-            base_seg[:, 0], base_seg[:, 1], other_seg[:, 0], other_seg[:, 1], with_point=detail
-        )
-    # An end at infinity (a line through the origin that the translation did not clear).
-    _finite_ends_kernel(hit, other_seg[:, 0, 0], other_seg[:, 0, 1], other_seg[:, 1, 0], other_seg[:, 1, 1])  # fmt: skip
-    bad = unresolved
-    if any_bad:
-        other_seg[bad] = np.nan
-        hit &= ~bad
-        tt = np.where(unresolved, np.nan, tt)
-        b0 = np.where(unresolved, 1.0 / base_height, b0)
-    if point is None:
-        point = np.broadcast_to(np.array(np.nan), (m, 2))
-    else:
-        point[bad | ~hit] = np.nan
-    return DualResult(
-        verdict=hit,
-        status=status,
-        point=point,
-        translation=tt,
-        b0=b0,
-        base_segment=base_seg,
-        other_segment=other_seg,
-        paper_rule_insufficient=insufficient,
-        method="dual",
-    )
-
-
-def dual_verdicts(
-    p_base: ArrayLike,
-    n_base: ArrayLike,
-    p_other: ArrayLike,
-    n_other: ArrayLike,
-    theta: float,
-    base_height: float = DEFAULT_BASE_HEIGHT,
-    *,
-    strict: bool = False,
-    corner_base: ArrayLike | None = None,
-    corner_other: ArrayLike | None = None,
-) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
-    """:func:`dual_test`'s verdicts only, as the cross-checker needs them, fused.
-
-    The same steps on the same one-pair formulas (the kernels ``_place1``, ``_status1``,
-    ``_in_cone1``, ``_lift1``, ``_edges1``, ``_image1`` and ``intersect1``), run as two loops
-    over the pairs with the translation between them, instead of a chain of array steps:
-    every value is :func:`dual_test`'s, bit for bit, at about half its cost. This is the path
-    the cross-checker runs; the faults of :mod:`dualgrasp.verify.faults` are edits of its
-    source.
-
-    Returns
-    -------
-    verdict : int8 (M,)
-        1 the segments meet, 0 they do not, -1 where the status is not OK.
-    status : int8 (M,)
-        :class:`PairStatus` codes.
-    insufficient : bool (M,)
-        The paper's translation direction had no admissible t.
-
-    Examples
-    --------
-    >>> v, status, insufficient = dual_verdicts([[0.0, 5.0]] * 2, [[1.0, 0.0]] * 2,
-    ...     [[2.0, 5.0], [2.0, 6.73]], [[-1.0, 0.0]] * 2, np.radians(20))
-    >>> v.tolist(), status.tolist()
-    ([1, 0], [0, 0])
-    """
-    theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
-    m = len(P)
-    t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
-    _translate(P, nP, need, theta, y_r, strict, t, unresolved, insufficient)
-    verdict = np.empty(m, dtype=np.int8)
-    _back_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], t, unresolved, y_r, math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
-    return verdict, status, insufficient
-
-
-def dual_projective_verdicts(
-    p_base: ArrayLike,
-    n_base: ArrayLike,
-    p_other: ArrayLike,
-    n_other: ArrayLike,
-    theta: float,
-    base_height: float = DEFAULT_BASE_HEIGHT,
-    *,
-    corner_base: ArrayLike | None = None,
-    corner_other: ArrayLike | None = None,
-) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
-    """:func:`dual_projective`'s verdicts only, fused as :func:`dual_verdicts` fuses the literal test.
-
-    The same one-pair kernels (``_place1``, ``_status1``, ``_cross1``, ``_edges1``,
-    ``_in_double_cone1``) in one loop after the placement: the values of
-    :func:`dual_projective`, bit for bit.
-
-    Returns
-    -------
-    verdict : int8 (M,)
-        1 the line RP lies in both double cones, 0 not, -1 where the status is not OK.
-    status : int8 (M,)
-        :class:`PairStatus` codes.
-    insufficient : bool (M,)
-        All False (the projective test needs no translation); for the same shape of answer.
-
-    Examples
-    --------
-    >>> v, status, _ = dual_projective_verdicts([[0.0, 5.0]] * 2, [[1.0, 0.0]] * 2,
-    ...     [[2.0, 5.0], [2.0, 6.73]], [[-1.0, 0.0]] * 2, np.radians(20))
-    >>> v.tolist(), status.tolist()
-    ([1, 0], [0, 0])
-    """
-    theta, y_r, P, nP, status, _ = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
-    verdict = np.empty(len(P), dtype=np.int8)
-    _projective_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], y_r, math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
-    return verdict, status, np.zeros(len(P), dtype=bool)
 
 
 def _front(
@@ -797,21 +592,9 @@ def _front(
 
 
 @kernel
-def _projective_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict):  # noqa: ANN001, ANN202, PLR0913
-    # `dual_projective` per pair: the line RP in R's double cone (normal +x) and in P's.
-    rmx, rmy, rpx, rpy = _edges1(1.0, 0.0, c, s)
-    for k in range(len(px)):
-        l0, l1, l2 = _cross1(0.0, y_r, 1.0, px[k], py[k], 1.0)
-        hit = _in_double_cone1(l0, l1, l2, 0.0, y_r, rmx, rmy, rpx, rpy, rtol)
-        if hit:
-            mx, my, ex, ey = _edges1(nx[k], ny[k], c, s)
-            hit = _in_double_cone1(l0, l1, l2, px[k], py[k], mx, my, ex, ey, rtol)
-        verdict[k] = (1 if hit else 0) if status[k] == _OK else -1
-
-
-@kernel
-def _front_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, all_degenerate, corner1, corner2, cc, crtol, px, py, nx, ny, status, need):  # noqa: ANN001, ANN202, PLR0913
-    # Steps 1 and 2's test, per pair: `place`, `_statuses` (R = (0, y_R)) and `origin_in_cone`.
+def _front_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, all_degenerate, corner1, corner2, cc, crtol, px, py, nx, ny, status, need):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    # Step 1 and step 2's test, per pair: `place`, the status (a corner, theta = 0, or P at
+    # R = (0, y_R): coincident contacts) and `origin_in_cone` with the trigger's margin.
     for k in range(len(px)):
         x, y, u, v = _place1(pbx[k], pby[k], c[k], s[k], pox[k], poy[k], nox[k], noy[k], y_r)
         px[k], py[k], nx[k], ny[k] = x, y, u, v
@@ -819,30 +602,82 @@ def _front_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, all_degenerate, corne
         need[k] = _in_cone1(x, y, u, v, cc)
 
 
+def _inlined(fn: Any) -> Any:
+    """A kernel that numba compiles into the code of each kernel calling it (its
+    ``inline="always"``), instead of a call.
+
+    For the one-pair steps `_back1` and `_projective1`, which the verdict and the detail loops
+    both run: they are too large for LLVM's inliner, and a call per pair made the verdict loops
+    slower than the loops written out before them (by 15-20 % for the literal test's, 2.4
+    times for the projective one's, which vectorises only when inlined). Interpreted, a
+    kernel like any other.
+    """
+    return _jit._Kernel(fn, {**_jit.OPTIONS, "inline": "always"})
+
+
+def _back(
+    P: Array, nP: Array, t: Array, unresolved: NDArray[np.bool_], theta: float, y_r: float,
+    status: NDArray[np.int8], verdict: NDArray[np.int8], detail: tuple[Any, ...] = (),
+) -> None:  # fmt: skip
+    """Steps 3 and 4 over the pairs: `_back_kernel` (verdicts), or `_back_detail_kernel` when
+    ``detail`` holds its further arguments. One call for both, so the cones of
+    :func:`dual_verdicts` and :func:`dual_test` come from the same constants."""
+    args = (P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], t, unresolved, y_r, math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
+    if detail:
+        _back_detail_kernel(*args, *detail)
+    else:
+        _back_kernel(*args)
+
+
+@_inlined
+def _back1(px, py, nx, ny, t, bad, status, y_r, tan_t, c, s, rtol, with_point):  # noqa: ANN001, ANN202, PLR0913
+    # Steps 3 and 4 for one placed pair, P = (px, py) with normal (nx, ny), the one
+    # implementation of both dual tests: Q = P + (0, t) (t = 0 where the translation is
+    # unresolved, whose verdict is refused), R' and P' by the dual map (eqs. (1)-(2)), Fact 1
+    # by `intersect1` (the common point only `with_point`: the verdicts-only loop passes
+    # False, so `intersect1` skips that work). A P' with an end at infinity (a line through
+    # the origin that the translation did not clear) has no finite segment to meet.
+    # Returns the status, the verdict (1, 0, or -1 where the status is not OK), the geometric
+    # hit (whatever the status), b0, a = b0 tan(theta) (R' is [(a, b0), (-a, b0)]), P''s
+    # ends (a1, b1), (a2, b2), and the common point (NaN unless hit).
+    st = _ORIGIN if (bad and status == _OK) else status
+    qy, b, a = _lift1(py, 0.0 if bad else t, y_r, tan_t)
+    mx, my, ex, ey = _edges1(nx, ny, c, s)
+    a1, b1 = _image1(px, qy, mx, my)
+    a2, b2 = _image1(px, qy, ex, ey)
+    hit, qa, qb = intersect1(a, b, -a, b, a1, b1, a2, b2, rtol, with_point)
+    hit = hit and _finite4(a1, b1, a2, b2) and not bad
+    if not hit:
+        qa, qb = math.nan, math.nan
+    verdict = (1 if hit else 0) if st == _OK else -1
+    return st, verdict, hit, b, a, a1, b1, a2, b2, qa, qb
+
+
 @kernel
 def _back_kernel(px, py, nx, ny, t, unresolved, y_r, tan_t, c, s, rtol, status, verdict):  # noqa: ANN001, ANN202, PLR0913
-    # Steps 3 and 4 per pair, as `dual_test` runs them: Q and R', P' by `cone_segment`,
-    # Fact 1 by `segments_intersect`, ends at infinity and unresolved pairs refused.
+    # `dual_verdicts`: `_back1` per pair, its status and verdict kept.
     for k in range(len(px)):
-        bad = unresolved[k]
-        st = _ORIGIN if (bad and status[k] == _OK) else status[k]
-        qy, b, a = _lift1(py[k], 0.0 if bad else t[k], y_r, tan_t)
-        mx, my, ex, ey = _edges1(nx[k], ny[k], c, s)
-        a1, b1 = _image1(px[k], qy, mx, my)
-        a2, b2 = _image1(px[k], qy, ex, ey)
-        hit = intersect1(a, b, -a, b, a1, b1, a2, b2, rtol, False)[0]
-        hit = hit and _finite4(a1, b1, a2, b2) and not bad
-        status[k] = st
-        verdict[k] = (1 if hit else 0) if st == _OK else -1
+        r = _back1(px[k], py[k], nx[k], ny[k], t[k], unresolved[k], status[k], y_r, tan_t, c, s, rtol, False)  # fmt: skip
+        status[k], verdict[k] = r[0], r[1]
 
 
 @kernel
-def _lift_kernel(px, py, t, y_r, tan_t, qx, qy, b0, a_plus, a_minus, b_plus, b_minus):  # noqa: ANN001, ANN202, PLR0913
+def _back_detail_kernel(px, py, nx, ny, t, unresolved, y_r, tan_t, c, s, rtol, status, verdict, with_point, hit, qa, qb, tr, b0, ra1, rb1, ra2, rb2, oa1, ob1, oa2, ob2):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    # `dual_test`: `_back1` per pair, everything kept (the point only `with_point`). At an
+    # unresolved pair the translation and P' are unknown (NaN); b0 is 1 / y_R (t = 0).
+    nan = math.nan
     for k in range(len(px)):
-        qx[k] = px[k]
-        qy[k], b, a = _lift1(py[k], t[k], y_r, tan_t)
-        b0[k] = b_plus[k] = b_minus[k] = b
-        a_plus[k], a_minus[k] = a, -a
+        bad = unresolved[k]
+        st, v, h, b, a, a1, b1, a2, b2, x, y = _back1(px[k], py[k], nx[k], ny[k], t[k], bad, status[k], y_r, tan_t, c, s, rtol, with_point)  # fmt: skip
+        status[k], verdict[k], hit[k] = st, v, h
+        if with_point:
+            qa[k], qb[k] = x, y
+        tr[k] = nan if bad else t[k]
+        b0[k] = b
+        ra1[k], rb1[k], ra2[k], rb2[k] = a, b, -a, b
+        if bad:
+            a1, b1, a2, b2 = nan, nan, nan, nan
+        oa1[k], ob1[k], oa2[k], ob2[k] = a1, b1, a2, b2
 
 
 @kernel
@@ -854,31 +689,191 @@ def _lift1(py, t, y_r, tan_t):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _finite_ends_kernel(hit, a1, b1, a2, b2):  # noqa: ANN001, ANN202
-    for k in range(len(hit)):
-        hit[k] = hit[k] and _finite4(a1[k], b1[k], a2[k], b2[k])
-
-
-@kernel
 def _finite4(a1, b1, a2, b2):  # noqa: ANN001, ANN202
     return math.isfinite(a1) and math.isfinite(b1) and math.isfinite(a2) and math.isfinite(b2)
 
 
-Vec3 = tuple[Array, Array, Array]
+def dual_test(
+    p_base: ArrayLike,
+    n_base: ArrayLike,
+    p_other: ArrayLike,
+    n_other: ArrayLike,
+    theta: float,
+    base_height: float = DEFAULT_BASE_HEIGHT,
+    *,
+    strict: bool = False,
+    corner_base: ArrayLike | None = None,
+    corner_other: ArrayLike | None = None,
+    detail: bool = True,
+) -> DualResult:
+    """The paper's literal dual-space test for each pair (R = base, P = other).
 
+    The steps of the module's docstring, fused per pair as :func:`dual_verdicts` runs them
+    (the same code): placement and statuses, the translation, then the dual segments and
+    Fact 1, keeping what plots, JSON and ``dualgrasp dual`` show.
 
-def _line_rp(y_r: float, P: Array) -> Vec3:
-    """Homogeneous coordinates of the line RP, R~ x P~ with R = (0, y_R)."""
+    Parameters
+    ----------
+    p_base, n_base, p_other, n_other : array_like (M, 2)
+        Positions and inward unit normals of the base and homologous points.
+    theta : float
+        Friction-cone half-angle in radians, in [0, pi/2).
+    base_height : float
+        y_R, where R is placed on the y-axis (the paper uses 5). Must not be 0.
+    strict : bool
+        Keep the paper's translation direction only; pairs it cannot place become
+        ``origin unresolved`` instead of being translated the other way.
+    corner_base, corner_other : array_like of bool, optional
+        Contacts that sit on a corner (status ``corner``).
+    detail : bool
+        Also find the intersection points; False leaves the ``point`` field all NaN (every
+        other field is the same) and skips that work.
+
+    Returns
+    -------
+    DualResult
+
+    Examples
+    --------
+    >>> r = dual_test([[0.0, 5.0]], [[1.0, 0.0]], [[2.0, 5.0]], [[-1.0, 0.0]], np.radians(20))
+    >>> r.verdict.tolist(), (r.point.round(12) + 0.0).tolist(), r.status.tolist()
+    ([True], [[0.0, 0.2]], [0])
+    >>> r.base_segment.round(4).tolist(), r.other_segment.round(4).tolist()
+    ([[[0.0728, 0.2], [-0.0728, 0.2]]], [[[0.0635, 0.1746], [-0.0852, 0.2341]]])
+    """
+    theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
     m = len(P)
-    ell = np.empty((3, m))
-    _line_rp_kernel(y_r, P[:, 0], P[:, 1], ell[0], ell[1], ell[2])
-    return ell[0], ell[1], ell[2]
+    t, unresolved, insufficient = _translate(P, nP, need, theta, y_r, strict)
+    hit, translation, b0 = np.empty(m, dtype=bool), np.empty(m), np.empty(m)
+    point = np.empty((m, 2)) if detail else np.empty((0, 2))
+    # Column-major, as `cone_segment`: each end's coordinates are contiguous runs.
+    base_seg, other_seg = np.empty((m, 2, 2), order="F"), np.empty((m, 2, 2), order="F")
+    ends = (base_seg[:, 0, 0], base_seg[:, 0, 1], base_seg[:, 1, 0], base_seg[:, 1, 1], other_seg[:, 0, 0], other_seg[:, 0, 1], other_seg[:, 1, 0], other_seg[:, 1, 1])  # fmt: skip
+    verdict = np.empty(m, dtype=np.int8)  # scratch: DualResult keeps the hit (coded() codes it)
+    _back(P, nP, t, unresolved, theta, y_r, status, verdict, (detail, hit, point[:, 0], point[:, 1], translation, b0, *ends))  # fmt: skip
+    return DualResult(
+        verdict=hit,
+        status=status,
+        point=point if detail else np.broadcast_to(np.array(np.nan), (m, 2)),
+        translation=translation,
+        b0=b0,
+        base_segment=base_seg,
+        other_segment=other_seg,
+        paper_rule_insufficient=insufficient,
+        method="dual",
+    )
+
+
+def dual_verdicts(
+    p_base: ArrayLike,
+    n_base: ArrayLike,
+    p_other: ArrayLike,
+    n_other: ArrayLike,
+    theta: float,
+    base_height: float = DEFAULT_BASE_HEIGHT,
+    *,
+    strict: bool = False,
+    corner_base: ArrayLike | None = None,
+    corner_other: ArrayLike | None = None,
+) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+    """:func:`dual_test`'s verdicts only, as the cross-checker needs them.
+
+    The same three passes over the pairs as :func:`dual_test` (`_front`: placement,
+    statuses and the origin test; `_translate`; `_back1` per pair, the one implementation
+    of steps 3 and 4), keeping only the verdicts and statuses: every value is
+    :func:`dual_test`'s, bit for bit, at less cost. This is the path the cross-checker
+    runs; the faults of :mod:`dualgrasp.verify.faults` are edits of its source.
+
+    Returns
+    -------
+    verdict : int8 (M,)
+        1 the segments meet, 0 they do not, -1 where the status is not OK.
+    status : int8 (M,)
+        :class:`PairStatus` codes.
+    insufficient : bool (M,)
+        The paper's translation direction had no admissible t.
+
+    Examples
+    --------
+    >>> v, status, insufficient = dual_verdicts([[0.0, 5.0]] * 2, [[1.0, 0.0]] * 2,
+    ...     [[2.0, 5.0], [2.0, 6.73]], [[-1.0, 0.0]] * 2, np.radians(20))
+    >>> v.tolist(), status.tolist()
+    ([1, 0], [0, 0])
+    """
+    theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
+    t, unresolved, insufficient = _translate(P, nP, need, theta, y_r, strict)
+    verdict = np.empty(len(P), dtype=np.int8)
+    _back(P, nP, t, unresolved, theta, y_r, status, verdict)
+    return verdict, status, insufficient
+
+
+# --------------------------------------------------------------------------------------
+# The projective variant: Fact 1 in homogeneous coordinates, per pair
+# --------------------------------------------------------------------------------------
+
+
+def _projective(
+    P: Array, nP: Array, theta: float, y_r: float, rtol: float, status: NDArray[np.int8],
+    verdict: NDArray[np.int8], detail: tuple[Any, ...] = (),
+) -> None:  # fmt: skip
+    """`_projective_kernel` (verdicts), or `_projective_detail_kernel` when ``detail`` holds
+    its further arguments: one call, as `_back`."""
+    args = (P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], y_r, math.cos(theta), math.sin(theta), rtol, status, verdict)  # fmt: skip
+    if detail:
+        _projective_detail_kernel(*args, *detail)
+    else:
+        _projective_kernel(*args)
+
+
+@_inlined
+def _projective1(px, py, nx, ny, y_r, rmx, rmy, rpx, rpy, c, s, rtol, status):  # noqa: ANN001, ANN202, PLR0913
+    # One placed pair, the one implementation of the projective test: the line RP (R~ x P~,
+    # R = (0, y_R)) in R's double cone (normal +x, edge directions (rmx, rmy), (rpx, rpy))
+    # and in P's. Returns the verdict (1, 0, or -1 where the status is not OK), the
+    # geometric hit and the line's homogeneous coordinates.
+    l0, l1, l2 = _cross1(0.0, y_r, 1.0, px, py, 1.0)
+    hit = _in_double_cone1(l0, l1, l2, 0.0, y_r, rmx, rmy, rpx, rpy, rtol)
+    if hit:
+        mx, my, ex, ey = _edges1(nx, ny, c, s)
+        hit = _in_double_cone1(l0, l1, l2, px, py, mx, my, ex, ey, rtol)
+    return (1 if hit else 0) if status == _OK else -1, hit, l0, l1, l2
 
 
 @kernel
-def _line_rp_kernel(y_r, px, py, l0, l1, l2):  # noqa: ANN001, ANN202
+def _projective_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict):  # noqa: ANN001, ANN202, PLR0913
+    # `dual_projective_verdicts`: `_projective1` per pair, its verdict kept.
+    rmx, rmy, rpx, rpy = _edges1(1.0, 0.0, c, s)
     for k in range(len(px)):
-        l0[k], l1[k], l2[k] = _cross1(0.0, y_r, 1.0, px[k], py[k], 1.0)
+        verdict[k] = _projective1(px[k], py[k], nx[k], ny[k], y_r, rmx, rmy, rpx, rpy, c, s, rtol, status[k])[0]  # fmt: skip
+
+
+@kernel
+def _projective_detail_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict, hit, qa, qb, ra1, rb1, ra2, rb2, oa1, ob1, oa2, ob2):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    # `dual_projective`: `_projective1` per pair, and the segments of `cone_segment`.
+    nan = math.nan
+    rmx, rmy, rpx, rpy = _edges1(1.0, 0.0, c, s)
+    # R' (finite: R's edge lines miss the origin, as y_R != 0 and theta < pi/2).
+    a1r, b1r = _image1(0.0, y_r, rmx, rmy)
+    a2r, b2r = _image1(0.0, y_r, rpx, rpy)
+    for k in range(len(px)):
+        v, h, l0, l1, l2 = _projective1(px[k], py[k], nx[k], ny[k], y_r, rmx, rmy, rpx, rpy, c, s, rtol, status[k])  # fmt: skip
+        verdict[k], hit[k] = v, h
+        # a x + b y = 1  <=>  l0 x + l1 y + l2 = 0 with (a, b) = -(l0, l1) / l2: NaN where
+        # the segments do not meet or meet at infinity (line RP through the origin).
+        x, y = -l0 / l2, -l1 / l2
+        if not (h and math.isfinite(x) and math.isfinite(y)):
+            x, y = nan, nan
+        qa[k], qb[k] = x, y
+        ra1[k], rb1[k], ra2[k], rb2[k] = a1r, b1r, a2r, b2r
+        # P': an end at infinity (an edge line through the origin) is NaN, coordinate by
+        # coordinate.
+        mx, my, ex, ey = _edges1(nx[k], ny[k], c, s)
+        a1, b1 = _image1(px[k], py[k], mx, my)
+        a2, b2 = _image1(px[k], py[k], ex, ey)
+        oa1[k] = a1 if math.isfinite(a1) else nan
+        ob1[k] = b1 if math.isfinite(b1) else nan
+        oa2[k] = a2 if math.isfinite(a2) else nan
+        ob2[k] = b2 if math.isfinite(b2) else nan
 
 
 @kernel
@@ -895,22 +890,6 @@ def _det1(a0, a1, a2, b0, b1, b2, c0, c1, c2):  # noqa: ANN001, ANN202, PLR0913
 @kernel
 def _norm1(a0, a1, a2):  # noqa: ANN001, ANN202
     return np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-
-
-def _in_double_cone(ell: Vec3, X: Array, n: Array, theta: float, rtol: float) -> NDArray[np.bool_]:  # fmt: skip
-    """Whether the line ``ell`` lies in the double cone at X with normal n (pair by pair)."""
-    e_minus, e_plus = cone_edges(n, theta)
-    m = len(ell[0])
-    X, em, ep = (np.broadcast_to(v, (m, 2)) for v in (X, e_minus, e_plus))
-    out = np.empty(m, dtype=bool)
-    _double_cone_kernel(ell[0], ell[1], ell[2], X[:, 0], X[:, 1], em[:, 0], em[:, 1], ep[:, 0], ep[:, 1], float(rtol), out)  # fmt: skip
-    return out
-
-
-@kernel
-def _double_cone_kernel(l0, l1, l2, x, y, emx, emy, epx, epy, rtol, out):  # noqa: ANN001, ANN202, PLR0913
-    for k in range(len(out)):
-        out[k] = _in_double_cone1(l0[k], l1[k], l2[k], x[k], y[k], emx[k], emy[k], epx[k], epy[k], rtol)  # fmt: skip
 
 
 @kernel
@@ -947,39 +926,74 @@ def dual_projective(
     A cone's lines are the positive combinations of its two edge lines (as homogeneous
     3-vectors, up to sign); the segments meet iff the line RP (``R~ x P~``) is such a
     combination for both cones. Segment ends at infinity (edge lines through the origin)
-    are reported as NaN.
+    are reported as NaN. The same per-pair code as :func:`dual_projective_verdicts`.
 
     Examples
     --------
     >>> r = dual_projective([[0.0, 5.0]], [[1.0, 0.0]], [[2.0, 5.0]], [[-1.0, 0.0]], np.radians(20))
     >>> r.verdict.tolist(), r.point.round(12).tolist()
     ([True], [[0.0, 0.2]])
+
+    P = (2, 0) with its cone's -theta edge along the x-axis, a line through the origin: that
+    end of P' is at infinity.
+
+    >>> n = [[math.cos(0.3), math.sin(0.3)]]
+    >>> dual_projective([[0.0, 5.0]], [[1.0, 0.0]], [[2.0, 0.0]], n, 0.3).other_segment.round(4).tolist()
+    [[[nan, nan], [0.5, -0.7308]]]
     """
-    theta, base_height, P, nP, status = _placed(
-        p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other
-    )
+    theta, y_r, P, nP, status, _ = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
     m = len(P)
-    R = np.broadcast_to(np.array([0.0, base_height]), (m, 2))
-    nR = np.broadcast_to(np.array([1.0, 0.0]), (m, 2))
-    ell = _line_rp(base_height, P)
-    hit = _in_double_cone(ell, R, nR, theta, rtol) & _in_double_cone(ell, P, nP, theta, rtol)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # a x + b y = 1  <=>  l1 x + l2 y + l3 = 0 with (a, b) = -(l1, l2) / l3.
-        point = np.stack([-ell[0] / ell[2], -ell[1] / ell[2]], -1)
-        b0 = np.full(m, 1.0 / base_height)
-        base_seg = cone_segment(R, nR, theta)
-        other_seg = cone_segment(P, nP, theta)
-    point[~hit | ~np.all(np.isfinite(point), axis=1)] = np.nan
-    other_seg[~np.isfinite(other_seg)] = np.nan
+    hit, point = np.empty(m, dtype=bool), np.empty((m, 2))
+    base_seg, other_seg = np.empty((m, 2, 2), order="F"), np.empty((m, 2, 2), order="F")
+    ends = (base_seg[:, 0, 0], base_seg[:, 0, 1], base_seg[:, 1, 0], base_seg[:, 1, 1], other_seg[:, 0, 0], other_seg[:, 0, 1], other_seg[:, 1, 0], other_seg[:, 1, 1])  # fmt: skip
+    verdict = np.empty(m, dtype=np.int8)
+    _projective(P, nP, theta, y_r, float(rtol), status, verdict, (hit, point[:, 0], point[:, 1], *ends))  # fmt: skip
     return DualResult(
         verdict=hit,
         status=status,
         point=point,
         translation=np.zeros(m),
-        b0=b0,
+        b0=np.full(m, 1.0 / y_r),
         base_segment=base_seg,
         other_segment=other_seg,
         paper_rule_insufficient=np.zeros(m, dtype=bool),
         method="dual_projective",
     )
 
+
+def dual_projective_verdicts(
+    p_base: ArrayLike,
+    n_base: ArrayLike,
+    p_other: ArrayLike,
+    n_other: ArrayLike,
+    theta: float,
+    base_height: float = DEFAULT_BASE_HEIGHT,
+    *,
+    corner_base: ArrayLike | None = None,
+    corner_other: ArrayLike | None = None,
+) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+    """:func:`dual_projective`'s verdicts only, as :func:`dual_verdicts` is :func:`dual_test`'s.
+
+    The same pass over the pairs (`_front`, then `_projective1` per pair), keeping only the
+    verdicts: the values of :func:`dual_projective`, bit for bit.
+
+    Returns
+    -------
+    verdict : int8 (M,)
+        1 the line RP lies in both double cones, 0 not, -1 where the status is not OK.
+    status : int8 (M,)
+        :class:`PairStatus` codes.
+    insufficient : bool (M,)
+        All False (the projective test needs no translation); for the same shape of answer.
+
+    Examples
+    --------
+    >>> v, status, _ = dual_projective_verdicts([[0.0, 5.0]] * 2, [[1.0, 0.0]] * 2,
+    ...     [[2.0, 5.0], [2.0, 6.73]], [[-1.0, 0.0]] * 2, np.radians(20))
+    >>> v.tolist(), status.tolist()
+    ([1, 0], [0, 0])
+    """
+    theta, y_r, P, nP, status, _ = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
+    verdict = np.empty(len(P), dtype=np.int8)
+    _projective(P, nP, theta, y_r, RTOL, status, verdict)
+    return verdict, status, np.zeros(len(P), dtype=bool)

@@ -129,12 +129,14 @@ class Fault:
 _D = "dual/construction.py"
 _CF = "closure/closed_form.py"
 
-# The fused verdict path of the literal dual test (`dual_verdicts`: `_front`, `_translate`,
-# `_back_kernel`) and of the projective one (`dual_projective_verdicts`) is what the
-# cross-checker runs, so the dual faults are edits of it (and of the one-pair kernels that
-# the fused path shares with the array chain of `dual_test`).
+# The dual faults are edits of the one implementation of each dual test: `_front`,
+# `_translate` and `_back` (its per-pair step `_back1`) of the literal test, `_projective`
+# (`_projective1`) of the projective one, and the one-pair kernels they share with the
+# paper's step functions. The cross-checker runs them through `dual_verdicts` and
+# `dual_projective_verdicts`; `dual_test` and `dual_projective` (plots, JSON, the CLI) run
+# the same code and show the same fault.
 _BACK_EDGES = "math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)"
-_PROJECTIVE_EDGES = "y_r, math.cos(theta), math.sin(theta), RTOL, status, verdict)"
+_PROJECTIVE_EDGES = "y_r, math.cos(theta), math.sin(theta), rtol, status, verdict)"
 
 
 def _edges_at(expr: str) -> tuple[Edit, ...]:
@@ -148,7 +150,7 @@ def _edges_at(expr: str) -> tuple[Edit, ...]:
         Edit(
             _D,
             _PROJECTIVE_EDGES,
-            f"y_r, math.cos({expr}), math.sin({expr}), RTOL, status, verdict)",
+            f"y_r, math.cos({expr}), math.sin({expr}), rtol, status, verdict)",
         ),  # fmt: skip
     )
 
@@ -233,8 +235,8 @@ FAULTS: tuple[Fault, ...] = (
         (
             Edit(
                 _D,
-                "hit = intersect1(a, b, -a, b, a1, b1, a2, b2, rtol, False)[0]",
-                "hit = intersect1(a, b, a1, b1, -a, b, a2, b2, rtol, False)[0]",
+                "hit, qa, qb = intersect1(a, b, -a, b, a1, b1, a2, b2, rtol, with_point)",
+                "hit, qa, qb = intersect1(a, b, a1, b1, -a, b, a2, b2, rtol, with_point)",
             ),
         ),  # fmt: skip
         "Swapping the two edges of one cone changes no segment (see EQUIVALENT); swapping "
@@ -246,8 +248,8 @@ FAULTS: tuple[Fault, ...] = (
         (
             Edit(
                 _D,
-                "qy, b, a = _lift1(py[k], 0.0 if bad else t[k], y_r, tan_t)",
-                "qy, b, a = _lift1(py[k], 0.0 if bad else -t[k], y_r, tan_t)",
+                "qy, b, a = _lift1(py, 0.0 if bad else t, y_r, tan_t)",
+                "qy, b, a = _lift1(py, 0.0 if bad else -t, y_r, tan_t)",
             ),
         ),  # fmt: skip
         "Any admissible t gives the right verdict (Fact 1 is invariant), so only a t that "
