@@ -60,7 +60,7 @@ def all_kernels() -> dict[str, _jit._Kernel]:
 
 def corpus() -> None:
     """Small jobs over every kernel family (each far below the budget, so interpreted)."""
-    from dualgrasp.closure.closed_form import nguyen_margins
+    from dualgrasp.closure.closed_form import closed_form, closes_xy, mode_margins, nguyen_margins
     from dualgrasp.dual import construction as dual
     from dualgrasp.dual.gsi import gsi_curve
     from dualgrasp.geometry import contacts, shapes
@@ -100,6 +100,17 @@ def corpus() -> None:
         dual.dual_test(p[a], n[a], p[b], n[b], th)
         ok = np.isfinite(n[a]).all(1) & np.isfinite(n[b]).all(1)  # nguyen_margins refuses NaN
         nguyen_margins(p[a][ok], n[a][ok], p[b][ok], n[b][ok], th)
+    # The closed form's rules: the mode of its margins, its verdicts, and the sign test of
+    # closes_xy (pairs exactly on a cone's edge, chords (1, 1), (2, 1), (1, 2) for mu = 1, 1/2,
+    # 2: ties, which go to the margin).
+    sq = shapes.builtin("square")
+    c = contacts.sample(sq, 24)
+    p1, n1, p2, n2 = c.gather(*contacts.all_pairs(24))
+    nguyen_margins(p1, n1, p2, n2, 0.5).mode_margin("any")
+    closed_form(p1, n1, p2, n2, 0.5, sq.centroid, sq.radius, epsilon=False)
+    mode_margins(0.5, np.array([0.1, 0.5]), np.array([3.0, 2.0]), "any")
+    z, one = np.zeros(3), np.ones(3)
+    closes_xy(z, z, one, z, np.array([1.0, 2.0, 1.0]), np.array([1.0, 1.0, 2.0]), -one, z, np.arctan([1.0, 0.5, 2.0]))  # fmt: skip
     gsi_curve(shapes.builtin("paper-quadrangle"), np.radians(30.0), samples=40)
     gsi_curve(shapes.builtin("star"), np.radians(15.0), samples=40)
     yy, xx = np.mgrid[:48, :48]
