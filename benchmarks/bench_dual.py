@@ -1,8 +1,8 @@
 """Benchmark: the vectorised dual test over all ordered pairs of N contacts.
 
 Prints wall times measured in this one run (best of --repeat) and pairs/s, for the
-literal dual test (the chain of array steps, ``dual_test``, and the fused verdicts-only path
-the cross-checker runs, ``dual_verdicts``), its projective variant, and the sign-blind closed
+literal dual test (``dual_test``, with the points and segments, and the verdicts-only
+``dual_verdicts`` the cross-checker runs: the same one-pair kernels), its projective variant, and the sign-blind closed
 form as a baseline, all in one call on one thread.
 
     python benchmarks/bench_dual.py --samples 1000

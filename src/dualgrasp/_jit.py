@@ -167,16 +167,20 @@ class _Kernel:
         return f"<kernel {self.py_func.__module__}.{self.py_func.__qualname__}>"
 
 
-def kernel(fn: Callable[..., Any]) -> Callable[..., Any]:
+def kernel(fn: Callable[..., Any] | None = None, *, inline: bool = False) -> Any:
     """Mark ``fn`` (a loop over arrays, no Python objects) as a compiled kernel.
 
     A kernel may call another (a scalar helper, say): the callee is compiled first and
-    bound in the caller's compiled code, where numba inlines it.
+    bound in the caller's compiled code, where LLVM inlines it if it is small enough.
 
     Parameters
     ----------
     fn : callable
         The loop, written in the subset of Python numba compiles.
+    inline : bool
+        Have numba compile the kernel into the code of each kernel that calls it
+        (``inline="always"``) instead of leaving LLVM to decide: for a one-pair step too
+        large for LLVM's inliner that a hot loop calls once per pair (``@kernel(inline=True)``).
 
     Returns
     -------
@@ -184,7 +188,10 @@ def kernel(fn: Callable[..., Any]) -> Callable[..., Any]:
         Calls ``fn``, interpreted or compiled (see the module's docstring); ``.py_func`` is
         the plain function.
     """
-    return _Kernel(fn, OPTIONS)
+    options = {**OPTIONS, "inline": "always"} if inline else OPTIONS
+    if fn is None:
+        return lambda f: _Kernel(f, options)
+    return _Kernel(fn, options)
 
 
 @functools.lru_cache(maxsize=1)

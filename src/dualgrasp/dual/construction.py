@@ -44,7 +44,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp import _jit
 from dualgrasp._jit import kernel, nan_min
 from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_theta
 from dualgrasp.errors import InputError
@@ -602,19 +601,6 @@ def _front_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, all_degenerate, corne
         need[k] = _in_cone1(x, y, u, v, cc)
 
 
-def _inlined(fn: Any) -> Any:
-    """A kernel that numba compiles into the code of each kernel calling it (its
-    ``inline="always"``), instead of a call.
-
-    For the one-pair steps `_back1` and `_projective1`, which the verdict and the detail loops
-    both run: they are too large for LLVM's inliner, and a call per pair made the verdict loops
-    slower than the loops written out before them (by 15-20 % for the literal test's, 2.4
-    times for the projective one's, which vectorises only when inlined). Interpreted, a
-    kernel like any other.
-    """
-    return _jit._Kernel(fn, {**_jit.OPTIONS, "inline": "always"})
-
-
 def _back(
     P: Array, nP: Array, t: Array, unresolved: NDArray[np.bool_], theta: float, y_r: float,
     status: NDArray[np.int8], verdict: NDArray[np.int8], detail: tuple[Any, ...] = (),
@@ -629,7 +615,9 @@ def _back(
         _back_kernel(*args)
 
 
-@_inlined
+# Inlined into both loops: too large for LLVM's inliner, and as a call per pair the verdict
+# loop was 15-20 % slower than the loop written out before it.
+@kernel(inline=True)
 def _back1(px, py, nx, ny, t, bad, status, y_r, tan_t, c, s, rtol, with_point):  # noqa: ANN001, ANN202, PLR0913
     # Steps 3 and 4 for one placed pair, P = (px, py) with normal (nx, ny), the one
     # implementation of both dual tests: Q = P + (0, t) (t = 0 where the translation is
@@ -825,7 +813,9 @@ def _projective(
         _projective_kernel(*args)
 
 
-@_inlined
+# Inlined into both loops: as a call per pair the verdict loop no longer vectorised (2.4
+# times slower).
+@kernel(inline=True)
 def _projective1(px, py, nx, ny, y_r, rmx, rmy, rpx, rpy, c, s, rtol, status):  # noqa: ANN001, ANN202, PLR0913
     # One placed pair, the one implementation of the projective test: the line RP (R~ x P~,
     # R = (0, y_R)) in R's double cone (normal +x, edge directions (rmx, rmy), (rpx, rpy))
