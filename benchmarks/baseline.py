@@ -3,9 +3,9 @@
 What a user would write without dualgrasp: for pairs already gathered as (M, 2) arrays, the
 two-sided Nguyen force-closure margin (docs/method.md#oracles, mode ``any``) as one array
 expression, with numpy's temporaries, no scratch, no slices, no threads, no compiled code:
-one ``arccos`` per pair (of the better orientation's worst cosine), which is about twice as
-fast as two ``arctan2`` per pair (one per normal, as the library's closed form computes
-them), so the ratios are not flattered by a slow yardstick. The benchmark hands it the pairs
+one ``arccos`` per pair (of the better orientation's worst cosine), faster than two
+``arctan2`` per pair (one per normal, as the library's closed form computes them: 1.1 to 2
+times, by machine and layout), so the ratios are not flattered by a slow yardstick. The benchmark hands it the pairs
 in column-major arrays (gathered untimed), so each coordinate column is contiguous.
 The hot paths of the library are measured against it in the same run (``dualgrasp bench``
 prints each as a ratio to it), so the ratios hold whatever the machine and its load.
@@ -34,7 +34,7 @@ import time
 
 import numpy as np
 
-__all__ = ["nguyen_margin_baseline"]
+__all__ = ["nguyen_margin_baseline", "nguyen_margin_arctan2"]
 
 
 def nguyen_margin_baseline(p1, n1, p2, n2, theta):  # noqa: ANN001, ANN201 - a plain script
@@ -50,6 +50,17 @@ def nguyen_margin_baseline(p1, n1, p2, n2, theta):  # noqa: ANN001, ANN201 - a p
     c2 = -(dx * n2[:, 0] + dy * n2[:, 1]) / length  # cos of the angle at contact 2
     best = np.maximum(np.minimum(c1, c2), np.minimum(-c1, -c2))  # squeeze or spread
     return theta - np.arccos(np.clip(best, -1.0, 1.0))
+
+
+def nguyen_margin_arctan2(p1, n1, p2, n2, theta):  # noqa: ANN001, ANN201 - a plain script
+    """The same margin with two ``arctan2`` per pair, ``a_k = angle(p2 - p1, n_k)``: the
+    baseline before 2026-12-24 (then on row-major pairs), against which issues 19 and 25 set
+    their ratios. Slower than :func:`nguyen_margin_baseline`; the bench times it beside it so
+    the ratios of those issues can be read in one run (``*/baseline_arctan2``)."""
+    d = p2 - p1
+    a1 = np.arctan2(np.abs(d[:, 0] * n1[:, 1] - d[:, 1] * n1[:, 0]), d[:, 0] * n1[:, 0] + d[:, 1] * n1[:, 1])  # fmt: skip
+    a2 = np.arctan2(np.abs(d[:, 0] * n2[:, 1] - d[:, 1] * n2[:, 0]), d[:, 0] * n2[:, 0] + d[:, 1] * n2[:, 1])  # fmt: skip
+    return theta - np.minimum(np.maximum(a1, np.pi - a2), np.maximum(np.pi - a1, a2))
 
 
 def main() -> int:

@@ -14,7 +14,7 @@ BASELINE_RATIOS = {
     f"{name}/baseline{suffix}"
     for name in ("closed_form", "dual", "dual_projective")
     for suffix in ("", "@random")
-} | {"gsi_map/baseline"}
+} | {"gsi_map/baseline", "closed_form/baseline_arctan2", "dual/baseline_arctan2"}
 
 
 @pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
@@ -38,7 +38,11 @@ def test_bench_quick_json_has_every_key(cli):
     assert d["ratios"]["dual/baseline@random"] == pytest.approx(
         d["extra_pairs_per_s"]["dual_random"] / d["extra_pairs_per_s"]["baseline_random"]
     )
-    # The baseline's sign and the closed form's verdict agree on every pair (same arithmetic).
+    assert d["ratios"]["dual/baseline_arctan2"] == pytest.approx(
+        d["pairs_per_s"]["dual"] / d["extra_pairs_per_s"]["baseline_arctan2"]
+    )
+    # The baseline's sign and the closed form's verdict agree on the bench's pairs (an arccos
+    # against arctan2: only pairs within a few ulps of a cone's edge could differ).
     assert d["checks"] == {
         "baseline_verdict_mismatches": 0,
         "baseline_verdict_mismatches_random": 0,

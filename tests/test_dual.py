@@ -265,3 +265,30 @@ def test_dual_test_does_not_depend_on_the_inputs_memory_layout():
         r = literal(*arrays, 0.4)
         for f in fields:
             assert np.array_equal(getattr(r, f), getattr(ref, f), equal_nan=True), f
+
+
+@pytest.mark.parametrize("name", ["paper-quadrangle", "star", "comb", "disk"])
+def test_verdicts_read_in_place_are_those_of_the_gathered_pairs(name):
+    # Issue 25: the cross-checker reads pairs (i, j) of the contacts in place
+    # (dual_verdicts_at); the values must be dual_verdicts' on the gathered pairs, bit for
+    # bit: corners, a NaN normal, coincident contacts and pairs that need a translation.
+    c = contacts.sample(shapes.builtin(name), 90)
+    p, n, corner = c.p.copy(), c.n.copy(), c.corner.copy()
+    corner[::11] = True
+    n[5] = np.nan
+    p[7] = p[8]
+    c = contacts.Contacts(c.s, p, n, corner)
+    i, j = contacts.all_pairs(len(c))
+    for deg in (0.0, 12.0, 30.0, 80.0):
+        th = np.radians(deg)
+        kw = {"corner_base": corner[i], "corner_other": corner[j]}
+        for strict in (False, True):
+            want = dual.dual_verdicts(*c.gather(i, j), th, 5.0, strict=strict, **kw)
+            got = dual.dual_verdicts_at(c.columns(), corner, i, j, th, 5.0, strict=strict)
+            for w, g in zip(want, got, strict=True):
+                assert w.dtype == g.dtype and w.tobytes() == g.tobytes()
+        want = dual.dual_projective_verdicts(*c.gather(i, j), th, 5.0, **kw)
+        got = dual.dual_projective_verdicts_at(c.columns(), corner, i, j, th, 5.0)
+        for w, g in zip(want, got, strict=True):
+            assert w.dtype == g.dtype and w.tobytes() == g.tobytes()
+    assert (want[1] == dual.PairStatus.CORNER).any()

@@ -79,8 +79,8 @@ GOALS: dict[str, float] = {
 
 #: Throughput ratios to the plain numpy baseline, on the same pairs: issue 25's on all
 #: pairs, issue 31's on random pairs (issue 19's were 1.0 and 0.5). They were set against a
-#: baseline of two arctan2 per pair; the baseline is now one arccos per pair (about twice as
-#: fast), and the goals are held against it unchanged.
+#: baseline of two arctan2 per pair on row-major pairs; the baseline is now one arccos per
+#: pair on column-major pairs (faster), and the goals are held against it unchanged.
 RATIO_GOALS: dict[str, float] = {
     "closed_form/baseline": 3.0,
     "closed_form/baseline@random": 2.5,
@@ -122,12 +122,15 @@ class BenchResult:
     pairs_per_s : dict
         ``dual``, ``closed_form``, ``lp``, ``socp``, ``lp_cvxpy``, ``socp_cvxpy``.
     ratios : dict
-        Throughput ratios ``dual/closed_form``, ``lp/lp_cvxpy``, ``socp/socp_cvxpy``.
+        Throughput ratios ``dual/closed_form``, ``lp/lp_cvxpy``, ``socp/socp_cvxpy``, each
+        vectorised path to the baseline (``*/baseline``, ``*/baseline@random``) and the closed
+        form and dual to the earlier baseline (``*/baseline_arctan2``).
     audit_shapes_per_s : dict
         ``{"1": v, "2": v}``: shapes/s of an audit with that many worker processes.
     extra_pairs_per_s : dict
         ``dual_projective``, ``closed_form_with_epsilon``, ``gsi_map``, ``*_random`` (the
-        random pairs, ``baseline_random`` among them), ``dual_one_call``,
+        random pairs, ``baseline_random`` among them), ``baseline_arctan2`` (the earlier
+        baseline, two arctan2 a pair, on all pairs), ``dual_one_call``,
         ``nguyen_margins_one_call``, ``gsi_pairs_one_call``, ``lp_2threads``, ``socp_2threads``.
     goals : dict
         Per goal: ``goal``, ``measured``, ``met``.
@@ -477,6 +480,9 @@ def _ratios(rate: dict[str, float], extra: dict[str, float]) -> dict[str, float]
             out[f"{name}/baseline"] = everything[name] / rate["baseline"]
         for name in ("closed_form", "dual", "dual_projective"):
             out[f"{name}/baseline@random"] = extra[f"{name}_random"] / extra["baseline_random"]
+        if "baseline_arctan2" in extra:  # the yardstick issues 19 and 25 set their ratios on
+            for name in ("closed_form", "dual"):
+                out[f"{name}/baseline_arctan2"] = everything[name] / extra["baseline_arctan2"]
     return out
 
 
@@ -586,8 +592,8 @@ def startup_times(repeats: int = 5) -> dict[str, Any]:
     }
 
 
-def _load_baseline() -> Callable[..., Any] | None:
-    """``nguyen_margin_baseline`` of ``benchmarks/baseline.py`` (None outside a checkout)."""
+def _load_baseline() -> Any:
+    """The module ``benchmarks/baseline.py`` (None outside a checkout)."""
     import importlib.util
 
     path = Path(__file__).resolve().parents[2] / "benchmarks" / "baseline.py"
@@ -598,8 +604,7 @@ def _load_baseline() -> Callable[..., Any] | None:
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    fn: Callable[..., Any] = module.nguyen_margin_baseline
-    return fn
+    return module
 
 
 def _random_pairs(m: int) -> tuple[np.ndarray, ...]:
@@ -639,7 +644,9 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
 
     deg = math.degrees(theta)
     m = contacts.pair_count(n)
-    baseline = _load_baseline()
+    module = _load_baseline()
+    baseline = None if module is None else module.nguyen_margin_baseline
+    arctan2 = None if module is None else module.nguyen_margin_arctan2
     c = contacts.sample(shape, n)
     i, j = contacts.all_pairs(n)
     sets = {"": (shape, c.gather(i, j)), "_random": (None, _random_pairs(m))}
@@ -663,6 +670,8 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
             # favour it on a loaded machine), each just before the cross-check on its pairs.
             if baseline is not None:
                 keep("baseline" + suffix, _best(1, lambda a=plain[suffix]: baseline(*a, theta)))
+                if not suffix:  # the yardstick of issues 19 and 25 (two arctan2 a pair)
+                    keep("baseline_arctan2", _best(1, lambda: arctan2(*plain[""], theta)))
             cc = crosscheck(target[suffix], deg, samples=n, methods=_VECTOR_METHODS, epsilon=False)  # fmt: skip
             for k, v in cc.seconds().items():
                 keep(k + suffix, v)
@@ -673,6 +682,7 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
     if baseline is not None:
         rate["baseline"] = m / best["baseline"]
         extra["baseline_random"] = m / best["baseline_random"]
+        extra["baseline_arctan2"] = m / best["baseline_arctan2"]
     for key in ("dual_projective", "gsi_map", "closed_form_with_epsilon", "dual_random", "dual_projective_random", "closed_form_random"):  # fmt: skip
         extra[key] = m / best[key]
     if baseline is not None:

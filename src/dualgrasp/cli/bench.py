@@ -85,7 +85,7 @@ def print_result(r: Any) -> None:
         note = "" if g is None else f"  >= {g['goal']:,.0f}: {'met' if g['met'] else 'NOT met'}"
         extra = "" if name in r.pairs_per_s else " (extra)"
         print(f"  {name + extra:<22} {value:>14,.0f}{note}")
-    print("ratios (throughput; <path>/baseline: to the plain numpy margin on the same pairs, @random: random pairs):")  # fmt: skip
+    print("ratios (throughput; <path>/baseline: to the plain numpy margin on the same pairs, one arccos a pair; @random: random pairs; /baseline_arctan2: to the earlier baseline, two arctan2 a pair):")  # fmt: skip
     for name, value in r.ratios.items():
         g = goals.get(name)
         note = "" if g is None else f"  >= {g['goal']:g}: {'met' if g['met'] else 'NOT met'}"

@@ -53,6 +53,7 @@ from dualgrasp.geometry.segments import RTOL, intersect1, segments_intersect
 __all__ = [
     "PairStatus",
     "DualResult",
+    "DualScratch",
     "place",
     "cone_edges",
     "line_to_point",
@@ -62,8 +63,10 @@ __all__ = [
     "segments_intersect",
     "dual_test",
     "dual_verdicts",
+    "dual_verdicts_at",
     "dual_projective",
     "dual_projective_verdicts",
+    "dual_projective_verdicts_at",
     "DEFAULT_BASE_HEIGHT",
 ]
 
@@ -213,6 +216,51 @@ def _columns(shape: tuple[int, ...]) -> Array:
     order="F")`` of it is a view, and of the inputs gives the pairs in the same order.
     """
     return np.empty(shape, order="F")
+
+
+class DualScratch:
+    """Preallocated arrays of the fused dual tests, for slices of up to ``size`` pairs.
+
+    One per thread: the cross-checker's slices reuse them, so the hot loop writes no fresh
+    memory. A fresh temporary of a slice's size costs a page fault per 4 kB on first touch,
+    about as much as the kernels' work on it (the literal test ran about 1.4 times faster
+    without them); :class:`dualgrasp.closure.closed_form.MarginScratch` is the closed form's.
+
+    Examples
+    --------
+    >>> s = DualScratch(8)
+    >>> P, nP, status, need = s.front(3)
+    >>> P.shape, P[:, 0].flags.c_contiguous, status.dtype.name
+    ((3, 2), True, 'int8')
+    """
+
+    def __init__(self, size: int) -> None:
+        self.size = int(size)
+        self._f = np.empty((5, self.size))  # P (x, y), nP (x, y), t
+        self._b = np.empty((3, self.size), dtype=bool)  # need, unresolved, insufficient
+        self._s = np.empty((2, self.size), dtype=np.int8)  # status, verdict
+
+    def _fit(self, m: int) -> None:
+        if m > self.size:
+            self.__init__(m)  # type: ignore[misc]
+
+    def front(self, m: int) -> tuple[Array, Array, NDArray[np.int8], NDArray[np.bool_]]:
+        """P, nP ((m, 2), each coordinate a contiguous run, as `_columns`), status, need."""
+        self._fit(m)
+        return self._f[0:2, :m].T, self._f[2:4, :m].T, self._s[0, :m], self._b[0, :m]
+
+    def translation(self, m: int) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:
+        """t, unresolved, insufficient, zeroed (a pair that needs no translation keeps 0)."""
+        self._fit(m)
+        t, unresolved, insufficient = self._f[4, :m], self._b[1, :m], self._b[2, :m]
+        t.fill(0.0)
+        unresolved.fill(False)
+        insufficient.fill(False)
+        return t, unresolved, insufficient
+
+    def verdict(self, m: int) -> NDArray[np.int8]:
+        self._fit(m)
+        return self._s[1, :m]
 
 
 @kernel
@@ -423,12 +471,13 @@ def _trigger(theta: float) -> float:
 
 
 def _translate(
-    P: Array, nP: Array, need: NDArray[np.bool_], theta: float, base_height: float, strict: bool
-) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:
+    P: Array, nP: Array, need: NDArray[np.bool_], theta: float, base_height: float, strict: bool,
+    scratch: DualScratch | None = None,
+) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:  # fmt: skip
     """:func:`solve_translation`'s ``t``, ``unresolved`` and ``insufficient``, given the pairs
-    that ``need`` a translation (0 and False at the others)."""
+    that ``need`` a translation (0 and False at the others); in ``scratch`` when given."""
     m = len(P)
-    t, unresolved, insufficient = np.zeros(m), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
+    t, unresolved, insufficient = (scratch or DualScratch(m)).translation(m)
     gap = math.pi - 2.0 * theta  # width of the admissible arc of line angles
     trigger = _trigger(theta)
     k = np.flatnonzero(need)
@@ -573,31 +622,49 @@ def _front(
     p_base: ArrayLike, n_base: ArrayLike, p_other: ArrayLike, n_other: ArrayLike,
     theta: float, base_height: float, corner_base: Any, corner_other: Any,
 ) -> tuple[float, float, Array, Array, NDArray[np.int8], NDArray[np.bool_]]:  # fmt: skip
-    """Checked inputs, then `_front_kernel`: P, nP (column-major), statuses, origin flags."""
+    """Checked inputs, then `_front_at` on the pairs laid out as contacts: base contact k at
+    row k, other contact at row M + k."""
     theta, y_r = _checked(theta, base_height)
     cols = [np.asarray(v, float) for v in (p_base, n_base, p_other, n_other)]
     shape = np.broadcast_shapes(*(v.shape for v in cols))
     pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
     m = len(pb)
     c1, c2 = _corner_flags(corner_base, corner_other, m)
-    P, nP = _columns((m, 2)), _columns((m, 2))
-    status, need = np.empty(m, dtype=np.int8), np.empty(m, dtype=bool)
+    contacts = tuple(np.concatenate([a[:, q], b[:, q]]) for a, b in ((pb, po), (nb, no)) for q in (0, 1))  # fmt: skip
+    k = np.arange(m)
+    return theta, y_r, *_front_at(contacts, np.concatenate([c1, c2]), k, k + m, theta, y_r)
+
+
+def _front_at(
+    contacts: tuple[Array, Array, Array, Array], corner: NDArray[np.bool_],
+    i: NDArray[np.intp], j: NDArray[np.intp], theta: float, y_r: float,
+    scratch: DualScratch | None = None,
+) -> tuple[Array, Array, NDArray[np.int8], NDArray[np.bool_]]:  # fmt: skip
+    """`_front_kernel` on pairs ``(i, j)`` of contacts given as columns ``(x, y, nx, ny)``
+    (contiguous) and their corner flags: P, nP (column-major), statuses, origin flags (in
+    ``scratch`` when given). The contacts are read where they lie, not gathered into per-pair
+    arrays first (a gather cost as much as the kernel)."""
+    m = len(i)
+    P, nP, status, need = (scratch or DualScratch(m)).front(m)
+    x, y, u, v = contacts
     _front_kernel(
-        pb[:, 0], pb[:, 1], nb[:, 0], nb[:, 1], po[:, 0], po[:, 1], no[:, 0], no[:, 1], y_r,
-        theta == 0.0, c1, c2, _cos2(theta + _trigger(theta)), COINCIDENT_RTOL,
+        x, y, u, v, corner, i, j, y_r,
+        theta == 0.0, _cos2(theta + _trigger(theta)), COINCIDENT_RTOL,
         P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], status, need,
     )  # fmt: skip
-    return theta, y_r, P, nP, status, need
+    return P, nP, status, need
 
 
 @kernel
-def _front_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, all_degenerate, corner1, corner2, cc, crtol, px, py, nx, ny, status, need):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
-    # Step 1 and step 2's test, per pair: `place`, the status (a corner, theta = 0, or P at
-    # R = (0, y_R): coincident contacts) and `origin_in_cone` with the trigger's margin.
+def _front_kernel(cx, cy, cnx, cny, corner, i, j, y_r, all_degenerate, cc, crtol, px, py, nx, ny, status, need):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    # Step 1 and step 2's test, per pair (base contact i[k], other j[k]): `place`, the status
+    # (a corner, theta = 0, or P at R = (0, y_R): coincident contacts) and `origin_in_cone`
+    # with the trigger's margin.
     for k in range(len(px)):
-        x, y, u, v = _place1(pbx[k], pby[k], c[k], s[k], pox[k], poy[k], nox[k], noy[k], y_r)
+        a, b = i[k], j[k]
+        x, y, u, v = _place1(cx[a], cy[a], cnx[a], cny[a], cx[b], cy[b], cnx[b], cny[b], y_r)
         px[k], py[k], nx[k], ny[k] = x, y, u, v
-        status[k] = _status1(corner1[k], corner2[k], all_degenerate, coincident1(0.0, y_r, x, y, 0.0, False, crtol))  # fmt: skip
+        status[k] = _status1(corner[a], corner[b], all_degenerate, coincident1(0.0, y_r, x, y, 0.0, False, crtol))  # fmt: skip
         need[k] = _in_cone1(x, y, u, v, cc)
 
 
@@ -789,8 +856,49 @@ def dual_verdicts(
     ([1, 0], [0, 0])
     """
     theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
-    t, unresolved, insufficient = _translate(P, nP, need, theta, y_r, strict)
-    verdict = np.empty(len(P), dtype=np.int8)
+    return _verdicts_after_front(P, nP, status, need, theta, y_r, strict)
+
+
+def dual_verdicts_at(
+    contacts: tuple[Array, Array, Array, Array],
+    corner: NDArray[np.bool_],
+    i: NDArray[np.intp],
+    j: NDArray[np.intp],
+    theta: float,
+    base_height: float = DEFAULT_BASE_HEIGHT,
+    *,
+    strict: bool = False,
+    scratch: DualScratch | None = None,
+) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+    """:func:`dual_verdicts` of the pairs ``(i, j)`` of N contacts (R = contact i), read in place.
+
+    The cross-checker's path: the contacts as contiguous columns ``(x, y, nx, ny)`` (N,)
+    and their corner flags (N,) bool, the pairs as index arrays; the same kernels and the same
+    values as :func:`dual_verdicts` on the gathered pairs, without the gather. With a
+    :class:`DualScratch` every array, the three returned included, is the scratch's (valid
+    until its next use).
+
+    Examples
+    --------
+    >>> x, y = np.array([0.0, 2.0, 2.0]), np.array([5.0, 5.0, 6.73])
+    >>> nx, ny = np.array([1.0, -1.0, -1.0]), np.zeros(3)
+    >>> v, status, _ = dual_verdicts_at((x, y, nx, ny), np.zeros(3, bool), np.array([0, 0]),
+    ...                                 np.array([1, 2]), np.radians(20))
+    >>> v.tolist(), status.tolist()
+    ([1, 0], [0, 0])
+    """
+    theta, y_r = _checked(theta, base_height)
+    scratch = scratch or DualScratch(len(i))
+    P, nP, status, need = _front_at(contacts, corner, i, j, theta, y_r, scratch)
+    return _verdicts_after_front(P, nP, status, need, theta, y_r, strict, scratch)
+
+
+def _verdicts_after_front(
+    P: Array, nP: Array, status: NDArray[np.int8], need: NDArray[np.bool_], theta: float,
+    y_r: float, strict: bool, scratch: DualScratch | None = None,
+) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:  # fmt: skip
+    t, unresolved, insufficient = _translate(P, nP, need, theta, y_r, strict, scratch)
+    verdict = scratch.verdict(len(P)) if scratch else np.empty(len(P), dtype=np.int8)
     _back(P, nP, t, unresolved, theta, y_r, status, verdict)
     return verdict, status, insufficient
 
@@ -987,3 +1095,32 @@ def dual_projective_verdicts(
     verdict = np.empty(len(P), dtype=np.int8)
     _projective(P, nP, theta, y_r, RTOL, status, verdict)
     return verdict, status, np.zeros(len(P), dtype=bool)
+
+
+def dual_projective_verdicts_at(
+    contacts: tuple[Array, Array, Array, Array],
+    corner: NDArray[np.bool_],
+    i: NDArray[np.intp],
+    j: NDArray[np.intp],
+    theta: float,
+    base_height: float = DEFAULT_BASE_HEIGHT,
+    *,
+    scratch: DualScratch | None = None,
+) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+    """:func:`dual_projective_verdicts` of pairs ``(i, j)`` of N contacts, read in place (as
+    :func:`dual_verdicts_at`, the scratch too).
+
+    Examples
+    --------
+    >>> x, y = np.array([0.0, 2.0, 2.0]), np.array([5.0, 5.0, 6.73])
+    >>> nx, ny = np.array([1.0, -1.0, -1.0]), np.zeros(3)
+    >>> dual_projective_verdicts_at((x, y, nx, ny), np.zeros(3, bool), np.array([0, 0]),
+    ...                             np.array([1, 2]), np.radians(20))[0].tolist()
+    [1, 0]
+    """
+    theta, y_r = _checked(theta, base_height)
+    scratch = scratch or DualScratch(len(i))
+    P, nP, status, _ = _front_at(contacts, corner, i, j, theta, y_r, scratch)
+    verdict = scratch.verdict(len(P))
+    _projective(P, nP, theta, y_r, RTOL, status, verdict)
+    return verdict, status, scratch.translation(len(P))[2]

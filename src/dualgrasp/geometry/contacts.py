@@ -120,6 +120,19 @@ class Contacts:
         take = np.take
         return take(self.p, i, axis=0), take(self.n, i, axis=0), take(self.p, j, axis=0), take(self.n, j, axis=0)  # fmt: skip
 
+    def columns(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:  # fmt: skip
+        """``(x, y, nx, ny)``: positions and normals as contiguous (N,) columns, for kernels
+        that read pairs ``(i, j)`` in place instead of gathering them.
+
+        Examples
+        --------
+        >>> c = Contacts(np.zeros(2), np.array([[0.0, 1], [2, 3]]), np.array([[1.0, 0], [0, 1]]),
+        ...              np.zeros(2, bool))
+        >>> [v.tolist() for v in c.columns()]
+        [[0.0, 2.0], [1.0, 3.0], [1.0, 0.0], [0.0, 1.0]]
+        """
+        return tuple(np.ascontiguousarray(a[:, q], dtype=float) for a in (self.p, self.n) for q in (0, 1))  # type: ignore[return-value]  # fmt: skip
+
 
 def check_sample_count(n: Any) -> int:
     """Refuse a number of contacts that is not an integer >= 2 or whose memory passes the cap.

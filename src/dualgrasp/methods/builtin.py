@@ -8,6 +8,7 @@ only run them over a batch in slices and package the verdicts.
 
 from __future__ import annotations
 
+import threading
 import time
 
 import numpy as np
@@ -34,27 +35,25 @@ class DualMethod(Method):
     description = "the paper's dual-space test, literal (placement, translation, Fact 1)"
     #: The literal construction's statuses feed the classifier's ``origin`` cause.
     literal = True
-    #: The fused verdicts (:func:`dualgrasp.dual.construction.dual_verdicts`): verdicts,
-    #: statuses and flags of pairs.
-    verdicts_fn = staticmethod(dual.dual_verdicts)
-
-    def _verdicts(self, ctx: EvalContext, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
-        """Verdicts (int8, undecided where the status is not OK), statuses, insufficient."""
-        c = ctx.batch.contacts
-        return self.verdicts_fn(
-            *c.gather(i, j), ctx.theta, ctx.base_height,
-            corner_base=c.corner[i], corner_other=c.corner[j],
-        )  # fmt: skip
+    #: The fused verdicts of pairs (i, j) of the batch's contacts, read in place
+    #: (:func:`dualgrasp.dual.construction.dual_verdicts_at`): verdicts, statuses and flags.
+    verdicts_fn = staticmethod(dual.dual_verdicts_at)
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
         m = ctx.batch.count
         verdict = np.empty(m, dtype=np.int8)
         status = np.empty(m, dtype=np.uint8)  # PairStatus codes, one byte a pair
         moved = np.zeros(m, dtype=bool)
+        c = ctx.batch.contacts
+        columns, corner = c.columns(), np.ascontiguousarray(c.corner)
+        local = threading.local()  # one scratch per thread of the pool
 
         def work(a: int, b: int) -> None:
             i, j = ctx.batch.indices(a, b)
-            verdict[a:b], status[a:b], moved[a:b] = self._verdicts(ctx, i, j)
+            scratch = getattr(local, "scratch", None)
+            if scratch is None:
+                scratch = local.scratch = dual.DualScratch(min(ctx.chunk, m))
+            verdict[a:b], status[a:b], moved[a:b] = self.verdicts_fn(columns, corner, i, j, ctx.theta, ctx.base_height, scratch=scratch)  # fmt: skip
 
         secs = run_sliced(work, m, ctx.chunk, ctx.workers)
         origin = status == dual.PairStatus.ORIGIN_UNRESOLVED if self.literal else None
@@ -71,7 +70,7 @@ class DualProjectiveMethod(DualMethod):
     name = "dual_projective"
     description = "the same test in homogeneous coordinates, without translation"
     literal = False
-    verdicts_fn = staticmethod(dual.dual_projective_verdicts)
+    verdicts_fn = staticmethod(dual.dual_projective_verdicts_at)
 
 
 class ClosedFormMethod(Method):

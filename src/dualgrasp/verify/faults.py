@@ -191,13 +191,13 @@ _WRAPPED_NAIVE_FAULT = """    # FAULT: the standardised segment taken as the pla
     wrapped = np.zeros_like(graspable)
 """
 
-_PAIR_SHIFT = """    pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
-    m = len(pb)
+_PAIR_SHIFT = """    m = len(i)
+    P, nP = _columns((m, 2)), _columns((m, 2))
 """
-_PAIR_SHIFT_FAULT = """    pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
-    if len(po) > 1:  # FAULT: pair k placed with pair k - 1's homologous point
-        po, no = np.roll(po, 1, axis=0), np.roll(no, 1, axis=0)
-    m = len(pb)
+_PAIR_SHIFT_FAULT = """    m = len(i)
+    if m > 1:  # FAULT: pair k placed with pair k - 1's homologous point
+        j = np.roll(j, 1)
+    P, nP = _columns((m, 2)), _columns((m, 2))
 """
 
 _LP_PULL = """        t[ok] = np.where(st_ok == SOLVED, t_ok, np.nan)
