@@ -192,12 +192,12 @@ _WRAPPED_NAIVE_FAULT = """    # FAULT: the standardised segment taken as the pla
 """
 
 _PAIR_SHIFT = """    m = len(i)
-    P, nP = _columns((m, 2)), _columns((m, 2))
+    P, nP, status, need = (scratch or DualScratch(m)).front(m)
 """
 _PAIR_SHIFT_FAULT = """    m = len(i)
     if m > 1:  # FAULT: pair k placed with pair k - 1's homologous point
         j = np.roll(j, 1)
-    P, nP = _columns((m, 2)), _columns((m, 2))
+    P, nP, status, need = (scratch or DualScratch(m)).front(m)
 """
 
 _LP_PULL = """        t[ok] = np.where(st_ok == SOLVED, t_ok, np.nan)
