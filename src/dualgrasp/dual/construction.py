@@ -630,7 +630,8 @@ def _front(
     pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
     m = len(pb)
     c1, c2 = _corner_flags(corner_base, corner_other, m)
-    contacts = tuple(np.concatenate([a[:, q], b[:, q]]) for a, b in ((pb, po), (nb, no)) for q in (0, 1))  # fmt: skip
+    x, y, u, v = (np.concatenate([a[:, q], b[:, q]]) for a, b in ((pb, po), (nb, no)) for q in (0, 1))  # fmt: skip
+    contacts = (x, y, u, v)
     k = np.arange(m)
     return theta, y_r, *_front_at(contacts, np.concatenate([c1, c2]), k, k + m, theta, y_r)
 
