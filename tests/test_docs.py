@@ -148,7 +148,7 @@ def test_docs_build_strict(tmp_path):
     cli = (site / "cli" / "index.html").read_text()
     assert 'id="cli-mesh-audit"' in cli and "--grasps" in cli
     perf = (site / "guide" / "performance" / "index.html").read_text()
-    assert "bench-issue19.json" in perf and "pairs/s" in perf
+    assert "bench-issue25.json" in perf and "pairs/s" in perf and "baseline_arctan2" in perf
     # Every anchor the code cites (docs/method.md#NAME) exists on the method page.
     cited = set()
     for path in [*REPO.glob("src/**/*.py"), *REPO.glob("src/**/*.json"), *REPO.glob("tests/*.py"),
