@@ -55,17 +55,16 @@ def test_the_ladder_is_what_it_says():
     assert set(np.round(np.abs(designed), 9)) >= {2e-7, 5e-7, 2e-6}
 
 
+# The other faults' oracles (edge-lp-cone-widened, mode-fingers-swapped and the cone shifts
+# by the boundary ladder, ellipse-speed-swapped by the geometry checks) are read from the
+# quick campaign's own probes in the slow tier (tests/test_verify.py,
+# test_quick_campaign_catches_every_fault_and_says_how), not probed again here.
 @pytest.mark.parametrize(
     "fault, group",
     [
         ("lp-finger-may-pull", "boundary-ladder"),
-        pytest.param("edge-lp-cone-widened", "boundary-ladder", marks=pytest.mark.slow),
         ("epsilon-cone-widened", "epsilon-qhull"),
-        pytest.param("mode-fingers-swapped", "boundary-ladder", marks=pytest.mark.slow),
-        pytest.param("cone-shift-1e-6", "boundary-ladder", marks=pytest.mark.slow),
-        pytest.param("cone-shift-1e-5", "boundary-ladder", marks=pytest.mark.slow),
         ("status-ignored", "solver-status"),
-        pytest.param("ellipse-speed-swapped", "geometry", marks=pytest.mark.slow),
     ],
 )
 def test_each_new_fault_is_caught_by_its_oracle(fault, group):

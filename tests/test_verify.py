@@ -125,6 +125,15 @@ def test_quick_campaign_catches_every_fault_and_says_how(campaign):
     assert "gsi-vs-closed-form" in by["wrapped-segment-naive"]
     assert "expected:paper-section5" in by["wrapped-segment-naive"]
     assert "crosscheck" not in by["pair-enumeration-off-by-one"]
+    # Each oracle catches the faults it was written for (tests/test_oracles.py probes the
+    # others of this kind in the default tier).
+    for name, group in (
+        ("edge-lp-cone-widened", "boundary-ladder"), ("mode-fingers-swapped", "boundary-ladder"),
+        ("cone-shift-1e-6", "boundary-ladder"), ("cone-shift-1e-5", "boundary-ladder"),
+        ("ellipse-speed-swapped", "geometry"), ("lp-finger-may-pull", "boundary-ladder"),
+        ("epsilon-cone-widened", "epsilon-qhull"), ("status-ignored", "solver-status"),
+    ):  # fmt: skip
+        assert group in by[name], (name, by[name])
 
 
 def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(campaign):
