@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._jit import kernel, nan_max, nan_min
 from ..config import COINCIDENT_RTOL, MODES, VERDICT_GUARD
 from ..errors import InputError
+from ..geometry.contacts import columns as contact_columns
 from ..geometry.pairs import coincident1
 from .common import (
     CLOSURE,
@@ -605,23 +606,6 @@ class MarginScratch:
         return [row[:m] for row in self._buf]
 
 
-def contact_columns(p: FloatArray, n: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:  # fmt: skip
-    """``(px, py, nx, ny)``: the coordinates of N contacts as contiguous columns.
-
-    `verdict_margins` gathers from them (``np.take`` copies a strided source whole on every
-    call, so the columns are made contiguous once).
-
-    Examples
-    --------
-    >>> [c.flags.c_contiguous for c in contact_columns(np.zeros((3, 2)), np.ones((3, 2)))]
-    [True, True, True, True]
-    """
-    return (
-        np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1]),
-        np.ascontiguousarray(n[:, 0]), np.ascontiguousarray(n[:, 1]),
-    )  # fmt: skip
-
-
 def verdict_margins(
     columns: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
     i: NDArray[np.intp],
@@ -808,9 +792,7 @@ def closes_xy(
         dx, dy = x2[k] - x1[k], y2[k] - y1[k]
         ang1, ang2 = np.empty(len(k)), np.empty(len(k))
         _chord_angles_into(dx, dy, a1[k], b1[k], a2[k], b2[k], ang1, ang2, np.empty(len(k)), np.empty(len(k)))  # fmt: skip
-        out = np.empty(len(k), dtype=np.int8)
-        _margin_sign_kernel(th[k], ang1, ang2, code, out)
-        sign[k] = out
+        sign[k] = np.where(mode_margins(th[k], ang1, ang2, mode) > 0.0, 1, -1)
     return (sign > 0).reshape(shape)
 
 
@@ -821,11 +803,3 @@ def _sign_xy_kernel(x1, y1, a1, b1, x2, y2, a2, b2, cos_t, sin_t, mode, sign):  
         sign[k] = _sign1(x2[k] - x1[k], y2[k] - y1[k], a1[k], b1[k], a2[k], b2[k], cos_t[k], sin_t[k], mode)  # fmt: skip
         near += sign[k] == 0
     return near
-
-
-@kernel
-def _margin_sign_kernel(th, a1, a2, mode, out):  # noqa: ANN001, ANN202
-    # The margin's own sign (`_verdict1` on a non-degenerate pair: 1 closes, -1 not).
-    for k in range(len(out)):
-        squeeze, spread, _ = _margins1(th[k], a1[k], a2[k])
-        out[k] = 1 if _verdict1(_mode1(squeeze, spread, mode), False) == CLOSURE else -1

@@ -28,7 +28,7 @@ from dualgrasp.config import CORNER_CLEARANCE, MAX_COORDINATE, check_work
 from dualgrasp.errors import ContactError, InputError
 from dualgrasp.geometry.shapes import Shape
 
-__all__ = ["ContactPairs", "Contacts", "check_sample_count", "sample", "at", "from_pairs", "all_pairs", "pair_count"]
+__all__ = ["ContactPairs", "Contacts", "check_sample_count", "sample", "at", "from_pairs", "all_pairs", "pair_count", "columns"]
 
 #: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their evaluation (s, p, n,
 #: the shape's temporaries): bounds ``n`` before anything is allocated.
@@ -121,17 +121,22 @@ class Contacts:
         return take(self.p, i, axis=0), take(self.n, i, axis=0), take(self.p, j, axis=0), take(self.n, j, axis=0)  # fmt: skip
 
     def columns(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:  # fmt: skip
-        """``(x, y, nx, ny)``: positions and normals as contiguous (N,) columns, for kernels
-        that read pairs ``(i, j)`` in place instead of gathering them.
+        """:func:`columns` of these contacts' positions and normals."""
+        return columns(self.p, self.n)
 
-        Examples
-        --------
-        >>> c = Contacts(np.zeros(2), np.array([[0.0, 1], [2, 3]]), np.array([[1.0, 0], [0, 1]]),
-        ...              np.zeros(2, bool))
-        >>> [v.tolist() for v in c.columns()]
-        [[0.0, 2.0], [1.0, 3.0], [1.0, 0.0], [0.0, 1.0]]
-        """
-        return tuple(np.ascontiguousarray(a[:, q], dtype=float) for a in (self.p, self.n) for q in (0, 1))  # type: ignore[return-value]  # fmt: skip
+
+def columns(p: NDArray[np.float64], n: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:  # fmt: skip
+    """``(x, y, nx, ny)``: N contacts' positions and normals as contiguous (N,) columns, for
+    the kernels that read pairs ``(i, j)`` where they lie (``np.take`` would copy a strided
+    source whole on every call, so the columns are made contiguous once).
+
+    Examples
+    --------
+    >>> [v.tolist() for v in columns(np.array([[0.0, 1], [2, 3]]), np.array([[1.0, 0], [0, 1]]))]
+    [[0.0, 2.0], [1.0, 3.0], [1.0, 0.0], [0.0, 1.0]]
+    """
+    x, y, u, v = (np.ascontiguousarray(a[:, q], dtype=float) for a in (p, n) for q in (0, 1))
+    return x, y, u, v
 
 
 def check_sample_count(n: Any) -> int:

@@ -39,9 +39,8 @@ logger = logging.getLogger(__name__)
 Array = NDArray[np.float64]
 
 
-def angle3(u: Array, v: Array) -> Array:
-    """Angle between rows of u and v in [0, pi] (:func:`dualgrasp.grasps.closed_form.angle`)."""
-    return angle(u, v)
+#: Angle between rows of u and v in [0, pi]: :func:`dualgrasp.grasps.closed_form.angle`.
+angle3 = angle
 
 
 def soft_margin(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> Array:
