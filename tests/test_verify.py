@@ -355,6 +355,37 @@ def test_a_fault_in_a_kernel_is_caught_on_the_compiled_path():
     assert got["unexplained"] > 0
 
 
+def test_a_seeded_copy_reuses_only_the_kernels_its_edits_cannot_reach(tmp_path):
+    # The faulty copies of the campaign take the unedited copy's compiled kernels where the
+    # edits cannot reach them; the fault still runs compiled, and is still caught.
+    code = VERDICTS_CODE.format(kind="convex", methods=["dual", "closed_form"]) + (
+        "from dualgrasp.dual import construction\n"
+        "assert construction._back_kernel._compiled is not None\n"
+    )
+    always = {"DUALGRASP_JIT": "always"}
+    base = tmp_path / "base"
+    base.mkdir()
+    done = faults.compile_kernels(base, code, env=always)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert json.loads(done.stdout)["unexplained"] == 0
+
+    def cached(root):
+        return {p.name.split("-")[0] for p in root.rglob("*.nbi")}
+
+    assert {"construction._back_kernel", "closed_form._sign_verdicts_kernel"} <= cached(base)
+    with faults.mutated("line-to-point-sign", kernels_from=base) as root:
+        seeded = cached(root)
+    # the edited file's kernels (and those of its importers) compile afresh; the rest are reused
+    assert "closed_form._sign_verdicts_kernel" in seeded
+    assert not any(name.startswith("construction.") for name in seeded)
+    done = faults.run_python("line-to-point-sign", code, interpreted=False, env=always, kernels_from=base)  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert json.loads(done.stdout)["unexplained"] > 0
+    # an edit of a file every kernel module imports leaves nothing to reuse from it
+    stale = faults.stale_files(["dualgrasp/_jit.py"])
+    assert {"dual/construction.py", "closure/closed_form.py", "geometry/segments.py"} <= stale
+
+
 def test_wrapped_fault_reports_wrapped_pairs_ungraspable():
     from dualgrasp.dual import gsi
 

@@ -34,10 +34,12 @@ import json
 import logging
 import math
 import os
+import tempfile
 import time
 import zlib
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -488,12 +490,18 @@ json.dump({"unexplained": out.unexplained,
 """
 
 
-def _fault_outcome(fault: fault_catalogue.Fault, cases: Sequence[Case], seed: int, quick: bool) -> FaultOutcome:  # fmt: skip
+def _probe_request(cases: Sequence[Case], seed: int, quick: bool) -> str:
+    """:data:`_PROBE_CODE`'s stdin."""
+    return json.dumps({"cases": [dict(c.to_dict(), file=c.file) for c in cases], "seed": int(seed), "quick": bool(quick)})  # fmt: skip
+
+
+def _fault_outcome(fault: fault_catalogue.Fault, cases: Sequence[Case], seed: int, quick: bool, kernels_from: Path | None = None) -> FaultOutcome:  # fmt: skip
     """The probe under ``fault``: its source edits applied to a copy of the package, run in
-    a fresh interpreter, the kernels compiled from the edited source (the code users run)."""
+    a fresh interpreter, the kernels compiled from the edited source (the code users run);
+    those the edits cannot reach are taken from ``kernels_from`` when given
+    (:func:`dualgrasp.verify.faults.compile_kernels`)."""
     t0 = time.perf_counter()
-    request = {"cases": [dict(c.to_dict(), file=c.file) for c in cases], "seed": int(seed), "quick": bool(quick)}  # fmt: skip
-    done = fault_catalogue.run_python(fault, _PROBE_CODE, interpreted=False, stdin=json.dumps(request))  # fmt: skip
+    done = fault_catalogue.run_python(fault, _PROBE_CODE, interpreted=False, stdin=_probe_request(cases, seed, quick), kernels_from=kernels_from)  # fmt: skip
     try:
         doc = json.loads(done.stdout)
     except ValueError:
@@ -583,20 +591,31 @@ class _FaultRuns:
 def _run_faults(case_list: Sequence[Case], probe_units: Sequence[Unit], seed: int, quick: bool, selected: Sequence[fault_catalogue.Fault], equivalent: Sequence[fault_catalogue.Fault], tally: _Tally, bar: _Progress, probe_weight: int) -> _FaultRuns:  # fmt: skip
     """The control probe (its random shapes and invariants counted in ``tally``), then the
     probe under each fault and each equivalent mutant, one process each, on the machine's
-    cores (each compiles its own kernels)."""
+    cores.
+
+    The probe's kernels are compiled once, on an unedited copy, while the control runs;
+    each faulty copy then compiles only the kernels its edits can reach
+    (:func:`dualgrasp.verify.faults.stale_files`): the compile was about half of a probe's
+    time.
+    """
     from concurrent.futures import ThreadPoolExecutor
 
     out = _FaultRuns()
-    out.control, ctally = _probe(case_list, probe_units, seed)
-    # The control's random probe shapes are real checks too: count them.
-    for r in ctally.runs:
-        if not r.family.startswith("case:"):
-            tally.add_summary(r)
-    tally.checks.extend(c for c in ctally.checks if not c.group.startswith("expected:"))
-    bar.tick(probe_weight)
     every = list(selected) + list(equivalent)
-    with ThreadPoolExecutor(max_workers=default_workers()) as pool:
-        runs = [pool.submit(_fault_outcome, f, case_list, seed, quick) for f in every]
+    with ThreadPoolExecutor(max_workers=default_workers()) as pool, tempfile.TemporaryDirectory(prefix="dualgrasp-kernels-") as tmp:  # fmt: skip
+        base: Path | None = Path(tmp)
+        seeded = pool.submit(fault_catalogue.compile_kernels, Path(tmp), _PROBE_CODE, stdin=_probe_request(case_list, seed, quick)) if every else None  # fmt: skip
+        out.control, ctally = _probe(case_list, probe_units, seed)
+        # The control's random probe shapes are real checks too: count them.
+        for r in ctally.runs:
+            if not r.family.startswith("case:"):
+                tally.add_summary(r)
+        tally.checks.extend(c for c in ctally.checks if not c.group.startswith("expected:"))
+        bar.tick(probe_weight)
+        if seeded is not None and seeded.result().returncode != 0:
+            log.warning("the unedited copy's probe failed (%s): each fault compiles every kernel", seeded.result().stderr.strip()[-200:])  # fmt: skip
+            base = None
+        runs = [pool.submit(_fault_outcome, f, case_list, seed, quick, base) for f in every]
         outcomes = []
         for f, run in zip(every, runs, strict=True):
             outcomes.append(run.result())

@@ -35,6 +35,7 @@ True
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import logging
 import os
@@ -42,11 +43,12 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from dualgrasp._jit import source_digest
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = [
@@ -59,6 +61,8 @@ __all__ = [
     "get",
     "mutated",
     "run_python",
+    "compile_kernels",
+    "stale_files",
 ]
 
 log = logging.getLogger(__name__)
@@ -436,8 +440,17 @@ def get(name: str) -> Fault:
     raise InputError(f"unknown fault {name!r} (known: {known})")
 
 
-def apply(fault: Fault, root: Path) -> None:
+def apply(fault: Fault, root: Path, kernels_from: Path | None = None) -> None:
     """Write the package, with ``fault``'s edits, to ``root/dualgrasp``.
+
+    Parameters
+    ----------
+    fault : Fault
+    root : Path
+    kernels_from : Path, optional
+        A copy made by :func:`compile_kernels`: its compiled kernels are copied in for every
+        file that the edits cannot reach (:func:`stale_files`), so the child compiles only the
+        kernels the fault may change.
 
     Raises
     ------
@@ -453,10 +466,112 @@ def apply(fault: Fault, root: Path) -> None:
         if found != 1:
             raise FaultError(f"fault {fault.name}: its edit of {e.path} matches {found} places in the source, not 1 (update the catalogue)")  # fmt: skip
         path.write_text(text.replace(e.old, e.new), encoding="utf-8")
+    if kernels_from is not None:
+        _seed_kernels(kernels_from / "dualgrasp", target, stale_files(fault.targets))
+
+
+def stale_files(paths: Iterable[str]) -> set[str]:
+    """The package's files whose compiled kernels may hold code of the files ``paths``.
+
+    numba caches a kernel under its own bytecode and its own file's contents, not those of
+    the kernels it calls and inlines, nor of the module constants it froze: a cached kernel
+    of an unedited file could still run the code from before an edit. So an edit makes
+    stale its own file and every file that imports it, directly or through others (its
+    package's ``__init__`` included where a name is imported from it): the closure of the
+    package's import graph, function-local imports counted.
+
+    Parameters
+    ----------
+    paths : iterable of str
+        Files of the package as in :attr:`Edit.path` (``"dual/construction.py"``) or as
+        :attr:`Fault.targets` (``"dualgrasp/dual/construction.py"``).
+
+    Returns
+    -------
+    set of str
+        Paths relative to the package, as ``paths``' first form.
+
+    Examples
+    --------
+    >>> stale = stale_files(["closure/closed_form.py"])
+    >>> "compare/crosscheck.py" in stale, "geometry/contacts.py" in stale
+    (True, False)
+    """
+    importers: dict[str, set[str]] = {}
+    for file, imported in _import_graph().items():
+        for dep in imported:
+            importers.setdefault(dep, set()).add(file)
+    stale = {p.removeprefix("dualgrasp/") for p in paths}
+    todo = list(stale)
+    while todo:
+        for file in importers.get(todo.pop(), ()):
+            if file not in stale:
+                stale.add(file)
+                todo.append(file)
+    return stale
+
+
+def _import_graph() -> dict[str, set[str]]:
+    """File -> the package's files it imports (paths relative to the package)."""
+    files = {p.relative_to(PACKAGE_DIR).as_posix() for p in PACKAGE_DIR.rglob("*.py")}
+
+    def file_of(module: str) -> str | None:
+        rel = module.split(".")[1:]
+        for cand in ("/".join(rel) + ".py", "/".join([*rel, "__init__.py"])):
+            if cand.lstrip("/") in files:
+                return cand.lstrip("/")
+        return None
+
+    graph: dict[str, set[str]] = {}
+    for file in files:
+        parts = ["dualgrasp", *file.removesuffix(".py").split("/")]
+        package = parts[:-1]  # a module's package; an __init__'s is its own folder
+        tree = ast.parse((PACKAGE_DIR / file).read_text(encoding="utf-8"))
+        names: list[str] = []
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):  # `import a.b.c` reaches c through a and a.b
+                names += [".".join(a.name.split(".")[:k]) for a in node.names for k in range(1, a.name.count(".") + 2)]  # fmt: skip
+            elif isinstance(node, ast.ImportFrom):  # `from m import x`: m, and m.x if a module
+                base = node.module or ""
+                if node.level:
+                    up = package[: len(package) - node.level + 1]
+                    base = ".".join([*up, base] if base else up)
+                names += [base] + [f"{base}.{a.name}" for a in node.names]
+        # A kernel reaches only the names its module binds: a package's __init__ that an
+        # import runs on the way binds nothing here, so it is not a dependency.
+        deps = {dep for name in names if name.split(".")[0] == "dualgrasp" and (dep := file_of(name)) not in (None, file)}  # fmt: skip
+        graph[file] = deps
+    return graph
+
+
+def _seed_kernels(source: Path, target: Path, stale: set[str]) -> None:
+    """numba's cache files of the fresh files (index ``.nbi``, data ``.nbc``, named
+    ``<module>.<kernel>-<line>...``), from the copy ``source`` to the copy ``target``.
+
+    Each copy keeps its kernels in ``dualgrasp/__pycache__/kernels-<digest>``
+    (:func:`dualgrasp._jit.cache_dir`) and there, as numba lays a cache out, in one folder
+    per source folder named after its absolute path: the files move to the folder of the
+    same source folder in ``target``. Where numba's layout is not the expected one nothing
+    is copied, and the child compiles everything (slower, never wrong).
+    """
+    from numba.core.caching import _CacheLocator  # numba's import is slow: only campaigns need it
+
+    src = source / "__pycache__" / f"kernels-{source_digest(source)}"
+    dst = target / "__pycache__" / f"kernels-{source_digest(target)}"
+    for folder in sorted({p.parent.relative_to(source) for p in source.rglob("*.py")}):
+        here = src / _CacheLocator.get_suitable_cache_subpath(str(source / folder / "x.py"))
+        if not here.is_dir():
+            continue
+        there = dst / _CacheLocator.get_suitable_cache_subpath(str(target / folder / "x.py"))
+        for f in here.iterdir():
+            file = (folder / (f.name.split(".", 1)[0] + ".py")).as_posix()
+            if f.suffix in (".nbi", ".nbc") and file not in stale:
+                there.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(f, there / f.name)
 
 
 @contextlib.contextmanager
-def mutated(fault: Fault | str) -> Iterator[Path]:
+def mutated(fault: Fault | str, *, kernels_from: Path | None = None) -> Iterator[Path]:
     """A copy of the package with ``fault`` applied, for a ``with`` block: the directory to
     put first on ``sys.path`` (it holds ``dualgrasp/``); removed afterwards.
 
@@ -464,13 +579,40 @@ def mutated(fault: Fault | str) -> Iterator[Path]:
     ----------
     fault : Fault or str
         A fault of :data:`FAULTS` or :data:`EQUIVALENT`, or its name.
+    kernels_from : Path, optional
+        Compiled kernels to reuse where the fault cannot reach them (see :func:`apply`).
     """
     f = get(fault) if isinstance(fault, str) else fault
     with tempfile.TemporaryDirectory(prefix=f"dualgrasp-fault-{f.name}-") as tmp:
         root = Path(tmp)
-        apply(f, root)
+        apply(f, root, kernels_from)
         log.debug("fault %s applied to a copy in %s", f.name, root)
         yield root
+
+
+def compile_kernels(root: Path, code: str, *, stdin: str | None = None, env: Mapping[str, str] | None = None, timeout: float = 900.0) -> subprocess.CompletedProcess[str]:  # fmt: skip
+    """Copy the package, unedited, to ``root`` and run ``code`` there with its kernels
+    compiled: the copy then seeds the faulty copies of :func:`run_python` (``kernels_from``),
+    which compile only the kernels their edits may reach.
+
+    Parameters
+    ----------
+    root : Path
+        An empty directory (the caller removes it).
+    code : str
+        What the faulty copies will run (its kernels are the ones worth compiling once).
+    stdin : str, optional
+    env : mapping, optional
+        Extra environment variables.
+    timeout : float
+        Seconds.
+
+    Returns
+    -------
+    subprocess.CompletedProcess
+    """
+    apply(Fault("unedited", "the package as it is", ()), root)
+    return _run_in(root, code, interpreted=False, stdin=stdin, env=env, timeout=timeout)
 
 
 def run_python(
@@ -481,6 +623,7 @@ def run_python(
     stdin: str | None = None,
     env: Mapping[str, str] | None = None,
     timeout: float = 900.0,
+    kernels_from: Path | None = None,
 ) -> subprocess.CompletedProcess[str]:
     """Run ``code`` (``python -c``) in a fresh interpreter that imports the faulty copy.
 
@@ -498,6 +641,9 @@ def run_python(
         Extra environment variables.
     timeout : float
         Seconds.
+    kernels_from : Path, optional
+        A copy made by :func:`compile_kernels` (running the same ``code``): its compiled
+        kernels are reused wherever the edits cannot reach them (:func:`stale_files`).
 
     Returns
     -------
@@ -516,18 +662,24 @@ def run_python(
     True
     """
     f = get(fault) if isinstance(fault, str) else fault
-    with mutated(f) as root:
-        child = {k: v for k, v in os.environ.items() if k not in ("NUMBA_DISABLE_JIT", "DUALGRASP_JIT", "NUMBA_CACHE_DIR")}  # fmt: skip
-        child.update(env or {})
-        child["PYTHONPATH"] = os.pathsep.join([str(root), child.get("PYTHONPATH", "")]).rstrip(os.pathsep)  # fmt: skip
-        child["NUMBA_CACHE_DIR"] = str(root / ".kernels")
-        if interpreted:
-            child["NUMBA_DISABLE_JIT"] = "1"
-        guard = f"import dualgrasp, sys\nif not dualgrasp.__file__.startswith({str(root)!r}):\n    sys.exit({_NOT_THE_COPY})\n"  # fmt: skip
-        done = subprocess.run(
-            [sys.executable, "-c", guard + code], input=stdin, capture_output=True, text=True,
-            env=child, cwd=root, timeout=timeout,
-        )  # fmt: skip
+    with mutated(f, kernels_from=kernels_from) as root:
+        done = _run_in(root, code, interpreted=interpreted, stdin=stdin, env=env, timeout=timeout)
     if done.returncode == _NOT_THE_COPY:
         raise FaultError(f"fault {f.name}: the child did not import the faulty copy of the package")
     return done
+
+
+def _run_in(root: Path, code: str, *, interpreted: bool, stdin: str | None, env: Mapping[str, str] | None, timeout: float) -> subprocess.CompletedProcess[str]:  # fmt: skip
+    """``code`` in a fresh interpreter that imports the copy in ``root``, its kernels cached
+    in the copy's own ``__pycache__`` folders (numba's in-tree cache: no cache outside it is
+    read or written)."""
+    child = {k: v for k, v in os.environ.items() if k not in ("NUMBA_DISABLE_JIT", "DUALGRASP_JIT", "NUMBA_CACHE_DIR")}  # fmt: skip
+    child.update(env or {})
+    child["PYTHONPATH"] = os.pathsep.join([str(root), child.get("PYTHONPATH", "")]).rstrip(os.pathsep)  # fmt: skip
+    if interpreted:
+        child["NUMBA_DISABLE_JIT"] = "1"
+    guard = f"import dualgrasp, sys\nif not dualgrasp.__file__.startswith({str(root)!r}):\n    sys.exit({_NOT_THE_COPY})\n"  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-c", guard + code], input=stdin, capture_output=True, text=True,
+        env=child, cwd=root, timeout=timeout,
+    )  # fmt: skip
