@@ -348,7 +348,7 @@ def test_a_fault_in_a_kernel_is_caught_on_the_compiled_path():
     code = VERDICTS_CODE.format(kind="convex", methods=["dual", "closed_form"]) + (
         "import sys\n"
         "from dualgrasp.dual import construction\n"
-        "assert 'numba' in sys.modules and construction._back_kernel._compiled is not None\n"
+        "assert 'numba' in sys.modules and construction._verdicts_kernel._compiled is not None\n"
         "print(json.dumps({'unexplained': cc.unexplained}))\n"
     )
     got = under("line-to-point-sign", code, interpreted=False, env={"DUALGRASP_JIT": "always"})
@@ -360,7 +360,7 @@ def test_a_seeded_copy_reuses_only_the_kernels_its_edits_cannot_reach(tmp_path):
     # edits cannot reach them; the fault still runs compiled, and is still caught.
     code = VERDICTS_CODE.format(kind="convex", methods=["dual", "closed_form"]) + (
         "from dualgrasp.dual import construction\n"
-        "assert construction._back_kernel._compiled is not None\n"
+        "assert construction._verdicts_kernel._compiled is not None\n"
     )
     always = {"DUALGRASP_JIT": "always"}
     base = tmp_path / "base"
@@ -372,7 +372,7 @@ def test_a_seeded_copy_reuses_only_the_kernels_its_edits_cannot_reach(tmp_path):
     def cached(root):
         return {p.name.split("-")[0] for p in root.rglob("*.nbi")}
 
-    assert {"construction._back_kernel", "closed_form._sign_verdicts_kernel"} <= cached(base)
+    assert {"construction._verdicts_kernel", "closed_form._sign_verdicts_kernel"} <= cached(base)
     with faults.mutated("line-to-point-sign", kernels_from=base) as root:
         seeded = cached(root)
     # the edited file's kernels (and those of its importers) compile afresh; the rest are reused

@@ -30,9 +30,11 @@ The settings, and why:
 - no ``fastmath``: every operation is IEEE arithmetic in the order written, with no
   reassociation and no fused multiply-add, so a kernel's values are those of the numpy
   expressions it replaced, bit for bit. Only ``+ - * /``, comparisons, ``abs``, ``min``,
-  ``max``, ``np.sqrt`` and ``np.hypot`` go into kernels: numpy's own ``tan``, ``arctan`` and
-  ``arctan2`` use SIMD code that differs from libm's in the last bit, so formulas that need
-  them stay in numpy. ``np.hypot``, not ``math.hypot``: numba and numpy both call libm's
+  ``max``, ``np.sqrt``, ``np.hypot`` and libm's trigonometry (``math.atan2``, ``math.atan``,
+  ``math.tan``: CPython's ``math`` calls libm too) go into kernels. numpy's own ``tan``,
+  ``arctan`` and ``arctan2`` are libm's on CPUs without AVX-512 and SIMD code that differs in
+  the last bit on CPUs with it: where values must stay those of a numpy expression (the
+  closed form's chord angles), those functions stay in numpy. ``np.hypot``, not ``math.hypot``: numba and numpy both call libm's
   ``hypot``, while CPython's ``math.hypot`` has its own algorithm (it differs from libm's in
   the last bit on about 1 pair in 400), so only ``np.hypot`` gives the same value
   interpreted and compiled; ``np.sqrt``, not ``math.sqrt``, for the same reason as

@@ -10,12 +10,13 @@ The literal construction is a chain of small named steps, each testable alone:
    (section 2.1, eqs. (1)-(2));
 4. :func:`segments_intersect` decides Fact 1 with orientation predicates.
 
-Each step is an array wrapper over a one-pair kernel (``_place1``, ``_edges1``,
-``_image1``, ``intersect1``, ...). The test itself runs those kernels per pair, in three
-passes (placement and statuses, the translation, then steps 3 and 4 in ``_back1``), and
-has one implementation: :func:`dual_test` keeps every value (points, segments,
-translation) in a :class:`DualResult`, :func:`dual_verdicts` (what the cross-checker
-runs) only the verdicts, bit for bit the same. :func:`dual_projective` and
+Each step is an array wrapper over a one-pair kernel (``_place1``, ``_translate1``,
+``_edges1``, ``_image1``, ``intersect1``, ...). The test itself runs three one-pair steps
+(``_front1``: placement, statuses and the origin test; ``_translate1``; ``_back1``: steps 3
+and 4) and has one implementation: :func:`dual_verdicts` (what the cross-checker runs)
+chains them in one loop that keeps only the verdicts, :func:`dual_test` runs them in three
+passes that keep every value (points, segments, translation) in a :class:`DualResult`,
+bit for bit the same. :func:`dual_projective` and
 :func:`dual_projective_verdicts` are the same test in homogeneous coordinates, which needs
 no translation, on one kernel ``_projective1``.
 
@@ -236,8 +237,8 @@ class DualScratch:
 
     def __init__(self, size: int) -> None:
         self.size = int(size)
-        self._f = np.empty((5, self.size))  # P (x, y), nP (x, y), t
-        self._b = np.empty((3, self.size), dtype=bool)  # need, unresolved, insufficient
+        self._f = np.empty((4, self.size))  # P (x, y), nP (x, y)
+        self._b = np.empty((2, self.size), dtype=bool)  # need, insufficient
         self._s = np.empty((2, self.size), dtype=np.int8)  # status, verdict
 
     def _fit(self, m: int) -> None:
@@ -249,18 +250,10 @@ class DualScratch:
         self._fit(m)
         return self._f[0:2, :m].T, self._f[2:4, :m].T, self._s[0, :m], self._b[0, :m]
 
-    def translation(self, m: int) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:
-        """t, unresolved, insufficient, zeroed (a pair that needs no translation keeps 0)."""
+    def verdicts(self, m: int) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
+        """verdict, status, insufficient: what :func:`dual_verdicts_at` returns."""
         self._fit(m)
-        t, unresolved, insufficient = self._f[4, :m], self._b[1, :m], self._b[2, :m]
-        t.fill(0.0)
-        unresolved.fill(False)
-        insufficient.fill(False)
-        return t, unresolved, insufficient
-
-    def verdict(self, m: int) -> NDArray[np.int8]:
-        self._fit(m)
-        return self._s[1, :m]
+        return self._s[1, :m], self._s[0, :m], self._b[1, :m]
 
 
 @kernel
@@ -472,93 +465,77 @@ def _trigger(theta: float) -> float:
 
 def _translate(
     P: Array, nP: Array, need: NDArray[np.bool_], theta: float, base_height: float, strict: bool,
-    scratch: DualScratch | None = None,
 ) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:  # fmt: skip
     """:func:`solve_translation`'s ``t``, ``unresolved`` and ``insufficient``, given the pairs
-    that ``need`` a translation (0 and False at the others); in ``scratch`` when given."""
+    that ``need`` a translation (0 and False at the others): `_translate1` per pair."""
     m = len(P)
-    t, unresolved, insufficient = (scratch or DualScratch(m)).translation(m)
-    gap = math.pi - 2.0 * theta  # width of the admissible arc of line angles
-    trigger = _trigger(theta)
-    k = np.flatnonzero(need)
-    if not k.size:
-        return t, unresolved, insufficient
-    # Column by column (contiguous in `place`'s layout), not P[k]: a fancy index of rows is
-    # several times slower.
-    px, py = np.take(P[:, 0], k), np.take(P[:, 1], k)
-    ny = np.take(nP[:, 1], k)
-    # The angles are numpy's arctan2, arctan and tan (SIMD code whose last bit differs from
-    # libm's, which a kernel would call): the arithmetic between them is the kernels'.
-    nu = np.arctan2(ny, np.take(nP[:, 0], k))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a0 = np.arctan(py / px)  # unused on the y-axis (P_x ~ 0)
-    # Row 0 the paper's way, row 1 the other way (needed where the paper's has no room).
-    a_star, sign = np.empty((2, len(k))), np.empty((2, len(k)))
-    room_ok = np.empty((2, len(k)), dtype=bool)
-    axis = np.empty(len(k), dtype=np.int8)
-    y_r = float(base_height)
-    target = min(ORIGIN_TARGET, gap / 4.0)  # the clearance aimed for, capped by the arc
-    _exits_kernel(px, py, ny, nu, a0, float(theta), y_r, trigger, target, a_star, sign, room_ok, axis)  # fmt: skip
-    with np.errstate(invalid="ignore"):
-        tan_star = np.tan(a_star)
-    pxx, pyy = np.broadcast_to(px, a_star.shape), np.broadcast_to(py, a_star.shape)
-    tt, again, a2 = np.empty(a_star.shape), np.empty(a_star.shape, dtype=bool), np.empty(a_star.shape)  # fmt: skip
-    _landing_kernel(pxx.ravel(), pyy.ravel(), tan_star.ravel(), a_star.ravel(), sign.ravel(), y_r, target, tt.ravel(), again.ravel(), a2.ravel())  # fmt: skip
-    if again.any():  # y_R + t = 0: once more from a2, a little further out
-        r = np.flatnonzero(again.ravel())
-        t2 = np.empty(len(r))
-        with np.errstate(invalid="ignore"):
-            tan2 = np.tan(a2.ravel()[r])
-        _landing_kernel(pxx.ravel()[r], pyy.ravel()[r], tan2, a2.ravel()[r], sign.ravel()[r], y_r, 0.0, t2, np.empty(len(r), dtype=bool), np.empty(len(r)))  # fmt: skip
-        tt.ravel()[r] = t2
-    _choose_kernel(k, axis, ny, y_r, tt, room_ok, bool(strict), t, unresolved, insufficient)
+    t, unresolved, insufficient = np.empty(m), np.empty(m, dtype=bool), np.empty(m, dtype=bool)
+    _translate_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], need, *_aims(theta), float(base_height), bool(strict), t, unresolved, insufficient)  # fmt: skip
     return t, unresolved, insufficient
 
 
-@kernel
-def _exits_kernel(px, py, ny, nu, a0, theta, y_r, trigger, target, a_star, sign, room_ok, axis):  # noqa: ANN001, ANN202, PLR0913
-    # docs/method.md#translation-rule: the line angle that leaves the cone each way, and whether
-    # that way has room before t runs to infinity. axis: 0 off the y-axis, 1 on it with the
-    # vertical in the cone (no admissible t), 2 on it without.
-    half_pi = 0.5 * math.pi
-    for q in range(len(px)):
-        x, y = px[q], py[q]
-        n = _wrap1(nu[q])  # the normal's line angle
-        a_star[0, q] = a_star[1, q] = math.nan
-        room_ok[0, q] = room_ok[1, q] = False
-        # On the y-axis: |P_x| <= 1e-12 max(|P|, |y_R|).
-        if _within(abs(x), 1e-12, x, y, y_r):
-            # Q's direction is vertical for every t: is the vertical in the cone?
-            axis[q] = 1 if abs(_wrap1(half_pi - n)) <= theta + trigger else 2
-            continue
-        axis[q] = 0
-        d = _wrap1(a0[q] - n)
-        # alpha increases with t when P_x > 0, so "toward +y" is sign = sign(P_x); the paper
-        # goes toward -y if the normal points to +y, else +y.
-        up = 1.0 if x > 0.0 else -1.0
-        s0 = up if ny[q] <= 0.0 else -up
-        for r in range(2):
-            sg = s0 if r == 0 else -s0
-            exit_ = a0[q] + sg * (theta - sg * d)  # the cone's edge is left at nu + sign theta
-            room = sg * (sg * half_pi - exit_)
-            step = 0.5 * room
-            a_star[r, q] = exit_ + sg * nan_min(target, step)
-            sign[r, q] = sg
-            room_ok[r, q] = room > 2.0 * trigger
+def _aims(theta: float) -> tuple[float, float, float]:
+    """theta, the trigger (:func:`_trigger`) and the clearance aimed for beyond the cone's
+    edge (:data:`ORIGIN_TARGET`, capped by a quarter of the admissible arc's width)."""
+    return float(theta), _trigger(theta), min(ORIGIN_TARGET, (math.pi - 2.0 * theta) / 4.0)
 
 
 @kernel
-def _landing_kernel(px, py, tan_a, a, sign, y_r, target, tt, again, a2):  # noqa: ANN001, ANN202, PLR0913
-    # t = P_x tan(alpha) - P_y; where R would reach the origin (y_R + t = 0, which also puts
-    # line RP through it) the angle a2, a little further out, is given for another pass.
+def _translate_kernel(px, py, nx, ny, need, theta, trigger, target, y_r, strict, t, unresolved, insufficient):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    for k in range(len(px)):
+        if need[k]:
+            t[k], unresolved[k], insufficient[k] = _translate1(px[k], py[k], nx[k], ny[k], theta, trigger, target, y_r, strict)  # fmt: skip
+        else:
+            t[k], unresolved[k], insufficient[k] = 0.0, False, False
+
+
+@kernel(inline=True)
+def _translate1(x, y, nx, ny, theta, trigger, target, y_r, strict):  # noqa: ANN001, ANN202, PLR0913
+    # docs/method.md#translation-rule, for one placed pair P = (x, y), normal (nx, ny), whose
+    # cone holds a line through the origin: the y-translation t, whether none is admissible
+    # (unresolved), and whether the paper's way had none (insufficient). Q = P + (0, t) has
+    # line angle alpha, tan(alpha) = (y + t) / x; the cone is left at the normal's line angle
+    # plus or minus theta, and t aims `target` radians beyond that edge. The angles are
+    # libm's (math.atan2, atan, tan), as numpy's are on CPUs without AVX-512.
     half_pi = 0.5 * math.pi
-    for q in range(len(px)):
-        x, y = px[q], py[q]
-        tt[q] = x * tan_a[q] - y
-        again[q] = _within(abs(y_r + tt[q]), 1e-9, x, y, y_r)
-        if again[q]:
-            step = 0.5 * abs(sign[q] * half_pi - a[q])
-            a2[q] = a[q] + sign[q] * 0.25 * nan_min(target, step)
+    n = _wrap1(math.atan2(ny, nx))  # the normal's line angle
+    if _within(abs(x), 1e-12, x, y, y_r):  # on the y-axis: |P_x| <= 1e-12 max(|P|, |y_R|)
+        # Q's direction is vertical for every t: no admissible t if the vertical is in the
+        # cone; else Q = P sits at the origin, moved off it the paper's way by y_R / 2.
+        if abs(_wrap1(half_pi - n)) <= theta + trigger:
+            return math.nan, True, False
+        return (0.5 if ny <= 0.0 else -0.5) * abs(y_r), False, False
+    a0 = math.atan(y / x)
+    d = _wrap1(a0 - n)
+    # alpha increases with t when P_x > 0, so "toward +y" is sign = sign(P_x); the paper goes
+    # toward -y if the normal points to +y, else +y. The other way only where it has no room.
+    up = 1.0 if x > 0.0 else -1.0
+    s0 = up if ny <= 0.0 else -up
+    t0, room0 = _way1(x, y, a0, d, s0, theta, trigger, target, y_r)
+    if room0 and math.isfinite(t0):
+        return t0, False, False
+    t1, room1 = _way1(x, y, a0, d, -s0, theta, trigger, target, y_r)
+    bad = strict or not (room1 and math.isfinite(t1))
+    return (math.nan if bad else t1), bad, True
+
+
+@kernel(inline=True)
+def _way1(x, y, a0, d, sg, theta, trigger, target, y_r):  # noqa: ANN001, ANN202, PLR0913
+    # One way (sg = +1 toward growing alpha): the t that lands alpha `target` beyond the edge
+    # the cone is left by (or half way to the vertical, if nearer), and whether that way has
+    # room before t runs to infinity. Where R would reach the origin (y_R + t = 0, which also
+    # puts line RP through it) once more from a little further out.
+    half_pi = 0.5 * math.pi
+    exit_ = a0 + sg * (theta - sg * d)  # the cone's edge is left at nu + sign theta
+    room = sg * (sg * half_pi - exit_)
+    step = 0.5 * room
+    a = exit_ + sg * nan_min(target, step)
+    tt = x * math.tan(a) - y  # t = P_x tan(alpha) - P_y
+    if _within(abs(y_r + tt), 1e-9, x, y, y_r):
+        step = 0.5 * abs(sg * half_pi - a)
+        a2 = a + sg * 0.25 * nan_min(target, step)
+        tt = x * math.tan(a2) - y
+    return tt, room > 2.0 * trigger
 
 
 @kernel
@@ -566,26 +543,6 @@ def _within(v, rel, x, y, y_r):  # noqa: ANN001, ANN202
     # v <= rel * max(|P|, |y_R|), P = (x, y): the cheap bound 2 (|x| + |y| + |y_R|) of the
     # scale first (most pairs are far from the threshold), libm's hypot only near it.
     return v <= rel * (2.0 * (abs(x) + abs(y) + abs(y_r))) and v <= rel * max(np.hypot(x, y), abs(y_r))  # fmt: skip
-
-
-@kernel
-def _choose_kernel(k, axis, ny, y_r, tt, room_ok, strict, t, unresolved, insufficient):  # noqa: ANN001, ANN202, PLR0913
-    # The paper's way when it has an admissible t, else (unless strict) the other way, flagged.
-    for q in range(len(k)):
-        bad, ins, tk = False, False, math.nan
-        if axis[q] == 1:
-            bad = True
-        elif axis[q] == 2:  # Q = P sits at the origin: off it, the paper's way, by y_R / 2
-            tk = (0.5 if ny[q] <= 0.0 else -0.5) * abs(y_r)
-        elif room_ok[0, q] and math.isfinite(tt[0, q]):
-            tk = tt[0, q]
-        else:
-            ins = True
-            tk = tt[1, q]
-            bad = strict or not (room_ok[1, q] and math.isfinite(tt[1, q]))
-        t[k[q]] = math.nan if bad else tk
-        unresolved[k[q]] = bad
-        insufficient[k[q]] = ins
 
 
 # --------------------------------------------------------------------------------------
@@ -625,15 +582,24 @@ def _front(
     """Checked inputs, then `_front_at` on the pairs laid out as contacts: base contact k at
     row k, other contact at row M + k."""
     theta, y_r = _checked(theta, base_height)
+    contacts, corner, i, j = _as_contacts(p_base, n_base, p_other, n_other, corner_base, corner_other)  # fmt: skip
+    return theta, y_r, *_front_at(contacts, corner, i, j, theta, y_r)
+
+
+def _as_contacts(
+    p_base: ArrayLike, n_base: ArrayLike, p_other: ArrayLike, n_other: ArrayLike,
+    corner_base: Any, corner_other: Any,
+) -> tuple[tuple[Array, Array, Array, Array], NDArray[np.bool_], NDArray[np.intp], NDArray[np.intp]]:  # fmt: skip
+    """The pairs laid out as contacts, as :func:`dual_verdicts_at` reads them: base contact k
+    at row k, other contact at row M + k."""
     cols = [np.asarray(v, float) for v in (p_base, n_base, p_other, n_other)]
     shape = np.broadcast_shapes(*(v.shape for v in cols))
     pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
     m = len(pb)
     c1, c2 = _corner_flags(corner_base, corner_other, m)
     x, y, u, v = (np.concatenate([a[:, q], b[:, q]]) for a, b in ((pb, po), (nb, no)) for q in (0, 1))  # fmt: skip
-    contacts = (x, y, u, v)
     k = np.arange(m)
-    return theta, y_r, *_front_at(contacts, np.concatenate([c1, c2]), k, k + m, theta, y_r)
+    return (x, y, u, v), np.concatenate([c1, c2]), k, k + m
 
 
 def _front_at(
@@ -656,31 +622,49 @@ def _front_at(
     return P, nP, status, need
 
 
+@kernel(inline=True)
+def _front1(cx, cy, cnx, cny, corner, a, b, y_r, all_degenerate, cc, crtol):  # noqa: ANN001, ANN202, PLR0913
+    # Step 1 and step 2's test for the pair (base contact a, other b): `place`, the status
+    # (a corner, theta = 0, or P at R = (0, y_R): coincident contacts) and `origin_in_cone`
+    # with the trigger's margin. Returns P, nP, the status and whether P needs translating.
+    x, y, u, v = _place1(cx[a], cy[a], cnx[a], cny[a], cx[b], cy[b], cnx[b], cny[b], y_r)
+    st = _status1(corner[a], corner[b], all_degenerate, coincident1(0.0, y_r, x, y, 0.0, False, crtol))  # fmt: skip
+    return x, y, u, v, st, _in_cone1(x, y, u, v, cc)
+
+
 @kernel
 def _front_kernel(cx, cy, cnx, cny, corner, i, j, y_r, all_degenerate, cc, crtol, px, py, nx, ny, status, need):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
-    # Step 1 and step 2's test, per pair (base contact i[k], other j[k]): `place`, the status
-    # (a corner, theta = 0, or P at R = (0, y_R): coincident contacts) and `origin_in_cone`
-    # with the trigger's margin.
+    # `dual_test`: `_front1` per pair (base contact i[k], other j[k]), everything kept.
     for k in range(len(px)):
-        a, b = i[k], j[k]
-        x, y, u, v = _place1(cx[a], cy[a], cnx[a], cny[a], cx[b], cy[b], cnx[b], cny[b], y_r)
-        px[k], py[k], nx[k], ny[k] = x, y, u, v
-        status[k] = _status1(corner[a], corner[b], all_degenerate, coincident1(0.0, y_r, x, y, 0.0, False, crtol))  # fmt: skip
-        need[k] = _in_cone1(x, y, u, v, cc)
+        px[k], py[k], nx[k], ny[k], status[k], need[k] = _front1(cx, cy, cnx, cny, corner, i[k], j[k], y_r, all_degenerate, cc, crtol)  # fmt: skip
+
+
+@kernel
+def _verdicts_kernel(cx, cy, cnx, cny, corner, i, j, y_r, all_degenerate, cc, crtol, theta, trigger, target, strict, tan_t, c, s, rtol, status, verdict, insufficient):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+    # `dual_verdicts`: the whole test per pair, `_front1`, `_translate1` where the cone holds
+    # a line through the origin, `_back1`; nothing but the verdict, status and flag is written.
+    for k in range(len(i)):
+        x, y, u, v, st, need = _front1(cx, cy, cnx, cny, corner, i[k], j[k], y_r, all_degenerate, cc, crtol)  # fmt: skip
+        t, bad, moved = 0.0, False, False
+        if need:
+            t, bad, moved = _translate1(x, y, u, v, theta, trigger, target, y_r, strict)
+        r = _back1(x, y, u, v, t, bad, st, y_r, tan_t, c, s, rtol, False)
+        status[k], verdict[k], insufficient[k] = r[0], r[1], moved
 
 
 def _back(
     P: Array, nP: Array, t: Array, unresolved: NDArray[np.bool_], theta: float, y_r: float,
-    status: NDArray[np.int8], verdict: NDArray[np.int8], detail: tuple[Any, ...] = (),
+    status: NDArray[np.int8], verdict: NDArray[np.int8], detail: tuple[Any, ...],
 ) -> None:  # fmt: skip
-    """Steps 3 and 4 over the pairs: `_back_kernel` (verdicts), or `_back_detail_kernel` when
-    ``detail`` holds its further arguments. One call for both, so the cones of
-    :func:`dual_verdicts` and :func:`dual_test` come from the same constants."""
-    args = (P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], t, unresolved, y_r, math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)  # fmt: skip
-    if detail:
-        _back_detail_kernel(*args, *detail)
-    else:
-        _back_kernel(*args)
+    """Steps 3 and 4 over the pairs of :func:`dual_test`: `_back_detail_kernel`, ``detail``
+    holding its further arguments (the cone's constants from `_cone`, as the verdicts')."""
+    _back_detail_kernel(P[:, 0], P[:, 1], nP[:, 0], nP[:, 1], t, unresolved, y_r, *_cone(theta), RTOL, status, verdict, *detail)  # fmt: skip
+
+
+def _cone(theta: float) -> tuple[float, float, float]:
+    """tan(theta) (R''s half-width, eq. (1)) and the cos and sin the cone's edges are built
+    from (`_edges1`): one place for both dual tests' steps 3 and 4."""
+    return math.tan(theta), math.cos(theta), math.sin(theta)
 
 
 # Inlined into both loops: too large for LLVM's inliner, and as a call per pair the verdict
@@ -707,14 +691,6 @@ def _back1(px, py, nx, ny, t, bad, status, y_r, tan_t, c, s, rtol, with_point): 
         qa, qb = math.nan, math.nan
     verdict = (1 if hit else 0) if st == _OK else -1
     return st, verdict, hit, b, a, a1, b1, a2, b2, qa, qb
-
-
-@kernel
-def _back_kernel(px, py, nx, ny, t, unresolved, y_r, tan_t, c, s, rtol, status, verdict):  # noqa: ANN001, ANN202, PLR0913
-    # `dual_verdicts`: `_back1` per pair, its status and verdict kept.
-    for k in range(len(px)):
-        r = _back1(px[k], py[k], nx[k], ny[k], t[k], unresolved[k], status[k], y_r, tan_t, c, s, rtol, False)  # fmt: skip
-        status[k], verdict[k] = r[0], r[1]
 
 
 @kernel
@@ -834,11 +810,12 @@ def dual_verdicts(
 ) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:
     """:func:`dual_test`'s verdicts only, as the cross-checker needs them.
 
-    The same three passes over the pairs as :func:`dual_test` (`_front`: placement,
-    statuses and the origin test; `_translate`; `_back1` per pair, the one implementation
-    of steps 3 and 4), keeping only the verdicts and statuses: every value is
-    :func:`dual_test`'s, bit for bit, at less cost. This is the path the cross-checker
-    runs; the faults of :mod:`dualgrasp.verify.faults` are edits of its source.
+    The same one-pair steps as :func:`dual_test` (`_front1`: placement, statuses and the
+    origin test; `_translate1` where the cone holds a line through the origin; `_back1`,
+    the one implementation of steps 3 and 4), in one loop over the pairs that keeps only
+    the verdicts and statuses: every value is :func:`dual_test`'s, bit for bit, at less
+    cost. This is the path the cross-checker runs; the faults of
+    :mod:`dualgrasp.verify.faults` are edits of its source.
 
     Returns
     -------
@@ -856,8 +833,9 @@ def dual_verdicts(
     >>> v.tolist(), status.tolist()
     ([1, 0], [0, 0])
     """
-    theta, y_r, P, nP, status, need = _front(p_base, n_base, p_other, n_other, theta, base_height, corner_base, corner_other)  # fmt: skip
-    return _verdicts_after_front(P, nP, status, need, theta, y_r, strict)
+    theta, y_r = _checked(theta, base_height)
+    contacts, corner, i, j = _as_contacts(p_base, n_base, p_other, n_other, corner_base, corner_other)  # fmt: skip
+    return dual_verdicts_at(contacts, corner, i, j, theta, y_r, strict=strict)
 
 
 def dual_verdicts_at(
@@ -889,18 +867,14 @@ def dual_verdicts_at(
     ([1, 0], [0, 0])
     """
     theta, y_r = _checked(theta, base_height)
-    scratch = scratch or DualScratch(len(i))
-    P, nP, status, need = _front_at(contacts, corner, i, j, theta, y_r, scratch)
-    return _verdicts_after_front(P, nP, status, need, theta, y_r, strict, scratch)
-
-
-def _verdicts_after_front(
-    P: Array, nP: Array, status: NDArray[np.int8], need: NDArray[np.bool_], theta: float,
-    y_r: float, strict: bool, scratch: DualScratch | None = None,
-) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]:  # fmt: skip
-    t, unresolved, insufficient = _translate(P, nP, need, theta, y_r, strict, scratch)
-    verdict = scratch.verdict(len(P)) if scratch else np.empty(len(P), dtype=np.int8)
-    _back(P, nP, t, unresolved, theta, y_r, status, verdict)
+    m = len(i)
+    scratch = scratch or DualScratch(m)
+    verdict, status, insufficient = scratch.verdicts(m)
+    x, y, u, v = contacts
+    _verdicts_kernel(
+        x, y, u, v, corner, i, j, y_r, theta == 0.0, _cos2(theta + _trigger(theta)), COINCIDENT_RTOL,
+        *_aims(theta), bool(strict), *_cone(theta), RTOL, status, verdict, insufficient,
+    )  # fmt: skip
     return verdict, status, insufficient
 
 
@@ -1122,6 +1096,7 @@ def dual_projective_verdicts_at(
     theta, y_r = _checked(theta, base_height)
     scratch = scratch or DualScratch(len(i))
     P, nP, status, _ = _front_at(contacts, corner, i, j, theta, y_r, scratch)
-    verdict = scratch.verdict(len(P))
+    verdict, _, insufficient = scratch.verdicts(len(P))  # its status is `_front_at`'s
     _projective(P, nP, theta, y_r, RTOL, status, verdict)
-    return verdict, status, scratch.translation(len(P))[2]
+    insufficient.fill(False)
+    return verdict, status, insufficient

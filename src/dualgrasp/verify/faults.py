@@ -133,13 +133,13 @@ class Fault:
 _D = "dual/construction.py"
 _CF = "closure/closed_form.py"
 
-# The dual faults are edits of the one implementation of each dual test: `_front`,
-# `_translate` and `_back` (its per-pair step `_back1`) of the literal test, `_projective`
-# (`_projective1`) of the projective one, and the one-pair kernels they share with the
-# paper's step functions. The cross-checker runs them through `dual_verdicts` and
-# `dual_projective_verdicts`; `dual_test` and `dual_projective` (plots, JSON, the CLI) run
-# the same code and show the same fault.
-_BACK_EDGES = "math.tan(theta), math.cos(theta), math.sin(theta), RTOL, status, verdict)"
+# The dual faults are edits of the one implementation of each dual test's steps: `_front1`,
+# `_translate_placed` and `_back1` of the literal test (with the cone's constants from
+# `_cone`), `_projective1` of the projective one, and the one-pair kernels they share with
+# the paper's step functions. The cross-checker runs them through `dual_verdicts_at` and
+# `dual_projective_verdicts_at`; `dual_test` and `dual_projective` (plots, JSON, the CLI)
+# run the same code and show the same fault.
+_BACK_EDGES = "    return math.tan(theta), math.cos(theta), math.sin(theta)\n"
 _PROJECTIVE_EDGES = "y_r, math.cos(theta), math.sin(theta), rtol, status, verdict)"
 
 
@@ -149,7 +149,7 @@ def _edges_at(expr: str) -> tuple[Edit, ...]:
         Edit(
             _D,
             _BACK_EDGES,
-            f"math.tan(theta), math.cos({expr}), math.sin({expr}), RTOL, status, verdict)",
+            f"    return math.tan(theta), math.cos({expr}), math.sin({expr})\n",
         ),  # fmt: skip
         Edit(
             _D,
@@ -195,10 +195,20 @@ _WRAPPED_NAIVE_FAULT = """    # FAULT: the standardised segment taken as the pla
     wrapped = np.zeros_like(graspable)
 """
 
+# Both places the pairs' indices are read: the cross-checker's `dual_verdicts_at` and the
+# `_front_at` of `dual_test`.
 _PAIR_SHIFT = """    m = len(i)
-    P, nP, status, need = (scratch or DualScratch(m)).front(m)
+    scratch = scratch or DualScratch(m)
 """
 _PAIR_SHIFT_FAULT = """    m = len(i)
+    if m > 1:  # FAULT: pair k placed with pair k - 1's homologous point
+        j = np.roll(j, 1)
+    scratch = scratch or DualScratch(m)
+"""
+_PAIR_SHIFT_DETAIL = """    m = len(i)
+    P, nP, status, need = (scratch or DualScratch(m)).front(m)
+"""
+_PAIR_SHIFT_DETAIL_FAULT = """    m = len(i)
     if m > 1:  # FAULT: pair k placed with pair k - 1's homologous point
         j = np.roll(j, 1)
     P, nP, status, need = (scratch or DualScratch(m)).front(m)
@@ -285,7 +295,7 @@ FAULTS: tuple[Fault, ...] = (
         "pair-index-off-by-one",
         "off-by-one in pair indexing: the dual tests place pair k's base point with pair "
         "k - 1's homologous point",
-        (Edit(_D, _PAIR_SHIFT, _PAIR_SHIFT_FAULT),),
+        (Edit(_D, _PAIR_SHIFT, _PAIR_SHIFT_FAULT), Edit(_D, _PAIR_SHIFT_DETAIL, _PAIR_SHIFT_DETAIL_FAULT)),  # fmt: skip
         "Verdicts shift by one pair: wrong wherever neighbouring pairs differ.",
     ),
     Fault(
