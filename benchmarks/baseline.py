@@ -37,7 +37,7 @@ import numpy as np
 __all__ = ["nguyen_margin_baseline", "nguyen_margin_arctan2"]
 
 
-def nguyen_margin_baseline(p1, n1, p2, n2, theta):  # noqa: ANN001, ANN201 - a plain script
+def nguyen_margin_baseline(p1, n1, p2, n2, theta):  # a plain script
     """``θ - arccos(max(min(c1, c2), min(-c1, -c2)))``, ``c1 = cos angle(d, n1)``, ``c2 = cos angle(-d, n2)``.
 
     ``d = p2 - p1``; one ``hypot``, two divisions and one ``arccos`` per pair: the smaller of
@@ -52,7 +52,7 @@ def nguyen_margin_baseline(p1, n1, p2, n2, theta):  # noqa: ANN001, ANN201 - a p
     return theta - np.arccos(np.clip(best, -1.0, 1.0))
 
 
-def nguyen_margin_arctan2(p1, n1, p2, n2, theta):  # noqa: ANN001, ANN201 - a plain script
+def nguyen_margin_arctan2(p1, n1, p2, n2, theta):  # a plain script
     """The same margin with two ``arctan2`` per pair, ``a_k = angle(p2 - p1, n_k)``: the
     baseline before 2026-12-24 (then on row-major pairs), against which issues 19 and 25 set
     their ratios. Slower than :func:`nguyen_margin_baseline`; the bench times it beside it so

@@ -63,7 +63,7 @@ def main() -> None:
         draws = max(1, M // 100 // 4)
         sigma = 0.01 * sh.perimeter
 
-        def mc(cont=cont, s1=c.s[i], s2=c.s[j], sigma=sigma, draws=draws):  # noqa: ANN001
+        def mc(cont=cont, s1=c.s[i], s2=c.s[j], sigma=sigma, draws=draws):
             return robust_probability_mc(cont, s1, s2, th, sigma, draws, np.random.default_rng(1), common=True)  # fmt: skip
 
         t = best(mc, a.repeat)

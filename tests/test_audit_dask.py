@@ -34,7 +34,7 @@ import pytest
 
 pytest.importorskip("distributed")
 
-from dualgrasp.audit.store import ResultsStore  # noqa: E402 - after the skip
+from dualgrasp.audit.store import ResultsStore  # after the skip
 
 
 @dataclass(frozen=True)

@@ -103,7 +103,9 @@ def test_bench_unknown_section_is_one_line(cli):
 
 @pytest.mark.slow  # several CLI runs; kept in the slow tier to hold the default under 5 min
 def test_bench_table_names_the_machine(cli):
-    r = cli("bench", "--quick", "--skip", "grasps,meshes,startup", timeout=240)  # the JSON test runs them
+    r = cli(
+        "bench", "--quick", "--skip", "grasps,meshes,startup", timeout=240
+    )  # the JSON test runs them
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("machine: ") and "audit shapes/s" in r.stdout
     assert "lp/lp_cvxpy" in r.stdout

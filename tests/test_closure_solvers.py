@@ -60,7 +60,6 @@ def random_pairs(seed, m, flip=0.3):
 THETA = np.deg2rad(28)
 
 
-
 # --- optimum values ----------------------------------------------------------------------
 
 

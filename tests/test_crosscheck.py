@@ -199,7 +199,9 @@ def test_sizes_that_cannot_fit_are_refused_up_front(cli):
     assert r.returncode == 2 and "use at most 12,247 samples" in r.stderr
     # The memory the run would need: 9,999,900,000 pairs x 34 bytes (the five default
     # methods, no epsilon: 3 + 3 x 3 + 2 x 11) = 317 GiB.
-    assert re.search(r"9,999,900,000 ordered pairs, about 31[67][.\d]* GB of per-pair results", r.stderr)
+    assert re.search(
+        r"9,999,900,000 ordered pairs, about 31[67][.\d]* GB of per-pair results", r.stderr
+    )
     assert len(r.stderr.strip().splitlines()) == 1
     r2 = cli("gsi", "square", "--angle", "30", "--all-pairs", "--samples", "50000")
     assert r2.returncode == 2 and "at most" in r2.stderr and "samples" in r2.stderr
@@ -219,7 +221,9 @@ def test_all_pairs_results_keep_a_few_bytes_a_pair_and_compute_the_rest():
     assert cc.i[k].tolist() == i[k].tolist() and int(cc.j[7]) == int(j[7])
     shape = cc.batch.contacts
     assert np.array_equal(np.asarray(cc.s2), shape.s[j])
-    ref = closure.closed_form(*shape.gather(i, j), math.radians(30.0), cc.batch.center, cc.batch.rho)
+    ref = closure.closed_form(
+        *shape.gather(i, j), math.radians(30.0), cc.batch.center, cc.batch.rho
+    )
     assert np.array_equal(np.asarray(cc.margin_rad), ref.margin, equal_nan=True)
     assert np.array_equal(cc.dual_margin_rad[k], ref.dual_margin[k], equal_nan=True)
     assert np.array_equal(cc.methods["closed_form"].verdict, ref.verdict)
@@ -241,7 +245,10 @@ def test_closed_form_statuses_put_degenerate_before_corner():
     p = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [0.0, 0.5], [1.0, 0.5]])
     n = np.array([[1.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [1.0, 0.0], [-1.0, 0.0]])
     c = Contacts(np.full(5, np.nan), p, n, np.array([True, False, False, False, False]))
-    i, j = np.array([0, 0, 1, 3]), np.array([1, 2, 1, 4])  # corner+coincident, corner, coincident, ok
+    i, j = (
+        np.array([0, 0, 1, 3]),
+        np.array([1, 2, 1, 4]),
+    )  # corner+coincident, corner, coincident, ok
     batch = PairBatch("t", c, 4, None, i, j, np.zeros((4, 2)), np.ones(4), {})
     facts, _, _ = pair_facts(batch, 0.3, "any", chunk=2, workers=1, epsilon=False)
     mv = get_method("closed_form").evaluate(EvalContext(batch, 0.3, "any", 5.0, facts, 2, 1))
@@ -252,7 +259,10 @@ def test_closed_form_statuses_put_degenerate_before_corner():
 def test_the_reference_of_the_maps_is_the_closed_form_else_a_force_closure_oracle():
     from dualgrasp import crosscheck as run
 
-    assert run("square", 30, samples=8, methods="dual,lp,closed_form").reference_method() == "closed_form"
+    assert (
+        run("square", 30, samples=8, methods="dual,lp,closed_form").reference_method()
+        == "closed_form"
+    )
     # no closed form: the first built-in force-closure method (dual is sign-blind)
     assert run("square", 30, samples=8, methods="dual,socp,lp").reference_method() == "socp"
     assert run("square", 30, samples=8, methods="dual,dual_projective").reference_method() == "dual"

@@ -33,9 +33,9 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from hostile import run_hostile  # noqa: E402
+from hostile import run_hostile
 
-from dualgrasp.errors import InputError, json_problem, token  # noqa: E402
+from dualgrasp.errors import InputError, json_problem, token
 
 #: The secret every hostile file carries; a message may show none of its 8-character pieces.
 SECRET = "SECRET-7f3a9c-TOKEN"

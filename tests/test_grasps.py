@@ -36,11 +36,16 @@ def test_rho_default_is_largest_distance_from_centroid_and_stated():
     b = GraspBatch.from_lists([[[0, 0], [4, 0], [0, 3]]], [[[1, 0], [-1, 0], [0, -1]]], mu=0.3)
     c = np.array([4 / 3, 1.0])
     assert np.allclose(b.center[0], c)
-    assert b.rho[0] == pytest.approx(max(np.hypot(*(np.array(p) - c)) for p in [[0, 0], [4, 0], [0, 3]]))
+    assert b.rho[0] == pytest.approx(
+        max(np.hypot(*(np.array(p) - c)) for p in [[0, 0], [4, 0], [0, 3]])
+    )
     cc = crosscheck_grasps(b, methods="socp")
     assert cc.results()[0]["rho_source"].startswith("largest contact distance")
     given = GraspBatch.from_lists([[[0, 0], [4, 0]]], [[[1, 0], [-1, 0]]], mu=0.3, rho=[7.0])
-    assert given.rho[0] == 7.0 and crosscheck_grasps(given, methods="socp").results()[0]["rho_source"] == "given"
+    assert (
+        given.rho[0] == 7.0
+        and crosscheck_grasps(given, methods="socp").results()[0]["rho_source"] == "given"
+    )
 
 
 def test_ragged_batch_offsets_and_groups():
@@ -59,7 +64,11 @@ def test_ragged_batch_offsets_and_groups():
         ([[[0, 0]]], [[[1, 0]]], "at least 2"),
         ([[[0, 0], [1, 0]]], [[[0, 0], [-1, 0]]], "zero normal"),
         ([[[0, 0], [np.nan, 0]]], [[[1, 0], [-1, 0]]], "finite"),
-        ([[[0, 0], [1, 0]], [[0, 0, 0], [1, 0, 0]]], [[[1, 0], [-1, 0]], [[1, 0, 0], [-1, 0, 0]]], "mixed dimensions"),
+        (
+            [[[0, 0], [1, 0]], [[0, 0, 0], [1, 0, 0]]],
+            [[[1, 0], [-1, 0]], [[1, 0, 0], [-1, 0, 0]]],
+            "mixed dimensions",
+        ),
     ],
 )
 def test_bad_grasps_are_one_line_errors(points, normals, message):
@@ -75,8 +84,17 @@ def test_soft_contacts_need_3d():
 # ---- io ---------------------------------------------------------------------------------
 def test_read_json_jsonl_and_csv_agree(tmp_path):
     objs = [
-        {"name": "a", "points": [[0, 0, 0], [1, 0, 0]], "normals": [[2, 0, 0], [-1, 0, 0]], "mu": 0.4},
-        {"name": "b", "points": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "normals": [[1, 0, 0], [-1, 0, 0], [0, -1, 0]]},
+        {
+            "name": "a",
+            "points": [[0, 0, 0], [1, 0, 0]],
+            "normals": [[2, 0, 0], [-1, 0, 0]],
+            "mu": 0.4,
+        },
+        {
+            "name": "b",
+            "points": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+            "normals": [[1, 0, 0], [-1, 0, 0], [0, -1, 0]],
+        },
     ]
     (tmp_path / "g.json").write_text(json.dumps({"contact": "soft", "grasps": objs}))
     (tmp_path / "g.jsonl").write_text("\n".join(json.dumps(o) for o in objs))
@@ -103,7 +121,11 @@ def test_read_json_jsonl_and_csv_agree(tmp_path):
         ("grasp,x,y,nx,ny\na,0,0,1,0\n", ".csv", "at least 2"),
         ("grasp,x,y,nx,ny\na,0,0,0,0\na,1,0,-1,0\n", ".csv", "zero normal"),
         ("grasp,x,y,nx,ny\na,0,0,1,0\na,1,nan,-1,0\n", ".csv", "finite"),
-        ('[{"points": [[0, 0], [1, 0, 0]], "normals": [[1, 0], [-1, 0, 0]]}]', ".json", "mixed dimensions"),
+        (
+            '[{"points": [[0, 0], [1, 0, 0]], "normals": [[1, 0], [-1, 0, 0]]}]',
+            ".json",
+            "mixed dimensions",
+        ),
         ("grasp,x,y\n", ".csv", "header"),
         ("{not json", ".json", "not JSON"),
     ],
@@ -190,7 +212,11 @@ def test_pyramid_flip_is_linearisation_with_the_right_sign():
     b = pyramid_flip_grasp()
     cc4 = crosscheck_grasps(b, cone="pyramid:4")
     r = cc4.results()[0]
-    assert r["verdicts"]["socp"] is True and r["verdicts"]["lp"] is False and r["verdicts"]["hull"] is False
+    assert (
+        r["verdicts"]["socp"] is True
+        and r["verdicts"]["lp"] is False
+        and r["verdicts"]["hull"] is False
+    )
     assert r["verdicts"]["lp_circumscribed"] is True and r["cause"] == "linearisation"
     cc8 = crosscheck_grasps(b, cone="pyramid:8")
     assert cc8.results()[0]["cause"] is None and cc8.results()[0]["verdicts"]["lp"] is True
@@ -207,7 +233,9 @@ def test_wrong_sign_disagreement_is_unexplained_not_linearisation():
     swapped = [(get_grasp_method("socp"), lp), (get_grasp_method("lp"), socp)]
     cause = classify_grasps(swapped, np.array([1.0]), 3)
     assert GRASP_CAUSES[cause[0]] == "unexplained"
-    right = classify_grasps([(get_grasp_method("socp"), socp), (get_grasp_method("lp"), lp)], np.array([1.0]), 3)
+    right = classify_grasps(
+        [(get_grasp_method("socp"), socp), (get_grasp_method("lp"), lp)], np.array([1.0]), 3
+    )
     assert GRASP_CAUSES[right[0]] == "linearisation"
 
 
@@ -217,7 +245,9 @@ def test_rank_cause_on_a_near_rank_deficient_grasp():
 
     b = pyramid_flip_grasp()
     runs = evaluate_grasps(b, "socp,lp", k=4)
-    cause = classify_grasps([(get_grasp_method(n), mv) for n, mv in runs.items()], np.array([1e-8]), 3)
+    cause = classify_grasps(
+        [(get_grasp_method(n), mv) for n, mv in runs.items()], np.array([1e-8]), 3
+    )
     assert GRASP_CAUSES[cause[0]] == "rank"
 
 
@@ -240,7 +270,9 @@ def test_soft_two_contacts_line_test_is_sufficient_not_necessary():
     cc = crosscheck_grasps(b, methods=ALL)
     r = cc.results()[0]
     assert r["verdicts"]["socp"] is True and r["verdicts"]["hull"] is True
-    assert r["verdicts"]["closed_form"] is None  # not applicable: outside the line test, not coplanar
+    assert (
+        r["verdicts"]["closed_form"] is None
+    )  # not applicable: outside the line test, not coplanar
     assert cc.unexplained == 0
 
 
@@ -256,7 +288,9 @@ def test_planar_pairs_keep_the_pair_oracles_numbers():
     a1 = base + rng.uniform(-2 * th, 2 * th, M) + flip
     a2 = base + np.pi + rng.uniform(-2 * th, 2 * th, M) + flip
     n1, n2 = np.c_[np.cos(a1), np.sin(a1)], np.c_[np.cos(a2), np.sin(a2)]
-    b = GraspBatch.from_lists(list(np.stack([p1, p2], 1)), list(np.stack([n1, n2], 1)), math.tan(th))
+    b = GraspBatch.from_lists(
+        list(np.stack([p1, p2], 1)), list(np.stack([n1, n2], 1)), math.tan(th)
+    )
     cc = crosscheck_grasps(b, methods=ALL)
     cf = closure.closed_form(p1, n1, p2, n2, th, b.center, b.rho)
     eps, _ = closure.epsilon_metric(p1, n1, p2, n2, th, b.center, b.rho)
@@ -269,7 +303,9 @@ def test_planar_pairs_keep_the_pair_oracles_numbers():
 
 
 # ---- random grasps: only named causes ---------------------------------------------------
-@pytest.mark.parametrize("contact", ["hard", pytest.param("soft", marks=pytest.mark.slow), "frictionless"])
+@pytest.mark.parametrize(
+    "contact", ["hard", pytest.param("soft", marks=pytest.mark.slow), "frictionless"]
+)
 def test_random_3d_grasps_have_no_unexplained_disagreement(contact):
     b = random_grasps(1000 if contact != "soft" else 300, seed=11, contact=contact)
     cc = crosscheck_grasps(b)
@@ -325,18 +361,32 @@ def test_linf_epsilon_of_antipodal_planar_pair():
 
 # ---- CLI --------------------------------------------------------------------------------
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "dualgrasp", *args], capture_output=True, text=True)
+    return subprocess.run(
+        [sys.executable, "-m", "dualgrasp", *args], capture_output=True, text=True
+    )
 
 
 def test_cli_check_grasps_json(tmp_path):
     path = tmp_path / "cube.json"
-    path.write_text(json.dumps([{"name": "cube", "points": [[-1, 0, 0], [1, 0, 0]], "normals": [[1, 0, 0], [-1, 0, 0]]}]))
+    path.write_text(
+        json.dumps(
+            [
+                {
+                    "name": "cube",
+                    "points": [[-1, 0, 0], [1, 0, 0]],
+                    "normals": [[1, 0, 0], [-1, 0, 0]],
+                }
+            ]
+        )
+    )
     out = _cli("check", "--grasps", str(path), "--angle", "20", "--contact", "soft", "--json")
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert {"methods", "causes", "unexplained", "results"} <= set(d)
     assert d["unexplained"] == 0 and d["results"][0]["verdicts"]["socp"] is True
-    hard = json.loads(_cli("check", "--grasps", str(path), "--angle", "20", "--contact", "hard", "--json").stdout)
+    hard = json.loads(
+        _cli("check", "--grasps", str(path), "--angle", "20", "--contact", "hard", "--json").stdout
+    )
     assert all(v is False for v in hard["results"][0]["verdicts"].values() if v is not None)
 
 
@@ -368,7 +418,9 @@ def test_rank_cause_on_three_nearly_collinear_contacts():
     far = crosscheck_grasps(grasp(1e-3)).results()[0]
     assert far["cause"] is None and far["verdicts"]["socp"] is True
     on_line = crosscheck_grasps(grasp(0.0)).results()[0]
-    assert on_line["cause"] is None and not any(on_line["verdicts"][m] for m in ("socp", "lp", "hull"))
+    assert on_line["cause"] is None and not any(
+        on_line["verdicts"][m] for m in ("socp", "lp", "hull")
+    )
 
 
 def test_boundary_cause_just_above_the_off_midpoint_threshold():
@@ -384,7 +436,9 @@ def test_inconclusive_cause_when_the_solver_stops_early():
     cc = crosscheck_grasps(triangle_grasp(0.5), methods="socp,hull", solver_options={"max_iter": 1})
     r = cc.results()[0]
     assert r["verdicts"]["socp"] is None and r["verdicts"]["hull"] is True
-    assert r["cause"] == "inconclusive" and cc.methods["socp"].status_counts() == {"MaxIterations": 1}
+    assert r["cause"] == "inconclusive" and cc.methods["socp"].status_counts() == {
+        "MaxIterations": 1
+    }
 
 
 def test_a_batch_with_a_grasp_far_from_closure_gives_each_grasp_its_own_t():

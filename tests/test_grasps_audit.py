@@ -20,7 +20,11 @@ def _diagnose(spec, contact, probes=400):
 def test_pyramid_k_example_is_diagnosed_with_k_4():
     d = _diagnose("examples.flawed.pyramid_k:force_closure", "hard")
     assert d.pattern == "pyramid-k" and d.k == 4 and d.pyramid == "inscribed"
-    assert d.agreement["pyramid-4-inscribed"] > d.agreement["pyramid-8-inscribed"] > d.agreement["exact"] - 1e-12
+    assert (
+        d.agreement["pyramid-4-inscribed"]
+        > d.agreement["pyramid-8-inscribed"]
+        > d.agreement["exact"] - 1e-12
+    )
 
 
 @pytest.mark.slow  # timed out of the default tier (issue 27: it must finish in 5 min)
@@ -31,8 +35,14 @@ def test_soft_as_hard_example():
 
 @pytest.mark.slow
 def test_hard_as_soft_and_torque_blind_examples():
-    assert _diagnose("examples.flawed.hard_as_soft:force_closure", "hard", probes=200).pattern == "hard-as-soft"
-    assert _diagnose("examples.flawed.torque_blind:force_closure", "hard", probes=200).pattern == "torque-blind"
+    assert (
+        _diagnose("examples.flawed.hard_as_soft:force_closure", "hard", probes=200).pattern
+        == "hard-as-soft"
+    )
+    assert (
+        _diagnose("examples.flawed.torque_blind:force_closure", "hard", probes=200).pattern
+        == "torque-blind"
+    )
 
 
 def test_a_correct_function_agrees():

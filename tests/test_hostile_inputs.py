@@ -22,13 +22,13 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from hostile import run_hostile  # noqa: E402
+from hostile import run_hostile
 
-from dualgrasp import config  # noqa: E402
-from dualgrasp.dual import gsi  # noqa: E402
-from dualgrasp.errors import InputError, ShapeError  # noqa: E402
-from dualgrasp.geometry import contacts, shapes  # noqa: E402
-from dualgrasp.io import files, mask, svg  # noqa: E402
+from dualgrasp import config
+from dualgrasp.dual import gsi
+from dualgrasp.errors import InputError, ShapeError
+from dualgrasp.geometry import contacts, shapes
+from dualgrasp.io import files, mask, svg
 
 SVG_NS = 'xmlns="http://www.w3.org/2000/svg"'
 #: Numpy's warnings are errors in every subprocess run here: none may reach the user.

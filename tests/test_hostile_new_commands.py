@@ -20,10 +20,10 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from hostile import run_hostile  # noqa: E402
+from hostile import run_hostile
 
-from dualgrasp import config  # noqa: E402
-from dualgrasp.cli import main  # noqa: E402
+from dualgrasp import config
+from dualgrasp.cli import main
 
 G2 = {"points": [[0, 0], [1, 0]], "normals": [[1, 0], [-1, 0]]}
 G3 = {"points": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "normals": [[1, 0, 0], [-1, 0, 0], [0, -1, 0]]}
@@ -177,6 +177,7 @@ def test_grasp_counts_are_bounded_at_their_caps(capsys, tmp_path, monkeypatch):
 
     def ring(n):
         return {"points": [[float(k), float(k * k)] for k in range(n)], "normals": [[1.0, 0.0]] * n}
+
     n_max = config.GRASP_MAX_GRASP_CONTACTS
     f = write(tmp_path, "n.json", json.dumps([ring(n_max + 1)]))
     refused(capsys, tmp_path, ["check", "--angle", "30", "--grasps", f], f"at most {n_max}")

@@ -177,7 +177,7 @@ def test_every_recorded_call_is_the_same_interpreted_and_compiled(recorded: tupl
 
 def test_a_kernel_is_interpreted_within_its_budget_and_compiled_past_it() -> None:
     @_jit.kernel
-    def twice(x, out):  # noqa: ANN001, ANN202
+    def twice(x, out):
         for k in range(len(x)):
             out[k] = 2.0 * x[k]
 
@@ -193,7 +193,7 @@ def test_a_kernel_is_interpreted_within_its_budget_and_compiled_past_it() -> Non
 
 def test_division_by_zero_interpreted_is_inf_and_nan_silently_as_compiled() -> None:
     @_jit.kernel
-    def ratio(x, y, out):  # noqa: ANN001, ANN202
+    def ratio(x, y, out):
         for k in range(len(x)):
             out[k] = x[k] / y[k]
 

@@ -49,7 +49,7 @@ def same(a: np.ndarray, b: np.ndarray) -> bool:
 # ----------------------------------------------------------------------------------------
 
 
-def ref_segments_intersect(a1, a2, b1, b2, rtol=seg.RTOL, with_point=True):  # noqa: ANN001, ANN201, PLR0913
+def ref_segments_intersect(a1, a2, b1, b2, rtol=seg.RTOL, with_point=True):
     ax, ay, a2x, a2y = a1[:, 0], a1[:, 1], a2[:, 0], a2[:, 1]
     bx, by, b2x, b2y = b1[:, 0], b1[:, 1], b2[:, 0], b2[:, 1]
     eax, eay, ebx, eby = a2x - ax, a2y - ay, b2x - bx, b2y - by
@@ -90,7 +90,7 @@ def ref_segments_intersect(a1, a2, b1, b2, rtol=seg.RTOL, with_point=True):  # n
     return hit, (point + 0.0 if with_point else None)
 
 
-def ref_coincident(p1, p2, rho=None):  # noqa: ANN001, ANN201
+def ref_coincident(p1, p2, rho=None):
     from dualgrasp.config import COINCIDENT_RTOL
 
     dx, dy = p2[:, 0] - p1[:, 0], p2[:, 1] - p1[:, 1]
@@ -100,14 +100,14 @@ def ref_coincident(p1, p2, rho=None):  # noqa: ANN001, ANN201
     return dx * dx + dy * dy <= (COINCIDENT_RTOL * scale) ** 2
 
 
-def ref_all_pairs(n, start=0, stop=None):  # noqa: ANN001, ANN201
+def ref_all_pairs(n, start=0, stop=None):
     total = n * (n - 1)
     stop = total if stop is None else min(stop, total)
     i, r = np.divmod(np.arange(start, stop, dtype=np.intp), max(n - 1, 1))
     return i, r + (r >= i)
 
 
-def ref_place(pb, nb, po, no, y_r):  # noqa: ANN001, ANN201
+def ref_place(pb, nb, po, no, y_r):
     c, s = nb[:, 0], nb[:, 1]
     dx, dy = po[:, 0] - pb[:, 0], po[:, 1] - pb[:, 1]
     P = np.stack([c * dx + s * dy, c * dy - s * dx + y_r], 1) + 0.0
@@ -115,21 +115,21 @@ def ref_place(pb, nb, po, no, y_r):  # noqa: ANN001, ANN201
     return P, nP
 
 
-def ref_line_to_point(X, e):  # noqa: ANN001, ANN201
+def ref_line_to_point(X, e):
     m = np.stack([-e[:, 1], e[:, 0]], 1)
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = 1.0 / (m[:, 0] * X[:, 0] + m[:, 1] * X[:, 1])
     return m * inv[:, None] + 0.0
 
 
-def ref_statuses(P, theta, y_r, corner_base, corner_other):  # noqa: ANN001, ANN201
+def ref_statuses(P, theta, y_r, corner_base, corner_other):
     # A corner first, then theta = 0 or P = R (coincident contacts; R = (0, y_R) once placed).
     c1, c2 = (np.broadcast_to(np.asarray(False if c is None else c, dtype=bool), (len(P),)) for c in (corner_base, corner_other))  # fmt: skip
     same_point = coincident(np.broadcast_to(np.array([0.0, y_r]), P.shape), P)
     return np.where(c1 | c2, dual.PairStatus.CORNER, np.where((theta == 0.0) | same_point, dual.PairStatus.DEGENERATE, dual.PairStatus.OK)).astype(np.int8)  # fmt: skip
 
 
-def ref_dual_test(p1, n1, p2, n2, theta, y_r=5.0, strict=False, corner_base=None, corner_other=None, detail=True):  # noqa: ANN001, ANN201, PLR0913  # fmt: skip
+def ref_dual_test(p1, n1, p2, n2, theta, y_r=5.0, strict=False, corner_base=None, corner_other=None, detail=True):  # fmt: skip
     """``dual_test`` as the chain of the paper's array steps it was before it ran one kernel per
     pair: every field of its DualResult, in the order (verdict, status, point, translation, b0,
     base_segment, other_segment, paper_rule_insufficient)."""
@@ -154,22 +154,22 @@ def ref_dual_test(p1, n1, p2, n2, theta, y_r=5.0, strict=False, corner_base=None
     return hit, status, point, np.where(unresolved, np.nan, tt), np.where(unresolved, 1.0 / y_r, b0), base, other, insufficient  # fmt: skip
 
 
-def ref_cross(a, b):  # noqa: ANN001, ANN201
+def ref_cross(a, b):
     return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
 
 
-def ref_in_double_cone(ell, X, n, theta, rtol):  # noqa: ANN001, ANN201
+def ref_in_double_cone(ell, X, n, theta, rtol):
     em, ep = dual.cone_edges(n, theta)
     x, y = X[:, 0], X[:, 1]
     Xh = (x, y, np.ones_like(x))
     u = (-em[:, 1], em[:, 0], x * em[:, 1] - y * em[:, 0])  # the edge lines X~ x (e, 0)
     v = (-ep[:, 1], ep[:, 0], x * ep[:, 1] - y * ep[:, 0])
 
-    def det(a, b, c):  # noqa: ANN001, ANN202
+    def det(a, b, c):
         d = ref_cross(b, c)
         return a[0] * d[0] + a[1] * d[1] + a[2] * d[2]
 
-    def norm(a):  # noqa: ANN001, ANN202
+    def norm(a):
         return np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
 
     da, db = det(ell, v, Xh), det(u, ell, Xh)
@@ -179,7 +179,7 @@ def ref_in_double_cone(ell, X, n, theta, rtol):  # noqa: ANN001, ANN201
     return da * db >= 0.0
 
 
-def ref_dual_projective(p1, n1, p2, n2, theta, y_r=5.0, corner_base=None, corner_other=None, rtol=seg.RTOL):  # noqa: ANN001, ANN201, PLR0913  # fmt: skip
+def ref_dual_projective(p1, n1, p2, n2, theta, y_r=5.0, corner_base=None, corner_other=None, rtol=seg.RTOL):  # fmt: skip
     """``dual_projective`` as the array steps it was: the fields as :func:`ref_dual_test`'s."""
     P, nP = dual.place(p1, n1, p2, n2, y_r)
     P, nP = P.reshape(-1, 2), nP.reshape(-1, 2)
@@ -204,7 +204,7 @@ def same_result(r: dual.DualResult, want: tuple[np.ndarray, ...]) -> list[str]:
     return [f for f, w in zip(DUAL_FIELDS, want, strict=True) if not (np.asarray(getattr(r, f)).tobytes() == np.asarray(w).tobytes() and same(getattr(r, f), w))]  # fmt: skip
 
 
-def ref_margins(th, a1, a2):  # noqa: ANN001, ANN201
+def ref_margins(th, a1, a2):
     b1, b2 = np.pi - a1, np.pi - a2
     return th - np.maximum(a1, b2), th - np.maximum(b1, a2), th - np.maximum(np.minimum(a1, b1), np.minimum(a2, b2))  # fmt: skip
 
@@ -399,7 +399,7 @@ def test_fused_closed_form_is_nguyen_margins_bit_for_bit() -> None:
 
 def test_a_kernel_without_a_source_file_compiles_uncached() -> None:
     namespace: dict = {}
-    exec("def double(x, out):\n    for k in range(len(x)):\n        out[k] = 2.0 * x[k]\n", namespace)  # noqa: S102  # fmt: skip
+    exec("def double(x, out):\n    for k in range(len(x)):\n        out[k] = 2.0 * x[k]\n", namespace)  # fmt: skip
     k = _jit.kernel(namespace["double"])
     out = np.empty(3)
     k(np.arange(3.0), out)

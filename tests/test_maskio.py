@@ -352,7 +352,9 @@ def test_bad_files(tmp_path):
         read_mask(not_npy)
     pickled = tmp_path / "obj.npy"
     np.save(pickled, np.array([{"a": 1}], dtype=object), allow_pickle=True)
-    with pytest.raises(InputError, match=r"obj\.npy: a \.npy mask holds booleans, integers or floats, not object"):
+    with pytest.raises(
+        InputError, match=r"obj\.npy: a \.npy mask holds booleans, integers or floats, not object"
+    ):
         read_mask(pickled)
     with pytest.raises(InputError, match="missing.png: cannot read file: No such file"):
         read_mask(tmp_path / "missing.png")

@@ -57,7 +57,10 @@ def test_degenerate_faces_are_dropped_and_counted(tmp_path):
     [
         (b"", "empty file"),
         (b"this is not a mesh\n", "no faces"),
-        (b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n", "zero volume"),  # fmt: skip
+        (
+            b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n",
+            "zero volume",
+        ),  # fmt: skip
     ],
 )
 def test_broken_files_are_one_line_errors(tmp_path, content, message, capsys):
@@ -89,9 +92,18 @@ def test_grasp_file_round_trip_and_errors(tmp_path):
     g = read_jaw_grasps(f)
     assert g.axis.tolist() == [[0, 1, 0]] and g.plane_normal.tolist() == [[0, 0, 1]]
     bad = [
-        ({"grasps": [{"point": [0, 0, 0], "axis": [1, 0, 0], "plane_normal": [1, 1, 0]}]}, "not perpendicular"),  # fmt: skip
-        ({"grasps": [{"point": [0, 0, 0], "axis": [0, 0, 0], "plane_normal": [0, 0, 1]}]}, "zero vector"),  # fmt: skip
-        ({"grasps": [{"point": [0, 0], "axis": [1, 0, 0], "plane_normal": [0, 0, 1]}]}, "list of 3 numbers"),  # fmt: skip
+        (
+            {"grasps": [{"point": [0, 0, 0], "axis": [1, 0, 0], "plane_normal": [1, 1, 0]}]},
+            "not perpendicular",
+        ),  # fmt: skip
+        (
+            {"grasps": [{"point": [0, 0, 0], "axis": [0, 0, 0], "plane_normal": [0, 0, 1]}]},
+            "zero vector",
+        ),  # fmt: skip
+        (
+            {"grasps": [{"point": [0, 0], "axis": [1, 0, 0], "plane_normal": [0, 0, 1]}]},
+            "list of 3 numbers",
+        ),  # fmt: skip
         ({"grasps": [{"axis": [1, 0, 0], "plane_normal": [0, 0, 1]}]}, "missing 'point'"),
         ({"grasps": []}, "non-empty list"),
     ]
@@ -122,9 +134,13 @@ def test_check_command_with_a_grasp_file(tmp_path, capsys):
 
 def test_sample_then_check_is_reproducible(tmp_path, capsys):
     f = tmp_path / "g.json"
-    assert main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f)]) == 0
+    assert (
+        main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f)]) == 0
+    )
     first = f.read_text()
-    assert main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f)]) == 2  # exists
+    assert (
+        main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f)]) == 2
+    )  # exists
     assert main(["mesh", "sample", "cylinder", "--grasps", "12", "--seed", "3", "--out", str(f), "--force"]) == 0  # fmt: skip
     assert f.read_text() == first and len(json.loads(first)["grasps"]) == 12
 

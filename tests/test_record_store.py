@@ -16,9 +16,9 @@ import pytest
 
 pytest.importorskip("trimesh")
 
-from dualgrasp._store import RecordSchema, RecordStore, record_checksum  # noqa: E402
-from dualgrasp.errors import InputError  # noqa: E402
-from dualgrasp.mesh.audit import AuditSpec, load_records, results_store, run_audit  # noqa: E402
+from dualgrasp._store import RecordSchema, RecordStore, record_checksum
+from dualgrasp.errors import InputError
+from dualgrasp.mesh.audit import AuditSpec, load_records, results_store, run_audit
 
 SPEC = AuditSpec(objects=("box", "cylinder"), half_angles=(20.0,), grasps=6, seed=1)
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from browser import CHROME_FLAGS, chromium  # noqa: E402
+from browser import CHROME_FLAGS, chromium
 
 from dualgrasp.compare.analysis import analyse
 from dualgrasp.dual import paper
@@ -237,12 +237,17 @@ def test_key_findings_in_words_with_their_numbers(tmp_path):
     f = findings(a.angles[0])
     r = a.angles[0]
     # Independent recount from the per-pair arrays.
-    assert f["gsi_positive_not_closure"] == int(((r.pair_gsi > 0) & (r.check.margin_rad <= 0)).sum())
+    assert f["gsi_positive_not_closure"] == int(
+        ((r.pair_gsi > 0) & (r.check.margin_rad <= 0)).sum()
+    )
     assert f["gsi_positive_not_closure"] > 0  # the L-shape is non-convex: sign-blind pairs
     write_report([a], tmp_path / "r")
     md = (tmp_path / "r" / "report.md").read_text()
     assert f"{f['gsi_positive_not_closure']} pairs have GSI > 0 but are not force closure" in md.replace("&gt;", ">")  # fmt: skip
-    assert f"{f['graspable_gsi_zero']} graspable pairs have GSI 0" in md or f["graspable_gsi_zero"] == 0
+    assert (
+        f"{f['graspable_gsi_zero']} graspable pairs have GSI 0" in md
+        or f["graspable_gsi_zero"] == 0
+    )
     assert "translation rule" in md
 
 
@@ -346,7 +351,12 @@ def test_page_in_headless_chromium(paper_report, evil_report, audit_report, tmp_
     ran = summary["shapes"][0]["angles"][0]["check"]["methods"]
     assert {f"method-{m}" for m in ran} | {f"cause-{c}" for c in summary["glossary"]["causes"]} <= page.defined  # fmt: skip
     audit_page = _acceptance(_open_in_chromium(audit_report / "index.html", profile))
-    assert {"method-dual", "method-closed_form", "method-lp", "cause-orientation"} <= audit_page.names
+    assert {
+        "method-dual",
+        "method-closed_form",
+        "method-lp",
+        "cause-orientation",
+    } <= audit_page.names
     shot = Path(__file__).resolve().parents[1] / "reports" / "screenshots"
     shot.mkdir(parents=True, exist_ok=True)
     subprocess.run(
@@ -379,7 +389,10 @@ def test_report_has_a_section_per_audited_method(tmp_path):
     au = summary["shapes"][0]["angles"][0]["audited"]["sb"]
     assert au["pattern"] == "sign-blind" and au["explained"] == 1.0
     page = (out / "index.html").read_text()
-    assert 'Audited method: <a class="method-name" href="#method-sb">sb</a>' in page and 'id="method-sb"' in page
+    assert (
+        'Audited method: <a class="method-name" href="#method-sb">sb</a>' in page
+        and 'id="method-sb"' in page
+    )
     assert any("audit" in p.name for p in (out / "figures").iterdir())
     md = (out / "report.md").read_text()
     assert "#### Audited method: sb" in md and "Diagnosis: **sign-blind**" in md

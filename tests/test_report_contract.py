@@ -24,7 +24,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from browser import CHROME_FLAGS, chromium  # noqa: E402
+from browser import CHROME_FLAGS, chromium
 
 from dualgrasp.compare.classify import CAUSES
 from dualgrasp.methods.registry import REGISTRY

@@ -112,7 +112,9 @@ def test_the_demo_under_other_kernels_is_the_committed_report(kernels, tmp_path)
     env.pop("SOURCE_DATE_EPOCH", None)
     r = subprocess.run([sys.executable, "-m", "dualgrasp"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)  # fmt: skip
     assert r.returncode == 0, r.stderr
-    assert "0.3808" in r.stdout and "0.3765" in r.stdout and "7.62" in r.stdout and "-1.1%" in r.stdout
+    assert (
+        "0.3808" in r.stdout and "0.3765" in r.stdout and "7.62" in r.stdout and "-1.1%" in r.stdout
+    )
     s = json.loads((tmp_path / "reports" / "paper" / "summary.json").read_text())
     assert s["provenance"]["date"] is None and s["timings"] is None
     assert s["provenance"]["command"] == "dualgrasp demo --samples 300"

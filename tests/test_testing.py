@@ -67,14 +67,17 @@ def test_not_strict_on_the_comb_passes_explained_causes():
 def test_unexplained_disagreements_fail_even_when_not_strict():
     from faulty import under
 
-    message = under("half-angle-as-full", """
+    message = under(
+        "half-angle-as-full",
+        """
         import json
         from dualgrasp.testing import assert_methods_agree
         try:
             assert_methods_agree("paper-quadrangle", 30, samples=40, methods="dual,closed_form")
         except AssertionError as exc:
             print(json.dumps(str(exc)))
-    """)
+    """,
+    )
     assert "unexplained" in message and "only unexplained ones fail" in message
     lines = message.splitlines()
     assert len([x for x in lines if x.startswith("  pair (")]) == 10 and "more" in lines[-1]

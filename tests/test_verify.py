@@ -65,7 +65,9 @@ def reduced_cases(tmp_path_factory):
 def reduced_run(reduced_cases):
     """The quick campaign cut down, through the same CLI: three cases (``--cases``), no
     faults and no random bulk (a budget of 0.01 s)."""
-    return verify_json("--quick", "--cases", str(reduced_cases), "--budget-s", "0.01", "--no-faults")
+    return verify_json(
+        "--quick", "--cases", str(reduced_cases), "--budget-s", "0.01", "--no-faults"
+    )
 
 
 # In the slow tier: the quick campaign takes minutes. (A reduced run of three cases, the

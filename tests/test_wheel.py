@@ -68,7 +68,17 @@ def venv(tmp_path_factory) -> dict[str, Path]:
             shutil.copy2(REPO / name, source / name)
     shutil.copytree(REPO / "src", source / "src", ignore=shutil.ignore_patterns("*.egg-info", "__pycache__", "*.pyc"))  # fmt: skip
     built = _run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-w", str(dist), str(source)],  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "-w",
+            str(dist),
+            str(source),
+        ],  # fmt: skip
         cwd=outside,
     )
     assert built.returncode == 0, built.stdout[-2000:] + built.stderr[-2000:]
@@ -77,7 +87,16 @@ def venv(tmp_path_factory) -> dict[str, Path]:
     assert made.returncode == 0, made.stderr[-2000:]
     python = env_dir / BIN / ("python.exe" if os.name == "nt" else "python")
     inst = _run(
-        [str(python), "-m", "pip", "install", "--no-deps", "--force-reinstall", "--no-index", str(wheel)],  # fmt: skip
+        [
+            str(python),
+            "-m",
+            "pip",
+            "install",
+            "--no-deps",
+            "--force-reinstall",
+            "--no-index",
+            str(wheel),
+        ],  # fmt: skip
         cwd=outside,
     )
     assert inst.returncode == 0, inst.stdout[-2000:] + inst.stderr[-2000:]
@@ -127,7 +146,18 @@ def test_the_console_script_checks_a_square(venv):
     script = venv["scripts"] / ("dualgrasp.exe" if os.name == "nt" else "dualgrasp")
     assert script.exists(), f"the wheel installed no console script at {script}"
     r = _run(
-        [str(script), "check", "square", "--angle", "30", "--samples", "20", "--methods", "dual,closed_form", "--json"],  # fmt: skip
+        [
+            str(script),
+            "check",
+            "square",
+            "--angle",
+            "30",
+            "--samples",
+            "20",
+            "--methods",
+            "dual,closed_form",
+            "--json",
+        ],  # fmt: skip
         cwd=venv["cwd"],
     )
     assert r.returncode == 0, r.stderr[-2000:]

@@ -21,13 +21,13 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from hostile import run_hostile  # noqa: E402
+from hostile import run_hostile
 
-from dualgrasp import config  # noqa: E402
-from dualgrasp.errors import InputError, ShapeError  # noqa: E402
-from dualgrasp.geometry import shapes  # noqa: E402
-from dualgrasp.geometry.segments import segments_intersect  # noqa: E402
-from dualgrasp.io import files, mask  # noqa: E402
+from dualgrasp import config
+from dualgrasp.errors import InputError, ShapeError
+from dualgrasp.geometry import shapes
+from dualgrasp.geometry.segments import segments_intersect
+from dualgrasp.io import files, mask
 
 #: Numpy's warnings are errors in every subprocess run here: none may reach the user.
 STRICT = {"PYTHONWARNINGS": "error::RuntimeWarning"}

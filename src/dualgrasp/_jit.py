@@ -251,7 +251,7 @@ def source_digest(root: Path) -> str:
 
 
 @kernel
-def nan_max(a, b):  # noqa: ANN001, ANN201
+def nan_max(a, b):
     """``max(a, b)``, NaN if either is NaN, as ``np.maximum`` (a kernel).
 
     Examples
@@ -263,7 +263,7 @@ def nan_max(a, b):  # noqa: ANN001, ANN201
 
 
 @kernel
-def nan_min(a, b):  # noqa: ANN001, ANN201
+def nan_min(a, b):
     """``min(a, b)``, NaN if either is NaN, as ``np.minimum`` (a kernel).
 
     Examples

@@ -24,6 +24,7 @@ from dualgrasp.config import DEFAULT_SLICE, default_workers
 
 __all__ = ["spans", "run_sliced", "default_workers", "DEFAULT_SLICE"]
 
+
 def spans(total: int, size: int) -> list[tuple[int, int]]:
     """``[(0, size), (size, 2 size), ...]`` covering ``range(total)``.
 

@@ -712,7 +712,7 @@ def _memory(shape: Any, theta: float) -> dict[str, float]:
 
 
 def _warm() -> None:
-    import dualgrasp.audit.run  # noqa: F401 - imports numpy, scipy, clarabel on the worker
+    import dualgrasp.audit.run  # imports numpy, scipy, clarabel on the worker
     import dualgrasp.closure.clarabel_backend  # noqa: F401
 
 

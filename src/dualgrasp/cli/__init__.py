@@ -63,7 +63,7 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr and exit status 2."""
 
-    def error(self, message: str) -> None:  # noqa: D102 - argparse API
+    def error(self, message: str) -> None:  # argparse API
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
@@ -105,7 +105,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         format="%(levelname)s %(name)s: %(message)s",
     )
     for handler in logging.getLogger().handlers:  # names from inputs reach log lines too
-        handler.setFormatter(SafeFormatter(handler.formatter._fmt if handler.formatter else None))  # noqa: SLF001
+        handler.setFormatter(SafeFormatter(handler.formatter._fmt if handler.formatter else None))
     if args.command is None:
         parser.print_help()
         return 0
@@ -178,8 +178,8 @@ def _drop_unwritable_stdout() -> None:
 
 
 def _available(parser: argparse.ArgumentParser) -> set[str]:
-    for action in parser._actions:  # noqa: SLF001 - argparse keeps sub-parsers here
-        if isinstance(action, argparse._SubParsersAction):  # noqa: SLF001
+    for action in parser._actions:  # argparse keeps sub-parsers here
+        if isinstance(action, argparse._SubParsersAction):
             return set(action.choices)
     return set()
 

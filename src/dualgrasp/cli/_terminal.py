@@ -49,38 +49,38 @@ class SafeStream(io.TextIOBase):
     def __init__(self, raw: Any) -> None:
         self._raw = raw
 
-    def write(self, text: str) -> int:  # noqa: D102 - io API
+    def write(self, text: str) -> int:  # io API
         self._raw.write(safe_text(text))
         return len(text)
 
-    def flush(self) -> None:  # noqa: D102 - io API
+    def flush(self) -> None:  # io API
         self._raw.flush()
 
-    def isatty(self) -> bool:  # noqa: D102 - io API
+    def isatty(self) -> bool:  # io API
         try:
             return bool(getattr(self._raw, "isatty", lambda: False)())
         except ValueError:  # the stream under it was closed (a test's capture, at exit)
             return False
 
     @property
-    def closed(self) -> bool:  # type: ignore[override]  # noqa: D102 - io API
+    def closed(self) -> bool:  # type: ignore[override]  # io API
         # Whoever kept a reference to this wrapper (colorama keeps sys.stdout at import)
         # sees the state of the stream under it.
         return bool(getattr(self._raw, "closed", False))
 
-    def fileno(self) -> int:  # noqa: D102 - io API
+    def fileno(self) -> int:  # io API
         return int(self._raw.fileno())
 
     @property
-    def encoding(self) -> str:  # type: ignore[override]  # noqa: D102 - io API
+    def encoding(self) -> str:  # type: ignore[override]  # io API
         return str(getattr(self._raw, "encoding", "utf-8"))
 
-    def writable(self) -> bool:  # noqa: D102 - io API
+    def writable(self) -> bool:  # io API
         return True
 
 
 class SafeFormatter(logging.Formatter):
     """A log formatter whose lines are :func:`safe_text` (a logged name escapes nothing)."""
 
-    def format(self, record: logging.LogRecord) -> str:  # noqa: D102 - logging API
+    def format(self, record: logging.LogRecord) -> str:  # logging API
         return safe_text(super().format(record))

@@ -102,7 +102,9 @@ def run(args: argparse.Namespace) -> int:
     if want_mu and angles is None:
         return _run_min_mu_only(args)
     if angles is None:
-        raise InputError("one of the arguments --angle --mu is required (or --min-mu alone: mu* only)")
+        raise InputError(
+            "one of the arguments --angle --mu is required (or --min-mu alone: mu* only)"
+        )
     for deg in [angles] if isinstance(angles, int | float) else list(angles or ()):
         # past GRASP_MAX_MU the cone is numerically a half-space: say so in the user's terms
         if math.tan(math.radians(deg)) > GRASP_MAX_MU:
@@ -248,7 +250,9 @@ def _print_summary(cc, limit: int, failures: int = 20) -> None:
         print("  all methods agree on every grasp")
     print(f"  unexplained: {cc.unexplained}")
     for d in cc.disagreements(limit):
-        v = " ".join(f"{k}={'-' if x is None else 'Y' if x else 'n'}" for k, x in d["verdicts"].items())
+        v = " ".join(
+            f"{k}={'-' if x is None else 'Y' if x else 'n'}" for k, x in d["verdicts"].items()
+        )
         print(f"    grasp {d['grasp']} (n={d['n']}, mu={d['mu']:.3g}): {d['cause']}; {v}")
     for note in list(b.notes)[:limit] + list(cc.notes):
         print(f"  note: {note}")

@@ -61,8 +61,12 @@ def _grasp_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"grasps to sample (default {MESH_GRASPS})")  # fmt: skip
     g.add_argument("--sampler", choices=SAMPLERS, default="mixed", help="antipodal (Dex-Net style), uniform over axes, or half each (default)")  # fmt: skip
     g.add_argument("--sampling-mu", type=sampling_mu, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
-    g.add_argument("--seed", type=seed_value, default=MESH_SEED, help=f"sampler seed (default {MESH_SEED})")
-    g.add_argument("--grasp-file", metavar="FILE", help="your own grasps (JSON) instead of sampling")
+    g.add_argument(
+        "--seed", type=seed_value, default=MESH_SEED, help=f"sampler seed (default {MESH_SEED})"
+    )
+    g.add_argument(
+        "--grasp-file", metavar="FILE", help="your own grasps (JSON) instead of sampling"
+    )
     g.add_argument("--normals", choices=("face", "vertex"), default="face", help="contact normals: the hit face's or interpolated vertex normals")  # fmt: skip
 
 

@@ -120,27 +120,27 @@ def _chord_angles_into(dx: FloatArray, dy: FloatArray, n1x: FloatArray, n1y: Flo
 
 
 @kernel
-def _chord_terms_kernel(dx, dy, n1x, n1y, n2x, n2y, c1, d1, c2, d2):  # noqa: ANN001, ANN202, PLR0913
+def _chord_terms_kernel(dx, dy, n1x, n1y, n2x, n2y, c1, d1, c2, d2):
     for k in range(len(dx)):
         c1[k], d1[k] = _chord_terms1(dx[k], dy[k], n1x[k], n1y[k])
         c2[k], d2[k] = _chord_terms1(dx[k], dy[k], n2x[k], n2y[k])
 
 
 @kernel
-def _chord_terms1(dx, dy, nx, ny):  # noqa: ANN001, ANN202
+def _chord_terms1(dx, dy, nx, ny):
     # The arguments of a = arctan2(|d x n|, d . n).
     return abs(dx * ny - dy * nx), dx * nx + dy * ny
 
 
 @kernel
-def _margins_kernel(th, a1, a2, squeeze, spread, dual):  # noqa: ANN001, ANN202, PLR0913
+def _margins_kernel(th, a1, a2, squeeze, spread, dual):
     # The two-sided Nguyen margins and the sign-blind margin of every pair.
     for k in range(len(a1)):
         squeeze[k], spread[k], dual[k] = _margins1(th, a1[k], a2[k])
 
 
 @kernel
-def _margins1(th, a1, a2):  # noqa: ANN001, ANN202
+def _margins1(th, a1, a2):
     # The one implementation of the two-sided Nguyen margins and the sign-blind margin
     # (docs/method.md#fact-1, #oracles). angle(-d, n) = pi - angle(d, n): exact to ~4e-16 rad,
     # saves two arctan2 per pair.
@@ -176,20 +176,20 @@ def mode_margins(theta: ArrayLike, a1: ArrayLike, a2: ArrayLike, mode: str = "an
 
 
 @kernel
-def _mode_margins_kernel(th, a1, a2, mode, out):  # noqa: ANN001, ANN202
+def _mode_margins_kernel(th, a1, a2, mode, out):
     for k in range(len(out)):
         squeeze, spread, _ = _margins1(th[k], a1[k], a2[k])
         out[k] = _mode1(squeeze, spread, mode)
 
 
 @kernel
-def _mode_kernel(squeeze, spread, mode, out):  # noqa: ANN001, ANN202
+def _mode_kernel(squeeze, spread, mode, out):
     for k in range(len(out)):
         out[k] = _mode1(squeeze[k], spread[k], mode)
 
 
 @kernel
-def _mode1(squeeze, spread, mode):  # noqa: ANN001, ANN202
+def _mode1(squeeze, spread, mode):
     # The one mode rule (docs/method.md#oracles): the margin of the orientation the mode
     # allows, the better of the two for "any". mode: its index in MODES ("any", "squeeze",
     # "spread").
@@ -197,7 +197,7 @@ def _mode1(squeeze, spread, mode):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _verdict1(margin, degenerate):  # noqa: ANN001, ANN202
+def _verdict1(margin, degenerate):
     # The one verdict rule of the closed form (docs/method.md#oracles): 1 where the margin
     # is > 0, 0 where not (NaN included), -1 on degenerate pairs. `_sign1` finds the same
     # sign without the margin where the pair's dots and crosses decide it.
@@ -205,7 +205,7 @@ def _verdict1(margin, degenerate):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _inside1(q, c, cos_t, sin_t):  # noqa: ANN001, ANN202
+def _inside1(q, c, cos_t, sin_t):
     # Whether angle(d, n) < theta, from q = d . n and c = |d x n| (docs/method.md#fc-dots-crosses):
     # q sin(theta) - c cos(theta) = |d||n| sin(theta - angle), so its sign answers. 1 yes,
     # -1 no, 0 within VERDICT_GUARD (|q| + c) of a tie, where the arctan2 of the margin
@@ -216,7 +216,7 @@ def _inside1(q, c, cos_t, sin_t):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _sign1(dx, dy, n1x, n1y, n2x, n2y, cos_t, sin_t, mode):  # noqa: ANN001, ANN202, PLR0913
+def _sign1(dx, dy, n1x, n1y, n2x, n2y, cos_t, sin_t, mode):
     # The sign of `_mode1`'s margin (1 closes, -1 not) from two dots and two crosses, or 0
     # where only the margin can tell. Squeezing needs angle(d, n1) and angle(-d, n2) below
     # theta, spreading angle(-d, n1) and angle(d, n2) (three-valued and / or).
@@ -232,7 +232,7 @@ def _sign1(dx, dy, n1x, n1y, n2x, n2y, cos_t, sin_t, mode):  # noqa: ANN001, ANN
 
 
 @kernel
-def _and3(a, b):  # noqa: ANN001, ANN202
+def _and3(a, b):
     return -1 if (a < 0 or b < 0) else (1 if (a > 0 and b > 0) else 0)
 
 
@@ -574,7 +574,7 @@ def mode_epsilon(eps: FloatArray, verdict: NDArray[np.int8], mode: str) -> Float
 
 
 @kernel
-def _verdict_kernel(margin, degenerate, out):  # noqa: ANN001, ANN202
+def _verdict_kernel(margin, degenerate, out):
     for k in range(len(out)):
         out[k] = _verdict1(margin[k], degenerate[k])
 
@@ -665,7 +665,7 @@ def verdict_margins(
 
 
 @kernel
-def _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2):  # noqa: ANN001, ANN202, PLR0913
+def _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2):
     # The contacts of pair k gathered, d = p2 - p1, and the chord angles' arguments.
     for k in range(len(i)):
         a, b = i[k], j[k]
@@ -675,7 +675,7 @@ def _gather_terms_kernel(px, py, nx, ny, i, j, c1, d1, c2, d2):  # noqa: ANN001,
 
 
 @kernel
-def _verdicts_kernel(px, py, i, j, a1, a2, th, rho, mode, all_degenerate, rtol, margin, dual, verdict, degenerate):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+def _verdicts_kernel(px, py, i, j, a1, a2, th, rho, mode, all_degenerate, rtol, margin, dual, verdict, degenerate):  # fmt: skip
     # The margins in the mode, NaN on coincident contacts (`coincident`), and the verdict;
     # degenerate pairs: coincident, or theta = 0.
     for k in range(len(i)):
@@ -742,7 +742,7 @@ def closure_verdicts(
 
 
 @kernel
-def _sign_verdicts_kernel(px, py, nx, ny, i, j, cos_t, sin_t, rho, mode, all_degenerate, rtol, verdict, degenerate):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+def _sign_verdicts_kernel(px, py, nx, ny, i, j, cos_t, sin_t, rho, mode, all_degenerate, rtol, verdict, degenerate):  # fmt: skip
     # `_verdicts_kernel`'s degenerate flags and verdicts, the sign from `_sign1`; pairs it
     # cannot call are marked _BY_MARGIN and counted.
     near = 0
@@ -797,7 +797,7 @@ def closes_xy(
 
 
 @kernel
-def _sign_xy_kernel(x1, y1, a1, b1, x2, y2, a2, b2, cos_t, sin_t, mode, sign):  # noqa: ANN001, ANN202, PLR0913
+def _sign_xy_kernel(x1, y1, a1, b1, x2, y2, a2, b2, cos_t, sin_t, mode, sign):
     near = 0
     for k in range(len(sign)):
         sign[k] = _sign1(x2[k] - x1[k], y2[k] - y1[k], a1[k], b1[k], a2[k], b2[k], cos_t[k], sin_t[k], mode)  # fmt: skip

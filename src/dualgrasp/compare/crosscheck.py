@@ -597,11 +597,10 @@ class CrossCheck:
 # --------------------------------------------------------------------------------------
 
 
-
-
 # --------------------------------------------------------------------------------------
 # Choosing the methods
 # --------------------------------------------------------------------------------------
+
 
 def resolve_methods(methods: Sequence[str] | str | None, backend: str = "direct") -> list[str]:
     """The method names to run, from ``--methods`` and the backend choice (``--solver``).

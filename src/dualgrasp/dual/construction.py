@@ -257,13 +257,13 @@ class DualScratch:
 
 
 @kernel
-def _place_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, px, py, nx, ny):  # noqa: ANN001, ANN202, PLR0913
+def _place_kernel(pbx, pby, c, s, pox, poy, nox, noy, y_r, px, py, nx, ny):
     for k in range(len(px)):
         px[k], py[k], nx[k], ny[k] = _place1(pbx[k], pby[k], c[k], s[k], pox[k], poy[k], nox[k], noy[k], y_r)  # fmt: skip
 
 
 @kernel
-def _place1(pbx, pby, c, s, pox, poy, nox, noy, y_r):  # noqa: ANN001, ANN202, PLR0913
+def _place1(pbx, pby, c, s, pox, poy, nox, noy, y_r):
     # n_base = (c, s) = (cos, sin) of its angle. Rotation by -angle(n_base):
     # (x, y) -> (c x + s y, -s x + c y); then R to (0, y_R). + 0.0 turns -0.0 into 0.0.
     dx, dy = pox - pbx, poy - pby
@@ -286,13 +286,13 @@ def cone_edges(n: ArrayLike, theta: float) -> tuple[Array, Array]:
 
 
 @kernel
-def _edges_kernel(nx, ny, c, s, mx, my, px, py):  # noqa: ANN001, ANN202, PLR0913
+def _edges_kernel(nx, ny, c, s, mx, my, px, py):
     for k in range(len(nx)):
         mx[k], my[k], px[k], py[k] = _edges1(nx[k], ny[k], c, s)
 
 
 @kernel
-def _edges1(nx, ny, c, s):  # noqa: ANN001, ANN202
+def _edges1(nx, ny, c, s):
     # c n -/+ s t with t = rot90(n) = (-n_y, n_x): the -theta edge, then the +theta edge.
     cx, cy, sx, sy = c * nx, c * ny, s * nx, s * ny
     return cx + sy, cy - sx, cx - sy, cy + sx
@@ -319,13 +319,13 @@ def line_to_point(X: ArrayLike, e: ArrayLike) -> Array:
 
 
 @kernel
-def _image_kernel(x, y, ex, ey, a, b):  # noqa: ANN001, ANN202
+def _image_kernel(x, y, ex, ey, a, b):
     for k in range(len(x)):
         a[k], b[k] = _image1(x[k], y[k], ex[k], ey[k])
 
 
 @kernel
-def _image1(x, y, ex, ey):  # noqa: ANN001, ANN202
+def _image1(x, y, ex, ey):
     mx, my = -ey, ex  # m = rot90(e), the line's normal
     inv = 1.0 / (mx * x + my * y)  # eq. (2): (a, b) = m / (m . X); inf at the origin
     return mx * inv + 0.0, my * inv + 0.0  # -0.0 to 0.0
@@ -364,13 +364,13 @@ def _wrap_half(x: Array) -> Array:
 
 
 @kernel
-def _wrap_kernel(x, out):  # noqa: ANN001, ANN202
+def _wrap_kernel(x, out):
     for k in range(len(x)):
         out[k] = _wrap1(x[k])
 
 
 @kernel
-def _wrap1(x):  # noqa: ANN001, ANN202
+def _wrap1(x):
     # A line angle, wrapped to (-pi/2, pi/2].
     return x - math.pi * np.ceil((x - 0.5 * math.pi) / math.pi)
 
@@ -405,13 +405,13 @@ def _cos2(angle: float) -> float:
 
 
 @kernel
-def _in_cone_kernel(qx, qy, nx, ny, cc, out):  # noqa: ANN001, ANN202
+def _in_cone_kernel(qx, qy, nx, ny, cc, out):
     for k in range(len(qx)):
         out[k] = _in_cone1(qx[k], qy[k], nx[k], ny[k], cc)
 
 
 @kernel
-def _in_cone1(qx, qy, nx, ny, cc):  # noqa: ANN001, ANN202
+def _in_cone1(qx, qy, nx, ny, cc):
     # |angle(OQ, normal line)| <= theta + margin  <=>  (Q . n)^2 >= cos^2(theta + margin) |Q|^2
     qn = qx * nx + qy * ny
     qq = qx * qx + qy * qy
@@ -481,7 +481,7 @@ def _aims(theta: float) -> tuple[float, float, float]:
 
 
 @kernel
-def _translate_kernel(px, py, nx, ny, need, theta, trigger, target, y_r, strict, t, unresolved, insufficient):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+def _translate_kernel(px, py, nx, ny, need, theta, trigger, target, y_r, strict, t, unresolved, insufficient):  # fmt: skip
     for k in range(len(px)):
         if need[k]:
             t[k], unresolved[k], insufficient[k] = _translate1(px[k], py[k], nx[k], ny[k], theta, trigger, target, y_r, strict)  # fmt: skip
@@ -490,7 +490,7 @@ def _translate_kernel(px, py, nx, ny, need, theta, trigger, target, y_r, strict,
 
 
 @kernel(inline=True)
-def _translate1(x, y, nx, ny, theta, trigger, target, y_r, strict):  # noqa: ANN001, ANN202, PLR0913
+def _translate1(x, y, nx, ny, theta, trigger, target, y_r, strict):
     # docs/method.md#translation-rule, for one placed pair P = (x, y), normal (nx, ny), whose
     # cone holds a line through the origin: the y-translation t, whether none is admissible
     # (unresolved), and whether the paper's way had none (insufficient). Q = P + (0, t) has
@@ -520,7 +520,7 @@ def _translate1(x, y, nx, ny, theta, trigger, target, y_r, strict):  # noqa: ANN
 
 
 @kernel(inline=True)
-def _way1(x, y, a0, d, sg, theta, trigger, target, y_r):  # noqa: ANN001, ANN202, PLR0913
+def _way1(x, y, a0, d, sg, theta, trigger, target, y_r):
     # One way (sg = +1 toward growing alpha): the t that lands alpha `target` beyond the edge
     # the cone is left by (or half way to the vertical, if nearer), and whether that way has
     # room before t runs to infinity. Where R would reach the origin (y_R + t = 0, which also
@@ -539,7 +539,7 @@ def _way1(x, y, a0, d, sg, theta, trigger, target, y_r):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _within(v, rel, x, y, y_r):  # noqa: ANN001, ANN202
+def _within(v, rel, x, y, y_r):
     # v <= rel * max(|P|, |y_R|), P = (x, y): the cheap bound 2 (|x| + |y| + |y_R|) of the
     # scale first (most pairs are far from the threshold), libm's hypot only near it.
     return v <= rel * (2.0 * (abs(x) + abs(y) + abs(y_r))) and v <= rel * max(np.hypot(x, y), abs(y_r))  # fmt: skip
@@ -560,7 +560,7 @@ _OK, _ORIGIN, _CORNER, _DEGENERATE = (int(PairStatus[n]) for n in ("OK", "ORIGIN
 
 
 @kernel
-def _status1(corner1, corner2, all_degenerate, coincident_):  # noqa: ANN001, ANN202
+def _status1(corner1, corner2, all_degenerate, coincident_):
     # A corner first (its normal is undefined), then theta = 0 or coincident contacts.
     if corner1 or corner2:
         return _CORNER
@@ -623,7 +623,7 @@ def _front_at(
 
 
 @kernel(inline=True)
-def _front1(cx, cy, cnx, cny, corner, a, b, y_r, all_degenerate, cc, crtol):  # noqa: ANN001, ANN202, PLR0913
+def _front1(cx, cy, cnx, cny, corner, a, b, y_r, all_degenerate, cc, crtol):
     # Step 1 and step 2's test for the pair (base contact a, other b): `place`, the status
     # (a corner, theta = 0, or P at R = (0, y_R): coincident contacts) and `origin_in_cone`
     # with the trigger's margin. Returns P, nP, the status and whether P needs translating.
@@ -633,14 +633,14 @@ def _front1(cx, cy, cnx, cny, corner, a, b, y_r, all_degenerate, cc, crtol):  # 
 
 
 @kernel
-def _front_kernel(cx, cy, cnx, cny, corner, i, j, y_r, all_degenerate, cc, crtol, px, py, nx, ny, status, need):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+def _front_kernel(cx, cy, cnx, cny, corner, i, j, y_r, all_degenerate, cc, crtol, px, py, nx, ny, status, need):  # fmt: skip
     # `dual_test`: `_front1` per pair (base contact i[k], other j[k]), everything kept.
     for k in range(len(px)):
         px[k], py[k], nx[k], ny[k], status[k], need[k] = _front1(cx, cy, cnx, cny, corner, i[k], j[k], y_r, all_degenerate, cc, crtol)  # fmt: skip
 
 
 @kernel
-def _verdicts_kernel(cx, cy, cnx, cny, corner, i, j, y_r, all_degenerate, cc, crtol, theta, trigger, target, strict, tan_t, c, s, rtol, status, verdict, insufficient):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+def _verdicts_kernel(cx, cy, cnx, cny, corner, i, j, y_r, all_degenerate, cc, crtol, theta, trigger, target, strict, tan_t, c, s, rtol, status, verdict, insufficient):  # fmt: skip
     # `dual_verdicts`: the whole test per pair, `_front1`, `_translate1` where the cone holds
     # a line through the origin, `_back1`; nothing but the verdict, status and flag is written.
     for k in range(len(i)):
@@ -670,7 +670,7 @@ def _cone(theta: float) -> tuple[float, float, float]:
 # Inlined into both loops: too large for LLVM's inliner, and as a call per pair the verdict
 # loop was 15-20 % slower than the loop written out before it.
 @kernel(inline=True)
-def _back1(px, py, nx, ny, t, bad, status, y_r, tan_t, c, s, rtol, with_point):  # noqa: ANN001, ANN202, PLR0913
+def _back1(px, py, nx, ny, t, bad, status, y_r, tan_t, c, s, rtol, with_point):
     # Steps 3 and 4 for one placed pair, P = (px, py) with normal (nx, ny), the one
     # implementation of both dual tests: Q = P + (0, t) (t = 0 where the translation is
     # unresolved, whose verdict is refused), R' and P' by the dual map (eqs. (1)-(2)), Fact 1
@@ -694,7 +694,7 @@ def _back1(px, py, nx, ny, t, bad, status, y_r, tan_t, c, s, rtol, with_point): 
 
 
 @kernel
-def _back_detail_kernel(px, py, nx, ny, t, unresolved, y_r, tan_t, c, s, rtol, status, verdict, with_point, hit, qa, qb, tr, b0, ra1, rb1, ra2, rb2, oa1, ob1, oa2, ob2):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+def _back_detail_kernel(px, py, nx, ny, t, unresolved, y_r, tan_t, c, s, rtol, status, verdict, with_point, hit, qa, qb, tr, b0, ra1, rb1, ra2, rb2, oa1, ob1, oa2, ob2):  # fmt: skip
     # `dual_test`: `_back1` per pair, everything kept (the point only `with_point`). At an
     # unresolved pair the translation and P' are unknown (NaN); b0 is 1 / y_R (t = 0).
     nan = math.nan
@@ -713,7 +713,7 @@ def _back_detail_kernel(px, py, nx, ny, t, unresolved, y_r, tan_t, c, s, rtol, s
 
 
 @kernel
-def _lift1(py, t, y_r, tan_t):  # noqa: ANN001, ANN202
+def _lift1(py, t, y_r, tan_t):
     # Q = P + (0, t); R' (section 3.2) is horizontal at b0 = 1 / (y_R + t), symmetric about
     # the b-axis: a in [-b0 tan(theta), b0 tan(theta)]. Returns Q_y, b0, b0 tan(theta).
     b = 1.0 / (y_r + t)
@@ -721,7 +721,7 @@ def _lift1(py, t, y_r, tan_t):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _finite4(a1, b1, a2, b2):  # noqa: ANN001, ANN202
+def _finite4(a1, b1, a2, b2):
     return math.isfinite(a1) and math.isfinite(b1) and math.isfinite(a2) and math.isfinite(b2)
 
 
@@ -899,7 +899,7 @@ def _projective(
 # Inlined into both loops: as a call per pair the verdict loop no longer vectorised (2.4
 # times slower).
 @kernel(inline=True)
-def _projective1(px, py, nx, ny, y_r, rmx, rmy, rpx, rpy, c, s, rtol, status):  # noqa: ANN001, ANN202, PLR0913
+def _projective1(px, py, nx, ny, y_r, rmx, rmy, rpx, rpy, c, s, rtol, status):
     # One placed pair, the one implementation of the projective test: the line RP (R~ x P~,
     # R = (0, y_R)) in R's double cone (normal +x, edge directions (rmx, rmy), (rpx, rpy))
     # and in P's. Returns the verdict (1, 0, or -1 where the status is not OK), the
@@ -913,7 +913,7 @@ def _projective1(px, py, nx, ny, y_r, rmx, rmy, rpx, rpy, c, s, rtol, status):  
 
 
 @kernel
-def _projective_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict):  # noqa: ANN001, ANN202, PLR0913
+def _projective_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict):
     # `dual_projective_verdicts`: `_projective1` per pair, its verdict kept.
     rmx, rmy, rpx, rpy = _edges1(1.0, 0.0, c, s)
     for k in range(len(px)):
@@ -921,7 +921,7 @@ def _projective_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict):  # noq
 
 
 @kernel
-def _projective_detail_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict, hit, qa, qb, ra1, rb1, ra2, rb2, oa1, ob1, oa2, ob2):  # noqa: ANN001, ANN202, PLR0913  # fmt: skip
+def _projective_detail_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict, hit, qa, qb, ra1, rb1, ra2, rb2, oa1, ob1, oa2, ob2):  # fmt: skip
     # `dual_projective`: `_projective1` per pair, and the segments of `cone_segment`.
     nan = math.nan
     rmx, rmy, rpx, rpy = _edges1(1.0, 0.0, c, s)
@@ -950,23 +950,23 @@ def _projective_detail_kernel(px, py, nx, ny, y_r, c, s, rtol, status, verdict, 
 
 
 @kernel
-def _cross1(a0, a1, a2, b0, b1, b2):  # noqa: ANN001, ANN202
+def _cross1(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
 @kernel
-def _det1(a0, a1, a2, b0, b1, b2, c0, c1, c2):  # noqa: ANN001, ANN202, PLR0913
+def _det1(a0, a1, a2, b0, b1, b2, c0, c1, c2):
     d0, d1, d2 = _cross1(b0, b1, b2, c0, c1, c2)
     return a0 * d0 + a1 * d1 + a2 * d2
 
 
 @kernel
-def _norm1(a0, a1, a2):  # noqa: ANN001, ANN202
+def _norm1(a0, a1, a2):
     return np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
 
 
 @kernel
-def _in_double_cone1(l0, l1, l2, x, y, emx, emy, epx, epy, rtol):  # noqa: ANN001, ANN202, PLR0913
+def _in_double_cone1(l0, l1, l2, x, y, emx, emy, epx, epy, rtol):
     # ell = alpha u + beta v with u, v the edge lines (X~ x (e, 0)); inside (either sign) iff
     # alpha beta >= 0, i.e. det[ell, v, X~] det[u, ell, X~] >= 0.
     u0, u1, u2 = -emy, emx, x * emy - y * emx

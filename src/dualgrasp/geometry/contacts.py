@@ -28,7 +28,17 @@ from dualgrasp.config import CORNER_CLEARANCE, MAX_COORDINATE, check_work
 from dualgrasp.errors import ContactError, InputError
 from dualgrasp.geometry.shapes import Shape
 
-__all__ = ["ContactPairs", "Contacts", "check_sample_count", "sample", "at", "from_pairs", "all_pairs", "pair_count", "columns"]
+__all__ = [
+    "ContactPairs",
+    "Contacts",
+    "check_sample_count",
+    "sample",
+    "at",
+    "from_pairs",
+    "all_pairs",
+    "pair_count",
+    "columns",
+]
 
 #: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their evaluation (s, p, n,
 #: the shape's temporaries): bounds ``n`` before anything is allocated.
@@ -265,7 +275,7 @@ def all_pairs(
 
 
 @kernel
-def _pairs_kernel(row, start, i, j):  # noqa: ANN001, ANN202
+def _pairs_kernel(row, start, i, j):
     # Pair k is (k // row, r + (r >= i)) with r = k % row (the diagonal skipped); counted
     # up from start's quotient and remainder instead of one division per pair.
     a, r = start // row, start % row

@@ -93,7 +93,7 @@ def coincident(
 
 
 @kernel
-def _coincident_kernel(p1x, p1y, p2x, p2y, rho, with_rho, rtol, out):  # noqa: ANN001, ANN202, PLR0913
+def _coincident_kernel(p1x, p1y, p2x, p2y, rho, with_rho, rtol, out):
     m = len(out)
     # Length 1 broadcasts (one point against many), as numpy would.
     a, b = len(p1x) == m, len(p2x) == m
@@ -103,7 +103,7 @@ def _coincident_kernel(p1x, p1y, p2x, p2y, rho, with_rho, rtol, out):  # noqa: A
 
 
 @kernel
-def coincident1(x1, y1, x2, y2, rho, with_rho, rtol):  # noqa: ANN001, ANN201, PLR0913
+def coincident1(x1, y1, x2, y2, rho, with_rho, rtol):
     """One pair of :func:`coincident` (a kernel: the dual test's fused kernel calls it)."""
     dx, dy = x2 - x1, y2 - y1
     dist2 = dx * dx + dy * dy

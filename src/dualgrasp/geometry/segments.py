@@ -93,7 +93,7 @@ def _length_times(ex: float, ey: float, tol: float, oa: float, ob: float) -> flo
 
 
 @kernel
-def _intersect_kernel(ax, ay, a2x, a2y, bx, by, b2x, b2y, rtol, with_point, hit, px, py):  # noqa: ANN001, ANN202, PLR0913
+def _intersect_kernel(ax, ay, a2x, a2y, bx, by, b2x, b2y, rtol, with_point, hit, px, py):
     for k in range(len(ax)):
         hit[k], qx, qy = intersect1(ax[k], ay[k], a2x[k], a2y[k], bx[k], by[k], b2x[k], b2y[k], rtol, with_point)  # fmt: skip
         if with_point:
@@ -102,7 +102,7 @@ def _intersect_kernel(ax, ay, a2x, a2y, bx, by, b2x, b2y, rtol, with_point, hit,
 
 # Long on purpose: the whole predicate, for one pair.
 @kernel
-def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):  # noqa: ANN001, ANN201, PLR0913, PLR0915
+def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):
     """One pair of :func:`segments_intersect`: ``(hit, x, y)``, the point NaN unless asked
     for and found (a kernel: the dual test's fused kernel calls it too)."""
     # The max and min propagate NaN, as np.maximum and np.minimum do: a pair with a NaN

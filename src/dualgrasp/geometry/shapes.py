@@ -719,7 +719,7 @@ def crossing_pairs(vertices: ArrayLike) -> tuple[int, int]:
 
 
 @kernel
-def _first_crossing(ax, ay, bx, by, lo, hi, edge, end, key, ranked, rtol):  # noqa: ANN001, ANN201, PLR0913
+def _first_crossing(ax, ay, bx, by, lo, hi, edge, end, key, ranked, rtol):
     """The crossing edges ``(i, j)``, i < j, that the x-sweep meets first, or ``(-1, -1)``.
 
     Every array is in the order of a :func:`_sweep` (position ``p`` holds edge ``edge[p]``,

@@ -43,7 +43,9 @@ def bench_grasps(
                 slow = get_grasp_method(name).tier == "cvxpy" or name == "hull"
                 m = slow_count if slow else count
                 batch = random_grasps(m, dim=dim, n_min=n, n_max=n, seed=seed, contact=model, mu_range=(0.3, 1.0))  # fmt: skip
-                evaluate_grasps(batch.subset(range(min(3, m))), [name])  # warm-up: imports, first solver
+                evaluate_grasps(
+                    batch.subset(range(min(3, m))), [name]
+                )  # warm-up: imports, first solver
                 start = time.perf_counter()
                 evaluate_grasps(batch, [name])
                 secs = time.perf_counter() - start

@@ -255,7 +255,9 @@ def crosscheck_grasps(
     else:
         kind, kk = parse_cone(cone)
     edges = int(kk if kk is not None else (k if k is not None else GRASP_PYRAMID_EDGES))
-    names = resolve_grasp_methods(methods, solver=solver, cone="exact" if kind == "exact" else "all")
+    names = resolve_grasp_methods(
+        methods, solver=solver, cone="exact" if kind == "exact" else "all"
+    )
     runs = evaluate_grasps(batch, names, k=edges, solver_options=solver_options, linf=linf)
     sigma = sigma_of_batch(batch)
     pairs = [(get_grasp_method(n), mv) for n, mv in runs.items()]

@@ -160,7 +160,9 @@ def probe_batch(batch: GraspBatch, count: int = 1500, seed: int = 0) -> GraspBat
     """Random probe grasps of the batch's dimension and contact model (n = 2..5)."""
     from dualgrasp.grasps.cases import random_grasps
 
-    return random_grasps(count, dim=batch.dim, seed=seed, contact=batch.contact, mu_range=(0.2, 1.0))
+    return random_grasps(
+        count, dim=batch.dim, seed=seed, contact=batch.contact, mu_range=(0.2, 1.0)
+    )
 
 
 def _concat(a: GraspBatch, b: GraspBatch) -> GraspBatch:

@@ -119,4 +119,3 @@ def hull_verdicts(
                 else:
                     eps_inf[g] = 0.0
     return verdict, value, code, eps_inf
-

@@ -37,7 +37,9 @@ RHO_RULE = "largest contact distance from the contacts' centroid"
 
 def _check_contact(contact: Any) -> str:
     if contact not in GRASP_CONTACTS:
-        raise InputError(f"contact model must be one of {', '.join(GRASP_CONTACTS)}; got {contact!r}")
+        raise InputError(
+            f"contact model must be one of {', '.join(GRASP_CONTACTS)}; got {contact!r}"
+        )
     return str(contact)
 
 
@@ -145,7 +147,9 @@ class GraspBatch:
         if dim is None:
             raise InputError("no grasps given")
         if contact == "soft" and dim == 2:
-            raise InputError("soft contacts need 3-D grasps (in the plane the torsion axis has no moment)")
+            raise InputError(
+                "soft contacts need 3-D grasps (in the plane the torsion axis has no moment)"
+            )
         sizes = np.array([p.shape[0] for p in pts], dtype=np.intp)
         offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
         P = np.concatenate(pts)
@@ -186,7 +190,9 @@ class GraspBatch:
         """The same grasps under another contact model (soft: gamma default as in from_lists)."""
         contact = _check_contact(contact)
         if contact == "soft" and self.dim == 2:
-            raise InputError("soft contacts need 3-D grasps (in the plane the torsion axis has no moment)")
+            raise InputError(
+                "soft contacts need 3-D grasps (in the plane the torsion axis has no moment)"
+            )
         if contact == "soft":
             g, _ = _per_grasp(gamma, self.count, "gamma", GRASP_SOFT_GAMMA_REL * self.rho)
             if not ((g >= 0) & (g <= MAX_COORDINATE)).all():

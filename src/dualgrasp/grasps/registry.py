@@ -71,7 +71,9 @@ class HullOracle(GraspMethod):
     cone = "inscribed"
     tier = "fast"
     default = True
-    decides = "origin strictly inside qhull's hull of the k-pyramids' primitive wrenches (epsilon L1)"
+    decides = (
+        "origin strictly inside qhull's hull of the k-pyramids' primitive wrenches (epsilon L1)"
+    )
 
     def evaluate(self, ctx: GraspContext) -> GraspVerdicts:
         start = time.perf_counter()
@@ -119,7 +121,9 @@ def get_grasp_method(name: str) -> GraspMethod:
     try:
         return GRASP_REGISTRY[name]
     except (KeyError, TypeError):
-        raise InputError(f"unknown grasp method {name!r} (known: {', '.join(GRASP_REGISTRY)})") from None
+        raise InputError(
+            f"unknown grasp method {name!r} (known: {', '.join(GRASP_REGISTRY)})"
+        ) from None
 
 
 def grasp_method_names() -> tuple[str, ...]:

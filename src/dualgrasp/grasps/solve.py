@@ -71,7 +71,9 @@ def program_verdicts(
     value = np.full(batch.count, np.nan)
     code = np.zeros(batch.count, dtype=np.int16)
     for (_, model), idx in model_groups(batch).items():
-        prog = build_grasp_program(kind, batch, idx, model, k=k, pyramid=pyramid, force_only=force_only)
+        prog = build_grasp_program(
+            kind, batch, idx, model, k=k, pyramid=pyramid, force_only=force_only
+        )
         t, st = solver.solve(
             prog, settings=opts.get("settings"), max_iter=opts.get("max_iter"),
             batch_size=int(opts.get("batch_size", GRASP_SOLVER_BATCH)),

@@ -847,7 +847,7 @@ def approximate_polygon(coords: Array, tolerance: float) -> Array:
 
 
 @kernel
-def _farthest(rows, cols, start, end, r0, c0, r1, c1, dr, dc, cos, sin, dist, tol):  # noqa: ANN001, ANN201, PLR0913
+def _farthest(rows, cols, start, end, r0, c0, r1, c1, dr, dc, cos, sin, dist, tol):
     """The first point strictly between ``start`` and ``end`` farthest from the chord, -1 when
     none is farther than ``tol``: the distance to the chord's line where the point projects
     inside it, to the nearer end otherwise (skimage's formulas, in its order)."""

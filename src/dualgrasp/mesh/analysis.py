@@ -171,7 +171,11 @@ class AngleDecision:
             "closure": {k: int((v == 1).sum()) for k, v in self.verdicts.items()},
             "disagreements": int((self.cause >= 0).sum()),
             "causes": counts,
-            "planar_vs_3d": planar_vs_3d(self.verdicts["dual"], self.verdicts.get("socp_3d", self.verdicts["closed_form_3d"]), self.cause),  # fmt: skip
+            "planar_vs_3d": planar_vs_3d(
+                self.verdicts["dual"],
+                self.verdicts.get("socp_3d", self.verdicts["closed_form_3d"]),
+                self.cause,
+            ),  # fmt: skip
             "unexplained": counts["unexplained"],
             "hard_3d": HARD_SENTENCE,
             "oracles_3d": self.oracle_source,

@@ -42,7 +42,6 @@ Array = NDArray[np.float64]
 NORMAL_MODES = ("face", "vertex")
 
 
-
 def _unit_rows(name: str, v: ArrayLike) -> Array:
     a = np.asarray(v, dtype=float)
     if a.ndim == 1:

@@ -108,6 +108,8 @@ def run_oracles(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> lis
         method = get_grasp_method(name)
         r = method.evaluate(ctx)
         v = np.where(r.applies, r.verdict, -1).astype(np.int8)
-        solved = ~(r.applies & (r.verdict < 0)) if method.uses_solver else np.ones(len(v), dtype=bool)
+        solved = (
+            ~(r.applies & (r.verdict < 0)) if method.uses_solver else np.ones(len(v), dtype=bool)
+        )
         out.append(Oracle3D(name, "soft", v, np.asarray(r.value, dtype=float), solved))
     return out

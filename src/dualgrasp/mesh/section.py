@@ -43,7 +43,13 @@ __all__ = ["ClosingSection", "closing_section", "plane_frame", "SECTION_REASONS"
 Array = NDArray[np.float64]
 
 #: Why a section is unusable, in the order they are tested.
-SECTION_REASONS = ("no contour", "contact off the section", "different components", "invalid contour", "contour faces away")
+SECTION_REASONS = (
+    "no contour",
+    "contact off the section",
+    "different components",
+    "invalid contour",
+    "contour faces away",
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -133,7 +139,9 @@ def _outer_contours(loops: list[Array]) -> list[Array] | None:
         except GEOSException:
             return None
     parts = getattr(union, "geoms", [union])
-    return [np.asarray(p.exterior.coords, dtype=float) for p in parts if not p.is_empty and p.area > 0]
+    return [
+        np.asarray(p.exterior.coords, dtype=float) for p in parts if not p.is_empty and p.area > 0
+    ]
 
 
 def _distance_to_loop(q: Array, loop: Array) -> tuple[float, int, float]:

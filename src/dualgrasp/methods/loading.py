@@ -78,7 +78,7 @@ def _from_entry_point(name: str) -> tuple[Any, str]:
     ep = eps[0]
     try:
         obj = ep.load()
-    except Exception as exc:  # noqa: BLE001 - a broken plug-in must not crash the CLI
+    except Exception as exc:  # a broken plug-in must not crash the CLI
         raise InputError(f"entry point {name!r} ({ep.value}) failed to load: {one_line(exc)}") from exc  # fmt: skip
     return obj, f"entry point {ENTRY_POINT_GROUP}:{name} = {ep.value}"
 
@@ -97,7 +97,7 @@ def _import_module(module: str, spec: str) -> Any:
             except ModuleNotFoundError:
                 pass
         raise InputError(f"method {spec!r}: cannot import module {module!r} ({exc})") from exc
-    except Exception as exc:  # noqa: BLE001 - the user's module may fail any way
+    except Exception as exc:  # the user's module may fail any way
         raise InputError(f"method {spec!r}: importing {module!r} failed: {one_line(exc)}") from exc  # fmt: skip
 
 
@@ -115,7 +115,7 @@ def _import_file(path: str, spec: str) -> Any:
     sys.modules[mod_name] = module
     try:
         loader_spec.loader.exec_module(module)
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         del sys.modules[mod_name]
         raise InputError(f"method {spec!r}: running {path!r} failed: {one_line(exc)}") from exc
     return module

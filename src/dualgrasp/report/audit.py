@@ -144,16 +144,30 @@ def audit_summary(
         "title": "dualgrasp audit",
         "version": __version__,
         "provenance": provenance(
-            backend=params.get("solver", "direct"), band=params.get("band"),
-            samples=params.get("samples"), mode=params.get("mode"),
-            extra={"results": str(store.root), "finished": index.get("finished") if index else None},
-            inputs=_inputs(store, records), command=command, reproducible=reproducible,
+            backend=params.get("solver", "direct"),
+            band=params.get("band"),
+            samples=params.get("samples"),
+            mode=params.get("mode"),
+            extra={
+                "results": str(store.root),
+                "finished": index.get("finished") if index else None,
+            },
+            inputs=_inputs(store, records),
+            command=command,
+            reproducible=reproducible,
         ),
         "glossary": _glossary(names),
         "worst": worst,
         "timings": {
             "unit": "s",
-            "tasks": [{"input": t["input"], "half_angle_deg": t["half_angle_deg"], "seconds": t["seconds"]} for t in rows],
+            "tasks": [
+                {
+                    "input": t["input"],
+                    "half_angle_deg": t["half_angle_deg"],
+                    "seconds": t["seconds"],
+                }
+                for t in rows
+            ],
             "slowest": totals.get("slowest", []),
         },
         "results": str(store.root),
@@ -322,7 +336,9 @@ def _blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
         out: list[Any] = [("h", 2, ["Timings"]), ("p", ["Wall seconds on this machine; they vary from run to run."], "note")]  # fmt: skip
         if tm["slowest"]:
             out += [("h", 3, ["Slowest shapes"]), ("ul", [[f"{e['input']}: {e['seconds']:.2f} s over {e['tasks']} tasks"] for e in tm["slowest"]], False)]  # fmt: skip
-        rows = [[r["input"], f"{r['half_angle_deg']:g}", f"{r['seconds']:.2f}"] for r in tm["tasks"]]
+        rows = [
+            [r["input"], f"{r['half_angle_deg']:g}", f"{r['seconds']:.2f}"] for r in tm["tasks"]
+        ]
         out.append(("table", ["input", "half-angle [deg]", "seconds"], rows, "timings", "Wall seconds each task took on this machine (the shape's loading, sampling and every method); they vary from run to run."))  # fmt: skip
         return out
 

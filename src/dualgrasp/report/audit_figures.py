@@ -63,7 +63,9 @@ def agreement_by_shape(summary: dict[str, Any]) -> Any:
             task = by_shape[s].get(a)
             if task is None:
                 continue
-            text = f"{_differ(task)}" + (f"\n{task['unexplained']} unexpl." if task["unexplained"] else "")
+            text = f"{_differ(task)}" + (
+                f"\n{task['unexplained']} unexpl." if task["unexplained"] else ""
+            )
             dark = share[r, c] > 0.6 * top  # white text on the darkest cells
             ax.text(c, r, text, ha="center", va="center", fontsize=6.5,
                     color="#b00000" if task["unexplained"] else ("white" if dark else "0.15"))  # fmt: skip

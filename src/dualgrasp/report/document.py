@@ -318,6 +318,7 @@ def _timings(analyses: list[Analysis]) -> dict[str, Any]:
 # Rendering
 # --------------------------------------------------------------------------------------
 
+
 def _fmt(x: Any) -> str:
     """A summary number as shown: exactly its JSON text (None shows as a dash)."""
     if x is None:
@@ -392,7 +393,9 @@ def _overview_caption(s: dict[str, Any]) -> str:
         "R; OGP GSI: its Grasp Stability Index (eq. 5; 0 to tan of the half-angle). "
     )
     if any("paper" in a for a in s["angles"]):
-        text += "paper: the values printed in the paper; relative difference (ours - paper) / paper. "
+        text += (
+            "paper: the values printed in the paper; relative difference (ours - paper) / paper. "
+        )
     return text + (
         "Graspable sections: the intervals of the contour (from R) whose points are graspable "
         "with R. Pairs checked: ordered pairs of sampled contacts. Disagreements by cause: "
@@ -1128,7 +1131,7 @@ def html_page(title: str, body: list[str]) -> str:
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         f"<title>{_h(title)}</title>",
         f"<style>{_CSS}</style>",
-        f"<script type=\"text/javascript\">{_LOAD_CHECK}</script>",
+        f'<script type="text/javascript">{_LOAD_CHECK}</script>',
         "</head><body>",
         *body,
         "</body></html>",

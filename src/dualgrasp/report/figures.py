@@ -167,7 +167,9 @@ def workspace(analysis: Analysis, result: AngleResult) -> Figure:
     length = 0.18 * size
     for k in np.linspace(0, len(c) - 1, min(12, len(c))).astype(int):
         _cone(ax, c.p[k], c.n[k], theta, 0.6 * length, color="#1f77b4", alpha=0.12, ec="none", zorder=2)  # fmt: skip
-    handles: list[Any] = [_patch("#c6dbef", f"friction cone (half-angle {_deg(result.half_angle_deg)})")]
+    handles: list[Any] = [
+        _patch("#c6dbef", f"friction cone (half-angle {_deg(result.half_angle_deg)})")
+    ]
     shown = example_pairs(check)
     drawn: set[str] = set()
     for k in shown:
@@ -179,7 +181,9 @@ def workspace(analysis: Analysis, result: AngleResult) -> Figure:
         ax.plot([p2[0]], [p2[1]], "s", color=colour, ms=4, zorder=5)
         if cause not in drawn:
             drawn.add(cause)
-            handles.append(Line2D([], [], color=colour, lw=1.3, label=f"disagreeing pair, cause {cause}"))
+            handles.append(
+                Line2D([], [], color=colour, lw=1.3, label=f"disagreeing pair, cause {cause}")
+            )
     if shown:
         handles.append(Line2D([], [], marker="o", ls="none", color="0.3", ms=4, label="its base contact (o) and other (square)"))  # fmt: skip
     else:
@@ -395,7 +399,9 @@ def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
               cmap=ListedColormap(["#fde0dd", "#f7f7f7", "#238b45"]), vmin=0, vmax=2,
               interpolation="nearest")  # fmt: skip
     closure = int(np.count_nonzero(ref == 1))
-    ax.set_title(f"reference: {ref_name}\n{closure} of {check.pairs} pairs force closure", fontsize=8)
+    ax.set_title(
+        f"reference: {ref_name}\n{closure} of {check.pairs} pairs force closure", fontsize=8
+    )
     causes = np.asarray(check.cause)
     present: set[str] = set()
     for ax, name in zip(axes[1:], others, strict=False):
@@ -530,8 +536,12 @@ def gsi_curves(analysis: Analysis, paper: dict[str, Any] | None = None) -> Figur
                 )  # fmt: skip
         ax.plot([], [], "kx", label="the paper's OGP")
     ax.plot([], [], "o", color="0.3", ms=4, label="our OGP (largest GSI)")
-    ax.fill_between([], [], color="0.3", alpha=0.12, lw=0, label="graspable section (angle's colour)")
-    ax.fill_between([], [], color="0.3", alpha=0.05, lw=0, label="graspable, GSI degenerate (paler)")
+    ax.fill_between(
+        [], [], color="0.3", alpha=0.12, lw=0, label="graspable section (angle's colour)"
+    )
+    ax.fill_between(
+        [], [], color="0.3", alpha=0.05, lw=0, label="graspable, GSI degenerate (paler)"
+    )
     ax.plot([], [], ":", color="0.6", lw=0.8, label="corner of the shape")
     ax.set_xlabel("CCW distance from the base point R [length units]")
     ax.set_ylabel("GSI (dimensionless)")

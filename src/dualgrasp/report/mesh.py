@@ -24,7 +24,15 @@ from dualgrasp.mesh.analysis import HARD_SENTENCE, AngleDecision, GraspGeometry
 from dualgrasp.mesh.causes import MESH_CAUSE_COLOURS, MESH_CAUSES, planar_vs_3d
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
-__all__ = ["object_summary", "set_summary", "write_object_report", "write_set_report", "best_grasps", "mesh_glossary", "MESH_CAPTIONS"]
+__all__ = [
+    "object_summary",
+    "set_summary",
+    "write_object_report",
+    "write_set_report",
+    "best_grasps",
+    "mesh_glossary",
+    "MESH_CAPTIONS",
+]
 
 # Faces drawn in the 3-D view at most (matplotlib's 3-D is slow; a subsample reads the same).
 _MAX_DRAWN_FACES = 4000
@@ -53,7 +61,13 @@ def object_summary(geom: GraspGeometry, decisions: Sequence[AngleDecision]) -> d
         "normals": geom.contacts.normals,
         "unusable_sections": reasons,
         "angles": [
-            {**d.summary(), "best": {k: {"grasp": v, "gsi": float(d.gsi[v]), "margin_3d_rad": float(d.margin3d[v])} for k, v in best_grasps(d).items()}}  # fmt: skip
+            {
+                **d.summary(),
+                "best": {
+                    k: {"grasp": v, "gsi": float(d.gsi[v]), "margin_3d_rad": float(d.margin3d[v])}
+                    for k, v in best_grasps(d).items()
+                },
+            }  # fmt: skip
             for d in decisions
         ],
         "hard_3d": HARD_SENTENCE,
@@ -62,12 +76,30 @@ def object_summary(geom: GraspGeometry, decisions: Sequence[AngleDecision]) -> d
 
 #: The methods of a mesh report (the verdict columns of :func:`dualgrasp.mesh.analysis.decide`).
 MESH_METHOD_TEXT: dict[str, dict[str, str]] = {
-    "dual": {"kind": "planar method", "description": "the paper's dual-space test on the closing-plane section: graspable when the grasp line lies in both friction double cones of the section's contour (Fact 1), blind to which way a jaw pushes"},  # fmt: skip
-    "closed_form_2d": {"kind": "planar method", "description": "the planar Nguyen closed form on the closing-plane section, squeeze mode (the jaws close)"},  # fmt: skip
-    "socp_3d": {"kind": "3-D oracle", "description": "exact 3-D force closure with two soft contacts (friction cone plus torsion about the normal): a second-order cone program solved by Clarabel"},  # fmt: skip
-    "lp_3d": {"kind": "3-D oracle", "description": "3-D soft-contact force closure with each friction cone replaced by an inscribed 8-sided pyramid: a linear program (Clarabel); more conservative than the SOCP"},  # fmt: skip
-    "closed_form_3d": {"kind": "3-D oracle", "description": "the 3-D soft-contact line test: the contact line inside both 3-D friction cones (sufficient for soft contacts)"},  # fmt: skip
-    "hard_3d": {"kind": "3-D model", "description": f"3-D with two hard (point) contacts: {HARD_SENTENCE}"},  # fmt: skip
+    "dual": {
+        "kind": "planar method",
+        "description": "the paper's dual-space test on the closing-plane section: graspable when the grasp line lies in both friction double cones of the section's contour (Fact 1), blind to which way a jaw pushes",
+    },  # fmt: skip
+    "closed_form_2d": {
+        "kind": "planar method",
+        "description": "the planar Nguyen closed form on the closing-plane section, squeeze mode (the jaws close)",
+    },  # fmt: skip
+    "socp_3d": {
+        "kind": "3-D oracle",
+        "description": "exact 3-D force closure with two soft contacts (friction cone plus torsion about the normal): a second-order cone program solved by Clarabel",
+    },  # fmt: skip
+    "lp_3d": {
+        "kind": "3-D oracle",
+        "description": "3-D soft-contact force closure with each friction cone replaced by an inscribed 8-sided pyramid: a linear program (Clarabel); more conservative than the SOCP",
+    },  # fmt: skip
+    "closed_form_3d": {
+        "kind": "3-D oracle",
+        "description": "the 3-D soft-contact line test: the contact line inside both 3-D friction cones (sufficient for soft contacts)",
+    },  # fmt: skip
+    "hard_3d": {
+        "kind": "3-D model",
+        "description": f"3-D with two hard (point) contacts: {HARD_SENTENCE}",
+    },  # fmt: skip
 }
 
 #: One sentence per cause of :data:`dualgrasp.mesh.causes.MESH_CAUSES`, for the glossary
@@ -257,7 +289,9 @@ def _object_findings(summary: dict[str, Any]) -> list[list[Any]]:
             items.append([f"At {a['half_angle_deg']:.4g} deg the best grasp by {'the GSI' if k == 'gsi' else 'the 3-D margin'} is grasp {b['grasp']} (GSI {b['gsi']:.3g}, 3-D margin {b['margin_3d_rad']:.3g} rad)."])  # fmt: skip
     bad = sum(summary["unusable_sections"].values())
     items.append([f"{bad} of {summary['grasps']} grasps have an unusable closing-plane section" + (f" ({', '.join(f'{k} {v}' for k, v in summary['unusable_sections'].items())})." if bad else ".")])  # fmt: skip
-    items.append(["3-D with hard contacts (", ("method-name", "hard_3d"), f"): {summary['hard_3d']}."])
+    items.append(
+        ["3-D with hard contacts (", ("method-name", "hard_3d"), f"): {summary['hard_3d']}."]
+    )
     return items
 
 
@@ -277,10 +311,18 @@ def _object_blocks(summary: dict[str, Any], figs: dict[str, Any]) -> list[Any]:
     m = summary["mesh"]
     blocks: list[Any] = [
         ("h", 2, [f"Object {m['name']}"]),
-        ("p", [f"{m['faces']} faces, {'watertight' if m['watertight'] else 'NOT watertight'}, volume {m['volume']:.4g} "
-               f"{_unit(m)}^3, {m['degenerate_faces_dropped']} degenerate faces dropped" + (f"; {'; '.join(m['notes'])}" if m["notes"] else "") + ". "
-               f"{summary['grasps']} grasps, {summary['normals']} normals; unusable sections: "
-               f"{', '.join(f'{k} {v}' for k, v in summary['unusable_sections'].items()) or 'none'}."], ""),  # fmt: skip
+        (
+            "p",
+            [
+                f"{m['faces']} faces, {'watertight' if m['watertight'] else 'NOT watertight'}, volume {m['volume']:.4g} "
+                f"{_unit(m)}^3, {m['degenerate_faces_dropped']} degenerate faces dropped"
+                + (f"; {'; '.join(m['notes'])}" if m["notes"] else "")
+                + ". "
+                f"{summary['grasps']} grasps, {summary['normals']} normals; unusable sections: "
+                f"{', '.join(f'{k} {v}' for k, v in summary['unusable_sections'].items()) or 'none'}."
+            ],
+            "",
+        ),  # fmt: skip
         *_agreement_table(summary["angles"]),
         ("p", ["3-D with hard contacts: " + summary["hard_3d"] + "."], ""),
     ]
@@ -372,7 +414,9 @@ def set_summary(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     for deg in sorted(by_angle):
         a = by_angle[deg]
         a["unexplained"] = a["causes"]["unexplained"]
-        a["share"] = {k: (v / a["grasps"] if a["grasps"] else 0.0) for k, v in a["planar_vs_3d"].items()}
+        a["share"] = {
+            k: (v / a["grasps"] if a["grasps"] else 0.0) for k, v in a["planar_vs_3d"].items()
+        }
         a["planar_vs_3d_total"] = sum(a["planar_vs_3d"].values())
         a["share_disagree"] = a["planar_vs_3d_total"] / a["grasps"] if a["grasps"] else 0.0
         a["share_any"] = a["disagreements"] / a["grasps"] if a["grasps"] else 0.0
@@ -486,7 +530,11 @@ def write_set_report(
             g = r["grasps"]
             grasps = JawGrasps.build([x["point"] for x in g], [x["axis"] for x in g], [x["plane_normal"] for x in g])  # fmt: skip
             geom = grasp_geometry(mesh, grasps, normals=r.get("normals", "face"))
-            decs = [decide(geom, q["half_angle_deg"]) for q in good if q["object_key"] == r["object_key"]]
+            decs = [
+                decide(geom, q["half_angle_deg"])
+                for q in good
+                if q["object_key"] == r["object_key"]
+            ]
             osum = object_summary(geom, decs)
             figs = _object_figures(tmp, geom, decs[0], f"{r['object_key']}-")
             blocks += _object_blocks(osum, figs)

@@ -7,4 +7,8 @@ import warnings
 from dualgrasp.notebook import *  # noqa: F403
 from dualgrasp.notebook import __all__  # noqa: F401
 
-warnings.warn("dualgrasp.report.notebook moved to dualgrasp.notebook (this name goes in 0.3)", DeprecationWarning, stacklevel=2)
+warnings.warn(
+    "dualgrasp.report.notebook moved to dualgrasp.notebook (this name goes in 0.3)",
+    DeprecationWarning,
+    stacklevel=2,
+)

@@ -446,7 +446,7 @@ def _run_unit(unit: Unit, tally: _Tally, *, solvers: bool, counted: bool, seed: 
             _run_family_unit(unit, tally, counted=counted)
         else:
             _run_shape_unit(unit, tally, solvers=solvers, counted=counted, seed=seed)
-    except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported
+    except Exception as exc:  # a crash is a failed check, reported
         tally.check(f"crash:{unit.name}", "crash", False, f"{type(exc).__name__}: {exc}")
 
 

@@ -285,7 +285,7 @@ def run_case(
             continue
         try:
             fn(run, case.expected[key])
-        except Exception as exc:  # noqa: BLE001 - a crash is a failed check, reported
+        except Exception as exc:  # a crash is a failed check, reported
             tally.check(f"{group}:{key}:crash", group, False, f"{type(exc).__name__}: {exc}")
     return tally.checks[start:]
 

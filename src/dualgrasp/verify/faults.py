@@ -295,7 +295,10 @@ FAULTS: tuple[Fault, ...] = (
         "pair-index-off-by-one",
         "off-by-one in pair indexing: the dual tests place pair k's base point with pair "
         "k - 1's homologous point",
-        (Edit(_D, _PAIR_SHIFT, _PAIR_SHIFT_FAULT), Edit(_D, _PAIR_SHIFT_DETAIL, _PAIR_SHIFT_DETAIL_FAULT)),  # fmt: skip
+        (
+            Edit(_D, _PAIR_SHIFT, _PAIR_SHIFT_FAULT),
+            Edit(_D, _PAIR_SHIFT_DETAIL, _PAIR_SHIFT_DETAIL_FAULT),
+        ),  # fmt: skip
         "Verdicts shift by one pair: wrong wherever neighbouring pairs differ.",
     ),
     Fault(

@@ -7,4 +7,8 @@ import warnings
 from dualgrasp.grasps.cases import *  # noqa: F403
 from dualgrasp.grasps.cases import __all__  # noqa: F401
 
-warnings.warn("dualgrasp.verify.grasp_cases moved to dualgrasp.grasps.cases (this name goes in 0.3)", DeprecationWarning, stacklevel=2)
+warnings.warn(
+    "dualgrasp.verify.grasp_cases moved to dualgrasp.grasps.cases (this name goes in 0.3)",
+    DeprecationWarning,
+    stacklevel=2,
+)

@@ -204,7 +204,19 @@ def solver_statuses(tally: Any, rng: np.random.Generator) -> None:
         (kind, backend, opts)
         for kind in ("socp", "lp", "edge_lp")
         for backend in ("direct", "cvxpy")
-        for opts in ({"max_iter": 1}, {"max_iter": 3}, {"settings": {"tol_gap_abs": 1e-30, "tol_gap_rel": 1e-30, "tol_feas": 1e-30, "tol_ktratio": 1e-30, "max_iter": 40}})  # fmt: skip
+        for opts in (
+            {"max_iter": 1},
+            {"max_iter": 3},
+            {
+                "settings": {
+                    "tol_gap_abs": 1e-30,
+                    "tol_gap_rel": 1e-30,
+                    "tol_feas": 1e-30,
+                    "tol_ktratio": 1e-30,
+                    "max_iter": 40,
+                }
+            },
+        )  # fmt: skip
     ]
     for kind, backend, opts in attempts:
         sub = slice(None, None, 5) if backend == "cvxpy" else slice(None)
@@ -322,6 +334,7 @@ def shape_geometry(tally: Any, rng: np.random.Generator, *, points: int = 6) -> 
         tally.check(f"{tag}:centroid", "geometry", bool(np.allclose(sh.centroid, [cx, cy], atol=1e-6 * big)), f"{sh.centroid.tolist()} vs Green {cx:.9g}, {cy:.9g}")  # fmt: skip
         # s(t) by quadrature of the speed; the shape's point at s(t) must be r(t)
         ts = rng.uniform(0, 2 * np.pi, points)
+
         def speed(u: float, a: float = a, b: float = b) -> float:
             return math.hypot(a * math.sin(u), b * math.cos(u))
 
@@ -401,7 +414,7 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
 
 
 def _polygon_accepted(vertices: Any) -> str:
-    """"accepted" or "refused": what shape validation says of these vertices."""
+    """ "accepted" or "refused": what shape validation says of these vertices."""
     from dualgrasp.errors import ShapeError
     from dualgrasp.geometry import shapes
 
@@ -442,7 +455,9 @@ def validation(tally: Any, *, long: bool = True) -> None:
     r = 3.0 + 0.2 * np.sin(40 * t)
     wavy = np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
     crossed = wavy.copy()
-    crossed[[2 * k // 3, 2 * k // 3 + 1]] = crossed[[2 * k // 3 + 1, 2 * k // 3]]  # swap two: a bow tie
+    crossed[[2 * k // 3, 2 * k // 3 + 1]] = crossed[
+        [2 * k // 3 + 1, 2 * k // 3]
+    ]  # swap two: a bow tie
     results = [_polygon_accepted(v) for v in (wavy, crossed)]
     tally.check("validation:long-polygon", "validation", results == ["accepted", "refused"], f"{k} vertices: simple {results[0]}, one crossing {results[1]}")  # fmt: skip
     if long:
@@ -617,7 +632,7 @@ def dual_details(tally: Any, rng: np.random.Generator) -> None:
             # contact 2 straight across (normal along -chord's x)
             rows.append(((ox, oy), (1.0, 0.0), (ox + cx, oy + cy), (-1.0, 0.0), mu))
     worst = 0
-    for (a, na, b, nb, mu) in rows:
+    for a, na, b, nb, mu in rows:
         th = math.atan(mu)
         args = (np.array([a], float), np.array([na]), np.array([b], float), np.array([nb]))
         v1 = dual.dual_test(*args, th)
