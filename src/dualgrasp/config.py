@@ -148,6 +148,12 @@ DEFAULT_SAMPLES = 200
 #: (docs/method.md#dual-map). Any non-zero value gives the same verdicts (Fact 1).
 DEFAULT_BASE_HEIGHT = 5.0
 
+#: How far from 1 a normal's length may be: arrays handed to a computation (the closed form,
+#: the programs, the dual test) are refused beyond it, and contacts read from a file or a
+#: list are normalised, with a note where a length was off by more
+#: (:mod:`dualgrasp.geometry.checks`, the one input policy).
+UNIT_NORMAL_TOL = 1e-6
+
 #: Contacts closer than this, relative to the pair's length scale (rho and the coordinates'
 #: magnitude), are "coincident": their chord is rounding noise and rank G < 3. The one
 #: coincidence tolerance of every method (docs/method.md#causes, ``degenerate``).
@@ -679,3 +685,94 @@ MIN_MU_SOLVER_SETTINGS = {
     "tol_feas": 1e-11,
     "tol_ktratio": 1e-9,
 }
+
+
+# ---- Tolerances of the geometry, the meshes and the diagnosis (moved here so that every
+# tolerance and default has one place; each module imports its own under its old name).
+
+#: Relative tolerance: a point within ``RTOL * scale`` of a line is on it, ``scale`` the
+#: largest coordinate of the points compared.
+SEGMENT_RTOL = 1e-12
+
+#: Relative distance within which sqrt(x^2 + y^2) * tol cannot be trusted to stand for
+#: libm's hypot(x, y) * tol: 16 ulp (both are within 2 ulp of the true length, and each
+#: product adds half an ulp).
+HYPOT_FILTER_BAND = 16 * 2.0**-53
+
+#: Corners within this fraction of the perimeter below it are the corner at s = 0.
+CORNER_WRAP_RTOL = 1e-12
+
+#: A shape's size must be at least this fraction of its distance from the origin: below, its
+#: points differ only in their last digits, and contacts 1e-9 of the coordinates apart are
+#: coincident (config.COINCIDENT_RTOL): 1e-6 keeps 1000 distinguishable steps across it.
+SHAPE_RESOLVABLE = 1e-6
+
+#: Faces whose area is below this fraction of the squared bounding-box diagonal are
+#: degenerate: their normal is rounding noise.
+MESH_DEGENERATE_FACE_RTOL = 1e-12
+
+#: Share of the disagreements the named pattern(s) must explain.
+DIAGNOSIS_EXPLAIN_MIN = 0.99
+
+#: Share of a pattern's own predicted disagreements the method must have, for the patterns
+#: that ``diagnosis.patterns.COVERAGE_MIN`` does not name.
+DIAGNOSIS_COVERAGE_MIN = 0.9
+
+#: Predicted margins closer to 0 than this are left open on the probes too: a flawed cone
+#: may pass exactly through a probe (half-angle-as-full and the probes at θ/2), and then
+#: rounding decides, as it does for a closed cone on the edge probes.
+DIAGNOSIS_ROUNDING = 1e-9
+
+#: Relative slack of the widening test: two misses at the same depth (up to rounding) in
+#: two groups, one accepted and one rejected, do not make a tolerance inconsistent.
+DIAGNOSIS_SAME_DEPTH = 1e-6
+
+#: A pattern is offered as the closest (the hint of ``unexplained``) when the method has at
+#: least this share of the disagreements it predicts, if any pattern has.
+DIAGNOSIS_HINT_COVERAGE = 0.25
+
+#: Probe margins closer to 0 than this are the exact zeros they were built to be.
+PROBE_SNAP = 1e-12
+
+#: A reference "explains" a method that agrees with it on this share of the clear grasps.
+GRASP_DIAGNOSIS_MATCH = 0.995
+
+#: Share of the disagreements with the exact cones a best-fitting pyramid must explain.
+GRASP_PYRAMID_EXPLAINS = 0.5
+
+#: Fact 1 counts touching segments (B and D of Fig. 2) as intersecting; rounding of the
+#: angles must not turn a touching pair into a miss (radians).
+GSI_ANGLE_TOL = 1e-12
+
+#: One-sided limits at a corner are taken this far (times the perimeter) off it.
+GSI_CORNER_SIDE = 1e-10
+
+#: A GSI difference across a corner above this counts as a jump (within a smooth piece
+#: two points CORNER_SIDE apart differ by far less).
+GSI_JUMP_TOL = 1e-7
+
+#: Section ends closer than this (times the perimeter) to a corner are that corner.
+GSI_SNAP = 1e-9
+
+#: The optimum's bracket is narrowed to this fraction of the perimeter.
+GSI_ZOOM_XATOL = 1e-12
+
+#: Default flattening tolerance, as a fraction of the chosen outline's bounding-box diagonal.
+SVG_RELATIVE_TOLERANCE = 1e-4
+
+#: Default Douglas-Peucker tolerance, in pixels, for a two-valued mask.
+MASK_TOLERANCE_PX_BINARY = 1.0
+
+#: Default Douglas-Peucker tolerance, in pixels, for a grey-level mask.
+MASK_TOLERANCE_PX_GREY = 0.5
+
+#: ``outline="auto"`` makes a smooth spline when no Douglas-Peucker vertex turns by this
+#: much (degrees), and a polygon otherwise.
+MASK_SMOOTH_TURN_DEG = 40.0
+
+#: A homologous cone is translated when a line through the origin is within this angle
+#: (radians) of it, so no edge line's image is near infinity.
+DUAL_ORIGIN_TRIGGER = 1e-3
+
+#: Angular clearance the translation aims for beyond the cone's edge (radians).
+DUAL_ORIGIN_TARGET = 0.05

@@ -14,7 +14,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._plain import plain
 from ..config import COINCIDENT_RTOL, MODES, Verdict, check_mode, check_theta
-from ..errors import ContactError, InputError
+from ..errors import InputError
+from ..geometry.checks import unit_normals
 from ..geometry.pairs import as_points, coincident
 
 __all__ = [
@@ -40,9 +41,6 @@ logger = logging.getLogger(__name__)
 CLOSURE = int(Verdict.CLOSURE)
 NO_CLOSURE = int(Verdict.NO_CLOSURE)
 UNDECIDED = int(Verdict.UNDECIDED)
-
-#: How far from 1 the length of a given normal may be before it is rejected.
-_UNIT_TOL = 1e-6
 
 FloatArray = NDArray[np.float64]
 
@@ -82,16 +80,8 @@ def as_pairs(
     n1a = as_points("n1", n1, m)
     p2a = as_points("p2", p2, m)
     n2a = as_points("n2", n2, m)
-    for name, n in (("n1", n1a), ("n2", n2a)):
-        sq = n[:, 0] * n[:, 0] + n[:, 1] * n[:, 1]
-        # |n|^2 - 1 ≈ 2 (|n| - 1): comparing squares avoids a sqrt per pair.
-        dev = np.abs(sq - 1.0)
-        if m and dev.max() > 2.0 * _UNIT_TOL:
-            bad = int(np.argmax(dev))
-            raise ContactError(
-                f"{name} must be unit vectors (inward normals); row {bad} has length "
-                f"{float(np.sqrt(sq[bad])):.6g}"
-            )
+    unit_normals("n1", n1a)
+    unit_normals("n2", n2a)
     return p1a, n1a, p2a, n2a
 
 

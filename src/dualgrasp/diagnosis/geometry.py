@@ -23,11 +23,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
 from dualgrasp.closure.closed_form import chord_angles
+from dualgrasp.config import PROBE_SNAP as _SNAP
 
 __all__ = ["PairAngles", "pair_angles", "signed_epsilon", "combine", "decide"]
 
-#: Probe margins closer to 0 than this are the exact zeros they were built to be.
-_SNAP = 1e-12
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

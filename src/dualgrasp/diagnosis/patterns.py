@@ -24,6 +24,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.config import DIAGNOSIS_COVERAGE_MIN as _COVERAGE_DEFAULT
+from dualgrasp.config import DIAGNOSIS_EXPLAIN_MIN as EXPLAIN_MIN
+from dualgrasp.config import DIAGNOSIS_HINT_COVERAGE as _HINT_COVERAGE
+from dualgrasp.config import DIAGNOSIS_ROUNDING as _ROUNDING
+from dualgrasp.config import DIAGNOSIS_SAME_DEPTH as _SAME_DEPTH
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, LAWS
 from dualgrasp.diagnosis.geometry import PairAngles, combine, decide
 
@@ -70,26 +75,13 @@ GRASP_PATTERNS: tuple[str, ...] = (
     "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,
     "unexplained",
 )  # fmt: skip
-#: Share of the disagreements the named pattern(s) must explain.
-EXPLAIN_MIN = 0.99
 #: Share of a pattern's own predicted disagreements the method must have.
 COVERAGE_MIN: dict[str, float] = {"closed-cone": 0.0}
-_COVERAGE_DEFAULT = 0.9
 #: Largest tolerance still called "small", per unit.
 TOLERANCE_MAX: dict[str, float] = {"rad": 0.05, "epsilon": 0.05}
 #: A group's coverage is judged where the pattern predicts at least this many disagreements
 #: (fewer is one pair's rounding, not a shape).
 GROUP_MIN = 3
-#: Predicted margins closer to 0 than this are left open on the probes too: a flawed cone
-#: may pass exactly through a probe (half-angle-as-full and the probes at θ/2), and then
-#: rounding decides, as it does for a closed cone on the edge probes.
-_ROUNDING = 1e-9
-#: Relative slack of the widening test: two misses at the same depth (up to rounding) in
-#: two groups, one accepted and one rejected, do not make a tolerance inconsistent.
-_SAME_DEPTH = 1e-6
-#: A pattern is offered as the closest (the hint of ``unexplained``) when the method has at
-#: least this share of the disagreements it predicts, if any pattern has.
-_HINT_COVERAGE = 0.25
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

@@ -47,7 +47,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel, nan_min
 from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_theta
+from dualgrasp.config import DUAL_ORIGIN_TARGET as ORIGIN_TARGET
+from dualgrasp.config import DUAL_ORIGIN_TRIGGER as ORIGIN_TRIGGER
 from dualgrasp.errors import InputError
+from dualgrasp.geometry.checks import finite, unit_normals
 from dualgrasp.geometry.pairs import coincident1
 from dualgrasp.geometry.segments import RTOL, intersect1, segments_intersect
 
@@ -72,13 +75,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-
-# DEFAULT_BASE_HEIGHT (config) is the paper's y_R (b0 = 0.2 in Fig. 5(b)).
-#: A homologous cone is translated when a line through the origin is within this angle
-#: (radians) of it, so no edge line's image is near infinity.
-ORIGIN_TRIGGER = 1e-3
-#: Angular clearance the translation aims for beyond the cone's edge (radians).
-ORIGIN_TARGET = 0.05
 
 
 class PairStatus(enum.IntEnum):
@@ -591,8 +587,12 @@ def _as_contacts(
     corner_base: Any, corner_other: Any,
 ) -> tuple[tuple[Array, Array, Array, Array], NDArray[np.bool_], NDArray[np.intp], NDArray[np.intp]]:  # fmt: skip
     """The pairs laid out as contacts, as :func:`dual_verdicts_at` reads them: base contact k
-    at row k, other contact at row M + k."""
-    cols = [np.asarray(v, float) for v in (p_base, n_base, p_other, n_other)]
+    at row k, other contact at row M + k; checked as every entry point checks contacts
+    (:mod:`dualgrasp.geometry.checks`: finite, unit normals)."""
+    cols = [
+        finite("p_base", p_base), unit_normals("n_base", n_base),
+        finite("p_other", p_other), unit_normals("n_other", n_other),
+    ]  # fmt: skip
     shape = np.broadcast_shapes(*(v.shape for v in cols))
     pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
     m = len(pb)

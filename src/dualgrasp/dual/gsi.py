@@ -54,6 +54,11 @@ from dualgrasp.config import (
     check_work,
     format_bytes,
 )
+from dualgrasp.config import GSI_ANGLE_TOL as ANGLE_TOL
+from dualgrasp.config import GSI_CORNER_SIDE as CORNER_SIDE
+from dualgrasp.config import GSI_JUMP_TOL as JUMP_TOL
+from dualgrasp.config import GSI_SNAP as SNAP
+from dualgrasp.config import GSI_ZOOM_XATOL as ZOOM_XATOL
 from dualgrasp.dual import construction as dual
 from dualgrasp.errors import InputError
 from dualgrasp.geometry import contacts, pairs
@@ -99,22 +104,10 @@ MAP_MAX_SAMPLES = int(math.isqrt(int(MAX_WORK_BYTES / MAP_BYTES_PER_PAIR)))
 #: Bytes per sample of a GSI curve, measured peak (~470 B: the samples' contacts and the
 #: ~40 temporaries of gsi_pairs), with a margin: bounds ``samples`` before allocating.
 CURVE_BYTES_PER_SAMPLE = 600.0
-#: Fact 1 counts touching segments (B and D of Fig. 2) as intersecting; rounding of the
-#: angles must not turn a touching pair into a miss (radians).
-ANGLE_TOL = 1e-12
-#: One-sided limits at a corner are taken this far (times the perimeter) off it.
-CORNER_SIDE = 1e-10
-#: A GSI difference across a corner above this counts as a jump (within a smooth piece
-#: two points CORNER_SIDE apart differ by far less).
-JUMP_TOL = 1e-7
-#: Section ends closer than this (times the perimeter) to a corner are that corner.
-SNAP = 1e-9
 _BISECTIONS = 48  # halvings of a sample step: 2^-48 of it is below the snap tolerance
 #: Points per round of the optimum's bracket search (:func:`_zoom_maximum`): the bracket
 #: shrinks 8 times a round.
 ZOOM_POINTS = 17
-#: The optimum's bracket is narrowed to this fraction of the perimeter.
-ZOOM_XATOL = 1e-12
 
 
 # --------------------------------------------------------------------------------------

@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from dualgrasp._jit import kernel
 from dualgrasp.config import CORNER_CLEARANCE, MAX_COORDINATE, check_work
 from dualgrasp.errors import ContactError, InputError
+from dualgrasp.geometry.checks import finite, normalised
 from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
@@ -71,10 +72,7 @@ class ContactPairs:
         """Validate and normalise; raise ContactError on zero or non-finite values."""
         arrays = []
         for label, value in (("p1", p1), ("n1", n1), ("p2", p2), ("n2", n2)):
-            a = np.asarray(value, dtype=float).reshape(-1, 2)
-            bad = ~np.all(np.isfinite(a), axis=1)
-            if np.any(bad):
-                raise ContactError(f"pair {int(np.argmax(bad))}: {label} has a non-finite number")
+            a = finite(label, np.asarray(value, dtype=float).reshape(-1, 2), row="pair")
             if label in ("p1", "p2"):
                 big = np.max(np.abs(a), axis=1) > MAX_COORDINATE
                 if np.any(big):  # config.MAX_COORDINATE: squared distances must not overflow
@@ -82,18 +80,11 @@ class ContactPairs:
                         f"pair {int(np.argmax(big))}: {label} has a coordinate beyond "
                         f"{MAX_COORDINATE:g} in magnitude (rescale: another unit)"
                     )
-            else:  # a normal's direction only: scale by its largest component first (no overflow)
-                peak = np.max(np.abs(a), axis=1)
-                a = a / np.where(peak > 0, peak, 1.0)[:, None]
+            else:  # a normal's direction only (geometry.checks, the one input policy)
+                a = normalised(label, a, row="pair")[0]
             arrays.append(a)
         if len({len(a) for a in arrays}) != 1:
             raise ContactError("p1, n1, p2, n2 must have the same number of rows")
-        for label, k in (("n1", 1), ("n2", 3)):
-            norm = np.hypot(arrays[k][:, 0], arrays[k][:, 1])
-            zero = norm <= 1e-300
-            if np.any(zero):
-                raise ContactError(f"pair {int(np.argmax(zero))}: {label} is a zero normal")
-            arrays[k] = arrays[k] / norm[:, None]
         p1a, n1a, p2a, n2a = arrays
         return cls(p1a, n1a, p2a, n2a, source=source)
 

@@ -16,7 +16,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel, nan_max
 from dualgrasp.config import COINCIDENT_RTOL
-from dualgrasp.errors import ContactError, InputError
+from dualgrasp.errors import InputError
+from dualgrasp.geometry.checks import finite
 
 if TYPE_CHECKING:
     from dualgrasp.geometry.contacts import Contacts
@@ -46,9 +47,7 @@ def as_points(name: str, value: ArrayLike, m: int | None = None) -> FloatArray:
         raise InputError(f"{name} must have shape (M, 2), got {arr.shape}")
     if m is not None and arr.shape[0] != m:
         raise InputError(f"{name} has {arr.shape[0]} rows, expected {m} (one per pair)")
-    if not np.isfinite(arr).all():
-        raise ContactError(f"{name} contains a non-finite number")
-    return arr
+    return finite(name, arr)
 
 
 def pair_frames(p1: ArrayLike, p2: ArrayLike) -> tuple[FloatArray, FloatArray]:

@@ -12,14 +12,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel, nan_max, nan_min
+from dualgrasp.config import HYPOT_FILTER_BAND as _FILTER_BAND
+from dualgrasp.config import SEGMENT_RTOL as RTOL
 
 __all__ = ["segments_intersect", "RTOL"]
 
 Array = NDArray[np.float64]
-
-#: Relative tolerance: a point within ``RTOL * scale`` of a line is on it, ``scale`` the
-#: largest coordinate of the points compared.
-RTOL = 1e-12
 
 
 def segments_intersect(
@@ -64,12 +62,6 @@ def segments_intersect(
         float(rtol), with_point, hit, px, py,
     )  # fmt: skip
     return hit, point
-
-
-#: Relative distance within which sqrt(x^2 + y^2) * tol cannot be trusted to stand for
-#: libm's hypot(x, y) * tol: 16 ulp (both are within 2 ulp of the true length, and each
-#: product adds half an ulp).
-_FILTER_BAND = 16 * 2.0**-53
 
 
 @kernel

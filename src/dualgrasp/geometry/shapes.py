@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel
+from dualgrasp.config import CORNER_WRAP_RTOL as _WRAP_RTOL
 from dualgrasp.config import (
     MAX_AXIS_RATIO,
     MAX_COORDINATE,
@@ -42,6 +43,7 @@ from dualgrasp.config import (
     MAX_VERTICES,
     MIN_EXTENT,
 )
+from dualgrasp.config import SHAPE_RESOLVABLE as _RESOLVABLE
 from dualgrasp.errors import InputError, ShapeError
 from dualgrasp.geometry.segments import RTOL, intersect1
 
@@ -64,12 +66,6 @@ Array = NDArray[np.float64]
 # Gauss-Legendre nodes for arc-length quadrature of smooth curves.
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 _TABLE_SIZE = 2048  # knots of the cumulative arc-length table of smooth curves
-#: Corners within this fraction of the perimeter below it are the corner at s = 0.
-_WRAP_RTOL = 1e-12
-#: A shape's size must be at least this fraction of its distance from the origin: below, its
-#: points differ only in their last digits, and contacts 1e-9 of the coordinates apart are
-#: coincident (config.COINCIDENT_RTOL): 1e-6 keeps 1000 distinguishable steps across it.
-_RESOLVABLE = 1e-6
 
 
 def _rot90(v: Array) -> Array:

@@ -39,6 +39,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import GRASP_BAND
+from dualgrasp.config import GRASP_DIAGNOSIS_MATCH as DIAGNOSIS_MATCH
+from dualgrasp.config import GRASP_PYRAMID_EXPLAINS as PYRAMID_EXPLAINS
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
 from dualgrasp.diagnosis.patterns import GRASP_PATTERNS
@@ -49,10 +51,6 @@ from .solve import program_verdicts
 
 __all__ = ["DIAGNOSIS_MATCH", "GRASP_PATTERNS", "GraspDiagnosis", "diagnose_grasp_function", "probe_batch"]  # fmt: skip
 
-#: A reference "explains" a method that agrees with it on this share of the clear grasps.
-DIAGNOSIS_MATCH = 0.995
-#: Share of the disagreements with the exact cones a best-fitting pyramid must explain.
-PYRAMID_EXPLAINS = 0.5
 #: Pyramid sizes tried by the ``pyramid-k`` pattern.
 PYRAMID_KS = tuple(range(3, 17))
 #: Failing grasps listed per method (all of them are in ``failures`` of the JSON).

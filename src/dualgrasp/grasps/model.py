@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp.config import GRASP_CONTACTS, GRASP_MAX_MU, GRASP_SOFT_GAMMA_REL, MAX_COORDINATE
 from dualgrasp.errors import ContactError, InputError
+from dualgrasp.geometry.checks import finite, normalised
 
 __all__ = ["GraspBatch", "RHO_RULE"]
 
@@ -129,21 +130,14 @@ class GraspBatch:
                 dim = p.shape[1]
             elif p.shape[1] != dim:
                 raise ContactError(f"{where}: {p.shape[1]}-D contacts in a batch of {dim}-D grasps (mixed dimensions)")  # fmt: skip
-            if not (np.isfinite(p).all() and np.isfinite(n).all()):
-                raise ContactError(f"{where}: a position or normal is not a finite number")
+            finite(f"{where} points", p, row="contact")
             if np.abs(p).max() > MAX_COORDINATE:  # centroids and torques would overflow
                 raise ContactError(f"{where}: a coordinate exceeds {MAX_COORDINATE:g} in magnitude (rescale the grasp)")  # fmt: skip
-            # scale by the largest component first: |n| of 1e200 or 1e-200 neither overflows
-            # nor underflows, and the direction is exact
-            big = np.abs(n).max(axis=1)
-            if (big == 0).any():
-                raise ContactError(f"{where}: contact {int(np.argmax(big == 0))} has a zero normal")
-            n = n / big[:, None]
-            length = np.sqrt((n * n).sum(axis=1)) * big
-            if np.abs(length - 1.0).max() > 1e-9:
+            n, changed = normalised(f"{where} normals", n, row="contact")
+            if changed:
                 notes.append(f"{where}: non-unit normals normalised")
             pts.append(p)
-            nrm.append(n / np.sqrt((n * n).sum(axis=1))[:, None])
+            nrm.append(n)
         if dim is None:
             raise InputError("no grasps given")
         if contact == "soft" and dim == 2:

@@ -73,6 +73,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import config
 from dualgrasp._jit import kernel
+from dualgrasp.config import MASK_SMOOTH_TURN_DEG as SMOOTH_TURN_DEG
+from dualgrasp.config import MASK_TOLERANCE_PX_BINARY as DEFAULT_TOLERANCE_PX_BINARY
+from dualgrasp.config import MASK_TOLERANCE_PX_GREY as DEFAULT_TOLERANCE_PX_GREY
 from dualgrasp.errors import InputError, ShapeError, token
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
@@ -94,15 +97,8 @@ log = logging.getLogger(__name__)
 
 Array = NDArray[np.float64]
 
-#: Default Douglas-Peucker tolerance, in pixels, for a two-valued mask.
-DEFAULT_TOLERANCE_PX_BINARY = 1.0
-#: Default Douglas-Peucker tolerance, in pixels, for a grey-level mask.
-DEFAULT_TOLERANCE_PX_GREY = 0.5
 #: Accepted values of ``outline``.
 OUTLINES = ("auto", "polygon", "spline")
-#: ``outline="auto"`` makes a smooth spline when no Douglas-Peucker vertex turns by this
-#: much (degrees), and a polygon otherwise.
-SMOOTH_TURN_DEG = 40.0
 #: Halvings of the tolerance tried when the simplified contour is not a simple polygon.
 _RETRIES = 4
 #: Rounds of knot insertion when fitting the spline.

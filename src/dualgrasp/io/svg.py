@@ -69,6 +69,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp import config
+from dualgrasp.config import SVG_RELATIVE_TOLERANCE as DEFAULT_RELATIVE_TOLERANCE
 from dualgrasp.errors import InputError, ShapeError, token
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
@@ -80,8 +81,6 @@ log = logging.getLogger(__name__)
 
 Array = NDArray[np.float64]
 
-#: Default flattening tolerance, as a fraction of the chosen outline's bounding-box diagonal.
-DEFAULT_RELATIVE_TOLERANCE = 1e-4
 #: Output units accepted by ``unit=`` (and recognised on the root ``width``).
 UNITS = ("px", "mm", "cm", "in", "pt", "pc")
 #: Refuse outlines of more vertices than this, straight segments and flattened curves

@@ -48,6 +48,7 @@ from dualgrasp.config import (
     MESH_MAX_VERTICES,
     MESH_SUFFIXES,
 )
+from dualgrasp.config import MESH_DEGENERATE_FACE_RTOL as _DEGENERATE_RTOL
 from dualgrasp.errors import InputError, token
 
 __all__ = ["MeshObject", "load_mesh", "from_trimesh", "is_mesh_spec", "BUILTIN_MESHES"]
@@ -60,10 +61,6 @@ BUILTIN_MESHES: dict[str, str] = {
     "cylinder": "cylinder radius 0.5, height 2 along z, 128 sides",
     "sphere": "icosphere radius 1, 4 subdivisions (5120 faces)",
 }
-
-# Faces whose area is below this fraction of the squared bounding-box diagonal are
-# degenerate: their normal is rounding noise.
-_DEGENERATE_RTOL = 1e-12
 
 
 @dataclass(frozen=True, eq=False)
