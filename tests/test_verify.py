@@ -242,6 +242,19 @@ def test_a_failing_expected_value_is_reported_not_raised():
     assert check.passed is False and "expected 1" in check.detail
 
 
+def test_a_crosscheck_section_without_a_shape_is_a_failed_check_that_says_so(tmp_path, monkeypatch):  # fmt: skip
+    # crosscheck() takes None for a shape's name: the case must say it has no shape, and no
+    # file named "None" in the working directory is ever read.
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "None").write_text("not a shape")
+    case = verify.Case(
+        name="no-shape", source={"kind": "hand", "ref": "test"}, shape=None, angles=(20.0,),
+        mode="any", expected={"crosscheck": {"samples": 40}},
+    )  # fmt: skip
+    (check,) = [c for c in verify.run_case(case) if c.name.endswith(":crosscheck:crash")]
+    assert check.passed is False and "a crosscheck section needs a shape" in check.detail
+
+
 # ---- hand formulas ------------------------------------------------------------------------
 
 

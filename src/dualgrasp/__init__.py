@@ -31,7 +31,8 @@ _LAZY: dict[str, str] = {
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
     from dualgrasp.compare.crosscheck import crosscheck
-    from dualgrasp.grasps import GraspBatch, crosscheck_grasps, min_mu
+    from dualgrasp.grasps import GraspBatch, crosscheck_grasps
+    from dualgrasp.grasps.min_mu import min_mu  # via the package, mypy sees the submodule: no-redef
     from dualgrasp.methods.external import MethodAdapter
 
 

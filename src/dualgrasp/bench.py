@@ -47,6 +47,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -418,7 +419,17 @@ def _step_reporter(steps: list[str], progress: ProgressFn | None) -> Callable[[s
     return step
 
 
-def _solver_pairs(shape: Any, pairs: int) -> tuple[np.ndarray, ...]:
+#: One set of contact pairs as four arrays ``(p1, n1, p2, n2)``, each ``(M, 2)``.
+_Pairs = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _head(sp: _Pairs, k: int) -> _Pairs:
+    """The first ``k`` pairs of ``sp``."""
+    p1, n1, p2, n2 = sp
+    return p1[:k], n1[:k], p2[:k], n2[:k]
+
+
+def _solver_pairs(shape: Any, pairs: int) -> _Pairs:
     """``(p1, n1, p2, n2)`` of the first ``pairs`` unordered pairs of enough contacts."""
     from dualgrasp.geometry import contacts
 
@@ -429,25 +440,25 @@ def _solver_pairs(shape: Any, pairs: int) -> tuple[np.ndarray, ...]:
     return cs.gather(a, b)
 
 
-def _solver_rates(sp: tuple[np.ndarray, ...], theta: float, center: Any, rho: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
+def _solver_rates(sp: _Pairs, theta: float, center: Any, rho: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
     """Pairs/s of the LP and SOCP with Clarabel called directly, on one and two threads."""
     from dualgrasp import closure
 
     k = len(sp[0])
-    closure.solve_pairs("lp", *[x[:200] for x in sp], theta, center, rho, workers=1)  # warm-up
+    closure.solve_pairs("lp", *_head(sp, 200), theta, center, rho, workers=1)  # warm-up
     for kind in ("lp", "socp"):
-        rate[kind] = k / _best(reps, lambda kind=kind: closure.solve_pairs(kind, *sp, theta, center, rho, workers=1))  # fmt: skip
-        extra[f"{kind}_2threads"] = k / _best(1, lambda kind=kind: closure.solve_pairs(kind, *sp, theta, center, rho, workers=2))  # fmt: skip
+        rate[kind] = k / _best(reps, partial(closure.solve_pairs, kind, *sp, theta, center, rho, workers=1))  # fmt: skip
+        extra[f"{kind}_2threads"] = k / _best(1, partial(closure.solve_pairs, kind, *sp, theta, center, rho, workers=2))  # fmt: skip
 
 
-def _cvxpy_rates(sp: tuple[np.ndarray, ...], kc: int, theta: float, center: Any, rho: float, rate: dict[str, float]) -> None:  # fmt: skip
+def _cvxpy_rates(sp: _Pairs, kc: int, theta: float, center: Any, rho: float, rate: dict[str, float]) -> None:  # fmt: skip
     """Pairs/s of the LP and SOCP through cvxpy on the first ``kc`` pairs, after compiling."""
     from dualgrasp import closure
 
-    spc = [x[:kc] for x in sp]
+    spc = _head(sp, kc)
     for kind in ("lp", "socp"):
-        closure.solve_pairs(kind, *[x[:10] for x in sp], theta, center, rho, backend="cvxpy")  # compile  # fmt: skip
-        rate[f"{kind}_cvxpy"] = kc / _best(1, lambda kind=kind: closure.solve_pairs(kind, *spc, theta, center, rho, backend="cvxpy"))  # fmt: skip
+        closure.solve_pairs(kind, *_head(sp, 10), theta, center, rho, backend="cvxpy")  # compile  # fmt: skip
+        rate[f"{kind}_cvxpy"] = kc / _best(1, partial(closure.solve_pairs, kind, *spc, theta, center, rho, backend="cvxpy"))  # fmt: skip
 
 
 def _audit_rates(
@@ -607,7 +618,7 @@ def _load_baseline() -> Any:
     return module
 
 
-def _random_pairs(m: int) -> tuple[np.ndarray, ...]:
+def _random_pairs(m: int) -> _Pairs:
     """``m`` seeded random pairs, normals scattered about the chord (about half closure)."""
     rng = np.random.default_rng(11)
     p1, p2 = rng.uniform(-1, 1, (m, 2)), rng.uniform(-1, 1, (m, 2))
@@ -669,8 +680,9 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
             # As many tries for the baseline as for each path (a best of more tries would
             # favour it on a loaded machine), each just before the cross-check on its pairs.
             if baseline is not None:
-                keep("baseline" + suffix, _best(1, lambda a=plain[suffix]: baseline(*a, theta)))
+                keep("baseline" + suffix, _best(1, partial(baseline, *plain[suffix], theta)))
                 if not suffix:  # the yardstick of issues 19 and 25 (two arctan2 a pair)
+                    assert arctan2 is not None  # from the same module as baseline
                     keep("baseline_arctan2", _best(1, lambda: arctan2(*plain[""], theta)))
             cc = crosscheck(target[suffix], deg, samples=n, methods=_VECTOR_METHODS, epsilon=False)  # fmt: skip
             for k, v in cc.seconds().items():
@@ -688,9 +700,9 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
     if baseline is not None:
         for suffix in sets:
             cc = crosscheck(target[suffix], deg, samples=n, methods="closed_form", epsilon=False)
-            v = cc.methods["closed_form"].verdict
+            verdict = cc.methods["closed_form"].verdict
             with np.errstate(invalid="ignore"):
-                differ = (v >= 0) & ((baseline(*plain[suffix], theta) > 0) != (v == 1))
+                differ = (verdict >= 0) & ((baseline(*plain[suffix], theta) > 0) != (verdict == 1))
             checks["baseline_verdict_mismatches" + suffix] = int(np.count_nonzero(differ))
 
     p1, n1, p2, n2 = sets[""][1]

@@ -25,7 +25,7 @@ import signal
 import sys
 import threading
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn
 
 from dualgrasp import __version__
 from dualgrasp.errors import DualGraspError
@@ -63,7 +63,7 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr and exit status 2."""
 
-    def error(self, message: str) -> None:  # argparse API
+    def error(self, message: str) -> NoReturn:  # argparse API
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 

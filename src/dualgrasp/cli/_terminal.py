@@ -63,7 +63,7 @@ class SafeStream(io.TextIOBase):
             return False
 
     @property
-    def closed(self) -> bool:  # type: ignore[override]  # io API
+    def closed(self) -> bool:  # io API
         # Whoever kept a reference to this wrapper (colorama keeps sys.stdout at import)
         # sees the state of the stream under it.
         return bool(getattr(self._raw, "closed", False))

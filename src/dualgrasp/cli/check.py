@@ -133,9 +133,12 @@ def run(args: argparse.Namespace) -> int:
     if args.contacts is None and args.samples < 2:
         raise InputError(f"--samples must be at least 2 (a pair of contacts), got {args.samples}")
     check_base_height(args.base_height)
-    target = read_contact_pairs(args.contacts) if args.contacts else shape_from_args(args)
-    if args.contacts is None:  # contacts the dual construction can tell apart at this y_R
-        check_spacing(target.perimeter, args.samples, args.base_height)
+    if args.contacts:
+        target = read_contact_pairs(args.contacts)
+    else:
+        target = shape = shape_from_args(args)
+        if args.contacts is None:  # contacts the dual construction can tell apart at this y_R
+            check_spacing(shape.perimeter, args.samples, args.base_height)
     from dualgrasp.diagnosis.gate import Allow
 
     allow = Allow.parse(args.allow)  # a misspelt pattern is refused before any work

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from dualgrasp.cli._common import emit_json
 
@@ -18,7 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from dualgrasp.geometry.shapes import BUILTIN_DESCRIPTIONS, builtin
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     for name, text in BUILTIN_DESCRIPTIONS.items():
         s = builtin(name)
         rows.append(

@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.verify import faults as catalogue
 
     if args.list_faults:
-        rows = [dict(f.to_dict(), must_catch=True) for f in catalogue.FAULTS]
+        rows: list[dict[str, Any]] = [dict(f.to_dict(), must_catch=True) for f in catalogue.FAULTS]
         rows += [dict(f.to_dict(), must_catch=False) for f in catalogue.EQUIVALENT]
         if args.json:
             emit_json({"faults": rows})

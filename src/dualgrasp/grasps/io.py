@@ -100,7 +100,8 @@ def _short(value: Any) -> str:
         return "a string"
     if value is None or isinstance(value, bool):
         return "null" if value is None else str(value).lower()
-    return {list: "an array", dict: "an object"}.get(type(value), type(value).__name__)
+    kinds: dict[type, str] = {list: "an array", dict: "an object"}
+    return kinds.get(type(value), type(value).__name__)
 
 
 def _name(obj: dict[str, Any], k: int) -> str:
@@ -193,7 +194,7 @@ def grasps_from_objects(
         rhos.append(_num(obj.get("rho"), f"{label}: rho"))
         names.append(name)
     lists = (pts, nrm, mus)
-    options = {"contact": contact, "gamma": gammas, "rho": rhos, "source": source}
+    options: dict[str, Any] = {"contact": contact, "gamma": gammas, "rho": rhos, "source": source}
     try:
         batch = GraspBatch.from_lists(*lists, names=names, **options)
     except DualGraspError:

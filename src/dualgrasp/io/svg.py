@@ -161,7 +161,9 @@ def check_svg_xml(data: bytes, name: str = "<svg>") -> dict[str, str]:
     def on_entity(entity: str, *_: Any) -> None:
         refuse(entity)
 
-    def on_external_ref(context: str, base: str, system_id: str, public_id: str) -> int:
+    def on_external_ref(
+        context: str, base: str | None, system_id: str | None, public_id: str | None
+    ) -> int:
         raise InputError(f"{name}: refused: reference to the external entity '{token(system_id)}'")  # fmt: skip
 
     scan = _Prescan(name)
@@ -362,7 +364,10 @@ def load_svg(
         raise _no_closed_path(name, svg_id, open_count)
     element, segments, diag_px = _largest_subpath(subpaths, se, name)
     default_tol = tolerance is None
-    tol_px = DEFAULT_RELATIVE_TOLERANCE * diag_px if default_tol else tolerance * page.px_per_unit
+    if tolerance is None:
+        tol_px = DEFAULT_RELATIVE_TOLERANCE * diag_px
+    else:
+        tol_px = tolerance * page.px_per_unit
     if not tol_px > 0:  # a zero-size outline: any tolerance works; polygon() refuses it
         tol_px = 1.0
     pts_px, curved = _flatten(segments, se, tol_px, name)

@@ -36,7 +36,7 @@ import time
 from collections import Counter
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
 from dualgrasp import __version__
 from dualgrasp._files import file_digest
@@ -90,7 +90,7 @@ def _object_seed(obj: str, seed: int) -> int:
     return int.from_bytes(h[:4], "little")
 
 
-def _is_num(x: Any) -> bool:
+def _is_num(x: Any) -> TypeGuard[float]:
     return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
 
 

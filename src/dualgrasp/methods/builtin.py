@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import threading
 import time
+from typing import Protocol
 
 import numpy as np
+from numpy.typing import NDArray
 
 from dualgrasp import closure
 from dualgrasp._slices import run_sliced, spans
@@ -22,6 +24,22 @@ from dualgrasp.methods.base import SIGN_BLIND, EvalContext, Method, MethodVerdic
 __all__ = ["DualMethod", "DualProjectiveMethod", "ClosedFormMethod", "ProgramMethod"]
 
 UNDECIDED = int(Verdict.UNDECIDED)
+
+
+class _VerdictsAt(Protocol):
+    """The signature both dual paths' fused verdicts share (``DualMethod.verdicts_fn``)."""
+
+    def __call__(
+        self,
+        contacts: tuple[dual.Array, dual.Array, dual.Array, dual.Array],
+        corner: NDArray[np.bool_],
+        i: NDArray[np.intp],
+        j: NDArray[np.intp],
+        theta: float,
+        base_height: float = ...,
+        *,
+        scratch: dual.DualScratch | None = ...,
+    ) -> tuple[NDArray[np.int8], NDArray[np.int8], NDArray[np.bool_]]: ...
 
 
 class DualMethod(Method):
@@ -37,7 +55,7 @@ class DualMethod(Method):
     literal = True
     #: The fused verdicts of pairs (i, j) of the batch's contacts, read in place
     #: (:func:`dualgrasp.dual.construction.dual_verdicts_at`): verdicts, statuses and flags.
-    verdicts_fn = staticmethod(dual.dual_verdicts_at)
+    verdicts_fn: _VerdictsAt = staticmethod(dual.dual_verdicts_at)
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
         m = ctx.batch.count
@@ -100,6 +118,7 @@ class ProgramMethod(Method):
     tier = "solver"
     status_labels = tuple(closure.STATUS_NAMES)
     uses_solver = True
+    backend: str  # always set by __init__ (Method's may be None)
 
     def __init__(self, kind: str, backend: str, description: str):
         if kind not in closure.KINDS:

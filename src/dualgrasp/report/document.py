@@ -1100,11 +1100,11 @@ def render_html_blocks(blocks: Sequence[Block]) -> list[str]:
             cls = f' class="{_h(block[2])}"' if block[2] else ""
             parts.append(f"<p{cls}>{_html_runs(block[1])}</p>")
         elif kind == "table":
-            cls = [' class="n"' if right else "" for right in numeric_columns(block[2])]
-            cls += [""] * max(0, len(block[1]) - len(cls), max((len(r) for r in block[2]), default=0) - len(cls))  # fmt: skip
-            th = "".join(f"<th{cls[c]}>{_h(x)}</th>" for c, x in enumerate(block[1]))
+            col_cls = [' class="n"' if right else "" for right in numeric_columns(block[2])]
+            col_cls += [""] * max(0, len(block[1]) - len(col_cls), max((len(r) for r in block[2]), default=0) - len(col_cls))  # fmt: skip
+            th = "".join(f"<th{col_cls[c]}>{_h(x)}</th>" for c, x in enumerate(block[1]))
             body = "".join(
-                "<tr>" + "".join(f"<td{cls[c]}>{_html_runs(x)}</td>" for c, x in enumerate(r)) + "</tr>" for r in block[2]
+                "<tr>" + "".join(f"<td{col_cls[c]}>{_html_runs(x)}</td>" for c, x in enumerate(r)) + "</tr>" for r in block[2]
             )  # fmt: skip
             cap = f"<caption>{_h(block[4])}</caption>" if block[4] else ""
             parts.append(f'<table class="{_h(block[3])}">{cap}<thead><tr>{th}</tr></thead><tbody>{body}</tbody></table>')  # fmt: skip

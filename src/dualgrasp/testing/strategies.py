@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 from hypothesis import assume
@@ -47,7 +47,15 @@ __all__ = [
     "KINDS",
 ]
 
-_finite = {"allow_nan": False, "allow_infinity": False}
+
+class _Finite(TypedDict):
+    """The keywords of ``st.floats`` that keep NaN and infinities out."""
+
+    allow_nan: bool
+    allow_infinity: bool
+
+
+_finite: _Finite = {"allow_nan": False, "allow_infinity": False}
 
 
 def _floats(bounds: tuple[float, float]) -> st.SearchStrategy[float]:

@@ -298,6 +298,8 @@ def run_case(
 def _case_crosscheck(run: _CaseRun, spec: Mapping[str, Any]) -> None:
     from dualgrasp.compare.crosscheck import crosscheck
 
+    if run.shape is None:  # crosscheck would take None for a shape's name (and look for a file)
+        raise InputError(f"case {run.case.name}: a crosscheck section needs a shape")
     samples = int(spec.get("samples", 200))
     methods = run.methods(spec, FAST_METHODS)
     modes = list(spec.get("modes", [run.case.mode]))

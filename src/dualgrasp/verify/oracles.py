@@ -66,12 +66,12 @@ def ladder_pairs(half_angle_deg: float, rng: np.random.Generator, copies: int = 
     theta = math.radians(half_angle_deg)
     margins = [s * d for d in LADDER_DEPTHS for s in (1.0, -1.0) if d < theta]
     rows = []
-    for orient in ORIENTATIONS:
-        for m in margins:
-            a1 = theta - m
-            if not (0.0 <= a1 < math.radians(89.0)):
+    for name in ORIENTATIONS:
+        for margin in margins:
+            angle = theta - margin
+            if not (0.0 <= angle < math.radians(89.0)):
                 continue
-            rows += [(orient, m, a1)] * copies
+            rows += [(name, margin, angle)] * copies
     k = len(rows)
     orient = np.array([r[0] for r in rows])
     m = np.array([r[1] for r in rows])
