@@ -184,8 +184,10 @@ def test_invalid_inputs_raise_input_errors():
         nguyen_margins(*ok, -0.1)
     with pytest.raises(InputError, match="scalar"):
         nguyen_margins(*ok, [0.1, 0.2])
-    with pytest.raises(ContactError, match="unit vectors"):
+    with pytest.raises(ContactError, match="n1: row 0 is a zero normal"):
         nguyen_margins([[0, 0]], [[0, 0]], [[1, 0]], [[-1, 0]], 0.3)
+    with pytest.raises(ContactError, match="unit vectors"):
+        nguyen_margins([[0, 0]], [[0, 2]], [[1, 0]], [[-1, 0]], 0.3)
     with pytest.raises(ContactError, match="non-finite"):
         nguyen_margins([[np.nan, 0]], [[1, 0]], [[1, 0]], [[-1, 0]], 0.3)
     with pytest.raises(InputError, match="rows"):

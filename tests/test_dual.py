@@ -271,11 +271,12 @@ def test_dual_test_does_not_depend_on_the_inputs_memory_layout():
 def test_verdicts_read_in_place_are_those_of_the_gathered_pairs(name):
     # Issue 25: the cross-checker reads pairs (i, j) of the contacts in place
     # (dual_verdicts_at); the values must be dual_verdicts' on the gathered pairs, bit for
-    # bit: corners, a NaN normal, coincident contacts and pairs that need a translation.
+    # bit: corners (one with a NaN normal), coincident contacts and pairs that need a
+    # translation.
     c = contacts.sample(shapes.builtin(name), 90)
     p, n, corner = c.p.copy(), c.n.copy(), c.corner.copy()
     corner[::11] = True
-    n[5] = np.nan
+    n[5], corner[5] = np.nan, True  # a corner has no normal
     p[7] = p[8]
     c = contacts.Contacts(c.s, p, n, corner)
     i, j = contacts.all_pairs(len(c))

@@ -95,9 +95,11 @@ def corpus() -> None:
     p = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [1.0, 1.0], [2.0, 0.0]])
     n = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [np.nan, 0.0], [-1.0, 0.0]])
     a, b = np.triu_indices(len(p), 1)
+    corner = ~np.isfinite(n).all(axis=1)  # the NaN normal's contact is on a corner
+    kw = {"corner_base": corner[a], "corner_other": corner[b]}
     for th in (0.0, 0.3, np.pi / 4):
-        dual.dual_verdicts(p[a], n[a], p[b], n[b], th)  # NaN: status, not an error
-        dual.dual_test(p[a], n[a], p[b], n[b], th)
+        dual.dual_verdicts(p[a], n[a], p[b], n[b], th, **kw)  # NaN at a corner: its status
+        dual.dual_test(p[a], n[a], p[b], n[b], th, **kw)
         ok = np.isfinite(n[a]).all(1) & np.isfinite(n[b]).all(1)  # nguyen_margins refuses NaN
         nguyen_margins(p[a][ok], n[a][ok], p[b][ok], n[b][ok], th)
     # The closed form's rules: the mode of its margins, its verdicts, and the sign test of

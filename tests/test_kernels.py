@@ -358,22 +358,26 @@ def test_dual_projective_is_its_array_steps(name: str) -> None:
 
 def test_dual_tests_on_grids_origins_and_nan() -> None:
     # Integer grids: P on the y-axis, at R and at the origin, lines through the origin, ties;
-    # NaN positions. Every field of both tests, and their verdicts-only twins.
+    # NaN normals at corners (a corner has no normal; NaN elsewhere is refused, test_geometry_
+    # checks). Every field of both tests, and their verdicts-only twins.
     rng = np.random.default_rng(5)
     m = 100_000
     for y_r in (5.0, 0.2, -1.0, 1e-9):
         q = rng.integers(-2, 3, size=(4, m, 2)).astype(float)  # P on the y-axis, at R, ...
         a = rng.uniform(0, 2 * np.pi, (2, m))
         q[1], q[3] = (np.stack([np.cos(x), np.sin(x)], 1) for x in a)
-        q[0][rng.random(m) < 0.01] = np.nan
+        corner = rng.random(m) < 0.01
+        q[1][corner] = np.nan
+        kw = {"corner_base": corner, "corner_other": None}
         for strict in (False, True):
-            r = dual.dual_test(*q, 0.5, y_r, strict=strict)
-            assert not same_result(r, ref_dual_test(*q, 0.5, y_r, strict=strict))
-            assert all(same(a, b) for a, b in zip(dual.dual_verdicts(*q, 0.5, y_r, strict=strict), r.coded(), strict=True))  # fmt: skip
+            r = dual.dual_test(*q, 0.5, y_r, strict=strict, **kw)
+            assert not same_result(r, ref_dual_test(*q, 0.5, y_r, strict=strict, **kw))
+            assert all(same(a, b) for a, b in zip(dual.dual_verdicts(*q, 0.5, y_r, strict=strict, **kw), r.coded(), strict=True))  # fmt: skip
         assert (r.status == dual.PairStatus.ORIGIN_UNRESOLVED).any() and r.paper_rule_insufficient.any()  # fmt: skip
-        r = dual.dual_projective(*q, 0.5, y_r)
-        assert not same_result(r, ref_dual_projective(*q, 0.5, y_r))
-        assert all(same(a, b) for a, b in zip(dual.dual_projective_verdicts(*q, 0.5, y_r), r.coded(), strict=True))  # fmt: skip
+        assert (r.status == dual.PairStatus.CORNER).any()
+        r = dual.dual_projective(*q, 0.5, y_r, **kw)
+        assert not same_result(r, ref_dual_projective(*q, 0.5, y_r, **kw))
+        assert all(same(a, b) for a, b in zip(dual.dual_projective_verdicts(*q, 0.5, y_r, **kw), r.coded(), strict=True))  # fmt: skip
 
 
 def test_fused_closed_form_is_nguyen_margins_bit_for_bit() -> None:

@@ -589,14 +589,16 @@ def _as_contacts(
     """The pairs laid out as contacts, as :func:`dual_verdicts_at` reads them: base contact k
     at row k, other contact at row M + k; checked as every entry point checks contacts
     (:mod:`dualgrasp.geometry.checks`: finite, unit normals)."""
-    cols = [
-        finite("p_base", p_base), unit_normals("n_base", n_base),
-        finite("p_other", p_other), unit_normals("n_other", n_other),
-    ]  # fmt: skip
+    cols = [np.asarray(v, float) for v in (p_base, n_base, p_other, n_other)]
     shape = np.broadcast_shapes(*(v.shape for v in cols))
     pb, nb, po, no = (np.broadcast_to(v, shape).reshape(-1, 2) for v in cols)
     m = len(pb)
     c1, c2 = _corner_flags(corner_base, corner_other, m)
+    # A contact on a corner has no normal (its status is `corner`): only the others' are read.
+    finite("p_base", pb)
+    finite("p_other", po)
+    unit_normals("n_base", nb, where=~c1)
+    unit_normals("n_other", no, where=~c2)
     x, y, u, v = (np.concatenate([a[:, q], b[:, q]]) for a, b in ((pb, po), (nb, no)) for q in (0, 1))  # fmt: skip
     k = np.arange(m)
     return (x, y, u, v), np.concatenate([c1, c2]), k, k + m

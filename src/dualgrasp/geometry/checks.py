@@ -12,7 +12,9 @@ of the wrong length gets the same answer and the same message whichever way it c
   test: :func:`unit_normals`), and scaled to unit length where contacts are read from a file
   or a list (:func:`normalised`: a direction is what a file means by a normal).
 
-``<row>`` is the unit the caller counts in (``row``, ``pair``, ``contact``).
+``<row>`` is the unit the caller counts in (``row``, ``pair``, ``contact``). A contact on a
+corner has no normal (the dual tests give it the status ``corner``): ``where`` leaves such
+rows unchecked.
 
 Examples
 --------
@@ -47,7 +49,7 @@ def _rows(a: FloatArray) -> FloatArray:
     return a.reshape(-1, a.shape[-1]) if a.ndim >= 1 and a.shape[-1] else a.reshape(-1, 1)
 
 
-def finite(name: str, value: ArrayLike, *, row: str = "row") -> FloatArray:
+def finite(name: str, value: ArrayLike, *, row: str = "row", where: ArrayLike | None = None) -> FloatArray:  # fmt: skip
     """``value`` as a float array; ContactError naming the first row with a NaN or an inf.
 
     Parameters
@@ -58,9 +60,13 @@ def finite(name: str, value: ArrayLike, *, row: str = "row") -> FloatArray:
         Rows along the last axis.
     row : str
         The unit rows are counted in, in the message.
+    where : array_like of bool, optional
+        Check only these rows (broadcast to the rows; the others may hold anything).
     """
     a = np.asarray(value, dtype=np.float64)
     bad = ~np.isfinite(_rows(a)).all(axis=1)
+    if where is not None:
+        bad &= np.broadcast_to(np.asarray(where, dtype=bool).reshape(-1), bad.shape)
     if bad.any():
         raise ContactError(f"{name}: {row} {int(np.argmax(bad))} has a non-finite number")
     return a
@@ -74,21 +80,24 @@ def _zero(name: str, n: FloatArray, row: str) -> FloatArray:
     return peak
 
 
-def unit_normals(name: str, value: ArrayLike, *, row: str = "row") -> FloatArray:
+def unit_normals(name: str, value: ArrayLike, *, row: str = "row", where: ArrayLike | None = None) -> FloatArray:  # fmt: skip
     """Finite, non-zero normals of unit length to within :data:`~dualgrasp.config.UNIT_NORMAL_TOL`,
     returned as given (not renormalised: a computation's input is used as it is).
+
+    ``where`` (optional, bool rows) checks only those rows, as :func:`finite`.
 
     Raises
     ------
     ContactError
         A non-finite number, a zero normal, or a length off 1 by more than the tolerance.
     """
-    n = finite(name, value, row=row)
+    n = finite(name, value, row=row, where=where)
     rows = _rows(n)
-    _zero(name, rows, row)
+    keep = np.ones(len(rows), dtype=bool) if where is None else np.broadcast_to(np.asarray(where, dtype=bool).reshape(-1), (len(rows),))  # fmt: skip
+    _zero(name, np.where(keep[:, None], rows, 1.0), row)
     sq = (rows * rows).sum(axis=1)
     # |n|^2 - 1 ~ 2 (|n| - 1): comparing squares avoids a square root per row.
-    dev = np.abs(sq - 1.0)
+    dev = np.where(keep, np.abs(sq - 1.0), 0.0)
     if dev.size and dev.max() > 2.0 * UNIT_NORMAL_TOL:
         bad = int(np.argmax(dev))
         raise ContactError(f"{name} must be unit vectors (inward normals); {row} {bad} has length {float(np.sqrt(sq[bad])):.6g}")  # fmt: skip
