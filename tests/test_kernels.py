@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 
 from dualgrasp import _jit
 from dualgrasp.dual import construction as dual
+from dualgrasp.dual import steps
 from dualgrasp.geometry import contacts, shapes
 from dualgrasp.geometry import segments as seg
 from dualgrasp.geometry.pairs import coincident
@@ -301,8 +302,8 @@ def test_place_and_line_to_point_match_their_numpy_formulas() -> None:
 
 def test_line_angle_wrap_matches_its_numpy_formula() -> None:
     x = np.concatenate([np.random.default_rng(7).uniform(-20, 20, 50_000), np.pi * np.arange(-6, 7) / 2])  # fmt: skip
-    assert same(dual._wrap_half(x), x - math.pi * np.ceil((x - math.pi / 2) / math.pi))
-    assert same(dual._wrap_half(x.reshape(3, -1)), dual._wrap_half(x).reshape(3, -1))
+    assert same(steps._wrap_half(x), x - math.pi * np.ceil((x - math.pi / 2) / math.pi))
+    assert same(steps._wrap_half(x.reshape(3, -1)), steps._wrap_half(x).reshape(3, -1))
 
 
 def test_nd_inputs_keep_their_pairs_in_place() -> None:

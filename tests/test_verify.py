@@ -295,7 +295,11 @@ def test_ellipse_symmetric_margins_match_the_closed_form():
 
 # ---- faults ----------------------------------------------------------------------------------
 
-DUAL_FAULTS = [f.name for f in faults.FAULTS if f.targets == ["dualgrasp/dual/construction.py"]]
+#: The faults of the dual test's construction: edits of the literal test, the steps it shares
+#: with the projective one, or the projective one (dual/construction.py, steps.py,
+#: projective.py).
+_DUAL_FILES = {"dualgrasp/dual/construction.py", "dualgrasp/dual/steps.py", "dualgrasp/dual/projective.py"}  # fmt: skip
+DUAL_FAULTS = [f.name for f in faults.FAULTS if set(f.targets) <= _DUAL_FILES]
 
 #: The fast methods' verdicts on a random shape, printed as JSON (run under a fault).
 VERDICTS_CODE = """
@@ -337,11 +341,10 @@ def test_a_fault_edits_a_copy_and_never_the_package(tmp_path):
     construction = Path(dual.__file__)
     before = construction.read_bytes()
     with faults.mutated("degrees-as-radians") as root:
-        edited = (root / "dualgrasp" / "dual" / "construction.py").read_text()
-        assert (
-            "math.cos(math.degrees(theta))" in edited
-            and edited.count("math.cos(math.degrees(theta))") == 2
-        )
+        # the cone's constants of the literal test and the projective test's, one edit each
+        for name in ("construction.py", "projective.py"):
+            edited = (root / "dualgrasp" / "dual" / name).read_text()
+            assert edited.count("math.cos(math.degrees(theta))") == 1, name
         assert not any(root.rglob("__pycache__"))  # no compiled code of the package copied
     assert not root.exists() and construction.read_bytes() == before
     with pytest.raises(InputError, match="unknown fault"):

@@ -60,6 +60,7 @@ from dualgrasp.config import GSI_JUMP_TOL as JUMP_TOL
 from dualgrasp.config import GSI_SNAP as SNAP
 from dualgrasp.config import GSI_ZOOM_XATOL as ZOOM_XATOL
 from dualgrasp.dual import construction as dual
+from dualgrasp.dual import steps
 from dualgrasp.errors import InputError
 from dualgrasp.geometry import contacts, pairs
 from dualgrasp.geometry.shapes import Shape
@@ -228,8 +229,8 @@ def standardise(
     P, nP = dual.place(p_base, n_base, p_other, n_other, 0.0)
     b0 = np.broadcast_to(1.0 / y_r, P.shape[:-1])
     # In the placed frame R is at the origin here (y_R is only the scale b0), R's normal +x.
-    psi = dual._line_angle(nP)
-    phi_rp = dual._line_angle(P)
+    psi = steps._line_angle(nP)
+    phi_rp = steps._line_angle(P)
     with np.errstate(over="ignore", invalid="ignore"):
         alpha = standard_u(b0, psi - theta)
         delta = standard_u(b0, psi + theta)

@@ -24,9 +24,9 @@ Examples
 --------
 >>> f = get("line-to-point-sign")
 >>> f.targets
-['dualgrasp/dual/construction.py']
+['dualgrasp/dual/steps.py']
 >>> with mutated(f) as root:
-...     edited = (root / "dualgrasp" / "dual" / "construction.py").read_text()
+...     edited = (root / "dualgrasp" / "dual" / "steps.py").read_text()
 >>> "return -mx * inv + 0.0, -my * inv + 0.0" in edited
 True
 >>> [f.name for f in FAULTS][:3]
@@ -131,6 +131,8 @@ class Fault:
 
 
 _D = "dual/construction.py"
+_DS = "dual/steps.py"  # placement, the front and the dual map, shared by both dual tests
+_DP = "dual/projective.py"
 _CF = "closure/closed_form.py"
 
 # The dual faults are edits of the one implementation of each dual test's steps: `_front1`,
@@ -152,7 +154,7 @@ def _edges_at(expr: str) -> tuple[Edit, ...]:
             f"    return math.tan(theta), math.cos({expr}), math.sin({expr})\n",
         ),  # fmt: skip
         Edit(
-            _D,
+            _DP,
             _PROJECTIVE_EDGES,
             f"y_r, math.cos({expr}), math.sin({expr}), rtol, status, verdict)",
         ),  # fmt: skip
@@ -234,7 +236,7 @@ FAULTS: tuple[Fault, ...] = (
         "is built for a x + b y = 1 (image -m / (m . X))",
         (
             Edit(
-                _D,
+                _DS,
                 "return mx * inv + 0.0, my * inv + 0.0",
                 "return -mx * inv + 0.0, -my * inv + 0.0",
             ),
@@ -297,7 +299,7 @@ FAULTS: tuple[Fault, ...] = (
         "k - 1's homologous point",
         (
             Edit(_D, _PAIR_SHIFT, _PAIR_SHIFT_FAULT),
-            Edit(_D, _PAIR_SHIFT_DETAIL, _PAIR_SHIFT_DETAIL_FAULT),
+            Edit(_DS, _PAIR_SHIFT_DETAIL, _PAIR_SHIFT_DETAIL_FAULT),
         ),  # fmt: skip
         "Verdicts shift by one pair: wrong wherever neighbouring pairs differ.",
     ),
@@ -408,7 +410,7 @@ EQUIVALENT: tuple[Fault, ...] = (
         "both edges of every cone swapped (e-, e+) -> (e+, e-)",
         (
             Edit(
-                _D,
+                _DS,
                 "    return cx + sy, cy - sx, cx - sy, cy + sx\n",
                 "    return cx - sy, cy + sx, cx + sy, cy - sx\n",
             ),
@@ -419,7 +421,7 @@ EQUIVALENT: tuple[Fault, ...] = (
     Fault(
         "line-normal-negated",
         "the line's normal taken as rot(-90) e instead of rot(+90) e in the line-to-point map",
-        (Edit(_D, "mx, my = -ey, ex  # m = rot90(e)", "mx, my = ey, -ex  # m = rot90(e)"),),
+        (Edit(_DS, "mx, my = -ey, ex  # m = rot90(e)", "mx, my = ey, -ex  # m = rot90(e)"),),
         "m / (m . X) is invariant under m -> -m: the image of a line does not depend on "
         "which of its two normals is used.",
     ),
@@ -440,7 +442,7 @@ def get(name: str) -> Fault:
     Examples
     --------
     >>> get("half-angle-as-full").targets
-    ['dualgrasp/dual/construction.py']
+    ['dualgrasp/dual/construction.py', 'dualgrasp/dual/projective.py']
     >>> get("no-such-fault")
     Traceback (most recent call last):
     ...
