@@ -42,9 +42,11 @@ The settings, and why:
   raising, as compiled code does.
 - ``cache=True``: compiled code is kept on disk, so only the first process after an install
   compiles (a few seconds). numba checks only the calling function's own file before it
-  reuses a compiled kernel, while a kernel inlines the kernels it calls from other modules;
-  so the cache lives in a directory named after a digest of every source file that defines
-  a kernel (:func:`cache_dir`), and an edit to any of them compiles everything afresh.
+  reuses a compiled kernel, while a kernel inlines the kernels it calls from other modules
+  and freezes the module constants it reads (many of them ``config``'s); so the cache lives
+  in a directory named after a digest of every source file that defines a kernel and of
+  every file of the package those import (:func:`source_digest`, :func:`cache_dir`), and an
+  edit to any of them compiles everything afresh.
 
 Set ``NUMBA_DISABLE_JIT=1`` to run the kernels as plain Python (a debugger, coverage).
 
@@ -66,6 +68,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import re
 import tempfile
 import threading
 import types
@@ -228,26 +231,51 @@ def cache_dir() -> str | None:
 
 
 def source_digest(root: Path) -> str:
-    """16 hex digits of SHA-256 over every ``.py`` file under ``root`` that defines a kernel.
+    """16 hex digits of SHA-256 over every ``.py`` file under ``root`` (the package's folder)
+    that defines a kernel, and over every file of the package such a file imports
+    (``from dualgrasp.x import ...``, ``import dualgrasp.x``): the constants a kernel freezes
+    come from its module's imports, as ``config``'s tolerances do.
 
     Examples
     --------
     >>> import tempfile
     >>> with tempfile.TemporaryDirectory() as d:
-    ...     _ = (Path(d) / "a.py").write_text("@kernel\\ndef f(x): ...")
+    ...     _ = (Path(d) / "a.py").write_text("from dualgrasp.c import TOL\\n@kernel\\ndef f(x): ...")
+    ...     _ = (Path(d) / "c.py").write_text("TOL = 1e-9")
     ...     before = source_digest(Path(d))
-    ...     _ = (Path(d) / "b.py").write_text("x = 1")  # no kernel: no change
+    ...     _ = (Path(d) / "b.py").write_text("x = 1")  # no kernel, not imported: no change
     ...     same = source_digest(Path(d)) == before
-    ...     _ = (Path(d) / "a.py").write_text("@kernel\\ndef f(y): ...")
-    ...     same, source_digest(Path(d)) != before
-    (True, True)
+    ...     _ = (Path(d) / "c.py").write_text("TOL = 1e-6")  # a constant a kernel reads
+    ...     changed = source_digest(Path(d)) != before
+    ...     _ = (Path(d) / "a.py").write_text("from dualgrasp.c import TOL\\n@kernel\\ndef f(y): ...")
+    ...     same, changed, source_digest(Path(d)) != before
+    (True, True, True)
     """
+    files = sorted(root.rglob("*.py"))
+    texts = {path: path.read_bytes() for path in files}
+    covered = {path for path, text in texts.items() if b"@kernel" in text}
+    for path in list(covered):
+        package = list(path.relative_to(root).parent.parts)  # the file's package, under root
+        found = [m.decode().split(".")[1:] for m in _IMPORT.findall(texts[path])]
+        for dots, name in _RELATIVE.findall(texts[path]):  # from .x import, from ..x import
+            up = package[: len(package) - (len(dots) - 1)] if len(dots) - 1 <= len(package) else []
+            found.append(up + (name.decode().split(".") if name else []))
+        for parts in found:  # a.b -> a/b.py or a/b/__init__.py
+            for cand in (root.joinpath(*parts).with_suffix(".py") if parts else None, root.joinpath(*parts, "__init__.py")):  # fmt: skip
+                if cand is not None and cand in texts:
+                    covered.add(cand)
+                    break
     digest = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
-        text = path.read_bytes()
-        if b"@kernel" in text:
-            digest.update(str(path.relative_to(root)).encode() + b"\0" + text + b"\0")
+    for path in sorted(covered):
+        digest.update(str(path.relative_to(root)).encode() + b"\0" + texts[path] + b"\0")
     return digest.hexdigest()[:16]
+
+
+#: ``from dualgrasp.x import`` and ``import dualgrasp.x``, anywhere in a file (function-local
+#: imports too): the modules of the package a file imports.
+_IMPORT = re.compile(rb"^\s*(?:from|import)\s+(dualgrasp(?:\.\w+)*)", re.MULTILINE)
+#: ``from .x import`` and ``from ..x import``: the dots and the module after them.
+_RELATIVE = re.compile(rb"^\s*from\s+(\.+)(\w+(?:\.\w+)*)?\s+import", re.MULTILINE)
 
 
 @kernel
