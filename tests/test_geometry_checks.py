@@ -80,7 +80,7 @@ def test_files_and_lists_normalise_and_refuse_the_same_way():
 def test_normalised_keeps_the_direction_of_huge_and_tiny_normals():
     n, changed = checks.normalised("n", [[3e200, 4e200], [3e-200, -4e-200], [0.0, 1.0]])
     assert np.allclose(n, [[0.6, 0.8], [0.6, -0.8], [0.0, 1.0]], rtol=0, atol=1e-15) and changed
-    n, changed = checks.normalised("n", [[0.0, 1.0], [1.0, 0.0, 0.0][:2]])
+    n, changed = checks.normalised("n", [[0.0, 1.0], [1.0, 0.0]])  # unit already
     assert not changed
     # 3-D rows, as the grasps' normals
     n, changed = checks.normalised("n", [[0.0, 0.0, 2.0]])

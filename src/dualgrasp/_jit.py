@@ -65,14 +65,14 @@ Examples
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import os
-import re
 import tempfile
 import threading
 import types
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -80,7 +80,15 @@ import numpy as np
 
 from dualgrasp.config import KERNEL_INTERPRET_WORK
 
-__all__ = ["kernel", "OPTIONS", "cache_dir", "source_digest", "nan_max", "nan_min"]
+__all__ = [
+    "kernel",
+    "OPTIONS",
+    "cache_dir",
+    "source_digest",
+    "package_imports",
+    "nan_max",
+    "nan_min",
+]
 
 #: numba options of every kernel (see the module's docstring).
 OPTIONS: dict[str, Any] = {
@@ -251,31 +259,62 @@ def source_digest(root: Path) -> str:
     ...     same, changed, source_digest(Path(d)) != before
     (True, True, True)
     """
-    files = sorted(root.rglob("*.py"))
-    texts = {path: path.read_bytes() for path in files}
-    covered = {path for path, text in texts.items() if b"@kernel" in text}
-    for path in list(covered):
-        package = list(path.relative_to(root).parent.parts)  # the file's package, under root
-        found = [m.decode().split(".")[1:] for m in _IMPORT.findall(texts[path])]
-        for dots, name in _RELATIVE.findall(texts[path]):  # from .x import, from ..x import
-            up = package[: len(package) - (len(dots) - 1)] if len(dots) - 1 <= len(package) else []
-            found.append(up + (name.decode().split(".") if name else []))
-        for parts in found:  # a.b -> a/b.py or a/b/__init__.py
-            for cand in (root.joinpath(*parts).with_suffix(".py") if parts else None, root.joinpath(*parts, "__init__.py")):  # fmt: skip
-                if cand is not None and cand in texts:
-                    covered.add(cand)
-                    break
+    texts = {path.relative_to(root).as_posix(): path.read_bytes() for path in sorted(root.rglob("*.py"))}  # fmt: skip
+    kernels = {file for file, text in texts.items() if b"@kernel" in text}
+    covered = kernels.union(*package_imports(root, kernels).values())
     digest = hashlib.sha256()
-    for path in sorted(covered):
-        digest.update(str(path.relative_to(root)).encode() + b"\0" + texts[path] + b"\0")
+    for file in sorted(covered):
+        digest.update(file.encode() + b"\0" + texts[file] + b"\0")
     return digest.hexdigest()[:16]
 
 
-#: ``from dualgrasp.x import`` and ``import dualgrasp.x``, anywhere in a file (function-local
-#: imports too): the modules of the package a file imports.
-_IMPORT = re.compile(rb"^\s*(?:from|import)\s+(dualgrasp(?:\.\w+)*)", re.MULTILINE)
-#: ``from .x import`` and ``from ..x import``: the dots and the module after them.
-_RELATIVE = re.compile(rb"^\s*from\s+(\.+)(\w+(?:\.\w+)*)?\s+import", re.MULTILINE)
+def package_imports(root: Path, files: Iterable[str] | None = None) -> dict[str, set[str]]:
+    """The package's files that each of ``files`` imports (paths relative to ``root``, the
+    package's folder; all of its files by default): ``from m import x`` counts m, and m.x
+    where that is a module; ``import a.b`` counts a and a.b; relative and function-local
+    imports count too. A package's ``__init__`` that an import merely runs on the way binds
+    nothing in the importer, so it is not counted.
+
+    The one reading of the package's imports: :func:`source_digest` (what a kernel can
+    freeze) and :func:`dualgrasp.verify.faults.stale_files` (what an edit can reach).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     (Path(d) / "g").mkdir()
+    ...     for name in ("a.py", "c.py", "g/__init__.py", "g/s.py"):
+    ...         _ = (Path(d) / name).write_text("")
+    ...     _ = (Path(d) / "a.py").write_text("from dualgrasp.g import s\\nfrom .c import X")
+    ...     sorted(package_imports(Path(d), ["a.py"])["a.py"])
+    ['c.py', 'g/__init__.py', 'g/s.py']
+    """
+    known = {p.relative_to(root).as_posix() for p in root.rglob("*.py")}
+
+    def file_of(parts: list[str]) -> str | None:
+        for cand in ("/".join(parts) + ".py", "/".join([*parts, "__init__.py"])):
+            if cand.lstrip("/") in known:
+                return cand.lstrip("/")
+        return None
+
+    graph: dict[str, set[str]] = {}
+    for file in sorted(known if files is None else files):
+        package = file.removesuffix(".py").split("/")[:-1]  # an __init__'s is its own folder
+        names: list[list[str]] = []
+        for node in ast.walk(ast.parse((root / file).read_bytes())):
+            if isinstance(node, ast.Import):  # `import a.b.c` reaches c through a and a.b
+                for alias in node.names:
+                    parts = alias.name.split(".")
+                    names += [parts[:k] for k in range(1, len(parts) + 1)]
+            elif isinstance(node, ast.ImportFrom):  # `from m import x`: m, and m.x if a module
+                if node.level:
+                    base = package[: len(package) - node.level + 1] + (node.module.split(".") if node.module else [])  # fmt: skip
+                    base = ["dualgrasp", *base]
+                else:
+                    base = (node.module or "").split(".")
+                names += [base] + [[*base, alias.name] for alias in node.names]
+        graph[file] = {dep for parts in names if parts[0] == "dualgrasp" and (dep := file_of(parts[1:])) not in (None, file)}  # fmt: skip
+    return graph
 
 
 @kernel

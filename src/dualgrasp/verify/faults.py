@@ -35,7 +35,6 @@ True
 
 from __future__ import annotations
 
-import ast
 import contextlib
 import logging
 import os
@@ -48,7 +47,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dualgrasp._jit import source_digest
+from dualgrasp._jit import package_imports, source_digest
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = [
@@ -513,7 +512,7 @@ def stale_files(paths: Iterable[str]) -> set[str]:
     (True, False)
     """
     importers: dict[str, set[str]] = {}
-    for file, imported in _import_graph().items():
+    for file, imported in package_imports(PACKAGE_DIR).items():
         for dep in imported:
             importers.setdefault(dep, set()).add(file)
     stale = {p.removeprefix("dualgrasp/") for p in paths}
@@ -526,39 +525,6 @@ def stale_files(paths: Iterable[str]) -> set[str]:
     return stale
 
 
-def _import_graph() -> dict[str, set[str]]:
-    """File -> the package's files it imports (paths relative to the package)."""
-    files = {p.relative_to(PACKAGE_DIR).as_posix() for p in PACKAGE_DIR.rglob("*.py")}
-
-    def file_of(module: str) -> str | None:
-        rel = module.split(".")[1:]
-        for cand in ("/".join(rel) + ".py", "/".join([*rel, "__init__.py"])):
-            if cand.lstrip("/") in files:
-                return cand.lstrip("/")
-        return None
-
-    graph: dict[str, set[str]] = {}
-    for file in files:
-        parts = ["dualgrasp", *file.removesuffix(".py").split("/")]
-        package = parts[:-1]  # a module's package; an __init__'s is its own folder
-        tree = ast.parse((PACKAGE_DIR / file).read_text(encoding="utf-8"))
-        names: list[str] = []
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Import):  # `import a.b.c` reaches c through a and a.b
-                names += [".".join(a.name.split(".")[:k]) for a in node.names for k in range(1, a.name.count(".") + 2)]  # fmt: skip
-            elif isinstance(node, ast.ImportFrom):  # `from m import x`: m, and m.x if a module
-                base = node.module or ""
-                if node.level:
-                    up = package[: len(package) - node.level + 1]
-                    base = ".".join([*up, base] if base else up)
-                names += [base] + [f"{base}.{a.name}" for a in node.names]
-        # A kernel reaches only the names its module binds: a package's __init__ that an
-        # import runs on the way binds nothing here, so it is not a dependency.
-        deps = {dep for name in names if name.split(".")[0] == "dualgrasp" and (dep := file_of(name)) not in (None, file)}  # fmt: skip
-        graph[file] = deps
-    return graph
-
-
 def _seed_kernels(source: Path, target: Path, stale: set[str]) -> None:
     """numba's cache files of the fresh files (index ``.nbi``, data ``.nbc``, named
     ``<module>.<kernel>-<line>...``), from the copy ``source`` to the copy ``target``.
@@ -569,7 +535,11 @@ def _seed_kernels(source: Path, target: Path, stale: set[str]) -> None:
     same source folder in ``target``. Where numba's layout is not the expected one nothing
     is copied, and the child compiles everything (slower, never wrong).
     """
-    from numba.core.caching import _CacheLocator  # numba's import is slow: only campaigns need it
+    try:  # numba's import is slow (only campaigns need it); its locator is not public API
+        from numba.core.caching import _CacheLocator
+    except ImportError:  # pragma: no cover - another numba: nothing reused, nothing wrong
+        log.info("numba's cache locator moved: the faulty copies compile every kernel")
+        return
 
     src = source / "__pycache__" / f"kernels-{source_digest(source)}"
     dst = target / "__pycache__" / f"kernels-{source_digest(target)}"
