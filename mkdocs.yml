@@ -79,7 +79,7 @@ nav:
       - Analysis and cross-check: api/compare.md
       - The paper's method: api/dual.md
       - Force-closure oracles: api/closure.md
-      - Methods: api/methods.md
+      - Oracles and methods: api/methods.md
       - Diagnosis: api/diagnosis.md
       - Reports and figures: api/report.md
       - Shapes and files: api/geometry.md

@@ -505,8 +505,8 @@ def test_the_new_patterns_are_named_from_both_stacks():
     assert ns.samples["disagreements"] == 0 and ns.extra > 0
     ha = cc.diagnosis["ha"]
     assert ha.extra == 0 and ha.missing == ha.disagreements > 0  # half as wide: it only misses
-    from dualgrasp.grasps.diagnose import diagnose_grasp_function
-    from dualgrasp.grasps.external import as_grasp_function
+    from dualgrasp.diagnosis.grasps import diagnose_grasp_function
+    from dualgrasp.methods.grasp_external import as_grasp_function
 
     b = random_grasps(20, dim=2, seed=7)  # with 100 probes (mu from 0.2 to 1): the laws apart
     for name, fn in (("missing-atan", missing_atan), ("mu-not-squared", mu_not_squared), ("half-angle-as-full", half_angle_as_full)):  # fmt: skip

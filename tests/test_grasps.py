@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 from dualgrasp import closure
+from dualgrasp.compare.grasps import crosscheck_grasps, evaluate_grasps
 from dualgrasp.errors import ContactError, InputError
-from dualgrasp.grasps import GraspBatch, crosscheck_grasps, evaluate_grasps, read_grasps
+from dualgrasp.grasps import GraspBatch, read_grasps
 from dualgrasp.grasps.cases import (
     check_grasp_cases,
     grasp_cases,
@@ -25,8 +26,8 @@ from dualgrasp.grasps.classify import GRASP_CAUSES
 from dualgrasp.grasps.cones import edge_directions, facet_directions, facet_distance
 from dualgrasp.grasps.hull import hull_verdicts, minkowski_points, signed_facet_distance
 from dualgrasp.grasps.matrix import grasp_matrix, relative_sigma_min, tangent_frames
-from dualgrasp.grasps.registry import grasp_method_names
 from dualgrasp.grasps.solve import program_verdicts
+from dualgrasp.methods.registry import grasp_method_names
 
 ALL = list(grasp_method_names())
 
@@ -225,7 +226,7 @@ def test_pyramid_flip_is_linearisation_with_the_right_sign():
 def test_wrong_sign_disagreement_is_unexplained_not_linearisation():
     # Feed the classifier an inscribed 'yes' against an exact 'no': a bug, never linearisation.
     from dualgrasp.grasps.classify import classify_grasps
-    from dualgrasp.grasps.registry import get_grasp_method
+    from dualgrasp.methods.registry import get_grasp_method
 
     b = pyramid_flip_grasp()
     runs = evaluate_grasps(b, "socp,lp", k=4)
@@ -241,7 +242,7 @@ def test_wrong_sign_disagreement_is_unexplained_not_linearisation():
 
 def test_rank_cause_on_a_near_rank_deficient_grasp():
     from dualgrasp.grasps.classify import classify_grasps
-    from dualgrasp.grasps.registry import get_grasp_method
+    from dualgrasp.methods.registry import get_grasp_method
 
     b = pyramid_flip_grasp()
     runs = evaluate_grasps(b, "socp,lp", k=4)

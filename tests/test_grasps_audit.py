@@ -5,10 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from dualgrasp.diagnosis.grasps import diagnose_grasp_function
 from dualgrasp.grasps.cases import random_grasps
-from dualgrasp.grasps.diagnose import diagnose_grasp_function
-from dualgrasp.grasps.external import as_grasp_function, call_grasp_function, load_grasp_function
 from dualgrasp.grasps.solve import program_verdicts
+from dualgrasp.methods.grasp_external import (
+    as_grasp_function,
+    call_grasp_function,
+    load_grasp_function,
+)
 
 
 def _diagnose(spec, contact, probes=400):
@@ -63,7 +67,7 @@ def test_external_calls_vectorised_metric_and_errors():
     def vec(points, normals, mu):  # (M, n, d): metric = n - 2.5
         return np.full(len(points), points.shape[1] - 2.5)
 
-    from dualgrasp.grasps.external import GraspFunction
+    from dualgrasp.methods.grasp_external import GraspFunction
 
     v, _, err = call_grasp_function(GraspFunction(vec, "vec", kind="metric", vectorized=True), b)
     assert np.array_equal(v, (b.sizes == 3).astype(np.int8)) and err == 0

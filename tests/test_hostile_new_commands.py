@@ -467,19 +467,53 @@ def test_compare_refusal_in_a_bounded_process(tmp_path):
 # --------------------------------------------------------------------------------------
 
 
-def test_methods_lists_both_registries(capsys):
-    from dualgrasp.grasps.registry import GRASP_METHODS
+def test_methods_lists_every_oracle_of_the_one_registry(capsys):
     from dualgrasp.methods import BUILTIN
+    from dualgrasp.methods.registry import GRASP_METHODS, ORACLES
 
     assert main(["methods", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
+    assert [(r["input"], r["name"]) for r in doc["oracles"]] == [o.key for o in ORACLES]
+    by_key = {(r["input"], r["name"]): r for r in doc["oracles"]}
+    assert by_key[("grasps", "hull")]["decides"] == ["force_closure", "epsilon"]
+    assert by_key[("grasps", "closed_form")]["contacts"] == {"min": 2, "max": 2}
+    assert (
+        by_key[("pairs", "dual")]["mesh"] == "dual"
+        and by_key[("grasps", "socp")]["mesh"] == "socp_3d"
+    )
+    assert by_key[("pairs", "lp")]["statuses"]["PrimalInfeasible"] == "failed"
+    assert by_key[("grasps", "lp")]["statuses"]["PrimalInfeasible"] == "ok"
+    # version 0.1's two lists are still there
     assert [r["name"] for r in doc["methods"]] == [m.name for m in BUILTIN]
     assert [r["name"] for r in doc["grasp_methods"]] == [m.name for m in GRASP_METHODS]
     assert main(["methods"]) == 0
     text = capsys.readouterr().out
-    assert "n-contact grasp methods" in text
-    assert all(f"\n{m.name} " in text for m in GRASP_METHODS)
+    assert "contact models" in text.splitlines()[0]
+    assert all(f"\n{o.input}:{o.name}: " in text for o in ORACLES)
 
 
 def test_bench_unknown_section(capsys, tmp_path):
     refused(capsys, tmp_path, ["bench", "--skip", "bogus"], "bogus")
+
+
+def test_methods_lists_entry_points_without_loading_them(capsys, monkeypatch):
+    import importlib.metadata as md
+
+    eps = [
+        md.EntryPoint("mine", "json:dumps", "dualgrasp.methods"),
+        md.EntryPoint("gone", "no_such_module_xyz:fn", "dualgrasp.methods"),
+    ]
+
+    def entry_points(group=None):
+        return [e for e in eps if group == e.group]
+
+    monkeypatch.setattr(md, "entry_points", entry_points)
+    assert main(["methods", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["entry_points"] == [
+        {"name": "gone", "target": "no_such_module_xyz:fn", "installed": False},
+        {"name": "mine", "target": "json:dumps", "installed": True},
+    ]
+    assert main(["methods"]) == 0
+    text = capsys.readouterr().out
+    assert "gone = no_such_module_xyz:fn  (module not found)" in text

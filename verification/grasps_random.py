@@ -16,7 +16,7 @@ import sys
 import time
 from collections import Counter
 
-from dualgrasp.grasps import crosscheck_grasps
+from dualgrasp.compare.grasps import crosscheck_grasps
 from dualgrasp.grasps.cases import random_grasps
 
 

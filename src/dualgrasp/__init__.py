@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 # until a name is asked for.
 _LAZY: dict[str, str] = {
     "crosscheck": "dualgrasp.compare.crosscheck",
-    "crosscheck_grasps": "dualgrasp.grasps",
+    "crosscheck_grasps": "dualgrasp.compare.grasps",
     "GraspBatch": "dualgrasp.grasps",
     "min_mu": "dualgrasp.grasps",
     "MethodAdapter": "dualgrasp.methods.external",
@@ -31,7 +31,8 @@ _LAZY: dict[str, str] = {
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
     from dualgrasp.compare.crosscheck import crosscheck
-    from dualgrasp.grasps import GraspBatch, crosscheck_grasps
+    from dualgrasp.compare.grasps import crosscheck_grasps
+    from dualgrasp.grasps import GraspBatch
     from dualgrasp.grasps.min_mu import min_mu  # via the package, mypy sees the submodule: no-redef
     from dualgrasp.methods.external import MethodAdapter
 

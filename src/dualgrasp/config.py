@@ -133,6 +133,8 @@ SOLVER_CHOICES: tuple[str, ...] = ("direct", "cvxpy", "both")
 #: The built-in methods run when the user names none (``--methods``), in report order. Here,
 #: not in the registry, so that building the command line's help imports no method.
 DEFAULT_METHODS: tuple[str, ...] = ("dual", "dual_projective", "closed_form", "lp", "socp")
+#: The n-contact oracles run when the user names none (``check --grasps FILE``), likewise.
+DEFAULT_GRASP_METHODS: tuple[str, ...] = ("socp", "lp", "lp_circumscribed", "hull", "closed_form")
 
 #: Half-width of the boundary band, radians (docs/method.md#causes). Pairs whose
 #: closed-form margin is within it are decided differently by exact arithmetic, a solver

@@ -87,8 +87,8 @@ def add_options(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from dualgrasp.cli._common import angles_from, emit_json, findings_status
+    from dualgrasp.compare.grasps import crosscheck_grasps
     from dualgrasp.errors import InputError
-    from dualgrasp.grasps.crosscheck import crosscheck_grasps
 
     if args.shape is not None or getattr(args, "contacts", None) is not None:
         raise InputError("give one of SHAPE, --contacts FILE.csv or --grasps FILE")

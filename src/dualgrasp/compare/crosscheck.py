@@ -71,7 +71,6 @@ from dualgrasp.config import (
     PAIR_BYTES_EPSILON,
     PAIR_BYTES_FAST,
     PAIR_BYTES_SOLVER,
-    SOLVER_CHOICES,
     check_band,
     check_half_angle_deg,
     check_mode,
@@ -87,10 +86,10 @@ from dualgrasp.methods.base import EvalContext, Method, MethodVerdicts, PairFact
 from dualgrasp.methods.registry import (
     REGISTRY,
     default_method_names,
-    family_member,
     get_method,
     method_names,
     methods_where,
+    resolve,
 )
 
 __all__ = [
@@ -616,27 +615,7 @@ def resolve_methods(methods: Sequence[str] | str | None, backend: str = "direct"
     >>> resolve_methods("dual,lp", "cvxpy")
     ['dual', 'lp_cvxpy']
     """
-    if backend not in SOLVER_CHOICES:
-        raise InputError(f"solver must be direct, cvxpy or both, got {backend!r}")
-    if methods is None:
-        names = list(default_method_names())
-    elif isinstance(methods, str):
-        names = [m.strip() for m in methods.split(",") if m.strip()]
-    else:
-        names = [str(m) for m in methods]
-    if not names:
-        raise InputError("no methods given")
-    chosen = [get_method(n) for n in names]
-    backends = ("direct", "cvxpy") if backend == "both" else (backend,)
-    out: list[str] = []
-    later: list[str] = []  # the cvxpy members of `both` come after every direct method
-    for method in chosen:
-        for k, backend in enumerate(backends):
-            member = family_member(method, backend) if method.backend == "direct" else method
-            if member is not None and (k == 0 or member is not method):
-                (later if k else out).append(member.name)
-    out += later
-    return list(dict.fromkeys(out))  # first occurrence of each, in order
+    return resolve(methods, input="pairs", solver=backend)
 
 
 def split_methods(

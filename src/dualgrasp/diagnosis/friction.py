@@ -4,7 +4,7 @@ One table for both stacks, so that a pattern means the same thing for two contac
 n: the pair diagnosis predicts a method's verdicts from the pair's chord angles at the
 law's per-contact margin (:mod:`dualgrasp.diagnosis.patterns`), and the n-contact diagnosis
 runs the exact-cone SOCP at the law's friction coefficient μ' = tan θ'
-(:mod:`dualgrasp.grasps.diagnose`). docs/method.md#audited-code derives each law.
+(:mod:`dualgrasp.diagnosis.grasps`). docs/method.md#audited-code derives each law.
 
 ``missing-atan``
     μ used as the half-angle: the test compares the angle between force and normal with μ

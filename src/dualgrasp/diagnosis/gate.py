@@ -15,7 +15,7 @@ finding whose named patterns the user accepts (:class:`Allow`: ``--allow squeeze
 ``allow=["mine=squeeze-only"]``) is ``allowed`` and passes; an ``unexplained`` one never
 is. :class:`Finding` is the verdict on one audited method, built from its diagnosis
 (:meth:`dualgrasp.diagnosis.diagnose.Diagnosis.finding`,
-:meth:`dualgrasp.grasps.diagnose.GraspDiagnosis.finding`) and judged by :func:`judge`.
+:meth:`dualgrasp.diagnosis.grasps.GraspDiagnosis.finding`) and judged by :func:`judge`.
 
 Examples
 --------

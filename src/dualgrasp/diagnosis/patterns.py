@@ -69,7 +69,7 @@ PATTERNS: tuple[str, ...] = (
     "unexplained",
 )
 #: Every verdict of the n-contact diagnosis (``agrees``: no disagreement;
-#: :mod:`dualgrasp.grasps.diagnose` fits them): here, beside the planar ones, so that the
+#: :mod:`dualgrasp.diagnosis.grasps` fits them): here, beside the planar ones, so that the
 #: finding rule (:mod:`dualgrasp.diagnosis.gate`) knows every name without importing grasps.
 GRASP_PATTERNS: tuple[str, ...] = (
     "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,

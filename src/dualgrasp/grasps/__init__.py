@@ -4,15 +4,21 @@ The stable API (docs/method.md#n-contact):
 
 - :class:`GraspBatch` (``GraspBatch.from_lists(points, normals, mu, contact=..., gamma=...,
   rho=...)``) and :func:`read_grasps` (JSON, JSON Lines, long CSV);
-- :func:`evaluate_grasps` (named oracles -> :class:`GraspVerdicts`, no classification) and
-  :func:`crosscheck_grasps` (every oracle and a cause per disagreement);
-- the oracles' registry: :data:`GRASP_REGISTRY`, :func:`get_grasp_method`;
+- the oracles (:data:`GRASP_METHODS`, :class:`GraspMethod` -> :class:`GraspVerdicts`) and
+  their causes (:data:`GRASP_CAUSES`, :func:`classify_grasps`);
 - :func:`min_mu` (-> :class:`MinMu`): the exact minimal friction coefficient mu* of every
   grasp, closed form or a certified bisection on the SOCP (docs/method.md#min-mu).
 
+The layers above hold what runs these: the one registry (:mod:`dualgrasp.methods.registry`:
+``get_grasp_method``, ``GRASP_REGISTRY``), the cross-checker (:mod:`dualgrasp.compare.grasps`:
+``crosscheck_grasps``, ``evaluate_grasps``; also ``dualgrasp.crosscheck_grasps``) and the
+diagnosis of users' functions (:mod:`dualgrasp.diagnosis.grasps`). Their names are still
+importable from here, with a DeprecationWarning (they go in 0.3).
+
 Examples
 --------
->>> from dualgrasp.grasps import GraspBatch, crosscheck_grasps
+>>> from dualgrasp.grasps import GraspBatch
+>>> from dualgrasp.compare.grasps import crosscheck_grasps
 >>> cube = GraspBatch.from_lists([[[-1, 0, 0], [1, 0, 0]]], [[[1, 0, 0], [-1, 0, 0]]], mu=0.5)
 >>> crosscheck_grasps(cube, contact="soft").method_counts()["socp"]["closure"]
 1
@@ -20,13 +26,16 @@ Examples
 
 from __future__ import annotations
 
+import importlib
+import warnings
+from typing import Any
+
 from .base import GraspContext, GraspMethod, GraspVerdicts
 from .classify import GRASP_CAUSES, classify_grasps
-from .crosscheck import GraspCrossCheck, crosscheck_grasps, evaluate_grasps
 from .io import read_grasps
 from .min_mu import MinMu, min_mu
 from .model import RHO_RULE, GraspBatch
-from .registry import GRASP_REGISTRY, get_grasp_method, grasp_method_names
+from .oracles import GRASP_METHODS
 
 __all__ = [
     "GraspBatch",
@@ -35,14 +44,32 @@ __all__ = [
     "GraspMethod",
     "GraspVerdicts",
     "GraspContext",
-    "GRASP_REGISTRY",
-    "get_grasp_method",
-    "grasp_method_names",
+    "GRASP_METHODS",
     "GRASP_CAUSES",
     "classify_grasps",
-    "GraspCrossCheck",
-    "crosscheck_grasps",
-    "evaluate_grasps",
     "MinMu",
     "min_mu",
 ]
+
+#: Names of version 0.1 that moved to the layers above (name -> its module now).
+_MOVED = {
+    "GraspCrossCheck": "dualgrasp.compare.grasps",
+    "crosscheck_grasps": "dualgrasp.compare.grasps",
+    "evaluate_grasps": "dualgrasp.compare.grasps",
+    "GRASP_REGISTRY": "dualgrasp.methods.registry",
+    "get_grasp_method": "dualgrasp.methods.registry",
+    "grasp_method_names": "dualgrasp.methods.registry",
+}
+
+
+def __getattr__(name: str) -> Any:
+    # PEP 562: a deprecated name is looked up where it lives now, on first use, with a
+    # warning. (Only these names: this package imports nothing from the layers above.)
+    if name in _MOVED:
+        warnings.warn(
+            f"dualgrasp.grasps.{name} moved to {_MOVED[name]}.{name} (this name goes in 0.3)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(importlib.import_module(_MOVED[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,16 +1,17 @@
-"""The interface of the n-contact oracles, in the spirit of `dualgrasp.methods.base`.
+"""The n-contact oracles' batch interface: an :class:`~dualgrasp.oracle.Oracle` of grasps.
 
-A :class:`GraspMethod` declares what it decides (``cone``: the exact cone, an inscribed or a
-circumscribed pyramid), its family, backend and tier, and evaluates a
-:class:`~dualgrasp.grasps.model.GraspBatch` into :class:`GraspVerdicts`. The cross-checker
-and the classifier read only these declarations, never a method's name.
+A :class:`GraspMethod` carries the declarations of every oracle (family, backend, tier,
+capabilities, statuses and their neutral reading), its ``cone`` (the exact cone, an inscribed
+or a circumscribed pyramid), and evaluates a :class:`~dualgrasp.grasps.model.GraspBatch` into
+:class:`GraspVerdicts`. The cross-checker and the classifier read only these declarations,
+never a method's name.
 
 Examples
 --------
->>> from dualgrasp.grasps.registry import get_grasp_method
+>>> from dualgrasp.methods.registry import get_grasp_method
 >>> m = get_grasp_method("lp_circumscribed")
->>> m.cone, m.family, m.backend, m.tier
-('circumscribed', 'lp', 'direct', 'solver')
+>>> m.cone, m.family, m.backend, m.tier, m.input
+('circumscribed', 'lp', 'direct', 'solver', 'grasps')
 """
 
 from __future__ import annotations
@@ -24,13 +25,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import GRASP_PYRAMID_EDGES
+from dualgrasp.oracle import CONES, CONTACT_MODELS, Capabilities, Oracle
 
 from .model import GraspBatch
 
 __all__ = ["CONES", "GraspContext", "GraspMethod", "GraspVerdicts"]
-
-#: What a method's verdict is about: the exact cones, or k-pyramids inside / around them.
-CONES: tuple[str, ...] = ("exact", "inscribed", "circumscribed")
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,41 +99,54 @@ class GraspContext:
     linf: bool = False
 
 
-class GraspMethod(abc.ABC):
+class GraspMethod(Oracle, abc.ABC):
     """An n-contact force-closure oracle. Subclasses set the attributes and `evaluate`.
+
+    The declarations are those of :class:`~dualgrasp.oracle.Oracle` (``description`` is the
+    one line saying what its verdict means); ``cone``, ``dims``, ``contacts`` and
+    ``contact_models`` give its :class:`~dualgrasp.oracle.Capabilities`.
 
     Attributes
     ----------
-    name : str
-        Registry key, JSON key, ``--methods`` word.
-    family : str
-        Methods of one family decide the same program by different means (``socp`` on
-        ``direct`` and ``cvxpy``).
-    backend : str or None
-    tier : {"fast", "solver", "cvxpy"}
     cone : {"exact", "inscribed", "circumscribed"}
-    decides : str
-        One line: what its verdict means.
-    default : bool
-        Run when the user names no method.
+    dims : tuple of int
+    contacts : (int, int or None)
+        The contact counts it has a verdict for (others: ``not_applicable``).
+    contact_models : tuple of str
+    epsilon : bool
+        It also measures the Ferrari-Canny epsilon.
     uses_solver : bool
         Its undecided grasps are solver statuses (cause ``inconclusive``).
     """
 
-    name: str = ""
-    family: str = ""
-    backend: str | None = None
-    tier: str = "fast"
+    input: str = "grasps"
     cone: str = "exact"
-    decides: str = ""
-    default: bool = False
+    dims: tuple[int, ...] = (2, 3)
+    contacts: tuple[int, int | None] = (2, None)
+    contact_models: tuple[str, ...] = CONTACT_MODELS
+    epsilon: bool = False
     uses_solver: bool = False
+
+    @property
+    def capabilities(self) -> Capabilities:
+        """Force closure (and epsilon) of grasps within ``dims``, ``contacts``, ``contact_models``."""
+        decides = ("force_closure", "epsilon") if self.epsilon else ("force_closure",)
+        return Capabilities(
+            decides=decides, dims=self.dims, contacts=self.contacts,
+            contact_models=self.contact_models, cones=(self.cone,),
+        )  # fmt: skip
+
+    @property
+    def decides(self) -> str:
+        """The one line of ``description`` (the ``decides`` key of version 0.1's JSON)."""
+        return self.description
 
     @abc.abstractmethod
     def evaluate(self, ctx: GraspContext) -> GraspVerdicts:
         """Decide every grasp of ``ctx.batch``."""
 
     def info(self) -> dict[str, Any]:
+        """The declarations of version 0.1's ``grasp_methods`` JSON rows."""
         return {
             "name": self.name, "family": self.family or self.name, "backend": self.backend,
             "tier": self.tier, "cone": self.cone, "decides": self.decides, "default": self.default,

@@ -21,7 +21,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.config import DEFAULT_GRASP_METHODS
+from dualgrasp.errors import InputError
+from dualgrasp.grasps.base import GraspContext
 from dualgrasp.grasps.model import GraspBatch
+from dualgrasp.grasps.oracles import GRASP_METHODS
 
 __all__ = [
     "GraspCase",
@@ -143,16 +147,25 @@ def _circ_case(mu: float = 0.5, tau: float = 0.6) -> GraspBatch:
 
 def check_grasp_cases(methods: Any = None) -> list[str]:
     """Run the oracles on every case; the mismatches, one line each (empty: all pass)."""
-    from dualgrasp.grasps.crosscheck import evaluate_grasps
-    from dualgrasp.grasps.registry import get_grasp_method
-
+    # The oracles themselves, not the registry's resolution (a layer above): names as given.
+    by_name = {m.name: m for m in GRASP_METHODS}
+    if methods is None:
+        names = list(DEFAULT_GRASP_METHODS)
+    else:
+        names = (
+            [m.strip() for m in methods.split(",")] if isinstance(methods, str) else list(methods)
+        )
+    unknown = [n for n in names if n not in by_name]
+    if unknown:
+        raise InputError(f"unknown grasp method {unknown[0]!r} (known: {', '.join(by_name)})")
     bad = []
     for case in grasp_cases():
-        runs = evaluate_grasps(case.batch, methods, k=case.k)
-        for name, mv in runs.items():
+        ctx = GraspContext(case.batch, k=case.k)
+        for name in names:
+            mv = by_name[name].evaluate(ctx)
             if not mv.applies[0]:
                 continue
-            want = case.expected[get_grasp_method(name).cone]
+            want = case.expected[by_name[name].cone]
             if int(mv.verdict[0]) != int(want):
                 bad.append(f"{case.name}: {name} says {int(mv.verdict[0])}, expected {int(want)} ({case.why})")  # fmt: skip
     return bad

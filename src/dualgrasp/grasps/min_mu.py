@@ -322,7 +322,7 @@ def min_mu(
         False bisects every grasp that is not rank-deficient (to check the closed forms).
     backend : {"direct", "cvxpy"}
     solver_options : mapping, optional
-        As for `dualgrasp.grasps.evaluate_grasps` (``max_iter``, ``settings``...).
+        As for `dualgrasp.compare.grasps.evaluate_grasps` (``max_iter``, ``settings``...).
 
     Returns
     -------

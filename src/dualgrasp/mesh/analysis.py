@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.closure.closed_form import closed_form
-from dualgrasp.config import DEFAULT_BAND, MESH_IN_PLANE_MIN, check_half_angle_deg
+from dualgrasp.config import DEFAULT_BAND, MESH_IN_PLANE_MIN, MESH_ORACLES, check_half_angle_deg
 from dualgrasp.dual.construction import PairStatus, dual_verdicts
 from dualgrasp.dual.gsi import gsi_pairs
 
@@ -51,12 +51,26 @@ from .jaw import JawContacts, JawGrasps, jaw_contacts
 from .load import MeshObject
 from .section import ClosingSection, closing_section
 
-__all__ = ["GraspGeometry", "AngleDecision", "grasp_geometry", "decide", "PLANAR_METHODS"]
+__all__ = [
+    "GraspGeometry",
+    "AngleDecision",
+    "grasp_geometry",
+    "decide",
+    "PLANAR_METHODS",
+    "MESH_COLUMNS",
+]
 
 Array = NDArray[np.float64]
 
 #: The planar methods, in the order of the verdict columns.
 PLANAR_METHODS = ("dual", "closed_form_2d")
+#: The oracle of the one registry (``(input, name)``) behind each verdict column of an
+#: analysis: the planar ones on the closing section, the 3-D ones on the two soft jaw contacts.
+MESH_COLUMNS: dict[tuple[str, str], str] = {
+    ("pairs", "dual"): "dual",
+    ("pairs", "closed_form"): "closed_form_2d",
+    **{("grasps", name): f"{name}_3d" for name in MESH_ORACLES},
+}
 HARD_SENTENCE = (
     "two hard contacts are never force closure in 3-D: the grasp matrix has rank 5 "
     "(no contact force resists a moment about the contact line)"
@@ -227,19 +241,21 @@ def decide(geom: GraspGeometry, half_angle_deg: float, *, band: float = DEFAULT_
     lin = np.zeros(m, dtype=bool)
     h = np.flatnonzero(hit)
     oracles = oracles3d.run_oracles(c.p1[h], c.n1[h], c.p2[h], c.n2[h], th) if h.size else []  # fmt: skip
-    by_name = {}
+    by_cone: dict[str, NDArray[np.int8]] = {}  # the programs' verdicts, by the cone they decide
     for o in oracles:
         v = np.full(m, -1, dtype=np.int8)
         v[h] = o.verdict
         verdicts[f"{o.name}_3d"] = v
-        by_name[o.name] = v
+        if o.uses_solver:
+            by_cone.setdefault(o.cone, v)
         inconclusive[h] |= ~o.solved
     if h.size:
         margin3d[h] = oracles3d.soft_margin(c.p1[h], c.n1[h], c.p2[h], c.n2[h], th)
-    if "socp" in by_name and "lp" in by_name:
-        lin = (by_name["socp"] == 1) & (by_name["lp"] == 0)
+    exact = by_cone.get("exact")
+    if exact is not None and "inscribed" in by_cone:
+        lin = (exact == 1) & (by_cone["inscribed"] == 0)
     with np.errstate(invalid="ignore"):
-        torsion = (by_name["socp"] == 1) & (margin3d < -band) if "socp" in by_name else np.zeros(m, bool)  # fmt: skip
+        torsion = (exact == 1) & (margin3d < -band) if exact is not None else np.zeros(m, bool)
     verdicts["hard_3d"] = np.where(hit, 0, -1).astype(np.int8)
     d = np.linalg.norm(c.p2 - c.p1, axis=1)
     degenerate |= hit & ((d <= 1e-9 * geom.mesh.scale) | (th == 0.0) | geom.no_in_plane)

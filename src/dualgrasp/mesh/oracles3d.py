@@ -57,18 +57,24 @@ def soft_margin(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> Arr
 
 @dataclass(frozen=True, eq=False)
 class Oracle3D:
-    """One 3-D oracle's answers over M grasps: verdict int8 (1, 0, -1) and its value."""
+    """One 3-D oracle's answers over M grasps: verdict int8 (1, 0, -1) and its value.
+
+    ``cone`` and ``uses_solver`` are the oracle's declarations (the analysis reads its causes
+    from them, never from a name).
+    """
 
     name: str
     contact: str
     verdict: NDArray[np.int8]
     value: Array
     solved: NDArray[np.bool_]
+    cone: str = "exact"
+    uses_solver: bool = False
 
 
 def grasps_available() -> bool:
     """True when :mod:`dualgrasp.grasps` (issue 16's n-contact oracles) is installed."""
-    return importlib.util.find_spec("dualgrasp.grasps.registry") is not None
+    return importlib.util.find_spec("dualgrasp.grasps.oracles") is not None
 
 
 def oracle_names() -> tuple[str, ...]:
@@ -96,7 +102,7 @@ def run_oracles(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> lis
         return [_closed_form_soft(p1, n1, p2, n2, theta)]
     from dualgrasp.grasps.base import GraspContext
     from dualgrasp.grasps.model import GraspBatch
-    from dualgrasp.grasps.registry import get_grasp_method
+    from dualgrasp.methods.registry import get_grasp_method
 
     batch = GraspBatch.from_lists(
         list(np.stack([p1, p2], axis=1)), list(np.stack([n1, n2], axis=1)), mu=math.tan(theta),
@@ -111,5 +117,5 @@ def run_oracles(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> lis
         solved = (
             ~(r.applies & (r.verdict < 0)) if method.uses_solver else np.ones(len(v), dtype=bool)
         )
-        out.append(Oracle3D(name, "soft", v, np.asarray(r.value, dtype=float), solved))
+        out.append(Oracle3D(name, "soft", v, np.asarray(r.value, dtype=float), solved, method.cone, method.uses_solver))  # fmt: skip
     return out

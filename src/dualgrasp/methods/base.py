@@ -24,8 +24,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import DEFAULT_METHODS, MODES
+from dualgrasp.config import MODES
 from dualgrasp.geometry.pairs import PairBatch
+from dualgrasp.oracle import TIERS, Capabilities, Oracle
 
 __all__ = [
     "SIGN_BLIND",
@@ -42,10 +43,6 @@ __all__ = [
 #: test, blind to which way a finger pushes), or force closure in the requested mode.
 SIGN_BLIND = "sign_blind"
 FORCE_CLOSURE = "force_closure"
-
-#: Cost tiers, cheapest first: vectorised numpy (millions of pairs/s), a solver called
-#: directly (tens of thousands/s), a solver through cvxpy (hundreds/s), a user's function.
-TIERS: tuple[str, ...] = ("fast", "solver", "cvxpy", "external")
 
 ProgressFn = Callable[[str, int, int], None]
 
@@ -179,8 +176,12 @@ class EvalContext:
     progress: ProgressFn | None = None
 
 
-class Method(abc.ABC):
-    """A way of deciding contact pairs. Subclasses set the class attributes and `evaluate`.
+class Method(Oracle, abc.ABC):
+    """An oracle of planar contact pairs (the n = 2, d = 2 grasps): the declarations and `evaluate`.
+
+    The declarations are those of :class:`~dualgrasp.oracle.Oracle`; ``decides`` and
+    ``modes`` give its :class:`~dualgrasp.oracle.Capabilities` (two hard contacts in the
+    plane, whose friction cones are exact).
 
     Attributes
     ----------
@@ -206,26 +207,20 @@ class Method(abc.ABC):
         Part of the classifier's causes (external methods get a diagnosis instead).
     """
 
-    name: str = ""
+    input: str = "pairs"
     decides: str = FORCE_CLOSURE
     modes: tuple[str, ...] = MODES
-    tier: str = "fast"
-    status_labels: tuple[str, ...] = ("ok",)
-    description: str = ""
-    family: str = ""
-    backend: str | None = None
     uses_solver: bool = False
-    builtin: bool = True
+
+    @property
+    def capabilities(self) -> Capabilities:
+        """Two hard contacts in the plane, in the declared modes."""
+        return Capabilities(decides=(self.decides,), modes=self.modes)
 
     @property
     def sign_blind(self) -> bool:
         """True for methods that test lines, not forces (they cannot see a finger's sign)."""
         return self.decides == SIGN_BLIND
-
-    @property
-    def default(self) -> bool:
-        """Run when the user names no method (``config.DEFAULT_METHODS``)."""
-        return self.builtin and self.name in DEFAULT_METHODS
 
     @abc.abstractmethod
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:

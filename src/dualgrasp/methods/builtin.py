@@ -20,6 +20,7 @@ from dualgrasp._slices import run_sliced, spans
 from dualgrasp.config import Verdict
 from dualgrasp.dual import construction as dual
 from dualgrasp.methods.base import SIGN_BLIND, EvalContext, Method, MethodVerdicts
+from dualgrasp.oracle import solver_neutral
 
 __all__ = ["DualMethod", "DualProjectiveMethod", "ClosedFormMethod", "ProgramMethod"]
 
@@ -46,10 +47,12 @@ class DualMethod(Method):
     """The paper's dual-space test, literally: place, translate, map, intersect (Fact 1)."""
 
     name = "dual"
+    family = "dual"
     decides = SIGN_BLIND
     modes = ("any",)
     tier = "fast"
     status_labels = dual.STATUS_LABELS
+    neutral_statuses = {"ok": "ok", "origin unresolved": "undecided", "corner": "ill_posed", "degenerate": "ill_posed"}  # fmt: skip
     description = "the paper's dual-space test, literal (placement, translation, Fact 1)"
     #: The literal construction's statuses feed the classifier's ``origin`` cause.
     literal = True
@@ -86,6 +89,7 @@ class DualProjectiveMethod(DualMethod):
     """The same test in homogeneous coordinates: no translation, no origin constraint."""
 
     name = "dual_projective"
+    family = "dual_projective"
     description = "the same test in homogeneous coordinates, without translation"
     literal = False
     verdicts_fn = staticmethod(dual.dual_projective_verdicts_at)
@@ -95,8 +99,10 @@ class ClosedFormMethod(Method):
     """The two-sided Nguyen test in closed form (the cross-checker's per-pair facts)."""
 
     name = "closed_form"
+    family = "closed_form"
     tier = "fast"
     status_labels = ("ok", "degenerate", "corner")
+    neutral_statuses = {"ok": "ok", "degenerate": "ill_posed", "corner": "ill_posed"}
     description = "two-sided Nguyen test (squeeze and spread), closed form"
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:
@@ -117,6 +123,9 @@ class ProgramMethod(Method):
 
     tier = "solver"
     status_labels = tuple(closure.STATUS_NAMES)
+    # A pair's program is feasible by construction (1ᵀk <= 1 admits k = 0, t = 0:
+    # closure.programs), so any status but Solved, infeasibility too, is a numerical failure.
+    neutral_statuses = solver_neutral(status_labels)
     uses_solver = True
     backend: str  # always set by __init__ (Method's may be None)
 

@@ -338,11 +338,13 @@ class ExternalMethod(Method):
     tier = "external"
     modes = ("any",)  # a user's function decides one question; the mode is not passed to it
     status_labels = ("ok", "raised", "undecided", "corner", "degenerate")
+    neutral_statuses = {"ok": "ok", "raised": "failed", "undecided": "undecided", "corner": "ill_posed", "degenerate": "ill_posed"}  # fmt: skip
     builtin = False
 
     def __init__(self, adapter: MethodAdapter) -> None:
         self.adapter = adapter
         self.name = str(adapter.name)
+        self.family = self.name
         self.description = f"external method {adapter.name} ({adapter.source or 'Python'})"
 
     def evaluate(self, ctx: EvalContext) -> MethodVerdicts:

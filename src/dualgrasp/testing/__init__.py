@@ -273,12 +273,12 @@ def assert_grasps_agree(
     grasps : GraspBatch, str or Path
         A batch or a grasp file (`dualgrasp.grasps.io.read_grasps`: JSON, JSON Lines, CSV).
     angle : float, optional
-        Friction half-angle in degrees (see :func:`dualgrasp.grasps.crosscheck_grasps`).
+        Friction half-angle in degrees (see :func:`dualgrasp.compare.grasps.crosscheck_grasps`).
     methods : str, list or dict, optional
         Built-in oracle names, and your functions ``f(points (n, d), normals (n, d), mu)``
         as ``{"mine": f}`` (built-in names in the dict, value None, select the oracles).
     contact, cone, probes, mu_from, lenient
-        As for :func:`dualgrasp.grasps.crosscheck_grasps` (``probes``: random probe grasps
+        As for :func:`dualgrasp.compare.grasps.crosscheck_grasps` (``probes``: random probe grasps
         your functions also answer, 0 for none).
     allow : str or list of str, optional
         Patterns of your functions accepted as known behaviour (``PATTERN`` or
@@ -309,8 +309,8 @@ def assert_grasps_agree(
     ...     print(str(exc).splitlines()[1].split(";")[0])
       mine: unexplained disagreements: 1 with the reference that no known pattern explains
     """
-    from dualgrasp.grasps.crosscheck import crosscheck_grasps
-    from dualgrasp.grasps.registry import grasp_method_names
+    from dualgrasp.compare.grasps import crosscheck_grasps
+    from dualgrasp.methods.registry import grasp_method_names
 
     builtin: Any = methods
     external: dict[str, Any] = {}

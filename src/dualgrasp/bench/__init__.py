@@ -20,7 +20,7 @@
   cluster's start-up is timed apart);
 - section ``grasps`` (issue 16): grasps/s of every n-contact oracle at n = 2, 3, 4 in 2-D and
   3-D, direct Clarabel beside cvxpy in the same run and their ratios
-  (:func:`dualgrasp.grasps.bench.bench_grasps`);
+  (:func:`dualgrasp.bench.grasps.bench_grasps`);
 - section ``meshes`` (issue 17): grasps sampled and analysed per second on one core, all
   three analyses (:func:`dualgrasp.mesh.bench.mesh_throughput`);
 - section ``startup`` (issue 25): whole-process seconds and peak memory of small commands
@@ -383,7 +383,7 @@ def _bench_config(quick: bool) -> dict[str, Any]:
 
 def _grasp_rates(cfg: dict[str, Any]) -> dict[str, Any]:
     """Section ``grasps`` (issue 16): grasps/s of each n-contact oracle, direct beside cvxpy."""
-    from dualgrasp.grasps.bench import bench_grasps, speed_ratios
+    from dualgrasp.bench.grasps import bench_grasps, speed_ratios
 
     rows = bench_grasps(ns=cfg["grasp_ns"], count=cfg["grasp_count"], slow_count=cfg["grasp_slow_count"])  # fmt: skip
     return {

@@ -24,15 +24,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import GRASP_BAND, GRASP_PYRAMID_EDGES, check_half_angle_deg
+from dualgrasp.diagnosis import gate
+from dualgrasp.diagnosis.grasps import diagnose_grasp_function
 from dualgrasp.errors import InputError
-
-from .base import GraspContext, GraspVerdicts
-from .classify import GRASP_CAUSES, classify_grasps
-from .cones import parse_cone
-from .io import read_grasps
-from .matrix import sigma_of_batch
-from .model import RHO_RULE, GraspBatch
-from .registry import get_grasp_method, resolve_grasp_methods
+from dualgrasp.grasps.base import GraspContext, GraspVerdicts
+from dualgrasp.grasps.classify import GRASP_CAUSES, classify_grasps
+from dualgrasp.grasps.cones import parse_cone
+from dualgrasp.grasps.io import read_grasps
+from dualgrasp.grasps.matrix import sigma_of_batch
+from dualgrasp.grasps.model import RHO_RULE, GraspBatch
+from dualgrasp.methods.grasp_external import as_grasp_function
+from dualgrasp.methods.registry import get_grasp_method, resolve_grasp_methods
 
 __all__ = ["GraspCrossCheck", "crosscheck_grasps", "evaluate_grasps"]
 
@@ -72,18 +74,14 @@ class GraspCrossCheck:
     def findings(self) -> list[Any]:
         """The verdict on each audited method (:class:`dualgrasp.diagnosis.gate.Finding`),
         judged with ``allow``."""
-        from dualgrasp.diagnosis.gate import judge
-
-        return judge([d.finding() for d in self.diagnosis.values()], self.allow)
+        return gate.judge([d.finding() for d in self.diagnosis.values()], self.allow)
 
     def problems(self) -> list[str]:
         """What a CI job must not pass (the rule of :mod:`dualgrasp.diagnosis.gate`, the same
         as the pair check's): unexplained disagreements of the built-in oracles, and audited
         methods with a finding that is not allowed, or that raised."""
-        from dualgrasp.diagnosis.gate import problems
-
         out = [f"{self.unexplained:,} unexplained disagreements"] if self.unexplained else []
-        return out + problems(self.findings())
+        return out + gate.problems(self.findings())
 
     def _grasp(self, g: int) -> dict[str, Any]:
         def num(x: float) -> float | None:
@@ -225,7 +223,7 @@ def crosscheck_grasps(
     external : list or dict, optional
         Users' n-contact functions (callables or ``--method`` specifications; a dict names
         them), run on the grasps and ``probes`` probe grasps and diagnosed
-        (`dualgrasp.grasps.diagnose`); they take no part in the causes.
+        (`dualgrasp.diagnosis.grasps`); they take no part in the causes.
     allow : str or list of str, optional
         Patterns accepted in the audited methods (``PATTERN`` or ``METHOD=PATTERN``,
         `dualgrasp.diagnosis.gate.Allow`): their findings then pass :meth:`GraspCrossCheck.problems`.
@@ -235,9 +233,7 @@ def crosscheck_grasps(
     lenient : bool
         For a file: unknown keys and columns are a note, not an error.
     """
-    from dualgrasp.diagnosis.gate import Allow
-
-    rules = Allow.parse(allow)  # refused before any work
+    rules = gate.Allow.parse(allow)  # refused before any work
     start = time.perf_counter()
     mu = None if half_angle_deg is None else math.tan(math.radians(check_half_angle_deg(half_angle_deg)))  # fmt: skip
     if isinstance(grasps, GraspBatch):
@@ -265,9 +261,6 @@ def crosscheck_grasps(
     notes = ("in the plane a friction cone is exactly its two edges: pyramids are exact",) if batch.dim == 2 else ()  # fmt: skip
     diagnosis = {}
     if external:
-        from .diagnose import diagnose_grasp_function
-        from .external import as_grasp_function
-
         items = list(external.items()) if isinstance(external, Mapping) else [(None, x) for x in external]  # fmt: skip
         for name, item in items:
             gf = as_grasp_function(item, name)

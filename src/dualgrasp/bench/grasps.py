@@ -20,8 +20,8 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from .crosscheck import evaluate_grasps
-from .registry import get_grasp_method, grasp_method_names
+from dualgrasp.compare.grasps import evaluate_grasps
+from dualgrasp.methods.registry import get_grasp_method, grasp_method_names, twin
 
 __all__ = ["bench_grasps", "speed_ratios"]
 
@@ -60,10 +60,9 @@ def speed_ratios(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     out = []
     for (name, dim, n), rate in by.items():
         m = get_grasp_method(name)
-        if m.backend != "direct":
-            continue
-        twin = f"{name}_cvxpy"
-        if (twin, dim, n) in by:
+        member = twin(m, "cvxpy") if m.backend == "direct" else None
+        if member is not None and (member.name, dim, n) in by:
+            slow = by[(member.name, dim, n)]
             out.append({"family": name, "dim": dim, "n": n, "direct_per_s": rate,
-                        "cvxpy_per_s": by[(twin, dim, n)], "ratio": rate / by[(twin, dim, n)]})  # fmt: skip
+                        "cvxpy_per_s": slow, "ratio": rate / slow})  # fmt: skip
     return out

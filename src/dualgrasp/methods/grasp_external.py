@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -26,9 +27,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .model import GraspBatch
+from dualgrasp.errors import InputError
+from dualgrasp.grasps.base import GraspContext, GraspMethod, GraspVerdicts
+from dualgrasp.grasps.model import GraspBatch
+from dualgrasp.methods.loading import load_method
 
-__all__ = ["GraspFunction", "as_grasp_function", "load_grasp_function", "call_grasp_function"]
+__all__ = [
+    "GraspFunction",
+    "ExternalGraspMethod",
+    "as_grasp_function",
+    "load_grasp_function",
+    "call_grasp_function",
+]
 
 log = logging.getLogger("dualgrasp.methods.external")
 
@@ -53,16 +63,12 @@ def as_grasp_function(obj: Any, name: str | None = None) -> GraspFunction:
     if isinstance(obj, str):
         return load_grasp_function(obj)
     if not callable(obj):
-        from dualgrasp.errors import InputError
-
         raise InputError(f"external grasp method {name or obj!r} is not callable")
     return GraspFunction(fn=obj, name=str(name or getattr(obj, "__name__", "external")))
 
 
 def load_grasp_function(spec: str) -> GraspFunction:
     """From ``[NAME=]module:attr[,options]`` or ``path/file.py:attr[,options]``."""
-    from dualgrasp.methods.loading import load_method
-
     a = load_method(spec)
     return GraspFunction(
         fn=a.fn, name=str(a.name), kind=a.kind, vectorized=bool(a.vectorized),
@@ -92,9 +98,14 @@ def _to_verdict(gf: GraspFunction, answer: Any) -> int:
 
 def call_grasp_function(gf: GraspFunction, batch: GraspBatch) -> tuple[NDArray[np.int8], NDArray[np.float64], int]:  # fmt: skip
     """Verdicts (B,), raw values (B,; NaN unless numeric) and the number of grasps that raised."""
+    verdict, value, raised = _call(gf, batch)
+    return verdict, value, int(np.count_nonzero(raised))
+
+
+def _call(gf: GraspFunction, batch: GraspBatch) -> tuple[NDArray[np.int8], NDArray[np.float64], NDArray[np.bool_]]:  # fmt: skip
     verdict = np.full(batch.count, -1, dtype=np.int8)
     value = np.full(batch.count, np.nan)
-    errors = 0
+    raised = np.zeros(batch.count, dtype=bool)
     fr = _friction(gf, batch.mu)
     sign = -1.0 if gf.normals == "outward" else 1.0
     for idx in batch.groups().values():
@@ -107,7 +118,7 @@ def call_grasp_function(gf: GraspFunction, batch: GraspBatch) -> tuple[NDArray[n
                     raise ValueError(f"returned {out.size} answers for {idx.size} grasps")
             except Exception as exc:  # the user's code: any failure is theirs, per group
                 log.warning("%s raised on %d grasps: %s", gf.name, idx.size, exc)
-                errors += idx.size
+                raised[idx] = True
                 continue
             value[idx] = out
             verdict[idx] = [_to_verdict(gf, x) for x in out]
@@ -117,11 +128,45 @@ def call_grasp_function(gf: GraspFunction, batch: GraspBatch) -> tuple[NDArray[n
                 ans = gf.fn(P[j], N[j], float(fr[g]))
             except Exception as exc:  # the user's code: undecided for this grasp
                 log.debug("%s raised on grasp %d: %s", gf.name, g, exc)
-                errors += 1
+                raised[g] = True
                 continue
             verdict[g] = _to_verdict(gf, ans)
             try:
                 value[g] = float(ans)
             except (TypeError, ValueError):
                 pass
-    return verdict, value, errors
+    return verdict, value, raised
+
+
+class ExternalGraspMethod(GraspMethod):
+    """A user's n-contact function under the oracle interface, as a pair function is one.
+
+    Its verdicts take no part in the cross-checker's causes (``builtin`` is False); the
+    diagnosis (:mod:`dualgrasp.diagnosis.grasps`) reads them.
+
+    Examples
+    --------
+    >>> b = GraspBatch.from_lists([[[0, 0], [1, 0]]], [[[1, 0], [-1, 0]]], mu=0.3)
+    >>> m = ExternalGraspMethod(as_grasp_function(lambda p, n, mu: True, "yes"))
+    >>> m.evaluate(GraspContext(b)).counts()["closure"], m.neutral("raised")
+    (1, 'failed')
+    """
+
+    tier = "external"
+    builtin = False
+    status_labels = ("ok", "raised", "undecided")
+    neutral_statuses = {"ok": "ok", "raised": "failed", "undecided": "undecided"}
+
+    def __init__(self, gf: GraspFunction) -> None:
+        self.function = gf
+        self.name = self.family = gf.name
+        self.description = f"external grasp method {gf.name} ({gf.source or 'Python'})"
+
+    def evaluate(self, ctx: GraspContext) -> GraspVerdicts:
+        start = time.perf_counter()
+        verdict, value, raised = _call(self.function, ctx.batch)
+        code = np.where(raised, 1, np.where(verdict < 0, 2, 0)).astype(np.int16)
+        return GraspVerdicts(
+            self.name, verdict, value, np.ones(len(verdict), dtype=bool), self.status_labels,
+            code, time.perf_counter() - start,
+        )  # fmt: skip

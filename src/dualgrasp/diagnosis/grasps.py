@@ -44,10 +44,10 @@ from dualgrasp.config import GRASP_PYRAMID_EXPLAINS as PYRAMID_EXPLAINS
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
 from dualgrasp.diagnosis.patterns import GRASP_PATTERNS
-
-from .external import GraspFunction, call_grasp_function
-from .model import GraspBatch
-from .solve import program_verdicts
+from dualgrasp.grasps.base import GraspContext
+from dualgrasp.grasps.model import GraspBatch
+from dualgrasp.grasps.solve import program_verdicts
+from dualgrasp.methods.grasp_external import ExternalGraspMethod, GraspFunction
 
 __all__ = ["DIAGNOSIS_MATCH", "GRASP_PATTERNS", "GraspDiagnosis", "diagnose_grasp_function", "probe_batch"]  # fmt: skip
 
@@ -203,15 +203,22 @@ def _flawed_cones(batch: GraspBatch, pattern: str) -> tuple[NDArray[np.int8], ND
     return v, np.where(cone, t, np.nan)
 
 
+def _ask(user: ExternalGraspMethod, batch: GraspBatch) -> tuple[NDArray[np.int8], int]:
+    """The user's verdicts on ``batch`` and how many grasps raised."""
+    r = user.evaluate(GraspContext(batch))
+    return r.verdict, int(np.count_nonzero(r.status_code == r.status.index("raised")))
+
+
 def diagnose_grasp_function(gf: GraspFunction, batch: GraspBatch, *, probes: int = 1500, seed: int = 0) -> GraspDiagnosis:  # fmt: skip
     """Run ``gf`` on ``batch`` and the probes; name the pattern its verdicts follow."""
     extra = probe_batch(batch, probes, seed) if probes else None
     full = _concat(batch, extra) if extra is not None else batch
     # The user's grasps and the probes asked apart: errors on the user's grasps are named.
-    mine, _, errors_given = call_grasp_function(gf, batch)
+    user = ExternalGraspMethod(gf)  # the user's code under the oracle interface
+    mine, errors_given = _ask(user, batch)
     errors = errors_given
     if extra is not None:
-        more, _, e = call_grasp_function(gf, extra)
+        more, e = _ask(user, extra)
         mine, errors = np.concatenate([mine, more]), errors + e
     refs = _references(full)
     decided = mine >= 0
