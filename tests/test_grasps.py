@@ -457,3 +457,19 @@ def test_a_batch_with_a_grasp_far_from_closure_gives_each_grasp_its_own_t():
     small = np.abs(t1) < 1
     assert np.abs(t16 - t1)[small].max() < 1e-6, np.c_[t16, t1][small]
     assert (s16 == s1).all()
+
+
+def test_moved_names_and_the_old_solver_argument_still_work_with_a_warning():
+    import dualgrasp.grasps as g
+
+    b = random_grasps(6, dim=2, seed=3)
+    with pytest.warns(DeprecationWarning, match="moved to dualgrasp.compare.grasps"):
+        old = g.crosscheck_grasps
+    assert old is crosscheck_grasps
+    with pytest.warns(DeprecationWarning, match="backend="):
+        a = crosscheck_grasps(b, methods="socp", solver="cvxpy")
+    c = crosscheck_grasps(b, methods="socp", backend="cvxpy")
+    assert list(a.methods) == list(c.methods) == ["socp_cvxpy"]
+    assert np.array_equal(a.methods["socp_cvxpy"].verdict, c.methods["socp_cvxpy"].verdict)
+    with pytest.raises(AttributeError):
+        g.no_such_name  # noqa: B018

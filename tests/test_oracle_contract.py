@@ -106,7 +106,7 @@ def test_twins_are_found_by_family_and_backend(oracle: Oracle):
         other = twin(oracle, "cvxpy" if oracle.backend == "direct" else "direct")
         if other is None:  # a family may lack a member (lp_circumscribed has no cvxpy one)
             assert oracle.backend == "direct"
-            assert resolve(oracle.name, input=oracle.input, solver="cvxpy") == [oracle.name]
+            assert resolve(oracle.name, input=oracle.input, backend="cvxpy") == [oracle.name]
             return
         assert other is not oracle
         assert (other.input, other.family, other.capabilities.cones) == (
@@ -117,10 +117,10 @@ def test_twins_are_found_by_family_and_backend(oracle: Oracle):
 
 def test_resolution_is_one_rule_for_both_inputs():
     # --solver cvxpy swaps each direct solver oracle for its twin, on either input
-    assert resolve("dual,lp,socp", solver="cvxpy") == ["dual", "lp_cvxpy", "socp_cvxpy"]
-    assert resolve("hull,lp,socp", input="grasps", solver="cvxpy") == ["hull", "lp_cvxpy", "socp_cvxpy"]  # fmt: skip
+    assert resolve("dual,lp,socp", backend="cvxpy") == ["dual", "lp_cvxpy", "socp_cvxpy"]
+    assert resolve("hull,lp,socp", input="grasps", backend="cvxpy") == ["hull", "lp_cvxpy", "socp_cvxpy"]  # fmt: skip
     # lp_circumscribed has no cvxpy member: it stays, on its own backend
-    assert resolve("lp_circumscribed", input="grasps", solver="cvxpy") == ["lp_circumscribed"]
+    assert resolve("lp_circumscribed", input="grasps", backend="cvxpy") == ["lp_circumscribed"]
     assert [o.name for o in oracles_where(input="grasps", cone="circumscribed")] == ["lp_circumscribed"]  # fmt: skip
 
 

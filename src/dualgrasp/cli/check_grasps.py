@@ -115,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
     allow = Allow.parse(getattr(args, "allow", None))  # a misspelt pattern: before any work
     cc = crosscheck_grasps(
         args.grasps, angles_from(args), contact=args.contact, cone=args.cone,
-        methods=getattr(args, "methods", None), solver=getattr(args, "solver", "direct"),
+        methods=getattr(args, "methods", None), backend=getattr(args, "solver", "direct"),
         gamma=args.gamma, linf=args.linf, solver_options=options,
         external=getattr(args, "external", None),
         probes=0 if getattr(args, "no_probes", False) else 1500,

@@ -615,7 +615,7 @@ def resolve_methods(methods: Sequence[str] | str | None, backend: str = "direct"
     >>> resolve_methods("dual,lp", "cvxpy")
     ['dual', 'lp_cvxpy']
     """
-    return resolve(methods, input="pairs", solver=backend)
+    return resolve(methods, input="pairs", backend=backend)
 
 
 def split_methods(

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -187,7 +188,7 @@ def crosscheck_grasps(
     contact: str | None = None,
     cone: str = "all",
     methods: Sequence[str] | str | None = None,
-    solver: str = "direct",
+    backend: str = "direct",
     k: int | None = None,
     gamma: float | None = None,
     linf: bool = False,
@@ -198,6 +199,7 @@ def crosscheck_grasps(
     allow: Any = None,
     mu_from: str | None = None,
     lenient: bool = False,
+    solver: str | None = None,
 ) -> GraspCrossCheck:
     """Every oracle on every grasp, and a cause for every disagreement.
 
@@ -215,7 +217,9 @@ def crosscheck_grasps(
         ``exact``: only exact-cone oracles; ``pyramid:K``: every oracle, pyramids of K edges;
         ``all``: every oracle, k = ``k`` or GRASP_PYRAMID_EDGES.
     methods : names, optional
-    solver : {"direct", "cvxpy", "both"}
+    backend : {"direct", "cvxpy", "both"}
+        Which solver path runs the programs (the CLI's ``--solver``), as in
+        :func:`dualgrasp.crosscheck`.
     gamma : float, optional
         Torsional coefficient (a length) of soft contacts, for every grasp.
     linf : bool
@@ -232,7 +236,12 @@ def crosscheck_grasps(
         ``half_angle_deg``.
     lenient : bool
         For a file: unknown keys and columns are a note, not an error.
+    solver : str, optional
+        Deprecated name of ``backend`` (version 0.1).
     """
+    if solver is not None:  # the 0.1 name of `backend`, as crosscheck's
+        warnings.warn("crosscheck_grasps(solver=...) is deprecated: use backend=...", DeprecationWarning, stacklevel=2)  # fmt: skip
+        backend = solver
     rules = gate.Allow.parse(allow)  # refused before any work
     start = time.perf_counter()
     mu = None if half_angle_deg is None else math.tan(math.radians(check_half_angle_deg(half_angle_deg)))  # fmt: skip
@@ -252,7 +261,7 @@ def crosscheck_grasps(
         kind, kk = parse_cone(cone)
     edges = int(kk if kk is not None else (k if k is not None else GRASP_PYRAMID_EDGES))
     names = resolve_grasp_methods(
-        methods, solver=solver, cone="exact" if kind == "exact" else "all"
+        methods, backend=backend, cone="exact" if kind == "exact" else "all"
     )
     runs = evaluate_grasps(batch, names, k=edges, solver_options=solver_options, linf=linf)
     sigma = sigma_of_batch(batch)

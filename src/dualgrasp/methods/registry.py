@@ -163,7 +163,7 @@ def resolve(
     methods: Sequence[str] | str | None,
     *,
     input: str = "pairs",
-    solver: str = "direct",
+    backend: str = "direct",
     cone: str = "all",
 ) -> list[str]:
     """The oracle names to run, from ``--methods``, ``--solver`` and (n-contact) ``--cone``.
@@ -175,25 +175,25 @@ def resolve(
 
     Examples
     --------
-    >>> resolve(None, solver="both")
+    >>> resolve(None, backend="both")
     ['dual', 'dual_projective', 'closed_form', 'lp', 'socp', 'lp_cvxpy', 'socp_cvxpy']
-    >>> resolve("dual,lp", solver="cvxpy")
+    >>> resolve("dual,lp", backend="cvxpy")
     ['dual', 'lp_cvxpy']
-    >>> resolve(None, input="grasps", solver="both", cone="exact")
+    >>> resolve(None, input="grasps", backend="both", cone="exact")
     ['socp', 'closed_form', 'socp_cvxpy']
     """
-    if solver not in SOLVER_CHOICES:
-        raise InputError(f"solver must be direct, cvxpy or both, got {solver!r}")
+    if backend not in SOLVER_CHOICES:
+        raise InputError(f"solver must be direct, cvxpy or both, got {backend!r}")
     names = _requested(methods, input)
     if not names:
         raise InputError("no methods given")
     chosen = [get_oracle(n, input) for n in names]
-    backends = ("direct", "cvxpy") if solver == "both" else (solver,)
+    backends = ("direct", "cvxpy") if backend == "both" else (backend,)
     out: list[str] = []
     later: list[str] = []  # the cvxpy members of `both` come after every direct oracle
     for oracle in chosen:
-        for k, backend in enumerate(backends):
-            member = twin(oracle, backend) if oracle.backend == "direct" else oracle
+        for k, path in enumerate(backends):
+            member = twin(oracle, path) if oracle.backend == "direct" else oracle
             if member is None and k == 0:
                 member = oracle
             if member is not None and (k == 0 or member is not oracle):
@@ -267,7 +267,7 @@ def grasp_methods_where(**properties: Any) -> list[GraspMethod]:
 
 
 def resolve_grasp_methods(
-    methods: Sequence[str] | str | None, *, solver: str = "direct", cone: str = "all"
+    methods: Sequence[str] | str | None, *, backend: str = "direct", cone: str = "all"
 ) -> list[str]:
     """:func:`resolve` for n-contact oracles (``check --grasps``' ``--methods``, ``--solver``, ``--cone``)."""
-    return resolve(methods, input="grasps", solver=solver, cone=cone)
+    return resolve(methods, input="grasps", backend=backend, cone=cone)
