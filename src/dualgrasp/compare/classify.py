@@ -28,70 +28,17 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.causes import causes_of, colours_of, texts_of
 from dualgrasp.methods.base import Method, MethodVerdicts
 
 __all__ = ["CAUSES", "CAUSE_COLOURS", "CAUSE_TEXT", "classify"]
 
-#: Causes, in the order they are tried: the first that applies is the pair's cause.
-CAUSES: tuple[str, ...] = (
-    "corner",
-    "degenerate",
-    "boundary",
-    "inconclusive",
-    "origin",
-    "orientation",
-    "unexplained",
-)
-#: What each cause means, in plain words (docs/method.md#causes): the one definition the
-#: reports' glossary, the notebook views and the docs read.
-CAUSE_TEXT: dict[str, str] = {
-    "corner": (
-        "A contact lies exactly on a corner of the contour, where the normal, and so the "
-        "friction cone, is undefined."
-    ),
-    "degenerate": (
-        "The grasp matrix has rank below three: the contacts coincide, or the contact is "
-        "frictionless (half-angle zero), and two frictionless fingers can never hold a "
-        "planar object in force closure. No verdict is given."
-    ),
-    "boundary": (
-        "The pair sits on the edge of force closure: its angular margin is within the "
-        "boundary band, where the optimum of the programs is exactly zero and solvers "
-        "return tiny values of either sign. No method can decide such pairs reproducibly, "
-        "so they are reported but not counted against any method."
-    ),
-    "inconclusive": (
-        "A solver did not report Solved (for example it hit its iteration limit or met a "
-        "numerical problem). Only Solved counts as a verdict, so the pair stays open."
-    ),
-    "origin": (
-        "The paper's construction maps a cone to a segment only when no line of the cone "
-        "passes through the origin. When translating the object along y cannot achieve "
-        "that (a point on the y-axis whose cone contains the vertical), the literal dual "
-        "test cannot place the pair and gives no verdict."
-    ),
-    "orientation": (
-        "The dual-space test works with lines, and a line does not say which way a finger "
-        "pushes. On a non-convex shape it accepts mixed pairs (one finger would have to "
-        "pull) and cannot tell squeezing from spreading; under the squeeze mode it also "
-        "accepts spread grasps. The force-closure programs, which see the forces, say no. "
-        "This is a finding about the method, not a bug."
-    ),
-    "unexplained": (
-        "None of the known causes applies: one of the methods is wrong on this pair. This "
-        "count must be zero; any such pair is a bug to report."
-    ),
-}
-#: How reports and plots colour each cause.
-CAUSE_COLOURS = {
-    "corner": "#8c564b",
-    "degenerate": "#7f7f7f",
-    "boundary": "#1f77b4",
-    "inconclusive": "#9467bd",
-    "origin": "#ff7f0e",
-    "orientation": "#d62728",
-    "unexplained": "#000000",
-}
+#: Causes, in the order they are tried: the first that applies is the pair's cause; what each
+#: means in plain words (docs/method.md#causes) and its colour in plots. All three are read
+#: from the one catalogue, :mod:`dualgrasp.causes`.
+CAUSES: tuple[str, ...] = causes_of("pairs")
+CAUSE_TEXT: dict[str, str] = texts_of("pairs")
+CAUSE_COLOURS: dict[str, str] = colours_of("pairs")
 
 
 def classify(

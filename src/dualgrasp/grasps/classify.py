@@ -27,13 +27,15 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.causes import causes_of
 from dualgrasp.config import GRASP_BAND, GRASP_RANK_BAND
 
 from .base import GraspMethod, GraspVerdicts
 
 __all__ = ["GRASP_CAUSES", "classify_grasps"]
 
-GRASP_CAUSES: tuple[str, ...] = ("rank", "inconclusive", "boundary", "linearisation", "unexplained")
+#: Causes in the order they are tried: from the one catalogue, :mod:`dualgrasp.causes`.
+GRASP_CAUSES: tuple[str, ...] = causes_of("grasps")
 
 
 def _group_verdict(V: NDArray[np.int8], A: NDArray[np.bool_]) -> tuple[NDArray[np.int8], NDArray[np.bool_]]:  # fmt: skip

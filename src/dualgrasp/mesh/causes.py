@@ -50,33 +50,14 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.causes import causes_of, colours_of
+
 __all__ = ["MESH_CAUSES", "MESH_CAUSE_COLOURS", "classify", "disagree", "planar_vs_3d"]
 
-#: Causes in the order they are tried.
-MESH_CAUSES: tuple[str, ...] = (
-    "section",
-    "degenerate",
-    "boundary",
-    "out-of-plane",
-    "torsion",
-    "corner",
-    "origin",
-    "inconclusive",
-    "linearisation",
-    "unexplained",
-)
-MESH_CAUSE_COLOURS = {
-    "section": "#17becf",
-    "degenerate": "#7f7f7f",
-    "boundary": "#1f77b4",
-    "out-of-plane": "#2ca02c",
-    "torsion": "#e377c2",
-    "corner": "#8c564b",
-    "origin": "#ff7f0e",
-    "inconclusive": "#9467bd",
-    "linearisation": "#bcbd22",
-    "unexplained": "#000000",
-}
+#: Causes in the order they are tried, and their colours: from the one catalogue,
+#: :mod:`dualgrasp.causes` (which also holds their texts).
+MESH_CAUSES: tuple[str, ...] = causes_of("mesh")
+MESH_CAUSE_COLOURS: dict[str, str] = colours_of("mesh")
 
 
 def disagree(planar: NDArray[np.int8], three_d: NDArray[np.int8]) -> NDArray[np.bool_]:

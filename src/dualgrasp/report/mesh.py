@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp.causes import texts_of
 from dualgrasp.mesh.analysis import HARD_SENTENCE, AngleDecision, GraspGeometry
 from dualgrasp.mesh.causes import MESH_CAUSE_COLOURS, MESH_CAUSES, planar_vs_3d
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
@@ -102,20 +103,9 @@ MESH_METHOD_TEXT: dict[str, dict[str, str]] = {
     },  # fmt: skip
 }
 
-#: One sentence per cause of :data:`dualgrasp.mesh.causes.MESH_CAUSES`, for the glossary
-#: (the module's docstring says the same for readers of the code).
-MESH_CAUSE_TEXT: dict[str, str] = {
-    "section": "The closing-plane section is unusable (no contour, a contact off it, the contacts on different components, an invalid contour): the planar methods cannot decide and say no.",  # fmt: skip
-    "degenerate": "Coincident contacts, a zero half-angle, or a normal perpendicular to the closing plane (no in-plane normal).",  # fmt: skip
-    "boundary": "A planar or 3-D margin within the band of 0: rounding decides, no method is at fault.",  # fmt: skip
-    "out-of-plane": "The section says yes and 3-D says no because the normals leave the closing plane: the contact line is inside the projected cones but outside the 3-D ones (the one-sided cause the theory allows).",  # fmt: skip
-    "torsion": "The exact 3-D soft-contact program closes with the contact line outside a cone: the contacts' torsions balance the moment of a tilted force, which no planar model has.",  # fmt: skip
-    "corner": "A contact sits on a corner of the section, where its in-plane normal is undefined or comes from another face.",  # fmt: skip
-    "origin": "The dual test could not place the pair (the origin could not be moved off every line of the cones).",  # fmt: skip
-    "inconclusive": "A 3-D solver did not report Solved: no verdict.",
-    "linearisation": "Among the 3-D oracles, the exact cone (SOCP) says yes and the inscribed pyramid (LP) no.",  # fmt: skip
-    "unexplained": "None of the above applies: a bug somewhere. This count must be 0.",
-}
+#: One sentence per cause of :data:`dualgrasp.mesh.causes.MESH_CAUSES`, for the glossary:
+#: the one catalogue's mesh texts (:mod:`dualgrasp.causes`).
+MESH_CAUSE_TEXT: dict[str, str] = texts_of("mesh")
 
 
 def mesh_glossary(methods: Sequence[str]) -> dict[str, Any]:
