@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -399,3 +400,48 @@ def test_the_socp_without_static_regularisation_keeps_its_verdicts(mode):
     decided = fast.verdict >= 0
     assert decided.mean() > 0.99
     assert np.array_equal(fast.verdict[decided] == 1, exact[decided] > TAU)
+
+
+# ---- solver options: one check, before any work -----------------------------------------
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({"max_iters": 3}, "unknown solver option 'max_iters'"),
+        ({"max_iter": 0}, "'max_iter': Clarabel's iteration limit, a positive integer; got 0"),
+        ({"max_iter": True}, "'max_iter'"),
+        ({"batch_size": 2.5}, "'batch_size'"),
+        ({"settings": [1]}, "'settings'"),
+        ({"strategy": "fast"}, "'strategy'"),
+        ({"tau": float("nan")}, "'tau'"),
+        ([("max_iter", 3)], "solver_options must be a mapping"),
+    ],
+)
+def test_bad_solver_options_are_refused_by_both_cross_checkers(options, message):
+    import dualgrasp
+    from dualgrasp.compare.grasps import crosscheck_grasps
+    from dualgrasp.grasps.cases import random_grasps
+
+    with pytest.raises(InputError, match=re.escape(message)):
+        dualgrasp.crosscheck("square", 30, samples=6, methods="lp", solver_options=options)
+    if "tau" not in str(options):
+        with pytest.raises(InputError, match=re.escape(message)):
+            crosscheck_grasps(random_grasps(3, seed=1), methods="socp", solver_options=options)
+
+
+def test_an_option_a_backend_would_ignore_is_refused_and_a_hint_is_not():
+    import dualgrasp
+    from dualgrasp.compare.grasps import crosscheck_grasps
+    from dualgrasp.grasps.cases import random_grasps
+
+    b = random_grasps(3, seed=1)
+    for run in (
+        lambda o, s: dualgrasp.crosscheck("square", 30, samples=6, methods="lp", backend=s, solver_options=o),
+        lambda o, s: crosscheck_grasps(b, methods="socp", backend=s, solver_options=o),
+    ):  # fmt: skip
+        with pytest.raises(InputError, match="'strategy' does nothing on the cvxpy backend"):
+            run({"strategy": "per_pair"}, "both")
+        run({"strategy": "per_pair"}, "direct")  # the direct path uses it
+        run({"workers": 1}, "cvxpy")  # a thread count is a hint: the audit passes it to every path
+    # the n-contact programs have no tau: refused, not ignored
+    with pytest.raises(InputError, match="unknown solver option 'tau'"):
+        crosscheck_grasps(b, methods="socp", solver_options={"tau": 1e-9})

@@ -60,6 +60,7 @@ from numpy.typing import NDArray
 
 from dualgrasp import closure
 from dualgrasp._slices import run_sliced, spans
+from dualgrasp.closure.backends import check_solver_options
 from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES, classify
 from dualgrasp.config import (
     DEFAULT_BAND,
@@ -967,6 +968,8 @@ def crosscheck(
         warnings.warn("crosscheck(solver=...) is deprecated: use backend=...", DeprecationWarning, stacklevel=2)  # fmt: skip
         backend = solver
     chosen: list[Method] = [get_method(n) for n in resolve_methods(builtin_spec, backend)]
+    # an unknown option, or one the chosen backends would ignore, is refused before any work
+    check_solver_options(solver_options, [str(m.backend) for m in chosen if m.uses_solver])
     band = check_band(band)
     chunk = check_positive_int(chunk, "chunk")
     workers = default_workers() if workers is None else max(1, int(workers))

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.closure.backends import check_solver_options
 from dualgrasp.config import GRASP_BAND, GRASP_PYRAMID_EDGES, check_half_angle_deg
 from dualgrasp.diagnosis import gate
 from dualgrasp.diagnosis.grasps import diagnose_grasp_function
@@ -34,6 +35,7 @@ from dualgrasp.grasps.cones import parse_cone
 from dualgrasp.grasps.io import read_grasps
 from dualgrasp.grasps.matrix import sigma_of_batch
 from dualgrasp.grasps.model import RHO_RULE, GraspBatch
+from dualgrasp.grasps.solve import GRASP_SOLVER_OPTIONS
 from dualgrasp.methods.grasp_external import as_grasp_function
 from dualgrasp.methods.registry import get_grasp_method, resolve_grasp_methods
 
@@ -157,6 +159,12 @@ class GraspCrossCheck:
         return d
 
 
+def _check_options(options: Mapping[str, Any] | None, names: Sequence[str]) -> None:
+    # The n-contact programs' options: those of the pair programs but the pairs' tau.
+    backends = [str(m.backend) for m in map(get_grasp_method, names) if m.uses_solver]
+    check_solver_options(options, backends, known=GRASP_SOLVER_OPTIONS)
+
+
 def evaluate_grasps(
     batch: GraspBatch,
     methods: Sequence[str] | str | None = None,
@@ -177,6 +185,7 @@ def evaluate_grasps(
     [0]
     """
     names = resolve_grasp_methods(methods)
+    _check_options(solver_options, names)
     ctx = GraspContext(batch=batch, k=int(k), solver_options=dict(solver_options or {}), linf=linf)
     return {name: get_grasp_method(name).evaluate(ctx) for name in names}
 
@@ -243,6 +252,7 @@ def crosscheck_grasps(
         warnings.warn("crosscheck_grasps(solver=...) is deprecated: use backend=...", DeprecationWarning, stacklevel=2)  # fmt: skip
         backend = solver
     rules = gate.Allow.parse(allow)  # refused before any work
+    _check_options(solver_options, resolve_grasp_methods(methods, backend=backend))
     start = time.perf_counter()
     mu = None if half_angle_deg is None else math.tan(math.radians(check_half_angle_deg(half_angle_deg)))  # fmt: skip
     if isinstance(grasps, GraspBatch):

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.closure.backends import get_backend
+from dualgrasp.closure.backends import SOLVER_OPTIONS, check_solver_options, get_backend
 from dualgrasp.closure.programs import STATUS_NAMES, status_code
 from dualgrasp.config import (
     GRASP_PYRAMID_EDGES,
@@ -49,6 +49,8 @@ PROGRAM_STATUS: tuple[str, ...] = STATUS_NAMES + ("RankDeficient",)
 _SOLVED = status_code("Solved")
 _INFEASIBLE = status_code("PrimalInfeasible")
 _RANK = len(STATUS_NAMES)
+#: The options of the n-contact programs: the pair programs' but their tau (TAU decides).
+GRASP_SOLVER_OPTIONS: tuple[str, ...] = tuple(k for k in SOLVER_OPTIONS if k != "tau")
 
 
 def program_verdicts(
@@ -65,6 +67,7 @@ def program_verdicts(
 
     ``force_only`` balances forces only (the torque-blind reference of the diagnosis).
     """
+    check_solver_options(solver_options, [backend], known=GRASP_SOLVER_OPTIONS)
     opts = dict(solver_options or {})
     solver = get_backend(backend)
     verdict = np.full(batch.count, -1, dtype=np.int8)
