@@ -38,20 +38,21 @@ vectorised paths, the baseline and the direct solvers, three for the rest).
 
 from __future__ import annotations
 
-import json
 import logging
 import math
 import os
 import platform
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from .audit import _audit_rates
+from .pairs import _cvxpy_rates, _memory, _solver_pairs, _solver_rates, _vector_rates
+from .startup import STARTUP_COMMANDS, _startup_measured, startup_times
 
 __all__ = [
     "BenchResult",
@@ -106,11 +107,6 @@ STARTUP_GOALS: dict[str, float] = {
     "gsi_warm_s": 0.6,
     "gsi_cold_s": 1.5,
     "gsi_peak_mb": 100.0,
-}
-#: The commands timed by section ``startup`` (arguments of ``python -m dualgrasp``).
-STARTUP_COMMANDS: dict[str, tuple[str, ...]] = {
-    "help": ("--help",),
-    "gsi": ("gsi", "paper-quadrangle", "--angle", "30"),
 }
 
 
@@ -232,30 +228,6 @@ def machine_info() -> dict[str, Any]:
         "clarabel": getattr(clarabel, "__version__", "?"),
         "distributed": dist,
     }
-
-
-def _best(repeats: int, fn: Callable[[], Any]) -> float:
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
-def _bench_shapes(folder: Path, count: int) -> list[str]:
-    """``count`` shape files: built-in shapes' outlines and seeded random polygons."""
-    rng = np.random.default_rng(7)
-    names = []
-    for k in range(count):
-        m = int(rng.integers(5, 12))
-        ang = np.sort(rng.uniform(0, 2 * np.pi, m))
-        rad = rng.uniform(0.6, 1.4, m) if k % 2 else np.full(m, 1.0)  # convex and not
-        pts = np.stack([rad * np.cos(ang), rad * np.sin(ang)], 1)
-        path = folder / f"shape{k:03d}.json"
-        path.write_text(json.dumps({"name": path.stem, "kind": "polygon", "vertices": pts.tolist()}))  # fmt: skip
-        names.append(str(path))
-    return names
 
 
 def run_bench(
@@ -419,64 +391,6 @@ def _step_reporter(steps: list[str], progress: ProgressFn | None) -> Callable[[s
     return step
 
 
-#: One set of contact pairs as four arrays ``(p1, n1, p2, n2)``, each ``(M, 2)``.
-_Pairs = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
-
-
-def _head(sp: _Pairs, k: int) -> _Pairs:
-    """The first ``k`` pairs of ``sp``."""
-    p1, n1, p2, n2 = sp
-    return p1[:k], n1[:k], p2[:k], n2[:k]
-
-
-def _solver_pairs(shape: Any, pairs: int) -> _Pairs:
-    """``(p1, n1, p2, n2)`` of the first ``pairs`` unordered pairs of enough contacts."""
-    from dualgrasp.geometry import contacts
-
-    ns = int(math.ceil((1 + math.sqrt(1 + 8 * pairs)) / 2))
-    cs = contacts.sample(shape, ns)
-    a, b = np.triu_indices(ns, 1)
-    a, b = a[:pairs], b[:pairs]
-    return cs.gather(a, b)
-
-
-def _solver_rates(sp: _Pairs, theta: float, center: Any, rho: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
-    """Pairs/s of the LP and SOCP with Clarabel called directly, on one and two threads."""
-    from dualgrasp import closure
-
-    k = len(sp[0])
-    closure.solve_pairs("lp", *_head(sp, 200), theta, center, rho, workers=1)  # warm-up
-    for kind in ("lp", "socp"):
-        rate[kind] = k / _best(reps, partial(closure.solve_pairs, kind, *sp, theta, center, rho, workers=1))  # fmt: skip
-        extra[f"{kind}_2threads"] = k / _best(1, partial(closure.solve_pairs, kind, *sp, theta, center, rho, workers=2))  # fmt: skip
-
-
-def _cvxpy_rates(sp: _Pairs, kc: int, theta: float, center: Any, rho: float, rate: dict[str, float]) -> None:  # fmt: skip
-    """Pairs/s of the LP and SOCP through cvxpy on the first ``kc`` pairs, after compiling."""
-    from dualgrasp import closure
-
-    spc = _head(sp, kc)
-    for kind in ("lp", "socp"):
-        closure.solve_pairs(kind, *_head(sp, 10), theta, center, rho, backend="cvxpy")  # compile  # fmt: skip
-        rate[f"{kind}_cvxpy"] = kc / _best(1, partial(closure.solve_pairs, kind, *spc, theta, center, rho, backend="cvxpy"))  # fmt: skip
-
-
-def _audit_rates(
-    cfg: dict[str, Any], step: Callable[[str], None]
-) -> tuple[dict[str, float], dict[str, float]]:
-    """Audit shapes/s and cluster start-up seconds with 1 and 2 workers, by worker count."""
-    audit_rate: dict[str, float] = {}
-    starts: dict[str, float] = {}
-    with tempfile.TemporaryDirectory(prefix="dualgrasp-bench-") as tmp:
-        folder = Path(tmp) / "shapes"
-        folder.mkdir()
-        files = _bench_shapes(folder, cfg["audit_shapes"])
-        for workers in (1, 2):
-            step(f"audit {workers} worker{'s' if workers > 1 else ''}")
-            audit_rate[str(workers)], starts[str(workers)] = _audit_rate(files, Path(tmp) / f"out{workers}", workers, cfg)  # fmt: skip
-    return audit_rate, starts
-
-
 def _ratios(rate: dict[str, float], extra: dict[str, float]) -> dict[str, float]:
     """Throughput ratios: each vectorised path to the baseline on the same pairs (all pairs,
     and ``@random`` for the random pairs), dual to closed form, direct Clarabel to cvxpy."""
@@ -511,240 +425,3 @@ def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, fl
         goal = STARTUP_GOALS[name]
         goals[f"startup_{name}"] = {"goal": goal, "measured": value, "at_most": True, "met": bool(value <= goal)}  # fmt: skip
     return goals
-
-
-#: Run in the child before the command: its own peak resident memory (VmHWM of its address
-#: space, not the parent's pages a fork copies into ru_maxrss) on stderr at exit (Linux).
-_PEAK_PROBE = """
-import atexit, sys
-def _peak():
-    try:
-        with open("/proc/self/status") as f:
-            kb = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
-    except (OSError, StopIteration, ValueError):
-        return
-    sys.stderr.write(f"\\nDUALGRASP-PEAK-KB {kb}\\n")
-atexit.register(_peak)
-"""
-
-
-def _startup_measured(startup: dict[str, Any]) -> dict[str, float]:
-    """The values :data:`STARTUP_GOALS` judges, from :func:`startup_times`' dict (empty when
-    the section was skipped)."""
-    if not startup:
-        return {}
-    seconds, peak = startup["seconds"], startup["peak_mb"]
-    return {
-        "help_s": seconds["help"],
-        "gsi_warm_s": seconds["gsi_warm"],
-        "gsi_cold_s": seconds["gsi_cold"],
-        "gsi_peak_mb": max(peak["gsi_warm"], peak["gsi_cold"]),
-    }
-
-
-def _one_process(args: list[str] | None, env: dict[str, str]) -> tuple[float, float]:
-    """Wall seconds and peak resident MB of ``python -m dualgrasp ARGS`` (``python -c pass``
-    when ``args`` is None), in a fresh process, to its end."""
-    import subprocess
-    import sys
-
-    if args is None:
-        code = _PEAK_PROBE
-    else:
-        code = _PEAK_PROBE + f"import runpy\nsys.argv = ['dualgrasp', *{args!r}]\nrunpy.run_module('dualgrasp', run_name='__main__', alter_sys=True)\n"  # fmt: skip
-    t = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", code], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)  # fmt: skip
-    seconds = time.perf_counter() - t
-    err = done.stderr.decode(errors="replace")
-    if done.returncode != 0:
-        raise RuntimeError(f"bench: {' '.join(args or ['-c pass'])} exited {done.returncode}: {err[-300:]}")  # fmt: skip
-    found = [line.split()[1] for line in err.splitlines() if line.startswith("DUALGRASP-PEAK-KB ")]
-    return seconds, (int(found[-1]) / 1024.0 if found else math.nan)
-
-
-def startup_times(repeats: int = 5) -> dict[str, Any]:
-    """Whole-process seconds and peak MB of the small commands (issue 25), fresh each time.
-
-    Each command of :data:`STARTUP_COMMANDS` runs ``repeats`` times as
-    ``python -m dualgrasp ...`` in a fresh interpreter: ``warm`` with the kernel cache as it
-    is, and ``gsi`` also ``cold``, with an empty kernel cache of its own (``NUMBA_CACHE_DIR``),
-    as on the first run after ``pip install``. ``python -c pass`` gives the interpreter's own
-    start on this machine, in the same run. The peak memory is the child's own high-water
-    mark (``VmHWM``, Linux; NaN elsewhere): ``ru_maxrss`` of a forked child starts at the
-    parent's size.
-
-    Returns
-    -------
-    dict
-        ``seconds`` (best) and ``median_seconds`` per ``interpreter``, ``help``, ``gsi_warm``,
-        ``gsi_cold``; ``peak_mb`` per the same (NaN where the child could not say);
-        ``commands``; ``repeats``.
-    """
-    import statistics
-
-    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_DISABLE_JIT", "DUALGRASP_JIT")}
-    runs: dict[str, list[tuple[float, float]]] = {}
-    with tempfile.TemporaryDirectory(prefix="dualgrasp-startup-") as tmp:
-        for r in range(repeats):
-            runs.setdefault("interpreter", []).append(_one_process(None, env))
-            runs.setdefault("help", []).append(_one_process(list(STARTUP_COMMANDS["help"]), env))
-            gsi = list(STARTUP_COMMANDS["gsi"])
-            runs.setdefault("gsi_warm", []).append(_one_process(gsi, env))
-            cold = dict(env, NUMBA_CACHE_DIR=os.path.join(tmp, f"cold-{r}"))
-            runs.setdefault("gsi_cold", []).append(_one_process(gsi, cold))
-    seconds = {k: min(t for t, _ in v) for k, v in runs.items()}
-    peak = {k: max((m for _, m in v if m == m), default=math.nan) for k, v in runs.items()}
-    return {
-        "seconds": seconds,
-        "median_seconds": {k: statistics.median(t for t, _ in v) for k, v in runs.items()},
-        "peak_mb": peak,
-        "commands": {k: " ".join(v) for k, v in STARTUP_COMMANDS.items()},
-        "repeats": repeats,
-    }
-
-
-def _load_baseline() -> Any:
-    """The module ``benchmarks/baseline.py`` (None outside a checkout)."""
-    import importlib.util
-
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "baseline.py"
-    if not path.is_file():
-        log.warning("bench: %s not found (not a source checkout): no baseline ratios", path)
-        return None
-    spec = importlib.util.spec_from_file_location("dualgrasp_bench_baseline", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def _random_pairs(m: int) -> _Pairs:
-    """``m`` seeded random pairs, normals scattered about the chord (about half closure)."""
-    rng = np.random.default_rng(11)
-    p1, p2 = rng.uniform(-1, 1, (m, 2)), rng.uniform(-1, 1, (m, 2))
-    phi = np.arctan2(p2[:, 1] - p1[:, 1], p2[:, 0] - p1[:, 0])
-    a1, a2 = phi + rng.normal(0, 0.6, m), phi + np.pi + rng.normal(0, 0.6, m)
-    n1, n2 = np.stack([np.cos(a1), np.sin(a1)], 1), np.stack([np.cos(a2), np.sin(a2)], 1)
-    return p1, n1, p2, n2
-
-
-#: The vectorised methods timed as the cross-checker runs them.
-_VECTOR_METHODS = "dual,dual_projective,closed_form"
-
-
-def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, float], extra: dict[str, float], checks: dict[str, Any]) -> None:  # fmt: skip
-    """Pairs/s of the vectorised paths and of the plain baseline, on the same pairs.
-
-    Two sets of pairs: all ordered pairs of ``n`` contacts of ``shape`` (keys without a
-    suffix) and as many seeded random pairs (suffix ``_random``, an explicit contact list).
-    ``dual``, ``dual_projective`` and ``closed_form`` are timed as the cross-checker runs
-    them (in slices on the cores, contacts gathered per slice, the closed form without
-    epsilon); the baseline (``benchmarks/baseline.py``) gets the pairs gathered, untimed,
-    and runs as one expression on one thread. Each repeat runs the baseline, the
-    cross-check and the GSI map one after the other, so a load that comes and goes hits
-    them alike; every figure is the best of the repeats. ``checks`` gets the pairs on which
-    the baseline's sign and the closed form's verdict differ (near-ties only: arccos against
-    arctan2).
-    """
-    from dualgrasp import closure
-    from dualgrasp.compare.crosscheck import crosscheck
-    from dualgrasp.dual import construction as dual
-    from dualgrasp.dual import gsi
-    from dualgrasp.geometry import contacts
-    from dualgrasp.io.files import ContactPairs
-
-    deg = math.degrees(theta)
-    m = contacts.pair_count(n)
-    module = _load_baseline()
-    baseline = None if module is None else module.nguyen_margin_baseline
-    arctan2 = None if module is None else module.nguyen_margin_arctan2
-    c = contacts.sample(shape, n)
-    i, j = contacts.all_pairs(n)
-    sets = {"": (shape, c.gather(i, j)), "_random": (None, _random_pairs(m))}
-    target: dict[str, Any] = {
-        "": shape,
-        "_random": ContactPairs.from_arrays(*sets["_random"][1], source="bench-random"),
-    }
-    best: dict[str, float] = {}
-
-    def keep(key: str, sec: float) -> None:
-        best[key] = min(best.get(key, math.inf), sec)
-
-    # The baseline's pairs in column-major arrays (untimed): contiguous coordinate columns, as
-    # a user who gathers for numpy would lay them out.
-    plain = {k: tuple(np.asfortranarray(a) for a in arrays) for k, (_, arrays) in sets.items()}
-    crosscheck(shape, deg, samples=40, methods=_VECTOR_METHODS)  # warm-up
-    gsi.gsi_map(shape, deg, samples=50)  # warm-up: scipy imports
-    for _ in range(reps):
-        for suffix in sets:
-            # As many tries for the baseline as for each path (a best of more tries would
-            # favour it on a loaded machine), each just before the cross-check on its pairs.
-            if baseline is not None:
-                keep("baseline" + suffix, _best(1, partial(baseline, *plain[suffix], theta)))
-                if not suffix:  # the yardstick of issues 19 and 25 (two arctan2 a pair)
-                    assert arctan2 is not None  # from the same module as baseline
-                    keep("baseline_arctan2", _best(1, lambda: arctan2(*plain[""], theta)))
-            cc = crosscheck(target[suffix], deg, samples=n, methods=_VECTOR_METHODS, epsilon=False)  # fmt: skip
-            for k, v in cc.seconds().items():
-                keep(k + suffix, v)
-        keep("gsi_map", _best(1, lambda: gsi.gsi_map(shape, deg, samples=n)))
-        keep("closed_form_with_epsilon", crosscheck(shape, deg, samples=n, methods="closed_form").seconds()["closed_form"])  # fmt: skip
-    rate["dual"] = m / best["dual"]
-    rate["closed_form"] = m / best["closed_form"]
-    if baseline is not None:
-        rate["baseline"] = m / best["baseline"]
-        extra["baseline_random"] = m / best["baseline_random"]
-        extra["baseline_arctan2"] = m / best["baseline_arctan2"]
-    for key in ("dual_projective", "gsi_map", "closed_form_with_epsilon", "dual_random", "dual_projective_random", "closed_form_random"):  # fmt: skip
-        extra[key] = m / best[key]
-    if baseline is not None:
-        for suffix in sets:
-            cc = crosscheck(target[suffix], deg, samples=n, methods="closed_form", epsilon=False)
-            verdict = cc.methods["closed_form"].verdict
-            with np.errstate(invalid="ignore"):
-                differ = (verdict >= 0) & ((baseline(*plain[suffix], theta) > 0) != (verdict == 1))
-            checks["baseline_verdict_mismatches" + suffix] = int(np.count_nonzero(differ))
-
-    p1, n1, p2, n2 = sets[""][1]
-    extra["dual_one_call"] = m / _best(reps, lambda: dual.dual_test(p1, n1, p2, n2, theta))
-    extra["nguyen_margins_one_call"] = m / _best(reps, lambda: closure.nguyen_margins(p1, n1, p2, n2, theta))  # fmt: skip
-    extra["gsi_pairs_one_call"] = m / _best(reps, lambda: gsi.gsi_pairs(p1, n1, p2, n2, theta))
-
-
-def _memory(shape: Any, theta: float) -> dict[str, float]:
-    """Bytes per pair a cross-check keeps (:meth:`CrossCheck.nbytes`), by methods run."""
-    from dualgrasp.compare.crosscheck import crosscheck
-
-    deg = math.degrees(theta)
-    out = {}
-    for label, methods, eps in (("dual,closed_form", "dual,closed_form", False), ("dual,closed_form+epsilon", "dual,closed_form", True), (_VECTOR_METHODS, _VECTOR_METHODS, False)):  # fmt: skip
-        cc = crosscheck(shape, deg, samples=300, methods=methods, epsilon=eps)
-        out[label] = cc.nbytes() / cc.pairs
-    return out
-
-
-def _warm() -> None:
-    import dualgrasp.audit.run  # imports numpy, scipy, clarabel on the worker
-    import dualgrasp.closure.clarabel_backend  # noqa: F401
-
-
-def _audit_rate(files: list[str], out: Path, workers: int, cfg: dict[str, Any]) -> tuple[float, float]:  # fmt: skip
-    from dualgrasp.audit.run import open_client, run_audit
-
-    t0 = time.perf_counter()
-    client, close = open_client(workers=workers)
-    try:
-        client.wait_for_workers(workers)
-        client.run(_warm)
-        start = time.perf_counter() - t0
-        t1 = time.perf_counter()
-        res = run_audit(
-            files, [cfg["half_angle_deg"]], out, samples=cfg["audit_samples"],
-            methods=cfg["audit_methods"], client=client,
-        )  # fmt: skip
-        sec = time.perf_counter() - t1
-    finally:
-        close()
-    if not res.complete or res.summary["errors"]:
-        log.warning("bench audit with %d workers: %s", workers, res.summary)
-    return res.ran / sec, start
