@@ -616,7 +616,7 @@ def test_a_work_bound_in_the_simplified_outline_is_not_retried(monkeypatch):
         calls.append(1)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(mask.shapes, "polygon", counting)
+    monkeypatch.setattr(shapes, "polygon", counting)  # the module every outline is built by
     monkeypatch.setattr(shapes, "MAX_CROSSING_PAIRS", 0)
     with pytest.raises(InputError, match=r"^mask: the outline \(\d+ vertices\): the self-intersection check"):  # fmt: skip
         mask.mask_to_shape(mask_family("stripes", 30))

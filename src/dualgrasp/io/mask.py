@@ -60,11 +60,9 @@ dualgrasp.errors.ShapeError: mask: empty mask: no pixel is above the threshold (
 from __future__ import annotations
 
 import dataclasses
-import io
 import logging
 import math
 import numbers
-import pickle
 from pathlib import Path
 from typing import Any
 
@@ -72,14 +70,20 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import config
-from dualgrasp._jit import kernel
 from dualgrasp.config import MASK_SMOOTH_TURN_DEG as SMOOTH_TURN_DEG
 from dualgrasp.config import MASK_TOLERANCE_PX_BINARY as DEFAULT_TOLERANCE_PX_BINARY
 from dualgrasp.config import MASK_TOLERANCE_PX_GREY as DEFAULT_TOLERANCE_PX_GREY
 from dualgrasp.errors import InputError, ShapeError, token
-from dualgrasp.geometry import shapes
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.io.files import SHAPE_LOADERS, read_input_bytes
+from dualgrasp.io.files import SHAPE_LOADERS
+from dualgrasp.io.mask_files import read_mask
+from dualgrasp.io.outline import (
+    _douglas_peucker,
+    _fitted_spline,
+    _largest_turn_deg,
+    _shoelace,
+    approximate_polygon,
+)
 
 __all__ = [
     "load_mask",
@@ -99,14 +103,8 @@ Array = NDArray[np.float64]
 
 #: Accepted values of ``outline``.
 OUTLINES = ("auto", "polygon", "spline")
-#: Halvings of the tolerance tried when the simplified contour is not a simple polygon.
-_RETRIES = 4
-#: Rounds of knot insertion when fitting the spline.
-_SPLINE_ROUNDS = 30
 #: Spline knots sit at the mean of the contour points this many either side.
 _KNOT_WINDOW = 3
-#: Samples per span of the spline when measuring its distance to the contour.
-_SPAN_SAMPLES = 16
 
 _SVG_OPTIONS = frozenset({"svg_id"})
 
@@ -190,184 +188,6 @@ def load_mask(
         source={"path": str(path)},
         notes=tuple(notes),
     )
-
-
-def read_mask(path: str | Path) -> tuple[NDArray[Any], list[str]]:
-    """The 2-D array of a mask file, and notes on any conversion.
-
-    ``.npy`` files are loaded without pickles; other files are opened with Pillow. A
-    colour image is converted to grey levels; an image whose alpha channel varies uses the
-    alpha channel; a multi-frame image its first frame.
-
-    Raises
-    ------
-    InputError
-        Not an image (or not a ``.npy`` array), a damaged or unreadable file.
-
-    Examples
-    --------
-    >>> import tempfile, pathlib
-    >>> f = pathlib.Path(tempfile.mkdtemp()) / "text.png"
-    >>> _ = f.write_text("not an image")
-    >>> read_mask(f)  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    dualgrasp.errors.InputError: .../text.png: not a PNG image (the content does not start like one)
-    """
-    path = Path(path)
-    data = read_input_bytes(path)
-    suffix = path.suffix.lower()
-    found = _content_kind(data)
-    expected = {".npy": "npy", ".png": "PNG"}.get(suffix, "PNG")
-    if found != expected:
-        # Content and extension must agree: a file is never decoded as something else (a
-        # PostScript file named .png would make Pillow run Ghostscript).
-        want = "a NumPy .npy array" if expected == "npy" else "a PNG image"
-        if found is None:
-            raise InputError(f"{path}: not {want} (the content does not start like one)")
-        raise InputError(
-            f"{path}: a {found} file, but its name says {want} (content and extension must "
-            "agree; masks are PNG images or .npy arrays)"
-        )
-    if expected == "npy":
-        return _read_npy(path, data), []
-    return _read_png(path, data)
-
-
-#: Magic bytes of the formats a mask file could be mistaken for (content, not extension).
-_MAGIC = (
-    (b"\x89PNG\r\n\x1a\n", "PNG"),
-    (b"\x93NUMPY", "npy"),
-    (b"GIF87a", "GIF"),
-    (b"GIF89a", "GIF"),
-    (b"II*\x00", "TIFF"),
-    (b"MM\x00*", "TIFF"),
-    (b"\xff\xd8\xff", "JPEG"),
-    (b"BM", "BMP"),
-    (b"%!PS", "PostScript"),
-    (b"\xc5\xd0\xd3\xc6", "EPS"),
-    (b"%PDF", "PDF"),
-    (b"RIFF", "RIFF/WebP"),
-    (b"\x00\x00\x00\x0cjP", "JPEG 2000"),
-)
-
-
-def _content_kind(data: bytes) -> str | None:
-    """The format named by the file's first bytes (None: none of :data:`_MAGIC`)."""
-    return next((kind for magic, kind in _MAGIC if data.startswith(magic)), None)
-
-
-def _check_pixels(path: Path, height: int, width: int) -> None:
-    """Refuse an image of more than config.MAX_MASK_PIXELS pixels, before decoding it."""
-    if height * width > config.MAX_MASK_PIXELS:
-        raise InputError(
-            f"{path}: image too large: {width} x {height} = {width * height:,} pixels, more "
-            f"than the {config.MAX_MASK_PIXELS:,} a mask may have (~{_MASK_BYTES_PER_PIXEL} bytes "
-            f"each to trace: {config.format_bytes(width * height * _MASK_BYTES_PER_PIXEL)}); "
-            "downsample it"
-        )
-
-
-#: Peak bytes per pixel of tracing an outline (measured: 12000 x 12000 took 5.3 GB).
-_MASK_BYTES_PER_PIXEL = 40
-
-
-def _read_npy(path: Path, data: bytes) -> NDArray[Any]:
-    """A .npy array, its header (shape, dtype) checked before the data are read."""
-    fh = io.BytesIO(data)
-    try:
-        version = np.lib.format.read_magic(fh)
-        header = (
-            np.lib.format.read_array_header_1_0(fh)
-            if version == (1, 0)
-            else np.lib.format.read_array_header_2_0(fh)
-        )
-    except (ValueError, OSError, EOFError) as exc:
-        # NumPy's text quotes the header it could not parse: name the failure, not the text
-        raise InputError(f"{path}: not a NumPy .npy array (a malformed header: {type(exc).__name__})") from None  # fmt: skip
-    shape, _, dtype = header
-    if dtype.kind not in "biuf":  # by kind: a structured dtype's str() lists the file's field names
-        what = _DTYPE_KINDS.get(dtype.kind, "other")
-        raise InputError(
-            f"{path}: a .npy mask holds booleans, integers or floats, not {what} values"
-        )
-    if len(shape) == 3 and shape[2] == 1:
-        shape = shape[:2]
-    if len(shape) != 2:
-        what = f"shape {tuple(shape)}" if len(shape) <= 4 else f"{len(shape)} dimensions"
-        raise InputError(f"{path}: a mask is a 2-D array, this one has {what}")
-    _check_pixels(path, int(shape[0]), int(shape[1]))
-    fh.seek(0)
-    try:
-        return np.load(fh, allow_pickle=False)
-    except (ValueError, OSError, EOFError, pickle.UnpicklingError) as exc:
-        raise InputError(f"{path}: not a NumPy .npy array (its data cannot be read: {type(exc).__name__})") from None  # fmt: skip
-
-
-def _read_png(path: Path, data: bytes) -> tuple[NDArray[Any], list[str]]:
-    """A PNG image, decoded by Pillow as PNG only, its size checked from the header first."""
-    try:
-        from PIL import Image, UnidentifiedImageError
-    except ModuleNotFoundError:  # pragma: no cover - a declared dependency
-        raise InputError(f"{path}: reading image masks needs Pillow (pip install pillow)") from None
-    # Pillow's own bomb check (a warning past 89 Mpx) is off while we open the file: ours,
-    # with a far lower cap and the uniform message, runs on the header before load().
-    pillow_cap = Image.MAX_IMAGE_PIXELS
-    Image.MAX_IMAGE_PIXELS = None
-    try:
-        # formats=["PNG"]: no other decoder (never Ghostscript's) is even tried. Image.open
-        # reads the header only; the size is checked before load() decodes anything.
-        with Image.open(io.BytesIO(data), formats=["PNG"]) as img:
-            width, height = img.size
-            _check_pixels(path, height, width)
-            img.load()
-            return _image_array(img)
-    except InputError:  # our size check (an InputError is a ValueError: not "damaged")
-        raise
-    except UnidentifiedImageError:
-        raise InputError(f"{path}: not an image (Pillow cannot read it as a PNG)") from None
-    except Image.DecompressionBombError:  # pragma: no cover - Pillow's cap is off here
-        raise InputError(f"{path}: image too large (Pillow refused it as a decompression bomb)") from None  # fmt: skip
-    except (OSError, ValueError, SyntaxError) as exc:  # truncated or corrupt data
-        # the type, not Pillow's text: it can quote bytes of the file (a chunk's name)
-        raise InputError(f"{path}: damaged image (Pillow could not decode it: {type(exc).__name__})") from None  # fmt: skip
-    finally:
-        Image.MAX_IMAGE_PIXELS = pillow_cap
-
-
-#: What a .npy dtype's kind is called in a message (its str() could list field names).
-_DTYPE_KINDS = {
-    "c": "complex",
-    "m": "timedelta",
-    "M": "datetime",
-    "O": "object",
-    "S": "byte-string",
-    "U": "string",
-    "V": "structured (record)",
-}
-
-
-def _image_array(img: Any) -> tuple[NDArray[Any], list[str]]:
-    notes: list[str] = []
-    if getattr(img, "n_frames", 1) > 1:
-        notes.append(f"the image has {img.n_frames} frames: the first was used")
-    mode = img.mode
-    if mode == "P":
-        img = img.convert("RGBA" if "transparency" in img.info else "RGB")
-        mode = img.mode
-    if mode == "1":
-        return np.asarray(img, dtype=bool), notes
-    if mode in ("L", "F", "I") or mode.startswith("I;"):
-        return np.asarray(img), notes
-    if "A" in mode or "a" in mode:
-        alpha = np.asarray(img.getchannel("A"))
-        if alpha.min() != alpha.max():
-            notes.append("the alpha channel was used as the mask (transparent = outside)")
-            return alpha, notes
-    if mode in ("LA", "La"):
-        return np.asarray(img.getchannel("L")), notes
-    notes.append(f"the {mode} colour image was converted to grey levels (luma)")
-    return np.asarray(img.convert("L")), notes
 
 
 def mask_to_shape(
@@ -778,141 +598,6 @@ def _to_frame(rc: Array, height: int, ps: float) -> Array:
     x = (rc[:, 1] + 0.5) * ps
     y = (height - rc[:, 0] - 0.5) * ps
     return np.stack([x, y], axis=1) + 0.0
-
-
-def _douglas_peucker(
-    raw: Array, tol: float, label: str, name: str
-) -> tuple[NDArray[np.intp], float, Shape]:
-    """Indices into ``raw`` of its Douglas-Peucker vertices, the tolerance used, the polygon.
-
-    The tolerance is halved (down to 0: every point) while the result is not a simple
-    polygon, which Douglas-Peucker can produce where the contour has a narrow neck.
-    """
-    shapes.check_magnitude(raw, f"{label}: the outline")  # its own message, not "not simple"
-    closed = np.vstack([raw, raw[:1]])
-    index = {tuple(p): k for k, p in enumerate(raw)}
-    tries = [tol * 0.5**k for k in range(_RETRIES + 1)] + [0.0] if tol > 0 else [0.0]
-    last: ShapeError | None = None
-    for t in tries:
-        pts = approximate_polygon(closed, t)[:-1] if t > 0 else raw
-        idx = np.array(sorted(index[tuple(p)] for p in pts), dtype=np.intp)
-        try:
-            return idx, t, shapes.polygon(raw[idx], name=name)
-        except ShapeError as exc:
-            last = exc
-        except InputError as exc:  # a work bound of the polygon's checks: no retry
-            raise InputError(f"{label}: the outline ({len(idx):,} vertices): {exc}") from None
-    raise ShapeError(f"{label}: the outline is not a simple polygon: {last}")
-
-
-def approximate_polygon(coords: Array, tolerance: float) -> Array:
-    """:func:`skimage.measure.approximate_polygon` (Douglas-Peucker), the same points.
-
-    skimage's loop makes a dozen numpy temporaries per split, each as long as the part of the
-    chain split: a comb's collinear teeth tops, split one by one, took 11 s at 2,000 teeth. The
-    split points are chosen here by the same formulas, the trigonometry in numpy as there
-    and each point's distance, ``+ - * abs sqrt min`` in the same order, in a compiled loop
-    (:func:`_farthest`, IEEE arithmetic without fusion: the same bits).
-
-    Examples
-    --------
-    >>> approximate_polygon(np.array([[0.0, 0.0], [1.0, 0.1], [2.0, 0.0], [2.0, 2.0]]), 0.5).tolist()
-    [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]
-    """
-    if tolerance <= 0:
-        return coords
-    n = coords.shape[0]
-    chain = np.zeros(n, dtype=bool)
-    chain[0] = chain[-1] = True
-    rows, cols = np.ascontiguousarray(coords[:, 0]), np.ascontiguousarray(coords[:, 1])
-    stack = [(0, n - 1)]
-    while stack:
-        start, end = stack.pop()
-        r0, c0 = coords[start, :]
-        r1, c1 = coords[end, :]
-        dr, dc = r1 - r0, c1 - c0
-        angle = -np.arctan2(dr, dc)  # numpy's (its last bit may differ from libm's)
-        cos, sin = np.cos(angle), np.sin(angle)
-        dist = c0 * sin + r0 * cos
-        k = _farthest(rows, cols, start, end, r0, c0, r1, c1, dr, dc, cos, sin, dist, float(tolerance))  # fmt: skip
-        if k >= 0:
-            stack.append((k, end))
-            stack.append((start, k))
-            chain[k] = True
-    return coords[chain, :]
-
-
-@kernel
-def _farthest(rows, cols, start, end, r0, c0, r1, c1, dr, dc, cos, sin, dist, tol):
-    """The first point strictly between ``start`` and ``end`` farthest from the chord, -1 when
-    none is farther than ``tol``: the distance to the chord's line where the point projects
-    inside it, to the nearer end otherwise (skimage's formulas, in its order)."""
-    best, far = -1, -1.0
-    for k in range(start + 1, end):
-        dr0, dc0 = rows[k] - r0, cols[k] - c0
-        dr1, dc1 = rows[k] - r1, cols[k] - c1
-        if dr0 * dr + dc0 * dc > 0 and -dr1 * dr - dc1 * dc > 0:
-            d = abs(rows[k] * cos + cols[k] * sin - dist)
-        else:
-            d = min(np.sqrt(dc0 * dc0 + dr0 * dr0), np.sqrt(dc1 * dc1 + dr1 * dr1))
-        if d > far:
-            best, far = k, d
-    return best if far > tol else -1
-
-
-def _largest_turn_deg(v: Array) -> float:
-    """The largest turning angle (degrees) at the vertices of a closed polygon."""
-    e = np.roll(v, -1, axis=0) - v
-    e_in = np.roll(e, 1, axis=0)
-    cross = e_in[:, 0] * e[:, 1] - e_in[:, 1] * e[:, 0]
-    return float(np.degrees(np.max(np.abs(np.arctan2(cross, np.sum(e_in * e, axis=1))))))
-
-
-def _fitted_spline(
-    raw: Array, smooth: Array, idx: NDArray[np.intp], tol: float, name: str
-) -> tuple[Shape | None, NDArray[np.intp]]:
-    """A closed spline through ``smooth[idx]``, refined until within ``tol`` of ``raw``.
-
-    The spline is the one :func:`dualgrasp.geometry.shapes.spline` builds (periodic cubic, chord-
-    length parameter). Each contour point is compared with its span of the spline (between
-    the knots before and after it, sampled densely); in every span where a point is
-    farther than ``tol`` the worst point becomes a knot.
-    Returns ``(None, idx)`` when no fit is found or the spline is not simple.
-    """
-    from scipy.interpolate import CubicSpline
-
-    m = len(raw)
-    for _ in range(_SPLINE_ROUNDS):
-        if len(idx) < 4 or len(idx) > max(4, m // 2):
-            return None, idx
-        pts = np.vstack([smooth[idx], smooth[idx[:1]]])
-        chord = np.hypot(*np.diff(pts, axis=0).T)
-        knots = np.concatenate([[0.0], np.cumsum(chord)])
-        knots *= 2.0 * math.pi / knots[-1]
-        curve = CubicSpline(knots, pts, bc_type="periodic", axis=0)
-        ends = np.append(idx, m)
-        span = np.searchsorted(ends, np.arange(m), side="right") - 1
-        # Distance of each contour point to its span of the curve, sampled densely.
-        steps = np.linspace(0.0, 1.0, _SPAN_SAMPLES + 1)
-        dense = curve(knots[:-1, None] + np.diff(knots)[:, None] * steps)  # (spans, q+1, 2)
-        a, b = dense[span, :-1], dense[span, 1:]
-        ab, ap = b - a, raw[:, None, :] - a
-        u = np.clip(np.sum(ap * ab, -1) / np.maximum(np.sum(ab * ab, -1), 1e-300), 0.0, 1.0)
-        dev = np.min(np.linalg.norm(ap - u[..., None] * ab, axis=-1), axis=1)
-        bad = np.flatnonzero(np.maximum.reduceat(dev, idx) > tol)  # idx[0] is 0
-        if not bad.size:
-            try:
-                return shapes.spline(smooth[idx], name=name), idx
-            except ShapeError:
-                return None, idx
-        worst = [ends[j] + int(np.argmax(dev[ends[j] : ends[j + 1]])) for j in bad]
-        idx = np.union1d(idx, worst)
-    return None, idx
-
-
-def _shoelace(v: Array) -> float:
-    x, y = (v - v[0]).T
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 SHAPE_LOADERS[".png"] = load_mask
