@@ -232,7 +232,7 @@ def test_a_killed_report_leaves_only_what_the_next_run_removes(sandbox, tmp_path
     leftover = list(tmp_path.glob(".rep.*.tmp"))
     assert len(leftover) == 1 and not out.exists()  # killed while drawing
     # killed mid-swap: a replaced output moved aside, its marker naming it and its target
-    from dualgrasp._files import _marker_bytes
+    from dualgrasp._files.markers import _marker_bytes
 
     old = tmp_path / ".rep.abcd1234.old"
     (old / "previous").mkdir(parents=True)
@@ -245,7 +245,8 @@ def test_a_killed_report_leaves_only_what_the_next_run_removes(sandbox, tmp_path
 
 
 def test_a_live_temporary_directory_is_not_taken_for_a_leftover(tmp_path):
-    from dualgrasp._files import _remove_leftovers, atomic_directory
+    from dualgrasp._files import atomic_directory
+    from dualgrasp._files.directory import _remove_leftovers
 
     with atomic_directory(tmp_path / "rep") as tmp:
         assert _remove_leftovers(tmp_path, "rep") == 0 and tmp.is_dir()  # its lock is held
