@@ -152,7 +152,7 @@ def replace_problem(directory: str | os.PathLike[str]) -> str | None:
     Examples
     --------
     >>> import tempfile, pathlib
-    >>> from dualgrasp._files import atomic_directory
+    >>> from dualgrasp._files import atomic_directory, atomic_write_text
     >>> d = pathlib.Path(tempfile.mkdtemp())
     >>> with atomic_directory(d / "rep") as tmp:
     ...     atomic_write_text(tmp / "index.html", "<p>hi</p>")
