@@ -445,3 +445,22 @@ def test_an_option_a_backend_would_ignore_is_refused_and_a_hint_is_not():
     # the n-contact programs have no tau: refused, not ignored
     with pytest.raises(InputError, match="unknown solver option 'tau'"):
         crosscheck_grasps(b, methods="socp", solver_options={"tau": 1e-9})
+
+
+def test_the_direct_path_gives_the_same_bits_on_any_number_of_threads():
+    # A reused solver's last bits depend on what it solved before: batches go to fixed lanes
+    # (config.SOLVER_LANES), so t* is the same on 1, 2 and 3 threads and on every run.
+    from dualgrasp.geometry import contacts, shapes
+    from dualgrasp.grasps.cases import random_grasps
+    from dualgrasp.grasps.solve import program_verdicts
+
+    shape = shapes.builtin("comb")
+    c = contacts.sample(shape, 60)
+    a, b = np.triu_indices(60, 1)
+    p1, n1, p2, n2 = c.gather(a, b)
+    runs = [solve_pairs("socp", p1, n1, p2, n2, 0.5, shape.centroid, 1.0, workers=w) for w in (1, 2, 3, 2)]  # fmt: skip
+    assert all(np.array_equal(r.t, runs[0].t, equal_nan=True) for r in runs)
+    assert all(np.array_equal(r.status, runs[0].status) for r in runs)
+    g = random_grasps(600, seed=5)
+    grasp_runs = [program_verdicts("socp", g, solver_options={"workers": w}) for w in (1, 2, 2)]
+    assert all(np.array_equal(r[1], grasp_runs[0][1], equal_nan=True) for r in grasp_runs)

@@ -353,6 +353,13 @@ def format_bytes(n: float) -> str:
 MAX_WORKERS = 2
 #: Clarabel threads (it releases the GIL while it solves; 4 measured no worse than 2).
 MAX_SOLVER_WORKERS = 4
+#: Lanes of the direct solver path: batch k is solved in lane k mod SOLVER_LANES, each lane
+#: one reused solver working through its batches in order, whatever the number of threads
+#: that run the lanes. A reused solver's last bits depend on the batches it solved before
+#: (measured: t* of 5,000 3-D grasps differed from run to run on 2 threads when a thread
+#: took whichever batch came next), so a fixed lane per batch makes every t* the same on 1,
+#: 2 or 4 threads and on every run.
+SOLVER_LANES = 4
 
 # ---- n-contact grasps (dualgrasp.grasps; docs/method.md#n-contact) ---------------------
 #: Contact models of a grasp: frictionless (force along the normal only), hard (point

@@ -16,6 +16,7 @@ hard block gives that pair, not its 99 neighbours, an inconclusive status.
 from __future__ import annotations
 
 import logging
+import queue
 import threading
 from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
@@ -27,7 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from ..config import PAIR_SOLVER_BATCH
+from ..config import PAIR_SOLVER_BATCH, SOLVER_LANES
 from ..errors import InputError, SolverError
 from .programs import NOT_SOLVED, SOLVED, PairProgram, status_code
 
@@ -182,6 +183,10 @@ def _t_of(sol: Any, pos: NDArray[np.intp]) -> NDArray[np.float64]:
     """t of each block from a Clarabel solution (NaN where it returned no point)."""
     x = np.asarray(sol.x) if sol.x is not None else np.empty(0)
     return x[pos] if x.size else np.full(pos.size, np.nan)
+
+
+#: One batch's answer: its pair indices, t* and status codes.
+_Solved = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.int8]]
 
 
 class _Worker:
@@ -352,26 +357,46 @@ def solve_program(
     if num == 0:
         return t, status
     chunks = [np.arange(s, min(s + batch_size, num)) for s in range(0, num, batch_size)]
-    local = threading.local()
+    # Batch k goes to lane k mod SOLVER_LANES, and a lane's solver takes its batches in
+    # order: what a reused solver solved before changes its last bits, so this keeps every
+    # t* independent of the number of threads and of their timing (config.SOLVER_LANES).
+    lanes = [chunks[k::SOLVER_LANES] for k in range(min(SOLVER_LANES, len(chunks)))]
+    stop = threading.Event()
 
-    def run(
-        index: NDArray[np.intp],
-    ) -> tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.int8]]:
-        worker = getattr(local, "worker", None)
-        if worker is None:
-            worker = local.worker = _Worker(prog, settings, reuse)
-        if strategy == "batched":
-            return worker.solve_batch(index)
-        return worker.solve_each(index)
+    def lane(batches: list[NDArray[np.intp]]) -> Iterator[_Solved]:
+        worker = _Worker(prog, settings, reuse)
+        for index in batches:
+            if stop.is_set():
+                return
+            yield worker.solve_batch(index) if strategy == "batched" else worker.solve_each(index)
 
-    done = 0
-    results: Iterator[tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.int8]]]
-    if workers == 1 or len(chunks) == 1:
-        results = map(run, chunks)
-        pool = None
+    results: Iterator[_Solved]
+    pool = None
+    if workers == 1 or len(lanes) == 1:
+        results = (r for batches in lanes for r in lane(batches))
     else:
-        pool = ThreadPoolExecutor(max_workers=workers)
-        results = pool.map(run, chunks)
+        pool = ThreadPoolExecutor(max_workers=min(workers, len(lanes)))
+        solved: queue.Queue[_Solved | BaseException] = queue.Queue()
+
+        def run_lane(batches: list[NDArray[np.intp]]) -> None:
+            try:
+                for r in lane(batches):
+                    solved.put(r)
+            except BaseException as exc:  # handed to the caller's thread, raised there
+                solved.put(exc)
+
+        for batches in lanes:
+            pool.submit(run_lane, batches)
+
+        def collected() -> Iterator[_Solved]:
+            for _ in range(len(chunks)):
+                item = solved.get()
+                if isinstance(item, BaseException):
+                    raise item
+                yield item
+
+        results = collected()
+    done = 0
     try:
         for index, t_b, st_b in results:
             t[index] = t_b
@@ -380,6 +405,7 @@ def solve_program(
             if progress is not None:
                 progress(done)
     finally:
+        stop.set()
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
     return t, status
