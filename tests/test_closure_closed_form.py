@@ -298,7 +298,7 @@ def test_closed_form_t_star_is_the_socp_formula():
 
 def _fused(p1, n1, p2, n2, theta, rho, mode, slice_size=257):
     """verdict_margins over the pairs (contacts = the pairs' rows), in slices of one scratch."""
-    from dualgrasp.closure.closed_form import MarginScratch, contact_columns, verdict_margins
+    from dualgrasp.closure.fused import MarginScratch, contact_columns, verdict_margins
 
     m = len(p1)
     cols = contact_columns(np.concatenate([p1, p2]), np.concatenate([n1, n2]))
@@ -341,7 +341,7 @@ def test_fused_path_is_closed_form_bit_for_bit(mode, theta_deg):
 def test_fused_path_reads_index_progressions_and_lists_alike():
     # Issue 19: an explicit pair list puts pair k at contacts (2k, 2k + 1); the same pairs
     # with the contacts shuffled must give the same bits from the fused kernel's gather.
-    from dualgrasp.closure.closed_form import MarginScratch, contact_columns, verdict_margins
+    from dualgrasp.closure.fused import MarginScratch, contact_columns, verdict_margins
 
     rng = np.random.default_rng(23)
     m = 4000
@@ -393,7 +393,7 @@ def test_verdicts_without_margins_are_the_margins_signs(mode, theta_deg):
     # Issue 25: the cross-checker's verdicts come from dots and crosses (closure_verdicts) and
     # must be the signs of the margins bit for bit, pairs a few ulps from a tie included:
     # those within VERDICT_GUARD are handed to the margin, and some must be.
-    from dualgrasp.closure.closed_form import closes_xy, closure_verdicts, contact_columns
+    from dualgrasp.closure.fused import closes_xy, closure_verdicts, contact_columns
 
     rng = np.random.default_rng(25)
     theta = np.deg2rad(theta_deg)
@@ -425,7 +425,7 @@ def test_verdicts_without_margins_are_the_margins_signs(mode, theta_deg):
 
 
 def test_closes_xy_broadcasts_and_is_false_on_coincident_contacts():
-    from dualgrasp.closure.closed_form import closes_xy
+    from dualgrasp.closure.fused import closes_xy
 
     z = np.zeros((3, 1))
     got = closes_xy(z, z, 1.0, 0.0, np.ones((1, 4)), np.array([0.0, 0.2, 0.9, 0.0]), -1.0, 0.0, 0.3)

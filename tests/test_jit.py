@@ -60,7 +60,8 @@ def all_kernels() -> dict[str, _jit._Kernel]:
 
 def corpus() -> None:
     """Small jobs over every kernel family (each far below the budget, so interpreted)."""
-    from dualgrasp.closure.closed_form import closed_form, closes_xy, mode_margins, nguyen_margins
+    from dualgrasp.closure.closed_form import closed_form, mode_margins, nguyen_margins
+    from dualgrasp.closure.fused import closes_xy
     from dualgrasp.dual import construction as dual
     from dualgrasp.dual.gsi import gsi_curve
     from dualgrasp.geometry import contacts, shapes

@@ -28,6 +28,7 @@ from dualgrasp.geometry import segments as seg
 from dualgrasp.geometry.pairs import coincident
 
 cf = importlib.import_module("dualgrasp.closure.closed_form")
+cv = importlib.import_module("dualgrasp.closure.fused")
 
 
 @pytest.fixture(autouse=True)
@@ -394,7 +395,7 @@ def test_fused_closed_form_is_nguyen_margins_bit_for_bit() -> None:
         assert same(np.where(mg.degenerate, np.nan, sq), np.where(mg.degenerate, np.nan, mg.squeeze))  # fmt: skip
         for mode in ("any", "squeeze", "spread"):
             out = np.empty(len(i)), np.empty(len(i)), np.empty(len(i), np.int8), np.empty(len(i), bool)  # fmt: skip
-            cf.verdict_margins(cf.contact_columns(p, nrm), i, j, th, 1.3, mode=mode, margin=out[0], dual=out[1], verdict=out[2], degenerate=out[3], scratch=cf.MarginScratch(len(i)))  # fmt: skip
+            cv.verdict_margins(cf.contact_columns(p, nrm), i, j, th, 1.3, mode=mode, margin=out[0], dual=out[1], verdict=out[2], degenerate=out[3], scratch=cv.MarginScratch(len(i)))  # fmt: skip
             want = mg.mode_margin(mode)
             assert same(out[0], want) and same(out[1], mg.dual)
             assert same(out[3], mg.degenerate | (th == 0.0))

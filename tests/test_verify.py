@@ -390,11 +390,11 @@ def test_a_seeded_copy_reuses_only_the_kernels_its_edits_cannot_reach(tmp_path):
     def cached(root):
         return {p.name.split("-")[0] for p in root.rglob("*.nbi")}
 
-    assert {"construction._verdicts_kernel", "closed_form._sign_verdicts_kernel"} <= cached(base)
+    assert {"construction._verdicts_kernel", "fused._sign_verdicts_kernel"} <= cached(base)
     with faults.mutated("line-to-point-sign", kernels_from=base) as root:
         seeded = cached(root)
     # the edited file's kernels (and those of its importers) compile afresh; the rest are reused
-    assert "closed_form._sign_verdicts_kernel" in seeded
+    assert "fused._sign_verdicts_kernel" in seeded
     assert not any(name.startswith("construction.") for name in seeded)
     done = faults.run_python("line-to-point-sign", code, interpreted=False, env=always, kernels_from=base)  # fmt: skip
     assert done.returncode == 0, done.stderr[-2000:]

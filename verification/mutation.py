@@ -54,6 +54,7 @@ CORE = (
     "src/dualgrasp/dual/projective.py",
     "src/dualgrasp/dual/gsi.py",
     "src/dualgrasp/closure/closed_form.py",
+    "src/dualgrasp/closure/fused.py",
     "src/dualgrasp/closure/common.py",
     "src/dualgrasp/closure/grasp.py",
     "src/dualgrasp/closure/programs.py",

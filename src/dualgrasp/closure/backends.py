@@ -181,7 +181,11 @@ def check_solver_options(
         elif key == "max_iter" and value is None:  # Clarabel's own limit
             ok = True
         else:  # max_iter, batch_size, workers
-            ok = isinstance(value, int | np.integer) and not isinstance(value, bool) and bool(value >= 1)
+            ok = (
+                isinstance(value, int | np.integer)
+                and not isinstance(value, bool)
+                and bool(value >= 1)
+            )
         if not ok:
             raise InputError(f"solver option {key!r}: {SOLVER_OPTIONS[key]}; got {value!r}")
     for name in dict.fromkeys(backends):

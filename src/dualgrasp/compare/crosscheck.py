@@ -710,7 +710,7 @@ def _check_size(samples: Any, methods: Sequence[Method] = (), epsilon: bool = Tr
 class _Margins:
     """The closed-form margins of a batch's pairs, computed on demand, never stored.
 
-    The margins are a pure function of the pair (:func:`~dualgrasp.closure.closed_form.verdict_margins`,
+    The margins are a pure function of the pair (:func:`~dualgrasp.closure.fused.verdict_margins`,
     the same arithmetic as when the verdicts were made, so bit for bit the same float64
     values); holding them would cost 16 bytes a pair. ``range`` serves the classifier's
     slices, ``at`` the :class:`PairColumn` ``margin_rad`` and ``dual_margin_rad``.
@@ -731,7 +731,7 @@ class _Margins:
         self._local = threading.local()
 
     def _scratch(self, m: int) -> Any:
-        from dualgrasp.closure.closed_form import MarginScratch
+        from dualgrasp.closure.fused import MarginScratch
 
         scratch = getattr(self._local, "scratch", None)
         if scratch is None or scratch.size < m:
@@ -739,7 +739,7 @@ class _Margins:
         return scratch
 
     def _into(self, i: Any, j: Any, rho: Any, margin: Any, dual: Any) -> NDArray[np.int8]:
-        from dualgrasp.closure.closed_form import verdict_margins
+        from dualgrasp.closure.fused import verdict_margins
 
         m = len(i)
         verdict, degenerate = np.empty(m, dtype=np.int8), np.empty(m, dtype=bool)
@@ -789,17 +789,13 @@ def pair_facts(
     and the pairs' contact indices (as :class:`PairColumn` s, computed on demand).
 
     The contacts are validated once (N of them, not M pairs) and each slice runs
-    :func:`dualgrasp.closure.closed_form.closure_verdicts` (the margins' signs, without the
+    :func:`dualgrasp.closure.fused.closure_verdicts` (the margins' signs, without the
     margins where the dots and crosses decide them). What is kept per pair: the verdict and the degenerate flag (one byte each),
     epsilon only when computed, the corner flags only when a contact sits on a corner; the
     margins are :class:`PairColumn` s, computed again when read (bit for bit the same).
     """
-    from dualgrasp.closure.closed_form import (
-        closure_verdicts,
-        contact_columns,
-        epsilon_metric,
-        mode_epsilon,
-    )  # fmt: skip
+    from dualgrasp.closure.closed_form import contact_columns, epsilon_metric, mode_epsilon
+    from dualgrasp.closure.fused import closure_verdicts
 
     c, m = batch.contacts, batch.count
     columns = contact_columns(*closure.common.as_pairs(c.p, c.n, c.p, c.n)[:2])  # checked once

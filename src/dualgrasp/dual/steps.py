@@ -197,7 +197,7 @@ class DualScratch:
     One per thread: the cross-checker's slices reuse them, so the hot loop writes no fresh
     memory. A fresh temporary of a slice's size costs a page fault per 4 kB on first touch,
     about as much as the kernels' work on it (the literal test ran about 1.4 times faster
-    without them); :class:`dualgrasp.closure.closed_form.MarginScratch` is the closed form's.
+    without them); :class:`dualgrasp.closure.fused.MarginScratch` is the closed form's.
 
     Examples
     --------

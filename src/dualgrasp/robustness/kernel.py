@@ -10,7 +10,7 @@ orientation is
 
 (squeezing: q1 > 0 > q2; spreading: q1 < 0 < q2). No arctan, no square root: this is what
 makes ``>= 1e7`` perturbed pairs per second possible. The test is the closed form's own
-(:func:`dualgrasp.closure.closed_form.closes_xy`, the kernel of the cross-checker's verdicts):
+(:func:`dualgrasp.closure.fused.closes_xy`, the kernel of the cross-checker's verdicts):
 within :data:`~dualgrasp.config.VERDICT_GUARD` of a tie it takes the sign of the margin
 itself, so its verdicts are those of :func:`dualgrasp.closure.closed_form.nguyen_margins` on
 every pair, ties included (tests/test_robustness.py checks it).
@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp.closure.closed_form import closes_xy
+from dualgrasp.closure.fused import closes_xy
 from dualgrasp.config import check_mode
 
 __all__ = ["fc_verdict", "fc_verdict_xy"]

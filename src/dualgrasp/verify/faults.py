@@ -133,6 +133,7 @@ _D = "dual/construction.py"
 _DS = "dual/steps.py"  # placement, the front and the dual map, shared by both dual tests
 _DP = "dual/projective.py"
 _CF = "closure/closed_form.py"
+_CV = "closure/fused.py"  # the cross-checker's fused paths over _CF's one-pair kernels
 
 # The dual faults are edits of the one implementation of each dual test's steps: `_front1`,
 # `_translate_placed` and `_back1` of the literal test (with the cone's constants from
@@ -170,12 +171,12 @@ def _cone_shift(shift: str) -> tuple[Edit, ...]:
             f"    _margins_kernel(th + {shift}, a1, a2, squeeze, spread, dual)\n",
         ),  # fmt: skip
         Edit(
-            _CF,
+            _CV,
             "c1, c2, float(theta), r, MODES.index(mode)",
             f"c1, c2, float(theta) + {shift}, r, MODES.index(mode)",
         ),  # fmt: skip
         Edit(
-            _CF,
+            _CV,
             "i, j, math.cos(theta), math.sin(theta), r, code",
             f"i, j, math.cos(theta + {shift}), math.sin(theta + {shift}), r, code",
         ),  # fmt: skip
