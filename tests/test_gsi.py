@@ -34,8 +34,11 @@ def fig2_rectangle():
 
 
 def test_module_doctests():
-    res = doctest.testmod(gsi, optionflags=doctest.ELLIPSIS)
-    assert res.attempted > 10 and res.failed == 0
+    from dualgrasp.dual.gsi import curve, pairs
+    from dualgrasp.dual.gsi import map as all_pairs
+
+    results = [doctest.testmod(m, optionflags=doctest.ELLIPSIS) for m in (gsi, pairs, curve, all_pairs)]
+    assert sum(r.attempted for r in results) > 10 and sum(r.failed for r in results) == 0
 
 
 # ---- Proposition 1 -------------------------------------------------------------------

@@ -289,7 +289,7 @@ FAULTS: tuple[Fault, ...] = (
         "wrapped-segment-naive",
         "naive handling of the wrapped standardised segment: with |psi| + theta >= 90 "
         "degrees the segment [alpha, delta] is treated as a plain interval",
-        (Edit("dual/gsi.py", _WRAPPED_NAIVE, _WRAPPED_NAIVE_FAULT),),
+        (Edit("dual/gsi/pairs.py", _WRAPPED_NAIVE, _WRAPPED_NAIVE_FAULT),),
         "Wrapped pairs are reported ungraspable instead of 'graspable, GSI degenerate': "
         "the paper's outer sections at 60 degrees vanish.",
     ),
