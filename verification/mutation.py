@@ -45,6 +45,9 @@ EQUIVALENT = REPO / "verification" / "mutation-equivalent.json"
 #: The core whose mutants are drawn: every formula and tolerance the verdicts rest on.
 CORE = (
     "src/dualgrasp/geometry/shapes.py",
+    "src/dualgrasp/geometry/curves.py",
+    "src/dualgrasp/geometry/parameters.py",
+    "src/dualgrasp/geometry/library.py",
     "src/dualgrasp/geometry/contacts.py",
     "src/dualgrasp/geometry/segments.py",
     "src/dualgrasp/geometry/pairs.py",

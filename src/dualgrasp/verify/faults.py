@@ -391,7 +391,7 @@ FAULTS: tuple[Fault, ...] = (
         "the ellipse's speed |r'(t)| as hypot(a cos t, b sin t) instead of hypot(a sin t, b cos t)",
         (
             Edit(
-                "geometry/shapes.py",
+                "geometry/curves.py",
                 "return np.hypot(self.a * np.sin(t), self.b * np.cos(t))",
                 "return np.hypot(self.a * np.cos(t), self.b * np.sin(t))",
             ),
