@@ -37,7 +37,9 @@ def test_module_doctests():
     from dualgrasp.dual.gsi import curve, pairs
     from dualgrasp.dual.gsi import map as all_pairs
 
-    results = [doctest.testmod(m, optionflags=doctest.ELLIPSIS) for m in (gsi, pairs, curve, all_pairs)]
+    results = [
+        doctest.testmod(m, optionflags=doctest.ELLIPSIS) for m in (gsi, pairs, curve, all_pairs)
+    ]
     assert sum(r.attempted for r in results) > 10 and sum(r.failed for r in results) == 0
 
 
