@@ -205,7 +205,12 @@ def test_grasp_verdicts_read_as_their_statuses_and_domain(oracle: Oracle):
     for batch in _grasp_batches(oracle):
         out = oracle.evaluate(GraspContext(batch))
         assert out.verdict.shape == (batch.count,)
-        in_domain = (batch.sizes >= lo) & (True if hi is None else batch.sizes <= hi)
+        caps = oracle.capabilities
+        assert caps.supports(dim=batch.dim, contact_model=batch.contact)
+        in_domain = np.array([caps.supports(contacts=int(n)) for n in batch.sizes])
+        assert np.array_equal(
+            in_domain, (batch.sizes >= lo) & (True if hi is None else batch.sizes <= hi)
+        )
         # outside the declared contact counts: no verdict, by design (inside, the 3-D soft
         # line test may still not apply: it decides only where it is exact)
         assert not np.any(out.applies & ~in_domain)
