@@ -27,11 +27,13 @@ _LAZY: dict[str, str] = {
     "GraspBatch": "dualgrasp.grasps",
     "min_mu": "dualgrasp.grasps",
     "MethodAdapter": "dualgrasp.methods.external",
+    "Friction": "dualgrasp.friction",
 }
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
     from dualgrasp.compare.crosscheck import crosscheck
     from dualgrasp.compare.grasps import crosscheck_grasps
+    from dualgrasp.friction import Friction
     from dualgrasp.grasps import GraspBatch
     from dualgrasp.grasps.min_mu import min_mu  # via the package, mypy sees the submodule: no-redef
     from dualgrasp.methods.external import MethodAdapter
@@ -51,6 +53,7 @@ __all__ = [
     "__version__",
     "crosscheck",
     "crosscheck_grasps",
+    "Friction",
     "GraspBatch",
     "MethodAdapter",
     "min_mu",

@@ -34,6 +34,7 @@ import os
 from typing import Any
 
 from dualgrasp.errors import InputError
+from dualgrasp.friction import Friction
 
 __all__ = [
     "Verdict",
@@ -500,7 +501,12 @@ MC_CHUNK = 1 << 20
 
 
 def check_half_angle_deg(value: Any, name: str = "half-angle") -> float:
-    """The friction-cone half-angle in degrees, as a float in [0, 90); 0 is frictionless."""
+    """The friction-cone half-angle in degrees, as a float in [0, 90); 0 is frictionless.
+
+    A :class:`dualgrasp.friction.Friction` gives its half-angle in degrees.
+    """
+    if isinstance(value, Friction):
+        return value.deg
     try:
         deg = float(value)
     except (TypeError, ValueError):

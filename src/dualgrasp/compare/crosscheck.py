@@ -80,6 +80,7 @@ from dualgrasp.config import (
     format_bytes,
 )
 from dualgrasp.errors import InputError
+from dualgrasp.friction import Friction
 from dualgrasp.geometry.pairs import PairBatch
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs, load_shape
@@ -398,7 +399,7 @@ def _external(adapter: Any, ctx: EvalContext, deg: float, band: float, probes: b
 
 def crosscheck(
     target: Shape | ContactPairs | str | Path,
-    half_angle_deg: float,
+    half_angle_deg: float | Friction,
     *,
     samples: int = DEFAULT_SAMPLES,
     mode: str = "any",
@@ -427,8 +428,9 @@ def crosscheck(
     target : Shape, ContactPairs, str or Path
         A shape (or a built-in name / shape file), sampled at ``samples`` contacts and
         checked on all ordered pairs; or explicit contact pairs.
-    half_angle_deg : float
-        Friction-cone half-angle in degrees, in [0, 90).
+    half_angle_deg : float or Friction
+        Friction-cone half-angle in degrees, in [0, 90), or a
+        :class:`~dualgrasp.friction.Friction` (``Friction.from_mu(0.5)``), used as given.
     samples : int
         Contacts sampled on a shape (ignored for contact pairs).
     mode : {"any", "squeeze", "spread"}
@@ -496,7 +498,8 @@ def crosscheck(
     band = check_band(band)
     chunk = check_positive_int(chunk, "chunk")
     workers = default_workers() if workers is None else max(1, int(workers))
-    theta = math.radians(deg)
+    # a Friction keeps the value it was given: its theta, not radians(degrees(theta))
+    theta = half_angle_deg.theta if isinstance(half_angle_deg, Friction) else math.radians(deg)
     _check_size(samples, chosen, epsilon)
     if not isinstance(target, (Shape, ContactPairs)):
         target = load_shape(target)  # a built-in name or a shape file

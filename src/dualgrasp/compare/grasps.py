@@ -29,6 +29,7 @@ from dualgrasp.config import GRASP_BAND, GRASP_PYRAMID_EDGES, check_half_angle_d
 from dualgrasp.diagnosis import gate
 from dualgrasp.diagnosis.grasps import diagnose_grasp_function
 from dualgrasp.errors import InputError
+from dualgrasp.friction import Friction
 from dualgrasp.grasps.base import GraspContext, GraspVerdicts
 from dualgrasp.grasps.classify import GRASP_CAUSES, classify_grasps
 from dualgrasp.grasps.cones import parse_cone
@@ -192,7 +193,7 @@ def evaluate_grasps(
 
 def crosscheck_grasps(
     grasps: GraspBatch | str | Path,
-    half_angle_deg: float | None = None,
+    half_angle_deg: float | Friction | None = None,
     *,
     contact: str | None = None,
     cone: str = "all",
@@ -216,8 +217,9 @@ def crosscheck_grasps(
     ----------
     grasps : GraspBatch or path
         A batch, or a grasp file (`dualgrasp.grasps.io.read_grasps`).
-    half_angle_deg : float, optional
-        Friction half-angle: for a batch it replaces every grasp's mu; for a file it is
+    half_angle_deg : float or Friction, optional
+        Friction half-angle in degrees, or a :class:`~dualgrasp.friction.Friction` (its mu
+        is used as given: ``Friction.from_mu(0.5)`` is mu = 0.5 exactly): for a batch it replaces every grasp's mu; for a file it is
         the mu of the grasps that give none, and where grasps give their own, ``mu_from``
         must say which wins (`dualgrasp.grasps.io.read_grasps`).
     contact : {"frictionless", "hard", "soft"}, optional
@@ -254,7 +256,10 @@ def crosscheck_grasps(
     rules = gate.Allow.parse(allow)  # refused before any work
     _check_options(solver_options, resolve_grasp_methods(methods, backend=backend))
     start = time.perf_counter()
-    mu = None if half_angle_deg is None else math.tan(math.radians(check_half_angle_deg(half_angle_deg)))  # fmt: skip
+    if isinstance(half_angle_deg, Friction):  # its mu as given, not tan(radians(its degrees))
+        mu: float | None = half_angle_deg.mu
+    else:
+        mu = None if half_angle_deg is None else math.tan(math.radians(check_half_angle_deg(half_angle_deg)))  # fmt: skip
     if isinstance(grasps, GraspBatch):
         batch = grasps if mu is None else grasps.with_mu(mu)
     elif isinstance(grasps, str | Path):
