@@ -92,9 +92,8 @@ ORACLES: tuple[Oracle, ...] = (*BUILTIN, *GRASP_METHODS)
 _BY_KEY: Mapping[tuple[str, str], Oracle] = MappingProxyType({o.key: o for o in ORACLES})
 if len(_BY_KEY) != len(ORACLES):  # pragma: no cover - a programming error, caught on import
     raise RuntimeError("two built-in oracles share an input and a name")
-for _input, _names in DEFAULTS.items():  # pragma: no cover - likewise
-    if not all((_input, n) in _BY_KEY for n in _names):
-        raise RuntimeError(f"config's defaults for {_input} name an oracle that is not built in")
+if not all((i, n) in _BY_KEY for i, names in DEFAULTS.items() for n in names):  # pragma: no cover
+    raise RuntimeError("config's default methods name an oracle that is not built in")
 
 #: Pair method name -> method, read-only.
 REGISTRY: Mapping[str, Method] = MappingProxyType({m.name: m for m in BUILTIN})
