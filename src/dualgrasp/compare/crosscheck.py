@@ -60,6 +60,8 @@ from numpy.typing import NDArray
 from dualgrasp import closure
 from dualgrasp._slices import run_sliced, spans
 from dualgrasp.closure.backends import check_solver_options
+from dualgrasp.closure.closed_form import contact_columns, epsilon_metric, mode_epsilon
+from dualgrasp.closure.fused import MarginScratch, closure_verdicts, verdict_margins
 from dualgrasp.compare.classify import CAUSE_COLOURS, CAUSES, classify
 from dualgrasp.compare.result import CrossCheck, PairColumn, _columns, pair_index
 from dualgrasp.config import (
@@ -79,12 +81,15 @@ from dualgrasp.config import (
     default_workers,
     format_bytes,
 )
+from dualgrasp.diagnosis.diagnose import diagnose
+from dualgrasp.diagnosis.gate import Allow
 from dualgrasp.errors import InputError
 from dualgrasp.friction import Friction
 from dualgrasp.geometry.pairs import PairBatch
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs, load_shape
 from dualgrasp.methods.base import EvalContext, Method, MethodVerdicts, PairFacts, ProgressFn
+from dualgrasp.methods.external import ExternalMethod, MethodAdapter, as_adapter
 from dualgrasp.methods.registry import (
     REGISTRY,
     default_method_names,
@@ -168,7 +173,6 @@ def split_methods(
     """
     if methods is None or isinstance(methods, str):
         return methods, {}
-    from dualgrasp.methods.external import MethodAdapter, as_adapter
 
     builtins: list[str] = []
     external: dict[str, Any] = {}
@@ -259,7 +263,6 @@ class _Margins:
         self._local = threading.local()
 
     def _scratch(self, m: int) -> Any:
-        from dualgrasp.closure.fused import MarginScratch
 
         scratch = getattr(self._local, "scratch", None)
         if scratch is None or scratch.size < m:
@@ -267,7 +270,6 @@ class _Margins:
         return scratch
 
     def _into(self, i: Any, j: Any, rho: Any, margin: Any, dual: Any) -> NDArray[np.int8]:
-        from dualgrasp.closure.fused import verdict_margins
 
         m = len(i)
         verdict, degenerate = np.empty(m, dtype=np.int8), np.empty(m, dtype=bool)
@@ -322,8 +324,6 @@ def pair_facts(
     epsilon only when computed, the corner flags only when a contact sits on a corner; the
     margins are :class:`PairColumn` s, computed again when read (bit for bit the same).
     """
-    from dualgrasp.closure.closed_form import contact_columns, epsilon_metric, mode_epsilon
-    from dualgrasp.closure.fused import closure_verdicts
 
     c, m = batch.contacts, batch.count
     columns = contact_columns(*closure.common.as_pairs(c.p, c.n, c.p, c.n)[:2])  # checked once
@@ -383,8 +383,6 @@ def _causes(runs: list[tuple[Method, MethodVerdicts]], facts: PairFacts, band: f
 
 def _external(adapter: Any, ctx: EvalContext, deg: float, band: float, probes: bool) -> tuple[MethodVerdicts, Any]:  # fmt: skip
     """An external method's verdicts and its diagnosis against the closed-form reference."""
-    from dualgrasp.diagnosis.diagnose import diagnose
-    from dualgrasp.methods.external import ExternalMethod
 
     mv = ExternalMethod(adapter).evaluate(ctx)
     c = ctx.batch.contacts
@@ -483,7 +481,6 @@ def crosscheck(
     >>> list(cc.methods), cc.diagnosis["mine"].pattern, cc.unexplained
     (['closed_form', 'mine'], None, 0)
     """
-    from dualgrasp.diagnosis.gate import Allow
 
     deg = check_half_angle_deg(half_angle_deg)
     mode = check_mode(mode)

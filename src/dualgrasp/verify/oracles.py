@@ -28,7 +28,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import DEFAULT_BAND, MODES
+from dualgrasp import closure
+from dualgrasp.closure.clarabel_backend import clarabel_status_code
+from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
+from dualgrasp.compare.crosscheck import crosscheck
+from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, MODES
+from dualgrasp.dual import construction as dual
+from dualgrasp.dual import gsi
+from dualgrasp.errors import ShapeError
+from dualgrasp.geometry import shapes
+from dualgrasp.geometry.segments import segments_intersect
+from dualgrasp.io.files import ContactPairs
+from dualgrasp.methods.registry import get_method, methods_where
 
 __all__ = [
     "ladder_pairs",
@@ -111,8 +122,6 @@ LEVEL_ANGLES: dict[str, tuple[float, ...]] = {
 
 def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool = True, band: float = DEFAULT_BAND, level: str | None = None) -> None:  # fmt: skip
     """Every oracle on the ladder, in every mode: designed verdicts outside the band."""
-    from dualgrasp.io.files import ContactPairs
-    from dualgrasp.methods.registry import methods_where
 
     direct = [m.name for m in methods_where(tier="fast") + methods_where(tier="solver")]
     cvxpy = [m.name for m in methods_where(tier="cvxpy")]
@@ -141,8 +150,6 @@ def boundary_ladder(tally: Any, rng: np.random.Generator, *, quick: bool = True,
 def _ladder_run(tally: Any, lad: dict[str, Any], cp: Any, deg: float, mode: str, methods: list[str], tag: str, sel: slice, band: float) -> set[float]:  # fmt: skip
     """One cross-check of (a slice of) the ladder: its checks, and the designed depths of
     the pairs some method got wrong (band or not)."""
-    from dualgrasp.compare.crosscheck import crosscheck
-    from dualgrasp.methods.registry import get_method
 
     fc, line = expected_verdicts(lad["orientation"], lad["margin"], mode)
     margin, orientation = lad["margin"][sel], lad["orientation"][sel]
@@ -174,8 +181,6 @@ def _ladder_run(tally: Any, lad: dict[str, Any], cp: Any, deg: float, mode: str,
 
 def _check_optimum(tally: Any, name: str, kind: str, cp: Any, deg: float, mode: str, mv: Any) -> None:  # fmt: skip
     """A program's optimum t against its closed form (``closure.program_optimum``)."""
-    from dualgrasp import closure
-    from dualgrasp.closure.programs import SOLVED
 
     want = closure.program_optimum(kind, cp.p1, cp.n1, cp.p2, cp.n2, math.radians(deg), mode=mode)
     solved = mv.status_code == SOLVED
@@ -184,17 +189,11 @@ def _check_optimum(tally: Any, name: str, kind: str, cp: Any, deg: float, mode: 
 
 
 def _every(cp: Any, step: int) -> Any:
-    from dualgrasp.io.files import ContactPairs
-
     return ContactPairs.from_arrays(cp.p1[::step], cp.n1[::step], cp.p2[::step], cp.n2[::step], source=cp.source)  # fmt: skip
 
 
 def solver_statuses(tally: Any, rng: np.random.Generator) -> None:
     """Stop the solvers short and give them what they cannot solve: how is it read?"""
-    from dualgrasp import closure
-    from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
-    from dualgrasp.compare.crosscheck import crosscheck
-    from dualgrasp.io.files import ContactPairs
 
     lad = ladder_pairs(30.0, rng, copies=1)
     p1, n1, p2, n2 = lad["p1"], lad["n1"], lad["p2"], lad["n2"]
@@ -260,7 +259,6 @@ def _infeasible_status() -> int | None:
         from scipy import sparse
     except ImportError:  # pragma: no cover - dependencies
         return None
-    from dualgrasp.closure.clarabel_backend import clarabel_status_code
 
     P = sparse.csc_matrix((1, 1))
     A = sparse.csc_matrix(np.array([[-1.0], [1.0]]))
@@ -284,8 +282,6 @@ def _edge_wrenches_here(p: Array, n: Array, theta: float, center: Array, rho: Ar
 def epsilon_against_qhull(tally: Any, rng: np.random.Generator, *, pairs: int = 200) -> None:
     """epsilon (L1) = distance from the origin to the hull of the four edge wrenches."""
     from scipy.spatial import ConvexHull, QhullError
-
-    from dualgrasp import closure
 
     worst = 0.0
     compared = 0
@@ -316,8 +312,6 @@ def epsilon_against_qhull(tally: Any, rng: np.random.Generator, *, pairs: int = 
 def shape_geometry(tally: Any, rng: np.random.Generator, *, points: int = 6) -> None:
     """The shapes' own geometry against independent formulas (every method shares it)."""
     from scipy import integrate, special
-
-    from dualgrasp.geometry import shapes
 
     for a, b, rot in ((3.0, 2.0, 0.0), (1.0, 1.0, 0.0), (5.0, 0.4, 37.0), (0.7, 2.5, -110.0)):
         sh = shapes.ellipse(a, b, center=(0.3, -1.2), rotation_deg=rot)
@@ -376,7 +370,6 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
     """The segment-intersection predicate on configurations whose answer is known exactly:
     crossing, touching, disjoint, collinear overlapping and collinear disjoint (along x, along
     y and tilted), each under random rigid motions that keep them exact or nearly so."""
-    from dualgrasp.geometry.segments import segments_intersect
 
     base = [  # (a1, a2, b1, b2, meet)
         ((0, 0), (2, 0), (1, -1), (1, 1), True),  # crossing
@@ -415,8 +408,6 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
 
 def _polygon_accepted(vertices: Any) -> str:
     """ "accepted" or "refused": what shape validation says of these vertices."""
-    from dualgrasp.errors import ShapeError
-    from dualgrasp.geometry import shapes
 
     try:
         shapes.polygon(vertices)
@@ -428,8 +419,6 @@ def _polygon_accepted(vertices: Any) -> str:
 def validation(tally: Any, *, long: bool = True) -> None:
     """A self-intersecting polygon is refused whichever of its edges crosses (every rotation
     of the vertex list), and a simple one is accepted."""
-    from dualgrasp.errors import ShapeError
-    from dualgrasp.geometry import shapes
 
     bowtie = [(0.0, 0.0), (2.0, 0.0), (0.0, 1.0), (2.0, 1.0), (1.0, 3.0)]
     refused = 0
@@ -485,7 +474,6 @@ def validation(tally: Any, *, long: bool = True) -> None:
 def normals_and_curvature(tally: Any, rng: np.random.Generator) -> None:
     """Normals against the analytic gradient of the implicit curve; curvature against second
     differences of the positions along s (neither uses the shape's own formulas)."""
-    from dualgrasp.geometry import shapes
 
     # exponents 4, 3, 5 and 2.5: n - 1, n - 2 and n // 2 differ for some of them
     params = ((3.0, 2.0, 2.0), (2.0, 1.5, 4.0), (1.0, 2.0, 3.0), (1.5, 1.0, 5.0), (2.0, 1.2, 2.5))
@@ -528,8 +516,6 @@ def gsi_without_partner(tally: Any) -> None:
 
     The middle of an edge of the equilateral triangle at 1 degree: the line along its normal
     meets the opposite corner, every other line leaves some cone by more than a degree."""
-    from dualgrasp.dual import gsi
-    from dualgrasp.geometry import shapes
 
     tri = shapes.builtin("triangle")
     base = 0.5 * float(np.diff(tri.corners[:2])[0]) if len(tri.corners) > 1 else tri.perimeter / 6
@@ -543,7 +529,6 @@ def gsi_without_partner(tally: Any) -> None:
     tally.check("gsi:base-point", "gsi-invariants", bool(same), f"reported {c2.base_point}, {c2.base_normal}; the shape's {p.tolist()}, {n.tolist()}")  # fmt: skip
     # slicing is bookkeeping: one pair per slice gives the same map and the same cross-check
     m1, m2 = gsi.gsi_map(sq, 30.0, samples=12, chunk=1), gsi.gsi_map(sq, 30.0, samples=12)
-    from dualgrasp.compare.crosscheck import crosscheck
 
     k1 = crosscheck("L-shape", 40.0, samples=12, methods="dual,closed_form", chunk=1, epsilon=False)
     k2 = crosscheck("L-shape", 40.0, samples=12, methods="dual,closed_form", epsilon=False)
@@ -563,9 +548,6 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     +x (so placement is a pure translation to (0, y_R)), P on a grid around it, some exactly
     on the y-axis and one placed exactly at the origin. Decided verdicts must equal the
     closed-form line test wherever it is clear of the band, and translation must be needed."""
-    from dualgrasp import closure
-    from dualgrasp.config import DEFAULT_BASE_HEIGHT
-    from dualgrasp.dual import construction as dual
 
     xs = np.array([-6.0, -3.0, -1.0, 0.0, 1.0, 2.0, 5.0, 8.0])
     ys = np.array([-DEFAULT_BASE_HEIGHT, -7.0, -2.0, 0.5, 3.0, 6.0])
@@ -605,8 +587,6 @@ def dual_details(tally: Any, rng: np.random.Generator) -> None:
     - pairs exactly on a cone edge in floating point (integer coordinates, axis-aligned
       normals, chords (1, 1), (2, 1), (1, 2) for mu = 1, 1/2, 2): Fact 1 is closed (touching
       segments meet), so both dual tests must say yes, and agree."""
-    from dualgrasp.dual import construction as dual
-    from dualgrasp.dual import gsi
 
     lad = ladder_pairs(30.0, rng, copies=1)
     p1, n1, p2, n2 = lad["p1"], lad["n1"], lad["p2"], lad["n2"]
