@@ -11,6 +11,13 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp import closure
+from dualgrasp.compare.crosscheck import crosscheck
+from dualgrasp.dual import construction as dual
+from dualgrasp.dual import gsi
+from dualgrasp.geometry import contacts
+from dualgrasp.io.files import ContactPairs
+
 from .timing import best_of as _best
 
 log = logging.getLogger("dualgrasp.bench")
@@ -28,7 +35,6 @@ def _head(sp: _Pairs, k: int) -> _Pairs:
 
 def _solver_pairs(shape: Any, pairs: int) -> _Pairs:
     """``(p1, n1, p2, n2)`` of the first ``pairs`` unordered pairs of enough contacts."""
-    from dualgrasp.geometry import contacts
 
     ns = int(math.ceil((1 + math.sqrt(1 + 8 * pairs)) / 2))
     cs = contacts.sample(shape, ns)
@@ -39,7 +45,6 @@ def _solver_pairs(shape: Any, pairs: int) -> _Pairs:
 
 def _solver_rates(sp: _Pairs, theta: float, center: Any, rho: float, reps: int, rate: dict[str, float], extra: dict[str, float]) -> None:  # fmt: skip
     """Pairs/s of the LP and SOCP with Clarabel called directly, on one and two threads."""
-    from dualgrasp import closure
 
     k = len(sp[0])
     closure.solve_pairs("lp", *_head(sp, 200), theta, center, rho, workers=1)  # warm-up
@@ -50,7 +55,6 @@ def _solver_rates(sp: _Pairs, theta: float, center: Any, rho: float, reps: int, 
 
 def _cvxpy_rates(sp: _Pairs, kc: int, theta: float, center: Any, rho: float, rate: dict[str, float]) -> None:  # fmt: skip
     """Pairs/s of the LP and SOCP through cvxpy on the first ``kc`` pairs, after compiling."""
-    from dualgrasp import closure
 
     spc = _head(sp, kc)
     for kind in ("lp", "socp"):
@@ -101,12 +105,6 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
     the baseline's sign and the closed form's verdict differ (near-ties only: arccos against
     arctan2).
     """
-    from dualgrasp import closure
-    from dualgrasp.compare.crosscheck import crosscheck
-    from dualgrasp.dual import construction as dual
-    from dualgrasp.dual import gsi
-    from dualgrasp.geometry import contacts
-    from dualgrasp.io.files import ContactPairs
 
     deg = math.degrees(theta)
     m = contacts.pair_count(n)
@@ -168,7 +166,6 @@ def _vector_rates(shape: Any, n: int, theta: float, reps: int, rate: dict[str, f
 
 def _memory(shape: Any, theta: float) -> dict[str, float]:
     """Bytes per pair a cross-check keeps (:meth:`CrossCheck.nbytes`), by methods run."""
-    from dualgrasp.compare.crosscheck import crosscheck
 
     deg = math.degrees(theta)
     out = {}

@@ -30,6 +30,11 @@ from typing import Any
 from dualgrasp import __version__
 from dualgrasp.audit.run import ResultsStore, summarise_records
 from dualgrasp.errors import InputError
+from dualgrasp.report import audit_figures as af
+from dualgrasp.report import document as doc
+from dualgrasp.report.audit_figures import worst_tasks
+from dualgrasp.report.document import glossary, render_html, render_markdown
+from dualgrasp.report.provenance import input_record, provenance
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
 __all__ = ["write_audit_report", "audit_summary", "to_markdown", "to_html"]
@@ -90,7 +95,6 @@ def _task_row(r: dict[str, Any]) -> dict[str, Any]:
 def _inputs(store: ResultsStore, records: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """The report's inputs: the results directory (the digest of the records it was made
     from) and every audited input with the digest the audit recorded for it."""
-    from dualgrasp.report.provenance import input_record
 
     out = [input_record(str(store.root), kind="audit results", definition=records)]
     seen: set[tuple[str, str]] = set()
@@ -121,12 +125,10 @@ def audit_summary(
     totals = summarise_records(records)
     params = dict(index["params"]) if index else dict(records[0]["params"])
     params.pop("half_angle_deg", None)
-    from dualgrasp.report.provenance import provenance
 
     rows = [_task_row(r) for r in records]
     by_key = {r["key"]: r for r in records}
     worst = []
-    from dualgrasp.report.audit_figures import worst_tasks
 
     for t in worst_tasks({"tasks": rows}):
         rec = by_key[t["key"]]
@@ -182,7 +184,6 @@ def audit_summary(
 
 
 def _glossary(names: list[str]) -> dict[str, Any]:
-    from dualgrasp.report.document import glossary
 
     return glossary(names, set())
 
@@ -258,7 +259,6 @@ def _figure_blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ..
     out: list[tuple[Any, ...]] = [("h", 2, ["Figures"])]
     if not any(t["status"] == "ok" and t["pairs"] for t in summary["tasks"]):
         return out + [("p", ["No task finished: nothing to draw."], "")]
-    from dualgrasp.report import audit_figures as af
 
     def fig(make: Any, alt: str, key: str) -> tuple[Any, ...] | None:
         if not draw:
@@ -282,7 +282,6 @@ def _figure_blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ..
 def _blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
     """The report's blocks, through the contract every report keeps
     (:func:`dualgrasp.report.document.document`)."""
-    from dualgrasp.report import document as doc
 
     t = summary["totals"]
     causes = {k: v for k, v in t["causes"].items() if v}
@@ -349,7 +348,6 @@ def _blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
 
 def to_markdown(summary: dict[str, Any]) -> str:
     """The report as Markdown (every input-derived name escaped; figures: index.html)."""
-    from dualgrasp.report.document import render_markdown
 
     return render_markdown(_blocks(summary, draw=False))
 
@@ -357,7 +355,6 @@ def to_markdown(summary: dict[str, Any]) -> str:
 def to_html(summary: dict[str, Any]) -> str:
     """The report as one self-contained HTML page, figures inline (every input-derived name
     escaped)."""
-    from dualgrasp.report.document import render_html
 
     return render_html(_blocks(summary, draw=True))
 

@@ -18,6 +18,15 @@ from typing import Any
 import numpy as np
 
 from dualgrasp._plain import plain
+from dualgrasp.report import document as doc
+from dualgrasp.report import figures
+from dualgrasp.report.document import (
+    findings_section,
+    how_to_read_section,
+    render_html,
+    render_markdown,
+)
+from dualgrasp.report.provenance import input_record, provenance
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 from dualgrasp.robustness.comparison import MEASURES, TARGETS, TaskResult
 
@@ -219,7 +228,6 @@ def _ci_cells(row: dict[str, Any], digits: int = 3) -> list[Any]:
 
 
 def _findings(s: dict[str, Any]) -> list[Any]:
-    from dualgrasp.report.document import findings_section
 
     c = s["counts"]
     items = [[line] for line in s["headline"]]
@@ -242,8 +250,6 @@ def _findings(s: dict[str, Any]) -> list[Any]:
 
 
 def _how_to_read(s: dict[str, Any]) -> list[Any]:
-    from dualgrasp.report.document import how_to_read_section
-
     return how_to_read_section([
         "The question: does a measure of a grasp (the GSI, epsilon, the angular margin) rank "
         "the pairs of a shape in the order of their robustness (the region radius, the robust "
@@ -302,7 +308,6 @@ def _timings(s: dict[str, Any]) -> list[Any]:
 
 
 def _blocks(s: dict[str, Any]) -> list[Any]:
-    from dualgrasp.report import document as doc
 
     glossary = doc.make_glossary_section("Measures, targets and methods")
     sections = (_findings, _how_to_read, _body, glossary, doc.provenance_section, _timings)
@@ -311,14 +316,12 @@ def _blocks(s: dict[str, Any]) -> list[Any]:
 
 def to_markdown(summary: dict[str, Any]) -> str:
     """The report as Markdown."""
-    from dualgrasp.report.document import render_markdown
 
     return render_markdown(_blocks(summary))
 
 
 def to_html(summary: dict[str, Any]) -> str:
     """The report as one HTML page (figures are files under ``figures/``)."""
-    from dualgrasp.report.document import render_html
 
     return render_html(_blocks(summary))
 
@@ -351,8 +354,6 @@ def write_comparison_report(
     import matplotlib
 
     matplotlib.rcParams["svg.hashsalt"] = "dualgrasp"
-    from dualgrasp.report import figures
-    from dualgrasp.report.provenance import input_record, provenance
 
     s = dict(summary)
     s["settings"] = settings

@@ -21,8 +21,20 @@ from typing import Any
 import numpy as np
 
 from dualgrasp.causes import texts_of
-from dualgrasp.mesh.analysis import HARD_SENTENCE, AngleDecision, GraspGeometry
+from dualgrasp.dual.construction import dual_test
+from dualgrasp.mesh.analysis import (
+    HARD_SENTENCE,
+    AngleDecision,
+    GraspGeometry,
+    decide,
+    grasp_geometry,
+)
 from dualgrasp.mesh.causes import MESH_CAUSE_COLOURS, MESH_CAUSES, planar_vs_3d
+from dualgrasp.mesh.jaw import JawGrasps
+from dualgrasp.mesh.load import load_mesh
+from dualgrasp.report import document as doc
+from dualgrasp.report.figures import save
+from dualgrasp.report.provenance import input_record, mesh_input, provenance
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
 __all__ = [
@@ -164,8 +176,6 @@ def figure_section_dual(geom: GraspGeometry, k: int, half_angle_deg: float) -> A
     """Grasp ``k``'s closing-plane section (contacts, normals, cones) and its dual picture
     (a matplotlib Figure)."""
     from matplotlib.figure import Figure
-
-    from dualgrasp.dual.construction import dual_test
 
     sec = geom.sections[k]
     unit = _unit(geom.mesh.info())
@@ -324,13 +334,10 @@ def _object_blocks(summary: dict[str, Any], figs: dict[str, Any]) -> list[Any]:
 
 
 def _provenance(inputs: Sequence[dict[str, Any]], command: str | None, reproducible: bool, extra: dict[str, Any] | None) -> dict[str, Any]:  # fmt: skip
-    from dualgrasp.report.provenance import provenance
-
     return provenance(command=command, reproducible=reproducible, inputs=inputs, packages=("trimesh",), extra=extra)  # fmt: skip
 
 
 def _write(tmp: Path, title: str, summary: dict[str, Any], body: list[Any], findings: list[list[Any]]) -> None:  # fmt: skip
-    from dualgrasp.report import document as doc
 
     sections = (
         lambda s: doc.findings_section(findings),
@@ -353,7 +360,6 @@ def write_object_report(
     ``inputs`` (default: the mesh with its digest), ``command``, ``reproducible`` and
     ``settings`` (how the grasps were made) go to the provenance, as for every report.
     """
-    from dualgrasp.report.provenance import mesh_input
 
     summary = object_summary(geom, decisions)
     summary["glossary"] = mesh_glossary(list(summary["angles"][0]["closure"]) if summary["angles"] else [])  # fmt: skip
@@ -368,7 +374,6 @@ def _object_figures(tmp: Path, geom: GraspGeometry, d: AngleDecision, prefix: st
     import matplotlib
 
     matplotlib.rcParams["svg.hashsalt"] = "dualgrasp"  # reproducible SVG ids, as every report
-    from dualgrasp.report.figures import save
 
     figs = {"view": save(figure_mesh_view(geom, d), tmp / "figures", f"{prefix}mesh-view")}
     best = best_grasps(d)
@@ -455,7 +460,6 @@ def _set_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
 
 
 def _set_inputs(records: Sequence[dict[str, Any]], results: str | None) -> list[dict[str, Any]]:
-    from dualgrasp.report.provenance import input_record
 
     out = [input_record(results or "records", kind="mesh audit results", definition=list(records))]
     for obj in sorted({r["object"] for r in records}):
@@ -479,10 +483,6 @@ def write_set_report(
     import matplotlib
 
     matplotlib.rcParams["svg.hashsalt"] = "dualgrasp"
-    from dualgrasp.mesh.analysis import decide, grasp_geometry
-    from dualgrasp.mesh.jaw import JawGrasps
-    from dualgrasp.mesh.load import load_mesh
-    from dualgrasp.report.figures import save
 
     summary = set_summary(records)
     good = [r for r in records if "error" not in r]

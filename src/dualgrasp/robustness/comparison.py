@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp._plain import field_lists
+from dualgrasp.closure.closed_form import closed_form
 from dualgrasp.config import (
     COMPARE_EXACT_MAX_VERTICES,
     COMPARE_MAP_FACTOR,
@@ -47,7 +48,11 @@ from dualgrasp.config import (
     check_half_angle_deg,
     check_mode,
 )
+from dualgrasp.dual.gsi import gsi_pairs
+from dualgrasp.geometry import contacts
 from dualgrasp.geometry.shapes import Shape
+from dualgrasp.robustness.probability import MuNormal, contour, robust_probability_mc
+from dualgrasp.robustness.regions import map_regions, polygon_regions
 from dualgrasp.robustness.stats import bootstrap_mean, regret, spearman
 
 __all__ = ["MEASURES", "TARGETS", "TaskResult", "evaluate_task", "summarise"]
@@ -143,11 +148,6 @@ def evaluate_task(
     mu_sd : float, optional
         Uncertain friction in the robust probability: ``mu ~ N(tan(theta), mu_sd^2)``.
     """
-    from dualgrasp.closure.closed_form import closed_form
-    from dualgrasp.dual.gsi import gsi_pairs
-    from dualgrasp.geometry import contacts
-    from dualgrasp.robustness.probability import MuNormal, contour, robust_probability_mc
-    from dualgrasp.robustness.regions import map_regions, polygon_regions
 
     deg = check_half_angle_deg(half_angle_deg)
     mode = check_mode(mode)

@@ -22,16 +22,20 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp.closure.closed_form import closed_form
 from dualgrasp.config import QUADRATURE_ERROR_FLOOR, ROBUST_SIGMA_FRACTION
+from dualgrasp.dual.gsi import gsi_pairs
+from dualgrasp.dual.paper import PAPER, SHAPE_NAME
+from dualgrasp.geometry import contacts
+from dualgrasp.geometry.shapes import builtin
+from dualgrasp.robustness.probability import polygon_probability
+from dualgrasp.robustness.regions import polygon_regions
+from dualgrasp.robustness.stats import best
 
 __all__ = ["quadrangle_robustness", "robustness_section"]
 
 
 def _grasp(shape: Any, label: str, s1: float, s2: float, th: float, sigma: float) -> dict[str, Any]:  # fmt: skip
-    from dualgrasp.closure.closed_form import closed_form
-    from dualgrasp.dual.gsi import gsi_pairs
-    from dualgrasp.robustness.probability import polygon_probability
-    from dualgrasp.robustness.regions import polygon_regions
 
     p, n, _ = shape.evaluate(np.array([s1, s2]))
     cf = closed_form(p[:1], n[:1], p[1:], n[1:], th, shape.centroid, shape.radius)
@@ -77,14 +81,6 @@ def quadrangle_robustness(
     dict
         ``{"shape", "sigma", "samples", "angles": [{"half_angle_deg", "grasps": [...]}]}``.
     """
-    from dualgrasp.closure.closed_form import closed_form
-    from dualgrasp.dual.gsi import gsi_pairs
-    from dualgrasp.dual.paper import PAPER, SHAPE_NAME
-    from dualgrasp.geometry import contacts
-    from dualgrasp.geometry.shapes import builtin
-    from dualgrasp.robustness.probability import polygon_probability
-    from dualgrasp.robustness.regions import polygon_regions
-    from dualgrasp.robustness.stats import best
 
     shape = builtin(SHAPE_NAME)
     sigma = sigma_fraction * shape.perimeter
