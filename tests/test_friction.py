@@ -26,6 +26,7 @@ def test_each_constructor_keeps_its_value_and_derives_the_others():
     h = Friction.from_rad(0.25)
     assert h.theta == 0.25 and h.deg == math.degrees(0.25)
     assert Friction.from_deg(0).mu == 0.0  # frictionless
+    assert Friction.of(g) is g and Friction.of(30.0) == f  # a half-angle, or a Friction as it is
 
 
 @pytest.mark.parametrize(
@@ -33,8 +34,12 @@ def test_each_constructor_keeps_its_value_and_derives_the_others():
     [
         (Friction.from_deg, 90.0, "half-angle must be in [0, 90) degrees"),
         (Friction.from_deg, -1.0, "half-angle must be in [0, 90) degrees"),
-        (Friction.from_deg, float("nan"), "half-angle must be a finite number"),
-        (Friction.from_rad, math.pi / 2, "theta must be in [0, pi/2) radians"),
+        (Friction.from_deg, float("nan"), "half-angle must be in [0, 90) degrees, got nan"),
+        (
+            Friction.from_rad,
+            math.pi / 2,
+            "theta is the friction half-angle in radians and must lie in [0, pi/2)",
+        ),
         (Friction.from_mu, -0.1, "mu must be a finite number >= 0"),
         (Friction.from_mu, float("inf"), "mu must be a finite number >= 0"),
         (Friction.from_mu, "lots", "mu must be a number"),

@@ -34,7 +34,9 @@ import os
 from typing import Any
 
 from dualgrasp.errors import InputError
-from dualgrasp.friction import Friction
+
+# The rules of a friction value live with it (dualgrasp.friction); they are exported here too.
+from dualgrasp.friction import check_half_angle_deg, check_theta
 
 __all__ = [
     "Verdict",
@@ -498,52 +500,6 @@ GAUSS_NODES = 64
 CONTOUR_TABLE_POINTS = 1 << 15
 #: Pairs per slice of the vectorised Monte Carlo kernel (bounded temporaries).
 MC_CHUNK = 1 << 20
-
-
-def check_half_angle_deg(value: Any, name: str = "half-angle") -> float:
-    """The friction-cone half-angle in degrees, as a float in [0, 90); 0 is frictionless.
-
-    A :class:`dualgrasp.friction.Friction` gives its half-angle in degrees.
-    """
-    if isinstance(value, Friction):
-        return value.deg
-    try:
-        deg = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be in [0, 90) degrees, got {value!r}") from None
-    if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
-        raise InputError(f"{name} must be in [0, 90) degrees, got {value!r}")
-    return deg
-
-
-def check_theta(theta: Any) -> float:
-    """The friction half-angle theta in radians, as a float in [0, pi/2).
-
-    theta = 0 is accepted: its pairs are reported degenerate, not rejected.
-
-    Examples
-    --------
-    >>> check_theta(0.5)
-    0.5
-    >>> check_theta(2.0)
-    Traceback (most recent call last):
-    ...
-    dualgrasp.errors.InputError: theta is the friction half-angle in radians and must lie in [0, pi/2), got 2.0
-    """
-    shape = getattr(theta, "shape", None)
-    if isinstance(theta, list | tuple):
-        shape = (len(theta),)
-    if shape:  # () is a scalar array
-        raise InputError(f"theta must be a scalar half-angle in radians, got shape {tuple(shape)}")
-    try:
-        value = float(theta)
-    except (TypeError, ValueError):
-        raise InputError("theta must be a number (half-angle in radians)") from None
-    if not (math.isfinite(value) and 0.0 <= value < math.pi / 2):
-        raise InputError(
-            f"theta is the friction half-angle in radians and must lie in [0, pi/2), got {value!r}"
-        )
-    return value
 
 
 def check_mode(mode: Any) -> str:

@@ -29,7 +29,7 @@ from typing import Any
 
 from dualgrasp.errors import InputError
 
-__all__ = ["Friction"]
+__all__ = ["Friction", "check_half_angle_deg", "check_theta"]
 
 
 @dataclass(frozen=True)
@@ -45,20 +45,21 @@ class Friction:
     mu: float
 
     @classmethod
+    def of(cls, value: Any) -> Friction:
+        """``value`` itself if it is a Friction, else :meth:`from_deg` of it (a half-angle)."""
+        return value if isinstance(value, Friction) else cls.from_deg(value)
+
+    @classmethod
     def from_deg(cls, half_angle_deg: Any) -> Friction:
-        """From a half-angle in degrees, in [0, 90)."""
-        deg = _number(half_angle_deg, "half-angle")
-        if not 0.0 <= deg < 90.0:
-            raise InputError(f"half-angle must be in [0, 90) degrees, got {half_angle_deg!r}")
+        """From a half-angle in degrees, in [0, 90) (:func:`check_half_angle_deg`)."""
+        deg = check_half_angle_deg(half_angle_deg)
         theta = math.radians(deg)
         return cls(deg, theta, math.tan(theta))
 
     @classmethod
     def from_rad(cls, theta: Any) -> Friction:
-        """From a half-angle in radians, in [0, pi/2)."""
-        th = _number(theta, "theta")
-        if not 0.0 <= th < math.pi / 2:
-            raise InputError(f"theta must be in [0, pi/2) radians, got {theta!r}")
+        """From a half-angle in radians, in [0, pi/2) (:func:`check_theta`)."""
+        th = check_theta(theta)
         return cls(math.degrees(th), th, math.tan(th))
 
     @classmethod
@@ -79,7 +80,51 @@ def _number(value: Any, name: str) -> float:
     except (TypeError, ValueError):
         raise InputError(f"{name} must be a number, got {value!r}") from None
     if not math.isfinite(x):
-        raise InputError(
-            f"{name} must be a finite number{' >= 0' if name == 'mu' else ''}, got {x!r}"
-        )
+        raise InputError(f"{name} must be a finite number >= 0, got {x!r}")
     return x
+
+
+def check_half_angle_deg(value: Any, name: str = "half-angle") -> float:
+    """The friction-cone half-angle in degrees, as a float in [0, 90); 0 is frictionless.
+
+    A :class:`dualgrasp.friction.Friction` gives its half-angle in degrees.
+    """
+    if isinstance(value, Friction):
+        return value.deg
+    try:
+        deg = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be in [0, 90) degrees, got {value!r}") from None
+    if not (math.isfinite(deg) and 0.0 <= deg < 90.0):
+        raise InputError(f"{name} must be in [0, 90) degrees, got {value!r}")
+    return deg
+
+
+def check_theta(theta: Any) -> float:
+    """The friction half-angle theta in radians, as a float in [0, pi/2).
+
+    theta = 0 is accepted: its pairs are reported degenerate, not rejected.
+
+    Examples
+    --------
+    >>> check_theta(0.5)
+    0.5
+    >>> check_theta(2.0)
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: theta is the friction half-angle in radians and must lie in [0, pi/2), got 2.0
+    """
+    shape = getattr(theta, "shape", None)
+    if isinstance(theta, list | tuple):
+        shape = (len(theta),)
+    if shape:  # () is a scalar array
+        raise InputError(f"theta must be a scalar half-angle in radians, got shape {tuple(shape)}")
+    try:
+        value = float(theta)
+    except (TypeError, ValueError):
+        raise InputError("theta must be a number (half-angle in radians)") from None
+    if not (math.isfinite(value) and 0.0 <= value < math.pi / 2):
+        raise InputError(
+            f"theta is the friction half-angle in radians and must lie in [0, pi/2), got {value!r}"
+        )
+    return value

@@ -75,7 +75,6 @@ from dualgrasp.config import (
     PAIR_BYTES_FAST,
     PAIR_BYTES_SOLVER,
     check_band,
-    check_half_angle_deg,
     check_mode,
     check_positive_int,
     default_workers,
@@ -482,7 +481,8 @@ def crosscheck(
     (['closed_form', 'mine'], None, 0)
     """
 
-    deg = check_half_angle_deg(half_angle_deg)
+    friction = Friction.of(half_angle_deg)  # kept as given: a Friction's own theta
+    deg = friction.deg
     mode = check_mode(mode)
     rules = Allow.parse(allow)  # refused before any work
     builtin_spec, external = split_methods(methods)
@@ -495,8 +495,7 @@ def crosscheck(
     band = check_band(band)
     chunk = check_positive_int(chunk, "chunk")
     workers = default_workers() if workers is None else max(1, int(workers))
-    # a Friction keeps the value it was given: its theta, not radians(degrees(theta))
-    theta = half_angle_deg.theta if isinstance(half_angle_deg, Friction) else math.radians(deg)
+    theta = friction.theta
     _check_size(samples, chosen, epsilon)
     if not isinstance(target, (Shape, ContactPairs)):
         target = load_shape(target)  # a built-in name or a shape file

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.closure.backends import check_solver_options
-from dualgrasp.config import GRASP_BAND, GRASP_PYRAMID_EDGES, check_half_angle_deg
+from dualgrasp.config import GRASP_BAND, GRASP_PYRAMID_EDGES
 from dualgrasp.diagnosis import gate
 from dualgrasp.diagnosis.grasps import diagnose_grasp_function
 from dualgrasp.errors import InputError
@@ -256,10 +256,8 @@ def crosscheck_grasps(
     rules = gate.Allow.parse(allow)  # refused before any work
     _check_options(solver_options, resolve_grasp_methods(methods, backend=backend))
     start = time.perf_counter()
-    if isinstance(half_angle_deg, Friction):  # its mu as given, not tan(radians(its degrees))
-        mu: float | None = half_angle_deg.mu
-    else:
-        mu = None if half_angle_deg is None else math.tan(math.radians(check_half_angle_deg(half_angle_deg)))  # fmt: skip
+    # a Friction's mu as given, not tan(radians(its degrees))
+    mu = None if half_angle_deg is None else Friction.of(half_angle_deg).mu
     if isinstance(grasps, GraspBatch):
         batch = grasps if mu is None else grasps.with_mu(mu)
     elif isinstance(grasps, str | Path):

@@ -24,6 +24,7 @@ from dualgrasp.config import GSI_ANGLE_TOL as ANGLE_TOL
 from dualgrasp.dual import construction as dual
 from dualgrasp.dual import steps
 from dualgrasp.errors import InputError
+from dualgrasp.friction import Friction
 from dualgrasp.geometry import pairs
 
 log = logging.getLogger("dualgrasp.dual.gsi")
@@ -51,10 +52,7 @@ def half_angle_from(half_angle_deg: float | None = None, mu: float | None = None
     if (half_angle_deg is None) == (mu is None):
         raise InputError("give exactly one of the cone half-angle (degrees) and mu")
     if mu is not None:
-        mu = float(mu)
-        if not (math.isfinite(mu) and mu >= 0.0):
-            raise InputError(f"mu must be a finite number >= 0, got {mu!r}")
-        return math.degrees(math.atan(mu))
+        return Friction.from_mu(mu).deg
     return check_half_angle_deg(half_angle_deg, "cone half-angle")
 
 
