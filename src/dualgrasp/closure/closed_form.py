@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._jit import kernel, nan_max, nan_min
+from .._moved import moved
 from ..config import MODES, VERDICT_GUARD
 from ..errors import InputError
 from ..geometry.contacts import columns as contact_columns
@@ -53,25 +54,9 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-#: The cross-checker's fused verdict paths, moved to :mod:`dualgrasp.closure.fused`.
-_MOVED = ("MarginScratch", "verdict_margins", "closure_verdicts", "closes_xy")
-
-
-def __getattr__(name: str) -> Any:
-    # PEP 562: the moved names still resolve here, with a warning (they go in 0.3). This
-    # module cannot import them eagerly: fused.py builds on its one-pair kernels.
-    if name in _MOVED:
-        import warnings
-
-        from . import fused
-
-        warnings.warn(
-            f"dualgrasp.closure.closed_form.{name} moved to dualgrasp.closure.fused.{name} (this name goes in 0.3)",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return getattr(fused, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+#: The cross-checker's fused verdict paths, moved to :mod:`dualgrasp.closure.fused` (which
+#: builds on this module's one-pair kernels, so this one cannot import it eagerly).
+__getattr__ = moved(__name__, dict.fromkeys(("MarginScratch", "verdict_margins", "closure_verdicts", "closes_xy"), "dualgrasp.closure.fused"))  # fmt: skip
 
 
 FloatArray = NDArray[np.float64]

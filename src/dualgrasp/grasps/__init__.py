@@ -26,9 +26,7 @@ Examples
 
 from __future__ import annotations
 
-import importlib
-import warnings
-from typing import Any
+from dualgrasp._moved import moved
 
 from .base import GraspContext, GraspMethod, GraspVerdicts
 from .classify import GRASP_CAUSES, classify_grasps
@@ -62,14 +60,4 @@ _MOVED = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    # PEP 562: a deprecated name is looked up where it lives now, on first use, with a
-    # warning. (Only these names: this package imports nothing from the layers above.)
-    if name in _MOVED:
-        warnings.warn(
-            f"dualgrasp.grasps.{name} moved to {_MOVED[name]}.{name} (this name goes in 0.3)",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return getattr(importlib.import_module(_MOVED[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = moved(__name__, _MOVED)
