@@ -13,20 +13,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import time
 
 from dualgrasp import closure
+from dualgrasp.bench.timing import best_of
 from dualgrasp.dual import construction as dual
 from dualgrasp.geometry import contacts, shapes
 
 
 def best_time(fn, repeat: int) -> float:
-    best = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    """The best wall time of ``repeat`` runs of ``fn``: the bench's own timer."""
+    return best_of(repeat, fn)
 
 
 def main() -> None:
@@ -43,7 +39,9 @@ def main() -> None:
     p1, n1, p2, n2 = c.gather(i, j)
     th = math.radians(a.angle)
     m = len(i)
-    dual.dual_verdicts(p1[:10], n1[:10], p2[:10], n2[:10], th)  # compiles the kernels (or loads them)
+    dual.dual_verdicts(
+        p1[:10], n1[:10], p2[:10], n2[:10], th
+    )  # compiles the kernels (or loads them)
     times = {
         "dual": best_time(lambda: dual.dual_test(p1, n1, p2, n2, th), a.repeat),
         "dual_verdicts": best_time(lambda: dual.dual_verdicts(p1, n1, p2, n2, th), a.repeat),

@@ -13,10 +13,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import time
 
 import numpy as np
 
+from dualgrasp.bench.timing import best_of
 from dualgrasp.geometry import contacts
 from dualgrasp.geometry.shapes import builtin
 from dualgrasp.robustness.kernel import fc_verdict
@@ -27,12 +27,8 @@ GOAL = 1e7
 
 
 def best(fn, repeat: int) -> float:
-    t = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        t = min(t, time.perf_counter() - t0)
-    return t
+    """The best wall time of ``repeat`` runs of ``fn``: the bench's own timer."""
+    return best_of(repeat, fn)
 
 
 def main() -> None:

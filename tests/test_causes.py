@@ -11,13 +11,12 @@ from dualgrasp.mesh.causes import MESH_CAUSE_COLOURS, MESH_CAUSES
 from dualgrasp.report.mesh import MESH_CAUSE_TEXT, mesh_glossary
 
 
-def test_each_classifier_reads_its_order_from_the_catalogue():
-    assert CAUSES == causes.ORDER["pairs"]
-    assert GRASP_CAUSES == causes.ORDER["grasps"]
-    assert MESH_CAUSES == causes.ORDER["mesh"]
-    # the orders of precedence the JSON's cause indices are positions in (docs/method.md#causes)
+def test_each_classifier_tries_the_causes_in_the_documented_order():
+    # the orders of precedence of docs/method.md#causes, #n-contact-causes and #meshes (the
+    # JSON's cause indices are positions in them, and the verdict digests hash those)
     assert CAUSES == ("corner", "degenerate", "boundary", "inconclusive", "origin", "orientation", "unexplained")  # fmt: skip
     assert GRASP_CAUSES == ("rank", "inconclusive", "boundary", "linearisation", "unexplained")
+    assert MESH_CAUSES == ("section", "degenerate", "boundary", "out-of-plane", "torsion", "corner", "origin", "inconclusive", "linearisation", "unexplained")  # fmt: skip
 
 
 @pytest.mark.parametrize("scope", causes.SCOPES)
@@ -33,7 +32,7 @@ def test_every_cause_of_a_scope_has_its_text_and_colour(scope):
 def test_a_cause_is_one_colour_everywhere_and_the_reports_read_the_catalogue():
     for name, colour in {**CAUSE_COLOURS, **MESH_CAUSE_COLOURS}.items():
         assert colour == causes.CATALOGUE[name].colour
-    assert CAUSE_TEXT == causes.texts_of("pairs") and MESH_CAUSE_TEXT == causes.texts_of("mesh")
+    assert set(CAUSE_TEXT) == set(CAUSES) and set(MESH_CAUSE_TEXT) == set(MESH_CAUSES)
     g = mesh_glossary(["dual"])
     assert g["causes"]["torsion"]["text"] == causes.text("torsion", "mesh")
     # the same word may mean a scope's own thing: "boundary" for pairs is the angular band
