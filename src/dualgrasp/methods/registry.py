@@ -36,7 +36,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from types import MappingProxyType
-from typing import Any
+from typing import Any, TypeVar
 
 from dualgrasp.config import SOLVER_CHOICES
 from dualgrasp.errors import InputError
@@ -72,6 +72,8 @@ __all__ = [
     "grasp_methods_where",
     "resolve_grasp_methods",
 ]
+
+_O = TypeVar("_O", bound=Oracle)
 
 #: Every built-in pair method, in report order.
 BUILTIN: tuple[Method, ...] = (
@@ -129,7 +131,12 @@ def oracles_where(**properties: Any) -> list[Oracle]:
     >>> [o.name for o in oracles_where(family="socp", backend="cvxpy")]
     ['socp_cvxpy', 'socp_cvxpy']
     """
-    return [o for o in ORACLES if all(getattr(o, k) == v for k, v in properties.items())]
+    return _where(ORACLES, properties)
+
+
+def _where(oracles: Sequence[_O], properties: Mapping[str, Any]) -> list[_O]:
+    """The oracles whose declared attributes equal ``properties`` (every ``*_where``)."""
+    return [o for o in oracles if all(getattr(o, k) == v for k, v in properties.items())]
 
 
 def _cones(oracle: Oracle) -> tuple[str, ...]:
@@ -231,7 +238,7 @@ def methods_where(**properties: Any) -> list[Method]:
     >>> [m.name for m in methods_where(decides="sign_blind")]
     ['dual', 'dual_projective']
     """
-    return [m for m in BUILTIN if all(getattr(m, k) == v for k, v in properties.items())]
+    return _where(BUILTIN, properties)
 
 
 def family_member(method: Method, backend: str) -> Method | None:
@@ -262,7 +269,7 @@ def default_grasp_methods() -> tuple[str, ...]:
 
 def grasp_methods_where(**properties: Any) -> list[GraspMethod]:
     """The n-contact oracles whose declared attributes equal ``properties``."""
-    return [m for m in GRASP_METHODS if all(getattr(m, k) == v for k, v in properties.items())]
+    return _where(GRASP_METHODS, properties)
 
 
 def resolve_grasp_methods(
