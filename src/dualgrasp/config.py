@@ -657,6 +657,23 @@ MIN_MU_SOLVER_SETTINGS = {
     "tol_ktratio": 1e-9,
 }
 
+# ---- benchmark scores (issue 29; dualgrasp.diagnosis.scores, docs/method.md#scores) --------
+#: GraspNet-1Billion's friction list (graspnetAPI ``eval_utils``: ``fc_list``), tried from the
+#: largest down: a grasp's score is the smallest entry at which its closure test still says yes
+#: before the first no, -1 when it fails at the first (docs/method.md#scores).
+GRASPNET_FRICTION: tuple[float, ...] = (1.2, 1.0, 0.8, 0.6, 0.4, 0.2)
+#: A list entry within this relative distance of a closed-form threshold (mu* or a line
+#: test's tan a) is *on* it: the exact (open) cone says no there, a closed cone yes. The
+#: closed forms are exact to a few ulp; an entry typed as 0.4 and a tan a computed as
+#: 0.4000000000000001 are the same friction.
+SCORE_BOUNDARY_RTOL = 1e-9
+#: Dex-Net's soft-finger radius (``finger_radius = 0.005`` m in ``grasp_matrix``): the
+#: ``torsion-model`` reference takes the torsion limit pi r^2 mu of Dex-Net's grasp matrix as
+#: gamma, against the stated gamma of the exact reference.
+DEXNET_FINGER_RADIUS = 0.005
+#: Share of the score differences a pattern (or a combination) must reproduce to be named.
+SCORE_MATCH = 0.99
+
 
 # ---- Tolerances of the geometry, the meshes and the diagnosis (moved here so that every
 # tolerance and default has one place; each module imports its own under its old name).

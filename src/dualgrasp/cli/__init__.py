@@ -42,6 +42,7 @@ COMMANDS: tuple[str, ...] = (
     "dual",
     "gsi",
     "check",
+    "score",
     "report",
     "demo",
     "verify",

@@ -49,7 +49,7 @@ from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.grasps.solve import program_verdicts
 from dualgrasp.methods.grasp_external import ExternalGraspMethod, GraspFunction
 
-__all__ = ["DIAGNOSIS_MATCH", "GRASP_PATTERNS", "GraspDiagnosis", "diagnose_grasp_function", "probe_batch"]  # fmt: skip
+__all__ = ["DIAGNOSIS_MATCH", "GRASP_PATTERNS", "GraspDiagnosis", "diagnose_grasp_function", "grasp_references", "probe_batch"]  # fmt: skip
 
 #: Pyramid sizes tried by the ``pyramid-k`` pattern.
 PYRAMID_KS = tuple(range(3, 17))
@@ -171,7 +171,10 @@ def _concat(a: GraspBatch, b: GraspBatch) -> GraspBatch:
     return GraspBatch.from_lists(pts, nrm, np.concatenate([a.mu, b.mu]), contact=a.contact, gamma=gamma, names=names)  # fmt: skip
 
 
-def _references(batch: GraspBatch) -> dict[str, tuple[NDArray[np.int8], NDArray[np.float64]]]:
+def grasp_references(batch: GraspBatch) -> dict[str, tuple[NDArray[np.int8], NDArray[np.float64]]]:
+    """Each reference's verdicts and signed values on ``batch`` at its own mu: ``exact``,
+    then the wrong questions of the module docstring (the score audit asks them at each
+    entry of a friction list, `dualgrasp.diagnosis.scores`)."""
     refs: dict[str, tuple[NDArray[np.int8], NDArray[np.float64]]] = {}
     v, t, _ = program_verdicts("socp", batch)
     refs["exact"] = (v, t)
@@ -220,7 +223,7 @@ def diagnose_grasp_function(gf: GraspFunction, batch: GraspBatch, *, probes: int
     if extra is not None:
         more, e = _ask(user, extra)
         mine, errors = np.concatenate([mine, more]), errors + e
-    refs = _references(full)
+    refs = grasp_references(full)
     decided = mine >= 0
     agreement: dict[str, float] = {}
     clear_of: dict[str, NDArray[np.bool_]] = {}

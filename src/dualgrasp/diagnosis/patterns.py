@@ -35,6 +35,7 @@ from dualgrasp.diagnosis.geometry import PairAngles, combine, decide
 __all__ = [
     "PATTERNS",
     "GRASP_PATTERNS",
+    "SCORE_PATTERNS",
     "EXPLAIN_MIN",
     "COVERAGE_MIN",
     "TOLERANCE_MAX",
@@ -75,6 +76,13 @@ GRASP_PATTERNS: tuple[str, ...] = (
     "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,
     "unexplained",
 )  # fmt: skip
+#: The slips a friction-list scorer's scores are explained by (dualgrasp.diagnosis.scores), in
+#: the order they are tried and listed: the two-contact line test and its modifiers first,
+#: then the cone, the torsion model and the n-contact diagnosis's wrong questions.
+SCORE_PATTERNS: tuple[str, ...] = (
+    "antipodal-only", "sign-blind", "squeeze-only", "closed-cone", "pyramid-k", "torsion-model",
+    "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS, "unexplained",
+)
 #: Share of a pattern's own predicted disagreements the method must have.
 COVERAGE_MIN: dict[str, float] = {"closed-cone": 0.0}
 #: Largest tolerance still called "small", per unit.
@@ -94,6 +102,7 @@ Verdicts = NDArray[np.int8]
 
 
 @dataclass(frozen=True, eq=False)
+
 class Comparison:
     """A method's verdicts beside the reference's, per row of a :class:`PairAngles`.
 

@@ -290,13 +290,14 @@ def read_grasps(
     contact: str | None = None,
     mu_from: str | None = None,
     lenient: bool = False,
+    default_contact: str = "hard",
 ) -> GraspBatch:
     """Read and validate a grasp file (.json, .jsonl or .csv); errors name the file.
 
     ``mu`` is the friction coefficient from the command line: of the grasps whose record
     gives none, and, where records give their own, of those ``mu_from`` says (``"file"``:
     none, ``"angle"``: all; None with both is an error). A JSON document's top-level
-    ``"contact"`` is used when ``contact`` is None. Unknown keys and columns are refused
+    ``"contact"`` is used when ``contact`` is None, else ``default_contact``. Unknown keys and columns are refused
     unless ``lenient`` (a note then lists them).
 
     Examples
@@ -351,7 +352,7 @@ def read_grasps(
         if contact and contact not in GRASP_CONTACTS:  # from_lists quotes it
             raise InputError(f"'contact' must be one of {', '.join(GRASP_CONTACTS)}; got '{token(contact)}'")  # fmt: skip
         return grasps_from_objects(
-            objects, mu=mu, contact=contact or "hard", source=str(p), mu_from=mu_from,
+            objects, mu=mu, contact=contact or default_contact, source=str(p), mu_from=mu_from,
             lenient=lenient, notes=notes,
         )  # fmt: skip
     except DualGraspError as exc:

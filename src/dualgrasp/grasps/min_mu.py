@@ -69,7 +69,7 @@ from .matrix import full_rank, grasp_matrix
 from .model import GraspBatch
 from .solve import PROGRAM_STATUS, program_verdicts
 
-__all__ = ["MIN_MU_METHODS", "MIN_MU_STATUS", "MinMu", "min_mu"]
+__all__ = ["MIN_MU_METHODS", "MIN_MU_STATUS", "MinMu", "line_test_mu", "line_thresholds", "min_mu"]
 
 FloatArray = NDArray[np.float64]
 
@@ -225,12 +225,42 @@ def _tan_angle(u: FloatArray, v: FloatArray) -> FloatArray:
         return np.where(c > 0, s / c, np.inf)
 
 
+def line_thresholds(P: FloatArray, N: FloatArray) -> dict[str, FloatArray]:
+    """The friction thresholds of the two-contact line test, (M,) each, from (M, 2, d).
+
+    ``squeeze``: the line from contact 1 towards 2 inside cone 1 and its reverse inside cone
+    2 (the larger tan of the two angles, eq. 14.2); ``spread``: both reversed; ``axis``: the
+    line's *axis* against each normal's axis, direction ignored (tan of the angle between the
+    lines, |n x d| / |n . d|): what a test of ``|n . d|`` (sign-blind) compares with mu.
+    inf from 90 deg.
+
+    Examples
+    --------
+    >>> P = np.array([[[0.0, 0.0], [1.0, 0.0]]])
+    >>> N = np.array([[[-1.0, 0.0], [-1.0, 0.0]]])  # both normals along +x: one finger pulls
+    >>> {k: float(v[0]) for k, v in line_thresholds(P, N).items()}
+    {'squeeze': inf, 'spread': inf, 'axis': 0.0}
+    """
+    d = P[:, 1] - P[:, 0]
+    d = d / np.linalg.norm(d, axis=1, keepdims=True)
+    n1, n2 = N[:, 0], N[:, 1]
+    axis = np.maximum(
+        _tan_angle(d, n1 * np.sign((d * n1).sum(axis=1))[:, None]),
+        _tan_angle(d, n2 * np.sign((d * n2).sum(axis=1))[:, None]),
+    )
+    return {
+        "squeeze": np.maximum(_tan_angle(d, n1), _tan_angle(-d, n2)),
+        "spread": np.maximum(_tan_angle(-d, n1), _tan_angle(d, n2)),
+        "axis": axis,
+    }
+
+
 def line_test_mu(P: FloatArray, N: FloatArray) -> FloatArray:
     """mu* of the two-contact line test, (M,) from points and inward normals (M, 2, d).
 
     Squeeze (the line from contact 1 towards 2 inside cone 1, its reverse inside cone 2)
     or spread (both reversed): mu* = min over the two of the larger tan(angle), inf when an
-    angle is >= 90 deg.
+    angle is >= 90 deg (eq. 14.2; `line_thresholds`).
 
     Examples
     --------
@@ -239,12 +269,8 @@ def line_test_mu(P: FloatArray, N: FloatArray) -> FloatArray:
     >>> bool(np.isclose(line_test_mu(P, N)[0], np.tan(0.2), rtol=1e-15))
     True
     """
-    d = P[:, 1] - P[:, 0]
-    d = d / np.linalg.norm(d, axis=1, keepdims=True)
-    n1, n2 = N[:, 0], N[:, 1]
-    squeeze = np.maximum(_tan_angle(d, n1), _tan_angle(-d, n2))
-    spread = np.maximum(_tan_angle(-d, n1), _tan_angle(d, n2))
-    return np.minimum(squeeze, spread)
+    t = line_thresholds(P, N)
+    return np.minimum(t["squeeze"], t["spread"])
 
 
 def _effective(batch: GraspBatch) -> NDArray[np.str_]:

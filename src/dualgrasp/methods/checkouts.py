@@ -1,0 +1,210 @@
+"""A user's checkout of graspnetAPI or Dex-Net, loaded without installing its dependencies.
+
+Both projects score two-finger grasps with ``PointGraspMetrics3D.force_closure(c1, c2,
+friction_coef, use_abs_value=True)`` in ``.../dexnet/grasping/quality.py``: two contact
+objects with ``.point`` and an *outward* ``.normal``. Their packages need Python 2-era
+dependencies (meshpy, autolab_core, pyhull, mayavi...) that the two-contact test never
+calls, so the file is run here on its own: every import that this environment cannot
+satisfy, and every import relative to their package, is replaced by a placeholder that
+fails only if the code *uses* it. Nothing is installed and nothing of theirs is copied:
+the user's file is read from the path they give, each time.
+
+The test is then adapted to dualgrasp's convention, ``f(points (2, d), normals (2, d), mu)``
+with inward normals (`dualgrasp.methods.grasp_external`), so that the n-contact diagnosis
+and the score audit (`dualgrasp.diagnosis.scores`) can ask it.
+
+Examples
+--------
+>>> CHECKOUTS["graspnet"]
+'graspnetAPI/utils/dexnet/grasping/quality.py'
+"""
+
+from __future__ import annotations
+
+import builtins
+import logging
+import subprocess
+import types
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dualgrasp.errors import InputError
+from dualgrasp.methods.grasp_external import GraspFunction
+
+__all__ = ["CHECKOUTS", "Checkout", "checkout_function", "load_checkout"]
+
+log = logging.getLogger(__name__)
+
+#: Where each project keeps its grasp metrics, relative to the root of a checkout.
+CHECKOUTS: dict[str, str] = {
+    "graspnet": "graspnetAPI/utils/dexnet/grasping/quality.py",
+    "dexnet": "src/dexnet/grasping/quality.py",
+}
+
+#: The class that holds the metrics in both projects.
+METRICS_CLASS = "PointGraspMetrics3D"
+
+
+class _Absent(types.ModuleType):
+    """A module the checkout imports and this environment lacks: its attributes are more
+    placeholders, and calling one says which dependency is missing."""
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return _Absent(f"{self.__name__}.{name}")
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        raise InputError(f"the checkout's code called {self.__name__}, which is not installed here")  # fmt: skip
+
+    def __getitem__(self, key: Any) -> Any:
+        return _Absent(f"{self.__name__}[{key!r}]")
+
+    def __setitem__(self, key: Any, value: Any) -> None:
+        pass  # module-level settings such as cvx.solvers.options[...] = False
+
+
+def _importer(real: Callable[..., Any]) -> Callable[..., Any]:
+    def imp(name: str, globals: Any = None, locals: Any = None, fromlist: Any = (), level: int = 0) -> Any:  # fmt: skip
+        if level == 0:
+            try:
+                return real(name, globals, locals, fromlist, level)
+            except ImportError:
+                log.info("checkout import %s: not installed, a placeholder", name)
+            except Exception as exc:  # noqa: BLE001 - a broken optional package is absent too
+                log.info("checkout import %s failed (%s): a placeholder", name, exc)
+        return _Absent(("." * level) + (name or ""))
+
+    return imp
+
+
+@dataclass(frozen=True)
+class Checkout:
+    """A loaded ``quality.py``: where it came from and the class it defines."""
+
+    kind: str
+    file: Path
+    commit: str | None
+    metrics: Any
+
+    def describe(self) -> str:
+        at = f" @ {self.commit}" if self.commit else ""
+        return f"{self.kind} {self.file}{at}"
+
+
+def _commit(path: Path) -> str | None:
+    """The checkout's HEAD commit, when it is a git work tree and git is installed."""
+    try:
+        out = subprocess.run(
+            ["git", "-C", str(path), "rev-parse", "HEAD"], capture_output=True, text=True,
+            timeout=10, check=False,
+        )  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return None
+    text = out.stdout.strip()
+    return text if out.returncode == 0 and len(text) == 40 else None
+
+
+def _quality_file(path: Path, kind: str) -> Path:
+    if path.is_file():
+        return path
+    if path.is_dir():
+        f = path / CHECKOUTS[kind]
+        if f.is_file():
+            return f
+        raise InputError(f"{path}: no {CHECKOUTS[kind]} in this directory (is it a {kind} checkout?)")  # fmt: skip
+    raise InputError(f"{path}: no such file or directory")
+
+
+def load_checkout(path: str | Path, kind: str = "graspnet") -> Checkout:
+    """Run a checkout's ``quality.py`` (or any file defining ``PointGraspMetrics3D``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The checkout's root (``CHECKOUTS[kind]`` is found under it) or the file itself.
+    kind : {"graspnet", "dexnet"}
+
+    Raises
+    ------
+    InputError
+        When the file is missing, does not run, or defines no ``PointGraspMetrics3D``.
+    """
+    if kind not in CHECKOUTS:
+        raise InputError(f"checkout kind must be one of {', '.join(CHECKOUTS)}; got {kind!r}")
+    root = Path(path).expanduser()
+    file = _quality_file(root, kind)
+    try:
+        source = file.read_text(encoding="utf-8")
+        code = compile(source, str(file), "exec")
+    except (OSError, UnicodeDecodeError, SyntaxError, ValueError) as exc:
+        raise InputError(f"{file}: cannot be read as Python ({exc})") from None
+    env = dict(vars(builtins))
+    env["__import__"] = _importer(builtins.__import__)
+    module = types.ModuleType(f"_dualgrasp_checkout_{kind}")
+    module.__dict__.update({"__builtins__": env, "__file__": str(file), "__package__": ""})
+    try:
+        exec(code, module.__dict__)  # the user's own file, at the path they gave
+    except Exception as exc:  # noqa: BLE001 - any failure of their module is one line
+        raise InputError(f"{file}: running it failed: {type(exc).__name__}: {exc}") from None
+    metrics = module.__dict__.get(METRICS_CLASS)
+    if metrics is None or not callable(getattr(metrics, "force_closure", None)):
+        raise InputError(f"{file}: defines no {METRICS_CLASS}.force_closure")
+    commit = _commit(root if root.is_dir() else file.parent)
+    return Checkout(kind=kind, file=file, commit=commit, metrics=metrics)
+
+
+class _Contact:
+    """The two attributes ``force_closure`` reads of Dex-Net's ``Contact3D``."""
+
+    __slots__ = ("point", "normal")
+
+    def __init__(self, point: np.ndarray, normal: np.ndarray) -> None:
+        self.point = point
+        self.normal = normal
+
+
+def checkout_function(path: str | Path, kind: str = "graspnet", *, use_abs_value: bool | None = None) -> GraspFunction:  # fmt: skip
+    """The checkout's two-contact ``force_closure`` as a dualgrasp grasp function.
+
+    Called on two contacts with their points and *inward* normals, it hands the project's
+    function two contacts with ``normal = -inward`` (its convention: it negates them back).
+    ``use_abs_value`` is passed only when given (default: the project's own default). A grasp
+    of other than two contacts is undecided (the projects send those to their QP).
+
+    Examples
+    --------
+    >>> import tempfile, textwrap, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (d / "q.py").write_text(textwrap.dedent('''
+    ...     import meshpy.sdf_file            # not installed: a placeholder
+    ...     class PointGraspMetrics3D:
+    ...         @staticmethod
+    ...         def force_closure(c1, c2, friction_coef, use_abs_value=True):
+    ...             return int(friction_coef > 0.5)
+    ... '''))
+    >>> gf = checkout_function(d / "q.py")
+    >>> gf.fn([[0, 0, 0], [1, 0, 0]], [[1, 0, 0], [-1, 0, 0]], 0.6), gf.normals
+    (True, 'inward')
+    """
+    co = load_checkout(path, kind)
+    test = co.metrics.force_closure
+    extra = {} if use_abs_value is None else {"use_abs_value": bool(use_abs_value)}
+
+    def force_closure(points: Any, normals: Any, mu: float) -> bool | None:
+        P = np.asarray(points, dtype=float)
+        N = np.asarray(normals, dtype=float)
+        if P.shape[0] != 2:
+            return None
+        c1, c2 = _Contact(P[0], -N[0]), _Contact(P[1], -N[1])
+        return bool(test(c1, c2, float(mu), **extra))
+
+    flag = "" if use_abs_value is None else f", use_abs_value={bool(use_abs_value)}"
+    return GraspFunction(
+        fn=force_closure, name=f"{kind}.force_closure",
+        source=f"{co.describe()}: {METRICS_CLASS}.force_closure{flag}",
+    )  # fmt: skip
