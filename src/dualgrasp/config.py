@@ -673,6 +673,10 @@ SCORE_BOUNDARY_RTOL = 1e-9
 DEXNET_FINGER_RADIUS = 0.005
 #: Share of the score differences a pattern (or a combination) must reproduce to be named.
 SCORE_MATCH = 0.99
+#: The contact model of the exact scores when neither the file nor ``--contact`` states one:
+#: the two-finger benchmarks state soft fingers (GraspNet's ``soft_fingers = 1``); in the plane
+#: a contact has no torsion, so 2-D grasps are hard.
+SCORE_CONTACT: dict[int, str] = {2: "hard", 3: "soft"}
 
 
 # ---- Tolerances of the geometry, the meshes and the diagnosis (moved here so that every

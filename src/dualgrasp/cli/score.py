@@ -12,7 +12,13 @@ from __future__ import annotations
 import argparse
 
 from dualgrasp.cli._common import number_in
-from dualgrasp.config import DEXNET_FINGER_RADIUS, GRASP_CONTACTS, GRASPNET_FRICTION, MIN_MU_RTOL
+from dualgrasp.config import (
+    DEXNET_FINGER_RADIUS,
+    GRASP_CONTACTS,
+    GRASPNET_FRICTION,
+    MIN_MU_RTOL,
+    SCORE_CONTACT,
+)
 
 __all__ = ["register", "run"]
 
@@ -60,7 +66,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the friction list, in the order tried (default GraspNet's: "
         + ",".join(f"{x:g}" for x in GRASPNET_FRICTION) + ")",
     )  # fmt: skip
-    p.add_argument("--contact", choices=GRASP_CONTACTS, help="contact model of the exact scores (default: the file's, else soft)")  # fmt: skip
+    p.add_argument("--contact", choices=GRASP_CONTACTS, help="contact model of the exact scores (default: the file's, else soft for 3-D grasps and hard for 2-D)")  # fmt: skip
     p.add_argument("--gamma", type=gamma_value, metavar="G", help="soft contacts' torsional coefficient (a length; default 0.1 rho)")  # fmt: skip
     p.add_argument("--finger-radius", type=finger_radius, default=DEXNET_FINGER_RADIUS, metavar="R", help=f"r of the torsion-model reference, pi r^2 mu (default Dex-Net's {DEXNET_FINGER_RADIUS:g})")  # fmt: skip
     p.add_argument("--min-mu-rtol", type=rtol, default=MIN_MU_RTOL, metavar="R", help=f"relative width of mu*'s bracket (default {MIN_MU_RTOL:g})")  # fmt: skip
@@ -91,8 +97,7 @@ def run(args: argparse.Namespace) -> int:
         kind = "graspnet" if args.graspnet is not None else "dexnet"
         fn = checkout_function(args.graspnet or args.dexnet, kind)
     # the scores do not depend on the file's mu: read with a placeholder
-    # (two-finger benchmarks state soft fingers: GraspNet's soft_fingers = 1)
-    batch = read_grasps(args.grasps, mu=1.0, contact=args.contact, mu_from="file", lenient=args.lenient, default_contact="soft")  # fmt: skip
+    batch = read_grasps(args.grasps, mu=1.0, contact=args.contact, mu_from="file", lenient=args.lenient, default_contact=SCORE_CONTACT)  # fmt: skip
     if args.gamma is not None:
         batch = batch.with_contact(batch.contact, args.gamma)
     mm = min_mu(batch, rtol=args.min_mu_rtol)

@@ -78,6 +78,8 @@ __all__ = [
     "audit_scores",
     "benchmark_score",
     "check_friction_list",
+    "exact_verdicts",
+    "score_probes",
     "score_steps",
 ]
 
@@ -156,7 +158,7 @@ def score_steps(a: ArrayLike, b: ArrayLike, friction: Sequence[float]) -> NDArra
     Examples
     --------
     >>> score_steps([0.2, -1.0, 0.6], [0.6, 0.2, 0.6], (1.2, 1.0, 0.8, 0.6, 0.4, 0.2)).tolist()
-    [-2, 5, 0]
+    [-2, 6, 0]
     """
     F = np.sort(np.asarray(friction, dtype=float))
 
@@ -179,24 +181,84 @@ def _on_or_past(mu: FloatArray, threshold: FloatArray, closed: bool) -> Verdicts
     return yes.astype(np.int8)
 
 
-def exact_verdicts(mm: MinMu, friction: Sequence[float], *, closed: bool = False) -> Verdicts:
+def exact_verdicts(mm: MinMu, friction: Sequence[float], *, closed: bool = False, truth: FloatArray | None = None) -> Verdicts:  # fmt: skip
     """Exact force closure at each list entry, from mu* and its certified bracket.
 
     Closure holds at mu iff mu > mu* (docs/method.md#min-mu). A closed form decides every
-    entry (an entry on mu*, within `SCORE_BOUNDARY_RTOL`, is "no"; ``closed`` makes it "yes",
-    the ``closed-cone`` reference); a bisection decides the entries outside its bracket
-    (yes from ``upper``, no up to ``lower``) and leaves those inside undecided.
+    entry but one on mu* (within `SCORE_BOUNDARY_RTOL`): rounding decides there, and the
+    entry is undecided (-1), as the boundary band leaves a pair undecided; ``closed`` says
+    yes there instead (the ``closed-cone`` reference). A bisection decides the entries
+    outside its bracket (yes from ``upper``, no up to ``lower``). ``truth`` (NaN where
+    unknown) is a designed grasp's mu*, exact by construction: closure iff mu > truth, no
+    tolerance.
     """
     F = np.asarray(friction, dtype=float)
-    exact = mm.lower == mm.upper
-    V = _on_or_past(F, np.where(exact, mm.mu_star, np.nan), closed)
+    m = F[None, :]
+    exact = (mm.lower == mm.upper)[:, None]
+    thr = mm.mu_star[:, None]
     with np.errstate(invalid="ignore"):
-        yes = F[None, :] >= mm.upper[:, None]
-        no = F[None, :] <= mm.lower[:, None]
-    V = np.where(exact[:, None], V, np.where(yes, 1, np.where(no, 0, -1))).astype(np.int8)
+        if closed:
+            form = np.where(m >= thr * (1.0 - SCORE_BOUNDARY_RTOL), 1, 0)
+        else:
+            form = np.where(m > thr * (1.0 + SCORE_BOUNDARY_RTOL), 1, np.where(m < thr * (1.0 - SCORE_BOUNDARY_RTOL), 0, -1))  # fmt: skip
+        bisect = np.where(m >= mm.upper[:, None], 1, np.where(m <= mm.lower[:, None], 0, -1))
+    V = np.where(exact, form, bisect).astype(np.int8)
     V[mm.status_code == _NON_MONOTONE] = -1
-    V[~np.isfinite(mm.lower) & ~exact] = -1
+    V[(~np.isfinite(mm.lower) & ~exact[:, 0]) | np.isnan(mm.mu_star)] = -1
+    if truth is not None:
+        known = np.isfinite(truth) | np.isposinf(truth)
+        designed = (m >= truth[:, None]) if closed else (m > truth[:, None])
+        V = np.where(known[:, None], designed.astype(np.int8), V).astype(np.int8)
     return V
+
+
+def score_probes(dim: int, friction: Sequence[float], contact: str) -> tuple[GraspBatch, FloatArray]:  # fmt: skip
+    """Designed two-contact grasps, and their mu* exact by construction (inf: none).
+
+    Per list entry m, in the plane z = 0 for 3-D: contact 1 at the origin with normal e_x
+    and contact 2 at (1, m), whose line makes an angle of exactly atan(m) with e_x (the
+    coordinates are the floats given; no rounding enters the geometry):
+
+    - ``edge-squeeze``: contact 2's normal along the line: mu* = m (contact 1 on its edge);
+    - ``edge-both``: contact 2's normal -e_x: mu* = m, both contacts on their edges;
+    - ``edge-spread``: both normals reversed (the fingers push apart): mu* = m;
+    - ``mixed``: contact 2 at (1, m/2) with its normal pointing *away* from contact 1 (it
+      would have to pull): never force closure, but its line lies in both double cones from
+      mu = m/2 on (a sign-blind test accepts it).
+
+    Two contacts of a line and normals in one plane are exact for the line test (planar, or
+    soft, docs/method.md#min-mu), so the edges are where an open cone says no and a closed
+    cone yes. Hard 3-D contacts (rank 5) and frictionless pairs never close: mu* = inf.
+
+    Examples
+    --------
+    >>> b, truth = score_probes(2, (1.0, 0.5), "hard")
+    >>> b.names[:4], truth.tolist()
+    (('probe:edge-squeeze:1', 'probe:edge-both:1', 'probe:edge-spread:1', 'probe:mixed:1'), [1.0, 1.0, 1.0, inf, 0.5, 0.5, 0.5, inf])
+    """
+    pts, nrm, names, truth = [], [], [], []
+    closes = contact != "frictionless" and not (dim == 3 and contact == "hard")
+
+    def unit(v: list[float]) -> list[float]:
+        n = math.hypot(*v)
+        return [x / n for x in v]
+
+    for m in friction:
+        line, half = [1.0, m], [1.0, m / 2]
+        cases = (
+            ("edge-squeeze", line, [1.0, 0.0], [-x for x in unit(line)], m),
+            ("edge-both", line, [1.0, 0.0], [-1.0, 0.0], m),
+            ("edge-spread", line, [-1.0, 0.0], unit(line), m),
+            ("mixed", half, [1.0, 0.0], unit(half), math.inf),
+        )
+        for family, p2, n1, n2, star in cases:
+            z = [0.0] if dim == 3 else []
+            pts.append([[0.0, 0.0, *z], [*p2, *z]])
+            nrm.append([[*n1, *z], [*n2, *z]])
+            names.append(f"probe:{family}:{m:g}")
+            truth.append(star if closes else math.inf)
+    batch = GraspBatch.from_lists(pts, nrm, mu=1.0, contact=contact, names=names)
+    return batch, np.array(truth)
 
 
 @dataclass(frozen=True)
@@ -263,14 +325,16 @@ def _program_references(batch: GraspBatch, friction: Sequence[float], finger_rad
     return out
 
 
-def _closed_exact(mm: MinMu, friction: Sequence[float]) -> Reference:
-    return Reference(("closed-cone",), None, benchmark_score(exact_verdicts(mm, friction, closed=True), friction))  # fmt: skip
+def _simplest(r: Reference) -> tuple[int, bool, list[int]]:
+    """Fewer slips first; then a reference with nothing fitted (a pyramid's k and kind are
+    chosen among 28, so it matches a few grasps by chance more easily); then catalogue order."""
+    return len(r.slips), "pyramid-k" in r.slips, [SCORE_PATTERNS.index(s) for s in r.slips]
 
 
 def _choose(refs: list[Reference], user: FloatArray) -> tuple[Reference | None, int]:
-    """The reference reproducing ``user`` on most grasps (ties: fewer slips, then order)."""
+    """The reference reproducing ``user`` on most grasps (ties: the simplest, `_simplest`)."""
     best, hits = None, -1
-    for r in sorted(refs, key=lambda r: (len(r.slips), [SCORE_PATTERNS.index(s) for s in r.slips])):  # fmt: skip
+    for r in sorted(refs, key=_simplest):
         h = int(np.count_nonzero(r.scores == user))
         if h > hits:
             best, hits = r, h
@@ -281,13 +345,10 @@ def _attribute(refs: list[Reference], model: Reference | None, user: FloatArray,
     """Per differing grasp, the smallest set of slips that reproduces its score, and the
     reference that gives it: the model's own slips first, then any reference."""
 
-    def key(r: Reference) -> tuple[int, list[int]]:
-        return len(r.slips), [SCORE_PATTERNS.index(s) for s in r.slips]
-
     def inside(r: Reference) -> bool:
         return model is not None and set(r.slips) <= set(model.slips) and r.parameter in (None, model.parameter)  # fmt: skip
 
-    order = sorted((r for r in refs if inside(r)), key=key) + sorted((r for r in refs if not inside(r)), key=key)  # fmt: skip
+    order = sorted((r for r in refs if inside(r)), key=_simplest) + sorted((r for r in refs if not inside(r)), key=_simplest)  # fmt: skip
     base = next((r for r in refs if r.slips == ("antipodal-only",)), None)
     out: list[tuple[tuple[str, ...], Reference | None]] = []
     for g in range(user.size):
@@ -317,13 +378,13 @@ class ScoreAudit:
 
     Attributes
     ----------
-    name : str
-        The audited function.
+    name, source : str
+        The audited function, and where it came from.
     friction : tuple of float
         The list, in the order tried.
     user, exact : ndarray (M,)
-        Scores (-1: no score; NaN: undetermined: the user's test undecided, or a list entry
-        inside mu*'s bisection bracket).
+        Scores (-1: no score; NaN: undetermined: the user's test undecided, or an entry on
+        mu* or inside its bisection bracket).
     min_mu : MinMu
         mu* of every grasp under the stated contact model (exact cones).
     causes : tuple of tuple of str
@@ -331,11 +392,19 @@ class ScoreAudit:
         one is undetermined).
     model : Reference or None
         The reference reproducing most differences.
+    parameters : dict
+        The parameter of each parametrised slip named (``pyramid-k``, ``torsion-model``).
     errors : int
-        Calls on which the user's function raised (grasp x list entry).
+        Calls on which the user's function raised on the user's grasps (grasp x entry).
+    given : int
+        The first ``given`` grasps are the user's; the rest are the designed probes
+        (`score_probes`).
+    batch : GraspBatch
+        All grasps, the user's then the probes.
     """
 
     name: str
+    source: str
     friction: tuple[float, ...]
     user: FloatArray
     exact: FloatArray
@@ -344,7 +413,7 @@ class ScoreAudit:
     model: Reference | None
     parameters: dict[str, str]
     errors: int
-    names: tuple[str, ...]
+    given: int
     batch: GraspBatch = field(repr=False)
 
     @property
@@ -359,12 +428,18 @@ class ScoreAudit:
     def differs(self) -> NDArray[np.bool_]:
         return self.compared & (self.user != self.exact)
 
-    def pattern_counts(self) -> dict[str, int]:
+    def _part(self, probes: bool) -> NDArray[np.bool_]:
+        mask = np.zeros(self.count, dtype=bool)
+        mask[self.given :] = True
+        return mask if probes else ~mask
+
+    def pattern_counts(self, mask: NDArray[np.bool_] | None = None) -> dict[str, int]:
         """Differing grasps per slip (a grasp with two slips counts for both)."""
         out: dict[str, int] = {}
-        for slips in self.causes:
-            for s in slips:
-                out[s] = out.get(s, 0) + 1
+        for g, slips in enumerate(self.causes):
+            if mask is None or mask[g]:
+                for s in slips:
+                    out[s] = out.get(s, 0) + 1
         return {p: out[p] for p in SCORE_PATTERNS if p in out}
 
     def named(self) -> tuple[str, ...]:
@@ -372,11 +447,13 @@ class ScoreAudit:
         return tuple(p for p in self.pattern_counts() if p != "unexplained")
 
     def quantisation(self) -> dict[str, Any]:
-        """How far above mu* the exact scores lie (not a slip: the list's resolution)."""
-        ok = np.isfinite(self.exact) & (self.exact > 0) & np.isfinite(self.min_mu.upper)
+        """How far above mu* the exact scores of the user's grasps lie (not a slip: the
+        list's resolution)."""
+        mine = self._part(False)
+        ok = mine & np.isfinite(self.exact) & (self.exact > 0) & np.isfinite(self.min_mu.upper)
         gap = self.exact[ok] - self.min_mu.upper[ok]
         strictly = gap > SCORE_BOUNDARY_RTOL * self.exact[ok]
-        above = np.isfinite(self.exact) & (self.exact < 0) & np.isfinite(self.min_mu.mu_star)
+        above = mine & np.isfinite(self.exact) & (self.exact < 0) & np.isfinite(self.min_mu.mu_star)  # fmt: skip
         return {
             "scored": int(ok.sum()),
             "between_entries": int(strictly.sum()),
@@ -385,9 +462,9 @@ class ScoreAudit:
             "above_list": int(above.sum()),
         }
 
-    def steps(self) -> dict[int, int]:
+    def steps(self, mask: NDArray[np.bool_] | None = None) -> dict[int, int]:
         """Differing grasps by list steps, user minus exact (positive: the user's is worse)."""
-        d = self.differs
+        d = self.differs & (True if mask is None else mask)
         s = score_steps(self.user[d], self.exact[d], self.friction)
         vals, counts = np.unique(s, return_counts=True)
         return {int(v): int(c) for v, c in zip(vals, counts, strict=True)}
@@ -396,29 +473,26 @@ class ScoreAudit:
         return [g for g, c in enumerate(self.causes) if c == ("unexplained",)]
 
     def finding(self) -> Finding:
-        """The verdict on the audited function for the gate (:mod:`dualgrasp.diagnosis.gate`)."""
+        """The verdict on the audited function for the gate (:mod:`dualgrasp.diagnosis.gate`):
+        over the user's grasps and the probes, as the n-contact diagnosis."""
         n = int(self.differs.sum())
         named = self.named()
-        explained = None
+        explained = 1.0 - len(self.unexplained()) / n if n else None
+        pattern: str | None = None
         if n:
-            explained = 1.0 - len(self.unexplained()) / n
-        pattern: str | None
-        if not n:
-            pattern = None
-        elif named and explained is not None and explained >= SCORE_MATCH:
-            pattern = named[0]
-        else:
-            pattern = "unexplained"
+            pattern = named[0] if named and explained is not None and explained >= SCORE_MATCH else "unexplained"  # fmt: skip
         closest = None
         if pattern == "unexplained" and self.model is not None:
-            closest = f"{self.model.name} reproduces {explained:.1%} of the differing scores" if explained is not None else None  # fmt: skip
+            hits = int(np.count_nonzero(self.differs & np.array([self.model.slips == c for c in self.causes])))  # fmt: skip
+            closest = f"{self.model.name} reproduces {hits:,} of the {n:,} differing scores"
         params = [self.parameters[p] for p in named if p in self.parameters]
+        order = [g for g in np.flatnonzero(self.differs).tolist()]  # the user's grasps first
         return Finding(
             method=self.name, source="grasps", pattern=pattern,
             parameter="; ".join(params) or None, explained=explained,
             also=named[1:] if pattern not in (None, "unexplained") else (),
             disagreements=n, compared=int(self.compared.sum()), errors=self.errors,
-            closest=closest, examples=tuple(self._words(g) for g in np.flatnonzero(self.differs)[:EXAMPLES]),
+            closest=closest, examples=tuple(self._words(g) for g in order[:EXAMPLES]),
         )  # fmt: skip
 
     def _words(self, g: int) -> str:
@@ -426,8 +500,8 @@ class ScoreAudit:
             return "undetermined" if not math.isfinite(x) else ("none" if x < 0 else f"{x:g}")
 
         return (
-            f"grasp {self.names[g]}: score {s(self.user[g])}, exact {s(self.exact[g])} "
-            f"(mu* = {self.min_mu.mu_star[g]:.6g}): {' + '.join(self.causes[g])}"
+            f"grasp {self.batch.names[g]}: score {s(self.user[g])}, exact {s(self.exact[g])} "
+            f"(mu* = {self.min_mu.mu_star[g]:.6g}): {' + '.join(self.causes[g]) or 'same'}"
         )
 
     def result(self, g: int) -> dict[str, Any]:
@@ -437,11 +511,15 @@ class ScoreAudit:
             return float(x) if math.isfinite(x) else None
 
         out: dict[str, Any] = {
-            "grasp": self.names[g], "index": g, "n": int(self.batch.sizes[g]),
+            "grasp": self.batch.names[g], "index": g, "n": int(self.batch.sizes[g]),
+            "source": "grasp" if g < self.given else "probe",
             "score": num(self.user[g]), "exact_score": num(self.exact[g]),
             "min_mu": self.min_mu.result(g), "differs": bool(self.differs[g]),
             "causes": list(self.causes[g]),
         }  # fmt: skip
+        star = float(self.min_mu.mu_star[g])
+        if math.isfinite(self.exact[g]) and self.exact[g] > 0 and math.isfinite(star):
+            out["quantised"] = float(self.exact[g]) - star  # how far the list rounds mu* up
         if self.differs[g]:
             out["steps"] = int(score_steps([self.user[g]], [self.exact[g]], self.friction)[0])
         if self.causes[g] == ("unexplained",):
@@ -449,76 +527,85 @@ class ScoreAudit:
             out["points"], out["normals"] = P.tolist(), N.tolist()
         return out
 
-    def summary(self) -> dict[str, Any]:
-        n = int(self.compared.sum())
-        d = int(self.differs.sum())
-        per = self.pattern_counts()
+    def _counts(self, mask: NDArray[np.bool_]) -> dict[str, Any]:
+        c = self.compared & mask
+        n, d = int(c.sum()), int((self.differs & mask).sum())
+        per = self.pattern_counts(mask)
         return {
-            "grasps": self.count, "compared": n, "differ": d,
+            "count": int(mask.sum()), "compared": n, "differ": d,
             "differ_share": d / n if n else None, "differ_ci95": _wilson(d, n),
-            "undetermined_user": int(np.count_nonzero(~np.isfinite(self.user))),
-            "undetermined_exact": int(np.count_nonzero(~np.isfinite(self.exact))),
-            "patterns": per,
-            "pattern_ci95": {p: _wilson(c, n) for p, c in per.items()},
-            "parameters": {p: self.parameters[p] for p in per if p in self.parameters},
-            "model": None if self.model is None else self.model.name,
-            "steps": {str(k): v for k, v in self.steps().items()},
-            "unexplained": len(self.unexplained()), "quantised": self.quantisation(),
-            "errors": self.errors,
+            "undetermined_user": int(np.count_nonzero(mask & ~np.isfinite(self.user))),
+            "undetermined_exact": int(np.count_nonzero(mask & ~np.isfinite(self.exact))),
+            "patterns": per, "pattern_ci95": {p: _wilson(k, n) for p, k in per.items()},
+            "steps": {str(k): v for k, v in self.steps(mask).items()},
         }  # fmt: skip
 
-    def to_dict(self, *, per_grasp: bool = True, limit: int | None = None) -> dict[str, Any]:
-        """Plain values: settings, summary, the finding, and the grasps (all, or the differing
-        ones when ``per_grasp`` is False; every unexplained grasp in any case)."""
-        rows = range(self.count) if per_grasp else np.flatnonzero(self.differs).tolist()
-        shown = list(rows)[:limit] if limit else list(rows)
-        doc = {
-            "method": self.name,
-            "friction": list(self.friction),
+    def summary(self) -> dict[str, Any]:
+        """Counts for the user's grasps (``grasps``) and the probes (``probes``), and overall."""
+        return {
+            "grasps": self._counts(self._part(False)),
+            "probes": self._counts(self._part(True)),
+            "parameters": dict(self.parameters),
+            "model": None if self.model is None else self.model.name,
+            "unexplained": len(self.unexplained()),
+            "quantised": self.quantisation(),
+            "errors": self.errors,
+        }
+
+    def to_dict(self, *, limit: int | None = None) -> dict[str, Any]:
+        """Plain values: settings, summary, the finding, every user grasp (the first ``limit``),
+        every differing probe, and every unexplained grasp with its data."""
+        rows = list(range(self.given))[:limit] if limit else list(range(self.given))
+        probes = [g for g in np.flatnonzero(self.differs).tolist() if g >= self.given]
+        return {
+            "method": self.name, "source": self.source, "friction": list(self.friction),
             "rule": "graspnet: tried from the first entry; the entry before the first no, -1 when the first is no",  # fmt: skip
             "contact": self.min_mu.contact, "torsion": self.min_mu.torsion,
-            "min_mu": self.min_mu.settings(),
-            "summary": self.summary(),
+            "min_mu": self.min_mu.settings(), "summary": self.summary(),
             "finding": self.finding().to_dict(),
-            "results": [self.result(int(g)) for g in shown],
+            "results": [self.result(g) for g in rows],
+            "probes": [self.result(g) for g in probes],
             "unexplained": [self.result(g) for g in self.unexplained()],
         }  # fmt: skip
-        return doc
 
     def lines(self, limit: int = SHOWN) -> list[str]:
         """The audit in words: the finding first, then counts, steps and examples."""
         s = self.summary()
         out = self.finding().lines()
-        out.append(
-            f"  {s['compared']:,} grasps compared, {s['differ']:,} scores differ"
-            + (f" ({100 * s['differ_share']:.1f}%, 95% CI {100 * s['differ_ci95'][0]:.1f}-{100 * s['differ_ci95'][1]:.1f}%)" if s["differ_share"] is not None else "")  # fmt: skip
-        )
-        for p, c in s["patterns"].items():
-            par = f" ({s['parameters'][p]})" if p in s["parameters"] else ""
-            out.append(f"    {p}{par}: {c:,}")
-        if s["steps"]:
-            out.append("  list steps (score minus exact): " + ", ".join(f"{k:+d}: {v:,}" for k, v in self.steps().items()))  # fmt: skip
+        for part, label in (("grasps", "your grasps"), ("probes", "designed probes")):
+            c = s[part]
+            if not c["count"]:
+                continue
+            ci = c["differ_ci95"]
+            share = f" ({100 * c['differ_share']:.1f}%, 95% CI {100 * ci[0]:.1f}-{100 * ci[1]:.1f}%)" if ci else ""  # fmt: skip
+            out.append(f"  {label}: {c['compared']:,} of {c['count']:,} compared, {c['differ']:,} scores differ{share}")  # fmt: skip
+            for p, k in c["patterns"].items():
+                par = f" ({self.parameters[p]})" if p in self.parameters else ""
+                out.append(f"    {p}{par}: {k:,}")
+            if c["steps"]:
+                out.append("    list steps (score minus exact): " + ", ".join(f"{int(k):+d}: {v:,}" for k, v in c["steps"].items()))  # fmt: skip
+            if c["undetermined_user"] or c["undetermined_exact"]:
+                out.append(f"    undetermined: {c['undetermined_user']:,} scores of the test (undecided or raised), {c['undetermined_exact']:,} exact (an entry on mu* or inside its bracket)")  # fmt: skip
         q = s["quantised"]
         if q["scored"]:
             out.append(
                 f"  quantised (not a slip): {q['between_entries']:,} of {q['scored']:,} exact scores lie above mu* "
                 f"(median {q['median_gap']:.3g}, at most {q['max_gap']:.3g}); {q['above_list']:,} grasps have mu* above the list"  # fmt: skip
             )
-        if s["undetermined_user"] or s["undetermined_exact"]:
-            out.append(f"  undetermined: {s['undetermined_user']:,} user scores (undecided or raised), {s['undetermined_exact']:,} exact (an entry inside mu*'s bracket)")  # fmt: skip
         for g in np.flatnonzero(self.differs)[:limit]:
             out.append("  " + self._words(int(g)))
         return out
 
 
-def _ask(gf: GraspFunction, batch: GraspBatch, friction: Sequence[float]) -> tuple[Verdicts, int]:  # fmt: skip
+def _ask(gf: GraspFunction, batch: GraspBatch, friction: Sequence[float]) -> tuple[Verdicts, NDArray[np.intp]]:  # fmt: skip
+    """The user's verdicts (M, L) at each entry, and per grasp the calls that raised."""
     user = ExternalGraspMethod(gf)
-    cols, errors = [], 0
+    cols, raised = [], np.zeros(batch.count, dtype=np.intp)
     for mu in friction:
         r = user.evaluate(GraspContext(batch.with_mu(np.full(batch.count, mu))))
         cols.append(r.verdict)
-        errors += int(np.count_nonzero(r.status_code == r.status.index("raised")))
-    return np.stack(cols, axis=1).astype(np.int8), errors
+        raised += r.status_code == r.status.index("raised")
+    return np.stack(cols, axis=1).astype(np.int8), raised
 
 
 def audit_scores(
@@ -527,6 +614,7 @@ def audit_scores(
     *,
     friction: ArrayLike = GRASPNET_FRICTION,
     finger_radius: float = DEXNET_FINGER_RADIUS,
+    probes: bool = True,
     min_mu_result: MinMu | None = None,
     backend: str = "direct",
 ) -> ScoreAudit:
@@ -543,14 +631,19 @@ def audit_scores(
         The list, tried in order (default GraspNet's, from 1.2 down).
     finger_radius : float
         r of the ``torsion-model`` reference (pi r^2 mu).
+    probes : bool
+        Also score the designed grasps of `score_probes` (edges, spread, mixed), where a
+        closed cone, a squeeze-only or a sign-blind test shows whatever the user's grasps.
     min_mu_result : MinMu, optional
         mu* of ``batch`` when already computed.
+    backend : {"direct", "cvxpy"}
+        The SOCP's solver path for mu* and the references.
 
     Examples
     --------
     >>> from dualgrasp.grasps.model import GraspBatch
     >>> b = GraspBatch.from_lists([[[0, 0], [1, 0]]], [[[1, 0], [-0.6, 0.8]]], mu=0.5)
-    >>> a = audit_scores(lambda p, n, mu: mu > 1.1, b)  # a test that ignores the grasp
+    >>> a = audit_scores(lambda p, n, mu: mu > 1.1, b, probes=False)  # ignores the grasp
     >>> a.user.tolist(), a.exact.tolist(), a.causes
     ([1.2], [-1.0], (('unexplained',),))
     """
@@ -561,9 +654,16 @@ def audit_scores(
     mm = min_mu_result if min_mu_result is not None else min_mu(batch, backend=backend)
     if mm.count != batch.count:
         raise InputError(f"min_mu_result holds {mm.count} grasps, the batch {batch.count}")
-    U, errors = _ask(gf, batch, F)
+    given = batch.count
+    truth = np.full(given, np.nan)
+    if probes:
+        pb, pt = score_probes(batch.dim, F, batch.contact)
+        batch = batch.joined(pb)
+        mm = _stack(mm, min_mu(pb, backend=backend))
+        truth = np.concatenate([truth, pt])
+    U, raised = _ask(gf, batch, F)
     user = benchmark_score(U, F)
-    exact = benchmark_score(exact_verdicts(mm, F), F)
+    exact = benchmark_score(exact_verdicts(mm, F, truth=truth), F)
     differ = np.flatnonzero(np.isfinite(user) & np.isfinite(exact) & (user != exact))
     causes: list[tuple[str, ...]] = [()] * batch.count
     model = None
@@ -572,7 +672,8 @@ def audit_scores(
         sub, u, e = batch.subset(differ), user[differ], exact[differ]
         # the line tests and the closed cone are closed forms; the programs' references are
         # solved only when those leave a difference unexplained
-        refs = _line_references(sub, F) + [_closed_exact(_take(mm, differ), F)]
+        closed = benchmark_score(exact_verdicts(_rows(mm, differ), F, closed=True, truth=truth[differ]), F)  # fmt: skip
+        refs = _line_references(sub, F) + [Reference(("closed-cone",), None, closed)]
         model, hits = _choose(refs, u)
         found = _attribute(refs, model, u, e)
         if hits < SCORE_MATCH * differ.size or any(r is None for _, r in found):
@@ -586,14 +687,22 @@ def audit_scores(
                 used.setdefault(r.slips[0], []).append(r.parameter)
         for slip, params in used.items():  # the parameter that explains most of its grasps
             parameters[slip] = max(dict.fromkeys(params), key=params.count)
-    log.info("scores of %s: %d grasps, %d differ", gf.name, batch.count, differ.size)
+    log.info("scores of %s: %d grasps (%d probes), %d differ", gf.name, batch.count, batch.count - given, differ.size)  # fmt: skip
     return ScoreAudit(
-        name=gf.name, friction=F, user=user, exact=exact, min_mu=mm, causes=tuple(causes),
-        model=model, parameters=parameters, errors=errors, names=tuple(batch.names), batch=batch,
+        name=gf.name, source=gf.source, friction=F, user=user, exact=exact, min_mu=mm,
+        causes=tuple(causes), model=model, parameters=parameters,
+        errors=int(raised[:given].sum()), given=given, batch=batch,
     )  # fmt: skip
 
 
-def _take(mm: MinMu, idx: NDArray[np.intp]) -> MinMu:
+_PER_GRASP = ("mu_star", "lower", "upper", "attained", "method_code", "status_code", "probes", "solver_status", "gamma")  # fmt: skip
+
+
+def _rows(mm: MinMu, idx: NDArray[np.intp]) -> MinMu:
     """mu* of the grasps ``idx`` only."""
-    per = ("mu_star", "lower", "upper", "attained", "method_code", "status_code", "probes", "solver_status", "gamma")  # fmt: skip
-    return replace(mm, **{k: getattr(mm, k)[idx] for k in per}, names=tuple(mm.names[i] for i in idx))  # fmt: skip
+    return replace(mm, **{k: getattr(mm, k)[idx] for k in _PER_GRASP}, names=tuple(mm.names[i] for i in idx))  # fmt: skip
+
+
+def _stack(a: MinMu, b: MinMu) -> MinMu:
+    """mu* of ``a``'s grasps then ``b``'s (``a``'s settings)."""
+    return replace(a, **{k: np.concatenate([getattr(a, k), getattr(b, k)]) for k in _PER_GRASP}, names=a.names + b.names)  # fmt: skip

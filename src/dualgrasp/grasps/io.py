@@ -37,7 +37,7 @@ import csv
 import io
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -139,7 +139,7 @@ def grasps_from_objects(
     objects: Sequence[Any],
     *,
     mu: float | None,
-    contact: str = "hard",
+    contact: str | Mapping[int, str] = "hard",
     source: str = "",
     mu_from: str | None = None,
     lenient: bool = False,
@@ -150,6 +150,7 @@ def grasps_from_objects(
     ``mu`` is the friction from the command line; where a grasp gives its own, ``mu_from``
     must say which wins (``"file"`` or ``"angle"``, see the module docstring). Unknown keys
     are refused unless ``lenient`` (then a note says so); ``notes`` are added to the batch's.
+    ``contact`` may map the grasps' dimension to a model (``{2: "hard", 3: "soft"}``).
     """
     mu_from = _check_mu_from(mu_from)
     notes_out = list(notes)
@@ -194,6 +195,8 @@ def grasps_from_objects(
         rhos.append(_num(obj.get("rho"), f"{label}: rho"))
         names.append(name)
     lists = (pts, nrm, mus)
+    if not isinstance(contact, str):  # by dimension (mixed dimensions are refused above)
+        contact = contact.get(len(pts[0][0]) if pts[0] else 2, "hard")
     options: dict[str, Any] = {"contact": contact, "gamma": gammas, "rho": rhos, "source": source}
     try:
         batch = GraspBatch.from_lists(*lists, names=names, **options)
@@ -290,14 +293,15 @@ def read_grasps(
     contact: str | None = None,
     mu_from: str | None = None,
     lenient: bool = False,
-    default_contact: str = "hard",
+    default_contact: str | Mapping[int, str] = "hard",
 ) -> GraspBatch:
     """Read and validate a grasp file (.json, .jsonl or .csv); errors name the file.
 
     ``mu`` is the friction coefficient from the command line: of the grasps whose record
     gives none, and, where records give their own, of those ``mu_from`` says (``"file"``:
     none, ``"angle"``: all; None with both is an error). A JSON document's top-level
-    ``"contact"`` is used when ``contact`` is None, else ``default_contact``. Unknown keys and columns are refused
+    ``"contact"`` is used when ``contact`` is None, else ``default_contact`` (a model, or one
+    per dimension: ``{2: "hard", 3: "soft"}``). Unknown keys and columns are refused
     unless ``lenient`` (a note then lists them).
 
     Examples

@@ -199,6 +199,23 @@ class GraspBatch:
         """The same grasps with another friction coefficient (scalar or one per grasp)."""
         return replace(self, mu=_mu(mu, self.count, list(self.names)))
 
+    def joined(self, other: GraspBatch) -> GraspBatch:
+        """This batch's grasps, then ``other``'s (same dimension and contact model; names
+        must stay unique; this batch's notes and source)."""
+        if other.dim != self.dim or other.contact != self.contact:
+            raise InputError(f"cannot join {other.dim}-D {other.contact} grasps to {self.dim}-D {self.contact} ones")  # fmt: skip
+        clash = set(self.names) & set(other.names)
+        if clash:
+            raise InputError(f"grasp names appear in both batches: {sorted(clash)[:3]}")
+        return replace(
+            self, points=np.concatenate([self.points, other.points]),
+            normals=np.concatenate([self.normals, other.normals]),
+            offsets=np.concatenate([self.offsets, other.offsets[1:] + self.offsets[-1]]).astype(np.intp),
+            mu=np.concatenate([self.mu, other.mu]), gamma=np.concatenate([self.gamma, other.gamma]),
+            rho=np.concatenate([self.rho, other.rho]), center=np.concatenate([self.center, other.center]),
+            rho_given=np.concatenate([self.rho_given, other.rho_given]), names=self.names + other.names,
+        )  # fmt: skip
+
     def subset(self, index: ArrayLike) -> GraspBatch:
         """The grasps ``index`` (in that order) as a new batch."""
         idx = np.asarray(index, dtype=np.intp).reshape(-1)
