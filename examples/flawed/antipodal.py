@@ -29,7 +29,9 @@ def _tan_parts(normal, towards):
     floating point for axis-aligned normals and integer chords (no arccos, no arctan)."""
     n = np.asarray(normal, dtype=float)
     d = np.asarray(towards, dtype=float)
-    across = abs(n[0] * d[1] - n[1] * d[0]) if n.size == 2 else float(np.linalg.norm(np.cross(n, d)))
+    across = (
+        abs(n[0] * d[1] - n[1] * d[0]) if n.size == 2 else float(np.linalg.norm(np.cross(n, d)))
+    )
     return across, float(np.dot(n, d))
 
 
@@ -68,4 +70,6 @@ def line_test_closed(points, normals, mu):
         return None
     p, n = np.asarray(points, dtype=float), np.asarray(normals, dtype=float)
     d = p[1] - p[0]
-    return any(_inside(n[0], s * d, mu, True) and _inside(n[1], -s * d, mu, True) for s in (1.0, -1.0))
+    return any(
+        _inside(n[0], s * d, mu, True) and _inside(n[1], -s * d, mu, True) for s in (1.0, -1.0)
+    )

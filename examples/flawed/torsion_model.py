@@ -34,7 +34,7 @@ def force_closure(points, normals, mu):
     torsion = math.pi * RADIUS**2 * mu  # the model in question
     cols, fn, ft, tq = [], [], [], []
     k = 0
-    for p, n in zip(P, N):
+    for p, n in zip(P, N, strict=True):
         t1, t2 = _frame(n)
         r = (p - c) / rho
         for v, kind in ((n, "n"), (t1, "t"), (t2, "t")):

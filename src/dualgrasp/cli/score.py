@@ -117,4 +117,3 @@ def run(args: argparse.Namespace) -> int:
         for line in lines:
             print(line)
     return findings_status("score", problems([finding]), args.exit_zero)
-

@@ -50,7 +50,11 @@ def allowable() -> tuple[str, ...]:
     ``unexplained``: a behaviour nobody has named is not a documented one)."""
     from dualgrasp.diagnosis.patterns import GRASP_PATTERNS, PATTERNS, SCORE_PATTERNS
 
-    names = [p for p in (*PATTERNS, *GRASP_PATTERNS, *SCORE_PATTERNS) if p not in ("unexplained", "agrees")]
+    names = [
+        p
+        for p in (*PATTERNS, *GRASP_PATTERNS, *SCORE_PATTERNS)
+        if p not in ("unexplained", "agrees")
+    ]
     return tuple(dict.fromkeys(names))
 
 

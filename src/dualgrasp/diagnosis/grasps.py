@@ -49,7 +49,7 @@ from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.grasps.solve import program_verdicts
 from dualgrasp.methods.grasp_external import ExternalGraspMethod, GraspFunction
 
-__all__ = ["DIAGNOSIS_MATCH", "GRASP_PATTERNS", "GraspDiagnosis", "diagnose_grasp_function", "grasp_references", "probe_batch"]  # fmt: skip
+__all__ = ["DIAGNOSIS_MATCH", "GRASP_PATTERNS", "PYRAMID_KS", "GraspDiagnosis", "diagnose_grasp_function", "grasp_references", "probe_batch"]  # fmt: skip
 
 #: Pyramid sizes tried by the ``pyramid-k`` pattern.
 PYRAMID_KS = tuple(range(3, 17))
@@ -171,14 +171,15 @@ def _concat(a: GraspBatch, b: GraspBatch) -> GraspBatch:
     return GraspBatch.from_lists(pts, nrm, np.concatenate([a.mu, b.mu]), contact=a.contact, gamma=gamma, names=names)  # fmt: skip
 
 
-def grasp_references(batch: GraspBatch) -> dict[str, tuple[NDArray[np.int8], NDArray[np.float64]]]:
+def grasp_references(batch: GraspBatch, *, pyramids: bool = True, laws: bool = True) -> dict[str, tuple[NDArray[np.int8], NDArray[np.float64]]]:  # fmt: skip
     """Each reference's verdicts and signed values on ``batch`` at its own mu: ``exact``,
     then the wrong questions of the module docstring (the score audit asks them at each
-    entry of a friction list, `dualgrasp.diagnosis.scores`)."""
+    entry of a friction list, `dualgrasp.diagnosis.scores`, and derives the pyramids' and the
+    friction laws' from mu* instead: ``pyramids`` and ``laws`` False leave them out)."""
     refs: dict[str, tuple[NDArray[np.int8], NDArray[np.float64]]] = {}
     v, t, _ = program_verdicts("socp", batch)
     refs["exact"] = (v, t)
-    if batch.dim == 3 and batch.contact != "frictionless":
+    if pyramids and batch.dim == 3 and batch.contact != "frictionless":
         for kind in ("inscribed", "circumscribed"):
             for k in PYRAMID_KS:
                 v, t, _ = program_verdicts("lp", batch, k=k, pyramid=kind)
@@ -191,7 +192,7 @@ def grasp_references(batch: GraspBatch) -> dict[str, tuple[NDArray[np.int8], NDA
     if batch.dim == 3 and batch.contact == "soft":
         v, t, _ = program_verdicts("socp", batch.with_contact("hard"))
         refs["soft-as-hard"] = (v, t)
-    if batch.contact != "frictionless":
+    if laws and batch.contact != "frictionless":
         for pattern in FRICTION_PATTERNS:
             refs[pattern] = _flawed_cones(batch, pattern)
     return refs

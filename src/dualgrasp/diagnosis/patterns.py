@@ -80,8 +80,17 @@ GRASP_PATTERNS: tuple[str, ...] = (
 #: the order they are tried and listed: the two-contact line test and its modifiers first,
 #: then the cone, the torsion model and the n-contact diagnosis's wrong questions.
 SCORE_PATTERNS: tuple[str, ...] = (
-    "antipodal-only", "sign-blind", "squeeze-only", "closed-cone", "pyramid-k", "torsion-model",
-    "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS, "unexplained",
+    "antipodal-only",
+    "sign-blind",
+    "squeeze-only",
+    "closed-cone",
+    "pyramid-k",
+    "torsion-model",
+    "torque-blind",
+    "hard-as-soft",
+    "soft-as-hard",
+    *FRICTION_PATTERNS,
+    "unexplained",
 )
 #: Share of a pattern's own predicted disagreements the method must have.
 COVERAGE_MIN: dict[str, float] = {"closed-cone": 0.0}
@@ -102,7 +111,6 @@ Verdicts = NDArray[np.int8]
 
 
 @dataclass(frozen=True, eq=False)
-
 class Comparison:
     """A method's verdicts beside the reference's, per row of a :class:`PairAngles`.
 

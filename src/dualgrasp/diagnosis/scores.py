@@ -44,7 +44,6 @@ Examples
 
 from __future__ import annotations
 
-import itertools
 import logging
 import math
 from collections.abc import Sequence
@@ -61,15 +60,20 @@ from dualgrasp.config import (
     SCORE_BOUNDARY_RTOL,
     SCORE_MATCH,
 )
+from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
-from dualgrasp.diagnosis.grasps import grasp_references
+from dualgrasp.diagnosis.grasps import PYRAMID_KS, grasp_references
 from dualgrasp.diagnosis.patterns import SCORE_PATTERNS
 from dualgrasp.errors import InputError
 from dualgrasp.grasps.base import GraspContext
 from dualgrasp.grasps.min_mu import MIN_MU_STATUS, MinMu, line_thresholds, min_mu
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.grasps.solve import program_verdicts
-from dualgrasp.methods.grasp_external import ExternalGraspMethod, GraspFunction, as_grasp_function  # fmt: skip
+from dualgrasp.methods.grasp_external import (  # fmt: skip
+    ExternalGraspMethod,
+    GraspFunction,
+    as_grasp_function,
+)
 
 __all__ = [
     "SCORE_PATTERNS",
@@ -160,13 +164,13 @@ def score_steps(a: ArrayLike, b: ArrayLike, friction: Sequence[float]) -> NDArra
     >>> score_steps([0.2, -1.0, 0.6], [0.6, 0.2, 0.6], (1.2, 1.0, 0.8, 0.6, 0.4, 0.2)).tolist()
     [-2, 6, 0]
     """
+    return _rank(np.asarray(a, dtype=float), friction) - _rank(np.asarray(b, dtype=float), friction)
+
+
+def _rank(s: FloatArray, friction: Sequence[float]) -> NDArray[np.int64]:
+    """A score's place in the list from the smallest entry (0) up; -1 one past the largest."""
     F = np.sort(np.asarray(friction, dtype=float))
-
-    def rank(s: FloatArray) -> NDArray[np.int64]:
-        s = np.asarray(s, dtype=float)
-        return np.where(s < 0, F.size, np.searchsorted(F, s)).astype(np.int64)
-
-    return rank(np.asarray(a, dtype=float)) - rank(np.asarray(b, dtype=float))
+    return np.where(s < 0, F.size, np.searchsorted(F, s)).astype(np.int64)
 
 
 def _on_or_past(mu: FloatArray, threshold: FloatArray, closed: bool) -> Verdicts:
@@ -181,7 +185,7 @@ def _on_or_past(mu: FloatArray, threshold: FloatArray, closed: bool) -> Verdicts
     return yes.astype(np.int8)
 
 
-def exact_verdicts(mm: MinMu, friction: Sequence[float], *, closed: bool = False, truth: FloatArray | None = None) -> Verdicts:  # fmt: skip
+def exact_verdicts(mm: MinMu, friction: Sequence[float] | FloatArray, *, closed: bool = False, truth: FloatArray | None = None) -> Verdicts:  # fmt: skip
     """Exact force closure at each list entry, from mu* and its certified bracket.
 
     Closure holds at mu iff mu > mu* (docs/method.md#min-mu). A closed form decides every
@@ -209,6 +213,7 @@ def exact_verdicts(mm: MinMu, friction: Sequence[float], *, closed: bool = False
         known = np.isfinite(truth) | np.isposinf(truth)
         designed = (m >= truth[:, None]) if closed else (m > truth[:, None])
         V = np.where(known[:, None], designed.astype(np.int8), V).astype(np.int8)
+    V[:, ~np.isfinite(F)] = -1  # an entry where a flawed law has no cone (a reference's)
     return V
 
 
@@ -264,15 +269,27 @@ def score_probes(dim: int, friction: Sequence[float], contact: str) -> tuple[Gra
 @dataclass(frozen=True)
 class Reference:
     """One wrong question's scores: its slips (in :data:`SCORE_PATTERNS` order), its
-    parameter, and the score it gives each compared grasp."""
+    parameter, and the score it gives each compared grasp; or, with ``other``, the range of
+    scores it allows (a k-pyramid in an unknown phase lies between two exact cones)."""
 
     slips: tuple[str, ...]
     parameter: str | None
     scores: FloatArray = field(repr=False)
+    other: FloatArray | None = field(default=None, repr=False)
+    #: Order among variants of one fitted slip (pyramids: the larger k, the more specific).
+    fit: int = 0
 
     @property
     def name(self) -> str:
         return " + ".join(self.slips)
+
+    def matches(self, user: FloatArray, friction: Sequence[float]) -> NDArray[np.bool_]:
+        """Per grasp: does this reference give (or allow) the user's score?"""
+        if self.other is None:
+            return self.scores == user
+        ok = np.isfinite(self.scores) & np.isfinite(self.other) & np.isfinite(user)
+        r, a, b = (_rank(np.where(ok, x, 1.0), friction) for x in (user, self.scores, self.other))  # fmt: skip
+        return ok & (np.minimum(a, b) <= r) & (r <= np.maximum(a, b))
 
 
 def _order(slips: Sequence[str]) -> tuple[str, ...]:
@@ -300,62 +317,76 @@ def _line_references(batch: GraspBatch, friction: Sequence[float]) -> list[Refer
     return out
 
 
+def _derived_references(mm: MinMu, truth: FloatArray, friction: Sequence[float], exact: FloatArray, contact: str, dim: int) -> list[Reference]:  # fmt: skip
+    """References that follow from mu* alone: the closed cone, k-pyramids in any phase (an
+    inscribed one lies between the exact cones at mu cos(pi/k) and at mu; a circumscribed
+    one between mu and mu / cos(pi/k)), and the friction laws (the exact cones at mu')."""
+    F = np.asarray(friction, dtype=float)
+
+    def at(entries: FloatArray, closed: bool = False) -> FloatArray:  # scores labelled by F
+        return benchmark_score(exact_verdicts(mm, entries, closed=closed, truth=truth), friction)
+
+    out = [Reference(("closed-cone",), None, at(F, closed=True))]
+    if dim == 3 and contact != "frictionless":
+        for k in PYRAMID_KS:
+            c = math.cos(math.pi / k)
+            out.append(Reference(("pyramid-k",), f"k = {k}, inscribed", exact, at(F * c), fit=-k))
+            out.append(Reference(("pyramid-k",), f"k = {k}, circumscribed", exact, at(F / c), fit=-k))  # fmt: skip
+    if contact != "frictionless":
+        for pattern in FRICTION_PATTERNS:
+            out.append(Reference((pattern,), None, at(law_named(pattern).mu(F))))
+    return out
+
+
 def _program_references(batch: GraspBatch, friction: Sequence[float], finger_radius: float) -> list[Reference]:  # fmt: skip
-    """The n-contact diagnosis's references and the torsion model, at each list entry."""
+    """The wrong questions that need their own programs at each entry: forces only, the
+    other contact model, Dex-Net's torsion limit."""
     per: dict[str, list[Verdicts]] = {}
     for mu in friction:
         at = batch.with_mu(np.full(batch.count, mu))
-        for name, (v, _) in grasp_references(at).items():
+        for name, (v, _) in grasp_references(at, pyramids=False, laws=False).items():
             if name != "exact":
                 per.setdefault(name, []).append(v)
         if batch.contact == "soft":
             soft = at.with_contact("soft", gamma=np.full(batch.count, math.pi * finger_radius**2 * mu))  # fmt: skip
             v, _, _ = program_verdicts("socp", soft)
             per.setdefault("torsion-model", []).append(v)
-    out = []
-    for name, cols in per.items():
-        scores = benchmark_score(np.stack(cols, axis=1), friction)
-        if name.startswith("pyramid-"):
-            _, k, kind = name.split("-")
-            out.append(Reference(("pyramid-k",), f"k = {k}, {kind}", scores))
-        elif name == "torsion-model":
-            out.append(Reference((name,), f"pi r^2 mu, r = {finger_radius:g}", scores))
-        else:
-            out.append(Reference((name,), None, scores))
-    return out
+    params = {"torsion-model": f"pi r^2 mu, r = {finger_radius:g}"}
+    return [Reference((name,), params.get(name), benchmark_score(np.stack(cols, axis=1), friction)) for name, cols in per.items()]  # fmt: skip
 
 
-def _simplest(r: Reference) -> tuple[int, bool, list[int]]:
+def _simplest(r: Reference) -> tuple[int, bool, list[int], int]:
     """Fewer slips first; then a reference with nothing fitted (a pyramid's k and kind are
-    chosen among 28, so it matches a few grasps by chance more easily); then catalogue order."""
-    return len(r.slips), "pyramid-k" in r.slips, [SCORE_PATTERNS.index(s) for s in r.slips]
+    chosen among 28, so it matches a few grasps by chance more easily); then catalogue
+    order; then the most specific variant (the largest k)."""
+    return len(r.slips), "pyramid-k" in r.slips, [SCORE_PATTERNS.index(s) for s in r.slips], r.fit
 
 
-def _choose(refs: list[Reference], user: FloatArray) -> tuple[Reference | None, int]:
-    """The reference reproducing ``user`` on most grasps (ties: the simplest, `_simplest`)."""
-    best, hits = None, -1
-    for r in sorted(refs, key=_simplest):
-        h = int(np.count_nonzero(r.scores == user))
-        if h > hits:
-            best, hits = r, h
-    return best, hits
+def _choose(refs: list[Reference], hits: list[NDArray[np.bool_]]) -> tuple[Reference | None, int]:
+    """The reference reproducing the user's scores on most grasps (ties: the simplest)."""
+    best, most = None, -1
+    for k in sorted(range(len(refs)), key=lambda k: _simplest(refs[k])):
+        h = int(np.count_nonzero(hits[k]))
+        if h > most:
+            best, most = refs[k], h
+    return best, most
 
 
-def _attribute(refs: list[Reference], model: Reference | None, user: FloatArray, exact: FloatArray) -> list[tuple[tuple[str, ...], Reference | None]]:  # fmt: skip
+def _attribute(refs: list[Reference], hits: list[NDArray[np.bool_]], model: Reference | None, exact: FloatArray) -> list[tuple[tuple[str, ...], Reference | None]]:  # fmt: skip
     """Per differing grasp, the smallest set of slips that reproduces its score, and the
     reference that gives it: the model's own slips first, then any reference."""
 
     def inside(r: Reference) -> bool:
-        return model is not None and set(r.slips) <= set(model.slips) and r.parameter in (None, model.parameter)  # fmt: skip
+        return model is not None and set(r.slips) <= set(model.slips) and (r.parameter in (None, model.parameter))  # fmt: skip
 
-    order = sorted((r for r in refs if inside(r)), key=_simplest) + sorted((r for r in refs if not inside(r)), key=_simplest)  # fmt: skip
+    ks = sorted(range(len(refs)), key=lambda k: (not inside(refs[k]), _simplest(refs[k])))
     base = next((r for r in refs if r.slips == ("antipodal-only",)), None)
     out: list[tuple[tuple[str, ...], Reference | None]] = []
-    for g in range(user.size):
+    for g in range(exact.size):
         found: tuple[tuple[str, ...], Reference | None] = (("unexplained",), None)
-        for r in order:
-            if r.scores[g] == user[g]:
-                slips = r.slips
+        for k in ks:
+            if hits[k][g]:
+                r, slips = refs[k], refs[k].slips
                 # the line test only carries its modifiers here: alone it gives the exact score
                 if len(slips) > 1 and "antipodal-only" in slips and base is not None and base.scores[g] == exact[g]:  # fmt: skip
                     slips = tuple(s for s in slips if s != "antipodal-only")
@@ -670,16 +701,17 @@ def audit_scores(
     parameters: dict[str, str] = {}
     if differ.size:
         sub, u, e = batch.subset(differ), user[differ], exact[differ]
-        # the line tests and the closed cone are closed forms; the programs' references are
-        # solved only when those leave a difference unexplained
-        closed = benchmark_score(exact_verdicts(_rows(mm, differ), F, closed=True, truth=truth[differ]), F)  # fmt: skip
-        refs = _line_references(sub, F) + [Reference(("closed-cone",), None, closed)]
-        model, hits = _choose(refs, u)
-        found = _attribute(refs, model, u, e)
-        if hits < SCORE_MATCH * differ.size or any(r is None for _, r in found):
-            refs += _program_references(sub, F, finger_radius)
-            model, hits = _choose(refs, u)
-            found = _attribute(refs, model, u, e)
+        # the line tests and what follows from mu* are closed forms; the references that
+        # need their own programs are solved only when those leave a difference unexplained
+        refs = _line_references(sub, F) + _derived_references(_rows(mm, differ), truth[differ], F, e, batch.contact, batch.dim)  # fmt: skip
+        hits = [r.matches(u, F) for r in refs]
+        model, most = _choose(refs, hits)
+        found = _attribute(refs, hits, model, e)
+        if most < SCORE_MATCH * differ.size or any(r is None for _, r in found):
+            more = _program_references(sub, F, finger_radius)
+            refs, hits = refs + more, hits + [r.matches(u, F) for r in more]
+            model, most = _choose(refs, hits)
+            found = _attribute(refs, hits, model, e)
         used: dict[str, list[str]] = {}
         for g, (slips, r) in zip(differ.tolist(), found, strict=True):
             causes[g] = slips
@@ -700,9 +732,11 @@ _PER_GRASP = ("mu_star", "lower", "upper", "attained", "method_code", "status_co
 
 def _rows(mm: MinMu, idx: NDArray[np.intp]) -> MinMu:
     """mu* of the grasps ``idx`` only."""
-    return replace(mm, **{k: getattr(mm, k)[idx] for k in _PER_GRASP}, names=tuple(mm.names[i] for i in idx))  # fmt: skip
+    per: dict[str, Any] = {k: getattr(mm, k)[idx] for k in _PER_GRASP}
+    return replace(mm, names=tuple(mm.names[i] for i in idx), **per)
 
 
 def _stack(a: MinMu, b: MinMu) -> MinMu:
     """mu* of ``a``'s grasps then ``b``'s (``a``'s settings)."""
-    return replace(a, **{k: np.concatenate([getattr(a, k), getattr(b, k)]) for k in _PER_GRASP}, names=a.names + b.names)  # fmt: skip
+    per: dict[str, Any] = {k: np.concatenate([getattr(a, k), getattr(b, k)]) for k in _PER_GRASP}
+    return replace(a, names=a.names + b.names, **per)

@@ -75,7 +75,7 @@ def _importer(real: Callable[..., Any]) -> Callable[..., Any]:
                 return real(name, globals, locals, fromlist, level)
             except ImportError:
                 log.info("checkout import %s: not installed, a placeholder", name)
-            except Exception as exc:  # noqa: BLE001 - a broken optional package is absent too
+            except Exception as exc:
                 log.info("checkout import %s failed (%s): a placeholder", name, exc)
         return _Absent(("." * level) + (name or ""))
 
@@ -149,7 +149,7 @@ def load_checkout(path: str | Path, kind: str = "graspnet") -> Checkout:
     module.__dict__.update({"__builtins__": env, "__file__": str(file), "__package__": ""})
     try:
         exec(code, module.__dict__)  # the user's own file, at the path they gave
-    except Exception as exc:  # noqa: BLE001 - any failure of their module is one line
+    except Exception as exc:
         raise InputError(f"{file}: running it failed: {type(exc).__name__}: {exc}") from None
     metrics = module.__dict__.get(METRICS_CLASS)
     if metrics is None or not callable(getattr(metrics, "force_closure", None)):
