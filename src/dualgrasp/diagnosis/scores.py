@@ -79,6 +79,7 @@ __all__ = [
     "SCORE_PATTERNS",
     "ScoreAudit",
     "Reference",
+    "audit_probes",
     "audit_scores",
     "benchmark_score",
     "check_friction_list",
@@ -372,25 +373,26 @@ def _choose(refs: list[Reference], hits: list[NDArray[np.bool_]]) -> tuple[Refer
     return best, most
 
 
-def _attribute(refs: list[Reference], hits: list[NDArray[np.bool_]], model: Reference | None, exact: FloatArray) -> list[tuple[tuple[str, ...], Reference | None]]:  # fmt: skip
+def _attribute(refs: list[Reference], hits: list[NDArray[np.bool_]], model: Reference | None, exact: FloatArray) -> list[tuple[tuple[str, ...], Reference | None, bool]]:  # fmt: skip
     """Per differing grasp, the smallest set of slips that reproduces its score, and the
-    reference that gives it: the model's own slips first, then any reference."""
+    reference that gives it (and whether it is one of the model's): the model's own slips
+    first, then any reference."""
 
     def inside(r: Reference) -> bool:
         return model is not None and set(r.slips) <= set(model.slips) and (r.parameter in (None, model.parameter))  # fmt: skip
 
     ks = sorted(range(len(refs)), key=lambda k: (not inside(refs[k]), _simplest(refs[k])))
     base = next((r for r in refs if r.slips == ("antipodal-only",)), None)
-    out: list[tuple[tuple[str, ...], Reference | None]] = []
+    out: list[tuple[tuple[str, ...], Reference | None, bool]] = []
     for g in range(exact.size):
-        found: tuple[tuple[str, ...], Reference | None] = (("unexplained",), None)
+        found: tuple[tuple[str, ...], Reference | None, bool] = (("unexplained",), None, False)
         for k in ks:
             if hits[k][g]:
                 r, slips = refs[k], refs[k].slips
                 # the line test only carries its modifiers here: alone it gives the exact score
                 if len(slips) > 1 and "antipodal-only" in slips and base is not None and base.scores[g] == exact[g]:  # fmt: skip
                     slips = tuple(s for s in slips if s != "antipodal-only")
-                found = (slips, r)
+                found = (slips, r, inside(r))
                 break
         out.append(found)
     return out
@@ -421,6 +423,8 @@ class ScoreAudit:
     causes : tuple of tuple of str
         Per grasp, the slips that explain its difference (``()`` where the scores agree or
         one is undetermined).
+    in_model : ndarray of bool
+        Per grasp, its slips are (some of) the model's: only those count as explained.
     model : Reference or None
         The reference reproducing most differences.
     parameters : dict
@@ -441,6 +445,7 @@ class ScoreAudit:
     exact: FloatArray
     min_mu: MinMu
     causes: tuple[tuple[str, ...], ...]
+    in_model: NDArray[np.bool_]
     model: Reference | None
     parameters: dict[str, str]
     errors: int
@@ -505,16 +510,19 @@ class ScoreAudit:
 
     def finding(self) -> Finding:
         """The verdict on the audited function for the gate (:mod:`dualgrasp.diagnosis.gate`):
-        over the user's grasps and the probes, as the n-contact diagnosis."""
+        over the user's grasps and the probes, as the n-contact diagnosis. The model's slips
+        are named when they explain at least `SCORE_MATCH` of the differences; a grasp that
+        only another reference reproduces is listed with it but not counted as explained (a
+        few grasps can be matched by some wrong question by chance)."""
         n = int(self.differs.sum())
-        named = self.named()
-        explained = 1.0 - len(self.unexplained()) / n if n else None
+        hits = int(np.count_nonzero(self.differs & self.in_model))
+        explained = hits / n if n else None
+        named = tuple(p for p in self.pattern_counts(self.in_model) if p != "unexplained")
         pattern: str | None = None
         if n:
             pattern = named[0] if named and explained is not None and explained >= SCORE_MATCH else "unexplained"  # fmt: skip
         closest = None
         if pattern == "unexplained" and self.model is not None:
-            hits = int(np.count_nonzero(self.differs & np.array([self.model.slips == c for c in self.causes])))  # fmt: skip
             closest = f"{self.model.name} reproduces {hits:,} of the {n:,} differing scores"
         params = [self.parameters[p] for p in named if p in self.parameters]
         order = [g for g in np.flatnonzero(self.differs).tolist()]  # the user's grasps first
@@ -692,11 +700,37 @@ def audit_scores(
         batch = batch.joined(pb)
         mm = _stack(mm, min_mu(pb, backend=backend))
         truth = np.concatenate([truth, pt])
+    return _audit(gf, batch, mm, truth, given, F, finger_radius)
+
+
+def audit_probes(fn: Any, *, dim: int = 3, contact: str = "soft", friction: ArrayLike = GRASPNET_FRICTION, finger_radius: float = DEXNET_FINGER_RADIUS, backend: str = "direct") -> ScoreAudit:  # fmt: skip
+    """The designed probes alone (`score_probes`): what an object set's report adds once to
+    its per-object audits, the probes not depending on the object.
+
+    Examples
+    --------
+    >>> def sign_blind(p, n, mu):  # |n . d| against mu, strict
+    ...     d = np.subtract(p[1], p[0])
+    ...     return all(abs(v[0] * d[1] - v[1] * d[0]) < mu * abs(np.dot(v, d)) for v in n)
+    >>> a = audit_probes(sign_blind, dim=2, contact="hard", friction=(1.0, 0.5))
+    >>> a.given, a.count, a.finding().pattern
+    (0, 8, 'sign-blind')
+    """
+    F = check_friction_list(friction)
+    gf = as_grasp_function(fn)
+    pb, truth = score_probes(dim, F, contact)
+    return _audit(gf, pb, min_mu(pb, backend=backend), truth, 0, F, finger_radius)
+
+
+def _audit(gf: GraspFunction, batch: GraspBatch, mm: MinMu, truth: FloatArray, given: int, F: tuple[float, ...], finger_radius: float) -> ScoreAudit:  # fmt: skip
+    """The scores of ``batch`` (its first ``given`` grasps the user's), their differences
+    and the slips behind them."""
     U, raised = _ask(gf, batch, F)
     user = benchmark_score(U, F)
     exact = benchmark_score(exact_verdicts(mm, F, truth=truth), F)
     differ = np.flatnonzero(np.isfinite(user) & np.isfinite(exact) & (user != exact))
     causes: list[tuple[str, ...]] = [()] * batch.count
+    in_model = np.zeros(batch.count, dtype=bool)
     model = None
     parameters: dict[str, str] = {}
     if differ.size:
@@ -707,14 +741,14 @@ def audit_scores(
         hits = [r.matches(u, F) for r in refs]
         model, most = _choose(refs, hits)
         found = _attribute(refs, hits, model, e)
-        if most < SCORE_MATCH * differ.size or any(r is None for _, r in found):
+        if most < SCORE_MATCH * differ.size or any(r is None for _, r, _ in found):
             more = _program_references(sub, F, finger_radius)
             refs, hits = refs + more, hits + [r.matches(u, F) for r in more]
             model, most = _choose(refs, hits)
             found = _attribute(refs, hits, model, e)
         used: dict[str, list[str]] = {}
-        for g, (slips, r) in zip(differ.tolist(), found, strict=True):
-            causes[g] = slips
+        for g, (slips, r, own) in zip(differ.tolist(), found, strict=True):
+            causes[g], in_model[g] = slips, own
             if r is not None and r.parameter is not None:
                 used.setdefault(r.slips[0], []).append(r.parameter)
         for slip, params in used.items():  # the parameter that explains most of its grasps
@@ -722,7 +756,7 @@ def audit_scores(
     log.info("scores of %s: %d grasps (%d probes), %d differ", gf.name, batch.count, batch.count - given, differ.size)  # fmt: skip
     return ScoreAudit(
         name=gf.name, source=gf.source, friction=F, user=user, exact=exact, min_mu=mm,
-        causes=tuple(causes), model=model, parameters=parameters,
+        causes=tuple(causes), in_model=in_model, model=model, parameters=parameters,
         errors=int(raised[:given].sum()), given=given, batch=batch,
     )  # fmt: skip
 

@@ -36,6 +36,7 @@ import time
 from collections import Counter
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from collections.abc import Callable, Sequence
 from typing import Any, TypeGuard
 
 from dualgrasp import __version__
@@ -44,7 +45,7 @@ from dualgrasp._store import RecordSchema, RecordStore
 from dualgrasp.config import MESH_GRASPS, MESH_MAX_RECORD_BYTES, MESH_SEED, cap_workers
 from dualgrasp.errors import DualGraspError, InputError
 
-__all__ = ["AuditSpec", "AuditRun", "SCHEMA", "run_audit", "run_task", "load_records", "task_name", "results_store"]  # fmt: skip
+__all__ = ["AuditSpec", "AuditRun", "SCHEMA", "Task", "run_audit", "run_task", "run_tasks", "load_records", "task_name", "results_store", "object_identity", "object_seed", "object_key"]  # fmt: skip
 
 RECORD_FORMAT = "dualgrasp-mesh-record/1"
 INDEX_FORMAT = "dualgrasp-mesh-index/1"
@@ -74,19 +75,19 @@ class AuditRun:
     seconds: float
 
 
-def _key(obj: str) -> str:
+def object_key(obj: str) -> str:
     p = Path(obj)
     return "-".join(p.parts[-2:]).replace(" ", "_") if p.suffix else obj
 
 
 def task_name(obj: str, deg: float) -> str:
     """A readable name of one task (object and angle), for messages and the index."""
-    return f"{_key(obj)}--{deg:.4f}"
+    return f"{object_key(obj)}--{deg:.4f}"
 
 
-def _object_seed(obj: str, seed: int) -> int:
+def object_seed(obj: str, seed: int) -> int:
     # The same grasps at every angle, different ones per object, from the user's seed.
-    h = hashlib.sha256(f"{_key(obj)}:{seed}".encode()).digest()
+    h = hashlib.sha256(f"{object_key(obj)}:{seed}".encode()).digest()
     return int.from_bytes(h[:4], "little")
 
 
@@ -142,7 +143,7 @@ def results_store(out: str | Path) -> RecordStore:
     return RecordStore(out, SCHEMA)
 
 
-def _identity(obj: str) -> dict[str, str]:
+def object_identity(obj: str) -> dict[str, str]:
     """What a task's key hashes for its object: a file by its content, a built-in by name."""
     from .load import BUILTIN_MESHES
 
@@ -152,7 +153,7 @@ def _identity(obj: str) -> dict[str, str]:
         digest = file_digest(obj) if Path(obj).is_file() else ""
     except OSError:
         digest = ""  # the task records the error
-    return {"spec": obj, "kind": "file", "name": _key(obj), "sha256": digest}
+    return {"spec": obj, "kind": "file", "name": object_key(obj), "sha256": digest}
 
 
 def _params(spec: AuditSpec, deg: float) -> dict[str, Any]:
@@ -167,7 +168,7 @@ def _params(spec: AuditSpec, deg: float) -> dict[str, Any]:
 def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identity: dict[str, str] | None = None) -> dict[str, Any]:  # fmt: skip
     """Analyse one object at one half-angle; the record (never raises for a bad mesh).
 
-    ``identity`` is the object's as the audit computed it (:func:`_identity`); a mesh file
+    ``identity`` is the object's as the audit computed it (:func:`object_identity`); a mesh file
     whose content changed since is an error record, not a record under the old key.
     """
     from .analysis import decide, grasp_geometry
@@ -175,16 +176,16 @@ def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identit
     from .sampling import mixed_grasps
 
     start = time.perf_counter()
-    ident = identity or _identity(obj)
+    ident = identity or object_identity(obj)
     record: dict[str, Any] = SCHEMA.new_record(ident, {"half_angle_deg": deg, "grasps": grasps, "seed": seed, "normals": normals}, __version__)  # fmt: skip
-    record.update(object=obj, object_key=_key(obj), half_angle_deg=deg, normals=normals)
+    record.update(object=obj, object_key=object_key(obj), half_angle_deg=deg, normals=normals)
     try:
         mesh = load_mesh(obj)
-        if ident["kind"] == "file" and _identity(obj)["sha256"] != ident["sha256"]:
+        if ident["kind"] == "file" and object_identity(obj)["sha256"] != ident["sha256"]:
             raise InputError(f"{obj}: the file changed while the audit ran; run the audit again")
         # Antipodal axes drawn in the widest cone audited (mu = 0.8 here) so one grasp set
         # serves every angle.
-        g = mixed_grasps(mesh, grasps, cone=math.atan(0.8), seed=_object_seed(obj, seed))
+        g = mixed_grasps(mesh, grasps, cone=math.atan(0.8), seed=object_seed(obj, seed))
         geom = grasp_geometry(mesh, g, normals=normals)
         r = decide(geom, deg)
     except DualGraspError as exc:
@@ -215,8 +216,8 @@ def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identit
     return record
 
 
-def _write(store: RecordStore, obj: str, deg: float, spec: AuditSpec, identity: dict[str, str]) -> bool:  # fmt: skip
-    rec = run_task(obj, deg, spec.grasps, spec.seed, spec.normals, identity)
+def _write(store: RecordStore, task: Callable[..., dict[str, Any]], args: tuple[Any, ...]) -> bool:  # fmt: skip
+    rec = task(*args)
     store.write(rec)
     return rec["status"] == "ok"
 
@@ -227,24 +228,75 @@ def _spec_dict(spec: AuditSpec) -> dict[str, Any]:
     return want
 
 
-def _index(spec: AuditSpec, tasks: list[tuple[str, float, dict[str, str], str]], status: dict[str, str | None], finished: bool) -> dict[str, Any]:  # fmt: skip
-    return {
-        "format": INDEX_FORMAT,
-        "version": __version__,
-        "spec": _spec_dict(spec),
-        "params": {"grasps": spec.grasps, "seed": spec.seed, "normals": spec.normals},
-        "finished": finished,
-        "tasks": [
-            {
-                "key": key,
-                "input": task_name(obj, deg),
-                "object": obj,
-                "half_angle_deg": deg,
-                "status": status.get(key),
+@dataclass(frozen=True)
+class Task:
+    """One task of a resumable object-set run: its record key, its entry in the index, and
+    the module-level function and arguments that make its record (picklable for Dask)."""
+
+    key: str
+    entry: dict[str, Any]
+    run: Callable[..., dict[str, Any]]
+    args: tuple[Any, ...]
+
+
+def run_tasks(store: RecordStore, spec: dict[str, Any], params: dict[str, Any], tasks: Sequence[Task], *, scheduler: str = "processes", workers: int | None = None) -> AuditRun:  # fmt: skip
+    """Run every task without a trusted record in ``store``, on Dask, and keep the index.
+
+    The one driver of the object-set runs (the mesh audit, the mesh score audit): the store's
+    lock, a spec that must match the directory's, damaged records redone, the index written
+    before and after.
+    """
+    import dask
+
+    store.create()
+    start = time.perf_counter()
+    noun = store.schema.noun
+    with store.lock():
+        try:
+            have = store.load_index()
+        except InputError as exc:
+            logger.warning("%s; it is rewritten", exc)
+            have = None
+        if have is not None and have.get("spec") != spec:
+            raise InputError(f"{store.root}: holds the results of another {noun} (its spec differs); use another --out")  # fmt: skip
+        store.remove_stale_temporaries(older_than_s=0.0)
+        status: dict[str, str | None] = {}
+        todo = []
+        for t in tasks:
+            rec, problem = store.check(t.key)
+            if rec is not None:
+                status[t.key] = rec["status"]
+                continue
+            if problem:
+                logger.warning("%s: damaged record (%s); redoing it", store.path(t.key), problem)
+            todo.append(t)
+        skipped = len(tasks) - len(todo)
+
+        def index(finished: bool) -> dict[str, Any]:
+            return {
+                "format": store.schema.index_format, "version": __version__, "spec": spec,
+                "params": params, "finished": finished,
+                "tasks": [{"key": t.key, **t.entry, "status": status.get(t.key)} for t in tasks],
             }  # fmt: skip
-            for obj, deg, _, key in tasks
-        ],
-    }
+
+        store.write_index(index(finished=False))
+        jobs = [dask.delayed(_write)(store, t.run, t.args) for t in todo]
+        if jobs:
+            if scheduler in ("processes", "threads", "sync"):
+                n = None if workers is None else cap_workers(workers)
+                dask.compute(*jobs, scheduler=scheduler, num_workers=n)
+            else:
+                from distributed import Client
+
+                with Client(scheduler) as client:
+                    dask.compute(*jobs, scheduler=client.get)
+        failed = 0
+        for t in tasks:
+            rec, _problem = store.check(t.key)
+            status[t.key] = None if rec is None else rec["status"]
+            failed += rec is None or rec["status"] != "ok"
+        store.write_index(index(finished=True))
+    return AuditRun(len(tasks), len(tasks), skipped, failed, time.perf_counter() - start)
 
 
 def run_audit(spec: AuditSpec, out: str | Path, *, scheduler: str = "processes", workers: int | None = None) -> AuditRun:  # fmt: skip
@@ -265,54 +317,15 @@ def run_audit(spec: AuditSpec, out: str | Path, *, scheduler: str = "processes",
         ``out`` is not a mesh audit's results directory, holds another spec's, or another
         mesh audit is writing to it.
     """
-    import dask
-
-    store = results_store(out)
-    store.create()
-    start = time.perf_counter()
-    with store.lock():
-        try:
-            have = store.load_index()
-        except InputError as exc:
-            logger.warning("%s; it is rewritten", exc)
-            have = None
-        if have is not None and have.get("spec") != _spec_dict(spec):
-            raise InputError(f"{store.root}: holds the results of another mesh audit (its spec differs); use another --out")  # fmt: skip
-        store.remove_stale_temporaries(older_than_s=0.0)
-        tasks = []
-        for obj in spec.objects:
-            ident = _identity(obj)
-            for deg in spec.half_angles:
-                tasks.append((obj, deg, ident, SCHEMA.key_of(ident, _params(spec, deg), __version__)))  # fmt: skip
-        status: dict[str, str | None] = {}
-        todo = []
-        for obj, deg, ident, key in tasks:
-            rec, problem = store.check(key)
-            if rec is not None:
-                status[key] = rec["status"]
-                continue
-            if problem:
-                logger.warning("%s: damaged record (%s); redoing it", store.path(key), problem)
-            todo.append((obj, deg, ident))
-        skipped = len(tasks) - len(todo)
-        store.write_index(_index(spec, tasks, status, finished=False))
-        jobs = [dask.delayed(_write)(store, o, d, spec, i) for o, d, i in todo]
-        if jobs:
-            if scheduler in ("processes", "threads", "sync"):
-                n = None if workers is None else cap_workers(workers)
-                dask.compute(*jobs, scheduler=scheduler, num_workers=n)
-            else:
-                from distributed import Client
-
-                with Client(scheduler) as client:
-                    dask.compute(*jobs, scheduler=client.get)
-        failed = 0
-        for _obj, _deg, _ident, key in tasks:
-            rec, _problem = store.check(key)
-            status[key] = None if rec is None else rec["status"]
-            failed += rec is None or rec["status"] != "ok"
-        store.write_index(_index(spec, tasks, status, finished=True))
-    return AuditRun(len(tasks), len(tasks), skipped, failed, time.perf_counter() - start)
+    tasks = []
+    for obj in spec.objects:
+        ident = object_identity(obj)
+        for deg in spec.half_angles:
+            key = SCHEMA.key_of(ident, _params(spec, deg), __version__)
+            entry = {"input": task_name(obj, deg), "object": obj, "half_angle_deg": deg}
+            tasks.append(Task(key, entry, run_task, (obj, deg, spec.grasps, spec.seed, spec.normals, ident)))  # fmt: skip
+    params = {"grasps": spec.grasps, "seed": spec.seed, "normals": spec.normals}
+    return run_tasks(results_store(out), _spec_dict(spec), params, tasks, scheduler=scheduler, workers=workers)  # fmt: skip
 
 
 def load_records(out: str | Path) -> list[dict[str, Any]]:
