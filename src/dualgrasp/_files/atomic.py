@@ -37,8 +37,9 @@ REPORT_KINDS = frozenset({"report"})
 RESULTS_ENTRIES: dict[str, frozenset[str]] = {
     "audit": frozenset({"tasks", "index.json", ".lock", MARKER}),
     "mesh-audit": frozenset({"tasks", "index.json", ".lock", MARKER}),
+    "mesh-scores": frozenset({"tasks", "index.json", ".lock", MARKER}),
 }
-_KIND_NAMES = {"audit": "an audit's results", "mesh-audit": "a mesh audit's results", "report": "a report", "staging": "a report being written", "replaced": "a replaced report"}  # fmt: skip
+_KIND_NAMES = {"audit": "an audit's results", "mesh-audit": "a mesh audit's results", "mesh-scores": "a mesh score audit's results", "report": "a report", "staging": "a report being written", "replaced": "a replaced report"}  # fmt: skip
 #: Bounds of the manifest check (:data:`dualgrasp.config.OUTPUT_MAX_FILES`, ...).
 MAX_OUTPUT_FILES = OUTPUT_MAX_FILES
 MAX_MARKER_BYTES = OUTPUT_MAX_MARKER_BYTES

@@ -8,6 +8,7 @@ Sub-commands::
     dualgrasp mesh report MESH (--angle DEG | --mu MU)... --out DIR [--force] [--grasps N | --grasp-file F]
     dualgrasp mesh audit SET... (--angle DEG | --mu MU)... --out RESULTS [--grasps N] [--objects K] [--workers K] [--scheduler S]
     dualgrasp mesh report --from RESULTS --out DIR [--force]
+    dualgrasp mesh scores SET... (--graspnet PATH | --dexnet PATH | --method SPEC)... --out RESULTS [--report DIR] [--grasps N] [--objects K]
 
 Every output goes through the project's one guarded path (dualgrasp._files): checked before
 any work, written atomically, a previous report replaced only when it holds exactly the files
@@ -50,6 +51,12 @@ seed_value = int_in(0)
 
 #: --sampling-mu: a finite friction coefficient >= 0
 sampling_mu = number_in(0.0)
+
+
+def _friction_list(text: str) -> tuple[float, ...]:
+    from dualgrasp.cli.score import friction_list
+
+    return friction_list(text)
 
 
 def _mesh_arg(p: argparse.ArgumentParser) -> None:
@@ -119,6 +126,28 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument("--out", required=True, metavar="RESULTS", help="results directory (re-run to resume)")  # fmt: skip
     add_exit_zero_option(q)
     q.set_defaults(run=run_audit)
+
+    q = msub.add_parser("scores", help="an object set's benchmark scores against the exact scores, one Dask task per object, resumable")  # fmt: skip
+    q.add_argument("sets", metavar="SET", nargs="+", help="a directory, a mesh file, or pybullet:random_urdfs / pybullet:objects")  # fmt: skip
+    q.add_argument("--graspnet", action="append", default=[], metavar="PATH", help="a graspnetAPI checkout (or its quality.py) to score with (repeatable)")  # fmt: skip
+    q.add_argument("--dexnet", action="append", default=[], metavar="PATH", help="a Dex-Net checkout (or its quality.py) to score with (repeatable)")  # fmt: skip
+    q.add_argument("--graspnet-qp", action="append", default=[], metavar="PATH", help="a graspnetAPI checkout: its grasp_quality with force_closure_qp (needs cvxopt; repeatable)")  # fmt: skip
+    q.add_argument("--dexnet-qp", action="append", default=[], metavar="PATH", help="a Dex-Net checkout: its grasp_quality with force_closure_qp (needs cvxopt; repeatable)")  # fmt: skip
+    q.add_argument("--soft-fingers", type=int, choices=(0, 1), default=1, help="the QP's soft_fingers (default 1, as their configurations)")  # fmt: skip
+    q.add_argument("--method", action="append", default=[], metavar="SPEC", help="your closure test, module:function, f(points, normals, mu) (repeatable)")  # fmt: skip
+    q.add_argument("--friction", type=_friction_list, default=None, metavar="LIST", help="the friction list, in the order tried (default GraspNet's 1.2,1,0.8,0.6,0.4,0.2)")  # fmt: skip
+    q.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"antipodal grasps sampled per object (default {MESH_GRASPS})")  # fmt: skip
+    q.add_argument("--sampling-mu", type=sampling_mu, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
+    q.add_argument("--objects", type=positive_int, metavar="K", help="the first K objects of each set")  # fmt: skip
+    q.add_argument("--seed", type=seed_value, default=MESH_SEED)
+    q.add_argument("--normals", choices=("face", "vertex"), default="face")
+    q.add_argument("--workers", type=positive_int, metavar="K", help="worker processes (default: the cores)")  # fmt: skip
+    q.add_argument("--scheduler", default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
+    q.add_argument("--out", required=True, metavar="RESULTS", help="results directory (re-run to resume)")  # fmt: skip
+    q.add_argument("--report", metavar="DIR", help="also write the research comparison report here (replaced atomically)")  # fmt: skip
+    add_force_option(q)
+    add_exit_zero_option(q)
+    q.set_defaults(run=run_scores)
 
 
 def run_info(args: argparse.Namespace) -> int:
@@ -299,3 +328,60 @@ def run_audit(args: argparse.Namespace) -> int:
     if r.failed:
         problems.append(f"{r.failed} tasks failed (their records hold the error)")
     return findings_status("mesh audit", problems, args.exit_zero)
+
+
+def run_scores(args: argparse.Namespace) -> int:
+    from dualgrasp._files import check_output_dir
+    from dualgrasp.config import GRASPNET_FRICTION
+    from dualgrasp.diagnosis.gate import problems
+    from dualgrasp.diagnosis.scores import audit_probes
+    from dualgrasp.errors import InputError
+    from dualgrasp.mesh.objects import resolve_set
+    from dualgrasp.mesh.scores import ScoreSpec, load_score_records, load_scorer
+    from dualgrasp.mesh.scores import run_scores as run
+    from dualgrasp.report.provenance import command_line
+    from dualgrasp.report.scores import write_score_report
+
+    scorers = tuple(f"{kind}={p}" for kind, paths in (("graspnet", args.graspnet), ("dexnet", args.dexnet), ("graspnet-qp", args.graspnet_qp), ("dexnet-qp", args.dexnet_qp), ("method", args.method)) for p in paths)  # fmt: skip
+    if not scorers:
+        raise InputError("give a scorer: --graspnet PATH, --dexnet PATH, --graspnet-qp PATH, --dexnet-qp PATH or --method SPEC")  # fmt: skip
+    # RESULTS (and the report): new, empty or ours; writable, with room; before any mesh loads
+    check_output_dir(args.out, kind="mesh-scores", inputs=args.sets)
+    if args.report:
+        check_output_dir(args.report, inputs=args.sets, force=args.force)
+    functions = {s: load_scorer(s, soft_fingers=args.soft_fingers) for s in scorers}  # a bad checkout: one line, first
+    workers = workers_from(args, "mesh scores")
+    objects: list[str] = []
+    for spec in args.sets:
+        objects += [str(p) for p in resolve_set(spec, limit=args.objects)]
+    friction = args.friction or GRASPNET_FRICTION
+    spec = ScoreSpec(tuple(objects), scorers, friction, args.grasps, args.seed, args.normals, args.sampling_mu, soft_fingers=args.soft_fingers)  # fmt: skip
+    r = run(spec, args.out, scheduler=args.scheduler, workers=workers)
+    recs = [x for x in load_score_records(args.out) if x["object"] in set(objects)]
+    probes = {s: audit_probes(f, friction=friction) for s, f in functions.items()}
+    out = []
+    for s in scorers:
+        d = n = u = 0
+        for x in recs:
+            if x.get("status") != "ok":
+                continue
+            sc = x["scorers"][s]
+            for a, b, c in zip(sc["score"], sc["exact"], sc["causes"], strict=True):
+                if a is not None and b is not None:
+                    n += 1
+                    d += a != b
+                    u += c == ["unexplained"]
+        out.append((s, n, d, u))
+    print(f"{r.tasks} objects: {r.done - r.skipped} run, {r.skipped} done before, {r.failed} failed, {r.seconds:.1f} s")  # fmt: skip
+    found = []
+    for (s, n, d, u), f in zip(out, probes.values(), strict=True):
+        print(f"  {s}: {d:,} of {n:,} scores differ from the exact ones ({100 * d / max(n, 1):.2f}%), unexplained {u:,}; probes: {f.finding().headline()}")  # fmt: skip
+        if d or u:
+            found.append(f"{s}: {d:,} scores differ ({u:,} unexplained)")
+        found += problems([f.finding()])
+    if args.report:
+        write_score_report(args.report, recs, probes, friction=friction, force=args.force, results=args.out, command=command_line(), settings={"grasps": args.grasps, "sampling_mu": args.sampling_mu, "seed": args.seed, "normals": args.normals})  # fmt: skip
+        print(f"  report: {args.report}")
+    if r.failed:
+        found.append(f"{r.failed} objects failed (their records hold the error)")
+    return findings_status("mesh scores", found, args.exit_zero)

@@ -61,6 +61,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     who.add_argument("--graspnet", metavar="PATH", help="a graspnetAPI checkout (or its quality.py): its PointGraspMetrics3D.force_closure")  # fmt: skip
     who.add_argument("--dexnet", metavar="PATH", help="a Dex-Net checkout (or its quality.py): its PointGraspMetrics3D.force_closure")  # fmt: skip
+    who.add_argument("--graspnet-qp", metavar="PATH", help="a graspnetAPI checkout: its grasp_quality with force_closure_qp (needs cvxopt)")  # fmt: skip
+    who.add_argument("--dexnet-qp", metavar="PATH", help="a Dex-Net checkout: its grasp_quality with force_closure_qp (needs cvxopt)")  # fmt: skip
+    p.add_argument("--soft-fingers", type=int, choices=(0, 1), default=1, help="the QP's soft_fingers (default 1, as GraspNet's and Dex-Net's configurations)")  # fmt: skip
     p.add_argument(
         "--friction", type=friction_list, default=GRASPNET_FRICTION, metavar="LIST",
         help="the friction list, in the order tried (default GraspNet's: "
@@ -85,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
     from dualgrasp.errors import InputError
     from dualgrasp.grasps.io import read_grasps
     from dualgrasp.grasps.min_mu import min_mu
-    from dualgrasp.methods.checkouts import checkout_function
+    from dualgrasp.mesh.scores import load_scorer
     from dualgrasp.methods.grasp_external import load_grasp_function
 
     if args.limit is not None and args.limit < 1:
@@ -94,8 +97,8 @@ def run(args: argparse.Namespace) -> int:
     if args.method is not None:
         fn = load_grasp_function(args.method)
     else:
-        kind = "graspnet" if args.graspnet is not None else "dexnet"
-        fn = checkout_function(args.graspnet or args.dexnet, kind)
+        kind, path = next((k, v) for k, v in (("graspnet", args.graspnet), ("dexnet", args.dexnet), ("graspnet-qp", args.graspnet_qp), ("dexnet-qp", args.dexnet_qp)) if v is not None)  # fmt: skip
+        fn = load_scorer(f"{kind}={path}", soft_fingers=args.soft_fingers)
     # the scores do not depend on the file's mu: read with a placeholder
     batch = read_grasps(args.grasps, mu=1.0, contact=args.contact, mu_from="file", lenient=args.lenient, default_contact=SCORE_CONTACT)  # fmt: skip
     if args.gamma is not None:

@@ -430,7 +430,7 @@ class ScoreAudit:
     parameters : dict
         The parameter of each parametrised slip named (``pyramid-k``, ``torsion-model``).
     errors : int
-        Calls on which the user's function raised on the user's grasps (grasp x entry).
+        The user's grasps on which the user's function raised (at any entry).
     given : int
         The first ``given`` grasps are the user's; the rest are the designed probes
         (`score_probes`).
@@ -757,7 +757,7 @@ def _audit(gf: GraspFunction, batch: GraspBatch, mm: MinMu, truth: FloatArray, g
     return ScoreAudit(
         name=gf.name, source=gf.source, friction=F, user=user, exact=exact, min_mu=mm,
         causes=tuple(causes), in_model=in_model, model=model, parameters=parameters,
-        errors=int(raised[:given].sum()), given=given, batch=batch,
+        errors=int(np.count_nonzero(raised[:given])), given=given, batch=batch,
     )  # fmt: skip
 
 

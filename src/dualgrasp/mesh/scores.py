@@ -51,7 +51,7 @@ from dualgrasp.diagnosis.scores import audit_scores
 from dualgrasp.errors import DualGraspError, InputError
 from dualgrasp.grasps.min_mu import min_mu
 from dualgrasp.grasps.model import GraspBatch
-from dualgrasp.methods.checkouts import checkout_function
+from dualgrasp.methods.checkouts import checkout_function, checkout_qp_function
 from dualgrasp.methods.grasp_external import GraspFunction, load_grasp_function
 
 from .audit import AuditRun, Task, object_identity, object_key, object_seed, run_tasks
@@ -64,7 +64,9 @@ RECORD_FORMAT = "dualgrasp-mesh-scores-record/1"
 INDEX_FORMAT = "dualgrasp-mesh-scores-index/1"
 #: The antipodal sampler's cone (mu), as the mesh audit's.
 SAMPLING_MU = 0.8
-SCORER_KINDS = ("graspnet", "dexnet", "method")
+#: ``graspnet``/``dexnet``: the checkout's two-contact force_closure; ``-qp``: its
+#: grasp_quality with force_closure_qp (cvxopt); ``method``: the user's function.
+SCORER_KINDS = ("graspnet", "dexnet", "graspnet-qp", "dexnet-qp", "method")
 
 
 @dataclass(frozen=True)
@@ -79,10 +81,12 @@ class ScoreSpec:
     normals: str = "face"
     sampling_mu: float = SAMPLING_MU
     finger_radius: float = DEXNET_FINGER_RADIUS
+    soft_fingers: int = 1
 
 
-def load_scorer(spec: str) -> GraspFunction:
-    """``graspnet=PATH``, ``dexnet=PATH`` or ``method=SPEC`` as a grasp function.
+def load_scorer(spec: str, *, soft_fingers: int = 1) -> GraspFunction:
+    """``graspnet=PATH``, ``dexnet=PATH``, ``graspnet-qp=PATH``, ``dexnet-qp=PATH`` or
+    ``method=SPEC`` as a grasp function (``soft_fingers``: the QP's contact model).
 
     Examples
     --------
@@ -91,13 +95,15 @@ def load_scorer(spec: str) -> GraspFunction:
     >>> load_scorer("other=x")
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.InputError: scorer 'other=x': expected graspnet=PATH, dexnet=PATH or method=SPEC
+    dualgrasp.errors.InputError: scorer 'other=x': expected graspnet=PATH, dexnet=PATH, graspnet-qp=PATH, dexnet-qp=PATH or method=SPEC
     """
     kind, _, target = spec.partition("=")
     if kind not in SCORER_KINDS or not target:
-        raise InputError(f"scorer {spec!r}: expected graspnet=PATH, dexnet=PATH or method=SPEC")
+        raise InputError(f"scorer {spec!r}: expected graspnet=PATH, dexnet=PATH, graspnet-qp=PATH, dexnet-qp=PATH or method=SPEC")  # fmt: skip
     if kind == "method":
         return load_grasp_function(target)
+    if kind.endswith("-qp"):
+        return checkout_qp_function(target, kind[: -len("-qp")], soft_fingers=soft_fingers)
     return checkout_function(target, kind)
 
 
@@ -159,7 +165,7 @@ def run_score_task(obj: str, spec: ScoreSpec, identity: dict[str, str] | None = 
     record: dict[str, Any] = SCORE_SCHEMA.new_record(ident, _params(spec), __version__)
     record.update(object=obj, object_key=object_key(obj))
     try:
-        scorers = {s: load_scorer(s) for s in spec.scorers}
+        scorers = {s: load_scorer(s, soft_fingers=spec.soft_fingers) for s in spec.scorers}
         mesh = load_mesh(obj)
         if ident["kind"] == "file" and object_identity(obj)["sha256"] != ident["sha256"]:
             raise InputError(f"{obj}: the file changed while the audit ran; run the audit again")
@@ -213,7 +219,7 @@ def run_scores(spec: ScoreSpec, out: str | Path, *, scheduler: str = "processes"
         run's results, or another run is writing to it.
     """
     for s in spec.scorers:
-        load_scorer(s)  # a bad path or spec: one line, before any work
+        load_scorer(s, soft_fingers=spec.soft_fingers)  # a bad path or spec: one line, first
     tasks = []
     for obj in spec.objects:
         ident = object_identity(obj)

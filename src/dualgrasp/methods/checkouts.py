@@ -22,9 +22,12 @@ Examples
 from __future__ import annotations
 
 import builtins
+import contextlib
+import io
 import logging
 import subprocess
 import types
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,7 +38,7 @@ import numpy as np
 from dualgrasp.errors import InputError
 from dualgrasp.methods.grasp_external import GraspFunction
 
-__all__ = ["CHECKOUTS", "Checkout", "checkout_function", "load_checkout"]
+__all__ = ["CHECKOUTS", "QP_DEFAULTS", "Checkout", "checkout_function", "checkout_qp_function", "load_checkout", "run_file"]
 
 log = logging.getLogger(__name__)
 
@@ -49,13 +52,23 @@ CHECKOUTS: dict[str, str] = {
 METRICS_CLASS = "PointGraspMetrics3D"
 
 
+class _AbsentObject:
+    """An instance of a class the checkout imports from a missing package (``PointGrasp``,
+    ``GraspableObject3D``...): anything may be set on it."""
+
+
 class _Absent(types.ModuleType):
     """A module the checkout imports and this environment lacks: its attributes are more
-    placeholders, and calling one says which dependency is missing."""
+    placeholders (a class for a capitalised name, so that ``isinstance`` works against it),
+    and calling one says which dependency is missing."""
 
     def __getattr__(self, name: str) -> Any:
         if name.startswith("__"):
             raise AttributeError(name)
+        if name[:1].isupper():
+            cls = type(name, (_AbsentObject,), {"__module__": self.__name__})
+            object.__setattr__(self, name, cls)  # the same class on every import of it
+            return cls
         return _Absent(f"{self.__name__}.{name}")
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
@@ -90,6 +103,7 @@ class Checkout:
     file: Path
     commit: str | None
     metrics: Any
+    namespace: dict[str, Any]
 
     def describe(self) -> str:
         at = f" @ {self.commit}" if self.commit else ""
@@ -138,6 +152,17 @@ def load_checkout(path: str | Path, kind: str = "graspnet") -> Checkout:
         raise InputError(f"checkout kind must be one of {', '.join(CHECKOUTS)}; got {kind!r}")
     root = Path(path).expanduser()
     file = _quality_file(root, kind)
+    namespace = run_file(file, kind)
+    metrics = namespace.get(METRICS_CLASS)
+    if metrics is None or not callable(getattr(metrics, "force_closure", None)):
+        raise InputError(f"{file}: defines no {METRICS_CLASS}.force_closure")
+    commit = _commit(root if root.is_dir() else file.parent)
+    return Checkout(kind=kind, file=file, commit=commit, metrics=metrics, namespace=namespace)
+
+
+def run_file(file: Path, kind: str = "checkout") -> dict[str, Any]:
+    """Run one Python file of a checkout with placeholders for what it cannot import; its
+    module namespace."""
     try:
         source = file.read_text(encoding="utf-8")
         code = compile(source, str(file), "exec")
@@ -145,17 +170,27 @@ def load_checkout(path: str | Path, kind: str = "graspnet") -> Checkout:
         raise InputError(f"{file}: cannot be read as Python ({exc})") from None
     env = dict(vars(builtins))
     env["__import__"] = _importer(builtins.__import__)
-    module = types.ModuleType(f"_dualgrasp_checkout_{kind}")
+    module = types.ModuleType(f"_dualgrasp_checkout_{kind}_{file.stem}")
     module.__dict__.update({"__builtins__": env, "__file__": str(file), "__package__": ""})
     try:
         exec(code, module.__dict__)  # the user's own file, at the path they gave
-    except Exception as exc:
+    except Exception as exc:  # any failure of their module is one line
         raise InputError(f"{file}: running it failed: {type(exc).__name__}: {exc}") from None
-    metrics = module.__dict__.get(METRICS_CLASS)
-    if metrics is None or not callable(getattr(metrics, "force_closure", None)):
-        raise InputError(f"{file}: defines no {METRICS_CLASS}.force_closure")
-    commit = _commit(root if root.is_dir() else file.parent)
-    return Checkout(kind=kind, file=file, commit=commit, metrics=metrics)
+    return module.__dict__
+
+
+def _quietly(call: Callable[..., Any], *args: Any) -> Any:
+    """Call the checkout's code with its prints and warnings kept off the user's output
+    (their ``print('Force computation failed')`` would break a JSON on stdout): logged."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = call(*args)
+    for line in out.getvalue().splitlines():
+        log.debug("checkout printed: %s", line)
+    for w in caught:
+        log.debug("checkout warned: %s", w.message)
+    return result
 
 
 class _Contact:
@@ -201,10 +236,85 @@ def checkout_function(path: str | Path, kind: str = "graspnet", *, use_abs_value
         if P.shape[0] != 2:
             return None
         c1, c2 = _Contact(P[0], -N[0]), _Contact(P[1], -N[1])
-        return bool(test(c1, c2, float(mu), **extra))
+        return bool(_quietly(lambda: test(c1, c2, float(mu), **extra)))
 
     flag = "" if use_abs_value is None else f", use_abs_value={bool(use_abs_value)}"
     return GraspFunction(
         fn=force_closure, name=f"{kind}.force_closure",
         source=f"{co.describe()}: {METRICS_CLASS}.force_closure{flag}",
+    )  # fmt: skip
+
+
+#: The parameters of the QP force-closure test, as Dex-Net's test configuration and
+#: GraspNet's ``get_config`` give them (``finger_radius`` is ``grasp_matrix``'s default).
+QP_DEFAULTS: dict[str, Any] = {
+    "num_cone_faces": 8, "soft_fingers": 1, "quality_type": "quasi_static",
+    "all_contacts_required": 1, "check_approach": False, "torque_scaling": 0.01,
+    "wrench_norm_thresh": 0.001, "wrench_regularizer": 1e-10,
+}  # fmt: skip
+
+
+def checkout_qp_function(path: str | Path, kind: str = "dexnet", **params: Any) -> GraspFunction:
+    """The checkout's ``grasp_quality`` with ``quality_method = "force_closure_qp"``, as a
+    dualgrasp grasp function of any number of contacts.
+
+    Each call builds the checkout's own ``Contact3D`` objects (from its ``contacts.py``)
+    without their SDF: the point, the *outward* normal, and the approach direction (the
+    contacts' line, as two closing jaws; for n contacts, towards their centroid), on an
+    object whose moment arms are taken from the contacts' centroid (Dex-Net takes the
+    mesh's centre of mass, which the grasp alone does not give), handed over by the grasp's
+    ``close_fingers``. Then the checkout's own ``grasp_quality`` computes the cones, the torques, the grasp matrix and the QP (cvxopt,
+    which must be installed). ``params`` override `QP_DEFAULTS`.
+    """
+    co = load_checkout(path, kind)
+    ns = co.namespace
+    contacts = run_file(co.file.with_name("contacts.py"), kind)
+    contact_cls = contacts.get("Contact3D")
+    if contact_cls is None:
+        raise InputError(f"{co.file.with_name('contacts.py')}: defines no Contact3D")
+    config = {**QP_DEFAULTS, **params, "quality_method": "force_closure_qp"}
+    base = ns.get("GraspQualityConfig")
+    grasp_cls, object_cls = ns.get("PointGrasp"), ns.get("GraspableObject3D")
+    if not all(isinstance(c, type) for c in (base, grasp_cls, object_cls)):
+        raise InputError(f"{co.file}: its GraspQualityConfig, PointGrasp and GraspableObject3D are not classes here (placeholders expected)")  # fmt: skip
+
+    class Params(base):  # type: ignore[misc, valid-type]
+        def __init__(self, values: dict[str, Any]) -> None:
+            self.__dict__.update(values)
+
+        def keys(self) -> Any:
+            return self.__dict__.keys()
+
+    class _Surface:
+        def transform_pt_obj_to_grid(self, p: Any, direction: bool = False) -> Any:
+            return p
+
+        def on_surface(self, p: Any) -> tuple[bool, float]:
+            return True, 0.0
+
+    def force_closure_qp(points: Any, normals: Any, mu: float) -> bool:
+        P = np.asarray(points, dtype=float)
+        N = np.asarray(normals, dtype=float)
+        obj = object_cls()
+        obj.sdf = _Surface()
+        centre = P.mean(axis=0)
+        obj.moment_arm = lambda x: x - centre
+        cs = []
+        for i in range(len(P)):
+            c = contact_cls.__new__(contact_cls)  # without __init__: it reads the SDF
+            toward = (P[1 - i] if len(P) == 2 else centre) - P[i]
+            c.__dict__.update(
+                graspable_=obj, point_=P[i], in_direction_=toward / np.linalg.norm(toward),
+                friction_cone_=None, normal_=-N[i], surface_info_=None,
+            )  # fmt: skip
+            cs.append(c)
+        grasp = grasp_cls()
+        grasp.close_fingers = lambda *a, **k: (True, cs)  # the jaws touch where we say
+        q = _quietly(co.metrics.grasp_quality, grasp, obj, Params({**config, "friction_coef": float(mu)}))  # fmt: skip
+        return bool(q)
+
+    shown = ", ".join(f"{k}={v}" for k, v in sorted(config.items()) if k != "quality_type")
+    return GraspFunction(
+        fn=force_closure_qp, name=f"{kind}.force_closure_qp",
+        source=f"{co.describe()}: {METRICS_CLASS}.grasp_quality ({shown})",
     )  # fmt: skip
