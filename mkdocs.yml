@@ -66,6 +66,7 @@ nav:
       - Auditing your code: guide/auditing-your-code.md
       - n-contact grasps: guide/grasps.md
       - Meshes: guide/meshes.md
+      - Benchmark scores: guide/scores.md
       - Comparison of measures: guide/compare.md
       - Auditing many shapes: guide/audit.md
       - Verification campaign: guide/verify.md

@@ -347,3 +347,95 @@ def test_cli_refuses_bad_input_in_one_line(jaw_file, tmp_path):
         r.returncode == 2
         and "one of the arguments --method --graspnet --dexnet is required" in r.stderr
     )
+
+
+# ---- the QP of a checkout ---------------------------------------------------------------
+QP_QUALITY = """
+import numpy as np
+from dexnet.grasping import PointGrasp, GraspableObject3D, GraspQualityConfig   # absent here
+
+class PointGraspMetrics3D:
+    @staticmethod
+    def force_closure(c1, c2, friction_coef, use_abs_value=True):
+        return 0
+
+    @staticmethod
+    def grasp_quality(grasp, obj, params, vis=False):
+        if not isinstance(grasp, PointGrasp) or not isinstance(params, GraspQualityConfig):
+            raise ValueError("wrong types")
+        found, contacts = grasp.close_fingers(obj)
+        print("noise on stdout")                 # must not reach the user's output
+        total = np.zeros(3)
+        for c in contacts:
+            ok, cone, normal = c.friction_cone(params.num_cone_faces, params.friction_coef)
+            ok2, torques = c.torques(cone)
+            total += -normal
+        # a stand-in for the QP: closure iff the inward normals cancel and mu > 0.5
+        return int(np.linalg.norm(total) < 1e-9 and params.friction_coef > 0.5 and 'torque_scaling' in params.keys())
+"""
+
+QP_CONTACTS = """
+import numpy as np
+import IPython_not_here
+
+class Contact3D:
+    def __init__(self, graspable, contact_point, in_direction=None):
+        raise RuntimeError("needs an SDF")
+
+    def friction_cone(self, num_cone_faces=8, friction_coef=0.5):
+        return True, np.tile(-self.normal_[:, None], (1, num_cone_faces)), self.normal_
+
+    def torques(self, forces):
+        arm = self.graspable_.moment_arm(self.point_)
+        return True, np.cross(arm, forces.T).T
+"""
+
+
+def test_the_qp_of_a_checkout_runs_on_its_own_contacts(tmp_path, capsys):
+    from dualgrasp.methods.checkouts import checkout_qp_function
+
+    d = tmp_path / "src" / "dexnet" / "grasping"
+    d.mkdir(parents=True)
+    (d / "quality.py").write_text(textwrap.dedent(QP_QUALITY))
+    (d / "contacts.py").write_text(textwrap.dedent(QP_CONTACTS))
+    gf = checkout_qp_function(tmp_path, "dexnet")
+    assert "force_closure_qp" in gf.source and "wrench_norm_thresh=0.001" in gf.source
+    pts, nrm = [[0, 0, 0], [1, 0, 0]], [[1, 0, 0], [-1, 0, 0]]
+    assert gf.fn(pts, nrm, 0.6) is True and gf.fn(pts, nrm, 0.4) is False
+    assert gf.fn(pts, [[1, 0, 0], [0, 1, 0]], 0.6) is False
+    assert "noise" not in capsys.readouterr().out
+
+
+# ---- an object set ----------------------------------------------------------------------
+def test_mesh_scores_resume_and_report(tmp_path):
+    pytest.importorskip("trimesh")
+    from dualgrasp.diagnosis.scores import audit_probes
+    from dualgrasp.mesh.scores import ScoreSpec, load_score_records, run_scores
+    from dualgrasp.report.scores import write_score_report
+
+    spec = ScoreSpec(objects=("box", "cylinder"), scorers=("method=examples.flawed.antipodal:line_test_abs",), grasps=12)  # fmt: skip
+    out = tmp_path / "res"
+    first = run_scores(spec, out, scheduler="sync")
+    again = run_scores(spec, out, scheduler="sync")
+    assert (first.done, first.skipped, again.skipped) == (2, 0, 2)
+    recs = load_score_records(out)
+    assert [r["status"] for r in recs] == ["ok", "ok"] and all(r["grasps"] > 0 for r in recs)
+    probes = {spec.scorers[0]: audit_probes(antipodal.line_test_abs)}
+    s = write_score_report(tmp_path / "rep", recs, probes, friction=F, results=str(out), reproducible=True)  # fmt: skip
+    assert s["scorers"][spec.scorers[0]]["probes"]["patterns"] == {"sign-blind": len(F)}
+    md = (tmp_path / "rep" / "report.md").read_text()
+    assert md.index("## Key findings") < md.index("## How to read") < md.index("## Glossary")
+    assert "sign-blind" in md and (tmp_path / "rep" / "figures" / "score-differences.svg").is_file()
+
+
+def test_the_pytest_helper_names_the_slip_and_passes_an_allowed_one():
+    from dualgrasp.testing import ScoresDiffer, assert_scores_exact
+
+    b = _jaws(30)
+    with pytest.raises(ScoresDiffer, match="antipodal-only, with sign-blind") as err:
+        assert_scores_exact(antipodal.line_test_abs, b)
+    assert err.value.audit.finding().disagreements > 0
+    a = assert_scores_exact(antipodal.line_test_abs, b, allow=["antipodal-only", "sign-blind"])
+    assert a.named() == ("antipodal-only", "sign-blind")
+    plane = random_grasps(40, dim=2, n_min=2, n_max=2, seed=4, mu_range=(0.2, 1.0))
+    assert not assert_scores_exact(antipodal.line_test, plane).differs.any()

@@ -34,4 +34,17 @@ n-contact grasps (``f(points (n, d), normals (n, d), mu)``; audit with ``dualgra
 - ``missing_atan``, ``mu_not_squared``, ``half_angle_as_full``: ``grasp_force_closure``, the
   same friction slips for n contacts (``missing-atan``, ...);
 - ``correct.grasp_force_closure``: correct in 2-D (the cone is its two edges).
+
+Benchmark scorers (``dualgrasp score --grasps FILE --method ...``; docs/guide/scores.md):
+
+- ``antipodal.line_test``: the two-contact line test, correct as a line test
+  (``antipodal-only`` on soft 3-D jaws; exact in the plane);
+- ``antipodal.line_test_abs``: with ``|n . d|`` (``antipodal-only`` + ``sign-blind``);
+- ``antipodal.line_test_closed``: with the cone's edge inside (``antipodal-only`` +
+  ``closed-cone``);
+- ``graspnet_style.PointGraspMetrics3D``: the pattern of graspnetAPI's and Dex-Net's
+  ``force_closure`` in their calling convention, loaded as a checkout file
+  (``--graspnet examples/flawed/graspnet_style.py``: the three slips at once);
+- ``torsion_model.force_closure``: soft fingers with the torsion limit pi r^2 mu, r = 0.2
+  (``torsion-model``, ``--finger-radius 0.2``).
 """

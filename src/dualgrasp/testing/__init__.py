@@ -51,6 +51,8 @@ __all__ = [
     "GraspsDisagree",
     "assert_methods_agree",
     "assert_grasps_agree",
+    "ScoresDiffer",
+    "assert_scores_exact",
     "format_disagreements",
     "format_findings",
     "convex_polygons",
@@ -65,7 +67,7 @@ __all__ = [
     "contact_pairs",
 ]
 
-_STRATEGIES = frozenset(__all__[6:])
+_STRATEGIES = frozenset(__all__[__all__.index("convex_polygons") :])
 
 
 class MethodsDisagree(AssertionError):
@@ -339,6 +341,80 @@ def assert_grasps_agree(
                 )
         raise GraspsDisagree("\n".join(parts), cc, failing_findings)
     return cc
+
+
+class ScoresDiffer(AssertionError):
+    """Raised by :func:`assert_scores_exact`; ``audit`` holds the full
+    :class:`~dualgrasp.diagnosis.scores.ScoreAudit`."""
+
+    def __init__(self, message: str, audit: Any) -> None:
+        super().__init__(message)
+        self.audit = audit
+
+
+def assert_scores_exact(
+    scorer: Any,
+    grasps: Any,
+    *,
+    friction: Sequence[float] | None = None,
+    contact: str | None = None,
+    probes: bool = True,
+    allow: str | Sequence[str] | None = None,
+) -> Any:
+    """Your benchmark scorer's friction-list scores equal the exact scores on every grasp
+    (and on the designed probes), or the failure names the slip.
+
+    Parameters
+    ----------
+    scorer : callable or specification
+        ``f(points (n, d), normals (n, d), mu) -> bool``, as for ``dualgrasp score --method``.
+    grasps : GraspBatch, str or Path
+        A batch or a grasp file.
+    friction : sequence of float, optional
+        The list (default GraspNet's).
+    contact : str, optional
+        The exact scores' contact model (default: the batch's; a file's, else soft in 3-D).
+    probes : bool
+        Also the designed probes (cone edges, spread and mixed grasps).
+    allow : str or list of str, optional
+        Slips accepted as known behaviour.
+
+    Returns
+    -------
+    ScoreAudit
+
+    Raises
+    ------
+    ScoresDiffer
+        An ``AssertionError`` naming the slips, the share they explain and example grasps.
+
+    Examples
+    --------
+    >>> from dualgrasp.grasps.model import GraspBatch
+    >>> b = GraspBatch.from_lists([[[0, 0], [1, 0]]], [[[1, 0], [-1, 0]]], mu=1.0)
+    >>> _ = assert_scores_exact(lambda p, n, mu: True, b, probes=False)  # mu* = 0: always yes
+    >>> try:
+    ...     assert_scores_exact(lambda p, n, mu: True, b)
+    ... except AssertionError as exc:
+    ...     print(str(exc).splitlines()[1].split(":")[1].strip())
+    unexplained disagreements
+    """
+    from dualgrasp.config import GRASPNET_FRICTION, SCORE_CONTACT
+    from dualgrasp.diagnosis.gate import judge
+    from dualgrasp.diagnosis.scores import audit_scores
+    from dualgrasp.grasps.io import read_grasps
+    from dualgrasp.grasps.model import GraspBatch
+
+    if isinstance(grasps, GraspBatch):
+        batch = grasps if contact is None else grasps.with_contact(contact)
+    else:
+        batch = read_grasps(str(grasps), mu=1.0, contact=contact, mu_from="file", default_contact=SCORE_CONTACT)  # fmt: skip
+    audit = audit_scores(scorer, batch, friction=friction or GRASPNET_FRICTION, probes=probes)
+    finding = judge([audit.finding()], allow)[0]
+    if finding.fails:
+        where = f"{batch.source or 'the grasps'} ({batch.count:,} grasps, {batch.contact} contacts)"
+        raise ScoresDiffer(format_findings([finding], where), audit)
+    return audit
 
 
 def __getattr__(name: str) -> Any:
