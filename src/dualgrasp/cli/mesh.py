@@ -349,7 +349,9 @@ def run_scores(args: argparse.Namespace) -> int:
     check_output_dir(args.out, kind="mesh-scores", inputs=args.sets)
     if args.report:
         check_output_dir(args.report, inputs=args.sets, force=args.force)
-    functions = {s: load_scorer(s, soft_fingers=args.soft_fingers) for s in scorers}  # a bad checkout: one line, first
+    functions = {
+        s: load_scorer(s, soft_fingers=args.soft_fingers) for s in scorers
+    }  # a bad checkout: one line, first
     workers = workers_from(args, "mesh scores")
     objects: list[str] = []
     for spec in args.sets:

@@ -38,7 +38,15 @@ import numpy as np
 from dualgrasp.errors import InputError
 from dualgrasp.methods.grasp_external import GraspFunction
 
-__all__ = ["CHECKOUTS", "QP_DEFAULTS", "Checkout", "checkout_function", "checkout_qp_function", "load_checkout", "run_file"]
+__all__ = [
+    "CHECKOUTS",
+    "QP_DEFAULTS",
+    "Checkout",
+    "checkout_function",
+    "checkout_qp_function",
+    "load_checkout",
+    "run_file",
+]
 
 log = logging.getLogger(__name__)
 
@@ -273,12 +281,13 @@ def checkout_qp_function(path: str | Path, kind: str = "dexnet", **params: Any) 
     if contact_cls is None:
         raise InputError(f"{co.file.with_name('contacts.py')}: defines no Contact3D")
     config = {**QP_DEFAULTS, **params, "quality_method": "force_closure_qp"}
-    base = ns.get("GraspQualityConfig")
-    grasp_cls, object_cls = ns.get("PointGrasp"), ns.get("GraspableObject3D")
+    base: Any = ns.get("GraspQualityConfig")
+    grasp_cls: Any = ns.get("PointGrasp")
+    object_cls: Any = ns.get("GraspableObject3D")
     if not all(isinstance(c, type) for c in (base, grasp_cls, object_cls)):
         raise InputError(f"{co.file}: its GraspQualityConfig, PointGrasp and GraspableObject3D are not classes here (placeholders expected)")  # fmt: skip
 
-    class Params(base):  # type: ignore[misc, valid-type]
+    class Params(base):  # the checkout's own (placeholder) config class: isinstance holds
         def __init__(self, values: dict[str, Any]) -> None:
             self.__dict__.update(values)
 

@@ -89,7 +89,7 @@ def score_set_summary(records: Sequence[Mapping[str, Any]], probes: Mapping[str,
             for s in c:
                 per[s] = per.get(s, 0) + 1
         per = {p: per[p] for p in SCORE_PATTERNS if p in per}
-        steps = score_steps(score[differ], exact[differ], F)
+        steps = score_steps(score[differ], exact[differ], list(friction))
         vals, counts = np.unique(steps, return_counts=True)
         unexplained = [
             {"object": where[g][0], "grasp": where[g][1], "score": float(score[g]), "exact": float(exact[g]),
@@ -207,7 +207,11 @@ def _figure_mu(records: Sequence[Mapping[str, Any]], summary: dict[str, Any]) ->
 
 def _short(name: str) -> str:
     kind, _, target = name.partition("=")
-    return f"{kind}: {Path(target).name}" if kind in ("graspnet", "dexnet") else target.rsplit(":", 1)[-1]
+    return (
+        f"{kind}: {Path(target).name}"
+        if kind in ("graspnet", "dexnet")
+        else target.rsplit(":", 1)[-1]
+    )
 
 
 def _pct(s: dict[str, Any], key: str = "differ_share") -> str:
@@ -229,7 +233,9 @@ def _findings(summary: dict[str, Any]) -> list[list[Any]]:
     q = summary["quantised"]
     if q["scored"]:
         out.append([f"Quantised (not a slip): the exact scores of {q['scored']:,} grasps lie above their mu* by a median {q['median_gap']:.3g} and at most {q['max_gap']:.3g}, the list's resolution."])  # fmt: skip
-    out.append([f"{summary['objects']} objects scored; {len(summary['errors'])} could not be read."])
+    out.append(
+        [f"{summary['objects']} objects scored; {len(summary['errors'])} could not be read."]
+    )
     return out
 
 
@@ -256,7 +262,10 @@ def write_score_report(
 
     summary = score_set_summary(records, probes, friction)
     methods = {
-        n: {"kind": "audited scorer", "description": f"{s['source'] or n}: its two-contact closure test scored by the friction-list rule"}  # fmt: skip
+        n: {
+            "kind": "audited scorer",
+            "description": f"{s['source'] or n}: its two-contact closure test scored by the friction-list rule",
+        }  # fmt: skip
         for n, s in summary["scorers"].items()
     }
     methods["exact"] = {"kind": "reference", "description": "exact force closure of two soft contacts (exact friction cones, torsion |m| <= gamma f_n, gamma = 0.1 rho): the smallest list entry above mu* (closed form or certified bisection on the SOCP)"}  # fmt: skip
@@ -272,9 +281,26 @@ def write_score_report(
         head, rows = _rows(summary)
         blocks: list[Any] = [
             ("h", 2, ["Scores against exact force closure"]),
-            ("p", [f"{summary['objects']} objects, {summary['sampled']:,} antipodal jaw grasps sampled, {summary['grasps']:,} with two contacts; friction list {', '.join(f'{x:g}' for x in summary['friction'])}."], ""),  # fmt: skip
-            ("table", head, rows, "set", "One row per scorer over every object: grasps whose two scores are both determined, those whose score differs (count, share and its 95% Wilson interval), and those by slip (a grasp with two slips counts in both; unexplained must be 0)."),  # fmt: skip
-            ("fig", share, "share of grasps whose score differs, by slip, per scorer", SCORE_CAPTIONS["share"]),  # fmt: skip
+            (
+                "p",
+                [
+                    f"{summary['objects']} objects, {summary['sampled']:,} antipodal jaw grasps sampled, {summary['grasps']:,} with two contacts; friction list {', '.join(f'{x:g}' for x in summary['friction'])}."
+                ],
+                "",
+            ),  # fmt: skip
+            (
+                "table",
+                head,
+                rows,
+                "set",
+                "One row per scorer over every object: grasps whose two scores are both determined, those whose score differs (count, share and its 95% Wilson interval), and those by slip (a grasp with two slips counts in both; unexplained must be 0).",
+            ),  # fmt: skip
+            (
+                "fig",
+                share,
+                "share of grasps whose score differs, by slip, per scorer",
+                SCORE_CAPTIONS["share"],
+            ),  # fmt: skip
             ("fig", steps, "differing grasps by list steps", SCORE_CAPTIONS["steps"]),
             ("fig", mus, "distribution of mu* with the list entries", SCORE_CAPTIONS["mu"]),
         ]
@@ -287,7 +313,11 @@ def write_score_report(
             lambda s: doc.findings_section(_findings(summary)),
             lambda s: doc.how_to_read_section(_READING),
             lambda s: blocks,
-            doc.make_glossary_section("Scorers and reference", "Slips", "A differing grasp gets the smallest set of the model's slips that reproduces its score."),  # fmt: skip
+            doc.make_glossary_section(
+                "Scorers and reference",
+                "Slips",
+                "A differing grasp gets the smallest set of the model's slips that reproduces its score.",
+            ),  # fmt: skip
             doc.provenance_section,
         )
         page = doc.document("dualgrasp score audit: benchmark scores vs exact force closure", summary, sections)  # fmt: skip
