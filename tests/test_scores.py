@@ -74,7 +74,7 @@ def test_rule_by_hand():
     assert score_steps([0.2, -1.0, 0.6], [0.6, 0.2, 0.6], F).tolist() == [-2, 6, 0]
     with pytest.raises(InputError, match="appears twice"):
         check_friction_list([0.4, 0.4])
-    with pytest.raises(InputError, match="finite number > 0"):
+    with pytest.raises(InputError, match="finite number in"):
         check_friction_list([1.0, 0.0])
     with pytest.raises(InputError, match="empty"):
         check_friction_list([])
@@ -345,7 +345,8 @@ def test_cli_refuses_bad_input_in_one_line(jaw_file, tmp_path):
     r = _cli("--grasps", str(jaw_file))
     assert (
         r.returncode == 2
-        and "one of the arguments --method --graspnet --dexnet is required" in r.stderr
+        and "one of the arguments --method --graspnet --dexnet --graspnet-qp --dexnet-qp is required"
+        in r.stderr
     )
 
 

@@ -677,6 +677,13 @@ SCORE_MATCH = 0.99
 #: the two-finger benchmarks state soft fingers (GraspNet's ``soft_fingers = 1``); in the plane
 #: a contact has no torsion, so 2-D grasps are hard.
 SCORE_CONTACT: dict[int, str] = {2: "hard", 3: "soft"}
+#: Entries of a friction list at most: each is one call of the user's test per grasp (and,
+#: where the closed forms leave a difference, one program per reference).
+SCORE_MAX_ENTRIES = 100
+#: A score audit's record per object holds each grasp's contacts, mu* and bracket (about 500
+#: bytes) and per scorer its two scores and slips (about 60 bytes): the largest record of
+#: MESH_MAX_GRASPS grasps and a few scorers, and a bit.
+MESH_SCORE_RECORD_BYTES = MESH_MAX_GRASPS * 4096 + (1 << 20)
 
 
 # ---- Tolerances of the geometry, the meshes and the diagnosis (moved here so that every

@@ -56,9 +56,11 @@ from scipy.stats import binomtest
 
 from dualgrasp.config import (
     DEXNET_FINGER_RADIUS,
+    GRASP_MAX_MU,
     GRASPNET_FRICTION,
     SCORE_BOUNDARY_RTOL,
     SCORE_MATCH,
+    SCORE_MAX_ENTRIES,
 )
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
@@ -116,9 +118,11 @@ def check_friction_list(friction: ArrayLike) -> tuple[float, ...]:
         raise InputError(f"friction list: expected numbers, got {friction!r}") from None
     if not values:
         raise InputError("friction list: empty (give at least one friction coefficient)")
+    if len(values) > SCORE_MAX_ENTRIES:
+        raise InputError(f"friction list: {len(values):,} entries; at most {SCORE_MAX_ENTRIES} (each is one call of the test per grasp)")  # fmt: skip
     for x in values:
-        if not (math.isfinite(x) and x > 0):
-            raise InputError(f"friction list: every entry must be a finite number > 0, got {x!r}")  # fmt: skip
+        if not (math.isfinite(x) and 0 < x <= GRASP_MAX_MU):
+            raise InputError(f"friction list: every entry must be a finite number in (0, {GRASP_MAX_MU:g}], got {x!r}")  # fmt: skip
     for x in values:
         if values.count(x) > 1:
             raise InputError(f"friction list: {x!r} appears twice (the entries must be distinct)")  # fmt: skip

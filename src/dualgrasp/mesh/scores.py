@@ -44,7 +44,7 @@ from dualgrasp.config import (
     DEXNET_FINGER_RADIUS,
     GRASPNET_FRICTION,
     MESH_GRASPS,
-    MESH_MAX_RECORD_BYTES,
+    MESH_SCORE_RECORD_BYTES,
     MESH_SEED,
 )
 from dualgrasp.diagnosis.scores import audit_scores
@@ -131,7 +131,7 @@ def _field_problem(record: dict[str, Any]) -> str | None:
 
 
 #: The score audit's records and manifest in the one record store (:mod:`dualgrasp._store`).
-SCORE_SCHEMA = RecordSchema(kind="mesh-scores", record_format=RECORD_FORMAT, index_format=INDEX_FORMAT, fields=_field_problem, noun="mesh score audit", max_bytes=8 * MESH_MAX_RECORD_BYTES)  # fmt: skip
+SCORE_SCHEMA = RecordSchema(kind="mesh-scores", record_format=RECORD_FORMAT, index_format=INDEX_FORMAT, fields=_field_problem, noun="mesh score audit", max_bytes=MESH_SCORE_RECORD_BYTES)  # fmt: skip
 
 
 def score_store(out: str | Path) -> RecordStore:
