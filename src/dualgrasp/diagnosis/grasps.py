@@ -43,6 +43,7 @@ from dualgrasp.config import GRASP_DIAGNOSIS_MATCH as DIAGNOSIS_MATCH
 from dualgrasp.config import GRASP_PYRAMID_EXPLAINS as PYRAMID_EXPLAINS
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
+from dualgrasp.diagnosis.hulls import HullFit, hull_fits, rank_deficient
 from dualgrasp.diagnosis.patterns import GRASP_PATTERNS
 from dualgrasp.grasps.base import GraspContext
 from dualgrasp.grasps.model import GraspBatch
@@ -87,6 +88,10 @@ class GraspDiagnosis:
     errors_given: int = 0
     #: The best reference other than the exact cones (the hint of ``unexplained``).
     closest: str | None = None
+    #: Patterns named beside ``pattern`` (a hull test's combination: pyramid-k with
+    #: pyramid-phase, closed-hull, rank-blind), and each named pattern's parameter.
+    also: tuple[str, ...] = ()
+    parameters: dict[str, str] = field(default_factory=dict)
     #: Its verdict on each of the user's grasps (None: undecided).
     verdicts: tuple[bool | None, ...] = ()
 
@@ -101,11 +106,13 @@ class GraspDiagnosis:
             "disagree_with_exact": self.disagree_with_exact, "examples": self.examples,
             "errors": self.errors, "agreement": self.agreement, "compared": self.compared,
             "disagreements": self.disagreements, "explained": self.explained, "why": self.why,
-            "failures": self.failures, "closest": self.closest,
-            "finding": self.finding().to_dict(),
+            "failures": self.failures, "closest": self.closest, "also": list(self.also),
+            "parameters": dict(self.parameters), "finding": self.finding().to_dict(),
         }  # fmt: skip
 
     def _parameter(self) -> str | None:
+        if self.parameters:
+            return "; ".join(self.parameters[p] for p in (self.pattern, *self.also) if p in self.parameters) or None  # fmt: skip
         return f"k = {self.k}, {self.pyramid}" if self.pattern == "pyramid-k" else None
 
     def describe(self) -> str:
@@ -133,6 +140,7 @@ class GraspDiagnosis:
             source="grasps",
             pattern=None if self.pattern == "agrees" else self.pattern,
             parameter=self._parameter(),
+            also=self.also,
             explained=self.explained,
             disagreements=self.disagreements,
             compared=self.compared,
@@ -254,8 +262,15 @@ def diagnose_grasp_function(gf: GraspFunction, batch: GraspBatch, *, probes: int
     if pattern == "pyramid-k":
         why = _pyramid_shape(best, mine, ex_v, wrong)
         pattern = "unexplained" if why else pattern
+    also: tuple[str, ...] = ()
+    parameters: dict[str, str] = {}
+    if pattern == "unexplained":  # the wrench hull's wrong questions, fitted only when needed
+        hull = _hull_step(full, mine, decided, gf.kind == "metric", refs, agreement, clear_of, order)  # fmt: skip
+        if hull is not None:
+            best, pattern, also, parameters = hull
+            why = None
     k = pyr = None
-    if best.startswith("pyramid-"):
+    if best.startswith("pyramid-") and not parameters:
         _, ks, pyr = best.split("-")
         k = int(ks)
     bv = refs[best][0]
@@ -270,7 +285,58 @@ def diagnose_grasp_function(gf: GraspFunction, batch: GraspBatch, *, probes: int
         explained=explained, why=why, errors_given=errors_given, closest=closest,
         failures=_failures(full, batch.count, mine, ex_v, ex_t, best, bv, wrong),
         verdicts=tuple(None if x < 0 else bool(x) for x in mine[: batch.count].tolist()),
+        also=also, parameters=parameters,
     )  # fmt: skip
+
+
+def _hull_step(
+    full: GraspBatch, mine: NDArray[np.int8], decided: NDArray[np.bool_], metric: bool,
+    refs: dict[str, tuple[NDArray[np.int8], NDArray[np.float64]]], agreement: dict[str, float],
+    clear_of: dict[str, NDArray[np.bool_]], order: list[str],
+) -> tuple[str, str, tuple[str, ...], dict[str, str]] | None:  # fmt: skip
+    """The hull patterns (:mod:`dualgrasp.diagnosis.hulls`) when they explain the verdicts:
+    (best reference, pattern, also, parameters), the references added to ``refs``."""
+    new: list[tuple[str, NDArray[np.int8], NDArray[np.float64], HullFit | None]] = []
+    if full.contact == "soft" and full.dim == 3:
+        new.append(("free-torsion", np.ones(full.count, dtype=np.int8), np.ones(full.count), None))
+    for i, fit in enumerate(hull_fits(full, mine)[:1]):
+        t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
+        new.append((f"closed-hull-{i}", fit.verdict, t, fit))
+    for name, v, t, _ in new:
+        refs[name] = (v, t)
+        clear = decided & (v >= 0)
+        clear_of[name] = clear
+        agreement[name] = float(np.mean(mine[clear] == v[clear])) if clear.any() else float("nan")
+        order.append(name)
+    name, v, _, fit = max(new, key=lambda x: np.nan_to_num(agreement[x[0]], nan=-1.0))
+    if not agreement[name] >= DIAGNOSIS_MATCH:
+        return None
+    accepted_flat = bool(np.any((mine == 1) & rank_deficient(full)))
+    if fit is None:
+        parts, params = ["free-torsion"], {"free-torsion": "torsion columns without normal force: every soft grasp closes"}  # fmt: skip
+    else:
+        lay = fit.layout
+        parts, params = [], {}
+        if full.dim == 3 and full.contact != "frictionless":
+            parts.append("pyramid-k")
+            params["pyramid-k"] = f"k = {lay.edges}, inscribed"
+            if lay.frame != "dualgrasp":
+                parts.append("pyramid-phase")
+                params["pyramid-phase"] = f"the {lay.frame} tangent frame"
+        word = "positive-on-boundary" if metric else "closed-hull"
+        parts.append(word)
+        edges = "edges n + mu t" if not lay.unit_edges else "unit edges"
+        scale = "torques / rho" if lay.torque_scale is None else f"torques x {lay.torque_scale:g}"
+        params[word] = f"{fit.tolerance()}, {edges}, {scale}"
+    if accepted_flat:
+        parts.append("rank-blind")
+        params["rank-blind"] = "closure on grasps whose grasp matrix has rank < D"
+    return name, parts[0], tuple(parts[1:]), params
+
+
+def _round_tau(fit: HullFit) -> float:
+    lo, hi = fit.tau
+    return float(np.clip((lo + hi) / 2 if np.isfinite(hi) else lo, lo, hi))
 
 
 def _pyramid_shape(best: str, mine: NDArray[np.int8], exact: NDArray[np.int8], wrong: NDArray[np.bool_]) -> str | None:  # fmt: skip

@@ -74,6 +74,7 @@ PATTERNS: tuple[str, ...] = (
 #: finding rule (:mod:`dualgrasp.diagnosis.gate`) knows every name without importing grasps.
 GRASP_PATTERNS: tuple[str, ...] = (
     "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,
+    "closed-hull", "positive-on-boundary", "rank-blind", "free-torsion", "pyramid-phase",
     "unexplained",
 )  # fmt: skip
 #: The slips a friction-list scorer's scores are explained by (dualgrasp.diagnosis.scores), in

@@ -51,7 +51,7 @@ from dualgrasp.diagnosis.scores import audit_scores
 from dualgrasp.errors import DualGraspError, InputError
 from dualgrasp.grasps.min_mu import min_mu
 from dualgrasp.grasps.model import GraspBatch
-from dualgrasp.methods.checkouts import checkout_function, checkout_qp_function
+from dualgrasp.methods.checkouts import checkout_scorer
 from dualgrasp.methods.grasp_external import GraspFunction, load_grasp_function
 
 from .audit import AuditRun, Task, object_identity, object_key, object_seed, run_tasks
@@ -64,9 +64,6 @@ RECORD_FORMAT = "dualgrasp-mesh-scores-record/1"
 INDEX_FORMAT = "dualgrasp-mesh-scores-index/1"
 #: The antipodal sampler's cone (mu), as the mesh audit's.
 SAMPLING_MU = 0.8
-#: ``graspnet``/``dexnet``: the checkout's two-contact force_closure; ``-qp``: its
-#: grasp_quality with force_closure_qp (cvxopt); ``method``: the user's function.
-SCORER_KINDS = ("graspnet", "dexnet", "graspnet-qp", "dexnet-qp", "method")
 
 
 @dataclass(frozen=True)
@@ -85,26 +82,18 @@ class ScoreSpec:
 
 
 def load_scorer(spec: str, *, soft_fingers: int = 1) -> GraspFunction:
-    """``graspnet=PATH``, ``dexnet=PATH``, ``graspnet-qp=PATH``, ``dexnet-qp=PATH`` or
-    ``method=SPEC`` as a grasp function (``soft_fingers``: the QP's contact model).
+    """``method=SPEC`` (the user's function) or a checkout's ``KIND=PATH``
+    (`dualgrasp.methods.checkouts.checkout_scorer`; jaws approach along the contact line).
 
     Examples
     --------
     >>> load_scorer("method=examples.flawed.antipodal:line_test").name
     'line_test'
-    >>> load_scorer("other=x")
-    Traceback (most recent call last):
-    ...
-    dualgrasp.errors.InputError: scorer 'other=x': expected graspnet=PATH, dexnet=PATH, graspnet-qp=PATH, dexnet-qp=PATH or method=SPEC
     """
     kind, _, target = spec.partition("=")
-    if kind not in SCORER_KINDS or not target:
-        raise InputError(f"scorer {spec!r}: expected graspnet=PATH, dexnet=PATH, graspnet-qp=PATH, dexnet-qp=PATH or method=SPEC")  # fmt: skip
-    if kind == "method":
+    if kind == "method" and target:
         return load_grasp_function(target)
-    if kind.endswith("-qp"):
-        return checkout_qp_function(target, kind[: -len("-qp")], soft_fingers=soft_fingers)
-    return checkout_function(target, kind)
+    return checkout_scorer(spec, soft_fingers=soft_fingers, approach="jaw")
 
 
 def _field_problem(record: dict[str, Any]) -> str | None:

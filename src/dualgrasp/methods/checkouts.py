@@ -89,8 +89,40 @@ class _Absent(types.ModuleType):
         pass  # module-level settings such as cvx.solvers.options[...] = False
 
 
+class _ScipyHull:
+    """pyhull's ``ConvexHull(points)``: ``.vertices`` lists each (triangulated) facet's point
+    indices, empty when qhull cannot build the hull (as pyhull returns it)."""
+
+    def __init__(self, points: Any) -> None:
+        from scipy.spatial import ConvexHull, QhullError
+
+        try:
+            self.vertices = [list(map(int, f)) for f in ConvexHull(np.asarray(points, dtype=float)).simplices]  # fmt: skip
+        except (QhullError, ValueError):
+            self.vertices = []
+
+
+def _pyhull() -> types.ModuleType:
+    m = types.ModuleType("pyhull.convex_hull")
+    m.ConvexHull = _ScipyHull  # type: ignore[attr-defined]
+    return m
+
+
+#: Modules stood in for by a maintained library doing the same job: pyhull (qhull for
+#: Python 2, unmaintained since 2017; on NumPy 2 it hands qhull "np.float64(...)" strings and
+#: returns no hull, so ferrari_canny_L1 would return 0 for every grasp) by scipy's qhull.
+SUBSTITUTES: dict[str, Callable[[], types.ModuleType]] = {"pyhull.convex_hull": _pyhull}
+
+
 def _importer(real: Callable[..., Any]) -> Callable[..., Any]:
     def imp(name: str, globals: Any = None, locals: Any = None, fromlist: Any = (), level: int = 0) -> Any:  # fmt: skip
+        if level == 0 and name in SUBSTITUTES:
+            sub = SUBSTITUTES[name]()
+            if fromlist:
+                return sub
+            parent = types.ModuleType(name.split(".")[0])
+            setattr(parent, name.split(".", 1)[1], sub)
+            return parent
         if level == 0:
             try:
                 return real(name, globals, locals, fromlist, level)
@@ -262,13 +294,20 @@ QP_DEFAULTS: dict[str, Any] = {
 }  # fmt: skip
 
 
-def checkout_qp_function(path: str | Path, kind: str = "dexnet", **params: Any) -> GraspFunction:
-    """The checkout's ``grasp_quality`` with ``quality_method = "force_closure_qp"``, as a
-    dualgrasp grasp function of any number of contacts.
+#: The checkout's quality methods this adapter runs: a verdict (the QP) or a metric.
+QUALITY_METHODS = {"force_closure_qp": "verdict", "ferrari_canny_L1": "metric"}
+
+
+def checkout_qp_function(path: str | Path, kind: str = "dexnet", *, quality_method: str = "force_closure_qp", approach: str = "jaw", **params: Any) -> GraspFunction:  # fmt: skip
+    """The checkout's ``grasp_quality`` with ``quality_method`` (``force_closure_qp``, a
+    verdict; ``ferrari_canny_L1``, a metric: closure when > 0), as a dualgrasp grasp function
+    of any number of contacts.
 
     Each call builds the checkout's own ``Contact3D`` objects (from its ``contacts.py``)
-    without their SDF: the point, the *outward* normal, and the approach direction (the
-    contacts' line, as two closing jaws; for n contacts, towards their centroid), on an
+    without their SDF: the point, the *outward* normal, and the approach direction
+    (``approach="jaw"``: the contacts' line, as two closing jaws, towards the centroid for n
+    contacts, so that their friction cone first checks that the jaw would not slip;
+    ``"none"``: no approach, unit normal force, no slip check), on an
     object whose moment arms are taken from the contacts' centroid (Dex-Net takes the
     mesh's centre of mass, which the grasp alone does not give), handed over by the grasp's
     ``close_fingers``. Then the checkout's own ``grasp_quality`` computes the cones, the torques, the grasp matrix and the QP (cvxopt,
@@ -280,7 +319,11 @@ def checkout_qp_function(path: str | Path, kind: str = "dexnet", **params: Any) 
     contact_cls = contacts.get("Contact3D")
     if contact_cls is None:
         raise InputError(f"{co.file.with_name('contacts.py')}: defines no Contact3D")
-    config = {**QP_DEFAULTS, **params, "quality_method": "force_closure_qp"}
+    if quality_method not in QUALITY_METHODS:
+        raise InputError(f"quality method must be one of {', '.join(QUALITY_METHODS)}; got {quality_method!r}")  # fmt: skip
+    if approach not in ("jaw", "none"):
+        raise InputError(f"approach must be jaw or none; got {approach!r}")
+    config = {**QP_DEFAULTS, **params, "quality_method": quality_method}
     base: Any = ns.get("GraspQualityConfig")
     grasp_cls: Any = ns.get("PointGrasp")
     object_cls: Any = ns.get("GraspableObject3D")
@@ -301,7 +344,7 @@ def checkout_qp_function(path: str | Path, kind: str = "dexnet", **params: Any) 
         def on_surface(self, p: Any) -> tuple[bool, float]:
             return True, 0.0
 
-    def force_closure_qp(points: Any, normals: Any, mu: float) -> bool:
+    def quality(points: Any, normals: Any, mu: float) -> float:
         P = np.asarray(points, dtype=float)
         N = np.asarray(normals, dtype=float)
         obj = object_cls()
@@ -313,17 +356,43 @@ def checkout_qp_function(path: str | Path, kind: str = "dexnet", **params: Any) 
             c = contact_cls.__new__(contact_cls)  # without __init__: it reads the SDF
             toward = (P[1 - i] if len(P) == 2 else centre) - P[i]
             c.__dict__.update(
-                graspable_=obj, point_=P[i], in_direction_=toward / np.linalg.norm(toward),
+                graspable_=obj, point_=P[i],
+                in_direction_=toward / np.linalg.norm(toward) if approach == "jaw" else None,
                 friction_cone_=None, normal_=-N[i], surface_info_=None,
             )  # fmt: skip
             cs.append(c)
         grasp = grasp_cls()
         grasp.close_fingers = lambda *a, **k: (True, cs)  # the jaws touch where we say
         q = _quietly(co.metrics.grasp_quality, grasp, obj, Params({**config, "friction_coef": float(mu)}))  # fmt: skip
-        return bool(q)
+        return float(q)
 
     shown = ", ".join(f"{k}={v}" for k, v in sorted(config.items()) if k != "quality_type")
     return GraspFunction(
-        fn=force_closure_qp, name=f"{kind}.force_closure_qp",
-        source=f"{co.describe()}: {METRICS_CLASS}.grasp_quality ({shown})",
+        fn=quality, name=f"{kind}.{quality_method}", kind=QUALITY_METHODS[quality_method],
+        source=f"{co.describe()}: {METRICS_CLASS}.grasp_quality ({shown}, approach {approach})",
     )  # fmt: skip
+
+
+#: ``KIND=PATH`` of a checkout's test: its two-contact ``force_closure`` (graspnet, dexnet),
+#: its QP (``-qp``) or its Ferrari-Canny metric (``-fc``) through ``grasp_quality``.
+CHECKOUT_KINDS = ("graspnet", "dexnet", "graspnet-qp", "dexnet-qp", "graspnet-fc", "dexnet-fc")
+
+
+def checkout_scorer(spec: str, *, soft_fingers: int = 1, approach: str = "jaw") -> GraspFunction:
+    """``KIND=PATH`` (:data:`CHECKOUT_KINDS`) as a grasp function.
+
+    Examples
+    --------
+    >>> checkout_scorer("other=x")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: checkout 'other=x': expected KIND=PATH with KIND one of graspnet, dexnet, graspnet-qp, dexnet-qp, graspnet-fc, dexnet-fc
+    """
+    kind, _, target = spec.partition("=")
+    if kind not in CHECKOUT_KINDS or not target:
+        raise InputError(f"checkout {spec!r}: expected KIND=PATH with KIND one of {', '.join(CHECKOUT_KINDS)}")  # fmt: skip
+    project, _, method = kind.partition("-")
+    if not method:
+        return checkout_function(target, project)
+    quality = "force_closure_qp" if method == "qp" else "ferrari_canny_L1"
+    return checkout_qp_function(target, project, quality_method=quality, approach=approach, soft_fingers=soft_fingers)  # fmt: skip
