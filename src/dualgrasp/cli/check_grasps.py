@@ -80,6 +80,15 @@ def add_options(p: argparse.ArgumentParser) -> None:
         "mu is not used: mu* does not depend on it)",
     )  # fmt: skip
     g.add_argument(
+        "--checkout", action="append", metavar="KIND=PATH",
+        help="audit a graspnetAPI or Dex-Net checkout's test as it is (repeatable): KIND is "
+        "graspnet or dexnet (its two-contact force_closure), graspnet-qp or dexnet-qp (its "
+        "grasp_quality with force_closure_qp), graspnet-fc or dexnet-fc (ferrari_canny_L1, a "
+        "metric); the QP and the metric need cvxopt",
+    )  # fmt: skip
+    g.add_argument("--soft-fingers", type=int, choices=(0, 1), default=None, help="the checkout QP's soft_fingers (default: 1 for soft contacts, else 0)")  # fmt: skip
+    g.add_argument("--approach", choices=("none", "jaw"), default="none", help="the checkout's contacts: no approach direction (default), or jaws closing along the contact line (its slip check)")  # fmt: skip
+    g.add_argument(
         "--min-mu-rtol", type=min_mu_rtol, metavar="R",
         help=f"relative width of mu*'s bracket where the bisection stops (default {MIN_MU_RTOL:g})",
     )  # fmt: skip
@@ -117,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
         args.grasps, angles_from(args), contact=args.contact, cone=args.cone,
         methods=getattr(args, "methods", None), backend=getattr(args, "solver", "direct"),
         gamma=args.gamma, linf=args.linf, solver_options=options,
-        external=getattr(args, "external", None),
+        external=_externals(args),
         probes=0 if getattr(args, "no_probes", False) else 1500,
         allow=allow, mu_from=getattr(args, "mu_from", None), lenient=getattr(args, "lenient", False),
     )  # fmt: skip
@@ -136,6 +145,25 @@ def run(args: argparse.Namespace) -> int:
     return findings_status("check", cc.problems(), getattr(args, "exit_zero", False))
 
 
+def _externals(args: argparse.Namespace) -> list | None:
+    """``--method`` specs and ``--checkout`` tests, loaded (a bad checkout: one line, first)."""
+    from dualgrasp.methods.checkouts import checkout_scorer
+
+    out: list = list(getattr(args, "external", None) or [])
+    specs = getattr(args, "checkout", None) or []
+    soft = args.soft_fingers
+    if specs and soft is None:  # the grasps' contact model: --contact, else the file's
+        contact = args.contact
+        if contact is None:
+            from dualgrasp.grasps.io import read_grasps
+
+            contact = read_grasps(args.grasps, mu=1.0, mu_from="file", lenient=getattr(args, "lenient", False)).contact  # fmt: skip
+        soft = int(contact == "soft")
+    for spec in specs:
+        out.append(checkout_scorer(spec, soft_fingers=int(soft or 0), approach=args.approach))
+    return out or None
+
+
 def _min_mu(args: argparse.Namespace, batch):
     """mu* of every grasp of ``batch`` (its contact model and gamma), the CLI's solver options."""
     from dualgrasp.grasps.min_mu import min_mu
@@ -148,7 +176,7 @@ def _min_mu(args: argparse.Namespace, batch):
 
 #: Options that only serve the check at a friction: refused by --min-mu without --angle/--mu.
 _NEED_FRICTION = (
-    ("mu_from", "--mu-from"), ("external", "--method"), ("methods", "--methods"),
+    ("mu_from", "--mu-from"), ("external", "--method"), ("checkout", "--checkout"), ("methods", "--methods"),
     ("linf", "--linf"), ("allow", "--allow"),
 )  # fmt: skip
 

@@ -299,9 +299,14 @@ def _hull_step(
     new: list[tuple[str, NDArray[np.int8], NDArray[np.float64], HullFit | None]] = []
     if full.contact == "soft" and full.dim == 3:
         new.append(("free-torsion", np.ones(full.count, dtype=np.int8), np.ones(full.count), None))
-    for i, fit in enumerate(hull_fits(full, mine)[:1]):
+    flat = rank_deficient(full)
+    for fit in hull_fits(full, mine)[:1]:
         t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
-        new.append((f"closed-hull-{i}", fit.verdict, t, fit))
+        new.append(("closed-hull", fit.verdict, t, fit))
+    # the same test where a flat hull (rank G < D) is refused: fitted on the full-rank grasps
+    for fit in hull_fits(full, np.where(flat, -1, mine).astype(np.int8))[:1]:
+        t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
+        new.append(("closed-hull-full-rank", np.where(flat, 0, fit.verdict).astype(np.int8), t, fit))
     for name, v, t, _ in new:
         refs[name] = (v, t)
         clear = decided & (v >= 0)
@@ -311,7 +316,7 @@ def _hull_step(
     name, v, _, fit = max(new, key=lambda x: np.nan_to_num(agreement[x[0]], nan=-1.0))
     if not agreement[name] >= DIAGNOSIS_MATCH:
         return None
-    accepted_flat = bool(np.any((mine == 1) & rank_deficient(full)))
+    accepted_flat = bool(np.any((mine == 1) & flat))
     if fit is None:
         parts, params = ["free-torsion"], {"free-torsion": "torsion columns without normal force: every soft grasp closes"}  # fmt: skip
     else:

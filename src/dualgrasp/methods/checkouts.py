@@ -220,12 +220,17 @@ def run_file(file: Path, kind: str = "checkout") -> dict[str, Any]:
 
 
 def _quietly(call: Callable[..., Any], *args: Any) -> Any:
-    """Call the checkout's code with its prints and warnings kept off the user's output
-    (their ``print('Force computation failed')`` would break a JSON on stdout): logged."""
+    """Call the checkout's code with its prints, warnings and log lines kept off the user's
+    output (their ``print('Force computation failed')`` would break a JSON on stdout)."""
     out = io.StringIO()
-    with contextlib.redirect_stdout(out), warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = call(*args)
+    level = logging.root.manager.disable
+    logging.disable(logging.WARNING)  # their logging.warning("Convex hull could not be computed")
+    try:
+        with contextlib.redirect_stdout(out), warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = call(*args)
+    finally:
+        logging.disable(level)
     for line in out.getvalue().splitlines():
         log.debug("checkout printed: %s", line)
     for w in caught:
