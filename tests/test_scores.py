@@ -402,8 +402,9 @@ def test_the_qp_of_a_checkout_runs_on_its_own_contacts(tmp_path, capsys):
     gf = checkout_qp_function(tmp_path, "dexnet")
     assert "force_closure_qp" in gf.source and "wrench_norm_thresh=0.001" in gf.source
     pts, nrm = [[0, 0, 0], [1, 0, 0]], [[1, 0, 0], [-1, 0, 0]]
-    assert gf.fn(pts, nrm, 0.6) is True and gf.fn(pts, nrm, 0.4) is False
-    assert gf.fn(pts, [[1, 0, 0], [0, 1, 0]], 0.6) is False
+    assert gf.kind == "verdict"
+    assert gf.fn(pts, nrm, 0.6) == 1.0 and gf.fn(pts, nrm, 0.4) == 0.0
+    assert gf.fn(pts, [[1, 0, 0], [0, 1, 0]], 0.6) == 0.0
     assert "noise" not in capsys.readouterr().out
 
 

@@ -306,21 +306,23 @@ def _hull_step(
     # the same test where a flat hull (rank G < D) is refused: fitted on the full-rank grasps
     for fit in hull_fits(full, np.where(flat, -1, mine).astype(np.int8))[:1]:
         t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
-        new.append(("closed-hull-full-rank", np.where(flat, 0, fit.verdict).astype(np.int8), t, fit))
+        new.append(
+            ("closed-hull-full-rank", np.where(flat, 0, fit.verdict).astype(np.int8), t, fit)
+        )
     for name, v, t, _ in new:
         refs[name] = (v, t)
         clear = decided & (v >= 0)
         clear_of[name] = clear
         agreement[name] = float(np.mean(mine[clear] == v[clear])) if clear.any() else float("nan")
         order.append(name)
-    name, v, _, fit = max(new, key=lambda x: np.nan_to_num(agreement[x[0]], nan=-1.0))
+    name, v, _, chosen = max(new, key=lambda x: np.nan_to_num(agreement[x[0]], nan=-1.0))
     if not agreement[name] >= DIAGNOSIS_MATCH:
         return None
     accepted_flat = bool(np.any((mine == 1) & flat))
-    if fit is None:
+    if chosen is None:
         parts, params = ["free-torsion"], {"free-torsion": "torsion columns without normal force: every soft grasp closes"}  # fmt: skip
     else:
-        lay = fit.layout
+        lay = chosen.layout
         parts, params = [], {}
         if full.dim == 3 and full.contact != "frictionless":
             parts.append("pyramid-k")
@@ -332,7 +334,7 @@ def _hull_step(
         parts.append(word)
         edges = "edges n + mu t" if not lay.unit_edges else "unit edges"
         scale = "torques / rho" if lay.torque_scale is None else f"torques x {lay.torque_scale:g}"
-        params[word] = f"{fit.tolerance()}, {edges}, {scale}"
+        params[word] = f"{chosen.tolerance()}, {edges}, {scale}"
     if accepted_flat:
         parts.append("rank-blind")
         params["rank-blind"] = "closure on grasps whose grasp matrix has rank < D"

@@ -48,7 +48,13 @@ HULL_PATTERNS = ("closed-hull", "positive-on-boundary", "rank-blind", "free-tors
 LAYOUTS: tuple[WrenchLayout, ...] = tuple(
     WrenchLayout(edges=k, frame=frame, unit_edges=unit, torque_scale=scale)
     for k, (frame, unit, scale) in itertools.product(
-        (8, 4), (("x-aligned", False, 0.01), ("dualgrasp", True, None), ("x-aligned", True, None), ("dualgrasp", False, 0.01))  # fmt: skip
+        (8, 4),
+        (
+            ("x-aligned", False, 0.01),
+            ("dualgrasp", True, None),
+            ("x-aligned", True, None),
+            ("dualgrasp", False, 0.01),
+        ),  # fmt: skip
     )
 )
 
