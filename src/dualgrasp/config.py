@@ -390,6 +390,9 @@ GRASP_COPLANAR_RTOL = 1e-9
 #: Torsional friction gamma of soft contacts when the input gives none, as a fraction of
 #: the grasp's torque scale rho.
 GRASP_SOFT_GAMMA_REL = 0.1
+#: Random probe grasps an audited n-contact method answers beside the user's
+#: (dualgrasp.diagnosis.grasps; ``check --grasps --probes N``).
+GRASP_PROBES = 1500
 #: The L-infinity epsilon's Minkowski sum has (k + 1)^n points: computed only for n <= this.
 GRASP_LINF_MAX_CONTACTS = 4
 #: Grasps per block-diagonal Clarabel solve. A batch iterates as long as its hardest grasp

@@ -10,11 +10,12 @@ from __future__ import annotations
 import argparse
 import math
 
-from dualgrasp.cli._common import number_in
+from dualgrasp.cli._common import int_in, number_in
 from dualgrasp.config import (
     GRASP_CONTACTS,
     GRASP_MAX_MU,
     GRASP_MAX_PYRAMID_EDGES,
+    GRASP_PROBES,
     MAX_COORDINATE,
     MIN_MU_RTOL,
 )
@@ -41,6 +42,8 @@ def cone_spec(text: str) -> str:
 
 #: Soft contacts' torsional coefficient: a finite length >= 0
 gamma_value = number_in(0.0, MAX_COORDINATE)
+#: --probes: how many random probe grasps an audited n-contact method answers
+probe_count = int_in(1, 100_000, "probe grasps")
 #: The relative bracket of --min-mu's bisection (dualgrasp.grasps.min_mu)
 min_mu_rtol = number_in(1e-15, 1.0, open_hi=True)
 
@@ -86,6 +89,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         "grasp_quality with force_closure_qp), graspnet-fc or dexnet-fc (ferrari_canny_L1, a "
         "metric); the QP and the metric need cvxopt",
     )  # fmt: skip
+    g.add_argument("--probes", type=probe_count, metavar="N", help=f"random probe grasps the audited methods also answer (default {GRASP_PROBES}; --no-probes for none)")  # fmt: skip
     g.add_argument("--soft-fingers", type=int, choices=(0, 1), default=None, help="the checkout QP's soft_fingers (default: 1 for soft contacts, else 0)")  # fmt: skip
     g.add_argument("--approach", choices=("none", "jaw"), default="none", help="the checkout's contacts: no approach direction (default), or jaws closing along the contact line (its slip check)")  # fmt: skip
     g.add_argument(
@@ -127,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
         methods=getattr(args, "methods", None), backend=getattr(args, "solver", "direct"),
         gamma=args.gamma, linf=args.linf, solver_options=options,
         external=_externals(args),
-        probes=0 if getattr(args, "no_probes", False) else 1500,
+        probes=0 if getattr(args, "no_probes", False) else (args.probes if args.probes is not None else GRASP_PROBES),
         allow=allow, mu_from=getattr(args, "mu_from", None), lenient=getattr(args, "lenient", False),
     )  # fmt: skip
     mm = _min_mu(args, cc.batch) if want_mu else None
@@ -176,7 +180,7 @@ def _min_mu(args: argparse.Namespace, batch):
 
 #: Options that only serve the check at a friction: refused by --min-mu without --angle/--mu.
 _NEED_FRICTION = (
-    ("mu_from", "--mu-from"), ("external", "--method"), ("checkout", "--checkout"), ("methods", "--methods"),
+    ("mu_from", "--mu-from"), ("external", "--method"), ("checkout", "--checkout"), ("probes", "--probes"), ("methods", "--methods"),
     ("linf", "--linf"), ("allow", "--allow"),
 )  # fmt: skip
 

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.closure.backends import check_solver_options
-from dualgrasp.config import GRASP_BAND, GRASP_PYRAMID_EDGES
+from dualgrasp.config import GRASP_BAND, GRASP_PROBES, GRASP_PYRAMID_EDGES
 from dualgrasp.diagnosis import gate
 from dualgrasp.diagnosis.grasps import diagnose_grasp_function
 from dualgrasp.errors import InputError
@@ -205,7 +205,7 @@ def crosscheck_grasps(
     band: float = GRASP_BAND,
     solver_options: Mapping[str, Any] | None = None,
     external: Sequence[Any] | Mapping[str, Any] | None = None,
-    probes: int = 1500,
+    probes: int = GRASP_PROBES,
     allow: Any = None,
     mu_from: str | None = None,
     lenient: bool = False,

@@ -211,7 +211,10 @@ class Finding:
         if self.pattern == "unexplained":
             return f"unexplained disagreements ({self.disagreements:,} with the reference)"
         n = self.disagreements
-        return f"{self._title()} (explains {pct(self.explained)} of {n:,} {_disagreements(n)})"
+        also = "".join(f" + {a}" for a in self.also)  # a combination is named whole
+        return (
+            f"{self._title()}{also} (explains {pct(self.explained)} of {n:,} {_disagreements(n)})"
+        )
 
     def lines(self, examples: int = EXAMPLES) -> list[str]:
         """The headline, then up to ``examples`` example pairs (grasps)."""

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import GRASP_BAND
+from dualgrasp.config import GRASP_BAND, GRASP_PROBES
 from dualgrasp.config import GRASP_DIAGNOSIS_MATCH as DIAGNOSIS_MATCH
 from dualgrasp.config import GRASP_PYRAMID_EXPLAINS as PYRAMID_EXPLAINS
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
@@ -46,6 +46,7 @@ from dualgrasp.diagnosis.gate import EXAMPLES, Finding
 from dualgrasp.diagnosis.hulls import HullFit, hull_fits, rank_deficient
 from dualgrasp.diagnosis.patterns import GRASP_PATTERNS
 from dualgrasp.grasps.base import GraspContext
+from dualgrasp.grasps.min_mu import line_thresholds
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.grasps.solve import program_verdicts
 from dualgrasp.methods.grasp_external import ExternalGraspMethod, GraspFunction
@@ -221,7 +222,7 @@ def _ask(user: ExternalGraspMethod, batch: GraspBatch) -> tuple[NDArray[np.int8]
     return r.verdict, int(np.count_nonzero(r.status_code == r.status.index("raised")))
 
 
-def diagnose_grasp_function(gf: GraspFunction, batch: GraspBatch, *, probes: int = 1500, seed: int = 0) -> GraspDiagnosis:  # fmt: skip
+def diagnose_grasp_function(gf: GraspFunction, batch: GraspBatch, *, probes: int = GRASP_PROBES, seed: int = 0) -> GraspDiagnosis:  # fmt: skip
     """Run ``gf`` on ``batch`` and the probes; name the pattern its verdicts follow."""
     extra = probe_batch(batch, probes, seed) if probes else None
     full = _concat(batch, extra) if extra is not None else batch
@@ -297,6 +298,16 @@ def _hull_step(
     """The hull patterns (:mod:`dualgrasp.diagnosis.hulls`) when they explain the verdicts:
     (best reference, pattern, also, parameters), the references added to ``refs``."""
     new: list[tuple[str, NDArray[np.int8], NDArray[np.float64], HullFit | None]] = []
+    two = full.sizes == 2
+    if two.any() and not decided[~two].any():  # a two-contact test: the line test's questions
+        P, N = full.stacked(np.flatnonzero(two))
+        thr = line_thresholds(P, N)
+        for name, t_line in (("antipodal-only", np.minimum(thr["squeeze"], thr["spread"])), ("antipodal-only+sign-blind", thr["axis"])):  # fmt: skip
+            v = np.full(full.count, -1, dtype=np.int8)
+            v[two] = (full.mu[two] >= t_line).astype(
+                np.int8
+            )  # their closed cone (alpha <= atan mu)
+            new.append((name, v, np.ones(full.count), None))
     if full.contact == "soft" and full.dim == 3:
         new.append(("free-torsion", np.ones(full.count, dtype=np.int8), np.ones(full.count), None))
     flat = rank_deficient(full)
@@ -319,7 +330,9 @@ def _hull_step(
     if not agreement[name] >= DIAGNOSIS_MATCH:
         return None
     accepted_flat = bool(np.any((mine == 1) & flat))
-    if chosen is None:
+    if name.startswith("antipodal-only"):
+        parts, params = name.split("+"), {"antipodal-only": "the two contacts' line inside both cones, in place of force closure"}  # fmt: skip
+    elif chosen is None:
         parts, params = ["free-torsion"], {"free-torsion": "torsion columns without normal force: every soft grasp closes"}  # fmt: skip
     else:
         lay = chosen.layout

@@ -75,7 +75,7 @@ PATTERNS: tuple[str, ...] = (
 GRASP_PATTERNS: tuple[str, ...] = (
     "agrees", "pyramid-k", "torque-blind", "hard-as-soft", "soft-as-hard", *FRICTION_PATTERNS,
     "closed-hull", "positive-on-boundary", "rank-blind", "free-torsion", "pyramid-phase",
-    "unexplained",
+    "antipodal-only", "sign-blind", "unexplained",
 )  # fmt: skip
 #: The slips a friction-list scorer's scores are explained by (dualgrasp.diagnosis.scores), in
 #: the order they are tried and listed: the two-contact line test and its modifiers first,

@@ -39,6 +39,8 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from dualgrasp.config import GRASP_PROBES
+
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from collections.abc import Sequence
 
@@ -261,7 +263,7 @@ def assert_grasps_agree(
     methods: Any = None,
     contact: str | None = None,
     cone: str = "all",
-    probes: int = 1500,
+    probes: int = GRASP_PROBES,
     allow: str | Sequence[str] | None = None,
     mu_from: str | None = None,
     lenient: bool = False,
