@@ -741,6 +741,11 @@ GRASP_DIAGNOSIS_MATCH = 0.995
 
 #: Share of the disagreements with the exact cones a best-fitting pyramid must explain.
 GRASP_PYRAMID_EXPLAINS = 0.5
+#: Grasps an audited code must accept against the exact cones (outside the band) before a
+#: wrench-hull pattern (closed-hull, rank-blind, free-torsion, a line test) is named: each
+#: of them gains grasps, and a code that only refuses would otherwise fit a tolerance below
+#: every distance.
+GRASP_HULL_MIN_GAINS = 3
 
 #: Fact 1 counts touching segments (B and D of Fig. 2) as intersecting; rounding of the
 #: angles must not turn a touching pair into a miss (radians).

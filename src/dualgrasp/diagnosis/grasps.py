@@ -39,6 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import GRASP_BAND, GRASP_PROBES
+from dualgrasp.config import GRASP_HULL_MIN_GAINS as HULL_MIN_GAINS
 from dualgrasp.config import GRASP_DIAGNOSIS_MATCH as DIAGNOSIS_MATCH
 from dualgrasp.config import GRASP_PYRAMID_EXPLAINS as PYRAMID_EXPLAINS
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
@@ -328,6 +329,13 @@ def _hull_step(
         order.append(name)
     name, v, _, chosen = max(new, key=lambda x: np.nan_to_num(agreement[x[0]], nan=-1.0))
     if not agreement[name] >= DIAGNOSIS_MATCH:
+        return None
+    # each of these patterns *gains* grasps (a tolerance, a flat hull, free torsion, a line):
+    # named only on the evidence of a few that the code accepts and the exact cones refuse
+    ex_v, ex_t = refs["exact"]
+    with np.errstate(invalid="ignore"):
+        gains = decided & (mine == 1) & (ex_v == 0) & ~(np.abs(ex_t) < GRASP_BAND)
+    if np.count_nonzero(gains & (v == 1)) < HULL_MIN_GAINS:
         return None
     accepted_flat = bool(np.any((mine == 1) & flat))
     if name.startswith("antipodal-only"):
