@@ -39,8 +39,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import GRASP_BAND, GRASP_PROBES
-from dualgrasp.config import GRASP_HULL_MIN_GAINS as HULL_MIN_GAINS
 from dualgrasp.config import GRASP_DIAGNOSIS_MATCH as DIAGNOSIS_MATCH
+from dualgrasp.config import GRASP_HULL_MIN_GAINS as HULL_MIN_GAINS
 from dualgrasp.config import GRASP_PYRAMID_EXPLAINS as PYRAMID_EXPLAINS
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
