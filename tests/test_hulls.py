@@ -94,6 +94,7 @@ def test_the_qp_with_hard_fingers_is_the_closed_hull_combination():
     assert "x-aligned" in f.parameter and "torques x 0.01" in f.parameter
 
 
+@pytest.mark.slow  # three diagnoses through the checkout: about 15 s
 def test_the_qp_tolerance_is_fitted():
     f = _diagnose("force_closure_qp", "hard", wrench_norm_thresh=5e-4).finding()
     assert "closed-hull" in f.also and "tolerance 0.0005" in f.parameter, f.parameter
@@ -101,6 +102,7 @@ def test_the_qp_tolerance_is_fitted():
     assert _diagnose("force_closure_qp", "hard", wrench_norm_thresh=0.02).pattern == "torque-blind"
 
 
+@pytest.mark.slow  # about 9 s
 def test_the_qp_with_soft_fingers_is_free_torsion():
     f = _diagnose("force_closure_qp", "soft").finding()
     assert f.pattern == "free-torsion" and f.explained == 1.0
@@ -132,3 +134,9 @@ def test_cli_audits_a_checkout_directory(tmp_path):
         capture_output=True, text=True,
     )  # fmt: skip
     assert bad.returncode == 2 and "is it a dexnet checkout" in bad.stderr
+
+
+def test_a_code_that_only_refuses_fits_no_tolerance():
+    b = random_grasps(20, seed=5, n_min=3, n_max=4, mu_range=(0.3, 0.8))
+    d = diagnose_grasp_function(lambda p, n, mu: False, b, probes=100)
+    assert d.pattern == "unexplained" and "closed-hull" not in d.also
