@@ -138,5 +138,7 @@ def test_cli_audits_a_checkout_directory(tmp_path):
 
 def test_a_code_that_only_refuses_fits_no_tolerance():
     b = random_grasps(20, seed=5, n_min=3, n_max=4, mu_range=(0.3, 0.8))
-    d = diagnose_grasp_function(lambda p, n, mu: False, b, probes=100)
+    from dualgrasp.methods.grasp_external import as_grasp_function
+
+    d = diagnose_grasp_function(as_grasp_function(lambda p, n, mu: False, "no"), b, probes=100)
     assert d.pattern == "unexplained" and "closed-hull" not in d.also
