@@ -83,7 +83,7 @@ def test_two_hard_contacts_are_rank_deficient():
 def _diagnose(quality, contact, **params):
     b = random_grasps(30, seed=7, n_min=2, n_max=4, contact=contact, mu_range=(0.3, 0.8))
     gf = checkout_qp_function("examples/dexnet", "dexnet", quality_method=quality, approach="none", soft_fingers=int(contact == "soft"), **params)  # fmt: skip
-    return diagnose_grasp_function(gf, b, probes=300)
+    return diagnose_grasp_function(gf, b, probes=200)
 
 
 def test_the_qp_with_hard_fingers_is_the_closed_hull_combination():

@@ -44,7 +44,7 @@ from dualgrasp.config import GRASP_HULL_MIN_GAINS as HULL_MIN_GAINS
 from dualgrasp.config import GRASP_PYRAMID_EXPLAINS as PYRAMID_EXPLAINS
 from dualgrasp.diagnosis.friction import FRICTION_PATTERNS, law_named
 from dualgrasp.diagnosis.gate import EXAMPLES, Finding
-from dualgrasp.diagnosis.hulls import HullFit, hull_fits, rank_deficient
+from dualgrasp.diagnosis.hulls import HullFit, hull_fits, layout_distances, rank_deficient
 from dualgrasp.diagnosis.patterns import GRASP_PATTERNS
 from dualgrasp.grasps.base import GraspContext
 from dualgrasp.grasps.min_mu import line_thresholds
@@ -312,11 +312,12 @@ def _hull_step(
     if full.contact == "soft" and full.dim == 3:
         new.append(("free-torsion", np.ones(full.count, dtype=np.int8), np.ones(full.count), None))
     flat = rank_deficient(full)
-    for fit in hull_fits(full, mine)[:1]:
+    distances = layout_distances(full)
+    for fit in hull_fits(distances, mine)[:1]:
         t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
         new.append(("closed-hull", fit.verdict, t, fit))
     # the same test where a flat hull (rank G < D) is refused: fitted on the full-rank grasps
-    for fit in hull_fits(full, np.where(flat, -1, mine).astype(np.int8))[:1]:
+    for fit in hull_fits(distances, np.where(flat, -1, mine).astype(np.int8))[:1]:
         t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
         new.append(
             ("closed-hull-full-rank", np.where(flat, 0, fit.verdict).astype(np.int8), t, fit)

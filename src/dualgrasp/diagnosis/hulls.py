@@ -16,8 +16,8 @@ another question than force closure in four ways, each a pattern with its parame
 - ``pyramid-phase``: the k-pyramid laid out in another tangent frame than dualgrasp's
   (``x-aligned``: Dex-Net's), found by fitting the layout.
 
-The layout is fitted among :data:`LAYOUTS` (frames, edge lengths, torque scales, k): the one
-whose fitted tolerance agrees with the code on most grasps.
+The layout is fitted among :data:`LAYOUTS` (Dex-Net's and dualgrasp's): the one whose
+fitted tolerance agrees with the code on most grasps.
 
 Examples
 --------
@@ -27,7 +27,6 @@ Examples
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,25 +36,25 @@ from dualgrasp.grasps.conventions import WrenchLayout, layout_wrenches, min_norm
 from dualgrasp.grasps.matrix import full_rank, grasp_matrix, model_groups
 from dualgrasp.grasps.model import GraspBatch
 
-__all__ = ["HULL_PATTERNS", "LAYOUTS", "HullFit", "fit_tolerance", "hull_fits", "rank_deficient"]
+__all__ = [
+    "HULL_PATTERNS",
+    "LAYOUTS",
+    "HullFit",
+    "fit_tolerance",
+    "hull_fits",
+    "layout_distances",
+    "rank_deficient",
+]
 
 FloatArray = NDArray[np.float64]
 
 HULL_PATTERNS = ("closed-hull", "positive-on-boundary", "rank-blind", "free-torsion", "pyramid-phase")  # fmt: skip
 
-#: The layouts tried: Dex-Net's (x-aligned frame, edges n + mu t, torques x 0.01) and
-#: dualgrasp's (unit edges, torques / rho), with k = 4 and 8 edges.
-LAYOUTS: tuple[WrenchLayout, ...] = tuple(
-    WrenchLayout(edges=k, frame=frame, unit_edges=unit, torque_scale=scale)
-    for k, (frame, unit, scale) in itertools.product(
-        (8, 4),
-        (
-            ("x-aligned", False, 0.01),
-            ("dualgrasp", True, None),
-            ("x-aligned", True, None),
-            ("dualgrasp", False, 0.01),
-        ),  # fmt: skip
-    )
+#: The layouts tried: Dex-Net's (x-aligned frame, edges n + mu t, torques x 0.01, k = 8, as
+#: its configuration states) and dualgrasp's own (unit edges, torques / rho).
+LAYOUTS: tuple[WrenchLayout, ...] = (
+    WrenchLayout(edges=8, frame="x-aligned", unit_edges=False, torque_scale=0.01),
+    WrenchLayout(edges=8, frame="dualgrasp", unit_edges=True, torque_scale=None),
 )
 
 
@@ -121,19 +120,26 @@ def _round_between(lo: float, hi: float) -> float:
     return lo if hi == float("inf") else (lo + hi) / 2
 
 
-def hull_fits(batch: GraspBatch, mine: NDArray[np.int8], *, layouts: tuple[WrenchLayout, ...] = LAYOUTS) -> list[HullFit]:  # fmt: skip
-    """Every layout's closed-hull reference fitted to the code's verdicts ``mine``, best
-    first (soft contacts: torsion bounded as dualgrasp's model; the free torsion is a pattern
-    of its own)."""
+def layout_distances(batch: GraspBatch, layouts: tuple[WrenchLayout, ...] = LAYOUTS) -> list[tuple[WrenchLayout, FloatArray]]:  # fmt: skip
+    """Each layout (soft contacts: torsion bounded, dualgrasp's model; the free torsion is a
+    pattern of its own) with the origin's distance to every grasp's hull in it."""
     out = []
     groups = model_groups(batch)
     for layout in layouts:
-        if batch.dim == 2 and (layout.edges != LAYOUTS[0].edges or layout.frame != "dualgrasp"):
-            continue  # in the plane a cone is its two edges: k and the frame do not enter
+        if batch.dim == 2 and layout.frame != "dualgrasp":
+            continue  # in the plane a cone is its two edges: the frame does not enter
         lay = WrenchLayout(layout.edges, layout.frame, layout.unit_edges, layout.torque_scale, "bounded" if batch.contact == "soft" else "none")  # fmt: skip
         d = np.full(batch.count, np.nan)
         for (_, _model), idx in groups.items():
             d[idx] = min_norm_distance(layout_wrenches(batch, idx, lay))
+        out.append((lay, d))
+    return out
+
+
+def hull_fits(distances: list[tuple[WrenchLayout, FloatArray]], mine: NDArray[np.int8]) -> list[HullFit]:  # fmt: skip
+    """Every layout's closed-hull reference fitted to the code's verdicts ``mine``, best first."""
+    out = []
+    for lay, d in distances:
         lo, hi, agree = fit_tolerance(d, mine)
         tau = _round_between(lo, hi)
         verdict = np.where(np.isfinite(d), (d <= tau).astype(np.int8), -1).astype(np.int8)
