@@ -77,6 +77,16 @@ def _grasp_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--normals", choices=("face", "vertex"), default="face", help="contact normals: the hit face's or interpolated vertex normals")  # fmt: skip
 
 
+def _set_options(q: argparse.ArgumentParser) -> None:
+    """The options of a run over an object set (``audit``, ``scores``)."""
+    q.add_argument("--objects", type=positive_int, metavar="K", help="the first K objects of each set")  # fmt: skip
+    q.add_argument("--seed", type=seed_value, default=MESH_SEED)
+    q.add_argument("--normals", choices=("face", "vertex"), default="face")
+    q.add_argument("--workers", type=positive_int, metavar="K", help="worker processes (default: the cores)")  # fmt: skip
+    q.add_argument("--scheduler", default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
+    q.add_argument("--out", required=True, metavar="RESULTS", help="results directory (re-run to resume)")  # fmt: skip
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "mesh", help="parallel-jaw grasps on 3-D meshes: the closing-plane (planar) analysis vs 3-D force closure",
@@ -118,12 +128,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument("sets", metavar="SET", nargs="+", help="a directory, a mesh file, or pybullet:random_urdfs / pybullet:objects")  # fmt: skip
     add_angle_options(q, multiple=True)
     q.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"grasps per object (default {MESH_GRASPS}; half antipodal, half uniform)")  # fmt: skip
-    q.add_argument("--objects", type=positive_int, metavar="K", help="the first K objects of each set")  # fmt: skip
-    q.add_argument("--seed", type=seed_value, default=MESH_SEED)
-    q.add_argument("--normals", choices=("face", "vertex"), default="face")
-    q.add_argument("--workers", type=positive_int, metavar="K", help="worker processes (default: the cores)")  # fmt: skip
-    q.add_argument("--scheduler", default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
-    q.add_argument("--out", required=True, metavar="RESULTS", help="results directory (re-run to resume)")  # fmt: skip
+    _set_options(q)
     add_exit_zero_option(q)
     q.set_defaults(run=run_audit)
 
@@ -138,12 +143,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument("--friction", type=_friction_list, default=None, metavar="LIST", help="the friction list, in the order tried (default GraspNet's 1.2,1,0.8,0.6,0.4,0.2)")  # fmt: skip
     q.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"antipodal grasps sampled per object (default {MESH_GRASPS})")  # fmt: skip
     q.add_argument("--sampling-mu", type=sampling_mu, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
-    q.add_argument("--objects", type=positive_int, metavar="K", help="the first K objects of each set")  # fmt: skip
-    q.add_argument("--seed", type=seed_value, default=MESH_SEED)
-    q.add_argument("--normals", choices=("face", "vertex"), default="face")
-    q.add_argument("--workers", type=positive_int, metavar="K", help="worker processes (default: the cores)")  # fmt: skip
-    q.add_argument("--scheduler", default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
-    q.add_argument("--out", required=True, metavar="RESULTS", help="results directory (re-run to resume)")  # fmt: skip
+    _set_options(q)
     q.add_argument("--report", metavar="DIR", help="also write the research comparison report here (replaced atomically)")  # fmt: skip
     add_force_option(q)
     add_exit_zero_option(q)

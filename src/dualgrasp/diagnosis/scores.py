@@ -88,6 +88,7 @@ __all__ = [
     "exact_verdicts",
     "score_probes",
     "score_steps",
+    "wilson_interval",
 ]
 
 log = logging.getLogger(__name__)
@@ -402,7 +403,14 @@ def _attribute(refs: list[Reference], hits: list[NDArray[np.bool_]], model: Refe
     return out
 
 
-def _wilson(k: int, n: int) -> list[float] | None:
+def wilson_interval(k: int, n: int) -> list[float] | None:
+    """The 95% Wilson interval of a share k/n (scipy's binomtest), None when n = 0.
+
+    Examples
+    --------
+    >>> [round(x, 4) for x in wilson_interval(17, 1200)]
+    [0.0089, 0.0226]
+    """
     if n == 0:
         return None
     ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
@@ -576,10 +584,10 @@ class ScoreAudit:
         per = self.pattern_counts(mask)
         return {
             "count": int(mask.sum()), "compared": n, "differ": d,
-            "differ_share": d / n if n else None, "differ_ci95": _wilson(d, n),
+            "differ_share": d / n if n else None, "differ_ci95": wilson_interval(d, n),
             "undetermined_user": int(np.count_nonzero(mask & ~np.isfinite(self.user))),
             "undetermined_exact": int(np.count_nonzero(mask & ~np.isfinite(self.exact))),
-            "patterns": per, "pattern_ci95": {p: _wilson(k, n) for p, k in per.items()},
+            "patterns": per, "pattern_ci95": {p: wilson_interval(k, n) for p, k in per.items()},
             "steps": {str(k): v for k, v in self.steps(mask).items()},
         }  # fmt: skip
 

@@ -17,11 +17,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.stats import binomtest
 
 from dualgrasp.diagnosis.describe import WHAT
 from dualgrasp.diagnosis.patterns import SCORE_PATTERNS
-from dualgrasp.diagnosis.scores import ScoreAudit, score_steps
+from dualgrasp.diagnosis.scores import ScoreAudit, score_steps, wilson_interval
 from dualgrasp.report import document as doc
 from dualgrasp.report.figures import save
 from dualgrasp.report.provenance import input_record, provenance
@@ -61,13 +60,6 @@ def _slip_text(p: str) -> str:
     return _SLIP_TEXT.get(p) or WHAT.get(p, p)
 
 
-def _wilson(k: int, n: int) -> list[float] | None:
-    if n == 0:
-        return None
-    ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
-    return [float(ci.low), float(ci.high)]
-
-
 def score_set_summary(records: Sequence[Mapping[str, Any]], probes: Mapping[str, ScoreAudit], friction: Sequence[float]) -> dict[str, Any]:  # fmt: skip
     """Totals per scorer over the records, with the probes' counts beside them."""
     good = [r for r in records if r.get("status") == "ok"]
@@ -103,9 +95,9 @@ def score_set_summary(records: Sequence[Mapping[str, Any]], probes: Mapping[str,
         scorers[name] = {
             "source": next((r["scorers"][name]["source"] for r in good), ""),
             "grasps": int(score.size), "compared": n, "differ": d,
-            "differ_share": d / n if n else None, "differ_ci95": _wilson(d, n),
+            "differ_share": d / n if n else None, "differ_ci95": wilson_interval(d, n),
             "patterns": per, "pattern_share": {p: k / n for p, k in per.items()} if n else {},
-            "pattern_ci95": {p: _wilson(k, n) for p, k in per.items()},
+            "pattern_ci95": {p: wilson_interval(k, n) for p, k in per.items()},
             "parameters": params,
             "steps": {str(int(v)): int(c) for v, c in zip(vals, counts, strict=True)},
             "unexplained": unexplained,
