@@ -27,8 +27,6 @@ from dualgrasp.grasps.conventions import (
 )
 from dualgrasp.methods.checkouts import checkout_qp_function
 
-pytest.importorskip("cvxopt", reason="not needed by examples/dexnet, but the adapter's real use")  # fmt: skip
-
 
 def _nnls_distance(W):
     """The origin's distance to conv(rows of W), with sum-to-one as a heavy penalty row."""
