@@ -441,3 +441,13 @@ def test_the_pytest_helper_names_the_slip_and_passes_an_allowed_one():
     assert a.named() == ("antipodal-only", "sign-blind")
     plane = random_grasps(40, dim=2, n_min=2, n_max=2, seed=4, mu_range=(0.2, 1.0))
     assert not assert_scores_exact(antipodal.line_test, plane).differs.any()
+
+
+def test_a_checkout_file_changed_since_its_commit_says_so(checkout):
+    run = {"cwd": checkout, "capture_output": True, "check": True}
+    subprocess.run(["git", "init", "-q"], **run)
+    subprocess.run(["git", "-c", "user.email=a@b", "-c", "user.name=a", "add", "."], **run)
+    subprocess.run(["git", "-c", "user.email=a@b", "-c", "user.name=a", "commit", "-qm", "x"], **run)  # fmt: skip
+    f = checkout / "graspnetAPI" / "utils" / "dexnet" / "grasping" / "quality.py"
+    f.write_text(f.read_text() + "\n# edited\n")
+    assert load_checkout(checkout).commit.endswith("with local changes to the file")

@@ -150,17 +150,28 @@ class Checkout:
         return f"{self.kind} {self.file}{at}"
 
 
-def _commit(path: Path) -> str | None:
-    """The checkout's HEAD commit, when it is a git work tree and git is installed."""
+def _git(path: Path, *args: str) -> str | None:
     try:
-        out = subprocess.run(
-            ["git", "-C", str(path), "rev-parse", "HEAD"], capture_output=True, text=True,
-            timeout=10, check=False,
-        )  # fmt: skip
+        out = subprocess.run(["git", "-C", str(path), *args], capture_output=True, text=True, timeout=10, check=False)  # fmt: skip
     except (OSError, subprocess.SubprocessError):
         return None
-    text = out.stdout.strip()
-    return text if out.returncode == 0 and len(text) == 40 else None
+    return out.stdout.strip() if out.returncode == 0 else None
+
+
+def _commit(path: Path, file: Path) -> str | None:
+    """The checkout's HEAD commit, when it is a git work tree and git is installed, marked
+    when the file read differs from it (the commit alone would not say what ran)."""
+    head = _git(path, "rev-parse", "HEAD")
+    top = _git(path, "rev-parse", "--show-toplevel")
+    if head is None or len(head) != 40 or top is None:
+        return None
+    try:
+        rel = file.resolve().relative_to(Path(top).resolve()).as_posix()
+    except ValueError:
+        return None
+    # the file's bytes against the commit's blob (whatever state the index is in)
+    same = _git(path, "hash-object", str(file.resolve())) == _git(path, "rev-parse", f"HEAD:{rel}")
+    return head + ("" if same else " with local changes to the file")
 
 
 def _quality_file(path: Path, kind: str) -> Path:
@@ -196,7 +207,7 @@ def load_checkout(path: str | Path, kind: str = "graspnet") -> Checkout:
     metrics = namespace.get(METRICS_CLASS)
     if metrics is None or not callable(getattr(metrics, "force_closure", None)):
         raise InputError(f"{file}: defines no {METRICS_CLASS}.force_closure")
-    commit = _commit(root if root.is_dir() else file.parent)
+    commit = _commit(root if root.is_dir() else file.parent, file)
     return Checkout(kind=kind, file=file, commit=commit, metrics=metrics, namespace=namespace)
 
 
