@@ -451,3 +451,12 @@ def test_a_checkout_file_changed_since_its_commit_says_so(checkout):
     f = checkout / "graspnetAPI" / "utils" / "dexnet" / "grasping" / "quality.py"
     f.write_text(f.read_text() + "\n# edited\n")
     assert load_checkout(checkout).commit.endswith("with local changes to the file")
+
+
+def test_mesh_scores_refuses_a_report_inside_its_results_before_any_work(tmp_path):
+    r = subprocess.run(
+        [sys.executable, "-m", "dualgrasp", "mesh", "scores", str(tmp_path), "--method",
+         "examples.flawed.antipodal:line_test", "--out", str(tmp_path / "res"), "--report", str(tmp_path / "res" / "rep")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert r.returncode == 2 and "must be apart" in r.stderr and not (tmp_path / "res").exists()

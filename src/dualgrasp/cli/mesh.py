@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from pathlib import Path
 from typing import Any
 
 from dualgrasp.cli._common import (
@@ -348,6 +349,9 @@ def run_scores(args: argparse.Namespace) -> int:
     # RESULTS (and the report): new, empty or ours; writable, with room; before any mesh loads
     check_output_dir(args.out, kind="mesh-scores", inputs=args.sets)
     if args.report:
+        res, rep = Path(args.out).resolve(), Path(args.report).resolve()
+        if rep == res or res in rep.parents or rep in res.parents:
+            raise InputError(f"--report {args.report}: the report and the results directory ({args.out}) must be apart")  # fmt: skip
         check_output_dir(args.report, inputs=args.sets, force=args.force)
     functions = {
         s: load_scorer(s, soft_fingers=args.soft_fingers) for s in scorers
@@ -363,23 +367,26 @@ def run_scores(args: argparse.Namespace) -> int:
     probes = {s: audit_probes(f, friction=friction) for s, f in functions.items()}
     out = []
     for s in scorers:
-        d = n = u = 0
+        d = n = u = raised = 0
         for x in recs:
             if x.get("status") != "ok":
                 continue
             sc = x["scorers"][s]
+            raised += int(sc.get("errors", 0))
             for a, b, c in zip(sc["score"], sc["exact"], sc["causes"], strict=True):
                 if a is not None and b is not None:
                     n += 1
                     d += a != b
                     u += c == ["unexplained"]
-        out.append((s, n, d, u))
+        out.append((s, n, d, u, raised))
     print(f"{r.tasks} objects: {r.done - r.skipped} run, {r.skipped} done before, {r.failed} failed, {r.seconds:.1f} s")  # fmt: skip
     found = []
-    for (s, n, d, u), f in zip(out, probes.values(), strict=True):
+    for (s, n, d, u, raised), f in zip(out, probes.values(), strict=True):
         print(f"  {s}: {d:,} of {n:,} scores differ from the exact ones ({100 * d / max(n, 1):.2f}%), unexplained {u:,}; probes: {f.finding().headline()}")  # fmt: skip
         if d or u:
             found.append(f"{s}: {d:,} scores differ ({u:,} unexplained)")
+        if raised:
+            found.append(f"{s} raised on {raised:,} sampled grasps")
         found += problems([f.finding()])
     if args.report:
         write_score_report(args.report, recs, probes, friction=friction, force=args.force, results=args.out, command=command_line(), settings={"grasps": args.grasps, "sampling_mu": args.sampling_mu, "seed": args.seed, "normals": args.normals})  # fmt: skip
