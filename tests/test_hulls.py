@@ -140,3 +140,12 @@ def test_a_code_that_only_refuses_fits_no_tolerance():
 
     d = diagnose_grasp_function(as_grasp_function(lambda p, n, mu: False, "no"), b, probes=100)
     assert d.pattern == "unexplained" and "closed-hull" not in d.also
+
+
+def test_free_torsion_puts_the_origin_in_every_soft_hull():
+    b = random_grasps(40, seed=9, n_min=2, n_max=4, contact="soft", mu_range=(0.3, 0.8))
+    idx = np.arange(b.count)
+    free = WrenchLayout(edges=8, frame="x-aligned", unit_edges=False, torque_scale=0.01, torsion="free")  # fmt: skip
+    none = WrenchLayout(edges=8, frame="x-aligned", unit_edges=False, torque_scale=0.01)
+    assert (min_norm_distance(layout_wrenches(b, idx, free)) < 1e-7).all()
+    assert (min_norm_distance(layout_wrenches(b, idx, none)) > 1e-4).any()

@@ -460,3 +460,22 @@ def test_mesh_scores_refuses_a_report_inside_its_results_before_any_work(tmp_pat
         capture_output=True, text=True,
     )  # fmt: skip
     assert r.returncode == 2 and "must be apart" in r.stderr and not (tmp_path / "res").exists()
+
+
+def test_steps_and_quantisation_counts_by_hand():
+    a = audit_scores(antipodal.line_test_abs, _jaws(60))
+    for probes in (False, True):
+        mask = a._part(probes)
+        d = a.differs & mask
+        want: dict[int, int] = {}
+        for g in np.flatnonzero(d):
+            k = int(score_steps([a.user[g]], [a.exact[g]], F)[0])
+            want[k] = want.get(k, 0) + 1
+        assert a.steps(mask) == want
+    assert sum(a.steps().values()) == int(a.differs.sum())
+    q = a.quantisation()
+    mine = np.arange(a.count) < a.given
+    ok = mine & np.isfinite(a.exact) & (a.exact > 0) & np.isfinite(a.min_mu.upper)
+    assert q["scored"] == int(ok.sum()) > 0
+    gaps = a.exact[ok] - a.min_mu.upper[ok]
+    assert q["max_gap"] == pytest.approx(gaps.max()) and 0 < q["max_gap"] <= 0.2 + 1e-12
