@@ -149,3 +149,13 @@ def test_free_torsion_puts_the_origin_in_every_soft_hull():
     none = WrenchLayout(edges=8, frame="x-aligned", unit_edges=False, torque_scale=0.01)
     assert (min_norm_distance(layout_wrenches(b, idx, free)) < 1e-7).all()
     assert (min_norm_distance(layout_wrenches(b, idx, none)) > 1e-4).any()
+
+
+def test_the_free_torsion_columns_by_hand():
+    b = random_grasps(5, seed=9, n_min=2, n_max=2, contact="soft", mu_range=(0.3, 0.8))
+    W = layout_wrenches(b, np.arange(b.count), WrenchLayout(edges=8, torque_scale=0.01, torsion="free"))  # fmt: skip
+    _, N = b.stacked(np.arange(b.count))
+    c = np.pi * 0.005**2 * b.mu * 0.01
+    expect = np.concatenate([np.zeros_like(N), c[:, None, None] * N], axis=-1)  # (M, 2, 6)
+    # per contact +c n then -c n, after the edges
+    assert np.allclose(W[:, -4::2], expect) and np.allclose(W[:, -3::2], -expect)

@@ -479,3 +479,12 @@ def test_steps_and_quantisation_counts_by_hand():
     assert q["scored"] == int(ok.sum()) > 0
     gaps = a.exact[ok] - a.min_mu.upper[ok]
     assert q["max_gap"] == pytest.approx(gaps.max()) and 0 < q["max_gap"] <= 0.2 + 1e-12
+
+
+def test_the_text_and_the_list_overflow_by_hand():
+    a = audit_scores(antipodal.line_test_abs, _jaws(60))
+    text = "\n".join(a.lines())
+    assert "your grasps: " in text and "95% CI" in text and "designed probes: " in text
+    mine = np.arange(a.count) < a.given
+    above = mine & np.isfinite(a.exact) & (a.exact < 0) & np.isfinite(a.min_mu.mu_star)
+    assert a.quantisation()["above_list"] == int(above.sum()) > 0  # mu* beyond 1.2: no score

@@ -32,7 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.grasps.conventions import WrenchLayout, layout_wrenches, min_norm_distance
+from dualgrasp.grasps.conventions import (
+    DEXNET_LAYOUT,
+    WrenchLayout,
+    layout_wrenches,
+    min_norm_distance,
+)
 from dualgrasp.grasps.matrix import full_rank, grasp_matrix, model_groups
 from dualgrasp.grasps.model import GraspBatch
 
@@ -53,7 +58,7 @@ HULL_PATTERNS = ("closed-hull", "positive-on-boundary", "rank-blind", "free-tors
 #: The layouts tried: Dex-Net's (x-aligned frame, edges n + mu t, torques x 0.01, k = 8, as
 #: its configuration states) and dualgrasp's own (unit edges, torques / rho).
 LAYOUTS: tuple[WrenchLayout, ...] = (
-    WrenchLayout(edges=8, frame="x-aligned", unit_edges=False, torque_scale=0.01),
+    DEXNET_LAYOUT,
     WrenchLayout(edges=8, frame="dualgrasp", unit_edges=True, torque_scale=None),
 )
 
