@@ -134,6 +134,7 @@ def test_cli_audits_a_checkout_directory(tmp_path):
     assert bad.returncode == 2 and "is it a dexnet checkout" in bad.stderr
 
 
+@pytest.mark.slow  # about 2 s
 def test_a_code_that_only_refuses_fits_no_tolerance():
     b = random_grasps(20, seed=5, n_min=3, n_max=4, mu_range=(0.3, 0.8))
     from dualgrasp.methods.grasp_external import as_grasp_function

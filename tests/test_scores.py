@@ -125,6 +125,7 @@ def test_an_entry_on_mu_star_is_undetermined_but_a_designed_edge_is_not():
     assert np.allclose(min_mu(pb).mu_star, truth, rtol=1e-15, atol=0)
 
 
+@pytest.mark.slow  # the SOCP at six entries on 300 grasps: about 4 s
 def test_exact_scores_match_the_socp_at_each_entry():
     """mu* and its bracket give the same score as solving the SOCP at every entry."""
     b = random_grasps(300, seed=5, contact="soft", mu_range=(0.2, 1.0))
@@ -198,6 +199,7 @@ def test_squeeze_only_is_named_on_the_spread_probes():
     assert a.pattern_counts(a._part(True))["squeeze-only"] == len(F) - 1
 
 
+@pytest.mark.slow  # 28 pyramid references: about 2 s
 def test_pyramid_k_example_is_named_with_k_4():
     b = random_grasps(60, seed=11, n_min=3, n_max=4, mu_range=(0.2, 1.0))
     a = audit_scores(pyramid_k.force_closure, b, probes=False)
@@ -453,6 +455,7 @@ def test_a_checkout_file_changed_since_its_commit_says_so(checkout):
     assert load_checkout(checkout).commit.endswith("with local changes to the file")
 
 
+@pytest.mark.slow  # a subprocess: about 2 s
 def test_mesh_scores_refuses_a_report_inside_its_results_before_any_work(tmp_path):
     r = subprocess.run(
         [sys.executable, "-m", "dualgrasp", "mesh", "scores", str(tmp_path), "--method",
