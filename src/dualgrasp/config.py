@@ -443,6 +443,9 @@ MESH_MAX_FACES = 400_000
 MESH_MAX_VERTICES = 400_000
 #: Parallel-jaw grasps sampled per object when the user gives no number.
 MESH_GRASPS = 200
+#: The friction coefficient of the antipodal sampler's cone (Dex-Net style): the widest cone
+#: audited, so that one grasp set serves every angle.
+MESH_SAMPLING_MU = 0.8
 #: Most grasps ``mesh sample|check|report|audit --grasps`` take (about 2.5 ms and a few KB
 #: a grasp on the box: the cap is about two minutes, not the hours --grasps 10^9 would be).
 MESH_MAX_GRASPS = 50_000

@@ -40,7 +40,7 @@ from dualgrasp.cli._common import (
     positive_int,
     workers_from,
 )
-from dualgrasp.config import MESH_GRASPS, MESH_MAX_GRASPS, MESH_SEED
+from dualgrasp.config import MESH_GRASPS, MESH_MAX_GRASPS, MESH_SAMPLING_MU, MESH_SEED
 
 SAMPLERS = ("antipodal", "uniform", "mixed")
 
@@ -68,7 +68,7 @@ def _grasp_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("grasps")
     g.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"grasps to sample (default {MESH_GRASPS})")  # fmt: skip
     g.add_argument("--sampler", choices=SAMPLERS, default="mixed", help="antipodal (Dex-Net style), uniform over axes, or half each (default)")  # fmt: skip
-    g.add_argument("--sampling-mu", type=sampling_mu, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
+    g.add_argument("--sampling-mu", type=sampling_mu, default=MESH_SAMPLING_MU, metavar="MU", help=f"friction cone of the antipodal sampler (default {MESH_SAMPLING_MU:g})")  # fmt: skip
     g.add_argument(
         "--seed", type=seed_value, default=MESH_SEED, help=f"sampler seed (default {MESH_SEED})"
     )
@@ -143,7 +143,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument("--method", action="append", default=[], metavar="SPEC", help="your closure test, module:function, f(points, normals, mu) (repeatable)")  # fmt: skip
     q.add_argument("--friction", type=_friction_list, default=None, metavar="LIST", help="the friction list, in the order tried (default GraspNet's 1.2,1,0.8,0.6,0.4,0.2)")  # fmt: skip
     q.add_argument("--grasps", type=grasp_count, default=MESH_GRASPS, metavar="N", help=f"antipodal grasps sampled per object (default {MESH_GRASPS})")  # fmt: skip
-    q.add_argument("--sampling-mu", type=sampling_mu, default=0.8, metavar="MU", help="friction cone of the antipodal sampler (default 0.8)")  # fmt: skip
+    q.add_argument("--sampling-mu", type=sampling_mu, default=MESH_SAMPLING_MU, metavar="MU", help=f"friction cone of the antipodal sampler (default {MESH_SAMPLING_MU:g})")  # fmt: skip
     _set_options(q)
     q.add_argument("--report", metavar="DIR", help="also write the research comparison report here (replaced atomically)")  # fmt: skip
     add_force_option(q)
@@ -341,7 +341,7 @@ def run_scores(args: argparse.Namespace) -> int:
     from dualgrasp.mesh.scores import ScoreSpec, load_score_records, load_scorer
     from dualgrasp.mesh.scores import run_scores as run
     from dualgrasp.report.provenance import command_line
-    from dualgrasp.report.scores import write_score_report
+    from dualgrasp.report.scores import score_set_summary, write_score_report
 
     scorers = tuple(f"{kind}={p}" for kind, paths in (("graspnet", args.graspnet), ("dexnet", args.dexnet), ("graspnet-qp", args.graspnet_qp), ("dexnet-qp", args.dexnet_qp), ("method", args.method)) for p in paths)  # fmt: skip
     if not scorers:
@@ -365,23 +365,12 @@ def run_scores(args: argparse.Namespace) -> int:
     r = run(spec, args.out, scheduler=args.scheduler, workers=workers)
     recs = [x for x in load_score_records(args.out) if x["object"] in set(objects)]
     probes = {s: audit_probes(f, friction=friction) for s, f in functions.items()}
-    out = []
-    for s in scorers:
-        d = n = u = raised = 0
-        for x in recs:
-            if x.get("status") != "ok":
-                continue
-            sc = x["scorers"][s]
-            raised += int(sc.get("errors", 0))
-            for a, b, c in zip(sc["score"], sc["exact"], sc["causes"], strict=True):
-                if a is not None and b is not None:
-                    n += 1
-                    d += a != b
-                    u += c == ["unexplained"]
-        out.append((s, n, d, u, raised))
+    totals = score_set_summary(recs, probes, friction)["scorers"]  # what the report says too
     print(f"{r.tasks} objects: {r.done - r.skipped} run, {r.skipped} done before, {r.failed} failed, {r.seconds:.1f} s")  # fmt: skip
     found = []
-    for (s, n, d, u, raised), f in zip(out, probes.values(), strict=True):
+    for s, f in probes.items():
+        t = totals.get(s, {"compared": 0, "differ": 0, "unexplained": [], "errors": 0})
+        n, d, u, raised = t["compared"], t["differ"], len(t["unexplained"]), t["errors"]
         print(f"  {s}: {d:,} of {n:,} scores differ from the exact ones ({100 * d / max(n, 1):.2f}%), unexplained {u:,}; probes: {f.finding().headline()}")  # fmt: skip
         if d or u:
             found.append(f"{s}: {d:,} scores differ ({u:,} unexplained)")

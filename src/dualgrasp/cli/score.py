@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 
 from dualgrasp.cli._common import number_in
+from dualgrasp.cli.check_grasps import gamma_value
+from dualgrasp.cli.check_grasps import min_mu_rtol as rtol
 from dualgrasp.config import (
     DEXNET_FINGER_RADIUS,
     GRASP_CONTACTS,
@@ -23,8 +25,6 @@ from dualgrasp.config import (
 __all__ = ["register", "run"]
 
 finger_radius = number_in(0.0, 1e6, open_lo=True)
-rtol = number_in(1e-15, 1.0, open_hi=True)
-gamma_value = number_in(0.0, 1e100)
 
 
 def friction_list(text: str) -> tuple[float, ...]:

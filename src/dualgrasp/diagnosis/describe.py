@@ -34,6 +34,27 @@ WHAT = {
     "its half-angle is atan(sqrt(mu)), wider below mu = 1 and narrower above",
     "half-angle-as-full": "it takes atan(mu) for the cone's full opening angle: its cone is "
     "half as wide as the friction cone",
+    "antipodal-only": "it tests the two-contact line (the contacts' line strictly inside both "
+    "friction cones) in place of the contact model's force closure: with soft fingers it misses "
+    "the closures that torsion gives when the line leaves a cone, with hard 3-D contacts it "
+    "accepts grasps that cannot resist a moment about their line",
+    "pyramid-k": "it replaces each friction cone with a k-sided pyramid (k and inscribed or "
+    "circumscribed fitted; any phase: an inscribed pyramid lies between the exact cones at "
+    "mu cos(pi/k) and at mu)",
+    "torsion-model": "its soft fingers bound the torsional moment by pi r^2 mu f_n (Dex-Net's "
+    "grasp matrix) where the stated contact model bounds it by gamma f_n",
+    "torque-blind": "it balances forces only, not moments",
+    "hard-as-soft": "it gives hard contacts a torsional moment",
+    "soft-as-hard": "it forgets the torsional moment of soft contacts",
+    "closed-hull": "it accepts when the origin is within a tolerance of the wrench hull: the "
+    "closed hull and points just outside it",
+    "positive-on-boundary": "its metric is positive on grasps on the hull's boundary or just "
+    "outside it, where force closure fails",
+    "rank-blind": "it claims closure on grasps whose grasp matrix is rank-deficient (a flat "
+    "hull that holds the origin)",
+    "free-torsion": "its soft fingers' torsion columns carry no normal force, so every soft "
+    "grasp's hull holds the origin",
+    "pyramid-phase": "its pyramid edges are laid out in another tangent frame than dualgrasp's",
 }
 
 

@@ -314,11 +314,11 @@ def _hull_step(
     flat = rank_deficient(full)
     distances = layout_distances(full)
     for fit in hull_fits(distances, mine)[:1]:
-        t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
+        t = np.where(np.isfinite(fit.distance), fit.threshold - fit.distance, np.nan)
         new.append(("closed-hull", fit.verdict, t, fit))
     # the same test where a flat hull (rank G < D) is refused: fitted on the full-rank grasps
     for fit in hull_fits(distances, np.where(flat, -1, mine).astype(np.int8))[:1]:
-        t = np.where(np.isfinite(fit.distance), _round_tau(fit) - fit.distance, np.nan)
+        t = np.where(np.isfinite(fit.distance), fit.threshold - fit.distance, np.nan)
         new.append(
             ("closed-hull-full-rank", np.where(flat, 0, fit.verdict).astype(np.int8), t, fit)
         )
@@ -361,11 +361,6 @@ def _hull_step(
         parts.append("rank-blind")
         params["rank-blind"] = "closure on grasps whose grasp matrix has rank < D"
     return name, parts[0], tuple(parts[1:]), params
-
-
-def _round_tau(fit: HullFit) -> float:
-    lo, hi = fit.tau
-    return float(np.clip((lo + hi) / 2 if np.isfinite(hi) else lo, lo, hi))
 
 
 def _pyramid_shape(best: str, mine: NDArray[np.int8], exact: NDArray[np.int8], wrong: NDArray[np.bool_]) -> str | None:  # fmt: skip

@@ -94,13 +94,15 @@ def rank_deficient(batch: GraspBatch) -> NDArray[np.bool_]:
 
 @dataclass(frozen=True)
 class HullFit:
-    """One layout's fitted closed-hull reference: verdicts (d <= tau), the distances, tau's
-    interval and the agreement with the code."""
+    """One layout's fitted closed-hull reference: verdicts (d <= threshold), the distances,
+    the interval the code's verdicts leave tau, the threshold taken in it (its roundest
+    number) and the agreement with the code."""
 
     layout: WrenchLayout
     distance: FloatArray
     verdict: NDArray[np.int8]
     tau: tuple[float, float]
+    threshold: float
     agreement: float
 
     @property
@@ -109,8 +111,7 @@ class HullFit:
 
     def tolerance(self) -> str:
         lo, hi = self.tau
-        shown = _round_between(lo, hi)
-        return f"tolerance {shown:.3g} (any in [{lo:.3g}, {hi:.3g}))"
+        return f"tolerance {self.threshold:.3g} (any in [{lo:.3g}, {hi:.3g}))"
 
 
 #: Round tolerances, smallest first: the one reported is the first the verdicts allow.
@@ -148,5 +149,5 @@ def hull_fits(distances: list[tuple[WrenchLayout, FloatArray]], mine: NDArray[np
         lo, hi, agree = fit_tolerance(d, mine)
         tau = _round_between(lo, hi)
         verdict = np.where(np.isfinite(d), (d <= tau).astype(np.int8), -1).astype(np.int8)
-        out.append(HullFit(lay, d, verdict, (lo, hi), agree))
+        out.append(HullFit(lay, d, verdict, (lo, hi), tau, agree))
     return sorted(out, key=lambda f: -np.nan_to_num(f.agreement, nan=-1.0))

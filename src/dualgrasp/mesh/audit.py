@@ -42,7 +42,13 @@ from typing import Any, TypeGuard
 from dualgrasp import __version__
 from dualgrasp._files import file_digest
 from dualgrasp._store import RecordSchema, RecordStore
-from dualgrasp.config import MESH_GRASPS, MESH_MAX_RECORD_BYTES, MESH_SEED, cap_workers
+from dualgrasp.config import (
+    MESH_GRASPS,
+    MESH_MAX_RECORD_BYTES,
+    MESH_SAMPLING_MU,
+    MESH_SEED,
+    cap_workers,
+)
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = ["AuditSpec", "AuditRun", "SCHEMA", "Task", "run_audit", "run_task", "run_tasks", "load_records", "task_name", "results_store", "object_identity", "object_seed", "object_key"]  # fmt: skip
@@ -183,9 +189,11 @@ def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identit
         mesh = load_mesh(obj)
         if ident["kind"] == "file" and object_identity(obj)["sha256"] != ident["sha256"]:
             raise InputError(f"{obj}: the file changed while the audit ran; run the audit again")
-        # Antipodal axes drawn in the widest cone audited (mu = 0.8 here) so one grasp set
+        # Antipodal axes drawn in the widest cone audited (MESH_SAMPLING_MU) so one grasp set
         # serves every angle.
-        g = mixed_grasps(mesh, grasps, cone=math.atan(0.8), seed=object_seed(obj, seed))
+        g = mixed_grasps(
+            mesh, grasps, cone=math.atan(MESH_SAMPLING_MU), seed=object_seed(obj, seed)
+        )
         geom = grasp_geometry(mesh, g, normals=normals)
         r = decide(geom, deg)
     except DualGraspError as exc:

@@ -20,6 +20,8 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
+from dualgrasp.config import MESH_SAMPLING_MU
+
 __all__ = ["mesh_throughput"]
 
 
@@ -53,7 +55,7 @@ def mesh_throughput(
         backend = ray_backend(mesh)
         t["load"] += time.perf_counter() - s
         s = time.perf_counter()
-        g = mixed_grasps(mesh, grasps, cone=math.atan(0.8), seed=seed)
+        g = mixed_grasps(mesh, grasps, cone=math.atan(MESH_SAMPLING_MU), seed=seed)
         t["sample"] += time.perf_counter() - s
         s = time.perf_counter()
         geom = grasp_geometry(mesh, g)

@@ -44,6 +44,7 @@ from dualgrasp.config import (
     DEXNET_FINGER_RADIUS,
     GRASPNET_FRICTION,
     MESH_GRASPS,
+    MESH_SAMPLING_MU,
     MESH_SCORE_RECORD_BYTES,
     MESH_SEED,
 )
@@ -62,8 +63,6 @@ logger = logging.getLogger(__name__)
 
 RECORD_FORMAT = "dualgrasp-mesh-scores-record/1"
 INDEX_FORMAT = "dualgrasp-mesh-scores-index/1"
-#: The antipodal sampler's cone (mu), as the mesh audit's.
-SAMPLING_MU = 0.8
 
 
 @dataclass(frozen=True)
@@ -76,7 +75,7 @@ class ScoreSpec:
     grasps: int = MESH_GRASPS
     seed: int = MESH_SEED
     normals: str = "face"
-    sampling_mu: float = SAMPLING_MU
+    sampling_mu: float = MESH_SAMPLING_MU
     finger_radius: float = DEXNET_FINGER_RADIUS
     soft_fingers: int = 1
 

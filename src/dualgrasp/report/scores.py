@@ -45,19 +45,12 @@ _READING = [
     "Probes are designed grasps (contacts exactly on a cone's edge, spread, mixed): they show the slips the sampled grasps almost never meet, and are counted apart.",  # fmt: skip
 ]
 
-_SLIP_TEXT = {
-    "antipodal-only": "it tests the two-contact line (the contacts' line strictly inside both friction cones) in place of the contact model's force closure: with soft fingers it misses the closures that torsion gives when the line leaves a cone, with hard 3-D contacts it accepts grasps that cannot resist a moment about their line",  # fmt: skip
-    "pyramid-k": "it replaces each friction cone with a k-sided pyramid (k and inscribed or circumscribed fitted; any phase: an inscribed pyramid lies between the exact cones at mu cos(pi/k) and at mu)",  # fmt: skip
-    "torsion-model": "its soft fingers bound the torsional moment by pi r^2 mu f_n (Dex-Net's grasp matrix) where the stated contact model bounds it by gamma f_n",  # fmt: skip
-    "torque-blind": "it balances forces only, not moments",
-    "hard-as-soft": "it gives hard contacts a torsional moment",
-    "soft-as-hard": "it forgets the torsional moment of soft contacts",
-    "unexplained": "no known slip reproduces the score: a bug to report, or a slip not in the catalogue",  # fmt: skip
-}
+#: A difference no reference reproduces (not a pattern: none is named).
+_UNEXPLAINED = "no known slip reproduces the score: a bug to report, or a slip not in the catalogue"  # fmt: skip
 
 
 def _slip_text(p: str) -> str:
-    return _SLIP_TEXT.get(p) or WHAT.get(p, p)
+    return _UNEXPLAINED if p == "unexplained" else WHAT.get(p, p)
 
 
 def score_set_summary(records: Sequence[Mapping[str, Any]], probes: Mapping[str, ScoreAudit], friction: Sequence[float]) -> dict[str, Any]:  # fmt: skip
