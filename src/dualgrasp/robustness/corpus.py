@@ -3,7 +3,7 @@
 A corpus item is what ``dualgrasp audit`` takes (a shape file, a directory or glob of them,
 a built-in name: :func:`dualgrasp.audit.inputs.discover_inputs`), or a random family of the
 verification campaign: ``random:COUNT[:SEED]`` (the families of
-:data:`dualgrasp.verify.families.FAMILIES` in turn) or ``random:FAMILY:COUNT[:SEED]``.
+:data:`dualgrasp.geometry.families.FAMILIES` in turn) or ``random:FAMILY:COUNT[:SEED]``.
 
 Examples
 --------
@@ -30,7 +30,7 @@ log = logging.getLogger(__name__)
 
 
 def _random_spec(text: str) -> list[Shape]:
-    from dualgrasp.verify.families import FAMILIES, random_shape
+    from dualgrasp.geometry.families import FAMILIES, random_shape
 
     parts = text.split(":")[1:]
     fams: Sequence[str] = FAMILIES

@@ -4,8 +4,8 @@ Every shape strategy yields a valid :class:`~dualgrasp.geometry.shapes.Shape` (s
 with the library's own constructors and randomly rotated, scaled and moved, so a property
 test exercises the placement and translation steps of the dual construction too. The
 shapes are the families of the verification campaign: the strategies draw the parameters
-with hypothesis (from the ranges of :mod:`dualgrasp.verify.families`) and build them with
-the same builders as :func:`dualgrasp.verify.families.random_shape`.
+with hypothesis (from the ranges of :mod:`dualgrasp.geometry.families`) and build them with
+the same builders as :func:`dualgrasp.geometry.families.random_shape`.
 
 Examples
 --------
@@ -31,7 +31,7 @@ from hypothesis import strategies as st
 from dualgrasp.errors import ShapeError
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
-from dualgrasp.verify import families as fam
+from dualgrasp.geometry import families as fam
 
 __all__ = [
     "convex_polygons",

@@ -7,7 +7,7 @@ A cross-checker is only worth what it catches. :func:`run_campaign` measures tha
    worked numbers of docs/method.md, cases worked by hand in ``verification/README.md``,
    closed-form families, an independent implementation's reference values). Expected values
    are checked against the library;
-2. **random shapes** (:mod:`dualgrasp.verify.families`): convex and star-shaped polygons,
+2. **random shapes** (:mod:`dualgrasp.geometry.families`): convex and star-shaped polygons,
    ellipses, superellipses, splines and combs, half-angles from 0.5 to 80 degrees, modes
    ``any``/``squeeze``/``spread``; every pair through the dual tests and the closed form, a
    sampled subset (the nearest to the force-closure boundary and random ones) through the
@@ -77,7 +77,7 @@ from dualgrasp.verify.closed_forms import (
     regular_polygon,
     regular_polygon_sections,
 )
-from dualgrasp.verify.families import (
+from dualgrasp.geometry.families import (
     FAMILIES,
     random_shape,
 )

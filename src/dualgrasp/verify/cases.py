@@ -263,7 +263,8 @@ def run_case(
         only, as the fault probe does).
     light : bool
         The fault probe's version: each all-pairs cross-check at its first mode and first
-        two angles only (every other expected value is checked in full).
+        two angles only, every third GSI curve of a list of more than three (every other
+        expected value is checked in full).
 
     Examples
     --------
@@ -514,7 +515,9 @@ def _case_segments(run: _CaseRun, spec: Sequence[Mapping[str, Any]]) -> None:
 def _case_gsi(run: _CaseRun, spec: Sequence[Mapping[str, Any]]) -> None:
     """GSI curves from a base point: OGP, sections, degenerate sections, jumps."""
     gsi, why = _gsi_module()
-    for item in spec:
+    # The fault probe checks every third curve of a long list (the families' angle ladders:
+    # the lowest, a middle and a wrapped angle stay), every curve of a short one.
+    for item in spec[::3] if run.light and len(spec) > 3 else spec:
         angle = float(item["angle"])
         label = f"{run.group}:gsi@{_key(angle)}"
         if gsi is None:

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from dualgrasp.errors import InputError
 from dualgrasp.geometry import contacts, shapes
+from dualgrasp.geometry.families import regular_polygon
 from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
@@ -195,24 +196,6 @@ def _ray_sections(
     merged = [m for m in _merge(pieces, 1e-9 * perimeter) if m[1] - m[0] > 1e-9 * perimeter]
     # (a ray exactly along a cone edge through a vertex touches at one point: no section)
     return [(a, b) for a, b, _ in merged], [f for _, _, f in merged]
-
-
-def regular_polygon(n: int, circumradius: float = 2.0, *, name: str | None = None) -> Shape:
-    """The regular n-gon of :func:`dualgrasp.geometry.shapes.builtin`'s kind, with ``s = 0`` at the
-    midpoint of its first side (vertices at angles 2 pi k / n).
-
-    Examples
-    --------
-    >>> h = regular_polygon(6)
-    >>> h.point(0.0).round(6).tolist(), h.normal(0.0).round(6).tolist()
-    ([1.5, 0.866025], [-0.866025, -0.5])
-    """
-    v = [
-        (circumradius * math.cos(2 * math.pi * k / n), circumradius * math.sin(2 * math.pi * k / n))
-        for k in range(n)
-    ]
-    side = 2.0 * circumradius * math.sin(math.pi / n)
-    return shapes.polygon(v, name=name or f"regular-{n}", start=side / 2.0)
 
 
 def regular_polygon_sections(

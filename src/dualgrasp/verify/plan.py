@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.verify.families import (
+from dualgrasp.geometry.families import (
     CLOSED_FORM_FAMILIES,
     FAMILIES,
     _random_angle,
