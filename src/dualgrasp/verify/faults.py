@@ -400,6 +400,45 @@ FAULTS: tuple[Fault, ...] = (
         "arc-length parametrisation is wrong: every method reads the same wrong points, "
         "so only independent geometry sees it.",
     ),
+    # The families beyond the planar pair: n-contact oracles, the mesh pipeline, the
+    # robustness estimators and the classifier (docs/method.md#verify-beyond-pairs).
+    Fault(
+        "socp-cone-mu-squared",
+        "the n-contact SOCP's cone written ||f_t|| <= mu^2 f_n instead of mu f_n",
+        (Edit("grasps/programs.py", "            R.put(row, fn, -mu)\n", "            R.put(row, fn, -mu * mu)\n"),),  # fmt: skip
+        "The exact-cone program decides a narrower cone (mu < 1) or a wider one (mu > 1): "
+        "its verdicts leave the bracket of the independent 64-pyramid LPs, and the pyramids "
+        "stop nesting around it.",
+    ),
+    Fault(
+        "jaw-normal-outward",
+        "jaw 1's contact normal taken as the hit face's outward normal, not negated",
+        (Edit("mesh/jaw.py", "n1 = -_normals_at(tm, f1, p1, normals) + 0.0", "n1 = _normals_at(tm, f1, p1, normals) + 0.0"),),  # fmt: skip
+        "Every first contact's normal points out of the body: no grasp closes, and the "
+        "brute-force ray cast's normals point the other way.",
+    ),
+    Fault(
+        "mc-contacts-slide-together",
+        "the robustness Monte Carlo draws one slide for both contacts instead of one each",
+        (
+            Edit(
+                "robustness/probability.py",
+                "            u2 = a2[lo:hi, None] + sigma * rng.standard_normal(shp)\n",
+                "            u2 = a2[lo:hi, None] + (u1 - a1[lo:hi, None])\n",
+            ),
+        ),  # fmt: skip
+        "Both contacts slide by the same amount: their angular separation on a disk never "
+        "changes, and their offset on facing sides moves twice as far; the probability "
+        "leaves the hand formula's by many standard errors.",
+    ),
+    Fault(
+        "grasp-linearisation-any-sign",
+        "the n-contact classifier calls every consistent-or-not 3-D disagreement linearisation",
+        (Edit("grasps/classify.py", "linear = consistent & (dim == 3)", "linear = np.full(num, dim == 3)"),),  # fmt: skip
+        "A disagreement of the wrong sign (the inscribed pyramid closing where the exact "
+        "cone does not), or between two exact oracles, is hidden as linearisation instead "
+        "of unexplained.",
+    ),
 )
 
 #: Mutations that cannot change any verdict (equivalent mutants): the campaign runs them

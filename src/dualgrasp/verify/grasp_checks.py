@@ -1,0 +1,309 @@
+"""The n-contact oracles against code written apart from them (docs/method.md#verify-grasps).
+
+Nothing here reads :mod:`dualgrasp.grasps`' wrenches, frames, cones or programs. The
+independent oracle builds each grasp's primitive wrenches from their definition (a unit force
+``f`` at ``p`` has the wrench ``(f, p x f)``; a soft contact adds the torsion ``m n`` with
+``|m| <= gamma f_n``), taken about the origin and unscaled, since force closure is
+invariant under the invertible change of reference point and torque unit the package makes.
+The grasp is force closure iff its primitive wrenches positively span the wrench space:
+rank ``D`` and some ``lambda > 0`` with ``W lambda = 0``. That is decided by an LP
+solved with HiGHS (scipy.optimize.linprog), not Clarabel: ``s* = max s`` subject to
+``W lambda = 0``, ``sum lambda = 1`` and ``lambda_i >= s``. Closure iff ``s* > 0``; a
+grasp within ``TIE`` of 0, or whose rank is within a decade of the rank tolerance, is a
+tie and left out.
+
+What is checked, on seeded random grasps in 2-D and 3-D with 2 to 4 contacts, under hard,
+soft and frictionless contacts:
+
+- ``lp``, ``lp_circumscribed`` and ``hull`` against the independent LP on the same
+  k-pyramids (the pyramid's phase is the documented tangent frame, written again here);
+- ``socp`` (and ``closed_form`` for two contacts) against a bracket of the exact cone: an
+  inscribed 64-pyramid that closes proves closure, a circumscribed one that does not proves
+  the contrary; each bracket is rotated by a random phase (the exact cone has none);
+- the hull's epsilon against qhull's facets of the independent wrenches (same centre and
+  torque scale as the batch: the only quantity here that depends on them);
+- invariants: a translation and a reordering of the contacts change no verdict; a rotation
+  changes none of the exact cones' (the pyramids turn with their frames, so not theirs);
+  scaling the grasp (its rho and gamma with it) changes none; closure at mu stays closure at
+  1.3 mu; the pyramids nest (inscribed yes => exact yes => circumscribed yes: the sign rule
+  of the ``linearisation`` cause);
+- the hand-derived cases of :mod:`dualgrasp.grasps.cases`, every oracle on each.
+
+Examples
+--------
+>>> W = independent_wrenches(np.array([[0.0, 0.5], [1.0, 0.5]]), np.array([[1.0, 0], [-1, 0]]), 0.5, "hard")
+>>> W.shape, positive_span(W) > 0
+((3, 4), True)
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dualgrasp.compare.grasps import evaluate_grasps
+from dualgrasp.config import GRASP_PYRAMID_EDGES, GRASP_RANK_RTOL
+from dualgrasp.grasps.cases import grasp_cases
+from dualgrasp.grasps.model import GraspBatch
+
+__all__ = [
+    "independent_wrenches",
+    "positive_span",
+    "independent_verdict",
+    "random_batch",
+    "check_grasp_oracles",
+]
+
+Array = NDArray[np.float64]
+
+#: |s*| below this is a tie (the LP's s* is of order 1e-2 to 1 on the random grasps).
+TIE = 1e-7
+#: The bracket of the exact cone: pyramids of this many edges.
+BRACKET_EDGES = 64
+#: Programs' t* within this of 0 are ties of the invariants (their rounding decides).
+T_TIE = 1e-6
+GROUP = "grasps-independent"
+INVARIANTS = "grasps-invariants"
+
+
+def _frame(n: Array) -> tuple[Array, Array]:
+    """t1, t2 of a unit 3-D normal: t1 = (e x n) / |e x n| with e the coordinate axis least
+    aligned with n, t2 = n x t1 (docs/method.md#n-contact, the pyramid's frame)."""
+    e = np.zeros(3)
+    e[int(np.argmin(np.abs(n)))] = 1.0
+    t1 = np.cross(e, n)
+    t1 /= np.linalg.norm(t1)
+    return t1, np.cross(n, t1)
+
+
+def _forces(n: Array, mu: float, k: int, kind: str, phase: float) -> Array:
+    """Unit forces along a contact's cone edges (rows); 2-D: the cone's own two edges."""
+    if mu == 0.0:
+        return n[None, :]
+    if n.size == 2:
+        t = np.array([-n[1], n[0]])
+        e = np.stack([n + mu * t, n - mu * t])
+    else:
+        a = mu if kind == "inscribed" else mu / math.cos(math.pi / k)
+        t1, t2 = _frame(n)
+        phi = phase + 2.0 * math.pi * np.arange(k) / k
+        e = n[None, :] + a * (np.cos(phi)[:, None] * t1 + np.sin(phi)[:, None] * t2)
+    return e / np.linalg.norm(e, axis=1, keepdims=True)
+
+
+def independent_wrenches(
+    points: Array, normals: Array, mu: float, model: str, *, gamma: float = 0.0,
+    k: int = GRASP_PYRAMID_EDGES, kind: str = "inscribed", phase: float = 0.0,
+    center: Array | None = None, rho: float = 1.0,
+) -> Array:  # fmt: skip
+    """The primitive wrenches (D, w) of one grasp, columns ``(f, (p - c) x f / rho)``.
+
+    ``model`` is ``"hard"``, ``"soft"`` (each edge twice, with the torsion
+    ``±(gamma / rho) (n . f) n``) or ``"frictionless"`` (the normals only).
+    """
+    P, N = np.asarray(points, float), np.asarray(normals, float)
+    c = np.zeros(P.shape[1]) if center is None else np.asarray(center, float)
+    cols = []
+    for p, n in zip(P, N, strict=True):
+        arm = (p - c) / rho
+        F = _forces(n, 0.0 if model == "frictionless" else mu, k, kind, phase)  # (e, d)
+        if P.shape[1] == 2:
+            cols.append(np.column_stack([F, arm[0] * F[:, 1] - arm[1] * F[:, 0]]))
+            continue
+        w = np.hstack([F, np.cross(arm, F)])
+        if model == "soft":
+            twist = np.concatenate([np.zeros(3), n])[None, :] * ((gamma / rho) * (F @ n))[:, None]
+            w = np.vstack([w + twist, w - twist])
+        cols.append(w)
+    return np.vstack(cols).T
+
+
+def positive_span(W: Array) -> float:
+    """s* of the LP of the module docs (HiGHS): > 0 iff some lambda > 0 has W lambda = 0.
+
+    -inf when no lambda with sum 1 balances (the program is infeasible).
+    """
+    from scipy.optimize import linprog
+
+    D, w = W.shape
+    c = np.zeros(w + 1)
+    c[-1] = -1.0  # maximise s
+    A_eq = np.zeros((D + 1, w + 1))
+    A_eq[:D, :w] = W
+    A_eq[D, :w] = 1.0
+    b_eq = np.zeros(D + 1)
+    b_eq[D] = 1.0
+    A_ub = np.hstack([-np.eye(w), np.ones((w, 1))])  # s - lambda_i <= 0
+    res = linprog(c, A_ub=A_ub, b_ub=np.zeros(w), A_eq=A_eq, b_eq=b_eq,
+                  bounds=[(None, None)] * (w + 1), method="highs")  # fmt: skip
+    if res.status == 2:
+        return -math.inf
+    if res.status != 0:
+        return math.nan
+    return float(res.x[-1])
+
+
+def independent_verdict(W: Array) -> int:
+    """1 closure, 0 not, -1 a tie (rank or s* too close to call)."""
+    D, w = W.shape
+    if w < D:
+        return 0
+    s = np.linalg.svd(W, compute_uv=False)
+    rel = s[-1] / s[0] if s[0] > 0 else 0.0
+    if 0.1 * GRASP_RANK_RTOL < rel < 10.0 * GRASP_RANK_RTOL:
+        return -1
+    if rel <= 0.1 * GRASP_RANK_RTOL:
+        return 0  # rank W < D: some wrench is resisted by no contact force
+    star = positive_span(W)
+    if math.isnan(star) or abs(star) <= TIE:
+        return -1
+    return int(star > 0)
+
+
+def random_batch(rng: np.random.Generator, count: int, dim: int, n: int, contact: str) -> GraspBatch:  # fmt: skip
+    """``count`` grasps of ``n`` contacts: points on the unit sphere (circle) about a random
+    centre, normals the inward radius turned by Gaussian noise (less for two contacts, so
+    that some close), mu in [0.1, 1.2]."""
+    c0 = rng.uniform(-2, 2, dim)
+    P = rng.normal(size=(count, n, dim))
+    P /= np.linalg.norm(P, axis=2, keepdims=True)
+    N = -P + rng.normal(0.0, 0.2 if n == 2 else 0.45, P.shape)
+    N /= np.linalg.norm(N, axis=2, keepdims=True)
+    mu = rng.uniform(0.1, 1.2, count)
+    gamma = rng.uniform(0.02, 0.3, count) if contact == "soft" else None
+    return GraspBatch.from_lists(list(P + c0), list(N), mu=mu, contact=contact, gamma=gamma)
+
+
+def _wrenches_of(batch: GraspBatch, g: int, **kw: Any) -> Array:
+    P, N = batch.grasp(g)
+    model = batch.contact if batch.mu[g] > 0 else "frictionless"
+    return independent_wrenches(P, N, float(batch.mu[g]), model, gamma=float(batch.gamma[g]), **kw)
+
+
+def _compare(tally: Any, label: str, got: NDArray[Any], want: NDArray[Any], group: str = GROUP) -> None:  # fmt: skip
+    """One check: every decided grasp's verdict equals the independent one."""
+    use = (want >= 0) & (got >= 0)
+    bad = np.flatnonzero(use & (got != want))
+    undecided = int(((want >= 0) & (got < 0)).sum())
+    detail = f"{int(use.sum())} grasps compared ({int((want[use] == 1).sum())} closure), {undecided} undecided by the oracle"  # fmt: skip
+    if bad.size:
+        detail += f"; {bad.size} differ, first grasps {bad[:5].tolist()} (oracle {got[bad[:5]].tolist()}, independent {want[bad[:5]].tolist()})"  # fmt: skip
+    # Nothing to compare (every grasp a tie, or the oracle applies to none): skipped, said.
+    tally.check(label, group, (bad.size == 0) if use.any() else None, detail)
+
+
+def _independent(batch: GraspBatch, rng: np.random.Generator) -> dict[str, NDArray[np.int8]]:
+    """The independent verdicts of every grasp: pyramid ones and the exact-cone bracket."""
+    out = {key: np.full(batch.count, -1, np.int8) for key in ("inscribed", "circumscribed", "exact")}  # fmt: skip
+    for g in range(batch.count):
+        out["inscribed"][g] = independent_verdict(_wrenches_of(batch, g))
+        out["circumscribed"][g] = independent_verdict(_wrenches_of(batch, g, kind="circumscribed"))
+        if batch.dim == 2 or batch.mu[g] == 0 or batch.contact == "frictionless":
+            out["exact"][g] = out["inscribed"][g]
+            continue
+        phase = float(rng.uniform(0, 2 * math.pi))
+        lo = independent_verdict(_wrenches_of(batch, g, k=BRACKET_EDGES, phase=phase))
+        hi = independent_verdict(_wrenches_of(batch, g, k=BRACKET_EDGES, kind="circumscribed", phase=phase))  # fmt: skip
+        out["exact"][g] = 1 if lo == 1 else (0 if hi == 0 else -1)
+    return out
+
+
+_ORACLES = ("socp", "lp", "lp_circumscribed", "hull", "closed_form")
+_CONE = {"socp": "exact", "lp": "inscribed", "lp_circumscribed": "circumscribed", "hull": "inscribed", "closed_form": "exact"}  # fmt: skip
+
+
+def _hull_epsilon(tally: Any, batch: GraspBatch, hull: Any, label: str) -> None:
+    """The hull's epsilon L1 against qhull's facets of the independent wrenches."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    worst, compared = 0.0, 0
+    for g in np.flatnonzero(hull.verdict == 1)[:40]:
+        W = _wrenches_of(batch, int(g), center=batch.center[g], rho=float(batch.rho[g]))
+        try:
+            eq = ConvexHull(W.T).equations
+        except QhullError:
+            continue
+        eps = float(np.min(-eq[:, -1] / np.linalg.norm(eq[:, :-1], axis=1)))
+        worst = max(worst, abs(eps - float(hull.extra["epsilon_l1"][g])))
+        compared += 1
+    tally.check(label, GROUP, (worst <= 1e-9) if compared else None, f"{compared} closure grasps, largest |epsilon - qhull's| {worst:.2g}")  # fmt: skip
+
+
+def _rigid(batch: GraspBatch, rng: np.random.Generator, *, rotate: bool, scale: float = 1.0, permute: bool = False) -> GraspBatch:  # fmt: skip
+    d = batch.dim
+    Q = np.linalg.qr(rng.normal(size=(d, d)))[0] if rotate else np.eye(d)
+    if np.linalg.det(Q) < 0:
+        Q[:, 0] = -Q[:, 0]
+    shift = rng.uniform(-3, 3, d)
+    pts, nrm = [], []
+    for g in range(batch.count):
+        P, N = batch.grasp(g)
+        order = rng.permutation(len(P)) if permute else np.arange(len(P))
+        pts.append(scale * (P[order] @ Q.T) + shift)
+        nrm.append(N[order] @ Q.T)
+    gamma = batch.gamma * scale if batch.contact == "soft" else None
+    return GraspBatch.from_lists(pts, nrm, mu=batch.mu, contact=batch.contact, gamma=gamma)
+
+
+def _invariants(tally: Any, batch: GraspBatch, base: dict[str, Any], tag: str, rng: np.random.Generator) -> None:  # fmt: skip
+    names = [m for m in ("socp", "lp") if m in base]
+    firm = np.abs(base["socp"].value) > T_TIE  # the exact cone's verdict is not a near tie
+    firm_lp = np.abs(base["lp"].value) > T_TIE
+    keep = {"socp": firm, "lp": firm_lp}
+
+    def same(label: str, other: dict[str, Any], which: list[str]) -> None:
+        for m in which:
+            a, b = base[m].verdict, other[m].verdict
+            use = keep[m] & (a >= 0) & (b >= 0)
+            bad = np.flatnonzero(use & (a != b))
+            tally.check(f"{label}:{m}:{tag}", INVARIANTS, bad.size == 0, f"{int(use.sum())} grasps; {bad.size} changed {bad[:5].tolist()}")  # fmt: skip
+
+    # The hull once (qhull is the slowest oracle here): under a translation and reordering.
+    moved = evaluate_grasps(_rigid(batch, rng, rotate=False, permute=True), names + ["hull"])
+    keep["hull"] = firm_lp
+    same("grasps:translation-and-order", moved, names + ["hull"])
+    exact_only = ["socp"] if batch.contact != "frictionless" else names
+    turned = evaluate_grasps(_rigid(batch, rng, rotate=True), names)
+    same("grasps:rotation", turned, exact_only if batch.dim == 3 else names)
+    scaled = evaluate_grasps(_rigid(batch, rng, rotate=False, scale=3.7), names)
+    same("grasps:scale", scaled, names)
+    if batch.contact != "frictionless":
+        more = evaluate_grasps(batch.with_mu(batch.mu * 1.3), names)
+        for m in names:
+            lost = np.flatnonzero(keep[m] & (base[m].verdict == 1) & (more[m].verdict == 0))
+            tally.check(f"grasps:mu-monotone:{m}:{tag}", INVARIANTS, lost.size == 0, f"{lost.size} grasps closed at mu and not at 1.3 mu {lost[:5].tolist()}")  # fmt: skip
+    if "lp_circumscribed" in base:
+        lp, ex, circ = base["lp"].verdict, base["socp"].verdict, base["lp_circumscribed"].verdict
+        broken = np.flatnonzero(((lp == 1) & (ex == 0) & firm) | ((ex == 1) & (circ == 0) & firm))
+        tally.check(f"grasps:pyramid-nesting:{tag}", INVARIANTS, broken.size == 0, f"inscribed <= exact <= circumscribed broken on {broken.size} grasps {broken[:5].tolist()}")  # fmt: skip
+
+
+def _hand_cases(tally: Any) -> None:
+    for case in grasp_cases():
+        got = evaluate_grasps(case.batch, list(_ORACLES), k=case.k)
+        for name, mv in got.items():
+            if not mv.applies[0]:
+                continue
+            want = int(case.expected[_CONE[name]])
+            tally.check(f"grasps:case:{case.name}:{name}", "grasps-cases", int(mv.verdict[0]) == want, f"{name} says {int(mv.verdict[0])}, by hand {want} ({case.why})")  # fmt: skip
+
+
+def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:
+    """Every check of the module docs, on ``count`` random grasps per (d, n, contact)."""
+    _hand_cases(tally)
+    layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
+    for dim, n, contact in layouts:
+        batch = random_batch(rng, count, dim, n, contact)
+        tag = f"d{dim}-n{n}-{contact}"
+        names = [m for m in _ORACLES if m != "closed_form" or n == 2]
+        got = evaluate_grasps(batch, names)
+        want = _independent(batch, rng)
+        for name in names:
+            mv = got[name]
+            v = np.where(mv.applies, mv.verdict, -1).astype(np.int8)
+            _compare(tally, f"grasps:{name}:{tag}", v, want[_CONE[name]])
+        _hull_epsilon(tally, batch, got["hull"], f"grasps:hull-epsilon:{tag}")
+        _invariants(tally, batch, got, tag, rng)

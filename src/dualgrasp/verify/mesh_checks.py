@@ -1,0 +1,252 @@
+"""The mesh pipeline against geometry computed here by hand (docs/method.md#verify-meshes).
+
+Three objects: the built-in box (2 x 1 x 0.6, faces at x = ±1, y = ±0.5, z = ±0.3), the
+built-in icosphere, and a non-convex L-shaped prism made here (the L of
+:data:`L_POLYGON` extruded over z in [0, 1]). On seeded grasps of each:
+
+- **ray casting**: each jaw's contact is the first hit of its ray found by brute force over
+  every triangle (Moller-Trumbore, written here), and its normal is the hit triangle's own
+  (the cross product of its edges), pointing into the body (``n1 . axis > 0``);
+- **sections**: the box cut by each grasp's closing plane is a convex polygon whose
+  perimeter is that of the 2-D convex hull of the plane's crossings of the twelve edges;
+  the L prism cut at mid-height is the L itself; on both, the contact normals in the plane
+  are the hit faces' normals projected into it;
+- **analyses**: the planar verdicts (``dual``, ``closed_form_2d``) are the squeeze test on
+  those in-plane normals (the chord is the closing axis), the 3-D soft oracles
+  (``socp_3d``, ``lp_3d``) the independent LP of :mod:`dualgrasp.verify.grasp_checks` on
+  the two 3-D contacts, and the hard-contact column is 0 wherever the jaws touch.
+
+Grasps within ``EDGE_TOL`` of a mesh edge or a polygon corner (the normal there is a
+choice) and verdicts within ``TIE_RAD`` of their cone's edge are left out.
+
+Examples
+--------
+>>> hit, t = first_hit(np.eye(3), np.array([[0, 1, 2]]), np.array([[0.2, 0.2, -1.0]]), np.array([[0, 0, 1.0]]))
+>>> hit.tolist(), t.round(6).tolist()
+([0], [1.0])
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dualgrasp.mesh.analysis import decide, grasp_geometry
+from dualgrasp.mesh.jaw import JawGrasps
+from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
+
+from .grasp_checks import independent_verdict, independent_wrenches
+
+__all__ = ["L_POLYGON", "l_prism", "first_hit", "check_mesh_pipeline"]
+
+Array = NDArray[np.float64]
+
+#: The L of the non-convex prism (counter-clockwise).
+L_POLYGON = np.array([[0, 0], [2, 0], [2, 0.8], [0.8, 0.8], [0.8, 2], [0, 2]], dtype=float)
+#: Hits closer than this to a triangle's edge (barycentric) or a corner are left out.
+EDGE_TOL = 1e-6
+#: Verdicts within this of their cone's edge (radians) are left out.
+TIE_RAD = 1e-7
+GROUP = "mesh-geometry"
+BOX_HALF = np.array([1.0, 0.5, 0.3])
+
+
+def l_prism() -> MeshObject:
+    """The L prism (height 1) as a dualgrasp mesh, triangulated here: a fan from the L's
+    first vertex (the L is star-shaped about it) on both caps, two triangles per side."""
+    import trimesh
+
+    k = len(L_POLYGON)
+    V = np.vstack([np.column_stack([L_POLYGON, np.zeros(k)]), np.column_stack([L_POLYGON, np.ones(k)])])  # fmt: skip
+    faces = [[0, i + 1, i] for i in range(1, k - 1)] + [[k, k + i, k + i + 1] for i in range(1, k - 1)]  # fmt: skip
+    for i in range(k):
+        j = (i + 1) % k
+        faces += [[i, j, k + j], [i, k + j, k + i]]
+    return from_trimesh(trimesh.Trimesh(V, np.array(faces), process=False), name="l-prism")
+
+
+def first_hit(V: Array, F: NDArray[np.intp], origins: Array, dirs: Array) -> tuple[NDArray[np.intp], Array]:  # fmt: skip
+    """Brute-force first hit (face, distance) of each ray over every triangle; -1 / inf on a
+    miss, and -2 where the first hit is within EDGE_TOL of a triangle's edge."""
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    e1, e2 = b - a, c - a
+    face = np.full(len(origins), -1, dtype=np.intp)
+    dist = np.full(len(origins), np.inf)
+    for r, (o, d) in enumerate(zip(origins, dirs, strict=True)):
+        h = np.cross(d, e2)
+        det = np.einsum("ij,ij->i", e1, h)
+        ok = np.abs(det) > 1e-14
+        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+        s = o - a
+        u = inv * np.einsum("ij,ij->i", s, h)
+        q = np.cross(s, e1)
+        v = inv * (q @ d)
+        t = inv * np.einsum("ij,ij->i", e2, q)
+        inside = ok & (u >= -EDGE_TOL) & (v >= -EDGE_TOL) & (u + v <= 1 + EDGE_TOL) & (t > 0)
+        if not inside.any():
+            continue
+        k = int(np.argmin(np.where(inside, t, np.inf)))
+        near_edge = min(u[k], v[k], 1 - u[k] - v[k]) < EDGE_TOL
+        face[r], dist[r] = (-2 if near_edge else k), t[k]
+    return face, dist
+
+
+def _unit(v: Array) -> Array:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _grasps(obj: str, mesh: MeshObject, rng: np.random.Generator, count: int) -> JawGrasps:
+    if obj == "l-prism":  # in the mid-height plane: the section is the L itself
+        pts = np.column_stack([rng.uniform(0.05, 1.95, (count, 2)), np.full(count, 0.5)])
+        phi = rng.uniform(0, 2 * math.pi, count)
+        axis = np.column_stack([np.cos(phi), np.sin(phi), np.zeros(count)])
+        z = np.tile([0.0, 0.0, 1.0], (count, 1)) * rng.choice([-1.0, 1.0], (count, 1))
+        return JawGrasps.build(pts, axis, z)
+    half = BOX_HALF if obj == "box" else np.full(3, 0.6)
+    pts = rng.uniform(-0.8, 0.8, (count, 3)) * half
+    axis = _unit(rng.normal(size=(count, 3)))
+    if obj == "box":  # near the x axis, so that many close
+        axis = _unit(axis * [0.3, 0.3, 0.3] + [1.0, 0.0, 0.0])
+    z = _unit(np.cross(axis, rng.normal(size=(count, 3))))
+    return JawGrasps.build(pts, axis, z)
+
+
+def _rays(tally: Any, obj: str, mesh: MeshObject, g: JawGrasps, geom: Any) -> NDArray[np.bool_]:
+    """Contacts and normals against brute force; returns the grasps clear of mesh edges."""
+    tm = mesh.mesh
+    V, F = np.asarray(tm.vertices, float), np.asarray(tm.faces)
+    reach = 10.0 * float(np.ptp(V, axis=0).max()) + 10.0
+    c = geom.contacts
+    clear = np.ones(len(g), dtype=bool)
+    worst_p, worst_n, wrong_side, missed = 0.0, 0.0, 0, 0
+    for jaw, sign in ((1, 1.0), (2, -1.0)):
+        origins = g.point - sign * reach * g.axis
+        face, dist = first_hit(V, F, origins, sign * g.axis)
+        clear &= face != -2
+        hit = face >= 0
+        missed += int(np.count_nonzero((face != -2) & (hit != c.hit)))
+        use = hit & c.hit & clear
+        p_hand = origins + np.where(np.isfinite(dist), dist, 0.0)[:, None] * sign * g.axis
+        p = c.p1 if jaw == 1 else c.p2
+        n = c.n1 if jaw == 1 else c.n2
+        tri = V[F[np.where(face >= 0, face, 0)]]
+        n_hand = _unit(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]))
+        if use.any():
+            worst_p = max(worst_p, float(np.abs(p[use] - p_hand[use]).max()))
+            # The pipeline's inward normal is the hit triangle's, up to sign: the sign must
+            # point into the body, along the jaw's travel.
+            worst_n = max(worst_n, float((1.0 - np.abs(np.einsum("ij,ij->i", n[use], n_hand[use]))).max()))  # fmt: skip
+            wrong_side += int(np.count_nonzero(sign * np.einsum("ij,ij->i", n[use], g.axis[use]) <= 0))  # fmt: skip
+    scale = float(np.ptp(V, axis=0).max())
+    tally.check(f"mesh:rays:{obj}", GROUP, worst_p <= 1e-9 * scale and missed == 0, f"{int(clear.sum())} grasps clear of edges; largest contact error {worst_p:.2g}; {missed} hits or misses differ")  # fmt: skip
+    tally.check(f"mesh:normals:{obj}", GROUP, worst_n <= 1e-12 and wrong_side == 0, f"largest 1 - |cos| to the hit triangle's normal {worst_n:.2g}; {wrong_side} normals not into the body")  # fmt: skip
+    return clear & c.hit
+
+
+def _box_perimeter(point: Array, z: Array) -> float:
+    """Perimeter of the box's section by the plane through ``point`` with normal ``z``."""
+    from scipy.spatial import ConvexHull
+
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * BOX_HALF  # fmt: skip
+    pts = []
+    for i in range(8):
+        for j in range(i + 1, 8):
+            if np.count_nonzero(corners[i] != corners[j]) != 1:
+                continue  # not an edge
+            da, db = (corners[i] - point) @ z, (corners[j] - point) @ z
+            if da * db < 0:
+                pts.append(corners[i] + da / (da - db) * (corners[j] - corners[i]))
+    t1 = _unit(np.cross(z, [1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.cross(z, [0.0, 1.0, 0.0]))
+    t2 = np.cross(z, t1)
+    xy = np.array([[p @ t1, p @ t2] for p in pts])
+    return float(ConvexHull(xy).area)  # a 2-D hull's "area" is its perimeter
+
+
+def _l_perimeter() -> float:
+    return float(np.linalg.norm(np.diff(np.vstack([L_POLYGON, L_POLYGON[:1]]), axis=0), axis=1).sum())  # fmt: skip
+
+
+def _sections(tally: Any, obj: str, g: JawGrasps, geom: Any, use: NDArray[np.bool_]) -> tuple[Array, Array]:  # fmt: skip
+    """Perimeters and in-plane contact normals by hand; returns the hand normals (M, 2) x 2."""
+    c = geom.contacts
+    frames = np.stack([g.axis, _unit(np.cross(g.plane_normal, g.axis)), g.plane_normal], axis=1)
+    m_hand = [np.full((len(g), 2), np.nan), np.full((len(g), 2), np.nan)]
+    for j, n in enumerate((c.n1, c.n2)):
+        v = np.einsum("mij,mj->mi", frames[:, :2, :], np.where(use[:, None], n, 0.0))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            m_hand[j] = v / np.linalg.norm(v, axis=1, keepdims=True)
+    if obj == "sphere":
+        return m_hand[0], m_hand[1]
+    worst_len, worst_n, unusable = 0.0, 0.0, 0
+    for k in np.flatnonzero(use):
+        sec = geom.sections[k]
+        if sec is None or not sec.usable:
+            unusable += 1
+            continue
+        want = _l_perimeter() if obj == "l-prism" else _box_perimeter(g.point[k], g.plane_normal[k])
+        worst_len = max(worst_len, abs(sec.shape.perimeter - want) / want)
+        if not (sec.corner1 or sec.corner2):
+            worst_n = max(worst_n, float(np.abs(geom.m1[k] - m_hand[0][k]).max()), float(np.abs(geom.m2[k] - m_hand[1][k]).max()))  # fmt: skip
+    tally.check(f"mesh:sections:{obj}", GROUP, worst_len <= 1e-9 and unusable == 0, f"{int(use.sum())} sections; largest relative perimeter error {worst_len:.2g}; {unusable} unusable")  # fmt: skip
+    tally.check(f"mesh:section-normals:{obj}", GROUP, worst_n <= 1e-9, f"largest in-plane normal error {worst_n:.2g}")  # fmt: skip
+    return m_hand[0], m_hand[1]
+
+
+def _angle(u: Array, v: Array) -> Array:
+    return np.arccos(np.clip(np.einsum("ij,ij->i", u, v), -1.0, 1.0))
+
+
+def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np.bool_], m1: Array, m2: Array, deg: float) -> None:  # fmt: skip
+    from dualgrasp.grasps.model import GraspBatch
+
+    th = math.radians(deg)
+    c = geom.contacts
+    r = decide(geom, deg)
+    x = np.tile([1.0, 0.0], (len(geom), 1))
+    planar_ok = use & geom.usable & ~geom.corner
+    with np.errstate(invalid="ignore"):
+        a1, a2 = _angle(x, m1), _angle(-x, m2)
+    firm = planar_ok & (np.abs(a1 - th) > TIE_RAD) & (np.abs(a2 - th) > TIE_RAD)
+    want = ((a1 < th) & (a2 < th)).astype(np.int8)
+    for name in ("dual", "closed_form_2d"):
+        bad = np.flatnonzero(firm & (r.verdicts[name] != want))
+        tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", bad.size == 0 and firm.any(), f"{int(firm.sum())} grasps ({int(want[firm].sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
+    # 3-D: two soft contacts, the batch the pipeline builds (its rho and gamma are inputs).
+    idx = np.flatnonzero(use)
+    if idx.size == 0:
+        return
+    P = np.stack([c.p1[idx], c.p2[idx]], axis=1)
+    N = np.stack([c.n1[idx], c.n2[idx]], axis=1)
+    batch = GraspBatch.from_lists(list(P), list(N), mu=math.tan(th), contact="soft")
+    exact = np.full(len(geom), -1, np.int8)
+    pyramid = np.full(len(geom), -1, np.int8)
+    for row, k in enumerate(idx):
+        gam = float(batch.gamma[row])
+        lo = independent_verdict(independent_wrenches(P[row], N[row], math.tan(th), "soft", gamma=gam, k=64, phase=0.3))  # fmt: skip
+        hi = independent_verdict(independent_wrenches(P[row], N[row], math.tan(th), "soft", gamma=gam, k=64, kind="circumscribed", phase=0.3))  # fmt: skip
+        exact[k] = 1 if lo == 1 else (0 if hi == 0 else -1)
+        pyramid[k] = independent_verdict(independent_wrenches(P[row], N[row], math.tan(th), "soft", gamma=gam))  # fmt: skip
+    for name, want3 in (("socp_3d", exact), ("lp_3d", pyramid), ("closed_form_3d", exact)):
+        got = r.verdicts.get(name)
+        if got is None:
+            continue
+        both = (want3 >= 0) & (got >= 0)
+        bad = np.flatnonzero(both & (got != want3))
+        tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", bad.size == 0 and both.any(), f"{int(both.sum())} grasps ({int((want3[both] == 1).sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
+    hard = r.verdicts["hard_3d"]
+    tally.check(f"mesh:hard_3d:{obj}@{deg:g}", "mesh-analyses", bool(np.all(hard[c.hit] == 0)), "two hard contacts: never force closure (rank 5)")  # fmt: skip
+
+
+def check_mesh_pipeline(tally: Any, rng: np.random.Generator, *, count: int = 30, angles: tuple[float, ...] = (12.0, 35.0)) -> None:  # fmt: skip
+    """Every check of the module docs on ``count`` grasps of each object."""
+    for obj in ("box", "sphere", "l-prism"):
+        mesh = l_prism() if obj == "l-prism" else load_mesh(obj)
+        g = _grasps(obj, mesh, rng, count)
+        geom = grasp_geometry(mesh, g)
+        use = _rays(tally, obj, mesh, g, geom)
+        m1, m2 = _sections(tally, obj, g, geom, use)
+        for deg in angles:
+            _analyses(tally, obj, mesh, geom, use, m1, m2, deg)

@@ -1,0 +1,131 @@
+"""The robustness estimators against closed forms derived by hand (docs/method.md#verify-robustness).
+
+- **disk**: two contacts at angles ``phi1``, ``phi2`` of a circle of radius r are in force
+  closure iff ``|dphi - pi| < 2 theta`` (the chord meets each inward normal at
+  ``|pi - dphi| / 2``); slides of ``N(0, sigma^2)`` in arc length move ``dphi`` by
+  ``N(0, 2 sigma^2 / r^2)``, so the robust probability is
+  ``Phi((2 theta - e) / s) - Phi((-2 theta - e) / s)`` with ``e = dphi - pi`` and
+  ``s = sigma sqrt(2) / r`` (arguments wrapped to one turn);
+- **rectangle**: on the facing long sides of the 4 x 2 rectangle the pair closes iff the
+  horizontal offset of the contacts is below ``2 tan theta``, the band
+  ``|s1 + s2 - 10| < 2 tan theta`` in arc length: the same closed form with ``e`` the
+  nominal offset and ``s = sigma sqrt(2)``;
+- **regions**: on random edge pairs of the built-in non-convex polygons, a point of the
+  edge box is inside the exact region ``A s < b`` iff the pair there passes the squeeze (or
+  spread) test written here on the contour's own points and normals.
+
+The Monte Carlo estimate must lie within 4.5 standard errors of the closed form, and the
+exact polygon integral's bracket ``[lower, upper]`` must hold it within its stated error.
+
+Examples
+--------
+>>> round(band(0.0, 1.0, 1 / 2**0.5), 12)  # P(|Z| < 1)
+0.682689492137
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from dualgrasp.geometry.shapes import builtin
+from dualgrasp.robustness.edges import edge_frames
+from dualgrasp.robustness.probability import polygon_probability, robust_probability_mc
+from dualgrasp.robustness.regions import pair_polygons
+
+__all__ = ["band", "check_robustness"]
+
+GROUP = "robustness"
+#: Monte Carlo against a closed form: within this many standard errors.
+SE_LIMIT = 4.5
+
+
+def band(e: float, w: float, sigma: float) -> float:
+    """P(|e + sigma sqrt(2) Z| < w), Z standard normal (sigma > 0)."""
+    s = sigma * math.sqrt(2.0)
+    cdf = lambda x: 0.5 * (1.0 + math.erf(x / math.sqrt(2.0)))  # noqa: E731
+    return cdf((w - e) / s) - cdf((-w - e) / s)
+
+
+def _mc(tally: Any, label: str, shape: Any, s1: float, s2: float, th: float, sigma: float, want: float, rng: np.random.Generator, draws: int) -> None:  # fmt: skip
+    p, se = robust_probability_mc(shape, [s1], [s2], th, sigma, draws, rng)
+    z = abs(float(p[0]) - want) / max(float(se[0]), 1.0 / draws)
+    tally.check(label, GROUP, z <= SE_LIMIT, f"Monte Carlo {float(p[0]):.4f} ± {float(se[0]):.4f}, hand {want:.4f} ({z:.1f} standard errors)")  # fmt: skip
+
+
+def _disk(tally: Any, rng: np.random.Generator, draws: int) -> None:
+    disk = builtin("disk")
+    r = disk.perimeter / (2.0 * math.pi)
+    for _ in range(3):
+        th = math.radians(float(rng.uniform(10, 40)))
+        s1 = float(rng.uniform(0, disk.perimeter))
+        # dphi - pi near the band's edge and a spread of the band's order: 0 < P < 1
+        e = float(rng.choice([-1.0, 1.0]) * rng.uniform(0.7, 1.3)) * 2 * th
+        s2 = (s1 + (math.pi + e) * r) % disk.perimeter
+        sigma = float(rng.uniform(0.2, 0.5)) * th * r
+        want = band(e, 2 * th, sigma / r)
+        _mc(tally, f"robustness:disk-mc@{math.degrees(th):.1f}", disk, s1, s2, th, sigma, want, rng, draws)  # fmt: skip
+
+
+def _rectangle(tally: Any, rng: np.random.Generator, draws: int) -> None:
+    rect = builtin("rectangle")
+    for _ in range(3):
+        th = math.radians(float(rng.uniform(15, 40)))
+        w = 2.0 * math.tan(th)
+        offset = float(rng.choice([-1.0, 1.0]) * rng.uniform(0.8, 1.2)) * w  # near the band's edge
+        s1 = 2.0 + float(rng.uniform(-0.3, 0.3))
+        s2 = 10.0 - s1 + offset
+        sigma = float(rng.uniform(0.05, 0.2))
+        want = band(offset, w, sigma)
+        _mc(tally, f"robustness:rectangle-mc@{math.degrees(th):.1f}", rect, s1, s2, th, sigma, want, rng, draws)  # fmt: skip
+        e = polygon_probability(rect, s1, s2, th, sigma)
+        ok = e.lower - e.quadrature_error - 1e-9 <= want <= e.upper + e.quadrature_error + 1e-9
+        tally.check(f"robustness:rectangle-exact@{math.degrees(th):.1f}", GROUP, ok, f"exact bracket [{e.lower:.6f}, {e.upper:.6f}] (error {e.quadrature_error:.1g}), hand {want:.6f}")  # fmt: skip
+
+
+def _closes(d: np.ndarray, n1: np.ndarray, n2: np.ndarray, th: float, sign: float) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Whether sign * d is inside cone 1 and -sign * d inside cone 2; and the worst margin."""
+    u = sign * d / np.linalg.norm(d, axis=1, keepdims=True)
+    a1 = np.arccos(np.clip((u * n1).sum(1), -1, 1))
+    a2 = np.arccos(np.clip((-u * n2).sum(1), -1, 1))
+    worst = np.maximum(a1, a2)
+    return worst < th, np.abs(worst - th)
+
+
+def _regions(tally: Any, rng: np.random.Generator, points: int) -> None:
+    for name in ("L-shape", "star", "paper-quadrangle"):
+        shape = builtin(name)
+        fr = edge_frames(shape.vertices)
+        done = 0
+        for _ in range(200):  # edge pairs whose nominal pair closes (the region is not empty)
+            if done == 3:
+                break
+            th = math.radians(float(rng.uniform(10, 45)))
+            e1, e2 = rng.choice(len(fr.L), 2, replace=False)
+            x = rng.uniform(0.05, 0.95, 2) * fr.L[[e1, e2]]
+            s = (fr.start[[e1, e2]] + x - shape.start) % shape.perimeter
+            fc, A, b, c, _, _ = pair_polygons(shape, [s[0]], [s[1]], th)
+            if not fc[0]:
+                continue
+            done += 1
+            pts = rng.uniform(0, 1, (points, 2)) * fr.L[[e1, e2]]
+            inside = np.all(pts @ A[0].T < b[0], axis=1)
+            P1, N1, _ = shape.evaluate((fr.start[e1] + pts[:, 0] - shape.start) % shape.perimeter)
+            P2, N2, _ = shape.evaluate((fr.start[e2] + pts[:, 1] - shape.start) % shape.perimeter)
+            d = P2 - P1
+            # The region is of the orientation that closes at the nominal pair (d . n1 > 0: squeeze).
+            pn1, pn2, _ = shape.evaluate(np.array(s))
+            sign = 1.0 if float((pn1[1] - pn1[0]) @ pn2[0]) > 0 else -1.0
+            hand, gap = _closes(d, N1, N2, th, sign)
+            firm = gap > 1e-9
+            bad = int(np.count_nonzero(firm & (hand != inside)))
+            tally.check(f"robustness:regions:{name}:edges{e1}-{e2}@{math.degrees(th):.1f}", GROUP, bad == 0 and inside.any(), f"{int(firm.sum())} points of the edge box, {int(inside.sum())} inside; {bad} differ from the hand test")  # fmt: skip
+
+
+def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000, points: int = 300) -> None:  # fmt: skip
+    """Every check of the module docs."""
+    _disk(tally, rng, draws)
+    _rectangle(tally, rng, draws)
+    _regions(tally, rng, points)
