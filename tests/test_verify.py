@@ -134,6 +134,9 @@ def test_quick_campaign_catches_every_fault_and_says_how(campaign):
         ("cone-shift-1e-6", "boundary-ladder"), ("cone-shift-1e-5", "boundary-ladder"),
         ("ellipse-speed-swapped", "geometry"), ("lp-finger-may-pull", "boundary-ladder"),
         ("epsilon-cone-widened", "epsilon-qhull"), ("status-ignored", "solver-status"),
+        # The families beyond the pair, each by the independent code written for it.
+        ("socp-cone-mu-squared", "grasps-independent"), ("jaw-normal-outward", "mesh-geometry"),
+        ("mc-contacts-slide-together", "robustness"), ("grasp-linearisation-any-sign", "classifier"),
     ):  # fmt: skip
         assert group in by[name], (name, by[name])
 

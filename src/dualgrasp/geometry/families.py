@@ -78,6 +78,7 @@ def regular_polygon(n: int, circumradius: float = 2.0, *, name: str | None = Non
     side = 2.0 * circumradius * math.sin(math.pi / n)
     return shapes.polygon(v, name=name or f"regular-{n}", start=side / 2.0)
 
+
 #: The random shape families of the campaign (:func:`random_shape`).
 FAMILIES: tuple[str, ...] = ("convex", "star", "ellipse", "superellipse", "spline", "comb")
 #: The closed-form families (:func:`random_family_member`), checked against hand formulas.

@@ -29,9 +29,9 @@ from hypothesis import assume
 from hypothesis import strategies as st
 
 from dualgrasp.errors import ShapeError
+from dualgrasp.geometry import families as fam
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
-from dualgrasp.geometry import families as fam
 
 __all__ = [
     "convex_polygons",

@@ -48,6 +48,10 @@ from numpy.typing import NDArray
 from dualgrasp.config import default_workers
 from dualgrasp.errors import InputError
 from dualgrasp.geometry import contacts
+from dualgrasp.geometry.families import (
+    FAMILIES,
+    random_shape,
+)
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
 from dualgrasp.verify import faults as fault_catalogue
@@ -76,10 +80,6 @@ from dualgrasp.verify.closed_forms import (
     rectangle_sections,
     regular_polygon,
     regular_polygon_sections,
-)
-from dualgrasp.geometry.families import (
-    FAMILIES,
-    random_shape,
 )
 from dualgrasp.verify.plan import Unit, plan_units
 from dualgrasp.verify.tally import (

@@ -36,11 +36,41 @@ GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[int, float]], str | Non
     ("near rank-deficient", 3, 0.1 * GRASP_RANK_BAND, {"socp": (0, -0.2), "lp": (1, 0.1)}, "rank"),
     ("a solver undecided", 3, 0.3, {"socp": (-1, np.nan), "lp": (0, -0.1)}, "inconclusive"),
     ("t* at the boundary", 2, 0.3, {"socp": (1, 0.5 * GRASP_BAND), "lp": (0, -0.1)}, "boundary"),
-    ("the inscribed pyramid loses it", 3, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)}, "linearisation"),  # fmt: skip
-    ("the circumscribed gains it", 3, 0.3, {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)}, "linearisation"),  # fmt: skip
-    ("the inscribed pyramid gains it (wrong sign)", 3, 0.3, {"socp": (0, -0.2), "lp": (1, 0.1)}, "unexplained"),  # fmt: skip
-    ("two exact oracles differ", 3, 0.3, {"socp": (1, 0.2), "closed_form": (0, -0.2)}, "unexplained"),  # fmt: skip
-    ("a planar pyramid differs (it is exact there)", 2, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1)}, "unexplained"),  # fmt: skip
+    (
+        "the inscribed pyramid loses it",
+        3,
+        0.3,
+        {"socp": (1, 0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)},
+        "linearisation",
+    ),  # fmt: skip
+    (
+        "the circumscribed gains it",
+        3,
+        0.3,
+        {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)},
+        "linearisation",
+    ),  # fmt: skip
+    (
+        "the inscribed pyramid gains it (wrong sign)",
+        3,
+        0.3,
+        {"socp": (0, -0.2), "lp": (1, 0.1)},
+        "unexplained",
+    ),  # fmt: skip
+    (
+        "two exact oracles differ",
+        3,
+        0.3,
+        {"socp": (1, 0.2), "closed_form": (0, -0.2)},
+        "unexplained",
+    ),  # fmt: skip
+    (
+        "a planar pyramid differs (it is exact there)",
+        2,
+        0.3,
+        {"socp": (1, 0.2), "lp": (0, -0.1)},
+        "unexplained",
+    ),  # fmt: skip
 )
 
 
@@ -58,19 +88,78 @@ def _grasp_rows(tally: Any) -> None:
 _FLAGS = ("section", "degenerate", "torsion", "corner", "origin", "inconclusive")
 #: The mesh rows: (name, planar, 3-D, (planar, projected, 3-D margins), flags, exact yes and
 #: pyramid no, expected cause or None).
-MESH_ROWS: tuple[tuple[str, tuple[int, ...], tuple[int, ...], tuple[float, float, float], tuple[str, ...], bool, str | None], ...] = (  # fmt: skip
+MESH_ROWS: tuple[
+    tuple[
+        str,
+        tuple[int, ...],
+        tuple[int, ...],
+        tuple[float, float, float],
+        tuple[str, ...],
+        bool,
+        str | None,
+    ],
+    ...,
+] = (  # fmt: skip
     ("all agree", (1, 1), (1, 1), (0.1, 0.1, 0.1), (), False, None),
-    ("section unusable", (0, 0), (1, 1), (np.nan, np.nan, 0.1), ("section", "corner"), False, "section"),  # fmt: skip
+    (
+        "section unusable",
+        (0, 0),
+        (1, 1),
+        (np.nan, np.nan, 0.1),
+        ("section", "corner"),
+        False,
+        "section",
+    ),  # fmt: skip
     ("degenerate", (1, 1), (0, 0), (0.1, 0.1, -0.1), ("degenerate",), False, "degenerate"),
     ("a margin at the band", (1, 1), (0, 0), (0.1, 0.1, -5e-8), (), False, "boundary"),
-    ("normals out of the plane", (1, 1), (0, 0), (0.1, 0.1, -0.1), ("corner",), False, "out-of-plane"),  # fmt: skip
-    ("the slice says no, 3-D yes, line outside a cone", (0, 0), (1, 1), (-0.1, -0.1, -0.1), ("torsion",), False, "torsion"),  # fmt: skip
+    (
+        "normals out of the plane",
+        (1, 1),
+        (0, 0),
+        (0.1, 0.1, -0.1),
+        ("corner",),
+        False,
+        "out-of-plane",
+    ),  # fmt: skip
+    (
+        "the slice says no, 3-D yes, line outside a cone",
+        (0, 0),
+        (1, 1),
+        (-0.1, -0.1, -0.1),
+        ("torsion",),
+        False,
+        "torsion",
+    ),  # fmt: skip
     ("a corner", (1, 1), (0, 0), (0.1, -0.1, -0.1), ("corner",), False, "corner"),
     ("origin unresolved", (0, 1), (1, 1), (0.1, 0.1, 0.1), ("origin",), False, "origin"),
-    ("a 3-D solver undecided", (1, 1), (0, -1), (0.1, 0.1, 0.1), ("inconclusive",), False, "inconclusive"),  # fmt: skip
+    (
+        "a 3-D solver undecided",
+        (1, 1),
+        (0, -1),
+        (0.1, 0.1, 0.1),
+        ("inconclusive",),
+        False,
+        "inconclusive",
+    ),  # fmt: skip
     ("exact yes, pyramid no", (1, 1), (1, 0), (0.1, 0.1, 0.1), (), True, "linearisation"),
-    ("the slice no, 3-D yes, nothing else", (0, 0), (1, 1), (-0.1, -0.1, 0.1), (), False, "unexplained"),  # fmt: skip
-    ("projected margin too (not out of plane)", (1, 1), (0, 0), (0.1, -0.1, -0.1), (), False, "unexplained"),  # fmt: skip
+    (
+        "the slice no, 3-D yes, nothing else",
+        (0, 0),
+        (1, 1),
+        (-0.1, -0.1, 0.1),
+        (),
+        False,
+        "unexplained",
+    ),  # fmt: skip
+    (
+        "projected margin too (not out of plane)",
+        (1, 1),
+        (0, 0),
+        (0.1, -0.1, -0.1),
+        (),
+        False,
+        "unexplained",
+    ),  # fmt: skip
 )
 
 

@@ -27,9 +27,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.errors import InputError
-from dualgrasp.geometry import contacts, shapes
+from dualgrasp.geometry import contacts
 from dualgrasp.geometry.families import regular_polygon
-from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
     "rectangle_counts",

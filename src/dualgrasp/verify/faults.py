@@ -405,7 +405,13 @@ FAULTS: tuple[Fault, ...] = (
     Fault(
         "socp-cone-mu-squared",
         "the n-contact SOCP's cone written ||f_t|| <= mu^2 f_n instead of mu f_n",
-        (Edit("grasps/programs.py", "            R.put(row, fn, -mu)\n", "            R.put(row, fn, -mu * mu)\n"),),  # fmt: skip
+        (
+            Edit(
+                "grasps/programs.py",
+                "            R.put(row, fn, -mu)\n",
+                "            R.put(row, fn, -mu * mu)\n",
+            ),
+        ),  # fmt: skip
         "The exact-cone program decides a narrower cone (mu < 1) or a wider one (mu > 1): "
         "its verdicts leave the bracket of the independent 64-pyramid LPs, and the pyramids "
         "stop nesting around it.",
@@ -413,7 +419,13 @@ FAULTS: tuple[Fault, ...] = (
     Fault(
         "jaw-normal-outward",
         "jaw 1's contact normal taken as the hit face's outward normal, not negated",
-        (Edit("mesh/jaw.py", "n1 = -_normals_at(tm, f1, p1, normals) + 0.0", "n1 = _normals_at(tm, f1, p1, normals) + 0.0"),),  # fmt: skip
+        (
+            Edit(
+                "mesh/jaw.py",
+                "n1 = -_normals_at(tm, f1, p1, normals) + 0.0",
+                "n1 = _normals_at(tm, f1, p1, normals) + 0.0",
+            ),
+        ),  # fmt: skip
         "Every first contact's normal points out of the body: no grasp closes, and the "
         "brute-force ray cast's normals point the other way.",
     ),
@@ -434,7 +446,13 @@ FAULTS: tuple[Fault, ...] = (
     Fault(
         "grasp-linearisation-any-sign",
         "the n-contact classifier calls every consistent-or-not 3-D disagreement linearisation",
-        (Edit("grasps/classify.py", "linear = consistent & (dim == 3)", "linear = np.full(num, dim == 3)"),),  # fmt: skip
+        (
+            Edit(
+                "grasps/classify.py",
+                "linear = consistent & (dim == 3)",
+                "linear = np.full(num, dim == 3)",
+            ),
+        ),  # fmt: skip
         "A disagreement of the wrong sign (the inscribed pyramid closing where the exact "
         "cone does not), or between two exact oracles, is hidden as linearisation instead "
         "of unexplained.",

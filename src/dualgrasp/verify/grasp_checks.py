@@ -249,7 +249,7 @@ def _rigid(batch: GraspBatch, rng: np.random.Generator, *, rotate: bool, scale: 
 
 
 def _invariants(tally: Any, batch: GraspBatch, base: dict[str, Any], tag: str, rng: np.random.Generator) -> None:  # fmt: skip
-    names = [m for m in ("socp", "lp") if m in base]
+    names: list[str] = [m for m in ("socp", "lp") if m in base]
     firm = np.abs(base["socp"].value) > T_TIE  # the exact cone's verdict is not a near tie
     firm_lp = np.abs(base["lp"].value) > T_TIE
     keep = {"socp": firm, "lp": firm_lp}
@@ -265,7 +265,7 @@ def _invariants(tally: Any, batch: GraspBatch, base: dict[str, Any], tag: str, r
     moved = evaluate_grasps(_rigid(batch, rng, rotate=False, permute=True), names + ["hull"])
     keep["hull"] = firm_lp
     same("grasps:translation-and-order", moved, names + ["hull"])
-    exact_only = ["socp"] if batch.contact != "frictionless" else names
+    exact_only: list[str] = ["socp"] if batch.contact != "frictionless" else names
     turned = evaluate_grasps(_rigid(batch, rng, rotate=True), names)
     same("grasps:rotation", turned, exact_only if batch.dim == 3 else names)
     scaled = evaluate_grasps(_rigid(batch, rng, rotate=False, scale=3.7), names)

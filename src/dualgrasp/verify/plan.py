@@ -8,7 +8,6 @@ from typing import Any
 
 import numpy as np
 
-from dualgrasp.geometry.shapes import Shape
 from dualgrasp.geometry.families import (
     CLOSED_FORM_FAMILIES,
     FAMILIES,
@@ -16,6 +15,7 @@ from dualgrasp.geometry.families import (
     random_family_member,
     random_shape,
 )
+from dualgrasp.geometry.shapes import Shape
 
 __all__ = ["Unit", "plan_units"]
 
