@@ -18,7 +18,7 @@ from dualgrasp.verify import classifier_checks, grasp_checks, robustness_checks
 from dualgrasp.verify.tally import _Tally
 
 pytest.importorskip("trimesh")
-from dualgrasp.verify import mesh_checks  # noqa: E402
+from dualgrasp.verify import mesh_checks
 
 
 def _failed(t: _Tally) -> list[str]:
