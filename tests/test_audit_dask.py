@@ -116,7 +116,7 @@ def audit_cmd(scale: Scale, inputs: Path, out: Path, *more: str) -> list[str]:
     scope="module",
     params=[
         pytest.param(SMALL, id="small", marks=pytest.mark.slow),  # 12 s: out of the 5-minute tier
-        pytest.param(ACCEPTANCE, id="acceptance", marks=pytest.mark.slow),
+        pytest.param(ACCEPTANCE, id="acceptance", marks=pytest.mark.acceptance),  # the release tier
     ],
 )  # fmt: skip
 def scale(request) -> Scale:

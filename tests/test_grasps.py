@@ -331,7 +331,7 @@ def test_cvxpy_and_direct_give_the_same_optimum():
         assert np.allclose(t_d, t_c, atol=1e-6)
 
 
-@pytest.mark.slow
+@pytest.mark.acceptance  # the release tier; 1,000 random grasps (300 soft) stay in the suite
 def test_100k_random_3d_grasps_only_named_causes():
     b = random_grasps(100_000, seed=2026, contact="hard")
     cc = crosscheck_grasps(b, methods="socp,lp,lp_circumscribed,closed_form")

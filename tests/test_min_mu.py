@@ -343,7 +343,7 @@ def test_a_plateau_of_t_at_zero_is_not_closure():
         assert v.tolist() == [0] and abs(t[0]) < 1e-10
 
 
-@pytest.mark.slow
+@pytest.mark.acceptance  # the release tier
 def test_bracket_holds_against_a_fine_scan_on_1500_random_grasps():
     # 1,500 grasps: 10,000 took 118 s of .ci/run's 15 minutes; they passed on 2026-12-23
     # with the same seeds.

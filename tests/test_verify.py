@@ -45,8 +45,25 @@ def verify_json(*args: str) -> tuple[int, dict]:
 
 @pytest.fixture(scope="session")
 def quick_run():
-    """``dualgrasp verify --quick --json``, run once: (exit status, JSON document)."""
+    """``dualgrasp verify --quick --json``, run once: (exit status, JSON document). The whole
+    fault catalogue: the acceptance tier (``-m acceptance``)."""
     return verify_json("--quick")
+
+
+#: The slow tier's faults: one of each family (the dual construction, the GSI, the shared
+#: enumeration, a solver's status, the geometry, and the four families beyond the pair) and
+#: one equivalent mutant. The acceptance tier runs the whole catalogue.
+SAMPLE_FAULTS = (
+    "line-to-point-sign", "wrapped-segment-naive", "pair-enumeration-off-by-one",
+    "status-ignored", "ellipse-speed-swapped", "socp-cone-mu-squared", "jaw-normal-outward",
+    "mc-contacts-slide-together", "grasp-linearisation-any-sign", "cone-edges-relabelled",
+)  # fmt: skip
+
+
+@pytest.fixture(scope="session")
+def sample_run():
+    """``dualgrasp verify --quick`` on the faults of SAMPLE_FAULTS only, run once."""
+    return verify_json("--quick", *[a for name in SAMPLE_FAULTS for a in ("--fault", name)])
 
 
 #: The reduced campaign's cases: the paper's case, the L-shape table, docs/method.md's Fig. 2.
@@ -73,9 +90,9 @@ def reduced_run(reduced_cases):
 # In the slow tier: the quick campaign takes minutes. (A reduced run of three cases, the
 # paper's, the L-shape table and docs/method.md's Fig. 2 numbers, caught every fault too:
 # `verify --quick --cases DIR --budget-s 0.01`, 2:50 on 2 cores with the faults run on copies.)
-@pytest.fixture(params=[pytest.param("quick", marks=pytest.mark.slow)])
+@pytest.fixture(params=[pytest.param("sample", marks=pytest.mark.slow)])
 def campaign(request):
-    """The full quick campaign (slow tier)."""
+    """The quick campaign on the sample of faults (slow tier)."""
     return request.getfixturevalue(f"{request.param}_run")
 
 
@@ -96,8 +113,8 @@ def test_quick_campaign_json_keys_and_exit_status(campaign):
 
 
 @pytest.mark.slow
-def test_quick_campaign_meets_the_acceptance_figures(quick_run):
-    _, doc = quick_run
+def test_quick_campaign_meets_the_acceptance_figures(sample_run):
+    _, doc = sample_run
     assert doc["pairs"] >= 10**6
     assert doc["unexplained"] == 0
     assert doc["causes"]["unexplained"] == 0
@@ -110,8 +127,27 @@ def test_quick_campaign_meets_the_acceptance_figures(quick_run):
     # no timed assertion: the machines are shared; the campaign's seconds are in the README
 
 
-def test_quick_campaign_catches_every_fault_and_says_how(campaign):
+@pytest.mark.slow
+def test_quick_campaign_catches_its_sample_of_faults_by_the_checks_written_for_them(campaign):
     _, doc = campaign
+    by = {f["name"]: f["caught_by"] for f in doc["faults"]}
+    assert set(by) == set(SAMPLE_FAULTS) - {f.name for f in faults.EQUIVALENT}
+    assert all(by.values()), by
+    assert by["line-to-point-sign"][0] == "crosscheck"
+    assert "gsi-vs-closed-form" in by["wrapped-segment-naive"]
+    assert "crosscheck" not in by["pair-enumeration-off-by-one"]
+    for name, group in (("status-ignored", "solver-status"), ("ellipse-speed-swapped", "geometry"),
+                        ("socp-cone-mu-squared", "grasps-independent"), ("jaw-normal-outward", "mesh-geometry"),
+                        ("mc-contacts-slide-together", "robustness"), ("grasp-linearisation-any-sign", "classifier")):  # fmt: skip
+        assert group in by[name], (name, by[name])
+    assert doc["control"]["unexplained"] == 0 and doc["control"]["failed_checks"] == 0
+    assert [f["name"] for f in doc["equivalent_faults"]] == ["cone-edges-relabelled"]
+    assert not doc["equivalent_faults"][0]["caught"]
+
+
+@pytest.mark.acceptance
+def test_quick_campaign_catches_every_fault_and_says_how(quick_run):
+    _, doc = quick_run
     names = [f["name"] for f in doc["faults"]]
     assert names == faults.fault_names()
     for f in doc["faults"]:
@@ -141,8 +177,9 @@ def test_quick_campaign_catches_every_fault_and_says_how(campaign):
         assert group in by[name], (name, by[name])
 
 
-def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(campaign):
-    _, doc = campaign
+@pytest.mark.acceptance
+def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(quick_run):
+    _, doc = quick_run
     assert doc["control"]["unexplained"] == 0 and doc["control"]["failed_checks"] == 0
     assert doc["control"]["pairs"] > 0
     eq = {f["name"]: f for f in doc["equivalent_faults"]}
@@ -152,8 +189,8 @@ def test_quick_campaign_control_and_equivalent_mutants_flag_nothing(campaign):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", [c.name for c in CASES])
-def test_every_case_holds_in_the_quick_campaign(quick_run, name):
-    _, doc = quick_run
+def test_every_case_holds_in_the_quick_campaign(sample_run, name):
+    _, doc = sample_run
     row = next(c for c in doc["cases"] if c["name"] == name)
     assert row["checks"] > 0
     assert row["failed"] == 0 and row["skipped"] == 0, row

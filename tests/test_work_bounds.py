@@ -340,7 +340,7 @@ def test_cli_zigzag_of_the_vertex_cap_within_limits(big):
     assert f"({config.MAX_VERTICES} vertices)" in out and "convex     no" in out
 
 
-@slow
+@pytest.mark.acceptance  # the release tier
 @pytest.mark.parametrize("family", ["zigzag", "comb"])
 def test_cli_gsi_on_a_comb_or_zigzag_of_the_vertex_cap(family, tmp_path):
     f = polygon_json(tmp_path / f"{family}.json", POLYGONS[family](config.MAX_VERTICES))

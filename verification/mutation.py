@@ -69,6 +69,28 @@ CORE = (
 )
 
 VERIFY = "{python} -m dualgrasp verify --quick --no-faults"
+#: The packages beyond the planar core (issue 28), each sampled on its own (``--package``).
+#: Their killer is the same campaign with its random planar shapes cut off by the budget
+#: (``--budget-s 0.01``: the cases and every check of verify/oracles.py run, the bulk of
+#: random planar pairs, which touches none of these modules, does not): 44 s a mutant.
+PACKAGES: dict[str, tuple[str, ...]] = {
+    "grasps": tuple(
+        f"src/dualgrasp/grasps/{m}.py"
+        for m in ("programs", "solve", "matrix", "cones", "closed_form", "hull", "model", "oracles")
+    ),  # fmt: skip
+    "mesh": tuple(
+        f"src/dualgrasp/mesh/{m}.py" for m in ("jaw", "section", "analysis", "oracles3d")
+    ),  # fmt: skip
+    "robustness": tuple(
+        f"src/dualgrasp/robustness/{m}.py" for m in ("probability", "regions", "edges", "kernel")
+    ),  # fmt: skip
+    "classifier": (
+        "src/dualgrasp/compare/classify.py",
+        "src/dualgrasp/grasps/classify.py",
+        "src/dualgrasp/mesh/causes.py",
+    ),  # fmt: skip
+}
+VERIFY_CHECKS = VERIFY + " --budget-s 0.01"
 SUITE = "{python} -m pytest -q -x -p no:cacheprovider tests"
 
 
@@ -273,7 +295,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=None, help="where results.json and table.md go (default verification/mutation)")  # fmt: skip
     ap.add_argument("--recheck", action="store_true", help="run today's verify (then the suite) again on the mutants results.json says survived verify")  # fmt: skip
     ap.add_argument("--module", action="append", default=None, metavar="PATH", help="mutate only this module of the core (repeatable; default: the whole core)")  # fmt: skip
+    ap.add_argument("--package", choices=sorted(PACKAGES), default=None, help="sample this package beyond the core instead (its killer: verify with the random bulk cut off)")  # fmt: skip
     args = ap.parse_args(argv)
+    global VERIFY
+    if args.package:
+        VERIFY = VERIFY_CHECKS
     OUT = args.out or OUT
     OUT.mkdir(parents=True, exist_ok=True)
     if args.table:
@@ -288,8 +314,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     import cosmic_ray
 
-    modules = tuple(args.module) if args.module else CORE
-    unknown = sorted(set(modules) - set(CORE))
+    modules = PACKAGES[args.package] if args.package else (tuple(args.module) if args.module else CORE)  # fmt: skip
+    unknown = sorted(set(modules) - set(CORE) - {m for ms in PACKAGES.values() for m in ms})
     if unknown:  # refused before the tree is copied
         print(f"mutation.py: not in the core: {', '.join(unknown)}", file=sys.stderr)
         return 2
@@ -318,6 +344,7 @@ def main(argv: list[str] | None = None) -> int:
             "tool": getattr(cosmic_ray, "__version__", "8"),
             "minutes": (time.perf_counter() - t0) / 60, "verify": VERIFY.format(python="python"),
             "suite": SUITE.format(python="python"), "modules": list(modules),
+            "package": args.package or "core",
         }  # fmt: skip
         (OUT / "results.json").write_text(json.dumps({"meta": meta, "mutants": results}, indent=1))
         (OUT / "table.md").write_text(table(results, meta))

@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.mesh.analysis import decide, grasp_geometry
+from dualgrasp.mesh.causes import MESH_CAUSES
 from dualgrasp.mesh.jaw import JawGrasps
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 
@@ -236,12 +237,47 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
         both = (want3 >= 0) & (got >= 0)
         bad = np.flatnonzero(both & (got != want3))
         tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", bad.size == 0 and both.any(), f"{int(both.sum())} grasps ({int((want3[both] == 1).sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
+    # The cause of each disagreement, by the rule order of the mesh causes, from the hand
+    # verdicts: the slice yes and 3-D no is out-of-plane; 3-D yes where the slice says no
+    # (the line outside a cone) is torsion; the exact cone yes and the pyramid no is
+    # linearisation; agreement has no cause.
+    axis = geom.grasps.axis
+    with np.errstate(invalid="ignore"):
+        line = np.maximum(_angle(axis, c.n1), _angle(-axis, c.n2)) - th  # the 3-D line's margin
+    sure = firm & (exact >= 0) & (pyramid >= 0) & (np.abs(line) > TIE_RAD)
+    expect = {(1, 1, 1): -1, (0, 0, 0): -1, (1, 0, 0): MESH_CAUSES.index("out-of-plane"),
+              (1, 1, 0): MESH_CAUSES.index("linearisation"), (0, 1, 1): MESH_CAUSES.index("torsion"),
+              (0, 1, 0): MESH_CAUSES.index("torsion")}  # fmt: skip
+    wrong, seen = [], set()
+    for k in np.flatnonzero(sure):
+        key = (int(want[k]), int(exact[k]), int(pyramid[k]))
+        if key in expect:
+            seen.add(key)
+            if int(r.cause[k]) != expect[key]:
+                wrong.append(int(k))
+    tally.check(f"mesh:causes:{obj}@{deg:g}", "mesh-analyses", not wrong and bool(seen), f"{int(sure.sum())} grasps, verdict patterns {sorted(seen)}; {len(wrong)} with another cause {wrong[:5]}")  # fmt: skip
     hard = r.verdicts["hard_3d"]
     tally.check(f"mesh:hard_3d:{obj}@{deg:g}", "mesh-analyses", bool(np.all(hard[c.hit] == 0)), "two hard contacts: never force closure (rank 5)")  # fmt: skip
 
 
+def _all_miss(tally: Any, mesh: MeshObject, rng: np.random.Generator) -> None:
+    """Grasps whose axis lines all pass beside the box: no contact, every verdict -1, no cause."""
+    k = 4
+    pts = np.column_stack([rng.uniform(-1, 1, k), np.full(k, 3.0), rng.uniform(-1, 1, k)])
+    axis = np.tile([1.0, 0.0, 0.0], (k, 1))
+    g = JawGrasps.build(pts, axis, np.tile([0.0, 0.0, 1.0], (k, 1)))
+    try:
+        r = decide(grasp_geometry(mesh, g), 20.0)
+    except Exception as exc:  # a crash is what this check is for
+        tally.check("mesh:all-grasps-miss", GROUP, False, f"{type(exc).__name__}: {exc}")
+        return
+    ok = not r.hit.any() and all(bool(np.all(v == -1)) for v in r.verdicts.values()) and bool(np.all(r.cause == -1))  # fmt: skip
+    tally.check("mesh:all-grasps-miss", GROUP, ok, f"{k} grasps beside the box: hit {int(r.hit.sum())}, verdicts {sorted({int(x) for v in r.verdicts.values() for x in v})}")  # fmt: skip
+
+
 def check_mesh_pipeline(tally: Any, rng: np.random.Generator, *, count: int = 30, angles: tuple[float, ...] = (12.0, 35.0)) -> None:  # fmt: skip
     """Every check of the module docs on ``count`` grasps of each object."""
+    _all_miss(tally, load_mesh("box"), rng)
     for obj in ("box", "sphere", "l-prism"):
         mesh = l_prism() if obj == "l-prism" else load_mesh(obj)
         g = _grasps(obj, mesh, rng, count)
