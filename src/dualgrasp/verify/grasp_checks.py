@@ -291,9 +291,44 @@ def _hand_cases(tally: Any) -> None:
             tally.check(f"grasps:case:{case.name}:{name}", "grasps-cases", int(mv.verdict[0]) == want, f"{name} says {int(mv.verdict[0])}, by hand {want} ({case.why})")  # fmt: skip
 
 
+def _refused(tally: Any) -> None:
+    """Bad grasps are refused with a message naming the grasp and the bound it broke."""
+    from dualgrasp.config import GRASP_MAX_MU, MAX_COORDINATE
+    from dualgrasp.errors import DualGraspError
+
+    tiny = 0.1 / MAX_COORDINATE
+    bad = (
+        (
+            "coincident contacts",
+            [[[0.0, 0, 0], [tiny, 0, 0]]],
+            [[[1.0, 0, 0], [-1.0, 0, 0]]],
+            0.5,
+            f"span less than {1.0 / MAX_COORDINATE:g}",
+        ),  # fmt: skip
+        ("a NaN normal", [[[0.0, 0], [1.0, 0]]], [[[1.0, 0], [np.nan, 0]]], 0.5, "grasp 0"),
+        ("one contact", [[[0.0, 0]]], [[[1.0, 0]]], 0.5, "at least 2"),
+        (
+            "mu past the bound",
+            [[[0.0, 0], [1.0, 0]]],
+            [[[1.0, 0], [-1.0, 0]]],
+            2 * GRASP_MAX_MU,
+            f"[0, {GRASP_MAX_MU:g}]",
+        ),  # fmt: skip
+        ("a negative mu", [[[0.0, 0], [1.0, 0]]], [[[1.0, 0], [-1.0, 0]]], -0.1, "mu must be"),
+    )
+    for name, P, N, mu, words in bad:
+        try:
+            GraspBatch.from_lists(P, N, mu=mu)
+        except DualGraspError as exc:
+            tally.check(f"grasps:refused:{name}", "grasps-cases", words in str(exc), f"said: {exc}")
+        else:
+            tally.check(f"grasps:refused:{name}", "grasps-cases", False, "accepted")
+
+
 def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:
     """Every check of the module docs, on ``count`` random grasps per (d, n, contact)."""
     _hand_cases(tally)
+    _refused(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
     for dim, n, contact in layouts:
         batch = random_batch(rng, count, dim, n, contact)

@@ -256,6 +256,8 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
             if int(r.cause[k]) != expect[key]:
                 wrong.append(int(k))
     tally.check(f"mesh:causes:{obj}@{deg:g}", "mesh-analyses", not wrong and bool(seen), f"{int(sure.sum())} grasps, verdict patterns {sorted(seen)}; {len(wrong)} with another cause {wrong[:5]}")  # fmt: skip
+    odd = sorted({int(x) for v in r.verdicts.values() for x in np.unique(v)} - {-1, 0, 1})
+    tally.check(f"mesh:verdict-values:{obj}@{deg:g}", "mesh-analyses", not odd, f"verdicts outside -1, 0, 1: {odd}")  # fmt: skip
     hard = r.verdicts["hard_3d"]
     tally.check(f"mesh:hard_3d:{obj}@{deg:g}", "mesh-analyses", bool(np.all(hard[c.hit] == 0)), "two hard contacts: never force closure (rank 5)")  # fmt: skip
 
