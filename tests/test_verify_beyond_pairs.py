@@ -83,10 +83,14 @@ def test_classifier_rows_hold_and_name_each_rule():
     t = _Tally()
     classifier_checks.check_classifiers(t)
     assert not _failed(t)
-    assert len(t.checks) == len(classifier_checks.GRASP_ROWS) + len(classifier_checks.MESH_ROWS)
-    # Every cause of both catalogues is some row's answer.
+    rows = classifier_checks.PAIR_ROWS, classifier_checks.GRASP_ROWS, classifier_checks.MESH_ROWS
+    assert len(t.checks) == sum(map(len, rows)) + 1  # and the mesh's planar-vs-3-D count
+    # Every cause of the three catalogues is some row's answer.
+    from dualgrasp.compare.classify import CAUSES
     from dualgrasp.grasps.classify import GRASP_CAUSES
     from dualgrasp.mesh.causes import MESH_CAUSES
+
+    assert {r[-1] for r in classifier_checks.PAIR_ROWS} - {None} == set(CAUSES)
 
     assert {r[-1] for r in classifier_checks.GRASP_ROWS} - {None} == set(GRASP_CAUSES)
     assert {r[-1] for r in classifier_checks.MESH_ROWS} - {None} == set(MESH_CAUSES)
@@ -128,6 +132,9 @@ def test_robustness_checks_pass_and_the_hand_band():
     # Far outside the band: nothing; far inside: everything.
     assert robustness_checks.band(10.0, 1.0, 0.1) == pytest.approx(0.0, abs=1e-15)
     assert robustness_checks.band(0.0, 10.0, 0.1) == pytest.approx(1.0, abs=1e-15)
+    names = {c.name.split("@")[0].rsplit(":", 1)[0] for c in t.checks}
+    assert {"robustness:map-bounds", "robustness"} <= names | {"robustness"}
+    assert any(c.name.startswith("robustness:contour-error") for c in t.checks)
 
 
 def test_a_monte_carlo_off_the_hand_value_fails_its_check():

@@ -1,4 +1,4 @@
-"""Every rule of the n-contact and mesh classifiers on verdict rows designed by hand.
+"""Every rule of the pair, n-contact and mesh classifiers on verdict rows designed by hand.
 
 Each row is built for one rule of docs/method.md#n-contact-causes or docs/method.md#meshes:
 the verdicts, values and flags that make exactly that rule the first to hold, with the
@@ -26,12 +26,13 @@ from dualgrasp.grasps.oracles import GRASP_METHODS
 from dualgrasp.mesh.causes import MESH_CAUSES
 from dualgrasp.mesh.causes import classify as classify_mesh
 
-__all__ = ["GRASP_ROWS", "MESH_ROWS", "check_classifiers"]
+__all__ = ["PAIR_ROWS", "GRASP_ROWS", "MESH_ROWS", "check_classifiers"]
 
 GROUP = "classifier"
 _ORACLE = {m.name: m for m in GRASP_METHODS}
-#: The n-contact rows: (name, dim, sigma_rel, {method: (verdict, value)}, expected cause or None).
-GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[int, float]], str | None], ...] = (
+#: The n-contact rows: (name, dim, sigma_rel, {method: (verdict, value[, applies])}, expected
+#: cause or None).
+GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[Any, ...]], str | None], ...] = (
     ("all agree", 3, 0.3, {"socp": (1, 0.2), "lp": (1, 0.1), "lp_circumscribed": (1, 0.3)}, None),
     ("near rank-deficient", 3, 0.1 * GRASP_RANK_BAND, {"socp": (0, -0.2), "lp": (1, 0.1)}, "rank"),
     ("a solver undecided", 3, 0.3, {"socp": (-1, np.nan), "lp": (0, -0.1)}, "inconclusive"),
@@ -77,8 +78,9 @@ GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[int, float]], str | Non
 def _grasp_rows(tally: Any) -> None:
     for name, dim, sigma, cells, want in GRASP_ROWS:
         runs = []
-        for method, (v, value) in cells.items():
-            mv = GraspVerdicts(method, np.array([v], np.int8), np.array([value]), np.ones(1, bool), ("ok",), np.zeros(1, np.int16), 0.0)  # fmt: skip
+        for method, (v, value, *applies) in cells.items():
+            a = np.array([applies[0] if applies else True])
+            mv = GraspVerdicts(method, np.array([v], np.int8), np.array([value]), a, ("ok",), np.zeros(1, np.int16), 0.0)  # fmt: skip
             runs.append((_ORACLE[method], mv))
         got = int(classify_grasps(runs, np.array([sigma]), dim)[0])
         said = GRASP_CAUSES[got] if got >= 0 else None
@@ -175,7 +177,129 @@ def _mesh_rows(tally: Any) -> None:
         tally.check(f"classifier:mesh:{name}", GROUP, said == want, f"cause {said!r}, by the rules {want!r}")  # fmt: skip
 
 
+#: The pair rows: (name, {method: verdict}, margin, dual margin, degenerate, corner, origin
+#: unresolved, expected cause or None); band 1e-7.
+PAIR_ROWS: tuple[tuple[str, dict[str, int], float, float, bool, bool, bool, str | None], ...] = (
+    ("all agree", {"dual": 1, "closed_form": 1, "lp": 1}, 0.2, 0.2, False, False, False, None),
+    ("a corner", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, True, True, False, "corner"),
+    (
+        "coincident contacts",
+        {"dual": 1, "closed_form": 0, "lp": 0},
+        -0.2,
+        0.3,
+        True,
+        False,
+        False,
+        "degenerate",
+    ),  # fmt: skip
+    (
+        "the margin at the band",
+        {"dual": 1, "closed_form": 1, "lp": 0},
+        5e-8,
+        0.3,
+        False,
+        False,
+        False,
+        "boundary",
+    ),  # fmt: skip
+    (
+        "a solver undecided",
+        {"dual": 1, "closed_form": 1, "lp": -1},
+        0.2,
+        0.3,
+        False,
+        False,
+        False,
+        "inconclusive",
+    ),  # fmt: skip
+    (
+        "the origin unresolved",
+        {"dual": 0, "closed_form": 1, "lp": 1},
+        0.2,
+        0.3,
+        False,
+        False,
+        True,
+        "origin",
+    ),  # fmt: skip
+    (
+        "sign-blindness",
+        {"dual": 1, "closed_form": 0, "lp": 0},
+        -0.2,
+        0.3,
+        False,
+        False,
+        False,
+        "orientation",
+    ),  # fmt: skip
+    # A line exactly on a cone edge with force closure far away is still sign-blindness.
+    (
+        "sign-blindness on a cone edge",
+        {"dual": 1, "closed_form": 0, "lp": 0},
+        -0.2,
+        0.0,
+        False,
+        False,
+        False,
+        "orientation",
+    ),  # fmt: skip
+    (
+        "the force-closure methods differ",
+        {"dual": 1, "closed_form": 1, "lp": 0},
+        0.2,
+        0.3,
+        False,
+        False,
+        False,
+        "unexplained",
+    ),  # fmt: skip
+    (
+        "the dual test says no to closure",
+        {"dual": 0, "closed_form": 1, "lp": 1},
+        0.2,
+        0.3,
+        False,
+        False,
+        False,
+        "unexplained",
+    ),  # fmt: skip
+)
+
+
+def _pair_rows(tally: Any) -> None:
+    from dualgrasp.compare.classify import CAUSES, classify
+    from dualgrasp.methods import MethodVerdicts, get_method
+
+    for name, cells, margin, dual_margin, degenerate, corner, origin, want in PAIR_ROWS:
+        runs = []
+        for method, v in cells.items():
+            arr = np.array([v], np.int8)
+            o = np.array([origin]) if get_method(method).sign_blind else None
+            runs.append((get_method(method), MethodVerdicts(method, arr, arr * 1.0, ("ok",), arr * 0, 0.0, origin_unresolved=o)))  # fmt: skip
+        got = int(classify(runs, np.array([margin]), np.array([dual_margin]), np.array([degenerate]), np.array([corner]), 1e-7)[0])  # fmt: skip
+        said = CAUSES[got] if got >= 0 else None
+        tally.check(f"classifier:pairs:{name}", GROUP, said == want, f"cause {said!r}, by the rules {want!r}")  # fmt: skip
+
+
+def _planar_vs_3d(tally: Any) -> None:
+    """The headline count: grasps whose planar and exact 3-D verdicts are decided and differ."""
+    from dualgrasp.mesh.causes import planar_vs_3d
+
+    oop, lin = MESH_CAUSES.index("out-of-plane"), MESH_CAUSES.index("linearisation")
+    planar = np.array([1, 1, 0, -1, 1, 0], np.int8)
+    exact = np.array([0, 1, 1, 0, -1, 0], np.int8)
+    cause = np.array([oop, lin, oop, oop, oop, -1], np.int8)
+    got = planar_vs_3d(planar, exact, cause)
+    want = {name: 0 for name in MESH_CAUSES}
+    want["out-of-plane"] = (
+        2  # rows 0 and 2; row 1 agrees (its cause is the pyramid's), 3 and 4 undecided
+    )
+    tally.check("classifier:mesh:planar-vs-3d", GROUP, got == want, f"counts {({k: v for k, v in got.items() if v})}, by hand {({k: v for k, v in want.items() if v})}")  # fmt: skip
+
+
 def check_classifiers(tally: Any) -> None:
-    """Every designed row of both classifiers."""
+    """Every designed row of the three classifiers, and the mesh's headline count."""
+    _pair_rows(tally)
     _grasp_rows(tally)
     _mesh_rows(tally)
+    _planar_vs_3d(tally)

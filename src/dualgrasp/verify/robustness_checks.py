@@ -12,7 +12,10 @@
   nominal offset and ``s = sigma sqrt(2)``;
 - **regions**: on random edge pairs of the built-in non-convex polygons, a point of the
   edge box is inside the exact region ``A s < b`` iff the pair there passes the squeeze (or
-  spread) test written here on the contour's own points and normals.
+  spread) test written here on the contour's own points and normals; the map's bounds
+  (any shape, from a grid of contacts) bracket those exact regions on polygons;
+- **the contour table**: on a disk its stated interpolation error is the chord's sagitta
+  ``r (1 - cos(pi / N))``.
 
 The Monte Carlo estimate must lie within 4.5 standard errors of the closed form, and the
 exact polygon integral's bracket ``[lower, upper]`` must hold it within its stated error.
@@ -32,8 +35,8 @@ import numpy as np
 
 from dualgrasp.geometry.shapes import builtin
 from dualgrasp.robustness.edges import edge_frames
-from dualgrasp.robustness.probability import polygon_probability, robust_probability_mc
-from dualgrasp.robustness.regions import pair_polygons
+from dualgrasp.robustness.probability import contour, polygon_probability, robust_probability_mc
+from dualgrasp.robustness.regions import map_regions, pair_polygons, polygon_regions
 
 __all__ = ["band", "check_robustness"]
 
@@ -124,8 +127,40 @@ def _regions(tally: Any, rng: np.random.Generator, points: int) -> None:
             tally.check(f"robustness:regions:{name}:edges{e1}-{e2}@{math.degrees(th):.1f}", GROUP, bad == 0 and inside.any(), f"{int(firm.sum())} points of the edge box, {int(inside.sum())} inside; {bad} differ from the hand test")  # fmt: skip
 
 
+def _map_bounds(tally: Any, rng: np.random.Generator, n: int, pairs: int) -> None:
+    """The map's bounds bracket the exact regions on polygons: radius <= exact <= upper, and
+    the same for the area (the map's boxes are made of grid cells inside and around the
+    exact set)."""
+    for name in ("square", "L-shape", "paper-quadrangle"):
+        shape = builtin(name)
+        th = math.radians(float(rng.uniform(15, 40)))
+        m = map_regions(shape, th, n)
+        R = m.regions
+        cand = np.flatnonzero(R.fc & (R.radius > 0))
+        pick = rng.choice(cand, min(pairs, cand.size), replace=False) if cand.size else cand
+        ex = polygon_regions(shape, m.s[pick // n], m.s[pick % n], th)
+        tol = 1e-12 * shape.perimeter
+        bad = int(np.count_nonzero(
+            (R.radius[pick] > ex.radius + tol) | (ex.radius > R.radius_upper[pick] + tol)
+            | (R.area[pick] > ex.area + tol**2) | (ex.area > R.area_upper[pick] + tol**2) | ~ex.fc
+        ))  # fmt: skip
+        tally.check(f"robustness:map-bounds:{name}@{math.degrees(th):.1f}", GROUP, bad == 0 and pick.size > 0, f"{pick.size} pairs of {n} contacts; {bad} outside the map's bounds")  # fmt: skip
+
+
+def _contour_table(tally: Any) -> None:
+    """The disk's contour table interpolates chords: its stated error is their sagitta."""
+    disk = builtin("disk")
+    r = disk.perimeter / (2.0 * math.pi)
+    for points in (64, 500):
+        want = r * (1.0 - math.cos(math.pi / points))
+        got = contour(disk, points).error
+        tally.check(f"robustness:contour-error:{points}", GROUP, abs(got - want) <= 1e-9 * want, f"stated {got:.6g}, the sagitta r (1 - cos(pi / {points})) {want:.6g}")  # fmt: skip
+
+
 def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000, points: int = 300) -> None:  # fmt: skip
     """Every check of the module docs."""
     _disk(tally, rng, draws)
     _rectangle(tally, rng, draws)
     _regions(tally, rng, points)
+    _map_bounds(tally, rng, 120 if points >= 300 else 80, 40)
+    _contour_table(tally)
