@@ -132,9 +132,8 @@ def test_robustness_checks_pass_and_the_hand_band():
     # Far outside the band: nothing; far inside: everything.
     assert robustness_checks.band(10.0, 1.0, 0.1) == pytest.approx(0.0, abs=1e-15)
     assert robustness_checks.band(0.0, 10.0, 0.1) == pytest.approx(1.0, abs=1e-15)
-    names = {c.name.split("@")[0].rsplit(":", 1)[0] for c in t.checks}
-    assert {"robustness:map-bounds", "robustness"} <= names | {"robustness"}
-    assert any(c.name.startswith("robustness:contour-error") for c in t.checks)
+    assert sum(c.name.startswith("robustness:map-bounds:") for c in t.checks) == 3
+    assert sum(c.name.startswith("robustness:contour-error:") for c in t.checks) == 2
 
 
 def test_a_monte_carlo_off_the_hand_value_fails_its_check():
