@@ -19,12 +19,14 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp.compare.classify import CAUSES, classify
 from dualgrasp.config import GRASP_BAND, GRASP_RANK_BAND
 from dualgrasp.grasps.base import GraspVerdicts
 from dualgrasp.grasps.classify import GRASP_CAUSES, classify_grasps
 from dualgrasp.grasps.oracles import GRASP_METHODS
-from dualgrasp.mesh.causes import MESH_CAUSES
+from dualgrasp.mesh.causes import MESH_CAUSES, planar_vs_3d
 from dualgrasp.mesh.causes import classify as classify_mesh
+from dualgrasp.methods import MethodVerdicts, get_method
 
 __all__ = ["PAIR_ROWS", "GRASP_ROWS", "MESH_ROWS", "check_classifiers"]
 
@@ -267,9 +269,6 @@ PAIR_ROWS: tuple[tuple[str, dict[str, int], float, float, bool, bool, bool, str 
 
 
 def _pair_rows(tally: Any) -> None:
-    from dualgrasp.compare.classify import CAUSES, classify
-    from dualgrasp.methods import MethodVerdicts, get_method
-
     for name, cells, margin, dual_margin, degenerate, corner, origin, want in PAIR_ROWS:
         runs = []
         for method, v in cells.items():
@@ -283,17 +282,16 @@ def _pair_rows(tally: Any) -> None:
 
 def _planar_vs_3d(tally: Any) -> None:
     """The headline count: grasps whose planar and exact 3-D verdicts are decided and differ."""
-    from dualgrasp.mesh.causes import planar_vs_3d
-
-    oop, lin = MESH_CAUSES.index("out-of-plane"), MESH_CAUSES.index("linearisation")
+    # One cause per row, so that the count of each says which rows were taken.
+    idx = MESH_CAUSES.index
     planar = np.array([1, 1, 0, -1, 1, 0], np.int8)
     exact = np.array([0, 1, 1, 0, -1, 0], np.int8)
-    cause = np.array([oop, lin, oop, oop, oop, -1], np.int8)
+    cause = np.array([idx("out-of-plane"), idx("linearisation"), idx("torsion"), idx("section"), idx("inconclusive"), -1], np.int8)  # fmt: skip
     got = planar_vs_3d(planar, exact, cause)
     want = {name: 0 for name in MESH_CAUSES}
-    want["out-of-plane"] = (
-        2  # rows 0 and 2; row 1 agrees (its cause is the pyramid's), 3 and 4 undecided
-    )
+    # Rows 0 and 2 differ and are decided; row 1 agrees (its cause is the pyramid's), rows 3
+    # and 4 have an undecided side, row 5 no cause.
+    want["out-of-plane"] = want["torsion"] = 1
     tally.check("classifier:mesh:planar-vs-3d", GROUP, got == want, f"counts {({k: v for k, v in got.items() if v})}, by hand {({k: v for k, v in want.items() if v})}")  # fmt: skip
 
 

@@ -45,7 +45,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.compare.grasps import evaluate_grasps
-from dualgrasp.config import GRASP_PYRAMID_EDGES, GRASP_RANK_RTOL
+from dualgrasp.config import GRASP_MAX_MU, GRASP_PYRAMID_EDGES, GRASP_RANK_RTOL, MAX_COORDINATE
+from dualgrasp.errors import DualGraspError
 from dualgrasp.grasps.cases import grasp_cases
 from dualgrasp.grasps.model import GraspBatch
 
@@ -293,9 +294,6 @@ def _hand_cases(tally: Any) -> None:
 
 def _refused(tally: Any) -> None:
     """Bad grasps are refused with a message naming the grasp and the bound it broke."""
-    from dualgrasp.config import GRASP_MAX_MU, MAX_COORDINATE
-    from dualgrasp.errors import DualGraspError
-
     tiny = 0.1 / MAX_COORDINATE
     bad = (
         (

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.mesh.analysis import decide, grasp_geometry
 from dualgrasp.mesh.causes import MESH_CAUSES
 from dualgrasp.mesh.jaw import JawGrasps
@@ -201,8 +202,6 @@ def _angle(u: Array, v: Array) -> Array:
 
 
 def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np.bool_], m1: Array, m2: Array, deg: float) -> None:  # fmt: skip
-    from dualgrasp.grasps.model import GraspBatch
-
     th = math.radians(deg)
     c = geom.contacts
     r = decide(geom, deg)
