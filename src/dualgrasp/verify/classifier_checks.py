@@ -74,6 +74,19 @@ GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[Any, ...]], str | None]
         {"socp": (1, 0.2), "lp": (0, -0.1)},
         "unexplained",
     ),  # fmt: skip
+    # A method that does not apply (a closed form for n > 2) has no say, nor has its value.
+    (
+        "a non-applying method's value at 0",
+        3,
+        0.3,
+        {
+            "socp": (1, 0.2),
+            "lp": (1, 0.1),
+            "closed_form": (0, 0.5 * GRASP_BAND, False),
+            "lp_circumscribed": (0, -0.1),
+        },
+        "unexplained",
+    ),  # fmt: skip
 )
 
 
