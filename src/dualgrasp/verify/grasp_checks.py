@@ -228,7 +228,8 @@ def _hull_epsilon(tally: Any, batch: GraspBatch, hull: Any, label: str) -> None:
         except QhullError:
             continue
         eps = float(np.min(-eq[:, -1] / np.linalg.norm(eq[:, :-1], axis=1)))
-        worst = max(worst, abs(eps - float(hull.extra["epsilon_l1"][g])))
+        diff = abs(eps - float(hull.extra["epsilon_l1"][g]))
+        worst = max(worst, diff if math.isfinite(diff) else math.inf)  # a NaN epsilon fails
         compared += 1
     tally.check(label, GROUP, (worst <= 1e-9) if compared else None, f"{compared} closure grasps, largest |epsilon - qhull's| {worst:.2g}")  # fmt: skip
 
@@ -321,6 +322,13 @@ def _refused(tally: Any) -> None:
             tally.check(f"grasps:refused:{name}", "grasps-cases", words in str(exc), f"said: {exc}")
         else:
             tally.check(f"grasps:refused:{name}", "grasps-cases", False, "accepted")
+    # A torque scale of 0 given by the user: refused as such, before its range is checked.
+    try:
+        GraspBatch.from_lists([[[0.0, 0], [1.0, 0]]], [[[1.0, 0], [-1.0, 0]]], mu=0.5, rho=[0.0])
+    except DualGraspError as exc:
+        tally.check("grasps:refused:rho 0", "grasps-cases", "rho must be > 0" in str(exc), f"said: {exc}")  # fmt: skip
+    else:
+        tally.check("grasps:refused:rho 0", "grasps-cases", False, "accepted")
 
 
 def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:

@@ -37,7 +37,7 @@ from numpy.typing import NDArray
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.mesh.analysis import decide, grasp_geometry
 from dualgrasp.mesh.causes import MESH_CAUSES
-from dualgrasp.mesh.jaw import JawGrasps
+from dualgrasp.mesh.jaw import JawGrasps, jaw_contacts
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 
 from .grasp_checks import independent_verdict, independent_wrenches
@@ -143,6 +143,12 @@ def _rays(tally: Any, obj: str, mesh: MeshObject, g: JawGrasps, geom: Any) -> ND
             worst_n = max(worst_n, float((1.0 - np.abs(np.einsum("ij,ij->i", n[use], n_hand[use]))).max()))  # fmt: skip
             wrong_side += int(np.count_nonzero(sign * np.einsum("ij,ij->i", n[use], g.axis[use]) <= 0))  # fmt: skip
     scale = float(np.ptp(V, axis=0).max())
+    # The contacts belong to the axis line, not to where on it the grasp's point sits: the
+    # same lines through points moved far along them (outside the mesh) touch the same.
+    far = JawGrasps(g.point + (5.0 * scale) * g.axis * np.where(np.arange(len(g)) % 2, 1.0, -1.0)[:, None], g.axis, g.plane_normal)  # fmt: skip
+    moved = jaw_contacts(mesh, far)
+    same = bool(np.array_equal(moved.hit, c.hit)) and bool(np.allclose(moved.p1[c.hit], c.p1[c.hit], atol=1e-9 * scale)) and bool(np.allclose(moved.p2[c.hit], c.p2[c.hit], atol=1e-9 * scale))  # fmt: skip
+    tally.check(f"mesh:rays-along-the-line:{obj}", GROUP, same, "the grasps' points moved 5 sizes along their axes: the same contacts" if same else "the contacts moved with the grasps' points")  # fmt: skip
     tally.check(f"mesh:rays:{obj}", GROUP, worst_p <= 1e-9 * scale and missed == 0, f"{int(clear.sum())} grasps clear of edges; largest contact error {worst_p:.2g}; {missed} hits or misses differ")  # fmt: skip
     tally.check(f"mesh:normals:{obj}", GROUP, worst_n <= 1e-12 and wrong_side == 0, f"largest 1 - |cos| to the hit triangle's normal {worst_n:.2g}; {wrong_side} normals not into the body")  # fmt: skip
     return clear & c.hit
