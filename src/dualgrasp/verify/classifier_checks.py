@@ -98,7 +98,8 @@ def _grasp_rows(tally: Any) -> None:
             mv = GraspVerdicts(method, np.array([v], np.int8), np.array([value]), a, ("ok",), np.zeros(1, np.int16), 0.0)  # fmt: skip
             runs.append((_ORACLE[method], mv))
         got = int(classify_grasps(runs, np.array([sigma]), dim)[0])
-        said = GRASP_CAUSES[got] if got >= 0 else None
+        # No cause is -1 exactly (a -2 would read as "no cause" too and reach the records).
+        said = GRASP_CAUSES[got] if got >= 0 else (None if got == -1 else f"code {got}")
         tally.check(f"classifier:grasps:{name}", GROUP, said == want, f"cause {said!r}, by the rules {want!r}")  # fmt: skip
 
 
@@ -188,7 +189,8 @@ def _mesh_rows(tally: Any) -> None:
             planar_margin=np.array([margins[0]]), projected_margin=np.array([margins[1]]),
             margin3d=np.array([margins[2]]), band=1e-7, flags=f, exact_yes_pyramid_no=np.array([lin]),
         )[0])  # fmt: skip
-        said = MESH_CAUSES[got] if got >= 0 else None
+        # No cause is -1 exactly (a -2 would read as "no cause" too and reach the records).
+        said = MESH_CAUSES[got] if got >= 0 else (None if got == -1 else f"code {got}")
         tally.check(f"classifier:mesh:{name}", GROUP, said == want, f"cause {said!r}, by the rules {want!r}")  # fmt: skip
 
 
@@ -289,7 +291,8 @@ def _pair_rows(tally: Any) -> None:
             o = np.array([origin]) if get_method(method).sign_blind else None
             runs.append((get_method(method), MethodVerdicts(method, arr, arr * 1.0, ("ok",), arr * 0, 0.0, origin_unresolved=o)))  # fmt: skip
         got = int(classify(runs, np.array([margin]), np.array([dual_margin]), np.array([degenerate]), np.array([corner]), 1e-7)[0])  # fmt: skip
-        said = CAUSES[got] if got >= 0 else None
+        # No cause is -1 exactly (a -2 would read as "no cause" too and reach the records).
+        said = CAUSES[got] if got >= 0 else (None if got == -1 else f"code {got}")
         tally.check(f"classifier:pairs:{name}", GROUP, said == want, f"cause {said!r}, by the rules {want!r}")  # fmt: skip
 
 

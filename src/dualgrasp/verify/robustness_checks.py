@@ -145,6 +145,17 @@ def _map_bounds(tally: Any, rng: np.random.Generator, n: int, pairs: int) -> Non
             | (R.area[pick] > ex.area + tol**2) | (ex.area > R.area_upper[pick] + tol**2) | ~ex.fc
         ))  # fmt: skip
         tally.check(f"robustness:map-bounds:{name}@{math.degrees(th):.1f}", GROUP, bad == 0 and pick.size > 0, f"{pick.size} pairs of {n} contacts; {bad} outside the map's bounds")  # fmt: skip
+        # The map's force-closure flags at every pair of its grid: the hand test, either way.
+        P, N, _ = shape.evaluate(m.s)
+        i, j = np.divmod(np.arange(n * n), n)
+        d = P[j] - P[i]
+        ok = np.linalg.norm(d, axis=1) > 1e-9 * shape.perimeter
+        sq, gap1 = _closes(np.where(ok[:, None], d, 1.0), N[i], N[j], th, 1.0)
+        sp, gap2 = _closes(np.where(ok[:, None], d, 1.0), N[i], N[j], th, -1.0)
+        hand = ok & (sq | sp)
+        firm = ok & (gap1 > 1e-9) & (gap2 > 1e-9)
+        wrong = int(np.count_nonzero(firm & (hand != R.fc)))
+        tally.check(f"robustness:map-fc:{name}@{math.degrees(th):.1f}", GROUP, wrong == 0, f"{int(firm.sum())} pairs ({int(hand[firm].sum())} closure); {wrong} flags differ from the hand test")  # fmt: skip
 
 
 def _contour_table(tally: Any) -> None:
