@@ -258,7 +258,7 @@ def _run_killer(work: Path, mutant: dict[str, object], command: str, timeout: fl
         module.write_bytes(backup)
 
 
-def recheck(timeout: float) -> int:
+def recheck(timeout: float, suite: bool = True) -> int:
     """The survivors of a run, against the checks as they are now (same mutants: the
     core modules must not have changed, which the diff of each mutant shows)."""
     data = json.loads((OUT / "results.json").read_text())
@@ -271,7 +271,7 @@ def recheck(timeout: float) -> int:
                 continue
             m["verify_before_recheck"] = m["verify"]
             m["verify"] = _run_killer(work, m, VERIFY, timeout)
-            if m["verify"] != "killed":
+            if m["verify"] != "killed" and suite:
                 m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
             print(f"  {m['module']}:{m['line']} {m['operator']}: verify {m['verify']}, suite {m.get('suite', '-')}", flush=True)  # fmt: skip
         data["meta"]["rechecked"] = True
@@ -308,7 +308,7 @@ def main(argv: list[str] | None = None) -> int:
         print((OUT / "table.md").read_text())
         return 0
     if args.recheck:
-        return recheck(args.timeout)
+        return recheck(args.timeout, suite=not args.no_suite)
     if shutil.which("cosmic-ray") is None:
         print("mutation.py: cosmic-ray is not installed (pip install -e '.[mutation]')", file=sys.stderr)  # fmt: skip
         return 2
