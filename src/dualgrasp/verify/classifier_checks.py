@@ -87,6 +87,29 @@ GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[Any, ...]], str | None]
         },
         "unexplained",
     ),  # fmt: skip
+    # Agreement on "no" is agreement; every method undecided is inconclusive, not agreement.
+    (
+        "all say no",
+        3,
+        0.3,
+        {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (0, -0.05)},
+        None,
+    ),  # fmt: skip
+    (
+        "every method undecided",
+        3,
+        0.3,
+        {"socp": (-1, np.nan), "lp": (-1, np.nan)},
+        "inconclusive",
+    ),  # fmt: skip
+    # The rank band is open: sigma exactly at it is not rank-deficient.
+    (
+        "sigma exactly at the rank band",
+        2,
+        GRASP_RANK_BAND,
+        {"socp": (1, 0.2), "lp": (0, -0.1)},
+        "unexplained",
+    ),  # fmt: skip
 )
 
 
