@@ -54,8 +54,15 @@ from dualgrasp.geometry.families import (
 )
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
+from dualgrasp.verify import classifier_checks, grasp_checks, oracles, robustness_checks
 from dualgrasp.verify import faults as fault_catalogue
-from dualgrasp.verify import oracles
+
+try:  # the mesh pipeline needs trimesh (the mesh extra)
+    import trimesh  # noqa: F401
+
+    from dualgrasp.verify import mesh_checks
+except ImportError:  # pragma: no cover - the mesh extra is installed in CI
+    mesh_checks = None  # type: ignore[assignment]
 from dualgrasp.verify.cases import (
     CASES_ENV,
     CVXPY_METHODS,
@@ -326,6 +333,7 @@ def _probe(cases: Sequence[Case], units: Sequence[Unit], seed: int) -> tuple[Pro
         _run_unit(unit, tally, solvers=False, counted=True, seed=seed)
     # the boundary, the solvers, epsilon and geometry: what random shapes cannot reach
     oracles.run_all(tally, seed, level="probe")
+    run_beyond_pairs(tally, seed, level="probe")
     outcome = ProbeOutcome(
         pairs=tally.pairs,
         unexplained=tally.unexplained,
@@ -398,6 +406,20 @@ def _select_faults(fault_names: Sequence[str] | None) -> tuple[list[fault_catalo
         selected = [f for f in selected if f.name in want]
         equivalent = [f for f in equivalent if f.name in want]
     return selected, equivalent
+
+
+def run_beyond_pairs(tally: _Tally, seed: int, *, level: str) -> None:
+    """The n-contact oracles, the classifiers, the mesh pipeline and the robustness
+    estimators against code written apart from them (docs/method.md#verify-beyond-pairs),
+    seeded; ``level`` is ``probe`` (the lightest, under every fault), ``quick`` or ``full``."""
+    light = level == "probe"
+    grasp_checks.check_grasp_oracles(tally, np.random.default_rng([seed, 0x6A5B]), count={"probe": 10, "quick": 30}.get(level, 120))  # fmt: skip
+    classifier_checks.check_classifiers(tally)
+    robustness_checks.check_robustness(tally, np.random.default_rng([seed, 0x20B]), draws=8000 if light else 20000, points=100 if light else 300)  # fmt: skip
+    if mesh_checks is None:
+        tally.check("mesh:pipeline", "mesh-geometry", None, "skipped: trimesh is not installed (the mesh extra)")  # fmt: skip
+    else:
+        mesh_checks.check_mesh_pipeline(tally, np.random.default_rng([seed, 0x3E5]), count=10 if light else 30)  # fmt: skip
 
 
 # ======================================================================================
@@ -556,6 +578,7 @@ def run_campaign(
     tally = _Tally()
     case_rows = _run_cases(case_list, tally, bar)
     oracles.run_all(tally, seed, level="quick" if quick else "full")
+    run_beyond_pairs(tally, seed, level="quick" if quick else "full")
     phases = {"cases": time.perf_counter() - t0}
     fault_runs = _FaultRuns()
     if faults:

@@ -503,7 +503,7 @@ def get(name: str) -> Fault:
     >>> get("no-such-fault")
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.InputError: unknown fault 'no-such-fault' (known: line-to-point-sign, swapped-cone-edges, translation-direction, degrees-as-radians, half-angle-as-full, wrapped-segment-naive, pair-index-off-by-one, pair-enumeration-off-by-one, lp-finger-may-pull, edge-lp-cone-widened, epsilon-cone-widened, mode-fingers-swapped, cone-shift-1e-6, cone-shift-1e-5, status-ignored, ellipse-speed-swapped, cone-edges-relabelled, line-normal-negated)
+    dualgrasp.errors.InputError: unknown fault 'no-such-fault' (known: line-to-point-sign, ...)
     """
     for f in FAULTS + EQUIVALENT:
         if f.name == name:

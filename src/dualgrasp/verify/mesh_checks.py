@@ -23,7 +23,7 @@ Examples
 --------
 >>> hit, t = first_hit(np.eye(3), np.array([[0, 1, 2]]), np.array([[0.2, 0.2, -1.0]]), np.array([[0, 0, 1.0]]))
 >>> hit.tolist(), t.round(6).tolist()
-([0], [1.0])
+([0], [1.6])
 """
 
 from __future__ import annotations

@@ -40,14 +40,6 @@ from dualgrasp.geometry import shapes
 from dualgrasp.geometry.segments import segments_intersect
 from dualgrasp.io.files import ContactPairs
 from dualgrasp.methods.registry import get_method, methods_where
-from dualgrasp.verify import classifier_checks, grasp_checks, robustness_checks
-
-try:  # the mesh pipeline needs trimesh (the mesh extra)
-    import trimesh  # noqa: F401
-
-    from dualgrasp.verify import mesh_checks
-except ImportError:  # pragma: no cover - the mesh extra is installed in CI
-    mesh_checks = None  # type: ignore[assignment]
 
 __all__ = [
     "ladder_pairs",
@@ -645,13 +637,3 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
-    # The n-contact oracles, the classifiers, the mesh pipeline and the robustness
-    # estimators, against code written apart from them (docs/method.md#verify-beyond-pairs).
-    light = level == "probe"
-    grasp_checks.check_grasp_oracles(tally, np.random.default_rng([seed, 0x6A5B]), count={"probe": 10, "quick": 30}.get(level, 120))  # fmt: skip
-    classifier_checks.check_classifiers(tally)
-    robustness_checks.check_robustness(tally, np.random.default_rng([seed, 0x20B]), draws=8000 if light else 20000, points=100 if light else 300)  # fmt: skip
-    if mesh_checks is None:
-        tally.check("mesh:pipeline", "mesh-geometry", None, "skipped: trimesh is not installed (the mesh extra)")  # fmt: skip
-    else:
-        mesh_checks.check_mesh_pipeline(tally, np.random.default_rng([seed, 0x3E5]), count=10 if light else 30)  # fmt: skip
