@@ -36,12 +36,14 @@ True
 from __future__ import annotations
 
 import contextlib
+import functools
 import logging
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -542,6 +544,22 @@ def apply(fault: Fault, root: Path, kernels_from: Path | None = None) -> None:
         _seed_kernels(kernels_from / "dualgrasp", target, stale_files(fault.targets))
 
 
+#: Held while the import graph is read: CPython 3.11's ``ast.parse`` is not safe in two
+#: threads at once ("AST constructor recursion depth mismatch", seen with two fault probes
+#: starting together), and the package's source does not change during a run.
+_GRAPH_LOCK = threading.Lock()
+
+
+@functools.lru_cache(maxsize=1)
+def _importers() -> dict[str, frozenset[str]]:
+    """File -> the package's files that import it directly (the reverse import graph)."""
+    importers: dict[str, set[str]] = {}
+    for file, imported in package_imports(PACKAGE_DIR).items():
+        for dep in imported:
+            importers.setdefault(dep, set()).add(file)
+    return {k: frozenset(v) for k, v in importers.items()}
+
+
 def stale_files(paths: Iterable[str]) -> set[str]:
     """The package's files whose compiled kernels may hold code of the files ``paths``.
 
@@ -569,10 +587,8 @@ def stale_files(paths: Iterable[str]) -> set[str]:
     >>> "compare/crosscheck.py" in stale, "geometry/contacts.py" in stale
     (True, False)
     """
-    importers: dict[str, set[str]] = {}
-    for file, imported in package_imports(PACKAGE_DIR).items():
-        for dep in imported:
-            importers.setdefault(dep, set()).add(file)
+    with _GRAPH_LOCK:  # the fault threads call this at once; the graph is parsed once
+        importers = _importers()
     stale = {p.removeprefix("dualgrasp/") for p in paths}
     todo = list(stale)
     while todo:
