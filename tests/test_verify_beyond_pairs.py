@@ -152,9 +152,9 @@ def test_a_monte_carlo_off_the_hand_value_fails_its_check():
     assert abs(right - 0.5) > 0.1
 
 
-def test_soft_grasp_gamma_changes_the_independent_verdict():
-    # Two soft fingers whose line leaves the cones by a little: only torsion can close it,
-    # so the verdict depends on gamma (the independent wrenches carry it).
+def test_a_soft_grasp_whose_line_leaves_a_cone_gets_one_verdict_from_both_oracles():
+    # Two soft fingers whose line leaves a cone by a little: the verdict rests on the small
+    # torsion (gamma = 1e-3), which the independent wrenches carry on their own.
     P = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
     n2 = np.array([-1.0, 0.3, 0.0])
     N = np.array([[1.0, 0.0, 0.0], n2 / np.linalg.norm(n2)])

@@ -30,6 +30,7 @@ Examples
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import logging
 import math
@@ -54,15 +55,14 @@ from dualgrasp.geometry.families import (
 )
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs
-from dualgrasp.verify import classifier_checks, grasp_checks, oracles, robustness_checks
+from dualgrasp.verify import (
+    classifier_checks,
+    grasp_checks,
+    mesh_checks,
+    oracles,
+    robustness_checks,
+)
 from dualgrasp.verify import faults as fault_catalogue
-
-try:  # the mesh pipeline needs trimesh (the mesh extra)
-    import trimesh  # noqa: F401
-
-    from dualgrasp.verify import mesh_checks
-except ImportError:  # pragma: no cover - the mesh extra is installed in CI
-    mesh_checks = None  # type: ignore[assignment]
 from dualgrasp.verify.cases import (
     CASES_ENV,
     CVXPY_METHODS,
@@ -416,7 +416,7 @@ def run_beyond_pairs(tally: _Tally, seed: int, *, level: str) -> None:
     grasp_checks.check_grasp_oracles(tally, np.random.default_rng([seed, 0x6A5B]), count={"probe": 10, "quick": 30}.get(level, 120))  # fmt: skip
     classifier_checks.check_classifiers(tally)
     robustness_checks.check_robustness(tally, np.random.default_rng([seed, 0x20B]), draws=8000 if light else 20000, points=100 if light else 300)  # fmt: skip
-    if mesh_checks is None:
+    if importlib.util.find_spec("trimesh") is None:  # the mesh extra is not installed
         tally.check("mesh:pipeline", "mesh-geometry", None, "skipped: trimesh is not installed (the mesh extra)")  # fmt: skip
     else:
         mesh_checks.check_mesh_pipeline(tally, np.random.default_rng([seed, 0x3E5]), count=10 if light else 30)  # fmt: skip

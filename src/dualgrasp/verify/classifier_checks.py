@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp.compare.classify import CAUSES, classify
-from dualgrasp.config import GRASP_BAND, GRASP_RANK_BAND
+from dualgrasp.config import DEFAULT_BAND, GRASP_BAND, GRASP_RANK_BAND
 from dualgrasp.grasps.base import GraspVerdicts
 from dualgrasp.grasps.classify import GRASP_CAUSES, classify_grasps
 from dualgrasp.grasps.oracles import GRASP_METHODS
@@ -34,83 +34,26 @@ GROUP = "classifier"
 _ORACLE = {m.name: m for m in GRASP_METHODS}
 #: The n-contact rows: (name, dim, sigma_rel, {method: (verdict, value[, applies])}, expected
 #: cause or None).
+# fmt: off
 GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[Any, ...]], str | None], ...] = (
     ("all agree", 3, 0.3, {"socp": (1, 0.2), "lp": (1, 0.1), "lp_circumscribed": (1, 0.3)}, None),
     ("near rank-deficient", 3, 0.1 * GRASP_RANK_BAND, {"socp": (0, -0.2), "lp": (1, 0.1)}, "rank"),
     ("a solver undecided", 3, 0.3, {"socp": (-1, np.nan), "lp": (0, -0.1)}, "inconclusive"),
     ("t* at the boundary", 2, 0.3, {"socp": (1, 0.5 * GRASP_BAND), "lp": (0, -0.1)}, "boundary"),
-    (
-        "the inscribed pyramid loses it",
-        3,
-        0.3,
-        {"socp": (1, 0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)},
-        "linearisation",
-    ),  # fmt: skip
-    (
-        "the circumscribed gains it",
-        3,
-        0.3,
-        {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)},
-        "linearisation",
-    ),  # fmt: skip
-    (
-        "the inscribed pyramid gains it (wrong sign)",
-        3,
-        0.3,
-        {"socp": (0, -0.2), "lp": (1, 0.1)},
-        "unexplained",
-    ),  # fmt: skip
-    (
-        "two exact oracles differ",
-        3,
-        0.3,
-        {"socp": (1, 0.2), "closed_form": (0, -0.2)},
-        "unexplained",
-    ),  # fmt: skip
-    (
-        "a planar pyramid differs (it is exact there)",
-        2,
-        0.3,
-        {"socp": (1, 0.2), "lp": (0, -0.1)},
-        "unexplained",
-    ),  # fmt: skip
+    ("the inscribed pyramid loses it", 3, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)}, "linearisation"),
+    ("the circumscribed gains it", 3, 0.3, {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)}, "linearisation"),
+    ("the inscribed pyramid gains it (wrong sign)", 3, 0.3, {"socp": (0, -0.2), "lp": (1, 0.1)}, "unexplained"),
+    ("two exact oracles differ", 3, 0.3, {"socp": (1, 0.2), "closed_form": (0, -0.2)}, "unexplained"),
+    ("a planar pyramid differs (it is exact there)", 2, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1)}, "unexplained"),
     # A method that does not apply (a closed form for n > 2) has no say, nor has its value.
-    (
-        "a non-applying method's value at 0",
-        3,
-        0.3,
-        {
-            "socp": (1, 0.2),
-            "lp": (1, 0.1),
-            "closed_form": (0, 0.5 * GRASP_BAND, False),
-            "lp_circumscribed": (0, -0.1),
-        },
-        "unexplained",
-    ),  # fmt: skip
+    ("a non-applying method's value at 0", 3, 0.3, {"socp": (1, 0.2), "lp": (1, 0.1), "closed_form": (0, 0.5 * GRASP_BAND, False), "lp_circumscribed": (0, -0.1)}, "unexplained"),
     # Agreement on "no" is agreement; every method undecided is inconclusive, not agreement.
-    (
-        "all say no",
-        3,
-        0.3,
-        {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (0, -0.05)},
-        None,
-    ),  # fmt: skip
-    (
-        "every method undecided",
-        3,
-        0.3,
-        {"socp": (-1, np.nan), "lp": (-1, np.nan)},
-        "inconclusive",
-    ),  # fmt: skip
+    ("all say no", 3, 0.3, {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (0, -0.05)}, None),
+    ("every method undecided", 3, 0.3, {"socp": (-1, np.nan), "lp": (-1, np.nan)}, "inconclusive"),
     # The rank band is open: sigma exactly at it is not rank-deficient.
-    (
-        "sigma exactly at the rank band",
-        2,
-        GRASP_RANK_BAND,
-        {"socp": (1, 0.2), "lp": (0, -0.1)},
-        "unexplained",
-    ),  # fmt: skip
+    ("sigma exactly at the rank band", 2, GRASP_RANK_BAND, {"socp": (1, 0.2), "lp": (0, -0.1)}, "unexplained"),
 )
+# fmt: on
 
 
 def _grasp_rows(tally: Any) -> None:
@@ -129,79 +72,22 @@ def _grasp_rows(tally: Any) -> None:
 _FLAGS = ("section", "degenerate", "torsion", "corner", "origin", "inconclusive")
 #: The mesh rows: (name, planar, 3-D, (planar, projected, 3-D margins), flags, exact yes and
 #: pyramid no, expected cause or None).
-MESH_ROWS: tuple[
-    tuple[
-        str,
-        tuple[int, ...],
-        tuple[int, ...],
-        tuple[float, float, float],
-        tuple[str, ...],
-        bool,
-        str | None,
-    ],
-    ...,
-] = (  # fmt: skip
+# fmt: off
+MESH_ROWS: tuple[tuple[str, tuple[int, ...], tuple[int, ...], tuple[float, float, float], tuple[str, ...], bool, str | None], ...] = (
     ("all agree", (1, 1), (1, 1), (0.1, 0.1, 0.1), (), False, None),
-    (
-        "section unusable",
-        (0, 0),
-        (1, 1),
-        (np.nan, np.nan, 0.1),
-        ("section", "corner"),
-        False,
-        "section",
-    ),  # fmt: skip
+    ("section unusable", (0, 0), (1, 1), (np.nan, np.nan, 0.1), ("section", "corner"), False, "section"),
     ("degenerate", (1, 1), (0, 0), (0.1, 0.1, -0.1), ("degenerate",), False, "degenerate"),
-    ("a margin at the band", (1, 1), (0, 0), (0.1, 0.1, -5e-8), (), False, "boundary"),
-    (
-        "normals out of the plane",
-        (1, 1),
-        (0, 0),
-        (0.1, 0.1, -0.1),
-        ("corner",),
-        False,
-        "out-of-plane",
-    ),  # fmt: skip
-    (
-        "the slice says no, 3-D yes, line outside a cone",
-        (0, 0),
-        (1, 1),
-        (-0.1, -0.1, -0.1),
-        ("torsion",),
-        False,
-        "torsion",
-    ),  # fmt: skip
+    ("a margin at the band", (1, 1), (0, 0), (0.1, 0.1, -0.5 * DEFAULT_BAND), (), False, "boundary"),
+    ("normals out of the plane", (1, 1), (0, 0), (0.1, 0.1, -0.1), ("corner",), False, "out-of-plane"),
+    ("the slice says no, 3-D yes, line outside a cone", (0, 0), (1, 1), (-0.1, -0.1, -0.1), ("torsion",), False, "torsion"),
     ("a corner", (1, 1), (0, 0), (0.1, -0.1, -0.1), ("corner",), False, "corner"),
     ("origin unresolved", (0, 1), (1, 1), (0.1, 0.1, 0.1), ("origin",), False, "origin"),
-    (
-        "a 3-D solver undecided",
-        (1, 1),
-        (0, -1),
-        (0.1, 0.1, 0.1),
-        ("inconclusive",),
-        False,
-        "inconclusive",
-    ),  # fmt: skip
+    ("a 3-D solver undecided", (1, 1), (0, -1), (0.1, 0.1, 0.1), ("inconclusive",), False, "inconclusive"),
     ("exact yes, pyramid no", (1, 1), (1, 0), (0.1, 0.1, 0.1), (), True, "linearisation"),
-    (
-        "the slice no, 3-D yes, nothing else",
-        (0, 0),
-        (1, 1),
-        (-0.1, -0.1, 0.1),
-        (),
-        False,
-        "unexplained",
-    ),  # fmt: skip
-    (
-        "projected margin too (not out of plane)",
-        (1, 1),
-        (0, 0),
-        (0.1, -0.1, -0.1),
-        (),
-        False,
-        "unexplained",
-    ),  # fmt: skip
+    ("the slice no, 3-D yes, nothing else", (0, 0), (1, 1), (-0.1, -0.1, 0.1), (), False, "unexplained"),
+    ("projected margin too (not out of plane)", (1, 1), (0, 0), (0.1, -0.1, -0.1), (), False, "unexplained"),
 )
+# fmt: on
 
 
 def _mesh_rows(tally: Any) -> None:
@@ -210,7 +96,7 @@ def _mesh_rows(tally: Any) -> None:
         got = int(classify_mesh(
             np.array([planar], np.int8), np.array([three], np.int8),
             planar_margin=np.array([margins[0]]), projected_margin=np.array([margins[1]]),
-            margin3d=np.array([margins[2]]), band=1e-7, flags=f, exact_yes_pyramid_no=np.array([lin]),
+            margin3d=np.array([margins[2]]), band=DEFAULT_BAND, flags=f, exact_yes_pyramid_no=np.array([lin]),
         )[0])  # fmt: skip
         # No cause is -1 exactly (a -2 would read as "no cause" too and reach the records).
         said = MESH_CAUSES[got] if got >= 0 else (None if got == -1 else f"code {got}")
@@ -218,92 +104,22 @@ def _mesh_rows(tally: Any) -> None:
 
 
 #: The pair rows: (name, {method: verdict}, margin, dual margin, degenerate, corner, origin
-#: unresolved, expected cause or None); band 1e-7.
+#: unresolved, expected cause or None); the default band.
+# fmt: off
 PAIR_ROWS: tuple[tuple[str, dict[str, int], float, float, bool, bool, bool, str | None], ...] = (
     ("all agree", {"dual": 1, "closed_form": 1, "lp": 1}, 0.2, 0.2, False, False, False, None),
     ("a corner", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, True, True, False, "corner"),
-    (
-        "coincident contacts",
-        {"dual": 1, "closed_form": 0, "lp": 0},
-        -0.2,
-        0.3,
-        True,
-        False,
-        False,
-        "degenerate",
-    ),  # fmt: skip
-    (
-        "the margin at the band",
-        {"dual": 1, "closed_form": 1, "lp": 0},
-        5e-8,
-        0.3,
-        False,
-        False,
-        False,
-        "boundary",
-    ),  # fmt: skip
-    (
-        "a solver undecided",
-        {"dual": 1, "closed_form": 1, "lp": -1},
-        0.2,
-        0.3,
-        False,
-        False,
-        False,
-        "inconclusive",
-    ),  # fmt: skip
-    (
-        "the origin unresolved",
-        {"dual": 0, "closed_form": 1, "lp": 1},
-        0.2,
-        0.3,
-        False,
-        False,
-        True,
-        "origin",
-    ),  # fmt: skip
-    (
-        "sign-blindness",
-        {"dual": 1, "closed_form": 0, "lp": 0},
-        -0.2,
-        0.3,
-        False,
-        False,
-        False,
-        "orientation",
-    ),  # fmt: skip
+    ("coincident contacts", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, True, False, False, "degenerate"),
+    ("the margin at the band", {"dual": 1, "closed_form": 1, "lp": 0}, 0.5 * DEFAULT_BAND, 0.3, False, False, False, "boundary"),
+    ("a solver undecided", {"dual": 1, "closed_form": 1, "lp": -1}, 0.2, 0.3, False, False, False, "inconclusive"),
+    ("the origin unresolved", {"dual": 0, "closed_form": 1, "lp": 1}, 0.2, 0.3, False, False, True, "origin"),
+    ("sign-blindness", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, False, False, False, "orientation"),
     # A line exactly on a cone edge with force closure far away is still sign-blindness.
-    (
-        "sign-blindness on a cone edge",
-        {"dual": 1, "closed_form": 0, "lp": 0},
-        -0.2,
-        0.0,
-        False,
-        False,
-        False,
-        "orientation",
-    ),  # fmt: skip
-    (
-        "the force-closure methods differ",
-        {"dual": 1, "closed_form": 1, "lp": 0},
-        0.2,
-        0.3,
-        False,
-        False,
-        False,
-        "unexplained",
-    ),  # fmt: skip
-    (
-        "the dual test says no to closure",
-        {"dual": 0, "closed_form": 1, "lp": 1},
-        0.2,
-        0.3,
-        False,
-        False,
-        False,
-        "unexplained",
-    ),  # fmt: skip
+    ("sign-blindness on a cone edge", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.0, False, False, False, "orientation"),
+    ("the force-closure methods differ", {"dual": 1, "closed_form": 1, "lp": 0}, 0.2, 0.3, False, False, False, "unexplained"),
+    ("the dual test says no to closure", {"dual": 0, "closed_form": 1, "lp": 1}, 0.2, 0.3, False, False, False, "unexplained"),
 )
+# fmt: on
 
 
 def _pair_rows(tally: Any) -> None:
@@ -313,7 +129,7 @@ def _pair_rows(tally: Any) -> None:
             arr = np.array([v], np.int8)
             o = np.array([origin]) if get_method(method).sign_blind else None
             runs.append((get_method(method), MethodVerdicts(method, arr, arr * 1.0, ("ok",), arr * 0, 0.0, origin_unresolved=o)))  # fmt: skip
-        got = int(classify(runs, np.array([margin]), np.array([dual_margin]), np.array([degenerate]), np.array([corner]), 1e-7)[0])  # fmt: skip
+        got = int(classify(runs, np.array([margin]), np.array([dual_margin]), np.array([degenerate]), np.array([corner]), DEFAULT_BAND)[0])  # fmt: skip
         # No cause is -1 exactly (a -2 would read as "no cause" too and reach the records).
         said = CAUSES[got] if got >= 0 else (None if got == -1 else f"code {got}")
         tally.check(f"classifier:pairs:{name}", GROUP, said == want, f"cause {said!r}, by the rules {want!r}")  # fmt: skip

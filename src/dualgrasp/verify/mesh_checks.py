@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.config import DEFAULT_BAND
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.mesh.analysis import decide, grasp_geometry
 from dualgrasp.mesh.causes import MESH_CAUSES
@@ -50,8 +51,9 @@ Array = NDArray[np.float64]
 L_POLYGON = np.array([[0, 0], [2, 0], [2, 0.8], [0.8, 0.8], [0.8, 2], [0, 2]], dtype=float)
 #: Hits closer than this to a triangle's edge (barycentric) or a corner are left out.
 EDGE_TOL = 1e-6
-#: Verdicts within this of their cone's edge (radians) are left out.
-TIE_RAD = 1e-7
+#: Verdicts within the band of their cone's edge (radians) are left out: the pipeline's
+#: own boundary cause takes them.
+TIE_RAD = DEFAULT_BAND
 GROUP = "mesh-geometry"
 BOX_HALF = np.array([1.0, 0.5, 0.3])
 
