@@ -49,3 +49,25 @@ def cli():
         return CliResult(proc)
 
     return run
+
+
+#: The files that take longest, longest first (measured with ``--durations=0`` on 2 cores,
+#: default and slow tiers together). pytest-xdist's ``--dist loadfile`` hands files to the
+#: workers in collection order; a long file handed out last runs alone at the end while the
+#: other worker idles (the slow tier's sampled campaign did, 5 of its 11 minutes).
+LONGEST_FILES = (
+    "test_verify.py",
+    "test_write_safety.py",
+    "test_audit_dask.py",
+    "test_oracles.py",
+    "test_report.py",
+    "test_reproducible.py",
+    "test_typing.py",
+    "test_crosscheck.py",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Collect the longest files first (the order of tests within a file is kept)."""
+    rank = {name: i for i, name in enumerate(LONGEST_FILES)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))

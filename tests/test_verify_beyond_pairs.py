@@ -50,6 +50,8 @@ def test_positive_span_value_is_the_lp_optimum_by_hand():
     assert grasp_checks.positive_span(W) == pytest.approx(0.25, abs=1e-9)
     # All in a half-plane: no lambda > 0 balances (s* <= 0).
     assert grasp_checks.positive_span(np.array([[1.0, 1.0, 0.5], [0.0, 1.0, -1.0]])) <= 1e-12
+    # Two independent columns in the plane: only lambda = 0 balances, which sums to 0, not 1.
+    assert grasp_checks.positive_span(np.eye(2)) == -math.inf
 
 
 def test_grasp_checks_pass_and_compare_closures():
@@ -104,6 +106,19 @@ def test_mesh_checks_pass_on_box_sphere_and_a_non_convex_prism():
     for obj in ("box", "sphere", "l-prism"):
         assert f"mesh:rays:{obj}" in names and f"mesh:socp_3d:{obj}@20" in names
     assert "mesh:sections:l-prism" in names
+
+
+def test_a_column_with_nothing_to_compare_is_skipped_not_failed():
+    # Ten sphere grasps at 12 degrees: the 3-D closed form decides none of them (the line
+    # test is not exact there), which is no failure of it; every column is still compared
+    # on some object and angle.
+    t = _Tally()
+    mesh_checks.check_mesh_pipeline(t, np.random.default_rng([0, 3]), count=10)
+    by_name = {c.name: c for c in t.checks}
+    assert by_name["mesh:closed_form_3d:sphere@12"].passed is None
+    assert "0 grasps" in by_name["mesh:closed_form_3d:sphere@12"].detail
+    assert by_name["mesh:analyses-coverage"].passed is True
+    assert not _failed(t), _failed(t)[:5]
 
 
 def test_l_prism_is_the_l_extruded():

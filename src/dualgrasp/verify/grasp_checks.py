@@ -129,17 +129,22 @@ def positive_span(W: Array) -> float:
     """
     from scipy.optimize import linprog
 
+    # The same LP in the variables (t, s) with lambda = s 1 + t, t >= 0: D + 1 equality rows
+    # and bounds in place of w inequality rows, which HiGHS solves about ten times faster.
     D, w = W.shape
     c = np.zeros(w + 1)
     c[-1] = -1.0  # maximise s
-    A_eq = np.zeros((D + 1, w + 1))
+    A_eq = np.empty((D + 1, w + 1))
     A_eq[:D, :w] = W
+    A_eq[:D, w] = W.sum(axis=1)
     A_eq[D, :w] = 1.0
+    A_eq[D, w] = w
     b_eq = np.zeros(D + 1)
     b_eq[D] = 1.0
-    A_ub = np.hstack([-np.eye(w), np.ones((w, 1))])  # s - lambda_i <= 0
-    res = linprog(c, A_ub=A_ub, b_ub=np.zeros(w), A_eq=A_eq, b_eq=b_eq,
-                  bounds=[(None, None)] * (w + 1), method="highs")  # fmt: skip
+    bounds = np.zeros((w + 1, 2))
+    bounds[:, 1] = np.inf
+    bounds[w, 0] = -np.inf  # s is free
+    res = linprog(c, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs", options={"presolve": False})  # fmt: skip
     if res.status == 2:
         return -math.inf
     if res.status != 0:

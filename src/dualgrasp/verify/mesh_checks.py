@@ -209,7 +209,14 @@ def _angle(u: Array, v: Array) -> Array:
     return np.arccos(np.clip(np.einsum("ij,ij->i", u, v), -1.0, 1.0))
 
 
-def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np.bool_], m1: Array, m2: Array, deg: float) -> None:  # fmt: skip
+def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np.bool_], m1: Array, m2: Array, deg: float) -> dict[str, int]:  # fmt: skip
+    """The checks of one object at one angle; returns the grasps compared per column.
+
+    A column with no grasp to compare here (a small sample, or the 3-D closed form deciding
+    none) is skipped, said; :func:`check_mesh_pipeline` requires each column compared
+    somewhere.
+    """
+    compared: dict[str, int] = {}
     th = math.radians(deg)
     c = geom.contacts
     r = decide(geom, deg)
@@ -221,11 +228,12 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
     want = ((a1 < th) & (a2 < th)).astype(np.int8)
     for name in ("dual", "closed_form_2d"):
         bad = np.flatnonzero(firm & (r.verdicts[name] != want))
-        tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", bad.size == 0 and firm.any(), f"{int(firm.sum())} grasps ({int(want[firm].sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
+        compared[name] = int(firm.sum())
+        tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", (bad.size == 0) if firm.any() else None, f"{int(firm.sum())} grasps ({int(want[firm].sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
     # 3-D: two soft contacts, the batch the pipeline builds (its rho and gamma are inputs).
     idx = np.flatnonzero(use)
     if idx.size == 0:
-        return
+        return compared
     P = np.stack([c.p1[idx], c.p2[idx]], axis=1)
     N = np.stack([c.n1[idx], c.n2[idx]], axis=1)
     batch = GraspBatch.from_lists(list(P), list(N), mu=math.tan(th), contact="soft")
@@ -243,7 +251,8 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
             continue
         both = (want3 >= 0) & (got >= 0)
         bad = np.flatnonzero(both & (got != want3))
-        tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", bad.size == 0 and both.any(), f"{int(both.sum())} grasps ({int((want3[both] == 1).sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
+        compared[name] = int(both.sum())
+        tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", (bad.size == 0) if both.any() else None, f"{int(both.sum())} grasps ({int((want3[both] == 1).sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
     # The cause of each disagreement, by the rule order of the mesh causes, from the hand
     # verdicts: the slice yes and 3-D no is out-of-plane; 3-D yes where the slice says no
     # (the line outside a cone) is torsion; the exact cone yes and the pyramid no is
@@ -267,6 +276,7 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
     tally.check(f"mesh:verdict-values:{obj}@{deg:g}", "mesh-analyses", not odd, f"verdicts outside -1, 0, 1: {odd}")  # fmt: skip
     hard = r.verdicts["hard_3d"]
     tally.check(f"mesh:hard_3d:{obj}@{deg:g}", "mesh-analyses", bool(np.all(hard[c.hit] == 0)), "two hard contacts: never force closure (rank 5)")  # fmt: skip
+    return compared
 
 
 def _all_miss(tally: Any, mesh: MeshObject, rng: np.random.Generator) -> None:
@@ -287,6 +297,7 @@ def _all_miss(tally: Any, mesh: MeshObject, rng: np.random.Generator) -> None:
 def check_mesh_pipeline(tally: Any, rng: np.random.Generator, *, count: int = 30, angles: tuple[float, ...] = (12.0, 35.0)) -> None:  # fmt: skip
     """Every check of the module docs on ``count`` grasps of each object."""
     _all_miss(tally, load_mesh("box"), rng)
+    compared: dict[str, int] = {}
     for obj in ("box", "sphere", "l-prism"):
         mesh = l_prism() if obj == "l-prism" else load_mesh(obj)
         g = _grasps(obj, mesh, rng, count)
@@ -294,4 +305,9 @@ def check_mesh_pipeline(tally: Any, rng: np.random.Generator, *, count: int = 30
         use = _rays(tally, obj, mesh, g, geom)
         m1, m2 = _sections(tally, obj, g, geom, use)
         for deg in angles:
-            _analyses(tally, obj, mesh, geom, use, m1, m2, deg)
+            for name, k in _analyses(tally, obj, mesh, geom, use, m1, m2, deg).items():
+                compared[name] = compared.get(name, 0) + k
+    # Each column compared on some grasp: an oracle that decides nothing is not let through.
+    columns = ("dual", "closed_form_2d", "socp_3d", "lp_3d", "closed_form_3d")
+    none = [name for name in columns if compared.get(name, 0) == 0]
+    tally.check("mesh:analyses-coverage", "mesh-analyses", not none, f"grasps compared per column {compared}; none compared: {none}")  # fmt: skip
