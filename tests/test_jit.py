@@ -155,6 +155,7 @@ def recorded() -> tuple[dict[str, list[tuple[_jit._Kernel, tuple[Any, ...]]]], s
     return calls, set(seen)
 
 
+@pytest.mark.slow  # the corpus compiles every kernel (20 s): out of the 5-minute tier
 def test_the_corpus_reaches_every_kernel(recorded: tuple[dict[str, list[Any]], set[str]]) -> None:
     calls, seen = recorded
     missing = sorted(repr(k) for k in all_kernels().values() if repr(k) not in seen)
@@ -162,6 +163,7 @@ def test_the_corpus_reaches_every_kernel(recorded: tuple[dict[str, list[Any]], s
     assert calls, "no call on arrays to replay"
 
 
+@pytest.mark.slow  # the corpus compiles every kernel (20 s): out of the 5-minute tier
 def test_every_recorded_call_is_the_same_interpreted_and_compiled(recorded: tuple[dict[str, list[Any]], set[str]]) -> None:  # fmt: skip
     differ = []
     for key, calls in recorded[0].items():

@@ -14,6 +14,7 @@ PYPROJECT = REPO / "pyproject.toml"
 PACKAGE = "src/dualgrasp"
 
 
+@pytest.mark.slow  # 32 s on a clean clone (no mypy cache): out of the 5-minute tier
 def test_package_has_no_mypy_errors(request: pytest.FixtureRequest) -> None:
     try:
         from mypy import api

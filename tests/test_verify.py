@@ -401,6 +401,7 @@ def test_every_fault_still_applies_to_the_source(tmp_path):
         faults.apply(f, tmp_path / f.name)
 
 
+@pytest.mark.slow  # compiles the copy's kernels (11 s): out of the 5-minute tier
 def test_a_fault_in_a_kernel_is_caught_on_the_compiled_path():
     # Issue 25: the fault reaches the fused kernels as users run them, compiled.
     code = VERDICTS_CODE.format(kind="convex", methods=["dual", "closed_form"]) + (
@@ -413,6 +414,7 @@ def test_a_fault_in_a_kernel_is_caught_on_the_compiled_path():
     assert got["unexplained"] > 0
 
 
+@pytest.mark.slow  # compiles the copies' kernels (17 s): out of the 5-minute tier
 def test_a_seeded_copy_reuses_only_the_kernels_its_edits_cannot_reach(tmp_path):
     # The faulty copies of the campaign take the unedited copy's compiled kernels where the
     # edits cannot reach them; the fault still runs compiled, and is still caught.

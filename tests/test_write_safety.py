@@ -7,8 +7,9 @@ ways a destination can be wrong or careless: each case runs the CLI in a subproc
 the whole folder before and after, and asserts that nothing outside ``--out`` changed and
 that nothing inside it that the previous run did not write was lost without ``--force``.
 
-The default tier runs each destination against one command (rotating); ``-m slow`` runs the
-full product.
+The default tier runs each destination against one command (rotating); ``-m slow`` runs a
+second rotation (another command for each destination, another damage for each command),
+and the release tier (``-m acceptance``) the rest of the product.
 """
 
 from __future__ import annotations
@@ -178,6 +179,12 @@ def _quick(i: int, j: int) -> bool:
     return j == i % len(NAMES)
 
 
+def _tier(quick: bool, second: bool) -> tuple:
+    """The marks of one case of a product: the default tier, the slow tier (a second
+    rotation) or the release tier (the rest)."""
+    return () if quick else (pytest.mark.slow if second else pytest.mark.acceptance)
+
+
 # ---- protected destinations: refused whatever the command, with or without --force ---
 
 PROTECTED = [
@@ -195,7 +202,8 @@ def _protected_cases() -> list:
         for j, command in enumerate(NAMES):
             for force in (False, True):
                 quick = _quick(i, j) and force == bool(i % 2)
-                cases.append(pytest.param(command, out, why, force, id=f"{command}-{out}{'-force' if force else ''}", marks=() if quick else pytest.mark.slow))  # fmt: skip
+                second = j == (i + 4) % len(NAMES)  # another command, with and without --force
+                cases.append(pytest.param(command, out, why, force, id=f"{command}-{out}{'-force' if force else ''}", marks=_tier(quick, second)))  # fmt: skip
     return cases
 
 
@@ -332,8 +340,20 @@ DAMAGES = [
 DAMAGED_REPORTS = [c for c in REPORTS if c != "demo"]
 
 
-@pytest.mark.parametrize("damage, why", DAMAGES)
-@pytest.mark.parametrize("command", _fast_first(DAMAGED_REPORTS))
+def _damaged_cases() -> list:
+    """Every damage on the report commands that draw no figure (default tier); on the others,
+    one command per damage, rotating (slow tier), and the rest (release tier)."""
+    cases = []
+    slow = [c for c in DAMAGED_REPORTS if c != "report --from"]
+    for i, d in enumerate(DAMAGES):
+        damage, why = d.values
+        for command in DAMAGED_REPORTS:
+            marks = _tier(command == "report --from", command == slow[i % len(slow)])
+            cases.append(pytest.param(command, damage, why, id=f"{command}-{d.id}", marks=marks))
+    return cases
+
+
+@pytest.mark.parametrize("command, damage, why", _damaged_cases())
 def test_a_previous_report_with_a_users_file_stops_the_run(user, command, damage, why):
     _previous(user, command)
     damage(user / "rep")
