@@ -28,8 +28,16 @@ def random_convex_polygon(seed: int, k: int = 9):
 CONVEX = [shapes.builtin("paper-quadrangle"), shapes.builtin("ellipse"), random_convex_polygon(7)]
 
 
-@pytest.mark.parametrize("shape", CONVEX, ids=lambda s: s.name)
-@pytest.mark.parametrize("deg", [20.0, 30.0, 60.0])
+#: Each shape at each angle; the default tier runs the diagonal (every shape once, every
+#: angle once), the slow tier the rest.
+CONVEX_CASES = [
+    pytest.param(deg, shape, id=f"{deg}-{shape.name}", marks=() if a == b else pytest.mark.slow)
+    for a, deg in enumerate([20.0, 30.0, 60.0])
+    for b, shape in enumerate(CONVEX)
+]
+
+
+@pytest.mark.parametrize("deg, shape", CONVEX_CASES)
 def test_convex_shapes_every_method_agrees_outside_the_band(shape, deg):
     cc = crosscheck(shape, deg, samples=200)
     assert cc.pairs == 200 * 199

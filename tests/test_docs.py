@@ -119,6 +119,7 @@ def test_the_cli_reference_is_every_command():
                 assert f"`{flag}" in text or f", {flag}" in text, (name, flag)
 
 
+@pytest.mark.slow  # mkdocs --strict, 18 s on a clean clone: out of the 5-minute tier
 def test_docs_build_strict(tmp_path):
     for module in ("mkdocs", "material", "mkdocstrings", "mkdocs_gallery"):
         pytest.importorskip(module, reason="the docs build needs: pip install -e '.[docs]'")

@@ -54,6 +54,22 @@ def test_positive_span_value_is_the_lp_optimum_by_hand():
     assert grasp_checks.positive_span(np.eye(2)) == -math.inf
 
 
+def test_the_lps_solved_together_give_each_grasps_own_optimum():
+    rng = np.random.default_rng(5)
+    Ws = [rng.normal(size=(6, int(rng.integers(8, 300)))) + rng.normal(size=(6, 1)) * rng.uniform(0, 3) for _ in range(40)]  # fmt: skip
+    alone = np.array([grasp_checks.positive_span(W) for W in Ws])
+    assert 0 < (alone > 0).sum() < len(Ws)  # closures and not
+    np.testing.assert_allclose(grasp_checks.positive_spans(Ws), alone, rtol=0, atol=1e-12)
+    # An infeasible block (two independent columns in the plane): each grasp alone then.
+    square = np.array([[1.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0]])
+    got = grasp_checks.positive_spans([square, np.eye(2), square])
+    assert got[1] == -math.inf and got[0] == got[2] == pytest.approx(0.25, abs=1e-9)
+    # The verdicts, as one grasp at a time: closure; two columns for D = 2 but no positive
+    # balance, no; e1, -e1, e2 balance only with lambda_3 = 0, so s* = 0, a tie.
+    Vs = [square, np.eye(2), square[:, :3]]
+    assert grasp_checks.independent_verdicts(Vs).tolist() == [grasp_checks.independent_verdict(V) for V in Vs] == [1, 0, -1]  # fmt: skip
+
+
 def test_grasp_checks_pass_and_compare_closures():
     t = _Tally()
     grasp_checks.check_grasp_oracles(t, np.random.default_rng(3), count=12)

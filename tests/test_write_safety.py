@@ -290,7 +290,9 @@ def _previous(user: Path, command: str) -> dict:
     return snapshot(user / "rep")
 
 
-@pytest.mark.parametrize("command", _fast_first(REPORTS))
+# The demo in the release tier: two demo runs are 57 s of .ci/run's 15 minutes, and its
+# replacement is report's code (one atomic_directory).
+@pytest.mark.parametrize("command", [*_fast_first([c for c in REPORTS if c != "demo"]), pytest.param("demo", marks=pytest.mark.acceptance)])  # fmt: skip
 def test_a_previous_report_is_replaced_and_only_its_files_go(user, command):
     _previous(user, command)
     r = run(user, command, "rep", allowed=("rep",))

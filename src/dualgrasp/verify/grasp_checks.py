@@ -39,6 +39,7 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -54,6 +55,8 @@ __all__ = [
     "independent_wrenches",
     "positive_span",
     "independent_verdict",
+    "independent_verdicts",
+    "positive_spans",
     "random_batch",
     "check_grasp_oracles",
 ]
@@ -152,8 +155,9 @@ def positive_span(W: Array) -> float:
     return float(res.x[-1])
 
 
-def independent_verdict(W: Array) -> int:
-    """1 closure, 0 not, -1 a tie (rank or s* too close to call)."""
+def _rank_verdict(W: Array) -> int | None:
+    """0 where W cannot span (fewer columns than rows, or rank < D), -1 a rank near the
+    tolerance, None where the LP decides."""
     D, w = W.shape
     if w < D:
         return 0
@@ -163,10 +167,68 @@ def independent_verdict(W: Array) -> int:
         return -1
     if rel <= 0.1 * GRASP_RANK_RTOL:
         return 0  # rank W < D: some wrench is resisted by no contact force
-    star = positive_span(W)
+    return None
+
+
+def _star_verdict(star: float) -> int:
     if math.isnan(star) or abs(star) <= TIE:
         return -1
     return int(star > 0)
+
+
+def independent_verdict(W: Array) -> int:
+    """1 closure, 0 not, -1 a tie (rank or s* too close to call)."""
+    by_rank = _rank_verdict(W)
+    return by_rank if by_rank is not None else _star_verdict(positive_span(W))
+
+
+def positive_spans(Ws: Sequence[Array]) -> Array:
+    """s* of every W of ``Ws`` (:func:`positive_span`), as one block-diagonal LP.
+
+    The blocks share no variable, so the optimum of the sum of the s_k is each block's own
+    optimum: one HiGHS call in place of one per grasp (scipy's setup dominates a small LP).
+    When the whole LP is not solved (a block with no balancing lambda makes it infeasible),
+    each block is solved alone.
+    """
+    from scipy.optimize import linprog
+    from scipy.sparse import block_diag
+
+    if len(Ws) <= 1:
+        return np.array([positive_span(W) for W in Ws])
+    blocks, widths = [], []
+    for W in Ws:
+        D, w = W.shape
+        A = np.empty((D + 1, w + 1))  # the rows of positive_span, in (t, s)
+        A[:D, :w], A[:D, w], A[D, :w], A[D, w] = W, W.sum(axis=1), 1.0, w
+        blocks.append(A)
+        widths.append(w + 1)
+    A_eq = block_diag(blocks, format="csc")
+    b_eq = np.concatenate([np.r_[np.zeros(W.shape[0]), 1.0] for W in Ws])
+    last = np.cumsum(widths) - 1  # the column of each block's s
+    c = np.zeros(A_eq.shape[1])
+    c[last] = -1.0
+    bounds = np.zeros((A_eq.shape[1], 2))
+    bounds[:, 1] = np.inf
+    bounds[last, 0] = -np.inf
+    res = linprog(c, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs", options={"presolve": False})  # fmt: skip
+    if res.status != 0:
+        return np.array([positive_span(W) for W in Ws])
+    return np.asarray(res.x[last], dtype=float)
+
+
+def independent_verdicts(Ws: Sequence[Array]) -> NDArray[np.int8]:
+    """:func:`independent_verdict` of every W, the LPs solved together (:func:`positive_spans`)."""
+    out = np.empty(len(Ws), dtype=np.int8)
+    lp = []
+    for g, W in enumerate(Ws):
+        by_rank = _rank_verdict(W)
+        if by_rank is None:
+            lp.append(g)
+        else:
+            out[g] = by_rank
+    for g, star in zip(lp, positive_spans([Ws[g] for g in lp]), strict=True):
+        out[g] = _star_verdict(float(star))
+    return out
 
 
 def random_batch(rng: np.random.Generator, count: int, dim: int, n: int, contact: str) -> GraspBatch:  # fmt: skip
@@ -203,17 +265,22 @@ def _compare(tally: Any, label: str, got: NDArray[Any], want: NDArray[Any], grou
 
 def _independent(batch: GraspBatch, rng: np.random.Generator) -> dict[str, NDArray[np.int8]]:
     """The independent verdicts of every grasp: pyramid ones and the exact-cone bracket."""
-    out = {key: np.full(batch.count, -1, np.int8) for key in ("inscribed", "circumscribed", "exact")}  # fmt: skip
-    for g in range(batch.count):
-        out["inscribed"][g] = independent_verdict(_wrenches_of(batch, g))
-        out["circumscribed"][g] = independent_verdict(_wrenches_of(batch, g, kind="circumscribed"))
-        if batch.dim == 2 or batch.mu[g] == 0 or batch.contact == "frictionless":
-            out["exact"][g] = out["inscribed"][g]
-            continue
-        phase = float(rng.uniform(0, 2 * math.pi))
-        lo = independent_verdict(_wrenches_of(batch, g, k=BRACKET_EDGES, phase=phase))
-        hi = independent_verdict(_wrenches_of(batch, g, k=BRACKET_EDGES, kind="circumscribed", phase=phase))  # fmt: skip
-        out["exact"][g] = 1 if lo == 1 else (0 if hi == 0 else -1)
+    g_all = range(batch.count)
+    circumscribed = [_wrenches_of(batch, g, kind="circumscribed") for g in g_all]
+    out = {
+        "inscribed": independent_verdicts([_wrenches_of(batch, g) for g in g_all]),
+        "circumscribed": independent_verdicts(circumscribed),
+        "exact": np.full(batch.count, -1, np.int8),
+    }
+    pyramid_only = batch.dim == 2 or batch.contact == "frictionless"
+    bracket = [g for g in g_all if not (pyramid_only or batch.mu[g] == 0)]
+    plain = np.setdiff1d(np.arange(batch.count), bracket)
+    out["exact"][plain] = out["inscribed"][plain]
+    phase = {g: float(rng.uniform(0, 2 * math.pi)) for g in bracket}
+    lo = independent_verdicts([_wrenches_of(batch, g, k=BRACKET_EDGES, phase=phase[g]) for g in bracket])  # fmt: skip
+    hi = independent_verdicts([_wrenches_of(batch, g, k=BRACKET_EDGES, kind="circumscribed", phase=phase[g]) for g in bracket])  # fmt: skip
+    for g, a, b in zip(bracket, lo, hi, strict=True):
+        out["exact"][g] = 1 if a == 1 else (0 if b == 0 else -1)
     return out
 
 

@@ -41,7 +41,7 @@ from dualgrasp.mesh.causes import MESH_CAUSES
 from dualgrasp.mesh.jaw import JawGrasps, jaw_contacts
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 
-from .grasp_checks import independent_verdict, independent_wrenches
+from .grasp_checks import independent_verdicts, independent_wrenches
 
 __all__ = ["L_POLYGON", "l_prism", "first_hit", "check_mesh_pipeline"]
 
@@ -239,12 +239,13 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
     batch = GraspBatch.from_lists(list(P), list(N), mu=math.tan(th), contact="soft")
     exact = np.full(len(geom), -1, np.int8)
     pyramid = np.full(len(geom), -1, np.int8)
-    for row, k in enumerate(idx):
-        gam = float(batch.gamma[row])
-        lo = independent_verdict(independent_wrenches(P[row], N[row], math.tan(th), "soft", gamma=gam, k=64, phase=0.3))  # fmt: skip
-        hi = independent_verdict(independent_wrenches(P[row], N[row], math.tan(th), "soft", gamma=gam, k=64, kind="circumscribed", phase=0.3))  # fmt: skip
-        exact[k] = 1 if lo == 1 else (0 if hi == 0 else -1)
-        pyramid[k] = independent_verdict(independent_wrenches(P[row], N[row], math.tan(th), "soft", gamma=gam))  # fmt: skip
+    mu = math.tan(th)
+    rows = range(len(idx))
+    gam = [float(batch.gamma[row]) for row in rows]
+    lo = independent_verdicts([independent_wrenches(P[r], N[r], mu, "soft", gamma=gam[r], k=64, phase=0.3) for r in rows])  # fmt: skip
+    hi = independent_verdicts([independent_wrenches(P[r], N[r], mu, "soft", gamma=gam[r], k=64, kind="circumscribed", phase=0.3) for r in rows])  # fmt: skip
+    exact[idx] = np.where(lo == 1, 1, np.where(hi == 0, 0, -1))
+    pyramid[idx] = independent_verdicts([independent_wrenches(P[r], N[r], mu, "soft", gamma=gam[r]) for r in rows])  # fmt: skip
     for name, want3 in (("socp_3d", exact), ("lp_3d", pyramid), ("closed_form_3d", exact)):
         got = r.verdicts.get(name)
         if got is None:
