@@ -101,7 +101,7 @@ def test_bench_unknown_section_is_one_line(cli):
     assert r.stderr.strip().count("\n") == 0 and "unknown section 'plots'" in r.stderr
 
 
-@pytest.mark.slow  # several CLI runs; kept in the slow tier to hold the default under 5 min
+@pytest.mark.acceptance  # several CLI runs, 16 s: the release tier, for .ci/run within 15 minutes
 def test_bench_table_names_the_machine(cli):
     r = cli(
         "bench", "--quick", "--skip", "grasps,meshes,startup", timeout=240

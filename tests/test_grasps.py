@@ -305,7 +305,11 @@ def test_planar_pairs_keep_the_pair_oracles_numbers():
 
 # ---- random grasps: only named causes ---------------------------------------------------
 @pytest.mark.parametrize(
-    "contact", ["hard", pytest.param("soft", marks=pytest.mark.slow), "frictionless"]
+    "contact",
+    [
+        pytest.param(c, marks=pytest.mark.slow) if c != "frictionless" else c
+        for c in ("hard", "soft", "frictionless")
+    ],
 )
 def test_random_3d_grasps_have_no_unexplained_disagreement(contact):
     b = random_grasps(1000 if contact != "soft" else 300, seed=11, contact=contact)
@@ -316,6 +320,7 @@ def test_random_3d_grasps_have_no_unexplained_disagreement(contact):
         assert 100 < cc.method_counts()["socp"]["closure"] < 900
 
 
+@pytest.mark.slow  # out of the 5-minute default tier (issue 28's checks made it 6 min)
 def test_random_2d_grasps_agree_exactly():
     b = random_grasps(1000, dim=2, seed=12, n_min=2, n_max=5)
     cc = crosscheck_grasps(b, methods=ALL)

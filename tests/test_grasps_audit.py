@@ -37,7 +37,7 @@ def test_soft_as_hard_example():
     assert d.pattern == "soft-as-hard" and d.disagree_with_exact > 0
 
 
-@pytest.mark.slow
+@pytest.mark.acceptance  # the release tier: .ci/run within 15 minutes
 def test_hard_as_soft_and_torque_blind_examples():
     assert (
         _diagnose("examples.flawed.hard_as_soft:force_closure", "hard", probes=200).pattern

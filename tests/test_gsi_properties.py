@@ -86,6 +86,7 @@ def star_polygons(draw):
     return np.stack([r * np.cos(ang), r * np.sin(ang)], 1)
 
 
+@pytest.mark.slow  # out of the 5-minute default tier (issue 28's checks made it 6 min)
 @given(
     v=star_polygons(),
     deg=st.floats(10.0, 70.0),

@@ -112,7 +112,7 @@ def test_ferrari_canny_is_positive_on_the_boundary():
     assert "closed-hull" not in f.also
 
 
-@pytest.mark.slow  # its 1500 probes through the checkout: about 25 s
+@pytest.mark.acceptance  # its 1500 probes through the checkout: about 25 s (the release tier: .ci/run within 15 minutes)
 def test_cli_audits_a_checkout_directory(tmp_path):
     b = random_grasps(40, seed=7, n_min=2, n_max=4, mu_range=(0.3, 0.8))
     path = tmp_path / "g.json"

@@ -59,6 +59,7 @@ def test_the_ladder_is_what_it_says():
 # by the boundary ladder, ellipse-speed-swapped by the geometry checks) are read from the
 # quick campaign's own probes in the slow tier (tests/test_verify.py,
 # test_quick_campaign_catches_every_fault_and_says_how), not probed again here.
+@pytest.mark.slow  # out of the 5-minute default tier (issue 28's checks made it 6 min)
 @pytest.mark.parametrize(
     "fault, group",
     [
@@ -82,6 +83,7 @@ def test_each_new_fault_is_caught_by_its_oracle(fault, group):
     assert group in got
 
 
+@pytest.mark.slow  # out of the 5-minute default tier (issue 28's checks made it 6 min)
 def test_a_band_widened_to_1e_5_would_hide_the_1e_6_shift():
     """The 1e-6 fault guards the band: caught at the default band, not at 1e-5."""
     got = under(
@@ -145,6 +147,7 @@ def test_disagreements_among_force_closure_methods_are_never_orientation():
     assert got["problems"] and got["unexplained"] >= got["clear"]
 
 
+@pytest.mark.slow  # out of the 5-minute default tier (issue 28's checks made it 6 min)
 def test_check_exits_non_zero_under_an_injected_lp_fault():
     # `dualgrasp check` run on the faulty copy of the package
     code = "import sys\nfrom dualgrasp.cli import main\nsys.exit(main(['check', 'comb', '--angle', '30', '--samples', '80']))\n"  # fmt: skip

@@ -207,7 +207,7 @@ def test_pyramid_k_example_is_named_with_k_4():
     assert f.pattern == "pyramid-k" and f.parameter == "k = 4, inscribed", a.lines()
 
 
-@pytest.mark.slow  # cvxpy per grasp and entry: about 15 s
+@pytest.mark.acceptance  # cvxpy per grasp and entry: about 15 s (the release tier: .ci/run within 15 minutes)
 def test_torsion_model_example_is_named_with_its_radius():
     from examples.flawed import torsion_model
 

@@ -50,12 +50,13 @@ def quick_run():
     return verify_json("--quick")
 
 
-#: The slow tier's faults: one of each family (the dual construction, the GSI, the shared
-#: enumeration, a solver's status, the geometry, and the four families beyond the pair) and
-#: one equivalent mutant. The acceptance tier runs the whole catalogue.
+#: The slow tier's faults: one of each family (the dual construction, the GSI, a solver's
+#: status, and the four families beyond the pair) and one equivalent mutant. The shared
+#: enumeration's and the geometry's faults, and the rest of the catalogue, run in the
+#: release tier (-m acceptance), for .ci/run's 15 minutes.
 SAMPLE_FAULTS = (
-    "line-to-point-sign", "wrapped-segment-naive", "pair-enumeration-off-by-one",
-    "status-ignored", "ellipse-speed-swapped", "socp-cone-mu-squared", "jaw-normal-outward",
+    "line-to-point-sign", "wrapped-segment-naive",
+    "status-ignored", "socp-cone-mu-squared", "jaw-normal-outward",
     "mc-contacts-slide-together", "grasp-linearisation-any-sign", "cone-edges-relabelled",
 )  # fmt: skip
 
@@ -135,8 +136,7 @@ def test_quick_campaign_catches_its_sample_of_faults_by_the_checks_written_for_t
     assert all(by.values()), by
     assert by["line-to-point-sign"][0] == "crosscheck"
     assert "gsi-vs-closed-form" in by["wrapped-segment-naive"]
-    assert "crosscheck" not in by["pair-enumeration-off-by-one"]
-    for name, group in (("status-ignored", "solver-status"), ("ellipse-speed-swapped", "geometry"),
+    for name, group in (("status-ignored", "solver-status"),
                         ("socp-cone-mu-squared", "grasps-independent"), ("jaw-normal-outward", "mesh-geometry"),
                         ("mc-contacts-slide-together", "robustness"), ("grasp-linearisation-any-sign", "classifier")):  # fmt: skip
         assert group in by[name], (name, by[name])
@@ -491,6 +491,7 @@ def test_random_shapes_are_valid_for_every_family():
         verify.random_shape(rng, "torus")
 
 
+@pytest.mark.slow  # out of the 5-minute default tier (issue 28's checks made it 6 min)
 def test_budget_bounds_the_bulk_and_says_so():
     r = verify.run_campaign(quick=True, cases=[], faults=False, budget_s=0.01)
     assert r.budget_hit and r.units_run < r.units_planned
