@@ -61,6 +61,7 @@ def test_info_reports_an_svg_source_tolerance_and_vertex_count(cli, tmp_path):
     assert "polygon (" in text.stdout  # the vertex count
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_info_reports_a_mask_source(cli, tmp_path):
     f = disk_png(tmp_path / "disk.png")
     r = cli("info", f, "--pixel-size", "0.01", "--json")

@@ -275,7 +275,7 @@ def _run(*args: str, env: dict[str, str], cwd: Path) -> tuple[int, str, str]:
     return proc.returncode, proc.stdout, proc.stderr
 
 
-@pytest.mark.slow  # several CLI runs; kept in the slow tier to hold the default under 5 min
+@pytest.mark.acceptance  # the release tier: .ci/run within 15 minutes
 def test_same_diagnosis_from_the_cli_python_and_an_entry_point(tmp_path):
     py = dualgrasp.crosscheck("comb", 30.0, samples=200, methods={"force_closure": sign_blind.force_closure})  # fmt: skip
     want = py.to_dict()["diagnosis"]["force_closure"]

@@ -253,6 +253,7 @@ def test_grasps(dualgrasp_assert_grasps_agree, name):
 """
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_a_pytest_file_using_the_plugin_fails_on_each_finding(tmp_path, grasp_files):
     files = {k: str(v) for k, v in grasp_files.items()}
     (tmp_path / "test_user.py").write_text(f"FILES = {files!r}\n" + textwrap.dedent(USER_TESTS))

@@ -164,6 +164,7 @@ def test_straight_segments_count_against_the_vertex_cap(cap, monkeypatch, tmp_pa
         svg.load_svg(over)
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_cli_svg_bombs_refused_fast(tmp_path):
     """The issue's instances, at the real caps: 10^7 rectangles from 2 KB; 2,000,000 segments."""
     bomb = tmp_path / "bomb.svg"

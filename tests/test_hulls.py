@@ -84,6 +84,7 @@ def _diagnose(quality, contact, **params):
     return diagnose_grasp_function(gf, b, probes=200)
 
 
+@pytest.mark.slow  # out of the 5-minute default tier
 def test_the_qp_with_hard_fingers_is_the_closed_hull_combination():
     d = _diagnose("force_closure_qp", "hard")
     f = d.finding()
@@ -106,6 +107,7 @@ def test_the_qp_with_soft_fingers_is_free_torsion():
     assert f.pattern == "free-torsion" and f.explained == 1.0
 
 
+@pytest.mark.slow  # out of the 5-minute default tier
 def test_ferrari_canny_is_positive_on_the_boundary():
     f = _diagnose("ferrari_canny_L1", "hard").finding()
     assert f.pattern == "pyramid-k" and "positive-on-boundary" in f.also and f.explained >= 0.99

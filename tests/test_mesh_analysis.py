@@ -206,7 +206,7 @@ def test_vertex_normals_on_the_sphere_are_closer_to_radial_than_face_normals():
     assert dev["vertex"] < 0.5 * dev["face"]
 
 
-@pytest.mark.slow
+@pytest.mark.acceptance  # the release tier: .ci/run within 15 minutes
 def test_real_objects_have_no_unexplained_disagreement():
     """Acceptance at a reduced size (README: 100 objects): 10 of pybullet's random objects."""
     pytest.importorskip("pybullet_data")

@@ -122,7 +122,7 @@ def test_task_with_certain_mu_equals_the_nominal_angle() -> None:
     assert c.probability.max() < a.probability.max() or c.probability.mean() < a.probability.mean()
 
 
-@pytest.mark.slow  # several CLI runs; kept in the slow tier to hold the default under 5 min
+@pytest.mark.acceptance  # the release tier: .ci/run within 15 minutes
 def test_cli_compare_refuses_a_foreign_directory_before_the_work(cli, tmp_path) -> None:
     out = tmp_path / "mine"
     out.mkdir()

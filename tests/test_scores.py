@@ -318,6 +318,7 @@ def jaw_file(tmp_path):
     return path
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_cli_names_the_slips_and_fails(jaw_file):
     r = _cli("--grasps", str(jaw_file), "--graspnet", "examples/flawed/graspnet_style.py", "--json")
     assert r.returncode == 1, r.stderr
@@ -334,6 +335,7 @@ def test_cli_names_the_slips_and_fails(jaw_file):
     assert "antipodal-only, with sign-blind (allowed)" in ok.stdout
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_cli_refuses_bad_input_in_one_line(jaw_file, tmp_path):
     for args, message in (
         (["--friction", "0.4,0.4"], "appears twice"),

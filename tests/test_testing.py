@@ -106,6 +106,7 @@ def test_plugin_import_stays_light():
     assert out.stdout.strip() == "[]", out.stderr
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_plugin_options_marker_and_fixtures(tmp_path):
     (tmp_path / "test_user.py").write_text(
         textwrap.dedent(
@@ -136,6 +137,7 @@ def test_plugin_options_marker_and_fixtures(tmp_path):
     assert "dualgrasp: {'samples': 30" in r.stdout  # the report header names the settings
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_plugin_documents_its_fixtures_and_options(tmp_path):
     r = _pytest(tmp_path, "--fixtures")
     for name in ("dualgrasp_shape", "dualgrasp_crosscheck", "dualgrasp_assert_agree", "dualgrasp_options"):  # fmt: skip

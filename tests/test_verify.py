@@ -50,13 +50,13 @@ def quick_run():
     return verify_json("--quick")
 
 
-#: The slow tier's faults: one of each family (the dual construction, the GSI, a solver's
-#: status, and the four families beyond the pair) and one equivalent mutant. The shared
-#: enumeration's and the geometry's faults, and the rest of the catalogue, run in the
-#: release tier (-m acceptance), for .ci/run's 15 minutes.
+#: The slow tier's faults: the dual construction's and one of each family beyond the pair
+#: (n-contact, mesh, robustness, classifier), and one equivalent mutant. The GSI's, the
+#: solvers', the shared enumeration's and the geometry's faults, with the rest of the
+#: catalogue, run in the release tier (-m acceptance), for .ci/run's 15 minutes; the default
+#: tier injects the dual and oracle faults one by one (test_each_dual_fault_...).
 SAMPLE_FAULTS = (
-    "line-to-point-sign", "wrapped-segment-naive",
-    "status-ignored", "socp-cone-mu-squared", "jaw-normal-outward",
+    "line-to-point-sign", "socp-cone-mu-squared", "jaw-normal-outward",
     "mc-contacts-slide-together", "grasp-linearisation-any-sign", "cone-edges-relabelled",
 )  # fmt: skip
 
@@ -135,9 +135,7 @@ def test_quick_campaign_catches_its_sample_of_faults_by_the_checks_written_for_t
     assert set(by) == set(SAMPLE_FAULTS) - {f.name for f in faults.EQUIVALENT}
     assert all(by.values()), by
     assert by["line-to-point-sign"][0] == "crosscheck"
-    assert "gsi-vs-closed-form" in by["wrapped-segment-naive"]
-    for name, group in (("status-ignored", "solver-status"),
-                        ("socp-cone-mu-squared", "grasps-independent"), ("jaw-normal-outward", "mesh-geometry"),
+    for name, group in (("socp-cone-mu-squared", "grasps-independent"), ("jaw-normal-outward", "mesh-geometry"),
                         ("mc-contacts-slide-together", "robustness"), ("grasp-linearisation-any-sign", "classifier")):  # fmt: skip
         assert group in by[name], (name, by[name])
     assert doc["control"]["unexplained"] == 0 and doc["control"]["failed_checks"] == 0

@@ -334,6 +334,7 @@ def test_the_bound_names_the_file_in_each_format(monkeypatch, tmp_path):
             files.load_shape(f)
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_cli_zigzag_of_the_vertex_cap_within_limits(big):
     # The instance: info and gsi on a 200,000-vertex zigzag ran past 120 s.
     out = accepted(["info", big["zigzag"]], big["zigzag"].parent)

@@ -419,6 +419,7 @@ def test_a_results_directory_holds_nothing_else(user, command, content):
 # ---- mesh sample: one file ----------------------------------------------------------
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_mesh_sample_never_overwrites_without_force(user):
     r = run(user, "mesh sample", "g.json", allowed=("g.json",))
     assert r.returncode == 0 and (user / "g.json").is_file(), r.stderr
