@@ -361,6 +361,7 @@ print(json.dumps(out))
 """
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_every_case_in_a_cli_process_discloses_nothing(tmp_path):
     # the process-level promise (the CLI's logging set up as it is for users, stderr at the
     # descriptor) for every case of every family, in one process to keep the suite fast

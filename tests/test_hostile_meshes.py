@@ -196,6 +196,7 @@ def test_a_degenerate_mesh_is_one_line_and_no_warning(tmp_path, case, command):
     ],
     ids=["audit", "compare", "mesh audit"],
 )
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_workers_beyond_the_machine_are_capped_and_said(tmp_path, args):
     (tmp_path / "set").mkdir()
     trimesh.creation.box().export(tmp_path / "set" / "b.stl")

@@ -453,6 +453,7 @@ def test_compare_bad_out(capsys, tmp_path, monkeypatch):
     refused(capsys, tmp_path, ["compare", "square", "--angle", "20", "--out", f], "not a directory")
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_compare_refusal_in_a_bounded_process(tmp_path):
     out = tmp_path / "o"
     r = run_hostile(["compare", "random:1000000000", "--angle", "20", "--out", out], watch=tmp_path, allowed=[out], env=STRICT, timeout=30)  # fmt: skip

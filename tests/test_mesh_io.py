@@ -145,6 +145,7 @@ def test_sample_then_check_is_reproducible(tmp_path, capsys):
     assert f.read_text() == first and len(json.loads(first)["grasps"]) == 12
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_audit_resumes_and_report_from_results(tmp_path):
     out = tmp_path / "res"
     spec = AuditSpec(objects=("box", "cylinder"), half_angles=(16.6992, 38.6598), grasps=16, seed=0)

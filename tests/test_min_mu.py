@@ -426,6 +426,7 @@ def test_cli_min_mu_alone_refuses_options_of_the_check(grasp_file, extra, messag
     assert len(out.stderr.strip().splitlines()) == 1 and message in out.stderr
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_cli_bad_combinations_exit_2_in_one_line(grasp_file):
     for args, message in [
         (["check", "circle", "--angle", "20", "--min-mu"], "--min-mu needs --grasps"),

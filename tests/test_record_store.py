@@ -135,6 +135,7 @@ def test_a_second_mesh_audit_is_refused_even_when_the_lock_file_is_deleted(res):
         pass
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_a_deleted_planar_record_is_named_by_report_from(tmp_path):
     out = tmp_path / "res"
     argv = [sys.executable, "-m", "dualgrasp", "audit", "square", "triangle", "--angle", "30", "--samples", "8", "--methods", "dual,closed_form", "--out", str(out)]  # fmt: skip

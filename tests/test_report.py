@@ -339,6 +339,7 @@ def _acceptance(dom: str) -> _Page:
 @pytest.mark.skipif(
     _chromium() is None, reason="no headless Chromium on this machine (Debian package chromium)"
 )
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_page_in_headless_chromium(paper_report, evil_report, audit_report, tmp_path):
     browser = _chromium()
     profile = tmp_path / "profile"

@@ -375,6 +375,7 @@ def test_a_copied_marker_licenses_nothing(user, command):
     assert snapshot(user) == before
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 @pytest.mark.parametrize("command", _fast_first(["report --from", "mesh report --from"]))
 def test_sibling_folders_that_look_like_leftovers_are_never_removed(user, command):
     """Folders beside --out named like a killed run's leftovers, with or without a marker
