@@ -307,9 +307,10 @@ def test_planar_pairs_keep_the_pair_oracles_numbers():
 @pytest.mark.parametrize(
     "contact",
     [
-        pytest.param(c, marks=pytest.mark.slow) if c != "frictionless" else c
-        for c in ("hard", "soft", "frictionless")
-    ],
+        pytest.param("hard", marks=pytest.mark.slow),
+        pytest.param("soft", marks=pytest.mark.slow),
+        "frictionless",
+    ],  # fmt: skip
 )
 def test_random_3d_grasps_have_no_unexplained_disagreement(contact):
     b = random_grasps(1000 if contact != "soft" else 300, seed=11, contact=contact)

@@ -53,8 +53,9 @@ def quick_run():
 #: The slow tier's faults: the dual construction's and one of each family beyond the pair
 #: (n-contact, mesh, robustness, classifier), and one equivalent mutant. The GSI's, the
 #: solvers', the shared enumeration's and the geometry's faults, with the rest of the
-#: catalogue, run in the release tier (-m acceptance), for .ci/run's 15 minutes; the default
-#: tier injects the dual and oracle faults one by one (test_each_dual_fault_...).
+#: catalogue, run in the release tier (-m acceptance), for .ci/run's 15 minutes. The default
+#: tier injects the dual faults one by one (test_each_dual_fault_...), the slow tier the
+#: oracle faults (tests/test_oracles.py).
 SAMPLE_FAULTS = (
     "line-to-point-sign", "socp-cone-mu-squared", "jaw-normal-outward",
     "mc-contacts-slide-together", "grasp-linearisation-any-sign", "cone-edges-relabelled",

@@ -125,34 +125,46 @@ def independent_wrenches(
     return np.vstack(cols).T
 
 
+def _span_lp(Ws: Sequence[Array]) -> tuple[Any, NDArray[np.intp]]:
+    """The LP of the module docs for every W of ``Ws``, one block each, solved by HiGHS.
+
+    In the variables (t, s) with lambda = s 1 + t, t >= 0: D + 1 equality rows and bounds in
+    place of w inequality rows, which HiGHS solves about ten times faster. The blocks share
+    no variable, so the optimum of the sum of the s_k is each block's own optimum: one HiGHS
+    call for a check's grasps (scipy's setup dominates a small LP).
+    """
+    from scipy.optimize import linprog
+    from scipy.sparse import block_diag
+
+    blocks = []
+    for W in Ws:
+        D, w = W.shape
+        A = np.empty((D + 1, w + 1))
+        A[:D, :w], A[:D, w], A[D, :w], A[D, w] = W, W.sum(axis=1), 1.0, w
+        blocks.append(A)
+    A_eq = block_diag(blocks, format="csc")
+    b_eq = np.concatenate([np.r_[np.zeros(W.shape[0]), 1.0] for W in Ws])
+    last = np.cumsum([W.shape[1] + 1 for W in Ws]) - 1  # the column of each block's s
+    c = np.zeros(A_eq.shape[1])
+    c[last] = -1.0  # maximise the s
+    bounds = np.zeros((A_eq.shape[1], 2))
+    bounds[:, 1] = np.inf
+    bounds[last, 0] = -np.inf  # the s are free
+    res = linprog(c, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs", options={"presolve": False})  # fmt: skip
+    return res, last
+
+
 def positive_span(W: Array) -> float:
     """s* of the LP of the module docs (HiGHS): > 0 iff some lambda > 0 has W lambda = 0.
 
     -inf when no lambda with sum 1 balances (the program is infeasible).
     """
-    from scipy.optimize import linprog
-
-    # The same LP in the variables (t, s) with lambda = s 1 + t, t >= 0: D + 1 equality rows
-    # and bounds in place of w inequality rows, which HiGHS solves about ten times faster.
-    D, w = W.shape
-    c = np.zeros(w + 1)
-    c[-1] = -1.0  # maximise s
-    A_eq = np.empty((D + 1, w + 1))
-    A_eq[:D, :w] = W
-    A_eq[:D, w] = W.sum(axis=1)
-    A_eq[D, :w] = 1.0
-    A_eq[D, w] = w
-    b_eq = np.zeros(D + 1)
-    b_eq[D] = 1.0
-    bounds = np.zeros((w + 1, 2))
-    bounds[:, 1] = np.inf
-    bounds[w, 0] = -np.inf  # s is free
-    res = linprog(c, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs", options={"presolve": False})  # fmt: skip
+    res, last = _span_lp([W])
     if res.status == 2:
         return -math.inf
     if res.status != 0:
         return math.nan
-    return float(res.x[-1])
+    return float(res.x[last[0]])
 
 
 def _rank_verdict(W: Array) -> int | None:
@@ -183,34 +195,14 @@ def independent_verdict(W: Array) -> int:
 
 
 def positive_spans(Ws: Sequence[Array]) -> Array:
-    """s* of every W of ``Ws`` (:func:`positive_span`), as one block-diagonal LP.
+    """s* of every W of ``Ws`` (:func:`positive_span`), the LPs solved as one (:func:`_span_lp`).
 
-    The blocks share no variable, so the optimum of the sum of the s_k is each block's own
-    optimum: one HiGHS call in place of one per grasp (scipy's setup dominates a small LP).
     When the whole LP is not solved (a block with no balancing lambda makes it infeasible),
     each block is solved alone.
     """
-    from scipy.optimize import linprog
-    from scipy.sparse import block_diag
-
     if len(Ws) <= 1:
         return np.array([positive_span(W) for W in Ws])
-    blocks, widths = [], []
-    for W in Ws:
-        D, w = W.shape
-        A = np.empty((D + 1, w + 1))  # the rows of positive_span, in (t, s)
-        A[:D, :w], A[:D, w], A[D, :w], A[D, w] = W, W.sum(axis=1), 1.0, w
-        blocks.append(A)
-        widths.append(w + 1)
-    A_eq = block_diag(blocks, format="csc")
-    b_eq = np.concatenate([np.r_[np.zeros(W.shape[0]), 1.0] for W in Ws])
-    last = np.cumsum(widths) - 1  # the column of each block's s
-    c = np.zeros(A_eq.shape[1])
-    c[last] = -1.0
-    bounds = np.zeros((A_eq.shape[1], 2))
-    bounds[:, 1] = np.inf
-    bounds[last, 0] = -np.inf
-    res = linprog(c, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs", options={"presolve": False})  # fmt: skip
+    res, last = _span_lp(Ws)
     if res.status != 0:
         return np.array([positive_span(W) for W in Ws])
     return np.asarray(res.x[last], dtype=float)

@@ -55,6 +55,10 @@ EDGE_TOL = 1e-6
 #: own boundary cause takes them.
 TIE_RAD = DEFAULT_BAND
 GROUP = "mesh-geometry"
+#: The analyses' verdict columns the checks compare: planar (against the hand squeeze test)
+#: and 3-D (against the independent LP).
+PLANAR_COLUMNS = ("dual", "closed_form_2d")
+SOLID_COLUMNS = ("socp_3d", "lp_3d", "closed_form_3d")
 BOX_HALF = np.array([1.0, 0.5, 0.3])
 
 
@@ -226,7 +230,7 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
         a1, a2 = _angle(x, m1), _angle(-x, m2)
     firm = planar_ok & (np.abs(a1 - th) > TIE_RAD) & (np.abs(a2 - th) > TIE_RAD)
     want = ((a1 < th) & (a2 < th)).astype(np.int8)
-    for name in ("dual", "closed_form_2d"):
+    for name in PLANAR_COLUMNS:
         bad = np.flatnonzero(firm & (r.verdicts[name] != want))
         compared[name] = int(firm.sum())
         tally.check(f"mesh:{name}:{obj}@{deg:g}", "mesh-analyses", (bad.size == 0) if firm.any() else None, f"{int(firm.sum())} grasps ({int(want[firm].sum())} closure); {bad.size} differ {bad[:5].tolist()}")  # fmt: skip
@@ -236,17 +240,17 @@ def _analyses(tally: Any, obj: str, mesh: MeshObject, geom: Any, use: NDArray[np
         return compared
     P = np.stack([c.p1[idx], c.p2[idx]], axis=1)
     N = np.stack([c.n1[idx], c.n2[idx]], axis=1)
-    batch = GraspBatch.from_lists(list(P), list(N), mu=math.tan(th), contact="soft")
+    mu = math.tan(th)
+    batch = GraspBatch.from_lists(list(P), list(N), mu=mu, contact="soft")
     exact = np.full(len(geom), -1, np.int8)
     pyramid = np.full(len(geom), -1, np.int8)
-    mu = math.tan(th)
     rows = range(len(idx))
     gam = [float(batch.gamma[row]) for row in rows]
     lo = independent_verdicts([independent_wrenches(P[r], N[r], mu, "soft", gamma=gam[r], k=64, phase=0.3) for r in rows])  # fmt: skip
     hi = independent_verdicts([independent_wrenches(P[r], N[r], mu, "soft", gamma=gam[r], k=64, kind="circumscribed", phase=0.3) for r in rows])  # fmt: skip
     exact[idx] = np.where(lo == 1, 1, np.where(hi == 0, 0, -1))
     pyramid[idx] = independent_verdicts([independent_wrenches(P[r], N[r], mu, "soft", gamma=gam[r]) for r in rows])  # fmt: skip
-    for name, want3 in (("socp_3d", exact), ("lp_3d", pyramid), ("closed_form_3d", exact)):
+    for name, want3 in zip(SOLID_COLUMNS, (exact, pyramid, exact), strict=True):
         got = r.verdicts.get(name)
         if got is None:
             continue
@@ -309,6 +313,5 @@ def check_mesh_pipeline(tally: Any, rng: np.random.Generator, *, count: int = 30
             for name, k in _analyses(tally, obj, mesh, geom, use, m1, m2, deg).items():
                 compared[name] = compared.get(name, 0) + k
     # Each column compared on some grasp: an oracle that decides nothing is not let through.
-    columns = ("dual", "closed_form_2d", "socp_3d", "lp_3d", "closed_form_3d")
-    none = [name for name in columns if compared.get(name, 0) == 0]
+    none = [name for name in PLANAR_COLUMNS + SOLID_COLUMNS if compared.get(name, 0) == 0]
     tally.check("mesh:analyses-coverage", "mesh-analyses", not none, f"grasps compared per column {compared}; none compared: {none}")  # fmt: skip
