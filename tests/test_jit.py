@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import importlib
+import importlib.util
 import pkgutil
 import subprocess
 import sys
@@ -127,6 +128,13 @@ def corpus() -> None:
     for pts in (grid, line, rng.standard_normal((400, 8))):
         segments_intersect(pts[:, 0:2], pts[:, 2:4], pts[:, 4:6], pts[:, 6:8])
     shapes.polygon(np.array([[0, 0], [2, 0], [2, 2], [1, 0.5], [0, 2.0]]), name="notch")
+    if importlib.util.find_spec("trimesh") is not None:  # the mesh extra: the traced sections
+        from dualgrasp.mesh.analysis import grasp_geometry
+        from dualgrasp.mesh.jaw import JawGrasps
+        from dualgrasp.mesh.load import load_mesh
+
+        a = rng.normal(size=(4, 3))
+        grasp_geometry(load_mesh("box"), JawGrasps.build(np.zeros((4, 3)), a, np.cross(a, rng.normal(size=(4, 3)))))  # fmt: skip
 
 
 @pytest.fixture(scope="module")

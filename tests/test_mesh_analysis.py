@@ -9,6 +9,7 @@ import pytest
 
 trimesh = pytest.importorskip("trimesh")
 
+from dualgrasp.mesh import section  # noqa: E402
 from dualgrasp.mesh.analysis import decide, grasp_geometry  # noqa: E402
 from dualgrasp.mesh.causes import MESH_CAUSES  # noqa: E402
 from dualgrasp.mesh.jaw import JawGrasps, jaw_contacts  # noqa: E402
@@ -237,3 +238,91 @@ def test_vertex_normals_are_used_by_both_the_slice_and_3d():
     ok = geom.usable
     assert (d.planar_margin[ok] >= d.margin3d[ok] - 1e-12).all()
     assert d.summary()["unexplained"] == 0
+
+
+# ---- the traced sections (issue 31) ------------------------------------------------------
+def _region(loops):
+    import shapely
+    from shapely.geometry import Polygon
+
+    parts = [p for p in (Polygon(lp).buffer(0) for lp in loops if len(lp) >= 4) if not p.is_empty]
+    return shapely.unary_union(parts) if parts else Polygon()
+
+
+def _random_planes(mesh, count, seed):
+    rng = np.random.default_rng(seed)
+    lo, hi = mesh.mesh.bounds
+    pts = rng.uniform(lo, hi, (count, 3))
+    z = rng.normal(size=(count, 3))
+    z /= np.linalg.norm(z, axis=1, keepdims=True)
+    a = np.cross(z, rng.normal(size=(count, 3)))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    return [(p, section.plane_frame(ak, zk)) for p, ak, zk in zip(pts, a, z, strict=True)]
+
+
+@pytest.mark.parametrize("name", ["box", "cylinder", "sphere", "l-prism", "torus", "two-lobes"])
+def test_traced_loops_bound_the_region_trimesh_sections_bound(name):
+    # An independent section: trimesh's, of each body alone (the whole mesh's would join
+    # bodies whose crossing points coincide), the loops' union compared as regions.
+    from dualgrasp.verify.mesh_checks import l_prism
+
+    mesh = {"l-prism": l_prism, "torus": lambda: from_trimesh(trimesh.creation.torus(1.0, 0.35), name="torus"), "two-lobes": _two_lobes}.get(name, lambda: load_mesh(name))()  # fmt: skip
+    bodies = [from_trimesh(b, name="body") for b in mesh.mesh.split(only_watertight=False)]
+    topo = section.edge_topology(mesh)
+    assert topo is not None
+    counts = []
+    for origin, frame in _random_planes(mesh, 60, seed=5):
+        traced = section.section_loops(topo, origin, frame)
+        assert traced is not None  # random planes miss every vertex
+        ref = [lp for b in bodies for lp in section._trimesh_loops(b, origin, frame)]
+        # trimesh merges crossing points within its own 1e-8; the section's clean-up merges
+        # within 1e-6 of the size: after it, the loops have the same vertices.
+        tol = 1e-6 * mesh.scale
+        assert sorted(len(section._clean(lp, tol)) for lp in traced) == sorted(len(section._clean(lp, tol)) for lp in ref)  # fmt: skip
+        # The region, up to the area trimesh's merging moves (1e-8 at a vertex, along an edge).
+        gap = _region(traced).symmetric_difference(_region(ref)).area
+        assert gap <= 1e-9 * mesh.scale**2
+        counts.append(len(traced))
+    assert max(counts) >= (2 if name in ("torus", "two-lobes") else 1)
+    far = mesh.mesh.bounds[1] + mesh.scale
+    assert section.section_loops(topo, far, section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))) == []  # fmt: skip
+
+
+def test_two_cubes_side_by_side_are_one_rectangle_in_section():
+    # Unit cubes sharing the face x = 1, cut at z = 0.5: the outline of the union is the
+    # 2 x 1 rectangle (perimeter 6) and the grasp across it is usable. trimesh's section of
+    # the whole mesh merges the crossing points the cubes share and loses the contour.
+    cubes = trimesh.util.concatenate([trimesh.creation.box(bounds=[[0, 0, 0], [1, 1, 1]]), trimesh.creation.box(bounds=[[1, 0, 0], [2, 1, 1]])])  # fmt: skip
+    mesh = from_trimesh(cubes, name="cubes")
+    geom = grasp_geometry(mesh, JawGrasps.build([1.0, 0.5, 0.5], [1, 0, 0], [0, 0, 1]))
+    sec = geom.sections[0]
+    assert sec.usable and sec.shape.perimeter == pytest.approx(6.0, abs=1e-12)
+    assert sec.p1.tolist() == [-1.0, 0.0] and sec.n1.tolist() == [1.0, 0.0]
+
+
+def test_open_meshes_and_planes_through_a_vertex_are_left_to_trimesh():
+    box = load_mesh("box")
+    open_box = box.mesh.copy()
+    open_box.update_faces(np.arange(1, len(open_box.faces)))
+    assert section.edge_topology(from_trimesh(open_box, name="open")) is None
+    topo = section.edge_topology(box)
+    corner = box.mesh.vertices[0]
+    assert section.section_loops(topo, corner, section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))) is None  # fmt: skip
+    # The same plane a hair off the vertex is traced: one loop, the box's 2 x 1 rectangle.
+    loops = section.section_loops(topo, corner + [0, 0, 1e-9], section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0])))  # fmt: skip
+    assert len(loops) == 1 and _region(loops).area == pytest.approx(2.0)
+
+
+def test_a_traced_loop_that_is_no_valid_contour_gets_the_union_s_answer():
+    # A grasp through the bridge of the lobes (one plane, three loops) and through one cube
+    # (one loop): each section as the per-grasp union of trimesh's body loops would give it.
+    for mesh, point, axis, z in ((_two_lobes(), [0, 0, 0.6], [1, 0, 0], [0, 1, 0]), (load_mesh("box"), [0, 0, 0], [1, 0, 0], [0, 0, 1])):  # fmt: skip
+        g = JawGrasps.build(point, axis, z)
+        c = jaw_contacts(mesh, g)
+        sec = section.closing_section(mesh, g, c, 0)
+        frame = section.plane_frame(g.axis[0], g.plane_normal[0])
+        bodies = [from_trimesh(b, name="body") for b in mesh.mesh.split(only_watertight=False)]
+        loops = section._outer_contours([lp for b in bodies for lp in section._trimesh_loops(b, g.point[0], frame)])  # fmt: skip
+        ref = section._section_on(mesh, c, 0, loops, frame, g.point[0])
+        assert (sec.reason, sec.corner1, sec.corner2) == (ref.reason, ref.corner1, ref.corner2)
+        np.testing.assert_allclose(np.r_[sec.p1, sec.n1, sec.p2, sec.n2], np.r_[ref.p1, ref.n1, ref.p2, ref.n2], atol=1e-12)  # fmt: skip

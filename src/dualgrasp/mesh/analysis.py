@@ -49,7 +49,7 @@ from . import oracles3d
 from .causes import MESH_CAUSES, classify, planar_vs_3d
 from .jaw import JawContacts, JawGrasps, jaw_contacts
 from .load import MeshObject
-from .section import ClosingSection, closing_section
+from .section import ClosingSection, closing_section, edge_topology
 
 __all__ = [
     "GraspGeometry",
@@ -111,7 +111,10 @@ def grasp_geometry(mesh: MeshObject, grasps: JawGrasps, *, normals: str = "face"
     """Contacts and closing-plane sections of every grasp (see the module docs)."""
     c = jaw_contacts(mesh, grasps, normals=normals)
     m = len(grasps)
-    secs = [closing_section(mesh, grasps, c, k) if c.hit[k] else None for k in range(m)]
+    topo = edge_topology(mesh)  # once per mesh: every grasp's section walks it
+    secs = [
+        closing_section(mesh, grasps, c, k, topology=topo) if c.hit[k] else None for k in range(m)
+    ]
     usable = np.array([s is not None and s.usable for s in secs], dtype=bool)
     nan = np.full((m, 2), np.nan)
     q1, m1, q2, m2 = nan.copy(), nan.copy(), nan.copy(), nan.copy()

@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp._jit import kernel
 from dualgrasp.config import MESH_ON_CONTOUR_RTOL
 from dualgrasp.errors import ShapeError
 from dualgrasp.geometry.shapes import Shape, polygon
@@ -38,7 +39,15 @@ from dualgrasp.geometry.shapes import Shape, polygon
 from .jaw import JawContacts, JawGrasps
 from .load import MeshObject
 
-__all__ = ["ClosingSection", "closing_section", "plane_frame", "SECTION_REASONS"]
+__all__ = [
+    "ClosingSection",
+    "closing_section",
+    "plane_frame",
+    "SECTION_REASONS",
+    "EdgeTopology",
+    "edge_topology",
+    "section_loops",
+]
 
 Array = NDArray[np.float64]
 
@@ -102,7 +111,129 @@ def plane_frame(axis: Array, plane_normal: Array) -> Array:
     return np.stack([axis, e2 / np.linalg.norm(e2), plane_normal])
 
 
-def _loops(mesh: MeshObject, origin: Array, frame: Array) -> list[Array] | None:
+#: Why :func:`section_loops` left a plane to trimesh (its ``info[1]``).
+_TRACED, _ON_VERTEX, _OPEN = 0, 1, 2
+
+
+@dataclass(frozen=True, eq=False)
+class EdgeTopology:
+    """Across which edge each face meets which: ``nbr[f, e]`` is the face on the other side
+    of face ``f``'s edge ``e`` (from vertex ``e`` to vertex ``e + 1``), ``nbr_e[f, e]`` that
+    edge's index in the neighbour. Only for meshes whose every edge has exactly two faces."""
+
+    vertices: Array
+    faces: NDArray[np.intp]
+    nbr: NDArray[np.intp]
+    nbr_e: NDArray[np.intp]
+
+
+def edge_topology(mesh: MeshObject) -> EdgeTopology | None:
+    """The face adjacency :func:`section_loops` walks, or None when an edge does not have
+    exactly two faces (an open or non-manifold mesh: its sections are left to trimesh)."""
+    F = np.asarray(mesh.mesh.faces, dtype=np.intp)
+    V = np.ascontiguousarray(mesh.mesh.vertices, dtype=float)
+    a, b = F.reshape(-1), np.roll(F, -1, axis=1).reshape(-1)
+    key = np.minimum(a, b).astype(np.int64) * len(V) + np.maximum(a, b)
+    order = np.argsort(key, kind="stable")
+    k = key[order]
+    if len(k) % 2 or not (np.all(k[0::2] == k[1::2]) and np.all(k[1:-1:2] != k[2::2])):
+        return None
+    slot = np.empty(len(k), dtype=np.intp)
+    slot[order[0::2]], slot[order[1::2]] = order[1::2], order[0::2]
+    return EdgeTopology(V, F, (slot // 3).reshape(F.shape), (slot % 3).reshape(F.shape))
+
+
+@kernel
+def _crossing_xy(V, d, u, w, origin, e1, e2, out, at):
+    # The plane meets edge (u, w) at one point, computed from its lower vertex index so
+    # that the two faces of the edge agree on it to the bit.
+    a, b = min(u, w), max(u, w)
+    t = d[a] / (d[a] - d[b])
+    for r in range(2):
+        axis = e1 if r == 0 else e2
+        acc = 0.0
+        for j in range(3):
+            acc += (V[a, j] + t * (V[b, j] - V[a, j]) - origin[j]) * axis[j]
+        out[at, r] = acc
+
+
+@kernel
+def _section_loops_kernel(V, F, nbr, nbr_e, origin, frame, xy, start, info):
+    nf, nv = F.shape[0], V.shape[0]
+    d = np.empty(nv)
+    for v in range(nv):
+        d[v] = (V[v, 0] - origin[0]) * frame[2, 0] + (V[v, 1] - origin[1]) * frame[2, 1] + (V[v, 2] - origin[2]) * frame[2, 2]  # fmt: skip
+    seen = np.zeros(nf, dtype=np.bool_)
+    loops, pts = 0, 0
+    info[1] = 0
+    for f0 in range(nf):
+        lo = min(d[F[f0, 0]], min(d[F[f0, 1]], d[F[f0, 2]]))
+        hi = max(d[F[f0, 0]], max(d[F[f0, 1]], d[F[f0, 2]]))
+        if seen[f0] or lo > 0.0 or hi < 0.0:
+            continue
+        if lo == 0.0 or hi == 0.0 or d[F[f0, 0]] == 0.0 or d[F[f0, 1]] == 0.0 or d[F[f0, 2]] == 0.0:  # fmt: skip
+            info[1] = 1  # the plane passes through a vertex: trimesh's rules decide
+            return
+        entry = -1
+        for e in range(3):
+            if (d[F[f0, e]] < 0.0) != (d[F[f0, (e + 1) % 3]] < 0.0):
+                entry = e
+                break
+        start[loops] = pts
+        f = f0
+        while True:
+            seen[f] = True
+            _crossing_xy(V, d, F[f, entry], F[f, (entry + 1) % 3], origin, frame[0], frame[1], xy, pts)  # fmt: skip
+            pts += 1
+            leave = -1
+            for e in range(3):
+                if e != entry and (d[F[f, e]] < 0.0) != (d[F[f, (e + 1) % 3]] < 0.0):
+                    leave = e
+            g = nbr[f, leave]
+            if g == f0:
+                break
+            if g < 0 or seen[g]:
+                info[1] = 2
+                return
+            entry = nbr_e[f, leave]
+            f = g
+        loops += 1
+    start[loops] = pts
+    info[0] = loops
+
+
+def section_loops(topo: EdgeTopology, origin: Array, frame: Array) -> list[Array] | None:
+    """The closed loops in which the plane (``frame[2]`` through ``origin``) cuts the mesh,
+    in the plane's coordinates, each closed (last point = first); None when the plane
+    passes through a vertex (trimesh's section then decides, with its rules for that case).
+
+    One walk across the faces the plane crosses, through the edge each leaves by: the loops
+    of trimesh's ``section`` up to their first point and direction.
+    """
+    nf = len(topo.faces)
+    xy = np.empty((nf, 2))
+    start = np.empty(nf + 1, dtype=np.intp)
+    info = np.zeros(2, dtype=np.intp)
+    _section_loops_kernel(topo.vertices, topo.faces, topo.nbr, topo.nbr_e, np.ascontiguousarray(origin, dtype=float), np.ascontiguousarray(frame, dtype=float), xy, start, info)  # fmt: skip
+    if info[1] != _TRACED:
+        return None
+    return [np.vstack([xy[start[i] : start[i + 1]], xy[start[i] : start[i] + 1]]) for i in range(info[0])]  # fmt: skip
+
+
+def _loops(mesh: MeshObject, origin: Array, frame: Array, topo: EdgeTopology | None) -> tuple[list[Array] | None, bool]:  # fmt: skip
+    """The section's outer contours, and whether they are its loops as traced (one loop,
+    not passed through shapely: the caller repairs them if they are not a valid polygon)."""
+    traced = section_loops(topo, origin, frame) if topo is not None else None
+    if traced is not None:
+        if len(traced) == 1 and len(traced[0]) >= 4:
+            return traced, True
+        return _outer_contours([lp for lp in traced if len(lp) >= 4]), False
+    return _outer_contours(_trimesh_loops(mesh, origin, frame)), False
+
+
+def _trimesh_loops(mesh: MeshObject, origin: Array, frame: Array) -> list[Array]:
+    """trimesh's section in the plane's coordinates (open or non-manifold meshes, planes
+    through a vertex)."""
     sec = mesh.mesh.section(plane_normal=frame[2], plane_origin=origin)
     if sec is None:
         return []
@@ -110,7 +241,7 @@ def _loops(mesh: MeshObject, origin: Array, frame: Array) -> list[Array] | None:
     T[:3, :3] = frame
     T[:3, 3] = -frame @ origin
     planar, _ = sec.to_2D(to_2D=T)
-    return _outer_contours([np.asarray(d, dtype=float) for d in planar.discrete if len(d) >= 4])
+    return [np.asarray(d, dtype=float) for d in planar.discrete if len(d) >= 4]
 
 
 def _outer_contours(loops: list[Array]) -> list[Array] | None:
@@ -125,6 +256,10 @@ def _outer_contours(loops: list[Array]) -> list[Array] | None:
     from shapely.errors import GEOSException
     from shapely.geometry import Polygon
 
+    # Each loop counter-clockwise from its least vertex, the loops in order of those: GEOS's
+    # outline of a union whose parts touch at a point (a pinch, kept as a hole or as a
+    # notch) depends on the order it is given, which is then the geometry's, not the file's.
+    loops = sorted((_canonical(lp) for lp in loops), key=lambda lp: tuple(lp[0]))
     polys = [p for p in (Polygon(lp).buffer(0) for lp in loops) if not p.is_empty]
     if not polys:
         return []
@@ -144,6 +279,17 @@ def _outer_contours(loops: list[Array]) -> list[Array] | None:
     ]
 
 
+def _canonical(loop: Array) -> Array:
+    """A closed loop, counter-clockwise, starting at its lexicographically least vertex."""
+    v = loop[:-1] if len(loop) > 1 and np.array_equal(loop[0], loop[-1]) else loop
+    x, y = v[:, 0], v[:, 1]
+    if np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) < 0:
+        v = v[::-1]
+    k = int(np.lexsort((v[:, 1], v[:, 0]))[0])
+    v = np.roll(v, -k, axis=0)
+    return np.vstack([v, v[:1]])
+
+
 def _distance_to_loop(q: Array, loop: Array) -> tuple[float, int, float]:
     """Distance from q to a closed polyline, the nearest segment and its parameter."""
     a, b = loop[:-1], loop[1:]
@@ -159,11 +305,15 @@ def _clean(loop: Array, tol: float) -> Array:
     # Drop the closing vertex and vertices within tol of their predecessor (trimesh joins
     # segment ends that round differently).
     v = loop[:-1] if np.allclose(loop[0], loop[-1]) else loop
-    keep = [0]
-    for i in range(1, len(v)):
-        if np.linalg.norm(v[i] - v[keep[-1]]) > tol:
-            keep.append(i)
-    v = v[keep]
+    step = np.hypot(*np.diff(v, axis=0).T)
+    if not np.all(step > tol * (1.0 + 1e-9)):
+        # Some vertex is within tol of the one before it (or nearly): the greedy pass. With
+        # every step clearly longer it keeps every vertex, so it is skipped.
+        keep = [0]
+        for i in range(1, len(v)):
+            if np.linalg.norm(v[i] - v[keep[-1]]) > tol:
+                keep.append(i)
+        v = v[keep]
     if len(v) > 1 and np.linalg.norm(v[-1] - v[0]) <= tol:
         v = v[:-1]
     # Drop the tips of zero-width spikes (edges doubling back), which the union of nearly
@@ -196,11 +346,25 @@ def _unusable(reason: str, detail: str, loops: list[Array], frame: Array, origin
     return ClosingSection(reason, None, np.nan, np.nan, nan2, nan2, nan2, nan2, False, False, loops, frame, origin, detail)  # fmt: skip
 
 
-def closing_section(mesh: MeshObject, grasps: JawGrasps, contacts: JawContacts, k: int) -> ClosingSection:  # fmt: skip
-    """The closing-plane section of grasp ``k`` (see the module docs)."""
+def closing_section(mesh: MeshObject, grasps: JawGrasps, contacts: JawContacts, k: int, *, topology: EdgeTopology | None = None) -> ClosingSection:  # fmt: skip
+    """The closing-plane section of grasp ``k`` (see the module docs).
+
+    ``topology`` is the mesh's :func:`edge_topology`, computed here when not given (pass it
+    when sectioning many grasps of one mesh).
+    """
     frame = plane_frame(grasps.axis[k], grasps.plane_normal[k])
     origin = grasps.point[k]
-    loops = _loops(mesh, origin, frame)
+    loops, traced = _loops(mesh, origin, frame, edge_topology(mesh) if topology is None else topology)  # fmt: skip
+    sec = _section_on(mesh, contacts, k, loops, frame, origin)
+    if traced and not sec.usable:
+        # A loop as traced that is no valid contour gets shapely's repair, as every section
+        # of several loops does: the answer is then the one the union gives.
+        sec = _section_on(mesh, contacts, k, _outer_contours(loops or []), frame, origin)
+    return sec
+
+
+def _section_on(mesh: MeshObject, contacts: JawContacts, k: int, loops: list[Array] | None, frame: Array, origin: Array) -> ClosingSection:  # fmt: skip
+    """Grasp ``k``'s section, given its outer contours."""
     if loops is None:
         return _unusable("invalid contour", "GEOS could not form the union of the section's contours", [], frame, origin)  # fmt: skip
     if not loops:
