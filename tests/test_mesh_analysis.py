@@ -326,3 +326,14 @@ def test_a_traced_loop_that_is_no_valid_contour_gets_the_union_s_answer():
         ref = section._section_on(mesh, c, 0, loops, frame, g.point[0])
         assert (sec.reason, sec.corner1, sec.corner2) == (ref.reason, ref.corner1, ref.corner2)
         np.testing.assert_allclose(np.r_[sec.p1, sec.n1, sec.p2, sec.n2], np.r_[ref.p1, ref.n1, ref.p2, ref.n2], atol=1e-12)  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ["box", "sphere"])
+def test_antipodal_grasps_are_centred_between_their_two_contacts(name):
+    # Centred at (p + q) / 2, q where the line from the sampled point p leaves the body: on
+    # a convex mesh the jaws touch at p and q. The ray from just inside p must not count p's
+    # own face (trimesh reports it a hair behind the start, Embree at about 0).
+    mesh = load_mesh(name)
+    g = antipodal_grasps(mesh, 50, cone=0.5, seed=3)
+    c = jaw_contacts(mesh, g)
+    np.testing.assert_allclose(g.point, 0.5 * (c.p1 + c.p2), atol=1e-9 * mesh.scale)

@@ -137,8 +137,14 @@ def ray_backend(mesh: MeshObject) -> str:
     return "embree" if "embree" in name else "triangle"
 
 
-def _first_hits(tm: Any, origins: Array, dirs: Array) -> tuple[NDArray[np.intp], Array]:
-    """The nearest hit face and point of each ray (-1 / NaN on a miss)."""
+def _first_hits(tm: Any, origins: Array, dirs: Array, *, skip: float = 0.0) -> tuple[NDArray[np.intp], Array]:  # fmt: skip
+    """The nearest hit face and point of each ray farther than ``skip`` along it (-1 / NaN
+    on a miss).
+
+    ``skip`` is for rays that start on the surface: Embree's single-precision traversal
+    reports the face a ray starts a hair inside of at distance about 0, which trimesh's
+    double-precision engine never returns; hits that near are not the far side sought.
+    """
     m = len(origins)
     face = np.full(m, -1, dtype=np.intp)
     loc = np.full((m, 3), np.nan)
@@ -148,6 +154,9 @@ def _first_hits(tm: Any, origins: Array, dirs: Array) -> tuple[NDArray[np.intp],
     if len(ray) == 0:
         return face, loc
     dist = np.einsum("ij,ij->i", pts - origins[ray], dirs[ray])
+    if skip > 0.0:
+        far = dist > skip
+        tri, ray, pts, dist = tri[far], ray[far], pts[far], dist[far]
     order = np.lexsort((dist, ray))
     ray, tri, pts = ray[order], tri[order], pts[order]
     first = np.ones(len(ray), dtype=bool)

@@ -92,7 +92,7 @@ def antipodal_grasps(mesh: MeshObject, n: int, *, cone: float, seed: int = 0) ->
         v = _in_cone(inward, cone, rng)
         # Start a hair inside so the ray does not hit p's own face again.
         start = pts + 1e-7 * mesh.scale * v
-        f, q = _first_hits(tm, start, v)
+        f, q = _first_hits(tm, start, v, skip=1e-6 * mesh.scale)
         ok = f >= 0
         out.append((0.5 * (pts[ok] + q[ok]), v[ok]))
         have += int(ok.sum())
