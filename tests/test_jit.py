@@ -132,9 +132,18 @@ def corpus() -> None:
         from dualgrasp.mesh.analysis import grasp_geometry
         from dualgrasp.mesh.jaw import JawGrasps
         from dualgrasp.mesh.load import load_mesh
+        from dualgrasp.mesh import walk as _walk
+        from dualgrasp.mesh.walk import edge_topology, section_loops
 
         a = rng.normal(size=(4, 3))
-        grasp_geometry(load_mesh("box"), JawGrasps.build(np.zeros((4, 3)), a, np.cross(a, rng.normal(size=(4, 3)))))  # fmt: skip
+        box = load_mesh("box")
+        grasp_geometry(box, JawGrasps.build(np.zeros((4, 3)), a, np.cross(a, rng.normal(size=(4, 3)))))  # fmt: skip
+        section_loops(edge_topology(box), np.zeros(3), np.eye(3))  # one grasp's loops alone
+        # A "C" turned by 45 degrees: its arms' boxes overlap, and they are no neighbours
+        # (the gap test between segments).
+        c_shape = np.array([[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [4, 3], [4, 4], [0, 4.0]])
+        turn = np.array([[1.0, -1.0], [1.0, 1.0]]) / np.sqrt(2.0)
+        _walk._plain_loop(np.ascontiguousarray(c_shape @ turn.T), 8, 1e-9, 10**6)
 
 
 @pytest.fixture(scope="module")

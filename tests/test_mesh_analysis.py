@@ -9,7 +9,7 @@ import pytest
 
 trimesh = pytest.importorskip("trimesh")
 
-from dualgrasp.mesh import section  # noqa: E402
+from dualgrasp.mesh import section, walk  # noqa: E402
 from dualgrasp.mesh.analysis import decide, grasp_geometry  # noqa: E402
 from dualgrasp.mesh.causes import MESH_CAUSES  # noqa: E402
 from dualgrasp.mesh.jaw import JawGrasps, jaw_contacts  # noqa: E402
@@ -268,11 +268,11 @@ def test_traced_loops_bound_the_region_trimesh_sections_bound(name):
 
     mesh = {"l-prism": l_prism, "torus": lambda: from_trimesh(trimesh.creation.torus(1.0, 0.35), name="torus"), "two-lobes": _two_lobes}.get(name, lambda: load_mesh(name))()  # fmt: skip
     bodies = [from_trimesh(b, name="body") for b in mesh.mesh.split(only_watertight=False)]
-    topo = section.edge_topology(mesh)
+    topo = walk.edge_topology(mesh)
     assert topo is not None
     counts = []
     for origin, frame in _random_planes(mesh, 60, seed=5):
-        traced = section.section_loops(topo, origin, frame)
+        traced = walk.section_loops(topo, origin, frame)
         assert traced is not None  # random planes miss every vertex
         ref = [lp for b in bodies for lp in section._trimesh_loops(b, origin, frame)]
         # trimesh merges crossing points within its own 1e-8; the section's clean-up merges
@@ -285,7 +285,7 @@ def test_traced_loops_bound_the_region_trimesh_sections_bound(name):
         counts.append(len(traced))
     assert max(counts) >= (2 if name in ("torus", "two-lobes") else 1)
     far = mesh.mesh.bounds[1] + mesh.scale
-    assert section.section_loops(topo, far, section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))) == []  # fmt: skip
+    assert walk.section_loops(topo, far, section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))) == []  # fmt: skip
 
 
 def test_two_cubes_side_by_side_are_one_rectangle_in_section():
@@ -304,12 +304,12 @@ def test_open_meshes_and_planes_through_a_vertex_are_left_to_trimesh():
     box = load_mesh("box")
     open_box = box.mesh.copy()
     open_box.update_faces(np.arange(1, len(open_box.faces)))
-    assert section.edge_topology(from_trimesh(open_box, name="open")) is None
-    topo = section.edge_topology(box)
+    assert walk.edge_topology(from_trimesh(open_box, name="open")) is None
+    topo = walk.edge_topology(box)
     corner = box.mesh.vertices[0]
-    assert section.section_loops(topo, corner, section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))) is None  # fmt: skip
+    assert walk.section_loops(topo, corner, section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))) is None  # fmt: skip
     # The same plane a hair off the vertex is traced: one loop, the box's 2 x 1 rectangle.
-    loops = section.section_loops(topo, corner + [0, 0, 1e-9], section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0])))  # fmt: skip
+    loops = walk.section_loops(topo, corner + [0, 0, 1e-9], section.plane_frame(np.array([1.0, 0, 0]), np.array([0, 0, 1.0])))  # fmt: skip
     assert len(loops) == 1 and _region(loops).area == pytest.approx(2.0)
 
 
@@ -337,3 +337,64 @@ def test_antipodal_grasps_are_centred_between_their_two_contacts(name):
     g = antipodal_grasps(mesh, 50, cone=0.5, seed=3)
     c = jaw_contacts(mesh, g)
     np.testing.assert_allclose(g.point, 0.5 * (c.p1 + c.p2), atol=1e-9 * mesh.scale)
+
+
+def _certify(mesh, g):
+    c = jaw_contacts(mesh, g)
+    frames = section.plane_frame(g.axis, g.plane_normal)
+    rel = np.stack([c.p1 - g.point, c.p2 - g.point], axis=1)
+    q = np.einsum("mij,mcj->mci", frames[:, :2, :], rel)
+    n3 = np.einsum("mij,mcj->mci", frames[:, :2, :], np.stack([c.n1, c.n2], axis=1))
+    faces = np.where(c.hit[:, None], np.stack([c.face1, c.face2], axis=1), -1)
+    return c, walk.certified_sections(mesh, walk.edge_topology(mesh), g.point, frames, faces, q, n3)
+
+
+@pytest.mark.parametrize("name", ["box", "cylinder", "sphere", "l-prism", "torus"])
+def test_certified_sections_are_the_sections_closing_section_makes(name):
+    from dualgrasp.mesh.sampling import mixed_grasps
+    from dualgrasp.verify.mesh_checks import l_prism
+
+    mesh = {"l-prism": l_prism, "torus": lambda: from_trimesh(trimesh.creation.torus(1.0, 0.35), name="torus")}.get(name, lambda: load_mesh(name))()  # fmt: skip
+    g = mixed_grasps(mesh, 150, cone=0.7, seed=11)
+    c, (ok, pm) = _certify(mesh, g)
+    assert ok.mean() > 0.5  # most sections of these meshes are one plain loop
+    for k in np.flatnonzero(ok):
+        sec = section.closing_section(mesh, g, c, k)
+        assert sec.usable and not sec.corner1 and not sec.corner2
+        np.testing.assert_allclose(pm[k].ravel(), np.r_[sec.p1, sec.n1, sec.p2, sec.n2], rtol=0, atol=1e-12 * mesh.scale)  # fmt: skip
+    geom = grasp_geometry(mesh, g)
+    np.testing.assert_array_equal(geom.q1[ok], pm[ok, 0, :2])
+    assert len(geom.sections._made) == int((c.hit & ~ok).sum())  # the others made when read
+
+
+def test_sections_in_doubt_are_left_to_closing_section():
+    # Two loops in the plane (the cubes side by side), a contact on a corner of the box's
+    # section, and a plane through a vertex: none certified, each decided one by one.
+    cubes = from_trimesh(trimesh.util.concatenate([trimesh.creation.box(bounds=[[0, 0, 0], [1, 1, 1]]), trimesh.creation.box(bounds=[[1, 0, 0], [2, 1, 1]])]), name="cubes")  # fmt: skip
+    box = load_mesh("box")
+    corner_axis = np.array([2.0, 1.0, 0.0]) / np.sqrt(5.0)
+    cases = [
+        (cubes, JawGrasps.build([1.0, 0.5, 0.5], [1, 0, 0], [0, 0, 1])),
+        (box, JawGrasps.build([0, 0, 0], corner_axis, [0, 0, 1])),
+        (box, JawGrasps.build([0, 0, 0.3], [1, 0, 0], [0, 0, 1])),
+    ]
+    for mesh, g in cases:
+        c, (ok, _) = _certify(mesh, g)
+        assert not ok[0]
+        geom = grasp_geometry(mesh, g)
+        sec = section.closing_section(mesh, g, c, 0)
+        assert (bool(geom.usable[0]), geom.section_reasons()) == (sec.usable, [sec.reason])
+    assert grasp_geometry(*cases[0]).section_reasons() == [None]
+    assert grasp_geometry(*cases[1]).section_reasons() == ["contour faces away"]  # a corner hit
+
+
+def test_a_loop_is_plain_only_with_room_between_its_segments():
+    # The "C" (area 16 - 6 = 10) is plain; with its slot closed to 1e-11 the arms touch
+    # within the gap, and a loop with a step shorter than the tolerance is in doubt too.
+    c_shape = np.array([[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [4, 3], [4, 4], [0, 4.0]])
+    assert walk._plain_loop(c_shape, 8, 1e-6, 10**6) == pytest.approx(10.0)
+    slot = c_shape.copy()
+    slot[[4, 5], 1] = 1.0 + 1e-11
+    assert math.isnan(walk._plain_loop(slot, 8, 1e-6, 10**6))
+    assert walk._plain_loop(c_shape, 8, 0.99, 10**6) == pytest.approx(10.0)
+    assert math.isnan(walk._plain_loop(c_shape, 8, 1.0, 10**6))  # its shortest step is 1

@@ -219,15 +219,15 @@ def _per_grasp(geom: Any, d: Any) -> list[dict[str, Any]]:
     from dualgrasp.mesh.causes import MESH_CAUSES
 
     out = []
+    reasons = geom.section_reasons()
     for k in range(len(geom)):
-        s = geom.sections[k]
         out.append({
             "grasp": k,
             "p1": geom.contacts.p1[k].tolist(), "p2": geom.contacts.p2[k].tolist(),
             "verdicts": {m: int(v[k]) for m, v in d.verdicts.items()},
             "margin_3d_rad": float(d.margin3d[k]), "margin_planar_rad": float(d.planar_margin[k]),
             "gsi": float(d.gsi[k]),
-            "section": None if s is None else (s.reason or "ok"),
+            "section": None if reasons[k] == "missed" else (reasons[k] or "ok"),
             "cause": MESH_CAUSES[d.cause[k]] if d.cause[k] >= 0 else None,
         })  # fmt: skip
     return out

@@ -34,8 +34,9 @@ the same tilt out of the closing plane (the slice then sees a perfect grasp), at
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,9 +50,11 @@ from . import oracles3d
 from .causes import MESH_CAUSES, classify, planar_vs_3d
 from .jaw import JawContacts, JawGrasps, jaw_contacts
 from .load import MeshObject
-from .section import ClosingSection, closing_section, edge_topology
+from .section import ClosingSection, closing_section, plane_frame
+from .walk import EdgeTopology, certified_sections, edge_topology
 
 __all__ = [
+    "Sections",
     "GraspGeometry",
     "AngleDecision",
     "grasp_geometry",
@@ -77,6 +80,38 @@ HARD_SENTENCE = (
 )
 
 
+class Sections(Sequence[ClosingSection | None]):
+    """The closing-plane sections of M grasps, each made when first read.
+
+    None where the jaws miss. The sections :func:`grasp_geometry` certified from the walk
+    (:func:`dualgrasp.mesh.walk.certified_sections`) are made only when read (a figure, a
+    grasp's detail): the analysis needs only their contacts and normals.
+    """
+
+    def __init__(self, mesh: MeshObject, grasps: JawGrasps, contacts: JawContacts, topology: EdgeTopology | None) -> None:  # fmt: skip
+        self._args = (mesh, grasps, contacts)
+        self._topology = topology
+        self._made: dict[int, ClosingSection] = {}
+
+    def __len__(self) -> int:
+        return len(self._args[1])
+
+    @overload
+    def __getitem__(self, k: int) -> ClosingSection | None: ...
+    @overload
+    def __getitem__(self, k: slice) -> list[ClosingSection | None]: ...
+    def __getitem__(self, k: int | slice) -> ClosingSection | None | list[ClosingSection | None]:
+        if isinstance(k, slice):
+            return [self[i] for i in range(len(self))[k]]
+        i = range(len(self))[k]  # IndexError past the end, as a list's
+        mesh, grasps, contacts = self._args
+        if not contacts.hit[i]:
+            return None
+        if i not in self._made:
+            self._made[i] = closing_section(mesh, grasps, contacts, i, topology=self._topology)
+        return self._made[i]
+
+
 @dataclass(frozen=True, eq=False)
 class GraspGeometry:
     """The friction-independent part: contacts, sections, planar contacts (M grasps)."""
@@ -84,7 +119,7 @@ class GraspGeometry:
     mesh: MeshObject
     grasps: JawGrasps
     contacts: JawContacts
-    sections: list[ClosingSection]
+    sections: Sequence[ClosingSection | None]
     usable: NDArray[np.bool_]
     q1: Array  # planar contacts on the section (M, 2), NaN where unusable
     m1: Array  # the section's inward normals (M, 2); the projected 3-D ones with vertex normals
@@ -98,6 +133,20 @@ class GraspGeometry:
     def __len__(self) -> int:
         return len(self.grasps)
 
+    def section_reasons(self) -> list[str | None]:
+        """Per grasp: None where the section is usable, ``"missed"`` where the jaws miss,
+        else why it is unusable (:data:`dualgrasp.mesh.section.SECTION_REASONS`)."""
+        out: list[str | None] = []
+        for k in range(len(self)):
+            if not self.contacts.hit[k]:
+                out.append("missed")
+            elif self.usable[k]:
+                out.append(None)
+            else:
+                sec = self.sections[k]
+                out.append(None if sec is None else sec.reason)
+        return out
+
 
 def _project(n: Array, frames: Array) -> tuple[Array, NDArray[np.bool_]]:
     v = np.einsum("mij,mj->mi", frames[:, :2, :], n)
@@ -108,23 +157,36 @@ def _project(n: Array, frames: Array) -> tuple[Array, NDArray[np.bool_]]:
 
 
 def grasp_geometry(mesh: MeshObject, grasps: JawGrasps, *, normals: str = "face") -> GraspGeometry:
-    """Contacts and closing-plane sections of every grasp (see the module docs)."""
+    """Contacts and closing-plane sections of every grasp (see the module docs).
+
+    The sections the walk certifies (one plain loop: :mod:`dualgrasp.mesh.walk`) are taken
+    from it, all grasps at once; the others one by one through
+    :func:`dualgrasp.mesh.section.closing_section` (several loops, a loop in doubt, an open
+    mesh), which gives the certified ones the same answer.
+    """
     c = jaw_contacts(mesh, grasps, normals=normals)
     m = len(grasps)
     topo = edge_topology(mesh)  # once per mesh: every grasp's section walks it
-    secs = [
-        closing_section(mesh, grasps, c, k, topology=topo) if c.hit[k] else None for k in range(m)
-    ]
-    usable = np.array([s is not None and s.usable for s in secs], dtype=bool)
+    frames = plane_frame(grasps.axis, grasps.plane_normal)
+    frames[~c.hit] = np.nan
     nan = np.full((m, 2), np.nan)
     q1, m1, q2, m2 = nan.copy(), nan.copy(), nan.copy(), nan.copy()
+    usable = np.zeros(m, dtype=bool)
     corner = np.zeros(m, dtype=bool)
-    frames = np.full((m, 3, 3), np.nan)
-    for k, s in enumerate(secs):
-        if s is None:
-            continue
-        frames[k] = s.frame
+    if topo is not None:
+        rel = np.stack([c.p1 - grasps.point, c.p2 - grasps.point], axis=1)
+        q = np.einsum("mij,mcj->mci", frames[:, :2, :], rel)
+        n3 = np.einsum("mij,mcj->mci", frames[:, :2, :], np.stack([c.n1, c.n2], axis=1))
+        faces = np.where(c.hit[:, None], np.stack([c.face1, c.face2], axis=1), -1)
+        usable, pm = certified_sections(mesh, topo, grasps.point, frames, faces, q, n3)
+        q1[usable], m1[usable] = pm[usable, 0, :2], pm[usable, 0, 2:]
+        q2[usable], m2[usable] = pm[usable, 1, :2], pm[usable, 1, 2:]
+    secs = Sections(mesh, grasps, c, topo)
+    for k in np.flatnonzero(c.hit & ~usable):
+        s = secs[int(k)]
+        assert s is not None
         if s.usable:
+            usable[k] = True
             q1[k], m1[k], q2[k], m2[k] = s.p1, s.n1, s.p2, s.n2
             corner[k] = s.corner1 or s.corner2
     proj1, bad1 = _project(c.n1, frames)
@@ -135,8 +197,7 @@ def grasp_geometry(mesh: MeshObject, grasps: JawGrasps, *, normals: str = "face"
         m1 = np.where(usable[:, None], proj1, np.nan)
         m2 = np.where(usable[:, None], proj2, np.nan)
         corner[:] = False
-    sections = [s for s in secs]  # None for missed grasps
-    return GraspGeometry(mesh, grasps, c, sections, usable, q1, m1, q2, m2, proj1, proj2, corner, c.hit & (bad1 | bad2))  # type: ignore[arg-type]  # fmt: skip
+    return GraspGeometry(mesh, grasps, c, secs, usable, q1, m1, q2, m2, proj1, proj2, corner, c.hit & (bad1 | bad2))  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)

@@ -207,13 +207,7 @@ def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identit
         status="ok",
         mesh=mesh.info(),
         summary=r.summary(),
-        section_reasons=dict(
-            Counter(
-                "missed" if s is None else s.reason
-                for s in geom.sections
-                if s is None or not s.usable
-            )
-        ),  # fmt: skip
+        section_reasons=dict(Counter(r for r in geom.section_reasons() if r is not None)),
         grasps=g.to_dict()["grasps"],
         verdicts={k: v.tolist() for k, v in r.verdicts.items()},
         cause=r.cause.tolist(),

@@ -31,22 +31,19 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp._jit import kernel
 from dualgrasp.config import MESH_ON_CONTOUR_RTOL
 from dualgrasp.errors import ShapeError
 from dualgrasp.geometry.shapes import Shape, polygon
 
 from .jaw import JawContacts, JawGrasps
 from .load import MeshObject
+from .walk import EdgeTopology, edge_topology, section_loops
 
 __all__ = [
     "ClosingSection",
     "closing_section",
     "plane_frame",
     "SECTION_REASONS",
-    "EdgeTopology",
-    "edge_topology",
-    "section_loops",
 ]
 
 Array = NDArray[np.float64]
@@ -106,118 +103,10 @@ class ClosingSection:
 
 
 def plane_frame(axis: Array, plane_normal: Array) -> Array:
-    """Rows ``e1 = axis``, ``e2 = plane_normal x axis``, ``plane_normal`` (right-handed)."""
+    """Rows ``e1 = axis``, ``e2 = plane_normal x axis``, ``plane_normal`` (right-handed);
+    of one grasp (``(3,)`` vectors, a ``(3, 3)`` frame) or of many (``(M, 3)``, ``(M, 3, 3)``)."""
     e2 = np.cross(plane_normal, axis)
-    return np.stack([axis, e2 / np.linalg.norm(e2), plane_normal])
-
-
-#: Why :func:`section_loops` left a plane to trimesh (its ``info[1]``).
-_TRACED, _ON_VERTEX, _OPEN = 0, 1, 2
-
-
-@dataclass(frozen=True, eq=False)
-class EdgeTopology:
-    """Across which edge each face meets which: ``nbr[f, e]`` is the face on the other side
-    of face ``f``'s edge ``e`` (from vertex ``e`` to vertex ``e + 1``), ``nbr_e[f, e]`` that
-    edge's index in the neighbour. Only for meshes whose every edge has exactly two faces."""
-
-    vertices: Array
-    faces: NDArray[np.intp]
-    nbr: NDArray[np.intp]
-    nbr_e: NDArray[np.intp]
-
-
-def edge_topology(mesh: MeshObject) -> EdgeTopology | None:
-    """The face adjacency :func:`section_loops` walks, or None when an edge does not have
-    exactly two faces (an open or non-manifold mesh: its sections are left to trimesh)."""
-    F = np.asarray(mesh.mesh.faces, dtype=np.intp)
-    V = np.ascontiguousarray(mesh.mesh.vertices, dtype=float)
-    a, b = F.reshape(-1), np.roll(F, -1, axis=1).reshape(-1)
-    key = np.minimum(a, b).astype(np.int64) * len(V) + np.maximum(a, b)
-    order = np.argsort(key, kind="stable")
-    k = key[order]
-    if len(k) % 2 or not (np.all(k[0::2] == k[1::2]) and np.all(k[1:-1:2] != k[2::2])):
-        return None
-    slot = np.empty(len(k), dtype=np.intp)
-    slot[order[0::2]], slot[order[1::2]] = order[1::2], order[0::2]
-    return EdgeTopology(V, F, (slot // 3).reshape(F.shape), (slot % 3).reshape(F.shape))
-
-
-@kernel
-def _crossing_xy(V, d, u, w, origin, e1, e2, out, at):
-    # The plane meets edge (u, w) at one point, computed from its lower vertex index so
-    # that the two faces of the edge agree on it to the bit.
-    a, b = min(u, w), max(u, w)
-    t = d[a] / (d[a] - d[b])
-    for r in range(2):
-        axis = e1 if r == 0 else e2
-        acc = 0.0
-        for j in range(3):
-            acc += (V[a, j] + t * (V[b, j] - V[a, j]) - origin[j]) * axis[j]
-        out[at, r] = acc
-
-
-@kernel
-def _section_loops_kernel(V, F, nbr, nbr_e, origin, frame, xy, start, info):
-    nf, nv = F.shape[0], V.shape[0]
-    d = np.empty(nv)
-    for v in range(nv):
-        d[v] = (V[v, 0] - origin[0]) * frame[2, 0] + (V[v, 1] - origin[1]) * frame[2, 1] + (V[v, 2] - origin[2]) * frame[2, 2]  # fmt: skip
-    seen = np.zeros(nf, dtype=np.bool_)
-    loops, pts = 0, 0
-    info[1] = 0
-    for f0 in range(nf):
-        lo = min(d[F[f0, 0]], min(d[F[f0, 1]], d[F[f0, 2]]))
-        hi = max(d[F[f0, 0]], max(d[F[f0, 1]], d[F[f0, 2]]))
-        if seen[f0] or lo > 0.0 or hi < 0.0:
-            continue
-        if lo == 0.0 or hi == 0.0 or d[F[f0, 0]] == 0.0 or d[F[f0, 1]] == 0.0 or d[F[f0, 2]] == 0.0:  # fmt: skip
-            info[1] = 1  # the plane passes through a vertex: trimesh's rules decide
-            return
-        entry = -1
-        for e in range(3):
-            if (d[F[f0, e]] < 0.0) != (d[F[f0, (e + 1) % 3]] < 0.0):
-                entry = e
-                break
-        start[loops] = pts
-        f = f0
-        while True:
-            seen[f] = True
-            _crossing_xy(V, d, F[f, entry], F[f, (entry + 1) % 3], origin, frame[0], frame[1], xy, pts)  # fmt: skip
-            pts += 1
-            leave = -1
-            for e in range(3):
-                if e != entry and (d[F[f, e]] < 0.0) != (d[F[f, (e + 1) % 3]] < 0.0):
-                    leave = e
-            g = nbr[f, leave]
-            if g == f0:
-                break
-            if g < 0 or seen[g]:
-                info[1] = 2
-                return
-            entry = nbr_e[f, leave]
-            f = g
-        loops += 1
-    start[loops] = pts
-    info[0] = loops
-
-
-def section_loops(topo: EdgeTopology, origin: Array, frame: Array) -> list[Array] | None:
-    """The closed loops in which the plane (``frame[2]`` through ``origin``) cuts the mesh,
-    in the plane's coordinates, each closed (last point = first); None when the plane
-    passes through a vertex (trimesh's section then decides, with its rules for that case).
-
-    One walk across the faces the plane crosses, through the edge each leaves by: the loops
-    of trimesh's ``section`` up to their first point and direction.
-    """
-    nf = len(topo.faces)
-    xy = np.empty((nf, 2))
-    start = np.empty(nf + 1, dtype=np.intp)
-    info = np.zeros(2, dtype=np.intp)
-    _section_loops_kernel(topo.vertices, topo.faces, topo.nbr, topo.nbr_e, np.ascontiguousarray(origin, dtype=float), np.ascontiguousarray(frame, dtype=float), xy, start, info)  # fmt: skip
-    if info[1] != _TRACED:
-        return None
-    return [np.vstack([xy[start[i] : start[i + 1]], xy[start[i] : start[i] + 1]]) for i in range(info[0])]  # fmt: skip
+    return np.stack([axis, e2 / np.linalg.norm(e2, axis=-1, keepdims=True), plane_normal], axis=-2)
 
 
 def _loops(mesh: MeshObject, origin: Array, frame: Array, topo: EdgeTopology | None) -> tuple[list[Array] | None, bool]:  # fmt: skip

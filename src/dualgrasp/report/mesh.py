@@ -65,9 +65,9 @@ def best_grasps(d: AngleDecision) -> dict[str, int]:
 def object_summary(geom: GraspGeometry, decisions: Sequence[AngleDecision]) -> dict[str, Any]:
     """The numbers of one object's report."""
     reasons: dict[str, int] = {}
-    for s in geom.sections:
-        if s is not None and not s.usable:
-            reasons[str(s.reason)] = reasons.get(str(s.reason), 0) + 1
+    for r in geom.section_reasons():
+        if r is not None and r != "missed":
+            reasons[r] = reasons.get(r, 0) + 1
     return {
         "mesh": geom.mesh.info(),
         "grasps": len(geom),
