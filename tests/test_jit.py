@@ -129,10 +129,10 @@ def corpus() -> None:
         segments_intersect(pts[:, 0:2], pts[:, 2:4], pts[:, 4:6], pts[:, 6:8])
     shapes.polygon(np.array([[0, 0], [2, 0], [2, 2], [1, 0.5], [0, 2.0]]), name="notch")
     if importlib.util.find_spec("trimesh") is not None:  # the mesh extra: the traced sections
+        from dualgrasp.mesh import walk as _walk
         from dualgrasp.mesh.analysis import grasp_geometry
         from dualgrasp.mesh.jaw import JawGrasps
         from dualgrasp.mesh.load import load_mesh
-        from dualgrasp.mesh import walk as _walk
         from dualgrasp.mesh.walk import edge_topology, section_loops
 
         a = rng.normal(size=(4, 3))
