@@ -479,3 +479,30 @@ def test_moved_names_and_the_old_solver_argument_still_work_with_a_warning():
     assert np.array_equal(a.methods["socp_cvxpy"].verdict, c.methods["socp_cvxpy"].verdict)
     with pytest.raises(AttributeError):
         g.no_such_name  # noqa: B018
+
+
+def test_a_batch_of_one_size_is_built_as_grasp_by_grasp_to_the_bit(monkeypatch):
+    # The all-at-once checks and normalisation of GraspBatch.from_lists against its loop
+    # (forced by declining the batch as one array): the same arrays, bit for bit, and the
+    # same notes; a bad grasp is named the same way by both.
+    from dualgrasp.grasps import model
+
+    rng = np.random.default_rng(31)
+    cases = []
+    for d, n, contact in ((2, 2, "hard"), (3, 3, "soft"), (3, 4, "frictionless")):
+        p = rng.normal(size=(40, n, d))
+        nr = rng.normal(size=(40, n, d)) * np.where(rng.random((40, 1, 1)) < 0.5, 1.0, 1e-3)
+        nr[::3] /= np.linalg.norm(nr[::3], axis=2, keepdims=True)  # some unit already
+        cases.append((p, nr, contact))
+    for p, nr, contact in cases:
+        fast = GraspBatch.from_lists(p, nr, mu=0.4, contact=contact)
+        with monkeypatch.context() as m:
+            m.setattr(model, "_same_shape", lambda *a: None)
+            slow = GraspBatch.from_lists(p, nr, mu=0.4, contact=contact)
+        for f in ("points", "normals", "offsets", "rho", "gamma", "center"):
+            assert np.array_equal(getattr(fast, f), getattr(slow, f)), f
+        assert fast.notes == slow.notes and len(fast.notes) > 0
+    p, nr, _ = cases[1]
+    nr[7, 1] = 0.0
+    with pytest.raises(ContactError, match="grasp 7 normals: contact 1 is a zero normal"):
+        GraspBatch.from_lists(p, nr, mu=0.4)

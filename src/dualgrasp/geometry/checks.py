@@ -39,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from dualgrasp.config import UNIT_NORMAL_TOL
 from dualgrasp.errors import ContactError
 
-__all__ = ["finite", "unit_normals", "normalised"]
+__all__ = ["finite", "unit_normals", "normalised", "normalised_rows"]
 
 FloatArray = NDArray[np.float64]
 
@@ -116,10 +116,16 @@ def normalised(name: str, value: ArrayLike, *, row: str = "row") -> tuple[FloatA
     ContactError
         A non-finite number or a zero normal.
     """
+    n, changed = normalised_rows(name, value, row=row)
+    return n, bool(changed.any())
+
+
+def normalised_rows(name: str, value: ArrayLike, *, row: str = "row") -> tuple[FloatArray, NDArray[np.bool_]]:  # fmt: skip
+    """:func:`normalised`, with ``changed`` for each row (along the last axis)."""
     a = finite(name, value, row=row)
     n = _rows(a)
     peak = _zero(name, n, row)
     n = n / peak[:, None]
     scaled = np.sqrt((n * n).sum(axis=1))
-    changed = bool(n.size) and bool(np.abs(scaled * peak - 1.0).max() > UNIT_NORMAL_TOL)
-    return (n / scaled[:, None]).reshape(a.shape), changed
+    changed = np.abs(scaled * peak - 1.0) > UNIT_NORMAL_TOL
+    return (n / scaled[:, None]).reshape(a.shape), changed.reshape(a.shape[:-1])

@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp.config import GRASP_CONTACTS, GRASP_MAX_MU, GRASP_SOFT_GAMMA_REL, MAX_COORDINATE
 from dualgrasp.errors import ContactError, InputError
-from dualgrasp.geometry.checks import finite, normalised
+from dualgrasp.geometry.checks import finite, normalised, normalised_rows
 
 __all__ = ["GraspBatch", "RHO_RULE"]
 
@@ -116,7 +116,17 @@ class GraspBatch:
         nrm: list[FloatArray] = []
         notes: list[str] = []
         dim: int | None = None
-        for g in range(num):
+        same = _same_shape(points, normals)
+        if same is not None:
+            # Grasps of one size whose points pass every check: the checks and the
+            # normalisation of the loop below on all of them at once (the same rows, so the
+            # same bits); any failure goes through the loop, which names the grasp.
+            P3, N3 = same
+            N3, changed = normalised_rows("normals", N3, row="contact")
+            dim = P3.shape[2]
+            pts, nrm = list(P3), list(N3)
+            notes = [f"grasp {label[g]}: non-unit normals normalised" for g in np.flatnonzero(changed.any(axis=1))]  # fmt: skip
+        for g in range(num if same is None else 0):
             p = np.asarray(points[g], dtype=float)
             n = np.asarray(normals[g], dtype=float)
             where = f"grasp {label[g]}"
@@ -270,6 +280,24 @@ class GraspBatch:
 
     def __repr__(self) -> str:
         return f"GraspBatch({self.count} grasps, {self.dim}-D, {self.contact}, n in {sorted(self.groups())})"
+
+
+def _same_shape(points: Sequence[ArrayLike], normals: Sequence[ArrayLike]) -> tuple[FloatArray, FloatArray] | None:  # fmt: skip
+    """Points and normals as (B, n, d) arrays when every grasp has n >= 2 contacts of one
+    dimension d in {2, 3}, finite, within MAX_COORDINATE, with finite non-zero normals;
+    else None (the per-grasp checks then say what is wrong, and where)."""
+    try:
+        P = np.asarray(points, dtype=float)
+        N = np.asarray(normals, dtype=float)
+    except (ValueError, TypeError):  # ragged: grasps of several sizes
+        return None
+    if P.ndim != 3 or N.shape != P.shape or P.shape[0] == 0 or P.shape[1] < 2 or P.shape[2] not in (2, 3):  # fmt: skip
+        return None
+    if not (np.isfinite(P).all() and np.isfinite(N).all()) or np.abs(P).max() > MAX_COORDINATE:
+        return None
+    if not (np.abs(N).max(axis=2) > 0).all():
+        return None
+    return P, N
 
 
 def _per_grasp(value: ArrayLike | None, num: int, name: str, default: FloatArray) -> tuple[FloatArray, NDArray[np.bool_]]:  # fmt: skip
