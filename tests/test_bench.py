@@ -69,6 +69,10 @@ def test_bench_quick_json_has_every_key(cli):
     mesh = d["meshes"]
     assert mesh["objects"] == ["box"] and mesh["grasps"] == 20 and len(mesh["angles"]) == 2
     assert mesh["grasps_per_second"]["end_to_end"] > 0
+    # The plain slice pipeline decides the box's grasps as the planar closed form does.
+    agree = mesh["plain_agreement"]
+    assert agree["compared"] >= 30 and agree["same"] == agree["compared"]
+    assert mesh["analysis_over_plain"] > 0 and {"mesh_end_to_end", "mesh_analysis_over_plain"} <= set(d["goals"])  # fmt: skip
     # Section startup (issue 25): whole-process figures, each judged against its goal.
     st = d["startup"]
     assert set(st["seconds"]) == {"interpreter", "help", "gsi_warm", "gsi_cold"}

@@ -89,6 +89,10 @@ RATIO_GOALS: dict[str, float] = {
     "dual/baseline": 1.3,
     "dual/baseline@random": 1.2,
 }
+#: Issue 31's mesh goals (section ``meshes``): grasps sampled and analysed per second end to
+#: end (all three analyses at two friction values), and the analysis against the plain
+#: slice pipeline on the same grasps (:func:`dualgrasp.mesh.bench.plain_slices`).
+MESH_GOALS: dict[str, float] = {"end_to_end": 3000.0, "analysis_over_plain": 10.0}
 #: Issue 19's goal: bytes a cross-check of two methods keeps per pair (at most).
 MEMORY_GOAL = 16.0
 #: The keys of ``pairs_per_s``.
@@ -311,7 +315,7 @@ def run_bench(
         ratios=ratios,
         audit_shapes_per_s=audit_rate,
         extra_pairs_per_s=extra,
-        goals=_goals(rate, extra, ratios, memory, startup),
+        goals=_goals(rate, extra, ratios, memory, startup, meshes),
         machine=machine,
         config=cfg,
         cluster_start_s=starts,
@@ -411,8 +415,12 @@ def _ratios(rate: dict[str, float], extra: dict[str, float]) -> dict[str, float]
     return out
 
 
-def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, float], memory: dict[str, float], startup: dict[str, Any]) -> dict[str, dict[str, Any]]:  # fmt: skip
+def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, float], memory: dict[str, float], startup: dict[str, Any], meshes: dict[str, Any]) -> dict[str, dict[str, Any]]:  # fmt: skip
     goals = {}
+    if meshes:
+        measured = {"end_to_end": meshes["grasps_per_second"]["end_to_end"], "analysis_over_plain": meshes["analysis_over_plain"]}  # fmt: skip
+        for name, goal in MESH_GOALS.items():
+            goals[f"mesh_{name}"] = {"goal": goal, "measured": measured[name], "met": bool(measured[name] >= goal)}  # fmt: skip
     for name, goal in GOALS.items():
         value = rate.get(name, extra.get(name))
         goals[name] = {"goal": goal, "measured": value, "met": bool(value is not None and value >= goal)}  # fmt: skip

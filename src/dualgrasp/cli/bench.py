@@ -138,3 +138,9 @@ def _print_sections(r: Any) -> None:
         print(f"mesh grasps/s ({m['grasps']} grasps on {', '.join(m['objects'])}, {len(m['angles'])} angles, rays: {m['ray_backend']}):")  # fmt: skip
         print(f"  end to end (sample, sections, 3 analyses at every angle) {gps['end_to_end']:>10,.0f}")  # fmt: skip
         print(f"  decide, per angle {gps['decide_per_angle']:>10,.0f}   geometry {gps['geometry']:>10,.0f}   sample {gps['sample']:>10,.0f}")  # fmt: skip
+        for key, label in (("end_to_end", "end to end"), ("analysis_over_plain", "analysis / plain slice pipeline")):  # fmt: skip
+            g = r.goals.get(f"mesh_{key}")
+            if g is not None:
+                print(f"  goal, {label}: {g['measured']:,.1f} against >= {g['goal']:,.0f}: {'met' if g['met'] else 'NOT met'}")  # fmt: skip
+        a = m["plain_agreement"]
+        print(f"  plain slice pipeline {gps['plain']:>10,.0f} grasps/s; its verdicts equal the planar closed form's on {a['same']:,} of {a['compared']:,}")  # fmt: skip

@@ -9,8 +9,9 @@ users: ``python -c "from dualgrasp.mesh.bench import mesh_throughput; print(mesh
 Examples
 --------
 >>> r = mesh_throughput(("box",), grasps=10, half_angles=(20.0,))
->>> sorted(r) == ['angles', 'grasps', 'grasps_per_second', 'objects', 'ray_backend', 'seconds']
-True
+>>> sorted(r)  # doctest: +NORMALIZE_WHITESPACE
+['analysis_over_plain', 'angles', 'grasps', 'grasps_per_second', 'objects',
+ 'plain_agreement', 'ray_backend', 'seconds']
 """
 
 from __future__ import annotations
@@ -20,9 +21,14 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from dualgrasp.config import MESH_SAMPLING_MU
 
-__all__ = ["mesh_throughput"]
+__all__ = ["mesh_throughput", "plain_slices"]
+
+Array = NDArray[np.float64]
 
 
 def mesh_throughput(
@@ -46,8 +52,8 @@ def mesh_throughput(
     from .load import load_mesh
     from .sampling import mixed_grasps
 
-    t = dict.fromkeys(("load", "sample", "geometry", "decide"), 0.0)
-    n = 0
+    t = dict.fromkeys(("load", "sample", "geometry", "decide", "plain"), 0.0)
+    n = same = compared = 0
     backend = ""
     for obj in objects:
         s = time.perf_counter()
@@ -61,12 +67,18 @@ def mesh_throughput(
         geom = grasp_geometry(mesh, g)
         t["geometry"] += time.perf_counter() - s
         s = time.perf_counter()
-        for deg in half_angles:
-            decide(geom, deg)
+        planar = np.array([decide(geom, deg).verdicts["closed_form_2d"] for deg in half_angles])
         t["decide"] += time.perf_counter() - s
+        s = time.perf_counter()
+        plain = plain_slices(mesh, g, half_angles)
+        t["plain"] += time.perf_counter() - s
+        both = (plain >= 0) & (planar >= 0)
+        same += int((plain == planar)[both].sum())
+        compared += int(both.sum())
         n += len(g)
     work = t["sample"] + t["geometry"] + t["decide"]
-    t["total"] = work + t["load"]
+    analysed = t["geometry"] + t["decide"]
+    t["total"] = work + t["load"] + t["plain"]
     return {
         "objects": list(objects),
         "grasps": n,
@@ -78,5 +90,51 @@ def mesh_throughput(
             "sample": n / t["sample"] if t["sample"] else math.inf,
             "geometry": n / t["geometry"] if t["geometry"] else math.inf,
             "decide_per_angle": n * len(half_angles) / t["decide"] if t["decide"] else math.inf,
+            "plain": n / t["plain"] if t["plain"] else math.inf,
         },
+        # The same grasps analysed (contacts, sections, every angle): the package's three
+        # analyses against the plain slice pipeline's one.
+        "analysis_over_plain": t["plain"] / analysed if analysed else math.inf,
+        # The planar closed form's verdicts against the plain pipeline's, where both decide.
+        "plain_agreement": {"compared": compared, "same": same},
     }
+
+
+def plain_slices(mesh: Any, grasps: Any, half_angles: Sequence[float]) -> Array:
+    """The plainest slice pipeline, the bench's baseline: trimesh's first ray hits for the
+    contacts, trimesh's section of the closing plane per grasp, the in-plane normal of the
+    section segment nearest each contact (turned to the hit face's side), and the squeeze
+    test at each angle. Returns the verdicts (angles, M), 1 closure, 0 not, -1 no section.
+    """
+    tm = mesh.mesh
+    reach = 2.0 * mesh.scale + np.linalg.norm(grasps.point - tm.bounds.mean(axis=0), axis=1)
+    ends = []
+    for sign in (-1.0, 1.0):
+        origins = grasps.point + sign * reach[:, None] * grasps.axis
+        loc, ray, tri = tm.ray.intersects_location(origins, -sign * grasps.axis, multiple_hits=False)  # fmt: skip
+        p = np.full((len(grasps), 3), np.nan)
+        f = np.full(len(grasps), -1)
+        p[ray], f[ray] = loc, tri
+        ends.append((p, f))
+    out = np.full((len(half_angles), len(grasps)), -1, dtype=np.int8)
+    for k in range(len(grasps)):
+        (p1, f1), (p2, f2) = (ends[0][0][k], ends[0][1][k]), (ends[1][0][k], ends[1][1][k])
+        if f1 < 0 or f2 < 0:
+            continue
+        sec = tm.section(plane_normal=grasps.plane_normal[k], plane_origin=grasps.point[k])
+        if sec is None:
+            continue
+        seg = np.concatenate([np.stack([d[:-1], d[1:]], axis=1) for d in sec.discrete if len(d) > 1])  # fmt: skip
+        normals = []
+        for p, f in ((p1, f1), (p2, f2)):
+            a, b = seg[:, 0], seg[:, 1]
+            u = np.clip(np.einsum("ij,ij->i", p - a, b - a) / np.maximum(np.einsum("ij,ij->i", b - a, b - a), 1e-300), 0, 1)  # fmt: skip
+            j = int(np.argmin(np.linalg.norm(a + u[:, None] * (b - a) - p, axis=1)))
+            nrm = np.cross(grasps.plane_normal[k], b[j] - a[j])
+            nrm /= np.linalg.norm(nrm)
+            normals.append(nrm if nrm @ tm.face_normals[f] < 0 else -nrm)  # inward
+        d = (p2 - p1) / np.linalg.norm(p2 - p1)
+        worst = max(math.acos(min(1.0, float(d @ normals[0]))), math.acos(min(1.0, float(-d @ normals[1]))))  # fmt: skip
+        for i, deg in enumerate(half_angles):
+            out[i, k] = 1 if worst < math.radians(deg) else 0
+    return out
