@@ -172,11 +172,10 @@ def _canonical(loop: Array) -> Array:
     """A closed loop, counter-clockwise, starting at its lexicographically least vertex."""
     v = loop[:-1] if len(loop) > 1 and np.array_equal(loop[0], loop[-1]) else loop
     x, y = v[:, 0], v[:, 1]
-    if np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) < 0:
+    if x[:-1] @ y[1:] - x[1:] @ y[:-1] + x[-1] * y[0] - x[0] * y[-1] < 0:
         v = v[::-1]
     k = int(np.lexsort((v[:, 1], v[:, 0]))[0])
-    v = np.roll(v, -k, axis=0)
-    return np.vstack([v, v[:1]])
+    return np.concatenate([v[k:], v[: k + 1]])
 
 
 def _distance_to_loop(q: Array, loop: Array) -> tuple[float, int, float]:
@@ -188,6 +187,20 @@ def _distance_to_loop(q: Array, loop: Array) -> tuple[float, int, float]:
     d = np.linalg.norm(a + t[:, None] * ab - q, axis=1)
     k = int(np.argmin(d))
     return float(d[k]), k, float(t[k])
+
+
+def _distance_to_loops(q: Array, loops: list[Array]) -> Array:
+    """Distance from q to each closed polyline (:func:`_distance_to_loop` on all at once)."""
+    if len(loops) == 1:
+        return np.array([_distance_to_loop(q, loops[0])[0]])
+    a = np.concatenate([lp[:-1] for lp in loops])
+    b = np.concatenate([lp[1:] for lp in loops])
+    ab = b - a
+    L2 = np.einsum("ij,ij->i", ab, ab)
+    t = np.clip(np.einsum("ij,ij->i", q - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
+    d = np.linalg.norm(a + t[:, None] * ab - q, axis=1)
+    starts = np.cumsum([0] + [len(lp) - 1 for lp in loops[:-1]])
+    return np.minimum.reduceat(d, starts)
 
 
 def _clean(loop: Array, tol: float) -> Array:
@@ -262,7 +275,7 @@ def _section_on(mesh: MeshObject, contacts: JawContacts, k: int, loops: list[Arr
     q = [(frame @ (p - origin))[:2] for p in (contacts.p1[k], contacts.p2[k])]
     which = []
     for j, qj in enumerate(q):
-        dists = [_distance_to_loop(qj, lp)[0] for lp in loops]
+        dists = _distance_to_loops(qj, loops)
         i = int(np.argmin(dists))
         if dists[i] > tol:
             return _unusable("contact off the section", f"contact {j + 1} is {dists[i]:.3g} from every contour", loops, frame, origin)  # fmt: skip
