@@ -210,3 +210,19 @@ def test_a_mesh_works_as_a_shape_argument_where_that_makes_sense(tmp_path, capsy
         assert main(command) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "3-D mesh" in err[0] and "dualgrasp mesh" in err[0]
+
+
+def test_an_objects_angles_share_its_grasps_and_sections_and_give_the_same_records():
+    # The audit runs an object's half-angles in one job with one memo: the grasps and the
+    # sections are made once, and each record is the one a task of its own would write.
+    from dualgrasp.mesh.audit import run_task
+
+    memo: dict = {}
+    first = run_task("cylinder", 16.7, 40, 0, "face", memo=memo)
+    made = memo["geometry"][1][2]
+    second = run_task("cylinder", 38.7, 40, 0, "face", memo=memo)
+    assert memo["geometry"][1][2] is made  # not made again
+    alone = run_task("cylinder", 38.7, 40, 0, "face")
+    for r in (first, second, alone):
+        r.pop("seconds")
+    assert second == alone and first["status"] == "ok" and first["verdicts"] != second["verdicts"]

@@ -171,11 +171,13 @@ def _params(spec: AuditSpec, deg: float) -> dict[str, Any]:
     }
 
 
-def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identity: dict[str, str] | None = None) -> dict[str, Any]:  # fmt: skip
+def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identity: dict[str, str] | None = None, *, memo: dict[str, Any] | None = None) -> dict[str, Any]:  # fmt: skip
     """Analyse one object at one half-angle; the record (never raises for a bad mesh).
 
     ``identity`` is the object's as the audit computed it (:func:`object_identity`); a mesh file
-    whose content changed since is an error record, not a record under the old key.
+    whose content changed since is an error record, not a record under the old key. ``memo``
+    (a dict the caller keeps across the object's half-angles) holds the object's grasps and
+    geometry, which do not depend on the friction, so they are made once.
     """
     from .analysis import decide, grasp_geometry
     from .load import load_mesh
@@ -186,15 +188,19 @@ def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identit
     record: dict[str, Any] = SCHEMA.new_record(ident, {"half_angle_deg": deg, "grasps": grasps, "seed": seed, "normals": normals}, __version__)  # fmt: skip
     record.update(object=obj, object_key=object_key(obj), half_angle_deg=deg, normals=normals)
     try:
-        mesh = load_mesh(obj)
-        if ident["kind"] == "file" and object_identity(obj)["sha256"] != ident["sha256"]:
-            raise InputError(f"{obj}: the file changed while the audit ran; run the audit again")
-        # Antipodal axes drawn in the widest cone audited (MESH_SAMPLING_MU) so one grasp set
-        # serves every angle.
-        g = mixed_grasps(
-            mesh, grasps, cone=math.atan(MESH_SAMPLING_MU), seed=object_seed(obj, seed)
-        )
-        geom = grasp_geometry(mesh, g, normals=normals)
+        made = (memo or {}).get("geometry")
+        if made is not None and made[0] == (obj, grasps, seed, normals, ident["sha256"]):
+            mesh, g, geom = made[1]
+        else:
+            mesh = load_mesh(obj)
+            if ident["kind"] == "file" and object_identity(obj)["sha256"] != ident["sha256"]:
+                raise InputError(f"{obj}: the file changed while the audit ran; run the audit again")  # fmt: skip
+            # Antipodal axes drawn in the widest cone audited (MESH_SAMPLING_MU) so one grasp
+            # set serves every angle.
+            g = mixed_grasps(mesh, grasps, cone=math.atan(MESH_SAMPLING_MU), seed=object_seed(obj, seed))  # fmt: skip
+            geom = grasp_geometry(mesh, g, normals=normals)
+            if memo is not None:
+                memo["geometry"] = ((obj, grasps, seed, normals, ident["sha256"]), (mesh, g, geom))
         r = decide(geom, deg)
     except DualGraspError as exc:
         record.update(status="error", error=" ".join(str(exc).split()))
@@ -218,10 +224,17 @@ def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identit
     return record
 
 
-def _write(store: RecordStore, task: Callable[..., dict[str, Any]], args: tuple[Any, ...]) -> bool:  # fmt: skip
-    rec = task(*args)
-    store.write(rec)
-    return rec["status"] == "ok"
+def _write(store: RecordStore, tasks: list[Task]) -> bool:
+    """Run tasks of one job in order and write each record as it is made. Tasks of one
+    ``shared`` group get one ``memo`` dict, the work they have in common (an object's
+    grasps and sections, made once for all its friction values)."""
+    memo: dict[str, Any] = {}
+    ok = True
+    for t in tasks:
+        rec = t.run(*t.args, memo=memo) if t.shared is not None else t.run(*t.args)
+        store.write(rec)
+        ok &= rec["status"] == "ok"
+    return ok
 
 
 def _spec_dict(spec: AuditSpec) -> dict[str, Any]:
@@ -239,6 +252,9 @@ class Task:
     entry: dict[str, Any]
     run: Callable[..., dict[str, Any]]
     args: tuple[Any, ...]
+    #: Tasks with the same ``shared`` run in one job, their ``run`` called with one
+    #: ``memo=`` dict for what they have in common (None: a job of its own, no memo).
+    shared: str | None = None
 
 
 def run_tasks(store: RecordStore, spec: dict[str, Any], params: dict[str, Any], tasks: Sequence[Task], *, scheduler: str = "processes", workers: int | None = None) -> AuditRun:  # fmt: skip
@@ -282,7 +298,10 @@ def run_tasks(store: RecordStore, spec: dict[str, Any], params: dict[str, Any], 
             }  # fmt: skip
 
         store.write_index(index(finished=False))
-        jobs = [dask.delayed(_write)(store, t.run, t.args) for t in todo]
+        groups: dict[str, list[Task]] = {}
+        for t in todo:
+            groups.setdefault(t.key if t.shared is None else t.shared, []).append(t)
+        jobs = [dask.delayed(_write)(store, group) for group in groups.values()]
         if jobs:
             if scheduler in ("processes", "threads", "sync"):
                 n = None if workers is None else cap_workers(workers)
@@ -325,7 +344,7 @@ def run_audit(spec: AuditSpec, out: str | Path, *, scheduler: str = "processes",
         for deg in spec.half_angles:
             key = SCHEMA.key_of(ident, _params(spec, deg), __version__)
             entry = {"input": task_name(obj, deg), "object": obj, "half_angle_deg": deg}
-            tasks.append(Task(key, entry, run_task, (obj, deg, spec.grasps, spec.seed, spec.normals, ident)))  # fmt: skip
+            tasks.append(Task(key, entry, run_task, (obj, deg, spec.grasps, spec.seed, spec.normals, ident), shared=obj))  # fmt: skip
     params = {"grasps": spec.grasps, "seed": spec.seed, "normals": spec.normals}
     return run_tasks(results_store(out), _spec_dict(spec), params, tasks, scheduler=scheduler, workers=workers)  # fmt: skip
 

@@ -100,7 +100,7 @@ def mesh_throughput(
     }
 
 
-def plain_slices(mesh: Any, grasps: Any, half_angles: Sequence[float]) -> Array:
+def plain_slices(mesh: Any, grasps: Any, half_angles: Sequence[float]) -> NDArray[np.int8]:
     """The plainest slice pipeline, the bench's baseline: trimesh's first ray hits for the
     contacts, trimesh's section of the closing plane per grasp, the in-plane normal of the
     section segment nearest each contact (turned to the hit face's side), and the squeeze

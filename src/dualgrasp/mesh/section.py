@@ -143,13 +143,17 @@ def _outer_contours(loops: list[Array]) -> list[Array] | None:
     """
     import shapely
     from shapely.errors import GEOSException
-    from shapely.geometry import Polygon
 
     # Each loop counter-clockwise from its least vertex, the loops in order of those: GEOS's
     # outline of a union whose parts touch at a point (a pinch, kept as a hole or as a
     # notch) depends on the order it is given, which is then the geometry's, not the file's.
     loops = sorted((_canonical(lp) for lp in loops), key=lambda lp: tuple(lp[0]))
-    polys = [p for p in (Polygon(lp).buffer(0) for lp in loops) if not p.is_empty]
+    if not loops:
+        return []
+    # One call each for every loop (GEOS's rings, polygons and zero buffers, as one by one).
+    idx = np.repeat(np.arange(len(loops)), [len(lp) for lp in loops])
+    polys = shapely.buffer(shapely.polygons(shapely.linearrings(np.concatenate(loops), indices=idx)), 0)  # fmt: skip
+    polys = list(polys[~shapely.is_empty(polys)])
     if not polys:
         return []
     try:
