@@ -398,3 +398,20 @@ def test_a_loop_is_plain_only_with_room_between_its_segments():
     assert math.isnan(walk._plain_loop(slot, 8, 1e-6, 10**6))
     assert walk._plain_loop(c_shape, 8, 0.99, 10**6) == pytest.approx(10.0)
     assert math.isnan(walk._plain_loop(c_shape, 8, 1.0, 10**6))  # its shortest step is 1
+
+
+@pytest.mark.slow  # 6 meshes x 200 grasps, two friction values (about 10 s)
+def test_the_mesh_digest_of_the_hand_made_and_built_in_meshes_is_the_recorded_one():
+    # verification/mesh_digest.py on its meshes that need no pybullet: every usable flag,
+    # reason, verdict and cause as recorded in verification/mesh-digest-after.json.
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "verification"
+    spec = importlib.util.spec_from_file_location("mesh_digest", root / "mesh_digest.py")
+    digest = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(digest)
+    now = digest.collect(objects=0, grasps=200)
+    assert [r["mesh"] for r in now["meshes"]] == ["box", "cylinder", "sphere", "l-prism", "torus", "two-lobes"]  # fmt: skip
+    assert digest.compare(now, json.loads((root / "mesh-digest-after.json").read_text())) == []

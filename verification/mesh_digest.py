@@ -102,9 +102,12 @@ def collect(objects: int, grasps: int) -> dict[str, Any]:
 def compare(now: dict[str, Any], then: dict[str, Any]) -> list[str]:
     """Every difference that matters (an empty list: the same answers)."""
     diffs: list[str] = []
-    if [r["mesh"] for r in now["meshes"]] != [r["mesh"] for r in then["meshes"]]:
-        return ["the mesh sets differ"]
-    for a, b in zip(now["meshes"], then["meshes"], strict=True):
+    before = {r["mesh"]: r for r in then["meshes"]}
+    missing = [r["mesh"] for r in now["meshes"] if r["mesh"] not in before]
+    if missing or now["grasps"] != then["grasps"]:
+        return [f"not in the earlier digest: {', '.join(missing) or 'its grasp count'}"]
+    for a in now["meshes"]:  # a run with fewer pybullet objects compares those it has
+        b = before[a["mesh"]]
         for key in ("grasps", "usable", "usable_digest", "corner_digest", "reasons", "angles"):
             if a[key] != b[key]:
                 diffs.append(f"{a['mesh']}: {key} differs")

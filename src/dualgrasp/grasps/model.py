@@ -122,10 +122,10 @@ class GraspBatch:
             # normalisation of the loop below on all of them at once (the same rows, so the
             # same bits); any failure goes through the loop, which names the grasp.
             P3, N3 = same
-            N3, changed = normalised_rows("normals", N3, row="contact")
+            N3, changed_rows = normalised_rows("normals", N3, row="contact")
             dim = P3.shape[2]
             pts, nrm = list(P3), list(N3)
-            notes = [f"grasp {label[g]}: non-unit normals normalised" for g in np.flatnonzero(changed.any(axis=1))]  # fmt: skip
+            notes = [f"grasp {label[g]}: non-unit normals normalised" for g in np.flatnonzero(changed_rows.any(axis=1))]  # fmt: skip
         for g in range(num if same is None else 0):
             p = np.asarray(points[g], dtype=float)
             n = np.asarray(normals[g], dtype=float)
