@@ -152,7 +152,10 @@ def _outer_contours(loops: list[Array]) -> list[Array] | None:
         return []
     # One call each for every loop (GEOS's rings, polygons and zero buffers, as one by one).
     idx = np.repeat(np.arange(len(loops)), [len(lp) for lp in loops])
-    polys = shapely.buffer(shapely.polygons(shapely.linearrings(np.concatenate(loops), indices=idx)), 0)  # fmt: skip
+    try:
+        polys = shapely.buffer(shapely.polygons(shapely.linearrings(np.concatenate(loops), indices=idx)), 0)  # fmt: skip
+    except GEOSException:  # a loop GEOS cannot make a ring of: no valid contour
+        return None
     polys = list(polys[~shapely.is_empty(polys)])
     if not polys:
         return []

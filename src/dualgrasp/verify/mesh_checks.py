@@ -192,6 +192,16 @@ def _sections(tally: Any, obj: str, g: JawGrasps, geom: Any, use: NDArray[np.boo
         v = np.einsum("mij,mj->mi", frames[:, :2, :], np.where(use[:, None], n, 0.0))
         with np.errstate(invalid="ignore", divide="ignore"):
             m_hand[j] = v / np.linalg.norm(v, axis=1, keepdims=True)
+    # The contacts lie on the axis through the grasp point, the plane's x-axis: in the
+    # plane they are ((p - c) . a, 0).
+    ok = use & geom.usable
+    worst_q = 0.0
+    for q, p in ((geom.q1, c.p1), (geom.q2, c.p2)):
+        hand = np.stack([np.einsum("ij,ij->i", p - g.point, g.axis), np.zeros(len(g))], axis=1)
+        if ok.any():
+            worst_q = max(worst_q, float(np.abs(q[ok] - hand[ok]).max()))
+    scale = float(np.linalg.norm(np.ptp(geom.mesh.mesh.bounds, axis=0)))
+    tally.check(f"mesh:section-contacts:{obj}", GROUP, bool(ok.any()) and worst_q <= 1e-9 * scale, f"{int(ok.sum())} usable sections; largest distance of a planar contact from ((p - c) . a, 0): {worst_q:.2g}")  # fmt: skip
     if obj == "sphere":
         return m_hand[0], m_hand[1]
     worst_len, worst_n, unusable = 0.0, 0.0, 0
