@@ -79,7 +79,7 @@ PACKAGES: dict[str, tuple[str, ...]] = {
         for m in ("programs", "solve", "matrix", "cones", "closed_form", "hull", "model", "oracles")
     ),  # fmt: skip
     "mesh": tuple(
-        f"src/dualgrasp/mesh/{m}.py" for m in ("jaw", "section", "analysis", "oracles3d")
+        f"src/dualgrasp/mesh/{m}.py" for m in ("jaw", "section", "walk", "analysis", "oracles3d")
     ),  # fmt: skip
     "robustness": tuple(
         f"src/dualgrasp/robustness/{m}.py" for m in ("probability", "regions", "edges", "kernel")
