@@ -55,6 +55,10 @@ __all__ = [
     "MAX_RECORD_BYTES",
     "OUTPUT_MAX_FILES",
     "MESH_MAX_RECORD_BYTES",
+    "MESH_CERT_GAP_RTOL",
+    "MESH_CERT_REVERSAL_SIN",
+    "MESH_CERT_AREA_RTOL",
+    "MESH_CERT_TOL_MARGIN",
     "MESH_MAX_FACES",
     "REPORT_DIGITS",
     "TIE_RTOL",
@@ -457,6 +461,16 @@ MESH_SEED = 0
 #: A jaw contact lies on a section contour when it is within this fraction of the mesh's
 #: bounding-box diagonal of it (trimesh's section and the ray hit round independently).
 MESH_ON_CONTOUR_RTOL = 1e-6
+#: The walk's certificate that a section's one loop is plainly a valid contour
+#: (dualgrasp.mesh.walk): segments that are not neighbours keep this fraction of the
+#: section's size apart, neighbours do not turn back within this sine, the area exceeds this
+#: fraction of the squared extent, and lengths keep this relative margin from the contact
+#: tolerance. Each is far from the polygon path's own tolerances (1e-12), so a certified
+#: loop is one that path accepts unchanged.
+MESH_CERT_GAP_RTOL = 1e-9
+MESH_CERT_REVERSAL_SIN = 1e-6
+MESH_CERT_AREA_RTOL = 1e-6
+MESH_CERT_TOL_MARGIN = 1e-6
 #: A jaw grasp's closing axis and plane normal must be perpendicular to this cosine.
 MESH_PERP_TOL = 1e-6
 #: A 3-D contact normal whose part in the closing plane is shorter than this has no in-plane

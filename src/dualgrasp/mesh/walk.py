@@ -39,6 +39,10 @@ from numpy.typing import NDArray
 
 from dualgrasp._jit import kernel
 from dualgrasp.config import MAX_CROSSING_PAIRS, MESH_ON_CONTOUR_RTOL
+from dualgrasp.config import MESH_CERT_AREA_RTOL as _AREA_RTOL
+from dualgrasp.config import MESH_CERT_GAP_RTOL as _GAP_RTOL
+from dualgrasp.config import MESH_CERT_REVERSAL_SIN as _REVERSAL_SIN
+from dualgrasp.config import MESH_CERT_TOL_MARGIN as _TOL_MARGIN
 
 from .load import MeshObject
 
@@ -49,10 +53,6 @@ Array = NDArray[np.float64]
 #: How the walk of a plane ended: every loop traced, a vertex on the plane (trimesh's rules
 #: decide that case), an edge with one face (an open or non-manifold mesh).
 _TRACED, _ON_VERTEX, _OPEN = 0, 1, 2
-#: The certificate's margins, relative to the section's extent: the gap between segments
-#: that are not neighbours, the near reversal of two neighbours (sine of their angle), the
-#: area, and the relative margin kept from the contact tolerance.
-_GAP_RTOL, _REVERSAL_SIN, _AREA_RTOL, _TOL_MARGIN = 1e-9, 1e-6, 1e-6, 1e-6
 
 
 @dataclass(frozen=True, eq=False)
