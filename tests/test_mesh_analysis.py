@@ -342,11 +342,7 @@ def test_antipodal_grasps_are_centred_between_their_two_contacts(name):
 def _certify(mesh, g):
     c = jaw_contacts(mesh, g)
     frames = section.plane_frame(g.axis, g.plane_normal)
-    rel = np.stack([c.p1 - g.point, c.p2 - g.point], axis=1)
-    q = np.einsum("mij,mcj->mci", frames[:, :2, :], rel)
-    n3 = np.einsum("mij,mcj->mci", frames[:, :2, :], np.stack([c.n1, c.n2], axis=1))
-    faces = np.where(c.hit[:, None], np.stack([c.face1, c.face2], axis=1), -1)
-    return c, walk.certified_sections(mesh, walk.edge_topology(mesh), g.point, frames, faces, q, n3)
+    return c, walk.certified_sections(mesh, walk.edge_topology(mesh), g, c, frames)
 
 
 @pytest.mark.parametrize("name", ["box", "cylinder", "sphere", "l-prism", "torus"])

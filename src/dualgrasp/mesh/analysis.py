@@ -174,11 +174,7 @@ def grasp_geometry(mesh: MeshObject, grasps: JawGrasps, *, normals: str = "face"
     usable = np.zeros(m, dtype=bool)
     corner = np.zeros(m, dtype=bool)
     if topo is not None:
-        rel = np.stack([c.p1 - grasps.point, c.p2 - grasps.point], axis=1)
-        q = np.einsum("mij,mcj->mci", frames[:, :2, :], rel)
-        n3 = np.einsum("mij,mcj->mci", frames[:, :2, :], np.stack([c.n1, c.n2], axis=1))
-        faces = np.where(c.hit[:, None], np.stack([c.face1, c.face2], axis=1), -1)
-        usable, pm = certified_sections(mesh, topo, grasps.point, frames, faces, q, n3)
+        usable, pm = certified_sections(mesh, topo, grasps, c, frames)
         q1[usable], m1[usable] = pm[usable, 0, :2], pm[usable, 0, 2:]
         q2[usable], m2[usable] = pm[usable, 1, :2], pm[usable, 1, 2:]
     secs = Sections(mesh, grasps, c, topo)

@@ -28,8 +28,6 @@ from dualgrasp.config import MESH_SAMPLING_MU
 
 __all__ = ["mesh_throughput", "plain_slices"]
 
-Array = NDArray[np.float64]
-
 
 def mesh_throughput(
     objects: Sequence[str] = ("box", "cylinder", "sphere"),

@@ -1,7 +1,8 @@
 """The closing plane's section of a mesh as a planar dualgrasp shape, with the two contacts.
 
-This is what a slice pipeline runs: cut the mesh by the jaws' closing plane (trimesh's
-``section``), take the closed contour the two contacts lie on, and analyse it as a planar
+This is what a slice pipeline runs: cut the mesh by the jaws' closing plane (the walk of
+:mod:`dualgrasp.mesh.walk`; trimesh's ``section`` for open meshes and planes through a
+vertex), take the closed contour the two contacts lie on, and analyse it as a planar
 object. The plane frame is ``e1 = axis``, ``e2 = plane_normal x axis`` with origin at the
 grasp point, so the contacts sit on the x-axis of the plane (docs/method.md#meshes).
 
@@ -185,29 +186,25 @@ def _canonical(loop: Array) -> Array:
     return np.concatenate([v[k:], v[: k + 1]])
 
 
-def _distance_to_loop(q: Array, loop: Array) -> tuple[float, int, float]:
-    """Distance from q to a closed polyline, the nearest segment and its parameter."""
-    a, b = loop[:-1], loop[1:]
+def _segment_projections(q: Array, a: Array, b: Array) -> tuple[Array, Array]:
+    """Distances from q to the segments a[i] b[i], and the parameters of the nearest points."""
     ab = b - a
     L2 = np.einsum("ij,ij->i", ab, ab)
     t = np.clip(np.einsum("ij,ij->i", q - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
-    d = np.linalg.norm(a + t[:, None] * ab - q, axis=1)
+    return np.linalg.norm(a + t[:, None] * ab - q, axis=1), t
+
+
+def _distance_to_loop(q: Array, loop: Array) -> tuple[float, int, float]:
+    """Distance from q to a closed polyline, the nearest segment and its parameter."""
+    d, t = _segment_projections(q, loop[:-1], loop[1:])
     k = int(np.argmin(d))
     return float(d[k]), k, float(t[k])
 
 
 def _distance_to_loops(q: Array, loops: list[Array]) -> Array:
-    """Distance from q to each closed polyline (:func:`_distance_to_loop` on all at once)."""
-    if len(loops) == 1:
-        return np.array([_distance_to_loop(q, loops[0])[0]])
-    a = np.concatenate([lp[:-1] for lp in loops])
-    b = np.concatenate([lp[1:] for lp in loops])
-    ab = b - a
-    L2 = np.einsum("ij,ij->i", ab, ab)
-    t = np.clip(np.einsum("ij,ij->i", q - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
-    d = np.linalg.norm(a + t[:, None] * ab - q, axis=1)
-    starts = np.cumsum([0] + [len(lp) - 1 for lp in loops[:-1]])
-    return np.minimum.reduceat(d, starts)
+    """Distance from q to each closed polyline, all in one pass."""
+    d, _ = _segment_projections(q, np.concatenate([lp[:-1] for lp in loops]), np.concatenate([lp[1:] for lp in loops]))  # fmt: skip
+    return np.minimum.reduceat(d, np.cumsum([0] + [len(lp) - 1 for lp in loops[:-1]]))
 
 
 def _clean(loop: Array, tol: float) -> Array:

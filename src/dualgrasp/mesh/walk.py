@@ -44,6 +44,7 @@ from dualgrasp.config import MESH_CERT_GAP_RTOL as _GAP_RTOL
 from dualgrasp.config import MESH_CERT_REVERSAL_SIN as _REVERSAL_SIN
 from dualgrasp.config import MESH_CERT_TOL_MARGIN as _TOL_MARGIN
 
+from .jaw import JawContacts, JawGrasps
 from .load import MeshObject
 
 __all__ = ["EdgeTopology", "edge_topology", "section_loops", "certified_sections"]
@@ -159,7 +160,8 @@ def _loops_kernel(V, F, nbr, nbr_e, origin, frame, xy, start, info):
 def section_loops(topo: EdgeTopology, origin: Array, frame: Array) -> list[Array] | None:
     """The closed loops in which the plane (``frame[2]`` through ``origin``) cuts the mesh,
     in the plane's coordinates (``frame[0]``, ``frame[1]``), each closed (last point =
-    first); None when the plane passes through a vertex (trimesh's section decides then).
+    first); None when the plane passes through a vertex or a loop does not close (trimesh's
+    section decides then).
     """
     nf = len(topo.faces)
     xy = np.empty((nf, 2))
@@ -292,21 +294,19 @@ def _certified_kernel(V, F, nbr, nbr_e, origins, frames, faces, q, n3, tol, max_
         ok[k] = good
 
 
-def certified_sections(mesh: MeshObject, topo: EdgeTopology, origins: Array, frames: Array, faces: NDArray[np.intp], q: Array, n3: Array) -> tuple[NDArray[np.bool_], Array]:  # fmt: skip
+def certified_sections(mesh: MeshObject, topo: EdgeTopology, grasps: JawGrasps, contacts: JawContacts, frames: Array) -> tuple[NDArray[np.bool_], Array]:  # fmt: skip
     """The grasps whose section is one plain loop, and their planar contacts and normals.
 
     Parameters
     ----------
     mesh : MeshObject
     topo : EdgeTopology
-    origins : (M, 3)
-        The planes' origins (the grasp points).
+    grasps : JawGrasps
+    contacts : JawContacts
+        Where the jaws touch (grasps they miss are not certified).
     frames : (M, 3, 3)
-        The planes' frames (:func:`dualgrasp.mesh.section.plane_frame`).
-    faces : int (M, 2)
-        The faces the jaws hit (-1 where they miss).
-    q, n3 : (M, 2, 2)
-        The contacts in the plane's coordinates and the hit faces' normals projected there.
+        The planes' frames (:func:`dualgrasp.mesh.section.plane_frame`), origins at the
+        grasp points.
 
     Returns
     -------
@@ -315,10 +315,15 @@ def certified_sections(mesh: MeshObject, topo: EdgeTopology, origins: Array, fra
     pm : (M, 2, 4)
         For each contact: the point on the contour and the contour's inward unit normal.
     """
-    m = len(origins)
+    m = len(grasps)
     ok = np.zeros(m, dtype=bool)
     pm = np.full((m, 2, 4), np.nan)
     if m:
+        c = contacts
+        # The contacts and the hit faces' normals in the plane's coordinates.
+        q = np.einsum("mij,mcj->mci", frames[:, :2, :], np.stack([c.p1 - grasps.point, c.p2 - grasps.point], axis=1))  # fmt: skip
+        n3 = np.einsum("mij,mcj->mci", frames[:, :2, :], np.stack([c.n1, c.n2], axis=1))
+        faces = np.where(c.hit[:, None], np.stack([c.face1, c.face2], axis=1), -1)
         tol = MESH_ON_CONTOUR_RTOL * mesh.scale
-        _certified_kernel(topo.vertices, topo.faces, topo.nbr, topo.nbr_e, np.ascontiguousarray(origins, dtype=float), np.ascontiguousarray(frames, dtype=float), np.ascontiguousarray(faces, dtype=np.intp), np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(n3, dtype=float), tol, MAX_CROSSING_PAIRS, ok, pm)  # fmt: skip
+        _certified_kernel(topo.vertices, topo.faces, topo.nbr, topo.nbr_e, np.ascontiguousarray(grasps.point, dtype=float), np.ascontiguousarray(frames, dtype=float), np.ascontiguousarray(faces, dtype=np.intp), np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(n3, dtype=float), tol, MAX_CROSSING_PAIRS, ok, pm)  # fmt: skip
     return ok, pm

@@ -200,8 +200,7 @@ def _sections(tally: Any, obj: str, g: JawGrasps, geom: Any, use: NDArray[np.boo
         hand = np.stack([np.einsum("ij,ij->i", p - g.point, g.axis), np.zeros(len(g))], axis=1)
         if ok.any():
             worst_q = max(worst_q, float(np.abs(q[ok] - hand[ok]).max()))
-    scale = float(np.linalg.norm(np.ptp(geom.mesh.mesh.bounds, axis=0)))
-    tally.check(f"mesh:section-contacts:{obj}", GROUP, bool(ok.any()) and worst_q <= 1e-9 * scale, f"{int(ok.sum())} usable sections; largest distance of a planar contact from ((p - c) . a, 0): {worst_q:.2g}")  # fmt: skip
+    tally.check(f"mesh:section-contacts:{obj}", GROUP, bool(ok.any()) and worst_q <= 1e-9 * geom.mesh.scale, f"{int(ok.sum())} usable sections; largest distance of a planar contact from ((p - c) . a, 0): {worst_q:.2g}")  # fmt: skip
     if obj == "sphere":
         return m_hand[0], m_hand[1]
     worst_len, worst_n, unusable = 0.0, 0.0, 0
