@@ -285,7 +285,8 @@ class GraspBatch:
 def _same_shape(points: Sequence[ArrayLike], normals: Sequence[ArrayLike]) -> tuple[FloatArray, FloatArray] | None:  # fmt: skip
     """Points and normals as (B, n, d) arrays when every grasp has n >= 2 contacts of one
     dimension d in {2, 3}, finite, within MAX_COORDINATE, with finite non-zero normals;
-    else None (the per-grasp checks then say what is wrong, and where)."""
+    else None (the per-grasp checks then say what is wrong, and where). These are the
+    loop's admission checks of ``from_lists``: a check added there must be added here."""
     try:
         P = np.asarray(points, dtype=float)
         N = np.asarray(normals, dtype=float)
