@@ -14,7 +14,6 @@ from dualgrasp.mesh.analysis import decide, grasp_geometry  # noqa: E402
 from dualgrasp.mesh.causes import MESH_CAUSES  # noqa: E402
 from dualgrasp.mesh.jaw import JawGrasps, jaw_contacts  # noqa: E402
 from dualgrasp.mesh.load import from_trimesh, load_mesh  # noqa: E402
-from dualgrasp.mesh.oracles3d import grasps_available  # noqa: E402
 from dualgrasp.mesh.sampling import antipodal_grasps  # noqa: E402
 
 
@@ -34,9 +33,9 @@ def three_d(d) -> list[str]:
 
 
 def test_the_3d_oracles_come_from_the_grasps_package():
-    assert grasps_available()
     d = decide(grasp_geometry(load_mesh("box"), JawGrasps.build([0, 0, 0], [1, 0, 0], [0, 0, 1])), 10.0)  # fmt: skip
     assert {"socp_3d", "lp_3d", "closed_form_3d"} <= set(d.verdicts)
+    assert d.oracle_source == "dualgrasp.grasps"
 
 
 @pytest.mark.parametrize("mu", [0.01, 0.3, 0.8, 2.0])

@@ -331,5 +331,5 @@ def decide(geom: GraspGeometry, half_angle_deg: float, *, band: float = DEFAULT_
         exact_yes_pyramid_no=lin,
     )  # fmt: skip
     cause[~hit] = -1
-    source = "dualgrasp.grasps" if oracles3d.grasps_available() else "closed form only (dualgrasp.grasps not installed)"  # fmt: skip
+    source = "dualgrasp.grasps"
     return AngleDecision(deg, verdicts, planar_margin, projected, margin3d, gsi, cause, hit, source)

@@ -4,11 +4,8 @@ The jaw contacts are two contacts in 3-D. With soft contacts (torsion ``|m| <= g
 they are in force closure exactly when the contact line lies strictly inside both friction
 cones, squeezing (docs/method.md#fact-1, the two-contact closed form in 3-D); with hard
 contacts never (the grasp matrix has rank 5: no moment about the contact line). The exact
-SOCP, the pyramid LP and the closed form come from :mod:`dualgrasp.grasps` when that
-package is installed; this module only arranges the two contacts into its batch.
-
-When :mod:`dualgrasp.grasps`' registry is not importable only :func:`soft_margin` (its
-closed form) is available, and :func:`oracle_names` says so.
+SOCP, the pyramid LP and the closed form come from :mod:`dualgrasp.grasps` (part of every
+install); this module only arranges the two contacts into its batch.
 
 Examples
 --------
@@ -21,7 +18,6 @@ Examples
 
 from __future__ import annotations
 
-import importlib.util
 import logging
 import math
 from dataclasses import dataclass
@@ -32,7 +28,7 @@ from numpy.typing import NDArray
 from dualgrasp.config import MESH_ORACLES
 from dualgrasp.grasps.closed_form import angle, line_margin, unit_chords
 
-__all__ = ["soft_margin", "angle3", "Oracle3D", "oracle_names", "run_oracles", "grasps_available"]
+__all__ = ["soft_margin", "angle3", "Oracle3D", "oracle_names", "run_oracles"]
 
 logger = logging.getLogger(__name__)
 
@@ -72,22 +68,9 @@ class Oracle3D:
     uses_solver: bool = False
 
 
-def grasps_available() -> bool:
-    """True when :mod:`dualgrasp.grasps` (issue 16's n-contact oracles) is installed."""
-    return importlib.util.find_spec("dualgrasp.grasps.oracles") is not None
-
-
 def oracle_names() -> tuple[str, ...]:
-    """The 3-D oracles this installation runs."""
-    return MESH_ORACLES if grasps_available() else ("closed_form",)
-
-
-def _closed_form_soft(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> Oracle3D:
-    # Fallback without dualgrasp.grasps: the line test only (sufficient for soft contacts;
-    # necessary only when d, n1, n2 are coplanar: see dualgrasp.grasps.closed_form).
-    m = soft_margin(p1, n1, p2, n2, theta)
-    v = np.where(m > 0, 1, 0).astype(np.int8)
-    return Oracle3D("closed_form", "soft", v, m, np.ones(len(m), dtype=bool))
+    """The 3-D oracles the mesh analysis runs (:data:`~dualgrasp.config.MESH_ORACLES`)."""
+    return MESH_ORACLES
 
 
 def run_oracles(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> list[Oracle3D]:
@@ -98,8 +81,6 @@ def run_oracles(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> lis
     :data:`~dualgrasp.config.MESH_ORACLES` from its registry. ``verdict`` is -1 where the
     oracle has no verdict (the closed form off its domain, a solver failure).
     """
-    if not grasps_available():
-        return [_closed_form_soft(p1, n1, p2, n2, theta)]
     from dualgrasp.grasps.base import GraspContext
     from dualgrasp.grasps.model import GraspBatch
     from dualgrasp.methods.registry import get_grasp_method
