@@ -32,9 +32,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel
-from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_theta
+from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_base_height, check_theta
 from dualgrasp.config import DUAL_ORIGIN_TRIGGER as ORIGIN_TRIGGER
-from dualgrasp.errors import InputError
 from dualgrasp.geometry.checks import finite, unit_normals
 from dualgrasp.geometry.pairs import coincident1
 
@@ -418,11 +417,9 @@ def _status1(corner1, corner2, all_degenerate, coincident_):
 
 
 def _checked(theta: float, base_height: float) -> tuple[float, float]:
-    theta = check_theta(theta)
-    base_height = float(base_height)
-    if not math.isfinite(base_height) or base_height == 0.0:
-        raise InputError(f"base height y_R must be a non-zero finite number, got {base_height!r}")
-    return theta, base_height
+    # The guide's bound on y_R (docs/guide/safety.md), the same check as the CLI's: past it
+    # every pair of contacts is coincident at y_R and the answer would be a silent degenerate.
+    return check_theta(theta), check_base_height(base_height)
 
 
 def _front(

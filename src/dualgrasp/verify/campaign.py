@@ -58,7 +58,9 @@ from dualgrasp.io.files import ContactPairs
 from dualgrasp.verify import (
     classifier_checks,
     grasp_checks,
+    interface_checks,
     mesh_checks,
+    mesh_union_checks,
     oracles,
     robustness_checks,
 )
@@ -420,6 +422,7 @@ def run_beyond_pairs(tally: _Tally, seed: int, *, level: str) -> None:
         tally.check("mesh:pipeline", "mesh-geometry", None, "skipped: trimesh is not installed (the mesh extra)")  # fmt: skip
     else:
         mesh_checks.check_mesh_pipeline(tally, np.random.default_rng([seed, 0x3E5]), count=10 if light else 30)  # fmt: skip
+        mesh_union_checks.check_mesh_union(tally, np.random.default_rng([seed, 0x3E6]), count=30 if light else 60)  # fmt: skip
 
 
 # ======================================================================================
@@ -578,6 +581,7 @@ def run_campaign(
     tally = _Tally()
     case_rows = _run_cases(case_list, tally, bar)
     oracles.run_all(tally, seed, level="quick" if quick else "full")
+    interface_checks.check_interface(tally)
     run_beyond_pairs(tally, seed, level="quick" if quick else "full")
     phases = {"cases": time.perf_counter() - t0}
     fault_runs = _FaultRuns()

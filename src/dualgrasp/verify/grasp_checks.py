@@ -46,9 +46,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.compare.grasps import evaluate_grasps
-from dualgrasp.config import GRASP_MAX_MU, GRASP_PYRAMID_EDGES, GRASP_RANK_RTOL, MAX_COORDINATE
+from dualgrasp.config import GRASP_PYRAMID_EDGES, GRASP_RANK_RTOL, MAX_COORDINATE
 from dualgrasp.errors import DualGraspError
 from dualgrasp.grasps.cases import grasp_cases
+from dualgrasp.grasps.cones import parse_cone
 from dualgrasp.grasps.model import GraspBatch
 
 __all__ = [
@@ -357,42 +358,77 @@ def _hand_cases(tally: Any) -> None:
             tally.check(f"grasps:case:{case.name}:{name}", "grasps-cases", int(mv.verdict[0]) == want, f"{name} says {int(mv.verdict[0])}, by hand {want} ({case.why})")  # fmt: skip
 
 
-def _refused(tally: Any) -> None:
-    """Bad grasps are refused with a message naming the grasp and the bound it broke."""
+_P2, _N2 = [[[0.0, 0], [1.0, 0]]], [[[1.0, 0], [-1.0, 0]]]
+_P3, _N3 = [[[0.0, 0, 0], [1.0, 0, 0]]], [[[1.0, 0, 0], [-1.0, 0, 0]]]
+
+
+def _grasp(P: Any = _P2, N: Any = _N2, mu: Any = 0.5, **kw: Any) -> GraspBatch:
+    return GraspBatch.from_lists(P, N, mu=mu, **kw)
+
+
+def _refusals() -> tuple[tuple[str, Any, str], ...]:
+    """(name, call, words): each bad grasp input and what its refusal must say (README,
+    "Input bounds": the bound is named; the numbers as the guide states them)."""
     tiny = 0.1 / MAX_COORDINATE
-    bad = (
+    a = _grasp()
+    return (
         (
             "coincident contacts",
-            [[[0.0, 0, 0], [tiny, 0, 0]]],
-            [[[1.0, 0, 0], [-1.0, 0, 0]]],
-            0.5,
-            f"span less than {1.0 / MAX_COORDINATE:g}",
+            lambda: _grasp([[[0.0, 0, 0], [tiny, 0, 0]]], _N3),
+            "span less than 1e-50",
         ),  # fmt: skip
-        ("a NaN normal", [[[0.0, 0], [1.0, 0]]], [[[1.0, 0], [np.nan, 0]]], 0.5, "grasp 0"),
-        ("one contact", [[[0.0, 0]]], [[[1.0, 0]]], 0.5, "at least 2"),
+        ("a NaN normal", lambda: _grasp(N=[[[1.0, 0], [np.nan, 0]]]), "grasp 0"),
+        ("a NaN point", lambda: _grasp(P=[[[0.0, 0], [np.inf, 0]]]), "non-finite"),
+        ("a zero normal", lambda: _grasp(N=[[[1.0, 0], [0.0, 0]]]), "zero normal"),
+        ("one contact", lambda: _grasp([[[0.0, 0]]], [[[1.0, 0]]]), "at least 2"),
+        ("mu past the bound", lambda: _grasp(mu=2e12), "[0, 1e+12]"),
+        ("a negative mu", lambda: _grasp(mu=-0.1), "mu must be"),
+        ("mu of words", lambda: _grasp(mu="high"), "mu must be a number"),
+        ("rho 0", lambda: _grasp(rho=[0.0]), "rho must be > 0"),
+        ("rho past 1e50", lambda: _grasp(rho=[1e51]), "within [1e-50, 1e+50]"),
+        ("a coordinate past 1e50", lambda: _grasp(P=[[[0.0, 0], [2e50, 0]]]), "exceeds 1e+50"),
         (
-            "mu past the bound",
-            [[[0.0, 0], [1.0, 0]]],
-            [[[1.0, 0], [-1.0, 0]]],
-            2 * GRASP_MAX_MU,
-            f"[0, {GRASP_MAX_MU:g}]",
+            "points of 4 numbers",
+            lambda: _grasp(P=[[[0.0, 0, 0, 0], [1.0, 0, 0, 0]]]),
+            "[x, y] or [x, y, z]",
         ),  # fmt: skip
-        ("a negative mu", [[[0.0, 0], [1.0, 0]]], [[[1.0, 0], [-1.0, 0]]], -0.1, "mu must be"),
+        ("fewer normals than points", lambda: _grasp(N=[[[1.0, 0]]]), "normals for 2 points"),
+        ("mixed dimensions", lambda: _grasp(_P2 + _P3, _N2 + _N3), "mixed dimensions"),
+        (
+            "points and normals of different counts",
+            lambda: _grasp(_P2 + _P2, _N2),
+            "2 grasps of points but 1",
+        ),  # fmt: skip
+        ("no grasps", lambda: _grasp([], []), "no grasps given"),
+        (
+            "an unknown contact model",
+            lambda: _grasp(contact="sticky"),
+            "contact model must be one of",
+        ),  # fmt: skip
+        ("soft contacts in the plane", lambda: _grasp(contact="soft"), "soft contacts need 3-D"),
+        (
+            "a negative gamma",
+            lambda: _grasp(_P3, _N3, contact="soft", gamma=[-1.0]),
+            "gamma (torsional friction) must be within [0, 1e+50]",
+        ),  # fmt: skip
+        ("joined across dimensions", lambda: a.joined(_grasp(_P3, _N3)), "cannot join 3-D"),
+        ("joined with the same names", lambda: a.joined(_grasp()), "appear in both batches"),
+        ("a pyramid of 2 edges", lambda: parse_cone("pyramid:2"), "K >= 3"),
+        ("an unknown cone", lambda: parse_cone("round"), "'exact' or 'pyramid:K'"),
     )
-    for name, P, N, mu, words in bad:
+
+
+def _refused(tally: Any) -> None:
+    """Bad grasps are refused with a message naming the grasp and the bound it broke."""
+    for name, call, words in _refusals():
         try:
-            GraspBatch.from_lists(P, N, mu=mu)
+            call()
         except DualGraspError as exc:
-            tally.check(f"grasps:refused:{name}", "grasps-cases", words in str(exc), f"said: {exc}")
+            tally.check(f"grasps:refused:{name}", "grasps-cases", words in str(exc), f"said: {exc} (want: {words})")  # fmt: skip
+        except Exception as exc:  # any other exception escaping is the bug
+            tally.check(f"grasps:refused:{name}", "grasps-cases", False, f"{type(exc).__name__} escaped: {exc}")  # fmt: skip
         else:
             tally.check(f"grasps:refused:{name}", "grasps-cases", False, "accepted")
-    # A torque scale of 0 given by the user: refused as such, before its range is checked.
-    try:
-        GraspBatch.from_lists([[[0.0, 0], [1.0, 0]]], [[[1.0, 0], [-1.0, 0]]], mu=0.5, rho=[0.0])
-    except DualGraspError as exc:
-        tally.check("grasps:refused:rho 0", "grasps-cases", "rho must be > 0" in str(exc), f"said: {exc}")  # fmt: skip
-    else:
-        tally.check("grasps:refused:rho 0", "grasps-cases", False, "accepted")
 
 
 def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:

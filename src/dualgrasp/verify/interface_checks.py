@@ -1,0 +1,498 @@
+"""What a user meets besides the verdicts: refusals, the built-in shapes, the figures' axes.
+
+Written from the documents, not from the code (docs/method.md#verify-interface):
+
+- **refusals** (docs/guide/safety.md, "Input bounds"): each bound of the planar core is
+  probed through its public entry point on both sides where it has two (just inside is
+  accepted, just outside refused) and the refusal is held to its class
+  (:class:`~dualgrasp.errors.ShapeError`, ``ContactError`` or ``InputError``, never a bare
+  ``TypeError`` or ``ValueError`` of numpy) and to the words and the number the guide's
+  table gives. The numbers are written here as the guide states them (``512 MiB``, ``1e+50``,
+  a factor ``1000``, ...), never read from :mod:`dualgrasp.config`, so a bound moved in
+  ``config`` without the guide is caught;
+- **the built-in shapes** (:data:`BUILTINS`): each is what its description says, checked on
+  the shape itself: a polygon's vertices (as a set, in order up to rotation) and its area
+  and perimeter by the shoelace formula here, an ellipse's and a superellipse's area by
+  their closed forms, the spline through its seven points;
+- **the GSI map's axes**: the image spans ``[0, P] x [0, P]``, P the perimeter.
+
+Examples
+--------
+>>> from dualgrasp.verify.tally import _Tally
+>>> t = _Tally()
+>>> check_builtins(t)
+>>> all(c.passed for c in t.checks), len(t.checks) >= 13
+(True, True)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dualgrasp.closure.closed_form import closed_form, nguyen_margins
+from dualgrasp.dual.construction import dual_test
+from dualgrasp.dual.gsi.curve import check_curve_samples, gsi_curve
+from dualgrasp.dual.gsi.map import check_map_samples, gsi_map
+from dualgrasp.errors import ContactError, DualGraspError, InputError, ShapeError
+from dualgrasp.geometry import contacts, shapes
+
+__all__ = ["BUILTINS", "check_builtins", "check_figures", "check_interface", "check_refusals"]
+
+Array = NDArray[np.float64]
+GROUP = "interface"
+
+_SQUARE = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+_UNIT = np.array([[1.0, 0.0]])
+
+
+def _regular(k: int, r: float, phase: float = 0.0) -> list[tuple[float, float]]:
+    return [(r * math.cos(phase + 2 * math.pi * i / k), r * math.sin(phase + 2 * math.pi * i / k)) for i in range(k)]  # fmt: skip
+
+
+def _scaled(f: float, at: tuple[float, float] = (0.0, 0.0)) -> list[tuple[float, float]]:
+    return [(at[0] + f * x, at[1] + f * y) for x, y in _SQUARE]
+
+
+def _pairs(n1: Any = _UNIT, n2: Any = -_UNIT, **kw: Any) -> dict[str, Any]:
+    return {"p1": np.array([[0.0, 0.0]]), "n1": n1, "p2": np.array([[1.0, 0.0]]), "n2": n2, **kw}
+
+
+def _margins(**kw: Any) -> Any:
+    a = _pairs(**kw)
+    return nguyen_margins(a["p1"], a["n1"], a["p2"], a["n2"], 0.3)
+
+
+def _closed(center: Any = (0.5, 0.0), rho: Any = 0.5, **kw: Any) -> Any:
+    a = _pairs()
+    return closed_form(a["p1"], a["n1"], a["p2"], a["n2"], 0.3, center, rho, **kw)
+
+
+def _dual(base_height: float) -> Any:
+    a = _pairs()
+    return dual_test(a["p1"], a["n1"], a["p2"], a["n2"], 0.3, base_height)
+
+
+#: (name, call, refusal class or None for accepted, words the message must hold). The words
+#: and numbers are the guide's (docs/guide/safety.md), the probes one step each side of them.
+_PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[str, ...]], ...] = (
+    (
+        "polygon: a NaN vertex",
+        lambda: shapes.polygon([(0, 0), (1, np.nan), (1, 1)]),
+        ShapeError,
+        ("vertex 1", "non-finite"),
+    ),  # fmt: skip
+    (
+        "polygon: a coordinate past 1e50",
+        lambda: shapes.polygon(_scaled(2e50)),
+        ShapeError,
+        ("beyond 1e+50",),
+    ),  # fmt: skip
+    (
+        "polygon: coordinates at 0.9e50",
+        lambda: shapes.polygon(_scaled(0.9e50, (-0.45e50, -0.45e50))),
+        None,
+        (),
+    ),  # fmt: skip
+    (
+        "polygon: 1e-7 across",
+        lambda: shapes.polygon(_scaled(1e-7)),
+        ShapeError,
+        ("below 1e-06",),
+    ),  # fmt: skip
+    ("polygon: 2e-6 across", lambda: shapes.polygon(_scaled(2e-6)), None, ()),
+    (
+        "polygon: side 1 at 2e6 from the origin",
+        lambda: shapes.polygon(_scaled(1.0, (2e6, 0.0))),
+        ShapeError,
+        ("from the origin",),
+    ),  # fmt: skip
+    (
+        "polygon: side 1 at 5e5 from the origin",
+        lambda: shapes.polygon(_scaled(1.0, (5e5, 0.0))),
+        None,
+        (),
+    ),  # fmt: skip
+    (
+        "polygon: collinear vertices",
+        lambda: shapes.polygon([(0, 0), (1, 0), (2, 0)]),
+        ShapeError,
+        ("zero area",),
+    ),  # fmt: skip
+    (
+        "polygon: a repeated vertex",
+        lambda: shapes.polygon([(0, 0), (1, 0), (1, 0), (1, 1)]),
+        ShapeError,
+        ("repeated consecutive vertices", "vertex 1"),
+    ),  # fmt: skip
+    (
+        "polygon: two vertices",
+        lambda: shapes.polygon([(0, 0), (1, 0)]),
+        ShapeError,
+        ("at least 3",),
+    ),  # fmt: skip
+    ("polygon: not pairs", lambda: shapes.polygon([1, 2, 3]), ShapeError, ("[x, y] pairs",)),
+    (
+        "polygon: 200,001 vertices",
+        lambda: shapes.polygon(np.zeros((200_001, 2))),
+        ShapeError,
+        ("200,000",),
+    ),  # fmt: skip
+    ("ellipse: axes 1000:1", lambda: shapes.ellipse(1000.0, 1.0), None, ()),
+    ("ellipse: axes 1001:1", lambda: shapes.ellipse(1001.0, 1.0), ShapeError, ("factor 1000",)),
+    ("ellipse: an axis of 2e50", lambda: shapes.ellipse(2e50, 1e50), ShapeError, ("1e+50",)),
+    ("ellipse: an axis of 1e-7", lambda: shapes.ellipse(1e-7, 1e-7), ShapeError, ("1e-06",)),
+    ("ellipse: a negative axis", lambda: shapes.ellipse(-1.0, 1.0), ShapeError, ("positive",)),
+    (
+        "ellipse: a centre 1e8 away",
+        lambda: shapes.ellipse(1.0, 1.0, center=(1e8, 0.0)),
+        ShapeError,
+        ("1e+06 times",),
+    ),  # fmt: skip
+    (
+        "ellipse: a centre 1e5 away",
+        lambda: shapes.ellipse(1.0, 1.0, center=(1e5, 0.0)),
+        None,
+        (),
+    ),  # fmt: skip
+    (
+        "ellipse: a centre past 1e50",
+        lambda: shapes.ellipse(1.0, 1.0, center=(2e50, 0.0)),
+        ShapeError,
+        ("beyond 1e+50",),
+    ),  # fmt: skip
+    (
+        "ellipse: a centre of words",
+        lambda: shapes.ellipse(1.0, 1.0, center="ab"),
+        ShapeError,
+        ("pair of numbers",),
+    ),  # fmt: skip
+    (
+        "ellipse: a NaN centre",
+        lambda: shapes.ellipse(1.0, 1.0, center=(np.nan, 0.0)),
+        ShapeError,
+        ("non-finite",),
+    ),  # fmt: skip
+    (
+        "ellipse: an axis of words",
+        lambda: shapes.ellipse("a", 1.0),  # type: ignore[arg-type]
+        ShapeError,
+        ("must be a number",),
+    ),  # fmt: skip
+    ("superellipse: n = 1.5", lambda: shapes.superellipse(1.0, 1.0, 1.5), ShapeError, (">= 2",)),
+    ("superellipse: n = 100", lambda: shapes.superellipse(1.0, 1.0, 100.0), None, ()),
+    (
+        "superellipse: n = 100.5",
+        lambda: shapes.superellipse(1.0, 1.0, 100.5),
+        ShapeError,
+        ("above 100",),
+    ),  # fmt: skip
+    (
+        "spline: a figure eight",
+        lambda: shapes.spline(
+            [(0, 0), (1, 1), (2, 0), (1, -1), (0, 0.01), (-1, 1), (-2, 0), (-1, -1)]
+        ),
+        ShapeError,
+        ("self-intersection",),
+    ),  # fmt: skip
+    (
+        "builtin: an unknown name",
+        lambda: shapes.builtin("dodecahedron"),
+        ShapeError,
+        ("unknown built-in shape",),
+    ),  # fmt: skip
+    (
+        "shape: a NaN arc length",
+        lambda: shapes.builtin("square").point(np.nan),
+        ShapeError,
+        ("finite",),
+    ),  # fmt: skip
+    (
+        "contacts: 1 sample",
+        lambda: contacts.sample(shapes.builtin("square"), 1),
+        InputError,
+        ("at least 2",),
+    ),  # fmt: skip
+    (
+        "contacts: 2.5 samples",
+        lambda: contacts.check_sample_count(2.5),
+        InputError,
+        ("positive integer",),
+    ),  # fmt: skip
+    ("contacts: 1,342,177 samples", lambda: contacts.check_sample_count(1_342_177), None, ()),
+    (
+        "contacts: 1,342,178 samples",
+        lambda: contacts.check_sample_count(1_342_178),
+        InputError,
+        ("at most 1342177",),
+    ),  # fmt: skip
+    ("gsi curve: 894,784 samples", lambda: check_curve_samples(894_784), None, ()),
+    (
+        "gsi curve: 894,785 samples",
+        lambda: check_curve_samples(894_785),
+        InputError,
+        ("at most 894784", "512"),
+    ),  # fmt: skip
+    ("gsi map: 7,723 samples", lambda: check_map_samples(7_723), None, ()),
+    ("gsi map: 7,724 samples", lambda: check_map_samples(7_724), InputError, ("at most 7723",)),
+    (
+        "gsi map: chunk 0",
+        lambda: gsi_map(shapes.builtin("square"), 30.0, samples=4, chunk=0),
+        InputError,
+        ("chunk must be a positive integer",),
+    ),  # fmt: skip
+    (
+        "gsi curve: 2 samples",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, samples=2),
+        InputError,
+        ("at least 3",),
+    ),  # fmt: skip
+    (
+        "gsi curve: a base on a corner",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, base=0.0, samples=8),
+        InputError,
+        ("on a corner",),
+    ),  # fmt: skip
+    (
+        "gsi curve: a NaN base",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, base=np.nan, samples=8),
+        InputError,
+        ("finite",),
+    ),  # fmt: skip
+    (
+        "gsi curve: no distances",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, base=1.0, s=[]),
+        InputError,
+        ("non-empty",),
+    ),  # fmt: skip
+    (
+        "gsi curve: distances past the perimeter",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, base=1.0, s=[1.0, 9.0]),
+        InputError,
+        ("increase strictly",),
+    ),  # fmt: skip
+    (
+        "gsi: both angle and mu",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, mu=0.5, samples=8),
+        InputError,
+        ("exactly one",),
+    ),  # fmt: skip
+    (
+        "nguyen: a NaN normal",
+        lambda: _margins(n1=np.array([[np.nan, 0.0]])),
+        ContactError,
+        ("n1: row 0", "non-finite"),
+    ),  # fmt: skip
+    (
+        "nguyen: a zero normal",
+        lambda: _margins(n2=np.array([[0.0, 0.0]])),
+        ContactError,
+        ("n2: row 0", "zero normal"),
+    ),  # fmt: skip
+    (
+        "nguyen: a normal of length 2",
+        lambda: _margins(n1=np.array([[2.0, 0.0]])),
+        ContactError,
+        ("unit vectors", "length 2"),
+    ),  # fmt: skip
+    (
+        "closed form: a centre of no numbers",
+        lambda: _closed(center=object()),
+        InputError,
+        ("center must be a numeric array",),
+    ),  # fmt: skip
+    (
+        "closed form: a centre of 3 numbers",
+        lambda: _closed(center=(0.0, 0.0, 0.0)),
+        InputError,
+        ("shape (2,)",),
+    ),  # fmt: skip
+    (
+        "closed form: a NaN centre",
+        lambda: _closed(center=(np.nan, 0.0)),
+        InputError,
+        ("non-finite",),
+    ),  # fmt: skip
+    (
+        "closed form: rho of no numbers",
+        lambda: _closed(rho=object()),
+        InputError,
+        ("rho must be a number",),
+    ),  # fmt: skip
+    ("closed form: a negative rho", lambda: _closed(rho=-1.0), InputError, ("non-negative",)),
+    (
+        "closed form: an unknown mode",
+        lambda: _closed(mode="sideways"),
+        InputError,
+        ("mode must be one of",),
+    ),  # fmt: skip
+    ("dual: y_R = 1e100", lambda: _dual(1e100), None, ()),
+    ("dual: y_R = 1e101", lambda: _dual(1e101), InputError, ("within [1e-100, 1e+100]",)),
+    ("dual: y_R = 1e-101", lambda: _dual(1e-101), InputError, ("within [1e-100, 1e+100]",)),
+    ("dual: y_R = 0", lambda: _dual(0.0), InputError, ("0 < |y_R|",)),
+)
+
+
+def check_refusals(tally: Any) -> None:
+    """Every probe of :data:`_PROBES`: accepted, or refused in its class with its words."""
+    for name, call, error, words in _PROBES:
+        label = f"interface:refusal:{name}"
+        try:
+            call()
+        except DualGraspError as exc:
+            ok = error is not None and isinstance(exc, error) and all(w in str(exc) for w in words)
+            want = "accepted" if error is None else f"{error.__name__} saying {' / '.join(words)}"
+            tally.check(label, GROUP, ok, f"{type(exc).__name__}: {exc} (want {want})")
+        except Exception as exc:  # any other exception is the bug this finds
+            tally.check(label, GROUP, False, f"{type(exc).__name__} escaped: {exc}")
+        else:
+            tally.check(label, GROUP, error is None, "accepted" + ("" if error is None else f" (want a {error.__name__})"))  # fmt: skip
+
+
+def _star(k: int, outer: float, inner: float) -> list[tuple[float, float]]:
+    v = []
+    for i in range(2 * k):
+        r = outer if i % 2 == 0 else inner
+        a = math.pi / 2 + math.pi * i / k
+        v.append((r * math.cos(a), r * math.sin(a)))
+    return v
+
+
+#: The built-in shapes as their descriptions define them: ("polygon", vertices, area,
+#: perimeter) with the area and perimeter worked by hand, ("ellipse", a, b, area),
+#: ("superellipse", a, b, n, area), ("spline", points). Vertices are compared as a cyclic
+#: sequence (the start and the winding are the library's choice).
+BUILTINS: dict[str, tuple[Any, ...]] = {
+    # docs/method.md#paper-simulation: the quadrangle reconstructed from the paper's numbers
+    "paper-quadrangle": (
+        "polygon",
+        [(0.0, 6.8707), (0.0, 3.3166), (4.2417, 2.5158), (6.0722, 7.5428)],
+        None,
+        None,
+    ),  # fmt: skip
+    "square": ("polygon", [(-1, -1), (1, -1), (1, 1), (-1, 1)], 4.0, 8.0),
+    "rectangle": ("polygon", [(-2, -1), (2, -1), (2, 1), (-2, 1)], 8.0, 12.0),
+    # regular, circumradius 2: area (k/2) r^2 sin(2 pi / k), side 2 r sin(pi / k)
+    "triangle": (
+        "polygon",
+        None,
+        1.5 * 4 * math.sin(2 * math.pi / 3),
+        3 * 4 * math.sin(math.pi / 3),
+    ),  # fmt: skip
+    "hexagon": ("polygon", None, 3 * 4 * math.sin(math.pi / 3), 6 * 4 * math.sin(math.pi / 6)),
+    "ellipse": ("ellipse", 3.0, 2.0, math.pi * 6.0),
+    "disk": ("ellipse", 1.0, 1.0, math.pi),
+    # |x/a|^n + |y/b|^n = 1: area 4 a b Gamma(1 + 1/n)^2 / Gamma(1 + 2/n)
+    "superellipse": (
+        "superellipse",
+        2.0,
+        1.5,
+        4.0,
+        4 * 3.0 * math.gamma(1.25) ** 2 / math.gamma(1.5),
+    ),  # fmt: skip
+    "blob": (
+        "spline",
+        [(2.0, 0.0), (1.2, 1.3), (0.0, 0.9), (-1.3, 1.6), (-2.0, 0.0), (-1.0, -1.5), (1.0, -1.4)],
+    ),  # fmt: skip
+    "L-shape": ("polygon", [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], 3.0, 8.0),
+    # five points, radii 3 and 1.2: ten triangles of area (1/2) 3 1.2 sin(36 deg)
+    "star": ("polygon", _star(5, 3.0, 1.2), 5 * 3.0 * 1.2 * math.sin(math.pi / 5), None),
+    # verification/README.md: teeth [0, 1], [2, 3], [4, 5] on a base 1 high, 3 tall, perimeter 24
+    "comb": (
+        "polygon",
+        [
+            (0, 0),
+            (5, 0),
+            (5, 3),
+            (4, 3),
+            (4, 1),
+            (3, 1),
+            (3, 3),
+            (2, 3),
+            (2, 1),
+            (1, 1),
+            (1, 3),
+            (0, 3),
+        ],
+        5.0 + 3 * 2.0,
+        24.0,
+    ),  # fmt: skip
+}
+
+
+def _shoelace(v: Array) -> tuple[float, float]:
+    x, y = v[:, 0], v[:, 1]
+    area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+    return area, float(np.sum(np.hypot(*(np.roll(v, -1, axis=0) - v).T)))
+
+
+def _same_cycle(a: Array, b: Array) -> bool:
+    """The same vertices in the same cyclic order, either winding."""
+    if a.shape != b.shape:
+        return False
+    for seq in (b, b[::-1]):
+        for k in range(len(seq)):
+            if np.allclose(np.roll(seq, k, axis=0), a, atol=1e-9):
+                return True
+    return False
+
+
+def check_builtins(tally: Any) -> None:
+    """Each built-in shape against :data:`BUILTINS` (see the module docs)."""
+    missing = sorted(set(shapes.builtin_names()) ^ set(BUILTINS))
+    tally.check("interface:builtins:names", GROUP, not missing, f"differ: {missing}")
+    for name, spec in BUILTINS.items():
+        if name not in shapes.builtin_names():
+            continue
+        shape, kind = shapes.builtin(name), spec[0]
+        label = f"interface:builtins:{name}"
+        if kind == "polygon":
+            _, want_v, area, perimeter = spec
+            got = np.asarray(shape.vertices, dtype=float)
+            a, p = _shoelace(got)
+            ok = want_v is None or _same_cycle(got, np.asarray(want_v, dtype=float))
+            ok = ok and (area is None or math.isclose(a, area, rel_tol=1e-12))
+            ok = ok and (perimeter is None or math.isclose(p, perimeter, rel_tol=1e-12))
+            ok = ok and math.isclose(shape.area, a, rel_tol=1e-12) and math.isclose(shape.perimeter, p, rel_tol=1e-12)  # fmt: skip
+            tally.check(label, GROUP, ok, f"area {shape.area:.12g} (hand {area}), perimeter {shape.perimeter:.12g} (hand {perimeter}), {len(got)} vertices")  # fmt: skip
+        elif kind in ("ellipse", "superellipse"):
+            axes, area = spec[1:3], spec[-1]
+            ok = math.isclose(shape.area, area, rel_tol=1e-6)
+            # the outline reaches the axes' ends and no further
+            out = shape.point(np.linspace(0.0, shape.perimeter, 4001))
+            ok = ok and all(math.isclose(float(np.max(np.abs(out[:, i]))), axes[i], rel_tol=1e-6) for i in (0, 1))  # fmt: skip
+            tally.check(label, GROUP, ok, f"area {shape.area:.10g}, hand {area:.10g}; extent {np.ptp(out, axis=0).tolist()}")  # fmt: skip
+        else:  # the spline passes through its points
+            pts = np.asarray(spec[1], dtype=float)
+            out = shape.point(np.linspace(0.0, shape.perimeter, 200_001))
+            gap = max(float(np.min(np.hypot(*(out - q).T))) for q in pts)
+            tally.check(label, GROUP, gap < 1e-3, f"farthest point from the outline: {gap:.3g}")
+
+
+def check_figures(tally: Any) -> None:
+    """The GSI map's image spans [0, P] x [0, P] (base s across, homologous s up)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    m = gsi_map(shapes.builtin("square"), 30.0, samples=6)
+    fig, ax = plt.subplots()
+    try:
+        m.plot(ax)
+        ext = [float(x) for x in ax.images[0].get_extent()]
+    finally:
+        plt.close(fig)
+    P = shapes.builtin("square").perimeter
+    tally.check("interface:figures:gsi-map-extent", GROUP, np.allclose(ext, [0, P, 0, P]), f"extent {ext}, perimeter {P}")  # fmt: skip
+
+
+def check_interface(tally: Any) -> None:
+    """Every check of this module."""
+    check_refusals(tally)
+    check_builtins(tally)
+    check_figures(tally)

@@ -1,0 +1,213 @@
+"""Sections of a body made of several boxes, against the boxes' own sections (docs/method.md#verify-meshes).
+
+The object: two legs and a slab laid across them (:data:`BOXES`), one mesh of three
+overlapping closed bodies, the case the union of a plane's loops is for. By hand, a plane
+cuts each box in a convex polygon (the convex hull of its crossings of the box's twelve
+edges); the legs never meet, so the section's components follow from which legs the slab's
+polygon overlaps, and a component's area is the sum of its boxes' areas less the areas of the
+overlaps with the slab (the overlaps of convex polygons, clipped here: no shapely, which the
+pipeline uses). On seeded antipodal grasps:
+
+- a section is usable exactly when both contacts lie on one component by hand, and
+  ``different components`` otherwise;
+- a usable section's area is its component's by hand (to 1e-9 relative);
+- no two consecutive vertices of a usable section are closer than the pipeline's own
+  tolerance on the contour (its cleaning, ``MESH_ON_CONTOUR_RTOL``, names the contract);
+- every plane frame is orthonormal to 1e-14 and right-handed, with the grasp's axis and
+  plane normal as its first and last rows, also for plane normals tilted from the axis's
+  perpendicular by just under ``MESH_PERP_TOL``.
+
+Grasps whose plane passes within 1e-9 of a box's vertex, or whose overlaps are within
+1e-9 of empty, are left out (the hand rule has a tie there).
+
+Examples
+--------
+>>> sq = np.array([[0.0, 0], [2, 0], [2, 2], [0, 2]])
+>>> round(_area(_clip(sq, sq + 1)), 12)
+1.0
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dualgrasp.config import MESH_ON_CONTOUR_RTOL
+from dualgrasp.mesh.analysis import grasp_geometry
+from dualgrasp.mesh.jaw import JawGrasps
+from dualgrasp.mesh.load import MeshObject, from_trimesh
+from dualgrasp.mesh.sampling import antipodal_grasps
+from dualgrasp.mesh.section import plane_frame
+
+__all__ = ["BOXES", "check_mesh_union", "union_mesh"]
+
+Array = NDArray[np.float64]
+GROUP = "mesh-geometry"
+#: (lower corner, upper corner) of the legs and of the slab across them.
+BOXES: tuple[tuple[tuple[float, float, float], tuple[float, float, float]], ...] = (
+    ((-2.0, -0.5, -0.5), (-1.0, 0.5, 0.5)),
+    ((1.0, -0.5, -0.5), (2.0, 0.5, 0.5)),
+    ((-2.0, -0.5, 0.4), (2.0, 0.5, 0.8)),
+)
+_SLAB = 2
+_TIE = 1e-9
+
+
+def union_mesh() -> MeshObject:
+    """The three boxes as one mesh (three closed bodies, overlapping)."""
+    import trimesh
+
+    parts = [trimesh.creation.box(bounds=[lo, hi]) for lo, hi in BOXES]
+    return from_trimesh(trimesh.util.concatenate(parts), name="legs-and-slab")
+
+
+def _area(poly: Array) -> float:
+    if len(poly) < 3:
+        return 0.0
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def _ccw(poly: Array) -> Array:
+    x, y = poly[:, 0], poly[:, 1]
+    return poly if float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) >= 0 else poly[::-1]  # fmt: skip
+
+
+def _clip(subject: Array, clipper: Array) -> Array:
+    """The overlap of two convex polygons (Sutherland-Hodgman)."""
+    out = _ccw(subject)
+    c = _ccw(clipper)
+    for a, b in zip(c, np.roll(c, -1, axis=0), strict=True):
+        if len(out) == 0:
+            break
+        e = b - a
+        side = e[0] * (out[:, 1] - a[1]) - e[1] * (out[:, 0] - a[0])  # >= 0: inside
+        nxt = []
+        for i in range(len(out)):
+            p, q, sp, sq = out[i], out[(i + 1) % len(out)], side[i], side[(i + 1) % len(out)]
+            if sp >= 0:
+                nxt.append(p)
+            if (sp >= 0) != (sq >= 0):
+                nxt.append(p + sp / (sp - sq) * (q - p))
+        out = np.array(nxt).reshape(-1, 2)
+    return out
+
+
+def _box_section(lo: Array, hi: Array, origin: Array, frame: Array) -> tuple[Array, float]:
+    """The box's section by the plane (in the frame's coordinates) and the nearest distance
+    of a box vertex to the plane."""
+    from scipy.spatial import ConvexHull
+
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])  # fmt: skip
+    h = (corners - origin) @ frame[2]
+    pts = []
+    for i in range(8):
+        for j in range(i + 1, 8):
+            if np.count_nonzero(corners[i] != corners[j]) == 1 and h[i] * h[j] < 0:
+                pts.append(corners[i] + h[i] / (h[i] - h[j]) * (corners[j] - corners[i]))
+    near = float(np.min(np.abs(h)))
+    if len(pts) < 3:
+        return np.zeros((0, 2)), near
+    xy = (np.array(pts) - origin) @ frame[:2].T
+    return xy[ConvexHull(xy).vertices], near
+
+
+def _on(poly: Array, q: Array, tol: float) -> bool:
+    """q within tol of the convex polygon (inside or on its boundary)."""
+    if len(poly) < 3:
+        return False
+    c = _ccw(poly)
+    e = np.roll(c, -1, axis=0) - c
+    side = (e[:, 0] * (q[1] - c[:, 1]) - e[:, 1] * (q[0] - c[:, 0])) / np.hypot(e[:, 0], e[:, 1])
+    return bool(np.all(side >= -tol))
+
+
+def _hand(origin: Array, frame: Array, q: list[Array], tol: float) -> tuple[bool, float] | None:
+    """(contacts on one component, that component's area) by hand; None at a tie."""
+    polys, near = [], []
+    for lo, hi in BOXES:
+        p, d = _box_section(np.array(lo), np.array(hi), origin, frame)
+        polys.append(p)
+        near.append(d)
+    if min(near) < _TIE:
+        return None
+    overlap = [_area(_clip(polys[leg], polys[_SLAB])) if len(polys[leg]) and len(polys[_SLAB]) else 0.0 for leg in (0, 1)]  # fmt: skip
+    if any(0.0 < a < _TIE for a in overlap):
+        return None
+    joined = [a > 0 for a in overlap]
+
+    def component(box: int) -> frozenset[int]:
+        if box == _SLAB:
+            return frozenset([_SLAB] + [leg for leg in (0, 1) if joined[leg]])
+        return component(_SLAB) if joined[box] else frozenset([box])
+
+    homes = []
+    for qj in q:
+        where = [b for b in range(3) if _on(polys[b], qj, tol)]
+        if not where:
+            return None
+        homes.append(component(where[0]))
+    if homes[0] != homes[1]:
+        return False, 0.0
+    comp = homes[0]
+    area = sum(_area(polys[b]) for b in comp) - sum(overlap[leg] for leg in (0, 1) if leg in comp and _SLAB in comp)  # fmt: skip
+    return True, area
+
+
+def _frames(tally: Any, rng: np.random.Generator) -> None:
+    count = 200
+    axis = rng.normal(size=(count, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    z = np.cross(axis, rng.normal(size=(count, 3)))
+    z /= np.linalg.norm(z, axis=1, keepdims=True)
+    # tilt half of them towards the axis by a cosine of 0.9e-6 (inside MESH_PERP_TOL = 1e-6)
+    tilt = np.where(np.arange(count) % 2 == 0, 0.9e-6, 0.0)
+    z = z + tilt[:, None] * axis
+    z /= np.linalg.norm(z, axis=1, keepdims=True)
+    g = JawGrasps.build(np.zeros((count, 3)), axis, z)
+    F = plane_frame(g.axis, g.plane_normal)
+    gram = np.einsum("mij,mkj->mik", F[:, :2], F[:, :2])
+    err = float(np.abs(gram - np.eye(2)).max())
+    handed = float(np.abs(np.cross(F[:, 2], F[:, 0]) - F[:, 1]).max())
+    rows = float(max(np.abs(F[:, 0] - g.axis).max(), np.abs(F[:, 2] - g.plane_normal).max()))
+    tally.check("mesh:frames", GROUP, err <= 1e-14 and rows == 0.0 and handed <= 1e-6, f"in-plane rows orthonormal to {err:.2g}, e2 = z x e1 to {handed:.2g}, rows 1 and 3 off the grasp's by {rows:.2g}")  # fmt: skip
+
+
+def check_mesh_union(tally: Any, rng: np.random.Generator, *, count: int = 60) -> None:
+    """Every check of the module docs on ``count`` antipodal grasps of :func:`union_mesh`."""
+    _frames(tally, rng)
+    mesh = union_mesh()
+    g = antipodal_grasps(mesh, count, cone=0.5, seed=int(rng.integers(2**31)))
+    geom = grasp_geometry(mesh, g)
+    tol = MESH_ON_CONTOUR_RTOL * mesh.scale
+    c = geom.contacts
+    wrong_use, wrong_area, close, compared, split = [], [], [], 0, 0
+    for k in np.flatnonzero(c.hit):
+        sec = geom.sections[int(k)]
+        if sec is None:  # the jaws touch: never, but the type allows it
+            continue
+        frame, origin = plane_frame(g.axis[k], g.plane_normal[k]), g.point[k]
+        q = [(frame @ (p - origin))[:2] for p in (c.p1[k], c.p2[k])]
+        hand = _hand(origin, frame, q, 10 * tol)
+        if hand is None:
+            continue
+        compared += 1
+        one, area = hand
+        split += not one
+        if sec.usable != one or (not one and sec.reason != "different components"):
+            wrong_use.append(f"grasp {k}: {sec.reason or 'usable'}, by hand {'one component' if one else 'two'}")  # fmt: skip
+            continue
+        if one and sec.shape is not None:
+            if abs(sec.shape.area - area) > 1e-9 * max(area, 1.0):
+                wrong_area.append(f"grasp {k}: area {sec.shape.area:.12g}, by hand {area:.12g}")
+            v = np.asarray(sec.shape.vertices, dtype=float)
+            step = np.hypot(*(np.roll(v, -1, axis=0) - v).T)
+            if step.min() <= tol:
+                close.append(f"grasp {k}: two vertices {step.min():.3g} apart")
+    ok = compared >= count // 2 and split > 0 and compared > split
+    tally.check("mesh:union-coverage", GROUP, ok, f"{compared} of {count} grasps compared ({split} across two components)")  # fmt: skip
+    tally.check("mesh:union-components", GROUP, not wrong_use, "; ".join(wrong_use[:3]) or f"{compared} sections as the boxes say")  # fmt: skip
+    tally.check("mesh:union-area", GROUP, not wrong_area, "; ".join(wrong_area[:3]) or "every usable section's area is its boxes'")  # fmt: skip
+    tally.check("mesh:union-vertices", GROUP, not close, "; ".join(close[:3]) or "no two consecutive vertices within the contour tolerance")  # fmt: skip
