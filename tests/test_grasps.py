@@ -506,3 +506,77 @@ def test_a_batch_of_one_size_is_built_as_grasp_by_grasp_to_the_bit(monkeypatch):
     nr[7, 1] = 0.0
     with pytest.raises(ContactError, match="grasp 7 normals: contact 1 is a zero normal"):
         GraspBatch.from_lists(p, nr, mu=0.4)
+
+
+# ---- the span closed form (docs/method.md#closed-form-span) -----------------------------
+from dualgrasp.grasps.closed_form import CLOSED_FORM_STATUS, closed_form_verdicts, span_margin  # noqa: E402
+
+
+def _three_fingers(tilt: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Three contacts at 120 degrees on the unit circle of the xy plane, normals to the
+    centre; contact 0's normal tilted out of the plane by ``tilt`` (rad)."""
+    a = np.pi / 2 + 2 * np.pi * np.arange(3) / 3
+    P = np.stack([np.cos(a), np.sin(a), np.zeros(3)], axis=1)
+    N = -P.copy()
+    N[0] = math.cos(tilt) * N[0] + math.sin(tilt) * np.array([0.0, 0.0, 1.0])
+    return P, N
+
+
+@pytest.mark.parametrize("tilt_deg, closes", [(0.0, True), (15.0, True), (19.0, True), (21.0, False), (40.0, False)])  # fmt: skip
+def test_three_fingers_close_iff_each_cone_meets_their_plane(tilt_deg, closes):
+    # Equilibrium forces of three contacts lie in their plane; contact 0's 20-degree cone
+    # meets it iff its normal is tilted less than 20 degrees out of it (by hand). The SOCP
+    # (the program, solved) says the same.
+    P, N = _three_fingers(math.radians(tilt_deg))
+    b = GraspBatch.from_lists([P], [N], mu=math.tan(math.radians(20.0)))
+    v, margin, code, applies = closed_form_verdicts(b)
+    assert applies[0] and CLOSED_FORM_STATUS[code[0]] == "span"
+    assert v[0] == int(closes)
+    socp, _, _ = program_verdicts("socp", b)
+    assert socp[0] == int(closes)
+    if not closes:  # the margin is the cone's shortfall: 20 degrees less the tilt
+        assert margin[0] == pytest.approx(math.radians(20.0 - tilt_deg), abs=1e-12)
+
+
+def test_collinear_three_contacts_are_never_closure_by_rank():
+    P = np.array([[0.0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]])
+    N = np.array([[1.0, 0, 0], [0, 1.0, 0], [-1.0, 0, 0]])
+    v, _, code, applies = closed_form_verdicts(GraspBatch.from_lists([P], [N], mu=0.8))
+    assert applies[0] and v[0] == 0 and CLOSED_FORM_STATUS[code[0]] == "rank"
+
+
+def test_frictionless_up_to_d_contacts_never_close():
+    # 3 normals cannot span the planar wrench space R^3 positively; 6 cannot span R^6
+    tri = GraspBatch.from_lists([[[0, 0], [1, 0], [0, 1]]], [[[1, 0], [-1, 0], [0, -1]]], mu=0.0)
+    v, _, code, applies = closed_form_verdicts(tri)
+    assert applies[0] and v[0] == 0 and CLOSED_FORM_STATUS[code[0]] == "rank"
+    five = GraspBatch.from_lists([np.eye(3).tolist() + (-np.eye(3))[:2].tolist()], [(-np.eye(3)).tolist() + np.eye(3)[:2].tolist()], mu=0.0)  # fmt: skip
+    assert closed_form_verdicts(five)[0][0] == 0
+    four_planar = GraspBatch.from_lists([[[0, 0], [1, 0], [1, 1], [0, 1]]], [[[1, 0], [-1, 0], [0, -1], [0, 1]]], mu=0.0)  # fmt: skip
+    assert not closed_form_verdicts(four_planar)[3][0]  # n = 4 > 3: not this rule's
+
+
+def test_span_margin_by_hand():
+    E = np.vstack([np.eye(3), -np.eye(3)])[None]
+    # the octahedron's six rows: every plane through two has a row at 90 degrees each side
+    assert span_margin(E)[0] == pytest.approx(math.pi / 2)
+    # all in the closed half-space z >= 0 (three on its plane): no span, margin 0
+    assert span_margin(np.abs(E))[0] == pytest.approx(0.0, abs=1e-15)
+    # five of them without -z: z >= 0 holds all; tilting +x up by 0.1 rad keeps them in it
+    tilted = np.array([[math.cos(0.1), 0, math.sin(0.1)], [0, 1, 0], [0, 0, 1], [-1, 0, 0], [0, -1, 0]])[None]  # fmt: skip
+    assert span_margin(tilted)[0] <= 0
+    # one row repeated: no two independent rows, no verdict
+    assert np.isnan(span_margin(np.tile([[1.0, 0, 0]], (4, 1))[None]))[0]
+
+
+@pytest.mark.parametrize("dim, n", [(2, 3), (2, 4), (3, 3)])
+def test_span_closed_form_agrees_with_the_socp_on_random_grasps(dim, n):
+    b = random_grasps(600, dim=dim, n_min=n, n_max=n, seed=31, contact="hard", mu_range=(0.05, 1.2))  # fmt: skip
+    r = evaluate_grasps(b, ["socp", "closed_form"])
+    s, c = r["socp"], r["closed_form"]
+    assert c.applies.all()
+    both = (s.verdict >= 0) & (c.verdict >= 0)
+    assert both.mean() > 0.99
+    assert np.array_equal(s.verdict[both], c.verdict[both])
+    # both verdicts occur: the sample is not one-sided
+    assert 0.05 < (c.verdict == 1).mean() < 0.95

@@ -77,10 +77,15 @@ def test_grasp_checks_pass_and_compare_closures():
     names = {c.name for c in t.checks}
     for need in ("grasps:socp:d3-n3-hard", "grasps:lp_circumscribed:d3-n4-hard", "grasps:hull:d2-n3-hard",
                  "grasps:closed_form:d2-n2-hard", "grasps:rotation:socp:d3-n3-soft",
-                 "grasps:pyramid-nesting:d3-n4-hard", "grasps:case:cube-two-hard-face-centres:socp"):  # fmt: skip
+                 "grasps:pyramid-nesting:d3-n4-hard", "grasps:case:cube-two-hard-face-centres:socp",
+                 "grasps:closed_form:d3-n3-hard", "grasps:closed_form:d2-n4-hard"):  # fmt: skip
         assert need in names, need
     decided = [c for c in t.checks if c.name.startswith("grasps:socp:") and c.passed]
-    assert len(decided) == 7
+    assert len(decided) == 8  # one per layout
+    # the span closed form compared where it applies, the soft three not
+    span = {c.name: c.passed for c in t.checks if c.name.startswith("grasps:closed_form:")}
+    assert span["grasps:closed_form:d3-n3-hard"] and span["grasps:closed_form:d2-n3-hard"]
+    assert span["grasps:closed_form:d3-n3-soft"] is None
 
 
 def test_the_independent_oracle_sees_a_wrong_cone():

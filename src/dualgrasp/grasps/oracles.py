@@ -89,10 +89,14 @@ class ClosedFormOracle(GraspMethod):
     family = "closed_form"
     cone = "exact"
     tier = "fast"
-    contacts = (2, 2)
+    contacts = (2, 6)
     status_labels = CLOSED_FORM_STATUS
-    neutral_statuses = {"planar": "ok", "rank": "ok", "soft_line": "ok", "not_applicable": "not_applicable"}  # fmt: skip
-    description = "two contacts: planar Nguyen test; 3-D hard never (rank 5); 3-D soft line test"
+    neutral_statuses = {"planar": "ok", "rank": "ok", "soft_line": "ok", "not_applicable": "not_applicable", "span": "ok"}  # fmt: skip
+    description = (
+        "two contacts: planar Nguyen test, 3-D hard never (rank 5), 3-D soft line test; "
+        "frictionless n <= D never; hard n = 3, 4 in the plane and n = 3 in 3-D: positive "
+        "span of the edge wrenches in the contacts' plane"
+    )
 
     def evaluate(self, ctx: GraspContext) -> GraspVerdicts:
         start = time.perf_counter()

@@ -299,6 +299,57 @@ def _hull_epsilon(tally: Any, batch: GraspBatch, hull: Any, label: str) -> None:
     tally.check(label, GROUP, (worst <= 1e-9) if compared else None, f"{compared} closure grasps, largest |epsilon - qhull's| {worst:.2g}")  # fmt: skip
 
 
+def _hull_linf(tally: Any, batch: GraspBatch, label: str, *, limit: int = 12) -> None:
+    """The hull's epsilon L-infinity against qhull's facets of the Minkowski sum, built here
+    by brute force: every choice of one point per contact from {0} and its independent
+    primitive wrenches (docs/method.md#n-contact-oracles)."""
+    import itertools
+
+    from scipy.spatial import ConvexHull, QhullError
+
+    from dualgrasp.grasps.hull import hull_verdicts
+
+    v, _, _, eps_inf = hull_verdicts(batch, linf=True)
+    worst, compared = 0.0, 0
+    for g in np.flatnonzero(v == 1)[:limit]:
+        W = _wrenches_of(batch, int(g), center=batch.center[g], rho=float(batch.rho[g]))
+        n = int(batch.sizes[g])
+        e = W.shape[1] // n
+        sets = [np.vstack([np.zeros(W.shape[0]), W[:, i * e : (i + 1) * e].T]) for i in range(n)]
+        pts = np.array([np.sum(choice, axis=0) for choice in itertools.product(*sets)])
+        try:
+            eq = ConvexHull(pts).equations
+        except QhullError:
+            continue
+        eps = float(np.min(-eq[:, -1] / np.linalg.norm(eq[:, :-1], axis=1)))
+        diff = abs(eps - float(eps_inf[g]))
+        worst = max(worst, diff if math.isfinite(diff) else math.inf)
+        compared += 1
+    tally.check(label, GROUP, (worst <= 1e-9) if compared else None, f"{compared} closure grasps, largest |epsilon L-inf - qhull's of the Minkowski sum| {worst:.2g}")  # fmt: skip
+
+
+def _primitives(tally: Any, batch: GraspBatch, label: str, *, limit: int = 10) -> None:
+    """The package's primitive wrenches (both pyramids) are the independent ones, as sets."""
+    from dualgrasp.grasps.cones import primitive_wrenches
+    from dualgrasp.grasps.matrix import effective_models
+
+    models = effective_models(batch)
+    worst, compared = 0.0, 0
+    for kind in ("inscribed", "circumscribed"):
+        for g in range(min(limit, batch.count)):
+            idx = np.array([g])
+            A = primitive_wrenches(batch, idx, str(models[g]), GRASP_PYRAMID_EDGES, kind)[0]  # (w, D)  # fmt: skip
+            theirs = _wrenches_of(batch, g, center=batch.center[g], rho=float(batch.rho[g]), kind=kind)  # (D, w)  # fmt: skip
+            if A.shape != theirs.T.shape:
+                worst = math.inf
+                continue
+            # every independent column has a package row at distance ~0, and conversely
+            d = np.linalg.norm(A[:, None, :] - theirs.T[None, :, :], axis=2)
+            worst = max(worst, float(d.min(axis=0).max()), float(d.min(axis=1).max()))
+            compared += 1
+    tally.check(label, GROUP, worst <= 1e-12 if compared else None, f"{compared} grasps x pyramids, largest distance to the independent wrenches {worst:.2g}")  # fmt: skip
+
+
 def _rigid(batch: GraspBatch, rng: np.random.Generator, *, rotate: bool, scale: float = 1.0, permute: bool = False) -> GraspBatch:  # fmt: skip
     d = batch.dim
     Q = np.linalg.qr(rng.normal(size=(d, d)))[0] if rotate else np.eye(d)
@@ -435,11 +486,11 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
     """Every check of the module docs, on ``count`` random grasps per (d, n, contact)."""
     _hand_cases(tally)
     _refused(tally)
-    layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
+    layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
     for dim, n, contact in layouts:
         batch = random_batch(rng, count, dim, n, contact)
         tag = f"d{dim}-n{n}-{contact}"
-        names = [m for m in _ORACLES if m != "closed_form" or n == 2]
+        names = list(_ORACLES)  # the closed form says where it applies (n = 2, and the span cases)
         got = evaluate_grasps(batch, names)
         want = _independent(batch, rng)
         for name in names:
@@ -447,4 +498,7 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
             v = np.where(mv.applies, mv.verdict, -1).astype(np.int8)
             _compare(tally, f"grasps:{name}:{tag}", v, want[_CONE[name]])
         _hull_epsilon(tally, batch, got["hull"], f"grasps:hull-epsilon:{tag}")
+        _primitives(tally, batch, f"grasps:primitive-wrenches:{tag}")
+        if dim == 2:  # (e + 1)^n points: cheap in the plane
+            _hull_linf(tally, batch, f"grasps:hull-epsilon-linf:{tag}")
         _invariants(tally, batch, got, tag, rng)
