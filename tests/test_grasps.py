@@ -580,3 +580,25 @@ def test_span_closed_form_agrees_with_the_socp_on_random_grasps(dim, n):
     assert np.array_equal(s.verdict[both], c.verdict[both])
     # both verdicts occur: the sample is not one-sided
     assert 0.05 < (c.verdict == 1).mean() < 0.95
+
+
+def test_triage_gives_the_socps_verdicts_and_solves_only_where_it_must():
+    from dualgrasp.methods.registry import get_grasp_method
+
+    triage = get_grasp_method("socp_triage")
+    assert not triage.default and triage.cone == "exact" and triage.family == "triage"
+    b = random_grasps(400, dim=3, n_min=3, n_max=4, seed=7, contact="hard", mu_range=(0.05, 1.2))
+    r = evaluate_grasps(b, ["socp", "socp_triage"])
+    assert np.array_equal(r["socp"].verdict, r["socp_triage"].verdict)
+    names = np.array(r["socp_triage"].status)[r["socp_triage"].status_code]
+    # three contacts by the closed form, four by the SOCP (no closed form applies)
+    assert set(names[b.sizes == 3]) == {"closed_form"} and set(names[b.sizes == 4]) == {"Solved"}
+    # within the band of the closed form's boundary the SOCP decides
+    P, N = _three_fingers(math.radians(20.0) - 1e-8)
+    near = GraspBatch.from_lists([P, P], [N, N], mu=[math.tan(math.radians(20.0)), 0.5])
+    t = evaluate_grasps(near, ["socp_triage"])["socp_triage"]
+    assert [t.status[c] for c in t.status_code] == ["Solved", "closed_form"]
+    # at a margin of 1e-8 rad the exact answer is a tie: the SOCP's verdict (t* against tau)
+    assert t.verdict[0] == program_verdicts("socp", near.subset([0]))[0][0] and t.verdict[1] == 1
+    # the closed form's value (rad) is at most the tilted cone's own margin, theta - alpha
+    assert 0 < t.value[1] <= math.atan(0.5) - (math.radians(20.0) - 1e-8) + 1e-15

@@ -68,7 +68,7 @@ def ids(o: Oracle) -> str:
 # ---- declarations ---------------------------------------------------------------------
 def test_keys_are_unique_and_inputs_known():
     keys = [o.key for o in ORACLES]
-    assert len(set(keys)) == len(keys) == 16
+    assert len(set(keys)) == len(keys) == 17
     assert {o.input for o in ORACLES} == set(INPUTS)
     assert all(get_oracle(o.name, o.input) is o for o in ORACLES)
 

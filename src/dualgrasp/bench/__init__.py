@@ -57,6 +57,7 @@ from .startup import STARTUP_COMMANDS, _startup_measured, startup_times
 __all__ = [
     "BenchResult",
     "GOALS",
+    "GRASP_GOALS",
     "MEMORY_GOAL",
     "RATIO_GOALS",
     "SECTIONS",
@@ -93,6 +94,13 @@ RATIO_GOALS: dict[str, float] = {
 #: end (all three analyses at two friction values), and the analysis against the plain
 #: slice pipeline on the same grasps (:func:`dualgrasp.mesh.bench.plain_slices`).
 MESH_GOALS: dict[str, float] = {"end_to_end": 3000.0, "analysis_over_plain": 10.0}
+#: Issue 31's n-contact goals (section ``grasps``, 3-D, n = 3, hard contacts): grasps/s of the
+#: exact-cone SOCP solved on every grasp and of the triage (closed form where it decides,
+#: the SOCP elsewhere), and each against the SOCP through cvxpy in the same run.
+GRASP_GOALS: dict[str, float] = {
+    "socp@d3n3": 50_000.0, "socp_triage@d3n3": 50_000.0,
+    "socp@d3n3/socp_cvxpy": 40.0, "socp_triage@d3n3/socp_cvxpy": 40.0,
+}  # fmt: skip
 #: Issue 19's goal: bytes a cross-check of two methods keeps per pair (at most).
 MEMORY_GOAL = 16.0
 #: The keys of ``pairs_per_s``.
@@ -315,7 +323,7 @@ def run_bench(
         ratios=ratios,
         audit_shapes_per_s=audit_rate,
         extra_pairs_per_s=extra,
-        goals=_goals(rate, extra, ratios, memory, startup, meshes),
+        goals=_goals(rate, extra, ratios, memory, startup, meshes, grasps),
         machine=machine,
         config=cfg,
         cluster_start_s=starts,
@@ -415,8 +423,22 @@ def _ratios(rate: dict[str, float], extra: dict[str, float]) -> dict[str, float]
     return out
 
 
-def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, float], memory: dict[str, float], startup: dict[str, Any], meshes: dict[str, Any]) -> dict[str, dict[str, Any]]:  # fmt: skip
-    goals = {}
+def _grasp_measured(grasps: dict[str, Any]) -> dict[str, float]:
+    """The measures of :data:`GRASP_GOALS` from the section's rows (those that ran)."""
+    rate = {(r["method"], r["dim"], r["n"]): r["grasps_per_s"] for r in grasps.get("rows", [])}
+    out = {}
+    for name in ("socp", "socp_triage"):
+        if (name, 3, 3) in rate:
+            out[f"{name}@d3n3"] = rate[(name, 3, 3)]
+            if ("socp_cvxpy", 3, 3) in rate:
+                out[f"{name}@d3n3/socp_cvxpy"] = rate[(name, 3, 3)] / rate[("socp_cvxpy", 3, 3)]
+    return out
+
+
+def _goals(rate: dict[str, float], extra: dict[str, float], ratios: dict[str, float], memory: dict[str, float], startup: dict[str, Any], meshes: dict[str, Any], grasps: dict[str, Any] | None = None) -> dict[str, dict[str, Any]]:  # fmt: skip
+    goals: dict[str, dict[str, Any]] = {}
+    for name, measured_rate in _grasp_measured(grasps or {}).items():
+        goals[f"grasps_{name}"] = {"goal": GRASP_GOALS[name], "measured": measured_rate, "met": bool(measured_rate >= GRASP_GOALS[name])}  # fmt: skip
     if meshes:
         measured = {"end_to_end": meshes["grasps_per_second"]["end_to_end"], "analysis_over_plain": meshes["analysis_over_plain"]}  # fmt: skip
         for name, goal in MESH_GOALS.items():

@@ -118,6 +118,9 @@ def _print_sections(r: Any) -> None:
             )
         for q in g["ratios"]:
             print(f"  {q['family'] + '/' + q['family'] + '_cvxpy':<22} d={q['dim']} n={q['n']} {q['ratio']:>12.1f}  (direct / cvxpy)")  # fmt: skip
+        for key, goal in r.goals.items():
+            if key.startswith("grasps_"):
+                print(f"  goal {key[7:]:<30} {goal['measured']:>12,.1f}  (>= {goal['goal']:,.0f}: {'met' if goal['met'] else 'NOT met'})")  # fmt: skip
     if r.startup:
         st, goals = r.startup, r.goals
 

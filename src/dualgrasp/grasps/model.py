@@ -230,7 +230,9 @@ class GraspBatch:
         """The grasps ``index`` (in that order) as a new batch."""
         idx = np.asarray(index, dtype=np.intp).reshape(-1)
         sizes = self.sizes[idx]
-        rows = np.concatenate([np.arange(self.offsets[g], self.offsets[g + 1]) for g in idx]) if idx.size else np.zeros(0, dtype=np.intp)  # fmt: skip
+        # each grasp's contact rows, offsets[g] .. offsets[g + 1], end to end (no Python loop)
+        first = np.repeat(self.offsets[idx] - (np.cumsum(sizes) - sizes), sizes)
+        rows = (np.arange(int(sizes.sum()), dtype=np.intp) + first).astype(np.intp)
         return replace(
             self, points=self.points[rows], normals=self.normals[rows],
             offsets=np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp),

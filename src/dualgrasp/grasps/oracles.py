@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from dualgrasp.config import GRASP_BAND
 from dualgrasp.oracle import solver_neutral
 
 from .base import GraspContext, GraspMethod, GraspVerdicts
@@ -23,7 +24,7 @@ from .closed_form import CLOSED_FORM_STATUS, closed_form_verdicts
 from .hull import HULL_STATUS, hull_verdicts
 from .solve import PROGRAM_STATUS, program_verdicts
 
-__all__ = ["GRASP_METHODS", "ProgramOracle", "HullOracle", "ClosedFormOracle"]
+__all__ = ["GRASP_METHODS", "ProgramOracle", "HullOracle", "ClosedFormOracle", "TriageOracle"]
 
 
 class ProgramOracle(GraspMethod):
@@ -104,6 +105,51 @@ class ClosedFormOracle(GraspMethod):
         return GraspVerdicts(self.name, v, value, applies, CLOSED_FORM_STATUS, st, time.perf_counter() - start)  # fmt: skip
 
 
+class TriageOracle(GraspMethod):
+    """Exact cones at dataset scale: the closed form where it decides clear of the band,
+    the SOCP (Clarabel directly) on every other grasp.
+
+    Its verdicts are the exact cones' (the closed forms are exact where they apply,
+    docs/method.md#closed-form-span), but a triaged grasp is not solved: it is no
+    independent column beside ``closed_form``, and the cross-checker never runs it unless
+    named. ``value`` is the closed form's margin (rad) where the status is ``closed_form``,
+    t* elsewhere.
+    """
+
+    name = "socp_triage"
+    family = "triage"
+    backend = "direct"
+    cone = "exact"
+    tier = "solver"
+    uses_solver = True
+    status_labels = PROGRAM_STATUS + ("closed_form",)
+    neutral_statuses = {**ProgramOracle.neutral_statuses, "closed_form": "ok"}
+    description = (
+        "force closure with exact cones: the closed form where it decides beyond the band, "
+        "the SOCP (Clarabel directly) elsewhere; verdicts only, not an independent column"
+    )
+
+    def evaluate(self, ctx: GraspContext) -> GraspVerdicts:
+        start = time.perf_counter()
+        v, value, st, applies = closed_form_verdicts(ctx.batch)
+        with np.errstate(invalid="ignore"):
+            # rank verdicts carry no margin (NaN): decided by rank, clear of any band
+            clear = applies & (v >= 0) & ~(np.abs(value) < GRASP_BAND)
+        code = np.where(clear, len(PROGRAM_STATUS), 0).astype(np.int16)
+        verdict = np.where(clear, v, -1).astype(np.int8)
+        out = np.where(clear, value, np.nan)
+        rest = np.flatnonzero(~clear)
+        if rest.size:
+            vs, ts, ss = program_verdicts(
+                "socp", ctx.batch.subset(rest), backend="direct", solver_options=ctx.solver_options
+            )  # fmt: skip
+            verdict[rest], out[rest], code[rest] = vs, ts, ss
+        return GraspVerdicts(
+            self.name, verdict, out, np.ones(len(verdict), dtype=bool), self.status_labels, code,
+            time.perf_counter() - start,
+        )  # fmt: skip
+
+
 #: Every n-contact oracle, in report order.
 GRASP_METHODS: tuple[GraspMethod, ...] = (
     ProgramOracle("socp", "direct", "exact"),
@@ -113,4 +159,5 @@ GRASP_METHODS: tuple[GraspMethod, ...] = (
     ClosedFormOracle(),
     ProgramOracle("socp", "cvxpy", "exact"),
     ProgramOracle("lp", "cvxpy", "inscribed"),
+    TriageOracle(),
 )
