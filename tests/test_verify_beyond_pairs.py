@@ -85,7 +85,7 @@ def test_grasp_checks_pass_and_compare_closures():
     # the span closed form compared where it applies, the soft three not
     span = {c.name: c.passed for c in t.checks if c.name.startswith("grasps:closed_form:")}
     assert span["grasps:closed_form:d3-n3-hard"] and span["grasps:closed_form:d2-n3-hard"]
-    assert span["grasps:closed_form:d3-n3-soft"] is None
+    assert "grasps:closed_form:d3-n3-soft" not in span  # applies to none of them: not compared
 
 
 def test_the_independent_oracle_sees_a_wrong_cone():

@@ -81,7 +81,7 @@ def test_cycle_comparison_takes_any_start_and_winding():
 
 
 trimesh = pytest.importorskip("trimesh")
-from dualgrasp.verify import mesh_union_checks as mu  # noqa: E402
+from dualgrasp.verify import mesh_section_checks as mu  # noqa: E402
 
 
 def test_convex_clip_and_box_sections_by_hand():
@@ -108,9 +108,31 @@ def test_hand_components_of_the_legs_and_slab():
     assert not one
 
 
-def test_mesh_union_checks_pass_and_compare_both_kinds():
+def test_mesh_section_checks_pass_and_compare_both_kinds():
     t = _Tally()
-    mu.check_mesh_union(t, np.random.default_rng(3), count=60)
+    mu.check_mesh_sections(t, np.random.default_rng(3), count=60)
     assert not _failed(t)
     cov = next(c for c in t.checks if c.name == "mesh:union-coverage")
     assert "across two components" in cov.detail
+
+
+def test_bowtie_prism_by_hand_and_its_section_is_the_large_lobe():
+    mesh = mu.bowtie_prism()
+    # the lobes' signed areas, 8/3 and -2/3, over a height of 1
+    assert abs(mesh.mesh.volume) == pytest.approx(2.0)
+    t = _Tally()
+    mu._bowtie(t)
+    assert [c.passed for c in t.checks] == [True]
+
+
+def test_grasp_geometry_says_which_sections_the_walk_certified():
+    from dualgrasp.mesh.analysis import grasp_geometry
+    from dualgrasp.mesh.jaw import JawGrasps
+    from dualgrasp.mesh.load import load_mesh
+
+    box = load_mesh("box")
+    eps = 1e-10 * box.scale
+    g = JawGrasps.build([[0.0, 0.1, 0.05], [0.3, 0.5 - eps, 0.0]], [[1.0, 0, 0], [1.0, 0, 0]], [[0, 0, 1.0], [0, 0, 1.0]])  # fmt: skip
+    geom = grasp_geometry(box, g)
+    # through the middle: one plain loop, certified; at a corner of the section: not
+    assert geom.certified.tolist() == [True, False] and geom.corner.tolist() == [False, True]

@@ -129,6 +129,10 @@ class GraspGeometry:
     proj2: Array
     corner: NDArray[np.bool_]
     no_in_plane: NDArray[np.bool_]
+    #: Grasps whose section the walk certified (one plain loop, contacts clear of its
+    #: corners): taken from the walk without a polygon; the others went through
+    #: closing_section.
+    certified: NDArray[np.bool_]
 
     def __len__(self) -> int:
         return len(self.grasps)
@@ -177,6 +181,7 @@ def grasp_geometry(mesh: MeshObject, grasps: JawGrasps, *, normals: str = "face"
         usable, pm = certified_sections(mesh, topo, grasps, c, frames)
         q1[usable], m1[usable] = pm[usable, 0, :2], pm[usable, 0, 2:]
         q2[usable], m2[usable] = pm[usable, 1, :2], pm[usable, 1, 2:]
+    certified = usable.copy()
     secs = Sections(mesh, grasps, c, topo)
     for k in np.flatnonzero(c.hit & ~usable):
         s = secs[int(k)]
@@ -193,7 +198,7 @@ def grasp_geometry(mesh: MeshObject, grasps: JawGrasps, *, normals: str = "face"
         m1 = np.where(usable[:, None], proj1, np.nan)
         m2 = np.where(usable[:, None], proj2, np.nan)
         corner[:] = False
-    return GraspGeometry(mesh, grasps, c, secs, usable, q1, m1, q2, m2, proj1, proj2, corner, c.hit & (bad1 | bad2))  # fmt: skip
+    return GraspGeometry(mesh, grasps, c, secs, usable, q1, m1, q2, m2, proj1, proj2, corner, c.hit & (bad1 | bad2), certified)  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)

@@ -60,7 +60,7 @@ from dualgrasp.verify import (
     grasp_checks,
     interface_checks,
     mesh_checks,
-    mesh_union_checks,
+    mesh_section_checks,
     oracles,
     robustness_checks,
 )
@@ -422,7 +422,7 @@ def run_beyond_pairs(tally: _Tally, seed: int, *, level: str) -> None:
         tally.check("mesh:pipeline", "mesh-geometry", None, "skipped: trimesh is not installed (the mesh extra)")  # fmt: skip
     else:
         mesh_checks.check_mesh_pipeline(tally, np.random.default_rng([seed, 0x3E5]), count=10 if light else 30)  # fmt: skip
-        mesh_union_checks.check_mesh_union(tally, np.random.default_rng([seed, 0x3E6]), count=30 if light else 60)  # fmt: skip
+        mesh_section_checks.check_mesh_sections(tally, np.random.default_rng([seed, 0x3E6]), count=30 if light else 60)  # fmt: skip
 
 
 # ======================================================================================

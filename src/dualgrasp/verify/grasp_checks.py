@@ -495,6 +495,8 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
         want = _independent(batch, rng)
         for name in names:
             mv = got[name]
+            if not mv.applies.any():  # a closed form of other layouts: nothing to hold it to
+                continue
             v = np.where(mv.applies, mv.verdict, -1).astype(np.int8)
             _compare(tally, f"grasps:{name}:{tag}", v, want[_CONE[name]])
         _hull_epsilon(tally, batch, got["hull"], f"grasps:hull-epsilon:{tag}")

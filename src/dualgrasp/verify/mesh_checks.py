@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.config import DEFAULT_BAND
+from dualgrasp.errors import DualGraspError
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.mesh.analysis import decide, grasp_geometry
 from dualgrasp.mesh.causes import MESH_CAUSES
@@ -308,8 +309,70 @@ def _all_miss(tally: Any, mesh: MeshObject, rng: np.random.Generator) -> None:
     tally.check("mesh:all-grasps-miss", GROUP, ok, f"{k} grasps beside the box: hit {int(r.hit.sum())}, verdicts {sorted({int(x) for v in r.verdicts.values() for x in v})}")  # fmt: skip
 
 
+def _jaw_inputs(tally: Any, mesh: MeshObject) -> None:
+    """One grasp given as three vectors is the grasp of three (1, 3) rows; bad grasps are
+    refused with a message naming the problem (docs/guide/safety.md)."""
+    rows = JawGrasps.build([[0.0, 0.0, 0.0]], [[1.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]])
+    try:
+        one = JawGrasps.build([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+    except DualGraspError as exc:
+        tally.check("mesh:inputs:one-grasp-as-vectors", GROUP, False, f"refused: {exc}")
+        one = rows
+    else:
+        same = all(np.array_equal(getattr(one, f), getattr(rows, f)) for f in ("point", "axis", "plane_normal"))  # fmt: skip
+        tally.check("mesh:inputs:one-grasp-as-vectors", GROUP, same and len(one) == 1, f"{len(one)} grasp(s), the same rows: {same}")  # fmt: skip
+    tilt = 2e-6  # past MESH_PERP_TOL = 1e-6
+    bad = (
+        (
+            "a NaN point",
+            lambda: JawGrasps.build([np.nan, 0, 0], [1.0, 0, 0], [0, 0, 1.0]),
+            "finite 3-D points",
+        ),  # fmt: skip
+        (
+            "an axis of two numbers",
+            lambda: JawGrasps.build([0.0, 0, 0], [1.0, 0], [0, 0, 1.0]),
+            "3-D vectors",
+        ),  # fmt: skip
+        (
+            "a zero axis",
+            lambda: JawGrasps.build([0.0, 0, 0], [0.0, 0, 0], [0, 0, 1.0]),
+            "zero vector",
+        ),  # fmt: skip
+        (
+            "an infinite plane normal",
+            lambda: JawGrasps.build([0.0, 0, 0], [1.0, 0, 0], [0, 0, np.inf]),
+            "non-finite",
+        ),  # fmt: skip
+        (
+            "a plane normal off the perpendicular",
+            lambda: JawGrasps.build([0.0, 0, 0], [1.0, 0, 0], [tilt, 0, 1.0]),
+            "not perpendicular",
+        ),  # fmt: skip
+        (
+            "arrays of different lengths",
+            lambda: JawGrasps.build([[0.0, 0, 0]] * 2, [1.0, 0, 0], [0, 0, 1.0]),
+            "differ in length",
+        ),  # fmt: skip
+        (
+            "an unknown normal mode",
+            lambda: jaw_contacts(mesh, one, normals="smooth"),
+            "normals must be one of",
+        ),  # fmt: skip
+    )
+    for name, call, words in bad:
+        try:
+            call()
+        except DualGraspError as exc:
+            tally.check(f"mesh:inputs:{name}", GROUP, words in str(exc), f"said: {exc} (want: {words})")  # fmt: skip
+        except Exception as exc:  # any other exception escaping is the bug
+            tally.check(f"mesh:inputs:{name}", GROUP, False, f"{type(exc).__name__} escaped: {exc}")  # fmt: skip
+        else:
+            tally.check(f"mesh:inputs:{name}", GROUP, False, "accepted")
+
+
 def check_mesh_pipeline(tally: Any, rng: np.random.Generator, *, count: int = 30, angles: tuple[float, ...] = (12.0, 35.0)) -> None:  # fmt: skip
     """Every check of the module docs on ``count`` grasps of each object."""
+    _jaw_inputs(tally, load_mesh("box"))
     _all_miss(tally, load_mesh("box"), rng)
     compared: dict[str, int] = {}
     for obj in ("box", "sphere", "l-prism"):

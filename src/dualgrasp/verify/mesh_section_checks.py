@@ -1,6 +1,6 @@
-"""Sections of a body made of several boxes, against the boxes' own sections (docs/method.md#verify-meshes).
+"""Closing-plane sections beyond one convex loop, against geometry by hand (docs/method.md#verify-meshes).
 
-The object: two legs and a slab laid across them (:data:`BOXES`), one mesh of three
+*Several bodies.* Two legs and a slab laid across them (:data:`BOXES`), one mesh of three
 overlapping closed bodies, the case the union of a plane's loops is for. By hand, a plane
 cuts each box in a convex polygon (the convex hull of its crossings of the box's twelve
 edges); the legs never meet, so the section's components follow from which legs the slab's
@@ -20,6 +20,15 @@ pipeline uses). On seeded antipodal grasps:
 Grasps whose plane passes within 1e-9 of a box's vertex, or whose overlaps are within
 1e-9 of empty, are left out (the hand rule has a tie there).
 
+*A loop that crosses itself.* The prism over the bow tie (0, 0), (4, 0), (0, 2), (2, 2),
+whose sides cross at (4/3, 4/3): the walk traces one loop there, which is no simple polygon,
+so the walk must not certify it, and a grasp across the large lobe has that lobe, the
+triangle of area 8/3, for its section.
+
+*The walk's certificate.* Contacts within 1e-10 of the box's size from a corner of the
+section are corners (``GraspGeometry.corner``) and not certified; sections of the box and
+the sphere away from corners are one plain loop each, and the walk certifies at least 95% of
+them (a certificate that refuses what it should take costs no answer, only the fast path).
 Examples
 --------
 >>> sq = np.array([[0.0, 0], [2, 0], [2, 2], [0, 2]])
@@ -37,11 +46,11 @@ from numpy.typing import NDArray
 from dualgrasp.config import MESH_ON_CONTOUR_RTOL
 from dualgrasp.mesh.analysis import grasp_geometry
 from dualgrasp.mesh.jaw import JawGrasps
-from dualgrasp.mesh.load import MeshObject, from_trimesh
+from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 from dualgrasp.mesh.sampling import antipodal_grasps
 from dualgrasp.mesh.section import plane_frame
 
-__all__ = ["BOXES", "check_mesh_union", "union_mesh"]
+__all__ = ["BOWTIE", "BOXES", "bowtie_prism", "check_mesh_sections", "union_mesh"]
 
 Array = NDArray[np.float64]
 GROUP = "mesh-geometry"
@@ -53,6 +62,8 @@ BOXES: tuple[tuple[tuple[float, float, float], tuple[float, float, float]], ...]
 )
 _SLAB = 2
 _TIE = 1e-9
+#: The bow tie (its sides 1-2 and 3-0 cross at (4/3, 4/3)): lobes of area 8/3 and 2/3.
+BOWTIE = np.array([[0.0, 0.0], [4.0, 0.0], [0.0, 2.0], [2.0, 2.0]])
 
 
 def union_mesh() -> MeshObject:
@@ -61,6 +72,19 @@ def union_mesh() -> MeshObject:
 
     parts = [trimesh.creation.box(bounds=[lo, hi]) for lo, hi in BOXES]
     return from_trimesh(trimesh.util.concatenate(parts), name="legs-and-slab")
+
+
+def bowtie_prism() -> MeshObject:
+    """The prism of height 1 over :data:`BOWTIE`, triangulated here (closed, self-crossing)."""
+    import trimesh
+
+    k = len(BOWTIE)
+    V = np.vstack([np.column_stack([BOWTIE, np.zeros(k)]), np.column_stack([BOWTIE, np.ones(k)])])  # fmt: skip
+    faces = [[0, 2, 1], [0, 3, 2], [k, k + 1, k + 2], [k, k + 2, k + 3]]
+    for i in range(k):
+        j = (i + 1) % k
+        faces += [[i, j, k + j], [i, k + j, k + i]]
+    return from_trimesh(trimesh.Trimesh(V, np.array(faces), process=False), name="bowtie-prism")
 
 
 def _area(poly: Array) -> float:
@@ -175,9 +199,47 @@ def _frames(tally: Any, rng: np.random.Generator) -> None:
     tally.check("mesh:frames", GROUP, err <= 1e-14 and rows == 0.0 and handed <= 1e-6, f"in-plane rows orthonormal to {err:.2g}, e2 = z x e1 to {handed:.2g}, rows 1 and 3 off the grasp's by {rows:.2g}")  # fmt: skip
 
 
-def check_mesh_union(tally: Any, rng: np.random.Generator, *, count: int = 60) -> None:
+def _bowtie(tally: Any) -> None:
+    mesh = bowtie_prism()
+    # across the large lobe (the triangle (0, 0), (4, 0), (4/3, 4/3)) at y = 0.3 and 0.6
+    g = JawGrasps.build([[2.0, 0.3, 0.5], [2.0, 0.6, 0.5]], [[1.0, 0, 0], [1.0, 0, 0]], [[0, 0, 1.0], [0, 0, -1.0]])  # fmt: skip
+    try:
+        geom = grasp_geometry(mesh, g)
+        secs = [geom.sections[k] for k in range(len(g))]
+    except Exception as exc:  # a crash is what this check is for
+        tally.check("mesh:self-crossing-loop", GROUP, False, f"{type(exc).__name__}: {exc}")
+        return
+    areas = [None if s is None or s.shape is None else s.shape.area for s in secs]
+    ok = not geom.certified.any() and all(a is not None and abs(a - 8 / 3) <= 1e-9 for a in areas)
+    tally.check("mesh:self-crossing-loop", GROUP, ok, f"certified {geom.certified.tolist()} (never), sections' areas {areas} (8/3 by hand)")  # fmt: skip
+
+
+def _corners_and_coverage(tally: Any, rng: np.random.Generator) -> None:
+    box = load_mesh("box")  # faces at x = +-1, y = +-0.5, z = +-0.3
+    eps = 1e-10 * box.scale
+    P, A, Z = [], [], []
+    for s1 in (-1.0, 1.0):
+        for s2 in (-1.0, 1.0):
+            P += [[s2 * 0.3, s1 * (0.5 - eps), 0.0], [s2 * 0.3, s1 * (0.5 - eps), 0.0], [s2 * 0.3, 0.0, s1 * (0.3 - eps)], [0.1, s2 * 0.2, s1 * (0.3 - eps)]]  # fmt: skip
+            A += [[1.0, 0, 0], [-1.0, 0, 0], [1.0, 0, 0], [0, 1.0, 0]]
+            Z += [[0, 0, 1.0], [0, 0, -1.0], [0, 1.0, 0], [1.0, 0, 0]]
+    geom = grasp_geometry(box, JawGrasps.build(P, A, Z))
+    ok = bool(geom.contacts.hit.all() and geom.corner.all() and not geom.certified.any())
+    tally.check("mesh:section-corners", GROUP, ok, f"{len(P)} grasps {eps:.1g} from a corner of the box's section: hit {int(geom.contacts.hit.sum())}, corners {int(geom.corner.sum())}, certified {int(geom.certified.sum())} (none)")  # fmt: skip
+    for name in ("box", "sphere"):
+        mesh = load_mesh(name)
+        g = antipodal_grasps(mesh, 100, cone=0.5, seed=int(rng.integers(2**31)))
+        geom = grasp_geometry(mesh, g)
+        clear = geom.contacts.hit & ~geom.corner
+        share = float(geom.certified[clear].mean()) if clear.any() else 0.0
+        tally.check(f"mesh:certified-coverage:{name}", GROUP, share >= 0.95, f"the walk certified {share:.0%} of {int(clear.sum())} sections clear of corners (at least 95%)")  # fmt: skip
+
+
+def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60) -> None:
     """Every check of the module docs on ``count`` antipodal grasps of :func:`union_mesh`."""
     _frames(tally, rng)
+    _bowtie(tally)
+    _corners_and_coverage(tally, rng)
     mesh = union_mesh()
     g = antipodal_grasps(mesh, count, cone=0.5, seed=int(rng.integers(2**31)))
     geom = grasp_geometry(mesh, g)
