@@ -145,6 +145,10 @@ def _map_bounds(tally: Any, rng: np.random.Generator, n: int, pairs: int) -> Non
             | (R.area[pick] > ex.area + tol**2) | (ex.area > R.area_upper[pick] + tol**2) | ~ex.fc
         ))  # fmt: skip
         tally.check(f"robustness:map-bounds:{name}@{math.degrees(th):.1f}", GROUP, bad == 0 and pick.size > 0, f"{pick.size} pairs of {n} contacts; {bad} outside the map's bounds")  # fmt: skip
+        # what each says of itself: the map gives bounds at its grid step, the polygon exact
+        flags = (R.exact, R.resolution, ex.exact, ex.resolution)
+        ok = flags[0] is False and flags[1] > 0 and flags[2] is True and flags[3] == 0
+        tally.check(f"robustness:exactness:{name}", GROUP, ok, f"map exact={flags[0]} at step {flags[1]:.3g} (bounds), polygon exact={flags[2]} at step {flags[3]:g}")  # fmt: skip
         # The map's force-closure flags at every pair of its grid: the hand test, either way.
         P, N, _ = shape.evaluate(m.s)
         i, j = np.divmod(np.arange(n * n), n)
