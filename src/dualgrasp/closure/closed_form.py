@@ -322,6 +322,13 @@ def nguyen_margins(
     return Margins(squeeze=squeeze, spread=spread, dual=dual, degenerate=degenerate)
 
 
+def _socp_t(margin: FloatArray, theta: float) -> FloatArray:
+    # The pair SOCP's optimum at a margin m > 0 (docs/method.md#oracles): ||f||_2 = sqrt(2) |alpha|,
+    # so t* = sin m / (sqrt(2) cos theta); written once for closed_form's t_star and
+    # program_optimum, which the campaign holds to the solved programs.
+    return np.sin(margin) / (np.sqrt(2.0) * np.cos(theta))
+
+
 def program_optimum(
     kind: str,
     p1: ArrayLike,
@@ -373,7 +380,7 @@ def program_optimum(
     for b1, b2, m in orientations:
         with np.errstate(divide="ignore", invalid="ignore"):
             if kind == "socp":
-                t = np.sin(m) / (np.sqrt(2.0) * np.cos(th))
+                t = _socp_t(m, th)
             elif kind == "lp":
                 scale = np.maximum(
                     np.maximum(np.abs(np.cos(b1)), np.sin(b1)),
@@ -543,7 +550,7 @@ def closed_form(
     mg = nguyen_margins(p1a, n1a, p2a, n2a, th, r)
     margin = mg.mode_margin(mode)
     with np.errstate(invalid="ignore"):
-        t_star = np.maximum(0.0, np.sin(margin) / (np.sqrt(2.0) * np.cos(th)))  # docs/method.md#oracles  # fmt: skip
+        t_star = np.maximum(0.0, _socp_t(margin, th))
     verdict = np.empty(len(margin), dtype=np.int8)
     _verdict_kernel(margin, mg.degenerate, verdict)
     t_star[mg.degenerate] = np.nan

@@ -41,7 +41,14 @@ from dualgrasp.dual.gsi.map import check_map_samples, gsi_map
 from dualgrasp.errors import ContactError, DualGraspError, InputError, ShapeError
 from dualgrasp.geometry import contacts, shapes
 
-__all__ = ["BUILTINS", "check_builtins", "check_figures", "check_interface", "check_refusals"]
+__all__ = [
+    "BUILTINS",
+    "check_builtins",
+    "check_figures",
+    "check_helpers",
+    "check_interface",
+    "check_refusals",
+]
 
 Array = NDArray[np.float64]
 GROUP = "interface"
@@ -491,8 +498,35 @@ def check_figures(tally: Any) -> None:
     tally.check("interface:figures:gsi-map-extent", GROUP, np.allclose(ext, [0, P, 0, P]), f"extent {ext}, perimeter {P}")  # fmt: skip
 
 
+def check_helpers(tally: Any) -> None:
+    """Public helpers on cases worked by hand, with their defaults."""
+    from dualgrasp.closure import grasp_matrix, grasp_rank
+    from dualgrasp.dual.steps import origin_in_cone
+    from dualgrasp.geometry.checks import normalised_rows
+
+    # a cone's line at Q passes through the origin iff angle(OQ, n) <= theta (margin 0)
+    got = origin_in_cone([[1.0, 0.0], [0.0, 1.0], [1.0, 0.29], [1.0, 0.31]], [[1.0, 0.0]] * 4, 0.3).tolist()  # fmt: skip
+    want = [True, False, math.atan(0.29) <= 0.3, math.atan(0.31) <= 0.3]
+    tally.check("interface:helpers:origin-in-cone", GROUP, got == want, f"{got}, by hand {want}")
+    # two contacts at one point give no torque of their own (rank 2); apart, rank 3
+    G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
+    ranks = grasp_rank(G).tolist()
+    tally.check("interface:helpers:grasp-rank", GROUP, ranks == [3, 2], f"ranks {ranks}, by hand [3, 2]")  # fmt: skip
+    # a normal is scaled (with a note) only when its length is off 1 by more than 1e-6
+    _, changed = normalised_rows("n", np.array([[1.0, 0.0], [0.0, 1.0 + 5e-7], [0.0, 1.0 + 5e-6], [3.0, 4.0]]))  # fmt: skip
+    tally.check("interface:helpers:normals-noted", GROUP, changed.tolist() == [False, False, True, True], f"noted {changed.tolist()}, by hand [False, False, True, True]")  # fmt: skip
+    # a polygon given closed (its first vertex repeated last) is the open one, with a note
+    try:
+        sq = shapes.polygon([(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)])
+        ok, detail = len(sq.vertices) == 4 and sq.perimeter == 4.0, f"{len(sq.vertices)} vertices, perimeter {sq.perimeter}"  # fmt: skip
+    except DualGraspError as exc:
+        ok, detail = False, f"refused: {exc}"
+    tally.check("interface:helpers:closed-polygon", GROUP, ok, detail)
+
+
 def check_interface(tally: Any) -> None:
     """Every check of this module."""
     check_refusals(tally)
+    check_helpers(tally)
     check_builtins(tally)
     check_figures(tally)
