@@ -518,7 +518,8 @@ def check_helpers(tally: Any) -> None:
     # a polygon given closed (its first vertex repeated last) is the open one, with a note
     try:
         sq = shapes.polygon([(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)])
-        ok, detail = len(sq.vertices) == 4 and sq.perimeter == 4.0, f"{len(sq.vertices)} vertices, perimeter {sq.perimeter}"  # fmt: skip
+        k = 0 if sq.vertices is None else len(sq.vertices)
+        ok, detail = k == 4 and sq.perimeter == 4.0, f"{k} vertices, perimeter {sq.perimeter}"
     except DualGraspError as exc:
         ok, detail = False, f"refused: {exc}"
     tally.check("interface:helpers:closed-polygon", GROUP, ok, detail)
