@@ -118,6 +118,12 @@ PAIR_ROWS: tuple[tuple[str, dict[str, int], float, float, bool, bool, bool, str 
     ("sign-blindness on a cone edge", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.0, False, False, False, "orientation"),
     ("the force-closure methods differ", {"dual": 1, "closed_form": 1, "lp": 0}, 0.2, 0.3, False, False, False, "unexplained"),
     ("the dual test says no to closure", {"dual": 0, "closed_form": 1, "lp": 1}, 0.2, 0.3, False, False, False, "unexplained"),
+    # No method run: no cause anywhere.
+    ("no methods", {}, 0.2, 0.3, False, False, False, None),
+    # Only the two sign-blind methods, both undecided near the dual boundary: they do not
+    # differ from each other, so the dual band does not explain it.
+    ("two sign-blind methods both undecided", {"dual": -1, "dual_projective": -1}, 0.2, 0.5 * DEFAULT_BAND, False, False, False, "unexplained"),
+    ("two sign-blind methods differing at the dual band", {"dual": 1, "dual_projective": 0}, 0.2, 0.5 * DEFAULT_BAND, False, False, False, "boundary"),
 )
 # fmt: on
 
