@@ -9,6 +9,6 @@
   strategies of :mod:`dualgrasp.testing.strategies` and the robustness corpora; moved there
   from ``verify.families`` so that the campaign, above the robustness layer, can check it);
 - :mod:`~dualgrasp.verify.tally`: the results (checks, runs, fault outcomes, the campaign);
-- :mod:`~dualgrasp.verify.faults`: the injected-fault catalogue;
+- :mod:`~dualgrasp.verify.fault_catalogue` and :mod:`~dualgrasp.verify.faults`: the injected-fault catalogue, and how its faults are applied;
 - ``cases/``: the verification cases, installed with the package.
 """
