@@ -391,6 +391,11 @@ GRASP_PYRAMID_EDGES = 8
 #: |det[d, n1, n2]| (unit vectors) below this counts as coplanar: the two-soft-contact line
 #: test is then exact (docs/method.md#n-contact-oracles), otherwise the closed form says n/a.
 GRASP_COPLANAR_RTOL = 1e-9
+#: The span closed form (docs/method.md#closed-form-span): a cross product of two unit edge
+#: wrenches shorter than this is a parallel pair (no candidate plane); and grasps per block of
+#: its (pairs x edges) table, about 1.8 kB a grasp at 8 edges.
+GRASP_SPAN_PARALLEL = 1e-12
+GRASP_SPAN_CHUNK = 16384
 #: Torsional friction gamma of soft contacts when the input gives none, as a fraction of
 #: the grasp's torque scale rho.
 GRASP_SOFT_GAMMA_REL = 0.1

@@ -46,7 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp import closure
 from dualgrasp.closure.closed_form import mode_margins
-from dualgrasp.config import GRASP_COPLANAR_RTOL
+from dualgrasp.config import GRASP_COPLANAR_RTOL, GRASP_SPAN_CHUNK, GRASP_SPAN_PARALLEL
 
 from .matrix import effective_models, full_rank, grasp_matrix
 from .model import GraspBatch
@@ -66,10 +66,6 @@ __all__ = [
 #: or by the positive span of planar edge wrenches (appended: the codes before it are kept).
 CLOSED_FORM_STATUS: tuple[str, ...] = ("planar", "rank", "soft_line", "not_applicable", "span")
 _SPAN = 4
-#: Grasps per block of the span test: its (pairs x edges) table is ~1.8 kB a grasp at 8 edges.
-_SPAN_CHUNK = 16384
-#: Cross products shorter than this (unit rows) are parallel pairs: no supporting plane.
-_PARALLEL = 1e-12
 #: The coplanarity tolerance of the soft line test (config.GRASP_COPLANAR_RTOL).
 COPLANAR_RTOL = GRASP_COPLANAR_RTOL
 
@@ -143,18 +139,18 @@ def span_margin(W: NDArray[np.float64]) -> NDArray[np.float64]:
     own[np.arange(a.size), a] = True
     own[np.arange(a.size), b] = True
     out = np.empty(W.shape[0])
-    for lo in range(0, W.shape[0], _SPAN_CHUNK):
-        w = W[lo : lo + _SPAN_CHUNK]
+    for lo in range(0, W.shape[0], GRASP_SPAN_CHUNK):
+        w = W[lo : lo + GRASP_SPAN_CHUNK]
         C = np.cross(w[:, a], w[:, b])  # (m, pairs, 3): the candidate planes' normals
         norm = np.linalg.norm(C, axis=-1)
-        plane = norm > _PARALLEL
+        plane = norm > GRASP_SPAN_PARALLEL
         C /= np.where(plane, norm, 1.0)[..., None]
         D = np.einsum("mpi,mki->mpk", C, w)  # sines of each row's angle to each plane
         low = np.where(own, np.inf, D).min(axis=-1)
         high = np.where(own, -np.inf, D).max(axis=-1)
         h = np.where(plane, np.maximum(low, -high), -np.inf).max(axis=-1)
         with np.errstate(invalid="ignore"):
-            out[lo : lo + _SPAN_CHUNK] = np.where(np.isfinite(h), -np.arcsin(np.clip(h, -1.0, 1.0)), np.nan)  # fmt: skip
+            out[lo : lo + GRASP_SPAN_CHUNK] = np.where(np.isfinite(h), -np.arcsin(np.clip(h, -1.0, 1.0)), np.nan)  # fmt: skip
     return out
 
 
