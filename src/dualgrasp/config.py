@@ -805,3 +805,29 @@ DUAL_ORIGIN_TRIGGER = 1e-3
 
 #: Angular clearance the translation aims for beyond the cone's edge (radians).
 DUAL_ORIGIN_TARGET = 0.05
+
+
+# ======================================================================================
+# The checker's own thresholds (dualgrasp.verify): where the campaign calls an independent
+# answer a tie and leaves it out (docs/method.md#verify-beyond-pairs).
+# ======================================================================================
+
+#: The independent positive-span LP's |s*| below this is a tie (s* is of order 1e-2 to 1 on
+#: the random grasps).
+VERIFY_SPAN_TIE = 1e-7
+#: The bracket of the exact cone: inscribed and circumscribed pyramids of this many edges.
+VERIFY_BRACKET_EDGES = 64
+#: Programs' t* within this of 0 are ties of the invariants (their rounding decides).
+VERIFY_T_TIE = 1e-6
+#: Ray hits closer than this (barycentric) to a triangle's edge, or a corner, are left out.
+VERIFY_MESH_EDGE_TOL = 1e-6
+#: Hand sections of several boxes: a plane within this of a box's vertex, or an overlap
+#: within it of empty, is a tie.
+VERIFY_MESH_SECTION_TIE = 1e-9
+#: Monte Carlo against a closed form: within this many standard errors.
+VERIFY_MC_SE_LIMIT = 4.5
+#: SVG elements nested deeper than this are refused before parsing (svgelements recurses).
+MAX_SVG_NESTING = 256
+#: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their
+#: evaluation (s, p, n, the shape's temporaries): bounds ``n`` before anything is allocated.
+CONTACT_BYTES = 400.0

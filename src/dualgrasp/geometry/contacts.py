@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel
-from dualgrasp.config import CORNER_CLEARANCE, MAX_COORDINATE, check_work
+from dualgrasp.config import CONTACT_BYTES, CORNER_CLEARANCE, MAX_COORDINATE, check_work
 from dualgrasp.errors import ContactError, InputError
 from dualgrasp.geometry.checks import finite, normalised
 from dualgrasp.geometry.shapes import Shape
@@ -41,9 +41,6 @@ __all__ = [
     "columns",
 ]
 
-#: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their evaluation (s, p, n,
-#: the shape's temporaries): bounds ``n`` before anything is allocated.
-CONTACT_BYTES = 400.0
 
 # CORNER_CLEARANCE (config): samples closer than it (times the perimeter) to a corner are
 # moved that far off; 100 times the tolerance of Shape.is_corner, so a moved sample is clearly off.

@@ -88,8 +88,8 @@ UNITS = ("px", "mm", "cm", "in", "pt", "pc")
 MAX_VERTICES = config.MAX_VERTICES
 #: Refuse files larger than this many bytes (config.MAX_FILE_BYTES).
 MAX_FILE_BYTES = config.MAX_FILE_BYTES
-#: Elements nested deeper than this are refused before parsing (svgelements recurses).
-MAX_NESTING = 256
+#: Elements nested deeper than this are refused before parsing (config.MAX_SVG_NESTING).
+MAX_NESTING = config.MAX_SVG_NESTING
 #: Numbers in path data or point lists (2 per vertex of a straight path).
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 #: Path segments counted for a basic shape element (a rect, circle or ellipse: 4 arcs or lines).

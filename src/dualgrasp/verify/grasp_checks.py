@@ -46,7 +46,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.compare.grasps import evaluate_grasps
-from dualgrasp.config import GRASP_PYRAMID_EDGES, GRASP_RANK_RTOL, MAX_COORDINATE
+from dualgrasp.config import (
+    GRASP_PYRAMID_EDGES,
+    GRASP_RANK_RTOL,
+    MAX_COORDINATE,
+    VERIFY_BRACKET_EDGES,
+    VERIFY_SPAN_TIE,
+    VERIFY_T_TIE,
+)
 from dualgrasp.errors import DualGraspError
 from dualgrasp.grasps.cases import grasp_cases
 from dualgrasp.grasps.cones import parse_cone
@@ -64,12 +71,8 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-#: |s*| below this is a tie (the LP's s* is of order 1e-2 to 1 on the random grasps).
-TIE = 1e-7
-#: The bracket of the exact cone: pyramids of this many edges.
-BRACKET_EDGES = 64
-#: Programs' t* within this of 0 are ties of the invariants (their rounding decides).
-T_TIE = 1e-6
+#: The checker's thresholds (config): |s*| of a tie, the bracket's edges, t* of a tie.
+TIE, BRACKET_EDGES, T_TIE = VERIFY_SPAN_TIE, VERIFY_BRACKET_EDGES, VERIFY_T_TIE
 GROUP = "grasps-independent"
 INVARIANTS = "grasps-invariants"
 

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import DEFAULT_BAND
+from dualgrasp.config import DEFAULT_BAND, VERIFY_MESH_EDGE_TOL
 from dualgrasp.errors import DualGraspError
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.mesh.analysis import decide, grasp_geometry
@@ -50,8 +50,8 @@ Array = NDArray[np.float64]
 
 #: The L of the non-convex prism (counter-clockwise).
 L_POLYGON = np.array([[0, 0], [2, 0], [2, 0.8], [0.8, 0.8], [0.8, 2], [0, 2]], dtype=float)
-#: Hits closer than this to a triangle's edge (barycentric) or a corner are left out.
-EDGE_TOL = 1e-6
+#: Hits closer than this to a triangle's edge (barycentric) or a corner are left out (config).
+EDGE_TOL = VERIFY_MESH_EDGE_TOL
 #: Verdicts within the band of their cone's edge (radians) are left out: the pipeline's
 #: own boundary cause takes them.
 TIE_RAD = DEFAULT_BAND

@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import MESH_ON_CONTOUR_RTOL
+from dualgrasp.config import MESH_ON_CONTOUR_RTOL, VERIFY_MESH_SECTION_TIE
 from dualgrasp.mesh.analysis import grasp_geometry
 from dualgrasp.mesh.jaw import JawGrasps
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
@@ -61,7 +61,7 @@ BOXES: tuple[tuple[tuple[float, float, float], tuple[float, float, float]], ...]
     ((-2.0, -0.5, 0.4), (2.0, 0.5, 0.8)),
 )
 _SLAB = 2
-_TIE = 1e-9
+_TIE = VERIFY_MESH_SECTION_TIE
 #: The bow tie (its sides 1-2 and 3-0 cross at (4/3, 4/3)): lobes of area 8/3 and 2/3.
 BOWTIE = np.array([[0.0, 0.0], [4.0, 0.0], [0.0, 2.0], [2.0, 2.0]])
 

@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp.config import VERIFY_MC_SE_LIMIT
 from dualgrasp.geometry.shapes import builtin
 from dualgrasp.robustness.edges import edge_frames
 from dualgrasp.robustness.probability import contour, polygon_probability, robust_probability_mc
@@ -41,8 +42,8 @@ from dualgrasp.robustness.regions import map_regions, pair_polygons, polygon_reg
 __all__ = ["band", "check_robustness"]
 
 GROUP = "robustness"
-#: Monte Carlo against a closed form: within this many standard errors.
-SE_LIMIT = 4.5
+#: Monte Carlo against a closed form: within this many standard errors (config).
+SE_LIMIT = VERIFY_MC_SE_LIMIT
 
 
 def band(e: float, w: float, sigma: float) -> float:
