@@ -135,6 +135,11 @@ def grasp_cases() -> list[GraspCase]:
                            why="the 8-pyramid's edge lies on the cone in the line's direction: tau < mu"))  # fmt: skip
     cases.append(GraspCase("circumscribed-gain-k4", _circ_case(), {"exact": False, "inscribed": False, "circumscribed": True}, k=4,
                            why="tau = 0.6 > mu = 0.5 along a circumscribed 4-pyramid edge (length mu / cos 45° = 0.707)"))  # fmt: skip
+    # Rank G = 3, yet no internal force has sum f_n = 1: the normal forces would have to sum
+    # to 0 along x. The programs are infeasible, which is a "no" (docs/method.md#n-contact).
+    same_way = GraspBatch.from_lists([[[0.0, 0.0], [1.0, 0.0]]], [[[1.0, 0.0], [1.0, 0.0]]], mu=0.5)
+    cases.append(GraspCase("two-fingers-pushing-the-same-way", same_way, all_no,
+                           why="f_n1 + f_n2 = 0 along x and f_n1 + f_n2 = 1: no internal force (infeasible)"))  # fmt: skip
     return cases
 
 

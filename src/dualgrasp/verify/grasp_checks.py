@@ -467,9 +467,21 @@ def _refusals() -> tuple[tuple[str, Any, str], ...]:
         ),  # fmt: skip
         ("joined across dimensions", lambda: a.joined(_grasp(_P3, _N3)), "cannot join 3-D"),
         ("joined with the same names", lambda: a.joined(_grasp()), "appear in both batches"),
+        (
+            "gamma past 1e50",
+            lambda: _grasp(_P3, _N3, contact="soft", gamma=[2e50]),
+            "gamma (torsional friction) must be within [0, 1e+50]",
+        ),  # fmt: skip
         ("a pyramid of 2 edges", lambda: parse_cone("pyramid:2"), "K >= 3"),
         ("an unknown cone", lambda: parse_cone("round"), "'exact' or 'pyramid:K'"),
     )
+
+
+def _cones_read(tally: Any) -> None:
+    """The cone options as the guide spells them."""
+    got = [parse_cone(t) for t in ("exact", " exact ", "pyramid:8", "pyramid:3")]
+    want = [("exact", None), ("exact", None), ("pyramid", 8), ("pyramid", 3)]
+    tally.check("grasps:cone-options", "grasps-cases", got == want, f"{got}, want {want}")
 
 
 def _refused(tally: Any) -> None:
@@ -489,6 +501,7 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
     """Every check of the module docs, on ``count`` random grasps per (d, n, contact)."""
     _hand_cases(tally)
     _refused(tally)
+    _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
     for dim, n, contact in layouts:
         batch = random_batch(rng, count, dim, n, contact)
