@@ -23,7 +23,8 @@ Grasps whose plane passes within 1e-9 of a box's vertex, or whose overlaps are w
 *A loop that crosses itself.* The prism over the bow tie (0, 0), (4, 0), (0, 2), (2, 2),
 whose sides cross at (4/3, 4/3): the walk traces one loop there, which is no simple polygon,
 so the walk must not certify it, and a grasp across the large lobe has that lobe, the
-triangle of area 8/3, for its section.
+triangle of area 8/3, for its section; nor may it certify any of 12 random self-crossing
+quadrilaterals' prisms.
 
 *The walk's certificate.* Contacts within 1e-10 of the box's size from a corner of the
 section are corners (``GraspGeometry.corner``) and not certified; sections of the box and
@@ -74,12 +75,13 @@ def union_mesh() -> MeshObject:
     return from_trimesh(trimesh.util.concatenate(parts), name="legs-and-slab")
 
 
-def bowtie_prism() -> MeshObject:
-    """The prism of height 1 over :data:`BOWTIE`, triangulated here (closed, self-crossing)."""
+def bowtie_prism(quad: Array = BOWTIE) -> MeshObject:
+    """The prism of height 1 over a quadrilateral whose sides 1-2 and 3-0 cross (default
+    :data:`BOWTIE`), triangulated here (closed, self-crossing)."""
     import trimesh
 
-    k = len(BOWTIE)
-    V = np.vstack([np.column_stack([BOWTIE, np.zeros(k)]), np.column_stack([BOWTIE, np.ones(k)])])  # fmt: skip
+    k = len(quad)
+    V = np.vstack([np.column_stack([quad, np.zeros(k)]), np.column_stack([quad, np.ones(k)])])  # fmt: skip
     faces = [[0, 2, 1], [0, 3, 2], [k, k + 1, k + 2], [k, k + 2, k + 3]]
     for i in range(k):
         j = (i + 1) % k
@@ -214,6 +216,44 @@ def _bowtie(tally: Any) -> None:
     tally.check("mesh:self-crossing-loop", GROUP, ok, f"certified {geom.certified.tolist()} (never), sections' areas {areas} (8/3 by hand)")  # fmt: skip
 
 
+def _crossing(a: Array, b: Array, c: Array, d: Array) -> bool:
+    def side(p: Array, q: Array, r: Array) -> float:
+        return float((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]))
+
+    return side(a, b, c) * side(a, b, d) < 0 and side(c, d, a) * side(c, d, b) < 0
+
+
+def _random_bowties(tally: Any, rng: np.random.Generator, count: int = 12) -> None:
+    """Random self-crossing quadrilaterals (sides 1-2 and 3-0 cross, both lobes at least a
+    fiftieth of the extent squared): the walk certifies none of their sections."""
+    certified, tried, made = 0, 0, 0
+    while made < count and tried < 50 * count:
+        tried += 1
+        q = rng.uniform(-1.0, 1.0, (4, 2)) * rng.uniform(0.5, 20.0) + rng.uniform(-5, 5, 2)
+        ext = float(np.ptp(q, axis=0).max())
+        if not _crossing(q[1], q[2], q[3], q[0]):
+            continue
+        # the crossing point and the two lobes (q0, q1, X) and (q2, q3, X)
+        d1, d2 = q[2] - q[1], q[0] - q[3]
+        t = ((q[3][0] - q[1][0]) * d2[1] - (q[3][1] - q[1][1]) * d2[0]) / (
+            d1[0] * d2[1] - d1[1] * d2[0]
+        )
+        x = q[1] + t * d1
+        lobes = [_area(np.array([q[0], q[1], x])), _area(np.array([q[2], q[3], x]))]
+        if min(lobes) < 0.02 * ext * ext:
+            continue
+        made += 1
+        big = 0 if lobes[0] >= lobes[1] else 1
+        tri = np.array([q[0], q[1], x]) if big == 0 else np.array([q[2], q[3], x])
+        centre = tri.mean(axis=0)
+        axis = (tri[1] - tri[0]) / np.linalg.norm(tri[1] - tri[0])
+        g = JawGrasps.build([[centre[0], centre[1], 0.5]], [[axis[0], axis[1], 0.0]], [[0.0, 0.0, 1.0]])  # fmt: skip
+        geom = grasp_geometry(bowtie_prism(q), g)
+        certified += int(geom.certified[0])
+    ok = made == count and certified == 0
+    tally.check("mesh:self-crossing-random", GROUP, ok, f"{made} random self-crossing prisms, {certified} sections certified (none may be)")  # fmt: skip
+
+
 def _corners_and_coverage(tally: Any, rng: np.random.Generator) -> None:
     box = load_mesh("box")  # faces at x = +-1, y = +-0.5, z = +-0.3
     eps = 1e-10 * box.scale
@@ -239,6 +279,7 @@ def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60
     """Every check of the module docs on ``count`` antipodal grasps of :func:`union_mesh`."""
     _frames(tally, rng)
     _bowtie(tally)
+    _random_bowties(tally, rng)
     _corners_and_coverage(tally, rng)
     mesh = union_mesh()
     g = antipodal_grasps(mesh, count, cone=0.5, seed=int(rng.integers(2**31)))
