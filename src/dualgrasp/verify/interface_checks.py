@@ -84,6 +84,21 @@ def _dual(base_height: float) -> Any:
     return dual_test(a["p1"], a["n1"], a["p2"], a["n2"], 0.3, base_height)
 
 
+def _grasp_file(size: int) -> Any:
+    """Read a grasp file of about ``size`` bytes (one grasp, padded with spaces), written to a
+    temporary directory that is removed after."""
+    import tempfile
+    from pathlib import Path
+
+    from dualgrasp.grasps.io import read_grasps
+
+    text = '[{"name": "g", "points": [[0, 0], [1, 0]], "normals": [[1, 0], [-1, 0]]}]'
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "grasps.json"
+        path.write_text(text + " " * max(0, size - len(text)))
+        return read_grasps(path, mu=0.5)
+
+
 #: (name, call, refusal class or None for accepted, words the message must hold). The words
 #: and numbers are the guide's (docs/guide/safety.md), the probes one step each side of them.
 _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[str, ...]], ...] = (
@@ -262,7 +277,7 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         "gsi curve: a base on a corner",
         lambda: gsi_curve(shapes.builtin("square"), 30.0, base=0.0, samples=8),
         InputError,
-        ("on a corner",),
+        ("on a corner of square (corner at 0)", "e.g. s = 1"),
     ),  # fmt: skip
     (
         "gsi curve: a NaN base",
@@ -336,6 +351,25 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         lambda: _closed(mode="sideways"),
         InputError,
         ("mode must be one of",),
+    ),  # fmt: skip
+    (
+        "gsi curve: a distance equal to the perimeter",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, base=1.0, s=[1.0, 8.0]),
+        InputError,
+        ("increase strictly within (0, 8)",),
+    ),
+    (
+        "gsi curve: distances just inside the perimeter",
+        lambda: gsi_curve(shapes.builtin("square"), 30.0, base=1.0, s=[1.0, 7.9]),
+        None,
+        (),
+    ),
+    ("grasp file: a small one", lambda: _grasp_file(200), None, ()),
+    (
+        "grasp file: past 16 MiB",
+        lambda: _grasp_file(16 * 1024 * 1024 + 1),
+        InputError,
+        ("too large",),
     ),  # fmt: skip
     ("dual: y_R = 1e100", lambda: _dual(1e100), None, ()),
     ("dual: y_R = 1e101", lambda: _dual(1e101), InputError, ("within [1e-100, 1e+100]",)),

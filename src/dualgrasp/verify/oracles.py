@@ -622,6 +622,46 @@ def dual_details(tally: Any, rng: np.random.Generator) -> None:
     tally.check("dual:exact-edges", "dual-details", worst == 0, f"{len(rows)} pairs exactly on a cone edge; {worst} not graspable by both dual tests")  # fmt: skip
 
 
+def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
+    """The cross-checker's fused sign path gives the margins' verdicts bit for bit, also on
+    pairs within a few ulps of a cone's edge, where its dots and crosses cannot tell and the
+    margin must decide (docs/method.md#fc-dots-crosses)."""
+    from dualgrasp.closure.closed_form import closed_form
+    from dualgrasp.closure.fused import closure_verdicts, contact_columns
+
+    theta = 0.3
+    # pairs on the x axis; one normal at theta + d from the chord (d from -1e-13 to 1e-13 and
+    # a few ulps), the other turned by a random angle well inside its cone
+    d = np.concatenate([np.array([0.0, 5e-17, -5e-17, 2e-16, -2e-16, 1e-15, -1e-15, 1e-13, -1e-13]), rng.uniform(-1e-14, 1e-14, 40)])  # fmt: skip
+    m = 2 * d.size
+    a = theta + d
+    P = np.vstack([np.zeros((m, 2)), np.column_stack([np.ones(m), np.zeros(m)])])
+    turn = rng.uniform(-0.5 * theta, 0.5 * theta, d.size)
+    inside = np.column_stack([np.cos(turn), np.sin(turn)])
+    edge = np.column_stack([np.cos(a), np.sin(a)])
+    # first contact 1 on its cone's edge, then contact 2 on its own (the chord reversed)
+    N = np.vstack([edge, inside, -inside, -edge])
+    i, j = np.arange(m), np.arange(m, 2 * m)
+    for mode in ("any", "squeeze", "spread"):
+        v, dg = np.empty(m, np.int8), np.empty(m, bool)
+        near = closure_verdicts(contact_columns(P, N), i, j, theta, 0.5, mode=mode, verdict=v, degenerate=dg)  # fmt: skip
+        ref = closed_form(P[i], N[i], P[j], N[j], theta, 0.5 * (P[i] + P[j]), 0.5, mode=mode, epsilon=False).verdict  # fmt: skip
+        bad = int(np.count_nonzero(v != ref))
+        # the spread mode's pairs here are far from its edge: nothing for the margin to decide
+        tally.check(f"fused-at-ties:{mode}", "oracles", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
+    # Pairs clear of every cone edge are the dots' and crosses' to decide: the margin, the
+    # slow path, decides none of them (a three-valued "and" that lost a "no" would send them).
+    Q = rng.normal(size=(400, 2))
+    M = rng.normal(size=(400, 2))
+    M /= np.linalg.norm(M, axis=1, keepdims=True)
+    k = np.arange(200)
+    cf = closed_form(Q[k], M[k], Q[k + 200], M[k + 200], theta, 0.5 * (Q[k] + Q[k + 200]), 1.0, epsilon=False)  # fmt: skip
+    clear = np.flatnonzero((np.abs(cf.squeeze_margin) > 1e-6) & (np.abs(cf.spread_margin) > 1e-6))
+    v, dg = np.empty(clear.size, np.int8), np.empty(clear.size, bool)
+    near = closure_verdicts(contact_columns(Q, M), k[clear], k[clear] + 200, theta, 1.0, mode="any", verdict=v, degenerate=dg)  # fmt: skip
+    tally.check("fused-at-ties:clear-pairs", "oracles", near == 0 and bool(np.array_equal(v, cf.verdict[clear])), f"{clear.size} pairs clear of every edge: {near} sent to the margin (none may be), verdicts equal: {bool(np.array_equal(v, cf.verdict[clear]))}")  # fmt: skip
+
+
 def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = None) -> None:
     """Every check of this module, seeded. ``level``: ``probe`` (the lightest, run under
     every fault), ``quick`` or ``full`` (default from ``quick``)."""
@@ -637,3 +677,4 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
+    fused_at_ties(tally, rng)
