@@ -240,15 +240,30 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _apply_diff(module: Path, diff: str) -> bool:
+    """Apply a one-line mutant by its recorded diff: its removed line, found once in the
+    module as it is now, becomes its added line. False when that line is not there once
+    (the module moved on): the caller then applies cosmic-ray's occurrence, which counts
+    from the file's start and so lands elsewhere once code was added above the mutant."""
+    minus = [ln[1:] for ln in diff.splitlines() if ln.startswith("-") and not ln.startswith("---")]  # fmt: skip
+    plus = [ln[1:] for ln in diff.splitlines() if ln.startswith("+") and not ln.startswith("+++")]  # fmt: skip
+    text = module.read_text()
+    if len(minus) != 1 or len(plus) != 1 or text.count(minus[0] + "\n") != 1:
+        return False
+    module.write_text(text.replace(minus[0] + "\n", plus[0] + "\n", 1))
+    return True
+
+
 def _run_killer(work: Path, mutant: dict[str, object], command: str, timeout: float) -> str:
     """Apply one mutant in the copy, run ``command``, restore the file: killed / survived."""
     module = work / str(mutant["module"])
     backup = module.read_bytes()
     try:
-        subprocess.run(
-            ["cosmic-ray", "apply", str(mutant["module"]), str(mutant["operator"]), str(mutant["occurrence"])],  # fmt: skip
-            cwd=work, check=True, capture_output=True,
-        )  # fmt: skip
+        if not _apply_diff(module, str(mutant.get("diff", ""))):
+            subprocess.run(
+                ["cosmic-ray", "apply", str(mutant["module"]), str(mutant["operator"]), str(mutant["occurrence"])],  # fmt: skip
+                cwd=work, check=True, capture_output=True,
+            )  # fmt: skip
         try:
             r = subprocess.run(command.format(python=sys.executable).split(), cwd=work, env=_env(work), capture_output=True, timeout=timeout)  # fmt: skip
         except subprocess.TimeoutExpired:
