@@ -662,6 +662,36 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
     tally.check("fused-at-ties:clear-pairs", "oracles", near == 0 and bool(np.array_equal(v, cf.verdict[clear])), f"{clear.size} pairs clear of every edge: {near} sent to the margin (none may be), verdicts equal: {bool(np.array_equal(v, cf.verdict[clear]))}")  # fmt: skip
 
 
+def dual_point_on_segments(tally: Any) -> None:
+    """Where a dual test says yes, its dual point lies on the lines of both reported
+    segments (the projective one's segments may pass through infinity: docs/method.md,
+    the projective dual), and for the translated construction inside both finite segments."""
+    from dualgrasp.dual.construction import dual_test
+    from dualgrasp.dual.projective import dual_projective
+    from dualgrasp.geometry import contacts as contacts_mod
+
+    def off_line(p: Array, a: Array, b: Array) -> Array:
+        e, v = b - a, p - a
+        return np.abs(e[:, 0] * v[:, 1] - e[:, 1] * v[:, 0]) / (np.hypot(*e.T) * np.maximum(np.hypot(*v.T), 1.0))  # fmt: skip
+
+    def off_segment(p: Array, a: Array, b: Array) -> Array:
+        e = b - a
+        t = np.clip(np.einsum("ij,ij->i", p - a, e) / np.maximum(np.einsum("ij,ij->i", e, e), 1e-300), 0.0, 1.0)  # fmt: skip
+        return np.hypot(*(a + t[:, None] * e - p).T) / np.maximum(np.abs(p).max(axis=1), 1.0)
+
+    for name in ("paper-quadrangle", "L-shape", "ellipse"):
+        c = contacts_mod.sample(shapes.builtin(name), 40)
+        i, j = np.triu_indices(40, 1)
+        for f in (dual_test, dual_projective):
+            r = f(c.p[i], c.n[i], c.p[j], c.n[j], math.radians(25.0))
+            fin = r.verdict & np.isfinite(r.base_segment).all(axis=(1, 2)) & np.isfinite(r.other_segment).all(axis=(1, 2)) & np.isfinite(r.point).all(axis=1)  # fmt: skip
+            seg = (r.base_segment[fin], r.other_segment[fin])
+            worst = max(float(off_line(r.point[fin], s_[:, 0], s_[:, 1]).max(initial=0.0)) for s_ in seg)  # fmt: skip
+            if f is dual_test:
+                worst = max(worst, max(float(off_segment(r.point[fin], s_[:, 0], s_[:, 1]).max(initial=0.0)) for s_ in seg))  # fmt: skip
+            tally.check(f"dual-point-on-segments:{f.__name__}:{name}", "oracles", int(fin.sum()) > 0 and worst <= 1e-12, f"{int(fin.sum())} pairs with a finite dual point, farthest {worst:.2g} (relative) off a reported segment")  # fmt: skip
+
+
 def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = None) -> None:
     """Every check of this module, seeded. ``level``: ``probe`` (the lightest, run under
     every fault), ``quick`` or ``full`` (default from ``quick``)."""
@@ -678,3 +708,4 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
     fused_at_ties(tally, rng)
+    dual_point_on_segments(tally)
