@@ -363,6 +363,21 @@ def test_program_definition_shape_and_dpp(kind, mode):
     assert ParametrisedProgram(prog).problem.is_dpp()
 
 
+@pytest.mark.parametrize("mode", MODES)
+def test_program_rows_are_the_definitions_by_hand(mode):
+    # socp: G f = 0 (3), mu f_n +- f_t >= t (4) and the mode's row, (1, f) in Q5 (5); lp: the
+    # same 3 + 4 (+1), and -1 <= f_c <= 1 (8); edge_lp: W k = 0 (3), 1'k <= 1, k_c >= t (4)
+    # (+1). Every row holds a coefficient or a right-hand side (the socp's 1 of (1, f) in Q5
+    # has only the latter): no zero rows for the solver to carry.
+    p1, n1, p2, n2, c, rho = random_pairs(41, 5)
+    extra = int(mode != "any")
+    for kind, rows in (("socp", 12 + extra), ("lp", 15 + extra), ("edge_lp", 8 + extra)):
+        prog = build_program(kind, p1, n1, p2, n2, THETA, np.broadcast_to(c, (5, 2)), np.full(5, rho), mode=mode)  # fmt: skip
+        assert prog.shape[0] == rows, kind
+        held = set(prog.rows.tolist()) | set(np.flatnonzero(prog.b).tolist())
+        assert held == set(range(rows)), kind
+
+
 @pytest.mark.parametrize("kind", ["lp", "edge_lp"])
 def test_lps_without_iterative_refinement_keep_their_verdicts(kind):
     # Issue 19: programs without a second-order cone are solved without Clarabel's
