@@ -32,7 +32,7 @@ def test_oracle_checks_pass_on_the_real_code():
     groups = {c.group for c in t.checks}
     assert groups == {
         "geometry", "boundary-ladder", "solver-status", "epsilon-qhull", "predicates",
-        "validation", "gsi-invariants", "dual-origin", "dual-details",
+        "validation", "gsi-invariants", "dual-origin", "dual-details", "fused-at-ties",
     }  # fmt: skip
     seen = next(c for c in t.checks if c.name == "solver-status:provoked").detail
     assert "AlmostSolved" in seen and "MaxIterations" in seen

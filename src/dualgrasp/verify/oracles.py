@@ -648,7 +648,7 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
         ref = closed_form(P[i], N[i], P[j], N[j], theta, 0.5 * (P[i] + P[j]), 0.5, mode=mode, epsilon=False).verdict  # fmt: skip
         bad = int(np.count_nonzero(v != ref))
         # the spread mode's pairs here are far from its edge: nothing for the margin to decide
-        tally.check(f"fused-at-ties:{mode}", "oracles", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
+        tally.check(f"fused-at-ties:{mode}", "fused-at-ties", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
     # Pairs clear of every cone edge are the dots' and crosses' to decide: the margin, the
     # slow path, decides none of them (a three-valued "and" that lost a "no" would send them).
     Q = rng.normal(size=(400, 2))
@@ -659,7 +659,7 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
     clear = np.flatnonzero((np.abs(cf.squeeze_margin) > 1e-6) & (np.abs(cf.spread_margin) > 1e-6))
     v, dg = np.empty(clear.size, np.int8), np.empty(clear.size, bool)
     near = closure_verdicts(contact_columns(Q, M), k[clear], k[clear] + 200, theta, 1.0, mode="any", verdict=v, degenerate=dg)  # fmt: skip
-    tally.check("fused-at-ties:clear-pairs", "oracles", near == 0 and bool(np.array_equal(v, cf.verdict[clear])), f"{clear.size} pairs clear of every edge: {near} sent to the margin (none may be), verdicts equal: {bool(np.array_equal(v, cf.verdict[clear]))}")  # fmt: skip
+    tally.check("fused-at-ties:clear-pairs", "fused-at-ties", near == 0 and bool(np.array_equal(v, cf.verdict[clear])), f"{clear.size} pairs clear of every edge: {near} sent to the margin (none may be), verdicts equal: {bool(np.array_equal(v, cf.verdict[clear]))}")  # fmt: skip
 
 
 def dual_point_on_segments(tally: Any) -> None:
@@ -689,7 +689,7 @@ def dual_point_on_segments(tally: Any) -> None:
             worst = max(float(off_line(r.point[fin], s_[:, 0], s_[:, 1]).max(initial=0.0)) for s_ in seg)  # fmt: skip
             if f is dual_test:
                 worst = max(worst, max(float(off_segment(r.point[fin], s_[:, 0], s_[:, 1]).max(initial=0.0)) for s_ in seg))  # fmt: skip
-            tally.check(f"dual-point-on-segments:{f.__name__}:{name}", "oracles", int(fin.sum()) > 0 and worst <= 1e-12, f"{int(fin.sum())} pairs with a finite dual point, farthest {worst:.2g} (relative) off a reported segment")  # fmt: skip
+            tally.check(f"dual-point-on-segments:{f.__name__}:{name}", "dual-details", int(fin.sum()) > 0 and worst <= 1e-12, f"{int(fin.sum())} pairs with a finite dual point, farthest {worst:.2g} (relative) off a reported segment")  # fmt: skip
 
 
 def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = None) -> None:
