@@ -25,11 +25,11 @@ Examples
 >>> get_method("lp").family, get_method("lp_cvxpy").backend
 ('lp', 'cvxpy')
 >>> grasp_method_names()
-('socp', 'lp', 'lp_circumscribed', 'hull', 'closed_form', 'socp_cvxpy', 'lp_cvxpy')
+('socp', 'lp', 'lp_circumscribed', 'hull', 'closed_form', 'socp_cvxpy', 'lp_cvxpy', 'socp_triage')
 >>> twin(get_grasp_method("lp"), "cvxpy").name
 'lp_cvxpy'
 >>> len(ORACLES), sorted({o.input for o in ORACLES})
-(16, ['grasps', 'pairs'])
+(17, ['grasps', 'pairs'])
 """
 
 from __future__ import annotations
