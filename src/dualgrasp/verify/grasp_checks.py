@@ -58,6 +58,7 @@ from dualgrasp.errors import DualGraspError
 from dualgrasp.grasps.cases import grasp_cases
 from dualgrasp.grasps.cones import parse_cone
 from dualgrasp.grasps.model import GraspBatch
+from dualgrasp.verify.tally import check_refusal
 
 __all__ = [
     "independent_wrenches",
@@ -487,14 +488,7 @@ def _cones_read(tally: Any) -> None:
 def _refused(tally: Any) -> None:
     """Bad grasps are refused with a message naming the grasp and the bound it broke."""
     for name, call, words in _refusals():
-        try:
-            call()
-        except DualGraspError as exc:
-            tally.check(f"grasps:refused:{name}", "grasps-cases", words in str(exc), f"said: {exc} (want: {words})")  # fmt: skip
-        except Exception as exc:  # any other exception escaping is the bug
-            tally.check(f"grasps:refused:{name}", "grasps-cases", False, f"{type(exc).__name__} escaped: {exc}")  # fmt: skip
-        else:
-            tally.check(f"grasps:refused:{name}", "grasps-cases", False, "accepted")
+        check_refusal(tally, f"grasps:refused:{name}", "grasps-cases", call, DualGraspError, (words,))  # fmt: skip
 
 
 def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:

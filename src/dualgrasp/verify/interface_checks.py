@@ -41,6 +41,8 @@ from dualgrasp.dual.gsi.map import check_map_samples, gsi_map
 from dualgrasp.errors import ContactError, DualGraspError, InputError, ShapeError
 from dualgrasp.geometry import contacts, shapes
 
+from .tally import check_refusal
+
 __all__ = [
     "BUILTINS",
     "check_builtins",
@@ -381,17 +383,7 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
 def check_refusals(tally: Any) -> None:
     """Every probe of :data:`_PROBES`: accepted, or refused in its class with its words."""
     for name, call, error, words in _PROBES:
-        label = f"interface:refusal:{name}"
-        try:
-            call()
-        except DualGraspError as exc:
-            ok = error is not None and isinstance(exc, error) and all(w in str(exc) for w in words)
-            want = "accepted" if error is None else f"{error.__name__} saying {' / '.join(words)}"
-            tally.check(label, GROUP, ok, f"{type(exc).__name__}: {exc} (want {want})")
-        except Exception as exc:  # any other exception is the bug this finds
-            tally.check(label, GROUP, False, f"{type(exc).__name__} escaped: {exc}")
-        else:
-            tally.check(label, GROUP, error is None, "accepted" + ("" if error is None else f" (want a {error.__name__})"))  # fmt: skip
+        check_refusal(tally, f"interface:refusal:{name}", GROUP, call, error, words)
 
 
 def _star(k: int, outer: float, inner: float) -> list[tuple[float, float]]:

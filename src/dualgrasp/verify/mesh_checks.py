@@ -43,6 +43,7 @@ from dualgrasp.mesh.jaw import JawGrasps, jaw_contacts
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 
 from .grasp_checks import independent_verdicts, independent_wrenches
+from .tally import check_refusal
 
 __all__ = ["L_POLYGON", "l_prism", "first_hit", "check_mesh_pipeline"]
 
@@ -360,14 +361,7 @@ def _jaw_inputs(tally: Any, mesh: MeshObject) -> None:
         ),  # fmt: skip
     )
     for name, call, words in bad:
-        try:
-            call()
-        except DualGraspError as exc:
-            tally.check(f"mesh:inputs:{name}", GROUP, words in str(exc), f"said: {exc} (want: {words})")  # fmt: skip
-        except Exception as exc:  # any other exception escaping is the bug
-            tally.check(f"mesh:inputs:{name}", GROUP, False, f"{type(exc).__name__} escaped: {exc}")  # fmt: skip
-        else:
-            tally.check(f"mesh:inputs:{name}", GROUP, False, "accepted")
+        check_refusal(tally, f"mesh:inputs:{name}", GROUP, call, DualGraspError, (words,))
 
 
 def check_mesh_pipeline(tally: Any, rng: np.random.Generator, *, count: int = 30, angles: tuple[float, ...] = (12.0, 35.0)) -> None:  # fmt: skip

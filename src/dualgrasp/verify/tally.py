@@ -379,3 +379,34 @@ def _unexplained_examples(cc: Any, limit: int = EXAMPLES) -> tuple[dict[str, Any
             "dual_margin_rad": num(cc.dual_margin_rad[k]),
         })  # fmt: skip
     return tuple(out)
+
+
+def check_refusal(tally: Any, name: str, group: str, call: Any, error: type[Exception] | None, words: tuple[str, ...] = ()) -> None:  # fmt: skip
+    """One probe of an input policy: ``call()`` must be accepted (``error`` None) or refused
+    with a :class:`~dualgrasp.errors.DualGraspError` of class ``error`` whose message holds
+    every one of ``words``. Any other exception escaping is a failure: it would reach the
+    user as an internal error.
+
+    Examples
+    --------
+    >>> from dualgrasp.errors import InputError
+    >>> t = _Tally()
+    >>> def refuse():
+    ...     raise InputError("mu must be a number")
+    >>> check_refusal(t, "mu", "inputs", refuse, InputError, ("mu must",))
+    >>> check_refusal(t, "none", "inputs", lambda: None, InputError)
+    >>> [c.passed for c in t.checks]
+    [True, False]
+    """
+    from dualgrasp.errors import DualGraspError
+
+    try:
+        call()
+    except DualGraspError as exc:
+        ok = error is not None and isinstance(exc, error) and all(w in str(exc) for w in words)
+        want = "accepted" if error is None else f"{error.__name__} saying {' / '.join(words)}"
+        tally.check(name, group, ok, f"{type(exc).__name__}: {exc} (want {want})")
+    except Exception as exc:  # any other exception is the bug this finds
+        tally.check(name, group, False, f"{type(exc).__name__} escaped: {exc}")
+    else:
+        tally.check(name, group, error is None, "accepted" + ("" if error is None else f" (want a {error.__name__})"))  # fmt: skip
