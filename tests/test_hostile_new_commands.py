@@ -479,7 +479,10 @@ def test_methods_lists_every_oracle_of_the_one_registry(capsys):
     assert by_key[("grasps", "hull")]["decides"] == ["force_closure", "epsilon"]
     # two contacts, and the span cases and frictionless rank rule up to six (section 13.4.1)
     assert by_key[("grasps", "closed_form")]["contacts"] == {"min": 2, "max": 6}
-    assert by_key[("grasps", "socp_triage")]["family"] == "triage" and not by_key[("grasps", "socp_triage")]["default"]
+    assert (
+        by_key[("grasps", "socp_triage")]["family"] == "triage"
+        and not by_key[("grasps", "socp_triage")]["default"]
+    )
     assert (
         by_key[("pairs", "dual")]["mesh"] == "dual"
         and by_key[("grasps", "socp")]["mesh"] == "socp_3d"
