@@ -240,7 +240,9 @@ def _random_bowties(tally: Any, rng: np.random.Generator, count: int = 12) -> No
         )
         x = q[1] + t * d1
         lobes = [_area(np.array([q[0], q[1], x])), _area(np.array([q[2], q[3], x]))]
-        if min(lobes) < 0.02 * ext * ext:
+        # both lobes of some size, and of different sizes: equal lobes would make a body of
+        # zero signed volume, which loading refuses
+        if min(lobes) < 0.02 * ext * ext or abs(lobes[0] - lobes[1]) < 0.02 * ext * ext:
             continue
         made += 1
         big = 0 if lobes[0] >= lobes[1] else 1
@@ -282,7 +284,15 @@ def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60
     _random_bowties(tally, rng)
     _corners_and_coverage(tally, rng)
     mesh = union_mesh()
-    g = antipodal_grasps(mesh, count, cone=0.5, seed=int(rng.integers(2**31)))
+    a = antipodal_grasps(mesh, count, cone=0.5, seed=int(rng.integers(2**31)))
+    # and two designed, so that both kinds occur whatever the seed: along x through both
+    # legs below the slab, in the plane z = 0.1 (two legs apart: different components) and
+    # in the plane y = 0.1 (the slab joins them: one component)
+    g = JawGrasps.build(
+        np.vstack([a.point, [[0.0, 0.0, 0.1], [0.0, 0.1, 0.0]]]),
+        np.vstack([a.axis, [[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]]),
+        np.vstack([a.plane_normal, [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]]),
+    )  # fmt: skip
     geom = grasp_geometry(mesh, g)
     tol = MESH_ON_CONTOUR_RTOL * mesh.scale
     c = geom.contacts
@@ -309,8 +319,8 @@ def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60
             step = np.hypot(*(np.roll(v, -1, axis=0) - v).T)
             if step.min() <= tol:
                 close.append(f"grasp {k}: two vertices {step.min():.3g} apart")
-    ok = compared >= count // 2 and split > 0 and compared > split
-    tally.check("mesh:union-coverage", GROUP, ok, f"{compared} of {count} grasps compared ({split} across two components)")  # fmt: skip
+    ok = compared >= len(g) // 2 and split > 0 and compared > split
+    tally.check("mesh:union-coverage", GROUP, ok, f"{compared} of {len(g)} grasps compared ({split} across two components)")  # fmt: skip
     tally.check("mesh:union-components", GROUP, not wrong_use, "; ".join(wrong_use[:3]) or f"{compared} sections as the boxes say")  # fmt: skip
     tally.check("mesh:union-area", GROUP, not wrong_area, "; ".join(wrong_area[:3]) or "every usable section's area is its boxes'")  # fmt: skip
     tally.check("mesh:union-vertices", GROUP, not close, "; ".join(close[:3]) or "no two consecutive vertices within the contour tolerance")  # fmt: skip
