@@ -37,6 +37,7 @@ import math
 import os
 import tempfile
 import time
+import warnings
 import zlib
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -413,7 +414,20 @@ def _select_faults(fault_names: Sequence[str] | None) -> tuple[list[fault_catalo
 def run_beyond_pairs(tally: _Tally, seed: int, *, level: str) -> None:
     """The n-contact oracles, the classifiers, the mesh pipeline and the robustness
     estimators against code written apart from them (docs/method.md#verify-beyond-pairs),
-    seeded; ``level`` is ``probe`` (the lightest, under every fault), ``quick`` or ``full``."""
+    seeded; ``level`` is ``probe`` (the lightest, under every fault), ``quick`` or ``full``.
+
+    No NumPy RuntimeWarning may arise while they run: the package promises that none reaches
+    a user (docs/guide/safety.md), and a guard that lets an inf or a NaN through shows there
+    first."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RuntimeWarning)
+        _beyond_pairs(tally, seed, level=level)
+    numpy = [w for w in caught if issubclass(w.category, RuntimeWarning)]
+    where = sorted({f"{Path(w.filename).name}:{w.lineno} {w.message}" for w in numpy})[:3]
+    tally.check("warnings:beyond-pairs", "warnings", not numpy, f"{len(numpy)} RuntimeWarnings" + (f", first: {'; '.join(where)}" if where else ""))  # fmt: skip
+
+
+def _beyond_pairs(tally: _Tally, seed: int, *, level: str) -> None:
     light = level == "probe"
     grasp_checks.check_grasp_oracles(tally, np.random.default_rng([seed, 0x6A5B]), count={"probe": 10, "quick": 30}.get(level, 120))  # fmt: skip
     classifier_checks.check_classifiers(tally)
