@@ -35,7 +35,7 @@ def three_d(d) -> list[str]:
 def test_the_3d_oracles_come_from_the_grasps_package():
     d = decide(grasp_geometry(load_mesh("box"), JawGrasps.build([0, 0, 0], [1, 0, 0], [0, 0, 1])), 10.0)  # fmt: skip
     assert {"socp_3d", "lp_3d", "closed_form_3d"} <= set(d.verdicts)
-    assert d.oracle_source == "dualgrasp.grasps"
+    assert d.summary()["oracles_3d"] == "dualgrasp.grasps"
 
 
 @pytest.mark.parametrize("mu", [0.01, 0.3, 0.8, 2.0])

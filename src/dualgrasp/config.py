@@ -243,6 +243,11 @@ MAX_MASK_PIXELS = 4096 * 4096
 #: Bytes the arrays of one request may take (samples x bytes per sample, N x N maps): the
 #: hostile suite runs under 2 GiB of address space, of which the imports take about 1 GiB.
 MAX_WORK_BYTES = 512 * 1024 * 1024
+#: SVG elements nested deeper than this are refused before parsing (svgelements recurses).
+MAX_SVG_NESTING = 256
+#: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their
+#: evaluation (s, p, n, the shape's temporaries): bounds ``n`` before anything is allocated.
+CONTACT_BYTES = 400.0
 #: Magnitude of any coordinate, length or axis: products of four lengths (cross products of
 #: squared lengths, curvature) then stay below 1e200, far from the float overflow at 1.8e308,
 #: and their squares' quotients above the underflow at 1e-308. Inputs outside are refused
@@ -826,8 +831,3 @@ VERIFY_MESH_EDGE_TOL = 1e-6
 VERIFY_MESH_SECTION_TIE = 1e-9
 #: Monte Carlo against a closed form: within this many standard errors.
 VERIFY_MC_SE_LIMIT = 4.5
-#: SVG elements nested deeper than this are refused before parsing (svgelements recurses).
-MAX_SVG_NESTING = 256
-#: Bytes per sampled contact, measured peak (336 B on an ellipse) over the contacts and their
-#: evaluation (s, p, n, the shape's temporaries): bounds ``n`` before anything is allocated.
-CONTACT_BYTES = 400.0

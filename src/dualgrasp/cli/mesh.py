@@ -234,13 +234,13 @@ def _per_grasp(geom: Any, d: Any) -> list[dict[str, Any]]:
 
 
 def run_check(args: argparse.Namespace) -> int:
+    from dualgrasp.config import MESH_ORACLES
     from dualgrasp.mesh.jaw import ray_backend
-    from dualgrasp.mesh.oracles3d import oracle_names
 
     mesh, geom, decisions = _analyse(args)
     out = {
         "mesh": mesh.info(), "grasps": len(geom), "ray_backend": ray_backend(mesh),
-        "oracles_3d": list(oracle_names()),
+        "oracles_3d": list(MESH_ORACLES),
         "angles": [{**d.summary(), **({"per_grasp": _per_grasp(geom, d)} if args.per_grasp else {})} for d in decisions],
     }  # fmt: skip
     unexplained = sum(a["unexplained"] for a in out["angles"])

@@ -65,7 +65,7 @@ __all__ = [
 #: Statuses: decided by the planar test, by rank (never), by the soft line test, no verdict,
 #: or by the positive span of planar edge wrenches (appended: the codes before it are kept).
 CLOSED_FORM_STATUS: tuple[str, ...] = ("planar", "rank", "soft_line", "not_applicable", "span")
-_SPAN = 4
+_PLANAR, _RANK, _LINE, _NA, _SPAN = range(len(CLOSED_FORM_STATUS))
 #: The coplanarity tolerance of the soft line test (config.GRASP_COPLANAR_RTOL).
 COPLANAR_RTOL = GRASP_COPLANAR_RTOL
 
@@ -199,13 +199,13 @@ def closed_form_verdicts(batch: GraspBatch) -> tuple[NDArray[np.int8], NDArray[n
     num = batch.count
     verdict = np.full(num, -1, dtype=np.int8)
     value = np.full(num, np.nan)
-    code = np.full(num, 3, dtype=np.int16)
+    code = np.full(num, _NA, dtype=np.int16)
     applies = np.zeros(num, dtype=bool)
     models = effective_models(batch)
     sizes = batch.sizes
     # frictionless, n <= D: the n normals cannot positively span R^D
     never = (models == "frictionless") & (sizes <= batch.wrench_dim) & (sizes > 2)
-    verdict[never], code[never], applies[never] = 0, 1, True
+    verdict[never], code[never], applies[never] = 0, _RANK, True
     for n in (3, 4) if batch.dim == 2 else (3,):
         idx = np.flatnonzero((sizes == n) & (models == "hard"))
         if idx.size:
@@ -221,7 +221,7 @@ def _span_group(batch: GraspBatch, idx: NDArray[np.intp], verdict: NDArray[np.in
     rank = full_rank(grasp_matrix(batch, idx, "hard"))
     applies[idx] = True
     low = idx[~rank]  # collinear contacts in 3-D (rank G = 5): never
-    verdict[low], code[low] = 0, 1
+    verdict[low], code[low] = 0, _RANK
     ok = idx[rank]
     if ok.size == 0:
         return
@@ -243,7 +243,7 @@ def _two_contacts(batch: GraspBatch, two: NDArray[np.intp], models: NDArray[np.s
     if batch.dim == 3:
         rank |= models[two] == "hard"
     verdict[two[rank]] = 0
-    code[two[rank]] = 1
+    code[two[rank]] = _RANK
     rest = two[~rank]
     if rest.size == 0:
         return
@@ -254,12 +254,12 @@ def _two_contacts(batch: GraspBatch, two: NDArray[np.intp], models: NDArray[np.s
             sel = theta == th
             g = rest[sel]
             cf = closure.closed_form(p1[r][sel], n1[r][sel], p2[r][sel], n2[r][sel], float(th), batch.center[g], batch.rho[g], epsilon=False)  # fmt: skip
-            verdict[g], value[g], code[g] = cf.verdict, cf.margin, 0
+            verdict[g], value[g], code[g] = cf.verdict, cf.margin, _PLANAR
         return
     d = unit_chords(p1[r], p2[r])
     margin = line_margin(d, n1[r], n2[r], theta)
     decided = (margin > 0) | coplanar(d, n1[r], n2[r])
     verdict[rest[decided]] = (margin[decided] > 0).astype(np.int8)
     value[rest[decided]] = margin[decided]
-    code[rest[decided]] = 2
+    code[rest[decided]] = _LINE
     applies[rest[~decided]] = False

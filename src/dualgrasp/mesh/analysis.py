@@ -230,7 +230,6 @@ class AngleDecision:
     gsi: Array
     cause: NDArray[np.int8]
     hit: NDArray[np.bool_]
-    oracle_source: str
 
     def cause_counts(self) -> dict[str, int]:
         """Disagreements per cause."""
@@ -257,7 +256,7 @@ class AngleDecision:
             ),  # fmt: skip
             "unexplained": counts["unexplained"],
             "hard_3d": HARD_SENTENCE,
-            "oracles_3d": self.oracle_source,
+            "oracles_3d": "dualgrasp.grasps",  # where the 3-D oracles come from (one registry)
         }
 
 
@@ -336,5 +335,4 @@ def decide(geom: GraspGeometry, half_angle_deg: float, *, band: float = DEFAULT_
         exact_yes_pyramid_no=lin,
     )  # fmt: skip
     cause[~hit] = -1
-    source = "dualgrasp.grasps"
-    return AngleDecision(deg, verdicts, planar_margin, projected, margin3d, gsi, cause, hit, source)
+    return AngleDecision(deg, verdicts, planar_margin, projected, margin3d, gsi, cause, hit)

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from dualgrasp.config import MESH_ORACLES
 from dualgrasp.grasps.closed_form import angle, line_margin, unit_chords
 
-__all__ = ["soft_margin", "angle3", "Oracle3D", "oracle_names", "run_oracles"]
+__all__ = ["soft_margin", "angle3", "Oracle3D", "run_oracles"]
 
 logger = logging.getLogger(__name__)
 
@@ -66,11 +66,6 @@ class Oracle3D:
     solved: NDArray[np.bool_]
     cone: str = "exact"
     uses_solver: bool = False
-
-
-def oracle_names() -> tuple[str, ...]:
-    """The 3-D oracles the mesh analysis runs (:data:`~dualgrasp.config.MESH_ORACLES`)."""
-    return MESH_ORACLES
 
 
 def run_oracles(p1: Array, n1: Array, p2: Array, n2: Array, theta: float) -> list[Oracle3D]:

@@ -56,7 +56,9 @@ from dualgrasp.config import (
 )
 from dualgrasp.errors import DualGraspError
 from dualgrasp.grasps.cases import grasp_cases
-from dualgrasp.grasps.cones import parse_cone
+from dualgrasp.grasps.cones import parse_cone, primitive_wrenches
+from dualgrasp.grasps.hull import hull_verdicts
+from dualgrasp.grasps.matrix import effective_models
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.verify.tally import check_refusal
 
@@ -311,8 +313,6 @@ def _hull_linf(tally: Any, batch: GraspBatch, label: str, *, limit: int = 12) ->
 
     from scipy.spatial import ConvexHull, QhullError
 
-    from dualgrasp.grasps.hull import hull_verdicts
-
     v, _, _, eps_inf = hull_verdicts(batch, linf=True)
     worst, compared = 0.0, 0
     for g in np.flatnonzero(v == 1)[:limit]:
@@ -334,9 +334,6 @@ def _hull_linf(tally: Any, batch: GraspBatch, label: str, *, limit: int = 12) ->
 
 def _primitives(tally: Any, batch: GraspBatch, label: str, *, limit: int = 10) -> None:
     """The package's primitive wrenches (both pyramids) are the independent ones, as sets."""
-    from dualgrasp.grasps.cones import primitive_wrenches
-    from dualgrasp.grasps.matrix import effective_models
-
     models = effective_models(batch)
     worst, compared = 0.0, 0
     for kind in ("inscribed", "circumscribed"):

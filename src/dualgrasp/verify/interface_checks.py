@@ -28,18 +28,25 @@ Examples
 from __future__ import annotations
 
 import math
+import os
+import tempfile
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.closure import grasp_matrix, grasp_rank
 from dualgrasp.closure.closed_form import closed_form, nguyen_margins
 from dualgrasp.dual.construction import dual_test
 from dualgrasp.dual.gsi.curve import check_curve_samples, gsi_curve
 from dualgrasp.dual.gsi.map import check_map_samples, gsi_map
+from dualgrasp.dual.steps import origin_in_cone
 from dualgrasp.errors import ContactError, DualGraspError, InputError, ShapeError
 from dualgrasp.geometry import contacts, shapes
+from dualgrasp.geometry.checks import normalised_rows
+from dualgrasp.grasps.io import read_grasps
 
 from .tally import check_refusal
 
@@ -86,18 +93,16 @@ def _dual(base_height: float) -> Any:
     return dual_test(a["p1"], a["n1"], a["p2"], a["n2"], 0.3, base_height)
 
 
-def _grasp_file(size: int) -> Any:
-    """Read a grasp file of about ``size`` bytes (one grasp, padded with spaces), written to a
-    temporary directory that is removed after."""
-    import tempfile
-    from pathlib import Path
-
-    from dualgrasp.grasps.io import read_grasps
-
+def _grasp_file(size: int = 0) -> Any:
+    """Read a grasp file of one grasp, in a temporary directory removed after; ``size``
+    extends it (sparse: nothing more is written) to that many bytes, which the reader must
+    refuse by its size before it parses anything."""
     text = '[{"name": "g", "points": [[0, 0], [1, 0]], "normals": [[1, 0], [-1, 0]]}]'
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "grasps.json"
-        path.write_text(text + " " * max(0, size - len(text)))
+        path.write_text(text)
+        if size > len(text):
+            os.truncate(path, size)
         return read_grasps(path, mu=0.5)
 
 
@@ -366,7 +371,7 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         None,
         (),
     ),
-    ("grasp file: a small one", lambda: _grasp_file(200), None, ()),
+    ("grasp file: a small one", lambda: _grasp_file(), None, ()),
     (
         "grasp file: past 16 MiB",
         lambda: _grasp_file(16 * 1024 * 1024 + 1),
@@ -508,28 +513,19 @@ def check_builtins(tally: Any) -> None:
 
 def check_figures(tally: Any) -> None:
     """The GSI map's image spans [0, P] x [0, P] (base s across, homologous s up)."""
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    # A Figure of its own, not pyplot's: no backend chosen, no global state touched.
+    from matplotlib.figure import Figure
 
     m = gsi_map(shapes.builtin("square"), 30.0, samples=6)
-    fig, ax = plt.subplots()
-    try:
-        m.plot(ax)
-        ext = [float(x) for x in ax.images[0].get_extent()]
-    finally:
-        plt.close(fig)
+    ax = Figure().subplots()
+    m.plot(ax)
+    ext = [float(x) for x in ax.images[0].get_extent()]
     P = shapes.builtin("square").perimeter
     tally.check("interface:figures:gsi-map-extent", GROUP, np.allclose(ext, [0, P, 0, P]), f"extent {ext}, perimeter {P}")  # fmt: skip
 
 
 def check_helpers(tally: Any) -> None:
     """Public helpers on cases worked by hand, with their defaults."""
-    from dualgrasp.closure import grasp_matrix, grasp_rank
-    from dualgrasp.dual.steps import origin_in_cone
-    from dualgrasp.geometry.checks import normalised_rows
-
     # a cone's line at Q passes through the origin iff angle(OQ, n) <= theta (margin 0)
     got = origin_in_cone([[1.0, 0.0], [0.0, 1.0], [1.0, 0.29], [1.0, 0.31]], [[1.0, 0.0]] * 4, 0.3).tolist()  # fmt: skip
     want = [True, False, math.atan(0.29) <= 0.3, math.atan(0.31) <= 0.3]

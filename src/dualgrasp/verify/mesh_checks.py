@@ -45,7 +45,7 @@ from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 from .grasp_checks import independent_verdicts, independent_wrenches
 from .tally import check_refusal
 
-__all__ = ["L_POLYGON", "l_prism", "first_hit", "check_mesh_pipeline"]
+__all__ = ["L_POLYGON", "l_prism", "prism", "first_hit", "check_mesh_pipeline"]
 
 Array = NDArray[np.float64]
 
@@ -64,18 +64,23 @@ SOLID_COLUMNS = ("socp_3d", "lp_3d", "closed_form_3d")
 BOX_HALF = np.array([1.0, 0.5, 0.3])
 
 
-def l_prism() -> MeshObject:
-    """The L prism (height 1) as a dualgrasp mesh, triangulated here: a fan from the L's
-    first vertex (the L is star-shaped about it) on both caps, two triangles per side."""
+def prism(polygon: Array, name: str) -> MeshObject:
+    """The prism of height 1 over ``polygon`` (counter-clockwise, star-shaped about its first
+    vertex), triangulated here: a fan from that vertex on both caps, two triangles per side."""
     import trimesh
 
-    k = len(L_POLYGON)
-    V = np.vstack([np.column_stack([L_POLYGON, np.zeros(k)]), np.column_stack([L_POLYGON, np.ones(k)])])  # fmt: skip
+    k = len(polygon)
+    V = np.vstack([np.column_stack([polygon, np.zeros(k)]), np.column_stack([polygon, np.ones(k)])])  # fmt: skip
     faces = [[0, i + 1, i] for i in range(1, k - 1)] + [[k, k + i, k + i + 1] for i in range(1, k - 1)]  # fmt: skip
     for i in range(k):
         j = (i + 1) % k
         faces += [[i, j, k + j], [i, k + j, k + i]]
-    return from_trimesh(trimesh.Trimesh(V, np.array(faces), process=False), name="l-prism")
+    return from_trimesh(trimesh.Trimesh(V, np.array(faces), process=False), name=name)
+
+
+def l_prism() -> MeshObject:
+    """The L prism (height 1) as a dualgrasp mesh (:func:`prism` of :data:`L_POLYGON`)."""
+    return prism(L_POLYGON, "l-prism")
 
 
 def first_hit(V: Array, F: NDArray[np.intp], origins: Array, dirs: Array) -> tuple[NDArray[np.intp], Array]:  # fmt: skip

@@ -51,6 +51,8 @@ from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 from dualgrasp.mesh.sampling import antipodal_grasps
 from dualgrasp.mesh.section import plane_frame
 
+from .mesh_checks import prism
+
 __all__ = ["BOWTIE", "BOXES", "bowtie_prism", "check_mesh_sections", "union_mesh"]
 
 Array = NDArray[np.float64]
@@ -77,16 +79,8 @@ def union_mesh() -> MeshObject:
 
 def bowtie_prism(quad: Array = BOWTIE) -> MeshObject:
     """The prism of height 1 over a quadrilateral whose sides 1-2 and 3-0 cross (default
-    :data:`BOWTIE`), triangulated here (closed, self-crossing)."""
-    import trimesh
-
-    k = len(quad)
-    V = np.vstack([np.column_stack([quad, np.zeros(k)]), np.column_stack([quad, np.ones(k)])])  # fmt: skip
-    faces = [[0, 2, 1], [0, 3, 2], [k, k + 1, k + 2], [k, k + 2, k + 3]]
-    for i in range(k):
-        j = (i + 1) % k
-        faces += [[i, j, k + j], [i, k + j, k + i]]
-    return from_trimesh(trimesh.Trimesh(V, np.array(faces), process=False), name="bowtie-prism")
+    :data:`BOWTIE`): :func:`dualgrasp.verify.mesh_checks.prism`, closed and self-crossing."""
+    return prism(quad, "bowtie-prism")
 
 
 def _area(poly: Array) -> float:

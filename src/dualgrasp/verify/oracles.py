@@ -30,12 +30,16 @@ from numpy.typing import NDArray
 
 from dualgrasp import closure
 from dualgrasp.closure.clarabel_backend import clarabel_status_code
+from dualgrasp.closure.closed_form import closed_form
+from dualgrasp.closure.fused import closure_verdicts, contact_columns
 from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
 from dualgrasp.compare.crosscheck import crosscheck
 from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, MODES
 from dualgrasp.dual import construction as dual
 from dualgrasp.dual import gsi
+from dualgrasp.dual.projective import dual_projective
 from dualgrasp.errors import ShapeError
+from dualgrasp.geometry import contacts as contacts_mod
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.segments import segments_intersect
 from dualgrasp.io.files import ContactPairs
@@ -626,9 +630,6 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
     """The cross-checker's fused sign path gives the margins' verdicts bit for bit, also on
     pairs within a few ulps of a cone's edge, where its dots and crosses cannot tell and the
     margin must decide (docs/method.md#fc-dots-crosses)."""
-    from dualgrasp.closure.closed_form import closed_form
-    from dualgrasp.closure.fused import closure_verdicts, contact_columns
-
     theta = 0.3
     # pairs on the x axis; one normal at theta + d from the chord (d from -1e-13 to 1e-13 and
     # a few ulps), the other turned by a random angle well inside its cone
@@ -666,9 +667,6 @@ def dual_point_on_segments(tally: Any) -> None:
     """Where a dual test says yes, its dual point lies on the lines of both reported
     segments (the projective one's segments may pass through infinity: docs/method.md,
     the projective dual), and for the translated construction inside both finite segments."""
-    from dualgrasp.dual.construction import dual_test
-    from dualgrasp.dual.projective import dual_projective
-    from dualgrasp.geometry import contacts as contacts_mod
 
     def off_line(p: Array, a: Array, b: Array) -> Array:
         e, v = b - a, p - a
@@ -682,12 +680,12 @@ def dual_point_on_segments(tally: Any) -> None:
     for name in ("paper-quadrangle", "L-shape", "ellipse"):
         c = contacts_mod.sample(shapes.builtin(name), 40)
         i, j = np.triu_indices(40, 1)
-        for f in (dual_test, dual_projective):
+        for f in (dual.dual_test, dual_projective):
             r = f(c.p[i], c.n[i], c.p[j], c.n[j], math.radians(25.0))
             fin = r.verdict & np.isfinite(r.base_segment).all(axis=(1, 2)) & np.isfinite(r.other_segment).all(axis=(1, 2)) & np.isfinite(r.point).all(axis=1)  # fmt: skip
             seg = (r.base_segment[fin], r.other_segment[fin])
             worst = max(float(off_line(r.point[fin], s_[:, 0], s_[:, 1]).max(initial=0.0)) for s_ in seg)  # fmt: skip
-            if f is dual_test:
+            if f is dual.dual_test:
                 worst = max(worst, max(float(off_segment(r.point[fin], s_[:, 0], s_[:, 1]).max(initial=0.0)) for s_ in seg))  # fmt: skip
             tally.check(f"dual-point-on-segments:{f.__name__}:{name}", "dual-details", int(fin.sum()) > 0 and worst <= 1e-12, f"{int(fin.sum())} pairs with a finite dual point, farthest {worst:.2g} (relative) off a reported segment")  # fmt: skip
 

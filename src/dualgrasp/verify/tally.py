@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp.errors import DualGraspError
 from dualgrasp.geometry.shapes import Shape
 
 __all__ = [
@@ -398,8 +399,6 @@ def check_refusal(tally: Any, name: str, group: str, call: Any, error: type[Exce
     >>> [c.passed for c in t.checks]
     [True, False]
     """
-    from dualgrasp.errors import DualGraspError
-
     try:
         call()
     except DualGraspError as exc:
