@@ -27,6 +27,7 @@ verification/README.md). Needs ``pip install -e '.[mutation]'``.
 from __future__ import annotations
 
 import argparse
+import ast
 import json
 import os
 import random
@@ -112,14 +113,14 @@ def _env(work: Path) -> dict[str, str]:
     return env
 
 
-def _config(work: Path, timeout: float, modules: tuple[str, ...] = CORE) -> Path:
+def _config(work: Path, timeout: float, modules: tuple[str, ...], verify: str) -> Path:
     paths = ", ".join(f'"{p}"' for p in modules)
     text = (
         "[cosmic-ray]\n"
         f"module-path = [{paths}]\n"
         f"timeout = {timeout}\n"
         "excluded-modules = []\n"
-        f'test-command = "{VERIFY.format(python=sys.executable)}"\n\n'
+        f'test-command = "{verify.format(python=sys.executable)}"\n\n'
         '[cosmic-ray.distributor]\nname = "local"\n'
     )
     cfg = work / "cosmic-ray.toml"
@@ -127,18 +128,54 @@ def _config(work: Path, timeout: float, modules: tuple[str, ...] = CORE) -> Path
     return cfg
 
 
-def _sample(db_path: Path, k: int, seed: int) -> list[str]:
-    """Mark all but a stratified sample of k work items as skipped; return the kept ids."""
+def _annotation_spans(module: Path) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    """The (start, end) positions, (line, column) as cosmic-ray counts them, of every
+    annotation in ``module``: arguments', returns' and annotated assignments'."""
+    spans = []
+    for node in ast.walk(ast.parse(module.read_text())):
+        notes: list[ast.expr | None] = []
+        if isinstance(node, ast.arg):
+            notes.append(node.annotation)
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            notes.append(node.returns)
+        elif isinstance(node, ast.AnnAssign):
+            notes.append(node.annotation)
+        for a in notes:
+            if a is not None and a.end_lineno is not None and a.end_col_offset is not None:
+                spans.append(((a.lineno, a.col_offset), (a.end_lineno, a.end_col_offset)))
+    return spans
+
+
+def _in_annotation(module: Path, pos: tuple[int, int], cache: dict[Path, list[tuple[tuple[int, int], tuple[int, int]]]]) -> bool:  # fmt: skip
+    """Whether a mutant at ``pos`` edits an annotation. Every sampled module starts with
+    ``from __future__ import annotations`` (tests/test_style.py), so its annotations are
+    strings never evaluated: such a mutant is equivalent by construction, and is left out
+    of the population before the draw instead of being argued one by one."""
+    if module not in cache:
+        text = module.read_text()
+        cache[module] = _annotation_spans(module) if "from __future__ import annotations" in text else []  # fmt: skip
+    return any(a <= pos < b for a, b in cache[module])
+
+
+def _sample(db_path: Path, k: int, seed: int, work: Path) -> tuple[list[str], int]:
+    """Mark all but a stratified sample of k work items as skipped; return the kept ids
+    and how many items were left out of the population as annotation edits."""
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import WorkerOutcome, WorkResult
 
     with use_db(str(db_path), WorkDB.Mode.open) as db:
         items = list(db.work_items)
         by_module: dict[str, list[str]] = defaultdict(list)
+        spans: dict[Path, list[tuple[tuple[int, int], tuple[int, int]]]] = {}
+        annotations = 0
         for it in items:
-            by_module[str(it.mutations[0].module_path)].append(it.job_id)
+            m = it.mutations[0]
+            if _in_annotation(work / str(m.module_path), tuple(m.start_pos), spans):
+                annotations += 1
+                continue
+            by_module[str(m.module_path)].append(it.job_id)
         rng = random.Random(seed)
-        total = len(items)
+        total = sum(len(v) for v in by_module.values())
         keep: list[str] = []
         for module in sorted(by_module):
             ids = sorted(by_module[module])
@@ -148,7 +185,7 @@ def _sample(db_path: Path, k: int, seed: int) -> list[str]:
         for it in items:
             if it.job_id not in kept:
                 db.set_result(it.job_id, WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
-        return sorted(kept)
+        return sorted(kept), annotations
 
 
 def _results(db_path: Path, kept: set[str]) -> list[dict[str, object]]:
@@ -215,7 +252,8 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
         f"cosmic-ray {meta['tool']} generates over {where}; {meta['minutes']:.0f} minutes on "
         f"this machine{' (survivors of verify re-run against the checks as committed)' if meta.get('rechecked') else ''}. "
         "Killed by verify: `dualgrasp verify --quick --no-faults` fails; by the suite: verify "
-        "passed, the fast test tier fails.",
+        "passed, the fast test tier fails."
+        + (f" {meta['annotations_left_out']} mutants that edit only an annotation (never evaluated: `from __future__ import annotations`) were left out before the draw." if meta.get("annotations_left_out") else ""),  # fmt: skip
         "",
         "| module | mutants run | killed by verify | killed by the suite (only) | equivalent | survived |",  # fmt: skip
         "|---|---:|---:|---:|---:|---:|",
@@ -273,10 +311,10 @@ def _run_killer(work: Path, mutant: dict[str, object], command: str, timeout: fl
         module.write_bytes(backup)
 
 
-def recheck(timeout: float, suite: bool = True) -> int:
+def recheck(out: Path, verify: str, timeout: float, suite: bool = True) -> int:
     """The survivors of a run, against the checks as they are now (same mutants: the
     core modules must not have changed, which the diff of each mutant shows)."""
-    data = json.loads((OUT / "results.json").read_text())
+    data = json.loads((out / "results.json").read_text())
     work = Path(tempfile.mkdtemp(prefix="dualgrasp-recheck-"))
     try:
         _copy_tree(work)
@@ -285,21 +323,20 @@ def recheck(timeout: float, suite: bool = True) -> int:
             if m["verify"] == "killed" or _is_equivalent(m, eq):
                 continue
             m["verify_before_recheck"] = m["verify"]
-            m["verify"] = _run_killer(work, m, VERIFY, timeout)
+            m["verify"] = _run_killer(work, m, verify, timeout)
             if m["verify"] != "killed" and suite:
                 m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
             print(f"  {m['module']}:{m['line']} {m['operator']}: verify {m['verify']}, suite {m.get('suite', '-')}", flush=True)  # fmt: skip
         data["meta"]["rechecked"] = True
-        (OUT / "results.json").write_text(json.dumps(data, indent=1))
-        (OUT / "table.md").write_text(table(data["mutants"], data["meta"]))
-        print((OUT / "table.md").read_text())
+        (out / "results.json").write_text(json.dumps(data, indent=1))
+        (out / "table.md").write_text(table(data["mutants"], data["meta"]))
+        print((out / "table.md").read_text())
     finally:
         shutil.rmtree(work, ignore_errors=True)
     return 0
 
 
 def main(argv: list[str] | None = None) -> int:
-    global OUT
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sample", type=int, default=80, help="mutants to run (default 80)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the sample (default 1)")
@@ -312,18 +349,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--module", action="append", default=None, metavar="PATH", help="mutate only this module of the core (repeatable; default: the whole core)")  # fmt: skip
     ap.add_argument("--package", choices=sorted(PACKAGES), default=None, help="sample this package beyond the core instead (its killer: verify with the random bulk cut off)")  # fmt: skip
     args = ap.parse_args(argv)
-    global VERIFY
-    if args.package:
-        VERIFY = VERIFY_CHECKS
-    OUT = args.out or OUT
-    OUT.mkdir(parents=True, exist_ok=True)
+    verify = VERIFY_CHECKS if args.package else VERIFY
+    out: Path = args.out or OUT
+    out.mkdir(parents=True, exist_ok=True)
     if args.table:
-        data = json.loads((OUT / "results.json").read_text())
-        (OUT / "table.md").write_text(table(data["mutants"], data["meta"]))
-        print((OUT / "table.md").read_text())
+        data = json.loads((out / "results.json").read_text())
+        (out / "table.md").write_text(table(data["mutants"], data["meta"]))
+        print((out / "table.md").read_text())
         return 0
     if args.recheck:
-        return recheck(args.timeout, suite=not args.no_suite)
+        return recheck(out, verify, args.timeout, suite=not args.no_suite)
     if shutil.which("cosmic-ray") is None:
         print("mutation.py: cosmic-ray is not installed (pip install -e '.[mutation]')", file=sys.stderr)  # fmt: skip
         return 2
@@ -338,15 +373,15 @@ def main(argv: list[str] | None = None) -> int:
     work = Path(tempfile.mkdtemp(prefix="dualgrasp-mutation-"))
     try:
         _copy_tree(work)
-        cfg = _config(work, args.timeout, modules)
+        cfg = _config(work, args.timeout, modules, verify)
         db = work / "session.sqlite"
         subprocess.run(["cosmic-ray", "init", str(cfg), str(db)], cwd=work, check=True, env=_env(work))  # fmt: skip
-        kept = _sample(db, args.sample, args.seed)
+        kept, annotations = _sample(db, args.sample, args.seed, work)
         from cosmic_ray.work_db import WorkDB, use_db
 
         with use_db(str(db), WorkDB.Mode.open) as d:
-            total = d.num_work_items
-        print(f"{len(kept)} of {total} mutants sampled; running verify on each", flush=True)
+            total = d.num_work_items - annotations
+        print(f"{len(kept)} of {total} mutants sampled ({annotations} annotation edits left out); running verify on each", flush=True)  # fmt: skip
         subprocess.run(["cosmic-ray", "exec", str(cfg), str(db)], cwd=work, check=True, env=_env(work))  # fmt: skip
         results = _results(db, set(kept))
         eq = _equivalents()
@@ -356,14 +391,15 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"  suite on {m['module']}:{m['line']} {m['operator']}: {m['suite']}", flush=True)  # fmt: skip
         meta = {
             "sample": len(kept), "seed": args.seed, "total": total,
+            "annotations_left_out": annotations,
             "tool": getattr(cosmic_ray, "__version__", "8"),
-            "minutes": (time.perf_counter() - t0) / 60, "verify": VERIFY.format(python="python"),
+            "minutes": (time.perf_counter() - t0) / 60, "verify": verify.format(python="python"),
             "suite": SUITE.format(python="python"), "modules": list(modules),
             "package": args.package or "core",
         }  # fmt: skip
-        (OUT / "results.json").write_text(json.dumps({"meta": meta, "mutants": results}, indent=1))
-        (OUT / "table.md").write_text(table(results, meta))
-        print((OUT / "table.md").read_text())
+        (out / "results.json").write_text(json.dumps({"meta": meta, "mutants": results}, indent=1))
+        (out / "table.md").write_text(table(results, meta))
+        print((out / "table.md").read_text())
     finally:
         if args.keep:
             print(f"mutated copy kept in {work}")
