@@ -191,6 +191,23 @@ def test_square_adjacent_edges_fc_polygon_vertices() -> None:
     assert len(polygon_vertices(A2, b2)) == 0  # d has no negative component: never spreads
 
 
+@pytest.mark.parametrize("kink", [0.55e-14, 0.75e-14, 0.95e-14, 1e-9, 1e-6])
+def test_polygon_vertices_kink_below_parallel_tolerance_is_no_corner(kink: float) -> None:
+    """The box [0, 4]^2 cut by x <= 2 and by a twin line through (2, 2) turned by ``kink``
+    rad. Below ROBUST_PARALLEL_DET (1e-14) the two are parallel: four corners, none near
+    (2, 2). Well above it (2, 2) is a corner (found to about 1e-16 / kink: the solve of two
+    near-parallel lines is that ill-conditioned). The area is 8 - 2 kink, to 1e-12."""
+    A = np.array([[1.0, 0.0], [1.0, kink], [-1, 0], [1, 0], [0, -1], [0, 1]])
+    b = np.array([2.0, 2.0 + 2.0 * kink, 0.0, 4.0, 0.0, 4.0])
+    V = polygon_vertices(A, b)
+    corner = kink > 1e-14
+    assert len(V) == (5 if corner else 4)
+    assert bool(np.any(np.all(np.abs(V - [2.0, 2.0]) < 1e-5, axis=1))) == corner
+    x, y = V[:, 0], V[:, 1]
+    area = 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    assert abs(area - (8.0 - 2.0 * kink)) < 1e-12
+
+
 def test_square_adjacent_edges_regions_and_probability() -> None:
     th = math.radians(60)
     c1, c2 = 0.5, 1.5  # edge-local: (-0.5, -1) and (1, 0.5)

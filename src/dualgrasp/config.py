@@ -102,6 +102,8 @@ __all__ = [
     "MAX_MASK_CONTOUR_CELLS",
     "ROBUST_SIGMA_FRACTION",
     "ROBUST_DRAWS",
+    "ROBUST_PARALLEL_DET",
+    "ROBUST_VERTEX_MERGE",
     "COMPARE_SAMPLES",
     "COMPARE_MAP_FACTOR",
     "COMPARE_EXACT_MAX_VERTICES",
@@ -497,6 +499,14 @@ MESH_ORACLES: tuple[str, ...] = ("socp", "lp", "closed_form")
 ROBUST_SIGMA_FRACTION = 0.01
 #: Monte Carlo draws per pair in the comparison (standard error <= 0.5/sqrt(n) = 0.031).
 ROBUST_DRAWS = 256
+#: Two boundary lines of a force-closure polygon whose 2x2 determinant is under this times
+#: their largest entry squared are parallel: they meet in no vertex (the rows are
+#: normalised, so this is an angle in radians). A kink below it is not a corner: the area it
+#: could add is under 1e-12 relative (verification/README.md, robustness survivors).
+ROBUST_PARALLEL_DET = 1e-14
+#: Vertices of a force-closure polygon closer than this (relative to its largest offset)
+#: are one vertex.
+ROBUST_VERTEX_MERGE = 1e-9
 #: Contacts sampled per shape in the comparison (N (N - 1) ordered pairs).
 COMPARE_SAMPLES = 40
 #: Force-closure map resolution factor for smooth shapes: the map has this many grid

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp.config import ROBUST_PARALLEL_DET, ROBUST_VERTEX_MERGE
 from dualgrasp.errors import InputError
 
 __all__ = ["EdgeFrames", "edge_frames", "halfplanes", "polygon_vertices", "locate"]
@@ -132,7 +133,9 @@ def polygon_vertices(A: Array, b: Array, tol: float = 1e-12) -> Array:
     """Vertices (CCW) of the bounded convex polygon ``A s <= b`` of one pair (empty: (0, 2)).
 
     Box rows keep it bounded; every intersection of two boundary lines that satisfies all
-    rows (to ``tol`` relative) is a vertex; duplicates are merged.
+    rows (to ``tol`` relative) is a vertex; duplicates (config.ROBUST_VERTEX_MERGE) are
+    merged. Lines within config.ROBUST_PARALLEL_DET of parallel meet in no vertex: a kink
+    that small is not a corner.
     """
     A = np.asarray(A, float)
     b = np.asarray(b, float)
@@ -143,7 +146,7 @@ def polygon_vertices(A: Array, b: Array, tol: float = 1e-12) -> Array:
         for m in range(k + 1, K):
             M = np.array([A[k], A[m]])
             det = M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0]
-            if abs(det) < 1e-14 * (np.abs(M).max() ** 2 + 1e-300):
+            if abs(det) < ROBUST_PARALLEL_DET * (np.abs(M).max() ** 2 + 1e-300):
                 continue
             x = np.linalg.solve(M, [b[k], b[m]])
             if np.all(A @ x <= b + tol * scale):
@@ -153,7 +156,7 @@ def polygon_vertices(A: Array, b: Array, tol: float = 1e-12) -> Array:
     P = np.array(pts)
     keep: list[Array] = []
     for p in P:
-        if all(np.max(np.abs(p - q)) > 1e-9 * scale for q in keep):
+        if all(np.max(np.abs(p - q)) > ROBUST_VERTEX_MERGE * scale for q in keep):
             keep.append(p)
     P = np.array(keep)
     if len(P) < 3:

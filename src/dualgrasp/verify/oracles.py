@@ -406,6 +406,59 @@ def gsi_without_partner(tally: Any) -> None:
     tally.check("gsi:no-partner", "gsi-invariants", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
 
 
+def gsi_optimum_dense(tally: Any, rng: np.random.Generator) -> None:
+    """The OGP against the GSI on 20,001 points of the contour.
+
+    The OGP is refined on the continuous contour from the samples' best local maxima, so it
+    must reach the largest GSI of any dense point of the sections its samples see, and its
+    GSI must be the GSI of its point. The dense points are scored by :func:`gsi_pairs`
+    directly, outside the curve's candidates, brackets and zoom. Two families:
+
+    - thin ellipses (5 x 0.2 and 5 x 0.05) with R near a tip and coarse curves (8 to 24
+      samples), where the best sample is often the one beside R's far side, the edge of
+      the samples' range;
+    - every built-in shape at the default sampling, two random bases each.
+    """
+
+    def one(shape: shapes.Shape, deg: float, base: float, samples: int) -> tuple[float, float, float] | None:  # fmt: skip
+        curve = gsi.gsi_curve(shape, deg, base=base, samples=samples)
+        if not np.any(curve.gsi > 0):
+            return None  # the samples see no section: nothing to refine
+        p0, n0, _ = shape.evaluate(np.array([base]))
+        dense = np.linspace(0.0, shape.perimeter, 20003)[1:-1]
+        p, n, _ = shape.evaluate(base + dense)
+        best = float(np.max(gsi.gsi_pairs(p0, n0, p, n, math.radians(deg)).gsi))
+        q, m, _ = shape.evaluate(np.array([base + curve.optimal_s]))
+        at = float(gsi.gsi_pairs(p0, n0, q, m, math.radians(deg)).gsi[0])
+        return curve.optimal_gsi, best, at
+
+    rows = []
+    for b_ax, angles in ((0.2, (15.0, 30.0)), (0.05, (30.0,))):
+        thin = shapes.ellipse(5.0, b_ax)
+        for f in np.linspace(0.0, 0.2, 41):
+            for deg in angles:
+                for samples in (8, 12, 16, 24):
+                    r = one(thin, deg, float(f * thin.perimeter), samples)
+                    if r is not None:
+                        rows.append((f"ellipse 5x{b_ax} R at {f:.3f}P, {deg:g} deg, {samples} samples", *r))  # fmt: skip
+    tips = len(rows)
+    for name in shapes.builtin_names():
+        sh = shapes.builtin(name)
+        for f in rng.uniform(0.0, 1.0, 2):
+            base = float(f * sh.perimeter)
+            if bool(sh.is_corner(base)):
+                continue
+            for deg in (10.0, 30.0):
+                r = one(sh, deg, base, 400)
+                if r is not None:
+                    rows.append((f"{name} R at {base:.4g}, {deg:g} deg", *r))
+    short = [(w, best - og) for w, og, best, _ in rows if og < best - 1e-12]
+    worst = max(short, key=lambda x: x[1]) if short else None
+    tally.check("gsi:ogp-dense", "gsi-invariants", tips >= 40 and not short, f"{len(rows)} curves ({tips} coarse ones near a thin tip); " + (f"{len(short)} OGPs below the dense maximum, the worst by {worst[1]:.3g} ({worst[0]})" if worst else "every OGP reaches the dense maximum"))  # fmt: skip
+    off = max((abs(og - at) for _, og, _, at in rows), default=0.0)
+    tally.check("gsi:ogp-value", "gsi-invariants", off <= 1e-12, f"largest |OGP GSI - GSI at the OGP| {off:.1e} over {len(rows)} curves")  # fmt: skip
+
+
 def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     """The dual construction where the origin constraint bites: R at the origin with normal
     +x (so placement is a pure translation to (0, y_R)), P on a grid around it, some exactly
@@ -559,6 +612,8 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     predicates(tally, rng)
     validation(tally, long=level != "probe")
     gsi_without_partner(tally)
+    if level != "probe":
+        gsi_optimum_dense(tally, rng)
     dual_origin(tally, rng)
     dual_details(tally, rng)
     boundary_ladder(tally, rng, level=level)
