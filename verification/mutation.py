@@ -253,7 +253,11 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
         f"this machine{' (survivors of verify re-run against the checks as committed)' if meta.get('rechecked') else ''}. "
         "Killed by verify: `dualgrasp verify --quick --no-faults` fails; by the suite: verify "
         "passed, the fast test tier fails."
-        + (f" {meta['annotations_left_out']} mutants that edit only an annotation (never evaluated: `from __future__ import annotations`) were left out before the draw." if meta.get("annotations_left_out") else ""),  # fmt: skip
+        + (
+            f" {meta['annotations_left_out']} mutants that edit only an annotation (never evaluated: `from __future__ import annotations`) were left out before the draw."
+            if meta.get("annotations_left_out")
+            else ""
+        ),  # fmt: skip
         "",
         "| module | mutants run | killed by verify | killed by the suite (only) | equivalent | survived |",  # fmt: skip
         "|---|---:|---:|---:|---:|---:|",

@@ -47,6 +47,7 @@ from dualgrasp.errors import ContactError, DualGraspError, InputError, ShapeErro
 from dualgrasp.geometry import contacts, shapes
 from dualgrasp.geometry.checks import normalised_rows
 from dualgrasp.grasps.io import read_grasps
+from dualgrasp.io.files import check_json_values, read_shape_json
 
 from .tally import check_refusal
 
@@ -104,6 +105,24 @@ def _grasp_file(size: int = 0) -> Any:
         if size > len(text):
             os.truncate(path, size)
         return read_grasps(path, mu=0.5)
+
+
+def _shape_file(size: int) -> Any:
+    """Read a shape file (JSON) extended, sparse, to ``size`` bytes, in a temporary directory
+    removed after: at the bound it must get past the size check to the JSON's own error
+    (the trailing NULs are not JSON), past it be refused by its size."""
+    text = '{"vertices": [[0, 0], [1, 0], [1, 1]]}'
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "shape.json"
+        path.write_text(text)
+        os.truncate(path, size)
+        return read_shape_json(path)
+
+
+def _values(n: int) -> None:
+    """Count a JSON list of ``n`` numbers (``n - 1`` commas, one bracket: n + 1 values with
+    the list itself) against the shape files' bound."""
+    check_json_values("[" + "0, " * (n - 1) + "0]", "values.json")
 
 
 #: (name, call, refusal class or None for accepted, words the message must hold). The words
@@ -373,10 +392,47 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
     ),
     ("grasp file: a small one", lambda: _grasp_file(), None, ()),
     (
+        "grasp file: 16 MiB, past the size check",
+        lambda: _grasp_file(16 * 1024 * 1024),
+        InputError,
+        ("not JSON",),
+    ),  # fmt: skip
+    (
         "grasp file: past 16 MiB",
         lambda: _grasp_file(16 * 1024 * 1024 + 1),
         InputError,
-        ("too large",),
+        ("too large", "16,777,217 bytes", "the limit is 16,777,216"),
+    ),  # fmt: skip
+    (
+        "shape file: 64 MiB, past the size check",
+        lambda: _shape_file(64 * 1024 * 1024),
+        InputError,
+        ("malformed JSON",),
+    ),  # fmt: skip
+    (
+        "shape file: past 64 MiB",
+        lambda: _shape_file(64 * 1024 * 1024 + 1),
+        InputError,
+        ("too large", "67,108,865 bytes", "the limit is 67,108,864"),
+    ),  # fmt: skip
+    ("shape JSON: 800,000 values", lambda: _values(799_999), None, ()),
+    (
+        "shape JSON: 800,001 values",
+        lambda: _values(800_000),
+        InputError,
+        ("800,001 values", "more than the 800,000"),
+    ),  # fmt: skip
+    (
+        "polygon: doubling back at vertex 1",
+        lambda: shapes.polygon([(0, 0), (2, 0), (1, 0), (1, 1)]),
+        ShapeError,
+        ("doubles back on itself at vertex 1",),
+    ),  # fmt: skip
+    (
+        "polygon: doubling back at vertex 0",
+        lambda: shapes.polygon([(2, 0), (1, 0), (1, 1), (0, 0)]),
+        ShapeError,
+        ("doubles back on itself at vertex 0",),
     ),  # fmt: skip
     ("dual: y_R = 1e100", lambda: _dual(1e100), None, ()),
     ("dual: y_R = 1e101", lambda: _dual(1e101), InputError, ("within [1e-100, 1e+100]",)),

@@ -19,6 +19,7 @@ campaign's tally, with values known by construction or computed independently:
 
 from __future__ import annotations
 
+import logging
 import math
 from typing import Any
 
@@ -80,19 +81,49 @@ def solver_statuses(tally: Any, rng: np.random.Generator) -> None:
             },
         )  # fmt: skip
     ]
-    for kind, backend, opts in attempts:
-        sub = slice(None, None, 5) if backend == "cvxpy" else slice(None)
-        r = closure.solve_pairs(kind, p1[sub], n1[sub], p2[sub], n2[sub], math.radians(30.0), center[sub], rho[sub], backend=backend, **opts)  # fmt: skip
-        names = [STATUS_NAMES[c] for c in r.status]
-        seen.update(names)
-        off = r.status != SOLVED
-        ok = bool(np.all(r.verdict[off] == -1) and np.all(np.isnan(r.t[off])))
-        how = f"max_iter={opts['max_iter']}" if "max_iter" in opts else "tight-tolerances"
-        tally.check(
-            f"solver-status:{kind}:{backend}:{how}", "solver-status", ok,
-            f"statuses {sorted(set(names))}: {int(off.sum())} not Solved, every one undecided" if ok
-            else "a status other than Solved gave a verdict or an optimum",
-        )  # fmt: skip
+    # The count of inconclusive pairs the solve logs (INFO) must be the statuses' own.
+    logged: list[tuple[Any, ...]] = []
+    handler = logging.Handler(logging.INFO)
+    handler.emit = lambda record: logged.append(tuple(record.args or ()))  # type: ignore[method-assign]
+    log = logging.getLogger("dualgrasp.closure.solve")
+    log.addHandler(handler)
+    level = log.level
+    log.setLevel(logging.INFO)
+    counts = []
+    try:
+        for kind, backend, opts in [("socp", "direct", {}), *attempts]:
+            sub = slice(None, None, 5) if backend == "cvxpy" else slice(None)
+            logged.clear()
+            r = closure.solve_pairs(kind, p1[sub], n1[sub], p2[sub], n2[sub], math.radians(30.0), center[sub], rho[sub], backend=backend, **opts)  # fmt: skip
+            said = sum(int(a[2]) for a in logged if len(a) == 4)
+            counts.append((f"{kind}:{backend}:{opts or 'defaults'}", said, int(np.count_nonzero(r.status != SOLVED))))  # fmt: skip
+            if opts:
+                _read_stopped(tally, kind, backend, opts, r, seen)
+    finally:
+        log.removeHandler(handler)
+        log.setLevel(level)
+    wrong = [c for c in counts if c[1] != c[2]]
+    tally.check("solver-status:logged-count", "solver-status", not wrong and counts[0][2] == 0, f"{len(counts)} solves: the logged inconclusive counts equal the statuses' " + ("" if not wrong else f"except {wrong[0][0]}: logged {wrong[0][1]}, statuses {wrong[0][2]}"))  # fmt: skip
+    _after_stopped(tally, seen, p1, n1, p2, n2)
+
+
+def _read_stopped(tally: Any, kind: str, backend: str, opts: dict[str, Any], r: Any, seen: set[str]) -> None:  # fmt: skip
+    """A solve stopped short: every status but Solved is undecided, with no optimum."""
+    names = [STATUS_NAMES[c] for c in r.status]
+    seen.update(names)
+    off = r.status != SOLVED
+    ok = bool(np.all(r.verdict[off] == -1) and np.all(np.isnan(r.t[off])))
+    how = f"max_iter={opts['max_iter']}" if "max_iter" in opts else "tight-tolerances"
+    tally.check(
+        f"solver-status:{kind}:{backend}:{how}", "solver-status", ok,
+        f"statuses {sorted(set(names))}: {int(off.sum())} not Solved, every one undecided" if ok
+        else "a status other than Solved gave a verdict or an optimum",
+    )  # fmt: skip
+
+
+def _after_stopped(tally: Any, seen: set[str], p1: Array, n1: Array, p2: Array, n2: Array) -> None:
+    """The statuses provoked, a stopped solver through the cross-checker, an infeasible
+    program."""
     stopped = seen - {"Solved", "Degenerate"}
     tally.check("solver-status:provoked", "solver-status", bool(stopped), f"statuses seen: {sorted(seen)}")  # fmt: skip
     # Through the cross-checker: a stopped solver is the cause `inconclusive`, never unexplained.
@@ -371,6 +402,13 @@ def normals_and_curvature(tally: Any, rng: np.random.Generator) -> None:
     kerr = float(max(np.min(np.linalg.norm(outline - k, axis=1)) for k in knots)) if len(knots) else math.inf  # fmt: skip
     closes = float(np.max(np.abs(blob.point(np.array([0.0, blob.perimeter - 1e-12])) - blob.point(np.array([0.0, 0.0])))))  # fmt: skip
     tally.check("geometry:spline:normal", "geometry", nerr < 1e-6, f"largest |normal - rot90(tangent by differences)| {nerr:.1e}")  # fmt: skip
+    # its curvature against second differences of its positions, as for the ellipses above
+    h = 1e-4 * blob.perimeter
+    p, pm, pp = blob.point(s), blob.point(np.mod(s - h, blob.perimeter)), blob.point(np.mod(s + h, blob.perimeter))  # fmt: skip
+    d1, d2 = (pp - pm) / (2 * h), (pp - 2 * p + pm) / h**2
+    kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.linalg.norm(d1, axis=1) ** 3
+    kerr = float(np.max(np.abs(blob.curvature(s) - kappa) / np.maximum(1.0, np.abs(kappa))))
+    tally.check("geometry:spline:curvature", "geometry", kerr < 1e-4, f"largest relative |curvature - second difference| {kerr:.1e}")  # fmt: skip
     tally.check("geometry:spline:knots", "geometry", kerr < 1e-3 and closes < 1e-9, f"farthest knot from the curve {kerr:.1e}; closure gap {closes:.1e}")  # fmt: skip
 
 
@@ -600,6 +638,11 @@ def dual_point_on_segments(tally: Any) -> None:
             if f is dual.dual_test:
                 worst = max(worst, max(float(off_segment(r.point[fin], s_[:, 0], s_[:, 1]).max(initial=0.0)) for s_ in seg))  # fmt: skip
             tally.check(f"dual-point-on-segments:{f.__name__}:{name}", "dual-details", int(fin.sum()) > 0 and worst <= 1e-12, f"{int(fin.sum())} pairs with a finite dual point, farthest {worst:.2g} (relative) off a reported segment")  # fmt: skip
+            # R' is [(a, b0), (-a, b0)] with |a| = |b0| tan(theta) (docs/method.md#dual-map)
+            ok = r.status == 0
+            b0, ends = r.b0[ok][:, None], r.base_segment[ok]
+            off = max(float(np.max(np.abs(ends[:, :, 1] - b0) / np.abs(b0), initial=0.0)), float(np.max(np.abs(np.abs(ends[:, :, 0]) - np.abs(b0) * math.tan(math.radians(25.0))) / np.abs(b0), initial=0.0)))  # fmt: skip
+            tally.check(f"dual-base-image:{f.__name__}:{name}", "dual-details", int(ok.sum()) > 0 and off <= 1e-12, f"{int(ok.sum())} pairs: R' ends (+-a, b0) with |a| = |b0| tan theta to {off:.2g} relative")  # fmt: skip
 
 
 def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = None) -> None:

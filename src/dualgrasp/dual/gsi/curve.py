@@ -267,7 +267,7 @@ def _sections(
 
 def _nearest(corners: Array, x: Array) -> Array:
     """The element of the sorted ``corners`` nearest to each ``x`` (no wrap-around)."""
-    k = np.clip(np.searchsorted(corners, x), 1, max(corners.size - 1, 1))
+    k = np.maximum(np.searchsorted(corners, x), 1)
     lo, hi = corners[k - 1], corners[np.minimum(k, corners.size - 1)]
     return np.where(np.abs(x - lo) <= np.abs(hi - x), lo, hi)
 
