@@ -112,44 +112,7 @@ class GraspBatch:
             raise InputError(f"{len(points)} grasps of points but {len(normals)} of normals")
         num = len(points)
         label = list(names) if names is not None else [str(g) for g in range(num)]
-        pts: list[FloatArray] = []
-        nrm: list[FloatArray] = []
-        notes: list[str] = []
-        dim: int | None = None
-        same = _same_shape(points, normals)
-        if same is not None:
-            # Grasps of one size whose points pass every check: the checks and the
-            # normalisation of the loop below on all of them at once (the same rows, so the
-            # same bits); any failure goes through the loop, which names the grasp.
-            P3, N3 = same
-            N3, changed_rows = normalised_rows("normals", N3, row="contact")
-            dim = P3.shape[2]
-            pts, nrm = list(P3), list(N3)
-            notes = [f"grasp {label[g]}: non-unit normals normalised" for g in np.flatnonzero(changed_rows.any(axis=1))]  # fmt: skip
-        for g in range(num if same is None else 0):
-            p = np.asarray(points[g], dtype=float)
-            n = np.asarray(normals[g], dtype=float)
-            where = f"grasp {label[g]}"
-            if p.ndim != 2 or p.shape[1] not in (2, 3):
-                raise ContactError(f"{where}: points must be a list of [x, y] or [x, y, z]")
-            if n.shape != p.shape:
-                raise ContactError(f"{where}: {n.shape[0] if n.ndim else 0} normals for {p.shape[0]} points (or of another dimension)")  # fmt: skip
-            if p.shape[0] < 2:
-                raise ContactError(f"{where}: {p.shape[0]} contact; a grasp needs at least 2")
-            if dim is None:
-                dim = p.shape[1]
-            elif p.shape[1] != dim:
-                raise ContactError(f"{where}: {p.shape[1]}-D contacts in a batch of {dim}-D grasps (mixed dimensions)")  # fmt: skip
-            finite(f"{where} points", p, row="contact")
-            if np.abs(p).max() > MAX_COORDINATE:  # centroids and torques would overflow
-                raise ContactError(f"{where}: a coordinate exceeds {MAX_COORDINATE:g} in magnitude (rescale the grasp)")  # fmt: skip
-            n, changed = normalised(f"{where} normals", n, row="contact")
-            if changed:
-                notes.append(f"{where}: non-unit normals normalised")
-            pts.append(p)
-            nrm.append(n)
-        if dim is None:
-            raise InputError("no grasps given")
+        pts, nrm, notes, dim = _contact_rows(points, normals, label)
         if contact == "soft" and dim == 2:
             raise InputError(
                 "soft contacts need 3-D grasps (in the plane the torsion axis has no moment)"
@@ -158,32 +121,9 @@ class GraspBatch:
         offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
         P = np.concatenate(pts)
         N = np.concatenate(nrm)
-        owner = np.repeat(np.arange(num), sizes)
-        center = np.zeros((num, dim))
-        np.add.at(center, owner, P)
-        center /= sizes[:, None]
-        dist = np.sqrt(((P - center[owner]) ** 2).sum(axis=1))
-        rho_rule = np.zeros(num)
-        np.maximum.at(rho_rule, owner, dist)
-        rho_arr, rho_given = _per_grasp(rho, num, "rho", rho_rule)
-        bad = ~(rho_arr > 0)
-        if bad.any():
-            raise ContactError(f"grasp {label[int(np.argmax(bad))]}: rho must be > 0 (coincident contacts?)")  # fmt: skip
-        # contacts spanning less than 1/MAX_COORDINATE: the torque scale underflows
-        bad = ~rho_given & (rho_arr < 1.0 / MAX_COORDINATE)
-        if bad.any():
-            raise ContactError(f"grasp {label[int(np.argmax(bad))]}: the contacts span less than {1.0 / MAX_COORDINATE:g} (coincident contacts, or rescale the grasp)")  # fmt: skip
-        # torques are divided by rho: keep the quotient of coordinates <= MAX_COORDINATE finite
-        bad = rho_given & ~((rho_arr >= 1.0 / MAX_COORDINATE) & (rho_arr <= MAX_COORDINATE))
-        if bad.any():
-            raise InputError(f"grasp {label[int(np.argmax(bad))]}: rho must be within [{1.0 / MAX_COORDINATE:g}, {MAX_COORDINATE:g}], got {rho_arr[bad][0]:g}")  # fmt: skip
+        center, rho_arr, rho_given = _centres_and_rho(P, sizes, dim, rho, label)
         mu_arr = _mu(mu, num, label)
-        if contact == "soft":
-            gamma_arr, _ = _per_grasp(gamma, num, "gamma", GRASP_SOFT_GAMMA_REL * rho_arr)
-            if not ((gamma_arr >= 0) & (gamma_arr <= MAX_COORDINATE)).all():
-                raise InputError(f"gamma (torsional friction) must be within [0, {MAX_COORDINATE:g}]")  # fmt: skip
-        else:
-            gamma_arr = np.zeros(num)
+        gamma_arr = _soft_gamma(gamma, rho_arr) if contact == "soft" else np.zeros(num)
         return cls(
             points=P, normals=N, offsets=offsets, mu=mu_arr, gamma=gamma_arr, rho=rho_arr,
             center=center, rho_given=rho_given, contact=contact, names=tuple(label),
@@ -197,12 +137,7 @@ class GraspBatch:
             raise InputError(
                 "soft contacts need 3-D grasps (in the plane the torsion axis has no moment)"
             )
-        if contact == "soft":
-            g, _ = _per_grasp(gamma, self.count, "gamma", GRASP_SOFT_GAMMA_REL * self.rho)
-            if not ((g >= 0) & (g <= MAX_COORDINATE)).all():
-                raise InputError(f"gamma (torsional friction) must be within [0, {MAX_COORDINATE:g}]")  # fmt: skip
-        else:
-            g = np.zeros(self.count)
+        g = _soft_gamma(gamma, self.rho) if contact == "soft" else np.zeros(self.count)
         return replace(self, contact=contact, gamma=g)
 
     def with_mu(self, mu: ArrayLike) -> GraspBatch:
@@ -301,6 +236,85 @@ def _same_shape(points: Sequence[ArrayLike], normals: Sequence[ArrayLike]) -> tu
     if not (np.abs(N).max(axis=2) > 0).all():
         return None
     return P, N
+
+
+def _contact_rows(points: Sequence[ArrayLike], normals: Sequence[ArrayLike], label: list[str]) -> tuple[list[FloatArray], list[FloatArray], list[str], int]:  # fmt: skip
+    """Each grasp's checked points and unit normals, the notes on normalised normals, and
+    the dimension; a ContactError or InputError names the first bad grasp."""
+    pts: list[FloatArray] = []
+    nrm: list[FloatArray] = []
+    notes: list[str] = []
+    dim: int | None = None
+    same = _same_shape(points, normals)
+    if same is not None:
+        # Grasps of one size whose points pass every check: the checks and the
+        # normalisation of the loop below on all of them at once (the same rows, so the
+        # same bits); any failure goes through the loop, which names the grasp.
+        P3, N3 = same
+        N3, changed_rows = normalised_rows("normals", N3, row="contact")
+        dim = P3.shape[2]
+        pts, nrm = list(P3), list(N3)
+        notes = [f"grasp {label[g]}: non-unit normals normalised" for g in np.flatnonzero(changed_rows.any(axis=1))]  # fmt: skip
+    for g in range(len(points) if same is None else 0):
+        p = np.asarray(points[g], dtype=float)
+        n = np.asarray(normals[g], dtype=float)
+        where = f"grasp {label[g]}"
+        if p.ndim != 2 or p.shape[1] not in (2, 3):
+            raise ContactError(f"{where}: points must be a list of [x, y] or [x, y, z]")
+        if n.shape != p.shape:
+            raise ContactError(f"{where}: {n.shape[0] if n.ndim else 0} normals for {p.shape[0]} points (or of another dimension)")  # fmt: skip
+        if p.shape[0] < 2:
+            raise ContactError(f"{where}: {p.shape[0]} contact; a grasp needs at least 2")
+        if dim is None:
+            dim = p.shape[1]
+        elif p.shape[1] != dim:
+            raise ContactError(f"{where}: {p.shape[1]}-D contacts in a batch of {dim}-D grasps (mixed dimensions)")  # fmt: skip
+        finite(f"{where} points", p, row="contact")
+        if np.abs(p).max() > MAX_COORDINATE:  # centroids and torques would overflow
+            raise ContactError(f"{where}: a coordinate exceeds {MAX_COORDINATE:g} in magnitude (rescale the grasp)")  # fmt: skip
+        n, changed = normalised(f"{where} normals", n, row="contact")
+        if changed:
+            notes.append(f"{where}: non-unit normals normalised")
+        pts.append(p)
+        nrm.append(n)
+    if dim is None:
+        raise InputError("no grasps given")
+    return pts, nrm, notes, dim
+
+
+def _centres_and_rho(P: FloatArray, sizes: NDArray[np.intp], dim: int, rho: ArrayLike | None, label: list[str]) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:  # fmt: skip
+    """Each grasp's contact centroid, its torque scale rho (given, or `RHO_RULE`: the
+    largest distance of a contact from the centroid) and whether rho was given."""
+    num = sizes.size
+    owner = np.repeat(np.arange(num), sizes)
+    center = np.zeros((num, dim))
+    np.add.at(center, owner, P)
+    center /= sizes[:, None]
+    dist = np.sqrt(((P - center[owner]) ** 2).sum(axis=1))
+    rho_rule = np.zeros(num)
+    np.maximum.at(rho_rule, owner, dist)
+    rho_arr, rho_given = _per_grasp(rho, num, "rho", rho_rule)
+    bad = ~(rho_arr > 0)
+    if bad.any():
+        raise ContactError(f"grasp {label[int(np.argmax(bad))]}: rho must be > 0 (coincident contacts?)")  # fmt: skip
+    # contacts spanning less than 1/MAX_COORDINATE: the torque scale underflows
+    bad = ~rho_given & (rho_arr < 1.0 / MAX_COORDINATE)
+    if bad.any():
+        raise ContactError(f"grasp {label[int(np.argmax(bad))]}: the contacts span less than {1.0 / MAX_COORDINATE:g} (coincident contacts, or rescale the grasp)")  # fmt: skip
+    # torques are divided by rho: keep the quotient of coordinates <= MAX_COORDINATE finite
+    bad = rho_given & ~((rho_arr >= 1.0 / MAX_COORDINATE) & (rho_arr <= MAX_COORDINATE))
+    if bad.any():
+        raise InputError(f"grasp {label[int(np.argmax(bad))]}: rho must be within [{1.0 / MAX_COORDINATE:g}, {MAX_COORDINATE:g}], got {rho_arr[bad][0]:g}")  # fmt: skip
+    return center, rho_arr, rho_given
+
+
+def _soft_gamma(gamma: ArrayLike | None, rho: FloatArray) -> FloatArray:
+    """Soft contacts' torsional coefficient per grasp, given or GRASP_SOFT_GAMMA_REL * rho,
+    within [0, MAX_COORDINATE]."""
+    g, _ = _per_grasp(gamma, rho.size, "gamma", GRASP_SOFT_GAMMA_REL * rho)
+    if not ((g >= 0) & (g <= MAX_COORDINATE)).all():
+        raise InputError(f"gamma (torsional friction) must be within [0, {MAX_COORDINATE:g}]")
+    return g
 
 
 def _per_grasp(value: ArrayLike | None, num: int, name: str, default: FloatArray) -> tuple[FloatArray, NDArray[np.bool_]]:  # fmt: skip

@@ -27,6 +27,52 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-")[:40] or "shape"
 
 
+def _draw_figures(
+    analyses: Sequence[Analysis],
+    fig_dir: Path,
+    paper: dict[str, Any] | None,
+    paper_shape: str | None,
+    on_figure: Callable[[str], None] | None,
+) -> dict[str, dict[str, Any]]:
+    """Draw and save every figure of every analysis into ``fig_dir``; their file names by
+    analysis (its index), kind and half-angle."""
+    from dualgrasp.report import figures
+
+    def put(fig: Any, stem: str) -> dict[str, str]:
+        files = figures.save(fig, fig_dir, stem)
+        if on_figure is not None:
+            on_figure(stem)
+        return files
+
+    all_figs: dict[str, dict[str, Any]] = {}
+    for k, a in enumerate(analyses):
+        prefix = f"{k:02d}-{_slug(a.shape.name)}"
+        figs: dict[str, Any] = {
+            "workspace": {},
+            "dual_space": {},
+            "feasibility": {},
+            "metrics": {},
+            "audited": {},
+        }
+        use_paper = paper if a.shape.name == paper_shape else None
+        figs["gsi_curves"] = put(figures.gsi_curves(a, use_paper), f"{prefix}-gsi-curves")
+        figs["sections"] = put(figures.sections(a), f"{prefix}-sections")
+        for res in a.angles:
+            key = str(float(res.half_angle_deg))
+            tag = f"{prefix}-{res.half_angle_deg:g}deg"
+            figs["workspace"][key] = put(figures.workspace(a, res), f"{tag}-workspace")
+            figs["dual_space"][key] = put(figures.dual_space(a, res), f"{tag}-dual-space")
+            figs["feasibility"][key] = put(figures.feasibility(a, res), f"{tag}-feasibility")
+            figs["metrics"][key] = put(figures.metrics_scatter(a, res), f"{tag}-gsi-vs-metrics")
+            for m, name in enumerate(res.check.external):
+                stem = f"{tag}-audit-{m:02d}-{_slug(name)}"
+                figs["audited"].setdefault(key, {})[name] = put(
+                    figures.audited_method(a, res, name), stem
+                )
+        all_figs[str(k)] = figs
+    return all_figs
+
+
 def write_report(
     analyses: Sequence[Analysis],
     out_dir: str | Path,
@@ -83,7 +129,7 @@ def write_report(
     import matplotlib
 
     matplotlib.rcParams["svg.hashsalt"] = "dualgrasp"  # reproducible SVG ids
-    from dualgrasp.report import document, figures
+    from dualgrasp.report import document
     from dualgrasp.report.provenance import provenance, shape_input
 
     first = analyses[0] if analyses else None
@@ -98,40 +144,7 @@ def write_report(
     )
 
     with atomic_directory(out_dir, force=force) as tmp:
-        fig_dir = tmp / "figures"
-        all_figs: dict[str, dict[str, Any]] = {}
-        for k, a in enumerate(analyses):
-            prefix = f"{k:02d}-{_slug(a.shape.name)}"
-            figs: dict[str, Any] = {
-                "workspace": {},
-                "dual_space": {},
-                "feasibility": {},
-                "metrics": {},
-                "audited": {},
-            }
-
-            def put(fig: Any, stem: str) -> dict[str, str]:
-                files = figures.save(fig, fig_dir, stem)
-                if on_figure is not None:
-                    on_figure(stem)
-                return files
-
-            use_paper = paper if a.shape.name == paper_shape else None
-            figs["gsi_curves"] = put(figures.gsi_curves(a, use_paper), f"{prefix}-gsi-curves")
-            figs["sections"] = put(figures.sections(a), f"{prefix}-sections")
-            for res in a.angles:
-                key = str(float(res.half_angle_deg))
-                tag = f"{prefix}-{res.half_angle_deg:g}deg"
-                figs["workspace"][key] = put(figures.workspace(a, res), f"{tag}-workspace")
-                figs["dual_space"][key] = put(figures.dual_space(a, res), f"{tag}-dual-space")
-                figs["feasibility"][key] = put(figures.feasibility(a, res), f"{tag}-feasibility")
-                figs["metrics"][key] = put(figures.metrics_scatter(a, res), f"{tag}-gsi-vs-metrics")
-                for m, name in enumerate(res.check.external):
-                    stem = f"{tag}-audit-{m:02d}-{_slug(name)}"
-                    figs["audited"].setdefault(key, {})[name] = put(
-                        figures.audited_method(a, res, name), stem
-                    )
-            all_figs[str(k)] = figs
+        all_figs = _draw_figures(analyses, tmp / "figures", paper, paper_shape, on_figure)
         summary = document.summarise(
             list(analyses),
             all_figs,

@@ -371,7 +371,6 @@ def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
     (crosses), coloured by the disagreement's cause. Both axes are CCW distances from R, the
     frame of the GSI curves; dotted lines are the shape's corners."""
     from matplotlib.colors import ListedColormap
-    from matplotlib.lines import Line2D
 
     check = result.check
     per = analysis.shape.perimeter
@@ -437,6 +436,21 @@ def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
         ax.tick_params(labelsize=7)
     for ax in axes[panels:]:
         ax.set_visible(False)
+    fig.legend(handles=_feasibility_handles(ref_name, present), loc="lower center", ncol=4, fontsize=7, frameon=False)  # fmt: skip
+    fig.suptitle(
+        f"Feasibility: {analysis.shape.name}, half-angle {_deg(result.half_angle_deg)}, "
+        f"mode {check.mode}, N = {n}",
+        fontsize=10,
+    )
+    fig.subplots_adjust(bottom=0.1 + 0.12 / rows, hspace=0.45, wspace=0.35)
+    return fig
+
+
+def _feasibility_handles(ref_name: str, present: set[str]) -> list[Any]:
+    """The feasibility figure's legend: the reference's colours, the agreement's, the
+    markers of a disagreement and the colours of the causes present."""
+    from matplotlib.lines import Line2D
+
     handles = [
         _patch("#238b45", f"{ref_name}: force closure"),
         _patch("#f7f7f7", f"{ref_name}: not"),
@@ -450,14 +464,7 @@ def feasibility(analysis: Analysis, result: AngleResult) -> Figure:
     handles += [_patch(CAUSE_COLOURS[c], f"cause: {c}") for c in CAUSES if c in present]
     if not present:
         handles.append(_patch("#ffffff", "no disagreement: every method agrees"))
-    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
-    fig.suptitle(
-        f"Feasibility: {analysis.shape.name}, half-angle {_deg(result.half_angle_deg)}, "
-        f"mode {check.mode}, N = {n}",
-        fontsize=10,
-    )
-    fig.subplots_adjust(bottom=0.1 + 0.12 / rows, hspace=0.45, wspace=0.35)
-    return fig
+    return handles
 
 
 def _line_proxy(style: str, colour: str, label: str) -> Any:
