@@ -60,6 +60,8 @@ from dualgrasp.grasps.cones import parse_cone, primitive_wrenches
 from dualgrasp.grasps.hull import hull_verdicts
 from dualgrasp.grasps.matrix import effective_models
 from dualgrasp.grasps.model import GraspBatch
+from dualgrasp.grasps.programs import build_grasp_program
+from dualgrasp.grasps.solve import PROGRAM_STATUS, program_verdicts
 from dualgrasp.verify.tally import check_refusal
 
 __all__ = [
@@ -472,6 +474,27 @@ def _refusals() -> tuple[tuple[str, Any, str], ...]:
         ),  # fmt: skip
         ("a pyramid of 2 edges", lambda: parse_cone("pyramid:2"), "K >= 3"),
         ("an unknown cone", lambda: parse_cone("round"), "'exact' or 'pyramid:K'"),
+        (
+            "a negative gamma through with_contact",
+            lambda: _grasp(_P3, _N3).with_contact("soft", [-1.0]),
+            "gamma (torsional friction) must be within [0, 1e+50]",
+        ),  # fmt: skip
+    )
+
+
+def _accepted() -> tuple[tuple[str, Any], ...]:
+    """(name, call): grasp inputs just inside their bounds, which must be accepted."""
+    return (
+        ("gamma 0", lambda: _grasp(_P3, _N3, contact="soft", gamma=[0.0])),
+        ("gamma 0.5", lambda: _grasp(_P3, _N3, contact="soft", gamma=[0.5])),
+        ("gamma 1e50", lambda: _grasp(_P3, _N3, contact="soft", gamma=[1e50])),
+        ("gamma by default", lambda: _grasp(_P3, _N3, contact="soft")),
+        ("gamma 0.5 through with_contact", lambda: _grasp(_P3, _N3).with_contact("soft", [0.5])),
+        ("gamma by default through with_contact", lambda: _grasp(_P3, _N3).with_contact("soft")),
+        ("mu 0", lambda: _grasp(mu=0.0)),
+        ("mu 1e12", lambda: _grasp(mu=1e12)),
+        ("rho 1e50", lambda: _grasp(rho=[1e50])),
+        ("a coordinate at 1e50", lambda: _grasp(P=[[[0.0, 0], [1e50, 0]]])),
     )
 
 
@@ -486,12 +509,39 @@ def _refused(tally: Any) -> None:
     """Bad grasps are refused with a message naming the grasp and the bound it broke."""
     for name, call, words in _refusals():
         check_refusal(tally, f"grasps:refused:{name}", "grasps-cases", call, DualGraspError, (words,))  # fmt: skip
+    for name, call in _accepted():
+        check_refusal(tally, f"grasps:accepted:{name}", "grasps-cases", call, None)
+
+
+def _stopped_programs(tally: Any) -> None:
+    """Programs stopped short (iteration limits, tolerances no solver meets) decide
+    nothing: every status but Solved and PrimalInfeasible is undecided (-1) on every
+    n-contact program, and a program of no grasps has no rows of grasps."""
+    rng = np.random.default_rng(7)
+    batch = random_batch(rng, 12, 3, 3, "hard")
+    tight = {"tol_gap_abs": 1e-30, "tol_gap_rel": 1e-30, "tol_feas": 1e-30, "tol_ktratio": 1e-30, "max_iter": 40}  # fmt: skip
+    for kind in ("socp", "lp"):
+        for opts in ({"max_iter": 1}, {"max_iter": 3}, {"settings": tight}):
+            v, t, code = program_verdicts(kind, batch, solver_options=opts)
+            names = {PROGRAM_STATUS[c] for c in code}
+            off = ~np.isin(code, (PROGRAM_STATUS.index("Solved"), PROGRAM_STATUS.index("PrimalInfeasible")))  # fmt: skip
+            ok = bool(np.all(v[off] == -1))
+            tally.check(f"grasps:stopped:{kind}:{'max_iter=' + str(opts['max_iter']) if 'max_iter' in opts else 'tight'}", "grasps-cases", ok and bool(off.any()), f"statuses {sorted(names)}: {int(off.sum())} neither Solved nor PrimalInfeasible, " + ("every one undecided" if ok else "some given a verdict"))  # fmt: skip
+    empty = np.zeros(0, dtype=np.intp)
+    shapes_ = []
+    for kind in ("socp", "lp"):
+        for b in (batch, random_batch(rng, 2, 2, 2, "hard")):
+            prog = build_grasp_program(kind, b, empty, "hard")
+            shapes_.append((kind, b.dim, prog.A.shape, prog.q.shape))
+    ok = all(a[0] == 0 and a[2] == q[0] for _, _, a, q in shapes_)
+    tally.check("grasps:program-of-no-grasps", "grasps-cases", ok, f"programs of no grasps: A {[s[2] for s in shapes_]}, columns {[s[3][0] for s in shapes_]}")  # fmt: skip
 
 
 def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:
     """Every check of the module docs, on ``count`` random grasps per (d, n, contact)."""
     _hand_cases(tally)
     _refused(tally)
+    _stopped_programs(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
     for dim, n, contact in layouts:

@@ -48,6 +48,7 @@ from dualgrasp.geometry import contacts, shapes
 from dualgrasp.geometry.checks import normalised_rows
 from dualgrasp.grasps.io import read_grasps
 from dualgrasp.io.files import check_json_values, read_shape_json
+from dualgrasp.methods.registry import ORACLES
 
 from .tally import check_refusal
 
@@ -58,6 +59,7 @@ __all__ = [
     "check_helpers",
     "check_interface",
     "check_refusals",
+    "check_registry",
 ]
 
 Array = NDArray[np.float64]
@@ -603,9 +605,23 @@ def check_helpers(tally: Any) -> None:
     tally.check("interface:helpers:closed-polygon", GROUP, ok, detail)
 
 
+def check_registry(tally: Any) -> None:
+    """What ``dualgrasp methods`` says of each oracle agrees with what it declares: an
+    oracle solved by Clarabel directly says "directly", one through cvxpy says "through
+    cvxpy", one with no solver names neither."""
+    wrong = []
+    for o in ORACLES:
+        text = o.description
+        says = "direct" if "directly" in text else ("cvxpy" if "through cvxpy" in text else None)
+        if says != o.backend:
+            wrong.append(f"{o.name} ({o.backend or 'no solver'}): {text!r}")
+    tally.check("interface:registry:backend-described", GROUP, not wrong and len(ORACLES) > 10, f"{len(ORACLES)} oracles" + (f"; {len(wrong)} described against their backend, first {wrong[0]}" if wrong else ", each described with its backend"))  # fmt: skip
+
+
 def check_interface(tally: Any) -> None:
     """Every check of this module."""
     check_refusals(tally)
+    check_registry(tally)
     check_helpers(tally)
     check_builtins(tally)
     check_figures(tally)
