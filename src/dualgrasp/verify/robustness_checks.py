@@ -14,6 +14,8 @@
   edge box is inside the exact region ``A s < b`` iff the pair there passes the squeeze (or
   spread) test written here on the contour's own points and normals; the map's bounds
   (any shape, from a grid of contacts) bracket those exact regions on polygons;
+- **polygons**: the force-closure polygons of the square's adjacent sides and the
+  rectangle's facing sides against their vertices derived by hand, in the documented order;
 - **the contour table**: on a disk its stated interpolation error is the chord's sagitta
   ``r (1 - cos(pi / N))``.
 
@@ -35,7 +37,7 @@ import numpy as np
 
 from dualgrasp.config import VERIFY_MC_SE_LIMIT
 from dualgrasp.geometry.shapes import builtin
-from dualgrasp.robustness.edges import edge_frames
+from dualgrasp.robustness.edges import edge_frames, halfplanes, polygon_vertices
 from dualgrasp.robustness.probability import contour, polygon_probability, robust_probability_mc
 from dualgrasp.robustness.regions import map_regions, pair_polygons, polygon_regions
 
@@ -173,10 +175,53 @@ def _contour_table(tally: Any) -> None:
         tally.check(f"robustness:contour-error:{points}", GROUP, abs(got - want) <= 1e-9 * want, f"stated {got:.6g}, the sagitta r (1 - cos(pi / {points})) {want:.6g}")  # fmt: skip
 
 
+def _polygons(tally: Any, rng: np.random.Generator) -> None:
+    """Force-closure polygons of two edges against their vertices derived by hand, in the
+    documented order: counter-clockwise from the vertex of least s1 (then least t2).
+
+    - the square's bottom (s1) and right (t2) sides at 60 degrees: d = (2 - s1, t2) must
+      point between 30 and 60 degrees, (2 - s1) / sqrt 3 < t2 < sqrt 3 (2 - s1) in
+      [0, 2]^2: vertices (0, 2 / sqrt 3), (2, 0), (2 - 2 / sqrt 3, 2), (0, 2), not
+      symmetric in s1 and t2;
+    - the rectangle's facing long sides: |4 - s1 - t2| < w = 2 tan theta in [0, 4]^2.
+    """
+    r3 = math.sqrt(3.0)
+    th = math.radians(float(rng.uniform(15, 40)))
+    w = 2.0 * math.tan(th)
+    cases = (
+        (
+            "square-adjacent@60",
+            "square",
+            0,
+            1,
+            math.radians(60.0),
+            [(0, 2 / r3), (2, 0), (2 - 2 / r3, 2), (0, 2)],
+        ),  # fmt: skip
+        (
+            f"rectangle-facing@{math.degrees(th):.1f}",
+            "rectangle",
+            0,
+            2,
+            th,
+            [(0, 4 - w), (4 - w, 0), (4, 0), (4, w), (w, 4), (0, 4)],
+        ),  # fmt: skip
+    )
+    for label, name, e1, e2, angle, want in cases:
+        A, b = halfplanes(edge_frames(builtin(name).vertices), e1, e2, angle, "squeeze")
+        V = polygon_vertices(A, b)
+        W = np.array(want, float)
+        same = V.shape == W.shape and bool(np.allclose(V[np.lexsort(V.T[::-1])], W[np.lexsort(W.T[::-1])], atol=1e-12))  # fmt: skip
+        first = len(V) > 0 and bool(np.array_equal(V[0], V[np.lexsort((V[:, 1], V[:, 0]))[0]]))
+        x, y = (V[:, 0], V[:, 1]) if len(V) else (np.zeros(0), np.zeros(0))
+        ccw = float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) > 0
+        tally.check(f"robustness:polygon:{label}", GROUP, same and first and ccw, f"vertices {np.round(V, 6).tolist()}, by hand {np.round(W, 6).tolist()} (any order); starts at the least (s1, t2): {first}; counter-clockwise: {ccw}")  # fmt: skip
+
+
 def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000, points: int = 300) -> None:  # fmt: skip
     """Every check of the module docs."""
     _disk(tally, rng, draws)
     _rectangle(tally, rng, draws)
+    _polygons(tally, rng)
     _regions(tally, rng, points)
     _map_bounds(tally, rng, 120 if points >= 300 else 80, 40)
     _contour_table(tally)
