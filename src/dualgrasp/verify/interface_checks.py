@@ -14,7 +14,11 @@ Written from the documents, not from the code (docs/method.md#verify-interface):
   the shape itself: a polygon's vertices (as a set, in order up to rotation) and its area
   and perimeter by the shoelace formula here, an ellipse's and a superellipse's area by
   their closed forms, the spline through its seven points;
-- **the GSI map's axes**: the image spans ``[0, P] x [0, P]``, P the perimeter.
+- **the GSI map's axes**: the image spans ``[0, P] x [0, P]``, P the perimeter;
+- **the documented values** (:data:`DOCUMENTED`): each tolerance, default and bound whose
+  value docs/method.md or the guides state, written here as they state it and compared with
+  :mod:`dualgrasp.config` (the one place it is read from);
+- **the registry**: each oracle is described with the backend it declares.
 
 Examples
 --------
@@ -37,6 +41,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dualgrasp import config
 from dualgrasp.closure import grasp_matrix, grasp_rank
 from dualgrasp.closure.closed_form import closed_form, nguyen_margins
 from dualgrasp.dual.construction import dual_test
@@ -60,6 +65,8 @@ __all__ = [
     "check_interface",
     "check_refusals",
     "check_registry",
+    "check_documented",
+    "DOCUMENTED",
 ]
 
 Array = NDArray[np.float64]
@@ -605,6 +612,71 @@ def check_helpers(tally: Any) -> None:
     tally.check("interface:helpers:closed-polygon", GROUP, ok, detail)
 
 
+#: The tolerances, defaults and bounds the documents state, as they state them (the
+#: section that does in the comment). A constant moved in config without its document
+#: fails here; a constant the documents do not give a value for is not listed.
+DOCUMENTED: dict[str, float] = {
+    # docs/method.md
+    "DEFAULT_BAND": 1e-7,  # 9.4 the boundary band
+    "TAU": 1e-8,  # 9.5 the threshold on t*
+    "COINCIDENT_RTOL": 1e-9,  # 9.6 coincident contacts
+    "CORNER_CLEARANCE": 1e-7,  # 9.7 corners and sampling
+    "DEFAULT_BASE_HEIGHT": 5.0,  # 2 the dual map: the paper's y_R
+    "VERDICT_GUARD": 1e-12,  # the fused sign path
+    "GRASP_BAND": 1e-6,  # the n-contact band
+    "GRASP_RANK_BAND": 1e-6,  # the rank cause
+    "GRASP_RANK_RTOL": 1e-9,  # rank G
+    "GRASP_SOLVER_BATCH": 16,  # n-contact batches
+    "MIN_MU_BAND": 2e-8,  # mu*: a step's band
+    "MIN_MU_FLOOR": 1e-6,  # mu*: the floor
+    "MIN_MU_MAX": 1e4,  # mu*: the cap
+    "MIN_MU_RTOL": 1e-5,  # mu*: the bisection's rtol
+    "MIN_MU_SOLVER_BATCH": 1,  # mu*: each grasp alone
+    "COMPARE_EXACT_MAX_VERTICES": 32,  # the comparison's exact polygons
+    # docs/guide/safety.md, "Input bounds"
+    "MAX_COORDINATE": 1e50,
+    "MIN_EXTENT": 1e-6,
+    "MAX_AXIS_RATIO": 1000.0,
+    "MAX_BASE_HEIGHT": 1e100,
+    "MAX_FILE_BYTES": 64 * 1024 * 1024,
+    "MAX_JSON_DEPTH": 64,
+    "MAX_JSON_VALUES": 800_000,
+    "MAX_CSV_LINES": 400_000,
+    "MAX_VERTICES": 200_000,
+    "MAX_CROSSING_PAIRS": 30_000_000,
+    "MAX_SUPERELLIPSE_N": 100.0,
+    "MAX_CONTACT_PAIRS": 20_000,
+    "MAX_WORK_BYTES": 512 * 1024 * 1024,
+    "MIN_SPACING_TOLERANCES": 10.0,
+    "MAX_MASK_PIXELS": 4096 * 4096,
+    "MAX_MASK_CONTOUR_CELLS": 100_000,
+    "MAX_SVG_ELEMENTS": 100_000,
+    "MAX_SVG_SEGMENTS": 200_000,
+    "MAX_RECORD_BYTES": 16 * 1024 * 1024,
+    "MESH_MAX_RECORD_BYTES": 52_248_576,
+    "GRASP_MAX_FILE_BYTES": 16 * 1024 * 1024,
+    "GRASP_MAX_GRASP_CONTACTS": 200,
+    "GRASP_MAX_CONTACTS": 200_000,
+    "GRASP_MAX_MU": 1e12,
+    "GRASP_MAX_PYRAMID_EDGES": 64,
+    "COMPARE_MAX_RANDOM": 10_000,
+    "COMPARE_MAX_DRAWS": 1_000_000,
+    "MESH_MAX_BYTES": 64 * 1024 * 1024,
+    "MESH_MAX_FACES": 400_000,
+    "MESH_MAX_VERTICES": 400_000,
+    "MESH_MAX_GRASPS": 50_000,
+    "UNIT_NORMAL_TOL": 1e-6,
+    # docs/guide/performance.md
+    "KERNEL_INTERPRET_WORK": 30_000,
+}
+
+
+def check_documented(tally: Any) -> None:
+    """Each constant of :data:`DOCUMENTED` has the value its document states."""
+    off = [f"{k} = {getattr(config, k, None)!r}, documented {v!r}" for k, v in DOCUMENTED.items() if getattr(config, k, None) != v]  # fmt: skip
+    tally.check("interface:documented-values", GROUP, not off, f"{len(DOCUMENTED)} constants" + (f"; {len(off)} differ from their documents, first {off[0]}" if off else ", each as documented"))  # fmt: skip
+
+
 def check_registry(tally: Any) -> None:
     """What ``dualgrasp methods`` says of each oracle agrees with what it declares: an
     oracle solved by Clarabel directly says "directly", one through cvxpy says "through
@@ -622,6 +694,7 @@ def check_interface(tally: Any) -> None:
     """Every check of this module."""
     check_refusals(tally)
     check_registry(tally)
+    check_documented(tally)
     check_helpers(tally)
     check_builtins(tally)
     check_figures(tally)
