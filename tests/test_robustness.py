@@ -191,14 +191,18 @@ def test_square_adjacent_edges_fc_polygon_vertices() -> None:
     assert len(polygon_vertices(A2, b2)) == 0  # d has no negative component: never spreads
 
 
+@pytest.mark.parametrize("scale", [1.0, 1e3, 1e-3])
 @pytest.mark.parametrize("kink", [0.55e-14, 0.75e-14, 0.95e-14, 1e-9, 1e-6])
-def test_polygon_vertices_kink_below_parallel_tolerance_is_no_corner(kink: float) -> None:
+def test_polygon_vertices_kink_below_parallel_tolerance_is_no_corner(
+    kink: float, scale: float
+) -> None:
     """The box [0, 4]^2 cut by x <= 2 and by a twin line through (2, 2) turned by ``kink``
     rad. Below ROBUST_PARALLEL_DET (1e-14) the two are parallel: four corners, none near
     (2, 2). Well above it (2, 2) is a corner (found to about 1e-16 / kink: the solve of two
-    near-parallel lines is that ill-conditioned). The area is 8 - 2 kink, to 1e-12."""
-    A = np.array([[1.0, 0.0], [1.0, kink], [-1, 0], [1, 0], [0, -1], [0, 1]])
-    b = np.array([2.0, 2.0 + 2.0 * kink, 0.0, 4.0, 0.0, 4.0])
+    near-parallel lines is that ill-conditioned). The area is 8 - 2 kink, to 1e-12. Rows
+    scaled by ``scale`` (A and b alike) are the same half-planes: the same polygon."""
+    A = scale * np.array([[1.0, 0.0], [1.0, kink], [-1, 0], [1, 0], [0, -1], [0, 1]])
+    b = scale * np.array([2.0, 2.0 + 2.0 * kink, 0.0, 4.0, 0.0, 4.0])
     V = polygon_vertices(A, b)
     corner = kink > 1e-14
     assert len(V) == (5 if corner else 4)

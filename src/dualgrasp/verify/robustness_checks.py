@@ -215,6 +215,16 @@ def _polygons(tally: Any, rng: np.random.Generator) -> None:
         x, y = (V[:, 0], V[:, 1]) if len(V) else (np.zeros(0), np.zeros(0))
         ccw = float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) > 0
         tally.check(f"robustness:polygon:{label}", GROUP, same and first and ccw, f"vertices {np.round(V, 6).tolist()}, by hand {np.round(W, 6).tolist()} (any order); starts at the least (s1, t2): {first}; counter-clockwise: {ccw}")  # fmt: skip
+    # Two boundary lines within ROBUST_PARALLEL_DET of parallel meet in no vertex, at any
+    # scale of the rows: the box [0, 4]^2 cut by x <= 2 and its twin turned by 7.5e-15 rad
+    # has the four corners (0, 0), (2, 0), (2, 4), (0, 4); turned by 1e-9, (2, 2) too.
+    for c in (1.0, 1e3, 1e-3):
+        counts = []
+        for kink in (7.5e-15, 1e-9):
+            A = c * np.array([[1.0, 0.0], [1.0, kink], [-1, 0], [1, 0], [0, -1], [0, 1]])
+            b = c * np.array([2.0, 2.0 + 2.0 * kink, 0.0, 4.0, 0.0, 4.0])
+            counts.append(len(polygon_vertices(A, b)))
+        tally.check(f"robustness:polygon:parallel-lines@{c:g}", GROUP, counts == [4, 5], f"rows scaled by {c:g}: {counts[0]} vertices with a kink of 7.5e-15 rad (4 by hand), {counts[1]} with 1e-9 (5)")  # fmt: skip
 
 
 def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000, points: int = 300) -> None:  # fmt: skip
