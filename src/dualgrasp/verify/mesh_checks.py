@@ -313,6 +313,16 @@ def _all_miss(tally: Any, mesh: MeshObject, rng: np.random.Generator) -> None:
         return
     ok = not r.hit.any() and all(bool(np.all(v == -1)) for v in r.verdicts.values()) and bool(np.all(r.cause == -1))  # fmt: skip
     tally.check("mesh:all-grasps-miss", GROUP, ok, f"{k} grasps beside the box: hit {int(r.hit.sum())}, verdicts {sorted({int(x) for v in r.verdicts.values() for x in v})}")  # fmt: skip
+    # Beside and through, in both normal modes: a miss is NaN rows and face -1 (the
+    # JawContacts contract), a hit finite points with unit normals on its faces.
+    mixed = JawGrasps.build(np.vstack([pts[:2], [[0.1, 0.2, 0.0], [-0.3, 0.1, 0.2]]]), np.tile([1.0, 0.0, 0.0], (4, 1)), np.tile([0.0, 0.0, 1.0], (4, 1)))  # fmt: skip
+    for mode in ("face", "vertex"):
+        jc = jaw_contacts(mesh, mixed, normals=mode)
+        rows = (jc.p1, jc.n1, jc.p2, jc.n2)
+        miss = ~jc.hit
+        nan = all(bool(np.isnan(a[miss]).all()) for a in rows) and bool(np.all(jc.face1[miss] == -1) and np.all(jc.face2[miss] == -1))  # fmt: skip
+        unit = all(bool(np.allclose(np.linalg.norm(a[jc.hit], axis=1), 1.0)) for a in (jc.n1, jc.n2)) and bool(np.isfinite(jc.p1[jc.hit]).all())  # fmt: skip
+        tally.check(f"mesh:miss-rows:{mode}", GROUP, jc.hit.tolist() == [False, False, True, True] and nan and unit, f"hit {jc.hit.tolist()} (by construction [False, False, True, True]); misses NaN with face -1: {nan}; hits unit normals: {unit}")  # fmt: skip
 
 
 def _jaw_inputs(tally: Any, mesh: MeshObject) -> None:
