@@ -271,12 +271,46 @@ def _corners_and_coverage(tally: Any, rng: np.random.Generator) -> None:
         tally.check(f"mesh:certified-coverage:{name}", GROUP, share >= 0.95, f"the walk certified {share:.0%} of {int(clear.sum())} sections clear of corners (at least 95%)")  # fmt: skip
 
 
+def _certificate(tally: Any) -> None:
+    """The walk's certificate against its definition (docs/method.md#meshes), on prisms whose
+    section at z = 0.5 is a square of side 4 changed in one place, cut by one grasp along x
+    at y = 0.5 (clear of every segment's end):
+
+    - the square: certified;
+    - a step shorter than the contact tolerance (``MESH_ON_CONTOUR_RTOL`` times the size)
+      in its right side: not certified; a step of 6 tolerances: certified (the prism's side
+      of that step is two triangles, so the section has two segments of half its length);
+    - a spike on its top side whose tip turns back within a sine of 1e-6 (width 1e-7, sine
+      about 2.5e-8): not certified; a spike of width 1e-4 (sine about 2.5e-5): certified.
+    """
+    g = JawGrasps.build([[2.0, 0.5, 0.5]], [[1.0, 0, 0]], [[0, 0, 1.0]])
+    tol = MESH_ON_CONTOUR_RTOL * prism(np.array([(2.0, 0), (4, 0), (4, 4), (0, 4), (0, 0)]), "square").scale  # fmt: skip
+
+    def step(d: float) -> list[tuple[float, float]]:
+        return [(2, 0), (4, 0), (4, 2), (4, 2 + d), (4, 4), (0, 4), (0, 0)]
+
+    def spike(w: float) -> list[tuple[float, float]]:
+        return [(2, 0), (4, 0), (4, 4), (2 + w / 2, 4), (2, 6), (2 - w / 2, 4), (0, 4), (0, 0)]
+
+    cases = (("square", [(2, 0), (4, 0), (4, 4), (0, 4), (0, 0)], True), ("step-0.5tol", step(0.5 * tol), False), ("step-6tol", step(6 * tol), True), ("spike-1e-7", spike(1e-7), False), ("spike-1e-4", spike(1e-4), True))  # fmt: skip
+    got: list[tuple[str, bool | str, bool]] = []
+    for name, poly, want in cases:
+        try:
+            geom = grasp_geometry(prism(np.array(poly, float), name), g)
+            got.append((name, bool(geom.certified[0]), want))
+        except Exception as exc:  # a crash is what this check is for
+            got.append((name, f"{type(exc).__name__}: {exc}", want))
+    wrong = [x for x in got if x[1] != x[2]]
+    tally.check("mesh:certificate-definition", GROUP, not wrong, ", ".join(f"{n} {'certified' if c is True else c if c is not False else 'not certified'}" for n, c, _ in got) + ("" if not wrong else f"; expected the opposite for {', '.join(w[0] for w in wrong)}"))  # fmt: skip
+
+
 def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60) -> None:
     """Every check of the module docs on ``count`` antipodal grasps of :func:`union_mesh`."""
     _frames(tally, rng)
     _bowtie(tally)
     _random_bowties(tally, rng)
     _corners_and_coverage(tally, rng)
+    _certificate(tally)
     mesh = union_mesh()
     a = antipodal_grasps(mesh, count, cone=0.5, seed=int(rng.integers(2**31)))
     # and two designed, so that both kinds occur whatever the seed: along x through both
