@@ -668,6 +668,8 @@ DOCUMENTED: dict[str, float] = {
     "UNIT_NORMAL_TOL": 1e-6,
     # docs/guide/performance.md
     "KERNEL_INTERPRET_WORK": 30_000,
+    # docs/guide/planar.md, SVG outlines: curves flattened within 1e-4 of the diagonal
+    "SVG_RELATIVE_TOLERANCE": 1e-4,
 }
 
 

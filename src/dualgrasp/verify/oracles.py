@@ -497,6 +497,17 @@ def gsi_optimum_dense(tally: Any, rng: np.random.Generator) -> None:
     tally.check("gsi:ogp-value", "gsi-invariants", off <= 1e-12, f"largest |OGP GSI - GSI at the OGP| {off:.1e} over {len(rows)} curves")  # fmt: skip
 
 
+def zero_friction(tally: Any) -> None:
+    """theta = 0: a frictionless pair's cones are lines, every pair is degenerate (the edge
+    wrenches cannot span the plane, docs/method.md#coincident-contacts and the statuses):
+    each method leaves it undecided and the cause is `degenerate`."""
+    cc = crosscheck("L-shape", 0.0, samples=12, methods="dual,dual_projective,closed_form,lp,socp", epsilon=False)  # fmt: skip
+    verdicts = {m: sorted({int(x) for x in v.verdict}) for m, v in cc.methods.items()}
+    causes = cc.causes()
+    ok = all(v == [-1] for v in verdicts.values()) and causes["degenerate"] == cc.pairs > 0
+    tally.check("zero-friction:degenerate", "dual-details", ok, f"{cc.pairs} pairs at 0 deg: verdicts {verdicts}, causes {causes}")  # fmt: skip
+
+
 def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     """The dual construction where the origin constraint bites: R at the origin with normal
     +x (so placement is a pure translation to (0, y_R)), P on a grid around it, some exactly
@@ -516,7 +527,9 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     pb = np.zeros_like(po)
     nb = np.tile([1.0, 0.0], (len(po), 1))
     worst, moved, undecided, compared = 0, 0, 0, 0
-    for deg in (10.0, 45.0, 70.0):
+    # 0.1 and 89.9 deg: where the translation's trigger is capped (by 1e-3 rad, by the
+    # admissible arc (pi - 2 theta) / 8)
+    for deg in (0.1, 10.0, 45.0, 70.0, 89.9):
         theta = math.radians(deg)
         want = closure.sign_blind_margin(pb, nb, po, no, theta)
         for literal, fn in ((True, dual.dual_test), (False, dual.dual_projective)):
@@ -529,6 +542,25 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
                 moved += int(np.count_nonzero(np.abs(r.translation) > 0))
     tally.check("dual-origin:verdicts", "dual-origin", worst == 0 and compared > 0, f"{compared} decided pairs compared with the line test, {worst} differ; {undecided} undecided")  # fmt: skip
     tally.check("dual-origin:translated", "dual-origin", moved > 0, f"{moved} pairs translated off the origin constraint")  # fmt: skip
+    # The trigger as docs/method.md#translation-rule states it: a translation when a line
+    # through the origin lies within min(1e-3, (pi - 2 theta) / 8) rad of P's cone. P'
+    # (placed: R at the origin with normal +x is moved to (0, y_R)) sees the origin at
+    # theta + delta from its normal line; half the trigger must translate, twice must not.
+    wrong, tried = [], 0
+    for deg in (0.1, 30.0, 89.9):
+        theta = math.radians(deg)
+        trig = min(1e-3, (math.pi - 2.0 * theta) / 8.0)
+        for placed in ((3.0, 2.0), (-2.0, 7.0), (4.0, -1.5)):
+            q = np.array([placed])
+            u = -q / np.linalg.norm(q)
+            for frac in (0.5, 2.0):
+                for sign in (1.0, -1.0):
+                    n = rotated(u, np.array([sign * (theta + frac * trig)]))
+                    r = dual.dual_test(np.zeros((1, 2)), np.array([[1.0, 0.0]]), q - [0.0, DEFAULT_BASE_HEIGHT], n, theta)  # fmt: skip
+                    tried += 1
+                    if (abs(float(r.translation[0])) > 0) != (frac < 1.0):
+                        wrong.append(f"{deg:g} deg, P' {placed}, {frac:g} x trigger: translation {float(r.translation[0]):.3g}")  # fmt: skip
+    tally.check("dual-origin:trigger", "dual-origin", not wrong, f"{tried} pairs at half and twice the trigger from the origin's line" + (f"; {len(wrong)} against the rule, first {wrong[0]}" if wrong else ": translated exactly within it"))  # fmt: skip
 
 
 def dual_details(tally: Any, rng: np.random.Generator) -> None:
@@ -658,6 +690,7 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     if level != "probe":
         gsi_optimum_dense(tally, rng)
     dual_origin(tally, rng)
+    zero_friction(tally)
     dual_details(tally, rng)
     boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
