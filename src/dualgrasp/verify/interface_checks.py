@@ -229,6 +229,18 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         ("pair of numbers",),
     ),  # fmt: skip
     (
+        "ellipse: a centre of three numbers",
+        lambda: shapes.ellipse(1.0, 1.0, center=(1.0, 2.0, 3.0)),
+        ShapeError,
+        ("pair of numbers",),
+    ),  # fmt: skip
+    (
+        "superellipse: a centre of one number",
+        lambda: shapes.superellipse(1.0, 1.0, 4.0, center=[1.0]),
+        ShapeError,
+        ("pair of numbers",),
+    ),  # fmt: skip
+    (
         "ellipse: a NaN centre",
         lambda: shapes.ellipse(1.0, 1.0, center=(np.nan, 0.0)),
         ShapeError,
