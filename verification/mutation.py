@@ -92,23 +92,29 @@ PACKAGES: dict[str, tuple[str, ...]] = {
     ),  # fmt: skip
 }
 VERIFY_CHECKS = VERIFY + " --budget-s 0.01"
-SUITE = "{python} -m pytest -q -x -p no:cacheprovider tests"
+SUITE = "{python} -m pytest -q -x -p no:cacheprovider -n 2 --dist loadfile tests"
 
 
 def _copy_tree(dest: Path) -> None:
-    ignore = shutil.ignore_patterns(".git", "__pycache__", "*.egg-info", "reports", "mutation", ".hypothesis", ".pytest_cache", "build", "dist")  # fmt: skip
-    for name in ("src", "tests", "verification", "docs", "pyproject.toml", "README.md"):
-        src = REPO / name
+    """The checkout as the suite sees it (examples, benchmarks, reports, the docs' config...),
+    without git, caches and the mutation results."""
+    ignore = shutil.ignore_patterns(".git", "__pycache__", "*.egg-info", "mutation", ".hypothesis", ".pytest_cache", ".mypy_cache", ".ruff_cache", ".import_linter_cache", ".benchmarks", "build", "dist")  # fmt: skip
+    for src in sorted(REPO.iterdir()):
+        if src.name in (".git", ".hypothesis", ".pytest_cache", ".mypy_cache", ".ruff_cache", ".import_linter_cache", ".benchmarks"):  # fmt: skip
+            continue
         if src.is_dir():
-            shutil.copytree(src, dest / name, ignore=ignore)
+            shutil.copytree(src, dest / src.name, ignore=ignore)
         elif src.exists():
-            shutil.copy2(src, dest / name)
+            shutil.copy2(src, dest / src.name)
 
 
 def _env(work: Path) -> dict[str, str]:
     env = dict(os.environ)
     # The copy's sources come before the installed (editable) package on sys.path.
-    env["PYTHONPATH"] = str(work / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    # No empty entry: Python reads one as the working directory, and a test that removes its
+    # working directory would then fail at start-up, before dualgrasp runs.
+    old = env.get("PYTHONPATH", "")
+    env["PYTHONPATH"] = str(work / "src") + (os.pathsep + old if old else "")
     env.setdefault("OMP_NUM_THREADS", "1")
     return env
 
@@ -340,6 +346,27 @@ def recheck(out: Path, verify: str, timeout: float, suite: bool = True) -> int:
     return 0
 
 
+def suite_only(out: Path, timeout: float) -> int:
+    """Run the fast tier on the mutants results.json says survived verify (and are not
+    equivalent), and record its outcome: the suite column of a run made with --no-suite."""
+    data = json.loads((out / "results.json").read_text())
+    work = Path(tempfile.mkdtemp(prefix="dualgrasp-suite-"))
+    try:
+        _copy_tree(work)
+        eq = _equivalents()
+        for m in data["mutants"]:
+            if m["verify"] == "killed" or _is_equivalent(m, eq):
+                continue
+            m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
+            print(f"  suite on {m['module']}:{m['line']} {m['operator']}: {m['suite']}", flush=True)  # fmt: skip
+        (out / "results.json").write_text(json.dumps(data, indent=1))
+        (out / "table.md").write_text(table(data["mutants"], data["meta"]))
+        print((out / "table.md").read_text())
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sample", type=int, default=80, help="mutants to run (default 80)")
@@ -350,6 +377,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--keep", action="store_true", help="keep the mutated copy (prints its path)")  # fmt: skip
     ap.add_argument("--out", type=Path, default=None, help="where results.json and table.md go (default verification/mutation)")  # fmt: skip
     ap.add_argument("--recheck", action="store_true", help="run today's verify (then the suite) again on the mutants results.json says survived verify")  # fmt: skip
+    ap.add_argument("--suite-only", action="store_true", help="run only the suite, on the mutants results.json says survived verify")  # fmt: skip
     ap.add_argument("--module", action="append", default=None, metavar="PATH", help="mutate only this module of the core (repeatable; default: the whole core)")  # fmt: skip
     ap.add_argument("--package", choices=sorted(PACKAGES), default=None, help="sample this package beyond the core instead (its killer: verify with the random bulk cut off)")  # fmt: skip
     args = ap.parse_args(argv)
@@ -363,6 +391,8 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.recheck:
         return recheck(out, verify, args.timeout, suite=not args.no_suite)
+    if args.suite_only:
+        return suite_only(out, args.timeout)
     if shutil.which("cosmic-ray") is None:
         print("mutation.py: cosmic-ray is not installed (pip install -e '.[mutation]')", file=sys.stderr)  # fmt: skip
         return 2
