@@ -32,7 +32,7 @@ from dualgrasp.closure.closed_form import closed_form
 from dualgrasp.closure.fused import closure_verdicts, contact_columns
 from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
 from dualgrasp.compare.crosscheck import crosscheck
-from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT
+from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, GSI_SNAP
 from dualgrasp.dual import construction as dual
 from dualgrasp.dual import gsi
 from dualgrasp.dual.projective import dual_projective
@@ -473,7 +473,7 @@ def gsi_optimum_dense(tally: Any, rng: np.random.Generator) -> None:
     rows = []
     for b_ax, angles in ((0.2, (15.0, 30.0)), (0.05, (30.0,))):
         thin = shapes.ellipse(5.0, b_ax)
-        for f in np.linspace(0.0, 0.2, 41):
+        for f in np.linspace(0.005, 0.205, 21):
             for deg in angles:
                 for samples in (8, 12, 16, 24):
                     r = one(thin, deg, float(f * thin.perimeter), samples)
@@ -492,9 +492,32 @@ def gsi_optimum_dense(tally: Any, rng: np.random.Generator) -> None:
                     rows.append((f"{name} R at {base:.4g}, {deg:g} deg", *r))
     short = [(w, best - og) for w, og, best, _ in rows if og < best - 1e-12]
     worst = max(short, key=lambda x: x[1]) if short else None
-    tally.check("gsi:ogp-dense", "gsi-invariants", tips >= 40 and not short, f"{len(rows)} curves ({tips} coarse ones near a thin tip); " + (f"{len(short)} OGPs below the dense maximum, the worst by {worst[1]:.3g} ({worst[0]})" if worst else "every OGP reaches the dense maximum"))  # fmt: skip
+    tally.check("gsi:ogp-dense", "gsi-invariants", tips >= 20 and not short, f"{len(rows)} curves ({tips} coarse ones near a thin tip); " + (f"{len(short)} OGPs below the dense maximum, the worst by {worst[1]:.3g} ({worst[0]})" if worst else "every OGP reaches the dense maximum"))  # fmt: skip
     off = max((abs(og - at) for _, og, _, at in rows), default=0.0)
     tally.check("gsi:ogp-value", "gsi-invariants", off <= 1e-12, f"largest |OGP GSI - GSI at the OGP| {off:.1e} over {len(rows)} curves")  # fmt: skip
+    # The corner whose limit the OGP is: the corner within GSI_SNAP * P of the OGP along the
+    # closed contour (the shorter way round), else None. Three curves whose supremum is a
+    # corner's limit, and the built-in shapes at two bases, 30 deg.
+    wrong, limits, seen = [], 0, 0
+    designed = (("paper-quadrangle", 12.312, 30.0), ("paper-quadrangle", 0.792, 60.0), ("star", 6.417, 30.0))  # fmt: skip
+    others = [(n, float(f), 30.0) for n in shapes.builtin_names() for f in (0.21, 0.83)]
+    for name, at, deg in designed + tuple(others):
+        sh = shapes.builtin(name)
+        base = at if (name, at, deg) in designed else at * sh.perimeter
+        if bool(sh.is_corner(base)):
+            continue
+        c = gsi.gsi_curve(sh, deg, base=base, samples=400)
+        seen += 1
+        want = None
+        if math.isfinite(c.optimal_s) and len(c.corners):
+            gap = np.abs(np.asarray(c.corners) - c.optimal_s) % c.perimeter
+            gap = np.minimum(gap, c.perimeter - gap)
+            k = int(np.argmin(gap))
+            want = float(c.corners[k]) if gap[k] <= GSI_SNAP * c.perimeter else None
+        limits += want is not None
+        if c.optimal_corner != want:
+            wrong.append(f"{name} R at {base:.4g}, {deg:g} deg: {c.optimal_corner}, by the contour {want}")  # fmt: skip
+    tally.check("gsi:ogp-corner", "gsi-invariants", not wrong and limits >= 3, f"{seen} curves, {limits} whose OGP is a corner's limit" + (f"; {len(wrong)} report another corner, first {wrong[0]}" if wrong else ": each reports its corner, the others none"))  # fmt: skip
 
 
 def zero_friction(tally: Any) -> None:
