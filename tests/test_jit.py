@@ -226,6 +226,44 @@ def test_division_by_zero_interpreted_is_inf_and_nan_silently_as_compiled() -> N
     assert out[0] == np.inf and out[1] == -np.inf and np.isnan(out[2])
 
 
+@_jit.kernel
+def _pick(x, k):
+    return x[k]
+
+
+@_jit.kernel
+def _inverse(v):
+    return 1.0 / v
+
+
+@_jit.kernel
+def _inverses(x, out):
+    for k in range(len(x)):
+        out[k] = _inverse(_pick(x, k))
+
+
+def test_an_interpreted_kernel_calls_its_kernels_interpreted_even_once_they_are_compiled() -> None:
+    # A callee given an array (`_pick`) that is compiled already would hand the interpreted
+    # loop Python floats, and the next helper's 1.0 / 0.0 would raise ZeroDivisionError.
+    _pick.compiled()
+    out = np.empty(2)
+    _inverses(np.array([0.0, -0.0]), out)
+    assert _inverses._compiled is None
+    assert out.tolist() == [np.inf, -np.inf]
+
+
+def test_frictionless_pairs_after_the_steps_are_compiled_are_undecided_not_a_crash() -> None:
+    # Found by `verify`'s zero-friction check after other checks had compiled the dual
+    # test's front step: theta = 0 on the L-shape puts P on the y-axis with m . X = 0.
+    from dualgrasp import crosscheck
+    from dualgrasp.dual import steps
+
+    steps._front1.compiled()
+    cc = crosscheck("L-shape", 0.0, samples=12, methods="dual,dual_projective", epsilon=False)
+    assert cc.pairs == 132 and cc.causes()["degenerate"] == 132
+    assert all(set(v.verdict.tolist()) == {-1} for v in cc.methods.values())
+
+
 def test_the_paper_example_imports_no_numba() -> None:
     # The whole `gsi` command on the paper's example stays within every kernel's budget.
     code = (

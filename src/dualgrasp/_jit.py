@@ -15,7 +15,9 @@ A kernel runs in one of two ways, with the same source and the same values bit f
   on-disk cache), for the rest of the process.
 
 A call with no array among its arguments (a scalar helper, called from an interpreted
-kernel: a compiled one has its helpers inlined) is always interpreted.
+kernel: a compiled one has its helpers inlined) is always interpreted, and an interpreted
+kernel calls every kernel it calls interpreted, even one compiled already: compiled code
+returns Python floats, on which ``1.0 / 0.0`` raises instead of giving inf.
 ``DUALGRASP_JIT=always`` compiles on the first call (the behaviour before the budget);
 ``NUMBA_DISABLE_JIT=1``, numba's own switch, interprets every call (a debugger, coverage).
 The tests replay every kernel call of a corpus of jobs both ways and compare the outputs
@@ -132,19 +134,23 @@ class _Kernel:
                     saved = config.CACHE_DIR
                     try:  # numba picks the cache's place when the dispatcher is made
                         config.CACHE_DIR = where or saved
-                        self._compiled = numba.jit(**options)(self._linked())
+                        self._compiled = numba.jit(**options)(self._linked(compiled=True))
                     finally:
                         config.CACHE_DIR = saved
         return self._compiled
 
-    def _linked(self) -> Callable[..., Any]:
+    def _linked(self, compiled: bool) -> Callable[..., Any]:
         # The function with the kernels it calls bound to their compiled forms (numba can
-        # call a dispatcher, not this wrapper); the module's own names are left alone.
+        # call a dispatcher, not this wrapper) or, interpreted, to their plain Python forms
+        # (bound likewise): a kernel run as Python never calls compiled code, whose floats
+        # are Python's (1.0 / 0.0 raises) where an interpreted kernel's are numpy's. The
+        # module's own names are left alone.
         fn = self.py_func
         names = {n: v for n, v in fn.__globals__.items() if n in fn.__code__.co_names}
-        callees = {n: v.compiled() for n, v in names.items() if isinstance(v, _Kernel) and v is not self}  # fmt: skip
-        if not callees:
+        kernels = {n: v for n, v in names.items() if isinstance(v, _Kernel) and v is not self}
+        if not kernels:
             return fn
+        callees = {n: (v.compiled() if compiled else v._linked(compiled=False)) for n, v in kernels.items()}  # fmt: skip
         linked = types.FunctionType(fn.__code__, {**fn.__globals__, **callees}, fn.__name__, fn.__defaults__, fn.__closure__)  # fmt: skip
         linked.__qualname__, linked.__module__ = fn.__qualname__, fn.__module__
         return linked
@@ -160,7 +166,7 @@ class _Kernel:
         if self._interprets(sum(work)):
             # error_model="numpy" (x / 0 is inf or NaN, silently), as compiled.
             with np.errstate(all="ignore"):
-                return self.py_func(*args)
+                return self._linked(compiled=False)(*args)
         return self.compiled()(*args)
 
     def _interprets(self, work: int) -> bool:
