@@ -41,6 +41,7 @@ from dualgrasp.geometry import contacts as contacts_mod
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.segments import segments_intersect
 from dualgrasp.io.files import ContactPairs
+from dualgrasp.verify.closed_forms import disk_sections
 from dualgrasp.verify.ladder import boundary_ladder, ladder_pairs, rotated
 
 __all__ = [
@@ -277,6 +278,9 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
         ((0, 0), (0, 2), (0, 1), (0, 3), True),  # collinear overlap along y
         ((0, 0), (1, 1), (1.5, 1.5), (3, 3), False),  # collinear disjoint, tilted
         ((0, 0), (1, 1), (0.5, 0.5), (3, 3), True),  # collinear overlap, tilted
+        ((0, 0), (2, 0), (1, 0), (1, 0), True),  # a point on the segment
+        ((0, 0), (2, 0), (3, 0), (3, 0), False),  # a point on its line, beyond its end
+        ((0, 0), (1, 1), (-1, -1), (-1, -1), False),  # the same, tilted
     ]
     a1, a2, b1, b2, want = (np.array([c[k] for c in base], float) for k in range(5))
     hit, _ = segments_intersect(a1, a2, b1, b2)
@@ -438,10 +442,38 @@ def gsi_without_partner(tally: Any) -> None:
     # the map's best partner is -1 (none) where no pair of the base is graspable
     m = gsi.gsi_map(tri, 1.0, samples=48)
     tally.check("gsi:map-no-partner", "gsi-invariants", bool(np.all(m.best_other == -1)) and float(np.max(m.best_other_gsi)) == 0.0, f"best partners {sorted(set(m.best_other.tolist()))[:3]}")  # fmt: skip
+    # the best pair a map reports is its matrix's largest GSI, and none without a partner
+    top = float(np.max(m2.gsi))
+    bp, none = m2.best_pair, m.best_pair
+    at = (bp["s1"] is not None and bp["s2"] is not None) and float(m2.gsi[int(np.flatnonzero(m2.s == bp["s1"])[0]), int(np.flatnonzero(m2.s == bp["s2"])[0])])  # fmt: skip
+    ok = top > 0.0 and bp["gsi"] == top and at == top and none == {"s1": None, "s2": None, "gsi": 0.0}
+    tally.check("gsi:map-best-pair", "gsi-invariants", ok, f"square at 30 deg: {bp}, largest GSI {top:.6g}; no partner: {none}")  # fmt: skip
+    _coarse_sections(tally)
     # the default base moves off a corner at s = 0 to the middle of the first edge
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
     tally.check("gsi:no-partner", "gsi-invariants", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
+
+
+def _coarse_sections(tally: Any) -> None:
+    """A disk's graspable section reaches beyond the first and last samples at large
+    friction (from ``pi - 2 theta`` to ``pi + 2 theta`` radians of arc): its ends are found
+    between R (which counts as not graspable) and those samples, on the contour; the hand
+    sections of :func:`~dualgrasp.verify.closed_forms.disk_sections`."""
+    worst, wrong = 0.0, []
+    for r in (1.0, 3.0):
+        disk = shapes.ellipse(r, r)
+        per = disk.perimeter
+        for deg in (60.0, 80.0, 85.0):
+            hand = disk_sections(r, deg)["graspable_sections"]
+            for n in (8, 12):
+                got = gsi.gsi_curve(disk, deg, base=0.0, samples=n).graspable_sections
+                if len(got) != len(hand) or not all(0.0 <= a <= b <= per for a, b in got):
+                    wrong.append(f"r {r:g}, {deg:g} deg, {n} samples: {got}")
+                    continue
+                worst = max(worst, max(abs(x - y) / per for g, h in zip(got, hand, strict=True) for x, y in zip(g, h, strict=True)))  # fmt: skip
+    ok = not wrong and worst <= 1e-7
+    tally.check("gsi:sections-coarse", "gsi-invariants", ok, f"disks of radius 1 and 3 at 60, 80, 85 deg, 8 and 12 samples: ends within {worst:.1e} of the perimeter of the hand's" + (f"; {len(wrong)} wrong, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
 def gsi_optimum_dense(tally: Any, rng: np.random.Generator) -> None:
@@ -568,7 +600,8 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     # The trigger as docs/method.md#translation-rule states it: a translation when a line
     # through the origin lies within min(1e-3, (pi - 2 theta) / 8) rad of P's cone. P'
     # (placed: R at the origin with normal +x is moved to (0, y_R)) sees the origin at
-    # theta + delta from its normal line; half the trigger must translate, twice must not.
+    # theta + delta from its normal line; within the trigger (0.5 and 0.9 of it) it must
+    # translate, beyond it (1.1 and 2 times) not.
     wrong, tried = [], 0
     for deg in (0.1, 30.0, 89.9):
         theta = math.radians(deg)
@@ -576,14 +609,14 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
         for placed in ((3.0, 2.0), (-2.0, 7.0), (4.0, -1.5)):
             q = np.array([placed])
             u = -q / np.linalg.norm(q)
-            for frac in (0.5, 2.0):
+            for frac in (0.5, 0.9, 1.1, 2.0):
                 for sign in (1.0, -1.0):
                     n = rotated(u, np.array([sign * (theta + frac * trig)]))
                     r = dual.dual_test(np.zeros((1, 2)), np.array([[1.0, 0.0]]), q - [0.0, DEFAULT_BASE_HEIGHT], n, theta)  # fmt: skip
                     tried += 1
                     if (abs(float(r.translation[0])) > 0) != (frac < 1.0):
                         wrong.append(f"{deg:g} deg, P' {placed}, {frac:g} x trigger: translation {float(r.translation[0]):.3g}")  # fmt: skip
-    tally.check("dual-origin:trigger", "dual-origin", not wrong, f"{tried} pairs at half and twice the trigger from the origin's line" + (f"; {len(wrong)} against the rule, first {wrong[0]}" if wrong else ": translated exactly within it"))  # fmt: skip
+    tally.check("dual-origin:trigger", "dual-origin", not wrong, f"{tried} pairs at 0.5, 0.9, 1.1 and 2 times the trigger from the origin's line" + (f"; {len(wrong)} against the rule, first {wrong[0]}" if wrong else ": translated exactly within it"))  # fmt: skip
 
 
 def dual_details(tally: Any, rng: np.random.Generator) -> None:
