@@ -617,6 +617,22 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
                     if (abs(float(r.translation[0])) > 0) != (frac < 1.0):
                         wrong.append(f"{deg:g} deg, P' {placed}, {frac:g} x trigger: translation {float(r.translation[0]):.3g}")  # fmt: skip
     tally.check("dual-origin:trigger", "dual-origin", not wrong, f"{tried} pairs at 0.5, 0.9, 1.1 and 2 times the trigger from the origin's line" + (f"; {len(wrong)} against the rule, first {wrong[0]}" if wrong else ": translated exactly within it"))  # fmt: skip
+    # P' on the y-axis with the vertical in its cone: Q's direction is vertical for every
+    # t, so no translation is admissible (docs/method.md#translation-rule): unresolved, the
+    # status ORIGIN_UNRESOLVED and no verdict, in dual_test and in the cross-checker's loop
+    wrong, tried = [], 0
+    for deg in (10.0, 45.0):
+        theta = math.radians(deg)
+        for y in (3.0, -2.0, 7.0):
+            q = np.array([[0.0, y]])
+            for n in ((0.0, 1.0), (0.0, -1.0), (math.sin(0.5 * theta), math.cos(0.5 * theta))):
+                args = (np.zeros((1, 2)), np.array([[1.0, 0.0]]), q - [0.0, DEFAULT_BASE_HEIGHT], np.array([n]), theta)  # fmt: skip
+                r = dual.dual_test(*args)
+                v, st, _ = dual.dual_verdicts(*args)
+                tried += 1
+                if not (int(r.status[0]) == int(st[0]) == dual.PairStatus.ORIGIN_UNRESOLVED and int(v[0]) == -1 and not r.decided[0]):  # fmt: skip
+                    wrong.append(f"{deg:g} deg, P' (0, {y:g}), normal {n}: status {int(r.status[0])}, {int(st[0])}, verdict {int(v[0])}")  # fmt: skip
+    tally.check("dual-origin:unresolved", "dual-origin", not wrong, f"{tried} pairs on the y-axis with the vertical in the cone" + (f"; {len(wrong)} not unresolved, first {wrong[0]}" if wrong else ": each unresolved, no verdict"))  # fmt: skip
 
 
 def dual_details(tally: Any, rng: np.random.Generator) -> None:
