@@ -455,11 +455,44 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         ShapeError,
         ("doubles back on itself at vertex 0",),
     ),  # fmt: skip
+    # config.check_spacing: 10 coincidence tolerances (1e-9 |y_R|) between samples
+    (
+        "spacing: 70 samples on 4e-6 at y_R = 5",
+        lambda: config.check_spacing(4e-6, 70, 5.0),
+        None,
+        (),
+    ),  # fmt: skip
+    (
+        "spacing: 90 samples on 4e-6 at y_R = 5",
+        lambda: config.check_spacing(4e-6, 90, 5.0),
+        InputError,
+        ("90 samples on a perimeter of 4e-06", "closer than the dual construction resolves"),
+    ),  # fmt: skip
     ("dual: y_R = 1e100", lambda: _dual(1e100), None, ()),
     ("dual: y_R = 1e101", lambda: _dual(1e101), InputError, ("within [1e-100, 1e+100]",)),
     ("dual: y_R = 1e-101", lambda: _dual(1e-101), InputError, ("within [1e-100, 1e+100]",)),
     ("dual: y_R = 0", lambda: _dual(0.0), InputError, ("0 < |y_R|",)),
 )
+
+
+def check_crossing_pairs(tally: Any) -> None:
+    """:func:`~dualgrasp.geometry.shapes.crossing_pairs` against every pair of edges whose
+    closed extents overlap, counted pair by pair: integer vertices, so the y sweep's widening
+    (a few RTOL of the largest coordinate) joins no extents the count would not."""
+    rng = np.random.default_rng(5)
+    polys = [np.array([(0, 0), (4, 0), (4, 1), (1, 1), (1, 2), (4, 2), (4, 3), (0, 3)], float)]
+    polys += [rng.integers(-6, 7, size=(k, 2)).astype(float) for k in (5, 9, 17)]
+    wrong = []
+    for v in polys:
+        b = np.roll(v, -1, axis=0)
+        lo, hi = np.minimum(v, b), np.maximum(v, b)
+        ii, jj = np.triu_indices(len(v), 1)
+        want = tuple(int(np.count_nonzero(np.maximum(lo[ii, a], lo[jj, a]) <= np.minimum(hi[ii, a], hi[jj, a]))) for a in (0, 1))  # fmt: skip
+        got = shapes.crossing_pairs(v)
+        counts = isinstance(got, tuple) and all(isinstance(g, (int, np.integer)) for g in got)
+        if not (counts and tuple(int(g) for g in got) == want):
+            wrong.append(f"{len(v)} vertices: {got}, pair by pair {want}")
+    tally.check("interface:crossing-pairs", GROUP, not wrong, f"{len(polys)} polygons" + (f"; {wrong[0]}" if wrong else ": the sweeps' counts are the pairs of overlapping extents"))  # fmt: skip
 
 
 def check_refusals(tally: Any) -> None:
@@ -707,6 +740,7 @@ def check_registry(tally: Any) -> None:
 def check_interface(tally: Any) -> None:
     """Every check of this module."""
     check_refusals(tally)
+    check_crossing_pairs(tally)
     check_registry(tally)
     check_documented(tally)
     check_helpers(tally)

@@ -446,7 +446,12 @@ def gsi_without_partner(tally: Any) -> None:
     top = float(np.max(m2.gsi))
     bp, none = m2.best_pair, m.best_pair
     at = (bp["s1"] is not None and bp["s2"] is not None) and float(m2.gsi[int(np.flatnonzero(m2.s == bp["s1"])[0]), int(np.flatnonzero(m2.s == bp["s2"])[0])])  # fmt: skip
-    ok = top > 0.0 and bp["gsi"] == top and at == top and none == {"s1": None, "s2": None, "gsi": 0.0}
+    ok = (
+        top > 0.0
+        and bp["gsi"] == top
+        and at == top
+        and none == {"s1": None, "s2": None, "gsi": 0.0}
+    )
     tally.check("gsi:map-best-pair", "gsi-invariants", ok, f"square at 30 deg: {bp}, largest GSI {top:.6g}; no partner: {none}")  # fmt: skip
     _coarse_sections(tally)
     # the default base moves off a corner at s = 0 to the middle of the first edge
@@ -717,6 +722,24 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
     tally.check("fused-at-ties:clear-pairs", "fused-at-ties", near == 0 and bool(np.array_equal(v, cf.verdict[clear])), f"{clear.size} pairs clear of every edge: {near} sent to the margin (none may be), verdicts equal: {bool(np.array_equal(v, cf.verdict[clear]))}")  # fmt: skip
 
 
+def coincident_scale(tally: Any) -> None:
+    """The coincidence rule's scale is the larger of the pair's length scale rho and its
+    coordinates' max-norm (docs/method.md#coincident-contacts): two contacts 1e-10 apart
+    near the origin coincide for rho = 1 (1e-10 <= 1e-9 x 1) and do not for rho = 1e-12
+    (1e-10 > 1e-9 x 1e-10), in the cross-checker's fused loop and in the closed form."""
+    P = np.array([[1e-11, 0.0], [1e-11 + 1e-10, 0.0]])
+    N = np.array([[1.0, 0.0], [-1.0, 0.0]])  # facing: a squeeze that closes unless coincident
+    i, j = np.array([0]), np.array([1])
+    got = {}
+    for rho in (1.0, 1e-12):
+        v, dg = np.empty(1, np.int8), np.empty(1, bool)
+        closure_verdicts(contact_columns(P, N), i, j, 0.3, rho, mode="any", verdict=v, degenerate=dg)  # fmt: skip
+        cf = closed_form(P[i], N[i], P[j], N[j], 0.3, 0.5 * (P[i] + P[j]), rho, epsilon=False)
+        got[rho] = (int(v[0]), bool(dg[0]), int(cf.verdict[0]))
+    ok = got[1.0] == (-1, True, -1) and got[1e-12] == (1, False, 1)
+    tally.check("predicates:coincident-scale", "predicates", ok, f"pair 1e-10 apart near the origin: (fused verdict, degenerate, closed form) {got}; want (-1, True, -1) at rho 1, (1, False, 1) at rho 1e-12")  # fmt: skip
+
+
 def dual_point_on_segments(tally: Any) -> None:
     """Where a dual test says yes, its dual point lies on the lines of both reported
     segments (the projective one's segments may pass through infinity: docs/method.md,
@@ -768,4 +791,5 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
     fused_at_ties(tally, rng)
+    coincident_scale(tally)
     dual_point_on_segments(tally)
