@@ -21,7 +21,6 @@ Examples
 
 from __future__ import annotations
 
-import time
 from collections.abc import Mapping
 from typing import Any
 
@@ -94,10 +93,3 @@ def program_verdicts(
         st = np.where(rank_ok, st, _RANK).astype(np.int16)
         verdict[idx], value[idx], code[idx] = v, t, st
     return verdict, value, code
-
-
-def timed_program(kind: str, batch: GraspBatch, **kwargs: Any) -> tuple[NDArray[np.int8], NDArray[np.float64], NDArray[np.int16], float]:  # fmt: skip
-    """`program_verdicts` and its wall seconds."""
-    start = time.perf_counter()
-    v, t, s = program_verdicts(kind, batch, **kwargs)
-    return v, t, s, time.perf_counter() - start
