@@ -241,6 +241,8 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
         c["run"] += 1
         if why:
             c["equivalent"] += 1
+        elif m["verify"] == "removed":
+            c["removed"] += 1
         elif m["verify"] == "killed":
             c["verify"] += 1
         elif m.get("suite") == "killed":
@@ -272,7 +274,9 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
         c = rows[mod]
         lines.append(f"| `{mod}` | {c['run']} | {c['verify']} | {c['suite']} | {c['equivalent']} | {c['survived']} |")  # fmt: skip
     lines.append(f"| **all** | **{tot['run']}** | **{tot['verify']}** | **{tot['suite']}** | **{tot['equivalent']}** | **{tot['survived']}** |")  # fmt: skip
-    live = tot["run"] - tot["equivalent"]
+    live = tot["run"] - tot["equivalent"] - tot["removed"]
+    if tot["removed"]:
+        lines += ["", f"{tot['removed']} mutated line(s) deleted since the draw (dead code), left out below."]  # fmt: skip
     if live:
         lines += [
             "",
@@ -286,6 +290,15 @@ def table(results: list[dict[str, object]], meta: dict[str, object]) -> str:
             change = " / ".join(ln.strip() for ln in str(m["diff"]).splitlines() if ln.startswith(("+", "-")) and not ln.startswith(("+++", "---")))  # fmt: skip
             lines.append(f"- `{m['module']}` line {m['line']} ({m['operator']}): `{change[:160]}`")  # fmt: skip
     return "\n".join(lines) + "\n"
+
+
+def _removed(module: Path, diff: str) -> bool:
+    """Whether a mutant's removed line (its recorded diff) is no longer in the module, nor
+    anything like it once whitespace is ignored: its code was deleted since the draw."""
+    minus = [ln[1:].strip() for ln in diff.splitlines() if ln.startswith("-") and not ln.startswith("---")]  # fmt: skip
+    if len(minus) != 1 or not module.exists():
+        return False
+    return all(ln.strip() != minus[0] for ln in module.read_text().splitlines())
 
 
 def _apply_diff(module: Path, diff: str) -> bool:
@@ -333,6 +346,13 @@ def recheck(out: Path, verify: str, timeout: float, suite: bool = True) -> int:
             if m["verify"] == "killed" or _is_equivalent(m, eq):
                 continue
             m["verify_before_recheck"] = m["verify"]
+            if _removed(work / str(m["module"]), str(m.get("diff", ""))):
+                # The mutated code was deleted since the draw (dead code its survival
+                # showed): no mutant left to run, and cosmic-ray's occurrence would mutate
+                # another line.
+                m["verify"] = "removed"
+                print(f"  {m['module']}:{m['line']} {m['operator']}: removed since the draw", flush=True)  # fmt: skip
+                continue
             m["verify"] = _run_killer(work, m, verify, timeout)
             if m["verify"] != "killed" and suite:
                 m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
