@@ -143,9 +143,11 @@ def _map_bounds(tally: Any, rng: np.random.Generator, n: int, pairs: int) -> Non
         pick = rng.choice(cand, min(pairs, cand.size), replace=False) if cand.size else cand
         ex = polygon_regions(shape, m.s[pick // n], m.s[pick % n], th)
         tol = 1e-12 * shape.perimeter
+        # read as users read a grid pair (i, j), through MapRegions.at
+        A = m.at(pick // n, pick % n)
         bad = int(np.count_nonzero(
-            (R.radius[pick] > ex.radius + tol) | (ex.radius > R.radius_upper[pick] + tol)
-            | (R.area[pick] > ex.area + tol**2) | (ex.area > R.area_upper[pick] + tol**2) | ~ex.fc
+            (A.radius > ex.radius + tol) | (ex.radius > A.radius_upper + tol)
+            | (A.area > ex.area + tol**2) | (ex.area > A.area_upper + tol**2) | ~ex.fc | ~A.fc
         ))  # fmt: skip
         tally.check(f"robustness:map-bounds:{name}@{math.degrees(th):.1f}", GROUP, bad == 0 and pick.size > 0, f"{pick.size} pairs of {n} contacts; {bad} outside the map's bounds")  # fmt: skip
         # what each says of itself: the map gives bounds at its grid step, the polygon exact
