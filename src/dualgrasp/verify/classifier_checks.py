@@ -41,6 +41,8 @@ GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[Any, ...]], str | None]
     ("a solver undecided", 3, 0.3, {"socp": (-1, np.nan), "lp": (0, -0.1)}, "inconclusive"),
     ("t* at the boundary", 2, 0.3, {"socp": (1, 0.5 * GRASP_BAND), "lp": (0, -0.1)}, "boundary"),
     ("the inscribed pyramid loses it", 3, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)}, "linearisation"),
+    # The cones' order binds only groups present and decided: no circumscribed pyramid here.
+    ("the inscribed pyramid loses it, no circumscribed", 3, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1)}, "linearisation"),
     ("the circumscribed gains it", 3, 0.3, {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)}, "linearisation"),
     ("the inscribed pyramid gains it (wrong sign)", 3, 0.3, {"socp": (0, -0.2), "lp": (1, 0.1)}, "unexplained"),
     ("two exact oracles differ", 3, 0.3, {"socp": (1, 0.2), "closed_form": (0, -0.2)}, "unexplained"),
