@@ -630,13 +630,13 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
         theta = math.radians(deg)
         for y in (3.0, -2.0, 7.0):
             q = np.array([[0.0, y]])
-            for n in ((0.0, 1.0), (0.0, -1.0), (math.sin(0.5 * theta), math.cos(0.5 * theta))):
-                args = (np.zeros((1, 2)), np.array([[1.0, 0.0]]), q - [0.0, DEFAULT_BASE_HEIGHT], np.array([n]), theta)  # fmt: skip
+            for nv in ((0.0, 1.0), (0.0, -1.0), (math.sin(0.5 * theta), math.cos(0.5 * theta))):
+                args = (np.zeros((1, 2)), np.array([[1.0, 0.0]]), q - [0.0, DEFAULT_BASE_HEIGHT], np.array([nv]), theta)  # fmt: skip
                 r = dual.dual_test(*args)
                 v, st, _ = dual.dual_verdicts(*args)
                 tried += 1
                 if not (int(r.status[0]) == int(st[0]) == dual.PairStatus.ORIGIN_UNRESOLVED and int(v[0]) == -1 and not r.decided[0]):  # fmt: skip
-                    wrong.append(f"{deg:g} deg, P' (0, {y:g}), normal {n}: status {int(r.status[0])}, {int(st[0])}, verdict {int(v[0])}")  # fmt: skip
+                    wrong.append(f"{deg:g} deg, P' (0, {y:g}), normal {nv}: status {int(r.status[0])}, {int(st[0])}, verdict {int(v[0])}")  # fmt: skip
     tally.check("dual-origin:unresolved", "dual-origin", not wrong, f"{tried} pairs on the y-axis with the vertical in the cone" + (f"; {len(wrong)} not unresolved, first {wrong[0]}" if wrong else ": each unresolved, no verdict"))  # fmt: skip
 
 
