@@ -293,3 +293,34 @@ def test_verdicts_read_in_place_are_those_of_the_gathered_pairs(name):
         for w, g in zip(want, got, strict=True):
             assert w.dtype == g.dtype and w.tobytes() == g.tobytes()
     assert (want[1] == dual.PairStatus.CORNER).any()
+
+
+@pytest.mark.parametrize("deg", [10.0, 30.0, 45.0, 60.0])
+def test_a_chord_half_an_rtol_outside_a_cone_edge_touches_in_both_dual_tests(deg):
+    # docs/method.md#fact-1-tolerances: touching counts, within the predicates' relative
+    # tolerance (RTOL = 1e-12). R at the origin with normal +x, P on the line at theta + d
+    # from it (d = RTOL / 2, both sides), P's normal back along the chord (well inside its
+    # cone): both dual tests must call it graspable, at any distance. Measured: the
+    # projective test touches up to about 1-3 RTOL here and the literal up to about 10; a
+    # norm of its tolerance that lost a term (a mutant, seed 47) touched only below 0.5.
+    from dualgrasp.dual.projective import dual_projective
+    from dualgrasp.geometry.segments import RTOL
+
+    theta = math.radians(deg)
+    a = np.array([1.0, -1.0]) * (theta + 0.5 * RTOL)
+    for length in (0.5, 1.0, 3.0, 10.0):
+        P = length * np.column_stack([np.cos(a), np.sin(a)])
+        nP = -P / np.linalg.norm(P, axis=1, keepdims=True)
+        R, nR = np.zeros((2, 2)), np.tile([1.0, 0.0], (2, 1))
+        assert dual_projective(R, nR, P, nP, theta).verdict.all()
+        assert dual.dual_test(R, nR, P, nP, theta).verdict.all()
+    # and beyond the tolerance, 1e-9 rad outside, neither touches
+    a = np.array([1.0, -1.0]) * (theta + 1e-9)
+    P = np.column_stack([np.cos(a), np.sin(a)])
+    nP = -P
+    assert not dual_projective(
+        np.zeros((2, 2)), np.tile([1.0, 0.0], (2, 1)), P, nP, theta
+    ).verdict.any()
+    assert not dual.dual_test(
+        np.zeros((2, 2)), np.tile([1.0, 0.0], (2, 1)), P, nP, theta
+    ).verdict.any()
