@@ -154,15 +154,3 @@ class GraspMethod(Oracle, abc.ABC):
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.name!r} ({self.cone}, {self.tier})>"
-
-
-def empty_verdicts(name: str, count: int, status: tuple[str, ...]) -> dict[str, Any]:
-    """Arrays for a method's verdicts, filled with 'undecided' and status 0."""
-    return {
-        "name": name,
-        "verdict": np.full(count, -1, dtype=np.int8),
-        "value": np.full(count, np.nan),
-        "applies": np.ones(count, dtype=bool),
-        "status": status,
-        "status_code": np.zeros(count, dtype=np.int16),
-    }

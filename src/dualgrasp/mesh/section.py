@@ -27,7 +27,6 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -303,16 +302,3 @@ def _section_on(mesh: MeshObject, contacts: JawContacts, k: int, loops: list[Arr
         None, shape, s[0], s[1], pts[0], nrm[0], pts[1], nrm[1], bool(corner[0]), bool(corner[1]),
         loops, frame, origin,
     )  # fmt: skip
-
-
-def section_summary(sec: ClosingSection) -> dict[str, Any]:
-    """A JSON-ready summary of a section."""
-    return {
-        "usable": sec.usable,
-        "reason": sec.reason,
-        "detail": sec.detail,
-        "s1": None if not sec.usable else sec.s1,
-        "s2": None if not sec.usable else sec.s2,
-        "perimeter": None if sec.shape is None else sec.shape.perimeter,
-        "contours": len(sec.loops),
-    }

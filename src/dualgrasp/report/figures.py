@@ -119,13 +119,6 @@ def _corner_lines(ax: Any, corners: Any, *, both: bool) -> None:
             ax.axhline(c, color="0.45", lw=0.6, ls=":", zorder=3)
 
 
-def _lighter(colour: str, amount: float) -> tuple[float, float, float]:
-    from matplotlib.colors import to_rgb
-
-    r, g, b = to_rgb(colour)
-    return (r + (1 - r) * amount, g + (1 - g) * amount, b + (1 - b) * amount)
-
-
 def _deg(x: float) -> str:
     return f"{x:g}\N{DEGREE SIGN}"
 
