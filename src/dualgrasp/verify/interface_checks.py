@@ -393,6 +393,19 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         ("rho must be a number",),
     ),  # fmt: skip
     ("closed form: a negative rho", lambda: _closed(rho=-1.0), InputError, ("non-negative",)),
+    # rho is a scalar or one per pair: shorter and longer arrays are refused alike
+    (
+        "closed form: rho of no values",
+        lambda: _closed(rho=[]),
+        InputError,
+        ("have shape (1,), got (0,)",),
+    ),  # fmt: skip
+    (
+        "closed form: rho of two values",
+        lambda: _closed(rho=[0.5, 0.5]),
+        InputError,
+        ("have shape (1,), got (2,)",),
+    ),  # fmt: skip
     (
         "closed form: an unknown mode",
         lambda: _closed(mode="sideways"),
