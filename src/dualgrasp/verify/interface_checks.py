@@ -634,6 +634,15 @@ def check_builtins(tally: Any) -> None:
             tally.check(label, GROUP, gap < 1e-3, f"farthest point from the outline: {gap:.3g}")
 
 
+def check_comb(tally: Any) -> None:
+    """``comb_vertices`` with teeth 1.5 wide, 0.5 apart, on a base 1 high, 2 deep (the
+    built-in comb's teeth are 1 wide, where a width's product and power agree): the hand's
+    CCW outline, width 2 x 1.5 + 0.5 = 3.5."""
+    hand = [(0.0, 0.0), (3.5, 0.0), (3.5, 3.0), (2.0, 3.0), (2.0, 1.0), (1.5, 1.0), (1.5, 3.0), (0.0, 3.0)]  # fmt: skip
+    got = shapes.comb_vertices(2, 1.5, 0.5, 1.0, 2.0)
+    tally.check("interface:comb-vertices", GROUP, [tuple(map(float, v)) for v in got] == hand, f"{got}; by hand {hand}")  # fmt: skip
+
+
 def check_figures(tally: Any) -> None:
     """The GSI map's image spans [0, P] x [0, P] (base s across, homologous s up)."""
     # A Figure of its own, not pyplot's: no backend chosen, no global state touched.
@@ -754,6 +763,7 @@ def check_interface(tally: Any) -> None:
     """Every check of this module."""
     check_refusals(tally)
     check_crossing_pairs(tally)
+    check_comb(tally)
     check_registry(tally)
     check_documented(tally)
     check_helpers(tally)

@@ -32,13 +32,14 @@ from dualgrasp.closure.closed_form import closed_form
 from dualgrasp.closure.fused import closure_verdicts, contact_columns
 from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
 from dualgrasp.compare.crosscheck import crosscheck
-from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, GSI_SNAP
+from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BAND, DEFAULT_BASE_HEIGHT, GSI_SNAP
 from dualgrasp.dual import construction as dual
 from dualgrasp.dual import gsi
 from dualgrasp.dual.projective import dual_projective
 from dualgrasp.errors import ShapeError
 from dualgrasp.geometry import contacts as contacts_mod
 from dualgrasp.geometry import shapes
+from dualgrasp.geometry.pairs import coincident
 from dualgrasp.geometry.segments import segments_intersect
 from dualgrasp.io.files import ContactPairs
 from dualgrasp.verify.closed_forms import disk_sections
@@ -736,8 +737,12 @@ def coincident_scale(tally: Any) -> None:
         closure_verdicts(contact_columns(P, N), i, j, 0.3, rho, mode="any", verdict=v, degenerate=dg)  # fmt: skip
         cf = closed_form(P[i], N[i], P[j], N[j], 0.3, 0.5 * (P[i] + P[j]), rho, epsilon=False)
         got[rho] = (int(v[0]), bool(dg[0]), int(cf.verdict[0]))
-    ok = got[1.0] == (-1, True, -1) and got[1e-12] == (1, False, 1)
-    tally.check("predicates:coincident-scale", "predicates", ok, f"pair 1e-10 apart near the origin: (fused verdict, degenerate, closed form) {got}; want (-1, True, -1) at rho 1, (1, False, 1) at rho 1e-12")  # fmt: skip
+    # The rule's boundary is closed: at exactly the tolerance (1e-9 x scale 1: the same
+    # float, squared the same way on both sides) the contacts coincide, one ulp beyond not.
+    tol = COINCIDENT_RTOL * 1.0
+    edge = coincident(np.array([[0.0, 1.0], [0.0, 1.0]]), np.array([[tol, 1.0], [np.nextafter(tol, 1.0), 1.0]]))  # fmt: skip
+    ok = got[1.0] == (-1, True, -1) and got[1e-12] == (1, False, 1) and edge.tolist() == [True, False]  # fmt: skip
+    tally.check("predicates:coincident-scale", "predicates", ok, f"pair 1e-10 apart near the origin: (fused verdict, degenerate, closed form) {got}; want (-1, True, -1) at rho 1, (1, False, 1) at rho 1e-12; at the tolerance and one ulp beyond {edge.tolist()}, want [True, False]")  # fmt: skip
 
 
 def dual_point_on_segments(tally: Any) -> None:
