@@ -649,3 +649,18 @@ def test_cli_masks_at_the_real_cap(kind, tmp_path):
     refused(["info", over], tmp_path, "more than the 100,000")
     over.unlink()
     accepted(["info", png(tmp_path / "under.png", mask_family(kind, side, image=4096))], tmp_path)
+
+
+def test_available_cores_off_linux_falls_back_to_the_cpu_count_and_at_least_one(monkeypatch):
+    # Without sched_getaffinity (macOS, Windows) the machine's count is taken, and 1 where
+    # Python cannot tell it (os.cpu_count() is None): never 0 workers.
+    import os
+
+    from dualgrasp import config
+
+    monkeypatch.delattr(os, "sched_getaffinity", raising=False)
+    monkeypatch.setattr(os, "cpu_count", lambda: 6)
+    assert config.available_cores() == 6
+    monkeypatch.setattr(os, "cpu_count", lambda: None)
+    assert config.available_cores() == 1
+    assert config.cap_workers(4) == 1

@@ -579,7 +579,7 @@ def available_cores() -> int:
     """The cores this process may run on (its affinity mask, not the machine's count)."""
     try:
         return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
+    except AttributeError:  # not Linux (tests/test_work_bounds.py takes this way)
         return os.cpu_count() or 1
 
 
