@@ -602,6 +602,14 @@ def _same_cycle(a: Array, b: Array) -> bool:
     return False
 
 
+def _no_vertices(shape: Any) -> bool:
+    """A smooth shape has no vertices (``Shape.vertices`` is None), and asking does not fail."""
+    try:
+        return shape.vertices is None
+    except Exception:  # the bug this looks for, reported as a failed check
+        return False
+
+
 def check_builtins(tally: Any) -> None:
     """Each built-in shape against :data:`BUILTINS` (see the module docs)."""
     missing = sorted(set(shapes.builtin_names()) ^ set(BUILTINS))
@@ -622,7 +630,8 @@ def check_builtins(tally: Any) -> None:
             tally.check(label, GROUP, ok, f"area {shape.area:.12g} (hand {area}), perimeter {shape.perimeter:.12g} (hand {perimeter}), {len(got)} vertices")  # fmt: skip
         elif kind in ("ellipse", "superellipse"):
             axes, area = spec[1:3], spec[-1]
-            ok = math.isclose(shape.area, area, rel_tol=1e-6)
+            smooth = _no_vertices(shape)
+            ok = smooth and math.isclose(shape.area, area, rel_tol=1e-6)
             # the outline reaches the axes' ends and no further
             out = shape.point(np.linspace(0.0, shape.perimeter, 4001))
             ok = ok and all(math.isclose(float(np.max(np.abs(out[:, i]))), axes[i], rel_tol=1e-6) for i in (0, 1))  # fmt: skip
@@ -631,7 +640,7 @@ def check_builtins(tally: Any) -> None:
             pts = np.asarray(spec[1], dtype=float)
             out = shape.point(np.linspace(0.0, shape.perimeter, 200_001))
             gap = max(float(np.min(np.hypot(*(out - q).T))) for q in pts)
-            tally.check(label, GROUP, gap < 1e-3, f"farthest point from the outline: {gap:.3g}")
+            tally.check(label, GROUP, gap < 1e-3 and _no_vertices(shape), f"farthest point from the outline: {gap:.3g}; vertices None: {_no_vertices(shape)}")  # fmt: skip
 
 
 def check_comb(tally: Any) -> None:

@@ -710,6 +710,18 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
         bad = int(np.count_nonzero(v != ref))
         # the spread mode's pairs here are far from its edge: nothing for the margin to decide
         tally.check(f"fused-at-ties:{mode}", "fused-at-ties", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
+    # The band is relative to |q| + c (docs/method.md#fc-dots-crosses): at a half-angle near
+    # 90 deg with chords 10 long, q = d . n is about 0.01 and c = |d x n| about 10, and the
+    # same ties must still go to the margin.
+    wide = 1.5697
+    aw = wide + d
+    Pw = np.vstack([np.zeros((m, 2)), np.column_stack([10.0 * np.ones(m), np.zeros(m)])])
+    Nw = np.vstack([np.column_stack([np.cos(aw), np.sin(aw)]), inside, -inside, -np.column_stack([np.cos(aw), np.sin(aw)])])  # fmt: skip
+    v, dg = np.empty(m, np.int8), np.empty(m, bool)
+    near = closure_verdicts(contact_columns(Pw, Nw), i, j, wide, 5.0, mode="squeeze", verdict=v, degenerate=dg)  # fmt: skip
+    ref = closed_form(Pw[i], Nw[i], Pw[j], Nw[j], wide, 0.5 * (Pw[i] + Pw[j]), 5.0, mode="squeeze", epsilon=False).verdict  # fmt: skip
+    bad = int(np.count_nonzero(v != ref))
+    tally.check("fused-at-ties:wide-cone", "fused-at-ties", bad == 0 and near > 0, f"{m} pairs within 1e-13 of the edge of a cone of {math.degrees(wide):.2f} deg, chords 10 long: {near} decided by the margin; {bad} verdicts differ from the closed form's")  # fmt: skip
     # Pairs clear of every cone edge are the dots' and crosses' to decide: the margin, the
     # slow path, decides none of them (a three-valued "and" that lost a "no" would send them).
     Q = rng.normal(size=(400, 2))
