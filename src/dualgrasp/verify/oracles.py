@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from dualgrasp import closure
 from dualgrasp.closure.clarabel_backend import clarabel_status_code
 from dualgrasp.closure.closed_form import closed_form
-from dualgrasp.closure.fused import closure_verdicts, contact_columns
+from dualgrasp.closure.fused import closes_xy, closure_verdicts, contact_columns
 from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
 from dualgrasp.compare.crosscheck import crosscheck
 from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BAND, DEFAULT_BASE_HEIGHT, GSI_SNAP
@@ -708,8 +708,11 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
         near = closure_verdicts(contact_columns(P, N), i, j, theta, 0.5, mode=mode, verdict=v, degenerate=dg)  # fmt: skip
         ref = closed_form(P[i], N[i], P[j], N[j], theta, 0.5 * (P[i] + P[j]), 0.5, mode=mode, epsilon=False).verdict  # fmt: skip
         bad = int(np.count_nonzero(v != ref))
+        # the robustness estimators' test (closes_xy) takes the same way at the same ties
+        xy = closes_xy(P[i, 0], P[i, 1], N[i, 0], N[i, 1], P[j, 0], P[j, 1], N[j, 0], N[j, 1], theta, mode)  # fmt: skip
+        bad += int(np.count_nonzero(xy != (ref == 1)))
         # the spread mode's pairs here are far from its edge: nothing for the margin to decide
-        tally.check(f"fused-at-ties:{mode}", "fused-at-ties", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
+        tally.check(f"fused-at-ties:{mode}", "fused-at-ties", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts (fused loop and closes_xy) differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
     # The band is relative to |q| + c (docs/method.md#fc-dots-crosses): at a half-angle near
     # 90 deg with chords 10 long, q = d . n is about 0.01 and c = |d x n| about 10, and the
     # same ties must still go to the margin.
