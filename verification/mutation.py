@@ -37,7 +37,9 @@ import sys
 import tempfile
 import time
 from collections import Counter, defaultdict
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "verification" / "mutation"
@@ -334,57 +336,59 @@ def _run_killer(work: Path, mutant: dict[str, object], command: str, timeout: fl
         module.write_bytes(backup)
 
 
-def recheck(out: Path, verify: str, timeout: float, suite: bool = True) -> int:
-    """The survivors of a run, against the checks as they are now (same mutants: the
-    core modules must not have changed, which the diff of each mutant shows)."""
+def _survivors(
+    out: Path, prefix: str, visit: Callable[[Path, dict[str, Any]], None], rechecked: bool = False
+) -> int:
+    """Call ``visit(work, m)`` on each mutant of ``out``'s results that survived verify (not
+    equivalent, not removed), in a fresh copy of the checkout; then rewrite results and table."""
     data = json.loads((out / "results.json").read_text())
-    work = Path(tempfile.mkdtemp(prefix="dualgrasp-recheck-"))
+    work = Path(tempfile.mkdtemp(prefix=prefix))
     try:
         _copy_tree(work)
         eq = _equivalents()
         for m in data["mutants"]:
-            if m["verify"] == "killed" or _is_equivalent(m, eq):
+            if m["verify"] in ("killed", "removed") or _is_equivalent(m, eq):
                 continue
-            m["verify_before_recheck"] = m["verify"]
-            if _removed(work / str(m["module"]), str(m.get("diff", ""))):
-                # The mutated code was deleted since the draw (dead code its survival
-                # showed): no mutant left to run, and cosmic-ray's occurrence would mutate
-                # another line.
-                m["verify"] = "removed"
-                print(f"  {m['module']}:{m['line']} {m['operator']}: removed since the draw", flush=True)  # fmt: skip
-                continue
-            m["verify"] = _run_killer(work, m, verify, timeout)
-            if m["verify"] != "killed" and suite:
-                m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
-            print(f"  {m['module']}:{m['line']} {m['operator']}: verify {m['verify']}, suite {m.get('suite', '-')}", flush=True)  # fmt: skip
-        data["meta"]["rechecked"] = True
+            visit(work, m)
+        if rechecked:
+            data["meta"]["rechecked"] = True
         (out / "results.json").write_text(json.dumps(data, indent=1))
         (out / "table.md").write_text(table(data["mutants"], data["meta"]))
         print((out / "table.md").read_text())
     finally:
         shutil.rmtree(work, ignore_errors=True)
     return 0
+
+
+def recheck(out: Path, verify: str, timeout: float, suite: bool = True) -> int:
+    """The survivors of a run, against the checks as they are now (same mutants: the
+    core modules must not have changed, which the diff of each mutant shows)."""
+
+    def visit(work: Path, m: dict[str, Any]) -> None:
+        m["verify_before_recheck"] = m["verify"]
+        if _removed(work / str(m["module"]), str(m.get("diff", ""))):
+            # The mutated code was deleted since the draw (dead code its survival showed):
+            # no mutant left to run, and cosmic-ray's occurrence would mutate another line.
+            m["verify"] = "removed"
+            print(f"  {m['module']}:{m['line']} {m['operator']}: removed since the draw", flush=True)  # fmt: skip
+            return
+        m["verify"] = _run_killer(work, m, verify, timeout)
+        if m["verify"] != "killed" and suite:
+            m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
+        print(f"  {m['module']}:{m['line']} {m['operator']}: verify {m['verify']}, suite {m.get('suite', '-')}", flush=True)  # fmt: skip
+
+    return _survivors(out, "dualgrasp-recheck-", visit, rechecked=True)
 
 
 def suite_only(out: Path, timeout: float) -> int:
     """Run the fast tier on the mutants results.json says survived verify (and are not
     equivalent), and record its outcome: the suite column of a run made with --no-suite."""
-    data = json.loads((out / "results.json").read_text())
-    work = Path(tempfile.mkdtemp(prefix="dualgrasp-suite-"))
-    try:
-        _copy_tree(work)
-        eq = _equivalents()
-        for m in data["mutants"]:
-            if m["verify"] == "killed" or _is_equivalent(m, eq):
-                continue
-            m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
-            print(f"  suite on {m['module']}:{m['line']} {m['operator']}: {m['suite']}", flush=True)  # fmt: skip
-        (out / "results.json").write_text(json.dumps(data, indent=1))
-        (out / "table.md").write_text(table(data["mutants"], data["meta"]))
-        print((out / "table.md").read_text())
-    finally:
-        shutil.rmtree(work, ignore_errors=True)
-    return 0
+
+    def visit(work: Path, m: dict[str, Any]) -> None:
+        m["suite"] = _run_killer(work, m, SUITE, timeout * 3)
+        print(f"  suite on {m['module']}:{m['line']} {m['operator']}: {m['suite']}", flush=True)  # fmt: skip
+
+    return _survivors(out, "dualgrasp-suite-", visit)
 
 
 def main(argv: list[str] | None = None) -> int:
