@@ -422,7 +422,12 @@ def test_a_signal_during_an_audit_is_one_line_and_no_worker_traceback(tmp_path, 
     """Sent to the whole process group, as a terminal's Ctrl-C is: the workers too."""
     pytest.importorskip("distributed")
     out = tmp_path / "res"
-    cmd = [sys.executable, "-m", "dualgrasp", "audit", "square", "L-shape", "comb", "--angle", "20", "--angle", "40", "--samples", "300", "--methods", "dual,closed_form", "--workers", "2", "--out", str(out)]  # fmt: skip
+    # 18 tasks of 1,200 samples: on 2 quiet cores the first lands at ~3 s and the last ~5 s
+    # later, so the signal sent on the first one arrives with most of the work still to do
+    # (with 6 tasks of 300 samples they all landed within 0.15 s, and the audit sometimes
+    # finished before the signal reached it).
+    angles = [a for deg in (10, 20, 30, 40, 50, 60) for a in ("--angle", str(deg))]
+    cmd = [sys.executable, "-m", "dualgrasp", "audit", "square", "L-shape", "comb", *angles, "--samples", "1200", "--methods", "dual,closed_form", "--workers", "2", "--out", str(out)]  # fmt: skip
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)  # fmt: skip
     try:
         deadline = time.monotonic() + 90
