@@ -12,6 +12,7 @@ import pytest
 
 from dualgrasp.errors import ShapeError
 from dualgrasp.verify import interface_checks as ic
+from dualgrasp.verify import refusal_probes
 from dualgrasp.verify.tally import _Tally
 
 
@@ -44,7 +45,7 @@ def test_a_refusal_of_the_wrong_class_or_words_fails(monkeypatch):
         ("refused where it should accept", wrong_words, None, ()),
         ("right", wrong_words, ShapeError, ("something",)),
     )
-    monkeypatch.setattr(ic, "_PROBES", probes)
+    monkeypatch.setattr(refusal_probes, "_PROBES", probes)
     t = _Tally()
     ic.check_refusals(t)
     assert [c.passed for c in t.checks] == [False, False, False, False, True]

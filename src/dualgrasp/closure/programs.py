@@ -193,6 +193,34 @@ def _mode_sign(mode: str) -> float:
     return {"squeeze": 1.0, "spread": -1.0}[mode]
 
 
+def _force_rows(B: _Builder, G: NDArray[np.float64], mu: float, mode_row: tuple[NDArray[np.float64], NDArray[np.float64]] | None, t_index: int) -> int:  # fmt: skip
+    """The rows the SOCP and the LP share, in the order of docs/method.md#oracles; returns
+    the next free row.
+
+    ``G f = 0`` (3 rows); the mode's row ``sign * (f1n n1·d + f1t t1·d) >= 0`` when
+    ``mode_row`` gives its two coefficients; then ``|f_it| <= μ f_in - t``, the cone Q2 of
+    ``(μ f_in - t, f_it)``, which in the plane is exactly its two half-planes
+    ``μ f_in ∓ f_it - t >= 0``. Given to Clarabel as such: one non-negative block instead
+    of two 2-D second-order cones per pair, about a fifth faster (issue 19), the same
+    feasible set.
+    """
+    for r in range(3):
+        for c in range(4):
+            B.put(r, c, G[:, r, c])
+    row = 3
+    if mode_row is not None:
+        B.put(row, 0, mode_row[0])
+        B.put(row, 1, mode_row[1])
+        row += 1
+    for i in range(2):
+        for pm in (1.0, -1.0):
+            B.put(row, 2 * i, -mu)
+            B.put(row, 2 * i + 1, -pm)
+            B.put(row, t_index, 1.0)
+            row += 1
+    return row
+
+
 # Long on purpose: the rows of one program written in the order of its equations
 # (docs/method.md#oracles), so it can be read against them; split, the formula scatters.
 def build_program(
@@ -241,24 +269,7 @@ def build_program(
     if kind == "socp":
         m = 3 + int(has_mode) + 4 + 5
         B = _Builder(num, m, n_var)
-        for r in range(3):  # G f = 0
-            for c in range(4):
-                B.put(r, c, G[:, r, c])
-        row = 3
-        if has_mode:  # sign * (f1n n1·d + f1t t1·d) >= 0
-            B.put(row, 0, -sign * d_n1)
-            B.put(row, 1, -sign * d_t1)
-            row += 1
-        # |f_it| <= μ f_in - t: the cone Q2 of (μ f_in - t, f_it), which in the plane is
-        # exactly its two half-planes μ f_in ∓ f_it - t >= 0. Given to Clarabel as such: one
-        # non-negative block instead of two 2-D second-order cones per pair, about a fifth
-        # faster (issue 19), the same feasible set.
-        for i in range(2):
-            for pm in (1.0, -1.0):
-                B.put(row, 2 * i, -mu)
-                B.put(row, 2 * i + 1, -pm)
-                B.put(row, t_index, 1.0)
-                row += 1
+        row = _force_rows(B, G, mu, (-sign * d_n1, -sign * d_t1) if has_mode else None, t_index)
         B.b[row] = 1.0  # (1, f) ∈ Q5: ||f||_2 <= 1
         for c in range(4):
             B.put(row + 1 + c, c, -1.0)
@@ -266,20 +277,7 @@ def build_program(
     elif kind == "lp":
         m = 3 + int(has_mode) + 4 + 8
         B = _Builder(num, m, n_var)
-        for r in range(3):  # G f = 0
-            for c in range(4):
-                B.put(r, c, G[:, r, c])
-        row = 3
-        if has_mode:
-            B.put(row, 0, -sign * d_n1)
-            B.put(row, 1, -sign * d_t1)
-            row += 1
-        for i in range(2):  # μ f_in ± f_it - t >= 0
-            for pm in (1.0, -1.0):
-                B.put(row, 2 * i, -mu)
-                B.put(row, 2 * i + 1, -pm)
-                B.put(row, t_index, 1.0)
-                row += 1
+        row = _force_rows(B, G, mu, (-sign * d_n1, -sign * d_t1) if has_mode else None, t_index)
         for c in range(4):  # -1 <= f_c <= 1: ||f||_inf <= 1
             B.put(row, c, 1.0)
             B.b[row] = 1.0

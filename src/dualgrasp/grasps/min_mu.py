@@ -310,8 +310,68 @@ def _check_settings(rtol: float, mu_max: float, floor: float, max_rounds: int) -
         raise InputError(f"max_rounds must be an integer >= 1, got {max_rounds!r}")
 
 
-# Long on purpose: the closed forms, then the rounds of the bisection, in the order of the
-# module docstring.
+@dataclass(eq=False)
+class _Search:
+    """The working state of one `min_mu` call: every grasp's bracket, how and how far.
+
+    Mutable on purpose (the phases narrow it in turn); `result` freezes it into a `MinMu`.
+    """
+
+    batch: GraspBatch
+    band: float
+    backend: str
+    solver_options: Mapping[str, Any] | None
+    start: float
+
+    def __post_init__(self) -> None:
+        B = self.batch.count
+        self.mu_star = np.full(B, np.nan)
+        self.lower = np.zeros(B)
+        self.upper = np.full(B, np.inf)
+        self.attained = np.zeros(B, dtype=bool)
+        self.method = np.full(B, _BISECT, dtype=np.int8)
+        self.status = np.full(B, _INCONCLUSIVE, dtype=np.int8)
+        self.probes = np.zeros(B, dtype=np.intp)
+        self.solver_status = np.full(B, -1, dtype=np.int16)
+        self.todo = np.ones(B, dtype=bool)
+        # the smallest and largest band steps inside (lower, upper)
+        self.blo = np.full(B, np.nan)
+        self.bhi = np.full(B, np.nan)
+        self.rounds = 0
+
+    def decide(self, idx: NDArray[np.intp], value: FloatArray | float, how: int, at_zero: bool = False) -> None:  # fmt: skip
+        """Grasps ``idx`` closed: mu* = ``value`` exactly, found by ``how``."""
+        self.mu_star[idx] = value
+        self.lower[idx] = value
+        self.upper[idx] = value
+        self.attained[idx] = at_zero
+        self.method[idx] = how
+        self.status[idx] = _EXACT
+        self.todo[idx] = False
+
+    def probe(self, idx: NDArray[np.intp], mu: FloatArray) -> tuple[NDArray[np.int8], NDArray[np.int16]]:  # fmt: skip
+        """One round: the SOCP of grasps ``idx`` at ``mu``, batched."""
+        self.rounds += 1
+        np.add.at(self.probes, idx, 1)
+        return _probe(self.batch, idx, mu, self.band, self.backend, self.solver_options)
+
+    def stop_undecided(self, idx: NDArray[np.intp], code: NDArray[np.int16]) -> None:
+        self.status[idx] = _INCONCLUSIVE
+        self.solver_status[idx] = code
+        self.todo[idx] = False
+
+    def result(self, rtol: float, mu_max: float, floor: float) -> MinMu:
+        b = self.batch
+        return MinMu(
+            mu_star=self.mu_star, lower=self.lower, upper=self.upper, attained=self.attained,
+            method_code=self.method, status_code=self.status, probes=self.probes,
+            solver_status=self.solver_status, contact=b.contact, torsion=TORSION[b.contact],
+            gamma=b.gamma.copy(), names=b.names, rtol=float(rtol), mu_max=float(mu_max),
+            floor=float(floor), band=self.band, rounds=self.rounds,
+            seconds=time.perf_counter() - self.start,
+        )  # fmt: skip
+
+
 def min_mu(
     batch: GraspBatch,
     *,
@@ -371,107 +431,82 @@ def min_mu(
         batch = batch.with_contact(contact, gamma)
     elif gamma is not None:
         batch = batch.with_contact(batch.contact, gamma)
-    B, D = batch.count, batch.wrench_dim
-    sizes = batch.sizes
-    mu_star = np.full(B, np.nan)
-    lower = np.zeros(B)
-    upper = np.full(B, np.inf)
-    attained = np.zeros(B, dtype=bool)
-    method = np.full(B, _BISECT, dtype=np.int8)
-    status = np.full(B, _INCONCLUSIVE, dtype=np.int8)
-    probes = np.zeros(B, dtype=np.intp)
-    solver_status = np.full(B, -1, dtype=np.int16)
-    rounds = 0
-    todo = np.ones(B, dtype=bool)
-
-    def decide(idx: NDArray[np.intp], value: FloatArray | float, how: int, at_zero: bool = False) -> None:  # fmt: skip
-        mu_star[idx] = value
-        lower[idx] = value
-        upper[idx] = value
-        attained[idx] = at_zero
-        method[idx] = how
-        status[idx] = _EXACT
-        todo[idx] = False
-
-    def probe(idx: NDArray[np.intp], mu: FloatArray) -> tuple[NDArray[np.int8], NDArray[np.int16]]:
-        nonlocal rounds
-        rounds += 1
-        np.add.at(probes, idx, 1)
-        return _probe(batch, idx, mu, float(band), backend, solver_options)
-
-    def finish() -> MinMu:
-        return MinMu(
-            mu_star=mu_star, lower=lower, upper=upper, attained=attained, method_code=method,
-            status_code=status, probes=probes, solver_status=solver_status,
-            contact=batch.contact, torsion=TORSION[batch.contact], gamma=batch.gamma.copy(),
-            names=batch.names, rtol=float(rtol), mu_max=float(mu_max), floor=float(floor),
-            band=float(band), rounds=rounds, seconds=time.perf_counter() - start,
-        )  # fmt: skip
-
-    def stop_undecided(idx: NDArray[np.intp], code: NDArray[np.int16]) -> None:
-        status[idx] = _INCONCLUSIVE
-        solver_status[idx] = code
-        todo[idx] = False
-
-    # ---- frictionless contacts: mu does not enter ----------------------------------------
+    s = _Search(batch, float(band), backend, solver_options, start)
+    # The phases in the order of the module docstring.
     if batch.contact == "frictionless":
-        method[:] = _FRICTIONLESS
-        few = np.flatnonzero(sizes <= D)  # D x n with n <= D: no positive basis of R^D
-        decide(few, np.inf, _FRICTIONLESS)
-        rest = np.flatnonzero(todo)
-        out, code = probe(rest, np.zeros(rest.size))
-        decide(rest[out == _YES], 0.0, _FRICTIONLESS, at_zero=True)
-        decide(rest[out == _NO], np.inf, _FRICTIONLESS)
-        bad = (out == _INBAND) | (out == _UNDECIDED)
-        stop_undecided(rest[bad], code[bad])
-        return finish()
+        _frictionless(s)
+        return s.result(rtol, mu_max, floor)
+    _closed_forms(s, closed_forms)
+    _at_zero_and_cap(s, float(mu_max))
+    _bisect(s, rtol, floor, max_rounds)
+    _confirm(s, rtol, float(mu_max), solver_options)
+    est = np.isin(s.status, (_CONVERGED, _RESOLUTION, _BELOW, _MAXROUNDS, _INCONCLUSIVE)) & (s.method == _BISECT) & np.isfinite(s.upper)  # fmt: skip
+    s.mu_star[est] = np.where(np.isfinite(s.blo[est]), 0.5 * (s.blo[est] + s.bhi[est]), 0.5 * (s.lower[est] + s.upper[est]))  # fmt: skip
+    return s.result(rtol, mu_max, floor)
 
-    # ---- mu-free rank: G does not depend on mu > 0 ----------------------------------------
+
+def _frictionless(s: _Search) -> None:
+    """Frictionless contacts: mu does not enter; closure at mu = 0 or never."""
+    D, sizes = s.batch.wrench_dim, s.batch.sizes
+    s.method[:] = _FRICTIONLESS
+    few = np.flatnonzero(sizes <= D)  # D x n with n <= D: no positive basis of R^D
+    s.decide(few, np.inf, _FRICTIONLESS)
+    rest = np.flatnonzero(s.todo)
+    out, code = s.probe(rest, np.zeros(rest.size))
+    s.decide(rest[out == _YES], 0.0, _FRICTIONLESS, at_zero=True)
+    s.decide(rest[out == _NO], np.inf, _FRICTIONLESS)
+    bad = (out == _INBAND) | (out == _UNDECIDED)
+    s.stop_undecided(rest[bad], code[bad])
+
+
+def _closed_forms(s: _Search, closed_forms: bool) -> None:
+    """The mu-free rank (G does not depend on mu > 0), then two contacts' line test."""
+    batch, sizes = s.batch, s.batch.sizes
     models = _effective(batch)
     for model in ("hard", "soft"):
         for n in np.unique(sizes):
             idx = np.flatnonzero((sizes == n) & (models == model))
             if idx.size:
                 ok = full_rank(grasp_matrix(batch, idx, model))
-                decide(idx[~ok], np.inf, _RANK)
+                s.decide(idx[~ok], np.inf, _RANK)
+    if not closed_forms:
+        return
+    two = np.flatnonzero(s.todo & (sizes == 2))
+    if two.size:
+        P, N = batch.stacked(two)
+        line = line_test_mu(P, N)
+        if batch.dim == 2:
+            s.decide(two, line, _PLANAR)
+        else:
+            soft = models[two] == "soft"
+            d = P[:, 1] - P[:, 0]
+            d /= np.linalg.norm(d, axis=1, keepdims=True)
+            sel = soft & coplanar(d, N[:, 0], N[:, 1])
+            s.decide(two[sel], line[sel], _SOFT_LINE)
 
-    # ---- closed forms of two contacts -------------------------------------------------------
-    if closed_forms:
-        two = np.flatnonzero(todo & (sizes == 2))
-        if two.size:
-            P, N = batch.stacked(two)
-            line = line_test_mu(P, N)
-            if batch.dim == 2:
-                decide(two, line, _PLANAR)
-            else:
-                soft = models[two] == "soft"
-                d = P[:, 1] - P[:, 0]
-                d /= np.linalg.norm(d, axis=1, keepdims=True)
-                sel = soft & coplanar(d, N[:, 0], N[:, 1])
-                decide(two[sel], line[sel], _SOFT_LINE)
 
-    # ---- frictionless closure at mu = 0 (needs n >= D + 1) ----------------------------------
-    many = np.flatnonzero(todo & (sizes > D))
+def _at_zero_and_cap(s: _Search, mu_max: float) -> None:
+    """Frictionless closure at mu = 0 (needs n >= D + 1), then the program at the cap."""
+    many = np.flatnonzero(s.todo & (s.batch.sizes > s.batch.wrench_dim))
     if many.size:
-        out, _ = probe(many, np.zeros(many.size))
-        decide(many[out == _YES], 0.0, _AT_ZERO, at_zero=True)
+        out, _ = s.probe(many, np.zeros(many.size))
+        s.decide(many[out == _YES], 0.0, _AT_ZERO, at_zero=True)
         # a "no", band or undecided at 0 leaves lower = 0, which mu* >= 0 makes true anyway
-
-    # ---- the cap ---------------------------------------------------------------------------
-    rest = np.flatnonzero(todo)
+    rest = np.flatnonzero(s.todo)
     if rest.size:
-        out, code = probe(rest, np.full(rest.size, float(mu_max)))
-        upper[rest[out == _YES]] = mu_max
+        out, code = s.probe(rest, np.full(rest.size, mu_max))
+        s.upper[rest[out == _YES]] = mu_max
         no = rest[(out == _NO) | (out == _INBAND)]
-        mu_star[no], upper[no], status[no] = np.inf, np.inf, _CAP
-        lower[rest[out == _NO]] = mu_max
-        todo[no] = False
+        s.mu_star[no], s.upper[no], s.status[no] = np.inf, np.inf, _CAP
+        s.lower[rest[out == _NO]] = mu_max
+        s.todo[no] = False
         bad = out == _UNDECIDED
-        stop_undecided(rest[bad], code[bad])
+        s.stop_undecided(rest[bad], code[bad])
 
-    # ---- bisection on log mu, every open grasp in one program per round ---------------------
-    blo = np.full(B, np.nan)  # the smallest and largest band steps inside (lower, upper)
-    bhi = np.full(B, np.nan)
+
+def _bisect(s: _Search, rtol: float, floor: float, max_rounds: int) -> None:
+    """Bisection on log mu, every open grasp in one program per round."""
+    lower, upper, blo, bhi, status, todo = s.lower, s.upper, s.blo, s.bhi, s.status, s.todo
     open_ = np.flatnonzero(todo)
     steps = 0
     while open_.size:
@@ -491,7 +526,7 @@ def min_mu(
         low_open &= ~done
         high_open &= ~done
         g = open_[done]
-        wide = np.where(solver_status[g] >= 0, _INCONCLUSIVE, _RESOLUTION)
+        wide = np.where(s.solver_status[g] >= 0, _INCONCLUSIVE, _RESOLUTION)
         status[g] = np.where(narrow[done], np.where(lower[g] < floor, _BELOW, _CONVERGED), wide)
         todo[g] = False
         if steps >= max_rounds:
@@ -504,11 +539,11 @@ def min_mu(
                              np.sqrt(bhi[open_][high_open] * upper[open_][high_open])])  # fmt: skip
         if gi.size == 0:
             break
-        out, code = probe(gi, mi)
+        out, code = s.probe(gi, mi)
         # a status that is neither yes nor no is no verdict, like a band step: kept, named,
         # and the bracket narrowed around it
         yes, no, inband = out == _YES, out == _NO, (out == _INBAND) | (out == _UNDECIDED)
-        solver_status[gi[out == _UNDECIDED]] = code[out == _UNDECIDED]
+        s.solver_status[gi[out == _UNDECIDED]] = code[out == _UNDECIDED]
         np.minimum.at(upper, gi[yes], mi[yes])
         np.maximum.at(lower, gi[no], mi[no])
         np.fmin.at(blo, gi[inband], mi[inband])
@@ -523,28 +558,31 @@ def min_mu(
         status[contra] = _NONMONO
         todo[contra] = False
         open_ = np.flatnonzero(todo)
-    # ---- confirm each bisected upper with a fresh solver and tight tolerances --------------
-    # (a plateau t*(mu) = 0, a contact at its cone's apex, gave t* = 1.1e-7 with the defaults)
+
+
+def _confirm(s: _Search, rtol: float, mu_max: float, solver_options: Mapping[str, Any] | None) -> None:  # fmt: skip
+    """Each bisected upper confirmed by a fresh solver with tight tolerances.
+
+    (A plateau t*(mu) = 0, a contact at its cone's apex, gave t* = 1.1e-7 with the defaults.)
+    """
+    upper = s.upper
     tight = {**dict(solver_options or {}), "batch_size": 1, "workers": 1, "settings": dict(MIN_MU_SOLVER_SETTINGS)}  # fmt: skip
-    for g in np.flatnonzero((method == _BISECT) & np.isfinite(upper) & (upper < mu_max) & (status != _NONMONO)):  # fmt: skip
+    for g in np.flatnonzero((s.method == _BISECT) & np.isfinite(upper) & (upper < mu_max) & (s.status != _NONMONO)):  # fmt: skip
         mu, step = float(upper[g]), 4 * rtol
         while mu <= mu_max:  # upper, then upper (1 + 4 rtol 2^k) up to the cap
-            probes[g] += 1
-            out, code = _probe(batch, np.array([g]), np.array([mu]), float(band), backend, tight)
+            s.probes[g] += 1
+            out, code = _probe(s.batch, np.array([g]), np.array([mu]), s.band, s.backend, tight)
             if out[0] == _YES:
                 break
             if out[0] == _UNDECIDED:
-                solver_status[g] = code[0]
-            mu = float(mu_max) if mu < mu_max and upper[g] * (1 + step) > mu_max else (upper[g] * (1 + step) if mu < mu_max else 2 * mu_max)  # fmt: skip
+                s.solver_status[g] = code[0]
+            mu = mu_max if mu < mu_max and upper[g] * (1 + step) > mu_max else (upper[g] * (1 + step) if mu < mu_max else 2 * mu_max)  # fmt: skip
             step *= 2
         if mu != upper[g]:
             # the steps from the old upper to mu are no verdict: the bracket widens to them
-            blo[g] = float(upper[g]) if not np.isfinite(blo[g]) else blo[g]
-            bhi[g] = min(mu, float(mu_max))
+            s.blo[g] = float(upper[g]) if not np.isfinite(s.blo[g]) else s.blo[g]
+            s.bhi[g] = min(mu, mu_max)
             upper[g] = mu if mu <= mu_max else np.inf
-            status[g] = _RESOLUTION if mu <= mu_max else _CAP
+            s.status[g] = _RESOLUTION if mu <= mu_max else _CAP
             if mu > mu_max:
-                mu_star[g] = np.inf
-    est = np.isin(status, (_CONVERGED, _RESOLUTION, _BELOW, _MAXROUNDS, _INCONCLUSIVE)) & (method == _BISECT) & np.isfinite(upper)  # fmt: skip
-    mu_star[est] = np.where(np.isfinite(blo[est]), 0.5 * (blo[est] + bhi[est]), 0.5 * (lower[est] + upper[est]))  # fmt: skip
-    return finish()
+                s.mu_star[g] = np.inf
