@@ -95,6 +95,7 @@ def gsi_without_partner(tally: Any) -> None:
     )
     tally.check("gsi:map-best-pair", "gsi-invariants", ok, f"square at 30 deg: {bp}, largest GSI {top:.6g}; no partner: {none}")  # fmt: skip
     _coarse_sections(tally)
+    _sections_at_corners(tally)
     # the default base moves off a corner at s = 0 to the middle of the first edge
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
@@ -120,6 +121,29 @@ def _coarse_sections(tally: Any) -> None:
                 worst = max(worst, max(abs(x - y) / per for g, h in zip(got, hand, strict=True) for x, y in zip(g, h, strict=True)))  # fmt: skip
     ok = not wrong and worst <= 1e-7
     tally.check("gsi:sections-coarse", "gsi-invariants", ok, f"disks of radius 1 and 3 at 60, 80, 85 deg, 8 and 12 samples: ends within {worst:.1e} of the perimeter of the hand's" + (f"; {len(wrong)} wrong, first {wrong[0]}" if wrong else ""))  # fmt: skip
+
+
+def _sections_at_corners(tally: Any) -> None:
+    """Section ends within ``GSI_SNAP`` times the perimeter of a corner are that corner,
+    exactly (docs/method.md#gsi-numerics): the quadrangle of the paper at 20 and 45 degrees
+    from seven base points, where the graspable and positive-GSI sections end at corners
+    both from below and from above (the bisection lands within its tolerance of a corner,
+    on either side)."""
+    quad = shapes.builtin("paper-quadrangle")
+    per = quad.perimeter
+    ends = off = 0
+    first = ""
+    for deg in (20.0, 45.0):
+        for base in np.linspace(0.1, per - 0.1, 7) + 0.0123:
+            c = gsi.gsi_curve(quad, deg, base=float(base), samples=200)
+            for e in (x for sec in (*c.graspable_sections, *c.gsi_sections) for x in sec):
+                near = c.corners[np.abs(c.corners - e) <= GSI_SNAP * per]
+                if near.size:
+                    ends += 1
+                    if e != float(near[0]):
+                        off += 1
+                        first = first or f"{deg:g} deg, base {base:.4g}: end {e!r}, corner {float(near[0])!r}"  # fmt: skip
+    tally.check("gsi:sections-snap-to-corners", "gsi-invariants", ends >= 20 and not off, f"{ends} section ends within GSI_SNAP of a corner" + (f"; {off} not on it, first {first}" if off else ", each exactly the corner"))  # fmt: skip
 
 
 def gsi_optimum_dense(tally: Any, rng: np.random.Generator) -> None:

@@ -233,6 +233,14 @@ def check_figures(tally: Any) -> None:
     ext = [float(x) for x in ax.images[0].get_extent()]
     P = shapes.builtin("square").perimeter
     tally.check("interface:figures:gsi-map-extent", GROUP, np.allclose(ext, [0, P, 0, P]), f"extent {ext}, perimeter {P}")  # fmt: skip
+    # Four samples on the square are its face centres s = 1, 3, 5, 7; the best pair is a
+    # pair of opposite centres, the first found (1, 5): the base point is sample 0, and the
+    # marker must be drawn there too.
+    m4 = gsi_map(shapes.builtin("square"), 30.0, samples=4)
+    ax4 = Figure().subplots()
+    m4.plot(ax4)
+    marks = [tuple(float(v) for v in np.concatenate(ln.get_data())) for ln in ax4.lines]
+    tally.check("interface:figures:gsi-map-best-marker", GROUP, len(marks) == 1 and np.allclose(marks[0], (1.0, 5.0)), f"markers at {marks}, the best pair of opposite face centres (1, 5)")  # fmt: skip
 
 
 def check_helpers(tally: Any) -> None:

@@ -32,6 +32,7 @@ from dualgrasp import closure
 from dualgrasp.closure.clarabel_backend import clarabel_status_code
 from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
 from dualgrasp.compare.crosscheck import crosscheck
+from dualgrasp.config import SEGMENT_RTOL
 from dualgrasp.errors import ShapeError
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.segments import segments_intersect
@@ -305,6 +306,27 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
         h, pt = segments_intersect(*args)
         worst = max(worst, float(np.max(np.abs(pt - middle))) if bool(np.all(h)) else math.inf)
     tally.check("predicates:collinear-point", "predicates", worst < 1e-12, f"largest distance from the overlap's middle {worst:.1e}")  # fmt: skip
+    _segments_at_tolerance(tally)
+
+
+def _segments_at_tolerance(tally: Any) -> None:
+    """The predicate's tolerance is closed (docs/method.md#fact-1-tolerances): segments
+    apart by exactly ``SEGMENT_RTOL * scale`` touch, one ulp further they do not. Two
+    configurations with the scale 1 (so the tolerance is the constant itself and every sum
+    below is exact): a slanted segment whose line passes through the other's end (the
+    bounding boxes decide) and a collinear one (the projections on the common line decide);
+    each mirrored, turned a quarter, with the segments and their ends swapped."""
+    wrong = []
+    for gap, want in ((SEGMENT_RTOL, True), (float(np.nextafter(SEGMENT_RTOL, 1.0)), False)):
+        for name, b1 in (("slanted", (gap, 0.5 * SEGMENT_RTOL)), ("collinear", (gap, 0.0))):
+            b2 = (1.0, 0.5) if name == "slanted" else (1.0, 0.0)
+            ends = ((-1.0, 0.0), (0.0, 0.0), b1, b2)
+            for turn, f in enumerate((lambda x, y: (x, y), lambda x, y: (-x, y), lambda x, y: (y, x), lambda x, y: (-y, x))):  # fmt: skip
+                a1, a2, c1, c2 = (np.array([f(*q)]) for q in ends)
+                for order, args in enumerate(((a1, a2, c1, c2), (c1, c2, a1, a2), (a2, a1, c2, c1))):  # fmt: skip
+                    if bool(segments_intersect(*args)[0][0]) != want:
+                        wrong.append(f"{name}, gap {gap!r}, turn {turn}, order {order}")
+    tally.check("predicates:closed-at-tolerance", "predicates", not wrong, "48 pairs apart by exactly the tolerance (touch) and one ulp more (miss)" + (f"; wrong: {len(wrong)}, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
 def _polygon_accepted(vertices: Any) -> str:
