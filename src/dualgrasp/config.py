@@ -801,6 +801,25 @@ GSI_SNAP = 1e-9
 #: The optimum's bracket is narrowed to this fraction of the perimeter.
 GSI_ZOOM_XATOL = 1e-12
 
+#: Points per round of the optimum's bracket search (dual.gsi.curve._zoom_maximum): the
+#: bracket shrinks (17 - 1) / 2 = 8 times a round.
+GSI_ZOOM_POINTS = 17
+
+#: Samples of a GSI curve by default. The sections and the OGP are refined on the
+#: continuous contour, so this only has to resolve features (a section narrower than a step
+#: can hide).
+GSI_CURVE_SAMPLES = 2000
+
+#: Contacts of an all-pairs GSI map by default (N (N - 1) ordered pairs).
+GSI_MAP_SAMPLES = 400
+
+#: Halvings of a sample step that refine a section's end: 2^-48 of a step is below the
+#: snap tolerance GSI_SNAP for any curve of fewer than 10^5 samples.
+GSI_BISECTIONS = 48
+
+#: The best local maxima of the samples (at most this many) from which the OGP is refined.
+GSI_OPTIMUM_CANDIDATES = 8
+
 #: Default flattening tolerance, as a fraction of the chosen outline's bounding-box diagonal.
 SVG_RELATIVE_TOLERANCE = 1e-4
 

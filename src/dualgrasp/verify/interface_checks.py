@@ -269,7 +269,7 @@ def check_helpers(tally: Any) -> None:
 #: The tolerances, defaults and bounds the documents state, as they state them (the
 #: section that does in the comment). A constant moved in config without its document
 #: fails here; a constant the documents do not give a value for is not listed.
-DOCUMENTED: dict[str, float] = {
+DOCUMENTED: dict[str, float | tuple[str, ...]] = {
     # docs/method.md
     "DEFAULT_BAND": 1e-7,  # 9.4 the boundary band
     "TAU": 1e-8,  # 9.5 the threshold on t*
@@ -287,6 +287,38 @@ DOCUMENTED: dict[str, float] = {
     "MIN_MU_RTOL": 1e-5,  # mu*: the bisection's rtol
     "MIN_MU_SOLVER_BATCH": 1,  # mu*: each grasp alone
     "COMPARE_EXACT_MAX_VERTICES": 32,  # the comparison's exact polygons
+    # 9.14 the other numbers of the planar core (and 9.1, 9.9, 9.12 where they state them)
+    "MODES": ("any", "squeeze", "spread"),
+    "SOLVER_CHOICES": ("direct", "cvxpy", "both"),
+    "DEFAULT_METHODS": ("dual", "dual_projective", "closed_form", "lp", "socp"),
+    "DEFAULT_SAMPLES": 200,
+    "DEFAULT_SLICE": 2**15,
+    "MAX_PAIRS": 150_000_000,
+    "PAIR_BYTES_BASE": 3,
+    "PAIR_BYTES_FAST": 3,
+    "PAIR_BYTES_SOLVER": 11,
+    "PAIR_BYTES_EPSILON": 8,
+    "CONTACT_BYTES": 400.0,
+    "MAX_WORKERS": 2,
+    "MAX_SOLVER_WORKERS": 4,
+    "SOLVER_LANES": 4,
+    "PAIR_SOLVER_BATCH": 16,
+    "SEGMENT_RTOL": 1e-12,
+    "HYPOT_FILTER_BAND": 16 * 2.0**-53,
+    "CORNER_WRAP_RTOL": 1e-12,
+    "SHAPE_RESOLVABLE": 1e-6,
+    "GSI_ANGLE_TOL": 1e-12,
+    "GSI_CORNER_SIDE": 1e-10,
+    "GSI_JUMP_TOL": 1e-7,
+    "GSI_SNAP": 1e-9,
+    "GSI_ZOOM_XATOL": 1e-12,
+    "GSI_ZOOM_POINTS": 17,
+    "GSI_CURVE_SAMPLES": 2000,
+    "GSI_MAP_SAMPLES": 400,
+    "GSI_BISECTIONS": 48,
+    "GSI_OPTIMUM_CANDIDATES": 8,
+    "DUAL_ORIGIN_TRIGGER": 1e-3,
+    "DUAL_ORIGIN_TARGET": 0.05,
     # docs/guide/safety.md, "Input bounds"
     "MAX_COORDINATE": 1e50,
     "MIN_EXTENT": 1e-6,

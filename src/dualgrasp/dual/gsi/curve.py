@@ -16,6 +16,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp.config import (
     DEFAULT_BASE_HEIGHT,
+    GSI_BISECTIONS,
+    GSI_CURVE_SAMPLES,
+    GSI_OPTIMUM_CANDIDATES,
+    GSI_ZOOM_POINTS,
     check_work,
 )
 from dualgrasp.config import GSI_CORNER_SIDE as CORNER_SIDE
@@ -32,16 +36,14 @@ log = logging.getLogger("dualgrasp.dual.gsi")
 
 Array = NDArray[np.float64]
 
-#: Samples of a curve by default. The sections and the OGP are refined on the continuous
-#: contour, so this only has to resolve features (a section narrower than a step can hide).
-DEFAULT_CURVE_SAMPLES = 2000
+#: Samples of a curve by default (:data:`dualgrasp.config.GSI_CURVE_SAMPLES`).
+DEFAULT_CURVE_SAMPLES = GSI_CURVE_SAMPLES
 #: Bytes per sample of a GSI curve, measured peak (~470 B: the samples' contacts and the
 #: ~40 temporaries of gsi_pairs), with a margin: bounds ``samples`` before allocating.
 CURVE_BYTES_PER_SAMPLE = 600.0
-_BISECTIONS = 48  # halvings of a sample step: 2^-48 of it is below the snap tolerance
-#: Points per round of the optimum's bracket search (:func:`_zoom_maximum`): the bracket
-#: shrinks 8 times a round.
-ZOOM_POINTS = 17
+#: Points per round of the optimum's bracket search (:func:`_zoom_maximum`;
+#: :data:`dualgrasp.config.GSI_ZOOM_POINTS`).
+ZOOM_POINTS = GSI_ZOOM_POINTS
 
 
 # --------------------------------------------------------------------------------------
@@ -232,7 +234,7 @@ def _bisect_transitions(
 ) -> Array:
     """Boolean bisection, vectorised: where ``state`` changes from ``left`` in [lo, hi]."""
     lo, hi = lo.astype(float).copy(), hi.astype(float).copy()
-    for _ in range(_BISECTIONS):
+    for _ in range(GSI_BISECTIONS):
         if lo.size == 0:
             break
         mid = 0.5 * (lo + hi)
@@ -321,7 +323,7 @@ def _refine_optimum(
         np.where(same_prev, np.abs(g - prev), 0), np.where(same_next, np.abs(g - nxt), 0)
     )
     cand = np.flatnonzero(local & (g + slack >= best_g))
-    cand = cand[np.argsort(-g[cand])][:8]
+    cand = cand[np.argsort(-g[cand])][:GSI_OPTIMUM_CANDIDATES]
     for k in cand:
         a_piece, b_piece = pieces[piece[k]]
         lo = s[k - 1] if k > 0 and same_prev[k] else a_piece + edge

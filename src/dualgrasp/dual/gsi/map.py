@@ -17,6 +17,7 @@ from dualgrasp._slices import run_sliced
 from dualgrasp.config import (
     DEFAULT_BASE_HEIGHT,
     DEFAULT_SLICE,
+    GSI_MAP_SAMPLES,
     MAX_WORK_BYTES,
     format_bytes,
 )
@@ -30,8 +31,8 @@ log = logging.getLogger("dualgrasp.dual.gsi")
 
 Array = NDArray[np.float64]
 
-#: Contacts of an all-pairs map by default (N (N - 1) ordered pairs).
-DEFAULT_MAP_SAMPLES = 400
+#: Contacts of an all-pairs map by default (:data:`dualgrasp.config.GSI_MAP_SAMPLES`).
+DEFAULT_MAP_SAMPLES = GSI_MAP_SAMPLES
 #: Pairs scored at once by :func:`gsi_map` (one slice per thread): bounds the temporaries
 #: (~40 arrays of this many float64) whatever N is, and keeps them in cache.
 MAP_CHUNK = DEFAULT_SLICE
