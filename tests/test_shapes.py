@@ -154,3 +154,19 @@ def test_self_intersection_sweep_equals_brute_force():
         assert ok == _brute_force_simple(v)
         verdicts.append(ok)
     assert 50 < sum(verdicts) < len(verdicts) - 50
+
+
+def test_two_distinct_points_do_not_meet_and_two_equal_ones_do():
+    # Both segments of zero length: no common line to project on. The predicate projected
+    # on a zero direction and said every two points meet (found by verify's exact grid).
+    from dualgrasp.geometry.segments import segments_intersect
+
+    a = np.array([[1.0, -2.0], [0.0, 3.0], [2.0, 2.0], [5.0, 5.0]])
+    b = np.array([[-1.0, 0.0], [0.0, 2.0], [2.0, 2.0], [5.0, 5.0 + 2e-12]])
+    hit, point = segments_intersect(a, a, b, b)
+    # the last two: the same point, and points 2e-12 apart at scale 5 (tolerance 5e-12)
+    assert hit.tolist() == [False, False, True, True]
+    assert np.isnan(point[:2]).all() and point[2].tolist() == [2.0, 2.0]
+    # a point on a segment still meets it, a point on its line beyond the end does not
+    hit, _ = segments_intersect([[1.0, 1.0], [3.0, 3.0]], [[1.0, 1.0], [3.0, 3.0]], [[0.0, 0.0], [0.0, 0.0]], [[2.0, 2.0], [2.0, 2.0]])  # fmt: skip
+    assert hit.tolist() == [True, False]

@@ -131,16 +131,22 @@ def intersect1(x1, y1, x2, y2, u1, v1, u2, v2, rtol, with_point):
             dx, dy = eax, eay
         else:
             dx, dy = ebx, eby
-        norm = nan_max(np.hypot(dx, dy), 1e-300)
-        dx, dy = dx / norm, dy / norm
-        pa1, pa2 = x1 * dx + y1 * dy, x2 * dx + y2 * dy
-        pb1, pb2 = u1 * dx + v1 * dy, u2 * dx + v2 * dy
-        lo_a, hi_a = min(pa1, pa2), max(pa1, pa2)
-        lo_b, hi_b = min(pb1, pb2), max(pb1, pb2)
-        ok = (lo_a <= hi_b + tol) and (lo_b <= hi_a + tol)
-        if ok and with_point:  # the middle of the overlap
-            mid = 0.5 * (max(lo_a, lo_b) + min(hi_a, hi_b)) - pa1
-            qx, qy = x1 + mid * dx, y1 + mid * dy
+        if dx == 0.0 and dy == 0.0:
+            # Two points: no common line to project on. They meet when they coincide within
+            # the tolerance, which is the bounding boxes' test above.
+            if ok and with_point:
+                qx, qy = x1, y1
+        else:
+            norm = nan_max(np.hypot(dx, dy), 1e-300)
+            dx, dy = dx / norm, dy / norm
+            pa1, pa2 = x1 * dx + y1 * dy, x2 * dx + y2 * dy
+            pb1, pb2 = u1 * dx + v1 * dy, u2 * dx + v2 * dy
+            lo_a, hi_a = min(pa1, pa2), max(pa1, pa2)
+            lo_b, hi_b = min(pb1, pb2), max(pb1, pb2)
+            ok = (lo_a <= hi_b + tol) and (lo_b <= hi_a + tol)
+            if ok and with_point:  # the middle of the overlap
+                mid = 0.5 * (max(lo_a, lo_b) + min(hi_a, hi_b)) - pa1
+                qx, qy = x1 + mid * dx, y1 + mid * dy
     elif ok and with_point:  # the crossing, clamped onto segment a
         u = (wx * eby - wy * ebx) / (eax * eby - eay * ebx)
         if u == u:

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import logging
 import math
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -307,6 +308,69 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
         worst = max(worst, float(np.max(np.abs(pt - middle))) if bool(np.all(h)) else math.inf)
     tally.check("predicates:collinear-point", "predicates", worst < 1e-12, f"largest distance from the overlap's middle {worst:.1e}")  # fmt: skip
     _segments_at_tolerance(tally)
+    _segments_exact_grid(tally, rng)
+
+
+def _orient(ax: int, ay: int, bx: int, by: int, cx: int, cy: int) -> int:
+    v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    return (v > 0) - (v < 0)
+
+
+def _exact_meet(a1: tuple[int, int], a2: tuple[int, int], b1: tuple[int, int], b2: tuple[int, int]) -> tuple[bool, tuple[Fraction, Fraction] | None]:  # fmt: skip
+    """Do the closed segments of integer points meet, in exact arithmetic, and where: the
+    crossing (or the shared point), the middle of a collinear overlap. Written from the
+    definition, not from the predicate: the signs of integer cross products."""
+    (x1, y1), (x2, y2), (u1, v1), (u2, v2) = a1, a2, b1, b2
+    d1, d2 = _orient(u1, v1, u2, v2, x1, y1), _orient(u1, v1, u2, v2, x2, y2)
+    d3, d4 = _orient(x1, y1, x2, y2, u1, v1), _orient(x1, y1, x2, y2, u2, v2)
+    if d1 == d2 == d3 == d4 == 0:  # on one line (or points)
+        la2, lb2 = (x2 - x1) ** 2 + (y2 - y1) ** 2, (u2 - u1) ** 2 + (v2 - v1) ** 2
+        ex, ey = (x2 - x1, y2 - y1) if la2 >= lb2 else (u2 - u1, v2 - v1)
+        if ex == ey == 0:  # two points
+            return a1 == b1, (Fraction(x1), Fraction(y1))
+        lo_a, hi_a = sorted((x1 * ex + y1 * ey, x2 * ex + y2 * ey))
+        lo_b, hi_b = sorted((u1 * ex + v1 * ey, u2 * ex + v2 * ey))
+        if lo_a > hi_b or lo_b > hi_a:
+            return False, None
+        t = (Fraction(max(lo_a, lo_b) + min(hi_a, hi_b), 2) - (x1 * ex + y1 * ey)) / (ex * ex + ey * ey)  # fmt: skip
+        return True, (x1 + t * ex, y1 + t * ey)
+    if d1 * d2 > 0 or d3 * d4 > 0:
+        return False, None
+    den = (x2 - x1) * (v2 - v1) - (y2 - y1) * (u2 - u1)
+    if den == 0:  # a point on the other segment, off a common line
+        return True, (Fraction(x1), Fraction(y1)) if (x1, y1) == (x2, y2) else (Fraction(u1), Fraction(v1))  # fmt: skip
+    u = Fraction((u1 - x1) * (v2 - v1) - (v1 - y1) * (u2 - u1), den)
+    return True, (x1 + u * (x2 - x1), y1 + u * (y2 - y1))
+
+
+def _segments_exact_grid(tally: Any, rng: np.random.Generator, pairs: int = 6000) -> None:
+    """The predicate against exact arithmetic on segments of a 7 x 7 integer grid, a quarter
+    of them on one line and a tenth of the second ones points: every answer (and the point,
+    within 1e-12 of the scale) must be the exact one, scaled by powers of two and shifted,
+    which keeps the coordinates exact (the tolerance then never decides: a point off a line
+    is at least 1 / |e| from it)."""
+    P = rng.integers(-3, 4, size=(pairs, 4, 2))
+    on = rng.random(pairs) < 0.25
+    e = P[:, 1] - P[:, 0]
+    P[on, 2] = P[on, 0] + rng.integers(-2, 3, size=(int(on.sum()), 1)) * e[on]
+    P[on, 3] = P[on, 0] + rng.integers(-2, 3, size=(int(on.sum()), 1)) * e[on]
+    pt = rng.random(pairs) < 0.1
+    P[pt, 3] = P[pt, 2]
+    exact = [_exact_meet(*(tuple(int(v) for v in P[i, j]) for j in range(4))) for i in range(pairs)]  # type: ignore[arg-type]  # fmt: skip
+    want = np.array([h for h, _ in exact])
+    wrong, worst = [], 0.0
+    for scale, shift in ((1.0, 0.0), (2.0**-20, 0.0), (2.0**10, 3.0 * 2**10), (0.5, -7.0)):
+        Q = P * scale + shift
+        hit, point = segments_intersect(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3])
+        assert point is not None
+        wrong += [f"{P[i].tolist()} x {scale:g} + {shift:g}: {bool(hit[i])}" for i in np.flatnonzero(hit != want)]  # fmt: skip
+        for i in np.flatnonzero(want & hit):
+            q = exact[i][1]
+            assert q is not None
+            err = np.abs(point[i] - (np.array([float(q[0]), float(q[1])]) * scale + shift))
+            worst = max(worst, float(err.max()) / float(np.abs(Q[i]).max() or 1.0))
+    ok = not wrong and worst <= 1e-12
+    tally.check("predicates:exact-grid", "predicates", ok, f"{pairs} grid pairs ({int(want.sum())} meet) x 4 scalings against exact arithmetic: points within {worst:.1e} of the scale" + (f"; {len(wrong)} wrong, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
 def _segments_at_tolerance(tally: Any) -> None:
