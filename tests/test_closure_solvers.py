@@ -479,3 +479,34 @@ def test_the_direct_path_gives_the_same_bits_on_any_number_of_threads():
     g = random_grasps(600, seed=5)
     grasp_runs = [program_verdicts("socp", g, solver_options={"workers": w}) for w in (1, 2, 2)]
     assert all(np.array_equal(r[1], grasp_runs[0][1], equal_nan=True) for r in grasp_runs)
+
+
+def test_the_edge_lp_threshold_scales_with_its_cones_conditioning():
+    # docs/method.md#tau: tau_edge = tau * max(1, 1 / (2 sin θ), 1 / (2 cos θ)); tau itself
+    # from 30 to 60 degrees, and the SOCP's and LP's threshold is tau at every angle.
+    from dualgrasp.closure.programs import decision_threshold
+
+    assert decision_threshold("edge_lp", np.radians(30.0)) == pytest.approx(TAU, rel=1e-12)
+    assert decision_threshold("edge_lp", np.radians(45.0)) == TAU
+    assert decision_threshold("edge_lp", np.radians(89.9)) == pytest.approx(TAU / (2 * np.cos(np.radians(89.9))))  # fmt: skip
+    assert decision_threshold("edge_lp", np.radians(0.05)) == pytest.approx(TAU / (2 * np.sin(np.radians(0.05))))  # fmt: skip
+    assert {decision_threshold(k, np.radians(89.9)) for k in ("socp", "lp")} == {TAU}
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_the_edge_lp_near_ninety_degrees_says_no_where_the_margin_is_far_below_zero(mode):
+    # Found by an independent audit: at 89.9 degrees the edge LP said closure on pairs whose
+    # margin was below -0.2 rad (its edges almost opposite, t* up to 3.8e-7 with the exact
+    # optimum 0). 2,000 random pairs, every verdict away from the band is the margin's sign.
+    rng = np.random.default_rng(0)
+    m = 2000
+    p1, p2 = rng.normal(size=(m, 2)), rng.normal(size=(m, 2))
+    n1, n2 = unit(rng.uniform(0, 2 * np.pi, m)), unit(rng.uniform(0, 2 * np.pi, m))
+    theta = np.radians(89.9)
+    mg = nguyen_margins(p1, n1, p2, n2, theta)
+    margin = {"any": np.maximum(mg.squeeze, mg.spread), "squeeze": mg.squeeze, "spread": mg.spread}[mode]  # fmt: skip
+    r = solve_pairs("edge_lp", p1, n1, p2, n2, theta, np.zeros(2), np.ones(m), mode=mode)
+    far = (np.abs(margin) > BAND) & (r.verdict >= 0)
+    assert far.sum() > 1900
+    assert np.array_equal(r.verdict[far], (margin[far] > 0).astype(np.int8))
+    assert r.tau == pytest.approx(TAU / (2 * np.cos(theta)))

@@ -34,7 +34,7 @@ from .common import (
     require_rho,
     to_plain,
 )
-from .programs import DEGENERATE, KINDS, SOLVED, STATUS_NAMES, build_program
+from .programs import DEGENERATE, KINDS, SOLVED, STATUS_NAMES, build_program, decision_threshold
 
 __all__ = ["BACKENDS", "TAU", "ProgramResult", "solve_pairs", "verdicts"]
 
@@ -77,7 +77,7 @@ class ProgramResult:
         Wall time of building and solving the programs.
     kind, mode, backend : str
     tau : float
-        The threshold the verdicts used.
+        The threshold the verdicts used (`decision_threshold`: tau, or the edge LP's at θ).
     """
 
     t: NDArray[np.float64]
@@ -216,7 +216,8 @@ def solve_pairs(
         # a non-Solved iterate looks like an answer and is not one: keep only the status
         t[ok] = np.where(st_ok == SOLVED, t_ok, np.nan)
         status[ok] = st_ok
-    verdict = verdicts(t, status, tau)
+    threshold = decision_threshold(kind, th, tau)
+    verdict = verdicts(t, status, threshold)
     seconds = time.perf_counter() - start
     undecided = int(np.count_nonzero(status[ok] != SOLVED)) if ok.size else 0
     if undecided:
@@ -230,5 +231,5 @@ def solve_pairs(
         kind=kind,
         mode=mode,
         backend=backend,
-        tau=float(tau),
+        tau=threshold,
     )

@@ -31,9 +31,10 @@ from numpy.typing import NDArray
 
 from dualgrasp import closure
 from dualgrasp.closure.clarabel_backend import clarabel_status_code
+from dualgrasp.closure.closed_form import nguyen_margins
 from dualgrasp.closure.programs import SOLVED, STATUS_NAMES
 from dualgrasp.compare.crosscheck import crosscheck
-from dualgrasp.config import SEGMENT_RTOL
+from dualgrasp.config import DEFAULT_BAND, SEGMENT_RTOL
 from dualgrasp.errors import ShapeError
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.segments import segments_intersect
@@ -177,6 +178,34 @@ def _edge_wrenches_here(p: Array, n: Array, theta: float, center: Array, rho: Ar
         r = p - center
         out.append(np.stack([f[:, 0], f[:, 1], (r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]) / rho], axis=1))  # fmt: skip
     return np.stack(out, axis=1)  # (M, 2, 3)
+
+
+def edge_lp_extreme_cones(tally: Any, rng: np.random.Generator, *, pairs: int = 600) -> None:
+    """The edge LP at half-angles where its edges are nearly one or nearly opposite (0.05°,
+    1°, 89° and 89.9°), against the closed form's margins: random pairs, a third nearly
+    antipodal (normals off the chord by 1e-6 to 0.1 rad), in every mode. Away from the band
+    every verdict must be the margin's sign; with the threshold τ alone (not
+    docs/method.md#tau's τ_edge) tens of them said closure at 89.9° with margins below -0.2."""
+    p1 = rng.normal(size=(pairs, 2)) * rng.uniform(0.01, 10, size=(pairs, 1))
+    p2 = rng.normal(size=(pairs, 2)) * rng.uniform(0.01, 10, size=(pairs, 1))
+    d = (p2 - p1) / np.linalg.norm(p2 - p1, axis=1, keepdims=True)
+    ang = rng.uniform(0, 2 * np.pi, size=(pairs, 2))
+    n1, n2 = np.stack([np.cos(ang[:, 0]), np.sin(ang[:, 0])], 1), np.stack([np.cos(ang[:, 1]), np.sin(ang[:, 1])], 1)  # fmt: skip
+    h = pairs // 3
+    for n, sign in ((n1, 1.0), (n2, -1.0)):
+        n[:h] = sign * d[:h] + rng.normal(size=(h, 2)) * 10.0 ** rng.uniform(-6, -1, size=(h, 1))
+        n[:h] /= np.linalg.norm(n[:h], axis=1, keepdims=True)
+    wrong, decided = [], 0
+    for deg in (0.05, 1.0, 89.0, 89.9):
+        th = math.radians(deg)
+        mg = nguyen_margins(p1, n1, p2, n2, th)
+        for mode, m in (("any", np.maximum(mg.squeeze, mg.spread)), ("squeeze", mg.squeeze), ("spread", mg.spread)):  # fmt: skip
+            r = closure.solve_pairs("edge_lp", p1, n1, p2, n2, th, np.zeros(2), np.full(pairs, 3.0), mode=mode)  # fmt: skip
+            far = (np.abs(m) > DEFAULT_BAND) & (r.verdict >= 0)
+            decided += int(far.sum())
+            bad = np.flatnonzero(far & (r.verdict != (m > 0)))
+            wrong += [f"{deg:g} deg {mode}: margin {m[k]:.3g}, t* {r.t[k]:.3g}" for k in bad]
+    tally.check("solvers:edge-lp-extreme-cones", "solvers", not wrong and decided > 5000, f"{decided} pair verdicts away from the band at 0.05, 1, 89 and 89.9 deg" + (f"; {len(wrong)} against the margin, first {wrong[0]}" if wrong else ", each the margin's sign"))  # fmt: skip
 
 
 def epsilon_against_qhull(tally: Any, rng: np.random.Generator, *, pairs: int = 200) -> None:
@@ -523,6 +552,7 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
+    edge_lp_extreme_cones(tally, rng)
     fused_at_ties(tally, rng)
     coincident_scale(tally)
     dual_point_on_segments(tally)
