@@ -482,31 +482,50 @@ def test_the_direct_path_gives_the_same_bits_on_any_number_of_threads():
 
 
 def test_the_edge_lp_threshold_scales_with_its_cones_conditioning():
-    # docs/method.md#tau: tau_edge = tau * max(1, 1 / (2 sin θ), 1 / (2 cos θ)); tau itself
-    # from 30 to 60 degrees, and the SOCP's and LP's threshold is tau at every angle.
+    # docs/method.md#tau: tau_edge = tau * max(1, 1 / (2 sin θ)): tau from 30 degrees up, and
+    # the SOCP's and LP's threshold is tau at every angle.
     from dualgrasp.closure.programs import decision_threshold
 
     assert decision_threshold("edge_lp", np.radians(30.0)) == pytest.approx(TAU, rel=1e-12)
-    assert decision_threshold("edge_lp", np.radians(45.0)) == TAU
-    assert decision_threshold("edge_lp", np.radians(89.9)) == pytest.approx(TAU / (2 * np.cos(np.radians(89.9))))  # fmt: skip
+    assert decision_threshold("edge_lp", np.radians(85.0)) == TAU
     assert decision_threshold("edge_lp", np.radians(0.05)) == pytest.approx(TAU / (2 * np.sin(np.radians(0.05))))  # fmt: skip
-    assert {decision_threshold(k, np.radians(89.9)) for k in ("socp", "lp")} == {TAU}
+    assert {decision_threshold(k, np.radians(0.05)) for k in ("socp", "lp")} == {TAU}
+
+
+def _audit_pairs(m=2000, seed=0):
+    # random pairs, a third nearly antipodal (normals off the chord by 1e-6 to 0.1 rad)
+    rng = np.random.default_rng(seed)
+    p1, p2 = rng.normal(size=(m, 2)), rng.normal(size=(m, 2))
+    d = (p2 - p1) / np.linalg.norm(p2 - p1, axis=1, keepdims=True)
+    n1, n2 = unit(rng.uniform(0, 2 * np.pi, m)), unit(rng.uniform(0, 2 * np.pi, m))
+    h = m // 3
+    for n, sign in ((n1, 1.0), (n2, -1.0)):
+        n[:h] = sign * d[:h] + rng.normal(size=(h, 2)) * 10.0 ** rng.uniform(-6, -1, size=(h, 1))
+        n[:h] /= np.linalg.norm(n[:h], axis=1, keepdims=True)
+    return p1, n1, p2, n2
+
+
+def test_the_edge_lp_is_not_run_near_ninety_degrees():
+    # Found by an independent audit: at 89.9 degrees the edge LP said closure on pairs whose
+    # margin was below -0.2 rad (its edges almost opposite, t* up to 3.8e-7 with the exact
+    # optimum 0). Outside its half-angles every pair is NotSolved, so undecided.
+    p1, n1, p2, n2 = _audit_pairs(200)
+    r = solve_pairs("edge_lp", p1, n1, p2, n2, np.radians(89.9), np.zeros(2), np.ones(200), mode="squeeze")  # fmt: skip
+    assert (r.verdict == -1).all() and set(r.status_names) == {"NotSolved"}
+    inside = solve_pairs("edge_lp", p1, n1, p2, n2, np.radians(85.0), np.zeros(2), np.ones(200), mode="squeeze")  # fmt: skip
+    assert (inside.verdict >= 0).mean() > 0.99
 
 
 @pytest.mark.parametrize("mode", MODES)
-def test_the_edge_lp_near_ninety_degrees_says_no_where_the_margin_is_far_below_zero(mode):
-    # Found by an independent audit: at 89.9 degrees the edge LP said closure on pairs whose
-    # margin was below -0.2 rad (its edges almost opposite, t* up to 3.8e-7 with the exact
-    # optimum 0). 2,000 random pairs, every verdict away from the band is the margin's sign.
-    rng = np.random.default_rng(0)
-    m = 2000
-    p1, p2 = rng.normal(size=(m, 2)), rng.normal(size=(m, 2))
-    n1, n2 = unit(rng.uniform(0, 2 * np.pi, m)), unit(rng.uniform(0, 2 * np.pi, m))
-    theta = np.radians(89.9)
+def test_the_edge_lp_at_narrow_cones_says_what_the_margin_says(mode):
+    # 0.05 degrees, the lowest it decides: with tau alone some nearly antipodal pairs read
+    # as closure 1e-4 rad outside the cones; with tau_edge every verdict away from the band
+    # is the margin's sign.
+    p1, n1, p2, n2 = _audit_pairs(3000, seed=3)
+    theta = np.radians(0.05)
     mg = nguyen_margins(p1, n1, p2, n2, theta)
     margin = {"any": np.maximum(mg.squeeze, mg.spread), "squeeze": mg.squeeze, "spread": mg.spread}[mode]  # fmt: skip
-    r = solve_pairs("edge_lp", p1, n1, p2, n2, theta, np.zeros(2), np.ones(m), mode=mode)
+    r = solve_pairs("edge_lp", p1, n1, p2, n2, theta, np.zeros(2), np.full(3000, 3.0), mode=mode)
     far = (np.abs(margin) > BAND) & (r.verdict >= 0)
-    assert far.sum() > 1900
+    assert far.sum() > 2900
     assert np.array_equal(r.verdict[far], (margin[far] > 0).astype(np.int8))
-    assert r.tau == pytest.approx(TAU / (2 * np.cos(theta)))

@@ -48,6 +48,7 @@ __all__ = [
     "COINCIDENT_RTOL",
     "VERDICT_GUARD",
     "TAU",
+    "EDGE_LP_HALF_ANGLES",
     "CORNER_CLEARANCE",
     "DEFAULT_SLICE",
     "MAX_PAIRS",
@@ -182,6 +183,17 @@ VERDICT_GUARD = 1e-12
 #: placed 1e-7 to 1e-4 rad from the boundary: Solved non-closure pairs returned t up to 4.5e-9, closure
 #: pairs at least 3.7e-8.
 TAU = 1e-8
+
+#: Half-angles (degrees) where the edge LP decides (docs/method.md#tau). Its t is a
+#: coefficient of unit edge wrenches; a cone's two edges sum to 2 cos θ, so near 90 degrees
+#: two coefficients grow together within the solver's residual: with Clarabel's 1e-8
+#: tolerances it said closure on pairs 0.2-1.5 rad outside the cones from 88.5 degrees up
+#: (1 of 36,000 at 88.5, 193 of 2,000 at 89.9, squeeze), none up to 88 (36,000 pairs a
+#: third nearly antipodal, every mode). Below 30 degrees its threshold grows as
+#: 1 / (2 sin θ) (closure.programs.decision_threshold), clean down to 0.05 (at 0.01 one
+#: pair in 36,000 was still wrong). The top is 85, three degrees below the first wrong pair.
+#: Outside, its pairs are NotSolved: undecided.
+EDGE_LP_HALF_ANGLES: tuple[float, float] = (0.05, 85.0)
 
 #: Sampled contacts within this fraction of the perimeter of a corner are moved that far off
 #: it (counter-clockwise), so that no sampled contact has an undefined normal.

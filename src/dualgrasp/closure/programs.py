@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..config import TAU
+from ..config import EDGE_LP_HALF_ANGLES, TAU
 from ..errors import InputError
 from .common import check_mode
 from .grasp import edge_wrenches, grasp_matrix, tangent
@@ -46,6 +46,7 @@ __all__ = [
     "PairProgram",
     "build_program",
     "decision_threshold",
+    "edge_lp_decides",
     "status_code",
 ]
 
@@ -201,29 +202,40 @@ def decision_threshold(kind: str, theta: float, tau: float = TAU) -> float:
     ``t* > decision_threshold(kind, theta, tau)`` (docs/method.md#tau).
 
     The SOCP's and the LP's t is a force (|f| <= 1): the threshold is ``tau``. The edge
-    LP's t is a coefficient of unit edge wrenches, and the two edges of a cone are
-    ``2 sin θ`` apart and sum to ``2 cos θ``: a residual ε the solver leaves in ``W k = 0``
-    lets two coefficients of one contact grow together by ``ε / (2 cos θ)`` (edges almost
-    opposite, θ near 90°) or apart by ``ε / (2 sin θ)`` (edges almost one, θ near 0). Its
-    threshold is ``tau`` over that conditioning where it is below 1, θ < 30° or > 60°:
+    LP's t is a coefficient of unit edge wrenches, and a cone's two edges are ``2 sin θ``
+    apart: below 30 degrees both its optimum near the boundary and the solver's noise in it
+    grow as ``1 / (2 sin θ)`` (measured: the smallest t* of a closure 1e-7 rad inside the
+    cones 4.8e-7 at 3 degrees, 2.9e-5 at 0.05; the largest of a pair 1e-7 rad outside
+    1.0e-9 and 1.5e-6), and so does its threshold:
 
-        tau_edge = tau * max(1, 1 / (2 sin θ), 1 / (2 cos θ))
+        tau_edge = tau * max(1, 1 / (2 sin θ))
 
-    Measured on 12,000 pairs (a third near-antipodal, off by 1e-6 to 0.1 rad) in each mode
-    from 0.05° to 89.9°: with ``tau`` the edge LP said closure on up to 193 pairs whose
-    closed-form margin was below -0.2 rad (t* up to 3.8e-7 at 89.9°); with this threshold
-    none, and it missed no closure.
+    Near 90 degrees the noise grows and the optimum does not; there the edge LP is not run
+    (:func:`edge_lp_decides`).
 
     Examples
     --------
-    >>> decision_threshold("socp", 1.5), decision_threshold("edge_lp", np.pi / 4)
+    >>> decision_threshold("socp", 0.01), decision_threshold("edge_lp", np.pi / 4)
     (1e-08, 1e-08)
-    >>> f"{decision_threshold('edge_lp', np.radians(89.9)):.3g}"
-    '2.86e-06'
+    >>> f"{decision_threshold('edge_lp', np.radians(1.0)):.3g}"
+    '2.86e-07'
     """
-    if kind != "edge_lp":
+    if kind != "edge_lp" or not theta > 0.0:
         return float(tau)
-    return float(tau) * max(1.0, 1.0 / (2.0 * math.sin(theta)), 1.0 / (2.0 * math.cos(theta)))
+    return float(tau) * max(1.0, 1.0 / (2.0 * math.sin(theta)))
+
+
+def edge_lp_decides(theta: float) -> bool:
+    """Whether the edge LP decides at half-angle ``theta`` (radians):
+    :data:`dualgrasp.config.EDGE_LP_HALF_ANGLES`, where its verdicts were measured right.
+
+    Examples
+    --------
+    >>> edge_lp_decides(np.radians(30.0)), edge_lp_decides(np.radians(89.9))
+    (True, False)
+    """
+    lo, hi = EDGE_LP_HALF_ANGLES
+    return bool(math.radians(lo) <= theta <= math.radians(hi))
 
 
 def _force_rows(B: _Builder, G: NDArray[np.float64], mu: float, mode_row: tuple[NDArray[np.float64], NDArray[np.float64]] | None, t_index: int) -> int:  # fmt: skip

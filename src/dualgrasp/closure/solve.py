@@ -17,7 +17,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..config import MAX_SOLVER_WORKERS, PAIR_SOLVER_BATCH, TAU, default_workers
+from ..config import (
+    EDGE_LP_HALF_ANGLES,
+    MAX_SOLVER_WORKERS,
+    PAIR_SOLVER_BATCH,
+    TAU,
+    default_workers,
+)
 from ..errors import InputError
 from .backends import BACKENDS, get_backend
 from .common import (
@@ -34,7 +40,16 @@ from .common import (
     require_rho,
     to_plain,
 )
-from .programs import DEGENERATE, KINDS, SOLVED, STATUS_NAMES, build_program, decision_threshold
+from .programs import (
+    DEGENERATE,
+    KINDS,
+    NOT_SOLVED,
+    SOLVED,
+    STATUS_NAMES,
+    build_program,
+    decision_threshold,
+    edge_lp_decides,
+)
 
 __all__ = ["BACKENDS", "TAU", "ProgramResult", "solve_pairs", "verdicts"]
 
@@ -200,6 +215,11 @@ def solve_pairs(
         logger.info("%d of %d pairs are degenerate (θ = 0 or coincident contacts)", n_deg, num)
     if progress is not None and n_deg:
         progress(n_deg)
+    if kind == "edge_lp" and ok.size and not edge_lp_decides(th):
+        # outside the half-angles where its verdicts were measured right: asked nothing
+        logger.info("edge_lp is not run at %.6g degrees (it decides %s to %s)", np.degrees(th), *EDGE_LP_HALF_ANGLES)  # fmt: skip
+        status[ok] = NOT_SOLVED
+        ok = ok[:0]
     if ok.size:
         prog = build_program(kind, p1a[ok], n1a[ok], p2a[ok], n2a[ok], th, c[ok], r[ok], mode=mode)
         step = None if progress is None else (lambda done: progress(n_deg + done))

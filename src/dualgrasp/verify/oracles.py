@@ -181,11 +181,12 @@ def _edge_wrenches_here(p: Array, n: Array, theta: float, center: Array, rho: Ar
 
 
 def edge_lp_extreme_cones(tally: Any, rng: np.random.Generator, *, pairs: int = 600) -> None:
-    """The edge LP at half-angles where its edges are nearly one or nearly opposite (0.05°,
-    1°, 89° and 89.9°), against the closed form's margins: random pairs, a third nearly
-    antipodal (normals off the chord by 1e-6 to 0.1 rad), in every mode. Away from the band
-    every verdict must be the margin's sign; with the threshold τ alone (not
-    docs/method.md#tau's τ_edge) tens of them said closure at 89.9° with margins below -0.2."""
+    """The edge LP at the ends of the half-angles where it decides (0.05° and 85°, and 1°),
+    against the closed form's margins: random pairs, a third nearly antipodal (normals off
+    the chord by 1e-6 to 0.1 rad), in every mode. Away from the band every verdict must be
+    the margin's sign (with the threshold τ alone at 0.05°, not docs/method.md#tau's
+    τ_edge, some were not); at 89.9°, outside, every pair must be undecided (there it said
+    closure on pairs 0.2 rad outside the cones)."""
     p1 = rng.normal(size=(pairs, 2)) * rng.uniform(0.01, 10, size=(pairs, 1))
     p2 = rng.normal(size=(pairs, 2)) * rng.uniform(0.01, 10, size=(pairs, 1))
     d = (p2 - p1) / np.linalg.norm(p2 - p1, axis=1, keepdims=True)
@@ -195,8 +196,12 @@ def edge_lp_extreme_cones(tally: Any, rng: np.random.Generator, *, pairs: int = 
     for n, sign in ((n1, 1.0), (n2, -1.0)):
         n[:h] = sign * d[:h] + rng.normal(size=(h, 2)) * 10.0 ** rng.uniform(-6, -1, size=(h, 1))
         n[:h] /= np.linalg.norm(n[:h], axis=1, keepdims=True)
-    wrong, decided = [], 0
-    for deg in (0.05, 1.0, 89.0, 89.9):
+    wrong: list[str] = []
+    decided = 0
+    outside = closure.solve_pairs("edge_lp", p1, n1, p2, n2, math.radians(89.9), np.zeros(2), np.full(pairs, 3.0))  # fmt: skip
+    if not np.all(outside.verdict == -1):
+        wrong.append(f"89.9 deg: {int(np.sum(outside.verdict >= 0))} pairs decided outside its half-angles")  # fmt: skip
+    for deg in (0.05, 1.0, 85.0):
         th = math.radians(deg)
         mg = nguyen_margins(p1, n1, p2, n2, th)
         for mode, m in (("any", np.maximum(mg.squeeze, mg.spread)), ("squeeze", mg.squeeze), ("spread", mg.spread)):  # fmt: skip
@@ -205,7 +210,7 @@ def edge_lp_extreme_cones(tally: Any, rng: np.random.Generator, *, pairs: int = 
             decided += int(far.sum())
             bad = np.flatnonzero(far & (r.verdict != (m > 0)))
             wrong += [f"{deg:g} deg {mode}: margin {m[k]:.3g}, t* {r.t[k]:.3g}" for k in bad]
-    tally.check("solvers:edge-lp-extreme-cones", "solvers", not wrong and decided > 5000, f"{decided} pair verdicts away from the band at 0.05, 1, 89 and 89.9 deg" + (f"; {len(wrong)} against the margin, first {wrong[0]}" if wrong else ", each the margin's sign"))  # fmt: skip
+    tally.check("solver-status:edge-lp-extreme-cones", "solver-status", not wrong and decided > 4000, f"{decided} pair verdicts away from the band at 0.05, 1 and 85 deg, none at 89.9" + (f"; {len(wrong)} against the margin, first {wrong[0]}" if wrong else ", each the margin's sign"))  # fmt: skip
 
 
 def epsilon_against_qhull(tally: Any, rng: np.random.Generator, *, pairs: int = 200) -> None:
