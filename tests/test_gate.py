@@ -332,6 +332,26 @@ def test_a_method_that_raises_everywhere_fails(capsys, tmp_path):
     assert "fc: no verdict on any of the pairs it was asked about" in out
 
 
+@pytest.mark.parametrize("code", [0, 1])
+def test_a_method_that_calls_sys_exit_fails_the_gate_and_does_not_end_the_run(capsys, tmp_path, code):
+    # A SystemExit(0) in the user's function ended `check` silently with status 0: a green
+    # gate on code that never answered. It is the method's failure on those pairs.
+    f = tmp_path / "exits.py"
+    f.write_text(f"def fc(p1, n1, p2, n2, mu):\n    raise SystemExit({code})\n")
+    rc, out, err = _run(capsys, ["check", "square", "--angle", "30", "--samples", "8", "--methods", "closed_form", "--method", f"{f}:fc"])  # fmt: skip
+    assert rc == 1 and "method fc raised on 56 pairs" in err
+    assert "SystemExit" in out and "fc: no verdict on any of the pairs it was asked about" in out
+
+
+def test_a_grasp_method_that_calls_sys_exit_is_a_failure_on_its_grasps(capsys, tmp_path):
+    f = tmp_path / "exits.py"
+    f.write_text("def fc(points, normals, mu):\n    raise SystemExit(0)\n")
+    g = tmp_path / "g.json"
+    g.write_text(json.dumps({"grasps": [{"name": "sq", "points": [[0, -1], [0, 1]], "normals": [[0, 1], [0, -1]]}]}))  # fmt: skip
+    rc, out, err = _run(capsys, ["check", "--grasps", str(g), "--angle", "30", "--method", f"{f}:fc"])
+    assert rc == 1 and "raised on 1 grasp" in (out + err)
+
+
 # --------------------------------------------------------------------------------------
 # Reports: the verdicts first
 # --------------------------------------------------------------------------------------

@@ -29,10 +29,18 @@ __all__ = [
     "SolverError",
     "token",
     "json_problem",
+    "USER_CODE_ERRORS",
 ]
 
 #: The longest token :func:`token` shows by default (the "…" included).
 TOKEN_LIMIT = 16
+
+#: What a call of the user's code (a method under audit) may raise and still count as its
+#: answer, a failure on those contacts: any exception, and ``SystemExit`` too, since a
+#: ``sys.exit()`` in their function must not end the audit with the code it chose (a
+#: ``SystemExit(0)`` ended ``check`` silently with status 0, a green gate on code that never
+#: answered). ``KeyboardInterrupt`` still stops the run.
+USER_CODE_ERRORS: tuple[type[BaseException], ...] = (Exception, SystemExit)
 
 
 def token(value: Any, limit: int | None = TOKEN_LIMIT) -> str:

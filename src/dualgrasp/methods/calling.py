@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from dualgrasp.errors import InputError
+from dualgrasp.errors import USER_CODE_ERRORS, InputError
 
 if TYPE_CHECKING:
     from dualgrasp.methods.external import MethodAdapter
@@ -95,7 +95,7 @@ def one_answer(result: Any, kind: str) -> tuple[int, float]:
         return v, float(v)
     try:
         a = np.asarray(result)
-    except Exception as exc:  # any odd object is a bad answer
+    except USER_CODE_ERRORS as exc:  # any odd object is a bad answer
         raise _BadResult(f"returned {result!r}, not a {_expected(kind)}") from exc
     if a.size != 1:
         raise _BadResult(f"returned an array of shape {a.shape} for one pair, not a {_expected(kind)}")  # fmt: skip
@@ -131,7 +131,7 @@ def _as_answer_array(result: Any, m: int) -> NDArray[Any]:
     """A vectorised answer as an array of shape (m,); raises _BadResult on a bad shape."""
     try:
         a = np.asarray(result)
-    except Exception as exc:
+    except USER_CODE_ERRORS as exc:
         raise _BadResult(f"returned {type(result).__name__}, not an array of {m} answers") from exc  # fmt: skip
     if a.ndim == 0 and m == 1:
         a = a.reshape(1)
@@ -242,7 +242,7 @@ class Run:
                 v, x = int(vs[0]), float(xs[0])
             else:
                 v, x = one_answer(r, self.adapter.kind)
-        except Exception as exc:  # the user's code may raise anything
+        except USER_CODE_ERRORS as exc:  # the user's code may raise anything
             self._fail(k, exc)
         else:
             self.verdict[k] = v
@@ -257,7 +257,7 @@ class Run:
         try:
             r = self.adapter.fn(a[0], a[1], a[2], a[3], self.arg)
             v, x = many_answers(r, len(idx), self.adapter.kind)
-        except Exception as exc:
+        except USER_CODE_ERRORS as exc:
             self._block_error = exc
             return False
         self.verdict[idx] = v
@@ -294,7 +294,7 @@ class Run:
             try:
                 r = self.adapter.fn(a[0], a[1], a[2], a[3], self.arg)
                 v, x = one_answer(r, self.adapter.kind)
-            except Exception:  # a vectorised function may refuse vectors
+            except USER_CODE_ERRORS:  # a vectorised function may refuse vectors
                 continue
             if v != self.verdict[k]:
                 return False

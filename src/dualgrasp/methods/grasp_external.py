@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.errors import InputError
+from dualgrasp.errors import USER_CODE_ERRORS, InputError
 from dualgrasp.grasps.base import GraspContext, GraspMethod, GraspVerdicts
 from dualgrasp.grasps.model import GraspBatch
 from dualgrasp.methods.loading import load_method
@@ -116,7 +116,7 @@ def _call(gf: GraspFunction, batch: GraspBatch) -> tuple[NDArray[np.int8], NDArr
                 out = np.asarray(gf.fn(P, N, fr[idx]), dtype=float).reshape(-1)
                 if out.size != idx.size:
                     raise ValueError(f"returned {out.size} answers for {idx.size} grasps")
-            except Exception as exc:  # the user's code: any failure is theirs, per group
+            except USER_CODE_ERRORS as exc:  # the user's code: any failure is theirs, per group
                 log.warning("%s raised on %d grasps: %s", gf.name, idx.size, exc)
                 raised[idx] = True
                 continue
@@ -126,7 +126,7 @@ def _call(gf: GraspFunction, batch: GraspBatch) -> tuple[NDArray[np.int8], NDArr
         for j, g in enumerate(idx):
             try:
                 ans = gf.fn(P[j], N[j], float(fr[g]))
-            except Exception as exc:  # the user's code: undecided for this grasp
+            except USER_CODE_ERRORS as exc:  # the user's code: undecided for this grasp
                 log.debug("%s raised on grasp %d: %s", gf.name, g, exc)
                 raised[g] = True
                 continue
