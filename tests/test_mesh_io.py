@@ -132,6 +132,20 @@ def test_check_command_with_a_grasp_file(tmp_path, capsys):
     assert [g["verdicts"]["socp_3d"] for g in ang["per_grasp"]] == [1, 0]
 
 
+def test_a_grasp_file_whose_grasps_all_miss_the_mesh(tmp_path, capsys):
+    # Found by a hostile-input audit: no grasp hitting the mesh left the 3-D columns out and
+    # the summary raised KeyError ('internal error'). Every column is there, undecided.
+    f = tmp_path / "g.json"
+    f.write_text(json.dumps({"grasps": [{"point": [10, 10, 10], "axis": [1, 0, 0], "plane_normal": [0, 0, 1]}]}))  # fmt: skip
+    assert main(["mesh", "check", "box", "--angle", "20", "--grasp-file", str(f), "--json", "--per-grasp"]) == 0  # fmt: skip
+    ang = json.loads(capsys.readouterr().out)["angles"][0]
+    assert ang["grasps"] == 0 and ang["missed"] == 1 and ang["unexplained"] == 0
+    assert set(ang["closure"]) == {"dual", "closed_form_2d", "socp_3d", "lp_3d", "closed_form_3d", "hard_3d"}  # fmt: skip
+    assert set(ang["per_grasp"][0]["verdicts"].values()) == {-1} and ang["per_grasp"][0]["cause"] is None  # fmt: skip
+    assert main(["mesh", "check", "box", "--angle", "20", "--grasp-file", str(f)]) == 0
+    assert "1 grasps, 1 missing the mesh" in capsys.readouterr().out
+
+
 def test_sample_then_check_is_reproducible(tmp_path, capsys):
     f = tmp_path / "g.json"
     assert (

@@ -247,7 +247,11 @@ def run_check(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(out)
     else:
-        print(f"{mesh.name}: {len(geom)} grasps ({'watertight' if mesh.watertight else 'NOT watertight'}, rays: {out['ray_backend']}); 3-D oracles: {', '.join(out['oracles_3d'])}")  # fmt: skip
+        missed = out["angles"][0]["missed"] if out["angles"] else 0
+        miss = (
+            f", {missed} missing the mesh (a jaw's ray hits nothing: no verdict)" if missed else ""
+        )
+        print(f"{mesh.name}: {len(geom)} grasps{miss} ({'watertight' if mesh.watertight else 'NOT watertight'}, rays: {out['ray_backend']}); 3-D oracles: {', '.join(out['oracles_3d'])}")  # fmt: skip
         for a in out["angles"]:
             closures = ", ".join(f"{k} {v}" for k, v in a["closure"].items())
             causes = ", ".join(f"{k} {v}" for k, v in a["causes"].items() if v) or "none"

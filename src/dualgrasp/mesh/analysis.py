@@ -313,6 +313,8 @@ def decide(geom: GraspGeometry, half_angle_deg: float, *, band: float = DEFAULT_
         if o.uses_solver:
             by_cone.setdefault(o.cone, v)
         inconclusive[h] |= ~o.solved
+    for name in MESH_ORACLES:  # every column, decided or not (no grasp may hit the mesh)
+        verdicts.setdefault(f"{name}_3d", np.full(m, -1, dtype=np.int8))
     if h.size:
         margin3d[h] = oracles3d.soft_margin(c.p1[h], c.n1[h], c.p2[h], c.n2[h], th)
     exact = by_cone.get("exact")

@@ -168,7 +168,8 @@ def figure_mesh_view(geom: GraspGeometry, d: AngleDecision) -> Any:
     ax.set_zlabel(f"z [{unit}]", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.set_title(f"{geom.mesh.name}: best grasps at {d.half_angle_deg:.3g} deg", fontsize=9)
-    ax.legend(loc="upper left", fontsize=8)
+    if ax.get_legend_handles_labels()[0]:  # no grasp hit the mesh: nothing to name
+        ax.legend(loc="upper left", fontsize=8)
     return fig
 
 
@@ -217,7 +218,8 @@ def figure_section_dual(geom: GraspGeometry, k: int, half_angle_deg: float) -> A
     a1.set_xlabel(f"u: along the closing axis, in the closing plane [{unit}]", fontsize=8)
     a1.set_ylabel(f"v: across the axis, in the closing plane [{unit}]", fontsize=8)
     a1.set_title(f"closing-plane section, grasp {k}", fontsize=9)
-    a1.legend(fontsize=8, loc="best")
+    if a1.get_legend_handles_labels()[0]:
+        a1.legend(fontsize=8, loc="best")
     for ax in (a1, a2):
         ax.tick_params(labelsize=7)
     fig.tight_layout()
