@@ -324,3 +324,20 @@ def test_a_chord_half_an_rtol_outside_a_cone_edge_touches_in_both_dual_tests(deg
     assert not dual.dual_test(
         np.zeros((2, 2)), np.tile([1.0, 0.0], (2, 1)), P, nP, theta
     ).verdict.any()
+
+
+@pytest.mark.parametrize("rows, base_height", [("0,-1,0,1,0,1,0,-1", 1e10), ("0,0,1,0,3e-9,0,-1,0", 5.0)])
+def test_a_pair_coincident_only_at_the_dual_scale_is_degenerate_not_unexplained(tmp_path, capsys, rows, base_height):  # fmt: skip
+    # Found by two audits: contacts 2 apart with y_R = 1e10, or 3e-9 apart with y_R = 5, are
+    # coincident in the dual tests' placed frame (y_R among the coordinates) and not in the
+    # closed form's; the cross-checker took 'degenerate' from the closed form only, so the
+    # pair was 'unexplained' and the gate failed on a correct pair.
+    import json
+
+    from dualgrasp.cli import main
+
+    f = tmp_path / "c.csv"
+    f.write_text(f"x1,y1,nx1,ny1,x2,y2,nx2,ny2\n{rows}\n")
+    assert main(["check", "--contacts", str(f), "--angle", "20", "--base-height", repr(base_height), "--json"]) == 0  # fmt: skip
+    out = json.loads(capsys.readouterr().out)
+    assert out["causes"]["degenerate"] == 1 and out["unexplained"] == 0

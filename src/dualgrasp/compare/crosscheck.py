@@ -84,7 +84,7 @@ from dualgrasp.diagnosis.diagnose import diagnose
 from dualgrasp.diagnosis.gate import Allow
 from dualgrasp.errors import InputError
 from dualgrasp.friction import Friction
-from dualgrasp.geometry.pairs import PairBatch
+from dualgrasp.geometry.pairs import PairBatch, coincident
 from dualgrasp.geometry.shapes import Shape
 from dualgrasp.io.files import ContactPairs, load_shape
 from dualgrasp.methods.base import EvalContext, Method, MethodVerdicts, PairFacts, ProgressFn
@@ -363,7 +363,28 @@ def _slice(mv: MethodVerdicts, a: int, b: int) -> MethodVerdicts:
     return replace(mv, verdict=mv.verdict[a:b], origin_unresolved=origin)
 
 
-def _causes(runs: list[tuple[Method, MethodVerdicts]], facts: PairFacts, band: float, chunk: int) -> NDArray[np.int8]:  # fmt: skip
+def _degenerate(runs: list[tuple[Method, MethodVerdicts]], facts: PairFacts, batch: PairBatch, base_height: float, a: int, b: int) -> NDArray[np.bool_]:  # fmt: skip
+    """Pairs ``a:b`` whose cause may be ``degenerate`` (docs/method.md#coincident-contacts):
+    the closed form's test, and the pairs a sign-blind method calls degenerate whose
+    contacts are coincident at its own scale, the placed frame's, where y_R is among the
+    coordinates (the same rule with ``rho = |y_R|``). A pair a dual test calls degenerate
+    whose contacts are apart at that scale too stays unexplained."""
+    deg = facts.degenerate[a:b]
+    own = np.zeros(b - a, dtype=bool)
+    for method, mv in runs:
+        if method.sign_blind and "degenerate" in mv.status:
+            own |= mv.status_code[a:b] == mv.status.index("degenerate")
+    k = np.flatnonzero(own & ~deg)
+    if k.size == 0:
+        return deg
+    i, j = batch.indices(a, b)
+    p1, _, p2, _ = batch.contacts.gather(i[k], j[k])
+    deg = deg.copy()
+    deg[k] = coincident(p1, p2, abs(float(base_height)))
+    return deg
+
+
+def _causes(runs: list[tuple[Method, MethodVerdicts]], facts: PairFacts, band: float, chunk: int, batch: PairBatch, base_height: float) -> NDArray[np.int8]:  # fmt: skip
     """The classifier over every pair, in slices (its stacked verdicts stay small); the
     margins of each slice are computed again in float64 (:class:`_Margins`)."""
     cause = np.empty(len(facts.verdict), dtype=np.int8)
@@ -373,7 +394,7 @@ def _causes(runs: list[tuple[Method, MethodVerdicts]], facts: PairFacts, band: f
         margin, dual_margin = src.range(a, b)
         cause[a:b] = classify(
             [(method, _slice(mv, a, b)) for method, mv in runs], margin,
-            dual_margin, facts.degenerate[a:b], facts.corner[a:b], band,
+            dual_margin, _degenerate(runs, facts, batch, base_height, a, b), facts.corner[a:b], band,
         )  # fmt: skip
 
     run_sliced(work, len(cause), max(chunk, 1 << 17), 1)
@@ -508,7 +529,7 @@ def crosscheck(
 
     runs = [(method, method.evaluate(ctx)) for method in chosen]
     results = {method.name: mv for method, mv in runs}
-    cause = _causes(runs, facts, band, chunk)
+    cause = _causes(runs, facts, band, chunk, batch, base_height)
     diagnoses: dict[str, Any] = {}
     for name, adapter in external.items():
         results[name], diagnoses[name] = _external(adapter, ctx, deg, band, probes)
