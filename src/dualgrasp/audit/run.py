@@ -68,9 +68,10 @@ from dualgrasp.audit.tasks import (
     task_key,
 )
 from dualgrasp.config import DEFAULT_BASE_HEIGHT, available_cores, cap_workers
-from dualgrasp.errors import InputError
+from dualgrasp.errors import InputError, token
 
 __all__ = [
+    "check_scheduler",
     "RECORD_FORMAT",
     "INDEX_FORMAT",
     "SHAPE_SUFFIXES",
@@ -138,6 +139,32 @@ class AuditResult:
         return {**asdict(self), "complete": self.complete}
 
 
+def check_scheduler(address: str) -> str:
+    """``address`` if it is a Dask scheduler's address (``tcp://HOST:PORT``, ``tls://``,
+    ``ws://``, ``wss://``, or ``HOST:PORT``), else :class:`~dualgrasp.errors.InputError`
+    naming what is wrong: checked before anything is written, so that a mistyped address is
+    one line, not an internal error after the results directory exists.
+
+    Examples
+    --------
+    >>> check_scheduler("tcp://127.0.0.1:8786")
+    'tcp://127.0.0.1:8786'
+    >>> check_scheduler("bogus")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: bogus is not a Dask scheduler address (tcp://HOST:PORT): missing port number in address 'bogus'
+    """
+    try:
+        from distributed.comm import get_address_host_port
+    except ImportError:  # pragma: no cover - a dependency
+        raise InputError("dask.distributed is not installed: pip install 'dask[distributed]'") from None  # fmt: skip
+    try:
+        get_address_host_port(address)
+    except (ValueError, TypeError) as exc:
+        raise InputError(f"{token(address, 80)} is not a Dask scheduler address (tcp://HOST:PORT): {exc}") from None  # fmt: skip
+    return address
+
+
 def open_client(scheduler: str | None = None, workers: int | None = None) -> tuple[Any, Callable[[], None]]:  # fmt: skip
     """A ``dask.distributed.Client`` and the function that closes what was opened.
 
@@ -159,6 +186,7 @@ def open_client(scheduler: str | None = None, workers: int | None = None) -> tup
     except ImportError:  # pragma: no cover - a dependency
         raise InputError("dask.distributed is not installed: pip install 'dask[distributed]'") from None  # fmt: skip
     if scheduler:
+        check_scheduler(scheduler)
         try:
             client = Client(scheduler, timeout="20s")
         except (OSError, TimeoutError) as exc:

@@ -97,6 +97,22 @@ def base_height(text: str) -> float:
     return value
 
 
+def scheduler_address(text: str) -> str:
+    """A running Dask scheduler's address (``tcp://HOST:PORT``), checked at parse time."""
+    from dualgrasp.audit.run import check_scheduler
+    from dualgrasp.errors import InputError
+
+    try:
+        return check_scheduler(text)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def mesh_scheduler(text: str) -> str:
+    """``processes``, ``threads``, ``sync`` or a scheduler's address (:func:`scheduler_address`)."""
+    return text if text in ("processes", "threads", "sync") else scheduler_address(text)
+
+
 def add_base_height_option(parser: argparse.ArgumentParser, note: str = "") -> None:
     """``--base-height Y``: where the dual construction places R on the y-axis."""
     parser.add_argument(

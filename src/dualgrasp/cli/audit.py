@@ -17,6 +17,7 @@ from dualgrasp.cli._common import (
     emit_json,
     findings_status,
     positive_int,
+    scheduler_address,
     workers_from,
 )
 
@@ -45,7 +46,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     p.add_argument("--out", required=True, metavar="RESULTS", help="results directory")
     p.add_argument(
-        "--scheduler", metavar="ADDRESS",
+        "--scheduler", type=scheduler_address, metavar="ADDRESS",
         help="a running Dask scheduler (tcp://host:8786); default: start a LocalCluster",
     )  # fmt: skip
     p.add_argument(

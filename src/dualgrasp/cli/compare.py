@@ -16,6 +16,7 @@ from dualgrasp.cli._common import (
     int_in,
     number_in,
     positive_int,
+    scheduler_address,
     workers_from,
 )
 from dualgrasp.config import (
@@ -101,7 +102,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--workers", type=positive_int, metavar="K",
         help="run the tasks on a Dask LocalCluster of K processes (default: in this process)",
     )  # fmt: skip
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run the tasks on a running Dask scheduler")  # fmt: skip
+    p.add_argument("--scheduler", type=scheduler_address, metavar="ADDRESS", help="run the tasks on a running Dask scheduler")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the summary's headline numbers as JSON")  # fmt: skip
     add_force_option(p)
     p.set_defaults(run=run)

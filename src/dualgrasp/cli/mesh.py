@@ -36,6 +36,7 @@ from dualgrasp.cli._common import (
     emit_json,
     findings_status,
     int_in,
+    mesh_scheduler,
     number_in,
     positive_int,
     workers_from,
@@ -84,7 +85,7 @@ def _set_options(q: argparse.ArgumentParser) -> None:
     q.add_argument("--seed", type=seed_value, default=MESH_SEED)
     q.add_argument("--normals", choices=("face", "vertex"), default="face")
     q.add_argument("--workers", type=positive_int, metavar="K", help="worker processes (default: the cores)")  # fmt: skip
-    q.add_argument("--scheduler", default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
+    q.add_argument("--scheduler", type=mesh_scheduler, default="processes", metavar="S", help="processes (default), threads, sync, or a distributed scheduler address")  # fmt: skip
     q.add_argument("--out", required=True, metavar="RESULTS", help="results directory (re-run to resume)")  # fmt: skip
 
 
