@@ -408,3 +408,17 @@ def test_map_of_a_rectangle_finds_straight_across():
     d = m.to_dict()
     assert set(d["best_pair"]) == {"s1", "s2", "gsi"} and "gsi" not in d
     assert len(m.to_dict(matrix=True)["gsi"]) == 48
+
+
+def test_the_ogp_of_a_fine_polygon_lies_on_an_edge_no_sample_falls_on():
+    # Found by a hostile-input audit: a regular 1000-gon at 200 samples reported GSI 0.343
+    # where the opposite edge's middle, parallel to the base's edge, has tan 20 deg = 0.364:
+    # the search stayed on the best sample's own edge. The pieces between its neighbours are
+    # searched too.
+    n, r = 1000, 10.0
+    a = 2 * np.pi * np.arange(n) / n + np.pi / n
+    poly = shapes.polygon(np.stack([r * np.cos(a), r * np.sin(a)], 1))
+    base = float(poly.corners[0]) + 0.5 * float(poly.corners[1] - poly.corners[0])
+    c = gsi.gsi_curve(poly, 20.0, base=base, samples=200)
+    assert c.optimal_gsi == pytest.approx(np.tan(np.radians(20.0)), abs=1e-9)
+    assert c.optimal_s == pytest.approx(poly.perimeter / 2, abs=1e-6)

@@ -832,6 +832,11 @@ GSI_BISECTIONS = 48
 #: The best local maxima of the samples (at most this many) from which the OGP is refined.
 GSI_OPTIMUM_CANDIDATES = 8
 
+#: Of the other smooth pieces between a candidate's two neighbouring samples (a fine
+#: polygon's edges no sample falls on), the OGP is searched on at most this many, the best
+#: by the GSI at their middles.
+GSI_ZOOM_PIECES = 16
+
 #: Default flattening tolerance, as a fraction of the chosen outline's bounding-box diagonal.
 SVG_RELATIVE_TOLERANCE = 1e-4
 

@@ -96,6 +96,7 @@ def gsi_without_partner(tally: Any) -> None:
     tally.check("gsi:map-best-pair", "gsi-invariants", ok, f"square at 30 deg: {bp}, largest GSI {top:.6g}; no partner: {none}")  # fmt: skip
     _coarse_sections(tally)
     _sections_at_corners(tally)
+    _optimum_on_a_fine_polygon(tally)
     # the default base moves off a corner at s = 0 to the middle of the first edge
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
@@ -121,6 +122,24 @@ def _coarse_sections(tally: Any) -> None:
                 worst = max(worst, max(abs(x - y) / per for g, h in zip(got, hand, strict=True) for x, y in zip(g, h, strict=True)))  # fmt: skip
     ok = not wrong and worst <= 1e-7
     tally.check("gsi:sections-coarse", "gsi-invariants", ok, f"disks of radius 1 and 3 at 60, 80, 85 deg, 8 and 12 samples: ends within {worst:.1e} of the perimeter of the hand's" + (f"; {len(wrong)} wrong, first {wrong[0]}" if wrong else ""))  # fmt: skip
+
+
+def _optimum_on_a_fine_polygon(tally: Any) -> None:
+    """A regular 1000-gon at 200 samples (five edges a sample step): from the middle of an
+    edge, the opposite edge is parallel, so its middle is the OGP with GSI tan θ (the two
+    dual segments coincide and p is at their middle, docs/method.md#gsi), half the
+    perimeter away, on an edge no sample falls on."""
+    n, r = 1000, 10.0
+    a = 2 * np.pi * np.arange(n) / n + np.pi / n
+    poly = shapes.polygon(np.stack([r * np.cos(a), r * np.sin(a)], 1), name="1000-gon")
+    base = 0.5 * float(poly.corners[1] - poly.corners[0]) + float(poly.corners[0])
+    wrong = []
+    for deg in (20.0, 45.0):
+        c = gsi.gsi_curve(poly, deg, base=base, samples=200)
+        want = math.tan(math.radians(deg))
+        if not (abs(c.optimal_gsi - want) <= 1e-9 and abs(c.optimal_s - poly.perimeter / 2) <= 1e-6 * poly.perimeter):  # fmt: skip
+            wrong.append(f"{deg:g} deg: OGP {c.optimal_s:.9g}, GSI {c.optimal_gsi:.9g}; by hand {poly.perimeter / 2:.9g}, {want:.9g}")  # fmt: skip
+    tally.check("gsi:ogp-fine-polygon", "gsi-invariants", not wrong, "a regular 1000-gon at 200 samples, 20 and 45 deg: the OGP is the opposite edge's middle, GSI tan θ" + (f"; {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
 def _sections_at_corners(tally: Any) -> None:

@@ -317,6 +317,7 @@ DOCUMENTED: dict[str, float | tuple[str, ...]] = {
     "GSI_MAP_SAMPLES": 400,
     "GSI_BISECTIONS": 48,
     "GSI_OPTIMUM_CANDIDATES": 8,
+    "GSI_ZOOM_PIECES": 16,
     "DUAL_ORIGIN_TRIGGER": 1e-3,
     "DUAL_ORIGIN_TARGET": 0.05,
     # docs/guide/safety.md, "Input bounds"

@@ -19,6 +19,7 @@ from dualgrasp.config import (
     GSI_BISECTIONS,
     GSI_CURVE_SAMPLES,
     GSI_OPTIMUM_CANDIDATES,
+    GSI_ZOOM_PIECES,
     GSI_ZOOM_POINTS,
     check_work,
 )
@@ -324,11 +325,28 @@ def _refine_optimum(
     )
     cand = np.flatnonzero(local & (g + slack >= best_g))
     cand = cand[np.argsort(-g[cand])][:GSI_OPTIMUM_CANDIDATES]
+    brackets: list[tuple[float, float]] = []
     for k in cand:
         a_piece, b_piece = pieces[piece[k]]
         lo = s[k - 1] if k > 0 and same_prev[k] else a_piece + edge
         hi = s[k + 1] if k + 1 < len(s) and same_next[k] else b_piece - edge
-        lo, hi = max(lo, a_piece + edge), min(hi, b_piece - edge)
+        brackets.append((max(lo, a_piece + edge), min(hi, b_piece - edge)))
+        # The pieces between the neighbouring samples that are not the sample's own: on a
+        # fine polygon the maximum may lie on an edge no sample falls on (a 1000-gon at 200
+        # samples gave 0.343 for the antipodal edge's 0.364). The best of them by their
+        # middles, each searched on its own (the search assumes one smooth piece).
+        lo_k, hi_k = (s[k - 1] if k > 0 else 0.0), (s[k + 1] if k + 1 < len(s) else perimeter)
+        first, last = np.searchsorted(pieces[:, 1], [lo_k, hi_k], side="left")
+        others = np.setdiff1d(np.arange(first, min(last, len(pieces) - 1) + 1), [piece[k]])
+        if others.size:
+            a, b = np.maximum(pieces[others, 0], lo_k) + edge, np.minimum(pieces[others, 1], hi_k) - edge  # fmt: skip
+            keep = b > a
+            a, b = a[keep], b[keep]
+            if a.size > GSI_ZOOM_PIECES:
+                top = np.argsort(-evaluate(0.5 * (a + b)).gsi, kind="stable")[:GSI_ZOOM_PIECES]
+                a, b = a[top], b[top]
+            brackets += list(zip(a.tolist(), b.tolist(), strict=True))
+    for lo, hi in brackets:
         if not hi > lo:
             continue
         x_best = _zoom_maximum(evaluate, lo, hi, ZOOM_XATOL * perimeter)
