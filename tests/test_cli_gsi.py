@@ -134,3 +134,18 @@ def test_default_base_moves_off_a_corner(cli):
     curve = d["curves"][0]
     assert curve["optimal"]["s"] == pytest.approx(4.0, abs=1e-6)
     assert curve["optimal"]["gsi"] == pytest.approx(0.5773502691896257, abs=1e-9)
+
+
+def test_the_text_lists_at_most_twenty_jumps(capsys, tmp_path):
+    # A 2000-gon has a (tiny) jump at nearly every corner: the text printed them all.
+    import numpy as np
+
+    from dualgrasp.cli import main
+    from dualgrasp.cli.gsi import JUMPS_SHOWN
+
+    a = 2 * np.pi * np.arange(2000) / 2000
+    f = tmp_path / "ngon.csv"
+    np.savetxt(f, np.stack([10 * np.cos(a), 10 * np.sin(a)], 1), delimiter=",")
+    assert main(["gsi", str(f), "--angle", "20", "--samples", "200"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("GSI jumps at") == JUMPS_SHOWN == 20 and "smaller jumps at other corners (every one in --json)" in out  # fmt: skip

@@ -21,6 +21,9 @@ from dualgrasp.cli._common import (
     shape_from_args,
 )
 
+#: Jumps the text output lists (the largest first; --json has every one).
+JUMPS_SHOWN = 20
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -146,8 +149,14 @@ def _print_text(o: dict[str, Any]) -> None:
                 print(f"  {name:<22}{a:9.4f}{e:9.4f}{e - a:9.4f}{note}")
         else:
             print("  not graspable anywhere from this base point")
-        for d in c["discontinuities"]:
+        jumps = c["discontinuities"]
+        # the largest first, 20 at most: a fine polygon has a jump (of 1e-7 or so) at
+        # every corner, and 42,000 lines of them hid the rest (all of them are in --json)
+        shown = sorted(sorted(range(len(jumps)), key=lambda k: -abs(jumps[k]["after"] - jumps[k]["before"]))[:JUMPS_SHOWN])  # fmt: skip
+        for d in (jumps[k] for k in shown):  # in their order along the contour
             print(f"  GSI jumps at {d['s']:.4f}: {d['before']:.4f} -> {d['after']:.4f}")
+        if len(jumps) > JUMPS_SHOWN:
+            print(f"  ... and {len(jumps) - JUMPS_SHOWN:,} smaller jumps at other corners (every one in --json)")  # fmt: skip
         if "best_pair" in c:
             bp = c["best_pair"]
             print(
