@@ -324,6 +324,30 @@ def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     tally.check("dual-origin:unresolved", "dual-origin", not wrong, f"{tried} pairs on the y-axis with the vertical in the cone" + (f"; {len(wrong)} not unresolved, first {wrong[0]}" if wrong else ": each unresolved, no verdict"))  # fmt: skip
 
 
+def _touching_tolerance(tally: Any) -> None:
+    """Touching counts, within the predicates' relative tolerance (docs/method.md#fact-1-tolerances):
+    R at the origin with normal +x, P on the line at theta + RTOL / 2 from it (both sides),
+    P's normal back along the chord, at distances 0.5 to 10: both dual tests say graspable;
+    1e-9 rad outside, neither. (Measured: the projective test touches up to about 1-3 RTOL
+    here and the literal up to about 10.)"""
+    from dualgrasp.geometry.segments import RTOL
+
+    wrong = []
+    R, nR = np.zeros((2, 2)), np.tile([1.0, 0.0], (2, 1))
+    for deg in (10.0, 30.0, 45.0, 60.0):
+        theta = math.radians(deg)
+        for off, want in ((0.5 * RTOL, True), (1e-9, False)):
+            a = np.array([1.0, -1.0]) * (theta + off)
+            for length in (0.5, 1.0, 3.0, 10.0):
+                P = length * np.column_stack([np.cos(a), np.sin(a)])
+                nP = -P / np.linalg.norm(P, axis=1, keepdims=True)
+                for f in (dual.dual_test, dual_projective):
+                    v = f(R, nR, P, nP, theta).verdict
+                    if not (v.all() if want else not v.any()):
+                        wrong.append(f"{f.__name__} at {deg:g} deg, {off:g} rad outside, length {length:g}")  # fmt: skip
+    tally.check("dual-details:touching-tolerance", "dual-details", not wrong, "chords RTOL/2 outside a cone edge touch, 1e-9 rad outside do not, in both dual tests, 4 angles x 4 lengths" + (f"; {len(wrong)} wrong, first {wrong[0]}" if wrong else ""))  # fmt: skip
+
+
 def dual_details(tally: Any, rng: np.random.Generator) -> None:
     """What the dual construction reports besides its verdict, and its exact edges.
 
@@ -334,6 +358,7 @@ def dual_details(tally: Any, rng: np.random.Generator) -> None:
     - pairs exactly on a cone edge in floating point (integer coordinates, axis-aligned
       normals, chords (1, 1), (2, 1), (1, 2) for mu = 1, 1/2, 2): Fact 1 is closed (touching
       segments meet), so both dual tests must say yes, and agree."""
+    _touching_tolerance(tally)
 
     lad = ladder_pairs(30.0, rng, copies=1)
     p1, n1, p2, n2 = lad["p1"], lad["n1"], lad["p2"], lad["n2"]
@@ -473,3 +498,15 @@ def dual_point_on_segments(tally: Any) -> None:
             b0, ends = r.b0[ok][:, None], r.base_segment[ok]
             off = max(float(np.max(np.abs(ends[:, :, 1] - b0) / np.abs(b0), initial=0.0)), float(np.max(np.abs(np.abs(ends[:, :, 0]) - np.abs(b0) * math.tan(math.radians(25.0))) / np.abs(b0), initial=0.0)))  # fmt: skip
             tally.check(f"dual-base-image:{f.__name__}:{name}", "dual-details", int(ok.sum()) > 0 and off <= 1e-12, f"{int(ok.sum())} pairs: R' ends (+-a, b0) with |a| = |b0| tan theta to {off:.2g} relative")  # fmt: skip
+            # what `dualgrasp dual --json` prints of a pair is the result's own numbers
+            mism = []
+            for k in range(0, len(i), 7):
+                d = r.pair(k)
+
+                def same(x: Any, v: Array) -> bool:
+                    return (x is None and not np.all(np.isfinite(v))) or (x is not None and np.array_equal(np.asarray(x), v))  # fmt: skip
+
+                fields = (same(d["point"], r.point[k]), *(same(d[key][e], getattr(r, key)[k, e]) for key in ("base_segment", "other_segment") for e in (0, 1)), d["b0"] == float(r.b0[k]) or (math.isnan(d["b0"]) and math.isnan(r.b0[k])), d["translation"] == float(r.translation[k]))  # fmt: skip
+                if not all(fields):
+                    mism.append(k)
+            tally.check(f"dual-json:{f.__name__}:{name}", "dual-details", not mism, f"{len(range(0, len(i), 7))} pairs' JSON against the result's arrays" + (f"; {len(mism)} differ, first pair {mism[0]}" if mism else ": the same numbers"))  # fmt: skip

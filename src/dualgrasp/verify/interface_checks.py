@@ -249,6 +249,14 @@ def check_helpers(tally: Any) -> None:
     got = origin_in_cone([[1.0, 0.0], [0.0, 1.0], [1.0, 0.29], [1.0, 0.31]], [[1.0, 0.0]] * 4, 0.3).tolist()  # fmt: skip
     want = [True, False, math.atan(0.29) <= 0.3, math.atan(0.31) <= 0.3]
     tally.check("interface:helpers:origin-in-cone", GROUP, got == want, f"{got}, by hand {want}")
+    # the square's corners are at s = 0, 2, 4, 6 (perimeter 8): nearest, circularly, for one
+    # s and for an array of any shape
+    sq = shapes.builtin("square")
+    try:
+        near = [float(sq.nearest_corner(0.9)), float(sq.nearest_corner(7.9)), sq.nearest_corner(np.array([[0.9, 1.1], [5.2, 3.1]])).tolist()]  # fmt: skip
+    except (ValueError, IndexError) as exc:  # an axis that does not exist for one s
+        near = [repr(exc)]
+    tally.check("interface:helpers:nearest-corner", GROUP, near == [0.0, 0.0, [[0.0, 2.0], [6.0, 4.0]]], f"{near}, by hand [0, 0, [[0, 2], [6, 4]]]")  # fmt: skip
     # two contacts at one point give no torque of their own (rank 2); apart, rank 3
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
     ranks = grasp_rank(G).tolist()
@@ -269,7 +277,7 @@ def check_helpers(tally: Any) -> None:
 #: The tolerances, defaults and bounds the documents state, as they state them (the
 #: section that does in the comment). A constant moved in config without its document
 #: fails here; a constant the documents do not give a value for is not listed.
-DOCUMENTED: dict[str, float | tuple[str, ...]] = {
+DOCUMENTED: dict[str, float | tuple[float, ...] | tuple[str, ...]] = {
     # docs/method.md
     "DEFAULT_BAND": 1e-7,  # 9.4 the boundary band
     "TAU": 1e-8,  # 9.5 the threshold on t*
@@ -320,6 +328,73 @@ DOCUMENTED: dict[str, float | tuple[str, ...]] = {
     "GSI_ZOOM_PIECES": 16,
     "DUAL_ORIGIN_TRIGGER": 1e-3,
     "DUAL_ORIGIN_TARGET": 0.05,
+    # 9.15 the numbers of the other layers
+    "DEFAULT_GRASP_METHODS": ("socp", "lp", "lp_circumscribed", "hull", "closed_form"),
+    "EDGE_LP_HALF_ANGLES": (0.05, 85.0),
+    "OUTPUT_MIN_FREE_BYTES": 524288,
+    "OUTPUT_MAX_FILES": 100000,
+    "OUTPUT_MAX_MARKER_BYTES": 16777216,
+    "MAX_SVG_USE_DEPTH": 16,
+    "MAX_SVG_NESTING": 256,
+    "GRASP_CONTACTS": ("frictionless", "hard", "soft"),
+    "GRASP_HULL_TOL": 1e-10,
+    "GRASP_PYRAMID_EDGES": 8,
+    "GRASP_COPLANAR_RTOL": 1e-09,
+    "GRASP_SPAN_PARALLEL": 1e-12,
+    "GRASP_SPAN_CHUNK": 16384,
+    "GRASP_SOFT_GAMMA_REL": 0.1,
+    "GRASP_PROBES": 1500,
+    "GRASP_LINF_MAX_CONTACTS": 4,
+    "MESH_SUFFIXES": (".obj", ".stl", ".ply", ".off", ".glb"),
+    "REPORT_DIGITS": 8,
+    "TIE_RTOL": 1e-09,
+    "QUADRATURE_ERROR_FLOOR": 1e-12,
+    "MESH_GRASPS": 200,
+    "MESH_SAMPLING_MU": 0.8,
+    "MESH_SEED": 0,
+    "MESH_ON_CONTOUR_RTOL": 1e-06,
+    "MESH_CERT_GAP_RTOL": 1e-09,
+    "MESH_CERT_REVERSAL_SIN": 1e-06,
+    "MESH_CERT_AREA_RTOL": 1e-06,
+    "MESH_CERT_TOL_MARGIN": 1e-06,
+    "MESH_PERP_TOL": 1e-06,
+    "MESH_IN_PLANE_MIN": 1e-09,
+    "MESH_ORACLES": ("socp", "lp", "closed_form"),
+    "ROBUST_SIGMA_FRACTION": 0.01,
+    "ROBUST_DRAWS": 256,
+    "ROBUST_PARALLEL_DET": 1e-14,
+    "ROBUST_VERTEX_MERGE": 1e-09,
+    "COMPARE_SAMPLES": 40,
+    "COMPARE_MAP_FACTOR": 4,
+    "BOOTSTRAP_RESAMPLES": 2000,
+    "CONFIDENCE_LEVEL": 0.95,
+    "COMPARE_SEED": 0,
+    "COMPARE_MAX_MAP_FACTOR": 64,
+    "COMPARE_MAX_MU_SD": 1000.0,
+    "COMPARE_PAIR_BYTES": 64,
+    "GAUSS_NODES": 64,
+    "CONTOUR_TABLE_POINTS": 32768,
+    "MC_CHUNK": 1048576,
+    "MIN_MU_MAX_ROUNDS": 100,
+    "GRASPNET_FRICTION": (1.2, 1.0, 0.8, 0.6, 0.4, 0.2),
+    "SCORE_BOUNDARY_RTOL": 1e-09,
+    "DEXNET_FINGER_RADIUS": 0.005,
+    "SCORE_MATCH": 0.99,
+    "SCORE_MAX_ENTRIES": 100,
+    "MESH_SCORE_RECORD_BYTES": 205848576,
+    "MESH_DEGENERATE_FACE_RTOL": 1e-12,
+    "DIAGNOSIS_EXPLAIN_MIN": 0.99,
+    "DIAGNOSIS_COVERAGE_MIN": 0.9,
+    "DIAGNOSIS_ROUNDING": 1e-09,
+    "DIAGNOSIS_SAME_DEPTH": 1e-06,
+    "DIAGNOSIS_HINT_COVERAGE": 0.25,
+    "PROBE_SNAP": 1e-12,
+    "GRASP_DIAGNOSIS_MATCH": 0.995,
+    "GRASP_PYRAMID_EXPLAINS": 0.5,
+    "GRASP_HULL_MIN_GAINS": 3,
+    "MASK_TOLERANCE_PX_BINARY": 1.0,
+    "MASK_TOLERANCE_PX_GREY": 0.5,
+    "MASK_SMOOTH_TURN_DEG": 40.0,
     # docs/guide/safety.md, "Input bounds"
     "MAX_COORDINATE": 1e50,
     "MIN_EXTENT": 1e-6,

@@ -366,6 +366,15 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         ("rho must be a number",),
     ),  # fmt: skip
     ("closed form: a negative rho", lambda: _closed(rho=-1.0), InputError, ("non-negative",)),
+    # rho = 0 is the bound's inside: accepted, for the coincident pairs that need it
+    (
+        "closed form: rho 0 on coincident contacts",
+        lambda: closed_form(
+            np.zeros((1, 2)), _UNIT, np.zeros((1, 2)), -_UNIT, 0.3, (0.0, 0.0), 0.0
+        ),
+        None,
+        (),
+    ),  # fmt: skip
     # rho is a scalar or one per pair: shorter and longer arrays are refused alike
     (
         "closed form: rho of no values",
