@@ -883,3 +883,37 @@ def test_a_malformed_scheduler_address_is_one_line_and_writes_nothing(tmp_path, 
     assert r.returncode == 2 and len(r.stderr_lines) == 1, r.stderr
     assert r.stderr_lines[0].startswith(f"dualgrasp {command[0]}: error: argument --scheduler: {address} is not a Dask scheduler address (tcp://HOST:PORT): ")  # fmt: skip
     assert why in r.stderr and not (tmp_path / "out").exists()
+
+
+def test_audit_findings_on_contact_and_grasp_files_are_refused_in_one_line(tmp_path):
+    # Found by a hostile-input audit: a row with more numbers than the header names was read
+    # with its extra number dropped; --band -1 passed with --grasps (and --band was not read
+    # there at all); a directory as the file said '3: Is a directory'.
+    long = tmp_path / "long.csv"
+    long.write_text("x1,y1,nx1,ny1,x2,y2,nx2,ny2\n0,-1,0,1,0,1,0,-1,5\n")
+    r = run_hostile(["check", "--contacts", long, "--angle", "20"], watch=tmp_path)
+    assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp check: error: {long}: malformed contact CSV at line 2: 9 cells, the header names 8"]  # fmt: skip
+    trailing = tmp_path / "trailing.csv"  # empty trailing cells are a spreadsheet's: fine
+    trailing.write_text("x1,y1,nx1,ny1,x2,y2,nx2,ny2\n0,-1,0,1,0,1,0,-1,,\n")
+    assert run_hostile(["check", "--contacts", trailing, "--angle", "20"], watch=tmp_path).returncode == 0  # fmt: skip
+    g = tmp_path / "g.csv"
+    g.write_text("grasp,x,y,nx,ny\na,0,-1,0,1\na,0,1,0,-1,9\n")
+    r = run_hostile(["check", "--grasps", g, "--angle", "20"], watch=tmp_path)
+    assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp check: error: {g}: line 3: 6 cells, the header names 5"]  # fmt: skip
+    g.write_text("grasp,x,y,nx,ny\na,0,-1,0,1\na,0,1,0,-1\n")
+    r = run_hostile(["check", "--grasps", g, "--angle", "20", "--band", "-1"], watch=tmp_path)
+    assert r.returncode == 2 and r.stderr_lines == ["dualgrasp check: error: band must be a finite number >= 0, got -1.0"]  # fmt: skip
+    (tmp_path / "d.csv").mkdir()
+    r = run_hostile(["check", "--contacts", tmp_path / "d.csv", "--angle", "20"], watch=tmp_path)
+    assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp check: error: {tmp_path / 'd.csv'}: not a regular file (a directory); give a contact file"]  # fmt: skip
+
+
+def test_the_grasps_band_is_read_from_the_command_line(tmp_path, capsys):
+    from dualgrasp.cli import main
+
+    g = tmp_path / "g.json"
+    g.write_text(json.dumps({"grasps": [{"name": "sq", "points": [[0, -1], [0, 1]], "normals": [[0, 1], [0, -1]]}]}))  # fmt: skip
+    assert main(["check", "--grasps", str(g), "--angle", "20", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["band"] == config.GRASP_BAND
+    assert main(["check", "--grasps", str(g), "--angle", "20", "--band", "1e-3", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["band"] == 1e-3

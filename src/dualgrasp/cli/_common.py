@@ -121,11 +121,16 @@ def add_base_height_option(parser: argparse.ArgumentParser, note: str = "") -> N
     )  # fmt: skip
 
 
-def add_band_option(parser: argparse.ArgumentParser) -> None:
-    """``--band RAD``: the boundary band's half-width (default from :mod:`dualgrasp.config`)."""
+def add_band_option(parser: argparse.ArgumentParser, *, grasps: bool = False) -> None:
+    """``--band RAD``: the boundary band's half-width (default from :mod:`dualgrasp.config`;
+    ``grasps``: None, each path then takes its own, DEFAULT_BAND for pairs and GRASP_BAND
+    for n-contact grasps)."""
+    from dualgrasp.config import GRASP_BAND
+
     parser.add_argument(
-        "--band", type=finite_float, default=DEFAULT_BAND, metavar="RAD",
-        help=f"boundary band half-width in radians (default {DEFAULT_BAND:g})",
+        "--band", type=finite_float, default=None if grasps else DEFAULT_BAND, metavar="RAD",
+        help=f"boundary band half-width in radians (default {DEFAULT_BAND:g}"
+        + (f" for pairs, {GRASP_BAND:g} for --grasps)" if grasps else ")"),
     )  # fmt: skip
 
 

@@ -23,6 +23,7 @@ from dualgrasp.cli._common import (
     positive_int,
     shape_from_args,
 )
+from dualgrasp.config import DEFAULT_BAND
 
 
 # Long on purpose: one add_argument per option, in --help order.
@@ -90,7 +91,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="Clarabel directly, through cvxpy, or both (default direct)",
     )
     add_base_height_option(p)
-    add_band_option(p)
+    add_band_option(p, grasps=True)
     p.add_argument(
         "--max-iter",
         type=positive_int,
@@ -149,7 +150,7 @@ def run(args: argparse.Namespace) -> int:
     with ProgressBars(force=args.progress) as bars, quiet:
         cc = crosscheck(
             target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
-            backend=args.solver, base_height=args.base_height, band=args.band,
+            backend=args.solver, base_height=args.base_height, band=DEFAULT_BAND if args.band is None else args.band,
             solver_options=options, progress=bars, probes=not args.no_probes,
             epsilon=bool(args.json and (args.per_pair or args.contacts is not None)), allow=allow,
         )  # fmt: skip

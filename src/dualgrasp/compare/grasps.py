@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp.closure.backends import check_solver_options
-from dualgrasp.config import GRASP_BAND, GRASP_PROBES, GRASP_PYRAMID_EDGES
+from dualgrasp.config import GRASP_BAND, GRASP_PROBES, GRASP_PYRAMID_EDGES, check_band
 from dualgrasp.diagnosis import gate
 from dualgrasp.diagnosis.grasps import diagnose_grasp_function
 from dualgrasp.errors import InputError
@@ -254,6 +254,7 @@ def crosscheck_grasps(
         warnings.warn("crosscheck_grasps(solver=...) is deprecated: use backend=...", DeprecationWarning, stacklevel=2)  # fmt: skip
         backend = solver
     rules = gate.Allow.parse(allow)  # refused before any work
+    band = check_band(band)  # the pairs' rule: finite and >= 0
     _check_options(solver_options, resolve_grasp_methods(methods, backend=backend))
     start = time.perf_counter()
     # a Friction's mu as given, not tan(radians(its degrees))

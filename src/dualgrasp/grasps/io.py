@@ -255,6 +255,10 @@ def _csv_objects(text: str, lenient: bool = False, notes: list[str] | None = Non
     for line, r in enumerate(rows[1:], start=2):
         if len(r) <= max(col[h] for h in need):
             raise InputError(f"line {line}: {len(r)} cells; expected numbers in columns {','.join(need[1:])}")  # fmt: skip
+        if len(r) > len(header) and any(c.strip() for c in r[len(header) :]):
+            # a number past the header's columns would be dropped unseen (empty trailing
+            # cells are a spreadsheet's)
+            raise InputError(f"line {line}: {len(r)} cells, the header names {len(header)}")
         vals = {}
         for h in need[1:]:  # the column that failed, by its header name, not the cell's text
             try:
@@ -325,7 +329,7 @@ def read_grasps(
     if suffix not in SUFFIXES:
         raise InputError(f"{p}: unknown grasp file type {suffix or '(no suffix)'!r} (known: {', '.join(SUFFIXES)})")  # fmt: skip
     # a regular file of bounded size only (a link to /dev/zero, a FIFO, a directory: one line)
-    data = read_input_bytes(p, GRASP_MAX_FILE_BYTES)
+    data = read_input_bytes(p, GRASP_MAX_FILE_BYTES, what="grasp file")
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

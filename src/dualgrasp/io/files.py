@@ -154,7 +154,9 @@ _KINDS = (
 )
 
 
-def read_input_bytes(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> bytes:
+def read_input_bytes(
+    path: str | Path, max_bytes: int = MAX_FILE_BYTES, what: str = "shape file"
+) -> bytes:
     """The bytes of an input file: a regular file of at most ``max_bytes`` bytes.
 
     The file is opened without blocking (a named pipe with no writer does not hang) and
@@ -177,14 +179,15 @@ def read_input_bytes(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> bytes
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except IsADirectoryError:
-        raise InputError(f"{path}: not a regular file (a directory); give a shape file") from None
+        raise InputError(f"{path}: not a regular file (a directory); give a {what}") from None
     except OSError as exc:
         raise InputError(f"{path}: cannot read file: {exc.strerror or exc}") from None
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):  # a directory opens read-only on Linux, but fdopen refuses it
+        os.close(fd)
+        kind = next((label for test, label in _KINDS if test(mode)), "not a file")
+        raise InputError(f"{path}: not a regular file ({kind}); give a {what}")
     with os.fdopen(fd, "rb") as fh:
-        mode = os.fstat(fh.fileno()).st_mode
-        if not stat.S_ISREG(mode):
-            kind = next((label for test, label in _KINDS if test(mode)), "not a file")
-            raise InputError(f"{path}: not a regular file ({kind}); give a shape file")
         size = os.fstat(fh.fileno()).st_size
         if size > max_bytes:
             raise InputError(f"{path}: file too large ({size:,} bytes; the limit is {max_bytes:,})")
@@ -197,8 +200,8 @@ def read_input_bytes(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> bytes
     return data
 
 
-def _read_text(path: Path) -> str:
-    data = read_input_bytes(path)
+def _read_text(path: Path, what: str = "shape file") -> str:
+    data = read_input_bytes(path, what=what)
     try:
         # utf-8-sig: spreadsheets often write a byte-order mark before the header.
         return data.decode("utf-8-sig")
@@ -487,7 +490,7 @@ def read_contact_pairs(path: str | Path) -> ContactPairs:
     path = Path(path)
     if not path.exists():
         raise InputError(f"{path}: no such contact file")
-    text = _read_text(path)
+    text = _read_text(path, "contact file")
     lines = line_count(text)
     if lines > MAX_CONTACT_PAIRS + 1:  # before splitting: a list of 8 floats a row is ~300 B
         raise InputError(
@@ -502,7 +505,8 @@ def read_contact_pairs(path: str | Path) -> ContactPairs:
     if not numbered:
         raise InputError(f"{path}: malformed contact CSV: empty file")
     cols = _pair_columns(path, *numbered[0])
-    values = [_pair_row(path, lineno, line, cols) for lineno, line in numbered[1:]]
+    width = len(_csv_cells(path, *numbered[0]))
+    values = [_pair_row(path, lineno, line, cols, width) for lineno, line in numbered[1:]]
     if not values:
         raise InputError(f"{path}: malformed contact CSV: no pairs")
     a = np.array(values)
@@ -530,9 +534,15 @@ def _pair_columns(path: Path, lineno: int, header_line: str) -> list[int]:
     return [header.index(c) for c in _PAIR_COLUMNS]
 
 
-def _pair_row(path: Path, lineno: int, line: str, cols: list[int]) -> list[float]:
-    """The 8 numbers of one pair's line, checked: finite, and no zero normal."""
+def _pair_row(path: Path, lineno: int, line: str, cols: list[int], width: int) -> list[float]:
+    """The 8 numbers of one pair's line, checked: no more cells than the header names (a
+    number there would be dropped unseen; empty trailing cells are a spreadsheet's), finite,
+    and no zero normal."""
     row = _csv_cells(path, lineno, line)
+    if len(row) > width and any(c.strip() for c in row[width:]):
+        raise InputError(
+            f"{path}: malformed contact CSV at line {lineno}: {len(row)} cells, the header names {width}"
+        )
     try:
         vals = [float(row[c]) for c in cols]
     except (ValueError, IndexError):

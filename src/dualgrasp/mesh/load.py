@@ -293,7 +293,7 @@ def _parse(path: Path, text: str) -> Any:
 
     # the bytes, read once and bounded (a regular file only); trimesh gets a stream without
     # a name, so it cannot find the file's directory to look for the files it names
-    data = read_input_bytes(path, MESH_MAX_BYTES)
+    data = read_input_bytes(path, MESH_MAX_BYTES, what="mesh file")
     file_type = path.suffix.lower().lstrip(".")
     _check_declared(data, file_type, text)
     try:
