@@ -917,3 +917,11 @@ def test_the_grasps_band_is_read_from_the_command_line(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["band"] == config.GRASP_BAND
     assert main(["check", "--grasps", str(g), "--angle", "20", "--band", "1e-3", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["band"] == 1e-3
+
+
+@pytest.mark.parametrize("extra, flags", [(["--checkout", "dexnet=/nonexistent"], "--checkout needs"), (["--contact", "soft", "--lenient"], "--contact, --lenient need"), (["--cone", "exact"], "--cone needs"), (["--approach", "jaw"], "--approach needs")])  # fmt: skip
+def test_options_of_the_grasp_check_are_refused_on_a_pair_check(tmp_path, extra, flags):
+    # Found by a hostile-input audit: without --grasps they were silently ignored (a user
+    # could believe a checkout audited).
+    r = run_hostile(["check", "square", "--angle", "20", "--samples", "4", *extra], watch=tmp_path)
+    assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp check: error: {flags} --grasps FILE (options of the n-contact check)"]  # fmt: skip

@@ -127,6 +127,9 @@ def run(args: argparse.Namespace) -> int:
 
     if getattr(args, "min_mu", False) or getattr(args, "min_mu_rtol", None) is not None:
         raise InputError("--min-mu needs --grasps FILE (mu* of n-contact grasps)")
+    given = [flag for attr, flag, default in check_grasps.GRASPS_ONLY if getattr(args, attr, default) != default]  # fmt: skip
+    if given:
+        raise InputError(f"{', '.join(given)} {'needs' if len(given) == 1 else 'need'} --grasps FILE (options of the n-contact check)")  # fmt: skip
     if angles_from(args) is None:
         raise InputError("one of the arguments --angle --mu is required")
     if (args.shape is None) == (args.contacts is None):

@@ -180,6 +180,16 @@ def _min_mu(args: argparse.Namespace, batch):
     return min_mu(batch, rtol=rtol, backend=backend, solver_options=options)
 
 
+#: Options of the n-contact check only, with their defaults: refused without --grasps (given
+#: to a pair check they were silently ignored, and a user could believe a checkout audited).
+GRASPS_ONLY: tuple[tuple[str, str, object], ...] = (
+    ("contact", "--contact", None), ("cone", "--cone", "all"), ("gamma", "--gamma", None),
+    ("linf", "--linf", False), ("mu_from", "--mu-from", None), ("lenient", "--lenient", False),
+    ("checkout", "--checkout", None), ("soft_fingers", "--soft-fingers", None),
+    ("approach", "--approach", "none"),
+)  # fmt: skip
+
+
 #: Options that only serve the check at a friction: refused by --min-mu without --angle/--mu.
 _NEED_FRICTION = (
     ("mu_from", "--mu-from"), ("external", "--method"), ("checkout", "--checkout"), ("probes", "--probes"), ("methods", "--methods"),
