@@ -302,3 +302,24 @@ def test_dual_on_one_point_says_why_instead_of_nan(tmp_path):
     r = run_hostile(["dual", "square", "--angle", "30", "--base", "0.5", "--other", "0.5"], watch=tmp_path)  # fmt: skip
     assert r.returncode == 0 and "nan" not in r.stdout.lower(), r.stdout
     assert "the contacts are one point" in r.stdout
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1e-8, 1e12, 1e20, 1e45])
+def test_a_cube_at_any_documented_scale_is_read(tmp_path, capsys, scale):
+    # Found by a hostile-input audit: trimesh merges vertices closer than an absolute 1e-8,
+    # so a cube 1e-8 across became one point, and one 1e12 across overflowed the rounding:
+    # both refused as "zero volume: every vertex is the same point". The bound is 1e50.
+    import json
+
+    from dualgrasp.cli import main
+
+    v = [(x, y, z) for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)]
+    faces = [(1, 3, 4), (1, 4, 2), (5, 6, 8), (5, 8, 7), (1, 2, 6), (1, 6, 5), (3, 7, 8), (3, 8, 4), (1, 5, 7), (1, 7, 3), (2, 4, 8), (2, 8, 6)]  # fmt: skip
+    f = tmp_path / "cube.obj"
+    f.write_text("".join(f"v {x * scale!r} {y * scale!r} {z * scale!r}\n" for x, y, z in v) + "".join(f"f {a} {b} {c}\n" for a, b, c in faces))  # fmt: skip
+    assert main(["mesh", "info", str(f), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["vertices"] == 8 and info["faces"] == 12 and info["watertight"]
+    assert info["volume"] == pytest.approx(scale**3, rel=1e-12)
+    assert main(["mesh", "info", str(f)]) == 0
+    assert f"bounds      [{-0.5 * scale:.6g}, " in capsys.readouterr().out

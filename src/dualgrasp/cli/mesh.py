@@ -169,7 +169,7 @@ def run_info(args: argparse.Namespace) -> int:
         f"degenerate  {info['degenerate_faces_dropped']} zero-area faces dropped",
         f"volume      {info['volume']:.6g}" + ("" if info["watertight"] else " (convex hull)"),
         f"area        {info['area']:.6g}",
-        f"bounds      {[round(x, 6) for x in lo]} to {[round(x, 6) for x in hi]}",
+        f"bounds      [{', '.join(f'{x:.6g}' for x in lo)}] to [{', '.join(f'{x:.6g}' for x in hi)}]",  # significant digits: a mesh 1e-6 across read as 0
         f"units       {info['units'] or 'none stated (coordinates as given)'}",
         *[f"note        {n}" for n in info["notes"]],
     ]))  # fmt: skip

@@ -314,7 +314,7 @@ def _parse(path: Path, text: str) -> Any:
                 # geometry only: texture coordinates split vertices along UV seams, and
                 # processing would keep them split (the mesh read as open); drop them first
                 loaded.visual = trimesh.visual.ColorVisuals()
-                loaded.process()
+                _process_at_unit_scale(loaded)
     except InputError:
         raise
     except _ReferencedFile:
@@ -333,6 +333,27 @@ def _parse(path: Path, text: str) -> Any:
         # a format whose header understated its size: still refused, now that it is known
         raise InputError(f"{text}: the mesh has {len(loaded.faces):,} triangles and {len(loaded.vertices):,} vertices, more than the {MESH_MAX_FACES:,} and {MESH_MAX_VERTICES:,} a mesh may have (simplify it)")  # fmt: skip
     return loaded
+
+
+def _process_at_unit_scale(mesh: Any) -> None:
+    """trimesh's processing (merging duplicate vertices, dropping unused ones) with its
+    merge tolerance relative to the mesh's size.
+
+    trimesh merges vertices closer than an absolute 1e-8: a cube 1e-8 across merged into one
+    point, and one 1e12 across overflowed the rounding (int64) and merged too, both then
+    refused as "zero volume". Where the largest coordinate is outside [1e-3, 1e3], the
+    vertices are scaled by a power of two (exact in floating point) to a largest coordinate
+    in [0.5, 1) for the processing, and back.
+    """
+    v = np.asarray(mesh.vertices, dtype=float)
+    top = float(np.abs(v).max()) if v.size else 0.0
+    if top == 0.0 or 1e-3 <= top <= 1e3:  # the meshes of every published set: as before
+        mesh.process()
+        return
+    k = 2.0 ** -math.ceil(math.log2(top))
+    mesh.vertices = v * k
+    mesh.process()
+    mesh.vertices = np.asarray(mesh.vertices) / k
 
 
 def _check_coordinates(vertices: Any, label: str) -> None:
