@@ -925,3 +925,11 @@ def test_options_of_the_grasp_check_are_refused_on_a_pair_check(tmp_path, extra,
     # could believe a checkout audited).
     r = run_hostile(["check", "square", "--angle", "20", "--samples", "4", *extra], watch=tmp_path)
     assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp check: error: {flags} --grasps FILE (options of the n-contact check)"]  # fmt: skip
+
+
+@pytest.mark.parametrize("command", [["dual", "square", "--base", "1", "--other", "5"], ["check", "square", "--samples", "4"], ["gsi", "square"]])  # fmt: skip
+def test_a_mu_whose_half_angle_rounds_to_ninety_degrees_is_named_as_mu(tmp_path, command):
+    # Found by a hostile-input audit: 'dual --mu 1e16' said 'theta ... in radians ... got
+    # 1.5707963267948966', never naming --mu.
+    r = run_hostile([*command, "--mu", "1e16"], watch=tmp_path)
+    assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp {command[0]}: error: argument --mu: mu = 1e+16 is too large: its half-angle atan(mu) rounds to 90 degrees (a cone must be narrower than a half-plane)"]  # fmt: skip

@@ -75,7 +75,10 @@ def mu_value(text: str) -> float:
         raise argparse.ArgumentTypeError(f"mu must be a number, got {text!r}") from None
     if not math.isfinite(value) or value < 0.0:
         raise argparse.ArgumentTypeError(f"mu must be a finite number >= 0, got {text!r}")
-    return math.degrees(math.atan(value))
+    deg = math.degrees(math.atan(value))
+    if deg >= 90.0:  # atan(mu) rounds to 90 degrees from about mu = 6e15 up
+        raise argparse.ArgumentTypeError(f"mu = {value:g} is too large: its half-angle atan(mu) rounds to 90 degrees (a cone must be narrower than a half-plane)")  # fmt: skip
+    return deg
 
 
 def finite_float(text: str) -> float:
