@@ -323,3 +323,18 @@ def test_a_cube_at_any_documented_scale_is_read(tmp_path, capsys, scale):
     assert info["volume"] == pytest.approx(scale**3, rel=1e-12)
     assert main(["mesh", "info", str(f)]) == 0
     assert f"bounds      [{-0.5 * scale:.6g}, " in capsys.readouterr().out
+
+
+def test_a_byte_order_mark_before_an_obj_and_a_face_past_the_vertices(tmp_path, capsys):
+    # Found by a hostile-input audit: both were 'trimesh could not parse it: IndexError'.
+    from dualgrasp.cli import main
+
+    v = "".join(f"v {x} {y} {z}\n" for x in (0, 1) for y in (0, 1) for z in (0, 1))
+    faces = "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n"  # fmt: skip
+    f = tmp_path / "bom.obj"
+    f.write_bytes(b"\xef\xbb\xbf" + (v + faces).encode())
+    assert main(["mesh", "info", str(f), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["vertices"] == 8
+    f.write_text(v + faces + "f 1 2 21\n")
+    assert main(["mesh", "info", str(f)]) == 2
+    assert capsys.readouterr().err.strip() == f"dualgrasp mesh: error: {f}: malformed mesh file (a face refers to a vertex the file does not have: IndexError)"  # fmt: skip

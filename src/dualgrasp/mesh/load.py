@@ -294,6 +294,8 @@ def _parse(path: Path, text: str) -> Any:
     # the bytes, read once and bounded (a regular file only); trimesh gets a stream without
     # a name, so it cannot find the file's directory to look for the files it names
     data = read_input_bytes(path, MESH_MAX_BYTES, what="mesh file")
+    if data.startswith(b"\xef\xbb\xbf"):  # an editor's UTF-8 byte-order mark before a text mesh
+        data = data[3:]
     file_type = path.suffix.lower().lstrip(".")
     _check_declared(data, file_type, text)
     try:
@@ -324,9 +326,9 @@ def _parse(path: Path, text: str) -> Any:
         ) from None
     except Exception as exc:  # trimesh raises many types for a malformed file
         # the type, never the text: trimesh's messages can quote the file (a bad line)
-        raise InputError(
-            f"{text}: malformed mesh file (trimesh could not parse it: {type(exc).__name__})"
-        ) from None
+        # (an IndexError is, in every format trimesh reads, a face's index past the vertices)
+        why = "a face refers to a vertex the file does not have" if isinstance(exc, IndexError) else "trimesh could not parse it"  # fmt: skip
+        raise InputError(f"{text}: malformed mesh file ({why}: {type(exc).__name__})") from None
     if not isinstance(loaded, trimesh.Trimesh):
         raise InputError(f"{text}: malformed mesh file: no triangle mesh in it")
     if len(loaded.faces) > MESH_MAX_FACES or len(loaded.vertices) > MESH_MAX_VERTICES:
