@@ -182,7 +182,7 @@ def load_cases(directory: str | os.PathLike[str] | None = None) -> list[Case]:
     out: list[Case] = []
     for path in sorted(d.glob("*.json")):
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
+            data = json.loads(path.read_text(encoding="utf-8-sig"))  # a BOM from an editor is fine
         except (OSError, json.JSONDecodeError) as exc:
             raise InputError(f"{path}: cannot read the case file: {exc}") from None
         items = data if isinstance(data, list) else [data]
