@@ -326,7 +326,9 @@ def test_a_chord_half_an_rtol_outside_a_cone_edge_touches_in_both_dual_tests(deg
     ).verdict.any()
 
 
-@pytest.mark.parametrize("rows, base_height", [("0,-1,0,1,0,1,0,-1", 1e10), ("0,0,1,0,3e-9,0,-1,0", 5.0)])
+@pytest.mark.parametrize(
+    "rows, base_height", [("0,-1,0,1,0,1,0,-1", 1e10), ("0,0,1,0,3e-9,0,-1,0", 5.0)]
+)
 def test_a_pair_coincident_only_at_the_dual_scale_is_degenerate_not_unexplained(tmp_path, capsys, rows, base_height):  # fmt: skip
     # Found by two audits: contacts 2 apart with y_R = 1e10, or 3e-9 apart with y_R = 5, are
     # coincident in the dual tests' placed frame (y_R among the coordinates) and not in the

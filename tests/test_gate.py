@@ -333,7 +333,9 @@ def test_a_method_that_raises_everywhere_fails(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("code", [0, 1])
-def test_a_method_that_calls_sys_exit_fails_the_gate_and_does_not_end_the_run(capsys, tmp_path, code):
+def test_a_method_that_calls_sys_exit_fails_the_gate_and_does_not_end_the_run(
+    capsys, tmp_path, code
+):
     # A SystemExit(0) in the user's function ended `check` silently with status 0: a green
     # gate on code that never answered. It is the method's failure on those pairs.
     f = tmp_path / "exits.py"
@@ -348,7 +350,9 @@ def test_a_grasp_method_that_calls_sys_exit_is_a_failure_on_its_grasps(capsys, t
     f.write_text("def fc(points, normals, mu):\n    raise SystemExit(0)\n")
     g = tmp_path / "g.json"
     g.write_text(json.dumps({"grasps": [{"name": "sq", "points": [[0, -1], [0, 1]], "normals": [[0, 1], [0, -1]]}]}))  # fmt: skip
-    rc, out, err = _run(capsys, ["check", "--grasps", str(g), "--angle", "30", "--method", f"{f}:fc"])
+    rc, out, err = _run(
+        capsys, ["check", "--grasps", str(g), "--angle", "30", "--method", f"{f}:fc"]
+    )
     assert rc == 1 and "raised on 1 grasp" in (out + err)
 
 

@@ -876,10 +876,14 @@ def test_cli_check_tiny_spacing_refused(tmp_path):
 
 @pytest.mark.parametrize("command", [["audit", "square", "--angle", "20", "--samples", "4"], ["compare", "square", "--angle", "20", "--samples", "4", "--draws", "4"]])  # fmt: skip
 @pytest.mark.parametrize("address, why", [("bogus", "missing port number"), ("tcp://127.0.0.1:abc", "invalid literal"), ("http://x:1", "unknown address scheme")])  # fmt: skip
-def test_a_malformed_scheduler_address_is_one_line_and_writes_nothing(tmp_path, command, address, why):
+def test_a_malformed_scheduler_address_is_one_line_and_writes_nothing(
+    tmp_path, command, address, why
+):
     # Found by a hostile-input audit: 'internal error: ValueError', with the results
     # directory (marker, lock, index, tasks/) left behind.
-    r = run_hostile([*command, "--scheduler", address, "--out", tmp_path / "out"], watch=tmp_path, env=STRICT)
+    r = run_hostile(
+        [*command, "--scheduler", address, "--out", tmp_path / "out"], watch=tmp_path, env=STRICT
+    )
     assert r.returncode == 2 and len(r.stderr_lines) == 1, r.stderr
     assert r.stderr_lines[0].startswith(f"dualgrasp {command[0]}: error: argument --scheduler: {address} is not a Dask scheduler address (tcp://HOST:PORT): ")  # fmt: skip
     assert why in r.stderr and not (tmp_path / "out").exists()
