@@ -187,6 +187,9 @@ def test_load_method_import_paths_and_options(tmp_path):
         ("math:nothing", "has no attribute 'nothing'"),
         ("math:pi", "not a callable"),
         ("math:hypot,sideways", "unknown option 'sideways'"),
+        # found by a hostile-input audit: both were taken, the last winning
+        ("math:hypot,rad,deg", "options 'rad' and 'deg' contradict each other"),
+        ("math:hypot,inward,outward", "options 'inward' and 'outward' contradict each other"),
         ("not_an_entry_point_xyz", "no method 'not_an_entry_point_xyz' in entry-point group"),
         ("/no/such/file.py:f", "no such file"),
         ("", "empty"),

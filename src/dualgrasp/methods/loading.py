@@ -190,6 +190,9 @@ def load_method(spec: str) -> MethodAdapter:
                 f"method {spec!r}: unknown option {opt!r} (known: {', '.join(OPTIONS)})"
             )
         field_name, value = OPTIONS[key]
+        if field_name in changes and changes[field_name] != value:  # rad and deg: which one?
+            other = next(k for k, (f, v) in OPTIONS.items() if f == field_name and v == changes[field_name])  # fmt: skip
+            raise InputError(f"method {spec!r}: options {other!r} and {opt!r} contradict each other (both set its {field_name})")  # fmt: skip
         changes[field_name] = value
     obj, default_name, source, entry_point = _resolve_target(target, spec)
     if name is None and (entry_point or not isinstance(obj, external.MethodAdapter)):
