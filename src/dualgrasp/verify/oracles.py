@@ -180,6 +180,21 @@ def _edge_wrenches_here(p: Array, n: Array, theta: float, center: Array, rho: Ar
     return np.stack(out, axis=1)  # (M, 2, 3)
 
 
+def solver_progress(tally: Any) -> None:
+    """What a long solve reports while it runs: the pairs done so far, never more than the
+    pairs, never going back, ending at all of them, degenerate pairs counted as done first
+    (closure.solve_pairs' ``progress``)."""
+    p1 = np.array([[0.0, 0.0]] * 40)
+    p2 = np.array([[1.0, 0.0]] * 37 + [[0.0, 0.0]] * 3)  # three coincident: degenerate
+    n1, n2 = np.tile([1.0, 0.0], (40, 1)), np.tile([-1.0, 0.0], (40, 1))
+    seen: list[int] = []
+    for kind in ("lp", "socp"):
+        seen.clear()
+        closure.solve_pairs(kind, p1, n1, p2, n2, 0.3, np.zeros(2), np.ones(40), batch_size=8, progress=seen.append)  # fmt: skip
+        ok = bool(seen) and seen[0] == 3 and seen[-1] == 40 and all(b >= a for a, b in zip(seen, seen[1:], strict=False)) and max(seen) <= 40  # fmt: skip
+        tally.check(f"solver-status:progress:{kind}", "solver-status", ok, f"40 pairs (3 degenerate), progress reported {seen[:3]}...{seen[-2:]}")  # fmt: skip
+
+
 def edge_lp_extreme_cones(tally: Any, rng: np.random.Generator, *, pairs: int = 600) -> None:
     """The edge LP at the ends of the half-angles where it decides (0.05° and 85°, and 1°),
     against the closed form's margins: random pairs, a third nearly antipodal (normals off
@@ -210,7 +225,13 @@ def edge_lp_extreme_cones(tally: Any, rng: np.random.Generator, *, pairs: int = 
             decided += int(far.sum())
             bad = np.flatnonzero(far & (r.verdict != (m > 0)))
             wrong += [f"{deg:g} deg {mode}: margin {m[k]:.3g}, t* {r.t[k]:.3g}" for k in bad]
-    tally.check("solver-status:edge-lp-extreme-cones", "solver-status", not wrong and decided > 4000, f"{decided} pair verdicts away from the band at 0.05, 1 and 85 deg, none at 89.9" + (f"; {len(wrong)} against the margin, first {wrong[0]}" if wrong else ", each the margin's sign"))  # fmt: skip
+    # the threshold each verdict used, as docs/method.md#tau writes it: tau / (2 sin θ) below
+    # 30 degrees, tau above (1e-8 / (2 sin 1°) = 2.8648e-7)
+    for deg, want in ((1.0, 2.8648e-7), (45.0, 1e-8), (85.0, 1e-8)):
+        used = closure.solve_pairs("edge_lp", p1[:2], n1[:2], p2[:2], n2[:2], math.radians(deg), np.zeros(2), np.full(2, 3.0)).tau  # fmt: skip
+        if abs(used - want) > 1e-4 * want:
+            wrong.append(f"{deg:g} deg: the threshold used {used:.6g}, documented {want:.6g}")
+    tally.check("solver-status:edge-lp-extreme-cones", "solver-status", not wrong and decided > 4000, f"{decided} pair verdicts away from the band at 0.05, 1 and 85 deg, none at 89.9, thresholds as documented" + (f"; {len(wrong)} against the margin, first {wrong[0]}" if wrong else ", each the margin's sign"))  # fmt: skip
 
 
 def epsilon_against_qhull(tally: Any, rng: np.random.Generator, *, pairs: int = 200) -> None:
@@ -558,6 +579,7 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
     edge_lp_extreme_cones(tally, rng)
+    solver_progress(tally)
     fused_at_ties(tally, rng)
     coincident_scale(tally)
     dual_point_on_segments(tally)
