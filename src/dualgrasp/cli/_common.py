@@ -125,15 +125,17 @@ def add_base_height_option(parser: argparse.ArgumentParser, note: str = "") -> N
 
 
 def add_band_option(parser: argparse.ArgumentParser, *, grasps: bool = False) -> None:
-    """``--band RAD``: the boundary band's half-width (default from :mod:`dualgrasp.config`;
-    ``grasps``: None, each path then takes its own, DEFAULT_BAND for pairs and GRASP_BAND
-    for n-contact grasps)."""
+    """``--band RAD``: the boundary band's half-width (default from :mod:`dualgrasp.config`).
+
+    Its default is the very object ``DEFAULT_BAND`` (argparse does not convert a default
+    that is not a string), so ``args.band is DEFAULT_BAND`` says the option was not given:
+    the n-contact check (``grasps``) then takes its own, ``GRASP_BAND``."""
     from dualgrasp.config import GRASP_BAND
 
     parser.add_argument(
-        "--band", type=finite_float, default=None if grasps else DEFAULT_BAND, metavar="RAD",
+        "--band", type=finite_float, default=DEFAULT_BAND, metavar="RAD",
         help=f"boundary band half-width in radians (default {DEFAULT_BAND:g}"
-        + (f" for pairs, {GRASP_BAND:g} for --grasps)" if grasps else ")"),
+        + (f"; {GRASP_BAND:g} with --grasps)" if grasps else ")"),
     )  # fmt: skip
 
 

@@ -23,7 +23,6 @@ from dualgrasp.cli._common import (
     positive_int,
     shape_from_args,
 )
-from dualgrasp.config import DEFAULT_BAND
 
 
 # Long on purpose: one add_argument per option, in --help order.
@@ -153,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
     with ProgressBars(force=args.progress) as bars, quiet:
         cc = crosscheck(
             target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
-            backend=args.solver, base_height=args.base_height, band=DEFAULT_BAND if args.band is None else args.band,
+            backend=args.solver, base_height=args.base_height, band=args.band,
             solver_options=options, progress=bars, probes=not args.no_probes,
             epsilon=bool(args.json and (args.per_pair or args.contacts is not None)), allow=allow,
         )  # fmt: skip
