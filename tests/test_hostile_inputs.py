@@ -937,3 +937,12 @@ def test_a_mu_whose_half_angle_rounds_to_ninety_degrees_is_named_as_mu(tmp_path,
     # 1.5707963267948966', never naming --mu.
     r = run_hostile([*command, "--mu", "1e16"], watch=tmp_path)
     assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp {command[0]}: error: argument --mu: mu = 1e+16 is too large: its half-angle atan(mu) rounds to 90 degrees (a cone must be narrower than a half-plane)"]  # fmt: skip
+
+
+def test_a_negative_gamma_is_refused_under_every_contact_model(tmp_path):
+    # Found by a hostile-input audit: on hard contacts a "gamma": -1 was accepted silently
+    # (the model does not read it); --gamma -1 on the command line was refused.
+    g = tmp_path / "g.json"
+    g.write_text('[{"name": "sq", "points": [[0, -1], [0, 1]], "normals": [[0, 1], [0, -1]], "gamma": -1}]')  # fmt: skip
+    r = run_hostile(["check", "--grasps", g, "--angle", "20"], watch=tmp_path)
+    assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp check: error: {g}: gamma (torsional friction) must be within [0, 1e+50]"]  # fmt: skip

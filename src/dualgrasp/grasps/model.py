@@ -124,6 +124,10 @@ class GraspBatch:
         center, rho_arr, rho_given = _centres_and_rho(P, sizes, dim, rho, label)
         mu_arr = _mu(mu, num, label)
         gamma_arr = _soft_gamma(gamma, rho_arr) if contact == "soft" else np.zeros(num)
+        if contact != "soft" and gamma is not None:
+            # not read under this model, but checked as the soft model checks it: a gamma of
+            # -1 in a file was accepted silently and then meant nothing
+            _soft_gamma(gamma, rho_arr)
         return cls(
             points=P, normals=N, offsets=offsets, mu=mu_arr, gamma=gamma_arr, rho=rho_arr,
             center=center, rho_given=rho_given, contact=contact, names=tuple(label),
