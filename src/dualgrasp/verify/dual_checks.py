@@ -45,6 +45,7 @@ from dualgrasp.verify.ladder import ladder_pairs, rotated
 
 __all__ = [
     "gsi_without_partner",
+    "gsi_sections_and_optimum",
     "gsi_optimum_dense",
     "zero_friction",
     "dual_origin",
@@ -95,8 +96,6 @@ def gsi_without_partner(tally: Any) -> None:
     )
     tally.check("gsi:map-best-pair", "gsi-invariants", ok, f"square at 30 deg: {bp}, largest GSI {top:.6g}; no partner: {none}")  # fmt: skip
     _coarse_sections(tally)
-    _sections_at_corners(tally)
-    _optimum_on_a_fine_polygon(tally)
     # the default base moves off a corner at s = 0 to the middle of the first edge
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
@@ -163,6 +162,13 @@ def _sections_at_corners(tally: Any) -> None:
                         off += 1
                         first = first or f"{deg:g} deg, base {base:.4g}: end {e!r}, corner {float(near[0])!r}"  # fmt: skip
     tally.check("gsi:sections-snap-to-corners", "gsi-invariants", ends >= 20 and not off, f"{ends} section ends within GSI_SNAP of a corner" + (f"; {off} not on it, first {first}" if off else ", each exactly the corner"))  # fmt: skip
+
+
+def gsi_sections_and_optimum(tally: Any) -> None:
+    """The curve's section ends at corners and its OGP on a fine polygon (run above the
+    probe level: a few seconds)."""
+    _sections_at_corners(tally)
+    _optimum_on_a_fine_polygon(tally)
 
 
 def gsi_optimum_dense(tally: Any, rng: np.random.Generator) -> None:

@@ -46,6 +46,7 @@ from dualgrasp.verify.dual_checks import (
     dual_point_on_segments,
     fused_at_ties,
     gsi_optimum_dense,
+    gsi_sections_and_optimum,
     gsi_without_partner,
     zero_friction,
 )
@@ -363,7 +364,6 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
         worst = max(worst, float(np.max(np.abs(pt - middle))) if bool(np.all(h)) else math.inf)
     tally.check("predicates:collinear-point", "predicates", worst < 1e-12, f"largest distance from the overlap's middle {worst:.1e}")  # fmt: skip
     _segments_at_tolerance(tally)
-    _segments_exact_grid(tally, rng)
 
 
 def _orient(ax: int, ay: int, bx: int, by: int, cx: int, cy: int) -> int:
@@ -572,13 +572,16 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     gsi_without_partner(tally)
     if level != "probe":
         gsi_optimum_dense(tally, rng)
+        gsi_sections_and_optimum(tally)
+        _segments_exact_grid(tally, rng)
     dual_origin(tally, rng)
     zero_friction(tally)
     dual_details(tally, rng)
     boundary_ladder(tally, rng, level=level)
     solver_statuses(tally, rng)
     epsilon_against_qhull(tally, rng)
-    edge_lp_extreme_cones(tally, rng)
+    if level != "probe":
+        edge_lp_extreme_cones(tally, rng)
     solver_progress(tally)
     fused_at_ties(tally, rng)
     coincident_scale(tally)
