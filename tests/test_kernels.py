@@ -76,7 +76,16 @@ def ref_segments_intersect(a1, a2, b1, b2, rtol=seg.RTOL, with_point=True):
     with np.errstate(divide="ignore", invalid="ignore"):
         u = np.clip((wx[k] * eby[k] - wy[k] * ebx[k]) / (eax[k] * eby[k] - eay[k] * ebx[k]), 0.0, 1.0)  # fmt: skip
     point[k, 0], point[k, 1] = ax[k] + u * eax[k], ay[k] + u * eay[k]
-    c = np.flatnonzero(collinear)
+    # two points (both segments of zero length): no line to project on; they meet where the
+    # bounding boxes' test says (docs/method.md#fact-1-tolerances)
+    longer_all = np.hypot(eax, eay) >= np.hypot(ebx, eby)
+    pts = (
+        collinear
+        & (np.where(longer_all, eax, ebx) == 0.0)
+        & (np.where(longer_all, eay, eby) == 0.0)
+    )
+    point[pts & hit] = np.stack([ax, ay], 1)[pts & hit]
+    c = np.flatnonzero(collinear & ~pts)
     longer_a = np.hypot(eax[c], eay[c]) >= np.hypot(ebx[c], eby[c])
     dx, dy = np.where(longer_a, eax[c], ebx[c]), np.where(longer_a, eay[c], eby[c])
     norm = np.maximum(np.hypot(dx, dy), 1e-300)
