@@ -428,7 +428,15 @@ def test_a_signal_during_an_audit_is_one_line_and_no_worker_traceback(tmp_path, 
     # finished before the signal reached it).
     angles = [a for deg in (10, 20, 30, 40, 50, 60) for a in ("--angle", str(deg))]
     cmd = [sys.executable, "-m", "dualgrasp", "audit", "square", "L-shape", "comb", *angles, "--samples", "1200", "--methods", "dual,closed_form", "--workers", "2", "--out", str(out)]  # fmt: skip
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)  # fmt: skip
+
+    # The child starts with SIGINT at its default: a shell's background job (`.ci/run &`, the
+    # way the clean-clone runs were started) ignores SIGINT, the ignore is inherited, and
+    # Python then keeps it ignored, so the audit ran to the end and exited 0 (the clean-clone
+    # failures of this test, twice). A terminal's Ctrl-C never meets an ignored SIGINT.
+    def default_sigint() -> None:  # pragma: no cover - runs in the child
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True, preexec_fn=default_sigint)  # fmt: skip
     try:
         deadline = time.monotonic() + 90
         while time.monotonic() < deadline and p.poll() is None:
