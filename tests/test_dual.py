@@ -343,3 +343,19 @@ def test_a_pair_coincident_only_at_the_dual_scale_is_degenerate_not_unexplained(
     assert main(["check", "--contacts", str(f), "--angle", "20", "--base-height", repr(base_height), "--json"]) == 0  # fmt: skip
     out = json.loads(capsys.readouterr().out)
     assert out["causes"]["degenerate"] == 1 and out["unexplained"] == 0
+
+
+@pytest.mark.parametrize("deg, target", [(30.0, 0.05), (88.0, (math.pi - 2 * math.radians(88.0)) / 4)])
+def test_the_translation_lands_the_documented_clearance_beyond_the_cone(deg, target):
+    # docs/method.md#translation-rule: 0.05 rad beyond the cone's edge, (180 - 2 theta) / 4
+    # for very wide cones; a P at 45 degrees whose normal is along OP (the line through the
+    # origin is in its cone), far from the vertical's cap.
+    from dualgrasp.dual.construction import solve_translation
+
+    th = math.radians(deg)
+    P = np.array([[2.0, 2.0]])
+    t, unresolved, _ = solve_translation(P, P / np.linalg.norm(P), th)
+    assert not unresolved[0]
+    a_q = math.atan((2.0 + t[0]) / 2.0)
+    beyond = abs((a_q - math.pi / 4 + math.pi / 2) % math.pi - math.pi / 2) - th
+    assert beyond == pytest.approx(target, abs=1e-12)

@@ -258,11 +258,39 @@ def zero_friction(tally: Any) -> None:
     tally.check("zero-friction:degenerate", "dual-details", ok, f"{cc.pairs} pairs at 0 deg: verdicts {verdicts}, causes {causes}")  # fmt: skip
 
 
+def _translation_clearance(tally: Any, rng: np.random.Generator) -> None:
+    """The translation lands Q's line the documented clearance beyond the cone's edge
+    (docs/method.md#translation-rule): 0.05 rad, or (180° - 2θ) / 4 for very wide cones (θ
+    above about 84.3°), on P whose cone holds the line through the origin, where the
+    vertical leaves room (the other cap, half way to it, does not bind)."""
+    from dualgrasp.dual.construction import solve_translation
+
+    worst, n = 0.0, 0
+    for deg in (30.0, 86.0, 88.0):
+        th = math.radians(deg)
+        target = min(0.05, (math.pi - 2 * th) / 4)
+        for _ in range(6):
+            ang, r = rng.uniform(0.3, 1.2), rng.uniform(1.0, 4.0)
+            P = np.array([[r * math.cos(ang), r * math.sin(ang)]])
+            phi = ang + rng.uniform(-0.4, 0.4) * min(1.0, th)
+            t, unresolved, _ = solve_translation(P, np.array([[math.cos(phi), math.sin(phi)]]), th)
+            if unresolved[0] or not np.isfinite(t[0]):
+                continue
+            q = P[0] + np.array([0.0, t[0]])
+            a_q = math.atan(q[1] / q[0])
+            if math.pi / 2 - abs(a_q) < 2 * target:  # the vertical's cap may bind: not this rule
+                continue
+            beyond = abs((a_q - phi + math.pi / 2) % math.pi - math.pi / 2) - th
+            worst, n = max(worst, abs(beyond - target)), n + 1
+    tally.check("dual-origin:clearance", "dual-origin", n >= 12 and worst <= 1e-9, f"{n} translations at 30, 86 and 88 deg: Q's line within {worst:.1e} rad of the documented clearance beyond the cone's edge")  # fmt: skip
+
+
 def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     """The dual construction where the origin constraint bites: R at the origin with normal
     +x (so placement is a pure translation to (0, y_R)), P on a grid around it, some exactly
     on the y-axis and one placed exactly at the origin. Decided verdicts must equal the
     closed-form line test wherever it is clear of the band, and translation must be needed."""
+    _translation_clearance(tally, rng)
 
     xs = np.array([-6.0, -3.0, -1.0, 0.0, 1.0, 2.0, 5.0, 8.0])
     ys = np.array([-DEFAULT_BASE_HEIGHT, -7.0, -2.0, 0.5, 3.0, 6.0])
