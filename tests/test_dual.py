@@ -345,7 +345,9 @@ def test_a_pair_coincident_only_at_the_dual_scale_is_degenerate_not_unexplained(
     assert out["causes"]["degenerate"] == 1 and out["unexplained"] == 0
 
 
-@pytest.mark.parametrize("deg, target", [(30.0, 0.05), (88.0, (math.pi - 2 * math.radians(88.0)) / 4)])
+@pytest.mark.parametrize(
+    "deg, target", [(30.0, 0.05), (88.0, (math.pi - 2 * math.radians(88.0)) / 4)]
+)
 def test_the_translation_lands_the_documented_clearance_beyond_the_cone(deg, target):
     # docs/method.md#translation-rule: 0.05 rad beyond the cone's edge, (180 - 2 theta) / 4
     # for very wide cones; a P at 45 degrees whose normal is along OP (the line through the
