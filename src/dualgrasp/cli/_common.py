@@ -17,6 +17,7 @@ from dualgrasp.config import (
     DEFAULT_BAND,
     DEFAULT_BASE_HEIGHT,
     DEFAULT_METHODS,
+    GRASP_BAND,
     MODES,
     SOLVER_CHOICES,
 )
@@ -130,8 +131,6 @@ def add_band_option(parser: argparse.ArgumentParser, *, grasps: bool = False) ->
     Its default is the very object ``DEFAULT_BAND`` (argparse does not convert a default
     that is not a string), so ``args.band is DEFAULT_BAND`` says the option was not given:
     the n-contact check (``grasps``) then takes its own, ``GRASP_BAND``."""
-    from dualgrasp.config import GRASP_BAND
-
     parser.add_argument(
         "--band", type=finite_float, default=DEFAULT_BAND, metavar="RAD",
         help=f"boundary band half-width in radians (default {DEFAULT_BAND:g}"

@@ -134,11 +134,11 @@ def _print_text(o: dict) -> None:
     print(f"  R' = {_fmt_pt(o['base_segment'][0])} -- {_fmt_pt(o['base_segment'][1])}")
     print(f"  P' = {_fmt_pt(o['other_segment'][0])} -- {_fmt_pt(o['other_segment'][1])}")
     print(f"  segments {verdict}" + (f" at {_fmt_pt(o['point'])}" if o["intersect"] else ""))
-    if o["status"] == "degenerate" and o["half_angle_deg"] > 0 and math.isfinite(m := o["sign_blind_margin_rad"]):  # fmt: skip
+    m = o["sign_blind_margin_rad"]
+    if o["status"] == "degenerate" and o["half_angle_deg"] > 0 and math.isfinite(m):
         # a chord the closed form resolves, coincident at y_R's scale (docs/method.md#coincident-contacts)
         print(f"  (the contacts are within 1e-9 of y_R = {o['base_height']:g} of each other: coincident in the placed frame; a smaller --base-height resolves them)")  # fmt: skip
     pv = o["projective"]["intersect"]
-    m = o["sign_blind_margin_rad"]
     # the margin is the angle between the chord and the normals: no chord, no margin
     margin = f"{m:.6g} rad" if math.isfinite(m) else "undefined (the contacts are one point: no chord between them)"  # fmt: skip
     print(
