@@ -137,3 +137,25 @@ def test_grasp_geometry_says_which_sections_the_walk_certified():
     geom = grasp_geometry(box, g)
     # through the middle: one plain loop, certified; at a corner of the section: not
     assert geom.certified.tolist() == [True, False] and geom.corner.tolist() == [False, True]
+
+
+def test_loop_order_check_passes_and_catches_a_start_that_ignores_x(monkeypatch):
+    import dualgrasp.mesh.section as section
+
+    t = _Tally()
+    mu._loop_order(t, np.random.default_rng(4))
+    assert [c.passed for c in t.checks] == [True]
+    assert "3 parts of area 3 " in t.checks[0].detail
+
+    def least_y_start(loop):
+        # the canonical loop started at its least y only (ties left to the file's order)
+        v = loop[:-1]
+        if (v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1]).sum() < 0:
+            v = v[::-1]
+        k = int(np.argmin(v[:, 1]))
+        return np.concatenate([v[k:], v[: k + 1]])
+
+    monkeypatch.setattr(section, "_canonical", least_y_start)
+    t = _Tally()
+    mu._loop_order(t, np.random.default_rng(4))
+    assert [c.passed for c in t.checks] == [False]

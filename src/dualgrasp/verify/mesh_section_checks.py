@@ -30,6 +30,14 @@ quadrilaterals' prisms.
 section are corners (``GraspGeometry.corner``) and not certified; sections of the box and
 the sphere away from corners are one plain loop each, and the walk certifies at least 95% of
 them (a certificate that refuses what it should take costs no answer, only the fast path).
+*The loops' order.* A plane's loops come from the file (trimesh's tracing, or the walk's,
+follows the faces' order), and GEOS's outline of loops that touch at a point depends on the
+order it is given them; so the union is taken of each loop counter-clockwise from its least
+vertex, the loops in order of those, and its outline must be the same array, bit for bit,
+whatever each loop's first vertex, direction and place in the list: three unit squares
+pinched at two corners (ties in both coordinates) and, on 50 seeded shufflings, their union
+(three parts, area 3 by hand).
+
 Examples
 --------
 >>> sq = np.array([[0.0, 0], [2, 0], [2, 2], [0, 2]])
@@ -49,11 +57,11 @@ from dualgrasp.mesh.analysis import grasp_geometry
 from dualgrasp.mesh.jaw import JawGrasps
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 from dualgrasp.mesh.sampling import antipodal_grasps
-from dualgrasp.mesh.section import plane_frame
+from dualgrasp.mesh.section import _outer_contours, plane_frame  # verify holds the private union to its contract
 
 from .mesh_checks import prism
 
-__all__ = ["BOWTIE", "BOXES", "bowtie_prism", "check_mesh_sections", "union_mesh"]
+__all__ = ["BOWTIE", "BOXES", "PINCHED", "bowtie_prism", "check_mesh_sections", "union_mesh"]
 
 Array = NDArray[np.float64]
 GROUP = "mesh-geometry"
@@ -304,6 +312,31 @@ def _certificate(tally: Any) -> None:
     tally.check("mesh:certificate-definition", GROUP, not wrong, ", ".join(f"{n} {'certified' if c is True else c if c is not False else 'not certified'}" for n, c, _ in got) + ("" if not wrong else f"; expected the opposite for {', '.join(w[0] for w in wrong)}"))  # fmt: skip
 
 
+#: Three unit squares, the second and third touching the first at its corners (1, 1), (1, 0).
+PINCHED = tuple(
+    np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]) + shift
+    for shift in ((0.0, 0.0), (1.0, 1.0), (1.0, -1.0))
+)
+
+
+def _loop_order(tally: Any, rng: np.random.Generator, shuffles: int = 50) -> None:
+    def closed(v: Array) -> Array:
+        return np.vstack([v, v[:1]])
+
+    ref = _outer_contours([closed(v) for v in PINCHED]) or []
+    area = sum(abs(_area(np.asarray(r[:-1]))) for r in ref)
+    moved = 0
+    for _ in range(shuffles):
+        loops = []
+        for v in PINCHED:
+            v = np.roll(v, -int(rng.integers(len(v))), axis=0)
+            loops.append(closed(v[::-1] if rng.random() < 0.5 else v))
+        out = _outer_contours([loops[i] for i in rng.permutation(len(loops))]) or []
+        moved += len(out) != len(ref) or not all(np.array_equal(a, b) for a, b in zip(out, ref))
+    ok = len(ref) == 3 and abs(area - 3.0) <= 1e-12 and moved == 0
+    tally.check("mesh:section-loop-order", GROUP, ok, f"{len(ref)} parts of area {area:.12g} (3 and 3 by hand); {moved} of {shuffles} shufflings of the loops' starts, directions and order changed the outline (none may)")  # fmt: skip
+
+
 def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60) -> None:
     """Every check of the module docs on ``count`` antipodal grasps of :func:`union_mesh`."""
     _frames(tally, rng)
@@ -352,3 +385,4 @@ def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60
     tally.check("mesh:union-components", GROUP, not wrong_use, "; ".join(wrong_use[:3]) or f"{compared} sections as the boxes say")  # fmt: skip
     tally.check("mesh:union-area", GROUP, not wrong_area, "; ".join(wrong_area[:3]) or "every usable section's area is its boxes'")  # fmt: skip
     tally.check("mesh:union-vertices", GROUP, not close, "; ".join(close[:3]) or "no two consecutive vertices within the contour tolerance")  # fmt: skip
+    _loop_order(tally, rng)  # last: the draws above stay those of earlier runs
