@@ -57,7 +57,6 @@ from dualgrasp.mesh.analysis import grasp_geometry
 from dualgrasp.mesh.jaw import JawGrasps
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 from dualgrasp.mesh.sampling import antipodal_grasps
-# verify holds the private union of a plane's loops to its contract
 from dualgrasp.mesh.section import _outer_contours, plane_frame
 
 from .mesh_checks import prism
@@ -333,7 +332,9 @@ def _loop_order(tally: Any, rng: np.random.Generator, shuffles: int = 50) -> Non
             v = np.roll(v, -int(rng.integers(len(v))), axis=0)
             loops.append(closed(v[::-1] if rng.random() < 0.5 else v))
         out = _outer_contours([loops[i] for i in rng.permutation(len(loops))]) or []
-        moved += len(out) != len(ref) or not all(np.array_equal(a, b) for a, b in zip(out, ref, strict=False))
+        moved += len(out) != len(ref) or not all(
+            np.array_equal(a, b) for a, b in zip(out, ref, strict=False)
+        )
     ok = len(ref) == 3 and abs(area - 3.0) <= 1e-12 and moved == 0
     tally.check("mesh:section-loop-order", GROUP, ok, f"{len(ref)} parts of area {area:.12g} (3 and 3 by hand); {moved} of {shuffles} shufflings of the loops' starts, directions and order changed the outline (none may)")  # fmt: skip
 
