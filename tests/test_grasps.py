@@ -128,7 +128,7 @@ def test_read_json_jsonl_and_csv_agree(tmp_path):
             "mixed dimensions",
         ),
         ("grasp,x,y\n", ".csv", "header"),
-        ("{not json", ".json", "not JSON"),
+        ("{not json", ".json", "malformed JSON"),
     ],
 )
 def test_bad_files_name_the_file_and_problem(tmp_path, text, suffix, message):

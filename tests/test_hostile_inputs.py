@@ -946,3 +946,52 @@ def test_a_negative_gamma_is_refused_under_every_contact_model(tmp_path):
     g.write_text('[{"name": "sq", "points": [[0, -1], [0, 1]], "normals": [[0, 1], [0, -1]], "gamma": -1}]')  # fmt: skip
     r = run_hostile(["check", "--grasps", g, "--angle", "20"], watch=tmp_path)
     assert r.returncode == 2 and r.stderr_lines == [f"dualgrasp check: error: {g}: gamma (torsional friction) must be within [0, 1e+50]"]  # fmt: skip
+
+
+# --------------------------------------------------------------------------------------
+# JSON: one decoder for every input (keys given twice, keys a shape does not take)
+# --------------------------------------------------------------------------------------
+
+
+def test_a_key_given_twice_is_refused_in_every_json_input(tmp_path):
+    from dualgrasp.grasps.io import read_grasps
+    from dualgrasp.mesh.grasp_file import read_jaw_grasps
+    from dualgrasp.verify.cases import load_cases
+
+    shape = tmp_path / "s.json"
+    shape.write_text('{"kind": "ellipse", "a": 2, "b": 1, "a": 3}')
+    refused(tmp_path, "info", shape, fragments=('s.json: malformed JSON: the key "a" appears twice',))  # fmt: skip
+    grasp = tmp_path / "g.json"
+    grasp.write_text('[{"points": [[0, 0], [1, 0]], "normals": [[1, 0], [-1, 0]], "normals": [[0, 1], [0, 1]]}]')  # fmt: skip
+    with pytest.raises(InputError, match='g.json: malformed JSON: the key "normals" appears twice'):
+        read_grasps(grasp, mu=0.5)
+    lines = tmp_path / "g.jsonl"
+    lines.write_text('{"points": [[0, 0], [1, 0]], "normals": [[1, 0], [-1, 0]]}\n{"mu": 1, "mu": 2}\n')  # fmt: skip
+    with pytest.raises(InputError, match='g.jsonl: line 2: malformed JSON: the key "mu" appears twice'):  # fmt: skip
+        read_grasps(lines, mu=0.5)
+    jaw = tmp_path / "j.json"
+    jaw.write_text('{"grasps": [{"point": [0, 0, 0], "axis": [1, 0, 0], "axis": [0, 1, 0], "plane_normal": [0, 0, 1]}]}')  # fmt: skip
+    with pytest.raises(InputError, match='j.json: malformed JSON: the key "axis" appears twice'):
+        read_jaw_grasps(jaw)
+    cases = tmp_path / "cases"
+    cases.mkdir()
+    (cases / "c.json").write_text('{"name": "a", "name": "b"}')
+    with pytest.raises(InputError, match='c.json: malformed JSON: the key "name" appears twice'):
+        load_cases(cases)
+
+
+def test_a_shape_key_its_kind_does_not_take_is_refused_naming_it(tmp_path):
+    f = tmp_path / "e.json"
+    f.write_text('{"kind": "ellipse", "a": 2, "b": 1, "centre": [5, 0]}')
+    refused(tmp_path, "info", f, fragments=('unknown key "centre"', "known: a, b, center, rotation_deg"))  # fmt: skip
+    with pytest.raises(ShapeError, match='unknown keys "n", "points"'):
+        files.shape_from_dict({"kind": "ellipse", "a": 2, "b": 1, "n": 4, "points": []})
+    with pytest.raises(ShapeError, match='unknown key "n"'):  # n is a superellipse's only
+        files.shape_from_dict({"vertices": [[0, 0], [1, 0], [0, 1]], "n": 4})
+
+
+@pytest.mark.parametrize("name", shapes.builtin_names())
+def test_every_shape_reads_back_its_own_description(name):
+    s = shapes.builtin(name)
+    back = files.shape_from_dict(s.to_dict())
+    assert back.kind == s.kind and back.perimeter == s.perimeter and back.area == s.area

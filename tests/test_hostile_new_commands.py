@@ -108,7 +108,7 @@ def test_bad_grasp_objects_are_one_line(capsys, tmp_path, case, suffix):
 
 
 BAD_DOCUMENTS = {
-    "empty.json": ("", "not JSON"),
+    "empty.json": ("", "malformed JSON"),
     "empty.jsonl": ("", "no grasps"),
     "blank.csv": ("\n\n", "empty CSV"),
     "only-header.csv": ("grasp,x,y,nx,ny\n", "no grasps"),

@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
@@ -47,11 +46,14 @@ from dualgrasp.config import (
     GRASP_MAX_CONTACTS,
     GRASP_MAX_FILE_BYTES,
     GRASP_MAX_GRASP_CONTACTS,
-    MAX_JSON_DEPTH,
 )
-from dualgrasp.errors import DualGraspError, InputError, json_problem, token
+from dualgrasp.errors import DualGraspError, InputError, token
+from dualgrasp.io.files import parse_json, read_input_bytes
 
 from .model import GraspBatch
+
+#: How deep a grasp file's JSON goes (a refusal of a deeper one says so).
+_NEEDS = "a grasp file needs 4"
 
 __all__ = ["read_grasps", "grasps_from_objects", "SUFFIXES", "GRASP_KEYS", "DOCUMENT_KEYS", "CSV_COLUMNS", "MU_FROM"]  # fmt: skip
 
@@ -322,8 +324,6 @@ def read_grasps(
     >>> b.mu.tolist(), b.notes[0]
     ([0.5], "grasp 0: unknown key 'contact' ignored (--lenient)")
     """
-    from dualgrasp.io.files import read_input_bytes
-
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix not in SUFFIXES:
@@ -343,9 +343,9 @@ def read_grasps(
             objects = []
             for line, raw in enumerate(text.splitlines(), start=1):
                 if raw.strip():
-                    objects.append(_json(raw, f"line {line}: "))
+                    objects.append(parse_json(raw, f"line {line}", needs=_NEEDS))
         else:
-            doc = _json(text, "")
+            doc = parse_json(text, "", needs=_NEEDS)
             if isinstance(doc, dict):
                 if "points" not in doc:  # a document of grasps (else: one grasp object)
                     _unknown(list(doc), DOCUMENT_KEYS, "document", "key", lenient, notes)
@@ -365,22 +365,3 @@ def read_grasps(
         )  # fmt: skip
     except DualGraspError as exc:
         raise type(exc)(f"{p}: {exc}") from None
-
-
-def _json(text: str, where: str) -> Any:
-    """Decode one JSON document: too deep, malformed or NaN/Infinity is one InputError."""
-    from dualgrasp.io.files import json_depth
-
-    # the decoder recurses per level: bound the depth first (a grasp file needs 4 levels)
-    if text.count("[") + text.count("{") > MAX_JSON_DEPTH and json_depth(text) > MAX_JSON_DEPTH:
-        raise InputError(f"{where}JSON nested too deeply (more than {MAX_JSON_DEPTH} levels; a grasp file needs 4)")  # fmt: skip
-    try:
-        return json.loads(text, parse_constant=_constant)
-    except json.JSONDecodeError as exc:  # its str() is ours to write: exc.doc is the file
-        raise InputError(f"{where}not JSON at {json_problem(exc)}") from None
-    except ValueError as exc:  # _constant's own message, or the integer-digits limit
-        raise InputError(f"{where}{exc}") from None
-
-
-def _constant(name: str) -> float:
-    raise ValueError(f"non-finite number {name} in the file")

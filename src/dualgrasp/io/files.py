@@ -67,11 +67,21 @@ __all__ = [
     "json_values",
     "line_count",
     "ContactPairs",
+    "SHAPE_KEYS",
     "SHAPE_LOADERS",
     "KINDS",
 ]
 
 KINDS = ("polygon", "ellipse", "superellipse", "spline")
+#: The keys a shape object of each kind may hold: its parameters, then those of every kind
+#: (``source`` and ``description``: free-form provenance, carried by files and never read).
+SHAPE_KEYS: dict[str, tuple[str, ...]] = {
+    "polygon": ("vertices",),
+    "ellipse": ("a", "b", "center", "rotation_deg"),
+    "superellipse": ("a", "b", "n", "center", "rotation_deg"),
+    "spline": ("points",),
+}
+_COMMON_KEYS = ("kind", "name", "start", "source", "description")
 
 #: File suffix -> loader ``f(path, **options) -> Shape``. Other modules (SVG, masks) add
 #: their formats here, so every command that takes SHAPE accepts them.
@@ -218,7 +228,7 @@ def read_shape_json(path: str | Path) -> Shape:
     path = Path(path)
     text = _read_text(path)
     check_json_values(text, str(path))
-    data = parse_json(text, str(path))
+    data = parse_json(text, str(path), error=ShapeError)
     try:
         return shape_from_dict(data, source={"type": "file", "format": "json", "path": str(path)})
     except ShapeError as exc:
@@ -294,8 +304,16 @@ _OPENERS = np.frombuffer(b"[{", dtype=np.uint8)
 _CLOSERS = np.frombuffer(b"]}", dtype=np.uint8)
 
 
-def parse_json(text: str, name: str, max_depth: int = MAX_JSON_DEPTH) -> Any:
-    """Decode JSON ``text`` of file ``name``: malformed, too deep or non-finite is one InputError.
+def parse_json(text: str, name: str, max_depth: int = MAX_JSON_DEPTH, *, needs: str = "a shape needs 3", error: type[InputError] = InputError) -> Any:  # fmt: skip
+    """Decode one JSON document of a user's file: the one decoder of every JSON input.
+
+    Each of these is one InputError that names the file (``name``; empty for none) and the
+    problem: nesting deeper than ``max_depth`` (the decoder recurses per level; ``needs``
+    says how deep the format goes), malformed JSON (with its line and column), ``NaN`` or
+    ``Infinity``, an integer too long to convert, and an object that repeats a key (JSON
+    leaves open which value counts; Python's decoder keeps the last one silently). The
+    last three are problems of the document's content, raised as ``error`` (a subclass of
+    InputError: a shape file's are ShapeError).
 
     Examples
     --------
@@ -303,20 +321,41 @@ def parse_json(text: str, name: str, max_depth: int = MAX_JSON_DEPTH) -> Any:
     Traceback (most recent call last):
     ...
     dualgrasp.errors.InputError: deep.json: JSON nested too deeply (more than 64 levels; a shape needs 3)
+    >>> parse_json('{"a": 2, "b": 1, "a": 3}', "twice.json")
+    Traceback (most recent call last):
+    ...
+    dualgrasp.errors.InputError: twice.json: malformed JSON: the key "a" appears twice in one object (JSON leaves open which value counts)
     """
+    where = f"{name}: " if name else ""
     # A cheap upper bound first: the decoder recurses per level (RecursionError past ~1000).
     if text.count("[") + text.count("{") > max_depth and json_depth(text) > max_depth:
-        raise InputError(
-            f"{name}: JSON nested too deeply (more than {max_depth} levels; a shape needs 3)"
-        )
+        raise InputError(f"{where}JSON nested too deeply (more than {max_depth} levels; {needs})")
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        return json.loads(text, parse_constant=_reject_constant, object_pairs_hook=_unique_keys)
     except json.JSONDecodeError as exc:  # its str() is ours to write: exc.doc is the file
-        raise InputError(f"{name}: malformed JSON at {json_problem(exc)}") from None
+        raise InputError(f"{where}malformed JSON at {json_problem(exc)}") from None
     except RecursionError:  # pragma: no cover - the depth check comes first
-        raise InputError(f"{name}: JSON nested too deeply") from None
-    except ValueError as exc:
-        raise ShapeError(f"{name}: {exc}") from None
+        raise InputError(f"{where}JSON nested too deeply") from None
+    except _RepeatedKey as exc:
+        raise error(f"{where}malformed JSON: {exc}") from None
+    except ValueError as exc:  # _reject_constant's message, or the integer-digits limit
+        problem = str(exc) if "non-finite" in str(exc) else "a number too long to read"
+        raise error(f"{where}{problem}") from None
+
+
+class _RepeatedKey(ValueError):
+    pass
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out = dict(pairs)
+    if len(out) != len(pairs):  # the rare case: find the first key seen twice
+        seen: set[str] = set()
+        for key, _ in pairs:
+            if key in seen:
+                raise _RepeatedKey(f'the key "{token(key)}" appears twice in one object (JSON leaves open which value counts)')  # fmt: skip
+            seen.add(key)
+    return out
 
 
 def _reject_booleans(value: Any, where: str) -> None:
@@ -346,6 +385,11 @@ def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape
     if not isinstance(kind, str) or kind not in KINDS:  # a token of the value, no more
         shown = f"'{token(kind)}'" if isinstance(kind, str) else f"(a JSON {_json_type(kind)})"
         raise ShapeError(f"unknown kind {shown} (expected one of: {', '.join(KINDS)})")
+    known = SHAPE_KEYS[kind] + _COMMON_KEYS
+    unknown = [k for k in data if k not in known]
+    if unknown:  # a misspelt parameter would otherwise be a default, silently
+        shown = ", ".join(f'"{token(k)}"' for k in unknown[:5]) + (f" and {len(unknown) - 5} more" if len(unknown) > 5 else "")  # fmt: skip
+        raise ShapeError(f"malformed {kind}: unknown key{'s' if len(unknown) > 1 else ''} {shown} (known: {', '.join(known)})")  # fmt: skip
     name = data.get("name", kind)
     if not isinstance(name, str):
         raise ShapeError('malformed shape: "name" must be a string')

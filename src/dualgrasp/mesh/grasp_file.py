@@ -19,14 +19,14 @@ Examples
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from dualgrasp.config import MAX_COORDINATE, MESH_MAX_BYTES, MESH_MAX_GRASPS
-from dualgrasp.errors import InputError, json_problem
+from dualgrasp.errors import InputError
+from dualgrasp.io.files import parse_json
 
 from .jaw import JawGrasps
 
@@ -59,13 +59,10 @@ def read_jaw_grasps(path: str | Path) -> JawGrasps:
     if p.stat().st_size > MESH_MAX_BYTES:
         raise InputError(f"{p}: file too large (the limit is {MESH_MAX_BYTES} bytes)")
     try:
-        data = json.loads(p.read_text(encoding="utf-8"))
+        text = p.read_text(encoding="utf-8-sig")  # a BOM from an editor is fine
     except UnicodeDecodeError:
         raise InputError(f"{p}: malformed file: not UTF-8 text") from None
-    except json.JSONDecodeError as exc:  # its str() is ours to write: exc.doc is the file
-        raise InputError(f"{p}: malformed JSON at {json_problem(exc)}") from None
-    except ValueError:  # an integer of more digits than Python converts
-        raise InputError(f"{p}: malformed JSON: a number too long to read") from None
+    data = parse_json(text, str(p), needs="a grasp file needs 3")
     items = data.get("grasps") if isinstance(data, dict) else data
     if not isinstance(items, list) or not items:
         raise InputError(f'{p}: expected a non-empty list of grasps (or {{"grasps": [...]}})')

@@ -13,7 +13,6 @@ margins, causes, dual points, GSI), ``segments`` (dual segments of single cones)
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Callable, Mapping, Sequence
@@ -28,7 +27,7 @@ from dualgrasp.dual import construction as dual
 from dualgrasp.errors import DualGraspError, InputError
 from dualgrasp.geometry import contacts
 from dualgrasp.geometry.shapes import Shape
-from dualgrasp.io.files import ContactPairs, load_shape, shape_from_dict
+from dualgrasp.io.files import ContactPairs, load_shape, parse_json, shape_from_dict
 from dualgrasp.methods.registry import get_method, methods_where
 from dualgrasp.verify.tally import Check, _Tally
 
@@ -182,9 +181,10 @@ def load_cases(directory: str | os.PathLike[str] | None = None) -> list[Case]:
     out: list[Case] = []
     for path in sorted(d.glob("*.json")):
         try:
-            data = json.loads(path.read_text(encoding="utf-8-sig"))  # a BOM from an editor is fine
-        except (OSError, json.JSONDecodeError) as exc:
+            text = path.read_text(encoding="utf-8-sig")  # a BOM from an editor is fine
+        except (OSError, UnicodeDecodeError) as exc:
             raise InputError(f"{path}: cannot read the case file: {exc}") from None
+        data = parse_json(text, str(path), needs="a case file needs 8")
         items = data if isinstance(data, list) else [data]
         out.extend(_case_from(item, path.name) for item in items)
     names = [c.name for c in out]
