@@ -587,6 +587,11 @@ def check_positive_int(value: Any, name: str) -> int:
     return int(value)
 
 
+#: Seconds a client waits for a distributed scheduler given by address before the run is
+#: refused (nothing has been written by then).
+DASK_CONNECT_TIMEOUT_S = 20.0
+
+
 def available_cores() -> int:
     """The cores this process may run on (its affinity mask, not the machine's count)."""
     try:

@@ -103,7 +103,7 @@ def base_height(text: str) -> float:
 
 def scheduler_address(text: str) -> str:
     """A running Dask scheduler's address (``tcp://HOST:PORT``), checked at parse time."""
-    from dualgrasp.audit.run import check_scheduler
+    from dualgrasp._cluster import check_scheduler
     from dualgrasp.errors import InputError
 
     try:

@@ -40,6 +40,7 @@ from pathlib import Path
 from typing import Any, TypeGuard
 
 from dualgrasp import __version__
+from dualgrasp._cluster import open_client
 from dualgrasp._files import file_digest
 from dualgrasp._store import RecordSchema, RecordStore
 from dualgrasp.config import (
@@ -264,6 +265,25 @@ def run_tasks(store: RecordStore, spec: dict[str, Any], params: dict[str, Any], 
     lock, a spec that must match the directory's, damaged records redone, the index written
     before and after.
     """
+    close = None
+    client: Any = None
+    if scheduler not in _LOCAL_SCHEDULERS and any(store.check(t.key)[0] is None for t in tasks):
+        # connected before anything is written: an unreachable scheduler leaves no results
+        # directory (or index) behind
+        client, close = open_client(scheduler)
+    try:
+        return _run_tasks(store, spec, params, tasks, scheduler, workers, client)
+    finally:
+        if close is not None:
+            close()
+
+
+#: The schedulers of dask itself (any other is a distributed scheduler's address).
+_LOCAL_SCHEDULERS = ("processes", "threads", "sync")
+
+
+def _run_tasks(store: RecordStore, spec: dict[str, Any], params: dict[str, Any], tasks: Sequence[Task], scheduler: str, workers: int | None, client: Any) -> AuditRun:  # fmt: skip
+    """:func:`run_tasks` once its client, if any, is open."""
     import dask
 
     store.create()
@@ -303,14 +323,11 @@ def run_tasks(store: RecordStore, spec: dict[str, Any], params: dict[str, Any], 
             groups.setdefault(t.key if t.shared is None else t.shared, []).append(t)
         jobs = [dask.delayed(_write)(store, group) for group in groups.values()]
         if jobs:
-            if scheduler in ("processes", "threads", "sync"):
+            if client is None:
                 n = None if workers is None else cap_workers(workers)
                 dask.compute(*jobs, scheduler=scheduler, num_workers=n)
             else:
-                from distributed import Client
-
-                with Client(scheduler) as client:
-                    dask.compute(*jobs, scheduler=client.get)
+                dask.compute(*jobs, scheduler=client.get)
         failed = 0
         for t in tasks:
             rec, _problem = store.check(t.key)

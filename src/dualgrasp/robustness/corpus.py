@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp._cluster import open_client
 from dualgrasp.config import COMPARE_MAX_RANDOM
 from dualgrasp.errors import InputError
 from dualgrasp.geometry.shapes import Shape
@@ -109,7 +110,7 @@ def run_tasks(
     **options: Any,
 ) -> list[TaskResult]:
     """Evaluate every (shape, angle): in this process, or on Dask when ``workers`` or
-    ``scheduler`` is given (:func:`dualgrasp.audit.run.open_client`: a LocalCluster of
+    ``scheduler`` is given (:func:`dualgrasp._cluster.open_client`: a LocalCluster of
     ``workers`` processes, or a running scheduler). Results are in (shape, angle) order."""
     tasks = [(s, float(a)) for s in shapes for a in angles]
     total = len(tasks)
@@ -121,8 +122,6 @@ def run_tasks(
                 progress(k + 1, total)
         return out
     from distributed import as_completed
-
-    from dualgrasp.audit.run import open_client
 
     client, close = open_client(scheduler, workers)
     try:

@@ -386,6 +386,7 @@ DOCUMENTED: dict[str, float | tuple[float, ...] | tuple[str, ...]] = {
     "DIAGNOSIS_EXPLAIN_MIN": 0.99,
     "DIAGNOSIS_COVERAGE_MIN": 0.9,
     "DIAGNOSIS_ROUNDING": 1e-09,
+    "DASK_CONNECT_TIMEOUT_S": 20.0,
     "DIAGNOSIS_SAME_DEPTH": 1e-06,
     "DIAGNOSIS_HINT_COVERAGE": 0.25,
     "PROBE_SNAP": 1e-12,

@@ -37,7 +37,7 @@ from dualgrasp.dual.gsi.map import check_map_samples, gsi_map
 from dualgrasp.errors import ContactError, DualGraspError, InputError, ShapeError
 from dualgrasp.geometry import contacts, shapes
 from dualgrasp.grasps.io import read_grasps
-from dualgrasp.io.files import check_json_values, read_shape_json
+from dualgrasp.io.files import check_json_values, parse_json, read_shape_json, shape_from_dict
 
 from .tally import check_refusal
 
@@ -408,10 +408,47 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
     ),
     ("grasp file: a small one", lambda: _grasp_file(), None, ()),
     (
+        "JSON: a key given twice in one object",
+        lambda: parse_json('[{"mu": 0.5}, {"x": 1, "mu": 0.2, "mu": 0.9}]', "g.json"),
+        InputError,
+        ('g.json: malformed JSON: the key "mu" appears twice',),
+    ),
+    (
+        "JSON: the same key in two objects",
+        lambda: parse_json('[{"mu": 1}, {"mu": 2}]', "g.json"),
+        None,
+        (),
+    ),  # fmt: skip
+    (
+        "shape: a key its kind does not take",
+        lambda: shape_from_dict({"kind": "ellipse", "a": 2, "b": 1, "centre": [5, 0]}),
+        ShapeError,
+        ('unknown key "centre"', "known: a, b, center, rotation_deg"),
+    ),
+    (
+        "shape: the keys of its kind and the provenance",
+        lambda: shape_from_dict(
+            {
+                "kind": "superellipse",
+                "a": 2,
+                "b": 1,
+                "n": 3,
+                "center": [0, 0],
+                "rotation_deg": 5,
+                "name": "s",
+                "start": 0.1,
+                "source": {"x": 1},
+                "description": "d",
+            }
+        ),
+        None,
+        (),
+    ),  # fmt: skip
+    (
         "grasp file: 16 MiB, past the size check",
         lambda: _grasp_file(16 * 1024 * 1024),
         InputError,
-        ("not JSON",),
+        ("malformed JSON",),
     ),  # fmt: skip
     (
         "grasp file: past 16 MiB",
