@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import re
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -365,3 +366,41 @@ def test_external_references_are_not_followed(tmp_path):
 def test_check_svg_xml_returns_the_root_attributes():
     attrs = check_svg_xml(b'<svg:svg xmlns:svg="http://www.w3.org/2000/svg" height="2cm"/>')
     assert attrs["height"] == "2cm"
+
+
+@pytest.mark.parametrize(
+    ("body", "fragment"),
+    [
+        (
+            '<path d="M 0 0 L NaN 1 L 1 1 Z"/>',
+            "the 'd' of <path> (element 2) holds 'NaN' at character 9",
+        ),  # fmt: skip
+        ('<path id="p" d="M0,0 L1,0 L1,1 Zx"/>', "the 'd' of <path id='p'> holds 'Zx'"),
+        ('<polygon points="0,0 1,0 x 1,1"/>', "holds 'x' at character 9, which is not a number"),
+        ('<polyline points="0,0 1,0 1,1 inf,0"/>', "holds 'inf'"),
+    ],
+)
+def test_path_data_a_renderer_would_cut_short_is_refused_naming_the_token(tmp_path, body, fragment):
+    # a renderer draws up to the first bad token and drops the rest: the outline would be
+    # another shape than the file's, so it is refused rather than read short
+    f = tmp_path / "bad.svg"
+    f.write_text(f'<svg xmlns="http://www.w3.org/2000/svg">{body}</svg>')
+    with pytest.raises(InputError, match=re.escape(fragment)):
+        load_svg(f)
+
+
+@pytest.mark.parametrize("box", ["0 0 0 0", "0 0 -5 10", "0 0 10", "0 0 10 10 4", "0 0 ten 10"])
+def test_a_root_viewbox_without_a_positive_size_is_refused(tmp_path, box):
+    f = tmp_path / "vb.svg"
+    f.write_text(f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{box}"><rect width="2" height="1"/></svg>')  # fmt: skip
+    with pytest.raises(InputError, match=re.escape(f"the root's viewBox '{box}' is not four numbers")):  # fmt: skip
+        load_svg(f)
+
+
+def test_compact_path_data_and_a_comma_viewbox_are_read():
+    # arc flags without separators, exponents, implicit commands, commas in the viewBox
+    svg = check_svg_xml(
+        b'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0,0,20,10">'
+        b'<path d="M0,0L10,0 10 10z m1 1 l1-1.5e-1 .5.5z"/><path d="M 1 1 a1 1 0 00 1 1"/></svg>'
+    )
+    assert svg["viewBox"] == "0,0,20,10"

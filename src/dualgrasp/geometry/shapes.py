@@ -489,7 +489,7 @@ def polygon(
     >>> polygon([(0, 0), (1, 0), (2, 0)])
     Traceback (most recent call last):
     ...
-    dualgrasp.errors.ShapeError: zero area: the vertices are collinear
+    dualgrasp.errors.ShapeError: zero area: the vertices are collinear (each within 0 of one line, at most 1e-12 of the shape's 2 extent)
     """
     v = _vertex_array(vertices)
     notes = tuple(notes)
@@ -514,7 +514,9 @@ def polygon(
     far = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
     off_line = np.abs(d[:, 0] * far[1] - d[:, 1] * far[0]) / np.hypot(far[0], far[1])
     if np.max(off_line) <= 1e-12 * scale:
-        raise ShapeError("zero area: the vertices are collinear")
+        # said with the numbers: a thin shape far out (1 wide, 1e15 long) is one line to
+        # this resolution, which "collinear" alone would seem to deny
+        raise ShapeError(f"zero area: the vertices are collinear (each within {np.max(off_line):.3g} of one line, at most 1e-12 of the shape's {scale:.3g} extent)")  # fmt: skip
     _check_simple(v)
     area, _ = _polygon_area_centroid(v)
     if abs(area) <= 1e-12 * scale * scale:

@@ -92,6 +92,10 @@ MAX_FILE_BYTES = config.MAX_FILE_BYTES
 MAX_NESTING = config.MAX_SVG_NESTING
 #: Numbers in path data or point lists (2 per vertex of a straight path).
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+#: A character of path data (``d``) or of a point list that, once its numbers are blanked
+#: out, is neither a path command nor a separator (whitespace, comma).
+_PATH_BAD = re.compile(r"[^\s,MmZzLlHhVvCcSsQqTtAa]")
+_POINTS_BAD = re.compile(r"[^\s,]")
 #: Path segments counted for a basic shape element (a rect, circle or ellipse: 4 arcs or lines).
 _BASIC_SEGMENTS = 4
 
@@ -188,6 +192,11 @@ def check_svg_xml(data: bytes, name: str = "<svg>") -> dict[str, str]:
     tag, attrs = root[0]
     if tag.rsplit(":", 1)[-1] != "svg":
         raise InputError(f"{name}: not an SVG drawing (the root element is <{token(tag)}>, not <svg>)")  # fmt: skip
+    if "viewBox" in attrs:
+        box = _NUMBER.findall(attrs["viewBox"])
+        if len(box) != 4 or _POINTS_BAD.search(_NUMBER.sub(" ", attrs["viewBox"])) or not (float(box[2]) > 0 and float(box[3]) > 0):  # fmt: skip
+            # SVG 1.1, 7.7: a negative width or height is an error, zero disables rendering
+            raise InputError(f"{name}: the root's viewBox {token(attrs['viewBox'])!r} is not four numbers with a positive width and height (min-x min-y width height)")  # fmt: skip
     return attrs
 
 
@@ -211,6 +220,8 @@ class _Prescan:
     def start(self, tag: str, attrs: dict[str, str]) -> None:
         k = len(self.segments)
         local = tag.rsplit(":", 1)[-1]
+        if local in _DATA:
+            _check_data(self.name, local, attrs, k)
         self.segments.append(_segment_estimate(local, attrs))
         self.children.append([])
         ref = next((v for a, v in attrs.items() if a == "href" or a.endswith(":href")), None)
@@ -283,6 +294,32 @@ class _Prescan:
                 f"{self.name}: refused: the drawing has at least {segments:,} path segments "
                 f"after <use> expansion (the cap is {config.MAX_SVG_SEGMENTS:,})"
             )
+
+
+#: The elements whose geometry is a list of numbers: the attribute and what may join them.
+_DATA = {"path": ("d", _PATH_BAD), "polygon": ("points", _POINTS_BAD), "polyline": ("points", _POINTS_BAD)}  # fmt: skip
+
+
+def _check_data(name: str, local: str, attrs: dict[str, str], k: int) -> None:
+    """Refuse path data or a point list holding what is neither a number nor a command.
+
+    A renderer draws such a path up to the first bad token and drops the rest, silently
+    (``L NaN 1`` ends it there); a shape cut short that way is no shape the file meant.
+    """
+    key, bad = _DATA[local]
+    text = attrs.get(key, "")
+    if bad.search(_NUMBER.sub(" ", text)) is None:  # the common case, at C speed
+        return
+    hit = bad.search(_NUMBER.sub(lambda m: " " * len(m.group()), text))  # positions kept
+    assert hit is not None  # the same characters are left, in their places
+    i = j = hit.start()
+    while i > 0 and not (text[i - 1].isspace() or text[i - 1] == ","):
+        i -= 1
+    while j < len(text) and not (text[j].isspace() or text[j] == ","):
+        j += 1
+    label = f"<{local} id='{token(attrs['id'])}'>" if "id" in attrs else f"<{local}> (element {k + 1})"  # fmt: skip
+    what = "neither a number nor a path command" if local == "path" else "not a number"
+    raise InputError(f"{name}: the {key!r} of {label} holds {token(text[i:j], 24)!r} at character {hit.start() + 1}, which is {what}")  # fmt: skip
 
 
 def _segment_estimate(local: str, attrs: dict[str, str]) -> int:
