@@ -995,3 +995,24 @@ def test_every_shape_reads_back_its_own_description(name):
     s = shapes.builtin(name)
     back = files.shape_from_dict(s.to_dict())
     assert back.kind == s.kind and back.perimeter == s.perimeter and back.area == s.area
+
+
+def test_messages_name_the_real_cause(tmp_path):
+    # stop 46's CLI audit: each said something else than what was wrong
+    rho = tmp_path / "rho.json"
+    rho.write_text('[{"points": [[0, 0], [1, 0]], "normals": [[1, 0], [-1, 0]], "rho": -1}]')
+    refused(tmp_path, "check", "--grasps", rho, "--mu", "0.5", fragments=("grasp 0: rho = -1 given; it must be a positive length",))  # fmt: skip
+    results = tmp_path / "r.json"
+    results.write_text("{}")
+    refused(tmp_path, "report", "--from", results, "--out", tmp_path / "rep", fragments=("r.json: is a file, not a results directory",))  # fmt: skip
+    fifo = tmp_path / "m.py"
+    os.mkfifo(fifo)
+    refused(tmp_path, "check", "square", "--angle", "20", "--method", f"{fifo}:f", fragments=("not a regular file",))  # fmt: skip
+
+
+def test_contacts_at_one_point_are_named_as_such_not_as_a_bad_rho():
+    from dualgrasp.errors import ContactError
+    from dualgrasp.grasps.model import GraspBatch
+
+    with pytest.raises(ContactError, match="grasp 0: rho .* is 0: the contacts coincide"):
+        GraspBatch.from_lists([[[1.0, 2.0], [1.0, 2.0]]], [[[1.0, 0.0], [-1.0, 0.0]]], mu=0.5)

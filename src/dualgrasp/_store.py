@@ -223,6 +223,26 @@ class RecordStore:
 
     # -- the directory ------------------------------------------------------------------
 
+    def require(self) -> None:
+        """Raise InputError unless the results directory exists (for reading it).
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> f = Path(tempfile.mkdtemp()) / "r.json"
+        >>> _ = f.write_text("{}")
+        >>> RecordStore(f, RecordSchema("audit", "t", "i")).require()
+        Traceback (most recent call last):
+        ...
+        dualgrasp.errors.InputError: ...r.json: is a file, not a results directory (the directory a run wrote with --out)
+        """
+        if self.root.is_dir():
+            return
+        if self.root.exists() or self.root.is_symlink():
+            what = "a file" if self.root.is_file() else "not a directory"
+            raise InputError(f"{self.root}: is {what}, not a results directory (the directory a run wrote with --out)")  # fmt: skip
+        raise InputError(f"{self.root}: no such results directory")
+
     def create(self) -> None:
         """Make the directories and the marker.
 

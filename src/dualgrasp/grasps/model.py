@@ -300,7 +300,10 @@ def _centres_and_rho(P: FloatArray, sizes: NDArray[np.intp], dim: int, rho: Arra
     rho_arr, rho_given = _per_grasp(rho, num, "rho", rho_rule)
     bad = ~(rho_arr > 0)
     if bad.any():
-        raise ContactError(f"grasp {label[int(np.argmax(bad))]}: rho must be > 0 (coincident contacts?)")  # fmt: skip
+        k = int(np.argmax(bad))
+        if rho_given[k]:  # the user's number, named as such
+            raise ContactError(f"grasp {label[k]}: rho = {rho_arr[k]:g} given; it must be a positive length (the torque scale)")  # fmt: skip
+        raise ContactError(f"grasp {label[k]}: rho (the largest distance of a contact from the centroid) is 0: the contacts coincide")  # fmt: skip
     # contacts spanning less than 1/MAX_COORDINATE: the torque scale underflows
     bad = ~rho_given & (rho_arr < 1.0 / MAX_COORDINATE)
     if bad.any():

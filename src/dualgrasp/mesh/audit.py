@@ -376,8 +376,7 @@ def load_records(out: str | Path) -> list[dict[str, Any]]:
         damaged; or a record it lists as written is gone (each named).
     """
     store = results_store(out)
-    if not store.root.is_dir():
-        raise InputError(f"{out}: no such results directory")
+    store.require()
     index = store.load_index()
     if index is None:
         raise InputError(f"{out}: not a mesh audit results directory (no index.json)")

@@ -225,8 +225,7 @@ def load_score_records(out: str | Path) -> list[dict[str, Any]]:
         ``out`` is not a score audit's results, or a record it lists is damaged or gone.
     """
     store = score_store(out)
-    if not store.root.is_dir():
-        raise InputError(f"{out}: no such results directory")
+    store.require()
     index = store.load_index()
     if index is None:
         raise InputError(f"{out}: not a mesh score audit results directory (no index.json)")

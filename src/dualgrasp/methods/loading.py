@@ -103,8 +103,9 @@ def _import_module(module: str, spec: str) -> Any:
 
 def _import_file(path: str, spec: str) -> Any:
     file = Path(path).expanduser()
-    if not file.is_file():
-        raise InputError(f"method {spec!r}: no such file {path!r}")
+    if not file.is_file():  # a FIFO or a device would block or never end
+        what = "no such file" if not file.exists() else "not a regular file"
+        raise InputError(f"method {spec!r}: {what} {path!r}")
     mod_name = "_dualgrasp_method_" + re.sub(r"\W", "_", str(file.resolve()))
     if mod_name in sys.modules:
         return sys.modules[mod_name]

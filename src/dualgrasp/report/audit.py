@@ -45,8 +45,7 @@ log = logging.getLogger(__name__)
 def _read_records(store: ResultsStore) -> tuple[list[dict[str, Any]], dict[str, Any] | None, int]:  # fmt: skip
     """The records of the audit (those ``index.json`` lists, else all found), sorted by input
     and angle; the index; how many listed records are missing."""
-    if not store.root.is_dir():
-        raise InputError(f"{store.root}: no such results directory")
+    store.require()
     index = store.load_index()
     if index is not None:
         # every record the manifest lists, verified; one it lists as written and that is

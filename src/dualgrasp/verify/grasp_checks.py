@@ -438,7 +438,8 @@ def _refusals() -> tuple[tuple[str, Any, str], ...]:
         ("mu past the bound", lambda: _grasp(mu=2e12), "[0, 1e+12]"),
         ("a negative mu", lambda: _grasp(mu=-0.1), "mu must be"),
         ("mu of words", lambda: _grasp(mu="high"), "mu must be a number"),
-        ("rho 0", lambda: _grasp(rho=[0.0]), "rho must be > 0"),
+        ("rho 0", lambda: _grasp(rho=[0.0]), "rho = 0 given; it must be a positive length"),
+        ("rho -1", lambda: _grasp(rho=[-1.0]), "rho = -1 given; it must be a positive length"),
         ("rho past 1e50", lambda: _grasp(rho=[1e51]), "within [1e-50, 1e+50]"),
         ("a coordinate past 1e50", lambda: _grasp(P=[[[0.0, 0], [2e50, 0]]]), "exceeds 1e+50"),
         (
