@@ -128,11 +128,10 @@ def add_base_height_option(parser: argparse.ArgumentParser, note: str = "") -> N
 def add_band_option(parser: argparse.ArgumentParser, *, grasps: bool = False) -> None:
     """``--band RAD``: the boundary band's half-width (default from :mod:`dualgrasp.config`).
 
-    Its default is the very object ``DEFAULT_BAND`` (argparse does not convert a default
-    that is not a string), so ``args.band is DEFAULT_BAND`` says the option was not given:
-    the n-contact check (``grasps``) then takes its own, ``GRASP_BAND``."""
+    Not given, ``args.band`` is None: the pair check and the audit then take
+    ``DEFAULT_BAND``, the n-contact check (``grasps``) its own, ``GRASP_BAND``."""
     parser.add_argument(
-        "--band", type=finite_float, default=DEFAULT_BAND, metavar="RAD",
+        "--band", type=finite_float, default=None, metavar="RAD",
         help=f"boundary band half-width in radians (default {DEFAULT_BAND:g}"
         + (f"; {GRASP_BAND:g} with --grasps)" if grasps else ")"),
     )  # fmt: skip

@@ -120,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
         return check_grasps.run(args)  # n-contact grasps: their own module
     from dualgrasp.cli._progress import ProgressBars
     from dualgrasp.compare.crosscheck import crosscheck
-    from dualgrasp.config import check_base_height, check_spacing
+    from dualgrasp.config import DEFAULT_BAND, check_base_height, check_spacing
     from dualgrasp.errors import InputError
     from dualgrasp.io.files import read_contact_pairs
 
@@ -152,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
     with ProgressBars(force=args.progress) as bars, quiet:
         cc = crosscheck(
             target, angles_from(args), samples=args.samples, mode=args.mode, methods=methods,
-            backend=args.solver, base_height=args.base_height, band=args.band,
+            backend=args.solver, base_height=args.base_height, band=DEFAULT_BAND if args.band is None else args.band,
             solver_options=options, progress=bars, probes=not args.no_probes,
             epsilon=bool(args.json and (args.per_pair or args.contacts is not None)), allow=allow,
         )  # fmt: skip

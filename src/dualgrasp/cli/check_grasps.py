@@ -12,7 +12,6 @@ import math
 
 from dualgrasp.cli._common import int_in, number_in
 from dualgrasp.config import (
-    DEFAULT_BAND,
     GRASP_BAND,
     GRASP_CONTACTS,
     GRASP_MAX_MU,
@@ -135,8 +134,8 @@ def run(args: argparse.Namespace) -> int:
         external=_externals(args),
         probes=0 if getattr(args, "no_probes", False) else (args.probes if args.probes is not None else GRASP_PROBES),
         allow=allow, mu_from=getattr(args, "mu_from", None), lenient=getattr(args, "lenient", False),
-        # not given (the default object itself, cli._common.add_band_option): the grasps' own
-        band=GRASP_BAND if getattr(args, "band", DEFAULT_BAND) is DEFAULT_BAND else args.band,
+        # not given (None, cli._common.add_band_option): the grasps' own band
+        band=GRASP_BAND if getattr(args, "band", None) is None else args.band,
     )  # fmt: skip
     mm = _min_mu(args, cc.batch) if want_mu else None
     if args.json:
