@@ -137,3 +137,14 @@ def test_cli_compare_refuses_a_foreign_directory_before_the_work(cli, tmp_path) 
     r = cli("compare", "disk", "--angle", "30", "--samples", "8", "--draws", "8", "--out", out)
     assert r.returncode == 0, r.stderr
     assert json.loads((out / "summary.json").read_text())["per_task"][0]["shape"] == "disk"
+
+
+def test_the_headline_calls_no_score_better_on_too_few_tasks() -> None:
+    # the helper audit of stop 47: one task gave "is a better predictor than epsilon
+    # (difference 0.026 [0.026, 0.026])", a bootstrap interval of zero width
+    from dualgrasp.report.comparison import headline
+
+    one = [evaluate_task(builtin("paper-quadrangle"), 30.0, samples=16, draws=64)]
+    lines = headline(summarise(one))
+    assert lines and all("better predictor" not in x and "worse predictor" not in x for x in lines)
+    assert all(f"on 1 task (an interval needs at least {config.COMPARE_MIN_TASKS}), from" in x for x in lines)  # fmt: skip

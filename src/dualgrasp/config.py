@@ -531,6 +531,10 @@ COMPARE_EXACT_MAX_VERTICES = 32
 #: Bootstrap resamples of the comparison's confidence intervals, and their level.
 BOOTSTRAP_RESAMPLES = 2000
 CONFIDENCE_LEVEL = 0.95
+#: Tasks (shape and angle) a comparison needs before its headline calls one score better
+#: than another: a bootstrap over fewer resamples too few distinct sets (one task: an
+#: interval of zero width), and its interval is no evidence.
+COMPARE_MIN_TASKS = 5
 #: Seed of the comparison's Monte Carlo draws, bootstrap and random corpus.
 COMPARE_SEED = 0
 #: Bounds of ``compare`` (README "Input bounds"), checked before any shape is made: shapes of

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp._plain import plain
+from dualgrasp.config import COMPARE_MIN_TASKS
 from dualgrasp.report import document as doc
 from dualgrasp.report import figures
 from dualgrasp.report.document import (
@@ -59,6 +60,8 @@ def headline(summary: dict[str, Any]) -> list[str]:
             d = summary["difference"][f"gsi-{other}"][t]
             if d["n"] == 0:
                 verdict = "cannot be compared with"
+            elif d["n"] < COMPARE_MIN_TASKS:  # a bootstrap over so few tasks is no evidence
+                verdict = f"is not told apart, on {d['n']} task{'s' if d['n'] > 1 else ''} (an interval needs at least {COMPARE_MIN_TASKS}), from"  # fmt: skip
             elif d["low"] > 0:
                 verdict = "is a better predictor than"
             elif d["high"] < 0:

@@ -294,8 +294,10 @@ def _finding_runs(s: dict[str, Any], ang: dict[str, Any]) -> list[list[Run]]:
          "translated the other way.") if r
         else "The paper's translation rule placed every pair."
     ])  # fmt: skip
+    # every pair with a cause: a disagreement, or a pair some method leaves undecided (all
+    # five undecided on a degenerate pair is no disagreement, and is counted here too)
     differ = sum(v for v in chk["causes"].values())
-    runs: list[Run] = [f"The methods differ on {_fmt(differ)} pairs"]
+    runs: list[Run] = [f"The methods differ on, or leave undecided, {_fmt(differ)} pairs" if differ else "The methods differ on 0 pairs"]  # fmt: skip
     if differ:
         runs += [" (by cause: ", *_cause_runs(chk["causes"]), ")"]
     runs += [f"; {_fmt(chk['unexplained'])} unexplained; reference oracle of the maps: ",

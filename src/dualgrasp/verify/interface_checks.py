@@ -387,6 +387,7 @@ DOCUMENTED: dict[str, float | tuple[float, ...] | tuple[str, ...]] = {
     "DIAGNOSIS_COVERAGE_MIN": 0.9,
     "DIAGNOSIS_ROUNDING": 1e-09,
     "DASK_CONNECT_TIMEOUT_S": 20.0,
+    "COMPARE_MIN_TASKS": 5,
     "DIAGNOSIS_SAME_DEPTH": 1e-06,
     "DIAGNOSIS_HINT_COVERAGE": 0.25,
     "PROBE_SNAP": 1e-12,
