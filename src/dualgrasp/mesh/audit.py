@@ -188,6 +188,8 @@ def run_task(obj: str, deg: float, grasps: int, seed: int, normals: str, identit
     ident = identity or object_identity(obj)
     record: dict[str, Any] = SCHEMA.new_record(ident, {"half_angle_deg": deg, "grasps": grasps, "seed": seed, "normals": normals}, __version__)  # fmt: skip
     record.update(object=obj, object_key=object_key(obj), half_angle_deg=deg, normals=normals)
+    if ident["kind"] == "file":  # where a report finds it again, from any directory
+        record["object_path"] = str(Path(obj).resolve())
     try:
         made = (memo or {}).get("geometry")
         if made is not None and made[0] == (obj, grasps, seed, normals, ident["sha256"]):

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from dualgrasp._files import file_digest
 from dualgrasp.causes import texts_of
 from dualgrasp.dual.construction import dual_test
 from dualgrasp.mesh.analysis import (
@@ -464,12 +465,33 @@ def _set_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
 def _set_inputs(records: Sequence[dict[str, Any]], results: str | None) -> list[dict[str, Any]]:
 
     out = [input_record(results or "records", kind="mesh audit results", definition=list(records))]
-    for obj in sorted({r["object"] for r in records}):
-        if Path(obj).is_file():
-            out.append(input_record(obj, kind="mesh file", path=obj))
+    audited = {r["object"]: r.get("input", {}) for r in records}
+    for obj in sorted(audited):
+        ident = audited[obj]
+        if ident.get("kind") == "file":  # the digest the audit recorded: what was analysed
+            out.append(input_record(obj, kind="mesh file", sha256=ident.get("sha256") or None, path=obj))  # fmt: skip
         else:
             out.append(input_record(obj, kind="built-in mesh", definition={"builtin": obj}))
     return out
+
+
+def _audited_mesh(record: dict[str, Any]) -> tuple[Any, str]:
+    """The mesh a record was made on, loaded again, or None and why it cannot be.
+
+    A file is looked for where the audit found it (``object_path``, absolute), then as
+    given (relative to this directory), and used only if its digest is still the one the
+    audit recorded: a mesh changed since would be re-analysed as another object.
+    """
+    ident = record.get("input", {})
+    if ident.get("kind") != "file":
+        return load_mesh(record["object"]), ""
+    want = ident.get("sha256", "")
+    for cand in dict.fromkeys(p for p in (record.get("object_path"), record["object"]) if p):
+        if Path(cand).is_file():
+            if want and file_digest(cand) != want:
+                return None, f"{cand} changed since the audit (its SHA-256 is no longer the one recorded)"  # fmt: skip
+            return load_mesh(cand), ""
+    return None, f"{record['object']} is no longer where the audit read it"
 
 
 def write_set_report(
@@ -514,11 +536,16 @@ def write_set_report(
         for e in summary["errors"]:
             blocks.append(("p", [f"not read: {e['object']}: {e['error']}"], "bad"))
         shown: list[str] = []
+        missing: list[str] = []
         for r in good:
-            if r["object_key"] in shown or len(shown) >= detail_objects:
+            if r["object_key"] in shown or r["object_key"] in missing or len(shown) >= detail_objects:  # fmt: skip
+                continue
+            mesh, why = _audited_mesh(r)
+            if mesh is None:  # named in the report, and the next object shown instead
+                blocks.append(("p", [f"not re-analysed in detail: {why}; the set's numbers above are the audit's."], "bad"))  # fmt: skip
+                missing.append(r["object_key"])
                 continue
             shown.append(r["object_key"])
-            mesh = load_mesh(r["object"])
             g = r["grasps"]
             grasps = JawGrasps.build([x["point"] for x in g], [x["axis"] for x in g], [x["plane_normal"] for x in g])  # fmt: skip
             geom = grasp_geometry(mesh, grasps, normals=r.get("normals", "face"))

@@ -110,7 +110,10 @@ def shape_input(shape: Any) -> dict[str, Any]:
     source = dict(getattr(shape, "source", {}) or {})
     path = source.get("path")
     if path is not None and Path(path).is_file():
-        return input_record(str(path), kind=f"{source.get('type', 'file')} file", path=path)
+        kind = source.get(
+            "type", "file"
+        )  # a shape file says its format ("json file"), not "file file"
+        return input_record(str(path), kind=f"{source.get('format', kind) if kind == 'file' else kind} file", path=path)  # fmt: skip
     kind = "built-in shape" if source.get("type") == "builtin" else "generated shape"
     definition = {"name": shape.name, "kind": shape.kind, "params": getattr(shape, "params", None)}
     return input_record(shape.name, kind=kind, definition=definition)
