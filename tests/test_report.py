@@ -25,8 +25,9 @@ def paper_report(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("rep") / "paper"
     a = analyse("paper-quadrangle", [30.0, 60.0], samples=300)
     write_report(
-        [a], out, paper=paper.PAPER, paper_shape=paper.SHAPE_NAME, residual_note=paper.RESIDUAL_NOTE
-    )
+        [a], out, paper=paper.PAPER, paper_shape=paper.SHAPE_NAME, residual_note=paper.RESIDUAL_NOTE,
+        timings=True, reproducible=False,  # both kept here, to test them (the defaults drop them)
+    )  # fmt: skip
     return out
 
 

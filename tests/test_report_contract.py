@@ -466,7 +466,7 @@ def test_no_date_unless_asked(tmp_path, monkeypatch):
     page = Page()
     page.feed((tmp_path / "r" / "index.html").read_text())
     assert page.provenance["date"].startswith("not recorded")
-    s = write_object_report(tmp_path / "r", geom, [decide(geom, 30.0)])
+    s = write_object_report(tmp_path / "r", geom, [decide(geom, 30.0)], reproducible=False)
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", s["provenance"]["date"])
 
 

@@ -50,3 +50,53 @@ def test_a_json_shape_file_is_a_json_file_in_the_provenance(tmp_path):
     f = tmp_path / "tri.json"
     f.write_text('{"vertices": [[0, 0], [1, 0], [0, 1]]}')
     assert shape_input(load_shape(f))["kind"] == "json file"
+
+
+def test_report_and_compare_are_the_same_bytes_from_another_out_directory_and_zone(cli, tmp_path):  # fmt: skip
+    # stop 47's report audit: the timings, the date and the --out path made every run differ
+    import filecmp
+    import os
+    import subprocess
+    import sys
+
+    def run(args, cwd, **env):
+        r = subprocess.run([sys.executable, "-m", "dualgrasp", *args], cwd=cwd, capture_output=True, text=True, env={**os.environ, **env}, timeout=600)  # fmt: skip
+        assert r.returncode == 0, r.stderr
+
+    (tmp_path / "sub").mkdir()
+    for cmd in (["report", "paper-quadrangle", "--angle", "30", "--samples", "12", "--quiet"],
+                ["compare", "square", "--angle", "30", "--samples", "8", "--draws", "16"]):  # fmt: skip
+        run([*cmd, "--out", "one"], tmp_path)
+        run([*cmd, "--out", "../two"], tmp_path / "sub", TZ="Asia/Kolkata", LC_ALL="C")
+        cmp = filecmp.dircmp(tmp_path / "one", tmp_path / "two")
+        assert not cmp.diff_files and not cmp.left_only and not cmp.right_only, cmd
+        for sub in cmp.subdirs.values():
+            assert not sub.diff_files, (cmd, sub.diff_files)
+        md = (tmp_path / "one" / "report.md").read_text()
+        assert "--out" not in md and " s over " not in md and "seconds |" not in md
+        for d in ("one", "two"):
+            subprocess.run(["rm", "-rf", str(tmp_path / d)], check=True)
+
+
+def test_two_runs_of_one_audit_give_one_report(cli, tmp_path):
+    for out, tz in (("a1", "UTC"), ("a2", "Asia/Kolkata")):
+        import os
+        import subprocess
+        import sys
+
+        r = subprocess.run([sys.executable, "-m", "dualgrasp", "audit", "square", "--angle", "30", "--samples", "8", "--workers", "1", "--out", out], cwd=tmp_path, capture_output=True, text=True, env={**os.environ, "TZ": tz}, timeout=600)  # fmt: skip
+        assert r.returncode == 0, r.stderr
+        assert (
+            cli("report", "--from", out, "--out", f"r{out}", "--quiet", cwd=tmp_path).returncode
+            == 0
+        )
+    one = json.loads((tmp_path / "ra1" / "summary.json").read_text())
+    two = json.loads((tmp_path / "ra2" / "summary.json").read_text())
+    assert one["provenance"]["inputs"][0]["sha256"] == two["provenance"]["inputs"][0]["sha256"]
+    assert one["timings"] is None and one["finished"] is None
+    # the built-in square has one digest in every report: its definition's
+    from dualgrasp._files import definition_digest
+    from dualgrasp.geometry.shapes import builtin
+
+    square = next(i for i in one["provenance"]["inputs"] if i["name"] == "square")
+    assert square["sha256"] == definition_digest(builtin("square").definition())

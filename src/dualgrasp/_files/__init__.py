@@ -82,7 +82,14 @@ from .atomic import (
     json_text,
 )
 from .directory import atomic_directory
-from .markers import file_digest, manifest, output_kind, replace_problem, write_marker
+from .markers import (
+    definition_digest,
+    file_digest,
+    manifest,
+    output_kind,
+    replace_problem,
+    write_marker,
+)
 from .rules import check_output_dir, check_output_file, results_problem
 
 __all__ = [
@@ -98,6 +105,7 @@ __all__ = [
     "atomic_write_text",
     "atomic_write_json",
     "atomic_directory",
+    "definition_digest",
     "file_digest",
     "manifest",
     "output_kind",

@@ -93,6 +93,19 @@ def file_digest(path: str | os.PathLike[str]) -> str:
     return h.hexdigest()
 
 
+def definition_digest(definition: Any) -> str:
+    """SHA-256 (hex) of a definition's canonical JSON (sorted keys, no spaces): the digest of
+    an input that has no file (a built-in shape or mesh), the same on any machine.
+
+    Examples
+    --------
+    >>> definition_digest({"b": 1, "a": [1.5]}) == definition_digest({"a": [1.5], "b": 1})
+    True
+    """
+    text = json.dumps(definition, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 def _tree(directory: Path) -> tuple[dict[str, str], list[str]]:
     """Every regular file under ``directory`` (relative POSIX path -> digest), marker left
     out; and what else is there: folders that hold no file (shown with a final ``/``), what

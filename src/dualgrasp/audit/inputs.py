@@ -22,7 +22,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from dualgrasp._files import definition_digest, file_digest
 from dualgrasp.errors import DualGraspError, InputError
+from dualgrasp.geometry.shapes import builtin
 
 __all__ = [
     "SHAPE_SUFFIXES",
@@ -71,14 +73,10 @@ class ShapeInput:
 
 
 def _sha256_file(path: Path) -> tuple[str, str | None]:
-    h = hashlib.sha256()
     try:
-        with path.open("rb") as fh:
-            for block in iter(lambda: fh.read(1 << 20), b""):
-                h.update(block)
+        return file_digest(path), None
     except OSError as exc:
         return "", f"{path}: cannot read file: {exc.strerror or exc}"
-    return h.hexdigest(), None
 
 
 def _file_input(path: Path) -> ShapeInput:
@@ -87,7 +85,9 @@ def _file_input(path: Path) -> ShapeInput:
 
 
 def _builtin_input(name: str) -> ShapeInput:
-    digest = hashlib.sha256(f"builtin:{name}".encode()).hexdigest()
+    # the digest of its definition, as every report gives it: a built-in that changes
+    # changes its digest (and its tasks' keys)
+    digest = definition_digest(builtin(name).definition())
     return ShapeInput(spec=name, kind="builtin", name=name, sha256=digest)
 
 

@@ -36,6 +36,7 @@ __all__ = [
     "MODES",
     "SOLVER_CHOICES",
     "add_band_option",
+    "add_timings_option",
     "angle_deg",
     "mu_value",
     "finite_float",
@@ -122,6 +123,16 @@ def add_base_height_option(parser: argparse.ArgumentParser, note: str = "") -> N
     parser.add_argument(
         "--base-height", type=base_height, default=DEFAULT_BASE_HEIGHT, metavar="Y",
         help=f"y_R, where R is placed on the y-axis (default 5, the paper's){note}",
+    )  # fmt: skip
+
+
+def add_timings_option(parser: argparse.ArgumentParser) -> None:
+    """``--timings``: record wall seconds in a report, which then differs from run to run
+    (without it every report is reproducible byte for byte, :mod:`dualgrasp.report`)."""
+    parser.add_argument(
+        "--timings", action="store_true",
+        help="record wall times in the report (it then differs from run to run; without it "
+        "the report is reproducible byte for byte)",
     )  # fmt: skip
 
 

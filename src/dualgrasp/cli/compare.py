@@ -11,6 +11,7 @@ from dualgrasp.cli._common import (
     MODES,
     add_angle_options,
     add_force_option,
+    add_timings_option,
     angles_from,
     emit_json,
     int_in,
@@ -103,6 +104,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="run the tasks on a Dask LocalCluster of K processes (default: in this process)",
     )  # fmt: skip
     p.add_argument("--scheduler", type=scheduler_address, metavar="ADDRESS", help="run the tasks on a running Dask scheduler")  # fmt: skip
+    add_timings_option(p)
     p.add_argument("--json", action="store_true", help="print the summary's headline numbers as JSON")  # fmt: skip
     add_force_option(p)
     p.set_defaults(run=run)
@@ -156,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
 
     # every shape of the corpus with its digest (a file's bytes, else its definition)
     inputs = [shape_input(s) for s in shapes]
-    out = write_comparison_report(results, summary, out_dir, settings, seconds, force=args.force, inputs=inputs)  # fmt: skip
+    out = write_comparison_report(results, summary, out_dir, settings, seconds, force=args.force, inputs=inputs, timings=args.timings)  # fmt: skip
     if args.json:
         emit_json({k: out[k] for k in ("headline", "correlation", "difference", "regret", "counts", "seconds")})  # fmt: skip
     else:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from dualgrasp.cli._common import add_force_option, emit_json, positive_int
+from dualgrasp.cli._common import add_force_option, add_timings_option, emit_json, positive_int
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,12 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="N",
         help="contacts for the cross-check (default 300)",
     )
-    p.add_argument(
-        "--timings",
-        action="store_true",
-        help="record each method's wall time in the report (it then differs from run to run; "
-        "without it the report is reproducible byte for byte)",
-    )
+    add_timings_option(p)
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(run=run)
 

@@ -12,6 +12,7 @@ from dualgrasp.cli._common import (
     add_angle_options,
     add_force_option,
     add_shape_options,
+    add_timings_option,
     angles_from,
     finite_float,
     positive_int,
@@ -79,6 +80,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the report directory (replaced atomically; only an empty one or a previous report)",
     )  # fmt: skip
     add_force_option(p)
+    add_timings_option(p)
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(run=run)
 
@@ -98,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
             from dualgrasp.report.audit import write_audit_report
         except ModuleNotFoundError as exc:  # pragma: no cover - depends on the audit module
             raise InputError(f"audit reports are not available: {exc}") from None
-        write_audit_report(args.from_results, out, force=args.force)
+        write_audit_report(args.from_results, out, force=args.force, timings=args.timings)
         if not args.quiet:
             print(f"audit report written to {args.out}/index.html")
         return 0
@@ -136,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
             )
     summary = write_report(
         analyses, out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE,
-        force=args.force,
+        force=args.force, timings=args.timings,
     )  # fmt: skip
     if not args.quiet:
         print(

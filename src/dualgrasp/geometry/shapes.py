@@ -278,6 +278,11 @@ class Shape:
             self._geometry,
         )  # fmt: skip
 
+    def definition(self) -> dict[str, Any]:
+        """What decides the contour (name, kind, parameters): the digest of a shape that has
+        no file is of this (:func:`dualgrasp._files.definition_digest`)."""
+        return {"name": self.name, "kind": self.kind, "params": self.params}
+
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready description that :func:`dualgrasp.io.files.shape_from_dict` reads back."""
         return {"name": self.name, "kind": self.kind, **self.params, "start": float(self.start)}

@@ -82,8 +82,8 @@ def write_report(
     residual_note: str | None = None,
     on_figure: Callable[[str], None] | None = None,
     command: str | None = None,
-    reproducible: bool = False,
-    timings: bool = True,
+    reproducible: bool = True,
+    timings: bool = False,
     sections: Sequence[Any] | None = None,
     extra: dict[str, Any] | None = None,
     force: bool = False,
@@ -104,11 +104,11 @@ def write_report(
         The command line recorded in the provenance (default: the running ``dualgrasp``
         command, None when called from Python).
     reproducible : bool
-        Record no date (unless ``SOURCE_DATE_EPOCH`` is set): with ``timings=False`` the
-        same input then writes the same bytes (``dualgrasp demo`` does this).
+        Record no date (unless ``SOURCE_DATE_EPOCH`` is set), the default: with
+        ``timings=False`` (the default too) the same input then writes the same bytes.
     timings : bool
         Record each method's wall time (summary.json's ``timings`` key and the Timings
-        section; nowhere else).
+        section; nowhere else): ``--timings`` of the commands.
     sections : sequence of callables, optional
         The document's sections, each ``summary -> blocks`` (default
         :data:`dualgrasp.report.document.DEFAULT_SECTIONS`; append to it to add one).

@@ -34,7 +34,7 @@ from dualgrasp.report import audit_figures as af
 from dualgrasp.report import document as doc
 from dualgrasp.report.audit_figures import worst_tasks
 from dualgrasp.report.document import glossary, render_html, render_markdown
-from dualgrasp.report.provenance import input_record, provenance
+from dualgrasp.report.provenance import input_record, provenance, results_definition
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
 __all__ = ["write_audit_report", "audit_summary", "to_markdown", "to_html"]
@@ -95,7 +95,9 @@ def _inputs(store: ResultsStore, records: list[dict[str, Any]]) -> list[dict[str
     """The report's inputs: the results directory (the digest of the records it was made
     from) and every audited input with the digest the audit recorded for it."""
 
-    out = [input_record(str(store.root), kind="audit results", definition=records)]
+    out = [
+        input_record(str(store.root), kind="audit results", definition=results_definition(records))
+    ]
     seen: set[tuple[str, str]] = set()
     for r in records:
         inp = r["input"]
@@ -107,12 +109,15 @@ def _inputs(store: ResultsStore, records: list[dict[str, Any]]) -> list[dict[str
 
 
 def audit_summary(
-    results_dir: str | os.PathLike[str], *, command: str | None = None, reproducible: bool = False
-) -> dict[str, Any]:
+    results_dir: str | os.PathLike[str], *, command: str | None = None, reproducible: bool = True,
+    timings: bool = False,
+) -> dict[str, Any]:  # fmt: skip
     """Every number the audit report shows, from the records of ``results_dir``.
 
     ``command`` and ``reproducible`` are recorded in the provenance
-    (:func:`dualgrasp.report.provenance.provenance`).
+    (:func:`dualgrasp.report.provenance.provenance`). ``timings`` keeps the tasks' wall
+    seconds and when the audit finished (which differ from run to run of the same audit);
+    without it two identical audits give the same report, byte for byte.
 
     Raises
     ------
@@ -151,7 +156,7 @@ def audit_summary(
             mode=params.get("mode"),
             extra={
                 "results": str(store.root),
-                "finished": index.get("finished") if index else None,
+                "finished": index.get("finished") if index and timings else None,
             },
             inputs=_inputs(store, records),
             command=command,
@@ -159,7 +164,9 @@ def audit_summary(
         ),
         "glossary": _glossary(names),
         "worst": worst,
-        "timings": {
+        "timings": None
+        if not timings
+        else {
             "unit": "s",
             "tasks": [
                 {
@@ -172,7 +179,7 @@ def audit_summary(
             "slowest": totals.get("slowest", []),
         },
         "results": str(store.root),
-        "finished": index.get("finished") if index else None,
+        "finished": index.get("finished") if index and timings else None,
         "complete": index is not None and missing == 0,
         "params": params,
         "totals": {k: v for k, v in totals.items() if k != "error_list"},
@@ -331,6 +338,8 @@ def _blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
 
     def timings(s: dict[str, Any]) -> list[Any]:
         tm = s["timings"]
+        if tm is None:  # not asked for (--timings)
+            return []
         out: list[Any] = [("h", 2, ["Timings"]), ("p", ["Wall seconds on this machine; they vary from run to run."], "note")]  # fmt: skip
         if tm["slowest"]:
             out += [("h", 3, ["Slowest shapes"]), ("ul", [[f"{e['input']}: {e['seconds']:.2f} s over {e['tasks']} tasks"] for e in tm["slowest"]], False)]  # fmt: skip
@@ -360,7 +369,7 @@ def to_html(summary: dict[str, Any]) -> str:
 
 def write_audit_report(
     results_dir: str | os.PathLike[str], out_dir: str | os.PathLike[str], *, force: bool = False,
-    command: str | None = None, reproducible: bool = False,
+    command: str | None = None, reproducible: bool = True, timings: bool = False,
 ) -> dict[str, Any]:  # fmt: skip
     """Write ``out_dir/index.html``, ``report.md`` and ``summary.json`` for an audit, atomically.
 
@@ -375,6 +384,8 @@ def write_audit_report(
     command, reproducible
         The command line to record, and whether to leave the date out
         (:func:`dualgrasp.report.provenance.provenance`).
+    timings : bool
+        Keep the tasks' wall seconds (:func:`audit_summary`).
 
     Returns
     -------
@@ -386,7 +397,9 @@ def write_audit_report(
     InputError
         No records in ``results_dir``, or ``out_dir`` cannot be written.
     """
-    summary = audit_summary(results_dir, command=command, reproducible=reproducible)
+    summary = audit_summary(
+        results_dir, command=command, reproducible=reproducible, timings=timings
+    )
     target = Path(out_dir)
     if target.resolve() == Path(results_dir).resolve():
         raise InputError(f"{target}: the report must not replace the results directory")

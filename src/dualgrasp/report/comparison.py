@@ -301,6 +301,8 @@ def _body(s: dict[str, Any]) -> list[Any]:
 
 
 def _timings(s: dict[str, Any]) -> list[Any]:
+    if "seconds" not in s:  # not asked for (--timings)
+        return []
     t, c = s["timing"], s["counts"]
     return [
         ("h", 2, ["Timings"]),
@@ -346,9 +348,12 @@ def write_comparison_report(
     results: Sequence[TaskResult], summary: dict[str, Any], out_dir: str | Path,
     settings: dict[str, Any], seconds: float, *, force: bool = False,
     inputs: Sequence[dict[str, Any]] | None = None, command: str | None = None,
-    reproducible: bool = False,
+    reproducible: bool = True, timings: bool = False,
 ) -> dict[str, Any]:  # fmt: skip
     """Draw the figures and write the report directory atomically; return the summary.
+
+    ``timings`` keeps the run's wall seconds (they differ from run to run: without them the
+    same corpus gives the same report, byte for byte).
 
     ``inputs`` are the corpus items with their digests
     (:func:`dualgrasp.report.provenance.input_record`; default: each task's shape, by its
@@ -360,7 +365,11 @@ def write_comparison_report(
 
     s = dict(summary)
     s["settings"] = settings
-    s["seconds"] = seconds
+    if timings:
+        s["seconds"] = seconds
+    else:  # the wall seconds, in total and per task, are the only numbers that vary
+        s.pop("timing", None)
+        s["per_task"] = [{k: v for k, v in row.items() if k != "timing"} for row in s.get("per_task", [])]  # fmt: skip
     s["headline"] = headline(summary)
     if inputs is None:
         seen: dict[str, Any] = {}

@@ -14,7 +14,7 @@ glossary, provenance); the directory is written atomically
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -35,7 +35,7 @@ from dualgrasp.mesh.jaw import JawGrasps
 from dualgrasp.mesh.load import load_mesh
 from dualgrasp.report import document as doc
 from dualgrasp.report.figures import save
-from dualgrasp.report.provenance import input_record, mesh_input, provenance
+from dualgrasp.report.provenance import input_record, mesh_input, provenance, results_definition
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
 __all__ = [
@@ -356,7 +356,7 @@ def _write(tmp: Path, title: str, summary: dict[str, Any], body: list[Any], find
 def write_object_report(
     out: str | Path, geom: GraspGeometry, decisions: Sequence[AngleDecision], *, force: bool = False,
     inputs: Sequence[dict[str, Any]] | None = None, command: str | None = None,
-    reproducible: bool = False, settings: dict[str, Any] | None = None,
+    reproducible: bool = True, settings: dict[str, Any] | None = None,
 ) -> dict[str, Any]:  # fmt: skip
     """One object's report directory (summary.json, report.md, index.html, figures/).
 
@@ -463,9 +463,15 @@ def _set_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
 
 
 def _set_inputs(records: Sequence[dict[str, Any]], results: str | None) -> list[dict[str, Any]]:
+    out = [input_record(results or "records", kind="mesh audit results", definition=results_definition(records))]  # fmt: skip
+    return out + audited_objects(records)
 
-    out = [input_record(results or "records", kind="mesh audit results", definition=list(records))]
-    audited = {r["object"]: r.get("input", {}) for r in records}
+
+def audited_objects(records: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The input records of the meshes a run's records were made on, with the digests the
+    run recorded (what was analysed, whatever the files hold now)."""
+    out = []
+    audited = {r["object"]: r.get("input", {}) for r in records if "object" in r}
     for obj in sorted(audited):
         ident = audited[obj]
         if ident.get("kind") == "file":  # the digest the audit recorded: what was analysed
@@ -496,7 +502,7 @@ def _audited_mesh(record: dict[str, Any]) -> tuple[Any, str]:
 
 def write_set_report(
     out: str | Path, records: Sequence[dict[str, Any]], *, detail_objects: int = 2, force: bool = False,
-    results: str | None = None, command: str | None = None, reproducible: bool = False,
+    results: str | None = None, command: str | None = None, reproducible: bool = True,
 ) -> dict[str, Any]:  # fmt: skip
     """A set's report: the causes against the angle, and the first objects in detail
     (re-analysed from the grasps their records hold).

@@ -24,8 +24,6 @@ of the definition of a built-in or generated input (so a changed built-in change
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
-import json
 import os
 import shlex
 import sys
@@ -35,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from dualgrasp import __version__
+from dualgrasp._files import definition_digest, file_digest
 
 __all__ = [
     "provenance",
@@ -69,21 +68,6 @@ def versions(packages: Sequence[str] = ()) -> dict[str, str]:
     return out
 
 
-def file_sha256(path: str | os.PathLike[str]) -> str:
-    """SHA-256 of a file's bytes (hex), read in blocks."""
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def _canonical_sha256(definition: Any) -> str:
-    # sorted keys and no spaces: the same definition gives the same digest on any machine
-    text = json.dumps(definition, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
-
-
 def input_record(
     name: str,
     *,
@@ -99,9 +83,9 @@ def input_record(
     (a built-in or generated input has no file: its definition is what decides the result).
     """
     if sha256 is None and path is not None and Path(path).is_file():
-        sha256 = file_sha256(path)
+        sha256 = file_digest(path)
     if sha256 is None:
-        sha256 = _canonical_sha256(definition)
+        sha256 = definition_digest(definition)
     return {"name": str(name), "kind": kind, "sha256": sha256}
 
 
@@ -115,8 +99,7 @@ def shape_input(shape: Any) -> dict[str, Any]:
         )  # a shape file says its format ("json file"), not "file file"
         return input_record(str(path), kind=f"{source.get('format', kind) if kind == 'file' else kind} file", path=path)  # fmt: skip
     kind = "built-in shape" if source.get("type") == "builtin" else "generated shape"
-    definition = {"name": shape.name, "kind": shape.kind, "params": getattr(shape, "params", None)}
-    return input_record(shape.name, kind=kind, definition=definition)
+    return input_record(shape.name, kind=kind, definition=shape.definition())
 
 
 def mesh_input(mesh: Any) -> dict[str, Any]:
@@ -131,7 +114,11 @@ def mesh_input(mesh: Any) -> dict[str, Any]:
     return input_record(mesh.name, kind="built-in mesh", definition=definition)
 
 
-def report_date(*, reproducible: bool = False) -> str | None:
+#: The SHA-256 of a file's bytes (the name this module exported; :func:`dualgrasp._files.file_digest`).
+file_sha256 = file_digest
+
+
+def report_date(*, reproducible: bool = True) -> str | None:
     """The report's date (UTC, ISO 8601 to the second), or None for a reproducible report.
 
     ``SOURCE_DATE_EPOCH`` (seconds since 1970, UTC), when set, is used in either case.
@@ -153,16 +140,58 @@ def command_line(argv: Sequence[str] | None = None) -> str | None:
     --------
     >>> command_line(["/usr/bin/dualgrasp", "report", "square", "--angle", "30"])
     'dualgrasp report square --angle 30'
+    >>> command_line(["dualgrasp", "report", "square", "--out", "/tmp/r", "--force"])
+    'dualgrasp report square --force'
     >>> command_line(["ipykernel_launcher.py", "-f", "x.json"]) is None
     True
+
+    ``--out`` and its value are left out: where a report goes does not change what it says,
+    and a report written to two directories is the same bytes.
     """
     argv = list(sys.argv if argv is None else argv)
     if not argv:
         return None
     prog = Path(argv[0])
     if prog.name == "dualgrasp" or (prog.name == "__main__.py" and prog.parent.name == "dualgrasp"):
-        return shlex.join(["dualgrasp", *argv[1:]])
+        return shlex.join(["dualgrasp", *_without_out(argv[1:])])
     return None
+
+
+#: Keys of a run's records that hold wall time (and the checksum over them): what differs
+#: between two runs of the same audit, left out of the records' digest.
+TIMING_KEYS = frozenset({"timing", "seconds", "task_seconds", "checksum"})
+
+
+def results_definition(records: Sequence[Mapping[str, Any]]) -> list[Any]:
+    """The records of a run as their digest sees them: without :data:`TIMING_KEYS`, at any
+    depth, so that two runs of the same audit have the same digest.
+
+    Examples
+    --------
+    >>> results_definition([{"key": "a", "seconds": 1.5, "crosscheck": {"pairs": 3, "timing": {}}}])
+    [{'key': 'a', 'crosscheck': {'pairs': 3}}]
+    """
+
+    def strip(x: Any) -> Any:
+        if isinstance(x, Mapping):
+            return {k: strip(v) for k, v in x.items() if k not in TIMING_KEYS}
+        if isinstance(x, list | tuple):
+            return [strip(v) for v in x]
+        return x
+
+    return [strip(r) for r in records]
+
+
+def _without_out(args: Sequence[str]) -> list[str]:
+    out, skip = [], False
+    for a in args:
+        if skip:
+            skip = False
+        elif a == "--out":
+            skip = True
+        elif not a.startswith("--out="):
+            out.append(a)
+    return out
 
 
 def backend_settings(backend: str) -> dict[str, Any]:
@@ -176,7 +205,7 @@ def backend_settings(backend: str) -> dict[str, Any]:
 def provenance(
     *,
     command: str | None = None,
-    reproducible: bool = False,
+    reproducible: bool = True,
     backend: str | None = None,
     band: float | None = None,
     samples: int | None = None,

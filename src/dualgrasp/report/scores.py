@@ -23,7 +23,8 @@ from dualgrasp.diagnosis.patterns import SCORE_PATTERNS
 from dualgrasp.diagnosis.scores import ScoreAudit, score_steps, wilson_interval
 from dualgrasp.report import document as doc
 from dualgrasp.report.figures import save
-from dualgrasp.report.provenance import input_record, provenance
+from dualgrasp.report.mesh import audited_objects
+from dualgrasp.report.provenance import input_record, provenance, results_definition
 from dualgrasp.report.writer import atomic_directory, rounded, write_documents
 
 __all__ = ["score_set_summary", "write_score_report", "SCORE_CAPTIONS"]
@@ -238,7 +239,7 @@ def _rows(summary: dict[str, Any]) -> tuple[list[str], list[list[Any]]]:
 def write_score_report(
     out: str | Path, records: Sequence[Mapping[str, Any]], probes: Mapping[str, ScoreAudit], *,
     friction: Sequence[float], force: bool = False, results: str | None = None,
-    command: str | None = None, reproducible: bool = False, settings: Mapping[str, Any] | None = None,
+    command: str | None = None, reproducible: bool = True, settings: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:  # fmt: skip
     """The report directory (summary.json, report.md, index.html, figures/) of a score audit."""
     import matplotlib
@@ -256,7 +257,7 @@ def write_score_report(
     methods["exact"] = {"kind": "reference", "description": "exact force closure of two soft contacts (exact friction cones, torsion |m| <= gamma f_n, gamma = 0.1 rho): the smallest list entry above mu* (closed form or certified bisection on the SOCP)"}  # fmt: skip
     used = [p for p in SCORE_PATTERNS if any(p in s["patterns"] for s in summary["scorers"].values()) or any(s["probes"] and p in s["probes"]["patterns"] for s in summary["scorers"].values())]  # fmt: skip
     summary["glossary"] = {"methods": methods, "causes": {p: {"text": _slip_text(p) + ".", "colour": _COLOURS[p]} for p in used}}  # fmt: skip
-    inputs = [input_record(results or "records", kind="mesh score audit results", definition=[dict(r) for r in records])]  # fmt: skip
+    inputs = [input_record(results or "records", kind="mesh score audit results", definition=results_definition(records)), *audited_objects(records)]  # fmt: skip
     summary["provenance"] = provenance(command=command, reproducible=reproducible, inputs=inputs, packages=("trimesh",), extra=dict(settings or {}))  # fmt: skip
     with atomic_directory(out, force=force) as tmp:
         tmp = Path(tmp)
