@@ -45,6 +45,9 @@ GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[Any, ...]], str | None]
     ("the inscribed pyramid loses it, no circumscribed", 3, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1)}, "linearisation"),
     ("the circumscribed gains it", 3, 0.3, {"socp": (0, -0.2), "lp": (0, -0.1), "lp_circumscribed": (1, 0.3)}, "linearisation"),
     ("the inscribed pyramid gains it (wrong sign)", 3, 0.3, {"socp": (0, -0.2), "lp": (1, 0.1)}, "unexplained"),
+    # An absent group is no bound either: no inscribed pyramid here.
+    ("the circumscribed gains it, no inscribed", 3, 0.3, {"socp": (0, -0.2), "lp_circumscribed": (1, 0.3)}, "linearisation"),
+    ("the circumscribed loses it, no inscribed (wrong sign)", 3, 0.3, {"socp": (1, 0.2), "lp_circumscribed": (0, -0.1)}, "unexplained"),
     ("two exact oracles differ", 3, 0.3, {"socp": (1, 0.2), "closed_form": (0, -0.2)}, "unexplained"),
     ("a planar pyramid differs (it is exact there)", 2, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1)}, "unexplained"),
     # A method that does not apply (a closed form for n > 2) has no say, nor has its value.
