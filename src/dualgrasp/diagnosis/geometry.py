@@ -82,7 +82,7 @@ def signed_epsilon(
     return out
 
 
-@dataclass
+@dataclass(frozen=True)
 class PairAngles:
     """Per pair, everything the bug patterns are predicted from (samples, then probes).
 

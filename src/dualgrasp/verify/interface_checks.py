@@ -18,7 +18,10 @@ Written from the documents, not from the code (docs/method.md#verify-interface):
 - **the documented values** (:data:`DOCUMENTED`): each tolerance, default and bound whose
   value docs/method.md or the guides state, written here as they state it and compared with
   :mod:`dualgrasp.config` (the one place it is read from);
-- **the registry**: each oracle is described with the backend it declares.
+- **the registry**: each oracle is described with the backend it declares;
+- **frozen results** (the package's habit, ARCHITECTURE.md): every dataclass of every module
+  whose name is public is frozen, but the working states of :data:`MUTABLE` (each with its reason), so a
+  result handed to a user cannot be changed behind another's back.
 
 Examples
 --------
@@ -49,6 +52,8 @@ from dualgrasp.methods.registry import ORACLES
 from .refusal_probes import check_refusals
 
 __all__ = [
+    "MUTABLE",
+    "check_frozen",
     "BUILTINS",
     "check_builtins",
     "check_figures",
@@ -456,8 +461,41 @@ def check_registry(tally: Any) -> None:
     tally.check("interface:registry:backend-described", GROUP, not wrong and len(ORACLES) > 10, f"{len(ORACLES)} oracles" + (f"; {len(wrong)} described against their backend, first {wrong[0]}" if wrong else ", each described with its backend"))  # fmt: skip
 
 
+#: The public dataclasses that are working state, not results, and why they may change.
+MUTABLE: dict[str, str] = {
+    "dualgrasp.diagnosis.patterns.Candidate": "a pattern's prediction, scored in place by the search that ranks the candidates",  # fmt: skip
+}
+
+
+def check_frozen(tally: Any) -> None:
+    """Every dataclass of the package with a public name is frozen, but :data:`MUTABLE`."""
+    import dataclasses
+    import importlib
+    import pkgutil
+
+    import dualgrasp
+
+    loose, frozen = [], 0
+    for info in pkgutil.walk_packages(dualgrasp.__path__, "dualgrasp."):
+        if info.name.endswith("__main__") or info.name.startswith(("dualgrasp.cli", "dualgrasp.verify")):  # fmt: skip
+            continue  # __main__ runs the command line; the CLI and verify hand out no results
+        try:
+            mod = importlib.import_module(info.name)
+        except ImportError:  # an optional dependency (trimesh, numba) missing
+            continue
+        for name, obj in vars(mod).items():  # public by name, listed in __all__ or not
+            if not name.startswith("_") and isinstance(obj, type) and dataclasses.is_dataclass(obj) and obj.__module__ == mod.__name__:  # fmt: skip
+                qual = f"{mod.__name__}.{name}"
+                if obj.__dataclass_params__.frozen:  # type: ignore[attr-defined]
+                    frozen += 1
+                elif qual not in MUTABLE:
+                    loose.append(qual)
+    tally.check("interface:frozen-results", GROUP, not loose and frozen > 50, f"{frozen} public dataclasses frozen, {len(MUTABLE)} working states apart" + (f"; not frozen: {', '.join(loose[:5])}" if loose else ""))  # fmt: skip
+
+
 def check_interface(tally: Any) -> None:
     """Every check of this module."""
+    check_frozen(tally)
     check_refusals(tally)
     check_crossing_pairs(tally)
     check_comb(tally)

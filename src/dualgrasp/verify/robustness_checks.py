@@ -38,7 +38,12 @@ import numpy as np
 from dualgrasp.config import VERIFY_MC_SE_LIMIT
 from dualgrasp.geometry.shapes import builtin
 from dualgrasp.robustness.edges import edge_frames, halfplanes, polygon_vertices
-from dualgrasp.robustness.probability import contour, polygon_probability, robust_probability_mc
+from dualgrasp.robustness.probability import (
+    contour,
+    gaussian_polygon_integral,
+    polygon_probability,
+    robust_probability_mc,
+)
 from dualgrasp.robustness.regions import map_regions, pair_polygons, polygon_regions
 
 __all__ = ["band", "check_robustness"]
@@ -217,6 +222,30 @@ def _polygons(tally: Any, rng: np.random.Generator) -> None:
         x, y = (V[:, 0], V[:, 1]) if len(V) else (np.zeros(0), np.zeros(0))
         ccw = float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) > 0
         tally.check(f"robustness:polygon:{label}", GROUP, same and first and ccw, f"vertices {np.round(V, 6).tolist()}, by hand {np.round(W, 6).tolist()} (any order); starts at the least (s1, t2): {first}; counter-clockwise: {ccw}")  # fmt: skip
+    # The orientation as a command line gives it (a string made at run time, not the
+    # literal): the same rows; and the Gaussian integral over pieces that reach past the
+    # polygon (past its box rows, whose s2-coefficient is 0): the same probability, the
+    # sections there being empty.
+    frames = edge_frames(builtin("square").vertices)
+    same_rows = all(
+        all(
+            np.array_equal(x, y)
+            for x, y in zip(
+                halfplanes(frames, 0, 1, th, o),
+                halfplanes(frames, 0, 1, th, "".join(o)),
+                strict=True,
+            )
+        )  # fmt: skip
+        for o in ("squeeze", "spread")
+    )
+    A, b = halfplanes(frames, 0, 1, math.radians(60.0), "squeeze")
+    V = polygon_vertices(A, b)
+    c, sigma = np.array([1.0, 1.0]), 0.7
+    p, err = gaussian_polygon_integral(A, b, V, c, sigma)
+    wide = np.vstack([V, [[-1.5, 1.0], [3.5, 1.0]]])
+    p_wide, err_wide = gaussian_polygon_integral(A, b, wide, c, sigma)
+    ok = same_rows and 0.0 < p < 1.0 and abs(p - p_wide) <= 1e-12 + err + err_wide
+    tally.check("robustness:polygon:run-time-orientation-and-wide-pieces", GROUP, ok, f"rows of a run-time 'squeeze'/'spread' equal the literal's: {same_rows}; P = {p:.12f} on the polygon's pieces, {p_wide:.12f} on pieces from s1 = -1.5 to 3.5 (must be equal)")  # fmt: skip
     # Two boundary lines within ROBUST_PARALLEL_DET of parallel meet in no vertex, at any
     # scale of the rows: the box [0, 4]^2 cut by x <= 2 and its twin turned by 7.5e-15 rad
     # has the four corners (0, 0), (2, 0), (2, 4), (0, 4); turned by 1e-9, (2, 2) too.
