@@ -240,10 +240,10 @@ def _polygons(tally: Any, rng: np.random.Generator) -> None:
     )
     A, b = halfplanes(frames, 0, 1, math.radians(60.0), "squeeze")
     V = polygon_vertices(A, b)
-    c, sigma = np.array([1.0, 1.0]), 0.7
-    p, err = gaussian_polygon_integral(A, b, V, c, sigma)
+    centre, sigma = np.array([1.0, 1.0]), 0.7
+    p, err = gaussian_polygon_integral(A, b, V, centre, sigma)
     wide = np.vstack([V, [[-1.5, 1.0], [3.5, 1.0]]])
-    p_wide, err_wide = gaussian_polygon_integral(A, b, wide, c, sigma)
+    p_wide, err_wide = gaussian_polygon_integral(A, b, wide, centre, sigma)
     ok = same_rows and 0.0 < p < 1.0 and abs(p - p_wide) <= 1e-12 + err + err_wide
     tally.check("robustness:polygon:run-time-orientation-and-wide-pieces", GROUP, ok, f"rows of a run-time 'squeeze'/'spread' equal the literal's: {same_rows}; P = {p:.12f} on the polygon's pieces, {p_wide:.12f} on pieces from s1 = -1.5 to 3.5 (must be equal)")  # fmt: skip
     # Two boundary lines within ROBUST_PARALLEL_DET of parallel meet in no vertex, at any
