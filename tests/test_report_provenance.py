@@ -100,3 +100,20 @@ def test_two_runs_of_one_audit_give_one_report(cli, tmp_path):
 
     square = next(i for i in one["provenance"]["inputs"] if i["name"] == "square")
     assert square["sha256"] == definition_digest(builtin("square").definition())
+
+
+def test_results_of_another_kind_are_named_as_such_not_as_damaged(cli, tmp_path):
+    r = cli("audit", "square", "--angle", "30", "--samples", "8", "--workers", "1", "--out", "a", cwd=tmp_path)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    r = cli("mesh", "report", "--from", "a", "--out", "rep", cwd=tmp_path)
+    assert r.returncode == 2 and "a: holds an audit's results, not a mesh audit's results" in r.stderr
+    assert "damaged" not in r.stderr and not (tmp_path / "rep").exists()
+
+
+def test_an_out_on_a_virtual_file_system_is_not_called_full(cli, tmp_path):
+    import os
+
+    if not os.path.isdir("/proc"):
+        pytest.skip("no /proc here")
+    r = cli("report", "square", "--angle", "30", "--samples", "8", "--out", "/proc/x", cwd=tmp_path)
+    assert r.returncode == 2 and "virtual file system" in r.stderr and "no space left" not in r.stderr

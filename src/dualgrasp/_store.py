@@ -49,7 +49,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dualgrasp._files import atomic_write_json, output_kind, results_problem, write_marker
+from dualgrasp._files import (
+    atomic_write_json,
+    kind_name,
+    output_kind,
+    results_problem,
+    write_marker,
+)
 from dualgrasp._plain import plain as _plain
 from dualgrasp.config import MAX_RECORD_BYTES
 from dualgrasp.errors import InputError
@@ -237,6 +243,9 @@ class RecordStore:
         dualgrasp.errors.InputError: ...r.json: is a file, not a results directory (the directory a run wrote with --out)
         """
         if self.root.is_dir():
+            found = output_kind(self.root)
+            if found is not None and found != self.schema.kind:  # not damaged: another kind
+                raise InputError(f"{self.root}: holds {kind_name(found)}, not {kind_name(self.schema.kind)}")  # fmt: skip
             return
         if self.root.exists() or self.root.is_symlink():
             what = "a file" if self.root.is_file() else "not a directory"

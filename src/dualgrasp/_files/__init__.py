@@ -85,6 +85,7 @@ from .directory import atomic_directory
 from .markers import (
     definition_digest,
     file_digest,
+    kind_name,
     manifest,
     output_kind,
     replace_problem,
@@ -107,6 +108,7 @@ __all__ = [
     "atomic_directory",
     "definition_digest",
     "file_digest",
+    "kind_name",
     "manifest",
     "output_kind",
     "write_marker",

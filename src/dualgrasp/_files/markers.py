@@ -56,6 +56,17 @@ def _read_marker(directory: Path) -> dict[str, Any] | None:
     return data if isinstance(data.get("kind"), str) else None
 
 
+def kind_name(kind: str) -> str:
+    """What an output of ``kind`` is, in words (``"audit"``: "an audit's results").
+
+    Examples
+    --------
+    >>> kind_name("mesh-audit")
+    "a mesh audit's results"
+    """
+    return _KIND_NAMES.get(kind, f"a dualgrasp output of kind {kind!r}")
+
+
 def output_kind(directory: str | os.PathLike[str]) -> str | None:
     """The kind in ``directory``'s marker (``"report"``, ``"audit"``, ``"mesh-audit"``), or
     None if it has none. The kind says what a directory claims to be; what licenses

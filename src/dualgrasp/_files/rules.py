@@ -64,6 +64,9 @@ def _probe(directory: Path) -> None:
         free = st.f_bavail * st.f_frsize
     except (OSError, AttributeError):  # pragma: no cover - no statvfs
         free = None
+    if free is not None and free < MIN_FREE_BYTES and st.f_blocks == 0:
+        # a file system of no blocks at all (/proc, /sys): not full, it holds no files
+        raise InputError(f"{directory}: is on a virtual file system (no storage, as /proc or /sys); give an --out on a disk")  # fmt: skip
     if free is not None and free < MIN_FREE_BYTES:
         raise InputError(f"{directory}: no space left for the output ({free:,} bytes free, {MIN_FREE_BYTES:,} needed)")  # fmt: skip
     try:
