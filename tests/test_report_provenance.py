@@ -106,7 +106,9 @@ def test_results_of_another_kind_are_named_as_such_not_as_damaged(cli, tmp_path)
     r = cli("audit", "square", "--angle", "30", "--samples", "8", "--workers", "1", "--out", "a", cwd=tmp_path)  # fmt: skip
     assert r.returncode == 0, r.stderr
     r = cli("mesh", "report", "--from", "a", "--out", "rep", cwd=tmp_path)
-    assert r.returncode == 2 and "a: holds an audit's results, not a mesh audit's results" in r.stderr
+    assert (
+        r.returncode == 2 and "a: holds an audit's results, not a mesh audit's results" in r.stderr
+    )
     assert "damaged" not in r.stderr and not (tmp_path / "rep").exists()
 
 
@@ -116,4 +118,6 @@ def test_an_out_on_a_virtual_file_system_is_not_called_full(cli, tmp_path):
     if not os.path.isdir("/proc"):
         pytest.skip("no /proc here")
     r = cli("report", "square", "--angle", "30", "--samples", "8", "--out", "/proc/x", cwd=tmp_path)
-    assert r.returncode == 2 and "virtual file system" in r.stderr and "no space left" not in r.stderr
+    assert (
+        r.returncode == 2 and "virtual file system" in r.stderr and "no space left" not in r.stderr
+    )
