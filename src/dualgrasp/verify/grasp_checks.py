@@ -305,10 +305,10 @@ def _hull_epsilon(tally: Any, batch: GraspBatch, hull: Any, label: str) -> None:
         worst = max(worst, diff if math.isfinite(diff) else math.inf)  # a NaN epsilon fails
         compared += 1
     # The epsilon of a grasp not in force closure is 0 by definition; undecided has none.
-    eps = np.asarray(hull.extra["epsilon_l1"], dtype=float)
+    eps_l1 = np.asarray(hull.extra["epsilon_l1"], dtype=float)
     no, undecided = hull.verdict == 0, hull.verdict == -1
-    zero = bool(np.all(eps[no] == 0.0)) and bool(np.all(np.isnan(eps[undecided])))
-    tally.check(label, GROUP, (worst <= 1e-9 and zero) if compared else None, f"{compared} closure grasps, largest |epsilon - qhull's| {worst:.2g}; epsilon 0 on each of {int(no.sum())} grasps the hull says no to: {bool(np.all(eps[no] == 0.0))}; none on {int(undecided.sum())} undecided: {bool(np.all(np.isnan(eps[undecided])))}")  # fmt: skip
+    zero = bool(np.all(eps_l1[no] == 0.0)) and bool(np.all(np.isnan(eps_l1[undecided])))
+    tally.check(label, GROUP, (worst <= 1e-9 and zero) if compared else None, f"{compared} closure grasps, largest |epsilon - qhull's| {worst:.2g}; epsilon 0 on each of {int(no.sum())} grasps the hull says no to: {bool(np.all(eps_l1[no] == 0.0))}; none on {int(undecided.sum())} undecided: {bool(np.all(np.isnan(eps_l1[undecided])))}")  # fmt: skip
 
 
 def _hull_linf(tally: Any, batch: GraspBatch, label: str, *, limit: int = 12) -> None:
