@@ -121,3 +121,20 @@ def test_an_out_on_a_virtual_file_system_is_not_called_full(cli, tmp_path):
     assert (
         r.returncode == 2 and "virtual file system" in r.stderr and "no space left" not in r.stderr
     )
+
+
+def test_a_report_names_the_method_file_it_audited_with_its_digest(cli, tmp_path):
+    from dualgrasp._files import file_digest
+
+    m = tmp_path / "m2d.py"
+    m.write_text(
+        "import numpy as np\n"
+        "def fc(p1, n1, p2, n2, half_angle_deg):\n"
+        "    d = (p2 - p1) / np.linalg.norm(p2 - p1, axis=1, keepdims=True)\n"
+        "    c = np.cos(np.radians(half_angle_deg))\n"
+        "    return ((d * n1).sum(1) > c) & ((-d * n2).sum(1) > c)\n"
+    )
+    r = cli("report", "L-shape", "--angle", "30", "--samples", "8", "--method", "m2d.py:fc", "--out", "rep", "--quiet", cwd=tmp_path)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    inputs = json.loads((tmp_path / "rep" / "summary.json").read_text())["provenance"]["inputs"]
+    assert {"name": "m2d.py:fc", "kind": "method file", "sha256": file_digest(m)} in inputs

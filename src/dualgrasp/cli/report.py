@@ -138,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
             )
     summary = write_report(
         analyses, out, paper=PAPER, paper_shape=SHAPE_NAME, residual_note=RESIDUAL_NOTE,
-        force=args.force, timings=args.timings,
+        force=args.force, timings=args.timings, methods=args.external or (),
     )  # fmt: skip
     if not args.quiet:
         print(

@@ -87,6 +87,7 @@ def write_report(
     sections: Sequence[Any] | None = None,
     extra: dict[str, Any] | None = None,
     force: bool = False,
+    methods: Sequence[str] = (),
 ) -> dict[str, Any]:
     """Draw every figure and write the report directory atomically; return the summary.
 
@@ -115,6 +116,11 @@ def write_report(
     extra : dict, optional
         More top-level keys of ``summary.json`` (a section added through ``sections``
         reads its data from there, so the data and the page cannot disagree).
+    force : bool
+        Replace ``out_dir`` even if it is not exactly a previous report.
+    methods : sequence of str
+        The users' methods audited (``--method`` specs), named in the provenance with their
+        digests (:func:`dualgrasp.report.provenance.method_inputs`).
 
     Examples
     --------
@@ -130,7 +136,7 @@ def write_report(
 
     matplotlib.rcParams["svg.hashsalt"] = "dualgrasp"  # reproducible SVG ids
     from dualgrasp.report import document
-    from dualgrasp.report.provenance import provenance, shape_input
+    from dualgrasp.report.provenance import method_inputs, provenance, shape_input
 
     first = analyses[0] if analyses else None
     prov = provenance(
@@ -140,7 +146,8 @@ def write_report(
         band=first.angles[0].check.band if first is not None else None,
         samples=first.samples if first is not None else None,
         mode=first.mode if first is not None else None,
-        inputs=[shape_input(a.shape) for a in analyses],  # each shape with its digest
+        # each shape with its digest, then each user's method audited
+        inputs=[*(shape_input(a.shape) for a in analyses), *method_inputs(methods)],
     )
 
     with atomic_directory(out_dir, force=force) as tmp:

@@ -102,6 +102,26 @@ def shape_input(shape: Any) -> dict[str, Any]:
     return input_record(shape.name, kind=kind, definition=shape.definition())
 
 
+def method_inputs(specs: Sequence[str]) -> list[dict[str, Any]]:
+    """The input records of the users' methods a report audited (``--method SPEC``): a
+    method file (``path.py:attr``) by its bytes, an import path or entry point by its name.
+
+    Examples
+    --------
+    >>> method_inputs(["mypkg.grasping:fc"])[0]["kind"]
+    'method (import path)'
+    """
+    out = []
+    for spec in specs:
+        target = str(spec).split(",", 1)[0]  # options after the first comma
+        path = target.rsplit(":", 1)[0] if ":" in target else target
+        if path.endswith(".py") and Path(path).is_file():
+            out.append(input_record(target, kind="method file", path=path))
+        else:
+            out.append(input_record(target, kind="method (import path)", definition={"method": target}))  # fmt: skip
+    return out
+
+
 def mesh_input(mesh: Any) -> dict[str, Any]:
     """The input record of a mesh: its file's digest, or (a built-in primitive) the digest
     of its vertices and faces."""
