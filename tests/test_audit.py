@@ -207,7 +207,7 @@ def test_audit_report_escapes_names_and_is_written_whole(tmp_path):
         store.write(run_task(t.to_dict()))
     out = tmp_path / "report"
     summary = write_audit_report(store.root, out)
-    assert sorted(p.name for p in out.iterdir()) == [".dualgrasp-output", "index.html", "report.md", "summary.json"]  # fmt: skip
+    assert sorted(p.name for p in out.iterdir()) == [".dualgrasp-output", "figures", "index.html", "report.md", "summary.json"]  # fmt: skip
     page = (out / "index.html").read_text()
     assert "<script>" not in page and "&lt;script&gt;" in page and "<img>" not in page
     md = (out / "report.md").read_text()
@@ -249,3 +249,18 @@ def test_docstring_examples_run():
     for module in (dualgrasp.audit.run, dualgrasp.report.audit):
         result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
         assert result.failed == 0 and result.attempted > 0, module.__name__
+
+
+def test_the_audit_report_md_shows_its_figures_as_files(tmp_path):
+    # stop 47's report audit: report.md said "Figure (in index.html)" and had no figure
+    store = ResultsStore(tmp_path / "results")
+    store.create()
+    for t in make_tasks(discover_inputs(["square"]), [30.0], samples=12, methods="dual,closed_form"):  # fmt: skip
+        store.write(run_task(t.to_dict()))
+    write_audit_report(store.root, tmp_path / "report")
+    md = (tmp_path / "report" / "report.md").read_text()
+    html = (tmp_path / "report" / "index.html").read_text()
+    assert "Figure (in index.html)" not in md
+    for name in ("agreement", "causes"):
+        assert (tmp_path / "report" / "figures" / f"{name}.svg").is_file()
+        assert f"figures/{name}.png" in md and f"figures/{name}." in html

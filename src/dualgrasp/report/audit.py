@@ -17,7 +17,7 @@ Examples
 ...     store.write(run_task(t.to_dict()))
 >>> s = write_audit_report(root / "results", root / "report")
 >>> s["totals"]["tasks"], sorted(p.name for p in (root / "report").iterdir())
-(1, ['.dualgrasp-output', 'index.html', 'report.md', 'summary.json'])
+(1, ['.dualgrasp-output', 'figures', 'index.html', 'report.md', 'summary.json'])
 """
 
 from __future__ import annotations
@@ -259,9 +259,10 @@ def _cause_runs(causes: dict[str, int]) -> list[Any]:
     return runs or ["none"]
 
 
-def _figure_blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
-    """The figures, drawn inline (``data:`` URIs: the page stays one file) when ``draw``;
-    report.md names them and gives their captions (its figures are in index.html)."""
+def _figure_blocks(summary: dict[str, Any], *, draw: bool, figures: Path | None = None) -> list[tuple[Any, ...]]:  # fmt: skip
+    """The figures: written to ``figures`` (SVG and PNG, which index.html and report.md
+    both show, as every report's) when given, else drawn inline (``data:`` URIs: one
+    self-contained page) when ``draw``, else named with their captions only."""
     out: list[tuple[Any, ...]] = [("h", 2, ["Figures"])]
     if not any(t["status"] == "ok" and t["pairs"] for t in summary["tasks"]):
         return out + [("p", ["No task finished: nothing to draw."], "")]
@@ -270,7 +271,15 @@ def _figure_blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ..
         if not draw:
             return ("fig", {}, alt, AUDIT_CAPTIONS[key])
         f = make(summary)
-        return None if f is None else ("fig", {"uri": af.inline_png(f)}, alt, AUDIT_CAPTIONS[key])
+        if f is None:
+            return None
+        if figures is None:
+            files = {"uri": af.inline_png(f)}
+        else:
+            from dualgrasp.report.figures import save  # matplotlib: only when drawing
+
+            files = save(f, figures, key)
+        return ("fig", files, alt, AUDIT_CAPTIONS[key])
 
     for make, alt, key in (
         (af.agreement_by_shape, "agreement by shape and angle", "agreement"),
@@ -285,7 +294,7 @@ def _figure_blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ..
     return out
 
 
-def _blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
+def _blocks(summary: dict[str, Any], *, draw: bool, figures: Path | None = None) -> list[tuple[Any, ...]]:  # fmt: skip
     """The report's blocks, through the contract every report keeps
     (:func:`dualgrasp.report.document.document`)."""
 
@@ -303,7 +312,7 @@ def _blocks(summary: dict[str, Any], *, draw: bool) -> list[tuple[Any, ...]]:
         return doc.findings_section(items, after=[("p", [f"Unexplained disagreements in this audit: {t['unexplained']:,}."], "bad" if t["unexplained"] else "")])  # fmt: skip
 
     def body(s: dict[str, Any]) -> list[Any]:
-        out: list[Any] = _figure_blocks(s, draw=draw)
+        out: list[Any] = _figure_blocks(s, draw=draw, figures=figures)
         out += [
             ("h", 2, ["Totals"]),
             ("ul", [
@@ -404,6 +413,7 @@ def write_audit_report(
     if target.resolve() == Path(results_dir).resolve():
         raise InputError(f"{target}: the report must not replace the results directory")
     with atomic_directory(target, force=force) as tmp:
-        write_documents(tmp, summary, to_markdown(summary), to_html(summary))
+        blocks = _blocks(summary, draw=True, figures=Path(tmp) / "figures")  # drawn once, for both
+        write_documents(tmp, summary, render_markdown(blocks), render_html(blocks))
     log.info("audit report written to %s", target)
     return rounded(summary)  # as summary.json holds it
