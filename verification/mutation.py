@@ -431,6 +431,12 @@ def main(argv: list[str] | None = None) -> int:
     work = Path(tempfile.mkdtemp(prefix="dualgrasp-mutation-"))
     try:
         _copy_tree(work)
+        # The killer must pass on the copy as it is: a check that fails unmutated would
+        # count every mutant killed (the copy is of the working tree, edits and all).
+        clean = subprocess.run(verify.format(python=sys.executable).split(), cwd=work, env=_env(work), capture_output=True, timeout=args.timeout)  # fmt: skip
+        if clean.returncode != 0:
+            print(f"mutation.py: the killer fails on the unmutated copy (exit {clean.returncode}); fix the checkout first:\n{clean.stdout.decode(errors='replace')[-2000:]}", file=sys.stderr)  # fmt: skip
+            return 2
         cfg = _config(work, args.timeout, modules, verify)
         db = work / "session.sqlite"
         subprocess.run(["cosmic-ray", "init", str(cfg), str(db)], cwd=work, check=True, env=_env(work))  # fmt: skip
