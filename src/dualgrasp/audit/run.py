@@ -55,7 +55,13 @@ from typing import Any
 from dualgrasp._cluster import check_scheduler, open_client, silence_dask
 from dualgrasp._plain import plain as _plain
 from dualgrasp.audit.inputs import SHAPE_SUFFIXES, ShapeInput, discover_inputs
-from dualgrasp.audit.store import INDEX_FORMAT, ResultsStore, index_document, summarise_records
+from dualgrasp.audit.store import (
+    INDEX_FORMAT,
+    ResultsStore,
+    index_document,
+    summarise_records,
+    utc_now,
+)
 from dualgrasp.audit.tasks import (
     DEFAULT_LIMIT,
     RECORD_FORMAT,
@@ -205,7 +211,7 @@ def run_audit(
     AuditResult
     """
     t_start = time.perf_counter()
-    started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
+    started = utc_now()
     store = ResultsStore(out)
     found = discover_inputs(inputs, exclude=[store.root])
     tasks = make_tasks(

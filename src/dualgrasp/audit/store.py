@@ -23,9 +23,9 @@ Examples
 
 from __future__ import annotations
 
+import datetime as _dt
 import math
 import os
-import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -33,7 +33,7 @@ from dualgrasp import __version__
 from dualgrasp._store import RecordSchema, RecordStore
 from dualgrasp.audit.tasks import RECORD_FORMAT, AuditTask
 
-__all__ = ["INDEX_FORMAT", "SCHEMA", "ResultsStore", "record_problem", "summarise_records", "index_document"]  # fmt: skip
+__all__ = ["INDEX_FORMAT", "SCHEMA", "ResultsStore", "record_problem", "summarise_records", "index_document", "utc_now"]  # fmt: skip
 
 INDEX_FORMAT = "dualgrasp-audit-index/1"
 
@@ -41,6 +41,12 @@ INDEX_FORMAT = "dualgrasp-audit-index/1"
 # --------------------------------------------------------------------------------------
 # What a record must be
 # --------------------------------------------------------------------------------------
+
+
+def utc_now() -> str:
+    """The time now in UTC, ISO 8601 to the second (``2026-12-25T11:10:34Z``): the same
+    clock reading gives the same text in every time zone."""
+    return _dt.datetime.now(tz=_dt.UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
 
 
 def _is_int(x: Any) -> bool:
@@ -249,7 +255,7 @@ def index_document(tasks: Sequence[AuditTask], store: ResultsStore, records: Map
         "format": INDEX_FORMAT,
         "version": __version__,
         "started": started,
-        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z") if finished else None,
+        "finished": utc_now() if finished else None,
         "params": {k: v for k, v in first.items() if k != "half_angle_deg"},
         "tasks": rows,
         "summary": summarise_records([r for r in (records.get(t.key) for t in tasks) if r]),
