@@ -262,6 +262,17 @@ def check_helpers(tally: Any) -> None:
     except (ValueError, IndexError) as exc:  # an axis that does not exist for one s
         near = [repr(exc)]
     tally.check("interface:helpers:nearest-corner", GROUP, near == [0.0, 0.0, [[0.0, 2.0], [6.0, 4.0]]], f"{near}, by hand [0, 0, [[0, 2], [6, 4]]]")  # fmt: skip
+    # a corner within CORNER_WRAP_RTOL (10^-12, docs/method.md 9.15) of the perimeter below
+    # it is the corner at s = 0, one twice as far is not: the square of side 2 and of side
+    # 0.1 (a perimeter below 1), started 0.5 and 2 tolerances past its corner at u = 0
+    wraps = []
+    for side in (2.0, 0.1):
+        base = shapes.polygon([(0, 0), (side, 0), (side, side), (0, side)])
+        per = base.perimeter
+        near_c = base.with_start(0.5e-12 * per).corners
+        far_c = base.with_start(2e-12 * per).corners
+        wraps.append(bool(near_c[0] == 0.0 and len(near_c) == 4 and far_c[0] > 0.0 and per * (1 - 3e-12) < far_c[-1] < per))  # fmt: skip
+    tally.check("interface:helpers:corner-wrap", GROUP, all(wraps), f"perimeters 8 and 0.4: the corner 0.5 tolerances below the perimeter is at s = 0, 2 tolerances below it stays there: {wraps}")  # fmt: skip
     # two contacts at one point give no torque of their own (rank 2); apart, rank 3
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
     ranks = grasp_rank(G).tolist()
