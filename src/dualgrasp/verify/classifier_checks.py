@@ -116,6 +116,8 @@ PAIR_ROWS: tuple[tuple[str, dict[str, int], float, float, bool, bool, bool, str 
     ("a corner", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, True, True, False, "corner"),
     ("coincident contacts", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, True, False, False, "degenerate"),
     ("the margin at the band", {"dual": 1, "closed_form": 1, "lp": 0}, 0.5 * DEFAULT_BAND, 0.3, False, False, False, "boundary"),
+    # The band is open: a margin of exactly the band is outside it (as the rank band's).
+    ("the margin exactly the band", {"dual": 1, "closed_form": 1, "lp": 0}, DEFAULT_BAND, 0.3, False, False, False, "unexplained"),
     ("a solver undecided", {"dual": 1, "closed_form": 1, "lp": -1}, 0.2, 0.3, False, False, False, "inconclusive"),
     ("the origin unresolved", {"dual": 0, "closed_form": 1, "lp": 1}, 0.2, 0.3, False, False, True, "origin"),
     ("sign-blindness", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, False, False, False, "orientation"),
@@ -129,6 +131,7 @@ PAIR_ROWS: tuple[tuple[str, dict[str, int], float, float, bool, bool, bool, str 
     # differ from each other, so the dual band does not explain it.
     ("two sign-blind methods both undecided", {"dual": -1, "dual_projective": -1}, 0.2, 0.5 * DEFAULT_BAND, False, False, False, "unexplained"),
     ("two sign-blind methods differing at the dual band", {"dual": 1, "dual_projective": 0}, 0.2, 0.5 * DEFAULT_BAND, False, False, False, "boundary"),
+    ("two sign-blind methods differing exactly the dual band away", {"dual": 1, "dual_projective": 0}, 0.2, DEFAULT_BAND, False, False, False, "unexplained"),
 )
 # fmt: on
 
