@@ -18,6 +18,7 @@ def _set(root: Path) -> Path:
     return d
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_a_set_report_finds_the_audited_meshes_from_any_directory_and_trusts_no_changed_one(cli, tmp_path):  # fmt: skip
     _set(tmp_path)
     r = cli("mesh", "audit", "set", "--angle", "20", "--grasps", "8", "--scheduler", "sync", "--out", "res", cwd=tmp_path)  # fmt: skip
@@ -52,6 +53,7 @@ def test_a_json_shape_file_is_a_json_file_in_the_provenance(tmp_path):
     assert shape_input(load_shape(f))["kind"] == "json file"
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_report_and_compare_are_the_same_bytes_from_another_out_directory_and_zone(cli, tmp_path):  # fmt: skip
     # stop 47's report audit: the timings, the date and the --out path made every run differ
     import filecmp
@@ -78,6 +80,7 @@ def test_report_and_compare_are_the_same_bytes_from_another_out_directory_and_zo
             subprocess.run(["rm", "-rf", str(tmp_path / d)], check=True)
 
 
+@pytest.mark.slow  # several CLI runs: out of the 5-minute default tier
 def test_two_runs_of_one_audit_give_one_report(cli, tmp_path):
     for out, tz in (("a1", "UTC"), ("a2", "Asia/Kolkata")):
         import os
