@@ -24,7 +24,8 @@ Examples
 from __future__ import annotations
 
 import math
-from typing import Any
+from types import SimpleNamespace
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,9 +34,16 @@ from dualgrasp import closure
 from dualgrasp.closure.closed_form import closed_form
 from dualgrasp.closure.fused import closes_xy, closure_verdicts, contact_columns
 from dualgrasp.compare.crosscheck import crosscheck
-from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BAND, DEFAULT_BASE_HEIGHT, GSI_SNAP
+from dualgrasp.config import (
+    COINCIDENT_RTOL,
+    DEFAULT_BAND,
+    DEFAULT_BASE_HEIGHT,
+    GSI_SNAP,
+    GSI_ZOOM_POINTS,
+)
 from dualgrasp.dual import construction as dual
 from dualgrasp.dual import gsi
+from dualgrasp.dual.gsi.curve import _zoom_maximum  # its documented rounds, held by a check
 from dualgrasp.dual.projective import dual_projective
 from dualgrasp.geometry import contacts as contacts_mod
 from dualgrasp.geometry import shapes
@@ -164,10 +172,28 @@ def _sections_at_corners(tally: Any) -> None:
     tally.check("gsi:sections-snap-to-corners", "gsi-invariants", ends >= 20 and not off, f"{ends} section ends within GSI_SNAP of a corner" + (f"; {off} not on it, first {first}" if off else ", each exactly the corner"))  # fmt: skip
 
 
+def _zoom_rounds(tally: Any) -> None:
+    """The OGP's bracket search (docs/method.md 9.12) keeps the two intervals beside the
+    best of its GSI_ZOOM_POINTS points, so an interior maximum of [0, 1] is found to 1e-12
+    in 1 + ceil(12 / log10((Z - 1) / 2)) evaluations (15 for Z = 17), at the maximum."""
+    calls: list[int] = []
+    peak = math.pi / 10
+
+    def evaluate(x: Any) -> Any:
+        calls.append(len(x))
+        return SimpleNamespace(gsi=-((np.asarray(x) - peak) ** 2))
+
+    at = _zoom_maximum(cast(Any, evaluate), 0.0, 1.0, 1e-12)  # any callable of the GSI pairs' shape
+    want = 1 + math.ceil(12 / math.log10((GSI_ZOOM_POINTS - 1) / 2))
+    ok = abs(at - peak) <= 1e-12 and len(calls) == want and set(calls) == {GSI_ZOOM_POINTS}
+    tally.check("gsi:zoom-rounds", "gsi-invariants", ok, f"maximum at {at!r} (pi / 10 = {peak!r}) after {len(calls)} evaluations of {sorted(set(calls))} points; by the rule {want} of {GSI_ZOOM_POINTS}")  # fmt: skip
+
+
 def gsi_sections_and_optimum(tally: Any) -> None:
-    """The curve's section ends at corners and its OGP on a fine polygon (run above the
-    probe level: a few seconds)."""
+    """The curve's section ends at corners, the zoom's rounds and its OGP on a fine polygon
+    (run above the probe level: a few seconds)."""
     _sections_at_corners(tally)
+    _zoom_rounds(tally)
     _optimum_on_a_fine_polygon(tally)
 
 
