@@ -311,12 +311,44 @@ def _translation_clearance(tally: Any, rng: np.random.Generator) -> None:
     tally.check("dual-origin:clearance", "dual-origin", n >= 12 and worst <= 1e-9, f"{n} translations at 30, 86 and 88 deg: Q's line within {worst:.1e} rad of the documented clearance beyond the cone's edge")  # fmt: skip
 
 
+def _translation_push(tally: Any) -> None:
+    """Where the paper's way would put R exactly at the origin (y_R + t = 0), the target is
+    pushed a little further (docs/method.md#translation-rule): t still goes the paper's way
+    (toward +y here: the normal points down, P_x > 0), further than the first aim, with
+    Q's line still between the cone's edge and the vertical and R off the origin. Built by
+    hand: the first aim is the documented clearance min(0.05, (180° - 2θ)/4, half the room
+    to the vertical) beyond the edge n + θ, and P is placed where that aim gives t = -y_R;
+    rooms of 0.004 to 0.2 rad, where a push of a fixed size would cross the vertical, and P
+    on lines inside the cone."""
+    from dualgrasp.dual.construction import solve_translation
+
+    wrong, n = [], 0
+    for deg in (20.0, 45.0, 60.0):
+        th = math.radians(deg)
+        target = min(0.05, (math.pi - 2.0 * th) / 4.0)
+        for room in (0.004, 0.01, 0.02, 0.2):
+            line = math.pi / 2 - th - room  # the normal's line angle; the normal itself points down
+            nv = np.array([[-math.cos(line), -math.sin(line)]])
+            aim = line + th + min(target, room / 2)
+            for f in (-0.5, 0.0, 0.5):  # P's line at f theta from the normal's: inside the cone
+                y_r = -DEFAULT_BASE_HEIGHT
+                x = -y_r / (math.tan(aim) - math.tan(line + f * th))
+                P = np.array([[x, x * math.tan(aim) + y_r]])
+                t, unresolved, insufficient = solve_translation(P, nv, th, y_r)
+                a_q = math.atan2(P[0, 1] + t[0], x)
+                n += 1
+                if unresolved[0] or insufficient[0] or not (t[0] > -y_r and line + th < a_q < math.pi / 2 and abs(y_r + t[0]) > 1e-6):  # fmt: skip
+                    wrong.append(f"{deg:g} deg, room {room:g}, P {f:g} theta off the normal: t {t[0]:.4g} (first aim {-y_r:g}), Q's line {a_q - line - th:.3g} rad beyond the edge")  # fmt: skip
+    tally.check("dual-origin:push", "dual-origin", n == 36 and not wrong, f"{n} pairs whose first aim puts R at the origin" + (f"; {len(wrong)} not pushed the paper's way short of the vertical, first {wrong[0]}" if wrong else ": each pushed further the paper's way, short of the vertical"))  # fmt: skip
+
+
 def dual_origin(tally: Any, rng: np.random.Generator) -> None:
     """The dual construction where the origin constraint bites: R at the origin with normal
     +x (so placement is a pure translation to (0, y_R)), P on a grid around it, some exactly
     on the y-axis and one placed exactly at the origin. Decided verdicts must equal the
     closed-form line test wherever it is clear of the band, and translation must be needed."""
     _translation_clearance(tally, rng)
+    _translation_push(tally)
 
     xs = np.array([-6.0, -3.0, -1.0, 0.0, 1.0, 2.0, 5.0, 8.0])
     ys = np.array([-DEFAULT_BASE_HEIGHT, -7.0, -2.0, 0.5, 3.0, 6.0])
@@ -481,6 +513,26 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
         bad += int(np.count_nonzero(xy != (ref == 1)))
         # the spread mode's pairs here are far from its edge: nothing for the margin to decide
         tally.check(f"fused-at-ties:{mode}", "fused-at-ties", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts (fused loop and closes_xy) differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
+    # The band is relative to |q| + c, so the object's units never change which pairs the
+    # margin decides: the same pairs (and some 3e-12 to 1e-11 off the edge, outside the band
+    # at unit size) scaled by 2**-20 and 2**20, exact in floating point, send the same
+    # pairs to the margin and get the same verdicts.
+    ds = np.concatenate([d, [3e-12, -3e-12, 1e-11, -1e-11]])
+    ms = 2 * ds.size
+    as_ = theta + ds
+    turn_s = np.concatenate([turn, [0.1, -0.1, 0.05, -0.05]])
+    ins = np.column_stack([np.cos(turn_s), np.sin(turn_s)])
+    eds = np.column_stack([np.cos(as_), np.sin(as_)])
+    Ns = np.vstack([eds, ins, -ins, -eds])
+    Ps = np.vstack([np.zeros((ms, 2)), np.column_stack([np.ones(ms), np.zeros(ms)])])
+    si, sj = np.arange(ms), np.arange(ms, 2 * ms)
+    seen = []
+    for scale in (1.0, 2.0**-20, 2.0**20):
+        v, dg = np.empty(ms, np.int8), np.empty(ms, bool)
+        near = closure_verdicts(contact_columns(scale * Ps, Ns), si, sj, theta, 0.5 * scale, mode="squeeze", verdict=v, degenerate=dg)  # fmt: skip
+        seen.append((near, v.copy()))
+    same = all(n == seen[0][0] and np.array_equal(v, seen[0][1]) for n, v in seen)
+    tally.check("fused-at-ties:scale", "fused-at-ties", same and 0 < seen[0][0] < ms, f"{ms} pairs at sizes 1, 2**-20 and 2**20: {[n for n, _ in seen]} decided by the margin" + (", verdicts equal" if same else ", not the same pairs or verdicts (the band must scale with the pair)"))  # fmt: skip
     # The band is relative to |q| + c (docs/method.md#fc-dots-crosses): at a half-angle near
     # 90 deg with chords 10 long, q = d . n is about 0.01 and c = |d x n| about 10, and the
     # same ties must still go to the margin.
