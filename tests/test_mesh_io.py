@@ -91,6 +91,8 @@ def test_grasp_file_round_trip_and_errors(tmp_path):
     f.write_text(json.dumps([{"point": [0, 0, 0], "axis": [0, 3, 0], "plane_normal": [0, 0, 2]}]))
     g = read_jaw_grasps(f)
     assert g.axis.tolist() == [[0, 1, 0]] and g.plane_normal.tolist() == [[0, 0, 1]]
+    f.write_text(json.dumps({"name": "n", "grasps": [{"id": 7, "point": [0, 0, 0], "axis": [1, 0, 0], "plane_normal": [0, 0, 1]}]}))  # fmt: skip
+    assert read_jaw_grasps(f).axis.tolist() == [[1, 0, 0]]  # notes are carried, not refused
     bad = [
         (
             {"grasps": [{"point": [0, 0, 0], "axis": [1, 0, 0], "plane_normal": [1, 1, 0]}]},
@@ -106,6 +108,20 @@ def test_grasp_file_round_trip_and_errors(tmp_path):
         ),  # fmt: skip
         ({"grasps": [{"axis": [1, 0, 0], "plane_normal": [0, 0, 1]}]}, "missing 'point'"),
         ({"grasps": []}, "non-empty list"),
+        (
+            {
+                "grasps": [
+                    {
+                        "point": [0, 0, 0],
+                        "axis": [1, 0, 0],
+                        "plane_normal": [0, 0, 1],
+                        "width": 0.08,
+                    }
+                ]
+            },
+            'grasp 0: unknown key "width" \\(known: point, axis, plane_normal, name',
+        ),  # fmt: skip
+        ({"grasp": [], "name": "x"}, 'unknown key "grasp" \\(known: grasps, name'),
     ]
     for data, msg in bad:
         f.write_text(json.dumps(data))

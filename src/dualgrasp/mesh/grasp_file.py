@@ -5,8 +5,11 @@ plane's normal, perpendicular to the axis; vectors need not be unit)::
 
     {"grasps": [{"point": [0, 0, 0], "axis": [1, 0, 0], "plane_normal": [0, 0, 1]}, ...]}
 
-A bare list of such objects is accepted too. Every problem is one line naming the file and
-the grasp (by its index) and quoting nothing of the file.
+A bare list of such objects is accepted too. Besides these keys a grasp (and the top-level
+object) may carry only ``name``, ``id``, ``source`` and ``description``, which are not read:
+any other key is refused by name, so a misspelt or unsupported field (a width, a friction
+value) is never dropped silently. Every problem is one line naming the file and the grasp
+(by its index) and quoting no more of the file than a key's first characters.
 
 Examples
 --------
@@ -25,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from dualgrasp.config import MAX_COORDINATE, MESH_MAX_BYTES, MESH_MAX_GRASPS
-from dualgrasp.errors import InputError
+from dualgrasp.errors import InputError, token
 from dualgrasp.io.files import parse_json
 
 from .jaw import JawGrasps
@@ -33,6 +36,14 @@ from .jaw import JawGrasps
 __all__ = ["read_jaw_grasps", "write_jaw_grasps"]
 
 _KEYS = ("point", "axis", "plane_normal")
+_NOTES = ("name", "id", "source", "description")  # carried along, never read
+
+
+def _no_unknown_keys(path: Path, where: str, obj: dict[str, Any], known: tuple[str, ...]) -> None:
+    unknown = [k for k in obj if k not in known]
+    if unknown:  # a misspelt or unsupported field would otherwise be dropped silently
+        shown = ", ".join(f'"{token(k)}"' for k in unknown[:5]) + (f" and {len(unknown) - 5} more" if len(unknown) > 5 else "")  # fmt: skip
+        raise InputError(f"{path}: {where}unknown key{'s' if len(unknown) > 1 else ''} {shown} (known: {', '.join(known)})")  # fmt: skip
 
 
 def _vector(path: Path, k: int, key: str, value: Any) -> list[float]:
@@ -63,6 +74,8 @@ def read_jaw_grasps(path: str | Path) -> JawGrasps:
     except UnicodeDecodeError:
         raise InputError(f"{p}: malformed file: not UTF-8 text") from None
     data = parse_json(text, str(p), needs="a grasp file needs 3")
+    if isinstance(data, dict):
+        _no_unknown_keys(p, "", data, ("grasps", *_NOTES))
     items = data.get("grasps") if isinstance(data, dict) else data
     if not isinstance(items, list) or not items:
         raise InputError(f'{p}: expected a non-empty list of grasps (or {{"grasps": [...]}})')
@@ -72,6 +85,7 @@ def read_jaw_grasps(path: str | Path) -> JawGrasps:
     for k, g in enumerate(items):
         if not isinstance(g, dict):
             raise InputError(f"{p}: grasp {k}: expected an object with {', '.join(_KEYS)}")
+        _no_unknown_keys(p, f"grasp {k}: ", g, _KEYS + _NOTES)
         for key in _KEYS:
             if key not in g:
                 raise InputError(f"{p}: grasp {k}: missing {key!r}")
