@@ -279,6 +279,43 @@ def _corners_and_coverage(tally: Any, rng: np.random.Generator) -> None:
         tally.check(f"mesh:certified-coverage:{name}", GROUP, share >= 0.95, f"the walk certified {share:.0%} of {int(clear.sum())} sections clear of corners (at least 95%)")  # fmt: skip
 
 
+def _plain_loops(tally: Any, rng: np.random.Generator, count: int = 200) -> None:
+    """The walk's plain-loop test (`_plain_loop`, the certificate's core) on loops given in
+    the plane's coordinates, as the walk hands them over: ``count`` random self-crossing
+    quadrilaterals (sides 1-2 and 3-0 cross, by :func:`_crossing`), each side cut into 1
+    to 4 segments, anywhere within 50 of the origin and 0.5 to 20 across, are never plain;
+    ``count`` random star-shaped polygons (5 to 12 vertices at angles at least 0.2 rad
+    apart, radii 0.5 to 1 of the size) are, with the shoelace area. Translating a loop
+    must not change the answer, which the prisms' grasps (loops near the origin) cannot show."""
+    from dualgrasp.mesh.walk import _plain_loop
+
+    crossed = made = 0
+    while made < count:
+        q = rng.uniform(-1.0, 1.0, (4, 2)) * rng.uniform(0.5, 20.0) + rng.uniform(-50, 50, 2)
+        if not _crossing(q[1], q[2], q[3], q[0]):
+            continue
+        made += 1
+        cuts = rng.integers(1, 5, 4)
+        xy = np.vstack([q[i] + np.outer(np.arange(cuts[i]) / cuts[i], q[(i + 1) % 4] - q[i]) for i in range(4)])  # fmt: skip
+        ext = float(np.ptp(xy, axis=0).max())
+        crossed += bool(np.isfinite(_plain_loop(xy, len(xy), 1e-9 * ext, 10**6)))
+    wrong_area = plain = 0
+    for _ in range(count):
+        k = int(rng.integers(5, 13))
+        while True:
+            a = np.sort(rng.uniform(0.0, 2 * np.pi, k))
+            if np.diff(np.append(a, a[0] + 2 * np.pi)).min() >= 0.2:
+                break
+        size = rng.uniform(0.5, 20.0)
+        xy = (size * rng.uniform(0.5, 1.0, k))[:, None] * np.column_stack([np.cos(a), np.sin(a)]) + rng.uniform(-50, 50, 2)  # fmt: skip
+        got = _plain_loop(xy, k, 1e-9 * size, 10**6)
+        plain += bool(np.isfinite(got))
+        want = _area(xy)
+        wrong_area += not abs(got - want) <= 1e-9 * abs(want)
+    ok = crossed == 0 and plain == count and wrong_area == 0
+    tally.check("mesh:plain-loop", GROUP, ok, f"{count} self-crossing loops, {crossed} taken for plain (none may be); {plain} of {count} star-shaped loops plain, {wrong_area} areas off the shoelace")  # fmt: skip
+
+
 def _certificate(tally: Any) -> None:
     """The walk's certificate against its definition (docs/method.md#meshes), on prisms whose
     section at z = 0.5 is a square of side 4 changed in one place, cut by one grasp along x
@@ -344,6 +381,7 @@ def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60
     _frames(tally, rng)
     _bowtie(tally)
     _random_bowties(tally, rng)
+    _plain_loops(tally, rng)
     _corners_and_coverage(tally, rng)
     _certificate(tally)
     mesh = union_mesh()
