@@ -172,6 +172,28 @@ def _map_bounds(tally: Any, rng: np.random.Generator, n: int, pairs: int) -> Non
         tally.check(f"robustness:map-fc:{name}@{math.degrees(th):.1f}", GROUP, wrong == 0, f"{int(firm.sum())} pairs ({int(hand[firm].sum())} closure); {wrong} flags differ from the hand test")  # fmt: skip
 
 
+def _map_scale(tally: Any, n: int) -> None:
+    """The map's bounds do not depend on the unit: a regular 24-gon of radius 1 with one
+    vertex cut by an edge 2**-12 long (two corners of 7.5 deg where one of 15 was), and the
+    same scaled by 2**-19 (exact in floating point; the short edge is then under 1e-9
+    long), give the same radii, areas and upper bounds, in units of the size. The corners'
+    turns are read within a fraction of the perimeter of each corner, never a length."""
+    from dualgrasp.geometry.shapes import polygon
+
+    a = 2 * np.pi * np.arange(24) / 24
+    V = np.column_stack([np.cos(a), np.sin(a)])
+    cut = 2.0**-12
+    ends = [V[0] + cut * (V[k] - V[0]) / np.linalg.norm(V[k] - V[0]) for k in (1, -1)]
+    V = np.vstack([ends[0], V[1:], ends[1]])
+    th = math.radians(25.0)
+    got = []
+    for k in (1.0, 2.0**-19):
+        R = map_regions(polygon(V * k, name="cut 24-gon"), th, n).regions
+        got.append([R.radius / k, R.radius_upper / k, R.area / k**2, R.area_upper / k**2])
+    worst = max(float(np.max(np.abs(x - y), initial=0.0)) for x, y in zip(*got, strict=True))
+    tally.check("robustness:map-scale", GROUP, worst <= 1e-9 and bool(np.any(got[0][0] > 0)), f"a cut 24-gon at sizes 1 and 2**-19, {n} contacts: bounds differ by at most {worst:.2g} in units of the size (none may)")  # fmt: skip
+
+
 def _contour_table(tally: Any) -> None:
     """The disk's contour table interpolates chords: its stated error is their sagitta."""
     disk = builtin("disk")
@@ -265,4 +287,5 @@ def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000
     _polygons(tally, rng)
     _regions(tally, rng, points)
     _map_bounds(tally, rng, 120 if points >= 300 else 80, 40)
+    _map_scale(tally, 96)
     _contour_table(tally)
