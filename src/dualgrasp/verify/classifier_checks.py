@@ -15,6 +15,7 @@ True
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import numpy as np
@@ -71,7 +72,17 @@ def _grasp_rows(tally: Any) -> None:
         got = int(classify_grasps(runs, np.array([sigma]), dim)[0])
         # No cause is -1 exactly (a -2 would read as "no cause" too and reach the records).
         said = GRASP_CAUSES[got] if got >= 0 else (None if got == -1 else f"code {got}")
-        tally.check(f"classifier:grasps:{name}", GROUP, said == want, f"cause {said!r}, by the rules {want!r}")  # fmt: skip
+        # The cones are compared by value: a plug-in's cone read from its configuration is
+        # a string made at run time (not the interned literal), and must group alike.
+        again = int(classify_grasps([(_made_cone(m), mv) for m, mv in runs], np.array([sigma]), dim)[0])  # fmt: skip
+        tally.check(f"classifier:grasps:{name}", GROUP, said == want and again == got, f"cause {said!r}, by the rules {want!r}" + ("" if again == got else f"; with the cones made at run time, code {again}"))  # fmt: skip
+
+
+def _made_cone(method: Any) -> Any:
+    """A copy of ``method`` whose cone is an equal string built at run time."""
+    twin = copy.copy(method)
+    twin.cone = "".join(list(str(method.cone)))
+    return twin
 
 
 _FLAGS = ("section", "degenerate", "torsion", "corner", "origin", "inconclusive")
@@ -123,6 +134,8 @@ PAIR_ROWS: tuple[tuple[str, dict[str, int], float, float, bool, bool, bool, str 
     ("sign-blindness", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.3, False, False, False, "orientation"),
     # A line exactly on a cone edge with force closure far away is still sign-blindness.
     ("sign-blindness on a cone edge", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, 0.0, False, False, False, "orientation"),
+    # A sign-blind yes with the line clearly outside a cone is no sign-blindness: the dual test is wrong.
+    ("a sign-blind yes with the line outside a cone", {"dual": 1, "closed_form": 0, "lp": 0}, -0.2, -0.3, False, False, False, "unexplained"),
     ("the force-closure methods differ", {"dual": 1, "closed_form": 1, "lp": 0}, 0.2, 0.3, False, False, False, "unexplained"),
     ("the dual test says no to closure", {"dual": 0, "closed_form": 1, "lp": 1}, 0.2, 0.3, False, False, False, "unexplained"),
     # No method run: no cause anywhere.
