@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import inspect
+import json
 import subprocess
 import sys
 
@@ -107,19 +108,24 @@ def test_a_band_widened_to_1e_5_would_hide_the_1e_6_shift():
     assert groups_wide == [] and unexplained_wide == 0
 
 
-def test_the_band_has_one_source():
+def test_the_band_has_one_source(capsys):
     import dualgrasp.testing
     from dualgrasp.audit import run as audit_run
-    from dualgrasp.cli import build_parser
+    from dualgrasp.audit import tasks
+    from dualgrasp.cli import build_parser, main
     from dualgrasp.diagnosis import diagnose
 
     assert DEFAULT_BAND == 1e-7
     assert inspect.signature(crosscheck).parameters["band"].default is DEFAULT_BAND
     assert inspect.signature(diagnose.diagnose).parameters["band"].default is DEFAULT_BAND
     parser = build_parser()
+    # --band not given is None (so --grasps can take GRASP_BAND), resolved to DEFAULT_BAND
+    # by the pair check (its JSON's band_rad) and by the audit's tasks
     for argv in (["check", "square", "--angle", "30"], ["audit", "square", "--angle", "30", "--out", "x"]):  # fmt: skip
-        args = parser.parse_args(argv)
-        assert args.band is DEFAULT_BAND, argv[0]
+        assert parser.parse_args(argv).band is None, argv[0]
+    assert main(["check", "square", "--angle", "30", "--samples", "8", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["band_rad"] == DEFAULT_BAND
+    assert "DEFAULT_BAND if band is None" in inspect.getsource(tasks)
     src = inspect.getsource(dualgrasp.testing) + inspect.getsource(audit_run)
     assert "1e-7" not in src
 
