@@ -417,6 +417,17 @@ def test_json_booleans_are_not_numbers(field, value):
         files.shape_from_dict(data)
 
 
+@pytest.mark.parametrize("field", list(FIELDS), ids=lambda f: ".".join(f))
+@pytest.mark.parametrize("value", ["2", "1e3", "x"])
+def test_json_strings_are_not_numbers(field, value):
+    # "2" is a string in JSON: refused like any string (float() would read it), quoting nothing
+    data = FIELDS[field](value)
+    with pytest.raises(
+        ShapeError, match=f'"{field[1]}" holds a JSON string where a number belongs$'
+    ):
+        files.shape_from_dict(data)
+
+
 # --------------------------------------------------------------------------------------
 # Numbers: overflow and underflow edges of every numeric field
 # --------------------------------------------------------------------------------------

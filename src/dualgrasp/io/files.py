@@ -358,13 +358,17 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return out
 
 
-def _reject_booleans(value: Any, where: str) -> None:
-    """Raise ShapeError if a JSON boolean stands where a number belongs (Python's bool is an int)."""
+def _reject_non_numbers(value: Any, where: str) -> None:
+    """Raise ShapeError if a JSON boolean or string stands where a number belongs (Python's
+    bool is an int, and float() reads "2"): a number in quotes is a string in JSON, refused
+    as grasp and mesh files refuse it, naming the key and quoting nothing."""
     stack = [value]
     while stack:
         v = stack.pop()
         if isinstance(v, bool):
             raise ShapeError(f"malformed shape: {where} holds {str(v).lower()}, not a number")
+        if isinstance(v, str):
+            raise ShapeError(f"malformed shape: {where} holds a JSON string where a number belongs")  # fmt: skip
         if isinstance(v, list):
             stack.extend(v)
 
@@ -398,8 +402,9 @@ def shape_from_dict(data: Any, *, source: dict[str, Any] | None = None) -> Shape
     name = token(name, None)
     start = data.get("start", 0.0)
     for key in ("vertices", "points", "a", "b", "n", "center", "rotation_deg", "start"):
-        if key in data:
-            _reject_booleans(data[key], f'"{key}"')
+        # a string for a whole list gets the list's message, below
+        if key in data and not (key in ("vertices", "points", "center") and isinstance(data[key], str)):  # fmt: skip
+            _reject_non_numbers(data[key], f'"{key}"')
     _check_scalars(data, kind)
     common: dict[str, Any] = {"name": name, "start": start, "source": source}
     try:
@@ -421,7 +426,8 @@ def _check_scalars(data: dict[str, Any], kind: str) -> None:
     """Raise ShapeError naming the key (not the value) when a scalar parameter is no number.
 
     The constructors in :mod:`dualgrasp.geometry.shapes` quote a refused value; a value from a
-    file is refused here first, by its JSON type. Numeric strings (``"2"``) stay accepted.
+    file is refused here first, by its JSON type (strings, numeric ones included, are refused
+    before, by :func:`_reject_non_numbers`).
     """
     for key in ("a", "b", "n", "rotation_deg", "start"):
         value = data.get(key, 0.0)
