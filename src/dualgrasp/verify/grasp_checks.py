@@ -451,7 +451,12 @@ def _refusals() -> tuple[tuple[str, Any, str], ...]:
             lambda: _grasp(P=[[[0.0, 0, 0, 0], [1.0, 0, 0, 0]]]),
             "[x, y] or [x, y, z]",
         ),  # fmt: skip
-        ("fewer normals than points", lambda: _grasp(N=[[[1.0, 0]]]), "normals for 2 points"),
+        # three points in the plane, so the count of points is not the dimension
+        (
+            "fewer normals than points",
+            lambda: _grasp(P=[[[0.0, 0], [1.0, 0], [0.0, 1.0]]]),
+            "grasp 0: 2 normals for 3 points",
+        ),  # fmt: skip
         ("mixed dimensions", lambda: _grasp(_P2 + _P3, _N2 + _N3), "mixed dimensions"),
         (
             "points and normals of different counts",
@@ -542,11 +547,31 @@ def _stopped_programs(tally: Any) -> None:
     tally.check("grasps:program-of-no-grasps", "grasps-cases", ok, f"programs of no grasps: A {[s[2] for s in shapes_]}, columns {[s[3][0] for s in shapes_]}")  # fmt: skip
 
 
+def _collinear_only(tally: Any) -> None:
+    """A batch whose 3-contact 3-D grasps all have their contacts on one line (rank G = 5:
+    no force resists a torque about the line, so no closure, by hand and by the
+    independent rank test): every oracle that applies says 0, without failing on a group
+    left with no full-rank grasp."""
+    P = [[[0.0, 0, 0], [1.0, 0, 0], [2.5, 0, 0]], [[0.0, 1, 1], [0.0, 2, 2], [0.0, 4, 4]]]
+    N = [[[1.0, 0, 0], [0.0, 1, 0], [-1.0, 0, 0]], [[0.0, 1, -1], [1.0, 0, 0], [0.0, -1, 0]]]
+    batch = _grasp(P, N)
+    try:
+        got = evaluate_grasps(batch, list(_ORACLES))
+    except Exception as exc:  # a crash is what this check is for
+        tally.check("grasps:collinear-only", "grasps-cases", False, f"{type(exc).__name__}: {exc}")
+        return
+    said = {name: mv.verdict.tolist() for name, mv in got.items() if mv.applies.all()}
+    want = independent_verdicts([_wrenches_of(batch, g) for g in range(2)]).tolist()
+    ok = want == [0, 0] and "closed_form" in said and all(v == [0, 0] for v in said.values())
+    tally.check("grasps:collinear-only", "grasps-cases", ok, f"two grasps of 3 collinear contacts: {said} (by hand and the rank test {want}: no closure)")  # fmt: skip
+
+
 def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:
     """Every check of the module docs, on ``count`` random grasps per (d, n, contact)."""
     _hand_cases(tally)
     _refused(tally)
     _stopped_programs(tally)
+    _collinear_only(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
     for dim, n, contact in layouts:
