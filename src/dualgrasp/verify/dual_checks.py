@@ -185,8 +185,22 @@ def _zoom_rounds(tally: Any) -> None:
 
     at = _zoom_maximum(cast(Any, evaluate), 0.0, 1.0, 1e-12)  # any callable of the GSI pairs' shape
     want = 1 + math.ceil(12 / math.log10((GSI_ZOOM_POINTS - 1) / 2))
-    ok = abs(at - peak) <= 1e-12 and len(calls) == want and set(calls) == {GSI_ZOOM_POINTS}
-    tally.check("gsi:zoom-rounds", "gsi-invariants", ok, f"maximum at {at!r} (pi / 10 = {peak!r}) after {len(calls)} evaluations of {sorted(set(calls))} points; by the rule {want} of {GSI_ZOOM_POINTS}")  # fmt: skip
+    rounds = len(calls)
+    ok = abs(at - peak) <= 1e-12 and rounds == want and set(calls) == {GSI_ZOOM_POINTS}
+    # A maximum at either end of the bracket (the GSI falling or rising across it) is kept
+    # by the one interval beside it: the end itself, in no more evaluations.
+    ends = []
+    for slope, end in ((-1.0, 0.0), (1.0, 1.0)):
+
+        def line(x: Any, s: float = slope) -> Any:
+            calls.append(len(x))
+            return SimpleNamespace(gsi=s * np.asarray(x))
+
+        n0 = len(calls)
+        got = _zoom_maximum(cast(Any, line), 0.0, 1.0, 1e-12)
+        ends.append((got, len(calls) - n0))
+        ok = ok and abs(got - end) <= 1e-12 and len(calls) - n0 <= want
+    tally.check("gsi:zoom-rounds", "gsi-invariants", ok, f"maximum at {at!r} (pi / 10 = {peak!r}) after {rounds} evaluations of {sorted(set(calls))} points (by the rule {want} of {GSI_ZOOM_POINTS}); a falling and a rising GSI: at {[g for g, _ in ends]} (0 and 1) after {[k for _, k in ends]}")  # fmt: skip
 
 
 def gsi_sections_and_optimum(tally: Any) -> None:

@@ -364,6 +364,7 @@ def predicates(tally: Any, rng: np.random.Generator) -> None:
         worst = max(worst, float(np.max(np.abs(pt - middle))) if bool(np.all(h)) else math.inf)
     tally.check("predicates:collinear-point", "predicates", worst < 1e-12, f"largest distance from the overlap's middle {worst:.1e}")  # fmt: skip
     _segments_at_tolerance(tally)
+    _length_filter(tally, rng)
 
 
 def _orient(ax: int, ay: int, bx: int, by: int, cx: int, cy: int) -> int:
@@ -428,13 +429,37 @@ def _segments_exact_grid(tally: Any, rng: np.random.Generator, pairs: int = 6000
     tally.check("predicates:exact-grid", "predicates", ok, f"{pairs} grid pairs ({int(want.sum())} meet) x 4 scalings against exact arithmetic: points within {worst:.1e} of the scale" + (f"; {len(wrong)} wrong, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
+def _length_filter(tally: Any, rng: np.random.Generator, cases: int = 200) -> None:
+    """The predicate's tolerance ``hypot(e) * tol`` is read through a square-root filter
+    (`_length_times`) whose every comparison with the two orientations must be hypot's: on
+    ``cases`` random edges where ``sqrt(ex^2 + ey^2)`` and ``hypot`` differ in the last bit,
+    an orientation exactly at hypot's tolerance and one ulp either side of it, given as
+    either of the two (the other far), compares with the returned tolerance as with hypot's."""
+    from dualgrasp.geometry.segments import _length_times
+
+    wrong, found, tried = 0, 0, 0
+    while found < cases and tried < 100 * cases:
+        tried += 1
+        ex, ey = rng.uniform(-10.0, 10.0, 2) * 10.0 ** rng.uniform(-3, 3)
+        zh = float(np.hypot(ex, ey)) * SEGMENT_RTOL
+        if float(np.sqrt(ex * ex + ey * ey)) * SEGMENT_RTOL == zh:
+            continue
+        found += 1
+        for o in (zh, float(np.nextafter(zh, 0.0)), float(np.nextafter(zh, np.inf))):
+            for oa, ob in ((o, 1e3 * zh), (1e3 * zh, o), (-o, -1e3 * zh)):
+                r = _length_times(float(ex), float(ey), SEGMENT_RTOL, oa, ob)
+                wrong += int((abs(oa) <= r) != (abs(oa) <= zh) or (abs(ob) <= r) != (abs(ob) <= zh))
+    tally.check("predicates:length-filter", "predicates", bool(found == cases and wrong == 0), f"{found} edges whose square root and hypot differ, 9 orientations each at and one ulp beside the tolerance: {wrong} compare otherwise than with hypot's")  # fmt: skip
+
+
 def _segments_at_tolerance(tally: Any) -> None:
     """The predicate's tolerance is closed (docs/method.md#fact-1-tolerances): segments
     apart by exactly ``SEGMENT_RTOL * scale`` touch, one ulp further they do not. Two
     configurations with the scale 1 (so the tolerance is the constant itself and every sum
     below is exact): a slanted segment whose line passes through the other's end (the
     bounding boxes decide) and a collinear one (the projections on the common line decide);
-    each mirrored, turned a quarter, with the segments and their ends swapped."""
+    each mirrored, turned a quarter, with the segments and their ends swapped; and collinear
+    segments on a diagonal, where only the projection decides."""
     wrong = []
     for gap, want in ((SEGMENT_RTOL, True), (float(np.nextafter(SEGMENT_RTOL, 1.0)), False)):
         for name, b1 in (("slanted", (gap, 0.5 * SEGMENT_RTOL)), ("collinear", (gap, 0.0))):
@@ -445,7 +470,18 @@ def _segments_at_tolerance(tally: Any) -> None:
                 for order, args in enumerate(((a1, a2, c1, c2), (c1, c2, a1, a2), (a2, a1, c2, c1))):  # fmt: skip
                     if bool(segments_intersect(*args)[0][0]) != want:
                         wrong.append(f"{name}, gap {gap!r}, turn {turn}, order {order}")
-    tally.check("predicates:closed-at-tolerance", "predicates", not wrong, "48 pairs apart by exactly the tolerance (touch) and one ulp more (miss)" + (f"; wrong: {len(wrong)}, first {wrong[0]}" if wrong else ""))  # fmt: skip
+    # Collinear on a diagonal, where the bounding boxes (the tolerance per axis) let a gap
+    # of up to sqrt(2) tolerances through and only the projection on the line decides: a
+    # gap of 0.6 tolerance per axis (0.85 along the line) touches, of 0.8 (1.13) does not.
+    # Every orientation is exactly 0 here.
+    for per_axis, want in ((0.6, True), (0.8, False)):
+        g = per_axis * SEGMENT_RTOL
+        for turn, f in enumerate((lambda x, y: (x, y), lambda x, y: (-x, y))):
+            a1, a2, c1, c2 = (np.array([f(*q)]) for q in ((-1.0, -1.0), (0.0, 0.0), (g, g), (1.0, 1.0)))  # fmt: skip
+            for order, args in enumerate(((a1, a2, c1, c2), (c1, c2, a1, a2), (a2, a1, c2, c1))):  # fmt: skip
+                if bool(segments_intersect(*args)[0][0]) != want:
+                    wrong.append(f"diagonal, {per_axis} tolerance per axis, turn {turn}, order {order}")  # fmt: skip
+    tally.check("predicates:closed-at-tolerance", "predicates", not wrong, "48 pairs apart by exactly the tolerance (touch) and one ulp more (miss), 12 collinear on a diagonal 0.85 and 1.13 tolerances apart" + (f"; wrong: {len(wrong)}, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
 def _polygon_accepted(vertices: Any) -> str:
