@@ -47,6 +47,7 @@ Examples
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
@@ -326,7 +327,8 @@ def _certificate(tally: Any) -> None:
       in its right side: not certified; a step of 6 tolerances: certified (the prism's side
       of that step is two triangles, so the section has two segments of half its length);
     - a spike on its top side whose tip turns back within a sine of 1e-6 (width 1e-7, sine
-      about 2.5e-8): not certified; a spike of width 1e-4 (sine about 2.5e-5): certified.
+      about 2.5e-8): not certified; a spike of width 1e-4 (sine about 2.5e-5): certified;
+    - grasps through two vertices of a diamond's and a hexagon's section: never certified.
     """
     g = JawGrasps.build([[2.0, 0.5, 0.5]], [[1.0, 0, 0]], [[0, 0, 1.0]])
     tol = MESH_ON_CONTOUR_RTOL * prism(np.array([(2.0, 0), (4, 0), (4, 4), (0, 4), (0, 0)]), "square").scale  # fmt: skip
@@ -345,6 +347,25 @@ def _certificate(tally: Any) -> None:
             got.append((name, bool(geom.certified[0]), want))
         except Exception as exc:  # a crash is what this check is for
             got.append((name, f"{type(exc).__name__}: {exc}", want))
+    wrong = [x for x in got if x[1] != x[2]]
+    # Grasps through two vertices of the section (a diamond's, a hexagon's), along +x and
+    # -x with both plane normals, so each contact is at the start of its segment in some and
+    # at the end in others: a contact at a segment's end is never certified (the edge, and
+    # so the normal, is in doubt there).
+    four = JawGrasps.build([[2.0, 2.0, 0.5]] * 4, [[1.0, 0, 0], [-1.0, 0, 0]] * 2, [[0, 0, 1.0]] * 2 + [[0, 0, -1.0]] * 2)  # fmt: skip
+    for name, poly in (("diamond", [(2, 0), (4, 2), (2, 4), (0, 2)]), ("diamond, other start", [(0, 2), (2, 0), (4, 2), (2, 4)]), ("hexagon", [(1, 0), (3, 0), (4, 2), (3, 4), (1, 4), (0, 2)])):  # fmt: skip
+        geom = grasp_geometry(prism(np.array(poly, float), name), four)
+        got.append((f"{name} at its vertices", bool(geom.certified.any()), False))
+        # the sections refused there name their contact as every message does: 1 or 2
+        for sec in (geom.sections[k] for k in range(4)):
+            if sec is not None and "contact" in sec.detail and not re.match(r"contact [12]\b", sec.detail):  # fmt: skip
+                got.append(
+                    (
+                        f"{name}: {sec.reason}",
+                        f"names {sec.detail.split(':')[0]!r} (contact 1 or 2)",
+                        True,
+                    )
+                )
     wrong = [x for x in got if x[1] != x[2]]
     tally.check("mesh:certificate-definition", GROUP, not wrong, ", ".join(f"{n} {'certified' if c is True else c if c is not False else 'not certified'}" for n, c, _ in got) + ("" if not wrong else f"; expected the opposite for {', '.join(w[0] for w in wrong)}"))  # fmt: skip
 
