@@ -203,11 +203,27 @@ def _zoom_rounds(tally: Any) -> None:
     tally.check("gsi:zoom-rounds", "gsi-invariants", ok, f"maximum at {at!r} (pi / 10 = {peak!r}) after {rounds} evaluations of {sorted(set(calls))} points (by the rule {want} of {GSI_ZOOM_POINTS}); a falling and a rising GSI: at {[g for g, _ in ends]} (0 and 1) after {[k for _, k in ends]}")  # fmt: skip
 
 
+def _best_pair_at_start(tally: Any) -> None:
+    """The map's best pair is reported wherever it lies on the grid, its first sample
+    included: a square of side 2 sampled 40 times (step 0.2) from arcs 1.0 and 1.4 is the
+    same grid of points cyclically shifted by two, so the best GSI is the same; from 1.4 the
+    first maximum is the first sample (best_i = 0), and best_pair gives its arcs and GSI."""
+    got = []
+    for start in (1.0, 1.4):
+        sq = shapes.polygon([[-1, -1], [1, -1], [1, 1], [-1, 1]], start=start)
+        m = gsi.gsi_map(sq, 20.0, samples=40)
+        got.append((start, int(m.best_i), m.best_pair, float(m.gsi.max())))
+    (_, _, b0, g0), (_, i1, b1, g1) = got
+    ok = i1 == 0 and b0["gsi"] == b1["gsi"] == g0 == g1 > 0 and b1["s1"] == 0.1 and b1["s2"] is not None  # fmt: skip
+    tally.check("gsi:best-pair-at-first-sample", "gsi-invariants", ok, f"best pairs from arcs 1.0 and 1.4: {[(st, i, b) for st, i, b, _ in got]}, largest GSI {g0:.6g} and {g1:.6g}")  # fmt: skip
+
+
 def gsi_sections_and_optimum(tally: Any) -> None:
     """The curve's section ends at corners, the zoom's rounds and its OGP on a fine polygon
     (run above the probe level: a few seconds)."""
     _sections_at_corners(tally)
     _zoom_rounds(tally)
+    _best_pair_at_start(tally)
     _optimum_on_a_fine_polygon(tally)
 
 
@@ -454,6 +470,30 @@ def _touching_tolerance(tally: Any) -> None:
     tally.check("dual-details:touching-tolerance", "dual-details", not wrong, "chords RTOL/2 outside a cone edge touch, 1e-9 rad outside do not, in both dual tests, 4 angles x 4 lengths" + (f"; {len(wrong)} wrong, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
+def _corner_flags(tally: Any) -> None:
+    """A contact flagged as on a corner has no normal (docs/method.md, the statuses): both
+    dual tests and dual_verdicts give its pair the status `corner` and no verdict, whatever
+    normal is passed for it (NaN included, which is refused anywhere else), for the base
+    contact, the other or both; unflagged pairs keep their verdict (a squeezing pair)."""
+    p1, p2 = np.array([[0.0, 0.0]] * 4), np.array([[1.0, 0.0]] * 4)
+    n1 = np.array([[np.nan, np.nan], [1.0, 0.0], [np.nan, np.nan], [1.0, 0.0]])
+    n2 = np.array([[-1.0, 0.0], [np.nan, np.nan], [np.nan, np.nan], [-1.0, 0.0]])
+    c1, c2 = np.array([True, False, True, False]), np.array([False, True, True, False])
+    corner = int(dual.PairStatus.CORNER)
+    got = []
+    try:
+        for f in (dual.dual_test, dual.dual_projective):
+            r = f(p1, n1, p2, n2, 0.3, corner_base=c1, corner_other=c2)
+            got.append((f.__name__, r.status.tolist(), r.verdict.tolist()))
+        v, st, _ = dual.dual_verdicts(p1, n1, p2, n2, 0.3, corner_base=c1, corner_other=c2)
+        got.append(("dual_verdicts", st.tolist(), v.tolist()))
+    except Exception as exc:  # a refusal of the corners' NaN normals is what this check is for
+        tally.check("dual-details:corner-flags", "dual-details", False, f"{type(exc).__name__}: {exc}")  # fmt: skip
+        return
+    ok = all(st[:3] == [corner] * 3 and st[3] == 0 and bool(v[3]) and not any(v[k] == 1 for k in range(3)) for _, st, v in got)  # fmt: skip
+    tally.check("dual-details:corner-flags", "dual-details", ok, f"pairs with the base, the other and both contacts on a corner, then none: {got}")  # fmt: skip
+
+
 def dual_details(tally: Any, rng: np.random.Generator) -> None:
     """What the dual construction reports besides its verdict, and its exact edges.
 
@@ -465,6 +505,7 @@ def dual_details(tally: Any, rng: np.random.Generator) -> None:
       normals, chords (1, 1), (2, 1), (1, 2) for mu = 1, 1/2, 2): Fact 1 is closed (touching
       segments meet), so both dual tests must say yes, and agree."""
     _touching_tolerance(tally)
+    _corner_flags(tally)
 
     lad = ladder_pairs(30.0, rng, copies=1)
     p1, n1, p2, n2 = lad["p1"], lad["n1"], lad["p2"], lad["n2"]
