@@ -273,6 +273,18 @@ def check_helpers(tally: Any) -> None:
         far_c = base.with_start(2e-12 * per).corners
         wraps.append(bool(near_c[0] == 0.0 and len(near_c) == 4 and far_c[0] > 0.0 and per * (1 - 3e-12) < far_c[-1] < per))  # fmt: skip
     tally.check("interface:helpers:corner-wrap", GROUP, all(wraps), f"perimeters 8 and 0.4: the corner 0.5 tolerances below the perimeter is at s = 0, 2 tolerances below it stays there: {wraps}")  # fmt: skip
+    # samples that would land on a corner are moved CORNER_CLEARANCE (1e-7, docs/method.md
+    # 9.7) of the perimeter past it, counter-clockwise: the square of side 2 (perimeter 8)
+    # and of side 0.1 (0.4) sampled 4 times from its corner, 8e-7 and 4e-8 past each one
+    from dualgrasp.geometry.contacts import sample
+
+    moved = []
+    for side in (2.0, 0.1):
+        sq_s = shapes.polygon([(0, 0), (side, 0), (side, side), (0, side)])
+        c = sample(sq_s, 4, offset=0.0)
+        past = sq_s.corners + 1e-7 * sq_s.perimeter
+        moved.append(bool(np.allclose(c.s, past, rtol=1e-12, atol=0.0) and not c.corner.any()))
+    tally.check("interface:helpers:corner-clearance", GROUP, all(moved), f"samples on the corners of squares of perimeter 8 and 0.4 moved 1e-7 of the perimeter past them: {moved}")  # fmt: skip
     # two contacts at one point give no torque of their own (rank 2); apart, rank 3
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
     ranks = grasp_rank(G).tolist()
