@@ -61,9 +61,45 @@ def band(e: float, w: float, sigma: float) -> float:
 
 
 def _mc(tally: Any, label: str, shape: Any, s1: float, s2: float, th: float, sigma: float, want: float, rng: np.random.Generator, draws: int) -> None:  # fmt: skip
-    p, se = robust_probability_mc(shape, [s1], [s2], th, sigma, draws, rng)
-    z = abs(float(p[0]) - want) / max(float(se[0]), 1.0 / draws)
-    tally.check(label, GROUP, z <= SE_LIMIT, f"Monte Carlo {float(p[0]):.4f} ± {float(se[0]):.4f}, hand {want:.4f} ({z:.1f} standard errors)")  # fmt: skip
+    # with fresh draws per pair and with common random numbers (the same draws for every
+    # pair): one hand value, one standard error
+    for common, tag in ((False, ""), (True, ":common")):
+        p, se = robust_probability_mc(shape, [s1, s1], [s2, s2], th, sigma, draws, rng, common=common)  # fmt: skip
+        z = max(abs(float(q) - want) / max(float(e), 1.0 / draws) for q, e in zip(p, se, strict=True))  # fmt: skip
+        tally.check(label + tag, GROUP, z <= SE_LIMIT, f"Monte Carlo {float(p[0]):.4f} ± {float(se[0]):.4f} and {float(p[1]):.4f}, hand {want:.4f} (up to {z:.1f} standard errors)")  # fmt: skip
+
+
+def _leave(tally: Any) -> None:
+    """P(x + sigma Z leaves [0, L]) by hand (math.erf): 1 - (Phi((L - x) / sigma) - Phi(-x / sigma))."""
+    from dualgrasp.robustness.probability import leave_probability
+
+    cdf = lambda v: 0.5 * (1.0 + math.erf(v / math.sqrt(2.0)))  # noqa: E731
+    cases = ((0.3, 1.0, 0.2), (0.9, 2.0, 0.5), (0.05, 0.5, 0.03), (1.0, 1.0, 2.0))
+    want = [1.0 - (cdf((L - x) / sg) - cdf(-x / sg)) for x, L, sg in cases]
+    got = [float(leave_probability(x, L, sg)) for x, L, sg in cases]
+    worst = max(abs(g - w) for g, w in zip(got, want, strict=True))
+    tally.check("robustness:leave-probability", GROUP, worst <= 1e-12, f"4 contacts on edges, sigma 0.03 to 2: {[round(g, 6) for g in got]}, by hand {[round(w, 6) for w in want]}")  # fmt: skip
+
+
+def _jumps(tally: Any) -> None:
+    """The corners' turns summed over each contact's cell, by hand on the square (corners at
+    0, 2, 4, 6, each a quarter turn): 300 contacts s = 8 k / 300, cells of half-width
+    h / 2 = 4 / 300; more than 256 contacts, so the sums run in several blocks."""
+    from dualgrasp.robustness.regions import _corner_jumps
+
+    sq = builtin("square")
+    s = 8.0 * np.arange(300) / 300
+    h = 8.0 / 300
+    corners = np.array([0.0, 2.0, 4.0, 6.0])
+    d = np.abs(np.mod(s[:, None] - corners[None, :] + 4.0, 8.0) - 4.0)
+    want = (d <= 0.5 * h + 1e-12).sum(axis=1) * (math.pi / 2)
+    got = _corner_jumps(sq, s, h)
+    ok = (
+        got.shape == want.shape
+        and bool(np.allclose(got, want, atol=1e-9))
+        and int(np.count_nonzero(want)) >= 4
+    )
+    tally.check("robustness:corner-jumps", GROUP, ok, f"{int(np.count_nonzero(want))} of 300 contacts within h/2 of a corner of the square, each a quarter turn: {'the same' if ok else 'sums differ'}")  # fmt: skip
 
 
 def _disk(tally: Any, rng: np.random.Generator, draws: int) -> None:
@@ -191,6 +227,20 @@ def _map_scale(tally: Any, n: int) -> None:
         R = map_regions(polygon(V * k, name="cut 24-gon"), th, n).regions
         got.append([R.radius / k, R.radius_upper / k, R.area / k**2, R.area_upper / k**2])
     worst = max(float(np.max(np.abs(x - y), initial=0.0)) for x, y in zip(*got, strict=True))
+    # nor on where the shape is or how it is turned: the L-shape moved by (8, -4) and turned
+    # a quarter (both exact in floating point) has the same bounds, cell for cell
+    L = builtin("L-shape")
+    V0 = L.vertices
+    assert V0 is not None
+    base = map_regions(L, th, 80).regions
+    moved = []
+    for name, W in (
+        ("moved", V0 + [8.0, -4.0]),
+        ("turned", np.column_stack([-V0[:, 1], V0[:, 0]])),
+    ):
+        R = map_regions(polygon(W, name=name), th, 80).regions
+        moved.append(sum(int(np.count_nonzero(getattr(R, k) != getattr(base, k))) for k in ("fc", "radius", "radius_upper", "area", "area_upper")))  # fmt: skip
+    tally.check("robustness:map-invariance", GROUP, moved == [0, 0], f"the L-shape's map (80 contacts) moved by (8, -4) and turned a quarter: {moved} cells differ (none may)")  # fmt: skip
     tally.check("robustness:map-scale", GROUP, worst <= 1e-9 and bool(np.any(got[0][0] > 0)), f"a cut 24-gon at sizes 1 and 2**-19, {n} contacts: bounds differ by at most {worst:.2g} in units of the size (none may)")  # fmt: skip
 
 
@@ -288,4 +338,6 @@ def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000
     _regions(tally, rng, points)
     _map_bounds(tally, rng, 120 if points >= 300 else 80, 40)
     _map_scale(tally, 96)
+    _leave(tally)
+    _jumps(tally)
     _contour_table(tally)
