@@ -267,8 +267,8 @@ def _agreement_table(angles: list[dict[str, Any]]) -> list[Any]:
     out: list[Any] = [("table", ["half-angle [deg]", "mu", "grasps", "jaws missed", "disagree", "causes", "unexplained"], rows, "agreement",
                        "One row per friction half-angle (mu = its tangent): the grasps whose jaws hit "
                        "the mesh, those that missed (not counted), the grasps on which any two methods "
-                       "disagree, those by cause (defined in the glossary), and the unexplained ones "
-                       "(must be 0).")]  # fmt: skip
+                       "disagree (hard_3d, never closure by theory, is not compared), those by cause "
+                       "(defined in the glossary), and the unexplained ones (must be 0).")]  # fmt: skip
     methods = list(angles[0]["closure"]) if angles else []
     rows = [[[("method-name", m)], *[str(a["closure"][m]) for a in angles]] for m in methods]
     out.append(("table", ["method", *[f"closures at {a['half_angle_deg']:.4g} deg" for a in angles]], rows, "methods",
@@ -535,8 +535,8 @@ def write_set_report(
             ("table", head, rows, "set",
              "One row per friction half-angle over every object: grasps (jaws that hit), grasps on "
              "which the planar dual test and the 3-D SOCP differ (count and share of grasps), those "
-             "by cause, then the disagreements of any two methods with their causes, and the "
-             "unexplained ones (must be 0)."),
+             "by cause, then the disagreements of any two methods with their causes (hard_3d, "
+             "never closure by theory, is not compared), and the unexplained ones (must be 0)."),
             ("fig", causes, "share of planar-vs-3-D disagreement by cause against the friction angle", MESH_CAPTIONS["causes"]),  # fmt: skip
         ]  # fmt: skip
         for e in summary["errors"]:
