@@ -49,6 +49,8 @@ GRASP_ROWS: tuple[tuple[str, int, float, dict[str, tuple[Any, ...]], str | None]
     # An absent group is no bound either: no inscribed pyramid here.
     ("the circumscribed gains it, no inscribed", 3, 0.3, {"socp": (0, -0.2), "lp_circumscribed": (1, 0.3)}, "linearisation"),
     ("the circumscribed loses it, no inscribed (wrong sign)", 3, 0.3, {"socp": (1, 0.2), "lp_circumscribed": (0, -0.1)}, "unexplained"),
+    # A group whose members are run but do not apply is absent too, not a "no" that binds.
+    ("the inscribed pyramid loses it, the circumscribed not applying", 3, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1), "lp_circumscribed": (0, 0.0, False)}, "linearisation"),
     ("two exact oracles differ", 3, 0.3, {"socp": (1, 0.2), "closed_form": (0, -0.2)}, "unexplained"),
     ("a planar pyramid differs (it is exact there)", 2, 0.3, {"socp": (1, 0.2), "lp": (0, -0.1)}, "unexplained"),
     # A method that does not apply (a closed form for n > 2) has no say, nor has its value.
