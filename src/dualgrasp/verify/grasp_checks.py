@@ -39,6 +39,7 @@ Examples
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -393,8 +394,17 @@ def _invariants(tally: Any, batch: GraspBatch, base: dict[str, Any], tag: str, r
     exact_only: list[str] = ["socp"] if batch.contact != "frictionless" else names
     turned = evaluate_grasps(_rigid(batch, rng, rotate=True), names)
     same("grasps:rotation", turned, exact_only if batch.dim == 3 else names)
-    scaled = evaluate_grasps(_rigid(batch, rng, rotate=False, scale=3.7), names)
-    same("grasps:scale", scaled, names)
+    # the closed form too where it applies (its torques are scaled by rho, which scales
+    # with the grasp): its verdict away from its own ties
+    cf = [m for m in ("closed_form",) if m in base and bool(base[m].applies.any())]
+    for m in cf:
+        keep[m] = base[m].applies & (np.abs(np.nan_to_num(base[m].value, nan=0.0)) > 1e-9)
+    scaled = evaluate_grasps(_rigid(batch, rng, rotate=False, scale=3.7), names + cf)
+    same("grasps:scale", scaled, names + cf)
+    for m in cf:  # and its margin, in units of rho, is the same number
+        use = keep[m] & scaled[m].applies
+        gap = float(np.max(np.abs(scaled[m].value[use] - base[m].value[use]), initial=0.0))
+        tally.check(f"grasps:scale:{m}-margin:{tag}", INVARIANTS, gap <= 1e-9, f"{int(use.sum())} grasps scaled by 3.7: margins differ by at most {gap:.1e}")  # fmt: skip
     if batch.contact != "frictionless":
         more = evaluate_grasps(batch.with_mu(batch.mu * 1.3), names)
         for m in names:
@@ -566,12 +576,30 @@ def _collinear_only(tally: Any) -> None:
     tally.check("grasps:collinear-only", "grasps-cases", ok, f"two grasps of 3 collinear contacts: {said} (by hand and the rank test {want}: no closure)")  # fmt: skip
 
 
+def _too_few_wrenches(tally: Any) -> None:
+    """Frictionless planar grasps of 2 and 3 contacts have 2 and 3 wrenches, fewer than the
+    D + 1 = 4 that can positively span the plane's wrench space: never closure, by hand.
+    The hull says so (a "no", not qhull's error on too few points), as the programs do."""
+    P2, N2 = [[0.0, 0], [1.0, 0]], [[1.0, 0], [-1.0, 0]]
+    P3, N3 = [[0.0, 0], [1.0, 0], [0.5, 1.0]], [[1.0, 0], [-1.0, 0], [0.0, -1.0]]
+    got = evaluate_grasps(_grasp([P2, P3], [N2, N3], contact="frictionless"), ["hull", "socp", "lp"])  # fmt: skip
+    said = {name: mv.verdict.tolist() for name, mv in got.items()}
+    tally.check("grasps:too-few-wrenches", "grasps-cases", all(v == [0, 0] for v in said.values()), f"frictionless grasps of 2 and 3 contacts in the plane: {said} (by hand [0, 0])")  # fmt: skip
+    # what each oracle reports of its own time: within the wall time of the whole call
+    start = time.perf_counter()
+    runs = evaluate_grasps(_grasp([P2, P3], [N2, N3]), list(_ORACLES))
+    wall = time.perf_counter() - start
+    secs = {name: mv.seconds for name, mv in runs.items()}
+    tally.check("grasps:seconds", "grasps-cases", all(0.0 <= t <= wall for t in secs.values()), f"seconds {', '.join(f'{k} {v:.2g}' for k, v in secs.items())}; the call took {wall:.2g}")  # fmt: skip
+
+
 def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40) -> None:
     """Every check of the module docs, on ``count`` random grasps per (d, n, contact)."""
     _hand_cases(tally)
     _refused(tally)
     _stopped_programs(tally)
     _collinear_only(tally)
+    _too_few_wrenches(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
     for dim, n, contact in layouts:
