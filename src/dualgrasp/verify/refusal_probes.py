@@ -117,6 +117,18 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         ("vertex 1", "non-finite"),
     ),  # fmt: skip
     (
+        "polygon: a vertex of one number (ragged)",
+        lambda: shapes.polygon([[0, 0], [1], [1, 1]]),
+        ShapeError,
+        ("list of [x, y] pairs of numbers",),
+    ),  # fmt: skip
+    (
+        "polygon: a vertex of words",
+        lambda: shapes.polygon([["a", 0], [1, 0], [1, 1]]),
+        ShapeError,
+        ("list of [x, y] pairs of numbers",),
+    ),  # fmt: skip
+    (
         "polygon: a coordinate past 1e50",
         lambda: shapes.polygon(_scaled(2e50)),
         ShapeError,
