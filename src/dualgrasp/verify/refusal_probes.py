@@ -25,7 +25,7 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -124,7 +124,7 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
     ),  # fmt: skip
     (
         "polygon: a vertex of words",
-        lambda: shapes.polygon([["a", 0], [1, 0], [1, 1]]),
+        lambda: shapes.polygon(cast(Any, [["a", 0], [1, 0], [1, 1]])),  # words on purpose
         ShapeError,
         ("list of [x, y] pairs of numbers",),
     ),  # fmt: skip
