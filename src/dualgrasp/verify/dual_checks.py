@@ -75,7 +75,7 @@ def gsi_without_partner(tally: Any) -> None:
     tri = shapes.builtin("triangle")
     base = 0.5 * float(np.diff(tri.corners[:2])[0]) if len(tri.corners) > 1 else tri.perimeter / 6
     curve = gsi.gsi_curve(tri, 1.0, base=base, samples=400)
-    ok = curve.optimal_gsi == 0.0 and math.isnan(curve.optimal_s) and not curve.gsi_sections and float(np.max(curve.gsi)) == 0.0  # fmt: skip
+    no_partner = curve.optimal_gsi == 0.0 and math.isnan(curve.optimal_s) and not curve.gsi_sections and float(np.max(curve.gsi)) == 0.0 and curve.to_dict()["optimal"]["s"] is None  # fmt: skip
     # what a curve reports of its base is the shape's own point and normal there
     sq = shapes.builtin("square")
     c2 = gsi.gsi_curve(sq, 30.0, base=0.7, samples=200)
@@ -107,7 +107,7 @@ def gsi_without_partner(tally: Any) -> None:
     # the default base moves off a corner at s = 0 to the middle of the first edge
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
-    tally.check("gsi:no-partner", "gsi-invariants", ok, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s}, {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
+    tally.check("gsi:no-partner", "gsi-invariants", no_partner, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s} (JSON {curve.to_dict()['optimal']['s']}), {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
 
 
 def _coarse_sections(tally: Any) -> None:
@@ -146,7 +146,11 @@ def _optimum_on_a_fine_polygon(tally: Any) -> None:
         want = math.tan(math.radians(deg))
         if not (abs(c.optimal_gsi - want) <= 1e-9 and abs(c.optimal_s - poly.perimeter / 2) <= 1e-6 * poly.perimeter):  # fmt: skip
             wrong.append(f"{deg:g} deg: OGP {c.optimal_s:.9g}, GSI {c.optimal_gsi:.9g}; by hand {poly.perimeter / 2:.9g}, {want:.9g}")  # fmt: skip
-    tally.check("gsi:ogp-fine-polygon", "gsi-invariants", not wrong, "a regular 1000-gon at 200 samples, 20 and 45 deg: the OGP is the opposite edge's middle, GSI tan θ" + (f"; {wrong[0]}" if wrong else ""))  # fmt: skip
+        # the same OGP in the JSON users read (``dualgrasp gsi --json``), not only the attributes
+        told = c.to_dict()["optimal"]
+        if not (isinstance(told["s"], float) and abs(told["s"] - poly.perimeter / 2) <= 1e-6 * poly.perimeter and abs(told["gsi"] - want) <= 1e-9):  # fmt: skip
+            wrong.append(f"{deg:g} deg: the JSON's optimal {told}; by hand s {poly.perimeter / 2:.9g}, GSI {want:.9g}")  # fmt: skip
+    tally.check("gsi:ogp-fine-polygon", "gsi-invariants", not wrong, "a regular 1000-gon at 200 samples, 20 and 45 deg: the OGP is the opposite edge's middle, GSI tan θ, in the attributes and in the JSON" + (f"; {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
 def _sections_at_corners(tally: Any) -> None:

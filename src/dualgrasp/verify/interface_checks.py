@@ -285,6 +285,12 @@ def check_helpers(tally: Any) -> None:
         past = sq_s.corners + 1e-7 * sq_s.perimeter
         moved.append(bool(np.allclose(c.s, past, rtol=1e-12, atol=0.0) and not c.corner.any()))
     tally.check("interface:helpers:corner-clearance", GROUP, all(moved), f"samples on the corners of squares of perimeter 8 and 0.4 moved 1e-7 of the perimeter past them: {moved}")  # fmt: skip
+    # byte counts in the memory caps' messages: powers of 1024, the unit changing at exactly
+    # 1024 of the one below, 4 significant digits, TB the largest unit
+    sizes = [1023, 1024, 1536, 2**20, 512 * 2**20, 3 * 2**40, 2**50]
+    words = [config.format_bytes(n) for n in sizes]
+    hand = ["1023 B", "1 KB", "1.5 KB", "1 MB", "512 MB", "3 TB", "1024 TB"]
+    tally.check("interface:helpers:format-bytes", GROUP, words == hand, f"{sizes}: {words}, by hand {hand}")  # fmt: skip
     # two contacts at one point give no torque of their own (rank 2); apart, rank 3
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
     ranks = grasp_rank(G).tolist()
