@@ -286,7 +286,7 @@ def _plain_loops(tally: Any, rng: np.random.Generator, count: int = 200) -> None
     quadrilaterals (sides 1-2 and 3-0 cross, by :func:`_crossing`), each side cut into 1
     to 4 segments, anywhere within 50 of the origin and 0.5 to 20 across, are never plain;
     ``count`` random star-shaped polygons (5 to 12 vertices at angles at least 0.2 rad
-    apart, radii 0.5 to 1 of the size) are, with the shoelace area. Translating a loop
+    and at most pi - 0.2 apart, radii 0.5 to 1 of the size) are, with the shoelace area. Translating a loop
     must not change the answer, which the prisms' grasps (loops near the origin) cannot show."""
     from dualgrasp.mesh.walk import _plain_loop
 
@@ -305,7 +305,10 @@ def _plain_loops(tally: Any, rng: np.random.Generator, count: int = 200) -> None
         k = int(rng.integers(5, 13))
         while True:
             a = np.sort(rng.uniform(0.0, 2 * np.pi, k))
-            if np.diff(np.append(a, a[0] + 2 * np.pi)).min() >= 0.2:
+            gaps = np.diff(np.append(a, a[0] + 2 * np.pi))
+            # every gap under pi - 0.2 too: a gap past pi leaves the centre outside, and the
+            # closing edge can cross the others (seed 3 drew one: 5 vertices in 1.2 rad)
+            if gaps.min() >= 0.2 and gaps.max() <= np.pi - 0.2:
                 break
         size = rng.uniform(0.5, 20.0)
         xy = (size * rng.uniform(0.5, 1.0, k))[:, None] * np.column_stack([np.cos(a), np.sin(a)]) + rng.uniform(-50, 50, 2)  # fmt: skip
