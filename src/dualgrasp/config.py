@@ -573,14 +573,15 @@ def check_mode(mode: Any) -> str:
     return mode
 
 
-def check_band(band: Any) -> float:
-    """The boundary band half-width, radians: a finite number >= 0."""
+def check_band(band: Any, name: str = "band") -> float:
+    """The boundary band half-width, radians: a finite number >= 0 (``name`` in the
+    message: the same rule holds any angle by which a test is widened)."""
     try:
         value = float(band)
     except (TypeError, ValueError):
-        raise InputError(f"band must be a finite number >= 0, got {band!r}") from None
+        raise InputError(f"{name} must be a finite number >= 0, got {band!r}") from None
     if not (math.isfinite(value) and value >= 0):
-        raise InputError(f"band must be a finite number >= 0, got {band!r}")
+        raise InputError(f"{name} must be a finite number >= 0, got {band!r}")
     return value
 
 

@@ -32,7 +32,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from dualgrasp._jit import kernel
-from dualgrasp.config import COINCIDENT_RTOL, DEFAULT_BASE_HEIGHT, check_base_height, check_theta
+from dualgrasp.config import (
+    COINCIDENT_RTOL,
+    DEFAULT_BASE_HEIGHT,
+    check_band,
+    check_base_height,
+    check_theta,
+)
 from dualgrasp.config import DUAL_ORIGIN_TRIGGER as ORIGIN_TRIGGER
 from dualgrasp.geometry.checks import finite, unit_normals
 from dualgrasp.geometry.pairs import coincident1
@@ -362,6 +368,10 @@ def origin_in_cone(Q: ArrayLike, n: ArrayLike, theta: float, margin: float = 0.0
     >>> origin_in_cone([[1.0, 0.0], [0.0, 1.0]], [[1.0, 0.0], [1.0, 0.0]], 0.3).tolist()
     [True, False]
     """
+    # A NaN angle is refused, never read as an answer (a NaN theta had put every cone at
+    # the origin "in"). Rows are not checked: a corner's row may hold NaN (its normal is
+    # undefined), as in the dual tests, and gets False.
+    theta, margin = check_theta(theta), check_band(margin, "margin")
     Q, n = np.asarray(Q, float), np.asarray(n, float)
     shape = np.broadcast_shapes(Q.shape, n.shape)
     Qf, nf = (np.broadcast_to(v, shape).reshape(-1, 2, order="F") for v in (Q, n))

@@ -34,6 +34,7 @@ from dualgrasp.closure.closed_form import closed_form, nguyen_margins
 from dualgrasp.dual.construction import dual_test
 from dualgrasp.dual.gsi.curve import check_curve_samples, gsi_curve
 from dualgrasp.dual.gsi.map import check_map_samples, gsi_map
+from dualgrasp.dual.steps import origin_in_cone
 from dualgrasp.errors import ContactError, DualGraspError, InputError, ShapeError
 from dualgrasp.geometry import contacts, shapes
 from dualgrasp.grasps.io import read_grasps
@@ -334,6 +335,18 @@ _PROBES: tuple[tuple[str, Callable[[], Any], type[DualGraspError] | None, tuple[
         lambda: gsi_curve(shapes.builtin("square"), 30.0, mu=0.5, samples=8),
         InputError,
         ("exactly one",),
+    ),  # fmt: skip
+    (
+        "origin in cone: a NaN half-angle",
+        lambda: origin_in_cone([[0.0, 0.0]], [[1.0, 0.0]], math.nan),
+        InputError,
+        ("theta", "[0, pi/2)", "nan"),
+    ),  # fmt: skip
+    (
+        "origin in cone: a NaN widening",
+        lambda: origin_in_cone([[1.0, 0.0]], [[1.0, 0.0]], 0.3, math.nan),
+        InputError,
+        ("margin", "finite number >= 0"),
     ),  # fmt: skip
     (
         "nguyen: a NaN normal",
