@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp import config
-from dualgrasp.closure import grasp_matrix, grasp_rank
+from dualgrasp.closure import grasp_matrix, grasp_rank, tangent
 from dualgrasp.dual.gsi.map import gsi_map
 from dualgrasp.dual.steps import origin_in_cone
 from dualgrasp.errors import DualGraspError
@@ -285,6 +285,15 @@ def check_helpers(tally: Any) -> None:
         past = sq_s.corners + 1e-7 * sq_s.perimeter
         moved.append(bool(np.allclose(c.s, past, rtol=1e-12, atol=0.0) and not c.corner.any()))
     tally.check("interface:helpers:corner-clearance", GROUP, all(moved), f"samples on the corners of squares of perimeter 8 and 0.4 moved 1e-7 of the perimeter past them: {moved}")  # fmt: skip
+    # the contact tangent rot90(n) = (-n_y, n_x) (docs/method.md#conventions) of one normal,
+    # of rows and of a stack of rows: the last axis is the vector's, whatever comes before it
+    try:
+        one = tangent([0.6, 0.8]).tolist()
+        stack = tangent([[[1.0, 0.0], [0.0, 1.0], [0.6, -0.8]], [[-1.0, 0.0], [0.0, -1.0], [-0.6, 0.8]]]).tolist()  # fmt: skip
+    except (ValueError, IndexError) as exc:  # an axis that does not exist for one normal
+        one, stack = [repr(exc)], []
+    hand = [[[-0.0, 1.0], [-1.0, 0.0], [0.8, 0.6]], [[-0.0, -1.0], [1.0, 0.0], [-0.8, -0.6]]]
+    tally.check("interface:helpers:tangent", GROUP, one == [-0.8, 0.6] and stack == hand, f"one normal (0.6, 0.8): {one}, by hand [-0.8, 0.6]; a (2, 3, 2) stack: {stack}, by hand {hand}")  # fmt: skip
     # byte counts in the memory caps' messages: powers of 1024, the unit changing at exactly
     # 1024 of the one below, 4 significant digits, TB the largest unit
     sizes = [1023, 1024, 1536, 2**20, 512 * 2**20, 3 * 2**40, 2**50]
