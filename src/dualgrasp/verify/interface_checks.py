@@ -298,8 +298,8 @@ def check_helpers(tally: Any) -> None:
     # 1024 of the one below, 4 significant digits, TB the largest unit
     sizes = [1023, 1024, 1536, 2**20, 512 * 2**20, 3 * 2**40, 2**50]
     words = [config.format_bytes(n) for n in sizes]
-    hand = ["1023 B", "1 KB", "1.5 KB", "1 MB", "512 MB", "3 TB", "1024 TB"]
-    tally.check("interface:helpers:format-bytes", GROUP, words == hand, f"{sizes}: {words}, by hand {hand}")  # fmt: skip
+    said = ["1023 B", "1 KB", "1.5 KB", "1 MB", "512 MB", "3 TB", "1024 TB"]
+    tally.check("interface:helpers:format-bytes", GROUP, words == said, f"{sizes}: {words}, by hand {said}")  # fmt: skip
     # two contacts at one point give no torque of their own (rank 2); apart, rank 3
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
     ranks = grasp_rank(G).tolist()
