@@ -46,7 +46,7 @@ from dualgrasp.dual.gsi.map import gsi_map
 from dualgrasp.dual.steps import origin_in_cone
 from dualgrasp.errors import DualGraspError
 from dualgrasp.geometry import shapes
-from dualgrasp.geometry.checks import normalised_rows
+from dualgrasp.geometry.checks import finite, normalised_rows
 from dualgrasp.methods.registry import ORACLES
 
 from .refusal_probes import check_refusals
@@ -304,6 +304,18 @@ def check_helpers(tally: Any) -> None:
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
     ranks = grasp_rank(G).tolist()
     tally.check("interface:helpers:grasp-rank", GROUP, ranks == [3, 2], f"ranks {ranks}, by hand [3, 2]")  # fmt: skip
+    # the one contact check reads a scalar as one row and an array of no coordinates as no
+    # row (geometry/checks.py): a NaN scalar is refused naming row 0, the others pass as given
+    seen = []
+    for value in (5.0, math.nan, np.zeros((3, 0)), np.zeros((0, 2))):
+        try:
+            seen.append(str(np.shape(finite("x", value))))
+        except DualGraspError as exc:
+            seen.append(str(exc))
+        except (ValueError, IndexError) as exc:
+            seen.append(f"{type(exc).__name__} (not a refusal)")
+    want_seen = ["()", "x: row 0 has a non-finite number", "(3, 0)", "(0, 2)"]
+    tally.check("interface:helpers:finite-rows", GROUP, seen == want_seen, f"5, NaN, (3, 0) and (0, 2) arrays: {seen}, by hand {want_seen}")  # fmt: skip
     # a normal is scaled (with a note) only when its length is off 1 by more than 1e-6
     _, changed = normalised_rows("n", np.array([[1.0, 0.0], [0.0, 1.0 + 5e-7], [0.0, 1.0 + 5e-6], [3.0, 4.0]]))  # fmt: skip
     tally.check("interface:helpers:normals-noted", GROUP, changed.tolist() == [False, False, True, True], f"noted {changed.tolist()}, by hand [False, False, True, True]")  # fmt: skip
