@@ -174,7 +174,8 @@ def test_robustness_checks_pass_and_the_hand_band():
 
 def test_a_monte_carlo_off_the_hand_value_fails_its_check():
     # A pair on the rectangle's facing sides near the band's edge: its hand value, then a
-    # wrong one (0.5) that the Monte Carlo estimate must be many standard errors from.
+    # wrong one (0.5) that the Monte Carlo estimate must be many standard errors from, with
+    # fresh draws per pair and with common random numbers (two checks a value).
     from dualgrasp.geometry.shapes import builtin
 
     rect = builtin("rectangle")
@@ -184,7 +185,7 @@ def test_a_monte_carlo_off_the_hand_value_fails_its_check():
     t = _Tally()
     for want in (right, 0.5):
         robustness_checks._mc(t, "rect", rect, 2.0, 8.0 + 0.9 * w, th, 0.15, want, np.random.default_rng(1), 4000)  # fmt: skip
-    assert [c.passed for c in t.checks] == [True, False]
+    assert [(c.name, c.passed) for c in t.checks] == [("rect", True), ("rect:common", True), ("rect", False), ("rect:common", False)]  # fmt: skip
     assert abs(right - 0.5) > 0.1
 
 

@@ -557,6 +557,33 @@ def _stopped_programs(tally: Any) -> None:
     tally.check("grasps:program-of-no-grasps", "grasps-cases", ok, f"programs of no grasps: A {[s[2] for s in shapes_]}, columns {[s[3][0] for s in shapes_]}")  # fmt: skip
 
 
+def _program_rows(tally: Any) -> None:
+    """The rows of eq. 13.3 counted by hand, as docs/method.md#n-contact states them: D + 1
+    equalities (G f = 0 and the normal forces' sum), then per contact one row for a
+    frictionless finger (f_n >= t), two for a soft finger's torsion, and its friction cone
+    (K facet rows of eq. 13.5 for the LP, one second-order cone of size d for the SOCP);
+    K = 8 in 3-D (k = 8) and 2 in the plane. Extra rows left empty would not change a
+    verdict, only the program every user reads through ``build_grasp_program``."""
+    rng = np.random.default_rng(13)
+    wrong, seen = [], 0
+    for d, D, K in ((2, 3, 2), (3, 6, 8)):
+        for n in (3, 4):
+            b = random_batch(rng, 2, d, n, "hard")
+            idx = np.arange(2, dtype=np.intp)
+            for model in ("frictionless", "hard", "soft") if d == 3 else ("frictionless", "hard"):
+                for kind in ("lp", "socp"):
+                    c = {"frictionless": 1, "hard": d, "soft": d + 1}[model]
+                    nn = n * (model == "frictionless") + 2 * n * (model == "soft") + n * K * (model != "frictionless" and kind == "lp")  # fmt: skip
+                    want = [("zero", D + 1)] + ([("nonneg", nn)] if nn else []) + [("soc", d)] * (n * (model != "frictionless" and kind == "socp"))  # fmt: skip
+                    prog = build_grasp_program(kind, b, idx, model)
+                    rows = sum(size for _, size in want)
+                    seen += 1
+                    shape = (2, rows, n * c + 1)
+                    if [tuple(x) for x in prog.cones] != want or prog.A.shape != shape:
+                        wrong.append(f"d {d}, n {n}, {model} {kind}: cones {list(prog.cones)}, A {prog.A.shape}; by hand {want}, {shape}")  # fmt: skip
+    tally.check("grasps:program-rows", "grasps-cases", not wrong, f"{seen} programs (d 2 and 3, n 3 and 4, every model and kind): rows and cones as eq. 13.3 counts them" + (f"; {len(wrong)} off, first {wrong[0]}" if wrong else ""))  # fmt: skip
+
+
 def _collinear_only(tally: Any) -> None:
     """A batch whose 3-contact 3-D grasps all have their contacts on one line (rank G = 5:
     no force resists a torque about the line, so no closure, by hand and by the
@@ -599,6 +626,7 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
     _refused(tally)
     _stopped_programs(tally)
     _collinear_only(tally)
+    _program_rows(tally)
     _too_few_wrenches(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
