@@ -298,17 +298,23 @@ def _in_process(name: str, data: bytes, command: list[str], tmp_path: Path, caps
     return out.out + out.err
 
 
-#: Cases whose message names a thing by its token (a tag, an entity, an element's id): the
-#: secret may show as the token's 15 characters and "…", never more.
-TOKEN_SHOWN = {"root-tag.svg", "entity.svg", "cycle.svg", "bow-tie.svg", "contact.json"}
-#: Grasp-file cases whose message names an unknown key by its token (issue 26: an unknown key
-#: is an error naming it), beside a grasp that is otherwise well formed.
-GRASP_TOKEN_SHOWN = {"unknown-key.json"}
+#: Cases whose message names a thing by its token (a tag, an entity, an element's id, the
+#: bad word of a path's data): the secret may show as the token's 15 characters and "…",
+#: never more.
+TOKEN_SHOWN = {"root-tag.svg", "entity.svg", "cycle.svg", "bow-tie.svg", "contact.json", "bad-path.svg"}  # fmt: skip
+#: Cases whose message names an unknown key by its token (issue 26: an unknown key is an
+#: error naming it; grasp files first, then shape files and jaw-grasp files, each of which
+#: refuses unknown keys since stop 47), beside a file that is otherwise well formed.
+KEY_TOKEN_SHOWN = {"unknown-key.json", "top-key.json"}
 
 
 def token_shown(name: str, command: list[str]) -> bool:
     """True when the case's message may show the secret's token (and no more)."""
-    return name in TOKEN_SHOWN or ("--grasps" in command and name in GRASP_TOKEN_SHOWN)
+    return (
+        name in TOKEN_SHOWN
+        or (command[0] != "mesh" or "--grasp-file" in command)
+        and name in KEY_TOKEN_SHOWN
+    )
 
 
 @pytest.mark.parametrize(("name", "data", "command"), CASES, ids=[f"{c[2][0]}-{c[0]}" for c in CASES])  # fmt: skip

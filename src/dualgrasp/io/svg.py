@@ -319,7 +319,7 @@ def _check_data(name: str, local: str, attrs: dict[str, str], k: int) -> None:
         j += 1
     label = f"<{local} id='{token(attrs['id'])}'>" if "id" in attrs else f"<{local}> (element {k + 1})"  # fmt: skip
     what = "neither a number nor a path command" if local == "path" else "not a number"
-    raise InputError(f"{name}: the {key!r} of {label} holds {token(text[i:j], 24)!r} at character {hit.start() + 1}, which is {what}")  # fmt: skip
+    raise InputError(f"{name}: the {key!r} of {label} holds {token(text[i:j])!r} at character {hit.start() + 1}, which is {what}")  # fmt: skip
 
 
 def _segment_estimate(local: str, attrs: dict[str, str]) -> int:
