@@ -294,6 +294,32 @@ def check_helpers(tally: Any) -> None:
         one, stack = [repr(exc)], []
     hand = [[[-0.0, 1.0], [-1.0, 0.0], [0.8, 0.6]], [[-0.0, -1.0], [1.0, 0.0], [-0.8, -0.6]]]
     tally.check("interface:helpers:tangent", GROUP, one == [-0.8, 0.6] and stack == hand, f"one normal (0.6, 0.8): {one}, by hand [-0.8, 0.6]; a (2, 3, 2) stack: {stack}, by hand {hand}")  # fmt: skip
+    # a shape is evaluated elementwise whatever the shape of s (the robustness maps read a
+    # (contacts, 9) grid): a (2, 3) grid gives the points, normals and curvatures of its
+    # 6 values, laid out as the grid, on every built-in shape
+    uneven = []
+    for name in shapes.builtin_names():
+        sh = shapes.builtin(name)
+        grid = np.linspace(0.013, 0.987, 6).reshape(2, 3) * sh.perimeter
+        try:
+            got3 = sh.evaluate(grid)
+            flat = sh.evaluate(grid.ravel())
+            same = all(np.array_equal(a, b.reshape(a.shape)) and a.shape[:2] == (2, 3) for a, b in zip(got3, flat, strict=True))  # fmt: skip
+        except (ValueError, IndexError) as exc:
+            same = False
+            name = f"{name} ({type(exc).__name__})"
+        if not same:
+            uneven.append(name)
+    tally.check("interface:helpers:any-shape-s", GROUP, not uneven, f"{len(shapes.builtin_names())} built-in shapes at a (2, 3) grid of s: " + (f"not as at the same 6 values in a row: {uneven}" if uneven else "as at the same 6 values in a row"))  # fmt: skip
+    # contacts compare and hash by identity (eq=False): their fields are arrays, whose ==
+    # has no single truth value, and a user keys dicts and sets by them
+    c_a, c_b = sample(shapes.builtin("square"), 8), sample(shapes.builtin("square"), 8)
+    ident: list[object]
+    try:
+        ident = [len({c_a, c_b, c_a}), c_a == c_a, c_a == c_b]
+    except (TypeError, ValueError) as exc:
+        ident = [type(exc).__name__]
+    tally.check("interface:helpers:contacts-identity", GROUP, ident == [2, True, False], f"two samples of the same 8 contacts: a set of both holds {ident[0]}, a == a and a == b give {ident[1:]}; by hand 2, [True, False]")  # fmt: skip
     # byte counts in the memory caps' messages: powers of 1024, the unit changing at exactly
     # 1024 of the one below, 4 significant digits, TB the largest unit
     sizes = [1023, 1024, 1536, 2**20, 512 * 2**20, 3 * 2**40, 2**50]
