@@ -108,6 +108,18 @@ def gsi_without_partner(tally: Any) -> None:
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
     tally.check("gsi:no-partner", "gsi-invariants", no_partner, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s} (JSON {curve.to_dict()['optimal']['s']}), {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
+    # one pair given as four flat 2-vectors is the pair as (1, 2) rows (they broadcast):
+    # Fig. 2's edge case B, touching, graspable with GSI 0, and a wider pair at 20 degrees
+    th20 = math.radians(20.0)
+    flat_rows = []
+    for other in ([2.0, 5.0 + 2 * math.tan(th20)], [2.0, 5.3]):
+        try:
+            a = gsi.gsi_pairs([0.0, 5.0], [1.0, 0.0], other, [-1.0, 0.0], th20)
+            b = gsi.gsi_pairs([[0.0, 5.0]], [[1.0, 0.0]], [other], [[-1.0, 0.0]], th20)
+            flat_rows.append(bool(a.graspable[0] == b.graspable[0] and a.gsi[0] == b.gsi[0] and a.margin[0] == b.margin[0]))  # fmt: skip
+        except (ValueError, IndexError) as exc:
+            flat_rows.append(type(exc).__name__)
+    tally.check("gsi:one-pair-flat", "gsi-invariants", flat_rows == [True, True], f"Fig. 2's case B and a pair 0.3 higher, as flat vectors and as rows: {flat_rows}")  # fmt: skip
 
 
 def _coarse_sections(tally: Any) -> None:
