@@ -111,7 +111,7 @@ def gsi_without_partner(tally: Any) -> None:
     # one pair given as four flat 2-vectors is the pair as (1, 2) rows (they broadcast):
     # Fig. 2's edge case B, touching, graspable with GSI 0, and a wider pair at 20 degrees
     th20 = math.radians(20.0)
-    flat_rows = []
+    flat_rows: list[object] = []
     for other in ([2.0, 5.0 + 2 * math.tan(th20)], [2.0, 5.3]):
         try:
             a = gsi.gsi_pairs([0.0, 5.0], [1.0, 0.0], other, [-1.0, 0.0], th20)
