@@ -400,12 +400,51 @@ def _loop_order(tally: Any, rng: np.random.Generator, shuffles: int = 50) -> Non
     tally.check("mesh:section-loop-order", GROUP, ok, f"{len(ref)} parts of area {area:.12g} (3 and 3 by hand); {moved} of {shuffles} shufflings of the loops' starts, directions and order changed the outline (none may)")  # fmt: skip
 
 
+def _walk_face_order(tally: Any, rng: np.random.Generator, planes: int = 40) -> None:
+    """The walk's sections do not depend on where each face's vertex list starts: a box, a
+    12-sided cylinder and an icosphere, each also with every face's vertices rotated by one
+    and by two places (the same surface, the same orientation), cut by planes exactly
+    through a vertex (half of them through a second one too), where a vertex's side of the
+    plane is a tie. The walk reads a vertex's side from the vertex, so the three give the
+    same loops as polygons (or all three leave the plane to trimesh, None)."""
+    import trimesh
+
+    from dualgrasp.mesh.walk import edge_topology, section_loops
+
+    def shape_of(loops: list[Array] | None) -> Any:
+        if loops is None:
+            return None
+        return sorted((round(abs(_area(lp[:-1])), 9), len(lp) - 1, tuple(round(float(x), 9) for x in lp[:-1].min(axis=0))) for lp in loops)  # fmt: skip
+
+    differ = traced = total = 0
+    first = ""
+    for name, tm in (("box", trimesh.creation.box()), ("cylinder", trimesh.creation.cylinder(1.0, 2.0, sections=12)), ("icosphere", trimesh.creation.icosphere(subdivisions=1))):  # fmt: skip
+        V, F = np.asarray(tm.vertices), np.asarray(tm.faces)
+        topos = [edge_topology(from_trimesh(trimesh.Trimesh(V, np.roll(F, r, axis=1), process=False), name=name)) for r in range(3)]  # fmt: skip
+        for k in range(planes):
+            v = V[rng.integers(len(V))]
+            nrm = np.cross(V[rng.integers(len(V))] - v, rng.normal(size=3)) if k % 2 else rng.normal(size=3)  # fmt: skip
+            if np.linalg.norm(nrm) < 1e-9:
+                continue
+            nrm = nrm / np.linalg.norm(nrm)
+            axis = np.cross(nrm, [1.0, 0.0, 0.0] if abs(nrm[0]) < 0.9 else [0.0, 1.0, 0.0])
+            frame = plane_frame(axis / np.linalg.norm(axis), nrm)
+            got = [shape_of(section_loops(t, v, frame)) if t is not None else "no topology" for t in topos]  # fmt: skip
+            total += 1
+            traced += got[0] is not None
+            if got[1] != got[0] or got[2] != got[0]:
+                differ += 1
+                first = first or f"{name}, plane {k}: {got}"
+    tally.check("mesh:walk-face-order", GROUP, differ == 0 and traced > 0, f"{total} planes through a vertex of a box, a cylinder and an icosphere, faces as given and rotated by 1 and 2: {traced} traced, {differ} differing" + (f"; first {first}" if first else ""))  # fmt: skip
+
+
 def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60) -> None:
     """Every check of the module docs on ``count`` antipodal grasps of :func:`union_mesh`."""
     _frames(tally, rng)
     _bowtie(tally)
     _random_bowties(tally, rng)
     _plain_loops(tally, rng)
+    _walk_face_order(tally, rng)
     _corners_and_coverage(tally, rng)
     _certificate(tally)
     mesh = union_mesh()
