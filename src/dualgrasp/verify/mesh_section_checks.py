@@ -331,7 +331,9 @@ def _certificate(tally: Any) -> None:
       of that step is two triangles, so the section has two segments of half its length);
     - a spike on its top side whose tip turns back within a sine of 1e-6 (width 1e-7, sine
       about 2.5e-8): not certified; a spike of width 1e-4 (sine about 2.5e-5): certified;
-    - grasps through two vertices of a diamond's and a hexagon's section: never certified.
+    - grasps through two vertices of a diamond's and a hexagon's section: never certified;
+      3 tolerances off a diamond's vertices, at sizes 1 and 1/16: certified (the end test
+      is in lengths, not in the segment's parameter).
     """
     g = JawGrasps.build([[2.0, 0.5, 0.5]], [[1.0, 0, 0]], [[0, 0, 1.0]])
     tol = MESH_ON_CONTOUR_RTOL * prism(np.array([(2.0, 0), (4, 0), (4, 4), (0, 4), (0, 0)]), "square").scale  # fmt: skip
@@ -369,6 +371,18 @@ def _certificate(tally: Any) -> None:
                         True,
                     )
                 )
+    # The end test in units of the tolerance, whatever the segment's length: the diamond and
+    # the diamond scaled by 1/16 (sides 2.8 and 0.18), grasped through its left and right
+    # vertices and 3 tolerances above them (the contacts 3 tolerances along the edge from
+    # the vertex, one end or the other): never certified at the vertices, certified off them
+    for k in (1.0, 1.0 / 16.0):
+        small = prism(np.array([(2, 0), (4, 2), (2, 4), (0, 2)], float) * k, f"diamond x {k:g}")
+        tol_k = MESH_ON_CONTOUR_RTOL * small.scale
+        for off, want in ((0.0, False), (3.0, True)):
+            y = 2.0 * k + off * tol_k
+            jaw = JawGrasps.build([[2.0 * k, y, 0.5]] * 4, [[1.0, 0, 0], [-1.0, 0, 0]] * 2, [[0, 0, 1.0]] * 2 + [[0, 0, -1.0]] * 2)  # fmt: skip
+            cert = grasp_geometry(small, jaw).certified
+            got.append((f"diamond x {k:g}, {off:g} tolerances from its vertices", bool(cert.all()) if want else bool(cert.any()), want))  # fmt: skip
     wrong = [x for x in got if x[1] != x[2]]
     tally.check("mesh:certificate-definition", GROUP, not wrong, ", ".join(f"{n} {'certified' if c is True else c if c is not False else 'not certified'}" for n, c, _ in got) + ("" if not wrong else f"; expected the opposite for {', '.join(w[0] for w in wrong)}"))  # fmt: skip
 
