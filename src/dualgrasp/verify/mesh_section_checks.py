@@ -53,7 +53,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dualgrasp.config import MESH_ON_CONTOUR_RTOL, VERIFY_MESH_SECTION_TIE
+from dualgrasp.config import MESH_CERT_GAP_RTOL, MESH_ON_CONTOUR_RTOL, VERIFY_MESH_SECTION_TIE
 from dualgrasp.mesh.analysis import grasp_geometry
 from dualgrasp.mesh.jaw import JawGrasps
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
@@ -414,6 +414,31 @@ def _loop_order(tally: Any, rng: np.random.Generator, shuffles: int = 50) -> Non
     tally.check("mesh:section-loop-order", GROUP, ok, f"{len(ref)} parts of area {area:.12g} (3 and 3 by hand); {moved} of {shuffles} shufflings of the loops' starts, directions and order changed the outline (none may)")  # fmt: skip
 
 
+def _pinched_loops(tally: Any) -> None:
+    """Segments that are not neighbours keep ``MESH_CERT_GAP_RTOL`` (1e-9) of the section's
+    size apart (docs/method.md#meshes), measured between the segments, not only from one's
+    ends: a notch whose tip comes within half that gap of the *interior* of the opposite
+    edge (the pentagon (0, 0), (4, 0), (4, 2), (2, g), (0, 2)), as given and mirrored, each
+    of its five starts, is never plain; at three gaps it is, with the shoelace area. Which
+    segment the walk's sweep reads first depends on the start, so only all ten together
+    meet the tip from both sides."""
+    from dualgrasp.mesh.walk import _plain_loop
+
+    got: dict[float, list[bool]] = {}
+    for f in (0.5, 3.0):
+        g = f * MESH_CERT_GAP_RTOL * 4.0
+        for mirror in (False, True):
+            for rot in range(5):
+                P = np.array([(0, 0), (4, 0), (4, 2), (2, g), (0, 2)], float)
+                if mirror:
+                    P = P[::-1] * [-1.0, 1.0]  # mirrored, still counter-clockwise
+                P = np.ascontiguousarray(np.roll(P, rot, axis=0))
+                a = _plain_loop(P, len(P), 1e-9 * 4.0, 10**6)
+                got.setdefault(f, []).append(bool(np.isfinite(a)) and abs(a - _area(P)) <= 1e-12 * abs(_area(P)))  # fmt: skip
+    ok = not any(got[0.5]) and all(got[3.0])
+    tally.check("mesh:plain-loop-pinch", GROUP, ok, f"a notch's tip half a gap from the opposite edge's interior, 10 starts and mirrors: {sum(got[0.5])} taken for plain (none may be); three gaps away: {sum(got[3.0])} of 10 plain with the shoelace area")  # fmt: skip
+
+
 def _walk_face_order(tally: Any, rng: np.random.Generator, planes: int = 40) -> None:
     """The walk's sections do not depend on where each face's vertex list starts: a box, a
     12-sided cylinder and an icosphere, each also with every face's vertices rotated by one
@@ -459,6 +484,7 @@ def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60
     _random_bowties(tally, rng)
     _plain_loops(tally, rng)
     _walk_face_order(tally, rng)
+    _pinched_loops(tally)
     _corners_and_coverage(tally, rng)
     _certificate(tally)
     mesh = union_mesh()
