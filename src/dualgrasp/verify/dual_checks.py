@@ -690,6 +690,9 @@ def dual_point_on_segments(tally: Any) -> None:
                     return (x is None and not np.all(np.isfinite(v))) or (x is not None and np.array_equal(np.asarray(x), v))  # fmt: skip
 
                 fields = (same(d["point"], r.point[k]), *(same(d[key][e], getattr(r, key)[k, e]) for key in ("base_segment", "other_segment") for e in (0, 1)), d["b0"] == float(r.b0[k]) or (math.isnan(d["b0"]) and math.isnan(r.b0[k])), d["translation"] == float(r.translation[k]))  # fmt: skip
+                # its verdict where the status is ok, null where it is not (`dualgrasp dual --json`)
+                told = d["intersect"]
+                fields += ((told is None) == (int(r.status[k]) != 0) and (told is None or told == bool(r.verdict[k])),)  # fmt: skip
                 if not all(fields):
                     mism.append(k)
             tally.check(f"dual-json:{f.__name__}:{name}", "dual-details", not mism, f"{len(range(0, len(i), 7))} pairs' JSON against the result's arrays" + (f"; {len(mism)} differ, first pair {mism[0]}" if mism else ": the same numbers"))  # fmt: skip
