@@ -55,7 +55,7 @@ from dualgrasp.config import (
     VERIFY_SPAN_TIE,
     VERIFY_T_TIE,
 )
-from dualgrasp.errors import DualGraspError
+from dualgrasp.errors import DualGraspError, InputError
 from dualgrasp.grasps.cases import grasp_cases
 from dualgrasp.grasps.cones import parse_cone, primitive_wrenches
 from dualgrasp.grasps.hull import hull_verdicts
@@ -584,6 +584,33 @@ def _program_rows(tally: Any) -> None:
     tally.check("grasps:program-rows", "grasps-cases", not wrong, f"{seen} programs (d 2 and 3, n 3 and 4, every model and kind): rows and cones as eq. 13.3 counts them" + (f"; {len(wrong)} off, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
+def _defaults_and_options(tally: Any) -> None:
+    """What a user gets without saying: a soft contact's gamma is 0.1 of the grasp's torque
+    scale rho when the input gives none (docs/method.md's table of defaults), whether rho is
+    its own default or given; and the n-contact programs take every solver option of the
+    pair programs but ``tau`` (no threshold: eq. 13.3's rule reads t* itself), each with the
+    same verdicts, and refuse ``tau`` naming it."""
+    P = [[[0.0, 0, 0], [1.0, 0, 0], [0, 1.0, 0]]]
+    N = [[[1.0, 0, 0], [-1.0, 0, 0], [0, -1.0, 0]]]
+    told = []
+    for rho in (None, 2.5):
+        b = GraspBatch.from_lists(P, N, mu=0.5, contact="soft", rho=None if rho is None else [rho])
+        told.append(abs(float(b.gamma[0]) - 0.1 * float(b.rho[0])) <= 1e-15 * float(b.rho[0]))
+    tally.check("grasps:default-gamma", "grasps-cases", all(told), f"gamma left out, rho its default and 2.5: gamma is 0.1 rho: {told}")  # fmt: skip
+    batch = random_batch(np.random.default_rng(3), 6, 3, 3, "hard")
+    base = program_verdicts("socp", batch)[0]
+    said: list[object] = []
+    for opts in ({"workers": 1}, {"batch_size": 2}, {"strategy": "per_pair"}, {"max_iter": 200}, {"settings": {"tol_gap_abs": 1e-9}}):  # fmt: skip
+        try:
+            said.append(
+                bool((program_verdicts("socp", batch, solver_options=opts)[0] == base).all())
+            )
+        except DualGraspError as exc:
+            said.append(f"{next(iter(opts))}: {exc}")
+    tally.check("grasps:solver-options", "grasps-cases", said == [True] * 5, f"workers, batch_size, strategy, max_iter, settings, each with the same verdicts: {said}")  # fmt: skip
+    check_refusal(tally, "grasps:solver-options:tau", "grasps-cases", lambda: program_verdicts("socp", batch, solver_options={"tau": 1e-9}), InputError, ("unknown solver option 'tau'",))  # fmt: skip
+
+
 def _collinear_only(tally: Any) -> None:
     """A batch whose 3-contact 3-D grasps all have their contacts on one line (rank G = 5:
     no force resists a torque about the line, so no closure, by hand and by the
@@ -627,6 +654,7 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
     _stopped_programs(tally)
     _collinear_only(tally)
     _program_rows(tally)
+    _defaults_and_options(tally)
     _too_few_wrenches(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip

@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dualgrasp import config
-from dualgrasp.closure import grasp_matrix, grasp_rank, tangent
+from dualgrasp.closure import grasp_matrix, grasp_rank, pair_frames, tangent
 from dualgrasp.dual.gsi.map import gsi_map
 from dualgrasp.dual.steps import origin_in_cone
 from dualgrasp.errors import DualGraspError
@@ -326,6 +326,10 @@ def check_helpers(tally: Any) -> None:
     words = [config.format_bytes(n) for n in sizes]
     said = ["1023 B", "1 KB", "1.5 KB", "1 MB", "512 MB", "3 TB", "1024 TB"]
     tally.check("interface:helpers:format-bytes", GROUP, words == said, f"{sizes}: {words}, by hand {said}")  # fmt: skip
+    # a pair's frame: the midpoint of its contacts and half their distance (docs/method.md#oracles)
+    centre, half = pair_frames([[0.0, 0.0], [1.0, 3.0]], [[2.0, 0.0], [-3.0, 6.0]])
+    frames_ok = centre.tolist() == [[1.0, 0.0], [-1.0, 4.5]] and half.tolist() == [1.0, 2.5]
+    tally.check("interface:helpers:pair-frames", GROUP, frames_ok, f"centres {centre.tolist()}, rho {half.tolist()}; by hand [[1, 0], [-1, 4.5]], [1, 2.5]")  # fmt: skip
     # two contacts at one point give no torque of their own (rank 2); apart, rank 3
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
     ranks = grasp_rank(G).tolist()
