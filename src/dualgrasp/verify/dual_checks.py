@@ -120,6 +120,14 @@ def gsi_without_partner(tally: Any) -> None:
         except (ValueError, IndexError) as exc:
             flat_rows.append(type(exc).__name__)
     tally.check("gsi:one-pair-flat", "gsi-invariants", flat_rows == [True, True], f"Fig. 2's case B and a pair 0.3 higher, as flat vectors and as rows: {flat_rows}")  # fmt: skip
+    # a wrapped pair (theta 45 deg, P's normal line at 60 deg to R's, line RP at 30 deg) is
+    # graspable but scores no GSI (docs/method.md#gsi: the dual segments wrap)
+    w60 = math.radians(60.0)
+    wrapped = gsi.gsi_pairs([[0.0, 0.0]], [[1.0, 0.0]], [[2.0, 2.0 * math.tan(math.radians(30.0))]], [[-math.cos(w60), -math.sin(w60)]], math.radians(45.0))  # fmt: skip
+    # (a plain 0, never the -0.0 a scored wrapped pair's formula gives, which the JSON prints)
+    seen_w = (bool(wrapped.graspable[0]), bool(wrapped.wrapped[0]), float(wrapped.gsi[0]))
+    plain_zero = seen_w[2] == 0.0 and math.copysign(1.0, seen_w[2]) == 1.0
+    tally.check("gsi:wrapped-pair", "gsi-invariants", seen_w[:2] == (True, True) and plain_zero, f"graspable, wrapped, GSI: {seen_w}; by hand (True, True, 0)")  # fmt: skip
 
 
 def _coarse_sections(tally: Any) -> None:

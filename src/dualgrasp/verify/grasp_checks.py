@@ -584,6 +584,31 @@ def _program_rows(tally: Any) -> None:
     tally.check("grasps:program-rows", "grasps-cases", not wrong, f"{seen} programs (d 2 and 3, n 3 and 4, every model and kind): rows and cones as eq. 13.3 counts them" + (f"; {len(wrong)} off, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
+def _tilted_coplanar(tally: Any, rng: np.random.Generator, count: int = 200) -> None:
+    """Three hard contacts in one plane with normals tilted out of it by alpha (up to 1.3
+    theta, either way): the closed form's sectors of half-angle beta, cos theta = cos alpha
+    cos beta (eq. 13.7), against the independent oracle's exact-cone bracket, grasp by
+    grasp, where both decide. Random planar grasps have alpha = 0 (beta = theta), where
+    eq. 13.7 cannot show a wrong beta."""
+    mu = 0.6
+    theta = math.atan(mu)
+    P, N = [], []
+    for _ in range(count):
+        tri = np.column_stack([rng.uniform(-1, 1, (3, 2)), np.zeros(3)])
+        aim = tri.mean(axis=0) + np.append(rng.uniform(-0.2, 0.2, 2), 0.0)
+        inward = aim - tri
+        inward /= np.linalg.norm(inward, axis=1, keepdims=True)
+        alpha = rng.uniform(0.0, 1.3 * theta, 3) * rng.choice([-1.0, 1.0], 3)
+        N.append(np.cos(alpha)[:, None] * inward + np.sin(alpha)[:, None] * np.array([0.0, 0.0, 1.0]))  # fmt: skip
+        P.append(tri)
+    batch = _grasp(P, N, mu=mu)
+    cf = evaluate_grasps(batch, ["closed_form"])["closed_form"]
+    want = _independent(batch, rng)["exact"]
+    both = cf.applies & (cf.verdict >= 0) & (want >= 0)
+    off = np.flatnonzero(both & (cf.verdict != want))
+    tally.check("grasps:tilted-coplanar", "grasps-independent", int(both.sum()) >= count // 2 and off.size == 0 and 0 < int(want[both].sum()) < int(both.sum()), f"{count} coplanar hard grasps, normals tilted up to 1.3 theta out of the plane: {int(both.sum())} decided by both, {int(want[both].sum())} closed" + (f"; {off.size} differ, first grasp {off[0]} (closed form {cf.verdict[off[0]]}, independent {want[off[0]]})" if off.size else ", the same verdicts"))  # fmt: skip
+
+
 def _defaults_and_options(tally: Any) -> None:
     """What a user gets without saying: a soft contact's gamma is 0.1 of the grasp's torque
     scale rho when the input gives none (docs/method.md's table of defaults), whether rho is
@@ -655,6 +680,7 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
     _collinear_only(tally)
     _program_rows(tally)
     _defaults_and_options(tally)
+    _tilted_coplanar(tally, rng)
     _too_few_wrenches(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip

@@ -332,8 +332,9 @@ def check_helpers(tally: Any) -> None:
     tally.check("interface:helpers:pair-frames", GROUP, frames_ok, f"centres {centre.tolist()}, rho {half.tolist()}; by hand [[1, 0], [-1, 4.5]], [1, 2.5]")  # fmt: skip
     # two contacts at one point give no torque of their own (rank 2); apart, rank 3
     G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
-    ranks = grasp_rank(G).tolist()
-    tally.check("interface:helpers:grasp-rank", GROUP, ranks == [3, 2], f"ranks {ranks}, by hand [3, 2]")  # fmt: skip
+    # ... at any scale of G: the rank's tolerance is relative to the largest singular value
+    ranks = [grasp_rank(G * k).tolist() for k in (1.0, 1e-9, 1e9)]
+    tally.check("interface:helpers:grasp-rank", GROUP, ranks == [[3, 2]] * 3, f"ranks of G, 1e-9 G and 1e9 G: {ranks}, by hand [3, 2] each")  # fmt: skip
     # the one contact check reads a scalar as one row and an array of no coordinates as no
     # row (geometry/checks.py): a NaN scalar is refused naming row 0, the others pass as given
     seen = []
