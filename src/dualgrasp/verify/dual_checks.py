@@ -587,8 +587,11 @@ def fused_at_ties(tally: Any, rng: np.random.Generator) -> None:
         near = closure_verdicts(contact_columns(P, N), i, j, theta, 0.5, mode=mode, verdict=v, degenerate=dg)  # fmt: skip
         ref = closed_form(P[i], N[i], P[j], N[j], theta, 0.5 * (P[i] + P[j]), 0.5, mode=mode, epsilon=False).verdict  # fmt: skip
         bad = int(np.count_nonzero(v != ref))
-        # the robustness estimators' test (closes_xy) takes the same way at the same ties
-        xy = closes_xy(P[i, 0], P[i, 1], N[i, 0], N[i, 1], P[j, 0], P[j, 1], N[j, 0], N[j, 1], theta, mode)  # fmt: skip
+        # the robustness estimators' test (closes_xy) takes the same way at the same ties,
+        # on the pairs moved off the origin by (-3, 0.5) (exact: the chords are the same
+        # bits), so that a chord read from one contact's position alone shows
+        Q = P + np.array([-3.0, 0.5])
+        xy = closes_xy(Q[i, 0], Q[i, 1], N[i, 0], N[i, 1], Q[j, 0], Q[j, 1], N[j, 0], N[j, 1], theta, mode)  # fmt: skip
         bad += int(np.count_nonzero(xy != (ref == 1)))
         # the spread mode's pairs here are far from its edge: nothing for the margin to decide
         tally.check(f"fused-at-ties:{mode}", "fused-at-ties", bad == 0 and (near > 0 or mode == "spread"), f"{m} pairs within 1e-13 of a cone edge, {near} decided by the margin; {bad} verdicts (fused loop and closes_xy) differ from the closed form's (values {sorted(set(v.tolist()))})")  # fmt: skip
