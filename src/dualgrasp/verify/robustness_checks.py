@@ -39,6 +39,7 @@ from dualgrasp.config import VERIFY_MC_SE_LIMIT
 from dualgrasp.geometry.shapes import builtin
 from dualgrasp.robustness.edges import edge_frames, halfplanes, polygon_vertices
 from dualgrasp.robustness.probability import (
+    band_probability,
     contour,
     gaussian_polygon_integral,
     polygon_probability,
@@ -254,6 +255,33 @@ def _contour_table(tally: Any) -> None:
         tally.check(f"robustness:contour-error:{points}", GROUP, abs(got - want) <= 1e-9 * want, f"stated {got:.6g}, the sagitta r (1 - cos(pi / {points})) {want:.6g}")  # fmt: skip
 
 
+def _band_and_start(tally: Any) -> None:
+    """The band probability against :func:`band` (``math.erf``) on offsets and widths around
+    the band's edges, sigma 0.05 to 1; and a polygon's contour table where s = 0 falls inside
+    an edge (the square started 0.7, 1.3 and 7.9 along its perimeter): positions and
+    normals on a grid of s, the first edge's piece before its first corner included, are the
+    shape's own (exact on a polygon)."""
+    deltas, widths, sigmas = (-1.3, -0.2, 0.0, 0.4, 0.9, 2.5), (0.3, 1.0), (0.05, 0.3, 1.0)
+    worst, crash = 0.0, ""
+    for w in widths:
+        for sig in sigmas:
+            try:
+                got = band_probability(np.array(deltas), w, sig)
+            except Exception as exc:  # a crash is a failure of this check, named
+                crash = f"; {type(exc).__name__}: {exc}"
+                continue
+            worst = max(worst, max(abs(float(g) - band(e, w, sig)) for g, e in zip(got, deltas, strict=True)))  # fmt: skip
+    tally.check("robustness:band-probability", GROUP, worst <= 1e-12 and not crash, f"{len(deltas) * len(widths) * len(sigmas)} offsets, widths and sigmas: largest difference from erf's {worst:.2g}{crash}")  # fmt: skip
+    off = 0.0
+    for start in (0.7, 1.3, 7.9):
+        sq = builtin("square").with_start(start)
+        grid = np.linspace(0.0, sq.perimeter, 97)[:-1]
+        p, n = contour(sq).evaluate(grid)
+        pw, nw, _ = sq.evaluate(grid)
+        off = max(off, float(np.max(np.abs(p - pw))), float(np.max(np.abs(n - nw))))
+    tally.check("robustness:contour-start", GROUP, off <= 1e-12, f"the square started 0.7, 1.3 and 7.9 in: contour table against the shape at 96 arc lengths, largest difference {off:.2g}")  # fmt: skip
+
+
 def _polygons(tally: Any, rng: np.random.Generator) -> None:
     """Force-closure polygons of two edges against their vertices derived by hand, in the
     documented order: counter-clockwise from the vertex of least s1 (then least t2).
@@ -341,3 +369,4 @@ def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000
     _leave(tally)
     _jumps(tally)
     _contour_table(tally)
+    _band_and_start(tally)
