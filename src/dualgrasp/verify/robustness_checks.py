@@ -282,6 +282,21 @@ def _band_and_start(tally: Any) -> None:
     tally.check("robustness:contour-start", GROUP, off <= 1e-12, f"the square started 0.7, 1.3 and 7.9 in: contour table against the shape at 96 arc lengths, largest difference {off:.2g}")  # fmt: skip
 
 
+def _map_start(tally: Any) -> None:
+    """The map of contact regions is periodic in s: the disk and the ellipse started k cells
+    further (k = 20 and 37 of 80) give the same bounds, rolled by k in both axes, cell for
+    cell (the regions that wrap across s = 0 are measured across it)."""
+    off = []
+    for name, n, k in (("disk", 80, 20), ("ellipse", 80, 37)):
+        sh = builtin(name)
+        a = map_regions(sh, math.radians(30.0), n).regions
+        b = map_regions(sh.with_start(k * sh.perimeter / n), math.radians(30.0), n).regions
+        rolled = [np.roll(np.roll(v.reshape(n, n), -k, 0), -k, 1) for v in (a.radius, a.radius_upper, a.area, a.area_upper)]  # fmt: skip
+        theirs = [v.reshape(n, n) for v in (b.radius, b.radius_upper, b.area, b.area_upper)]
+        off.append(max(float(np.max(np.abs(x - y))) for x, y in zip(rolled, theirs, strict=True)))
+    tally.check("robustness:map-start", GROUP, max(off) == 0.0, f"the disk and the ellipse started 20 and 37 cells of 80 further: bounds rolled by the same, largest difference {off}")  # fmt: skip
+
+
 def _polygons(tally: Any, rng: np.random.Generator) -> None:
     """Force-closure polygons of two edges against their vertices derived by hand, in the
     documented order: counter-clockwise from the vertex of least s1 (then least t2).
@@ -370,3 +385,4 @@ def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000
     _jumps(tally)
     _contour_table(tally)
     _band_and_start(tally)
+    _map_start(tally)
