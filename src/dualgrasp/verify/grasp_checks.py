@@ -584,12 +584,14 @@ def _program_rows(tally: Any) -> None:
     tally.check("grasps:program-rows", "grasps-cases", not wrong, f"{seen} programs (d 2 and 3, n 3 and 4, every model and kind): rows and cones as eq. 13.3 counts them" + (f"; {len(wrong)} off, first {wrong[0]}" if wrong else ""))  # fmt: skip
 
 
-def _tilted_coplanar(tally: Any, rng: np.random.Generator, count: int = 200) -> None:
+def _tilted_coplanar(tally: Any, count: int = 200) -> None:
     """Three hard contacts in one plane with normals tilted out of it by alpha (up to 1.3
     theta, either way): the closed form's sectors of half-angle beta, cos theta = cos alpha
     cos beta (eq. 13.7), against the independent oracle's exact-cone bracket, grasp by
     grasp, where both decide. Random planar grasps have alpha = 0 (beta = theta), where
-    eq. 13.7 cannot show a wrong beta."""
+    eq. 13.7 cannot show a wrong beta. Its own generator (seed 13): the campaign's stream,
+    and so the random batches the other checks draw, stay as they were."""
+    rng = np.random.default_rng(13)
     mu = 0.6
     theta = math.atan(mu)
     P, N = [], []
@@ -680,7 +682,7 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
     _collinear_only(tally)
     _program_rows(tally)
     _defaults_and_options(tally)
-    _tilted_coplanar(tally, rng)
+    _tilted_coplanar(tally)
     _too_few_wrenches(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip

@@ -439,13 +439,15 @@ def _pinched_loops(tally: Any) -> None:
     tally.check("mesh:plain-loop-pinch", GROUP, ok, f"a notch's tip half a gap from the opposite edge's interior, 10 starts and mirrors: {sum(got[0.5])} taken for plain (none may be); three gaps away: {sum(got[3.0])} of 10 plain with the shoelace area")  # fmt: skip
 
 
-def _walk_face_order(tally: Any, rng: np.random.Generator, planes: int = 40) -> None:
+def _walk_face_order(tally: Any, planes: int = 40) -> None:
     """The walk's sections do not depend on where each face's vertex list starts: a box, a
     12-sided cylinder and an icosphere, each also with every face's vertices rotated by one
     and by two places (the same surface, the same orientation), cut by planes exactly
     through a vertex (half of them through a second one too), where a vertex's side of the
     plane is a tie. The walk reads a vertex's side from the vertex, so the three give the
-    same loops as polygons (or all three leave the plane to trimesh, None)."""
+    same loops as polygons (or all three leave the plane to trimesh, None). Its own
+    generator (seed 11), so that the campaign's stream stays as it was."""
+    rng = np.random.default_rng(11)
     import trimesh
 
     from dualgrasp.mesh.walk import edge_topology, section_loops
@@ -483,7 +485,7 @@ def check_mesh_sections(tally: Any, rng: np.random.Generator, *, count: int = 60
     _bowtie(tally)
     _random_bowties(tally, rng)
     _plain_loops(tally, rng)
-    _walk_face_order(tally, rng)
+    _walk_face_order(tally)
     _pinched_loops(tally)
     _corners_and_coverage(tally, rng)
     _certificate(tally)
