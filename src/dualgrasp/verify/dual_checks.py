@@ -6,6 +6,7 @@ Each function adds checks to a campaign's tally (run by
 - :func:`gsi_without_partner` and :func:`gsi_optimum_dense`: the GSI curve where no partner
   exists, its optimum on dense samples, and a disk's sections at coarse samples against
   :func:`dualgrasp.verify.closed_forms.disk_sections`;
+- :func:`gsi_pair_inputs`: single pairs by hand, one given as flat vectors, one wrapped;
 - :func:`zero_friction` and :func:`dual_origin`: theta = 0 undecided (``degenerate``), the
   translation trigger, and a pair on the y-axis with the vertical in its cone;
 - :func:`dual_details`, :func:`fused_at_ties`, :func:`coincident_scale` and
@@ -53,6 +54,7 @@ from dualgrasp.verify.ladder import ladder_pairs, rotated
 
 __all__ = [
     "gsi_without_partner",
+    "gsi_pair_inputs",
     "gsi_sections_and_optimum",
     "gsi_optimum_dense",
     "zero_friction",
@@ -108,6 +110,11 @@ def gsi_without_partner(tally: Any) -> None:
     half = gsi.default_base(tri)
     tally.check("gsi:default-base", "gsi-invariants", abs(half - tri.perimeter / 6) < 1e-12, f"{half} vs half the first edge {tri.perimeter / 6}")  # fmt: skip
     tally.check("gsi:no-partner", "gsi-invariants", no_partner, f"optimal GSI {curve.optimal_gsi}, OGP {curve.optimal_s} (JSON {curve.to_dict()['optimal']['s']}), {len(curve.gsi_sections)} GSI sections, {int(curve.graspable.sum())} graspable samples")  # fmt: skip
+
+
+def gsi_pair_inputs(tally: Any) -> None:
+    """The GSI of single pairs worked by hand: one pair given as flat vectors (as the
+    (1, 2) rows it broadcasts to) and a wrapped pair (graspable, GSI a plain 0)."""
     # one pair given as four flat 2-vectors is the pair as (1, 2) rows (they broadcast):
     # Fig. 2's edge case B, touching, graspable with GSI 0, and a wider pair at 20 degrees
     th20 = math.radians(20.0)

@@ -657,18 +657,26 @@ def _collinear_only(tally: Any) -> None:
     tally.check("grasps:collinear-only", "grasps-cases", ok, f"two grasps of 3 collinear contacts: {said} (by hand and the rank test {want}: no closure)")  # fmt: skip
 
 
+#: Planar grasps of 2 and 3 contacts (points, normals), facing each other.
+_TWO_AND_THREE = (
+    [[[0.0, 0], [1.0, 0]], [[0.0, 0], [1.0, 0], [0.5, 1.0]]],
+    [[[1.0, 0], [-1.0, 0]], [[1.0, 0], [-1.0, 0], [0.0, -1.0]]],
+)
+
+
 def _too_few_wrenches(tally: Any) -> None:
     """Frictionless planar grasps of 2 and 3 contacts have 2 and 3 wrenches, fewer than the
     D + 1 = 4 that can positively span the plane's wrench space: never closure, by hand.
     The hull says so (a "no", not qhull's error on too few points), as the programs do."""
-    P2, N2 = [[0.0, 0], [1.0, 0]], [[1.0, 0], [-1.0, 0]]
-    P3, N3 = [[0.0, 0], [1.0, 0], [0.5, 1.0]], [[1.0, 0], [-1.0, 0], [0.0, -1.0]]
-    got = evaluate_grasps(_grasp([P2, P3], [N2, N3], contact="frictionless"), ["hull", "socp", "lp"])  # fmt: skip
+    got = evaluate_grasps(_grasp(*_TWO_AND_THREE, contact="frictionless"), ["hull", "socp", "lp"])  # fmt: skip
     said = {name: mv.verdict.tolist() for name, mv in got.items()}
     tally.check("grasps:too-few-wrenches", "grasps-cases", all(v == [0, 0] for v in said.values()), f"frictionless grasps of 2 and 3 contacts in the plane: {said} (by hand [0, 0])")  # fmt: skip
-    # what each oracle reports of its own time: within the wall time of the whole call
+
+
+def _seconds(tally: Any) -> None:
+    """What each oracle reports of its own time lies within the wall time of the call."""
     start = time.perf_counter()
-    runs = evaluate_grasps(_grasp([P2, P3], [N2, N3]), list(_ORACLES))
+    runs = evaluate_grasps(_grasp(*_TWO_AND_THREE), list(_ORACLES))
     wall = time.perf_counter() - start
     secs = {name: mv.seconds for name, mv in runs.items()}
     tally.check("grasps:seconds", "grasps-cases", all(0.0 <= t <= wall for t in secs.values()), f"seconds {', '.join(f'{k} {v:.2g}' for k, v in secs.items())}; the call took {wall:.2g}")  # fmt: skip
@@ -684,6 +692,7 @@ def check_grasp_oracles(tally: Any, rng: np.random.Generator, *, count: int = 40
     _defaults_and_options(tally)
     _tilted_coplanar(tally)
     _too_few_wrenches(tally)
+    _seconds(tally)
     _cones_read(tally)
     layouts = [(2, 2, "hard"), (2, 3, "hard"), (2, 4, "hard"), (2, 4, "frictionless"), (3, 2, "soft"), (3, 3, "hard"), (3, 3, "soft"), (3, 4, "hard")]  # fmt: skip
     for dim, n, contact in layouts:

@@ -47,6 +47,7 @@ from dualgrasp.dual.steps import origin_in_cone
 from dualgrasp.errors import DualGraspError
 from dualgrasp.geometry import shapes
 from dualgrasp.geometry.checks import finite, normalised_rows
+from dualgrasp.geometry.contacts import sample
 from dualgrasp.methods.registry import ORACLES
 
 from .refusal_probes import check_refusals
@@ -57,6 +58,7 @@ __all__ = [
     "BUILTINS",
     "check_builtins",
     "check_figures",
+    "check_array_helpers",
     "check_helpers",
     "check_interface",
     "check_refusals",
@@ -276,8 +278,6 @@ def check_helpers(tally: Any) -> None:
     # samples that would land on a corner are moved CORNER_CLEARANCE (1e-7, docs/method.md
     # 9.7) of the perimeter past it, counter-clockwise: the square of side 2 (perimeter 8)
     # and of side 0.1 (0.4) sampled 4 times from its corner, 8e-7 and 4e-8 past each one
-    from dualgrasp.geometry.contacts import sample
-
     moved = []
     for side in (2.0, 0.1):
         sq_s = shapes.polygon([(0, 0), (side, 0), (side, side), (0, side)])
@@ -285,6 +285,28 @@ def check_helpers(tally: Any) -> None:
         past = sq_s.corners + 1e-7 * sq_s.perimeter
         moved.append(bool(np.allclose(c.s, past, rtol=1e-12, atol=0.0) and not c.corner.any()))
     tally.check("interface:helpers:corner-clearance", GROUP, all(moved), f"samples on the corners of squares of perimeter 8 and 0.4 moved 1e-7 of the perimeter past them: {moved}")  # fmt: skip
+    # two contacts at one point give no torque of their own (rank 2); apart, rank 3
+    G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
+    # ... at any scale of G: the rank's tolerance is relative to the largest singular value
+    ranks = [grasp_rank(G * k).tolist() for k in (1.0, 1e-9, 1e9)]
+    tally.check("interface:helpers:grasp-rank", GROUP, ranks == [[3, 2]] * 3, f"ranks of G, 1e-9 G and 1e9 G: {ranks}, by hand [3, 2] each")  # fmt: skip
+    # a normal is scaled (with a note) only when its length is off 1 by more than 1e-6
+    _, changed = normalised_rows("n", np.array([[1.0, 0.0], [0.0, 1.0 + 5e-7], [0.0, 1.0 + 5e-6], [3.0, 4.0]]))  # fmt: skip
+    tally.check("interface:helpers:normals-noted", GROUP, changed.tolist() == [False, False, True, True], f"noted {changed.tolist()}, by hand [False, False, True, True]")  # fmt: skip
+    # a polygon given closed (its first vertex repeated last) is the open one, with a note
+    try:
+        sq = shapes.polygon([(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)])
+        k = 0 if sq.vertices is None else len(sq.vertices)
+        ok, detail = k == 4 and sq.perimeter == 4.0, f"{k} vertices, perimeter {sq.perimeter}"
+    except DualGraspError as exc:
+        ok, detail = False, f"refused: {exc}"
+    tally.check("interface:helpers:closed-polygon", GROUP, ok, detail)
+
+
+def check_array_helpers(tally: Any) -> None:
+    """Public helpers on inputs of any layout (one vector, rows, stacks, scalars, empty
+    arrays) and the small values users read back (contacts' identity, byte counts in
+    messages, a pair's frame), each on a case worked by hand."""
     # the contact tangent rot90(n) = (-n_y, n_x) (docs/method.md#conventions) of one normal,
     # of rows and of a stack of rows: the last axis is the vector's, whatever comes before it
     try:
@@ -330,11 +352,6 @@ def check_helpers(tally: Any) -> None:
     centre, half = pair_frames([[0.0, 0.0], [1.0, 3.0]], [[2.0, 0.0], [-3.0, 6.0]])
     frames_ok = centre.tolist() == [[1.0, 0.0], [-1.0, 4.5]] and half.tolist() == [1.0, 2.5]
     tally.check("interface:helpers:pair-frames", GROUP, frames_ok, f"centres {centre.tolist()}, rho {half.tolist()}; by hand [[1, 0], [-1, 4.5]], [1, 2.5]")  # fmt: skip
-    # two contacts at one point give no torque of their own (rank 2); apart, rank 3
-    G = grasp_matrix([[0, 0], [1, 1]], [[1, 0], [1, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0]], [1, 0], 1.0)  # fmt: skip
-    # ... at any scale of G: the rank's tolerance is relative to the largest singular value
-    ranks = [grasp_rank(G * k).tolist() for k in (1.0, 1e-9, 1e9)]
-    tally.check("interface:helpers:grasp-rank", GROUP, ranks == [[3, 2]] * 3, f"ranks of G, 1e-9 G and 1e9 G: {ranks}, by hand [3, 2] each")  # fmt: skip
     # the one contact check reads a scalar as one row and an array of no coordinates as no
     # row (geometry/checks.py): a NaN scalar is refused naming row 0, the others pass as given
     seen = []
@@ -347,17 +364,6 @@ def check_helpers(tally: Any) -> None:
             seen.append(f"{type(exc).__name__} (not a refusal)")
     want_seen = ["()", "x: row 0 has a non-finite number", "(3, 0)", "(0, 2)"]
     tally.check("interface:helpers:finite-rows", GROUP, seen == want_seen, f"5, NaN, (3, 0) and (0, 2) arrays: {seen}, by hand {want_seen}")  # fmt: skip
-    # a normal is scaled (with a note) only when its length is off 1 by more than 1e-6
-    _, changed = normalised_rows("n", np.array([[1.0, 0.0], [0.0, 1.0 + 5e-7], [0.0, 1.0 + 5e-6], [3.0, 4.0]]))  # fmt: skip
-    tally.check("interface:helpers:normals-noted", GROUP, changed.tolist() == [False, False, True, True], f"noted {changed.tolist()}, by hand [False, False, True, True]")  # fmt: skip
-    # a polygon given closed (its first vertex repeated last) is the open one, with a note
-    try:
-        sq = shapes.polygon([(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)])
-        k = 0 if sq.vertices is None else len(sq.vertices)
-        ok, detail = k == 4 and sq.perimeter == 4.0, f"{k} vertices, perimeter {sq.perimeter}"
-    except DualGraspError as exc:
-        ok, detail = False, f"refused: {exc}"
-    tally.check("interface:helpers:closed-polygon", GROUP, ok, detail)
 
 
 #: The tolerances, defaults and bounds the documents state, as they state them (the
@@ -583,5 +589,6 @@ def check_interface(tally: Any) -> None:
     check_registry(tally)
     check_documented(tally)
     check_helpers(tally)
+    check_array_helpers(tally)
     check_builtins(tally)
     check_figures(tally)

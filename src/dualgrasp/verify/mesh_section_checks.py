@@ -59,6 +59,7 @@ from dualgrasp.mesh.jaw import JawGrasps
 from dualgrasp.mesh.load import MeshObject, from_trimesh, load_mesh
 from dualgrasp.mesh.sampling import antipodal_grasps
 from dualgrasp.mesh.section import _outer_contours, plane_frame
+from dualgrasp.mesh.walk import _plain_loop, edge_topology, section_loops
 
 from .mesh_checks import prism
 
@@ -286,10 +287,9 @@ def _plain_loops(tally: Any, rng: np.random.Generator, count: int = 200) -> None
     quadrilaterals (sides 1-2 and 3-0 cross, by :func:`_crossing`), each side cut into 1
     to 4 segments, anywhere within 50 of the origin and 0.5 to 20 across, are never plain;
     ``count`` random star-shaped polygons (5 to 12 vertices at angles at least 0.2 rad
-    and at most pi - 0.2 apart, radii 0.5 to 1 of the size) are, with the shoelace area. Translating a loop
-    must not change the answer, which the prisms' grasps (loops near the origin) cannot show."""
-    from dualgrasp.mesh.walk import _plain_loop
-
+    and at most pi - 0.2 apart, radii 0.5 to 1 of the size) are, with the shoelace area.
+    Translating a loop must not change the answer, which the prisms' grasps (loops near
+    the origin) cannot show."""
     crossed = made = 0
     while made < count:
         q = rng.uniform(-1.0, 1.0, (4, 2)) * rng.uniform(0.5, 20.0) + rng.uniform(-50, 50, 2)
@@ -352,7 +352,6 @@ def _certificate(tally: Any) -> None:
             got.append((name, bool(geom.certified[0]), want))
         except Exception as exc:  # a crash is what this check is for
             got.append((name, f"{type(exc).__name__}: {exc}", want))
-    wrong = [x for x in got if x[1] != x[2]]
     # Grasps through two vertices of the section (a diamond's, a hexagon's), along +x and
     # -x with both plane normals, so each contact is at the start of its segment in some and
     # at the end in others: a contact at a segment's end is never certified (the edge, and
@@ -422,8 +421,6 @@ def _pinched_loops(tally: Any) -> None:
     of its five starts, is never plain; at three gaps it is, with the shoelace area. Which
     segment the walk's sweep reads first depends on the start, so only all ten together
     meet the tip from both sides."""
-    from dualgrasp.mesh.walk import _plain_loop
-
     got: dict[float, list[bool]] = {}
     for f in (0.5, 3.0):
         g = f * MESH_CERT_GAP_RTOL * 4.0
@@ -447,10 +444,9 @@ def _walk_face_order(tally: Any, planes: int = 40) -> None:
     plane is a tie. The walk reads a vertex's side from the vertex, so the three give the
     same loops as polygons (or all three leave the plane to trimesh, None). Its own
     generator (seed 11), so that the campaign's stream stays as it was."""
-    rng = np.random.default_rng(11)
-    import trimesh
+    import trimesh  # the mesh extra, as in prism()
 
-    from dualgrasp.mesh.walk import edge_topology, section_loops
+    rng = np.random.default_rng(11)
 
     def shape_of(loops: list[Array] | None) -> Any:
         if loops is None:

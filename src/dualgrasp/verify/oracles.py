@@ -46,6 +46,7 @@ from dualgrasp.verify.dual_checks import (
     dual_point_on_segments,
     fused_at_ties,
     gsi_optimum_dense,
+    gsi_pair_inputs,
     gsi_sections_and_optimum,
     gsi_without_partner,
     zero_friction,
@@ -606,6 +607,7 @@ def run_all(tally: Any, seed: int, *, quick: bool = True, level: str | None = No
     predicates(tally, rng)
     validation(tally, long=level != "probe")
     gsi_without_partner(tally)
+    gsi_pair_inputs(tally)
     if level != "probe":
         gsi_optimum_dense(tally, rng)
         gsi_sections_and_optimum(tally)

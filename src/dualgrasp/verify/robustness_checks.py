@@ -42,10 +42,11 @@ from dualgrasp.robustness.probability import (
     band_probability,
     contour,
     gaussian_polygon_integral,
+    leave_probability,
     polygon_probability,
     robust_probability_mc,
 )
-from dualgrasp.robustness.regions import map_regions, pair_polygons, polygon_regions
+from dualgrasp.robustness.regions import _corner_jumps, map_regions, pair_polygons, polygon_regions
 
 __all__ = ["band", "check_robustness"]
 
@@ -54,11 +55,15 @@ GROUP = "robustness"
 SE_LIMIT = VERIFY_MC_SE_LIMIT
 
 
+def _phi(x: float) -> float:
+    """The standard normal CDF by hand, from ``math.erf``."""
+    return 0.5 * (1.0 + math.erf(x / math.sqrt(2.0)))
+
+
 def band(e: float, w: float, sigma: float) -> float:
     """P(|e + sigma sqrt(2) Z| < w), Z standard normal (sigma > 0)."""
     s = sigma * math.sqrt(2.0)
-    cdf = lambda x: 0.5 * (1.0 + math.erf(x / math.sqrt(2.0)))  # noqa: E731
-    return cdf((w - e) / s) - cdf((-w - e) / s)
+    return _phi((w - e) / s) - _phi((-w - e) / s)
 
 
 def _mc(tally: Any, label: str, shape: Any, s1: float, s2: float, th: float, sigma: float, want: float, rng: np.random.Generator, draws: int) -> None:  # fmt: skip
@@ -72,11 +77,8 @@ def _mc(tally: Any, label: str, shape: Any, s1: float, s2: float, th: float, sig
 
 def _leave(tally: Any) -> None:
     """P(x + sigma Z leaves [0, L]) by hand (math.erf): 1 - (Phi((L - x) / sigma) - Phi(-x / sigma))."""
-    from dualgrasp.robustness.probability import leave_probability
-
-    cdf = lambda v: 0.5 * (1.0 + math.erf(v / math.sqrt(2.0)))  # noqa: E731
     cases = ((0.3, 1.0, 0.2), (0.9, 2.0, 0.5), (0.05, 0.5, 0.03), (1.0, 1.0, 2.0))
-    want = [1.0 - (cdf((L - x) / sg) - cdf(-x / sg)) for x, L, sg in cases]
+    want = [1.0 - (_phi((L - x) / sg) - _phi(-x / sg)) for x, L, sg in cases]
     got = [float(leave_probability(x, L, sg)) for x, L, sg in cases]
     worst = max(abs(g - w) for g, w in zip(got, want, strict=True))
     tally.check("robustness:leave-probability", GROUP, worst <= 1e-12, f"4 contacts on edges, sigma 0.03 to 2: {[round(g, 6) for g in got]}, by hand {[round(w, 6) for w in want]}")  # fmt: skip
@@ -86,8 +88,6 @@ def _jumps(tally: Any) -> None:
     """The corners' turns summed over each contact's cell, by hand on the square (corners at
     0, 2, 4, 6, each a quarter turn): 300 contacts s = 8 k / 300, cells of half-width
     h / 2 = 4 / 300; more than 256 contacts, so the sums run in several blocks."""
-    from dualgrasp.robustness.regions import _corner_jumps
-
     sq = builtin("square")
     s = 8.0 * np.arange(300) / 300
     h = 8.0 / 300
@@ -255,12 +255,9 @@ def _contour_table(tally: Any) -> None:
         tally.check(f"robustness:contour-error:{points}", GROUP, abs(got - want) <= 1e-9 * want, f"stated {got:.6g}, the sagitta r (1 - cos(pi / {points})) {want:.6g}")  # fmt: skip
 
 
-def _band_and_start(tally: Any) -> None:
+def _band_probability(tally: Any) -> None:
     """The band probability against :func:`band` (``math.erf``) on offsets and widths around
-    the band's edges, sigma 0.05 to 1; and a polygon's contour table where s = 0 falls inside
-    an edge (the square started 0.7, 1.3 and 7.9 along its perimeter): positions and
-    normals on a grid of s, the first edge's piece before its first corner included, are the
-    shape's own (exact on a polygon)."""
+    the band's edges, sigma 0.05 to 1."""
     deltas, widths, sigmas = (-1.3, -0.2, 0.0, 0.4, 0.9, 2.5), (0.3, 1.0), (0.05, 0.3, 1.0)
     worst, crash = 0.0, ""
     for w in widths:
@@ -272,6 +269,13 @@ def _band_and_start(tally: Any) -> None:
                 continue
             worst = max(worst, max(abs(float(g) - band(e, w, sig)) for g, e in zip(got, deltas, strict=True)))  # fmt: skip
     tally.check("robustness:band-probability", GROUP, worst <= 1e-12 and not crash, f"{len(deltas) * len(widths) * len(sigmas)} offsets, widths and sigmas: largest difference from erf's {worst:.2g}{crash}")  # fmt: skip
+
+
+def _contour_start(tally: Any) -> None:
+    """A polygon's contour table where s = 0 falls inside an edge (the square started 0.7,
+    1.3 and 7.9 along its perimeter): positions and normals on a grid of s, the first
+    edge's piece before its first corner included, are the shape's own (exact on a
+    polygon)."""
     off = 0.0
     for start in (0.7, 1.3, 7.9):
         sq = builtin("square").with_start(start)
@@ -384,5 +388,6 @@ def check_robustness(tally: Any, rng: np.random.Generator, *, draws: int = 20000
     _leave(tally)
     _jumps(tally)
     _contour_table(tally)
-    _band_and_start(tally)
+    _band_probability(tally)
+    _contour_start(tally)
     _map_start(tally)
