@@ -125,7 +125,8 @@ def test_the_band_has_one_source(capsys):
         assert parser.parse_args(argv).band is None, argv[0]
     assert main(["check", "square", "--angle", "30", "--samples", "8", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["band_rad"] == DEFAULT_BAND
-    assert "DEFAULT_BAND if band is None" in inspect.getsource(tasks)
+    assert tasks._check_numbers(8, None, 5.0, 0) == DEFAULT_BAND
+    assert tasks._check_numbers(8, 2e-7, 5.0, 0) == 2e-7
     src = inspect.getsource(dualgrasp.testing) + inspect.getsource(audit_run)
     assert "1e-7" not in src
 

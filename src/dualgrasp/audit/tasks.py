@@ -31,7 +31,7 @@ import numpy as np
 
 from dualgrasp import __version__, _store, closure
 from dualgrasp.audit.inputs import FileChangedError, ShapeInput, load_input_file
-from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT
+from dualgrasp.config import DEFAULT_BAND, DEFAULT_BASE_HEIGHT, check_band
 from dualgrasp.errors import DualGraspError, InputError
 
 __all__ = [
@@ -101,9 +101,7 @@ record_checksum = _store.record_checksum
 
 def _check_numbers(samples: Any, band: float | None, base_height: float, limit: int) -> float:
     """The numeric parameters checked, in this order; the band (default filled in)."""
-    band = DEFAULT_BAND if band is None else float(band)
-    if not (math.isfinite(band) and band >= 0):
-        raise InputError(f"band must be a finite number >= 0, got {band!r}")
+    band = check_band(DEFAULT_BAND if band is None else band)
     if not isinstance(samples, int | np.integer) or samples < 2:
         raise InputError(f"an audit needs at least 2 samples per shape, got {samples!r}")
     if not (math.isfinite(base_height) and base_height != 0.0):
