@@ -50,6 +50,7 @@ from dualgrasp.compare.grasps import evaluate_grasps
 from dualgrasp.config import (
     GRASP_PYRAMID_EDGES,
     GRASP_RANK_RTOL,
+    GRASP_SOFT_GAMMA_REL,
     MAX_COORDINATE,
     VERIFY_BRACKET_EDGES,
     VERIFY_SPAN_TIE,
@@ -612,17 +613,18 @@ def _tilted_coplanar(tally: Any, count: int = 200) -> None:
 
 
 def _defaults_and_options(tally: Any) -> None:
-    """What a user gets without saying: a soft contact's gamma is 0.1 of the grasp's torque
-    scale rho when the input gives none (docs/method.md's table of defaults), whether rho is
-    its own default or given; and the n-contact programs take every solver option of the
-    pair programs but ``tau`` (no threshold: eq. 13.3's rule reads t* itself), each with the
-    same verdicts, and refuse ``tau`` naming it."""
+    """What a user gets without saying: a soft contact's gamma is GRASP_SOFT_GAMMA_REL
+    (0.1, pinned to docs/method.md's table by interface:documented-values) of the grasp's
+    torque scale rho when the input gives none, whether rho is its own default or given;
+    and the n-contact programs take every solver option of the pair programs but ``tau``
+    (no threshold: eq. 13.3's rule reads t* itself), each with the same verdicts, and
+    refuse ``tau`` naming it."""
     P = [[[0.0, 0, 0], [1.0, 0, 0], [0, 1.0, 0]]]
     N = [[[1.0, 0, 0], [-1.0, 0, 0], [0, -1.0, 0]]]
     told = []
     for rho in (None, 2.5):
         b = GraspBatch.from_lists(P, N, mu=0.5, contact="soft", rho=None if rho is None else [rho])
-        told.append(abs(float(b.gamma[0]) - 0.1 * float(b.rho[0])) <= 1e-15 * float(b.rho[0]))
+        told.append(abs(float(b.gamma[0]) - GRASP_SOFT_GAMMA_REL * float(b.rho[0])) <= 1e-15 * float(b.rho[0]))  # fmt: skip
     tally.check("grasps:default-gamma", "grasps-cases", all(told), f"gamma left out, rho its default and 2.5: gamma is 0.1 rho: {told}")  # fmt: skip
     batch = random_batch(np.random.default_rng(3), 6, 3, 3, "hard")
     base = program_verdicts("socp", batch)[0]
